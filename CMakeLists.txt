@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.18)
+project(gyrocal VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(FastFloat REQUIRED)
+find_package(Boost REQUIRED COMPONENTS program_options)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+# yaml-cpp 0.7 exports a plain `yaml-cpp` target: wrap it once.
+add_library(gyrocal_yaml INTERFACE)
+target_link_libraries(gyrocal_yaml INTERFACE yaml-cpp)
+add_library(gyrocal::yaml ALIAS gyrocal_yaml)
+
+add_library(gyrocal_warnings INTERFACE)
+target_compile_options(gyrocal_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+set(GYROCAL_VERSION ${PROJECT_VERSION})
+
+add_subdirectory(calib)
+add_subdirectory(estimators)
+add_subdirectory(cli)
+add_subdirectory(bench)
+
+enable_testing()
+add_subdirectory(tests)

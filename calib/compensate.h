@@ -1,0 +1,42 @@
+// compensate.h: raw output -> compensated rate, streaming (DESIGN §1):
+//   I_hat = (1 + 1e-6 eps_K(T, I_hat)) w_out - E(T, dT/dt) - D_F
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calib/spec.h"
+
+namespace gyrocal {
+
+struct CompensateOptions {
+  // dT/dt is the least-squares slope of temp_C over a centred window of this
+  // full width (seconds), within one station when the data has a station
+  // column. A window, not a two-point difference, because a real temperature
+  // sensor is quantized and noisy.
+  double dTdt_window_s = 60.0;
+  // Pulse size for `pulses` data.
+  std::optional<double> S0_arcsec_per_pulse;
+  bool IsValid(std::string* why) const;
+};
+
+struct CompensateSummary {
+  struct Station {
+    std::string id;  // empty when the data has no station column
+    int64_t rows = 0;
+    double sum_raw_deg_h = 0, sum_compensated_deg_h = 0;
+  };
+  int64_t rows = 0;
+  bool had_temperature = false;
+  std::vector<Station> stations;  // in the order met
+};
+
+// Reads data_path, writes out_path atomically (the input's header with the
+// output column replaced by the compensated rate in the same unit). Memory
+// stays bounded by the dT/dt window. Throws Error.
+CompensateSummary CompensateCsv(const Spec& spec, const std::string& data_path, const std::string& out_path,
+                                const CompensateOptions& options, const std::string& provenance_comment);
+
+}  // namespace gyrocal

@@ -1,0 +1,200 @@
+#include "calib/csv.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+
+#include "calib/error.h"
+#include "calib/number.h"
+#include "calib/units.h"
+
+namespace gyrocal {
+
+namespace {
+constexpr size_t kBlock = 1 << 22;  // 4 MiB reads
+}
+
+CsvReader::CsvReader(std::string path) : path_(std::move(path)), buf_(kBlock) {
+  fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd_ < 0) throw Error(path_, 0, std::string("cannot open file: ") + std::strerror(errno));
+#ifdef POSIX_FADV_SEQUENTIAL
+  ::posix_fadvise(fd_, 0, 0, POSIX_FADV_SEQUENTIAL);
+#endif
+  std::string_view line;
+  for (;;) {
+    if (!NextLine(&line)) throw Error(path_, line_ ? static_cast<int>(line_) : 0, "file is empty: no header row");
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.empty()) continue;
+    if (line.front() == '#') {
+      leading_comments_.emplace_back(line);
+      continue;
+    }
+    break;
+  }
+  Split(line);
+  for (auto f : fields_) {
+    while (!f.empty() && f.front() == ' ') f.remove_prefix(1);
+    while (!f.empty() && f.back() == ' ') f.remove_suffix(1);
+    if (f.empty()) throw Error(path_, static_cast<int>(line_), "header has an empty column name");
+    for (const auto& h : header_)
+      if (h == f) throw Error(path_, static_cast<int>(line_), "header names column '" + h + "' twice");
+    header_.emplace_back(f);
+  }
+}
+
+CsvReader::~CsvReader() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+int CsvReader::Column(std::string_view name) const {
+  for (size_t i = 0; i < header_.size(); ++i)
+    if (header_[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+bool CsvReader::NextLine(std::string_view* out) {
+  for (;;) {
+    const char* start = buf_.data() + begin_;
+    const void* nl = std::memchr(start, '\n', end_ - begin_);
+    if (nl) {
+      const size_t len = static_cast<const char*>(nl) - start;
+      *out = std::string_view(start, len);
+      begin_ += len + 1;
+      bytes_consumed_ += len + 1;
+      ++line_;
+      return true;
+    }
+    if (eof_) {
+      if (begin_ == end_) return false;
+      *out = std::string_view(start, end_ - begin_);  // last line without newline
+      bytes_consumed_ += end_ - begin_;
+      begin_ = end_;
+      ++line_;
+      return true;
+    }
+    // Move the partial line to the front and read more.
+    const size_t rest = end_ - begin_;
+    if (begin_ > 0) std::memmove(buf_.data(), start, rest);
+    begin_ = 0;
+    end_ = rest;
+    if (end_ == buf_.size()) buf_.resize(buf_.size() * 2);  // a very long line
+    const ssize_t n = ::read(fd_, buf_.data() + end_, buf_.size() - end_);
+    if (n < 0) throw Error(path_, static_cast<int>(line_ + 1), std::string("read error: ") + std::strerror(errno));
+    if (n == 0) eof_ = true;
+    end_ += static_cast<size_t>(n);
+  }
+}
+
+void CsvReader::Split(std::string_view line) {
+  fields_.clear();
+  size_t pos = 0;
+  for (;;) {
+    const void* comma = std::memchr(line.data() + pos, ',', line.size() - pos);
+    if (!comma) {
+      fields_.push_back(line.substr(pos));
+      return;
+    }
+    const size_t at = static_cast<const char*>(comma) - line.data();
+    fields_.push_back(line.substr(pos, at - pos));
+    pos = at + 1;
+  }
+}
+
+bool CsvReader::Next() {
+  comments_.clear();
+  std::string_view line;
+  for (;;) {
+    if (!NextLine(&line)) return false;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.empty()) continue;
+    if (line.front() == '#') {
+      comments_.emplace_back(line);
+      continue;
+    }
+    break;
+  }
+  line_text_ = line;
+  Split(line);
+  if (fields_.size() != header_.size())
+    throw Error(path_, static_cast<int>(line_),
+                "row has " + std::to_string(fields_.size()) + " fields, the header has " +
+                    std::to_string(header_.size()));
+  return true;
+}
+
+double CsvReader::Number(int i) const {
+  double x = 0.0;
+  if (!ParseDouble(fields_[i], &x))
+    throw Error(path_, static_cast<int>(line_),
+                "column '" + header_[i] + "': '" + std::string(fields_[i]) + "' is not a number");
+  if (!std::isfinite(x))
+    throw Error(path_, static_cast<int>(line_),
+                "column '" + header_[i] + "': '" + std::string(fields_[i]) + "' is not finite");
+  return x;
+}
+
+namespace {
+constexpr OutputKindInfo kOutputKinds[] = {
+    {OutputKind::kRateDegS, "rate_deg_s", false}, {OutputKind::kRateDegH, "rate_deg_h", false},
+    {OutputKind::kRateRadS, "rate_rad_s", false}, {OutputKind::kDthetaDeg, "dtheta_deg", true},
+    {OutputKind::kPulses, "pulses", true},
+};
+}  // namespace
+
+const OutputKindInfo& InfoOf(OutputKind kind) { return kOutputKinds[static_cast<int>(kind)]; }
+
+std::optional<OutputKind> OutputKindFromColumn(std::string_view column) {
+  for (const auto& k : kOutputKinds)
+    if (column == k.column) return k.kind;
+  return std::nullopt;
+}
+
+double OutputToRate_deg_h(OutputKind kind, double value, double dt_s, double S0_arcsec_per_pulse) {
+  switch (kind) {
+    case OutputKind::kRateDegS: return units::DegSToDegH(value);
+    case OutputKind::kRateDegH: return value;
+    case OutputKind::kRateRadS: return units::RadSToDegH(value);
+    case OutputKind::kDthetaDeg: return units::DegSToDegH(value / dt_s);
+    case OutputKind::kPulses: return units::DegSToDegH(value * units::ArcsecToDeg(S0_arcsec_per_pulse) / dt_s);
+  }
+  return 0.0;
+}
+
+double RateToOutput(OutputKind kind, double rate_deg_h, double dt_s, double S0_arcsec_per_pulse) {
+  switch (kind) {
+    case OutputKind::kRateDegS: return units::DegHToDegS(rate_deg_h);
+    case OutputKind::kRateDegH: return rate_deg_h;
+    case OutputKind::kRateRadS: return units::DegHToRadS(rate_deg_h);
+    case OutputKind::kDthetaDeg: return units::DegHToDegS(rate_deg_h) * dt_s;
+    case OutputKind::kPulses: return units::DegHToDegS(rate_deg_h) * dt_s / units::ArcsecToDeg(S0_arcsec_per_pulse);
+  }
+  return 0.0;
+}
+
+DataColumns FindDataColumns(const CsvReader& r) {
+  DataColumns c;
+  c.time = r.Column("time_s");
+  if (c.time < 0) throw Error(r.path(), 0, "no 'time_s' column in the header");
+  std::string found;
+  for (const auto& k : kOutputKinds) {
+    const int i = r.Column(k.column);
+    if (i < 0) continue;
+    if (c.output >= 0)
+      throw Error(r.path(), 0, "more than one output column: '" + found + "' and '" + k.column + "'");
+    c.output = i;
+    c.output_kind = k.kind;
+    found = k.column;
+  }
+  if (c.output < 0)
+    throw Error(r.path(), 0,
+                "no output column: expected one of rate_deg_s, rate_deg_h, rate_rad_s, dtheta_deg, pulses");
+  c.temp = r.Column("temp_C");
+  c.station = r.Column("station");
+  c.table_rate = r.Column("table_rate_deg_s");
+  return c;
+}
+
+}  // namespace gyrocal

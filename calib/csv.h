@@ -1,0 +1,87 @@
+// csv.h: a streaming CSV reader and the test-data columns of DESIGN §4.
+//
+// The reader reads the file in large blocks, splits lines and fields in place
+// (no quoting: gyrocal data never needs it) and parses numbers with
+// fast_float. Lines starting with '#' and blank lines are skipped; the first
+// other line is the header.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gyrocal {
+
+class CsvReader {
+ public:
+  explicit CsvReader(std::string path);  // throws Error: missing file, no header
+  ~CsvReader();
+  CsvReader(const CsvReader&) = delete;
+  CsvReader& operator=(const CsvReader&) = delete;
+
+  const std::string& path() const { return path_; }
+  const std::vector<std::string>& header() const { return header_; }
+  int Column(std::string_view name) const;  // -1 when absent
+  // Comment lines seen before the header, without their trailing newline.
+  const std::vector<std::string>& leading_comments() const { return leading_comments_; }
+
+  // Advances to the next data row. Returns false at the end. Throws Error on
+  // a row whose field count differs from the header's.
+  bool Next();
+  std::string_view Field(int i) const { return fields_[i]; }
+  // The field as a finite number; Error naming line and column otherwise.
+  double Number(int i) const;
+  int64_t line() const { return line_; }
+  std::string_view Line() const { return line_text_; }
+  // Comment lines met since the previous data row (they are skipped by Next).
+  const std::vector<std::string>& comments() const { return comments_; }
+  int64_t bytes_read() const { return bytes_consumed_; }
+
+ private:
+  bool NextLine(std::string_view* out);
+  void Split(std::string_view line);
+  std::string path_;
+  int fd_ = -1;
+  std::vector<char> buf_;
+  size_t begin_ = 0, end_ = 0;
+  bool eof_ = false;
+  int64_t line_ = 0;
+  int64_t bytes_consumed_ = 0;
+  std::vector<std::string> header_;
+  std::vector<std::string> leading_comments_;
+  std::vector<std::string_view> fields_;
+  std::vector<std::string> comments_;
+  std::string_view line_text_;
+};
+
+// The output column of a data file.
+enum class OutputKind { kRateDegS, kRateDegH, kRateRadS, kDthetaDeg, kPulses };
+struct OutputKindInfo {
+  OutputKind kind;
+  const char* column;
+  bool increment;  // per-sample increment (angle or counts) rather than a rate
+};
+const OutputKindInfo& InfoOf(OutputKind kind);
+std::optional<OutputKind> OutputKindFromColumn(std::string_view column);
+
+// Output value of one sample -> rate in deg/h. Increments need the sample
+// interval dt_s; pulses also S0.
+double OutputToRate_deg_h(OutputKind kind, double value, double dt_s, double S0_arcsec_per_pulse);
+double RateToOutput(OutputKind kind, double rate_deg_h, double dt_s, double S0_arcsec_per_pulse);
+
+// The columns of a gyro data file (DESIGN §4), found by header name.
+struct DataColumns {
+  int time = -1;
+  int output = -1;
+  OutputKind output_kind = OutputKind::kRateDegH;
+  int temp = -1;
+  int station = -1;
+  int table_rate = -1;
+};
+// Throws Error naming the file for a missing time_s, no output column, or
+// more than one.
+DataColumns FindDataColumns(const CsvReader& reader);
+
+}  // namespace gyrocal

@@ -1,0 +1,46 @@
+// kinematics.h: the true case rate omega_RA during a station (DESIGN §1).
+//
+//   alpha(t)    = alpha0 + w_tab * t                       (t since station start)
+//   C_L_RA(t)   = R_u(alpha) * C_L_RA(0)
+//   omega_RA(t) = C_L_RA(t)^T (Omega_ie_L + w_tab u)
+//               = C_L_RA(0)^T (R_u(-alpha) Omega_ie_L + w_tab u)
+//
+// Splitting Omega_ie_L into its part along u (p) and across it (e1), with
+// e2 = u x e1: R_u(-alpha) Omega_ie_L = p + cos(alpha) e1 - sin(alpha) e2. So
+//   omega_RA = c0 + cos(alpha) c1 - sin(alpha) c2
+// with c0 = C0^T (p + w_tab u), c1 = C0^T e1, c2 = C0^T e2, fixed per station.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "calib/plan.h"
+
+namespace gyrocal {
+
+class StationKinematics {
+ public:
+  StationKinematics(const Plan& plan, const Station& station);
+
+  double Alpha_rad(double t_since_start_s) const { return alpha0_rad_ + w_tab_rad_s_ * t_since_start_s; }
+  Eigen::Vector3d Omega_RA_deg_h(double t_since_start_s) const;
+  Eigen::Vector3d Omega_RA_deg_h(double cos_alpha, double sin_alpha) const {
+    return c0_ + cos_alpha * c1_ - sin_alpha * c2_;
+  }
+  // Mean of omega_RA over the samples t_k = t0 + k dt, k = 0..n-1 (exact
+  // sum of the sines and cosines; a partial revolution does not average the
+  // Earth rate away).
+  Eigen::Vector3d MeanOmega_RA_deg_h(double t0_s, double dt_s, int64_t n) const;
+  double table_rate_rad_s() const { return w_tab_rad_s_; }
+
+ private:
+  double alpha0_rad_;
+  double w_tab_rad_s_;
+  Eigen::Vector3d c0_, c1_, c2_;
+};
+
+// Temperature setpoint of a station at t since its start.
+inline double StationTemp_C(const Station& st, double t_since_start_s) {
+  return st.temp_C + st.temp_ramp_C_per_min * t_since_start_s / 60.0;
+}
+
+}  // namespace gyrocal

@@ -1,0 +1,65 @@
+#include "calib/noise.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "calib/units.h"
+
+namespace gyrocal {
+
+double MarkovAvar(double sigma_deg_h, double tau_c_s, double tau_s) {
+  const double r = tau_s / tau_c_s;
+  // sigma^2(tau) = (2 sigma^2 T/tau) [1 - (T/(2 tau)) (3 - 4 e^-r + e^-2r)]
+  // For small r the bracket is r^2/3 - r^3/4 + 7r^4/60 (series; avoids cancellation).
+  const double e1 = std::exp(-r);
+  const double bracket =
+      r < 1e-3 ? r * r * (1.0 / 3.0 - r / 4.0 + 7.0 * r * r / 60.0) : 1.0 - (3.0 - 4.0 * e1 + e1 * e1) / (2.0 * r);
+  return 2.0 * sigma_deg_h * sigma_deg_h / r * bracket;
+}
+
+void RandomDrift::AddMarkov(double sigma_deg_h, double tau_c_s, double dt_s) {
+  if (num_markov_ >= kMaxMarkov) throw std::runtime_error("too many Markov processes");
+  Markov& m = markov_[num_markov_++];
+  m.phi = std::exp(-dt_s / tau_c_s);
+  m.q = sigma_deg_h * std::sqrt(-std::expm1(-2.0 * dt_s / tau_c_s));
+  m.x = sigma_deg_h * rng_.Normal();  // stationary start
+}
+
+RandomDrift::RandomDrift(const NoiseTerms& t, double fs, double b_tau_lo_s, double b_tau_hi_s,
+                         uint64_t seed)
+    : rng_(seed) {
+  const double dt = 1.0 / fs;
+  white_sigma_ = units::WhiteSampleSigma_deg_h(t.N_deg_rt_h, fs);
+  rrw_step_ = units::RrwDegHRtHToDegHRtS(t.K_deg_h_rt_h) * std::sqrt(dt);
+  ramp_step_ = units::RampDegH2ToDegHPerS(t.R_deg_h2) * dt;
+  if (t.markov_sigma_deg_h > 0) AddMarkov(t.markov_sigma_deg_h, t.markov_tau_s, dt);
+  if (t.B_deg_h > 0) {
+    // Peak of a Markov Allan deviation is at tau = 1.89 T_c: place one
+    // process per decade so the peaks cover [tau_lo, tau_hi], plus one decade
+    // either side.
+    const double lo = std::max(b_tau_lo_s, 2.0 * dt);
+    const double hi = std::max(b_tau_hi_s, 10.0 * lo);
+    const int n = static_cast<int>(std::ceil(std::log10(hi / lo))) + 3;
+    for (int j = 0; j < n; ++j) b_tau_c_s_.push_back(lo / 1.89 * std::pow(10.0, j - 1));
+    // Mean Allan variance over the range per unit process variance.
+    double mean = 0.0;
+    const int kGrid = 200;
+    for (int g = 0; g <= kGrid; ++g) {
+      const double tau = lo * std::pow(hi / lo, static_cast<double>(g) / kGrid);
+      for (double tc : b_tau_c_s_) mean += MarkovAvar(1.0, tc, tau);
+    }
+    mean /= (kGrid + 1);
+    const double target = 2.0 * std::log(2.0) / units::kPi * t.B_deg_h * t.B_deg_h;
+    b_sigma_deg_h_ = std::sqrt(target / mean);
+    for (double tc : b_tau_c_s_) AddMarkov(b_sigma_deg_h_, tc, dt);
+  }
+}
+
+double RandomDrift::BiasInstabilityAvar(double tau_s) const {
+  double a = 0.0;
+  for (double tc : b_tau_c_s_) a += MarkovAvar(b_sigma_deg_h_, tc, tau_s);
+  return a;
+}
+
+}  // namespace gyrocal

@@ -1,0 +1,99 @@
+// noise.h: the random drift D_R of DESIGN §3, sample by sample.
+//
+// Per sample k at interval dt (rates in deg/h):
+//   white  N: sigma_w = 60 N sqrt(fs)                     (N in deg/sqrt(h))
+//   RRW    K: b_K += (K/60) sqrt(dt) n                     (K in deg/h/sqrt(h))
+//   ramp   R: R * t / 3600                                 (R in deg/h^2, t since the run's start)
+//   Markov  : x = phi x + sigma_M sqrt(1 - phi^2) n, phi = exp(-dt/T_c),
+//             started from its stationary distribution (exact discretization)
+//   bias instability B: a sum of first-order Markov processes, one per decade
+//             of time constant, spanning one decade beyond [tau_lo, tau_hi]
+//             on each side, all of one variance chosen so that the mean Allan
+//             variance over [tau_lo, tau_hi] is (2 ln2 / pi) B^2. The Allan
+//             deviation then stays within about 2.5% of 0.664 B over that
+//             range (see BiasInstabilityAvar and its test).
+// Quantization Q is not a drift: it is applied to the output angle (see
+// AngleQuantizer).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "calib/params.h"
+#include "calib/rng.h"
+
+namespace gyrocal {
+
+struct NoiseTerms {
+  double Q_arcsec = 0, N_deg_rt_h = 0, B_deg_h = 0, K_deg_h_rt_h = 0, R_deg_h2 = 0;
+  double markov_sigma_deg_h = 0, markov_tau_s = 0;
+};
+
+// Exact Allan variance of a first-order Gauss-Markov process (continuous
+// time) of stationary sigma and time constant T_c, at averaging time tau.
+double MarkovAvar(double sigma_deg_h, double tau_c_s, double tau_s);
+
+class RandomDrift {
+ public:
+  // b_tau_lo_s..b_tau_hi_s: the tau range where the bias-instability floor
+  // is matched.
+  RandomDrift(const NoiseTerms& terms, double sample_rate_hz, double b_tau_lo_s, double b_tau_hi_s,
+              uint64_t seed);
+
+  // D_R of the next sample, deg/h.
+  double Next_deg_h() {
+    double d = white_sigma_ * rng_.Normal();
+    if (rrw_step_ != 0.0) {
+      d += rrw_state_;
+      rrw_state_ += rrw_step_ * rng_.Normal();
+    }
+    if (ramp_step_ != 0.0) d += ramp_step_ * static_cast<double>(k_);
+    for (int j = 0; j < num_markov_; ++j) {
+      d += markov_[j].x;
+      markov_[j].x = markov_[j].phi * markov_[j].x + markov_[j].q * rng_.Normal();
+    }
+    ++k_;
+    return d;
+  }
+
+  // The bias-instability processes, for documentation and tests.
+  const std::vector<double>& b_time_constants_s() const { return b_tau_c_s_; }
+  double b_process_sigma_deg_h() const { return b_sigma_deg_h_; }
+  // Allan variance of the bias-instability approximation at tau.
+  double BiasInstabilityAvar(double tau_s) const;
+
+ private:
+  struct Markov {
+    double phi = 0, q = 0, x = 0;
+  };
+  static constexpr int kMaxMarkov = 24;
+  Rng rng_;
+  double white_sigma_ = 0, rrw_step_ = 0, rrw_state_ = 0, ramp_step_ = 0;
+  int64_t k_ = 0;
+  int num_markov_ = 0;
+  Markov markov_[kMaxMarkov];
+  std::vector<double> b_tau_c_s_;
+  double b_sigma_deg_h_ = 0;
+  void AddMarkov(double sigma_deg_h, double tau_c_s, double dt_s);
+};
+
+// Quantizes the output angle with step_arcsec, carrying the residual angle
+// from sample to sample, so the counts are integers and no angle is lost.
+class AngleQuantizer {
+ public:
+  explicit AngleQuantizer(double step_arcsec) : step_deg_(step_arcsec / 3600.0) {}
+  // Whole steps for an angle increment of dtheta_deg.
+  double Counts(double dtheta_deg) {
+    residual_deg_ += dtheta_deg;
+    const double n = std::floor(residual_deg_ / step_deg_);
+    residual_deg_ -= n * step_deg_;
+    return n;
+  }
+  double step_deg() const { return step_deg_; }
+
+ private:
+  double step_deg_;
+  double residual_deg_ = 0.0;
+};
+
+}  // namespace gyrocal

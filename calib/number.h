@@ -1,0 +1,21 @@
+// number.h: locale-independent number parsing and shortest round-trip
+// formatting (fast_float and std::to_chars).
+#pragma once
+
+#include <string>
+#include <string_view>
+
+namespace gyrocal {
+
+// Whole text must be a number (leading/trailing blanks allowed). Accepts
+// "nan"/"inf" spellings so that callers can say "not finite" instead of
+// "not a number".
+bool ParseDouble(std::string_view text, double* out);
+bool ParseInt(std::string_view text, int* out);
+
+// Shortest text that reads back as the same double.
+std::string FormatDouble(double x);
+// Appends FormatDouble(x) to out; no allocation beyond out's growth.
+void AppendDouble(std::string* out, double x);
+
+}  // namespace gyrocal

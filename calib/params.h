@@ -1,0 +1,90 @@
+// params.h: the model parameters and noise terms by name, declared once.
+//
+// Each entry ties a spec key (file units) to its place in the model's
+// parameter blocks (model units, see model.h), its unit and the range a
+// physically plausible value lies in (used to call a parameter undetermined
+// when its 1-sigma would exceed it).
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include "calib/model.h"
+
+namespace gyrocal {
+
+enum class Block { kScaleFactor, kBias, kMisalignment };
+
+struct ParamInfo {
+  const char* key;          // spec key, file units
+  Block block;              // parameter block in the model
+  int index;                // index in that block
+  double file_to_model;     // model value = file value * file_to_model
+  const char* unit;         // file unit, for tables
+  double plausible_abs;     // |value| a real gyro stays below, file units
+};
+
+inline constexpr std::array<ParamInfo, 11> kParams = {{
+    {"eps_K_ppm", Block::kScaleFactor, kEpsK0_ppm, 1.0, "ppm", 1e5},
+    {"eps_K_asym_ppm", Block::kScaleFactor, kEpsKAsym_ppm, 1.0, "ppm", 1e4},
+    {"eps_K_nl2_ppm", Block::kScaleFactor, kEpsKNl2_ppm, 1.0, "ppm", 1e4},
+    {"eps_K_nl3_ppm", Block::kScaleFactor, kEpsKNl3_ppm, 1.0, "ppm", 1e4},
+    {"eps_K_T1_ppm_per_C", Block::kScaleFactor, kEpsKT1_ppm_per_C, 1.0, "ppm/degC", 1e3},
+    {"bias_deg_h", Block::kBias, kBias_deg_h, 1.0, "deg/h", 1e3},
+    {"bias_T1_deg_h_per_C", Block::kBias, kBiasT1_deg_h_per_C, 1.0, "deg/h/degC", 10.0},
+    {"bias_T2_deg_h_per_C2", Block::kBias, kBiasT2_deg_h_per_C2, 1.0, "deg/h/degC^2", 1.0},
+    {"bias_Tdot_deg_h_per_C_min", Block::kBias, kBiasTdot_deg_h_per_C_min, 1.0, "deg/h/(degC/min)", 100.0},
+    {"theta_x_mrad", Block::kMisalignment, kThetaX_rad, 1e-3, "mrad", 10.0},
+    {"theta_y_mrad", Block::kMisalignment, kThetaY_rad, 1e-3, "mrad", 10.0},
+}};
+
+// The Allan-variance noise terms (DESIGN §3), file units.
+enum NoiseIndex {
+  kQ_arcsec = 0,
+  kN_deg_rt_h,
+  kB_deg_h,
+  kK_deg_h_rt_h,
+  kR_deg_h2,
+  kMarkovSigma_deg_h,
+  kMarkovTau_s,
+  kNoiseSize
+};
+struct NoiseInfo {
+  const char* key;
+  const char* unit;
+};
+inline constexpr std::array<NoiseInfo, kNoiseSize> kNoise = {{
+    {"Q_arcsec", "arcsec"},
+    {"N_deg_rt_h", "deg/sqrt(h)"},
+    {"B_deg_h", "deg/h"},
+    {"K_deg_h_rt_h", "deg/h/sqrt(h)"},
+    {"R_deg_h2", "deg/h^2"},
+    {"markov_sigma_deg_h", "deg/h"},
+    {"markov_tau_s", "s"},
+}};
+
+// Index into kParams by key, or -1.
+int ParamIndex(const std::string& key);
+int NoiseIndexOf(const std::string& key);
+
+// A value with its 1-sigma (none = not estimated).
+struct Estimate {
+  double value = 0.0;
+  std::optional<double> sigma;
+};
+
+// The model's parameter blocks (model units).
+struct ModelBlocks {
+  double sf[kSfSize] = {};
+  double bias[kBiasSize] = {};
+  double mis[kMisSize] = {};
+  double* Block(gyrocal::Block b) {
+    return b == Block::kScaleFactor ? sf : b == Block::kBias ? bias : mis;
+  }
+  const double* Block(gyrocal::Block b) const {
+    return b == Block::kScaleFactor ? sf : b == Block::kBias ? bias : mis;
+  }
+};
+
+}  // namespace gyrocal

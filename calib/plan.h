@@ -1,0 +1,52 @@
+// plan.h: the test plan (DESIGN §4) and its timeline.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gyrocal {
+
+inline constexpr int kPlanMajorVersion = 1;
+
+struct Station {
+  std::string id;
+  int line = 0;                       // line of the station in the plan file
+  std::string mount_text;             // e.g. "IRA up, IRX east"
+  Eigen::Matrix3d C_L_RA0;            // case axes in L at table angle 0
+  Eigen::Vector3d table_axis_L = Eigen::Vector3d::UnitZ();
+  double table_rate_deg_s = 0.0;      // right-handed about table_axis
+  double duration_s = 0.0;
+  double settle_s = 0.0;              // dropped at the start by a fit
+  double temp_C = 0.0;                // setpoint at the station's start
+  double temp_ramp_C_per_min = 0.0;
+  double alpha0_deg = 0.0;
+  bool allan = false;
+  int64_t num_samples = 0;            // round(duration_s * sample_rate_hz)
+  int64_t first_sample = 0;           // global index of the first sample
+};
+
+struct Plan {
+  std::string path;
+  std::string name;
+  double latitude_deg = 0.0;
+  double sample_rate_hz = 0.0;
+  double T_ref_C = 25.0;
+  double settle_s = 5.0;
+  std::optional<double> S0_arcsec_per_pulse;
+  std::vector<Station> stations;
+
+  // Index of the station with this id, or -1.
+  int FindStation(const std::string& id) const;
+  int64_t TotalSamples() const;
+  // Time of a global sample index: stations run back to back from t = 0.
+  double SampleTime_s(int64_t global_index) const { return global_index / sample_rate_hz; }
+};
+
+// Throws Error(file, line, what) on any problem.
+Plan ReadPlan(const std::string& path);
+
+}  // namespace gyrocal

@@ -1,0 +1,38 @@
+#include "calib/progress.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace gyrocal {
+
+Progress::Progress(std::string label, int64_t total)
+    : label_(std::move(label)),
+      total_(total > 0 ? total : 1),
+      step_(total_ / 1000 > 0 ? total_ / 1000 : 1),
+      enabled_(::isatty(STDERR_FILENO) && std::getenv("CI") == nullptr),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_) {}
+
+Progress::~Progress() { Finish(); }
+
+void Progress::Draw(int64_t done) {
+  last_done_ = done;
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_draw_ < std::chrono::milliseconds(100)) return;
+  last_draw_ = now;
+  const double frac = static_cast<double>(done) / total_;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  const double eta = frac > 0 ? elapsed * (1 - frac) / frac : 0;
+  std::fprintf(stderr, "\r%s %5.1f%%  %.0f s left   ", label_.c_str(), 100 * frac, eta);
+  std::fflush(stderr);
+}
+
+void Progress::Finish() {
+  if (!enabled_ || finished_) return;
+  finished_ = true;
+  if (last_draw_ != start_) std::fprintf(stderr, "\r%*s\r", static_cast<int>(label_.size() + 30), "");
+}
+
+}  // namespace gyrocal

@@ -1,0 +1,42 @@
+// simulate.h: a gyro run over a plan, from a spec (DESIGN §1, §3).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "calib/csv.h"
+#include "calib/noise.h"
+#include "calib/plan.h"
+#include "calib/spec.h"
+
+namespace gyrocal {
+
+struct SimulateOptions {
+  uint64_t seed = 1;                         // the whole run is a function of it
+  OutputKind output = OutputKind::kRateDegH;  // output column written
+  bool noise = true;                         // false: the deterministic model only
+  // Tau range over which the bias-instability approximation holds its
+  // 0.664 B floor; <= 0 means from the plan: 1 s up to half the longest
+  // station (at least 10x the lower end).
+  double b_tau_lo_s = 0.0;
+  double b_tau_hi_s = 0.0;
+  bool IsValid(const Plan& plan, std::string* why) const;
+};
+
+// The noise terms of a spec.
+NoiseTerms NoiseOf(const Spec& spec);
+
+// Writes the run as CSV (time_s, station, <output>, temp_C) to out_path,
+// atomically. Throws Error.
+void SimulateToCsv(const Spec& spec, const Plan& plan, const SimulateOptions& options,
+                   const std::string& out_path, const std::string& provenance_comment);
+
+// One sample: called with global sample index, station index, time, output
+// value (in the options' unit) and temperature. The core of SimulateToCsv and
+// the simulation benchmark.
+template <typename Sink>
+void SimulateRun(const Spec& spec, const Plan& plan, const SimulateOptions& options, Sink&& sink);
+
+}  // namespace gyrocal
+
+#include "calib/simulate_impl.h"

@@ -1,0 +1,84 @@
+// simulate_impl.h: the templated simulation loop (included by simulate.h).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "calib/error.h"
+#include "calib/kinematics.h"
+#include "calib/model.h"
+#include "calib/units.h"
+
+namespace gyrocal {
+
+template <typename Sink>
+void SimulateRun(const Spec& spec, const Plan& plan, const SimulateOptions& options, Sink&& sink) {
+  std::string why;
+  if (!options.IsValid(plan, &why)) throw Error(plan.path, 0, why);
+  const ModelBlocks blocks = spec.Blocks();
+  const auto a_RA = InputAxis_RA(blocks.mis);  // exact input axis, fixed for the run
+  const double fs = plan.sample_rate_hz;
+  const double dt = 1.0 / fs;
+  const double S0 = plan.S0_arcsec_per_pulse.value_or(1.0);
+
+  double b_lo = options.b_tau_lo_s, b_hi = options.b_tau_hi_s;
+  if (b_lo <= 0) b_lo = 1.0;
+  if (b_hi <= 0) {
+    double longest = 0;
+    for (const auto& st : plan.stations) longest = std::max(longest, st.duration_s);
+    b_hi = std::max(longest / 2, 10 * b_lo);
+  }
+  const NoiseTerms terms = options.noise ? NoiseOf(spec) : NoiseTerms{};
+  RandomDrift drift(terms, fs, b_lo, b_hi, options.seed);
+
+  // Quantization: pulses always count whole pulses of S0; a rate or angle
+  // output is quantized with the step sqrt(12) Q when the spec has a Q.
+  std::optional<AngleQuantizer> quantizer;
+  if (options.output == OutputKind::kPulses)
+    quantizer.emplace(S0);
+  else if (terms.Q_arcsec > 0)
+    quantizer.emplace(std::sqrt(12.0) * terms.Q_arcsec);
+
+  ModelConditions cond;
+  cond.full_scale_deg_h = spec.FullScale_deg_h();
+  for (size_t si = 0; si < plan.stations.size(); ++si) {
+    const Station& st = plan.stations[si];
+    const StationKinematics kin(plan, st);
+    cond.dTdt_C_per_min = st.temp_ramp_C_per_min;
+    // cos/sin of the table angle by recurrence, recomputed exactly every
+    // kResync samples (error stays near 1e-13).
+    const double d_alpha = kin.table_rate_rad_s() * dt;
+    const double cd = std::cos(d_alpha), sd = std::sin(d_alpha);
+    constexpr int64_t kResync = 1024;
+    double ca = 1, sa = 0;
+    for (int64_t j = 0; j < st.num_samples; ++j) {
+      const double t_rel = j * dt;
+      if (j % kResync == 0) {
+        const double alpha = kin.Alpha_rad(t_rel);
+        ca = std::cos(alpha);
+        sa = std::sin(alpha);
+      }
+      const double temp_C = StationTemp_C(st, t_rel);
+      cond.dT_C = temp_C - spec.T_ref_C;
+      const double input_deg_h = InertialInput_deg_h(a_RA, kin.Omega_RA_deg_h(ca, sa));
+      const double random_deg_h = options.noise ? drift.Next_deg_h() : 0.0;
+      const double w_out_deg_h = OutputFromInput_deg_h(blocks.sf, blocks.bias, input_deg_h, cond, random_deg_h);
+      double value;
+      if (quantizer) {
+        const double counts = quantizer->Counts(units::DegHToDegS(w_out_deg_h) * dt);
+        value = options.output == OutputKind::kPulses
+                    ? counts
+                    : RateToOutput(options.output, units::DegSToDegH(counts * quantizer->step_deg() / dt), dt, S0);
+      } else {
+        value = RateToOutput(options.output, w_out_deg_h, dt, S0);
+      }
+      sink(st.first_sample + j, si, plan.SampleTime_s(st.first_sample + j), value, temp_C);
+      const double ca_next = ca * cd - sa * sd;
+      sa = sa * cd + ca * sd;
+      ca = ca_next;
+    }
+  }
+}
+
+}  // namespace gyrocal

@@ -1,0 +1,203 @@
+#include "calib/spec.h"
+
+#include <cmath>
+
+#include "calib/atomic_file.h"
+#include "calib/error.h"
+#include "calib/number.h"
+#include "calib/units.h"
+#include "calib/yaml_util.h"
+
+namespace gyrocal {
+
+Estimate& Spec::Param(const std::string& key) {
+  const int i = ParamIndex(key);
+  if (i < 0) throw Error("unknown parameter '" + key + "'");
+  return parameters[i];
+}
+const Estimate& Spec::Param(const std::string& key) const {
+  return const_cast<Spec*>(this)->Param(key);
+}
+
+ModelBlocks Spec::Blocks() const {
+  ModelBlocks b;
+  for (size_t i = 0; i < kParams.size(); ++i)
+    b.Block(kParams[i].block)[kParams[i].index] = parameters[i].value * kParams[i].file_to_model;
+  return b;
+}
+
+void Spec::SetBlocks(const ModelBlocks& blocks) {
+  for (size_t i = 0; i < kParams.size(); ++i)
+    parameters[i].value = blocks.Block(kParams[i].block)[kParams[i].index] / kParams[i].file_to_model;
+}
+
+double Spec::FullScale_deg_h() const {
+  return full_scale_deg_s ? units::DegSToDegH(*full_scale_deg_s) : 1.0;
+}
+
+namespace {
+
+Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const std::string& path) {
+  Estimate e;
+  if (node.IsScalar()) {  // shorthand: "bias_deg_h: 6"
+    e.value = ReadNumber(node, "'" + key + "'", path);
+    return e;
+  }
+  RequireMap(node, "'" + key + "'", path);
+  CheckKeys(node, {"value", "sigma", "undetermined", "unit", "tau_range_s", "note"}, "'" + key + "'", path);
+  e.value = ReadNumber(node["value"], "'" + key + ".value'", path);
+  if (node["sigma"]) {
+    const double s = ReadNumber(node["sigma"], "'" + key + ".sigma'", path);
+    if (s < 0) throw Error(path, LineOf(node["sigma"]), "'" + key + ".sigma' is negative");
+    e.sigma = s;
+  }
+  return e;
+}
+
+nlohmann::ordered_json YamlToJson(const YAML::Node& node) {
+  using J = nlohmann::ordered_json;
+  if (node.IsMap()) {
+    J j = J::object();
+    for (const auto& kv : node) j[kv.first.Scalar()] = YamlToJson(kv.second);
+    return j;
+  }
+  if (node.IsSequence()) {
+    J j = J::array();
+    for (const auto& v : node) j.push_back(YamlToJson(v));
+    return j;
+  }
+  if (node.IsScalar()) {
+    double x;
+    if (node.Tag() != "!" && ParseDouble(node.Scalar(), &x) && std::isfinite(x)) return x;
+    const std::string& s = node.Scalar();
+    if (node.Tag() != "!" && (s == "true" || s == "false")) return s == "true";
+    return s;
+  }
+  return nullptr;
+}
+
+void EmitJson(YAML::Emitter& out, const nlohmann::ordered_json& j) {
+  if (j.is_object()) {
+    out << YAML::BeginMap;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      out << YAML::Key << it.key() << YAML::Value;
+      EmitJson(out, it.value());
+    }
+    out << YAML::EndMap;
+  } else if (j.is_array()) {
+    const bool flat = std::all_of(j.begin(), j.end(), [](const auto& v) { return v.is_primitive(); });
+    if (flat) out << YAML::Flow;
+    out << YAML::BeginSeq;
+    for (const auto& v : j) EmitJson(out, v);
+    out << YAML::EndSeq;
+  } else if (j.is_number_float()) {
+    out << FormatDouble(j.get<double>());
+  } else if (j.is_number_integer()) {
+    out << j.get<long long>();
+  } else if (j.is_boolean()) {
+    out << (j.get<bool>() ? "true" : "false");
+  } else if (j.is_null()) {
+    out << YAML::Null;
+  } else {
+    const std::string s = j.get<std::string>();
+    double x;
+    // Keep strings that look like numbers or booleans strings.
+    if (ParseDouble(s, &x) || s == "true" || s == "false" || s.empty())
+      out << YAML::DoubleQuoted << s;
+    else
+      out << s;
+  }
+}
+
+}  // namespace
+
+Spec ReadSpec(const std::string& path) {
+  const YAML::Node root = LoadYamlFile(path);
+  CheckVersion(root, "gyrocal_spec", kSpecMajorVersion, path);
+  Spec spec;
+  if (const YAML::Node g = root["gyro"]) {
+    RequireMap(g, "'gyro'", path);
+    if (g["model"]) spec.gyro_model = ReadString(g["model"], "'gyro.model'", path);
+    if (g["serial"]) spec.gyro_serial = ReadString(g["serial"], "'gyro.serial'", path);
+  }
+  if (root["T_ref_C"]) spec.T_ref_C = ReadNumber(root["T_ref_C"], "'T_ref_C'", path);
+  if (root["full_scale_deg_s"]) {
+    spec.full_scale_deg_s = ReadNumber(root["full_scale_deg_s"], "'full_scale_deg_s'", path);
+    if (*spec.full_scale_deg_s <= 0)
+      throw Error(path, LineOf(root["full_scale_deg_s"]), "'full_scale_deg_s' must be positive");
+  }
+  if (const YAML::Node p = root["parameters"]) {
+    RequireMap(p, "'parameters'", path);
+    for (const auto& kv : p) {
+      const std::string key = kv.first.Scalar();
+      const int i = ParamIndex(key);
+      if (i < 0) throw Error(path, LineOf(kv.first), "unknown parameter '" + key + "'");
+      spec.parameters[i] = ReadEstimate(kv.second, key, path);
+    }
+  }
+  if (const YAML::Node n = root["noise"]) {
+    RequireMap(n, "'noise'", path);
+    for (const auto& kv : n) {
+      const std::string key = kv.first.Scalar();
+      const int i = NoiseIndexOf(key);
+      if (i < 0) throw Error(path, LineOf(kv.first), "unknown noise term '" + key + "'");
+      spec.noise[i] = ReadEstimate(kv.second, key, path);
+      if (spec.noise[i].value < 0)
+        throw Error(path, LineOf(kv.second), "noise term '" + key + "' is negative");
+    }
+    if (spec.noise[kMarkovSigma_deg_h].value > 0 && !(spec.noise[kMarkovTau_s].value > 0))
+      throw Error(path, LineOf(n), "'markov_sigma_deg_h' is set but 'markov_tau_s' is not positive");
+  }
+  const bool nonlinear = spec.Param("eps_K_nl2_ppm").value != 0 || spec.Param("eps_K_nl3_ppm").value != 0;
+  if (nonlinear && !spec.full_scale_deg_s)
+    throw Error(path, LineOf(root["parameters"]),
+                "nonlinearity terms need 'full_scale_deg_s' (the rate the polynomial is scaled to)");
+  for (const auto& kv : root) {
+    const std::string key = kv.first.Scalar();
+    if (key == "gyrocal_spec" || key == "gyro" || key == "T_ref_C" || key == "full_scale_deg_s" ||
+        key == "parameters" || key == "noise")
+      continue;
+    spec.extra[key] = YamlToJson(kv.second);
+  }
+  return spec;
+}
+
+nlohmann::ordered_json SpecToJson(const Spec& spec) {
+  using J = nlohmann::ordered_json;
+  J j = J::object();
+  j["gyrocal_spec"] = 1;
+  j["gyro"] = J{{"model", spec.gyro_model}, {"serial", spec.gyro_serial}};
+  j["T_ref_C"] = spec.T_ref_C;
+  if (spec.full_scale_deg_s) j["full_scale_deg_s"] = *spec.full_scale_deg_s;
+  auto estimate = [](const Estimate& e) {
+    J v = J::object();
+    v["value"] = e.value;
+    if (e.sigma) v["sigma"] = *e.sigma;
+    return v;
+  };
+  J& p = j["parameters"] = J::object();
+  for (size_t i = 0; i < kParams.size(); ++i) p[kParams[i].key] = estimate(spec.parameters[i]);
+  J& n = j["noise"] = J::object();
+  for (size_t i = 0; i < kNoise.size(); ++i) n[kNoise[i].key] = estimate(spec.noise[i]);
+  for (auto it = spec.extra.begin(); it != spec.extra.end(); ++it) j[it.key()] = it.value();
+  return j;
+}
+
+std::string JsonToYaml(const nlohmann::ordered_json& tree) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  EmitJson(out, tree);
+  return std::string(out.c_str()) + "\n";
+}
+
+std::string SpecToText(const Spec& spec, SpecFormat format) {
+  const auto tree = SpecToJson(spec);
+  if (format == SpecFormat::kJson) return tree.dump(2) + "\n";
+  return JsonToYaml(tree);
+}
+
+void WriteSpec(const Spec& spec, const std::string& path, SpecFormat format) {
+  WriteFileAtomic(path, SpecToText(spec, format));
+}
+
+}  // namespace gyrocal

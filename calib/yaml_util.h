@@ -1,0 +1,38 @@
+// yaml_util.h: reading YAML files with errors that name the file and line.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <optional>
+#include <string>
+
+namespace gyrocal {
+
+// Loads a YAML (or JSON) file. Throws Error for a missing file, an empty file
+// or malformed YAML, with the line yaml-cpp reports.
+YAML::Node LoadYamlFile(const std::string& path);
+
+// 1-based line of a node (0 when unknown).
+int LineOf(const YAML::Node& node);
+
+// Checks the kind/version key ("gyrocal_plan: 1"): present, a version
+// "MAJOR" or "MAJOR.MINOR", MAJOR <= supported_major.
+void CheckVersion(const YAML::Node& root, const std::string& kind_key, int supported_major,
+                  const std::string& path);
+
+// A finite number at node; Error naming what, file and line otherwise.
+double ReadNumber(const YAML::Node& node, const std::string& what, const std::string& path);
+std::string ReadString(const YAML::Node& node, const std::string& what, const std::string& path);
+bool ReadBool(const YAML::Node& node, const std::string& what, const std::string& path);
+
+// Optional finite number under key of map.
+std::optional<double> ReadOptionalNumber(const YAML::Node& map, const std::string& key,
+                                         const std::string& path);
+
+// The node must be a map; every key must be one of allowed (a misspelt key is
+// an error, not silently ignored).
+void RequireMap(const YAML::Node& node, const std::string& what, const std::string& path);
+void CheckKeys(const YAML::Node& map, std::initializer_list<const char*> allowed,
+               const std::string& what, const std::string& path);
+
+}  // namespace gyrocal

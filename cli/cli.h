@@ -1,0 +1,23 @@
+// cli.h: what the subcommands share. Each subcommand is one short file.
+#pragma once
+
+#include <boost/program_options.hpp>
+
+#include <string>
+
+namespace gyrocal::cli {
+
+namespace po = boost::program_options;
+
+// Parses argv into vm; prints help and returns false for --help. Throws
+// po::error for bad usage (main turns it into exit 2).
+bool ParseOptions(int argc, char** argv, const std::string& usage, const po::options_description& desc,
+                  po::variables_map* vm);
+
+// "gyrocal <cmd>" provenance line for output headers.
+std::string ProvenanceLine(int argc, char** argv);
+
+int RunSimulate(int argc, char** argv);
+int RunCompensate(int argc, char** argv);
+
+}  // namespace gyrocal::cli

@@ -1,0 +1,63 @@
+// gyrocal compensate --spec S --data D --out C.csv [--plan P] [--S0-arcsec-per-pulse X]
+#include <cstdio>
+
+#include "calib/compensate.h"
+#include "calib/error.h"
+#include "calib/kinematics.h"
+#include "calib/model.h"
+#include "calib/plan.h"
+#include "calib/spec.h"
+#include "cli/cli.h"
+
+namespace gyrocal::cli {
+
+int RunCompensate(int argc, char** argv) {
+  po::options_description desc("options");
+  std::string spec_path, data_path, out_path, plan_path;
+  CompensateOptions options;
+  desc.add_options()
+      ("spec", po::value(&spec_path)->required(), "gyro spec (YAML or JSON)")
+      ("data", po::value(&data_path)->required(), "raw data CSV")
+      ("out", po::value(&out_path)->required(), "compensated CSV")
+      ("plan", po::value(&plan_path), "test plan: pulse size, and a reference rate per station in the summary")
+      ("S0-arcsec-per-pulse", po::value<double>(), "pulse size for pulses data without a plan")
+      ("dTdt-window-s", po::value(&options.dTdt_window_s)->default_value(60.0),
+       "full width of the centred window that gives dT/dt from temp_C");
+  po::variables_map vm;
+  if (!ParseOptions(argc, argv, "gyrocal compensate --spec S --data D --out C.csv", desc, &vm)) return 0;
+  const Spec spec = ReadSpec(spec_path);
+  std::optional<Plan> plan;
+  if (!plan_path.empty()) plan = ReadPlan(plan_path);
+  if (vm.count("S0-arcsec-per-pulse")) options.S0_arcsec_per_pulse = vm["S0-arcsec-per-pulse"].as<double>();
+  else if (plan && plan->S0_arcsec_per_pulse) options.S0_arcsec_per_pulse = plan->S0_arcsec_per_pulse;
+  const CompensateSummary summary =
+      CompensateCsv(spec, data_path, out_path, options, ProvenanceLine(argc, argv));
+  if (!summary.had_temperature)
+    std::fprintf(stderr, "gyrocal: note: %s has no temp_C column: compensated at T_ref = %g C, dT/dt = 0\n",
+                 data_path.c_str(), spec.T_ref_C);
+
+  // Summary: per station, the mean raw and compensated rate and, with a plan,
+  // the reference rate about the nominal input axis IRA.
+  std::printf("%-14s %10s %16s %16s", "station", "samples", "raw_deg_h", "compensated_deg_h");
+  if (plan) std::printf(" %16s %12s", "IRA_ref_deg_h", "comp-ref");
+  std::printf("\n");
+  for (const auto& st : summary.stations) {
+    const double raw = st.sum_raw_deg_h / st.rows, comp = st.sum_compensated_deg_h / st.rows;
+    std::printf("%-14s %10lld %16.6f %16.6f", st.id.empty() ? "(all)" : st.id.c_str(),
+                static_cast<long long>(st.rows), raw, comp);
+    if (plan) {
+      const int si = plan->FindStation(st.id);
+      if (si >= 0) {
+        const Station& ps = plan->stations[si];
+        const StationKinematics kin(*plan, ps);
+        const double ref = kin.MeanOmega_RA_deg_h(0.0, 1.0 / plan->sample_rate_hz, ps.num_samples)(2);
+        std::printf(" %16.6f %12.6f", ref, comp - ref);
+      }
+    }
+    std::printf("\n");
+  }
+  std::fprintf(stderr, "gyrocal: wrote %s: %lld rows\n", out_path.c_str(), static_cast<long long>(summary.rows));
+  return 0;
+}
+
+}  // namespace gyrocal::cli

@@ -1,0 +1,52 @@
+// gyrocal simulate --spec S --plan P --out D.csv [--seed N] [--output KIND] [--no-noise]
+#include <cstdio>
+
+#include "calib/csv.h"
+#include "calib/error.h"
+#include "calib/plan.h"
+#include "calib/simulate.h"
+#include "calib/spec.h"
+#include "cli/cli.h"
+
+namespace gyrocal::cli {
+
+int RunSimulate(int argc, char** argv) {
+  po::options_description desc("options");
+  std::string spec_path, plan_path, out_path, output = "rate_deg_h";
+  uint64_t seed = 1;
+  desc.add_options()
+      ("spec", po::value(&spec_path)->required(), "gyro spec (YAML or JSON)")
+      ("plan", po::value(&plan_path)->required(), "test plan (YAML)")
+      ("out", po::value(&out_path)->required(), "output CSV")
+      ("seed", po::value(&seed)->default_value(1), "random seed (the run is a function of it)")
+      ("output", po::value(&output)->default_value("rate_deg_h"),
+       "output column: rate_deg_h, rate_deg_s, rate_rad_s, dtheta_deg or pulses")
+      ("no-noise", "deterministic model only (no random drift, no quantization)");
+  po::variables_map vm;
+  if (!ParseOptions(argc, argv, "gyrocal simulate --spec S --plan P --out D.csv [--seed N]", desc, &vm))
+    return 0;
+  const auto kind = OutputKindFromColumn(output);
+  if (!kind) throw Error("--output: unknown output column '" + output + "'");
+  const Spec spec = ReadSpec(spec_path);
+  const Plan plan = ReadPlan(plan_path);
+  SimulateOptions options;
+  options.seed = seed;
+  options.output = *kind;
+  options.noise = vm.count("no-noise") == 0;
+  if (*kind == OutputKind::kPulses && spec.Noise(kQ_arcsec) > 0 && plan.S0_arcsec_per_pulse) {
+    const double q_from_pulse = *plan.S0_arcsec_per_pulse / std::sqrt(12.0);
+    if (std::abs(q_from_pulse - spec.Noise(kQ_arcsec)) > 0.01 * spec.Noise(kQ_arcsec))
+      std::fprintf(stderr,
+                   "gyrocal: note: pulse output quantizes with the plan's S0 (Q = S0/sqrt(12) = %g arcsec); "
+                   "the spec's Q_arcsec = %g is not used\n",
+                   q_from_pulse, spec.Noise(kQ_arcsec));
+  }
+  SimulateToCsv(spec, plan, options, out_path,
+                ProvenanceLine(argc, argv) + " | spec " + spec_path + " | plan " + plan_path + " | seed " +
+                    std::to_string(seed));
+  std::fprintf(stderr, "gyrocal: wrote %s: %lld samples in %zu stations\n", out_path.c_str(),
+               static_cast<long long>(plan.TotalSamples()), plan.stations.size());
+  return 0;
+}
+
+}  // namespace gyrocal::cli

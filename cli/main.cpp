@@ -1,0 +1,62 @@
+// gyrocal: the command line over the calib and estimators libraries.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "calib/error.h"
+#include "cli/cli.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  int (*run)(int, char**);
+  const char* summary;
+};
+
+const Command kCommands[] = {
+    {"simulate", gyrocal::cli::RunSimulate, "simulate a gyro run over a plan from a spec"},
+    {"compensate", gyrocal::cli::RunCompensate, "compensate raw gyro output with a spec"},
+};
+
+void PrintUsage(std::FILE* to) {
+  std::fprintf(to, "usage: gyrocal <command> [options]   (gyrocal <command> --help)\n\ncommands:\n");
+  for (const auto& c : kCommands) std::fprintf(to, "  %-11s %s\n", c.name, c.summary);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    PrintUsage(stderr);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    PrintUsage(stdout);
+    return 0;
+  }
+  if (name == "--version") {
+    std::printf("gyrocal %s\n", GYROCAL_VERSION);
+    return 0;
+  }
+  for (const auto& c : kCommands) {
+    if (name != c.name) continue;
+    try {
+      return c.run(argc - 1, argv + 1);
+    } catch (const gyrocal::Error& e) {
+      std::fprintf(stderr, "gyrocal: %s\n", e.what());
+      return 2;
+    } catch (const gyrocal::cli::po::error& e) {
+      std::fprintf(stderr, "gyrocal %s: %s (see gyrocal %s --help)\n", c.name, e.what(), c.name);
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "gyrocal: %s\n", e.what());
+      return 2;
+    }
+  }
+  std::fprintf(stderr, "gyrocal: unknown command '%s'\n", name.c_str());
+  PrintUsage(stderr);
+  return 2;
+}
