@@ -1,5 +1,6 @@
 #include "calib/compensate.h"
 
+#include <algorithm>
 #include <deque>
 #include <filesystem>
 
@@ -61,8 +62,9 @@ CompensateSummary CompensateCsv(const Spec& spec, const std::string& data_path, 
                                 const CompensateOptions& options, const std::string& provenance_comment) {
   std::string why;
   if (!options.IsValid(&why)) throw Error(why);
-  CsvReader reader(data_path);
-  const DataColumns cols = FindDataColumns(reader);
+  DataReader data(data_path);
+  const CsvReader& reader = data.csv();
+  const DataColumns& cols = data.columns();
   const bool increment = InfoOf(cols.output_kind).increment;
   if (cols.output_kind == OutputKind::kPulses && !options.S0_arcsec_per_pulse)
     throw Error(data_path, 0, "pulses data needs the pulse size: give --plan or --S0-arcsec-per-pulse");
@@ -85,8 +87,7 @@ CompensateSummary CompensateCsv(const Spec& spec, const std::string& data_path, 
   std::string last_station;
   bool seen_station = false;
   int64_t segment = 0;
-  double prev_t = 0;
-  bool have_prev = false, eof = false;
+  bool eof = false;
   double prev_emitted_t = 0;
   CompensateSummary summary;
   int64_t last_summary_segment = -1;
@@ -97,21 +98,21 @@ CompensateSummary CompensateCsv(const Spec& spec, const std::string& data_path, 
   Progress progress("compensate", static_cast<int64_t>(std::filesystem::file_size(data_path, size_error)));
 
   auto at = [&](int64_t g) -> PendingRow& { return rows[static_cast<size_t>(g - base)]; };
+  DataRow row;
   auto read_one = [&]() -> bool {
-    if (!reader.Next()) return false;
+    if (!data.Next(&row)) return false;
     PendingRow r;
-    r.t_s = reader.Number(cols.time);
-    if (have_prev && !(r.t_s > prev_t))
-      throw Error(data_path, static_cast<int>(reader.line()),
-                  "time_s " + std::string(reader.Field(cols.time)) + " is not after the previous row's " +
-                      FormatDouble(prev_t));
-    prev_t = r.t_s;
-    have_prev = true;
-    r.value = reader.Number(cols.output);
-    r.temp_C = cols.temp >= 0 ? reader.Number(cols.temp) : spec.T_ref_C;
+    r.t_s = row.time_s;
+    r.value = row.output;
+    r.temp_C = cols.temp >= 0 ? row.temp_C : spec.T_ref_C;
     if (cols.station >= 0) {
-      const std::string_view s = reader.Field(cols.station);
+      const std::string_view s = row.station;
       if (!seen_station || s != last_station) {
+        if (!options.known_stations.empty() &&
+            std::find(options.known_stations.begin(), options.known_stations.end(), s) ==
+                options.known_stations.end())
+          throw Error(data_path, static_cast<int>(reader.line()),
+                      "station '" + std::string(s) + "' is not in the plan");
         if (seen_station) ++segment;
         seen_station = true;
         last_station = std::string(s);

@@ -17,6 +17,9 @@ struct CompensateOptions {
   // column. A window, not a two-point difference, because a real temperature
   // sensor is quantized and noisy.
   double dTdt_window_s = 60.0;
+  // When not empty, a station id in the data must be one of these (the
+  // plan's), or the row is rejected with its line.
+  std::vector<std::string> known_stations;
   // Pulse size for `pulses` data.
   std::optional<double> S0_arcsec_per_pulse;
   bool IsValid(std::string* why) const;

@@ -25,7 +25,7 @@ CsvReader::CsvReader(std::string path) : path_(std::move(path)), buf_(kBlock) {
 #endif
   std::string_view line;
   for (;;) {
-    if (!NextLine(&line)) throw Error(path_, line_ ? static_cast<int>(line_) : 0, "file is empty: no header row");
+    if (!NextLine(&line)) throw Error(path_, 0, "file is empty: no header row");
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (line.empty()) continue;
     if (line.front() == '#') {
@@ -195,6 +195,21 @@ DataColumns FindDataColumns(const CsvReader& r) {
   c.station = r.Column("station");
   c.table_rate = r.Column("table_rate_deg_s");
   return c;
+}
+
+bool DataReader::Next(DataRow* row) {
+  if (!csv_.Next()) return false;
+  row->time_s = csv_.Number(columns_.time);
+  if (have_prev_ && !(row->time_s > prev_time_s_))
+    throw Error(csv_.path(), static_cast<int>(csv_.line()),
+                "time_s " + std::string(csv_.Field(columns_.time)) + " is not after the previous row's " +
+                    FormatDouble(prev_time_s_));
+  have_prev_ = true;
+  prev_time_s_ = row->time_s;
+  row->output = csv_.Number(columns_.output);
+  if (columns_.temp >= 0) row->temp_C = csv_.Number(columns_.temp);
+  row->station = columns_.station >= 0 ? csv_.Field(columns_.station) : std::string_view();
+  return true;
 }
 
 }  // namespace gyrocal

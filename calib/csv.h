@@ -84,4 +84,28 @@ struct DataColumns {
 // more than one.
 DataColumns FindDataColumns(const CsvReader& reader);
 
+// One row of gyro data, checked: finite numbers, time strictly increasing.
+struct DataRow {
+  double time_s = 0;
+  double output = 0;          // in the file's output unit
+  double temp_C = 0;          // valid when the file has temp_C
+  std::string_view station;   // empty without a station column
+};
+
+// Gyro data CSV reader (DESIGN §4) over CsvReader.
+class DataReader {
+ public:
+  explicit DataReader(const std::string& path) : csv_(path), columns_(FindDataColumns(csv_)) {}
+  const DataColumns& columns() const { return columns_; }
+  const CsvReader& csv() const { return csv_; }
+  // False at the end; throws Error with file and line on a bad row.
+  bool Next(DataRow* row);
+
+ private:
+  CsvReader csv_;
+  DataColumns columns_;
+  bool have_prev_ = false;
+  double prev_time_s_ = 0;
+};
+
 }  // namespace gyrocal

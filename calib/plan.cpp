@@ -3,8 +3,11 @@
 #include <cmath>
 #include <set>
 
+#include "calib/atomic_file.h"
 #include "calib/error.h"
+#include "calib/spec.h"
 #include "calib/frames.h"
+#include "calib/number.h"
 #include "calib/yaml_util.h"
 
 namespace gyrocal {
@@ -111,8 +114,8 @@ Plan ReadPlan(const std::string& path) {
     if (!(st.duration_s > 0)) throw Error(path, LineOf(sn["duration_s"]), sw + ": 'duration_s' must be positive");
     if (st.settle_s < 0) throw Error(path, LineOf(sn["settle_s"]), sw + ": 'settle_s' is negative");
     if (st.settle_s >= st.duration_s)
-      throw Error(path, st.line, sw + ": settle time " + std::to_string(st.settle_s) +
-                                     " s leaves nothing of its " + std::to_string(st.duration_s) + " s");
+      throw Error(path, st.line, sw + ": settle time " + FormatDouble(st.settle_s) +
+                                     " s leaves nothing of its " + FormatDouble(st.duration_s) + " s");
     st.num_samples = static_cast<int64_t>(std::llround(st.duration_s * plan.sample_rate_hz));
     if (st.num_samples < 1)
       throw Error(path, LineOf(sn["duration_s"]), sw + ": 'duration_s' is shorter than one sample");
@@ -122,5 +125,42 @@ Plan ReadPlan(const std::string& path) {
   }
   return plan;
 }
+
+std::string DirectionName(const Eigen::Vector3d& v) {
+  for (const char* name : {"up", "down", "east", "west", "north", "south"})
+    if ((*DirectionInL(name) - v).norm() < 1e-12) return name;
+  return "";
+}
+
+std::string PlanToYaml(const Plan& plan) {
+  using J = nlohmann::ordered_json;
+  J j = J::object();
+  j["gyrocal_plan"] = kPlanMajorVersion;
+  j["name"] = plan.name;
+  j["site"] = J{{"latitude_deg", plan.latitude_deg}};
+  j["sample_rate_hz"] = plan.sample_rate_hz;
+  j["T_ref_C"] = plan.T_ref_C;
+  j["settle_s"] = plan.settle_s;
+  if (plan.S0_arcsec_per_pulse) j["S0_arcsec_per_pulse"] = *plan.S0_arcsec_per_pulse;
+  J stations = J::array();
+  for (const Station& st : plan.stations) {
+    J s = J::object();
+    s["id"] = st.id;
+    s["mount"] = J{{"IRA", DirectionName(st.C_L_RA0.col(2))}, {"IRX", DirectionName(st.C_L_RA0.col(0))}};
+    s["table_axis"] = DirectionName(st.table_axis_L);
+    s["table_rate_deg_s"] = st.table_rate_deg_s;
+    s["duration_s"] = st.duration_s;
+    s["settle_s"] = st.settle_s;
+    s["temp_C"] = st.temp_C;
+    s["temp_ramp_C_per_min"] = st.temp_ramp_C_per_min;
+    s["alpha0_deg"] = st.alpha0_deg;
+    s["allan"] = st.allan;
+    stations.push_back(s);
+  }
+  j["stations"] = stations;
+  return JsonToYaml(j);
+}
+
+void WritePlan(const Plan& plan, const std::string& path) { WriteFileAtomic(path, PlanToYaml(plan)); }
 
 }  // namespace gyrocal

@@ -48,5 +48,10 @@ struct Plan {
 
 // Throws Error(file, line, what) on any problem.
 Plan ReadPlan(const std::string& path);
+// The plan as YAML text (mounts as IRA/IRX directions), and an atomic write.
+std::string PlanToYaml(const Plan& plan);
+void WritePlan(const Plan& plan, const std::string& path);
+// Name of a unit vector of L (up, down, east, west, north, south), or "".
+std::string DirectionName(const Eigen::Vector3d& v_L);
 
 }  // namespace gyrocal

@@ -28,6 +28,8 @@ int RunCompensate(int argc, char** argv) {
   const Spec spec = ReadSpec(spec_path);
   std::optional<Plan> plan;
   if (!plan_path.empty()) plan = ReadPlan(plan_path);
+  if (plan)
+    for (const auto& st : plan->stations) options.known_stations.push_back(st.id);
   if (vm.count("S0-arcsec-per-pulse")) options.S0_arcsec_per_pulse = vm["S0-arcsec-per-pulse"].as<double>();
   else if (plan && plan->S0_arcsec_per_pulse) options.S0_arcsec_per_pulse = plan->S0_arcsec_per_pulse;
   const CompensateSummary summary =

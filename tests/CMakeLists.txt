@@ -1,1 +1,20 @@
+include(GoogleTest)
 
+# One helper adds a test executable from tests/<name>.cpp.
+function(gyrocal_add_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE gyrocal::calib gyrocal::estimators GTest::gtest_main gyrocal_warnings)
+  target_compile_definitions(${name} PRIVATE
+    GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GYROCAL_BINARY="$<TARGET_FILE:gyrocal>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+gyrocal_add_test(test_units)
+gyrocal_add_test(test_model)
+gyrocal_add_test(test_io)
+gyrocal_add_test(test_noise)
+gyrocal_add_test(test_simulate_compensate)
+gyrocal_add_test(test_cli)
+add_dependencies(test_cli gyrocal)
+add_dependencies(test_simulate_compensate gyrocal)

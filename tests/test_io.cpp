@@ -1,0 +1,297 @@
+// File contracts: spec and plan round trips, the CSV reader, and every reader
+// error with its file, line and message.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "calib/compensate.h"
+#include "calib/csv.h"
+#include "calib/number.h"
+#include "calib/plan.h"
+#include "calib/spec.h"
+#include "test_helpers.h"
+
+namespace gyrocal {
+namespace {
+
+using testing::ExpectError;
+using testing::TempDir;
+
+const std::string kSource = GYROCAL_SOURCE_DIR;
+
+Spec FullSpec() {
+  Spec s;
+  s.gyro_model = "FOG-X";
+  s.gyro_serial = "SN42";
+  s.T_ref_C = 22.5;
+  s.full_scale_deg_s = 450;
+  for (size_t i = 0; i < s.parameters.size(); ++i) {
+    s.parameters[i].value = 0.1 * (i + 1) - 0.37 / 3.0;  // values that need all digits
+    if (i % 2 == 0) s.parameters[i].sigma = 0.01 * (i + 1) / 7.0;
+  }
+  for (size_t i = 0; i < s.noise.size(); ++i) s.noise[i].value = 0.3 * (i + 1) / 3.0;
+  s.extra["provenance"] = {{"plan", "p.yaml"}, {"sha256", "0011"}};
+  return s;
+}
+
+void ExpectSameSpec(const Spec& a, const Spec& b) {
+  EXPECT_EQ(a.gyro_model, b.gyro_model);
+  EXPECT_EQ(a.gyro_serial, b.gyro_serial);
+  EXPECT_EQ(a.T_ref_C, b.T_ref_C);
+  EXPECT_EQ(a.full_scale_deg_s, b.full_scale_deg_s);
+  for (size_t i = 0; i < a.parameters.size(); ++i) {
+    EXPECT_EQ(a.parameters[i].value, b.parameters[i].value) << kParams[i].key;  // bit-exact
+    EXPECT_EQ(a.parameters[i].sigma, b.parameters[i].sigma) << kParams[i].key;
+  }
+  for (size_t i = 0; i < a.noise.size(); ++i) EXPECT_EQ(a.noise[i].value, b.noise[i].value) << kNoise[i].key;
+  EXPECT_EQ(a.extra, b.extra);
+}
+
+TEST(Spec, YamlRoundTripIsExact) {
+  TempDir dir;
+  const Spec s = FullSpec();
+  WriteSpec(s, dir.File("s.yaml"), SpecFormat::kYaml);
+  ExpectSameSpec(s, ReadSpec(dir.File("s.yaml")));
+}
+
+TEST(Spec, JsonRoundTripIsExact) {
+  TempDir dir;
+  const Spec s = FullSpec();
+  WriteSpec(s, dir.File("s.json"), SpecFormat::kJson);
+  const std::string text = testing::ReadText(dir.File("s.json"));
+  EXPECT_EQ(nlohmann::json::parse(text)["parameters"]["bias_deg_h"]["value"].get<double>(),
+            s.Param("bias_deg_h").value);
+  ExpectSameSpec(s, ReadSpec(dir.File("s.json")));
+}
+
+TEST(Spec, TableIFileReadsAsThePaperSays) {
+  const Spec s = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
+  EXPECT_EQ(s.Param("eps_K_ppm").value, 2000.0);
+  EXPECT_EQ(s.Param("bias_deg_h").value, 6.0);
+  EXPECT_EQ(s.Param("theta_x_mrad").value, 5.0);
+  EXPECT_EQ(s.Param("theta_y_mrad").value, -5.0);
+  EXPECT_FALSE(s.Param("bias_deg_h").sigma);  // nominal, not estimated
+  EXPECT_EQ(s.Noise(kN_deg_rt_h), 0.6);
+  EXPECT_EQ(s.Noise(kMarkovTau_s), 1000.0);
+  // Model units: mrad -> rad.
+  EXPECT_DOUBLE_EQ(s.Blocks().mis[kThetaX_rad], 5e-3);
+}
+
+TEST(Plan, ShippedPlansReadAndRoundTrip) {
+  TempDir dir;
+  for (const char* name : {"rate_table_scale_factor", "misalignment", "six_position", "thermal_soak",
+                           "thermal_ramp", "static_drift", "acceptance_campaign"}) {
+    SCOPED_TRACE(name);
+    const Plan p = ReadPlan(kSource + "/testplans/" + name + ".yaml");
+    ASSERT_FALSE(p.stations.empty());
+    WritePlan(p, dir.File("p.yaml"));
+    const Plan q = ReadPlan(dir.File("p.yaml"));
+    EXPECT_EQ(p.name, q.name);
+    EXPECT_EQ(p.latitude_deg, q.latitude_deg);
+    EXPECT_EQ(p.sample_rate_hz, q.sample_rate_hz);
+    ASSERT_EQ(p.stations.size(), q.stations.size());
+    for (size_t i = 0; i < p.stations.size(); ++i) {
+      const Station &a = p.stations[i], &b = q.stations[i];
+      EXPECT_EQ(a.id, b.id);
+      EXPECT_TRUE(a.C_L_RA0.isApprox(b.C_L_RA0));
+      EXPECT_EQ(a.table_rate_deg_s, b.table_rate_deg_s);
+      EXPECT_EQ(a.duration_s, b.duration_s);
+      EXPECT_EQ(a.settle_s, b.settle_s);
+      EXPECT_EQ(a.temp_C, b.temp_C);
+      EXPECT_EQ(a.temp_ramp_C_per_min, b.temp_ramp_C_per_min);
+      EXPECT_EQ(a.allan, b.allan);
+      EXPECT_EQ(a.num_samples, b.num_samples);
+    }
+  }
+}
+
+TEST(Plan, DefaultsAndTimeline) {
+  TempDir dir;
+  const std::string path = dir.Write("p.yaml", R"(gyrocal_plan: 1
+site: {latitude_deg: 45}
+sample_rate_hz: 10
+T_ref_C: 20
+stations:
+  - {id: a, mount: {IRA: up, IRX: east}, duration_s: 20}
+  - {id: b, mount: {IRX: up, IRY: north}, table_rate_deg_s: -5, duration_s: 3.05, settle_s: 1, temp_C: 30}
+)");
+  const Plan p = ReadPlan(path);
+  EXPECT_EQ(p.settle_s, 5.0);                       // plan default
+  EXPECT_EQ(p.stations[0].settle_s, 5.0);            // inherited
+  EXPECT_EQ(p.stations[1].settle_s, 1.0);            // its own
+  EXPECT_EQ(p.stations[0].temp_C, 20.0);            // defaults to T_ref_C
+  EXPECT_EQ(p.stations[0].table_rate_deg_s, 0.0);
+  EXPECT_EQ(p.stations[0].num_samples, 200);
+  EXPECT_EQ(p.stations[1].num_samples, 31);  // round(3.05 * 10) = round(30.5), half away from zero
+  EXPECT_EQ(p.stations[1].first_sample, 200);
+  EXPECT_DOUBLE_EQ(p.SampleTime_s(200), 20.0);
+  EXPECT_EQ(p.stations[1].line, 7);
+}
+
+TEST(Csv, ColumnsByNameCommentsAndUnknownColumns) {
+  TempDir dir;
+  const std::string path = dir.Write("d.csv",
+                                     "# made by hand\n"
+                                     "station,extra,time_s,rate_deg_s,temp_C\n"
+                                     "a,x,0.0,1.5,25\n"
+                                     "# a comment between rows\n"
+                                     "\n"
+                                     "a,y,0.01,-2.5e-3,25.5\r\n"
+                                     "b,z,0.02,+3,26");  // no final newline
+  DataReader r(path);
+  EXPECT_EQ(r.columns().output_kind, OutputKind::kRateDegS);
+  EXPECT_EQ(r.csv().leading_comments().size(), 1u);
+  DataRow row;
+  ASSERT_TRUE(r.Next(&row));
+  EXPECT_EQ(row.time_s, 0.0);
+  EXPECT_EQ(row.output, 1.5);
+  EXPECT_EQ(row.station, "a");
+  ASSERT_TRUE(r.Next(&row));
+  EXPECT_EQ(row.output, -2.5e-3);
+  EXPECT_EQ(row.temp_C, 25.5);
+  EXPECT_EQ(r.csv().line(), 6);
+  EXPECT_EQ(r.csv().comments().size(), 1u);
+  ASSERT_TRUE(r.Next(&row));
+  EXPECT_EQ(row.output, 3.0);
+  EXPECT_EQ(row.station, "b");
+  EXPECT_FALSE(r.Next(&row));
+}
+
+TEST(Csv, EveryOutputKindConvertsToDegPerHour) {
+  const double dt = 0.01;
+  EXPECT_DOUBLE_EQ(OutputToRate_deg_h(OutputKind::kRateDegS, 1.0, dt, 1), 3600.0);
+  EXPECT_DOUBLE_EQ(OutputToRate_deg_h(OutputKind::kRateDegH, 7.0, dt, 1), 7.0);
+  EXPECT_NEAR(OutputToRate_deg_h(OutputKind::kRateRadS, M_PI / 180.0, dt, 1), 3600.0, 1e-9);
+  EXPECT_NEAR(OutputToRate_deg_h(OutputKind::kDthetaDeg, 0.01, dt, 1), 3600.0, 1e-9);  // 1 deg/s
+  // 36 pulses of 1 arcsec in 0.01 s = 0.01 deg / 0.01 s = 1 deg/s.
+  EXPECT_NEAR(OutputToRate_deg_h(OutputKind::kPulses, 36.0, dt, 1.0), 3600.0, 1e-9);
+  for (auto k : {OutputKind::kRateDegS, OutputKind::kRateRadS, OutputKind::kDthetaDeg, OutputKind::kPulses})
+    EXPECT_NEAR(OutputToRate_deg_h(k, RateToOutput(k, 1234.5, dt, 0.5), dt, 0.5), 1234.5, 1e-9);
+}
+
+TEST(Number, ShortestRoundTrip) {
+  for (double x : {0.1, 1.0 / 3.0, -2.5e-300, 6.0, 1e22, 0.05 * 3}) {
+    double y;
+    ASSERT_TRUE(ParseDouble(FormatDouble(x), &y));
+    EXPECT_EQ(x, y);
+  }
+  EXPECT_EQ(FormatDouble(0.05), "0.05");
+}
+
+// ---- Reader errors: file, line and message --------------------------------
+
+class ReaderErrors : public ::testing::Test {
+ protected:
+  TempDir dir;
+  std::string Data(const std::string& body) { return dir.Write("d.csv", body); }
+  void DataError(const std::string& body, int line, const std::string& text) {
+    const std::string path = Data(body);
+    ExpectError(
+        [&] {
+          DataReader r(path);
+          DataRow row;
+          while (r.Next(&row)) {
+          }
+        },
+        path, line, text);
+  }
+  std::string Yaml(const std::string& body) { return dir.Write("f.yaml", body); }
+};
+
+TEST_F(ReaderErrors, CsvNonNumericField) {
+  DataError("time_s,rate_deg_h\n0,1\n0.1,abc\n", 3, "column 'rate_deg_h': 'abc' is not a number");
+}
+TEST_F(ReaderErrors, CsvNanAndInf) {
+  DataError("time_s,rate_deg_h\n0,1\n0.1,nan\n", 3, "column 'rate_deg_h': 'nan' is not finite");
+  DataError("time_s,rate_deg_h,temp_C\n0,1,inf\n", 2, "column 'temp_C': 'inf' is not finite");
+  DataError("time_s,rate_deg_h\n-inf,1\n", 2, "column 'time_s': '-inf' is not finite");
+}
+TEST_F(ReaderErrors, CsvTimeNotIncreasing) {
+  DataError("time_s,rate_deg_h\n0,1\n0.1,1\n0.1,1\n", 4, "time_s 0.1 is not after the previous row's 0.1");
+  DataError("time_s,rate_deg_h\n0,1\n# c\n-1,1\n", 4, "is not after");
+}
+TEST_F(ReaderErrors, CsvMissingOutputColumn) {
+  DataError("time_s,temp_C\n0,1\n", 0, "no output column");
+  DataError("t,rate_deg_h\n0,1\n", 0, "no 'time_s' column");
+  DataError("time_s,rate_deg_h,rate_deg_s\n0,1,2\n", 0, "more than one output column");
+}
+TEST_F(ReaderErrors, CsvShortAndLongRows) {
+  DataError("time_s,rate_deg_h,temp_C\n0,1,25\n0.1,2\n", 3, "row has 2 fields, the header has 3");
+  DataError("time_s,rate_deg_h\n0,1,25\n", 2, "row has 3 fields, the header has 2");
+}
+TEST_F(ReaderErrors, CsvEmptyFileAndMissingFile) {
+  DataError("", 0, "file is empty");
+  DataError("# only a comment\n\n", 0, "file is empty");
+  ExpectError([&] { DataReader r(dir.File("nope.csv")); }, dir.File("nope.csv"), 0, "cannot open file");
+}
+TEST_F(ReaderErrors, UnknownStationIdInData) {
+  const Spec spec = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
+  const std::string path = Data("time_s,station,rate_deg_h\n0,a,1\n0.1,a,1\n0.2,zz,1\n");
+  CompensateOptions opt;
+  opt.known_stations = {"a", "b"};
+  ExpectError([&] { CompensateCsv(spec, path, dir.File("out.csv"), opt, ""); }, path, 4,
+              "station 'zz' is not in the plan");
+  EXPECT_FALSE(std::filesystem::exists(dir.File("out.csv")));
+}
+
+const char* kPlanHead = "gyrocal_plan: 1\nsite: {latitude_deg: 10}\nsample_rate_hz: 100\nstations:\n";
+
+TEST_F(ReaderErrors, PlanUnknownDirection) {
+  const auto path = Yaml(std::string(kPlanHead) + "  - {id: a, mount: {IRA: upp, IRX: east}, duration_s: 60}\n");
+  ExpectError([&] { ReadPlan(path); }, path, 5, "station 'a' mount IRA: unknown direction 'upp'");
+}
+TEST_F(ReaderErrors, PlanParallelMount) {
+  const auto path = Yaml(std::string(kPlanHead) +
+                         "  - {id: a, mount: {IRA: up, IRX: east}, duration_s: 60}\n"
+                         "  - id: b\n    mount: {IRA: north, IRY: south}\n    duration_s: 60\n");
+  ExpectError([&] { ReadPlan(path); }, path, 7, "station 'b' mount: mount directions of IRA and IRY are not perpendicular");
+}
+TEST_F(ReaderErrors, PlanUnknownCaseAxisAndDuplicateIds) {
+  auto path = Yaml(std::string(kPlanHead) + "  - {id: a, mount: {IRZ: up, IRX: east}, duration_s: 60}\n");
+  ExpectError([&] { ReadPlan(path); }, path, 5, "unknown case axis 'IRZ'");
+  path = Yaml(std::string(kPlanHead) + "  - {id: a, mount: {IRA: up, IRX: east}, duration_s: 60}\n"
+                                       "  - {id: a, mount: {IRA: up, IRX: east}, duration_s: 60}\n");
+  ExpectError([&] { ReadPlan(path); }, path, 6, "duplicate station id 'a'");
+}
+TEST_F(ReaderErrors, PlanBadNumbers) {
+  auto path = Yaml(std::string(kPlanHead) + "  - {id: a, mount: {IRA: up, IRX: east}, duration_s: .nan}\n");
+  ExpectError([&] { ReadPlan(path); }, path, 5, "'duration_s': '.nan' is not a number");
+  path = Yaml(std::string(kPlanHead) + "  - {id: a, mount: {IRA: up, IRX: east}, duration_s: nan}\n");
+  ExpectError([&] { ReadPlan(path); }, path, 5, "is not finite");
+  path = Yaml(std::string(kPlanHead) + "  - {id: a, mount: {IRA: up, IRX: east}, duration_s: 0}\n");
+  ExpectError([&] { ReadPlan(path); }, path, 5, "'duration_s' must be positive");
+  path = Yaml(std::string(kPlanHead) + "  - {id: a, mount: {IRA: up, IRX: east}, duration_s: 60, rate: 3}\n");
+  ExpectError([&] { ReadPlan(path); }, path, 5, "unknown key 'rate' in station 'a'");
+}
+TEST_F(ReaderErrors, NewerMajorVersion) {
+  auto path = Yaml("gyrocal_spec: 2.0\nparameters: {}\n");
+  ExpectError([&] { ReadSpec(path); }, path, 1, "gyrocal_spec version 2.0 is newer than this gyrocal reads");
+  path = Yaml(std::string("gyrocal_plan: 3\n") + (kPlanHead + 16));
+  ExpectError([&] { ReadPlan(path); }, path, 1, "gyrocal_plan version 3 is newer");
+  path = Yaml("gyrocal_spec: 1.4\nparameters: {bias_deg_h: {value: 2}}\n");  // newer minor: read
+  EXPECT_EQ(ReadSpec(path).Param("bias_deg_h").value, 2.0);
+  path = Yaml("parameters: {}\n");
+  ExpectError([&] { ReadSpec(path); }, path, 1, "missing 'gyrocal_spec'");
+}
+TEST_F(ReaderErrors, MalformedYaml) {
+  const auto path = Yaml("gyrocal_spec: 1\nparameters:\n  bias_deg_h: {value: 6\n  eps_K_ppm: [\n");
+  ExpectError([&] { ReadSpec(path); }, path, 4, "malformed YAML");
+}
+TEST_F(ReaderErrors, SpecUnknownKeyAndBadSigma) {
+  auto path = Yaml("gyrocal_spec: 1\nparameters:\n  eps_K_ppm: {value: 1}\n  bias_deg_s: {value: 6}\n");
+  ExpectError([&] { ReadSpec(path); }, path, 4, "unknown parameter 'bias_deg_s'");
+  path = Yaml("gyrocal_spec: 1\nparameters:\n  bias_deg_h: {value: 6, sigma: -1}\n");
+  ExpectError([&] { ReadSpec(path); }, path, 3, "'bias_deg_h.sigma' is negative");
+  path = Yaml("gyrocal_spec: 1\nnoise:\n  N_deg_rt_h: {value: inf}\n");
+  ExpectError([&] { ReadSpec(path); }, path, 3, "is not finite");
+  path = Yaml("gyrocal_spec: 1\nparameters:\n  eps_K_nl2_ppm: {value: 3}\n");
+  ExpectError([&] { ReadSpec(path); }, path, 3, "need 'full_scale_deg_s'");
+}
+TEST_F(ReaderErrors, MissingAndEmptyYaml) {
+  ExpectError([&] { ReadSpec(dir.File("none.yaml")); }, dir.File("none.yaml"), 0, "cannot open file");
+  const auto path = Yaml("");
+  ExpectError([&] { ReadPlan(path); }, path, 0, "file is empty");
+}
+
+}  // namespace
+}  // namespace gyrocal
