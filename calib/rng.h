@@ -17,6 +17,12 @@ namespace gyrocal {
 class Rng {
  public:
   explicit Rng(uint64_t seed);
+  // A raw xoshiro256** state (not all zero), for reference-vector tests.
+  static Rng FromState(const std::array<uint64_t, 4>& state) {
+    Rng r(0);
+    for (int i = 0; i < 4; ++i) r.s_[i] = state[i];
+    return r;
+  }
 
   uint64_t NextU64() {
     const uint64_t result = Rotl(s_[1] * 5, 7) * 9;

@@ -1,1 +1,215 @@
+// Random source and simulated noise against closed forms (IEEE 952 Annex C,
+// with the exact discrete expressions where they differ).
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "calib/noise.h"
+#include "calib/rng.h"
+#include "calib/units.h"
+#include "estimators/allan.h"
+
+namespace gyrocal {
+namespace {
+
+TEST(Rng, Xoshiro256StarStarReferenceOutputs) {
+  // First outputs of xoshiro256** from the state {1, 2, 3, 4} (the reference
+  // C implementation of Blackman and Vigna).
+  Rng r = Rng::FromState({1, 2, 3, 4});
+  const uint64_t expected[] = {11520ULL, 0ULL, 1509978240ULL, 1215971899390074240ULL, 1216172134540287360ULL,
+                               607988272756665600ULL};
+  for (uint64_t e : expected) EXPECT_EQ(r.NextU64(), e);
+}
+
+TEST(Rng, SameSeedSameStreamDifferentSeedDifferentStream) {
+  Rng a(7), b(7), c(8);
+  for (int i = 0; i < 1000; ++i) {
+    const double x = a.Normal();
+    EXPECT_EQ(x, b.Normal());
+    if (i == 0) EXPECT_NE(x, c.Normal());
+  }
+}
+
+TEST(Rng, ZigguratNormalMoments) {
+  Rng r(12345);
+  const int n = 4000000;
+  double s1 = 0, s2 = 0, s4 = 0;
+  int beyond_2 = 0, beyond_tail = 0;
+  for (int i = 0; i < n; ++i) {
+    const double x = r.Normal();
+    s1 += x;
+    s2 += x * x;
+    s4 += x * x * x * x;
+    beyond_2 += std::abs(x) > 2.0;
+    beyond_tail += std::abs(x) > 3.442619855899;
+  }
+  const double mean = s1 / n, var = s2 / n;
+  EXPECT_NEAR(mean, 0.0, 5.0 / std::sqrt(n));
+  EXPECT_NEAR(var, 1.0, 5.0 * std::sqrt(2.0 / n));
+  EXPECT_NEAR(s4 / n, 3.0, 5.0 * std::sqrt(96.0 / n));
+  // P(|x| > 2) = 0.0455003, P(|x| > R) = 5.76109e-4 (the ziggurat's tail).
+  EXPECT_NEAR(beyond_2 / double(n), 0.04550026, 5.0 * std::sqrt(0.0455 / n));
+  EXPECT_NEAR(beyond_tail / double(n), 5.761085e-4, 5.0 * std::sqrt(5.76e-4 / n));
+}
+
+std::vector<double> SimulateDrift(const NoiseTerms& t, double fs, int64_t n, uint64_t seed, double b_lo = 1,
+                        double b_hi = 1e4) {
+  RandomDrift d(t, fs, b_lo, b_hi, seed);
+  std::vector<double> y(n);
+  for (auto& v : y) v = d.Next_deg_h();
+  return y;
+}
+
+double Adev(const std::vector<double>& y, double fs, int64_t m) {
+  return std::sqrt(OverlappingAvar(y, 1.0 / fs, m).avar);
+}
+
+TEST(Noise, WhiteSampleSigma) {
+  NoiseTerms t;
+  t.N_deg_rt_h = 0.6;
+  const double fs = 100;
+  const auto y = SimulateDrift(t, fs, 1000000, 1);
+  double s2 = 0;
+  for (double v : y) s2 += v * v;
+  const double sigma = std::sqrt(s2 / y.size());
+  // N / 60 * sqrt(fs) deg/s = 0.1 deg/s = 360 deg/h.
+  EXPECT_NEAR(sigma, 360.0, 360.0 * 4 * std::sqrt(0.5 / y.size()));
+}
+
+TEST(Noise, WhiteAllanVarianceIsNSquaredOverTau) {
+  NoiseTerms t;
+  t.N_deg_rt_h = 0.2;
+  const double fs = 100;
+  const auto y = SimulateDrift(t, fs, 2000000, 2);
+  for (int64_t m : {1, 10, 100, 1000}) {
+    const double tau = m / fs;
+    const double expected = 3600.0 * 0.2 * 0.2 / tau;  // N^2/tau with tau in hours, in (deg/h)^2
+    const double edf = 1.5 * y.size() / m;             // overlapping estimator, white noise
+    EXPECT_NEAR(OverlappingAvar(y, 1 / fs, m).avar / expected, 1.0, 4 * std::sqrt(2 / edf)) << "m=" << m;
+  }
+}
+
+TEST(Noise, RateRandomWalkExactDiscreteAllan) {
+  // Sampled random walk with step s: avar(m) = s^2 (2 m^2 + 1) / (6 m); at
+  // m = 1 that is s^2/2, 1.5x the continuous K^2 tau / 3.
+  NoiseTerms t;
+  t.K_deg_h_rt_h = 3.0;
+  const double fs = 10;
+  const double s = 3.0 / 60.0 * std::sqrt(1 / fs);
+  const auto y = SimulateDrift(t, fs, 2000000, 3);
+  for (int64_t m : {1, 4, 32}) {
+    const double expected = s * s * (2.0 * m * m + 1) / (6.0 * m);
+    EXPECT_NEAR(OverlappingAvar(y, 1 / fs, m).avar / expected, 1.0, 0.06) << "m=" << m;
+  }
+  EXPECT_NEAR(s * s / 2 / (s * s * 1 / 3.0), 1.5, 1e-15);  // the discrete/continuous ratio at m = 1
+  // Far from m = 1 the continuous form K^2 tau / 3 holds (K in deg/h/sqrt(s) = K/60).
+  const double tau = 3000 / fs;
+  EXPECT_NEAR(OverlappingAvar(y, 1 / fs, 3000).avar / (std::pow(3.0 / 60.0, 2) * tau / 3), 1.0, 0.35);
+}
+
+TEST(Noise, RateRampAllanIsExact) {
+  NoiseTerms t;
+  t.R_deg_h2 = 36.0;  // 0.01 deg/h per second
+  const double fs = 10;
+  const auto y = SimulateDrift(t, fs, 100000, 4);
+  for (int64_t m : {1, 100, 10000}) {
+    const double tau = m / fs;
+    const double expected = 0.01 * 0.01 * tau * tau / 2;  // R^2 tau^2 / 2
+    EXPECT_NEAR(OverlappingAvar(y, 1 / fs, m).avar / expected, 1.0, 1e-9) << "m=" << m;
+  }
+}
+
+// Exact Allan variance of a sampled AR(1) process x_k = phi x_{k-1} + ...,
+// stationary variance sigma^2, from its autocovariance sigma^2 phi^|k|.
+double DiscreteMarkovAvar(double sigma, double phi, int64_t m) {
+  double var_sum = m, cross = 0;  // in units of sigma^2
+  for (int64_t k = 1; k < m; ++k) var_sum += 2.0 * (m - k) * std::pow(phi, k);
+  // Cov(S1, S2) = sum_{i,j<m} phi^(m + j - i) = sum_{d=1}^{2m-1} (m - |d - m|) phi^d
+  for (int64_t d = 1; d <= 2 * m - 1; ++d) cross += (m - std::abs(d - m)) * std::pow(phi, d);
+  return sigma * sigma * (var_sum - cross) / (double(m) * m);
+}
+
+TEST(Noise, MarkovAllanMatchesExactDiscreteForm) {
+  NoiseTerms t;
+  t.markov_sigma_deg_h = 2.0;
+  t.markov_tau_s = 10.0;
+  const double fs = 10;
+  const double phi = std::exp(-1 / (fs * 10.0));
+  const auto y = SimulateDrift(t, fs, 4000000, 5);
+  for (int64_t m : {1, 10, 100, 190, 1000}) {
+    const double expected = DiscreteMarkovAvar(2.0, phi, m);
+    EXPECT_NEAR(OverlappingAvar(y, 1 / fs, m).avar / expected, 1.0, 0.08) << "m=" << m;
+  }
+  // The continuous form agrees with the discrete one once tau >> dt.
+  EXPECT_NEAR(MarkovAvar(2.0, 10.0, 19.0) / DiscreteMarkovAvar(2.0, phi, 190), 1.0, 0.01);
+  // Peak of the Markov Allan deviation: 0.6174 sigma at tau = 1.8967 T_c.
+  EXPECT_NEAR(std::sqrt(MarkovAvar(2.0, 10.0, 18.967)) / 2.0, 0.61736, 1e-4);
+}
+
+TEST(Noise, MarkovAutocorrelationAtLagTcIsOneOverE) {
+  NoiseTerms t;
+  t.markov_sigma_deg_h = 1.0;
+  t.markov_tau_s = 10.0;
+  const double fs = 10;
+  const auto y = SimulateDrift(t, fs, 2000000, 6);
+  const int64_t lag = 100;  // T_c / dt
+  double c0 = 0, c1 = 0;
+  for (size_t k = 0; k + lag < y.size(); ++k) {
+    c0 += y[k] * y[k];
+    c1 += y[k] * y[k + lag];
+  }
+  EXPECT_NEAR(c1 / c0, std::exp(-1.0), 0.03);
+  EXPECT_NEAR(std::sqrt(c0 / (y.size() - lag)), 1.0, 0.03);  // stationary sigma_M
+}
+
+TEST(Noise, BiasInstabilityFloorIs0664B) {
+  NoiseTerms t;
+  t.B_deg_h = 0.05;
+  const double fs = 10;
+  RandomDrift d(t, fs, 1.0, 1e4, 7);
+  // The approximation itself: within 3% of 0.664 B over its tau range.
+  for (double tau = 1.0; tau <= 1e4; tau *= 1.3)
+    EXPECT_NEAR(std::sqrt(d.BiasInstabilityAvar(tau)) / (0.664 * 0.05), 1.0, 0.03) << "tau=" << tau;
+  // One Markov process per decade, one decade beyond each end.
+  EXPECT_EQ(d.b_time_constants_s().size(), 7u);
+  // And the simulated series shows it.
+  const auto y = SimulateDrift(t, fs, 2000000, 8, 1.0, 1e4);
+  for (int64_t m : {10, 100, 1000, 10000})
+    EXPECT_NEAR(Adev(y, fs, m) / (0.664 * 0.05), 1.0, 0.1) << "tau=" << m / fs;
+}
+
+TEST(Noise, QuantizationAllanIs3QSquaredOverTauSquared) {
+  // Angle quantized with step q: the quantization error is uniform with
+  // variance q^2/12 = Q^2 and, when the angle moves by several steps with a
+  // jitter of half a step per sample, independent from sample to sample, so
+  // it adds avar = 3 Q^2 / tau^2 (Q in angle units) to the unquantized rate's.
+  const double fs = 100, dt = 1 / fs;
+  const double q_arcsec = 2.0;
+  AngleQuantizer quant(q_arcsec);
+  Rng rng(9);
+  const size_t n = 1000000;
+  std::vector<double> quantized(n), exact(n);
+  for (size_t k = 0; k < n; ++k) {
+    exact[k] = 1000.37 + 100.0 * rng.Normal();  // arcsec/s: 5 steps a sample, jitter 0.5 step
+    quantized[k] = quant.Counts(exact[k] * dt / 3600.0) * q_arcsec / dt;
+  }
+  const double Q = q_arcsec / std::sqrt(12.0);
+  for (int64_t m : {1, 2, 5, 10}) {
+    const double tau = m * dt;
+    const double added = OverlappingAvar(quantized, dt, m).avar - OverlappingAvar(exact, dt, m).avar;
+    EXPECT_NEAR(added / (3 * Q * Q / (tau * tau)), 1.0, 0.05) << "m=" << m;
+  }
+}
+
+TEST(Noise, QuantizerKeepsTheResidualAngle) {
+  AngleQuantizer quant(1.0);  // 1 arcsec pulses
+  double counts = 0;
+  const double dtheta_deg = 0.37 / 3600.0;
+  for (int i = 0; i < 10000; ++i) counts += quant.Counts(dtheta_deg);
+  EXPECT_NEAR(counts, 3700.0, 1.0);
+  EXPECT_EQ(counts, std::floor(counts));
+}
+
+}  // namespace
+}  // namespace gyrocal
