@@ -21,9 +21,15 @@ double MarkovAvar(double sigma_deg_h, double tau_c_s, double tau_s) {
 void RandomDrift::AddMarkov(double sigma_deg_h, double tau_c_s, double dt_s) {
   if (num_markov_ >= kMaxMarkov) throw std::runtime_error("too many Markov processes");
   Markov& m = markov_[num_markov_++];
-  m.phi = std::exp(-dt_s / tau_c_s);
-  m.q = sigma_deg_h * std::sqrt(-std::expm1(-2.0 * dt_s / tau_c_s));
+  int64_t step = 1;
+  while (2 * step * dt_s <= tau_c_s / 100.0 && step < (int64_t{1} << 30)) step *= 2;
+  if (step < 8) step = 1;  // interpolation pays only for a few samples per knot
+  const double h = step * dt_s;
+  m.phi = std::exp(-h / tau_c_s);
+  m.q = sigma_deg_h * std::sqrt(-std::expm1(-2.0 * h / tau_c_s));
   m.x = sigma_deg_h * rng_.Normal();  // stationary start
+  m.mask = step - 1;
+  m.next = m.x;  // the first call moves to the first knot (k = 0)
 }
 
 RandomDrift::RandomDrift(const NoiseTerms& t, double fs, double b_tau_lo_s, double b_tau_hi_s,

@@ -16,6 +16,7 @@
 // AngleQuantizer).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -49,8 +50,20 @@ class RandomDrift {
     }
     if (ramp_step_ != 0.0) d += ramp_step_ * static_cast<double>(k_);
     for (int j = 0; j < num_markov_; ++j) {
-      d += markov_[j].x;
-      markov_[j].x = markov_[j].phi * markov_[j].x + markov_[j].q * rng_.Normal();
+      Markov& m = markov_[j];
+      if (m.mask == 0) {
+        d += m.x;
+        m.x = m.phi * m.x + m.q * rng_.Normal();
+      } else {
+        if ((k_ & m.mask) == 0) {  // next knot, M samples ahead
+          m.x = m.next;
+          m.next = m.phi * m.next + m.q * rng_.Normal();
+          m.slope = (m.next - m.x) / static_cast<double>(m.mask + 1);
+        } else {
+          m.x += m.slope;
+        }
+        d += m.x;
+      }
     }
     ++k_;
     return d;
@@ -63,8 +76,15 @@ class RandomDrift {
   double BiasInstabilityAvar(double tau_s) const;
 
  private:
+  // A Markov process. Fast ones (mask == 0) step every sample. A slow one
+  // (T_c >= 800 dt) steps exactly every M = mask + 1 samples (M a power of
+  // two with M dt <= T_c / 100) and is interpolated linearly in between: its
+  // spectrum is unchanged below 1/(M dt), where all of its Allan variance
+  // lies, and its variance dips by at most 0.5% between knots.
   struct Markov {
     double phi = 0, q = 0, x = 0;
+    int64_t mask = 0;
+    double next = 0, slope = 0;
   };
   static constexpr int kMaxMarkov = 24;
   Rng rng_;
@@ -82,18 +102,20 @@ class RandomDrift {
 class AngleQuantizer {
  public:
   explicit AngleQuantizer(double step_arcsec) : step_deg_(step_arcsec / 3600.0) {}
-  // Whole steps for an angle increment of dtheta_deg.
+  // Whole steps for an angle increment of dtheta_deg. The residual is kept in
+  // steps, so no division is needed per sample.
   double Counts(double dtheta_deg) {
-    residual_deg_ += dtheta_deg;
-    const double n = std::floor(residual_deg_ / step_deg_);
-    residual_deg_ -= n * step_deg_;
+    residual_steps_ += dtheta_deg * inv_step_;
+    const double n = std::floor(residual_steps_);
+    residual_steps_ -= n;
     return n;
   }
   double step_deg() const { return step_deg_; }
 
  private:
   double step_deg_;
-  double residual_deg_ = 0.0;
+  double inv_step_ = 1.0 / step_deg_;
+  double residual_steps_ = 0.0;
 };
 
 }  // namespace gyrocal

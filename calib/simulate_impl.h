@@ -40,6 +40,12 @@ void SimulateRun(const Spec& spec, const Plan& plan, const SimulateOptions& opti
   else if (terms.Q_arcsec > 0)
     quantizer.emplace(std::sqrt(12.0) * terms.Q_arcsec);
 
+  // Every output unit is linear in the rate: one factor each.
+  const double out_per_deg_h = RateToOutput(options.output, 1.0, dt, S0);
+  const double deg_s_per_deg_h_dt = units::DegHToDegS(1.0) * dt;  // angle per sample per deg/h
+  const double deg_h_per_count =
+      quantizer ? units::DegSToDegH(quantizer->step_deg() / dt) : 0.0;  // rate of one step per sample
+
   ModelConditions cond;
   cond.full_scale_deg_h = spec.FullScale_deg_h();
   for (size_t si = 0; si < plan.stations.size(); ++si) {
@@ -66,12 +72,10 @@ void SimulateRun(const Spec& spec, const Plan& plan, const SimulateOptions& opti
       const double w_out_deg_h = OutputFromInput_deg_h(blocks.sf, blocks.bias, input_deg_h, cond, random_deg_h);
       double value;
       if (quantizer) {
-        const double counts = quantizer->Counts(units::DegHToDegS(w_out_deg_h) * dt);
-        value = options.output == OutputKind::kPulses
-                    ? counts
-                    : RateToOutput(options.output, units::DegSToDegH(counts * quantizer->step_deg() / dt), dt, S0);
+        const double counts = quantizer->Counts(w_out_deg_h * deg_s_per_deg_h_dt);
+        value = options.output == OutputKind::kPulses ? counts : counts * deg_h_per_count * out_per_deg_h;
       } else {
-        value = RateToOutput(options.output, w_out_deg_h, dt, S0);
+        value = w_out_deg_h * out_per_deg_h;
       }
       sink(st.first_sample + j, si, plan.SampleTime_s(st.first_sample + j), value, temp_C);
       const double ca_next = ca * cd - sa * sd;

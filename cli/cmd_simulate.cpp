@@ -42,8 +42,7 @@ int RunSimulate(int argc, char** argv) {
                    q_from_pulse, spec.Noise(kQ_arcsec));
   }
   SimulateToCsv(spec, plan, options, out_path,
-                ProvenanceLine(argc, argv) + " | spec " + spec_path + " | plan " + plan_path + " | seed " +
-                    std::to_string(seed));
+                ProvenanceLine(argc, argv) + " (seed " + std::to_string(seed) + ")");
   std::fprintf(stderr, "gyrocal: wrote %s: %lld samples in %zu stations\n", out_path.c_str(),
                static_cast<long long>(plan.TotalSamples()), plan.stations.size());
   return 0;

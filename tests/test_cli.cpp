@@ -1,1 +1,157 @@
+// The gyrocal program: exit codes, "gyrocal: FILE:LINE: what" messages, and
+// no output written (or existing output touched) on failure.
 #include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cmath>
+#include <sstream>
+#include <cstdio>
+#include <filesystem>
+
+#include "test_helpers.h"
+
+namespace gyrocal {
+namespace {
+
+using testing::TempDir;
+const std::string kSource = GYROCAL_SOURCE_DIR;
+const std::string kSpec = kSource + "/data/specs/table1_fog.yaml";
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+Result Gyrocal(const std::string& args, const TempDir& dir) {
+  const std::string err_file = dir.File("stderr.txt");
+  const std::string cmd = std::string(GYROCAL_BINARY) + " " + args + " 2>" + err_file;
+  Result r;
+  std::FILE* p = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = testing::ReadText(err_file);
+  std::filesystem::remove(err_file);
+  return r;
+}
+
+TEST(Cli, HelpAndUsage) {
+  TempDir dir;
+  EXPECT_EQ(Gyrocal("--help", dir).code, 0);
+  const Result h = Gyrocal("simulate --help", dir);
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.out.find("--seed"), std::string::npos);
+  EXPECT_EQ(Gyrocal("compensate --help", dir).code, 0);
+  EXPECT_EQ(Gyrocal("", dir).code, 2);
+  const Result bad = Gyrocal("frobnicate", dir);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("unknown command 'frobnicate'"), std::string::npos);
+  const Result missing = Gyrocal("simulate --spec " + kSpec, dir);
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("is required but missing"), std::string::npos) << missing.err;
+}
+
+TEST(Cli, SimulateThenCompensateOnShippedFiles) {
+  TempDir dir;
+  const std::string plan = kSource + "/testplans/rate_table_scale_factor.yaml";
+  Result r = Gyrocal("simulate --spec " + kSpec + " --plan " + plan + " --out " + dir.File("raw.csv") + " --seed 3", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Gyrocal("compensate --spec " + kSpec + " --data " + dir.File("raw.csv") + " --out " + dir.File("c.csv") +
+                  " --plan " + plan,
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // The summary names each station with its reference rate.
+  EXPECT_NE(r.out.find("sf+400"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("IRA_ref_deg_h"), std::string::npos);
+  for (const char* kind : {"rate_deg_s", "rate_rad_s", "dtheta_deg"}) {
+    r = Gyrocal("simulate --spec " + kSpec + " --plan " + plan + " --out " + dir.File("k.csv") + " --output " + kind,
+                dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(testing::ReadText(dir.File("k.csv")).find(kind), std::string::npos);
+  }
+  // Pulses need the plan's pulse size.
+  r = Gyrocal("simulate --spec " + kSpec + " --plan " + plan + " --out " + dir.File("p.csv") + " --output pulses", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("S0_arcsec_per_pulse"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("p.csv")));
+}
+
+TEST(Cli, BadInputNamesFileAndLineExitsTwoAndWritesNothing) {
+  TempDir dir;
+  const std::string out = dir.Write("out.csv", "keep me\n");
+  const std::string data = dir.Write("bad.csv", "time_s,rate_deg_h\n0,1\n0.1,x1\n");
+  Result r = Gyrocal("compensate --spec " + kSpec + " --data " + data + " --out " + out, dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "gyrocal: " + data + ":3: column 'rate_deg_h': 'x1' is not a number\n");
+  EXPECT_EQ(testing::ReadText(out), "keep me\n");
+
+  const std::string plan = dir.Write("plan.yaml",
+                                     "gyrocal_plan: 1\nsite: {latitude_deg: 0}\nsample_rate_hz: 10\nstations:\n"
+                                     "  - {id: a, mount: {IRA: up, IRX: up}, duration_s: 10}\n");
+  r = Gyrocal("simulate --spec " + kSpec + " --plan " + plan + " --out " + out, dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "gyrocal: " + plan + ":5: station 'a' mount: mount directions of IRA and IRX are not perpendicular\n");
+  EXPECT_EQ(testing::ReadText(out), "keep me\n");
+
+  r = Gyrocal("simulate --spec " + dir.File("nope.yaml") + " --plan " + plan + " --out " + out, dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err.rfind("gyrocal: " + dir.File("nope.yaml") + ": cannot open file", 0), 0u) << r.err;
+
+  r = Gyrocal("simulate --spec " + kSpec + " --plan " + kSource + "/testplans/misalignment.yaml --out " +
+                  dir.File("no/such/dir/x.csv"),
+              dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("cannot create output"), std::string::npos) << r.err;
+
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir.path())) files += e.is_regular_file();
+  EXPECT_EQ(files, 3);  // out.csv, bad.csv, plan.yaml: no temporaries
+}
+
+TEST(Cli, CompensatePulsesWithPlanPulseSize) {
+  TempDir dir;
+  const std::string plan = dir.Write("p.yaml",
+                                     "gyrocal_plan: 1\nsite: {latitude_deg: 10}\nsample_rate_hz: 100\n"
+                                     "S0_arcsec_per_pulse: 0.25\nstations:\n"
+                                     "  - {id: a, mount: {IRA: up, IRX: east}, table_rate_deg_s: 2, duration_s: 5, settle_s: 1}\n");
+  Result r = Gyrocal("simulate --spec " + kSpec + " --plan " + plan + " --out " + dir.File("p.csv") +
+                         " --output pulses --no-noise",
+                     dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Gyrocal("compensate --spec " + kSpec + " --data " + dir.File("p.csv") + " --out " + dir.File("c.csv"), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("pulse size"), std::string::npos) << r.err;
+  r = Gyrocal("compensate --spec " + kSpec + " --data " + dir.File("p.csv") + " --out " + dir.File("c.csv") +
+                  " --plan " + plan,
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // The station mean of the compensated output is the true input: with IRA
+  // up and the table turning at w = 2 deg/s, alpha = w t,
+  //   omega_RA = [Wn sin(alpha), Wn cos(alpha), Wu + w]   (Wn, Wu: Earth north, up)
+  //   I = sin(ty) omega_x - sin(tx) cos(ty) omega_y + cos(tx) cos(ty) omega_z,
+  // to within the one pulse that quantization can hold back: 0.25 arcsec over 5 s.
+  const double tx = 5e-3, ty = -5e-3, lat = 10 * M_PI / 180, W = 15.04106687606545;
+  double input_deg_h = 0;
+  for (int k = 0; k < 500; ++k) {
+    const double alpha = 2.0 * M_PI / 180 * k * 0.01;
+    input_deg_h += std::sin(ty) * W * std::cos(lat) * std::sin(alpha) -
+                   std::sin(tx) * std::cos(ty) * W * std::cos(lat) * std::cos(alpha) +
+                   std::cos(tx) * std::cos(ty) * (W * std::sin(lat) + 7200.0);
+  }
+  input_deg_h /= 500;
+  std::istringstream lines(r.out);
+  std::string header, id;
+  long long n;
+  double raw, comp;
+  std::getline(lines, header);
+  lines >> id >> n >> raw >> comp;
+  EXPECT_EQ(id, "a");
+  EXPECT_NEAR(comp, input_deg_h, 0.25 / 5.0 * 1.002 + 1e-6);
+}
+
+}  // namespace
+}  // namespace gyrocal

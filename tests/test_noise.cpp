@@ -147,6 +147,24 @@ TEST(Noise, MarkovAllanMatchesExactDiscreteForm) {
   EXPECT_NEAR(std::sqrt(MarkovAvar(2.0, 10.0, 18.967)) / 2.0, 0.61736, 1e-4);
 }
 
+TEST(Noise, SlowMarkovTableIIsInterpolatedBetweenExactKnots) {
+  // T_c = 1000 s at 10 Hz is stepped every 64 samples and interpolated; its
+  // Allan variance must still be the continuous-time form, and its variance
+  // sigma_M^2.
+  NoiseTerms t;
+  t.markov_sigma_deg_h = 0.5;
+  t.markov_tau_s = 1000.0;
+  const double fs = 10;
+  const auto y = SimulateDrift(t, fs, 4000000, 11);
+  for (int64_t m : {100, 1000, 4000}) {
+    const double expected = MarkovAvar(0.5, 1000.0, m / fs);
+    EXPECT_NEAR(OverlappingAvar(y, 1 / fs, m).avar / expected, 1.0, 0.12) << "m=" << m;
+  }
+  double s2 = 0;
+  for (double v : y) s2 += v * v;
+  EXPECT_NEAR(std::sqrt(s2 / y.size()), 0.5, 0.05);  // 400 correlation times
+}
+
 TEST(Noise, MarkovAutocorrelationAtLagTcIsOneOverE) {
   NoiseTerms t;
   t.markov_sigma_deg_h = 1.0;
