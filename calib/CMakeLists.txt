@@ -5,11 +5,13 @@ add_library(gyrocal_calib
   frames.cpp
   kinematics.cpp
   noise.cpp
+  observations.cpp
   number.cpp
   params.cpp
   plan.cpp
   progress.cpp
   rng.cpp
+  sha256.cpp
   simulate.cpp
   spec.cpp
   yaml_util.cpp
@@ -20,4 +22,4 @@ target_compile_features(gyrocal_calib PUBLIC cxx_std_17)
 target_compile_definitions(gyrocal_calib PUBLIC GYROCAL_VERSION="${GYROCAL_VERSION}")
 target_link_libraries(gyrocal_calib
   PUBLIC Eigen3::Eigen gyrocal::yaml nlohmann_json::nlohmann_json
-  PRIVATE FastFloat::fast_float gyrocal_warnings)
+  PRIVATE FastFloat::fast_float OpenSSL::Crypto gyrocal_warnings)

@@ -17,7 +17,8 @@ namespace {
 constexpr size_t kBlock = 1 << 22;  // 4 MiB reads
 }
 
-CsvReader::CsvReader(std::string path) : path_(std::move(path)), buf_(kBlock) {
+CsvReader::CsvReader(std::string path, std::function<void(const char*, size_t)> on_block)
+    : path_(std::move(path)), on_block_(std::move(on_block)), buf_(kBlock) {
   fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd_ < 0) throw Error(path_, 0, std::string("cannot open file: ") + std::strerror(errno));
 #ifdef POSIX_FADV_SEQUENTIAL
@@ -84,6 +85,7 @@ bool CsvReader::NextLine(std::string_view* out) {
     const ssize_t n = ::read(fd_, buf_.data() + end_, buf_.size() - end_);
     if (n < 0) throw Error(path_, static_cast<int>(line_ + 1), std::string("read error: ") + std::strerror(errno));
     if (n == 0) eof_ = true;
+    if (n > 0 && on_block_) on_block_(buf_.data() + end_, static_cast<size_t>(n));
     end_ += static_cast<size_t>(n);
   }
 }

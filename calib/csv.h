@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -16,7 +17,9 @@ namespace gyrocal {
 
 class CsvReader {
  public:
-  explicit CsvReader(std::string path);  // throws Error: missing file, no header
+  // on_block, when set, sees every block of bytes read (e.g. to hash the
+  // file in the same pass).
+  explicit CsvReader(std::string path, std::function<void(const char*, size_t)> on_block = {});
   ~CsvReader();
   CsvReader(const CsvReader&) = delete;
   CsvReader& operator=(const CsvReader&) = delete;
@@ -43,6 +46,7 @@ class CsvReader {
   bool NextLine(std::string_view* out);
   void Split(std::string_view line);
   std::string path_;
+  std::function<void(const char*, size_t)> on_block_;
   int fd_ = -1;
   std::vector<char> buf_;
   size_t begin_ = 0, end_ = 0;
@@ -95,7 +99,8 @@ struct DataRow {
 // Gyro data CSV reader (DESIGN §4) over CsvReader.
 class DataReader {
  public:
-  explicit DataReader(const std::string& path) : csv_(path), columns_(FindDataColumns(csv_)) {}
+  explicit DataReader(const std::string& path, std::function<void(const char*, size_t)> on_block = {})
+      : csv_(path, std::move(on_block)), columns_(FindDataColumns(csv_)) {}
   const DataColumns& columns() const { return columns_; }
   const CsvReader& csv() const { return csv_; }
   // False at the end; throws Error with file and line on a bad row.

@@ -25,18 +25,20 @@ struct ParamInfo {
   double plausible_abs;     // |value| a real gyro stays below, file units
 };
 
+// In the order of DESIGN §4, which is also the order in which a fit admits
+// parameters when it decides what a plan determines (the leading terms first).
 inline constexpr std::array<ParamInfo, 11> kParams = {{
-    {"eps_K_ppm", Block::kScaleFactor, kEpsK0_ppm, 1.0, "ppm", 1e5},
-    {"eps_K_asym_ppm", Block::kScaleFactor, kEpsKAsym_ppm, 1.0, "ppm", 1e4},
-    {"eps_K_nl2_ppm", Block::kScaleFactor, kEpsKNl2_ppm, 1.0, "ppm", 1e4},
-    {"eps_K_nl3_ppm", Block::kScaleFactor, kEpsKNl3_ppm, 1.0, "ppm", 1e4},
-    {"eps_K_T1_ppm_per_C", Block::kScaleFactor, kEpsKT1_ppm_per_C, 1.0, "ppm/degC", 1e3},
-    {"bias_deg_h", Block::kBias, kBias_deg_h, 1.0, "deg/h", 1e3},
-    {"bias_T1_deg_h_per_C", Block::kBias, kBiasT1_deg_h_per_C, 1.0, "deg/h/degC", 10.0},
-    {"bias_T2_deg_h_per_C2", Block::kBias, kBiasT2_deg_h_per_C2, 1.0, "deg/h/degC^2", 1.0},
-    {"bias_Tdot_deg_h_per_C_min", Block::kBias, kBiasTdot_deg_h_per_C_min, 1.0, "deg/h/(degC/min)", 100.0},
+    {"eps_K_ppm", Block::kScaleFactor, kEpsK0_ppm, 1.0, "ppm", 1e4},
+    {"bias_deg_h", Block::kBias, kBias_deg_h, 1.0, "deg/h", 100.0},
     {"theta_x_mrad", Block::kMisalignment, kThetaX_rad, 1e-3, "mrad", 10.0},
     {"theta_y_mrad", Block::kMisalignment, kThetaY_rad, 1e-3, "mrad", 10.0},
+    {"eps_K_T1_ppm_per_C", Block::kScaleFactor, kEpsKT1_ppm_per_C, 1.0, "ppm/degC", 100.0},
+    {"eps_K_asym_ppm", Block::kScaleFactor, kEpsKAsym_ppm, 1.0, "ppm", 1e3},
+    {"eps_K_nl2_ppm", Block::kScaleFactor, kEpsKNl2_ppm, 1.0, "ppm", 1e3},
+    {"eps_K_nl3_ppm", Block::kScaleFactor, kEpsKNl3_ppm, 1.0, "ppm", 1e3},
+    {"bias_T1_deg_h_per_C", Block::kBias, kBiasT1_deg_h_per_C, 1.0, "deg/h/degC", 1.0},
+    {"bias_T2_deg_h_per_C2", Block::kBias, kBiasT2_deg_h_per_C2, 1.0, "deg/h/degC^2", 0.1},
+    {"bias_Tdot_deg_h_per_C_min", Block::kBias, kBiasTdot_deg_h_per_C_min, 1.0, "deg/h/(degC/min)", 10.0},
 }};
 
 // The Allan-variance noise terms (DESIGN §3), file units.
@@ -68,10 +70,14 @@ inline constexpr std::array<NoiseInfo, kNoiseSize> kNoise = {{
 int ParamIndex(const std::string& key);
 int NoiseIndexOf(const std::string& key);
 
-// A value with its 1-sigma (none = not estimated).
+// A value with its 1-sigma (none = not estimated). An undetermined entry
+// carries no estimate: the data could not determine it, and `value` is only
+// where it was held (its nominal value, 0 without one), used when the spec
+// drives a simulation or compensation.
 struct Estimate {
   double value = 0.0;
   std::optional<double> sigma;
+  bool undetermined = false;
 };
 
 // The model's parameter blocks (model units).

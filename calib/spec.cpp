@@ -44,7 +44,15 @@ Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const std:
     return e;
   }
   RequireMap(node, "'" + key + "'", path);
-  CheckKeys(node, {"value", "sigma", "undetermined", "unit", "tau_range_s", "note"}, "'" + key + "'", path);
+  CheckKeys(node, {"value", "sigma", "undetermined", "held_at", "unit", "tau_range_s", "note"}, "'" + key + "'",
+            path);
+  if (node["undetermined"] && ReadBool(node["undetermined"], "'" + key + ".undetermined'", path)) {
+    if (node["value"] || node["sigma"])
+      throw Error(path, LineOf(node), "'" + key + "' is undetermined, so it cannot have a value or sigma");
+    e.undetermined = true;
+    if (node["held_at"]) e.value = ReadNumber(node["held_at"], "'" + key + ".held_at'", path);
+    return e;
+  }
   e.value = ReadNumber(node["value"], "'" + key + ".value'", path);
   if (node["sigma"]) {
     const double s = ReadNumber(node["sigma"], "'" + key + ".sigma'", path);
@@ -171,6 +179,11 @@ nlohmann::ordered_json SpecToJson(const Spec& spec) {
   if (spec.full_scale_deg_s) j["full_scale_deg_s"] = *spec.full_scale_deg_s;
   auto estimate = [](const Estimate& e) {
     J v = J::object();
+    if (e.undetermined) {  // no number is written for it, only where it was held
+      v["undetermined"] = true;
+      if (e.value != 0.0) v["held_at"] = e.value;
+      return v;
+    }
     v["value"] = e.value;
     if (e.sigma) v["sigma"] = *e.sigma;
     return v;

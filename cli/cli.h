@@ -19,5 +19,7 @@ std::string ProvenanceLine(int argc, char** argv);
 
 int RunSimulate(int argc, char** argv);
 int RunCompensate(int argc, char** argv);
+int RunFit(int argc, char** argv);
+int RunPlan(int argc, char** argv);
 
 }  // namespace gyrocal::cli

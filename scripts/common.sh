@@ -9,7 +9,7 @@ GYROCAL_PACKAGES=(
   cmake g++ make
   libceres-dev libeigen3-dev
   libboost-program-options-dev
-  libyaml-cpp-dev nlohmann-json3-dev libfast-float-dev
+  libyaml-cpp-dev nlohmann-json3-dev libfast-float-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

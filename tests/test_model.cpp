@@ -192,7 +192,14 @@ TEST(Jacobian, AutodiffMatchesCentralDifferences) {
   std::copy(mis, mis + kMisSize, b.mis);
   ModelConditions c{12.0, 0.7, units::DegSToDegH(400)};
   const Eigen::Vector3d omega(1200.0, -35000.0, 250000.0);
-  std::unique_ptr<ceres::CostFunction> cost(StationMeanResidual::Create(omega, c, 249000.0, 0.5));
+  Bin bin;
+  bin.omega_RA_deg_h = omega;
+  bin.mean_output_deg_h = 249000.0;
+  bin.temp_mean_C = 25.0 + 12.0;  // T_ref 25: dT = 12
+  bin.temp_spread_C = 0.0;
+  bin.dTdt_C_per_min = 0.7;
+  std::unique_ptr<ceres::CostFunction> cost(
+      WhitenedBinResidual::Create({{&bin, 1.0 / 0.5}}, 25.0, units::DegSToDegH(400)));
   const double* params[3] = {b.sf, b.bias, b.mis};
   double r = 0;
   double J_sf[kSfSize], J_bias[kBiasSize], J_mis[kMisSize];
@@ -218,6 +225,7 @@ TEST(Jacobian, AutodiffMatchesCentralDifferences) {
     }
   }
   // A hand check of one entry: dr/d(bias) = -1 / ((1 + 1e-6 eps_K) sigma).
+  EXPECT_NEAR(r, (249000.0 - Output_deg_h(b.sf, b.bias, b.mis, omega, c)) / 0.5, 1e-9);
   const double input = InertialInput_deg_h(InputAxis_RA(b.mis), omega);
   const double eps = ScaleFactorError_ppm(b.sf, input, c);
   EXPECT_NEAR(J_bias[kBias_deg_h], -1.0 / ((1 + 1e-6 * eps) * 0.5), 1e-12);

@@ -1,0 +1,67 @@
+// observations.h: test data reduced to station and bin means, streamed.
+//
+// A fit never keeps the samples: each row goes into the accumulator of its
+// station's current bin (sums of the rate, its successive differences, time
+// and temperature). For a constant-temperature station the bin mean is a
+// sufficient statistic of the model; a station whose temperature moves is cut
+// into bins of `bin_s` so that T and dT/dt are modelled bin by bin.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "calib/plan.h"
+
+namespace gyrocal {
+
+// One observation: the mean gyro output over a run of consecutive samples of
+// one station, and what the model needs to predict it.
+struct Bin {
+  int station = 0;                  // index into Plan::stations
+  int64_t samples = 0;              // samples used
+  double t_start_s = 0;             // time of the first sample used (data time)
+  double duration_s = 0;            // samples / sample rate
+  Eigen::Vector3d omega_RA_deg_h;   // exact mean of the case rate over the samples used
+  double mean_output_deg_h = 0;     // measured mean (0 for a predicted bin)
+  // White-noise variance of one sample, from successive differences
+  // (half the mean squared difference): insensitive to slow signals.
+  double sample_var_deg_h2 = 0;
+  // Temperature over the bin, as a least-squares line in time: its mean, the
+  // RMS spread of the line about its mean over the samples, and its slope.
+  double temp_mean_C = 0;
+  double temp_spread_C = 0;
+  double dTdt_C_per_min = 0;
+};
+
+struct ObservationOptions {
+  double bin_s = 60.0;               // bin length where the temperature moves
+  double temp_constant_C = 0.2;      // a station whose measured temperature line moves
+                                     // less than this is one bin
+  bool IsValid(std::string* why) const;
+};
+
+// The observations of one data file.
+struct Observations {
+  std::string data_path;
+  std::string sha256;                // of the whole file
+  int64_t rows = 0;
+  bool had_temperature = false;
+  std::vector<Bin> bins;             // in time order
+};
+
+// Reads data_path against the plan. Stations come from the `station` column
+// or, without one, from the plan's timeline starting at the first row (and
+// are then cross-checked against a `table_rate_deg_s` column). Throws Error
+// naming the file and line or the station for: unknown stations, a station
+// met twice, a gap, a sample rate that is not the plan's, data shorter than a
+// station, a station missing from the data, data running past the plan.
+Observations ReadObservations(const Plan& plan, const std::string& data_path, const ObservationOptions& options);
+
+// The bins the plan would give (setpoint temperatures, no measured means):
+// the same cutting as ReadObservations, for plan checks.
+std::vector<Bin> PredictedBins(const Plan& plan, const ObservationOptions& options);
+
+}  // namespace gyrocal

@@ -1,0 +1,99 @@
+// gyrocal fit --plan P --data D [--data D2 ...] --out S.yaml [--format yaml|json] [--nominal N.yaml]
+//             [--loss none|huber|cauchy] [--loss-scale K] [--bin-s S]
+#include <cstdio>
+#include <ctime>
+
+#include "calib/error.h"
+#include "calib/observations.h"
+#include "calib/plan.h"
+#include "calib/spec.h"
+#include "calib/units.h"
+#include "cli/cli.h"
+#include "estimators/fit.h"
+#include "estimators/fit_report.h"
+
+namespace gyrocal::cli {
+
+namespace {
+std::string NowUtc() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+}  // namespace
+
+int RunFit(int argc, char** argv) {
+  po::options_description desc("options");
+  std::string plan_path, out_path, format = "yaml", nominal_path, loss = "none";
+  std::vector<std::string> data_paths;
+  FitOptions options;
+  ObservationOptions obs_options;
+  desc.add_options()
+      ("plan", po::value(&plan_path)->required(), "test plan (YAML)")
+      ("data", po::value(&data_paths)->required(), "data CSV; repeat for several runs of the plan")
+      ("out", po::value(&out_path)->required(), "fitted spec")
+      ("format", po::value(&format)->default_value("yaml"), "yaml or json")
+      ("nominal", po::value(&nominal_path),
+       "nominal spec: start values, values of undetermined parameters, and the noise model")
+      ("loss", po::value(&loss)->default_value("none"), "robust loss: none, huber or cauchy")
+      ("loss-scale", po::value(&options.loss_scale)->default_value(3.0), "where the robust loss starts, in sigmas")
+      ("bin-s", po::value(&obs_options.bin_s)->default_value(60.0),
+       "bin length for stations whose temperature moves, s");
+  po::variables_map vm;
+  if (!ParseOptions(argc, argv, "gyrocal fit --plan P --data D [--data D2 ...] --out S.yaml", desc, &vm)) return 0;
+  if (format != "yaml" && format != "json") throw Error("--format: '" + format + "' is not yaml or json");
+  if (loss == "huber") options.loss = FitOptions::Loss::kHuber;
+  else if (loss == "cauchy") options.loss = FitOptions::Loss::kCauchy;
+  else if (loss != "none") throw Error("--loss: '" + loss + "' is not none, huber or cauchy");
+
+  const Plan plan = ReadPlan(plan_path);
+  std::optional<Spec> nominal;
+  if (!nominal_path.empty()) {
+    nominal = ReadSpec(nominal_path);
+    if (nominal->T_ref_C != plan.T_ref_C)
+      throw Error(nominal_path, 0,
+                  "T_ref_C " + std::to_string(nominal->T_ref_C) + " differs from the plan's " +
+                      std::to_string(plan.T_ref_C) + ": the temperature terms would refer to another reference");
+  }
+  const double full_scale_deg_s = FullScaleFor_deg_s(plan, nominal ? &*nominal : nullptr);
+
+  std::vector<gyrocal::RunFit> runs;
+  for (const std::string& d : data_paths) {
+    gyrocal::RunFit run;
+    run.observations = ReadObservations(plan, d, obs_options);
+    run.fit = FitBins(plan, run.observations.bins, nominal ? &*nominal : nullptr, plan.T_ref_C,
+                      units::DegSToDegH(full_scale_deg_s), options);
+    if (!run.fit.converged) {
+      std::fprintf(stderr, "gyrocal: %s: the fit did not converge: %s; nothing written\n", d.c_str(),
+                   run.fit.solver_report.c_str());
+      return 1;
+    }
+    runs.push_back(std::move(run));
+  }
+  const CampaignEstimate est = CombineRuns(runs, nominal ? &*nominal : nullptr);
+  Provenance prov{plan_path, nominal_path, ProvenanceLine(argc, argv), NowUtc()};
+  const Spec spec = MakeFittedSpec(plan, nominal ? &*nominal : nullptr, runs, est, full_scale_deg_s, prov, options);
+  WriteSpec(spec, out_path, format == "json" ? SpecFormat::kJson : SpecFormat::kYaml);
+
+  std::fputs(ParameterTable(spec).c_str(), stdout);
+  const FitResult& f = runs.front().fit;
+  if (runs.size() == 1) {
+    std::printf("chi2/dof = %.3f (%d residuals, %d parameters)%s\n", f.dof > 0 ? f.chi2 / f.dof : 0.0, f.residuals,
+                static_cast<int>(f.id.determined.size()),
+                f.sigma_scale > 1 ? "; sigmas inflated by sqrt(chi2/dof): the noise model was too optimistic" : "");
+  } else {
+    std::printf("%zu runs; bias repeatability %.4g deg/h, scale-factor repeatability %.4g ppm\n", runs.size(),
+                est.bias_repeatability_deg_h.value_or(0), est.eps_K_repeatability_ppm.value_or(0));
+  }
+  if (options.loss != FitOptions::Loss::kNone) {
+    std::string down;
+    for (const auto& s : f.stations)
+      if (s.downweighted) down += (down.empty() ? "" : ", ") + s.id;
+    std::printf("down-weighted by the %s loss: %s\n", loss.c_str(), down.empty() ? "none" : down.c_str());
+  }
+  std::fprintf(stderr, "gyrocal: wrote %s\n", out_path.c_str());
+  return 0;
+}
+
+}  // namespace gyrocal::cli

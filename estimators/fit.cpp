@@ -1,0 +1,427 @@
+#include "estimators/fit.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "calib/error.h"
+#include "calib/simulate.h"
+#include "calib/units.h"
+#include "estimators/noise_model.h"
+#include "estimators/residuals.h"
+
+namespace gyrocal {
+
+bool FitOptions::IsValid(std::string* why) const {
+  if (!(loss_scale > 0)) {
+    *why = "the robust loss scale must be positive";
+    return false;
+  }
+  if (max_iterations < 1) {
+    *why = "max_iterations must be at least 1";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+using CostList = std::vector<std::unique_ptr<ceres::CostFunction>>;
+
+// One whitened residual per bin: row i of W times (y - f).
+CostList BuildResiduals(const std::vector<Bin>& bins, const Eigen::MatrixXd& W, double T_ref_C,
+                        double full_scale_deg_h) {
+  CostList costs;
+  const int n = static_cast<int>(bins.size());
+  for (int i = 0; i < n; ++i) {
+    std::vector<WhitenedBinResidual::Term> terms;
+    for (int j = 0; j <= i; ++j)
+      if (W(i, j) != 0.0) terms.push_back({&bins[j], W(i, j)});
+    costs.emplace_back(WhitenedBinResidual::Create(std::move(terms), T_ref_C, full_scale_deg_h));
+  }
+  return costs;
+}
+
+// Whitened residuals and their Jacobian (columns in kParams order, model
+// units) at the given parameters.
+void Evaluate(const CostList& costs, const ModelBlocks& p, Eigen::VectorXd* r, Eigen::MatrixXd* J) {
+  const int n = static_cast<int>(costs.size());
+  r->resize(n);
+  if (J) J->setZero(n, kNumParams);
+  const double* params[3] = {p.sf, p.bias, p.mis};
+  double j_sf[kSfSize], j_bias[kBiasSize], j_mis[kMisSize];
+  double* jac[3] = {j_sf, j_bias, j_mis};
+  for (int i = 0; i < n; ++i) {
+    double ri = 0;
+    costs[i]->Evaluate(params, &ri, J ? jac : nullptr);
+    (*r)(i) = ri;
+    if (!J) continue;
+    for (int k = 0; k < kNumParams; ++k) {
+      const ParamInfo& info = kParams[k];
+      const double* blk = info.block == Block::kScaleFactor ? j_sf : info.block == Block::kBias ? j_bias : j_mis;
+      (*J)(i, k) = blk[info.index];
+    }
+  }
+}
+
+ModelBlocks StartBlocks(const Spec* nominal) { return nominal ? nominal->Blocks() : ModelBlocks{}; }
+
+}  // namespace
+
+namespace {
+
+// Covariance (file units) of the parameters `cand` from the whitened
+// Jacobian J (file units), or false when a column is zero or a combination of
+// the others.
+bool CandidateCovariance(const Eigen::MatrixXd& J, const std::vector<int>& cand, Eigen::MatrixXd* C) {
+  const int m = static_cast<int>(cand.size());
+  if (J.rows() < m) return false;
+  Eigen::MatrixXd Jc(J.rows(), m);
+  Eigen::VectorXd norm(m);
+  for (int c = 0; c < m; ++c) {
+    norm(c) = J.col(cand[c]).norm();
+    if (!(norm(c) > 0)) return false;
+    Jc.col(c) = J.col(cand[c]) / norm(c);
+  }
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(Jc, Eigen::ComputeThinV);
+  const Eigen::VectorXd s = svd.singularValues();
+  if (!(s(m - 1) > 1e-9 * s(0))) return false;
+  const Eigen::MatrixXd V = svd.matrixV();
+  *C = norm.cwiseInverse().asDiagonal() * (V * s.cwiseInverse().cwiseAbs2().asDiagonal() * V.transpose()) *
+       norm.cwiseInverse().asDiagonal();
+  return true;
+}
+
+}  // namespace
+
+Identification Identify(const Eigen::MatrixXd& J_model) {
+  // In file units a column is d r / d(file value) = d r / d(model value) * file_to_model.
+  Eigen::MatrixXd J = J_model;
+  for (int k = 0; k < kNumParams; ++k) J.col(k) *= kParams[k].file_to_model;
+  // Best determined first: at each step admit, of the parameters that keep
+  // the problem full rank and every admitted sigma inside its plausible
+  // range, the one with the smallest sigma / plausible range. (In a plan of
+  // misalignment stations eps_K is a combination of theta_x and theta_y; the
+  // thetas, far better determined, go in first and eps_K stays out.)
+  Identification id;
+  std::vector<bool> tried(kNumParams, false);
+  for (;;) {
+    int best = -1;
+    double best_ratio = 0;
+    Eigen::MatrixXd best_C;
+    for (int k = 0; k < kNumParams; ++k) {
+      if (tried[k]) continue;
+      std::vector<int> cand = id.determined;
+      cand.push_back(k);
+      Eigen::MatrixXd C;
+      bool ok = CandidateCovariance(J, cand, &C);
+      for (size_t c = 0; ok && c < cand.size(); ++c) ok = std::sqrt(C(c, c)) <= kParams[cand[c]].plausible_abs;
+      if (!ok) continue;
+      const double ratio = std::sqrt(C(cand.size() - 1, cand.size() - 1)) / kParams[k].plausible_abs;
+      if (best < 0 || ratio < best_ratio) {
+        best = k;
+        best_ratio = ratio;
+        best_C = C;
+      }
+    }
+    if (best < 0) break;
+    tried[best] = true;
+    id.determined.push_back(best);
+    id.covariance = best_C;
+  }
+  // Report in kParams order.
+  std::vector<int> order(id.determined.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return id.determined[a] < id.determined[b]; });
+  std::vector<int> sorted;
+  Eigen::MatrixXd C(order.size(), order.size());
+  for (size_t a = 0; a < order.size(); ++a) {
+    sorted.push_back(id.determined[order[a]]);
+    for (size_t b = 0; b < order.size(); ++b) C(a, b) = id.covariance(order[a], order[b]);
+  }
+  id.determined = sorted;
+  id.covariance = C;
+  for (int k : id.determined) id.is_determined[k] = true;
+  return id;
+}
+
+namespace {
+
+// Solves with the parameters of `id` free and the others held where they
+// are. Returns the Ceres summary.
+ceres::Solver::Summary Solve(const CostList& costs, const Identification& id, const FitOptions& options,
+                             ModelBlocks* p, Eigen::MatrixXd* covariance_file_units) {
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.manifold_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  std::unique_ptr<ceres::LossFunction> loss;
+  if (options.loss == FitOptions::Loss::kHuber) loss = std::make_unique<ceres::HuberLoss>(options.loss_scale);
+  if (options.loss == FitOptions::Loss::kCauchy) loss = std::make_unique<ceres::CauchyLoss>(options.loss_scale);
+  for (const auto& c : costs) problem.AddResidualBlock(c.get(), loss.get(), p->sf, p->bias, p->mis);
+  // Parameters the data cannot determine are held constant: the problem is
+  // then full rank, and they keep their nominal values.
+  for (Block b : {Block::kScaleFactor, Block::kBias, Block::kMisalignment}) {
+    double* blk = p->Block(b);
+    const int size = b == Block::kScaleFactor ? kSfSize : b == Block::kBias ? kBiasSize : kMisSize;
+    std::vector<int> held;
+    for (int k = 0; k < kNumParams; ++k)
+      if (kParams[k].block == b && !id.is_determined[k]) held.push_back(kParams[k].index);
+    if (static_cast<int>(held.size()) == size)
+      problem.SetParameterBlockConstant(blk);
+    else if (!held.empty())
+      problem.SetManifold(blk, new ceres::SubsetManifold(size, held));
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = options.max_iterations;
+  so.function_tolerance = 1e-16;
+  so.gradient_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-14;
+  so.logging_type = ceres::SILENT;
+  so.num_threads = 1;
+  ceres::Solver::Summary summary;
+  ceres::Solve(so, &problem, &summary);
+
+  covariance_file_units->setZero(kNumParams, kNumParams);
+  if (!summary.IsSolutionUsable() || id.determined.empty()) return summary;
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  ceres::Covariance cov(co);
+  std::vector<const double*> blocks;
+  for (Block b : {Block::kScaleFactor, Block::kBias, Block::kMisalignment})
+    if (!problem.IsParameterBlockConstant(p->Block(b))) blocks.push_back(p->Block(b));
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (size_t a = 0; a < blocks.size(); ++a)
+    for (size_t b = a; b < blocks.size(); ++b) pairs.emplace_back(blocks[a], blocks[b]);
+  if (!cov.Compute(pairs, &problem)) {
+    summary.termination_type = ceres::FAILURE;
+    summary.message = "covariance could not be computed (singular problem)";
+    return summary;
+  }
+  auto size_of = [&](const double* blk) { return blk == p->sf ? kSfSize : blk == p->bias ? kBiasSize : kMisSize; };
+  for (const double* a : blocks)
+    for (const double* b : blocks) {
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> C(size_of(a), size_of(b));
+      cov.GetCovarianceBlock(a, b, C.data());
+      for (int k = 0; k < kNumParams; ++k) {
+        if (p->Block(kParams[k].block) != a) continue;
+        for (int l = 0; l < kNumParams; ++l) {
+          if (p->Block(kParams[l].block) != b) continue;
+          (*covariance_file_units)(k, l) =
+              C(kParams[k].index, kParams[l].index) / (kParams[k].file_to_model * kParams[l].file_to_model);
+        }
+      }
+    }
+  return summary;
+}
+
+// Sample-weighted combination of the bins of each station, and its variance
+// from the bin covariance.
+struct StationMean {
+  int station;
+  std::vector<int> bins;
+  Eigen::VectorXd weights;
+};
+std::vector<StationMean> StationMeans(const std::vector<Bin>& bins) {
+  std::vector<StationMean> out;
+  for (int i = 0; i < static_cast<int>(bins.size()); ++i) {
+    if (out.empty() || out.back().station != bins[i].station) out.push_back({bins[i].station, {}, {}});
+    out.back().bins.push_back(i);
+  }
+  for (auto& s : out) {
+    double total = 0;
+    for (int i : s.bins) total += bins[i].samples;
+    s.weights.resize(s.bins.size());
+    for (size_t k = 0; k < s.bins.size(); ++k) s.weights(k) = bins[s.bins[k]].samples / total;
+  }
+  return out;
+}
+double CombinedCovariance(const StationMean& a, const StationMean& b, const Eigen::MatrixXd& cov) {
+  double c = 0;
+  for (size_t i = 0; i < a.bins.size(); ++i)
+    for (size_t j = 0; j < b.bins.size(); ++j) c += a.weights(i) * b.weights(j) * cov(a.bins[i], b.bins[j]);
+  return c;
+}
+
+}  // namespace
+
+FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* nominal, double T_ref_C,
+                  double full_scale_deg_h, const FitOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw Error(why);
+  if (bins.empty()) throw Error(plan.path, 0, "no observations to fit");
+  std::vector<std::string> ids;
+  for (const auto& st : plan.stations) ids.push_back(st.id);
+  const std::optional<NoiseTerms> noise = nominal ? std::optional<NoiseTerms>(NoiseOf(*nominal)) : std::nullopt;
+  const BinCovariance bin_cov = CovarianceOfBins(bins, noise, ids);
+  const Eigen::MatrixXd W = WhiteningOf(bin_cov);
+  const CostList costs = BuildResiduals(bins, W, T_ref_C, full_scale_deg_h);
+
+  FitResult res;
+  const ModelBlocks start = StartBlocks(nominal);
+  res.blocks = start;
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  Eigen::MatrixXd cov_file;
+  // Decide what is determined at the start, solve, and decide again at the
+  // solution; repeat while the decision changes (the model is close to
+  // linear, so this settles at once).
+  for (int pass = 0; pass < 4; ++pass) {
+    Evaluate(costs, res.blocks, &r, &J);
+    const Identification id = Identify(J);
+    if (pass > 0 && id.determined == res.id.determined) break;
+    res.id = id;
+    ModelBlocks p = res.blocks;
+    for (int k = 0; k < kNumParams; ++k)  // undetermined: back to nominal
+      if (!id.is_determined[k])
+        p.Block(kParams[k].block)[kParams[k].index] = start.Block(kParams[k].block)[kParams[k].index];
+    const ceres::Solver::Summary summary = Solve(costs, id, options, &p, &cov_file);
+    res.solver_report = summary.BriefReport();
+    res.converged = summary.termination_type == ceres::CONVERGENCE && summary.IsSolutionUsable();
+    if (!res.converged) {
+      if (summary.termination_type == ceres::FAILURE) res.solver_report += ": " + summary.message;
+      return res;
+    }
+    res.blocks = p;
+  }
+
+  // chi^2 of the whitened residuals at the solution, and the sigmas.
+  Evaluate(costs, res.blocks, &r, nullptr);
+  res.residuals = static_cast<int>(r.size());
+  res.chi2 = r.squaredNorm();
+  res.dof = res.residuals - static_cast<int>(res.id.determined.size());
+  if (options.inflate_on_bad_chi2 && res.dof > 0) {
+    const double per_dof = res.chi2 / res.dof;
+    if (per_dof > 1.0 + 3.0 * std::sqrt(2.0 / res.dof)) res.sigma_scale = std::sqrt(per_dof);
+  }
+  for (int k = 0; k < kNumParams; ++k)
+    if (res.id.is_determined[k]) res.sigma[k] = std::sqrt(cov_file(k, k)) * res.sigma_scale;
+  const int m = static_cast<int>(res.id.determined.size());
+  res.id.covariance.resize(m, m);
+  for (int a = 0; a < m; ++a)
+    for (int b = 0; b < m; ++b)
+      res.id.covariance(a, b) = cov_file(res.id.determined[a], res.id.determined[b]) * res.sigma_scale * res.sigma_scale;
+
+  // Per-station residuals; stations the robust loss down-weighted.
+  Eigen::VectorXd e(bins.size());
+  for (size_t i = 0; i < bins.size(); ++i)
+    e(i) = bins[i].mean_output_deg_h -
+           PredictBin_deg_h(res.blocks.sf, res.blocks.bias, res.blocks.mis, bins[i], T_ref_C, full_scale_deg_h);
+  for (const StationMean& s : StationMeans(bins)) {
+    StationResidual sr;
+    sr.id = plan.stations[s.station].id;
+    sr.bins = static_cast<int>(s.bins.size());
+    for (size_t k = 0; k < s.bins.size(); ++k) {
+      sr.residual_deg_h += s.weights(k) * e(s.bins[k]);
+      if (options.loss != FitOptions::Loss::kNone && std::abs(r(s.bins[k])) > options.loss_scale)
+        sr.downweighted = true;
+    }
+    sr.normalized = sr.residual_deg_h / std::sqrt(CombinedCovariance(s, s, bin_cov.sigma));
+    res.stations.push_back(sr);
+  }
+  res.ieee952 = Ieee952FromBins(plan, bins, bin_cov.sigma, T_ref_C);
+  return res;
+}
+
+double FullScaleFor_deg_s(const Plan& plan, const Spec* spec) {
+  if (spec && spec->full_scale_deg_s) return *spec->full_scale_deg_s;
+  double fs = 0;
+  for (const auto& st : plan.stations) fs = std::max(fs, std::abs(st.table_rate_deg_s));
+  return fs > 0 ? fs : 1.0;
+}
+
+PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions& options) {
+  const std::vector<Bin> bins = PredictedBins(plan, options);
+  std::vector<std::string> ids;
+  for (const auto& st : plan.stations) ids.push_back(st.id);
+  const BinCovariance cov = CovarianceOfBins(bins, NoiseOf(spec), ids);
+  const CostList costs =
+      BuildResiduals(bins, WhiteningOf(cov), spec.T_ref_C, units::DegSToDegH(FullScaleFor_deg_s(plan, &spec)));
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  Evaluate(costs, spec.Blocks(), &r, &J);
+  const Identification id = Identify(J);
+  PlanCheck out;
+  out.bins = static_cast<int>(bins.size());
+  for (size_t a = 0; a < id.determined.size(); ++a) out.sigma[id.determined[a]] = std::sqrt(id.covariance(a, a));
+  return out;
+}
+
+Ieee952Figures Ieee952FromBins(const Plan& plan, const std::vector<Bin>& bins, const Eigen::MatrixXd& bin_cov,
+                               double T_ref_C) {
+  Ieee952Figures f;
+  std::vector<StationMean> rate;
+  for (const StationMean& s : StationMeans(bins)) {
+    const Station& st = plan.stations[s.station];
+    const bool along_axis = std::abs(st.C_L_RA0.col(2).dot(st.table_axis_L)) > 0.999;
+    if (along_axis && st.table_rate_deg_s != 0.0 && std::abs(st.temp_C - T_ref_C) < 0.5 &&
+        st.temp_ramp_C_per_min == 0.0)
+      rate.push_back(s);
+  }
+  f.stations = static_cast<int>(rate.size());
+  const int n = f.stations;
+  if (n < 2) {
+    f.why_not = "needs at least two rate-table stations with IRA along the table axis at T_ref";
+    return f;
+  }
+  Eigen::VectorXd x(n), y(n);
+  Eigen::MatrixXd C(n, n);
+  for (int i = 0; i < n; ++i) {
+    x(i) = y(i) = 0;
+    for (size_t k = 0; k < rate[i].bins.size(); ++k) {
+      x(i) += rate[i].weights(k) * bins[rate[i].bins[k]].omega_RA_deg_h(2);  // reference rate about IRA
+      y(i) += rate[i].weights(k) * bins[rate[i].bins[k]].mean_output_deg_h;
+    }
+    for (int j = 0; j < n; ++j) C(i, j) = CombinedCovariance(rate[i], rate[j], bin_cov);
+  }
+  // Least-squares line y = a + K x over a subset: K = c . y.
+  auto slope_coeffs = [&](const std::vector<int>& idx, Eigen::VectorXd* c, double* intercept) {
+    c->setZero(n);
+    double xm = 0, ym = 0;
+    for (int i : idx) {
+      xm += x(i) / idx.size();
+      ym += y(i) / idx.size();
+    }
+    double sxx = 0;
+    for (int i : idx) sxx += (x(i) - xm) * (x(i) - xm);
+    if (!(sxx > 0)) return false;
+    for (int i : idx) (*c)(i) = (x(i) - xm) / sxx;
+    if (intercept) *intercept = ym - c->dot(y) * xm;
+    return true;
+  };
+  std::vector<int> all, pos, neg;
+  for (int i = 0; i < n; ++i) {
+    all.push_back(i);
+    (x(i) > 0 ? pos : neg).push_back(i);
+  }
+  Eigen::VectorXd c;
+  double a = 0;
+  if (!slope_coeffs(all, &c, &a)) {
+    f.why_not = "the rate-table stations have one rate only";
+    return f;
+  }
+  f.available = true;
+  f.scale_factor = c.dot(y);
+  f.scale_factor_sigma = std::sqrt(c.dot(C * c));
+  f.bias_deg_h = a;
+  for (int i = 0; i < n; ++i)
+    f.nonlinearity_ppm = std::max(f.nonlinearity_ppm, 1e6 * std::abs(y(i) - (a + f.scale_factor * x(i))) / std::abs(y(i)));
+  Eigen::VectorXd cp, cn;
+  if (pos.size() >= 2 && neg.size() >= 2 && slope_coeffs(pos, &cp, nullptr) && slope_coeffs(neg, &cn, nullptr)) {
+    const double kp = cp.dot(y), kn = cn.dot(y), mean = 0.5 * (kp + kn);
+    f.asymmetry_available = true;
+    f.asymmetry_ppm = 1e6 * (kp - kn) / mean;
+    const double d_kp = 1e6 * (1.0 / mean - (kp - kn) / (2 * mean * mean));
+    const double d_kn = 1e6 * (-1.0 / mean - (kp - kn) / (2 * mean * mean));
+    const Eigen::VectorXd g = d_kp * cp + d_kn * cn;
+    f.asymmetry_sigma_ppm = std::sqrt(g.dot(C * g));
+  }
+  return f;
+}
+
+}  // namespace gyrocal

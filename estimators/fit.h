@@ -1,0 +1,111 @@
+// fit.h: the calibration fit (Ceres), its honest covariance, what a plan
+// determines, and the IEEE 952 scale-factor figures.
+//
+// Problem set-up reads as verbs: build the whitened residuals of the bins,
+// decide which parameters the data determines, solve, then report value,
+// 1-sigma and covariance of those; the others are held at their nominal value
+// and named as undetermined.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calib/observations.h"
+#include "calib/params.h"
+#include "calib/plan.h"
+#include "calib/spec.h"
+
+namespace gyrocal {
+
+inline constexpr int kNumParams = static_cast<int>(kParams.size());
+
+struct FitOptions {
+  enum class Loss { kNone, kHuber, kCauchy };
+  Loss loss = Loss::kNone;     // robust loss on the whitened residuals
+  double loss_scale = 3.0;     // where the robust loss starts, in sigmas
+  int max_iterations = 200;    // Levenberg-Marquardt iterations
+  // Inflate the sigmas by sqrt(chi2/dof) when chi2/dof exceeds 1 by more
+  // than three of its own standard deviations (the noise model is then too
+  // optimistic for this data).
+  bool inflate_on_bad_chi2 = true;
+  bool IsValid(std::string* why) const;
+};
+
+// Which parameters the residuals determine: admitted one at a time, best
+// determined first (smallest sigma / plausible range), a parameter is kept
+// when its column of the whitened Jacobian is not (numerically) a
+// combination of the kept ones and when, with it, every kept parameter's
+// 1-sigma stays inside its plausible range. Returns the kept kParams indices
+// (ascending) and their covariance (file units).
+struct Identification {
+  std::vector<int> determined;
+  Eigen::MatrixXd covariance;  // over `determined`, file units
+  std::array<bool, kParams.size()> is_determined{};
+};
+Identification Identify(const Eigen::MatrixXd& J_whitened_model_units);
+
+struct StationResidual {
+  std::string id;
+  int bins = 0;
+  double residual_deg_h = 0;  // measured - model, sample-weighted over its bins
+  double normalized = 0;      // residual / its 1-sigma
+  bool downweighted = false;  // by the robust loss
+};
+
+struct Ieee952Figures {
+  bool available = false;
+  std::string why_not;
+  int stations = 0;
+  double scale_factor = 0, scale_factor_sigma = 0;  // output per input, least-squares line
+  double bias_deg_h = 0;                            // its intercept
+  double nonlinearity_ppm = 0;                      // largest |deviation| / |output|
+  bool asymmetry_available = false;
+  double asymmetry_ppm = 0, asymmetry_sigma_ppm = 0;  // (K+ - K-) / mean(K+, K-)
+};
+
+struct FitResult {
+  bool converged = false;
+  std::string solver_report;  // Ceres' brief report
+  ModelBlocks blocks;         // solution, model units (undetermined ones at nominal)
+  Identification id;
+  std::array<std::optional<double>, kParams.size()> sigma;  // file units; none = undetermined
+  double chi2 = 0;
+  int dof = 0;
+  double sigma_scale = 1.0;  // inflation applied to every sigma
+  int residuals = 0;
+  std::vector<StationResidual> stations;
+  Ieee952Figures ieee952;
+};
+
+// Fits the bins of one run. nominal (optional) gives start values, the values
+// of undetermined parameters, and the noise model; without it the start is
+// the ideal gyro (all zero) and the noise comes from the data's scatter.
+// Throws Error for input problems; returns converged = false when the solver
+// fails.
+FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* nominal, double T_ref_C,
+                  double full_scale_deg_h, const FitOptions& options);
+
+// I_fs of the nonlinearity polynomial, deg/s: the spec's full_scale_deg_s
+// when it has one, else the plan's largest table rate (1 deg/s for a plan
+// without rates, where the nonlinearity is undetermined anyway).
+double FullScaleFor_deg_s(const Plan& plan, const Spec* spec);
+
+// Predicted 1-sigma of every parameter from the plan alone (inverse Fisher
+// information of the same whitened residuals, at the spec's values, noise
+// from the spec); none = undetermined.
+struct PlanCheck {
+  std::array<std::optional<double>, kParams.size()> sigma;
+  int bins = 0;
+};
+PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions& options);
+
+// The IEEE 952 figures from the rate-table stations: IRA along the table
+// axis, non-zero table rate, at T_ref, no ramp.
+Ieee952Figures Ieee952FromBins(const Plan& plan, const std::vector<Bin>& bins, const Eigen::MatrixXd& bin_cov,
+                               double T_ref_C);
+
+}  // namespace gyrocal

@@ -1,0 +1,50 @@
+// fit_report.h: one or several runs' fits -> the fitted spec (DESIGN §4).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "calib/observations.h"
+#include "calib/spec.h"
+#include "estimators/fit.h"
+
+namespace gyrocal {
+
+struct RunFit {
+  Observations observations;
+  FitResult fit;
+};
+
+// Several runs of one plan (turn-on to turn-on): the spec's value is the mean
+// of the runs' estimates, its 1-sigma the larger of (scatter across runs) /
+// sqrt(runs) and the runs' own sigmas combined, sqrt(sum sigma_i^2) / runs;
+// the covariance keeps the runs' mean correlation, scaled to those sigmas. A
+// parameter undetermined in any run is undetermined. One run is just itself.
+struct CampaignEstimate {
+  std::array<Estimate, kParams.size()> parameters{};
+  std::vector<int> determined;     // kParams indices, order of the covariance
+  Eigen::MatrixXd covariance;      // file units
+  // Standard deviation across runs (2 or more runs).
+  std::optional<double> bias_repeatability_deg_h, eps_K_repeatability_ppm;
+};
+CampaignEstimate CombineRuns(const std::vector<RunFit>& runs, const Spec* nominal);
+
+struct Provenance {
+  std::string plan_path;
+  std::string nominal_path;  // empty when none
+  std::string command;
+  std::string time_utc;      // ISO 8601
+};
+
+// The fitted spec: parameters, covariance, fit quality, per-station
+// residuals, IEEE 952 figures, per-run estimates and provenance. The noise
+// section comes from the nominal spec (marked so) or is left undetermined.
+Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<RunFit>& runs,
+                    const CampaignEstimate& estimate, double full_scale_deg_s, const Provenance& provenance,
+                    const FitOptions& options);
+
+// The stdout table: parameter, value, 1-sigma, unit; then the undetermined
+// ones by name.
+std::string ParameterTable(const Spec& spec);
+
+}  // namespace gyrocal
