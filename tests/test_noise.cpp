@@ -27,7 +27,9 @@ TEST(Rng, SameSeedSameStreamDifferentSeedDifferentStream) {
   for (int i = 0; i < 1000; ++i) {
     const double x = a.Normal();
     EXPECT_EQ(x, b.Normal());
-    if (i == 0) EXPECT_NE(x, c.Normal());
+    if (i == 0) {
+      EXPECT_NE(x, c.Normal());
+    }
   }
 }
 

@@ -1,0 +1,53 @@
+// Validation of the fit's uncertainties (not part of the test run):
+//   build/bench/gyrocal_validate_fit [seeds=200] [markov_sigma_deg_h=0]
+// Simulates the acceptance campaign with the all-terms gyro over many
+// seeds, fits each run, and prints per parameter the mean and standard
+// deviation of (estimate - truth) / sigma and the RMS error over the
+// Cramer-Rao bound that `plan check` predicts.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "calib/units.h"
+#include "estimators/fit.h"
+#include "../tests/fit_fixtures.h"
+
+int main(int argc, char** argv) {
+  using namespace gyrocal;
+  const int seeds = argc > 1 ? std::atoi(argv[1]) : 200;
+  const double markov = argc > 2 ? std::atof(argv[2]) : 0.0;
+  const std::string src = GYROCAL_SOURCE_DIR;
+  Spec truth = testing::AllTermsTruth(src);
+  truth.noise[kMarkovSigma_deg_h].value = markov;
+  const Spec nominal = testing::NoiseOnlyNominal(truth);
+  const Plan plan = ReadPlan(src + "/testplans/acceptance_campaign.yaml");
+  const PlanCheck crb = CheckPlan(plan, truth, ObservationOptions{});
+  const std::string csv = (std::filesystem::temp_directory_path() / "gyrocal_validate.csv").string();
+  std::array<double, kParams.size()> sz{}, sz2{}, se{};
+  for (int s = 1; s <= seeds; ++s) {
+    const FitResult f = testing::SimulateAndFit(truth, plan, 100000 + s, &nominal, csv);
+    if (!f.converged) {
+      std::fprintf(stderr, "seed %d did not converge\n", s);
+      return 1;
+    }
+    Spec fitted;
+    fitted.SetBlocks(f.blocks);
+    for (size_t k = 0; k < kParams.size(); ++k) {
+      const double err = fitted.parameters[k].value - truth.parameters[k].value;
+      const double z = err / *f.sigma[k];
+      sz[k] += z;
+      sz2[k] += z * z;
+      se[k] += err * err;
+    }
+  }
+  std::filesystem::remove(csv);
+  std::printf("acceptance campaign, %d seeds, N = 0.6 deg/sqrt(h), Markov sigma %g deg/h T_c 1000 s\n", seeds, markov);
+  std::printf("%-27s %10s %10s %12s\n", "parameter", "mean(z)", "sd(z)", "RMS/CRB");
+  for (size_t k = 0; k < kParams.size(); ++k) {
+    const double m = sz[k] / seeds, sd = std::sqrt(sz2[k] / seeds - m * m);
+    std::printf("%-27s %10.3f %10.3f %12.3f\n", kParams[k].key, m, sd,
+                crb.sigma[k] ? std::sqrt(se[k] / seeds) / *crb.sigma[k] : NAN);
+  }
+  return 0;
+}

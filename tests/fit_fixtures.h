@@ -1,0 +1,56 @@
+// fit_fixtures.h: simulated campaigns for the fit tests and the validation program.
+#pragma once
+
+#include <string>
+
+#include "calib/observations.h"
+#include "calib/plan.h"
+#include "calib/simulate.h"
+#include "calib/spec.h"
+#include "estimators/fit.h"
+
+namespace gyrocal::testing {
+
+// The Table I gyro with every deterministic term non-zero.
+inline Spec AllTermsTruth(const std::string& source_dir) {
+  Spec s = ReadSpec(source_dir + "/data/specs/table1_fog.yaml");
+  s.full_scale_deg_s = 300;
+  s.Param("eps_K_ppm").value = 2000;
+  s.Param("bias_deg_h").value = 6;
+  s.Param("theta_x_mrad").value = 5;
+  s.Param("theta_y_mrad").value = -5;
+  s.Param("eps_K_T1_ppm_per_C").value = 4.5;
+  s.Param("eps_K_asym_ppm").value = 150;
+  s.Param("eps_K_nl2_ppm").value = -60;
+  s.Param("eps_K_nl3_ppm").value = 35;
+  s.Param("bias_T1_deg_h_per_C").value = 0.03;
+  s.Param("bias_T2_deg_h_per_C2").value = -0.002;
+  s.Param("bias_Tdot_deg_h_per_C_min").value = 0.8;
+  return s;
+}
+
+// The nominal a lab would give: the noise terms of the truth, the ideal gyro
+// for every parameter (so the fit starts from zero).
+inline Spec NoiseOnlyNominal(const Spec& truth) {
+  Spec n;
+  n.T_ref_C = truth.T_ref_C;
+  n.full_scale_deg_s = truth.full_scale_deg_s;
+  n.noise = truth.noise;
+  return n;
+}
+
+inline double TrueValue(const Spec& truth, int k) { return truth.parameters[k].value; }
+
+// Simulates plan with truth and seed, reads it back into bins, fits.
+inline FitResult SimulateAndFit(const Spec& truth, const Plan& plan, uint64_t seed, const Spec* nominal,
+                                const std::string& csv_path, bool noise = true) {
+  SimulateOptions sim;
+  sim.seed = seed;
+  sim.noise = noise;
+  SimulateToCsv(truth, plan, sim, csv_path, "");
+  const Observations obs = ReadObservations(plan, csv_path, ObservationOptions{});
+  return FitBins(plan, obs.bins, nominal, plan.T_ref_C, units::DegSToDegH(FullScaleFor_deg_s(plan, nominal)),
+                 FitOptions{});
+}
+
+}  // namespace gyrocal::testing
