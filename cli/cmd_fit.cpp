@@ -39,7 +39,10 @@ int RunFit(int argc, char** argv) {
       ("loss", po::value(&loss)->default_value("none"), "robust loss: none, huber or cauchy")
       ("loss-scale", po::value(&options.loss_scale)->default_value(3.0), "where the robust loss starts, in sigmas")
       ("bin-s", po::value(&obs_options.bin_s)->default_value(60.0),
-       "bin length for stations whose temperature moves, s");
+       "bin length for stations whose temperature moves, s")
+      ("reference", po::value<std::string>(),
+       "spec to compare with in the printed table (e.g. the one a simulated run came from)")
+      ("max-iterations", po::value(&options.max_iterations)->default_value(200), "solver iterations at most");
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal fit --plan P --data D [--data D2 ...] --out S.yaml", desc, &vm)) return 0;
   if (format != "yaml" && format != "json") throw Error("--format: '" + format + "' is not yaml or json");
@@ -56,6 +59,8 @@ int RunFit(int argc, char** argv) {
                   "T_ref_C " + std::to_string(nominal->T_ref_C) + " differs from the plan's " +
                       std::to_string(plan.T_ref_C) + ": the temperature terms would refer to another reference");
   }
+  std::optional<Spec> reference;
+  if (vm.count("reference")) reference = ReadSpec(vm["reference"].as<std::string>());
   const double full_scale_deg_s = FullScaleFor_deg_s(plan, nominal ? &*nominal : nullptr);
 
   std::vector<gyrocal::RunFit> runs;
@@ -76,7 +81,7 @@ int RunFit(int argc, char** argv) {
   const Spec spec = MakeFittedSpec(plan, nominal ? &*nominal : nullptr, runs, est, full_scale_deg_s, prov, options);
   WriteSpec(spec, out_path, format == "json" ? SpecFormat::kJson : SpecFormat::kYaml);
 
-  std::fputs(ParameterTable(spec).c_str(), stdout);
+  std::fputs(ParameterTable(spec, reference ? &*reference : nullptr).c_str(), stdout);
   const FitResult& f = runs.front().fit;
   if (runs.size() == 1) {
     std::printf("chi2/dof = %.3f (%d residuals, %d parameters)%s\n", f.dof > 0 ? f.chi2 / f.dof : 0.0, f.residuals,

@@ -44,7 +44,8 @@ Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<Run
                     const FitOptions& options);
 
 // The stdout table: parameter, value, 1-sigma, unit; then the undetermined
-// ones by name.
-std::string ParameterTable(const Spec& spec);
+// ones by name. With a reference spec (e.g. the one a simulated run was made
+// from), two more columns: its value and (value - reference) / sigma.
+std::string ParameterTable(const Spec& spec, const Spec* reference = nullptr);
 
 }  // namespace gyrocal

@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "calib/params.h"
+#include "calib/spec.h"
 #include "test_helpers.h"
 
 namespace gyrocal {
@@ -151,6 +153,77 @@ TEST(Cli, CompensatePulsesWithPlanPulseSize) {
   lines >> id >> n >> raw >> comp;
   EXPECT_EQ(id, "a");
   EXPECT_NEAR(comp, input_deg_h, 0.25 / 5.0 * 1.002 + 1e-6);
+}
+
+const std::string kCampaignPlan = kSource + "/testplans/acceptance_campaign.yaml";
+const std::string kCampaignData = kSource + "/data/campaign/table1_campaign.csv";
+
+TEST(CliFit, SampleCampaignGivesASpecWithinSigmaOfTableI) {
+  TempDir dir;
+  const Result r = Gyrocal("fit --plan " + kCampaignPlan + " --data " + kCampaignData + " --out " + dir.File("s.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("eps_K_ppm"), std::string::npos) << r.out;
+  const Spec s = ReadSpec(dir.File("s.yaml"));  // what fit writes, fit reads
+  // The sample campaign was simulated from Table I: every estimate within 4 sigma of it.
+  const Spec truth = ReadSpec(kSpec);
+  for (size_t k = 0; k < kParams.size(); ++k) {
+    ASSERT_TRUE(s.parameters[k].sigma) << kParams[k].key;
+    EXPECT_NEAR(s.parameters[k].value, truth.parameters[k].value, 4 * *s.parameters[k].sigma) << kParams[k].key;
+  }
+  EXPECT_EQ(s.extra["provenance"]["data"][0]["sha256"].get<std::string>().size(), 64u);
+  EXPECT_EQ(s.extra["covariance"]["parameters"].size(), kParams.size());
+  EXPECT_TRUE(s.extra["ieee952"]["scale_factor"].contains("sigma"));
+  // JSON output of the same tree.
+  const Result j = Gyrocal("fit --plan " + kCampaignPlan + " --data " + kCampaignData + " --format json --out " +
+                               dir.File("s.json"),
+                           dir);
+  ASSERT_EQ(j.code, 0) << j.err;
+  const auto tree = nlohmann::json::parse(testing::ReadText(dir.File("s.json")));
+  EXPECT_EQ(tree["parameters"]["bias_deg_h"]["value"].get<double>(), s.Param("bias_deg_h").value);
+}
+
+TEST(CliFit, UndeterminedParametersAreNamedAndGetNoNumber) {
+  TempDir dir;
+  const std::string plan = kSource + "/testplans/rate_table_scale_factor.yaml";
+  Result r = Gyrocal("simulate --spec " + kSpec + " --plan " + plan + " --out " + dir.File("d.csv"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Gyrocal("fit --plan " + plan + " --data " + dir.File("d.csv") + " --out " + dir.File("s.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("undetermined (no value): theta_x_mrad, theta_y_mrad"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("theta_x_mrad   "), std::string::npos) << r.out;  // no table row for it
+  const std::string text = testing::ReadText(dir.File("s.yaml"));
+  const size_t at = text.find("theta_x_mrad:");
+  EXPECT_EQ(text.substr(at, text.find("theta_y_mrad") - at), "theta_x_mrad:\n    undetermined: true\n  ");
+  EXPECT_TRUE(ReadSpec(dir.File("s.yaml")).Param("theta_x_mrad").undetermined);
+}
+
+TEST(CliFit, BadInputExitsTwoSolverFailureExitsOneNothingWritten) {
+  TempDir dir;
+  const std::string out = dir.Write("s.yaml", "previous spec\n");
+  const std::string bad = dir.Write("bad.csv", "time_s,station,rate_deg_h\n0,sf+1,1\n0.05,nowhere,1\n");
+  Result r = Gyrocal("fit --plan " + kCampaignPlan + " --data " + bad + " --out " + out, dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "gyrocal: " + bad + ":3: station 'nowhere' is not in the plan " + kCampaignPlan + "\n");
+  r = Gyrocal("fit --plan " + kCampaignPlan + " --data " + kCampaignData + " --out " + out + " --max-iterations 1", dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
+  r = Gyrocal("fit --plan " + kCampaignPlan + " --data " + kCampaignData + " --out " + out + " --loss l1", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(testing::ReadText(out), "previous spec\n");
+}
+
+TEST(CliPlanCheck, JsonNamesWhatAPlanCannotDetermine) {
+  TempDir dir;
+  const Result r = Gyrocal("plan check --plan " + kSource + "/testplans/rate_table_scale_factor.yaml --spec " + kSpec +
+                               " --format json",
+                           dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["parameters"]["theta_x_mrad"]["undetermined"].get<bool>());
+  EXPECT_TRUE(j["parameters"]["theta_y_mrad"]["undetermined"].get<bool>());
+  EXPECT_GT(j["parameters"]["eps_K_ppm"]["sigma"].get<double>(), 0.0);
+  EXPECT_FALSE(j["parameters"]["eps_K_ppm"].contains("undetermined"));
+  EXPECT_EQ(Gyrocal("plan verify --plan x", dir).code, 2);
 }
 
 }  // namespace
