@@ -9,6 +9,7 @@ add_library(gyrocal_calib
   number.cpp
   params.cpp
   plan.cpp
+  rate_series.cpp
   progress.cpp
   rng.cpp
   sha256.cpp

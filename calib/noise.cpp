@@ -8,16 +8,6 @@
 
 namespace gyrocal {
 
-double MarkovAvar(double sigma_deg_h, double tau_c_s, double tau_s) {
-  const double r = tau_s / tau_c_s;
-  // sigma^2(tau) = (2 sigma^2 T/tau) [1 - (T/(2 tau)) (3 - 4 e^-r + e^-2r)]
-  // For small r the bracket is r^2/3 - r^3/4 + 7r^4/60 (series; avoids cancellation).
-  const double e1 = std::exp(-r);
-  const double bracket =
-      r < 1e-3 ? r * r * (1.0 / 3.0 - r / 4.0 + 7.0 * r * r / 60.0) : 1.0 - (3.0 - 4.0 * e1 + e1 * e1) / (2.0 * r);
-  return 2.0 * sigma_deg_h * sigma_deg_h / r * bracket;
-}
-
 void RandomDrift::AddMarkov(double sigma_deg_h, double tau_c_s, double dt_s) {
   if (num_markov_ >= kMaxMarkov) throw std::runtime_error("too many Markov processes");
   Markov& m = markov_[num_markov_++];

@@ -31,8 +31,26 @@ struct NoiseTerms {
 };
 
 // Exact Allan variance of a first-order Gauss-Markov process (continuous
-// time) of stationary sigma and time constant T_c, at averaging time tau.
-double MarkovAvar(double sigma_deg_h, double tau_c_s, double tau_s);
+// time) of stationary sigma and time constant T_c, at averaging time tau:
+//   sigma^2(tau) = (2 sigma^2 / r) [1 - (3 - 4 e^-r + e^-2r) / (2 r)],  r = tau / T_c,
+// with the bracket's series r^2/3 - r^3/4 + 7r^4/60 for small r (no
+// cancellation). Templated for autodiff (noise-term fits).
+template <typename T>
+T MarkovAvarT(const T& sigma2, const T& tau_c_s, double tau_s) {
+  using std::exp;
+  const T r = tau_s / tau_c_s;
+  T bracket;
+  if (r < 1e-3) {
+    bracket = r * r * (1.0 / 3.0 - r / 4.0 + 7.0 * r * r / 60.0);
+  } else {
+    const T e1 = exp(-r);
+    bracket = 1.0 - (3.0 - 4.0 * e1 + e1 * e1) / (2.0 * r);
+  }
+  return 2.0 * sigma2 / r * bracket;
+}
+inline double MarkovAvar(double sigma_deg_h, double tau_c_s, double tau_s) {
+  return MarkovAvarT(sigma_deg_h * sigma_deg_h, tau_c_s, tau_s);
+}
 
 class RandomDrift {
  public:

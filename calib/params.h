@@ -78,6 +78,8 @@ struct Estimate {
   double value = 0.0;
   std::optional<double> sigma;
   bool undetermined = false;
+  std::optional<std::array<double, 2>> tau_range_s;  // noise terms: the taus that support it
+  std::string note;
 };
 
 // The model's parameter blocks (model units).

@@ -46,6 +46,13 @@ Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const std:
   RequireMap(node, "'" + key + "'", path);
   CheckKeys(node, {"value", "sigma", "undetermined", "held_at", "unit", "tau_range_s", "note"}, "'" + key + "'",
             path);
+  if (node["note"]) e.note = ReadString(node["note"], "'" + key + ".note'", path);
+  if (const YAML::Node r = node["tau_range_s"]) {
+    if (!r.IsSequence() || r.size() != 2)
+      throw Error(path, LineOf(r), "'" + key + ".tau_range_s' must be [lo, hi]");
+    e.tau_range_s = std::array<double, 2>{ReadNumber(r[0], "'" + key + ".tau_range_s'", path),
+                                          ReadNumber(r[1], "'" + key + ".tau_range_s'", path)};
+  }
   if (node["undetermined"] && ReadBool(node["undetermined"], "'" + key + ".undetermined'", path)) {
     if (node["value"] || node["sigma"])
       throw Error(path, LineOf(node), "'" + key + "' is undetermined, so it cannot have a value or sigma");
@@ -182,10 +189,13 @@ nlohmann::ordered_json SpecToJson(const Spec& spec) {
     if (e.undetermined) {  // no number is written for it, only where it was held
       v["undetermined"] = true;
       if (e.value != 0.0) v["held_at"] = e.value;
+      if (!e.note.empty()) v["note"] = e.note;
       return v;
     }
     v["value"] = e.value;
     if (e.sigma) v["sigma"] = *e.sigma;
+    if (e.tau_range_s) v["tau_range_s"] = J::array({(*e.tau_range_s)[0], (*e.tau_range_s)[1]});
+    if (!e.note.empty()) v["note"] = e.note;
     return v;
   };
   J& p = j["parameters"] = J::object();

@@ -21,5 +21,6 @@ int RunSimulate(int argc, char** argv);
 int RunCompensate(int argc, char** argv);
 int RunFit(int argc, char** argv);
 int RunPlan(int argc, char** argv);
+int RunAllan(int argc, char** argv);
 
 }  // namespace gyrocal::cli

@@ -18,6 +18,7 @@ struct Command {
 const Command kCommands[] = {
     {"simulate", gyrocal::cli::RunSimulate, "simulate a gyro run over a plan from a spec"},
     {"fit", gyrocal::cli::RunFit, "fit the IEEE 952 model to test data: a spec with 1-sigmas"},
+    {"allan", gyrocal::cli::RunAllan, "Allan deviation of a static run and its IEEE 952 noise terms"},
     {"plan", gyrocal::cli::RunPlan, "plan check: predicted 1-sigmas and undetermined parameters of a plan"},
     {"compensate", gyrocal::cli::RunCompensate, "compensate raw gyro output with a spec"},
 };

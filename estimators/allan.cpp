@@ -1,26 +1,280 @@
 #include "estimators/allan.h"
 
+#include <boost/math/distributions/chi_squared.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <thread>
+
 namespace gyrocal {
 
+std::vector<double> PhaseFromRate(const std::vector<double>& rate, double tau0_s) {
+  long double mean = 0;
+  for (double y : rate) mean += y;
+  mean /= static_cast<long double>(rate.size());
+  std::vector<double> x(rate.size() + 1);
+  double acc = 0;
+  x[0] = 0;
+  for (size_t k = 0; k < rate.size(); ++k) {
+    acc += static_cast<double>(rate[k] - mean) * tau0_s;
+    x[k + 1] = acc;
+  }
+  return x;
+}
+
+namespace {
+
+// sum_i (x[i+2m] - 2 x[i+m] + x[i])^2 over i < terms, four accumulators.
+double SecondDifferenceSum(const double* x, int64_t m, int64_t terms) {
+  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+  const double* a = x;
+  const double* b = x + m;
+  const double* c = x + 2 * m;
+  int64_t i = 0;
+  for (; i + 4 <= terms; i += 4) {
+    const double d0 = c[i] - 2.0 * b[i] + a[i];
+    const double d1 = c[i + 1] - 2.0 * b[i + 1] + a[i + 1];
+    const double d2 = c[i + 2] - 2.0 * b[i + 2] + a[i + 2];
+    const double d3 = c[i + 3] - 2.0 * b[i + 3] + a[i + 3];
+    s0 += d0 * d0;
+    s1 += d1 * d1;
+    s2 += d2 * d2;
+    s3 += d3 * d3;
+  }
+  for (; i < terms; ++i) {
+    const double d = c[i] - 2.0 * b[i] + a[i];
+    s0 += d * d;
+  }
+  return (s0 + s1) + (s2 + s3);
+}
+
+}  // namespace
+
+std::vector<AvarPoint> OverlappingAvarFromPhase(const std::vector<double>& phase, double tau0_s,
+                                                const std::vector<int64_t>& ms, int threads) {
+  std::vector<AvarPoint> out(ms.size());
+  const int64_t n_phase = static_cast<int64_t>(phase.size());
+  // Longest passes first, so the threads finish together.
+  std::vector<size_t> order(ms.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return ms[a] < ms[b]; });
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (;;) {
+      const size_t k = next.fetch_add(1);
+      if (k >= order.size()) return;
+      const size_t i = order[k];
+      const int64_t m = ms[i];
+      AvarPoint& p = out[i];
+      p.tau_s = m * tau0_s;
+      const int64_t terms = n_phase - 2 * m;
+      if (m < 1 || terms < 1) continue;
+      p.avar = SecondDifferenceSum(phase.data(), m, terms) / (2.0 * p.tau_s * p.tau_s * terms);
+      p.clusters = terms;
+    }
+  };
+  const int n_threads = std::max(1, std::min<int>(threads, static_cast<int>(ms.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n_threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  return out;
+}
+
 AvarPoint OverlappingAvar(const std::vector<double>& rate, double tau0_s, int64_t m) {
+  return OverlappingAvarFromPhase(PhaseFromRate(rate, tau0_s), tau0_s, {m}, 1).front();
+}
+
+AvarPoint NonOverlappingAvar(const std::vector<double>& rate, double tau0_s, int64_t m) {
   AvarPoint p;
   p.tau_s = m * tau0_s;
-  const int64_t n = static_cast<int64_t>(rate.size());
-  if (m < 1 || n + 1 - 2 * m < 1) return p;
-  double mean = 0;
-  for (double y : rate) mean += y;
-  mean /= n;
-  std::vector<double> x(n + 1, 0.0);
-  for (int64_t k = 0; k < n; ++k) x[k + 1] = x[k] + (rate[k] - mean) * tau0_s;
-  double sum = 0;
-  const int64_t terms = n + 1 - 2 * m;
-  for (int64_t i = 0; i < terms; ++i) {
-    const double d = x[i + 2 * m] - 2 * x[i + m] + x[i];
-    sum += d * d;
+  const int64_t blocks = static_cast<int64_t>(rate.size()) / m;
+  if (blocks < 2) return p;
+  std::vector<double> avg(blocks, 0.0);
+  for (int64_t j = 0; j < blocks; ++j) {
+    for (int64_t k = 0; k < m; ++k) avg[j] += rate[j * m + k];
+    avg[j] /= m;
   }
-  p.avar = sum / (2.0 * p.tau_s * p.tau_s * terms);
-  p.clusters = terms;
+  double sum = 0;
+  for (int64_t j = 0; j + 1 < blocks; ++j) sum += (avg[j + 1] - avg[j]) * (avg[j + 1] - avg[j]);
+  p.avar = sum / (2.0 * (blocks - 1));
+  p.clusters = blocks - 1;
   return p;
+}
+
+std::vector<int64_t> AveragingFactors(TauSpacing spacing, int64_t n, double tau0_s,
+                                      const std::vector<double>& taus_s, int64_t max_all, bool* capped) {
+  const int64_t m_max = (n - 1) / 2;  // at least two terms in the overlapping sum
+  std::vector<int64_t> ms;
+  if (capped) *capped = false;
+  switch (spacing) {
+    case TauSpacing::kOctave:
+      for (int64_t m = 1; m <= m_max; m *= 2) ms.push_back(m);
+      break;
+    case TauSpacing::kDecade:
+      for (int64_t d = 1; d <= m_max; d *= 10)
+        for (int64_t f : {1, 2, 5})
+          if (f * d <= m_max) ms.push_back(f * d);
+      break;
+    case TauSpacing::kAll: {
+      const int64_t top = std::min(m_max, max_all);
+      if (capped) *capped = top < m_max;
+      for (int64_t m = 1; m <= top; ++m) ms.push_back(m);
+      break;
+    }
+    case TauSpacing::kList:
+      for (double t : taus_s) ms.push_back(std::max<int64_t>(1, std::llround(t / tau0_s)));
+      break;
+  }
+  return ms;
+}
+
+// The method works from 30 blocks, but with 30 to 100 its answer is often a
+// neighbouring type; past that the last reliable type is kept.
+constexpr int64_t kMinBlocksForNoiseId = 100;
+
+bool IdentifyNoise(const std::vector<double>& phase, double tau0_s, int64_t m, int* alpha) {
+  const int64_t n = static_cast<int64_t>(phase.size()) - 1;
+  int64_t blocks = n / m;
+  if (blocks < kMinBlocksForNoiseId) return false;
+  blocks = std::min<int64_t>(blocks, 1000000);  // plenty for the lag-1 statistic
+  // Rate averaged in blocks of m (from the phase), then a line removed.
+  std::vector<double> z(blocks);
+  for (int64_t j = 0; j < blocks; ++j) z[j] = (phase[(j + 1) * m] - phase[j * m]) / (m * tau0_s);
+  {
+    double st = 0, sz = 0, stt = 0, stz = 0;
+    for (int64_t j = 0; j < blocks; ++j) {
+      st += j;
+      sz += z[j];
+      stt += double(j) * j;
+      stz += j * z[j];
+    }
+    const double nb = blocks, den = nb * stt - st * st;
+    const double b = den > 0 ? (nb * stz - st * sz) / den : 0.0;
+    const double a = (sz - b * st) / nb;
+    for (int64_t j = 0; j < blocks; ++j) z[j] -= a + b * j;
+  }
+  for (int d = 0;; ++d) {
+    double mean = 0;
+    for (double v : z) mean += v;
+    mean /= z.size();
+    double num = 0, den = 0;
+    for (size_t i = 0; i < z.size(); ++i) {
+      den += (z[i] - mean) * (z[i] - mean);
+      if (i + 1 < z.size()) num += (z[i] - mean) * (z[i + 1] - mean);
+    }
+    const double r1 = den > 0 ? num / den : 0.0;
+    const double rho = r1 / (1.0 + r1);
+    if (rho < 0.25 || d >= 2) {
+      *alpha = std::clamp(static_cast<int>(-std::lround(2.0 * rho)) - 2 * d, -2, 2);
+      return true;
+    }
+    for (size_t i = 0; i + 1 < z.size(); ++i) z[i] = z[i + 1] - z[i];
+    z.pop_back();
+  }
+}
+
+namespace {
+
+// Greenhall and Riley, "Uncertainty of stability variances based on finite
+// differences" (2003): eqs. (7)-(10) and tables 2-3, for the unmodified
+// overlapping Allan variance (d = 2, F = m, S = m).
+double Sw(double t, int alpha) {
+  const double a = std::abs(t);
+  switch (alpha) {
+    case 2: return -a;
+    case 1: return t == 0 ? 0.0 : t * t * std::log(a);
+    case 0: return a * a * a;
+    case -1: return t == 0 ? 0.0 : t * t * t * t * std::log(a);
+    case -2: return a * a * a * a * a;
+    case -3: return t == 0 ? 0.0 : std::pow(t, 6) * std::log(a);
+    case -4: return std::pow(a, 7);
+  }
+  return 0.0;
+}
+// F <= 0 stands for F = infinity.
+double Sx(double t, double F, int alpha) {
+  if (F <= 0) return Sw(t, alpha + 2);
+  return F * F * (2.0 * Sw(t, alpha) - Sw(t - 1.0 / F, alpha) - Sw(t + 1.0 / F, alpha));
+}
+double Sz(double t, double F, int alpha) {  // d = 2
+  return 6.0 * Sx(t, F, alpha) - 4.0 * Sx(t - 1.0, F, alpha) - 4.0 * Sx(t + 1.0, F, alpha) + Sx(t - 2.0, F, alpha) +
+         Sx(t + 2.0, F, alpha);
+}
+double BasicSum(double J, double M, double S, double F, int alpha) {
+  double sum = std::pow(Sz(0, F, alpha), 2) + (1.0 - J / M) * std::pow(Sz(J / S, F, alpha), 2);
+  for (int j = 1; j < static_cast<int>(J); ++j) sum += 2.0 * (1.0 - j / M) * std::pow(Sz(j / S, F, alpha), 2);
+  return sum;
+}
+
+}  // namespace
+
+double GreenhallEdf(int alpha, int64_t m_int, int64_t n_phase) {
+  const double m = static_cast<double>(m_int), N = static_cast<double>(n_phase);
+  const int d = 2;
+  const double F = m, S = m;
+  const double L = m / F + m * d;
+  const double M = 1 + std::floor(S * (N - L) / m);
+  const double J = std::min(M, (d + 1) * S);
+  const double J_max = 100;
+  const double r = M / S;
+  if (alpha <= 0) {
+    if (J <= J_max) {
+      const double Fp = m * (d + 1) <= J_max ? m : 0.0;  // 0: infinity
+      return 1.0 / (BasicSum(J, M, S, Fp, alpha) / (std::pow(Sz(0, Fp, alpha), 2) * M));
+    }
+    if (r > d + 1) {
+      // Table 2, d = 2: (a0, a1) for alpha = 0, -1, -2.
+      const double a0 = alpha == 0 ? 2.0 / 3.0 : alpha == -1 ? 0.852 : 1.079;
+      const double a1 = alpha == 0 ? 1.0 / 3.0 : alpha == -1 ? 0.375 : 0.368;
+      return 1.0 / ((1.0 / r) * (a0 - a1 / r));
+    }
+    const double mp = J_max / r;
+    return 1.0 / (BasicSum(J_max, J_max, mp, 0.0, alpha) / (std::pow(Sz(0, 0.0, alpha), 2) * J_max));
+  }
+  if (alpha == 1) {
+    const double b0 = 15.23, b1 = 12.0;  // table 3, d = 2
+    if (J <= J_max) return 1.0 / (BasicSum(J, M, S, m, 1) / (std::pow(Sz(0, m, 1), 2) * M));
+    if (r > d + 1) {
+      const double a0 = 790.0, a1 = 410.0;  // table 2, alpha = 1, d = 2
+      return 1.0 / ((1.0 / (std::pow(b0 + b1 * std::log(m), 2) * r)) * (a0 - a1 / r));
+    }
+    const double mp = J_max / r;
+    return 1.0 / (BasicSum(J_max, J_max, mp, mp, 1) / (std::pow(b0 + b1 * std::log(m), 2) * J_max));
+  }
+  // alpha = 2: a0 = C(4d, 2d) / C(2d, d)^2 = 70 / 36, a1 = d / 2.
+  if (std::ceil(r) > d) return 1.0 / ((1.0 / M) * (70.0 / 36.0 - 1.0 / r));
+  // Not covered by the paper's simple form: NIST SP 1065 table 5 (white PM).
+  return (N + 1) * (N - 2 * m) / (2 * (N - m));
+}
+
+std::vector<AdevPoint> AllanDeviation(const std::vector<double>& phase, double tau0_s,
+                                      const std::vector<int64_t>& ms, int threads) {
+  const std::vector<AvarPoint> av = OverlappingAvarFromPhase(phase, tau0_s, ms, threads);
+  std::vector<AdevPoint> out;
+  const int64_t n_phase = static_cast<int64_t>(phase.size());
+  int alpha = 0;  // white FM until identified
+  const double ci = 0.6826894921370859;
+  for (size_t i = 0; i < ms.size(); ++i) {
+    if (av[i].clusters < 1) continue;
+    AdevPoint p;
+    p.tau_s = av[i].tau_s;
+    p.m = ms[i];
+    p.adev = std::sqrt(av[i].avar);
+    p.clusters = av[i].clusters;
+    int id;
+    if (IdentifyNoise(phase, tau0_s, ms[i], &id)) alpha = id;
+    p.alpha = alpha;
+    p.edf = std::max(1.0, GreenhallEdf(alpha, ms[i], n_phase));
+    const boost::math::chi_squared chi(p.edf);
+    const double lo_q = boost::math::quantile(chi, 0.5 * (1 - ci));
+    const double hi_q = boost::math::quantile(chi, 1 - 0.5 * (1 - ci));
+    p.adev_lo = p.adev * std::sqrt(p.edf / hi_q);
+    p.adev_hi = p.adev * std::sqrt(p.edf / lo_q);
+    out.push_back(p);
+  }
+  return out;
 }
 
 }  // namespace gyrocal

@@ -1,0 +1,302 @@
+#include "estimators/noise_fit.h"
+
+#include <ceres/ceres.h>
+
+#include <cmath>
+
+#include "calib/noise.h"
+#include "calib/params.h"
+#include "calib/spec.h"
+
+namespace gyrocal {
+
+namespace {
+
+constexpr int kPowerTerms = 5;  // Q, N, B, K, R: tau^-2 .. tau^2
+constexpr int kParamCount = 7;  // + ln sigma_M^2, ln T_c
+
+// ln of the model Allan variance at tau; p = ln coefficients, mask of terms in use.
+template <typename T>
+T LogModel(const T* p, const std::array<bool, kParamCount>& on, double tau) {
+  T sum(0.0);
+  for (int k = 0; k < kPowerTerms; ++k)
+    if (on[k]) sum += exp(p[k]) * std::pow(tau, k - 2);
+  if (on[5]) sum += MarkovAvarT(exp(p[5]), exp(p[6]), tau);
+  return log(sum);
+}
+
+struct LogAvarResidual {
+  LogAvarResidual(double tau, double ln_avar, double edf, const std::array<bool, kParamCount>& on)
+      : tau_(tau), ln_avar_(ln_avar), edf_(edf), on_(on) {}
+  template <typename T>
+  bool operator()(const T* p, T* r) const {
+    r[0] = (ln_avar_ + 1.0 / edf_ - LogModel(p, on_, tau_)) * std::sqrt(edf_ / 2.0);
+    return true;
+  }
+  double tau_, ln_avar_, edf_;
+  std::array<bool, kParamCount> on_;
+};
+
+struct Fit {
+  std::array<double, kParamCount> p{};
+  std::array<double, kParamCount> upper{};  // ln of the most each coefficient can be
+  std::array<double, kParamCount> sd{};  // of ln coefficient
+  std::array<bool, kParamCount> on{};
+  double chi2 = 0;
+  bool ok = false;
+};
+
+Fit Solve(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, Fit f) {
+  ceres::Problem problem;
+  for (size_t i = 0; i < pts.size(); ++i)
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LogAvarResidual, 1, kParamCount>(
+                                 new LogAvarResidual(pts[i].tau_s, std::log(avar[i]), pts[i].edf, f.on)),
+                             nullptr, f.p.data());
+  std::vector<int> held;
+  for (int k = 0; k < kParamCount; ++k)
+    if (!f.on[k] || (k == 6 && !f.on[5])) held.push_back(k);
+  // Bounds keep exp() finite: a coefficient lies between 1e-30 of the most
+  // the data allows and 10 times that.
+  for (int k = 0; k < 6; ++k) {
+    if (!f.on[k]) continue;
+    problem.SetParameterUpperBound(f.p.data(), k, f.upper[k]);
+    problem.SetParameterLowerBound(f.p.data(), k, f.upper[k] - 70.0);
+    f.p[k] = std::min(std::max(f.p[k], f.upper[k] - 70.0), f.upper[k]);
+  }
+  if (f.on[5]) {  // keep T_c inside the analysed taus
+    problem.SetParameterLowerBound(f.p.data(), 6, std::log(pts.front().tau_s / 10));
+    problem.SetParameterUpperBound(f.p.data(), 6, std::log(pts.back().tau_s * 10));
+    f.p[6] = std::min(std::max(f.p[6], std::log(pts.front().tau_s / 10)), std::log(pts.back().tau_s * 10));
+  }
+  if (static_cast<int>(held.size()) == kParamCount) return f;
+  if (!held.empty()) problem.SetManifold(f.p.data(), new ceres::SubsetManifold(kParamCount, held));
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = 200;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary sum;
+  ceres::Solve(so, &problem, &sum);
+  f.chi2 = 2 * sum.final_cost;
+  f.ok = sum.IsSolutionUsable();
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  ceres::Covariance cov(co);
+  const double* blk = f.p.data();
+  std::vector<std::pair<const double*, const double*>> pairs{{blk, blk}};
+  double C[kParamCount * kParamCount];
+  if (f.ok && cov.Compute(pairs, &problem) && cov.GetCovarianceBlock(blk, blk, C)) {
+    for (int k = 0; k < kParamCount; ++k) f.sd[k] = std::sqrt(std::max(0.0, C[k * kParamCount + k]));
+  } else {
+    f.ok = false;
+  }
+  return f;
+}
+
+double TermAvar(const Fit& f, int k, double tau) {
+  if (k < kPowerTerms) return std::exp(f.p[k]) * std::pow(tau, k - 2);
+  return MarkovAvarT(std::exp(f.p[5]), std::exp(f.p[6]), tau);
+}
+double ModelAvar(const Fit& f, double tau) {
+  double s = 0;
+  for (int k = 0; k < kPowerTerms; ++k)
+    if (f.on[k]) s += TermAvar(f, k, tau);
+  if (f.on[5]) s += TermAvar(f, 5, tau);
+  return s;
+}
+// The octave Allan variances overlap and are correlated; the fit treats
+// them as independent. For white noise the overlapping estimates at octave
+// taus carry the information of about a third of their summed edf (sigma of
+// ln N^2 from all of them: sqrt(2/n) for n samples, against sqrt(2/(3n/2 ...)))
+// so every fitted sigma is scaled by sqrt(3), and chi^2 compared at a third.
+constexpr double kCorrelation = 1.7320508075688772;
+
+}  // namespace
+namespace {
+
+// Largest share of the model variance the term carries over the taus.
+double MaxShare(const Fit& f, int k, const std::vector<AdevPoint>& pts) {
+  double best = 0;
+  for (const auto& p : pts) best = std::max(best, TermAvar(f, k, p.tau_s) / ModelAvar(f, p.tau_s));
+  return best;
+}
+
+}  // namespace
+
+NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_to_deg_h) {
+  NoiseFitResult out;
+  std::vector<AdevPoint> pts;
+  for (const auto& p : adev_in)
+    if (p.adev > 0 && p.edf > 0) pts.push_back(p);
+  out.points = static_cast<int>(pts.size());
+  if (pts.size() < 2) return out;
+  std::vector<double> avar;
+  for (const auto& p : pts) avar.push_back(std::pow(p.adev * rate_to_deg_h, 2));
+
+  // Start: every power-law term at a fifth of the largest it could be.
+  Fit f;
+  for (int k = 0; k < kPowerTerms; ++k) {
+    double c = INFINITY;
+    for (size_t i = 0; i < pts.size(); ++i) c = std::min(c, avar[i] / std::pow(pts[i].tau_s, k - 2));
+    f.p[k] = std::log(0.2 * c);
+    f.upper[k] = std::log(10.0 * c);
+    f.on[k] = true;
+  }
+  // Every subset of the power-law terms is fitted; a subset counts only when
+  // each of its terms is 2 sigma from zero (sigma scaled by kCorrelation) and
+  // carries 2% of the variance somewhere. Of those, the one with the least
+  // chi^2/3 + 2 (terms) wins (Akaike, with chi^2 at a third, see
+  // kCorrelation). A Gauss-Markov term joins the subsets of up to three
+  // power-law terms, started at each tau in turn (its Allan peak sits at
+  // 1.89 T_c).
+  auto valid = [&](const Fit& fit) {
+    if (!fit.ok) return false;
+    for (int k = 0; k < 6; ++k) {
+      if (!fit.on[k]) continue;
+      if (!(fit.sd[k] > 0) || 2.0 * kCorrelation * fit.sd[k] > 1.0) return false;
+      if (MaxShare(fit, k, pts) < 0.02) return false;
+    }
+    return true;
+  };
+  auto score = [&](const Fit& fit) {
+    int count = 0;
+    for (int k = 0; k < kParamCount; ++k) count += fit.on[k];
+    return fit.chi2 / 3.0 + 2.0 * count;
+  };
+  Fit best;
+  bool have = false;
+  for (int mask = 1; mask < (1 << kPowerTerms); ++mask) {
+    const int size = __builtin_popcount(mask);
+    for (int with_gm = 0; with_gm <= (size <= 3 && pts.size() >= 6 ? 1 : 0); ++with_gm) {
+      const size_t first = with_gm ? 2 : 0, last = with_gm ? pts.size() - 2 : 1;
+      for (size_t i = first; i < last; ++i) {
+        Fit g = f;
+        for (int k = 0; k < kPowerTerms; ++k) g.on[k] = (mask >> k) & 1;
+        if (with_gm) {
+          g.on[5] = g.on[6] = true;
+          g.p[5] = std::log(0.5 * avar[i] / 0.38);
+          g.upper[5] = std::log(100.0 * avar[i]);
+          g.p[6] = std::log(pts[i].tau_s / 1.89);
+        }
+        const Fit fit = Solve(pts, avar, g);
+        if (valid(fit) && (!have || score(fit) < score(best))) {
+          best = fit;
+          have = true;
+        }
+      }
+    }
+  }
+  if (!have) {  // nothing significant: the single term that fits best, flagged by its sigma
+    for (int k = 0; k < kPowerTerms; ++k) {
+      Fit g = f;
+      for (int j = 0; j < kPowerTerms; ++j) g.on[j] = j == k;
+      const Fit fit = Solve(pts, avar, g);
+      if (fit.ok && (!have || fit.chi2 < best.chi2)) {
+        best = fit;
+        have = true;
+      }
+    }
+  }
+  out.chi2 = best.chi2;
+
+  // Coefficients -> file units; sigma from the ln-coefficient sigma.
+  //   Q = sqrt(c/3) [arcsec]  N = sqrt(c)/60 [deg/sqrt(h)]  B = sqrt(c pi / (2 ln 2)) [deg/h]
+  //   K = sqrt(10800 c) [deg/h/sqrt(h)]  R = 3600 sqrt(2 c) [deg/h^2]
+  const double scale[kPowerTerms] = {1.0 / 3.0, 1.0 / 3600.0, M_PI / (2 * std::log(2.0)), 10800.0, 2.0 * 3600.0 * 3600.0};
+  for (int k = 0; k < 6; ++k) {
+    if (!best.on[k]) continue;
+    NoiseTermEstimate& e = out.terms[k];
+    e.detected = true;
+    if (k < kPowerTerms) {
+      e.value = std::sqrt(std::exp(best.p[k]) * scale[k]);
+    } else {
+      e.value = std::sqrt(std::exp(best.p[5]));
+    }
+    // The octave estimates are correlated, so the fit's sigma (which treats
+    // them as independent) is too small; a term is known no better than from
+    // the single point that shows it best: sigma(ln c) >= sqrt(2/edf) / share.
+    e.sigma = 0.5 * kCorrelation * best.sd[k] * e.value;
+    e.tau_lo_s = INFINITY;
+    e.tau_hi_s = 0;
+    for (const auto& p : pts) {
+      if (TermAvar(best, k, p.tau_s) >= 0.25 * ModelAvar(best, p.tau_s)) {
+        e.tau_lo_s = std::min(e.tau_lo_s, p.tau_s);
+        e.tau_hi_s = std::max(e.tau_hi_s, p.tau_s);
+      }
+    }
+    if (e.tau_hi_s == 0) e.tau_lo_s = 0;
+  }
+  if (best.on[5]) {
+    NoiseTermEstimate& t = out.terms[kMarkovTau_s];
+    t.detected = true;
+    t.value = std::exp(best.p[6]);
+    t.sigma = kCorrelation * best.sd[6] * t.value;
+    t.tau_lo_s = out.terms[kMarkovSigma_deg_h].tau_lo_s;
+    t.tau_hi_s = out.terms[kMarkovSigma_deg_h].tau_hi_s;
+  }
+
+  // Annex C read-outs.
+  double sum_n = 0, sum_k = 0;
+  int count_n = 0, count_k = 0;
+  out.B_floor_deg_h = INFINITY;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const double a = pts[i].adev * rate_to_deg_h, tau = pts[i].tau_s;
+    out.B_floor_deg_h = std::min(out.B_floor_deg_h, a / 0.664);
+    auto slope = [&](size_t j, size_t k) {
+      return std::log(pts[k].adev / pts[j].adev) / std::log(pts[k].tau_s / pts[j].tau_s);
+    };
+    const double s_left = i > 0 ? slope(i - 1, i) : NAN, s_right = i + 1 < pts.size() ? slope(i, i + 1) : NAN;
+    auto near = [](double s, double target) { return std::isfinite(s) && std::abs(s - target) < 0.15; };
+    if (near(s_left, -0.5) || near(s_right, -0.5)) {
+      sum_n += std::log(a * std::sqrt(tau));
+      ++count_n;
+    }
+    if (near(s_left, 0.5) || near(s_right, 0.5)) {
+      sum_k += std::log(a / std::sqrt(tau));
+      ++count_k;
+    }
+  }
+  if (count_n) out.N_slope_deg_rt_h = std::exp(sum_n / count_n) / 60.0;
+  if (count_k) out.K_slope_deg_h_rt_h = std::exp(sum_k / count_k) * std::sqrt(10800.0);
+  return out;
+}
+
+double TermAvar_deg_h2(const NoiseFitResult& fit, int term, double tau) {
+  const auto& t = fit.terms;
+  if (!t[term].detected) return 0.0;
+  const double v = t[term].value;
+  switch (term) {
+    case kQ_arcsec: return 3.0 * v * v / (tau * tau);
+    case kN_deg_rt_h: return 3600.0 * v * v / tau;
+    case kB_deg_h: return 2.0 * std::log(2.0) / M_PI * v * v;
+    case kK_deg_h_rt_h: return v * v * tau / 10800.0;
+    case kR_deg_h2: return v * v * tau * tau / (2.0 * 3600.0 * 3600.0);
+    case kMarkovSigma_deg_h: return MarkovAvar(v, t[kMarkovTau_s].value, tau);
+  }
+  return 0.0;
+}
+
+double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau) {
+  double s = 0;
+  for (int k = 0; k <= kMarkovSigma_deg_h; ++k) s += TermAvar_deg_h2(fit, k, tau);
+  return s;
+}
+
+void ApplyNoiseFit(const NoiseFitResult& fit, const std::string& source, Spec* spec) {
+  for (int k = 0; k < kNoiseSize; ++k) {
+    Estimate e;
+    const NoiseTermEstimate& t = fit.terms[k];
+    if (t.detected) {
+      e.value = t.value;
+      e.sigma = t.sigma;
+      if (t.tau_hi_s > 0) e.tau_range_s = std::array<double, 2>{t.tau_lo_s, t.tau_hi_s};
+      e.note = source;
+    } else {
+      e.undetermined = true;
+      e.note = "not shown by the data (" + source + ")";
+    }
+    spec->noise[k] = e;
+  }
+}
+
+}  // namespace gyrocal

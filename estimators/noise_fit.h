@@ -1,0 +1,53 @@
+// noise_fit.h: the Annex C noise terms from an Allan deviation.
+//
+// sigma^2(tau) = c_Q tau^-2 + c_N tau^-1 + c_B + c_K tau + c_R tau^2 [+ Gauss-Markov]
+// is fitted to the Allan variance in the log domain: each point weighs
+// sqrt(edf/2) (the standard deviation of ln of a chi-square variance
+// estimate is sqrt(2/edf)), and its expected bias -1/edf is taken out. The
+// coefficients are fitted as logarithms, so they stay positive. Terms are then
+// removed, the weakest first, until every remaining term is determined to
+// better than a third of its value and carries at least a quarter of the
+// total somewhere: a term the data does not show gets no value. A
+// Gauss-Markov term is tried when the curve has a hump (rises, then falls).
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "estimators/allan.h"
+
+namespace gyrocal {
+
+struct NoiseTermEstimate {
+  bool detected = false;
+  double value = 0, sigma = 0;      // file units (calib/params.h kNoise)
+  double tau_lo_s = 0, tau_hi_s = 0;  // taus where the term carries >= 25% of the variance
+};
+
+struct NoiseFitResult {
+  // Indexed by NoiseIndex (Q, N, B, K, R, markov_sigma, markov_tau).
+  std::array<NoiseTermEstimate, 7> terms;
+  double chi2 = 0;
+  int points = 0;
+  // Annex C slope-line read-outs, as a cross-check: N on the -1/2 line at
+  // tau = 1 h, K on the +1/2 line at tau = 3 h, B = flat minimum / 0.664.
+  std::optional<double> N_slope_deg_rt_h, K_slope_deg_h_rt_h;
+  double B_floor_deg_h = 0;
+};
+
+// adev in the data's rate unit; rate_to_deg_h converts that unit to deg/h.
+NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_deg_h);
+
+// Allan variance (deg/h)^2 of one fitted term (NoiseIndex; the Markov term
+// under kMarkovSigma_deg_h) and of their sum, at tau.
+double TermAvar_deg_h2(const NoiseFitResult& fit, int term, double tau_s);
+double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau_s);
+
+// The spec's noise section from a fit: detected terms with value, sigma and
+// tau range; the others undetermined ("not shown by the data").
+struct Spec;
+void ApplyNoiseFit(const NoiseFitResult& fit, const std::string& source, Spec* spec);
+
+}  // namespace gyrocal

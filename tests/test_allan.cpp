@@ -1,0 +1,210 @@
+// Allan deviation against published values (NIST SP 1065 NBS14) and closed
+// forms; noise-term recovery from simulated runs, with no invented terms.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "calib/noise.h"
+#include "calib/rng.h"
+#include "estimators/allan.h"
+#include "estimators/noise_fit.h"
+
+namespace gyrocal {
+namespace {
+
+// The NBS14 1000-point set (NIST SP 1065): n(0) = 1234567890,
+// n(i+1) = 16807 n(i) mod (2^31 - 1), x(i) = n(i) / (2^31 - 1), as
+// fractional frequency at tau0 = 1 s.
+std::vector<double> Nbs14() {
+  std::vector<double> y;
+  int64_t n = 1234567890;
+  for (int i = 0; i < 1000; ++i) {
+    y.push_back(static_cast<double>(n) / 2147483647.0);
+    n = (16807 * n) % 2147483647;
+  }
+  return y;
+}
+
+TEST(Allan, Nbs14PublishedAdevAndOadev) {
+  const auto y = Nbs14();
+  // NIST SP 1065, table 31 (Riley): ADEV and OADEV at tau = 1, 10, 100 s.
+  const double adev[] = {2.922319e-01, 9.965736e-02, 3.897804e-02};
+  const double oadev[] = {2.922319e-01, 9.159953e-02, 3.241343e-02};
+  const int64_t ms[] = {1, 10, 100};
+  const auto phase = PhaseFromRate(y, 1.0);
+  const auto o = OverlappingAvarFromPhase(phase, 1.0, {1, 10, 100}, 2);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(std::sqrt(NonOverlappingAvar(y, 1.0, ms[i]).avar) / adev[i], 1.0, 1e-6) << ms[i];
+    EXPECT_NEAR(std::sqrt(o[i].avar) / oadev[i], 1.0, 1e-6) << ms[i];
+  }
+  EXPECT_EQ(o[1].clusters, 1001 - 20);  // N + 1 - 2m terms in the overlapping sum
+}
+
+TEST(Allan, WhiteNoiseConfidenceIntervalsCoverTheTruth) {
+  // 68% intervals from the Greenhall-Riley edf: over 200 seeds about 68% of
+  // them must hold the true ADEV (binomial sd 3.3%).
+  const double sigma = 2.0, tau0 = 0.1;
+  const std::vector<int64_t> ms = {1, 8, 64, 512};
+  std::vector<int> hits(ms.size(), 0);
+  const int seeds = 200;
+  for (int s = 0; s < seeds; ++s) {
+    Rng rng(500 + s);
+    std::vector<double> y(20000);
+    for (auto& v : y) v = sigma * rng.Normal();
+    const auto a = AllanDeviation(PhaseFromRate(y, tau0), tau0, ms, 1);
+    for (size_t i = 0; i < ms.size(); ++i) {
+      const double truth = sigma / std::sqrt(double(ms[i]));
+      hits[i] += a[i].adev_lo <= truth && truth <= a[i].adev_hi;
+      if (s == 0) EXPECT_EQ(a[i].alpha, 0) << "white FM identified at m = " << ms[i];
+    }
+  }
+  for (size_t i = 0; i < ms.size(); ++i) EXPECT_NEAR(hits[i] / double(seeds), 0.683, 0.1) << "m=" << ms[i];
+}
+
+TEST(Allan, GreenhallEdfKnownCases) {
+  // The simple forms of NIST SP 1065 table 5 (Howe) agree where they hold:
+  // white FM edf = (3(N-1)/(2m) - 2(N-2)/N) * 4m^2/(4m^2 + 5), and random
+  // walk FM edf = (N-2)/(m (N-3)^2) ((N-1)^2 - 3m(N-1) + 4m^2).
+  const int64_t N = 100001;
+  for (int64_t m : {64, 256, 1024}) {
+    const double white = (3.0 * (N - 1) / (2.0 * m) - 2.0 * (N - 2) / N) * (4.0 * m * m) / (4.0 * m * m + 5.0);
+    EXPECT_NEAR(GreenhallEdf(0, m, N) / white, 1.0, 0.03) << m;
+    const double n = N, walk = (n - 2) / (m * (n - 3) * (n - 3)) * ((n - 1) * (n - 1) - 3.0 * m * (n - 1) + 4.0 * m * m);
+    EXPECT_NEAR(GreenhallEdf(-2, m, N) / walk, 1.0, 0.1) << m;
+  }
+  EXPECT_NEAR(GreenhallEdf(0, 4, N) / (3.0 * (N - 1) / 8.0 * 64.0 / 69.0), 1.0, 0.15);  // small m: near
+  // Random walk FM has fewer degrees of freedom than white FM.
+  EXPECT_LT(GreenhallEdf(-2, 256, N), 0.7 * GreenhallEdf(0, 256, N));
+}
+
+TEST(Allan, NoiseTypeIdentification) {
+  Rng rng(42);
+  std::vector<double> white(100000), walk(100000);
+  double w = 0;
+  for (size_t i = 0; i < white.size(); ++i) {
+    white[i] = rng.Normal();
+    w += rng.Normal();
+    walk[i] = w;
+  }
+  int alpha = 99;
+  ASSERT_TRUE(IdentifyNoise(PhaseFromRate(white, 1.0), 1.0, 4, &alpha));
+  EXPECT_EQ(alpha, 0);
+  ASSERT_TRUE(IdentifyNoise(PhaseFromRate(walk, 1.0), 1.0, 4, &alpha));
+  EXPECT_EQ(alpha, -2);
+  // White phase: the rate is a first difference of white noise.
+  std::vector<double> wpm(100000);
+  double prev = rng.Normal();
+  for (auto& v : wpm) {
+    const double x = rng.Normal();
+    v = x - prev;
+    prev = x;
+  }
+  ASSERT_TRUE(IdentifyNoise(PhaseFromRate(wpm, 1.0), 1.0, 1, &alpha));
+  EXPECT_EQ(alpha, 2);
+  EXPECT_FALSE(IdentifyNoise(PhaseFromRate(white, 1.0), 1.0, 5000, &alpha));  // 20 blocks
+}
+
+TEST(Allan, AveragingFactors) {
+  bool capped = false;
+  EXPECT_EQ(AveragingFactors(TauSpacing::kOctave, 20, 1.0, {}, 0, nullptr), (std::vector<int64_t>{1, 2, 4, 8}));
+  EXPECT_EQ(AveragingFactors(TauSpacing::kDecade, 300, 1.0, {}, 0, nullptr),
+            (std::vector<int64_t>{1, 2, 5, 10, 20, 50, 100}));
+  EXPECT_EQ(AveragingFactors(TauSpacing::kAll, 1000000, 1.0, {}, 50, &capped).size(), 50u);
+  EXPECT_TRUE(capped);
+  EXPECT_EQ(AveragingFactors(TauSpacing::kList, 1000, 0.1, {0.1, 2.0, 2.04}, 0, nullptr),
+            (std::vector<int64_t>{1, 20, 20}));
+}
+
+// Simulates a static run with the given terms and fits the noise terms.
+NoiseFitResult Recover(const NoiseTerms& t, double fs, int64_t n, uint64_t seed) {
+  RandomDrift d(t, fs, 1.0, n / fs / 2, seed);
+  std::vector<double> y(n);
+  for (auto& v : y) v = 15.0 + d.Next_deg_h();  // with a bias: removed by the phase's mean
+  if (t.Q_arcsec > 0) {
+    AngleQuantizer q(std::sqrt(12.0) * t.Q_arcsec);
+    for (auto& v : y) v = q.Counts(v / 3600.0 / fs) * q.step_deg() * fs * 3600.0;
+  }
+  const auto ms = AveragingFactors(TauSpacing::kOctave, n, 1 / fs, {}, 0, nullptr);
+  return FitNoiseTerms(AllanDeviation(PhaseFromRate(y, 1 / fs), 1 / fs, ms, 2), 1.0);
+}
+
+void ExpectOnly(const NoiseFitResult& f, std::initializer_list<int> present) {
+  for (int k = 0; k < kNoiseSize; ++k) {
+    const bool want = std::find(present.begin(), present.end(), k) != present.end();
+    EXPECT_EQ(f.terms[k].detected, want) << kNoise[k].key;
+  }
+}
+
+void ExpectWithin(const NoiseTermEstimate& e, double truth, double n_sigma, const char* what) {
+  ASSERT_TRUE(e.detected) << what;
+  EXPECT_GT(e.sigma, 0) << what;
+  EXPECT_NEAR(e.value, truth, n_sigma * e.sigma) << what << " value " << e.value << " sigma " << e.sigma;
+  EXPECT_LE(e.tau_lo_s, e.tau_hi_s) << what;
+}
+
+TEST(NoiseFit, WhiteNoiseGivesNAndInventsNothing) {
+  NoiseTerms t;
+  t.N_deg_rt_h = 0.6;
+  for (uint64_t seed : {1, 2, 3, 4, 5}) {
+    const NoiseFitResult f = Recover(t, 10, 400000, seed);
+    ExpectOnly(f, {kN_deg_rt_h});
+    ExpectWithin(f.terms[kN_deg_rt_h], 0.6, 4, "N");
+    ASSERT_TRUE(f.N_slope_deg_rt_h);  // the -1/2 line read at 1 h
+    EXPECT_NEAR(*f.N_slope_deg_rt_h, 0.6, 0.05);
+    EXPECT_FALSE(f.K_slope_deg_h_rt_h);
+  }
+}
+
+TEST(NoiseFit, QuantizationAndWhite) {
+  NoiseTerms t;
+  t.N_deg_rt_h = 0.6;
+  t.Q_arcsec = 2.0;
+  const NoiseFitResult f = Recover(t, 10, 200000, 7);
+  ExpectOnly(f, {kQ_arcsec, kN_deg_rt_h});
+  ExpectWithin(f.terms[kQ_arcsec], 2.0, 4, "Q");
+  ExpectWithin(f.terms[kN_deg_rt_h], 0.6, 4, "N");
+}
+
+TEST(NoiseFit, BiasInstabilityAndWhite) {
+  NoiseTerms t;
+  t.N_deg_rt_h = 0.6;
+  t.B_deg_h = 1.0;
+  const NoiseFitResult f = Recover(t, 10, 1000000, 8);
+  ExpectOnly(f, {kN_deg_rt_h, kB_deg_h});
+  ExpectWithin(f.terms[kB_deg_h], 1.0, 4, "B");
+  EXPECT_NEAR(f.B_floor_deg_h, 1.0, 0.25);  // flat minimum / 0.664
+}
+
+TEST(NoiseFit, RateRandomWalkAndWhite) {
+  NoiseTerms t;
+  t.N_deg_rt_h = 0.3;
+  t.K_deg_h_rt_h = 3.0;
+  const NoiseFitResult f = Recover(t, 10, 2000000, 9);
+  ExpectOnly(f, {kN_deg_rt_h, kK_deg_h_rt_h});
+  ExpectWithin(f.terms[kK_deg_h_rt_h], 3.0, 4, "K");
+  ASSERT_TRUE(f.K_slope_deg_h_rt_h);  // the +1/2 line read at 3 h
+  EXPECT_NEAR(*f.K_slope_deg_h_rt_h, 3.0, 1.0);
+}
+
+TEST(NoiseFit, RateRampAndWhite) {
+  NoiseTerms t;
+  t.N_deg_rt_h = 0.6;
+  t.R_deg_h2 = 2.0;
+  const NoiseFitResult f = Recover(t, 10, 1000000, 10);
+  ExpectOnly(f, {kN_deg_rt_h, kR_deg_h2});
+  ExpectWithin(f.terms[kR_deg_h2], 2.0, 4, "R");
+}
+
+TEST(NoiseFit, GaussMarkovHumpTableICorrelationTime) {
+  NoiseTerms t;
+  t.N_deg_rt_h = 0.6;
+  t.markov_sigma_deg_h = 2.0;
+  t.markov_tau_s = 1000.0;
+  const NoiseFitResult f = Recover(t, 10, 1000000, 11);
+  ExpectOnly(f, {kN_deg_rt_h, kMarkovSigma_deg_h, kMarkovTau_s});
+  ExpectWithin(f.terms[kMarkovSigma_deg_h], 2.0, 4, "sigma_M");
+  ExpectWithin(f.terms[kMarkovTau_s], 1000.0, 4, "T_c");
+}
+
+}  // namespace
+}  // namespace gyrocal
