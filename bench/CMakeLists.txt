@@ -4,3 +4,6 @@ target_link_libraries(gyrocal_bench PRIVATE gyrocal::calib benchmark::benchmark 
 add_executable(gyrocal_validate_fit validate_fit.cpp)
 target_link_libraries(gyrocal_validate_fit PRIVATE gyrocal::estimators gyrocal_warnings)
 target_compile_definitions(gyrocal_validate_fit PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(gyrocal_bench_allan bench_allan.cpp)
+target_link_libraries(gyrocal_bench_allan PRIVATE gyrocal::estimators gyrocal_warnings)

@@ -75,7 +75,9 @@ class Accumulator {
     ++s.rows;
     const Station& st = plan_.stations[si];
     const double t_rel = t - s.t_start;
+    last_used_ = false;
     if (t_rel < st.settle_s - 0.5 * dt_) return;  // settling
+    last_used_ = true;
     if (s.bins.empty()) {
       s.y_ref = y;
       s.T_ref = T;
@@ -104,6 +106,8 @@ class Accumulator {
   }
 
   StationSums& station(int si) { return stations_[si]; }
+  // Whether the sample just added was past the settle time.
+  bool last_used() const { return last_used_; }
 
   std::vector<Bin> Finish() const {
     std::vector<Bin> out;
@@ -162,6 +166,7 @@ class Accumulator {
   const ObservationOptions options_;
   const double dt_;
   std::vector<StationSums> stations_;
+  bool last_used_ = false;
 };
 
 }  // namespace
@@ -186,6 +191,12 @@ Observations ReadObservations(const Plan& plan, const std::string& data_path, co
   std::unordered_map<std::string, int> index;
   for (size_t i = 0; i < plan.stations.size(); ++i) index[plan.stations[i].id] = static_cast<int>(i);
 
+  std::vector<int> allan_slot(plan.stations.size(), -1);
+  for (size_t i = 0; i < plan.stations.size(); ++i)
+    if (plan.stations[i].allan) {
+      allan_slot[i] = static_cast<int>(obs.allan.size());
+      obs.allan.push_back({static_cast<int>(i), dt, {}});
+    }
   DataRow row;
   int current = -1;
   std::string current_id;
@@ -254,6 +265,7 @@ Observations ReadObservations(const Plan& plan, const std::string& data_path, co
     }
     if (cols.table_rate >= 0) acc.station(si).table_rate_sum += csv.Number(cols.table_rate);
     acc.Add(si, t, y, T);
+    if (allan_slot[si] >= 0 && acc.last_used()) obs.allan[allan_slot[si]].rate_deg_h.push_back(y);
     prev_t = t;
     first = false;
   }

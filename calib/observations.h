@@ -43,6 +43,14 @@ struct ObservationOptions {
   bool IsValid(std::string* why) const;
 };
 
+// The samples of a plan station marked `allan: true` (after its settle
+// time), kept for the Allan analysis of its noise.
+struct AllanSamples {
+  int station = 0;
+  double tau0_s = 0;
+  std::vector<double> rate_deg_h;
+};
+
 // The observations of one data file.
 struct Observations {
   std::string data_path;
@@ -50,6 +58,7 @@ struct Observations {
   int64_t rows = 0;
   bool had_temperature = false;
   std::vector<Bin> bins;             // in time order
+  std::vector<AllanSamples> allan;   // one per `allan: true` station
 };
 
 // Reads data_path against the plan. Stations come from the `station` column

@@ -1,6 +1,10 @@
 #include "calib/rate_series.h"
 
+#include <sys/mman.h>
+
 #include <algorithm>
+#include <cstdint>
+#include <filesystem>
 #include <cmath>
 
 #include "calib/csv.h"
@@ -9,6 +13,14 @@
 #include "calib/units.h"
 
 namespace gyrocal {
+
+void ReserveLarge(std::vector<double>* v, size_t n) {
+  v->reserve(n);
+  const size_t huge = size_t{1} << 21;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(v->data()) + huge - 1) & ~(huge - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(v->data() + v->capacity())) & ~(huge - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
 
 RateSeries ReadRateSeries(const std::string& path, const std::optional<std::string>& station,
                           std::optional<double> S0_arcsec_per_pulse) {
@@ -25,7 +37,18 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
   }
   const bool increment = InfoOf(cols.output_kind).increment;
   const double S0_deg = units::ArcsecToDeg(S0_arcsec_per_pulse.value_or(1.0));
-  std::vector<double> times_head;  // the first samples, to know tau0 early
+  // Room for every row at once (the file size over the header's line length
+  // is an upper bound for rows of at least that length; a short guess only
+  // means one regrowth), on huge pages where the kernel allows: first touches
+  // of fresh memory are the slow part of reading a big file here.
+  {
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(path, ec);
+    if (!ec) {
+      const size_t per_row = std::max<size_t>(8, data.csv().header().size() * 4);
+      ReserveLarge(&s.rate, bytes / per_row + 16);
+    }
+  }
   DataRow row;
   std::string last;
   bool in_station = false, done = false;
@@ -73,6 +96,9 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
   }
   if (s.rate.size() < 3) throw Error(path, 0, "fewer than 3 samples: no Allan deviation");
   s.tau0_s = (t_prev - t_first) / (s.rate.size() - 1);
+  // A sample rate of a whole number of hertz: take its exact interval.
+  const double fs = 1.0 / s.tau0_s;
+  if (std::abs(fs - std::round(fs)) < 1e-6 * fs) s.tau0_s = 1.0 / std::round(fs);
   if (increment) {  // angle or pulses per sample -> deg/s
     const double f = cols.output_kind == OutputKind::kPulses ? S0_deg : 1.0;
     for (double& v : s.rate) v = v * f / s.tau0_s;

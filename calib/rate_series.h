@@ -17,6 +17,10 @@ struct RateSeries {
   int64_t first_line = 0;
 };
 
+// Reserves room for n doubles and asks for huge pages for it (first
+// touches of fresh memory are slow on these machines).
+void ReserveLarge(std::vector<double>* v, size_t n);
+
 // Reads the output column of path. With `station`, only that station's rows;
 // without it, a file whose station column names several stations is refused
 // with a message listing them. The samples must be evenly spaced: a step over

@@ -80,9 +80,9 @@ int RunAllan(int argc, char** argv) {
                  "gyrocal: warning: --taus all on %lld samples: stopping at m = %lld (tau = %g s); "
                  "use octave or a list for longer taus\n",
                  static_cast<long long>(n), static_cast<long long>(max_all), max_all * series.tau0_s);
-  // The phase replaces the rates in memory (8 bytes a sample).
-  const std::vector<double> phase = PhaseFromRate(series.rate, series.tau0_s);
-  std::vector<double>().swap(series.rate);
+  // The phase is written over the rates (8 bytes a sample).
+  std::vector<double> phase = std::move(series.rate);
+  RateToPhaseInPlace(&phase, series.tau0_s);
   const std::vector<AdevPoint> adev = AllanDeviation(phase, series.tau0_s, ms, threads);
   if (adev.empty()) throw Error(data_path, 0, "no Allan deviation could be computed");
 

@@ -1,5 +1,6 @@
 // gyrocal fit --plan P --data D [--data D2 ...] --out S.yaml [--format yaml|json] [--nominal N.yaml]
 //             [--loss none|huber|cauchy] [--loss-scale K] [--bin-s S]
+#include <algorithm>
 #include <cstdio>
 #include <ctime>
 
@@ -11,6 +12,7 @@
 #include "cli/cli.h"
 #include "estimators/fit.h"
 #include "estimators/fit_report.h"
+#include "estimators/noise_fit.h"
 
 namespace gyrocal::cli {
 
@@ -77,8 +79,22 @@ int RunFit(int argc, char** argv) {
     runs.push_back(std::move(run));
   }
   const CampaignEstimate est = CombineRuns(runs, nominal ? &*nominal : nullptr);
+  // Noise terms from the longest `allan: true` station of the first run.
+  std::optional<AllanNoise> allan;
+  {
+    auto& samples = runs.front().observations.allan;
+    auto longest = std::max_element(samples.begin(), samples.end(), [](const auto& a, const auto& b) {
+      return a.rate_deg_h.size() < b.rate_deg_h.size();
+    });
+    if (longest != samples.end() && longest->rate_deg_h.size() >= 3) {
+      allan.emplace();
+      allan->station = plan.stations[longest->station].id;
+      allan->fit = AnalyseRate(std::move(longest->rate_deg_h), longest->tau0_s, 2);
+    }
+  }
   Provenance prov{plan_path, nominal_path, ProvenanceLine(argc, argv), NowUtc()};
-  const Spec spec = MakeFittedSpec(plan, nominal ? &*nominal : nullptr, runs, est, full_scale_deg_s, prov, options);
+  const Spec spec = MakeFittedSpec(plan, nominal ? &*nominal : nullptr, runs, est, full_scale_deg_s, prov, options,
+                                   allan ? &*allan : nullptr);
   WriteSpec(spec, out_path, format == "json" ? SpecFormat::kJson : SpecFormat::kYaml);
 
   std::fputs(ParameterTable(spec, reference ? &*reference : nullptr).c_str(), stdout);
@@ -90,6 +106,17 @@ int RunFit(int argc, char** argv) {
   } else {
     std::printf("%zu runs; bias repeatability %.4g deg/h, scale-factor repeatability %.4g ppm\n", runs.size(),
                 est.bias_repeatability_deg_h.value_or(0), est.eps_K_repeatability_ppm.value_or(0));
+  }
+  if (allan) {
+    std::printf("noise terms from station %s (Allan analysis):", allan->station.c_str());
+    bool any = false;
+    for (int k = 0; k < kNoiseSize; ++k)
+      if (allan->fit.terms[k].detected) {
+        std::printf(" %s = %.4g +/- %.2g %s;", kNoise[k].key, allan->fit.terms[k].value, allan->fit.terms[k].sigma,
+                    kNoise[k].unit);
+        any = true;
+      }
+    std::printf("%s\n", any ? "" : " none detected");
   }
   if (options.loss != FitOptions::Loss::kNone) {
     std::string down;

@@ -9,17 +9,34 @@
 
 namespace gyrocal {
 
-std::vector<double> PhaseFromRate(const std::vector<double>& rate, double tau0_s) {
-  long double mean = 0;
-  for (double y : rate) mean += y;
-  mean /= static_cast<long double>(rate.size());
-  std::vector<double> x(rate.size() + 1);
-  double acc = 0;
-  x[0] = 0;
-  for (size_t k = 0; k < rate.size(); ++k) {
-    acc += static_cast<double>(rate[k] - mean) * tau0_s;
-    x[k + 1] = acc;
+void RateToPhaseInPlace(std::vector<double>* v, double tau0_s) {
+  // The mean by blocks (plain double arithmetic, exact enough for any bias),
+  // then the cumulative sum of the residuals written over the rates: the
+  // phase reuses the rates' memory.
+  const size_t n = v->size(), block = 4096;
+  double mean = 0;
+  for (size_t b = 0; b < n; b += block) {
+    double s = 0;
+    for (size_t k = b; k < std::min(n, b + block); ++k) s += (*v)[k];
+    mean += s;
   }
+  mean /= static_cast<double>(n);
+  double acc = 0;
+  double* x = v->data();
+  for (size_t k = 0; k < n; ++k) {
+    const double y = x[k];
+    x[k] = acc;
+    acc += (y - mean) * tau0_s;
+  }
+  v->push_back(acc);
+}
+
+std::vector<double> PhaseFromRate(const std::vector<double>& rate, double tau0_s) {
+  std::vector<double> x;
+  x.reserve(rate.size() + 1);
+  x = rate;
+  x.reserve(rate.size() + 1);
+  RateToPhaseInPlace(&x, tau0_s);
   return x;
 }
 

@@ -23,6 +23,9 @@ AvarPoint OverlappingAvar(const std::vector<double>& rate, double tau0_s, int64_
 
 // Phase (integrated rate minus its mean) of a rate series: N + 1 points.
 std::vector<double> PhaseFromRate(const std::vector<double>& rate, double tau0_s);
+// The same, written over the rates (reserve one more element beforehand to
+// avoid a copy): 8 bytes a sample in all.
+void RateToPhaseInPlace(std::vector<double>* rate_then_phase, double tau0_s);
 // Overlapping Allan variance at each m from the phase, one fused pass per m,
 // the m spread over `threads` threads.
 std::vector<AvarPoint> OverlappingAvarFromPhase(const std::vector<double>& phase, double tau0_s,

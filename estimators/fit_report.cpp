@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "calib/number.h"
+#include "estimators/noise_fit.h"
 
 namespace gyrocal {
 
@@ -130,7 +131,7 @@ J Ieee952Section(const Ieee952Figures& f) {
 
 Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<RunFit>& runs,
                     const CampaignEstimate& est, double full_scale_deg_s, const Provenance& prov,
-                    const FitOptions& options) {
+                    const FitOptions& options, const AllanNoise* allan) {
   Spec spec;
   if (nominal) {
     spec.gyro_model = nominal->gyro_model;
@@ -147,9 +148,14 @@ Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<Run
       spec.noise[i].undetermined = true;
     }
   }
+  std::string noise_source = nominal ? "copied from the nominal spec (not estimated)" : "not estimated";
+  if (allan) {
+    noise_source = "Allan analysis of station " + allan->station;
+    ApplyNoiseFit(allan->fit, noise_source, &spec);
+  }
   const FitResult& first = runs.front().fit;
   J fit = FitSection(plan, first, options, nominal);
-  fit["noise_section"] = nominal ? "copied from the nominal spec (not estimated)" : "not estimated";
+  fit["noise_section"] = noise_source;
   if (runs.size() > 1) {
     fit = J::object();
     fit["runs"] = static_cast<int>(runs.size());
@@ -166,6 +172,7 @@ Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<Run
     if (est.eps_K_repeatability_ppm) rep["eps_K_ppm"] = *est.eps_K_repeatability_ppm;
     rep["note"] = "standard deviation of the runs' estimates";
     fit["repeatability"] = rep;
+    fit["noise_section"] = noise_source;
     fit["combination"] =
         "value: mean of the runs; sigma: max(scatter / sqrt(runs), sqrt(sum sigma_i^2) / runs)";
   }

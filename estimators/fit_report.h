@@ -7,12 +7,19 @@
 #include "calib/observations.h"
 #include "calib/spec.h"
 #include "estimators/fit.h"
+#include "estimators/noise_fit.h"
 
 namespace gyrocal {
 
 struct RunFit {
   Observations observations;
   FitResult fit;
+};
+
+// The noise terms from the Allan analysis of a run's `allan: true` station.
+struct AllanNoise {
+  std::string station;
+  NoiseFitResult fit;
 };
 
 // Several runs of one plan (turn-on to turn-on): the spec's value is the mean
@@ -38,10 +45,12 @@ struct Provenance {
 
 // The fitted spec: parameters, covariance, fit quality, per-station
 // residuals, IEEE 952 figures, per-run estimates and provenance. The noise
-// section comes from the nominal spec (marked so) or is left undetermined.
+// section comes from the Allan analysis of the plan's `allan: true` station
+// when there is one, else from the nominal spec (marked "not estimated"), else
+// it is left undetermined.
 Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<RunFit>& runs,
                     const CampaignEstimate& estimate, double full_scale_deg_s, const Provenance& provenance,
-                    const FitOptions& options);
+                    const FitOptions& options, const AllanNoise* allan = nullptr);
 
 // The stdout table: parameter, value, 1-sigma, unit; then the undetermined
 // ones by name. With a reference spec (e.g. the one a simulated run was made

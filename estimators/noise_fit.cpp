@@ -63,10 +63,13 @@ Fit Solve(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, Fi
     problem.SetParameterLowerBound(f.p.data(), k, f.upper[k] - 70.0);
     f.p[k] = std::min(std::max(f.p[k], f.upper[k] - 70.0), f.upper[k]);
   }
-  if (f.on[5]) {  // keep T_c inside the analysed taus
-    problem.SetParameterLowerBound(f.p.data(), 6, std::log(pts.front().tau_s / 10));
-    problem.SetParameterUpperBound(f.p.data(), 6, std::log(pts.back().tau_s * 10));
-    f.p[6] = std::min(std::max(f.p[6], std::log(pts.front().tau_s / 10)), std::log(pts.back().tau_s * 10));
+  if (f.on[5]) {
+    // T_c inside the analysed taus: its Allan peak (1.89 T_c) must be seen;
+    // a T_c below the shortest tau is white noise, above the longest a walk.
+    const double lo = std::log(pts[1].tau_s), hi = std::log(pts[pts.size() - 2].tau_s / 1.89);
+    problem.SetParameterLowerBound(f.p.data(), 6, lo);
+    problem.SetParameterUpperBound(f.p.data(), 6, std::max(lo, hi));
+    f.p[6] = std::min(std::max(f.p[6], lo), std::max(lo, hi));
   }
   if (static_cast<int>(held.size()) == kParamCount) return f;
   if (!held.empty()) problem.SetManifold(f.p.data(), new ceres::SubsetManifold(kParamCount, held));
@@ -133,18 +136,23 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
   std::vector<double> avar;
   for (const auto& p : pts) avar.push_back(std::pow(p.adev * rate_to_deg_h, 2));
 
-  // Start: every power-law term at a fifth of the largest it could be.
+  // Start each power-law term between the least and the most the points
+  // allow it (avar / basis over the taus); bound it at 100 times the most.
   Fit f;
   for (int k = 0; k < kPowerTerms; ++k) {
-    double c = INFINITY;
-    for (size_t i = 0; i < pts.size(); ++i) c = std::min(c, avar[i] / std::pow(pts[i].tau_s, k - 2));
-    f.p[k] = std::log(0.2 * c);
-    f.upper[k] = std::log(10.0 * c);
+    double lo = INFINITY, hi = 0;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const double c = avar[i] / std::pow(pts[i].tau_s, k - 2);
+      lo = std::min(lo, c);
+      hi = std::max(hi, c);
+    }
+    f.p[k] = 0.5 * (std::log(lo) + std::log(hi)) - std::log(2.0);
+    f.upper[k] = std::log(100.0 * hi);
     f.on[k] = true;
   }
   // Every subset of the power-law terms is fitted; a subset counts only when
   // each of its terms is 2 sigma from zero (sigma scaled by kCorrelation) and
-  // carries 2% of the variance somewhere. Of those, the one with the least
+  // carries a quarter of the variance somewhere. Of those, the one with the least
   // chi^2/3 + 2 (terms) wins (Akaike, with chi^2 at a third, see
   // kCorrelation). A Gauss-Markov term joins the subsets of up to three
   // power-law terms, started at each tau in turn (its Allan peak sits at
@@ -154,7 +162,7 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
     for (int k = 0; k < 6; ++k) {
       if (!fit.on[k]) continue;
       if (!(fit.sd[k] > 0) || 2.0 * kCorrelation * fit.sd[k] > 1.0) return false;
-      if (MaxShare(fit, k, pts) < 0.02) return false;
+      if (MaxShare(fit, k, pts) < 0.25) return false;  // must carry a quarter of the variance somewhere
     }
     return true;
   };
@@ -280,6 +288,19 @@ double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau) {
   double s = 0;
   for (int k = 0; k <= kMarkovSigma_deg_h; ++k) s += TermAvar_deg_h2(fit, k, tau);
   return s;
+}
+
+NoiseFitResult AnalyseRate(std::vector<double>&& rate_deg_h, double tau0_s, int threads,
+                           std::vector<AdevPoint>* adev_out) {
+  std::vector<double> phase = std::move(rate_deg_h);
+  const int64_t n = static_cast<int64_t>(phase.size());
+  if (n < 3) return NoiseFitResult{};
+  RateToPhaseInPlace(&phase, tau0_s);
+  const auto ms = AveragingFactors(TauSpacing::kOctave, n, tau0_s, {}, 0, nullptr);
+  std::vector<AdevPoint> adev = AllanDeviation(phase, tau0_s, ms, threads);
+  NoiseFitResult fit = FitNoiseTerms(adev, 1.0);
+  if (adev_out) *adev_out = std::move(adev);
+  return fit;
 }
 
 void ApplyNoiseFit(const NoiseFitResult& fit, const std::string& source, Spec* spec) {

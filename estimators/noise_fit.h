@@ -5,10 +5,12 @@
 // sqrt(edf/2) (the standard deviation of ln of a chi-square variance
 // estimate is sqrt(2/edf)), and its expected bias -1/edf is taken out. The
 // coefficients are fitted as logarithms, so they stay positive. Terms are then
-// removed, the weakest first, until every remaining term is determined to
-// better than a third of its value and carries at least a quarter of the
-// total somewhere: a term the data does not show gets no value. A
-// Gauss-Markov term is tried when the curve has a hump (rises, then falls).
+// selected: of every subset whose terms are each 2 sigma from zero and carry
+// a quarter of the variance somewhere, the one with the least chi^2/3 +
+// 2 (terms) wins (Akaike; chi^2 at a third because the octave estimates
+// overlap). A term the data does not show gets no value. A Gauss-Markov term
+// (sigma_M, T_c) joins subsets of up to three power-law terms, with T_c
+// inside the analysed taus.
 #pragma once
 
 #include <array>
@@ -44,6 +46,11 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_
 // under kMarkovSigma_deg_h) and of their sum, at tau.
 double TermAvar_deg_h2(const NoiseFitResult& fit, int term, double tau_s);
 double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau_s);
+
+// Octave Allan deviation of a rate series (deg/h, consumed: the phase is
+// written over it) and its noise terms.
+NoiseFitResult AnalyseRate(std::vector<double>&& rate_deg_h, double tau0_s, int threads,
+                           std::vector<AdevPoint>* adev_out = nullptr);
 
 // The spec's noise section from a fit: detected terms with value, sigma and
 // tau range; the others undetermined ("not shown by the data").

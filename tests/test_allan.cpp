@@ -155,13 +155,29 @@ TEST(NoiseFit, WhiteNoiseGivesNAndInventsNothing) {
   }
 }
 
+TEST(NoiseFit, SigmaOfNMatchesTheScatterOverSeeds) {
+  // 30 seeds: the RMS of (N - truth) / sigma must be near 1 (a sigma off by
+  // 2x would give 0.5 or 2).
+  NoiseTerms t;
+  t.N_deg_rt_h = 0.6;
+  double z2 = 0;
+  const int seeds = 30;
+  for (int s = 0; s < seeds; ++s) {
+    const NoiseFitResult f = Recover(t, 10, 200000, 100 + s);
+    ASSERT_TRUE(f.terms[kN_deg_rt_h].detected);
+    z2 += std::pow((f.terms[kN_deg_rt_h].value - 0.6) / f.terms[kN_deg_rt_h].sigma, 2) / seeds;
+  }
+  EXPECT_GT(std::sqrt(z2), 0.6);
+  EXPECT_LT(std::sqrt(z2), 1.4);
+}
+
 TEST(NoiseFit, QuantizationAndWhite) {
   NoiseTerms t;
   t.N_deg_rt_h = 0.6;
-  t.Q_arcsec = 2.0;
+  t.Q_arcsec = 5.0;  // 3 Q^2 / tau0^2 is 37% of the variance at tau0
   const NoiseFitResult f = Recover(t, 10, 200000, 7);
   ExpectOnly(f, {kQ_arcsec, kN_deg_rt_h});
-  ExpectWithin(f.terms[kQ_arcsec], 2.0, 4, "Q");
+  ExpectWithin(f.terms[kQ_arcsec], 5.0, 4, "Q");
   ExpectWithin(f.terms[kN_deg_rt_h], 0.6, 4, "N");
 }
 
