@@ -226,5 +226,83 @@ TEST(CliPlanCheck, JsonNamesWhatAPlanCannotDetermine) {
   EXPECT_EQ(Gyrocal("plan verify --plan x", dir).code, 2);
 }
 
+TEST(CliAllan, CampaignNeedsAStationAndWritesTheTable) {
+  TempDir dir;
+  Result r = Gyrocal("allan --data " + kCampaignData + " --out " + dir.File("a.csv"), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("holds 33 stations (sf+1, sf-1,"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("choose one with --station"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("a.csv")));
+  r = Gyrocal("allan --data " + kCampaignData + " --station drift --out " + dir.File("a.csv") + " --spec-out " +
+                  dir.File("n.yaml"),
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string table = testing::ReadText(dir.File("a.csv"));
+  EXPECT_EQ(table.substr(0, table.find('\n')), "tau_s,adev_deg_h,adev_lo_deg_h,adev_hi_deg_h,clusters,edf,noise_alpha");
+  EXPECT_NE(table.find("\n0.05,"), std::string::npos);  // tau0 of the 20 Hz campaign
+  // The noise section: N of Table I (0.6 deg/sqrt(h), output divided by 1.002) within 4 sigma.
+  const Spec n = ReadSpec(dir.File("n.yaml"));
+  ASSERT_FALSE(n.noise[kN_deg_rt_h].undetermined);
+  EXPECT_NEAR(n.noise[kN_deg_rt_h].value, 0.6 / 1.002, 4 * *n.noise[kN_deg_rt_h].sigma);
+  EXPECT_TRUE(n.noise[kB_deg_h].undetermined);
+  EXPECT_TRUE(n.Param("bias_deg_h").undetermined);  // an Allan run says nothing about it
+  EXPECT_NE(r.out.find("N_deg_rt_h"), std::string::npos);
+  EXPECT_NE(r.out.find("Annex C read-outs"), std::string::npos);
+}
+
+TEST(CliAllan, SpecOutMergesIntoAFittedSpec) {
+  TempDir dir;
+  Result r = Gyrocal("fit --plan " + kCampaignPlan + " --data " + kCampaignData + " --out " + dir.File("s.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Spec before = ReadSpec(dir.File("s.yaml"));
+  // The fit already took its noise section from the campaign's allan station.
+  ASSERT_FALSE(before.noise[kN_deg_rt_h].undetermined);
+  r = Gyrocal("allan --data " + kCampaignData + " --station drift --taus decade --out " + dir.File("a.csv") +
+                  " --spec-out " + dir.File("s.yaml"),
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Spec after = ReadSpec(dir.File("s.yaml"));
+  EXPECT_EQ(after.Param("eps_K_ppm").value, before.Param("eps_K_ppm").value);  // parameters kept
+  EXPECT_EQ(after.extra["provenance"], before.extra["provenance"]);
+  EXPECT_NEAR(after.noise[kN_deg_rt_h].value, before.noise[kN_deg_rt_h].value, 3 * *before.noise[kN_deg_rt_h].sigma);
+}
+
+TEST(CliAllan, PlotWithAndWithoutGnuplot) {
+  TempDir dir;
+  const std::string args = "allan --data " + kCampaignData + " --station drift --out " + dir.File("a.csv") + " --plot ";
+  Result r = Gyrocal(args + dir.File("a.svg"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    const std::string svg = testing::ReadText(dir.File("a.svg"));
+    EXPECT_NE(svg.find("<svg"), std::string::npos);
+    EXPECT_NE(svg.find("fitted total"), std::string::npos);
+  }
+  // Without gnuplot on the PATH: a message, no plot, the table still written.
+  std::filesystem::remove(dir.File("a.csv"));
+  r = Gyrocal("allan --data " + kCampaignData + " --station drift --out " + dir.File("a.csv") + " --plot " +
+                  dir.File("b.svg"),
+              dir);
+  const Result none = [&] {
+    const std::string cmd = "PATH=/nonexistent " + std::string(GYROCAL_BINARY) + " " + args + dir.File("c.svg") +
+                            " >/dev/null 2>" + dir.File("err.txt");
+    Result x;
+    x.code = WEXITSTATUS(std::system(cmd.c_str()));
+    x.err = testing::ReadText(dir.File("err.txt"));
+    return x;
+  }();
+  EXPECT_EQ(none.code, 0);
+  EXPECT_NE(none.err.find("gnuplot is not installed"), std::string::npos) << none.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("c.svg")));
+  EXPECT_TRUE(std::filesystem::exists(dir.File("a.csv")));
+}
+
+TEST(CliAllan, UnevenSamplingIsRefusedWithItsLine) {
+  TempDir dir;
+  const std::string d = dir.Write("d.csv", "time_s,rate_deg_h\n0,1\n0.1,2\n0.2,3\n0.5,1\n0.6,2\n");
+  const Result r = Gyrocal("allan --data " + d + " --out " + dir.File("a.csv"), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(d + ":5: uneven sampling: step 0.3 s where the interval is 0.1 s"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace gyrocal
