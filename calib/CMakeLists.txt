@@ -1,4 +1,5 @@
 add_library(gyrocal_calib
+  accept.cpp
   atomic_file.cpp
   compensate.cpp
   csv.cpp

@@ -22,5 +22,6 @@ int RunCompensate(int argc, char** argv);
 int RunFit(int argc, char** argv);
 int RunPlan(int argc, char** argv);
 int RunAllan(int argc, char** argv);
+int RunAccept(int argc, char** argv);
 
 }  // namespace gyrocal::cli

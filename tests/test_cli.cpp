@@ -304,5 +304,27 @@ TEST(CliAllan, UnevenSamplingIsRefusedWithItsLine) {
   EXPECT_NE(r.err.find(d + ":5: uneven sampling: step 0.3 s where the interval is 0.1 s"), std::string::npos) << r.err;
 }
 
+TEST(CliAccept, ExitCodesAndReport) {
+  TempDir dir;
+  Result r = Gyrocal("fit --plan " + kCampaignPlan + " --data " + kCampaignData + " --out " + dir.File("s.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string pass = dir.Write("pass.yaml", "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: 10}\n"
+                                                  "  theta_x_mrad: {max_abs: 6}\n");
+  const std::string fail = dir.Write("fail.yaml", "gyrocal_limits: 1\nlimits:\n  eps_K_ppm: {max_abs: 1000}\n");
+  // bias is ~5.4 +/- 0.56 here: a limit of 6 deg/h straddles value + 2 sigma.
+  const std::string inc = dir.Write("inc.yaml", "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max: 6}\n");
+  EXPECT_EQ(Gyrocal("accept --spec " + dir.File("s.yaml") + " --limits " + pass, dir).code, 0);
+  EXPECT_EQ(Gyrocal("accept --spec " + dir.File("s.yaml") + " --limits " + fail, dir).code, 1);
+  r = Gyrocal("accept --spec " + dir.File("s.yaml") + " --limits " + inc + " --report " + dir.File("r.md"), dir);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.out.find("overall: INCONCLUSIVE"), std::string::npos) << r.out;
+  EXPECT_NE(testing::ReadText(dir.File("r.md")).find("**Overall verdict: INCONCLUSIVE**"), std::string::npos);
+  const std::string bad = dir.Write("bad.yaml", "gyrocal_limits: 1\nlimits:\n  bias: {max: 6}\n");
+  r = Gyrocal("accept --spec " + dir.File("s.yaml") + " --limits " + bad + " --report " + dir.File("r2.md"), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "gyrocal: " + bad + ":3: unknown key 'bias': not a parameter or noise term of a spec\n");
+  EXPECT_FALSE(std::filesystem::exists(dir.File("r2.md")));
+}
+
 }  // namespace
 }  // namespace gyrocal
