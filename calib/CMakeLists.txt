@@ -3,6 +3,7 @@ add_library(gyrocal_calib
   atomic_file.cpp
   compensate.cpp
   csv.cpp
+  export.cpp
   frames.cpp
   kinematics.cpp
   noise.cpp

@@ -23,5 +23,6 @@ int RunFit(int argc, char** argv);
 int RunPlan(int argc, char** argv);
 int RunAllan(int argc, char** argv);
 int RunAccept(int argc, char** argv);
+int RunExport(int argc, char** argv);
 
 }  // namespace gyrocal::cli

@@ -1,0 +1,99 @@
+#include "calib/export.h"
+
+#include <cmath>
+
+#include "calib/error.h"
+#include "calib/number.h"
+#include "calib/units.h"
+
+namespace gyrocal {
+
+namespace {
+
+// A value the target needs; undetermined is an error naming the key.
+double Need(const Estimate& e, const char* key, const std::string& spec_path, const char* target) {
+  if (e.undetermined)
+    throw Error(spec_path, 0, std::string(key) + " is undetermined in the spec, and " + target + " needs it");
+  return e.value;
+}
+
+std::string Kalibr(const Spec& spec, const std::string& path, const ExportOptions& o) {
+  if (!o.update_rate_hz || !(*o.update_rate_hz > 0))
+    throw Error("kalibr export needs --update-rate-hz (the IMU's sample rate; a spec does not hold it)");
+  const double n = Need(spec.noise[kN_deg_rt_h], "N_deg_rt_h", path, "Kalibr's gyroscope_noise_density");
+  const double k = Need(spec.noise[kK_deg_h_rt_h], "K_deg_h_rt_h", path, "Kalibr's gyroscope_random_walk");
+  std::string s;
+  s += "# Kalibr IMU noise model (imu.yaml) from gyrocal spec " + path + "\n";
+  s += "# gyro: " + spec.gyro_model + " " + spec.gyro_serial + "\n";
+  s += "# gyroscope_noise_density = N_deg_rt_h * 60 * pi/180 / 3600   [rad/s/sqrt(Hz)]  (N = " + FormatDouble(n) +
+       " deg/sqrt(h))\n";
+  s += "# gyroscope_random_walk   = K_deg_h_rt_h / 60 * pi/180 / 3600  [rad/s^2/sqrt(Hz)] (K = " + FormatDouble(k) +
+       " deg/h/sqrt(h))\n";
+  s += "# The accelerometer fields Kalibr also reads are not part of a gyro spec: add\n";
+  s += "# accelerometer_noise_density and accelerometer_random_walk from the accelerometer's calibration.\n";
+  s += "rostopic: " + o.rostopic + "\n";
+  s += "update_rate: " + FormatDouble(*o.update_rate_hz) + "\n";
+  s += "gyroscope_noise_density: " + FormatDouble(units::ArwDegRtHToRadSRtHz(n)) + "\n";
+  s += "gyroscope_random_walk: " + FormatDouble(units::RrwDegHRtHToRadS2RtHz(k)) + "\n";
+  return s;
+}
+
+std::string Matlab(const Spec& spec, const std::string& path) {
+  std::string s;
+  s += "% gyroparams (MATLAB Sensor Fusion and Tracking / Navigation Toolbox) from gyrocal spec " + path + "\n";
+  s += "% gyro: " + spec.gyro_model + " " + spec.gyro_serial + "\n";
+  s += "% A single-axis gyro: its input axis is the sensor z axis; x and y are zero.\n";
+  s += "% Undetermined spec entries are left out (gyroparams default 0) and named below.\n";
+  std::string props, left_out;
+  auto add = [&](const char* name, const Estimate& e, const char* key, double factor, const char* unit) {
+    if (e.undetermined) {
+      left_out += std::string("%   ") + key + " (" + name + ")\n";
+      return;
+    }
+    props += std::string("    '") + name + "', [0 0 " + FormatDouble(e.value * factor) + "], ...  % " + unit +
+             ", from " + key + " = " + FormatDouble(e.value) + "\n";
+  };
+  const double deg_h_to_rad_s = units::DegHToRadS(1.0);
+  add("ConstantBias", spec.Param("bias_deg_h"), "bias_deg_h", deg_h_to_rad_s, "rad/s");
+  add("NoiseDensity", spec.noise[kN_deg_rt_h], "N_deg_rt_h", units::ArwDegRtHToRadSRtHz(1.0), "(rad/s)/sqrt(Hz)");
+  add("BiasInstability", spec.noise[kB_deg_h], "B_deg_h", deg_h_to_rad_s, "rad/s");
+  add("RandomWalk", spec.noise[kK_deg_h_rt_h], "K_deg_h_rt_h", units::RrwDegHRtHToRadS2RtHz(1.0), "(rad/s)*sqrt(Hz)");
+  add("TemperatureBias", spec.Param("bias_T1_deg_h_per_C"), "bias_T1_deg_h_per_C", deg_h_to_rad_s, "(rad/s)/degC");
+  // A positive eps_K makes the output smaller: output = input (1 - 1e-6 eps_K),
+  // while gyroparams scales the output by (1 + TemperatureScaleFactor/100 dT).
+  add("TemperatureScaleFactor", spec.Param("eps_K_T1_ppm_per_C"), "eps_K_T1_ppm_per_C", -1e-4,
+      "%/degC (sign flipped: gyrocal's eps_K reduces the output)");
+  const Estimate& tx = spec.Param("theta_x_mrad");
+  const Estimate& ty = spec.Param("theta_y_mrad");
+  if (tx.undetermined || ty.undetermined) {
+    left_out += "%   theta_x_mrad, theta_y_mrad (AxesMisalignment)\n";
+  } else {
+    // Row 3: the share of the x and y rates the input axis sees, in percent:
+    // a = [sin(ty), -sin(tx) cos(ty), cos(tx) cos(ty)] (DESIGN §1).
+    const double txr = units::MradToRad(tx.value), tyr = units::MradToRad(ty.value);
+    props += "    'AxesMisalignment', [100 0 0; 0 100 0; " + FormatDouble(100 * std::sin(tyr)) + " " +
+             FormatDouble(-100 * std::sin(txr) * std::cos(tyr)) + " 100], ...  % percent, from theta_x_mrad = " +
+             FormatDouble(tx.value) + ", theta_y_mrad = " + FormatDouble(ty.value) + "\n";
+  }
+  s += "% Not representable in gyroparams: eps_K_ppm = " +
+       (spec.Param("eps_K_ppm").undetermined ? std::string("undetermined") : FormatDouble(spec.Param("eps_K_ppm").value)) +
+       " (constant scale-factor error), and the asymmetry, nonlinearity and other temperature terms.\n";
+  if (!left_out.empty()) s += "% Undetermined in the spec, left out:\n" + left_out;
+  s += "params = gyroparams( ...\n" + props;
+  s += "    'MeasurementRange', Inf);\n";
+  return s;
+}
+
+}  // namespace
+
+std::string ExportSpec(const Spec& spec, const std::string& spec_path, ExportFormat format,
+                       const ExportOptions& options) {
+  switch (format) {
+    case ExportFormat::kKalibr: return Kalibr(spec, spec_path, options);
+    case ExportFormat::kMatlab: return Matlab(spec, spec_path);
+    case ExportFormat::kJson: return SpecToText(spec, SpecFormat::kJson);
+  }
+  return "";
+}
+
+}  // namespace gyrocal

@@ -1,0 +1,23 @@
+// export.h: a spec in the formats of other tools (Kalibr, MATLAB, JSON).
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "calib/spec.h"
+
+namespace gyrocal {
+
+enum class ExportFormat { kKalibr, kMatlab, kJson };
+
+struct ExportOptions {
+  std::optional<double> update_rate_hz;  // Kalibr's update_rate (the spec does not hold it)
+  std::string rostopic = "/imu0";
+};
+
+// Throws Error naming the spec key when the target needs a value the spec
+// does not hold (undetermined), or a required option is missing.
+std::string ExportSpec(const Spec& spec, const std::string& spec_path, ExportFormat format,
+                       const ExportOptions& options);
+
+}  // namespace gyrocal

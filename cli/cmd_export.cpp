@@ -1,0 +1,36 @@
+// gyrocal export --spec S --to kalibr|matlab|json --out F [--update-rate-hz R] [--rostopic T]
+#include <cstdio>
+
+#include "calib/atomic_file.h"
+#include "calib/error.h"
+#include "calib/export.h"
+#include "calib/spec.h"
+#include "cli/cli.h"
+
+namespace gyrocal::cli {
+
+int RunExport(int argc, char** argv) {
+  po::options_description desc("options");
+  std::string spec_path, to, out_path;
+  ExportOptions options;
+  desc.add_options()
+      ("spec", po::value(&spec_path)->required(), "spec")
+      ("to", po::value(&to)->required(), "kalibr, matlab or json")
+      ("out", po::value(&out_path)->required(), "output file")
+      ("update-rate-hz", po::value<double>(), "IMU sample rate, for kalibr")
+      ("rostopic", po::value(&options.rostopic)->default_value("/imu0"), "rostopic, for kalibr");
+  po::variables_map vm;
+  if (!ParseOptions(argc, argv, "gyrocal export --spec S --to kalibr|matlab|json --out F", desc, &vm)) return 0;
+  ExportFormat format;
+  if (to == "kalibr") format = ExportFormat::kKalibr;
+  else if (to == "matlab") format = ExportFormat::kMatlab;
+  else if (to == "json") format = ExportFormat::kJson;
+  else throw Error("--to: '" + to + "' is not kalibr, matlab or json");
+  if (vm.count("update-rate-hz")) options.update_rate_hz = vm["update-rate-hz"].as<double>();
+  const Spec spec = ReadSpec(spec_path);
+  WriteFileAtomic(out_path, ExportSpec(spec, spec_path, format, options));
+  std::fprintf(stderr, "gyrocal: wrote %s\n", out_path.c_str());
+  return 0;
+}
+
+}  // namespace gyrocal::cli

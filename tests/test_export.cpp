@@ -1,0 +1,107 @@
+// Exports: every unit conversion against hand-computed values.
+#include "calib/export.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "calib/number.h"
+#include "test_helpers.h"
+
+namespace gyrocal {
+namespace {
+
+Spec Sample() {
+  Spec s;
+  s.gyro_model = "FOG";
+  s.gyro_serial = "SN7";
+  s.Param("bias_deg_h").value = 6.0;
+  s.Param("eps_K_ppm").value = 2000;
+  s.Param("eps_K_T1_ppm_per_C").value = 4.5;
+  s.Param("bias_T1_deg_h_per_C").value = 0.03;
+  s.Param("theta_x_mrad").value = 5;
+  s.Param("theta_y_mrad").value = -5;
+  s.noise[kN_deg_rt_h].value = 0.6;
+  s.noise[kK_deg_h_rt_h].value = 0.5;
+  s.noise[kB_deg_h].value = 0.05;
+  return s;
+}
+
+// The number after "key:" (YAML) or in "'Key', [0 0 x]" (MATLAB).
+double YamlValue(const std::string& text, const std::string& key) {
+  const size_t at = text.find("\n" + key + ": ");
+  EXPECT_NE(at, std::string::npos) << key;
+  double x = NAN;
+  ParseDouble(text.substr(at + key.size() + 3, text.find('\n', at + 1) - at - key.size() - 3), &x);
+  return x;
+}
+double MatlabValue(const std::string& text, const std::string& name) {
+  const size_t at = text.find("'" + name + "', [0 0 ");
+  EXPECT_NE(at, std::string::npos) << name;
+  const size_t b = at + name.size() + 9;
+  double x = NAN;
+  ParseDouble(text.substr(b, text.find(']', b) - b), &x);
+  return x;
+}
+
+TEST(Export, KalibrUnitsByHand) {
+  ExportOptions o;
+  o.update_rate_hz = 200;
+  const std::string y = ExportSpec(Sample(), "s.yaml", ExportFormat::kKalibr, o);
+  // 0.6 deg/sqrt(h) = 0.6 * 60 deg/h/sqrt(Hz) = 36 deg/h/sqrt(Hz) = 36/3600 deg/s/sqrt(Hz)
+  //                 = 0.01 * pi/180 rad/s/sqrt(Hz) = 1.745329e-4 rad/s/sqrt(Hz).
+  EXPECT_NEAR(YamlValue(y, "gyroscope_noise_density"), 1.7453292519943e-4, 1e-15);
+  // 0.5 deg/h/sqrt(h) = 0.5/60 deg/h/sqrt(s) = 0.5/60/3600 deg/s^2/sqrt(Hz) = 4.0401e-8 rad/s^2/sqrt(Hz).
+  EXPECT_NEAR(YamlValue(y, "gyroscope_random_walk"), 0.5 / 60.0 / 3600.0 * M_PI / 180.0, 1e-20);
+  EXPECT_NEAR(YamlValue(y, "gyroscope_random_walk"), 4.0401e-8, 1e-12);
+  EXPECT_EQ(YamlValue(y, "update_rate"), 200.0);
+  EXPECT_NE(y.find("rostopic: /imu0"), std::string::npos);
+}
+
+TEST(Export, KalibrNeedsNAndKAndTheRate) {
+  Spec s = Sample();
+  ExportOptions o;
+  EXPECT_THROW(ExportSpec(s, "s.yaml", ExportFormat::kKalibr, o), Error);  // no update rate
+  o.update_rate_hz = 100;
+  s.noise[kK_deg_h_rt_h].undetermined = true;
+  testing::ExpectError([&] { ExportSpec(s, "s.yaml", ExportFormat::kKalibr, o); }, "s.yaml", 0,
+                       "K_deg_h_rt_h is undetermined in the spec, and Kalibr's gyroscope_random_walk needs it");
+}
+
+TEST(Export, MatlabGyroparamsUnitsByHand) {
+  const std::string m = ExportSpec(Sample(), "s.yaml", ExportFormat::kMatlab, {});
+  EXPECT_NE(m.find("params = gyroparams("), std::string::npos);
+  // 6 deg/h = 6/3600 deg/s = 2.908882e-5 rad/s.
+  EXPECT_NEAR(MatlabValue(m, "ConstantBias"), 6.0 / 3600.0 * M_PI / 180.0, 1e-18);
+  EXPECT_NEAR(MatlabValue(m, "NoiseDensity"), 1.7453292519943e-4, 1e-15);
+  EXPECT_NEAR(MatlabValue(m, "BiasInstability"), 0.05 / 3600.0 * M_PI / 180.0, 1e-18);
+  EXPECT_NEAR(MatlabValue(m, "RandomWalk"), 4.0401e-8, 1e-12);
+  EXPECT_NEAR(MatlabValue(m, "TemperatureBias"), 0.03 / 3600.0 * M_PI / 180.0, 1e-18);
+  // +4.5 ppm/degC makes the output smaller: -4.5e-4 %/degC for gyroparams.
+  EXPECT_NEAR(MatlabValue(m, "TemperatureScaleFactor"), -4.5e-4, 1e-18);
+  // Row 3 of the misalignment: 100 sin(ty), -100 sin(tx) cos(ty).
+  std::ostringstream row;
+  row << "0 100 0; " << FormatDouble(100 * std::sin(-0.005)) << " " << FormatDouble(-100 * std::sin(0.005) * std::cos(-0.005));
+  EXPECT_NE(m.find(row.str()), std::string::npos) << m;
+  EXPECT_NE(m.find("Not representable in gyroparams: eps_K_ppm = 2000"), std::string::npos);
+}
+
+TEST(Export, UndeterminedEntriesAreLeftOutAndNamed) {
+  Spec s = Sample();
+  s.noise[kB_deg_h].undetermined = true;
+  const std::string m = ExportSpec(s, "s.yaml", ExportFormat::kMatlab, {});
+  EXPECT_EQ(m.find("'BiasInstability'"), std::string::npos);
+  EXPECT_NE(m.find("%   B_deg_h (BiasInstability)"), std::string::npos);
+}
+
+TEST(Export, JsonIsTheSpecTree) {
+  const std::string j = ExportSpec(Sample(), "s.yaml", ExportFormat::kJson, {});
+  const auto tree = nlohmann::json::parse(j);
+  EXPECT_EQ(tree["gyrocal_spec"], 1);
+  EXPECT_EQ(tree["parameters"]["bias_deg_h"]["value"], 6.0);
+  EXPECT_EQ(tree["noise"]["N_deg_rt_h"]["value"], 0.6);
+}
+
+}  // namespace
+}  // namespace gyrocal
