@@ -9,6 +9,7 @@
 #include <sstream>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "calib/params.h"
 #include "calib/spec.h"
@@ -324,6 +325,46 @@ TEST(CliAccept, ExitCodesAndReport) {
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "gyrocal: " + bad + ":3: unknown key 'bias': not a parameter or noise term of a spec\n");
   EXPECT_FALSE(std::filesystem::exists(dir.File("r2.md")));
+}
+
+// Every kind of spec gyrocal writes validates against the JSON Schema, and
+// the schema rejects a broken one.
+TEST(SpecSchema, EverySpecGyrocalWritesIsValid) {
+  if (std::system("/usr/bin/python3 -c 'import jsonschema' 2>/dev/null") != 0)
+    GTEST_SKIP() << "python3-jsonschema is not installed (scripts/test installs it)";
+  TempDir dir;
+  const std::string rate_plan = kSource + "/testplans/rate_table_scale_factor.yaml";
+  const std::vector<std::string> steps = {
+      "export --spec " + kSpec + " --to json --out " + dir.File("table1.json"),
+      "fit --plan " + kCampaignPlan + " --data " + kCampaignData + " --format json --out " + dir.File("fit.json"),
+      "simulate --spec " + kSpec + " --plan " + rate_plan + " --out " + dir.File("r1.csv") + " --seed 1",
+      "simulate --spec " + kSpec + " --plan " + rate_plan + " --out " + dir.File("r2.csv") + " --seed 2",
+      "fit --plan " + rate_plan + " --data " + dir.File("r1.csv") + " --data " + dir.File("r2.csv") + " --nominal " +
+          kSpec + " --loss huber --out " + dir.File("runs.yaml"),
+      "export --spec " + dir.File("runs.yaml") + " --to json --out " + dir.File("runs.json"),
+      "allan --data " + kCampaignData + " --station drift --out " + dir.File("a.csv") + " --spec-out " +
+          dir.File("noise.yaml"),
+      "export --spec " + dir.File("noise.yaml") + " --to json --out " + dir.File("noise.json"),
+  };
+  for (const auto& step : steps) {
+    const Result r = Gyrocal(step, dir);
+    ASSERT_EQ(r.code, 0) << step << "\n" << r.err;
+  }
+  const std::string validate = "/usr/bin/python3 " + kSource + "/tests/validate_spec_schema.py " + kSource +
+                               "/schemas/gyrocal_spec_v1.schema.json ";
+  const std::string files = dir.File("table1.json") + " " + dir.File("fit.json") + " " + dir.File("runs.json") + " " +
+                            dir.File("noise.json");
+  EXPECT_EQ(std::system((validate + files + " > " + dir.File("v.txt") + " 2>&1").c_str()), 0)
+      << testing::ReadText(dir.File("v.txt"));
+  // A misspelt key and a negative sigma are caught.
+  auto tree = nlohmann::json::parse(testing::ReadText(dir.File("fit.json")));
+  tree["parameters"]["bias_deg_s"] = {{"value", 6.0}};
+  tree["noise"]["N_deg_rt_h"]["sigma"] = -1.0;
+  std::ofstream(dir.File("broken.json")) << tree.dump();
+  EXPECT_NE(std::system((validate + dir.File("broken.json") + " > " + dir.File("v2.txt") + " 2>&1").c_str()), 0);
+  const std::string why = testing::ReadText(dir.File("v2.txt"));
+  EXPECT_NE(why.find("bias_deg_s"), std::string::npos) << why;
+  EXPECT_NE(why.find("N_deg_rt_h"), std::string::npos) << why;
 }
 
 }  // namespace
