@@ -24,5 +24,6 @@ int RunPlan(int argc, char** argv);
 int RunAllan(int argc, char** argv);
 int RunAccept(int argc, char** argv);
 int RunExport(int argc, char** argv);
+int RunReport(int argc, char** argv);
 
 }  // namespace gyrocal::cli

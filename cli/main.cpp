@@ -21,6 +21,7 @@ const Command kCommands[] = {
     {"allan", gyrocal::cli::RunAllan, "Allan deviation of a static run and its IEEE 952 noise terms"},
     {"plan", gyrocal::cli::RunPlan, "plan check: predicted 1-sigmas and undetermined parameters of a plan"},
     {"compensate", gyrocal::cli::RunCompensate, "compensate raw gyro output with a spec"},
+    {"report", gyrocal::cli::RunReport, "regenerate the spec sheet (HTML, IEEE 952 layout) from a spec"},
     {"export", gyrocal::cli::RunExport, "a spec for Kalibr (imu.yaml), MATLAB (gyroparams) or as JSON"},
     {"accept", gyrocal::cli::RunAccept, "acceptance test of a spec against limits: PASS 0, FAIL 1, INCONCLUSIVE 3"},
 };

@@ -322,6 +322,18 @@ FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* no
         sr.downweighted = true;
     }
     sr.normalized = sr.residual_deg_h / std::sqrt(CombinedCovariance(s, s, bin_cov.sigma));
+    const Station& st = plan.stations[s.station];
+    sr.table_rate_deg_s = st.table_rate_deg_s;
+    sr.rate_table = std::abs(st.C_L_RA0.col(2).dot(st.table_axis_L)) > 0.999 && st.table_rate_deg_s != 0.0;
+    for (size_t k = 0; k < s.bins.size(); ++k) {
+      const Bin& b = bins[s.bins[k]];
+      sr.temp_C += s.weights(k) * b.temp_mean_C;
+      sr.reference_rate_deg_h += s.weights(k) * b.omega_RA_deg_h(2);
+      ModelConditions c;
+      c.dT_C = b.temp_mean_C - T_ref_C;
+      c.dTdt_C_per_min = b.dTdt_C_per_min;
+      sr.model_bias_deg_h += s.weights(k) * Drift_deg_h(res.blocks.bias, c);
+    }
     res.stations.push_back(sr);
   }
   res.ieee952 = Ieee952FromBins(plan, bins, bin_cov.sigma, T_ref_C);

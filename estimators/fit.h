@@ -51,6 +51,11 @@ Identification Identify(const Eigen::MatrixXd& J_whitened_model_units);
 struct StationResidual {
   std::string id;
   int bins = 0;
+  double table_rate_deg_s = 0;      // the plan's
+  double temp_C = 0;                // mean over its bins
+  double reference_rate_deg_h = 0;  // mean case rate about the nominal IRA axis
+  double model_bias_deg_h = 0;      // E + D_F of the fitted model at its temperature
+  bool rate_table = false;          // IRA along the table axis, non-zero rate
   double residual_deg_h = 0;  // measured - model, sample-weighted over its bins
   double normalized = 0;      // residual / its 1-sigma
   bool downweighted = false;  // by the robust loss

@@ -94,8 +94,15 @@ J FitSection(const Plan& plan, const FitResult& f, const FitOptions& options, co
   J stations = J::array();
   J down = J::array();
   for (const auto& s : f.stations) {
-    stations.push_back(J{{"id", s.id}, {"bins", s.bins}, {"residual_deg_h", s.residual_deg_h},
-                         {"normalized", s.normalized}});
+    stations.push_back(J{{"id", s.id},
+                         {"bins", s.bins},
+                         {"residual_deg_h", s.residual_deg_h},
+                         {"normalized", s.normalized},
+                         {"table_rate_deg_s", s.table_rate_deg_s},
+                         {"temp_C", s.temp_C},
+                         {"reference_rate_deg_h", s.reference_rate_deg_h},
+                         {"model_bias_deg_h", s.model_bias_deg_h},
+                         {"rate_table", s.rate_table}});
     if (s.downweighted) down.push_back(s.id);
   }
   fit["stations"] = stations;

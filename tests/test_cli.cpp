@@ -367,5 +367,51 @@ TEST(SpecSchema, EverySpecGyrocalWritesIsValid) {
   EXPECT_NE(why.find("N_deg_rt_h"), std::string::npos) << why;
 }
 
+// The regenerated spec sheet, opened in a real browser: headless Chromium
+// renders it; a blank page or a console error fails the test.
+TEST(CliReport, SpecSheetRendersInChromium) {
+  TempDir dir;
+  Result r = Gyrocal("fit --plan " + kCampaignPlan + " --data " + kCampaignData + " --out " + dir.File("s.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Gyrocal("allan --data " + kCampaignData + " --station drift --out " + dir.File("a.csv"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Gyrocal("report --spec " + dir.File("s.yaml") + " --allan " + dir.File("a.csv") + " --out " + dir.File("sheet.html"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string html = testing::ReadText(dir.File("sheet.html"));
+  for (const char* part : {"1. Scale factor", "2. Bias", "3. Input-axis alignment", "4. Drift and noise",
+                           "5. Environmental sensitivities", "<svg", "Allan deviation", "Bias against temperature",
+                           "Scale-factor residuals", "eps_K_ppm", "undetermined"})
+    EXPECT_NE(html.find(part), std::string::npos) << part;
+  EXPECT_EQ(html.find("<script"), std::string::npos);  // self-contained, nothing to run
+  EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org/2000/svg"));  // no external resources
+
+  if (std::system("test -x /usr/bin/chromium") != 0) GTEST_SKIP() << "chromium is not installed (scripts/test installs it)";
+  const std::string flags =
+      " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking"
+      " --disable-component-update --disable-sync --user-data-dir=" + dir.File("profile") +
+      " --enable-logging=stderr --v=0 --window-size=1200,3200 ";
+  const std::string url = "file://" + dir.File("sheet.html");
+  ASSERT_EQ(std::system(("timeout 120 /usr/bin/chromium" + flags + "--screenshot=" + dir.File("shot.png") + " " + url +
+                         " > /dev/null 2> " + dir.File("chromium.log"))
+                            .c_str()),
+            0)
+      << testing::ReadText(dir.File("chromium.log"));
+  const std::string log = testing::ReadText(dir.File("chromium.log"));
+  EXPECT_EQ(log.find(":CONSOLE"), std::string::npos) << log;  // "INFO:CONSOLE:line] message" from the page
+  const std::string png = testing::ReadText(dir.File("shot.png"));
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  // A blank 1200 x 3200 page compresses to a few kB; tables and three plots do not.
+  EXPECT_GT(png.size(), 60000u) << "the screenshot looks blank";
+  // What the browser made of it: the rendered DOM still has the content.
+  ASSERT_EQ(std::system(("timeout 120 /usr/bin/chromium" + flags + "--dump-dom " + url + " > " + dir.File("dom.html") +
+                         " 2>/dev/null")
+                            .c_str()),
+            0);
+  const std::string dom = testing::ReadText(dir.File("dom.html"));
+  EXPECT_NE(dom.find("angle random walk N"), std::string::npos);
+  EXPECT_NE(dom.find("<circle"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace gyrocal

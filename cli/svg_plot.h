@@ -1,0 +1,30 @@
+// svg_plot.h: small self-contained SVG charts for the spec sheet (no
+// external program, so the HTML page carries its plots inline).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace gyrocal::cli {
+
+struct SvgSeries {
+  std::string label;
+  std::string color = "#1f3a93";
+  bool points = true;                 // markers; false: a line
+  bool dashed = false;
+  std::vector<double> x, y;
+  std::vector<double> y_lo, y_hi;     // error bars (optional, same length)
+};
+
+struct SvgChart {
+  std::string title, x_label, y_label;
+  bool log_x = false, log_y = false;
+  std::vector<SvgSeries> series;
+  // Renders at width x height; an empty chart says so.
+  std::string Render(int width = 720, int height = 420) const;
+};
+
+// Escapes text for XML/HTML.
+std::string XmlEscape(const std::string& s);
+
+}  // namespace gyrocal::cli
