@@ -32,14 +32,17 @@ namespace {
 using CostList = std::vector<std::unique_ptr<ceres::CostFunction>>;
 
 // One whitened residual per bin: row i of W times (y - f).
-CostList BuildResiduals(const std::vector<Bin>& bins, const Eigen::MatrixXd& W, double T_ref_C,
+CostList BuildResiduals(const std::vector<Bin>& bins, const Whitening& W, double T_ref_C,
                         double full_scale_deg_h) {
   CostList costs;
   const int n = static_cast<int>(bins.size());
   for (int i = 0; i < n; ++i) {
     std::vector<WhitenedBinResidual::Term> terms;
-    for (int j = 0; j <= i; ++j)
-      if (W(i, j) != 0.0) terms.push_back({&bins[j], W(i, j)});
+    if (W.diagonal())
+      terms.push_back({&bins[i], W.inv_sigma(i)});
+    else
+      for (int j = 0; j <= i; ++j)
+        if (W.W(i, j) != 0.0) terms.push_back({&bins[j], W.W(i, j)});
     costs.emplace_back(WhitenedBinResidual::Create(std::move(terms), T_ref_C, full_scale_deg_h));
   }
   return costs;
@@ -241,10 +244,10 @@ std::vector<StationMean> StationMeans(const std::vector<Bin>& bins) {
   }
   return out;
 }
-double CombinedCovariance(const StationMean& a, const StationMean& b, const Eigen::MatrixXd& cov) {
+double CombinedCovariance(const StationMean& a, const StationMean& b, const BinCovariance& cov) {
   double c = 0;
   for (size_t i = 0; i < a.bins.size(); ++i)
-    for (size_t j = 0; j < b.bins.size(); ++j) c += a.weights(i) * b.weights(j) * cov(a.bins[i], b.bins[j]);
+    for (size_t j = 0; j < b.bins.size(); ++j) c += a.weights(i) * b.weights(j) * cov.at(a.bins[i], b.bins[j]);
   return c;
 }
 
@@ -259,7 +262,7 @@ FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* no
   for (const auto& st : plan.stations) ids.push_back(st.id);
   const std::optional<NoiseTerms> noise = nominal ? std::optional<NoiseTerms>(NoiseOf(*nominal)) : std::nullopt;
   const BinCovariance bin_cov = CovarianceOfBins(bins, noise, ids);
-  const Eigen::MatrixXd W = WhiteningOf(bin_cov);
+  const Whitening W = WhiteningOf(bin_cov);
   const CostList costs = BuildResiduals(bins, W, T_ref_C, full_scale_deg_h);
 
   FitResult res;
@@ -321,7 +324,7 @@ FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* no
       if (options.loss != FitOptions::Loss::kNone && std::abs(r(s.bins[k])) > options.loss_scale)
         sr.downweighted = true;
     }
-    sr.normalized = sr.residual_deg_h / std::sqrt(CombinedCovariance(s, s, bin_cov.sigma));
+    sr.normalized = sr.residual_deg_h / std::sqrt(CombinedCovariance(s, s, bin_cov));
     const Station& st = plan.stations[s.station];
     sr.table_rate_deg_s = st.table_rate_deg_s;
     sr.rate_table = std::abs(st.C_L_RA0.col(2).dot(st.table_axis_L)) > 0.999 && st.table_rate_deg_s != 0.0;
@@ -336,7 +339,7 @@ FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* no
     }
     res.stations.push_back(sr);
   }
-  res.ieee952 = Ieee952FromBins(plan, bins, bin_cov.sigma, T_ref_C);
+  res.ieee952 = Ieee952FromBins(plan, bins, bin_cov, T_ref_C);
   return res;
 }
 
@@ -364,7 +367,7 @@ PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions
   return out;
 }
 
-Ieee952Figures Ieee952FromBins(const Plan& plan, const std::vector<Bin>& bins, const Eigen::MatrixXd& bin_cov,
+Ieee952Figures Ieee952FromBins(const Plan& plan, const std::vector<Bin>& bins, const BinCovariance& bin_cov,
                                double T_ref_C) {
   Ieee952Figures f;
   std::vector<StationMean> rate;

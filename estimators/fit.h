@@ -110,7 +110,8 @@ PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions
 
 // The IEEE 952 figures from the rate-table stations: IRA along the table
 // axis, non-zero table rate, at T_ref, no ramp.
-Ieee952Figures Ieee952FromBins(const Plan& plan, const std::vector<Bin>& bins, const Eigen::MatrixXd& bin_cov,
+struct BinCovariance;
+Ieee952Figures Ieee952FromBins(const Plan& plan, const std::vector<Bin>& bins, const BinCovariance& bin_cov,
                                double T_ref_C);
 
 }  // namespace gyrocal

@@ -47,48 +47,53 @@ BinCovariance CovarianceOfBins(const std::vector<Bin>& bins, const std::optional
                                const std::vector<std::string>& station_ids) {
   const int n = static_cast<int>(bins.size());
   BinCovariance c;
-  c.sigma = Eigen::MatrixXd::Zero(n, n);
+  c.diag = Eigen::VectorXd::Zero(n);
   if (!nominal) {
     for (int i = 0; i < n; ++i) {
       if (!(bins[i].sample_var_deg_h2 > 0))
         throw Error("station '" + station_ids[bins[i].station] +
                     "': no scatter to estimate its noise from (constant or noise-free data); "
                     "give --nominal with the noise terms");
-      c.sigma(i, i) = bins[i].sample_var_deg_h2 / bins[i].samples;
+      c.diag(i) = bins[i].sample_var_deg_h2 / bins[i].samples;
     }
     return c;
   }
-  for (int i = 0; i < n; ++i) c.sigma(i, i) = AllanMeanVariance_deg_h2(*nominal, bins[i].duration_s);
+  for (int i = 0; i < n; ++i) c.diag(i) = AllanMeanVariance_deg_h2(*nominal, bins[i].duration_s);
   if (nominal->markov_sigma_deg_h > 0) {
-    c.diagonal = false;
+    if (n > kMaxCorrelatedBins)
+      throw Error(std::to_string(n) + " bins: too many for the full Gauss-Markov covariance (at most " +
+                  std::to_string(kMaxCorrelatedBins) + "); use longer bins (--bin-s) or fewer stations");
+    c.full = c.diag.asDiagonal();
     for (int i = 0; i < n; ++i)
       for (int j = 0; j <= i; ++j) {
         const double m = MarkovMeanCovariance_deg_h2(nominal->markov_sigma_deg_h, nominal->markov_tau_s,
                                                      bins[i].t_start_s, bins[i].duration_s, bins[j].t_start_s,
                                                      bins[j].duration_s);
-        c.sigma(i, j) += m;
-        if (i != j) c.sigma(j, i) += m;
+        c.full(i, j) += m;
+        if (i != j) c.full(j, i) += m;
       }
   }
+  if (!c.diagonal()) c.diag = c.full.diagonal();
   for (int i = 0; i < n; ++i)
-    if (!(c.sigma(i, i) > 0))
+    if (!(c.diag(i) > 0))
       throw Error("station '" + station_ids[bins[i].station] +
                   "': the nominal spec's noise terms are all zero, so no bin has a sigma; "
                   "give noise terms in --nominal, or leave it out to use the data's scatter");
   return c;
 }
 
-Eigen::MatrixXd WhiteningOf(const BinCovariance& cov) {
-  const int n = static_cast<int>(cov.sigma.rows());
-  if (cov.diagonal) {
-    Eigen::MatrixXd W = Eigen::MatrixXd::Zero(n, n);
-    for (int i = 0; i < n; ++i) W(i, i) = 1.0 / std::sqrt(cov.sigma(i, i));
-    return W;
+Whitening WhiteningOf(const BinCovariance& cov) {
+  Whitening w;
+  if (cov.diagonal()) {
+    w.inv_sigma = cov.diag.cwiseSqrt().cwiseInverse();
+    return w;
   }
-  const Eigen::LLT<Eigen::MatrixXd> llt(cov.sigma);
+  const int n = static_cast<int>(cov.full.rows());
+  const Eigen::LLT<Eigen::MatrixXd> llt(cov.full);
   if (llt.info() != Eigen::Success) throw Error("the covariance of the bin means is not positive definite");
   Eigen::MatrixXd L = llt.matrixL();
-  return L.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(n, n));
+  w.W = L.triangularView<Eigen::Lower>().solve(Eigen::MatrixXd::Identity(n, n));
+  return w;
 }
 
 }  // namespace gyrocal

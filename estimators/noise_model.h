@@ -31,14 +31,26 @@ double MarkovMeanCovariance_deg_h2(double sigma_deg_h, double tau_c_s, double a1
 //    full Gauss-Markov covariance between every pair of bins;
 //  - without: the bins' own scatter, sample variance / samples, independent.
 struct BinCovariance {
-  Eigen::MatrixXd sigma;  // (deg/h)^2
-  bool diagonal = true;
+  Eigen::VectorXd diag;   // (deg/h)^2, always
+  Eigen::MatrixXd full;   // (deg/h)^2, only when the bins are correlated
+  bool diagonal() const { return full.size() == 0; }
+  double at(int i, int j) const { return diagonal() ? (i == j ? diag(i) : 0.0) : full(i, j); }
 };
+// The full Gauss-Markov covariance is dense: past this many bins it would
+// not fit in memory or time, and the fit says so.
+inline constexpr int kMaxCorrelatedBins = 2000;
 // Throws Error naming the station when a bin has no scatter to estimate from.
 BinCovariance CovarianceOfBins(const std::vector<Bin>& bins, const std::optional<NoiseTerms>& nominal,
                                const std::vector<std::string>& station_ids);
 
-// W lower triangular with W Sigma W^T = I (W = L^-1, Sigma = L L^T).
-Eigen::MatrixXd WhiteningOf(const BinCovariance& cov);
+// W lower triangular with W Sigma W^T = I (W = L^-1, Sigma = L L^T); for
+// independent bins just 1/sigma per bin.
+struct Whitening {
+  Eigen::VectorXd inv_sigma;  // diagonal case
+  Eigen::MatrixXd W;          // correlated case
+  bool diagonal() const { return W.size() == 0; }
+  double at(int i, int j) const { return diagonal() ? (i == j ? inv_sigma(i) : 0.0) : W(i, j); }
+};
+Whitening WhiteningOf(const BinCovariance& cov);
 
 }  // namespace gyrocal
