@@ -69,16 +69,23 @@ Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const std:
   return e;
 }
 
-nlohmann::ordered_json YamlToJson(const YAML::Node& node) {
+// yaml-cpp shares aliased nodes, so a small file can name an exponential
+// tree (an "alias bomb"); copying it is capped.
+constexpr int64_t kMaxCarriedNodes = 1000000;
+
+nlohmann::ordered_json YamlToJson(const YAML::Node& node, int64_t* budget, const std::string& path) {
   using J = nlohmann::ordered_json;
+  if (--*budget < 0)
+    throw Error(path, LineOf(node),
+                "more than " + std::to_string(kMaxCarriedNodes) + " YAML nodes (a YAML alias bomb?): refused");
   if (node.IsMap()) {
     J j = J::object();
-    for (const auto& kv : node) j[kv.first.Scalar()] = YamlToJson(kv.second);
+    for (const auto& kv : node) j[kv.first.Scalar()] = YamlToJson(kv.second, budget, path);
     return j;
   }
   if (node.IsSequence()) {
     J j = J::array();
-    for (const auto& v : node) j.push_back(YamlToJson(v));
+    for (const auto& v : node) j.push_back(YamlToJson(v, budget, path));
     return j;
   }
   if (node.IsScalar()) {
@@ -167,12 +174,13 @@ Spec ReadSpec(const std::string& path) {
   if (nonlinear && !spec.full_scale_deg_s)
     throw Error(path, LineOf(root["parameters"]),
                 "nonlinearity terms need 'full_scale_deg_s' (the rate the polynomial is scaled to)");
+  int64_t budget = kMaxCarriedNodes;
   for (const auto& kv : root) {
     const std::string key = kv.first.Scalar();
     if (key == "gyrocal_spec" || key == "gyro" || key == "T_ref_C" || key == "full_scale_deg_s" ||
         key == "parameters" || key == "noise")
       continue;
-    spec.extra[key] = YamlToJson(kv.second);
+    spec.extra[key] = YamlToJson(kv.second, &budget, path);
   }
   return spec;
 }

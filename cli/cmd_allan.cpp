@@ -85,6 +85,9 @@ int RunAllan(int argc, char** argv) {
   RateToPhaseInPlace(&phase, series.tau0_s);
   const std::vector<AdevPoint> adev = AllanDeviation(phase, series.tau0_s, ms, threads);
   if (adev.empty()) throw Error(data_path, 0, "no Allan deviation could be computed");
+  bool all_zero = true;
+  for (const auto& p : adev) all_zero = all_zero && p.adev == 0;
+  if (all_zero) throw Error(data_path, 0, "the rate is constant: its Allan deviation is zero at every tau");
 
   std::string table = "tau_s,adev_" + series.unit + ",adev_lo_" + series.unit + ",adev_hi_" + series.unit +
                       ",clusters,edf,noise_alpha\n";

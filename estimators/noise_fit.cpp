@@ -130,7 +130,7 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
   NoiseFitResult out;
   std::vector<AdevPoint> pts;
   for (const auto& p : adev_in)
-    if (p.adev > 0 && p.edf > 0) pts.push_back(p);
+    if (p.adev > 0 && std::isfinite(p.adev) && p.edf > 0) pts.push_back(p);
   out.points = static_cast<int>(pts.size());
   if (pts.size() < 2) return out;
   std::vector<double> avar;
