@@ -24,3 +24,9 @@ add_dependencies(test_robustness gyrocal)
 gyrocal_add_test(test_cli)
 add_dependencies(test_cli gyrocal)
 add_dependencies(test_simulate_compensate gyrocal)
+
+# The reader harness of the fuzzers, replayed on the inputs they found.
+add_executable(test_fuzz_regressions test_fuzz_regressions.cpp ${PROJECT_SOURCE_DIR}/fuzz/harness.cpp)
+target_link_libraries(test_fuzz_regressions PRIVATE gyrocal::calib GTest::gtest_main gyrocal_warnings)
+target_compile_definitions(test_fuzz_regressions PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_fuzz_regressions DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,7 @@
+// libFuzzer target for the spec reader (scripts/fuzz runs it).
+#include "fuzz/harness.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  gyrocal::fuzz::ReadSpecBytes(data, size);
+  return 0;
+}
