@@ -268,6 +268,9 @@ TEST(Faults, CompensateRunsInBoundedMemory) {
                   " --data " + dir.File("d.csv") + " --out " + dir.File("c.csv") + " >/dev/null 2>&1"),
             0);
   const double peak_mb = std::stod(testing::ReadText(dir.File("rss.txt"))) / 1024.0;
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's shadow memory and quarantine make the peak meaningless (" << peak_mb << " MB)";
+#endif
   EXPECT_LT(peak_mb, 40.0) << "peak " << peak_mb << " MB for a " << bytes / (1 << 20) << " MB file";
   EXPECT_EQ(std::filesystem::file_size(dir.File("c.csv")) > bytes / 2, true);
 }
