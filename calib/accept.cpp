@@ -160,7 +160,7 @@ std::string AcceptanceReport(const Spec& spec, const std::string& spec_path, con
           md += "- data: `" + d.value("file", std::string()) + "` (SHA-256 " + d.value("sha256", std::string()) +
                 ", " + std::to_string(d.value("rows", 0)) + " rows)\n";
       } else {
-        md += "- " + it.key() + ": " + (it.value().is_string() ? it.value().get<std::string>() : it.value().dump()) + "\n";
+        md += "- " + it.key() + ": " + (it.value().is_string() ? it.value().get<std::string>() : it.value().dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace)) + "\n";
       }
     }
   } else {

@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 
 #include "calib/error.h"
@@ -46,6 +47,12 @@ CsvReader::CsvReader(std::string path, std::function<void(const char*, size_t)> 
   }
 }
 
+CsvReader::CsvReader(const CsvReader& whole, int64_t begin, int64_t end)
+    : path_(whole.path_), offset_(begin), end_offset_(end), buf_(kBlock), header_(whole.header_) {
+  fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd_ < 0) throw Error(path_, 0, std::string("cannot open file: ") + std::strerror(errno));
+}
+
 CsvReader::~CsvReader() {
   if (fd_ >= 0) ::close(fd_);
 }
@@ -82,9 +89,12 @@ bool CsvReader::NextLine(std::string_view* out) {
     begin_ = 0;
     end_ = rest;
     if (end_ == buf_.size()) buf_.resize(buf_.size() * 2);  // a very long line
-    const ssize_t n = ::read(fd_, buf_.data() + end_, buf_.size() - end_);
+    size_t want = buf_.size() - end_;
+    if (end_offset_ >= 0) want = static_cast<size_t>(std::min<int64_t>(want, std::max<int64_t>(0, end_offset_ - offset_)));
+    const ssize_t n = want == 0 ? 0 : ::pread(fd_, buf_.data() + end_, want, offset_);
     if (n < 0) throw Error(path_, static_cast<int>(line_ + 1), std::string("read error: ") + std::strerror(errno));
     if (n == 0) eof_ = true;
+    if (n > 0) offset_ += n;
     if (n > 0 && on_block_) on_block_(buf_.data() + end_, static_cast<size_t>(n));
     end_ += static_cast<size_t>(n);
   }

@@ -20,6 +20,10 @@ class CsvReader {
   // on_block, when set, sees every block of bytes read (e.g. to hash the
   // file in the same pass).
   explicit CsvReader(std::string path, std::function<void(const char*, size_t)> on_block = {});
+  // The data rows in the byte range [begin, end) of a file whose header
+  // `whole` has read: for reading parts of one file in parallel. begin and
+  // end must be at line starts; line() then counts from the range's start.
+  CsvReader(const CsvReader& whole, int64_t begin, int64_t end);
   ~CsvReader();
   CsvReader(const CsvReader&) = delete;
   CsvReader& operator=(const CsvReader&) = delete;
@@ -48,6 +52,8 @@ class CsvReader {
   std::string path_;
   std::function<void(const char*, size_t)> on_block_;
   int fd_ = -1;
+  int64_t offset_ = 0;                 // file position of the next read
+  int64_t end_offset_ = -1;            // -1: to the end of the file
   std::vector<char> buf_;
   size_t begin_ = 0, end_ = 0;
   bool eof_ = false;
@@ -101,6 +107,9 @@ class DataReader {
  public:
   explicit DataReader(const std::string& path, std::function<void(const char*, size_t)> on_block = {})
       : csv_(path, std::move(on_block)), columns_(FindDataColumns(csv_)) {}
+  // A byte range of the same file (see CsvReader's range constructor).
+  DataReader(const DataReader& whole, int64_t begin, int64_t end)
+      : csv_(whole.csv_, begin, end), columns_(whole.columns_) {}
   const DataColumns& columns() const { return columns_; }
   const CsvReader& csv() const { return csv_; }
   // False at the end; throws Error with file and line on a bad row.

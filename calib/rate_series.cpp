@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <filesystem>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
 
 #include "calib/csv.h"
 #include "calib/error.h"
@@ -22,10 +24,86 @@ void ReserveLarge(std::vector<double>* v, size_t n) {
   if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
+namespace {
+
+// One run of consecutive rows of one station (or of the whole file without a
+// station column).
+struct Run {
+  std::string station;
+  int64_t first = 0, count = 0;  // indices into the chunk's rates
+  int64_t first_line = 0;        // line within the chunk
+  double t_first = 0, t_last = 0;
+};
+
+// What one thread reads from its part of the file.
+struct Chunk {
+  std::vector<double> rate;
+  std::vector<Run> runs;
+  int64_t lines = 0;  // lines read in the chunk (for error lines of the next)
+  std::optional<Error> error;
+  int64_t error_local_line = 0;
+};
+
+// Reads the rows of `data`, checking even spacing within each station run
+// (a gap between stations is allowed).
+void ReadChunk(DataReader& data, size_t reserve, Chunk* out) {
+  try {
+    const DataColumns& cols = data.columns();
+    ReserveLarge(&out->rate, reserve);
+    DataRow row;
+    while (data.Next(&row)) {
+      const bool new_run = out->runs.empty() || (cols.station >= 0 && row.station != out->runs.back().station);
+      if (new_run) {
+        Run r;
+        r.station = std::string(row.station);
+        r.first = static_cast<int64_t>(out->rate.size());
+        r.first_line = data.csv().line();
+        r.t_first = row.time_s;
+        out->runs.push_back(r);
+      } else {
+        Run& r = out->runs.back();
+        const double step = row.time_s - r.t_last;
+        const double tau0 = r.count >= 2 ? (r.t_last - r.t_first) / (r.count - 1) : step;
+        if (step > 1.5 * tau0 || step < 0.5 * tau0)
+          throw Error(data.csv().path(), static_cast<int>(data.csv().line()),
+                      "uneven sampling: step " + FormatDouble(step) + " s where the interval is " + FormatDouble(tau0) +
+                          " s (Allan analysis needs evenly spaced samples)");
+      }
+      Run& r = out->runs.back();
+      r.t_last = row.time_s;
+      ++r.count;
+      out->rate.push_back(row.output);
+    }
+    out->lines = data.csv().line();
+  } catch (const Error& e) {
+    out->error = e;
+    out->error_local_line = e.line();
+  }
+}
+
+// Where to split [begin, end) of the file: the first line start at or after
+// the middle.
+int64_t SplitPoint(const std::string& path, int64_t begin, int64_t end) {
+  const int64_t mid = begin + (end - begin) / 2;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return end;
+  std::fseek(f, static_cast<long>(mid), SEEK_SET);
+  int64_t pos = mid;
+  int c;
+  while ((c = std::fgetc(f)) != EOF) {
+    ++pos;
+    if (c == '\n') break;
+  }
+  std::fclose(f);
+  return std::min(pos, end);
+}
+
+}  // namespace
+
 RateSeries ReadRateSeries(const std::string& path, const std::optional<std::string>& station,
                           std::optional<double> S0_arcsec_per_pulse) {
-  DataReader data(path);
-  const DataColumns& cols = data.columns();
+  DataReader whole(path);
+  const DataColumns& cols = whole.columns();
   if (station && cols.station < 0) throw Error(path, 0, "--station given, but the file has no 'station' column");
   if (cols.output_kind == OutputKind::kPulses && !S0_arcsec_per_pulse)
     throw Error(path, 0, "pulses data needs the pulse size (--S0-arcsec-per-pulse)");
@@ -35,72 +113,90 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
     case OutputKind::kRateRadS: s.unit = "rad_s"; s.to_deg_h = units::RadSToDegH(1.0); break;
     default: s.unit = "deg_s"; s.to_deg_h = 3600.0; break;
   }
-  const bool increment = InfoOf(cols.output_kind).increment;
-  const double S0_deg = units::ArcsecToDeg(S0_arcsec_per_pulse.value_or(1.0));
-  // Room for every row at once (the file size over the header's line length
-  // is an upper bound for rows of at least that length; a short guess only
-  // means one regrowth), on huge pages where the kernel allows: first touches
-  // of fresh memory are the slow part of reading a big file here.
-  {
-    std::error_code ec;
-    const auto bytes = std::filesystem::file_size(path, ec);
-    if (!ec) {
-      const size_t per_row = std::max<size_t>(8, data.csv().header().size() * 4);
-      ReserveLarge(&s.rate, bytes / per_row + 16);
-    }
+  // Two threads read the two halves of the data rows (a big file is mostly
+  // number parsing); small files are read in one.
+  std::error_code ec;
+  const int64_t size = static_cast<int64_t>(std::filesystem::file_size(path, ec));
+  const int64_t data_begin = whole.csv().bytes_read();
+  const int64_t header_lines = whole.csv().line();
+  const int64_t split = (!ec && size - data_begin > (int64_t{8} << 20)) ? SplitPoint(path, data_begin, size) : size;
+  // Room for every row at once: the bytes over the shortest possible row
+  // (one character a field) bound the count; pages are only touched as used.
+  const size_t per_row = std::max<size_t>(2, whole.csv().header().size() * 2);
+  Chunk first, second;
+  DataReader a(whole, data_begin, split);
+  std::optional<DataReader> b;
+  if (split < size) b.emplace(whole, split, size);
+  std::thread t;
+  if (b) t = std::thread([&] { ReadChunk(*b, static_cast<size_t>(size - split) / per_row + 16, &second); });
+  ReadChunk(a, static_cast<size_t>(split - data_begin) / per_row + 16, &first);
+  if (t.joinable()) t.join();
+  if (first.error)
+    throw Error(path, static_cast<int>(first.error_local_line + header_lines), first.error->problem());
+  if (second.error)
+    throw Error(path, static_cast<int>(second.error_local_line + header_lines + first.lines), second.error->problem());
+
+  // One series: the second chunk after the first, its first run joined to the
+  // first chunk's last when the station continues.
+  for (Run& r : second.runs) {
+    r.first += static_cast<int64_t>(first.rate.size());
+    r.first_line += first.lines;
   }
-  DataRow row;
-  std::string last;
-  bool in_station = false, done = false;
-  double t_first = 0, t_prev = 0;
-  std::vector<double> increments;
-  while (data.Next(&row)) {
-    if (cols.station >= 0 && (s.stations.empty() || row.station != last)) {
-      last = std::string(row.station);
-      if (std::find(s.stations.begin(), s.stations.end(), last) == s.stations.end()) s.stations.push_back(last);
-      if (station) {
-        if (in_station && last != *station) done = true;
-        in_station = last == *station;
-        if (in_station && done)
-          throw Error(path, static_cast<int>(data.csv().line()), "station '" + *station + "' appears twice");
-      }
-    }
-    if (station && !in_station) continue;
-    const int64_t k = static_cast<int64_t>(s.rate.size());
-    if (k == 0) {
-      t_first = row.time_s;
-      s.first_line = data.csv().line();
-    } else {
-      // Even spacing against the interval so far (from the first two samples
-      // on, refined as the run goes).
-      const double step = row.time_s - t_prev;
-      const double tau0 = k >= 2 ? (t_prev - t_first) / (k - 1) : step;
+  std::vector<Run> runs = first.runs;
+  for (const Run& r : second.runs) {
+    if (!runs.empty() && runs.back().station == r.station) {
+      Run& prev = runs.back();
+      const double step = r.t_first - prev.t_last;
+      const double tau0 = prev.count >= 2 ? (prev.t_last - prev.t_first) / (prev.count - 1) : step;
       if (step > 1.5 * tau0 || step < 0.5 * tau0)
-        throw Error(path, static_cast<int>(data.csv().line()),
+        throw Error(path, static_cast<int>(r.first_line + header_lines),
                     "uneven sampling: step " + FormatDouble(step) + " s where the interval is " + FormatDouble(tau0) +
                         " s (Allan analysis needs evenly spaced samples)");
+      prev.count += r.count;
+      prev.t_last = r.t_last;
+    } else {
+      runs.push_back(r);
     }
-    t_prev = row.time_s;
-    s.rate.push_back(row.output);
   }
-  if (station && s.rate.empty()) {
+  std::vector<double> rate = std::move(first.rate);
+  rate.insert(rate.end(), second.rate.begin(), second.rate.end());
+  std::vector<double>().swap(second.rate);
+  if (cols.station >= 0)
+    for (const Run& r : runs)
+      if (std::find(s.stations.begin(), s.stations.end(), r.station) == s.stations.end()) s.stations.push_back(r.station);
+  auto all_ids = [&] {
     std::string all;
     for (const auto& id : s.stations) all += (all.empty() ? "" : ", ") + id;
-    throw Error(path, 0, "no station '" + *station + "' in the file (stations: " + all + ")");
+    return all;
+  };
+  const Run* chosen = nullptr;
+  if (station) {
+    for (const Run& r : runs) {
+      if (r.station != *station) continue;
+      if (chosen) throw Error(path, static_cast<int>(r.first_line + header_lines), "station '" + *station + "' appears twice");
+      chosen = &r;
+    }
+    if (!chosen) throw Error(path, 0, "no station '" + *station + "' in the file (stations: " + all_ids() + ")");
+  } else {
+    if (s.stations.size() > 1)
+      throw Error(path, 0, "the file holds " + std::to_string(s.stations.size()) + " stations (" + all_ids() +
+                               "): choose one with --station");
+    if (runs.empty()) throw Error(path, 0, "no data rows");
+    chosen = &runs.front();
   }
-  if (!station && s.stations.size() > 1) {
-    std::string all;
-    for (const auto& id : s.stations) all += (all.empty() ? "" : ", ") + id;
-    throw Error(path, 0, "the file holds " + std::to_string(s.stations.size()) + " stations (" + all +
-                             "): choose one with --station");
+  if (chosen->count < 3) throw Error(path, 0, "fewer than 3 samples: no Allan deviation");
+  s.first_line = chosen->first_line + header_lines;
+  if (chosen->first == 0 && chosen->count == static_cast<int64_t>(rate.size())) {
+    s.rate = std::move(rate);
+  } else {
+    s.rate.assign(rate.begin() + chosen->first, rate.begin() + chosen->first + chosen->count);
   }
-  if (s.rate.size() < 3) throw Error(path, 0, "fewer than 3 samples: no Allan deviation");
-  s.tau0_s = (t_prev - t_first) / (s.rate.size() - 1);
+  s.tau0_s = (chosen->t_last - chosen->t_first) / (chosen->count - 1);
   // A sample rate of a whole number of hertz: take its exact interval.
   const double fs = 1.0 / s.tau0_s;
   if (std::abs(fs - std::round(fs)) < 1e-6 * fs) s.tau0_s = 1.0 / std::round(fs);
-  if (increment) {  // angle or pulses per sample -> deg/s
-    const double f = cols.output_kind == OutputKind::kPulses ? S0_deg : 1.0;
+  if (InfoOf(cols.output_kind).increment) {  // angle or pulses per sample -> deg/s
+    const double f = cols.output_kind == OutputKind::kPulses ? units::ArcsecToDeg(S0_arcsec_per_pulse.value_or(1.0)) : 1.0;
     for (double& v : s.rate) v = v * f / s.tau0_s;
   }
   return s;

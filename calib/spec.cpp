@@ -80,7 +80,10 @@ nlohmann::ordered_json YamlToJson(const YAML::Node& node, int64_t* budget, const
                 "more than " + std::to_string(kMaxCarriedNodes) + " YAML nodes (a YAML alias bomb?): refused");
   if (node.IsMap()) {
     J j = J::object();
-    for (const auto& kv : node) j[kv.first.Scalar()] = YamlToJson(kv.second, budget, path);
+    for (const auto& kv : node) {
+      if (!IsValidUtf8(kv.first.Scalar())) throw Error(path, LineOf(kv.first), "a key is not valid UTF-8");
+      j[kv.first.Scalar()] = YamlToJson(kv.second, budget, path);
+    }
     return j;
   }
   if (node.IsSequence()) {
@@ -92,6 +95,7 @@ nlohmann::ordered_json YamlToJson(const YAML::Node& node, int64_t* budget, const
     double x;
     if (node.Tag() != "!" && ParseDouble(node.Scalar(), &x) && std::isfinite(x)) return x;
     const std::string& s = node.Scalar();
+    if (!IsValidUtf8(s)) throw Error(path, LineOf(node), "a value is not valid UTF-8");
     if (node.Tag() != "!" && (s == "true" || s == "false")) return s == "true";
     return s;
   }
@@ -223,7 +227,9 @@ std::string JsonToYaml(const nlohmann::ordered_json& tree) {
 
 std::string SpecToText(const Spec& spec, SpecFormat format) {
   const auto tree = SpecToJson(spec);
-  if (format == SpecFormat::kJson) return tree.dump(2) + "\n";
+  // Strings were checked as UTF-8 when read; replace rather than throw for
+  // any built in code.
+  if (format == SpecFormat::kJson) return tree.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
   return JsonToYaml(tree);
 }
 

@@ -1,6 +1,7 @@
 #include "calib/yaml_util.h"
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 
@@ -24,6 +25,42 @@ YAML::Node LoadYamlFile(const std::string& path) {
   if (!root || root.IsNull()) throw Error(path, 0, "file is empty");
   if (!root.IsMap()) throw Error(path, LineOf(root), "expected a YAML map at the top level");
   return root;
+}
+
+bool IsValidUtf8(std::string_view t) {
+  size_t i = 0;
+  while (i < t.size()) {
+    const unsigned char c = static_cast<unsigned char>(t[i]);
+    int extra;
+    uint32_t cp;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      extra = 1;
+      cp = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      extra = 2;
+      cp = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      extra = 3;
+      cp = c & 0x07;
+    } else {
+      return false;
+    }
+    if (i + extra >= t.size()) return false;
+    for (int k = 1; k <= extra; ++k) {
+      const unsigned char d = static_cast<unsigned char>(t[i + k]);
+      if ((d & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (d & 0x3F);
+    }
+    // Overlong forms, surrogates and beyond U+10FFFF are not UTF-8.
+    if ((extra == 1 && cp < 0x80) || (extra == 2 && cp < 0x800) || (extra == 3 && cp < 0x10000) || cp > 0x10FFFF ||
+        (cp >= 0xD800 && cp <= 0xDFFF))
+      return false;
+    i += extra + 1;
+  }
+  return true;
 }
 
 int LineOf(const YAML::Node& node) {
@@ -62,6 +99,7 @@ double ReadNumber(const YAML::Node& node, const std::string& what, const std::st
 std::string ReadString(const YAML::Node& node, const std::string& what, const std::string& path) {
   if (!node) throw Error(path, 0, "missing " + what);
   if (!node.IsScalar()) throw Error(path, LineOf(node), what + " must be a string");
+  if (!IsValidUtf8(node.Scalar())) throw Error(path, LineOf(node), what + " is not valid UTF-8");
   return node.Scalar();
 }
 

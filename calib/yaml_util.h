@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <optional>
+#include <string_view>
 #include <string>
 
 namespace gyrocal {
@@ -11,6 +12,10 @@ namespace gyrocal {
 // Loads a YAML (or JSON) file. Throws Error for a missing file, an empty file
 // or malformed YAML, with the line yaml-cpp reports.
 YAML::Node LoadYamlFile(const std::string& path);
+
+// Whether text is well-formed UTF-8 (specs are also written as JSON, which
+// must be).
+bool IsValidUtf8(std::string_view text);
 
 // 1-based line of a node (0 when unknown).
 int LineOf(const YAML::Node& node);

@@ -44,7 +44,7 @@ int RunPlan(int argc, char** argv) {
       else
         p[kParams[k].key] = {{"undetermined", true}};
     }
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace).c_str());
     return 0;
   }
   std::printf("%-27s %14s  %s\n", "parameter", "1-sigma", "unit");

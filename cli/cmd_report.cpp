@@ -277,7 +277,7 @@ int RunReport(int argc, char** argv) {
                d.value("sha256", std::string()) + "</code></li>\n";
       } else {
         h += "<li>" + XmlEscape(it.key()) + ": " +
-             XmlEscape(it.value().is_string() ? it.value().get<std::string>() : it.value().dump()) + "</li>\n";
+             XmlEscape(it.value().is_string() ? it.value().get<std::string>() : it.value().dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace)) + "</li>\n";
       }
     }
   } else {

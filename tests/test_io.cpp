@@ -287,6 +287,16 @@ TEST_F(ReaderErrors, SpecUnknownKeyAndBadSigma) {
   path = Yaml("gyrocal_spec: 1\nparameters:\n  eps_K_nl2_ppm: {value: 3}\n");
   ExpectError([&] { ReadSpec(path); }, path, 3, "need 'full_scale_deg_s'");
 }
+TEST_F(ReaderErrors, InvalidUtf8InAString) {
+  // Found by fuzzing: a spec is also written as JSON, which must be UTF-8.
+  auto path = Yaml("gyrocal_spec: 1\ngyro: {model: \"a\xa3" "b\"}\n");
+  ExpectError([&] { ReadSpec(path); }, path, 2, "'gyro.model' is not valid UTF-8");
+  path = Yaml("gyrocal_spec: 1\nprovenance: {plan: \"\xc3\x28\"}\n");
+  ExpectError([&] { ReadSpec(path); }, path, 2, "a value is not valid UTF-8");
+  path = Yaml("gyrocal_spec: 1\ngyro: {model: \"caf\xc3\xa9 \xe2\x82\xac\"}\n");  // well-formed: kept
+  EXPECT_EQ(ReadSpec(path).gyro_model, "caf\xc3\xa9 \xe2\x82\xac");
+}
+
 TEST_F(ReaderErrors, MissingAndEmptyYaml) {
   ExpectError([&] { ReadSpec(dir.File("none.yaml")); }, dir.File("none.yaml"), 0, "cannot open file");
   const auto path = Yaml("");
