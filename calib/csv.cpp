@@ -1,6 +1,7 @@
 #include "calib/csv.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -19,9 +20,13 @@ constexpr size_t kBlock = 1 << 22;  // 4 MiB reads
 }
 
 CsvReader::CsvReader(std::string path, std::function<void(const char*, size_t)> on_block)
-    : path_(std::move(path)), on_block_(std::move(on_block)), buf_(kBlock) {
+    : path_(std::move(path)), on_block_(std::move(on_block)) {
   fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd_ < 0) throw Error(path_, 0, std::string("cannot open file: ") + std::strerror(errno));
+  // A small file gets a small buffer (it grows for a very long line).
+  struct stat st {};
+  const bool regular = ::fstat(fd_, &st) == 0 && S_ISREG(st.st_mode);
+  buf_.resize(regular ? std::min<size_t>(kBlock, std::max<size_t>(4096, static_cast<size_t>(st.st_size) + 1)) : kBlock);
 #ifdef POSIX_FADV_SEQUENTIAL
   ::posix_fadvise(fd_, 0, 0, POSIX_FADV_SEQUENTIAL);
 #endif
