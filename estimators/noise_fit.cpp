@@ -2,7 +2,9 @@
 
 #include <ceres/ceres.h>
 
+#include <atomic>
 #include <cmath>
+#include <thread>
 
 #include "calib/noise.h"
 #include "calib/params.h"
@@ -171,8 +173,9 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
     for (int k = 0; k < kParamCount; ++k) count += fit.on[k];
     return fit.chi2 / 3.0 + 2.0 * count;
   };
-  Fit best;
-  bool have = false;
+  // The candidates, fitted on two threads, then chosen in order (the same
+  // choice as one thread would make).
+  std::vector<Fit> cands;
   for (int mask = 1; mask < (1 << kPowerTerms); ++mask) {
     const int size = __builtin_popcount(mask);
     for (int with_gm = 0; with_gm <= (size <= 3 && pts.size() >= 6 ? 1 : 0); ++with_gm) {
@@ -186,14 +189,26 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
           g.upper[5] = std::log(100.0 * avar[i]);
           g.p[6] = std::log(pts[i].tau_s / 1.89);
         }
-        const Fit fit = Solve(pts, avar, g);
-        if (valid(fit) && (!have || score(fit) < score(best))) {
-          best = fit;
-          have = true;
-        }
+        cands.push_back(g);
       }
     }
   }
+  {
+    std::atomic<size_t> next{0};
+    auto work = [&] {
+      for (size_t i; (i = next.fetch_add(1)) < cands.size();) cands[i] = Solve(pts, avar, cands[i]);
+    };
+    std::thread helper(work);
+    work();
+    helper.join();
+  }
+  Fit best;
+  bool have = false;
+  for (const Fit& fit : cands)
+    if (valid(fit) && (!have || score(fit) < score(best))) {
+      best = fit;
+      have = true;
+    }
   if (!have) {  // nothing significant: the single term that fits best, flagged by its sigma
     for (int k = 0; k < kPowerTerms; ++k) {
       Fit g = f;
