@@ -11,6 +11,7 @@
 #include "calib/model.h"
 #include "calib/number.h"
 #include "calib/simulate.h"
+#include "fit_fixtures.h"
 #include "test_helpers.h"
 
 namespace gyrocal {
@@ -19,23 +20,8 @@ namespace {
 using testing::TempDir;
 const std::string kSource = GYROCAL_SOURCE_DIR;
 
-// Every deterministic term non-zero.
-Spec AllTermsSpec() {
-  Spec s = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
-  s.full_scale_deg_s = 400;
-  s.Param("eps_K_ppm").value = 2000;
-  s.Param("eps_K_asym_ppm").value = 150;
-  s.Param("eps_K_nl2_ppm").value = -60;
-  s.Param("eps_K_nl3_ppm").value = 35;
-  s.Param("eps_K_T1_ppm_per_C").value = 4.5;
-  s.Param("bias_deg_h").value = 6;
-  s.Param("bias_T1_deg_h_per_C").value = 0.03;
-  s.Param("bias_T2_deg_h_per_C2").value = -0.002;
-  s.Param("bias_Tdot_deg_h_per_C_min").value = 0.8;
-  s.Param("theta_x_mrad").value = 5;
-  s.Param("theta_y_mrad").value = -5;
-  return s;
-}
+// Every deterministic term non-zero (shared with the fit tests).
+Spec AllTermsSpec() { return testing::AllTermsTruth(kSource); }
 
 // The true input about IA at global sample k, computed straight from the
 // kinematics (exact cos/sin) and the exact input axis.
