@@ -121,7 +121,7 @@ CompensateSummary CompensateCsv(const Spec& spec, const std::string& data_path, 
     }
     r.segment = segment;
     r.text = std::string(reader.Line());
-    const std::string_view f = reader.Field(cols.output);
+    const std::string_view f = row.output_text;
     r.out_begin = static_cast<size_t>(f.data() - reader.Line().data());
     r.out_end = r.out_begin + f.size();
     r.comments = reader.comments();

@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include <fast_float/fast_float.h>
+
 #include "calib/error.h"
 #include "calib/number.h"
 #include "calib/units.h"
@@ -120,8 +122,8 @@ void CsvReader::Split(std::string_view line) {
   }
 }
 
-bool CsvReader::Next() {
-  comments_.clear();
+bool CsvReader::SkipToDataLine(std::string_view* out) {
+  if (!comments_.empty()) comments_.clear();
   std::string_view line;
   for (;;) {
     if (!NextLine(&line)) return false;
@@ -134,6 +136,72 @@ bool CsvReader::Next() {
     break;
   }
   line_text_ = line;
+  *out = line;
+  return true;
+}
+
+bool CsvReader::NextColumns(const Columns& want, double* numbers, std::string_view* texts) {
+  if (kind_for_ != &want) {
+    kind_.assign(header_.size(), 0);
+    num_slot_.assign(header_.size(), 0);
+    text_slot_.assign(header_.size(), 0);
+    for (size_t k = 0; k < want.numeric.size(); ++k) {
+      kind_[want.numeric[k]] |= 1;
+      num_slot_[want.numeric[k]] = static_cast<int>(k);
+    }
+    for (size_t k = 0; k < want.text.size(); ++k) {
+      kind_[want.text[k]] |= 2;
+      text_slot_[want.text[k]] = static_cast<int>(k);
+    }
+    kind_for_ = &want;
+  }
+  std::string_view line;
+  if (!SkipToDataLine(&line)) return false;
+  const char* p = line.data();
+  const char* const e = p + line.size();
+  const size_t n_cols = header_.size();
+  size_t field = 0;
+  bool ok = true;
+  for (;;) {
+    const int kind = field < n_cols ? kind_[field] : 0;
+    if (kind & 1) {
+      double v;
+      const auto r = fast_float::from_chars(p, e, v);
+      if (r.ec != std::errc() || (r.ptr != e && *r.ptr != ',') || !std::isfinite(v)) {
+        ok = false;
+        break;
+      }
+      numbers[num_slot_[field]] = v;
+      if (kind & 2) texts[text_slot_[field]] = std::string_view(p, r.ptr - p);
+      p = r.ptr;
+    } else {
+      const void* c = std::memchr(p, ',', e - p);
+      const char* q = c ? static_cast<const char*>(c) : e;
+      if (kind & 2) texts[text_slot_[field]] = std::string_view(p, q - p);
+      p = q;
+    }
+    ++field;
+    if (p == e) break;
+    ++p;  // the comma
+    if (p == e) {  // a trailing comma: one more (empty) field
+      ++field;
+      break;
+    }
+  }
+  if (ok && field == n_cols) return true;
+  // The general path: splits, and throws the same errors as Next + Number.
+  Split(line);
+  if (fields_.size() != n_cols)
+    throw Error(path_, static_cast<int>(line_),
+                "row has " + std::to_string(fields_.size()) + " fields, the header has " + std::to_string(n_cols));
+  for (size_t k = 0; k < want.numeric.size(); ++k) numbers[k] = Number(want.numeric[k]);
+  for (size_t k = 0; k < want.text.size(); ++k) texts[k] = fields_[want.text[k]];
+  return true;
+}
+
+bool CsvReader::Next() {
+  std::string_view line;
+  if (!SkipToDataLine(&line)) return false;
   Split(line);
   if (fields_.size() != header_.size())
     throw Error(path_, static_cast<int>(line_),
@@ -214,18 +282,39 @@ DataColumns FindDataColumns(const CsvReader& r) {
   return c;
 }
 
+void DataReader::Plan() {
+  want_.numeric = {columns_.time, columns_.output};
+  if (columns_.temp >= 0) {
+    slot_temp_ = static_cast<int>(want_.numeric.size());
+    want_.numeric.push_back(columns_.temp);
+  }
+  if (columns_.table_rate >= 0) {
+    slot_table_ = static_cast<int>(want_.numeric.size());
+    want_.numeric.push_back(columns_.table_rate);
+  }
+  want_.text = {columns_.output, columns_.time};
+  if (columns_.station >= 0) {
+    slot_station_ = static_cast<int>(want_.text.size());
+    want_.text.push_back(columns_.station);
+  }
+}
+
 bool DataReader::Next(DataRow* row) {
-  if (!csv_.Next()) return false;
-  row->time_s = csv_.Number(columns_.time);
+  double num[4];
+  std::string_view txt[3];
+  if (!csv_.NextColumns(want_, num, txt)) return false;
+  row->time_s = num[0];
   if (have_prev_ && !(row->time_s > prev_time_s_))
     throw Error(csv_.path(), static_cast<int>(csv_.line()),
-                "time_s " + std::string(csv_.Field(columns_.time)) + " is not after the previous row's " +
+                "time_s " + std::string(txt[1]) + " is not after the previous row's " +
                     FormatDouble(prev_time_s_));
   have_prev_ = true;
   prev_time_s_ = row->time_s;
-  row->output = csv_.Number(columns_.output);
-  if (columns_.temp >= 0) row->temp_C = csv_.Number(columns_.temp);
-  row->station = columns_.station >= 0 ? csv_.Field(columns_.station) : std::string_view();
+  row->output = num[1];
+  row->output_text = txt[0];
+  if (slot_temp_ >= 0) row->temp_C = num[slot_temp_];
+  if (slot_table_ >= 0) row->table_rate_deg_s = num[slot_table_];
+  row->station = slot_station_ >= 0 ? txt[slot_station_] : std::string_view();
   return true;
 }
 

@@ -40,6 +40,15 @@ class CsvReader {
   std::string_view Field(int i) const { return fields_[i]; }
   // The field as a finite number; Error naming line and column otherwise.
   double Number(int i) const;
+
+  // The fast path for a few columns of each row: column -> (numeric slot)
+  // or (text slot), the others skipped without splitting. Numbers come out
+  // finite; any row the fast path doubts (a '+', spaces, a bad or missing
+  // field) is re-read by Next()'s path, so the errors are the same.
+  struct Columns {
+    std::vector<int> numeric, text;  // column indices
+  };
+  bool NextColumns(const Columns& want, double* numbers, std::string_view* texts);
   int64_t line() const { return line_; }
   std::string_view Line() const { return line_text_; }
   // Comment lines met since the previous data row (they are skipped by Next).
@@ -62,6 +71,10 @@ class CsvReader {
   std::vector<std::string> header_;
   std::vector<std::string> leading_comments_;
   std::vector<std::string_view> fields_;
+  std::vector<int8_t> kind_;   // per column, bits: 1 number, 2 text (for NextColumns)
+  std::vector<int> num_slot_, text_slot_;
+  const Columns* kind_for_ = nullptr;
+  bool SkipToDataLine(std::string_view* line);
   std::vector<std::string> comments_;
   std::string_view line_text_;
 };
@@ -99,25 +112,34 @@ struct DataRow {
   double time_s = 0;
   double output = 0;          // in the file's output unit
   double temp_C = 0;          // valid when the file has temp_C
+  double table_rate_deg_s = 0;  // valid when the file has table_rate_deg_s
   std::string_view station;   // empty without a station column
+  std::string_view output_text;  // the output field as written
 };
 
 // Gyro data CSV reader (DESIGN §4) over CsvReader.
 class DataReader {
  public:
   explicit DataReader(const std::string& path, std::function<void(const char*, size_t)> on_block = {})
-      : csv_(path, std::move(on_block)), columns_(FindDataColumns(csv_)) {}
+      : csv_(path, std::move(on_block)), columns_(FindDataColumns(csv_)) {
+    Plan();
+  }
   // A byte range of the same file (see CsvReader's range constructor).
   DataReader(const DataReader& whole, int64_t begin, int64_t end)
-      : csv_(whole.csv_, begin, end), columns_(whole.columns_) {}
+      : csv_(whole.csv_, begin, end), columns_(whole.columns_) {
+    Plan();
+  }
   const DataColumns& columns() const { return columns_; }
   const CsvReader& csv() const { return csv_; }
   // False at the end; throws Error with file and line on a bad row.
   bool Next(DataRow* row);
 
  private:
+  void Plan();  // the columns NextColumns reads
   CsvReader csv_;
   DataColumns columns_;
+  CsvReader::Columns want_;
+  int slot_temp_ = -1, slot_table_ = -1, slot_station_ = -1;
   bool have_prev_ = false;
   double prev_time_s_ = 0;
 };

@@ -263,7 +263,7 @@ Observations ReadObservations(const Plan& plan, const std::string& data_path, co
       const double t_rel = acc.station(si).seen ? t - acc.station(si).t_start : 0.0;
       T = StationTemp_C(st, t_rel);
     }
-    if (cols.table_rate >= 0) acc.station(si).table_rate_sum += csv.Number(cols.table_rate);
+    if (cols.table_rate >= 0) acc.station(si).table_rate_sum += row.table_rate_deg_s;
     acc.Add(si, t, y, T);
     if (allan_slot[si] >= 0 && acc.last_used()) obs.allan[allan_slot[si]].rate_deg_h.push_back(y);
     prev_t = t;

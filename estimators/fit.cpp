@@ -170,7 +170,7 @@ ceres::Solver::Summary Solve(const CostList& costs, const Identification& id, co
   // then full rank, and they keep their nominal values.
   for (Block b : {Block::kScaleFactor, Block::kBias, Block::kMisalignment}) {
     double* blk = p->Block(b);
-    const int size = b == Block::kScaleFactor ? kSfSize : b == Block::kBias ? kBiasSize : kMisSize;
+    const int size = b == Block::kScaleFactor ? int{kSfSize} : b == Block::kBias ? int{kBiasSize} : int{kMisSize};
     std::vector<int> held;
     for (int k = 0; k < kNumParams; ++k)
       if (kParams[k].block == b && !id.is_determined[k]) held.push_back(kParams[k].index);
@@ -206,7 +206,7 @@ ceres::Solver::Summary Solve(const CostList& costs, const Identification& id, co
     summary.message = "covariance could not be computed (singular problem)";
     return summary;
   }
-  auto size_of = [&](const double* blk) { return blk == p->sf ? kSfSize : blk == p->bias ? kBiasSize : kMisSize; };
+  auto size_of = [&](const double* blk) { return blk == p->sf ? int{kSfSize} : blk == p->bias ? int{kBiasSize} : int{kMisSize}; };
   for (const double* a : blocks)
     for (const double* b : blocks) {
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> C(size_of(a), size_of(b));
