@@ -29,9 +29,14 @@ std::string Kalibr(const Spec& spec, const std::string& path, const ExportOption
        " deg/sqrt(h))\n";
   s += "# gyroscope_random_walk   = K_deg_h_rt_h / 60 * pi/180 / 3600  [rad/s^2/sqrt(Hz)] (K = " + FormatDouble(k) +
        " deg/h/sqrt(h))\n";
-  s += "# The accelerometer fields Kalibr also reads are not part of a gyro spec: add\n";
-  s += "# accelerometer_noise_density and accelerometer_random_walk from the accelerometer's calibration.\n";
+  if (!o.accel_noise_density || !o.accel_random_walk) {
+    s += "# The accelerometer fields Kalibr also reads are not part of a gyro spec: add\n";
+    s += "# accelerometer_noise_density and accelerometer_random_walk from the accelerometer's calibration\n";
+    s += "# (or give --accel-noise-density and --accel-random-walk to gyrocal export).\n";
+  }
   s += "rostopic: " + o.rostopic + "\n";
+  if (o.accel_noise_density) s += "accelerometer_noise_density: " + FormatDouble(*o.accel_noise_density) + "\n";
+  if (o.accel_random_walk) s += "accelerometer_random_walk: " + FormatDouble(*o.accel_random_walk) + "\n";
   s += "update_rate: " + FormatDouble(*o.update_rate_hz) + "\n";
   s += "gyroscope_noise_density: " + FormatDouble(units::ArwDegRtHToRadSRtHz(n)) + "\n";
   s += "gyroscope_random_walk: " + FormatDouble(units::RrwDegHRtHToRadS2RtHz(k)) + "\n";

@@ -13,6 +13,10 @@ enum class ExportFormat { kKalibr, kMatlab, kJson };
 struct ExportOptions {
   std::optional<double> update_rate_hz;  // Kalibr's update_rate (the spec does not hold it)
   std::string rostopic = "/imu0";
+  // Kalibr's imu.yaml also needs the accelerometer's noise (not part of a gyro
+  // spec): written when given, else the file says to add them.
+  std::optional<double> accel_noise_density;  // m/s^2/sqrt(Hz)
+  std::optional<double> accel_random_walk;    // m/s^3/sqrt(Hz)
 };
 
 // Throws Error naming the spec key when the target needs a value the spec

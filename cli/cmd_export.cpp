@@ -18,7 +18,9 @@ int RunExport(int argc, char** argv) {
       ("to", po::value(&to)->required(), "kalibr, matlab or json")
       ("out", po::value(&out_path)->required(), "output file")
       ("update-rate-hz", po::value<double>(), "IMU sample rate, for kalibr")
-      ("rostopic", po::value(&options.rostopic)->default_value("/imu0"), "rostopic, for kalibr");
+      ("rostopic", po::value(&options.rostopic)->default_value("/imu0"), "rostopic, for kalibr")
+      ("accel-noise-density", po::value<double>(), "accelerometer noise density, m/s^2/sqrt(Hz), for kalibr")
+      ("accel-random-walk", po::value<double>(), "accelerometer random walk, m/s^3/sqrt(Hz), for kalibr");
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal export --spec S --to kalibr|matlab|json --out F", desc, &vm)) return 0;
   ExportFormat format;
@@ -27,6 +29,8 @@ int RunExport(int argc, char** argv) {
   else if (to == "json") format = ExportFormat::kJson;
   else throw Error("--to: '" + to + "' is not kalibr, matlab or json");
   if (vm.count("update-rate-hz")) options.update_rate_hz = vm["update-rate-hz"].as<double>();
+  if (vm.count("accel-noise-density")) options.accel_noise_density = vm["accel-noise-density"].as<double>();
+  if (vm.count("accel-random-walk")) options.accel_random_walk = vm["accel-random-walk"].as<double>();
   const Spec spec = ReadSpec(spec_path);
   WriteFileAtomic(out_path, ExportSpec(spec, spec_path, format, options));
   std::fprintf(stderr, "gyrocal: wrote %s\n", out_path.c_str());

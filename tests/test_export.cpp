@@ -57,6 +57,13 @@ TEST(Export, KalibrUnitsByHand) {
   EXPECT_NEAR(YamlValue(y, "gyroscope_random_walk"), 4.0401e-8, 1e-12);
   EXPECT_EQ(YamlValue(y, "update_rate"), 200.0);
   EXPECT_NE(y.find("rostopic: /imu0"), std::string::npos);
+  EXPECT_NE(y.find("# accelerometer_noise_density and accelerometer_random_walk"), std::string::npos);
+  // With the accelerometer's figures the file has every key Kalibr reads.
+  o.accel_noise_density = 2e-3;
+  o.accel_random_walk = 3e-4;
+  const std::string full = ExportSpec(Sample(), "s.yaml", ExportFormat::kKalibr, o);
+  EXPECT_EQ(YamlValue(full, "accelerometer_noise_density"), 2e-3);
+  EXPECT_EQ(YamlValue(full, "accelerometer_random_walk"), 3e-4);
 }
 
 TEST(Export, KalibrNeedsNAndKAndTheRate) {
