@@ -60,8 +60,10 @@ CsvReader::CsvReader(const CsvReader& whole, int64_t begin, int64_t end)
   if (fd_ < 0) throw Error(path_, 0, std::string("cannot open file: ") + std::strerror(errno));
 }
 
-CsvReader::~CsvReader() {
-  if (fd_ >= 0) ::close(fd_);
+CsvReader::~CsvReader() = default;
+
+CsvReader::Fd::~Fd() {
+  if (fd >= 0) ::close(fd);
 }
 
 int CsvReader::Column(std::string_view name) const {

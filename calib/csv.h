@@ -58,9 +58,19 @@ class CsvReader {
  private:
   bool NextLine(std::string_view* out);
   void Split(std::string_view line);
+  // Owns the file descriptor, so a constructor that throws after opening
+  // (an empty file, a bad header) still closes it.
+  struct Fd {
+    int fd = -1;
+    Fd() = default;
+    Fd(const Fd&) = delete;
+    Fd& operator=(const Fd&) = delete;
+    ~Fd();
+  };
   std::string path_;
   std::function<void(const char*, size_t)> on_block_;
-  int fd_ = -1;
+  Fd file_;
+  int& fd_ = file_.fd;
   int64_t offset_ = 0;                 // file position of the next read
   int64_t end_offset_ = -1;            // -1: to the end of the file
   std::vector<char> buf_;

@@ -173,6 +173,27 @@ TEST(Degenerate, YamlAliasBomb) {
   EXPECT_THROW(ReadPlan(plan), Error);
 }
 
+TEST(Degenerate, BadFilesDoNotLeakFileDescriptors) {
+  // Found by fuzzing: a reader that threw from its constructor (empty file,
+  // bad header) kept the file open; 270 000 bad inputs later the process
+  // could open no more files.
+  TempDir dir;
+  const std::string empty = dir.Write("e.csv", "");
+  const std::string twice = dir.Write("h.csv", "time_s,time_s\n");
+  auto open_fds = [] {
+    int n = 0;
+    for (const auto& e : std::filesystem::directory_iterator("/proc/self/fd")) n += e.exists() ? 1 : 0;
+    return n;
+  };
+  const int before = open_fds();
+  for (int i = 0; i < 2000; ++i) {
+    EXPECT_THROW(CsvReader r(empty), Error);
+    EXPECT_THROW(CsvReader r(twice), Error);
+    EXPECT_THROW(DataReader r(twice), Error);
+  }
+  EXPECT_LE(open_fds(), before + 1);
+}
+
 // ---- Faults ---------------------------------------------------------------
 
 const std::string kLongPlan =
