@@ -44,6 +44,16 @@ struct Chunk {
   int64_t error_local_line = 0;
 };
 
+// A step of `step` s after a run of `count` samples spanning [t_first,
+// t_last] must be within half an interval of the run's mean interval.
+void CheckStep(const std::string& path, int64_t line, double step, int64_t count, double t_first, double t_last) {
+  const double tau0 = count >= 2 ? (t_last - t_first) / (count - 1) : step;
+  if (step > 1.5 * tau0 || step < 0.5 * tau0)
+    throw Error(path, static_cast<int>(line),
+                "uneven sampling: step " + FormatDouble(step) + " s where the interval is " + FormatDouble(tau0) +
+                    " s (Allan analysis needs evenly spaced samples)");
+}
+
 // Reads the rows of `data`, checking even spacing within each station run
 // (a gap between stations is allowed).
 void ReadChunk(DataReader& data, size_t reserve, Chunk* out) {
@@ -61,13 +71,8 @@ void ReadChunk(DataReader& data, size_t reserve, Chunk* out) {
         r.t_first = row.time_s;
         out->runs.push_back(r);
       } else {
-        Run& r = out->runs.back();
-        const double step = row.time_s - r.t_last;
-        const double tau0 = r.count >= 2 ? (r.t_last - r.t_first) / (r.count - 1) : step;
-        if (step > 1.5 * tau0 || step < 0.5 * tau0)
-          throw Error(data.csv().path(), static_cast<int>(data.csv().line()),
-                      "uneven sampling: step " + FormatDouble(step) + " s where the interval is " + FormatDouble(tau0) +
-                          " s (Allan analysis needs evenly spaced samples)");
+        const Run& r = out->runs.back();
+        CheckStep(data.csv().path(), data.csv().line(), row.time_s - r.t_last, r.count, r.t_first, r.t_last);
       }
       Run& r = out->runs.back();
       r.t_last = row.time_s;
@@ -146,12 +151,7 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
   for (const Run& r : second.runs) {
     if (!runs.empty() && runs.back().station == r.station) {
       Run& prev = runs.back();
-      const double step = r.t_first - prev.t_last;
-      const double tau0 = prev.count >= 2 ? (prev.t_last - prev.t_first) / (prev.count - 1) : step;
-      if (step > 1.5 * tau0 || step < 0.5 * tau0)
-        throw Error(path, static_cast<int>(r.first_line + header_lines),
-                    "uneven sampling: step " + FormatDouble(step) + " s where the interval is " + FormatDouble(tau0) +
-                        " s (Allan analysis needs evenly spaced samples)");
+      CheckStep(path, r.first_line + header_lines, r.t_first - prev.t_last, prev.count, prev.t_first, prev.t_last);
       prev.count += r.count;
       prev.t_last = r.t_last;
     } else {
