@@ -2,11 +2,7 @@
 
 #include <openssl/evp.h>
 
-#include <cstdio>
 #include <stdexcept>
-#include <vector>
-
-#include "calib/error.h"
 
 namespace gyrocal {
 
@@ -34,17 +30,6 @@ std::string Sha256::HexDigest() {
     s += kHex[md[i] & 15];
   }
   return s;
-}
-
-std::string Sha256OfFile(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw Error(path, 0, "cannot open file");
-  Sha256 h;
-  std::vector<char> buf(1 << 20);
-  size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0) h.Update(buf.data(), n);
-  std::fclose(f);
-  return h.HexDigest();
 }
 
 }  // namespace gyrocal

@@ -19,7 +19,4 @@ class Sha256 {
   std::unique_ptr<Impl> impl_;
 };
 
-// SHA-256 of a whole file, hex. Throws Error when it cannot be read.
-std::string Sha256OfFile(const std::string& path);
-
 }  // namespace gyrocal

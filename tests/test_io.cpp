@@ -8,6 +8,7 @@
 #include "calib/csv.h"
 #include "calib/number.h"
 #include "calib/plan.h"
+#include "calib/sha256.h"
 #include "calib/spec.h"
 #include "test_helpers.h"
 
@@ -167,6 +168,15 @@ TEST(Csv, EveryOutputKindConvertsToDegPerHour) {
   EXPECT_NEAR(OutputToRate_deg_h(OutputKind::kPulses, 36.0, dt, 1.0), 3600.0, 1e-9);
   for (auto k : {OutputKind::kRateDegS, OutputKind::kRateRadS, OutputKind::kDthetaDeg, OutputKind::kPulses})
     EXPECT_NEAR(OutputToRate_deg_h(k, RateToOutput(k, 1234.5, dt, 0.5), dt, 0.5), 1234.5, 1e-9);
+}
+
+TEST(Sha256, KnownDigests) {
+  // FIPS 180-2 examples.
+  Sha256 abc;
+  abc.Update("abc", 3);
+  EXPECT_EQ(abc.HexDigest(), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  Sha256 empty;
+  EXPECT_EQ(empty.HexDigest(), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
 }
 
 TEST(Number, ShortestRoundTrip) {
