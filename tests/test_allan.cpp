@@ -55,7 +55,9 @@ TEST(Allan, WhiteNoiseConfidenceIntervalsCoverTheTruth) {
     for (size_t i = 0; i < ms.size(); ++i) {
       const double truth = sigma / std::sqrt(double(ms[i]));
       hits[i] += a[i].adev_lo <= truth && truth <= a[i].adev_hi;
-      if (s == 0) EXPECT_EQ(a[i].alpha, 0) << "white FM identified at m = " << ms[i];
+      if (s == 0) {
+        EXPECT_EQ(a[i].alpha, 0) << "white FM identified at m = " << ms[i];
+      }
     }
   }
   for (size_t i = 0; i < ms.size(); ++i) EXPECT_NEAR(hits[i] / double(seeds), 0.683, 0.1) << "m=" << ms[i];
