@@ -152,20 +152,11 @@ std::string AcceptanceReport(const Spec& spec, const std::string& spec_path, con
     md += buf;
   }
   md += "\n## Provenance of the spec\n\n";
-  if (spec.extra.contains("provenance")) {
-    const auto& p = spec.extra["provenance"];
-    for (auto it = p.begin(); it != p.end(); ++it) {
-      if (it.key() == "data" && it.value().is_array()) {
-        for (const auto& d : it.value())
-          md += "- data: `" + d.value("file", std::string()) + "` (SHA-256 " + d.value("sha256", std::string()) +
-                ", " + std::to_string(d.value("rows", 0)) + " rows)\n";
-      } else {
-        md += "- " + it.key() + ": " + (it.value().is_string() ? it.value().get<std::string>() : it.value().dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace)) + "\n";
-      }
-    }
-  } else {
-    md += "- the spec records no provenance (a nominal or hand-written spec)\n";
-  }
+  const std::vector<ProvenanceEntry> prov = ProvenanceEntries(spec);
+  for (const auto& e : prov)
+    md += e.is_data ? "- data: `" + e.file + "` (SHA-256 " + e.sha256 + ", " + std::to_string(e.rows) + " rows)\n"
+                    : "- " + e.key + ": " + e.text + "\n";
+  if (prov.empty()) md += "- the spec records no provenance (a nominal or hand-written spec)\n";
   return md;
 }
 

@@ -218,6 +218,33 @@ nlohmann::ordered_json SpecToJson(const Spec& spec) {
   return j;
 }
 
+std::vector<ProvenanceEntry> ProvenanceEntries(const Spec& spec) {
+  std::vector<ProvenanceEntry> out;
+  if (!spec.extra.contains("provenance")) return out;
+  const auto& p = spec.extra["provenance"];
+  for (auto it = p.begin(); it != p.end(); ++it) {
+    if (it.key() == "data" && it.value().is_array()) {
+      for (const auto& d : it.value()) {
+        ProvenanceEntry e;
+        e.key = "data";
+        e.is_data = true;
+        e.file = d.value("file", std::string());
+        e.sha256 = d.value("sha256", std::string());
+        e.rows = d.value("rows", int64_t{0});
+        out.push_back(e);
+      }
+      continue;
+    }
+    ProvenanceEntry e;
+    e.key = it.key();
+    e.text = it.value().is_string()
+                 ? it.value().get<std::string>()
+                 : it.value().dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+    out.push_back(e);
+  }
+  return out;
+}
+
 std::string JsonToYaml(const nlohmann::ordered_json& tree) {
   YAML::Emitter out;
   out.SetDoublePrecision(17);

@@ -268,21 +268,11 @@ int RunReport(int argc, char** argv) {
   h += ParamRow(s, "scale-factor temperature sensitivity", "eps_K_T1_ppm_per_C") + "</table>\n";
   h += "<div class=\"plot\">" + BiasPlot(s) + "</div>\n";
   h += "<h2>Provenance</h2>\n<ul>\n";
-  if (s.extra.contains("provenance")) {
-    const J& p = s.extra["provenance"];
-    for (auto it = p.begin(); it != p.end(); ++it) {
-      if (it.key() == "data" && it.value().is_array()) {
-        for (const auto& d : it.value())
-          h += "<li>data <code>" + XmlEscape(d.value("file", std::string())) + "</code>, SHA-256 <code>" +
-               d.value("sha256", std::string()) + "</code></li>\n";
-      } else {
-        h += "<li>" + XmlEscape(it.key()) + ": " +
-             XmlEscape(it.value().is_string() ? it.value().get<std::string>() : it.value().dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace)) + "</li>\n";
-      }
-    }
-  } else {
-    h += "<li>no provenance recorded (a nominal or hand-written spec)</li>\n";
-  }
+  const std::vector<ProvenanceEntry> prov = ProvenanceEntries(s);
+  for (const auto& e : prov)
+    h += e.is_data ? "<li>data <code>" + XmlEscape(e.file) + "</code>, SHA-256 <code>" + e.sha256 + "</code></li>\n"
+                   : "<li>" + XmlEscape(e.key) + ": " + XmlEscape(e.text) + "</li>\n";
+  if (prov.empty()) h += "<li>no provenance recorded (a nominal or hand-written spec)</li>\n";
   h += "</ul>\n</body></html>\n";
   WriteFileAtomic(out_path, h);
   std::fprintf(stderr, "gyrocal: wrote %s\n", out_path.c_str());
