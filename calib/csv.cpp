@@ -9,8 +9,13 @@
 #include <algorithm>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <fast_float/fast_float.h>
 
+#include "calib/decimal.h"
 #include "calib/error.h"
 #include "calib/number.h"
 #include "calib/units.h"
@@ -18,7 +23,7 @@
 namespace gyrocal {
 
 namespace {
-constexpr size_t kBlock = 1 << 22;  // 4 MiB reads
+constexpr size_t kBlock = 1 << 20;  // 1 MiB reads (fresh memory is slow to touch on some machines)
 }
 
 CsvReader::CsvReader(std::string path, std::function<void(const char*, size_t)> on_block)
@@ -28,7 +33,7 @@ CsvReader::CsvReader(std::string path, std::function<void(const char*, size_t)> 
   // A small file gets a small buffer (it grows for a very long line).
   struct stat st {};
   const bool regular = ::fstat(fd_, &st) == 0 && S_ISREG(st.st_mode);
-  buf_.resize(regular ? std::min<size_t>(kBlock, std::max<size_t>(4096, static_cast<size_t>(st.st_size) + 1)) : kBlock);
+  Reserve(regular ? std::min<size_t>(kBlock, std::max<size_t>(4096, static_cast<size_t>(st.st_size) + 1)) : kBlock);
 #ifdef POSIX_FADV_SEQUENTIAL
   ::posix_fadvise(fd_, 0, 0, POSIX_FADV_SEQUENTIAL);
 #endif
@@ -55,12 +60,19 @@ CsvReader::CsvReader(std::string path, std::function<void(const char*, size_t)> 
 }
 
 CsvReader::CsvReader(const CsvReader& whole, int64_t begin, int64_t end)
-    : path_(whole.path_), offset_(begin), end_offset_(end), buf_(kBlock), header_(whole.header_) {
+    : path_(whole.path_), offset_(begin), end_offset_(end), header_(whole.header_) {
+  Reserve(kBlock);
   fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd_ < 0) throw Error(path_, 0, std::string("cannot open file: ") + std::strerror(errno));
 }
 
 CsvReader::~CsvReader() = default;
+
+void CsvReader::Reserve(size_t usable) {
+  // The number parser may read a little past the last byte of a line.
+  buf_.resize(usable + kDecimalReadAhead);
+  cap_ = usable;
+}
 
 CsvReader::Fd::~Fd() {
   if (fd >= 0) ::close(fd);
@@ -95,10 +107,11 @@ bool CsvReader::NextLine(std::string_view* out) {
     // Move the partial line to the front and read more.
     const size_t rest = end_ - begin_;
     if (begin_ > 0) std::memmove(buf_.data(), start, rest);
+    index_valid_ = false;  // the bytes moved
     begin_ = 0;
     end_ = rest;
-    if (end_ == buf_.size()) buf_.resize(buf_.size() * 2);  // a very long line
-    size_t want = buf_.size() - end_;
+    if (end_ == cap_) Reserve(cap_ * 2);  // a very long line
+    size_t want = cap_ - end_;
     if (end_offset_ >= 0) want = static_cast<size_t>(std::min<int64_t>(want, std::max<int64_t>(0, end_offset_ - offset_)));
     const ssize_t n = want == 0 ? 0 : ::pread(fd_, buf_.data() + end_, want, offset_);
     if (n < 0) throw Error(path_, static_cast<int>(line_ + 1), std::string("read error: ") + std::strerror(errno));
@@ -142,6 +155,74 @@ bool CsvReader::SkipToDataLine(std::string_view* out) {
   return true;
 }
 
+void CsvReader::IndexDelimiters() {
+  // Offsets of every ',' and '\n' in [begin_, end_), 16 bytes a step.
+  delim_.clear();
+  di_ = 0;
+  const char* base = buf_.data();
+  size_t i = begin_;
+  delim_.reserve(cap_ + 1);  // room for the most there can be: no reallocation
+#if defined(__SSE2__)
+  const __m128i comma = _mm_set1_epi8(','), newline = _mm_set1_epi8('\n');
+  for (; i + 16 <= end_; i += 16) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(base + i));
+    unsigned mask = static_cast<unsigned>(
+        _mm_movemask_epi8(_mm_or_si128(_mm_cmpeq_epi8(v, comma), _mm_cmpeq_epi8(v, newline))));
+    while (mask) {
+      delim_.push_back(static_cast<uint32_t>(i + __builtin_ctz(mask)));
+      mask &= mask - 1;
+    }
+  }
+#endif
+  for (; i < end_; ++i)
+    if (base[i] == ',' || base[i] == '\n') delim_.push_back(static_cast<uint32_t>(i));
+  index_valid_ = true;
+}
+
+// The fast path of NextColumns: the row at begin_ when it is a plain data
+// line (no comment, blank, '\r' or odd field) whose wanted numbers parse.
+// The field ends come from the delimiter index, so each number is parsed
+// without waiting for the one before. False leaves everything as it was,
+// for the general path.
+bool CsvReader::FastRow(double* numbers, std::string_view* texts) {
+  if (!index_valid_ || begin_ >= end_) return false;
+  while (di_ < delim_.size() && delim_[di_] < begin_) ++di_;
+  const size_t n_cols = header_.size();
+  if (di_ + n_cols > delim_.size()) return false;
+  const char* base = buf_.data();
+  const char first = base[begin_];
+  if (first == '#' || first == '\n' || first == '\r') return false;
+  const uint32_t* d = delim_.data() + di_;
+  size_t start = begin_;
+  for (size_t f = 0; f < n_cols; ++f) {
+    const size_t end = d[f];
+    if (base[end] != (f + 1 < n_cols ? ',' : '\n')) return false;
+    const int kind = kind_[f];
+    if (kind & 1) {
+      double v;
+      const char* e = base + end;
+      const char* stop = ParsePlainDecimal(base + start, e, &v);
+      if (!stop) {
+        const auto r = fast_float::from_chars(base + start, e, v);
+        stop = r.ec == std::errc() && std::isfinite(v) ? r.ptr : nullptr;
+      }
+      if (stop != e) return false;
+      numbers[num_slot_[f]] = v;
+    }
+    if (kind & 2) texts[text_slot_[f]] = std::string_view(base + start, end - start);
+    start = end + 1;
+  }
+  if (base[start - 2] == '\r') return false;  // a CRLF line: the general path trims it
+  const size_t len = start - 1 - begin_;
+  line_text_ = std::string_view(base + begin_, len);
+  begin_ = start;
+  bytes_consumed_ += static_cast<int64_t>(len + 1);
+  ++line_;
+  di_ += n_cols;
+  if (!comments_.empty()) comments_.clear();
+  return true;
+}
+
 bool CsvReader::NextColumns(const Columns& want, double* numbers, std::string_view* texts) {
   if (kind_for_ != &want) {
     kind_.assign(header_.size(), 0);
@@ -157,6 +238,17 @@ bool CsvReader::NextColumns(const Columns& want, double* numbers, std::string_vi
     }
     kind_for_ = &want;
   }
+  if (FastRow(numbers, texts)) return true;
+  // The general path; the index is rebuilt once the buffer holds a new
+  // complete line.
+  if (!index_valid_ || di_ >= delim_.size()) {
+    const bool have_line =
+        begin_ < end_ && end_ <= UINT32_MAX && std::memchr(buf_.data() + begin_, '\n', end_ - begin_);
+    if (have_line) {
+      IndexDelimiters();
+      if (FastRow(numbers, texts)) return true;
+    }
+  }
   std::string_view line;
   if (!SkipToDataLine(&line)) return false;
   const char* p = line.data();
@@ -168,14 +260,18 @@ bool CsvReader::NextColumns(const Columns& want, double* numbers, std::string_vi
     const int kind = field < n_cols ? kind_[field] : 0;
     if (kind & 1) {
       double v;
-      const auto r = fast_float::from_chars(p, e, v);
-      if (r.ec != std::errc() || (r.ptr != e && *r.ptr != ',') || !std::isfinite(v)) {
+      const char* end = ParsePlainDecimal(p, e, &v);
+      if (!end) {
+        const auto r = fast_float::from_chars(p, e, v);
+        end = r.ec == std::errc() && std::isfinite(v) ? r.ptr : nullptr;
+      }
+      if (!end || (end != e && *end != ',')) {
         ok = false;
         break;
       }
       numbers[num_slot_[field]] = v;
-      if (kind & 2) texts[text_slot_[field]] = std::string_view(p, r.ptr - p);
-      p = r.ptr;
+      if (kind & 2) texts[text_slot_[field]] = std::string_view(p, end - p);
+      p = end;
     } else {
       const void* c = std::memchr(p, ',', e - p);
       const char* q = c ? static_cast<const char*>(c) : e;

@@ -57,6 +57,9 @@ class CsvReader {
 
  private:
   bool NextLine(std::string_view* out);
+  void Reserve(size_t usable);  // buffer of `usable` bytes plus read-ahead room
+  void IndexDelimiters();
+  bool FastRow(double* numbers, std::string_view* texts);
   void Split(std::string_view line);
   // Owns the file descriptor, so a constructor that throws after opening
   // (an empty file, a bad header) still closes it.
@@ -74,6 +77,12 @@ class CsvReader {
   int64_t offset_ = 0;                 // file position of the next read
   int64_t end_offset_ = -1;            // -1: to the end of the file
   std::vector<char> buf_;
+  size_t cap_ = 0;  // usable bytes of buf_ (the rest is read-ahead room)
+  // Offsets in buf_ of the ',' and '\n' from begin_ on (valid until the
+  // buffer moves), and the next one to use.
+  std::vector<uint32_t> delim_;
+  size_t di_ = 0;
+  bool index_valid_ = false;
   size_t begin_ = 0, end_ = 0;
   bool eof_ = false;
   int64_t line_ = 0;

@@ -71,8 +71,12 @@ void ReadChunk(DataReader& data, size_t reserve, Chunk* out) {
         r.t_first = row.time_s;
         out->runs.push_back(r);
       } else {
+        // The exact check only near or past its limits (it divides).
         const Run& r = out->runs.back();
-        CheckStep(data.csv().path(), data.csv().line(), row.time_s - r.t_last, r.count, r.t_first, r.t_last);
+        const double step = row.time_s - r.t_last, span = r.t_last - r.t_first;
+        const double scaled = step * static_cast<double>(r.count - 1);
+        if (r.count < 2 || !(scaled < 1.49 * span && scaled > 0.51 * span))
+          CheckStep(data.csv().path(), data.csv().line(), step, r.count, r.t_first, r.t_last);
       }
       Run& r = out->runs.back();
       r.t_last = row.time_s;

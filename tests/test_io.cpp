@@ -2,10 +2,16 @@
 // error with its file, line and message.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
 
 #include "calib/compensate.h"
 #include "calib/csv.h"
+#include "calib/decimal.h"
 #include "calib/number.h"
 #include "calib/plan.h"
 #include "calib/sha256.h"
@@ -186,6 +192,145 @@ TEST(Number, ShortestRoundTrip) {
     EXPECT_EQ(x, y);
   }
   EXPECT_EQ(FormatDouble(0.05), "0.05");
+}
+
+// ParsePlainDecimal against strtod (correctly rounded in glibc), bit for
+// bit, on the forms data files hold and on the edges of its fast path.
+double Strtod(const std::string& text) { return std::strtod(text.c_str(), nullptr); }
+// Parses text from a padded buffer; returns the characters used (-1: declined).
+int Plain(const std::string& text, double* v) {
+  std::vector<char> buf(text.size() + kDecimalReadAhead, 'x');
+  std::memcpy(buf.data(), text.data(), text.size());
+  const char* end = ParsePlainDecimal(buf.data(), buf.data() + text.size(), v);
+  return end ? static_cast<int>(end - buf.data()) : -1;
+}
+
+TEST(Number, PlainDecimalMatchesStrtodBitForBit) {
+  std::mt19937_64 gen(7);
+  std::uniform_real_distribution<double> mag(-12, 12);
+  char text[64];
+  int declined = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double x = std::pow(10.0, mag(gen)) * (gen() & 1 ? -1 : 1);
+    // Shortest round trip, and fixed notation with 0..17 decimals.
+    std::string forms[2] = {FormatDouble(x), ""};
+    std::snprintf(text, sizeof text, "%.*f", static_cast<int>(gen() % 18), x);
+    forms[1] = text;
+    for (const std::string& t : forms) {
+      double v = 0;
+      const int used = Plain(t, &v);
+      if (used < 0) {
+        ++declined;
+        continue;
+      }
+      ASSERT_EQ(used, static_cast<int>(t.size())) << t;
+      const double want = Strtod(t);
+      ASSERT_EQ(std::memcmp(&v, &want, 8), 0) << t << " -> " << FormatDouble(v) << " want " << FormatDouble(want);
+    }
+  }
+  // Exponents and long digit strings go to fast_float; most data does not.
+  EXPECT_LT(declined, 200000);
+  // Edges of the fast path: 2^53 and its neighbours, 16/17/19 digits,
+  // halfway cases, signs, no integer or no fraction digits.
+  for (const char* t : {"9007199254740992", "9007199254740993", "9007199254740994", "9007199254740995",
+                        "1234567890123456", "0.1234567890123456", "123.4567890123456", "1234567890.123456789",
+                        "9999999999999999.5", "0.30000000000000004", "2.2250738585072014", "-0", "-0.0", "0",
+                        ".5", "5.", "-.25", "00012.5000", "1.7976931348623157", "4.9406564584124654",
+                        "12.978853377738375", "-212.98948403648436", "99999.99"}) {
+    double v = 0;
+    const int used = Plain(t, &v);
+    if (used < 0) continue;
+    EXPECT_EQ(used, static_cast<int>(std::strlen(t))) << t;
+    const double want = Strtod(t);
+    EXPECT_EQ(std::memcmp(&v, &want, 8), 0) << t;
+  }
+  double v;
+  EXPECT_EQ(Plain("1e5", &v), -1);           // an exponent: fast_float's
+  EXPECT_EQ(Plain("12345678901234567", &v), -1);  // 17 integer digits
+  EXPECT_EQ(Plain("0.12345678901234567890", &v), -1);  // 20 digits
+  EXPECT_EQ(Plain("+1", &v), -1);
+  EXPECT_EQ(Plain("-", &v), -1);
+  EXPECT_EQ(Plain("", &v), -1);
+  EXPECT_EQ(Plain(".", &v), -1);
+  EXPECT_EQ(Plain("inf", &v), -1);
+  EXPECT_EQ(Plain("12,5", &v), 2);  // stops at the comma
+  EXPECT_EQ(v, 12.0);
+  // Nothing past `last` is used, whatever follows in the buffer.
+  const char padded[] = "3.25999999999999999999999999999999999999999999999999999";
+  ASSERT_TRUE(ParsePlainDecimal(padded, padded + 4, &v));
+  EXPECT_EQ(v, 3.25);
+}
+
+// The reader's fast path (delimiter index) and its general path give the
+// same rows, lines and errors: a file of many buffers with comments, blank
+// lines, CRLF rows, '+' signs, blanks and exponents scattered through it.
+TEST(Csv, FastAndGeneralPathsAgreeAcrossBuffers) {
+  TempDir dir;
+  std::mt19937_64 gen(3);
+  std::normal_distribution<double> normal(0.0, 300.0);
+  std::string text = "time_s,rate_deg_h,station,temp_C\n";
+  std::vector<double> times, rates, temps;
+  std::vector<std::string> stations;
+  std::vector<int64_t> lines;
+  int64_t line = 1;
+  const int rows = 120000;  // about 5 MB: several 1 MiB buffers
+  for (int i = 0; i < rows; ++i) {
+    const int odd = static_cast<int>(gen() % 200);
+    if (odd == 0) {
+      text += "# note " + std::to_string(i) + "\n";
+      ++line;
+    }
+    if (odd == 1) {
+      text += "\n";
+      ++line;
+    }
+    const double t = i * 0.01, r = normal(gen), c = 25.0 + i * 1e-5;
+    std::string rt = FormatDouble(r), tt = FormatDouble(t);
+    if (odd == 2 && r > 0) rt = "+" + rt;
+    if (odd == 3) rt = " " + rt + " ";
+    if (odd == 4) {
+      char e[40];
+      std::snprintf(e, sizeof e, "%.17e", r);
+      rt = e;
+    }
+    const std::string st = i < rows / 2 ? "s1" : "s2";
+    text += tt + "," + rt + "," + st + "," + FormatDouble(c) + (odd == 5 ? "\r\n" : "\n");
+    ++line;
+    times.push_back(t);
+    rates.push_back(Strtod(rt));
+    temps.push_back(c);
+    stations.push_back(st);
+    lines.push_back(line);
+  }
+  const std::string path = dir.Write("d.csv", text);
+  DataReader r(path);
+  DataRow row;
+  for (int i = 0; i < rows; ++i) {
+    ASSERT_TRUE(r.Next(&row)) << i;
+    ASSERT_EQ(row.time_s, times[i]) << i;
+    ASSERT_EQ(row.output, rates[i]) << i;
+    ASSERT_EQ(row.temp_C, temps[i]) << i;
+    ASSERT_EQ(row.station, stations[i]) << i;
+    ASSERT_EQ(r.csv().line(), lines[i]) << i;
+  }
+  EXPECT_FALSE(r.Next(&row));
+  EXPECT_EQ(r.csv().bytes_read(), static_cast<int64_t>(text.size()));
+
+  // A bad field deep in the file is reported on its own line.
+  std::string bad = text;
+  const size_t at = bad.find("\n" + FormatDouble(100000 * 0.01) + ",");
+  ASSERT_NE(at, std::string::npos);
+  bad.replace(bad.find(',', at + 1), 1, ",x");
+  const std::string bad_path = dir.Write("bad.csv", bad);
+  const int64_t bad_line = std::count(bad.begin(), bad.begin() + at + 1, '\n') + 1;
+  testing::ExpectError(
+      [&] {
+        DataReader b(bad_path);
+        DataRow x;
+        while (b.Next(&x)) {
+        }
+      },
+      bad_path, static_cast<int>(bad_line), "is not a number");
 }
 
 // ---- Reader errors: file, line and message --------------------------------
