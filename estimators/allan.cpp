@@ -42,7 +42,12 @@ std::vector<double> PhaseFromRate(const std::vector<double>& rate, double tau0_s
 
 namespace {
 
-// sum_i (x[i+2m] - 2 x[i+m] + x[i])^2 over i < terms, four accumulators.
+// sum_i (x[i+2m] - 2 x[i+m] + x[i])^2 over i < terms, four accumulators
+// (one 4-wide vector where the processor has AVX2; the same sums in the same
+// order either way).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 double SecondDifferenceSum(const double* x, int64_t m, int64_t terms) {
   double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
   const double* a = x;
@@ -66,36 +71,45 @@ double SecondDifferenceSum(const double* x, int64_t m, int64_t terms) {
   return (s0 + s1) + (s2 + s3);
 }
 
+AvarPoint AvarAt(const std::vector<double>& phase, double tau0_s, int64_t m) {
+  AvarPoint p;
+  p.tau_s = m * tau0_s;
+  const int64_t terms = static_cast<int64_t>(phase.size()) - 2 * m;
+  if (m < 1 || terms < 1) return p;
+  p.avar = SecondDifferenceSum(phase.data(), m, terms) / (2.0 * p.tau_s * p.tau_s * terms);
+  p.clusters = terms;
+  return p;
+}
+
+// Indices of ms, longest pass first (so that threads finish together).
+std::vector<size_t> LongestFirst(const std::vector<int64_t>& ms) {
+  std::vector<size_t> order(ms.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return ms[a] < ms[b]; });
+  return order;
+}
+
+// Runs task(0) .. task(count - 1) on `threads` threads, in that order.
+template <typename Task>
+void RunTasks(size_t count, int threads, const Task& task) {
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t k; (k = next.fetch_add(1)) < count;) task(k);
+  };
+  const int n_threads = std::max(1, std::min<int>(threads, static_cast<int>(count)));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n_threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+}
+
 }  // namespace
 
 std::vector<AvarPoint> OverlappingAvarFromPhase(const std::vector<double>& phase, double tau0_s,
                                                 const std::vector<int64_t>& ms, int threads) {
   std::vector<AvarPoint> out(ms.size());
-  const int64_t n_phase = static_cast<int64_t>(phase.size());
-  // Longest passes first, so the threads finish together.
-  std::vector<size_t> order(ms.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return ms[a] < ms[b]; });
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    for (;;) {
-      const size_t k = next.fetch_add(1);
-      if (k >= order.size()) return;
-      const size_t i = order[k];
-      const int64_t m = ms[i];
-      AvarPoint& p = out[i];
-      p.tau_s = m * tau0_s;
-      const int64_t terms = n_phase - 2 * m;
-      if (m < 1 || terms < 1) continue;
-      p.avar = SecondDifferenceSum(phase.data(), m, terms) / (2.0 * p.tau_s * p.tau_s * terms);
-      p.clusters = terms;
-    }
-  };
-  const int n_threads = std::max(1, std::min<int>(threads, static_cast<int>(ms.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n_threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  const std::vector<size_t> order = LongestFirst(ms);
+  RunTasks(order.size(), threads, [&](size_t k) { out[order[k]] = AvarAt(phase, tau0_s, ms[order[k]]); });
   return out;
 }
 
@@ -150,12 +164,15 @@ std::vector<int64_t> AveragingFactors(TauSpacing spacing, int64_t n, double tau0
 // The method works from 30 blocks, but with 30 to 100 its answer is often a
 // neighbouring type; past that the last reliable type is kept.
 constexpr int64_t kMinBlocksForNoiseId = 100;
+constexpr int64_t kNoiseIdMaxBlocks = 100000;
 
 bool IdentifyNoise(const std::vector<double>& phase, double tau0_s, int64_t m, int* alpha) {
   const int64_t n = static_cast<int64_t>(phase.size()) - 1;
   int64_t blocks = n / m;
   if (blocks < kMinBlocksForNoiseId) return false;
-  blocks = std::min<int64_t>(blocks, 1000000);  // plenty for the lag-1 statistic
+  // 1e5 blocks give the lag-1 autocorrelation to about 0.003, far inside
+  // the 0.25 steps between the types.
+  blocks = std::min<int64_t>(blocks, kNoiseIdMaxBlocks);
   // Rate averaged in blocks of m (from the phase), then a line removed.
   std::vector<double> z(blocks);
   for (int64_t j = 0; j < blocks; ++j) z[j] = (phase[(j + 1) * m] - phase[j * m]) / (m * tau0_s);
@@ -268,7 +285,20 @@ double GreenhallEdf(int alpha, int64_t m_int, int64_t n_phase) {
 
 std::vector<AdevPoint> AllanDeviation(const std::vector<double>& phase, double tau0_s,
                                       const std::vector<int64_t>& ms, int threads) {
-  const std::vector<AvarPoint> av = OverlappingAvarFromPhase(phase, tau0_s, ms, threads);
+  // The passes (longest first) and then the noise identifications, as one
+  // list of tasks for the threads.
+  std::vector<AvarPoint> av(ms.size());
+  std::vector<int> ids(ms.size(), 0);
+  std::vector<char> identified(ms.size(), 0);
+  const std::vector<size_t> order = LongestFirst(ms);
+  RunTasks(2 * ms.size(), threads, [&](size_t k) {
+    if (k < ms.size()) {
+      av[order[k]] = AvarAt(phase, tau0_s, ms[order[k]]);
+    } else {
+      const size_t i = k - ms.size();
+      identified[i] = IdentifyNoise(phase, tau0_s, ms[i], &ids[i]);
+    }
+  });
   std::vector<AdevPoint> out;
   const int64_t n_phase = static_cast<int64_t>(phase.size());
   int alpha = 0;  // white FM until identified
@@ -280,8 +310,7 @@ std::vector<AdevPoint> AllanDeviation(const std::vector<double>& phase, double t
     p.m = ms[i];
     p.adev = std::sqrt(av[i].avar);
     p.clusters = av[i].clusters;
-    int id;
-    if (IdentifyNoise(phase, tau0_s, ms[i], &id)) alpha = id;
+    if (identified[i]) alpha = ids[i];
     p.alpha = alpha;
     p.edf = std::max(1.0, GreenhallEdf(alpha, ms[i], n_phase));
     const boost::math::chi_squared chi(p.edf);

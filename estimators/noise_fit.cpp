@@ -17,26 +17,45 @@ namespace {
 constexpr int kPowerTerms = 5;  // Q, N, B, K, R: tau^-2 .. tau^2
 constexpr int kParamCount = 7;  // + ln sigma_M^2, ln T_c
 
-// ln of the model Allan variance at tau; p = ln coefficients, mask of terms in use.
-template <typename T>
-T LogModel(const T* p, const std::array<bool, kParamCount>& on, double tau) {
-  T sum(0.0);
-  for (int k = 0; k < kPowerTerms; ++k)
-    if (on[k]) sum += exp(p[k]) * std::pow(tau, k - 2);
-  if (on[5]) sum += MarkovAvarT(exp(p[5]), exp(p[6]), tau);
-  return log(sum);
-}
-
-struct LogAvarResidual {
-  LogAvarResidual(double tau, double ln_avar, double edf, const std::array<bool, kParamCount>& on)
-      : tau_(tau), ln_avar_(ln_avar), edf_(edf), on_(on) {}
+// Residuals of every point at once (the coefficients' exponentials are
+// then taken once an evaluation): the weighted difference of ln avar, bias
+// -1/edf taken out, and the ln of the model of the terms in use. p = ln
+// coefficients.
+struct LogAvarResiduals {
+  LogAvarResiduals(const std::vector<AdevPoint>& pts, const std::vector<double>& avar,
+                   const std::array<bool, kParamCount>& on)
+      : on_(on) {
+    for (size_t i = 0; i < pts.size(); ++i) {
+      tau_.push_back(pts[i].tau_s);
+      target_.push_back(std::log(avar[i]) + 1.0 / pts[i].edf);
+      weight_.push_back(std::sqrt(pts[i].edf / 2.0));
+      std::array<double, kPowerTerms> b;
+      for (int k = 0; k < kPowerTerms; ++k) b[k] = std::pow(pts[i].tau_s, k - 2);
+      basis_.push_back(b);
+    }
+  }
   template <typename T>
   bool operator()(const T* p, T* r) const {
-    r[0] = (ln_avar_ + 1.0 / edf_ - LogModel(p, on_, tau_)) * std::sqrt(edf_ / 2.0);
+    T c[kPowerTerms];
+    for (int k = 0; k < kPowerTerms; ++k) c[k] = on_[k] ? T(exp(p[k])) : T(0.0);
+    T sigma2(0.0), tau_c(1.0);
+    if (on_[5]) {
+      sigma2 = exp(p[5]);
+      tau_c = exp(p[6]);
+    }
+    for (size_t i = 0; i < tau_.size(); ++i) {
+      T sum(0.0);
+      for (int k = 0; k < kPowerTerms; ++k)
+        if (on_[k]) sum += c[k] * basis_[i][k];
+      if (on_[5]) sum += MarkovAvarT(sigma2, tau_c, tau_[i]);
+      r[i] = (target_[i] - log(sum)) * weight_[i];
+    }
     return true;
   }
-  double tau_, ln_avar_, edf_;
+  int size() const { return static_cast<int>(tau_.size()); }
   std::array<bool, kParamCount> on_;
+  std::vector<double> tau_, target_, weight_;
+  std::vector<std::array<double, kPowerTerms>> basis_;
 };
 
 struct Fit {
@@ -46,14 +65,18 @@ struct Fit {
   std::array<bool, kParamCount> on{};
   double chi2 = 0;
   bool ok = false;
+  bool have_sd = false;  // Covariance has run
 };
 
-Fit Solve(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, Fit f) {
-  ceres::Problem problem;
-  for (size_t i = 0; i < pts.size(); ++i)
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LogAvarResidual, 1, kParamCount>(
-                                 new LogAvarResidual(pts[i].tau_s, std::log(avar[i]), pts[i].edf, f.on)),
-                             nullptr, f.p.data());
+// The problem of fit f's terms, its parameters clamped into their bounds.
+// Returns false when every parameter is held.
+bool Build(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, Fit* fit, ceres::Problem* problem_ptr) {
+  Fit& f = *fit;
+  ceres::Problem& problem = *problem_ptr;
+  auto* residuals = new LogAvarResiduals(pts, avar, f.on);
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<LogAvarResiduals, ceres::DYNAMIC, kParamCount>(residuals, residuals->size()),
+      nullptr, f.p.data());
   std::vector<int> held;
   for (int k = 0; k < kParamCount; ++k)
     if (!f.on[k] || (k == 6 && !f.on[5])) held.push_back(k);
@@ -73,8 +96,16 @@ Fit Solve(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, Fi
     problem.SetParameterUpperBound(f.p.data(), 6, std::max(lo, hi));
     f.p[6] = std::min(std::max(f.p[6], lo), std::max(lo, hi));
   }
-  if (static_cast<int>(held.size()) == kParamCount) return f;
+  if (static_cast<int>(held.size()) == kParamCount) return false;
   if (!held.empty()) problem.SetManifold(f.p.data(), new ceres::SubsetManifold(kParamCount, held));
+  return true;
+}
+
+// Least squares for f's terms: f.p, f.chi2 and f.ok (the sigmas come
+// later, from Covariance, for the fits that may be chosen).
+Fit Solve(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, Fit f) {
+  ceres::Problem problem;
+  if (!Build(pts, avar, &f, &problem)) return f;
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = 200;
@@ -83,19 +114,30 @@ Fit Solve(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, Fi
   ceres::Solve(so, &problem, &sum);
   f.chi2 = 2 * sum.final_cost;
   f.ok = sum.IsSolutionUsable();
+  return f;
+}
+
+// The sigmas of a solved fit's ln coefficients (f.sd); f.ok false when the
+// covariance cannot be computed.
+void Covariance(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, Fit* fit) {
+  Fit& f = *fit;
+  if (!f.ok || f.have_sd) return;
+  f.have_sd = true;
+  ceres::Problem problem;
+  Fit at = f;
+  if (!Build(pts, avar, &at, &problem)) return;
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.null_space_rank = -1;
   ceres::Covariance cov(co);
-  const double* blk = f.p.data();
+  const double* blk = at.p.data();
   std::vector<std::pair<const double*, const double*>> pairs{{blk, blk}};
   double C[kParamCount * kParamCount];
-  if (f.ok && cov.Compute(pairs, &problem) && cov.GetCovarianceBlock(blk, blk, C)) {
+  if (cov.Compute(pairs, &problem) && cov.GetCovarianceBlock(blk, blk, C)) {
     for (int k = 0; k < kParamCount; ++k) f.sd[k] = std::sqrt(std::max(0.0, C[k * kParamCount + k]));
   } else {
     f.ok = false;
   }
-  return f;
 }
 
 double TermAvar(const Fit& f, int k, double tau) {
@@ -193,27 +235,60 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
       }
     }
   }
-  {
+  auto solve_all = [&](const std::vector<size_t>& which) {
     std::atomic<size_t> next{0};
     auto work = [&] {
-      for (size_t i; (i = next.fetch_add(1)) < cands.size();) cands[i] = Solve(pts, avar, cands[i]);
+      for (size_t k; (k = next.fetch_add(1)) < which.size();) cands[which[k]] = Solve(pts, avar, cands[which[k]]);
     };
     std::thread helper(work);
     work();
     helper.join();
-  }
-  Fit best;
-  bool have = false;
-  for (const Fit& fit : cands)
-    if (valid(fit) && (!have || score(fit) < score(best))) {
-      best = fit;
-      have = true;
+  };
+  // The valid candidate of least score among the solved ones: the best
+  // score first, the first valid one wins (sigmas are only computed here:
+  // most candidates never need them). Equal scores keep the candidates'
+  // order.
+  auto choose = [&](Fit* best) {
+    std::vector<size_t> by_score(cands.size());
+    for (size_t i = 0; i < by_score.size(); ++i) by_score[i] = i;
+    std::stable_sort(by_score.begin(), by_score.end(),
+                     [&](size_t a, size_t b) { return score(cands[a]) < score(cands[b]); });
+    for (size_t i : by_score) {
+      Fit& fit = cands[i];
+      if (!fit.ok) continue;
+      Covariance(pts, avar, &fit);
+      if (valid(fit)) {
+        *best = fit;
+        return true;
+      }
     }
+    return false;
+  };
+  // The power-law candidates first. A Gauss-Markov candidate scores at least
+  // 2 (its terms), so those that cannot beat the best valid power-law fit
+  // are not solved: the choice is the same as with all of them, for less.
+  std::vector<size_t> power, markov;
+  for (size_t i = 0; i < cands.size(); ++i) (cands[i].on[5] ? markov : power).push_back(i);
+  for (size_t i : markov) cands[i].ok = false;
+  solve_all(power);
+  Fit best;
+  double bound = INFINITY;
+  if (choose(&best)) bound = score(best);
+  std::vector<size_t> markov_needed;
+  for (size_t i : markov) {
+    int count = 0;
+    for (int k = 0; k < kParamCount; ++k) count += cands[i].on[k];
+    if (2.0 * count < bound) markov_needed.push_back(i);
+  }
+  solve_all(markov_needed);
+  const bool have_any = choose(&best);
+  bool have = have_any;
   if (!have) {  // nothing significant: the single term that fits best, flagged by its sigma
     for (int k = 0; k < kPowerTerms; ++k) {
       Fit g = f;
       for (int j = 0; j < kPowerTerms; ++j) g.on[j] = j == k;
-      const Fit fit = Solve(pts, avar, g);
+      Fit fit = Solve(pts, avar, g);
+      Covariance(pts, avar, &fit);
       if (fit.ok && (!have || fit.chi2 < best.chi2)) {
         best = fit;
         have = true;
