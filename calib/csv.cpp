@@ -23,6 +23,13 @@
 namespace gyrocal {
 
 namespace {
+// A finite number at p (not past e): its end, or nullptr. Plain decimals by
+// the fast path, anything else by fast_float.
+const char* ParseFiniteNumber(const char* p, const char* e, double* v) {
+  if (const char* end = ParsePlainDecimal(p, e, v)) return end;
+  const auto r = fast_float::from_chars(p, e, *v);
+  return r.ec == std::errc() && std::isfinite(*v) ? r.ptr : nullptr;
+}
 constexpr size_t kBlock = 1 << 20;  // 1 MiB reads (fresh memory is slow to touch on some machines)
 }
 
@@ -200,13 +207,7 @@ bool CsvReader::FastRow(double* numbers, std::string_view* texts) {
     const int kind = kind_[f];
     if (kind & 1) {
       double v;
-      const char* e = base + end;
-      const char* stop = ParsePlainDecimal(base + start, e, &v);
-      if (!stop) {
-        const auto r = fast_float::from_chars(base + start, e, v);
-        stop = r.ec == std::errc() && std::isfinite(v) ? r.ptr : nullptr;
-      }
-      if (stop != e) return false;
+      if (ParseFiniteNumber(base + start, base + end, &v) != base + end) return false;
       numbers[num_slot_[f]] = v;
     }
     if (kind & 2) texts[text_slot_[f]] = std::string_view(base + start, end - start);
@@ -260,11 +261,7 @@ bool CsvReader::NextColumns(const Columns& want, double* numbers, std::string_vi
     const int kind = field < n_cols ? kind_[field] : 0;
     if (kind & 1) {
       double v;
-      const char* end = ParsePlainDecimal(p, e, &v);
-      if (!end) {
-        const auto r = fast_float::from_chars(p, e, v);
-        end = r.ec == std::errc() && std::isfinite(v) ? r.ptr : nullptr;
-      }
+      const char* end = ParseFiniteNumber(p, e, &v);
       if (!end || (end != e && *end != ',')) {
         ok = false;
         break;

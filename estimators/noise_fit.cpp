@@ -21,19 +21,24 @@ constexpr int kParamCount = 7;  // + ln sigma_M^2, ln T_c
 // then taken once an evaluation): the weighted difference of ln avar, bias
 // -1/edf taken out, and the ln of the model of the terms in use. p = ln
 // coefficients.
-struct LogAvarResiduals {
-  LogAvarResiduals(const std::vector<AdevPoint>& pts, const std::vector<double>& avar,
-                   const std::array<bool, kParamCount>& on)
-      : on_(on) {
+// What the residuals need of the points, computed once for all candidates.
+struct Points {
+  Points(const std::vector<AdevPoint>& pts, const std::vector<double>& avar) {
     for (size_t i = 0; i < pts.size(); ++i) {
-      tau_.push_back(pts[i].tau_s);
-      target_.push_back(std::log(avar[i]) + 1.0 / pts[i].edf);
-      weight_.push_back(std::sqrt(pts[i].edf / 2.0));
+      tau.push_back(pts[i].tau_s);
+      target.push_back(std::log(avar[i]) + 1.0 / pts[i].edf);
+      weight.push_back(std::sqrt(pts[i].edf / 2.0));
       std::array<double, kPowerTerms> b;
       for (int k = 0; k < kPowerTerms; ++k) b[k] = std::pow(pts[i].tau_s, k - 2);
-      basis_.push_back(b);
+      basis.push_back(b);
     }
   }
+  std::vector<double> tau, target, weight;
+  std::vector<std::array<double, kPowerTerms>> basis;
+};
+
+struct LogAvarResiduals {
+  LogAvarResiduals(const Points& pts, const std::array<bool, kParamCount>& on) : pts_(pts), on_(on) {}
   template <typename T>
   bool operator()(const T* p, T* r) const {
     T c[kPowerTerms];
@@ -43,19 +48,17 @@ struct LogAvarResiduals {
       sigma2 = exp(p[5]);
       tau_c = exp(p[6]);
     }
-    for (size_t i = 0; i < tau_.size(); ++i) {
+    for (size_t i = 0; i < pts_.tau.size(); ++i) {
       T sum(0.0);
       for (int k = 0; k < kPowerTerms; ++k)
-        if (on_[k]) sum += c[k] * basis_[i][k];
-      if (on_[5]) sum += MarkovAvarT(sigma2, tau_c, tau_[i]);
-      r[i] = (target_[i] - log(sum)) * weight_[i];
+        if (on_[k]) sum += c[k] * pts_.basis[i][k];
+      if (on_[5]) sum += MarkovAvarT(sigma2, tau_c, pts_.tau[i]);
+      r[i] = (pts_.target[i] - log(sum)) * pts_.weight[i];
     }
     return true;
   }
-  int size() const { return static_cast<int>(tau_.size()); }
+  const Points& pts_;
   std::array<bool, kParamCount> on_;
-  std::vector<double> tau_, target_, weight_;
-  std::vector<std::array<double, kPowerTerms>> basis_;
 };
 
 struct Fit {
@@ -70,13 +73,12 @@ struct Fit {
 
 // The problem of fit f's terms, its parameters clamped into their bounds.
 // Returns false when every parameter is held.
-bool Build(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, Fit* fit, ceres::Problem* problem_ptr) {
+bool Build(const std::vector<AdevPoint>& pts, const Points& points, Fit* fit, ceres::Problem* problem_ptr) {
   Fit& f = *fit;
   ceres::Problem& problem = *problem_ptr;
-  auto* residuals = new LogAvarResiduals(pts, avar, f.on);
-  problem.AddResidualBlock(
-      new ceres::AutoDiffCostFunction<LogAvarResiduals, ceres::DYNAMIC, kParamCount>(residuals, residuals->size()),
-      nullptr, f.p.data());
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LogAvarResiduals, ceres::DYNAMIC, kParamCount>(
+                               new LogAvarResiduals(points, f.on), static_cast<int>(points.tau.size())),
+                           nullptr, f.p.data());
   std::vector<int> held;
   for (int k = 0; k < kParamCount; ++k)
     if (!f.on[k] || (k == 6 && !f.on[5])) held.push_back(k);
@@ -103,9 +105,9 @@ bool Build(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, F
 
 // Least squares for f's terms: f.p, f.chi2 and f.ok (the sigmas come
 // later, from Covariance, for the fits that may be chosen).
-Fit Solve(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, Fit f) {
+Fit Solve(const std::vector<AdevPoint>& pts, const Points& points, Fit f) {
   ceres::Problem problem;
-  if (!Build(pts, avar, &f, &problem)) return f;
+  if (!Build(pts, points, &f, &problem)) return f;
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = 200;
@@ -119,13 +121,13 @@ Fit Solve(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, Fi
 
 // The sigmas of a solved fit's ln coefficients (f.sd); f.ok false when the
 // covariance cannot be computed.
-void Covariance(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, Fit* fit) {
+void Covariance(const std::vector<AdevPoint>& pts, const Points& points, Fit* fit) {
   Fit& f = *fit;
   if (!f.ok || f.have_sd) return;
   f.have_sd = true;
   ceres::Problem problem;
   Fit at = f;
-  if (!Build(pts, avar, &at, &problem)) return;
+  if (!Build(pts, points, &at, &problem)) return;
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.null_space_rank = -1;
@@ -179,6 +181,7 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
   if (pts.size() < 2) return out;
   std::vector<double> avar;
   for (const auto& p : pts) avar.push_back(std::pow(p.adev * rate_to_deg_h, 2));
+  const Points points(pts, avar);
 
   // Start each power-law term between the least and the most the points
   // allow it (avar / basis over the taus); bound it at 100 times the most.
@@ -238,7 +241,7 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
   auto solve_all = [&](const std::vector<size_t>& which) {
     std::atomic<size_t> next{0};
     auto work = [&] {
-      for (size_t k; (k = next.fetch_add(1)) < which.size();) cands[which[k]] = Solve(pts, avar, cands[which[k]]);
+      for (size_t k; (k = next.fetch_add(1)) < which.size();) cands[which[k]] = Solve(pts, points, cands[which[k]]);
     };
     std::thread helper(work);
     work();
@@ -256,7 +259,7 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
     for (size_t i : by_score) {
       Fit& fit = cands[i];
       if (!fit.ok) continue;
-      Covariance(pts, avar, &fit);
+      Covariance(pts, points, &fit);
       if (valid(fit)) {
         *best = fit;
         return true;
@@ -281,14 +284,13 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
     if (2.0 * count < bound) markov_needed.push_back(i);
   }
   solve_all(markov_needed);
-  const bool have_any = choose(&best);
-  bool have = have_any;
+  bool have = choose(&best);
   if (!have) {  // nothing significant: the single term that fits best, flagged by its sigma
     for (int k = 0; k < kPowerTerms; ++k) {
       Fit g = f;
       for (int j = 0; j < kPowerTerms; ++j) g.on[j] = j == k;
-      Fit fit = Solve(pts, avar, g);
-      Covariance(pts, avar, &fit);
+      Fit fit = Solve(pts, points, g);
+      Covariance(pts, points, &fit);
       if (fit.ok && (!have || fit.chi2 < best.chi2)) {
         best = fit;
         have = true;
