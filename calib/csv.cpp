@@ -224,6 +224,74 @@ bool CsvReader::FastRow(double* numbers, std::string_view* texts) {
   return true;
 }
 
+bool CsvReader::EnsureIndex() {
+  if (index_valid_ && di_ < delim_.size()) return true;
+  // Rebuilt once the buffer holds a new complete line.
+  const bool have_line = begin_ < end_ && end_ <= UINT32_MAX && std::memchr(buf_.data() + begin_, '\n', end_ - begin_);
+  if (have_line) IndexDelimiters();
+  return have_line;
+}
+
+size_t CsvReader::NextPlainRows(const PlainRows& spec, double* const* out, double* last, std::string_view text,
+                                size_t max) {
+  const size_t n_cols = header_.size();
+  if (plain_for_ != &spec) {
+    plain_slot_.assign(n_cols, -1);
+    for (size_t k = 0; k < spec.numeric.size(); ++k) plain_slot_[spec.numeric[k]] = static_cast<int>(k);
+    if (spec.same_text >= 0) plain_slot_[spec.same_text] = -2;
+    plain_for_ = &spec;
+  }
+  if (max == 0 || !EnsureIndex()) return 0;
+  while (di_ < delim_.size() && delim_[di_] < begin_) ++di_;
+  const char* base = buf_.data();
+  const int* slot = plain_slot_.data();
+  const int inc = last ? spec.increasing : -1;
+  double prev = last ? *last : 0;
+  size_t rows = 0, pos = begin_, di = di_;
+  // Rows whose every delimiter is already indexed.
+  while (rows < max && di + n_cols <= delim_.size()) {
+    const char first = base[pos];
+    if (first == '#' || first == '\n' || first == '\r') break;
+    const uint32_t* d = delim_.data() + di;
+    size_t start = pos;
+    bool ok = true;
+    for (size_t f = 0; f < n_cols && ok; ++f) {
+      const size_t end = d[f];
+      ok = base[end] == (f + 1 < n_cols ? ',' : '\n');
+      const int k = slot[f];
+      if (ok && k >= 0) {
+        double v = 0;
+        ok = ParseFiniteNumber(base + start, base + end, &v) == base + end;
+        out[k][rows] = v;
+      } else if (ok && k == -2) {
+        ok = std::string_view(base + start, end - start) == text;
+      }
+      start = end + 1;
+    }
+    if (!ok || base[start - 2] == '\r') break;
+    if (inc >= 0) {
+      const double t = out[inc][rows];
+      if (!(t > prev)) break;  // the general path's caller reports it
+      prev = t;
+    }
+    pos = start;
+    di += n_cols;
+    ++rows;
+  }
+  if (rows == 0) return 0;
+  if (inc >= 0) *last = prev;
+  const size_t end_of_last = pos - 1;  // its '\n'
+  size_t line_start = end_of_last;
+  while (line_start > begin_ && base[line_start - 1] != '\n') --line_start;
+  line_text_ = std::string_view(base + line_start, end_of_last - line_start);
+  bytes_consumed_ += static_cast<int64_t>(pos - begin_);
+  begin_ = pos;
+  di_ = di;
+  line_ += static_cast<int64_t>(rows);
+  if (!comments_.empty()) comments_.clear();
+  return rows;
+}
+
 bool CsvReader::NextColumns(const Columns& want, double* numbers, std::string_view* texts) {
   if (kind_for_ != &want) {
     kind_.assign(header_.size(), 0);
@@ -240,16 +308,9 @@ bool CsvReader::NextColumns(const Columns& want, double* numbers, std::string_vi
     kind_for_ = &want;
   }
   if (FastRow(numbers, texts)) return true;
-  // The general path; the index is rebuilt once the buffer holds a new
-  // complete line.
-  if (!index_valid_ || di_ >= delim_.size()) {
-    const bool have_line =
-        begin_ < end_ && end_ <= UINT32_MAX && std::memchr(buf_.data() + begin_, '\n', end_ - begin_);
-    if (have_line) {
-      IndexDelimiters();
-      if (FastRow(numbers, texts)) return true;
-    }
-  }
+  // The index rebuilt once the buffer holds a new complete line, then the
+  // general path.
+  if ((!index_valid_ || di_ >= delim_.size()) && EnsureIndex() && FastRow(numbers, texts)) return true;
   std::string_view line;
   if (!SkipToDataLine(&line)) return false;
   const char* p = line.data();
@@ -387,11 +448,20 @@ void DataReader::Plan() {
     slot_table_ = static_cast<int>(want_.numeric.size());
     want_.numeric.push_back(columns_.table_rate);
   }
+  plain_.numeric = {columns_.time, columns_.output};
+  plain_.increasing = 0;
+  plain_.same_text = columns_.station;
   want_.text = {columns_.output, columns_.time};
   if (columns_.station >= 0) {
     slot_station_ = static_cast<int>(want_.text.size());
     want_.text.push_back(columns_.station);
   }
+}
+
+size_t DataReader::NextBatch(double* time_s, double* output, std::string_view station, size_t max) {
+  if (!have_prev_) return 0;  // the first row by Next
+  double* out[2] = {time_s, output};
+  return csv_.NextPlainRows(plain_, out, &prev_time_s_, station, max);
 }
 
 bool DataReader::Next(DataRow* row) {

@@ -49,6 +49,20 @@ class CsvReader {
     std::vector<int> numeric, text;  // column indices
   };
   bool NextColumns(const Columns& want, double* numbers, std::string_view* texts);
+
+  // The fast path for long runs of plain rows: reads up to `max` rows,
+  // column numeric[k] of row i into out[k][i], while each row is one that
+  // NextColumns would read without doubt, its column `increasing` (an index
+  // into numeric, or -1) is above the row before's (*last, updated), and
+  // its column `same_text` (or -1) reads `text`. Stops before the first row
+  // that is not so and returns the rows read: 0 means the next row needs
+  // NextColumns (which gives the same values and errors).
+  struct PlainRows {
+    std::vector<int> numeric;
+    int increasing = -1;
+    int same_text = -1;
+  };
+  size_t NextPlainRows(const PlainRows& spec, double* const* out, double* last, std::string_view text, size_t max);
   int64_t line() const { return line_; }
   std::string_view Line() const { return line_text_; }
   // Comment lines met since the previous data row (they are skipped by Next).
@@ -60,6 +74,7 @@ class CsvReader {
   void Reserve(size_t usable);  // buffer of `usable` bytes plus read-ahead room
   void IndexDelimiters();
   bool FastRow(double* numbers, std::string_view* texts);
+  bool EnsureIndex();  // the delimiter index covers the row at begin_
   void Split(std::string_view line);
   // Owns the file descriptor, so a constructor that throws after opening
   // (an empty file, a bad header) still closes it.
@@ -93,6 +108,8 @@ class CsvReader {
   std::vector<int8_t> kind_;   // per column, bits: 1 number, 2 text (for NextColumns)
   std::vector<int> num_slot_, text_slot_;
   const Columns* kind_for_ = nullptr;
+  std::vector<int> plain_slot_;  // per column for NextPlainRows: slot, -1 skipped, -2 the text
+  const PlainRows* plain_for_ = nullptr;
   bool SkipToDataLine(std::string_view* line);
   std::vector<std::string> comments_;
   std::string_view line_text_;
@@ -152,12 +169,18 @@ class DataReader {
   const CsvReader& csv() const { return csv_; }
   // False at the end; throws Error with file and line on a bad row.
   bool Next(DataRow* row);
+  // Up to max further rows of time and output at once, while they are plain
+  // and (with a station column) of `station`: the same values Next gives.
+  // 0 means: take the next row with Next (it may be the end, another
+  // station, or a row Next reports).
+  size_t NextBatch(double* time_s, double* output, std::string_view station, size_t max);
 
  private:
   void Plan();  // the columns NextColumns reads
   CsvReader csv_;
   DataColumns columns_;
   CsvReader::Columns want_;
+  CsvReader::PlainRows plain_;
   int slot_temp_ = -1, slot_table_ = -1, slot_station_ = -1;
   bool have_prev_ = false;
   double prev_time_s_ = 0;

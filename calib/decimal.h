@@ -115,19 +115,14 @@ inline const char* ParsePlainDecimal(const char* first, const char* last, double
   }
   if (int_len + frac_len == 0) return nullptr;
   if (p < last && (*p == 'e' || *p == 'E')) return nullptr;
-  // Clinger's exact case: w and 10^frac_len are both exact doubles, so one
-  // correctly rounded division gives the correctly rounded value.
-  static constexpr double kExact10[17] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7, 1e8,
-                                          1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16};
+  // fast_float's Eisel-Lemire step for every mantissa: one branch-free
+  // conversion does better here than Clinger's exact division for the short
+  // ones and a branch between the two on every number.
+  using Format = fast_float::binary_format<double>;
+  const fast_float::adjusted_mantissa am = fast_float::compute_float<Format>(-frac_len, w);
+  if (am.power2 < 0) return nullptr;  // a halfway case: fast_float's long path
   double v;
-  if (w <= (uint64_t{1} << 53)) {
-    v = static_cast<double>(w) / kExact10[frac_len];
-  } else {
-    using Format = fast_float::binary_format<double>;
-    const fast_float::adjusted_mantissa am = fast_float::compute_float<Format>(-frac_len, w);
-    if (am.power2 < 0) return nullptr;  // a halfway case: fast_float's long path
-    fast_float::to_float(false, am, v);
-  }
+  fast_float::to_float(false, am, v);
   // The sign by its bit: a branch on it would be mispredicted half the time
   // on a zero-mean rate.
   uint64_t bits;

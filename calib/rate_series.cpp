@@ -54,14 +54,46 @@ void CheckStep(const std::string& path, int64_t line, double step, int64_t count
                     " s (Allan analysis needs evenly spaced samples)");
 }
 
+// The step check for the next sample of run r at t_s: the exact check
+// (CheckStep, which divides) only near or past its limits.
+inline void CheckNextStep(const std::string& path, int64_t line, double t_s, int64_t count, double t_first,
+                          double t_last) {
+  const double step = t_s - t_last, span = t_last - t_first;
+  const double scaled = step * static_cast<double>(count - 1);
+  if (count < 2 || !(scaled < 1.49 * span && scaled > 0.51 * span))
+    CheckStep(path, line, step, count, t_first, t_last);
+}
+
 // Reads the rows of `data`, checking even spacing within each station run
-// (a gap between stations is allowed).
+// (a gap between stations is allowed). Runs of plain rows come in batches;
+// the first row of a run and any row the batch path doubts come one by one.
 void ReadChunk(DataReader& data, size_t reserve, Chunk* out) {
   try {
     const DataColumns& cols = data.columns();
+    const std::string& path = data.csv().path();
     ReserveLarge(&out->rate, reserve);
+    constexpr size_t kBatch = 2048;
+    double time_s[kBatch], rate[kBatch];
     DataRow row;
-    while (data.Next(&row)) {
+    for (;;) {
+      const size_t k = out->runs.empty() ? 0 : data.NextBatch(time_s, rate, out->runs.back().station, kBatch);
+      if (k > 0) {
+        // The batch is of the current run, its rows on consecutive lines.
+        Run& r = out->runs.back();
+        const int64_t line0 = data.csv().line() - static_cast<int64_t>(k) + 1;
+        double t_last = r.t_last;
+        int64_t count = r.count;
+        for (size_t i = 0; i < k; ++i) {
+          CheckNextStep(path, line0 + static_cast<int64_t>(i), time_s[i], count, r.t_first, t_last);
+          t_last = time_s[i];
+          ++count;
+        }
+        r.t_last = t_last;
+        r.count = count;
+        out->rate.insert(out->rate.end(), rate, rate + k);
+        continue;
+      }
+      if (!data.Next(&row)) break;
       const bool new_run = out->runs.empty() || (cols.station >= 0 && row.station != out->runs.back().station);
       if (new_run) {
         Run r;
@@ -71,12 +103,8 @@ void ReadChunk(DataReader& data, size_t reserve, Chunk* out) {
         r.t_first = row.time_s;
         out->runs.push_back(r);
       } else {
-        // The exact check only near or past its limits (it divides).
         const Run& r = out->runs.back();
-        const double step = row.time_s - r.t_last, span = r.t_last - r.t_first;
-        const double scaled = step * static_cast<double>(r.count - 1);
-        if (r.count < 2 || !(scaled < 1.49 * span && scaled > 0.51 * span))
-          CheckStep(data.csv().path(), data.csv().line(), step, r.count, r.t_first, r.t_last);
+        CheckNextStep(path, data.csv().line(), row.time_s, r.count, r.t_first, r.t_last);
       }
       Run& r = out->runs.back();
       r.t_last = row.time_s;

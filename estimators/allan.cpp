@@ -42,51 +42,69 @@ std::vector<double> PhaseFromRate(const std::vector<double>& rate, double tau0_s
 
 namespace {
 
-// sum_i (x[i+2m] - 2 x[i+m] + x[i])^2 over i < terms, four accumulators
-// (one 4-wide vector where the processor has AVX2; the same sums in the same
-// order either way).
+// For each k, sums[k] = sum_i (x[i+2m] - 2 x[i+m] + x[i])^2 over i <
+// terms[k], m = ms[k]: four accumulators a factor (one 4-wide vector where
+// the processor has AVX2). The factors go through i together, a block at a
+// time, so that the block and the stretches m and 2m ahead are read from
+// memory once for all the factors that are near enough to share them; each
+// factor's sums see the same terms in the same order as a pass of its own.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx2", "default")))
 #endif
-double SecondDifferenceSum(const double* x, int64_t m, int64_t terms) {
-  double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
-  const double* a = x;
-  const double* b = x + m;
-  const double* c = x + 2 * m;
-  int64_t i = 0;
-  for (; i + 4 <= terms; i += 4) {
-    const double d0 = c[i] - 2.0 * b[i] + a[i];
-    const double d1 = c[i + 1] - 2.0 * b[i + 1] + a[i + 1];
-    const double d2 = c[i + 2] - 2.0 * b[i + 2] + a[i + 2];
-    const double d3 = c[i + 3] - 2.0 * b[i + 3] + a[i + 3];
-    s0 += d0 * d0;
-    s1 += d1 * d1;
-    s2 += d2 * d2;
-    s3 += d3 * d3;
+void SecondDifferenceSums(const double* x, const int64_t* ms, const int64_t* terms, size_t count, double* sums) {
+  constexpr int64_t kBlock = 2048;  // 16 kB of phase: the block stays in L1 across the factors
+  std::vector<double> acc(4 * count, 0.0);
+  int64_t longest = 0;
+  for (size_t k = 0; k < count; ++k) longest = std::max(longest, terms[k] / 4 * 4);
+  for (int64_t i0 = 0; i0 < longest; i0 += kBlock) {
+    for (size_t k = 0; k < count; ++k) {
+      const int64_t end = std::min(i0 + kBlock, terms[k] / 4 * 4);
+      if (end <= i0) continue;
+      const int64_t m = ms[k];
+      const double* a = x;
+      const double* b = x + m;
+      const double* c = x + 2 * m;
+      double s0 = acc[4 * k], s1 = acc[4 * k + 1], s2 = acc[4 * k + 2], s3 = acc[4 * k + 3];
+      for (int64_t i = i0; i < end; i += 4) {
+        const double d0 = c[i] - 2.0 * b[i] + a[i];
+        const double d1 = c[i + 1] - 2.0 * b[i + 1] + a[i + 1];
+        const double d2 = c[i + 2] - 2.0 * b[i + 2] + a[i + 2];
+        const double d3 = c[i + 3] - 2.0 * b[i + 3] + a[i + 3];
+        s0 += d0 * d0;
+        s1 += d1 * d1;
+        s2 += d2 * d2;
+        s3 += d3 * d3;
+      }
+      acc[4 * k] = s0;
+      acc[4 * k + 1] = s1;
+      acc[4 * k + 2] = s2;
+      acc[4 * k + 3] = s3;
+    }
   }
-  for (; i < terms; ++i) {
-    const double d = c[i] - 2.0 * b[i] + a[i];
-    s0 += d * d;
+  for (size_t k = 0; k < count; ++k) {
+    const int64_t m = ms[k];
+    for (int64_t i = terms[k] / 4 * 4; i < terms[k]; ++i) {
+      const double d = x[i + 2 * m] - 2.0 * x[i + m] + x[i];
+      acc[4 * k] += d * d;
+    }
+    sums[k] = (acc[4 * k] + acc[4 * k + 1]) + (acc[4 * k + 2] + acc[4 * k + 3]);
   }
-  return (s0 + s1) + (s2 + s3);
 }
 
-AvarPoint AvarAt(const std::vector<double>& phase, double tau0_s, int64_t m) {
-  AvarPoint p;
-  p.tau_s = m * tau0_s;
-  const int64_t terms = static_cast<int64_t>(phase.size()) - 2 * m;
-  if (m < 1 || terms < 1) return p;
-  p.avar = SecondDifferenceSum(phase.data(), m, terms) / (2.0 * p.tau_s * p.tau_s * terms);
-  p.clusters = terms;
-  return p;
-}
-
-// Indices of ms, longest pass first (so that threads finish together).
-std::vector<size_t> LongestFirst(const std::vector<int64_t>& ms) {
-  std::vector<size_t> order(ms.size());
+// The factors split into `groups` sets of about equal work (terms), the
+// longest passes dealt first.
+std::vector<std::vector<size_t>> SplitByWork(const std::vector<int64_t>& terms, int groups) {
+  std::vector<size_t> order(terms.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return ms[a] < ms[b]; });
-  return order;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return terms[a] > terms[b]; });
+  std::vector<std::vector<size_t>> out(std::max(1, groups));
+  std::vector<int64_t> load(out.size(), 0);
+  for (size_t i : order) {
+    const size_t g = std::min_element(load.begin(), load.end()) - load.begin();
+    out[g].push_back(i);
+    load[g] += terms[i];
+  }
+  return out;
 }
 
 // Runs task(0) .. task(count - 1) on `threads` threads, in that order.
@@ -105,12 +123,57 @@ void RunTasks(size_t count, int threads, const Task& task) {
 
 }  // namespace
 
+namespace {
+
+// The overlapping Allan variance at the factors ms: `groups` blocked passes
+// (run(g) computes group g into out), for the callers to spread over threads.
+class AvarPasses {
+ public:
+  AvarPasses(const std::vector<double>& phase, double tau0_s, const std::vector<int64_t>& ms, int groups)
+      : phase_(phase), ms_(ms), terms_(ms.size()), out_(ms.size()) {
+    for (size_t k = 0; k < ms.size(); ++k) {
+      terms_[k] = ms[k] >= 1 ? static_cast<int64_t>(phase.size()) - 2 * ms[k] : 0;
+      out_[k].tau_s = ms[k] * tau0_s;
+    }
+    std::vector<int64_t> work(terms_);
+    for (auto& w : work) w = std::max<int64_t>(0, w);
+    groups_ = SplitByWork(work, groups);
+  }
+  size_t groups() const { return groups_.size(); }
+  void Run(size_t g) {
+    std::vector<int64_t> m, terms;
+    for (size_t k : groups_[g])
+      if (terms_[k] >= 1) {
+        m.push_back(ms_[k]);
+        terms.push_back(terms_[k]);
+      }
+    std::vector<double> sums(m.size());
+    SecondDifferenceSums(phase_.data(), m.data(), terms.data(), m.size(), sums.data());
+    size_t j = 0;
+    for (size_t k : groups_[g]) {
+      if (terms_[k] < 1) continue;  // m too large (or below 1): no term
+      AvarPoint& p = out_[k];
+      p.avar = sums[j++] / (2.0 * p.tau_s * p.tau_s * terms_[k]);
+      p.clusters = terms_[k];
+    }
+  }
+  const std::vector<AvarPoint>& out() const { return out_; }
+
+ private:
+  const std::vector<double>& phase_;
+  const std::vector<int64_t>& ms_;
+  std::vector<int64_t> terms_;
+  std::vector<AvarPoint> out_;
+  std::vector<std::vector<size_t>> groups_;
+};
+
+}  // namespace
+
 std::vector<AvarPoint> OverlappingAvarFromPhase(const std::vector<double>& phase, double tau0_s,
                                                 const std::vector<int64_t>& ms, int threads) {
-  std::vector<AvarPoint> out(ms.size());
-  const std::vector<size_t> order = LongestFirst(ms);
-  RunTasks(order.size(), threads, [&](size_t k) { out[order[k]] = AvarAt(phase, tau0_s, ms[order[k]]); });
-  return out;
+  AvarPasses passes(phase, tau0_s, ms, std::max(1, threads));
+  RunTasks(passes.groups(), threads, [&](size_t g) { passes.Run(g); });
+  return passes.out();
 }
 
 AvarPoint OverlappingAvar(const std::vector<double>& rate, double tau0_s, int64_t m) {
@@ -287,18 +350,18 @@ std::vector<AdevPoint> AllanDeviation(const std::vector<double>& phase, double t
                                       const std::vector<int64_t>& ms, int threads) {
   // The passes (longest first) and then the noise identifications, as one
   // list of tasks for the threads.
-  std::vector<AvarPoint> av(ms.size());
   std::vector<int> ids(ms.size(), 0);
   std::vector<char> identified(ms.size(), 0);
-  const std::vector<size_t> order = LongestFirst(ms);
-  RunTasks(2 * ms.size(), threads, [&](size_t k) {
-    if (k < ms.size()) {
-      av[order[k]] = AvarAt(phase, tau0_s, ms[order[k]]);
+  AvarPasses passes(phase, tau0_s, ms, std::max(1, threads));
+  RunTasks(passes.groups() + ms.size(), threads, [&](size_t k) {
+    if (k < passes.groups()) {
+      passes.Run(k);
     } else {
-      const size_t i = k - ms.size();
+      const size_t i = k - passes.groups();
       identified[i] = IdentifyNoise(phase, tau0_s, ms[i], &ids[i]);
     }
   });
+  const std::vector<AvarPoint>& av = passes.out();
   std::vector<AdevPoint> out;
   const int64_t n_phase = static_cast<int64_t>(phase.size());
   int alpha = 0;  // white FM until identified

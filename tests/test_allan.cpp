@@ -40,6 +40,36 @@ TEST(Allan, Nbs14PublishedAdevAndOadev) {
   EXPECT_EQ(o[1].clusters, 1001 - 20);  // N + 1 - 2m terms in the overlapping sum
 }
 
+TEST(Allan, BlockedPassesMatchTheDefinitionAtEveryFactor) {
+  // The passes run the factors together in blocks of i: factors whose
+  // sums end inside a block, past several blocks, on a multiple of 4 or
+  // not, and one too long for any term, against the definition summed in
+  // long double, and with any number of threads the same bits.
+  Rng rng(11);
+  std::vector<double> y(10007);
+  for (auto& v : y) v = 3.0 + rng.Normal();
+  const auto x = PhaseFromRate(y, 0.5);
+  const std::vector<int64_t> ms = {1, 3, 4, 7, 2048, 2049, 4999, 5003, 5004};
+  const auto one = OverlappingAvarFromPhase(x, 0.5, ms, 1);
+  const auto three = OverlappingAvarFromPhase(x, 0.5, ms, 3);
+  for (size_t k = 0; k < ms.size(); ++k) {
+    const int64_t m = ms[k], terms = static_cast<int64_t>(x.size()) - 2 * m;
+    EXPECT_EQ(one[k].avar, three[k].avar) << m;
+    if (terms < 1) {
+      EXPECT_EQ(one[k].clusters, 0) << m;
+      continue;
+    }
+    long double sum = 0;
+    for (int64_t i = 0; i < terms; ++i) {
+      const long double d = (long double)x[i + 2 * m] - 2.0L * x[i + m] + x[i];
+      sum += d * d;
+    }
+    const double tau = m * 0.5;
+    EXPECT_EQ(one[k].clusters, terms) << m;
+    EXPECT_NEAR(one[k].avar / static_cast<double>(sum / (2.0L * tau * tau * terms)), 1.0, 1e-12) << m;
+  }
+}
+
 TEST(Allan, WhiteNoiseConfidenceIntervalsCoverTheTruth) {
   // 68% intervals from the Greenhall-Riley edf: over 200 seeds about 68% of
   // them must hold the true ADEV (binomial sd 3.3%).

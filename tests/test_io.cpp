@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <random>
 
 #include "calib/compensate.h"
@@ -14,6 +15,7 @@
 #include "calib/decimal.h"
 #include "calib/number.h"
 #include "calib/plan.h"
+#include "calib/rate_series.h"
 #include "calib/sha256.h"
 #include "calib/spec.h"
 #include "test_helpers.h"
@@ -316,6 +318,39 @@ TEST(Csv, FastAndGeneralPathsAgreeAcrossBuffers) {
   EXPECT_FALSE(r.Next(&row));
   EXPECT_EQ(r.csv().bytes_read(), static_cast<int64_t>(text.size()));
 
+  // The batch path with Next for what it leaves (each station's first row,
+  // the odd rows, buffer ends): the same values on the same lines.
+  {
+    DataReader rb(path);
+    double bt[300], br[300];
+    int i = 0, batched = 0;
+    std::string station;
+    while (i < rows) {
+      const size_t k = rb.NextBatch(bt, br, station, 300);
+      if (k == 0) {
+        ASSERT_TRUE(rb.Next(&row)) << i;
+        ASSERT_EQ(row.time_s, times[i]) << i;
+        ASSERT_EQ(row.output, rates[i]) << i;
+        ASSERT_EQ(rb.csv().line(), lines[i]) << i;
+        station = std::string(row.station);
+        ++i;
+        continue;
+      }
+      ASSERT_LE(i + static_cast<int>(k), rows);
+      batched += static_cast<int>(k);
+      for (size_t j = 0; j < k; ++j, ++i) {
+        ASSERT_EQ(bt[j], times[i]) << i;
+        ASSERT_EQ(br[j], rates[i]) << i;
+        ASSERT_EQ(stations[i], station) << i;
+      }
+      ASSERT_EQ(rb.csv().line(), lines[i - 1]) << i;
+    }
+    EXPECT_GT(batched, rows * 9 / 10);  // the batch path did the bulk
+    EXPECT_EQ(rb.NextBatch(bt, br, station, 300), 0u);
+    EXPECT_FALSE(rb.Next(&row));
+    EXPECT_EQ(rb.csv().bytes_read(), static_cast<int64_t>(text.size()));
+  }
+
   // A bad field deep in the file is reported on its own line.
   std::string bad = text;
   const size_t at = bad.find("\n" + FormatDouble(100000 * 0.01) + ",");
@@ -331,6 +366,59 @@ TEST(Csv, FastAndGeneralPathsAgreeAcrossBuffers) {
         }
       },
       bad_path, static_cast<int>(bad_line), "is not a number");
+}
+
+TEST(RateSeries, BothHalvesInOrderWithEachErrorOnItsLine) {
+  // Over 8 MB, so two threads read the halves: station a, then b across the
+  // middle, with comments and blank lines about; the series of b must be
+  // its rows in order, and errors deep in either half name their lines.
+  TempDir dir;
+  std::mt19937_64 gen(5);
+  std::normal_distribution<double> normal(0.0, 300.0);
+  const int rows = 400000, a_rows = rows * 3 / 10;
+  std::vector<std::string> lines_text = {"time_s,rate_deg_h,station"};
+  std::vector<double> b_rates;
+  int64_t b_first_line = 0;
+  std::vector<int64_t> row_line(rows);
+  for (int i = 0; i < rows; ++i) {
+    const int odd = static_cast<int>(gen() % 5000);
+    if (odd == 0) lines_text.push_back("# operator note");
+    if (odd == 1) lines_text.push_back("");
+    const double r = normal(gen);
+    const bool in_b = i >= a_rows;
+    lines_text.push_back(FormatDouble(i * 0.01) + "," + FormatDouble(r) + (in_b ? ",b" : ",a"));
+    row_line[i] = static_cast<int64_t>(lines_text.size());
+    if (in_b) b_rates.push_back(r);
+    if (i == a_rows) b_first_line = row_line[i];
+  }
+  auto join = [](const std::vector<std::string>& v) {
+    std::string t;
+    for (const auto& l : v) t += l + "\n";
+    return t;
+  };
+  const std::string path = dir.Write("d.csv", join(lines_text));
+  ASSERT_GT(std::filesystem::file_size(path), 8u << 20);
+  const RateSeries s = ReadRateSeries(path, std::string("b"), std::nullopt);
+  ASSERT_EQ(s.rate.size(), b_rates.size());
+  for (size_t i = 0; i < b_rates.size(); ++i) ASSERT_EQ(s.rate[i], b_rates[i]) << i;
+  EXPECT_EQ(s.first_line, b_first_line);
+  EXPECT_EQ(s.tau0_s, 0.01);
+  EXPECT_EQ(s.stations, (std::vector<std::string>{"a", "b"}));
+  ExpectError([&] { ReadRateSeries(path, std::nullopt, std::nullopt); }, path, 0,
+              "the file holds 2 stations (a, b): choose one with --station");
+
+  // A step of 1.6 intervals deep in the second half, and a time that does
+  // not advance deep in the first.
+  const int late = rows * 9 / 10, early = rows / 5;
+  std::vector<std::string> bad = lines_text;
+  auto row_text = [&](int i) -> std::string& { return bad[row_line[i] - 1]; };
+  row_text(late).replace(0, row_text(late).find(','), FormatDouble((late + 0.6) * 0.01));
+  ExpectError([&] { ReadRateSeries(dir.Write("late.csv", join(bad)), std::string("b"), std::nullopt); },
+              dir.File("late.csv"), static_cast<int>(row_line[late]), "uneven sampling: step");
+  bad = lines_text;
+  row_text(early).replace(0, row_text(early).find(','), FormatDouble((early - 1) * 0.01));
+  ExpectError([&] { ReadRateSeries(dir.Write("early.csv", join(bad)), std::string("a"), std::nullopt); },
+              dir.File("early.csv"), static_cast<int>(row_line[early]), "is not after the previous row's");
 }
 
 // ---- Reader errors: file, line and message --------------------------------
