@@ -23,12 +23,14 @@
 namespace gyrocal {
 
 namespace {
-// A finite number at p (not past e): its end, or nullptr. Plain decimals by
-// the fast path, anything else by fast_float.
-const char* ParseFiniteNumber(const char* p, const char* e, double* v) {
-  if (const char* end = ParsePlainDecimal(p, e, v)) return end;
+// The field [p, e) as a finite number. Plain decimals by the fast path,
+// anything else by fast_float.
+__attribute__((noinline)) bool ParseOtherField(const char* p, const char* e, double* v) {
   const auto r = fast_float::from_chars(p, e, *v);
-  return r.ec == std::errc() && std::isfinite(*v) ? r.ptr : nullptr;
+  return r.ec == std::errc() && r.ptr == e && std::isfinite(*v);
+}
+inline bool ParseFiniteField(const char* p, const char* e, double* v) {
+  return ParsePlainDecimal(p, e, v) || ParseOtherField(p, e, v);
 }
 constexpr size_t kBlock = 1 << 20;  // 1 MiB reads (fresh memory is slow to touch on some machines)
 }
@@ -77,8 +79,9 @@ CsvReader::~CsvReader() = default;
 
 void CsvReader::Reserve(size_t usable) {
   // The number parser may read a little past the last byte of a line.
-  buf_.resize(usable + kDecimalReadAhead);
-  cap_ = usable;
+  static_assert(kFront >= kDecimalReadBehind, "room before the data for the number parser");
+  buf_.resize(kFront + usable + kDecimalReadAhead);
+  cap_ = kFront + usable;
 }
 
 CsvReader::Fd::~Fd() {
@@ -113,11 +116,11 @@ bool CsvReader::NextLine(std::string_view* out) {
     }
     // Move the partial line to the front and read more.
     const size_t rest = end_ - begin_;
-    if (begin_ > 0) std::memmove(buf_.data(), start, rest);
+    if (begin_ > kFront) std::memmove(buf_.data() + kFront, start, rest);
     index_valid_ = false;  // the bytes moved
-    begin_ = 0;
-    end_ = rest;
-    if (end_ == cap_) Reserve(cap_ * 2);  // a very long line
+    begin_ = kFront;
+    end_ = kFront + rest;
+    if (end_ == cap_) Reserve(2 * (cap_ - kFront));  // a very long line
     size_t want = cap_ - end_;
     if (end_offset_ >= 0) want = static_cast<size_t>(std::min<int64_t>(want, std::max<int64_t>(0, end_offset_ - offset_)));
     const ssize_t n = want == 0 ? 0 : ::pread(fd_, buf_.data() + end_, want, offset_);
@@ -207,7 +210,7 @@ bool CsvReader::FastRow(double* numbers, std::string_view* texts) {
     const int kind = kind_[f];
     if (kind & 1) {
       double v;
-      if (ParseFiniteNumber(base + start, base + end, &v) != base + end) return false;
+      if (!ParseFiniteField(base + start, base + end, &v)) return false;
       numbers[num_slot_[f]] = v;
     }
     if (kind & 2) texts[text_slot_[f]] = std::string_view(base + start, end - start);
@@ -261,7 +264,7 @@ size_t CsvReader::NextPlainRows(const PlainRows& spec, double* const* out, doubl
       const int k = slot[f];
       if (ok && k >= 0) {
         double v = 0;
-        ok = ParseFiniteNumber(base + start, base + end, &v) == base + end;
+        ok = ParseFiniteField(base + start, base + end, &v);
         out[k][rows] = v;
       } else if (ok && k == -2) {
         ok = std::string_view(base + start, end - start) == text;
@@ -320,22 +323,18 @@ bool CsvReader::NextColumns(const Columns& want, double* numbers, std::string_vi
   bool ok = true;
   for (;;) {
     const int kind = field < n_cols ? kind_[field] : 0;
+    const void* c = std::memchr(p, ',', e - p);
+    const char* q = c ? static_cast<const char*>(c) : e;
     if (kind & 1) {
       double v;
-      const char* end = ParseFiniteNumber(p, e, &v);
-      if (!end || (end != e && *end != ',')) {
+      if (!ParseFiniteField(p, q, &v)) {
         ok = false;
         break;
       }
       numbers[num_slot_[field]] = v;
-      if (kind & 2) texts[text_slot_[field]] = std::string_view(p, end - p);
-      p = end;
-    } else {
-      const void* c = std::memchr(p, ',', e - p);
-      const char* q = c ? static_cast<const char*>(c) : e;
-      if (kind & 2) texts[text_slot_[field]] = std::string_view(p, q - p);
-      p = q;
     }
+    if (kind & 2) texts[text_slot_[field]] = std::string_view(p, q - p);
+    p = q;
     ++field;
     if (p == e) break;
     ++p;  // the comma

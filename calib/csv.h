@@ -98,7 +98,10 @@ class CsvReader {
   std::vector<uint32_t> delim_;
   size_t di_ = 0;
   bool index_valid_ = false;
-  size_t begin_ = 0, end_ = 0;
+  // The data start kFront bytes into buf_: the number parser may read up
+  // to kDecimalReadBehind bytes before a field.
+  size_t begin_ = kFront, end_ = kFront;
+  static constexpr size_t kFront = 16;
   bool eof_ = false;
   int64_t line_ = 0;
   int64_t bytes_consumed_ = 0;

@@ -1,126 +1,116 @@
 // decimal.h: the fast path for the plain decimals that fill data files
-// ("-12.978853377738375", "3600.25"), eight digits at a time.
+// ("-12.978853377738375", "3600.25"), sixteen digits at a time.
 //
 // fast_float (https://github.com/fastfloat/fast_float) converts any number
-// correctly but walks the digits one by one, and on these files the branch
-// at the end of every digit run costs more than the conversion. This path
-// measures each digit run with a word-wide test, converts the digits eight
-// at a time, and hands the exact decimal (mantissa w <= 19 digits, power of
-// ten q) to fast_float's own conversion, so the result is fast_float's,
-// correctly rounded, bit for bit. Whatever it does not cover (an exponent,
-// more than 16 digits on one side of the point or 19 in all, "inf", a '+')
-// it declines, and the caller uses fast_float::from_chars.
+// correctly but walks the digits one by one, and on these files the
+// branches on where each digit run ends (a different length on every row)
+// cost more than the conversion. This path knows where the field ends (the
+// reader's delimiter index says so), finds the point with one vector
+// compare, converts the integer and fraction digits as two right-aligned
+// 16-byte vectors without a branch on their lengths, and hands the exact
+// decimal (mantissa w <= 19 digits, power of ten) to fast_float's own
+// conversion, so the result is fast_float's, correctly rounded, bit for bit.
+// Whatever it does not cover (an exponent, more than 16 digits on one side
+// of the point or 19 in all, "inf", a '+', a blank) it declines, and the
+// caller uses fast_float::from_chars.
 #pragma once
 
 #include <cstdint>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <fast_float/fast_float.h>
 
 namespace gyrocal {
 
-// Bytes ParsePlainDecimal may read past the start of a number: the buffer
-// must be readable that far (what lies past `last` is never used).
+// Bytes ParsePlainDecimal may read before the start and past the start of
+// a field: the buffer must be readable that far (what lies outside the
+// field is never used).
+constexpr int kDecimalReadBehind = 16;
 constexpr int kDecimalReadAhead = 48;
 
+#if defined(__SSE2__)
 namespace detail {
 
-inline uint64_t Load8(const char* p) {
-  uint64_t v;
-  std::memcpy(&v, p, 8);
-  return v;  // little-endian: p[0] is the low byte
-}
-
-// Number of leading digit characters in the 8 bytes (0..8).
-inline int DigitsIn8(uint64_t v) {
-  const uint64_t non_digit = ((v + 0x4646464646464646ULL) | (v - 0x3030303030303030ULL)) & 0x8080808080808080ULL;
-  return non_digit ? __builtin_ctzll(non_digit) >> 3 : 8;
-}
-
-// The value of the first `len` (1..8) digit characters of v.
-inline uint64_t ValueOf8(uint64_t v, int len) {
-  if (len < 8) v = (v << (8 * (8 - len))) | (0x3030303030303030ULL >> (8 * len));
-  v -= 0x3030303030303030ULL;
-  v = (v * 10) + (v >> 8);
-  return (((v & 0x000000FF000000FFULL) * 0x000F424000000064ULL) +
-          (((v >> 16) & 0x000000FF000000FFULL) * 0x0000271000000001ULL)) >>
-         32;
-}
-
-// A run of digits from p, at most 16 and not past last: its length in *len
-// (17 stands for "more than 16") and its value.
-inline uint64_t DigitRun(const char* p, const char* last, int* len) {
-  const int avail = static_cast<int>(last - p);
-  const uint64_t a = Load8(p);
-  int n = DigitsIn8(a);
-  if (n > avail) n = avail;
-  if (n < 8 || avail == 8) {
-    *len = n;
-    return n ? ValueOf8(a, n) : 0;
-  }
-  const uint64_t b = Load8(p + 8);
-  int m = DigitsIn8(b);
-  if (m > avail - 8) m = avail - 8;
-  if (m == 8 && avail > 16 && static_cast<unsigned>(p[16] - '0') < 10) {
-    *len = 17;
-    return 0;
-  }
-  static constexpr uint64_t kPow10[9] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
-  *len = 8 + m;
-  const uint64_t high = ValueOf8(a, 8);
-  return m ? high * kPow10[m] + ValueOf8(b, m) : high;
+// The value of the 16 characters of v as digits, those before position
+// `from` taken as '0'; false when a character from `from` on is not a digit.
+inline bool Digits16(__m128i v, int from, uint64_t* value) {
+  const __m128i index = _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m128i keep = _mm_cmpgt_epi8(index, _mm_set1_epi8(static_cast<char>(from - 1)));
+  const __m128i d = _mm_and_si128(keep, _mm_sub_epi8(v, _mm_set1_epi8('0')));
+  // A digit is 0..9 once '0' is taken off; anything else is above 9.
+  if (_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_max_epu8(d, _mm_set1_epi8(9)), _mm_set1_epi8(9))) != 0xFFFF) return false;
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i ten1 = _mm_setr_epi16(10, 1, 10, 1, 10, 1, 10, 1);
+  const __m128i two = _mm_packs_epi32(_mm_madd_epi16(_mm_unpacklo_epi8(d, zero), ten1),
+                                      _mm_madd_epi16(_mm_unpackhi_epi8(d, zero), ten1));
+  const __m128i four = _mm_madd_epi16(two, _mm_setr_epi16(100, 1, 100, 1, 100, 1, 100, 1));
+  const __m128i eight = _mm_madd_epi16(_mm_packs_epi32(four, four), _mm_setr_epi16(10000, 1, 10000, 1, 0, 0, 0, 0));
+  const uint64_t high = static_cast<uint32_t>(_mm_cvtsi128_si32(eight));
+  const uint64_t low = static_cast<uint32_t>(_mm_cvtsi128_si32(_mm_srli_si128(eight, 4)));
+  *value = high * 100000000 + low;
+  return true;
 }
 
 }  // namespace detail
+#endif
 
-// Parses [-]digits[.digits] at first (not past last). Returns the end of the
-// number, or nullptr when the text is not of that plain form or too long (the
-// caller then uses fast_float). The buffer must be readable to first +
-// kDecimalReadAhead. The result is always finite.
-inline const char* ParsePlainDecimal(const char* first, const char* last, double* out) {
-  const char* p = first;
-  const bool negative = p < last && *p == '-';
-  p += negative;
-  if (p >= last) return nullptr;
-  int int_len;
-  const uint64_t int_val = detail::DigitRun(p, last, &int_len);
-  if (int_len > 16) return nullptr;
-  p += int_len;
-  uint64_t w = int_val;
-  int frac_len = 0;
-  if (p < last && *p == '.') {
-    ++p;
-    uint64_t frac_val = 0;
-    if (p < last) frac_val = detail::DigitRun(p, last, &frac_len);
-    if (frac_len > 16 || int_len + frac_len > 19) return nullptr;
-    static constexpr uint64_t kPow10[17] = {1,
-                                            10,
-                                            100,
-                                            1000,
-                                            10000,
-                                            100000,
-                                            1000000,
-                                            10000000,
-                                            100000000,
-                                            1000000000,
-                                            10000000000,
-                                            100000000000,
-                                            1000000000000,
-                                            10000000000000,
-                                            100000000000000,
-                                            1000000000000000,
-                                            10000000000000000};
-    w = int_val * kPow10[frac_len] + frac_val;
-    p += frac_len;
-  }
-  if (int_len + frac_len == 0) return nullptr;
-  if (p < last && (*p == 'e' || *p == 'E')) return nullptr;
+// Parses the field [first, last) when it is [-]digits[.digits] with at
+// least one digit, and returns true; false otherwise (the caller then uses
+// fast_float). The buffer must be readable from first - kDecimalReadBehind
+// to first + kDecimalReadAhead. The result is always finite.
+inline bool ParsePlainDecimal(const char* first, const char* last, double* out) {
+#if defined(__SSE2__)
+  const int64_t len = last - first;
+  if (len < 1 || len > 21) return false;  // '-', 19 digits and '.' at most
+  const bool negative = *first == '-';
+  const char* digits = first + negative;
+  // The point: the first '.' of the field (a second one is not a digit).
+  const __m128i dot = _mm_set1_epi8('.');
+  const uint32_t dots =
+      (static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(
+           _mm_loadu_si128(reinterpret_cast<const __m128i*>(first)), dot))) |
+       static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(
+           _mm_loadu_si128(reinterpret_cast<const __m128i*>(first + 16)), dot)))
+           << 16) &
+      ((uint32_t{1} << len) - 1);
+  const char* point = dots ? first + __builtin_ctz(dots) : last;
+  const int int_len = static_cast<int>(point - digits);
+  const int frac_len = dots ? static_cast<int>(last - point - 1) : 0;
+  if (int_len < 0 || int_len > 16 || frac_len > 16 || int_len + frac_len == 0 || int_len + frac_len > 19)
+    return false;
+  // Each run right-aligned in a 16-byte window ending where it ends.
+  uint64_t int_val, frac_val;
+  if (!detail::Digits16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(point - 16)), 16 - int_len, &int_val) ||
+      !detail::Digits16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(last - 16)), 16 - frac_len, &frac_val))
+    return false;
+  static constexpr uint64_t kPow10[17] = {1,
+                                          10,
+                                          100,
+                                          1000,
+                                          10000,
+                                          100000,
+                                          1000000,
+                                          10000000,
+                                          100000000,
+                                          1000000000,
+                                          10000000000,
+                                          100000000000,
+                                          1000000000000,
+                                          10000000000000,
+                                          100000000000000,
+                                          1000000000000000,
+                                          10000000000000000};
+  const uint64_t w = int_val * kPow10[frac_len] + frac_val;
   // fast_float's Eisel-Lemire step for every mantissa: one branch-free
-  // conversion does better here than Clinger's exact division for the short
-  // ones and a branch between the two on every number.
+  // conversion does better here than Clinger's exact division for the
+  // short ones and a branch between the two on every number.
   using Format = fast_float::binary_format<double>;
   const fast_float::adjusted_mantissa am = fast_float::compute_float<Format>(-frac_len, w);
-  if (am.power2 < 0) return nullptr;  // a halfway case: fast_float's long path
+  if (am.power2 < 0) return false;  // a halfway case: fast_float's long path
   double v;
   fast_float::to_float(false, am, v);
   // The sign by its bit: a branch on it would be mispredicted half the time
@@ -129,7 +119,13 @@ inline const char* ParsePlainDecimal(const char* first, const char* last, double
   std::memcpy(&bits, &v, 8);
   bits |= static_cast<uint64_t>(negative) << 63;
   std::memcpy(out, &bits, 8);
-  return p;
+  return true;
+#else
+  (void)first;
+  (void)last;
+  (void)out;
+  return false;
+#endif
 }
 
 }  // namespace gyrocal

@@ -34,7 +34,7 @@ struct NoiseTerms {
 // time) of stationary sigma and time constant T_c, at averaging time tau:
 //   sigma^2(tau) = (2 sigma^2 / r) [1 - (3 - 4 e^-r + e^-2r) / (2 r)],  r = tau / T_c,
 // with the bracket's series r^2/3 - r^3/4 + 7r^4/60 for small r (no
-// cancellation). Templated for autodiff (noise-term fits).
+// cancellation) and e^-r dropped past r = 40. Templated for autodiff (noise-term fits).
 template <typename T>
 T MarkovAvarT(const T& sigma2, const T& tau_c_s, double tau_s) {
   using std::exp;
@@ -42,6 +42,10 @@ T MarkovAvarT(const T& sigma2, const T& tau_c_s, double tau_s) {
   T bracket;
   if (r < 1e-3) {
     bracket = r * r * (1.0 / 3.0 - r / 4.0 + 7.0 * r * r / 60.0);
+  } else if (r > 40.0) {
+    // e^-r is below 1e-17 of the 3 beside it: the same value, without
+    // exp's slow underflow path (or subnormal products) for long taus.
+    bracket = 1.0 - 3.0 / (2.0 * r);
   } else {
     const T e1 = exp(-r);
     bracket = 1.0 - (3.0 - 4.0 * e1 + e1 * e1) / (2.0 * r);

@@ -199,12 +199,13 @@ TEST(Number, ShortestRoundTrip) {
 // ParsePlainDecimal against strtod (correctly rounded in glibc), bit for
 // bit, on the forms data files hold and on the edges of its fast path.
 double Strtod(const std::string& text) { return std::strtod(text.c_str(), nullptr); }
-// Parses text from a padded buffer; returns the characters used (-1: declined).
+// Parses text as a field of a padded buffer (digits before and after it,
+// which must not count); returns its length, or -1 when declined.
 int Plain(const std::string& text, double* v) {
-  std::vector<char> buf(text.size() + kDecimalReadAhead, 'x');
-  std::memcpy(buf.data(), text.data(), text.size());
-  const char* end = ParsePlainDecimal(buf.data(), buf.data() + text.size(), v);
-  return end ? static_cast<int>(end - buf.data()) : -1;
+  std::vector<char> buf(kDecimalReadBehind + text.size() + kDecimalReadAhead, '7');
+  char* field = buf.data() + kDecimalReadBehind;
+  std::copy(text.begin(), text.end(), field);
+  return ParsePlainDecimal(field, field + text.size(), v) ? static_cast<int>(text.size()) : -1;
 }
 
 TEST(Number, PlainDecimalMatchesStrtodBitForBit) {
@@ -255,12 +256,18 @@ TEST(Number, PlainDecimalMatchesStrtodBitForBit) {
   EXPECT_EQ(Plain("", &v), -1);
   EXPECT_EQ(Plain(".", &v), -1);
   EXPECT_EQ(Plain("inf", &v), -1);
-  EXPECT_EQ(Plain("12,5", &v), 2);  // stops at the comma
-  EXPECT_EQ(v, 12.0);
-  // Nothing past `last` is used, whatever follows in the buffer.
-  const char padded[] = "3.25999999999999999999999999999999999999999999999999999";
-  ASSERT_TRUE(ParsePlainDecimal(padded, padded + 4, &v));
-  EXPECT_EQ(v, 3.25);
+  EXPECT_EQ(Plain("12,5", &v), -1);  // the whole field or nothing
+  EXPECT_EQ(Plain("1.2.3", &v), -1);
+  EXPECT_EQ(Plain("--5", &v), -1);
+  EXPECT_EQ(Plain("1 ", &v), -1);
+  EXPECT_EQ(Plain("123.4567890123456789", &v), 20);  // 19 digits in all
+  EXPECT_EQ(v, 123.4567890123456789);
+  // Nothing outside the field is used, whatever lies around it.
+  const char padded[] = "9999999999999999-3.25999999999999999999999999999999999999999999999999999";
+  ASSERT_TRUE(ParsePlainDecimal(padded + 16, padded + 21, &v));
+  EXPECT_EQ(v, -3.25);
+  ASSERT_TRUE(ParsePlainDecimal(padded + 17, padded + 18, &v));
+  EXPECT_EQ(v, 3.0);
 }
 
 // The reader's fast path (delimiter index) and its general path give the
