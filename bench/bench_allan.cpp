@@ -13,7 +13,7 @@
 int main(int argc, char** argv) {
   using namespace gyrocal;
   const int64_t n = argc > 1 ? static_cast<int64_t>(std::atof(argv[1])) : 100000000;
-  std::vector<double> phase;
+  Samples phase;
   phase.reserve(n + 1);
   Rng rng(1);
   for (int64_t k = 0; k < n; ++k) phase.push_back(6.0 + 360.0 * rng.Normal());

@@ -12,6 +12,7 @@ add_library(gyrocal_calib
   params.cpp
   plan.cpp
   rate_series.cpp
+  samples.cpp
   progress.cpp
   rng.cpp
   sha256.cpp

@@ -75,6 +75,18 @@ CsvReader::CsvReader(const CsvReader& whole, int64_t begin, int64_t end)
   if (fd_ < 0) throw Error(path_, 0, std::string("cannot open file: ") + std::strerror(errno));
 }
 
+void CsvReader::Restart(int64_t begin, int64_t end) {
+  offset_ = begin;
+  end_offset_ = end;
+  begin_ = end_ = kFront;
+  eof_ = false;
+  index_valid_ = false;
+  line_ = 0;
+  bytes_consumed_ = 0;
+  comments_.clear();
+  line_text_ = {};
+}
+
 CsvReader::~CsvReader() = default;
 
 void CsvReader::Reserve(size_t usable) {
@@ -166,26 +178,43 @@ bool CsvReader::SkipToDataLine(std::string_view* out) {
 }
 
 void CsvReader::IndexDelimiters() {
-  // Offsets of every ',' and '\n' in [begin_, end_), 16 bytes a step.
-  delim_.clear();
+  // Offsets of every ',' and '\n' in [begin_, end_), 64 bytes a step: each
+  // step writes eight offsets whatever it found (the count moves on by what
+  // it found), and more only when there are more.
   di_ = 0;
   const char* base = buf_.data();
   size_t i = begin_;
-  delim_.reserve(cap_ + 1);  // room for the most there can be: no reallocation
+  if (delim_room_ < cap_ + 64) {
+    delim_room_ = cap_ + 64;  // the most there can be, and a step's overshoot
+    delim_.reset(new uint32_t[delim_room_]);
+  }
+  uint32_t* out = delim_.get();
+  size_t n = 0;
 #if defined(__SSE2__)
   const __m128i comma = _mm_set1_epi8(','), newline = _mm_set1_epi8('\n');
-  for (; i + 16 <= end_; i += 16) {
-    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(base + i));
-    unsigned mask = static_cast<unsigned>(
-        _mm_movemask_epi8(_mm_or_si128(_mm_cmpeq_epi8(v, comma), _mm_cmpeq_epi8(v, newline))));
-    while (mask) {
-      delim_.push_back(static_cast<uint32_t>(i + __builtin_ctz(mask)));
+  auto bits16 = [&](size_t at) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(base + at));
+    return static_cast<uint64_t>(static_cast<unsigned>(
+        _mm_movemask_epi8(_mm_or_si128(_mm_cmpeq_epi8(v, comma), _mm_cmpeq_epi8(v, newline)))));
+  };
+  for (; i + 64 <= end_; i += 64) {
+    uint64_t mask = bits16(i) | bits16(i + 16) << 16 | bits16(i + 32) << 32 | bits16(i + 48) << 48;
+    const int count = __builtin_popcountll(mask);
+    const uint32_t at = static_cast<uint32_t>(i);
+    for (int k = 0; k < 8; ++k) {
+      out[n + k] = at + static_cast<uint32_t>(__builtin_ctzll(mask | (uint64_t{1} << 63)));
       mask &= mask - 1;
     }
+    for (int k = 8; k < count; ++k) {
+      out[n + k] = at + static_cast<uint32_t>(__builtin_ctzll(mask));
+      mask &= mask - 1;
+    }
+    n += static_cast<size_t>(count);
   }
 #endif
   for (; i < end_; ++i)
-    if (base[i] == ',' || base[i] == '\n') delim_.push_back(static_cast<uint32_t>(i));
+    if (base[i] == ',' || base[i] == '\n') out[n++] = static_cast<uint32_t>(i);
+  delim_n_ = n;
   index_valid_ = true;
 }
 
@@ -196,13 +225,13 @@ void CsvReader::IndexDelimiters() {
 // for the general path.
 bool CsvReader::FastRow(double* numbers, std::string_view* texts) {
   if (!index_valid_ || begin_ >= end_) return false;
-  while (di_ < delim_.size() && delim_[di_] < begin_) ++di_;
+  while (di_ < delim_n_ && delim_[di_] < begin_) ++di_;
   const size_t n_cols = header_.size();
-  if (di_ + n_cols > delim_.size()) return false;
+  if (di_ + n_cols > delim_n_) return false;
   const char* base = buf_.data();
   const char first = base[begin_];
   if (first == '#' || first == '\n' || first == '\r') return false;
-  const uint32_t* d = delim_.data() + di_;
+  const uint32_t* d = delim_.get() + di_;
   size_t start = begin_;
   for (size_t f = 0; f < n_cols; ++f) {
     const size_t end = d[f];
@@ -228,7 +257,7 @@ bool CsvReader::FastRow(double* numbers, std::string_view* texts) {
 }
 
 bool CsvReader::EnsureIndex() {
-  if (index_valid_ && di_ < delim_.size()) return true;
+  if (index_valid_ && di_ < delim_n_) return true;
   // Rebuilt once the buffer holds a new complete line.
   const bool have_line = begin_ < end_ && end_ <= UINT32_MAX && std::memchr(buf_.data() + begin_, '\n', end_ - begin_);
   if (have_line) IndexDelimiters();
@@ -245,17 +274,17 @@ size_t CsvReader::NextPlainRows(const PlainRows& spec, double* const* out, doubl
     plain_for_ = &spec;
   }
   if (max == 0 || !EnsureIndex()) return 0;
-  while (di_ < delim_.size() && delim_[di_] < begin_) ++di_;
+  while (di_ < delim_n_ && delim_[di_] < begin_) ++di_;
   const char* base = buf_.data();
   const int* slot = plain_slot_.data();
   const int inc = last ? spec.increasing : -1;
   double prev = last ? *last : 0;
   size_t rows = 0, pos = begin_, di = di_;
   // Rows whose every delimiter is already indexed.
-  while (rows < max && di + n_cols <= delim_.size()) {
+  while (rows < max && di + n_cols <= delim_n_) {
     const char first = base[pos];
     if (first == '#' || first == '\n' || first == '\r') break;
-    const uint32_t* d = delim_.data() + di;
+    const uint32_t* d = delim_.get() + di;
     size_t start = pos;
     bool ok = true;
     for (size_t f = 0; f < n_cols && ok; ++f) {
@@ -313,7 +342,7 @@ bool CsvReader::NextColumns(const Columns& want, double* numbers, std::string_vi
   if (FastRow(numbers, texts)) return true;
   // The index rebuilt once the buffer holds a new complete line, then the
   // general path.
-  if ((!index_valid_ || di_ >= delim_.size()) && EnsureIndex() && FastRow(numbers, texts)) return true;
+  if ((!index_valid_ || di_ >= delim_n_) && EnsureIndex() && FastRow(numbers, texts)) return true;
   std::string_view line;
   if (!SkipToDataLine(&line)) return false;
   const char* p = line.data();

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -24,6 +25,9 @@ class CsvReader {
   // `whole` has read: for reading parts of one file in parallel. begin and
   // end must be at line starts; line() then counts from the range's start.
   CsvReader(const CsvReader& whole, int64_t begin, int64_t end);
+  // Goes on with another range [begin, end) of the same file, as the range
+  // constructor would start it (keeping the buffers).
+  void Restart(int64_t begin, int64_t end);
   ~CsvReader();
   CsvReader(const CsvReader&) = delete;
   CsvReader& operator=(const CsvReader&) = delete;
@@ -95,7 +99,8 @@ class CsvReader {
   size_t cap_ = 0;  // usable bytes of buf_ (the rest is read-ahead room)
   // Offsets in buf_ of the ',' and '\n' from begin_ on (valid until the
   // buffer moves), and the next one to use.
-  std::vector<uint32_t> delim_;
+  std::unique_ptr<uint32_t[]> delim_;
+  size_t delim_room_ = 0, delim_n_ = 0;
   size_t di_ = 0;
   bool index_valid_ = false;
   // The data start kFront bytes into buf_: the number parser may read up
@@ -167,6 +172,11 @@ class DataReader {
   DataReader(const DataReader& whole, int64_t begin, int64_t end)
       : csv_(whole.csv_, begin, end), columns_(whole.columns_) {
     Plan();
+  }
+  // Goes on with another byte range of the file (see CsvReader::Restart).
+  void Restart(int64_t begin, int64_t end) {
+    csv_.Restart(begin, end);
+    have_prev_ = false;
   }
   const DataColumns& columns() const { return columns_; }
   const CsvReader& csv() const { return csv_; }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "calib/plan.h"
+#include "calib/samples.h"
 
 namespace gyrocal {
 
@@ -48,7 +49,7 @@ struct ObservationOptions {
 struct AllanSamples {
   int station = 0;
   double tau0_s = 0;
-  std::vector<double> rate_deg_h;
+  Samples rate_deg_h;
 };
 
 // The observations of one data file.

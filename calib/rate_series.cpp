@@ -1,11 +1,10 @@
 #include "calib/rate_series.h"
 
-#include <sys/mman.h>
-
 #include <algorithm>
 #include <cstdint>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <thread>
 
@@ -16,28 +15,24 @@
 
 namespace gyrocal {
 
-void ReserveLarge(std::vector<double>* v, size_t n) {
-  v->reserve(n);
-  const size_t huge = size_t{1} << 21;
-  const uintptr_t begin = (reinterpret_cast<uintptr_t>(v->data()) + huge - 1) & ~(huge - 1);
-  const uintptr_t end = (reinterpret_cast<uintptr_t>(v->data() + v->capacity())) & ~(huge - 1);
-  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-}
-
 namespace {
 
 // One run of consecutive rows of one station (or of the whole file without a
 // station column).
 struct Run {
   std::string station;
-  int64_t first = 0, count = 0;  // indices into the chunk's rates
+  int64_t first = 0, count = 0;  // indices into the chunk's samples
   int64_t first_line = 0;        // line within the chunk
   double t_first = 0, t_last = 0;
 };
 
-// What one thread reads from its part of the file.
+// What is read from one piece of the file: its samples go to out[0 ..
+// room), and end up at `at` in the series' storage.
 struct Chunk {
-  std::vector<double> rate;
+  double* out = nullptr;
+  int64_t room = 0;
+  int64_t n = 0;  // samples written
+  int64_t at = 0;
   std::vector<Run> runs;
   int64_t lines = 0;  // lines read in the chunk (for error lines of the next)
   std::optional<Error> error;
@@ -67,38 +62,43 @@ inline void CheckNextStep(const std::string& path, int64_t line, double t_s, int
 // Reads the rows of `data`, checking even spacing within each station run
 // (a gap between stations is allowed). Runs of plain rows come in batches;
 // the first row of a run and any row the batch path doubts come one by one.
-void ReadChunk(DataReader& data, size_t reserve, Chunk* out) {
+void ReadChunk(DataReader& data, Chunk* out) {
   try {
     const DataColumns& cols = data.columns();
     const std::string& path = data.csv().path();
-    ReserveLarge(&out->rate, reserve);
-    constexpr size_t kBatch = 2048;
-    double time_s[kBatch], rate[kBatch];
+    constexpr int64_t kBatch = 2048;
+    double time_s[kBatch];
     DataRow row;
     for (;;) {
-      const size_t k = out->runs.empty() ? 0 : data.NextBatch(time_s, rate, out->runs.back().station, kBatch);
+      const int64_t max = std::min(kBatch, out->room - out->n);
+      const int64_t k =
+          out->runs.empty() || max == 0
+              ? 0
+              : static_cast<int64_t>(data.NextBatch(time_s, out->out + out->n, out->runs.back().station, max));
       if (k > 0) {
         // The batch is of the current run, its rows on consecutive lines.
         Run& r = out->runs.back();
-        const int64_t line0 = data.csv().line() - static_cast<int64_t>(k) + 1;
+        const int64_t line0 = data.csv().line() - k + 1;
         double t_last = r.t_last;
         int64_t count = r.count;
-        for (size_t i = 0; i < k; ++i) {
-          CheckNextStep(path, line0 + static_cast<int64_t>(i), time_s[i], count, r.t_first, t_last);
+        for (int64_t i = 0; i < k; ++i) {
+          CheckNextStep(path, line0 + i, time_s[i], count, r.t_first, t_last);
           t_last = time_s[i];
           ++count;
         }
         r.t_last = t_last;
         r.count = count;
-        out->rate.insert(out->rate.end(), rate, rate + k);
+        out->n += k;
         continue;
       }
       if (!data.Next(&row)) break;
+      // The room is a bound on the rows the part can hold (see ReadRateSeries).
+      if (out->n == out->room) throw Error(path, static_cast<int>(data.csv().line()), "more rows than the file's size allows");
       const bool new_run = out->runs.empty() || (cols.station >= 0 && row.station != out->runs.back().station);
       if (new_run) {
         Run r;
         r.station = std::string(row.station);
-        r.first = static_cast<int64_t>(out->rate.size());
+        r.first = out->n;
         r.first_line = data.csv().line();
         r.t_first = row.time_s;
         out->runs.push_back(r);
@@ -109,7 +109,7 @@ void ReadChunk(DataReader& data, size_t reserve, Chunk* out) {
       Run& r = out->runs.back();
       r.t_last = row.time_s;
       ++r.count;
-      out->rate.push_back(row.output);
+      out->out[out->n++] = row.output;
     }
     out->lines = data.csv().line();
   } catch (const Error& e) {
@@ -118,19 +118,16 @@ void ReadChunk(DataReader& data, size_t reserve, Chunk* out) {
   }
 }
 
-// Where to split [begin, end) of the file: the first line start at or after
-// the middle.
-int64_t SplitPoint(const std::string& path, int64_t begin, int64_t end) {
-  const int64_t mid = begin + (end - begin) / 2;
+// The first line start at or after byte pos (at most end).
+int64_t LineStart(const std::string& path, int64_t pos, int64_t end) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) return end;
-  std::fseek(f, static_cast<long>(mid), SEEK_SET);
-  int64_t pos = mid;
-  int c;
-  while ((c = std::fgetc(f)) != EOF) {
-    ++pos;
-    if (c == '\n') break;
+  if (!f || pos <= 0) {
+    if (f) std::fclose(f);
+    return f ? 0 : end;
   }
+  std::fseek(f, static_cast<long>(pos - 1), SEEK_SET);  // from the byte before: a line start is right after '\n'
+  int c;
+  while ((c = std::fgetc(f)) != EOF && c != '\n') ++pos;
   std::fclose(f);
   return std::min(pos, end);
 }
@@ -138,7 +135,7 @@ int64_t SplitPoint(const std::string& path, int64_t begin, int64_t end) {
 }  // namespace
 
 RateSeries ReadRateSeries(const std::string& path, const std::optional<std::string>& station,
-                          std::optional<double> S0_arcsec_per_pulse) {
+                          std::optional<double> S0_arcsec_per_pulse, int64_t piece_bytes) {
   DataReader whole(path);
   const DataColumns& cols = whole.columns();
   if (station && cols.station < 0) throw Error(path, 0, "--station given, but the file has no 'station' column");
@@ -151,48 +148,92 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
     default: s.unit = "deg_s"; s.to_deg_h = 3600.0; break;
   }
   // Two threads read the two halves of the data rows (a big file is mostly
-  // number parsing); small files are read in one.
+  // number parsing); small files are read in one. The samples go straight
+  // to their place in one array, from the middle out: the second half's
+  // from a point M on, the first half's ending at M. For that the first
+  // half is read in pieces from its last to its first, each piece's
+  // samples (a few MB, in cache) copied below those of the piece after it.
+  // No thread needs to know how many rows the other has, and no sample is
+  // moved once the halves are read.
   std::error_code ec;
   const int64_t size = static_cast<int64_t>(std::filesystem::file_size(path, ec));
   const int64_t data_begin = whole.csv().bytes_read();
   const int64_t header_lines = whole.csv().line();
-  const int64_t split = (!ec && size - data_begin > (int64_t{8} << 20)) ? SplitPoint(path, data_begin, size) : size;
-  // Room for every row at once: the bytes over the shortest possible row
-  // (one character a field) bound the count; pages are only touched as used.
-  const size_t per_row = std::max<size_t>(2, whole.csv().header().size() * 2);
-  Chunk first, second;
-  DataReader a(whole, data_begin, split);
-  std::optional<DataReader> b;
-  if (split < size) b.emplace(whole, split, size);
+  const int64_t split =
+      (!ec && size - data_begin > piece_bytes / 2) ? LineStart(path, data_begin + (size - data_begin) / 2, size) : size;
+  // A row holds a time and an output of one character at least, a comma
+  // between fields and a newline (but the last): bytes bound the rows.
+  const int64_t min_row = static_cast<int64_t>(whole.csv().header().size()) + 2;
+  auto rows_in = [&](int64_t bytes) { return std::max<int64_t>(0, bytes + 1) / min_row + 1; };
+  // The pieces of the first half, in file order, then the second half.
+  std::vector<int64_t> cuts = {data_begin};
+  while (split - cuts.back() > piece_bytes + piece_bytes / 2) cuts.push_back(LineStart(path, cuts.back() + piece_bytes, split));
+  cuts.push_back(split);
+  const size_t n_first = cuts.size() - 1;
+  std::vector<Chunk> chunks(n_first + (split < size ? 1 : 0));
+  const int64_t middle = rows_in(split - data_begin);
+  const int64_t second_room = split < size ? rows_in(size - split) : 0;
+  Samples storage;
+  ResizeLarge(&storage, static_cast<size_t>(middle + second_room + 1));  // + 1: the phase's last point
   std::thread t;
-  if (b) t = std::thread([&] { ReadChunk(*b, static_cast<size_t>(size - split) / per_row + 16, &second); });
-  ReadChunk(a, static_cast<size_t>(split - data_begin) / per_row + 16, &first);
-  if (t.joinable()) t.join();
-  if (first.error)
-    throw Error(path, static_cast<int>(first.error_local_line + header_lines), first.error->problem());
-  if (second.error)
-    throw Error(path, static_cast<int>(second.error_local_line + header_lines + first.lines), second.error->problem());
-
-  // One series: the second chunk after the first, its first run joined to the
-  // first chunk's last when the station continues.
-  for (Run& r : second.runs) {
-    r.first += static_cast<int64_t>(first.rate.size());
-    r.first_line += first.lines;
+  if (split < size) {
+    Chunk& c = chunks.back();
+    c.out = storage.data() + middle;
+    c.at = middle;
+    c.room = second_room;
+    t = std::thread([&whole, &c, split, size] {
+      DataReader reader(whole, split, size);
+      ReadChunk(reader, &c);
+    });
   }
-  std::vector<Run> runs = first.runs;
-  for (const Run& r : second.runs) {
-    if (!runs.empty() && runs.back().station == r.station) {
-      Run& prev = runs.back();
-      CheckStep(path, r.first_line + header_lines, r.t_first - prev.t_last, prev.count, prev.t_first, prev.t_last);
-      prev.count += r.count;
-      prev.t_last = r.t_last;
-    } else {
-      runs.push_back(r);
+  {
+    int64_t room = 0;
+    for (size_t k = 0; k < n_first; ++k) room = std::max(room, rows_in(cuts[k + 1] - cuts[k]));
+    Samples staging;
+    ResizeLarge(&staging, static_cast<size_t>(room));
+    DataReader reader(whole, cuts[n_first - 1], cuts[n_first]);
+    int64_t end = middle;
+    for (size_t k = n_first; k-- > 0;) {
+      if (k + 1 < n_first) reader.Restart(cuts[k], cuts[k + 1]);
+      Chunk& c = chunks[k];
+      c.out = staging.data();
+      c.room = room;
+      ReadChunk(reader, &c);
+      end -= c.n;
+      c.at = end;
+      std::memcpy(storage.data() + end, staging.data(), static_cast<size_t>(c.n) * sizeof(double));
     }
   }
-  std::vector<double> rate = std::move(first.rate);
-  rate.insert(rate.end(), second.rate.begin(), second.rate.end());
-  std::vector<double>().swap(second.rate);
+  if (t.joinable()) t.join();
+
+  // The pieces in file order: the first error, on its line of the file
+  // (line 0: of the file as a whole); times rising from piece to piece; and
+  // one list of runs, a run going on across pieces when its station does.
+  const int64_t base = chunks.front().at;  // where the series starts in storage
+  std::vector<Run> runs;
+  int64_t lines_before = header_lines;
+  for (Chunk& c : chunks) {
+    for (Run r : c.runs) {  // (the rows before the piece's error, if any)
+      r.first += c.at - base;
+      r.first_line += lines_before;
+      if (!runs.empty() && !(r.t_first > runs.back().t_last))
+        throw Error(path, static_cast<int>(r.first_line),
+                    "time_s " + FormatDouble(r.t_first) + " is not after the previous row's " +
+                        FormatDouble(runs.back().t_last));
+      if (!runs.empty() && runs.back().station == r.station) {
+        Run& prev = runs.back();
+        CheckStep(path, r.first_line, r.t_first - prev.t_last, prev.count, prev.t_first, prev.t_last);
+        prev.count += r.count;
+        prev.t_last = r.t_last;
+      } else {
+        runs.push_back(r);
+      }
+    }
+    if (c.error)
+      throw Error(path, static_cast<int>(c.error_local_line > 0 ? c.error_local_line + lines_before : 0),
+                  c.error->problem());
+    lines_before += c.lines;
+  }
   if (cols.station >= 0)
     for (const Run& r : runs)
       if (std::find(s.stations.begin(), s.stations.end(), r.station) == s.stations.end()) s.stations.push_back(r.station);
@@ -205,7 +246,7 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
   if (station) {
     for (const Run& r : runs) {
       if (r.station != *station) continue;
-      if (chosen) throw Error(path, static_cast<int>(r.first_line + header_lines), "station '" + *station + "' appears twice");
+      if (chosen) throw Error(path, static_cast<int>(r.first_line), "station '" + *station + "' appears twice");
       chosen = &r;
     }
     if (!chosen) throw Error(path, 0, "no station '" + *station + "' in the file (stations: " + all_ids() + ")");
@@ -217,19 +258,18 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
     chosen = &runs.front();
   }
   if (chosen->count < 3) throw Error(path, 0, "fewer than 3 samples: no Allan deviation");
-  s.first_line = chosen->first_line + header_lines;
-  if (chosen->first == 0 && chosen->count == static_cast<int64_t>(rate.size())) {
-    s.rate = std::move(rate);
-  } else {
-    s.rate.assign(rate.begin() + chosen->first, rate.begin() + chosen->first + chosen->count);
-  }
+  s.first_line = chosen->first_line;
+  s.storage = std::move(storage);
+  s.begin = static_cast<size_t>(base + chosen->first);
+  s.size = static_cast<size_t>(chosen->count);
   s.tau0_s = (chosen->t_last - chosen->t_first) / (chosen->count - 1);
   // A sample rate of a whole number of hertz: take its exact interval.
   const double fs = 1.0 / s.tau0_s;
   if (std::abs(fs - std::round(fs)) < 1e-6 * fs) s.tau0_s = 1.0 / std::round(fs);
   if (InfoOf(cols.output_kind).increment) {  // angle or pulses per sample -> deg/s
     const double f = cols.output_kind == OutputKind::kPulses ? units::ArcsecToDeg(S0_arcsec_per_pulse.value_or(1.0)) : 1.0;
-    for (double& v : s.rate) v = v * f / s.tau0_s;
+    double* x = s.samples();
+    for (size_t i = 0; i < s.size; ++i) x[i] = x[i] * f / s.tau0_s;
   }
   return s;
 }

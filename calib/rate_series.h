@@ -2,14 +2,23 @@
 // analysis.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "calib/samples.h"
+
 namespace gyrocal {
 
 struct RateSeries {
-  std::vector<double> rate;   // in `unit`
+  // The samples, in `unit`: size of them from storage[begin], and room for
+  // one more after them (the phase's last point).
+  Samples storage;
+  size_t begin = 0, size = 0;
+  double* samples() { return storage.data() + begin; }
+  SeriesView rate() const { return SeriesView(storage.data() + begin, size); }
+
   std::string unit;           // deg_h, deg_s or rad_s (increments become deg_s)
   double to_deg_h = 1.0;      // factor from `unit` to deg/h
   double tau0_s = 0;          // sample interval
@@ -17,15 +26,14 @@ struct RateSeries {
   int64_t first_line = 0;
 };
 
-// Reserves room for n doubles and asks for huge pages for it (first
-// touches of fresh memory are slow on these machines).
-void ReserveLarge(std::vector<double>* v, size_t n);
-
 // Reads the output column of path. With `station`, only that station's rows;
 // without it, a file whose station column names several stations is refused
 // with a message listing them. The samples must be evenly spaced: a step over
 // 1.5 or under 0.5 intervals is an error with its line. Throws Error.
+//
+// A file of over piece_bytes / 2 of data rows is read by two threads, the
+// first half in pieces of about piece_bytes (tests make them small).
 RateSeries ReadRateSeries(const std::string& path, const std::optional<std::string>& station,
-                          std::optional<double> S0_arcsec_per_pulse);
+                          std::optional<double> S0_arcsec_per_pulse, int64_t piece_bytes = int64_t{16} << 20);
 
 }  // namespace gyrocal

@@ -67,7 +67,7 @@ int RunAllan(int argc, char** argv) {
   if (vm.count("S0-arcsec-per-pulse")) S0 = vm["S0-arcsec-per-pulse"].as<double>();
 
   RateSeries series = ReadRateSeries(data_path, station.empty() ? std::nullopt : std::optional<std::string>(station), S0);
-  const int64_t n = static_cast<int64_t>(series.rate.size());
+  const int64_t n = static_cast<int64_t>(series.size);
   bool capped = false;
   const int64_t max_all = std::max<int64_t>(1000, static_cast<int64_t>(kAllTausBudget / n));
   std::vector<int64_t> ms = AveragingFactors(spacing, n, series.tau0_s, tau_list, max_all, &capped);
@@ -81,8 +81,8 @@ int RunAllan(int argc, char** argv) {
                  "use octave or a list for longer taus\n",
                  static_cast<long long>(n), static_cast<long long>(max_all), max_all * series.tau0_s);
   // The phase is written over the rates (8 bytes a sample).
-  std::vector<double> phase = std::move(series.rate);
-  RateToPhaseInPlace(&phase, series.tau0_s);
+  RateToPhaseInPlace(series.samples(), series.size, series.tau0_s);
+  const SeriesView phase(series.samples(), series.size + 1);
   const std::vector<AdevPoint> adev = AllanDeviation(phase, series.tau0_s, ms, threads);
   if (adev.empty()) throw Error(data_path, 0, "no Allan deviation could be computed");
   bool all_zero = true;

@@ -9,33 +9,36 @@
 
 namespace gyrocal {
 
-void RateToPhaseInPlace(std::vector<double>* v, double tau0_s) {
+void RateToPhaseInPlace(double* x, size_t n, double tau0_s) {
   // The mean by blocks (plain double arithmetic, exact enough for any bias),
   // then the cumulative sum of the residuals written over the rates: the
   // phase reuses the rates' memory.
-  const size_t n = v->size(), block = 4096;
+  const size_t block = 4096;
   double mean = 0;
   for (size_t b = 0; b < n; b += block) {
     double s = 0;
-    for (size_t k = b; k < std::min(n, b + block); ++k) s += (*v)[k];
+    for (size_t k = b; k < std::min(n, b + block); ++k) s += x[k];
     mean += s;
   }
   mean /= static_cast<double>(n);
   double acc = 0;
-  double* x = v->data();
   for (size_t k = 0; k < n; ++k) {
     const double y = x[k];
     x[k] = acc;
     acc += (y - mean) * tau0_s;
   }
-  v->push_back(acc);
+  x[n] = acc;
 }
 
-std::vector<double> PhaseFromRate(const std::vector<double>& rate, double tau0_s) {
-  std::vector<double> x;
+void RateToPhaseInPlace(Samples* v, double tau0_s) {
+  v->push_back(0.0);
+  RateToPhaseInPlace(v->data(), v->size() - 1, tau0_s);
+}
+
+Samples PhaseFromRate(const std::vector<double>& rate, double tau0_s) {
+  Samples x;
   x.reserve(rate.size() + 1);
-  x = rate;
-  x.reserve(rate.size() + 1);
+  x.assign(rate.begin(), rate.end());
   RateToPhaseInPlace(&x, tau0_s);
   return x;
 }
@@ -129,7 +132,7 @@ namespace {
 // (run(g) computes group g into out), for the callers to spread over threads.
 class AvarPasses {
  public:
-  AvarPasses(const std::vector<double>& phase, double tau0_s, const std::vector<int64_t>& ms, int groups)
+  AvarPasses(SeriesView phase, double tau0_s, const std::vector<int64_t>& ms, int groups)
       : phase_(phase), ms_(ms), terms_(ms.size()), out_(ms.size()) {
     for (size_t k = 0; k < ms.size(); ++k) {
       terms_[k] = ms[k] >= 1 ? static_cast<int64_t>(phase.size()) - 2 * ms[k] : 0;
@@ -160,7 +163,7 @@ class AvarPasses {
   const std::vector<AvarPoint>& out() const { return out_; }
 
  private:
-  const std::vector<double>& phase_;
+  SeriesView phase_;
   const std::vector<int64_t>& ms_;
   std::vector<int64_t> terms_;
   std::vector<AvarPoint> out_;
@@ -169,7 +172,7 @@ class AvarPasses {
 
 }  // namespace
 
-std::vector<AvarPoint> OverlappingAvarFromPhase(const std::vector<double>& phase, double tau0_s,
+std::vector<AvarPoint> OverlappingAvarFromPhase(SeriesView phase, double tau0_s,
                                                 const std::vector<int64_t>& ms, int threads) {
   AvarPasses passes(phase, tau0_s, ms, std::max(1, threads));
   RunTasks(passes.groups(), threads, [&](size_t g) { passes.Run(g); });
@@ -229,7 +232,7 @@ std::vector<int64_t> AveragingFactors(TauSpacing spacing, int64_t n, double tau0
 constexpr int64_t kMinBlocksForNoiseId = 100;
 constexpr int64_t kNoiseIdMaxBlocks = 100000;
 
-bool IdentifyNoise(const std::vector<double>& phase, double tau0_s, int64_t m, int* alpha) {
+bool IdentifyNoise(SeriesView phase, double tau0_s, int64_t m, int* alpha) {
   const int64_t n = static_cast<int64_t>(phase.size()) - 1;
   int64_t blocks = n / m;
   if (blocks < kMinBlocksForNoiseId) return false;
@@ -346,7 +349,7 @@ double GreenhallEdf(int alpha, int64_t m_int, int64_t n_phase) {
   return (N + 1) * (N - 2 * m) / (2 * (N - m));
 }
 
-std::vector<AdevPoint> AllanDeviation(const std::vector<double>& phase, double tau0_s,
+std::vector<AdevPoint> AllanDeviation(SeriesView phase, double tau0_s,
                                       const std::vector<int64_t>& ms, int threads) {
   // The passes (longest first) and then the noise identifications, as one
   // list of tasks for the threads.

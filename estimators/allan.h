@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "calib/samples.h"
+
 namespace gyrocal {
 
 struct AvarPoint {
@@ -22,13 +24,15 @@ struct AvarPoint {
 AvarPoint OverlappingAvar(const std::vector<double>& rate, double tau0_s, int64_t m);
 
 // Phase (integrated rate minus its mean) of a rate series: N + 1 points.
-std::vector<double> PhaseFromRate(const std::vector<double>& rate, double tau0_s);
+Samples PhaseFromRate(const std::vector<double>& rate, double tau0_s);
 // The same, written over the rates (reserve one more element beforehand to
 // avoid a copy): 8 bytes a sample in all.
-void RateToPhaseInPlace(std::vector<double>* rate_then_phase, double tau0_s);
+void RateToPhaseInPlace(Samples* rate_then_phase, double tau0_s);
+// The same over x[0 .. n), the phase's last point written to x[n].
+void RateToPhaseInPlace(double* x, size_t n, double tau0_s);
 // Overlapping Allan variance at each m from the phase, one fused pass per m,
 // the m spread over `threads` threads.
-std::vector<AvarPoint> OverlappingAvarFromPhase(const std::vector<double>& phase, double tau0_s,
+std::vector<AvarPoint> OverlappingAvarFromPhase(SeriesView phase, double tau0_s,
                                                 const std::vector<int64_t>& ms, int threads);
 // Non-overlapping Allan variance (for the NBS14 reference values).
 AvarPoint NonOverlappingAvar(const std::vector<double>& rate, double tau0_s, int64_t m);
@@ -47,7 +51,7 @@ std::vector<int64_t> AveragingFactors(TauSpacing spacing, int64_t n, double tau0
 // instability), -2 random walk FM (rate random walk). Returns false when
 // fewer than 100 blocks remain (the method's minimum is 30, but below 100 it
 // often names a neighbouring type).
-bool IdentifyNoise(const std::vector<double>& phase, double tau0_s, int64_t m, int* alpha);
+bool IdentifyNoise(SeriesView phase, double tau0_s, int64_t m, int* alpha);
 
 // Greenhall-Riley equivalent degrees of freedom of the overlapping Allan
 // variance (d = 2, F = m, S = m) for noise alpha, factor m and N phase points.
@@ -66,7 +70,7 @@ struct AdevPoint {
 // tau0: Allan deviation at the factors ms with 68% bounds (chi-square with the
 // Greenhall-Riley edf of the noise identified at each tau; at taus too long
 // to identify, the last identified type). Points with no term are left out.
-std::vector<AdevPoint> AllanDeviation(const std::vector<double>& phase, double tau0_s,
+std::vector<AdevPoint> AllanDeviation(SeriesView phase, double tau0_s,
                                       const std::vector<int64_t>& ms, int threads);
 
 }  // namespace gyrocal

@@ -382,9 +382,9 @@ double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau) {
   return s;
 }
 
-NoiseFitResult AnalyseRate(std::vector<double>&& rate_deg_h, double tau0_s, int threads,
+NoiseFitResult AnalyseRate(Samples&& rate_deg_h, double tau0_s, int threads,
                            std::vector<AdevPoint>* adev_out) {
-  std::vector<double> phase = std::move(rate_deg_h);
+  Samples phase = std::move(rate_deg_h);
   const int64_t n = static_cast<int64_t>(phase.size());
   if (n < 3) return NoiseFitResult{};
   RateToPhaseInPlace(&phase, tau0_s);

@@ -49,7 +49,7 @@ double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau_s);
 
 // Octave Allan deviation of a rate series (deg/h, consumed: the phase is
 // written over it) and its noise terms.
-NoiseFitResult AnalyseRate(std::vector<double>&& rate_deg_h, double tau0_s, int threads,
+NoiseFitResult AnalyseRate(Samples&& rate_deg_h, double tau0_s, int threads,
                            std::vector<AdevPoint>* adev_out = nullptr);
 
 // The spec's noise section from a fit: detected terms with value, sigma and

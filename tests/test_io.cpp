@@ -376,9 +376,12 @@ TEST(Csv, FastAndGeneralPathsAgreeAcrossBuffers) {
 }
 
 TEST(RateSeries, BothHalvesInOrderWithEachErrorOnItsLine) {
-  // Over 8 MB, so two threads read the halves: station a, then b across the
-  // middle, with comments and blank lines about; the series of b must be
-  // its rows in order, and errors deep in either half name their lines.
+  // Two threads read the halves, the first in 1 MB pieces from its end
+  // back (as big files are read in 16 MB ones): station a, then b across
+  // the middle, with comments and blank lines about. The series of b must
+  // be its rows in order, and errors deep in either half, or on the first
+  // row of a piece, name their lines.
+  const int64_t piece = int64_t{1} << 20;
   TempDir dir;
   std::mt19937_64 gen(5);
   std::normal_distribution<double> normal(0.0, 300.0);
@@ -403,16 +406,22 @@ TEST(RateSeries, BothHalvesInOrderWithEachErrorOnItsLine) {
     for (const auto& l : v) t += l + "\n";
     return t;
   };
-  const std::string path = dir.Write("d.csv", join(lines_text));
-  ASSERT_GT(std::filesystem::file_size(path), 8u << 20);
-  const RateSeries s = ReadRateSeries(path, std::string("b"), std::nullopt);
-  ASSERT_EQ(s.rate.size(), b_rates.size());
-  for (size_t i = 0; i < b_rates.size(); ++i) ASSERT_EQ(s.rate[i], b_rates[i]) << i;
+  const std::string text = join(lines_text);
+  const std::string path = dir.Write("d.csv", text);
+  ASSERT_GT(std::filesystem::file_size(path), 10u << 20);
+  const RateSeries s = ReadRateSeries(path, std::string("b"), std::nullopt, piece);
+  ASSERT_EQ(s.rate().size(), b_rates.size());
+  for (size_t i = 0; i < b_rates.size(); ++i) ASSERT_EQ(s.rate()[i], b_rates[i]) << i;
   EXPECT_EQ(s.first_line, b_first_line);
   EXPECT_EQ(s.tau0_s, 0.01);
   EXPECT_EQ(s.stations, (std::vector<std::string>{"a", "b"}));
-  ExpectError([&] { ReadRateSeries(path, std::nullopt, std::nullopt); }, path, 0,
+  ExpectError([&] { ReadRateSeries(path, std::nullopt, std::nullopt, piece); }, path, 0,
               "the file holds 2 stations (a, b): choose one with --station");
+  // The same series read in one piece by one thread.
+  const RateSeries one = ReadRateSeries(path, std::string("b"), std::nullopt, int64_t{1} << 40);
+  ASSERT_EQ(one.rate().size(), b_rates.size());
+  EXPECT_TRUE(std::equal(one.rate().begin(), one.rate().end(), s.rate().begin()));
+  EXPECT_EQ(one.first_line, b_first_line);
 
   // A step of 1.6 intervals deep in the second half, and a time that does
   // not advance deep in the first.
@@ -420,12 +429,29 @@ TEST(RateSeries, BothHalvesInOrderWithEachErrorOnItsLine) {
   std::vector<std::string> bad = lines_text;
   auto row_text = [&](int i) -> std::string& { return bad[row_line[i] - 1]; };
   row_text(late).replace(0, row_text(late).find(','), FormatDouble((late + 0.6) * 0.01));
-  ExpectError([&] { ReadRateSeries(dir.Write("late.csv", join(bad)), std::string("b"), std::nullopt); },
+  ExpectError([&] { ReadRateSeries(dir.Write("late.csv", join(bad)), std::string("b"), std::nullopt, piece); },
               dir.File("late.csv"), static_cast<int>(row_line[late]), "uneven sampling: step");
   bad = lines_text;
   row_text(early).replace(0, row_text(early).find(','), FormatDouble((early - 1) * 0.01));
-  ExpectError([&] { ReadRateSeries(dir.Write("early.csv", join(bad)), std::string("a"), std::nullopt); },
+  ExpectError([&] { ReadRateSeries(dir.Write("early.csv", join(bad)), std::string("a"), std::nullopt, piece); },
               dir.File("early.csv"), static_cast<int>(row_line[early]), "is not after the previous row's");
+  // The first row of the first half's second piece (the first line start
+  // 1 MB into the data): a time that does not advance, then an uneven step
+  // there. Only the pieces' seam can see either.
+  const size_t data_begin = text.find('\n') + 1;
+  const size_t seam = text.find('\n', data_begin + piece - 1) + 1;
+  const int64_t seam_line = std::count(text.begin(), text.begin() + seam, '\n') + 1;
+  int seam_row = 0;
+  while (row_line[seam_row] < seam_line) ++seam_row;
+  ASSERT_EQ(row_line[seam_row], seam_line) << "no comment or blank line on the seam";
+  bad = lines_text;
+  row_text(seam_row).replace(0, row_text(seam_row).find(','), FormatDouble((seam_row - 1) * 0.01));
+  ExpectError([&] { ReadRateSeries(dir.Write("seam.csv", join(bad)), std::string("a"), std::nullopt, piece); },
+              dir.File("seam.csv"), static_cast<int>(seam_line), "is not after the previous row's");
+  bad = lines_text;
+  row_text(seam_row).replace(0, row_text(seam_row).find(','), FormatDouble((seam_row + 0.7) * 0.01));
+  ExpectError([&] { ReadRateSeries(dir.Write("seam2.csv", join(bad)), std::string("a"), std::nullopt, piece); },
+              dir.File("seam2.csv"), static_cast<int>(seam_line), "uneven sampling: step");
 }
 
 // ---- Reader errors: file, line and message --------------------------------
