@@ -24,6 +24,9 @@ struct Run {
   int64_t first = 0, count = 0;  // indices into the chunk's samples
   int64_t first_line = 0;        // line within the chunk
   double t_first = 0, t_last = 0;
+  double min_step = INFINITY, max_step = -INFINITY;  // between its rows
+  double MeanInterval() const { return (t_last - t_first) / static_cast<double>(count - 1); }
+  bool Even() const { return count < 2 || (min_step >= 0.5 * MeanInterval() && max_step <= 1.5 * MeanInterval()); }
 };
 
 // What is read from one piece of the file: its samples go to out[0 ..
@@ -34,38 +37,17 @@ struct Chunk {
   int64_t n = 0;  // samples written
   int64_t at = 0;
   std::vector<Run> runs;
-  int64_t lines = 0;  // lines read in the chunk (for error lines of the next)
-  std::optional<Error> error;
-  int64_t error_local_line = 0;
+  int64_t lines = 0;  // lines read in the chunk
+  bool failed = false;
 };
 
-// A step of `step` s after a run of `count` samples spanning [t_first,
-// t_last] must be within half an interval of the run's mean interval.
-void CheckStep(const std::string& path, int64_t line, double step, int64_t count, double t_first, double t_last) {
-  const double tau0 = count >= 2 ? (t_last - t_first) / (count - 1) : step;
-  if (step > 1.5 * tau0 || step < 0.5 * tau0)
-    throw Error(path, static_cast<int>(line),
-                "uneven sampling: step " + FormatDouble(step) + " s where the interval is " + FormatDouble(tau0) +
-                    " s (Allan analysis needs evenly spaced samples)");
-}
-
-// The step check for the next sample of run r at t_s: the exact check
-// (CheckStep, which divides) only near or past its limits.
-inline void CheckNextStep(const std::string& path, int64_t line, double t_s, int64_t count, double t_first,
-                          double t_last) {
-  const double step = t_s - t_last, span = t_last - t_first;
-  const double scaled = step * static_cast<double>(count - 1);
-  if (count < 2 || !(scaled < 1.49 * span && scaled > 0.51 * span))
-    CheckStep(path, line, step, count, t_first, t_last);
-}
-
-// Reads the rows of `data`, checking even spacing within each station run
-// (a gap between stations is allowed). Runs of plain rows come in batches;
-// the first row of a run and any row the batch path doubts come one by one.
+// Reads the rows of `data` into runs, each with the range of its steps.
+// Runs of plain rows come in batches; the first row of a run and any row
+// the batch path doubts come one by one. An error only marks the chunk
+// failed: ReadRateSeries then finds the file's first error itself.
 void ReadChunk(DataReader& data, Chunk* out) {
   try {
     const DataColumns& cols = data.columns();
-    const std::string& path = data.csv().path();
     constexpr int64_t kBatch = 2048;
     double time_s[kBatch];
     DataRow row;
@@ -76,24 +58,25 @@ void ReadChunk(DataReader& data, Chunk* out) {
               ? 0
               : static_cast<int64_t>(data.NextBatch(time_s, out->out + out->n, out->runs.back().station, max));
       if (k > 0) {
-        // The batch is of the current run, its rows on consecutive lines.
+        // The batch is of the current run.
         Run& r = out->runs.back();
-        const int64_t line0 = data.csv().line() - k + 1;
-        double t_last = r.t_last;
-        int64_t count = r.count;
+        double t_last = r.t_last, lo = r.min_step, hi = r.max_step;
         for (int64_t i = 0; i < k; ++i) {
-          CheckNextStep(path, line0 + i, time_s[i], count, r.t_first, t_last);
+          const double step = time_s[i] - t_last;
+          lo = std::min(lo, step);
+          hi = std::max(hi, step);
           t_last = time_s[i];
-          ++count;
         }
         r.t_last = t_last;
-        r.count = count;
+        r.min_step = lo;
+        r.max_step = hi;
+        r.count += k;
         out->n += k;
         continue;
       }
       if (!data.Next(&row)) break;
-      // The room is a bound on the rows the part can hold (see ReadRateSeries).
-      if (out->n == out->room) throw Error(path, static_cast<int>(data.csv().line()), "more rows than the file's size allows");
+      // The room is a bound on the rows the piece can hold (see ReadRateSeries).
+      if (out->n == out->room) throw Error(data.csv().path(), 0, "more rows than the file's size allows");
       const bool new_run = out->runs.empty() || (cols.station >= 0 && row.station != out->runs.back().station);
       if (new_run) {
         Run r;
@@ -103,8 +86,10 @@ void ReadChunk(DataReader& data, Chunk* out) {
         r.t_first = row.time_s;
         out->runs.push_back(r);
       } else {
-        const Run& r = out->runs.back();
-        CheckNextStep(path, data.csv().line(), row.time_s, r.count, r.t_first, r.t_last);
+        Run& r = out->runs.back();
+        const double step = row.time_s - r.t_last;
+        r.min_step = std::min(r.min_step, step);
+        r.max_step = std::max(r.max_step, step);
       }
       Run& r = out->runs.back();
       r.t_last = row.time_s;
@@ -112,10 +97,40 @@ void ReadChunk(DataReader& data, Chunk* out) {
       out->out[out->n++] = row.output;
     }
     out->lines = data.csv().line();
-  } catch (const Error& e) {
-    out->error = e;
-    out->error_local_line = e.line();
+  } catch (const Error&) {
+    out->failed = true;
   }
+}
+
+// The file's first error, found by reading it again row by row: a row
+// DataReader refuses (as a single reading would have met it), or else the
+// first step of a run outside [0.5, 1.5] of that run's mean interval
+// (`runs`, in file order, are then the file's runs). Only called when
+// there is one.
+[[noreturn]] void ThrowFirstError(const std::string& path, const std::vector<Run>& runs) {
+  DataReader data(path);
+  const bool stations = data.columns().station >= 0;
+  DataRow row;
+  std::optional<Error> uneven;
+  size_t k = 0;
+  std::string station;
+  double t_last = 0;
+  bool first = true;
+  while (data.Next(&row)) {
+    if (!first && stations && row.station != station) ++k;
+    if (!uneven && !first && (!stations || row.station == station) && k < runs.size() && runs[k].count >= 2) {
+      const double step = row.time_s - t_last, tau = runs[k].MeanInterval();
+      if (step < 0.5 * tau || step > 1.5 * tau)
+        uneven = Error(path, static_cast<int>(data.csv().line()),
+                       "uneven sampling: step " + FormatDouble(step) + " s where the mean interval is " +
+                           FormatDouble(tau) + " s (Allan analysis needs evenly spaced samples)");
+    }
+    station = std::string(row.station);
+    t_last = row.time_s;
+    first = false;
+  }
+  if (uneven) throw *uneven;
+  throw Error(path, 0, "the file changed while it was read");
 }
 
 // The first line start at or after byte pos (at most end).
@@ -206,34 +221,35 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
   }
   if (t.joinable()) t.join();
 
-  // The pieces in file order: the first error, on its line of the file
-  // (line 0: of the file as a whole); times rising from piece to piece; and
-  // one list of runs, a run going on across pieces when its station does.
+  // The pieces in file order: one list of runs, a run going on across
+  // pieces when its station does. Any error (a bad row, a time that does
+  // not advance across a seam, an uneven step) is then found by reading the
+  // file again, so that it is the one a single reading would report first.
   const int64_t base = chunks.front().at;  // where the series starts in storage
   std::vector<Run> runs;
+  bool fine = true;
   int64_t lines_before = header_lines;
   for (Chunk& c : chunks) {
-    for (Run r : c.runs) {  // (the rows before the piece's error, if any)
+    fine = fine && !c.failed;
+    for (Run r : c.runs) {
       r.first += c.at - base;
       r.first_line += lines_before;
-      if (!runs.empty() && !(r.t_first > runs.back().t_last))
-        throw Error(path, static_cast<int>(r.first_line),
-                    "time_s " + FormatDouble(r.t_first) + " is not after the previous row's " +
-                        FormatDouble(runs.back().t_last));
+      if (!runs.empty()) fine = fine && r.t_first > runs.back().t_last;
       if (!runs.empty() && runs.back().station == r.station) {
         Run& prev = runs.back();
-        CheckStep(path, r.first_line, r.t_first - prev.t_last, prev.count, prev.t_first, prev.t_last);
+        const double seam = r.t_first - prev.t_last;
+        prev.min_step = std::min({prev.min_step, seam, r.min_step});
+        prev.max_step = std::max({prev.max_step, seam, r.max_step});
         prev.count += r.count;
         prev.t_last = r.t_last;
       } else {
         runs.push_back(r);
       }
     }
-    if (c.error)
-      throw Error(path, static_cast<int>(c.error_local_line > 0 ? c.error_local_line + lines_before : 0),
-                  c.error->problem());
     lines_before += c.lines;
   }
+  for (const Run& r : runs) fine = fine && r.Even();
+  if (!fine) ThrowFirstError(path, runs);
   if (cols.station >= 0)
     for (const Run& r : runs)
       if (std::find(s.stations.begin(), s.stations.end(), r.station) == s.stations.end()) s.stations.push_back(r.station);

@@ -3,12 +3,16 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <string>
+#include <vector>
 
 #include "calib/accept.h"
 #include "calib/csv.h"
 #include "calib/error.h"
 #include "calib/plan.h"
+#include "calib/rate_series.h"
 #include "calib/spec.h"
 
 namespace gyrocal::fuzz {
@@ -45,16 +49,82 @@ void Expect(F&& f) {
 
 }  // namespace
 
+namespace {
+
+// What a read gave: the values in order, then the error message if any.
+struct Outcome {
+  std::vector<double> values;
+  std::string error;
+  bool operator==(const Outcome& o) const {
+    return error == o.error && values.size() == o.values.size() &&
+           (values.empty() || std::memcmp(values.data(), o.values.data(), values.size() * sizeof(double)) == 0);
+  }
+};
+
+template <typename F>
+Outcome Record(F&& f) {
+  Outcome out;
+  try {
+    f(&out.values);
+  } catch (const Error& e) {
+    out.error = e.what();
+  }
+  return out;
+}
+
+// Two ways to one result must agree, bit for bit and error for error.
+void MustAgree(const Outcome& a, const Outcome& b, const char* what) {
+  if (a == b) return;
+  std::fprintf(stderr, "fuzz: %s disagree: '%s' (%zu values) against '%s' (%zu values)\n", what, a.error.c_str(),
+               a.values.size(), b.error.c_str(), b.values.size());
+  std::abort();
+}
+
+}  // namespace
+
 void ReadCsvBytes(const uint8_t* data, size_t size) {
   const std::string& p = WriteScratch(data, size);
-  Expect([&] {
+  // Row by row, and in batches where the reader takes them: the same rows.
+  const Outcome rows = Record([&](std::vector<double>* v) {
     DataReader r(p);
     DataRow row;
-    double sum = 0;
-    while (r.Next(&row)) sum += row.output + row.time_s;
-    (void)sum;
+    while (r.Next(&row)) {
+      v->push_back(row.time_s);
+      v->push_back(row.output);
+    }
   });
+  const Outcome batches = Record([&](std::vector<double>* v) {
+    DataReader r(p);
+    DataRow row;
+    std::string station;
+    double t[7], y[7];
+    for (;;) {
+      const size_t k = r.NextBatch(t, y, station, 7);
+      for (size_t i = 0; i < k; ++i) {
+        v->push_back(t[i]);
+        v->push_back(y[i]);
+      }
+      if (k > 0) continue;
+      if (!r.Next(&row)) break;
+      v->push_back(row.time_s);
+      v->push_back(row.output);
+      station = std::string(row.station);
+    }
+  });
+  MustAgree(rows, batches, "Next and NextBatch");
+  // The rate series read in one piece, and in pieces of a few bytes by two
+  // threads: the same series or the same error.
+  auto series = [&](int64_t piece) {
+    return Record([&](std::vector<double>* v) {
+      const RateSeries s = ReadRateSeries(p, std::nullopt, 1.0, piece);
+      v->assign(s.rate().begin(), s.rate().end());
+      v->push_back(s.tau0_s);
+      v->push_back(static_cast<double>(s.first_line));
+    });
+  };
+  MustAgree(series(int64_t{1} << 40), series(48), "one piece and many");
 }
+
 
 void ReadPlanBytes(const uint8_t* data, size_t size) {
   const std::string& p = WriteScratch(data, size);

@@ -302,7 +302,7 @@ TEST(CliAllan, UnevenSamplingIsRefusedWithItsLine) {
   const std::string d = dir.Write("d.csv", "time_s,rate_deg_h\n0,1\n0.1,2\n0.2,3\n0.5,1\n0.6,2\n");
   const Result r = Gyrocal("allan --data " + d + " --out " + dir.File("a.csv"), dir);
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find(d + ":5: uneven sampling: step 0.3 s where the interval is 0.1 s"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(d + ":5: uneven sampling: step 0.3 s where the mean interval is 0.15 s"), std::string::npos) << r.err;
 }
 
 TEST(CliAccept, ExitCodesAndReport) {
