@@ -366,11 +366,7 @@ bool CsvReader::NextColumns(const Columns& want, double* numbers, std::string_vi
     p = q;
     ++field;
     if (p == e) break;
-    ++p;  // the comma
-    if (p == e) {  // a trailing comma: one more (empty) field
-      ++field;
-      break;
-    }
+    ++p;  // the comma (a trailing one: an empty last field, read like any)
   }
   if (ok && field == n_cols) return true;
   // The general path: splits, and throws the same errors as Next + Number.

@@ -477,6 +477,12 @@ class ReaderErrors : public ::testing::Test {
 TEST_F(ReaderErrors, CsvNonNumericField) {
   DataError("time_s,rate_deg_h\n0,1\n0.1,abc\n", 3, "column 'rate_deg_h': 'abc' is not a number");
 }
+TEST_F(ReaderErrors, CsvEmptyNumberField) {
+  // An empty last field after a trailing comma is a field like any other.
+  DataError("time_s,pulses\n0,\n0.1,2\n", 2, "column 'pulses': '' is not a number");
+  DataError("time_s,rate_deg_h,temp_C\n0,1,\n", 2, "column 'temp_C': '' is not a number");
+  DataError("time_s,rate_deg_h\n0,1\n,2\n", 3, "column 'time_s': '' is not a number");
+}
 TEST_F(ReaderErrors, CsvNanAndInf) {
   DataError("time_s,rate_deg_h\n0,1\n0.1,nan\n", 3, "column 'rate_deg_h': 'nan' is not finite");
   DataError("time_s,rate_deg_h,temp_C\n0,1,inf\n", 2, "column 'temp_C': 'inf' is not finite");
