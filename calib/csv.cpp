@@ -472,7 +472,7 @@ void DataReader::Plan() {
     slot_table_ = static_cast<int>(want_.numeric.size());
     want_.numeric.push_back(columns_.table_rate);
   }
-  plain_.numeric = {columns_.time, columns_.output};
+  plain_.numeric = want_.numeric;  // time, output, then temp_C and table_rate_deg_s where present
   plain_.increasing = 0;
   plain_.same_text = columns_.station;
   want_.text = {columns_.output, columns_.time};
@@ -484,7 +484,11 @@ void DataReader::Plan() {
 
 size_t DataReader::NextBatch(double* time_s, double* output, std::string_view station, size_t max) {
   if (!have_prev_) return 0;  // the first row by Next
-  double* out[2] = {time_s, output};
+  // The other numeric columns are read (and checked) as Next reads them,
+  // into scratch.
+  const size_t extra = plain_.numeric.size() - 2;
+  if (scratch_.size() < extra * max) scratch_.resize(extra * max);
+  double* out[4] = {time_s, output, scratch_.data(), scratch_.data() + max};
   return csv_.NextPlainRows(plain_, out, &prev_time_s_, station, max);
 }
 

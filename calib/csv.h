@@ -194,6 +194,7 @@ class DataReader {
   DataColumns columns_;
   CsvReader::Columns want_;
   CsvReader::PlainRows plain_;
+  std::vector<double> scratch_;  // NextBatch's other numeric columns
   int slot_temp_ = -1, slot_table_ = -1, slot_station_ = -1;
   bool have_prev_ = false;
   double prev_time_s_ = 0;

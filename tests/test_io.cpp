@@ -454,6 +454,18 @@ TEST(RateSeries, BothHalvesInOrderWithEachErrorOnItsLine) {
               dir.File("seam2.csv"), static_cast<int>(seam_line), "uneven sampling: step");
 }
 
+TEST(RateSeries, EveryNumberColumnIsChecked) {
+  // The batches read the temperature too: a bad one deep in the file is the
+  // same error as on its own.
+  TempDir dir;
+  std::string text = "time_s,rate_deg_h,temp_C\n";
+  for (int i = 0; i < 5000; ++i)
+    text += FormatDouble(i * 0.01) + ",1.5," + (i == 3000 ? std::string("25.x") : std::string("25.5")) + "\n";
+  const std::string path = dir.Write("t.csv", text);
+  ExpectError([&] { ReadRateSeries(path, std::nullopt, std::nullopt); }, path, 3002,
+              "column 'temp_C': '25.x' is not a number");
+}
+
 // ---- Reader errors: file, line and message --------------------------------
 
 class ReaderErrors : public ::testing::Test {
