@@ -2,7 +2,8 @@
 # End-to-end speed of `gyrocal allan` (read, octave Allan deviation with
 # confidence, noise-term fit, write) on a 10-million-row rate CSV
 # (time_s,rate_deg_h, 276 MB), against pandas.read_csv followed by
-# allantools.oadev(taus="octave") on the same file when python3 has both.
+# allantools.oadev(taus="octave") on the same file (bench/allan_baseline.py)
+# when a python3 has pandas.
 # Run after a Release build:
 #   bench/allan_speed.sh [build-dir] [runs=5]
 set -euo pipefail
@@ -23,15 +24,16 @@ for i in $(seq 1 "$runs"); do
     "$build/cli/gyrocal" allan --data "$tmp/rate.csv" --out "$tmp/adev.csv" > /dev/null 2> "$tmp/err" || cat "$tmp/err"
   tail -1 "$tmp/err"
 done
-if python3 -c "import pandas, allantools" 2> /dev/null; then
+# The baseline: the first python3 with pandas (allantools is called where it
+# is installed; bench/allan_baseline.py says which ran).
+py=""
+for candidate in python3 /usr/bin/python3; do
+  if "$candidate" -c "import pandas" 2> /dev/null; then py="$candidate"; break; fi
+done
+if [ -n "$py" ]; then
   for i in 1 2 3; do
-    /usr/bin/time -f "pandas.read_csv + allantools.oadev: %e s wall" python3 -c "
-import sys, pandas, allantools
-df = pandas.read_csv(sys.argv[1])
-rate = 1.0 / (df['time_s'].iloc[1] - df['time_s'].iloc[0])
-allantools.oadev(df['rate_deg_h'].to_numpy(), rate=rate, data_type='freq', taus='octave')
-" "$tmp/rate.csv"
+    /usr/bin/time -f "baseline: %e s wall" "$py" "$root/bench/allan_baseline.py" "$tmp/rate.csv"
   done
 else
-  echo "(no pandas and allantools in python3: baseline not run)"
+  echo "(no python3 with pandas: baseline not run; apt-get install python3-pandas)"
 fi

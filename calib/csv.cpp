@@ -488,7 +488,8 @@ size_t DataReader::NextBatch(double* time_s, double* output, std::string_view st
   // into scratch.
   const size_t extra = plain_.numeric.size() - 2;
   if (scratch_.size() < extra * max) scratch_.resize(extra * max);
-  double* out[4] = {time_s, output, scratch_.data(), scratch_.data() + max};
+  double* out[4] = {time_s, output, nullptr, nullptr};
+  for (size_t k = 0; k < extra; ++k) out[2 + k] = scratch_.data() + k * max;
   return csv_.NextPlainRows(plain_, out, &prev_time_s_, station, max);
 }
 
