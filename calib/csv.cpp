@@ -179,8 +179,8 @@ bool CsvReader::SkipToDataLine(std::string_view* out) {
 
 void CsvReader::IndexDelimiters() {
   // Offsets of every ',' and '\n' in [begin_, end_), 64 bytes a step: each
-  // step writes eight offsets whatever it found (the count moves on by what
-  // it found), and more only when there are more.
+  // step writes eight offsets whatever it found (the count moves on only
+  // for those found), and more only when there are more.
   di_ = 0;
   const char* base = buf_.data();
   size_t i = begin_;
@@ -199,17 +199,13 @@ void CsvReader::IndexDelimiters() {
   };
   for (; i + 64 <= end_; i += 64) {
     uint64_t mask = bits16(i) | bits16(i + 16) << 16 | bits16(i + 32) << 32 | bits16(i + 48) << 48;
-    const int count = __builtin_popcountll(mask);
     const uint32_t at = static_cast<uint32_t>(i);
     for (int k = 0; k < 8; ++k) {
-      out[n + k] = at + static_cast<uint32_t>(__builtin_ctzll(mask | (uint64_t{1} << 63)));
+      out[n] = at + static_cast<uint32_t>(__builtin_ctzll(mask | (uint64_t{1} << 63)));
+      n += mask != 0;
       mask &= mask - 1;
     }
-    for (int k = 8; k < count; ++k) {
-      out[n + k] = at + static_cast<uint32_t>(__builtin_ctzll(mask));
-      mask &= mask - 1;
-    }
-    n += static_cast<size_t>(count);
+    for (; mask; mask &= mask - 1) out[n++] = at + static_cast<uint32_t>(__builtin_ctzll(mask));
   }
 #endif
   for (; i < end_; ++i)
