@@ -174,8 +174,12 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
   const int64_t size = static_cast<int64_t>(std::filesystem::file_size(path, ec));
   const int64_t data_begin = whole.csv().bytes_read();
   const int64_t header_lines = whole.csv().line();
-  const int64_t split =
-      (!ec && size - data_begin > piece_bytes / 2) ? LineStart(path, data_begin + (size - data_begin) / 2, size) : size;
+  // The first half also copies its pieces' samples (from cache): it is made
+  // a little shorter, so that the threads end together.
+  constexpr double kFirstShare = 0.485;
+  const int64_t split = (!ec && size - data_begin > piece_bytes / 2)
+                            ? LineStart(path, data_begin + static_cast<int64_t>((size - data_begin) * kFirstShare), size)
+                            : size;
   // A row holds a time and an output of one character at least, a comma
   // between fields and a newline (but the last): bytes bound the rows.
   const int64_t min_row = static_cast<int64_t>(whole.csv().header().size()) + 2;
