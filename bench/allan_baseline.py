@@ -3,8 +3,8 @@ oadev(data, rate, data_type="freq", taus="octave") on the rate column.
 
 Where allantools is installed it is called. Where it is not (it cannot be
 installed on an offline machine), its code path for that call is run as
-written in allantools 2019.9 (frequency2phase, tau_generator for "octave",
-calc_adev_phase with stride 1), which is numpy only:
+allantools' source has it (frequency2phase, tau_generator for "octave",
+calc_adev_phase with stride 1, remove_small_ns), which is numpy only:
 
     python3 bench/allan_baseline.py FILE.csv
 """
