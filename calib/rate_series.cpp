@@ -195,14 +195,24 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
   Samples storage;
   ResizeLarge(&storage, static_cast<size_t>(middle + second_room + 1));  // + 1: the phase's last point
   std::thread t;
+  struct JoinOnExit {  // also when this thread throws
+    std::thread& t;
+    ~JoinOnExit() {
+      if (t.joinable()) t.join();
+    }
+  } join_on_exit{t};
   if (split < size) {
     Chunk& c = chunks.back();
     c.out = storage.data() + middle;
     c.at = middle;
     c.room = second_room;
     t = std::thread([&whole, &c, split, size] {
-      DataReader reader(whole, split, size);
-      ReadChunk(reader, &c);
+      try {
+        DataReader reader(whole, split, size);
+        ReadChunk(reader, &c);
+      } catch (const Error&) {
+        c.failed = true;  // (the file cannot be opened again: found again below)
+      }
     });
   }
   {
