@@ -228,6 +228,12 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
       c.out = staging.data();
       c.room = room;
       ReadChunk(reader, &c);
+      // The bytes bound the rows (a file that changes under the reader
+      // aside: then the pieces may hold more, and are not placed).
+      if (c.n > end) {
+        c.failed = true;
+        c.n = 0;
+      }
       end -= c.n;
       c.at = end;
       std::memcpy(storage.data() + end, staging.data(), static_cast<size_t>(c.n) * sizeof(double));
