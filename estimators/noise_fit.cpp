@@ -174,9 +174,15 @@ double MaxShare(const Fit& f, int k, const std::vector<AdevPoint>& pts) {
 
 NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_to_deg_h) {
   NoiseFitResult out;
+  // The weights treat the points as independent, with the correlation
+  // factor of octave spacing (kCorrelation): denser taus (--taus all, a
+  // list) are thinned to it, each tau at least twice the one before, or
+  // their sigmas would claim the information many times over. Octave and
+  // decade (1, 2, 5) sets are kept whole.
   std::vector<AdevPoint> pts;
   for (const auto& p : adev_in)
-    if (p.adev > 0 && std::isfinite(p.adev) && p.edf > 0) pts.push_back(p);
+    if (p.adev > 0 && std::isfinite(p.adev) && p.edf > 0 && (pts.empty() || p.tau_s >= 1.999 * pts.back().tau_s))
+      pts.push_back(p);
   out.points = static_cast<int>(pts.size());
   if (pts.size() < 2) return out;
   std::vector<double> avar;

@@ -160,6 +160,29 @@ NoiseFitResult Recover(const NoiseTerms& t, double fs, int64_t n, uint64_t seed)
   return FitNoiseTerms(AllanDeviation(PhaseFromRate(y, 1 / fs), 1 / fs, ms, 2), 1.0);
 }
 
+TEST(NoiseFit, DenseTausClaimNoMoreThanOctaves) {
+  // Every m up to 2000 (as --taus all gives) holds no more information
+  // than the octaves among them: the same N with the same sigma, not one
+  // sqrt(100) times smaller.
+  const double fs = 100.0;
+  const int64_t n = 400000;
+  RandomDrift d(NoiseTerms{0, 0.5, 0, 0, 0, 0, 0}, fs, 1.0, n / fs / 2, 77);
+  std::vector<double> y(n);
+  for (auto& v : y) v = d.Next_deg_h();
+  const auto phase = PhaseFromRate(y, 1 / fs);
+  bool capped = false;
+  std::vector<int64_t> octaves;  // m = 1, 2, 4, ..., 1024: the octaves of the dense set
+  for (int64_t m = 1; m <= 2000; m *= 2) octaves.push_back(m);
+  const auto octave = FitNoiseTerms(AllanDeviation(phase, 1 / fs, octaves, 2), 1.0);
+  const auto all = FitNoiseTerms(
+      AllanDeviation(phase, 1 / fs, AveragingFactors(TauSpacing::kAll, n, 1 / fs, {}, 2000, &capped), 2), 1.0);
+  ASSERT_TRUE(octave.terms[kN_deg_rt_h].detected);
+  ASSERT_TRUE(all.terms[kN_deg_rt_h].detected);
+  EXPECT_EQ(all.points, 11);
+  EXPECT_NEAR(all.terms[kN_deg_rt_h].sigma / octave.terms[kN_deg_rt_h].sigma, 1.0, 1e-9);
+  EXPECT_NEAR(all.terms[kN_deg_rt_h].value, 0.5, 3 * all.terms[kN_deg_rt_h].sigma);
+}
+
 void ExpectOnly(const NoiseFitResult& f, std::initializer_list<int> present) {
   for (int k = 0; k < kNoiseSize; ++k) {
     const bool want = std::find(present.begin(), present.end(), k) != present.end();
