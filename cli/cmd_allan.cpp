@@ -20,8 +20,8 @@ namespace gyrocal::cli {
 namespace {
 
 // --taus all stops where the passes would cost more than this many terms in
-// all (about two seconds here).
-constexpr double kAllTausBudget = 4e9;
+// all (about two seconds here), but not before m = 100.
+constexpr double kAllTausBudget = 2e10;
 
 std::vector<double> ParseTaus(const std::string& text) {
   std::vector<double> taus;
@@ -69,7 +69,7 @@ int RunAllan(int argc, char** argv) {
   RateSeries series = ReadRateSeries(data_path, station.empty() ? std::nullopt : std::optional<std::string>(station), S0);
   const int64_t n = static_cast<int64_t>(series.size);
   bool capped = false;
-  const int64_t max_all = std::max<int64_t>(1000, static_cast<int64_t>(kAllTausBudget / n));
+  const int64_t max_all = std::max<int64_t>(100, static_cast<int64_t>(kAllTausBudget / n));
   std::vector<int64_t> ms = AveragingFactors(spacing, n, series.tau0_s, tau_list, max_all, &capped);
   for (size_t i = 0; i < ms.size(); ++i)
     if (spacing == TauSpacing::kList && ms[i] > (n - 1) / 2)

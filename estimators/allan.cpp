@@ -353,21 +353,36 @@ std::vector<AdevPoint> AllanDeviation(SeriesView phase, double tau0_s,
                                       const std::vector<int64_t>& ms, int threads) {
   // The passes (longest first) and then the noise identifications, as one
   // list of tasks for the threads.
+  // The noise type is identified at factors at least twice apart, from
+  // the smallest (every one of an octave or decade set); a factor between
+  // takes the type of the identified one below it, as a factor too long to
+  // identify does.
+  std::vector<size_t> by_m(ms.size());
+  for (size_t i = 0; i < by_m.size(); ++i) by_m[i] = i;
+  std::stable_sort(by_m.begin(), by_m.end(), [&](size_t a, size_t b) { return ms[a] < ms[b]; });
+  std::vector<size_t> to_identify;
+  for (size_t i : by_m)
+    if (to_identify.empty() || ms[i] >= 2 * ms[to_identify.back()]) to_identify.push_back(i);
   std::vector<int> ids(ms.size(), 0);
   std::vector<char> identified(ms.size(), 0);
   AvarPasses passes(phase, tau0_s, ms, std::max(1, threads));
-  RunTasks(passes.groups() + ms.size(), threads, [&](size_t k) {
+  RunTasks(passes.groups() + to_identify.size(), threads, [&](size_t k) {
     if (k < passes.groups()) {
       passes.Run(k);
     } else {
-      const size_t i = k - passes.groups();
+      const size_t i = to_identify[k - passes.groups()];
       identified[i] = IdentifyNoise(phase, tau0_s, ms[i], &ids[i]);
     }
   });
+  std::vector<int> alpha_at(ms.size(), 0);
+  int alpha = 0;  // white FM until identified
+  for (size_t i : by_m) {
+    if (identified[i]) alpha = ids[i];
+    alpha_at[i] = alpha;
+  }
   const std::vector<AvarPoint>& av = passes.out();
   std::vector<AdevPoint> out;
   const int64_t n_phase = static_cast<int64_t>(phase.size());
-  int alpha = 0;  // white FM until identified
   const double ci = 0.6826894921370859;
   for (size_t i = 0; i < ms.size(); ++i) {
     if (av[i].clusters < 1) continue;
@@ -376,9 +391,8 @@ std::vector<AdevPoint> AllanDeviation(SeriesView phase, double tau0_s,
     p.m = ms[i];
     p.adev = std::sqrt(av[i].avar);
     p.clusters = av[i].clusters;
-    if (identified[i]) alpha = ids[i];
-    p.alpha = alpha;
-    p.edf = std::max(1.0, GreenhallEdf(alpha, ms[i], n_phase));
+    p.alpha = alpha_at[i];
+    p.edf = std::max(1.0, GreenhallEdf(p.alpha, ms[i], n_phase));
     const boost::math::chi_squared chi(p.edf);
     const double lo_q = boost::math::quantile(chi, 0.5 * (1 - ci));
     const double hi_q = boost::math::quantile(chi, 1 - 0.5 * (1 - ci));

@@ -136,6 +136,34 @@ TEST(Allan, NoiseTypeIdentification) {
   EXPECT_FALSE(IdentifyNoise(PhaseFromRate(white, 1.0), 1.0, 5000, &alpha));  // 20 blocks
 }
 
+TEST(Allan, DenseFactorsTakeTheNoiseTypeOfTheOctaveBelow) {
+  // White PM (a differenced white phase) over white FM: the type changes
+  // from 2 to 0 within the first decades. With every m, the type is
+  // identified at the octaves and each m between takes the one below it.
+  Rng rng(5);
+  std::vector<double> y(200000);
+  double prev = 0;
+  for (auto& v : y) {
+    const double x = rng.Normal();
+    v = rng.Normal() + 3.0 * (x - prev);
+    prev = x;
+  }
+  const auto phase = PhaseFromRate(y, 1.0);
+  std::vector<int64_t> dense, octaves;
+  for (int64_t m = 1; m <= 300; ++m) dense.push_back(m);
+  for (int64_t m = 1; m <= 300; m *= 2) octaves.push_back(m);
+  const auto a = AllanDeviation(phase, 1.0, dense, 2);
+  const auto o = AllanDeviation(phase, 1.0, octaves, 2);
+  ASSERT_EQ(a.size(), dense.size());
+  EXPECT_EQ(o.front().alpha, 2);
+  EXPECT_EQ(o.back().alpha, 0);
+  for (const auto& p : a) {
+    size_t k = 0;
+    while (k + 1 < o.size() && o[k + 1].m <= p.m) ++k;
+    EXPECT_EQ(p.alpha, o[k].alpha) << "m = " << p.m;
+  }
+}
+
 TEST(Allan, AveragingFactors) {
   bool capped = false;
   EXPECT_EQ(AveragingFactors(TauSpacing::kOctave, 20, 1.0, {}, 0, nullptr), (std::vector<int64_t>{1, 2, 4, 8}));
