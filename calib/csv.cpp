@@ -90,7 +90,8 @@ void CsvReader::Restart(int64_t begin, int64_t end) {
 CsvReader::~CsvReader() = default;
 
 void CsvReader::Reserve(size_t usable) {
-  // The number parser may read a little past the last byte of a line.
+  // The number parser may read a little before a field and past the last
+  // byte of a line.
   static_assert(kFront >= kDecimalReadBehind, "room before the data for the number parser");
   buf_.resize(kFront + usable + kDecimalReadAhead);
   cap_ = kFront + usable;

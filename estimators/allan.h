@@ -68,8 +68,10 @@ struct AdevPoint {
 
 // The whole analysis from the phase (PhaseFromRate) of a series sampled every
 // tau0: Allan deviation at the factors ms with 68% bounds (chi-square with the
-// Greenhall-Riley edf of the noise identified at each tau; at taus too long
-// to identify, the last identified type). Points with no term are left out.
+// Greenhall-Riley edf of the noise identified at each tau; the type is
+// identified at factors at least twice apart, and a factor between them or
+// too long to identify takes the type of the identified one below it).
+// Points with no term are left out.
 std::vector<AdevPoint> AllanDeviation(SeriesView phase, double tau0_s,
                                       const std::vector<int64_t>& ms, int threads);
 
