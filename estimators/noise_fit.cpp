@@ -2,6 +2,7 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <thread>
@@ -179,8 +180,11 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
   // list) are thinned to it, each tau at least twice the one before, or
   // their sigmas would claim the information many times over. Octave and
   // decade (1, 2, 5) sets are kept whole.
+  // (The points by tau: a list of taus may come in any order.)
+  std::vector<AdevPoint> by_tau = adev_in;
+  std::stable_sort(by_tau.begin(), by_tau.end(), [](const AdevPoint& a, const AdevPoint& b) { return a.tau_s < b.tau_s; });
   std::vector<AdevPoint> pts;
-  for (const auto& p : adev_in)
+  for (const auto& p : by_tau)
     if (p.adev > 0 && std::isfinite(p.adev) && p.edf > 0 && (pts.empty() || p.tau_s >= 1.999 * pts.back().tau_s))
       pts.push_back(p);
   out.points = static_cast<int>(pts.size());

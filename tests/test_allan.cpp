@@ -208,6 +208,13 @@ TEST(NoiseFit, DenseTausClaimNoMoreThanOctaves) {
   ASSERT_TRUE(all.terms[kN_deg_rt_h].detected);
   EXPECT_EQ(all.points, 11);
   EXPECT_NEAR(all.terms[kN_deg_rt_h].sigma / octave.terms[kN_deg_rt_h].sigma, 1.0, 1e-9);
+  // A list in any order is the same list.
+  std::vector<int64_t> shuffled(octaves.rbegin(), octaves.rend());
+  std::swap(shuffled[2], shuffled[7]);
+  const auto mixed = FitNoiseTerms(AllanDeviation(phase, 1 / fs, shuffled, 2), 1.0);
+  EXPECT_EQ(mixed.points, 11);
+  EXPECT_EQ(mixed.terms[kN_deg_rt_h].value, octave.terms[kN_deg_rt_h].value);
+  EXPECT_EQ(mixed.terms[kN_deg_rt_h].sigma, octave.terms[kN_deg_rt_h].sigma);
   EXPECT_NEAR(all.terms[kN_deg_rt_h].value, 0.5, 3 * all.terms[kN_deg_rt_h].sigma);
 }
 
