@@ -1,5 +1,6 @@
 // gyrocal allan --data D --out A.csv [--taus octave|decade|all|t1,t2,...] [--station ID]
 //               [--spec-out S.yaml] [--plot A.svg] [--S0-arcsec-per-pulse X] [--threads N]
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -61,6 +62,7 @@ int RunAllan(int argc, char** argv) {
   else if (taus == "decade") spacing = TauSpacing::kDecade;
   else if (taus == "all") spacing = TauSpacing::kAll;
   else tau_list = ParseTaus(taus);
+  std::sort(tau_list.begin(), tau_list.end());  // the table, the fit and the plot go by tau
   std::optional<Spec> merge_into;
   if (!spec_out.empty() && std::filesystem::exists(spec_out)) merge_into = ReadSpec(spec_out);
   std::optional<double> S0;

@@ -297,6 +297,18 @@ TEST(CliAllan, PlotWithAndWithoutGnuplot) {
   EXPECT_TRUE(std::filesystem::exists(dir.File("a.csv")));
 }
 
+TEST(CliAllan, AListOfTausIsTakenInIncreasingOrder) {
+  TempDir dir;
+  const Result r = Gyrocal(
+      "allan --data " + kCampaignData + " --station drift --taus 100,1,10 --out " + dir.File("a.csv"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string table = testing::ReadText(dir.File("a.csv"));
+  std::vector<std::string> taus;
+  for (size_t at = table.find('\n'); at != std::string::npos && at + 1 < table.size(); at = table.find('\n', at + 1))
+    taus.push_back(table.substr(at + 1, table.find(',', at + 1) - at - 1));
+  EXPECT_EQ(taus, (std::vector<std::string>{"1", "10", "100"}));
+}
+
 TEST(CliAllan, UnevenSamplingIsRefusedWithItsLine) {
   TempDir dir;
   const std::string d = dir.Write("d.csv", "time_s,rate_deg_h\n0,1\n0.1,2\n0.2,3\n0.5,1\n0.6,2\n");
