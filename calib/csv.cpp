@@ -215,41 +215,55 @@ void CsvReader::IndexDelimiters() {
   index_valid_ = true;
 }
 
-// The fast path of NextColumns: the row at begin_ when it is a plain data
-// line (no comment, blank, '\r' or odd field) whose wanted numbers parse.
-// The field ends come from the delimiter index, so each number is parsed
-// without waiting for the one before. False leaves everything as it was,
-// for the general path.
+// The indexed row at pos, its delimiters from delim_[di] on, when it is a
+// plain data line (no comment, blank, '\r' or odd field count) and
+// field(f, first, last) accepts each field: the start of the next row, or 0.
+template <typename OnField>
+size_t CsvReader::PlainRowAt(size_t pos, size_t di, const OnField& field) const {
+  const size_t n_cols = header_.size();
+  if (di + n_cols > delim_n_) return 0;
+  const char* base = buf_.data();
+  const char first = base[pos];
+  if (first == '#' || first == '\n' || first == '\r') return 0;
+  const uint32_t* d = delim_.get() + di;
+  size_t start = pos;
+  for (size_t f = 0; f < n_cols; ++f) {
+    const size_t end = d[f];
+    if (base[end] != (f + 1 < n_cols ? ',' : '\n') || !field(f, base + start, base + end)) return 0;
+    start = end + 1;
+  }
+  if (base[start - 2] == '\r') return 0;  // a CRLF line: the general path trims it
+  return start;
+}
+
+void CsvReader::ConsumeRows(size_t next, size_t last_row, int64_t rows) {
+  line_text_ = std::string_view(buf_.data() + last_row, next - 1 - last_row);
+  bytes_consumed_ += static_cast<int64_t>(next - begin_);
+  begin_ = next;
+  di_ += static_cast<size_t>(rows) * header_.size();
+  line_ += rows;
+  if (!comments_.empty()) comments_.clear();
+}
+
+// The fast path of NextColumns: the row at begin_ when it is plain and its
+// wanted numbers parse. The field ends come from the delimiter index, so
+// each number is parsed without waiting for the one before. False leaves
+// everything as it was, for the general path.
 bool CsvReader::FastRow(double* numbers, std::string_view* texts) {
   if (!index_valid_ || begin_ >= end_) return false;
   while (di_ < delim_n_ && delim_[di_] < begin_) ++di_;
-  const size_t n_cols = header_.size();
-  if (di_ + n_cols > delim_n_) return false;
-  const char* base = buf_.data();
-  const char first = base[begin_];
-  if (first == '#' || first == '\n' || first == '\r') return false;
-  const uint32_t* d = delim_.get() + di_;
-  size_t start = begin_;
-  for (size_t f = 0; f < n_cols; ++f) {
-    const size_t end = d[f];
-    if (base[end] != (f + 1 < n_cols ? ',' : '\n')) return false;
+  const size_t next = PlainRowAt(begin_, di_, [&](size_t f, const char* first, const char* last) {
     const int kind = kind_[f];
     if (kind & 1) {
       double v;
-      if (!ParseFiniteField(base + start, base + end, &v)) return false;
+      if (!ParseFiniteField(first, last, &v)) return false;
       numbers[num_slot_[f]] = v;
     }
-    if (kind & 2) texts[text_slot_[f]] = std::string_view(base + start, end - start);
-    start = end + 1;
-  }
-  if (base[start - 2] == '\r') return false;  // a CRLF line: the general path trims it
-  const size_t len = start - 1 - begin_;
-  line_text_ = std::string_view(base + begin_, len);
-  begin_ = start;
-  bytes_consumed_ += static_cast<int64_t>(len + 1);
-  ++line_;
-  di_ += n_cols;
-  if (!comments_.empty()) comments_.clear();
+    if (kind & 2) texts[text_slot_[f]] = std::string_view(first, last - first);
+    return true;
+  });
+  if (next == 0) return false;
+  ConsumeRows(next, begin_, 1);
   return true;
 }
 
@@ -272,52 +286,34 @@ size_t CsvReader::NextPlainRows(const PlainRows& spec, double* const* out, doubl
   }
   if (max == 0 || !EnsureIndex()) return 0;
   while (di_ < delim_n_ && delim_[di_] < begin_) ++di_;
-  const char* base = buf_.data();
   const int* slot = plain_slot_.data();
   const int inc = last ? spec.increasing : -1;
   double prev = last ? *last : 0;
-  size_t rows = 0, pos = begin_, di = di_;
-  // Rows whose every delimiter is already indexed.
-  while (rows < max && di + n_cols <= delim_n_) {
-    const char first = base[pos];
-    if (first == '#' || first == '\n' || first == '\r') break;
-    const uint32_t* d = delim_.get() + di;
-    size_t start = pos;
-    bool ok = true;
-    for (size_t f = 0; f < n_cols && ok; ++f) {
-      const size_t end = d[f];
-      ok = base[end] == (f + 1 < n_cols ? ',' : '\n');
+  size_t rows = 0, pos = begin_, row_start = begin_;
+  while (rows < max) {
+    const size_t next = PlainRowAt(pos, di_ + rows * n_cols, [&](size_t f, const char* first, const char* last_c) {
       const int k = slot[f];
-      if (ok && k >= 0) {
+      if (k >= 0) {
         double v = 0;
-        ok = ParseFiniteField(base + start, base + end, &v);
+        const bool ok = ParseFiniteField(first, last_c, &v);
         out[k][rows] = v;
-      } else if (ok && k == -2) {
-        ok = std::string_view(base + start, end - start) == text;
+        return ok;
       }
-      start = end + 1;
-    }
-    if (!ok || base[start - 2] == '\r') break;
+      return k != -2 || std::string_view(first, last_c - first) == text;
+    });
+    if (next == 0) break;
     if (inc >= 0) {
       const double t = out[inc][rows];
       if (!(t > prev)) break;  // the general path's caller reports it
       prev = t;
     }
-    pos = start;
-    di += n_cols;
+    row_start = pos;
+    pos = next;
     ++rows;
   }
   if (rows == 0) return 0;
   if (inc >= 0) *last = prev;
-  const size_t end_of_last = pos - 1;  // its '\n'
-  size_t line_start = end_of_last;
-  while (line_start > begin_ && base[line_start - 1] != '\n') --line_start;
-  line_text_ = std::string_view(base + line_start, end_of_last - line_start);
-  bytes_consumed_ += static_cast<int64_t>(pos - begin_);
-  begin_ = pos;
-  di_ = di;
-  line_ += static_cast<int64_t>(rows);
-  if (!comments_.empty()) comments_.clear();
+  ConsumeRows(pos, row_start, static_cast<int64_t>(rows));
   return rows;
 }
 

@@ -78,6 +78,10 @@ class CsvReader {
   void Reserve(size_t usable);  // buffer of `usable` bytes plus read-ahead room
   void IndexDelimiters();
   bool FastRow(double* numbers, std::string_view* texts);
+  template <typename OnField>
+  size_t PlainRowAt(size_t pos, size_t di, const OnField& field) const;
+  // Moves past `rows` rows ending before `next`, the last of them from last_row.
+  void ConsumeRows(size_t next, size_t last_row, int64_t rows);
   bool EnsureIndex();  // the delimiter index covers the row at begin_
   void Split(std::string_view line);
   // Owns the file descriptor, so a constructor that throws after opening
