@@ -26,7 +26,9 @@ struct Run {
   double t_first = 0, t_last = 0;
   double min_step = INFINITY, max_step = -INFINITY;  // between its rows
   double MeanInterval() const { return (t_last - t_first) / static_cast<double>(count - 1); }
-  bool Even() const { return count < 2 || (min_step >= 0.5 * MeanInterval() && max_step <= 1.5 * MeanInterval()); }
+  // A step within [0.5, 1.5] of the mean interval (with two rows or more).
+  bool Fits(double step) const { return step >= 0.5 * MeanInterval() && step <= 1.5 * MeanInterval(); }
+  bool Even() const { return count < 2 || (Fits(min_step) && Fits(max_step)); }
 };
 
 // What is read from one piece of the file: its samples go to out[0 ..
@@ -119,11 +121,11 @@ void ReadChunk(DataReader& data, Chunk* out) {
   while (data.Next(&row)) {
     if (!first && stations && row.station != station) ++k;
     if (!uneven && !first && (!stations || row.station == station) && k < runs.size() && runs[k].count >= 2) {
-      const double step = row.time_s - t_last, tau = runs[k].MeanInterval();
-      if (step < 0.5 * tau || step > 1.5 * tau)
+      const double step = row.time_s - t_last;
+      if (!runs[k].Fits(step))
         uneven = Error(path, static_cast<int>(data.csv().line()),
                        "uneven sampling: step " + FormatDouble(step) + " s where the mean interval is " +
-                           FormatDouble(tau) + " s (Allan analysis needs evenly spaced samples)");
+                           FormatDouble(runs[k].MeanInterval()) + " s (Allan analysis needs evenly spaced samples)");
     }
     station = std::string(row.station);
     t_last = row.time_s;
@@ -135,11 +137,9 @@ void ReadChunk(DataReader& data, Chunk* out) {
 
 // The first line start at or after byte pos (at most end).
 int64_t LineStart(const std::string& path, int64_t pos, int64_t end) {
+  if (pos <= 0) return 0;
   std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f || pos <= 0) {
-    if (f) std::fclose(f);
-    return f ? 0 : end;
-  }
+  if (!f) return end;
   std::fseek(f, static_cast<long>(pos - 1), SEEK_SET);  // from the byte before: a line start is right after '\n'
   int c;
   while ((c = std::fgetc(f)) != EOF && c != '\n') ++pos;
