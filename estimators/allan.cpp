@@ -124,10 +124,6 @@ void RunTasks(size_t count, int threads, const Task& task) {
   for (auto& t : pool) t.join();
 }
 
-}  // namespace
-
-namespace {
-
 // The overlapping Allan variance at the factors ms: `groups` blocked passes
 // (run(g) computes group g into out), for the callers to spread over threads.
 class AvarPasses {
@@ -351,12 +347,11 @@ double GreenhallEdf(int alpha, int64_t m_int, int64_t n_phase) {
 
 std::vector<AdevPoint> AllanDeviation(SeriesView phase, double tau0_s,
                                       const std::vector<int64_t>& ms, int threads) {
-  // The passes (longest first) and then the noise identifications, as one
-  // list of tasks for the threads.
   // The noise type is identified at factors at least twice apart, from
   // the smallest (every one of an octave or decade set); a factor between
   // takes the type of the identified one below it, as a factor too long to
-  // identify does.
+  // identify does. The pass groups, then the identifications, are one list
+  // of tasks for the threads.
   std::vector<size_t> by_m(ms.size());
   for (size_t i = 0; i < by_m.size(); ++i) by_m[i] = i;
   std::stable_sort(by_m.begin(), by_m.end(), [&](size_t a, size_t b) { return ms[a] < ms[b]; });

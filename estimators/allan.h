@@ -30,8 +30,9 @@ Samples PhaseFromRate(const std::vector<double>& rate, double tau0_s);
 void RateToPhaseInPlace(Samples* rate_then_phase, double tau0_s);
 // The same over x[0 .. n), the phase's last point written to x[n].
 void RateToPhaseInPlace(double* x, size_t n, double tau0_s);
-// Overlapping Allan variance at each m from the phase, one fused pass per m,
-// the m spread over `threads` threads.
+// Overlapping Allan variance at each m from the phase: the m split into
+// `threads` groups of about equal work, each group one blocked pass over
+// the phase (every m's sum in the order of a pass of its own).
 std::vector<AvarPoint> OverlappingAvarFromPhase(SeriesView phase, double tau0_s,
                                                 const std::vector<int64_t>& ms, int threads);
 // Non-overlapping Allan variance (for the NBS14 reference values).

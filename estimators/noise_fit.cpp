@@ -18,10 +18,6 @@ namespace {
 constexpr int kPowerTerms = 5;  // Q, N, B, K, R: tau^-2 .. tau^2
 constexpr int kParamCount = 7;  // + ln sigma_M^2, ln T_c
 
-// Residuals of every point at once (the coefficients' exponentials are
-// then taken once an evaluation): the weighted difference of ln avar, bias
-// -1/edf taken out, and the ln of the model of the terms in use. p = ln
-// coefficients.
 // What the residuals need of the points, computed once for all candidates.
 struct Points {
   Points(const std::vector<AdevPoint>& pts, const std::vector<double>& avar) {
@@ -38,6 +34,10 @@ struct Points {
   std::vector<std::array<double, kPowerTerms>> basis;
 };
 
+// Residuals of every point at once (the coefficients' exponentials are
+// then taken once an evaluation): the weighted difference of ln avar, bias
+// -1/edf taken out, and the ln of the model of the terms in use. p = ln
+// coefficients.
 struct LogAvarResiduals {
   LogAvarResiduals(const Points& pts, const std::array<bool, kParamCount>& on) : pts_(pts), on_(on) {}
   template <typename T>
@@ -70,6 +70,11 @@ struct Fit {
   double chi2 = 0;
   bool ok = false;
   bool have_sd = false;  // Covariance has run
+  int Params() const {  // the parameters in use
+    int count = 0;
+    for (bool b : on) count += b;
+    return count;
+  }
 };
 
 // The problem of fit f's terms, its parameters clamped into their bounds.
@@ -223,11 +228,7 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
     }
     return true;
   };
-  auto score = [&](const Fit& fit) {
-    int count = 0;
-    for (int k = 0; k < kParamCount; ++k) count += fit.on[k];
-    return fit.chi2 / 3.0 + 2.0 * count;
-  };
+  auto score = [&](const Fit& fit) { return fit.chi2 / 3.0 + 2.0 * fit.Params(); };
   // The candidates, fitted on two threads, then chosen in order (the same
   // choice as one thread would make).
   std::vector<Fit> cands;
@@ -288,11 +289,8 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
   double bound = INFINITY;
   if (choose(&best)) bound = score(best);
   std::vector<size_t> markov_needed;
-  for (size_t i : markov) {
-    int count = 0;
-    for (int k = 0; k < kParamCount; ++k) count += cands[i].on[k];
-    if (2.0 * count < bound) markov_needed.push_back(i);
-  }
+  for (size_t i : markov)
+    if (2.0 * cands[i].Params() < bound) markov_needed.push_back(i);
   solve_all(markov_needed);
   bool have = choose(&best);
   if (!have) {  // nothing significant: the single term that fits best, flagged by its sigma

@@ -47,10 +47,6 @@ void Expect(F&& f) {
   }
 }
 
-}  // namespace
-
-namespace {
-
 // What a read gave: the values in order, then the error message if any.
 struct Outcome {
   std::vector<double> values;
@@ -124,7 +120,6 @@ void ReadCsvBytes(const uint8_t* data, size_t size) {
   };
   MustAgree(series(int64_t{1} << 40), series(48), "one piece and many");
 }
-
 
 void ReadPlanBytes(const uint8_t* data, size_t size) {
   const std::string& p = WriteScratch(data, size);
