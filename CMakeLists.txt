@@ -6,6 +6,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(GYROCAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GYROCAL_BUILD_TESTS "Build the tests" ON)
 option(GYROCAL_BUILD_BENCH "Build the benchmarks" ON)
 option(GYROCAL_FUZZ "Build the libFuzzer targets (clang)" OFF)
 if(GYROCAL_FUZZ)
@@ -18,27 +19,36 @@ if(GYROCAL_SANITIZE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(Ceres 2.1 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(FastFloat REQUIRED)
-find_package(Boost REQUIRED COMPONENTS program_options)
 find_package(OpenSSL REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
+find_package(Boost REQUIRED COMPONENTS program_options)
 
-# yaml-cpp 0.7 exports a plain `yaml-cpp` target: wrap it once.
-add_library(gyrocal_yaml INTERFACE)
-target_link_libraries(gyrocal_yaml INTERFACE yaml-cpp)
-add_library(gyrocal::yaml ALIAS gyrocal_yaml)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+include(cmake/GyrocalLibrary.cmake)
+# Headers install under include/gyrocal and are included by their folder
+# ("calib/model.h"), in the tree and installed alike.
+set(GYROCAL_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/gyrocal)
 
 add_library(gyrocal_warnings INTERFACE)
-target_compile_options(gyrocal_warnings INTERFACE -Wall -Wextra -Wpedantic)
+target_compile_options(gyrocal_warnings INTERFACE $<BUILD_INTERFACE:-Wall -Wextra -Wpedantic>)
 
-set(GYROCAL_VERSION ${PROJECT_VERSION})
+# The version, in one generated header that only its users include.
+configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/generated/gyrocal/version.h @ONLY)
+add_library(gyrocal_version INTERFACE)
+target_include_directories(gyrocal_version INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
+# One library per folder, each including only the layers below it:
+#   calib <- io <- estimators <- report <- cli
 add_subdirectory(calib)
+add_subdirectory(io)
 add_subdirectory(estimators)
+add_subdirectory(report)
 add_subdirectory(cli)
 if(GYROCAL_BUILD_BENCH)
   add_subdirectory(bench)
@@ -46,6 +56,17 @@ endif()
 if(GYROCAL_FUZZ)
   add_subdirectory(fuzz)
 endif()
+if(GYROCAL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
 
-enable_testing()
-add_subdirectory(tests)
+# find_package(gyrocal) for other CMake projects.
+install(TARGETS gyrocal_version gyrocal_warnings EXPORT gyrocalTargets)
+install(FILES ${PROJECT_BINARY_DIR}/generated/gyrocal/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/gyrocal)
+install(EXPORT gyrocalTargets NAMESPACE gyrocal:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gyrocal)
+configure_package_config_file(cmake/gyrocalConfig.cmake.in ${PROJECT_BINARY_DIR}/gyrocalConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gyrocal)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/gyrocalConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/gyrocalConfig.cmake ${PROJECT_BINARY_DIR}/gyrocalConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gyrocal)

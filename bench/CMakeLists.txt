@@ -1,9 +1,11 @@
+find_package(benchmark REQUIRED)
+
 add_executable(gyrocal_bench bench_io_sim.cpp)
-target_link_libraries(gyrocal_bench PRIVATE gyrocal::calib benchmark::benchmark gyrocal_warnings)
+target_link_libraries(gyrocal_bench PRIVATE gyrocal::io benchmark::benchmark gyrocal_warnings)
 
 add_executable(gyrocal_validate_fit validate_fit.cpp)
-target_link_libraries(gyrocal_validate_fit PRIVATE gyrocal::estimators gyrocal_warnings)
+target_link_libraries(gyrocal_validate_fit PRIVATE gyrocal::estimators gyrocal::io gyrocal_warnings)
 target_compile_definitions(gyrocal_validate_fit PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(gyrocal_bench_allan bench_allan.cpp)
-target_link_libraries(gyrocal_bench_allan PRIVATE gyrocal::estimators gyrocal_warnings)
+target_link_libraries(gyrocal_bench_allan PRIVATE gyrocal::estimators gyrocal::io gyrocal_warnings)

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "calib/csv.h"
-#include "calib/number.h"
+#include "io/csv.h"
+#include "io/number.h"
 #include "calib/simulate.h"
 
 namespace gyrocal {

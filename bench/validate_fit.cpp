@@ -12,6 +12,7 @@
 #include "calib/units.h"
 #include "estimators/fit.h"
 #include "../tests/fit_fixtures.h"
+#include "io/plan_io.h"
 
 int main(int argc, char** argv) {
   using namespace gyrocal;

@@ -27,10 +27,6 @@ struct Limits {
   double coverage_k = 2.0;  // guard band: PASS needs value +/- k sigma inside
 };
 
-// Throws Error(file, line, what): malformed file, unknown key, a bound that is
-// not a number, an empty interval.
-Limits ReadLimits(const std::string& path);
-
 enum class Verdict { kPass, kFail, kInconclusive };
 const char* VerdictName(Verdict v);
 int ExitCodeOf(Verdict v);  // 0 PASS, 1 FAIL, 3 INCONCLUSIVE
@@ -54,10 +50,5 @@ struct Acceptance {
 // Error (naming the limits file line) for a limit on a parameter the spec
 // does not hold (undetermined).
 Acceptance Judge(const Spec& spec, const Limits& limits);
-
-// The Markdown report: a row per limit, the overall verdict, the spec's
-// provenance.
-std::string AcceptanceReport(const Spec& spec, const std::string& spec_path, const Limits& limits,
-                             const Acceptance& acceptance);
 
 }  // namespace gyrocal

@@ -62,14 +62,6 @@ struct Observations {
   std::vector<AllanSamples> allan;   // one per `allan: true` station
 };
 
-// Reads data_path against the plan. Stations come from the `station` column
-// or, without one, from the plan's timeline starting at the first row (and
-// are then cross-checked against a `table_rate_deg_s` column). Throws Error
-// naming the file and line or the station for: unknown stations, a station
-// met twice, a gap, a sample rate that is not the plan's, data shorter than a
-// station, a station missing from the data, data running past the plan.
-Observations ReadObservations(const Plan& plan, const std::string& data_path, const ObservationOptions& options);
-
 // The bins the plan would give (setpoint temperatures, no measured means):
 // the same cutting as ReadObservations, for plan checks.
 std::vector<Bin> PredictedBins(const Plan& plan, const ObservationOptions& options);

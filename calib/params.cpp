@@ -14,4 +14,11 @@ int NoiseIndexOf(const std::string& key) {
   return -1;
 }
 
+const char* UnitOfKey(const std::string& key) {
+  const int p = ParamIndex(key);
+  if (p >= 0) return kParams[p].unit;
+  const int n = NoiseIndexOf(key);
+  return n >= 0 ? kNoise[n].unit : "";
+}
+
 }  // namespace gyrocal

@@ -69,6 +69,8 @@ inline constexpr std::array<NoiseInfo, kNoiseSize> kNoise = {{
 // Index into kParams by key, or -1.
 int ParamIndex(const std::string& key);
 int NoiseIndexOf(const std::string& key);
+// The file unit of a parameter or noise key, or "".
+const char* UnitOfKey(const std::string& key);
 
 // A value with its 1-sigma (none = not estimated). An undetermined entry
 // carries no estimate: the data could not determine it, and `value` is only

@@ -3,12 +3,9 @@
 #include <cmath>
 #include <set>
 
-#include "calib/atomic_file.h"
 #include "calib/error.h"
 #include "calib/spec.h"
 #include "calib/frames.h"
-#include "calib/number.h"
-#include "calib/yaml_util.h"
 
 namespace gyrocal {
 
@@ -24,143 +21,10 @@ int64_t Plan::TotalSamples() const {
   return n;
 }
 
-namespace {
-
-Eigen::Vector3d ReadDirection(const YAML::Node& node, const std::string& what, const std::string& path) {
-  const std::string name = ReadString(node, what, path);
-  const auto dir = DirectionInL(name);
-  if (!dir)
-    throw Error(path, LineOf(node),
-                what + ": unknown direction '" + name + "' (up, down, east, west, north, south)");
-  return *dir;
-}
-
-void ReadMount(const YAML::Node& node, const std::string& sid, const std::string& path, Station* st) {
-  const std::string what = "station '" + sid + "' mount";
-  RequireMap(node, what, path);
-  if (node.size() != 2)
-    throw Error(path, LineOf(node), what + " must name exactly two of IRX, IRY, IRA");
-  CaseAxis axes[2];
-  Eigen::Vector3d dirs[2];
-  int k = 0;
-  for (const auto& kv : node) {
-    const std::string axis_name = kv.first.Scalar();
-    const auto axis = CaseAxisFromName(axis_name);
-    if (!axis) throw Error(path, LineOf(kv.first), what + ": unknown case axis '" + axis_name + "' (IRX, IRY, IRA)");
-    axes[k] = *axis;
-    dirs[k] = ReadDirection(kv.second, what + " " + axis_name, path);
-    st->mount_text += (k ? ", " : "") + axis_name + " " + kv.second.Scalar();
-    ++k;
-  }
-  std::string why;
-  const auto C = MountRotation(axes[0], dirs[0], axes[1], dirs[1], &why);
-  if (!C) throw Error(path, LineOf(node), what + ": " + why);
-  st->C_L_RA0 = *C;
-}
-
-}  // namespace
-
-Plan ReadPlan(const std::string& path) {
-  const YAML::Node root = LoadYamlFile(path);
-  CheckVersion(root, "gyrocal_plan", kPlanMajorVersion, path);
-  CheckKeys(root, {"gyrocal_plan", "name", "description", "determines", "site", "sample_rate_hz", "T_ref_C",
-                   "settle_s", "S0_arcsec_per_pulse", "stations"},
-            "plan", path);
-  Plan plan;
-  plan.path = path;
-  if (root["name"]) plan.name = ReadString(root["name"], "'name'", path);
-  const YAML::Node site = root["site"];
-  if (!site) throw Error(path, 0, "missing 'site' (with latitude_deg)");
-  RequireMap(site, "'site'", path);
-  plan.latitude_deg = ReadNumber(site["latitude_deg"], "'site.latitude_deg'", path);
-  if (std::abs(plan.latitude_deg) > 90)
-    throw Error(path, LineOf(site["latitude_deg"]), "'site.latitude_deg' must lie in [-90, 90]");
-  plan.sample_rate_hz = ReadNumber(root["sample_rate_hz"], "'sample_rate_hz'", path);
-  if (!(plan.sample_rate_hz > 0))
-    throw Error(path, LineOf(root["sample_rate_hz"]), "'sample_rate_hz' must be positive");
-  if (root["T_ref_C"]) plan.T_ref_C = ReadNumber(root["T_ref_C"], "'T_ref_C'", path);
-  if (root["settle_s"]) plan.settle_s = ReadNumber(root["settle_s"], "'settle_s'", path);
-  if (plan.settle_s < 0) throw Error(path, LineOf(root["settle_s"]), "'settle_s' is negative");
-  if (root["S0_arcsec_per_pulse"]) {
-    plan.S0_arcsec_per_pulse = ReadNumber(root["S0_arcsec_per_pulse"], "'S0_arcsec_per_pulse'", path);
-    if (!(*plan.S0_arcsec_per_pulse > 0))
-      throw Error(path, LineOf(root["S0_arcsec_per_pulse"]), "'S0_arcsec_per_pulse' must be positive");
-  }
-  const YAML::Node stations = root["stations"];
-  if (!stations || !stations.IsSequence() || stations.size() == 0)
-    throw Error(path, LineOf(stations), "'stations' must be a non-empty list");
-  std::set<std::string> ids;
-  int64_t next_sample = 0;
-  for (const auto& sn : stations) {
-    RequireMap(sn, "station", path);
-    Station st;
-    st.line = LineOf(sn);
-    st.id = ReadString(sn["id"], "station 'id' (line " + std::to_string(st.line) + ")", path);
-    const std::string sw = "station '" + st.id + "'";
-    CheckKeys(sn, {"id", "mount", "table_rate_deg_s", "table_axis", "duration_s", "settle_s", "temp_C",
-                   "temp_ramp_C_per_min", "alpha0_deg", "allan", "note"},
-              sw, path);
-    if (!ids.insert(st.id).second) throw Error(path, st.line, "duplicate station id '" + st.id + "'");
-    if (!sn["mount"]) throw Error(path, st.line, sw + ": missing 'mount'");
-    ReadMount(sn["mount"], st.id, path, &st);
-    if (sn["table_axis"]) st.table_axis_L = ReadDirection(sn["table_axis"], sw + " table_axis", path);
-    st.table_rate_deg_s = ReadOptionalNumber(sn, "table_rate_deg_s", path).value_or(0.0);
-    st.duration_s = ReadNumber(sn["duration_s"], sw + " 'duration_s'", path);
-    st.settle_s = ReadOptionalNumber(sn, "settle_s", path).value_or(plan.settle_s);
-    st.temp_C = ReadOptionalNumber(sn, "temp_C", path).value_or(plan.T_ref_C);
-    st.temp_ramp_C_per_min = ReadOptionalNumber(sn, "temp_ramp_C_per_min", path).value_or(0.0);
-    st.alpha0_deg = ReadOptionalNumber(sn, "alpha0_deg", path).value_or(0.0);
-    if (sn["allan"]) st.allan = ReadBool(sn["allan"], sw + " 'allan'", path);
-    if (!(st.duration_s > 0)) throw Error(path, LineOf(sn["duration_s"]), sw + ": 'duration_s' must be positive");
-    if (st.settle_s < 0) throw Error(path, LineOf(sn["settle_s"]), sw + ": 'settle_s' is negative");
-    if (st.settle_s >= st.duration_s)
-      throw Error(path, st.line, sw + ": settle time " + FormatDouble(st.settle_s) +
-                                     " s leaves nothing of its " + FormatDouble(st.duration_s) + " s");
-    st.num_samples = static_cast<int64_t>(std::llround(st.duration_s * plan.sample_rate_hz));
-    if (st.num_samples < 1)
-      throw Error(path, LineOf(sn["duration_s"]), sw + ": 'duration_s' is shorter than one sample");
-    st.first_sample = next_sample;
-    next_sample += st.num_samples;
-    plan.stations.push_back(std::move(st));
-  }
-  return plan;
-}
-
 std::string DirectionName(const Eigen::Vector3d& v) {
   for (const char* name : {"up", "down", "east", "west", "north", "south"})
     if ((*DirectionInL(name) - v).norm() < 1e-12) return name;
   return "";
 }
-
-std::string PlanToYaml(const Plan& plan) {
-  using J = nlohmann::ordered_json;
-  J j = J::object();
-  j["gyrocal_plan"] = kPlanMajorVersion;
-  j["name"] = plan.name;
-  j["site"] = J{{"latitude_deg", plan.latitude_deg}};
-  j["sample_rate_hz"] = plan.sample_rate_hz;
-  j["T_ref_C"] = plan.T_ref_C;
-  j["settle_s"] = plan.settle_s;
-  if (plan.S0_arcsec_per_pulse) j["S0_arcsec_per_pulse"] = *plan.S0_arcsec_per_pulse;
-  J stations = J::array();
-  for (const Station& st : plan.stations) {
-    J s = J::object();
-    s["id"] = st.id;
-    s["mount"] = J{{"IRA", DirectionName(st.C_L_RA0.col(2))}, {"IRX", DirectionName(st.C_L_RA0.col(0))}};
-    s["table_axis"] = DirectionName(st.table_axis_L);
-    s["table_rate_deg_s"] = st.table_rate_deg_s;
-    s["duration_s"] = st.duration_s;
-    s["settle_s"] = st.settle_s;
-    s["temp_C"] = st.temp_C;
-    s["temp_ramp_C_per_min"] = st.temp_ramp_C_per_min;
-    s["alpha0_deg"] = st.alpha0_deg;
-    s["allan"] = st.allan;
-    stations.push_back(s);
-  }
-  j["stations"] = stations;
-  return JsonToYaml(j);
-}
-
-void WritePlan(const Plan& plan, const std::string& path) { WriteFileAtomic(path, PlanToYaml(plan)); }
 
 }  // namespace gyrocal

@@ -46,11 +46,6 @@ struct Plan {
   double SampleTime_s(int64_t global_index) const { return global_index / sample_rate_hz; }
 };
 
-// Throws Error(file, line, what) on any problem.
-Plan ReadPlan(const std::string& path);
-// The plan as YAML text (mounts as IRA/IRX directions), and an atomic write.
-std::string PlanToYaml(const Plan& plan);
-void WritePlan(const Plan& plan, const std::string& path);
 // Name of a unit vector of L (up, down, east, west, north, south), or "".
 std::string DirectionName(const Eigen::Vector3d& v_L);
 

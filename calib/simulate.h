@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "calib/csv.h"
+#include "calib/output_kind.h"
 #include "calib/noise.h"
 #include "calib/plan.h"
 #include "calib/spec.h"
@@ -25,11 +25,6 @@ struct SimulateOptions {
 
 // The noise terms of a spec.
 NoiseTerms NoiseOf(const Spec& spec);
-
-// Writes the run as CSV (time_s, station, <output>, temp_C) to out_path,
-// atomically. Throws Error.
-void SimulateToCsv(const Spec& spec, const Plan& plan, const SimulateOptions& options,
-                   const std::string& out_path, const std::string& provenance_comment);
 
 // One sample: called with global sample index, station index, time, output
 // value (in the options' unit) and temperature. The core of SimulateToCsv and

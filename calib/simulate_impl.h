@@ -9,6 +9,7 @@
 #include "calib/kinematics.h"
 #include "calib/model.h"
 #include "calib/units.h"
+#include "calib/output_kind.h"
 
 namespace gyrocal {
 

@@ -1,4 +1,5 @@
 #include "cli/cli.h"
+#include "gyrocal/version.h"
 
 #include <iostream>
 

@@ -2,9 +2,12 @@
 #include <cstdio>
 
 #include "calib/accept.h"
-#include "calib/atomic_file.h"
+#include "io/atomic_file.h"
 #include "calib/spec.h"
 #include "cli/cli.h"
+#include "io/spec_io.h"
+#include "io/limits_io.h"
+#include "report/acceptance_report.h"
 
 namespace gyrocal::cli {
 

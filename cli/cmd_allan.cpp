@@ -6,15 +6,16 @@
 #include <filesystem>
 #include <sstream>
 
-#include "calib/atomic_file.h"
+#include "io/atomic_file.h"
 #include "calib/error.h"
-#include "calib/number.h"
-#include "calib/rate_series.h"
+#include "io/number.h"
+#include "io/rate_series.h"
 #include "calib/spec.h"
-#include "cli/allan_plot.h"
+#include "report/allan_plot.h"
 #include "cli/cli.h"
 #include "estimators/allan.h"
 #include "estimators/noise_fit.h"
+#include "io/spec_io.h"
 
 namespace gyrocal::cli {
 

@@ -1,13 +1,15 @@
 // gyrocal compensate --spec S --data D --out C.csv [--plan P] [--S0-arcsec-per-pulse X]
 #include <cstdio>
 
-#include "calib/compensate.h"
+#include "io/compensate_csv.h"
 #include "calib/error.h"
 #include "calib/kinematics.h"
 #include "calib/model.h"
 #include "calib/plan.h"
 #include "calib/spec.h"
 #include "cli/cli.h"
+#include "io/plan_io.h"
+#include "io/spec_io.h"
 
 namespace gyrocal::cli {
 

@@ -1,11 +1,12 @@
 // gyrocal export --spec S --to kalibr|matlab|json --out F [--update-rate-hz R] [--rostopic T]
 #include <cstdio>
 
-#include "calib/atomic_file.h"
+#include "io/atomic_file.h"
 #include "calib/error.h"
-#include "calib/export.h"
+#include "report/export.h"
 #include "calib/spec.h"
 #include "cli/cli.h"
+#include "io/spec_io.h"
 
 namespace gyrocal::cli {
 

@@ -11,8 +11,12 @@
 #include "calib/units.h"
 #include "cli/cli.h"
 #include "estimators/fit.h"
-#include "estimators/fit_report.h"
+#include "estimators/fitted_spec.h"
+#include "report/parameter_table.h"
 #include "estimators/noise_fit.h"
+#include "io/plan_io.h"
+#include "io/spec_io.h"
+#include "io/observations_io.h"
 
 namespace gyrocal::cli {
 

@@ -6,6 +6,8 @@
 #include "calib/spec.h"
 #include "cli/cli.h"
 #include "estimators/fit.h"
+#include "io/plan_io.h"
+#include "io/spec_io.h"
 
 namespace gyrocal::cli {
 

@@ -1,12 +1,16 @@
 // gyrocal simulate --spec S --plan P --out D.csv [--seed N] [--output KIND] [--no-noise]
 #include <cstdio>
 
-#include "calib/csv.h"
+#include "io/csv.h"
 #include "calib/error.h"
 #include "calib/plan.h"
 #include "calib/simulate.h"
 #include "calib/spec.h"
 #include "cli/cli.h"
+#include "io/plan_io.h"
+#include "io/spec_io.h"
+#include "io/simulate_csv.h"
+#include "calib/output_kind.h"
 
 namespace gyrocal::cli {
 

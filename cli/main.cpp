@@ -7,6 +7,7 @@
 
 #include "calib/error.h"
 #include "cli/cli.h"
+#include "gyrocal/version.h"
 
 namespace {
 

@@ -1,5 +1,13 @@
-add_library(gyrocal_estimators allan.cpp fit.cpp fit_report.cpp noise_fit.cpp noise_model.cpp)
-add_library(gyrocal::estimators ALIAS gyrocal_estimators)
-target_compile_features(gyrocal_estimators PUBLIC cxx_std_17)
-# residuals.h (used by tests) exposes Ceres types, so Ceres is PUBLIC.
-target_link_libraries(gyrocal_estimators PUBLIC gyrocal::calib Ceres::ceres PRIVATE gyrocal_warnings)
+# gyrocal::estimators: the fits. Residuals, the calibration fit and its
+# covariance, plan checks, Allan analysis and the noise-term fit, and the
+# fitted spec made of their results. Ceres stays private: residuals.h is
+# internal (tests link Ceres themselves to use it).
+gyrocal_library(estimators INTERNAL_HEADERS residuals.h SOURCES
+  allan.cpp
+  fit.cpp
+  fitted_spec.cpp
+  noise_fit.cpp
+  noise_model.cpp
+)
+target_link_libraries(gyrocal_estimators PUBLIC gyrocal::calib
+  PRIVATE gyrocal::io Ceres::ceres Boost::headers gyrocal_version)

@@ -9,11 +9,14 @@
 #include <vector>
 
 #include "calib/accept.h"
-#include "calib/csv.h"
+#include "io/csv.h"
 #include "calib/error.h"
 #include "calib/plan.h"
-#include "calib/rate_series.h"
+#include "io/rate_series.h"
 #include "calib/spec.h"
+#include "io/plan_io.h"
+#include "io/spec_io.h"
+#include "io/limits_io.h"
 
 namespace gyrocal::fuzz {
 

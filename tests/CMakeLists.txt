@@ -1,9 +1,11 @@
+find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One helper adds a test executable from tests/<name>.cpp.
 function(gyrocal_add_test name)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE gyrocal::calib gyrocal::estimators GTest::gtest_main gyrocal_warnings)
+  target_link_libraries(${name} PRIVATE gyrocal::report gyrocal::estimators gyrocal::io gyrocal::calib
+    Ceres::ceres GTest::gtest_main gyrocal_warnings)
   target_compile_definitions(${name} PRIVATE
     GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GYROCAL_BINARY="$<TARGET_FILE:gyrocal>")
@@ -27,6 +29,6 @@ add_dependencies(test_simulate_compensate gyrocal)
 
 # The reader harness of the fuzzers, replayed on the inputs they found.
 add_executable(test_fuzz_regressions test_fuzz_regressions.cpp ${PROJECT_SOURCE_DIR}/fuzz/harness.cpp)
-target_link_libraries(test_fuzz_regressions PRIVATE gyrocal::calib GTest::gtest_main gyrocal_warnings)
+target_link_libraries(test_fuzz_regressions PRIVATE gyrocal::io GTest::gtest_main gyrocal_warnings)
 target_compile_definitions(test_fuzz_regressions PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_fuzz_regressions DISCOVERY_TIMEOUT 60)

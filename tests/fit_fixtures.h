@@ -8,6 +8,9 @@
 #include "calib/simulate.h"
 #include "calib/spec.h"
 #include "estimators/fit.h"
+#include "io/spec_io.h"
+#include "io/observations_io.h"
+#include "io/simulate_csv.h"
 
 namespace gyrocal::testing {
 

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "test_helpers.h"
+#include "io/limits_io.h"
+#include "report/acceptance_report.h"
 
 namespace gyrocal {
 namespace {

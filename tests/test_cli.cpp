@@ -14,6 +14,7 @@
 #include "calib/params.h"
 #include "calib/spec.h"
 #include "test_helpers.h"
+#include "io/spec_io.h"
 
 namespace gyrocal {
 namespace {

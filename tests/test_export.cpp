@@ -1,12 +1,12 @@
 // Exports: every unit conversion against hand-computed values.
-#include "calib/export.h"
+#include "report/export.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <sstream>
 
-#include "calib/number.h"
+#include "io/number.h"
 #include "test_helpers.h"
 
 namespace gyrocal {

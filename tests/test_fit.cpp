@@ -5,13 +5,17 @@
 
 #include <cmath>
 
-#include "calib/number.h"
+#include "io/number.h"
 #include "calib/units.h"
 #include "estimators/fit.h"
-#include "estimators/fit_report.h"
+#include "estimators/fitted_spec.h"
 #include "estimators/residuals.h"
 #include "fit_fixtures.h"
 #include "test_helpers.h"
+#include "io/plan_io.h"
+#include "io/spec_io.h"
+#include "io/observations_io.h"
+#include "io/simulate_csv.h"
 
 namespace gyrocal {
 namespace {

@@ -10,15 +10,18 @@
 #include <filesystem>
 #include <random>
 
-#include "calib/compensate.h"
-#include "calib/csv.h"
-#include "calib/decimal.h"
-#include "calib/number.h"
+#include "io/compensate_csv.h"
+#include "io/csv.h"
+#include "io/decimal.h"
+#include "io/number.h"
 #include "calib/plan.h"
-#include "calib/rate_series.h"
-#include "calib/sha256.h"
+#include "io/rate_series.h"
+#include "io/sha256.h"
 #include "calib/spec.h"
 #include "test_helpers.h"
+#include "io/plan_io.h"
+#include "io/spec_io.h"
+#include "calib/output_kind.h"
 
 namespace gyrocal {
 namespace {

@@ -12,6 +12,7 @@
 #include "calib/spec.h"
 #include "calib/units.h"
 #include "estimators/residuals.h"
+#include "io/spec_io.h"
 
 namespace gyrocal {
 namespace {

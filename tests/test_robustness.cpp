@@ -15,14 +15,19 @@
 #include <thread>
 
 #include "calib/accept.h"
-#include "calib/csv.h"
-#include "calib/number.h"
+#include "io/csv.h"
+#include "io/number.h"
 #include "calib/observations.h"
 #include "calib/plan.h"
 #include "calib/simulate.h"
 #include "calib/spec.h"
 #include "estimators/fit.h"
 #include "test_helpers.h"
+#include "io/plan_io.h"
+#include "io/spec_io.h"
+#include "io/limits_io.h"
+#include "io/observations_io.h"
+#include "io/simulate_csv.h"
 
 namespace gyrocal {
 namespace {

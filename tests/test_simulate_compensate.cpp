@@ -5,14 +5,18 @@
 #include <cmath>
 #include <filesystem>
 
-#include "calib/compensate.h"
-#include "calib/csv.h"
+#include "io/compensate_csv.h"
+#include "io/csv.h"
 #include "calib/kinematics.h"
 #include "calib/model.h"
-#include "calib/number.h"
+#include "io/number.h"
 #include "calib/simulate.h"
 #include "fit_fixtures.h"
 #include "test_helpers.h"
+#include "io/plan_io.h"
+#include "io/spec_io.h"
+#include "io/simulate_csv.h"
+#include "calib/output_kind.h"
 
 namespace gyrocal {
 namespace {

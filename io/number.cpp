@@ -1,4 +1,4 @@
-#include "calib/number.h"
+#include "io/number.h"
 
 #include <fast_float/fast_float.h>
 

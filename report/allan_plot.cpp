@@ -1,4 +1,4 @@
-#include "cli/allan_plot.h"
+#include "report/allan_plot.h"
 
 #include <cmath>
 #include <cstdio>
@@ -6,11 +6,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "calib/atomic_file.h"
-#include "calib/number.h"
+#include "io/atomic_file.h"
+#include "io/number.h"
 #include "calib/params.h"
 
-namespace gyrocal::cli {
+namespace gyrocal {
 
 bool PlotAllan(const std::vector<AdevPoint>& adev, double to_deg_h, const NoiseFitResult& fit,
                const std::string& title, const std::string& svg_path, std::string* why) {
@@ -73,4 +73,4 @@ bool PlotAllan(const std::vector<AdevPoint>& adev, double to_deg_h, const NoiseF
   return ok;
 }
 
-}  // namespace gyrocal::cli
+}  // namespace gyrocal

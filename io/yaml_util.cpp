@@ -1,4 +1,4 @@
-#include "calib/yaml_util.h"
+#include "io/yaml_util.h"
 
 #include <cmath>
 #include <cstdint>
@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "calib/error.h"
-#include "calib/number.h"
+#include "io/number.h"
 
 namespace gyrocal {
 

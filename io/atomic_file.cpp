@@ -1,4 +1,4 @@
-#include "calib/atomic_file.h"
+#include "io/atomic_file.h"
 
 #include <sys/stat.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-// fit_report.h: one or several runs' fits -> the fitted spec (DESIGN §4).
+// fitted_spec.h: one or several runs' fits -> the fitted spec (DESIGN §4).
 #pragma once
 
 #include <string>
@@ -51,10 +51,5 @@ struct Provenance {
 Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<RunFit>& runs,
                     const CampaignEstimate& estimate, double full_scale_deg_s, const Provenance& provenance,
                     const FitOptions& options, const AllanNoise* allan = nullptr);
-
-// The stdout table: parameter, value, 1-sigma, unit; then the undetermined
-// ones by name. With a reference spec (e.g. the one a simulated run was made
-// from), two more columns: its value and (value - reference) / sigma.
-std::string ParameterTable(const Spec& spec, const Spec* reference = nullptr);
 
 }  // namespace gyrocal

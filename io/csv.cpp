@@ -1,4 +1,4 @@
-#include "calib/csv.h"
+#include "io/csv.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -15,9 +15,9 @@
 
 #include <fast_float/fast_float.h>
 
-#include "calib/decimal.h"
+#include "io/decimal.h"
 #include "calib/error.h"
-#include "calib/number.h"
+#include "io/number.h"
 #include "calib/units.h"
 
 namespace gyrocal {
@@ -392,44 +392,6 @@ double CsvReader::Number(int i) const {
     throw Error(path_, static_cast<int>(line_),
                 "column '" + header_[i] + "': '" + std::string(fields_[i]) + "' is not finite");
   return x;
-}
-
-namespace {
-constexpr OutputKindInfo kOutputKinds[] = {
-    {OutputKind::kRateDegS, "rate_deg_s", false}, {OutputKind::kRateDegH, "rate_deg_h", false},
-    {OutputKind::kRateRadS, "rate_rad_s", false}, {OutputKind::kDthetaDeg, "dtheta_deg", true},
-    {OutputKind::kPulses, "pulses", true},
-};
-}  // namespace
-
-const OutputKindInfo& InfoOf(OutputKind kind) { return kOutputKinds[static_cast<int>(kind)]; }
-
-std::optional<OutputKind> OutputKindFromColumn(std::string_view column) {
-  for (const auto& k : kOutputKinds)
-    if (column == k.column) return k.kind;
-  return std::nullopt;
-}
-
-double OutputToRate_deg_h(OutputKind kind, double value, double dt_s, double S0_arcsec_per_pulse) {
-  switch (kind) {
-    case OutputKind::kRateDegS: return units::DegSToDegH(value);
-    case OutputKind::kRateDegH: return value;
-    case OutputKind::kRateRadS: return units::RadSToDegH(value);
-    case OutputKind::kDthetaDeg: return units::DegSToDegH(value / dt_s);
-    case OutputKind::kPulses: return units::DegSToDegH(value * units::ArcsecToDeg(S0_arcsec_per_pulse) / dt_s);
-  }
-  return 0.0;
-}
-
-double RateToOutput(OutputKind kind, double rate_deg_h, double dt_s, double S0_arcsec_per_pulse) {
-  switch (kind) {
-    case OutputKind::kRateDegS: return units::DegHToDegS(rate_deg_h);
-    case OutputKind::kRateDegH: return rate_deg_h;
-    case OutputKind::kRateRadS: return units::DegHToRadS(rate_deg_h);
-    case OutputKind::kDthetaDeg: return units::DegHToDegS(rate_deg_h) * dt_s;
-    case OutputKind::kPulses: return units::DegHToDegS(rate_deg_h) * dt_s / units::ArcsecToDeg(S0_arcsec_per_pulse);
-  }
-  return 0.0;
 }
 
 DataColumns FindDataColumns(const CsvReader& r) {

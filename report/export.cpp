@@ -1,10 +1,11 @@
-#include "calib/export.h"
+#include "report/export.h"
 
 #include <cmath>
 
 #include "calib/error.h"
-#include "calib/number.h"
+#include "io/number.h"
 #include "calib/units.h"
+#include "io/spec_io.h"
 
 namespace gyrocal {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace gyrocal::cli {
+namespace gyrocal {
 
 struct SvgSeries {
   std::string label;
@@ -27,4 +27,4 @@ struct SvgChart {
 // Escapes text for XML/HTML.
 std::string XmlEscape(const std::string& s);
 
-}  // namespace gyrocal::cli
+}  // namespace gyrocal

@@ -1,4 +1,4 @@
-#include "calib/progress.h"
+#include "io/progress.h"
 
 #include <unistd.h>
 

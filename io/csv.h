@@ -14,6 +14,8 @@
 #include <string_view>
 #include <vector>
 
+#include "calib/output_kind.h"
+
 namespace gyrocal {
 
 class CsvReader {
@@ -126,21 +128,6 @@ class CsvReader {
   std::vector<std::string> comments_;
   std::string_view line_text_;
 };
-
-// The output column of a data file.
-enum class OutputKind { kRateDegS, kRateDegH, kRateRadS, kDthetaDeg, kPulses };
-struct OutputKindInfo {
-  OutputKind kind;
-  const char* column;
-  bool increment;  // per-sample increment (angle or counts) rather than a rate
-};
-const OutputKindInfo& InfoOf(OutputKind kind);
-std::optional<OutputKind> OutputKindFromColumn(std::string_view column);
-
-// Output value of one sample -> rate in deg/h. Increments need the sample
-// interval dt_s; pulses also S0.
-double OutputToRate_deg_h(OutputKind kind, double value, double dt_s, double S0_arcsec_per_pulse);
-double RateToOutput(OutputKind kind, double rate_deg_h, double dt_s, double S0_arcsec_per_pulse);
 
 // The columns of a gyro data file (DESIGN §4), found by header name.
 struct DataColumns {

@@ -7,7 +7,7 @@
 #include "estimators/allan.h"
 #include "estimators/noise_fit.h"
 
-namespace gyrocal::cli {
+namespace gyrocal {
 
 // Draws the Allan deviation with its 68% bounds, the fitted total and each
 // detected term's line (deg/h). Returns false with *why when gnuplot is
@@ -15,4 +15,4 @@ namespace gyrocal::cli {
 bool PlotAllan(const std::vector<AdevPoint>& adev, double to_deg_h, const NoiseFitResult& fit,
                const std::string& title, const std::string& svg_path, std::string* why);
 
-}  // namespace gyrocal::cli
+}  // namespace gyrocal

@@ -1,15 +1,16 @@
-#include "calib/compensate.h"
+#include "io/compensate_csv.h"
 
 #include <algorithm>
 #include <deque>
 #include <filesystem>
 
-#include "calib/atomic_file.h"
-#include "calib/csv.h"
+#include "io/atomic_file.h"
+#include "io/csv.h"
 #include "calib/error.h"
 #include "calib/model.h"
-#include "calib/number.h"
-#include "calib/progress.h"
+#include "io/number.h"
+#include "io/progress.h"
+#include "calib/output_kind.h"
 
 namespace gyrocal {
 

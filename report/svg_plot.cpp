@@ -1,10 +1,10 @@
-#include "cli/svg_plot.h"
+#include "report/svg_plot.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-namespace gyrocal::cli {
+namespace gyrocal {
 
 std::string XmlEscape(const std::string& s) {
   std::string out;
@@ -150,4 +150,4 @@ std::string SvgChart::Render(int width, int height) const {
   return svg;
 }
 
-}  // namespace gyrocal::cli
+}  // namespace gyrocal

@@ -1,4 +1,4 @@
-#include "calib/rate_series.h"
+#include "io/rate_series.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -8,10 +8,11 @@
 #include <filesystem>
 #include <thread>
 
-#include "calib/csv.h"
+#include "io/csv.h"
 #include "calib/error.h"
-#include "calib/number.h"
+#include "io/number.h"
 #include "calib/units.h"
+#include "calib/output_kind.h"
 
 namespace gyrocal {
 

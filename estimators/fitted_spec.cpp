@@ -1,10 +1,11 @@
-#include "estimators/fit_report.h"
+#include "estimators/fitted_spec.h"
 
 #include <cmath>
 #include <cstdio>
 
-#include "calib/number.h"
+#include "io/number.h"
 #include "estimators/noise_fit.h"
+#include "gyrocal/version.h"
 
 namespace gyrocal {
 
@@ -210,34 +211,6 @@ Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<Run
   p["time_utc"] = prov.time_utc;
   spec.extra["provenance"] = p;
   return spec;
-}
-
-std::string ParameterTable(const Spec& spec, const Spec* reference) {
-  std::string out;
-  char line[256];
-  std::snprintf(line, sizeof line, "%-27s %16s %12s  %-17s", "parameter", "value", "1-sigma", "unit");
-  out += line;
-  if (reference) out += "       reference  (value-ref)/sigma";
-  out += "\n";
-  std::string undetermined;
-  for (size_t k = 0; k < kParams.size(); ++k) {
-    const Estimate& e = spec.parameters[k];
-    if (e.undetermined) {
-      undetermined += std::string(undetermined.empty() ? "" : ", ") + kParams[k].key;
-      continue;
-    }
-    std::snprintf(line, sizeof line, "%-27s %16.7g %12.3g  %-17s", kParams[k].key, e.value, e.sigma ? *e.sigma : 0.0,
-                  kParams[k].unit);
-    out += line;
-    if (reference && e.sigma) {
-      const double ref = reference->parameters[k].value;
-      std::snprintf(line, sizeof line, " %15.7g %18.2f", ref, (e.value - ref) / *e.sigma);
-      out += line;
-    }
-    out += "\n";
-  }
-  if (!undetermined.empty()) out += "undetermined (no value): " + undetermined + "\n";
-  return out;
 }
 
 }  // namespace gyrocal

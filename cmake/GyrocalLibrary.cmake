@@ -1,0 +1,24 @@
+# gyrocal_library(<folder> SOURCES ... [INTERNAL_HEADERS ...]): the library
+# target gyrocal_<folder>
+# with its alias gyrocal::<folder>, its headers installed under
+# include/gyrocal/<folder> (all but the internal ones, which expose a private
+# dependency), and its place in the export set.
+function(gyrocal_library folder)
+  cmake_parse_arguments(ARG "" "" "SOURCES;INTERNAL_HEADERS" ${ARGN})
+  set(target gyrocal_${folder})
+  add_library(${target} ${ARG_SOURCES})
+  add_library(gyrocal::${folder} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${folder} POSITION_INDEPENDENT_CODE ON)
+  target_compile_features(${target} PUBLIC cxx_std_17)
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${GYROCAL_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${target} PRIVATE gyrocal_warnings)
+  file(GLOB headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+  if(ARG_INTERNAL_HEADERS)
+    list(REMOVE_ITEM headers ${ARG_INTERNAL_HEADERS})
+  endif()
+  install(FILES ${headers} DESTINATION ${GYROCAL_INSTALL_INCLUDEDIR}/${folder})
+  install(TARGETS ${target} EXPORT gyrocalTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()

@@ -1,0 +1,22 @@
+# gyrocal::io: every file format. The data CSV (its fast paths private), rate
+# series, plan, spec, limits and Allan-table files, simulated and compensated
+# CSV output, and the plumbing they share: SHA-256, atomic writes, progress.
+gyrocal_library(io INTERNAL_HEADERS decimal.h SOURCES
+  allan_table.cpp
+  atomic_file.cpp
+  compensate_csv.cpp
+  csv.cpp
+  limits_io.cpp
+  number.cpp
+  observations_io.cpp
+  plan_io.cpp
+  progress.cpp
+  rate_series.cpp
+  sha256.cpp
+  simulate_csv.cpp
+  spec_io.cpp
+  yaml_util.cpp
+)
+# yaml-cpp 0.7 exports a plain `yaml-cpp` target; yaml_util.h exposes its types.
+target_link_libraries(gyrocal_io PUBLIC gyrocal::calib yaml-cpp
+  PRIVATE FastFloat::fast_float OpenSSL::Crypto)

@@ -1,0 +1,19 @@
+// observations_io.h: a gyro data file reduced to bins, streamed.
+#pragma once
+
+#include <string>
+
+#include "calib/observations.h"
+#include "calib/plan.h"
+
+namespace gyrocal {
+
+// Reads data_path against the plan. Stations come from the `station` column
+// or, without one, from the plan's timeline starting at the first row (and
+// are then cross-checked against a `table_rate_deg_s` column). Throws Error
+// naming the file and line or the station for: unknown stations, a station
+// met twice, a gap, a sample rate that is not the plan's, data shorter than a
+// station, a station missing from the data, data running past the plan.
+Observations ReadObservations(const Plan& plan, const std::string& data_path, const ObservationOptions& options);
+
+}  // namespace gyrocal

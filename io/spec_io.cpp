@@ -1,0 +1,242 @@
+#include "io/spec_io.h"
+
+#include <cmath>
+
+#include "io/atomic_file.h"
+#include "calib/error.h"
+#include "io/number.h"
+#include "calib/units.h"
+#include "io/yaml_util.h"
+
+namespace gyrocal {
+
+namespace {
+
+Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const std::string& path) {
+  Estimate e;
+  if (node.IsScalar()) {  // shorthand: "bias_deg_h: 6"
+    e.value = ReadNumber(node, "'" + key + "'", path);
+    return e;
+  }
+  RequireMap(node, "'" + key + "'", path);
+  CheckKeys(node, {"value", "sigma", "undetermined", "held_at", "unit", "tau_range_s", "note"}, "'" + key + "'",
+            path);
+  if (node["note"]) e.note = ReadString(node["note"], "'" + key + ".note'", path);
+  if (const YAML::Node r = node["tau_range_s"]) {
+    if (!r.IsSequence() || r.size() != 2)
+      throw Error(path, LineOf(r), "'" + key + ".tau_range_s' must be [lo, hi]");
+    e.tau_range_s = std::array<double, 2>{ReadNumber(r[0], "'" + key + ".tau_range_s'", path),
+                                          ReadNumber(r[1], "'" + key + ".tau_range_s'", path)};
+  }
+  if (node["undetermined"] && ReadBool(node["undetermined"], "'" + key + ".undetermined'", path)) {
+    if (node["value"] || node["sigma"])
+      throw Error(path, LineOf(node), "'" + key + "' is undetermined, so it cannot have a value or sigma");
+    e.undetermined = true;
+    if (node["held_at"]) e.value = ReadNumber(node["held_at"], "'" + key + ".held_at'", path);
+    return e;
+  }
+  e.value = ReadNumber(node["value"], "'" + key + ".value'", path);
+  if (node["sigma"]) {
+    const double s = ReadNumber(node["sigma"], "'" + key + ".sigma'", path);
+    if (s < 0) throw Error(path, LineOf(node["sigma"]), "'" + key + ".sigma' is negative");
+    e.sigma = s;
+  }
+  return e;
+}
+
+// yaml-cpp shares aliased nodes, so a small file can name an exponential
+// tree (an "alias bomb"); copying it is capped.
+constexpr int64_t kMaxCarriedNodes = 1000000;
+
+nlohmann::ordered_json YamlToJson(const YAML::Node& node, int64_t* budget, const std::string& path) {
+  using J = nlohmann::ordered_json;
+  if (--*budget < 0)
+    throw Error(path, LineOf(node),
+                "more than " + std::to_string(kMaxCarriedNodes) + " YAML nodes (a YAML alias bomb?): refused");
+  if (node.IsMap()) {
+    J j = J::object();
+    for (const auto& kv : node) {
+      if (!IsValidUtf8(kv.first.Scalar())) throw Error(path, LineOf(kv.first), "a key is not valid UTF-8");
+      j[kv.first.Scalar()] = YamlToJson(kv.second, budget, path);
+    }
+    return j;
+  }
+  if (node.IsSequence()) {
+    J j = J::array();
+    for (const auto& v : node) j.push_back(YamlToJson(v, budget, path));
+    return j;
+  }
+  if (node.IsScalar()) {
+    double x;
+    if (node.Tag() != "!" && ParseDouble(node.Scalar(), &x) && std::isfinite(x)) return x;
+    const std::string& s = node.Scalar();
+    if (!IsValidUtf8(s)) throw Error(path, LineOf(node), "a value is not valid UTF-8");
+    if (node.Tag() != "!" && (s == "true" || s == "false")) return s == "true";
+    return s;
+  }
+  return nullptr;
+}
+
+void EmitJson(YAML::Emitter& out, const nlohmann::ordered_json& j) {
+  if (j.is_object()) {
+    out << YAML::BeginMap;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      out << YAML::Key << it.key() << YAML::Value;
+      EmitJson(out, it.value());
+    }
+    out << YAML::EndMap;
+  } else if (j.is_array()) {
+    const bool flat = std::all_of(j.begin(), j.end(), [](const auto& v) { return v.is_primitive(); });
+    if (flat) out << YAML::Flow;
+    out << YAML::BeginSeq;
+    for (const auto& v : j) EmitJson(out, v);
+    out << YAML::EndSeq;
+  } else if (j.is_number_float()) {
+    out << FormatDouble(j.get<double>());
+  } else if (j.is_number_integer()) {
+    out << j.get<long long>();
+  } else if (j.is_boolean()) {
+    out << (j.get<bool>() ? "true" : "false");
+  } else if (j.is_null()) {
+    out << YAML::Null;
+  } else {
+    const std::string s = j.get<std::string>();
+    double x;
+    // Keep strings that look like numbers or booleans strings.
+    if (ParseDouble(s, &x) || s == "true" || s == "false" || s.empty())
+      out << YAML::DoubleQuoted << s;
+    else
+      out << s;
+  }
+}
+
+}  // namespace
+
+Spec ReadSpec(const std::string& path) {
+  const YAML::Node root = LoadYamlFile(path);
+  CheckVersion(root, "gyrocal_spec", kSpecMajorVersion, path);
+  Spec spec;
+  if (const YAML::Node g = root["gyro"]) {
+    RequireMap(g, "'gyro'", path);
+    if (g["model"]) spec.gyro_model = ReadString(g["model"], "'gyro.model'", path);
+    if (g["serial"]) spec.gyro_serial = ReadString(g["serial"], "'gyro.serial'", path);
+  }
+  if (root["T_ref_C"]) spec.T_ref_C = ReadNumber(root["T_ref_C"], "'T_ref_C'", path);
+  if (root["full_scale_deg_s"]) {
+    spec.full_scale_deg_s = ReadNumber(root["full_scale_deg_s"], "'full_scale_deg_s'", path);
+    if (*spec.full_scale_deg_s <= 0)
+      throw Error(path, LineOf(root["full_scale_deg_s"]), "'full_scale_deg_s' must be positive");
+  }
+  if (const YAML::Node p = root["parameters"]) {
+    RequireMap(p, "'parameters'", path);
+    for (const auto& kv : p) {
+      const std::string key = kv.first.Scalar();
+      const int i = ParamIndex(key);
+      if (i < 0) throw Error(path, LineOf(kv.first), "unknown parameter '" + key + "'");
+      spec.parameters[i] = ReadEstimate(kv.second, key, path);
+    }
+  }
+  if (const YAML::Node n = root["noise"]) {
+    RequireMap(n, "'noise'", path);
+    for (const auto& kv : n) {
+      const std::string key = kv.first.Scalar();
+      const int i = NoiseIndexOf(key);
+      if (i < 0) throw Error(path, LineOf(kv.first), "unknown noise term '" + key + "'");
+      spec.noise[i] = ReadEstimate(kv.second, key, path);
+      if (spec.noise[i].value < 0)
+        throw Error(path, LineOf(kv.second), "noise term '" + key + "' is negative");
+    }
+    if (spec.noise[kMarkovSigma_deg_h].value > 0 && !(spec.noise[kMarkovTau_s].value > 0))
+      throw Error(path, LineOf(n), "'markov_sigma_deg_h' is set but 'markov_tau_s' is not positive");
+  }
+  const bool nonlinear = spec.Param("eps_K_nl2_ppm").value != 0 || spec.Param("eps_K_nl3_ppm").value != 0;
+  if (nonlinear && !spec.full_scale_deg_s)
+    throw Error(path, LineOf(root["parameters"]),
+                "nonlinearity terms need 'full_scale_deg_s' (the rate the polynomial is scaled to)");
+  int64_t budget = kMaxCarriedNodes;
+  for (const auto& kv : root) {
+    const std::string key = kv.first.Scalar();
+    if (key == "gyrocal_spec" || key == "gyro" || key == "T_ref_C" || key == "full_scale_deg_s" ||
+        key == "parameters" || key == "noise")
+      continue;
+    spec.extra[key] = YamlToJson(kv.second, &budget, path);
+  }
+  return spec;
+}
+
+nlohmann::ordered_json SpecToJson(const Spec& spec) {
+  using J = nlohmann::ordered_json;
+  J j = J::object();
+  j["gyrocal_spec"] = 1;
+  j["gyro"] = J{{"model", spec.gyro_model}, {"serial", spec.gyro_serial}};
+  j["T_ref_C"] = spec.T_ref_C;
+  if (spec.full_scale_deg_s) j["full_scale_deg_s"] = *spec.full_scale_deg_s;
+  auto estimate = [](const Estimate& e) {
+    J v = J::object();
+    if (e.undetermined) {  // no number is written for it, only where it was held
+      v["undetermined"] = true;
+      if (e.value != 0.0) v["held_at"] = e.value;
+      if (!e.note.empty()) v["note"] = e.note;
+      return v;
+    }
+    v["value"] = e.value;
+    if (e.sigma) v["sigma"] = *e.sigma;
+    if (e.tau_range_s) v["tau_range_s"] = J::array({(*e.tau_range_s)[0], (*e.tau_range_s)[1]});
+    if (!e.note.empty()) v["note"] = e.note;
+    return v;
+  };
+  J& p = j["parameters"] = J::object();
+  for (size_t i = 0; i < kParams.size(); ++i) p[kParams[i].key] = estimate(spec.parameters[i]);
+  J& n = j["noise"] = J::object();
+  for (size_t i = 0; i < kNoise.size(); ++i) n[kNoise[i].key] = estimate(spec.noise[i]);
+  for (auto it = spec.extra.begin(); it != spec.extra.end(); ++it) j[it.key()] = it.value();
+  return j;
+}
+
+std::vector<ProvenanceEntry> ProvenanceEntries(const Spec& spec) {
+  std::vector<ProvenanceEntry> out;
+  if (!spec.extra.contains("provenance")) return out;
+  const auto& p = spec.extra["provenance"];
+  for (auto it = p.begin(); it != p.end(); ++it) {
+    if (it.key() == "data" && it.value().is_array()) {
+      for (const auto& d : it.value()) {
+        ProvenanceEntry e;
+        e.key = "data";
+        e.is_data = true;
+        e.file = d.value("file", std::string());
+        e.sha256 = d.value("sha256", std::string());
+        e.rows = d.value("rows", int64_t{0});
+        out.push_back(e);
+      }
+      continue;
+    }
+    ProvenanceEntry e;
+    e.key = it.key();
+    e.text = it.value().is_string()
+                 ? it.value().get<std::string>()
+                 : it.value().dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+    out.push_back(e);
+  }
+  return out;
+}
+
+std::string JsonToYaml(const nlohmann::ordered_json& tree) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  EmitJson(out, tree);
+  return std::string(out.c_str()) + "\n";
+}
+
+std::string SpecToText(const Spec& spec, SpecFormat format) {
+  const auto tree = SpecToJson(spec);
+  // Strings were checked as UTF-8 when read; replace rather than throw for
+  // any built in code.
+  if (format == SpecFormat::kJson) return tree.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+  return JsonToYaml(tree);
+}
+
+void WriteSpec(const Spec& spec, const std::string& path, SpecFormat format) {
+  WriteFileAtomic(path, SpecToText(spec, format));
+}
+
+}  // namespace gyrocal

@@ -1,0 +1,12 @@
+# gyrocal::report: what people read. The spec sheet (HTML with SVG charts),
+# the acceptance report, the console parameter table, the Allan plot, and
+# the exports for other tools (Kalibr, MATLAB).
+gyrocal_library(report SOURCES
+  acceptance_report.cpp
+  allan_plot.cpp
+  export.cpp
+  parameter_table.cpp
+  spec_sheet.cpp
+  svg_plot.cpp
+)
+target_link_libraries(gyrocal_report PUBLIC gyrocal::io gyrocal::estimators)

@@ -1,0 +1,233 @@
+// The spec sheet in the layout of the IEEE 952 specification format: scale
+// factor, bias, input-axis alignment, drift and noise, environmental
+// sensitivities; every value with its 1-sigma and unit, and three inline SVG
+// plots. One self-contained HTML file (no scripts, no external resources).
+#include "report/spec_sheet.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "io/number.h"
+#include "io/spec_io.h"
+#include "calib/units.h"
+#include "report/svg_plot.h"
+#include "estimators/noise_fit.h"
+
+namespace gyrocal {
+
+namespace {
+
+using J = nlohmann::ordered_json;
+
+std::string Cell(const Estimate& e) {
+  if (e.undetermined) return "<td colspan=\"2\" class=\"und\">undetermined: the tests did not determine it</td>";
+  char b[160], sig[48] = "nominal (no sigma)";
+  if (e.sigma) std::snprintf(sig, sizeof sig, "&plusmn; %.3g", *e.sigma);
+  std::snprintf(b, sizeof b, "<td class=\"num\">%.6g</td><td class=\"num\">%s</td>", e.value, sig);
+  return b;
+}
+
+std::string Row(const std::string& what, const Estimate& e, const char* unit, const char* key) {
+  return "<tr><td>" + what + "</td>" + Cell(e) + "<td>" + unit + "</td><td><code>" + key + "</code></td></tr>\n";
+}
+
+std::string ParamRow(const Spec& s, const std::string& what, const char* key) {
+  const int i = ParamIndex(key);
+  return Row(what, s.parameters[i], kParams[i].unit, key);
+}
+std::string NoiseRow(const Spec& s, const std::string& what, int k) {
+  return Row(what, s.noise[k], kNoise[k].unit, kNoise[k].key);
+}
+
+const char* kTableHead =
+    "<table><tr><th>characteristic</th><th>value</th><th>1-sigma</th><th>unit</th><th>spec key</th></tr>\n";
+
+std::string ScaleFactorPlot(const Spec& spec) {
+  SvgChart c;
+  c.title = "Scale-factor residuals of the rate-table stations";
+  c.x_label = "table rate [deg/s]";
+  c.y_label = "residual / input [ppm]";
+  SvgSeries s;
+  s.label = "station";
+  if (spec.extra.contains("fit") && spec.extra["fit"].contains("stations"))
+    for (const auto& st : spec.extra["fit"]["stations"]) {
+      if (!st.value("rate_table", false)) continue;
+      const double ref = st.value("reference_rate_deg_h", 0.0);
+      if (ref == 0) continue;
+      s.x.push_back(st.value("table_rate_deg_s", 0.0));
+      s.y.push_back(1e6 * st.value("residual_deg_h", 0.0) / std::abs(ref));
+    }
+  c.series.push_back(s);
+  return c.Render();
+}
+
+std::string BiasPlot(const Spec& spec) {
+  SvgChart c;
+  c.title = "Bias against temperature";
+  c.x_label = "temperature [degC]";
+  c.y_label = "bias [deg/h]";
+  SvgSeries pts;
+  pts.label = "static stations";
+  double t0 = spec.T_ref_C - 1, t1 = spec.T_ref_C + 1;
+  if (spec.extra.contains("fit") && spec.extra["fit"].contains("stations"))
+    for (const auto& st : spec.extra["fit"]["stations"]) {
+      if (st.value("table_rate_deg_s", 1.0) != 0.0) continue;
+      const double T = st.value("temp_C", spec.T_ref_C);
+      pts.x.push_back(T);
+      pts.y.push_back(st.value("model_bias_deg_h", 0.0) + st.value("residual_deg_h", 0.0));
+      t0 = std::min(t0, T);
+      t1 = std::max(t1, T);
+    }
+  SvgSeries line;
+  line.label = "fitted D_F + E(T)";
+  line.points = false;
+  line.color = "#c0392b";
+  const ModelBlocks b = spec.Blocks();
+  for (int i = 0; i <= 50; ++i) {
+    const double T = t0 + (t1 - t0) * i / 50.0, d = T - spec.T_ref_C;
+    line.x.push_back(T);
+    line.y.push_back(b.bias[kBias_deg_h] + b.bias[kBiasT1_deg_h_per_C] * d + b.bias[kBiasT2_deg_h_per_C2] * d * d);
+  }
+  c.series.push_back(pts);
+  c.series.push_back(line);
+  return c.Render();
+}
+
+std::string AllanPlot(const Spec& spec, const AllanTable* table) {
+  SvgChart c;
+  c.title = "Allan deviation";
+  c.x_label = "tau [s]";
+  c.y_label = "Allan deviation [deg/h]";
+  c.log_x = c.log_y = true;
+  NoiseFitResult model;  // the spec's noise terms as lines
+  for (int k = 0; k < kNoiseSize; ++k)
+    if (!spec.noise[k].undetermined && spec.noise[k].value > 0) {
+      model.terms[k].detected = true;
+      model.terms[k].value = spec.noise[k].value;
+    }
+  if (model.terms[kMarkovSigma_deg_h].detected && !(spec.noise[kMarkovTau_s].value > 0))
+    model.terms[kMarkovSigma_deg_h].detected = false;
+  double lo = 0.01, hi = 1e4;
+  if (table) {
+    SvgSeries s;
+    s.label = "ADEV, 68% bounds";
+    s.x = table->tau;
+    s.y = table->adev;
+    s.y_lo = table->lo;
+    s.y_hi = table->hi;
+    c.series.push_back(s);
+    lo = table->tau.front();
+    hi = table->tau.back();
+  }
+  const char* names[] = {"Q", "N", "B", "K", "R", "Gauss-Markov"};
+  const char* colors[] = {"#8e44ad", "#27ae60", "#d35400", "#2980b9", "#7f8c8d", "#16a085"};
+  SvgSeries total;
+  total.label = "spec total";
+  total.points = false;
+  total.color = "#c0392b";
+  for (int i = 0; i <= 100; ++i) {
+    const double tau = lo * std::pow(hi / lo, i / 100.0);
+    total.x.push_back(tau);
+    total.y.push_back(std::sqrt(ModelAvar_deg_h2(model, tau)));
+  }
+  if (ModelAvar_deg_h2(model, lo) > 0) c.series.push_back(total);
+  for (int k = 0; k <= kMarkovSigma_deg_h; ++k) {
+    if (!model.terms[k].detected) continue;
+    SvgSeries t;
+    t.label = names[k];
+    t.points = false;
+    t.dashed = true;
+    t.color = colors[k];
+    for (int i = 0; i <= 100; ++i) {
+      const double tau = lo * std::pow(hi / lo, i / 100.0);
+      t.x.push_back(tau);
+      t.y.push_back(std::sqrt(TermAvar_deg_h2(model, k, tau)));
+    }
+    c.series.push_back(t);
+  }
+  return c.Render();
+}
+
+std::string Ieee952Rows(const Spec& spec) {
+  if (!spec.extra.contains("ieee952")) return "<p>No rate-table figures in this spec (not a fitted spec).</p>\n";
+  const J& f = spec.extra["ieee952"];
+  if (f.value("undetermined", false))
+    return "<p>IEEE 952 scale-factor figures: undetermined (" + XmlEscape(f.value("why", std::string())) + ").</p>\n";
+  std::string h = "<table><tr><th>IEEE 952 figure</th><th>value</th><th>1-sigma</th><th>note</th></tr>\n";
+  auto row = [&](const char* name, const char* key) {
+    if (!f.contains(key)) return;
+    const J& e = f[key];
+    if (e.value("undetermined", false)) {
+      h += std::string("<tr><td>") + name + "</td><td colspan=\"3\" class=\"und\">undetermined: " +
+           XmlEscape(e.value("why", std::string())) + "</td></tr>\n";
+      return;
+    }
+    char b[64], sig[48] = "-";
+    std::snprintf(b, sizeof b, "%.8g", e.value("value", 0.0));
+    if (e.contains("sigma")) std::snprintf(sig, sizeof sig, "&plusmn; %.3g", e["sigma"].get<double>());
+    h += std::string("<tr><td>") + name + "</td><td class=\"num\">" + b + "</td><td class=\"num\">" + sig +
+         "</td><td>" + XmlEscape(e.value("note", e.value("unit", std::string()))) + "</td></tr>\n";
+  };
+  row("scale factor", "scale_factor");
+  row("scale-factor error, ppm", "scale_factor_error_ppm");
+  row("scale-factor nonlinearity, ppm", "nonlinearity_ppm");
+  row("scale-factor asymmetry, ppm", "asymmetry_ppm");
+  return h + "</table>\n";
+}
+
+}  // namespace
+
+std::string SpecSheetHtml(const Spec& s, const std::string& spec_path, const AllanTable* table) {
+  const std::string name = (s.gyro_model.empty() ? "gyro" : s.gyro_model) + (s.gyro_serial.empty() ? "" : " " + s.gyro_serial);
+
+  std::string h;
+  h += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>Spec sheet: " + XmlEscape(name) +
+       "</title>\n<style>\n"
+       "body{font-family:sans-serif;margin:2em auto;max-width:60em;color:#222}\n"
+       "h1{border-bottom:2px solid #1f3a93;padding-bottom:.2em} h2{color:#1f3a93;margin-top:1.6em}\n"
+       "table{border-collapse:collapse;margin:.5em 0} td,th{border:1px solid #bbb;padding:.25em .6em}\n"
+       "th{background:#eef1f8;text-align:left} td.num{text-align:right;font-variant-numeric:tabular-nums}\n"
+       "td.und{color:#a0522d;font-style:italic} .plot{margin:1em 0} code{font-size:90%}\n"
+       "</style></head><body>\n";
+  h += "<h1>Single-axis FOG specification: " + XmlEscape(name) + "</h1>\n";
+  h += "<p>Regenerated by gyrocal from <code>" + XmlEscape(spec_path) +
+       "</code>, in the layout of the IEEE Std 952-1997 specification format. Model: "
+       "w_out = (I + E + D) / (1 + 1e-6 eps_K); reference temperature T_ref = " +
+       FormatDouble(s.T_ref_C) + " degC. 1-sigma uncertainties; a positive eps_K makes the output smaller.</p>\n";
+  h += "<h2>1. Scale factor</h2>\n" + std::string(kTableHead);
+  h += ParamRow(s, "scale-factor error eps_K", "eps_K_ppm");
+  h += ParamRow(s, "scale-factor asymmetry term", "eps_K_asym_ppm");
+  h += ParamRow(s, "nonlinearity, P2(I/I_fs) coefficient", "eps_K_nl2_ppm");
+  h += ParamRow(s, "nonlinearity, P3(I/I_fs) coefficient", "eps_K_nl3_ppm");
+  h += "</table>\n" + Ieee952Rows(s);
+  h += "<div class=\"plot\">" + ScaleFactorPlot(s) + "</div>\n";
+  h += "<h2>2. Bias</h2>\n" + std::string(kTableHead) + ParamRow(s, "bias D_F at T_ref", "bias_deg_h") + "</table>\n";
+  h += "<h2>3. Input-axis alignment</h2>\n" + std::string(kTableHead);
+  h += ParamRow(s, "misalignment theta_x (about IRX)", "theta_x_mrad");
+  h += ParamRow(s, "misalignment theta_y (about IRY)", "theta_y_mrad") + "</table>\n";
+  h += "<h2>4. Drift and noise (IEEE 952 Annex C)</h2>\n" + std::string(kTableHead);
+  h += NoiseRow(s, "quantization Q", kQ_arcsec);
+  h += NoiseRow(s, "angle random walk N", kN_deg_rt_h);
+  h += NoiseRow(s, "bias instability B", kB_deg_h);
+  h += NoiseRow(s, "rate random walk K", kK_deg_h_rt_h);
+  h += NoiseRow(s, "rate ramp R", kR_deg_h2);
+  h += NoiseRow(s, "Gauss-Markov sigma", kMarkovSigma_deg_h);
+  h += NoiseRow(s, "Gauss-Markov correlation time", kMarkovTau_s) + "</table>\n";
+  h += "<div class=\"plot\">" + AllanPlot(s, table ? &*table : nullptr) + "</div>\n";
+  h += "<h2>5. Environmental sensitivities</h2>\n" + std::string(kTableHead);
+  h += ParamRow(s, "bias temperature sensitivity", "bias_T1_deg_h_per_C");
+  h += ParamRow(s, "bias quadratic temperature sensitivity", "bias_T2_deg_h_per_C2");
+  h += ParamRow(s, "bias temperature-rate sensitivity", "bias_Tdot_deg_h_per_C_min");
+  h += ParamRow(s, "scale-factor temperature sensitivity", "eps_K_T1_ppm_per_C") + "</table>\n";
+  h += "<div class=\"plot\">" + BiasPlot(s) + "</div>\n";
+  h += "<h2>Provenance</h2>\n<ul>\n";
+  const std::vector<ProvenanceEntry> prov = ProvenanceEntries(s);
+  for (const auto& e : prov)
+    h += e.is_data ? "<li>data <code>" + XmlEscape(e.file) + "</code>, SHA-256 <code>" + e.sha256 + "</code></li>\n"
+                   : "<li>" + XmlEscape(e.key) + ": " + XmlEscape(e.text) + "</li>\n";
+  if (prov.empty()) h += "<li>no provenance recorded (a nominal or hand-written spec)</li>\n";
+  h += "</ul>\n</body></html>\n";
+  return h;
+}
+
+}  // namespace gyrocal
