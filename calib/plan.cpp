@@ -21,6 +21,12 @@ int64_t Plan::TotalSamples() const {
   return n;
 }
 
+void Plan::Append(Station station) {
+  station.num_samples = static_cast<int64_t>(std::llround(station.duration_s * sample_rate_hz));
+  station.first_sample = TotalSamples();
+  stations.push_back(std::move(station));
+}
+
 std::string DirectionName(const Eigen::Vector3d& v) {
   for (const char* name : {"up", "down", "east", "west", "north", "south"})
     if ((*DirectionInL(name) - v).norm() < 1e-12) return name;

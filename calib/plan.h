@@ -42,6 +42,9 @@ struct Plan {
   // Index of the station with this id, or -1.
   int FindStation(const std::string& id) const;
   int64_t TotalSamples() const;
+  // Appends a station after the others: its num_samples from its duration at
+  // the plan's sample rate, its first_sample where the last one ended.
+  void Append(Station station);
   // Time of a global sample index: stations run back to back from t = 0.
   double SampleTime_s(int64_t global_index) const { return global_index / sample_rate_hz; }
 };

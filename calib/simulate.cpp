@@ -1,4 +1,7 @@
 #include "calib/simulate.h"
+
+#include "calib/bin_accumulator.h"
+#include "calib/observations.h"
 #include "calib/output_kind.h"
 
 namespace gyrocal {
@@ -25,6 +28,30 @@ NoiseTerms NoiseOf(const Spec& spec) {
   t.markov_sigma_deg_h = spec.Noise(kMarkovSigma_deg_h);
   t.markov_tau_s = spec.Noise(kMarkovTau_s);
   return t;
+}
+
+Observations SimulateObservations(const Spec& spec, const Plan& plan, const SimulateOptions& options,
+                                  const ObservationOptions& observation_options) {
+  std::string why;
+  if (!observation_options.IsValid(&why)) throw Error(why);
+  Observations obs;
+  obs.had_temperature = true;
+  std::vector<int> allan_slot(plan.stations.size(), -1);
+  for (size_t i = 0; i < plan.stations.size(); ++i)
+    if (plan.stations[i].allan) {
+      allan_slot[i] = static_cast<int>(obs.allan.size());
+      obs.allan.push_back({static_cast<int>(i), 1.0 / plan.sample_rate_hz, {}});
+    }
+  BinAccumulator acc(plan, observation_options);
+  const double dt_s = 1.0 / plan.sample_rate_hz;
+  const double S0 = plan.S0_arcsec_per_pulse.value_or(1.0);
+  SimulateRun(spec, plan, options, [&](int64_t, size_t si, double t_s, double value, double temp_C) {
+    const double rate_deg_h = OutputToRate_deg_h(options.output, value, dt_s, S0);
+    acc.Add(static_cast<int>(si), t_s, rate_deg_h, temp_C);
+    if (allan_slot[si] >= 0 && acc.last_used()) obs.allan[allan_slot[si]].rate_deg_h.push_back(rate_deg_h);
+  });
+  obs.bins = acc.Finish();
+  return obs;
 }
 
 }  // namespace gyrocal

@@ -26,6 +26,14 @@ struct SimulateOptions {
 // The noise terms of a spec.
 NoiseTerms NoiseOf(const Spec& spec);
 
+// The run reduced to bins in memory, as ReadObservations reduces the file
+// SimulateToCsv writes (the same bins and Allan samples; no file, so no
+// path, hash or rows).
+struct ObservationOptions;
+struct Observations;
+Observations SimulateObservations(const Spec& spec, const Plan& plan, const SimulateOptions& options,
+                                  const ObservationOptions& observation_options);
+
 // One sample: called with global sample index, station index, time, output
 // value (in the options' unit) and temperature. The core of SimulateToCsv and
 // the simulation benchmark.

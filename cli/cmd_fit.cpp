@@ -10,6 +10,7 @@
 #include "calib/spec.h"
 #include "calib/units.h"
 #include "cli/cli.h"
+#include "estimators/campaign.h"
 #include "estimators/fit.h"
 #include "estimators/fitted_spec.h"
 #include "report/parameter_table.h"
@@ -67,38 +68,23 @@ int RunFit(int argc, char** argv) {
   }
   std::optional<Spec> reference;
   if (vm.count("reference")) reference = ReadSpec(vm["reference"].as<std::string>());
-  const double full_scale_deg_s = FullScaleFor_deg_s(plan, nominal ? &*nominal : nullptr);
-
-  std::vector<gyrocal::RunFit> runs;
-  for (const std::string& d : data_paths) {
-    gyrocal::RunFit run;
-    run.observations = ReadObservations(plan, d, obs_options);
-    run.fit = FitBins(plan, run.observations.bins, nominal ? &*nominal : nullptr, plan.T_ref_C,
-                      units::DegSToDegH(full_scale_deg_s), options);
-    if (!run.fit.converged) {
-      std::fprintf(stderr, "gyrocal: %s: the fit did not converge: %s; nothing written\n", d.c_str(),
-                   run.fit.solver_report.c_str());
-      return 1;
-    }
-    runs.push_back(std::move(run));
+  std::vector<Observations> observations;
+  for (const std::string& d : data_paths) observations.push_back(ReadObservations(plan, d, obs_options));
+  CampaignInputs in;
+  in.plan = &plan;
+  in.nominal = nominal ? &*nominal : nullptr;
+  in.options = options;
+  in.provenance = Provenance{plan_path, nominal_path, ProvenanceLine(argc, argv), NowUtc()};
+  const CampaignFit campaign = FitCampaign(in, std::move(observations));
+  if (!campaign.converged) {
+    std::fprintf(stderr, "gyrocal: %s: the fit did not converge: %s; nothing written\n",
+                 campaign.failed_data_path.c_str(), campaign.solver_report.c_str());
+    return 1;
   }
-  const CampaignEstimate est = CombineRuns(runs, nominal ? &*nominal : nullptr);
-  // Noise terms from the longest `allan: true` station of the first run.
-  std::optional<AllanNoise> allan;
-  {
-    auto& samples = runs.front().observations.allan;
-    auto longest = std::max_element(samples.begin(), samples.end(), [](const auto& a, const auto& b) {
-      return a.rate_deg_h.size() < b.rate_deg_h.size();
-    });
-    if (longest != samples.end() && longest->rate_deg_h.size() >= 3) {
-      allan.emplace();
-      allan->station = plan.stations[longest->station].id;
-      allan->fit = AnalyseRate(std::move(longest->rate_deg_h), longest->tau0_s, 2);
-    }
-  }
-  Provenance prov{plan_path, nominal_path, ProvenanceLine(argc, argv), NowUtc()};
-  const Spec spec = MakeFittedSpec(plan, nominal ? &*nominal : nullptr, runs, est, full_scale_deg_s, prov, options,
-                                   allan ? &*allan : nullptr);
+  const Spec& spec = campaign.spec;
+  const auto& runs = campaign.runs;
+  const CampaignEstimate& est = campaign.estimate;
+  const std::optional<AllanNoise>& allan = campaign.allan;
   WriteSpec(spec, out_path, format == "json" ? SpecFormat::kJson : SpecFormat::kYaml);
 
   std::fputs(ParameterTable(spec, reference ? &*reference : nullptr).c_str(), stdout);

@@ -1,13 +1,15 @@
 # gyrocal::estimators: the fits. Residuals, the calibration fit and its
 # covariance, plan checks, Allan analysis and the noise-term fit, and the
 # fitted spec made of their results. Ceres stays private: residuals.h is
-# internal (tests link Ceres themselves to use it).
+# internal (tests link Ceres themselves to use it). Boost.Math (header-only)
+# gives the chi-square quantiles of the Allan confidence intervals.
 gyrocal_library(estimators INTERNAL_HEADERS residuals.h SOURCES
   allan.cpp
+  campaign.cpp
   fit.cpp
   fitted_spec.cpp
   noise_fit.cpp
   noise_model.cpp
 )
 target_link_libraries(gyrocal_estimators PUBLIC gyrocal::calib
-  PRIVATE gyrocal::io Ceres::ceres Boost::headers gyrocal_version)
+  PRIVATE Ceres::ceres $<BUILD_INTERFACE:Boost::headers> gyrocal_version)

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "io/number.h"
 #include "estimators/noise_fit.h"
 #include "gyrocal/version.h"
 

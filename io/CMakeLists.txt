@@ -18,5 +18,7 @@ gyrocal_library(io INTERNAL_HEADERS decimal.h SOURCES
   yaml_util.cpp
 )
 # yaml-cpp 0.7 exports a plain `yaml-cpp` target; yaml_util.h exposes its types.
+# fast_float is header-only and private: nothing of it for an installed
+# consumer to find.
 target_link_libraries(gyrocal_io PUBLIC gyrocal::calib yaml-cpp
-  PRIVATE FastFloat::fast_float OpenSSL::Crypto)
+  PRIVATE $<BUILD_INTERFACE:FastFloat::fast_float> OpenSSL::Crypto)

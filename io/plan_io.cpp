@@ -78,7 +78,6 @@ Plan ReadPlan(const std::string& path) {
   if (!stations || !stations.IsSequence() || stations.size() == 0)
     throw Error(path, LineOf(stations), "'stations' must be a non-empty list");
   std::set<std::string> ids;
-  int64_t next_sample = 0;
   for (const auto& sn : stations) {
     RequireMap(sn, "station", path);
     Station st;
@@ -104,12 +103,9 @@ Plan ReadPlan(const std::string& path) {
     if (st.settle_s >= st.duration_s)
       throw Error(path, st.line, sw + ": settle time " + FormatDouble(st.settle_s) +
                                      " s leaves nothing of its " + FormatDouble(st.duration_s) + " s");
-    st.num_samples = static_cast<int64_t>(std::llround(st.duration_s * plan.sample_rate_hz));
-    if (st.num_samples < 1)
+    if (std::llround(st.duration_s * plan.sample_rate_hz) < 1)
       throw Error(path, LineOf(sn["duration_s"]), sw + ": 'duration_s' is shorter than one sample");
-    st.first_sample = next_sample;
-    next_sample += st.num_samples;
-    plan.stations.push_back(std::move(st));
+    plan.Append(std::move(st));
   }
   return plan;
 }

@@ -32,3 +32,13 @@ add_executable(test_fuzz_regressions test_fuzz_regressions.cpp ${PROJECT_SOURCE_
 target_link_libraries(test_fuzz_regressions PRIVATE gyrocal::io GTest::gtest_main gyrocal_warnings)
 target_compile_definitions(test_fuzz_regressions PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_fuzz_regressions DISCOVERY_TIMEOUT 60)
+
+# The include graph has no upward arrows.
+add_test(NAME Layers.NoUpwardIncludes COMMAND ${PROJECT_SOURCE_DIR}/tests/check_layers.sh)
+# Another CMake project finds the installed package and fits from memory.
+# Not under the sanitizers: the consumer is built without them.
+if(NOT GYROCAL_SANITIZE)
+  add_test(NAME InstalledPackage.ConsumerFitsInMemory
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/check_consumer.sh ${PROJECT_BINARY_DIR})
+  set_tests_properties(InstalledPackage.ConsumerFitsInMemory PROPERTIES TIMEOUT 600)
+endif()

@@ -1,0 +1,41 @@
+// campaign.h: a whole calibration campaign fitted in memory. One or several
+// runs of one plan (their data already reduced to bins), the noise terms from
+// the Allan analysis of the plan's `allan: true` station, and the fitted
+// spec made of both. The `fit` command is this plus the files.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calib/observations.h"
+#include "calib/plan.h"
+#include "calib/spec.h"
+#include "estimators/fit.h"
+#include "estimators/fitted_spec.h"
+
+namespace gyrocal {
+
+struct CampaignInputs {
+  const Plan* plan = nullptr;
+  const Spec* nominal = nullptr;  // optional: start values, held values, noise model
+  FitOptions options;
+  Provenance provenance;
+  int allan_threads = 2;
+};
+
+struct CampaignFit {
+  bool converged = false;
+  // When a run did not converge: its data path and the solver's report.
+  std::string failed_data_path, solver_report;
+  std::vector<RunFit> runs;
+  CampaignEstimate estimate;
+  std::optional<AllanNoise> allan;  // from the first run's longest allan station
+  Spec spec;                        // the fitted spec (empty unless converged)
+};
+
+// Fits every run (the runs' Allan samples are consumed by the noise
+// analysis). Throws Error for input problems.
+CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> runs);
+
+}  // namespace gyrocal
