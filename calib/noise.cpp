@@ -58,4 +58,46 @@ double RandomDrift::BiasInstabilityAvar(double tau_s) const {
   return a;
 }
 
+double NoiseValue(const NoiseTerms& t, NoiseIndex term) {
+  switch (term) {
+    case kQ_arcsec: return t.Q_arcsec;
+    case kN_deg_rt_h: return t.N_deg_rt_h;
+    case kB_deg_h: return t.B_deg_h;
+    case kK_deg_h_rt_h: return t.K_deg_h_rt_h;
+    case kR_deg_h2: return t.R_deg_h2;
+    case kMarkovSigma_deg_h: return t.markov_sigma_deg_h;
+    case kMarkovTau_s: return t.markov_tau_s;
+    default: return 0.0;
+  }
+}
+
+void SetNoiseValue(NoiseTerms* t, NoiseIndex term, double value) {
+  double* fields[kNoiseSize] = {&t->Q_arcsec,     &t->N_deg_rt_h,         &t->B_deg_h,    &t->K_deg_h_rt_h,
+                                &t->R_deg_h2,     &t->markov_sigma_deg_h, &t->markov_tau_s};
+  if (term >= 0 && term < kNoiseSize) *fields[term] = value;
+}
+
+double TermAvar_deg_h2(const NoiseTerms& t, NoiseIndex term, double tau_s) {
+  if (term < kPowerLawTerms) {
+    const double v = NoiseValue(t, term);
+    const double c = AvarCoefficient(term, v);
+    switch (AvarTauPower(term)) {
+      case -2: return c / (tau_s * tau_s);
+      case -1: return c / tau_s;
+      case 0: return c;
+      case 1: return c * tau_s;
+      default: return c * tau_s * tau_s;
+    }
+  }
+  if (term == kMarkovSigma_deg_h && t.markov_sigma_deg_h > 0 && t.markov_tau_s > 0)
+    return MarkovAvar(t.markov_sigma_deg_h, t.markov_tau_s, tau_s);
+  return 0.0;
+}
+
+double NoiseAvar_deg_h2(const NoiseTerms& t, double tau_s) {
+  double sum = 0.0;
+  for (int k = 0; k <= kMarkovSigma_deg_h; ++k) sum += TermAvar_deg_h2(t, static_cast<NoiseIndex>(k), tau_s);
+  return sum;
+}
+
 }  // namespace gyrocal

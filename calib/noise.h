@@ -30,6 +30,40 @@ struct NoiseTerms {
   double markov_sigma_deg_h = 0, markov_tau_s = 0;
 };
 
+// The power-law terms' Allan variances (DESIGN §3), written once:
+//   sigma^2(tau) = c tau^p,  p = -2 (Q), -1 (N), 0 (B), 1 (K), 2 (R),
+// with c in (deg/h)^2 s^p from the term's value in file units:
+//   Q: 3 Q^2                Q in arcsec (1 arcsec/s = 1 deg/h)
+//   N: 3600 N^2 = (60 N)^2   N in deg/sqrt(h), 60 N in deg/h/sqrt(Hz)
+//   B: (2 ln 2 / pi) B^2    B in deg/h
+//   K: K^2 / 10800          K in deg/h/sqrt(h) (= (K/60)^2 / 3, K/60 in deg/h/sqrt(s))
+//   R: R^2 / (2 3600^2)     R in deg/h^2 (R/3600 in deg/h/s)
+inline constexpr int kPowerLawTerms = 5;  // Q, N, B, K, R: the first NoiseIndex values
+constexpr int AvarTauPower(NoiseIndex power_law_term) { return static_cast<int>(power_law_term) - 2; }
+inline double AvarCoefficient(NoiseIndex power_law_term, double value) {
+  constexpr double kTwoLn2OverPi = 2.0 * 0.69314718055994530942 / 3.14159265358979323846;
+  switch (power_law_term) {
+    case kQ_arcsec: return 3.0 * value * value;
+    case kN_deg_rt_h: return 3600.0 * value * value;
+    case kB_deg_h: return kTwoLn2OverPi * value * value;
+    case kK_deg_h_rt_h: return value * value / 10800.0;
+    case kR_deg_h2: return value * value / (2.0 * 3600.0 * 3600.0);
+    default: return 0.0;
+  }
+}
+// The inverse: the term's value (file units) from its coefficient c >= 0.
+inline double TermValueFromAvarCoefficient(NoiseIndex power_law_term, double c) {
+  constexpr double kPiOverTwoLn2 = 3.14159265358979323846 / (2.0 * 0.69314718055994530942);
+  switch (power_law_term) {
+    case kQ_arcsec: return std::sqrt(c * (1.0 / 3.0));
+    case kN_deg_rt_h: return std::sqrt(c * (1.0 / 3600.0));
+    case kB_deg_h: return std::sqrt(c * kPiOverTwoLn2);
+    case kK_deg_h_rt_h: return std::sqrt(c * 10800.0);
+    case kR_deg_h2: return std::sqrt(c * (2.0 * 3600.0 * 3600.0));
+    default: return 0.0;
+  }
+}
+
 // Exact Allan variance of a first-order Gauss-Markov process (continuous
 // time) of stationary sigma and time constant T_c, at averaging time tau:
 //   sigma^2(tau) = (2 sigma^2 / r) [1 - (3 - 4 e^-r + e^-2r) / (2 r)],  r = tau / T_c,
@@ -55,6 +89,16 @@ T MarkovAvarT(const T& sigma2, const T& tau_c_s, double tau_s) {
 inline double MarkovAvar(double sigma_deg_h, double tau_c_s, double tau_s) {
   return MarkovAvarT(sigma_deg_h * sigma_deg_h, tau_c_s, tau_s);
 }
+
+// One term's Allan variance at tau, (deg/h)^2: a power-law term, or the
+// Gauss-Markov term under kMarkovSigma_deg_h (its T_c from markov_tau_s; 0
+// without one).
+double TermAvar_deg_h2(const NoiseTerms& terms, NoiseIndex term, double tau_s);
+// The sum over every term.
+double NoiseAvar_deg_h2(const NoiseTerms& terms, double tau_s);
+// The terms as an array indexed by NoiseIndex, and back.
+double NoiseValue(const NoiseTerms& terms, NoiseIndex term);
+void SetNoiseValue(NoiseTerms* terms, NoiseIndex term, double value);
 
 class RandomDrift {
  public:

@@ -307,16 +307,13 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
   }
   out.chi2 = best.chi2;
 
-  // Coefficients -> file units; sigma from the ln-coefficient sigma.
-  //   Q = sqrt(c/3) [arcsec]  N = sqrt(c)/60 [deg/sqrt(h)]  B = sqrt(c pi / (2 ln 2)) [deg/h]
-  //   K = sqrt(10800 c) [deg/h/sqrt(h)]  R = 3600 sqrt(2 c) [deg/h^2]
-  const double scale[kPowerTerms] = {1.0 / 3.0, 1.0 / 3600.0, M_PI / (2 * std::log(2.0)), 10800.0, 2.0 * 3600.0 * 3600.0};
+  // Coefficients -> file units (calib/noise.h); sigma from the ln-coefficient sigma.
   for (int k = 0; k < 6; ++k) {
     if (!best.on[k]) continue;
     NoiseTermEstimate& e = out.terms[k];
     e.detected = true;
     if (k < kPowerTerms) {
-      e.value = std::sqrt(std::exp(best.p[k]) * scale[k]);
+      e.value = TermValueFromAvarCoefficient(static_cast<NoiseIndex>(k), std::exp(best.p[k]));
     } else {
       e.value = std::sqrt(std::exp(best.p[5]));
     }
@@ -364,31 +361,24 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
       ++count_k;
     }
   }
-  if (count_n) out.N_slope_deg_rt_h = std::exp(sum_n / count_n) / 60.0;
-  if (count_k) out.K_slope_deg_h_rt_h = std::exp(sum_k / count_k) * std::sqrt(10800.0);
+  // The line's level, squared, is the term's Allan-variance coefficient.
+  if (count_n) out.N_slope_deg_rt_h = TermValueFromAvarCoefficient(kN_deg_rt_h, std::exp(2.0 * sum_n / count_n));
+  if (count_k) out.K_slope_deg_h_rt_h = TermValueFromAvarCoefficient(kK_deg_h_rt_h, std::exp(2.0 * sum_k / count_k));
   return out;
 }
 
-double TermAvar_deg_h2(const NoiseFitResult& fit, int term, double tau) {
-  const auto& t = fit.terms;
-  if (!t[term].detected) return 0.0;
-  const double v = t[term].value;
-  switch (term) {
-    case kQ_arcsec: return 3.0 * v * v / (tau * tau);
-    case kN_deg_rt_h: return 3600.0 * v * v / tau;
-    case kB_deg_h: return 2.0 * std::log(2.0) / M_PI * v * v;
-    case kK_deg_h_rt_h: return v * v * tau / 10800.0;
-    case kR_deg_h2: return v * v * tau * tau / (2.0 * 3600.0 * 3600.0);
-    case kMarkovSigma_deg_h: return MarkovAvar(v, t[kMarkovTau_s].value, tau);
-  }
-  return 0.0;
+NoiseTerms DetectedTerms(const NoiseFitResult& fit) {
+  NoiseTerms t;
+  for (int k = 0; k < kNoiseSize; ++k)
+    if (fit.terms[k].detected) SetNoiseValue(&t, static_cast<NoiseIndex>(k), fit.terms[k].value);
+  return t;
 }
 
-double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau) {
-  double s = 0;
-  for (int k = 0; k <= kMarkovSigma_deg_h; ++k) s += TermAvar_deg_h2(fit, k, tau);
-  return s;
+double TermAvar_deg_h2(const NoiseFitResult& fit, int term, double tau) {
+  return TermAvar_deg_h2(DetectedTerms(fit), static_cast<NoiseIndex>(term), tau);
 }
+
+double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau) { return NoiseAvar_deg_h2(DetectedTerms(fit), tau); }
 
 NoiseFitResult AnalyseRate(Samples&& rate_deg_h, double tau0_s, int threads,
                            std::vector<AdevPoint>* adev_out) {

@@ -46,6 +46,9 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_
 // under kMarkovSigma_deg_h) and of their sum, at tau.
 double TermAvar_deg_h2(const NoiseFitResult& fit, int term, double tau_s);
 double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau_s);
+// The detected terms as values (undetected ones 0).
+struct NoiseTerms;
+NoiseTerms DetectedTerms(const NoiseFitResult& fit);
 
 // Octave Allan deviation of a rate series (deg/h, consumed: the phase is
 // written over it) and its noise terms.

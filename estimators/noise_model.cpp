@@ -9,12 +9,9 @@
 namespace gyrocal {
 
 double AllanMeanVariance_deg_h2(const NoiseTerms& t, double T_s) {
-  const double n_s = units::ArwDegRtHToDegHRtHz(t.N_deg_rt_h);  // deg/h * sqrt(s)
-  const double k_s = units::RrwDegHRtHToDegHRtS(t.K_deg_h_rt_h);
-  const double r_s = units::RampDegH2ToDegHPerS(t.R_deg_h2);
-  return 3.0 * t.Q_arcsec * t.Q_arcsec / (T_s * T_s) + n_s * n_s / T_s +
-         2.0 * std::log(2.0) / units::kPi * t.B_deg_h * t.B_deg_h + k_s * k_s * T_s / 3.0 +
-         r_s * r_s * T_s * T_s / 2.0;
+  double sum = 0.0;
+  for (int k = 0; k < kPowerLawTerms; ++k) sum += TermAvar_deg_h2(t, static_cast<NoiseIndex>(k), T_s);
+  return sum;
 }
 
 double MarkovMeanCovariance_deg_h2(double sigma, double tau, double a1, double T1, double a2, double T2) {

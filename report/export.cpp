@@ -1,5 +1,7 @@
 #include "report/export.h"
 
+#include "calib/model.h"
+
 #include <cmath>
 
 #include "calib/error.h"
@@ -74,11 +76,11 @@ std::string Matlab(const Spec& spec, const std::string& path) {
   if (tx.undetermined || ty.undetermined) {
     left_out += "%   theta_x_mrad, theta_y_mrad (AxesMisalignment)\n";
   } else {
-    // Row 3: the share of the x and y rates the input axis sees, in percent:
-    // a = [sin(ty), -sin(tx) cos(ty), cos(tx) cos(ty)] (DESIGN §1).
-    const double txr = units::MradToRad(tx.value), tyr = units::MradToRad(ty.value);
-    props += "    'AxesMisalignment', [100 0 0; 0 100 0; " + FormatDouble(100 * std::sin(tyr)) + " " +
-             FormatDouble(-100 * std::sin(txr) * std::cos(tyr)) + " 100], ...  % percent, from theta_x_mrad = " +
+    // Row 3: the share of the x and y rates the input axis sees, in percent
+    // (the input axis in RA, calib/model.h).
+    const Eigen::Vector3d a_RA = InputAxis_RA(spec.Blocks().mis);
+    props += "    'AxesMisalignment', [100 0 0; 0 100 0; " + FormatDouble(100 * a_RA(0)) + " " +
+             FormatDouble(100 * a_RA(1)) + " 100], ...  % percent, from theta_x_mrad = " +
              FormatDouble(tx.value) + ", theta_y_mrad = " + FormatDouble(ty.value) + "\n";
   }
   s += "% Not representable in gyroparams: eps_K_ppm = " +

@@ -11,7 +11,8 @@
 #include "io/spec_io.h"
 #include "calib/units.h"
 #include "report/svg_plot.h"
-#include "estimators/noise_fit.h"
+#include "calib/model.h"
+#include "calib/noise.h"
 
 namespace gyrocal {
 
@@ -86,7 +87,9 @@ std::string BiasPlot(const Spec& spec) {
   for (int i = 0; i <= 50; ++i) {
     const double T = t0 + (t1 - t0) * i / 50.0, d = T - spec.T_ref_C;
     line.x.push_back(T);
-    line.y.push_back(b.bias[kBias_deg_h] + b.bias[kBiasT1_deg_h_per_C] * d + b.bias[kBiasT2_deg_h_per_C2] * d * d);
+    ModelConditions at_T;  // a static station: no temperature rate
+    at_T.dT_C = d;
+    line.y.push_back(Drift_deg_h(b.bias, at_T));
   }
   c.series.push_back(pts);
   c.series.push_back(line);
@@ -99,14 +102,11 @@ std::string AllanPlot(const Spec& spec, const AllanTable* table) {
   c.x_label = "tau [s]";
   c.y_label = "Allan deviation [deg/h]";
   c.log_x = c.log_y = true;
-  NoiseFitResult model;  // the spec's noise terms as lines
+  // The spec's noise terms as lines; an undetermined one is not drawn.
+  NoiseTerms model;
   for (int k = 0; k < kNoiseSize; ++k)
-    if (!spec.noise[k].undetermined && spec.noise[k].value > 0) {
-      model.terms[k].detected = true;
-      model.terms[k].value = spec.noise[k].value;
-    }
-  if (model.terms[kMarkovSigma_deg_h].detected && !(spec.noise[kMarkovTau_s].value > 0))
-    model.terms[kMarkovSigma_deg_h].detected = false;
+    if (!spec.noise[k].undetermined && spec.noise[k].value > 0)
+      SetNoiseValue(&model, static_cast<NoiseIndex>(k), spec.noise[k].value);
   double lo = 0.01, hi = 1e4;
   if (table) {
     SvgSeries s;
@@ -128,11 +128,12 @@ std::string AllanPlot(const Spec& spec, const AllanTable* table) {
   for (int i = 0; i <= 100; ++i) {
     const double tau = lo * std::pow(hi / lo, i / 100.0);
     total.x.push_back(tau);
-    total.y.push_back(std::sqrt(ModelAvar_deg_h2(model, tau)));
+    total.y.push_back(std::sqrt(NoiseAvar_deg_h2(model, tau)));
   }
-  if (ModelAvar_deg_h2(model, lo) > 0) c.series.push_back(total);
+  if (NoiseAvar_deg_h2(model, lo) > 0) c.series.push_back(total);
   for (int k = 0; k <= kMarkovSigma_deg_h; ++k) {
-    if (!model.terms[k].detected) continue;
+    if (!(NoiseValue(model, static_cast<NoiseIndex>(k)) > 0)) continue;
+    if (k == kMarkovSigma_deg_h && !(model.markov_tau_s > 0)) continue;
     SvgSeries t;
     t.label = names[k];
     t.points = false;
@@ -141,7 +142,7 @@ std::string AllanPlot(const Spec& spec, const AllanTable* table) {
     for (int i = 0; i <= 100; ++i) {
       const double tau = lo * std::pow(hi / lo, i / 100.0);
       t.x.push_back(tau);
-      t.y.push_back(std::sqrt(TermAvar_deg_h2(model, k, tau)));
+      t.y.push_back(std::sqrt(TermAvar_deg_h2(model, static_cast<NoiseIndex>(k), tau)));
     }
     c.series.push_back(t);
   }
