@@ -88,9 +88,13 @@ TEST(Export, MatlabGyroparamsUnitsByHand) {
   // +4.5 ppm/degC makes the output smaller: -4.5e-4 %/degC for gyroparams.
   EXPECT_NEAR(MatlabValue(m, "TemperatureScaleFactor"), -4.5e-4, 1e-18);
   // Row 3 of the misalignment: 100 sin(ty), -100 sin(tx) cos(ty).
-  std::ostringstream row;
-  row << "0 100 0; " << FormatDouble(100 * std::sin(-0.005)) << " " << FormatDouble(-100 * std::sin(0.005) * std::cos(-0.005));
-  EXPECT_NE(m.find(row.str()), std::string::npos) << m;
+  const size_t at = m.find("0 100 0; ");
+  ASSERT_NE(at, std::string::npos) << m;
+  std::istringstream row(m.substr(at + 9));
+  double a_x = 0, a_y = 0;
+  row >> a_x >> a_y;
+  EXPECT_NEAR(a_x, 100 * std::sin(-0.005), 1e-15);
+  EXPECT_NEAR(a_y, -100 * std::sin(0.005) * std::cos(-0.005), 1e-15);
   EXPECT_NE(m.find("Not representable in gyroparams: eps_K_ppm = 2000"), std::string::npos);
 }
 
