@@ -232,4 +232,33 @@ TEST(Noise, QuantizerKeepsTheResidualAngle) {
 }
 
 }  // namespace
+
+// The Allan forms of DESIGN §3 by hand, at tau = 2 s, for one of each term in
+// file units; and each coefficient read back to its value.
+TEST(NoiseAvar, EachTermByHandAndItsInverse) {
+  NoiseTerms t;
+  t.Q_arcsec = 2;        // 3 Q^2 / tau^2 = 12 / 4 = 3 (deg/h)^2 (1 arcsec/s = 1 deg/h)
+  t.N_deg_rt_h = 0.5;    // (60 N)^2 / tau = 900 / 2 = 450
+  t.B_deg_h = 3;         // (2 ln2 / pi) 9
+  t.K_deg_h_rt_h = 60;   // (K/60)^2 tau / 3 = 2/3
+  t.R_deg_h2 = 3600;     // (R/3600)^2 tau^2 / 2 = 2
+  const double tau = 2.0;
+  EXPECT_DOUBLE_EQ(TermAvar_deg_h2(t, kQ_arcsec, tau), 3.0);
+  EXPECT_DOUBLE_EQ(TermAvar_deg_h2(t, kN_deg_rt_h, tau), 450.0);
+  EXPECT_DOUBLE_EQ(TermAvar_deg_h2(t, kB_deg_h, tau), 2.0 * std::log(2.0) / M_PI * 9.0);
+  EXPECT_DOUBLE_EQ(TermAvar_deg_h2(t, kK_deg_h_rt_h, tau), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(TermAvar_deg_h2(t, kR_deg_h2, tau), 2.0);
+  EXPECT_DOUBLE_EQ(NoiseAvar_deg_h2(t, tau), 3.0 + 450.0 + 2.0 * std::log(2.0) / M_PI * 9.0 + 2.0 / 3.0 + 2.0);
+  for (int k = 0; k < kPowerLawTerms; ++k) {
+    const auto term = static_cast<NoiseIndex>(k);
+    const double v = NoiseValue(t, term);
+    EXPECT_NEAR(TermValueFromAvarCoefficient(term, AvarCoefficient(term, v)), v, 1e-12 * v) << kNoise[k].key;
+  }
+  // The Gauss-Markov term only with its correlation time.
+  t.markov_sigma_deg_h = 1;
+  EXPECT_EQ(TermAvar_deg_h2(t, kMarkovSigma_deg_h, tau), 0.0);
+  t.markov_tau_s = 100;
+  EXPECT_DOUBLE_EQ(TermAvar_deg_h2(t, kMarkovSigma_deg_h, tau), MarkovAvar(1.0, 100.0, tau));
+}
+
 }  // namespace gyrocal

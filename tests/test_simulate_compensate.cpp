@@ -110,6 +110,35 @@ TEST(Simulate, FileLayoutTimelineAndTemperature) {
   EXPECT_FALSE(raw.Next(&r));
 }
 
+// In memory and through the file, a simulated run gives the same bins and
+// the same Allan samples, bit for bit (the file's numbers round-trip).
+TEST(Simulate, InMemoryObservationsAreTheFilesBins) {
+  TempDir dir;
+  const Spec spec = AllTermsSpec();
+  const Plan plan = ReadPlan(kSource + "/testplans/thermal_ramp.yaml");
+  SimulateOptions sim;
+  sim.seed = 11;
+  SimulateToCsv(spec, plan, sim, dir.File("run.csv"), "");
+  const Observations file = ReadObservations(plan, dir.File("run.csv"), ObservationOptions{});
+  const Observations memory = SimulateObservations(spec, plan, sim, ObservationOptions{});
+  ASSERT_EQ(memory.bins.size(), file.bins.size());
+  ASSERT_GT(memory.bins.size(), 3u);
+  for (size_t i = 0; i < file.bins.size(); ++i) {
+    EXPECT_EQ(memory.bins[i].station, file.bins[i].station);
+    EXPECT_EQ(memory.bins[i].samples, file.bins[i].samples);
+    EXPECT_EQ(memory.bins[i].mean_output_deg_h, file.bins[i].mean_output_deg_h) << i;
+    EXPECT_EQ(memory.bins[i].sample_var_deg_h2, file.bins[i].sample_var_deg_h2) << i;
+    EXPECT_EQ(memory.bins[i].temp_mean_C, file.bins[i].temp_mean_C) << i;
+    EXPECT_EQ(memory.bins[i].dTdt_C_per_min, file.bins[i].dTdt_C_per_min) << i;
+  }
+  ASSERT_EQ(memory.allan.size(), file.allan.size());
+  for (size_t k = 0; k < file.allan.size(); ++k) {
+    ASSERT_EQ(memory.allan[k].rate_deg_h.size(), file.allan[k].rate_deg_h.size());
+    for (size_t j = 0; j < file.allan[k].rate_deg_h.size(); j += 97)
+      EXPECT_EQ(memory.allan[k].rate_deg_h[j], file.allan[k].rate_deg_h[j]);
+  }
+}
+
 TEST(Simulate, SeededAndReproducible) {
   TempDir dir;
   const Spec spec = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
