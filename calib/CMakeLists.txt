@@ -10,6 +10,7 @@ gyrocal_library(calib SOURCES
   observations.cpp
   output_kind.cpp
   params.cpp
+  plausibility.cpp
   plan.cpp
   rng.cpp
   samples.cpp

@@ -3,13 +3,14 @@
 # fitted spec made of their results. Ceres stays private: residuals.h is
 # internal (tests link Ceres themselves to use it). Boost.Math (header-only)
 # gives the chi-square quantiles of the Allan confidence intervals.
-gyrocal_library(estimators INTERNAL_HEADERS residuals.h SOURCES
+gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h SOURCES
   allan.cpp
   campaign.cpp
   fit.cpp
   fitted_spec.cpp
   noise_fit.cpp
   noise_model.cpp
+  solver_log.cpp
 )
 target_link_libraries(gyrocal_estimators PUBLIC gyrocal::calib
   PRIVATE Ceres::ceres $<BUILD_INTERFACE:Boost::headers> gyrocal_version)

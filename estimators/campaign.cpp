@@ -1,7 +1,11 @@
 #include "estimators/campaign.h"
 
 #include <algorithm>
+#include <array>
+#include <cstdio>
 
+#include "calib/error.h"
+#include "calib/plausibility.h"
 #include "calib/units.h"
 #include "estimators/noise_fit.h"
 
@@ -22,6 +26,25 @@ std::optional<AllanNoise> AnalyseAllanStation(const Plan& plan, Observations* ru
   return allan;
 }
 
+// A fitted value no real gyro has: the data's unit or sign is wrong (or the
+// plan does not match the data), though the model fits.
+void RefuseImplausible(const Spec& spec, const std::string& data_path) {
+  std::array<double, kParams.size()> values{};
+  std::array<bool, kParams.size()> determined{};
+  for (size_t k = 0; k < kParams.size(); ++k) {
+    values[k] = spec.parameters[k].value;
+    determined[k] = !spec.parameters[k].undetermined && spec.parameters[k].sigma.has_value();
+  }
+  const std::optional<int> k = ImplausibleParameter(values, determined);
+  if (!k) return;
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "the fit gives %s = %.6g %s, outside its plausible range (|value| <= %g %s): a unit or sign "
+                "mistake in the data, or data that does not match the plan? nothing written",
+                kParams[*k].key, values[*k], kParams[*k].unit, kParams[*k].plausible_abs, kParams[*k].unit);
+  throw Error(data_path, 0, text);
+}
+
 }  // namespace
 
 CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> observations) {
@@ -29,6 +52,7 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   const double full_scale_deg_s = FullScaleFor_deg_s(plan, in.nominal);
   CampaignFit out;
   for (Observations& obs : observations) {
+    CheckOutputScale(plan, obs.bins, obs.data_path);
     RunFit run;
     run.observations = std::move(obs);
     run.fit = FitBins(plan, run.observations.bins, in.nominal, plan.T_ref_C, units::DegSToDegH(full_scale_deg_s),
@@ -45,6 +69,7 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   out.allan = AnalyseAllanStation(plan, &out.runs.front().observations, in.allan_threads);
   out.spec = MakeFittedSpec(plan, in.nominal, out.runs, out.estimate, full_scale_deg_s, in.provenance, in.options,
                             out.allan ? &*out.allan : nullptr);
+  RefuseImplausible(out.spec, out.runs.front().observations.data_path);
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include "calib/units.h"
 #include "estimators/noise_model.h"
 #include "estimators/residuals.h"
+#include "estimators/solver_log.h"
 
 namespace gyrocal {
 
@@ -179,6 +180,7 @@ ceres::Solver::Summary Solve(const CostList& costs, const Identification& id, co
     else if (!held.empty())
       problem.SetManifold(blk, new ceres::SubsetManifold(size, held));
   }
+  QuietSolverLog();
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = options.max_iterations;
@@ -192,6 +194,7 @@ ceres::Solver::Summary Solve(const CostList& costs, const Identification& id, co
 
   covariance_file_units->setZero(kNumParams, kNumParams);
   if (!summary.IsSolutionUsable() || id.determined.empty()) return summary;
+  QuietSolverLog();
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   ceres::Covariance cov(co);

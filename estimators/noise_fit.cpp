@@ -10,6 +10,7 @@
 #include "calib/noise.h"
 #include "calib/params.h"
 #include "calib/spec.h"
+#include "estimators/solver_log.h"
 
 namespace gyrocal {
 
@@ -114,6 +115,7 @@ bool Build(const std::vector<AdevPoint>& pts, const Points& points, Fit* fit, ce
 Fit Solve(const std::vector<AdevPoint>& pts, const Points& points, Fit f) {
   ceres::Problem problem;
   if (!Build(pts, points, &f, &problem)) return f;
+  QuietSolverLog();
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = 200;
@@ -134,6 +136,7 @@ void Covariance(const std::vector<AdevPoint>& pts, const Points& points, Fit* fi
   ceres::Problem problem;
   Fit at = f;
   if (!Build(pts, points, &at, &problem)) return;
+  QuietSolverLog();
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.null_space_rank = -1;

@@ -14,6 +14,7 @@ endfunction()
 
 gyrocal_add_test(test_units)
 gyrocal_add_test(test_model)
+gyrocal_add_test(test_plausibility)
 gyrocal_add_test(test_io)
 gyrocal_add_test(test_noise)
 gyrocal_add_test(test_simulate_compensate)

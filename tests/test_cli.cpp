@@ -15,6 +15,7 @@
 #include "calib/spec.h"
 #include "test_helpers.h"
 #include "io/spec_io.h"
+#include "io/number.h"
 
 namespace gyrocal {
 namespace {
@@ -212,6 +213,76 @@ TEST(CliFit, BadInputExitsTwoSolverFailureExitsOneNothingWritten) {
   r = Gyrocal("fit --plan " + kCampaignPlan + " --data " + kCampaignData + " --out " + out + " --loss l1", dir);
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(testing::ReadText(out), "previous spec\n");
+}
+
+// deg/s numbers under a rate_deg_h header: the solver struggles, and its
+// glog lines ("Logging before InitGoogleLogging", "near rank deficient")
+// never reach the user.
+TEST(CliFit, NoSolverLogLinesReachTheUser) {
+  TempDir dir;
+  const std::string plan = kSource + "/testplans/rate_table_scale_factor.yaml";
+  ASSERT_EQ(Gyrocal("simulate --spec " + kSpec + " --plan " + plan + " --out " + dir.File("s.csv") +
+                        " --output rate_deg_s",
+                    dir)
+                .code,
+            0);
+  std::string text = testing::ReadText(dir.File("s.csv"));
+  text.replace(text.find(",rate_deg_s,"), 12, ",rate_deg_h,");  // the header, not the comment
+  { std::ofstream(dir.File("mislabelled.csv")) << text; }
+  const Result r = Gyrocal("fit --plan " + plan + " --data " + dir.File("mislabelled.csv") + " --out " +
+                               dir.File("f.yaml"),
+                           dir);
+  EXPECT_EQ(r.err.find("InitGoogleLogging"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("WARNING"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("rank deficient"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("rank deficient"), std::string::npos) << r.out;
+}
+
+// A rate-table run with its output mislabelled or negated: refused with exit
+// 2, a hint naming the mistake ("unit" or "sign"), and no spec written.
+TEST(CliFit, WrongUnitOrSignIsRefusedWithAHint) {
+  TempDir dir;
+  const std::string plan = kSource + "/testplans/rate_table_scale_factor.yaml";
+  ASSERT_EQ(Gyrocal("simulate --spec " + kSpec + " --plan " + plan + " --out " + dir.File("s.csv"), dir).code, 0);
+  const std::string text = testing::ReadText(dir.File("s.csv"));
+  auto fit = [&](const std::string& data) {
+    std::ofstream(dir.File("d.csv")) << data;
+    return Gyrocal("fit --plan " + plan + " --data " + dir.File("d.csv") + " --out " + dir.File("f.yaml"), dir);
+  };
+  // deg/h numbers under rate_deg_s: 3600x too large.
+  std::string as_deg_s = text;
+  as_deg_s.replace(as_deg_s.find(",rate_deg_h,"), 12, ",rate_deg_s,");
+  const Result unit = fit(as_deg_s);
+  EXPECT_EQ(unit.code, 2) << unit.err;
+  EXPECT_NE(unit.err.find("3600x larger"), std::string::npos) << unit.err;
+  EXPECT_NE(unit.err.find("(unit)"), std::string::npos) << unit.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("f.yaml")));
+  // deg/h numbers divided by 3600 under rate_deg_h: deg/s data mislabelled.
+  std::string negated, scaled;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] == '#' || line.rfind("time_s", 0) == 0) {
+      negated += line + "\n";
+      scaled += line + "\n";
+      continue;
+    }
+    const size_t a = line.find(',', line.find(',') + 1), b = line.find(',', a + 1);
+    const double v = std::stod(line.substr(a + 1, b - a - 1));
+    negated += line.substr(0, a + 1) + FormatDouble(-v) + line.substr(b) + "\n";
+    scaled += line.substr(0, a + 1) + FormatDouble(v / 3600.0) + line.substr(b) + "\n";
+  }
+  const Result small = fit(scaled);
+  EXPECT_EQ(small.code, 2) << small.err;
+  EXPECT_NE(small.err.find("3600x smaller"), std::string::npos) << small.err;
+  EXPECT_NE(small.err.find("a rate_deg_h column holding deg/s? (unit)"), std::string::npos) << small.err;
+  const Result sign = fit(negated);
+  EXPECT_EQ(sign.code, 2) << sign.err;
+  EXPECT_NE(sign.err.find("opposite sign"), std::string::npos) << sign.err;
+  EXPECT_NE(sign.err.find("(sign)"), std::string::npos) << sign.err;
+  EXPECT_NE(sign.err.find("station "), std::string::npos) << sign.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("f.yaml")));
+  // The same data as it is fits.
+  EXPECT_EQ(fit(text).code, 0);
 }
 
 TEST(CliPlanCheck, JsonNamesWhatAPlanCannotDetermine) {

@@ -1,0 +1,105 @@
+#include "calib/plausibility.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "calib/error.h"
+#include "calib/units.h"
+
+namespace gyrocal {
+
+namespace {
+
+constexpr double kMinReference_deg_h = 3600.0;  // 1 deg/s: a bias cannot blur the ratio
+constexpr double kTolerance = 0.05;  // eps_K under 1%, bias over 1 deg/s under 3%
+
+struct Suspect {
+  double factor;
+  const char* hint;
+};
+
+// The factors a mislabelled column gives, and what each one suggests.
+const Suspect kSuspects[] = {
+    {3600.0, "deg/h and deg/s mixed up: a rate_deg_s column holding deg/h? (unit)"},
+    {1.0 / 3600.0, "deg/s and deg/h mixed up: a rate_deg_h column holding deg/s? (unit)"},
+    {180.0 / units::kPi, "rad/s and deg/s mixed up: a rate_deg_s column holding rad/s, or rate_rad_s holding deg/s? (unit)"},
+    {units::kPi / 180.0, "deg/s and rad/s mixed up: a rate_rad_s column holding deg/s, or rate_deg_s holding rad/s? (unit)"},
+    {180.0 / units::kPi * 3600.0, "rad/s and deg/h mixed up? (unit)"},
+    {units::kPi / 180.0 / 3600.0, "deg/h and rad/s mixed up? (unit)"},
+    {60.0, "per-minute and per-second (or per-hour and per-minute) units mixed up? (unit)"},
+    {1.0 / 60.0, "per-second and per-minute (or per-minute and per-hour) units mixed up? (unit)"},
+    {-1.0, "opposite sign: a gyro or table counting the other way? negate that column (sign)"},
+};
+
+std::string Short(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", x);
+  return b;
+}
+
+}  // namespace
+
+std::vector<StationRatio> OutputToReferenceRatios(const std::vector<Bin>& bins) {
+  std::vector<StationRatio> out;
+  std::vector<double> samples;
+  for (const Bin& b : bins) {
+    if (out.empty() || out.back().station != b.station) {
+      out.push_back({b.station, 0, 0, 0});
+      samples.push_back(0);
+    }
+    // Sample-weighted sums; divided below.
+    out.back().reference_deg_h += b.omega_RA_deg_h(2) * b.samples;
+    out.back().output_deg_h += b.mean_output_deg_h * b.samples;
+    samples.back() += b.samples;
+  }
+  std::vector<StationRatio> rated;
+  for (size_t i = 0; i < out.size(); ++i) {
+    StationRatio r = out[i];
+    if (!(samples[i] > 0)) continue;
+    r.reference_deg_h /= samples[i];
+    r.output_deg_h /= samples[i];
+    if (std::abs(r.reference_deg_h) < kMinReference_deg_h) continue;
+    r.ratio = r.output_deg_h / r.reference_deg_h;
+    rated.push_back(r);
+  }
+  return rated;
+}
+
+// The suspect factor nearest the ratio (in log, and of the same sign), when
+// it lies within the tolerance; 57.3 and 60 are 5% apart, so nearest wins.
+const Suspect* NearestSuspect(double ratio) {
+  const Suspect* best = nullptr;
+  double best_distance = std::log1p(kTolerance);
+  for (const Suspect& s : kSuspects) {
+    if ((ratio > 0) != (s.factor > 0)) continue;
+    const double distance = std::abs(std::log(ratio / s.factor));
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = &s;
+    }
+  }
+  return best;
+}
+
+void CheckOutputScale(const Plan& plan, const std::vector<Bin>& bins, const std::string& data_path) {
+  for (const StationRatio& r : OutputToReferenceRatios(bins)) {
+    const Suspect* s = NearestSuspect(r.ratio);
+    if (!s) continue;
+    const std::string how = s->factor < 0   ? "has the opposite sign of"
+                            : s->factor > 1 ? "is " + Short(s->factor) + "x larger than"
+                                            : "is " + Short(1.0 / s->factor) + "x smaller than";
+    throw Error(data_path, 0,
+                "station " + plan.stations[r.station].id + ": the output (mean " + Short(r.output_deg_h) +
+                    " deg/h) " + how + " the reference rate about the input axis (" + Short(r.reference_deg_h) +
+                    " deg/h): " + s->hint + "; nothing written");
+  }
+}
+
+std::optional<int> ImplausibleParameter(const std::array<double, kParams.size()>& values,
+                                        const std::array<bool, kParams.size()>& determined) {
+  for (size_t k = 0; k < kParams.size(); ++k)
+    if (determined[k] && !(std::abs(values[k]) <= kParams[k].plausible_abs)) return static_cast<int>(k);
+  return std::nullopt;
+}
+
+}  // namespace gyrocal

@@ -1,0 +1,39 @@
+// plausibility.h: the wrong answers that still fit. Data in the wrong unit,
+// or from a gyro or table counting the other way, give a model that fits and
+// numbers that look like a gyro's; these checks find them before and after
+// the fit.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calib/observations.h"
+#include "calib/params.h"
+#include "calib/plan.h"
+
+namespace gyrocal {
+
+// Each station whose reference rate about the nominal input axis (IRA) is at
+// least 1 deg/s: its mean output over that rate. Near 1 for a sound gyro
+// (within eps_K and bias over rate).
+struct StationRatio {
+  int station = 0;
+  double reference_deg_h = 0, output_deg_h = 0;
+  double ratio = 0;
+};
+std::vector<StationRatio> OutputToReferenceRatios(const std::vector<Bin>& bins);
+
+// Throws Error naming data_path and the station when a ratio lies within 5%
+// of a unit factor (3600, 60, 180/pi, 180/pi * 3600, or their inverses) or
+// of -1, with a hint that names the likely mistake (of the nearest factor)
+// and the word "unit" or "sign".
+void CheckOutputScale(const Plan& plan, const std::vector<Bin>& bins, const std::string& data_path);
+
+// A determined parameter outside its plausible range (kParams.plausible_abs):
+// its index, or nullopt. values and determined are indexed like kParams.
+std::optional<int> ImplausibleParameter(const std::array<double, kParams.size()>& values,
+                                        const std::array<bool, kParams.size()>& determined);
+
+}  // namespace gyrocal

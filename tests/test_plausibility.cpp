@@ -1,0 +1,83 @@
+// Tests of calib/plausibility.h on hand-made bins.
+#include <gtest/gtest.h>
+
+#include "calib/error.h"
+#include "calib/plausibility.h"
+
+namespace gyrocal {
+namespace {
+
+Plan TwoStations() {
+  Plan p;
+  p.sample_rate_hz = 10;
+  for (const char* id : {"r+100", "still"}) {
+    Station st;
+    st.id = id;
+    st.duration_s = 10;
+    p.Append(st);
+  }
+  return p;
+}
+
+// A bin of `station` whose case rate about IRA is reference_deg_h and whose
+// mean output is output_deg_h.
+Bin MakeBin(int station, double reference_deg_h, double output_deg_h) {
+  Bin b;
+  b.station = station;
+  b.samples = 100;
+  b.omega_RA_deg_h = Eigen::Vector3d(1.0, -2.0, reference_deg_h);
+  b.mean_output_deg_h = output_deg_h;
+  return b;
+}
+
+std::string Refusal(const std::vector<Bin>& bins) {
+  try {
+    CheckOutputScale(TwoStations(), bins, "d.csv");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Plausibility, SoundGyroPasses) {
+  // 100 deg/s, eps_K 2000 ppm, bias 6 deg/h: ratio 0.998.
+  const double ref = 360000.0, out = (ref + 6.0) / 1.002;
+  EXPECT_EQ(Refusal({MakeBin(0, ref, out), MakeBin(1, 15.0, 21.0)}), "");
+  const auto r = OutputToReferenceRatios({MakeBin(0, ref, out), MakeBin(1, 15.0, 21.0)});
+  ASSERT_EQ(r.size(), 1u);  // the static station's 15 deg/h is too small to judge
+  EXPECT_NEAR(r[0].ratio, out / ref, 1e-15);
+}
+
+TEST(Plausibility, UnitFactorsAndSignAreNamed) {
+  const double ref = 360000.0;
+  const std::string big = Refusal({MakeBin(0, ref, ref * 3600.0 * 0.998)});
+  EXPECT_NE(big.find("d.csv: station r+100: "), std::string::npos) << big;
+  EXPECT_NE(big.find("3600x larger"), std::string::npos) << big;
+  EXPECT_NE(big.find("(unit)"), std::string::npos) << big;
+  EXPECT_NE(Refusal({MakeBin(0, ref, ref / 3600.0)}).find("3600x smaller"), std::string::npos);
+  EXPECT_NE(Refusal({MakeBin(0, ref, ref * 57.2958)}).find("57.3x larger"), std::string::npos);
+  EXPECT_NE(Refusal({MakeBin(0, ref, ref / 60.0)}).find("60x smaller"), std::string::npos);
+  const std::string sign = Refusal({MakeBin(0, ref, -ref)});
+  EXPECT_NE(sign.find("opposite sign"), std::string::npos) << sign;
+  EXPECT_NE(sign.find("(sign)"), std::string::npos) << sign;
+  // A gyro 20% off is wrong, but not by a unit: left to the fit. 57.3 and 60
+  // lie 5% apart: the nearest factor is named.
+  EXPECT_NE(Refusal({MakeBin(0, ref, ref * 60.0)}).find("60x larger"), std::string::npos);
+  EXPECT_EQ(Refusal({MakeBin(0, ref, 1.2 * ref)}), "");
+}
+
+TEST(Plausibility, ParameterOutsideItsRange) {
+  std::array<double, kParams.size()> v{};
+  std::array<bool, kParams.size()> det{};
+  det[0] = true;
+  v[0] = -999721.7;  // eps_K_ppm of deg/h data labelled deg/s
+  ASSERT_TRUE(ImplausibleParameter(v, det).has_value());
+  EXPECT_EQ(*ImplausibleParameter(v, det), 0);
+  v[0] = 2000;
+  EXPECT_FALSE(ImplausibleParameter(v, det).has_value());
+  v[1] = 1e6;  // not determined: not judged
+  EXPECT_FALSE(ImplausibleParameter(v, det).has_value());
+}
+
+}  // namespace
+}  // namespace gyrocal
