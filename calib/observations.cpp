@@ -72,6 +72,16 @@ std::vector<Bin> BinAccumulator::Finish() const {
   }
   return out;
 }
+std::vector<int> AddAllanStations(const Plan& plan, Observations* obs) {
+  std::vector<int> slot(plan.stations.size(), -1);
+  for (size_t i = 0; i < plan.stations.size(); ++i)
+    if (plan.stations[i].allan) {
+      slot[i] = static_cast<int>(obs->allan.size());
+      obs->allan.push_back({static_cast<int>(i), 1.0 / plan.sample_rate_hz, {}});
+    }
+  return slot;
+}
+
 std::vector<Bin> PredictedBins(const Plan& plan, const ObservationOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw Error(why);

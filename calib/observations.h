@@ -62,6 +62,10 @@ struct Observations {
   std::vector<AllanSamples> allan;   // one per `allan: true` station
 };
 
+// Adds an (empty) AllanSamples to obs for each `allan: true` station of the
+// plan; returns, per plan station, its index in obs->allan or -1.
+std::vector<int> AddAllanStations(const Plan& plan, Observations* obs);
+
 // The bins the plan would give (setpoint temperatures, no measured means):
 // the same cutting as ReadObservations, for plan checks.
 std::vector<Bin> PredictedBins(const Plan& plan, const ObservationOptions& options);

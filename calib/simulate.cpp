@@ -36,12 +36,7 @@ Observations SimulateObservations(const Spec& spec, const Plan& plan, const Simu
   if (!observation_options.IsValid(&why)) throw Error(why);
   Observations obs;
   obs.had_temperature = true;
-  std::vector<int> allan_slot(plan.stations.size(), -1);
-  for (size_t i = 0; i < plan.stations.size(); ++i)
-    if (plan.stations[i].allan) {
-      allan_slot[i] = static_cast<int>(obs.allan.size());
-      obs.allan.push_back({static_cast<int>(i), 1.0 / plan.sample_rate_hz, {}});
-    }
+  const std::vector<int> allan_slot = AddAllanStations(plan, &obs);
   BinAccumulator acc(plan, observation_options);
   const double dt_s = 1.0 / plan.sample_rate_hz;
   const double S0 = plan.S0_arcsec_per_pulse.value_or(1.0);

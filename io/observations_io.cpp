@@ -33,12 +33,7 @@ Observations ReadObservations(const Plan& plan, const std::string& data_path, co
   std::unordered_map<std::string, int> index;
   for (size_t i = 0; i < plan.stations.size(); ++i) index[plan.stations[i].id] = static_cast<int>(i);
 
-  std::vector<int> allan_slot(plan.stations.size(), -1);
-  for (size_t i = 0; i < plan.stations.size(); ++i)
-    if (plan.stations[i].allan) {
-      allan_slot[i] = static_cast<int>(obs.allan.size());
-      obs.allan.push_back({static_cast<int>(i), dt, {}});
-    }
+  const std::vector<int> allan_slot = AddAllanStations(plan, &obs);
   DataRow row;
   int current = -1;
   std::string current_id;
