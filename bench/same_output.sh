@@ -73,7 +73,7 @@ run_all "$new" "$tmp/run" && mv "$tmp/run" "$tmp/new"
 if diff -r "$tmp/old" "$tmp/new" >"$tmp/diff.txt"; then
   echo "same output: $(ls "$tmp/new" | wc -l) files byte for byte"; grep -h "^exit\|gyrocal:" "$tmp/new/stdout.txt" "$tmp/new/stderr.txt" | head -20
 else
-  head -60 "$tmp/diff.txt"
+  head -${SAME_OUTPUT_DIFF_LINES:-60} "$tmp/diff.txt"
   echo "OUTPUT DIFFERS" >&2
   exit 1
 fi

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "calib/params.h"
+#include "calib/spec_sections.h"
 
 namespace gyrocal {
 
@@ -24,8 +25,12 @@ struct Spec {
   std::optional<double> full_scale_deg_s;
   std::array<Estimate, kParams.size()> parameters{};  // indexed like kParams
   std::array<Estimate, kNoiseSize> noise{};           // indexed like kNoise
-  // Further top-level sections (fit, covariance, ieee952, provenance, ...),
-  // carried through unchanged.
+  // The sections of a fitted spec (none in a nominal one).
+  std::optional<FitSection> fit;
+  std::optional<CovarianceSection> covariance;
+  std::optional<Ieee952Section> ieee952;
+  std::optional<ProvenanceSection> provenance;
+  // Any further top-level section, carried through unchanged.
   nlohmann::ordered_json extra = nlohmann::ordered_json::object();
 
   Estimate& Param(const std::string& key);

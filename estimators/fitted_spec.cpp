@@ -60,78 +60,97 @@ CampaignEstimate CombineRuns(const std::vector<RunFit>& runs, const Spec* nomina
 
 namespace {
 
-using J = nlohmann::ordered_json;
-
-J RunParameters(const FitResult& f) {
-  J p = J::object();
+std::array<Estimate, kParams.size()> RunParameters(const FitResult& f) {
+  std::array<Estimate, kParams.size()> p{};
   for (int k = 0; k < kNumParams; ++k) {
     if (!f.sigma[k]) {
-      p[kParams[k].key] = J{{"undetermined", true}};
+      p[k].undetermined = true;  // written without a number
       continue;
     }
-    p[kParams[k].key] = J{{"value", f.blocks.Block(kParams[k].block)[kParams[k].index] / kParams[k].file_to_model},
-                          {"sigma", *f.sigma[k]}};
+    p[k].value = f.blocks.Block(kParams[k].block)[kParams[k].index] / kParams[k].file_to_model;
+    p[k].sigma = *f.sigma[k];
   }
   return p;
 }
 
-J FitSection(const Plan& plan, const FitResult& f, const FitOptions& options, const Spec* nominal) {
-  J fit = J::object();
-  fit["residuals"] = f.residuals;
-  fit["parameters_estimated"] = static_cast<int>(f.id.determined.size());
-  fit["chi2"] = f.chi2;
-  fit["dof"] = f.dof;
-  if (f.dof > 0) fit["chi2_per_dof"] = f.chi2 / f.dof;
-  fit["residual_rms_whitened"] = f.residuals > 0 ? std::sqrt(f.chi2 / f.residuals) : 0.0;
-  fit["sigma_scale"] = f.sigma_scale;
-  fit["noise_model"] = nominal ? "nominal spec noise terms (Allan variance at each bin length, full Gauss-Markov covariance)"
-                               : "scatter inside each bin (white noise from successive differences)";
-  fit["loss"] = options.loss == FitOptions::Loss::kNone    ? "none"
-                : options.loss == FitOptions::Loss::kHuber ? "huber"
-                                                           : "cauchy";
-  if (options.loss != FitOptions::Loss::kNone) fit["loss_scale_sigma"] = options.loss_scale;
-  fit["solver"] = f.solver_report;
-  J stations = J::array();
-  J down = J::array();
-  for (const auto& s : f.stations) {
-    stations.push_back(J{{"id", s.id},
-                         {"bins", s.bins},
-                         {"residual_deg_h", s.residual_deg_h},
-                         {"normalized", s.normalized},
-                         {"table_rate_deg_s", s.table_rate_deg_s},
-                         {"temp_C", s.temp_C},
-                         {"reference_rate_deg_h", s.reference_rate_deg_h},
-                         {"model_bias_deg_h", s.model_bias_deg_h},
-                         {"rate_table", s.rate_table}});
-    if (s.downweighted) down.push_back(s.id);
+RunFitSummary RunSummary(const FitResult& f, const FitOptions& options, const Spec* nominal) {
+  RunFitSummary s;
+  s.residuals = f.residuals;
+  s.parameters_estimated = static_cast<int>(f.id.determined.size());
+  s.chi2 = f.chi2;
+  s.dof = f.dof;
+  s.residual_rms_whitened = f.residuals > 0 ? std::sqrt(f.chi2 / f.residuals) : 0.0;
+  s.sigma_scale = f.sigma_scale;
+  s.noise_model = nominal ? "nominal spec noise terms (Allan variance at each bin length, full Gauss-Markov covariance)"
+                          : "scatter inside each bin (white noise from successive differences)";
+  s.loss = options.loss == FitOptions::Loss::kNone    ? "none"
+           : options.loss == FitOptions::Loss::kHuber ? "huber"
+                                                      : "cauchy";
+  if (options.loss != FitOptions::Loss::kNone) s.loss_scale_sigma = options.loss_scale;
+  s.solver = f.solver_report;
+  std::vector<std::string> down;
+  for (const auto& st : f.stations) {
+    s.stations.push_back({st.id, st.bins, st.residual_deg_h, st.normalized, st.table_rate_deg_s, st.temp_C,
+                          st.reference_rate_deg_h, st.model_bias_deg_h, st.rate_table});
+    if (st.downweighted) down.push_back(st.id);
   }
-  fit["stations"] = stations;
-  if (options.loss != FitOptions::Loss::kNone) fit["downweighted_stations"] = down;
-  (void)plan;
+  if (options.loss != FitOptions::Loss::kNone) s.downweighted_stations = down;
+  return s;
+}
+
+Ieee952Section Ieee952Of(const Ieee952Figures& f) {
+  Ieee952Section s;
+  if (!f.available) {
+    s.undetermined = true;
+    s.why = f.why_not;
+    return s;
+  }
+  s.rate_table_stations = f.stations;
+  s.scale_factor = {false, "", f.scale_factor, f.scale_factor_sigma,
+                    "output deg/h per input deg/h (least-squares line, input about IRA)", ""};
+  s.scale_factor_error_ppm = {false, "", (1.0 / f.scale_factor - 1.0) * 1e6,
+                              f.scale_factor_sigma / (f.scale_factor * f.scale_factor) * 1e6, "", ""};
+  s.line_bias_deg_h = f.bias_deg_h;
+  s.nonlinearity_ppm = {false, "", f.nonlinearity_ppm, std::nullopt, "",
+                        "largest deviation of a station output from the line, relative to that output; no sigma (a "
+                        "maximum)"};
+  if (f.asymmetry_available)
+    s.asymmetry_ppm = {false, "", f.asymmetry_ppm, f.asymmetry_sigma_ppm, "",
+                       "(K+ - K-) / mean(K+, K-): positive when the positive-rate scale factor is larger"};
+  else
+    s.asymmetry_ppm = {true, "needs two or more stations of each sign", 0, std::nullopt, "", ""};
+  return s;
+}
+
+FitSection FitSectionOf(const std::vector<RunFit>& runs, const CampaignEstimate& est, const FitOptions& options,
+                        const Spec* nominal, const std::string& noise_source) {
+  FitSection fit;
+  fit.noise_section = noise_source;
+  fit.runs = static_cast<int>(runs.size());
+  for (const auto& r : runs) {
+    fit.per_run.push_back(RunSummary(r.fit, options, nominal));
+    if (runs.size() > 1) {
+      fit.per_run.back().data = r.observations.data_path;
+      fit.per_run.back().parameters = RunParameters(r.fit);
+    }
+  }
+  if (runs.size() > 1) {
+    fit.bias_repeatability_deg_h = est.bias_repeatability_deg_h;
+    fit.eps_K_repeatability_ppm = est.eps_K_repeatability_ppm;
+    fit.combination = "value: mean of the runs; sigma: max(scatter / sqrt(runs), sqrt(sum sigma_i^2) / runs)";
+  }
   return fit;
 }
 
-J Ieee952Section(const Ieee952Figures& f) {
-  J j = J::object();
-  if (!f.available) {
-    j["undetermined"] = true;
-    j["why"] = f.why_not;
-    return j;
-  }
-  j["rate_table_stations"] = f.stations;
-  j["scale_factor"] = J{{"value", f.scale_factor}, {"sigma", f.scale_factor_sigma},
-                        {"unit", "output deg/h per input deg/h (least-squares line, input about IRA)"}};
-  j["scale_factor_error_ppm"] =
-      J{{"value", (1.0 / f.scale_factor - 1.0) * 1e6}, {"sigma", f.scale_factor_sigma / (f.scale_factor * f.scale_factor) * 1e6}};
-  j["line_bias_deg_h"] = f.bias_deg_h;
-  j["nonlinearity_ppm"] = J{{"value", f.nonlinearity_ppm},
-                            {"note", "largest deviation of a station output from the line, relative to that output; no sigma (a maximum)"}};
-  if (f.asymmetry_available)
-    j["asymmetry_ppm"] = J{{"value", f.asymmetry_ppm}, {"sigma", f.asymmetry_sigma_ppm},
-                           {"note", "(K+ - K-) / mean(K+, K-): positive when the positive-rate scale factor is larger"}};
-  else
-    j["asymmetry_ppm"] = J{{"undetermined", true}, {"why", "needs two or more stations of each sign"}};
-  return j;
+ProvenanceSection ProvenanceOf(const std::vector<RunFit>& runs, const Provenance& prov) {
+  ProvenanceSection p;
+  p.plan = prov.plan_path;
+  for (const auto& r : runs) p.data.push_back({r.observations.data_path, r.observations.sha256, r.observations.rows});
+  p.nominal = prov.nominal_path;
+  p.gyrocal_version = GYROCAL_VERSION;
+  p.command = prov.command;
+  p.time_utc = prov.time_utc;
+  return p;
 }
 
 }  // namespace
@@ -160,55 +179,13 @@ Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<Run
     noise_source = "Allan analysis of station " + allan->station;
     ApplyNoiseFit(allan->fit, noise_source, &spec);
   }
-  const FitResult& first = runs.front().fit;
-  J fit = FitSection(plan, first, options, nominal);
-  fit["noise_section"] = noise_source;
-  if (runs.size() > 1) {
-    fit = J::object();
-    fit["runs"] = static_cast<int>(runs.size());
-    J per_run = J::array();
-    for (const auto& r : runs) {
-      J one = FitSection(plan, r.fit, options, nominal);
-      one["data"] = r.observations.data_path;
-      one["parameters"] = RunParameters(r.fit);
-      per_run.push_back(one);
-    }
-    fit["per_run"] = per_run;
-    J rep = J::object();
-    if (est.bias_repeatability_deg_h) rep["bias_deg_h"] = *est.bias_repeatability_deg_h;
-    if (est.eps_K_repeatability_ppm) rep["eps_K_ppm"] = *est.eps_K_repeatability_ppm;
-    rep["note"] = "standard deviation of the runs' estimates";
-    fit["repeatability"] = rep;
-    fit["noise_section"] = noise_source;
-    fit["combination"] =
-        "value: mean of the runs; sigma: max(scatter / sqrt(runs), sqrt(sum sigma_i^2) / runs)";
-  }
-  spec.extra["fit"] = fit;
-  J cov = J::object();
-  J names = J::array();
-  for (int k : est.determined) names.push_back(kParams[k].key);
-  cov["parameters"] = names;
-  J matrix = J::array();
-  for (int a = 0; a < est.covariance.rows(); ++a) {
-    J row = J::array();
-    for (int b = 0; b < est.covariance.cols(); ++b) row.push_back(est.covariance(a, b));
-    matrix.push_back(row);
-  }
-  cov["matrix"] = matrix;
-  cov["unit"] = "products of the parameters' file units";
-  spec.extra["covariance"] = cov;
-  spec.extra["ieee952"] = Ieee952Section(first.ieee952);
-  J p = J::object();
-  p["plan"] = prov.plan_path;
-  J data = J::array();
-  for (const auto& r : runs)
-    data.push_back(J{{"file", r.observations.data_path}, {"sha256", r.observations.sha256}, {"rows", r.observations.rows}});
-  p["data"] = data;
-  if (!prov.nominal_path.empty()) p["nominal"] = prov.nominal_path;
-  p["gyrocal_version"] = GYROCAL_VERSION;
-  p["command"] = prov.command;
-  p["time_utc"] = prov.time_utc;
-  spec.extra["provenance"] = p;
+  spec.fit = FitSectionOf(runs, est, options, nominal, noise_source);
+  CovarianceSection cov;
+  for (int k : est.determined) cov.parameters.push_back(kParams[k].key);
+  cov.matrix = est.covariance;
+  spec.covariance = cov;
+  spec.ieee952 = Ieee952Of(runs.front().fit.ieee952);
+  spec.provenance = ProvenanceOf(runs, prov);
   return spec;
 }
 

@@ -15,6 +15,7 @@ gyrocal_library(io INTERNAL_HEADERS decimal.h SOURCES
   sha256.cpp
   simulate_csv.cpp
   spec_io.cpp
+  spec_sections_json.cpp
   yaml_util.cpp
 )
 # yaml-cpp 0.7 exports a plain `yaml-cpp` target; yaml_util.h exposes its types.

@@ -1,5 +1,7 @@
 #include "io/spec_io.h"
 
+#include "io/spec_sections_json.h"
+
 #include <cmath>
 
 #include "io/atomic_file.h"
@@ -110,6 +112,33 @@ void EmitJson(YAML::Emitter& out, const nlohmann::ordered_json& j) {
   }
 }
 
+// The fitted spec's sections into their structs, any other top-level
+// section into extra.
+void ReadSections(const YAML::Node& root, const std::string& path, Spec* spec) {
+  int64_t budget = kMaxCarriedNodes;
+  for (const auto& kv : root) {
+    const std::string key = kv.first.Scalar();
+    if (key == "gyrocal_spec" || key == "gyro" || key == "T_ref_C" || key == "full_scale_deg_s" ||
+        key == "parameters" || key == "noise")
+      continue;
+    const nlohmann::ordered_json tree = YamlToJson(kv.second, &budget, path);
+    try {
+      if (key == "fit")
+        spec->fit = FitSectionFromJson(tree);
+      else if (key == "covariance")
+        spec->covariance = CovarianceFromJson(tree);
+      else if (key == "ieee952")
+        spec->ieee952 = Ieee952FromJson(tree);
+      else if (key == "provenance")
+        spec->provenance = ProvenanceFromJson(tree);
+      else
+        spec->extra[key] = tree;
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(path, LineOf(kv.second), "section '" + key + "': a value of the wrong kind (" + e.what() + ")");
+    }
+  }
+}
+
 }  // namespace
 
 Spec ReadSpec(const std::string& path) {
@@ -153,14 +182,7 @@ Spec ReadSpec(const std::string& path) {
   if (nonlinear && !spec.full_scale_deg_s)
     throw Error(path, LineOf(root["parameters"]),
                 "nonlinearity terms need 'full_scale_deg_s' (the rate the polynomial is scaled to)");
-  int64_t budget = kMaxCarriedNodes;
-  for (const auto& kv : root) {
-    const std::string key = kv.first.Scalar();
-    if (key == "gyrocal_spec" || key == "gyro" || key == "T_ref_C" || key == "full_scale_deg_s" ||
-        key == "parameters" || key == "noise")
-      continue;
-    spec.extra[key] = YamlToJson(kv.second, &budget, path);
-  }
+  ReadSections(root, path, &spec);
   return spec;
 }
 
@@ -171,52 +193,42 @@ nlohmann::ordered_json SpecToJson(const Spec& spec) {
   j["gyro"] = J{{"model", spec.gyro_model}, {"serial", spec.gyro_serial}};
   j["T_ref_C"] = spec.T_ref_C;
   if (spec.full_scale_deg_s) j["full_scale_deg_s"] = *spec.full_scale_deg_s;
-  auto estimate = [](const Estimate& e) {
-    J v = J::object();
-    if (e.undetermined) {  // no number is written for it, only where it was held
-      v["undetermined"] = true;
-      if (e.value != 0.0) v["held_at"] = e.value;
-      if (!e.note.empty()) v["note"] = e.note;
-      return v;
-    }
-    v["value"] = e.value;
-    if (e.sigma) v["sigma"] = *e.sigma;
-    if (e.tau_range_s) v["tau_range_s"] = J::array({(*e.tau_range_s)[0], (*e.tau_range_s)[1]});
-    if (!e.note.empty()) v["note"] = e.note;
-    return v;
-  };
   J& p = j["parameters"] = J::object();
-  for (size_t i = 0; i < kParams.size(); ++i) p[kParams[i].key] = estimate(spec.parameters[i]);
+  for (size_t i = 0; i < kParams.size(); ++i) p[kParams[i].key] = EstimateToJson(spec.parameters[i]);
   J& n = j["noise"] = J::object();
-  for (size_t i = 0; i < kNoise.size(); ++i) n[kNoise[i].key] = estimate(spec.noise[i]);
+  for (size_t i = 0; i < kNoise.size(); ++i) n[kNoise[i].key] = EstimateToJson(spec.noise[i]);
+  if (spec.fit) j["fit"] = FitSectionToJson(*spec.fit);
+  if (spec.covariance) j["covariance"] = CovarianceToJson(*spec.covariance);
+  if (spec.ieee952) j["ieee952"] = Ieee952ToJson(*spec.ieee952);
+  if (spec.provenance) j["provenance"] = ProvenanceToJson(*spec.provenance);
   for (auto it = spec.extra.begin(); it != spec.extra.end(); ++it) j[it.key()] = it.value();
   return j;
 }
 
 std::vector<ProvenanceEntry> ProvenanceEntries(const Spec& spec) {
   std::vector<ProvenanceEntry> out;
-  if (!spec.extra.contains("provenance")) return out;
-  const auto& p = spec.extra["provenance"];
-  for (auto it = p.begin(); it != p.end(); ++it) {
-    if (it.key() == "data" && it.value().is_array()) {
-      for (const auto& d : it.value()) {
-        ProvenanceEntry e;
-        e.key = "data";
-        e.is_data = true;
-        e.file = d.value("file", std::string());
-        e.sha256 = d.value("sha256", std::string());
-        e.rows = d.value("rows", int64_t{0});
-        out.push_back(e);
-      }
-      continue;
-    }
+  if (!spec.provenance) return out;
+  const ProvenanceSection& p = *spec.provenance;
+  auto text = [&](const char* key, const std::string& value) {
     ProvenanceEntry e;
-    e.key = it.key();
-    e.text = it.value().is_string()
-                 ? it.value().get<std::string>()
-                 : it.value().dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+    e.key = key;
+    e.text = value;
+    out.push_back(e);
+  };
+  text("plan", p.plan);
+  for (const auto& d : p.data) {
+    ProvenanceEntry e;
+    e.key = "data";
+    e.is_data = true;
+    e.file = d.file;
+    e.sha256 = d.sha256;
+    e.rows = d.rows;
     out.push_back(e);
   }
+  if (!p.nominal.empty()) text("nominal", p.nominal);
+  text("gyrocal_version", p.gyrocal_version);
+  text("command", p.command);
+  text("time_utc", p.time_utc);
   return out;
 }
 

@@ -18,8 +18,6 @@ namespace gyrocal {
 
 namespace {
 
-using J = nlohmann::ordered_json;
-
 std::string Cell(const Estimate& e) {
   if (e.undetermined) return "<td colspan=\"2\" class=\"und\">undetermined: the tests did not determine it</td>";
   char b[160], sig[48] = "nominal (no sigma)";
@@ -43,6 +41,14 @@ std::string NoiseRow(const Spec& s, const std::string& what, int k) {
 const char* kTableHead =
     "<table><tr><th>characteristic</th><th>value</th><th>1-sigma</th><th>unit</th><th>spec key</th></tr>\n";
 
+// The per-station residuals of a one-run fit; none in a nominal spec, nor for
+// several runs (whose residuals differ run to run).
+const std::vector<StationFitRow>& FittedStations(const Spec& spec) {
+  static const std::vector<StationFitRow> kNone;
+  const RunFitSummary* run = spec.fit && spec.fit->per_run.size() == 1 ? spec.fit->First() : nullptr;
+  return run ? run->stations : kNone;
+}
+
 std::string ScaleFactorPlot(const Spec& spec) {
   SvgChart c;
   c.title = "Scale-factor residuals of the rate-table stations";
@@ -50,14 +56,11 @@ std::string ScaleFactorPlot(const Spec& spec) {
   c.y_label = "residual / input [ppm]";
   SvgSeries s;
   s.label = "station";
-  if (spec.extra.contains("fit") && spec.extra["fit"].contains("stations"))
-    for (const auto& st : spec.extra["fit"]["stations"]) {
-      if (!st.value("rate_table", false)) continue;
-      const double ref = st.value("reference_rate_deg_h", 0.0);
-      if (ref == 0) continue;
-      s.x.push_back(st.value("table_rate_deg_s", 0.0));
-      s.y.push_back(1e6 * st.value("residual_deg_h", 0.0) / std::abs(ref));
-    }
+  for (const StationFitRow& st : FittedStations(spec)) {
+    if (!st.rate_table || st.reference_rate_deg_h == 0) continue;
+    s.x.push_back(st.table_rate_deg_s);
+    s.y.push_back(1e6 * st.residual_deg_h / std::abs(st.reference_rate_deg_h));
+  }
   c.series.push_back(s);
   return c.Render();
 }
@@ -70,15 +73,13 @@ std::string BiasPlot(const Spec& spec) {
   SvgSeries pts;
   pts.label = "static stations";
   double t0 = spec.T_ref_C - 1, t1 = spec.T_ref_C + 1;
-  if (spec.extra.contains("fit") && spec.extra["fit"].contains("stations"))
-    for (const auto& st : spec.extra["fit"]["stations"]) {
-      if (st.value("table_rate_deg_s", 1.0) != 0.0) continue;
-      const double T = st.value("temp_C", spec.T_ref_C);
-      pts.x.push_back(T);
-      pts.y.push_back(st.value("model_bias_deg_h", 0.0) + st.value("residual_deg_h", 0.0));
-      t0 = std::min(t0, T);
-      t1 = std::max(t1, T);
-    }
+  for (const StationFitRow& st : FittedStations(spec)) {
+    if (st.table_rate_deg_s != 0.0) continue;
+    pts.x.push_back(st.temp_C);
+    pts.y.push_back(st.model_bias_deg_h + st.residual_deg_h);
+    t0 = std::min(t0, st.temp_C);
+    t1 = std::max(t1, st.temp_C);
+  }
   SvgSeries line;
   line.label = "fitted D_F + E(T)";
   line.points = false;
@@ -149,31 +150,26 @@ std::string AllanPlot(const Spec& spec, const AllanTable* table) {
   return c.Render();
 }
 
+std::string Ieee952Row(const char* name, const Ieee952Figure& e) {
+  if (e.undetermined)
+    return std::string("<tr><td>") + name + "</td><td colspan=\"3\" class=\"und\">undetermined: " +
+           XmlEscape(e.why) + "</td></tr>\n";
+  char b[64], sig[48] = "-";
+  std::snprintf(b, sizeof b, "%.8g", e.value);
+  if (e.sigma) std::snprintf(sig, sizeof sig, "&plusmn; %.3g", *e.sigma);
+  return std::string("<tr><td>") + name + "</td><td class=\"num\">" + b + "</td><td class=\"num\">" + sig +
+         "</td><td>" + XmlEscape(e.note.empty() ? e.unit : e.note) + "</td></tr>\n";
+}
+
 std::string Ieee952Rows(const Spec& spec) {
-  if (!spec.extra.contains("ieee952")) return "<p>No rate-table figures in this spec (not a fitted spec).</p>\n";
-  const J& f = spec.extra["ieee952"];
-  if (f.value("undetermined", false))
-    return "<p>IEEE 952 scale-factor figures: undetermined (" + XmlEscape(f.value("why", std::string())) + ").</p>\n";
-  std::string h = "<table><tr><th>IEEE 952 figure</th><th>value</th><th>1-sigma</th><th>note</th></tr>\n";
-  auto row = [&](const char* name, const char* key) {
-    if (!f.contains(key)) return;
-    const J& e = f[key];
-    if (e.value("undetermined", false)) {
-      h += std::string("<tr><td>") + name + "</td><td colspan=\"3\" class=\"und\">undetermined: " +
-           XmlEscape(e.value("why", std::string())) + "</td></tr>\n";
-      return;
-    }
-    char b[64], sig[48] = "-";
-    std::snprintf(b, sizeof b, "%.8g", e.value("value", 0.0));
-    if (e.contains("sigma")) std::snprintf(sig, sizeof sig, "&plusmn; %.3g", e["sigma"].get<double>());
-    h += std::string("<tr><td>") + name + "</td><td class=\"num\">" + b + "</td><td class=\"num\">" + sig +
-         "</td><td>" + XmlEscape(e.value("note", e.value("unit", std::string()))) + "</td></tr>\n";
-  };
-  row("scale factor", "scale_factor");
-  row("scale-factor error, ppm", "scale_factor_error_ppm");
-  row("scale-factor nonlinearity, ppm", "nonlinearity_ppm");
-  row("scale-factor asymmetry, ppm", "asymmetry_ppm");
-  return h + "</table>\n";
+  if (!spec.ieee952) return "<p>No rate-table figures in this spec (not a fitted spec).</p>\n";
+  const Ieee952Section& f = *spec.ieee952;
+  if (f.undetermined) return "<p>IEEE 952 scale-factor figures: undetermined (" + XmlEscape(f.why) + ").</p>\n";
+  return "<table><tr><th>IEEE 952 figure</th><th>value</th><th>1-sigma</th><th>note</th></tr>\n" +
+         Ieee952Row("scale factor", f.scale_factor) +
+         Ieee952Row("scale-factor error, ppm", f.scale_factor_error_ppm) +
+         Ieee952Row("scale-factor nonlinearity, ppm", f.nonlinearity_ppm) +
+         Ieee952Row("scale-factor asymmetry, ppm", f.asymmetry_ppm) + "</table>\n";
 }
 
 }  // namespace

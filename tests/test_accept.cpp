@@ -98,7 +98,9 @@ TEST(Accept, LimitsFileErrors) {
 
 TEST(Accept, ReportHasARowPerLimitAndTheVerdict) {
   Spec s = WithBias(8.5, 1.0);
-  s.extra["provenance"] = {{"plan", "p.yaml"}, {"data", {{{"file", "d.csv"}, {"sha256", "ab12"}, {"rows", 7}}}}};
+  s.provenance = ProvenanceSection{};
+  s.provenance->plan = "p.yaml";
+  s.provenance->data.push_back({"d.csv", "ab12", 7});
   const Limits l = BiasLimit(-10, 10);
   const std::string md = AcceptanceReport(s, "s.yaml", l, Judge(s, l));
   EXPECT_NE(md.find("**Overall verdict: INCONCLUSIVE**"), std::string::npos) << md;

@@ -173,9 +173,12 @@ TEST(CliFit, SampleCampaignGivesASpecWithinSigmaOfTableI) {
     ASSERT_TRUE(s.parameters[k].sigma) << kParams[k].key;
     EXPECT_NEAR(s.parameters[k].value, truth.parameters[k].value, 4 * *s.parameters[k].sigma) << kParams[k].key;
   }
-  EXPECT_EQ(s.extra["provenance"]["data"][0]["sha256"].get<std::string>().size(), 64u);
-  EXPECT_EQ(s.extra["covariance"]["parameters"].size(), kParams.size());
-  EXPECT_TRUE(s.extra["ieee952"]["scale_factor"].contains("sigma"));
+  ASSERT_TRUE(s.provenance && s.covariance && s.ieee952 && s.fit);
+  EXPECT_EQ(s.provenance->data[0].sha256.size(), 64u);
+  EXPECT_EQ(s.covariance->parameters.size(), kParams.size());
+  EXPECT_EQ(s.covariance->matrix.rows(), static_cast<Eigen::Index>(kParams.size()));
+  EXPECT_TRUE(s.ieee952->scale_factor.sigma.has_value());
+  EXPECT_EQ(s.fit->per_run.size(), 1u);
   // JSON output of the same tree.
   const Result j = Gyrocal("fit --plan " + kCampaignPlan + " --data " + kCampaignData + " --format json --out " +
                                dir.File("s.json"),
@@ -336,7 +339,11 @@ TEST(CliAllan, SpecOutMergesIntoAFittedSpec) {
   ASSERT_EQ(r.code, 0) << r.err;
   const Spec after = ReadSpec(dir.File("s.yaml"));
   EXPECT_EQ(after.Param("eps_K_ppm").value, before.Param("eps_K_ppm").value);  // parameters kept
-  EXPECT_EQ(after.extra["provenance"], before.extra["provenance"]);
+  ASSERT_TRUE(after.provenance && before.provenance);
+  EXPECT_EQ(after.provenance->time_utc, before.provenance->time_utc);
+  EXPECT_EQ(after.provenance->data[0].sha256, before.provenance->data[0].sha256);
+  EXPECT_EQ(SpecToText(after, SpecFormat::kYaml).substr(SpecToText(after, SpecFormat::kYaml).find("fit:")),
+            SpecToText(before, SpecFormat::kYaml).substr(SpecToText(before, SpecFormat::kYaml).find("fit:")));
   EXPECT_NEAR(after.noise[kN_deg_rt_h].value, before.noise[kN_deg_rt_h].value, 3 * *before.noise[kN_deg_rt_h].sigma);
 }
 

@@ -336,8 +336,10 @@ TEST(FitReport, SeveralRunsGiveRepeatability) {
   EXPECT_NEAR(e.parameters[kb].value, m, 1e-12);
   EXPECT_GE(*e.parameters[kb].sigma, std::sqrt(v / 3) - 1e-15);
   const Spec spec = MakeFittedSpec(plan, &nominal, runs, e, 300, Provenance{}, FitOptions{});
-  EXPECT_EQ(spec.extra["fit"]["per_run"].size(), 3u);
-  EXPECT_EQ(spec.extra["provenance"]["data"].size(), 3u);
+  ASSERT_TRUE(spec.fit && spec.provenance);
+  EXPECT_EQ(spec.fit->per_run.size(), 3u);
+  EXPECT_EQ(spec.fit->runs, 3);
+  EXPECT_EQ(spec.provenance->data.size(), 3u);
 }
 
 TEST(Fit, RobustLossDownweightsAnOutlierStation) {

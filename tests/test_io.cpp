@@ -42,7 +42,10 @@ Spec FullSpec() {
     if (i % 2 == 0) s.parameters[i].sigma = 0.01 * (i + 1) / 7.0;
   }
   for (size_t i = 0; i < s.noise.size(); ++i) s.noise[i].value = 0.3 * (i + 1) / 3.0;
-  s.extra["provenance"] = {{"plan", "p.yaml"}, {"sha256", "0011"}};
+  s.provenance = ProvenanceSection{};
+  s.provenance->plan = "p.yaml";
+  s.provenance->data.push_back({"d.csv", "0011", 12});  // a hash that reads as a number
+  s.extra["lab_notes"] = {{"operator", "A. N. Other"}, {"table", "0042"}};
   return s;
 }
 
@@ -57,6 +60,13 @@ void ExpectSameSpec(const Spec& a, const Spec& b) {
   }
   for (size_t i = 0; i < a.noise.size(); ++i) EXPECT_EQ(a.noise[i].value, b.noise[i].value) << kNoise[i].key;
   EXPECT_EQ(a.extra, b.extra);
+  ASSERT_EQ(a.provenance.has_value(), b.provenance.has_value());
+  if (a.provenance) {
+    EXPECT_EQ(a.provenance->plan, b.provenance->plan);
+    ASSERT_EQ(a.provenance->data.size(), b.provenance->data.size());
+    EXPECT_EQ(a.provenance->data[0].sha256, b.provenance->data[0].sha256);
+    EXPECT_EQ(a.provenance->data[0].rows, b.provenance->data[0].rows);
+  }
 }
 
 TEST(Spec, YamlRoundTripIsExact) {

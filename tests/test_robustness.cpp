@@ -254,7 +254,7 @@ TEST(Faults, KillDuringASpecWriteLeavesOldOrNewNeverHalf) {
     waitpid(pid, nullptr, 0);
     // Whatever the moment, the file under the final name is a whole spec.
     const Spec s = ReadSpec(out);
-    EXPECT_TRUE(s.Param("eps_K_ppm").value == 2000.0 || s.extra.contains("provenance")) << delay_ms;
+    EXPECT_TRUE(s.Param("eps_K_ppm").value == 2000.0 || s.provenance.has_value()) << delay_ms;
   }
 }
 

@@ -1,0 +1,98 @@
+// spec_sections.h: the sections a fit adds to a spec (DESIGN §4): fit
+// quality with per-station residuals, the covariance, the IEEE 952
+// scale-factor figures and the provenance. Values in memory; their file
+// form (same keys, same order) is in io/spec_io.cpp.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calib/params.h"
+
+namespace gyrocal {
+
+// One station's residual: measured - model, sample-weighted over its bins.
+struct StationFitRow {
+  std::string id;
+  int bins = 0;
+  double residual_deg_h = 0;
+  double normalized = 0;            // residual / its 1-sigma
+  double table_rate_deg_s = 0;      // the plan's
+  double temp_C = 0;                // mean over its bins
+  double reference_rate_deg_h = 0;  // mean case rate about the nominal IRA axis
+  double model_bias_deg_h = 0;      // E + D_F of the fitted model at its temperature
+  bool rate_table = false;          // IRA along the table axis, non-zero rate
+};
+
+// The fit of one run.
+struct RunFitSummary {
+  int residuals = 0;
+  int parameters_estimated = 0;
+  double chi2 = 0;
+  int dof = 0;
+  double residual_rms_whitened = 0;
+  double sigma_scale = 1.0;  // inflation applied to every sigma
+  std::string noise_model;   // what weighed the residuals
+  std::string loss;          // none, huber or cauchy
+  std::optional<double> loss_scale_sigma;
+  std::string solver;        // Ceres' brief report
+  std::vector<StationFitRow> stations;
+  std::optional<std::vector<std::string>> downweighted_stations;  // with a robust loss
+  // Of one run among several: its data file and its own estimates.
+  std::string data;
+  std::optional<std::array<Estimate, kParams.size()>> parameters;
+  std::optional<double> Chi2PerDof() const {
+    return dof > 0 ? std::optional<double>(chi2 / dof) : std::nullopt;
+  }
+};
+
+struct FitSection {
+  int runs = 1;
+  std::vector<RunFitSummary> per_run;  // one entry for a single run
+  std::string noise_section;           // where the spec's noise terms came from
+  // Two or more runs: the standard deviation of their estimates.
+  std::optional<double> bias_repeatability_deg_h, eps_K_repeatability_ppm;
+  std::string combination;  // how the runs were combined
+  const RunFitSummary* First() const { return per_run.empty() ? nullptr : &per_run.front(); }
+};
+
+struct CovarianceSection {
+  std::vector<std::string> parameters;  // spec keys, the matrix's order
+  Eigen::MatrixXd matrix;               // products of the parameters' file units
+};
+
+// A figure with its 1-sigma, or undetermined with the reason.
+struct Ieee952Figure {
+  bool undetermined = false;
+  std::string why;
+  double value = 0;
+  std::optional<double> sigma;
+  std::string unit, note;
+};
+
+struct Ieee952Section {
+  bool undetermined = false;  // no rate-table stations to make them from
+  std::string why;
+  int rate_table_stations = 0;
+  Ieee952Figure scale_factor, scale_factor_error_ppm;
+  double line_bias_deg_h = 0;
+  Ieee952Figure nonlinearity_ppm, asymmetry_ppm;
+};
+
+struct ProvenanceSection {
+  struct DataFile {
+    std::string file, sha256;
+    int64_t rows = 0;
+  };
+  std::string plan;
+  std::vector<DataFile> data;
+  std::string nominal;  // empty: none
+  std::string gyrocal_version, command, time_utc;
+};
+
+}  // namespace gyrocal

@@ -1,0 +1,269 @@
+#include "io/spec_sections_json.h"
+
+namespace gyrocal {
+
+namespace {
+
+using J = nlohmann::ordered_json;
+
+// A key's value as T, or fallback when the key is absent.
+template <typename T>
+T Get(const J& j, const char* key, T fallback) {
+  const auto it = j.find(key);
+  return it == j.end() || it->is_null() ? fallback : it->template get<T>();
+}
+// Text, also where a hand-written file left a number unquoted.
+template <>
+std::string Get<std::string>(const J& j, const char* key, std::string fallback) {
+  const auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return fallback;
+  return it->is_string() ? it->get<std::string>() : it->dump();
+}
+int GetInt(const J& j, const char* key) { return static_cast<int>(Get<double>(j, key, 0.0)); }
+std::optional<double> GetOptional(const J& j, const char* key) {
+  const auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return std::nullopt;
+  return it->get<double>();
+}
+
+J StationToJson(const StationFitRow& s) {
+  return J{{"id", s.id},
+           {"bins", s.bins},
+           {"residual_deg_h", s.residual_deg_h},
+           {"normalized", s.normalized},
+           {"table_rate_deg_s", s.table_rate_deg_s},
+           {"temp_C", s.temp_C},
+           {"reference_rate_deg_h", s.reference_rate_deg_h},
+           {"model_bias_deg_h", s.model_bias_deg_h},
+           {"rate_table", s.rate_table}};
+}
+
+StationFitRow StationFromJson(const J& j) {
+  StationFitRow s;
+  s.id = Get<std::string>(j, "id", "");
+  s.bins = GetInt(j, "bins");
+  s.residual_deg_h = Get(j, "residual_deg_h", 0.0);
+  s.normalized = Get(j, "normalized", 0.0);
+  s.table_rate_deg_s = Get(j, "table_rate_deg_s", 0.0);
+  s.temp_C = Get(j, "temp_C", 0.0);
+  s.reference_rate_deg_h = Get(j, "reference_rate_deg_h", 0.0);
+  s.model_bias_deg_h = Get(j, "model_bias_deg_h", 0.0);
+  s.rate_table = Get(j, "rate_table", false);
+  return s;
+}
+
+J RunToJson(const RunFitSummary& f) {
+  J j = J::object();
+  j["residuals"] = f.residuals;
+  j["parameters_estimated"] = f.parameters_estimated;
+  j["chi2"] = f.chi2;
+  j["dof"] = f.dof;
+  if (f.Chi2PerDof()) j["chi2_per_dof"] = *f.Chi2PerDof();
+  j["residual_rms_whitened"] = f.residual_rms_whitened;
+  j["sigma_scale"] = f.sigma_scale;
+  j["noise_model"] = f.noise_model;
+  j["loss"] = f.loss;
+  if (f.loss_scale_sigma) j["loss_scale_sigma"] = *f.loss_scale_sigma;
+  j["solver"] = f.solver;
+  J stations = J::array();
+  for (const auto& s : f.stations) stations.push_back(StationToJson(s));
+  j["stations"] = stations;
+  if (f.downweighted_stations) j["downweighted_stations"] = *f.downweighted_stations;
+  if (!f.data.empty()) j["data"] = f.data;
+  if (f.parameters) {
+    J p = J::object();
+    for (size_t k = 0; k < kParams.size(); ++k) p[kParams[k].key] = EstimateToJson((*f.parameters)[k]);
+    j["parameters"] = p;
+  }
+  return j;
+}
+
+Estimate EstimateFromJson(const J& j) {
+  Estimate e;
+  e.undetermined = Get(j, "undetermined", false);
+  e.value = e.undetermined ? Get(j, "held_at", 0.0) : Get(j, "value", 0.0);
+  e.sigma = GetOptional(j, "sigma");
+  e.note = Get<std::string>(j, "note", "");
+  return e;
+}
+
+RunFitSummary RunFromJson(const J& j) {
+  RunFitSummary f;
+  f.residuals = GetInt(j, "residuals");
+  f.parameters_estimated = GetInt(j, "parameters_estimated");
+  f.chi2 = Get(j, "chi2", 0.0);
+  f.dof = GetInt(j, "dof");
+  f.residual_rms_whitened = Get(j, "residual_rms_whitened", 0.0);
+  f.sigma_scale = Get(j, "sigma_scale", 1.0);
+  f.noise_model = Get<std::string>(j, "noise_model", "");
+  f.loss = Get<std::string>(j, "loss", "");
+  f.loss_scale_sigma = GetOptional(j, "loss_scale_sigma");
+  f.solver = Get<std::string>(j, "solver", "");
+  if (j.contains("stations"))
+    for (const auto& s : j["stations"]) f.stations.push_back(StationFromJson(s));
+  if (j.contains("downweighted_stations"))
+    f.downweighted_stations = j["downweighted_stations"].get<std::vector<std::string>>();
+  f.data = Get<std::string>(j, "data", "");
+  if (j.contains("parameters")) {
+    std::array<Estimate, kParams.size()> p{};
+    for (size_t k = 0; k < kParams.size(); ++k)
+      if (j["parameters"].contains(kParams[k].key)) p[k] = EstimateFromJson(j["parameters"][kParams[k].key]);
+    f.parameters = p;
+  }
+  return f;
+}
+
+J FigureToJson(const Ieee952Figure& f) {
+  if (f.undetermined) return J{{"undetermined", true}, {"why", f.why}};
+  J j = J::object();
+  j["value"] = f.value;
+  if (f.sigma) j["sigma"] = *f.sigma;
+  if (!f.unit.empty()) j["unit"] = f.unit;
+  if (!f.note.empty()) j["note"] = f.note;
+  return j;
+}
+
+Ieee952Figure FigureFromJson(const J& j) {
+  Ieee952Figure f;
+  f.undetermined = Get(j, "undetermined", false);
+  f.why = Get<std::string>(j, "why", "");
+  f.value = Get(j, "value", 0.0);
+  f.sigma = GetOptional(j, "sigma");
+  f.unit = Get<std::string>(j, "unit", "");
+  f.note = Get<std::string>(j, "note", "");
+  return f;
+}
+
+}  // namespace
+
+J EstimateToJson(const Estimate& e) {
+  J v = J::object();
+  if (e.undetermined) {  // no number is written for it, only where it was held
+    v["undetermined"] = true;
+    if (e.value != 0.0) v["held_at"] = e.value;
+    if (!e.note.empty()) v["note"] = e.note;
+    return v;
+  }
+  v["value"] = e.value;
+  if (e.sigma) v["sigma"] = *e.sigma;
+  if (e.tau_range_s) v["tau_range_s"] = J::array({(*e.tau_range_s)[0], (*e.tau_range_s)[1]});
+  if (!e.note.empty()) v["note"] = e.note;
+  return v;
+}
+
+J FitSectionToJson(const FitSection& fit) {
+  if (fit.runs <= 1 && fit.per_run.size() == 1) {
+    J j = RunToJson(fit.per_run.front());
+    j["noise_section"] = fit.noise_section;
+    return j;
+  }
+  J j = J::object();
+  j["runs"] = fit.runs;
+  J per_run = J::array();
+  for (const auto& r : fit.per_run) per_run.push_back(RunToJson(r));
+  j["per_run"] = per_run;
+  J rep = J::object();
+  if (fit.bias_repeatability_deg_h) rep["bias_deg_h"] = *fit.bias_repeatability_deg_h;
+  if (fit.eps_K_repeatability_ppm) rep["eps_K_ppm"] = *fit.eps_K_repeatability_ppm;
+  rep["note"] = "standard deviation of the runs' estimates";
+  j["repeatability"] = rep;
+  j["noise_section"] = fit.noise_section;
+  j["combination"] = fit.combination;
+  return j;
+}
+
+FitSection FitSectionFromJson(const J& j) {
+  FitSection fit;
+  fit.noise_section = Get<std::string>(j, "noise_section", "");
+  if (!j.contains("per_run")) {
+    fit.per_run.push_back(RunFromJson(j));
+    return fit;
+  }
+  fit.runs = GetInt(j, "runs");
+  for (const auto& r : j["per_run"]) fit.per_run.push_back(RunFromJson(r));
+  if (j.contains("repeatability")) {
+    fit.bias_repeatability_deg_h = GetOptional(j["repeatability"], "bias_deg_h");
+    fit.eps_K_repeatability_ppm = GetOptional(j["repeatability"], "eps_K_ppm");
+  }
+  fit.combination = Get<std::string>(j, "combination", "");
+  return fit;
+}
+
+J CovarianceToJson(const CovarianceSection& cov) {
+  J matrix = J::array();
+  for (int a = 0; a < cov.matrix.rows(); ++a) {
+    J row = J::array();
+    for (int b = 0; b < cov.matrix.cols(); ++b) row.push_back(cov.matrix(a, b));
+    matrix.push_back(row);
+  }
+  return J{{"parameters", cov.parameters}, {"matrix", matrix}, {"unit", "products of the parameters' file units"}};
+}
+
+CovarianceSection CovarianceFromJson(const J& j) {
+  CovarianceSection cov;
+  if (j.contains("parameters")) cov.parameters = j["parameters"].get<std::vector<std::string>>();
+  const int n = static_cast<int>(cov.parameters.size());
+  cov.matrix = Eigen::MatrixXd::Zero(n, n);
+  if (j.contains("matrix")) {
+    const J& m = j["matrix"];
+    for (int a = 0; a < n && a < static_cast<int>(m.size()); ++a)
+      for (int b = 0; b < n && b < static_cast<int>(m[a].size()); ++b) cov.matrix(a, b) = m[a][b].get<double>();
+  }
+  return cov;
+}
+
+J Ieee952ToJson(const Ieee952Section& f) {
+  if (f.undetermined) return J{{"undetermined", true}, {"why", f.why}};
+  J j = J::object();
+  j["rate_table_stations"] = f.rate_table_stations;
+  j["scale_factor"] = FigureToJson(f.scale_factor);
+  j["scale_factor_error_ppm"] = FigureToJson(f.scale_factor_error_ppm);
+  j["line_bias_deg_h"] = f.line_bias_deg_h;
+  j["nonlinearity_ppm"] = FigureToJson(f.nonlinearity_ppm);
+  j["asymmetry_ppm"] = FigureToJson(f.asymmetry_ppm);
+  return j;
+}
+
+Ieee952Section Ieee952FromJson(const J& j) {
+  Ieee952Section f;
+  f.undetermined = Get(j, "undetermined", false);
+  f.why = Get<std::string>(j, "why", "");
+  f.rate_table_stations = GetInt(j, "rate_table_stations");
+  const J none = J::object();
+  auto figure = [&](const char* key) { return FigureFromJson(j.contains(key) ? j[key] : none); };
+  f.scale_factor = figure("scale_factor");
+  f.scale_factor_error_ppm = figure("scale_factor_error_ppm");
+  f.line_bias_deg_h = Get(j, "line_bias_deg_h", 0.0);
+  f.nonlinearity_ppm = figure("nonlinearity_ppm");
+  f.asymmetry_ppm = figure("asymmetry_ppm");
+  return f;
+}
+
+J ProvenanceToJson(const ProvenanceSection& p) {
+  J j = J::object();
+  j["plan"] = p.plan;
+  J data = J::array();
+  for (const auto& d : p.data) data.push_back(J{{"file", d.file}, {"sha256", d.sha256}, {"rows", d.rows}});
+  j["data"] = data;
+  if (!p.nominal.empty()) j["nominal"] = p.nominal;
+  j["gyrocal_version"] = p.gyrocal_version;
+  j["command"] = p.command;
+  j["time_utc"] = p.time_utc;
+  return j;
+}
+
+ProvenanceSection ProvenanceFromJson(const J& j) {
+  ProvenanceSection p;
+  p.plan = Get<std::string>(j, "plan", "");
+  if (j.contains("data"))
+    for (const auto& d : j["data"])
+      p.data.push_back({Get<std::string>(d, "file", ""), Get<std::string>(d, "sha256", ""),
+                        static_cast<int64_t>(Get<double>(d, "rows", 0.0))});
+  p.nominal = Get<std::string>(j, "nominal", "");
+  p.gyrocal_version = Get<std::string>(j, "gyrocal_version", "");
+  p.command = Get<std::string>(j, "command", "");
+  p.time_utc = Get<std::string>(j, "time_utc", "");
+  return p;
+}
+
+}  // namespace gyrocal
