@@ -5,6 +5,7 @@
 #include "calib/error.h"
 #include "calib/units.h"
 #include "io/csv.h"
+#include "io/number.h"
 
 namespace gyrocal {
 
@@ -33,6 +34,24 @@ AllanTable ReadAllanTable(const std::string& path) {
   }
   if (out.tau.empty()) throw Error(path, 0, "the Allan table has no rows");
   return out;
+}
+
+std::string AllanTableCsv(const std::vector<AllanTableRow>& rows, const std::string& unit) {
+  std::string table =
+      "tau_s,adev_" + unit + ",adev_lo_" + unit + ",adev_hi_" + unit + ",clusters,edf,noise_alpha\n";
+  for (const auto& p : rows) {
+    AppendDouble(&table, p.tau_s);
+    table += ',';
+    AppendDouble(&table, p.adev);
+    table += ',';
+    AppendDouble(&table, p.adev_lo);
+    table += ',';
+    AppendDouble(&table, p.adev_hi);
+    table += ',' + std::to_string(p.clusters) + ',';
+    AppendDouble(&table, p.edf);
+    table += ',' + std::to_string(p.noise_alpha) + '\n';
+  }
+  return table;
 }
 
 }  // namespace gyrocal
