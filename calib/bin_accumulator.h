@@ -92,6 +92,7 @@ class BinAccumulator {
   }
 
   StationSums& station(int si) { return stations_[si]; }
+  const StationSums& station(int si) const { return stations_[si]; }
   // Whether the sample just added was past the settle time.
   bool last_used() const { return last_used_; }
 

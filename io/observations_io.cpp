@@ -13,131 +13,164 @@
 
 namespace gyrocal {
 
-Observations ReadObservations(const Plan& plan, const std::string& data_path, const ObservationOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw Error(why);
-  Sha256 hash;
-  DataReader data(data_path, [&](const char* p, size_t n) { hash.Update(p, n); });
-  const DataColumns& cols = data.columns();
-  const CsvReader& csv = data.csv();
-  const bool increment = InfoOf(cols.output_kind).increment;
-  if (cols.output_kind == OutputKind::kPulses && !plan.S0_arcsec_per_pulse)
-    throw Error(plan.path, 0, "pulses data needs 'S0_arcsec_per_pulse' in the plan");
-  const double S0 = plan.S0_arcsec_per_pulse.value_or(1.0);
-  const double dt = 1.0 / plan.sample_rate_hz;
+namespace {
 
-  Observations obs;
-  obs.data_path = data_path;
-  obs.had_temperature = cols.temp >= 0;
-  BinAccumulator acc(plan, options);
-  std::unordered_map<std::string, int> index;
-  for (size_t i = 0; i < plan.stations.size(); ++i) index[plan.stations[i].id] = static_cast<int>(i);
-
-  const std::vector<int> allan_slot = AddAllanStations(plan, &obs);
-  DataRow row;
-  int current = -1;
-  std::string current_id;
-  double prev_t = 0, t0 = 0;
-  bool first = true;
-  const auto line = [&] { return static_cast<int>(csv.line()); };
-  while (data.Next(&row)) {
-    ++obs.rows;
-    const double t = row.time_s;
-    if (first) t0 = t;
-    // Station of the row.
-    int si;
-    if (cols.station >= 0) {
-      if (current < 0 || row.station != current_id) {
-        const auto it = index.find(std::string(row.station));
-        if (it == index.end())
-          throw Error(data_path, line(), "station '" + std::string(row.station) + "' is not in the plan " + plan.path);
-        if (acc.station(it->second).seen)
-          throw Error(data_path, line(),
-                      "station '" + std::string(row.station) + "' appears again after other stations");
-        if (current >= 0) acc.station(current).closed = true;
-        current = it->second;
-        current_id = std::string(row.station);
-        acc.station(current).first_line = line();
-      }
-      si = current;
-    } else {
-      const int64_t g = std::llround((t - t0) * plan.sample_rate_hz);
-      si = -1;
-      for (int k = current < 0 ? 0 : current; k < static_cast<int>(plan.stations.size()); ++k) {
-        const Station& st = plan.stations[k];
-        if (g >= st.first_sample && g < st.first_sample + st.num_samples) {
-          si = k;
-          break;
-        }
-      }
-      if (si < 0)
-        throw Error(data_path, line(),
-                    "time_s " + FormatDouble(t) + " is past the end of the plan's last station (the plan's timeline "
-                    "starts at the first row, t = " + FormatDouble(t0) + " s)");
-      if (si != current) acc.station(si).first_line = line();
-      current = si;
-    }
-    // Sample interval: the plan's, without gaps.
-    const bool same_station = !first && acc.station(si).seen;
-    if (same_station) {
-      const double step = t - prev_t;
-      if (step > 1.5 * dt)
-        throw Error(data_path, line(),
-                    "station '" + plan.stations[si].id + "': gap of " + FormatDouble(step) + " s before time_s " +
-                        FormatDouble(t) + " (plan sample interval " + FormatDouble(dt) + " s)");
-      if (step < 0.5 * dt)
-        throw Error(data_path, line(),
-                    "sample interval " + FormatDouble(step) + " s does not match the plan's " +
-                        FormatDouble(plan.sample_rate_hz) + " Hz");
-    }
-    const double step_s = first ? dt : t - prev_t;
-    const double y = OutputToRate_deg_h(cols.output_kind, row.output, increment ? step_s : dt, S0);
-    const Station& st = plan.stations[si];
-    double T;
-    if (cols.temp >= 0) {
-      T = row.temp_C;
-    } else {
-      const double t_rel = acc.station(si).seen ? t - acc.station(si).t_start : 0.0;
-      T = StationTemp_C(st, t_rel);
-    }
-    if (cols.table_rate >= 0) acc.station(si).table_rate_sum += row.table_rate_deg_s;
-    acc.Add(si, t, y, T);
-    if (allan_slot[si] >= 0 && acc.last_used()) obs.allan[allan_slot[si]].rate_deg_h.push_back(y);
-    prev_t = t;
-    first = false;
+// One pass over a data file: each row's station (by its column, or by the
+// plan's timeline from the first row), its sample interval checked, its
+// output as a rate into the bin accumulator.
+class ObservationReader {
+ public:
+  ObservationReader(const Plan& plan, const std::string& data_path, const ObservationOptions& options)
+      : plan_(plan),
+        path_(data_path),
+        data_(data_path, [this](const char* p, size_t n) { hash_.Update(p, n); }),
+        cols_(data_.columns()),
+        acc_(plan, options),
+        dt_(1.0 / plan.sample_rate_hz) {
+    if (cols_.output_kind == OutputKind::kPulses && !plan.S0_arcsec_per_pulse)
+      throw Error(plan.path, 0, "pulses data needs 'S0_arcsec_per_pulse' in the plan");
+    for (size_t i = 0; i < plan.stations.size(); ++i) index_[plan.stations[i].id] = static_cast<int>(i);
+    obs_.data_path = data_path;
+    obs_.had_temperature = cols_.temp >= 0;
+    allan_slot_ = AddAllanStations(plan, &obs_);
   }
-  if (obs.rows == 0) throw Error(data_path, 0, "no data rows");
-  obs.sha256 = hash.HexDigest();
+
+  Observations Read() {
+    DataRow row;
+    while (data_.Next(&row)) {
+      ++obs_.rows;
+      if (first_) t0_ = row.time_s;
+      const int si = cols_.station >= 0 ? StationByColumn(row.station) : StationByTimeline(row.time_s);
+      AddRow(si, row);
+      prev_t_ = row.time_s;
+      first_ = false;
+    }
+    if (obs_.rows == 0) throw Error(path_, 0, "no data rows");
+    obs_.sha256 = hash_.HexDigest();
+    CheckStations();
+    obs_.bins = acc_.Finish();
+    return std::move(obs_);
+  }
+
+ private:
+  int Line() const { return static_cast<int>(data_.csv().line()); }
+
+  int StationByColumn(std::string_view id) {
+    if (current_ >= 0 && id == current_id_) return current_;
+    const auto it = index_.find(std::string(id));
+    if (it == index_.end())
+      throw Error(path_, Line(), "station '" + std::string(id) + "' is not in the plan " + plan_.path);
+    if (acc_.station(it->second).seen)
+      throw Error(path_, Line(), "station '" + std::string(id) + "' appears again after other stations");
+    if (current_ >= 0) acc_.station(current_).closed = true;
+    current_ = it->second;
+    current_id_ = std::string(id);
+    acc_.station(current_).first_line = Line();
+    return current_;
+  }
+
+  int StationByTimeline(double t) {
+    const int64_t g = std::llround((t - t0_) * plan_.sample_rate_hz);
+    int si = -1;
+    for (int k = current_ < 0 ? 0 : current_; k < static_cast<int>(plan_.stations.size()); ++k) {
+      const Station& st = plan_.stations[k];
+      if (g >= st.first_sample && g < st.first_sample + st.num_samples) {
+        si = k;
+        break;
+      }
+    }
+    if (si < 0)
+      throw Error(path_, Line(),
+                  "time_s " + FormatDouble(t) + " is past the end of the plan's last station (the plan's timeline "
+                  "starts at the first row, t = " + FormatDouble(t0_) + " s)");
+    if (si != current_) acc_.station(si).first_line = Line();
+    current_ = si;
+    return si;
+  }
+
+  // Sample interval within a station: the plan's, without gaps.
+  void CheckStep(int si, double t) const {
+    if (first_ || !acc_.station(si).seen) return;
+    const double step = t - prev_t_;
+    if (step > 1.5 * dt_)
+      throw Error(path_, Line(),
+                  "station '" + plan_.stations[si].id + "': gap of " + FormatDouble(step) + " s before time_s " +
+                      FormatDouble(t) + " (plan sample interval " + FormatDouble(dt_) + " s)");
+    if (step < 0.5 * dt_)
+      throw Error(path_, Line(),
+                  "sample interval " + FormatDouble(step) + " s does not match the plan's " +
+                      FormatDouble(plan_.sample_rate_hz) + " Hz");
+  }
+
+  void AddRow(int si, const DataRow& row) {
+    const double t = row.time_s;
+    CheckStep(si, t);
+    const double step_s = first_ ? dt_ : t - prev_t_;
+    const bool increment = InfoOf(cols_.output_kind).increment;
+    const double y = OutputToRate_deg_h(cols_.output_kind, row.output, increment ? step_s : dt_,
+                                        plan_.S0_arcsec_per_pulse.value_or(1.0));
+    StationSums& sums = acc_.station(si);
+    // Without a temp_C column, the plan's setpoint (and ramp) stand in.
+    const double T =
+        cols_.temp >= 0 ? row.temp_C : StationTemp_C(plan_.stations[si], sums.seen ? t - sums.t_start : 0.0);
+    if (cols_.table_rate >= 0) sums.table_rate_sum += row.table_rate_deg_s;
+    acc_.Add(si, t, y, T);
+    if (allan_slot_[si] >= 0 && acc_.last_used()) obs_.allan[allan_slot_[si]].rate_deg_h.push_back(y);
+  }
 
   // Every station present, complete, and (with a table-rate column) at the
   // plan's rate.
-  std::string missing;
-  for (size_t i = 0; i < plan.stations.size(); ++i) {
-    const Station& st = plan.stations[i];
-    StationSums& s = acc.station(static_cast<int>(i));
-    if (!s.seen) {
-      missing += (missing.empty() ? "" : ", ") + st.id;
-      continue;
+  void CheckStations() {
+    std::string missing;
+    for (size_t i = 0; i < plan_.stations.size(); ++i) {
+      const Station& st = plan_.stations[i];
+      const StationSums& s = acc_.station(static_cast<int>(i));
+      if (!s.seen) {
+        missing += (missing.empty() ? "" : ", ") + st.id;
+        continue;
+      }
+      const int line = static_cast<int>(s.first_line);
+      if (s.rows < st.num_samples - 1)
+        throw Error(path_, line,
+                    "station '" + st.id + "' has " + std::to_string(s.rows) + " samples; the plan's " +
+                        FormatDouble(st.duration_s) + " s need " + std::to_string(st.num_samples));
+      if (s.rows > st.num_samples + 1 && cols_.station >= 0)
+        throw Error(path_, line,
+                    "station '" + st.id + "' has " + std::to_string(s.rows) + " samples; the plan's " +
+                        FormatDouble(st.duration_s) + " s give " + std::to_string(st.num_samples));
+      if (cols_.table_rate >= 0) {
+        const double mean_rate = s.table_rate_sum / s.rows;
+        if (std::abs(mean_rate - st.table_rate_deg_s) > std::max(0.01 * std::abs(st.table_rate_deg_s), 0.01))
+          throw Error(path_, line,
+                      "station '" + st.id + "': the data's table_rate_deg_s averages " + FormatDouble(mean_rate) +
+                          " deg/s, the plan says " + FormatDouble(st.table_rate_deg_s));
+      }
     }
-    if (s.rows < st.num_samples - 1)
-      throw Error(data_path, static_cast<int>(s.first_line),
-                  "station '" + st.id + "' has " + std::to_string(s.rows) + " samples; the plan's " +
-                      FormatDouble(st.duration_s) + " s need " + std::to_string(st.num_samples));
-    if (s.rows > st.num_samples + 1 && cols.station >= 0)
-      throw Error(data_path, static_cast<int>(s.first_line),
-                  "station '" + st.id + "' has " + std::to_string(s.rows) + " samples; the plan's " +
-                      FormatDouble(st.duration_s) + " s give " + std::to_string(st.num_samples));
-    if (cols.table_rate >= 0) {
-      const double mean_rate = s.table_rate_sum / s.rows;
-      if (std::abs(mean_rate - st.table_rate_deg_s) > std::max(0.01 * std::abs(st.table_rate_deg_s), 0.01))
-        throw Error(data_path, static_cast<int>(s.first_line),
-                    "station '" + st.id + "': the data's table_rate_deg_s averages " + FormatDouble(mean_rate) +
-                        " deg/s, the plan says " + FormatDouble(st.table_rate_deg_s));
-    }
+    if (!missing.empty()) throw Error(path_, 0, "stations of the plan missing from the data: " + missing);
   }
-  if (!missing.empty()) throw Error(data_path, 0, "stations of the plan missing from the data: " + missing);
-  obs.bins = acc.Finish();
-  return obs;
+
+  const Plan& plan_;
+  const std::string path_;
+  Sha256 hash_;
+  DataReader data_;
+  const DataColumns& cols_;
+  BinAccumulator acc_;
+  const double dt_;
+  std::unordered_map<std::string, int> index_;
+  Observations obs_;
+  std::vector<int> allan_slot_;
+  int current_ = -1;
+  std::string current_id_;
+  double prev_t_ = 0, t0_ = 0;
+  bool first_ = true;
+};
+
+}  // namespace
+
+Observations ReadObservations(const Plan& plan, const std::string& data_path, const ObservationOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw Error(why);
+  return ObservationReader(plan, data_path, options).Read();
 }
 
 }  // namespace gyrocal
