@@ -71,4 +71,11 @@ class SeriesView {
 // a 2 MB page costs one fault instead of 512).
 void ResizeLarge(Samples* v, size_t n);
 
+// Phase (integrated rate minus its mean) of a rate series sampled every
+// tau0_s, written over the rates: N + 1 points, 8 bytes a sample in all
+// (reserve one more element beforehand to avoid a copy).
+void RateToPhaseInPlace(Samples* rate_then_phase, double tau0_s);
+// The same over x[0 .. n), the phase's last point written to x[n].
+void RateToPhaseInPlace(double* x, size_t n, double tau0_s);
+
 }  // namespace gyrocal

@@ -67,11 +67,10 @@ std::vector<int64_t> ChooseFactors(const std::string& taus, int64_t n, double ta
 }
 
 // The deviation of the series at the factors; the phase is written over the
-// rates (8 bytes a sample). Refuses a constant rate.
+// rates. Refuses a constant rate.
 std::vector<AdevPoint> Deviation(RateSeries* series, const std::vector<int64_t>& ms, int threads,
                                  const std::string& data_path) {
-  RateToPhaseInPlace(series->samples(), series->size, series->tau0_s);
-  const SeriesView phase(series->samples(), series->size + 1);
+  const SeriesView phase = series->RatesToPhase();
   const std::vector<AdevPoint> adev = AllanDeviation(phase, series->tau0_s, ms, threads);
   if (adev.empty()) throw Error(data_path, 0, "no Allan deviation could be computed");
   bool all_zero = true;
@@ -125,7 +124,7 @@ int RunAllan(int argc, char** argv) {
   const std::string where = data_path + (station.empty() ? "" : " station " + station);
 
   RateSeries series = ReadRateSeries(data_path, station.empty() ? std::nullopt : std::optional<std::string>(station), S0);
-  const int64_t n = static_cast<int64_t>(series.size);
+  const int64_t n = static_cast<int64_t>(series.size());
   const std::vector<AdevPoint> adev = Deviation(&series, ChooseFactors(taus, n, series.tau0_s), threads, data_path);
   const NoiseFitResult fit = FitNoiseTerms(adev, series.to_deg_h);
   // Outputs: all or nothing for the table and spec; the plot after them.

@@ -25,11 +25,7 @@ AvarPoint OverlappingAvar(const std::vector<double>& rate, double tau0_s, int64_
 
 // Phase (integrated rate minus its mean) of a rate series: N + 1 points.
 Samples PhaseFromRate(const std::vector<double>& rate, double tau0_s);
-// The same, written over the rates (reserve one more element beforehand to
-// avoid a copy): 8 bytes a sample in all.
-void RateToPhaseInPlace(Samples* rate_then_phase, double tau0_s);
-// The same over x[0 .. n), the phase's last point written to x[n].
-void RateToPhaseInPlace(double* x, size_t n, double tau0_s);
+// The same written over the rates: RateToPhaseInPlace (calib/samples.h).
 // Overlapping Allan variance at each m from the phase: the m split into
 // `threads` groups of about equal work, each group one blocked pass over
 // the phase (every m's sum in the order of a pass of its own).

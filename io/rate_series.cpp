@@ -296,17 +296,17 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
   }
   if (chosen->count < 3) throw Error(path, 0, "fewer than 3 samples: no Allan deviation");
   s.first_line = chosen->first_line;
-  s.storage = std::move(storage);
-  s.begin = static_cast<size_t>(base + chosen->first);
-  s.size = static_cast<size_t>(chosen->count);
+  s.storage_ = std::move(storage);
+  s.begin_ = static_cast<size_t>(base + chosen->first);
+  s.size_ = static_cast<size_t>(chosen->count);
   s.tau0_s = (chosen->t_last - chosen->t_first) / (chosen->count - 1);
   // A sample rate of a whole number of hertz: take its exact interval.
   const double fs = 1.0 / s.tau0_s;
   if (std::abs(fs - std::round(fs)) < 1e-6 * fs) s.tau0_s = 1.0 / std::round(fs);
   if (InfoOf(cols.output_kind).increment) {  // angle or pulses per sample -> deg/s
     const double f = cols.output_kind == OutputKind::kPulses ? units::ArcsecToDeg(S0_arcsec_per_pulse.value_or(1.0)) : 1.0;
-    double* x = s.samples();
-    for (size_t i = 0; i < s.size; ++i) x[i] = x[i] * f / s.tau0_s;
+    double* x = s.storage_.data() + s.begin_;
+    for (size_t i = 0; i < s.size_; ++i) x[i] = x[i] * f / s.tau0_s;
   }
   return s;
 }

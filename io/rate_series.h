@@ -11,19 +11,31 @@
 
 namespace gyrocal {
 
-struct RateSeries {
-  // The samples, in `unit`: size of them from storage[begin], and room for
-  // one more after them (the phase's last point).
-  Samples storage;
-  size_t begin = 0, size = 0;
-  double* samples() { return storage.data() + begin; }
-  SeriesView rate() const { return SeriesView(storage.data() + begin, size); }
+class RateSeries {
+ public:
+  // The samples, in `unit`.
+  SeriesView rate() const { return SeriesView(storage_.data() + begin_, size_); }
+  size_t size() const { return size_; }
+  // Writes the phase of the series (calib/samples.h) over its rates and
+  // returns it: size() + 1 points. The rates are gone.
+  SeriesView RatesToPhase() {
+    RateToPhaseInPlace(storage_.data() + begin_, size_, tau0_s);
+    return SeriesView(storage_.data() + begin_, size_ + 1);
+  }
 
   std::string unit;           // deg_h, deg_s or rad_s (increments become deg_s)
   double to_deg_h = 1.0;      // factor from `unit` to deg/h
   double tau0_s = 0;          // sample interval
   std::vector<std::string> stations;  // distinct station ids met, in order
   int64_t first_line = 0;
+
+ private:
+  friend RateSeries ReadRateSeries(const std::string&, const std::optional<std::string>&, std::optional<double>,
+                                   int64_t);
+  // size_ samples from storage_[begin_], and room for one more after them
+  // (the phase's last point).
+  Samples storage_;
+  size_t begin_ = 0, size_ = 0;
 };
 
 // Reads the output column of path. With `station`, only that station's rows;
