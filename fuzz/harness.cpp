@@ -10,6 +10,7 @@
 
 #include "calib/accept.h"
 #include "io/csv.h"
+#include "io/data_batch_reader.h"
 #include "calib/error.h"
 #include "calib/plan.h"
 #include "io/rate_series.h"
@@ -85,7 +86,7 @@ void ReadCsvBytes(const uint8_t* data, size_t size) {
   const std::string& p = WriteScratch(data, size);
   // Row by row, and in batches where the reader takes them: the same rows.
   const Outcome rows = Record([&](std::vector<double>* v) {
-    DataReader r(p);
+    DataBatchReader r(p);
     DataRow row;
     while (r.Next(&row)) {
       v->push_back(row.time_s);
@@ -93,7 +94,7 @@ void ReadCsvBytes(const uint8_t* data, size_t size) {
     }
   });
   const Outcome batches = Record([&](std::vector<double>* v) {
-    DataReader r(p);
+    DataBatchReader r(p);
     DataRow row;
     std::string station;
     double t[7], y[7];

@@ -428,6 +428,9 @@ void DataReader::Plan() {
     want_.numeric.push_back(columns_.table_rate);
   }
   plain_.numeric = want_.numeric;  // time, output, then temp_C and table_rate_deg_s where present
+  static_assert(std::string_view(kNumberColumns[2]) == "temp_C" &&
+                    std::string_view(kNumberColumns[3]) == "table_rate_deg_s",
+                "the optional number columns Plan adds, in its order");
   plain_.increasing = 0;
   plain_.same_text = columns_.station;
   want_.text = {columns_.output, columns_.time};
@@ -435,6 +438,7 @@ void DataReader::Plan() {
     slot_station_ = static_cast<int>(want_.text.size());
     want_.text.push_back(columns_.station);
   }
+  static_assert(std::string_view(kTextColumns[2]) == "station", "the optional text column Plan adds");
 }
 
 size_t DataReader::NextBatch(double* time_s, double* output, std::string_view station, size_t max) {
@@ -443,14 +447,14 @@ size_t DataReader::NextBatch(double* time_s, double* output, std::string_view st
   // into scratch.
   const size_t extra = plain_.numeric.size() - 2;
   if (scratch_.size() < extra * max) scratch_.resize(extra * max);
-  double* out[4] = {time_s, output, nullptr, nullptr};
+  double* out[kMaxNumbers] = {time_s, output};
   for (size_t k = 0; k < extra; ++k) out[2 + k] = scratch_.data() + k * max;
   return csv_.NextPlainRows(plain_, out, &prev_time_s_, station, max);
 }
 
 bool DataReader::Next(DataRow* row) {
-  double num[4];
-  std::string_view txt[3];
+  double num[kMaxNumbers];
+  std::string_view txt[kMaxTexts];
   if (!csv_.NextColumns(want_, num, txt)) return false;
   row->time_s = num[0];
   if (have_prev_ && !(row->time_s > prev_time_s_))

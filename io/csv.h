@@ -23,13 +23,6 @@ class CsvReader {
   // on_block, when set, sees every block of bytes read (e.g. to hash the
   // file in the same pass).
   explicit CsvReader(std::string path, std::function<void(const char*, size_t)> on_block = {});
-  // The data rows in the byte range [begin, end) of a file whose header
-  // `whole` has read: for reading parts of one file in parallel. begin and
-  // end must be at line starts; line() then counts from the range's start.
-  CsvReader(const CsvReader& whole, int64_t begin, int64_t end);
-  // Goes on with another range [begin, end) of the same file, as the range
-  // constructor would start it (keeping the buffers).
-  void Restart(int64_t begin, int64_t end);
   ~CsvReader();
   CsvReader(const CsvReader&) = delete;
   CsvReader& operator=(const CsvReader&) = delete;
@@ -47,6 +40,22 @@ class CsvReader {
   // The field as a finite number; Error naming line and column otherwise.
   double Number(int i) const;
 
+  int64_t line() const { return line_; }
+  std::string_view Line() const { return line_text_; }
+  // Comment lines met since the previous data row (they are skipped by Next).
+  const std::vector<std::string>& comments() const { return comments_; }
+  int64_t bytes_read() const { return bytes_consumed_; }
+
+ private:
+  // The fast paths and range reading are DataReader's alone.
+  friend class DataReader;
+  // The data rows in the byte range [begin, end) of a file whose header
+  // `whole` has read: for reading parts of one file in parallel. begin and
+  // end must be at line starts; line() then counts from the range's start.
+  CsvReader(const CsvReader& whole, int64_t begin, int64_t end);
+  // Goes on with another range [begin, end) of the same file, as the range
+  // constructor would start it (keeping the buffers).
+  void Restart(int64_t begin, int64_t end);
   // The fast path for a few columns of each row: column -> (numeric slot)
   // or (text slot), the others skipped without splitting. Numbers come out
   // finite; any row the fast path doubts (a '+', spaces, a bad or missing
@@ -69,13 +78,6 @@ class CsvReader {
     int same_text = -1;
   };
   size_t NextPlainRows(const PlainRows& spec, double* const* out, double* last, std::string_view text, size_t max);
-  int64_t line() const { return line_; }
-  std::string_view Line() const { return line_text_; }
-  // Comment lines met since the previous data row (they are skipped by Next).
-  const std::vector<std::string>& comments() const { return comments_; }
-  int64_t bytes_read() const { return bytes_consumed_; }
-
- private:
   bool NextLine(std::string_view* out);
   void Reserve(size_t usable);  // buffer of `usable` bytes plus read-ahead room
   void IndexDelimiters();
@@ -159,6 +161,17 @@ class DataReader {
       : csv_(path, std::move(on_block)), columns_(FindDataColumns(csv_)) {
     Plan();
   }
+  const DataColumns& columns() const { return columns_; }
+  const CsvReader& csv() const { return csv_; }
+  // False at the end; throws Error with file and line on a bad row.
+  bool Next(DataRow* row);
+ protected:
+  // The batch and range reading of DataBatchReader (io/data_batch_reader.h).
+  // Up to max further rows of time and output at once, while they are plain
+  // and (with a station column) of `station`: the same values Next gives.
+  // 0 means: take the next row with Next (it may be the end, another
+  // station, or a row Next reports).
+  size_t NextBatch(double* time_s, double* output, std::string_view station, size_t max);
   // A byte range of the same file (see CsvReader's range constructor).
   DataReader(const DataReader& whole, int64_t begin, int64_t end)
       : csv_(whole.csv_, begin, end), columns_(whole.columns_) {
@@ -169,17 +182,15 @@ class DataReader {
     csv_.Restart(begin, end);
     have_prev_ = false;
   }
-  const DataColumns& columns() const { return columns_; }
-  const CsvReader& csv() const { return csv_; }
-  // False at the end; throws Error with file and line on a bad row.
-  bool Next(DataRow* row);
-  // Up to max further rows of time and output at once, while they are plain
-  // and (with a station column) of `station`: the same values Next gives.
-  // 0 means: take the next row with Next (it may be the end, another
-  // station, or a row Next reports).
-  size_t NextBatch(double* time_s, double* output, std::string_view station, size_t max);
 
  private:
+  // The columns Next may read from a row, in slot order: numbers first the
+  // time and output, then those of them the file has; texts the output and
+  // time as written, then the station. The row buffers are sized from these.
+  static constexpr const char* kNumberColumns[] = {"time_s", "<output>", "temp_C", "table_rate_deg_s"};
+  static constexpr const char* kTextColumns[] = {"<output>", "time_s", "station"};
+  static constexpr size_t kMaxNumbers = sizeof(kNumberColumns) / sizeof(kNumberColumns[0]);
+  static constexpr size_t kMaxTexts = sizeof(kTextColumns) / sizeof(kTextColumns[0]);
   void Plan();  // the columns NextColumns reads
   CsvReader csv_;
   DataColumns columns_;

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "io/csv.h"
+#include "io/data_batch_reader.h"
 #include "calib/error.h"
 #include "io/number.h"
 #include "calib/units.h"
@@ -48,7 +49,7 @@ struct Chunk {
 // Runs of plain rows come in batches; the first row of a run and any row
 // the batch path doubts come one by one. An error only marks the chunk
 // failed: ReadRateSeries then finds the file's first error itself.
-void ReadChunk(DataReader& data, Chunk* out) {
+void ReadChunk(DataBatchReader& data, Chunk* out) {
   try {
     const DataColumns& cols = data.columns();
     constexpr int64_t kBatch = 2048;
@@ -111,7 +112,7 @@ void ReadChunk(DataReader& data, Chunk* out) {
 // (`runs`, in file order, are then the file's runs). Only called when
 // there is one.
 [[noreturn]] void ThrowFirstError(const std::string& path, const std::vector<Run>& runs) {
-  DataReader data(path);
+  DataBatchReader data(path);
   const bool stations = data.columns().station >= 0;
   DataRow row;
   std::optional<Error> uneven;
@@ -152,7 +153,7 @@ int64_t LineStart(const std::string& path, int64_t pos, int64_t end) {
 
 RateSeries ReadRateSeries(const std::string& path, const std::optional<std::string>& station,
                           std::optional<double> S0_arcsec_per_pulse, int64_t piece_bytes) {
-  DataReader whole(path);
+  DataBatchReader whole(path);
   const DataColumns& cols = whole.columns();
   if (station && cols.station < 0) throw Error(path, 0, "--station given, but the file has no 'station' column");
   if (cols.output_kind == OutputKind::kPulses && !S0_arcsec_per_pulse)
@@ -209,7 +210,7 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
     c.room = second_room;
     t = std::thread([&whole, &c, split, size] {
       try {
-        DataReader reader(whole, split, size);
+        DataBatchReader reader(whole, split, size);
         ReadChunk(reader, &c);
       } catch (const Error&) {
         c.failed = true;  // (the file cannot be opened again: found again below)
@@ -221,7 +222,7 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
     for (size_t k = 0; k < n_first; ++k) room = std::max(room, rows_in(cuts[k + 1] - cuts[k]));
     Samples staging;
     ResizeLarge(&staging, static_cast<size_t>(room));
-    DataReader reader(whole, cuts[n_first - 1], cuts[n_first]);
+    DataBatchReader reader(whole, cuts[n_first - 1], cuts[n_first]);
     int64_t end = middle;
     for (size_t k = n_first; k-- > 0;) {
       if (k + 1 < n_first) reader.Restart(cuts[k], cuts[k + 1]);

@@ -12,6 +12,7 @@
 
 #include "io/compensate_csv.h"
 #include "io/csv.h"
+#include "io/data_batch_reader.h"
 #include "io/decimal.h"
 #include "io/number.h"
 #include "calib/plan.h"
@@ -341,7 +342,7 @@ TEST(Csv, FastAndGeneralPathsAgreeAcrossBuffers) {
   // The batch path with Next for what it leaves (each station's first row,
   // the odd rows, buffer ends): the same values on the same lines.
   {
-    DataReader rb(path);
+    DataBatchReader rb(path);
     double bt[300], br[300];
     int i = 0, batched = 0;
     std::string station;
