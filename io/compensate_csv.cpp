@@ -7,6 +7,7 @@
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "calib/error.h"
+#include "calib/compensate.h"
 #include "calib/model.h"
 #include "io/number.h"
 #include "io/progress.h"
@@ -57,160 +58,207 @@ struct SlopeWindow {
   }
 };
 
+// Streams the file through a sliding window: a row is emitted once the rows
+// up to half a window after it are read, so dT/dt is the slope over the
+// centred window, within its station run.
+class CsvCompensator {
+ public:
+  CsvCompensator(const Spec& spec, const std::string& data_path, const std::string& out_path,
+                 const CompensateOptions& options)
+      : spec_(spec),
+        compensator_(spec),
+        path_(data_path),
+        options_(options),
+        data_(data_path),
+        cols_(data_.columns()),
+        out_(out_path),
+        half_window_s_(0.5 * options.dTdt_window_s),
+        progress_("compensate", FileSize(data_path)) {
+    if (cols_.output_kind == OutputKind::kPulses && !options.S0_arcsec_per_pulse)
+      throw Error(data_path, 0, "pulses data needs the pulse size: give --plan or --S0-arcsec-per-pulse");
+    summary_.had_temperature = cols_.temp >= 0;
+  }
+
+  CompensateSummary Run(const std::string& provenance_comment) {
+    WriteHeader(provenance_comment);
+    for (;;) {
+      ReadAheadOfWindow();
+      if (emit_ >= End()) break;
+      MoveWindow();
+      EmitRow(At(emit_));
+      ++emit_;
+      DropBehindWindow();
+    }
+    if (summary_.rows == 0) throw Error(path_, 0, "no data rows");
+    out_.Write(buf_);
+    progress_.Finish();
+    out_.Commit();
+    return summary_;
+  }
+
+ private:
+  static int64_t FileSize(const std::string& path) {
+    std::error_code size_error;
+    return static_cast<int64_t>(std::filesystem::file_size(path, size_error));
+  }
+  int64_t End() const { return base_ + static_cast<int64_t>(rows_.size()); }
+  PendingRow& At(int64_t g) { return rows_[static_cast<size_t>(g - base_)]; }
+
+  void WriteHeader(const std::string& provenance_comment) {
+    const CsvReader& reader = data_.csv();
+    for (const auto& c : reader.leading_comments()) buf_ += c + "\n";
+    if (!provenance_comment.empty()) buf_ += "# " + provenance_comment + "\n";
+    for (size_t i = 0; i < reader.header().size(); ++i) buf_ += (i ? "," : "") + reader.header()[i];
+    buf_ += "\n";
+  }
+
+  // The station run of a row: a new one each time the station column changes.
+  void TrackStation(std::string_view s) {
+    if (seen_station_ && s == last_station_) return;
+    const auto& known = options_.known_stations;
+    if (!known.empty() && std::find(known.begin(), known.end(), s) == known.end())
+      throw Error(path_, static_cast<int>(data_.csv().line()), "station '" + std::string(s) + "' is not in the plan");
+    if (seen_station_) ++segment_;
+    seen_station_ = true;
+    last_station_ = std::string(s);
+  }
+
+  bool ReadOne() {
+    DataRow row;
+    if (!data_.Next(&row)) return false;
+    PendingRow r;
+    r.t_s = row.time_s;
+    r.value = row.output;
+    r.temp_C = cols_.temp >= 0 ? row.temp_C : spec_.T_ref_C;
+    if (cols_.station >= 0) {
+      TrackStation(row.station);
+      r.station = last_station_;
+    }
+    r.segment = segment_;
+    r.text = std::string(data_.csv().Line());
+    r.out_begin = row.output_offset;
+    r.out_end = r.out_begin + row.output_text.size();
+    r.comments = data_.csv().comments();
+    rows_.push_back(std::move(r));
+    return true;
+  }
+
+  // Reads until the window of `emit` is complete on the right.
+  void ReadAheadOfWindow() {
+    while (!eof_) {
+      const int64_t last = End() - 1;
+      if (last >= emit_ && (At(last).segment != At(emit_).segment || At(last).t_s > At(emit_).t_s + half_window_s_))
+        break;
+      if (!ReadOne()) eof_ = true;
+    }
+  }
+
+  void Rebuild() {
+    win_ = SlopeWindow{};
+    win_.t0 = At(emit_).t_s;
+    for (int64_t g = left_; g < right_; ++g) win_.Add(At(g), +1);
+    removed_since_rebuild_ = 0;
+  }
+
+  // The window [left, right) about the row to emit, within its station run.
+  void MoveWindow() {
+    const PendingRow& e = At(emit_);
+    const int64_t end = End();
+    if (right_ < emit_) right_ = emit_;
+    if (left_ < emit_ && At(left_).segment != e.segment) {  // new station: start afresh
+      left_ = right_ = emit_;
+      Rebuild();
+    }
+    while (right_ < end && At(right_).segment == e.segment && At(right_).t_s <= e.t_s + half_window_s_)
+      win_.Add(At(right_++), +1);
+    while (left_ < emit_ && (At(left_).segment != e.segment || At(left_).t_s < e.t_s - half_window_s_)) {
+      win_.Add(At(left_++), -1);
+      ++removed_since_rebuild_;
+    }
+    // The sums drift as rows come and go: start them again now and then.
+    if (removed_since_rebuild_ > 4 * (right_ - left_) + 1024) Rebuild();
+  }
+
+  // Sample interval for increments: to the previous row, or to the next for
+  // the first row.
+  double IncrementInterval_s(const PendingRow& e) {
+    if (!InfoOf(cols_.output_kind).increment) return 0;
+    if (emit_ > 0) return e.t_s - prev_emitted_t_;
+    if (emit_ + 1 < End()) return At(emit_ + 1).t_s - e.t_s;
+    throw Error(path_, 0, "one row of increments: the sample interval cannot be known");
+  }
+
+  void EmitRow(const PendingRow& e) {
+    const double dt_s = IncrementInterval_s(e);
+    const double S0 = options_.S0_arcsec_per_pulse.value_or(1.0);
+    const double dTdt_C_per_min = cols_.temp >= 0 ? 60.0 * win_.Slope_C_per_s() : 0.0;
+    const double w_out_deg_h = OutputToRate_deg_h(cols_.output_kind, e.value, dt_s, S0);
+    const double i_hat_deg_h = compensator_.Rate_deg_h(w_out_deg_h, e.temp_C, dTdt_C_per_min);
+    AddToSummary(e, w_out_deg_h, i_hat_deg_h);
+    for (const auto& c : e.comments) buf_ += c + "\n";
+    buf_.append(e.text, 0, e.out_begin);
+    AppendDouble(&buf_, RateToOutput(cols_.output_kind, i_hat_deg_h, dt_s, S0));
+    buf_.append(e.text, e.out_end, std::string::npos);
+    buf_ += '\n';
+    if (buf_.size() > (1 << 20)) {
+      out_.Write(buf_);
+      buf_.clear();
+      progress_.Update(data_.csv().bytes_read());
+    }
+    prev_emitted_t_ = e.t_s;
+  }
+
+  void AddToSummary(const PendingRow& e, double w_out_deg_h, double i_hat_deg_h) {
+    if (summary_.stations.empty() || e.segment != last_summary_segment_) {
+      summary_.stations.push_back({cols_.station >= 0 ? e.station : std::string(), 0, 0, 0});
+      last_summary_segment_ = e.segment;
+    }
+    auto& ss = summary_.stations.back();
+    ++ss.rows;
+    ss.sum_raw_deg_h += w_out_deg_h;
+    ss.sum_compensated_deg_h += i_hat_deg_h;
+    ++summary_.rows;
+  }
+
+  // Drops rows that are emitted and left of the window.
+  void DropBehindWindow() {
+    while (base_ < left_ && base_ < emit_) {
+      rows_.pop_front();
+      ++base_;
+    }
+  }
+
+  const Spec& spec_;
+  const Compensator compensator_;
+  const std::string path_;
+  const CompensateOptions& options_;
+  DataReader data_;
+  const DataColumns& cols_;
+  AtomicOutput out_;
+  const double half_window_s_;
+  Progress progress_;
+  std::string buf_;
+  std::deque<PendingRow> rows_;  // from the window's left edge to the last row read
+  int64_t base_ = 0;             // global index of rows_.front()
+  int64_t emit_ = 0, left_ = 0, right_ = 0;  // global indices: next to emit, window [left, right)
+  SlopeWindow win_;
+  int64_t removed_since_rebuild_ = 0;
+  std::string last_station_;
+  bool seen_station_ = false;
+  int64_t segment_ = 0;
+  bool eof_ = false;
+  double prev_emitted_t_ = 0;
+  CompensateSummary summary_;
+  int64_t last_summary_segment_ = -1;
+};
+
 }  // namespace
 
 CompensateSummary CompensateCsv(const Spec& spec, const std::string& data_path, const std::string& out_path,
                                 const CompensateOptions& options, const std::string& provenance_comment) {
   std::string why;
   if (!options.IsValid(&why)) throw Error(why);
-  DataReader data(data_path);
-  const CsvReader& reader = data.csv();
-  const DataColumns& cols = data.columns();
-  const bool increment = InfoOf(cols.output_kind).increment;
-  if (cols.output_kind == OutputKind::kPulses && !options.S0_arcsec_per_pulse)
-    throw Error(data_path, 0, "pulses data needs the pulse size: give --plan or --S0-arcsec-per-pulse");
-  const double S0 = options.S0_arcsec_per_pulse.value_or(1.0);
-  const ModelBlocks blocks = spec.Blocks();
-  const double half_window_s = 0.5 * options.dTdt_window_s;
-
-  AtomicOutput out(out_path);
-  std::string buf;
-  for (const auto& c : reader.leading_comments()) buf += c + "\n";
-  if (!provenance_comment.empty()) buf += "# " + provenance_comment + "\n";
-  for (size_t i = 0; i < reader.header().size(); ++i) buf += (i ? "," : "") + reader.header()[i];
-  buf += "\n";
-
-  std::deque<PendingRow> rows;  // from the window's left edge to the last row read
-  int64_t base = 0;             // global index of rows.front()
-  int64_t emit = 0, left = 0, right = 0;  // global indices: next to emit, window [left, right)
-  SlopeWindow win;
-  int64_t removed_since_rebuild = 0;
-  std::string last_station;
-  bool seen_station = false;
-  int64_t segment = 0;
-  bool eof = false;
-  double prev_emitted_t = 0;
-  CompensateSummary summary;
-  int64_t last_summary_segment = -1;
-  summary.had_temperature = cols.temp >= 0;
-  ModelConditions cond;
-  cond.full_scale_deg_h = spec.FullScale_deg_h();
-  std::error_code size_error;
-  Progress progress("compensate", static_cast<int64_t>(std::filesystem::file_size(data_path, size_error)));
-
-  auto at = [&](int64_t g) -> PendingRow& { return rows[static_cast<size_t>(g - base)]; };
-  DataRow row;
-  auto read_one = [&]() -> bool {
-    if (!data.Next(&row)) return false;
-    PendingRow r;
-    r.t_s = row.time_s;
-    r.value = row.output;
-    r.temp_C = cols.temp >= 0 ? row.temp_C : spec.T_ref_C;
-    if (cols.station >= 0) {
-      const std::string_view s = row.station;
-      if (!seen_station || s != last_station) {
-        if (!options.known_stations.empty() &&
-            std::find(options.known_stations.begin(), options.known_stations.end(), s) ==
-                options.known_stations.end())
-          throw Error(data_path, static_cast<int>(reader.line()),
-                      "station '" + std::string(s) + "' is not in the plan");
-        if (seen_station) ++segment;
-        seen_station = true;
-        last_station = std::string(s);
-      }
-      r.station = last_station;
-    }
-    r.segment = segment;
-    r.text = std::string(reader.Line());
-    const std::string_view f = row.output_text;
-    r.out_begin = static_cast<size_t>(f.data() - reader.Line().data());
-    r.out_end = r.out_begin + f.size();
-    r.comments = reader.comments();
-    rows.push_back(std::move(r));
-    return true;
-  };
-
-  auto rebuild = [&]() {
-    win = SlopeWindow{};
-    win.t0 = at(emit).t_s;
-    for (int64_t g = left; g < right; ++g) win.Add(at(g), +1);
-    removed_since_rebuild = 0;
-  };
-
-  for (;;) {
-    // Read until the window of `emit` is complete on the right.
-    while (!eof) {
-      const int64_t last = base + static_cast<int64_t>(rows.size()) - 1;
-      if (last >= emit && (at(last).segment != at(emit).segment || at(last).t_s > at(emit).t_s + half_window_s))
-        break;
-      if (!read_one()) eof = true;
-    }
-    const int64_t end = base + static_cast<int64_t>(rows.size());
-    if (emit >= end) break;
-    PendingRow& e = at(emit);
-    // Window bounds for e.
-    if (right < emit) right = emit;
-    if (left < emit && (at(left).segment != e.segment)) {
-      // New station: start the window afresh.
-      left = right = emit;
-      rebuild();
-    }
-    while (right < end && at(right).segment == e.segment && at(right).t_s <= e.t_s + half_window_s)
-      win.Add(at(right++), +1);
-    while (left < emit && (at(left).segment != e.segment || at(left).t_s < e.t_s - half_window_s)) {
-      win.Add(at(left++), -1);
-      ++removed_since_rebuild;
-    }
-    if (removed_since_rebuild > 4 * (right - left) + 1024) rebuild();
-
-    // Sample interval for increments: to the previous row, or to the next for
-    // the first row.
-    double dt_s = 0;
-    if (increment) {
-      if (emit > 0) {
-        dt_s = e.t_s - prev_emitted_t;
-      } else if (emit + 1 < end) {
-        dt_s = at(emit + 1).t_s - e.t_s;
-      } else {
-        throw Error(data_path, 0, "one row of increments: the sample interval cannot be known");
-      }
-    }
-    cond.dT_C = e.temp_C - spec.T_ref_C;
-    cond.dTdt_C_per_min = cols.temp >= 0 ? 60.0 * win.Slope_C_per_s() : 0.0;
-    const double w_out_deg_h = OutputToRate_deg_h(cols.output_kind, e.value, dt_s, S0);
-    const double i_hat_deg_h = CompensateRate_deg_h(blocks.sf, blocks.bias, w_out_deg_h, cond);
-    if (summary.stations.empty() || e.segment != last_summary_segment) {
-      summary.stations.push_back({cols.station >= 0 ? e.station : std::string(), 0, 0, 0});
-      last_summary_segment = e.segment;
-    }
-    auto& ss = summary.stations.back();
-    ++ss.rows;
-    ss.sum_raw_deg_h += w_out_deg_h;
-    ss.sum_compensated_deg_h += i_hat_deg_h;
-    for (const auto& c : e.comments) buf += c + "\n";
-    buf.append(e.text, 0, e.out_begin);
-    AppendDouble(&buf, RateToOutput(cols.output_kind, i_hat_deg_h, dt_s, S0));
-    buf.append(e.text, e.out_end, std::string::npos);
-    buf += '\n';
-    if (buf.size() > (1 << 20)) {
-      out.Write(buf);
-      buf.clear();
-      progress.Update(reader.bytes_read());
-    }
-    prev_emitted_t = e.t_s;
-    ++emit;
-    ++summary.rows;
-    // Drop rows that are emitted and left of the window.
-    while (base < left && base < emit) {
-      rows.pop_front();
-      ++base;
-    }
-  }
-  if (summary.rows == 0) throw Error(data_path, 0, "no data rows");
-  out.Write(buf);
-  progress.Finish();
-  out.Commit();
-  return summary;
+  return CsvCompensator(spec, data_path, out_path, options).Run(provenance_comment);
 }
 
 }  // namespace gyrocal

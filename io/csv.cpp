@@ -465,6 +465,7 @@ bool DataReader::Next(DataRow* row) {
   prev_time_s_ = row->time_s;
   row->output = num[1];
   row->output_text = txt[0];
+  row->output_offset = static_cast<size_t>(txt[0].data() - csv_.Line().data());  // both views of one line
   if (slot_temp_ >= 0) row->temp_C = num[slot_temp_];
   if (slot_table_ >= 0) row->table_rate_deg_s = num[slot_table_];
   row->station = slot_station_ >= 0 ? txt[slot_station_] : std::string_view();

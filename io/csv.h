@@ -152,6 +152,7 @@ struct DataRow {
   double table_rate_deg_s = 0;  // valid when the file has table_rate_deg_s
   std::string_view station;   // empty without a station column
   std::string_view output_text;  // the output field as written
+  size_t output_offset = 0;      // where that field starts in the row's line (CsvReader::Line)
 };
 
 // Gyro data CSV reader (DESIGN §4) over CsvReader.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "calib/compensate.h"
 #include "calib/frames.h"
 #include "calib/kinematics.h"
 #include "calib/spec.h"
@@ -154,6 +155,19 @@ TEST(Compensation, PaperEquation27OnTableI) {
   const double out = OutputFromInput_deg_h(b.sf, b.bias, input, c);
   EXPECT_NEAR(out, (3600.0 + 6.0) / 1.002, 1e-9);
   EXPECT_LT(out - 6.0 / 1.002, input);
+}
+
+// The in-memory Compensator on the shipped Table I spec: eq. (27) at T_ref,
+// and a bias temperature term taken off at its temperature.
+TEST(Compensation, CompensatorOfASpecIsEquation27) {
+  Spec spec = ReadSpec(std::string(GYROCAL_SOURCE_DIR) + "/data/specs/table1_fog.yaml");
+  const Compensator at_ref(spec);
+  for (double w : {-3600.0, 0.0, 15.0, 3600.0})
+    EXPECT_NEAR(at_ref.Rate_deg_h(w, spec.T_ref_C, 0.0), (1.0 + 2000e-6) * w - 6.0, 1e-9) << w;
+  spec.Param("bias_T1_deg_h_per_C").value = 0.5;
+  const Compensator warm(spec);
+  // 10 degC above T_ref: the drift is 6 + 0.5 * 10 = 11 deg/h.
+  EXPECT_NEAR(warm.Rate_deg_h(3600.0, spec.T_ref_C + 10.0, 0.0), 1.002 * 3600.0 - 11.0, 1e-9);
 }
 
 TEST(Compensation, InvertsTheForwardModelOnRandomParameterSets) {
