@@ -149,53 +149,80 @@ int64_t LineStart(const std::string& path, int64_t pos, int64_t end) {
   return std::min(pos, end);
 }
 
-}  // namespace
+// A row holds a time and an output of one character at least, a comma
+// between fields and a newline (but the last): bytes bound the rows.
+int64_t RowsIn(const DataBatchReader& whole, int64_t bytes) {
+  const int64_t min_row = static_cast<int64_t>(whole.csv().header().size()) + 2;
+  return std::max<int64_t>(0, bytes + 1) / min_row + 1;
+}
 
-RateSeries ReadRateSeries(const std::string& path, const std::optional<std::string>& station,
-                          std::optional<double> S0_arcsec_per_pulse, int64_t piece_bytes) {
-  DataBatchReader whole(path);
-  const DataColumns& cols = whole.columns();
-  if (station && cols.station < 0) throw Error(path, 0, "--station given, but the file has no 'station' column");
-  if (cols.output_kind == OutputKind::kPulses && !S0_arcsec_per_pulse)
-    throw Error(path, 0, "pulses data needs the pulse size (--S0-arcsec-per-pulse)");
-  RateSeries s;
-  switch (cols.output_kind) {
-    case OutputKind::kRateDegH: s.unit = "deg_h"; s.to_deg_h = 1.0; break;
-    case OutputKind::kRateRadS: s.unit = "rad_s"; s.to_deg_h = units::RadSToDegH(1.0); break;
-    default: s.unit = "deg_s"; s.to_deg_h = 3600.0; break;
-  }
-  // Two threads read the two halves of the data rows (a big file is mostly
-  // number parsing); small files are read in one. The samples go straight
-  // to their place in one array, from the middle out: the second half's
-  // from a point M on, the first half's ending at M. For that the first
-  // half is read in pieces from its last to its first, each piece's
-  // samples (a few MB, in cache) copied below those of the piece after it.
-  // No thread needs to know how many rows the other has, and no sample is
-  // moved once the halves are read.
+// Where the rows go: the first half of the data rows in pieces (cuts, in
+// file order), the second half from `split`, and their samples in one array
+// from the middle out.
+struct Layout {
+  int64_t data_begin = 0, split = 0, size = 0;
+  std::vector<int64_t> cuts;  // the first half's pieces: [cuts[k], cuts[k + 1])
+  size_t n_first = 0;
+  int64_t middle = 0, second_room = 0;  // samples below and above the middle
+  int64_t header_lines = 0;
+};
+
+Layout PlanLayout(const std::string& path, const DataBatchReader& whole, int64_t piece_bytes) {
+  Layout l;
   std::error_code ec;
-  const int64_t size = static_cast<int64_t>(std::filesystem::file_size(path, ec));
-  const int64_t data_begin = whole.csv().bytes_read();
-  const int64_t header_lines = whole.csv().line();
+  l.size = static_cast<int64_t>(std::filesystem::file_size(path, ec));
+  l.data_begin = whole.csv().bytes_read();
+  l.header_lines = whole.csv().line();
   // The first half also copies its pieces' samples (from cache): it is made
   // a little shorter, so that the threads end together.
   constexpr double kFirstShare = 0.485;
-  const int64_t split = (!ec && size - data_begin > piece_bytes / 2)
-                            ? LineStart(path, data_begin + static_cast<int64_t>((size - data_begin) * kFirstShare), size)
-                            : size;
-  // A row holds a time and an output of one character at least, a comma
-  // between fields and a newline (but the last): bytes bound the rows.
-  const int64_t min_row = static_cast<int64_t>(whole.csv().header().size()) + 2;
-  auto rows_in = [&](int64_t bytes) { return std::max<int64_t>(0, bytes + 1) / min_row + 1; };
-  // The pieces of the first half, in file order, then the second half.
-  std::vector<int64_t> cuts = {data_begin};
-  while (split - cuts.back() > piece_bytes + piece_bytes / 2) cuts.push_back(LineStart(path, cuts.back() + piece_bytes, split));
-  cuts.push_back(split);
-  const size_t n_first = cuts.size() - 1;
-  std::vector<Chunk> chunks(n_first + (split < size ? 1 : 0));
-  const int64_t middle = rows_in(split - data_begin);
-  const int64_t second_room = split < size ? rows_in(size - split) : 0;
-  Samples storage;
-  ResizeLarge(&storage, static_cast<size_t>(middle + second_room + 1));  // + 1: the phase's last point
+  l.split = (!ec && l.size - l.data_begin > piece_bytes / 2)
+                ? LineStart(path, l.data_begin + static_cast<int64_t>((l.size - l.data_begin) * kFirstShare), l.size)
+                : l.size;
+  l.cuts = {l.data_begin};
+  while (l.split - l.cuts.back() > piece_bytes + piece_bytes / 2)
+    l.cuts.push_back(LineStart(path, l.cuts.back() + piece_bytes, l.split));
+  l.cuts.push_back(l.split);
+  l.n_first = l.cuts.size() - 1;
+  l.middle = RowsIn(whole, l.split - l.data_begin);
+  l.second_room = l.split < l.size ? RowsIn(whole, l.size - l.split) : 0;
+  return l;
+}
+
+// Reads the first half's pieces from the last to the first, each piece's
+// samples copied below those of the piece after it, ending at the middle.
+void ReadFirstHalf(const DataBatchReader& whole, const Layout& l, Samples* storage, std::vector<Chunk>* chunks) {
+  int64_t room = 0;
+  for (size_t k = 0; k < l.n_first; ++k) room = std::max(room, RowsIn(whole, l.cuts[k + 1] - l.cuts[k]));
+  Samples staging;
+  ResizeLarge(&staging, static_cast<size_t>(room));
+  DataBatchReader reader(whole, l.cuts[l.n_first - 1], l.cuts[l.n_first]);
+  int64_t end = l.middle;
+  for (size_t k = l.n_first; k-- > 0;) {
+    if (k + 1 < l.n_first) reader.Restart(l.cuts[k], l.cuts[k + 1]);
+    Chunk& c = (*chunks)[k];
+    c.out = staging.data();
+    c.room = room;
+    ReadChunk(reader, &c);
+    // The bytes bound the rows (a file that changes under the reader
+    // aside: then the pieces may hold more, and are not placed).
+    if (c.n > end) {
+      c.failed = true;
+      c.n = 0;
+    }
+    end -= c.n;
+    c.at = end;
+    std::memcpy(storage->data() + end, staging.data(), static_cast<size_t>(c.n) * sizeof(double));
+  }
+}
+
+// Two threads read the two halves of the data rows (a big file is mostly
+// number parsing); small files are read in one. The samples go straight to
+// their place in one array, from the middle out, so no thread needs to know
+// how many rows the other has, and no sample is moved once read.
+std::vector<Chunk> ReadPieces(const DataBatchReader& whole, const Layout& l, Samples* storage) {
+  std::vector<Chunk> chunks(l.n_first + (l.split < l.size ? 1 : 0));
+  ResizeLarge(storage, static_cast<size_t>(l.middle + l.second_room + 1));  // + 1: the phase's last point
   std::thread t;
   struct JoinOnExit {  // also when this thread throws
     std::thread& t;
@@ -203,81 +230,60 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
       if (t.joinable()) t.join();
     }
   } join_on_exit{t};
-  if (split < size) {
+  if (l.split < l.size) {
     Chunk& c = chunks.back();
-    c.out = storage.data() + middle;
-    c.at = middle;
-    c.room = second_room;
-    t = std::thread([&whole, &c, split, size] {
+    c.out = storage->data() + l.middle;
+    c.at = l.middle;
+    c.room = l.second_room;
+    t = std::thread([&whole, &c, &l] {
       try {
-        DataBatchReader reader(whole, split, size);
+        DataBatchReader reader(whole, l.split, l.size);
         ReadChunk(reader, &c);
       } catch (const Error&) {
         c.failed = true;  // (the file cannot be opened again: found again below)
       }
     });
   }
-  {
-    int64_t room = 0;
-    for (size_t k = 0; k < n_first; ++k) room = std::max(room, rows_in(cuts[k + 1] - cuts[k]));
-    Samples staging;
-    ResizeLarge(&staging, static_cast<size_t>(room));
-    DataBatchReader reader(whole, cuts[n_first - 1], cuts[n_first]);
-    int64_t end = middle;
-    for (size_t k = n_first; k-- > 0;) {
-      if (k + 1 < n_first) reader.Restart(cuts[k], cuts[k + 1]);
-      Chunk& c = chunks[k];
-      c.out = staging.data();
-      c.room = room;
-      ReadChunk(reader, &c);
-      // The bytes bound the rows (a file that changes under the reader
-      // aside: then the pieces may hold more, and are not placed).
-      if (c.n > end) {
-        c.failed = true;
-        c.n = 0;
-      }
-      end -= c.n;
-      c.at = end;
-      std::memcpy(storage.data() + end, staging.data(), static_cast<size_t>(c.n) * sizeof(double));
-    }
-  }
+  ReadFirstHalf(whole, l, storage, &chunks);
   if (t.joinable()) t.join();
+  return chunks;
+}
 
-  // The pieces in file order: one list of runs, a run going on across
-  // pieces when its station does. Any error (a bad row, a time that does
-  // not advance across a seam, an uneven step) is then found by reading the
-  // file again, so that it is the one a single reading would report first.
+// The pieces in file order as one list of runs, a run going on across
+// pieces when its station does. False when a piece failed or a time does
+// not advance across a seam.
+bool JoinRuns(const std::vector<Chunk>& chunks, int64_t header_lines, std::vector<Run>* runs) {
   const int64_t base = chunks.front().at;  // where the series starts in storage
-  std::vector<Run> runs;
   bool fine = true;
   int64_t lines_before = header_lines;
-  for (Chunk& c : chunks) {
+  for (const Chunk& c : chunks) {
     fine = fine && !c.failed;
     for (Run r : c.runs) {
       r.first += c.at - base;
       r.first_line += lines_before;
-      if (!runs.empty()) fine = fine && r.t_first > runs.back().t_last;
-      if (!runs.empty() && runs.back().station == r.station) {
-        Run& prev = runs.back();
+      if (!runs->empty()) fine = fine && r.t_first > runs->back().t_last;
+      if (!runs->empty() && runs->back().station == r.station) {
+        Run& prev = runs->back();
         const double seam = r.t_first - prev.t_last;
         prev.min_step = std::min({prev.min_step, seam, r.min_step});
         prev.max_step = std::max({prev.max_step, seam, r.max_step});
         prev.count += r.count;
         prev.t_last = r.t_last;
       } else {
-        runs.push_back(r);
+        runs->push_back(r);
       }
     }
     lines_before += c.lines;
   }
-  for (const Run& r : runs) fine = fine && r.Even();
-  if (!fine) ThrowFirstError(path, runs);
-  if (cols.station >= 0)
-    for (const Run& r : runs)
-      if (std::find(s.stations.begin(), s.stations.end(), r.station) == s.stations.end()) s.stations.push_back(r.station);
+  return fine;
+}
+
+// The run of `station`, or the file's only one.
+const Run& ChooseRun(const std::string& path, const std::vector<Run>& runs,
+                     const std::vector<std::string>& stations, const std::optional<std::string>& station) {
   auto all_ids = [&] {
     std::string all;
-    for (const auto& id : s.stations) all += (all.empty() ? "" : ", ") + id;
+    for (const auto& id : stations) all += (all.empty() ? "" : ", ") + id;
     return all;
   };
   const Run* chosen = nullptr;
@@ -289,18 +295,54 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
     }
     if (!chosen) throw Error(path, 0, "no station '" + *station + "' in the file (stations: " + all_ids() + ")");
   } else {
-    if (s.stations.size() > 1)
-      throw Error(path, 0, "the file holds " + std::to_string(s.stations.size()) + " stations (" + all_ids() +
+    if (stations.size() > 1)
+      throw Error(path, 0, "the file holds " + std::to_string(stations.size()) + " stations (" + all_ids() +
                                "): choose one with --station");
     if (runs.empty()) throw Error(path, 0, "no data rows");
     chosen = &runs.front();
   }
   if (chosen->count < 3) throw Error(path, 0, "fewer than 3 samples: no Allan deviation");
-  s.first_line = chosen->first_line;
+  return *chosen;
+}
+
+void SetUnit(OutputKind kind, RateSeries* s) {
+  switch (kind) {
+    case OutputKind::kRateDegH: s->unit = "deg_h"; s->to_deg_h = 1.0; break;
+    case OutputKind::kRateRadS: s->unit = "rad_s"; s->to_deg_h = units::RadSToDegH(1.0); break;
+    default: s->unit = "deg_s"; s->to_deg_h = 3600.0; break;  // increments become deg/s
+  }
+}
+
+}  // namespace
+
+RateSeries ReadRateSeries(const std::string& path, const std::optional<std::string>& station,
+                          std::optional<double> S0_arcsec_per_pulse, int64_t piece_bytes) {
+  DataBatchReader whole(path);
+  const DataColumns& cols = whole.columns();
+  if (station && cols.station < 0) throw Error(path, 0, "--station given, but the file has no 'station' column");
+  if (cols.output_kind == OutputKind::kPulses && !S0_arcsec_per_pulse)
+    throw Error(path, 0, "pulses data needs the pulse size (--S0-arcsec-per-pulse)");
+  RateSeries s;
+  SetUnit(cols.output_kind, &s);
+  const Layout layout = PlanLayout(path, whole, piece_bytes);
+  Samples storage;
+  const std::vector<Chunk> chunks = ReadPieces(whole, layout, &storage);
+  // Any error (a bad row, a time that does not advance across a seam, an
+  // uneven step) is found by reading the file again, so that it is the one
+  // a single reading would report first.
+  std::vector<Run> runs;
+  bool fine = JoinRuns(chunks, layout.header_lines, &runs);
+  for (const Run& r : runs) fine = fine && r.Even();
+  if (!fine) ThrowFirstError(path, runs);
+  if (cols.station >= 0)
+    for (const Run& r : runs)
+      if (std::find(s.stations.begin(), s.stations.end(), r.station) == s.stations.end()) s.stations.push_back(r.station);
+  const Run& chosen = ChooseRun(path, runs, s.stations, station);
+  s.first_line = chosen.first_line;
   s.storage_ = std::move(storage);
-  s.begin_ = static_cast<size_t>(base + chosen->first);
-  s.size_ = static_cast<size_t>(chosen->count);
-  s.tau0_s = (chosen->t_last - chosen->t_first) / (chosen->count - 1);
+  s.begin_ = static_cast<size_t>(chunks.front().at + chosen.first);
+  s.size_ = static_cast<size_t>(chosen.count);
+  s.tau0_s = (chosen.t_last - chosen.t_first) / (chosen.count - 1);
   // A sample rate of a whole number of hertz: take its exact interval.
   const double fs = 1.0 / s.tau0_s;
   if (std::abs(fs - std::round(fs)) < 1e-6 * fs) s.tau0_s = 1.0 / std::round(fs);
