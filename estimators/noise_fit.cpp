@@ -16,8 +16,11 @@ namespace gyrocal {
 
 namespace {
 
-constexpr int kPowerTerms = 5;  // Q, N, B, K, R: tau^-2 .. tau^2
-constexpr int kParamCount = 7;  // + ln sigma_M^2, ln T_c
+constexpr int kPowerTerms = kPowerLawTerms;  // Q, N, B, K, R: tau^-2 .. tau^2, ln of their coefficients
+constexpr int kMarkovVar = 5;                // ln sigma_M^2 (the Gauss-Markov term's, NoiseIndex kMarkovSigma_deg_h)
+constexpr int kMarkovTc = 6;                 // ln T_c (NoiseIndex kMarkovTau_s)
+constexpr int kParamCount = 7;
+static_assert(kMarkovVar == kMarkovSigma_deg_h && kMarkovTc == kMarkovTau_s, "parameters indexed like the terms");
 
 // What the residuals need of the points, computed once for all candidates.
 struct Points {
@@ -46,15 +49,15 @@ struct LogAvarResiduals {
     T c[kPowerTerms];
     for (int k = 0; k < kPowerTerms; ++k) c[k] = on_[k] ? T(exp(p[k])) : T(0.0);
     T sigma2(0.0), tau_c(1.0);
-    if (on_[5]) {
-      sigma2 = exp(p[5]);
-      tau_c = exp(p[6]);
+    if (on_[kMarkovVar]) {
+      sigma2 = exp(p[kMarkovVar]);
+      tau_c = exp(p[kMarkovTc]);
     }
     for (size_t i = 0; i < pts_.tau.size(); ++i) {
       T sum(0.0);
       for (int k = 0; k < kPowerTerms; ++k)
         if (on_[k]) sum += c[k] * pts_.basis[i][k];
-      if (on_[5]) sum += MarkovAvarT(sigma2, tau_c, pts_.tau[i]);
+      if (on_[kMarkovVar]) sum += MarkovAvarT(sigma2, tau_c, pts_.tau[i]);
       r[i] = (pts_.target[i] - log(sum)) * pts_.weight[i];
     }
     return true;
@@ -88,22 +91,22 @@ bool Build(const std::vector<AdevPoint>& pts, const Points& points, Fit* fit, ce
                            nullptr, f.p.data());
   std::vector<int> held;
   for (int k = 0; k < kParamCount; ++k)
-    if (!f.on[k] || (k == 6 && !f.on[5])) held.push_back(k);
+    if (!f.on[k] || (k == kMarkovTc && !f.on[kMarkovVar])) held.push_back(k);
   // Bounds keep exp() finite: a coefficient lies between 1e-30 of the most
   // the data allows and 10 times that.
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k <= kMarkovVar; ++k) {
     if (!f.on[k]) continue;
     problem.SetParameterUpperBound(f.p.data(), k, f.upper[k]);
     problem.SetParameterLowerBound(f.p.data(), k, f.upper[k] - 70.0);
     f.p[k] = std::min(std::max(f.p[k], f.upper[k] - 70.0), f.upper[k]);
   }
-  if (f.on[5]) {
+  if (f.on[kMarkovVar]) {
     // T_c inside the analysed taus: its Allan peak (1.89 T_c) must be seen;
     // a T_c below the shortest tau is white noise, above the longest a walk.
     const double lo = std::log(pts[1].tau_s), hi = std::log(pts[pts.size() - 2].tau_s / 1.89);
-    problem.SetParameterLowerBound(f.p.data(), 6, lo);
-    problem.SetParameterUpperBound(f.p.data(), 6, std::max(lo, hi));
-    f.p[6] = std::min(std::max(f.p[6], lo), std::max(lo, hi));
+    problem.SetParameterLowerBound(f.p.data(), kMarkovTc, lo);
+    problem.SetParameterUpperBound(f.p.data(), kMarkovTc, std::max(lo, hi));
+    f.p[kMarkovTc] = std::min(std::max(f.p[kMarkovTc], lo), std::max(lo, hi));
   }
   if (static_cast<int>(held.size()) == kParamCount) return false;
   if (!held.empty()) problem.SetManifold(f.p.data(), new ceres::SubsetManifold(kParamCount, held));
@@ -153,13 +156,13 @@ void Covariance(const std::vector<AdevPoint>& pts, const Points& points, Fit* fi
 
 double TermAvar(const Fit& f, int k, double tau) {
   if (k < kPowerTerms) return std::exp(f.p[k]) * std::pow(tau, k - 2);
-  return MarkovAvarT(std::exp(f.p[5]), std::exp(f.p[6]), tau);
+  return MarkovAvarT(std::exp(f.p[kMarkovVar]), std::exp(f.p[kMarkovTc]), tau);
 }
 double ModelAvar(const Fit& f, double tau) {
   double s = 0;
   for (int k = 0; k < kPowerTerms; ++k)
     if (f.on[k]) s += TermAvar(f, k, tau);
-  if (f.on[5]) s += TermAvar(f, 5, tau);
+  if (f.on[kMarkovVar]) s += TermAvar(f, kMarkovVar, tau);
   return s;
 }
 // The octave Allan variances overlap and are correlated; the fit treats
@@ -169,9 +172,6 @@ double ModelAvar(const Fit& f, double tau) {
 // so every fitted sigma is scaled by sqrt(3), and chi^2 compared at a third.
 constexpr double kCorrelation = 1.7320508075688772;
 
-}  // namespace
-namespace {
-
 // Largest share of the model variance the term carries over the taus.
 double MaxShare(const Fit& f, int k, const std::vector<AdevPoint>& pts) {
   double best = 0;
@@ -179,147 +179,177 @@ double MaxShare(const Fit& f, int k, const std::vector<AdevPoint>& pts) {
   return best;
 }
 
-}  // namespace
-
-NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_to_deg_h) {
-  NoiseFitResult out;
-  // The weights treat the points as independent, with the correlation
-  // factor of octave spacing (kCorrelation): denser taus (--taus all, a
-  // list) are thinned to it, each tau at least twice the one before, or
-  // their sigmas would claim the information many times over. Octave and
-  // decade (1, 2, 5) sets are kept whole.
-  // (The points by tau: a list of taus may come in any order.)
-  std::vector<AdevPoint> by_tau = adev_in;
+// The points the fit uses, by tau: finite and positive, each tau at least
+// twice the one before. The weights treat the points as independent, with
+// the correlation factor of octave spacing (kCorrelation), so denser taus
+// (--taus all, a list) are thinned to it, or their sigmas would claim the
+// information many times over. Octave and decade (1, 2, 5) sets are kept
+// whole. (A list of taus may come in any order.)
+std::vector<AdevPoint> FitPoints(const std::vector<AdevPoint>& adev) {
+  std::vector<AdevPoint> by_tau = adev;
   std::stable_sort(by_tau.begin(), by_tau.end(), [](const AdevPoint& a, const AdevPoint& b) { return a.tau_s < b.tau_s; });
   std::vector<AdevPoint> pts;
   for (const auto& p : by_tau)
     if (p.adev > 0 && std::isfinite(p.adev) && p.edf > 0 && (pts.empty() || p.tau_s >= 1.999 * pts.back().tau_s))
       pts.push_back(p);
-  out.points = static_cast<int>(pts.size());
-  if (pts.size() < 2) return out;
-  std::vector<double> avar;
-  for (const auto& p : pts) avar.push_back(std::pow(p.adev * rate_to_deg_h, 2));
-  const Points points(pts, avar);
+  return pts;
+}
 
-  // Start each power-law term between the least and the most the points
-  // allow it (avar / basis over the taus); bound it at 100 times the most.
-  Fit f;
-  for (int k = 0; k < kPowerTerms; ++k) {
-    double lo = INFINITY, hi = 0;
-    for (size_t i = 0; i < pts.size(); ++i) {
-      const double c = avar[i] / std::pow(pts[i].tau_s, k - 2);
-      lo = std::min(lo, c);
-      hi = std::max(hi, c);
-    }
-    f.p[k] = 0.5 * (std::log(lo) + std::log(hi)) - std::log(2.0);
-    f.upper[k] = std::log(100.0 * hi);
-    f.on[k] = true;
+// Chooses the noise terms of one set of points. Every subset of the
+// power-law terms is fitted; a subset counts only when each of its terms is
+// 2 sigma from zero (sigma scaled by kCorrelation) and carries a quarter of
+// the variance somewhere. Of those, the one with the least chi^2/3 +
+// 2 (terms) wins (Akaike, with chi^2 at a third, see kCorrelation). A
+// Gauss-Markov term joins the subsets of up to three power-law terms,
+// started at each tau in turn (its Allan peak sits at 1.89 T_c).
+class TermSelector {
+ public:
+  TermSelector(const std::vector<AdevPoint>& pts, double rate_to_deg_h)
+      : pts_(pts), avar_(Avar(pts, rate_to_deg_h)), points_(pts, avar_), start_(StartFit()) {}
+
+  // The best valid fit; without one, the single term that fits best
+  // (flagged by its sigma).
+  Fit Choose() {
+    MakeCandidates();
+    // The power-law candidates first. A Gauss-Markov candidate scores at
+    // least 2 (its terms), so those that cannot beat the best valid
+    // power-law fit are not solved: the same choice as with all of them.
+    std::vector<size_t> power, markov;
+    for (size_t i = 0; i < cands_.size(); ++i) (cands_[i].on[kMarkovVar] ? markov : power).push_back(i);
+    for (size_t i : markov) cands_[i].ok = false;
+    SolveAll(power);
+    Fit best;
+    double bound = INFINITY;
+    if (BestValid(&best)) bound = Score(best);
+    std::vector<size_t> markov_needed;
+    for (size_t i : markov)
+      if (2.0 * cands_[i].Params() < bound) markov_needed.push_back(i);
+    SolveAll(markov_needed);
+    if (BestValid(&best)) return best;
+    return BestSingleTerm();
   }
-  // Every subset of the power-law terms is fitted; a subset counts only when
-  // each of its terms is 2 sigma from zero (sigma scaled by kCorrelation) and
-  // carries a quarter of the variance somewhere. Of those, the one with the least
-  // chi^2/3 + 2 (terms) wins (Akaike, with chi^2 at a third, see
-  // kCorrelation). A Gauss-Markov term joins the subsets of up to three
-  // power-law terms, started at each tau in turn (its Allan peak sits at
-  // 1.89 T_c).
-  auto valid = [&](const Fit& fit) {
-    if (!fit.ok) return false;
-    for (int k = 0; k < 6; ++k) {
-      if (!fit.on[k]) continue;
-      if (!(fit.sd[k] > 0) || 2.0 * kCorrelation * fit.sd[k] > 1.0) return false;
-      if (MaxShare(fit, k, pts) < 0.25) return false;  // must carry a quarter of the variance somewhere
+
+ private:
+  static std::vector<double> Avar(const std::vector<AdevPoint>& pts, double rate_to_deg_h) {
+    std::vector<double> avar;
+    for (const auto& p : pts) avar.push_back(std::pow(p.adev * rate_to_deg_h, 2));
+    return avar;
+  }
+
+  // Each power-law term started between the least and the most the points
+  // allow it (avar / basis over the taus), bounded at 100 times the most.
+  Fit StartFit() const {
+    Fit f;
+    for (int k = 0; k < kPowerTerms; ++k) {
+      double lo = INFINITY, hi = 0;
+      for (size_t i = 0; i < pts_.size(); ++i) {
+        const double c = avar_[i] / std::pow(pts_[i].tau_s, k - 2);
+        lo = std::min(lo, c);
+        hi = std::max(hi, c);
+      }
+      f.p[k] = 0.5 * (std::log(lo) + std::log(hi)) - std::log(2.0);
+      f.upper[k] = std::log(100.0 * hi);
+      f.on[k] = true;
     }
-    return true;
-  };
-  auto score = [&](const Fit& fit) { return fit.chi2 / 3.0 + 2.0 * fit.Params(); };
-  // The candidates, fitted on two threads, then chosen in order (the same
-  // choice as one thread would make).
-  std::vector<Fit> cands;
-  for (int mask = 1; mask < (1 << kPowerTerms); ++mask) {
-    const int size = __builtin_popcount(mask);
-    for (int with_gm = 0; with_gm <= (size <= 3 && pts.size() >= 6 ? 1 : 0); ++with_gm) {
-      const size_t first = with_gm ? 2 : 0, last = with_gm ? pts.size() - 2 : 1;
-      for (size_t i = first; i < last; ++i) {
-        Fit g = f;
-        for (int k = 0; k < kPowerTerms; ++k) g.on[k] = (mask >> k) & 1;
-        if (with_gm) {
-          g.on[5] = g.on[6] = true;
-          g.p[5] = std::log(0.5 * avar[i] / 0.38);
-          g.upper[5] = std::log(100.0 * avar[i]);
-          g.p[6] = std::log(pts[i].tau_s / 1.89);
+    return f;
+  }
+
+  void MakeCandidates() {
+    for (int mask = 1; mask < (1 << kPowerTerms); ++mask) {
+      const int size = __builtin_popcount(mask);
+      for (int with_gm = 0; with_gm <= (size <= 3 && pts_.size() >= 6 ? 1 : 0); ++with_gm) {
+        const size_t first = with_gm ? 2 : 0, last = with_gm ? pts_.size() - 2 : 1;
+        for (size_t i = first; i < last; ++i) {
+          Fit g = start_;
+          for (int k = 0; k < kPowerTerms; ++k) g.on[k] = (mask >> k) & 1;
+          if (with_gm) {
+            g.on[kMarkovVar] = g.on[kMarkovTc] = true;
+            g.p[kMarkovVar] = std::log(0.5 * avar_[i] / 0.38);
+            g.upper[kMarkovVar] = std::log(100.0 * avar_[i]);
+            g.p[kMarkovTc] = std::log(pts_[i].tau_s / 1.89);
+          }
+          cands_.push_back(g);
         }
-        cands.push_back(g);
       }
     }
   }
-  auto solve_all = [&](const std::vector<size_t>& which) {
+
+  // The candidates fitted on two threads (the choice is made in order
+  // afterwards, the same as one thread would make).
+  void SolveAll(const std::vector<size_t>& which) {
     std::atomic<size_t> next{0};
     auto work = [&] {
-      for (size_t k; (k = next.fetch_add(1)) < which.size();) cands[which[k]] = Solve(pts, points, cands[which[k]]);
+      for (size_t k; (k = next.fetch_add(1)) < which.size();) cands_[which[k]] = Solve(pts_, points_, cands_[which[k]]);
     };
     std::thread helper(work);
     work();
     helper.join();
-  };
+  }
+
+  bool Valid(const Fit& fit) const {
+    if (!fit.ok) return false;
+    for (int k = 0; k <= kMarkovVar; ++k) {
+      if (!fit.on[k]) continue;
+      if (!(fit.sd[k] > 0) || 2.0 * kCorrelation * fit.sd[k] > 1.0) return false;
+      if (MaxShare(fit, k, pts_) < 0.25) return false;  // must carry a quarter of the variance somewhere
+    }
+    return true;
+  }
+  static double Score(const Fit& fit) { return fit.chi2 / 3.0 + 2.0 * fit.Params(); }
+
   // The valid candidate of least score among the solved ones: the best
   // score first, the first valid one wins (sigmas are only computed here:
   // most candidates never need them). Equal scores keep the candidates'
   // order.
-  auto choose = [&](Fit* best) {
-    std::vector<size_t> by_score(cands.size());
+  bool BestValid(Fit* best) {
+    std::vector<size_t> by_score(cands_.size());
     for (size_t i = 0; i < by_score.size(); ++i) by_score[i] = i;
     std::stable_sort(by_score.begin(), by_score.end(),
-                     [&](size_t a, size_t b) { return score(cands[a]) < score(cands[b]); });
+                     [&](size_t a, size_t b) { return Score(cands_[a]) < Score(cands_[b]); });
     for (size_t i : by_score) {
-      Fit& fit = cands[i];
+      Fit& fit = cands_[i];
       if (!fit.ok) continue;
-      Covariance(pts, points, &fit);
-      if (valid(fit)) {
+      Covariance(pts_, points_, &fit);
+      if (Valid(fit)) {
         *best = fit;
         return true;
       }
     }
     return false;
-  };
-  // The power-law candidates first. A Gauss-Markov candidate scores at least
-  // 2 (its terms), so those that cannot beat the best valid power-law fit
-  // are not solved: the choice is the same as with all of them, for less.
-  std::vector<size_t> power, markov;
-  for (size_t i = 0; i < cands.size(); ++i) (cands[i].on[5] ? markov : power).push_back(i);
-  for (size_t i : markov) cands[i].ok = false;
-  solve_all(power);
-  Fit best;
-  double bound = INFINITY;
-  if (choose(&best)) bound = score(best);
-  std::vector<size_t> markov_needed;
-  for (size_t i : markov)
-    if (2.0 * cands[i].Params() < bound) markov_needed.push_back(i);
-  solve_all(markov_needed);
-  bool have = choose(&best);
-  if (!have) {  // nothing significant: the single term that fits best, flagged by its sigma
+  }
+
+  Fit BestSingleTerm() {
+    Fit best;
+    bool have = false;
     for (int k = 0; k < kPowerTerms; ++k) {
-      Fit g = f;
+      Fit g = start_;
       for (int j = 0; j < kPowerTerms; ++j) g.on[j] = j == k;
-      Fit fit = Solve(pts, points, g);
-      Covariance(pts, points, &fit);
+      Fit fit = Solve(pts_, points_, g);
+      Covariance(pts_, points_, &fit);
       if (fit.ok && (!have || fit.chi2 < best.chi2)) {
         best = fit;
         have = true;
       }
     }
+    return best;
   }
-  out.chi2 = best.chi2;
 
-  // Coefficients -> file units (calib/noise.h); sigma from the ln-coefficient sigma.
-  for (int k = 0; k < 6; ++k) {
+  const std::vector<AdevPoint>& pts_;
+  const std::vector<double> avar_;
+  const Points points_;
+  const Fit start_;
+  std::vector<Fit> cands_;
+};
+
+// The chosen fit's terms in file units (calib/noise.h), each with its sigma
+// and the taus where it carries a quarter of the variance.
+void ToTermEstimates(const Fit& best, const std::vector<AdevPoint>& pts, NoiseFitResult* out) {
+  for (int k = 0; k <= kMarkovVar; ++k) {
     if (!best.on[k]) continue;
-    NoiseTermEstimate& e = out.terms[k];
+    NoiseTermEstimate& e = out->terms[k];
     e.detected = true;
-    if (k < kPowerTerms) {
-      e.value = TermValueFromAvarCoefficient(static_cast<NoiseIndex>(k), std::exp(best.p[k]));
-    } else {
-      e.value = std::sqrt(std::exp(best.p[5]));
-    }
+    e.value = k < kPowerTerms ? TermValueFromAvarCoefficient(static_cast<NoiseIndex>(k), std::exp(best.p[k]))
+                              : std::sqrt(std::exp(best.p[kMarkovVar]));
     // The octave estimates are correlated, so the fit's sigma (which treats
     // them as independent) is too small; a term is known no better than from
     // the single point that shows it best: sigma(ln c) >= sqrt(2/edf) / share.
@@ -334,22 +364,25 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
     }
     if (e.tau_hi_s == 0) e.tau_lo_s = 0;
   }
-  if (best.on[5]) {
-    NoiseTermEstimate& t = out.terms[kMarkovTau_s];
+  if (best.on[kMarkovVar]) {
+    NoiseTermEstimate& t = out->terms[kMarkovTau_s];
     t.detected = true;
-    t.value = std::exp(best.p[6]);
-    t.sigma = kCorrelation * best.sd[6] * t.value;
-    t.tau_lo_s = out.terms[kMarkovSigma_deg_h].tau_lo_s;
-    t.tau_hi_s = out.terms[kMarkovSigma_deg_h].tau_hi_s;
+    t.value = std::exp(best.p[kMarkovTc]);
+    t.sigma = kCorrelation * best.sd[kMarkovTc] * t.value;
+    t.tau_lo_s = out->terms[kMarkovSigma_deg_h].tau_lo_s;
+    t.tau_hi_s = out->terms[kMarkovSigma_deg_h].tau_hi_s;
   }
+}
 
-  // Annex C read-outs.
+// Annex C read-outs: N and K from the points on the -1/2 and +1/2 slope
+// lines (local slope within 0.15), B from the minimum / 0.664.
+void AnnexCReadOuts(const std::vector<AdevPoint>& pts, double rate_to_deg_h, NoiseFitResult* out) {
   double sum_n = 0, sum_k = 0;
   int count_n = 0, count_k = 0;
-  out.B_floor_deg_h = INFINITY;
+  out->B_floor_deg_h = INFINITY;
   for (size_t i = 0; i < pts.size(); ++i) {
     const double a = pts[i].adev * rate_to_deg_h, tau = pts[i].tau_s;
-    out.B_floor_deg_h = std::min(out.B_floor_deg_h, a / 0.664);
+    out->B_floor_deg_h = std::min(out->B_floor_deg_h, a / 0.664);
     auto slope = [&](size_t j, size_t k) {
       return std::log(pts[k].adev / pts[j].adev) / std::log(pts[k].tau_s / pts[j].tau_s);
     };
@@ -365,8 +398,21 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev_in, double rate_
     }
   }
   // The line's level, squared, is the term's Allan-variance coefficient.
-  if (count_n) out.N_slope_deg_rt_h = TermValueFromAvarCoefficient(kN_deg_rt_h, std::exp(2.0 * sum_n / count_n));
-  if (count_k) out.K_slope_deg_h_rt_h = TermValueFromAvarCoefficient(kK_deg_h_rt_h, std::exp(2.0 * sum_k / count_k));
+  if (count_n) out->N_slope_deg_rt_h = TermValueFromAvarCoefficient(kN_deg_rt_h, std::exp(2.0 * sum_n / count_n));
+  if (count_k) out->K_slope_deg_h_rt_h = TermValueFromAvarCoefficient(kK_deg_h_rt_h, std::exp(2.0 * sum_k / count_k));
+}
+
+}  // namespace
+
+NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_deg_h) {
+  NoiseFitResult out;
+  const std::vector<AdevPoint> pts = FitPoints(adev);
+  out.points = static_cast<int>(pts.size());
+  if (pts.size() < 2) return out;
+  const Fit best = TermSelector(pts, rate_to_deg_h).Choose();
+  out.chi2 = best.chi2;
+  ToTermEstimates(best, pts, &out);
+  AnnexCReadOuts(pts, rate_to_deg_h, &out);
   return out;
 }
 
