@@ -13,6 +13,7 @@
 #include "estimators/campaign.h"
 #include "estimators/fit.h"
 #include "estimators/fitted_spec.h"
+#include "report/fit_summary.h"
 #include "report/parameter_table.h"
 #include "estimators/noise_fit.h"
 #include "io/plan_io.h"
@@ -28,6 +29,25 @@ std::string NowUtc() {
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
   return buf;
 }
+FitOptions::Loss ParseLoss(const std::string& loss) {
+  if (loss == "huber") return FitOptions::Loss::kHuber;
+  if (loss == "cauchy") return FitOptions::Loss::kCauchy;
+  if (loss != "none") throw Error("--loss: '" + loss + "' is not none, huber or cauchy");
+  return FitOptions::Loss::kNone;
+}
+
+// The nominal spec, when given: its temperature terms must refer to the
+// plan's T_ref.
+std::optional<Spec> ReadNominal(const std::string& path, const Plan& plan) {
+  if (path.empty()) return std::nullopt;
+  Spec nominal = ReadSpec(path);
+  if (nominal.T_ref_C != plan.T_ref_C)
+    throw Error(path, 0,
+                "T_ref_C " + std::to_string(nominal.T_ref_C) + " differs from the plan's " +
+                    std::to_string(plan.T_ref_C) + ": the temperature terms would refer to another reference");
+  return nominal;
+}
+
 }  // namespace
 
 int RunFit(int argc, char** argv) {
@@ -53,19 +73,10 @@ int RunFit(int argc, char** argv) {
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal fit --plan P --data D [--data D2 ...] --out S.yaml", desc, &vm)) return 0;
   if (format != "yaml" && format != "json") throw Error("--format: '" + format + "' is not yaml or json");
-  if (loss == "huber") options.loss = FitOptions::Loss::kHuber;
-  else if (loss == "cauchy") options.loss = FitOptions::Loss::kCauchy;
-  else if (loss != "none") throw Error("--loss: '" + loss + "' is not none, huber or cauchy");
+  options.loss = ParseLoss(loss);
 
   const Plan plan = ReadPlan(plan_path);
-  std::optional<Spec> nominal;
-  if (!nominal_path.empty()) {
-    nominal = ReadSpec(nominal_path);
-    if (nominal->T_ref_C != plan.T_ref_C)
-      throw Error(nominal_path, 0,
-                  "T_ref_C " + std::to_string(nominal->T_ref_C) + " differs from the plan's " +
-                      std::to_string(plan.T_ref_C) + ": the temperature terms would refer to another reference");
-  }
+  const std::optional<Spec> nominal = ReadNominal(nominal_path, plan);
   std::optional<Spec> reference;
   if (vm.count("reference")) reference = ReadSpec(vm["reference"].as<std::string>());
   std::vector<Observations> observations;
@@ -82,38 +93,10 @@ int RunFit(int argc, char** argv) {
     return 1;
   }
   const Spec& spec = campaign.spec;
-  const auto& runs = campaign.runs;
-  const CampaignEstimate& est = campaign.estimate;
-  const std::optional<AllanNoise>& allan = campaign.allan;
   WriteSpec(spec, out_path, format == "json" ? SpecFormat::kJson : SpecFormat::kYaml);
 
   std::fputs(ParameterTable(spec, reference ? &*reference : nullptr).c_str(), stdout);
-  const FitResult& f = runs.front().fit;
-  if (runs.size() == 1) {
-    std::printf("chi2/dof = %.3f (%d residuals, %d parameters)%s\n", f.dof > 0 ? f.chi2 / f.dof : 0.0, f.residuals,
-                static_cast<int>(f.id.determined.size()),
-                f.sigma_scale > 1 ? "; sigmas inflated by sqrt(chi2/dof): the noise model was too optimistic" : "");
-  } else {
-    std::printf("%zu runs; bias repeatability %.4g deg/h, scale-factor repeatability %.4g ppm\n", runs.size(),
-                est.bias_repeatability_deg_h.value_or(0), est.eps_K_repeatability_ppm.value_or(0));
-  }
-  if (allan) {
-    std::printf("noise terms from station %s (Allan analysis):", allan->station.c_str());
-    bool any = false;
-    for (int k = 0; k < kNoiseSize; ++k)
-      if (allan->fit.terms[k].detected) {
-        std::printf(" %s = %.4g +/- %.2g %s;", kNoise[k].key, allan->fit.terms[k].value, allan->fit.terms[k].sigma,
-                    kNoise[k].unit);
-        any = true;
-      }
-    std::printf("%s\n", any ? "" : " none detected");
-  }
-  if (options.loss != FitOptions::Loss::kNone) {
-    std::string down;
-    for (const auto& s : f.stations)
-      if (s.downweighted) down += (down.empty() ? "" : ", ") + s.id;
-    std::printf("down-weighted by the %s loss: %s\n", loss.c_str(), down.empty() ? "none" : down.c_str());
-  }
+  std::fputs(FitSummaryText(campaign, options).c_str(), stdout);
   std::fprintf(stderr, "gyrocal: wrote %s\n", out_path.c_str());
   return 0;
 }

@@ -5,6 +5,7 @@ gyrocal_library(report SOURCES
   acceptance_report.cpp
   allan_plot.cpp
   export.cpp
+  fit_summary.cpp
   noise_table.cpp
   parameter_table.cpp
   spec_sheet.cpp

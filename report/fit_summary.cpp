@@ -1,0 +1,58 @@
+#include "report/fit_summary.h"
+
+#include <cstdio>
+
+namespace gyrocal {
+
+namespace {
+
+const char* LossName(FitOptions::Loss loss) {
+  switch (loss) {
+    case FitOptions::Loss::kHuber: return "huber";
+    case FitOptions::Loss::kCauchy: return "cauchy";
+    default: return "none";
+  }
+}
+
+std::string NoiseLine(const AllanNoise& allan) {
+  std::string out = "noise terms from station " + allan.station + " (Allan analysis):";
+  bool any = false;
+  char term[160];
+  for (int k = 0; k < kNoiseSize; ++k)
+    if (allan.fit.terms[k].detected) {
+      std::snprintf(term, sizeof term, " %s = %.4g +/- %.2g %s;", kNoise[k].key, allan.fit.terms[k].value,
+                    allan.fit.terms[k].sigma, kNoise[k].unit);
+      out += term;
+      any = true;
+    }
+  return out + (any ? "" : " none detected") + "\n";
+}
+
+}  // namespace
+
+std::string FitSummaryText(const CampaignFit& campaign, const FitOptions& options) {
+  std::string out;
+  char line[256];
+  const FitResult& f = campaign.runs.front().fit;
+  if (campaign.runs.size() == 1) {
+    std::snprintf(line, sizeof line, "chi2/dof = %.3f (%d residuals, %d parameters)%s\n",
+                  f.dof > 0 ? f.chi2 / f.dof : 0.0, f.residuals, static_cast<int>(f.id.determined.size()),
+                  f.sigma_scale > 1 ? "; sigmas inflated by sqrt(chi2/dof): the noise model was too optimistic" : "");
+  } else {
+    std::snprintf(line, sizeof line, "%zu runs; bias repeatability %.4g deg/h, scale-factor repeatability %.4g ppm\n",
+                  campaign.runs.size(), campaign.estimate.bias_repeatability_deg_h.value_or(0),
+                  campaign.estimate.eps_K_repeatability_ppm.value_or(0));
+  }
+  out += line;
+  if (campaign.allan) out += NoiseLine(*campaign.allan);
+  if (options.loss != FitOptions::Loss::kNone) {
+    std::string down;
+    for (const auto& s : f.stations)
+      if (s.downweighted) down += (down.empty() ? "" : ", ") + s.id;
+    out += std::string("down-weighted by the ") + LossName(options.loss) + " loss: " + (down.empty() ? "none" : down) +
+           "\n";
+  }
+  return out;
+}
+
+}  // namespace gyrocal
