@@ -256,6 +256,97 @@ double CombinedCovariance(const StationMean& a, const StationMean& b, const BinC
 
 }  // namespace
 
+namespace {
+
+// Decides what is determined at the start, solves, and decides again at the
+// solution; repeats while the decision changes (the model is close to
+// linear, so this settles at once). Undetermined parameters go back to the
+// start (nominal) values. False when the solver fails.
+bool SolveIdentified(const CostList& costs, const ModelBlocks& start, const FitOptions& options, FitResult* res,
+                     Eigen::MatrixXd* cov_file) {
+  res->blocks = start;
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  for (int pass = 0; pass < 4; ++pass) {
+    Evaluate(costs, res->blocks, &r, &J);
+    const Identification id = Identify(J);
+    if (pass > 0 && id.determined == res->id.determined) break;
+    res->id = id;
+    ModelBlocks p = res->blocks;
+    for (int k = 0; k < kNumParams; ++k)
+      if (!id.is_determined[k])
+        p.Block(kParams[k].block)[kParams[k].index] = start.Block(kParams[k].block)[kParams[k].index];
+    const ceres::Solver::Summary summary = Solve(costs, id, options, &p, cov_file);
+    res->solver_report = summary.BriefReport();
+    res->converged = summary.termination_type == ceres::CONVERGENCE && summary.IsSolutionUsable();
+    if (!res->converged) {
+      if (summary.termination_type == ceres::FAILURE) res->solver_report += ": " + summary.message;
+      return false;
+    }
+    res->blocks = p;
+  }
+  return true;
+}
+
+// chi^2 of the whitened residuals r at the solution, the inflation it calls
+// for, and the sigmas and covariance of the determined parameters.
+void SetUncertainty(const Eigen::VectorXd& r, const Eigen::MatrixXd& cov_file, const FitOptions& options,
+                    FitResult* res) {
+  res->residuals = static_cast<int>(r.size());
+  res->chi2 = r.squaredNorm();
+  res->dof = res->residuals - static_cast<int>(res->id.determined.size());
+  if (options.inflate_on_bad_chi2 && res->dof > 0) {
+    const double per_dof = res->chi2 / res->dof;
+    if (per_dof > 1.0 + 3.0 * std::sqrt(2.0 / res->dof)) res->sigma_scale = std::sqrt(per_dof);
+  }
+  const double s = res->sigma_scale;
+  for (int k = 0; k < kNumParams; ++k)
+    if (res->id.is_determined[k]) res->sigma[k] = std::sqrt(cov_file(k, k)) * s;
+  const int m = static_cast<int>(res->id.determined.size());
+  res->id.covariance.resize(m, m);
+  for (int a = 0; a < m; ++a)
+    for (int b = 0; b < m; ++b)
+      res->id.covariance(a, b) = cov_file(res->id.determined[a], res->id.determined[b]) * s * s;
+}
+
+// Per-station residuals (measured - model, sample-weighted over the
+// station's bins); stations the robust loss down-weighted.
+std::vector<StationResidual> StationResiduals(const Plan& plan, const std::vector<Bin>& bins,
+                                              const BinCovariance& bin_cov, const Eigen::VectorXd& r,
+                                              const FitResult& res, double T_ref_C, double full_scale_deg_h,
+                                              const FitOptions& options) {
+  Eigen::VectorXd e(bins.size());
+  for (size_t i = 0; i < bins.size(); ++i)
+    e(i) = bins[i].mean_output_deg_h -
+           PredictBin_deg_h(res.blocks.sf, res.blocks.bias, res.blocks.mis, bins[i], T_ref_C, full_scale_deg_h);
+  std::vector<StationResidual> out;
+  for (const StationMean& s : StationMeans(bins)) {
+    StationResidual sr;
+    const Station& st = plan.stations[s.station];
+    sr.id = st.id;
+    sr.bins = static_cast<int>(s.bins.size());
+    sr.table_rate_deg_s = st.table_rate_deg_s;
+    sr.rate_table = std::abs(st.C_L_RA0.col(2).dot(st.table_axis_L)) > 0.999 && st.table_rate_deg_s != 0.0;
+    for (size_t k = 0; k < s.bins.size(); ++k) {
+      sr.residual_deg_h += s.weights(k) * e(s.bins[k]);
+      if (options.loss != FitOptions::Loss::kNone && std::abs(r(s.bins[k])) > options.loss_scale)
+        sr.downweighted = true;
+      const Bin& b = bins[s.bins[k]];
+      sr.temp_C += s.weights(k) * b.temp_mean_C;
+      sr.reference_rate_deg_h += s.weights(k) * b.omega_RA_deg_h(2);
+      ModelConditions c;
+      c.dT_C = b.temp_mean_C - T_ref_C;
+      c.dTdt_C_per_min = b.dTdt_C_per_min;
+      sr.model_bias_deg_h += s.weights(k) * Drift_deg_h(res.blocks.bias, c);
+    }
+    sr.normalized = sr.residual_deg_h / std::sqrt(CombinedCovariance(s, s, bin_cov));
+    out.push_back(sr);
+  }
+  return out;
+}
+
+}  // namespace
+
 FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* nominal, double T_ref_C,
                   double full_scale_deg_h, const FitOptions& options) {
   std::string why;
@@ -265,83 +356,15 @@ FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* no
   for (const auto& st : plan.stations) ids.push_back(st.id);
   const std::optional<NoiseTerms> noise = nominal ? std::optional<NoiseTerms>(NoiseOf(*nominal)) : std::nullopt;
   const BinCovariance bin_cov = CovarianceOfBins(bins, noise, ids);
-  const Whitening W = WhiteningOf(bin_cov);
-  const CostList costs = BuildResiduals(bins, W, T_ref_C, full_scale_deg_h);
+  const CostList costs = BuildResiduals(bins, WhiteningOf(bin_cov), T_ref_C, full_scale_deg_h);
 
   FitResult res;
-  const ModelBlocks start = StartBlocks(nominal);
-  res.blocks = start;
-  Eigen::VectorXd r;
-  Eigen::MatrixXd J;
   Eigen::MatrixXd cov_file;
-  // Decide what is determined at the start, solve, and decide again at the
-  // solution; repeat while the decision changes (the model is close to
-  // linear, so this settles at once).
-  for (int pass = 0; pass < 4; ++pass) {
-    Evaluate(costs, res.blocks, &r, &J);
-    const Identification id = Identify(J);
-    if (pass > 0 && id.determined == res.id.determined) break;
-    res.id = id;
-    ModelBlocks p = res.blocks;
-    for (int k = 0; k < kNumParams; ++k)  // undetermined: back to nominal
-      if (!id.is_determined[k])
-        p.Block(kParams[k].block)[kParams[k].index] = start.Block(kParams[k].block)[kParams[k].index];
-    const ceres::Solver::Summary summary = Solve(costs, id, options, &p, &cov_file);
-    res.solver_report = summary.BriefReport();
-    res.converged = summary.termination_type == ceres::CONVERGENCE && summary.IsSolutionUsable();
-    if (!res.converged) {
-      if (summary.termination_type == ceres::FAILURE) res.solver_report += ": " + summary.message;
-      return res;
-    }
-    res.blocks = p;
-  }
-
-  // chi^2 of the whitened residuals at the solution, and the sigmas.
+  if (!SolveIdentified(costs, StartBlocks(nominal), options, &res, &cov_file)) return res;
+  Eigen::VectorXd r;
   Evaluate(costs, res.blocks, &r, nullptr);
-  res.residuals = static_cast<int>(r.size());
-  res.chi2 = r.squaredNorm();
-  res.dof = res.residuals - static_cast<int>(res.id.determined.size());
-  if (options.inflate_on_bad_chi2 && res.dof > 0) {
-    const double per_dof = res.chi2 / res.dof;
-    if (per_dof > 1.0 + 3.0 * std::sqrt(2.0 / res.dof)) res.sigma_scale = std::sqrt(per_dof);
-  }
-  for (int k = 0; k < kNumParams; ++k)
-    if (res.id.is_determined[k]) res.sigma[k] = std::sqrt(cov_file(k, k)) * res.sigma_scale;
-  const int m = static_cast<int>(res.id.determined.size());
-  res.id.covariance.resize(m, m);
-  for (int a = 0; a < m; ++a)
-    for (int b = 0; b < m; ++b)
-      res.id.covariance(a, b) = cov_file(res.id.determined[a], res.id.determined[b]) * res.sigma_scale * res.sigma_scale;
-
-  // Per-station residuals; stations the robust loss down-weighted.
-  Eigen::VectorXd e(bins.size());
-  for (size_t i = 0; i < bins.size(); ++i)
-    e(i) = bins[i].mean_output_deg_h -
-           PredictBin_deg_h(res.blocks.sf, res.blocks.bias, res.blocks.mis, bins[i], T_ref_C, full_scale_deg_h);
-  for (const StationMean& s : StationMeans(bins)) {
-    StationResidual sr;
-    sr.id = plan.stations[s.station].id;
-    sr.bins = static_cast<int>(s.bins.size());
-    for (size_t k = 0; k < s.bins.size(); ++k) {
-      sr.residual_deg_h += s.weights(k) * e(s.bins[k]);
-      if (options.loss != FitOptions::Loss::kNone && std::abs(r(s.bins[k])) > options.loss_scale)
-        sr.downweighted = true;
-    }
-    sr.normalized = sr.residual_deg_h / std::sqrt(CombinedCovariance(s, s, bin_cov));
-    const Station& st = plan.stations[s.station];
-    sr.table_rate_deg_s = st.table_rate_deg_s;
-    sr.rate_table = std::abs(st.C_L_RA0.col(2).dot(st.table_axis_L)) > 0.999 && st.table_rate_deg_s != 0.0;
-    for (size_t k = 0; k < s.bins.size(); ++k) {
-      const Bin& b = bins[s.bins[k]];
-      sr.temp_C += s.weights(k) * b.temp_mean_C;
-      sr.reference_rate_deg_h += s.weights(k) * b.omega_RA_deg_h(2);
-      ModelConditions c;
-      c.dT_C = b.temp_mean_C - T_ref_C;
-      c.dTdt_C_per_min = b.dTdt_C_per_min;
-      sr.model_bias_deg_h += s.weights(k) * Drift_deg_h(res.blocks.bias, c);
-    }
-    res.stations.push_back(sr);
-  }
+  SetUncertainty(r, cov_file, options, &res);
+  res.stations = StationResiduals(plan, bins, bin_cov, r, res, T_ref_C, full_scale_deg_h, options);
   res.ieee952 = Ieee952FromBins(plan, bins, bin_cov, T_ref_C);
   return res;
 }
