@@ -53,97 +53,137 @@ std::vector<double> LinearTicks(double lo, double hi) {
   return t;
 }
 
-}  // namespace
+// The plotting area and the maps from data to pixels.
+struct Axes {
+  double left = 80, right = 170, top = 36, bottom = 52;
+  double pw = 0, ph = 0;
+  bool log_x = false, log_y = false;
+  double ax0 = 0, ax1 = 0, ay0 = 0, ay1 = 0;  // axis range, log10 on a log axis
+  double tx(double v) const { return log_x ? std::log10(v) : v; }
+  double ty(double v) const { return log_y ? std::log10(v) : v; }
+  double px(double v) const { return left + (tx(v) - ax0) / (ax1 - ax0) * pw; }
+  double py(double v) const { return top + ph - (ty(v) - ay0) / (ay1 - ay0) * ph; }
+};
 
-std::string SvgChart::Render(int width, int height) const {
-  const double left = 80, right = 170, top = 36, bottom = 52;
-  const double pw = width - left - right, ph = height - top - bottom;
-  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+// The data's extent over every series (bounds included), leaving out what a
+// log axis cannot show; empty (x1 < x0) without data.
+void DataExtent(const std::vector<SvgSeries>& series, bool log_x, bool log_y, double* x0, double* x1, double* y0,
+                double* y1) {
+  *x0 = *y0 = INFINITY;
+  *x1 = *y1 = -INFINITY;
   for (const auto& s : series)
     for (size_t i = 0; i < s.x.size(); ++i) {
       const double lo = s.y_lo.empty() ? s.y[i] : s.y_lo[i], hi = s.y_hi.empty() ? s.y[i] : s.y_hi[i];
       if ((log_x && !(s.x[i] > 0)) || (log_y && !(lo > 0)) || !std::isfinite(s.y[i])) continue;
-      x0 = std::min(x0, s.x[i]);
-      x1 = std::max(x1, s.x[i]);
-      y0 = std::min(y0, lo);
-      y1 = std::max(y1, hi);
+      *x0 = std::min(*x0, s.x[i]);
+      *x1 = std::max(*x1, s.x[i]);
+      *y0 = std::min(*y0, lo);
+      *y1 = std::max(*y1, hi);
     }
+}
+
+// Log axes span whole decades; linear ones get a margin; a flat range is
+// opened up.
+void SetRange(double x0, double x1, double y0, double y1, Axes* a) {
+  a->ax0 = a->tx(x0);
+  a->ax1 = a->tx(x1);
+  a->ay0 = a->ty(y0);
+  a->ay1 = a->ty(y1);
+  if (a->log_x) { a->ax0 = std::floor(a->ax0); a->ax1 = std::ceil(a->ax1); }
+  if (a->log_y) { a->ay0 = std::floor(a->ay0); a->ay1 = std::ceil(a->ay1); }
+  if (a->ax1 - a->ax0 < 1e-12) { a->ax0 -= 1; a->ax1 += 1; }
+  if (a->ay1 - a->ay0 < 1e-12 * std::max(1.0, std::abs(a->ay0))) {
+    const double d = std::max(1.0, std::abs(a->ay0)) * 0.1;
+    a->ay0 -= d;
+    a->ay1 += d;
+  }
+  if (!a->log_y) { const double pad = 0.08 * (a->ay1 - a->ay0); a->ay0 -= pad; a->ay1 += pad; }
+  if (!a->log_x) { const double pad = 0.05 * (a->ax1 - a->ax0); a->ax0 -= pad; a->ax1 += pad; }
+}
+
+// Grid lines and tick labels of one axis.
+std::string Grid(const Axes& a, bool is_x) {
+  const double a0 = is_x ? a.ax0 : a.ay0, a1 = is_x ? a.ax1 : a.ay1;
+  std::vector<double> ticks;
+  if (is_x ? a.log_x : a.log_y)
+    for (double e = a0; e <= a1 + 1e-9; e += 1) ticks.push_back(std::pow(10.0, e));
+  else
+    ticks = LinearTicks(a0, a1);
+  std::string svg;
+  for (double t : ticks) {
+    if (is_x) {
+      const double x = a.px(t);
+      svg += "<line x1=\"" + Num(x) + "\" y1=\"" + Num(a.top) + "\" x2=\"" + Num(x) + "\" y2=\"" + Num(a.top + a.ph) +
+             "\" stroke=\"#ddd\"/>\n<text x=\"" + Num(x) + "\" y=\"" + Num(a.top + a.ph + 16) +
+             "\" text-anchor=\"middle\">" + Tick(t) + "</text>\n";
+    } else {
+      const double y = a.py(t);
+      svg += "<line x1=\"" + Num(a.left) + "\" y1=\"" + Num(y) + "\" x2=\"" + Num(a.left + a.pw) + "\" y2=\"" +
+             Num(y) + "\" stroke=\"#ddd\"/>\n<text x=\"" + Num(a.left - 6) + "\" y=\"" + Num(y + 4) +
+             "\" text-anchor=\"end\">" + Tick(t) + "</text>\n";
+    }
+  }
+  return svg;
+}
+
+// One series (points with their bounds, or a line) and its legend entry.
+std::string Series(const Axes& a, const SvgSeries& s, double legend_y) {
+  std::string svg, path;
+  for (size_t i = 0; i < s.x.size(); ++i) {
+    if ((a.log_x && !(s.x[i] > 0)) || (a.log_y && !(s.y[i] > 0)) || !std::isfinite(s.y[i])) continue;
+    const double x = a.px(s.x[i]), y = a.py(s.y[i]);
+    if (s.points) {
+      if (!s.y_lo.empty())
+        svg += "<line x1=\"" + Num(x) + "\" y1=\"" + Num(a.py(s.y_lo[i])) + "\" x2=\"" + Num(x) + "\" y2=\"" +
+               Num(a.py(s.y_hi[i])) + "\" stroke=\"" + s.color + "\"/>\n";
+      svg += "<circle cx=\"" + Num(x) + "\" cy=\"" + Num(y) + "\" r=\"3\" fill=\"" + s.color + "\"/>\n";
+    } else {
+      path += (path.empty() ? "M" : " L") + Num(x) + " " + Num(y);
+    }
+  }
+  const std::string dash = s.dashed ? " stroke-dasharray=\"6 4\"" : "";
+  if (!path.empty())
+    svg += "<path d=\"" + path + "\" fill=\"none\" stroke=\"" + s.color + "\" stroke-width=\"2\"" + dash + "/>\n";
+  const double lx = a.left + a.pw + 12;
+  if (s.points)
+    svg += "<circle cx=\"" + Num(lx + 8) + "\" cy=\"" + Num(legend_y - 4) + "\" r=\"3\" fill=\"" + s.color + "\"/>\n";
+  else
+    svg += "<line x1=\"" + Num(lx) + "\" y1=\"" + Num(legend_y - 4) + "\" x2=\"" + Num(lx + 16) + "\" y2=\"" +
+           Num(legend_y - 4) + "\" stroke=\"" + s.color + "\" stroke-width=\"2\"" + dash + "/>\n";
+  svg += "<text x=\"" + Num(lx + 22) + "\" y=\"" + Num(legend_y) + "\">" + XmlEscape(s.label) + "</text>\n";
+  return svg;
+}
+
+}  // namespace
+
+std::string SvgChart::Render(int width, int height) const {
+  Axes a;
+  a.pw = width - a.left - a.right;
+  a.ph = height - a.top - a.bottom;
+  a.log_x = log_x;
+  a.log_y = log_y;
+  double x0, x1, y0, y1;
+  DataExtent(series, log_x, log_y, &x0, &x1, &y0, &y1);
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(width) + "\" height=\"" +
                     std::to_string(height) + "\" viewBox=\"0 0 " + std::to_string(width) + " " +
                     std::to_string(height) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   svg += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  svg += "<text x=\"" + Num(left) + "\" y=\"20\" font-size=\"14\" font-weight=\"bold\">" + XmlEscape(title) + "</text>\n";
+  svg += "<text x=\"" + Num(a.left) + "\" y=\"20\" font-size=\"14\" font-weight=\"bold\">" + XmlEscape(title) + "</text>\n";
   if (!(x1 >= x0) || !(y1 >= y0)) {
-    svg += "<text x=\"" + Num(left) + "\" y=\"" + Num(top + ph / 2) + "\">no data for this plot</text>\n</svg>\n";
+    svg += "<text x=\"" + Num(a.left) + "\" y=\"" + Num(a.top + a.ph / 2) + "\">no data for this plot</text>\n</svg>\n";
     return svg;
   }
-  auto tx = [&](double v) { return log_x ? std::log10(v) : v; };
-  auto ty = [&](double v) { return log_y ? std::log10(v) : v; };
-  double ax0 = tx(x0), ax1 = tx(x1), ay0 = ty(y0), ay1 = ty(y1);
-  if (log_x) { ax0 = std::floor(ax0); ax1 = std::ceil(ax1); }
-  if (log_y) { ay0 = std::floor(ay0); ay1 = std::ceil(ay1); }
-  if (ax1 - ax0 < 1e-12) { ax0 -= 1; ax1 += 1; }
-  if (ay1 - ay0 < 1e-12 * std::max(1.0, std::abs(ay0))) { const double d = std::max(1.0, std::abs(ay0)) * 0.1; ay0 -= d; ay1 += d; }
-  if (!log_y) { const double pad = 0.08 * (ay1 - ay0); ay0 -= pad; ay1 += pad; }
-  if (!log_x) { const double pad = 0.05 * (ax1 - ax0); ax0 -= pad; ax1 += pad; }
-  auto px = [&](double v) { return left + (tx(v) - ax0) / (ax1 - ax0) * pw; };
-  auto py = [&](double v) { return top + ph - (ty(v) - ay0) / (ay1 - ay0) * ph; };
-  // Frame, grid and ticks.
-  svg += "<rect x=\"" + Num(left) + "\" y=\"" + Num(top) + "\" width=\"" + Num(pw) + "\" height=\"" + Num(ph) +
+  SetRange(x0, x1, y0, y1, &a);
+  svg += "<rect x=\"" + Num(a.left) + "\" y=\"" + Num(a.top) + "\" width=\"" + Num(a.pw) + "\" height=\"" + Num(a.ph) +
          "\" fill=\"none\" stroke=\"#333\"/>\n";
-  auto grid = [&](bool is_x, double a0, double a1, bool log) {
-    std::vector<double> ticks;
-    if (log)
-      for (double e = a0; e <= a1 + 1e-9; e += 1) ticks.push_back(std::pow(10.0, e));
-    else
-      ticks = LinearTicks(a0, a1);
-    for (double t : ticks) {
-      if (is_x) {
-        const double x = px(t);
-        svg += "<line x1=\"" + Num(x) + "\" y1=\"" + Num(top) + "\" x2=\"" + Num(x) + "\" y2=\"" + Num(top + ph) +
-               "\" stroke=\"#ddd\"/>\n<text x=\"" + Num(x) + "\" y=\"" + Num(top + ph + 16) +
-               "\" text-anchor=\"middle\">" + Tick(t) + "</text>\n";
-      } else {
-        const double y = py(t);
-        svg += "<line x1=\"" + Num(left) + "\" y1=\"" + Num(y) + "\" x2=\"" + Num(left + pw) + "\" y2=\"" + Num(y) +
-               "\" stroke=\"#ddd\"/>\n<text x=\"" + Num(left - 6) + "\" y=\"" + Num(y + 4) +
-               "\" text-anchor=\"end\">" + Tick(t) + "</text>\n";
-      }
-    }
-  };
-  grid(true, ax0, ax1, log_x);
-  grid(false, ay0, ay1, log_y);
-  svg += "<text x=\"" + Num(left + pw / 2) + "\" y=\"" + Num(height - 12) + "\" text-anchor=\"middle\">" +
+  svg += Grid(a, true) + Grid(a, false);
+  svg += "<text x=\"" + Num(a.left + a.pw / 2) + "\" y=\"" + Num(height - 12) + "\" text-anchor=\"middle\">" +
          XmlEscape(x_label) + "</text>\n";
-  svg += "<text transform=\"translate(18," + Num(top + ph / 2) + ") rotate(-90)\" text-anchor=\"middle\">" +
+  svg += "<text transform=\"translate(18," + Num(a.top + a.ph / 2) + ") rotate(-90)\" text-anchor=\"middle\">" +
          XmlEscape(y_label) + "</text>\n";
-  // Series and legend.
-  double legend_y = top + 10;
+  double legend_y = a.top + 10;
   for (const auto& s : series) {
-    std::string path;
-    for (size_t i = 0; i < s.x.size(); ++i) {
-      if ((log_x && !(s.x[i] > 0)) || (log_y && !(s.y[i] > 0)) || !std::isfinite(s.y[i])) continue;
-      const double x = px(s.x[i]), y = py(s.y[i]);
-      if (s.points) {
-        if (!s.y_lo.empty())
-          svg += "<line x1=\"" + Num(x) + "\" y1=\"" + Num(py(s.y_lo[i])) + "\" x2=\"" + Num(x) + "\" y2=\"" +
-                 Num(py(s.y_hi[i])) + "\" stroke=\"" + s.color + "\"/>\n";
-        svg += "<circle cx=\"" + Num(x) + "\" cy=\"" + Num(y) + "\" r=\"3\" fill=\"" + s.color + "\"/>\n";
-      } else {
-        path += (path.empty() ? "M" : " L") + Num(x) + " " + Num(y);
-      }
-    }
-    if (!path.empty())
-      svg += "<path d=\"" + path + "\" fill=\"none\" stroke=\"" + s.color + "\" stroke-width=\"2\"" +
-             (s.dashed ? " stroke-dasharray=\"6 4\"" : "") + "/>\n";
-    const double lx = left + pw + 12;
-    if (s.points)
-      svg += "<circle cx=\"" + Num(lx + 8) + "\" cy=\"" + Num(legend_y - 4) + "\" r=\"3\" fill=\"" + s.color + "\"/>\n";
-    else
-      svg += "<line x1=\"" + Num(lx) + "\" y1=\"" + Num(legend_y - 4) + "\" x2=\"" + Num(lx + 16) + "\" y2=\"" +
-             Num(legend_y - 4) + "\" stroke=\"" + s.color + "\" stroke-width=\"2\"" +
-             (s.dashed ? " stroke-dasharray=\"6 4\"" : "") + "/>\n";
-    svg += "<text x=\"" + Num(lx + 22) + "\" y=\"" + Num(legend_y) + "\">" + XmlEscape(s.label) + "</text>\n";
+    svg += Series(a, s, legend_y);
     legend_y += 18;
   }
   svg += "</svg>\n";
