@@ -26,11 +26,11 @@ RandomDrift::RandomDrift(const NoiseTerms& t, double fs, double b_tau_lo_s, doub
                          uint64_t seed)
     : rng_(seed) {
   const double dt = 1.0 / fs;
-  white_sigma_ = units::WhiteSampleSigma_deg_h(t.N_deg_rt_h, fs);
-  rrw_step_ = units::RrwDegHRtHToDegHRtS(t.K_deg_h_rt_h) * std::sqrt(dt);
-  ramp_step_ = units::RampDegH2ToDegHPerS(t.R_deg_h2) * dt;
-  if (t.markov_sigma_deg_h > 0) AddMarkov(t.markov_sigma_deg_h, t.markov_tau_s, dt);
-  if (t.B_deg_h > 0) {
+  white_sigma_ = units::WhiteSampleSigma_deg_h(t[kN_deg_rt_h], fs);
+  rrw_step_ = units::RrwDegHRtHToDegHRtS(t[kK_deg_h_rt_h]) * std::sqrt(dt);
+  ramp_step_ = units::RampDegH2ToDegHPerS(t[kR_deg_h2]) * dt;
+  if (t[kMarkovSigma_deg_h] > 0) AddMarkov(t[kMarkovSigma_deg_h], t[kMarkovTau_s], dt);
+  if (t[kB_deg_h] > 0) {
     // Peak of a Markov Allan deviation is at tau = 1.89 T_c: place one
     // process per decade so the peaks cover [tau_lo, tau_hi], plus one decade
     // either side.
@@ -46,7 +46,7 @@ RandomDrift::RandomDrift(const NoiseTerms& t, double fs, double b_tau_lo_s, doub
       for (double tc : b_tau_c_s_) mean += MarkovAvar(1.0, tc, tau);
     }
     mean /= (kGrid + 1);
-    const double target = 2.0 * std::log(2.0) / units::kPi * t.B_deg_h * t.B_deg_h;
+    const double target = 2.0 * std::log(2.0) / units::kPi * t[kB_deg_h] * t[kB_deg_h];
     b_sigma_deg_h_ = std::sqrt(target / mean);
     for (double tc : b_tau_c_s_) AddMarkov(b_sigma_deg_h_, tc, dt);
   }
@@ -58,28 +58,9 @@ double RandomDrift::BiasInstabilityAvar(double tau_s) const {
   return a;
 }
 
-double NoiseValue(const NoiseTerms& t, NoiseIndex term) {
-  switch (term) {
-    case kQ_arcsec: return t.Q_arcsec;
-    case kN_deg_rt_h: return t.N_deg_rt_h;
-    case kB_deg_h: return t.B_deg_h;
-    case kK_deg_h_rt_h: return t.K_deg_h_rt_h;
-    case kR_deg_h2: return t.R_deg_h2;
-    case kMarkovSigma_deg_h: return t.markov_sigma_deg_h;
-    case kMarkovTau_s: return t.markov_tau_s;
-    default: return 0.0;
-  }
-}
-
-void SetNoiseValue(NoiseTerms* t, NoiseIndex term, double value) {
-  double* fields[kNoiseSize] = {&t->Q_arcsec,     &t->N_deg_rt_h,         &t->B_deg_h,    &t->K_deg_h_rt_h,
-                                &t->R_deg_h2,     &t->markov_sigma_deg_h, &t->markov_tau_s};
-  if (term >= 0 && term < kNoiseSize) *fields[term] = value;
-}
-
 double TermAvar_deg_h2(const NoiseTerms& t, NoiseIndex term, double tau_s) {
   if (term < kPowerLawTerms) {
-    const double v = NoiseValue(t, term);
+    const double v = t[term];
     const double c = AvarCoefficient(term, v);
     switch (AvarTauPower(term)) {
       case -2: return c / (tau_s * tau_s);
@@ -89,8 +70,8 @@ double TermAvar_deg_h2(const NoiseTerms& t, NoiseIndex term, double tau_s) {
       default: return c * tau_s * tau_s;
     }
   }
-  if (term == kMarkovSigma_deg_h && t.markov_sigma_deg_h > 0 && t.markov_tau_s > 0)
-    return MarkovAvar(t.markov_sigma_deg_h, t.markov_tau_s, tau_s);
+  if (term == kMarkovSigma_deg_h && t[kMarkovSigma_deg_h] > 0 && t[kMarkovTau_s] > 0)
+    return MarkovAvar(t[kMarkovSigma_deg_h], t[kMarkovTau_s], tau_s);
   return 0.0;
 }
 

@@ -16,6 +16,7 @@
 // AngleQuantizer).
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -25,9 +26,13 @@
 
 namespace gyrocal {
 
+// The noise terms' values in file units (calib/params.h kNoise), indexed by
+// NoiseIndex: what simulation and the Allan forms need of a spec's noise
+// section (Spec::noise holds the same terms as estimates, with sigmas).
 struct NoiseTerms {
-  double Q_arcsec = 0, N_deg_rt_h = 0, B_deg_h = 0, K_deg_h_rt_h = 0, R_deg_h2 = 0;
-  double markov_sigma_deg_h = 0, markov_tau_s = 0;
+  std::array<double, kNoiseSize> value{};
+  double& operator[](NoiseIndex term) { return value[term]; }
+  double operator[](NoiseIndex term) const { return value[term]; }
 };
 
 // The power-law terms' Allan variances (DESIGN §3), written once:
@@ -96,9 +101,6 @@ inline double MarkovAvar(double sigma_deg_h, double tau_c_s, double tau_s) {
 double TermAvar_deg_h2(const NoiseTerms& terms, NoiseIndex term, double tau_s);
 // The sum over every term.
 double NoiseAvar_deg_h2(const NoiseTerms& terms, double tau_s);
-// The terms as an array indexed by NoiseIndex, and back.
-double NoiseValue(const NoiseTerms& terms, NoiseIndex term);
-void SetNoiseValue(NoiseTerms* terms, NoiseIndex term, double value);
 
 class RandomDrift {
  public:

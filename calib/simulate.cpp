@@ -20,13 +20,7 @@ bool SimulateOptions::IsValid(const Plan& plan, std::string* why) const {
 
 NoiseTerms NoiseOf(const Spec& spec) {
   NoiseTerms t;
-  t.Q_arcsec = spec.Noise(kQ_arcsec);
-  t.N_deg_rt_h = spec.Noise(kN_deg_rt_h);
-  t.B_deg_h = spec.Noise(kB_deg_h);
-  t.K_deg_h_rt_h = spec.Noise(kK_deg_h_rt_h);
-  t.R_deg_h2 = spec.Noise(kR_deg_h2);
-  t.markov_sigma_deg_h = spec.Noise(kMarkovSigma_deg_h);
-  t.markov_tau_s = spec.Noise(kMarkovTau_s);
+  for (int k = 0; k < kNoiseSize; ++k) t.value[k] = spec.noise[k].value;
   return t;
 }
 

@@ -38,8 +38,8 @@ void SimulateRun(const Spec& spec, const Plan& plan, const SimulateOptions& opti
   std::optional<AngleQuantizer> quantizer;
   if (options.output == OutputKind::kPulses)
     quantizer.emplace(S0);
-  else if (terms.Q_arcsec > 0)
-    quantizer.emplace(std::sqrt(12.0) * terms.Q_arcsec);
+  else if (terms[kQ_arcsec] > 0)
+    quantizer.emplace(std::sqrt(12.0) * terms[kQ_arcsec]);
 
   // Every output unit is linear in the rate: one factor each.
   const double out_per_deg_h = RateToOutput(options.output, 1.0, dt, S0);

@@ -346,31 +346,29 @@ class TermSelector {
 void ToTermEstimates(const Fit& best, const std::vector<AdevPoint>& pts, NoiseFitResult* out) {
   for (int k = 0; k <= kMarkovVar; ++k) {
     if (!best.on[k]) continue;
-    NoiseTermEstimate& e = out->terms[k];
-    e.detected = true;
+    Estimate& e = out->terms[k];
+    e.undetermined = false;
     e.value = k < kPowerTerms ? TermValueFromAvarCoefficient(static_cast<NoiseIndex>(k), std::exp(best.p[k]))
                               : std::sqrt(std::exp(best.p[kMarkovVar]));
     // The octave estimates are correlated, so the fit's sigma (which treats
     // them as independent) is too small; a term is known no better than from
     // the single point that shows it best: sigma(ln c) >= sqrt(2/edf) / share.
     e.sigma = 0.5 * kCorrelation * best.sd[k] * e.value;
-    e.tau_lo_s = INFINITY;
-    e.tau_hi_s = 0;
+    double lo = INFINITY, hi = 0;
     for (const auto& p : pts) {
       if (TermAvar(best, k, p.tau_s) >= 0.25 * ModelAvar(best, p.tau_s)) {
-        e.tau_lo_s = std::min(e.tau_lo_s, p.tau_s);
-        e.tau_hi_s = std::max(e.tau_hi_s, p.tau_s);
+        lo = std::min(lo, p.tau_s);
+        hi = std::max(hi, p.tau_s);
       }
     }
-    if (e.tau_hi_s == 0) e.tau_lo_s = 0;
+    if (hi > 0) e.tau_range_s = std::array<double, 2>{lo, hi};
   }
   if (best.on[kMarkovVar]) {
-    NoiseTermEstimate& t = out->terms[kMarkovTau_s];
-    t.detected = true;
+    Estimate& t = out->terms[kMarkovTau_s];
+    t.undetermined = false;
     t.value = std::exp(best.p[kMarkovTc]);
     t.sigma = kCorrelation * best.sd[kMarkovTc] * t.value;
-    t.tau_lo_s = out->terms[kMarkovSigma_deg_h].tau_lo_s;
-    t.tau_hi_s = out->terms[kMarkovSigma_deg_h].tau_hi_s;
+    t.tau_range_s = out->terms[kMarkovSigma_deg_h].tau_range_s;
   }
 }
 
@@ -419,7 +417,7 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_
 NoiseTerms DetectedTerms(const NoiseFitResult& fit) {
   NoiseTerms t;
   for (int k = 0; k < kNoiseSize; ++k)
-    if (fit.terms[k].detected) SetNoiseValue(&t, static_cast<NoiseIndex>(k), fit.terms[k].value);
+    if (!fit.terms[k].undetermined) t.value[k] = fit.terms[k].value;
   return t;
 }
 
@@ -444,17 +442,9 @@ NoiseFitResult AnalyseRate(Samples&& rate_deg_h, double tau0_s, int threads,
 
 void ApplyNoiseFit(const NoiseFitResult& fit, const std::string& source, Spec* spec) {
   for (int k = 0; k < kNoiseSize; ++k) {
-    Estimate e;
-    const NoiseTermEstimate& t = fit.terms[k];
-    if (t.detected) {
-      e.value = t.value;
-      e.sigma = t.sigma;
-      if (t.tau_hi_s > 0) e.tau_range_s = std::array<double, 2>{t.tau_lo_s, t.tau_hi_s};
-      e.note = source;
-    } else {
-      e.undetermined = true;
-      e.note = "not shown by the data (" + source + ")";
-    }
+    Estimate e = fit.terms[k];
+    e.note = e.undetermined ? "not shown by the data (" + source + ")" : source;
+    if (e.undetermined) e.value = 0;
     spec->noise[k] = e;
   }
 }

@@ -18,19 +18,19 @@
 #include <string>
 #include <vector>
 
+#include "calib/params.h"
 #include "estimators/allan.h"
 
 namespace gyrocal {
 
-struct NoiseTermEstimate {
-  bool detected = false;
-  double value = 0, sigma = 0;      // file units (calib/params.h kNoise)
-  double tau_lo_s = 0, tau_hi_s = 0;  // taus where the term carries >= 25% of the variance
-};
-
 struct NoiseFitResult {
-  // Indexed by NoiseIndex (Q, N, B, K, R, markov_sigma, markov_tau).
-  std::array<NoiseTermEstimate, 7> terms;
+  // Indexed by NoiseIndex, in file units (calib/params.h kNoise): a term the
+  // data shows has a value, a sigma and the taus where it carries a quarter
+  // of the variance (tau_range_s); the others are undetermined.
+  std::array<Estimate, kNoiseSize> terms;
+  NoiseFitResult() {
+    for (Estimate& e : terms) e.undetermined = true;
+  }
   double chi2 = 0;
   int points = 0;
   // Annex C slope-line read-outs, as a cross-check: N on the -1/2 line at

@@ -56,14 +56,14 @@ BinCovariance CovarianceOfBins(const std::vector<Bin>& bins, const std::optional
     return c;
   }
   for (int i = 0; i < n; ++i) c.diag(i) = AllanMeanVariance_deg_h2(*nominal, bins[i].duration_s);
-  if (nominal->markov_sigma_deg_h > 0) {
+  if ((*nominal)[kMarkovSigma_deg_h] > 0) {
     if (n > kMaxCorrelatedBins)
       throw Error(std::to_string(n) + " bins: too many for the full Gauss-Markov covariance (at most " +
                   std::to_string(kMaxCorrelatedBins) + "); use longer bins (--bin-s) or fewer stations");
     c.full = c.diag.asDiagonal();
     for (int i = 0; i < n; ++i)
       for (int j = 0; j <= i; ++j) {
-        const double m = MarkovMeanCovariance_deg_h2(nominal->markov_sigma_deg_h, nominal->markov_tau_s,
+        const double m = MarkovMeanCovariance_deg_h2((*nominal)[kMarkovSigma_deg_h], (*nominal)[kMarkovTau_s],
                                                      bins[i].t_start_s, bins[i].duration_s, bins[j].t_start_s,
                                                      bins[j].duration_s);
         c.full(i, j) += m;

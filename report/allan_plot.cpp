@@ -54,7 +54,7 @@ bool PlotAllan(const std::vector<AdevPoint>& adev, double to_deg_h, const NoiseF
          << "  '" << (dir / "model.dat").string() << "' using 1:2 with lines lw 2 lc rgb '#c0392b' title 'fitted total'";
   const char* names[] = {"Q", "N", "B", "K", "R", "Gauss-Markov"};
   for (int k = 0; k <= kMarkovSigma_deg_h; ++k)
-    if (fit.terms[k].detected)
+    if (!fit.terms[k].undetermined)
       script << ", \\\n  '" << (dir / "model.dat").string() << "' using 1:" << (3 + k)
              << " with lines dt 2 lw 1.5 title '" << names[k] << "'";
   script << "\n";

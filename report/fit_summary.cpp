@@ -19,9 +19,9 @@ std::string NoiseLine(const AllanNoise& allan) {
   bool any = false;
   char term[160];
   for (int k = 0; k < kNoiseSize; ++k)
-    if (allan.fit.terms[k].detected) {
+    if (!allan.fit.terms[k].undetermined) {
       std::snprintf(term, sizeof term, " %s = %.4g +/- %.2g %s;", kNoise[k].key, allan.fit.terms[k].value,
-                    allan.fit.terms[k].sigma, kNoise[k].unit);
+                    allan.fit.terms[k].sigma.value_or(0), kNoise[k].unit);
       out += term;
       any = true;
     }

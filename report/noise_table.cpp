@@ -15,13 +15,14 @@ std::string NoiseTermTable(const NoiseFitResult& fit) {
   out += line;
   std::string absent;
   for (int k = 0; k < kNoiseSize; ++k) {
-    const NoiseTermEstimate& t = fit.terms[k];
-    if (!t.detected) {
+    const Estimate& t = fit.terms[k];
+    if (t.undetermined) {
       absent += std::string(absent.empty() ? "" : ", ") + kNoise[k].key;
       continue;
     }
-    std::snprintf(line, sizeof line, "%-20s %14.5g %12.3g  %-16s %g .. %g\n", kNoise[k].key, t.value, t.sigma,
-                  kNoise[k].unit, t.tau_lo_s, t.tau_hi_s);
+    const std::array<double, 2> taus = t.tau_range_s.value_or(std::array<double, 2>{0, 0});
+    std::snprintf(line, sizeof line, "%-20s %14.5g %12.3g  %-16s %g .. %g\n", kNoise[k].key, t.value,
+                  t.sigma.value_or(0), kNoise[k].unit, taus[0], taus[1]);
     out += line;
   }
   if (!absent.empty()) out += "not detected: " + absent + "\n";

@@ -107,7 +107,7 @@ std::string AllanPlot(const Spec& spec, const AllanTable* table) {
   NoiseTerms model;
   for (int k = 0; k < kNoiseSize; ++k)
     if (!spec.noise[k].undetermined && spec.noise[k].value > 0)
-      SetNoiseValue(&model, static_cast<NoiseIndex>(k), spec.noise[k].value);
+      model[static_cast<NoiseIndex>(k)] = spec.noise[k].value;
   double lo = 0.01, hi = 1e4;
   if (table) {
     SvgSeries s;
@@ -133,8 +133,8 @@ std::string AllanPlot(const Spec& spec, const AllanTable* table) {
   }
   if (NoiseAvar_deg_h2(model, lo) > 0) c.series.push_back(total);
   for (int k = 0; k <= kMarkovSigma_deg_h; ++k) {
-    if (!(NoiseValue(model, static_cast<NoiseIndex>(k)) > 0)) continue;
-    if (k == kMarkovSigma_deg_h && !(model.markov_tau_s > 0)) continue;
+    if (!(model[static_cast<NoiseIndex>(k)] > 0)) continue;
+    if (k == kMarkovSigma_deg_h && !(model[kMarkovTau_s] > 0)) continue;
     SvgSeries t;
     t.label = names[k];
     t.points = false;

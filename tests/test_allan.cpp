@@ -180,8 +180,8 @@ NoiseFitResult Recover(const NoiseTerms& t, double fs, int64_t n, uint64_t seed)
   RandomDrift d(t, fs, 1.0, n / fs / 2, seed);
   std::vector<double> y(n);
   for (auto& v : y) v = 15.0 + d.Next_deg_h();  // with a bias: removed by the phase's mean
-  if (t.Q_arcsec > 0) {
-    AngleQuantizer q(std::sqrt(12.0) * t.Q_arcsec);
+  if (t[kQ_arcsec] > 0) {
+    AngleQuantizer q(std::sqrt(12.0) * t[kQ_arcsec]);
     for (auto& v : y) v = q.Counts(v / 3600.0 / fs) * q.step_deg() * fs * 3600.0;
   }
   const auto ms = AveragingFactors(TauSpacing::kOctave, n, 1 / fs, {}, 0, nullptr);
@@ -204,37 +204,39 @@ TEST(NoiseFit, DenseTausClaimNoMoreThanOctaves) {
   const auto octave = FitNoiseTerms(AllanDeviation(phase, 1 / fs, octaves, 2), 1.0);
   const auto all = FitNoiseTerms(
       AllanDeviation(phase, 1 / fs, AveragingFactors(TauSpacing::kAll, n, 1 / fs, {}, 2000, &capped), 2), 1.0);
-  ASSERT_TRUE(octave.terms[kN_deg_rt_h].detected);
-  ASSERT_TRUE(all.terms[kN_deg_rt_h].detected);
+  ASSERT_TRUE(!octave.terms[kN_deg_rt_h].undetermined);
+  ASSERT_TRUE(!all.terms[kN_deg_rt_h].undetermined);
   EXPECT_EQ(all.points, 11);
-  EXPECT_NEAR(all.terms[kN_deg_rt_h].sigma / octave.terms[kN_deg_rt_h].sigma, 1.0, 1e-9);
+  EXPECT_NEAR(*all.terms[kN_deg_rt_h].sigma / *octave.terms[kN_deg_rt_h].sigma, 1.0, 1e-9);
   // A list in any order is the same list.
   std::vector<int64_t> shuffled(octaves.rbegin(), octaves.rend());
   std::swap(shuffled[2], shuffled[7]);
   const auto mixed = FitNoiseTerms(AllanDeviation(phase, 1 / fs, shuffled, 2), 1.0);
   EXPECT_EQ(mixed.points, 11);
   EXPECT_EQ(mixed.terms[kN_deg_rt_h].value, octave.terms[kN_deg_rt_h].value);
-  EXPECT_EQ(mixed.terms[kN_deg_rt_h].sigma, octave.terms[kN_deg_rt_h].sigma);
-  EXPECT_NEAR(all.terms[kN_deg_rt_h].value, 0.5, 3 * all.terms[kN_deg_rt_h].sigma);
+  EXPECT_EQ(*mixed.terms[kN_deg_rt_h].sigma, *octave.terms[kN_deg_rt_h].sigma);
+  EXPECT_NEAR(all.terms[kN_deg_rt_h].value, 0.5, 3 * *all.terms[kN_deg_rt_h].sigma);
 }
 
 void ExpectOnly(const NoiseFitResult& f, std::initializer_list<int> present) {
   for (int k = 0; k < kNoiseSize; ++k) {
     const bool want = std::find(present.begin(), present.end(), k) != present.end();
-    EXPECT_EQ(f.terms[k].detected, want) << kNoise[k].key;
+    EXPECT_EQ(!f.terms[k].undetermined, want) << kNoise[k].key;
   }
 }
 
-void ExpectWithin(const NoiseTermEstimate& e, double truth, double n_sigma, const char* what) {
-  ASSERT_TRUE(e.detected) << what;
-  EXPECT_GT(e.sigma, 0) << what;
-  EXPECT_NEAR(e.value, truth, n_sigma * e.sigma) << what << " value " << e.value << " sigma " << e.sigma;
-  EXPECT_LE(e.tau_lo_s, e.tau_hi_s) << what;
+void ExpectWithin(const Estimate& e, double truth, double n_sigma, const char* what) {
+  ASSERT_FALSE(e.undetermined) << what;
+  ASSERT_TRUE(e.sigma.has_value()) << what;
+  EXPECT_GT(*e.sigma, 0) << what;
+  EXPECT_NEAR(e.value, truth, n_sigma * *e.sigma) << what << " value " << e.value << " sigma " << *e.sigma;
+  ASSERT_TRUE(e.tau_range_s.has_value()) << what;
+  EXPECT_LE((*e.tau_range_s)[0], (*e.tau_range_s)[1]) << what;
 }
 
 TEST(NoiseFit, WhiteNoiseGivesNAndInventsNothing) {
   NoiseTerms t;
-  t.N_deg_rt_h = 0.6;
+  t[kN_deg_rt_h] = 0.6;
   for (uint64_t seed : {1, 2, 3, 4, 5}) {
     const NoiseFitResult f = Recover(t, 10, 400000, seed);
     ExpectOnly(f, {kN_deg_rt_h});
@@ -249,13 +251,13 @@ TEST(NoiseFit, SigmaOfNMatchesTheScatterOverSeeds) {
   // 30 seeds: the RMS of (N - truth) / sigma must be near 1 (a sigma off by
   // 2x would give 0.5 or 2).
   NoiseTerms t;
-  t.N_deg_rt_h = 0.6;
+  t[kN_deg_rt_h] = 0.6;
   double z2 = 0;
   const int seeds = 30;
   for (int s = 0; s < seeds; ++s) {
     const NoiseFitResult f = Recover(t, 10, 200000, 100 + s);
-    ASSERT_TRUE(f.terms[kN_deg_rt_h].detected);
-    z2 += std::pow((f.terms[kN_deg_rt_h].value - 0.6) / f.terms[kN_deg_rt_h].sigma, 2) / seeds;
+    ASSERT_TRUE(!f.terms[kN_deg_rt_h].undetermined);
+    z2 += std::pow((f.terms[kN_deg_rt_h].value - 0.6) / *f.terms[kN_deg_rt_h].sigma, 2) / seeds;
   }
   EXPECT_GT(std::sqrt(z2), 0.6);
   EXPECT_LT(std::sqrt(z2), 1.4);
@@ -263,8 +265,8 @@ TEST(NoiseFit, SigmaOfNMatchesTheScatterOverSeeds) {
 
 TEST(NoiseFit, QuantizationAndWhite) {
   NoiseTerms t;
-  t.N_deg_rt_h = 0.6;
-  t.Q_arcsec = 5.0;  // 3 Q^2 / tau0^2 is 37% of the variance at tau0
+  t[kN_deg_rt_h] = 0.6;
+  t[kQ_arcsec] = 5.0;  // 3 Q^2 / tau0^2 is 37% of the variance at tau0
   const NoiseFitResult f = Recover(t, 10, 200000, 7);
   ExpectOnly(f, {kQ_arcsec, kN_deg_rt_h});
   ExpectWithin(f.terms[kQ_arcsec], 5.0, 4, "Q");
@@ -273,8 +275,8 @@ TEST(NoiseFit, QuantizationAndWhite) {
 
 TEST(NoiseFit, BiasInstabilityAndWhite) {
   NoiseTerms t;
-  t.N_deg_rt_h = 0.6;
-  t.B_deg_h = 1.0;
+  t[kN_deg_rt_h] = 0.6;
+  t[kB_deg_h] = 1.0;
   const NoiseFitResult f = Recover(t, 10, 1000000, 8);
   ExpectOnly(f, {kN_deg_rt_h, kB_deg_h});
   ExpectWithin(f.terms[kB_deg_h], 1.0, 4, "B");
@@ -283,8 +285,8 @@ TEST(NoiseFit, BiasInstabilityAndWhite) {
 
 TEST(NoiseFit, RateRandomWalkAndWhite) {
   NoiseTerms t;
-  t.N_deg_rt_h = 0.3;
-  t.K_deg_h_rt_h = 3.0;
+  t[kN_deg_rt_h] = 0.3;
+  t[kK_deg_h_rt_h] = 3.0;
   const NoiseFitResult f = Recover(t, 10, 2000000, 9);
   ExpectOnly(f, {kN_deg_rt_h, kK_deg_h_rt_h});
   ExpectWithin(f.terms[kK_deg_h_rt_h], 3.0, 4, "K");
@@ -294,8 +296,8 @@ TEST(NoiseFit, RateRandomWalkAndWhite) {
 
 TEST(NoiseFit, RateRampAndWhite) {
   NoiseTerms t;
-  t.N_deg_rt_h = 0.6;
-  t.R_deg_h2 = 2.0;
+  t[kN_deg_rt_h] = 0.6;
+  t[kR_deg_h2] = 2.0;
   const NoiseFitResult f = Recover(t, 10, 1000000, 10);
   ExpectOnly(f, {kN_deg_rt_h, kR_deg_h2});
   ExpectWithin(f.terms[kR_deg_h2], 2.0, 4, "R");
@@ -303,9 +305,9 @@ TEST(NoiseFit, RateRampAndWhite) {
 
 TEST(NoiseFit, GaussMarkovHumpTableICorrelationTime) {
   NoiseTerms t;
-  t.N_deg_rt_h = 0.6;
-  t.markov_sigma_deg_h = 2.0;
-  t.markov_tau_s = 1000.0;
+  t[kN_deg_rt_h] = 0.6;
+  t[kMarkovSigma_deg_h] = 2.0;
+  t[kMarkovTau_s] = 1000.0;
   const NoiseFitResult f = Recover(t, 10, 1000000, 11);
   ExpectOnly(f, {kN_deg_rt_h, kMarkovSigma_deg_h, kMarkovTau_s});
   ExpectWithin(f.terms[kMarkovSigma_deg_h], 2.0, 4, "sigma_M");

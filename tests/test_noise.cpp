@@ -69,7 +69,7 @@ double Adev(const std::vector<double>& y, double fs, int64_t m) {
 
 TEST(Noise, WhiteSampleSigma) {
   NoiseTerms t;
-  t.N_deg_rt_h = 0.6;
+  t[kN_deg_rt_h] = 0.6;
   const double fs = 100;
   const auto y = SimulateDrift(t, fs, 1000000, 1);
   double s2 = 0;
@@ -81,7 +81,7 @@ TEST(Noise, WhiteSampleSigma) {
 
 TEST(Noise, WhiteAllanVarianceIsNSquaredOverTau) {
   NoiseTerms t;
-  t.N_deg_rt_h = 0.2;
+  t[kN_deg_rt_h] = 0.2;
   const double fs = 100;
   const auto y = SimulateDrift(t, fs, 2000000, 2);
   for (int64_t m : {1, 10, 100, 1000}) {
@@ -96,7 +96,7 @@ TEST(Noise, RateRandomWalkExactDiscreteAllan) {
   // Sampled random walk with step s: avar(m) = s^2 (2 m^2 + 1) / (6 m); at
   // m = 1 that is s^2/2, 1.5x the continuous K^2 tau / 3.
   NoiseTerms t;
-  t.K_deg_h_rt_h = 3.0;
+  t[kK_deg_h_rt_h] = 3.0;
   const double fs = 10;
   const double s = 3.0 / 60.0 * std::sqrt(1 / fs);
   const auto y = SimulateDrift(t, fs, 2000000, 3);
@@ -112,7 +112,7 @@ TEST(Noise, RateRandomWalkExactDiscreteAllan) {
 
 TEST(Noise, RateRampAllanIsExact) {
   NoiseTerms t;
-  t.R_deg_h2 = 36.0;  // 0.01 deg/h per second
+  t[kR_deg_h2] = 36.0;  // 0.01 deg/h per second
   const double fs = 10;
   const auto y = SimulateDrift(t, fs, 100000, 4);
   for (int64_t m : {1, 100, 10000}) {
@@ -134,8 +134,8 @@ double DiscreteMarkovAvar(double sigma, double phi, int64_t m) {
 
 TEST(Noise, MarkovAllanMatchesExactDiscreteForm) {
   NoiseTerms t;
-  t.markov_sigma_deg_h = 2.0;
-  t.markov_tau_s = 10.0;
+  t[kMarkovSigma_deg_h] = 2.0;
+  t[kMarkovTau_s] = 10.0;
   const double fs = 10;
   const double phi = std::exp(-1 / (fs * 10.0));
   const auto y = SimulateDrift(t, fs, 4000000, 5);
@@ -154,8 +154,8 @@ TEST(Noise, SlowMarkovTableIIsInterpolatedBetweenExactKnots) {
   // Allan variance must still be the continuous-time form, and its variance
   // sigma_M^2.
   NoiseTerms t;
-  t.markov_sigma_deg_h = 0.5;
-  t.markov_tau_s = 1000.0;
+  t[kMarkovSigma_deg_h] = 0.5;
+  t[kMarkovTau_s] = 1000.0;
   const double fs = 10;
   const auto y = SimulateDrift(t, fs, 4000000, 11);
   for (int64_t m : {100, 1000, 4000}) {
@@ -169,8 +169,8 @@ TEST(Noise, SlowMarkovTableIIsInterpolatedBetweenExactKnots) {
 
 TEST(Noise, MarkovAutocorrelationAtLagTcIsOneOverE) {
   NoiseTerms t;
-  t.markov_sigma_deg_h = 1.0;
-  t.markov_tau_s = 10.0;
+  t[kMarkovSigma_deg_h] = 1.0;
+  t[kMarkovTau_s] = 10.0;
   const double fs = 10;
   const auto y = SimulateDrift(t, fs, 2000000, 6);
   const int64_t lag = 100;  // T_c / dt
@@ -185,7 +185,7 @@ TEST(Noise, MarkovAutocorrelationAtLagTcIsOneOverE) {
 
 TEST(Noise, BiasInstabilityFloorIs0664B) {
   NoiseTerms t;
-  t.B_deg_h = 0.05;
+  t[kB_deg_h] = 0.05;
   const double fs = 10;
   RandomDrift d(t, fs, 1.0, 1e4, 7);
   // The approximation itself: within 3% of 0.664 B over its tau range.
@@ -237,11 +237,11 @@ TEST(Noise, QuantizerKeepsTheResidualAngle) {
 // file units; and each coefficient read back to its value.
 TEST(NoiseAvar, EachTermByHandAndItsInverse) {
   NoiseTerms t;
-  t.Q_arcsec = 2;        // 3 Q^2 / tau^2 = 12 / 4 = 3 (deg/h)^2 (1 arcsec/s = 1 deg/h)
-  t.N_deg_rt_h = 0.5;    // (60 N)^2 / tau = 900 / 2 = 450
-  t.B_deg_h = 3;         // (2 ln2 / pi) 9
-  t.K_deg_h_rt_h = 60;   // (K/60)^2 tau / 3 = 2/3
-  t.R_deg_h2 = 3600;     // (R/3600)^2 tau^2 / 2 = 2
+  t[kQ_arcsec] = 2;        // 3 Q^2 / tau^2 = 12 / 4 = 3 (deg/h)^2 (1 arcsec/s = 1 deg/h)
+  t[kN_deg_rt_h] = 0.5;    // (60 N)^2 / tau = 900 / 2 = 450
+  t[kB_deg_h] = 3;         // (2 ln2 / pi) 9
+  t[kK_deg_h_rt_h] = 60;   // (K/60)^2 tau / 3 = 2/3
+  t[kR_deg_h2] = 3600;     // (R/3600)^2 tau^2 / 2 = 2
   const double tau = 2.0;
   EXPECT_DOUBLE_EQ(TermAvar_deg_h2(t, kQ_arcsec, tau), 3.0);
   EXPECT_DOUBLE_EQ(TermAvar_deg_h2(t, kN_deg_rt_h, tau), 450.0);
@@ -251,13 +251,13 @@ TEST(NoiseAvar, EachTermByHandAndItsInverse) {
   EXPECT_DOUBLE_EQ(NoiseAvar_deg_h2(t, tau), 3.0 + 450.0 + 2.0 * std::log(2.0) / M_PI * 9.0 + 2.0 / 3.0 + 2.0);
   for (int k = 0; k < kPowerLawTerms; ++k) {
     const auto term = static_cast<NoiseIndex>(k);
-    const double v = NoiseValue(t, term);
+    const double v = t[term];
     EXPECT_NEAR(TermValueFromAvarCoefficient(term, AvarCoefficient(term, v)), v, 1e-12 * v) << kNoise[k].key;
   }
   // The Gauss-Markov term only with its correlation time.
-  t.markov_sigma_deg_h = 1;
+  t[kMarkovSigma_deg_h] = 1;
   EXPECT_EQ(TermAvar_deg_h2(t, kMarkovSigma_deg_h, tau), 0.0);
-  t.markov_tau_s = 100;
+  t[kMarkovTau_s] = 100;
   EXPECT_DOUBLE_EQ(TermAvar_deg_h2(t, kMarkovSigma_deg_h, tau), MarkovAvar(1.0, 100.0, tau));
 }
 
