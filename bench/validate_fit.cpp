@@ -7,27 +7,35 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 
+#include "calib/observations.h"
+#include "calib/simulate.h"
 #include "calib/units.h"
 #include "estimators/fit.h"
-#include "../tests/fit_fixtures.h"
 #include "io/plan_io.h"
+#include "io/spec_io.h"
 
 int main(int argc, char** argv) {
   using namespace gyrocal;
   const int seeds = argc > 1 ? std::atoi(argv[1]) : 200;
   const double markov = argc > 2 ? std::atof(argv[2]) : 0.0;
   const std::string src = GYROCAL_SOURCE_DIR;
-  Spec truth = testing::AllTermsTruth(src);
+  Spec truth = ReadSpec(src + "/data/specs/all_terms_fog.yaml");
   truth.noise[kMarkovSigma_deg_h].value = markov;
-  const Spec nominal = testing::NoiseOnlyNominal(truth);
+  // The nominal a lab would give: the truth's noise terms, the ideal gyro.
+  Spec nominal;
+  nominal.T_ref_C = truth.T_ref_C;
+  nominal.full_scale_deg_s = truth.full_scale_deg_s;
+  nominal.noise = truth.noise;
   const Plan plan = ReadPlan(src + "/testplans/acceptance_campaign.yaml");
   const PlanCheck crb = CheckPlan(plan, truth, ObservationOptions{});
-  const std::string csv = (std::filesystem::temp_directory_path() / "gyrocal_validate.csv").string();
   std::array<double, kParams.size()> sz{}, sz2{}, se{};
   for (int s = 1; s <= seeds; ++s) {
-    const FitResult f = testing::SimulateAndFit(truth, plan, 100000 + s, &nominal, csv);
+    SimulateOptions sim;
+    sim.seed = 100000 + s;
+    const Observations obs = SimulateObservations(truth, plan, sim, ObservationOptions{});
+    const FitResult f = FitBins(plan, obs.bins, &nominal, plan.T_ref_C,
+                                units::DegSToDegH(FullScaleFor_deg_s(plan, &nominal)), FitOptions{});
     if (!f.converged) {
       std::fprintf(stderr, "seed %d did not converge\n", s);
       return 1;
@@ -42,7 +50,6 @@ int main(int argc, char** argv) {
       se[k] += err * err;
     }
   }
-  std::filesystem::remove(csv);
   std::printf("acceptance campaign, %d seeds, N = 0.6 deg/sqrt(h), Markov sigma %g deg/h T_c 1000 s\n", seeds, markov);
   std::printf("%-27s %10s %10s %12s\n", "parameter", "mean(z)", "sd(z)", "RMS/CRB");
   for (size_t k = 0; k < kParams.size(); ++k) {

@@ -1,9 +1,12 @@
+# The tests mirror the library folders: tests/calib, tests/io,
+# tests/estimators, tests/report, and tests/cli for the program end to end.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One helper adds a test executable from tests/<name>.cpp.
-function(gyrocal_add_test name)
-  add_executable(${name} ${name}.cpp)
+# One helper adds a test executable from tests/<folder>/<name>.cpp.
+function(gyrocal_add_test folder name)
+  add_executable(${name} ${folder}/${name}.cpp ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # test_helpers.h, fit_fixtures.h
   target_link_libraries(${name} PRIVATE gyrocal::report gyrocal::estimators gyrocal::io gyrocal::calib
     Ceres::ceres GTest::gtest_main gyrocal_warnings)
   target_compile_definitions(${name} PRIVATE
@@ -12,27 +15,27 @@ function(gyrocal_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
-gyrocal_add_test(test_units)
-gyrocal_add_test(test_model)
-gyrocal_add_test(test_plausibility)
-gyrocal_add_test(test_io)
-gyrocal_add_test(test_noise)
-gyrocal_add_test(test_simulate_compensate)
-gyrocal_add_test(test_allan)
-gyrocal_add_test(test_fit)
-gyrocal_add_test(test_accept)
-gyrocal_add_test(test_export)
-gyrocal_add_test(test_robustness)
-add_dependencies(test_robustness gyrocal)
-gyrocal_add_test(test_cli)
-add_dependencies(test_cli gyrocal)
+gyrocal_add_test(calib test_units)
+gyrocal_add_test(calib test_model)
+gyrocal_add_test(calib test_noise)
+gyrocal_add_test(calib test_plausibility)
+gyrocal_add_test(calib test_accept)
+gyrocal_add_test(calib test_simulate_compensate)
+gyrocal_add_test(io test_spec_io)
+gyrocal_add_test(io test_plan_io)
+gyrocal_add_test(io test_csv)
+gyrocal_add_test(io test_number)
+gyrocal_add_test(io test_reader_errors)
+# The readers' fuzz harness, replayed on the inputs the fuzzers found.
+gyrocal_add_test(io test_fuzz_regressions ${PROJECT_SOURCE_DIR}/fuzz/harness.cpp)
+gyrocal_add_test(estimators test_fit)
+gyrocal_add_test(estimators test_allan)
+gyrocal_add_test(report test_export)
+gyrocal_add_test(cli test_cli)
+gyrocal_add_test(cli test_robustness)
 add_dependencies(test_simulate_compensate gyrocal)
-
-# The reader harness of the fuzzers, replayed on the inputs they found.
-add_executable(test_fuzz_regressions test_fuzz_regressions.cpp ${PROJECT_SOURCE_DIR}/fuzz/harness.cpp)
-target_link_libraries(test_fuzz_regressions PRIVATE gyrocal::io GTest::gtest_main gyrocal_warnings)
-target_compile_definitions(test_fuzz_regressions PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_fuzz_regressions DISCOVERY_TIMEOUT 60)
+add_dependencies(test_cli gyrocal)
+add_dependencies(test_robustness gyrocal)
 
 # The include graph has no upward arrows.
 add_test(NAME Layers.NoUpwardIncludes COMMAND ${PROJECT_SOURCE_DIR}/tests/check_layers.sh)

@@ -14,22 +14,10 @@
 
 namespace gyrocal::testing {
 
-// The Table I gyro with every deterministic term non-zero.
+// The Table I gyro with every deterministic term non-zero
+// (data/specs/all_terms_fog.yaml).
 inline Spec AllTermsTruth(const std::string& source_dir) {
-  Spec s = ReadSpec(source_dir + "/data/specs/table1_fog.yaml");
-  s.full_scale_deg_s = 300;
-  s.Param("eps_K_ppm").value = 2000;
-  s.Param("bias_deg_h").value = 6;
-  s.Param("theta_x_mrad").value = 5;
-  s.Param("theta_y_mrad").value = -5;
-  s.Param("eps_K_T1_ppm_per_C").value = 4.5;
-  s.Param("eps_K_asym_ppm").value = 150;
-  s.Param("eps_K_nl2_ppm").value = -60;
-  s.Param("eps_K_nl3_ppm").value = 35;
-  s.Param("bias_T1_deg_h_per_C").value = 0.03;
-  s.Param("bias_T2_deg_h_per_C2").value = -0.002;
-  s.Param("bias_Tdot_deg_h_per_C_min").value = 0.8;
-  return s;
+  return ReadSpec(source_dir + "/data/specs/all_terms_fog.yaml");
 }
 
 // The nominal a lab would give: the noise terms of the truth, the ideal gyro

@@ -1,0 +1,103 @@
+// Tests of io/spec_io: the spec file read and written, exactly.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <random>
+
+#include "io/compensate_csv.h"
+#include "io/csv.h"
+#include "io/data_batch_reader.h"
+#include "io/decimal.h"
+#include "io/number.h"
+#include "calib/plan.h"
+#include "io/rate_series.h"
+#include "io/sha256.h"
+#include "calib/spec.h"
+#include "test_helpers.h"
+#include "io/plan_io.h"
+#include "io/spec_io.h"
+#include "calib/output_kind.h"
+
+namespace gyrocal {
+namespace {
+
+using testing::ExpectError;
+using testing::TempDir;
+
+const std::string kSource = GYROCAL_SOURCE_DIR;
+
+Spec FullSpec() {
+  Spec s;
+  s.gyro_model = "FOG-X";
+  s.gyro_serial = "SN42";
+  s.T_ref_C = 22.5;
+  s.full_scale_deg_s = 450;
+  for (size_t i = 0; i < s.parameters.size(); ++i) {
+    s.parameters[i].value = 0.1 * (i + 1) - 0.37 / 3.0;  // values that need all digits
+    if (i % 2 == 0) s.parameters[i].sigma = 0.01 * (i + 1) / 7.0;
+  }
+  for (size_t i = 0; i < s.noise.size(); ++i) s.noise[i].value = 0.3 * (i + 1) / 3.0;
+  s.provenance = ProvenanceSection{};
+  s.provenance->plan = "p.yaml";
+  s.provenance->data.push_back({"d.csv", "0011", 12});  // a hash that reads as a number
+  s.extra["lab_notes"] = {{"operator", "A. N. Other"}, {"table", "0042"}};
+  return s;
+}
+
+void ExpectSameSpec(const Spec& a, const Spec& b) {
+  EXPECT_EQ(a.gyro_model, b.gyro_model);
+  EXPECT_EQ(a.gyro_serial, b.gyro_serial);
+  EXPECT_EQ(a.T_ref_C, b.T_ref_C);
+  EXPECT_EQ(a.full_scale_deg_s, b.full_scale_deg_s);
+  for (size_t i = 0; i < a.parameters.size(); ++i) {
+    EXPECT_EQ(a.parameters[i].value, b.parameters[i].value) << kParams[i].key;  // bit-exact
+    EXPECT_EQ(a.parameters[i].sigma, b.parameters[i].sigma) << kParams[i].key;
+  }
+  for (size_t i = 0; i < a.noise.size(); ++i) EXPECT_EQ(a.noise[i].value, b.noise[i].value) << kNoise[i].key;
+  EXPECT_EQ(a.extra, b.extra);
+  ASSERT_EQ(a.provenance.has_value(), b.provenance.has_value());
+  if (a.provenance) {
+    EXPECT_EQ(a.provenance->plan, b.provenance->plan);
+    ASSERT_EQ(a.provenance->data.size(), b.provenance->data.size());
+    EXPECT_EQ(a.provenance->data[0].sha256, b.provenance->data[0].sha256);
+    EXPECT_EQ(a.provenance->data[0].rows, b.provenance->data[0].rows);
+  }
+}
+
+TEST(Spec, YamlRoundTripIsExact) {
+  TempDir dir;
+  const Spec s = FullSpec();
+  WriteSpec(s, dir.File("s.yaml"), SpecFormat::kYaml);
+  ExpectSameSpec(s, ReadSpec(dir.File("s.yaml")));
+}
+
+TEST(Spec, JsonRoundTripIsExact) {
+  TempDir dir;
+  const Spec s = FullSpec();
+  WriteSpec(s, dir.File("s.json"), SpecFormat::kJson);
+  const std::string text = testing::ReadText(dir.File("s.json"));
+  EXPECT_EQ(nlohmann::json::parse(text)["parameters"]["bias_deg_h"]["value"].get<double>(),
+            s.Param("bias_deg_h").value);
+  ExpectSameSpec(s, ReadSpec(dir.File("s.json")));
+}
+
+TEST(Spec, TableIFileReadsAsThePaperSays) {
+  const Spec s = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
+  EXPECT_EQ(s.Param("eps_K_ppm").value, 2000.0);
+  EXPECT_EQ(s.Param("bias_deg_h").value, 6.0);
+  EXPECT_EQ(s.Param("theta_x_mrad").value, 5.0);
+  EXPECT_EQ(s.Param("theta_y_mrad").value, -5.0);
+  EXPECT_FALSE(s.Param("bias_deg_h").sigma);  // nominal, not estimated
+  EXPECT_EQ(s.Noise(kN_deg_rt_h), 0.6);
+  EXPECT_EQ(s.Noise(kMarkovTau_s), 1000.0);
+  // Model units: mrad -> rad.
+  EXPECT_DOUBLE_EQ(s.Blocks().mis[kThetaX_rad], 5e-3);
+}
+
+}  // namespace
+}  // namespace gyrocal
