@@ -4,7 +4,7 @@
 #include "calib/accept.h"
 #include "io/atomic_file.h"
 #include "calib/spec.h"
-#include "cli/cli.h"
+#include "cli.h"
 #include "io/spec_io.h"
 #include "io/limits_io.h"
 #include "report/acceptance_report.h"

@@ -14,7 +14,7 @@
 #include "calib/spec.h"
 #include "report/allan_plot.h"
 #include "report/noise_table.h"
-#include "cli/cli.h"
+#include "cli.h"
 #include "estimators/allan.h"
 #include "estimators/noise_fit.h"
 #include "io/spec_io.h"

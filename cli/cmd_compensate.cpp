@@ -7,7 +7,7 @@
 #include "calib/model.h"
 #include "calib/plan.h"
 #include "calib/spec.h"
-#include "cli/cli.h"
+#include "cli.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
 

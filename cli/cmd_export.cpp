@@ -5,7 +5,7 @@
 #include "calib/error.h"
 #include "report/export.h"
 #include "calib/spec.h"
-#include "cli/cli.h"
+#include "cli.h"
 #include "io/spec_io.h"
 
 namespace gyrocal::cli {

@@ -9,7 +9,7 @@
 #include "calib/plan.h"
 #include "calib/spec.h"
 #include "calib/units.h"
-#include "cli/cli.h"
+#include "cli.h"
 #include "estimators/campaign.h"
 #include "estimators/fit.h"
 #include "estimators/fitted_spec.h"

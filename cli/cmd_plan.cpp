@@ -4,7 +4,7 @@
 #include "calib/error.h"
 #include "calib/plan.h"
 #include "calib/spec.h"
-#include "cli/cli.h"
+#include "cli.h"
 #include "estimators/fit.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"

@@ -5,7 +5,7 @@
 #include "io/allan_table.h"
 #include "io/atomic_file.h"
 #include "io/spec_io.h"
-#include "cli/cli.h"
+#include "cli.h"
 #include "report/spec_sheet.h"
 
 namespace gyrocal::cli {

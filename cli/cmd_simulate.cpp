@@ -6,7 +6,7 @@
 #include "calib/plan.h"
 #include "calib/simulate.h"
 #include "calib/spec.h"
-#include "cli/cli.h"
+#include "cli.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
 #include "io/simulate_csv.h"

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "calib/error.h"
-#include "cli/cli.h"
+#include "cli.h"
 #include "gyrocal/version.h"
 
 namespace {

@@ -10,8 +10,13 @@ function(gyrocal_library folder)
   add_library(gyrocal::${folder} ALIAS ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${folder} POSITION_INDEPENDENT_CODE ON)
   target_compile_features(${target} PUBLIC cxx_std_17)
+  # Headers are included by folder ("calib/model.h"). In the tree, the
+  # include root is build/include, which holds a link to each library
+  # folder and nothing else: tests/, bench/ and cli/ are not on the path.
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include)
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/include/${folder} SYMBOLIC)
   target_include_directories(${target} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:${GYROCAL_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PRIVATE gyrocal_warnings)
   file(GLOB headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.h)

@@ -1,5 +1,5 @@
 // libFuzzer target for the plan reader (scripts/fuzz runs it).
-#include "fuzz/harness.h"
+#include "harness.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   gyrocal::fuzz::ReadPlanBytes(data, size);

@@ -1,4 +1,4 @@
-#include "fuzz/harness.h"
+#include "harness.h"
 
 #include <unistd.h>
 

@@ -28,6 +28,7 @@ gyrocal_add_test(io test_number)
 gyrocal_add_test(io test_reader_errors)
 # The readers' fuzz harness, replayed on the inputs the fuzzers found.
 gyrocal_add_test(io test_fuzz_regressions ${PROJECT_SOURCE_DIR}/fuzz/harness.cpp)
+target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 gyrocal_add_test(estimators test_fit)
 gyrocal_add_test(estimators test_allan)
 gyrocal_add_test(report test_export)

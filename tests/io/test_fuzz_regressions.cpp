@@ -7,7 +7,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "fuzz/harness.h"
+#include "harness.h"  // fuzz/
 
 namespace gyrocal {
 namespace {
