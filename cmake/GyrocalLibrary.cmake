@@ -8,7 +8,7 @@ function(gyrocal_library folder)
   set(target gyrocal_${folder})
   add_library(${target} ${ARG_SOURCES})
   add_library(gyrocal::${folder} ALIAS ${target})
-  set_target_properties(${target} PROPERTIES EXPORT_NAME ${folder} POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${folder})
   target_compile_features(${target} PUBLIC cxx_std_17)
   # Headers are included by folder ("calib/model.h"). In the tree, the
   # include root is build/include, which holds a link to each library
