@@ -21,6 +21,8 @@ struct BinSums {
   double sdy2 = 0;     // sum of squared successive differences
   int64_t ndy = 0;
   double st = 0, stt = 0, sT = 0, stT = 0;
+  double s_table = 0;  // sum of the measured table rate, deg/s
+  int64_t n_table = 0;
   void Merge(const BinSums& o) {
     if (n == 0) t_first = o.t_first;
     n += o.n;
@@ -31,6 +33,8 @@ struct BinSums {
     stt += o.stt;
     sT += o.sT;
     stT += o.stT;
+    s_table += o.s_table;
+    n_table += o.n_table;
   }
 };
 
@@ -75,6 +79,7 @@ class BinAccumulator {
       s.bins.back().t_first = t_rel;
     }
     BinSums& bs = s.bins[b];
+    last_bin_ = &bs;
     const double yc = y - s.y_ref, Tc = T - s.T_ref;
     ++bs.n;
     bs.sy += yc;
@@ -89,6 +94,13 @@ class BinAccumulator {
     bs.stt += t_rel * t_rel;
     bs.sT += Tc;
     bs.stT += t_rel * Tc;
+  }
+
+  // The measured table rate of the sample just added (when it was used).
+  void AddTableRate(double rate_deg_s) {
+    if (!last_used_) return;
+    last_bin_->s_table += rate_deg_s;
+    ++last_bin_->n_table;
   }
 
   StationSums& station(int si) { return stations_[si]; }
@@ -110,6 +122,7 @@ class BinAccumulator {
   const double dt_;
   std::vector<StationSums> stations_;
   bool last_used_ = false;
+  BinSums* last_bin_ = nullptr;  // the bin of the sample just added
 };
 
 }  // namespace gyrocal

@@ -19,6 +19,7 @@ StationKinematics::StationKinematics(const Plan& plan, const Station& st)
   c0_ = Ct * (p + units::DegSToDegH(st.table_rate_deg_s) * u);
   c1_ = Ct * e1;
   c2_ = Ct * e2;
+  u_RA_ = Ct * u;
 }
 
 Eigen::Vector3d StationKinematics::Omega_RA_deg_h(double t) const {

@@ -31,11 +31,16 @@ class StationKinematics {
   // Earth rate away).
   Eigen::Vector3d MeanOmega_RA_deg_h(double t0_s, double dt_s, int64_t n) const;
   double table_rate_rad_s() const { return w_tab_rad_s_; }
+  // The table axis in case axes: fixed, since the table turns about it. A
+  // table turning dw deg/s faster than planned adds 3600 dw times this to
+  // omega_RA (deg/h).
+  const Eigen::Vector3d& TableAxis_RA() const { return u_RA_; }
 
  private:
   double alpha0_rad_;
   double w_tab_rad_s_;
   Eigen::Vector3d c0_, c1_, c2_;
+  Eigen::Vector3d u_RA_;
 };
 
 // Temperature setpoint of a station at t since its start.

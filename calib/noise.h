@@ -23,6 +23,7 @@
 
 #include "calib/params.h"
 #include "calib/rng.h"
+#include "calib/units.h"
 
 namespace gyrocal {
 
@@ -169,7 +170,7 @@ class RandomDrift {
 // from sample to sample, so the counts are integers and no angle is lost.
 class AngleQuantizer {
  public:
-  explicit AngleQuantizer(double step_arcsec) : step_deg_(step_arcsec / 3600.0) {}
+  explicit AngleQuantizer(double step_arcsec) : step_deg_(units::ArcsecToDeg(step_arcsec)) {}
   // Whole steps for an angle increment of dtheta_deg. The residual is kept in
   // steps, so no division is needed per sample.
   double Counts(double dtheta_deg) {

@@ -6,6 +6,7 @@
 
 #include "calib/error.h"
 #include "calib/kinematics.h"
+#include "calib/units.h"
 
 namespace gyrocal {
 
@@ -59,6 +60,10 @@ std::vector<Bin> BinAccumulator::Finish() const {
       o.t_start_s = s.t_start + b.t_first;
       o.duration_s = b.n * dt_;
       o.omega_RA_deg_h = kin.MeanOmega_RA_deg_h(b.t_first, dt_, b.n);
+      if (b.n_table == b.n) {  // every sample has its measured rate: the reference is what the table did
+        o.table_rate_deg_s = b.s_table / b.n_table;
+        o.omega_RA_deg_h += units::DegSToDegH(*o.table_rate_deg_s - st.table_rate_deg_s) * kin.TableAxis_RA();
+      }
       o.mean_output_deg_h = s.y_ref + b.sy / b.n;
       o.sample_var_deg_h2 = b.ndy > 0 ? b.sdy2 / (2.0 * b.ndy) : 0.0;
       const double t_mean = b.st / b.n;

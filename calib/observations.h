@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,9 @@ struct Bin {
   double temp_mean_C = 0;
   double temp_spread_C = 0;
   double dTdt_C_per_min = 0;
+  // The measured table rate over the bin's samples, when the data has one
+  // (table_rate_deg_s): omega_RA_deg_h then rests on it, not on the plan's.
+  std::optional<double> table_rate_deg_s;
 };
 
 struct ObservationOptions {
@@ -58,6 +62,7 @@ struct Observations {
   std::string sha256;                // of the whole file
   int64_t rows = 0;
   bool had_temperature = false;
+  bool had_table_rate = false;       // measured table rates are the reference
   std::vector<Bin> bins;             // in time order
   std::vector<AllanSamples> allan;   // one per `allan: true` station
 };

@@ -58,6 +58,9 @@ struct FitSection {
   // Two or more runs: the standard deviation of their estimates.
   std::optional<double> bias_repeatability_deg_h, eps_K_repeatability_ppm;
   std::string combination;  // how the runs were combined
+  // What a reader of the spec must know about the data behind it (a
+  // reference taken from the data, a quantity the data lacked).
+  std::vector<std::string> notes;
   const RunFitSummary* First() const { return per_run.empty() ? nullptr : &per_run.front(); }
 };
 

@@ -97,6 +97,7 @@ int RunFit(int argc, char** argv) {
 
   std::fputs(ParameterTable(spec, reference ? &*reference : nullptr).c_str(), stdout);
   std::fputs(FitSummaryText(campaign, options).c_str(), stdout);
+  for (const std::string& note : spec.fit->notes) std::fprintf(stderr, "gyrocal: note: %s\n", note.c_str());
   std::fprintf(stderr, "gyrocal: wrote %s\n", out_path.c_str());
   return 0;
 }

@@ -45,6 +45,29 @@ void RefuseImplausible(const Spec& spec, const std::string& data_path) {
   throw Error(data_path, 0, text);
 }
 
+// A plan whose stations hold other temperatures than T_ref, or ramps.
+bool PlanHasTemperatures(const Plan& plan) {
+  for (const Station& st : plan.stations)
+    if (st.temp_C != plan.T_ref_C || st.temp_ramp_C_per_min != 0.0) return true;
+  return false;
+}
+
+std::vector<std::string> DataNotes(const Plan& plan, const std::vector<RunFit>& runs) {
+  std::vector<std::string> notes;
+  bool measured = false, no_temperature = false;
+  for (const RunFit& r : runs) {
+    measured = measured || r.observations.had_table_rate;
+    no_temperature = no_temperature || !r.observations.had_temperature;
+  }
+  if (measured)
+    notes.push_back("reference rates about IRA from the data's measured table_rate_deg_s; the plan's rates only "
+                    "identify the stations");
+  if (no_temperature && PlanHasTemperatures(plan))
+    notes.push_back("the data has no temp_C column: the plan's temperature setpoints (and ramps) stand in for the "
+                    "measured temperature");
+  return notes;
+}
+
 }  // namespace
 
 CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> observations) {
@@ -70,6 +93,7 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   out.spec = MakeFittedSpec(plan, in.nominal, out.runs, out.estimate, full_scale_deg_s, in.provenance, in.options,
                             out.allan ? &*out.allan : nullptr);
   RefuseImplausible(out.spec, out.runs.front().observations.data_path);
+  out.spec.fit->notes = DataNotes(plan, out.runs);
   return out;
 }
 

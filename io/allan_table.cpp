@@ -15,7 +15,7 @@ AllanTable ReadAllanTable(const std::string& path) {
   int a = -1, l = -1, h = -1;
   double to_deg_h = 1;
   for (const auto& [unit, f] : std::vector<std::pair<std::string, double>>{
-           {"deg_h", 1.0}, {"deg_s", 3600.0}, {"rad_s", units::RadSToDegH(1.0)}}) {
+           {"deg_h", 1.0}, {"deg_s", units::DegSToDegH(1.0)}, {"rad_s", units::RadSToDegH(1.0)}}) {
     if (r.Column("adev_" + unit) >= 0) {
       a = r.Column("adev_" + unit);
       l = r.Column("adev_lo_" + unit);

@@ -32,6 +32,7 @@ class ObservationReader {
     for (size_t i = 0; i < plan.stations.size(); ++i) index_[plan.stations[i].id] = static_cast<int>(i);
     obs_.data_path = data_path;
     obs_.had_temperature = cols_.temp >= 0;
+    obs_.had_table_rate = cols_.table_rate >= 0;
     allan_slot_ = AddAllanStations(plan, &obs_);
   }
 
@@ -113,8 +114,11 @@ class ObservationReader {
     // Without a temp_C column, the plan's setpoint (and ramp) stand in.
     const double T =
         cols_.temp >= 0 ? row.temp_C : StationTemp_C(plan_.stations[si], sums.seen ? t - sums.t_start : 0.0);
-    if (cols_.table_rate >= 0) sums.table_rate_sum += row.table_rate_deg_s;
     acc_.Add(si, t, y, T);
+    if (cols_.table_rate >= 0) {
+      sums.table_rate_sum += row.table_rate_deg_s;
+      acc_.AddTableRate(row.table_rate_deg_s);
+    }
     if (allan_slot_[si] >= 0 && acc_.last_used()) obs_.allan[allan_slot_[si]].rate_deg_h.push_back(y);
   }
 

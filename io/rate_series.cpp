@@ -309,7 +309,7 @@ void SetUnit(OutputKind kind, RateSeries* s) {
   switch (kind) {
     case OutputKind::kRateDegH: s->unit = "deg_h"; s->to_deg_h = 1.0; break;
     case OutputKind::kRateRadS: s->unit = "rad_s"; s->to_deg_h = units::RadSToDegH(1.0); break;
-    default: s->unit = "deg_s"; s->to_deg_h = 3600.0; break;  // increments become deg/s
+    default: s->unit = "deg_s"; s->to_deg_h = units::DegSToDegH(1.0); break;  // increments become deg/s
   }
 }
 

@@ -155,6 +155,7 @@ J FitSectionToJson(const FitSection& fit) {
   if (fit.runs <= 1 && fit.per_run.size() == 1) {
     J j = RunToJson(fit.per_run.front());
     j["noise_section"] = fit.noise_section;
+    if (!fit.notes.empty()) j["notes"] = fit.notes;
     return j;
   }
   J j = J::object();
@@ -169,12 +170,14 @@ J FitSectionToJson(const FitSection& fit) {
   j["repeatability"] = rep;
   j["noise_section"] = fit.noise_section;
   j["combination"] = fit.combination;
+  if (!fit.notes.empty()) j["notes"] = fit.notes;
   return j;
 }
 
 FitSection FitSectionFromJson(const J& j) {
   FitSection fit;
   fit.noise_section = Get<std::string>(j, "noise_section", "");
+  if (j.contains("notes")) fit.notes = j["notes"].get<std::vector<std::string>>();
   if (!j.contains("per_run")) {
     fit.per_run.push_back(RunFromJson(j));
     return fit;

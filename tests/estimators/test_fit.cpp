@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 
 #include "io/number.h"
 #include "calib/units.h"
@@ -24,6 +25,53 @@ using testing::TempDir;
 const std::string kSource = GYROCAL_SOURCE_DIR;
 
 Plan Campaign() { return ReadPlan(kSource + "/testplans/acceptance_campaign.yaml"); }
+
+// A table that really turns 25 ppm faster than commanded, logged with its
+// encoder rate: eps_K rests on the measured rate and comes out true. Without
+// the column the same data gives eps_K 25 ppm low, which is why it matters.
+TEST(Fit, MeasuredTableRateIsTheReference) {
+  TempDir dir;
+  Spec truth = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
+  // This plan cannot determine the misalignment, so the fit holds it at 0:
+  // a gyro without any (its cos loss would be another 25 ppm).
+  truth.Param("theta_x_mrad").value = truth.Param("theta_y_mrad").value = 0;
+  const Plan commanded = ReadPlan(kSource + "/testplans/rate_table_scale_factor.yaml");
+  Plan actual = commanded;
+  for (Station& st : actual.stations) st.table_rate_deg_s *= 1.0 + 25e-6;
+  SimulateOptions sim;
+  sim.noise = false;
+  SimulateToCsv(truth, actual, sim, dir.File("sim.csv"), "");
+  // The controller's encoder column: each station's true rate.
+  std::istringstream in(testing::ReadText(dir.File("sim.csv")));
+  std::string with_rate, line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line.rfind("time_s", 0) == 0) {
+      with_rate += line + ",table_rate_deg_s\n";
+      continue;
+    }
+    const size_t a = line.find(','), b = line.find(',', a + 1);
+    const int si = actual.FindStation(line.substr(a + 1, b - a - 1));
+    with_rate += line + "," + FormatDouble(actual.stations[si].table_rate_deg_s) + "\n";
+  }
+  const std::string measured = dir.Write("measured.csv", with_rate);
+  const Spec nominal = testing::NoiseOnlyNominal(truth);  // noise-free data: the noise model from the nominal
+  auto eps_K = [&](const std::string& path, bool* had_rate) {
+    const Observations obs = ReadObservations(commanded, path, ObservationOptions{});
+    *had_rate = obs.had_table_rate;
+    const FitResult f = FitBins(commanded, obs.bins, &nominal, commanded.T_ref_C,
+                                units::DegSToDegH(FullScaleFor_deg_s(commanded, &nominal)), FitOptions{});
+    EXPECT_TRUE(f.converged) << f.solver_report;
+    Spec fitted;
+    fitted.SetBlocks(f.blocks);
+    return fitted.Param("eps_K_ppm").value;
+  };
+  bool had = false;
+  EXPECT_NEAR(eps_K(measured, &had), 2000.0, 0.01);
+  EXPECT_TRUE(had);
+  EXPECT_NEAR(eps_K(dir.File("sim.csv"), &had), 2000.0 - 25.0 * 1.002, 0.05);  // the commanded rate: 25 ppm off
+  EXPECT_FALSE(had);
+}
 
 TEST(Fit, NoiseFreeCampaignFitsBackToTheTruth) {
   TempDir dir;
