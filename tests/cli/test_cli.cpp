@@ -288,6 +288,30 @@ TEST(CliFit, WrongUnitOrSignIsRefusedWithAHint) {
   EXPECT_EQ(fit(text).code, 0);
 }
 
+// A thermal plan's data without temp_C: the fit says that the setpoints
+// stood in, on stderr and in the spec. Never silent.
+TEST(CliFit, MissingTemperatureIsNoted) {
+  TempDir dir;
+  const std::string plan = kSource + "/testplans/thermal_soak.yaml";
+  ASSERT_EQ(Gyrocal("simulate --spec " + kSpec + " --plan " + plan + " --out " + dir.File("s.csv"), dir).code, 0);
+  std::istringstream lines(testing::ReadText(dir.File("s.csv")));
+  std::string no_temp;
+  for (std::string line; std::getline(lines, line);)  // time_s,station,rate_deg_h,temp_C: drop the last field
+    no_temp += (line.empty() || line[0] == '#' ? line : line.substr(0, line.rfind(','))) + "\n";
+  std::ofstream(dir.File("d.csv")) << no_temp;
+  const Result r = Gyrocal("fit --plan " + plan + " --data " + dir.File("d.csv") + " --out " + dir.File("f.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("note: the data has no temp_C column"), std::string::npos) << r.err;
+  const Spec s = ReadSpec(dir.File("f.yaml"));
+  ASSERT_TRUE(s.fit.has_value());
+  ASSERT_EQ(s.fit->notes.size(), 1u);
+  EXPECT_NE(s.fit->notes[0].find("setpoints"), std::string::npos);
+  // With its temp_C the same run carries no such note.
+  const Result with = Gyrocal("fit --plan " + plan + " --data " + dir.File("s.csv") + " --out " + dir.File("g.yaml"), dir);
+  ASSERT_EQ(with.code, 0) << with.err;
+  EXPECT_EQ(with.err.find("note:"), std::string::npos) << with.err;
+}
+
 TEST(CliPlanCheck, JsonNamesWhatAPlanCannotDetermine) {
   TempDir dir;
   const Result r = Gyrocal("plan check --plan " + kSource + "/testplans/rate_table_scale_factor.yaml --spec " + kSpec +
