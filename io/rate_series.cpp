@@ -111,7 +111,7 @@ void ReadChunk(DataBatchReader& data, Chunk* out) {
 // first step of a run outside [0.5, 1.5] of that run's mean interval
 // (`runs`, in file order, are then the file's runs). Only called when
 // there is one.
-[[noreturn]] void ThrowFirstError(const std::string& path, const std::vector<Run>& runs) {
+[[noreturn]] void ThrowFirstError(const std::string& path, const std::vector<Run>& runs, size_t only_run = SIZE_MAX) {
   DataBatchReader data(path);
   const bool stations = data.columns().station >= 0;
   DataRow row;
@@ -122,7 +122,8 @@ void ReadChunk(DataBatchReader& data, Chunk* out) {
   bool first = true;
   while (data.Next(&row)) {
     if (!first && stations && row.station != station) ++k;
-    if (!uneven && !first && (!stations || row.station == station) && k < runs.size() && runs[k].count >= 2) {
+    if (!uneven && !first && (!stations || row.station == station) && k < runs.size() && runs[k].count >= 2 &&
+        (only_run == SIZE_MAX || k == only_run)) {
       const double step = row.time_s - t_last;
       if (!runs[k].Fits(step))
         uneven = Error(path, static_cast<int>(data.csv().line()),
@@ -328,16 +329,17 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
   Samples storage;
   const std::vector<Chunk> chunks = ReadPieces(whole, layout, &storage);
   // Any error (a bad row, a time that does not advance across a seam, an
-  // uneven step) is found by reading the file again, so that it is the one
-  // a single reading would report first.
+  // uneven step in the chosen run) is found by reading the file again, so
+  // that it is the one a single reading would report first.
   std::vector<Run> runs;
-  bool fine = JoinRuns(chunks, layout.header_lines, &runs);
-  for (const Run& r : runs) fine = fine && r.Even();
-  if (!fine) ThrowFirstError(path, runs);
+  if (!JoinRuns(chunks, layout.header_lines, &runs)) ThrowFirstError(path, runs);
   if (cols.station >= 0)
     for (const Run& r : runs)
       if (std::find(s.stations.begin(), s.stations.end(), r.station) == s.stations.end()) s.stations.push_back(r.station);
   const Run& chosen = ChooseRun(path, runs, s.stations, station);
+  // Only the analysed station must be evenly sampled: a drop in another
+  // station of the file is not this analysis' concern.
+  if (!chosen.Even()) ThrowFirstError(path, runs, static_cast<size_t>(&chosen - runs.data()));
   s.first_line = chosen.first_line;
   s.storage_ = std::move(storage);
   s.begin_ = static_cast<size_t>(chunks.front().at + chosen.first);

@@ -40,10 +40,11 @@ class RateSeries {
 
 // Reads the output column of path. With `station`, only that station's rows;
 // without it, a file whose station column names several stations is refused
-// with a message listing them. The samples must be evenly spaced: a step
-// over 1.5 or under 0.5 of its run's mean interval (first to last time over
-// the steps; a run is one station's consecutive rows) is an error with its
-// line. Bad rows are reported before uneven steps. Throws Error.
+// with a message listing them. The chosen station's samples must be evenly
+// spaced: a step over 1.5 or under 0.5 of its run's mean interval (first to
+// last time over the steps; a run is one station's consecutive rows) is an
+// error with its line; other stations' steps are not checked. Bad rows
+// anywhere are reported before uneven steps. Throws Error.
 //
 // A file of over piece_bytes / 2 of data rows is read by two threads, the
 // first half in pieces of about piece_bytes (tests make them small).

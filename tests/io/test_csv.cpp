@@ -254,6 +254,27 @@ TEST(RateSeries, BothHalvesInOrderWithEachErrorOnItsLine) {
               dir.File("seam2.csv"), static_cast<int>(seam_line), "uneven sampling: step");
 }
 
+// One dropped sample in station a: station b of the same file still reads;
+// station a is refused at the step, with its line.
+TEST(RateSeries, AnUnevenStationNeverBlocksAnother) {
+  TempDir dir;
+  std::string csv = "time_s,station,rate_deg_h\n";
+  int line = 1, gap_line = 0;
+  for (int i = 0; i < 200; ++i) {
+    if (i == 57) continue;  // the drop
+    csv += FormatDouble(0.01 * i) + ",a," + FormatDouble(1.0 + 0.001 * (i % 7)) + "\n";
+    ++line;
+    if (i == 58) gap_line = line;
+  }
+  for (int i = 0; i < 300; ++i) csv += FormatDouble(10.0 + 0.01 * i) + ",b," + FormatDouble(2.0 + 0.001 * (i % 5)) + "\n";
+  const std::string path = dir.Write("drop.csv", csv);
+  const RateSeries b = ReadRateSeries(path, std::string("b"), std::nullopt, int64_t{1} << 12);
+  EXPECT_EQ(b.size(), 300u);
+  EXPECT_DOUBLE_EQ(b.tau0_s, 0.01);
+  ExpectError([&] { ReadRateSeries(path, std::string("a"), std::nullopt, int64_t{1} << 12); }, path, gap_line,
+              "uneven sampling");
+}
+
 TEST(RateSeries, EveryNumberColumnIsChecked) {
   // The batches read the temperature too: a bad one deep in the file is the
   // same error as on its own.
