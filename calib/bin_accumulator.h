@@ -46,6 +46,7 @@ struct StationSums {
   bool have_prev = false;
   double prev_y = 0;
   double table_rate_sum = 0;  // of the data's table_rate_deg_s column
+  int64_t missing = 0;        // samples missing between its rows (bridged)
   int64_t first_line = 0;
   std::vector<BinSums> bins;
 };

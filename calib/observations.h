@@ -63,6 +63,7 @@ struct Observations {
   int64_t rows = 0;
   bool had_temperature = false;
   bool had_table_rate = false;       // measured table rates are the reference
+  std::vector<int64_t> missing_samples;  // per plan station: dropped samples bridged
   std::vector<Bin> bins;             // in time order
   std::vector<AllanSamples> allan;   // one per `allan: true` station
 };

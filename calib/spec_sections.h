@@ -27,6 +27,7 @@ struct StationFitRow {
   double reference_rate_deg_h = 0;  // mean case rate about the nominal IRA axis
   double model_bias_deg_h = 0;      // E + D_F of the fitted model at its temperature
   bool rate_table = false;          // IRA along the table axis, non-zero rate
+  int64_t missing_samples = 0;      // dropped samples the fit bridged
 };
 
 // The fit of one run.

@@ -62,6 +62,14 @@ std::vector<std::string> DataNotes(const Plan& plan, const std::vector<RunFit>& 
   if (measured)
     notes.push_back("reference rates about IRA from the data's measured table_rate_deg_s; the plan's rates only "
                     "identify the stations");
+  std::string dropped;
+  for (const RunFit& r : runs)
+    for (size_t si = 0; si < r.observations.missing_samples.size(); ++si)
+      if (r.observations.missing_samples[si] > 0)
+        dropped += (dropped.empty() ? "" : ", ") + plan.stations[si].id + " (" +
+                   std::to_string(r.observations.missing_samples[si]) + ")";
+  if (!dropped.empty())
+    notes.push_back("samples missing from the data, bridged (the bins use the samples present): " + dropped);
   if (no_temperature && PlanHasTemperatures(plan))
     notes.push_back("the data has no temp_C column: the plan's temperature setpoints (and ramps) stand in for the "
                     "measured temperature");

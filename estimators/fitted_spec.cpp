@@ -122,13 +122,18 @@ Ieee952Section Ieee952Of(const Ieee952Figures& f) {
   return s;
 }
 
-FitSection FitSectionOf(const std::vector<RunFit>& runs, const CampaignEstimate& est, const FitOptions& options,
+FitSection FitSectionOf(const Plan& plan, const std::vector<RunFit>& runs, const CampaignEstimate& est, const FitOptions& options,
                         const Spec* nominal, const std::string& noise_source) {
   FitSection fit;
   fit.noise_section = noise_source;
   fit.runs = static_cast<int>(runs.size());
   for (const auto& r : runs) {
     fit.per_run.push_back(RunSummary(r.fit, options, nominal));
+    for (StationFitRow& row : fit.per_run.back().stations) {
+      const std::vector<int64_t>& missing = r.observations.missing_samples;
+      for (size_t si = 0; si < missing.size(); ++si)
+        if (row.id == plan.stations[si].id) row.missing_samples = missing[si];
+    }
     if (runs.size() > 1) {
       fit.per_run.back().data = r.observations.data_path;
       fit.per_run.back().parameters = RunParameters(r.fit);
@@ -179,7 +184,7 @@ Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<Run
     noise_source = "Allan analysis of station " + allan->station;
     ApplyNoiseFit(allan->fit, noise_source, &spec);
   }
-  spec.fit = FitSectionOf(runs, est, options, nominal, noise_source);
+  spec.fit = FitSectionOf(plan, runs, est, options, nominal, noise_source);
   CovarianceSection cov;
   for (int k : est.determined) cov.parameters.push_back(kParams[k].key);
   cov.matrix = est.covariance;

@@ -15,6 +15,10 @@ namespace gyrocal {
 
 namespace {
 
+// Missing samples a fit bridges in a row (a DAQ's dropped samples); a longer
+// gap is an error.
+constexpr int64_t kMaxMissingInARow = 10;
+
 // One pass over a data file: each row's station (by its column, or by the
 // plan's timeline from the first row), its sample interval checked, its
 // output as a rate into the bin accumulator.
@@ -34,6 +38,7 @@ class ObservationReader {
     obs_.had_temperature = cols_.temp >= 0;
     obs_.had_table_rate = cols_.table_rate >= 0;
     allan_slot_ = AddAllanStations(plan, &obs_);
+    obs_.missing_samples.assign(plan.stations.size(), 0);
   }
 
   Observations Read() {
@@ -90,17 +95,26 @@ class ObservationReader {
   }
 
   // Sample interval within a station: the plan's, without gaps.
-  void CheckStep(int si, double t) const {
-    if (first_ || !acc_.station(si).seen) return;
+  // Sample interval within a station: the plan's, with up to
+  // kMaxMissingInARow samples missing (counted; the bins use the samples
+  // present). A longer gap is an error.
+  void CheckStep(int si, double t) {
+    StationSums& sums = acc_.station(si);
+    if (first_ || !sums.seen) return;
     const double step = t - prev_t_;
-    if (step > 1.5 * dt_)
-      throw Error(path_, Line(),
-                  "station '" + plan_.stations[si].id + "': gap of " + FormatDouble(step) + " s before time_s " +
-                      FormatDouble(t) + " (plan sample interval " + FormatDouble(dt_) + " s)");
     if (step < 0.5 * dt_)
       throw Error(path_, Line(),
                   "sample interval " + FormatDouble(step) + " s does not match the plan's " +
                       FormatDouble(plan_.sample_rate_hz) + " Hz");
+    if (step <= 1.5 * dt_) return;
+    const int64_t missing = std::llround(step / dt_) - 1;
+    if (missing > kMaxMissingInARow)
+      throw Error(path_, Line(),
+                  "station '" + plan_.stations[si].id + "': gap of " + FormatDouble(step) + " s before time_s " +
+                      FormatDouble(t) + " (" + std::to_string(missing) + " samples missing; a fit bridges at most " +
+                      std::to_string(kMaxMissingInARow) + " in a row; plan sample interval " + FormatDouble(dt_) +
+                      " s)");
+    sums.missing += missing;
   }
 
   void AddRow(int si, const DataRow& row) {
@@ -134,14 +148,15 @@ class ObservationReader {
         continue;
       }
       const int line = static_cast<int>(s.first_line);
-      if (s.rows < st.num_samples - 1)
+      // The plan's duration is nominal: a station holds what the data holds,
+      // but not under half of it.
+      const int64_t held = s.rows + s.missing;
+      if (2 * held < st.num_samples)
         throw Error(path_, line,
-                    "station '" + st.id + "' has " + std::to_string(s.rows) + " samples; the plan's " +
-                        FormatDouble(st.duration_s) + " s need " + std::to_string(st.num_samples));
-      if (s.rows > st.num_samples + 1 && cols_.station >= 0)
-        throw Error(path_, line,
-                    "station '" + st.id + "' has " + std::to_string(s.rows) + " samples; the plan's " +
-                        FormatDouble(st.duration_s) + " s give " + std::to_string(st.num_samples));
+                    "station '" + st.id + "' holds " + std::to_string(held) + " samples (" +
+                        FormatDouble(held * dt_) + " s), under half of the plan's " + FormatDouble(st.duration_s) +
+                        " s (" + std::to_string(st.num_samples) + " samples)");
+      obs_.missing_samples[i] = s.missing;
       if (cols_.table_rate >= 0) {
         const double mean_rate = s.table_rate_sum / s.rows;
         if (std::abs(mean_rate - st.table_rate_deg_s) > std::max(0.01 * std::abs(st.table_rate_deg_s), 0.01))

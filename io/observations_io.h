@@ -12,8 +12,11 @@ namespace gyrocal {
 // or, without one, from the plan's timeline starting at the first row (and
 // are then cross-checked against a `table_rate_deg_s` column). Throws Error
 // naming the file and line or the station for: unknown stations, a station
-// met twice, a gap, a sample rate that is not the plan's, data shorter than a
-// station, a station missing from the data, data running past the plan.
+// met twice, a gap of more than 10 missing samples in a row (shorter ones are
+// counted in missing_samples, and the bins use the samples present), a
+// sample rate that is not the plan's, a station holding under half of its
+// planned duration (longer is fine: the data's length counts), a station
+// missing from the data, data running past the plan.
 Observations ReadObservations(const Plan& plan, const std::string& data_path, const ObservationOptions& options);
 
 }  // namespace gyrocal

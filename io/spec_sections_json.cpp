@@ -27,7 +27,7 @@ std::optional<double> GetOptional(const J& j, const char* key) {
 }
 
 J StationToJson(const StationFitRow& s) {
-  return J{{"id", s.id},
+  J j{{"id", s.id},
            {"bins", s.bins},
            {"residual_deg_h", s.residual_deg_h},
            {"normalized", s.normalized},
@@ -36,6 +36,8 @@ J StationToJson(const StationFitRow& s) {
            {"reference_rate_deg_h", s.reference_rate_deg_h},
            {"model_bias_deg_h", s.model_bias_deg_h},
            {"rate_table", s.rate_table}};
+  if (s.missing_samples > 0) j["missing_samples"] = s.missing_samples;
+  return j;
 }
 
 StationFitRow StationFromJson(const J& j) {
@@ -49,6 +51,7 @@ StationFitRow StationFromJson(const J& j) {
   s.reference_rate_deg_h = Get(j, "reference_rate_deg_h", 0.0);
   s.model_bias_deg_h = Get(j, "model_bias_deg_h", 0.0);
   s.rate_table = Get(j, "rate_table", false);
+  s.missing_samples = static_cast<int64_t>(Get(j, "missing_samples", 0.0));
   return s;
 }
 

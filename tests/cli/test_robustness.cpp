@@ -78,7 +78,8 @@ TEST(Degenerate, OneSampleAndZeroDurationStations) {
   std::string csv = "time_s,station,rate_deg_h\n0,a,1\n";
   for (int k = 0; k < 10; ++k) csv += FormatDouble(0.1 + k * 0.1) + ",b,1\n";
   const std::string data = dir.Write("d.csv", csv);
-  ExpectError([&] { ReadObservations(plan, data, {}); }, data, 2, "station 'a' has 1 samples; the plan's 1 s need 10");
+  ExpectError([&] { ReadObservations(plan, data, {}); }, data, 2,
+              "station 'a' holds 1 samples (0.1 s), under half of the plan's 1 s (10 samples)");
 }
 
 TEST(Degenerate, DuplicateStationIds) {

@@ -320,6 +320,44 @@ TEST_F(ObservationErrors, UnknownStation) {
   Expect(t, 6002, "station 'irx-up-301' is not in the plan");
 }
 
+// A few dropped samples (isolated, and five in a row) are bridged and
+// counted; a station run longer than planned, or down to half, is what the
+// data holds.
+TEST_F(ObservationErrors, DroppedSamplesAndHoldsOfAnotherLength) {
+  std::string t = Simulated();
+  auto erase_row = [&](int row) {  // row 0 is the first data row (line 2)
+    size_t a = 0;
+    for (int i = 0; i < row + 1; ++i) a = t.find('\n', a) + 1;
+    t.erase(a, t.find('\n', a) + 1 - a);
+  };
+  erase_row(700);                                 // one in irx-up+300
+  for (int k = 0; k < 5; ++k) erase_row(3000);    // five in a row
+  erase_row(6500);                                // one in irx-up-300
+  const std::string path = dir.Write("drops.csv", t);
+  const Observations obs = ReadObservations(plan, path, {});
+  ASSERT_EQ(obs.missing_samples.size(), plan.stations.size());
+  EXPECT_EQ(obs.missing_samples[0], 6);
+  EXPECT_EQ(obs.missing_samples[1], 1);
+  EXPECT_EQ(obs.missing_samples[2], 0);
+  int64_t used = 0;
+  for (const Bin& b : obs.bins)
+    if (b.station == 0) used += b.samples;
+  EXPECT_EQ(used, 6000 - 500 - 6);  // the settle time's 500, and the six missing
+  // The same 60 s of the first station against plans of 40 s and 110 s: what
+  // the data holds counts; against 130 s it is under half.
+  for (double planned_s : {40.0, 110.0, 130.0}) {
+    Plan other = plan;
+    other.stations[0].duration_s = planned_s;
+    other.stations[0].num_samples = static_cast<int64_t>(planned_s * other.sample_rate_hz);
+    if (planned_s < 120) {
+      EXPECT_NO_THROW(ReadObservations(other, path, {})) << planned_s;
+    } else {
+      testing::ExpectError([&] { ReadObservations(other, path, {}); }, path, 2,
+                           "station 'irx-up+300' holds 6000 samples (60 s), under half of the plan's 130 s");
+    }
+  }
+}
+
 TEST_F(ObservationErrors, GapInsideAStation) {
   std::string t = Simulated();
   // Remove rows 100..149 of the first station (lines 102..151).
@@ -333,10 +371,13 @@ TEST_F(ObservationErrors, GapInsideAStation) {
 
 TEST_F(ObservationErrors, DataShorterThanAStationAndMissingStations) {
   std::string t = Simulated();
-  // Keep the header and 9000 rows: the second station is cut short.
+  // Keep the header and 8000 rows: the second station holds a third of its
+  // 60 s, under the half a fit needs (half or more is fine: the data's
+  // length counts, not the plan's).
   size_t a = 0;
-  for (int i = 0; i < 9001; ++i) a = t.find('\n', a) + 1;  // header + 9000 rows
-  Expect(t.substr(0, a), 6002, "station 'irx-up-300' has 3000 samples; the plan's 60 s need 6000");
+  for (int i = 0; i < 8001; ++i) a = t.find('\n', a) + 1;  // header + 8000 rows
+  Expect(t.substr(0, a), 6002,
+         "station 'irx-up-300' holds 2000 samples (20 s), under half of the plan's 60 s (6000 samples)");
   a = 0;
   for (int i = 0; i < 12001; ++i) a = t.find('\n', a) + 1;  // two whole stations
   Expect(t.substr(0, a), 0, "stations of the plan missing from the data: iry-up+300, iry-up-300");
