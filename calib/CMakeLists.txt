@@ -17,5 +17,4 @@ gyrocal_library(calib SOURCES
   simulate.cpp
   spec.cpp
 )
-# nlohmann: Spec carries its further sections as a JSON tree.
-target_link_libraries(gyrocal_calib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(gyrocal_calib PUBLIC Eigen3::Eigen)

@@ -1,12 +1,12 @@
 // spec.h: the gyro spec file (DESIGN §4), YAML or the same tree as JSON.
 #pragma once
 
-#include <nlohmann/json.hpp>
 
 #include <array>
 #include <optional>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "calib/params.h"
@@ -30,8 +30,9 @@ struct Spec {
   std::optional<CovarianceSection> covariance;
   std::optional<Ieee952Section> ieee952;
   std::optional<ProvenanceSection> provenance;
-  // Any further top-level section, carried through unchanged.
-  nlohmann::ordered_json extra = nlohmann::ordered_json::object();
+  // Any further top-level section, carried through unchanged: its key and
+  // its tree as JSON text, in file order (io/spec_io reads and writes them).
+  std::vector<std::pair<std::string, std::string>> extra;
 
   Estimate& Param(const std::string& key);
   const Estimate& Param(const std::string& key) const;

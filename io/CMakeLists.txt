@@ -21,5 +21,5 @@ gyrocal_library(io INTERNAL_HEADERS decimal.h data_batch_reader.h SOURCES
 # yaml-cpp 0.7 exports a plain `yaml-cpp` target; yaml_util.h exposes its types.
 # fast_float is header-only and private: nothing of it for an installed
 # consumer to find.
-target_link_libraries(gyrocal_io PUBLIC gyrocal::calib yaml-cpp
+target_link_libraries(gyrocal_io PUBLIC gyrocal::calib yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE $<BUILD_INTERFACE:FastFloat::fast_float> OpenSSL::Crypto)

@@ -132,7 +132,7 @@ void ReadSections(const YAML::Node& root, const std::string& path, Spec* spec) {
       else if (key == "provenance")
         spec->provenance = ProvenanceFromJson(tree);
       else
-        spec->extra[key] = tree;
+        spec->extra.emplace_back(key, tree.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace));
     } catch (const nlohmann::json::exception& e) {
       throw Error(path, LineOf(kv.second), "section '" + key + "': a value of the wrong kind (" + e.what() + ")");
     }
@@ -201,7 +201,7 @@ nlohmann::ordered_json SpecToJson(const Spec& spec) {
   if (spec.covariance) j["covariance"] = CovarianceToJson(*spec.covariance);
   if (spec.ieee952) j["ieee952"] = Ieee952ToJson(*spec.ieee952);
   if (spec.provenance) j["provenance"] = ProvenanceToJson(*spec.provenance);
-  for (auto it = spec.extra.begin(); it != spec.extra.end(); ++it) j[it.key()] = it.value();
+  for (const auto& [key, text] : spec.extra) j[key] = nlohmann::ordered_json::parse(text);
   return j;
 }
 

@@ -1,5 +1,6 @@
 // Tests of io/spec_io: the spec file read and written, exactly.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -45,7 +46,7 @@ Spec FullSpec() {
   s.provenance = ProvenanceSection{};
   s.provenance->plan = "p.yaml";
   s.provenance->data.push_back({"d.csv", "0011", 12});  // a hash that reads as a number
-  s.extra["lab_notes"] = {{"operator", "A. N. Other"}, {"table", "0042"}};
+  s.extra.emplace_back("lab_notes", R"({"operator":"A. N. Other","table":"0042","runs":3})");
   return s;
 }
 
@@ -59,7 +60,11 @@ void ExpectSameSpec(const Spec& a, const Spec& b) {
     EXPECT_EQ(a.parameters[i].sigma, b.parameters[i].sigma) << kParams[i].key;
   }
   for (size_t i = 0; i < a.noise.size(); ++i) EXPECT_EQ(a.noise[i].value, b.noise[i].value) << kNoise[i].key;
-  EXPECT_EQ(a.extra, b.extra);
+  ASSERT_EQ(a.extra.size(), b.extra.size());
+  for (size_t i = 0; i < a.extra.size(); ++i) {  // the same key and tree (3 and 3.0 alike)
+    EXPECT_EQ(a.extra[i].first, b.extra[i].first);
+    EXPECT_EQ(nlohmann::json::parse(a.extra[i].second), nlohmann::json::parse(b.extra[i].second));
+  }
   ASSERT_EQ(a.provenance.has_value(), b.provenance.has_value());
   if (a.provenance) {
     EXPECT_EQ(a.provenance->plan, b.provenance->plan);
