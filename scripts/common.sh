@@ -11,7 +11,7 @@ GYROCAL_PACKAGES=(
   libboost-program-options-dev
   libyaml-cpp-dev nlohmann-json3-dev libfast-float-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox chromium python3-jsonschema time
+  gnuplot-nox chromium python3-jsonschema python3-yaml time
 )
 
 gyrocal_install() {

@@ -465,7 +465,7 @@ TEST(SpecSchema, EverySpecGyrocalWritesIsValid) {
     const Result r = Gyrocal(step, dir);
     ASSERT_EQ(r.code, 0) << step << "\n" << r.err;
   }
-  const std::string validate = "/usr/bin/python3 " + kSource + "/tests/validate_spec_schema.py " + kSource +
+  const std::string validate = "/usr/bin/python3 " + kSource + "/tests/validate_schema.py " + kSource +
                                "/schemas/gyrocal_spec_v1.schema.json ";
   const std::string files = dir.File("table1.json") + " " + dir.File("fit.json") + " " + dir.File("runs.json") + " " +
                             dir.File("noise.json");
@@ -480,6 +480,39 @@ TEST(SpecSchema, EverySpecGyrocalWritesIsValid) {
   const std::string why = testing::ReadText(dir.File("v2.txt"));
   EXPECT_NE(why.find("bias_deg_s"), std::string::npos) << why;
   EXPECT_NE(why.find("N_deg_rt_h"), std::string::npos) << why;
+}
+
+// Every shipped plan and limits file is valid against its schema, and the
+// schemas catch what ReadPlan and ReadLimits refuse: a misspelt key, an
+// unknown direction, a limit on a key no spec has, two bounds at once.
+TEST(PlanAndLimitsSchemas, ShippedFilesAreValidAndMistakesAreCaught) {
+  if (std::system("/usr/bin/python3 -c 'import jsonschema, yaml' 2>/dev/null") != 0)
+    GTEST_SKIP() << "python3-jsonschema or python3-yaml is not installed (scripts/test installs them)";
+  TempDir dir;
+  const std::string validate = "/usr/bin/python3 " + kSource + "/tests/validate_schema.py " + kSource + "/schemas/";
+  auto valid = [&](const std::string& schema, const std::string& files) {
+    return std::system((validate + schema + " " + files + " > " + dir.File("v.txt") + " 2>&1").c_str()) == 0;
+  };
+  std::string plans;
+  for (const char* p : {"acceptance_campaign", "misalignment", "rate_table_scale_factor", "six_position",
+                        "static_drift", "thermal_ramp", "thermal_soak"})
+    plans += kSource + "/testplans/" + p + ".yaml ";
+  EXPECT_TRUE(valid("gyrocal_plan_v1.schema.json", plans)) << testing::ReadText(dir.File("v.txt"));
+  EXPECT_TRUE(valid("gyrocal_limits_v1.schema.json", kSource + "/testplans/limits_table1.yaml"))
+      << testing::ReadText(dir.File("v.txt"));
+  const std::string head = "gyrocal_plan: 1\nsite: {latitude_deg: 45}\nsample_rate_hz: 100\nstations:\n";
+  const std::string bad_key = dir.Write("k.yaml", head + "  - {id: a, mount: {IRA: up, IRX: east}, duraton_s: 60}\n");
+  EXPECT_FALSE(valid("gyrocal_plan_v1.schema.json", bad_key));
+  EXPECT_NE(testing::ReadText(dir.File("v.txt")).find("duraton_s"), std::string::npos);
+  const std::string bad_dir = dir.Write("d.yaml", head + "  - {id: a, mount: {IRA: upp, IRX: east}, duration_s: 60}\n");
+  EXPECT_FALSE(valid("gyrocal_plan_v1.schema.json", bad_dir));
+  EXPECT_TRUE(valid("gyrocal_plan_v1.schema.json",
+                    dir.Write("ok.yaml", head + "  - {id: a, mount: {IRA: up, IRX: east}, duration_s: 60}\n")));
+  const std::string lhead = "gyrocal_limits: 1\nlimits:\n";
+  EXPECT_FALSE(valid("gyrocal_limits_v1.schema.json", dir.Write("l1.yaml", lhead + "  bias_deg_s: {max_abs: 1}\n")));
+  EXPECT_FALSE(valid("gyrocal_limits_v1.schema.json",
+                     dir.Write("l2.yaml", lhead + "  bias_deg_h: {max_abs: 1, range: [0, 1]}\n")));
+  EXPECT_TRUE(valid("gyrocal_limits_v1.schema.json", dir.Write("l3.yaml", lhead + "  bias_deg_h: {min: -1, max: 2}\n")));
 }
 
 // The regenerated spec sheet, opened in a real browser: headless Chromium

@@ -1,19 +1,27 @@
-"""Validates JSON specs against schemas/gyrocal_spec_v1.schema.json.
+"""Validates gyrocal files (JSON, or YAML for plans and limits) against a
+JSON Schema in schemas/.
 
-Usage: validate_spec_schema.py SCHEMA SPEC.json [SPEC.json ...]
+Usage: validate_schema.py SCHEMA FILE [FILE ...]
 Exit 0 when every file is valid, 1 otherwise (each problem printed).
 """
 import json
 import sys
 
 import jsonschema
+import yaml
 
-schema = json.load(open(sys.argv[1]))
+
+def load(path):
+    with open(path) as f:
+        return json.load(f) if path.endswith(".json") else yaml.safe_load(f)
+
+
+schema = load(sys.argv[1])
 jsonschema.Draft202012Validator.check_schema(schema)
 validator = jsonschema.Draft202012Validator(schema)
 bad = 0
 for path in sys.argv[2:]:
-    errors = list(validator.iter_errors(json.load(open(path))))
+    errors = list(validator.iter_errors(load(path)))
     for e in errors:
         print(f"{path}: {'/'.join(str(p) for p in e.absolute_path)}: {e.message}")
     bad += bool(errors)
