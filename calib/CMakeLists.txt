@@ -13,6 +13,7 @@ gyrocal_library(calib SOURCES
   plausibility.cpp
   plan.cpp
   rng.cpp
+  segmentation.cpp
   samples.cpp
   simulate.cpp
   spec.cpp

@@ -25,5 +25,6 @@ int RunAllan(int argc, char** argv);
 int RunAccept(int argc, char** argv);
 int RunExport(int argc, char** argv);
 int RunReport(int argc, char** argv);
+int RunImport(int argc, char** argv);
 
 }  // namespace gyrocal::cli

@@ -18,6 +18,7 @@ struct Command {
 };
 
 const Command kCommands[] = {
+    {"import", gyrocal::cli::RunImport, "a lab's logs cut into the plan's stations: canonical CSV for fit, allan, compensate"},
     {"simulate", gyrocal::cli::RunSimulate, "simulate a gyro run over a plan from a spec"},
     {"fit", gyrocal::cli::RunFit, "fit the IEEE 952 model to test data: a spec with 1-sigmas"},
     {"allan", gyrocal::cli::RunAllan, "Allan deviation of a static run and its IEEE 952 noise terms"},

@@ -7,10 +7,12 @@ gyrocal_library(io INTERNAL_HEADERS decimal.h data_batch_reader.h SOURCES
   compensate_csv.cpp
   csv.cpp
   limits_io.cpp
+  log_import.cpp
   number.cpp
   observations_io.cpp
   plan_io.cpp
   progress.cpp
+  raw_log.cpp
   rate_series.cpp
   sha256.cpp
   simulate_csv.cpp

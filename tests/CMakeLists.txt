@@ -26,6 +26,7 @@ gyrocal_add_test(io test_plan_io)
 gyrocal_add_test(io test_csv)
 gyrocal_add_test(io test_number)
 gyrocal_add_test(io test_reader_errors)
+gyrocal_add_test(io test_log_import)
 # The readers' fuzz harness, replayed on the inputs the fuzzers found.
 gyrocal_add_test(io test_fuzz_regressions ${PROJECT_SOURCE_DIR}/fuzz/harness.cpp)
 target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)

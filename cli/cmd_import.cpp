@@ -1,0 +1,56 @@
+// gyrocal import --plan P --in RAW [--in RAW2 ...] --out D.csv [--columns MAP]
+//                [--delimiter auto|,|;|tab|space] [--report R.md]
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "calib/error.h"
+#include "cli.h"
+#include "io/atomic_file.h"
+#include "io/log_import.h"
+#include "io/plan_io.h"
+#include "io/raw_log.h"
+#include "report/import_summary.h"
+
+namespace gyrocal::cli {
+
+namespace {
+
+char ParseDelimiter(const std::string& d) {
+  if (d == "auto") return 0;
+  if (d == "," || d == ";") return d[0];
+  if (d == "tab") return '\t';
+  if (d == "space") return ' ';
+  throw Error("--delimiter: '" + d + "' is not auto, ',', ';', tab or space");
+}
+
+}  // namespace
+
+int RunImport(int argc, char** argv) {
+  po::options_description desc("options");
+  std::string plan_path, out_path, columns, delimiter = "auto", report_path;
+  std::vector<std::string> in_paths;
+  desc.add_options()
+      ("plan", po::value(&plan_path)->required(), "test plan (YAML)")
+      ("in", po::value(&in_paths)->required(), "a lab log; repeat for several, in plan order")
+      ("out", po::value(&out_path)->required(), "canonical data CSV, with a station column")
+      ("columns", po::value(&columns), "canonical=source names, comma separated; -source negates")
+      ("delimiter", po::value(&delimiter)->default_value("auto"), "auto, ',', ';', tab or space")
+      ("report", po::value(&report_path), "write the summary as Markdown here");
+  po::variables_map vm;
+  if (!ParseOptions(argc, argv, "gyrocal import --plan P --in RAW [--in RAW2 ...] --out D.csv [--columns MAP]", desc,
+                    &vm))
+    return 0;
+  const Plan plan = ReadPlan(plan_path);
+  const std::vector<ColumnMapping> mapping = ParseColumnMap(columns);
+  const ImportResult result = ImportLogs(plan, in_paths, mapping, ParseDelimiter(delimiter));
+  const std::string csv = CanonicalCsv(plan, result, ProvenanceLine(argc, argv));
+  const std::string md = report_path.empty() ? "" : ImportSummaryMarkdown(plan, result);
+  WriteFileAtomic(out_path, csv);
+  if (!report_path.empty()) WriteFileAtomic(report_path, md);
+  std::fputs(ImportSummaryText(plan, result).c_str(), stdout);
+  std::fprintf(stderr, "gyrocal: wrote %s: %zu stations\n", out_path.c_str(), result.stations.size());
+  return 0;
+}
+
+}  // namespace gyrocal::cli

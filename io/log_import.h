@@ -1,0 +1,53 @@
+// log_import.h: lab logs (io/raw_log.h) cut into a plan's stations
+// (calib/segmentation.h) and written as gyrocal's canonical CSV, with a
+// station column that fit, allan and compensate read as it is.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "calib/plan.h"
+#include "calib/segmentation.h"
+#include "io/raw_log.h"
+
+namespace gyrocal {
+
+struct ImportedStation {
+  int station = 0;   // plan index
+  size_t log = 0;    // which input
+  int64_t begin = 0, end = 0;  // sample indices in that log
+  double t_start_s = 0, t_end_s = 0;
+  int64_t samples = 0, missing = 0;
+  double table_rate_deg_s = NAN;  // measured mean (NaN without one)
+  double temp_C = NAN;            // mean (NaN without one)
+};
+
+struct UnmatchedPlateau {
+  size_t log = 0;
+  Plateau plateau;
+};
+
+struct ImportResult {
+  std::vector<RawLog> logs;
+  std::vector<ImportedStation> stations;  // in plan order
+  std::vector<UnmatchedPlateau> unmatched;
+  std::vector<UnmatchedPlateau> plateaus;  // every plateau found (station -1: matched none)
+  std::vector<double> time_offset_s;      // added to each log's times so that they follow each other
+  bool other_way = false;      // a log's plateaus match the plan better with the rates negated
+  bool of_table_rate = true;   // the plateaus were of the table rate (else of the gyro output)
+};
+
+// Reads the logs in plan order and finds every plan station in them, each
+// exactly once: by the log's station column when it has one, else from the
+// plateaus of the measured table rate (or of the gyro output without one),
+// matched by commanded rate (and setpoint where the plan holds several).
+// Throws Error naming the station that was not found, with the plateaus
+// that were (start, end, mean rate).
+ImportResult ImportLogs(const Plan& plan, const std::vector<std::string>& paths,
+                        const std::vector<ColumnMapping>& mapping, char delimiter);
+
+// The canonical CSV of the stations: time_s, station, the output column,
+// then temp_C and table_rate_deg_s where the logs have them.
+std::string CanonicalCsv(const Plan& plan, const ImportResult& result, const std::string& provenance_comment);
+
+}  // namespace gyrocal

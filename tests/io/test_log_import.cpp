@@ -1,0 +1,267 @@
+// Tests of io/log_import and io/raw_log on logs made the way a rate-table
+// controller or a DAQ writes them: its own delimiter, header names and time
+// unit, a table counting the other way, a pre-roll, ramps between plateaus,
+// stops, holds from 0.6 to 1.9 times the plan's, timestamp jitter, dropped
+// samples, an encoder angle that wraps, one file per position.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "calib/simulate.h"
+#include "calib/units.h"
+#include "estimators/fit.h"
+#include "io/log_import.h"
+#include "io/number.h"
+#include "io/observations_io.h"
+#include "io/plan_io.h"
+#include "io/raw_log.h"
+#include "io/spec_io.h"
+#include "test_helpers.h"
+
+namespace gyrocal {
+namespace {
+
+using testing::ExpectError;
+using testing::TempDir;
+const std::string kSource = GYROCAL_SOURCE_DIR;
+
+struct LogStyle {
+  char delimiter = ';';
+  double time_unit_s = 1e-3;  // ms
+  bool table_negated = true;  // the controller counts the other way
+  bool angle = false;         // an encoder angle (wrapping at 360) instead of a rate
+  bool table_column = true;
+  double jitter_s = 2e-4;
+  double drop_probability = 3e-4;
+};
+
+// A controller's log of `plan` run with the given hold factors: 20 s of
+// pre-roll at rest, a 2 s ramp into each plateau, a stop (5 s at rest)
+// after every third station, 15 s of post-roll. The gyro's output during
+// ramps and stops is the model's at that table rate; on plateaus it is the
+// simulator's (noise on).
+std::string ControllerLog(const Spec& gyro, const Plan& plan, const std::vector<double>& hold, const LogStyle& style,
+                          int* rows_out = nullptr) {
+  Plan actual = plan;
+  actual.stations.clear();
+  for (size_t i = 0; i < plan.stations.size(); ++i) {
+    Station st = plan.stations[i];
+    st.duration_s *= hold[i % hold.size()];
+    actual.Append(st);
+  }
+  std::vector<std::vector<double>> plateau(actual.stations.size());
+  SimulateOptions sim;
+  sim.seed = 9;
+  sim.output = OutputKind::kRateDegS;
+  SimulateRun(gyro, actual, sim, [&](int64_t, size_t si, double, double value, double) { plateau[si].push_back(value); });
+  const double d = style.delimiter;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> jitter(-style.jitter_s, style.jitter_s), u(0, 1);
+  std::normal_distribution<double> encoder(0, 0.002);
+  std::ostringstream out;
+  out.precision(12);
+  const std::string sep(1, static_cast<char>(d));
+  out << "# controller log, exported as it is\n";
+  out << "Timestamp [ms]" << sep << "Gyro Z [deg/s]";
+  if (style.table_column) out << sep << (style.angle ? "Table Angle [deg]" : "Table Rate [deg/s]");
+  out << sep << "Temp [degC]\n";
+  double t = 1000.0, angle = 0;
+  const double dt = 1.0 / plan.sample_rate_hz;
+  int rows = 0;
+  auto emit = [&](double table_deg_s, double gyro_deg_s) {
+    angle = std::fmod(angle + table_deg_s * dt + 360.0, 360.0);
+    t += dt;
+    if (u(rng) < style.drop_probability) return;  // the DAQ dropped it
+    out << (t + jitter(rng)) / style.time_unit_s << sep << gyro_deg_s;
+    const double sign = style.table_negated ? -1.0 : 1.0;
+    if (style.table_column) out << sep << (style.angle ? sign * angle : sign * (table_deg_s + encoder(rng)));
+    out << sep << 25.0 + 0.01 * std::sin(t) << "\n";
+    ++rows;
+  };
+  // The model's output at a table rate (bias 6, eps_K 2000, Earth up),
+  // with the gyro's white noise, off the plateaus.
+  std::normal_distribution<double> white(0, units::WhiteSampleSigma_deg_h(gyro.Noise(kN_deg_rt_h), plan.sample_rate_hz));
+  auto model = [&](double rate_deg_s) {
+    return units::DegHToDegS((units::DegSToDegH(rate_deg_s) - 6.636 + 6.0) / 1.002 + white(rng));
+  };
+  for (int i = 0; i < 2000; ++i) emit(0.0, model(0.0));
+  double prev = 0;
+  for (size_t si = 0; si < actual.stations.size(); ++si) {
+    const double rate = actual.stations[si].table_rate_deg_s;
+    for (int i = 1; i <= 200; ++i) emit(prev + (rate - prev) * i / 200.0, model(prev + (rate - prev) * i / 200.0));
+    for (double v : plateau[si]) emit(rate, v);
+    prev = rate;
+    if (si % 3 == 2) {
+      for (int i = 1; i <= 200; ++i) emit(prev * (1 - i / 200.0), model(prev * (1 - i / 200.0)));
+      for (int i = 0; i < 500; ++i) emit(0.0, model(0.0));
+      prev = 0;
+    }
+  }
+  for (int i = 0; i < 1500; ++i) emit(prev, model(prev));
+  if (rows_out) *rows_out = rows;
+  return out.str();
+}
+
+const char* kColumns =
+    "time_ms=Timestamp [ms],rate_deg_s=Gyro Z [deg/s],table_rate_deg_s=-Table Rate [deg/s],temp_C=Temp [degC]";
+
+// The fitted eps_K of a canonical CSV over the plan.
+// (The plan does not determine the misalignment: it is held at the nominal's.)
+double FittedEpsK(const Plan& plan, const std::string& csv_path, const Spec& nominal) {
+  const Observations obs = ReadObservations(plan, csv_path, ObservationOptions{});
+  const FitResult f = FitBins(plan, obs.bins, &nominal, plan.T_ref_C,
+                              units::DegSToDegH(FullScaleFor_deg_s(plan, &nominal)), FitOptions{});
+  EXPECT_TRUE(f.converged) << f.solver_report;
+  Spec fitted;
+  fitted.SetBlocks(f.blocks);
+  return fitted.Param("eps_K_ppm").value;
+}
+
+TEST(LogImport, ControllerLogWithRampsStopsDropsAndOtherHolds) {
+  TempDir dir;
+  Spec gyro = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
+  gyro.Param("theta_x_mrad").value = gyro.Param("theta_y_mrad").value = 0;  // eps_K about IA is about IRA
+  const Plan plan = ReadPlan(kSource + "/testplans/rate_table_scale_factor.yaml");
+  const std::vector<double> holds = {1.5, 0.7, 1.0, 1.9, 0.6};
+  const std::string log = dir.Write("controller.csv", ControllerLog(gyro, plan, holds, LogStyle{}));
+  const ImportResult r = ImportLogs(plan, {log}, ParseColumnMap(kColumns), 0);
+  ASSERT_EQ(r.stations.size(), plan.stations.size());
+  EXPECT_EQ(r.logs[0].delimiter, ';');
+  for (size_t k = 0; k < r.stations.size(); ++k) {
+    const ImportedStation& s = r.stations[k];
+    const Station& st = plan.stations[s.station];
+    EXPECT_EQ(s.station, static_cast<int>(k));
+    // The measured rate (sign taken off) is the station's, so no ramp or
+    // stop sample is inside; the span is the station's own hold.
+    EXPECT_NEAR(s.table_rate_deg_s, st.table_rate_deg_s, 2e-3) << st.id;
+    const double held_s = s.t_end_s - s.t_start_s, planned_s = st.duration_s * holds[k % holds.size()];
+    if (st.table_rate_deg_s != 0)  // the last station at rest runs on into the post-roll
+      EXPECT_NEAR(held_s, planned_s, 1.0) << st.id;
+    EXPECT_GE(s.t_start_s, 1020.0) << st.id;  // after the pre-roll
+  }
+  // The canonical file fits as the simulated stations would: eps_K true.
+  const std::string canonical = dir.Write("canonical.csv", CanonicalCsv(plan, r, ""));
+  EXPECT_NEAR(FittedEpsK(plan, canonical, gyro), 2000.0, 4 * 3.7);
+}
+
+TEST(LogImport, EncoderAngleThatWrapsTabsAndMicroseconds) {
+  TempDir dir;
+  const Spec gyro = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
+  Plan plan = ReadPlan(kSource + "/testplans/rate_table_scale_factor.yaml");
+  plan.stations.resize(6);  // +/-1, +/-10, +/-50 deg/s: the angle wraps many times
+  LogStyle style;
+  style.delimiter = '\t';
+  style.time_unit_s = 1e-6;
+  style.angle = true;
+  style.table_negated = false;
+  style.drop_probability = 0;
+  std::string text = ControllerLog(gyro, plan, {1.0}, style);
+  // The same log, its time column in microseconds under another name.
+  const std::string log = dir.Write("encoder.tsv", text);
+  const ImportResult r = ImportLogs(
+      plan, {log},
+      ParseColumnMap("time_us=Timestamp [ms],rate_deg_s=Gyro Z [deg/s],table_angle_deg=Table Angle [deg],"
+                     "temp_C=Temp [degC]"),
+      0);
+  EXPECT_EQ(r.logs[0].delimiter, '\t');
+  ASSERT_EQ(r.stations.size(), 6u);
+  for (const ImportedStation& s : r.stations)
+    EXPECT_NEAR(s.table_rate_deg_s, plan.stations[s.station].table_rate_deg_s, 1e-6 + 1e-6 * std::abs(s.table_rate_deg_s))
+        << plan.stations[s.station].id;
+}
+
+TEST(LogImport, OneFilePerPositionWithoutAnEncoder) {
+  TempDir dir;
+  const Spec gyro = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
+  Plan plan = ReadPlan(kSource + "/testplans/six_position.yaml");
+  for (Station& st : plan.stations) st.duration_s = 60;
+  Plan timed;
+  timed = plan;
+  timed.stations.clear();
+  for (const Station& st : plan.stations) timed.Append(st);
+  std::vector<std::string> files;
+  LogStyle style;
+  style.table_column = false;
+  for (size_t si = 0; si < timed.stations.size(); ++si) {
+    Plan one = timed;
+    one.stations = {timed.stations[si]};
+    one.stations[0].first_sample = 0;
+    files.push_back(dir.Write("pos" + std::to_string(si) + ".csv", ControllerLog(gyro, one, {1.0}, style)));
+  }
+  const ImportResult r = ImportLogs(
+      timed, files, ParseColumnMap("time_ms=Timestamp [ms],rate_deg_s=Gyro Z [deg/s],temp_C=Temp [degC]"), 0);
+  ASSERT_EQ(r.stations.size(), 6u);
+  for (size_t k = 0; k < 6; ++k) {
+    EXPECT_EQ(r.stations[k].station, static_cast<int>(k));
+    EXPECT_EQ(r.stations[k].log, k);
+    EXPECT_GT(r.stations[k].t_end_s - r.stations[k].t_start_s, 55.0);
+  }
+  // Each log's clock starts at 1000 s again: the later ones are moved on.
+  EXPECT_EQ(r.time_offset_s[0], 0.0);
+  EXPECT_GT(r.time_offset_s[1], 0.0);
+  const std::string canonical = dir.Write("six.csv", CanonicalCsv(timed, r, ""));
+  EXPECT_NO_THROW(ReadObservations(timed, canonical, ObservationOptions{}));
+}
+
+TEST(LogImport, AMissingStationIsNamedWithThePlateausFound) {
+  TempDir dir;
+  const Spec gyro = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
+  const Plan plan = ReadPlan(kSource + "/testplans/rate_table_scale_factor.yaml");
+  Plan shorter = plan;
+  shorter.stations.resize(4);  // the log stops after sf-10
+  const std::string log = dir.Write("short.csv", ControllerLog(gyro, shorter, {1.0}, LogStyle{}));
+  ExpectError([&] { ImportLogs(plan, {log}, ParseColumnMap(kColumns), 0); }, log, 0,
+              "station 'sf+50' (50 deg/s for 60 s) is not in the logs; plateaus found:\n  " + log + ": ");
+  try {
+    ImportLogs(plan, {log}, ParseColumnMap(kColumns), 0);
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("mean -10 deg/s (sf-10)"), std::string::npos) << what;  // each plateau, with its station
+  }
+}
+
+// The controller counts the other way and --columns does not say so: the
+// error names the sign.
+TEST(LogImport, ATableCountingTheOtherWayIsNamed) {
+  TempDir dir;
+  const Spec gyro = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
+  Plan plan = ReadPlan(kSource + "/testplans/rate_table_scale_factor.yaml");
+  plan.stations.resize(4);
+  const std::string log = dir.Write("flipped.csv", ControllerLog(gyro, plan, {1.0}, LogStyle{}));
+  ExpectError(
+      [&] {
+        ImportLogs(plan, {log},
+                   ParseColumnMap("time_ms=Timestamp [ms],rate_deg_s=Gyro Z [deg/s],table_rate_deg_s=Table Rate "
+                                  "[deg/s],temp_C=Temp [degC]"),
+                   0);
+      },
+      log, 0, "a table counting the other way? use -NAME in --columns (sign)");
+}
+
+TEST(LogImport, ColumnsTheHeaderLacksAreListedWithTheDelimiter) {
+  TempDir dir;
+  const std::string log = dir.Write("l.csv", "Time;Gyro;Temp\n0;1;25\n0.01;1;25\n");
+  ExpectError([&] { ReadRawLog(log, {}, 0); }, log, 1,
+              "no time column (time_s, time_ms, time_us or time_ns) in the header; found 'Time', 'Gyro', 'Temp' "
+              "with delimiter ';'");
+  ExpectError([&] { ReadRawLog(log, ParseColumnMap("time_s=Time,rate_deg_s=Gyro Z"), 0); }, log, 1,
+              "no column 'Gyro Z' (mapped to rate_deg_s)");
+  const RawLog ok = ReadRawLog(log, ParseColumnMap("time_s=Time,rate_deg_h=-Gyro,temp_C=Temp"), 0);
+  ASSERT_EQ(ok.samples.size(), 2u);
+  EXPECT_EQ(ok.output_kind, OutputKind::kRateDegH);
+  EXPECT_EQ(ok.samples[1].output, -1.0);  // negated
+  ExpectError([&] { ParseColumnMap("temperature=Temp"); }, "", 0, "'temperature' is not a gyrocal column");
+}
+
+TEST(LogImport, DelimiterDetection) {
+  EXPECT_EQ(DetectDelimiter("a,b,c"), ',');
+  EXPECT_EQ(DetectDelimiter("a;b;c"), ';');
+  EXPECT_EQ(DetectDelimiter("a\tb\tc"), '\t');
+  EXPECT_EQ(DetectDelimiter("time   rate  temp"), ' ');
+  EXPECT_EQ(DetectDelimiter("Timestamp [ms];Gyro, Z;Temp"), ';');
+}
+
+}  // namespace
+}  // namespace gyrocal
