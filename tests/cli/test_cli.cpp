@@ -16,6 +16,7 @@
 #include "test_helpers.h"
 #include "io/spec_io.h"
 #include "io/number.h"
+#include "io/plan_io.h"
 
 namespace gyrocal {
 namespace {
@@ -310,6 +311,56 @@ TEST(CliFit, MissingTemperatureIsNoted) {
   const Result with = Gyrocal("fit --plan " + plan + " --data " + dir.File("s.csv") + " --out " + dir.File("g.yaml"), dir);
   ASSERT_EQ(with.code, 0) << with.err;
   EXPECT_EQ(with.err.find("note:"), std::string::npos) << with.err;
+}
+
+// A controller's log, semicolons and milliseconds, its table counting the
+// other way, a pre-roll and a ramp: imported with --columns, then fitted.
+TEST(CliImport, ControllerLogToASpec) {
+  TempDir dir;
+  const std::string plan = kSource + "/testplans/rate_table_scale_factor.yaml";
+  ASSERT_EQ(Gyrocal("simulate --spec " + kSpec + " --plan " + plan + " --out " + dir.File("s.csv") +
+                        " --output rate_deg_s --no-noise",
+                    dir)
+                .code,
+            0);
+  // time_s,station,rate_deg_s,temp_C -> the controller's form, after 30 s at rest.
+  const Plan p = ReadPlan(plan);
+  std::istringstream lines(testing::ReadText(dir.File("s.csv")));
+  std::string log = "Zeit [ms];Drehrate Tisch [deg/s];Kreisel [deg/s]\n";
+  for (int i = 0; i < 3000; ++i) log += FormatDouble(1e5 + 10.0 * i) + ";0;0.0000111\n";
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] == '#' || line.rfind("time_s", 0) == 0) continue;
+    const size_t a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
+    const double t_ms = 1e5 + 3e4 + 1e3 * std::stod(line.substr(0, a));
+    const double table = p.stations[p.FindStation(line.substr(a + 1, b - a - 1))].table_rate_deg_s;
+    log += FormatDouble(t_ms) + ";" + FormatDouble(-table) + ";" + line.substr(b + 1, c - b - 1) + "\n";
+  }
+  std::ofstream(dir.File("controller.txt")) << log;
+  const Result r = Gyrocal("import --plan " + plan + " --in " + dir.File("controller.txt") + " --out " +
+                               dir.File("d.csv") + " --report " + dir.File("import.md") +
+                               " --columns 'time_ms=Zeit [ms],table_rate_deg_s=-Drehrate Tisch [deg/s],"
+                               "rate_deg_s=Kreisel [deg/s]'",
+                           dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("sf+400"), std::string::npos) << r.out;
+  EXPECT_NE(testing::ReadText(dir.File("import.md")).find("| sf-400 |"), std::string::npos);
+  const Result f = Gyrocal("fit --plan " + plan + " --data " + dir.File("d.csv") + " --nominal " + kSpec +
+                               " --out " + dir.File("f.yaml"),
+                           dir);
+  ASSERT_EQ(f.code, 0) << f.err;
+  const Spec s = ReadSpec(dir.File("f.yaml"));
+  // Noise-free data: eps_K back to the 2000 ppm it was made with (the plan cannot determine the
+  // misalignment, held at the nominal's, which is the truth here).
+  EXPECT_NEAR(s.Param("eps_K_ppm").value, 2000.0, 0.01);
+  // Without --columns the error lists the columns found and the delimiter.
+  const Result bad = Gyrocal("import --plan " + plan + " --in " + dir.File("controller.txt") + " --out " +
+                                 dir.File("e.csv"),
+                             dir);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("found 'Zeit [ms]', 'Drehrate Tisch [deg/s]', 'Kreisel [deg/s]' with delimiter ';'"),
+            std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("e.csv")));
 }
 
 TEST(CliPlanCheck, JsonNamesWhatAPlanCannotDetermine) {
