@@ -1,6 +1,7 @@
 // error.h: the one error type every reader throws.
 #pragma once
 
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -33,5 +34,13 @@ class Error : public std::runtime_error {
   int line_;
   std::string what_;
 };
+
+// A number as a message shows it: six significant digits at most, so a step
+// of 0.10000000000000142 s reads 0.1 s.
+inline std::string MessageNumber(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", x);
+  return b;
+}
 
 }  // namespace gyrocal

@@ -31,12 +31,6 @@ const Suspect kSuspects[] = {
     {-1.0, "opposite sign: a gyro or table counting the other way? negate that column (sign)"},
 };
 
-std::string Short(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", x);
-  return b;
-}
-
 }  // namespace
 
 std::vector<StationRatio> OutputToReferenceRatios(const std::vector<Bin>& bins) {
@@ -86,11 +80,11 @@ void CheckOutputScale(const Plan& plan, const std::vector<Bin>& bins, const std:
     const Suspect* s = NearestSuspect(r.ratio);
     if (!s) continue;
     const std::string how = s->factor < 0   ? "has the opposite sign of"
-                            : s->factor > 1 ? "is " + Short(s->factor) + "x larger than"
-                                            : "is " + Short(1.0 / s->factor) + "x smaller than";
+                            : s->factor > 1 ? "is " + MessageNumber(s->factor) + "x larger than"
+                                            : "is " + MessageNumber(1.0 / s->factor) + "x smaller than";
     throw Error(data_path, 0,
-                "station " + plan.stations[r.station].id + ": the output (mean " + Short(r.output_deg_h) +
-                    " deg/h) " + how + " the reference rate about the input axis (" + Short(r.reference_deg_h) +
+                "station " + plan.stations[r.station].id + ": the output (mean " + MessageNumber(r.output_deg_h) +
+                    " deg/h) " + how + " the reference rate about the input axis (" + MessageNumber(r.reference_deg_h) +
                     " deg/h): " + s->hint + "; nothing written");
   }
 }

@@ -56,8 +56,8 @@ std::vector<int64_t> ChooseFactors(const std::string& taus, int64_t n, double ta
   std::vector<int64_t> ms = AveragingFactors(spacing, n, tau0_s, tau_list, max_all, &capped);
   for (size_t i = 0; i < ms.size(); ++i)
     if (spacing == TauSpacing::kList && ms[i] > (n - 1) / 2)
-      throw Error("--taus: " + FormatDouble(tau_list[i]) + " s is longer than half the run (" +
-                  FormatDouble(n * tau0_s / 2) + " s)");
+      throw Error("--taus: " + MessageNumber(tau_list[i]) + " s is longer than half the run (" +
+                  MessageNumber(n * tau0_s / 2) + " s)");
   if (capped)
     std::fprintf(stderr,
                  "gyrocal: warning: --taus all on %lld samples: stopping at m = %lld (tau = %g s); "

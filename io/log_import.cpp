@@ -12,12 +12,6 @@ namespace gyrocal {
 
 namespace {
 
-std::string Short(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", x);
-  return b;
-}
-
 double MedianStep_s(const RawLog& log) {
   std::vector<double> d;
   for (size_t i = 1; i < log.samples.size(); ++i) d.push_back(log.samples[i].time_s - log.samples[i - 1].time_s);
@@ -48,8 +42,8 @@ bool PlanHasSetpoints(const Plan& plan) {
 std::string PlateauList(const Plan& plan, const ImportResult& r) {
   std::string out;
   for (const auto& u : r.plateaus)
-    out += "\n  " + r.logs[u.log].path + ": " + Short(u.plateau.t_begin_s) + " .. " + Short(u.plateau.t_end_s) +
-           " s, mean " + Short(u.plateau.mean) + " deg/s" +
+    out += "\n  " + r.logs[u.log].path + ": " + MessageNumber(u.plateau.t_begin_s) + " .. " + MessageNumber(u.plateau.t_end_s) +
+           " s, mean " + MessageNumber(u.plateau.mean) + " deg/s" +
            (u.plateau.station >= 0 ? " (" + plan.stations[u.plateau.station].id + ")" : " (no station)");
   return out.empty() ? " none" : out;
 }
@@ -145,8 +139,8 @@ void StationsByPlateaus(const Plan& plan, const RawLog& log, size_t which, int* 
   if (matched == 0 && *next < static_cast<int>(plan.stations.size())) {
     const Station& st = plan.stations[*next];
     throw Error(log.path, 0,
-                "no plateau matches station '" + st.id + "' (" + Short(st.table_rate_deg_s) + " deg/s for " +
-                    Short(st.duration_s) + " s)" + SignHint(CountsTheOtherWay(plan, plateaus, o), o.of_table_rate) +
+                "no plateau matches station '" + st.id + "' (" + MessageNumber(st.table_rate_deg_s) + " deg/s for " +
+                    MessageNumber(st.duration_s) + " s)" + SignHint(CountsTheOtherWay(plan, plateaus, o), o.of_table_rate) +
                     "; plateaus found:" + PlateauList(plan, *r));
   }
   *next += matched;
@@ -178,7 +172,7 @@ ImportResult ImportLogs(const Plan& plan, const std::vector<std::string>& paths,
     if (found[si] == 1) continue;
     const Station& st = plan.stations[si];
     throw Error(paths.back(), 0,
-                "station '" + st.id + "' (" + Short(st.table_rate_deg_s) + " deg/s for " + Short(st.duration_s) +
+                "station '" + st.id + "' (" + MessageNumber(st.table_rate_deg_s) + " deg/s for " + MessageNumber(st.duration_s) +
                     " s) is " + (found[si] == 0 ? "not in the logs" : "found twice") +
                     SignHint(r.other_way, r.of_table_rate) +
                     "; plateaus found:" + PlateauList(plan, r));

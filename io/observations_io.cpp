@@ -104,15 +104,15 @@ class ObservationReader {
     const double step = t - prev_t_;
     if (step < 0.5 * dt_)
       throw Error(path_, Line(),
-                  "sample interval " + FormatDouble(step) + " s does not match the plan's " +
-                      FormatDouble(plan_.sample_rate_hz) + " Hz");
+                  "sample interval " + MessageNumber(step) + " s does not match the plan's " +
+                      MessageNumber(plan_.sample_rate_hz) + " Hz");
     if (step <= 1.5 * dt_) return;
     const int64_t missing = std::llround(step / dt_) - 1;
     if (missing > kMaxMissingInARow)
       throw Error(path_, Line(),
-                  "station '" + plan_.stations[si].id + "': gap of " + FormatDouble(step) + " s before time_s " +
+                  "station '" + plan_.stations[si].id + "': gap of " + MessageNumber(step) + " s before time_s " +
                       FormatDouble(t) + " (" + std::to_string(missing) + " samples missing; a fit bridges at most " +
-                      std::to_string(kMaxMissingInARow) + " in a row; plan sample interval " + FormatDouble(dt_) +
+                      std::to_string(kMaxMissingInARow) + " in a row; plan sample interval " + MessageNumber(dt_) +
                       " s)");
     sums.missing += missing;
   }
@@ -154,15 +154,15 @@ class ObservationReader {
       if (2 * held < st.num_samples)
         throw Error(path_, line,
                     "station '" + st.id + "' holds " + std::to_string(held) + " samples (" +
-                        FormatDouble(held * dt_) + " s), under half of the plan's " + FormatDouble(st.duration_s) +
+                        MessageNumber(held * dt_) + " s), under half of the plan's " + MessageNumber(st.duration_s) +
                         " s (" + std::to_string(st.num_samples) + " samples)");
       obs_.missing_samples[i] = s.missing;
       if (cols_.table_rate >= 0) {
         const double mean_rate = s.table_rate_sum / s.rows;
         if (std::abs(mean_rate - st.table_rate_deg_s) > std::max(0.01 * std::abs(st.table_rate_deg_s), 0.01))
           throw Error(path_, line,
-                      "station '" + st.id + "': the data's table_rate_deg_s averages " + FormatDouble(mean_rate) +
-                          " deg/s, the plan says " + FormatDouble(st.table_rate_deg_s));
+                      "station '" + st.id + "': the data's table_rate_deg_s averages " + MessageNumber(mean_rate) +
+                          " deg/s, the plan says " + MessageNumber(st.table_rate_deg_s));
       }
     }
     if (!missing.empty()) throw Error(path_, 0, "stations of the plan missing from the data: " + missing);

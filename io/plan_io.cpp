@@ -101,8 +101,8 @@ Plan ReadPlan(const std::string& path) {
     if (!(st.duration_s > 0)) throw Error(path, LineOf(sn["duration_s"]), sw + ": 'duration_s' must be positive");
     if (st.settle_s < 0) throw Error(path, LineOf(sn["settle_s"]), sw + ": 'settle_s' is negative");
     if (st.settle_s >= st.duration_s)
-      throw Error(path, st.line, sw + ": settle time " + FormatDouble(st.settle_s) +
-                                     " s leaves nothing of its " + FormatDouble(st.duration_s) + " s");
+      throw Error(path, st.line, sw + ": settle time " + MessageNumber(st.settle_s) +
+                                     " s leaves nothing of its " + MessageNumber(st.duration_s) + " s");
     if (std::llround(st.duration_s * plan.sample_rate_hz) < 1)
       throw Error(path, LineOf(sn["duration_s"]), sw + ": 'duration_s' is shorter than one sample");
     plan.Append(std::move(st));

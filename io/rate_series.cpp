@@ -127,8 +127,8 @@ void ReadChunk(DataBatchReader& data, Chunk* out) {
       const double step = row.time_s - t_last;
       if (!runs[k].Fits(step))
         uneven = Error(path, static_cast<int>(data.csv().line()),
-                       "uneven sampling: step " + FormatDouble(step) + " s where the mean interval is " +
-                           FormatDouble(runs[k].MeanInterval()) + " s (Allan analysis needs evenly spaced samples)");
+                       "uneven sampling: step " + MessageNumber(step) + " s where the mean interval is " +
+                           MessageNumber(runs[k].MeanInterval()) + " s (Allan analysis needs evenly spaced samples)");
     }
     station = std::string(row.station);
     t_last = row.time_s;

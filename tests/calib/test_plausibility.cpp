@@ -55,7 +55,7 @@ TEST(Plausibility, UnitFactorsAndSignAreNamed) {
   EXPECT_NE(big.find("3600x larger"), std::string::npos) << big;
   EXPECT_NE(big.find("(unit)"), std::string::npos) << big;
   EXPECT_NE(Refusal({MakeBin(0, ref, ref / 3600.0)}).find("3600x smaller"), std::string::npos);
-  EXPECT_NE(Refusal({MakeBin(0, ref, ref * 57.2958)}).find("57.3x larger"), std::string::npos);
+  EXPECT_NE(Refusal({MakeBin(0, ref, ref * 57.2958)}).find("57.2958x larger"), std::string::npos);
   EXPECT_NE(Refusal({MakeBin(0, ref, ref / 60.0)}).find("60x smaller"), std::string::npos);
   const std::string sign = Refusal({MakeBin(0, ref, -ref)});
   EXPECT_NE(sign.find("opposite sign"), std::string::npos) << sign;

@@ -52,6 +52,10 @@ TEST(Cli, HelpAndUsage) {
   EXPECT_EQ(h.code, 0);
   EXPECT_NE(h.out.find("--seed"), std::string::npos);
   EXPECT_EQ(Gyrocal("compensate --help", dir).code, 0);
+  const Result plan_help = Gyrocal("plan --help", dir);
+  EXPECT_EQ(plan_help.code, 0);
+  EXPECT_NE(plan_help.out.find("subcommands:\n  check"), std::string::npos) << plan_help.out;
+  EXPECT_NE(Gyrocal("import --help", dir).out.find("--columns"), std::string::npos);
   EXPECT_EQ(Gyrocal("", dir).code, 2);
   const Result bad = Gyrocal("frobnicate", dir);
   EXPECT_EQ(bad.code, 2);
