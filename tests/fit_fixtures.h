@@ -32,6 +32,23 @@ inline Spec NoiseOnlyNominal(const Spec& truth) {
 
 inline double TrueValue(const Spec& truth, int k) { return truth.parameters[k].value; }
 
+// Reads a data file into bins and fits it with the nominal's noise model.
+inline FitResult FitFile(const Plan& plan, const std::string& csv_path, const Spec* nominal,
+                         Observations* observations = nullptr) {
+  Observations obs = ReadObservations(plan, csv_path, ObservationOptions{});
+  const FitResult f = FitBins(plan, obs.bins, nominal, plan.T_ref_C,
+                              units::DegSToDegH(FullScaleFor_deg_s(plan, nominal)), FitOptions{});
+  if (observations) *observations = std::move(obs);
+  return f;
+}
+
+// The fitted value of a parameter, in file units.
+inline double FittedValue(const FitResult& f, const char* key) {
+  Spec fitted;
+  fitted.SetBlocks(f.blocks);
+  return fitted.Param(key).value;
+}
+
 // Simulates plan with truth and seed, reads it back into bins, fits.
 inline FitResult SimulateAndFit(const Spec& truth, const Plan& plan, uint64_t seed, const Spec* nominal,
                                 const std::string& csv_path, bool noise = true) {
@@ -39,9 +56,7 @@ inline FitResult SimulateAndFit(const Spec& truth, const Plan& plan, uint64_t se
   sim.seed = seed;
   sim.noise = noise;
   SimulateToCsv(truth, plan, sim, csv_path, "");
-  const Observations obs = ReadObservations(plan, csv_path, ObservationOptions{});
-  return FitBins(plan, obs.bins, nominal, plan.T_ref_C, units::DegSToDegH(FullScaleFor_deg_s(plan, nominal)),
-                 FitOptions{});
+  return FitFile(plan, csv_path, nominal);
 }
 
 }  // namespace gyrocal::testing

@@ -57,14 +57,11 @@ TEST(Fit, MeasuredTableRateIsTheReference) {
   const std::string measured = dir.Write("measured.csv", with_rate);
   const Spec nominal = testing::NoiseOnlyNominal(truth);  // noise-free data: the noise model from the nominal
   auto eps_K = [&](const std::string& path, bool* had_rate) {
-    const Observations obs = ReadObservations(commanded, path, ObservationOptions{});
+    Observations obs;
+    const FitResult f = testing::FitFile(commanded, path, &nominal, &obs);
     *had_rate = obs.had_table_rate;
-    const FitResult f = FitBins(commanded, obs.bins, &nominal, commanded.T_ref_C,
-                                units::DegSToDegH(FullScaleFor_deg_s(commanded, &nominal)), FitOptions{});
     EXPECT_TRUE(f.converged) << f.solver_report;
-    Spec fitted;
-    fitted.SetBlocks(f.blocks);
-    return fitted.Param("eps_K_ppm").value;
+    return testing::FittedValue(f, "eps_K_ppm");
   };
   bool had = false;
   EXPECT_NEAR(eps_K(measured, &had), 2000.0, 0.01);

@@ -18,6 +18,7 @@
 #include "io/plan_io.h"
 #include "io/raw_log.h"
 #include "io/spec_io.h"
+#include "fit_fixtures.h"
 #include "test_helpers.h"
 
 namespace gyrocal {
@@ -107,16 +108,12 @@ std::string ControllerLog(const Spec& gyro, const Plan& plan, const std::vector<
 const char* kColumns =
     "time_ms=Timestamp [ms],rate_deg_s=Gyro Z [deg/s],table_rate_deg_s=-Table Rate [deg/s],temp_C=Temp [degC]";
 
-// The fitted eps_K of a canonical CSV over the plan.
-// (The plan does not determine the misalignment: it is held at the nominal's.)
+// The fitted eps_K of a canonical CSV over the plan. (The plan does not
+// determine the misalignment: it is held at the nominal's.)
 double FittedEpsK(const Plan& plan, const std::string& csv_path, const Spec& nominal) {
-  const Observations obs = ReadObservations(plan, csv_path, ObservationOptions{});
-  const FitResult f = FitBins(plan, obs.bins, &nominal, plan.T_ref_C,
-                              units::DegSToDegH(FullScaleFor_deg_s(plan, &nominal)), FitOptions{});
+  const FitResult f = testing::FitFile(plan, csv_path, &nominal);
   EXPECT_TRUE(f.converged) << f.solver_report;
-  Spec fitted;
-  fitted.SetBlocks(f.blocks);
-  return fitted.Param("eps_K_ppm").value;
+  return testing::FittedValue(f, "eps_K_ppm");
 }
 
 TEST(LogImport, ControllerLogWithRampsStopsDropsAndOtherHolds) {
