@@ -125,10 +125,17 @@ int RunAllan(int argc, char** argv) {
 
   RateSeries series = ReadRateSeries(data_path, station.empty() ? std::nullopt : std::optional<std::string>(station), S0);
   const int64_t n = static_cast<int64_t>(series.size());
+  if (series.bridged_samples > 0)
+    std::fprintf(stderr, "gyrocal: note: %lld missing samples bridged by linear interpolation\n",
+                 static_cast<long long>(series.bridged_samples));
+  const std::string source = "gyrocal allan " + where +
+                             (series.bridged_samples > 0 ? " (" + std::to_string(series.bridged_samples) +
+                                                               " missing samples bridged by linear interpolation)"
+                                                         : "");
   const std::vector<AdevPoint> adev = Deviation(&series, ChooseFactors(taus, n, series.tau0_s), threads, data_path);
   const NoiseFitResult fit = FitNoiseTerms(adev, series.to_deg_h);
   // Outputs: all or nothing for the table and spec; the plot after them.
-  const std::string spec_text = spec_out.empty() ? "" : NoiseSpecText(fit, merge_into, "gyrocal allan " + where);
+  const std::string spec_text = spec_out.empty() ? "" : NoiseSpecText(fit, merge_into, source);
   WriteFileAtomic(out_path, TableText(adev, series.unit));
   if (!spec_out.empty()) WriteFileAtomic(spec_out, spec_text);
   std::string plot_why;

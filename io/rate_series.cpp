@@ -306,6 +306,57 @@ const Run& ChooseRun(const std::string& path, const std::vector<Run>& runs,
   return *chosen;
 }
 
+// A DAQ's drops: missing samples filled in, up to this many in a row.
+constexpr int64_t kMaxBridgedInARow = 10;
+
+// The run's rows read again, one by one, with each gap of up to
+// kMaxBridgedInARow missing samples filled by linear interpolation between
+// the samples either side of it. False when a step is not a whole number of
+// intervals (uneven sampling) or a gap is longer: those stay errors.
+bool BridgeGaps(const std::string& path, const std::optional<std::string>& station, RateSeries* s,
+                Samples* filled, int64_t* bridged) {
+  DataReader data(path);
+  DataRow row;
+  std::vector<double> t, y;
+  while (data.Next(&row)) {
+    if (station && row.station != *station) {
+      if (!t.empty()) break;
+      continue;
+    }
+    t.push_back(row.time_s);
+    y.push_back(row.output);
+  }
+  if (t.size() < 3) return false;
+  std::vector<double> steps(t.size() - 1);
+  for (size_t i = 1; i < t.size(); ++i) steps[i - 1] = t[i] - t[i - 1];
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  const double dt = steps[steps.size() / 2];
+  filled->clear();
+  filled->push_back(y[0]);
+  *bridged = 0;
+  for (size_t i = 1; i < t.size(); ++i) {
+    const double step = t[i] - t[i - 1];
+    const int64_t k = std::llround(step / dt);
+    if (k < 1 || std::abs(step - k * dt) > 0.25 * dt || k - 1 > kMaxBridgedInARow) return false;
+    for (int64_t j = 1; j < k; ++j) filled->push_back(y[i - 1] + (y[i] - y[i - 1]) * j / k);
+    *bridged += k - 1;
+    filled->push_back(y[i]);
+  }
+  s->tau0_s = dt;
+  return true;
+}
+
+// The sample interval of a whole number of hertz exactly; increments (angle
+// or pulses per sample) as deg/s.
+void FinishSeries(OutputKind kind, std::optional<double> S0_arcsec_per_pulse, double* x, size_t n, double* tau0_s) {
+  const double fs = 1.0 / *tau0_s;
+  if (std::abs(fs - std::round(fs)) < 1e-6 * fs) *tau0_s = 1.0 / std::round(fs);
+  if (InfoOf(kind).increment) {
+    const double f = kind == OutputKind::kPulses ? units::ArcsecToDeg(S0_arcsec_per_pulse.value_or(1.0)) : 1.0;
+    for (size_t i = 0; i < n; ++i) x[i] = x[i] * f / *tau0_s;
+  }
+}
+
 void SetUnit(OutputKind kind, RateSeries* s) {
   switch (kind) {
     case OutputKind::kRateDegH: s->unit = "deg_h"; s->to_deg_h = 1.0; break;
@@ -338,21 +389,24 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
       if (std::find(s.stations.begin(), s.stations.end(), r.station) == s.stations.end()) s.stations.push_back(r.station);
   const Run& chosen = ChooseRun(path, runs, s.stations, station);
   // Only the analysed station must be evenly sampled: a drop in another
-  // station of the file is not this analysis' concern.
-  if (!chosen.Even()) ThrowFirstError(path, runs, static_cast<size_t>(&chosen - runs.data()));
+  // station of the file is not this analysis' concern. Its own few drops
+  // are bridged.
   s.first_line = chosen.first_line;
-  s.storage_ = std::move(storage);
-  s.begin_ = static_cast<size_t>(chunks.front().at + chosen.first);
-  s.size_ = static_cast<size_t>(chosen.count);
-  s.tau0_s = (chosen.t_last - chosen.t_first) / (chosen.count - 1);
-  // A sample rate of a whole number of hertz: take its exact interval.
-  const double fs = 1.0 / s.tau0_s;
-  if (std::abs(fs - std::round(fs)) < 1e-6 * fs) s.tau0_s = 1.0 / std::round(fs);
-  if (InfoOf(cols.output_kind).increment) {  // angle or pulses per sample -> deg/s
-    const double f = cols.output_kind == OutputKind::kPulses ? units::ArcsecToDeg(S0_arcsec_per_pulse.value_or(1.0)) : 1.0;
-    double* x = s.storage_.data() + s.begin_;
-    for (size_t i = 0; i < s.size_; ++i) x[i] = x[i] * f / s.tau0_s;
+  if (!chosen.Even()) {
+    Samples filled;
+    if (!BridgeGaps(path, station, &s, &filled, &s.bridged_samples))
+      ThrowFirstError(path, runs, static_cast<size_t>(&chosen - runs.data()));
+    s.size_ = filled.size();
+    filled.push_back(0.0);  // the phase's last point
+    s.storage_ = std::move(filled);
+    s.begin_ = 0;
+  } else {
+    s.storage_ = std::move(storage);
+    s.begin_ = static_cast<size_t>(chunks.front().at + chosen.first);
+    s.size_ = static_cast<size_t>(chosen.count);
+    s.tau0_s = (chosen.t_last - chosen.t_first) / (chosen.count - 1);
   }
+  FinishSeries(cols.output_kind, S0_arcsec_per_pulse, s.storage_.data() + s.begin_, s.size_, &s.tau0_s);
   return s;
 }
 

@@ -28,6 +28,9 @@ class RateSeries {
   double tau0_s = 0;          // sample interval
   std::vector<std::string> stations;  // distinct station ids met, in order
   int64_t first_line = 0;
+  // Missing samples filled in (linear interpolation between the samples
+  // either side), for a station whose only unevenness is a few drops.
+  int64_t bridged_samples = 0;
 
  private:
   friend RateSeries ReadRateSeries(const std::string&, const std::optional<std::string>&, std::optional<double>,
@@ -43,8 +46,10 @@ class RateSeries {
 // with a message listing them. The chosen station's samples must be evenly
 // spaced: a step over 1.5 or under 0.5 of its run's mean interval (first to
 // last time over the steps; a run is one station's consecutive rows) is an
-// error with its line; other stations' steps are not checked. Bad rows
-// anywhere are reported before uneven steps. Throws Error.
+// error with its line, except for gaps of a whole number of intervals with
+// up to 10 samples missing in a row, which are bridged by linear
+// interpolation (counted in bridged_samples); other stations' steps are not
+// checked. Bad rows anywhere are reported before uneven steps. Throws Error.
 //
 // A file of over piece_bytes / 2 of data rows is read by two threads, the
 // first half in pieces of about piece_bytes (tests make them small).

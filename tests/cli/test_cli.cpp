@@ -469,10 +469,17 @@ TEST(CliAllan, AListOfTausIsTakenInIncreasingOrder) {
 
 TEST(CliAllan, UnevenSamplingIsRefusedWithItsLine) {
   TempDir dir;
-  const std::string d = dir.Write("d.csv", "time_s,rate_deg_h\n0,1\n0.1,2\n0.2,3\n0.5,1\n0.6,2\n");
+  // A step of 2.5 intervals: no whole number of dropped samples explains it.
+  const std::string d = dir.Write("d.csv", "time_s,rate_deg_h\n0,1\n0.1,2\n0.2,3\n0.45,1\n0.55,2\n");
   const Result r = Gyrocal("allan --data " + d + " --out " + dir.File("a.csv"), dir);
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find(d + ":5: uneven sampling: step 0.3 s where the mean interval is 0.15 s"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(d + ":5: uneven sampling: step 0.25 s where the mean interval is 0.1375 s"), std::string::npos)
+      << r.err;
+  // Two whole samples missing are bridged instead, and said so.
+  const std::string g = dir.Write("g.csv", "time_s,rate_deg_h\n0,1\n0.1,2\n0.2,3\n0.5,1\n0.6,2\n0.7,1\n");
+  const Result b = Gyrocal("allan --data " + g + " --out " + dir.File("b.csv"), dir);
+  EXPECT_EQ(b.code, 0) << b.err;
+  EXPECT_NE(b.err.find("note: 2 missing samples bridged by linear interpolation"), std::string::npos) << b.err;
 }
 
 TEST(CliAccept, ExitCodesAndReport) {

@@ -2,12 +2,16 @@
 // forms; noise-term recovery from simulated runs, with no invented terms.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "calib/noise.h"
 #include "calib/rng.h"
 #include "estimators/allan.h"
 #include "estimators/noise_fit.h"
+#include "io/number.h"
+#include "io/rate_series.h"
+#include "test_helpers.h"
 
 namespace gyrocal {
 namespace {
@@ -91,6 +95,53 @@ TEST(Allan, WhiteNoiseConfidenceIntervalsCoverTheTruth) {
     }
   }
   for (size_t i = 0; i < ms.size(); ++i) EXPECT_NEAR(hits[i] / double(seeds), 0.683, 0.1) << "m=" << ms[i];
+}
+
+// A static log with a few dropped samples (five isolated, one run of five
+// and one of ten): they are bridged by linear interpolation, and the Allan
+// deviation stays inside the gap-free analysis' 68% interval at every tau.
+// A gap of eleven stays an error.
+TEST(Allan, AFewDroppedSamplesAreBridged) {
+  testing::TempDir dir;
+  Rng rng(77);
+  const int n = 40000;
+  std::vector<double> y(n);
+  for (auto& v : y) v = 36.0 + 6.0 * rng.Normal();  // white, deg/h
+  auto csv = [&](const std::vector<int>& drop) {
+    std::string text = "time_s,rate_deg_h\n";
+    size_t d = 0;
+    for (int i = 0; i < n; ++i) {
+      if (d < drop.size() && drop[d] == i) {
+        ++d;
+        continue;
+      }
+      text += FormatDouble(0.01 * i) + "," + FormatDouble(y[i]) + "\n";
+    }
+    return text;
+  };
+  std::vector<int> drops = {500, 4100, 9001, 17777, 30000};
+  for (int k = 0; k < 5; ++k) drops.push_back(22000 + k);
+  for (int k = 0; k < 10; ++k) drops.push_back(35000 + k);
+  std::sort(drops.begin(), drops.end());
+  const std::string whole = dir.Write("whole.csv", csv({}));
+  const std::string gappy = dir.Write("gappy.csv", csv(drops));
+  RateSeries a = ReadRateSeries(whole, std::nullopt, std::nullopt);
+  RateSeries b = ReadRateSeries(gappy, std::nullopt, std::nullopt);
+  EXPECT_EQ(a.bridged_samples, 0);
+  EXPECT_EQ(b.bridged_samples, static_cast<int64_t>(drops.size()));
+  ASSERT_EQ(b.size(), a.size());
+  EXPECT_DOUBLE_EQ(b.tau0_s, 0.01);
+  const auto ms = AveragingFactors(TauSpacing::kOctave, n, 0.01, {}, 0, nullptr);
+  const auto ra = AllanDeviation(a.RatesToPhase(), 0.01, ms, 1);
+  const auto rb = AllanDeviation(b.RatesToPhase(), 0.01, ms, 1);
+  ASSERT_EQ(ra.size(), rb.size());
+  for (size_t i = 0; i < ra.size(); ++i)
+    EXPECT_TRUE(ra[i].adev_lo <= rb[i].adev && rb[i].adev <= ra[i].adev_hi) << "tau " << ra[i].tau_s;
+  drops.clear();
+  for (int k = 0; k < 11; ++k) drops.push_back(20000 + k);
+  const std::string too_long = dir.Write("long.csv", csv(drops));
+  testing::ExpectError([&] { ReadRateSeries(too_long, std::nullopt, std::nullopt); }, too_long, 20002,  // the row after the gap
+                       "uneven sampling");
 }
 
 TEST(Allan, GreenhallEdfKnownCases) {

@@ -254,17 +254,18 @@ TEST(RateSeries, BothHalvesInOrderWithEachErrorOnItsLine) {
               dir.File("seam2.csv"), static_cast<int>(seam_line), "uneven sampling: step");
 }
 
-// One dropped sample in station a: station b of the same file still reads;
-// station a is refused at the step, with its line.
+// One sample of station a off its clock (a step of 1.7 intervals, which no
+// drop explains): station b of the same file still reads; station a is
+// refused at the step, with its line.
 TEST(RateSeries, AnUnevenStationNeverBlocksAnother) {
   TempDir dir;
   std::string csv = "time_s,station,rate_deg_h\n";
   int line = 1, gap_line = 0;
   for (int i = 0; i < 200; ++i) {
-    if (i == 57) continue;  // the drop
-    csv += FormatDouble(0.01 * i) + ",a," + FormatDouble(1.0 + 0.001 * (i % 7)) + "\n";
+    const double t = 0.01 * i + (i == 57 ? 0.007 : 0.0);  // the stray timestamp
+    csv += FormatDouble(t) + ",a," + FormatDouble(1.0 + 0.001 * (i % 7)) + "\n";
     ++line;
-    if (i == 58) gap_line = line;
+    if (i == 57) gap_line = line;
   }
   for (int i = 0; i < 300; ++i) csv += FormatDouble(10.0 + 0.01 * i) + ",b," + FormatDouble(2.0 + 0.001 * (i % 5)) + "\n";
   const std::string path = dir.Write("drop.csv", csv);

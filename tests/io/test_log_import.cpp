@@ -134,8 +134,9 @@ TEST(LogImport, ControllerLogWithRampsStopsDropsAndOtherHolds) {
     // stop sample is inside; the span is the station's own hold.
     EXPECT_NEAR(s.table_rate_deg_s, st.table_rate_deg_s, 2e-3) << st.id;
     const double held_s = s.t_end_s - s.t_start_s, planned_s = st.duration_s * holds[k % holds.size()];
-    if (st.table_rate_deg_s != 0)  // the last station at rest runs on into the post-roll
+    if (st.table_rate_deg_s != 0) {  // the last station at rest runs on into the post-roll
       EXPECT_NEAR(held_s, planned_s, 1.0) << st.id;
+    }
     EXPECT_GE(s.t_start_s, 1020.0) << st.id;  // after the pre-roll
   }
   // The canonical file fits as the simulated stations would: eps_K true.
