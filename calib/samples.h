@@ -8,7 +8,9 @@
 // not address space).
 #pragma once
 
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <new>
 #include <type_traits>
@@ -77,5 +79,12 @@ void ResizeLarge(Samples* v, size_t n);
 void RateToPhaseInPlace(Samples* rate_then_phase, double tau0_s);
 // The same over x[0 .. n), the phase's last point written to x[n].
 void RateToPhaseInPlace(double* x, size_t n, double tau0_s);
+
+// Samples missing in a step between two rows of a series sampled every
+// interval_s: none for a step up to 1.5 intervals, else the whole intervals
+// it spans, less one.
+inline int64_t MissingInStep(double step_s, double interval_s) {
+  return step_s <= 1.5 * interval_s ? 0 : static_cast<int64_t>(std::llround(step_s / interval_s)) - 1;
+}
 
 }  // namespace gyrocal

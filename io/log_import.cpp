@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "calib/error.h"
+#include "calib/samples.h"
 #include "calib/units.h"
 #include "io/number.h"
 
@@ -12,19 +13,11 @@ namespace gyrocal {
 
 namespace {
 
-double MedianStep_s(const RawLog& log) {
-  std::vector<double> d;
-  for (size_t i = 1; i < log.samples.size(); ++i) d.push_back(log.samples[i].time_s - log.samples[i - 1].time_s);
-  if (d.empty()) return 1.0;
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  return d[d.size() / 2];
-}
-
 // The signal the plateaus are found in, deg/s: the measured table rate, or
 // the gyro output itself.
 std::vector<double> StillSignal(const RawLog& log, double S0_arcsec_per_pulse) {
   std::vector<double> x;
-  const double dt = MedianStep_s(log);
+  const double dt = log.sample_interval_s;
   for (const RawSample& s : log.samples)
     x.push_back(log.has_table_rate ? s.table_rate_deg_s
                                    : units::DegHToDegS(OutputToRate_deg_h(log.output_kind, s.output, dt,
@@ -75,15 +68,11 @@ ImportedStation Span(const RawLog& log, size_t which, int station, int64_t begin
   s.t_start_s = log.samples[begin].time_s;
   s.t_end_s = log.samples[end - 1].time_s;
   s.samples = end - begin;
-  const double dt = MedianStep_s(log);
   double rate = 0, temp = 0;
   for (int64_t i = begin; i < end; ++i) {
     rate += log.samples[i].table_rate_deg_s;
     temp += log.samples[i].temp_C;
-    if (i > begin) {
-      const double step = log.samples[i].time_s - log.samples[i - 1].time_s;
-      if (step > 1.5 * dt) s.missing += std::llround(step / dt) - 1;
-    }
+    if (i > begin) s.missing += MissingInStep(log.samples[i].time_s - log.samples[i - 1].time_s, log.sample_interval_s);
   }
   if (log.has_table_rate) s.table_rate_deg_s = rate / static_cast<double>(s.samples);
   if (log.has_temp) s.temp_C = temp / static_cast<double>(s.samples);
@@ -107,7 +96,7 @@ void StationsByColumn(const Plan& plan, const RawLog& log, size_t which, int* ne
 }
 
 void StationsByPlateaus(const Plan& plan, const RawLog& log, size_t which, int* next, ImportResult* r) {
-  const double dt = MedianStep_s(log);
+  const double dt = log.sample_interval_s;
   const std::vector<double> x = StillSignal(log, plan.S0_arcsec_per_pulse.value_or(1.0));
   std::vector<double> t;
   for (const RawSample& s : log.samples) t.push_back(s.time_s);

@@ -6,6 +6,7 @@
 #include "calib/bin_accumulator.h"
 #include "calib/error.h"
 #include "calib/kinematics.h"
+#include "calib/samples.h"
 #include "io/csv.h"
 #include "io/number.h"
 #include "io/sha256.h"
@@ -106,8 +107,8 @@ class ObservationReader {
       throw Error(path_, Line(),
                   "sample interval " + MessageNumber(step) + " s does not match the plan's " +
                       MessageNumber(plan_.sample_rate_hz) + " Hz");
-    if (step <= 1.5 * dt_) return;
-    const int64_t missing = std::llround(step / dt_) - 1;
+    const int64_t missing = MissingInStep(step, dt_);
+    if (missing == 0) return;
     if (missing > kMaxMissingInARow)
       throw Error(path_, Line(),
                   "station '" + plan_.stations[si].id + "': gap of " + MessageNumber(step) + " s before time_s " +

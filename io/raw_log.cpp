@@ -160,6 +160,14 @@ void AnglesToRates(const std::vector<double>& angle_deg, RawLog* log) {
   }
 }
 
+double MedianStep_s(const std::vector<RawSample>& samples) {
+  std::vector<double> d;
+  for (size_t i = 1; i < samples.size(); ++i) d.push_back(samples[i].time_s - samples[i - 1].time_s);
+  if (d.empty()) return 1.0;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
+}
+
 }  // namespace
 
 std::vector<ColumnMapping> ParseColumnMap(const std::string& text) {
@@ -243,6 +251,7 @@ RawLog ReadRawLog(const std::string& path, const std::vector<ColumnMapping>& map
     log.samples.push_back(s);
   }
   if (log.samples.empty()) throw Error(path, 0, "no data rows");
+  log.sample_interval_s = MedianStep_s(log.samples);
   if (!angles.empty()) AnglesToRates(angles, &log);
   return log;
 }

@@ -39,6 +39,7 @@ struct RawLog {
   char delimiter = ',';
   OutputKind output_kind = OutputKind::kRateDegS;
   bool has_temp = false, has_table_rate = false, has_station = false;
+  double sample_interval_s = 1.0;  // the median step between rows
   std::vector<RawSample> samples;
   std::vector<std::string> stations;  // per sample, when the log has a station column
 };
