@@ -9,6 +9,7 @@
 #include <sstream>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 
 #include "calib/params.h"
@@ -43,6 +44,57 @@ Result Gyrocal(const std::string& args, const TempDir& dir) {
   r.err = testing::ReadText(err_file);
   std::filesystem::remove(err_file);
   return r;
+}
+
+// Runs the simulator over plan into dir/out (extra: more options); true
+// when it succeeded.
+bool Simulate(const TempDir& dir, const std::string& plan, const std::string& out, const std::string& extra = "") {
+  const Result r = Gyrocal("simulate --spec " + kSpec + " --plan " + plan + " --out " + dir.File(out) + extra, dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+  return r.code == 0;
+}
+
+std::vector<std::string> SplitFields(const std::string& line) {
+  std::vector<std::string> f;
+  std::istringstream fields(line);
+  for (std::string x; std::getline(fields, x, ',');) f.push_back(x);
+  return f;
+}
+
+// The fields of each data row of a gyrocal CSV (comments and header left
+// out).
+std::vector<std::vector<std::string>> DataRows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] == '#' || line.rfind("time_s", 0) == 0) continue;
+    rows.push_back(SplitFields(line));
+  }
+  return rows;
+}
+
+// The text with each data row replaced by row(fields); comments and the
+// header kept (header given to header() when set).
+std::string MapDataRows(const std::string& text, const std::function<std::string(std::vector<std::string>)>& row,
+                        const std::function<std::string(const std::string&)>& header = nullptr) {
+  std::string out;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.empty() || line[0] == '#') {
+      out += line + "\n";
+    } else if (line.rfind("time_s", 0) == 0) {
+      out += (header ? header(line) : line) + "\n";
+    } else {
+      out += row(SplitFields(line)) + "\n";
+    }
+  }
+  return out;
+}
+
+std::string JoinFields(const std::vector<std::string>& f) {
+  std::string s;
+  for (size_t i = 0; i < f.size(); ++i) s += (i ? "," : "") + f[i];
+  return s;
 }
 
 TEST(Cli, HelpAndUsage) {
@@ -229,14 +281,11 @@ TEST(CliFit, BadInputExitsTwoSolverFailureExitsOneNothingWritten) {
 TEST(CliFit, NoSolverLogLinesReachTheUser) {
   TempDir dir;
   const std::string plan = kSource + "/testplans/rate_table_scale_factor.yaml";
-  ASSERT_EQ(Gyrocal("simulate --spec " + kSpec + " --plan " + plan + " --out " + dir.File("s.csv") +
-                        " --output rate_deg_s",
-                    dir)
-                .code,
-            0);
-  std::string text = testing::ReadText(dir.File("s.csv"));
-  text.replace(text.find(",rate_deg_s,"), 12, ",rate_deg_h,");  // the header, not the comment
-  { std::ofstream(dir.File("mislabelled.csv")) << text; }
+  ASSERT_TRUE(Simulate(dir, plan, "s.csv", " --output rate_deg_s"));
+  std::ofstream(dir.File("mislabelled.csv"))
+      << MapDataRows(testing::ReadText(dir.File("s.csv")), JoinFields, [](const std::string&) {
+           return "time_s,station,rate_deg_h,temp_C";  // deg/s numbers under a deg/h header
+         });
   const Result r = Gyrocal("fit --plan " + plan + " --data " + dir.File("mislabelled.csv") + " --out " +
                                dir.File("f.yaml"),
                            dir);
@@ -251,34 +300,28 @@ TEST(CliFit, NoSolverLogLinesReachTheUser) {
 TEST(CliFit, WrongUnitOrSignIsRefusedWithAHint) {
   TempDir dir;
   const std::string plan = kSource + "/testplans/rate_table_scale_factor.yaml";
-  ASSERT_EQ(Gyrocal("simulate --spec " + kSpec + " --plan " + plan + " --out " + dir.File("s.csv"), dir).code, 0);
+  ASSERT_TRUE(Simulate(dir, plan, "s.csv"));
   const std::string text = testing::ReadText(dir.File("s.csv"));
   auto fit = [&](const std::string& data) {
     std::ofstream(dir.File("d.csv")) << data;
     return Gyrocal("fit --plan " + plan + " --data " + dir.File("d.csv") + " --out " + dir.File("f.yaml"), dir);
   };
   // deg/h numbers under rate_deg_s: 3600x too large.
-  std::string as_deg_s = text;
-  as_deg_s.replace(as_deg_s.find(",rate_deg_h,"), 12, ",rate_deg_s,");
-  const Result unit = fit(as_deg_s);
+  const Result unit =
+      fit(MapDataRows(text, JoinFields, [](const std::string&) { return "time_s,station,rate_deg_s,temp_C"; }));
   EXPECT_EQ(unit.code, 2) << unit.err;
   EXPECT_NE(unit.err.find("3600x larger"), std::string::npos) << unit.err;
   EXPECT_NE(unit.err.find("(unit)"), std::string::npos) << unit.err;
   EXPECT_FALSE(std::filesystem::exists(dir.File("f.yaml")));
-  // deg/h numbers divided by 3600 under rate_deg_h: deg/s data mislabelled.
-  std::string negated, scaled;
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) {
-    if (line.empty() || line[0] == '#' || line.rfind("time_s", 0) == 0) {
-      negated += line + "\n";
-      scaled += line + "\n";
-      continue;
-    }
-    const size_t a = line.find(',', line.find(',') + 1), b = line.find(',', a + 1);
-    const double v = std::stod(line.substr(a + 1, b - a - 1));
-    negated += line.substr(0, a + 1) + FormatDouble(-v) + line.substr(b) + "\n";
-    scaled += line.substr(0, a + 1) + FormatDouble(v / 3600.0) + line.substr(b) + "\n";
-  }
+  // time_s,station,rate_deg_h,temp_C: the output negated, and divided by
+  // 3600 under rate_deg_h (deg/s data mislabelled).
+  auto with_output = [&](double factor) {
+    return MapDataRows(text, [factor](std::vector<std::string> f) {
+      f[2] = FormatDouble(factor * std::stod(f[2]));
+      return JoinFields(f);
+    });
+  };
+  const std::string negated = with_output(-1.0), scaled = with_output(1.0 / 3600.0);
   const Result small = fit(scaled);
   EXPECT_EQ(small.code, 2) << small.err;
   EXPECT_NE(small.err.find("3600x smaller"), std::string::npos) << small.err;
@@ -298,12 +341,15 @@ TEST(CliFit, WrongUnitOrSignIsRefusedWithAHint) {
 TEST(CliFit, MissingTemperatureIsNoted) {
   TempDir dir;
   const std::string plan = kSource + "/testplans/thermal_soak.yaml";
-  ASSERT_EQ(Gyrocal("simulate --spec " + kSpec + " --plan " + plan + " --out " + dir.File("s.csv"), dir).code, 0);
-  std::istringstream lines(testing::ReadText(dir.File("s.csv")));
-  std::string no_temp;
-  for (std::string line; std::getline(lines, line);)  // time_s,station,rate_deg_h,temp_C: drop the last field
-    no_temp += (line.empty() || line[0] == '#' ? line : line.substr(0, line.rfind(','))) + "\n";
-  std::ofstream(dir.File("d.csv")) << no_temp;
+  ASSERT_TRUE(Simulate(dir, plan, "s.csv"));
+  // time_s,station,rate_deg_h,temp_C: the last column dropped.
+  std::ofstream(dir.File("d.csv")) << MapDataRows(
+      testing::ReadText(dir.File("s.csv")),
+      [](std::vector<std::string> f) {
+        f.pop_back();
+        return JoinFields(f);
+      },
+      [](const std::string&) { return "time_s,station,rate_deg_h"; });
   const Result r = Gyrocal("fit --plan " + plan + " --data " + dir.File("d.csv") + " --out " + dir.File("f.yaml"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("note: the data has no temp_C column"), std::string::npos) << r.err;
@@ -322,22 +368,14 @@ TEST(CliFit, MissingTemperatureIsNoted) {
 TEST(CliImport, ControllerLogToASpec) {
   TempDir dir;
   const std::string plan = kSource + "/testplans/rate_table_scale_factor.yaml";
-  ASSERT_EQ(Gyrocal("simulate --spec " + kSpec + " --plan " + plan + " --out " + dir.File("s.csv") +
-                        " --output rate_deg_s --no-noise",
-                    dir)
-                .code,
-            0);
+  ASSERT_TRUE(Simulate(dir, plan, "s.csv", " --output rate_deg_s --no-noise"));
   // time_s,station,rate_deg_s,temp_C -> the controller's form, after 30 s at rest.
   const Plan p = ReadPlan(plan);
-  std::istringstream lines(testing::ReadText(dir.File("s.csv")));
   std::string log = "Zeit [ms];Drehrate Tisch [deg/s];Kreisel [deg/s]\n";
   for (int i = 0; i < 3000; ++i) log += FormatDouble(1e5 + 10.0 * i) + ";0;0.0000111\n";
-  for (std::string line; std::getline(lines, line);) {
-    if (line.empty() || line[0] == '#' || line.rfind("time_s", 0) == 0) continue;
-    const size_t a = line.find(','), b = line.find(',', a + 1), c = line.find(',', b + 1);
-    const double t_ms = 1e5 + 3e4 + 1e3 * std::stod(line.substr(0, a));
-    const double table = p.stations[p.FindStation(line.substr(a + 1, b - a - 1))].table_rate_deg_s;
-    log += FormatDouble(t_ms) + ";" + FormatDouble(-table) + ";" + line.substr(b + 1, c - b - 1) + "\n";
+  for (const auto& f : DataRows(testing::ReadText(dir.File("s.csv")))) {
+    const double table = p.stations[p.FindStation(f[1])].table_rate_deg_s;
+    log += FormatDouble(1e5 + 3e4 + 1e3 * std::stod(f[0])) + ";" + FormatDouble(-table) + ";" + f[2] + "\n";
   }
   std::ofstream(dir.File("controller.txt")) << log;
   const Result r = Gyrocal("import --plan " + plan + " --in " + dir.File("controller.txt") + " --out " +
