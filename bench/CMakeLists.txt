@@ -9,3 +9,6 @@ target_compile_definitions(gyrocal_validate_fit PRIVATE GYROCAL_SOURCE_DIR="${PR
 
 add_executable(gyrocal_bench_allan bench_allan.cpp)
 target_link_libraries(gyrocal_bench_allan PRIVATE gyrocal::estimators gyrocal::io gyrocal_warnings)
+
+add_executable(gyrocal_make_controller_log make_controller_log.cpp)
+target_link_libraries(gyrocal_make_controller_log PRIVATE gyrocal::io gyrocal_warnings)

@@ -44,9 +44,10 @@ int RunImport(int argc, char** argv) {
   const Plan plan = ReadPlan(plan_path);
   const std::vector<ColumnMapping> mapping = ParseColumnMap(columns);
   const ImportResult result = ImportLogs(plan, in_paths, mapping, ParseDelimiter(delimiter));
-  const std::string csv = CanonicalCsv(plan, result, ProvenanceLine(argc, argv));
+  AtomicOutput csv(out_path);
+  WriteCanonicalCsv(plan, result, ProvenanceLine(argc, argv), [&](std::string_view piece) { csv.Write(piece); });
   const std::string md = report_path.empty() ? "" : ImportSummaryMarkdown(plan, result);
-  WriteFileAtomic(out_path, csv);
+  csv.Commit();
   if (!report_path.empty()) WriteFileAtomic(report_path, md);
   std::fputs(ImportSummaryText(plan, result).c_str(), stdout);
   std::fprintf(stderr, "gyrocal: wrote %s: %zu stations\n", out_path.c_str(), result.stations.size());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <future>
 
 #include "calib/error.h"
 #include "calib/samples.h"
@@ -13,15 +14,17 @@ namespace gyrocal {
 
 namespace {
 
-// The signal the plateaus are found in, deg/s: the measured table rate, or
-// the gyro output itself.
+// The signal the plateaus are found in, deg/s, per block: the measured table
+// rate, or the gyro output itself.
 std::vector<double> StillSignal(const RawLog& log, double S0_arcsec_per_pulse) {
   std::vector<double> x;
   const double dt = log.sample_interval_s;
-  for (const RawSample& s : log.samples)
-    x.push_back(log.has_table_rate ? s.table_rate_deg_s
-                                   : units::DegHToDegS(OutputToRate_deg_h(log.output_kind, s.output, dt,
+  for (const LogBlock& b : log.blocks) {
+    const double n = static_cast<double>(b.samples);
+    x.push_back(log.has_table_rate ? b.sum_table_rate_deg_s / n
+                                   : units::DegHToDegS(OutputToRate_deg_h(log.output_kind, b.sum_output / n, dt,
                                                                           S0_arcsec_per_pulse)));
+  }
   return x;
 }
 
@@ -59,20 +62,22 @@ std::string SignHint(bool other_way, bool of_table_rate) {
          (of_table_rate ? "table" : "gyro") + " counting the other way? use -NAME in --columns (sign)";
 }
 
+// A station over the blocks [begin, end) of a log.
 ImportedStation Span(const RawLog& log, size_t which, int station, int64_t begin, int64_t end) {
   ImportedStation s;
   s.station = station;
   s.log = which;
   s.begin = begin;
   s.end = end;
-  s.t_start_s = log.samples[begin].time_s;
-  s.t_end_s = log.samples[end - 1].time_s;
-  s.samples = end - begin;
+  s.t_start_s = log.blocks[begin].t_first_s;
+  s.t_end_s = log.blocks[end - 1].t_last_s;
   double rate = 0, temp = 0;
   for (int64_t i = begin; i < end; ++i) {
-    rate += log.samples[i].table_rate_deg_s;
-    temp += log.samples[i].temp_C;
-    if (i > begin) s.missing += MissingInStep(log.samples[i].time_s - log.samples[i - 1].time_s, log.sample_interval_s);
+    const LogBlock& b = log.blocks[i];
+    s.samples += b.samples;
+    rate += b.sum_table_rate_deg_s;
+    temp += b.sum_temp_C;
+    s.missing += b.missing_inside + (i > begin ? b.missing_before : 0);
   }
   if (log.has_table_rate) s.table_rate_deg_s = rate / static_cast<double>(s.samples);
   if (log.has_temp) s.temp_C = temp / static_cast<double>(s.samples);
@@ -82,13 +87,14 @@ ImportedStation Span(const RawLog& log, size_t which, int station, int64_t begin
 // The stations of a log with a station column, by name, in plan order.
 void StationsByColumn(const Plan& plan, const RawLog& log, size_t which, int* next, ImportResult* r) {
   size_t i = 0;
-  while (i < log.samples.size()) {
+  while (i < log.blocks.size()) {
     size_t j = i;
-    while (j < log.samples.size() && log.stations[j] == log.stations[i]) ++j;
-    const int si = plan.FindStation(log.stations[i]);
+    while (j < log.blocks.size() && log.blocks[j].station_name == log.blocks[i].station_name) ++j;
+    const std::string& name = log.station_names[log.blocks[i].station_name];
+    const int si = plan.FindStation(name);
     if (si < 0)
-      throw Error(log.path, static_cast<int>(log.samples[i].line),
-                  "station '" + log.stations[i] + "' is not in the plan " + plan.path);
+      throw Error(log.path, static_cast<int>(log.blocks[i].first_line),
+                  "station '" + name + "' is not in the plan " + plan.path);
     r->stations.push_back(Span(log, which, si, static_cast<int64_t>(i), static_cast<int64_t>(j)));
     *next = std::max(*next, si + 1);
     i = j;
@@ -96,11 +102,11 @@ void StationsByColumn(const Plan& plan, const RawLog& log, size_t which, int* ne
 }
 
 void StationsByPlateaus(const Plan& plan, const RawLog& log, size_t which, int* next, ImportResult* r) {
-  const double dt = log.sample_interval_s;
   const std::vector<double> x = StillSignal(log, plan.S0_arcsec_per_pulse.value_or(1.0));
   std::vector<double> t;
-  for (const RawSample& s : log.samples) t.push_back(s.time_s);
-  const int smooth = std::max(1, static_cast<int>(std::lround(0.25 / dt)));
+  for (const LogBlock& b : log.blocks) t.push_back(0.5 * (b.t_first_s + b.t_last_s));
+  const double block_s = (log.blocks.back().t_last_s - log.blocks.front().t_first_s) / static_cast<double>(log.blocks.size());
+  const int smooth = std::max(1, static_cast<int>(std::lround(0.25 / std::max(block_s, 1e-9))));
   const double noise = DifferenceNoise(x) / std::sqrt(static_cast<double>(smooth));
   double shortest = INFINITY;
   for (const Station& st : plan.stations) shortest = std::min(shortest, st.duration_s);
@@ -108,9 +114,12 @@ void StationsByPlateaus(const Plan& plan, const RawLog& log, size_t which, int* 
       FindPlateaus(t, x, std::max(1.0, 0.4 * shortest), std::max(log.has_table_rate ? 0.02 : 0.05, 6.0 * noise),
                    log.has_table_rate ? 1e-3 : 2e-3, smooth);
   for (Plateau& p : plateaus) {
-    double temp = 0;
-    for (int64_t i = p.begin; i < p.end; ++i) temp += log.samples[i].temp_C;
-    p.temp_C = temp / static_cast<double>(p.end - p.begin);
+    double temp = 0, n = 0;
+    for (int64_t i = p.begin; i < p.end; ++i) {
+      temp += log.blocks[i].sum_temp_C;
+      n += static_cast<double>(log.blocks[i].samples);
+    }
+    p.temp_C = temp / n;
   }
   MatchOptions o;
   o.of_table_rate = log.has_table_rate;
@@ -140,10 +149,12 @@ void StationsByPlateaus(const Plan& plan, const RawLog& log, size_t which, int* 
 ImportResult ImportLogs(const Plan& plan, const std::vector<std::string>& paths,
                         const std::vector<ColumnMapping>& mapping, char delimiter) {
   ImportResult r;
+  r.mapping = mapping;
+  r.delimiter = delimiter;
   int next = 0;  // the first plan station not yet found
   double last_t = -INFINITY;
   for (size_t k = 0; k < paths.size(); ++k) {
-    r.logs.push_back(ReadRawLog(paths[k], mapping, delimiter));
+    r.logs.push_back(ScanRawLog(paths[k], mapping, delimiter));
     const RawLog& log = r.logs.back();
     if (log.has_station)
       StationsByColumn(plan, log, k, &next, &r);
@@ -151,9 +162,9 @@ ImportResult ImportLogs(const Plan& plan, const std::vector<std::string>& paths,
       StationsByPlateaus(plan, log, k, &next, &r);
     // Times must increase through the canonical file: a log whose clock
     // starts again is moved on past the one before.
-    const double first = log.samples.front().time_s;
+    const double first = log.blocks.front().t_first_s;
     r.time_offset_s.push_back(first > last_t ? 0.0 : last_t + 1.0 - first);
-    last_t = log.samples.back().time_s + r.time_offset_s.back();
+    last_t = log.blocks.back().t_last_s + r.time_offset_s.back();
   }
   std::vector<int> found(plan.stations.size(), 0);
   for (const auto& s : r.stations) ++found[s.station];
@@ -169,35 +180,124 @@ ImportResult ImportLogs(const Plan& plan, const std::vector<std::string>& paths,
   return r;  // in the logs' order, which is the plan's
 }
 
-std::string CanonicalCsv(const Plan& plan, const ImportResult& r, const std::string& provenance_comment) {
-  const bool temp = std::all_of(r.logs.begin(), r.logs.end(), [](const RawLog& l) { return l.has_temp; });
-  const bool table = std::all_of(r.logs.begin(), r.logs.end(), [](const RawLog& l) { return l.has_table_rate; });
-  const OutputKind kind = r.logs.front().output_kind;
+namespace {
+
+struct CanonicalColumns {
+  bool temp = false, table = false;
+  OutputKind kind = OutputKind::kRateDegS;
+};
+
+CanonicalColumns ColumnsOf(const ImportResult& r) {
+  CanonicalColumns c;
+  c.temp = std::all_of(r.logs.begin(), r.logs.end(), [](const RawLog& l) { return l.has_temp; });
+  c.table = std::all_of(r.logs.begin(), r.logs.end(), [](const RawLog& l) { return l.has_table_rate; });
+  c.kind = r.logs.front().output_kind;
   for (const RawLog& l : r.logs)
-    if (l.output_kind != kind) throw Error(l.path, 0, "an output column of another kind than the first log's");
-  std::string out;
-  if (!provenance_comment.empty()) out += "# " + provenance_comment + "\n";
-  out += std::string("time_s,station,") + InfoOf(kind).column + (temp ? ",temp_C" : "") +
-         (table ? ",table_rate_deg_s" : "") + "\n";
-  for (const ImportedStation& s : r.stations) {
-    const RawLog& log = r.logs[s.log];
-    for (int64_t i = s.begin; i < s.end; ++i) {
-      const RawSample& x = log.samples[i];
-      AppendDouble(&out, x.time_s + r.time_offset_s[s.log]);
-      out += "," + plan.stations[s.station].id + ",";
-      AppendDouble(&out, x.output);
-      if (temp) {
-        out += ',';
-        AppendDouble(&out, x.temp_C);
-      }
-      if (table) {
-        out += ',';
-        AppendDouble(&out, x.table_rate_deg_s);
-      }
-      out += '\n';
-    }
+    if (l.output_kind != c.kind) throw Error(l.path, 0, "an output column of another kind than the first log's");
+  return c;
+}
+
+// The row's fields are copied as the log wrote them (checked by the scan);
+// the time is put in s by moving its decimal point (or, for a log moved on
+// in time, computed), and an encoder's rate is computed.
+void AppendRow(const RawSample& x, const RawTexts& f, const RawLogReader& reader, double offset_s,
+               const std::string& id, const CanonicalColumns& c, std::string* out) {
+  if (offset_s != 0 || f.time.negate || !AppendDecimalShifted(f.time.text, reader.time_decimals(), out)) {
+    double t = 0;
+    ParseDouble(f.time.text, &t);
+    AppendDouble(out, (f.time.negate ? -t : t) / reader.time_per_s() + offset_s);
   }
-  return out;
+  *out += ',';
+  *out += id;
+  *out += ',';
+  AppendField(f.output, out);
+  if (c.temp) {
+    *out += ',';
+    AppendField(f.temp_C, out);
+  }
+  if (c.table) {
+    *out += ',';
+    if (reader.has_encoder_angle())
+      AppendDouble(out, x.table_rate_deg_s);
+    else
+      AppendField(f.table_rate_deg_s, out);
+  }
+  *out += '\n';
+}
+
+// A station's data rows in its log: [first, last].
+struct RowSpan {
+  int64_t first = 0, last = 0;
+  const std::string* id = nullptr;
+};
+
+// Hands full pieces to `write` on a second thread, one at a time and in
+// order, while the next piece is being filled: the write (a copy into the
+// page cache) overlaps the formatting.
+class PipelinedWriter {
+ public:
+  explicit PipelinedWriter(const std::function<void(std::string_view)>& write) : write_(write) {}
+  std::string* piece() { return &filling_; }
+  void MaybeHandOver() {
+    if (filling_.size() < (size_t{1} << 20)) return;
+    if (writing_.valid()) writing_.get();  // rethrows a failed write
+    filling_.swap(written_);
+    filling_.clear();
+    writing_ = std::async(std::launch::async, [this] { write_(written_); });
+  }
+  void Finish() {
+    if (writing_.valid()) writing_.get();
+    if (!filling_.empty()) write_(filling_);
+    filling_.clear();
+  }
+
+ private:
+  const std::function<void(std::string_view)>& write_;
+  std::string filling_, written_;
+  std::future<void> writing_;  // its destructor waits, so no write outlives the writer
+};
+
+// One log's rows inside its stations, streamed.
+void WriteLogStations(const Plan& plan, const ImportResult& r, size_t which, const CanonicalColumns& c,
+                      PipelinedWriter* out) {
+  const RawLog& log = r.logs[which];
+  std::vector<RowSpan> spans;
+  for (const ImportedStation& s : r.stations)
+    if (s.log == which)
+      spans.push_back({log.blocks[s.begin].first_row,
+                       log.blocks[s.end - 1].first_row + log.blocks[s.end - 1].samples - 1,
+                       &plan.stations[s.station].id});
+  std::sort(spans.begin(), spans.end(), [](const RowSpan& a, const RowSpan& b) { return a.first < b.first; });
+  RawLogReader reader(log.path, r.mapping, r.delimiter, RawRead::kTexts);
+  RawSample x;
+  RawTexts f;
+  size_t k = 0;
+  for (int64_t row = 0; k < spans.size() && reader.Next(&x, &f); ++row) {
+    while (k < spans.size() && row > spans[k].last) ++k;
+    if (k == spans.size() || row < spans[k].first) continue;
+    AppendRow(x, f, reader, r.time_offset_s[which], *spans[k].id, c, out->piece());
+    out->MaybeHandOver();
+  }
+}
+
+}  // namespace
+
+void WriteCanonicalCsv(const Plan& plan, const ImportResult& r, const std::string& provenance_comment,
+                       const std::function<void(std::string_view)>& write) {
+  const CanonicalColumns c = ColumnsOf(r);
+  PipelinedWriter out(write);
+  std::string& head = *out.piece();
+  if (!provenance_comment.empty()) head += "# " + provenance_comment + "\n";
+  head += std::string("time_s,station,") + InfoOf(c.kind).column + (c.temp ? ",temp_C" : "") +
+          (c.table ? ",table_rate_deg_s" : "") + "\n";
+  for (size_t k = 0; k < r.logs.size(); ++k) WriteLogStations(plan, r, k, c, &out);
+  out.Finish();
+}
+
+std::string CanonicalCsv(const Plan& plan, const ImportResult& r, const std::string& provenance_comment) {
+  std::string all;
+  WriteCanonicalCsv(plan, r, provenance_comment, [&](std::string_view piece) { all += piece; });
+  return all;
 }
 
 }  // namespace gyrocal

@@ -3,7 +3,9 @@
 // station column that fit, allan and compensate read as it is.
 #pragma once
 
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "calib/plan.h"
@@ -15,7 +17,7 @@ namespace gyrocal {
 struct ImportedStation {
   int station = 0;   // plan index
   size_t log = 0;    // which input
-  int64_t begin = 0, end = 0;  // sample indices in that log
+  int64_t begin = 0, end = 0;  // block indices in that log (RawLog::blocks)
   double t_start_s = 0, t_end_s = 0;
   int64_t samples = 0, missing = 0;
   double table_rate_deg_s = NAN;  // measured mean (NaN without one)
@@ -28,7 +30,9 @@ struct UnmatchedPlateau {
 };
 
 struct ImportResult {
-  std::vector<RawLog> logs;
+  std::vector<RawLog> logs;  // the logs' blocks (the rows stay in the files)
+  std::vector<ColumnMapping> mapping;  // how they were read, for reading them again
+  char delimiter = 0;
   std::vector<ImportedStation> stations;  // in plan order
   std::vector<UnmatchedPlateau> unmatched;
   std::vector<UnmatchedPlateau> plateaus;  // every plateau found (station -1: matched none)
@@ -47,7 +51,11 @@ ImportResult ImportLogs(const Plan& plan, const std::vector<std::string>& paths,
                         const std::vector<ColumnMapping>& mapping, char delimiter);
 
 // The canonical CSV of the stations: time_s, station, the output column,
-// then temp_C and table_rate_deg_s where the logs have them.
+// then temp_C and table_rate_deg_s where the logs have them. Reads the logs
+// again, streaming, and hands the text to `write` in pieces of about 1 MB.
+void WriteCanonicalCsv(const Plan& plan, const ImportResult& result, const std::string& provenance_comment,
+                       const std::function<void(std::string_view)>& write);
+// The same, whole (for small logs and tests).
 std::string CanonicalCsv(const Plan& plan, const ImportResult& result, const std::string& provenance_comment);
 
 }  // namespace gyrocal

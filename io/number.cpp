@@ -36,6 +36,34 @@ void AppendDouble(std::string* out, double x) {
   out->append(buf, r.ptr);
 }
 
+bool AppendDecimalShifted(std::string_view text, int places, std::string* out) {
+  const bool negative = !text.empty() && text.front() == '-';
+  if (negative) text.remove_prefix(1);
+  const size_t dot = text.find('.');
+  const std::string_view whole = text.substr(0, dot);
+  const std::string_view fraction = dot == std::string_view::npos ? std::string_view() : text.substr(dot + 1);
+  const auto digits = [](std::string_view d) {
+    for (char c : d)
+      if (c < '0' || c > '9') return false;
+    return true;
+  };
+  if (whole.empty() || !digits(whole) || !digits(fraction)) return false;
+  if (negative) *out += '-';
+  const long point = static_cast<long>(whole.size()) - places;  // digits before the new point
+  if (point <= 0) {
+    *out += "0.";
+    out->append(static_cast<size_t>(-point), '0');
+    out->append(whole.data(), whole.size());
+  } else {
+    out->append(whole.data(), static_cast<size_t>(point));
+    *out += '.';
+    out->append(whole.data() + point, whole.size() - static_cast<size_t>(point));
+  }
+  out->append(fraction.data(), fraction.size());
+  if (out->back() == '.') out->pop_back();
+  return true;
+}
+
 std::string FormatDouble(double x) {
   std::string s;
   AppendDouble(&s, x);

@@ -17,5 +17,10 @@ bool ParseInt(std::string_view text, int* out);
 std::string FormatDouble(double x);
 // Appends FormatDouble(x) to out; no allocation beyond out's growth.
 void AppendDouble(std::string* out, double x);
+// Appends the plain decimal `text` ([-]digits[.digits]) divided by
+// 10^places, as exact decimal text ("1234.5", 3 -> "1.2345"; "5", 3 ->
+// "0.005"). Returns false, appending nothing, for any other text (an
+// exponent, a '+', blanks).
+bool AppendDecimalShifted(std::string_view text, int places, std::string* out);
 
 }  // namespace gyrocal

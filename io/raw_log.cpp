@@ -2,9 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <thread>
+
+#include <fast_float/fast_float.h>
 
 #include "calib/error.h"
+#include "calib/samples.h"
 #include "io/number.h"
 
 namespace gyrocal {
@@ -14,9 +20,11 @@ namespace {
 // The canonical columns a log may map, and the factor to s for the times.
 struct TimeUnit {
   const char* name;
-  double to_s;
+  double per_s;  // divided by, not multiplied by 1e-3: 1001 ms reads as 1.001 s, not 1.0010000000000001
+  int decimals;  // log10(per_s)
 };
-constexpr TimeUnit kTimeUnits[] = {{"time_s", 1.0}, {"time_ms", 1e-3}, {"time_us", 1e-6}, {"time_ns", 1e-9}};
+constexpr TimeUnit kTimeUnits[] = {
+    {"time_s", 1.0, 0}, {"time_ms", 1e3, 3}, {"time_us", 1e6, 6}, {"time_ns", 1e9, 9}};
 constexpr const char* kOtherColumns[] = {"temp_C", "table_rate_deg_s", "table_angle_deg", "station"};
 
 bool Known(const std::string& name) {
@@ -65,7 +73,8 @@ std::string DelimiterName(char d) { return d == '\t' ? "tab" : d == ' ' ? "space
 // Where each canonical column is in the header (-1: absent), and its sign.
 struct Layout {
   int time = -1, output = -1, temp = -1, table_rate = -1, table_angle = -1, station = -1;
-  double time_to_s = 1.0;
+  double time_per_s = 1.0;
+  int time_decimals = 0;
   double sign[6] = {1, 1, 1, 1, 1, 1};  // by the order above
   OutputKind kind = OutputKind::kRateDegS;
 };
@@ -99,7 +108,8 @@ Layout LayoutOf(const std::vector<std::string>& header, const std::vector<Column
     const int i = source_of(t.name, &l.sign[0]);
     if (i >= 0) {
       l.time = i;
-      l.time_to_s = t.to_s;
+      l.time_per_s = t.per_s;
+      l.time_decimals = t.decimals;
       break;
     }
   }
@@ -125,47 +135,6 @@ Layout LayoutOf(const std::vector<std::string>& header, const std::vector<Column
                     "': name the log's columns with --columns");
   }
   return l;
-}
-
-double Number(const std::vector<std::string>& f, int i, const std::string& path, int64_t line,
-              const std::vector<std::string>& header) {
-  double x;
-  if (i >= static_cast<int>(f.size()))
-    throw Error(path, static_cast<int>(line), "the row has no field for column '" + header[i] + "'");
-  if (!ParseDouble(f[i], &x) || !std::isfinite(x))
-    throw Error(path, static_cast<int>(line), "column '" + header[i] + "': '" + f[i] + "' is not a finite number");
-  return x;
-}
-
-// The encoder angle (deg, may wrap at 360) as a rate: unwrapped sample to
-// sample (a step turns the table less than half a turn), then the centred
-// difference over about a second. One sample's step over its own interval
-// would be biased by timestamp jitter (the mean of d/dt is not d/mean dt);
-// over a second the jitter's share is a millionth.
-void AnglesToRates(const std::vector<double>& angle_deg, RawLog* log) {
-  const size_t n = log->samples.size();
-  std::vector<double> unwrapped(n);
-  unwrapped[0] = angle_deg[0];
-  for (size_t k = 1; k < n; ++k) {
-    double d = angle_deg[k] - angle_deg[k - 1];
-    d -= 360.0 * std::round(d / 360.0);
-    unwrapped[k] = unwrapped[k - 1] + d;
-  }
-  const double span_s = log->samples[n - 1].time_s - log->samples[0].time_s;
-  const size_t half = n > 1 ? std::max<size_t>(1, static_cast<size_t>(0.5 * (n - 1) / std::max(span_s, 1e-9))) : 0;
-  for (size_t k = 0; k < n; ++k) {
-    const size_t a = k >= half ? k - half : 0, b = std::min(n - 1, k + half);
-    log->samples[k].table_rate_deg_s =
-        b > a ? (unwrapped[b] - unwrapped[a]) / (log->samples[b].time_s - log->samples[a].time_s) : 0.0;
-  }
-}
-
-double MedianStep_s(const std::vector<RawSample>& samples) {
-  std::vector<double> d;
-  for (size_t i = 1; i < samples.size(); ++i) d.push_back(samples[i].time_s - samples[i - 1].time_s);
-  if (d.empty()) return 1.0;
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  return d[d.size() / 2];
 }
 
 }  // namespace
@@ -210,49 +179,461 @@ char DetectDelimiter(const std::string& header_line) {
   return best;
 }
 
-RawLog ReadRawLog(const std::string& path, const std::vector<ColumnMapping>& mapping, char delimiter) {
-  std::ifstream in(path);
-  if (!in) throw Error(path, 0, "cannot open file");
-  RawLog log;
-  log.path = path;
-  std::string text;
-  int64_t line = 0;
+namespace {
+
+std::string_view Trimmed(const char* a, const char* b) {
+  while (a < b && (*a == ' ' || *a == '\t' || *a == '"')) ++a;
+  while (b > a && (b[-1] == ' ' || b[-1] == '\t' || b[-1] == '\r' || b[-1] == '"')) --b;
+  return std::string_view(a, static_cast<size_t>(b - a));
+}
+
+// The fields of a data row, split in place up to field `need` (the rest of
+// the row is not looked at) into out[0 .. need]; returns how many there
+// are. Runs of blanks for the ' ' delimiter.
+size_t SplitView(std::string_view line, char delimiter, size_t need, std::string_view* out) {
+  const char* p = line.data();
+  const char* const e = p + line.size();
+  size_t n = 0;
+  if (delimiter == ' ') {
+    while (p < e && n <= need) {
+      while (p < e && (*p == ' ' || *p == '\t' || *p == '\r')) ++p;
+      if (p >= e) break;
+      const char* q = p;
+      while (q < e && *q != ' ' && *q != '\t' && *q != '\r') ++q;
+      out[n++] = std::string_view(p, static_cast<size_t>(q - p));
+      p = q;
+    }
+    return n;
+  }
+  while (n <= need) {
+    const char* q = p;
+    while (q < e && *q != delimiter) ++q;
+    out[n++] = Trimmed(p, q);
+    if (q == e) break;
+    p = q + 1;
+  }
+  return n;
+}
+
+// A whole field as a number (a leading '+' allowed, as ParseDouble does).
+bool FieldNumber(std::string_view f, double* x) {
+  const char* a = f.data();
+  const char* const b = a + f.size();
+  if (a < b && *a == '+') ++a;
+  if (a == b) return false;
+  const auto r = fast_float::from_chars(a, b, *x);
+  return r.ec == std::errc() && r.ptr == b;
+}
+
+constexpr size_t kPrefillRows = 4096;  // rows read ahead for the sample interval
+
+}  // namespace
+
+void AppendField(const FieldText& f, std::string* out) {
+  std::string_view t = f.text;
+  if (f.negate) {
+    if (!t.empty() && t.front() == '-') {
+      t.remove_prefix(1);
+    } else {
+      if (!t.empty() && t.front() == '+') t.remove_prefix(1);
+      *out += '-';
+    }
+  }
+  out->append(t.data(), t.size());
+}
+
+// A row read ahead: the first rows (for the sample interval), and with an
+// encoder angle the second of rows after it that its rate needs.
+struct Pending {
+  RawSample s;
+  double unwrapped_deg = 0;
+  std::string line;
+};
+
+struct RawLogReader::Impl {
+  std::FILE* file = nullptr;
+  // The file's bytes [pos, end) of buf.
+  std::vector<char> buf = std::vector<char>(size_t{1} << 22);
+  char* data() { return buf.data(); }
+  size_t pos = 0, end = 0;
+  int64_t base = 0;    // the file offset of buf[0]
+  int64_t limit = -1;  // no line from this offset on (-1: to the end)
+  bool file_done = false;
+  int64_t line = 0, bytes = 0;
   std::vector<std::string> header;
-  while (std::getline(in, text)) {
-    ++line;
-    const std::string t = Trim(text);
+  Layout layout;
+  bool angle = false;  // the table rate comes from the encoder angle
+  size_t need = 0;     // the highest column index a row must have
+  std::vector<std::string_view> fields;  // need + 1 of them
+  size_t field_count = 0;                // of which the row has
+  // Rows read ahead: absolute row numbers [next - half, read) are in the
+  // ring, row i at ring[i % ring.size()]. Past the first rows of a log
+  // without an angle, rows go straight from the buffer (next == read).
+  std::vector<Pending> ring = std::vector<Pending>(kPrefillRows + 1);
+  int64_t read = 0, next = 0, half = 0;
+  bool rows_done = false;
+  double last_time_s = 0, last_angle_deg = 0, last_unwrapped_deg = 0;
+  ~Impl() {
+    if (file) std::fclose(file);
+  }
+  Pending& At(int64_t i) { return ring[static_cast<size_t>(i) % ring.size()]; }
+  bool NextLine(std::string_view* out);
+  bool NextDataLine(std::string_view* out);
+  void Texts(RawTexts* t) const;
+};
+
+// The next line of the file, without its '\n'; false at the end.
+bool RawLogReader::Impl::NextLine(std::string_view* out) {
+  for (;;) {
+    if (limit >= 0 && base + static_cast<int64_t>(pos) >= limit) return false;
+    const char* nl = static_cast<const char*>(std::memchr(data() + pos, '\n', end - pos));
+    if (nl || (file_done && pos < end)) {
+      const size_t len = nl ? static_cast<size_t>(nl - (data() + pos)) : end - pos;
+      *out = std::string_view(data() + pos, len);
+      pos += len + (nl ? 1 : 0);
+      bytes += static_cast<int64_t>(len) + 1;
+      ++line;
+      return true;
+    }
+    if (file_done) return false;
+    std::memmove(data(), data() + pos, end - pos);
+    base += static_cast<int64_t>(pos);
+    end -= pos;
+    pos = 0;
+    if (end == buf.size()) buf.resize(2 * buf.size());  // a line longer than the buffer
+    end += std::fread(data() + end, 1, buf.size() - end, file);
+    file_done = std::feof(file) || std::ferror(file);
+  }
+}
+
+// The next line that is neither blank nor a '#' comment.
+bool RawLogReader::Impl::NextDataLine(std::string_view* out) {
+  for (;;) {
+    if (!NextLine(out)) return false;
+    size_t a = 0;
+    while (a < out->size() && ((*out)[a] == ' ' || (*out)[a] == '\t' || (*out)[a] == '\r')) ++a;
+    if (a < out->size() && (*out)[a] != '#') return true;
+  }
+}
+
+// The split fields as texts, with the mapping's signs.
+void RawLogReader::Impl::Texts(RawTexts* t) const {
+  const Layout& l = layout;
+  const auto field = [&](int i, int sign_index) {
+    FieldText f;
+    if (i >= 0 && i < static_cast<int>(field_count)) f.text = fields[i];
+    f.negate = l.sign[sign_index] < 0;
+    return f;
+  };
+  t->time = field(l.time, 0);
+  t->output = field(l.output, 1);
+  t->temp_C = field(l.temp, 2);
+  t->table_rate_deg_s = field(l.table_rate, 3);
+  t->station = field(l.station, 5).text;
+}
+
+OutputKind RawLogReader::output_kind() const { return impl_->layout.kind; }
+bool RawLogReader::has_temp() const { return impl_->layout.temp >= 0; }
+bool RawLogReader::has_table_rate() const { return impl_->layout.table_rate >= 0 || impl_->layout.table_angle >= 0; }
+bool RawLogReader::has_station() const { return impl_->layout.station >= 0; }
+bool RawLogReader::has_encoder_angle() const { return impl_->angle; }
+double RawLogReader::time_per_s() const { return impl_->layout.time_per_s; }
+int RawLogReader::time_decimals() const { return impl_->layout.time_decimals; }
+
+RawLogReader::RawLogReader(std::string path, const std::vector<ColumnMapping>& mapping, char delimiter, RawRead read)
+    : path_(std::move(path)), read_(read), impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.file = std::fopen(path_.c_str(), "rb");
+  if (!m.file) throw Error(path_, 0, "cannot open file");
+  std::string_view text;
+  while (m.NextLine(&text)) {
+    const std::string t = Trim(std::string(text));
     if (t.empty() || t[0] == '#') continue;
-    log.delimiter = delimiter ? delimiter : DetectDelimiter(text);
-    header = Split(text, log.delimiter);
+    delimiter_ = delimiter ? delimiter : DetectDelimiter(std::string(text));
+    m.header = Split(std::string(text), delimiter_);
     break;
   }
-  if (header.empty()) throw Error(path, 0, "no header line");
-  const Layout l = LayoutOf(header, mapping, path, log.delimiter);
-  log.output_kind = l.kind;
-  log.has_temp = l.temp >= 0;
-  log.has_table_rate = l.table_rate >= 0 || l.table_angle >= 0;
-  log.has_station = l.station >= 0;
-  std::vector<double> angles;
-  while (std::getline(in, text)) {
-    ++line;
-    const std::string t = Trim(text);
-    if (t.empty() || t[0] == '#') continue;
-    const std::vector<std::string> f = Split(text, log.delimiter);
-    RawSample s;
-    s.line = line;
-    s.time_s = l.sign[0] * Number(f, l.time, path, line, header) * l.time_to_s;
-    if (!log.samples.empty() && !(s.time_s > log.samples.back().time_s))
-      throw Error(path, static_cast<int>(line), "time " + f[l.time] + " is not after the previous row's");
-    s.output = l.sign[1] * Number(f, l.output, path, line, header);
-    if (l.temp >= 0) s.temp_C = l.sign[2] * Number(f, l.temp, path, line, header);
-    if (l.table_rate >= 0) s.table_rate_deg_s = l.sign[3] * Number(f, l.table_rate, path, line, header);
-    if (l.table_angle >= 0 && l.table_rate < 0) angles.push_back(l.sign[4] * Number(f, l.table_angle, path, line, header));
-    if (l.station >= 0) log.stations.push_back(l.station < static_cast<int>(f.size()) ? f[l.station] : "");
-    log.samples.push_back(s);
+  if (m.header.empty()) throw Error(path_, 0, "no header line");
+  m.layout = LayoutOf(m.header, mapping, path_, delimiter_);
+  const Layout& l = m.layout;
+  m.angle = l.table_angle >= 0 && l.table_rate < 0;
+  m.need = static_cast<size_t>(std::max({l.time, l.output, l.temp, l.table_rate, l.table_angle, l.station}));
+  m.fields.resize(m.need + 1);
+  Prefill();
+}
+
+RawLogReader::RawLogReader(const RawLogReader& whole, int64_t offset)
+    : path_(whole.path_),
+      read_(whole.read_),
+      delimiter_(whole.delimiter_),
+      interval_s_(whole.interval_s_),
+      bytes_per_row_(whole.bytes_per_row_),
+      impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  const Impl& w = *whole.impl_;
+  m.file = std::fopen(path_.c_str(), "rb");
+  if (!m.file || std::fseek(m.file, static_cast<long>(offset), SEEK_SET) != 0) throw Error(path_, 0, "cannot open file");
+  m.base = offset;
+  m.header = w.header;
+  m.layout = w.layout;
+  m.need = w.need;
+  m.fields.resize(m.need + 1);
+}
+
+RawLogReader::~RawLogReader() = default;
+
+void RawLogReader::StopAt(int64_t offset) { impl_->limit = offset; }
+int64_t RawLogReader::lines() const { return impl_->line; }
+int64_t RawLogReader::next_offset() const { return impl_->base + static_cast<int64_t>(impl_->pos); }
+
+// Reads the first rows, for the sample interval; sizes the ring for the
+// encoder rate's window of about a second.
+void RawLogReader::Prefill() {
+  Impl& m = *impl_;
+  const int64_t bytes_before = m.bytes;
+  while (m.read < static_cast<int64_t>(kPrefillRows) && ReadRow()) {
   }
-  if (log.samples.empty()) throw Error(path, 0, "no data rows");
-  log.sample_interval_s = MedianStep_s(log.samples);
-  if (!angles.empty()) AnglesToRates(angles, &log);
+  if (m.read == 0) throw Error(path_, 0, "no data rows");
+  if (read_ == RawRead::kTexts && !m.angle) return;  // no times parsed, and no window to size
+  std::vector<double> steps;
+  for (int64_t i = 1; i < m.read; ++i) steps.push_back(m.At(i).s.time_s - m.At(i - 1).s.time_s);
+  if (!steps.empty()) {
+    std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
+    interval_s_ = steps[steps.size() / 2];
+  }
+  bytes_per_row_ = static_cast<double>(m.bytes - bytes_before) / static_cast<double>(m.read);
+  if (!m.angle) return;
+  m.half = std::max<int64_t>(1, std::llround(0.5 / interval_s_));
+  const size_t cap = static_cast<size_t>(std::max<int64_t>(m.read, 2 * m.half + 1)) + 1;
+  if (cap <= m.ring.size()) return;
+  std::vector<Pending> grown(cap);
+  for (int64_t i = 0; i < m.read; ++i) grown[static_cast<size_t>(i) % cap] = std::move(m.At(i));
+  m.ring = std::move(grown);
+}
+
+// Splits a data line into fields and parses what the mode asks for: every
+// value, or (kTexts) the time and angle of a log with an encoder angle.
+void RawLogReader::Parse(std::string_view text, RawSample* s, double* unwrapped_deg) {
+  Impl& m = *impl_;
+  const Layout& l = m.layout;
+  m.field_count = SplitView(text, delimiter_, m.need, m.fields.data());
+  auto number = [&](int i) {
+    double x;
+    if (i >= static_cast<int>(m.field_count))
+      throw Error(path_, static_cast<int>(m.line), "the row has no field for column '" + m.header[i] + "'");
+    if (!FieldNumber(m.fields[i], &x) || !std::isfinite(x))
+      throw Error(path_, static_cast<int>(m.line),
+                  "column '" + m.header[i] + "': '" + std::string(m.fields[i]) + "' is not a finite number");
+    return x;
+  };
+  s->line = m.line;
+  if (read_ == RawRead::kValues || m.angle) {
+    s->time_s = l.sign[0] * number(l.time) / l.time_per_s;
+    if (m.read > 0 && !(s->time_s > m.last_time_s))
+      throw Error(path_, static_cast<int>(m.line), "time " + std::string(m.fields[l.time]) + " is not after the previous row's");
+    m.last_time_s = s->time_s;
+  }
+  if (read_ == RawRead::kValues) {
+    s->output = l.sign[1] * number(l.output);
+    s->temp_C = l.temp >= 0 ? l.sign[2] * number(l.temp) : 0.0;
+    s->table_rate_deg_s = l.table_rate >= 0 ? l.sign[3] * number(l.table_rate) : 0.0;
+  }
+  if (m.angle) {
+    // Unwrapped sample to sample: a step turns the table less than half a turn.
+    const double angle = l.sign[4] * number(l.table_angle);
+    double d = m.read > 0 ? angle - m.last_angle_deg : 0.0;
+    d -= 360.0 * std::round(d / 360.0);
+    m.last_unwrapped_deg = m.read > 0 ? m.last_unwrapped_deg + d : angle;
+    m.last_angle_deg = angle;
+    *unwrapped_deg = m.last_unwrapped_deg;
+  }
+}
+
+// Reads the next data row into the ring; false at the end of the file.
+bool RawLogReader::ReadRow() {
+  Impl& m = *impl_;
+  std::string_view text;
+  if (!m.NextDataLine(&text)) return false;
+  Pending& p = m.At(m.read);
+  p.line.assign(text.data(), text.size());
+  Parse(p.line, &p.s, &p.unwrapped_deg);
+  ++m.read;
+  return true;
+}
+
+// The encoder angle's rate is the centred difference over about a second:
+// one sample's step over its own interval would be biased by timestamp
+// jitter (the mean of d/dt is not d/mean dt); over a second the jitter's
+// share is a millionth.
+bool RawLogReader::Next(RawSample* sample, RawTexts* texts) {
+  Impl& m = *impl_;
+  if (m.half == 0 && m.next == m.read) {  // straight from the buffer
+    std::string_view text;
+    if (m.rows_done || !m.NextDataLine(&text)) {
+      m.rows_done = true;
+      return false;
+    }
+    double unused;
+    Parse(text, sample, &unused);
+    ++m.read;
+    ++m.next;
+    if (texts) m.Texts(texts);
+    return true;
+  }
+  while (!m.rows_done && m.read <= m.next + m.half)
+    if (!ReadRow()) m.rows_done = true;
+  if (m.next >= m.read) return false;
+  Pending& p = m.At(m.next);
+  if (m.half > 0) {
+    const int64_t a = std::max<int64_t>(0, m.next - m.half), b = std::min(m.read - 1, m.next + m.half);
+    const Pending &pa = m.At(a), &pb = m.At(b);
+    p.s.table_rate_deg_s = b > a ? (pb.unwrapped_deg - pa.unwrapped_deg) / (pb.s.time_s - pa.s.time_s) : 0.0;
+  }
+  *sample = p.s;
+  if (texts) {
+    m.field_count = SplitView(p.line, delimiter_, m.need, m.fields.data());
+    m.Texts(texts);
+  }
+  ++m.next;
+  return true;
+}
+
+namespace {
+
+RawLog EmptyLogOf(const RawLogReader& reader) {
+  RawLog log;
+  log.path = reader.path();
+  log.delimiter = reader.delimiter();
+  log.output_kind = reader.output_kind();
+  log.has_temp = reader.has_temp();
+  log.has_table_rate = reader.has_table_rate();
+  log.has_station = reader.has_station();
+  log.sample_interval_s = reader.sample_interval_s();
+  return log;
+}
+
+// The reader's rows summed into blocks of per_block rows (a new block at
+// each change of station name).
+void ScanRows(RawLogReader& reader, int64_t per_block, RawLog* log) {
+  const double dt = log->sample_interval_s;
+  RawSample s;
+  RawTexts texts;
+  const std::string_view& name = texts.station;
+  std::string current;
+  double previous_t = 0;
+  while (reader.Next(&s, log->has_station ? &texts : nullptr)) {
+    const int64_t missing = log->rows > 0 ? MissingInStep(s.time_s - previous_t, dt) : 0;
+    const bool renamed = log->has_station && (log->blocks.empty() || name != current);
+    if (log->blocks.empty() || log->blocks.back().samples >= per_block || renamed) {
+      LogBlock b;
+      b.first_row = log->rows;
+      b.t_first_s = s.time_s;
+      b.first_line = s.line;
+      b.missing_before = missing;
+      if (log->has_station) {
+        auto it = std::find(log->station_names.begin(), log->station_names.end(), name);
+        b.station_name = static_cast<int>(it - log->station_names.begin());
+        if (it == log->station_names.end()) log->station_names.emplace_back(name);
+        current.assign(name.data(), name.size());
+      }
+      log->blocks.push_back(b);
+    } else {
+      log->blocks.back().missing_inside += missing;
+    }
+    LogBlock& b = log->blocks.back();
+    b.t_last_s = s.time_s;
+    ++b.samples;
+    b.sum_output += s.output;
+    b.sum_table_rate_deg_s += s.table_rate_deg_s;
+    b.sum_temp_C += s.temp_C;
+    previous_t = s.time_s;
+    ++log->rows;
+  }
+}
+
+// The tail's blocks after the head's: rows, lines and station names
+// renumbered, the step across the seam checked and counted.
+void AppendTail(RawLog tail, int64_t head_lines, RawLog* log) {
+  if (tail.blocks.empty()) return;
+  LogBlock& first = tail.blocks.front();
+  const LogBlock& last = log->blocks.back();
+  if (!(first.t_first_s > last.t_last_s))
+    throw Error(log->path, static_cast<int>(first.first_line + head_lines),
+                "time " + MessageNumber(first.t_first_s) + " s is not after the previous row's");
+  first.missing_before = MissingInStep(first.t_first_s - last.t_last_s, log->sample_interval_s);
+  for (LogBlock& b : tail.blocks) {
+    b.first_row += log->rows;
+    b.first_line += head_lines;
+    if (b.station_name < 0) continue;
+    const std::string& name = tail.station_names[b.station_name];
+    auto it = std::find(log->station_names.begin(), log->station_names.end(), name);
+    b.station_name = static_cast<int>(it - log->station_names.begin());
+    if (it == log->station_names.end()) log->station_names.push_back(name);
+  }
+  log->blocks.insert(log->blocks.end(), tail.blocks.begin(), tail.blocks.end());
+  log->rows += tail.rows;
+}
+
+// Where a long log is cut in two for two threads: the first line start
+// after its middle; -1 for a log too short to gain from it, or one with an
+// encoder angle.
+int64_t SplitOffset(const RawLogReader& reader, int64_t file_size, int64_t from_bytes) {
+  if (reader.has_encoder_angle() || file_size < from_bytes) return -1;
+  std::FILE* f = std::fopen(reader.path().c_str(), "rb");
+  if (!f) return -1;
+  int64_t at = file_size / 2;
+  std::fseek(f, static_cast<long>(at), SEEK_SET);
+  for (int c = std::fgetc(f); c != EOF && c != '\n'; c = std::fgetc(f)) ++at;
+  std::fclose(f);
+  at += 1;
+  return at < file_size && at > reader.next_offset() ? at : -1;
+}
+
+}  // namespace
+
+RawLog ScanRawLog(const std::string& path, const std::vector<ColumnMapping>& mapping, char delimiter,
+                  int64_t two_threads_from_bytes) {
+  RawLogReader reader(path, mapping, delimiter);
+  RawLog log = EmptyLogOf(reader);
+  std::error_code ec;
+  const int64_t file_size = static_cast<int64_t>(std::filesystem::file_size(path, ec));
+  const double est_rows = static_cast<double>(file_size) / reader.bytes_per_row();
+  const int64_t per_block =
+      std::max<int64_t>({1, std::llround(0.05 / log.sample_interval_s), static_cast<int64_t>(est_rows / 2e5) + 1});
+  const int64_t split = SplitOffset(reader, file_size, two_threads_from_bytes);
+  if (split < 0) {
+    ScanRows(reader, per_block, &log);
+    return log;
+  }
+  // Two halves at once; an error in the second counts for its line only
+  // when the first has none before it.
+  RawLogReader second(reader, split);
+  reader.StopAt(split);
+  RawLog tail = EmptyLogOf(reader);
+  std::exception_ptr tail_error;
+  std::thread t([&] {
+    try {
+      ScanRows(second, per_block, &tail);
+    } catch (...) {
+      tail_error = std::current_exception();
+    }
+  });
+  std::exception_ptr head_error;
+  try {
+    ScanRows(reader, per_block, &log);
+  } catch (...) {
+    head_error = std::current_exception();
+  }
+  t.join();
+  if (head_error) std::rethrow_exception(head_error);
+  if (tail_error) {
+    try {
+      std::rethrow_exception(tail_error);
+    } catch (const Error& e) {
+      throw Error(e.file(), e.line() > 0 ? e.line() + static_cast<int>(reader.lines()) : 0, e.problem());
+    }
+  }
+  AppendTail(std::move(tail), reader.lines(), &log);
   return log;
 }
 

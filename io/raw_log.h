@@ -1,11 +1,17 @@
 // raw_log.h: a lab's own log (a rate-table controller's or a DAQ's), read
 // as it is: its delimiter, header names, time unit and sign conventions,
 // mapped once to gyrocal's canonical columns (docs/formats.md, "Importing").
+//
+// Logs are streamed: RawLogReader holds a few thousand rows at a time, and
+// ScanRawLog keeps one summary per short block of rows, so a 10 M-row log
+// is imported in bounded memory (two passes: scan, then write).
 #pragma once
 
 #include <cstdint>
-#include <optional>
+#include <cstdio>
+#include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "calib/output_kind.h"
@@ -28,10 +34,95 @@ char DetectDelimiter(const std::string& header_line);
 
 // One row in canonical units: time in s, the output in its kind's unit,
 // temperature in degC, the measured table rate in deg/s (from the encoder
-// angle when the log has one), NaN where the log has no such column.
+// angle when the log has one), 0 where the log has no such column.
 struct RawSample {
   double time_s = 0, output = 0, temp_C = 0, table_rate_deg_s = 0;
   int64_t line = 0;
+};
+
+// A field as the log wrote it; negate: the mapping negates that column.
+struct FieldText {
+  std::string_view text;  // empty: not in the log
+  bool negate = false;
+};
+// Appends the field, negated where asked ("-2.5" <-> "2.5", "+1" -> "-1").
+void AppendField(const FieldText& f, std::string* out);
+
+// A row's fields as the log wrote them, for copying them out without
+// reformatting. Valid until the reader's next call of Next.
+struct RawTexts {
+  FieldText time;  // in the log's own unit
+  FieldText output, temp_C, table_rate_deg_s;  // table_rate_deg_s empty with an encoder angle
+  std::string_view station;
+};
+
+// What a reader parses: every column's value, or none but the encoder angle
+// and the time (for the angle's rate), with the fields as texts. kTexts
+// checks nothing else: read a log with kValues first.
+enum class RawRead { kValues, kTexts };
+
+// Streams a log's rows. Throws Error naming the file and line: a column the
+// mapping or the canonical names need but the header lacks (listing the
+// columns found and the delimiter used), a field that is not a finite
+// number, time not increasing.
+class RawLogReader {
+ public:
+  // delimiter: 0 to detect it from the header line.
+  RawLogReader(std::string path, const std::vector<ColumnMapping>& mapping, char delimiter,
+               RawRead read = RawRead::kValues);
+  // A reader of the same log's rows from byte `offset` (a line start) on,
+  // as `whole` reads them (header, layout, sample interval), its lines
+  // counted from there: for reading a long log in two halves at once. Not
+  // for a log with an encoder angle (its rate needs the rows around).
+  RawLogReader(const RawLogReader& whole, int64_t offset);
+  ~RawLogReader();
+  RawLogReader(const RawLogReader&) = delete;
+  RawLogReader& operator=(const RawLogReader&) = delete;
+
+  // The next row; false at the end. texts, when given: the station column
+  // always, the other fields with RawRead::kTexts.
+  bool Next(RawSample* sample, RawTexts* texts = nullptr);
+  // Reads no line starting at or past byte `offset`.
+  void StopAt(int64_t offset);
+  int64_t lines() const;        // the file's lines read so far
+  int64_t next_offset() const;  // the byte offset of the next line
+
+  const std::string& path() const { return path_; }
+  char delimiter() const { return delimiter_; }
+  OutputKind output_kind() const;
+  bool has_temp() const;
+  bool has_table_rate() const;  // a table rate or an encoder angle
+  bool has_station() const;
+  bool has_encoder_angle() const;  // the table rate comes from an angle
+  double time_per_s() const;       // the time column's unit: 1, 1e3 (ms), 1e6 (us) or 1e9 (ns)
+  int time_decimals() const;       // log10 of it
+  // The median step between the first few thousand rows: the DAQ's sample
+  // interval (drops and jitter aside).
+  double sample_interval_s() const { return interval_s_; }
+  double bytes_per_row() const { return bytes_per_row_; }  // of those rows
+
+ private:
+  struct Impl;
+  bool ReadRow();
+  void Prefill();
+  void Parse(std::string_view text, RawSample* s, double* unwrapped_deg);
+  std::string path_;
+  RawRead read_;
+  char delimiter_ = ',';
+  double interval_s_ = 1.0, bytes_per_row_ = 64;
+  std::unique_ptr<Impl> impl_;
+};
+
+// A short run of consecutive rows, summed: what segmentation, the summary
+// and the plot need, without the rows.
+struct LogBlock {
+  double t_first_s = 0, t_last_s = 0;
+  int64_t samples = 0;
+  int64_t missing_inside = 0, missing_before = 0;  // dropped samples within / in the step into it
+  double sum_output = 0, sum_table_rate_deg_s = 0, sum_temp_C = 0;
+  int station_name = -1;  // into RawLog::station_names (a log with a station column)
+  int64_t first_line = 0;
+  int64_t first_row = 0;  // data rows before it in the log
 };
 
 struct RawLog {
@@ -39,15 +130,17 @@ struct RawLog {
   char delimiter = ',';
   OutputKind output_kind = OutputKind::kRateDegS;
   bool has_temp = false, has_table_rate = false, has_station = false;
-  double sample_interval_s = 1.0;  // the median step between rows
-  std::vector<RawSample> samples;
-  std::vector<std::string> stations;  // per sample, when the log has a station column
+  double sample_interval_s = 1.0;
+  int64_t rows = 0;
+  std::vector<LogBlock> blocks;  // in time order; a block never spans two station names
+  std::vector<std::string> station_names;
 };
 
-// Reads path. delimiter: 0 to detect it from the header line. Throws Error
-// naming the file and line: a column the mapping or the canonical names
-// need but the header lacks (listing the columns found and the delimiter
-// used), a field that is not a finite number, time not increasing.
-RawLog ReadRawLog(const std::string& path, const std::vector<ColumnMapping>& mapping, char delimiter);
+// Reads path once into blocks of about 0.05 s (longer for very long logs:
+// at most about 2e5 blocks). A log over two_threads_from_bytes (and without
+// an encoder angle) is read as two halves at once. Throws as RawLogReader
+// does, and for a log without data rows.
+RawLog ScanRawLog(const std::string& path, const std::vector<ColumnMapping>& mapping, char delimiter,
+                  int64_t two_threads_from_bytes = int64_t{64} << 20);
 
 }  // namespace gyrocal

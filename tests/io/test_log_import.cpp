@@ -5,6 +5,7 @@
 // samples, an encoder angle that wraps, one file per position.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -241,16 +242,69 @@ TEST(LogImport, ATableCountingTheOtherWayIsNamed) {
 TEST(LogImport, ColumnsTheHeaderLacksAreListedWithTheDelimiter) {
   TempDir dir;
   const std::string log = dir.Write("l.csv", "Time;Gyro;Temp\n0;1;25\n0.01;1;25\n");
-  ExpectError([&] { ReadRawLog(log, {}, 0); }, log, 1,
+  ExpectError([&] { RawLogReader(log, {}, 0); }, log, 1,
               "no time column (time_s, time_ms, time_us or time_ns) in the header; found 'Time', 'Gyro', 'Temp' "
               "with delimiter ';'");
-  ExpectError([&] { ReadRawLog(log, ParseColumnMap("time_s=Time,rate_deg_s=Gyro Z"), 0); }, log, 1,
+  ExpectError([&] { RawLogReader(log, ParseColumnMap("time_s=Time,rate_deg_s=Gyro Z"), 0); }, log, 1,
               "no column 'Gyro Z' (mapped to rate_deg_s)");
-  const RawLog ok = ReadRawLog(log, ParseColumnMap("time_s=Time,rate_deg_h=-Gyro,temp_C=Temp"), 0);
-  ASSERT_EQ(ok.samples.size(), 2u);
-  EXPECT_EQ(ok.output_kind, OutputKind::kRateDegH);
-  EXPECT_EQ(ok.samples[1].output, -1.0);  // negated
+  RawLogReader ok(log, ParseColumnMap("time_s=Time,rate_deg_h=-Gyro,temp_C=Temp"), 0);
+  EXPECT_EQ(ok.output_kind(), OutputKind::kRateDegH);
+  RawSample s;
+  ASSERT_TRUE(ok.Next(&s));
+  ASSERT_TRUE(ok.Next(&s));
+  EXPECT_EQ(s.output, -1.0);  // negated
+  EXPECT_EQ(s.time_s, 0.01);
+  EXPECT_EQ(s.line, 3);
+  EXPECT_FALSE(ok.Next(&s));
   ExpectError([&] { ParseColumnMap("temperature=Temp"); }, "", 0, "'temperature' is not a gyrocal column");
+}
+
+// A long log is scanned as two halves at once: the same rows, drops,
+// sums and station names as one pass, and an error in the second half
+// names its line in the whole file.
+TEST(LogImport, ALogScannedInTwoHalvesIsTheLogScannedWhole) {
+  TempDir dir;
+  const Spec gyro = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
+  Plan plan = ReadPlan(kSource + "/testplans/rate_table_scale_factor.yaml");
+  plan.stations.resize(4);
+  std::string text = ControllerLog(gyro, plan, {1.0}, LogStyle{});
+  const std::string log = dir.Write("log.csv", text);
+  const auto mapping = ParseColumnMap(kColumns);
+  const RawLog whole = ScanRawLog(log, mapping, 0), halves = ScanRawLog(log, mapping, 0, 0);
+  ASSERT_EQ(whole.rows, halves.rows);
+  const auto totals = [](const RawLog& l) {
+    std::array<double, 4> t{};
+    for (size_t i = 0; i < l.blocks.size(); ++i) {
+      const LogBlock& b = l.blocks[i];
+      t[0] += double(b.samples);
+      t[1] += double(b.missing_inside + b.missing_before);
+      t[2] += b.sum_output;
+      t[3] += b.sum_table_rate_deg_s;
+      if (i > 0) EXPECT_EQ(b.first_row, l.blocks[i - 1].first_row + l.blocks[i - 1].samples);
+    }
+    return t;
+  };
+  const auto a = totals(whole), b = totals(halves);
+  EXPECT_EQ(a[0], double(whole.rows));
+  EXPECT_EQ(a[0], b[0]);
+  EXPECT_GT(a[1], 0.0);  // the log drops samples
+  EXPECT_EQ(a[1], b[1]);
+  EXPECT_NEAR(a[2], b[2], 1e-9 * std::abs(a[2]) + 1e-9);
+  EXPECT_NEAR(a[3], b[3], 1e-9 * std::abs(a[3]) + 1e-9);
+  EXPECT_EQ(whole.blocks.back().t_last_s, halves.blocks.back().t_last_s);
+  // A bad field three quarters in: line 1 is the comment, 2 the header.
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  const size_t bad = lines.size() * 3 / 4;
+  const size_t gyro_field = lines[bad].find(';') + 1;
+  lines[bad] = lines[bad].substr(0, gyro_field) + "x" + lines[bad].substr(lines[bad].find(';', gyro_field));
+  std::string broken;
+  for (const auto& l : lines) broken += l + "\n";
+  const std::string bad_log = dir.Write("bad.csv", broken);
+  for (int64_t from : {int64_t{0}, int64_t{1} << 40})
+    ExpectError([&] { ScanRawLog(bad_log, mapping, 0, from); }, bad_log, static_cast<int>(bad + 1),
+                "column 'Gyro Z [deg/s]': 'x' is not a finite number");
 }
 
 TEST(LogImport, DelimiterDetection) {

@@ -49,6 +49,28 @@ TEST(Number, ShortestRoundTrip) {
   EXPECT_EQ(FormatDouble(0.05), "0.05");
 }
 
+// A controller's milliseconds as seconds, exactly, by moving the point.
+TEST(Number, DecimalShiftedIsExact) {
+  const auto shifted = [](const std::string& text, int places) {
+    std::string out = "x";
+    return AppendDecimalShifted(text, places, &out) ? out.substr(1) : std::string("declined:") + out;
+  };
+  EXPECT_EQ(shifted("10179996.997", 3), "10179.996997");
+  EXPECT_EQ(shifted("1000", 3), "1.000");
+  EXPECT_EQ(shifted("5", 3), "0.005");
+  EXPECT_EQ(shifted("-3.5", 3), "-0.0035");
+  EXPECT_EQ(shifted("0.25", 6), "0.00000025");
+  EXPECT_EQ(shifted("12", 0), "12");
+  EXPECT_EQ(shifted("12.5", 0), "12.5");
+  EXPECT_EQ(shifted("1e3", 3), "declined:x");  // an exponent: nothing appended
+  EXPECT_EQ(shifted("+1", 3), "declined:x");
+  EXPECT_EQ(shifted("", 3), "declined:x");
+  EXPECT_EQ(shifted(".5", 3), "declined:x");
+  double v;
+  ASSERT_TRUE(ParseDouble(shifted("1234567.891", 3), &v));
+  EXPECT_DOUBLE_EQ(v, 1234567.891 / 1e3);  // as the values reader computes it
+}
+
 // ParsePlainDecimal against strtod (correctly rounded in glibc), bit for
 // bit, on the forms data files hold and on the edges of its fast path.
 double Strtod(const std::string& text) { return std::strtod(text.c_str(), nullptr); }
