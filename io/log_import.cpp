@@ -197,32 +197,42 @@ CanonicalColumns ColumnsOf(const ImportResult& r) {
   return c;
 }
 
+// The most a row may need (the fields' lengths aside).
+constexpr size_t kRowSlack = 128;
+
 // The row's fields are copied as the log wrote them (checked by the scan);
 // the time is put in s by moving its decimal point (or, for a log moved on
-// in time, computed), and an encoder's rate is computed.
-void AppendRow(const RawSample& x, const RawTexts& f, const RawLogReader& reader, double offset_s,
-               const std::string& id, const CanonicalColumns& c, std::string* out) {
-  if (offset_s != 0 || f.time.negate || !AppendDecimalShifted(f.time.text, reader.time_decimals(), out)) {
+// in time, computed), and an encoder's rate is computed. Writes at p, with
+// room for kRowSlack plus the fields' and the id's lengths; returns the end.
+char* WriteRow(const RawSample& x, const RawTexts& f, const RawLogReader& reader, double offset_s,
+               const std::string& id, const CanonicalColumns& c, char* p) {
+  char* shifted = offset_s != 0 || f.time.negate ? nullptr : WriteDecimalShifted(f.time.text, reader.time_decimals(), p);
+  if (shifted) {
+    p = shifted;
+  } else {
     double t = 0;
     ParseDouble(f.time.text, &t);
-    AppendDouble(out, (f.time.negate ? -t : t) / reader.time_per_s() + offset_s);
+    p = WriteDouble((f.time.negate ? -t : t) / reader.time_per_s() + offset_s, p);
   }
-  *out += ',';
-  *out += id;
-  *out += ',';
-  AppendField(f.output, out);
+  *p++ = ',';
+  p = std::copy(id.begin(), id.end(), p);
+  *p++ = ',';
+  p = WriteField(f.output, p);
   if (c.temp) {
-    *out += ',';
-    AppendField(f.temp_C, out);
+    *p++ = ',';
+    p = WriteField(f.temp_C, p);
   }
   if (c.table) {
-    *out += ',';
-    if (reader.has_encoder_angle())
-      AppendDouble(out, x.table_rate_deg_s);
-    else
-      AppendField(f.table_rate_deg_s, out);
+    *p++ = ',';
+    p = reader.has_encoder_angle() ? WriteDouble(x.table_rate_deg_s, p) : WriteField(f.table_rate_deg_s, p);
   }
-  *out += '\n';
+  *p++ = '\n';
+  return p;
+}
+
+size_t RowRoom(const RawTexts& f, const std::string& id) {
+  return kRowSlack + id.size() + 2 * f.time.text.size() + f.output.text.size() + f.temp_C.text.size() +
+         f.table_rate_deg_s.text.size();
 }
 
 // A station's data rows in its log: [first, last].
@@ -231,34 +241,45 @@ struct RowSpan {
   const std::string* id = nullptr;
 };
 
-// Hands full pieces to `write` on a second thread, one at a time and in
-// order, while the next piece is being filled: the write (a copy into the
-// page cache) overlaps the formatting.
+// Fills pieces of about 1 MB and hands each to `write` on a second thread,
+// one at a time and in order, while the next is being filled: the write (a
+// copy into the page cache) overlaps the formatting.
 class PipelinedWriter {
  public:
   explicit PipelinedWriter(const std::function<void(std::string_view)>& write) : write_(write) {}
-  std::string* piece() { return &filling_; }
-  void MaybeHandOver() {
-    if (filling_.size() < (size_t{1} << 20)) return;
+  // Room for `bytes` more at the returned pointer; Used() says how many were written.
+  char* Room(size_t bytes) {
+    if (filling_.size() < used_ + bytes) filling_.resize(std::max(kPiece, used_ + bytes));
+    return filling_.data() + used_;
+  }
+  void Used(char* end) {
+    used_ = static_cast<size_t>(end - filling_.data());
+    if (used_ < kPiece) return;
     if (writing_.valid()) writing_.get();  // rethrows a failed write
     filling_.swap(written_);
-    filling_.clear();
-    writing_ = std::async(std::launch::async, [this] { write_(written_); });
+    writing_ = std::async(std::launch::async, [this, n = used_] { write_(std::string_view(written_.data(), n)); });
+    used_ = 0;
   }
+  void Append(std::string_view text) { Used(std::copy(text.begin(), text.end(), Room(text.size()))); }
+  // Everything handed over is written: `write` may be called directly.
   void Finish() {
     if (writing_.valid()) writing_.get();
-    if (!filling_.empty()) write_(filling_);
-    filling_.clear();
+    if (used_ > 0) write_(std::string_view(filling_.data(), used_));
+    used_ = 0;
   }
+  const std::function<void(std::string_view)>& write() const { return write_; }
 
  private:
+  static constexpr size_t kPiece = size_t{1} << 20;
   const std::function<void(std::string_view)>& write_;
-  std::string filling_, written_;
+  std::vector<char> filling_, written_;
+  size_t used_ = 0;
   std::future<void> writing_;  // its destructor waits, so no write outlives the writer
 };
 
-// One log's rows inside its stations, streamed.
-void WriteLogStations(const Plan& plan, const ImportResult& r, size_t which, const CanonicalColumns& c,
+// A log's rows by their ordinal: for a log with an encoder angle, whose
+// rates need the rows around, read in one stream.
+void WriteRowsInOrder(const Plan& plan, const ImportResult& r, size_t which, const CanonicalColumns& c,
                       PipelinedWriter* out) {
   const RawLog& log = r.logs[which];
   std::vector<RowSpan> spans;
@@ -275,9 +296,98 @@ void WriteLogStations(const Plan& plan, const ImportResult& r, size_t which, con
   for (int64_t row = 0; k < spans.size() && reader.Next(&x, &f); ++row) {
     while (k < spans.size() && row > spans[k].last) ++k;
     if (k == spans.size() || row < spans[k].first) continue;
-    AppendRow(x, f, reader, r.time_offset_s[which], *spans[k].id, c, out->piece());
-    out->MaybeHandOver();
+    const std::string& id = *spans[k].id;
+    out->Used(WriteRow(x, f, reader, r.time_offset_s[which], id, c, out->Room(RowRoom(f, id))));
   }
+}
+
+// Bytes [begin, end) of a log, all in one station.
+struct Chunk {
+  int64_t begin = 0, end = 0;
+  const std::string* id = nullptr;
+};
+
+// The stations' rows as byte ranges of the log, cut at block starts into
+// pieces of about 4 MB, in file order.
+std::vector<Chunk> ChunksOf(const Plan& plan, const ImportResult& r, size_t which) {
+  constexpr int64_t kChunk = int64_t{4} << 20;
+  const RawLog& log = r.logs[which];
+  std::vector<Chunk> out;
+  for (const ImportedStation& s : r.stations) {
+    if (s.log != which) continue;
+    int64_t begin = log.blocks[s.begin].first_offset;
+    for (int64_t i = s.begin; i < s.end; ++i) {
+      const size_t after = static_cast<size_t>(i) + 1;
+      const int64_t next = after < log.blocks.size() ? log.blocks[after].first_offset : log.bytes;
+      if (i + 1 == s.end || next - begin >= kChunk) {
+        out.push_back({begin, next, &plan.stations[s.station].id});
+        begin = next;
+      }
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const Chunk& a, const Chunk& b) { return a.begin < b.begin; });
+  return out;
+}
+
+// One piece's text; apart from the other thread's (no shared cache line).
+struct alignas(64) ChunkText {
+  std::vector<char> bytes;
+  size_t used = 0;
+};
+
+void FormatChunk(RawLogReader* reader, const Chunk& chunk, double offset_s, const CanonicalColumns& c,
+                 ChunkText* out) {
+  reader->Restart(chunk.begin, chunk.end);
+  std::vector<char> bytes;
+  bytes.swap(out->bytes);
+  size_t used = 0;
+  RawSample x;
+  RawTexts f;
+  while (reader->Next(&x, &f)) {
+    const size_t room = RowRoom(f, *chunk.id);
+    if (bytes.size() < used + room) bytes.resize(std::max(2 * bytes.size(), used + room));
+    used = static_cast<size_t>(WriteRow(x, f, *reader, offset_s, *chunk.id, c, bytes.data() + used) - bytes.data());
+  }
+  bytes.swap(out->bytes);
+  out->used = used;
+}
+
+// A log's stations, two pieces at a time on two threads, each pair written
+// in file order on a third while the next pair is formatted.
+void WriteChunks(const Plan& plan, const ImportResult& r, size_t which, const CanonicalColumns& c,
+                 PipelinedWriter* out) {
+  const std::vector<Chunk> chunks = ChunksOf(plan, r, which);
+  RawLogReader whole(r.logs[which].path, r.mapping, r.delimiter, RawRead::kTexts);
+  RawLogReader first(whole, 0), second(whole, 0);
+  const double offset_s = r.time_offset_s[which];
+  const auto& write = out->write();
+  out->Finish();
+  ChunkText text[2][2];
+  std::future<void> writing;
+  for (size_t i = 0, set = 0; i < chunks.size(); i += 2, set ^= 1) {
+    ChunkText* pair = text[set];
+    pair[1].used = 0;
+    std::future<void> other;
+    if (i + 1 < chunks.size())
+      other = std::async(std::launch::async, [&, i, pair] { FormatChunk(&second, chunks[i + 1], offset_s, c, &pair[1]); });
+    FormatChunk(&first, chunks[i], offset_s, c, &pair[0]);
+    if (other.valid()) other.get();
+    if (writing.valid()) writing.get();  // the pair before, written; rethrows a failed write
+    writing = std::async(std::launch::async, [&write, pair] {
+      for (int k = 0; k < 2; ++k)
+        if (pair[k].used > 0) write(std::string_view(pair[k].bytes.data(), pair[k].used));
+    });
+  }
+  if (writing.valid()) writing.get();
+}
+
+// One log's rows inside its stations, streamed.
+void WriteLogStations(const Plan& plan, const ImportResult& r, size_t which, const CanonicalColumns& c,
+                      PipelinedWriter* out) {
+  if (r.logs[which].has_encoder_angle)
+    WriteRowsInOrder(plan, r, which, c, out);
+  else
+    WriteChunks(plan, r, which, c, out);
 }
 
 }  // namespace
@@ -286,10 +396,9 @@ void WriteCanonicalCsv(const Plan& plan, const ImportResult& r, const std::strin
                        const std::function<void(std::string_view)>& write) {
   const CanonicalColumns c = ColumnsOf(r);
   PipelinedWriter out(write);
-  std::string& head = *out.piece();
-  if (!provenance_comment.empty()) head += "# " + provenance_comment + "\n";
-  head += std::string("time_s,station,") + InfoOf(c.kind).column + (c.temp ? ",temp_C" : "") +
-          (c.table ? ",table_rate_deg_s" : "") + "\n";
+  if (!provenance_comment.empty()) out.Append("# " + provenance_comment + "\n");
+  out.Append(std::string("time_s,station,") + InfoOf(c.kind).column + (c.temp ? ",temp_C" : "") +
+             (c.table ? ",table_rate_deg_s" : "") + "\n");
   for (size_t k = 0; k < r.logs.size(); ++k) WriteLogStations(plan, r, k, c, &out);
   out.Finish();
 }

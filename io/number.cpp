@@ -2,6 +2,7 @@
 
 #include <fast_float/fast_float.h>
 
+#include <algorithm>
 #include <charconv>
 
 namespace gyrocal {
@@ -36,7 +37,9 @@ void AppendDouble(std::string* out, double x) {
   out->append(buf, r.ptr);
 }
 
-bool AppendDecimalShifted(std::string_view text, int places, std::string* out) {
+char* WriteDouble(double x, char* out) { return std::to_chars(out, out + 32, x).ptr; }
+
+char* WriteDecimalShifted(std::string_view text, int places, char* out) {
   const bool negative = !text.empty() && text.front() == '-';
   if (negative) text.remove_prefix(1);
   const size_t dot = text.find('.');
@@ -47,20 +50,29 @@ bool AppendDecimalShifted(std::string_view text, int places, std::string* out) {
       if (c < '0' || c > '9') return false;
     return true;
   };
-  if (whole.empty() || !digits(whole) || !digits(fraction)) return false;
-  if (negative) *out += '-';
+  if (whole.empty() || !digits(whole) || !digits(fraction)) return nullptr;
+  char* p = out;
+  if (negative) *p++ = '-';
   const long point = static_cast<long>(whole.size()) - places;  // digits before the new point
   if (point <= 0) {
-    *out += "0.";
-    out->append(static_cast<size_t>(-point), '0');
-    out->append(whole.data(), whole.size());
+    *p++ = '0';
+    *p++ = '.';
+    p = std::fill_n(p, -point, '0');
+    p = std::copy(whole.begin(), whole.end(), p);
   } else {
-    out->append(whole.data(), static_cast<size_t>(point));
-    *out += '.';
-    out->append(whole.data() + point, whole.size() - static_cast<size_t>(point));
+    p = std::copy(whole.begin(), whole.begin() + point, p);
+    *p++ = '.';
+    p = std::copy(whole.begin() + point, whole.end(), p);
   }
-  out->append(fraction.data(), fraction.size());
-  if (out->back() == '.') out->pop_back();
+  p = std::copy(fraction.begin(), fraction.end(), p);
+  return p[-1] == '.' ? p - 1 : p;
+}
+
+bool AppendDecimalShifted(std::string_view text, int places, std::string* out) {
+  std::string buf(text.size() + static_cast<size_t>(places) + 2, '\0');
+  char* end = WriteDecimalShifted(text, places, buf.data());
+  if (!end) return false;
+  out->append(buf.data(), end);
   return true;
 }
 

@@ -17,10 +17,15 @@ bool ParseInt(std::string_view text, int* out);
 std::string FormatDouble(double x);
 // Appends FormatDouble(x) to out; no allocation beyond out's growth.
 void AppendDouble(std::string* out, double x);
-// Appends the plain decimal `text` ([-]digits[.digits]) divided by
-// 10^places, as exact decimal text ("1234.5", 3 -> "1.2345"; "5", 3 ->
-// "0.005"). Returns false, appending nothing, for any other text (an
-// exponent, a '+', blanks).
+// FormatDouble(x) written at out (room for 32 characters); returns its end.
+char* WriteDouble(double x, char* out);
+// The plain decimal `text` ([-]digits[.digits]) divided by 10^places, as
+// exact decimal text ("1234.5", 3 -> "1.2345"; "5", 3 -> "0.005"), written
+// at out (room for text.size() + places + 2 characters); returns its end,
+// or nullptr, writing nothing, for any other text (an exponent, a '+',
+// blanks).
+char* WriteDecimalShifted(std::string_view text, int places, char* out);
+// The same, appended; false when declined.
 bool AppendDecimalShifted(std::string_view text, int places, std::string* out);
 
 }  // namespace gyrocal

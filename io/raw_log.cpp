@@ -229,17 +229,18 @@ constexpr size_t kPrefillRows = 4096;  // rows read ahead for the sample interva
 
 }  // namespace
 
-void AppendField(const FieldText& f, std::string* out) {
+char* WriteField(const FieldText& f, char* out) {
   std::string_view t = f.text;
   if (f.negate) {
     if (!t.empty() && t.front() == '-') {
       t.remove_prefix(1);
     } else {
       if (!t.empty() && t.front() == '+') t.remove_prefix(1);
-      *out += '-';
+      *out++ = '-';
     }
   }
-  out->append(t.data(), t.size());
+  std::memcpy(out, t.data(), t.size());
+  return out + t.size();
 }
 
 // A row read ahead: the first rows (for the sample interval), and with an
@@ -258,6 +259,7 @@ struct RawLogReader::Impl {
   size_t pos = 0, end = 0;
   int64_t base = 0;    // the file offset of buf[0]
   int64_t limit = -1;  // no line from this offset on (-1: to the end)
+  int64_t line_offset = 0;  // of the line NextLine returned last
   bool file_done = false;
   int64_t line = 0, bytes = 0;
   std::vector<std::string> header;
@@ -290,6 +292,7 @@ bool RawLogReader::Impl::NextLine(std::string_view* out) {
     if (nl || (file_done && pos < end)) {
       const size_t len = nl ? static_cast<size_t>(nl - (data() + pos)) : end - pos;
       *out = std::string_view(data() + pos, len);
+      line_offset = base + static_cast<int64_t>(pos);
       pos += len + (nl ? 1 : 0);
       bytes += static_cast<int64_t>(len) + 1;
       ++line;
@@ -301,8 +304,11 @@ bool RawLogReader::Impl::NextLine(std::string_view* out) {
     end -= pos;
     pos = 0;
     if (end == buf.size()) buf.resize(2 * buf.size());  // a line longer than the buffer
-    end += std::fread(data() + end, 1, buf.size() - end, file);
-    file_done = std::feof(file) || std::ferror(file);
+    size_t want = buf.size() - end;  // not past the limit: a piece's reader reads its piece only
+    if (limit >= 0) want = std::min(want, static_cast<size_t>(std::max<int64_t>(0, limit - base - static_cast<int64_t>(end))));
+    const size_t got = want > 0 ? std::fread(data() + end, 1, want, file) : 0;
+    end += got;
+    file_done = got < want || want == 0;  // the end of the file (or of the range), or an error
   }
 }
 
@@ -383,6 +389,16 @@ RawLogReader::RawLogReader(const RawLogReader& whole, int64_t offset)
 RawLogReader::~RawLogReader() = default;
 
 void RawLogReader::StopAt(int64_t offset) { impl_->limit = offset; }
+
+void RawLogReader::Restart(int64_t begin, int64_t end) {
+  Impl& m = *impl_;
+  if (std::fseek(m.file, static_cast<long>(begin), SEEK_SET) != 0) throw Error(path_, 0, "cannot seek in the file");
+  m.base = begin;
+  m.pos = m.end = 0;
+  m.file_done = m.rows_done = false;
+  m.line = m.read = m.next = 0;
+  m.limit = end;
+}
 int64_t RawLogReader::lines() const { return impl_->line; }
 int64_t RawLogReader::next_offset() const { return impl_->base + static_cast<int64_t>(impl_->pos); }
 
@@ -427,6 +443,7 @@ void RawLogReader::Parse(std::string_view text, RawSample* s, double* unwrapped_
     return x;
   };
   s->line = m.line;
+  s->offset = m.line_offset;
   if (read_ == RawRead::kValues || m.angle) {
     s->time_s = l.sign[0] * number(l.time) / l.time_per_s;
     if (m.read > 0 && !(s->time_s > m.last_time_s))
@@ -508,6 +525,7 @@ RawLog EmptyLogOf(const RawLogReader& reader) {
   log.has_temp = reader.has_temp();
   log.has_table_rate = reader.has_table_rate();
   log.has_station = reader.has_station();
+  log.has_encoder_angle = reader.has_encoder_angle();
   log.sample_interval_s = reader.sample_interval_s();
   return log;
 }
@@ -529,6 +547,7 @@ void ScanRows(RawLogReader& reader, int64_t per_block, RawLog* log) {
       b.first_row = log->rows;
       b.t_first_s = s.time_s;
       b.first_line = s.line;
+      b.first_offset = s.offset;
       b.missing_before = missing;
       if (log->has_station) {
         auto it = std::find(log->station_names.begin(), log->station_names.end(), name);
@@ -597,6 +616,7 @@ RawLog ScanRawLog(const std::string& path, const std::vector<ColumnMapping>& map
   RawLog log = EmptyLogOf(reader);
   std::error_code ec;
   const int64_t file_size = static_cast<int64_t>(std::filesystem::file_size(path, ec));
+  log.bytes = file_size;
   const double est_rows = static_cast<double>(file_size) / reader.bytes_per_row();
   const int64_t per_block =
       std::max<int64_t>({1, std::llround(0.05 / log.sample_interval_s), static_cast<int64_t>(est_rows / 2e5) + 1});

@@ -38,6 +38,7 @@ char DetectDelimiter(const std::string& header_line);
 struct RawSample {
   double time_s = 0, output = 0, temp_C = 0, table_rate_deg_s = 0;
   int64_t line = 0;
+  int64_t offset = 0;  // of the row's line in the file, bytes
 };
 
 // A field as the log wrote it; negate: the mapping negates that column.
@@ -45,8 +46,9 @@ struct FieldText {
   std::string_view text;  // empty: not in the log
   bool negate = false;
 };
-// Appends the field, negated where asked ("-2.5" <-> "2.5", "+1" -> "-1").
-void AppendField(const FieldText& f, std::string* out);
+// Writes the field at out (room for its size + 1), negated where asked
+// ("-2.5" <-> "2.5", "+1" -> "-1"); returns the end.
+char* WriteField(const FieldText& f, char* out);
 
 // A row's fields as the log wrote them, for copying them out without
 // reformatting. Valid until the reader's next call of Next.
@@ -84,6 +86,9 @@ class RawLogReader {
   bool Next(RawSample* sample, RawTexts* texts = nullptr);
   // Reads no line starting at or past byte `offset`.
   void StopAt(int64_t offset);
+  // Goes on with the data rows of bytes [begin, end) (begin a line start);
+  // lines count from there. Only for a reader made from a whole one.
+  void Restart(int64_t begin, int64_t end);
   int64_t lines() const;        // the file's lines read so far
   int64_t next_offset() const;  // the byte offset of the next line
 
@@ -122,7 +127,8 @@ struct LogBlock {
   double sum_output = 0, sum_table_rate_deg_s = 0, sum_temp_C = 0;
   int station_name = -1;  // into RawLog::station_names (a log with a station column)
   int64_t first_line = 0;
-  int64_t first_row = 0;  // data rows before it in the log
+  int64_t first_row = 0;     // data rows before it in the log
+  int64_t first_offset = 0;  // of its first row's line, bytes
 };
 
 struct RawLog {
@@ -130,8 +136,10 @@ struct RawLog {
   char delimiter = ',';
   OutputKind output_kind = OutputKind::kRateDegS;
   bool has_temp = false, has_table_rate = false, has_station = false;
+  bool has_encoder_angle = false;  // the table rate comes from an angle
   double sample_interval_s = 1.0;
   int64_t rows = 0;
+  int64_t bytes = 0;  // the file's size
   std::vector<LogBlock> blocks;  // in time order; a block never spans two station names
   std::vector<std::string> station_names;
 };
