@@ -1,5 +1,5 @@
 // gyrocal import --plan P --in RAW [--in RAW2 ...] --out D.csv [--columns MAP]
-//                [--delimiter auto|,|;|tab|space] [--report R.md]
+//                [--delimiter auto|,|;|tab|space] [--report R.md] [--plot S.svg]
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -10,6 +10,7 @@
 #include "io/log_import.h"
 #include "io/plan_io.h"
 #include "io/raw_log.h"
+#include "report/import_plot.h"
 #include "report/import_summary.h"
 
 namespace gyrocal::cli {
@@ -28,7 +29,7 @@ char ParseDelimiter(const std::string& d) {
 
 int RunImport(int argc, char** argv) {
   po::options_description desc("options");
-  std::string plan_path, out_path, columns, delimiter = "auto", report_path;
+  std::string plan_path, out_path, columns, delimiter = "auto", report_path, plot_path;
   std::vector<std::string> in_paths;
   desc.add_options()
       ("plan", po::value(&plan_path)->required(), "test plan (YAML)")
@@ -36,10 +37,13 @@ int RunImport(int argc, char** argv) {
       ("out", po::value(&out_path)->required(), "canonical data CSV, with a station column")
       ("columns", po::value(&columns), "canonical=source names, comma separated; -source negates")
       ("delimiter", po::value(&delimiter)->default_value("auto"), "auto, ',', ';', tab or space")
-      ("report", po::value(&report_path), "write the summary as Markdown here");
+      ("report", po::value(&report_path), "write the summary as Markdown here")
+      ("plot", po::value(&plot_path), "SVG of the table rate and gyro output, the stations shaded");
   po::variables_map vm;
-  if (!ParseOptions(argc, argv, "gyrocal import --plan P --in RAW [--in RAW2 ...] --out D.csv [--columns MAP]", desc,
-                    &vm))
+  if (!ParseOptions(argc, argv,
+                    "gyrocal import --plan P --in RAW [--in RAW2 ...] --out D.csv [--columns MAP] [--report R.md] "
+                    "[--plot S.svg]",
+                    desc, &vm))
     return 0;
   const Plan plan = ReadPlan(plan_path);
   const std::vector<ColumnMapping> mapping = ParseColumnMap(columns);
@@ -47,8 +51,10 @@ int RunImport(int argc, char** argv) {
   AtomicOutput csv(out_path);
   WriteCanonicalCsv(plan, result, ProvenanceLine(argc, argv), [&](std::string_view piece) { csv.Write(piece); });
   const std::string md = report_path.empty() ? "" : ImportSummaryMarkdown(plan, result);
+  const std::string svg = plot_path.empty() ? "" : ImportPlotSvg(plan, result);
   csv.Commit();
   if (!report_path.empty()) WriteFileAtomic(report_path, md);
+  if (!plot_path.empty()) WriteFileAtomic(plot_path, svg);
   std::fputs(ImportSummaryText(plan, result).c_str(), stdout);
   std::fprintf(stderr, "gyrocal: wrote %s: %zu stations\n", out_path.c_str(), result.stations.size());
   return 0;

@@ -309,8 +309,7 @@ struct Chunk {
 
 // The stations' rows as byte ranges of the log, cut at block starts into
 // pieces of about 4 MB, in file order.
-std::vector<Chunk> ChunksOf(const Plan& plan, const ImportResult& r, size_t which) {
-  constexpr int64_t kChunk = int64_t{4} << 20;
+std::vector<Chunk> ChunksOf(const Plan& plan, const ImportResult& r, size_t which, int64_t piece_bytes) {
   const RawLog& log = r.logs[which];
   std::vector<Chunk> out;
   for (const ImportedStation& s : r.stations) {
@@ -319,7 +318,7 @@ std::vector<Chunk> ChunksOf(const Plan& plan, const ImportResult& r, size_t whic
     for (int64_t i = s.begin; i < s.end; ++i) {
       const size_t after = static_cast<size_t>(i) + 1;
       const int64_t next = after < log.blocks.size() ? log.blocks[after].first_offset : log.bytes;
-      if (i + 1 == s.end || next - begin >= kChunk) {
+      if (i + 1 == s.end || next - begin >= piece_bytes) {
         out.push_back({begin, next, &plan.stations[s.station].id});
         begin = next;
       }
@@ -355,8 +354,8 @@ void FormatChunk(RawLogReader* reader, const Chunk& chunk, double offset_s, cons
 // A log's stations, two pieces at a time on two threads, each pair written
 // in file order on a third while the next pair is formatted.
 void WriteChunks(const Plan& plan, const ImportResult& r, size_t which, const CanonicalColumns& c,
-                 PipelinedWriter* out) {
-  const std::vector<Chunk> chunks = ChunksOf(plan, r, which);
+                 int64_t piece_bytes, PipelinedWriter* out) {
+  const std::vector<Chunk> chunks = ChunksOf(plan, r, which, piece_bytes);
   RawLogReader whole(r.logs[which].path, r.mapping, r.delimiter, RawRead::kTexts);
   RawLogReader first(whole, 0), second(whole, 0);
   const double offset_s = r.time_offset_s[which];
@@ -383,23 +382,23 @@ void WriteChunks(const Plan& plan, const ImportResult& r, size_t which, const Ca
 
 // One log's rows inside its stations, streamed.
 void WriteLogStations(const Plan& plan, const ImportResult& r, size_t which, const CanonicalColumns& c,
-                      PipelinedWriter* out) {
+                      int64_t piece_bytes, PipelinedWriter* out) {
   if (r.logs[which].has_encoder_angle)
     WriteRowsInOrder(plan, r, which, c, out);
   else
-    WriteChunks(plan, r, which, c, out);
+    WriteChunks(plan, r, which, c, piece_bytes, out);
 }
 
 }  // namespace
 
 void WriteCanonicalCsv(const Plan& plan, const ImportResult& r, const std::string& provenance_comment,
-                       const std::function<void(std::string_view)>& write) {
+                       const std::function<void(std::string_view)>& write, int64_t piece_bytes) {
   const CanonicalColumns c = ColumnsOf(r);
   PipelinedWriter out(write);
   if (!provenance_comment.empty()) out.Append("# " + provenance_comment + "\n");
   out.Append(std::string("time_s,station,") + InfoOf(c.kind).column + (c.temp ? ",temp_C" : "") +
              (c.table ? ",table_rate_deg_s" : "") + "\n");
-  for (size_t k = 0; k < r.logs.size(); ++k) WriteLogStations(plan, r, k, c, &out);
+  for (size_t k = 0; k < r.logs.size(); ++k) WriteLogStations(plan, r, k, c, piece_bytes, &out);
   out.Finish();
 }
 

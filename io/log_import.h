@@ -52,9 +52,12 @@ ImportResult ImportLogs(const Plan& plan, const std::vector<std::string>& paths,
 
 // The canonical CSV of the stations: time_s, station, the output column,
 // then temp_C and table_rate_deg_s where the logs have them. Reads the logs
-// again, streaming, and hands the text to `write` in pieces of about 1 MB.
+// again, streaming (pieces of piece_bytes of a log on two threads, a log
+// with an encoder angle in one stream), and hands the text to `write` in
+// file order. The fields are copied as the logs wrote them; the time is in
+// s (moved on where a log's clock starts again).
 void WriteCanonicalCsv(const Plan& plan, const ImportResult& result, const std::string& provenance_comment,
-                       const std::function<void(std::string_view)>& write);
+                       const std::function<void(std::string_view)>& write, int64_t piece_bytes = int64_t{4} << 20);
 // The same, whole (for small logs and tests).
 std::string CanonicalCsv(const Plan& plan, const ImportResult& result, const std::string& provenance_comment);
 

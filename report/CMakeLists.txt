@@ -6,6 +6,7 @@ gyrocal_library(report SOURCES
   allan_plot.cpp
   export.cpp
   fit_summary.cpp
+  import_plot.cpp
   import_summary.cpp
   noise_table.cpp
   parameter_table.cpp

@@ -154,6 +154,25 @@ std::string Series(const Axes& a, const SvgSeries& s, double legend_y) {
   return svg;
 }
 
+// The bands, alternately shaded so that neighbours stay apart, each label
+// turned upright along its band's left edge when the band is narrow.
+std::string Bands(const Axes& a, const std::vector<SvgBand>& bands) {
+  std::string svg;
+  for (size_t i = 0; i < bands.size(); ++i) {
+    const double x0 = std::max(a.left, a.px(bands[i].x0)), x1 = std::min(a.left + a.pw, a.px(bands[i].x1));
+    if (!(x1 > x0)) continue;
+    svg += "<rect class=\"band\" x=\"" + Num(x0) + "\" y=\"" + Num(a.top) + "\" width=\"" + Num(x1 - x0) +
+           "\" height=\"" + Num(a.ph) + "\" fill=\"" + (i % 2 ? "#d6e4f0" : "#e8f0d8") + "\"/>\n";
+    if (bands[i].label.empty()) continue;
+    const bool upright = x1 - x0 < 7.0 * static_cast<double>(bands[i].label.size());
+    svg += upright ? "<text font-size=\"10\" transform=\"translate(" + Num(x0 + 10) + "," + Num(a.top + 4) +
+                         ") rotate(90)\">" + XmlEscape(bands[i].label) + "</text>\n"
+                   : "<text font-size=\"10\" x=\"" + Num(x0 + 3) + "\" y=\"" + Num(a.top + 12) + "\">" +
+                         XmlEscape(bands[i].label) + "</text>\n";
+  }
+  return svg;
+}
+
 }  // namespace
 
 std::string SvgChart::Render(int width, int height) const {
@@ -174,6 +193,7 @@ std::string SvgChart::Render(int width, int height) const {
     return svg;
   }
   SetRange(x0, x1, y0, y1, &a);
+  svg += Bands(a, bands);
   svg += "<rect x=\"" + Num(a.left) + "\" y=\"" + Num(a.top) + "\" width=\"" + Num(a.pw) + "\" height=\"" + Num(a.ph) +
          "\" fill=\"none\" stroke=\"#333\"/>\n";
   svg += Grid(a, true) + Grid(a, false);

@@ -16,10 +16,17 @@ struct SvgSeries {
   std::vector<double> y_lo, y_hi;     // error bars (optional, same length)
 };
 
+// A shaded stretch of x (a station's span), labelled at its top.
+struct SvgBand {
+  double x0 = 0, x1 = 0;
+  std::string label;
+};
+
 struct SvgChart {
   std::string title, x_label, y_label;
   bool log_x = false, log_y = false;
   std::vector<SvgSeries> series;
+  std::vector<SvgBand> bands;  // drawn behind the series
   // Renders at width x height; an empty chart says so.
   std::string Render(int width = 720, int height = 420) const;
 };

@@ -379,13 +379,27 @@ TEST(CliImport, ControllerLogToASpec) {
   }
   std::ofstream(dir.File("controller.txt")) << log;
   const Result r = Gyrocal("import --plan " + plan + " --in " + dir.File("controller.txt") + " --out " +
-                               dir.File("d.csv") + " --report " + dir.File("import.md") +
+                               dir.File("d.csv") + " --report " + dir.File("import.md") + " --plot " +
+                               dir.File("import.svg") +
                                " --columns 'time_ms=Zeit [ms],table_rate_deg_s=-Drehrate Tisch [deg/s],"
                                "rate_deg_s=Kreisel [deg/s]'",
                            dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("sf+400"), std::string::npos) << r.out;
   EXPECT_NE(testing::ReadText(dir.File("import.md")).find("| sf-400 |"), std::string::npos);
+  // The plot: the table rate and the gyro output, each with every station
+  // shaded and labelled, as well-formed SVG.
+  const std::string svg = testing::ReadText(dir.File("import.svg"));
+  size_t bands = 0;
+  for (size_t at = svg.find("class=\"band\""); at != std::string::npos; at = svg.find("class=\"band\"", at + 1)) ++bands;
+  EXPECT_EQ(bands, 2 * p.stations.size());
+  for (const Station& st : p.stations) EXPECT_NE(svg.find(">" + st.id + "</text>"), std::string::npos) << st.id;
+  EXPECT_NE(svg.find("table rate [deg/s]"), std::string::npos);
+  EXPECT_NE(svg.find("gyro output [deg/s]"), std::string::npos);
+  EXPECT_EQ(std::system(("/usr/bin/python3 -c 'import sys, xml.etree.ElementTree as E; E.parse(sys.argv[1])' " +
+                         dir.File("import.svg"))
+                            .c_str()),
+            0);
   const Result f = Gyrocal("fit --plan " + plan + " --data " + dir.File("d.csv") + " --nominal " + kSpec +
                                " --out " + dir.File("f.yaml"),
                            dir);

@@ -141,7 +141,13 @@ TEST(LogImport, ControllerLogWithRampsStopsDropsAndOtherHolds) {
     EXPECT_GE(s.t_start_s, 1020.0) << st.id;  // after the pre-roll
   }
   // The canonical file fits as the simulated stations would: eps_K true.
-  const std::string canonical = dir.Write("canonical.csv", CanonicalCsv(plan, r, ""));
+  const std::string text = CanonicalCsv(plan, r, "");
+  const std::string canonical = dir.Write("canonical.csv", text);
+  // Written in pieces of 1 kB on two threads, it is the same text.
+  std::string in_pieces;
+  WriteCanonicalCsv(plan, r, "", [&](std::string_view piece) { in_pieces += piece; }, 1024);
+  EXPECT_TRUE(in_pieces == text);
+  EXPECT_EQ(text.substr(0, 50), "time_s,station,rate_deg_s,temp_C,table_rate_deg_s\n");
   EXPECT_NEAR(FittedEpsK(plan, canonical, gyro), 2000.0, 4 * 3.7);
 }
 
