@@ -70,22 +70,32 @@ struct CovarianceSection {
   Eigen::MatrixXd matrix;               // products of the parameters' file units
 };
 
-// A figure with its 1-sigma, or undetermined with the reason.
+// A figure with its 1-sigma, or, for a maximum, its noise floor; or
+// undetermined with the reason.
 struct Ieee952Figure {
   bool undetermined = false;
   std::string why;
   double value = 0;
   std::optional<double> sigma;
+  std::optional<double> noise_floor;  // what noise alone makes of the figure (1-sigma scale)
   std::string unit, note;
+  // A maximum of n deviations of pure noise stays under 3 floors: such a
+  // figure shows no more than the noise.
+  bool WithinNoise() const { return noise_floor && value < 3.0 * *noise_floor; }
 };
 
 struct Ieee952Section {
   bool undetermined = false;  // no rate-table stations to make them from
   std::string why;
   int rate_table_stations = 0;
-  Ieee952Figure scale_factor, scale_factor_error_ppm;
+  Ieee952Figure scale_factor, scale_factor_error_ppm;  // about IRA (the line's input)
   double line_bias_deg_h = 0;
-  Ieee952Figure nonlinearity_ppm, asymmetry_ppm;
+  // eps_K (about IA) and the error about IRA differ by the cos loss of the
+  // misalignment, 1e6 (1/cos theta - 1): stated with them.
+  std::optional<double> cos_loss_ppm, theta_mrad;
+  Ieee952Figure nonlinearity_ppm;           // one least-squares line through both signs (IEEE 952)
+  Ieee952Figure nonlinearity_separate_ppm;  // a line per sign: the asymmetry taken out
+  Ieee952Figure asymmetry_ppm;
 };
 
 struct ProvenanceSection {

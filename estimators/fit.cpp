@@ -450,11 +450,19 @@ Ieee952Figures Ieee952FromBins(const Plan& plan, const std::vector<Bin>& bins, c
   f.scale_factor = c.dot(y);
   f.scale_factor_sigma = std::sqrt(c.dot(C * c));
   f.bias_deg_h = a;
-  for (int i = 0; i < n; ++i)
+  for (int i = 0; i < n; ++i) {
     f.nonlinearity_ppm = std::max(f.nonlinearity_ppm, 1e6 * std::abs(y(i) - (a + f.scale_factor * x(i))) / std::abs(y(i)));
+    f.nonlinearity_floor_ppm = std::max(f.nonlinearity_floor_ppm, 1e6 * std::sqrt(C(i, i)) / std::abs(y(i)));
+  }
   Eigen::VectorXd cp, cn;
-  if (pos.size() >= 2 && neg.size() >= 2 && slope_coeffs(pos, &cp, nullptr) && slope_coeffs(neg, &cn, nullptr)) {
+  double ap = 0, an = 0;
+  if (pos.size() >= 2 && neg.size() >= 2 && slope_coeffs(pos, &cp, &ap) && slope_coeffs(neg, &cn, &an)) {
     const double kp = cp.dot(y), kn = cn.dot(y), mean = 0.5 * (kp + kn);
+    f.separate_lines_available = true;
+    for (int i = 0; i < n; ++i) {
+      const double line = x(i) > 0 ? ap + kp * x(i) : an + kn * x(i);
+      f.nonlinearity_separate_ppm = std::max(f.nonlinearity_separate_ppm, 1e6 * std::abs(y(i) - line) / std::abs(y(i)));
+    }
     f.asymmetry_available = true;
     f.asymmetry_ppm = 1e6 * (kp - kn) / mean;
     const double d_kp = 1e6 * (1.0 / mean - (kp - kn) / (2 * mean * mean));

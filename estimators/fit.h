@@ -68,6 +68,12 @@ struct Ieee952Figures {
   double scale_factor = 0, scale_factor_sigma = 0;  // output per input, least-squares line
   double bias_deg_h = 0;                            // its intercept
   double nonlinearity_ppm = 0;                      // largest |deviation| / |output|
+  // The largest station-mean 1-sigma relative to that station's output:
+  // what a nonlinearity figure of pure noise is made of.
+  double nonlinearity_floor_ppm = 0;
+  // The same with a line per sign of the rate (asymmetry taken out).
+  bool separate_lines_available = false;
+  double nonlinearity_separate_ppm = 0;
   bool asymmetry_available = false;
   double asymmetry_ppm = 0, asymmetry_sigma_ppm = 0;  // (K+ - K-) / mean(K+, K-)
 };

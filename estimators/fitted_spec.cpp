@@ -98,30 +98,6 @@ RunFitSummary RunSummary(const FitResult& f, const FitOptions& options, const Sp
   return s;
 }
 
-Ieee952Section Ieee952Of(const Ieee952Figures& f) {
-  Ieee952Section s;
-  if (!f.available) {
-    s.undetermined = true;
-    s.why = f.why_not;
-    return s;
-  }
-  s.rate_table_stations = f.stations;
-  s.scale_factor = {false, "", f.scale_factor, f.scale_factor_sigma,
-                    "output deg/h per input deg/h (least-squares line, input about IRA)", ""};
-  s.scale_factor_error_ppm = {false, "", (1.0 / f.scale_factor - 1.0) * 1e6,
-                              f.scale_factor_sigma / (f.scale_factor * f.scale_factor) * 1e6, "", ""};
-  s.line_bias_deg_h = f.bias_deg_h;
-  s.nonlinearity_ppm = {false, "", f.nonlinearity_ppm, std::nullopt, "",
-                        "largest deviation of a station output from the line, relative to that output; no sigma (a "
-                        "maximum)"};
-  if (f.asymmetry_available)
-    s.asymmetry_ppm = {false, "", f.asymmetry_ppm, f.asymmetry_sigma_ppm, "",
-                       "(K+ - K-) / mean(K+, K-): positive when the positive-rate scale factor is larger"};
-  else
-    s.asymmetry_ppm = {true, "needs two or more stations of each sign", 0, std::nullopt, "", ""};
-  return s;
-}
-
 FitSection FitSectionOf(const Plan& plan, const std::vector<RunFit>& runs, const CampaignEstimate& est, const FitOptions& options,
                         const Spec* nominal, const std::string& noise_source) {
   FitSection fit;
@@ -160,6 +136,45 @@ ProvenanceSection ProvenanceOf(const std::vector<RunFit>& runs, const Provenance
 
 }  // namespace
 
+Ieee952Section Ieee952Of(const Ieee952Figures& f, const Spec& spec) {
+  Ieee952Section s;
+  if (!f.available) {
+    s.undetermined = true;
+    s.why = f.why_not;
+    return s;
+  }
+  s.rate_table_stations = f.stations;
+  s.scale_factor = {false, "", f.scale_factor, f.scale_factor_sigma, std::nullopt,
+                    "output deg/h per input deg/h about IRA (least-squares line)", ""};
+  const Estimate &tx = spec.Param("theta_x_mrad"), &ty = spec.Param("theta_y_mrad");
+  if (!tx.undetermined || !ty.undetermined) {  // else the tests did not give the misalignment
+    const double theta_mrad = std::hypot(tx.value, ty.value);
+    s.theta_mrad = theta_mrad;
+    s.cos_loss_ppm = 1e6 * (1.0 / std::cos(1e-3 * theta_mrad) - 1.0);
+  }
+  s.scale_factor_error_ppm = {false, "", (1.0 / f.scale_factor - 1.0) * 1e6,
+                              f.scale_factor_sigma / (f.scale_factor * f.scale_factor) * 1e6, std::nullopt, "",
+                              "about IRA, the nominal input axis: 1e6 (1/K - 1) of the line. eps_K_ppm is about IA; "
+                              "1/K - 1 = (1 + eps_K)/cos(theta) - 1, so they differ by the cos loss of the "
+                              "misalignment theta, cos_loss_ppm"};
+  s.line_bias_deg_h = f.bias_deg_h;
+  s.nonlinearity_ppm = {false, "", f.nonlinearity_ppm, std::nullopt, f.nonlinearity_floor_ppm, "",
+                        "IEEE 952: the largest deviation of a station output from one least-squares line through "
+                        "both signs, relative to that output (an asymmetry counts in it)"};
+  if (f.separate_lines_available)
+    s.nonlinearity_separate_ppm = {false, "", f.nonlinearity_separate_ppm, std::nullopt, f.nonlinearity_floor_ppm, "",
+                                   "the same with a line for each sign of the rate: the asymmetry taken out"};
+  else
+    s.nonlinearity_separate_ppm = {true, "needs two or more stations of each sign", 0, std::nullopt, std::nullopt, "", ""};
+  if (f.asymmetry_available)
+    s.asymmetry_ppm = {false, "", f.asymmetry_ppm, f.asymmetry_sigma_ppm, std::nullopt, "",
+                       "(K+ - K-) / mean(K+, K-): positive when the positive-rate scale factor is larger"};
+  else
+    s.asymmetry_ppm = {true, "needs two or more stations of each sign", 0, std::nullopt, std::nullopt, "", ""};
+  return s;
+}
+
+
 Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<RunFit>& runs,
                     const CampaignEstimate& est, double full_scale_deg_s, const Provenance& prov,
                     const FitOptions& options, const AllanNoise* allan) {
@@ -189,7 +204,7 @@ Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<Run
   for (int k : est.determined) cov.parameters.push_back(kParams[k].key);
   cov.matrix = est.covariance;
   spec.covariance = cov;
-  spec.ieee952 = Ieee952Of(runs.front().fit.ieee952);
+  spec.ieee952 = Ieee952Of(runs.front().fit.ieee952, spec);
   spec.provenance = ProvenanceOf(runs, prov);
   return spec;
 }

@@ -43,6 +43,10 @@ struct Provenance {
   std::string time_utc;      // ISO 8601
 };
 
+// The IEEE 952 figures of a run as the spec carries them, with the cos loss
+// of the fitted spec's misalignment (none when the tests did not give it).
+Ieee952Section Ieee952Of(const Ieee952Figures& figures, const Spec& fitted);
+
 // The fitted spec: parameters, covariance, fit quality, per-station
 // residuals, IEEE 952 figures, per-run estimates and provenance. The noise
 // section comes from the Allan analysis of the plan's `allan: true` station

@@ -121,6 +121,10 @@ J FigureToJson(const Ieee952Figure& f) {
   J j = J::object();
   j["value"] = f.value;
   if (f.sigma) j["sigma"] = *f.sigma;
+  if (f.noise_floor) {
+    j["noise_floor"] = *f.noise_floor;
+    j["within_noise"] = f.WithinNoise();
+  }
   if (!f.unit.empty()) j["unit"] = f.unit;
   if (!f.note.empty()) j["note"] = f.note;
   return j;
@@ -132,6 +136,7 @@ Ieee952Figure FigureFromJson(const J& j) {
   f.why = Get<std::string>(j, "why", "");
   f.value = Get(j, "value", 0.0);
   f.sigma = GetOptional(j, "sigma");
+  f.noise_floor = GetOptional(j, "noise_floor");
   f.unit = Get<std::string>(j, "unit", "");
   f.note = Get<std::string>(j, "note", "");
   return f;
@@ -225,7 +230,10 @@ J Ieee952ToJson(const Ieee952Section& f) {
   j["scale_factor"] = FigureToJson(f.scale_factor);
   j["scale_factor_error_ppm"] = FigureToJson(f.scale_factor_error_ppm);
   j["line_bias_deg_h"] = f.line_bias_deg_h;
+  if (f.cos_loss_ppm) j["cos_loss_ppm"] = *f.cos_loss_ppm;
+  if (f.theta_mrad) j["theta_mrad"] = *f.theta_mrad;
   j["nonlinearity_ppm"] = FigureToJson(f.nonlinearity_ppm);
+  j["nonlinearity_separate_ppm"] = FigureToJson(f.nonlinearity_separate_ppm);
   j["asymmetry_ppm"] = FigureToJson(f.asymmetry_ppm);
   return j;
 }
@@ -240,7 +248,11 @@ Ieee952Section Ieee952FromJson(const J& j) {
   f.scale_factor = figure("scale_factor");
   f.scale_factor_error_ppm = figure("scale_factor_error_ppm");
   f.line_bias_deg_h = Get(j, "line_bias_deg_h", 0.0);
+  f.cos_loss_ppm = GetOptional(j, "cos_loss_ppm");
+  f.theta_mrad = GetOptional(j, "theta_mrad");
   f.nonlinearity_ppm = figure("nonlinearity_ppm");
+  f.nonlinearity_separate_ppm = j.contains("nonlinearity_separate_ppm") ? figure("nonlinearity_separate_ppm")
+                                                                      : Ieee952Figure{true, "not in this spec"};
   f.asymmetry_ppm = figure("asymmetry_ppm");
   return f;
 }

@@ -33,6 +33,7 @@ target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/f
 gyrocal_add_test(estimators test_fit)
 gyrocal_add_test(estimators test_allan)
 gyrocal_add_test(report test_export)
+gyrocal_add_test(report test_rounding)
 gyrocal_add_test(cli test_cli)
 gyrocal_add_test(cli test_robustness)
 add_dependencies(test_simulate_compensate gyrocal)

@@ -396,6 +396,62 @@ TEST_F(ObservationErrors, TableRateColumnDisagreesWithThePlan) {
   Expect(t, 12, "station 'b': the data's table_rate_deg_s averages 100 deg/s, the plan says -100");
 }
 
+// A gyro with 50 ppm asymmetry and no nonlinearity. One least-squares line
+// through both signs (the IEEE 952 figure) absorbs the asymmetry into its
+// intercept, which shows large at the small rates: the figure equals that of
+// the noise-free outputs computed here by hand. A line for each sign takes
+// the asymmetry out and leaves no more than the noise. The asymmetry figure
+// is (K+ - K-)/mean: -eps_K_asym for this model (a positive eps_K lowers the
+// output).
+TEST(Ieee952, NonlinearityBothWaysWithTheNoiseFloor) {
+  TempDir dir;
+  Spec truth = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
+  truth.Param("eps_K_asym_ppm").value = 50;
+  truth.Param("theta_x_mrad").value = truth.Param("theta_y_mrad").value = 0.0;
+  truth.noise[kN_deg_rt_h].value = 0.05;
+  const Plan plan = ReadPlan(kSource + "/testplans/rate_table_scale_factor.yaml");
+  const Spec nominal = testing::NoiseOnlyNominal(truth);
+  const FitResult f = testing::SimulateAndFit(truth, plan, 4, &nominal, dir.File("a.csv"));
+  ASSERT_TRUE(f.ieee952.available) << f.solver_report;
+  // The noise-free station outputs about IRA (table rate; Earth rate and bias
+  // are constant, so they go into the intercept), and their one-line figure.
+  std::vector<double> x, y;
+  for (const Station& st : plan.stations) {
+    if (st.table_rate_deg_s == 0) continue;
+    const double in = units::DegSToDegH(st.table_rate_deg_s);
+    x.push_back(in);
+    y.push_back(in / (1 + 1e-6 * (2000.0 + 25.0 * (in > 0 ? 1 : -1))));
+  }
+  const double n = double(x.size());
+  double xm = 0, ym = 0, sxy = 0, sxx = 0;
+  for (size_t i = 0; i < x.size(); ++i) xm += x[i] / n, ym += y[i] / n;
+  for (size_t i = 0; i < x.size(); ++i) sxy += (x[i] - xm) * (y[i] - ym), sxx += (x[i] - xm) * (x[i] - xm);
+  const double k = sxy / sxx, a = ym - k * xm;
+  double expected_ppm = 0;
+  for (size_t i = 0; i < x.size(); ++i) expected_ppm = std::max(expected_ppm, 1e6 * std::abs(y[i] - a - k * x[i]) / std::abs(y[i]));
+  const Ieee952Figures& g = f.ieee952;
+  EXPECT_GT(expected_ppm, 100.0);  // what a customer would read as nonlinearity
+  EXPECT_NEAR(g.nonlinearity_ppm, expected_ppm, 3 * g.nonlinearity_floor_ppm);
+  EXPECT_GT(g.nonlinearity_ppm, 10 * g.nonlinearity_floor_ppm);
+  ASSERT_TRUE(g.separate_lines_available);
+  EXPECT_LT(g.nonlinearity_separate_ppm, 3 * g.nonlinearity_floor_ppm);
+  // The floor: the 1 deg/s station's sigma (N = 0.05 deg/sqrt(h) over its
+  // 55 s after settling: 0.40 deg/h) over its 3600 deg/h output, 112 ppm.
+  EXPECT_NEAR(g.nonlinearity_floor_ppm, 1e6 * 0.05 * 60 / std::sqrt(55.0) / 3600 / (1 + 2025e-6), 1.0);
+  ASSERT_TRUE(g.asymmetry_available);
+  EXPECT_NEAR(g.asymmetry_ppm, -50.0, 4 * g.asymmetry_sigma_ppm);
+  // The spec section names them and flags the figure that is only noise.
+  Spec fitted;
+  fitted.SetBlocks(f.blocks);
+  fitted.Param("theta_x_mrad") = {2.0, 0.01};
+  const Ieee952Section s = Ieee952Of(g, fitted);
+  EXPECT_FALSE(s.nonlinearity_ppm.WithinNoise());
+  EXPECT_TRUE(s.nonlinearity_separate_ppm.WithinNoise());
+  ASSERT_TRUE(s.cos_loss_ppm.has_value());
+  EXPECT_NEAR(*s.cos_loss_ppm, 1e6 * (1 / std::cos(2e-3) - 1), 1e-9);  // 2.0 ppm
+  EXPECT_NE(s.scale_factor_error_ppm.note.find("about IRA"), std::string::npos);
+}
+
 TEST(FitReport, SeveralRunsGiveRepeatability) {
   TempDir dir;
   const Spec truth = testing::AllTermsTruth(kSource);

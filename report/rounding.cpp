@@ -1,0 +1,61 @@
+#include "report/rounding.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace gyrocal {
+
+namespace {
+
+std::string Fixed(double x, int decimals) {
+  char b[64];
+  if (decimals >= 0) {
+    std::snprintf(b, sizeof b, "%.*f", decimals, x);
+  } else {
+    const double unit = std::pow(10.0, -decimals);
+    std::snprintf(b, sizeof b, "%.0f", std::round(x / unit) * unit);
+  }
+  std::string s = b;
+  if (s == "-0" || s.find_first_not_of("-0.") == std::string::npos) s.erase(0, s[0] == '-');  // no "-0.00"
+  return s;
+}
+
+// Both in units of 10^exponent, the mantissas to `decimals` places.
+std::string Scientific(double x, int exponent, int decimals) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*fe%+03d", decimals, x / std::pow(10.0, exponent), exponent);
+  std::string s = b;
+  if (s[0] == '-' && std::strtod(s.c_str() + 1, nullptr) == 0.0) s.erase(0, 1);
+  return s;
+}
+
+}  // namespace
+
+Rounded RoundToSigma(double value, std::optional<double> sigma) {
+  Rounded r;
+  if (!sigma || !(*sigma > 0) || !std::isfinite(*sigma)) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.6g", value);
+    r.value = b;
+    return r;
+  }
+  int e = static_cast<int>(std::floor(std::log10(*sigma)));
+  if (std::round(*sigma / std::pow(10.0, e - 1)) >= 100) ++e;  // 0.0996 rounds to 0.10
+  if (e < -4 || e >= 6) {
+    r.sigma = Scientific(*sigma, e, 1);
+    r.value = Scientific(value, e, 1);
+    return r;
+  }
+  const int decimals = 1 - e;
+  r.sigma = Fixed(*sigma, decimals);
+  r.value = Fixed(value, decimals);
+  return r;
+}
+
+std::string ValueWithSigma(double value, std::optional<double> sigma, const char* plus_minus) {
+  const Rounded r = RoundToSigma(value, sigma);
+  return r.sigma.empty() ? r.value : r.value + " " + plus_minus + " " + r.sigma;
+}
+
+}  // namespace gyrocal

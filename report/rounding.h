@@ -1,0 +1,25 @@
+// rounding.h: a value as a customer reads it: rounded to its uncertainty,
+// the one rule of every table gyrocal prints (sheet, console, acceptance).
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace gyrocal {
+
+struct Rounded {
+  std::string value, sigma;  // sigma empty without one
+};
+
+// The sigma to two significant digits and the value to the same decimal
+// place: 5.387229 +/- 0.559 -> "5.39", "0.56"; 2000.04 +/- 3.7 -> "2000.0",
+// "3.7"; 12345 +/- 1234 -> "12300", "1200". Far from 1 (sigma under 1e-4
+// or from 1e6 on), both in the sigma's power of ten: 1.23e-8 +/- 5.03e-8 ->
+// "1.2e-08", "5.0e-08". Without a sigma (or a zero one), the value to six
+// significant digits.
+Rounded RoundToSigma(double value, std::optional<double> sigma);
+
+// "value +/- sigma" (or the value alone) as one string.
+std::string ValueWithSigma(double value, std::optional<double> sigma, const char* plus_minus = "+/-");
+
+}  // namespace gyrocal
