@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "calib/error.h"
+#include "calib/spec_sections.h"
 
 namespace gyrocal {
 
@@ -18,28 +19,120 @@ const char* VerdictName(Verdict v) {
 
 int ExitCodeOf(Verdict v) { return v == Verdict::kPass ? 0 : v == Verdict::kFail ? 1 : 3; }
 
+namespace {
+
+struct FigureKey {
+  const char* key;
+  const char* unit;
+};
+constexpr FigureKey kFigureKeys[] = {
+    {"scale_factor_error_ppm", "ppm"},  {"nonlinearity_ppm", "ppm"},       {"nonlinearity_separate_ppm", "ppm"},
+    {"asymmetry_ppm", "ppm"},           {"bias_repeatability_deg_h", "deg/h"}, {"eps_K_repeatability_ppm", "ppm"}};
+
+// What a limit is judged on.
+struct Quantity {
+  bool determined = false;
+  double value = 0;
+  std::optional<double> sigma, upper_bound;
+  std::string basis;
+};
+
+Quantity OfFigure(const Ieee952Figure& f, bool maximum) {
+  Quantity q;
+  if (f.undetermined) return q;
+  q.determined = true;
+  q.value = f.value;
+  q.sigma = f.sigma;
+  if (maximum && f.noise_floor) {
+    q.sigma = f.noise_floor;
+    q.basis = "a maximum: its noise floor taken as its uncertainty";
+  }
+  return q;
+}
+
+Quantity OfRepeatability(const std::optional<double>& sd, int runs) {
+  Quantity q;
+  if (!sd || runs < 2) return q;
+  q.determined = true;
+  q.value = *sd;
+  q.sigma = *sd / std::sqrt(2.0 * (runs - 1));  // of a standard deviation over `runs` samples
+  q.basis = "standard deviation over " + std::to_string(runs) + " runs, sigma sd/sqrt(2(n-1))";
+  return q;
+}
+
+Quantity QuantityOf(const Spec& spec, const std::string& key) {
+  if (const Estimate* e = spec.Find(key)) {
+    Quantity q;
+    q.determined = !e->undetermined;
+    q.value = e->value;
+    q.sigma = e->sigma;
+    q.upper_bound = e->upper_bound;
+    return q;
+  }
+  const Ieee952Section* f = spec.ieee952 && !spec.ieee952->undetermined ? &*spec.ieee952 : nullptr;
+  if (key == "scale_factor_error_ppm") return f ? OfFigure(f->scale_factor_error_ppm, false) : Quantity{};
+  if (key == "nonlinearity_ppm") return f ? OfFigure(f->nonlinearity_ppm, true) : Quantity{};
+  if (key == "nonlinearity_separate_ppm") return f ? OfFigure(f->nonlinearity_separate_ppm, true) : Quantity{};
+  if (key == "asymmetry_ppm") return f ? OfFigure(f->asymmetry_ppm, false) : Quantity{};
+  const int runs = spec.fit ? spec.fit->runs : 0;
+  if (key == "bias_repeatability_deg_h") return OfRepeatability(spec.fit ? spec.fit->bias_repeatability_deg_h : std::nullopt, runs);
+  if (key == "eps_K_repeatability_ppm") return OfRepeatability(spec.fit ? spec.fit->eps_K_repeatability_ppm : std::nullopt, runs);
+  return Quantity{};
+}
+
+// An undetermined quantity: on its bound, |x| <= bound, where there is one.
+void JudgeUndetermined(const Quantity& q, const Limit& lim, LimitResult* r) {
+  r->determined = false;
+  r->upper_bound = q.upper_bound;
+  if (q.upper_bound && -*q.upper_bound >= lim.lo && *q.upper_bound <= lim.hi) {
+    r->verdict = Verdict::kPass;
+    r->basis = "not determined by the tests; judged on its upper bound";
+  } else {
+    r->verdict = Verdict::kInconclusive;
+    r->basis = q.upper_bound ? "not determined by the tests; its upper bound does not lie inside the limit"
+                             : "not determined by the tests";
+  }
+}
+
+void JudgeValue(const Quantity& q, const Limit& lim, const Limits& limits, LimitResult* r) {
+  r->value = q.value;
+  r->sigma = q.sigma;
+  r->basis = q.basis;
+  r->margin = std::min(r->value - lim.lo, lim.hi - r->value);
+  const double k = limits.coverage_k;
+  const bool with_sigma = r->sigma && *r->sigma > 0;
+  if (with_sigma) r->margin_sigmas = r->margin / *r->sigma;
+  if (r->value < lim.lo || r->value > lim.hi) {
+    r->verdict = Verdict::kFail;
+  } else if (!with_sigma) {
+    r->verdict = limits.require_sigma ? Verdict::kInconclusive : Verdict::kPass;
+    r->basis = limits.require_sigma ? "no uncertainty, and --require-sigma asks for one" : "no uncertainty, judged on the value";
+  } else if (r->value - k * *r->sigma >= lim.lo && r->value + k * *r->sigma <= lim.hi) {
+    r->verdict = Verdict::kPass;
+  } else {
+    r->verdict = Verdict::kInconclusive;
+  }
+}
+
+}  // namespace
+
+const char* FigureKeyUnit(const std::string& key) {
+  for (const FigureKey& f : kFigureKeys)
+    if (key == f.key) return f.unit;
+  return nullptr;
+}
+
 Acceptance Judge(const Spec& spec, const Limits& limits) {
   Acceptance a;
   bool any_fail = false, any_inconclusive = false;
   for (const Limit& lim : limits.limits) {
-    const Estimate* e = spec.Find(lim.key);
-    if (!e || e->undetermined)
-      throw Error(limits.path, lim.line,
-                  "limit on '" + lim.key + "', which the spec does not hold (undetermined): no verdict can be given");
+    const Quantity q = QuantityOf(spec, lim.key);
     LimitResult r;
     r.limit = lim;
-    r.value = e->value;
-    r.sigma = e->sigma;
-    r.margin = std::min(r.value - lim.lo, lim.hi - r.value);
-    const double k = limits.coverage_k;
-    if (r.sigma && *r.sigma > 0) r.margin_sigmas = r.margin / *r.sigma;
-    if (r.value < lim.lo || r.value > lim.hi) {
-      r.verdict = Verdict::kFail;
-    } else if (!r.sigma || (r.value - k * *r.sigma >= lim.lo && r.value + k * *r.sigma <= lim.hi)) {
-      r.verdict = Verdict::kPass;
-    } else {
-      r.verdict = Verdict::kInconclusive;
-    }
+    if (q.determined)
+      JudgeValue(q, lim, limits, &r);
+    else
+      JudgeUndetermined(q, lim, &r);
     any_fail = any_fail || r.verdict == Verdict::kFail;
     any_inconclusive = any_inconclusive || r.verdict == Verdict::kInconclusive;
     a.results.push_back(r);

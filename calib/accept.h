@@ -14,7 +14,7 @@ namespace gyrocal {
 inline constexpr int kLimitsMajorVersion = 1;
 
 struct Limit {
-  std::string key;     // a parameter or noise key of the spec
+  std::string key;     // a parameter or noise key, or a figure key (below)
   std::string text;    // as written: "max_abs: 10", "range: [1, 5]"
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
@@ -25,7 +25,15 @@ struct Limits {
   std::string path;
   std::vector<Limit> limits;
   double coverage_k = 2.0;  // guard band: PASS needs value +/- k sigma inside
+  bool require_sigma = false;  // a value without an uncertainty is INCONCLUSIVE
 };
+
+// The keys of figures a spec derives from its fit, which a limit may name
+// besides the parameters and noise terms: the IEEE 952 figures
+// (scale_factor_error_ppm, nonlinearity_ppm, nonlinearity_separate_ppm,
+// asymmetry_ppm) and turn-on to turn-on repeatability (bias_repeatability_deg_h,
+// eps_K_repeatability_ppm). With their units.
+const char* FigureKeyUnit(const std::string& key);  // nullptr: not a figure key
 
 enum class Verdict { kPass, kFail, kInconclusive };
 const char* VerdictName(Verdict v);
@@ -33,11 +41,14 @@ int ExitCodeOf(Verdict v);  // 0 PASS, 1 FAIL, 3 INCONCLUSIVE
 
 struct LimitResult {
   Limit limit;
+  bool determined = true;       // false: the tests did not determine the quantity
   double value = 0;
   std::optional<double> sigma;  // none: judged on the value alone
+  std::optional<double> upper_bound;  // an undetermined quantity's, where the spec gives one
   double margin = 0;            // distance to the nearest bound, inside > 0 (units of the key)
   std::optional<double> margin_sigmas;
   Verdict verdict = Verdict::kPass;
+  std::string basis;            // how it was judged, when not on value +/- k sigma
 };
 
 struct Acceptance {
@@ -46,9 +57,13 @@ struct Acceptance {
 };
 
 // Judges every limit: FAIL when the value is outside, PASS when value +/- k
-// sigma is inside, INCONCLUSIVE when that interval straddles a bound. Throws
-// Error (naming the limits file line) for a limit on a parameter the spec
-// does not hold (undetermined).
+// sigma is inside, INCONCLUSIVE when that interval straddles a bound. A
+// quantity the tests did not determine gets a row too: PASS when its upper
+// bound lies inside the limit (judged on the bound), else INCONCLUSIVE. A
+// value without a sigma is judged on the value (INCONCLUSIVE with
+// require_sigma). A nonlinearity figure (a maximum) takes its noise floor as
+// its uncertainty; a repeatability (a standard deviation over n runs)
+// sd / sqrt(2 (n - 1)).
 Acceptance Judge(const Spec& spec, const Limits& limits);
 
 }  // namespace gyrocal

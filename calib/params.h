@@ -81,6 +81,9 @@ struct Estimate {
   std::optional<double> sigma;
   bool undetermined = false;
   std::optional<std::array<double, 2>> tau_range_s;  // noise terms: the taus that support it
+  // An undetermined term: how large the data allow it to be, where they
+  // give a bound (the file's `upper_bound`); acceptance judges on it.
+  std::optional<double> upper_bound;
   std::string note;
 };
 

@@ -1,4 +1,4 @@
-// gyrocal accept --spec S --limits L [--report R.md]
+// gyrocal accept --spec S --limits L [--report R.md] [--require-sigma]
 #include <cstdio>
 
 #include "calib/accept.h"
@@ -8,6 +8,7 @@
 #include "io/spec_io.h"
 #include "io/limits_io.h"
 #include "report/acceptance_report.h"
+#include "report/rounding.h"
 
 namespace gyrocal::cli {
 
@@ -17,16 +18,23 @@ int RunAccept(int argc, char** argv) {
   desc.add_options()
       ("spec", po::value(&spec_path)->required(), "fitted spec")
       ("limits", po::value(&limits_path)->required(), "procurement limits (gyrocal_limits: 1)")
-      ("report", po::value(&report_path), "write a Markdown report here");
+      ("report", po::value(&report_path), "write a Markdown report here")
+      ("require-sigma", "a value without an uncertainty is INCONCLUSIVE, not judged on the value");
   po::variables_map vm;
-  if (!ParseOptions(argc, argv, "gyrocal accept --spec S --limits L [--report R.md]", desc, &vm)) return 0;
+  if (!ParseOptions(argc, argv, "gyrocal accept --spec S --limits L [--report R.md] [--require-sigma]", desc, &vm))
+    return 0;
   const Spec spec = ReadSpec(spec_path);
-  const Limits limits = ReadLimits(limits_path);
+  Limits limits = ReadLimits(limits_path);
+  limits.require_sigma = vm.count("require-sigma") > 0;
   const Acceptance acc = Judge(spec, limits);
   if (!report_path.empty()) WriteFileAtomic(report_path, AcceptanceReport(spec, spec_path, limits, acc));
-  for (const auto& r : acc.results)
-    std::printf("%-26s %-24s value %-12.6g sigma %-10s %s\n", r.limit.key.c_str(), r.limit.text.c_str(), r.value,
-                r.sigma ? std::to_string(*r.sigma).c_str() : "none", VerdictName(r.verdict));
+  for (const auto& r : acc.results) {
+    const Rounded v = RoundToSigma(r.value, r.sigma);
+    const std::string value = r.determined ? v.value : "not determined";
+    std::printf("%-26s %-24s value %-14s sigma %-10s %-12s%s\n", r.limit.key.c_str(), r.limit.text.c_str(),
+                value.c_str(), r.determined && !v.sigma.empty() ? v.sigma.c_str() : "none", VerdictName(r.verdict),
+                r.basis.empty() ? "" : ("  (" + r.basis + ")").c_str());
+  }
   std::printf("overall: %s\n", VerdictName(acc.overall));
   return ExitCodeOf(acc.overall);
 }

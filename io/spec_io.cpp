@@ -21,8 +21,8 @@ Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const std:
     return e;
   }
   RequireMap(node, "'" + key + "'", path);
-  CheckKeys(node, {"value", "sigma", "undetermined", "held_at", "unit", "tau_range_s", "note"}, "'" + key + "'",
-            path);
+  CheckKeys(node, {"value", "sigma", "undetermined", "held_at", "upper_bound", "unit", "tau_range_s", "note"},
+            "'" + key + "'", path);
   if (node["note"]) e.note = ReadString(node["note"], "'" + key + ".note'", path);
   if (const YAML::Node r = node["tau_range_s"]) {
     if (!r.IsSequence() || r.size() != 2)
@@ -35,8 +35,11 @@ Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const std:
       throw Error(path, LineOf(node), "'" + key + "' is undetermined, so it cannot have a value or sigma");
     e.undetermined = true;
     if (node["held_at"]) e.value = ReadNumber(node["held_at"], "'" + key + ".held_at'", path);
+    if (node["upper_bound"]) e.upper_bound = ReadNumber(node["upper_bound"], "'" + key + ".upper_bound'", path);
     return e;
   }
+  if (node["upper_bound"])
+    throw Error(path, LineOf(node["upper_bound"]), "'" + key + ".upper_bound' belongs to an undetermined term only");
   e.value = ReadNumber(node["value"], "'" + key + ".value'", path);
   if (node["sigma"]) {
     const double s = ReadNumber(node["sigma"], "'" + key + ".sigma'", path);

@@ -86,6 +86,7 @@ Estimate EstimateFromJson(const J& j) {
   e.undetermined = Get(j, "undetermined", false);
   e.value = e.undetermined ? Get(j, "held_at", 0.0) : Get(j, "value", 0.0);
   e.sigma = GetOptional(j, "sigma");
+  e.upper_bound = GetOptional(j, "upper_bound");
   e.note = Get<std::string>(j, "note", "");
   return e;
 }
@@ -149,6 +150,7 @@ J EstimateToJson(const Estimate& e) {
   if (e.undetermined) {  // no number is written for it, only where it was held
     v["undetermined"] = true;
     if (e.value != 0.0) v["held_at"] = e.value;
+    if (e.upper_bound) v["upper_bound"] = *e.upper_bound;
     if (!e.note.empty()) v["note"] = e.note;
     return v;
   }

@@ -5,13 +5,45 @@
 
 #include "io/number.h"
 #include "io/spec_io.h"
+#include "report/rounding.h"
 
 namespace gyrocal {
+
+namespace {
+
+std::string UnitOf(const std::string& key) {
+  const char* u = FigureKeyUnit(key);
+  return u ? u : UnitOfKey(key);
+}
+
+// The value and 1-sigma cells, rounded to the sigma.
+std::pair<std::string, std::string> ValueCells(const LimitResult& r) {
+  if (!r.determined)
+    return {r.upper_bound ? "not determined (at most " + RoundToSigma(*r.upper_bound, std::nullopt).value + ")"
+                          : std::string("not determined"),
+            "-"};
+  const Rounded v = RoundToSigma(r.value, r.sigma);
+  return {v.value, v.sigma.empty() ? "none" : v.sigma};
+}
+
+}  // namespace
+
+std::string AcceptanceRow(const LimitResult& r) {
+  const std::string unit = UnitOf(r.limit.key);
+  std::string text = r.limit.text;  // a '|' would end the Markdown cell
+  for (size_t at = text.find('|'); at != std::string::npos; at = text.find('|', at + 2)) text.replace(at, 1, "\\|");
+  const auto [value, sigma] = ValueCells(r);
+  const std::string margin = r.determined ? RoundToSigma(r.margin, r.sigma).value + " " + unit : "-";
+  char ms[32] = "-";
+  if (r.margin_sigmas) std::snprintf(ms, sizeof ms, "%.2f", *r.margin_sigmas);
+  return "| `" + r.limit.key + "` | " + text + " " + unit + " | " + value + " | " + sigma + " | " + margin + " | " + ms +
+         " | " + VerdictName(r.verdict) + " | " + (r.basis.empty() ? "-" : r.basis) + " |\n";
+}
 
 std::string AcceptanceReport(const Spec& spec, const std::string& spec_path, const Limits& limits,
                              const Acceptance& acc) {
   std::string md;
-  char buf[512];
+  char buf[640];
   md += "# Acceptance test: " + (spec.gyro_model.empty() ? std::string("gyro") : spec.gyro_model) +
         (spec.gyro_serial.empty() ? "" : " " + spec.gyro_serial) + "\n\n";
   md += std::string("**Overall verdict: ") + VerdictName(acc.overall) + "**\n\n";
@@ -19,23 +51,13 @@ std::string AcceptanceReport(const Spec& spec, const std::string& spec_path, con
   std::snprintf(buf, sizeof buf,
                 "Decision rule: PASS when the whole interval value +/- %g sigma lies inside the limit; FAIL when the "
                 "value itself lies outside; INCONCLUSIVE otherwise (the interval straddles the limit). A value without "
-                "a sigma is judged on the value alone.\n\n",
-                limits.coverage_k);
+                "a sigma is judged on the value alone%s. A quantity the tests did not determine passes only on an "
+                "upper bound inside the limit, else it is INCONCLUSIVE. Values are rounded to their sigma.\n\n",
+                limits.coverage_k, limits.require_sigma ? " (here INCONCLUSIVE: --require-sigma)" : "");
   md += buf;
-  md += "| parameter | limit | value | 1-sigma | margin | margin / sigma | verdict |\n";
-  md += "| --- | --- | --- | --- | --- | --- | --- |\n";
-  for (const auto& r : acc.results) {
-    const std::string unit = UnitOfKey(r.limit.key);
-    std::string text = r.limit.text;  // a '|' would end the Markdown cell
-    for (size_t at = text.find('|'); at != std::string::npos; at = text.find('|', at + 2)) text.replace(at, 1, "\\|");
-    char sigma[32] = "none";
-    if (r.sigma) std::snprintf(sigma, sizeof sigma, "%.4g", *r.sigma);
-    std::snprintf(buf, sizeof buf, "| `%s` | %s %s | %.6g | %s | %.4g %s | %s | %s%s |\n", r.limit.key.c_str(),
-                  text.c_str(), unit.c_str(), r.value, sigma,
-                  r.margin, unit.c_str(), r.margin_sigmas ? FormatDouble(std::round(*r.margin_sigmas * 100) / 100).c_str() : "-",
-                  VerdictName(r.verdict), r.sigma ? "" : " (no sigma: judged on the value)");
-    md += buf;
-  }
+  md += "| quantity | limit | value | 1-sigma | margin | margin / sigma | verdict | judged |\n";
+  md += "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const auto& r : acc.results) md += AcceptanceRow(r);
   md += "\n## Provenance of the spec\n\n";
   const std::vector<ProvenanceEntry> prov = ProvenanceEntries(spec);
   for (const auto& e : prov)

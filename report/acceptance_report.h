@@ -7,6 +7,10 @@
 
 namespace gyrocal {
 
+// One limit's Markdown row: key, limit, value and sigma rounded to the
+// sigma, margin, margin in sigmas, verdict, how it was judged.
+std::string AcceptanceRow(const LimitResult& result);
+
 // The Markdown report: a row per limit, the overall verdict, the spec's
 // provenance.
 std::string AcceptanceReport(const Spec& spec, const std::string& spec_path, const Limits& limits,

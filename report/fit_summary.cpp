@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "report/rounding.h"
+
 namespace gyrocal {
 
 namespace {
@@ -20,8 +22,8 @@ std::string NoiseLine(const AllanNoise& allan) {
   char term[160];
   for (int k = 0; k < kNoiseSize; ++k)
     if (!allan.fit.terms[k].undetermined) {
-      std::snprintf(term, sizeof term, "%s %s = %.4g +/- %.2g %s", any ? ";" : "", kNoise[k].key,
-                    allan.fit.terms[k].value, allan.fit.terms[k].sigma.value_or(0), kNoise[k].unit);
+      std::snprintf(term, sizeof term, "%s %s = %s %s", any ? ";" : "", kNoise[k].key,
+                    ValueWithSigma(allan.fit.terms[k].value, allan.fit.terms[k].sigma).c_str(), kNoise[k].unit);
       out += term;
       any = true;
     }

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 
+#include "report/rounding.h"
+
 namespace gyrocal {
 
 std::string ParameterTable(const Spec& spec, const Spec* reference) {
@@ -18,8 +20,9 @@ std::string ParameterTable(const Spec& spec, const Spec* reference) {
       undetermined += std::string(undetermined.empty() ? "" : ", ") + kParams[k].key;
       continue;
     }
-    std::snprintf(line, sizeof line, "%-27s %16.7g %12.3g  %-17s", kParams[k].key, e.value, e.sigma ? *e.sigma : 0.0,
-                  kParams[k].unit);
+    const Rounded r = RoundToSigma(e.value, e.sigma);
+    std::snprintf(line, sizeof line, "%-27s %16s %12s  %-17s", kParams[k].key, r.value.c_str(),
+                  r.sigma.empty() ? "nominal" : r.sigma.c_str(), kParams[k].unit);
     out += line;
     if (reference && e.sigma) {
       const double ref = reference->parameters[k].value;

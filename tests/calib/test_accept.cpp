@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "test_helpers.h"
 #include "io/limits_io.h"
 #include "report/acceptance_report.h"
@@ -88,7 +90,9 @@ TEST(Accept, LimitsFileErrors) {
   const Limits l = ReadLimits(path);
   Spec s;
   s.Param("theta_x_mrad").undetermined = true;
-  ExpectError([&] { Judge(s, l); }, path, 3, "limit on 'theta_x_mrad', which the spec does not hold (undetermined)");
+  EXPECT_EQ(Judge(s, l).results[0].verdict, Verdict::kInconclusive);  // a row, not a refusal
+  path = dir.Write("l.yaml", "gyrocal_limits: 1\nlimits:\n  nonlinearity_pmm: {max: 100}\n");
+  ExpectError([&] { ReadLimits(path); }, path, 3, "unknown key 'nonlinearity_pmm'");
   const Limits range = ReadLimits(dir.Write("r.yaml", "gyrocal_limits: 1\nlimits:\n  K_deg_h_rt_h: {range: [0.1, 0.5]}\n"
                                                       "decision: {coverage_k: 3}\n"));
   EXPECT_EQ(range.limits[0].lo, 0.1);
@@ -105,8 +109,77 @@ TEST(Accept, ReportHasARowPerLimitAndTheVerdict) {
   const std::string md = AcceptanceReport(s, "s.yaml", l, Judge(s, l));
   EXPECT_NE(md.find("**Overall verdict: INCONCLUSIVE**"), std::string::npos) << md;
   EXPECT_NE(md.find("| `bias_deg_h` |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 1.5 |"), std::string::npos) << md;  // margin in sigmas
+  EXPECT_NE(md.find("| 8.5 | 1.0 | 1.5 deg/h | 1.50 | INCONCLUSIVE |"), std::string::npos) << md;
   EXPECT_NE(md.find("d.csv` (SHA-256 ab12, 7 rows)"), std::string::npos) << md;
+}
+
+Limits OneLimit(const std::string& key, double hi, double lo = -INFINITY) {
+  Limits l;
+  l.path = "limits.yaml";
+  Limit b;
+  b.key = key;
+  b.lo = lo;
+  b.hi = hi;
+  l.limits.push_back(b);
+  return l;
+}
+
+// The IEEE 952 figures by their spec keys: a nonlinearity (a maximum) is
+// guard-banded by its noise floor, an asymmetry by its sigma.
+TEST(Accept, Ieee952FiguresByTheirKeys) {
+  Spec s;
+  s.ieee952 = Ieee952Section{};
+  s.ieee952->nonlinearity_ppm.value = 100;
+  s.ieee952->nonlinearity_ppm.noise_floor = 20;
+  s.ieee952->asymmetry_ppm = {false, "", -50, 10.0, std::nullopt, "", ""};
+  s.ieee952->nonlinearity_separate_ppm = {true, "needs two or more stations of each sign"};
+  const LimitResult ok = Judge(s, OneLimit("nonlinearity_ppm", 150)).results[0];
+  EXPECT_EQ(ok.verdict, Verdict::kPass);  // 100 + 2 * 20 = 140 inside
+  EXPECT_NE(ok.basis.find("noise floor"), std::string::npos);
+  EXPECT_EQ(Judge(s, OneLimit("nonlinearity_ppm", 120)).results[0].verdict, Verdict::kInconclusive);
+  EXPECT_EQ(Judge(s, OneLimit("asymmetry_ppm", 100, -100)).results[0].verdict, Verdict::kPass);    // -50 -/+ 20
+  EXPECT_EQ(Judge(s, OneLimit("asymmetry_ppm", 100, -65)).results[0].verdict, Verdict::kInconclusive);
+  EXPECT_EQ(Judge(s, OneLimit("asymmetry_ppm", 100, -40)).results[0].verdict, Verdict::kFail);
+  const LimitResult und = Judge(s, OneLimit("nonlinearity_separate_ppm", 100)).results[0];
+  EXPECT_EQ(und.verdict, Verdict::kInconclusive);
+  EXPECT_EQ(und.basis, "not determined by the tests");
+}
+
+// Turn-on to turn-on repeatability, a standard deviation over n runs: its
+// own sigma is sd / sqrt(2 (n - 1)), 0.25 deg/h for 0.5 over 3 runs.
+TEST(Accept, RepeatabilityFromSeveralRuns) {
+  Spec s;
+  s.fit = FitSection{};
+  s.fit->runs = 3;
+  s.fit->bias_repeatability_deg_h = 0.5;
+  const LimitResult r = Judge(s, OneLimit("bias_repeatability_deg_h", 1.0)).results[0];
+  EXPECT_DOUBLE_EQ(*r.sigma, 0.25);
+  EXPECT_EQ(r.verdict, Verdict::kPass);  // 0.5 + 0.5 = 1.0 inside
+  EXPECT_EQ(Judge(s, OneLimit("bias_repeatability_deg_h", 0.9)).results[0].verdict, Verdict::kInconclusive);
+  // One run has no repeatability: not determined.
+  EXPECT_EQ(Judge(s, OneLimit("eps_K_repeatability_ppm", 10)).results[0].verdict, Verdict::kInconclusive);
+}
+
+// An undetermined term passes on an upper bound inside the limit; without
+// one it is INCONCLUSIVE. A value without a sigma is judged on the value,
+// unless a sigma is required.
+TEST(Accept, UndeterminedTermsAndValuesWithoutSigma) {
+  Spec s;
+  s.noise[kB_deg_h].undetermined = true;
+  s.noise[kB_deg_h].upper_bound = 0.02;
+  const LimitResult bound = Judge(s, OneLimit("B_deg_h", 0.05)).results[0];
+  EXPECT_EQ(bound.verdict, Verdict::kPass);
+  EXPECT_NE(bound.basis.find("judged on its upper bound"), std::string::npos);
+  EXPECT_EQ(Judge(s, OneLimit("B_deg_h", 0.01)).results[0].verdict, Verdict::kInconclusive);
+  EXPECT_NE(AcceptanceRow(bound).find("not determined (at most 0.02)"), std::string::npos) << AcceptanceRow(bound);
+  s.noise[kB_deg_h].upper_bound.reset();
+  EXPECT_EQ(Judge(s, OneLimit("B_deg_h", 0.05)).results[0].basis, "not determined by the tests");
+  Limits l = BiasLimit(-10, 10);
+  const LimitResult no_sigma = Judge(WithBias(3, std::nullopt), l).results[0];
+  EXPECT_EQ(no_sigma.verdict, Verdict::kPass);
+  EXPECT_EQ(no_sigma.basis, "no uncertainty, judged on the value");
+  l.require_sigma = true;
+  EXPECT_EQ(Judge(WithBias(3, std::nullopt), l).results[0].verdict, Verdict::kInconclusive);
 }
 
 }  // namespace

@@ -552,7 +552,10 @@ TEST(CliAccept, ExitCodesAndReport) {
   const std::string bad = dir.Write("bad.yaml", "gyrocal_limits: 1\nlimits:\n  bias: {max: 6}\n");
   r = Gyrocal("accept --spec " + dir.File("s.yaml") + " --limits " + bad + " --report " + dir.File("r2.md"), dir);
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.err, "gyrocal: " + bad + ":3: unknown key 'bias': not a parameter or noise term of a spec\n");
+  EXPECT_EQ(r.err, "gyrocal: " + bad +
+                       ":3: unknown key 'bias': not a parameter, noise term or figure of a spec (figures: "
+                       "scale_factor_error_ppm, nonlinearity_ppm, nonlinearity_separate_ppm, asymmetry_ppm, bias_repeatability_deg_h, "
+            "eps_K_repeatability_ppm)\n");
   EXPECT_FALSE(std::filesystem::exists(dir.File("r2.md")));
 }
 
