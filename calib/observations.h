@@ -61,6 +61,7 @@ struct Observations {
   std::string data_path;
   std::string sha256;                // of the whole file
   int64_t rows = 0;
+  double first_time_s = 0;           // the first row's time_s (absolute when the data are in Unix time)
   bool had_temperature = false;
   bool had_table_rate = false;       // measured table rates are the reference
   std::vector<int64_t> missing_samples;  // per plan station: dropped samples bridged

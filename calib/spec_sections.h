@@ -106,7 +106,10 @@ struct ProvenanceSection {
   std::string plan;
   std::vector<DataFile> data;
   std::string nominal;  // empty: none
-  std::string gyrocal_version, command, time_utc;
+  std::string gyrocal_version, command, time_utc;  // time_utc: when the fit ran
+  // When the data were taken (ISO 8601), and where that came from: the
+  // data's earliest absolute timestamp, --test-date, or not given (empty).
+  std::string test_date, test_date_source;
 };
 
 }  // namespace gyrocal

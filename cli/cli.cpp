@@ -1,6 +1,7 @@
 #include "cli.h"
 #include "gyrocal/version.h"
 
+#include <algorithm>
 #include <iostream>
 
 namespace gyrocal::cli {
@@ -18,9 +19,17 @@ bool ParseOptions(int argc, char** argv, const std::string& usage, const po::opt
   return true;
 }
 
-std::string ProvenanceLine(int argc, char** argv) {
+std::string ProvenanceLine(int argc, char** argv, const std::vector<std::string>& left_out) {
   std::string s = "gyrocal " GYROCAL_VERSION;
-  for (int i = 0; i < argc; ++i) s += std::string(" ") + argv[i];
+  for (int i = 0; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const std::string name = arg.substr(0, arg.find('='));
+    if (std::find(left_out.begin(), left_out.end(), name) != left_out.end()) {
+      if (arg.find('=') == std::string::npos) ++i;  // and its value
+      continue;
+    }
+    s += " " + arg;
+  }
   return s;
 }
 

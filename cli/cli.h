@@ -4,6 +4,7 @@
 #include <boost/program_options.hpp>
 
 #include <string>
+#include <vector>
 
 namespace gyrocal::cli {
 
@@ -15,7 +16,9 @@ bool ParseOptions(int argc, char** argv, const std::string& usage, const po::opt
                   po::variables_map* vm);
 
 // "gyrocal <cmd>" provenance line for output headers.
-std::string ProvenanceLine(int argc, char** argv);
+// left_out: options (with their values) that do not change the result and
+// are not for the record, such as an internal --reference.
+std::string ProvenanceLine(int argc, char** argv, const std::vector<std::string>& left_out = {});
 
 int RunSimulate(int argc, char** argv);
 int RunCompensate(int argc, char** argv);

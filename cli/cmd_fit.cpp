@@ -1,5 +1,6 @@
 // gyrocal fit --plan P --data D [--data D2 ...] --out S.yaml [--format yaml|json] [--nominal N.yaml]
-//             [--loss none|huber|cauchy] [--loss-scale K] [--bin-s S]
+//             [--loss none|huber|cauchy] [--loss-scale K] [--bin-s S] [--model M] [--serial S]
+//             [--test-date D] [--reference R.yaml]
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
@@ -52,7 +53,7 @@ std::optional<Spec> ReadNominal(const std::string& path, const Plan& plan) {
 
 int RunFit(int argc, char** argv) {
   po::options_description desc("options");
-  std::string plan_path, out_path, format = "yaml", nominal_path, loss = "none";
+  std::string plan_path, out_path, format = "yaml", nominal_path, loss = "none", model, serial, test_date;
   std::vector<std::string> data_paths;
   FitOptions options;
   ObservationOptions obs_options;
@@ -69,7 +70,11 @@ int RunFit(int argc, char** argv) {
        "bin length for stations whose temperature moves, s")
       ("reference", po::value<std::string>(),
        "spec to compare with in the printed table (e.g. the one a simulated run came from)")
-      ("max-iterations", po::value(&options.max_iterations)->default_value(200), "solver iterations at most");
+      ("max-iterations", po::value(&options.max_iterations)->default_value(200), "solver iterations at most")
+      ("model", po::value(&model), "the gyro's model, for the spec and its sheet (else the nominal's)")
+      ("serial", po::value(&serial), "the gyro's serial number (else the nominal's)")
+      ("test-date", po::value(&test_date),
+       "when the data were taken (e.g. 2026-12-14), used when time_s is not absolute (Unix) time");
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal fit --plan P --data D [--data D2 ...] --out S.yaml", desc, &vm)) return 0;
   if (format != "yaml" && format != "json") throw Error("--format: '" + format + "' is not yaml or json");
@@ -85,14 +90,16 @@ int RunFit(int argc, char** argv) {
   in.plan = &plan;
   in.nominal = nominal ? &*nominal : nullptr;
   in.options = options;
-  in.provenance = Provenance{plan_path, nominal_path, ProvenanceLine(argc, argv), NowUtc()};
+  in.provenance = Provenance{plan_path, nominal_path, ProvenanceLine(argc, argv, {"--reference"}), NowUtc(), test_date};
   const CampaignFit campaign = FitCampaign(in, std::move(observations));
   if (!campaign.converged) {
     std::fprintf(stderr, "gyrocal: %s: the fit did not converge: %s; nothing written\n",
                  campaign.failed_data_path.c_str(), campaign.solver_report.c_str());
     return 1;
   }
-  const Spec& spec = campaign.spec;
+  Spec spec = campaign.spec;
+  if (!model.empty()) spec.gyro_model = model;
+  if (!serial.empty()) spec.gyro_serial = serial;
   WriteSpec(spec, out_path, format == "json" ? SpecFormat::kJson : SpecFormat::kYaml);
 
   std::fputs(ParameterTable(spec, reference ? &*reference : nullptr).c_str(), stdout);

@@ -1,7 +1,9 @@
 #include "estimators/fitted_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 
 #include "estimators/noise_fit.h"
 #include "gyrocal/version.h"
@@ -123,6 +125,25 @@ FitSection FitSectionOf(const Plan& plan, const std::vector<RunFit>& runs, const
   return fit;
 }
 
+// The test date: the data's earliest timestamp when its time_s is Unix time
+// (2000 to 2100), else the one given, else none. Never the time of the fit.
+void SetTestDate(const std::vector<RunFit>& runs, const Provenance& prov, ProvenanceSection* p) {
+  double earliest = INFINITY;
+  for (const RunFit& r : runs) earliest = std::min(earliest, r.observations.first_time_s);
+  if (earliest >= 946684800.0 && earliest < 4102444800.0) {
+    const std::time_t t = static_cast<std::time_t>(earliest);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+    p->test_date = buf;
+    p->test_date_source = "the data's earliest timestamp (time_s in Unix time)";
+  } else if (!prov.test_date.empty()) {
+    p->test_date = prov.test_date;
+    p->test_date_source = "given (--test-date)";
+  } else {
+    p->test_date_source = "not given";
+  }
+}
+
 ProvenanceSection ProvenanceOf(const std::vector<RunFit>& runs, const Provenance& prov) {
   ProvenanceSection p;
   p.plan = prov.plan_path;
@@ -131,6 +152,7 @@ ProvenanceSection ProvenanceOf(const std::vector<RunFit>& runs, const Provenance
   p.gyrocal_version = GYROCAL_VERSION;
   p.command = prov.command;
   p.time_utc = prov.time_utc;
+  SetTestDate(runs, prov, &p);
   return p;
 }
 

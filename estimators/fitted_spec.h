@@ -40,7 +40,8 @@ struct Provenance {
   std::string plan_path;
   std::string nominal_path;  // empty when none
   std::string command;
-  std::string time_utc;      // ISO 8601
+  std::string time_utc;      // ISO 8601, when the fit runs
+  std::string test_date;     // given by the user; used when the data carry no absolute time
 };
 
 // The IEEE 952 figures of a run as the spec carries them, with the cos loss

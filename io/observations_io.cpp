@@ -53,6 +53,7 @@ class ObservationReader {
       first_ = false;
     }
     if (obs_.rows == 0) throw Error(path_, 0, "no data rows");
+    obs_.first_time_s = t0_;
     obs_.sha256 = hash_.HexDigest();
     CheckStations();
     obs_.bins = acc_.Finish();

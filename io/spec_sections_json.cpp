@@ -269,6 +269,8 @@ J ProvenanceToJson(const ProvenanceSection& p) {
   j["gyrocal_version"] = p.gyrocal_version;
   j["command"] = p.command;
   j["time_utc"] = p.time_utc;
+  if (!p.test_date.empty()) j["test_date"] = p.test_date;
+  j["test_date_source"] = p.test_date_source.empty() ? "not given" : p.test_date_source;
   return j;
 }
 
@@ -283,6 +285,8 @@ ProvenanceSection ProvenanceFromJson(const J& j) {
   p.gyrocal_version = Get<std::string>(j, "gyrocal_version", "");
   p.command = Get<std::string>(j, "command", "");
   p.time_utc = Get<std::string>(j, "time_utc", "");
+  p.test_date = Get<std::string>(j, "test_date", "");
+  p.test_date_source = Get<std::string>(j, "test_date_source", "");
   return p;
 }
 
