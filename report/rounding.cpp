@@ -1,5 +1,6 @@
 #include "report/rounding.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -42,7 +43,11 @@ Rounded RoundToSigma(double value, std::optional<double> sigma) {
   }
   int e = static_cast<int>(std::floor(std::log10(*sigma)));
   if (std::round(*sigma / std::pow(10.0, e - 1)) >= 100) ++e;  // 0.0996 rounds to 0.10
-  if (e < -4 || e >= 6) {
+  // Fixed decimals read best while the numbers are of everyday size (a
+  // scale factor 0.9979784 +/- 0.0000030); tiny or huge ones take the
+  // sigma's power of ten.
+  const double size = std::max(std::abs(value), *sigma);
+  if (1 - e > 10 || size < 1e-3 || size >= 1e6) {
     r.sigma = Scientific(*sigma, e, 1);
     r.value = Scientific(value, e, 1);
     return r;

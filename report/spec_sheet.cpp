@@ -7,9 +7,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "calib/error.h"
 #include "io/number.h"
 #include "io/spec_io.h"
 #include "calib/units.h"
+#include "report/rounding.h"
 #include "report/svg_plot.h"
 #include "calib/model.h"
 #include "calib/noise.h"
@@ -18,12 +20,14 @@ namespace gyrocal {
 
 namespace {
 
+// The value and its 1-sigma, rounded to the sigma.
 std::string Cell(const Estimate& e) {
-  if (e.undetermined) return "<td colspan=\"2\" class=\"und\">undetermined: the tests did not determine it</td>";
-  char b[160], sig[48] = "nominal (no sigma)";
-  if (e.sigma) std::snprintf(sig, sizeof sig, "&plusmn; %.3g", *e.sigma);
-  std::snprintf(b, sizeof b, "<td class=\"num\">%.6g</td><td class=\"num\">%s</td>", e.value, sig);
-  return b;
+  if (e.undetermined)
+    return "<td colspan=\"2\" class=\"und\">undetermined: the tests did not determine it" +
+           (e.upper_bound ? "; at most " + RoundToSigma(*e.upper_bound, std::nullopt).value : std::string()) + "</td>";
+  const Rounded r = RoundToSigma(e.value, e.sigma);
+  return "<td class=\"num\">" + r.value + "</td><td class=\"num\">" +
+         (r.sigma.empty() ? std::string("nominal (no sigma)") : "&plusmn; " + r.sigma) + "</td>";
 }
 
 std::string Row(const std::string& what, const Estimate& e, const char* unit, const char* key) {
@@ -49,17 +53,26 @@ const std::vector<StationFitRow>& FittedStations(const Spec& spec) {
   return run ? run->stations : kNone;
 }
 
+// A station's 1-sigma: its residual over its normalized residual (0 when
+// the residual is exactly 0, as in noise-free data).
+double StationSigma_deg_h(const StationFitRow& st) {
+  return st.normalized != 0 ? std::abs(st.residual_deg_h / st.normalized) : 0.0;
+}
+
 std::string ScaleFactorPlot(const Spec& spec) {
   SvgChart c;
   c.title = "Scale-factor residuals of the rate-table stations";
   c.x_label = "table rate [deg/s]";
   c.y_label = "residual / input [ppm]";
   SvgSeries s;
-  s.label = "station";
+  s.label = "station, 1-sigma";
   for (const StationFitRow& st : FittedStations(spec)) {
     if (!st.rate_table || st.reference_rate_deg_h == 0) continue;
+    const double to_ppm = 1e6 / std::abs(st.reference_rate_deg_h), sigma = StationSigma_deg_h(st);
     s.x.push_back(st.table_rate_deg_s);
-    s.y.push_back(1e6 * st.residual_deg_h / std::abs(st.reference_rate_deg_h));
+    s.y.push_back(st.residual_deg_h * to_ppm);
+    s.y_lo.push_back((st.residual_deg_h - sigma) * to_ppm);
+    s.y_hi.push_back((st.residual_deg_h + sigma) * to_ppm);
   }
   c.series.push_back(s);
   return c.Render();
@@ -71,12 +84,15 @@ std::string BiasPlot(const Spec& spec) {
   c.x_label = "temperature [degC]";
   c.y_label = "bias [deg/h]";
   SvgSeries pts;
-  pts.label = "static stations";
+  pts.label = "station, 1-sigma";
   double t0 = spec.T_ref_C - 1, t1 = spec.T_ref_C + 1;
   for (const StationFitRow& st : FittedStations(spec)) {
     if (st.table_rate_deg_s != 0.0) continue;
+    const double bias = st.model_bias_deg_h + st.residual_deg_h, sigma = StationSigma_deg_h(st);
     pts.x.push_back(st.temp_C);
-    pts.y.push_back(st.model_bias_deg_h + st.residual_deg_h);
+    pts.y.push_back(bias);
+    pts.y_lo.push_back(bias - sigma);
+    pts.y_hi.push_back(bias + sigma);
     t0 = std::min(t0, st.temp_C);
     t1 = std::max(t1, st.temp_C);
   }
@@ -150,32 +166,101 @@ std::string AllanPlot(const Spec& spec, const AllanTable* table) {
   return c.Render();
 }
 
+// A figure's row: value and 1-sigma rounded to it, or, for a maximum, its
+// noise floor and whether it rises above it; then what it means.
 std::string Ieee952Row(const char* name, const Ieee952Figure& e) {
   if (e.undetermined)
     return std::string("<tr><td>") + name + "</td><td colspan=\"3\" class=\"und\">undetermined: " +
            XmlEscape(e.why) + "</td></tr>\n";
-  char b[64], sig[48] = "-";
-  std::snprintf(b, sizeof b, "%.8g", e.value);
-  if (e.sigma) std::snprintf(sig, sizeof sig, "&plusmn; %.3g", *e.sigma);
-  return std::string("<tr><td>") + name + "</td><td class=\"num\">" + b + "</td><td class=\"num\">" + sig +
-         "</td><td>" + XmlEscape(e.note.empty() ? e.unit : e.note) + "</td></tr>\n";
+  const Rounded r = RoundToSigma(e.value, e.sigma ? e.sigma : e.noise_floor);
+  std::string uncertainty = "-";
+  if (e.sigma) uncertainty = "&plusmn; " + r.sigma;
+  if (e.noise_floor)
+    uncertainty = "noise floor " + RoundToSigma(*e.noise_floor, e.noise_floor).value +
+                  (e.WithinNoise() ? "<br><span class=\"flag\">not above its noise floor</span>" : "");
+  return std::string("<tr><td>") + name + "</td><td class=\"num\">" + r.value + "</td><td class=\"num\">" +
+         uncertainty + "</td><td>" + XmlEscape(e.note.empty() ? e.unit : e.note) + "</td></tr>\n";
+}
+
+// eps_K is about IA, the line's error about IRA: the cos loss between them.
+std::string CosLossLine(const Spec& spec, const Ieee952Section& f) {
+  const Estimate& eps = spec.Param("eps_K_ppm");
+  if (!f.cos_loss_ppm || eps.undetermined)
+    return "<p>The scale-factor error about IRA includes the cos loss of the misalignment, which these tests did "
+           "not determine; eps_K_ppm above is about IA.</p>\n";
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "<p>Two scale-factor errors, two axes: eps_K = %s ppm is about the input axis IA; the line's error, "
+                "%s ppm, is about the nominal axis IRA. IA is %s mrad off IRA, so the input about IRA is cos(theta) "
+                "smaller than about IA: a cos loss of %s ppm, which is the difference.</p>\n",
+                RoundToSigma(eps.value, eps.sigma).value.c_str(),
+                RoundToSigma(f.scale_factor_error_ppm.value, f.scale_factor_error_ppm.sigma).value.c_str(),
+                MessageNumber(std::round(f.theta_mrad.value_or(0) * 100) / 100).c_str(),
+                RoundToSigma(*f.cos_loss_ppm, f.scale_factor_error_ppm.sigma).value.c_str());
+  return b;
 }
 
 std::string Ieee952Rows(const Spec& spec) {
   if (!spec.ieee952) return "<p>No rate-table figures in this spec (not a fitted spec).</p>\n";
   const Ieee952Section& f = *spec.ieee952;
   if (f.undetermined) return "<p>IEEE 952 scale-factor figures: undetermined (" + XmlEscape(f.why) + ").</p>\n";
-  return "<table><tr><th>IEEE 952 figure</th><th>value</th><th>1-sigma</th><th>note</th></tr>\n" +
-         Ieee952Row("scale factor", f.scale_factor) +
-         Ieee952Row("scale-factor error, ppm", f.scale_factor_error_ppm) +
-         Ieee952Row("scale-factor nonlinearity, ppm", f.nonlinearity_ppm) +
-         Ieee952Row("scale-factor asymmetry, ppm", f.asymmetry_ppm) + "</table>\n";
+  return "<table><tr><th>IEEE 952 figure</th><th>value</th><th>uncertainty</th><th>what it is</th></tr>\n" +
+         Ieee952Row("scale factor K", f.scale_factor) +
+         Ieee952Row("scale-factor error about IRA, ppm", f.scale_factor_error_ppm) +
+         Ieee952Row("scale-factor nonlinearity, ppm (one line)", f.nonlinearity_ppm) +
+         Ieee952Row("scale-factor nonlinearity, ppm (a line per sign)", f.nonlinearity_separate_ppm) +
+         Ieee952Row("scale-factor asymmetry, ppm", f.asymmetry_ppm) + "</table>\n" + CosLossLine(spec, f) +
+         "<p>Nonlinearity is a maximum over the stations, so noise alone makes it positive: its noise floor is the "
+         "largest station-mean 1-sigma relative to that station's output, and a figure under three floors shows no "
+         "more than the noise. The one-line figure (IEEE 952) counts an asymmetry as nonlinearity; the per-sign "
+         "figure takes it out.</p>\n";
+}
+
+// The gyro, the test and the fit, above the tables.
+std::string Identity(const Spec& s) {
+  const auto cell = [](const std::string& v, const char* none) { return v.empty() ? std::string(none) : XmlEscape(v); };
+  std::string h = "<table class=\"id\">\n";
+  h += "<tr><th>model</th><td>" + cell(s.gyro_model, "not given") + "</td></tr>\n";
+  h += "<tr><th>serial number</th><td>" + cell(s.gyro_serial, "not given") + "</td></tr>\n";
+  const ProvenanceSection* p = s.provenance ? &*s.provenance : nullptr;
+  h += "<tr><th>test date</th><td>" +
+       (p && !p->test_date.empty() ? XmlEscape(p->test_date) + " (" + XmlEscape(p->test_date_source) + ")"
+                                   : std::string("not given")) +
+       "</td></tr>\n";
+  if (p) h += "<tr><th>fitted</th><td>" + XmlEscape(p->time_utc) + ", gyrocal " + XmlEscape(p->gyrocal_version) + "</td></tr>\n";
+  const RunFitSummary* run = s.fit ? s.fit->First() : nullptr;
+  if (run && run->Chi2PerDof()) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.2f (%d residuals, %d parameters)", *run->Chi2PerDof(), run->residuals,
+                  run->parameters_estimated);
+    h += "<tr><th>fit quality</th><td>chi<sup>2</sup>/dof = " + std::string(b) + "; noise model: " +
+         XmlEscape(run->noise_model) + (run->sigma_scale > 1 ? "; sigmas inflated by sqrt(chi2/dof)" : "") +
+         "</td></tr>\n";
+  }
+  return h + "</table>\n";
+}
+
+// What the numbers rest on: plan, data files with their SHA-256, nominal,
+// version and dates (not the command line, which may name internal files).
+std::string ProvenanceList(const Spec& s) {
+  if (!s.provenance) return "<ul><li>no provenance recorded (a nominal or hand-written spec)</li></ul>\n";
+  const ProvenanceSection& p = *s.provenance;
+  std::string h = "<ul>\n<li>test plan <code>" + XmlEscape(p.plan) + "</code></li>\n";
+  for (const auto& d : p.data)
+    h += "<li>data <code>" + XmlEscape(d.file) + "</code>, " + std::to_string(d.rows) + " rows, SHA-256 <code>" +
+         d.sha256 + "</code></li>\n";
+  if (!p.nominal.empty()) h += "<li>nominal spec <code>" + XmlEscape(p.nominal) + "</code></li>\n";
+  h += "<li>gyrocal " + XmlEscape(p.gyrocal_version) + ", fitted " + XmlEscape(p.time_utc) + "</li>\n";
+  h += "<li>test date: " + (p.test_date.empty() ? std::string("not given") : XmlEscape(p.test_date)) + "</li>\n";
+  return h + "</ul>\n";
 }
 
 }  // namespace
 
 std::string SpecSheetHtml(const Spec& s, const std::string& spec_path, const AllanTable* table) {
-  const std::string name = (s.gyro_model.empty() ? "gyro" : s.gyro_model) + (s.gyro_serial.empty() ? "" : " " + s.gyro_serial);
+  const std::string name = s.gyro_model.empty() && s.gyro_serial.empty()
+                               ? "model and serial not given"
+                               : s.gyro_model + (s.gyro_serial.empty() ? "" : " s/n " + s.gyro_serial);
 
   std::string h;
   h += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>Spec sheet: " + XmlEscape(name) +
@@ -185,14 +270,17 @@ std::string SpecSheetHtml(const Spec& s, const std::string& spec_path, const All
        "table{border-collapse:collapse;margin:.5em 0} td,th{border:1px solid #bbb;padding:.25em .6em}\n"
        "th{background:#eef1f8;text-align:left} td.num{text-align:right;font-variant-numeric:tabular-nums}\n"
        "td.und{color:#a0522d;font-style:italic} .plot{margin:1em 0} code{font-size:90%}\n"
+       "td.num{white-space:nowrap} .flag{color:#a0522d;font-weight:bold} table.id th{width:10em}\n"
        "</style></head><body>\n";
   h += "<h1>Single-axis FOG specification: " + XmlEscape(name) + "</h1>\n";
   h += "<p>Regenerated by gyrocal from <code>" + XmlEscape(spec_path) +
        "</code>, in the layout of the IEEE Std 952-1997 specification format. Model: "
        "w_out = (I + E + D) / (1 + 1e-6 eps_K); reference temperature T_ref = " +
-       FormatDouble(s.T_ref_C) + " degC. 1-sigma uncertainties; a positive eps_K makes the output smaller.</p>\n";
+       FormatDouble(s.T_ref_C) +
+       " degC. 1-sigma uncertainties, every value rounded to its sigma (two digits of sigma); a positive eps_K "
+       "makes the output smaller.</p>\n" + Identity(s);
   h += "<h2>1. Scale factor</h2>\n" + std::string(kTableHead);
-  h += ParamRow(s, "scale-factor error eps_K", "eps_K_ppm");
+  h += ParamRow(s, "scale-factor error eps_K (about IA)", "eps_K_ppm");
   h += ParamRow(s, "scale-factor asymmetry term", "eps_K_asym_ppm");
   h += ParamRow(s, "nonlinearity, P2(I/I_fs) coefficient", "eps_K_nl2_ppm");
   h += ParamRow(s, "nonlinearity, P3(I/I_fs) coefficient", "eps_K_nl3_ppm");
@@ -217,13 +305,7 @@ std::string SpecSheetHtml(const Spec& s, const std::string& spec_path, const All
   h += ParamRow(s, "bias temperature-rate sensitivity", "bias_Tdot_deg_h_per_C_min");
   h += ParamRow(s, "scale-factor temperature sensitivity", "eps_K_T1_ppm_per_C") + "</table>\n";
   h += "<div class=\"plot\">" + BiasPlot(s) + "</div>\n";
-  h += "<h2>Provenance</h2>\n<ul>\n";
-  const std::vector<ProvenanceEntry> prov = ProvenanceEntries(s);
-  for (const auto& e : prov)
-    h += e.is_data ? "<li>data <code>" + XmlEscape(e.file) + "</code>, SHA-256 <code>" + e.sha256 + "</code></li>\n"
-                   : "<li>" + XmlEscape(e.key) + ": " + XmlEscape(e.text) + "</li>\n";
-  if (prov.empty()) h += "<li>no provenance recorded (a nominal or hand-written spec)</li>\n";
-  h += "</ul>\n</body></html>\n";
+  h += "<h2>Provenance</h2>\n" + ProvenanceList(s) + "</body></html>\n";
   return h;
 }
 

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <functional>
 #include <fstream>
+#include <regex>
 
 #include "calib/params.h"
 #include "calib/spec.h"
@@ -636,7 +637,9 @@ TEST(PlanAndLimitsSchemas, ShippedFilesAreValidAndMistakesAreCaught) {
 // renders it; a blank page or a console error fails the test.
 TEST(CliReport, SpecSheetRendersInChromium) {
   TempDir dir;
-  Result r = Gyrocal("fit --plan " + kCampaignPlan + " --data " + kCampaignData + " --out " + dir.File("s.yaml"), dir);
+  Result r = Gyrocal("fit --plan " + kCampaignPlan + " --data " + kCampaignData + " --out " + dir.File("s.yaml") +
+                         " --model FOG-9000 --serial 0042 --test-date 2026-12-14 --reference " + kSpec,
+                     dir);
   ASSERT_EQ(r.code, 0) << r.err;
   r = Gyrocal("allan --data " + kCampaignData + " --station drift --out " + dir.File("a.csv"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -647,6 +650,28 @@ TEST(CliReport, SpecSheetRendersInChromium) {
                            "5. Environmental sensitivities", "<svg", "Allan deviation", "Bias against temperature",
                            "Scale-factor residuals", "eps_K_ppm", "undetermined"})
     EXPECT_NE(html.find(part), std::string::npos) << part;
+  // What a customer reads: who, when, how well the model fits, what each
+  // figure means; not the internal reference the fit was compared with.
+  for (const char* part : {"FOG-9000 s/n 0042", "2026-12-14 (given (--test-date))", "chi<sup>2</sup>/dof = ",
+                           "noise model: ", "not above its noise floor", "a cos loss of", "about the input axis IA",
+                           "(a line per sign)", "station, 1-sigma"})
+    EXPECT_NE(html.find(part), std::string::npos) << part;
+  EXPECT_EQ(html.find("--reference"), std::string::npos);
+  EXPECT_EQ(html.find("table1_fog"), std::string::npos);
+  // Every value with a sigma: the sigma to two significant digits, the value
+  // to the same decimal place.
+  const std::regex pair("<td class=\"num\">(-?[0-9]+)(\\.([0-9]+))?</td><td class=\"num\">&plusmn; ([0-9]+)(\\.([0-9]+))?</td>");
+  int pairs = 0;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), pair); it != std::sregex_iterator(); ++it, ++pairs) {
+    const std::smatch& m = *it;
+    EXPECT_EQ(m[3].length(), m[6].length()) << m.str();  // the same decimal place
+    const std::string digits = (m[4].str() + m[6].str());
+    std::string significant = digits.substr(std::min(digits.find_first_not_of('0'), digits.size()));
+    if (m[6].length() == 0)  // "1200": rounded to hundreds, the zeros hold places
+      significant = significant.substr(0, significant.find_last_not_of('0') + 1);
+    EXPECT_EQ(significant.size(), 2u) << m.str();
+  }
+  EXPECT_GE(pairs, 10);
   EXPECT_EQ(html.find("<script"), std::string::npos);  // self-contained, nothing to run
   EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org/2000/svg"));  // no external resources
 

@@ -21,6 +21,7 @@ TEST(Rounding, TwoDigitsOfSigmaAndTheValueToTheSamePlace) {
   Expect(1.0, 0.95, "1.00", "0.95");
   Expect(1.0, 9.96, "1", "10");
   Expect(-0.0001, 0.05, "0.000", "0.050");         // no "-0.000"
+  Expect(0.99797843, 3.01e-6, "0.9979784", "0.0000030");  // a scale factor
 }
 
 TEST(Rounding, FarFromOneInTheSigmasPowerOfTen) {
