@@ -13,6 +13,36 @@
 
 namespace gyrocal::cli {
 
+namespace {
+
+// Per station, the mean raw and compensated rate and, with a plan, the
+// reference: the mean rate about the input axis IA (the spec's
+// misalignment), which is what compensation recovers; about the nominal
+// axis IRA it would differ by the cos loss and, on a station whose IRA is
+// not along the table axis, by the whole cross-axis rate.
+void PrintSummary(const Spec& spec, const Plan* plan, const CompensateSummary& summary) {
+  std::printf("%-14s %10s %16s %16s", "station", "samples", "raw_deg_h", "compensated_deg_h");
+  if (plan) std::printf(" %16s %12s", "IA_ref_deg_h", "comp-ref");
+  std::printf("\n");
+  const ModelBlocks blocks = spec.Blocks();
+  const Eigen::Vector3d ia_RA = InputAxis_RA(blocks.mis);
+  for (const auto& st : summary.stations) {
+    const double raw = st.sum_raw_deg_h / st.rows, comp = st.sum_compensated_deg_h / st.rows;
+    std::printf("%-14s %10lld %16.6f %16.6f", st.id.empty() ? "(all)" : st.id.c_str(),
+                static_cast<long long>(st.rows), raw, comp);
+    const int si = plan ? plan->FindStation(st.id) : -1;
+    if (si >= 0) {
+      const Station& ps = plan->stations[si];
+      const StationKinematics kin(*plan, ps);
+      const double ref = InertialInput_deg_h(ia_RA, kin.MeanOmega_RA_deg_h(0.0, 1.0 / plan->sample_rate_hz, st.rows));
+      std::printf(" %16.6f %12.6f", ref, comp - ref);
+    }
+    std::printf("\n");
+  }
+}
+
+}  // namespace
+
 int RunCompensate(int argc, char** argv) {
   po::options_description desc("options");
   std::string spec_path, data_path, out_path, plan_path;
@@ -30,8 +60,13 @@ int RunCompensate(int argc, char** argv) {
   const Spec spec = ReadSpec(spec_path);
   std::optional<Plan> plan;
   if (!plan_path.empty()) plan = ReadPlan(plan_path);
-  if (plan)
-    for (const auto& st : plan->stations) options.known_stations.push_back(st.id);
+  if (plan) {
+    for (const auto& st : plan->stations) {
+      options.known_stations.push_back(st.id);
+      options.timeline.push_back({st.id, st.first_sample, st.num_samples});
+    }
+    options.sample_rate_hz = plan->sample_rate_hz;
+  }
   if (vm.count("S0-arcsec-per-pulse")) options.S0_arcsec_per_pulse = vm["S0-arcsec-per-pulse"].as<double>();
   else if (plan && plan->S0_arcsec_per_pulse) options.S0_arcsec_per_pulse = plan->S0_arcsec_per_pulse;
   const CompensateSummary summary =
@@ -40,26 +75,7 @@ int RunCompensate(int argc, char** argv) {
     std::fprintf(stderr, "gyrocal: note: %s has no temp_C column: compensated at T_ref = %g C, dT/dt = 0\n",
                  data_path.c_str(), spec.T_ref_C);
 
-  // Summary: per station, the mean raw and compensated rate and, with a plan,
-  // the reference rate about the nominal input axis IRA.
-  std::printf("%-14s %10s %16s %16s", "station", "samples", "raw_deg_h", "compensated_deg_h");
-  if (plan) std::printf(" %16s %12s", "IRA_ref_deg_h", "comp-ref");
-  std::printf("\n");
-  for (const auto& st : summary.stations) {
-    const double raw = st.sum_raw_deg_h / st.rows, comp = st.sum_compensated_deg_h / st.rows;
-    std::printf("%-14s %10lld %16.6f %16.6f", st.id.empty() ? "(all)" : st.id.c_str(),
-                static_cast<long long>(st.rows), raw, comp);
-    if (plan) {
-      const int si = plan->FindStation(st.id);
-      if (si >= 0) {
-        const Station& ps = plan->stations[si];
-        const StationKinematics kin(*plan, ps);
-        const double ref = kin.MeanOmega_RA_deg_h(0.0, 1.0 / plan->sample_rate_hz, ps.num_samples)(2);
-        std::printf(" %16.6f %12.6f", ref, comp - ref);
-      }
-    }
-    std::printf("\n");
-  }
+  PrintSummary(spec, plan ? &*plan : nullptr, summary);
   std::fprintf(stderr, "gyrocal: wrote %s: %lld rows\n", out_path.c_str(), static_cast<long long>(summary.rows));
   return 0;
 }

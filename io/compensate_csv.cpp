@@ -112,11 +112,20 @@ class CsvCompensator {
     buf_ += "\n";
   }
 
-  // The station run of a row: a new one each time the station column changes.
-  void TrackStation(std::string_view s) {
+  // The station of a row on the plan's timeline, from the first row.
+  std::string_view TimelineStation(double t_s) {
+    if (rows_seen_ == 0) t0_ = t_s;
+    const int64_t g = std::llround((t_s - t0_) * options_.sample_rate_hz);
+    for (const auto& st : options_.timeline)
+      if (g >= st.first_sample && g < st.first_sample + st.num_samples) return st.id;
+    return "(after the plan)";
+  }
+
+  // The station run of a row: a new one each time the station changes.
+  void TrackStation(std::string_view s, bool check_known = true) {
     if (seen_station_ && s == last_station_) return;
     const auto& known = options_.known_stations;
-    if (!known.empty() && std::find(known.begin(), known.end(), s) == known.end())
+    if (check_known && !known.empty() && std::find(known.begin(), known.end(), s) == known.end())
       throw Error(path_, static_cast<int>(data_.csv().line()), "station '" + std::string(s) + "' is not in the plan");
     if (seen_station_) ++segment_;
     seen_station_ = true;
@@ -133,7 +142,11 @@ class CsvCompensator {
     if (cols_.station >= 0) {
       TrackStation(row.station);
       r.station = last_station_;
+    } else if (!options_.timeline.empty()) {
+      TrackStation(TimelineStation(row.time_s), false);
+      r.station = last_station_;
     }
+    ++rows_seen_;
     r.segment = segment_;
     r.text = std::string(data_.csv().Line());
     r.out_begin = row.output_offset;
@@ -210,7 +223,7 @@ class CsvCompensator {
 
   void AddToSummary(const PendingRow& e, double w_out_deg_h, double i_hat_deg_h) {
     if (summary_.stations.empty() || e.segment != last_summary_segment_) {
-      summary_.stations.push_back({cols_.station >= 0 ? e.station : std::string(), 0, 0, 0});
+      summary_.stations.push_back({e.station, 0, 0, 0});
       last_summary_segment_ = e.segment;
     }
     auto& ss = summary_.stations.back();
@@ -245,6 +258,8 @@ class CsvCompensator {
   int64_t removed_since_rebuild_ = 0;
   std::string last_station_;
   bool seen_station_ = false;
+  int64_t rows_seen_ = 0;
+  double t0_ = 0;  // the first row's time, the timeline's start
   int64_t segment_ = 0;
   bool eof_ = false;
   double prev_emitted_t_ = 0;

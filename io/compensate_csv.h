@@ -22,6 +22,15 @@ struct CompensateOptions {
   std::vector<std::string> known_stations;
   // Pulse size for `pulses` data.
   std::optional<double> S0_arcsec_per_pulse;
+  // Data without a station column: the plan's timeline from the first row
+  // (as fit reads it) names each row's station; rows past the plan's last
+  // station are "(after the plan)".
+  struct TimelineStation {
+    std::string id;
+    int64_t first_sample = 0, num_samples = 0;
+  };
+  std::vector<TimelineStation> timeline;
+  double sample_rate_hz = 0;
   bool IsValid(std::string* why) const;
 };
 

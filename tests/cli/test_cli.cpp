@@ -26,6 +26,8 @@ namespace {
 using testing::TempDir;
 const std::string kSource = GYROCAL_SOURCE_DIR;
 const std::string kSpec = kSource + "/data/specs/table1_fog.yaml";
+const std::string kCampaignPlan = kSource + "/testplans/acceptance_campaign.yaml";
+const std::string kCampaignData = kSource + "/data/campaign/table1_campaign.csv";
 
 struct Result {
   int code = -1;
@@ -118,6 +120,54 @@ TEST(Cli, HelpAndUsage) {
   EXPECT_NE(missing.err.find("is required but missing"), std::string::npos) << missing.err;
 }
 
+// compensate --plan compares with the rate about IA (the spec's
+// misalignment), which is what compensation recovers: on noise-free data
+// every station agrees to 1e-3 deg/h, also at +/-300 deg/s, where the cos
+// loss of 5 mrad is 13 deg/h about IRA, and on the IRX-up stations, where
+// IRA sees none of the table rate and IA about 1.5 deg/s of it.
+TEST(Cli, CompensateSummaryIsAboutTheInputAxis) {
+  TempDir dir;
+  Result r = Gyrocal("simulate --spec " + kSpec + " --plan " + kCampaignPlan + " --out " + dir.File("raw.csv") +
+                         " --no-noise",
+                     dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Gyrocal("compensate --spec " + kSpec + " --data " + dir.File("raw.csv") + " --out " + dir.File("c.csv") +
+                  " --plan " + kCampaignPlan,
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_NE(line.find("IA_ref_deg_h"), std::string::npos) << line;
+  int stations = 0;
+  bool irx_up = false;
+  while (std::getline(lines, line)) {
+    std::istringstream f(line);
+    std::string id;
+    double samples, raw, comp, ref, diff;
+    ASSERT_TRUE(bool(f >> id >> samples >> raw >> comp >> ref >> diff)) << line;
+    EXPECT_NEAR(diff, 0.0, 1e-3) << line;
+    irx_up = irx_up || (id.rfind("irx-up", 0) == 0 && std::abs(ref) > 3600);
+    ++stations;
+  }
+  EXPECT_EQ(stations, static_cast<int>(ReadPlan(kCampaignPlan).stations.size()));
+  EXPECT_TRUE(irx_up);
+  // Without a station column the plan's timeline names the stations, as fit
+  // reads them: the same summary.
+  std::ofstream(dir.File("bare.csv")) << MapDataRows(
+      testing::ReadText(dir.File("raw.csv")),
+      [](std::vector<std::string> f) {
+        f.erase(f.begin() + 1);
+        return JoinFields(f);
+      },
+      [](const std::string&) { return "time_s,rate_deg_h,temp_C"; });
+  const Result bare = Gyrocal("compensate --spec " + kSpec + " --data " + dir.File("bare.csv") + " --out " +
+                                  dir.File("c2.csv") + " --plan " + kCampaignPlan,
+                              dir);
+  ASSERT_EQ(bare.code, 0) << bare.err;
+  EXPECT_EQ(bare.out, r.out);
+}
+
 TEST(Cli, SimulateThenCompensateOnShippedFiles) {
   TempDir dir;
   const std::string plan = kSource + "/testplans/rate_table_scale_factor.yaml";
@@ -129,7 +179,7 @@ TEST(Cli, SimulateThenCompensateOnShippedFiles) {
   ASSERT_EQ(r.code, 0) << r.err;
   // The summary names each station with its reference rate.
   EXPECT_NE(r.out.find("sf+400"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("IRA_ref_deg_h"), std::string::npos);
+  EXPECT_NE(r.out.find("IA_ref_deg_h"), std::string::npos);
   for (const char* kind : {"rate_deg_s", "rate_rad_s", "dtheta_deg"}) {
     r = Gyrocal("simulate --spec " + kSpec + " --plan " + plan + " --out " + dir.File("k.csv") + " --output " + kind,
                 dir);
@@ -216,8 +266,6 @@ TEST(Cli, CompensatePulsesWithPlanPulseSize) {
   EXPECT_NEAR(comp, input_deg_h, 0.25 / 5.0 * 1.002 + 1e-6);
 }
 
-const std::string kCampaignPlan = kSource + "/testplans/acceptance_campaign.yaml";
-const std::string kCampaignData = kSource + "/data/campaign/table1_campaign.csv";
 
 TEST(CliFit, SampleCampaignGivesASpecWithinSigmaOfTableI) {
   TempDir dir;
