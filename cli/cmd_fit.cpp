@@ -44,8 +44,8 @@ std::optional<Spec> ReadNominal(const std::string& path, const Plan& plan) {
   Spec nominal = ReadSpec(path);
   if (nominal.T_ref_C != plan.T_ref_C)
     throw Error(path, 0,
-                "T_ref_C " + std::to_string(nominal.T_ref_C) + " differs from the plan's " +
-                    std::to_string(plan.T_ref_C) + ": the temperature terms would refer to another reference");
+                "T_ref_C " + MessageNumber(nominal.T_ref_C) + " differs from the plan's " +
+                    MessageNumber(plan.T_ref_C) + ": the temperature terms would refer to another reference");
   return nominal;
 }
 

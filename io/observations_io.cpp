@@ -89,8 +89,8 @@ class ObservationReader {
     }
     if (si < 0)
       throw Error(path_, Line(),
-                  "time_s " + FormatDouble(t) + " is past the end of the plan's last station (the plan's timeline "
-                  "starts at the first row, t = " + FormatDouble(t0_) + " s)");
+                  "time_s " + MessageNumber(t) + " is past the end of the plan's last station (the plan's timeline "
+                  "starts at the first row, t = " + MessageNumber(t0_) + " s)");
     if (si != current_) acc_.station(si).first_line = Line();
     current_ = si;
     return si;
@@ -113,7 +113,7 @@ class ObservationReader {
     if (missing > kMaxMissingInARow)
       throw Error(path_, Line(),
                   "station '" + plan_.stations[si].id + "': gap of " + MessageNumber(step) + " s before time_s " +
-                      FormatDouble(t) + " (" + std::to_string(missing) + " samples missing; a fit bridges at most " +
+                      MessageNumber(t) + " (" + std::to_string(missing) + " samples missing; a fit bridges at most " +
                       std::to_string(kMaxMissingInARow) + " in a row; plan sample interval " + MessageNumber(dt_) +
                       " s)");
     sums.missing += missing;
