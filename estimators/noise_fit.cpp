@@ -380,6 +380,7 @@ void AnnexCReadOuts(const std::vector<AdevPoint>& pts, double rate_to_deg_h, Noi
   out->B_floor_deg_h = INFINITY;
   for (size_t i = 0; i < pts.size(); ++i) {
     const double a = pts[i].adev * rate_to_deg_h, tau = pts[i].tau_s;
+    if (a / 0.664 < out->B_floor_deg_h) out->B_upper_bound_deg_h = pts[i].adev_hi * rate_to_deg_h / 0.664;
     out->B_floor_deg_h = std::min(out->B_floor_deg_h, a / 0.664);
     auto slope = [&](size_t j, size_t k) {
       return std::log(pts[k].adev / pts[j].adev) / std::log(pts[k].tau_s / pts[j].tau_s);
@@ -445,6 +446,7 @@ void ApplyNoiseFit(const NoiseFitResult& fit, const std::string& source, Spec* s
     Estimate e = fit.terms[k];
     e.note = e.undetermined ? "not shown by the data (" + source + ")" : source;
     if (e.undetermined) e.value = 0;
+    if (e.undetermined && k == kB_deg_h) e.upper_bound = fit.B_upper_bound_deg_h;
     spec->noise[k] = e;
   }
 }

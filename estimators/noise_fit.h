@@ -37,6 +37,9 @@ struct NoiseFitResult {
   // tau = 1 h, K on the +1/2 line at tau = 3 h, B = flat minimum / 0.664.
   std::optional<double> N_slope_deg_rt_h, K_slope_deg_h_rt_h;
   double B_floor_deg_h = 0;
+  // How large B can be: the flicker floor 0.664 B lies under the curve at
+  // every tau, so B <= (68% upper bound of the lowest point) / 0.664.
+  std::optional<double> B_upper_bound_deg_h;
 };
 
 // adev in the data's rate unit; rate_to_deg_h converts that unit to deg/h.

@@ -8,6 +8,7 @@
 #include "calib/noise.h"
 #include "calib/rng.h"
 #include "estimators/allan.h"
+#include "calib/spec.h"
 #include "estimators/noise_fit.h"
 #include "io/number.h"
 #include "io/rate_series.h"
@@ -295,6 +296,15 @@ TEST(NoiseFit, WhiteNoiseGivesNAndInventsNothing) {
     ASSERT_TRUE(f.N_slope_deg_rt_h);  // the -1/2 line read at 1 h
     EXPECT_NEAR(*f.N_slope_deg_rt_h, 0.6, 0.05);
     EXPECT_FALSE(f.K_slope_deg_h_rt_h);
+    // No B, but a bound on it: the lowest point's upper bound / 0.664, above
+    // the floor read-out (the point itself / 0.664), within 3x of it.
+    ASSERT_TRUE(f.B_upper_bound_deg_h);
+    EXPECT_GT(*f.B_upper_bound_deg_h, f.B_floor_deg_h);
+    EXPECT_LT(*f.B_upper_bound_deg_h, 3 * f.B_floor_deg_h);
+    Spec s;
+    ApplyNoiseFit(f, "test", &s);
+    ASSERT_TRUE(s.noise[kB_deg_h].undetermined);
+    EXPECT_EQ(s.noise[kB_deg_h].upper_bound, f.B_upper_bound_deg_h);
   }
 }
 
