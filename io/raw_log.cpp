@@ -44,29 +44,6 @@ std::string Trim(const std::string& s) {
   return s.substr(a, b - a + 1);
 }
 
-std::vector<std::string> Split(const std::string& line, char delimiter) {
-  std::vector<std::string> out;
-  if (delimiter == ' ') {
-    size_t i = 0;
-    while (i < line.size()) {
-      while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-      if (i >= line.size()) break;
-      size_t j = i;
-      while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
-      out.push_back(line.substr(i, j - i));
-      i = j;
-    }
-    return out;
-  }
-  size_t start = 0;
-  for (;;) {
-    const size_t at = line.find(delimiter, start);
-    out.push_back(Trim(line.substr(start, at == std::string::npos ? std::string::npos : at - start)));
-    if (at == std::string::npos) break;
-    start = at + 1;
-  }
-  return out;
-}
 
 std::string DelimiterName(char d) { return d == '\t' ? "tab" : d == ' ' ? "space" : std::string(1, d); }
 
@@ -356,7 +333,9 @@ RawLogReader::RawLogReader(std::string path, const std::vector<ColumnMapping>& m
     const std::string t = Trim(std::string(text));
     if (t.empty() || t[0] == '#') continue;
     delimiter_ = delimiter ? delimiter : DetectDelimiter(std::string(text));
-    m.header = Split(std::string(text), delimiter_);
+    std::vector<std::string_view> names(text.size() + 1);
+    names.resize(SplitView(text, delimiter_, text.size(), names.data()));
+    m.header.assign(names.begin(), names.end());
     break;
   }
   if (m.header.empty()) throw Error(path_, 0, "no header line");
