@@ -8,6 +8,7 @@ gyrocal_library(calib SOURCES
   kinematics.cpp
   noise.cpp
   observations.cpp
+  outliers.cpp
   output_kind.cpp
   params.cpp
   plausibility.cpp

@@ -82,6 +82,12 @@ struct Ieee952Figure {
   // A maximum of n deviations of pure noise stays under 3 floors: such a
   // figure shows no more than the noise.
   bool WithinNoise() const { return noise_floor && value < 3.0 * *noise_floor; }
+  static Ieee952Figure Undetermined(std::string why) {
+    Ieee952Figure f;
+    f.undetermined = true;
+    f.why = std::move(why);
+    return f;
+  }
 };
 
 struct Ieee952Section {

@@ -14,6 +14,7 @@
 #include "calib/spec.h"
 #include "report/allan_plot.h"
 #include "report/noise_table.h"
+#include "calib/outliers.h"
 #include "cli.h"
 #include "estimators/allan.h"
 #include "estimators/noise_fit.h"
@@ -22,6 +23,8 @@
 namespace gyrocal::cli {
 
 namespace {
+
+constexpr double kOutlierWarnSigmas = 10.0;
 
 // --taus all stops where the passes would cost more than this many terms in
 // all (about two seconds here), but not before m = 100.
@@ -66,6 +69,25 @@ std::vector<int64_t> ChooseFactors(const std::string& taus, int64_t n, double ta
   return ms;
 }
 
+// Outliers: counted at 10 robust sigmas and warned of, with the first
+// ones' times; with clip_k, clipped at that many. Returns what the spec's
+// note says (empty when nothing was clipped).
+std::string CheckOutliers(RateSeries* series, std::optional<double> clip_k) {
+  const double k = clip_k.value_or(kOutlierWarnSigmas);
+  const OutlierScan scan = FindOutliers(series->rate().data(), series->size(), k);
+  if (scan.count == 0) return "";
+  std::string when;
+  for (int64_t i : scan.first) when += (when.empty() ? "" : ", ") + MessageNumber(i * series->tau0_s);
+  std::fprintf(stderr,
+               "gyrocal: warning: %lld samples lie beyond %g robust sigmas (MAD, %s %s) of the median rate, the "
+               "first at t = %s s from the series' start%s\n",
+               static_cast<long long>(scan.count), k, MessageNumber(scan.robust_sigma).c_str(), series->unit.c_str(),
+               when.c_str(), clip_k ? ": clipped" : "; --clip-outliers K clips them at K robust sigmas");
+  if (!clip_k) return "";
+  const int64_t clipped = ClipOutliers(scan, series->mutable_rate(), series->size());
+  return std::to_string(clipped) + " outlier samples clipped at " + MessageNumber(k) + " robust sigmas";
+}
+
 // The deviation of the series at the factors; the phase is written over the
 // rates. Refuses a constant rate.
 std::vector<AdevPoint> Deviation(RateSeries* series, const std::vector<int64_t>& ms, int threads,
@@ -103,6 +125,7 @@ std::string NoiseSpecText(const NoiseFitResult& fit, const std::optional<Spec>& 
 int RunAllan(int argc, char** argv) {
   po::options_description desc("options");
   std::string data_path, out_path, taus = "octave", spec_out, plot_path, station;
+  std::optional<double> clip_k;
   int threads = 2;
   desc.add_options()
       ("data", po::value(&data_path)->required(), "data CSV (one station, or choose one with --station)")
@@ -112,7 +135,8 @@ int RunAllan(int argc, char** argv) {
       ("spec-out", po::value(&spec_out), "write the noise section to this spec (merged when it exists)")
       ("plot", po::value(&plot_path), "draw the Allan deviation to this SVG (needs gnuplot)")
       ("S0-arcsec-per-pulse", po::value<double>(), "pulse size for pulses data")
-      ("threads", po::value(&threads)->default_value(2), "threads for the Allan passes");
+      ("threads", po::value(&threads)->default_value(2), "threads for the Allan passes")
+      ("clip-outliers", po::value<double>(), "clip samples beyond K robust sigmas (MAD) of the median rate");
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal allan --data D --out A.csv [--taus octave|decade|all|t1,t2,...]", desc, &vm))
     return 0;
@@ -121,6 +145,8 @@ int RunAllan(int argc, char** argv) {
   if (!spec_out.empty() && std::filesystem::exists(spec_out)) merge_into = ReadSpec(spec_out);
   std::optional<double> S0;
   if (vm.count("S0-arcsec-per-pulse")) S0 = vm["S0-arcsec-per-pulse"].as<double>();
+  if (vm.count("clip-outliers")) clip_k = vm["clip-outliers"].as<double>();
+  if (clip_k && !(*clip_k > 0)) throw Error("--clip-outliers: K must be positive");
   const std::string where = data_path + (station.empty() ? "" : " station " + station);
 
   RateSeries series = ReadRateSeries(data_path, station.empty() ? std::nullopt : std::optional<std::string>(station), S0);
@@ -128,10 +154,12 @@ int RunAllan(int argc, char** argv) {
   if (series.bridged_samples > 0)
     std::fprintf(stderr, "gyrocal: note: %lld missing samples bridged by linear interpolation\n",
                  static_cast<long long>(series.bridged_samples));
+  const std::string clipped = CheckOutliers(&series, clip_k);
   const std::string source = "gyrocal allan " + where +
                              (series.bridged_samples > 0 ? " (" + std::to_string(series.bridged_samples) +
                                                                " missing samples bridged by linear interpolation)"
-                                                         : "");
+                                                         : "") +
+                             (clipped.empty() ? "" : " (" + clipped + ")");
   const std::vector<AdevPoint> adev = Deviation(&series, ChooseFactors(taus, n, series.tau0_s), threads, data_path);
   const NoiseFitResult fit = FitNoiseTerms(adev, series.to_deg_h);
   // Outputs: all or nothing for the table and spec; the plot after them.

@@ -187,12 +187,12 @@ Ieee952Section Ieee952Of(const Ieee952Figures& f, const Spec& spec) {
     s.nonlinearity_separate_ppm = {false, "", f.nonlinearity_separate_ppm, std::nullopt, f.nonlinearity_floor_ppm, "",
                                    "the same with a line for each sign of the rate: the asymmetry taken out"};
   else
-    s.nonlinearity_separate_ppm = {true, "needs two or more stations of each sign", 0, std::nullopt, std::nullopt, "", ""};
+    s.nonlinearity_separate_ppm = Ieee952Figure::Undetermined("needs two or more stations of each sign");
   if (f.asymmetry_available)
     s.asymmetry_ppm = {false, "", f.asymmetry_ppm, f.asymmetry_sigma_ppm, std::nullopt, "",
                        "(K+ - K-) / mean(K+, K-): positive when the positive-rate scale factor is larger"};
   else
-    s.asymmetry_ppm = {true, "needs two or more stations of each sign", 0, std::nullopt, std::nullopt, "", ""};
+    s.asymmetry_ppm = Ieee952Figure::Undetermined("needs two or more stations of each sign");
   return s;
 }
 

@@ -16,6 +16,8 @@ class RateSeries {
   // The samples, in `unit`.
   SeriesView rate() const { return SeriesView(storage_.data() + begin_, size_); }
   size_t size() const { return size_; }
+  // The samples, writable (until RatesToPhase), e.g. to clip outliers.
+  double* mutable_rate() { return storage_.data() + begin_; }
   // Writes the phase of the series (calib/samples.h) over its rates and
   // returns it: size() + 1 points. The rates are gone.
   SeriesView RatesToPhase() {

@@ -254,7 +254,7 @@ Ieee952Section Ieee952FromJson(const J& j) {
   f.theta_mrad = GetOptional(j, "theta_mrad");
   f.nonlinearity_ppm = figure("nonlinearity_ppm");
   f.nonlinearity_separate_ppm = j.contains("nonlinearity_separate_ppm") ? figure("nonlinearity_separate_ppm")
-                                                                      : Ieee952Figure{true, "not in this spec"};
+                                                                      : Ieee952Figure::Undetermined("not in this spec");
   f.asymmetry_ppm = figure("asymmetry_ppm");
   return f;
 }

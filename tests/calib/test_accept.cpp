@@ -132,7 +132,7 @@ TEST(Accept, Ieee952FiguresByTheirKeys) {
   s.ieee952->nonlinearity_ppm.value = 100;
   s.ieee952->nonlinearity_ppm.noise_floor = 20;
   s.ieee952->asymmetry_ppm = {false, "", -50, 10.0, std::nullopt, "", ""};
-  s.ieee952->nonlinearity_separate_ppm = {true, "needs two or more stations of each sign"};
+  s.ieee952->nonlinearity_separate_ppm = Ieee952Figure::Undetermined("needs two or more stations of each sign");
   const LimitResult ok = Judge(s, OneLimit("nonlinearity_ppm", 150)).results[0];
   EXPECT_EQ(ok.verdict, Verdict::kPass);  // 100 + 2 * 20 = 140 inside
   EXPECT_NE(ok.basis.find("noise floor"), std::string::npos);

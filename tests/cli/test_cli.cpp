@@ -13,6 +13,7 @@
 #include <fstream>
 #include <regex>
 
+#include "calib/rng.h"
 #include "calib/params.h"
 #include "calib/spec.h"
 #include "test_helpers.h"
@@ -566,6 +567,45 @@ TEST(CliAllan, AListOfTausIsTakenInIncreasingOrder) {
   for (size_t at = table.find('\n'); at != std::string::npos && at + 1 < table.size(); at = table.find('\n', at + 1))
     taus.push_back(table.substr(at + 1, table.find(',', at + 1) - at - 1));
   EXPECT_EQ(taus, (std::vector<std::string>{"1", "10", "100"}));
+}
+
+// A static log with 30 spikes of 200 sigma (a DAQ glitch): allan warns
+// with their count and first time; --clip-outliers clips them, lowers the
+// deviation at every tau, and the spec's noise notes say so.
+TEST(CliAllan, OutliersAreWarnedOfAndClippedOnRequest) {
+  TempDir dir;
+  Rng rng(11);
+  std::string csv = "time_s,rate_deg_h\n";
+  for (int i = 0; i < 200000; ++i) {
+    const double spike = i >= 1000 && (i - 1000) % 6000 == 0 && (i - 1000) / 6000 < 30 ? 200.0 : 0.0;
+    csv += FormatDouble(0.01 * i) + "," + FormatDouble(5.0 + rng.Normal() + spike) + "\n";
+  }
+  const std::string d = dir.Write("static.csv", csv);
+  const Result warned = Gyrocal("allan --data " + d + " --out " + dir.File("a.csv"), dir);
+  ASSERT_EQ(warned.code, 0) << warned.err;
+  EXPECT_NE(warned.err.find("warning: 30 samples lie beyond 10 robust sigmas"), std::string::npos) << warned.err;
+  EXPECT_NE(warned.err.find("the first at t = 10, 70, 130"), std::string::npos) << warned.err;
+  EXPECT_NE(warned.err.find("--clip-outliers K"), std::string::npos) << warned.err;
+  const Result clipped = Gyrocal("allan --data " + d + " --out " + dir.File("c.csv") + " --clip-outliers 10 --spec-out " +
+                                     dir.File("n.yaml"),
+                                 dir);
+  ASSERT_EQ(clipped.code, 0) << clipped.err;
+  EXPECT_NE(clipped.err.find(": clipped"), std::string::npos) << clipped.err;
+  EXPECT_NE(testing::ReadText(dir.File("n.yaml")).find("30 outlier samples clipped at 10 robust sigmas"),
+            std::string::npos);
+  const auto adev = [](const std::string& table) {
+    std::vector<double> out;
+    for (const auto& row : DataRows(table))
+      if (row[0] != "tau_s") out.push_back(std::stod(row[1]));
+    return out;
+  };
+  const std::vector<double> a = adev(testing::ReadText(dir.File("a.csv"))), c = adev(testing::ReadText(dir.File("c.csv")));
+  ASSERT_EQ(a.size(), c.size());
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_LT(c[i], a[i]) << i;
+  // Clean white noise of 1 deg/h at 100 Hz has 1 deg/h at tau0: the clipped
+  // log is back within 5% of it, the raw one 40% above.
+  EXPECT_NEAR(c[0], 1.0, 0.05);
+  EXPECT_GT(a[0], 1.3);
 }
 
 TEST(CliAllan, UnevenSamplingIsRefusedWithItsLine) {

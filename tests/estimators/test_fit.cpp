@@ -443,7 +443,8 @@ TEST(Ieee952, NonlinearityBothWaysWithTheNoiseFloor) {
   // The spec section names them and flags the figure that is only noise.
   Spec fitted;
   fitted.SetBlocks(f.blocks);
-  fitted.Param("theta_x_mrad") = {2.0, 0.01};
+  fitted.Param("theta_x_mrad").value = 2.0;
+  fitted.Param("theta_x_mrad").sigma = 0.01;
   const Ieee952Section s = Ieee952Of(g, fitted);
   EXPECT_FALSE(s.nonlinearity_ppm.WithinNoise());
   EXPECT_TRUE(s.nonlinearity_separate_ppm.WithinNoise());

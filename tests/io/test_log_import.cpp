@@ -286,7 +286,9 @@ TEST(LogImport, ALogScannedInTwoHalvesIsTheLogScannedWhole) {
       t[1] += double(b.missing_inside + b.missing_before);
       t[2] += b.sum_output;
       t[3] += b.sum_table_rate_deg_s;
-      if (i > 0) EXPECT_EQ(b.first_row, l.blocks[i - 1].first_row + l.blocks[i - 1].samples);
+      if (i > 0) {
+        EXPECT_EQ(b.first_row, l.blocks[i - 1].first_row + l.blocks[i - 1].samples);
+      }
     }
     return t;
   };
