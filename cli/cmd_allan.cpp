@@ -88,6 +88,23 @@ std::string CheckOutliers(RateSeries* series, std::optional<double> clip_k) {
   return std::to_string(clipped) + " outlier samples clipped at " + MessageNumber(k) + " robust sigmas";
 }
 
+// A model that misses the data is never silent: the taus it misses beyond
+// twice their 68% bounds are named on stderr, and its sigmas are inflated by
+// sqrt(chi2/dof) when that exceeds 1. Returns the spec's note (empty when
+// the model meets the data).
+std::string JudgeModel(const NoiseModelCheck& check, NoiseFitResult* fit) {
+  if (check.missed == 0) return "";
+  const double inflate = std::max(1.0, std::sqrt(check.chi2_per_dof.value_or(1.0)));
+  for (Estimate& e : fit->terms)
+    if (e.sigma) *e.sigma *= inflate;
+  std::fprintf(stderr,
+               "gyrocal: warning: the noise model misses the data beyond twice its 68%% bounds at %d of %zu taus: "
+               "%s; sigmas inflated by %.3g (sqrt(chi2/dof))\n",
+               check.missed, check.taus.size(), check.MissedText().c_str(), inflate);
+  return "the model misses the data at " + std::to_string(check.missed) + " of " + std::to_string(check.taus.size()) +
+         " taus (" + check.MissedText() + "); sigmas inflated by " + MessageNumber(inflate);
+}
+
 // The deviation of the series at the factors; the phase is written over the
 // rates. Refuses a constant rate.
 std::vector<AdevPoint> Deviation(RateSeries* series, const std::vector<int64_t>& ms, int threads,
@@ -161,9 +178,12 @@ int RunAllan(int argc, char** argv) {
                                                          : "") +
                              (clipped.empty() ? "" : " (" + clipped + ")");
   const std::vector<AdevPoint> adev = Deviation(&series, ChooseFactors(taus, n, series.tau0_s), threads, data_path);
-  const NoiseFitResult fit = FitNoiseTerms(adev, series.to_deg_h);
+  NoiseFitResult fit = FitNoiseTerms(adev, series.to_deg_h);
+  const NoiseModelCheck check = CheckNoiseModel(adev, series.to_deg_h, fit);
+  const std::string misfit = JudgeModel(check, &fit);
   // Outputs: all or nothing for the table and spec; the plot after them.
-  const std::string spec_text = spec_out.empty() ? "" : NoiseSpecText(fit, merge_into, source);
+  const std::string spec_text =
+      spec_out.empty() ? "" : NoiseSpecText(fit, merge_into, source + (misfit.empty() ? "" : "; " + misfit));
   WriteFileAtomic(out_path, TableText(adev, series.unit));
   if (!spec_out.empty()) WriteFileAtomic(spec_out, spec_text);
   std::string plot_why;
@@ -172,6 +192,7 @@ int RunAllan(int argc, char** argv) {
                  plot_path, &plot_why))
     std::fprintf(stderr, "gyrocal: %s\n", plot_why.c_str());
   std::fputs(NoiseTermTable(fit).c_str(), stdout);
+  std::fputs(NoiseModelCheckTable(check).c_str(), stdout);
   std::fprintf(stderr, "gyrocal: wrote %s (%zu taus, tau0 = %g s, %lld samples)\n", out_path.c_str(), adev.size(),
                series.tau0_s, static_cast<long long>(n));
   return 0;

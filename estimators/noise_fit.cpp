@@ -415,6 +415,37 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_
   return out;
 }
 
+NoiseModelCheck CheckNoiseModel(const std::vector<AdevPoint>& adev, double rate_to_deg_h, const NoiseFitResult& fit) {
+  NoiseModelCheck c;
+  int terms = 0;
+  for (const Estimate& e : fit.terms) terms += e.undetermined ? 0 : 1;
+  if (fit.points > terms && terms > 0) c.chi2_per_dof = fit.chi2 / (fit.points - terms);
+  for (const AdevPoint& p : adev) {
+    TauCheck t;
+    t.tau_s = p.tau_s;
+    t.data_deg_h = p.adev * rate_to_deg_h;
+    t.model_deg_h = std::sqrt(ModelAvar_deg_h2(fit, p.tau_s));
+    const double lo = p.adev_lo * rate_to_deg_h, hi = p.adev_hi * rate_to_deg_h;
+    t.inside = t.model_deg_h >= lo && t.model_deg_h <= hi;
+    t.missed = t.model_deg_h < t.data_deg_h - 2 * (t.data_deg_h - lo) || t.model_deg_h > t.data_deg_h + 2 * (hi - t.data_deg_h);
+    c.outside += t.inside ? 0 : 1;
+    c.missed += t.missed ? 1 : 0;
+    c.taus.push_back(t);
+  }
+  return c;
+}
+
+std::string NoiseModelCheck::MissedText() const {
+  std::string out;
+  char b[96];
+  for (const TauCheck& t : taus) {
+    if (!t.missed) continue;
+    std::snprintf(b, sizeof b, "%s%.4g s (model/data %.3g)", out.empty() ? "" : ", ", t.tau_s, t.Ratio());
+    out += b;
+  }
+  return out;
+}
+
 NoiseTerms DetectedTerms(const NoiseFitResult& fit) {
   NoiseTerms t;
   for (int k = 0; k < kNoiseSize; ++k)

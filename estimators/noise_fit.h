@@ -45,6 +45,24 @@ struct NoiseFitResult {
 // adev in the data's rate unit; rate_to_deg_h converts that unit to deg/h.
 NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_deg_h);
 
+// How the fitted terms meet the data, tau by tau: the model's deviation
+// over the data's, and whether it lies inside the point's 68% bounds, or
+// beyond twice their width (a miss no chance scatter of a 68% interval
+// explains: about the 95% bound).
+struct TauCheck {
+  double tau_s = 0, data_deg_h = 0, model_deg_h = 0;
+  bool inside = true, missed = false;
+  double Ratio() const { return data_deg_h > 0 ? model_deg_h / data_deg_h : 0; }
+};
+struct NoiseModelCheck {
+  std::vector<TauCheck> taus;
+  int outside = 0, missed = 0;
+  std::optional<double> chi2_per_dof;  // of the fit, over its points
+  // The taus missed, as text ("0.01 s (model/data 1.4), ..."); empty when none.
+  std::string MissedText() const;
+};
+NoiseModelCheck CheckNoiseModel(const std::vector<AdevPoint>& adev, double rate_to_deg_h, const NoiseFitResult& fit);
+
 // Allan variance (deg/h)^2 of one fitted term (NoiseIndex; the Markov term
 // under kMarkovSigma_deg_h) and of their sum, at tau.
 double TermAvar_deg_h2(const NoiseFitResult& fit, int term, double tau_s);

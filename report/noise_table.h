@@ -10,4 +10,9 @@ namespace gyrocal {
 
 std::string NoiseTermTable(const NoiseFitResult& fit);
 
+// The fit against the data: chi2/dof, then per tau the data's and the
+// model's deviation, their ratio, and whether the model is inside the 68%
+// bounds ("missed": beyond twice their width).
+std::string NoiseModelCheckTable(const NoiseModelCheck& check);
+
 }  // namespace gyrocal

@@ -608,6 +608,52 @@ TEST(CliAllan, OutliersAreWarnedOfAndClippedOnRequest) {
   EXPECT_GT(a[0], 1.3);
 }
 
+// A model that misses its data is never silent. White noise behind an
+// 8-sample moving average (a MEMS output filter) bends the short taus away
+// from any power law: each tau the table marks MISSED (beyond twice its 68%
+// bounds) is named in the warning, and the spec's notes say so. Plain white
+// noise is met at every tau, with no warning.
+TEST(CliAllan, AModelThatMissesTheDataIsNeverSilent) {
+  TempDir dir;
+  const auto log = [&](const std::string& name, int average) {
+    Rng rng(5);
+    std::vector<double> w(200000 + average);
+    for (double& v : w) v = rng.Normal();
+    std::string csv = "time_s,rate_deg_h\n";
+    for (int i = 0; i < 200000; ++i) {
+      double m = 0;
+      for (int k = 0; k < average; ++k) m += w[i + k] / average;
+      csv += FormatDouble(0.01 * i) + "," + FormatDouble(m) + "\n";
+    }
+    return dir.Write(name, csv);
+  };
+  const Result white = Gyrocal("allan --data " + log("white.csv", 1) + " --out " + dir.File("w.csv"), dir);
+  ASSERT_EQ(white.code, 0) << white.err;
+  EXPECT_EQ(white.err.find("misses the data"), std::string::npos) << white.err;
+  EXPECT_EQ(white.out.find("MISSED"), std::string::npos) << white.out;
+  EXPECT_NE(white.out.find("model against data: chi2/dof"), std::string::npos) << white.out;
+  const Result filtered = Gyrocal("allan --data " + log("mems.csv", 8) + " --out " + dir.File("m.csv") +
+                                      " --spec-out " + dir.File("m.yaml"),
+                                  dir);
+  ASSERT_EQ(filtered.code, 0) << filtered.err;
+  std::istringstream rows(filtered.out);
+  int missed = 0;
+  for (std::string line; std::getline(rows, line);) {
+    if (line.find("MISSED") == std::string::npos) continue;
+    ++missed;
+    std::istringstream f(line);
+    double tau;
+    f >> tau;
+    char text[32];
+    std::snprintf(text, sizeof text, "%.4g s (model/data", tau);
+    EXPECT_NE(filtered.err.find(text), std::string::npos) << text << "\n" << filtered.err;
+  }
+  if (missed > 0) {
+    EXPECT_NE(filtered.err.find("warning: the noise model misses the data"), std::string::npos);
+    EXPECT_NE(testing::ReadText(dir.File("m.yaml")).find("the model misses the data at"), std::string::npos);
+  }
+}
+
 TEST(CliAllan, UnevenSamplingIsRefusedWithItsLine) {
   TempDir dir;
   // A step of 2.5 intervals: no whole number of dropped samples explains it.
