@@ -19,7 +19,7 @@ std::string UnitOf(const std::string& key) {
 // The value and 1-sigma cells, rounded to the sigma.
 std::pair<std::string, std::string> ValueCells(const LimitResult& r) {
   if (!r.determined)
-    return {r.upper_bound ? "not determined (at most " + RoundToSigma(*r.upper_bound, std::nullopt).value + ")"
+    return {r.upper_bound ? "not determined (at most " + UpperBoundText(*r.upper_bound) + ")"
                           : std::string("not determined"),
             "-"};
   const Rounded v = RoundToSigma(r.value, r.sigma);

@@ -58,6 +58,16 @@ Rounded RoundToSigma(double value, std::optional<double> sigma) {
   return r;
 }
 
+std::string UpperBoundText(double bound) {
+  if (!(bound > 0) || !std::isfinite(bound)) return RoundToSigma(bound, std::nullopt).value;
+  const int e = static_cast<int>(std::floor(std::log10(bound)));
+  const double unit = std::pow(10.0, e - 1);
+  // The least multiple of the unit not below the bound (a hair of slack for
+  // a bound that is already round, like 0.02).
+  const double up = std::ceil(bound / unit * (1 - 1e-12)) * unit;
+  return RoundToSigma(up, 10 * unit).value;  // a sigma of 10^e: two significant digits
+}
+
 std::string ValueWithSigma(double value, std::optional<double> sigma, const char* plus_minus) {
   const Rounded r = RoundToSigma(value, sigma);
   return r.sigma.empty() ? r.value : r.value + " " + plus_minus + " " + r.sigma;

@@ -20,6 +20,10 @@ struct Rounded {
 // significant digits.
 Rounded RoundToSigma(double value, std::optional<double> sigma);
 
+// An upper bound to two significant digits, rounded up (so it still bounds):
+// 2.18103 -> "2.2", 0.0123 -> "0.013", 0 -> "0".
+std::string UpperBoundText(double bound);
+
 // "value +/- sigma" (or the value alone) as one string.
 std::string ValueWithSigma(double value, std::optional<double> sigma, const char* plus_minus = "+/-");
 

@@ -24,7 +24,7 @@ namespace {
 std::string Cell(const Estimate& e) {
   if (e.undetermined)
     return "<td colspan=\"2\" class=\"und\">undetermined: the tests did not determine it" +
-           (e.upper_bound ? "; at most " + RoundToSigma(*e.upper_bound, std::nullopt).value : std::string()) + "</td>";
+           (e.upper_bound ? "; at most " + UpperBoundText(*e.upper_bound) : std::string()) + "</td>";
   const Rounded r = RoundToSigma(e.value, e.sigma);
   return "<td class=\"num\">" + r.value + "</td><td class=\"num\">" +
          (r.sigma.empty() ? std::string("nominal (no sigma)") : "&plusmn; " + r.sigma) + "</td>";

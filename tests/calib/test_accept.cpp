@@ -171,7 +171,7 @@ TEST(Accept, UndeterminedTermsAndValuesWithoutSigma) {
   EXPECT_EQ(bound.verdict, Verdict::kPass);
   EXPECT_NE(bound.basis.find("judged on its upper bound"), std::string::npos);
   EXPECT_EQ(Judge(s, OneLimit("B_deg_h", 0.01)).results[0].verdict, Verdict::kInconclusive);
-  EXPECT_NE(AcceptanceRow(bound).find("not determined (at most 0.02)"), std::string::npos) << AcceptanceRow(bound);
+  EXPECT_NE(AcceptanceRow(bound).find("not determined (at most 0.020)"), std::string::npos) << AcceptanceRow(bound);
   s.noise[kB_deg_h].upper_bound.reset();
   EXPECT_EQ(Judge(s, OneLimit("B_deg_h", 0.05)).results[0].basis, "not determined by the tests");
   Limits l = BiasLimit(-10, 10);

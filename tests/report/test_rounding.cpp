@@ -35,6 +35,11 @@ TEST(Rounding, WithoutSigmaSixSignificantDigits) {
   Expect(10.100000000000218, 0.0, "10.1", "");
   EXPECT_EQ(ValueWithSigma(5.387229, 0.559), "5.39 +/- 0.56");
   EXPECT_EQ(ValueWithSigma(5.387229, std::nullopt), "5.38723");
+  EXPECT_EQ(UpperBoundText(2.18103), "2.2");  // up, so it still bounds
+  EXPECT_EQ(UpperBoundText(0.0123), "0.013");
+  EXPECT_EQ(UpperBoundText(0.02), "0.020");
+  EXPECT_EQ(UpperBoundText(987), "990");
+  EXPECT_EQ(UpperBoundText(0), "0");
 }
 
 }  // namespace
