@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <functional>
 #include <fstream>
-#include <regex>
 
 #include "calib/rng.h"
 #include "calib/params.h"
@@ -794,16 +793,25 @@ TEST(CliReport, SpecSheetRendersInChromium) {
   EXPECT_EQ(html.find("table1_fog"), std::string::npos);
   // Every value with a sigma: the sigma to two significant digits, the value
   // to the same decimal place.
-  const std::regex pair("<td class=\"num\">(-?[0-9]+)(\\.([0-9]+))?</td><td class=\"num\">&plusmn; ([0-9]+)(\\.([0-9]+))?</td>");
+  const std::string value_open = "<td class=\"num\">", sigma_open = "</td><td class=\"num\">&plusmn; ";
+  const auto decimals = [](const std::string& x) {
+    const size_t dot = x.find('.');
+    return dot == std::string::npos ? size_t{0} : x.size() - dot - 1;
+  };
   int pairs = 0;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), pair); it != std::sregex_iterator(); ++it, ++pairs) {
-    const std::smatch& m = *it;
-    EXPECT_EQ(m[3].length(), m[6].length()) << m.str();  // the same decimal place
-    const std::string digits = (m[4].str() + m[6].str());
+  for (size_t at = html.find(sigma_open); at != std::string::npos; at = html.find(sigma_open, at + 1), ++pairs) {
+    const size_t v = html.rfind(value_open, at) + value_open.size(), s = at + sigma_open.size();
+    // Mantissas: "1.2e-08" +/- "5.0e-08" share the sigma's power of ten.
+    const std::string value = html.substr(v, at - v), sigma_text = html.substr(s, html.find("</td>", s) - s);
+    const std::string sigma = sigma_text.substr(0, sigma_text.find('e'));
+    EXPECT_EQ(decimals(value.substr(0, value.find('e'))), decimals(sigma)) << value << " +/- " << sigma_text;
+    std::string digits;
+    for (char c : sigma)
+      if (c >= '0' && c <= '9') digits += c;
     std::string significant = digits.substr(std::min(digits.find_first_not_of('0'), digits.size()));
-    if (m[6].length() == 0)  // "1200": rounded to hundreds, the zeros hold places
+    if (sigma.find('.') == std::string::npos)  // "1200": rounded to hundreds, the zeros hold places
       significant = significant.substr(0, significant.find_last_not_of('0') + 1);
-    EXPECT_EQ(significant.size(), 2u) << m.str();
+    EXPECT_EQ(significant.size(), 2u) << value << " +/- " << sigma;
   }
   EXPECT_GE(pairs, 10);
   EXPECT_EQ(html.find("<script"), std::string::npos);  // self-contained, nothing to run
