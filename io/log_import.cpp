@@ -241,6 +241,19 @@ struct RowSpan {
   const std::string* id = nullptr;
 };
 
+// Text made row by row in a buffer that grows as needed; aligned apart
+// from another thread's buffer (no shared cache line).
+struct alignas(64) TextBuffer {
+  std::vector<char> bytes;
+  size_t used = 0;
+  char* Room(size_t n) {
+    if (bytes.size() < used + n) bytes.resize(std::max(2 * bytes.size(), used + n));
+    return bytes.data() + used;
+  }
+  void Used(char* end) { used = static_cast<size_t>(end - bytes.data()); }
+  std::string_view view() const { return std::string_view(bytes.data(), used); }
+};
+
 // Fills pieces of about 1 MB and hands each to `write` on a second thread,
 // one at a time and in order, while the next is being filled: the write (a
 // copy into the page cache) overlaps the formatting.
@@ -248,32 +261,28 @@ class PipelinedWriter {
  public:
   explicit PipelinedWriter(const std::function<void(std::string_view)>& write) : write_(write) {}
   // Room for `bytes` more at the returned pointer; Used() says how many were written.
-  char* Room(size_t bytes) {
-    if (filling_.size() < used_ + bytes) filling_.resize(std::max(kPiece, used_ + bytes));
-    return filling_.data() + used_;
-  }
+  char* Room(size_t bytes) { return filling_.Room(bytes); }
   void Used(char* end) {
-    used_ = static_cast<size_t>(end - filling_.data());
-    if (used_ < kPiece) return;
+    filling_.Used(end);
+    if (filling_.used < kPiece) return;
     if (writing_.valid()) writing_.get();  // rethrows a failed write
-    filling_.swap(written_);
-    writing_ = std::async(std::launch::async, [this, n = used_] { write_(std::string_view(written_.data(), n)); });
-    used_ = 0;
+    std::swap(filling_, written_);
+    writing_ = std::async(std::launch::async, [this] { write_(written_.view()); });
+    filling_.used = 0;
   }
   void Append(std::string_view text) { Used(std::copy(text.begin(), text.end(), Room(text.size()))); }
   // Everything handed over is written: `write` may be called directly.
   void Finish() {
     if (writing_.valid()) writing_.get();
-    if (used_ > 0) write_(std::string_view(filling_.data(), used_));
-    used_ = 0;
+    if (filling_.used > 0) write_(filling_.view());
+    filling_.used = 0;
   }
   const std::function<void(std::string_view)>& write() const { return write_; }
 
  private:
   static constexpr size_t kPiece = size_t{1} << 20;
   const std::function<void(std::string_view)>& write_;
-  std::vector<char> filling_, written_;
-  size_t used_ = 0;
+  TextBuffer filling_, written_;
   std::future<void> writing_;  // its destructor waits, so no write outlives the writer
 };
 
@@ -328,27 +337,14 @@ std::vector<Chunk> ChunksOf(const Plan& plan, const ImportResult& r, size_t whic
   return out;
 }
 
-// One piece's text; apart from the other thread's (no shared cache line).
-struct alignas(64) ChunkText {
-  std::vector<char> bytes;
-  size_t used = 0;
-};
-
 void FormatChunk(RawLogReader* reader, const Chunk& chunk, double offset_s, const CanonicalColumns& c,
-                 ChunkText* out) {
+                 TextBuffer* out) {
   reader->Restart(chunk.begin, chunk.end);
-  std::vector<char> bytes;
-  bytes.swap(out->bytes);
-  size_t used = 0;
+  out->used = 0;
   RawSample x;
   RawTexts f;
-  while (reader->Next(&x, &f)) {
-    const size_t room = RowRoom(f, *chunk.id);
-    if (bytes.size() < used + room) bytes.resize(std::max(2 * bytes.size(), used + room));
-    used = static_cast<size_t>(WriteRow(x, f, *reader, offset_s, *chunk.id, c, bytes.data() + used) - bytes.data());
-  }
-  bytes.swap(out->bytes);
-  out->used = used;
+  while (reader->Next(&x, &f))
+    out->Used(WriteRow(x, f, *reader, offset_s, *chunk.id, c, out->Room(RowRoom(f, *chunk.id))));
 }
 
 // A log's stations, two pieces at a time on two threads, each pair written
@@ -361,10 +357,10 @@ void WriteChunks(const Plan& plan, const ImportResult& r, size_t which, const Ca
   const double offset_s = r.time_offset_s[which];
   const auto& write = out->write();
   out->Finish();
-  ChunkText text[2][2];
+  TextBuffer text[2][2];
   std::future<void> writing;
   for (size_t i = 0, set = 0; i < chunks.size(); i += 2, set ^= 1) {
-    ChunkText* pair = text[set];
+    TextBuffer* pair = text[set];
     pair[1].used = 0;
     std::future<void> other;
     if (i + 1 < chunks.size())
@@ -374,7 +370,7 @@ void WriteChunks(const Plan& plan, const ImportResult& r, size_t which, const Ca
     if (writing.valid()) writing.get();  // the pair before, written; rethrows a failed write
     writing = std::async(std::launch::async, [&write, pair] {
       for (int k = 0; k < 2; ++k)
-        if (pair[k].used > 0) write(std::string_view(pair[k].bytes.data(), pair[k].used));
+        if (pair[k].used > 0) write(pair[k].view());
     });
   }
   if (writing.valid()) writing.get();

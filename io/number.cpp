@@ -33,8 +33,7 @@ bool ParseInt(std::string_view text, int* out) {
 
 void AppendDouble(std::string* out, double x) {
   char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, x);
-  out->append(buf, r.ptr);
+  out->append(buf, WriteDouble(x, buf));
 }
 
 char* WriteDouble(double x, char* out) { return std::to_chars(out, out + 32, x).ptr; }
@@ -66,14 +65,6 @@ char* WriteDecimalShifted(std::string_view text, int places, char* out) {
   }
   p = std::copy(fraction.begin(), fraction.end(), p);
   return p[-1] == '.' ? p - 1 : p;
-}
-
-bool AppendDecimalShifted(std::string_view text, int places, std::string* out) {
-  std::string buf(text.size() + static_cast<size_t>(places) + 2, '\0');
-  char* end = WriteDecimalShifted(text, places, buf.data());
-  if (!end) return false;
-  out->append(buf.data(), end);
-  return true;
 }
 
 std::string FormatDouble(double x) {

@@ -25,7 +25,5 @@ char* WriteDouble(double x, char* out);
 // or nullptr, writing nothing, for any other text (an exponent, a '+',
 // blanks).
 char* WriteDecimalShifted(std::string_view text, int places, char* out);
-// The same, appended; false when declined.
-bool AppendDecimalShifted(std::string_view text, int places, std::string* out);
 
 }  // namespace gyrocal

@@ -52,8 +52,10 @@ TEST(Number, ShortestRoundTrip) {
 // A controller's milliseconds as seconds, exactly, by moving the point.
 TEST(Number, DecimalShiftedIsExact) {
   const auto shifted = [](const std::string& text, int places) {
-    std::string out = "x";
-    return AppendDecimalShifted(text, places, &out) ? out.substr(1) : std::string("declined:") + out;
+    std::string out(text.size() + static_cast<size_t>(places) + 2, '#');
+    char* end = WriteDecimalShifted(text, places, out.data());
+    if (!end) return std::string(out.find_first_not_of('#') == std::string::npos ? "declined" : "declined, but wrote");
+    return out.substr(0, static_cast<size_t>(end - out.data()));
   };
   EXPECT_EQ(shifted("10179996.997", 3), "10179.996997");
   EXPECT_EQ(shifted("1000", 3), "1.000");
@@ -62,10 +64,10 @@ TEST(Number, DecimalShiftedIsExact) {
   EXPECT_EQ(shifted("0.25", 6), "0.00000025");
   EXPECT_EQ(shifted("12", 0), "12");
   EXPECT_EQ(shifted("12.5", 0), "12.5");
-  EXPECT_EQ(shifted("1e3", 3), "declined:x");  // an exponent: nothing appended
-  EXPECT_EQ(shifted("+1", 3), "declined:x");
-  EXPECT_EQ(shifted("", 3), "declined:x");
-  EXPECT_EQ(shifted(".5", 3), "declined:x");
+  EXPECT_EQ(shifted("1e3", 3), "declined");  // an exponent: nothing written
+  EXPECT_EQ(shifted("+1", 3), "declined");
+  EXPECT_EQ(shifted("", 3), "declined");
+  EXPECT_EQ(shifted(".5", 3), "declined");
   double v;
   ASSERT_TRUE(ParseDouble(shifted("1234567.891", 3), &v));
   EXPECT_DOUBLE_EQ(v, 1234567.891 / 1e3);  // as the values reader computes it
