@@ -29,13 +29,15 @@ int main(int argc, char** argv) {
   nominal.noise = truth.noise;
   const Plan plan = ReadPlan(src + "/testplans/acceptance_campaign.yaml");
   const PlanCheck crb = CheckPlan(plan, truth, ObservationOptions{});
+  FitOptions all_terms;  // the truth has every term: the estimator itself is checked
+  all_terms.select_terms = false;
   std::array<double, kParams.size()> sz{}, sz2{}, se{};
   for (int s = 1; s <= seeds; ++s) {
     SimulateOptions sim;
     sim.seed = 100000 + s;
     const Observations obs = SimulateObservations(truth, plan, sim, ObservationOptions{});
     const FitResult f = FitBins(plan, obs.bins, &nominal, plan.T_ref_C,
-                                units::DegSToDegH(FullScaleFor_deg_s(plan, &nominal)), FitOptions{});
+                                units::DegSToDegH(FullScaleFor_deg_s(plan, &nominal)), all_terms);
     if (!f.converged) {
       std::fprintf(stderr, "seed %d did not converge\n", s);
       return 1;

@@ -67,6 +67,11 @@ Quantity QuantityOf(const Spec& spec, const std::string& key) {
     q.value = e->value;
     q.sigma = e->sigma;
     q.upper_bound = e->upper_bound;
+    if (e->not_significant) {  // held in the model; the fit that included it measured it
+      q.value = e->tested_value;
+      q.sigma = e->tested_sigma;
+      q.basis = "not shown by the data (held); judged on the value and sigma of the fit that included it";
+    }
     return q;
   }
   const Ieee952Section* f = spec.ieee952 && !spec.ieee952->undetermined ? &*spec.ieee952 : nullptr;

@@ -41,6 +41,26 @@ inline constexpr std::array<ParamInfo, 11> kParams = {{
     {"bias_Tdot_deg_h_per_C_min", Block::kBias, kBiasTdot_deg_h_per_C_min, 1.0, "deg/h/(degC/min)", 10.0},
 }};
 
+// The core terms, always estimated where a plan determines them: the first
+// four of kParams. The others are optional: a fit estimates them only when
+// the data show them (estimators/term_selection.h).
+inline constexpr int kNumCoreParams = 4;
+inline constexpr bool IsCoreParam(int k) { return k < kNumCoreParams; }
+
+// How a fit treats one parameter: chosen by the data (optional terms),
+// always estimated, or held at a given value.
+enum class TermMode { kAuto, kFree, kFixed };
+struct TermSetting {
+  TermMode mode = TermMode::kAuto;
+  std::optional<double> value;  // kFixed: file units; none = the nominal value (0 without one)
+};
+using TermSettings = std::array<TermSetting, kParams.size()>;
+// Applies "NAME" or "NAME=VALUE" (fix) or "NAME" (free) to settings; throws
+// Error naming `where` for an unknown name, a bad value, or a term both fixed
+// and freed.
+void ApplyFixSetting(const std::string& text, const std::string& where, TermSettings* settings);
+void ApplyFreeSetting(const std::string& name, const std::string& where, TermSettings* settings);
+
 // The Allan-variance noise terms (DESIGN §3), file units.
 enum NoiseIndex {
   kQ_arcsec = 0,
@@ -84,6 +104,15 @@ struct Estimate {
   // An undetermined term: how large the data allow it to be, where they
   // give a bound (the file's `upper_bound`); acceptance judges on it.
   std::optional<double> upper_bound;
+  // Held at `value` by the user's choice (--fix, or the plan's fit.fix).
+  bool fixed = false;
+  // An optional term the data did not show: held at `value` (its nominal,
+  // 0 without one); tested_value and tested_sigma come from the fit that
+  // included it, bound_95 = |tested_value| + 1.96 tested_sigma.
+  bool not_significant = false;
+  double tested_value = 0;
+  double tested_sigma = 0;
+  double bound_95 = 0;
   std::string note;
 };
 

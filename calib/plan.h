@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "calib/params.h"
+
 namespace gyrocal {
 
 inline constexpr int kPlanMajorVersion = 1;
@@ -38,6 +40,9 @@ struct Plan {
   double settle_s = 5.0;
   std::optional<double> S0_arcsec_per_pulse;
   std::vector<Station> stations;
+  // The plan's `fit: {fix: [...], free: [...]}`: terms held or always
+  // estimated (the command line's --fix and --free override them).
+  TermSettings fit_terms{};
 
   // Index of the station with this id, or -1.
   int FindStation(const std::string& id) const;

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <iostream>
 
+#include "calib/plan.h"
+
 namespace gyrocal::cli {
 
 bool ParseOptions(int argc, char** argv, const std::string& usage, const po::options_description& desc,
@@ -17,6 +19,25 @@ bool ParseOptions(int argc, char** argv, const std::string& usage, const po::opt
   }
   po::notify(*vm);
   return true;
+}
+
+void TermOptions::AddTo(po::options_description* desc) {
+  desc->add_options()
+      ("fix", po::value(&fix)->composing(),
+       "NAME[=VALUE]: hold this parameter at VALUE (file units; default its nominal value, 0 without one); "
+       "repeatable")
+      ("free", po::value(&free)->composing(),
+       "NAME: always estimate this optional term, whether or not the data show it; repeatable");
+}
+
+TermSettings TermOptions::Merged(const Plan& plan) const {
+  TermSettings cli{};
+  for (const std::string& f : fix) ApplyFixSetting(f, "--fix", &cli);
+  for (const std::string& f : free) ApplyFreeSetting(f, "--free", &cli);
+  TermSettings merged = plan.fit_terms;
+  for (size_t k = 0; k < merged.size(); ++k)
+    if (cli[k].mode != TermMode::kAuto) merged[k] = cli[k];
+  return merged;
 }
 
 std::string ProvenanceLine(int argc, char** argv, const std::vector<std::string>& left_out) {

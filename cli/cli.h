@@ -6,6 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "calib/params.h"
+
+namespace gyrocal {
+struct Plan;
+}
+
 namespace gyrocal::cli {
 
 namespace po = boost::program_options;
@@ -19,6 +25,15 @@ bool ParseOptions(int argc, char** argv, const std::string& usage, const po::opt
 // left_out: options (with their values) that do not change the result and
 // are not for the record, such as an internal --reference.
 std::string ProvenanceLine(int argc, char** argv, const std::vector<std::string>& left_out = {});
+
+// --fix NAME[=VALUE] and --free NAME (both repeatable), for fit and plan check.
+struct TermOptions {
+  std::vector<std::string> fix, free;
+  void AddTo(po::options_description* desc);
+  // The plan's fit keys, each overridden by the command line's setting of
+  // the same term. Throws Error for an unknown name.
+  TermSettings Merged(const Plan& plan) const;
+};
 
 int RunSimulate(int argc, char** argv);
 int RunCompensate(int argc, char** argv);

@@ -1,6 +1,6 @@
 // gyrocal fit --plan P --data D [--data D2 ...] --out S.yaml [--format yaml|json] [--nominal N.yaml]
 //             [--loss none|huber|cauchy] [--loss-scale K] [--bin-s S] [--model M] [--serial S]
-//             [--test-date D] [--reference R.yaml]
+//             [--test-date D] [--reference R.yaml] [--fix NAME[=VALUE]]... [--free NAME]... [--all-terms]
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
@@ -56,6 +56,7 @@ int RunFit(int argc, char** argv) {
   std::string plan_path, out_path, format = "yaml", nominal_path, loss = "none", model, serial, test_date;
   std::vector<std::string> data_paths;
   FitOptions options;
+  TermOptions term_options;
   ObservationOptions obs_options;
   desc.add_options()
       ("plan", po::value(&plan_path)->required(), "test plan (YAML)")
@@ -74,13 +75,18 @@ int RunFit(int argc, char** argv) {
       ("model", po::value(&model), "the gyro's model, for the spec and its sheet (else the nominal's)")
       ("serial", po::value(&serial), "the gyro's serial number (else the nominal's)")
       ("test-date", po::value(&test_date),
-       "when the data were taken (e.g. 2026-12-14), used when time_s is not absolute (Unix) time");
+       "when the data were taken (e.g. 2026-12-14), used when time_s is not absolute (Unix) time")
+      ("all-terms", po::bool_switch(),
+       "estimate every term the plan determines, without testing whether the data show the optional ones");
+  term_options.AddTo(&desc);
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal fit --plan P --data D [--data D2 ...] --out S.yaml", desc, &vm)) return 0;
   if (format != "yaml" && format != "json") throw Error("--format: '" + format + "' is not yaml or json");
   options.loss = ParseLoss(loss);
 
   const Plan plan = ReadPlan(plan_path);
+  options.terms = term_options.Merged(plan);
+  options.select_terms = !vm["all-terms"].as<bool>();
   const std::optional<Spec> nominal = ReadNominal(nominal_path, plan);
   std::optional<Spec> reference;
   if (vm.count("reference")) reference = ReadSpec(vm["reference"].as<std::string>());

@@ -76,6 +76,22 @@ std::vector<std::string> DataNotes(const Plan& plan, const std::vector<RunFit>& 
   return notes;
 }
 
+// Fits every run's bins; false (with the failing run named) when one does
+// not converge.
+bool FitRuns(const Plan& plan, const CampaignInputs& in, double full_scale_deg_s, const FitOptions& options,
+             CampaignFit* out) {
+  for (RunFit& run : out->runs) {
+    run.fit = FitBins(plan, run.observations.bins, in.nominal, plan.T_ref_C, units::DegSToDegH(full_scale_deg_s),
+                      options);
+    if (!run.fit.converged) {
+      out->failed_data_path = run.observations.data_path;
+      out->solver_report = run.fit.solver_report;
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> observations) {
@@ -86,15 +102,24 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
     CheckOutputScale(plan, obs.bins, obs.data_path);
     RunFit run;
     run.observations = std::move(obs);
-    run.fit = FitBins(plan, run.observations.bins, in.nominal, plan.T_ref_C, units::DegSToDegH(full_scale_deg_s),
-                      in.options);
-    if (!run.fit.converged) {
-      out.failed_data_path = run.observations.data_path;
-      out.solver_report = run.fit.solver_report;
-      return out;
-    }
     out.runs.push_back(std::move(run));
   }
+  if (!FitRuns(plan, in, full_scale_deg_s, in.options, &out)) return out;
+  // The runs share one model: a term any run shows is estimated in all.
+  FitOptions shared = in.options;
+  bool refit = false;
+  for (int k = kNumCoreParams; k < kNumParams; ++k) {
+    bool kept = false, dropped = false;
+    for (const RunFit& r : out.runs) {
+      kept = kept || (r.fit.tests[k].tested && !r.fit.tests[k].dropped);
+      dropped = dropped || r.fit.tests[k].dropped;
+    }
+    if (kept && dropped) {
+      shared.terms[k].mode = TermMode::kFree;
+      refit = true;
+    }
+  }
+  if (refit && !FitRuns(plan, in, full_scale_deg_s, shared, &out)) return out;
   out.converged = true;
   out.estimate = CombineRuns(out.runs, in.nominal);
   out.allan = AnalyseAllanStation(plan, &out.runs.front().observations, in.allan_threads);

@@ -13,6 +13,7 @@
 #include "estimators/noise_model.h"
 #include "estimators/residuals.h"
 #include "estimators/solver_log.h"
+#include "estimators/term_selection.h"
 
 namespace gyrocal {
 
@@ -101,17 +102,38 @@ bool CandidateCovariance(const Eigen::MatrixXd& J, const std::vector<int>& cand,
 
 }  // namespace
 
-Identification Identify(const Eigen::MatrixXd& J_model) {
+// Admitting a parameter may multiply an admitted one's 1-sigma by at most
+// this: a larger factor means it is nearly a combination of them, told apart
+// only by weak second-order effects whose linearized sigma does not hold. (In
+// a pure rate table the misalignment reaches eps_K only through the cos loss
+// and the Earth rate; admitting it would spread eps_K along that valley.)
+constexpr double kMaxSigmaInflation = 10.0;
+
+// The covariance C of `cand` (the admitted parameters, then one more) when
+// the candidate keeps the problem full rank, every sigma inside its
+// plausible range, and no admitted sigma inflated past kMaxSigmaInflation.
+bool Admissible(const Eigen::MatrixXd& J, const std::vector<int>& cand, const Eigen::MatrixXd& admitted_C,
+                Eigen::MatrixXd* C) {
+  if (!CandidateCovariance(J, cand, C)) return false;
+  for (size_t c = 0; c < cand.size(); ++c) {
+    const double sigma = std::sqrt((*C)(c, c));
+    if (!(sigma <= kParams[cand[c]].plausible_abs)) return false;
+    if (c + 1 < cand.size() && !(sigma <= kMaxSigmaInflation * std::sqrt(admitted_C(c, c)))) return false;
+  }
+  return true;
+}
+
+Identification Identify(const Eigen::MatrixXd& J_model, const std::array<bool, kParams.size()>& allowed) {
   // In file units a column is d r / d(file value) = d r / d(model value) * file_to_model.
   Eigen::MatrixXd J = J_model;
   for (int k = 0; k < kNumParams; ++k) J.col(k) *= kParams[k].file_to_model;
-  // Best determined first: at each step admit, of the parameters that keep
-  // the problem full rank and every admitted sigma inside its plausible
-  // range, the one with the smallest sigma / plausible range. (In a plan of
+  // Best determined first: at each step admit, of the admissible parameters,
+  // the one with the smallest sigma / plausible range. (In a plan of
   // misalignment stations eps_K is a combination of theta_x and theta_y; the
   // thetas, far better determined, go in first and eps_K stays out.)
   Identification id;
   std::vector<bool> tried(kNumParams, false);
+  for (int k = 0; k < kNumParams; ++k) tried[k] = !allowed[k];
   for (;;) {
     int best = -1;
     double best_ratio = 0;
@@ -121,9 +143,7 @@ Identification Identify(const Eigen::MatrixXd& J_model) {
       std::vector<int> cand = id.determined;
       cand.push_back(k);
       Eigen::MatrixXd C;
-      bool ok = CandidateCovariance(J, cand, &C);
-      for (size_t c = 0; ok && c < cand.size(); ++c) ok = std::sqrt(C(c, c)) <= kParams[cand[c]].plausible_abs;
-      if (!ok) continue;
+      if (!Admissible(J, cand, id.covariance, &C)) continue;
       const double ratio = std::sqrt(C(cand.size() - 1, cand.size() - 1)) / kParams[k].plausible_abs;
       if (best < 0 || ratio < best_ratio) {
         best = k;
@@ -155,18 +175,20 @@ Identification Identify(const Eigen::MatrixXd& J_model) {
 namespace {
 
 // Solves with the parameters of `id` free and the others held where they
-// are. Returns the Ceres summary.
+// are; weights (optional) weight each residual's square. Returns the Ceres
+// summary.
 ceres::Solver::Summary Solve(const CostList& costs, const Identification& id, const FitOptions& options,
-                             ModelBlocks* p, Eigen::MatrixXd* covariance_file_units) {
+                             const Eigen::VectorXd* weights, ModelBlocks* p, Eigen::MatrixXd* covariance_file_units) {
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
   po.manifold_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(po);
-  std::unique_ptr<ceres::LossFunction> loss;
-  if (options.loss == FitOptions::Loss::kHuber) loss = std::make_unique<ceres::HuberLoss>(options.loss_scale);
-  if (options.loss == FitOptions::Loss::kCauchy) loss = std::make_unique<ceres::CauchyLoss>(options.loss_scale);
-  for (const auto& c : costs) problem.AddResidualBlock(c.get(), loss.get(), p->sf, p->bias, p->mis);
+  for (size_t i = 0; i < costs.size(); ++i) {
+    ceres::LossFunction* loss =
+        weights ? new ceres::ScaledLoss(nullptr, (*weights)(i), ceres::TAKE_OWNERSHIP) : nullptr;
+    problem.AddResidualBlock(costs[i].get(), loss, p->sf, p->bias, p->mis);
+  }
   // Parameters the data cannot determine are held constant: the problem is
   // then full rank, and they keep their nominal values.
   for (Block b : {Block::kScaleFactor, Block::kBias, Block::kMisalignment}) {
@@ -184,45 +206,66 @@ ceres::Solver::Summary Solve(const CostList& costs, const Identification& id, co
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = options.max_iterations;
-  so.function_tolerance = 1e-16;
-  so.gradient_tolerance = 1e-16;
-  so.parameter_tolerance = 1e-14;
+  so.function_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-14;
+  so.parameter_tolerance = 1e-12;
   so.logging_type = ceres::SILENT;
+  if (getenv("GYROCAL_DBG")) { so.logging_type = ceres::PER_MINIMIZER_ITERATION; so.minimizer_progress_to_stdout = true; }
   so.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
 
   covariance_file_units->setZero(kNumParams, kNumParams);
   if (!summary.IsSolutionUsable() || id.determined.empty()) return summary;
-  QuietSolverLog();
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  ceres::Covariance cov(co);
-  std::vector<const double*> blocks;
-  for (Block b : {Block::kScaleFactor, Block::kBias, Block::kMisalignment})
-    if (!problem.IsParameterBlockConstant(p->Block(b))) blocks.push_back(p->Block(b));
-  std::vector<std::pair<const double*, const double*>> pairs;
-  for (size_t a = 0; a < blocks.size(); ++a)
-    for (size_t b = a; b < blocks.size(); ++b) pairs.emplace_back(blocks[a], blocks[b]);
-  if (!cov.Compute(pairs, &problem)) {
+  // The covariance from the whitened Jacobian at the solution, its columns
+  // normalized before the SVD (as Identify does): Ceres' own covariance
+  // refuses the wide range of column scales of a low-noise gyro.
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J, C;
+  Evaluate(costs, *p, &r, &J);
+  if (weights) J = weights->cwiseSqrt().asDiagonal() * J;
+  for (int k = 0; k < kNumParams; ++k) J.col(k) *= kParams[k].file_to_model;
+  if (!CandidateCovariance(J, id.determined, &C)) {
     summary.termination_type = ceres::FAILURE;
     summary.message = "covariance could not be computed (singular problem)";
     return summary;
   }
-  auto size_of = [&](const double* blk) { return blk == p->sf ? int{kSfSize} : blk == p->bias ? int{kBiasSize} : int{kMisSize}; };
-  for (const double* a : blocks)
-    for (const double* b : blocks) {
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> C(size_of(a), size_of(b));
-      cov.GetCovarianceBlock(a, b, C.data());
-      for (int k = 0; k < kNumParams; ++k) {
-        if (p->Block(kParams[k].block) != a) continue;
-        for (int l = 0; l < kNumParams; ++l) {
-          if (p->Block(kParams[l].block) != b) continue;
-          (*covariance_file_units)(k, l) =
-              C(kParams[k].index, kParams[l].index) / (kParams[k].file_to_model * kParams[l].file_to_model);
-        }
-      }
-    }
+  for (size_t i = 0; i < id.determined.size(); ++i)
+    for (size_t j = 0; j < id.determined.size(); ++j)
+      (*covariance_file_units)(id.determined[i], id.determined[j]) = C(i, j);
+  return summary;
+}
+
+// d rho / d s of the robust loss at s = r^2 (Ceres' HuberLoss and
+// CauchyLoss of scale a): the weight that makes least squares stationary
+// where the robust cost is.
+Eigen::VectorXd RobustWeights(const Eigen::VectorXd& r, const FitOptions& options) {
+  const double a = options.loss_scale;
+  Eigen::VectorXd w(r.size());
+  for (Eigen::Index i = 0; i < r.size(); ++i) {
+    const double x = std::abs(r(i));
+    w(i) = options.loss == FitOptions::Loss::kHuber ? (x <= a ? 1.0 : a / x) : 1.0 / (1.0 + x * x / (a * a));
+  }
+  return w;
+}
+
+// The robust loss by iteratively reweighted least squares. (Ceres'
+// robustified steps crawl, a few per mille per iteration, when many
+// residuals sit in the linear part of a Huber loss.)
+ceres::Solver::Summary SolveRobustly(const CostList& costs, const Identification& id, const FitOptions& options,
+                                     ModelBlocks* p, Eigen::MatrixXd* covariance_file_units) {
+  if (options.loss == FitOptions::Loss::kNone) return Solve(costs, id, options, nullptr, p, covariance_file_units);
+  Eigen::VectorXd w = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(costs.size())), r;
+  ceres::Solver::Summary summary;
+  for (int pass = 0; pass < 200; ++pass) {
+    summary = Solve(costs, id, options, &w, p, covariance_file_units);
+    if (summary.termination_type != ceres::CONVERGENCE) return summary;
+    Evaluate(costs, *p, &r, nullptr);
+    const Eigen::VectorXd next = RobustWeights(r, options);
+    const double change = (next - w).cwiseAbs().maxCoeff();
+    w = next;
+    if (change < 1e-10) break;
+  }
   return summary;
 }
 
@@ -260,32 +303,37 @@ namespace {
 
 // Decides what is determined at the start, solves, and decides again at the
 // solution; repeats while the decision changes (the model is close to
-// linear, so this settles at once). Undetermined parameters go back to the
-// start (nominal) values. False when the solver fails.
-bool SolveIdentified(const CostList& costs, const ModelBlocks& start, const FitOptions& options, FitResult* res,
+// linear, so this settles at once). The solver starts from `initial`;
+// undetermined parameters go back to the start (nominal) values. False when
+// the solver fails.
+bool SolveIdentified(const CostList& costs, const ModelBlocks& start, const ModelBlocks& initial,
+                     const std::array<bool, kParams.size()>& allowed, const FitOptions& options, FitResult* res,
                      Eigen::MatrixXd* cov_file) {
-  res->blocks = start;
+  res->blocks = initial;
   Eigen::VectorXd r;
   Eigen::MatrixXd J;
   for (int pass = 0; pass < 4; ++pass) {
     Evaluate(costs, res->blocks, &r, &J);
-    const Identification id = Identify(J);
+    const Identification id = Identify(J, allowed);
     if (pass > 0 && id.determined == res->id.determined) break;
     res->id = id;
     ModelBlocks p = res->blocks;
     for (int k = 0; k < kNumParams; ++k)
       if (!id.is_determined[k])
         p.Block(kParams[k].block)[kParams[k].index] = start.Block(kParams[k].block)[kParams[k].index];
-    const ceres::Solver::Summary summary = Solve(costs, id, options, &p, cov_file);
+    const ceres::Solver::Summary summary = SolveRobustly(costs, id, options, &p, cov_file);
     res->solver_report = summary.BriefReport();
     res->converged = summary.termination_type == ceres::CONVERGENCE && summary.IsSolutionUsable();
-    if (!res->converged) {
-      if (summary.termination_type == ceres::FAILURE) res->solver_report += ": " + summary.message;
+    if (summary.termination_type == ceres::FAILURE || !summary.IsSolutionUsable()) {
+      res->solver_report += ": " + summary.message;
       return false;
     }
+    // At the iteration limit the decision is made again where the solver got
+    // to: a parameter determined only at the start (a misalignment seen
+    // through the Earth rate) may not be there.
     res->blocks = p;
   }
-  return true;
+  return res->converged;
 }
 
 // chi^2 of the whitened residuals r at the solution, the inflation it calls
@@ -345,6 +393,49 @@ std::vector<StationResidual> StationResiduals(const Plan& plan, const std::vecto
   return out;
 }
 
+// The start of the fit: the nominal values, with the held terms at their
+// given values; and which terms the fit may estimate.
+ModelBlocks StartWithHeldTerms(const Spec* nominal, const FitOptions& options, std::array<bool, kParams.size()>* allowed,
+                               std::array<bool, kParams.size()>* fixed) {
+  ModelBlocks start = StartBlocks(nominal);
+  for (int k = 0; k < kNumParams; ++k) {
+    const TermSetting& t = options.terms[k];
+    (*fixed)[k] = t.mode == TermMode::kFixed;
+    (*allowed)[k] = !(*fixed)[k];
+    if ((*fixed)[k] && t.value) start.Block(kParams[k].block)[kParams[k].index] = *t.value * kParams[k].file_to_model;
+  }
+  return start;
+}
+
+double FileValue(const ModelBlocks& b, int k) { return b.Block(kParams[k].block)[kParams[k].index] / kParams[k].file_to_model; }
+
+// Updates the tests of the optional terms this fit estimated (file units).
+void RecordTests(const ModelBlocks& held, const FitOptions& options, FitResult* res) {
+  for (int k = kNumCoreParams; k < kNumParams; ++k) {
+    if (options.terms[k].mode != TermMode::kAuto || !res->sigma[k]) continue;
+    TermTest& t = res->tests[k];
+    t.tested = true;
+    t.value = FileValue(res->blocks, k);
+    t.sigma = *res->sigma[k];
+    t.z = (t.value - FileValue(held, k)) / t.sigma;
+  }
+}
+
+// The tested term with the smallest z^2 below the test's threshold, or -1.
+int LeastSignificantTerm(const FitResult& res) {
+  int least = -1;
+  double least_z2 = kTermTestChi2;
+  for (int k = kNumCoreParams; k < kNumParams; ++k) {
+    const TermTest& t = res.tests[k];
+    if (!t.tested || t.dropped || !res.sigma[k]) continue;
+    if (t.z * t.z < least_z2) {
+      least = k;
+      least_z2 = t.z * t.z;
+    }
+  }
+  return least;
+}
+
 }  // namespace
 
 FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* nominal, double T_ref_C,
@@ -358,12 +449,29 @@ FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* no
   const BinCovariance bin_cov = CovarianceOfBins(bins, noise, ids);
   const CostList costs = BuildResiduals(bins, WhiteningOf(bin_cov), T_ref_C, full_scale_deg_h);
 
+  std::array<bool, kParams.size()> allowed{}, fixed{};
+  const ModelBlocks start = StartWithHeldTerms(nominal, options, &allowed, &fixed);
   FitResult res;
   Eigen::MatrixXd cov_file;
-  if (!SolveIdentified(costs, StartBlocks(nominal), options, &res, &cov_file)) return res;
   Eigen::VectorXd r;
-  Evaluate(costs, res.blocks, &r, nullptr);
-  SetUncertainty(r, cov_file, options, &res);
+  ModelBlocks initial = start;
+  // Backward elimination of the optional terms (term_selection.h).
+  for (std::array<TermTest, kParams.size()> tests{};;) {
+    FitResult next;
+    next.tests = tests;
+    next.fixed = fixed;
+    if (!SolveIdentified(costs, start, initial, allowed, options, &next, &cov_file)) return next;
+    res = std::move(next);
+    Evaluate(costs, res.blocks, &r, nullptr);
+    SetUncertainty(r, cov_file, options, &res);
+    RecordTests(start, options, &res);
+    const int k = options.select_terms ? LeastSignificantTerm(res) : -1;
+    if (k < 0) break;
+    tests = res.tests;
+    tests[k].dropped = true;
+    allowed[k] = false;
+    initial = res.blocks;  // the next fit starts near its solution
+  }
   res.stations = StationResiduals(plan, bins, bin_cov, r, res, T_ref_C, full_scale_deg_h, options);
   res.ieee952 = Ieee952FromBins(plan, bins, bin_cov, T_ref_C);
   return res;
@@ -376,7 +484,17 @@ double FullScaleFor_deg_s(const Plan& plan, const Spec* spec) {
   return fs > 0 ? fs : 1.0;
 }
 
-PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions& options) {
+namespace {
+
+void SigmasOf(const Identification& id, std::array<std::optional<double>, kParams.size()>* sigma) {
+  for (size_t a = 0; a < id.determined.size(); ++a) (*sigma)[id.determined[a]] = std::sqrt(id.covariance(a, a));
+}
+
+}  // namespace
+
+PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions& options,
+                    const TermSettings* term_settings) {
+  const TermSettings& terms = term_settings ? *term_settings : plan.fit_terms;
   const std::vector<Bin> bins = PredictedBins(plan, options);
   std::vector<std::string> ids;
   for (const auto& st : plan.stations) ids.push_back(st.id);
@@ -386,10 +504,16 @@ PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions
   Eigen::VectorXd r;
   Eigen::MatrixXd J;
   Evaluate(costs, spec.Blocks(), &r, &J);
-  const Identification id = Identify(J);
   PlanCheck out;
   out.bins = static_cast<int>(bins.size());
-  for (size_t a = 0; a < id.determined.size(); ++a) out.sigma[id.determined[a]] = std::sqrt(id.covariance(a, a));
+  std::array<bool, kParams.size()> all{}, expected{};
+  for (int k = 0; k < kNumParams; ++k) {
+    out.fixed[k] = terms[k].mode == TermMode::kFixed;
+    all[k] = !out.fixed[k];
+    expected[k] = all[k] && (IsCoreParam(k) || terms[k].mode == TermMode::kFree || spec.parameters[k].value != 0.0);
+  }
+  SigmasOf(Identify(J, all), &out.sigma_all_terms);
+  SigmasOf(Identify(J, expected), &out.sigma);
   return out;
 }
 

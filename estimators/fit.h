@@ -32,6 +32,12 @@ struct FitOptions {
   // than three of its own standard deviations (the noise model is then too
   // optimistic for this data).
   bool inflate_on_bad_chi2 = true;
+  // Per parameter: chosen by the data, always estimated, or held (the plan's
+  // fit keys merged with --fix and --free).
+  TermSettings terms{};
+  // Optional terms the data do not show are dropped (term_selection.h);
+  // false estimates every term the plan determines.
+  bool select_terms = true;
   bool IsValid(std::string* why) const;
 };
 
@@ -46,7 +52,9 @@ struct Identification {
   Eigen::MatrixXd covariance;  // over `determined`, file units
   std::array<bool, kParams.size()> is_determined{};
 };
-Identification Identify(const Eigen::MatrixXd& J_whitened_model_units);
+// Only parameters with allowed[k] are candidates (a held term is not).
+Identification Identify(const Eigen::MatrixXd& J_whitened_model_units,
+                        const std::array<bool, kParams.size()>& allowed);
 
 struct StationResidual {
   std::string id;
@@ -78,6 +86,14 @@ struct Ieee952Figures {
   double asymmetry_ppm = 0, asymmetry_sigma_ppm = 0;  // (K+ - K-) / mean(K+, K-)
 };
 
+// The significance test of one optional term (file units): its value and
+// 1-sigma in the last fit that included it, and z = (value - held) / sigma.
+struct TermTest {
+  bool tested = false;
+  bool dropped = false;  // not shown by the data: held at its nominal value
+  double value = 0, sigma = 0, z = 0;
+};
+
 struct FitResult {
   bool converged = false;
   std::string solver_report;  // Ceres' brief report
@@ -90,6 +106,8 @@ struct FitResult {
   int residuals = 0;
   std::vector<StationResidual> stations;
   Ieee952Figures ieee952;
+  std::array<TermTest, kParams.size()> tests{};
+  std::array<bool, kParams.size()> fixed{};  // held by the user's choice
 };
 
 // Fits the bins of one run. nominal (optional) gives start values, the values
@@ -108,11 +126,18 @@ double FullScaleFor_deg_s(const Plan& plan, const Spec* spec);
 // Predicted 1-sigma of every parameter from the plan alone (inverse Fisher
 // information of the same whitened residuals, at the spec's values, noise
 // from the spec); none = undetermined.
+// `sigma` is for the model a fit uses when the gyro shows no optional term:
+// the core terms, the free ones, and the optional terms non-zero in the spec;
+// `sigma_all_terms` for every term the plan determines. Held terms are in
+// neither.
 struct PlanCheck {
-  std::array<std::optional<double>, kParams.size()> sigma;
+  std::array<std::optional<double>, kParams.size()> sigma, sigma_all_terms;
+  std::array<bool, kParams.size()> fixed{};
   int bins = 0;
 };
-PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions& options);
+// terms: the fit's term settings; none = the plan's fit keys.
+PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions& options,
+                    const TermSettings* terms = nullptr);
 
 // The IEEE 952 figures from the rate-table stations: IRA along the table
 // axis, non-zero table rate, at T_ref, no ramp.

@@ -6,21 +6,53 @@
 #include <ctime>
 
 #include "estimators/noise_fit.h"
+#include "estimators/term_selection.h"
 #include "gyrocal/version.h"
 
 namespace gyrocal {
 
+namespace {
+
+double FileValue(const ModelBlocks& b, int k) { return b.Block(kParams[k].block)[kParams[k].index] / kParams[k].file_to_model; }
+
+// A term the fits held: fixed by the user, not shown by the data (dropped
+// in every run; its test combined like an estimate), or undetermined.
+void SetHeldTerm(const std::vector<RunFit>& runs, int k, Estimate* e) {
+  const FitResult& first = runs.front().fit;
+  e->value = FileValue(first.blocks, k);
+  if (first.fixed[k]) {
+    e->fixed = true;
+    return;
+  }
+  bool dropped = true;
+  for (const auto& r : runs) dropped = dropped && r.fit.tests[k].dropped;
+  if (!dropped) {
+    e->undetermined = true;
+    return;
+  }
+  const double n = static_cast<double>(runs.size());
+  double var = 0;
+  for (const auto& r : runs) {
+    e->tested_value += r.fit.tests[k].value / n;
+    var += std::pow(r.fit.tests[k].sigma, 2);
+  }
+  e->not_significant = true;
+  e->tested_sigma = std::sqrt(var) / n;
+  e->bound_95 = Bound95(e->tested_value, e->tested_sigma);
+}
+
+}  // namespace
+
 CampaignEstimate CombineRuns(const std::vector<RunFit>& runs, const Spec* nominal) {
   CampaignEstimate out;
   const int n = static_cast<int>(runs.size());
-  const ModelBlocks held = nominal ? nominal->Blocks() : ModelBlocks{};
+  (void)nominal;  // held values come from the runs' fits, which start from it
   for (int k = 0; k < kNumParams; ++k) {
     bool determined = true;
     for (const auto& r : runs) determined = determined && r.fit.id.is_determined[k];
     Estimate& e = out.parameters[k];
     if (!determined) {
-      e.undetermined = true;
-      e.value = held.Block(kParams[k].block)[kParams[k].index] / kParams[k].file_to_model;
+      SetHeldTerm(runs, k, &e);
       continue;
     }
     out.determined.push_back(k);

@@ -46,13 +46,32 @@ void ReadMount(const YAML::Node& node, const std::string& sid, const std::string
   st->C_L_RA0 = *C;
 }
 
+// fit: {fix: [NAME or NAME=VALUE, ...], free: [NAME, ...]}
+void ReadFitTerms(const YAML::Node& fit, const std::string& path, TermSettings* terms) {
+  RequireMap(fit, "'fit'", path);
+  CheckKeys(fit, {"fix", "free"}, "'fit'", path);
+  for (const char* key : {"fix", "free"}) {
+    const YAML::Node list = fit[key];
+    if (!list) continue;
+    if (!list.IsSequence()) throw Error(path, LineOf(list), std::string("'fit.") + key + "' must be a list of names");
+    for (const YAML::Node& item : list) {
+      const std::string text = ReadString(item, std::string("'fit.") + key + "'", path);
+      const std::string where = path + ":" + std::to_string(LineOf(item)) + ": 'fit." + key + "'";
+      if (std::string(key) == "fix")
+        ApplyFixSetting(text, where, terms);
+      else
+        ApplyFreeSetting(text, where, terms);
+    }
+  }
+}
+
 }  // namespace
 
 Plan ReadPlan(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
   CheckVersion(root, "gyrocal_plan", kPlanMajorVersion, path);
   CheckKeys(root, {"gyrocal_plan", "name", "description", "determines", "site", "sample_rate_hz", "T_ref_C",
-                   "settle_s", "S0_arcsec_per_pulse", "stations"},
+                   "settle_s", "S0_arcsec_per_pulse", "fit", "stations"},
             "plan", path);
   Plan plan;
   plan.path = path;
@@ -74,6 +93,7 @@ Plan ReadPlan(const std::string& path) {
     if (!(*plan.S0_arcsec_per_pulse > 0))
       throw Error(path, LineOf(root["S0_arcsec_per_pulse"]), "'S0_arcsec_per_pulse' must be positive");
   }
+  if (root["fit"]) ReadFitTerms(root["fit"], path, &plan.fit_terms);
   const YAML::Node stations = root["stations"];
   if (!stations || !stations.IsSequence() || stations.size() == 0)
     throw Error(path, LineOf(stations), "'stations' must be a non-empty list");

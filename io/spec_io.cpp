@@ -14,6 +14,19 @@ namespace gyrocal {
 
 namespace {
 
+// {not_significant: true, value, sigma, bound_95, held_at}: the model uses
+// held_at (0 when absent); the other numbers are the significance test's.
+Estimate ReadNotSignificant(const YAML::Node& node, const std::string& key, const std::string& path, Estimate e) {
+  e.not_significant = true;
+  e.tested_value = ReadNumber(node["value"], "'" + key + ".value'", path);
+  e.tested_sigma = ReadNumber(node["sigma"], "'" + key + ".sigma'", path);
+  e.bound_95 = ReadNumber(node["bound_95"], "'" + key + ".bound_95'", path);
+  if (e.tested_sigma < 0 || e.bound_95 < 0)
+    throw Error(path, LineOf(node), "'" + key + "': a negative sigma or bound_95");
+  if (node["held_at"]) e.value = ReadNumber(node["held_at"], "'" + key + ".held_at'", path);
+  return e;
+}
+
 Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const std::string& path) {
   Estimate e;
   if (node.IsScalar()) {  // shorthand: "bias_deg_h: 6"
@@ -21,7 +34,9 @@ Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const std:
     return e;
   }
   RequireMap(node, "'" + key + "'", path);
-  CheckKeys(node, {"value", "sigma", "undetermined", "held_at", "upper_bound", "unit", "tau_range_s", "note"},
+  CheckKeys(node,
+            {"value", "sigma", "undetermined", "held_at", "upper_bound", "unit", "tau_range_s", "note", "fixed",
+             "not_significant", "bound_95"},
             "'" + key + "'", path);
   if (node["note"]) e.note = ReadString(node["note"], "'" + key + ".note'", path);
   if (const YAML::Node r = node["tau_range_s"]) {
@@ -40,6 +55,12 @@ Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const std:
   }
   if (node["upper_bound"])
     throw Error(path, LineOf(node["upper_bound"]), "'" + key + ".upper_bound' belongs to an undetermined term only");
+  if (node["not_significant"] && ReadBool(node["not_significant"], "'" + key + ".not_significant'", path))
+    return ReadNotSignificant(node, key, path, std::move(e));
+  for (const char* k : {"held_at", "bound_95"})
+    if (node[k])
+      throw Error(path, LineOf(node[k]), "'" + key + "." + k + "' belongs to an undetermined or not_significant term only");
+  if (node["fixed"]) e.fixed = ReadBool(node["fixed"], "'" + key + ".fixed'", path);
   e.value = ReadNumber(node["value"], "'" + key + ".value'", path);
   if (node["sigma"]) {
     const double s = ReadNumber(node["sigma"], "'" + key + ".sigma'", path);

@@ -84,8 +84,16 @@ J RunToJson(const RunFitSummary& f) {
 Estimate EstimateFromJson(const J& j) {
   Estimate e;
   e.undetermined = Get(j, "undetermined", false);
-  e.value = e.undetermined ? Get(j, "held_at", 0.0) : Get(j, "value", 0.0);
-  e.sigma = GetOptional(j, "sigma");
+  e.not_significant = Get(j, "not_significant", false);
+  e.fixed = Get(j, "fixed", false);
+  e.value = e.undetermined || e.not_significant ? Get(j, "held_at", 0.0) : Get(j, "value", 0.0);
+  if (e.not_significant) {
+    e.tested_value = Get(j, "value", 0.0);
+    e.tested_sigma = Get(j, "sigma", 0.0);
+    e.bound_95 = Get(j, "bound_95", 0.0);
+  } else {
+    e.sigma = GetOptional(j, "sigma");
+  }
   e.upper_bound = GetOptional(j, "upper_bound");
   e.note = Get<std::string>(j, "note", "");
   return e;
@@ -154,7 +162,17 @@ J EstimateToJson(const Estimate& e) {
     if (!e.note.empty()) v["note"] = e.note;
     return v;
   }
+  if (e.not_significant) {  // held at held_at; the numbers are the test's
+    v["not_significant"] = true;
+    v["value"] = e.tested_value;
+    v["sigma"] = e.tested_sigma;
+    v["bound_95"] = e.bound_95;
+    v["held_at"] = e.value;
+    if (!e.note.empty()) v["note"] = e.note;
+    return v;
+  }
   v["value"] = e.value;
+  if (e.fixed) v["fixed"] = true;
   if (e.sigma) v["sigma"] = *e.sigma;
   if (e.tau_range_s) v["tau_range_s"] = J::array({(*e.tau_range_s)[0], (*e.tau_range_s)[1]});
   if (!e.note.empty()) v["note"] = e.note;

@@ -2,9 +2,23 @@
 
 #include <cstdio>
 
+#include "io/number.h"
 #include "report/rounding.h"
 
 namespace gyrocal {
+
+namespace {
+
+std::string NotSignificantLine(const ParamInfo& p, const Estimate& e) {
+  const Rounded r = RoundToSigma(e.tested_value, e.tested_sigma);
+  char line[256];
+  std::snprintf(line, sizeof line, "  %-25s held at %s; %s +/- %s, |value| < %s %s at 95%%\n", p.key,
+                FormatDouble(e.value).c_str(), r.value.c_str(), r.sigma.c_str(), UpperBoundText(e.bound_95).c_str(),
+                p.unit);
+  return line;
+}
+
+}  // namespace
 
 std::string ParameterTable(const Spec& spec, const Spec* reference) {
   std::string out;
@@ -13,16 +27,20 @@ std::string ParameterTable(const Spec& spec, const Spec* reference) {
   out += line;
   if (reference) out += "       reference  (value-ref)/sigma";
   out += "\n";
-  std::string undetermined;
+  std::string undetermined, held;
   for (size_t k = 0; k < kParams.size(); ++k) {
     const Estimate& e = spec.parameters[k];
     if (e.undetermined) {
       undetermined += std::string(undetermined.empty() ? "" : ", ") + kParams[k].key;
       continue;
     }
+    if (e.not_significant) {
+      held += NotSignificantLine(kParams[k], e);
+      continue;
+    }
     const Rounded r = RoundToSigma(e.value, e.sigma);
     std::snprintf(line, sizeof line, "%-27s %16s %12s  %-17s", kParams[k].key, r.value.c_str(),
-                  r.sigma.empty() ? "nominal" : r.sigma.c_str(), kParams[k].unit);
+                  e.fixed ? "fixed" : r.sigma.empty() ? "nominal" : r.sigma.c_str(), kParams[k].unit);
     out += line;
     if (reference && e.sigma) {
       const double ref = reference->parameters[k].value;
@@ -31,6 +49,7 @@ std::string ParameterTable(const Spec& spec, const Spec* reference) {
     }
     out += "\n";
   }
+  if (!held.empty()) out += "not shown by the data (held; value and sigma from the fit that included it):\n" + held;
   if (!undetermined.empty()) out += "undetermined (no value): " + undetermined + "\n";
   return out;
 }

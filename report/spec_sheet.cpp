@@ -25,9 +25,15 @@ std::string Cell(const Estimate& e) {
   if (e.undetermined)
     return "<td colspan=\"2\" class=\"und\">undetermined: the tests did not determine it" +
            (e.upper_bound ? "; at most " + UpperBoundText(*e.upper_bound) : std::string()) + "</td>";
+  if (e.not_significant)
+    return "<td colspan=\"2\" class=\"und\">not shown by the data: |value| &lt; " + UpperBoundText(e.bound_95) +
+           " (95%); the model holds it at " + FormatDouble(e.value) + "</td>";
   const Rounded r = RoundToSigma(e.value, e.sigma);
   return "<td class=\"num\">" + r.value + "</td><td class=\"num\">" +
-         (r.sigma.empty() ? std::string("nominal (no sigma)") : "&plusmn; " + r.sigma) + "</td>";
+         (e.fixed             ? std::string("fixed (not estimated)")
+          : r.sigma.empty() ? std::string("nominal (no sigma)")
+                            : "&plusmn; " + r.sigma) +
+         "</td>";
 }
 
 std::string Row(const std::string& what, const Estimate& e, const char* unit, const char* key) {

@@ -32,12 +32,20 @@ inline Spec NoiseOnlyNominal(const Spec& truth) {
 
 inline double TrueValue(const Spec& truth, int k) { return truth.parameters[k].value; }
 
+// The fit of every term the plan determines, without the term selection:
+// the estimator the mechanics tests check (term selection has its own).
+inline FitOptions AllTerms() {
+  FitOptions o;
+  o.select_terms = false;
+  return o;
+}
+
 // Reads a data file into bins and fits it with the nominal's noise model.
 inline FitResult FitFile(const Plan& plan, const std::string& csv_path, const Spec* nominal,
-                         Observations* observations = nullptr) {
+                         Observations* observations = nullptr, const FitOptions& options = AllTerms()) {
   Observations obs = ReadObservations(plan, csv_path, ObservationOptions{});
   const FitResult f = FitBins(plan, obs.bins, nominal, plan.T_ref_C,
-                              units::DegSToDegH(FullScaleFor_deg_s(plan, nominal)), FitOptions{});
+                              units::DegSToDegH(FullScaleFor_deg_s(plan, nominal)), options);
   if (observations) *observations = std::move(obs);
   return f;
 }

@@ -273,16 +273,28 @@ TEST(CliFit, SampleCampaignGivesASpecWithinSigmaOfTableI) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("eps_K_ppm"), std::string::npos) << r.out;
   const Spec s = ReadSpec(dir.File("s.yaml"));  // what fit writes, fit reads
-  // The sample campaign was simulated from Table I: every estimate within 4 sigma of it.
+  // The sample campaign was simulated from Table I: every estimate within 4
+  // sigma of it. Table I has none of the optional terms, and this seed's data
+  // show none: each is held at 0, its test's value within 4 sigma of 0 and
+  // its 95% bound |value| + 1.96 sigma.
   const Spec truth = ReadSpec(kSpec);
   for (size_t k = 0; k < kParams.size(); ++k) {
-    ASSERT_TRUE(s.parameters[k].sigma) << kParams[k].key;
-    EXPECT_NEAR(s.parameters[k].value, truth.parameters[k].value, 4 * *s.parameters[k].sigma) << kParams[k].key;
+    const Estimate& e = s.parameters[k];
+    if (IsCoreParam(static_cast<int>(k))) {
+      ASSERT_TRUE(e.sigma) << kParams[k].key;
+      EXPECT_NEAR(e.value, truth.parameters[k].value, 4 * *e.sigma) << kParams[k].key;
+      continue;
+    }
+    ASSERT_TRUE(e.not_significant) << kParams[k].key;
+    EXPECT_EQ(e.value, 0.0) << kParams[k].key;
+    EXPECT_NEAR(e.tested_value, 0.0, 4 * e.tested_sigma) << kParams[k].key;
+    EXPECT_NEAR(e.bound_95, std::abs(e.tested_value) + 1.96 * e.tested_sigma, 1e-3 * e.tested_sigma);
   }
+  EXPECT_NE(r.out.find("not shown by the data"), std::string::npos) << r.out;
   ASSERT_TRUE(s.provenance && s.covariance && s.ieee952 && s.fit);
   EXPECT_EQ(s.provenance->data[0].sha256.size(), 64u);
-  EXPECT_EQ(s.covariance->parameters.size(), kParams.size());
-  EXPECT_EQ(s.covariance->matrix.rows(), static_cast<Eigen::Index>(kParams.size()));
+  EXPECT_EQ(s.covariance->parameters.size(), size_t{kNumCoreParams});
+  EXPECT_EQ(s.covariance->matrix.rows(), Eigen::Index{kNumCoreParams});
   EXPECT_TRUE(s.ieee952->scale_factor.sigma.has_value());
   EXPECT_EQ(s.fit->per_run.size(), 1u);
   // JSON output of the same tree.
@@ -813,7 +825,8 @@ TEST(CliReport, SpecSheetRendersInChromium) {
       significant = significant.substr(0, significant.find_last_not_of('0') + 1);
     EXPECT_EQ(significant.size(), 2u) << value << " +/- " << sigma;
   }
-  EXPECT_GE(pairs, 10);
+  EXPECT_GE(pairs, 6);
+  EXPECT_NE(html.find("not shown by the data: |value| &lt; "), std::string::npos);
   EXPECT_EQ(html.find("<script"), std::string::npos);  // self-contained, nothing to run
   EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org/2000/svg"));  // no external resources
 

@@ -54,7 +54,10 @@ int main() {
   gyrocal::CampaignInputs in;
   in.plan = &plan;
   const gyrocal::CampaignFit fit = gyrocal::FitCampaign(in, std::move(runs));
-  if (!fit.converged) return 1;
+  if (!fit.converged) {
+    std::fprintf(stderr, "consumer: the fit did not converge: %s\n", fit.solver_report.c_str());
+    return 1;
+  }
   int bad = 0;
   for (const char* key : {"eps_K_ppm", "bias_deg_h", "theta_x_mrad", "theta_y_mrad"}) {
     const double got = fit.spec.Param(key).value, want = truth.Param(key).value;

@@ -163,8 +163,8 @@ TEST(Fit, SigmasMatchTheScatterOverSeedsWhiteNoise) {
     SimulateToCsv(truth, plan, sim, dir.File("d.csv"), "");
     const Observations obs = ReadObservations(plan, dir.File("d.csv"), ObservationOptions{});
     const double fs = units::DegSToDegH(300);
-    const FitResult a = FitBins(plan, obs.bins, &nominal, 25, fs, FitOptions{});
-    const FitResult b = FitBins(plan, obs.bins, nullptr, 25, fs, FitOptions{});
+    const FitResult a = FitBins(plan, obs.bins, &nominal, 25, fs, testing::AllTerms());
+    const FitResult b = FitBins(plan, obs.bins, nullptr, 25, fs, testing::AllTerms());
     ASSERT_TRUE(a.converged && b.converged);
     ASSERT_EQ(a.id.determined.size(), kParams.size());
     ASSERT_EQ(b.id.determined.size(), kParams.size());
@@ -465,7 +465,7 @@ TEST(FitReport, SeveralRunsGiveRepeatability) {
     sim.seed = seed;
     SimulateToCsv(truth, plan, sim, dir.File("d.csv"), "");
     r.observations = ReadObservations(plan, dir.File("d.csv"), {});
-    r.fit = FitBins(plan, r.observations.bins, &nominal, 25, units::DegSToDegH(300), FitOptions{});
+    r.fit = FitBins(plan, r.observations.bins, &nominal, 25, units::DegSToDegH(300), testing::AllTerms());
     runs.push_back(r);
   }
   const CampaignEstimate e = CombineRuns(runs, &nominal);
@@ -478,7 +478,7 @@ TEST(FitReport, SeveralRunsGiveRepeatability) {
   EXPECT_NEAR(*e.bias_repeatability_deg_h, std::sqrt(v), 1e-12);
   EXPECT_NEAR(e.parameters[kb].value, m, 1e-12);
   EXPECT_GE(*e.parameters[kb].sigma, std::sqrt(v / 3) - 1e-15);
-  const Spec spec = MakeFittedSpec(plan, &nominal, runs, e, 300, Provenance{}, FitOptions{});
+  const Spec spec = MakeFittedSpec(plan, &nominal, runs, e, 300, Provenance{}, testing::AllTerms());
   ASSERT_TRUE(spec.fit && spec.provenance);
   EXPECT_EQ(spec.fit->per_run.size(), 3u);
   EXPECT_EQ(spec.fit->runs, 3);
@@ -497,11 +497,11 @@ TEST(Fit, RobustLossDownweightsAnOutlierStation) {
   const int pos_north = plan.FindStation("pos-north");
   for (Bin& b : obs.bins)
     if (b.station == pos_north) b.mean_output_deg_h += 200.0;  // a disturbed station: ~60 sigma
-  FitOptions huber;
+  FitOptions huber = testing::AllTerms();
   huber.loss = FitOptions::Loss::kHuber;
-  const FitResult plain = FitBins(plan, obs.bins, &nominal, 25, units::DegSToDegH(300), FitOptions{});
+  const FitResult plain = FitBins(plan, obs.bins, &nominal, 25, units::DegSToDegH(300), testing::AllTerms());
   const FitResult robust = FitBins(plan, obs.bins, &nominal, 25, units::DegSToDegH(300), huber);
-  ASSERT_TRUE(plain.converged && robust.converged);
+  ASSERT_TRUE(plain.converged && robust.converged) << plain.solver_report << " | " << robust.solver_report;
   for (const auto& s : robust.stations) EXPECT_EQ(s.downweighted, s.id == "pos-north") << s.id;
   EXPECT_LT(std::abs(robust.blocks.bias[kBias_deg_h] - 6.0), std::abs(plain.blocks.bias[kBias_deg_h] - 6.0));
   EXPECT_GT(plain.sigma_scale, 1.0);  // chi2/dof betrays the outlier without the loss
