@@ -321,6 +321,76 @@ TEST(CliFit, UndeterminedParametersAreNamedAndGetNoNumber) {
   EXPECT_TRUE(ReadSpec(dir.File("s.yaml")).Param("theta_x_mrad").undetermined);
 }
 
+// --fix and --free on the command line and as plan keys: a fixed term is
+// written with its value and `fixed: true`, a freed one is estimated though
+// the data do not show it, an unknown name is exit 2 naming it.
+TEST(CliFit, FixAndFreeFromTheCommandLineAndThePlan) {
+  TempDir dir;
+  const std::string out = dir.File("s.yaml");
+  Result r = Gyrocal("fit --plan " + kCampaignPlan + " --data " + kCampaignData + " --out " + out +
+                         " --fix eps_K_nl2_ppm=7.5 --fix bias_T2_deg_h_per_C2 --free eps_K_asym_ppm",
+                     dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  Spec s = ReadSpec(out);
+  EXPECT_TRUE(s.Param("eps_K_nl2_ppm").fixed);
+  EXPECT_EQ(s.Param("eps_K_nl2_ppm").value, 7.5);
+  EXPECT_FALSE(s.Param("eps_K_nl2_ppm").sigma);
+  EXPECT_TRUE(s.Param("bias_T2_deg_h_per_C2").fixed);
+  EXPECT_EQ(s.Param("bias_T2_deg_h_per_C2").value, 0.0);
+  EXPECT_TRUE(s.Param("eps_K_asym_ppm").sigma);  // Table I has none; estimated all the same
+  EXPECT_FALSE(s.Param("eps_K_asym_ppm").not_significant);
+  EXPECT_TRUE(s.Param("eps_K_nl3_ppm").not_significant);
+  const size_t row = r.out.find("eps_K_nl2_ppm ");
+  ASSERT_NE(row, std::string::npos) << r.out;
+  const std::string line = r.out.substr(row, r.out.find('\n', row) - row);
+  EXPECT_NE(line.find(" 7.5 "), std::string::npos) << line;
+  EXPECT_NE(line.find(" fixed "), std::string::npos) << line;
+
+  // The same as plan keys; the command line overrides the plan's choice.
+  const std::string plan = dir.Write("p.yaml", "fit: {fix: [eps_K_asym_ppm=3], free: [eps_K_nl3_ppm]}\n" +
+                                                   testing::ReadText(kCampaignPlan));
+  r = Gyrocal("fit --plan " + plan + " --data " + kCampaignData + " --out " + out + " --free eps_K_asym_ppm", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  s = ReadSpec(out);
+  EXPECT_TRUE(s.Param("eps_K_asym_ppm").sigma);
+  EXPECT_TRUE(s.Param("eps_K_nl3_ppm").sigma);
+
+  r = Gyrocal("fit --plan " + kCampaignPlan + " --data " + kCampaignData + " --out " + out + " --fix eps_K_nl4_ppm", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--fix: 'eps_K_nl4_ppm' is not a model parameter"), std::string::npos) << r.err;
+  const std::string bad_plan = dir.Write("b.yaml", "fit: {free: [bias_T3]}\n" + testing::ReadText(kCampaignPlan));
+  r = Gyrocal("fit --plan " + bad_plan + " --data " + kCampaignData + " --out " + out, dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(bad_plan + ":1: 'fit.free': 'bias_T3' is not a model parameter"), std::string::npos) << r.err;
+  r = Gyrocal("plan check --plan " + kCampaignPlan + " --spec " + kSpec + " --free nl2", dir);
+  EXPECT_EQ(r.code, 2);
+}
+
+// plan check: `sigma` for the model without the optional terms, and
+// `sigma_all_terms` with every term the plan determines.
+TEST(CliPlanCheck, TheCostOfEachOptionalTerm) {
+  TempDir dir;
+  Result r = Gyrocal("plan check --plan " + kSource + "/testplans/thermal_rates.yaml --spec " + kSpec + " --format json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out)["parameters"];
+  const double core = j["eps_K_ppm"]["sigma"].get<double>(), all = j["eps_K_ppm"]["sigma_all_terms"].get<double>();
+  EXPECT_GT(all, 6 * core);
+  EXPECT_TRUE(j["eps_K_nl2_ppm"]["sigma"].is_null());
+  EXPECT_GT(j["eps_K_nl2_ppm"]["sigma_all_terms"].get<double>(), 0);
+  // Freeing P2 puts it in the model: eps_K's sigma grows, and P2 gets one.
+  r = Gyrocal("plan check --plan " + kSource + "/testplans/thermal_rates.yaml --spec " + kSpec +
+                  " --format json --free eps_K_nl2_ppm --fix bias_Tdot_deg_h_per_C_min",
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(r.out)["parameters"];
+  EXPECT_GT(j["eps_K_ppm"]["sigma"].get<double>(), 1.5 * core);
+  EXPECT_GT(j["eps_K_nl2_ppm"]["sigma"].get<double>(), 0);
+  EXPECT_TRUE(j["bias_Tdot_deg_h_per_C_min"]["fixed"].get<bool>());
+  r = Gyrocal("plan check --plan " + kSource + "/testplans/thermal_rates.yaml --spec " + kSpec, dir);
+  EXPECT_NE(r.out.find("1-sigma all terms"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(optional)"), std::string::npos) << r.out;
+}
+
 TEST(CliFit, BadInputExitsTwoSolverFailureExitsOneNothingWritten) {
   TempDir dir;
   const std::string out = dir.Write("s.yaml", "previous spec\n");
@@ -758,7 +828,7 @@ TEST(PlanAndLimitsSchemas, ShippedFilesAreValidAndMistakesAreCaught) {
   };
   std::string plans;
   for (const char* p : {"acceptance_campaign", "misalignment", "rate_table_scale_factor", "six_position",
-                        "static_drift", "thermal_ramp", "thermal_soak"})
+                        "static_drift", "thermal_ramp", "thermal_soak", "thermal_rates"})
     plans += kSource + "/testplans/" + p + ".yaml ";
   EXPECT_TRUE(valid("gyrocal_plan_v1.schema.json", plans)) << testing::ReadText(dir.File("v.txt"));
   EXPECT_TRUE(valid("gyrocal_limits_v1.schema.json", kSource + "/testplans/limits_table1.yaml"))
@@ -771,6 +841,12 @@ TEST(PlanAndLimitsSchemas, ShippedFilesAreValidAndMistakesAreCaught) {
   EXPECT_FALSE(valid("gyrocal_plan_v1.schema.json", bad_dir));
   EXPECT_TRUE(valid("gyrocal_plan_v1.schema.json",
                     dir.Write("ok.yaml", head + "  - {id: a, mount: {IRA: up, IRX: east}, duration_s: 60}\n")));
+  const std::string fit_keys = "fit: {fix: [eps_K_nl2_ppm, bias_T2_deg_h_per_C2=0.001], free: [eps_K_asym_ppm]}\n";
+  EXPECT_TRUE(valid("gyrocal_plan_v1.schema.json",
+                    dir.Write("f.yaml", fit_keys + head + "  - {id: a, mount: {IRA: up, IRX: east}, duration_s: 60}\n")));
+  EXPECT_FALSE(valid("gyrocal_plan_v1.schema.json",
+                     dir.Write("f2.yaml", "fit: {fix: [eps_K_nl4_ppm]}\n" + head +
+                                              "  - {id: a, mount: {IRA: up, IRX: east}, duration_s: 60}\n")));
   const std::string lhead = "gyrocal_limits: 1\nlimits:\n";
   EXPECT_FALSE(valid("gyrocal_limits_v1.schema.json", dir.Write("l1.yaml", lhead + "  bias_deg_s: {max_abs: 1}\n")));
   EXPECT_FALSE(valid("gyrocal_limits_v1.schema.json",
