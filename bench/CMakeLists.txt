@@ -12,3 +12,10 @@ target_link_libraries(gyrocal_bench_allan PRIVATE gyrocal::estimators gyrocal::i
 
 add_executable(gyrocal_make_controller_log make_controller_log.cpp)
 target_link_libraries(gyrocal_make_controller_log PRIVATE gyrocal::io gyrocal_warnings)
+
+# Honesty (rms of normalized errors) and efficiency (sigma / bound) of the fit
+# over many seeds, with white, Gauss-Markov and independent flicker noise.
+add_executable(gyrocal_fit_honesty fit_honesty.cpp)
+target_link_libraries(gyrocal_fit_honesty PRIVATE gyrocal::estimators gyrocal::io gyrocal_warnings)
+target_include_directories(gyrocal_fit_honesty PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # independent_noise.h
+target_compile_definitions(gyrocal_fit_honesty PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

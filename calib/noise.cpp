@@ -31,31 +31,41 @@ RandomDrift::RandomDrift(const NoiseTerms& t, double fs, double b_tau_lo_s, doub
   ramp_step_ = units::RampDegH2ToDegHPerS(t[kR_deg_h2]) * dt;
   if (t[kMarkovSigma_deg_h] > 0) AddMarkov(t[kMarkovSigma_deg_h], t[kMarkovTau_s], dt);
   if (t[kB_deg_h] > 0) {
-    // Peak of a Markov Allan deviation is at tau = 1.89 T_c: place one
-    // process per decade so the peaks cover [tau_lo, tau_hi], plus one decade
-    // either side.
-    const double lo = std::max(b_tau_lo_s, 2.0 * dt);
-    const double hi = std::max(b_tau_hi_s, 10.0 * lo);
-    const int n = static_cast<int>(std::ceil(std::log10(hi / lo))) + 3;
-    for (int j = 0; j < n; ++j) b_tau_c_s_.push_back(lo / 1.89 * std::pow(10.0, j - 1));
-    // Mean Allan variance over the range per unit process variance.
-    double mean = 0.0;
-    const int kGrid = 200;
-    for (int g = 0; g <= kGrid; ++g) {
-      const double tau = lo * std::pow(hi / lo, static_cast<double>(g) / kGrid);
-      for (double tc : b_tau_c_s_) mean += MarkovAvar(1.0, tc, tau);
-    }
-    mean /= (kGrid + 1);
-    const double target = 2.0 * std::log(2.0) / units::kPi * t[kB_deg_h] * t[kB_deg_h];
-    b_sigma_deg_h_ = std::sqrt(target / mean);
+    const MarkovSum b = BiasInstabilityProcesses(t[kB_deg_h], std::max(b_tau_lo_s, 2.0 * dt), b_tau_hi_s);
+    b_tau_c_s_ = b.tau_c_s;
+    b_sigma_deg_h_ = b.sigma_deg_h;
     for (double tc : b_tau_c_s_) AddMarkov(b_sigma_deg_h_, tc, dt);
   }
 }
 
-double RandomDrift::BiasInstabilityAvar(double tau_s) const {
+double MarkovSum::Avar_deg_h2(double tau_s) const {
   double a = 0.0;
-  for (double tc : b_tau_c_s_) a += MarkovAvar(b_sigma_deg_h_, tc, tau_s);
+  for (double tc : tau_c_s) a += MarkovAvar(sigma_deg_h, tc, tau_s);
   return a;
+}
+
+MarkovSum BiasInstabilityProcesses(double B_deg_h, double lo, double hi) {
+  MarkovSum b;
+  hi = std::max(hi, 10.0 * lo);
+  // Peak of a Markov Allan deviation is at tau = 1.89 T_c: one process per
+  // decade so the peaks cover [lo, hi], plus one decade either side.
+  const int n = static_cast<int>(std::ceil(std::log10(hi / lo))) + 3;
+  for (int j = 0; j < n; ++j) b.tau_c_s.push_back(lo / 1.89 * std::pow(10.0, j - 1));
+  // Mean Allan variance over the range per unit process variance.
+  double mean = 0.0;
+  const int kGrid = 200;
+  for (int g = 0; g <= kGrid; ++g) {
+    const double tau = lo * std::pow(hi / lo, static_cast<double>(g) / kGrid);
+    for (double tc : b.tau_c_s) mean += MarkovAvar(1.0, tc, tau);
+  }
+  mean /= (kGrid + 1);
+  const double target = 2.0 * std::log(2.0) / units::kPi * B_deg_h * B_deg_h;
+  b.sigma_deg_h = std::sqrt(target / mean);
+  return b;
+}
+
+double RandomDrift::BiasInstabilityAvar(double tau_s) const {
+  return MarkovSum{b_sigma_deg_h_, b_tau_c_s_}.Avar_deg_h2(tau_s);
 }
 
 double TermAvar_deg_h2(const NoiseTerms& t, NoiseIndex term, double tau_s) {

@@ -103,6 +103,22 @@ double TermAvar_deg_h2(const NoiseTerms& terms, NoiseIndex term, double tau_s);
 // The sum over every term.
 double NoiseAvar_deg_h2(const NoiseTerms& terms, double tau_s);
 
+// Bias instability B as the sum of first-order Markov processes the drift
+// draws (see the top of this file): time constants one per decade, their
+// Allan-deviation peaks (tau = 1.89 T_c) covering [tau_lo, tau_hi] plus one
+// decade either side, all of one sigma, set so that the mean Allan variance
+// over the range is (2 ln2 / pi) B^2. The simulator draws it and the fit's
+// bin covariance uses its exact covariance: one definition for both.
+// The shortest tau of the bias-instability floor a simulation (by default)
+// and the fit's noise model assume; the longest is the whole run.
+inline constexpr double kBiasInstabilityTauLo_s = 1.0;
+struct MarkovSum {
+  double sigma_deg_h = 0;
+  std::vector<double> tau_c_s;
+  double Avar_deg_h2(double tau_s) const;
+};
+MarkovSum BiasInstabilityProcesses(double B_deg_h, double tau_lo_s, double tau_hi_s);
+
 class RandomDrift {
  public:
   // b_tau_lo_s..b_tau_hi_s: the tau range where the bias-instability floor

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "calib/output_kind.h"
@@ -16,10 +17,13 @@ struct SimulateOptions {
   OutputKind output = OutputKind::kRateDegH;  // output column written
   bool noise = true;                         // false: the deterministic model only
   // Tau range over which the bias-instability approximation holds its
-  // 0.664 B floor; <= 0 means from the plan: 1 s up to half the longest
-  // station (at least 10x the lower end).
+  // 0.664 B floor; <= 0 means kBiasInstabilityTauLo_s and the whole run
+  // (at least 10x the lower end): flicker correlates the whole campaign.
   double b_tau_lo_s = 0.0;
   double b_tau_hi_s = 0.0;
+  // Optional: a drift added to every sample, deg/h, by global sample index
+  // (tests and benchmarks bring their own noise generators through it).
+  std::function<double(int64_t)> added_drift_deg_h;
   bool IsValid(const Plan& plan, std::string* why) const;
 };
 

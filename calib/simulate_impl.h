@@ -24,12 +24,8 @@ void SimulateRun(const Spec& spec, const Plan& plan, const SimulateOptions& opti
   const double S0 = plan.S0_arcsec_per_pulse.value_or(1.0);
 
   double b_lo = options.b_tau_lo_s, b_hi = options.b_tau_hi_s;
-  if (b_lo <= 0) b_lo = 1.0;
-  if (b_hi <= 0) {
-    double longest = 0;
-    for (const auto& st : plan.stations) longest = std::max(longest, st.duration_s);
-    b_hi = std::max(longest / 2, 10 * b_lo);
-  }
+  if (b_lo <= 0) b_lo = kBiasInstabilityTauLo_s;
+  if (b_hi <= 0) b_hi = std::max(plan.TotalSamples() * dt, 10 * b_lo);
   const NoiseTerms terms = options.noise ? NoiseOf(spec) : NoiseTerms{};
   RandomDrift drift(terms, fs, b_lo, b_hi, options.seed);
 
@@ -69,7 +65,8 @@ void SimulateRun(const Spec& spec, const Plan& plan, const SimulateOptions& opti
       const double temp_C = StationTemp_C(st, t_rel);
       cond.dT_C = temp_C - spec.T_ref_C;
       const double input_deg_h = InertialInput_deg_h(a_RA, kin.Omega_RA_deg_h(ca, sa));
-      const double random_deg_h = options.noise ? drift.Next_deg_h() : 0.0;
+      double random_deg_h = options.noise ? drift.Next_deg_h() : 0.0;
+      if (options.added_drift_deg_h) random_deg_h += options.added_drift_deg_h(st.first_sample + j);
       const double w_out_deg_h = OutputFromInput_deg_h(blocks.sf, blocks.bias, input_deg_h, cond, random_deg_h);
       double value;
       if (quantizer) {

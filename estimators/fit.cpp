@@ -210,7 +210,6 @@ ceres::Solver::Summary Solve(const CostList& costs, const Identification& id, co
   so.gradient_tolerance = 1e-14;
   so.parameter_tolerance = 1e-12;
   so.logging_type = ceres::SILENT;
-  if (getenv("GYROCAL_DBG")) { so.logging_type = ceres::PER_MINIMIZER_ITERATION; so.minimizer_progress_to_stdout = true; }
   so.num_threads = 1;
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
@@ -306,15 +305,44 @@ namespace {
 // linear, so this settles at once). The solver starts from `initial`;
 // undetermined parameters go back to the start (nominal) values. False when
 // the solver fails.
+// True when the model is curved over the parameter's 1-sigma: the
+// second-order change of the whitened residuals, |r(p + s) + r(p - s) -
+// 2 r(p)| / 2, exceeds one noise sigma, so its linearized sigma does not hold.
+// (A misalignment a rate table sees only through the Earth rate near 0 and
+// through the cos loss, quadratic in it, away from 0.)
+bool CurvedOverItsSigma(const CostList& costs, const ModelBlocks& p, int k, double sigma_file) {
+  const double step = sigma_file * kParams[k].file_to_model;
+  ModelBlocks up = p, down = p;
+  up.Block(kParams[k].block)[kParams[k].index] += step;
+  down.Block(kParams[k].block)[kParams[k].index] -= step;
+  Eigen::VectorXd r0, r_up, r_down;
+  Evaluate(costs, p, &r0, nullptr);
+  Evaluate(costs, up, &r_up, nullptr);
+  Evaluate(costs, down, &r_down, nullptr);
+  return 0.5 * (r_up + r_down - 2.0 * r0).norm() > 1.0;
+}
+
+// Identify at p, leaving out the parameters the model is curved over.
+Identification IdentifyAt(const CostList& costs, const ModelBlocks& p, std::array<bool, kParams.size()> allowed) {
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  Evaluate(costs, p, &r, &J);
+  for (;;) {
+    const Identification id = Identify(J, allowed);
+    int curved = -1;
+    for (size_t a = 0; a < id.determined.size() && curved < 0; ++a)
+      if (CurvedOverItsSigma(costs, p, id.determined[a], std::sqrt(id.covariance(a, a)))) curved = id.determined[a];
+    if (curved < 0) return id;
+    allowed[curved] = false;
+  }
+}
+
 bool SolveIdentified(const CostList& costs, const ModelBlocks& start, const ModelBlocks& initial,
                      const std::array<bool, kParams.size()>& allowed, const FitOptions& options, FitResult* res,
                      Eigen::MatrixXd* cov_file) {
   res->blocks = initial;
-  Eigen::VectorXd r;
-  Eigen::MatrixXd J;
   for (int pass = 0; pass < 4; ++pass) {
-    Evaluate(costs, res->blocks, &r, &J);
-    const Identification id = Identify(J, allowed);
+    const Identification id = IdentifyAt(costs, res->blocks, allowed);
     if (pass > 0 && id.determined == res->id.determined) break;
     res->id = id;
     ModelBlocks p = res->blocks;

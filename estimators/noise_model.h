@@ -12,13 +12,18 @@
 
 namespace gyrocal {
 
-// Variance (deg/h)^2 of a T-second mean under the Annex C terms other than
-// the Gauss-Markov one: their Allan variance at T,
-//   3 Q^2/T^2 + N^2/T + (2 ln2/pi) B^2 + K^2 T/3 + R^2 T^2/2
-// (with Q in arcsec, 1 arcsec/s = 1 deg/h; N, K, R converted to seconds).
-// For white noise this is exactly the variance of the mean; for the coloured
-// terms it is the standard proxy.
-double AllanMeanVariance_deg_h2(const NoiseTerms& terms, double T_s);
+// Variance (deg/h)^2 of a T-second mean under the terms that do not
+// correlate bins: quantization and white noise, their Allan variance at T,
+// 3 Q^2/T^2 + N^2/T (Q in arcsec, 1 arcsec/s = 1 deg/h; N in deg/s^1/2 h).
+double WithinBinVariance_deg_h2(const NoiseTerms& terms, double T_s);
+
+// Covariance of the means over [a1, a1 + T1] and [a2, a2 + T2] (disjoint
+// or equal) of a rate random walk K that starts at 0 at t0 (the walk before
+// t0 is part of the bias), and of a rate ramp R from t0 (R a random slope of
+// that size: the covariance of a term the fit does not model).
+double RandomWalkMeanCovariance_deg_h2(double K_deg_h_rt_h, double t0_s, double a1_s, double T1_s, double a2_s,
+                                       double T2_s);
+double RampMeanCovariance_deg_h2(double R_deg_h2, double t0_s, double a1_s, double T1_s, double a2_s, double T2_s);
 
 // Covariance of the means of a first-order Gauss-Markov process (sigma_M,
 // T_c) over the intervals [a1, a1 + T1] and [a2, a2 + T2] (exact,
@@ -27,8 +32,12 @@ double MarkovMeanCovariance_deg_h2(double sigma_deg_h, double tau_c_s, double a1
                                    double T2_s);
 
 // The covariance of the bin means:
-//  - with nominal noise terms: AllanMeanVariance on the diagonal plus the
-//    full Gauss-Markov covariance between every pair of bins;
+//  - with nominal noise terms: WithinBinVariance on the diagonal, plus the
+//    exact covariance between every pair of bins (and of each bin with
+//    itself) of the terms that correlate the whole campaign: the
+//    Gauss-Markov term, bias instability as the Markov processes
+//    BiasInstabilityProcesses draws (over kBiasInstabilityTauLo_s to the
+//    campaign's span), rate random walk and rate ramp;
 //  - without: the bins' own scatter, sample variance / samples, independent.
 struct BinCovariance {
   Eigen::VectorXd diag;   // (deg/h)^2, always
@@ -36,8 +45,8 @@ struct BinCovariance {
   bool diagonal() const { return full.size() == 0; }
   double at(int i, int j) const { return diagonal() ? (i == j ? diag(i) : 0.0) : full(i, j); }
 };
-// The full Gauss-Markov covariance is dense: past this many bins it would
-// not fit in memory or time, and the fit says so.
+// The full covariance is dense: past this many bins it would not fit in
+// memory or time, and the fit says so.
 inline constexpr int kMaxCorrelatedBins = 2000;
 // Throws Error naming the station when a bin has no scatter to estimate from.
 BinCovariance CovarianceOfBins(const std::vector<Bin>& bins, const std::optional<NoiseTerms>& nominal,

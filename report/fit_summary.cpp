@@ -30,6 +30,24 @@ std::string NoiseLine(const AllanNoise& allan) {
   return out + (any ? "" : " none detected") + "\n";
 }
 
+// The optional terms the fit tested (first run), each with its z in the
+// last fit that included it.
+std::string TermTestLine(const FitResult& f) {
+  std::string kept, dropped;
+  char term[96];
+  for (int k = kNumCoreParams; k < kNumParams; ++k) {
+    const TermTest& t = f.tests[k];
+    if (!t.tested) continue;
+    std::snprintf(term, sizeof term, "%s (z %.1f)", kParams[k].key, t.z);
+    std::string& list = t.dropped ? dropped : kept;
+    list += (list.empty() ? "" : ", ") + std::string(term);
+  }
+  if (kept.empty() && dropped.empty()) return "";
+  return "optional terms tested (likelihood ratio, kept when |z| >= 2.58: 1% false alarm per term): kept " +
+         (kept.empty() ? std::string("none") : kept) + "; dropped " + (dropped.empty() ? std::string("none") : dropped) +
+         "\n";
+}
+
 }  // namespace
 
 std::string FitSummaryText(const CampaignFit& campaign, const FitOptions& options) {
@@ -46,6 +64,7 @@ std::string FitSummaryText(const CampaignFit& campaign, const FitOptions& option
                   campaign.estimate.eps_K_repeatability_ppm.value_or(0));
   }
   out += line;
+  out += TermTestLine(f);
   if (campaign.allan) out += NoiseLine(*campaign.allan);
   if (options.loss != FitOptions::Loss::kNone) {
     std::string down;

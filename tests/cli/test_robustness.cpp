@@ -155,7 +155,7 @@ TEST(Degenerate, AnEnormousNumberOfStations) {
     CheckPlan(plan, gm, {});
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("too many for the full Gauss-Markov covariance"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("too many for the full covariance of the correlated noise terms"), std::string::npos);
   }
 }
 

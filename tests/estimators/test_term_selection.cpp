@@ -141,9 +141,10 @@ TEST(TermSelection, TermsTheGyroHasAreKept) {
   for (uint64_t seed = 1; seed <= 10; ++seed) {
     const FitResult f = SimulateAndSelect(truth, plan, 7200 + seed, nominal);
     ASSERT_TRUE(f.converged);
-    for (int k = kNumCoreParams; k < kNumParams; ++k)
+    for (int k = kNumCoreParams; k < kNumParams; ++k) {
       if (std::abs(truth.parameters[k].value) > 5 * *crb.sigma_all_terms[k])
         EXPECT_FALSE(f.tests[k].dropped) << kParams[k].key << " seed " << seed;
+    }
   }
 }
 

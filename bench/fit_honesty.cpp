@@ -1,0 +1,112 @@
+// Honesty and efficiency of the fit over many seeds: the normalized errors
+// (estimate - truth) / sigma of every estimated parameter, their rms (1 for
+// an honest sigma), and the mean sigma over plan check's bound; with the term
+// selection on, how often each optional term is kept.
+//
+//   gyrocal_fit_honesty SEEDS NOISE NOMINAL [PLAN] [TRUTH]
+//     NOISE   white | markov | flicker | flicker-sim
+//             (flicker: FFT 1/f noise, tests/independent_noise.h; flicker-sim:
+//             the simulator's own sum of Markov processes)
+//     NOMINAL 1: the fit gets the true noise terms (--nominal); 0: it does not
+//     PLAN    default testplans/acceptance_campaign.yaml
+//     TRUTH   default data/specs/table1_fog.yaml (no optional terms)
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "calib/observations.h"
+#include "calib/simulate.h"
+#include "estimators/campaign.h"
+#include "estimators/fit.h"
+#include "independent_noise.h"
+#include "io/plan_io.h"
+#include "io/spec_io.h"
+
+namespace {
+
+using namespace gyrocal;
+
+// The gyro's noise: white only (N 0.05), white plus a Gauss-Markov term, or
+// white plus flicker crossing it near 330 s (N 0.01, B 0.05: the case of a
+// navigation FOG).
+void SetNoise(const std::string& kind, Spec* truth) {
+  for (auto& e : truth->noise) e.value = 0;
+  truth->noise[kN_deg_rt_h].value = kind == "white" ? 0.05 : 0.01;
+  if (kind == "markov") {
+    truth->noise[kMarkovSigma_deg_h].value = 0.05;
+    truth->noise[kMarkovTau_s].value = 300;
+  }
+  if (kind == "flicker" || kind == "flicker-sim") truth->noise[kB_deg_h].value = 0.05;
+}
+
+struct Tally {
+  std::array<double, kParams.size()> z2{}, ratio{};
+  std::array<int, kParams.size()> estimated{}, kept{};
+};
+
+void Report(const Tally& t, int seeds, const std::string& kind, bool nominal, const std::string& plan) {
+  std::printf("%s, %d seeds, %s noise, %s\n", plan.c_str(), seeds, kind.c_str(),
+              nominal ? "nominal noise terms given" : "no nominal");
+  std::printf("%-27s %9s %9s %12s\n", "parameter", "estimated", "rms(z)", "sigma/bound");
+  for (size_t k = 0; k < kParams.size(); ++k) {
+    if (t.estimated[k] == 0) continue;
+    std::printf("%-27s %9d %9.3f %12.3f\n", kParams[k].key, t.estimated[k], std::sqrt(t.z2[k] / t.estimated[k]),
+                t.ratio[k] / t.estimated[k]);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: gyrocal_fit_honesty SEEDS white|markov|flicker|flicker-sim 0|1 [PLAN] [TRUTH]\n");
+    return 2;
+  }
+  const int seeds = std::atoi(argv[1]);
+  const std::string kind = argv[2];
+  const bool with_nominal = std::atoi(argv[3]) != 0;
+  const std::string src = GYROCAL_SOURCE_DIR;
+  const std::string plan_path = argc > 4 ? argv[4] : src + "/testplans/acceptance_campaign.yaml";
+  Spec truth = ReadSpec(argc > 5 ? argv[5] : src + "/data/specs/table1_fog.yaml");
+  SetNoise(kind, &truth);
+  const Plan plan = ReadPlan(plan_path);
+  Spec nominal;  // the true noise terms, the ideal gyro
+  nominal.T_ref_C = truth.T_ref_C;
+  nominal.full_scale_deg_s = truth.full_scale_deg_s;
+  nominal.noise = truth.noise;
+  const PlanCheck bound = CheckPlan(plan, truth, ObservationOptions{});
+  Tally tally;
+  for (int s = 1; s <= seeds; ++s) {
+    SimulateOptions sim;
+    sim.seed = 500000 + s;
+    Spec simulated = truth;
+    std::vector<double> flicker;
+    if (kind == "flicker") {
+      simulated.noise[kB_deg_h].value = 0;  // drawn independently below
+      flicker = testing::FlickerNoise_deg_h(truth.noise[kB_deg_h].value, plan.TotalSamples(), plan.sample_rate_hz,
+                                            900000 + s);
+      sim.added_drift_deg_h = [&flicker](int64_t i) { return flicker[static_cast<size_t>(i)]; };
+    }
+    std::vector<Observations> runs;
+    runs.push_back(SimulateObservations(simulated, plan, sim, ObservationOptions{}));
+    CampaignInputs in;
+    in.plan = &plan;
+    in.nominal = with_nominal ? &nominal : nullptr;
+    const CampaignFit fit = FitCampaign(in, std::move(runs));
+    if (!fit.converged) {
+      std::fprintf(stderr, "seed %d did not converge: %s\n", s, fit.solver_report.c_str());
+      return 1;
+    }
+    for (size_t k = 0; k < kParams.size(); ++k) {
+      const Estimate& e = fit.spec.parameters[k];
+      if (!e.sigma || e.fixed) continue;
+      const double z = (e.value - truth.parameters[k].value) / *e.sigma;
+      tally.z2[k] += z * z;
+      tally.estimated[k] += 1;
+      if (bound.sigma_all_terms[k]) tally.ratio[k] += *e.sigma / *(bound.sigma[k] ? bound.sigma[k] : bound.sigma_all_terms[k]);
+    }
+  }
+  Report(tally, seeds, kind, with_nominal, plan_path);
+  return 0;
+}
