@@ -38,6 +38,19 @@ RandomDrift::RandomDrift(const NoiseTerms& t, double fs, double b_tau_lo_s, doub
   }
 }
 
+std::array<double, 2> FlickerRange_s(double span_s) {
+  const double hi = BiasInstabilityTauHi_s(span_s);
+  // The lower end moved down to a whole number of decades below hi, so the
+  // slowest process follows the span smoothly.
+  const double decades = std::ceil(std::log10(hi / kBiasInstabilityTauLo_s) - 1e-9);
+  return {hi / std::pow(10.0, decades), hi};
+}
+
+MarkovSum FlickerOverRun(double B_deg_h, double span_s) {
+  const std::array<double, 2> range = FlickerRange_s(span_s);
+  return BiasInstabilityProcesses(B_deg_h, range[0], range[1]);
+}
+
 double MarkovSum::Avar_deg_h2(double tau_s) const {
   double a = 0.0;
   for (double tc : tau_c_s) a += MarkovAvar(sigma_deg_h, tc, tau_s);

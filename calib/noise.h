@@ -16,6 +16,7 @@
 // AngleQuantizer).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -109,15 +110,29 @@ double NoiseAvar_deg_h2(const NoiseTerms& terms, double tau_s);
 // decade either side, all of one sigma, set so that the mean Allan variance
 // over the range is (2 ln2 / pi) B^2. The simulator draws it and the fit's
 // bin covariance uses its exact covariance: one definition for both.
-// The shortest tau of the bias-instability floor a simulation (by default)
-// and the fit's noise model assume; the longest is the whole run.
+// The tau range of the bias-instability floor that a simulation (by
+// default) and the fit's noise model assume for a run of span_s: from 1 s to
+// 2% of the span, so that the slowest process has T_c = span / 9.5. Flicker
+// slower than about a tenth of the run cannot be told from the run's bias and
+// belongs to it. The share is chosen so that 1/f noise drawn from its
+// spectrum over the run (tests/independent_noise.h) gives normalized bias
+// errors of rms 1 on the shipped plans (bench/fit_honesty, README).
 inline constexpr double kBiasInstabilityTauLo_s = 1.0;
+inline constexpr double kFlickerSpanFraction = 0.02;
+inline double BiasInstabilityTauHi_s(double span_s) {
+  return std::max(kFlickerSpanFraction * span_s, 10.0 * kBiasInstabilityTauLo_s);
+}
 struct MarkovSum {
   double sigma_deg_h = 0;
   std::vector<double> tau_c_s;
   double Avar_deg_h2(double tau_s) const;
 };
 MarkovSum BiasInstabilityProcesses(double B_deg_h, double tau_lo_s, double tau_hi_s);
+// The processes a run of span_s is simulated with by default, and the fit's
+// noise model assumes: over kBiasInstabilityTauLo_s (moved down to a whole
+// number of decades below the top) to BiasInstabilityTauHi_s(span_s).
+MarkovSum FlickerOverRun(double B_deg_h, double span_s);
+std::array<double, 2> FlickerRange_s(double span_s);  // its [tau_lo, tau_hi]
 
 class RandomDrift {
  public:

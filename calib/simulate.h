@@ -17,8 +17,8 @@ struct SimulateOptions {
   OutputKind output = OutputKind::kRateDegH;  // output column written
   bool noise = true;                         // false: the deterministic model only
   // Tau range over which the bias-instability approximation holds its
-  // 0.664 B floor; <= 0 means kBiasInstabilityTauLo_s and the whole run
-  // (at least 10x the lower end): flicker correlates the whole campaign.
+  // 0.664 B floor (the processes reach one decade beyond each end); <= 0
+  // means the range the fit assumes, calib/noise.h BiasInstabilityTauHi_s.
   double b_tau_lo_s = 0.0;
   double b_tau_hi_s = 0.0;
   // Optional: a drift added to every sample, deg/h, by global sample index

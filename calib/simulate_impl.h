@@ -23,9 +23,9 @@ void SimulateRun(const Spec& spec, const Plan& plan, const SimulateOptions& opti
   const double dt = 1.0 / fs;
   const double S0 = plan.S0_arcsec_per_pulse.value_or(1.0);
 
-  double b_lo = options.b_tau_lo_s, b_hi = options.b_tau_hi_s;
-  if (b_lo <= 0) b_lo = kBiasInstabilityTauLo_s;
-  if (b_hi <= 0) b_hi = std::max(plan.TotalSamples() * dt, 10 * b_lo);
+  const std::array<double, 2> run_range = FlickerRange_s(plan.TotalSamples() * dt);
+  double b_lo = options.b_tau_lo_s > 0 ? options.b_tau_lo_s : run_range[0];
+  double b_hi = options.b_tau_hi_s > 0 ? options.b_tau_hi_s : std::max(run_range[1], 10 * b_lo);
   const NoiseTerms terms = options.noise ? NoiseOf(spec) : NoiseTerms{};
   RandomDrift drift(terms, fs, b_lo, b_hi, options.seed);
 

@@ -106,7 +106,8 @@ CampaignTerms CampaignTermsOf(const std::vector<Bin>& bins, const NoiseTerms& te
     t1 = std::max(t1, b.t_start_s + b.duration_s);
   }
   c.t0_s = t0;
-  if (terms[kB_deg_h] > 0) c.b = BiasInstabilityProcesses(terms[kB_deg_h], kBiasInstabilityTauLo_s, t1 - t0);
+  if (terms[kB_deg_h] > 0)
+    c.b = FlickerOverRun(terms[kB_deg_h], t1 - t0);
   return c;
 }
 
