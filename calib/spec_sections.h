@@ -59,6 +59,7 @@ struct FitSection {
   // Two or more runs: the standard deviation of their estimates.
   std::optional<double> bias_repeatability_deg_h, eps_K_repeatability_ppm;
   std::string combination;  // how the runs were combined
+  std::string term_selection;  // how the optional terms were chosen
   // What a reader of the spec must know about the data behind it (a
   // reference taken from the data, a quantity the data lacked).
   std::vector<std::string> notes;

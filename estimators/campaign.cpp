@@ -76,6 +76,30 @@ std::vector<std::string> DataNotes(const Plan& plan, const std::vector<RunFit>& 
   return notes;
 }
 
+bool AnyTerm(const NoiseTerms& t) {
+  for (double v : t.value)
+    if (v > 0) return true;
+  return false;
+}
+
+std::string TermSelectionNote(const FitOptions& options) {
+  if (!options.select_terms) return "every term the plan determines was estimated (--all-terms)";
+  return "optional terms estimated only when the data show them: backward elimination, likelihood-ratio test at "
+         "1% per term (|z| >= 2.58); a term not shown is held and reported not_significant with its 95% bound";
+}
+
+// The bins' own scatter sees only white noise; a misfit far beyond it means
+// coloured noise correlates the bins, and the sigmas rest on the inflation.
+std::string ColouredNoiseWarning(const FitResult& f) {
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "WARNING: chi2/dof %.2f of the bins weighed by their own scatter: the noise is coloured (flicker, a "
+                "random walk or a Gauss-Markov term correlates the bins), so the sigmas were inflated by %.2f and "
+                "may still be optimistic; give --nominal with the noise terms, or add an allan station to the plan",
+                f.dof > 0 ? f.chi2 / f.dof : 0.0, f.sigma_scale);
+  return text;
+}
+
 // Fits every run's bins; false (with the failing run named) when one does
 // not converge.
 bool FitRuns(const Plan& plan, const CampaignInputs& in, double full_scale_deg_s, const FitOptions& options,
@@ -104,9 +128,18 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
     run.observations = std::move(obs);
     out.runs.push_back(std::move(run));
   }
-  if (!FitRuns(plan, in, full_scale_deg_s, in.options, &out)) return out;
+  // Without a nominal, the Allan analysis of the plan's allan station is the
+  // noise model (coloured noise correlates the bins; their own scatter only
+  // sees white noise).
+  out.allan = AnalyseAllanStation(plan, &out.runs.front().observations, in.allan_threads);
+  FitOptions options = in.options;
+  if (!in.nominal && out.allan && !options.noise_model && AnyTerm(DetectedTerms(out.allan->fit))) {
+    options.noise_model = DetectedTerms(out.allan->fit);
+    options.noise_model_source = "the noise terms of the Allan analysis of station " + out.allan->station;
+  }
+  if (!FitRuns(plan, in, full_scale_deg_s, options, &out)) return out;
   // The runs share one model: a term any run shows is estimated in all.
-  FitOptions shared = in.options;
+  FitOptions shared = options;
   bool refit = false;
   for (int k = kNumCoreParams; k < kNumParams; ++k) {
     bool kept = false, dropped = false;
@@ -122,11 +155,13 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   if (refit && !FitRuns(plan, in, full_scale_deg_s, shared, &out)) return out;
   out.converged = true;
   out.estimate = CombineRuns(out.runs, in.nominal);
-  out.allan = AnalyseAllanStation(plan, &out.runs.front().observations, in.allan_threads);
   out.spec = MakeFittedSpec(plan, in.nominal, out.runs, out.estimate, full_scale_deg_s, in.provenance, in.options,
                             out.allan ? &*out.allan : nullptr);
   RefuseImplausible(out.spec, out.runs.front().observations.data_path);
   out.spec.fit->notes = DataNotes(plan, out.runs);
+  out.spec.fit->term_selection = TermSelectionNote(options);
+  if (!in.nominal && !options.noise_model && out.runs.front().fit.sigma_scale > 1)
+    out.spec.fit->notes.push_back(ColouredNoiseWarning(out.runs.front().fit));
   return out;
 }
 

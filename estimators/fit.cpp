@@ -473,7 +473,8 @@ FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* no
   if (bins.empty()) throw Error(plan.path, 0, "no observations to fit");
   std::vector<std::string> ids;
   for (const auto& st : plan.stations) ids.push_back(st.id);
-  const std::optional<NoiseTerms> noise = nominal ? std::optional<NoiseTerms>(NoiseOf(*nominal)) : std::nullopt;
+  std::optional<NoiseTerms> noise = options.noise_model;
+  if (!noise && nominal) noise = NoiseOf(*nominal);
   const BinCovariance bin_cov = CovarianceOfBins(bins, noise, ids);
   const CostList costs = BuildResiduals(bins, WhiteningOf(bin_cov), T_ref_C, full_scale_deg_h);
 
@@ -500,6 +501,10 @@ FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* no
     allowed[k] = false;
     initial = res.blocks;  // the next fit starts near its solution
   }
+  res.noise_model = options.noise_model ? options.noise_model_source
+                    : nominal ? "the nominal spec's noise terms"
+                              : "the scatter inside each bin (white noise)";
+  if (noise) res.noise_model += " (white and quantization within each bin; Gauss-Markov, bias instability, rate random walk and ramp correlating every bin)";
   res.stations = StationResiduals(plan, bins, bin_cov, r, res, T_ref_C, full_scale_deg_h, options);
   res.ieee952 = Ieee952FromBins(plan, bins, bin_cov, T_ref_C);
   return res;

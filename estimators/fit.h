@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "calib/noise.h"
 #include "calib/observations.h"
 #include "calib/params.h"
 #include "calib/plan.h"
@@ -38,6 +39,10 @@ struct FitOptions {
   // Optional terms the data do not show are dropped (term_selection.h);
   // false estimates every term the plan determines.
   bool select_terms = true;
+  // The noise model of the bins, when it is not the nominal spec's: the
+  // terms of the plan's Allan station, and where they come from.
+  std::optional<NoiseTerms> noise_model;
+  std::string noise_model_source;
   bool IsValid(std::string* why) const;
 };
 
@@ -108,6 +113,7 @@ struct FitResult {
   Ieee952Figures ieee952;
   std::array<TermTest, kParams.size()> tests{};
   std::array<bool, kParams.size()> fixed{};  // held by the user's choice
+  std::string noise_model;                    // what weighed the residuals
 };
 
 // Fits the bins of one run. nominal (optional) gives start values, the values

@@ -115,8 +115,8 @@ RunFitSummary RunSummary(const FitResult& f, const FitOptions& options, const Sp
   s.dof = f.dof;
   s.residual_rms_whitened = f.residuals > 0 ? std::sqrt(f.chi2 / f.residuals) : 0.0;
   s.sigma_scale = f.sigma_scale;
-  s.noise_model = nominal ? "nominal spec noise terms (Allan variance at each bin length, full Gauss-Markov covariance)"
-                          : "scatter inside each bin (white noise from successive differences)";
+  (void)nominal;
+  s.noise_model = f.noise_model;
   s.loss = options.loss == FitOptions::Loss::kNone    ? "none"
            : options.loss == FitOptions::Loss::kHuber ? "huber"
                                                       : "cauchy";

@@ -183,6 +183,7 @@ J FitSectionToJson(const FitSection& fit) {
   if (fit.runs <= 1 && fit.per_run.size() == 1) {
     J j = RunToJson(fit.per_run.front());
     j["noise_section"] = fit.noise_section;
+    if (!fit.term_selection.empty()) j["term_selection"] = fit.term_selection;
     if (!fit.notes.empty()) j["notes"] = fit.notes;
     return j;
   }
@@ -198,6 +199,7 @@ J FitSectionToJson(const FitSection& fit) {
   j["repeatability"] = rep;
   j["noise_section"] = fit.noise_section;
   j["combination"] = fit.combination;
+  if (!fit.term_selection.empty()) j["term_selection"] = fit.term_selection;
   if (!fit.notes.empty()) j["notes"] = fit.notes;
   return j;
 }
@@ -205,6 +207,7 @@ J FitSectionToJson(const FitSection& fit) {
 FitSection FitSectionFromJson(const J& j) {
   FitSection fit;
   fit.noise_section = Get<std::string>(j, "noise_section", "");
+  fit.term_selection = Get<std::string>(j, "term_selection", "");
   if (j.contains("notes")) fit.notes = j["notes"].get<std::vector<std::string>>();
   if (!j.contains("per_run")) {
     fit.per_run.push_back(RunFromJson(j));
