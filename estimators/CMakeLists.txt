@@ -9,6 +9,7 @@ gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h SOURCES
   fit.cpp
   fitted_spec.cpp
   noise_fit.cpp
+  noise_likelihood.cpp
   noise_model.cpp
   solver_log.cpp
 )

@@ -8,6 +8,7 @@
 #include "calib/plausibility.h"
 #include "calib/units.h"
 #include "estimators/noise_fit.h"
+#include "estimators/noise_likelihood.h"
 
 namespace gyrocal {
 
@@ -100,6 +101,37 @@ std::string ColouredNoiseWarning(const FitResult& f) {
   return text;
 }
 
+// Past this many bins the likelihood's dense algebra would take too long.
+constexpr int kMaxLikelihoodBins = 800;
+
+// Without a nominal: when the noise model has no flicker, the B that the
+// first run's residuals show (noise_likelihood.h) joins it, with N from the
+// Allan station or else the bins' own scatter. True when it changed the
+// model, which the runs are then fitted with again.
+bool AddCampaignFlicker(const Plan& plan, const CampaignFit& fitted, double full_scale_deg_h, FitOptions* options) {
+  const RunFit& run = fitted.runs.front();
+  const int n = static_cast<int>(run.observations.bins.size());
+  if (n > kMaxLikelihoodBins || n <= static_cast<int>(run.fit.id.determined.size()) + 2) return false;
+  NoiseTerms terms = options->noise_model.value_or(NoiseTerms{});
+  if (terms[kB_deg_h] > 0) return false;
+  if (!options->noise_model) terms[kN_deg_rt_h] = WhiteNoiseOfBins_deg_rt_h(run.observations.bins, plan.sample_rate_hz);
+  if (!(terms[kN_deg_rt_h] > 0)) return false;
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  RawResidualsAndJacobian(run.observations.bins, run.fit, plan.T_ref_C, full_scale_deg_h, &r, &J);
+  std::vector<std::string> ids;
+  for (const Station& st : plan.stations) ids.push_back(st.id);
+  const double B = MaximumLikelihoodB_deg_h(run.observations.bins, terms, J, r, ids);
+  if (!(B > 0)) return false;
+  terms[kB_deg_h] = B;
+  char text[200];
+  std::snprintf(text, sizeof text, "; B = %.3g deg/h from the bins' residuals (restricted likelihood, upper end of its 68%% interval)", B);
+  options->noise_model_source = (options->noise_model ? options->noise_model_source
+                                                       : "N from the scatter inside the bins (median)") + text;
+  options->noise_model = terms;
+  return true;
+}
+
 // Fits every run's bins; false (with the failing run named) when one does
 // not converge.
 bool FitRuns(const Plan& plan, const CampaignInputs& in, double full_scale_deg_s, const FitOptions& options,
@@ -138,6 +170,9 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
     options.noise_model_source = "the noise terms of the Allan analysis of station " + out.allan->station;
   }
   if (!FitRuns(plan, in, full_scale_deg_s, options, &out)) return out;
+  if (!in.nominal && AddCampaignFlicker(plan, out, units::DegSToDegH(full_scale_deg_s), &options) &&
+      !FitRuns(plan, in, full_scale_deg_s, options, &out))
+    return out;
   // The runs share one model: a term any run shows is estimated in all.
   FitOptions shared = options;
   bool refit = false;

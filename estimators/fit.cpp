@@ -510,6 +510,25 @@ FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* no
   return res;
 }
 
+void RawResidualsAndJacobian(const std::vector<Bin>& bins, const FitResult& fit, double T_ref_C,
+                             double full_scale_deg_h, Eigen::VectorXd* r, Eigen::MatrixXd* J) {
+  const int n = static_cast<int>(bins.size()), m = static_cast<int>(fit.id.determined.size());
+  auto predict = [&](const ModelBlocks& p, int i) {
+    return PredictBin_deg_h(p.sf, p.bias, p.mis, bins[i], T_ref_C, full_scale_deg_h);
+  };
+  r->resize(n);
+  J->resize(n, m);
+  for (int i = 0; i < n; ++i) (*r)(i) = bins[i].mean_output_deg_h - predict(fit.blocks, i);
+  for (int a = 0; a < m; ++a) {
+    const int k = fit.id.determined[a];
+    const double step = (fit.sigma[k] ? *fit.sigma[k] : 1.0);  // file units; the model is near linear
+    ModelBlocks up = fit.blocks, down = fit.blocks;
+    up.Block(kParams[k].block)[kParams[k].index] += step * kParams[k].file_to_model;
+    down.Block(kParams[k].block)[kParams[k].index] -= step * kParams[k].file_to_model;
+    for (int i = 0; i < n; ++i) (*J)(i, a) = (predict(up, i) - predict(down, i)) / (2 * step);
+  }
+}
+
 double FullScaleFor_deg_s(const Plan& plan, const Spec* spec) {
   if (spec && spec->full_scale_deg_s) return *spec->full_scale_deg_s;
   double fs = 0;

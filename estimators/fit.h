@@ -124,6 +124,12 @@ struct FitResult {
 FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* nominal, double T_ref_C,
                   double full_scale_deg_h, const FitOptions& options);
 
+// The raw residuals (measured - model, deg/h) of the bins at the fit's
+// solution and their Jacobian over its estimated parameters (file units,
+// columns in the order of fit.id.determined).
+void RawResidualsAndJacobian(const std::vector<Bin>& bins, const FitResult& fit, double T_ref_C,
+                             double full_scale_deg_h, Eigen::VectorXd* r, Eigen::MatrixXd* J);
+
 // I_fs of the nonlinearity polynomial, deg/s: the spec's full_scale_deg_s
 // when it has one, else the plan's largest table rate (1 deg/s for a plan
 // without rates, where the nonlinearity is undetermined anyway).

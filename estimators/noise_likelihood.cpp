@@ -1,0 +1,92 @@
+#include "estimators/noise_likelihood.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "estimators/noise_model.h"
+
+namespace gyrocal {
+
+double RestrictedMinusTwoLogLikelihood(const Eigen::MatrixXd& S, const Eigen::MatrixXd& J, const Eigen::VectorXd& r) {
+  const Eigen::LLT<Eigen::MatrixXd> llt(S);
+  if (llt.info() != Eigen::Success) return INFINITY;
+  const Eigen::MatrixXd L = llt.matrixL();
+  const Eigen::MatrixXd Jw = llt.matrixL().solve(J);  // L^-1 J
+  const Eigen::VectorXd rw = llt.matrixL().solve(r);
+  const Eigen::LLT<Eigen::MatrixXd> info(Jw.transpose() * Jw);
+  if (info.info() != Eigen::Success) return INFINITY;
+  const Eigen::VectorXd projected = Jw.transpose() * rw;
+  const double quad = rw.squaredNorm() - projected.dot(info.solve(projected));
+  double log_det = 0;
+  for (Eigen::Index i = 0; i < L.rows(); ++i) log_det += 2 * std::log(L(i, i));
+  const Eigen::MatrixXd Li = info.matrixL();
+  for (Eigen::Index i = 0; i < Li.rows(); ++i) log_det += 2 * std::log(Li(i, i));
+  return log_det + quad;
+}
+
+namespace {
+
+Eigen::MatrixXd Dense(const BinCovariance& c) {
+  return c.diagonal() ? Eigen::MatrixXd(c.diag.asDiagonal()) : c.full;
+}
+
+}  // namespace
+
+double MaximumLikelihoodB_deg_h(const std::vector<Bin>& bins, const NoiseTerms& held, const Eigen::MatrixXd& J,
+                                const Eigen::VectorXd& r, const std::vector<std::string>& station_ids) {
+  auto minus_two_l = [&](double B) {
+    NoiseTerms t = held;
+    t[kB_deg_h] = B;
+    return RestrictedMinusTwoLogLikelihood(Dense(CovarianceOfBins(bins, t, station_ids)), J, r);
+  };
+  // The scale of B: the residuals' rms. A grid of half decades over six
+  // decades below it and one above (the likelihood can be flat, and is not
+  // always unimodal in log B), then a golden-section search about the best.
+  const double scale = std::sqrt(r.squaredNorm() / std::max<Eigen::Index>(r.size(), 1)) + 1e-12;
+  double best_u = std::log(scale * 1e-6), best = minus_two_l(0.0);
+  double best_B = 0.0;
+  for (int g = 0; g <= 14; ++g) {
+    const double u = std::log(scale * 1e-6) + g * std::log(10.0) / 2;
+    const double v = minus_two_l(std::exp(u));
+    if (v < best) {
+      best = v;
+      best_u = u;
+      best_B = std::exp(u);
+    }
+  }
+  if (best_B == 0.0) return 0.0;
+  double a = best_u - std::log(10.0) / 2, b = best_u + std::log(10.0) / 2;
+  const double phi = (std::sqrt(5.0) - 1) / 2;
+  for (int it = 0; it < 20; ++it) {
+    const double c = b - phi * (b - a), d = a + phi * (b - a);
+    if (minus_two_l(std::exp(c)) < minus_two_l(std::exp(d)))
+      b = d;
+    else
+      a = c;
+  }
+  // The upper end of B's 68% likelihood interval (-2 l one above its
+  // minimum): the plug-in B of a few dozen bins is uncertain by tens of
+  // percent, and a sigma resting on a low draw of it would be too small.
+  const double B_hat = std::exp(0.5 * (a + b));
+  const double target = minus_two_l(B_hat) + 1.0;
+  double lo = B_hat, hi = B_hat;
+  while (minus_two_l(hi * 2) < target && hi < 1e3 * scale) hi *= 2;
+  hi *= 2;
+  for (int it = 0; it < 30; ++it) {
+    const double mid = std::sqrt(lo * hi);
+    (minus_two_l(mid) < target ? lo : hi) = mid;
+  }
+  return std::sqrt(lo * hi);
+}
+
+double WhiteNoiseOfBins_deg_rt_h(const std::vector<Bin>& bins, double sample_rate_hz) {
+  std::vector<double> n;
+  for (const Bin& b : bins)
+    if (b.sample_var_deg_h2 > 0) n.push_back(std::sqrt(b.sample_var_deg_h2 / sample_rate_hz) / 60.0);
+  if (n.empty()) return 0.0;
+  std::nth_element(n.begin(), n.begin() + static_cast<std::ptrdiff_t>(n.size() / 2), n.end());
+  return n[n.size() / 2];
+}
+
+}  // namespace gyrocal
