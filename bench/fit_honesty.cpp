@@ -1,7 +1,9 @@
 // Honesty and efficiency of the fit over many seeds: the normalized errors
 // (estimate - truth) / sigma of every estimated parameter, their rms (1 for
-// an honest sigma), and the mean sigma over plan check's bound; with the term
-// selection on, how often each optional term is kept.
+// an honest sigma), and the mean sigma over plan check's bound (the
+// Cramer-Rao bound of the true model); how often each optional term is kept
+// (the false-alarm rate for a gyro without it, the power for one with it,
+// beside its true z: value / its all-terms sigma).
 //
 //   gyrocal_fit_honesty SEEDS NOISE NOMINAL [PLAN] [TRUTH]
 //     NOISE   white | markov | flicker | flicker-sim
@@ -10,6 +12,7 @@
 //     NOMINAL 1: the fit gets the true noise terms (--nominal); 0: it does not
 //     PLAN    default testplans/acceptance_campaign.yaml
 //     TRUTH   default data/specs/table1_fog.yaml (no optional terms)
+//     SCALE   the truth's optional terms multiplied by it (default 1), for the power
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -42,17 +45,21 @@ void SetNoise(const std::string& kind, Spec* truth) {
 
 struct Tally {
   std::array<double, kParams.size()> z2{}, ratio{};
-  std::array<int, kParams.size()> estimated{}, kept{};
+  std::array<int, kParams.size()> estimated{}, kept{}, tested{};
+  std::array<double, kParams.size()> true_z{};  // truth / sigma of the all-terms bound
 };
 
 void Report(const Tally& t, int seeds, const std::string& kind, bool nominal, const std::string& plan) {
   std::printf("%s, %d seeds, %s noise, %s\n", plan.c_str(), seeds, kind.c_str(),
               nominal ? "nominal noise terms given" : "no nominal");
-  std::printf("%-27s %9s %9s %12s\n", "parameter", "estimated", "rms(z)", "sigma/bound");
+  std::printf("%-27s %9s %9s %12s %8s %10s\n", "parameter", "estimated", "rms(z)", "sigma/bound", "kept", "true z");
   for (size_t k = 0; k < kParams.size(); ++k) {
-    if (t.estimated[k] == 0) continue;
-    std::printf("%-27s %9d %9.3f %12.3f\n", kParams[k].key, t.estimated[k], std::sqrt(t.z2[k] / t.estimated[k]),
-                t.ratio[k] / t.estimated[k]);
+    if (t.estimated[k] == 0 && t.tested[k] == 0) continue;
+    std::printf("%-27s %9d %9.3f %12.3f", kParams[k].key, t.estimated[k],
+                t.estimated[k] ? std::sqrt(t.z2[k] / t.estimated[k]) : NAN,
+                t.estimated[k] ? t.ratio[k] / t.estimated[k] : NAN);
+    if (t.tested[k] > 0) std::printf(" %7.1f%% %10.2f", 100.0 * t.kept[k] / t.tested[k], t.true_z[k]);
+    std::printf("\n");
   }
 }
 
@@ -60,7 +67,7 @@ void Report(const Tally& t, int seeds, const std::string& kind, bool nominal, co
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::fprintf(stderr, "usage: gyrocal_fit_honesty SEEDS white|markov|flicker|flicker-sim 0|1 [PLAN] [TRUTH]\n");
+    std::fprintf(stderr, "usage: gyrocal_fit_honesty SEEDS white|markov|flicker|flicker-sim 0|1 [PLAN] [TRUTH] [SCALE]\n");
     return 2;
   }
   const int seeds = std::atoi(argv[1]);
@@ -70,6 +77,8 @@ int main(int argc, char** argv) {
   const std::string plan_path = argc > 4 ? argv[4] : src + "/testplans/acceptance_campaign.yaml";
   Spec truth = ReadSpec(argc > 5 ? argv[5] : src + "/data/specs/table1_fog.yaml");
   SetNoise(kind, &truth);
+  const double scale = argc > 6 ? std::atof(argv[6]) : 1.0;
+  for (int k = kNumCoreParams; k < kNumParams; ++k) truth.parameters[k].value *= scale;
   const Plan plan = ReadPlan(plan_path);
   Spec nominal;  // the true noise terms, the ideal gyro
   nominal.T_ref_C = truth.T_ref_C;
@@ -99,6 +108,12 @@ int main(int argc, char** argv) {
       return 1;
     }
     for (size_t k = 0; k < kParams.size(); ++k) {
+      const TermTest& test = fit.runs.front().fit.tests[k];
+      if (test.tested) {
+        tally.tested[k] += 1;
+        tally.kept[k] += !test.dropped;
+        if (bound.sigma_all_terms[k]) tally.true_z[k] = truth.parameters[k].value / *bound.sigma_all_terms[k];
+      }
       const Estimate& e = fit.spec.parameters[k];
       if (!e.sigma || e.fixed) continue;
       const double z = (e.value - truth.parameters[k].value) / *e.sigma;

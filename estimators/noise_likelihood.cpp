@@ -27,6 +27,11 @@ double RestrictedMinusTwoLogLikelihood(const Eigen::MatrixXd& S, const Eigen::Ma
 
 namespace {
 
+// The drop of -2 log L that B must bring to join the noise model. With it,
+// the normalized errors over 100 seeds have rms in [0.9, 1.1] for white,
+// Gauss-Markov and FFT flicker noise alike (bench/fit_honesty.sh).
+constexpr double kMinLikelihoodGain = 0.5;
+
 Eigen::MatrixXd Dense(const BinCovariance& c) {
   return c.diagonal() ? Eigen::MatrixXd(c.diag.asDiagonal()) : c.full;
 }
@@ -56,6 +61,7 @@ double MaximumLikelihoodB_deg_h(const std::vector<Bin>& bins, const NoiseTerms& 
     }
   }
   if (best_B == 0.0) return 0.0;
+  const double at_zero = minus_two_l(0.0);
   double a = best_u - std::log(10.0) / 2, b = best_u + std::log(10.0) / 2;
   const double phi = (std::sqrt(5.0) - 1) / 2;
   for (int it = 0; it < 20; ++it) {
@@ -69,6 +75,9 @@ double MaximumLikelihoodB_deg_h(const std::vector<Bin>& bins, const NoiseTerms& 
   // minimum): the plug-in B of a few dozen bins is uncertain by tens of
   // percent, and a sigma resting on a low draw of it would be too small.
   const double B_hat = std::exp(0.5 * (a + b));
+  // No sign of flicker: B at the top of its interval would only inflate a
+  // white-noise campaign's sigmas (by a third on the acceptance campaign).
+  if (at_zero - minus_two_l(B_hat) < kMinLikelihoodGain) return 0.0;
   const double target = minus_two_l(B_hat) + 1.0;
   double lo = B_hat, hi = B_hat;
   while (minus_two_l(hi * 2) < target && hi < 1e3 * scale) hi *= 2;

@@ -29,7 +29,8 @@ double RestrictedMinusTwoLogLikelihood(const Eigen::MatrixXd& S, const Eigen::Ma
 // B (deg/h) at the upper end of its 68% restricted-likelihood interval
 // (where -2 l rises one above its minimum), with `held` giving every other
 // term (its B ignored): the plug-in estimate's own uncertainty is carried
-// into the sigmas that rest on it. 0 when no flicker is likelier than none.
+// into the sigmas that rest on it. 0 when flicker lowers -2 l by less than
+// 0.5: the data then give no sign of it.
 double MaximumLikelihoodB_deg_h(const std::vector<Bin>& bins, const NoiseTerms& held, const Eigen::MatrixXd& J,
                                 const Eigen::VectorXd& r, const std::vector<std::string>& station_ids);
 

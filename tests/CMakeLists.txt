@@ -33,6 +33,7 @@ gyrocal_add_test(io test_fuzz_regressions ${PROJECT_SOURCE_DIR}/fuzz/harness.cpp
 target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 gyrocal_add_test(estimators test_fit)
 gyrocal_add_test(estimators test_term_selection)
+gyrocal_add_test(estimators test_fit_honesty)
 gyrocal_add_test(estimators test_allan)
 gyrocal_add_test(report test_export)
 gyrocal_add_test(report test_rounding)

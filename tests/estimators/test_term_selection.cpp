@@ -148,6 +148,26 @@ TEST(TermSelection, TermsTheGyroHasAreKept) {
   }
 }
 
+// The same gyro: every kept term's sigma sits on the bound of the true model
+// (all its terms) within 15%.
+TEST(TermSelection, SigmasOfAGyroWithOptionalTermsSitOnItsBound) {
+  const Spec truth = testing::AllTermsTruth(kSource);
+  const Spec nominal = testing::NoiseOnlyNominal(truth);
+  const Plan plan = Campaign();
+  const PlanCheck crb = CheckPlan(plan, truth, ObservationOptions{});
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const FitResult f = SimulateAndSelect(truth, plan, 7250 + seed, nominal);
+    ASSERT_TRUE(f.converged);
+    for (int k = 0; k < kNumParams; ++k) {
+      if (!f.sigma[k] || f.tests[k].dropped) continue;
+      // A dropped weak term shrinks the others' sigmas below the all-terms
+      // bound; they may not exceed it.
+      EXPECT_LT(*f.sigma[k] / *crb.sigma[k], 1.15) << kParams[k].key << " seed " << seed;
+      EXPECT_GT(*f.sigma[k] / *crb.sigma[k], 0.5) << kParams[k].key << " seed " << seed;
+    }
+  }
+}
+
 TEST(TermSelection, FixedTermsAreHeldAndFreeOnesKept) {
   const Spec truth = CoreOnlyTruth();
   const Spec nominal = testing::NoiseOnlyNominal(truth);

@@ -1,0 +1,120 @@
+// Honest sigmas under coloured noise: over a few seeds, the normalized errors
+// (estimate - truth) / sigma of the core terms have rms near 1 with white,
+// Gauss-Markov and flicker noise, with and without the nominal noise terms.
+// Flicker comes from the independent FFT generator (tests/independent_noise.h),
+// not the simulator's own processes. bench/fit_honesty runs 100 seeds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "calib/simulate.h"
+#include "estimators/campaign.h"
+#include "fit_fixtures.h"
+#include "independent_noise.h"
+#include "io/plan_io.h"
+#include "io/spec_io.h"
+
+namespace gyrocal {
+namespace {
+
+const std::string kSource = GYROCAL_SOURCE_DIR;
+
+struct Rms {
+  double bias = 0, pooled = 0;
+};
+
+// rms of z over `seeds` runs of the acceptance campaign (which has an Allan
+// station: without a nominal the fit takes its noise model from it).
+Rms NormalizedErrors(const std::string& noise, bool with_nominal, int seeds) {
+  Spec truth = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
+  for (auto& e : truth.noise) e.value = 0;
+  truth.noise[kN_deg_rt_h].value = noise == "white" ? 0.05 : 0.01;
+  if (noise == "markov") {
+    truth.noise[kMarkovSigma_deg_h].value = 0.05;
+    truth.noise[kMarkovTau_s].value = 300;
+  }
+  if (noise == "flicker") truth.noise[kB_deg_h].value = 0.05;  // crosses N near 330 s
+  const Plan plan = ReadPlan(kSource + "/testplans/acceptance_campaign.yaml");
+  const Spec nominal = testing::NoiseOnlyNominal(truth);
+  Rms rms;
+  for (int s = 1; s <= seeds; ++s) {
+    SimulateOptions sim;
+    sim.seed = 61000 + s;
+    Spec simulated = truth;
+    std::vector<double> flicker;
+    if (noise == "flicker") {
+      simulated.noise[kB_deg_h].value = 0;
+      flicker = testing::FlickerNoise_deg_h(0.05, plan.TotalSamples(), plan.sample_rate_hz, 62000 + s);
+      sim.added_drift_deg_h = [&flicker](int64_t i) { return flicker[static_cast<size_t>(i)]; };
+    }
+    std::vector<Observations> runs;
+    runs.push_back(SimulateObservations(simulated, plan, sim, ObservationOptions{}));
+    CampaignInputs in;
+    in.plan = &plan;
+    in.nominal = with_nominal ? &nominal : nullptr;
+    const CampaignFit fit = FitCampaign(in, std::move(runs));
+    EXPECT_TRUE(fit.converged) << fit.solver_report;
+    if (!fit.converged) continue;
+    for (int k = 0; k < kNumCoreParams; ++k) {
+      const Estimate& e = fit.spec.parameters[k];
+      const double z2 = std::pow((e.value - truth.parameters[k].value) / *e.sigma, 2);
+      rms.pooled += z2 / (seeds * kNumCoreParams);
+      if (k == ParamIndex("bias_deg_h")) rms.bias += z2 / seeds;
+    }
+  }
+  rms.bias = std::sqrt(rms.bias);
+  rms.pooled = std::sqrt(rms.pooled);
+  return rms;
+}
+
+// 12 seeds: the bias' rms has a standard error near 0.2, the pooled one
+// (48 errors) near 0.1. The noise model of each bin alone gave the bias an
+// rms of 2.3 under this flicker.
+void ExpectHonest(const std::string& noise, bool with_nominal) {
+  const Rms r = NormalizedErrors(noise, with_nominal, 12);
+  EXPECT_GT(r.bias, 0.55) << noise << (with_nominal ? " with" : " without") << " nominal";
+  EXPECT_LT(r.bias, 1.5) << noise << (with_nominal ? " with" : " without") << " nominal";
+  EXPECT_GT(r.pooled, 0.7) << noise << (with_nominal ? " with" : " without") << " nominal";
+  EXPECT_LT(r.pooled, 1.3) << noise << (with_nominal ? " with" : " without") << " nominal";
+}
+
+TEST(FitHonesty, WhiteNoise) {
+  ExpectHonest("white", true);
+  ExpectHonest("white", false);
+}
+
+TEST(FitHonesty, GaussMarkovNoise) {
+  ExpectHonest("markov", true);
+  ExpectHonest("markov", false);
+}
+
+TEST(FitHonesty, FlickerNoise) {
+  ExpectHonest("flicker", true);
+  ExpectHonest("flicker", false);
+}
+
+// The FFT generator itself: its Allan deviation is flat at 0.664 B (Annex C)
+// from 1 s to a tenth of the record, to a few percent.
+TEST(FitHonesty, IndependentFlickerHasTheAnnexCFloor) {
+  const double B = 0.05, fs = 10;
+  const std::vector<double> x = testing::FlickerNoise_deg_h(B, 400000, fs, 5);
+  double sum = 0;
+  int n = 0;
+  for (int64_t m : {10, 30, 100, 300, 1000, 3000}) {
+    double s2 = 0;
+    for (size_t i = 0; i + 2 * m <= x.size(); i += static_cast<size_t>(m)) {  // non-overlapping means
+      double a = 0, b = 0;
+      for (int64_t j = 0; j < m; ++j) {
+        a += x[i + j];
+        b += x[i + m + j];
+      }
+      s2 += std::pow((b - a) / m, 2) / 2;
+      ++n;
+    }
+    sum += s2;
+  }
+  EXPECT_NEAR(std::sqrt(sum / n), 0.664 * B, 0.08 * 0.664 * B);
+}
+
+}  // namespace
+}  // namespace gyrocal
