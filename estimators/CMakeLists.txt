@@ -12,6 +12,7 @@ gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h SOURCES
   noise_likelihood.cpp
   noise_model.cpp
   solver_log.cpp
+  state_space_whitening.cpp
 )
 target_link_libraries(gyrocal_estimators PUBLIC gyrocal::calib
   PRIVATE Ceres::ceres $<BUILD_INTERFACE:Boost::headers> gyrocal_version)

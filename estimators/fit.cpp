@@ -13,6 +13,7 @@
 #include "estimators/noise_model.h"
 #include "estimators/residuals.h"
 #include "estimators/solver_log.h"
+#include "estimators/state_space_whitening.h"
 #include "estimators/term_selection.h"
 
 namespace gyrocal {
@@ -33,10 +34,55 @@ namespace {
 
 using CostList = std::vector<std::unique_ptr<ceres::CostFunction>>;
 
-// One whitened residual per bin: row i of W times (y - f).
+// All the bins' whitened residuals in one cost, for a long campaign whose
+// whitening is the Kalman filter of state_space_whitening.h: each bin's raw
+// residual and Jacobian rows (autodiff through the one model), then W
+// applied to the residual vector and to each Jacobian column.
+class StateSpaceResiduals : public ceres::CostFunction {
+ public:
+  StateSpaceResiduals(const std::vector<Bin>& bins, std::shared_ptr<const StateSpaceWhitener> whitener, double T_ref_C,
+                      double full_scale_deg_h)
+      : whitener_(std::move(whitener)) {
+    for (const Bin& b : bins)
+      raw_.emplace_back(WhitenedBinResidual::Create({{&b, 1.0}}, T_ref_C, full_scale_deg_h));
+    set_num_residuals(static_cast<int>(bins.size()));
+    *mutable_parameter_block_sizes() = {kSfSize, kBiasSize, kMisSize};
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const int n = num_residuals();
+    const int sizes[3] = {kSfSize, kBiasSize, kMisSize};
+    Eigen::VectorXd e(n);
+    Eigen::MatrixXd J(n, kSfSize + kBiasSize + kMisSize);
+    double row[kSfSize + kBiasSize + kMisSize];
+    double* row_blocks[3] = {row, row + kSfSize, row + kSfSize + kBiasSize};
+    for (int i = 0; i < n; ++i) {
+      if (!raw_[i]->Evaluate(parameters, &e(i), jacobians ? row_blocks : nullptr)) return false;
+      if (jacobians) J.row(i) = Eigen::Map<const Eigen::RowVectorXd>(row, J.cols());
+    }
+    Eigen::Map<Eigen::VectorXd>(residuals, n) = whitener_->Apply(e);
+    if (!jacobians) return true;
+    const Eigen::MatrixXd Jw = whitener_->Apply(J);
+    for (int b = 0, col = 0; b < 3; col += sizes[b], ++b)
+      if (jacobians[b])
+        Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jacobians[b], n, sizes[b]) =
+            Jw.middleCols(col, sizes[b]);
+    return true;
+  }
+
+ private:
+  std::shared_ptr<const StateSpaceWhitener> whitener_;
+  std::vector<std::unique_ptr<ceres::CostFunction>> raw_;
+};
+
+// The whitened residuals: one cost per bin (row i of W times (y - f)), or,
+// with a state-space whitening, one cost for all of them.
 CostList BuildResiduals(const std::vector<Bin>& bins, const Whitening& W, double T_ref_C,
                         double full_scale_deg_h) {
   CostList costs;
+  if (W.structural) {
+    costs.emplace_back(new StateSpaceResiduals(bins, W.structural, T_ref_C, full_scale_deg_h));
+    return costs;
+  }
   const int n = static_cast<int>(bins.size());
   for (int i = 0; i < n; ++i) {
     std::vector<WhitenedBinResidual::Term> terms;
@@ -53,22 +99,27 @@ CostList BuildResiduals(const std::vector<Bin>& bins, const Whitening& W, double
 // Whitened residuals and their Jacobian (columns in kParams order, model
 // units) at the given parameters.
 void Evaluate(const CostList& costs, const ModelBlocks& p, Eigen::VectorXd* r, Eigen::MatrixXd* J) {
-  const int n = static_cast<int>(costs.size());
+  int n = 0;
+  for (const auto& c : costs) n += c->num_residuals();
   r->resize(n);
   if (J) J->setZero(n, kNumParams);
   const double* params[3] = {p.sf, p.bias, p.mis};
-  double j_sf[kSfSize], j_bias[kBiasSize], j_mis[kMisSize];
-  double* jac[3] = {j_sf, j_bias, j_mis};
-  for (int i = 0; i < n; ++i) {
-    double ri = 0;
-    costs[i]->Evaluate(params, &ri, J ? jac : nullptr);
-    (*r)(i) = ri;
+  std::vector<double> j_sf, j_bias, j_mis;
+  for (int at = 0, c = 0; c < static_cast<int>(costs.size()); at += costs[c]->num_residuals(), ++c) {
+    const int m = costs[c]->num_residuals();
+    j_sf.resize(m * kSfSize);
+    j_bias.resize(m * kBiasSize);
+    j_mis.resize(m * kMisSize);
+    double* jac[3] = {j_sf.data(), j_bias.data(), j_mis.data()};
+    costs[c]->Evaluate(params, r->data() + at, J ? jac : nullptr);
     if (!J) continue;
-    for (int k = 0; k < kNumParams; ++k) {
-      const ParamInfo& info = kParams[k];
-      const double* blk = info.block == Block::kScaleFactor ? j_sf : info.block == Block::kBias ? j_bias : j_mis;
-      (*J)(i, k) = blk[info.index];
-    }
+    for (int i = 0; i < m; ++i)
+      for (int k = 0; k < kNumParams; ++k) {
+        const ParamInfo& info = kParams[k];
+        const int size = info.block == Block::kScaleFactor ? int{kSfSize} : info.block == Block::kBias ? int{kBiasSize} : int{kMisSize};
+        const double* blk = info.block == Block::kScaleFactor ? jac[0] : info.block == Block::kBias ? jac[1] : jac[2];
+        (*J)(at + i, k) = blk[i * size + info.index];
+      }
   }
 }
 
@@ -476,6 +527,9 @@ FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* no
   std::optional<NoiseTerms> noise = options.noise_model;
   if (!noise && nominal) noise = NoiseOf(*nominal);
   const BinCovariance bin_cov = CovarianceOfBins(bins, noise, ids);
+  if (bin_cov.structural && options.loss != FitOptions::Loss::kNone)
+    throw Error(std::to_string(bins.size()) + " correlated bins: the robust loss needs at most " +
+                std::to_string(kMaxDenseBins) + " (use longer bins, --bin-s)");
   const CostList costs = BuildResiduals(bins, WhiteningOf(bin_cov), T_ref_C, full_scale_deg_h);
 
   std::array<bool, kParams.size()> allowed{}, fixed{};

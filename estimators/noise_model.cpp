@@ -6,6 +6,7 @@
 
 #include "calib/error.h"
 #include "calib/units.h"
+#include "estimators/state_space_whitening.h"
 
 namespace gyrocal {
 
@@ -121,10 +122,12 @@ BinCovariance CovarianceOfBins(const std::vector<Bin>& bins, const std::optional
   c.diag = Eigen::VectorXd::Zero(n);
   for (int i = 0; i < n; ++i) c.diag(i) = WithinBinVariance_deg_h2(*nominal, bins[i].duration_s);
   const CampaignTerms campaign = CampaignTermsOf(bins, *nominal);
-  if (campaign.any()) {
-    if (n > kMaxCorrelatedBins)
-      throw Error(std::to_string(n) + " bins: too many for the full covariance of the correlated noise terms (at most " +
-                  std::to_string(kMaxCorrelatedBins) + "); use longer bins (--bin-s) or fewer stations");
+  if (campaign.any() && n > kMaxDenseBins) {
+    c.structural = std::make_shared<const StateSpaceWhitener>(bins, *nominal, c.diag);
+    c.diag = c.structural->variances();
+    std::vector<Bin> timing(bins);
+    c.entry = [campaign, timing](int i, int j) { return campaign.Covariance(timing[i], timing[j]); };
+  } else if (campaign.any()) {
     c.full = c.diag.asDiagonal();
     for (int i = 0; i < n; ++i)
       for (int j = 0; j <= i; ++j) {
@@ -146,6 +149,10 @@ Whitening WhiteningOf(const BinCovariance& cov) {
   Whitening w;
   if (cov.diagonal()) {
     w.inv_sigma = cov.diag.cwiseSqrt().cwiseInverse();
+    return w;
+  }
+  if (cov.structural) {
+    w.structural = cov.structural;
     return w;
   }
   const int n = static_cast<int>(cov.full.rows());

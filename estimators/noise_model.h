@@ -3,6 +3,8 @@
 
 #include <Eigen/Core>
 
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,15 +41,24 @@ double MarkovMeanCovariance_deg_h2(double sigma_deg_h, double tau_c_s, double a1
 //    BiasInstabilityProcesses draws (over kBiasInstabilityTauLo_s to the
 //    campaign's span), rate random walk and rate ramp;
 //  - without: the bins' own scatter, sample variance / samples, independent.
+class StateSpaceWhitener;
 struct BinCovariance {
   Eigen::VectorXd diag;   // (deg/h)^2, always
-  Eigen::MatrixXd full;   // (deg/h)^2, only when the bins are correlated
-  bool diagonal() const { return full.size() == 0; }
-  double at(int i, int j) const { return diagonal() ? (i == j ? diag(i) : 0.0) : full(i, j); }
+  Eigen::MatrixXd full;   // (deg/h)^2, dense: correlated bins, up to kMaxDenseBins
+  // Past kMaxDenseBins, correlated bins keep their covariance in state-space
+  // form (state_space_whitening.h) and give single entries on demand.
+  std::shared_ptr<const StateSpaceWhitener> structural;
+  std::function<double(int, int)> entry;
+  bool diagonal() const { return full.size() == 0 && !structural; }
+  double at(int i, int j) const {
+    if (full.size() != 0) return full(i, j);
+    if (i == j) return diag(i);
+    return entry ? entry(i, j) : 0.0;
+  }
 };
-// The full covariance is dense: past this many bins it would not fit in
-// memory or time, and the fit says so.
-inline constexpr int kMaxCorrelatedBins = 2000;
+// Up to this many correlated bins the covariance is a dense matrix and its
+// Cholesky factor; past it, the Kalman filter of state_space_whitening.h.
+inline constexpr int kMaxDenseBins = 2000;
 // Throws Error naming the station when a bin has no scatter to estimate from.
 BinCovariance CovarianceOfBins(const std::vector<Bin>& bins, const std::optional<NoiseTerms>& nominal,
                                const std::vector<std::string>& station_ids);
@@ -56,9 +67,9 @@ BinCovariance CovarianceOfBins(const std::vector<Bin>& bins, const std::optional
 // independent bins just 1/sigma per bin.
 struct Whitening {
   Eigen::VectorXd inv_sigma;  // diagonal case
-  Eigen::MatrixXd W;          // correlated case
-  bool diagonal() const { return W.size() == 0; }
-  double at(int i, int j) const { return diagonal() ? (i == j ? inv_sigma(i) : 0.0) : W(i, j); }
+  Eigen::MatrixXd W;          // correlated case, dense
+  std::shared_ptr<const StateSpaceWhitener> structural;  // correlated case, long campaigns
+  bool diagonal() const { return W.size() == 0 && !structural; }
 };
 Whitening WhiteningOf(const BinCovariance& cov);
 

@@ -34,6 +34,7 @@ target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/f
 gyrocal_add_test(estimators test_fit)
 gyrocal_add_test(estimators test_term_selection)
 gyrocal_add_test(estimators test_fit_honesty)
+gyrocal_add_test(estimators test_state_space_whitening)
 gyrocal_add_test(estimators test_allan)
 gyrocal_add_test(report test_export)
 gyrocal_add_test(report test_rounding)

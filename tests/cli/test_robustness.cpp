@@ -148,15 +148,15 @@ TEST(Degenerate, AnEnormousNumberOfStations) {
   EXPECT_EQ(c.bins, n);
   EXPECT_TRUE(c.sigma[ParamIndex("eps_K_ppm")]);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30.0);
-  // With a Gauss-Markov term the dense covariance is refused by name.
+  // With a Gauss-Markov term the bins are correlated: past the dense limit
+  // the covariance goes in state-space form, as fast.
   Spec gm = ReadSpec(kTableI);
   gm.noise[kMarkovSigma_deg_h].value = 1.0;
-  try {
-    CheckPlan(plan, gm, {});
-    ADD_FAILURE() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("too many for the full covariance of the correlated noise terms"), std::string::npos);
-  }
+  const auto t1 = std::chrono::steady_clock::now();
+  const PlanCheck g = CheckPlan(plan, gm, {});
+  EXPECT_TRUE(g.sigma[ParamIndex("eps_K_ppm")]);
+  EXPECT_GT(*g.sigma[ParamIndex("bias_deg_h")], *c.sigma[ParamIndex("bias_deg_h")]);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 30.0);
 }
 
 TEST(Degenerate, YamlAliasBomb) {
