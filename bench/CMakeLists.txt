@@ -19,3 +19,9 @@ add_executable(gyrocal_fit_honesty fit_honesty.cpp)
 target_link_libraries(gyrocal_fit_honesty PRIVATE gyrocal::estimators gyrocal::io gyrocal_warnings)
 target_include_directories(gyrocal_fit_honesty PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # independent_noise.h
 target_compile_definitions(gyrocal_fit_honesty PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Plan check and fit times with correlated noise as the bins grow (dense
+# covariance, then its state-space form).
+add_executable(gyrocal_bench_covariance bench_covariance.cpp)
+target_link_libraries(gyrocal_bench_covariance PRIVATE gyrocal::estimators gyrocal::io gyrocal_warnings)
+target_compile_definitions(gyrocal_bench_covariance PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -101,8 +101,6 @@ std::string ColouredNoiseWarning(const FitResult& f) {
   return text;
 }
 
-// Past this many bins the likelihood's dense algebra would take too long.
-constexpr int kMaxLikelihoodBins = 800;
 
 // Without a nominal: when the noise model has no flicker, the B that the
 // first run's residuals show (noise_likelihood.h) joins it, with N from the
@@ -111,7 +109,7 @@ constexpr int kMaxLikelihoodBins = 800;
 bool AddCampaignFlicker(const Plan& plan, const CampaignFit& fitted, double full_scale_deg_h, FitOptions* options) {
   const RunFit& run = fitted.runs.front();
   const int n = static_cast<int>(run.observations.bins.size());
-  if (n > kMaxLikelihoodBins || n <= static_cast<int>(run.fit.id.determined.size()) + 2) return false;
+  if (n <= static_cast<int>(run.fit.id.determined.size()) + 2) return false;
   NoiseTerms terms = options->noise_model.value_or(NoiseTerms{});
   if (terms[kB_deg_h] > 0) return false;
   if (!options->noise_model) terms[kN_deg_rt_h] = WhiteNoiseOfBins_deg_rt_h(run.observations.bins, plan.sample_rate_hz);

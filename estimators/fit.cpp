@@ -341,6 +341,15 @@ std::vector<StationMean> StationMeans(const std::vector<Bin>& bins) {
   return out;
 }
 double CombinedCovariance(const StationMean& a, const StationMean& b, const BinCovariance& cov) {
+  // A long campaign's covariance in state-space form: pairs of long stations
+  // through the filter's adjoint, O(bins), instead of every pair of bins.
+  const double pairs = static_cast<double>(a.bins.size()) * static_cast<double>(b.bins.size());
+  if (cov.structural && pairs > 4.0 * static_cast<double>(cov.diag.size())) {
+    Eigen::VectorXd wa = Eigen::VectorXd::Zero(cov.diag.size()), wb = wa;
+    for (size_t i = 0; i < a.bins.size(); ++i) wa(a.bins[i]) = a.weights(i);
+    for (size_t j = 0; j < b.bins.size(); ++j) wb(b.bins[j]) = b.weights(j);
+    return cov.structural->Adjoint(wa).dot(cov.structural->Adjoint(wb));
+  }
   double c = 0;
   for (size_t i = 0; i < a.bins.size(); ++i)
     for (size_t j = 0; j < b.bins.size(); ++j) c += a.weights(i) * b.weights(j) * cov.at(a.bins[i], b.bins[j]);

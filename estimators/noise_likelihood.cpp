@@ -5,21 +5,16 @@
 #include <cmath>
 
 #include "estimators/noise_model.h"
+#include "estimators/state_space_whitening.h"
 
 namespace gyrocal {
 
-double RestrictedMinusTwoLogLikelihood(const Eigen::MatrixXd& S, const Eigen::MatrixXd& J, const Eigen::VectorXd& r) {
-  const Eigen::LLT<Eigen::MatrixXd> llt(S);
-  if (llt.info() != Eigen::Success) return INFINITY;
-  const Eigen::MatrixXd L = llt.matrixL();
-  const Eigen::MatrixXd Jw = llt.matrixL().solve(J);  // L^-1 J
-  const Eigen::VectorXd rw = llt.matrixL().solve(r);
+double RestrictedMinusTwoLogLikelihood(double log_det_S, const Eigen::MatrixXd& Jw, const Eigen::VectorXd& rw) {
   const Eigen::LLT<Eigen::MatrixXd> info(Jw.transpose() * Jw);
   if (info.info() != Eigen::Success) return INFINITY;
   const Eigen::VectorXd projected = Jw.transpose() * rw;
   const double quad = rw.squaredNorm() - projected.dot(info.solve(projected));
-  double log_det = 0;
-  for (Eigen::Index i = 0; i < L.rows(); ++i) log_det += 2 * std::log(L(i, i));
+  double log_det = log_det_S;
   const Eigen::MatrixXd Li = info.matrixL();
   for (Eigen::Index i = 0; i < Li.rows(); ++i) log_det += 2 * std::log(Li(i, i));
   return log_det + quad;
@@ -32,8 +27,21 @@ namespace {
 // Gauss-Markov and FFT flicker noise alike (bench/fit_honesty.sh).
 constexpr double kMinLikelihoodGain = 0.5;
 
-Eigen::MatrixXd Dense(const BinCovariance& c) {
-  return c.diagonal() ? Eigen::MatrixXd(c.diag.asDiagonal()) : c.full;
+// -2 l of the residuals r (Jacobian J) under the bins' covariance c, through
+// whichever whitening c has.
+double MinusTwoLogLikelihood(const BinCovariance& c, const Eigen::MatrixXd& J, const Eigen::VectorXd& r) {
+  if (c.structural)
+    return RestrictedMinusTwoLogLikelihood(c.structural->LogDeterminant(), c.structural->Apply(J), c.structural->Apply(r));
+  if (c.diagonal()) {
+    const Eigen::VectorXd w = c.diag.cwiseSqrt().cwiseInverse();
+    return RestrictedMinusTwoLogLikelihood(c.diag.array().log().sum(), w.asDiagonal() * J, w.cwiseProduct(r));
+  }
+  const Eigen::LLT<Eigen::MatrixXd> llt(c.full);
+  if (llt.info() != Eigen::Success) return INFINITY;
+  const Eigen::MatrixXd L = llt.matrixL();
+  double log_det = 0;
+  for (Eigen::Index i = 0; i < L.rows(); ++i) log_det += 2 * std::log(L(i, i));
+  return RestrictedMinusTwoLogLikelihood(log_det, llt.matrixL().solve(J), llt.matrixL().solve(r));
 }
 
 }  // namespace
@@ -43,7 +51,7 @@ double MaximumLikelihoodB_deg_h(const std::vector<Bin>& bins, const NoiseTerms& 
   auto minus_two_l = [&](double B) {
     NoiseTerms t = held;
     t[kB_deg_h] = B;
-    return RestrictedMinusTwoLogLikelihood(Dense(CovarianceOfBins(bins, t, station_ids)), J, r);
+    return MinusTwoLogLikelihood(CovarianceOfBins(bins, t, station_ids), J, r);
   };
   // The scale of B: the residuals' rms. A grid of half decades over six
   // decades below it and one above (the likelihood can be flat, and is not

@@ -24,7 +24,9 @@
 
 namespace gyrocal {
 
-double RestrictedMinusTwoLogLikelihood(const Eigen::MatrixXd& S, const Eigen::MatrixXd& J, const Eigen::VectorXd& r);
+// From the covariance's log-determinant and the whitened Jacobian and
+// residuals (W J, W r with W S W' = I).
+double RestrictedMinusTwoLogLikelihood(double log_det_S, const Eigen::MatrixXd& Jw, const Eigen::VectorXd& rw);
 
 // B (deg/h) at the upper end of its 68% restricted-likelihood interval
 // (where -2 l rises one above its minimum), with `held` giving every other

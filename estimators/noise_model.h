@@ -57,8 +57,10 @@ struct BinCovariance {
   }
 };
 // Up to this many correlated bins the covariance is a dense matrix and its
-// Cholesky factor; past it, the Kalman filter of state_space_whitening.h.
-inline constexpr int kMaxDenseBins = 2000;
+// Cholesky factor; past it, the Kalman filter of state_space_whitening.h
+// (the same whitening in O(bins); the dense form remains for the robust loss).
+// (The dense fit costs bins^2 per evaluation: 2 s at 500 bins.)
+inline constexpr int kMaxDenseBins = 500;
 // Throws Error naming the station when a bin has no scatter to estimate from.
 BinCovariance CovarianceOfBins(const std::vector<Bin>& bins, const std::optional<NoiseTerms>& nominal,
                                const std::vector<std::string>& station_ids);

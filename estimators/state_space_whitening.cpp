@@ -117,6 +117,20 @@ Eigen::VectorXd StateSpaceWhitener::Apply(const Eigen::VectorXd& e) const {
   return r;
 }
 
+// The transpose of the filter run backwards: e = L r is
+//   e_j = h_j . m_j + sd_j r_j,  m_j+1 = f_j * m_j + gain_j sd_j r_j,
+// so L' w accumulates, from the last bin back, the adjoint state l:
+//   v_j = sd_j (w_j + gain_j . l),  l = h_j w_j + f_j * l.
+Eigen::VectorXd StateSpaceWhitener::Adjoint(const Eigen::VectorXd& w) const {
+  Eigen::VectorXd v(w.size()), l = Eigen::VectorXd::Zero(states_);
+  for (auto s = steps_.rbegin(); s != steps_.rend(); ++s) {
+    const double wj = w(s->bin);
+    v(s->bin) = (wj + s->gain.dot(l)) / s->inv_sd;
+    l = s->h * wj + s->f.cwiseProduct(l);
+  }
+  return v;
+}
+
 Eigen::MatrixXd StateSpaceWhitener::Apply(const Eigen::MatrixXd& E) const {
   Eigen::MatrixXd R(E.rows(), E.cols());
   for (Eigen::Index c = 0; c < E.cols(); ++c) R.col(c) = Apply(Eigen::VectorXd(E.col(c)));

@@ -40,6 +40,9 @@ class StateSpaceWhitener {
   Eigen::VectorXd Apply(const Eigen::VectorXd& e) const;
   // The same for each column.
   Eigen::MatrixXd Apply(const Eigen::MatrixXd& E) const;
+  // L' w for the Cholesky factor L (C = L L'): w' C w2 = Adjoint(w) . Adjoint(w2),
+  // in O(bins) for any weights over the bins.
+  Eigen::VectorXd Adjoint(const Eigen::VectorXd& w) const;
   double LogDeterminant() const { return log_det_; }
   // The variance of each bin mean (the covariance's diagonal).
   const Eigen::VectorXd& variances() const { return variance_; }

@@ -60,6 +60,14 @@ TEST(StateSpaceWhitening, MatchesTheDenseCholeskyFactor) {
   const Eigen::VectorXd r_dense = L.triangularView<Eigen::Lower>().solve(e);
   const Eigen::VectorXd r_ss = ss.Apply(e);
   EXPECT_NEAR((r_ss - r_dense).norm(), 0.0, 1e-8 * r_dense.norm());
+  // The adjoint: w' C w2 for two weight vectors.
+  Eigen::VectorXd w(bins.size()), w2(bins.size());
+  for (Eigen::Index i = 0; i < w.size(); ++i) {
+    w(i) = normal(rng);
+    w2(i) = normal(rng);
+  }
+  const double exact = w.dot(dense.full * w2);
+  EXPECT_NEAR(ss.Adjoint(w).dot(ss.Adjoint(w2)), exact, 1e-8 * std::sqrt(w.dot(dense.full * w) * w2.dot(dense.full * w2)));
 }
 
 // Past the dense limit the fit and plan check use the filter: 20000
