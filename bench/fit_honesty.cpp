@@ -30,19 +30,6 @@ namespace {
 
 using namespace gyrocal;
 
-// The gyro's noise: white only (N 0.05), white plus a Gauss-Markov term, or
-// white plus flicker crossing it near 330 s (N 0.01, B 0.05: the case of a
-// navigation FOG).
-void SetNoise(const std::string& kind, Spec* truth) {
-  for (auto& e : truth->noise) e.value = 0;
-  truth->noise[kN_deg_rt_h].value = kind == "white" ? 0.05 : 0.01;
-  if (kind == "markov") {
-    truth->noise[kMarkovSigma_deg_h].value = 0.05;
-    truth->noise[kMarkovTau_s].value = 300;
-  }
-  if (kind == "flicker" || kind == "flicker-sim") truth->noise[kB_deg_h].value = 0.05;
-}
-
 struct Tally {
   std::array<double, kParams.size()> z2{}, ratio{};
   std::array<int, kParams.size()> estimated{}, kept{}, tested{};
@@ -76,7 +63,7 @@ int main(int argc, char** argv) {
   const std::string src = GYROCAL_SOURCE_DIR;
   const std::string plan_path = argc > 4 ? argv[4] : src + "/testplans/acceptance_campaign.yaml";
   Spec truth = ReadSpec(argc > 5 ? argv[5] : src + "/data/specs/table1_fog.yaml");
-  SetNoise(kind, &truth);
+  testing::SetHonestyNoise(kind, &truth);
   const double scale = argc > 6 ? std::atof(argv[6]) : 1.0;
   for (int k = kNumCoreParams; k < kNumParams; ++k) truth.parameters[k].value *= scale;
   const Plan plan = ReadPlan(plan_path);
@@ -87,22 +74,8 @@ int main(int argc, char** argv) {
   const PlanCheck bound = CheckPlan(plan, truth, ObservationOptions{});
   Tally tally;
   for (int s = 1; s <= seeds; ++s) {
-    SimulateOptions sim;
-    sim.seed = 500000 + s;
-    Spec simulated = truth;
-    std::vector<double> flicker;
-    if (kind == "flicker") {
-      simulated.noise[kB_deg_h].value = 0;  // drawn independently below
-      flicker = testing::FlickerNoise_deg_h(truth.noise[kB_deg_h].value, plan.TotalSamples(), plan.sample_rate_hz,
-                                            900000 + s);
-      sim.added_drift_deg_h = [&flicker](int64_t i) { return flicker[static_cast<size_t>(i)]; };
-    }
-    std::vector<Observations> runs;
-    runs.push_back(SimulateObservations(simulated, plan, sim, ObservationOptions{}));
-    CampaignInputs in;
-    in.plan = &plan;
-    in.nominal = with_nominal ? &nominal : nullptr;
-    const CampaignFit fit = FitCampaign(in, std::move(runs));
+    const CampaignFit fit =
+        testing::SimulateAndFitCampaign(truth, plan, 500000 + s, with_nominal ? &nominal : nullptr, kind == "flicker");
     if (!fit.converged) {
       std::fprintf(stderr, "seed %d did not converge: %s\n", s, fit.solver_report.c_str());
       return 1;

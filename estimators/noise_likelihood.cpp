@@ -1,6 +1,7 @@
 #include "estimators/noise_likelihood.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
@@ -22,26 +23,43 @@ double RestrictedMinusTwoLogLikelihood(double log_det_S, const Eigen::MatrixXd& 
 
 namespace {
 
-// The drop of -2 log L that B must bring to join the noise model. With it,
-// the normalized errors over 100 seeds have rms in [0.9, 1.1] for white,
-// Gauss-Markov and FFT flicker noise alike (bench/fit_honesty.sh).
-constexpr double kMinLikelihoodGain = 0.5;
+// The drop of -2 log L that B must bring to join the noise model: a balance
+// between white noise (where a B at the top of its interval inflates the
+// sigmas) and flicker (where leaving B out makes them too small).
+// bench/fit_honesty.sh measures both.
+constexpr double kMinLikelihoodGain = 0.2;
 
-// -2 l of the residuals r (Jacobian J) under the bins' covariance c, through
-// whichever whitening c has.
-double MinusTwoLogLikelihood(const BinCovariance& c, const Eigen::MatrixXd& J, const Eigen::VectorXd& r) {
-  if (c.structural)
-    return RestrictedMinusTwoLogLikelihood(c.structural->LogDeterminant(), c.structural->Apply(J), c.structural->Apply(r));
+// W J, W r and log det S through whichever whitening c has.
+void Whiten(const BinCovariance& c, const Eigen::MatrixXd& J, const Eigen::VectorXd& r, Eigen::MatrixXd* Jw,
+            Eigen::VectorXd* rw, double* log_det) {
+  if (c.structural) {
+    *Jw = c.structural->Apply(J);
+    *rw = c.structural->Apply(r);
+    *log_det = c.structural->LogDeterminant();
+    return;
+  }
   if (c.diagonal()) {
     const Eigen::VectorXd w = c.diag.cwiseSqrt().cwiseInverse();
-    return RestrictedMinusTwoLogLikelihood(c.diag.array().log().sum(), w.asDiagonal() * J, w.cwiseProduct(r));
+    *Jw = w.asDiagonal() * J;
+    *rw = w.cwiseProduct(r);
+    *log_det = c.diag.array().log().sum();
+    return;
   }
   const Eigen::LLT<Eigen::MatrixXd> llt(c.full);
-  if (llt.info() != Eigen::Success) return INFINITY;
   const Eigen::MatrixXd L = llt.matrixL();
+  *log_det = 0;
+  for (Eigen::Index i = 0; i < L.rows(); ++i) *log_det += 2 * std::log(L(i, i));
+  *Jw = llt.matrixL().solve(J);
+  *rw = llt.matrixL().solve(r);
+}
+
+// -2 l of the residuals r (Jacobian J) under the bins' covariance c.
+double MinusTwoLogLikelihood(const BinCovariance& c, const Eigen::MatrixXd& J, const Eigen::VectorXd& r) {
+  Eigen::MatrixXd Jw;
+  Eigen::VectorXd rw;
   double log_det = 0;
-  for (Eigen::Index i = 0; i < L.rows(); ++i) log_det += 2 * std::log(L(i, i));
-  return RestrictedMinusTwoLogLikelihood(log_det, llt.matrixL().solve(J), llt.matrixL().solve(r));
+  Whiten(c, J, r, &Jw, &rw, &log_det);
+  return RestrictedMinusTwoLogLikelihood(log_det, Jw, rw);
 }
 
 }  // namespace

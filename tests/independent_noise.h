@@ -17,7 +17,11 @@
 #include <complex>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
+
+#include "calib/simulate.h"
+#include "estimators/campaign.h"
 
 namespace gyrocal::testing {
 
@@ -42,6 +46,41 @@ inline std::vector<double> FlickerNoise_deg_h(double B_deg_h, int64_t samples, d
   std::vector<double> out(static_cast<size_t>(samples));
   for (int64_t m = 0; m < samples; ++m) out[static_cast<size_t>(m)] = static_cast<double>(n) * x[static_cast<size_t>(m)].real();
   return out;
+}
+
+// The noises of the honesty checks, on a truth's noise section: white (N
+// 0.05 deg/sqrt(h)); white N 0.01 plus a Gauss-Markov term (0.05 deg/h,
+// T_c 300 s); white N 0.01 plus flicker B 0.05 deg/h (crossing near 330 s).
+inline void SetHonestyNoise(const std::string& kind, Spec* truth) {
+  for (auto& e : truth->noise) e.value = 0;
+  truth->noise[kN_deg_rt_h].value = kind == "white" ? 0.05 : 0.01;
+  if (kind == "markov") {
+    truth->noise[kMarkovSigma_deg_h].value = 0.05;
+    truth->noise[kMarkovTau_s].value = 300;
+  }
+  if (kind == "flicker" || kind == "flicker-sim") truth->noise[kB_deg_h].value = 0.05;
+}
+
+// One simulated run of plan from truth, fitted as a campaign. With
+// independent_flicker, the truth's B is drawn by FlickerNoise_deg_h (seeded
+// from seed) instead of the simulator's own processes.
+inline CampaignFit SimulateAndFitCampaign(const Spec& truth, const Plan& plan, uint64_t seed, const Spec* nominal,
+                                          bool independent_flicker) {
+  SimulateOptions sim;
+  sim.seed = seed;
+  Spec simulated = truth;
+  std::vector<double> flicker;
+  if (independent_flicker && truth.noise[kB_deg_h].value > 0) {
+    simulated.noise[kB_deg_h].value = 0;
+    flicker = FlickerNoise_deg_h(truth.noise[kB_deg_h].value, plan.TotalSamples(), plan.sample_rate_hz, seed + 1000003);
+    sim.added_drift_deg_h = [&flicker](int64_t i) { return flicker[static_cast<size_t>(i)]; };
+  }
+  std::vector<Observations> runs;
+  runs.push_back(SimulateObservations(simulated, plan, sim, ObservationOptions{}));
+  CampaignInputs in;
+  in.plan = &plan;
+  in.nominal = nominal;
+  return FitCampaign(in, std::move(runs));
 }
 
 }  // namespace gyrocal::testing

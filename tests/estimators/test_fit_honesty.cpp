@@ -7,8 +7,6 @@
 
 #include <cmath>
 
-#include "calib/simulate.h"
-#include "estimators/campaign.h"
 #include "fit_fixtures.h"
 #include "independent_noise.h"
 #include "io/plan_io.h"
@@ -27,32 +25,13 @@ struct Rms {
 // station: without a nominal the fit takes its noise model from it).
 Rms NormalizedErrors(const std::string& noise, bool with_nominal, int seeds) {
   Spec truth = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
-  for (auto& e : truth.noise) e.value = 0;
-  truth.noise[kN_deg_rt_h].value = noise == "white" ? 0.05 : 0.01;
-  if (noise == "markov") {
-    truth.noise[kMarkovSigma_deg_h].value = 0.05;
-    truth.noise[kMarkovTau_s].value = 300;
-  }
-  if (noise == "flicker") truth.noise[kB_deg_h].value = 0.05;  // crosses N near 330 s
+  testing::SetHonestyNoise(noise, &truth);
   const Plan plan = ReadPlan(kSource + "/testplans/acceptance_campaign.yaml");
   const Spec nominal = testing::NoiseOnlyNominal(truth);
   Rms rms;
   for (int s = 1; s <= seeds; ++s) {
-    SimulateOptions sim;
-    sim.seed = 61000 + s;
-    Spec simulated = truth;
-    std::vector<double> flicker;
-    if (noise == "flicker") {
-      simulated.noise[kB_deg_h].value = 0;
-      flicker = testing::FlickerNoise_deg_h(0.05, plan.TotalSamples(), plan.sample_rate_hz, 62000 + s);
-      sim.added_drift_deg_h = [&flicker](int64_t i) { return flicker[static_cast<size_t>(i)]; };
-    }
-    std::vector<Observations> runs;
-    runs.push_back(SimulateObservations(simulated, plan, sim, ObservationOptions{}));
-    CampaignInputs in;
-    in.plan = &plan;
-    in.nominal = with_nominal ? &nominal : nullptr;
-    const CampaignFit fit = FitCampaign(in, std::move(runs));
+    const CampaignFit fit =
+        testing::SimulateAndFitCampaign(truth, plan, 61000 + s, with_nominal ? &nominal : nullptr, true);
     EXPECT_TRUE(fit.converged) << fit.solver_report;
     if (!fit.converged) continue;
     for (int k = 0; k < kNumCoreParams; ++k) {
