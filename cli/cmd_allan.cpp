@@ -153,7 +153,9 @@ int RunAllan(int argc, char** argv) {
       ("plot", po::value(&plot_path), "draw the Allan deviation to this SVG (needs gnuplot)")
       ("S0-arcsec-per-pulse", po::value<double>(), "pulse size for pulses data")
       ("threads", po::value(&threads)->default_value(2), "threads for the Allan passes")
-      ("clip-outliers", po::value<double>(), "clip samples beyond K robust sigmas (MAD) of the median rate");
+      ("clip-outliers", po::value<double>(), "clip samples beyond K robust sigmas (MAD) of the median rate")
+      ("tau-min", po::value<double>(),
+       "fit the noise terms from this tau up (s), instead of leaving out the sensor-filter region found");
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal allan --data D --out A.csv [--taus octave|decade|all|t1,t2,...]", desc, &vm))
     return 0;
@@ -164,6 +166,9 @@ int RunAllan(int argc, char** argv) {
   if (vm.count("S0-arcsec-per-pulse")) S0 = vm["S0-arcsec-per-pulse"].as<double>();
   if (vm.count("clip-outliers")) clip_k = vm["clip-outliers"].as<double>();
   if (clip_k && !(*clip_k > 0)) throw Error("--clip-outliers: K must be positive");
+  NoiseFitOptions fit_options;
+  if (vm.count("tau-min")) fit_options.tau_min_s = vm["tau-min"].as<double>();
+  if (fit_options.tau_min_s && !(*fit_options.tau_min_s > 0)) throw Error("--tau-min: must be positive (s)");
   const std::string where = data_path + (station.empty() ? "" : " station " + station);
 
   RateSeries series = ReadRateSeries(data_path, station.empty() ? std::nullopt : std::optional<std::string>(station), S0);
@@ -178,10 +183,12 @@ int RunAllan(int argc, char** argv) {
                                                          : "") +
                              (clipped.empty() ? "" : " (" + clipped + ")");
   const std::vector<AdevPoint> adev = Deviation(&series, ChooseFactors(taus, n, series.tau0_s), threads, data_path);
-  NoiseFitResult fit = FitNoiseTerms(adev, series.to_deg_h);
+  NoiseFitResult fit = FitNoiseTerms(adev, series.to_deg_h, fit_options);
   const NoiseModelCheck check = CheckNoiseModel(adev, series.to_deg_h, fit);
   const std::string misfit = JudgeModel(check, &fit);
+  if (!fit.excluded_why.empty()) std::fprintf(stderr, "gyrocal: note: %s\n", fit.excluded_why.c_str());
   // Outputs: all or nothing for the table and spec; the plot after them.
+  const std::string range = FittedRangeText(fit);
   const std::string spec_text =
       spec_out.empty() ? "" : NoiseSpecText(fit, merge_into, source + (misfit.empty() ? "" : "; " + misfit));
   WriteFileAtomic(out_path, TableText(adev, series.unit));
@@ -192,6 +199,7 @@ int RunAllan(int argc, char** argv) {
                  plot_path, &plot_why))
     std::fprintf(stderr, "gyrocal: %s\n", plot_why.c_str());
   std::fputs(NoiseTermTable(fit).c_str(), stdout);
+  std::printf("%s\n", range.c_str());
   std::fputs(NoiseModelCheckTable(check).c_str(), stdout);
   std::fprintf(stderr, "gyrocal: wrote %s (%zu taus, tau0 = %g s, %lld samples)\n", out_path.c_str(), adev.size(),
                series.tau0_s, static_cast<long long>(n));

@@ -403,10 +403,60 @@ void AnnexCReadOuts(const std::vector<AdevPoint>& pts, double rate_to_deg_h, Noi
 
 }  // namespace
 
-NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_deg_h) {
+namespace {
+
+// ln of a point's deviation, and its standard deviation (sqrt(1/(2 edf)):
+// half that of ln avar).
+double LnSd(const AdevPoint& p) { return std::sqrt(0.5 / p.edf); }
+
+// How many of the shortest points (sorted by tau) lie below the white line
+// through the next three: the sensor-filter region (NoiseFitOptions).
+size_t FilterRegionPoints(const std::vector<AdevPoint>& pts) {
+  size_t s = 0;
+  while (s + 4 <= pts.size() && s < pts.size() / 2) {
+    // ln N of the line: edf-weighted mean of ln(adev sqrt(tau)) over s+1..s+3.
+    double sum = 0, weight = 0;
+    for (size_t i = s + 1; i <= s + 3; ++i) {
+      sum += pts[i].edf * std::log(pts[i].adev * std::sqrt(pts[i].tau_s));
+      weight += pts[i].edf;
+    }
+    const double line = sum / weight - 0.5 * std::log(pts[s].tau_s);
+    const double below = line - std::log(pts[s].adev);
+    if (!(below > std::max(3.0 * LnSd(pts[s]), 0.03))) break;
+    ++s;
+  }
+  return s;
+}
+
+// The points the terms are fitted to, and why the shorter ones are left out.
+std::vector<AdevPoint> FittedPoints(const std::vector<AdevPoint>& adev, const NoiseFitOptions& options,
+                                    std::string* why) {
+  std::vector<AdevPoint> pts = FitPoints(adev);
+  size_t cut = 0;
+  char text[200];
+  if (options.tau_min_s) {
+    while (cut < pts.size() && pts[cut].tau_s < *options.tau_min_s * (1 - 1e-9)) ++cut;
+    if (cut) std::snprintf(text, sizeof text, "taus below %g s left out (--tau-min)", *options.tau_min_s);
+  } else if (options.detect_bandwidth) {
+    cut = FilterRegionPoints(pts);
+    if (cut)
+      std::snprintf(text, sizeof text,
+                    "taus up to %g s left out: below the white-noise line of the octaves above them (the sensor's own "
+                    "low-pass filtering or decimation, which no term represents; --tau-min overrides)",
+                    pts[cut - 1].tau_s);
+  }
+  if (cut) *why = text;
+  pts.erase(pts.begin(), pts.begin() + static_cast<std::ptrdiff_t>(cut));
+  return pts;
+}
+
+}  // namespace
+
+NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_deg_h, const NoiseFitOptions& options) {
   NoiseFitResult out;
-  const std::vector<AdevPoint> pts = FitPoints(adev);
+  const std::vector<AdevPoint> pts = FittedPoints(adev, options, &out.excluded_why);
   out.points = static_cast<int>(pts.size());
+  if (!pts.empty()) out.fitted_tau_range_s = {pts.front().tau_s, pts.back().tau_s};
   if (pts.size() < 2) return out;
   const Fit best = TermSelector(pts, rate_to_deg_h).Choose();
   out.chi2 = best.chi2;
@@ -426,10 +476,12 @@ NoiseModelCheck CheckNoiseModel(const std::vector<AdevPoint>& adev, double rate_
     t.data_deg_h = p.adev * rate_to_deg_h;
     t.model_deg_h = std::sqrt(ModelAvar_deg_h2(fit, p.tau_s));
     const double lo = p.adev_lo * rate_to_deg_h, hi = p.adev_hi * rate_to_deg_h;
+    t.fitted = p.tau_s >= fit.fitted_tau_range_s[0] * (1 - 1e-9);
     t.inside = t.model_deg_h >= lo && t.model_deg_h <= hi;
     t.missed = t.model_deg_h < t.data_deg_h - 2 * (t.data_deg_h - lo) || t.model_deg_h > t.data_deg_h + 2 * (hi - t.data_deg_h);
-    c.outside += t.inside ? 0 : 1;
-    c.missed += t.missed ? 1 : 0;
+    // The sensor-filter region is left out of the fit, and out of its check.
+    c.outside += t.inside || !t.fitted ? 0 : 1;
+    c.missed += t.missed && t.fitted ? 1 : 0;
     c.taus.push_back(t);
   }
   return c;
@@ -439,7 +491,7 @@ std::string NoiseModelCheck::MissedText() const {
   std::string out;
   char b[96];
   for (const TauCheck& t : taus) {
-    if (!t.missed) continue;
+    if (!t.missed || !t.fitted) continue;
     std::snprintf(b, sizeof b, "%s%.4g s (model/data %.3g)", out.empty() ? "" : ", ", t.tau_s, t.Ratio());
     out += b;
   }
@@ -460,19 +512,27 @@ double TermAvar_deg_h2(const NoiseFitResult& fit, int term, double tau) {
 double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau) { return NoiseAvar_deg_h2(DetectedTerms(fit), tau); }
 
 NoiseFitResult AnalyseRate(Samples&& rate_deg_h, double tau0_s, int threads,
-                           std::vector<AdevPoint>* adev_out) {
+                           std::vector<AdevPoint>* adev_out, const NoiseFitOptions& options) {
   Samples phase = std::move(rate_deg_h);
   const int64_t n = static_cast<int64_t>(phase.size());
   if (n < 3) return NoiseFitResult{};
   RateToPhaseInPlace(&phase, tau0_s);
   const auto ms = AveragingFactors(TauSpacing::kOctave, n, tau0_s, {}, 0, nullptr);
   std::vector<AdevPoint> adev = AllanDeviation(phase, tau0_s, ms, threads);
-  NoiseFitResult fit = FitNoiseTerms(adev, 1.0);
+  NoiseFitResult fit = FitNoiseTerms(adev, 1.0, options);
   if (adev_out) *adev_out = std::move(adev);
   return fit;
 }
 
-void ApplyNoiseFit(const NoiseFitResult& fit, const std::string& source, Spec* spec) {
+std::string FittedRangeText(const NoiseFitResult& fit) {
+  char text[96];
+  std::snprintf(text, sizeof text, "terms fitted over taus %.4g to %.4g s", fit.fitted_tau_range_s[0],
+                fit.fitted_tau_range_s[1]);
+  return text + (fit.excluded_why.empty() ? std::string() : " (" + fit.excluded_why + ")");
+}
+
+void ApplyNoiseFit(const NoiseFitResult& fit, const std::string& given_source, Spec* spec) {
+  const std::string source = given_source + "; " + FittedRangeText(fit);
   for (int k = 0; k < kNoiseSize; ++k) {
     Estimate e = fit.terms[k];
     e.note = e.undetermined ? "not shown by the data (" + source + ")" : source;

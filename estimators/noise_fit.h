@@ -40,10 +40,27 @@ struct NoiseFitResult {
   // How large B can be: the flicker floor 0.664 B lies under the curve at
   // every tau, so B <= (68% upper bound of the lowest point) / 0.664.
   std::optional<double> B_upper_bound_deg_h;
+  // The taus the terms were fitted over, and why the shorter ones were left
+  // out (empty when none were).
+  std::array<double, 2> fitted_tau_range_s{};
+  std::string excluded_why;
+};
+
+// Which short taus the fit leaves out.
+//  - By default, the sensor's own bandwidth: from the shortest tau up, the
+//    points that lie below the white-noise (-1/2) line through the next three
+//    octaves, by more than three of their standard deviations and 3%, are
+//    the work of an internal low-pass filter or decimation, which no Annex C
+//    term represents. (Quantization lies above that line: it is a term.)
+//  - tau_min_s: the taus below it, instead.
+struct NoiseFitOptions {
+  std::optional<double> tau_min_s;
+  bool detect_bandwidth = true;
 };
 
 // adev in the data's rate unit; rate_to_deg_h converts that unit to deg/h.
-NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_deg_h);
+NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_deg_h,
+                             const NoiseFitOptions& options = NoiseFitOptions{});
 
 // How the fitted terms meet the data, tau by tau: the model's deviation
 // over the data's, and whether it lies inside the point's 68% bounds, or
@@ -52,6 +69,7 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_
 struct TauCheck {
   double tau_s = 0, data_deg_h = 0, model_deg_h = 0;
   bool inside = true, missed = false;
+  bool fitted = true;  // inside the fitted tau range
   double Ratio() const { return data_deg_h > 0 ? model_deg_h / data_deg_h : 0; }
 };
 struct NoiseModelCheck {
@@ -74,10 +92,14 @@ NoiseTerms DetectedTerms(const NoiseFitResult& fit);
 // Octave Allan deviation of a rate series (deg/h, consumed: the phase is
 // written over it) and its noise terms.
 NoiseFitResult AnalyseRate(Samples&& rate_deg_h, double tau0_s, int threads,
-                           std::vector<AdevPoint>* adev_out = nullptr);
+                           std::vector<AdevPoint>* adev_out = nullptr, const NoiseFitOptions& options = NoiseFitOptions{});
+
+// "terms fitted over taus A to B s" and, when shorter taus were left out, why.
+std::string FittedRangeText(const NoiseFitResult& fit);
 
 // The spec's noise section from a fit: detected terms with value, sigma and
-// tau range; the others undetermined ("not shown by the data").
+// tau range; the others undetermined ("not shown by the data"); every note
+// names the source and the fitted tau range.
 struct Spec;
 void ApplyNoiseFit(const NoiseFitResult& fit, const std::string& source, Spec* spec);
 

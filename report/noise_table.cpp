@@ -41,16 +41,18 @@ std::string NoiseTermTable(const NoiseFitResult& fit) {
 std::string NoiseModelCheckTable(const NoiseModelCheck& c) {
   std::string out;
   char line[160];
-  std::snprintf(line, sizeof line, "model against data: chi2/dof %s; inside the 68%% bounds at %zu of %zu taus\n",
+  size_t fitted = 0;
+  for (const TauCheck& t : c.taus) fitted += t.fitted;
+  std::snprintf(line, sizeof line, "model against data: chi2/dof %s; inside the 68%% bounds at %zu of %zu fitted taus\n",
                 c.chi2_per_dof ? RoundToSigma(*c.chi2_per_dof, std::nullopt).value.c_str() : "-",
-                c.taus.size() - static_cast<size_t>(c.outside), c.taus.size());
+                fitted - static_cast<size_t>(c.outside), fitted);
   out += line;
   std::snprintf(line, sizeof line, "%12s %14s %14s %12s  %s\n", "tau [s]", "data [deg/h]", "model [deg/h]",
                 "model/data", "");
   out += line;
   for (const TauCheck& t : c.taus) {
     std::snprintf(line, sizeof line, "%12.4g %14.4g %14.4g %12.3f  %s\n", t.tau_s, t.data_deg_h, t.model_deg_h,
-                  t.Ratio(), t.missed ? "MISSED" : t.inside ? "" : "outside 68%");
+                  t.Ratio(), !t.fitted ? "not fitted (sensor filter)" : t.missed ? "MISSED" : t.inside ? "" : "outside 68%");
     out += line;
   }
   return out;

@@ -735,6 +735,24 @@ TEST(CliAllan, AModelThatMissesTheDataIsNeverSilent) {
   }
 }
 
+// The fitted tau range is stated on stdout and in the spec's notes;
+// --tau-min moves its start.
+TEST(CliAllan, TheFittedTauRangeIsStatedAndTauMinMovesIt) {
+  TempDir dir;
+  Result r = Gyrocal("allan --data " + kCampaignData + " --station drift --out " + dir.File("a.csv") + " --spec-out " +
+                         dir.File("n.yaml") + " --tau-min 1",
+                     dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("terms fitted over taus 1.6 to "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not fitted (sensor filter)"), std::string::npos) << r.out;
+  EXPECT_NE(ReadSpec(dir.File("n.yaml")).noise[kN_deg_rt_h].note.find("taus below 1 s left out (--tau-min)"),
+            std::string::npos);
+  r = Gyrocal("allan --data " + kCampaignData + " --station drift --out " + dir.File("a.csv"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("terms fitted over taus 0.05 to "), std::string::npos) << r.out;  // white noise: no filter
+  EXPECT_EQ(Gyrocal("allan --data " + kCampaignData + " --station drift --out " + dir.File("b.csv") + " --tau-min -1", dir).code, 2);
+}
+
 TEST(CliAllan, UnevenSamplingIsRefusedWithItsLine) {
   TempDir dir;
   // A step of 2.5 intervals: no whole number of dropped samples explains it.

@@ -1,0 +1,105 @@
+// Noise identification on a MEMS-like static log, made the way such a gyro
+// makes it: white noise and flicker (B) inside the sensor, then its own
+// moving-average low-pass at the output rate, then an output quantized to a
+// rate step. The short taus shaped by the filter are found and left out; the
+// terms that remain reproduce the curve there. (Which terms: the selection
+// between B and a Gauss-Markov term plus a random walk on one realization's
+// floor is not settled here yet.)
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <deque>
+
+#include "calib/noise.h"
+#include "estimators/allan.h"
+#include "estimators/noise_fit.h"
+#include "independent_noise.h"
+
+namespace gyrocal {
+namespace {
+
+struct MemsLog {
+  std::vector<double> rate_deg_h;
+  double tau0_s = 0;
+};
+
+// N 2.4 deg/sqrt(h) and B 30 deg/h (they cross near 50 s: a floor from
+// about 40 s to the end), a moving average over `filter` samples at 100 Hz,
+// output steps of 0.01 deg/s.
+MemsLog MakeMemsLog(int64_t n, int filter, uint64_t seed) {
+  const double fs = 100;
+  NoiseTerms white;
+  white[kN_deg_rt_h] = 2.4;
+  RandomDrift drift(white, fs, 1, 1, seed);
+  const std::vector<double> flicker = testing::FlickerNoise_deg_h(30.0, n, fs, seed + 7);
+  MemsLog log;
+  log.tau0_s = 1 / fs;
+  std::deque<double> window;
+  double sum = 0;
+  const double step_deg_h = 0.01 * 3600;
+  for (int64_t i = 0; i < n; ++i) {
+    const double x = 12.0 + drift.Next_deg_h() + flicker[static_cast<size_t>(i)];
+    window.push_back(x);
+    sum += x;
+    if (static_cast<int>(window.size()) > filter) {
+      sum -= window.front();
+      window.pop_front();
+    }
+    log.rate_deg_h.push_back(step_deg_h * std::round(sum / window.size() / step_deg_h));
+  }
+  return log;
+}
+
+NoiseFitResult Analyse(const MemsLog& log, std::vector<AdevPoint>* adev, const NoiseFitOptions& options = {}) {
+  Samples rate(log.rate_deg_h.begin(), log.rate_deg_h.end());
+  return AnalyseRate(std::move(rate), log.tau0_s, 2, adev, options);
+}
+
+TEST(MemsNoise, TheFilterRegionIsLeftOutAndTheTermsFitTheRest) {
+  const MemsLog log = MakeMemsLog(1000000, 8, 21);
+  std::vector<AdevPoint> adev;
+  const NoiseFitResult f = Analyse(log, &adev);
+  // The 8-sample average shapes the taus up to a few times 0.08 s.
+  EXPECT_GE(f.fitted_tau_range_s[0], 0.08) << f.excluded_why;
+  EXPECT_LE(f.fitted_tau_range_s[0], 0.64) << f.excluded_why;
+  EXPECT_FALSE(f.excluded_why.empty());
+  ASSERT_FALSE(f.terms[kN_deg_rt_h].undetermined);
+  EXPECT_NEAR(f.terms[kN_deg_rt_h].value, 2.4, 0.05 * 2.4);
+  // The model meets the data inside the fitted range.
+  const NoiseModelCheck check = CheckNoiseModel(adev, 1.0, f);
+
+  EXPECT_EQ(check.missed, 0) << check.MissedText();
+  // Without the exclusion, the filtered octaves pull the fit: it misses.
+  NoiseFitOptions all;
+  all.detect_bandwidth = false;
+  std::vector<AdevPoint> adev_all;
+  const NoiseFitResult g = Analyse(log, &adev_all, all);
+  EXPECT_EQ(g.fitted_tau_range_s[0], 0.01);
+  EXPECT_GT(CheckNoiseModel(adev_all, 1.0, g).missed, 0);
+}
+
+TEST(MemsNoise, TauMinOverridesTheDetection) {
+  const MemsLog log = MakeMemsLog(200000, 8, 22);
+  NoiseFitOptions o;
+  o.tau_min_s = 1.0;
+  std::vector<AdevPoint> adev;
+  const NoiseFitResult f = Analyse(log, &adev, o);
+  EXPECT_NEAR(f.fitted_tau_range_s[0], 1.28, 0.01);  // the first octave from 1 s
+  EXPECT_NE(f.excluded_why.find("--tau-min"), std::string::npos);
+}
+
+TEST(MemsNoise, UnfilteredWhiteNoiseLosesNoTau) {
+  NoiseTerms t;
+  t[kN_deg_rt_h] = 0.6;
+  RandomDrift d(t, 100, 1, 1, 5);
+  MemsLog log;
+  log.tau0_s = 0.01;
+  for (int i = 0; i < 400000; ++i) log.rate_deg_h.push_back(d.Next_deg_h());
+  std::vector<AdevPoint> adev;
+  const NoiseFitResult f = Analyse(log, &adev);
+  EXPECT_EQ(f.fitted_tau_range_s[0], 0.01);
+  EXPECT_TRUE(f.excluded_why.empty()) << f.excluded_why;
+}
+
+}  // namespace
+}  // namespace gyrocal
