@@ -21,7 +21,9 @@ int RunExport(int argc, char** argv) {
       ("update-rate-hz", po::value<double>(), "IMU sample rate, for kalibr")
       ("rostopic", po::value(&options.rostopic)->default_value("/imu0"), "rostopic, for kalibr")
       ("accel-noise-density", po::value<double>(), "accelerometer noise density, m/s^2/sqrt(Hz), for kalibr")
-      ("accel-random-walk", po::value<double>(), "accelerometer random walk, m/s^3/sqrt(Hz), for kalibr");
+      ("accel-random-walk", po::value<double>(), "accelerometer random walk, m/s^3/sqrt(Hz), for kalibr")
+      ("strict", po::bool_switch(&options.strict),
+       "refuse an undetermined K for kalibr instead of writing its upper bound");
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal export --spec S --to kalibr|matlab|json --out F", desc, &vm)) return 0;
   ExportFormat format;

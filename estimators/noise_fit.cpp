@@ -288,6 +288,15 @@ class TermSelector {
 
   bool Valid(const Fit& fit) const {
     if (!fit.ok) return false;
+    // A Gauss-Markov term at the edge of the fitted taus is not resolved. At
+    // the short end (T_c within two octaves of the shortest tau) it is white
+    // noise plus a shape of the first octaves, the very place a sensor's
+    // filter leaves its mark; at the long end (its Allan peak, 1.89 T_c, in
+    // the last octave) an unfinished rise.
+    if (fit.on[kMarkovVar]) {
+      const double tc = std::exp(fit.p[kMarkovTc]);
+      if (tc < 4 * pts_.front().tau_s || 1.89 * tc > pts_.back().tau_s / 2) return false;
+    }
     for (int k = 0; k <= kMarkovVar; ++k) {
       if (!fit.on[k]) continue;
       if (!(fit.sd[k] > 0) || 2.0 * kCorrelation * fit.sd[k] > 1.0) return false;
@@ -450,6 +459,18 @@ std::vector<AdevPoint> FittedPoints(const std::vector<AdevPoint>& adev, const No
   return pts;
 }
 
+// Each power-law term alone under the upper bound of every point.
+void UpperBounds(const std::vector<AdevPoint>& pts, double rate_to_deg_h, NoiseFitResult* out) {
+  for (int k = 0; k < kPowerLawTerms; ++k) {
+    const NoiseIndex term = static_cast<NoiseIndex>(k);
+    for (const AdevPoint& p : pts) {
+      const double hi = p.adev_hi * rate_to_deg_h;
+      const double v = TermValueFromAvarCoefficient(term, hi * hi / std::pow(p.tau_s, AvarTauPower(term)));
+      if (!out->upper_bounds[k] || v < *out->upper_bounds[k]) out->upper_bounds[k] = v;
+    }
+  }
+}
+
 }  // namespace
 
 NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_deg_h, const NoiseFitOptions& options) {
@@ -462,6 +483,7 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_
   out.chi2 = best.chi2;
   ToTermEstimates(best, pts, &out);
   AnnexCReadOuts(pts, rate_to_deg_h, &out);
+  UpperBounds(pts, rate_to_deg_h, &out);
   return out;
 }
 
@@ -538,6 +560,7 @@ void ApplyNoiseFit(const NoiseFitResult& fit, const std::string& given_source, S
     e.note = e.undetermined ? "not shown by the data (" + source + ")" : source;
     if (e.undetermined) e.value = 0;
     if (e.undetermined && k == kB_deg_h) e.upper_bound = fit.B_upper_bound_deg_h;
+    if (e.undetermined && k < kPowerLawTerms && k != kB_deg_h) e.upper_bound = fit.upper_bounds[k];
     spec->noise[k] = e;
   }
 }

@@ -24,7 +24,9 @@ std::string Kalibr(const Spec& spec, const std::string& path, const ExportOption
   if (!o.update_rate_hz || !(*o.update_rate_hz > 0))
     throw Error("kalibr export needs --update-rate-hz (the IMU's sample rate; a spec does not hold it)");
   const double n = Need(spec.noise[kN_deg_rt_h], "N_deg_rt_h", path, "Kalibr's gyroscope_noise_density");
-  const double k = Need(spec.noise[kK_deg_h_rt_h], "K_deg_h_rt_h", path, "Kalibr's gyroscope_random_walk");
+  const Estimate& K = spec.noise[kK_deg_h_rt_h];
+  const bool k_from_bound = K.undetermined && K.upper_bound && !o.strict;
+  const double k = k_from_bound ? *K.upper_bound : Need(K, "K_deg_h_rt_h", path, "Kalibr's gyroscope_random_walk");
   std::string s;
   s += "# Kalibr IMU noise model (imu.yaml) from gyrocal spec " + path + "\n";
   s += "# gyro: " + spec.gyro_model + " " + spec.gyro_serial + "\n";
@@ -32,6 +34,9 @@ std::string Kalibr(const Spec& spec, const std::string& path, const ExportOption
        " deg/sqrt(h))\n";
   s += "# gyroscope_random_walk   = K_deg_h_rt_h / 60 * pi/180 / 3600  [rad/s^2/sqrt(Hz)] (K = " + FormatDouble(k) +
        " deg/h/sqrt(h))\n";
+  if (k_from_bound)
+    s += "# K is undetermined in the spec (the data show no rate random walk): gyroscope_random_walk is its\n"
+         "# upper bound, the +1/2 line through the Allan deviation's 68% upper bounds (--strict refuses instead)\n";
   if (!o.accel_noise_density || !o.accel_random_walk) {
     s += "# The accelerometer fields Kalibr also reads are not part of a gyro spec: add\n";
     s += "# accelerometer_noise_density and accelerometer_random_walk from the accelerometer's calibration\n";

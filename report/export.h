@@ -17,6 +17,9 @@ struct ExportOptions {
   // spec): written when given, else the file says to add them.
   std::optional<double> accel_noise_density;  // m/s^2/sqrt(Hz)
   std::optional<double> accel_random_walk;    // m/s^3/sqrt(Hz)
+  // An undetermined K: Kalibr's random walk from its upper bound (with a
+  // comment), unless strict, which refuses as for any undetermined value.
+  bool strict = false;
 };
 
 // Throws Error naming the spec key when the target needs a value the spec

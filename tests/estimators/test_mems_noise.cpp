@@ -65,6 +65,11 @@ TEST(MemsNoise, TheFilterRegionIsLeftOutAndTheTermsFitTheRest) {
   EXPECT_FALSE(f.excluded_why.empty());
   ASSERT_FALSE(f.terms[kN_deg_rt_h].undetermined);
   EXPECT_NEAR(f.terms[kN_deg_rt_h].value, 2.4, 0.05 * 2.4);
+  // Every power-law term has a bound (its Allan variance alone under every
+  // point's 68% upper bound): at least the fitted N, and near B's floor.
+  for (int k = 0; k < 5; ++k) ASSERT_TRUE(f.upper_bounds[k]) << kNoise[k].key;
+  EXPECT_GE(*f.upper_bounds[kN_deg_rt_h], f.terms[kN_deg_rt_h].value);
+  EXPECT_GT(*f.upper_bounds[kB_deg_h], 30.0 * 0.9);
   // The model meets the data inside the fitted range.
   const NoiseModelCheck check = CheckNoiseModel(adev, 1.0, f);
 
@@ -86,6 +91,37 @@ TEST(MemsNoise, TauMinOverridesTheDetection) {
   const NoiseFitResult f = Analyse(log, &adev, o);
   EXPECT_NEAR(f.fitted_tau_range_s[0], 1.28, 0.01);  // the first octave from 1 s
   EXPECT_NE(f.excluded_why.find("--tau-min"), std::string::npos);
+}
+
+// A Gauss-Markov term whose correlation time lies below the second tau
+// shapes only the first octaves: fitted, its T_c pins at the bound. That is
+// not a term: on the exact curve of white noise plus such a process (T_c 8
+// ms, taus from 10 ms) no Gauss-Markov term within two octaves of the
+// shortest tau is reported.
+TEST(MemsNoise, AGaussMarkovTermAtTheEdgeIsNotATerm) {
+  NoiseTerms t;
+  t[kN_deg_rt_h] = 0.3;
+  t[kMarkovSigma_deg_h] = 150;
+  t[kMarkovTau_s] = 0.008;
+  std::vector<AdevPoint> adev;
+  for (int k = 0; k < 15; ++k) {
+    AdevPoint p;
+    p.tau_s = 0.01 * std::pow(2.0, k);
+    p.adev = std::sqrt(NoiseAvar_deg_h2(t, p.tau_s));
+    p.edf = 2e4 / std::pow(2.0, k);
+    p.adev_lo = p.adev * (1 - std::sqrt(0.5 / p.edf));
+    p.adev_hi = p.adev * (1 + std::sqrt(0.5 / p.edf));
+    adev.push_back(p);
+  }
+  NoiseFitOptions o;
+  o.detect_bandwidth = false;
+  const NoiseFitResult f = FitNoiseTerms(adev, 1.0, o);
+  // Without the rule the fit reports T_c = 0.02 s, pinned at its bound.
+  // (With it, the selection may still give the shape to a term further in:
+  // the term selection itself is not settled here yet.)
+  EXPECT_TRUE(f.terms[kMarkovSigma_deg_h].undetermined || f.terms[kMarkovTau_s].value >= 4 * 0.01)
+      << f.terms[kMarkovTau_s].value << " s, " << f.terms[kMarkovSigma_deg_h].value << " deg/h";
+  ASSERT_FALSE(f.terms[kN_deg_rt_h].undetermined);
 }
 
 TEST(MemsNoise, UnfilteredWhiteNoiseLosesNoTau) {

@@ -75,6 +75,14 @@ TEST(Export, KalibrNeedsNAndKAndTheRate) {
   s.noise[kK_deg_h_rt_h].undetermined = true;
   testing::ExpectError([&] { ExportSpec(s, "s.yaml", ExportFormat::kKalibr, o); }, "s.yaml", 0,
                        "K_deg_h_rt_h is undetermined in the spec, and Kalibr's gyroscope_random_walk needs it");
+  // With an upper bound, the random walk is that bound, said so in a comment;
+  // --strict refuses it all the same.
+  s.noise[kK_deg_h_rt_h].upper_bound = 60.0;  // 60 deg/h/sqrt(h) = 1 deg/h/sqrt(s) = pi/180/3600 rad/s^2/sqrt(Hz)
+  const std::string y = ExportSpec(s, "s.yaml", ExportFormat::kKalibr, o);
+  EXPECT_NEAR(YamlValue(y, "gyroscope_random_walk"), M_PI / 180 / 3600, 1e-15);
+  EXPECT_NE(y.find("K is undetermined in the spec"), std::string::npos) << y;
+  o.strict = true;
+  EXPECT_THROW(ExportSpec(s, "s.yaml", ExportFormat::kKalibr, o), Error);
 }
 
 TEST(Export, MatlabGyroparamsUnitsByHand) {
