@@ -381,33 +381,69 @@ void ToTermEstimates(const Fit& best, const std::vector<AdevPoint>& pts, NoiseFi
   }
 }
 
-// Annex C read-outs: N and K from the points on the -1/2 and +1/2 slope
-// lines (local slope within 0.15), B from the minimum / 0.664.
-void AnnexCReadOuts(const std::vector<AdevPoint>& pts, double rate_to_deg_h, NoiseFitResult* out) {
-  double sum_n = 0, sum_k = 0;
-  int count_n = 0, count_k = 0;
-  out->B_floor_deg_h = INFINITY;
-  for (size_t i = 0; i < pts.size(); ++i) {
-    const double a = pts[i].adev * rate_to_deg_h, tau = pts[i].tau_s;
-    if (a / 0.664 < out->B_floor_deg_h) out->B_upper_bound_deg_h = pts[i].adev_hi * rate_to_deg_h / 0.664;
-    out->B_floor_deg_h = std::min(out->B_floor_deg_h, a / 0.664);
-    auto slope = [&](size_t j, size_t k) {
-      return std::log(pts[k].adev / pts[j].adev) / std::log(pts[k].tau_s / pts[j].tau_s);
-    };
-    const double s_left = i > 0 ? slope(i - 1, i) : NAN, s_right = i + 1 < pts.size() ? slope(i, i + 1) : NAN;
-    auto near = [](double s, double target) { return std::isfinite(s) && std::abs(s - target) < 0.15; };
-    if (near(s_left, -0.5) || near(s_right, -0.5)) {
-      sum_n += std::log(a * std::sqrt(tau));
-      ++count_n;
+// The Annex C slope line of `target` (-1/2 for N, +1/2 for K): the longest
+// run of consecutive points whose local slopes (point to next point) all lie
+// within kSlopeTolerance of it, at least one octave; its level is the
+// edf-weighted mean of ln(adev tau^-target) over the run, with the standard
+// deviation of that mean, sqrt(1/(2 sum edf)), times sqrt(3) for the overlap
+// of octave estimates (the factor the fit uses, kCorrelation).
+constexpr double kSlopeTolerance = 0.15;
+struct SlopeLine {
+  double level = 0, ln_sigma = 0;  // ln of adev tau^-target, deg/h units
+  std::array<double, 2> taus_s{};
+};
+std::optional<SlopeLine> ReadSlopeLine(const std::vector<AdevPoint>& pts, double rate_to_deg_h, double target) {
+  auto near = [&](size_t i) {
+    const double s = std::log(pts[i + 1].adev / pts[i].adev) / std::log(pts[i + 1].tau_s / pts[i].tau_s);
+    return std::isfinite(s) && std::abs(s - target) < kSlopeTolerance;
+  };
+  size_t best_begin = 0, best_len = 0;
+  for (size_t i = 0; i + 1 < pts.size();) {
+    if (!near(i)) {
+      ++i;
+      continue;
     }
-    if (near(s_left, 0.5) || near(s_right, 0.5)) {
-      sum_k += std::log(a / std::sqrt(tau));
-      ++count_k;
+    size_t j = i;
+    while (j + 1 < pts.size() && near(j)) ++j;  // points i..j
+    if (j - i > best_len) {
+      best_begin = i;
+      best_len = j - i;
     }
+    i = j;
   }
-  // The line's level, squared, is the term's Allan-variance coefficient.
-  if (count_n) out->N_slope_deg_rt_h = TermValueFromAvarCoefficient(kN_deg_rt_h, std::exp(2.0 * sum_n / count_n));
-  if (count_k) out->K_slope_deg_h_rt_h = TermValueFromAvarCoefficient(kK_deg_h_rt_h, std::exp(2.0 * sum_k / count_k));
+  if (best_len == 0) return std::nullopt;
+  SlopeLine line;
+  double sum = 0, edf = 0;
+  for (size_t i = best_begin; i <= best_begin + best_len; ++i) {
+    sum += pts[i].edf * std::log(pts[i].adev * rate_to_deg_h * std::pow(pts[i].tau_s, -target));
+    edf += pts[i].edf;
+  }
+  line.level = sum / edf;
+  line.ln_sigma = kCorrelation * std::sqrt(0.5 / edf);
+  line.taus_s = {pts[best_begin].tau_s, pts[best_begin + best_len].tau_s};
+  return line;
+}
+
+// Annex C read-outs: N and K from their slope lines, B from the minimum / 0.664.
+void AnnexCReadOuts(const std::vector<AdevPoint>& pts, double rate_to_deg_h, NoiseFitResult* out) {
+  out->B_floor_deg_h = INFINITY;
+  for (const AdevPoint& p : pts) {
+    const double a = p.adev * rate_to_deg_h;
+    if (a / 0.664 < out->B_floor_deg_h) out->B_upper_bound_deg_h = p.adev_hi * rate_to_deg_h / 0.664;
+    out->B_floor_deg_h = std::min(out->B_floor_deg_h, a / 0.664);
+  }
+  // The line's level, squared, is the term's Allan-variance coefficient; the
+  // value goes as the level, so its relative sigma is the level's.
+  if (const auto n = ReadSlopeLine(pts, rate_to_deg_h, -0.5)) {
+    out->N_slope_deg_rt_h = TermValueFromAvarCoefficient(kN_deg_rt_h, std::exp(2.0 * n->level));
+    out->N_slope_sigma = *out->N_slope_deg_rt_h * n->ln_sigma;
+    out->N_slope_taus_s = n->taus_s;
+  }
+  if (const auto k = ReadSlopeLine(pts, rate_to_deg_h, 0.5)) {
+    out->K_slope_deg_h_rt_h = TermValueFromAvarCoefficient(kK_deg_h_rt_h, std::exp(2.0 * k->level));
+    out->K_slope_sigma = *out->K_slope_deg_h_rt_h * k->ln_sigma;
+    out->K_slope_taus_s = k->taus_s;
+  }
 }
 
 }  // namespace

@@ -34,8 +34,12 @@ struct NoiseFitResult {
   double chi2 = 0;
   int points = 0;
   // Annex C slope-line read-outs, as a cross-check: N on the -1/2 line at
-  // tau = 1 h, K on the +1/2 line at tau = 3 h, B = flat minimum / 0.664.
+  // tau = 1 h, K on the +1/2 line at tau = 3 h, each from one contiguous run
+  // of taus whose local slope is within 0.15 of the line's, with its sigma
+  // and the run's taus; B = flat minimum / 0.664.
   std::optional<double> N_slope_deg_rt_h, K_slope_deg_h_rt_h;
+  std::optional<double> N_slope_sigma, K_slope_sigma;
+  std::array<double, 2> N_slope_taus_s{}, K_slope_taus_s{};
   double B_floor_deg_h = 0;
   // How large B can be: the flicker floor 0.664 B lies under the curve at
   // every tau, so B <= (68% upper bound of the lowest point) / 0.664.

@@ -27,12 +27,18 @@ std::string NoiseTermTable(const NoiseFitResult& fit) {
     out += line;
   }
   if (!absent.empty()) out += "not detected: " + absent + "\n";
+  auto read_out = [](const std::optional<double>& v, const std::optional<double>& sigma,
+                     const std::array<double, 2>& taus, const char* none) {
+    if (!v) return std::string(none);
+    char text[120];
+    std::snprintf(text, sizeof text, "%s (taus %.4g to %.4g s)", ValueWithSigma(*v, sigma).c_str(), taus[0], taus[1]);
+    return std::string(text);
+  };
   std::snprintf(line, sizeof line,
-                "Annex C read-outs: N (-1/2 line at 1 h) %s deg/sqrt(h), K (+1/2 line at 3 h) %s deg/h/sqrt(h), "
-                "B (minimum / 0.664) %.6g deg/h\n",
-                fit.N_slope_deg_rt_h ? RoundToSigma(*fit.N_slope_deg_rt_h, std::nullopt).value.c_str() : "no -1/2 region",
-                fit.K_slope_deg_h_rt_h ? RoundToSigma(*fit.K_slope_deg_h_rt_h, std::nullopt).value.c_str()
-                                       : "no +1/2 region",
+                "Annex C read-outs (one contiguous run of local slopes within 0.15 of the line's): N (-1/2 line at "
+                "1 h) %s deg/sqrt(h), K (+1/2 line at 3 h) %s deg/h/sqrt(h), B (minimum / 0.664) %.6g deg/h\n",
+                read_out(fit.N_slope_deg_rt_h, fit.N_slope_sigma, fit.N_slope_taus_s, "no -1/2 region").c_str(),
+                read_out(fit.K_slope_deg_h_rt_h, fit.K_slope_sigma, fit.K_slope_taus_s, "no +1/2 region").c_str(),
                 fit.B_floor_deg_h);
   out += line;
   return out;

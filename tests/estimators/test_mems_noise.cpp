@@ -124,6 +124,34 @@ TEST(MemsNoise, AGaussMarkovTermAtTheEdgeIsNotATerm) {
   ASSERT_FALSE(f.terms[kN_deg_rt_h].undetermined);
 }
 
+// The Annex C -1/2 read-out takes one contiguous run: two stray long-tau
+// points whose slope between them happens to be -1/2 (at four times the
+// white level) do not pull N, as they did when every such point counted.
+TEST(MemsNoise, TheSlopeReadOutUsesOneContiguousRun) {
+  NoiseTerms t;
+  t[kN_deg_rt_h] = 2.5;
+  t[kB_deg_h] = 30;
+  std::vector<AdevPoint> adev;
+  for (int k = 0; k < 16; ++k) {
+    AdevPoint p;
+    p.tau_s = 0.01 * std::pow(2.0, k);
+    p.adev = std::sqrt(NoiseAvar_deg_h2(t, p.tau_s));
+    p.edf = 1e4 / std::pow(2.0, k) + 1;
+    p.adev_lo = p.adev * (1 - std::sqrt(0.5 / p.edf));
+    p.adev_hi = p.adev * (1 + std::sqrt(0.5 / p.edf));
+    adev.push_back(p);
+  }
+  adev[14].adev = 4 * 150.0 / std::sqrt(adev[14].tau_s);  // 4 x the white line, slope -1/2 between them
+  adev[15].adev = 4 * 150.0 / std::sqrt(adev[15].tau_s);
+  NoiseFitOptions o;
+  o.detect_bandwidth = false;
+  const NoiseFitResult f = FitNoiseTerms(adev, 1.0, o);
+  ASSERT_TRUE(f.N_slope_deg_rt_h && f.N_slope_sigma);
+  EXPECT_NEAR(*f.N_slope_deg_rt_h, 2.5, 0.05 * 2.5);
+  EXPECT_LT(f.N_slope_taus_s[1], 100.0);
+  EXPECT_GT(*f.N_slope_sigma, 0.0);
+}
+
 TEST(MemsNoise, UnfilteredWhiteNoiseLosesNoTau) {
   NoiseTerms t;
   t[kN_deg_rt_h] = 0.6;

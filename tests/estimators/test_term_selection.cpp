@@ -142,8 +142,9 @@ TEST(TermSelection, TermsTheGyroHasAreKept) {
     const FitResult f = SimulateAndSelect(truth, plan, 7200 + seed, nominal);
     ASSERT_TRUE(f.converged);
     for (int k = kNumCoreParams; k < kNumParams; ++k) {
-      if (std::abs(truth.parameters[k].value) > 5 * *crb.sigma_all_terms[k])
+      if (std::abs(truth.parameters[k].value) > 5 * *crb.sigma_all_terms[k]) {
         EXPECT_FALSE(f.tests[k].dropped) << kParams[k].key << " seed " << seed;
+      }
     }
   }
 }
