@@ -618,6 +618,8 @@ TEST(CliAllan, PlotWithAndWithoutGnuplot) {
     const std::string svg = testing::ReadText(dir.File("a.svg"));
     EXPECT_NE(svg.find("<svg"), std::string::npos);
     EXPECT_NE(svg.find("fitted total"), std::string::npos);
+    EXPECT_NE(svg.find("model / data"), std::string::npos);  // the residual panel
+    EXPECT_NE(svg.find("fitted taus"), std::string::npos);   // the shaded range
   }
   // Without gnuplot on the PATH: a message, no plot, the table still written.
   std::filesystem::remove(dir.File("a.csv"));
