@@ -173,11 +173,16 @@ double ModelAvar(const Fit& f, double tau) {
 constexpr double kCorrelation = 1.7320508075688772;
 
 // Largest share of the model variance the term carries over the taus.
-double MaxShare(const Fit& f, int k, const std::vector<AdevPoint>& pts) {
+// The most a term stands out of the Allan variance's own scatter: its share
+// of the model at a tau over twice the relative standard deviation of the
+// variance estimate there, sqrt(2 / edf). At least 1 somewhere: visible.
+double MaxVisibility(const Fit& f, int k, const std::vector<AdevPoint>& pts) {
   double best = 0;
-  for (const auto& p : pts) best = std::max(best, TermAvar(f, k, p.tau_s) / ModelAvar(f, p.tau_s));
+  for (const auto& p : pts)
+    best = std::max(best, TermAvar(f, k, p.tau_s) / ModelAvar(f, p.tau_s) / (2 * std::sqrt(2 / p.edf)));
   return best;
 }
+
 
 // The points the fit uses, by tau: finite and positive, each tau at least
 // twice the one before. The weights treat the points as independent, with
@@ -197,8 +202,8 @@ std::vector<AdevPoint> FitPoints(const std::vector<AdevPoint>& adev) {
 
 // Chooses the noise terms of one set of points. Every subset of the
 // power-law terms is fitted; a subset counts only when each of its terms is
-// 2 sigma from zero (sigma scaled by kCorrelation) and carries a quarter of
-// the variance somewhere. Of those, the one with the least chi^2/3 +
+// 2 sigma from zero (sigma scaled by kCorrelation) and stands out of the
+// Allan variance's own scatter somewhere (MaxVisibility). Of those, the one with the least chi^2/3 +
 // 2 (terms) wins (Akaike, with chi^2 at a third, see kCorrelation). A
 // Gauss-Markov term joins the subsets of up to three power-law terms,
 // started at each tau in turn (its Allan peak sits at 1.89 T_c).
@@ -300,7 +305,7 @@ class TermSelector {
     for (int k = 0; k <= kMarkovVar; ++k) {
       if (!fit.on[k]) continue;
       if (!(fit.sd[k] > 0) || 2.0 * kCorrelation * fit.sd[k] > 1.0) return false;
-      if (MaxShare(fit, k, pts_) < 0.25) return false;  // must carry a quarter of the variance somewhere
+      if (MaxVisibility(fit, k, pts_) < 1) return false;  // must stand out of the scatter somewhere
     }
     return true;
   }
@@ -351,7 +356,7 @@ class TermSelector {
 };
 
 // The chosen fit's terms in file units (calib/noise.h), each with its sigma
-// and the taus where it carries a quarter of the variance.
+// and the taus where it is visible (MaxVisibility).
 void ToTermEstimates(const Fit& best, const std::vector<AdevPoint>& pts, NoiseFitResult* out) {
   for (int k = 0; k <= kMarkovVar; ++k) {
     if (!best.on[k]) continue;
@@ -364,8 +369,8 @@ void ToTermEstimates(const Fit& best, const std::vector<AdevPoint>& pts, NoiseFi
     // the single point that shows it best: sigma(ln c) >= sqrt(2/edf) / share.
     e.sigma = 0.5 * kCorrelation * best.sd[k] * e.value;
     double lo = INFINITY, hi = 0;
-    for (const auto& p : pts) {
-      if (TermAvar(best, k, p.tau_s) >= 0.25 * ModelAvar(best, p.tau_s)) {
+    for (const auto& p : pts) {  // where it is visible (MaxVisibility)
+      if (TermAvar(best, k, p.tau_s) >= 2 * std::sqrt(2 / p.edf) * ModelAvar(best, p.tau_s)) {
         lo = std::min(lo, p.tau_s);
         hi = std::max(hi, p.tau_s);
       }

@@ -5,8 +5,9 @@
 // sqrt(edf/2) (the standard deviation of ln of a chi-square variance
 // estimate is sqrt(2/edf)), and its expected bias -1/edf is taken out. The
 // coefficients are fitted as logarithms, so they stay positive. Terms are then
-// selected: of every subset whose terms are each 2 sigma from zero and carry
-// a quarter of the variance somewhere, the one with the least chi^2/3 +
+// selected: of every subset whose terms are each 2 sigma from zero and
+// visible somewhere (the term's share of the variance at a tau exceeds twice
+// the estimate's relative scatter there, 2 sqrt(2/edf)), the one with the least chi^2/3 +
 // 2 (terms) wins (Akaike; chi^2 at a third because the octave estimates
 // overlap). A term the data does not show gets no value. A Gauss-Markov term
 // (sigma_M, T_c) joins subsets of up to three power-law terms, with T_c
@@ -25,8 +26,8 @@ namespace gyrocal {
 
 struct NoiseFitResult {
   // Indexed by NoiseIndex, in file units (calib/params.h kNoise): a term the
-  // data shows has a value, a sigma and the taus where it carries a quarter
-  // of the variance (tau_range_s); the others are undetermined.
+  // data shows has a value, a sigma and the taus where it is visible
+  // (tau_range_s); the others are undetermined.
   std::array<Estimate, kNoiseSize> terms;
   NoiseFitResult() {
     for (Estimate& e : terms) e.undetermined = true;

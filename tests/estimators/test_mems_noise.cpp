@@ -152,6 +152,28 @@ TEST(MemsNoise, TheSlopeReadOutUsesOneContiguousRun) {
   EXPECT_GT(*f.N_slope_sigma, 0.0);
 }
 
+// Pulse output: S0 = 0.5 arcsec, N = 0.1 deg/sqrt(h) at 100 Hz. The
+// quantization is plain at the first taus (a sixth of the variance at 10 ms,
+// where the edf is near 1e6): Q within 15% of S0/sqrt(12), N within 2%.
+TEST(MemsNoise, QuantizationOfPulsesIsFound) {
+  NoiseTerms t;
+  t[kN_deg_rt_h] = 0.1;
+  RandomDrift d(t, 100, 1, 1, 8);
+  AngleQuantizer pulses(0.5);
+  MemsLog log;
+  log.tau0_s = 0.01;
+  for (int i = 0; i < 1000000; ++i) {
+    const double counts = pulses.Counts((15.0 + d.Next_deg_h()) / 3600.0 * 0.01);
+    log.rate_deg_h.push_back(counts * 0.5 / 0.01);  // arcsec/s = deg/h
+  }
+  std::vector<AdevPoint> adev;
+  const NoiseFitResult f = Analyse(log, &adev);
+  ASSERT_FALSE(f.terms[kQ_arcsec].undetermined);
+  EXPECT_NEAR(f.terms[kQ_arcsec].value, 0.5 / std::sqrt(12.0), 0.15 * 0.5 / std::sqrt(12.0));
+  ASSERT_FALSE(f.terms[kN_deg_rt_h].undetermined);
+  EXPECT_NEAR(f.terms[kN_deg_rt_h].value, 0.1, 0.002);
+}
+
 TEST(MemsNoise, UnfilteredWhiteNoiseLosesNoTau) {
   NoiseTerms t;
   t[kN_deg_rt_h] = 0.6;
