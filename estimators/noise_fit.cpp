@@ -512,15 +512,44 @@ void UpperBounds(const std::vector<AdevPoint>& pts, double rate_to_deg_h, NoiseF
   }
 }
 
+// The white line's test stops where a filter's mark falls under 3%; the
+// model fitted to the points above the shortest remaining one (with any
+// flicker the line could not know of) then judges it: while it lies below
+// that model by more than three of its standard deviations and 1%, it goes
+// too (at most four more).
+Fit DropFilteredPoints(double rate_to_deg_h, Fit best, std::vector<AdevPoint>* pts, NoiseFitResult* out) {
+  for (int drop = 0; drop < 4 && pts->size() > 6; ++drop) {
+    // Judged by the model of the points above it, which it did not pull.
+    const AdevPoint first = pts->front();
+    const std::vector<AdevPoint> rest(pts->begin() + 1, pts->end());
+    const Fit without = TermSelector(rest, rate_to_deg_h).Choose();
+    const double below = 0.5 * std::log(ModelAvar(without, first.tau_s)) - std::log(first.adev * rate_to_deg_h);
+    if (!(below > std::max(3.0 * LnSd(first), 0.01))) break;
+    *pts = rest;
+    best = without;
+    char text[240];
+    std::snprintf(text, sizeof text,
+                  "taus up to %g s left out: below the white-noise line of the octaves above them or below the "
+                  "fitted model (the sensor's own low-pass filtering or decimation, which no term represents; "
+                  "--tau-min overrides)",
+                  first.tau_s);
+    out->excluded_why = text;
+  }
+  out->points = static_cast<int>(pts->size());
+  out->fitted_tau_range_s = {pts->front().tau_s, pts->back().tau_s};
+  return best;
+}
+
 }  // namespace
 
 NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_deg_h, const NoiseFitOptions& options) {
   NoiseFitResult out;
-  const std::vector<AdevPoint> pts = FittedPoints(adev, options, &out.excluded_why);
+  std::vector<AdevPoint> pts = FittedPoints(adev, options, &out.excluded_why);
   out.points = static_cast<int>(pts.size());
   if (!pts.empty()) out.fitted_tau_range_s = {pts.front().tau_s, pts.back().tau_s};
   if (pts.size() < 2) return out;
-  const Fit best = TermSelector(pts, rate_to_deg_h).Choose();
+  Fit best = TermSelector(pts, rate_to_deg_h).Choose();
+  if (options.detect_bandwidth && !options.tau_min_s) best = DropFilteredPoints(rate_to_deg_h, best, &pts, &out);
   out.chi2 = best.chi2;
   ToTermEstimates(best, pts, &out);
   AnnexCReadOuts(pts, rate_to_deg_h, &out);

@@ -60,7 +60,7 @@ struct NoiseFitResult {
 // Which short taus the fit leaves out.
 //  - By default, the sensor's own bandwidth: from the shortest tau up, the
 //    points that lie below the white-noise (-1/2) line through the next three
-//    octaves, by more than three of their standard deviations and 3%, are
+//    octaves, by more than three of their standard deviations and 1%, are
 //    the work of an internal low-pass filter or decimation, which no Annex C
 //    term represents. (Quantization lies above that line: it is a term.)
 //  - tau_min_s: the taus below it, instead.

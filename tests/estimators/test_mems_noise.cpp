@@ -59,9 +59,10 @@ TEST(MemsNoise, TheFilterRegionIsLeftOutAndTheTermsFitTheRest) {
   const MemsLog log = MakeMemsLog(1000000, 8, 21);
   std::vector<AdevPoint> adev;
   const NoiseFitResult f = Analyse(log, &adev);
-  // The 8-sample average shapes the taus up to a few times 0.08 s.
+  // The 8-sample average shapes the taus up to several times 0.08 s (its
+  // mark fades as 1/tau: 2% at 0.64 s).
   EXPECT_GE(f.fitted_tau_range_s[0], 0.08) << f.excluded_why;
-  EXPECT_LE(f.fitted_tau_range_s[0], 0.64) << f.excluded_why;
+  EXPECT_LE(f.fitted_tau_range_s[0], 1.28) << f.excluded_why;
   EXPECT_FALSE(f.excluded_why.empty());
   ASSERT_FALSE(f.terms[kN_deg_rt_h].undetermined);
   EXPECT_NEAR(f.terms[kN_deg_rt_h].value, 2.4, 0.05 * 2.4);
