@@ -119,7 +119,7 @@ bool AddCampaignFlicker(const Plan& plan, const CampaignFit& fitted, double full
   RawResidualsAndJacobian(run.observations.bins, run.fit, plan.T_ref_C, full_scale_deg_h, &r, &J);
   std::vector<std::string> ids;
   for (const Station& st : plan.stations) ids.push_back(st.id);
-  const double B = MaximumLikelihoodB_deg_h(run.observations.bins, terms, J, r, ids);
+  const double B = FlickerOfResiduals_deg_h(run.observations.bins, terms, J, r, ids);
   if (!(B > 0)) return false;
   terms[kB_deg_h] = B;
   char text[200];

@@ -107,7 +107,7 @@ std::array<Estimate, kParams.size()> RunParameters(const FitResult& f) {
   return p;
 }
 
-RunFitSummary RunSummary(const FitResult& f, const FitOptions& options, const Spec* nominal) {
+RunFitSummary RunSummary(const FitResult& f, const FitOptions& options) {
   RunFitSummary s;
   s.residuals = f.residuals;
   s.parameters_estimated = static_cast<int>(f.id.determined.size());
@@ -115,7 +115,6 @@ RunFitSummary RunSummary(const FitResult& f, const FitOptions& options, const Sp
   s.dof = f.dof;
   s.residual_rms_whitened = f.residuals > 0 ? std::sqrt(f.chi2 / f.residuals) : 0.0;
   s.sigma_scale = f.sigma_scale;
-  (void)nominal;
   s.noise_model = f.noise_model;
   s.loss = options.loss == FitOptions::Loss::kNone    ? "none"
            : options.loss == FitOptions::Loss::kHuber ? "huber"
@@ -132,13 +131,13 @@ RunFitSummary RunSummary(const FitResult& f, const FitOptions& options, const Sp
   return s;
 }
 
-FitSection FitSectionOf(const Plan& plan, const std::vector<RunFit>& runs, const CampaignEstimate& est, const FitOptions& options,
-                        const Spec* nominal, const std::string& noise_source) {
+FitSection FitSectionOf(const Plan& plan, const std::vector<RunFit>& runs, const CampaignEstimate& est,
+                        const FitOptions& options, const std::string& noise_source) {
   FitSection fit;
   fit.noise_section = noise_source;
   fit.runs = static_cast<int>(runs.size());
   for (const auto& r : runs) {
-    fit.per_run.push_back(RunSummary(r.fit, options, nominal));
+    fit.per_run.push_back(RunSummary(r.fit, options));
     for (StationFitRow& row : fit.per_run.back().stations) {
       const std::vector<int64_t>& missing = r.observations.missing_samples;
       for (size_t si = 0; si < missing.size(); ++si)
@@ -253,7 +252,7 @@ Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<Run
     noise_source = "Allan analysis of station " + allan->station;
     ApplyNoiseFit(allan->fit, noise_source, &spec);
   }
-  spec.fit = FitSectionOf(plan, runs, est, options, nominal, noise_source);
+  spec.fit = FitSectionOf(plan, runs, est, options, noise_source);
   CovarianceSection cov;
   for (int k : est.determined) cov.parameters.push_back(kParams[k].key);
   cov.matrix = est.covariance;

@@ -64,7 +64,7 @@ double MinusTwoLogLikelihood(const BinCovariance& c, const Eigen::MatrixXd& J, c
 
 }  // namespace
 
-double MaximumLikelihoodB_deg_h(const std::vector<Bin>& bins, const NoiseTerms& held, const Eigen::MatrixXd& J,
+double FlickerOfResiduals_deg_h(const std::vector<Bin>& bins, const NoiseTerms& held, const Eigen::MatrixXd& J,
                                 const Eigen::VectorXd& r, const std::vector<std::string>& station_ids) {
   auto minus_two_l = [&](double B) {
     NoiseTerms t = held;

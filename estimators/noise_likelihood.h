@@ -33,7 +33,7 @@ double RestrictedMinusTwoLogLikelihood(double log_det_S, const Eigen::MatrixXd& 
 // term (its B ignored): the plug-in estimate's own uncertainty is carried
 // into the sigmas that rest on it. 0 when flicker lowers -2 l by less than
 // 0.2: the data then give no sign of it.
-double MaximumLikelihoodB_deg_h(const std::vector<Bin>& bins, const NoiseTerms& held, const Eigen::MatrixXd& J,
+double FlickerOfResiduals_deg_h(const std::vector<Bin>& bins, const NoiseTerms& held, const Eigen::MatrixXd& J,
                                 const Eigen::VectorXd& r, const std::vector<std::string>& station_ids);
 
 // The white noise N (deg/sqrt(h)) of the bins' own scatter: the median over

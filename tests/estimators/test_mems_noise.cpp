@@ -7,6 +7,7 @@
 // floor is not settled here yet.)
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 
@@ -53,6 +54,22 @@ MemsLog MakeMemsLog(int64_t n, int filter, uint64_t seed) {
 NoiseFitResult Analyse(const MemsLog& log, std::vector<AdevPoint>* adev, const NoiseFitOptions& options = {}) {
   Samples rate(log.rate_deg_h.begin(), log.rate_deg_h.end());
   return AnalyseRate(std::move(rate), log.tau0_s, 2, adev, options);
+}
+
+// The exact Allan deviation of the terms at octaves from 10 ms, with an edf
+// halving every octave from edf0 (at least 1) and its 68% bounds.
+std::vector<AdevPoint> ExactCurve(const NoiseTerms& t, int octaves, double edf0) {
+  std::vector<AdevPoint> adev;
+  for (int k = 0; k < octaves; ++k) {
+    AdevPoint p;
+    p.tau_s = 0.01 * std::pow(2.0, k);
+    p.adev = std::sqrt(NoiseAvar_deg_h2(t, p.tau_s));
+    p.edf = std::max(1.0, edf0 / std::pow(2.0, k));
+    p.adev_lo = p.adev * (1 - std::sqrt(0.5 / p.edf));
+    p.adev_hi = p.adev * (1 + std::sqrt(0.5 / p.edf));
+    adev.push_back(p);
+  }
+  return adev;
 }
 
 TEST(MemsNoise, TheFilterRegionIsLeftOutAndTheTermsFitTheRest) {
@@ -104,16 +121,7 @@ TEST(MemsNoise, AGaussMarkovTermAtTheEdgeIsNotATerm) {
   t[kN_deg_rt_h] = 0.3;
   t[kMarkovSigma_deg_h] = 150;
   t[kMarkovTau_s] = 0.008;
-  std::vector<AdevPoint> adev;
-  for (int k = 0; k < 15; ++k) {
-    AdevPoint p;
-    p.tau_s = 0.01 * std::pow(2.0, k);
-    p.adev = std::sqrt(NoiseAvar_deg_h2(t, p.tau_s));
-    p.edf = 2e4 / std::pow(2.0, k);
-    p.adev_lo = p.adev * (1 - std::sqrt(0.5 / p.edf));
-    p.adev_hi = p.adev * (1 + std::sqrt(0.5 / p.edf));
-    adev.push_back(p);
-  }
+  const std::vector<AdevPoint> adev = ExactCurve(t, 15, 2e4);
   NoiseFitOptions o;
   o.detect_bandwidth = false;
   const NoiseFitResult f = FitNoiseTerms(adev, 1.0, o);
@@ -132,16 +140,7 @@ TEST(MemsNoise, TheSlopeReadOutUsesOneContiguousRun) {
   NoiseTerms t;
   t[kN_deg_rt_h] = 2.5;
   t[kB_deg_h] = 30;
-  std::vector<AdevPoint> adev;
-  for (int k = 0; k < 16; ++k) {
-    AdevPoint p;
-    p.tau_s = 0.01 * std::pow(2.0, k);
-    p.adev = std::sqrt(NoiseAvar_deg_h2(t, p.tau_s));
-    p.edf = 1e4 / std::pow(2.0, k) + 1;
-    p.adev_lo = p.adev * (1 - std::sqrt(0.5 / p.edf));
-    p.adev_hi = p.adev * (1 + std::sqrt(0.5 / p.edf));
-    adev.push_back(p);
-  }
+  std::vector<AdevPoint> adev = ExactCurve(t, 16, 1e4);
   adev[14].adev = 4 * 150.0 / std::sqrt(adev[14].tau_s);  // 4 x the white line, slope -1/2 between them
   adev[15].adev = 4 * 150.0 / std::sqrt(adev[15].tau_s);
   NoiseFitOptions o;
