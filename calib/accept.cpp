@@ -67,6 +67,7 @@ Quantity QuantityOf(const Spec& spec, const std::string& key) {
     q.value = e->value;
     q.sigma = e->sigma;
     q.upper_bound = e->upper_bound;
+    if (e->fixed) q.basis = "held at this value by the user (--fix), not measured; judged on the value";
     if (e->not_significant) {  // held in the model; the fit that included it measured it
       q.value = e->tested_value;
       q.sigma = e->tested_sigma;
@@ -111,7 +112,9 @@ void JudgeValue(const Quantity& q, const Limit& lim, const Limits& limits, Limit
     r->verdict = Verdict::kFail;
   } else if (!with_sigma) {
     r->verdict = limits.require_sigma ? Verdict::kInconclusive : Verdict::kPass;
-    r->basis = limits.require_sigma ? "no uncertainty, and --require-sigma asks for one" : "no uncertainty, judged on the value";
+    r->basis = limits.require_sigma ? "no uncertainty, and --require-sigma asks for one"
+               : q.basis.empty()    ? "no uncertainty, judged on the value"
+                                    : q.basis;
   } else if (r->value - k * *r->sigma >= lim.lo && r->value + k * *r->sigma <= lim.hi) {
     r->verdict = Verdict::kPass;
   } else {

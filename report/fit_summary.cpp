@@ -32,7 +32,8 @@ std::string NoiseLine(const AllanNoise& allan) {
 
 // The optional terms the fit tested (first run), each with its z in the
 // last fit that included it.
-std::string TermTestLine(const FitResult& f) {
+std::string TermTestLine(const FitResult& f, const FitOptions& options) {
+  if (!options.select_terms) return "every optional term the plan determines estimated (--all-terms: no test)\n";
   std::string kept, dropped;
   char term[96];
   for (int k = kNumCoreParams; k < kNumParams; ++k) {
@@ -64,7 +65,7 @@ std::string FitSummaryText(const CampaignFit& campaign, const FitOptions& option
                   campaign.estimate.eps_K_repeatability_ppm.value_or(0));
   }
   out += line;
-  out += TermTestLine(f);
+  out += TermTestLine(f, options);
   if (campaign.allan) out += NoiseLine(*campaign.allan);
   if (options.loss != FitOptions::Loss::kNone) {
     std::string down;

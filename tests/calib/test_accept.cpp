@@ -178,6 +178,19 @@ TEST(Accept, UndeterminedTermsAndValuesWithoutSigma) {
   const LimitResult no_sigma = Judge(WithBias(3, std::nullopt), l).results[0];
   EXPECT_EQ(no_sigma.verdict, Verdict::kPass);
   EXPECT_EQ(no_sigma.basis, "no uncertainty, judged on the value");
+  // A value the user fixed is said to be no measurement.
+  Spec fixed = WithBias(3, std::nullopt);
+  fixed.Param("bias_deg_h").fixed = true;
+  EXPECT_NE(Judge(fixed, l).results[0].basis.find("(--fix), not measured"), std::string::npos);
+  // A term the data did not show is judged on its test's value and sigma.
+  Spec held = WithBias(0, std::nullopt);
+  Estimate& b = held.Param("bias_deg_h");
+  b.not_significant = true;
+  b.tested_value = 9.0;
+  b.tested_sigma = 2.0;
+  const LimitResult ns = Judge(held, l).results[0];
+  EXPECT_EQ(ns.value, 9.0);
+  EXPECT_EQ(ns.verdict, Verdict::kInconclusive);  // 9 + 2 sigma crosses 10
   l.require_sigma = true;
   EXPECT_EQ(Judge(WithBias(3, std::nullopt), l).results[0].verdict, Verdict::kInconclusive);
 }
