@@ -463,6 +463,8 @@ double LnSd(const AdevPoint& p) { return std::sqrt(0.5 / p.edf); }
 // through the next three: the sensor-filter region (NoiseFitOptions).
 size_t FilterRegionPoints(const std::vector<AdevPoint>& pts) {
   size_t s = 0;
+  double previous = -INFINITY;  // no gap before the first point
+  bool fading = false;
   while (s + 4 <= pts.size() && s < pts.size() / 2) {
     // ln N of the line: edf-weighted mean of ln(adev sqrt(tau)) over s+1..s+3.
     double sum = 0, weight = 0;
@@ -473,6 +475,12 @@ size_t FilterRegionPoints(const std::vector<AdevPoint>& pts) {
     const double line = sum / weight - 0.5 * std::log(pts[s].tau_s);
     const double below = line - std::log(pts[s].adev);
     if (!(below > std::max(3.0 * LnSd(pts[s]), 0.03))) break;
+    // Once a filter's mark fades with tau (after the first octaves, where
+    // the line above is filtered too), a gap that stops shrinking is the
+    // line lifted by flicker above it, not the filter.
+    if (fading && below > 0.9 * previous) break;
+    fading = fading || below < previous;
+    previous = below;
     ++s;
   }
   return s;
@@ -516,9 +524,9 @@ void UpperBounds(const std::vector<AdevPoint>& pts, double rate_to_deg_h, NoiseF
 // model fitted to the points above the shortest remaining one (with any
 // flicker the line could not know of) then judges it: while it lies below
 // that model by more than three of its standard deviations and 1%, it goes
-// too (at most four more).
+// too (at most two more).
 Fit DropFilteredPoints(double rate_to_deg_h, Fit best, std::vector<AdevPoint>* pts, NoiseFitResult* out) {
-  for (int drop = 0; drop < 4 && pts->size() > 6; ++drop) {
+  for (int drop = 0; drop < 2 && pts->size() > 6; ++drop) {
     // Judged by the model of the points above it, which it did not pull.
     const AdevPoint first = pts->front();
     const std::vector<AdevPoint> rest(pts->begin() + 1, pts->end());
