@@ -129,4 +129,9 @@ struct ModelBlocks {
   }
 };
 
+// Parameter k (kParams index) of the blocks, in its file unit.
+inline double FileValue(const ModelBlocks& b, int k) {
+  return b.Block(kParams[k].block)[kParams[k].index] / kParams[k].file_to_model;
+}
+
 }  // namespace gyrocal

@@ -25,7 +25,7 @@ ModelBlocks Spec::Blocks() const {
 
 void Spec::SetBlocks(const ModelBlocks& blocks) {
   for (size_t i = 0; i < kParams.size(); ++i)
-    parameters[i].value = blocks.Block(kParams[i].block)[kParams[i].index] / kParams[i].file_to_model;
+    parameters[i].value = FileValue(blocks, static_cast<int>(i));
 }
 
 double Spec::FullScale_deg_h() const {

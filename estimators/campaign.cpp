@@ -187,7 +187,7 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   }
   if (refit && !FitRuns(plan, in, full_scale_deg_s, shared, &out)) return out;
   out.converged = true;
-  out.estimate = CombineRuns(out.runs, in.nominal);
+  out.estimate = CombineRuns(out.runs);
   out.spec = MakeFittedSpec(plan, in.nominal, out.runs, out.estimate, full_scale_deg_s, in.provenance, in.options,
                             out.allan ? &*out.allan : nullptr);
   RefuseImplausible(out.spec, out.runs.front().observations.data_path);

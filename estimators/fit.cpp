@@ -495,8 +495,6 @@ ModelBlocks StartWithHeldTerms(const Spec* nominal, const FitOptions& options, s
   return start;
 }
 
-double FileValue(const ModelBlocks& b, int k) { return b.Block(kParams[k].block)[kParams[k].index] / kParams[k].file_to_model; }
-
 // Updates the tests of the optional terms this fit estimated (file units).
 void RecordTests(const ModelBlocks& held, const FitOptions& options, FitResult* res) {
   for (int k = kNumCoreParams; k < kNumParams; ++k) {

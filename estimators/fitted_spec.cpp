@@ -13,8 +13,6 @@ namespace gyrocal {
 
 namespace {
 
-double FileValue(const ModelBlocks& b, int k) { return b.Block(kParams[k].block)[kParams[k].index] / kParams[k].file_to_model; }
-
 // A term the fits held: fixed by the user, not shown by the data (dropped
 // in every run; its test combined like an estimate), or undetermined.
 void SetHeldTerm(const std::vector<RunFit>& runs, int k, Estimate* e) {
@@ -43,10 +41,9 @@ void SetHeldTerm(const std::vector<RunFit>& runs, int k, Estimate* e) {
 
 }  // namespace
 
-CampaignEstimate CombineRuns(const std::vector<RunFit>& runs, const Spec* nominal) {
+CampaignEstimate CombineRuns(const std::vector<RunFit>& runs) {
   CampaignEstimate out;
   const int n = static_cast<int>(runs.size());
-  (void)nominal;  // held values come from the runs' fits, which start from it
   for (int k = 0; k < kNumParams; ++k) {
     bool determined = true;
     for (const auto& r : runs) determined = determined && r.fit.id.is_determined[k];
@@ -58,12 +55,12 @@ CampaignEstimate CombineRuns(const std::vector<RunFit>& runs, const Spec* nomina
     out.determined.push_back(k);
     double mean = 0, within = 0;
     for (const auto& r : runs) {
-      mean += r.fit.blocks.Block(kParams[k].block)[kParams[k].index] / kParams[k].file_to_model / n;
+      mean += FileValue(r.fit.blocks, k) / n;
       within += std::pow(*r.fit.sigma[k], 2);
     }
     double between = 0;
     for (const auto& r : runs)
-      between += std::pow(r.fit.blocks.Block(kParams[k].block)[kParams[k].index] / kParams[k].file_to_model - mean, 2);
+      between += std::pow(FileValue(r.fit.blocks, k) - mean, 2);
     const double sd = n > 1 ? std::sqrt(between / (n - 1)) : 0.0;
     e.value = mean;
     e.sigma = std::max(sd / std::sqrt(n), std::sqrt(within) / n);
@@ -101,7 +98,7 @@ std::array<Estimate, kParams.size()> RunParameters(const FitResult& f) {
       p[k].undetermined = true;  // written without a number
       continue;
     }
-    p[k].value = f.blocks.Block(kParams[k].block)[kParams[k].index] / kParams[k].file_to_model;
+    p[k].value = FileValue(f.blocks, k);
     p[k].sigma = *f.sigma[k];
   }
   return p;

@@ -34,7 +34,8 @@ struct CampaignEstimate {
   // Standard deviation across runs (2 or more runs).
   std::optional<double> bias_repeatability_deg_h, eps_K_repeatability_ppm;
 };
-CampaignEstimate CombineRuns(const std::vector<RunFit>& runs, const Spec* nominal);
+// Held terms take the value the first run's fit held them at.
+CampaignEstimate CombineRuns(const std::vector<RunFit>& runs);
 
 struct Provenance {
   std::string plan_path;

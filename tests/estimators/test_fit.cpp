@@ -468,7 +468,7 @@ TEST(FitReport, SeveralRunsGiveRepeatability) {
     r.fit = FitBins(plan, r.observations.bins, &nominal, 25, units::DegSToDegH(300), testing::AllTerms());
     runs.push_back(r);
   }
-  const CampaignEstimate e = CombineRuns(runs, &nominal);
+  const CampaignEstimate e = CombineRuns(runs);
   ASSERT_TRUE(e.bias_repeatability_deg_h);
   // Repeatability is the standard deviation of the three runs' biases.
   double m = 0, v = 0;
