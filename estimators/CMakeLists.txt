@@ -5,6 +5,7 @@
 # gives the chi-square quantiles of the Allan confidence intervals.
 gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h SOURCES
   allan.cpp
+  allan_covariance.cpp
   campaign.cpp
   fit.cpp
   fitted_spec.cpp
