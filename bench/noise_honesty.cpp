@@ -42,7 +42,9 @@ int main(int argc, char** argv) {
     }
     std::vector<AdevPoint> adev;
     const NoiseFitResult f = AnalyseRate(std::move(rate), 1 / fs, 2, &adev);
-    misfits += CheckNoiseModel(adev, 1.0, f).missed > 0;
+    const NoiseModelCheck check = CheckNoiseModel(adev, 1.0, f);
+    misfits += check.missed > 0;
+    if (getenv("GYROCAL_DEBUG_NOISE_BENCH")) fprintf(stderr, "seed %d from %g: N %.4f +- %.4f T_f %g missed %s (%s)\n", s, f.fitted_tau_range_s[0], f.terms[kN_deg_rt_h].value, f.terms[kN_deg_rt_h].sigma.value_or(0), f.filter_T_s.value_or(-1), check.MissedText().c_str(), f.excluded_why.c_str());
     for (int k = 0; k < kNoiseSize; ++k) found[k] += !f.terms[k].undetermined;
     if (!f.terms[kN_deg_rt_h].undetermined) {
       zN2 += std::pow((f.terms[kN_deg_rt_h].value - N) / *f.terms[kN_deg_rt_h].sigma, 2);

@@ -5,12 +5,15 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <memory>
 #include <thread>
 
 #include "calib/noise.h"
 #include "calib/params.h"
 #include "calib/spec.h"
+#include "estimators/allan_covariance.h"
 #include "estimators/solver_log.h"
+#include "estimators/term_selection.h"
 
 namespace gyrocal {
 
@@ -19,27 +22,52 @@ namespace {
 constexpr int kPowerTerms = kPowerLawTerms;  // Q, N, B, K, R: tau^-2 .. tau^2, ln of their coefficients
 constexpr int kMarkovVar = 5;                // ln sigma_M^2 (the Gauss-Markov term's, NoiseIndex kMarkovSigma_deg_h)
 constexpr int kMarkovTc = 6;                 // ln T_c (NoiseIndex kMarkovTau_s)
-constexpr int kParamCount = 7;
+constexpr int kFilterT = 7;                  // ln T_f: the sensor filter's mark on the white term (FilterDeficit)
+constexpr int kParamCount = 8;
 static_assert(kMarkovVar == kMarkovSigma_deg_h && kMarkovTc == kMarkovTau_s, "parameters indexed like the terms");
 
 // What the residuals need of the points, computed once for all candidates.
+// The errors of ln avar have standard deviations sqrt(2/edf) and the
+// correlation `rho` (allan_covariance.h); `whiten` is the inverse of the
+// Cholesky factor of that covariance, so the whitened residuals are
+// independent with unit variance.
 struct Points {
-  Points(const std::vector<AdevPoint>& pts, const std::vector<double>& avar) {
-    for (size_t i = 0; i < pts.size(); ++i) {
+  Points(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, const Eigen::MatrixXd& rho) {
+    const int n = static_cast<int>(pts.size());
+    Eigen::VectorXd sd(n);
+    for (int i = 0; i < n; ++i) {
       tau.push_back(pts[i].tau_s);
       target.push_back(std::log(avar[i]) + 1.0 / pts[i].edf);
-      weight.push_back(std::sqrt(pts[i].edf / 2.0));
+      sd[i] = std::sqrt(2.0 / pts[i].edf);
       std::array<double, kPowerTerms> b;
       for (int k = 0; k < kPowerTerms; ++k) b[k] = std::pow(pts[i].tau_s, k - 2);
       basis.push_back(b);
     }
+    const Eigen::MatrixXd cov = sd.asDiagonal() * rho * sd.asDiagonal();
+    Eigen::LLT<Eigen::MatrixXd> llt(cov);
+    if (llt.info() == Eigen::Success) {
+      whiten = llt.matrixL().solve(Eigen::MatrixXd::Identity(n, n));
+    } else {  // not positive definite (cannot happen for a valid rho): the points as independent
+      whiten = sd.cwiseInverse().asDiagonal();
+    }
   }
-  std::vector<double> tau, target, weight;
+  std::vector<double> tau, target;
+  Eigen::MatrixXd whiten;  // lower triangular
   std::vector<std::array<double, kPowerTerms>> basis;
 };
 
+// What a sensor's own low-pass filter takes from the white term's Allan
+// variance at taus past it: white_avar T_f / tau. Exact for a moving average
+// over 2 T_f (for tau at least that long), and to terms in e^(-tau/T_c) for
+// a first-order low-pass of time constant T_c (T_f = 1.5 T_c): the white
+// line of the octaves above the filter bends down as 1/tau toward it.
+template <typename T>
+T FilterDeficit(const T& white_avar, const T& t_f_s, double tau_s) {
+  return white_avar * t_f_s / tau_s;
+}
+
 // Residuals of every point at once (the coefficients' exponentials are
-// then taken once an evaluation): the weighted difference of ln avar, bias
+// then taken once an evaluation): the whitened difference of ln avar, bias
 // -1/edf taken out, and the ln of the model of the terms in use. p = ln
 // coefficients.
 struct LogAvarResiduals {
@@ -49,16 +77,25 @@ struct LogAvarResiduals {
     T c[kPowerTerms];
     for (int k = 0; k < kPowerTerms; ++k) c[k] = on_[k] ? T(exp(p[k])) : T(0.0);
     T sigma2(0.0), tau_c(1.0);
+    const bool filter = on_[kFilterT] && on_[kN_deg_rt_h];
+    const T t_f = filter ? T(exp(p[kFilterT])) : T(0.0);
     if (on_[kMarkovVar]) {
       sigma2 = exp(p[kMarkovVar]);
       tau_c = exp(p[kMarkovTc]);
     }
-    for (size_t i = 0; i < pts_.tau.size(); ++i) {
+    const size_t n = pts_.tau.size();
+    std::vector<T> e(n);
+    for (size_t i = 0; i < n; ++i) {
       T sum(0.0);
       for (int k = 0; k < kPowerTerms; ++k)
         if (on_[k]) sum += c[k] * pts_.basis[i][k];
       if (on_[kMarkovVar]) sum += MarkovAvarT(sigma2, tau_c, pts_.tau[i]);
-      r[i] = (pts_.target[i] - log(sum)) * pts_.weight[i];
+      if (filter) sum -= FilterDeficit(c[kN_deg_rt_h] * pts_.basis[i][kN_deg_rt_h], t_f, pts_.tau[i]);
+      e[i] = pts_.target[i] - log(sum);
+    }
+    for (size_t i = 0; i < n; ++i) {
+      r[i] = T(0.0);
+      for (size_t k = 0; k <= i; ++k) r[i] += pts_.whiten(static_cast<int>(i), static_cast<int>(k)) * e[k];
     }
     return true;
   }
@@ -99,6 +136,13 @@ bool Build(const std::vector<AdevPoint>& pts, const Points& points, Fit* fit, ce
     problem.SetParameterUpperBound(f.p.data(), k, f.upper[k]);
     problem.SetParameterLowerBound(f.p.data(), k, f.upper[k] - 70.0);
     f.p[k] = std::min(std::max(f.p[k], f.upper[k] - 70.0), f.upper[k]);
+  }
+  if (f.on[kFilterT]) {
+    // The filter's mark at most half the white term at the shortest tau.
+    const double hi = std::log(0.5 * pts.front().tau_s);
+    problem.SetParameterLowerBound(f.p.data(), kFilterT, hi - 30.0);
+    problem.SetParameterUpperBound(f.p.data(), kFilterT, hi);
+    f.p[kFilterT] = std::min(std::max(f.p[kFilterT], hi - 30.0), hi);
   }
   if (f.on[kMarkovVar]) {
     // T_c inside the analysed taus: its Allan peak (1.89 T_c) must be seen;
@@ -163,14 +207,31 @@ double ModelAvar(const Fit& f, double tau) {
   for (int k = 0; k < kPowerTerms; ++k)
     if (f.on[k]) s += TermAvar(f, k, tau);
   if (f.on[kMarkovVar]) s += TermAvar(f, kMarkovVar, tau);
+  if (f.on[kFilterT] && f.on[kN_deg_rt_h]) s -= FilterDeficit(TermAvar(f, kN_deg_rt_h, tau), std::exp(f.p[kFilterT]), tau);
   return s;
 }
-// The octave Allan variances overlap and are correlated; the fit treats
-// them as independent. For white noise the overlapping estimates at octave
-// taus carry the information of about a third of their summed edf (sigma of
-// ln N^2 from all of them: sqrt(2/n) for n samples, against sqrt(2/(3n/2 ...)))
-// so every fitted sigma is scaled by sqrt(3), and chi^2 compared at a third.
-constexpr double kCorrelation = 1.7320508075688772;
+// A fit's terms as values in file units (the ones not in use 0).
+NoiseTerms TermsOf(const Fit& f) {
+  NoiseTerms t;
+  for (int k = 0; k < kPowerTerms; ++k)
+    if (f.on[k]) t.value[k] = TermValueFromAvarCoefficient(static_cast<NoiseIndex>(k), std::exp(f.p[k]));
+  if (f.on[kMarkovVar]) {
+    t[kMarkovSigma_deg_h] = std::sqrt(std::exp(f.p[kMarkovVar]));
+    t[kMarkovTau_s] = std::exp(f.p[kMarkovTc]);
+  }
+  return t;
+}
+
+// The points' averaging factors and sample interval (a curve given without
+// its factors, m = 0, is taken as starting at the sample interval).
+double SampleInterval_s(const std::vector<AdevPoint>& pts) {
+  return pts.front().m > 0 ? pts.front().tau_s / static_cast<double>(pts.front().m) : pts.front().tau_s;
+}
+std::vector<int64_t> Factors(const std::vector<AdevPoint>& pts) {
+  std::vector<int64_t> ms;
+  for (const AdevPoint& p : pts) ms.push_back(std::max<int64_t>(1, std::llround(p.tau_s / SampleInterval_s(pts))));
+  return ms;
+}
 
 // Largest share of the model variance the term carries over the taus.
 // The most a term stands out of the Allan variance's own scatter: its share
@@ -185,10 +246,10 @@ double MaxVisibility(const Fit& f, int k, const std::vector<AdevPoint>& pts) {
 
 
 // The points the fit uses, by tau: finite and positive, each tau at least
-// twice the one before. The weights treat the points as independent, with
-// the correlation factor of octave spacing (kCorrelation), so denser taus
-// (--taus all, a list) are thinned to it, or their sigmas would claim the
-// information many times over. Octave and decade (1, 2, 5) sets are kept
+// twice the one before. Denser taus (--taus all, a list) are thinned to
+// that: neighbours closer than that are so nearly the same estimate that
+// their correlation matrix is near singular, and a small misfit of the model
+// would be read as information. Octave and decade (1, 2, 5) sets are kept
 // whole. (A list of taus may come in any order.)
 std::vector<AdevPoint> FitPoints(const std::vector<AdevPoint>& adev) {
   std::vector<AdevPoint> by_tau = adev;
@@ -200,36 +261,48 @@ std::vector<AdevPoint> FitPoints(const std::vector<AdevPoint>& adev) {
   return pts;
 }
 
-// Chooses the noise terms of one set of points. Every subset of the
-// power-law terms is fitted; a subset counts only when each of its terms is
-// 2 sigma from zero (sigma scaled by kCorrelation) and stands out of the
-// Allan variance's own scatter somewhere (MaxVisibility). Of those, the one with the least chi^2/3 +
-// 2 (terms) wins (Akaike, with chi^2 at a third, see kCorrelation). A
-// Gauss-Markov term joins the subsets of up to three power-law terms,
-// started at each tau in turn (its Allan peak sits at 1.89 T_c).
+// Chooses the noise terms of one set of points. The points' correlation
+// comes from a first fit of all five power-law terms to them (as
+// independent points): the noise mix at each tau is what the correlation
+// needs, not which terms are real. Every subset of the power-law terms is
+// then fitted with that covariance (generalized least squares); a subset
+// counts only when each of its terms is 2 sigma from zero and stands out of
+// the Allan variance's own scatter somewhere (MaxVisibility). Of those, the
+// one of least chi^2 / c + 6.63 per parameter wins: a term must lower chi^2
+// by the 1% point of chi^2(1), as the calibration fit's terms must
+// (term_selection.h), with chi^2 scaled by the overdispersion c = max(1,
+// chi^2/dof of the candidate that fits best) so that a model that misses the data
+// somewhat does not read its misfit as terms. A Gauss-Markov term joins the
+// subsets of up to three power-law terms, started at each tau in turn (its
+// Allan peak sits at 1.89 T_c).
 class TermSelector {
  public:
-  TermSelector(const std::vector<AdevPoint>& pts, double rate_to_deg_h)
-      : pts_(pts), avar_(Avar(pts, rate_to_deg_h)), points_(pts, avar_), start_(StartFit()) {}
+  // model_filter: the shortest taus were found shaped by the sensor's
+  // filter, so its mark past them (FilterDeficit) is fitted with the white
+  // term.
+  TermSelector(const std::vector<AdevPoint>& pts, double rate_to_deg_h, bool model_filter)
+      : pts_(pts), avar_(Avar(pts, rate_to_deg_h)), model_filter_(model_filter), start_(StartFit()) {
+    const Points independent(pts_, avar_, Eigen::MatrixXd::Identity(pts_.size(), pts_.size()));
+    rho_ = AvarCorrelation(Factors(pts_), SampleInterval_s(pts_), TermsOf(Solve(pts_, independent, start_)));
+    points_ = std::make_unique<Points>(pts_, avar_, rho_);
+  }
+  const Eigen::MatrixXd& correlation() const { return rho_; }
 
   // The best valid fit; without one, the single term that fits best
   // (flagged by its sigma).
   Fit Choose() {
     MakeCandidates();
-    // The power-law candidates first. A Gauss-Markov candidate scores at
-    // least 2 (its terms), so those that cannot beat the best valid
-    // power-law fit are not solved: the same choice as with all of them.
-    std::vector<size_t> power, markov;
-    for (size_t i = 0; i < cands_.size(); ++i) (cands_[i].on[kMarkovVar] ? markov : power).push_back(i);
-    for (size_t i : markov) cands_[i].ok = false;
-    SolveAll(power);
+    std::vector<size_t> all(cands_.size());
+    for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+    SolveAll(all);
+    // The overdispersion: chi^2/dof of the candidate that fits best.
+    double least = INFINITY;
+    for (const Fit& f : cands_) {
+      const int dof = static_cast<int>(pts_.size()) - f.Params();
+      if (f.ok && dof > 0) least = std::min(least, f.chi2 / dof);
+    }
+    if (std::isfinite(least)) overdispersion_ = std::max(1.0, least);
     Fit best;
-    double bound = INFINITY;
-    if (BestValid(&best)) bound = Score(best);
-    std::vector<size_t> markov_needed;
-    for (size_t i : markov)
-      if (2.0 * cands_[i].Params() < bound) markov_needed.push_back(i);
-    SolveAll(markov_needed);
     if (BestValid(&best)) return best;
     return BestSingleTerm();
   }
@@ -256,6 +329,8 @@ class TermSelector {
       f.upper[k] = std::log(100.0 * hi);
       f.on[k] = true;
     }
+    f.p[kFilterT] = std::log(0.05 * pts_.front().tau_s);
+    f.on[kFilterT] = model_filter_;
     return f;
   }
 
@@ -267,6 +342,7 @@ class TermSelector {
         for (size_t i = first; i < last; ++i) {
           Fit g = start_;
           for (int k = 0; k < kPowerTerms; ++k) g.on[k] = (mask >> k) & 1;
+          g.on[kFilterT] = model_filter_ && g.on[kN_deg_rt_h];
           if (with_gm) {
             g.on[kMarkovVar] = g.on[kMarkovTc] = true;
             g.p[kMarkovVar] = std::log(0.5 * avar_[i] / 0.38);
@@ -284,7 +360,7 @@ class TermSelector {
   void SolveAll(const std::vector<size_t>& which) {
     std::atomic<size_t> next{0};
     auto work = [&] {
-      for (size_t k; (k = next.fetch_add(1)) < which.size();) cands_[which[k]] = Solve(pts_, points_, cands_[which[k]]);
+      for (size_t k; (k = next.fetch_add(1)) < which.size();) cands_[which[k]] = Solve(pts_, *points_, cands_[which[k]]);
     };
     std::thread helper(work);
     work();
@@ -304,12 +380,12 @@ class TermSelector {
     }
     for (int k = 0; k <= kMarkovVar; ++k) {
       if (!fit.on[k]) continue;
-      if (!(fit.sd[k] > 0) || 2.0 * kCorrelation * fit.sd[k] > 1.0) return false;
+      if (!(fit.sd[k] > 0) || 2.0 * std::sqrt(overdispersion_) * fit.sd[k] > 1.0) return false;
       if (MaxVisibility(fit, k, pts_) < 1) return false;  // must stand out of the scatter somewhere
     }
     return true;
   }
-  static double Score(const Fit& fit) { return fit.chi2 / 3.0 + 2.0 * fit.Params(); }
+  double Score(const Fit& fit) const { return fit.chi2 / overdispersion_ + kTermTestChi2 * fit.Params(); }
 
   // The valid candidate of least score among the solved ones: the best
   // score first, the first valid one wins (sigmas are only computed here:
@@ -323,7 +399,12 @@ class TermSelector {
     for (size_t i : by_score) {
       Fit& fit = cands_[i];
       if (!fit.ok) continue;
-      Covariance(pts_, points_, &fit);
+      Covariance(pts_, *points_, &fit);
+      if (getenv("GYROCAL_DEBUG_NOISE")) {
+        fprintf(stderr, "score %.2f chi2 %.2f od %.2f on", Score(fit), fit.chi2, overdispersion_);
+        for (int k = 0; k < kParamCount; ++k) if (fit.on[k]) fprintf(stderr, " %d:%.3g(%.2g)", k, std::exp(fit.p[k]), fit.sd[k]);
+        fprintf(stderr, " valid %d\n", (int)Valid(fit));
+      }
       if (Valid(fit)) {
         *best = fit;
         return true;
@@ -338,8 +419,9 @@ class TermSelector {
     for (int k = 0; k < kPowerTerms; ++k) {
       Fit g = start_;
       for (int j = 0; j < kPowerTerms; ++j) g.on[j] = j == k;
-      Fit fit = Solve(pts_, points_, g);
-      Covariance(pts_, points_, &fit);
+      g.on[kFilterT] = model_filter_ && g.on[kN_deg_rt_h];
+      Fit fit = Solve(pts_, *points_, g);
+      Covariance(pts_, *points_, &fit);
       if (fit.ok && (!have || fit.chi2 < best.chi2)) {
         best = fit;
         have = true;
@@ -350,8 +432,11 @@ class TermSelector {
 
   const std::vector<AdevPoint>& pts_;
   const std::vector<double> avar_;
-  const Points points_;
+  const bool model_filter_;
   const Fit start_;
+  Eigen::MatrixXd rho_;
+  std::unique_ptr<Points> points_;
+  double overdispersion_ = 1.0;
   std::vector<Fit> cands_;
 };
 
@@ -364,10 +449,8 @@ void ToTermEstimates(const Fit& best, const std::vector<AdevPoint>& pts, NoiseFi
     e.undetermined = false;
     e.value = k < kPowerTerms ? TermValueFromAvarCoefficient(static_cast<NoiseIndex>(k), std::exp(best.p[k]))
                               : std::sqrt(std::exp(best.p[kMarkovVar]));
-    // The octave estimates are correlated, so the fit's sigma (which treats
-    // them as independent) is too small; a term is known no better than from
-    // the single point that shows it best: sigma(ln c) >= sqrt(2/edf) / share.
-    e.sigma = 0.5 * kCorrelation * best.sd[k] * e.value;
+    // The value goes as the square root of the coefficient.
+    e.sigma = 0.5 * best.sd[k] * e.value;
     double lo = INFINITY, hi = 0;
     for (const auto& p : pts) {  // where it is visible (MaxVisibility)
       if (TermAvar(best, k, p.tau_s) >= 2 * std::sqrt(2 / p.edf) * ModelAvar(best, p.tau_s)) {
@@ -377,11 +460,15 @@ void ToTermEstimates(const Fit& best, const std::vector<AdevPoint>& pts, NoiseFi
     }
     if (hi > 0) e.tau_range_s = std::array<double, 2>{lo, hi};
   }
+  if (best.on[kFilterT] && best.on[kN_deg_rt_h]) {
+    out->filter_T_s = std::exp(best.p[kFilterT]);
+    out->filter_T_sigma = best.sd[kFilterT] * *out->filter_T_s;
+  }
   if (best.on[kMarkovVar]) {
     Estimate& t = out->terms[kMarkovTau_s];
     t.undetermined = false;
     t.value = std::exp(best.p[kMarkovTc]);
-    t.sigma = kCorrelation * best.sd[kMarkovTc] * t.value;
+    t.sigma = best.sd[kMarkovTc] * t.value;
     t.tau_range_s = out->terms[kMarkovSigma_deg_h].tau_range_s;
   }
 }
@@ -390,14 +477,15 @@ void ToTermEstimates(const Fit& best, const std::vector<AdevPoint>& pts, NoiseFi
 // run of consecutive points whose local slopes (point to next point) all lie
 // within kSlopeTolerance of it, at least one octave; its level is the
 // edf-weighted mean of ln(adev tau^-target) over the run, with the standard
-// deviation of that mean, sqrt(1/(2 sum edf)), times sqrt(3) for the overlap
-// of octave estimates (the factor the fit uses, kCorrelation).
+// deviation of that mean under the points' correlation rho (each ln adev of
+// standard deviation sqrt(1/(2 edf))).
 constexpr double kSlopeTolerance = 0.15;
 struct SlopeLine {
   double level = 0, ln_sigma = 0;  // ln of adev tau^-target, deg/h units
   std::array<double, 2> taus_s{};
 };
-std::optional<SlopeLine> ReadSlopeLine(const std::vector<AdevPoint>& pts, double rate_to_deg_h, double target) {
+std::optional<SlopeLine> ReadSlopeLine(const std::vector<AdevPoint>& pts, double rate_to_deg_h, double target,
+                                       const Eigen::MatrixXd& rho) {
   auto near = [&](size_t i) {
     const double s = std::log(pts[i + 1].adev / pts[i].adev) / std::log(pts[i + 1].tau_s / pts[i].tau_s);
     return std::isfinite(s) && std::abs(s - target) < kSlopeTolerance;
@@ -424,13 +512,18 @@ std::optional<SlopeLine> ReadSlopeLine(const std::vector<AdevPoint>& pts, double
     edf += pts[i].edf;
   }
   line.level = sum / edf;
-  line.ln_sigma = kCorrelation * std::sqrt(0.5 / edf);
+  double var = 0;
+  for (size_t i = best_begin; i <= best_begin + best_len; ++i)
+    for (size_t j = best_begin; j <= best_begin + best_len; ++j)
+      var += pts[i].edf * pts[j].edf * rho(static_cast<int>(i), static_cast<int>(j)) * std::sqrt(0.25 / (pts[i].edf * pts[j].edf));
+  line.ln_sigma = std::sqrt(var) / edf;
   line.taus_s = {pts[best_begin].tau_s, pts[best_begin + best_len].tau_s};
   return line;
 }
 
 // Annex C read-outs: N and K from their slope lines, B from the minimum / 0.664.
-void AnnexCReadOuts(const std::vector<AdevPoint>& pts, double rate_to_deg_h, NoiseFitResult* out) {
+void AnnexCReadOuts(const std::vector<AdevPoint>& pts, double rate_to_deg_h, const Eigen::MatrixXd& rho,
+                    NoiseFitResult* out) {
   out->B_floor_deg_h = INFINITY;
   for (const AdevPoint& p : pts) {
     const double a = p.adev * rate_to_deg_h;
@@ -439,12 +532,12 @@ void AnnexCReadOuts(const std::vector<AdevPoint>& pts, double rate_to_deg_h, Noi
   }
   // The line's level, squared, is the term's Allan-variance coefficient; the
   // value goes as the level, so its relative sigma is the level's.
-  if (const auto n = ReadSlopeLine(pts, rate_to_deg_h, -0.5)) {
+  if (const auto n = ReadSlopeLine(pts, rate_to_deg_h, -0.5, rho)) {
     out->N_slope_deg_rt_h = TermValueFromAvarCoefficient(kN_deg_rt_h, std::exp(2.0 * n->level));
     out->N_slope_sigma = *out->N_slope_deg_rt_h * n->ln_sigma;
     out->N_slope_taus_s = n->taus_s;
   }
-  if (const auto k = ReadSlopeLine(pts, rate_to_deg_h, 0.5)) {
+  if (const auto k = ReadSlopeLine(pts, rate_to_deg_h, 0.5, rho)) {
     out->K_slope_deg_h_rt_h = TermValueFromAvarCoefficient(kK_deg_h_rt_h, std::exp(2.0 * k->level));
     out->K_slope_sigma = *out->K_slope_deg_h_rt_h * k->ln_sigma;
     out->K_slope_taus_s = k->taus_s;
@@ -459,9 +552,19 @@ namespace {
 // half that of ln avar).
 double LnSd(const AdevPoint& p) { return std::sqrt(0.5 / p.edf); }
 
-// How many of the shortest points (sorted by tau) lie below the white line
-// through the next three: the sensor-filter region (NoiseFitOptions).
-size_t FilterRegionPoints(const std::vector<AdevPoint>& pts) {
+// The sensor-filter region (NoiseFitOptions): whether the shortest point
+// (sorted by tau) lies below the white line through the next three (the
+// filter is there), and how many of the shortest lie more than
+// kFilterCutLn below it (left out). Past those, the filter's mark is
+// fitted (FilterDeficit), which holds to a few 0.1% for a first-order
+// low-pass there and exactly for a moving average.
+constexpr double kFilterCutLn = 0.05;
+struct FilterRegion {
+  bool detected = false;
+  size_t cut = 0;
+};
+FilterRegion FindFilterRegion(const std::vector<AdevPoint>& pts) {
+  FilterRegion region;
   size_t s = 0;
   double previous = -INFINITY;  // no gap before the first point
   bool fading = false;
@@ -481,14 +584,17 @@ size_t FilterRegionPoints(const std::vector<AdevPoint>& pts) {
     if (fading && below > 0.9 * previous) break;
     fading = fading || below < previous;
     previous = below;
+    region.detected = true;
+    if (below > kFilterCutLn) region.cut = s + 1;
     ++s;
   }
-  return s;
+  return region;
 }
 
-// The points the terms are fitted to, and why the shorter ones are left out.
+// The points the terms are fitted to, why the shorter ones are left out,
+// and whether the filter's mark is to be fitted.
 std::vector<AdevPoint> FittedPoints(const std::vector<AdevPoint>& adev, const NoiseFitOptions& options,
-                                    std::string* why) {
+                                    std::string* why, bool* model_filter) {
   std::vector<AdevPoint> pts = FitPoints(adev);
   size_t cut = 0;
   char text[200];
@@ -496,11 +602,13 @@ std::vector<AdevPoint> FittedPoints(const std::vector<AdevPoint>& adev, const No
     while (cut < pts.size() && pts[cut].tau_s < *options.tau_min_s * (1 - 1e-9)) ++cut;
     if (cut) std::snprintf(text, sizeof text, "taus below %g s left out (--tau-min)", *options.tau_min_s);
   } else if (options.detect_bandwidth) {
-    cut = FilterRegionPoints(pts);
+    const FilterRegion region = FindFilterRegion(pts);
+    cut = region.cut;
+    *model_filter = region.detected;
     if (cut)
       std::snprintf(text, sizeof text,
-                    "taus up to %g s left out: below the white-noise line of the octaves above them (the sensor's own "
-                    "low-pass filtering or decimation, which no term represents; --tau-min overrides)",
+                    "taus up to %g s left out: more than 5%% below the white-noise line of the octaves above them "
+                    "(the sensor's own low-pass filtering or decimation; --tau-min overrides)",
                     pts[cut - 1].tau_s);
   }
   if (cut) *why = text;
@@ -514,23 +622,27 @@ void UpperBounds(const std::vector<AdevPoint>& pts, double rate_to_deg_h, NoiseF
     const NoiseIndex term = static_cast<NoiseIndex>(k);
     for (const AdevPoint& p : pts) {
       const double hi = p.adev_hi * rate_to_deg_h;
-      const double v = TermValueFromAvarCoefficient(term, hi * hi / std::pow(p.tau_s, AvarTauPower(term)));
+      // The white term's line bends under a fitted sensor filter (FilterDeficit).
+      const double bend = term == kN_deg_rt_h && out->filter_T_s ? 1.0 - *out->filter_T_s / p.tau_s : 1.0;
+      const double v = TermValueFromAvarCoefficient(term, hi * hi / std::pow(p.tau_s, AvarTauPower(term)) / bend);
       if (!out->upper_bounds[k] || v < *out->upper_bounds[k]) out->upper_bounds[k] = v;
     }
   }
 }
 
-// The white line's test stops where a filter's mark falls under 3%; the
-// model fitted to the points above the shortest remaining one (with any
-// flicker the line could not know of) then judges it: while it lies below
-// that model by more than three of its standard deviations and 1%, it goes
-// too (at most two more).
-Fit DropFilteredPoints(double rate_to_deg_h, Fit best, std::vector<AdevPoint>* pts, NoiseFitResult* out) {
+// The white line's test stops where a filter's mark falls under 5% (or 3%
+// and three standard deviations, without a filter); the model fitted to
+// the points above the shortest remaining one (with any flicker the line
+// could not know of, and the filter's mark) then judges it: while it lies
+// below that model by more than three of its standard deviations and 1%,
+// it goes too (at most two more).
+Fit DropFilteredPoints(double rate_to_deg_h, bool model_filter, Fit best, std::vector<AdevPoint>* pts,
+                       NoiseFitResult* out) {
   for (int drop = 0; drop < 2 && pts->size() > 6; ++drop) {
     // Judged by the model of the points above it, which it did not pull.
     const AdevPoint first = pts->front();
     const std::vector<AdevPoint> rest(pts->begin() + 1, pts->end());
-    const Fit without = TermSelector(rest, rate_to_deg_h).Choose();
+    const Fit without = TermSelector(rest, rate_to_deg_h, model_filter).Choose();
     const double below = 0.5 * std::log(ModelAvar(without, first.tau_s)) - std::log(first.adev * rate_to_deg_h);
     if (!(below > std::max(3.0 * LnSd(first), 0.01))) break;
     *pts = rest;
@@ -538,8 +650,7 @@ Fit DropFilteredPoints(double rate_to_deg_h, Fit best, std::vector<AdevPoint>* p
     char text[240];
     std::snprintf(text, sizeof text,
                   "taus up to %g s left out: below the white-noise line of the octaves above them or below the "
-                  "fitted model (the sensor's own low-pass filtering or decimation, which no term represents; "
-                  "--tau-min overrides)",
+                  "fitted model (the sensor's own low-pass filtering or decimation; --tau-min overrides)",
                   first.tau_s);
     out->excluded_why = text;
   }
@@ -552,15 +663,18 @@ Fit DropFilteredPoints(double rate_to_deg_h, Fit best, std::vector<AdevPoint>* p
 
 NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_deg_h, const NoiseFitOptions& options) {
   NoiseFitResult out;
-  std::vector<AdevPoint> pts = FittedPoints(adev, options, &out.excluded_why);
+  bool model_filter = false;
+  std::vector<AdevPoint> pts = FittedPoints(adev, options, &out.excluded_why, &model_filter);
   out.points = static_cast<int>(pts.size());
   if (!pts.empty()) out.fitted_tau_range_s = {pts.front().tau_s, pts.back().tau_s};
   if (pts.size() < 2) return out;
-  Fit best = TermSelector(pts, rate_to_deg_h).Choose();
-  if (options.detect_bandwidth && !options.tau_min_s) best = DropFilteredPoints(rate_to_deg_h, best, &pts, &out);
+  Fit best = TermSelector(pts, rate_to_deg_h, model_filter).Choose();
+  if (options.detect_bandwidth && !options.tau_min_s)
+    best = DropFilteredPoints(rate_to_deg_h, model_filter, best, &pts, &out);
   out.chi2 = best.chi2;
   ToTermEstimates(best, pts, &out);
-  AnnexCReadOuts(pts, rate_to_deg_h, &out);
+  // The read-outs' sigmas under the chosen model's correlation.
+  AnnexCReadOuts(pts, rate_to_deg_h, AvarCorrelation(Factors(pts), SampleInterval_s(pts), TermsOf(best)), &out);
   UpperBounds(pts, rate_to_deg_h, &out);
   return out;
 }
@@ -609,7 +723,11 @@ double TermAvar_deg_h2(const NoiseFitResult& fit, int term, double tau) {
   return TermAvar_deg_h2(DetectedTerms(fit), static_cast<NoiseIndex>(term), tau);
 }
 
-double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau) { return NoiseAvar_deg_h2(DetectedTerms(fit), tau); }
+double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau) {
+  const NoiseTerms terms = DetectedTerms(fit);
+  const double filter = fit.filter_T_s ? FilterDeficit(TermAvar_deg_h2(terms, kN_deg_rt_h, tau), *fit.filter_T_s, tau) : 0.0;
+  return NoiseAvar_deg_h2(terms, tau) - filter;
+}
 
 NoiseFitResult AnalyseRate(Samples&& rate_deg_h, double tau0_s, int threads,
                            std::vector<AdevPoint>* adev_out, const NoiseFitOptions& options) {
@@ -628,7 +746,12 @@ std::string FittedRangeText(const NoiseFitResult& fit) {
   char text[96];
   std::snprintf(text, sizeof text, "terms fitted over taus %.4g to %.4g s", fit.fitted_tau_range_s[0],
                 fit.fitted_tau_range_s[1]);
-  return text + (fit.excluded_why.empty() ? std::string() : " (" + fit.excluded_why + ")");
+  std::string out = text + (fit.excluded_why.empty() ? std::string() : " (" + fit.excluded_why + ")");
+  if (fit.filter_T_s) {
+    std::snprintf(text, sizeof text, "; the sensor filter's mark on the white term fitted: T_f %.3g s", *fit.filter_T_s);
+    out += text;
+  }
+  return out;
 }
 
 void ApplyNoiseFit(const NoiseFitResult& fit, const std::string& given_source, Spec* spec) {

@@ -55,6 +55,11 @@ struct NoiseFitResult {
   // out (empty when none were).
   std::array<double, 2> fitted_tau_range_s{};
   std::string excluded_why;
+  // When shorter taus were left out as the sensor filter's, the filter's
+  // mark on the white term past them, fitted with it: N's Allan variance
+  // there is (60 N)^2 (1/tau - T_f/tau^2) (exact for a moving average over
+  // 2 T_f; T_f = 1.5 T_c for a first-order low-pass), with its sigma.
+  std::optional<double> filter_T_s, filter_T_sigma;
 };
 
 // Which short taus the fit leaves out.
@@ -93,7 +98,8 @@ struct NoiseModelCheck {
 NoiseModelCheck CheckNoiseModel(const std::vector<AdevPoint>& adev, double rate_to_deg_h, const NoiseFitResult& fit);
 
 // Allan variance (deg/h)^2 of one fitted term (NoiseIndex; the Markov term
-// under kMarkovSigma_deg_h) and of their sum, at tau.
+// under kMarkovSigma_deg_h) and of the model, at tau: their sum, less the
+// sensor filter's mark on the white term (filter_T_s) where one was fitted.
 double TermAvar_deg_h2(const NoiseFitResult& fit, int term, double tau_s);
 double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau_s);
 // The detected terms as values (undetected ones 0).

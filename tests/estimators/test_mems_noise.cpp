@@ -51,6 +51,14 @@ MemsLog MakeMemsLog(int64_t n, int filter, uint64_t seed) {
   return log;
 }
 
+// N and B found, each within 3 sigma of the truth, and nothing else.
+void ExpectOnlyNAndB(const NoiseFitResult& f) {
+  for (int k = 0; k < kNoiseSize; ++k) EXPECT_EQ(!f.terms[k].undetermined, k == kN_deg_rt_h || k == kB_deg_h) << kNoise[k].key;
+  if (f.terms[kN_deg_rt_h].undetermined || f.terms[kB_deg_h].undetermined) return;
+  EXPECT_NEAR(f.terms[kN_deg_rt_h].value, 2.4, 3 * *f.terms[kN_deg_rt_h].sigma);
+  EXPECT_NEAR(f.terms[kB_deg_h].value, 30, 3 * *f.terms[kB_deg_h].sigma);
+}
+
 NoiseFitResult Analyse(const MemsLog& log, std::vector<AdevPoint>* adev, const NoiseFitOptions& options = {}) {
   Samples rate(log.rate_deg_h.begin(), log.rate_deg_h.end());
   return AnalyseRate(std::move(rate), log.tau0_s, 2, adev, options);
@@ -88,10 +96,21 @@ TEST(MemsNoise, TheFilterRegionIsLeftOutAndTheTermsFitTheRest) {
   for (int k = 0; k < 5; ++k) ASSERT_TRUE(f.upper_bounds[k]) << kNoise[k].key;
   EXPECT_GE(*f.upper_bounds[kN_deg_rt_h], f.terms[kN_deg_rt_h].value);
   EXPECT_GT(*f.upper_bounds[kB_deg_h], 30.0 * 0.9);
-  // The model meets the data inside the fitted range.
+  // The model meets the data inside the fitted range at least as well as the
+  // truth does (this realization's flicker lies under the truth's floor from
+  // 80 to 160 s and at twice it at the longest tau, edf 2.8: the truth misses
+  // three taus, the fit that one).
   const NoiseModelCheck check = CheckNoiseModel(adev, 1.0, f);
-
-  EXPECT_EQ(check.missed, 0) << check.MissedText();
+  NoiseFitResult truth = f;
+  for (Estimate& e : truth.terms) e.undetermined = true;
+  truth.terms[kN_deg_rt_h].undetermined = truth.terms[kB_deg_h].undetermined = false;
+  truth.terms[kN_deg_rt_h].value = 2.4;
+  truth.terms[kB_deg_h].value = 30;
+  const NoiseModelCheck truth_check = CheckNoiseModel(adev, 1.0, truth);
+  EXPECT_LE(check.missed, truth_check.missed) << check.MissedText();
+  EXPECT_LE(check.missed, 1) << check.MissedText();
+  // The terms are the truth's, within their sigmas.
+  ExpectOnlyNAndB(f);
   // Without the exclusion, the filtered octaves pull the fit: it misses.
   NoiseFitOptions all;
   all.detect_bandwidth = false;
