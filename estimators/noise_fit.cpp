@@ -22,7 +22,7 @@ namespace {
 constexpr int kPowerTerms = kPowerLawTerms;  // Q, N, B, K, R: tau^-2 .. tau^2, ln of their coefficients
 constexpr int kMarkovVar = 5;                // ln sigma_M^2 (the Gauss-Markov term's, NoiseIndex kMarkovSigma_deg_h)
 constexpr int kMarkovTc = 6;                 // ln T_c (NoiseIndex kMarkovTau_s)
-constexpr int kFilterT = 7;                  // ln T_f: the sensor filter's mark on the white term (FilterDeficit)
+constexpr int kFilterT = 7;                  // T_f (s, not its ln): the sensor filter's mark on the white term (FilterDeficit)
 constexpr int kParamCount = 8;
 static_assert(kMarkovVar == kMarkovSigma_deg_h && kMarkovTc == kMarkovTau_s, "parameters indexed like the terms");
 
@@ -78,7 +78,7 @@ struct LogAvarResiduals {
     for (int k = 0; k < kPowerTerms; ++k) c[k] = on_[k] ? T(exp(p[k])) : T(0.0);
     T sigma2(0.0), tau_c(1.0);
     const bool filter = on_[kFilterT] && on_[kN_deg_rt_h];
-    const T t_f = filter ? T(exp(p[kFilterT])) : T(0.0);
+    const T t_f = filter ? p[kFilterT] : T(0.0);
     if (on_[kMarkovVar]) {
       sigma2 = exp(p[kMarkovVar]);
       tau_c = exp(p[kMarkovTc]);
@@ -139,10 +139,13 @@ bool Build(const std::vector<AdevPoint>& pts, const Points& points, Fit* fit, ce
   }
   if (f.on[kFilterT]) {
     // The filter's mark at most half the white term at the shortest tau.
-    const double hi = std::log(0.5 * pts.front().tau_s);
-    problem.SetParameterLowerBound(f.p.data(), kFilterT, hi - 30.0);
+    // Linear in T_f, and allowed below 0 (a quantization-like rise), so that
+    // the data's own scatter around no mark at all gives T_f a true sigma
+    // instead of pinning it at a bound.
+    const double hi = 0.5 * pts.front().tau_s;
+    problem.SetParameterLowerBound(f.p.data(), kFilterT, -hi);
     problem.SetParameterUpperBound(f.p.data(), kFilterT, hi);
-    f.p[kFilterT] = std::min(std::max(f.p[kFilterT], hi - 30.0), hi);
+    f.p[kFilterT] = std::min(std::max(f.p[kFilterT], -hi), hi);
   }
   if (f.on[kMarkovVar]) {
     // T_c inside the analysed taus: its Allan peak (1.89 T_c) must be seen;
@@ -207,7 +210,7 @@ double ModelAvar(const Fit& f, double tau) {
   for (int k = 0; k < kPowerTerms; ++k)
     if (f.on[k]) s += TermAvar(f, k, tau);
   if (f.on[kMarkovVar]) s += TermAvar(f, kMarkovVar, tau);
-  if (f.on[kFilterT] && f.on[kN_deg_rt_h]) s -= FilterDeficit(TermAvar(f, kN_deg_rt_h, tau), std::exp(f.p[kFilterT]), tau);
+  if (f.on[kFilterT] && f.on[kN_deg_rt_h]) s -= FilterDeficit(TermAvar(f, kN_deg_rt_h, tau), f.p[kFilterT], tau);
   return s;
 }
 // A fit's terms as values in file units (the ones not in use 0).
@@ -329,7 +332,7 @@ class TermSelector {
       f.upper[k] = std::log(100.0 * hi);
       f.on[k] = true;
     }
-    f.p[kFilterT] = std::log(0.05 * pts_.front().tau_s);
+    f.p[kFilterT] = 0.05 * pts_.front().tau_s;
     f.on[kFilterT] = model_filter_;
     return f;
   }
@@ -400,11 +403,6 @@ class TermSelector {
       Fit& fit = cands_[i];
       if (!fit.ok) continue;
       Covariance(pts_, *points_, &fit);
-      if (getenv("GYROCAL_DEBUG_NOISE")) {
-        fprintf(stderr, "score %.2f chi2 %.2f od %.2f on", Score(fit), fit.chi2, overdispersion_);
-        for (int k = 0; k < kParamCount; ++k) if (fit.on[k]) fprintf(stderr, " %d:%.3g(%.2g)", k, std::exp(fit.p[k]), fit.sd[k]);
-        fprintf(stderr, " valid %d\n", (int)Valid(fit));
-      }
       if (Valid(fit)) {
         *best = fit;
         return true;
@@ -461,8 +459,8 @@ void ToTermEstimates(const Fit& best, const std::vector<AdevPoint>& pts, NoiseFi
     if (hi > 0) e.tau_range_s = std::array<double, 2>{lo, hi};
   }
   if (best.on[kFilterT] && best.on[kN_deg_rt_h]) {
-    out->filter_T_s = std::exp(best.p[kFilterT]);
-    out->filter_T_sigma = best.sd[kFilterT] * *out->filter_T_s;
+    out->filter_T_s = best.p[kFilterT];
+    out->filter_T_sigma = best.sd[kFilterT];
   }
   if (best.on[kMarkovVar]) {
     Estimate& t = out->terms[kMarkovTau_s];
@@ -669,7 +667,10 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_
   if (!pts.empty()) out.fitted_tau_range_s = {pts.front().tau_s, pts.back().tau_s};
   if (pts.size() < 2) return out;
   Fit best = TermSelector(pts, rate_to_deg_h, model_filter).Choose();
-  if (options.detect_bandwidth && !options.tau_min_s)
+  // Where the filter's mark is fitted, the points past the cut are its to
+  // explain: dropping those below the model of the points above them would
+  // choose the realizations whose mark looks smallest, and bias N.
+  if (options.detect_bandwidth && !options.tau_min_s && !model_filter)
     best = DropFilteredPoints(rate_to_deg_h, model_filter, best, &pts, &out);
   out.chi2 = best.chi2;
   ToTermEstimates(best, pts, &out);
