@@ -319,10 +319,43 @@ double GreenhallEdf(int alpha, int64_t m_int, int64_t n_phase) {
   return (N + 1) * (N - 2 * m) / (2 * (N - m));
 }
 
+namespace {
+
+// The Allan variance's log-log slope mu that noise type alpha gives
+// (mu = -alpha - 1; white and flicker phase both near -2).
+double SlopeOfType(int alpha) { return alpha >= 1 ? -2.0 : -alpha - 1.0; }
+
+// An identified type whose slope is more than 1 from the curve's own there
+// (through the neighbouring factors) is a misidentification: with a few
+// hundred blocks the lag-1 autocorrelation can miss by a type, and the
+// factors above would inherit it (a flicker-phase type on a white-rate
+// floor gives ten times the edf). It takes the type of the curve's slope.
+// Only where the curve's slope is itself sure: an edf of at least 200 (10%
+// in variance) at the longer neighbour, by the identified type.
+void CheckTypesAgainstSlopes(const std::vector<size_t>& by_m, const std::vector<AvarPoint>& av,
+                             const std::vector<int64_t>& ms, int64_t n_phase, const std::vector<char>& identified,
+                             std::vector<int>* ids) {
+  std::vector<size_t> usable;
+  for (size_t i : by_m)
+    if (av[i].clusters >= 1 && av[i].avar > 0) usable.push_back(i);
+  for (size_t k = 0; k < usable.size(); ++k) {
+    const size_t i = usable[k];
+    if (!identified[i]) continue;
+    const size_t lo = usable[k > 0 ? k - 1 : k], hi = usable[k + 1 < usable.size() ? k + 1 : k];
+    if (lo == hi || GreenhallEdf((*ids)[i], ms[hi], n_phase) < 200) continue;
+    const double mu = std::log(av[hi].avar / av[lo].avar) / std::log(av[hi].tau_s / av[lo].tau_s);
+    if (std::abs(SlopeOfType((*ids)[i]) - mu) <= 1.0) continue;
+    (*ids)[i] = mu < -1.75 ? std::max((*ids)[i], 1) : std::clamp(static_cast<int>(std::lround(-mu - 1.0)), -2, 1);
+  }
+}
+
+}  // namespace
+
 std::vector<AdevPoint> AllanDeviation(SeriesView phase, double tau0_s,
                                       const std::vector<int64_t>& ms, int threads) {
   // The noise type is identified at factors at least twice apart, from
-  // the smallest (every one of an octave or decade set); a factor between
+  // the smallest (every one of an octave or decade set), and checked
+  // against the curve's slope (CheckTypesAgainstSlopes); a factor between
   // takes the type of the identified one below it, as a factor too long to
   // identify does. The pass groups, then the identifications, are one list
   // of tasks for the threads.
@@ -343,13 +376,14 @@ std::vector<AdevPoint> AllanDeviation(SeriesView phase, double tau0_s,
       identified[i] = IdentifyNoise(phase, tau0_s, ms[i], &ids[i]);
     }
   });
+  const std::vector<AvarPoint>& av = passes.out();
+  CheckTypesAgainstSlopes(by_m, av, ms, static_cast<int64_t>(phase.size()), identified, &ids);
   std::vector<int> alpha_at(ms.size(), 0);
   int alpha = 0;  // white FM until identified
   for (size_t i : by_m) {
     if (identified[i]) alpha = ids[i];
     alpha_at[i] = alpha;
   }
-  const std::vector<AvarPoint>& av = passes.out();
   std::vector<AdevPoint> out;
   const int64_t n_phase = static_cast<int64_t>(phase.size());
   const double ci = 0.6826894921370859;

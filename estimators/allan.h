@@ -67,7 +67,10 @@ struct AdevPoint {
 // tau0: Allan deviation at the factors ms with 68% bounds (chi-square with the
 // Greenhall-Riley edf of the noise identified at each tau; the type is
 // identified at factors at least twice apart, and a factor between them or
-// too long to identify takes the type of the identified one below it).
+// too long to identify takes the type of the identified one below it. An
+// identified type whose Allan slope (-alpha - 1) lies more than 1 from the
+// curve's through the neighbouring taus, where the edf there is 200 or more,
+// takes the slope's type instead).
 // Points with no term are left out.
 std::vector<AdevPoint> AllanDeviation(SeriesView phase, double tau0_s,
                                       const std::vector<int64_t>& ms, int threads);

@@ -206,5 +206,35 @@ TEST(MemsNoise, UnfilteredWhiteNoiseLosesNoTau) {
   EXPECT_TRUE(f.excluded_why.empty()) << f.excluded_why;
 }
 
+// The terms do not depend on the tau set: octave and decade taus find the
+// same terms, with values within their sigmas (the octaves of `all` are the
+// octave set: denser taus are thinned to it, DenseTausClaimNoMoreThanOctaves).
+TEST(MemsNoise, OctaveAndDecadeTausFindTheSameTerms) {
+  for (const int64_t n : {int64_t{400000}, int64_t{1000000}}) {
+    for (uint64_t seed : {21u, 22u, 23u}) {
+      const MemsLog log = MakeMemsLog(n, 8, seed);
+      Samples phase(log.rate_deg_h.begin(), log.rate_deg_h.end());
+      RateToPhaseInPlace(&phase, log.tau0_s);
+      std::array<NoiseFitResult, 2> f;
+      for (int set = 0; set < 2; ++set) {
+        const auto ms = AveragingFactors(set == 0 ? TauSpacing::kOctave : TauSpacing::kDecade, n, log.tau0_s, {}, 0, nullptr);
+        const auto adev = AllanDeviation(phase, log.tau0_s, ms, 2);
+        f[set] = FitNoiseTerms(adev, 1.0);
+        // Past the filter the noise is white and flicker rate: a phase type
+        // there (a lag-1 miss that the longer taus would inherit, with ten
+        // times the edf) is caught by the curve's slope.
+        for (const AdevPoint& p : adev)
+          if (p.tau_s >= 1) EXPECT_LE(p.alpha, 0) << "tau " << p.tau_s << " n " << n << " seed " << seed;
+      }
+      for (int k = 0; k < kNoiseSize; ++k) {
+        const Estimate &a = f[0].terms[k], &b = f[1].terms[k];
+        EXPECT_EQ(a.undetermined, b.undetermined) << kNoise[k].key << " n " << n << " seed " << seed;
+        if (a.undetermined || b.undetermined) continue;
+        EXPECT_NEAR(a.value, b.value, std::max(*a.sigma, *b.sigma)) << kNoise[k].key << " n " << n << " seed " << seed;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace gyrocal
