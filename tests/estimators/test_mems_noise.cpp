@@ -223,8 +223,9 @@ TEST(MemsNoise, OctaveAndDecadeTausFindTheSameTerms) {
         // Past the filter the noise is white and flicker rate: a phase type
         // there (a lag-1 miss that the longer taus would inherit, with ten
         // times the edf) is caught by the curve's slope.
-        for (const AdevPoint& p : adev)
+        for (const AdevPoint& p : adev) {
           if (p.tau_s >= 1) EXPECT_LE(p.alpha, 0) << "tau " << p.tau_s << " n " << n << " seed " << seed;
+        }
       }
       for (int k = 0; k < kNoiseSize; ++k) {
         const Estimate &a = f[0].terms[k], &b = f[1].terms[k];
