@@ -224,7 +224,8 @@ TEST(MemsNoise, OctaveAndDecadeTausFindTheSameTerms) {
         // there (a lag-1 miss that the longer taus would inherit, with ten
         // times the edf) is caught by the curve's slope.
         for (const AdevPoint& p : adev) {
-          if (p.tau_s >= 1) EXPECT_LE(p.alpha, 0) << "tau " << p.tau_s << " n " << n << " seed " << seed;
+          if (p.tau_s < 1) continue;
+          EXPECT_LE(p.alpha, 0) << "tau " << p.tau_s << " n " << n << " seed " << seed;
         }
       }
       for (int k = 0; k < kNoiseSize; ++k) {
