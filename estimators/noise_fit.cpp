@@ -213,6 +213,13 @@ double ModelAvar(const Fit& f, double tau) {
   if (f.on[kFilterT] && f.on[kN_deg_rt_h]) s -= FilterDeficit(TermAvar(f, kN_deg_rt_h, tau), f.p[kFilterT], tau);
   return s;
 }
+// A model's deviation missing a point's: beyond twice the 68% interval's
+// half-width on its side (about the 95% bound; no chance scatter of a 68%
+// interval explains it).
+bool Missed(double model, double data, double lo, double hi) {
+  return model < data - 2 * (data - lo) || model > data + 2 * (hi - data);
+}
+
 // A fit's terms as values in file units (the ones not in use 0).
 NoiseTerms TermsOf(const Fit& f) {
   NoiseTerms t;
@@ -294,23 +301,58 @@ class TermSelector {
   // The best valid fit; without one, the single term that fits best
   // (flagged by its sigma).
   Fit Choose() {
-    MakeCandidates();
-    std::vector<size_t> all(cands_.size());
-    for (size_t i = 0; i < all.size(); ++i) all[i] = i;
-    SolveAll(all);
-    // The overdispersion: chi^2/dof of the candidate that fits best.
-    double least = INFINITY;
-    for (const Fit& f : cands_) {
-      const int dof = static_cast<int>(pts_.size()) - f.Params();
-      if (f.ok && dof > 0) least = std::min(least, f.chi2 / dof);
+    // The correlation is that of the model which fits the points best
+    // (whether or not its terms pass the test: the noise mix at each tau is
+    // what it needs), found by iteration from the first fit's.
+    std::array<bool, kParamCount> fitting_terms{};
+    for (int round = 0; round < kCorrelationRounds; ++round) {
+      SolveCandidates();
+      const Fit& fitting = BestFitting();
+      if (!fitting.ok || fitting.on == fitting_terms || round + 1 == kCorrelationRounds) break;
+      fitting_terms = fitting.on;
+      rho_ = AvarCorrelation(Factors(pts_), SampleInterval_s(pts_), TermsOf(fitting));
+      points_ = std::make_unique<Points>(pts_, avar_, rho_);
     }
-    if (std::isfinite(least)) overdispersion_ = std::max(1.0, least);
+    // The overdispersion: chi^2/dof of the candidate that fits best.
+    const Fit& fitting = BestFitting();
+    if (fitting.ok) overdispersion_ = std::max(1.0, fitting.chi2 / (static_cast<int>(pts_.size()) - fitting.Params()));
     Fit best;
     if (BestValid(&best)) return best;
     return BestSingleTerm();
   }
 
  private:
+  static constexpr int kCorrelationRounds = 3;
+
+  // Every candidate solved. The power-law subsets first; each Gauss-Markov
+  // candidate then starts from its subset's solution, the Markov term taking
+  // the excess over it at its start tau (from cold starts, B and the Markov
+  // term share a bump between them and the fit stops in a poor minimum).
+  void SolveCandidates() {
+    cands_.clear();
+    MakeCandidates();
+    std::vector<size_t> power, markov;
+    for (size_t i = 0; i < cands_.size(); ++i) (cands_[i].on[kMarkovVar] ? markov : power).push_back(i);
+    SolveAll(power);
+    for (size_t i : markov) WarmStart(&cands_[i]);
+    SolveAll(markov);
+  }
+
+  // The solved candidate of least chi^2/dof (a failed fit when none is ok).
+  const Fit& BestFitting() const {
+    static const Fit kNone;
+    const Fit* best = &kNone;
+    double least = INFINITY;
+    for (const Fit& f : cands_) {
+      const int dof = static_cast<int>(pts_.size()) - f.Params();
+      if (f.ok && dof > 0 && f.chi2 / dof < least) {
+        least = f.chi2 / dof;
+        best = &f;
+      }
+    }
+    return *best;
+  }
+
   static std::vector<double> Avar(const std::vector<AdevPoint>& pts, double rate_to_deg_h) {
     std::vector<double> avar;
     for (const auto& p : pts) avar.push_back(std::pow(p.adev * rate_to_deg_h, 2));
@@ -352,10 +394,33 @@ class TermSelector {
             g.upper[kMarkovVar] = std::log(100.0 * avar_[i]);
             g.p[kMarkovTc] = std::log(pts_[i].tau_s / 1.89);
           }
+          if (!with_gm) power_of_mask_[static_cast<size_t>(mask)] = cands_.size();
           cands_.push_back(g);
         }
       }
     }
+  }
+
+  // A Gauss-Markov candidate from the solved power-law candidate of its
+  // terms, its Markov term at the excess of the data over
+  // that fit at the start tau (at least a tenth of the data there).
+  void WarmStart(Fit* g) const {
+    int mask = 0;
+    for (int k = 0; k < kPowerTerms; ++k) mask |= g->on[k] ? 1 << k : 0;
+    const Fit& base = cands_[power_of_mask_[static_cast<size_t>(mask)]];
+    if (!base.ok) return;
+    for (int k = 0; k < kPowerTerms; ++k) g->p[k] = base.p[k];
+    g->p[kFilterT] = base.p[kFilterT];
+    const double tau = 1.89 * std::exp(g->p[kMarkovTc]);
+    double data = 0, nearest = INFINITY;  // the data's Allan variance at the start tau, from its nearest point
+    for (size_t i = 0; i < pts_.size(); ++i) {
+      const double d = std::abs(std::log(pts_[i].tau_s / tau));
+      if (d < nearest) {
+        nearest = d;
+        data = avar_[i];
+      }
+    }
+    g->p[kMarkovVar] = std::log(std::max(data - ModelAvar(base, tau), 0.1 * data) / 0.38);
   }
 
   // The candidates fitted on two threads (the choice is made in order
@@ -393,7 +458,9 @@ class TermSelector {
   // The valid candidate of least score among the solved ones: the best
   // score first, the first valid one wins (sigmas are only computed here:
   // most candidates never need them). Equal scores keep the candidates'
-  // order.
+  // order. (Preferring a candidate that meets every point would chase the
+  // long taus' scatter: a flicker record often puts its last point beyond
+  // twice its 68% bound, and the truth misses it too.)
   bool BestValid(Fit* best) {
     std::vector<size_t> by_score(cands_.size());
     for (size_t i = 0; i < by_score.size(); ++i) by_score[i] = i;
@@ -436,6 +503,7 @@ class TermSelector {
   std::unique_ptr<Points> points_;
   double overdispersion_ = 1.0;
   std::vector<Fit> cands_;
+  std::array<size_t, 1 << kPowerTerms> power_of_mask_{};
 };
 
 // The chosen fit's terms in file units (calib/noise.h), each with its sigma
@@ -693,7 +761,7 @@ NoiseModelCheck CheckNoiseModel(const std::vector<AdevPoint>& adev, double rate_
     const double lo = p.adev_lo * rate_to_deg_h, hi = p.adev_hi * rate_to_deg_h;
     t.fitted = p.tau_s >= fit.fitted_tau_range_s[0] * (1 - 1e-9);
     t.inside = t.model_deg_h >= lo && t.model_deg_h <= hi;
-    t.missed = t.model_deg_h < t.data_deg_h - 2 * (t.data_deg_h - lo) || t.model_deg_h > t.data_deg_h + 2 * (hi - t.data_deg_h);
+    t.missed = Missed(t.model_deg_h, t.data_deg_h, lo, hi);
     // The sensor-filter region is left out of the fit, and out of its check.
     c.outside += t.inside || !t.fitted ? 0 : 1;
     c.missed += t.missed && t.fitted ? 1 : 0;

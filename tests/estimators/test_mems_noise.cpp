@@ -10,8 +10,10 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <random>
 
 #include "calib/noise.h"
+#include "calib/outliers.h"
 #include "estimators/allan.h"
 #include "estimators/noise_fit.h"
 #include "independent_noise.h"
@@ -236,6 +238,55 @@ TEST(MemsNoise, OctaveAndDecadeTausFindTheSameTerms) {
       }
     }
   }
+}
+
+// Everything a MEMS static log holds at once, made apart from calib/noise:
+// white noise, flicker, a rate random walk, a Gauss-Markov bump near 200 s,
+// a first-order low-pass (T_c 30 ms), a 0.01 deg/s output step and 30 spikes
+// of 30 deg/s. The spikes are found and clipped; the terms come back.
+TEST(MemsNoise, AFullMemsLogGivesBackItsTerms) {
+  const double fs = 100, N = 2.4, B = 30, K = 60, sigma_M = 50, tc_M = 100;
+  const int64_t n = 2000000;
+  std::mt19937_64 rng(404);
+  std::normal_distribution<double> g;
+  const std::vector<double> flicker = testing::FlickerNoise_deg_h(B, n, fs, 405);
+  const double phi = std::exp(-1 / (fs * tc_M)), alpha = std::exp(-1 / (fs * 0.03)), step = 36.0;
+  double gm = sigma_M * g(rng), walk = 0, filtered = 0;
+  std::vector<double> rate(n);
+  for (int64_t i = 0; i < n; ++i) {
+    const double x = 5.0 + 60 * N * std::sqrt(fs) * g(rng) + flicker[i] + gm + walk;
+    gm = phi * gm + sigma_M * std::sqrt(1 - phi * phi) * g(rng);
+    walk += K / 60 * std::sqrt(1 / fs) * g(rng);
+    filtered = i == 0 ? x : alpha * filtered + (1 - alpha) * x;
+    rate[i] = step * std::round(filtered / step);
+  }
+  std::uniform_int_distribution<int64_t> where(1000, n - 1);
+  for (int k = 0; k < 30; ++k) rate[where(rng)] += (k % 2 ? 1 : -1) * 30 * 3600.0;
+  const OutlierScan scan = FindOutliers(rate.data(), rate.size(), 10);
+  EXPECT_GE(scan.count, 30);
+  EXPECT_LE(scan.count, 40);
+  ClipOutliers(scan, rate.data(), rate.size());
+  std::vector<AdevPoint> adev;
+  const NoiseFitResult f = AnalyseRate(Samples(rate.begin(), rate.end()), 1 / fs, 2, &adev);
+  // White noise comes back within 3 sigma, through the filter's mark
+  // (T_f = 1.5 T_c = 0.045 s).
+  ASSERT_FALSE(f.terms[kN_deg_rt_h].undetermined);
+  EXPECT_NEAR(f.terms[kN_deg_rt_h].value, N, 3 * *f.terms[kN_deg_rt_h].sigma);
+  ASSERT_TRUE(f.filter_T_s);
+  EXPECT_NEAR(*f.filter_T_s, 0.045, 3 * *f.filter_T_sigma);
+  // The floor and the bump are explained (by flicker, or by a Markov term
+  // that takes the floor with the bump: this realization of 2e4 s cannot
+  // tell them apart at 2 sigma), the rise by the random walk; no term is
+  // invented for the short taus, nor a ramp.
+  EXPECT_TRUE(!f.terms[kB_deg_h].undetermined || !f.terms[kMarkovSigma_deg_h].undetermined);
+  EXPECT_FALSE(f.terms[kK_deg_h_rt_h].undetermined);
+  EXPECT_TRUE(f.terms[kQ_arcsec].undetermined);
+  EXPECT_TRUE(f.terms[kR_deg_h2].undetermined);
+  // And the model meets the curve at every fitted tau but one, which the
+  // check names (the Markov term standing in for flicker leaves 2% at 5 s,
+  // where the edf is 6000).
+  const NoiseModelCheck check = CheckNoiseModel(adev, 1.0, f);
+  EXPECT_LE(check.missed, 1) << check.MissedText();
 }
 
 }  // namespace
