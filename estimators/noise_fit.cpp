@@ -757,9 +757,10 @@ NoiseModelCheck CheckNoiseModel(const std::vector<AdevPoint>& adev, double rate_
     TauCheck t;
     t.tau_s = p.tau_s;
     t.data_deg_h = p.adev * rate_to_deg_h;
-    t.model_deg_h = std::sqrt(ModelAvar_deg_h2(fit, p.tau_s));
-    const double lo = p.adev_lo * rate_to_deg_h, hi = p.adev_hi * rate_to_deg_h;
     t.fitted = p.tau_s >= fit.fitted_tau_range_s[0] * (1 - 1e-9);
+    // A fitted filter's mark holds past the fitted taus only.
+    t.model_deg_h = t.fitted || !fit.filter_T_s ? std::sqrt(ModelAvar_deg_h2(fit, p.tau_s)) : NAN;
+    const double lo = p.adev_lo * rate_to_deg_h, hi = p.adev_hi * rate_to_deg_h;
     t.inside = t.model_deg_h >= lo && t.model_deg_h <= hi;
     t.missed = Missed(t.model_deg_h, t.data_deg_h, lo, hi);
     // The sensor-filter region is left out of the fit, and out of its check.

@@ -83,7 +83,7 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_
 // beyond twice their width (a miss no chance scatter of a 68% interval
 // explains: about the 95% bound).
 struct TauCheck {
-  double tau_s = 0, data_deg_h = 0, model_deg_h = 0;
+  double tau_s = 0, data_deg_h = 0, model_deg_h = 0;  // model NaN below the taus a filter's mark was fitted over
   bool inside = true, missed = false;
   bool fitted = true;  // inside the fitted tau range
   double Ratio() const { return data_deg_h > 0 ? model_deg_h / data_deg_h : 0; }

@@ -1,5 +1,6 @@
 #include "report/noise_table.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "calib/params.h"
@@ -57,8 +58,14 @@ std::string NoiseModelCheckTable(const NoiseModelCheck& c) {
                 "model/data", "");
   out += line;
   for (const TauCheck& t : c.taus) {
-    std::snprintf(line, sizeof line, "%12.4g %14.4g %14.4g %12.3f  %s\n", t.tau_s, t.data_deg_h, t.model_deg_h,
-                  t.Ratio(), !t.fitted ? "not fitted (sensor filter)" : t.missed ? "MISSED" : t.inside ? "" : "outside 68%");
+    // Below the taus a sensor filter's mark was fitted over, the model says nothing.
+    char model[32] = "-", ratio[32] = "-";
+    if (std::isfinite(t.model_deg_h)) {
+      std::snprintf(model, sizeof model, "%.4g", t.model_deg_h);
+      std::snprintf(ratio, sizeof ratio, "%.3f", t.Ratio());
+    }
+    std::snprintf(line, sizeof line, "%12.4g %14.4g %14s %12s  %s\n", t.tau_s, t.data_deg_h, model, ratio,
+                  !t.fitted ? "not fitted (sensor filter)" : t.missed ? "MISSED" : t.inside ? "" : "outside 68%");
     out += line;
   }
   return out;
