@@ -735,6 +735,15 @@ TEST(CliAllan, AModelThatMissesTheDataIsNeverSilent) {
     EXPECT_NE(filtered.err.find("warning: the noise model misses the data"), std::string::npos);
     EXPECT_NE(testing::ReadText(dir.File("m.yaml")).find("the model misses the data at"), std::string::npos);
   }
+  // Past the left-out taus the average's mark, N^2 (1/tau - T_f/tau^2) with
+  // T_f half its 0.08 s, is fitted: N comes back unbiased (unit white noise
+  // at 100 Hz: N = 1 / (60 sqrt(100)) deg/sqrt(h)), and the notes say so.
+  const Estimate n = ReadSpec(dir.File("m.yaml")).noise[kN_deg_rt_h];
+  ASSERT_FALSE(n.undetermined);
+  EXPECT_NEAR(n.value, 1.0 / 600, 3 * *n.sigma);
+  EXPECT_LT(*n.sigma, 0.02 / 600);
+  EXPECT_NE(n.note.find("the sensor filter's mark on the white term fitted: T_f 0.0"), std::string::npos) << n.note;
+  EXPECT_NE(filtered.out.find("T_f 0.0"), std::string::npos) << filtered.out;
 }
 
 // The fitted tau range is stated on stdout and in the spec's notes;
