@@ -1,17 +1,20 @@
 // noise_fit.h: the Annex C noise terms from an Allan deviation.
 //
 // sigma^2(tau) = c_Q tau^-2 + c_N tau^-1 + c_B + c_K tau + c_R tau^2 [+ Gauss-Markov]
-// is fitted to the Allan variance in the log domain: each point weighs
-// sqrt(edf/2) (the standard deviation of ln of a chi-square variance
-// estimate is sqrt(2/edf)), and its expected bias -1/edf is taken out. The
-// coefficients are fitted as logarithms, so they stay positive. Terms are then
-// selected: of every subset whose terms are each 2 sigma from zero and
-// visible somewhere (the term's share of the variance at a tau exceeds twice
-// the estimate's relative scatter there, 2 sqrt(2/edf)), the one with the least chi^2/3 +
-// 2 (terms) wins (Akaike; chi^2 at a third because the octave estimates
-// overlap). A term the data does not show gets no value. A Gauss-Markov term
-// (sigma_M, T_c) joins subsets of up to three power-law terms, with T_c
-// inside the analysed taus.
+// is fitted to ln of the Allan variance by generalized least squares: the
+// points' errors have standard deviations sqrt(2/edf) (of ln of a
+// chi-square variance estimate; its bias -1/edf is taken out) and the
+// correlation of overlapping estimates (allan_covariance.h) of the
+// best-fitting model's noise mix. The coefficients are fitted as logarithms,
+// so they stay positive. Terms are then selected: of every subset whose
+// terms are each 2 sigma from zero and visible somewhere (the term's share of
+// the variance at a tau exceeds twice the estimate's relative scatter there,
+// 2 sqrt(2/edf)), the one of least chi^2 / c + 6.63 (parameters) wins (a term
+// must lower chi^2 by the 1% point of chi^2(1); c the overdispersion). A term
+// the data does not show gets no value. A Gauss-Markov term (sigma_M, T_c)
+// joins subsets of up to three power-law terms, with T_c inside the analysed
+// taus. Past a sensor filter's region the filter's mark on the white term is
+// fitted with it (NoiseFitResult::filter_T_s).
 #pragma once
 
 #include <array>
@@ -63,11 +66,12 @@ struct NoiseFitResult {
 };
 
 // Which short taus the fit leaves out.
-//  - By default, the sensor's own bandwidth: from the shortest tau up, the
-//    points that lie below the white-noise (-1/2) line through the next three
-//    octaves, by more than three of their standard deviations and 1%, are
-//    the work of an internal low-pass filter or decimation, which no Annex C
-//    term represents. (Quantization lies above that line: it is a term.)
+//  - By default, the sensor's own bandwidth: when the shortest point lies
+//    below the white-noise (-1/2) line through the next three octaves by more
+//    than three of its standard deviations and 3%, an internal low-pass filter
+//    or decimation is there; the points more than 5% below the line are left
+//    out and the filter's mark on the rest is fitted. (Quantization lies
+//    above that line: it is a term.)
 //  - tau_min_s: the taus below it, instead.
 struct NoiseFitOptions {
   std::optional<double> tau_min_s;
