@@ -304,11 +304,12 @@ class TermSelector {
     // The correlation is that of the model which fits the points best
     // (whether or not its terms pass the test: the noise mix at each tau is
     // what it needs), found by iteration from the first fit's.
+    // The first round only needs a model that fits: the largest candidates.
     std::array<bool, kParamCount> fitting_terms{};
     for (int round = 0; round < kCorrelationRounds; ++round) {
-      SolveCandidates();
+      SolveCandidates(round == 0);
       const Fit& fitting = BestFitting();
-      if (!fitting.ok || fitting.on == fitting_terms || round + 1 == kCorrelationRounds) break;
+      if (!fitting.ok || (round > 0 && fitting.on == fitting_terms) || round + 1 == kCorrelationRounds) break;
       fitting_terms = fitting.on;
       rho_ = AvarCorrelation(Factors(pts_), SampleInterval_s(pts_), TermsOf(fitting));
       points_ = std::make_unique<Points>(pts_, avar_, rho_);
@@ -328,11 +329,22 @@ class TermSelector {
   // candidate then starts from its subset's solution, the Markov term taking
   // the excess over it at its start tau (from cold starts, B and the Markov
   // term share a bump between them and the fit stops in a poor minimum).
-  void SolveCandidates() {
+  // largest_only: of the Gauss-Markov candidates, only those with three
+  // power-law terms.
+  void SolveCandidates(bool largest_only) {
     cands_.clear();
     MakeCandidates();
     std::vector<size_t> power, markov;
-    for (size_t i = 0; i < cands_.size(); ++i) (cands_[i].on[kMarkovVar] ? markov : power).push_back(i);
+    for (size_t i = 0; i < cands_.size(); ++i) {
+      const Fit& c = cands_[i];
+      if (!c.on[kMarkovVar]) {
+        power.push_back(i);
+      } else if (!largest_only || c.on[0] + c.on[1] + c.on[2] + c.on[3] + c.on[4] == 3) {
+        markov.push_back(i);
+      } else {
+        cands_[i].ok = false;  // not solved
+      }
+    }
     SolveAll(power);
     for (size_t i : markov) WarmStart(&cands_[i]);
     SolveAll(markov);
@@ -383,8 +395,10 @@ class TermSelector {
     for (int mask = 1; mask < (1 << kPowerTerms); ++mask) {
       const int size = __builtin_popcount(mask);
       for (int with_gm = 0; with_gm <= (size <= 3 && pts_.size() >= 6 ? 1 : 0); ++with_gm) {
+        // Gauss-Markov starts at every other tau (T_c four times apart; the
+        // fit moves it between).
         const size_t first = with_gm ? 2 : 0, last = with_gm ? pts_.size() - 2 : 1;
-        for (size_t i = first; i < last; ++i) {
+        for (size_t i = first; i < last; i += with_gm ? 2 : 1) {
           Fit g = start_;
           for (int k = 0; k < kPowerTerms; ++k) g.on[k] = (mask >> k) & 1;
           g.on[kFilterT] = model_filter_ && g.on[kN_deg_rt_h];
