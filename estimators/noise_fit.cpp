@@ -26,6 +26,10 @@ constexpr int kFilterT = 7;                  // T_f (s, not its ln): the sensor 
 constexpr int kParamCount = 8;
 static_assert(kMarkovVar == kMarkovSigma_deg_h && kMarkovTc == kMarkovTau_s, "parameters indexed like the terms");
 
+// The most points a fit takes: taus at least twice apart (FitPoints) from
+// one sample to a record of 2^63.
+constexpr size_t kMaxFitPoints = 64;
+
 // What the residuals need of the points, computed once for all candidates.
 // The errors of ln avar have standard deviations sqrt(2/edf) and the
 // correlation `rho` (allan_covariance.h); `whiten` is the inverse of the
@@ -84,7 +88,7 @@ struct LogAvarResiduals {
       tau_c = exp(p[kMarkovTc]);
     }
     const size_t n = pts_.tau.size();
-    std::vector<T> e(n);
+    std::array<T, kMaxFitPoints> e;  // no allocation per evaluation
     for (size_t i = 0; i < n; ++i) {
       T sum(0.0);
       for (int k = 0; k < kPowerTerms; ++k)
