@@ -86,15 +86,15 @@ double GaussLegendre(double s, double e, const F& f) {
 
 // The integral of f over [s, e], where f is smooth inside and may bend
 // sharply near the ends (flicker's log, a Markov term's short T): pieces
-// growing twofold from each end.
+// growing fourfold from each end, the first `first` long.
 template <typename F>
-double Integrate(double s, double e, const F& f) {
-  double sum = 0, piece = 1.0;
+double Integrate(double s, double e, const F& f, double first) {
+  double sum = 0, piece = first;
   while (e - s > 4 * piece) {
     sum += GaussLegendre(s, s + piece, f) + GaussLegendre(e - piece, e, f);
     s += piece;
     e -= piece;
-    piece *= 2;
+    piece *= 4;
   }
   return sum + (e > s ? GaussLegendre(s, e, f) : 0.0);
 }
@@ -112,7 +112,12 @@ double LagSum(int64_t mi, int64_t mj, const std::array<double, kShapes>& w, doub
   const auto c2 = [&](double u) { return std::pow(SmoothCov(a, b, u, w, markov_T), 2); };
   // d_a and d_b overlap for u in [-2 m_b, 2 m_a]; flicker and a Markov
   // term reach further.
-  const double tail = w[kFlicker] > 0 || w[kMarkov] > 0 ? std::max(32.0 * b.at[1], 16.0 * markov_T) : 0.0;
+  const bool bends = w[kFlicker] > 0 || w[kMarkov] > 0;
+  const double tail = bends ? std::max(16.0 * b.at[1], 16.0 * markov_T) : 0.0;
+  // White and walk alone make C^2 a polynomial between the cuts (one
+  // Gauss-Legendre rule is exact); flicker and a Markov term bend it near
+  // them on the scale of the shorter difference or T.
+  const double first = !bends ? INFINITY : std::max(1.0, 0.25 * std::min(a.at[1], w[kMarkov] > 0 ? markov_T : a.at[1]));
   std::vector<double> cuts{-b.at[2] - tail, a.at[2] + tail};
   for (double pa : a.at)
     for (double pb : b.at) cuts.push_back(pa - pb);
@@ -126,14 +131,14 @@ double LagSum(int64_t mi, int64_t mj, const std::array<double, kShapes>& w, doub
     for (int q = 2; q >= 0; --q) {
       const double lo = std::max(from, -b.at[q] - pad), hi = std::min(cuts.back(), -b.at[q] + a.at[2] + pad);
       if (hi < lo) continue;
-      const double first = std::ceil(lo);
-      sum += Integrate(from, first - 0.5, c2);
-      for (double u = first; u <= hi; u += 1.0) sum += c2(u);
+      const double start = std::ceil(lo);
+      sum += Integrate(from, start - 0.5, c2, first);
+      for (double u = start; u <= hi; u += 1.0) sum += c2(u);
       from = std::floor(hi) + 0.5;
     }
-    sum += Integrate(from, cuts.back(), c2);
+    sum += Integrate(from, cuts.back(), c2, first);
   } else {
-    for (size_t k = 0; k + 1 < cuts.size(); ++k) sum += Integrate(cuts[k], cuts[k + 1], c2);
+    for (size_t k = 0; k + 1 < cuts.size(); ++k) sum += Integrate(cuts[k], cuts[k + 1], c2, first);
   }
   if (w[kWhitePhase] > 0) {
     // C_Q(u) = w_Q sum of a_p b_q over the taps with at_p - at_q = u.

@@ -350,8 +350,15 @@ class TermSelector {
       }
     }
     SolveAll(power);
-    for (size_t i : markov) WarmStart(&cands_[i]);
-    SolveAll(markov);
+    std::vector<size_t> worth;
+    for (size_t i : markov) {
+      if (WarmStart(&cands_[i])) {
+        worth.push_back(i);
+      } else {
+        cands_[i].ok = false;  // not solved
+      }
+    }
+    SolveAll(worth);
   }
 
   // The solved candidate of least chi^2/dof (a failed fit when none is ok).
@@ -422,23 +429,25 @@ class TermSelector {
   // A Gauss-Markov candidate from the solved power-law candidate of its
   // terms, its Markov term at the excess of the data over
   // that fit at the start tau (at least a tenth of the data there).
-  void WarmStart(Fit* g) const {
+  // Returns whether the candidate is worth solving: a Markov bump must
+  // show as data above the subset's fit, by more than a standard deviation
+  // of the point, at the start tau or a neighbour.
+  bool WarmStart(Fit* g) const {
     int mask = 0;
     for (int k = 0; k < kPowerTerms; ++k) mask |= g->on[k] ? 1 << k : 0;
     const Fit& base = cands_[power_of_mask_[static_cast<size_t>(mask)]];
-    if (!base.ok) return;
+    if (!base.ok) return true;
     for (int k = 0; k < kPowerTerms; ++k) g->p[k] = base.p[k];
     g->p[kFilterT] = base.p[kFilterT];
     const double tau = 1.89 * std::exp(g->p[kMarkovTc]);
-    double data = 0, nearest = INFINITY;  // the data's Allan variance at the start tau, from its nearest point
-    for (size_t i = 0; i < pts_.size(); ++i) {
-      const double d = std::abs(std::log(pts_[i].tau_s / tau));
-      if (d < nearest) {
-        nearest = d;
-        data = avar_[i];
-      }
-    }
-    g->p[kMarkovVar] = std::log(std::max(data - ModelAvar(base, tau), 0.1 * data) / 0.38);
+    size_t at = 0;  // the point nearest the start tau
+    for (size_t i = 1; i < pts_.size(); ++i)
+      if (std::abs(std::log(pts_[i].tau_s / tau)) < std::abs(std::log(pts_[at].tau_s / tau))) at = i;
+    g->p[kMarkovVar] = std::log(std::max(avar_[at] - ModelAvar(base, tau), 0.1 * avar_[at]) / 0.38);
+    bool excess = false;
+    for (size_t i = at > 0 ? at - 1 : 0; i <= std::min(at + 1, pts_.size() - 1); ++i)
+      excess = excess || std::log(avar_[i] / ModelAvar(base, pts_[i].tau_s)) > std::sqrt(2 / pts_[i].edf);
+    return excess;
   }
 
   // The candidates fitted on two threads (the choice is made in order
