@@ -309,13 +309,17 @@ class TermSelector {
     // (whether or not its terms pass the test: the noise mix at each tau is
     // what it needs), found by iteration from the first fit's.
     // The first round only needs a model that fits: the largest candidates.
-    std::array<bool, kParamCount> fitting_terms{};
+    // A full round follows, and another only where the best-fitting model's
+    // correlation differs from the one it was fitted with (by 0.02 or more:
+    // two models that both meet the curve give nearly the same).
     for (int round = 0; round < kCorrelationRounds; ++round) {
       SolveCandidates(round == 0);
       const Fit& fitting = BestFitting();
-      if (!fitting.ok || (round > 0 && fitting.on == fitting_terms) || round + 1 == kCorrelationRounds) break;
-      fitting_terms = fitting.on;
-      rho_ = AvarCorrelation(Factors(pts_), SampleInterval_s(pts_), TermsOf(fitting));
+      if (!fitting.ok || round + 1 == kCorrelationRounds) break;
+      Eigen::MatrixXd rho = AvarCorrelation(Factors(pts_), SampleInterval_s(pts_), TermsOf(fitting));
+      const bool settled = round > 0 && (rho - rho_).cwiseAbs().maxCoeff() < 0.02;
+      if (settled) break;
+      rho_ = std::move(rho);
       points_ = std::make_unique<Points>(pts_, avar_, rho_);
     }
     // The overdispersion: chi^2/dof of the candidate that fits best.
@@ -430,8 +434,8 @@ class TermSelector {
   // terms, its Markov term at the excess of the data over
   // that fit at the start tau (at least a tenth of the data there).
   // Returns whether the candidate is worth solving: a Markov bump must
-  // show as data above the subset's fit, by more than a standard deviation
-  // of the point, at the start tau or a neighbour.
+  // show as data above the subset's fit, by more than two standard
+  // deviations of the point, at the start tau or a neighbour.
   bool WarmStart(Fit* g) const {
     int mask = 0;
     for (int k = 0; k < kPowerTerms; ++k) mask |= g->on[k] ? 1 << k : 0;
@@ -446,7 +450,7 @@ class TermSelector {
     g->p[kMarkovVar] = std::log(std::max(avar_[at] - ModelAvar(base, tau), 0.1 * avar_[at]) / 0.38);
     bool excess = false;
     for (size_t i = at > 0 ? at - 1 : 0; i <= std::min(at + 1, pts_.size() - 1); ++i)
-      excess = excess || std::log(avar_[i] / ModelAvar(base, pts_[i].tau_s)) > std::sqrt(2 / pts_[i].edf);
+      excess = excess || std::log(avar_[i] / ModelAvar(base, pts_[i].tau_s)) > 2 * std::sqrt(2 / pts_[i].edf);
     return excess;
   }
 
