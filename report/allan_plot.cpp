@@ -12,6 +12,43 @@
 
 namespace gyrocal {
 
+namespace {
+
+// The plot's data in dir: points.dat (tau, adev, its bounds, then model/data
+// with the bounds' counterparts) and model.dat (the model and each term over
+// 201 taus).
+void WriteCurves(const std::filesystem::path& dir, const std::vector<AdevPoint>& adev, double to_deg_h,
+                 const NoiseFitResult& fit) {
+  // A fitted sensor filter's mark holds past the fitted taus only: the
+  // model is not drawn below them.
+  const auto model_at = [&](double tau) {
+    const bool defined = !fit.filter_T_s || tau >= fit.fitted_tau_range_s[0] * (1 - 1e-9);
+    return defined ? std::sqrt(ModelAvar_deg_h2(fit, tau)) : NAN;
+  };
+  std::ofstream pts(dir / "points.dat");
+  for (const auto& p : adev) {
+    const double model = model_at(p.tau_s), a = p.adev * to_deg_h;
+    const auto ratio = [&](double x) { return std::isfinite(model) ? FormatDouble(model / x) : std::string("NaN"); };
+    pts << FormatDouble(p.tau_s) << ' ' << FormatDouble(a) << ' ' << FormatDouble(p.adev_lo * to_deg_h) << ' '
+        << FormatDouble(p.adev_hi * to_deg_h) << ' ' << ratio(a) << ' ' << ratio(p.adev_hi * to_deg_h) << ' '
+        << ratio(p.adev_lo * to_deg_h) << '\n';
+  }
+  std::ofstream model(dir / "model.dat");
+  const double lo = adev.front().tau_s, hi = adev.back().tau_s;
+  for (int i = 0; i <= 200; ++i) {
+    const double tau = lo * std::pow(hi / lo, i / 200.0);
+    const double total = model_at(tau);
+    model << FormatDouble(tau) << ' ' << (std::isfinite(total) ? FormatDouble(total) : std::string("NaN"));
+    for (int k = 0; k <= kMarkovSigma_deg_h; ++k) {
+      const double a = TermAvar_deg_h2(fit, k, tau);
+      model << ' ' << (a > 0 ? FormatDouble(std::sqrt(a)) : std::string("NaN"));
+    }
+    model << '\n';
+  }
+}
+
+}  // namespace
+
 bool PlotAllan(const std::vector<AdevPoint>& adev, double to_deg_h, const NoiseFitResult& fit,
                const std::string& title, const std::string& svg_path, std::string* why) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
@@ -25,35 +62,7 @@ bool PlotAllan(const std::vector<AdevPoint>& adev, double to_deg_h, const NoiseF
     return false;
   }
   const fs::path dir = templ;
-  {
-    // tau, adev, its bounds, then model/data with the bounds' counterparts.
-    // A fitted sensor filter's mark holds past the fitted taus only: the
-    // model is not drawn below them.
-    const auto model_at = [&](double tau) {
-      const bool defined = !fit.filter_T_s || tau >= fit.fitted_tau_range_s[0] * (1 - 1e-9);
-      return defined ? std::sqrt(ModelAvar_deg_h2(fit, tau)) : NAN;
-    };
-    std::ofstream pts(dir / "points.dat");
-    for (const auto& p : adev) {
-      const double model = model_at(p.tau_s), a = p.adev * to_deg_h;
-      const auto ratio = [&](double x) { return std::isfinite(model) ? FormatDouble(model / x) : std::string("NaN"); };
-      pts << FormatDouble(p.tau_s) << ' ' << FormatDouble(a) << ' ' << FormatDouble(p.adev_lo * to_deg_h) << ' '
-          << FormatDouble(p.adev_hi * to_deg_h) << ' ' << ratio(a) << ' ' << ratio(p.adev_hi * to_deg_h) << ' '
-          << ratio(p.adev_lo * to_deg_h) << '\n';
-    }
-    std::ofstream model(dir / "model.dat");
-    const double lo = adev.front().tau_s, hi = adev.back().tau_s;
-    for (int i = 0; i <= 200; ++i) {
-      const double tau = lo * std::pow(hi / lo, i / 200.0);
-      const double total = model_at(tau);
-      model << FormatDouble(tau) << ' ' << (std::isfinite(total) ? FormatDouble(total) : std::string("NaN"));
-      for (int k = 0; k <= kMarkovSigma_deg_h; ++k) {
-        const double a = TermAvar_deg_h2(fit, k, tau);
-        model << ' ' << (a > 0 ? FormatDouble(std::sqrt(a)) : std::string("NaN"));
-      }
-      model << '\n';
-    }
-  }
+  WriteCurves(dir, adev, to_deg_h, fit);
   const std::string out_tmp = (dir / "plot.svg").string();
   const std::string points = (dir / "points.dat").string(), model = (dir / "model.dat").string();
   std::ofstream script(dir / "plot.gp");
