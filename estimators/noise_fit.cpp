@@ -270,16 +270,18 @@ std::vector<AdevPoint> FitPoints(const std::vector<AdevPoint>& adev) {
   std::stable_sort(by_tau.begin(), by_tau.end(), [](const AdevPoint& a, const AdevPoint& b) { return a.tau_s < b.tau_s; });
   std::vector<AdevPoint> pts;
   for (const auto& p : by_tau)
-    if (p.adev > 0 && std::isfinite(p.adev) && p.edf > 0 && (pts.empty() || p.tau_s >= 1.999 * pts.back().tau_s))
+    if (p.adev > 0 && std::isfinite(p.adev) && p.edf > 0 && (pts.empty() || p.tau_s >= 1.999 * pts.back().tau_s) &&
+        pts.size() < kMaxFitPoints)
       pts.push_back(p);
   return pts;
 }
 
 // Chooses the noise terms of one set of points. The points' correlation
-// comes from a first fit of all five power-law terms to them (as
-// independent points): the noise mix at each tau is what the correlation
-// needs, not which terms are real. Every subset of the power-law terms is
-// then fitted with that covariance (generalized least squares); a subset
+// is that of the candidate that fits best (Choose), found by iteration from
+// a first fit of all five power-law terms to them as independent points:
+// the noise mix at each tau is what the correlation needs, not which terms
+// are real. Every subset of the power-law terms is fitted with that
+// covariance (generalized least squares); a subset
 // counts only when each of its terms is 2 sigma from zero and stands out of
 // the Allan variance's own scatter somewhere (MaxVisibility). Of those, the
 // one of least chi^2 / c + 6.63 per parameter wins: a term must lower chi^2
@@ -300,7 +302,6 @@ class TermSelector {
     rho_ = AvarCorrelation(Factors(pts_), SampleInterval_s(pts_), TermsOf(Solve(pts_, independent, start_)));
     points_ = std::make_unique<Points>(pts_, avar_, rho_);
   }
-  const Eigen::MatrixXd& correlation() const { return rho_; }
 
   // The best valid fit; without one, the single term that fits best
   // (flagged by its sigma).
