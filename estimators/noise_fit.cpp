@@ -308,11 +308,12 @@ class TermSelector {
   Fit Choose() {
     // The correlation is that of the model which fits the points best
     // (whether or not its terms pass the test: the noise mix at each tau is
-    // what it needs), found by iteration from the first fit's.
-    // The first round only needs a model that fits: the largest candidates.
-    // A full round follows, and another only where the best-fitting model's
-    // correlation differs from the one it was fitted with (by 0.02 or more:
-    // two models that both meet the curve give nearly the same).
+    // what it needs), found by iteration from the first fit's. The first
+    // round only needs a model that fits, so it solves the largest
+    // candidates; a full round follows, and another only where the
+    // best-fitting model's correlation differs from the one it was fitted
+    // with by 0.02 or more (two models that both meet the curve give nearly
+    // the same).
     for (int round = 0; round < kCorrelationRounds; ++round) {
       SolveCandidates(round == 0);
       const Fit& fitting = BestFitting();
@@ -334,12 +335,12 @@ class TermSelector {
  private:
   static constexpr int kCorrelationRounds = 3;
 
-  // Every candidate solved. The power-law subsets first; each Gauss-Markov
+  // The candidates solved: the power-law subsets first; each Gauss-Markov
   // candidate then starts from its subset's solution, the Markov term taking
   // the excess over it at its start tau (from cold starts, B and the Markov
   // term share a bump between them and the fit stops in a poor minimum).
   // largest_only: of the Gauss-Markov candidates, only those with three
-  // power-law terms.
+  // power-law terms. The others are marked not ok.
   void SolveCandidates(bool largest_only) {
     cands_.clear();
     MakeCandidates();
@@ -431,12 +432,12 @@ class TermSelector {
     }
   }
 
-  // A Gauss-Markov candidate from the solved power-law candidate of its
-  // terms, its Markov term at the excess of the data over
-  // that fit at the start tau (at least a tenth of the data there).
-  // Returns whether the candidate is worth solving: a Markov bump must
-  // show as data above the subset's fit, by more than two standard
-  // deviations of the point, at the start tau or a neighbour.
+  // A Gauss-Markov candidate started from the solved power-law candidate
+  // of its terms, its Markov term at the excess of the data over that fit
+  // at the start tau (at least a tenth of the data there). Returns whether
+  // the candidate is worth solving: a Markov bump must show as data above
+  // the subset's fit, by more than two standard deviations of the point, at
+  // the start tau or a neighbour.
   bool WarmStart(Fit* g) const {
     int mask = 0;
     for (int k = 0; k < kPowerTerms; ++k) mask |= g->on[k] ? 1 << k : 0;
