@@ -12,7 +12,7 @@ namespace {
 enum Shape { kWhitePhase, kWhiteRate, kFlicker, kWalk, kMarkov, kShapes };
 constexpr std::array<NoiseIndex, kShapes> kTermOf{kQ_arcsec, kN_deg_rt_h, kB_deg_h, kK_deg_h_rt_h, kMarkovSigma_deg_h};
 
-// Without the white phase's delta, which only integer lags see (QPart).
+// Without the white phase's delta, which only integer lags see (LagSum adds it).
 double SmoothShape(Shape s, double h, double markov_T) {
   const double a = std::abs(h);
   switch (s) {

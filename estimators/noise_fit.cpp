@@ -24,6 +24,9 @@ constexpr int kMarkovVar = 5;                // ln sigma_M^2 (the Gauss-Markov t
 constexpr int kMarkovTc = 6;                 // ln T_c (NoiseIndex kMarkovTau_s)
 constexpr int kFilterT = 7;                  // T_f (s, not its ln): the sensor filter's mark on the white term (FilterDeficit)
 constexpr int kParamCount = 8;
+// A Gauss-Markov term's Allan variance at its peak (tau = 1.89 T_c) is
+// about 0.38 sigma_M^2: where its candidates start.
+constexpr double kMarkovPeakShare = 0.38;
 static_assert(kMarkovVar == kMarkovSigma_deg_h && kMarkovTc == kMarkovTau_s, "parameters indexed like the terms");
 
 // The most points a fit takes: taus at least twice apart (FitPoints) from
@@ -421,7 +424,7 @@ class TermSelector {
           g.on[kFilterT] = model_filter_ && g.on[kN_deg_rt_h];
           if (with_gm) {
             g.on[kMarkovVar] = g.on[kMarkovTc] = true;
-            g.p[kMarkovVar] = std::log(0.5 * avar_[i] / 0.38);
+            g.p[kMarkovVar] = std::log(0.5 * avar_[i] / kMarkovPeakShare);
             g.upper[kMarkovVar] = std::log(100.0 * avar_[i]);
             g.p[kMarkovTc] = std::log(pts_[i].tau_s / 1.89);
           }
@@ -449,7 +452,7 @@ class TermSelector {
     size_t at = 0;  // the point nearest the start tau
     for (size_t i = 1; i < pts_.size(); ++i)
       if (std::abs(std::log(pts_[i].tau_s / tau)) < std::abs(std::log(pts_[at].tau_s / tau))) at = i;
-    g->p[kMarkovVar] = std::log(std::max(avar_[at] - ModelAvar(base, tau), 0.1 * avar_[at]) / 0.38);
+    g->p[kMarkovVar] = std::log(std::max(avar_[at] - ModelAvar(base, tau), 0.1 * avar_[at]) / kMarkovPeakShare);
     bool excess = false;
     for (size_t i = at > 0 ? at - 1 : 0; i <= std::min(at + 1, pts_.size() - 1); ++i)
       excess = excess || std::log(avar_[i] / ModelAvar(base, pts_[i].tau_s)) > 2 * std::sqrt(2 / pts_[i].edf);
