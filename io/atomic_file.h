@@ -6,6 +6,7 @@
 // and never touches an existing one.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <string_view>
@@ -25,6 +26,9 @@ class AtomicOutput {
 
  private:
   void Fail(const std::string& what);
+  void StartWriteback();
+  static constexpr int64_t kWritebackBytes = int64_t{16} << 20;
+  int64_t written_ = 0, writeback_from_ = 0;
   std::string path_;
   std::string tmp_path_;
   std::FILE* file_ = nullptr;

@@ -9,13 +9,10 @@
 #include <algorithm>
 #include <cstring>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include <fast_float/fast_float.h>
 
 #include "io/decimal.h"
+#include "io/delimiter_index.h"
 #include "calib/error.h"
 #include "io/number.h"
 #include "calib/units.h"
@@ -179,39 +176,12 @@ bool CsvReader::SkipToDataLine(std::string_view* out) {
 }
 
 void CsvReader::IndexDelimiters() {
-  // Offsets of every ',' and '\n' in [begin_, end_), 64 bytes a step: each
-  // step writes eight offsets whatever it found (the count moves on only
-  // for those found), and more only when there are more.
   di_ = 0;
-  const char* base = buf_.data();
-  size_t i = begin_;
-  if (delim_room_ < cap_ + 64) {
-    delim_room_ = cap_ + 64;  // the most there can be, and a step's overshoot
+  if (delim_room_ < DelimiterIndexRoom(cap_)) {
+    delim_room_ = DelimiterIndexRoom(cap_);
     delim_.reset(new uint32_t[delim_room_]);
   }
-  uint32_t* out = delim_.get();
-  size_t n = 0;
-#if defined(__SSE2__)
-  const __m128i comma = _mm_set1_epi8(','), newline = _mm_set1_epi8('\n');
-  auto bits16 = [&](size_t at) {
-    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(base + at));
-    return static_cast<uint64_t>(static_cast<unsigned>(
-        _mm_movemask_epi8(_mm_or_si128(_mm_cmpeq_epi8(v, comma), _mm_cmpeq_epi8(v, newline)))));
-  };
-  for (; i + 64 <= end_; i += 64) {
-    uint64_t mask = bits16(i) | bits16(i + 16) << 16 | bits16(i + 32) << 32 | bits16(i + 48) << 48;
-    const uint32_t at = static_cast<uint32_t>(i);
-    for (int k = 0; k < 8; ++k) {
-      out[n] = at + static_cast<uint32_t>(__builtin_ctzll(mask | (uint64_t{1} << 63)));
-      n += mask != 0;
-      mask &= mask - 1;
-    }
-    for (; mask; mask &= mask - 1) out[n++] = at + static_cast<uint32_t>(__builtin_ctzll(mask));
-  }
-#endif
-  for (; i < end_; ++i)
-    if (base[i] == ',' || base[i] == '\n') out[n++] = static_cast<uint32_t>(i);
-  delim_n_ = n;
+  delim_n_ = gyrocal::IndexDelimiters(buf_.data(), begin_, end_, ',', delim_.get());
   index_valid_ = true;
 }
 

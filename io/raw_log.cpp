@@ -11,6 +11,8 @@
 
 #include "calib/error.h"
 #include "calib/samples.h"
+#include "io/decimal.h"
+#include "io/delimiter_index.h"
 #include "io/number.h"
 
 namespace gyrocal {
@@ -193,6 +195,14 @@ size_t SplitView(std::string_view line, char delimiter, size_t need, std::string
 }
 
 // A whole field as a number (a leading '+' allowed, as ParseDouble does).
+bool FieldNumber(std::string_view f, double* x);
+
+// A field as a finite number: a plain decimal by the fast path (the buffer
+// readable around it as decimal.h asks), anything else as FieldNumber reads it.
+bool FiniteField(std::string_view f, double* x) {
+  return ParsePlainDecimal(f.data(), f.data() + f.size(), x) || (FieldNumber(f, x) && std::isfinite(*x));
+}
+
 bool FieldNumber(std::string_view f, double* x) {
   const char* a = f.data();
   const char* const b = a + f.size();
@@ -230,11 +240,27 @@ struct Pending {
 
 struct RawLogReader::Impl {
   std::FILE* file = nullptr;
-  // The file's bytes [pos, end) of buf.
-  std::vector<char> buf = std::vector<char>(size_t{1} << 22);
-  char* data() { return buf.data(); }
+  // The file's bytes [pos, end) of data(), which starts kFront bytes into
+  // buf and holds cap bytes: the number parser may read a little before a
+  // field and past the end of a line.
+  static constexpr size_t kFront = kDecimalReadBehind;
+  std::vector<char> buf;
+  size_t cap = 0;
+  char* data() { return buf.data() + kFront; }
+  void Reserve(size_t usable) {
+    std::vector<char> grown(kFront + usable + kDecimalReadAhead);
+    if (end > 0) std::memcpy(grown.data() + kFront, data(), end);
+    buf.swap(grown);
+    cap = usable;
+  }
   size_t pos = 0, end = 0;
-  int64_t base = 0;    // the file offset of buf[0]
+  // Offsets in data() of the delimiters and '\n' from pos on (valid until
+  // the bytes move), and the next one to use.
+  std::unique_ptr<uint32_t[]> delim;
+  size_t delim_room = 0, delim_n = 0, di = 0;
+  bool index_valid = false;
+  bool EnsureIndex(char delimiter);
+  int64_t base = 0;    // the file offset of data()[0]
   int64_t limit = -1;  // no line from this offset on (-1: to the end)
   int64_t line_offset = 0;  // of the line NextLine returned last
   bool file_done = false;
@@ -256,6 +282,7 @@ struct RawLogReader::Impl {
     if (file) std::fclose(file);
   }
   Pending& At(int64_t i) { return ring[static_cast<size_t>(i) % ring.size()]; }
+  Impl() { Reserve(size_t{1} << 20); }
   bool NextLine(std::string_view* out);
   bool NextDataLine(std::string_view* out);
   void Texts(RawTexts* t) const;
@@ -277,16 +304,32 @@ bool RawLogReader::Impl::NextLine(std::string_view* out) {
     }
     if (file_done) return false;
     std::memmove(data(), data() + pos, end - pos);
+    index_valid = false;  // the bytes moved
     base += static_cast<int64_t>(pos);
     end -= pos;
     pos = 0;
-    if (end == buf.size()) buf.resize(2 * buf.size());  // a line longer than the buffer
-    size_t want = buf.size() - end;  // not past the limit: a piece's reader reads its piece only
+    if (end == cap) Reserve(2 * cap);  // a line longer than the buffer
+    size_t want = cap - end;  // not past the limit: a piece's reader reads its piece only
     if (limit >= 0) want = std::min(want, static_cast<size_t>(std::max<int64_t>(0, limit - base - static_cast<int64_t>(end))));
     const size_t got = want > 0 ? std::fread(data() + end, 1, want, file) : 0;
     end += got;
     file_done = got < want || want == 0;  // the end of the file (or of the range), or an error
   }
+}
+
+// Indexes the buffer's delimiters from pos on once it holds a new whole
+// line; false when it holds none.
+bool RawLogReader::Impl::EnsureIndex(char delimiter) {
+  if (index_valid && di < delim_n) return true;
+  if (pos >= end || end > UINT32_MAX || !std::memchr(data() + pos, '\n', end - pos)) return false;
+  if (delim_room < DelimiterIndexRoom(cap)) {
+    delim_room = DelimiterIndexRoom(cap);
+    delim.reset(new uint32_t[delim_room]);
+  }
+  delim_n = IndexDelimiters(data(), pos, end, delimiter, delim.get());
+  di = 0;
+  index_valid = true;
+  return true;
 }
 
 // The next line that is neither blank nor a '#' comment.
@@ -374,6 +417,7 @@ void RawLogReader::Restart(int64_t begin, int64_t end) {
   if (std::fseek(m.file, static_cast<long>(begin), SEEK_SET) != 0) throw Error(path_, 0, "cannot seek in the file");
   m.base = begin;
   m.pos = m.end = 0;
+  m.index_valid = false;
   m.file_done = m.rows_done = false;
   m.line = m.read = m.next = 0;
   m.limit = end;
@@ -445,6 +489,53 @@ void RawLogReader::Parse(std::string_view text, RawSample* s, double* unwrapped_
   }
 }
 
+// The row at pos read from the delimiter index when it is plain: the
+// header's field count, each wanted number finite, the time after the row
+// before's. Blanks, quotes and a '\r' around a field are trimmed. On any
+// doubt it returns false with nothing consumed, and Next's general path
+// reads the row (and names its error). Not for the ' ' delimiter (runs of
+// blanks) or a log with an encoder angle.
+bool RawLogReader::FastNext(RawSample* s) {
+  Impl& m = *impl_;
+  if (delimiter_ == ' ' || !m.EnsureIndex(delimiter_)) return false;
+  const char* base = m.data();
+  const size_t pos = m.pos;
+  if (m.limit >= 0 && m.base + static_cast<int64_t>(pos) >= m.limit) return false;
+  const char lead = base[pos];
+  if (lead == '#' || lead == '\n' || lead == '\r' || lead == ' ' || lead == '\t') return false;
+  while (m.di < m.delim_n && m.delim[m.di] < pos) ++m.di;
+  const size_t n = m.header.size();
+  if (m.di + n > m.delim_n) return false;
+  const uint32_t* d = m.delim.get() + m.di;
+  size_t start = pos;
+  for (size_t f = 0; f < n; ++f) {
+    if (base[d[f]] != (f + 1 < n ? delimiter_ : '\n')) return false;
+    if (f <= m.need) m.fields[f] = Trimmed(base + start, base + d[f]);
+    start = d[f] + 1;
+  }
+  const Layout& l = m.layout;
+  if (read_ == RawRead::kValues) {
+    double v[4] = {0, 0, 0, 0};
+    const int column[4] = {l.time, l.output, l.temp, l.table_rate};
+    for (int k = 0; k < 4; ++k)
+      if (column[k] >= 0 && !FiniteField(m.fields[column[k]], &v[k])) return false;
+    const double time_s = l.sign[0] * v[0] / l.time_per_s;
+    if (m.read > 0 && !(time_s > m.last_time_s)) return false;
+    m.last_time_s = s->time_s = time_s;
+    s->output = l.sign[1] * v[1];
+    s->temp_C = l.sign[2] * v[2];
+    s->table_rate_deg_s = l.sign[3] * v[3];
+  }
+  m.field_count = m.need + 1;
+  m.line_offset = m.base + static_cast<int64_t>(pos);
+  m.bytes += static_cast<int64_t>(start - pos);
+  s->line = ++m.line;
+  s->offset = m.line_offset;
+  m.pos = start;
+  m.di += n;
+  return true;
+}
+
 // Reads the next data row into the ring; false at the end of the file.
 bool RawLogReader::ReadRow() {
   Impl& m = *impl_;
@@ -464,6 +555,12 @@ bool RawLogReader::ReadRow() {
 bool RawLogReader::Next(RawSample* sample, RawTexts* texts) {
   Impl& m = *impl_;
   if (m.half == 0 && m.next == m.read) {  // straight from the buffer
+    if (FastNext(sample)) {
+      ++m.read;
+      ++m.next;
+      if (texts) m.Texts(texts);
+      return true;
+    }
     std::string_view text;
     if (m.rows_done || !m.NextDataLine(&text)) {
       m.rows_done = true;

@@ -109,6 +109,7 @@ class RawLogReader {
  private:
   struct Impl;
   bool ReadRow();
+  bool FastNext(RawSample* sample);
   void Prefill();
   void Parse(std::string_view text, RawSample* s, double* unwrapped_deg);
   std::string path_;

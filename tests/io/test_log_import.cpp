@@ -315,6 +315,88 @@ TEST(LogImport, ALogScannedInTwoHalvesIsTheLogScannedWhole) {
                 "column 'Gyro Z [deg/s]': 'x' is not a finite number");
 }
 
+// Rows of every shape a log holds, interleaved over more than the
+// reader's 1 MiB buffer (so rows straddle its refills): plain, blanks and
+// quotes around fields, a '+', an exponent, CRLF, an extra column, a
+// comment or blank line before, a 21-digit field. Each value must be
+// strtod's of its text (time in ms divided by 1e3), each line its own, and
+// the texts read back as written; with ';' and with tabs.
+TEST(LogImport, EveryRowShapeReadsAsItsText) {
+  TempDir dir;
+  for (const char d : {';', '\t'}) {
+    const std::string sep(1, d);
+    std::string text = "Timestamp [ms]" + sep + "Gyro" + sep + "Table" + sep + "Temp\n";
+    struct Row {
+      std::string time, gyro, table, temp;
+      int64_t line;
+    };
+    std::vector<Row> rows;
+    int64_t line = 1;
+    char buf[64];
+    for (int i = 0; i < 40000; ++i) {
+      Row r;
+      std::snprintf(buf, sizeof buf, "%d.%03d", 1000 + i, (i * 7) % 1000);
+      r.time = buf;
+      std::snprintf(buf, sizeof buf, "%.7f", std::sin(0.01 * i) * 3.0);
+      r.gyro = buf;
+      std::snprintf(buf, sizeof buf, "%.6f", -0.5 * i);
+      r.table = buf;
+      std::snprintf(buf, sizeof buf, "%.3f", 25.0 + 0.001 * (i % 97));
+      r.temp = buf;
+      std::string f[4] = {r.time, r.gyro, r.table, r.temp}, end = "\n", extra;
+      switch (i % 10) {
+        case 1: for (auto& x : f) x = "  " + x + " "; break;
+        case 2: for (auto& x : f) x = "\"" + x + "\""; break;
+        case 3: r.gyro = "+" + r.gyro.substr(r.gyro[0] == '-' ? 1 : 0); f[1] = r.gyro; break;
+        case 4: std::snprintf(buf, sizeof buf, "%.6e", std::cos(0.01 * i)); f[1] = r.gyro = buf; break;
+        case 5: end = "\r\n"; break;
+        case 6: extra = sep + "extra"; break;
+        case 7: text += "# a note from the operator\n", ++line; break;
+        case 8: text += "\n", ++line; break;
+        case 9: f[1] = r.gyro = "0.12345678901234567891"; break;
+      }
+      text += f[0] + sep + f[1] + sep + f[2] + sep + f[3] + extra + end;
+      r.line = ++line;
+      rows.push_back(r);
+    }
+    const std::string log = dir.Write(d == ';' ? "semicolon.csv" : "tab.csv", text);
+    const auto mapping = ParseColumnMap("time_ms=Timestamp [ms],rate_deg_s=Gyro,table_rate_deg_s=-Table,temp_C=Temp");
+    RawLogReader values(log, mapping, 0), texts(log, mapping, 0, RawRead::kTexts);
+    RawSample s, t;
+    RawTexts f;
+    for (const Row& r : rows) {
+      ASSERT_TRUE(values.Next(&s));
+      ASSERT_TRUE(texts.Next(&t, &f));
+      ASSERT_EQ(s.line, r.line) << r.time;
+      ASSERT_EQ(t.line, r.line);
+      EXPECT_EQ(s.time_s, std::strtod(r.time.c_str(), nullptr) / 1e3) << r.line;
+      EXPECT_EQ(s.output, std::strtod(r.gyro.c_str(), nullptr)) << r.line;
+      EXPECT_EQ(s.table_rate_deg_s, -std::strtod(r.table.c_str(), nullptr)) << r.line;
+      EXPECT_EQ(s.temp_C, std::strtod(r.temp.c_str(), nullptr)) << r.line;
+      EXPECT_EQ(f.time.text, r.time);
+      EXPECT_EQ(f.output.text, r.gyro);
+      EXPECT_EQ(f.table_rate_deg_s.text, r.table);
+      EXPECT_TRUE(f.table_rate_deg_s.negate);
+      EXPECT_EQ(f.temp_C.text, r.temp);
+    }
+    EXPECT_FALSE(values.Next(&s));
+    EXPECT_FALSE(texts.Next(&t, &f));
+    // A time repeated far past the first rows is named at its line.
+    const Row& a = rows[20000];
+    size_t cut = 0;
+    for (int64_t k = 0; k < a.line; ++k) cut = text.find('\n', cut) + 1;
+    const std::string repeated = text.substr(0, cut) + a.time + sep + "1" + sep + "0" + sep + "25\n";
+    const std::string bad = dir.Write("repeated.csv", repeated);
+    ExpectError(
+        [&] {
+          RawLogReader r(bad, mapping, 0);
+          while (r.Next(&s)) {
+          }
+        },
+        bad, static_cast<int>(a.line + 1), "time " + a.time + " is not after the previous row's");
+  }
+}
+
 TEST(LogImport, DelimiterDetection) {
   EXPECT_EQ(DetectDelimiter("a,b,c"), ',');
   EXPECT_EQ(DetectDelimiter("a;b;c"), ';');
