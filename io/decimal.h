@@ -1,5 +1,5 @@
 // decimal.h: the fast path for the plain decimals that fill data files
-// ("-12.978853377738375", "3600.25"), sixteen digits at a time.
+// ("-12.978853377738375", "3600.25"), eight or sixteen digits at a time.
 //
 // fast_float (https://github.com/fastfloat/fast_float) converts any number
 // correctly but walks the digits one by one, and on these files the
@@ -10,6 +10,9 @@
 // 16-byte vectors without a branch on their lengths, and hands the exact
 // decimal (mantissa w <= 19 digits, power of ten) to fast_float's own
 // conversion, so the result is fast_float's, correctly rounded, bit for bit.
+// The commonest fields (at most eight digits each side of the point, as
+// "5001.000" or "-0.0068682") take a shorter way first: eight-byte SWAR
+// runs and one exact division, the same correctly rounded result.
 // Whatever it does not cover (an exponent, more than 16 digits on one side
 // of the point or 19 in all, "inf", a '+', a blank) it declines, and the
 // caller uses fast_float::from_chars.
@@ -55,6 +58,38 @@ inline bool Digits16(__m128i v, int from, uint64_t* value) {
   return true;
 }
 
+// The k <= 8 digits ending at `end` as a number, by eight-byte SWAR (the
+// bytes before them taken as '0'); false when one is not a digit.
+inline bool Digits8(const char* end, int k, uint64_t* value) {
+  if (k == 0) {
+    *value = 0;
+    return true;
+  }
+  const uint64_t keep = ~uint64_t{0} << (8 * (8 - k));  // the last k bytes (little-endian: the high ones)
+  const uint64_t v = (fast_float::read_u64(end - 8) & keep) | (uint64_t{0x3030303030303030} & ~keep);
+  if (!fast_float::is_made_of_eight_digits_fast(v)) return false;
+  *value = fast_float::parse_eight_digits_unrolled(v);
+  return true;
+}
+
+// [-]d{0..8}[.d{0..8}], the commonest data field: its two runs by SWAR and
+// Clinger's exact division (both operands exact doubles, so the one
+// rounding is the correct one). Half the work of the 16-digit path below.
+inline bool ShortDecimal(const char* point, int int_len, const char* last, int frac_len, bool negative, double* out) {
+  static constexpr uint64_t kPow10[9] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
+  static constexpr double kPow10d[9] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8};
+  uint64_t int_val, frac_val;
+  if (!Digits8(point, int_len, &int_val) || !Digits8(last, frac_len, &frac_val)) return false;
+  const uint64_t w = int_val * kPow10[frac_len] + frac_val;
+  if (w > (uint64_t{1} << 53)) return false;  // not exact as a double: the long path
+  const double v = static_cast<double>(w) / kPow10d[frac_len];
+  uint64_t bits;  // the sign by its bit, as below
+  std::memcpy(&bits, &v, 8);
+  bits |= static_cast<uint64_t>(negative) << 63;
+  std::memcpy(out, &bits, 8);
+  return true;
+}
+
 }  // namespace detail
 #endif
 
@@ -82,6 +117,7 @@ inline bool ParsePlainDecimal(const char* first, const char* last, double* out) 
   const int frac_len = dots ? static_cast<int>(last - point - 1) : 0;
   if (int_len < 0 || int_len > 16 || frac_len > 16 || int_len + frac_len == 0 || int_len + frac_len > 19)
     return false;
+  if (int_len <= 8 && frac_len <= 8 && detail::ShortDecimal(point, int_len, last, frac_len, negative, out)) return true;
   // Each run right-aligned in a 16-byte window ending where it ends.
   uint64_t int_val, frac_val;
   if (!detail::Digits16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(point - 16)), 16 - int_len, &int_val) ||
