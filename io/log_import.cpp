@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <condition_variable>
+#include <exception>
 #include <future>
+#include <mutex>
+#include <thread>
 
 #include "calib/error.h"
 #include "calib/samples.h"
@@ -347,33 +351,82 @@ void FormatChunk(RawLogReader* reader, const Chunk& chunk, double offset_s, cons
     out->Used(WriteRow(x, f, *reader, offset_s, *chunk.id, c, out->Room(RowRoom(f, *chunk.id))));
 }
 
-// A log's stations, two pieces at a time on two threads, each pair written
-// in file order on a third while the next pair is formatted.
+// Chunks formatted by two threads, each taking the next one not yet taken,
+// into a ring of kSlots buffers, and written in file order by the calling
+// thread as each is ready: no thread waits for its partner's chunk, only
+// for a free buffer. The first error (a failed write) stops all of them and
+// is rethrown.
+class OrderedChunkWriter {
+ public:
+  OrderedChunkWriter(const std::vector<Chunk>& chunks, const std::function<void(std::string_view)>& write)
+      : chunks_(chunks), write_(write), done_(chunks.size(), 0) {}
+  template <typename Format>  // Format(reader, chunk, buffer)
+  void Run(RawLogReader* first, RawLogReader* second, const Format& format) {
+    auto work = [&](RawLogReader* reader) {
+      for (size_t i; Take(&i);) Finish(i, [&] { format(reader, chunks_[i], &text_[i % kSlots]); });
+    };
+    std::thread a(work, first), b(work, second);
+    for (size_t i = 0; i < chunks_.size() && WaitFor(i); ++i)
+      Finish(i, [&] { write_(text_[i % kSlots].view()); }, /*written=*/true);
+    a.join();
+    b.join();
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  static constexpr size_t kSlots = 4;
+  // The next chunk to format, once its buffer's chunk before is written.
+  bool Take(size_t* i) {
+    std::unique_lock<std::mutex> lock(mu_);
+    cv_.wait(lock, [&] { return error_ || next_ >= chunks_.size() || next_ < written_ + kSlots; });
+    if (error_ || next_ >= chunks_.size()) return false;
+    *i = next_++;
+    return true;
+  }
+  bool WaitFor(size_t i) {
+    std::unique_lock<std::mutex> lock(mu_);
+    cv_.wait(lock, [&] { return error_ || done_[i]; });
+    return !error_;
+  }
+  template <typename Step>
+  void Finish(size_t i, const Step& step, bool written = false) {
+    std::exception_ptr failed;
+    try {
+      step();
+    } catch (...) {
+      failed = std::current_exception();
+    }
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (failed && !error_) error_ = failed;
+      if (written) written_ = i + 1;
+      else done_[i] = 1;
+    }
+    cv_.notify_all();
+  }
+  const std::vector<Chunk>& chunks_;
+  const std::function<void(std::string_view)>& write_;
+  TextBuffer text_[kSlots];
+  std::vector<char> done_;  // formatted, by chunk
+  size_t next_ = 0, written_ = 0;
+  std::exception_ptr error_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+};
+
+// A log's stations, in pieces formatted on two threads and written in file
+// order on the calling one.
 void WriteChunks(const Plan& plan, const ImportResult& r, size_t which, const CanonicalColumns& c,
                  int64_t piece_bytes, PipelinedWriter* out) {
   const std::vector<Chunk> chunks = ChunksOf(plan, r, which, piece_bytes);
   RawLogReader whole(r.logs[which].path, r.mapping, r.delimiter, RawRead::kTexts);
   RawLogReader first(whole, 0), second(whole, 0);
   const double offset_s = r.time_offset_s[which];
-  const auto& write = out->write();
   out->Finish();
-  TextBuffer text[2][2];
-  std::future<void> writing;
-  for (size_t i = 0, set = 0; i < chunks.size(); i += 2, set ^= 1) {
-    TextBuffer* pair = text[set];
-    pair[1].used = 0;
-    std::future<void> other;
-    if (i + 1 < chunks.size())
-      other = std::async(std::launch::async, [&, i, pair] { FormatChunk(&second, chunks[i + 1], offset_s, c, &pair[1]); });
-    FormatChunk(&first, chunks[i], offset_s, c, &pair[0]);
-    if (other.valid()) other.get();
-    if (writing.valid()) writing.get();  // the pair before, written; rethrows a failed write
-    writing = std::async(std::launch::async, [&write, pair] {
-      for (int k = 0; k < 2; ++k)
-        if (pair[k].used > 0) write(pair[k].view());
-    });
-  }
-  if (writing.valid()) writing.get();
+  OrderedChunkWriter writer(chunks, out->write());
+  writer.Run(&first, &second, [&](RawLogReader* reader, const Chunk& chunk, TextBuffer* text) {
+    FormatChunk(reader, chunk, offset_s, c, text);
+  });
 }
 
 // One log's rows inside its stations, streamed.

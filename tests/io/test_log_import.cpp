@@ -147,6 +147,17 @@ TEST(LogImport, ControllerLogWithRampsStopsDropsAndOtherHolds) {
   std::string in_pieces;
   WriteCanonicalCsv(plan, r, "", [&](std::string_view piece) { in_pieces += piece; }, 1024);
   EXPECT_TRUE(in_pieces == text);
+  // A write that fails midway stops the formatting threads, and its error
+  // comes out (no hang, no other error in its place).
+  int pieces = 0;
+  ExpectError(
+      [&] {
+        WriteCanonicalCsv(plan, r, "", [&](std::string_view) {
+          if (++pieces == 7) throw Error("disk full");
+        }, 1024);
+      },
+      "", 0, "disk full");
+  EXPECT_EQ(pieces, 7);
   EXPECT_EQ(text.substr(0, 50), "time_s,station,rate_deg_s,temp_C,table_rate_deg_s\n");
   EXPECT_NEAR(FittedEpsK(plan, canonical, gyro), 2000.0, 4 * 3.7);
 }
