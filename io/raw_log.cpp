@@ -244,22 +244,18 @@ struct RawLogReader::Impl {
   // buf and holds cap bytes: the number parser may read a little before a
   // field and past the end of a line.
   static constexpr size_t kFront = kDecimalReadBehind;
+  static constexpr size_t kBack = 64;  // FastNext's look at a row
+  static_assert(kBack >= kDecimalReadAhead, "room past the data for the number parser");
   std::vector<char> buf;
   size_t cap = 0;
   char* data() { return buf.data() + kFront; }
   void Reserve(size_t usable) {
-    std::vector<char> grown(kFront + usable + kDecimalReadAhead);
+    std::vector<char> grown(kFront + usable + kBack);
     if (end > 0) std::memcpy(grown.data() + kFront, data(), end);
     buf.swap(grown);
     cap = usable;
   }
   size_t pos = 0, end = 0;
-  // Offsets in data() of the delimiters and '\n' from pos on (valid until
-  // the bytes move), and the next one to use.
-  std::unique_ptr<uint32_t[]> delim;
-  size_t delim_room = 0, delim_n = 0, di = 0;
-  bool index_valid = false;
-  bool EnsureIndex(char delimiter);
   int64_t base = 0;    // the file offset of data()[0]
   int64_t limit = -1;  // no line from this offset on (-1: to the end)
   int64_t line_offset = 0;  // of the line NextLine returned last
@@ -304,7 +300,6 @@ bool RawLogReader::Impl::NextLine(std::string_view* out) {
     }
     if (file_done) return false;
     std::memmove(data(), data() + pos, end - pos);
-    index_valid = false;  // the bytes moved
     base += static_cast<int64_t>(pos);
     end -= pos;
     pos = 0;
@@ -315,21 +310,6 @@ bool RawLogReader::Impl::NextLine(std::string_view* out) {
     end += got;
     file_done = got < want || want == 0;  // the end of the file (or of the range), or an error
   }
-}
-
-// Indexes the buffer's delimiters from pos on once it holds a new whole
-// line; false when it holds none.
-bool RawLogReader::Impl::EnsureIndex(char delimiter) {
-  if (index_valid && di < delim_n) return true;
-  if (pos >= end || end > UINT32_MAX || !std::memchr(data() + pos, '\n', end - pos)) return false;
-  if (delim_room < DelimiterIndexRoom(cap)) {
-    delim_room = DelimiterIndexRoom(cap);
-    delim.reset(new uint32_t[delim_room]);
-  }
-  delim_n = IndexDelimiters(data(), pos, end, delimiter, delim.get());
-  di = 0;
-  index_valid = true;
-  return true;
 }
 
 // The next line that is neither blank nor a '#' comment.
@@ -417,7 +397,6 @@ void RawLogReader::Restart(int64_t begin, int64_t end) {
   if (std::fseek(m.file, static_cast<long>(begin), SEEK_SET) != 0) throw Error(path_, 0, "cannot seek in the file");
   m.base = begin;
   m.pos = m.end = 0;
-  m.index_valid = false;
   m.file_done = m.rows_done = false;
   m.line = m.read = m.next = 0;
   m.limit = end;
@@ -489,29 +468,35 @@ void RawLogReader::Parse(std::string_view text, RawSample* s, double* unwrapped_
   }
 }
 
-// The row at pos read from the delimiter index when it is plain: the
-// header's field count, each wanted number finite, the time after the row
-// before's. Blanks, quotes and a '\r' around a field are trimmed. On any
-// doubt it returns false with nothing consumed, and Next's general path
-// reads the row (and names its error). Not for the ' ' delimiter (runs of
-// blanks) or a log with an encoder angle.
+// The row at pos when it is plain: the header's field count, each wanted
+// number finite, the time after the row before's. Its field ends come from
+// 64-byte vector compares at the row (no separate index pass: the row is
+// in cache once). Blanks, quotes and a '\r' around a field are trimmed. On
+// any doubt it returns false with nothing consumed, and Next's general
+// path reads the row (and names its error). Not for the ' ' delimiter
+// (runs of blanks) or a log with an encoder angle.
 bool RawLogReader::FastNext(RawSample* s) {
   Impl& m = *impl_;
-  if (delimiter_ == ' ' || !m.EnsureIndex(delimiter_)) return false;
   const char* base = m.data();
   const size_t pos = m.pos;
-  if (m.limit >= 0 && m.base + static_cast<int64_t>(pos) >= m.limit) return false;
+  if (delimiter_ == ' ' || pos >= m.end || (m.limit >= 0 && m.base + static_cast<int64_t>(pos) >= m.limit))
+    return false;
   const char lead = base[pos];
   if (lead == '#' || lead == '\n' || lead == '\r' || lead == ' ' || lead == '\t') return false;
-  while (m.di < m.delim_n && m.delim[m.di] < pos) ++m.di;
+  // The field ends, 64 bytes a look (the buffer is readable that far past
+  // its data; bits past the data are masked off).
   const size_t n = m.header.size();
-  if (m.di + n > m.delim_n) return false;
-  const uint32_t* d = m.delim.get() + m.di;
-  size_t start = pos;
-  for (size_t f = 0; f < n; ++f) {
-    if (base[d[f]] != (f + 1 < n ? delimiter_ : '\n')) return false;
-    if (f <= m.need) m.fields[f] = Trimmed(base + start, base + d[f]);
-    start = d[f] + 1;
+  size_t f = 0, start = pos;
+  for (size_t at = pos; f < n; at += 64) {
+    if (at >= m.end) return false;  // the buffer holds no whole row
+    uint64_t mask = DelimiterMask64(base + at, delimiter_);
+    if (m.end - at < 64) mask &= (uint64_t{1} << (m.end - at)) - 1;
+    for (; mask && f < n; mask &= mask - 1, ++f) {
+      const size_t end = at + static_cast<size_t>(__builtin_ctzll(mask));
+      if (base[end] != (f + 1 < n ? delimiter_ : '\n')) return false;
+      if (f <= m.need) m.fields[f] = Trimmed(base + start, base + end);
+      start = end + 1;
+    }
   }
   const Layout& l = m.layout;
   if (read_ == RawRead::kValues) {
@@ -532,7 +517,6 @@ bool RawLogReader::FastNext(RawSample* s) {
   s->line = ++m.line;
   s->offset = m.line_offset;
   m.pos = start;
-  m.di += n;
   return true;
 }
 

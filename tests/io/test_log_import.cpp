@@ -329,14 +329,16 @@ TEST(LogImport, ALogScannedInTwoHalvesIsTheLogScannedWhole) {
 // Rows of every shape a log holds, interleaved over more than the
 // reader's 1 MiB buffer (so rows straddle its refills): plain, blanks and
 // quotes around fields, a '+', an exponent, CRLF, an extra column, a
-// comment or blank line before, a 21-digit field. Each value must be
+// comment or blank line before, a 21-digit field; a padding column of 0 to
+// 89 bytes before the numbers moves them across the reader's 64-byte
+// looks at a row. Each value must be
 // strtod's of its text (time in ms divided by 1e3), each line its own, and
 // the texts read back as written; with ';' and with tabs.
 TEST(LogImport, EveryRowShapeReadsAsItsText) {
   TempDir dir;
   for (const char d : {';', '\t'}) {
     const std::string sep(1, d);
-    std::string text = "Timestamp [ms]" + sep + "Gyro" + sep + "Table" + sep + "Temp\n";
+    std::string text = "Timestamp [ms]" + sep + "Pad" + sep + "Gyro" + sep + "Table" + sep + "Temp\n";
     struct Row {
       std::string time, gyro, table, temp;
       int64_t line;
@@ -366,7 +368,7 @@ TEST(LogImport, EveryRowShapeReadsAsItsText) {
         case 8: text += "\n", ++line; break;
         case 9: f[1] = r.gyro = "0.12345678901234567891"; break;
       }
-      text += f[0] + sep + f[1] + sep + f[2] + sep + f[3] + extra + end;
+      text += f[0] + sep + std::string((i * 37) % 90, 'x') + sep + f[1] + sep + f[2] + sep + f[3] + extra + end;
       r.line = ++line;
       rows.push_back(r);
     }
@@ -396,7 +398,7 @@ TEST(LogImport, EveryRowShapeReadsAsItsText) {
     const Row& a = rows[20000];
     size_t cut = 0;
     for (int64_t k = 0; k < a.line; ++k) cut = text.find('\n', cut) + 1;
-    const std::string repeated = text.substr(0, cut) + a.time + sep + "1" + sep + "0" + sep + "25\n";
+    const std::string repeated = text.substr(0, cut) + a.time + sep + sep + "1" + sep + "0" + sep + "25\n";
     const std::string bad = dir.Write("repeated.csv", repeated);
     ExpectError(
         [&] {
