@@ -410,6 +410,25 @@ TEST(LogImport, EveryRowShapeReadsAsItsText) {
   }
 }
 
+// A field is copied out as written, negated where the mapping says, at
+// every length (the copy takes other ways for 4-7, 8-16 and the rest).
+TEST(LogImport, FieldsAreCopiedAsWrittenAtEveryLength) {
+  for (size_t n = 0; n <= 24; ++n) {
+    const std::string digits = std::string("12345678901234567890123456").substr(0, n);
+    for (const std::string& text : {digits, "-" + digits, "+" + digits}) {
+      for (bool negate : {false, true}) {
+        char out[64];
+        std::fill(out, out + sizeof out, '#');
+        const char* end = WriteField(FieldText{text, negate}, out);
+        std::string want = text;
+        if (negate) want = text[0] == '-' ? text.substr(1) : "-" + (text[0] == '+' ? text.substr(1) : text);
+        EXPECT_EQ(std::string(out, static_cast<size_t>(end - out)), want) << text << (negate ? " negated" : "");
+        EXPECT_EQ(*end, '#');  // nothing past it
+      }
+    }
+  }
+}
+
 TEST(LogImport, DelimiterDetection) {
   EXPECT_EQ(DetectDelimiter("a,b,c"), ',');
   EXPECT_EQ(DetectDelimiter("a;b;c"), ';');
