@@ -219,7 +219,7 @@ char* WriteRow(const RawSample& x, const RawTexts& f, const RawLogReader& reader
     p = WriteDouble((f.time.negate ? -t : t) / reader.time_per_s() + offset_s, p);
   }
   *p++ = ',';
-  p = std::copy(id.begin(), id.end(), p);
+  p = CopyShortText(id.data(), id.size(), p);
   *p++ = ',';
   p = WriteField(f.output, p);
   if (c.temp) {

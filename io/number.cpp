@@ -57,13 +57,13 @@ char* WriteDecimalShifted(std::string_view text, int places, char* out) {
     *p++ = '0';
     *p++ = '.';
     p = std::fill_n(p, -point, '0');
-    p = std::copy(whole.begin(), whole.end(), p);
+    p = CopyShortText(whole.data(), whole.size(), p);
   } else {
-    p = std::copy(whole.begin(), whole.begin() + point, p);
+    p = CopyShortText(whole.data(), static_cast<size_t>(point), p);
     *p++ = '.';
-    p = std::copy(whole.begin() + point, whole.end(), p);
+    p = CopyShortText(whole.data() + point, whole.size() - static_cast<size_t>(point), p);
   }
-  p = std::copy(fraction.begin(), fraction.end(), p);
+  p = CopyShortText(fraction.data(), fraction.size(), p);
   return p[-1] == '.' ? p - 1 : p;
 }
 

@@ -2,6 +2,7 @@
 // formatting (fast_float and std::to_chars).
 #pragma once
 
+#include <cstring>
 #include <string>
 #include <string_view>
 
@@ -25,5 +26,21 @@ char* WriteDouble(double x, char* out);
 // or nullptr, writing nothing, for any other text (an exponent, a '+',
 // blanks).
 char* WriteDecimalShifted(std::string_view text, int places, char* out);
+
+// Copies the n bytes at src to out and returns the end. Fields are short:
+// two overlapping fixed-size copies, inlined, instead of a call of memcpy
+// for a few bytes (which was most of what copying a row cost).
+inline char* CopyShortText(const char* src, size_t n, char* out) {
+  if (n >= 8 && n <= 16) {
+    std::memcpy(out, src, 8);
+    std::memcpy(out + n - 8, src + n - 8, 8);
+  } else if (n >= 4 && n < 8) {
+    std::memcpy(out, src, 4);
+    std::memcpy(out + n - 4, src + n - 4, 4);
+  } else if (n > 0) {  // (an empty view's data may be null)
+    std::memcpy(out, src, n);
+  }
+  return out + n;
+}
 
 }  // namespace gyrocal

@@ -226,20 +226,7 @@ char* WriteField(const FieldText& f, char* out) {
       *out++ = '-';
     }
   }
-  // A field is short: two overlapping fixed-size copies, inlined, instead
-  // of a call of memcpy for a few bytes (what a row's copy mostly cost).
-  const char* src = t.data();
-  const size_t n = t.size();
-  if (n >= 8 && n <= 16) {
-    std::memcpy(out, src, 8);
-    std::memcpy(out + n - 8, src + n - 8, 8);
-  } else if (n >= 4 && n < 8) {
-    std::memcpy(out, src, 4);
-    std::memcpy(out + n - 4, src + n - 4, 4);
-  } else {
-    std::memcpy(out, src, n);
-  }
-  return out + n;
+  return CopyShortText(t.data(), t.size(), out);
 }
 
 // A row read ahead: the first rows (for the sample interval), and with an
