@@ -195,14 +195,6 @@ size_t SplitView(std::string_view line, char delimiter, size_t need, std::string
 }
 
 // A whole field as a number (a leading '+' allowed, as ParseDouble does).
-bool FieldNumber(std::string_view f, double* x);
-
-// A field as a finite number: a plain decimal by the fast path (the buffer
-// readable around it as decimal.h asks), anything else as FieldNumber reads it.
-bool FiniteField(std::string_view f, double* x) {
-  return ParsePlainDecimal(f.data(), f.data() + f.size(), x) || (FieldNumber(f, x) && std::isfinite(*x));
-}
-
 bool FieldNumber(std::string_view f, double* x) {
   const char* a = f.data();
   const char* const b = a + f.size();
@@ -210,6 +202,12 @@ bool FieldNumber(std::string_view f, double* x) {
   if (a == b) return false;
   const auto r = fast_float::from_chars(a, b, *x);
   return r.ec == std::errc() && r.ptr == b;
+}
+
+// A field as a finite number: a plain decimal by the fast path (the buffer
+// readable around it as decimal.h asks), anything else as FieldNumber reads it.
+bool FiniteField(std::string_view f, double* x) {
+  return ParsePlainDecimal(f.data(), f.data() + f.size(), x) || (FieldNumber(f, x) && std::isfinite(*x));
 }
 
 constexpr size_t kPrefillRows = 4096;  // rows read ahead for the sample interval
