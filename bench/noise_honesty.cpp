@@ -15,6 +15,7 @@
 
 #include "calib/noise.h"
 #include "estimators/allan.h"
+#include "estimators/allan_analysis.h"
 #include "estimators/noise_fit.h"
 #include "independent_noise.h"
 
@@ -49,8 +50,9 @@ int main(int argc, char** argv) {
       const double out = lowpass ? filtered : sum / static_cast<double>(window.size());
       rate[static_cast<size_t>(i)] = 36.0 * std::round(out / 36.0);
     }
-    std::vector<AdevPoint> adev;
-    const NoiseFitResult f = AnalyseRate(std::move(rate), 1 / fs, 2, &adev);
+    const AllanAnalysis a = AnalyseAllan(std::move(rate), 1 / fs, AllanAnalysisOptions{});
+    const std::vector<AdevPoint>& adev = a.adev;
+    const NoiseFitResult& f = a.fit;
     const NoiseModelCheck check = CheckNoiseModel(adev, 1.0, f);
     misfits += check.missed > 0;
     if (each) std::fprintf(stderr, "seed %d from %g: N %.4f +- %.4f T_f %g missed %s (%s)\n", s, f.fitted_tau_range_s[0], f.terms[kN_deg_rt_h].value, f.terms[kN_deg_rt_h].sigma.value_or(0), f.filter_T_s.value_or(-1), check.MissedText().c_str(), f.excluded_why.c_str());

@@ -3,10 +3,13 @@
 #pragma once
 
 #include <cmath>
+#include <array>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "calib/observations.h"
+#include "calib/outliers.h"
 #include "calib/plan.h"
 
 namespace gyrocal {
@@ -38,6 +41,13 @@ struct BinSums {
   }
 };
 
+// A used sample waiting for its block's outlier scan.
+struct PendingSample {
+  double t_rel = 0, y = 0, T = 0;
+  double table_rate_deg_s = 0;  // NaN: none
+  bool after_gap = false;       // the first after a gap or an excluded span
+};
+
 struct StationSums {
   bool seen = false, closed = false;
   double t_start = 0;         // data time of the station's first sample
@@ -48,82 +58,78 @@ struct StationSums {
   double table_rate_sum = 0;  // of the data's table_rate_deg_s column
   int64_t missing = 0;        // samples missing between its rows (bridged)
   int64_t first_line = 0;
+  int64_t scanned = 0;        // used samples already scanned for outliers
+  bool gap_pending = false;   // the next used sample follows a gap
+  std::vector<PendingSample> pending;
+  std::vector<std::array<double, 2>> exclude_s;  // spans to leave out, from its start
+  bool exclude_all = false;
+  StationFaults faults;
   std::vector<BinSums> bins;
 };
 
+// Where a sample went.
+enum class SampleUse { kSettling, kExcluded, kUsed };
+
 class BinAccumulator {
  public:
-  BinAccumulator(const Plan& plan, const ObservationOptions& options)
-      : plan_(plan), options_(options), dt_(1.0 / plan.sample_rate_hz), stations_(plan.stations.size()) {}
+  // Throws Error when options.exclude names a station the plan lacks.
+  BinAccumulator(const Plan& plan, const ObservationOptions& options);
 
-  // One sample of station si at data time t (s), rate y (deg/h), temperature T.
-  void Add(int si, double t, double y, double T) {
+  // One sample of station si at data time t (s), rate y (deg/h), temperature
+  // T, and the table's measured rate (deg/s; NaN when the data has none).
+  // A used sample is binned once its block has been scanned for outliers.
+  SampleUse Add(int si, double t, double y, double T, double table_rate_deg_s = kNoTableRate) {
     StationSums& s = stations_[si];
     if (!s.seen) {
       s.seen = true;
       s.t_start = t;
     }
     ++s.rows;
-    const Station& st = plan_.stations[si];
     const double t_rel = t - s.t_start;
-    last_used_ = false;
-    if (t_rel < st.settle_s - 0.5 * dt_) return;  // settling
-    last_used_ = true;
-    if (s.bins.empty()) {
-      s.y_ref = y;
-      s.T_ref = T;
+    if (t_rel < plan_.stations[si].settle_s - 0.5 * dt_) return SampleUse::kSettling;
+    if (Excluded(s, t_rel)) {
+      s.gap_pending = true;
+      return SampleUse::kExcluded;
     }
-    const double t_used = t_rel - (s.bins.empty() ? t_rel : s.bins.front().t_first);
-    const size_t b = static_cast<size_t>(std::floor((t_used + 0.5 * dt_) / options_.bin_s));
-    while (s.bins.size() <= b) {
-      s.bins.emplace_back();
-      s.bins.back().t_first = t_rel;
-    }
-    BinSums& bs = s.bins[b];
-    last_bin_ = &bs;
-    const double yc = y - s.y_ref, Tc = T - s.T_ref;
-    ++bs.n;
-    bs.sy += yc;
-    if (s.have_prev) {
-      const double d = y - s.prev_y;
-      bs.sdy2 += d * d;
-      ++bs.ndy;
-    }
-    s.have_prev = true;
-    s.prev_y = y;
-    bs.st += t_rel;
-    bs.stt += t_rel * t_rel;
-    bs.sT += Tc;
-    bs.stT += t_rel * Tc;
+    s.pending.push_back({t_rel, y, T, table_rate_deg_s, s.gap_pending});
+    s.gap_pending = false;
+    if (FullBlockReady(s.pending.size())) Flush(si, kOutlierBlockSamples);
+    return SampleUse::kUsed;
   }
 
-  // The measured table rate of the sample just added (when it was used).
-  void AddTableRate(double rate_deg_s) {
-    if (!last_used_) return;
-    last_bin_->s_table += rate_deg_s;
-    ++last_bin_->n_table;
-  }
+  // A gap in station si's data from t_from to t_to (data time): named, and
+  // no successive difference spans it.
+  void AddGap(int si, double t_from, double t_to);
+
+  static constexpr double kNoTableRate = std::numeric_limits<double>::quiet_NaN();
 
   StationSums& station(int si) { return stations_[si]; }
   const StationSums& station(int si) const { return stations_[si]; }
-  // Whether the sample just added was past the settle time.
-  bool last_used() const { return last_used_; }
 
-  // The bins of every station met: one bin for a station whose temperature
-  // line moves less than the tolerance, else bins of bin_s (a short last one
-  // joined to the one before it).
-  std::vector<Bin> Finish() const;
-
+  // Scans what is pending, then gives the bins of every station met: one
+  // bin for a station whose temperature line moves less than the tolerance,
+  // else bins of bin_s (a short last one joined to the one before it).
+  std::vector<Bin> Finish();
+  // Per plan station, after Finish.
+  std::vector<StationFaults> Faults() const;
 
  private:
   static double Slope(const BinSums& b);
+  static bool Excluded(const StationSums& s, double t_rel) {
+    if (s.exclude_all) return true;
+    for (const auto& span : s.exclude_s)
+      if (t_rel >= span[0] && t_rel <= span[1]) return true;
+    return false;
+  }
+  // Scans the first `count` pending samples of station si and bins them.
+  void Flush(int si, size_t count);
+  void Accumulate(StationSums& s, const PendingSample& p);
 
   const Plan& plan_;
   const ObservationOptions options_;
   const double dt_;
   std::vector<StationSums> stations_;
-  bool last_used_ = false;
-  BinSums* last_bin_ = nullptr;  // the bin of the sample just added
+  std::vector<double> scratch_;
 };
 
 }  // namespace gyrocal

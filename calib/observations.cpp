@@ -2,6 +2,7 @@
 
 #include "calib/bin_accumulator.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "calib/error.h"
@@ -19,7 +20,93 @@ bool ObservationOptions::IsValid(std::string* why) const {
     *why = "temperature tolerance must not be negative";
     return false;
   }
+  if (clip_outliers_k && !(*clip_outliers_k > 0)) {
+    *why = "--clip-outliers: K must be positive";
+    return false;
+  }
   return true;
+}
+
+BinAccumulator::BinAccumulator(const Plan& plan, const ObservationOptions& options)
+    : plan_(plan), options_(options), dt_(1.0 / plan.sample_rate_hz), stations_(plan.stations.size()) {
+  for (const StationExclusion& e : options.exclude) {
+    const int si = plan.FindStation(e.station);
+    if (si < 0) throw Error(plan.path, 0, "exclude '" + e.Text() + "': the plan has no station '" + e.station + "'");
+    if (e.span_s)
+      stations_[si].exclude_s.push_back(*e.span_s);
+    else
+      stations_[si].exclude_all = true;
+  }
+  for (size_t si = 0; si < stations_.size(); ++si) {
+    stations_[si].faults.excluded = stations_[si].exclude_all;
+    stations_[si].faults.excluded_s = stations_[si].exclude_s;
+    stations_[si].faults.outlier_k = options.clip_outliers_k.value_or(kOutlierWarnSigmas);
+  }
+}
+
+void BinAccumulator::AddGap(int si, double t_from, double t_to) {
+  StationSums& s = stations_[si];
+  s.gap_pending = true;
+  s.faults.gaps_s.push_back({t_from - s.t_start, t_to - s.t_start});
+}
+
+void BinAccumulator::Flush(int si, size_t count) {
+  StationSums& s = stations_[si];
+  scratch_.resize(count);
+  for (size_t i = 0; i < count; ++i) scratch_[i] = s.pending[i].y;
+  const bool clip = options_.clip_outliers_k.has_value();
+  const OutlierScan scan = ScanOutlierBlock(scratch_.data(), count, s.faults.outlier_k, clip);
+  s.faults.outliers += scan.count;
+  s.faults.clipped += scan.clipped;
+  s.faults.largest_outlier_sigmas = std::max(s.faults.largest_outlier_sigmas, scan.largest_sigmas);
+  for (int64_t i : scan.first)
+    if (s.faults.outlier_times_s.size() < 5) s.faults.outlier_times_s.push_back(s.pending[i].t_rel);
+  for (size_t i = 0; i < count; ++i) {
+    s.pending[i].y = scratch_[i];
+    Accumulate(s, s.pending[i]);
+  }
+  s.scanned += static_cast<int64_t>(count);
+  s.pending.erase(s.pending.begin(), s.pending.begin() + static_cast<long>(count));
+}
+
+void BinAccumulator::Accumulate(StationSums& s, const PendingSample& p) {
+  if (s.bins.empty()) {
+    s.y_ref = p.y;
+    s.T_ref = p.T;
+  }
+  const double t_rel = p.t_rel;
+  const double t_used = t_rel - (s.bins.empty() ? t_rel : s.bins.front().t_first);
+  const size_t b = static_cast<size_t>(std::floor((t_used + 0.5 * dt_) / options_.bin_s));
+  while (s.bins.size() <= b) {
+    s.bins.emplace_back();
+    s.bins.back().t_first = t_rel;
+  }
+  BinSums& bs = s.bins[b];
+  const double yc = p.y - s.y_ref, Tc = p.T - s.T_ref;
+  ++bs.n;
+  bs.sy += yc;
+  if (p.after_gap) s.have_prev = false;  // no difference across a gap
+  if (s.have_prev) {
+    const double d = p.y - s.prev_y;
+    bs.sdy2 += d * d;
+    ++bs.ndy;
+  }
+  s.have_prev = true;
+  s.prev_y = p.y;
+  bs.st += t_rel;
+  bs.stt += t_rel * t_rel;
+  bs.sT += Tc;
+  bs.stT += t_rel * Tc;
+  if (!std::isnan(p.table_rate_deg_s)) {
+    bs.s_table += p.table_rate_deg_s;
+    ++bs.n_table;
+  }
+}
+
+std::vector<StationFaults> BinAccumulator::Faults() const {
+  std::vector<StationFaults> out;
+  for (const StationSums& s : stations_) out.push_back(s.faults);
+  return out;
 }
 
 double BinAccumulator::Slope(const BinSums& b) {
@@ -29,7 +116,9 @@ double BinAccumulator::Slope(const BinSums& b) {
   if (!(var_t > 0)) return 0.0;
   return (b.stT / b.n - t_mean * (b.sT / b.n)) / var_t;
 }
-std::vector<Bin> BinAccumulator::Finish() const {
+std::vector<Bin> BinAccumulator::Finish() {
+  for (size_t si = 0; si < stations_.size(); ++si)
+    if (!stations_[si].pending.empty()) Flush(static_cast<int>(si), stations_[si].pending.size());
   std::vector<Bin> out;
   for (size_t si = 0; si < stations_.size(); ++si) {
     const StationSums& s = stations_[si];
@@ -82,7 +171,7 @@ std::vector<int> AddAllanStations(const Plan& plan, Observations* obs) {
   for (size_t i = 0; i < plan.stations.size(); ++i)
     if (plan.stations[i].allan) {
       slot[i] = static_cast<int>(obs->allan.size());
-      obs->allan.push_back({static_cast<int>(i), 1.0 / plan.sample_rate_hz, {}});
+      obs->allan.push_back({static_cast<int>(i), 1.0 / plan.sample_rate_hz, {}, {}});
     }
   return slot;
 }

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -16,6 +17,7 @@
 
 #include "calib/plan.h"
 #include "calib/samples.h"
+#include "calib/spec_sections.h"
 
 namespace gyrocal {
 
@@ -45,6 +47,11 @@ struct ObservationOptions {
   double bin_s = 60.0;               // bin length where the temperature moves
   double temp_constant_C = 0.2;      // a station whose measured temperature line moves
                                      // less than this is one bin
+  // Samples beyond this many robust sigmas of their block's line
+  // (calib/outliers.h) are clipped to it; none: counted at 10 and warned of.
+  std::optional<double> clip_outliers_k;
+  // Stations and spans left out (the plan's fit.exclude and --exclude).
+  std::vector<StationExclusion> exclude;
   bool IsValid(std::string* why) const;
 };
 
@@ -54,6 +61,9 @@ struct AllanSamples {
   int station = 0;
   double tau0_s = 0;
   Samples rate_deg_h;
+  // Where a contiguous run starts after a gap or an excluded span (indices
+  // into rate_deg_h; the first run's 0 is implied).
+  std::vector<int64_t> run_starts;
 };
 
 // The observations of one data file.
@@ -65,6 +75,7 @@ struct Observations {
   bool had_temperature = false;
   bool had_table_rate = false;       // measured table rates are the reference
   std::vector<int64_t> missing_samples;  // per plan station: dropped samples bridged
+  std::vector<StationFaults> faults;     // per plan station
   std::vector<Bin> bins;             // in time order
   std::vector<AllanSamples> allan;   // one per `allan: true` station
 };

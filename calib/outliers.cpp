@@ -7,45 +7,93 @@ namespace gyrocal {
 
 namespace {
 
+// Robust statistics come from at most this many samples of each half
+// (evenly strided): the scale to about 3%, at a fraction of a full sort.
+constexpr size_t kStatSamples = 512;
+constexpr size_t kMinBlock = 8;
+
 double Median(std::vector<double>* v) {
   const size_t mid = v->size() / 2;
   std::nth_element(v->begin(), v->begin() + static_cast<long>(mid), v->end());
   return (*v)[mid];
 }
 
+// The median of x[lo..hi) over an even stride, and the stride's centre.
+double StridedMedian(const double* x, size_t lo, size_t hi, std::vector<double>* v) {
+  const size_t stride = std::max<size_t>(1, (hi - lo) / kStatSamples);
+  v->clear();
+  for (size_t i = lo; i < hi; i += stride) v->push_back(x[i]);
+  return Median(v);
+}
+
+struct RobustLine {
+  double level = 0, slope = 0, centre = 0, scale = 0;
+  double At(size_t i) const { return level + slope * (static_cast<double>(i) - centre); }
+};
+
+// The line through the medians of the two halves, at their centres, and
+// the scale of the samples about it.
+RobustLine FitRobustLine(const double* x, size_t n) {
+  std::vector<double> v;
+  v.reserve(2 * kStatSamples + 2);
+  const size_t half = n / 2;
+  const double m1 = StridedMedian(x, 0, half, &v), m2 = StridedMedian(x, half, n, &v);
+  const double c1 = 0.5 * (static_cast<double>(half) - 1), c2 = 0.5 * static_cast<double>(half + n - 1);
+  RobustLine line;
+  line.slope = (m2 - m1) / (c2 - c1);
+  line.centre = c1;
+  line.level = m1;
+  const size_t stride = std::max<size_t>(1, n / (2 * kStatSamples));
+  v.clear();
+  for (size_t i = 0; i < n; i += stride) v.push_back(std::abs(x[i] - line.At(i)));
+  line.scale = 1.4826 * Median(&v);
+  return line;
+}
+
 }  // namespace
 
-OutlierScan FindOutliers(const double* x, size_t n, double k, size_t keep_first) {
+void OutlierScan::Merge(const OutlierScan& block, size_t keep_first) {
+  if (robust_sigma == 0) robust_sigma = block.robust_sigma;
+  count += block.count;
+  clipped += block.clipped;
+  largest_sigmas = std::max(largest_sigmas, block.largest_sigmas);
+  for (int64_t i : block.first)
+    if (first.size() < keep_first) first.push_back(i);
+}
+
+OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t offset, size_t keep_first) {
   OutlierScan s;
   s.k = k;
-  if (n == 0) return s;
-  const size_t stride = std::max<size_t>(1, n / 1000000);
-  std::vector<double> v;
-  v.reserve(n / stride + 1);
-  for (size_t i = 0; i < n; i += stride) v.push_back(x[i]);
-  s.median = Median(&v);
-  for (double& d : v) d = std::abs(d - s.median);
-  s.robust_sigma = 1.4826 * Median(&v);
-  if (!(s.robust_sigma > 0)) return s;  // a quantized or constant log: no scale to judge by
-  const double limit = k * s.robust_sigma;
+  if (n < kMinBlock) return s;
+  const RobustLine line = FitRobustLine(x, n);
+  if (!(line.scale > 0)) return s;  // a quantized or constant log: no scale to judge by
+  s.robust_sigma = line.scale;
+  const double limit = k * line.scale;
   for (size_t i = 0; i < n; ++i) {
-    if (!(std::abs(x[i] - s.median) > limit)) continue;
+    const double at = line.At(i), d = x[i] - at;
+    if (!(std::abs(d) > limit)) continue;
     ++s.count;
-    if (s.first.size() < keep_first) s.first.push_back(static_cast<int64_t>(i));
+    s.largest_sigmas = std::max(s.largest_sigmas, std::abs(d) / line.scale);
+    if (s.first.size() < keep_first) s.first.push_back(offset + static_cast<int64_t>(i));
+    if (clip) {
+      x[i] = d > 0 ? at + limit : at - limit;
+      ++s.clipped;
+    }
   }
   return s;
 }
 
-int64_t ClipOutliers(const OutlierScan& scan, double* x, size_t n) {
-  if (!(scan.robust_sigma > 0)) return 0;
-  const double lo = scan.median - scan.k * scan.robust_sigma, hi = scan.median + scan.k * scan.robust_sigma;
-  int64_t clipped = 0;
-  for (size_t i = 0; i < n; ++i) {
-    if (x[i] >= lo && x[i] <= hi) continue;
-    x[i] = std::clamp(x[i], lo, hi);
-    ++clipped;
+OutlierScan ScanOutliers(double* x, size_t n, double k, bool clip, size_t keep_first) {
+  OutlierScan all;
+  all.k = k;
+  size_t start = 0;
+  while (FullBlockReady(n - start)) {
+    all.Merge(ScanOutlierBlock(x + start, kOutlierBlockSamples, k, clip, static_cast<int64_t>(start), keep_first),
+              keep_first);
+    start += kOutlierBlockSamples;
   }
-  return clipped;
+  all.Merge(ScanOutlierBlock(x + start, n - start, k, clip, static_cast<int64_t>(start), keep_first), keep_first);
+  return all;
 }
 
 }  // namespace gyrocal

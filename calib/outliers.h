@@ -1,6 +1,14 @@
-// outliers.h: samples of a static log far from the rest (a DAQ glitch, a
-// shock), found robustly: a handful of them moves the Allan deviation at
-// every tau, and nothing in the curve's shape shows it.
+// outliers.h: samples far from their neighbours (a DAQ or slip-ring spike, a
+// shock, a cable glitch), found robustly: a handful of them moves the Allan
+// deviation at every tau and a station's mean, and nothing in either shows it.
+//
+// A series is scanned in blocks of kOutlierBlockSamples (the last block takes
+// what is left, up to twice that). In each block a robust line (the medians
+// of its two halves) is the local level, so a plateau, a ramp or a slow drift
+// is not taken for scatter; the scale is 1.4826 x the median absolute
+// deviation from that line. A sample beyond k scales is an outlier. The
+// fit's stations (bin_accumulator.h) and the Allan series
+// (estimators/allan_analysis.h) both go through ScanOutlierBlock.
 #pragma once
 
 #include <cstddef>
@@ -9,20 +17,35 @@
 
 namespace gyrocal {
 
+// 4096 samples: 41 s at 100 Hz, long enough for a scale to 2%, short enough
+// that flicker and a random walk move the line little inside it.
+constexpr size_t kOutlierBlockSamples = 4096;
+// The warning threshold when nothing is clipped: 10 robust sigmas, which
+// Gaussian noise passes with probability 1.5e-23.
+constexpr double kOutlierWarnSigmas = 10.0;
+
 struct OutlierScan {
-  double median = 0;        // of the rates
-  double robust_sigma = 0;  // 1.4826 x the median absolute deviation from it
-  double k = 0;             // the threshold, in robust sigmas
-  int64_t count = 0;        // samples with |x - median| > k robust_sigma
+  double k = 0;              // the threshold, in robust sigmas
+  int64_t count = 0;         // samples beyond it
+  int64_t clipped = 0;       // of those, clipped to the line +/- k scales
   std::vector<int64_t> first;  // the indices of the first few
+  double robust_sigma = 0;   // the first block's scale (for messages; 0: none)
+  double largest_sigmas = 0; // the farthest sample, in its block's scales
+  // Adds the scan of a later block (its indices already offset).
+  void Merge(const OutlierScan& block, size_t keep_first = 5);
 };
 
-// The median and MAD come from at most 1e6 evenly strided samples (exact for
-// shorter series); the count covers every sample.
-OutlierScan FindOutliers(const double* x, size_t n, double k, size_t keep_first = 5);
+// True while a streamed series holds enough to scan a full block and still
+// leave a full one: the blocks a stream scans are then those of the whole
+// series scanned at once.
+constexpr bool FullBlockReady(size_t pending) { return pending >= 2 * kOutlierBlockSamples; }
 
-// Clips every outlier of the scan to median +/- k robust_sigma; returns how
-// many were clipped.
-int64_t ClipOutliers(const OutlierScan& scan, double* x, size_t n);
+// Scans x[0..n) as one block, indices reported from `offset`; with clip,
+// each outlier is set to the line +/- k scales. A block whose scale is zero
+// (a quantized log mostly at one level) has no outliers.
+OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t offset = 0, size_t keep_first = 5);
+
+// Scans a whole series block by block (see above).
+OutlierScan ScanOutliers(double* x, size_t n, double k, bool clip, size_t keep_first = 5);
 
 }  // namespace gyrocal

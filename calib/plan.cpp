@@ -1,6 +1,8 @@
 #include "calib/plan.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <set>
 
 #include "calib/error.h"
@@ -13,6 +15,49 @@ int Plan::FindStation(const std::string& id) const {
   for (size_t i = 0; i < stations.size(); ++i)
     if (stations[i].id == id) return static_cast<int>(i);
   return -1;
+}
+
+namespace {
+
+bool ParseSeconds(const std::string& text, double* out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  *out = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && std::isfinite(*out);
+}
+
+std::string SecondsText(double s) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", s);
+  return b;
+}
+
+}  // namespace
+
+std::string StationExclusion::Text() const {
+  if (!span_s) return station;
+  return station + ":" + SecondsText((*span_s)[0]) + "-" + SecondsText((*span_s)[1]);
+}
+
+bool ParseStationExclusion(const std::string& text, StationExclusion* out, std::string* why) {
+  const size_t colon = text.rfind(':');
+  out->station = text.substr(0, colon);
+  out->span_s.reset();
+  if (out->station.empty()) {
+    *why = "'" + text + "' names no station (ID or ID:T0-T1)";
+    return false;
+  }
+  if (colon == std::string::npos) return true;
+  const std::string span = text.substr(colon + 1);
+  const size_t dash = span.find('-', 1);
+  double t0 = 0, t1 = 0;
+  if (dash == std::string::npos || !ParseSeconds(span.substr(0, dash), &t0) ||
+      !ParseSeconds(span.substr(dash + 1), &t1) || !(t0 >= 0) || !(t1 > t0)) {
+    *why = "'" + text + "': the span must be T0-T1 in seconds from the station's start, 0 <= T0 < T1";
+    return false;
+  }
+  out->span_s = std::array<double, 2>{t0, t1};
+  return true;
 }
 
 int64_t Plan::TotalSamples() const {

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -31,6 +32,18 @@ struct Station {
   int64_t first_sample = 0;           // global index of the first sample
 };
 
+// A station, or a span of one, left out of a fit (`fit.exclude` in the
+// plan, --exclude on the command line): "ID" or "ID:T0-T1", the span in
+// seconds from the station's first sample. A span is a gap: the samples
+// either side stay.
+struct StationExclusion {
+  std::string station;
+  std::optional<std::array<double, 2>> span_s;  // none: the whole station
+  std::string Text() const;
+};
+// Parses "ID" or "ID:T0-T1"; false (with why) when it is neither.
+bool ParseStationExclusion(const std::string& text, StationExclusion* out, std::string* why);
+
 struct Plan {
   std::string path;
   std::string name;
@@ -43,6 +56,7 @@ struct Plan {
   // The plan's `fit: {fix: [...], free: [...]}`: terms held or always
   // estimated (the command line's --fix and --free override them).
   TermSettings fit_terms{};
+  std::vector<StationExclusion> fit_exclude;  // the plan's `fit.exclude`
 
   // Index of the station with this id, or -1.
   int FindStation(const std::string& id) const;

@@ -36,10 +36,11 @@ Observations SimulateObservations(const Spec& spec, const Plan& plan, const Simu
   const double S0 = plan.S0_arcsec_per_pulse.value_or(1.0);
   SimulateRun(spec, plan, options, [&](int64_t, size_t si, double t_s, double value, double temp_C) {
     const double rate_deg_h = OutputToRate_deg_h(options.output, value, dt_s, S0);
-    acc.Add(static_cast<int>(si), t_s, rate_deg_h, temp_C);
-    if (allan_slot[si] >= 0 && acc.last_used()) obs.allan[allan_slot[si]].rate_deg_h.push_back(rate_deg_h);
+    const SampleUse use = acc.Add(static_cast<int>(si), t_s, rate_deg_h, temp_C);
+    if (allan_slot[si] >= 0 && use == SampleUse::kUsed) obs.allan[allan_slot[si]].rate_deg_h.push_back(rate_deg_h);
   });
   obs.bins = acc.Finish();
+  obs.faults = acc.Faults();
   return obs;
 }
 

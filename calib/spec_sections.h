@@ -16,6 +16,20 @@
 
 namespace gyrocal {
 
+// What a station's samples hold that a fit must not rest on silently.
+struct StationFaults {
+  int64_t outliers = 0;                 // samples beyond outlier_k robust sigmas
+  double outlier_k = 0;
+  int64_t clipped = 0;                  // of those, clipped (clip_outliers_k)
+  std::vector<double> outlier_times_s;  // the first few, from the station's start
+  double largest_outlier_sigmas = 0;
+  // Spans without samples, from the station's start: gaps in the data
+  // longer than a fit bridges, and the spans excluded.
+  std::vector<std::array<double, 2>> gaps_s, excluded_s;
+  bool excluded = false;                // the whole station left out
+  bool Any() const { return outliers > 0 || !gaps_s.empty() || !excluded_s.empty() || excluded; }
+};
+
 // One station's residual: measured - model, sample-weighted over its bins.
 struct StationFitRow {
   std::string id;
@@ -28,6 +42,7 @@ struct StationFitRow {
   double model_bias_deg_h = 0;      // E + D_F of the fitted model at its temperature
   bool rate_table = false;          // IRA along the table axis, non-zero rate
   int64_t missing_samples = 0;      // dropped samples the fit bridged
+  StationFaults faults;             // outliers, gaps and exclusions in its data
 };
 
 // The fit of one run.
@@ -117,6 +132,8 @@ struct ProvenanceSection {
   // When the data were taken (ISO 8601), and where that came from: the
   // data's earliest absolute timestamp, --test-date, or not given (empty).
   std::string test_date, test_date_source;
+  // Every change made to the data before the fit: clipping, exclusions.
+  std::vector<std::string> data_edits;
 };
 
 }  // namespace gyrocal

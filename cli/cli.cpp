@@ -2,9 +2,17 @@
 #include "gyrocal/version.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
 #include <iostream>
+#include <sstream>
 
+#include "calib/error.h"
 #include "calib/plan.h"
+#include "calib/observations.h"
+#include "io/number.h"
+#include "io/spec_io.h"
 
 namespace gyrocal::cli {
 
@@ -52,6 +60,78 @@ std::string ProvenanceLine(int argc, char** argv, const std::vector<std::string>
     s += " " + arg;
   }
   return s;
+}
+
+void ParseTauChoice(const std::string& text, TauSpacing* spacing, std::vector<double>* list_s) {
+  list_s->clear();
+  if (text == "octave" || text == "decade" || text == "all") {
+    *spacing = text == "octave" ? TauSpacing::kOctave : text == "decade" ? TauSpacing::kDecade : TauSpacing::kAll;
+    return;
+  }
+  *spacing = TauSpacing::kList;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    double t;
+    if (!ParseDouble(item, &t) || !(t > 0) || !std::isfinite(t))
+      throw Error("--taus: '" + item + "' is not a positive number of seconds");
+    list_s->push_back(t);
+  }
+  if (list_s->empty()) throw Error("--taus: no taus given");
+}
+
+void DataOptions::AddTo(po::options_description* desc) {
+  desc->add_options()
+      ("clip-outliers", po::value(&clip_outliers_k),
+       "clip samples beyond K robust sigmas (MAD about each block's robust line) in every station")
+      ("exclude", po::value(&exclude)->composing(),
+       "ID or ID:T0-T1 (s from the station's start): leave a station, or a span of it, out of the fit; repeatable");
+}
+
+void DataOptions::ApplyTo(const Plan& plan, ObservationOptions* options) const {
+  if (!std::isnan(clip_outliers_k)) options->clip_outliers_k = clip_outliers_k;
+  options->exclude = plan.fit_exclude;
+  for (const std::string& text : exclude) {
+    StationExclusion e;
+    std::string why;
+    if (!ParseStationExclusion(text, &e, &why)) throw Error("--exclude: " + why);
+    if (plan.FindStation(e.station) < 0)
+      throw Error("--exclude: the plan " + plan.path + " has no station '" + e.station + "'");
+    options->exclude.push_back(e);
+  }
+}
+
+std::optional<Spec> ReadNominal(const std::string& path, const Plan& plan) {
+  if (path.empty()) return std::nullopt;
+  Spec nominal = ReadSpec(path);
+  if (nominal.T_ref_C != plan.T_ref_C)
+    throw Error(path, 0,
+                "T_ref_C " + MessageNumber(nominal.T_ref_C) + " differs from the plan's " +
+                    MessageNumber(plan.T_ref_C) + ": the temperature terms would refer to another reference");
+  return nominal;
+}
+
+FitOptions::Loss ParseLoss(const std::string& loss) {
+  if (loss == "huber") return FitOptions::Loss::kHuber;
+  if (loss == "cauchy") return FitOptions::Loss::kCauchy;
+  if (loss != "none") throw Error("--loss: '" + loss + "' is not none, huber or cauchy");
+  return FitOptions::Loss::kNone;
+}
+
+void PrintNotes(const std::vector<std::string>& notes) {
+  for (const std::string& note : notes) {
+    if (note.rfind("WARNING: ", 0) == 0)
+      std::fprintf(stderr, "gyrocal: warning: %s\n", note.c_str() + 9);
+    else
+      std::fprintf(stderr, "gyrocal: note: %s\n", note.c_str());
+  }
+}
+
+std::string NowUtc() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
 }
 
 }  // namespace gyrocal::cli

@@ -3,13 +3,19 @@
 
 #include <boost/program_options.hpp>
 
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "calib/params.h"
+#include "calib/spec.h"
+#include "estimators/allan.h"
+#include "estimators/fit.h"
 
 namespace gyrocal {
 struct Plan;
+struct ObservationOptions;
 }
 
 namespace gyrocal::cli {
@@ -34,6 +40,30 @@ struct TermOptions {
   // the same term. Throws Error for an unknown name.
   TermSettings Merged(const Plan& plan) const;
 };
+
+// --taus: octave, decade, all, or a list t1,t2,... of positive seconds.
+// Throws Error for a bad list.
+void ParseTauChoice(const std::string& text, TauSpacing* spacing, std::vector<double>* list_s);
+
+// --clip-outliers K and --exclude ID[:T0-T1] (repeatable), for fit.
+struct DataOptions {
+  double clip_outliers_k = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
+  std::vector<std::string> exclude;
+  void AddTo(po::options_description* desc);
+  // Sets the clip and the exclusions (the plan's fit.exclude, then the
+  // command line's). Throws Error for a bad --exclude.
+  void ApplyTo(const Plan& plan, ObservationOptions* options) const;
+};
+
+// The spec given with --nominal, when given: its temperature terms must
+// refer to the plan's T_ref.
+std::optional<Spec> ReadNominal(const std::string& path, const Plan& plan);
+// --loss none|huber|cauchy.
+FitOptions::Loss ParseLoss(const std::string& loss);
+// A spec's notes on stderr: "WARNING: ..." ones as warnings.
+void PrintNotes(const std::vector<std::string>& notes);
+// The time now, ISO 8601 UTC.
+std::string NowUtc();
 
 int RunSimulate(int argc, char** argv);
 int RunCompensate(int argc, char** argv);

@@ -1,55 +1,19 @@
 // gyrocal fit --plan P --data D [--data D2 ...] --out S.yaml [--format yaml|json] [--nominal N.yaml]
 //             [--loss none|huber|cauchy] [--loss-scale K] [--bin-s S] [--model M] [--serial S]
 //             [--test-date D] [--reference R.yaml] [--fix NAME[=VALUE]]... [--free NAME]... [--all-terms]
-#include <algorithm>
+//             [--clip-outliers K] [--exclude ID[:T0-T1]]...
 #include <cstdio>
-#include <ctime>
 
 #include "calib/error.h"
-#include "calib/observations.h"
-#include "calib/plan.h"
-#include "calib/spec.h"
-#include "calib/units.h"
 #include "cli.h"
 #include "estimators/campaign.h"
-#include "estimators/fit.h"
-#include "estimators/fitted_spec.h"
-#include "report/fit_summary.h"
-#include "report/parameter_table.h"
-#include "estimators/noise_fit.h"
+#include "io/observations_io.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
-#include "io/observations_io.h"
+#include "report/fit_summary.h"
+#include "report/parameter_table.h"
 
 namespace gyrocal::cli {
-
-namespace {
-std::string NowUtc() {
-  const std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
-  return buf;
-}
-FitOptions::Loss ParseLoss(const std::string& loss) {
-  if (loss == "huber") return FitOptions::Loss::kHuber;
-  if (loss == "cauchy") return FitOptions::Loss::kCauchy;
-  if (loss != "none") throw Error("--loss: '" + loss + "' is not none, huber or cauchy");
-  return FitOptions::Loss::kNone;
-}
-
-// The nominal spec, when given: its temperature terms must refer to the
-// plan's T_ref.
-std::optional<Spec> ReadNominal(const std::string& path, const Plan& plan) {
-  if (path.empty()) return std::nullopt;
-  Spec nominal = ReadSpec(path);
-  if (nominal.T_ref_C != plan.T_ref_C)
-    throw Error(path, 0,
-                "T_ref_C " + MessageNumber(nominal.T_ref_C) + " differs from the plan's " +
-                    MessageNumber(plan.T_ref_C) + ": the temperature terms would refer to another reference");
-  return nominal;
-}
-
-}  // namespace
 
 int RunFit(int argc, char** argv) {
   po::options_description desc("options");
@@ -57,6 +21,7 @@ int RunFit(int argc, char** argv) {
   std::vector<std::string> data_paths;
   FitOptions options;
   TermOptions term_options;
+  DataOptions data_options;
   ObservationOptions obs_options;
   desc.add_options()
       ("plan", po::value(&plan_path)->required(), "test plan (YAML)")
@@ -79,6 +44,7 @@ int RunFit(int argc, char** argv) {
       ("all-terms", po::bool_switch(),
        "estimate every term the plan determines, without testing whether the data show the optional ones");
   term_options.AddTo(&desc);
+  data_options.AddTo(&desc);
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal fit --plan P --data D [--data D2 ...] --out S.yaml", desc, &vm)) return 0;
   if (format != "yaml" && format != "json") throw Error("--format: '" + format + "' is not yaml or json");
@@ -87,6 +53,7 @@ int RunFit(int argc, char** argv) {
   const Plan plan = ReadPlan(plan_path);
   options.terms = term_options.Merged(plan);
   options.select_terms = !vm["all-terms"].as<bool>();
+  data_options.ApplyTo(plan, &obs_options);
   const std::optional<Spec> nominal = ReadNominal(nominal_path, plan);
   std::optional<Spec> reference;
   if (vm.count("reference")) reference = ReadSpec(vm["reference"].as<std::string>());
@@ -96,6 +63,7 @@ int RunFit(int argc, char** argv) {
   in.plan = &plan;
   in.nominal = nominal ? &*nominal : nullptr;
   in.options = options;
+  in.observation_options = obs_options;
   in.provenance = Provenance{plan_path, nominal_path, ProvenanceLine(argc, argv, {"--reference"}), NowUtc(), test_date};
   const CampaignFit campaign = FitCampaign(in, std::move(observations));
   if (!campaign.converged) {
@@ -110,7 +78,7 @@ int RunFit(int argc, char** argv) {
 
   std::fputs(ParameterTable(spec, reference ? &*reference : nullptr).c_str(), stdout);
   std::fputs(FitSummaryText(campaign, options).c_str(), stdout);
-  for (const std::string& note : spec.fit->notes) std::fprintf(stderr, "gyrocal: note: %s\n", note.c_str());
+  PrintNotes(spec.fit->notes);
   std::fprintf(stderr, "gyrocal: wrote %s\n", out_path.c_str());
   return 0;
 }

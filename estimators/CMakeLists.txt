@@ -5,8 +5,10 @@
 # gives the chi-square quantiles of the Allan confidence intervals.
 gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h SOURCES
   allan.cpp
+  allan_analysis.cpp
   allan_covariance.cpp
   campaign.cpp
+  data_faults.cpp
   fit.cpp
   fitted_spec.cpp
   noise_fit.cpp

@@ -7,6 +7,8 @@
 #include "calib/error.h"
 #include "calib/plausibility.h"
 #include "calib/units.h"
+#include "estimators/allan_analysis.h"
+#include "estimators/data_faults.h"
 #include "estimators/noise_fit.h"
 #include "estimators/noise_likelihood.h"
 
@@ -15,7 +17,9 @@ namespace gyrocal {
 namespace {
 
 // Noise terms from the longest `allan: true` station of the run.
-std::optional<AllanNoise> AnalyseAllanStation(const Plan& plan, Observations* run, int threads) {
+// The same analysis as `gyrocal allan` (allan_analysis.h), with the fit's
+// outlier clip.
+std::optional<AllanNoise> AnalyseAllanStation(const Plan& plan, const CampaignInputs& in, Observations* run) {
   auto& samples = run->allan;
   auto longest = std::max_element(samples.begin(), samples.end(), [](const auto& a, const auto& b) {
     return a.rate_deg_h.size() < b.rate_deg_h.size();
@@ -23,8 +27,28 @@ std::optional<AllanNoise> AnalyseAllanStation(const Plan& plan, Observations* ru
   if (longest == samples.end() || longest->rate_deg_h.size() < 3) return std::nullopt;
   AllanNoise allan;
   allan.station = plan.stations[longest->station].id;
-  allan.fit = AnalyseRate(std::move(longest->rate_deg_h), longest->tau0_s, threads);
+  AllanAnalysisOptions options;
+  options.clip_outliers_k = in.observation_options.clip_outliers_k;
+  options.threads = in.allan_threads;
+  options.source = run->data_path + " station " + allan.station;
+  options.t_offset_s = plan.stations[longest->station].settle_s;
+  AllanAnalysis a = AnalyseAllan(std::move(longest->rate_deg_h), longest->tau0_s, options, longest->run_starts);
+  allan.fit = std::move(a.fit);
+  allan.notes = std::move(a.notes);
+  allan.warnings = std::move(a.warnings);
   return allan;
+}
+
+// Notes on the data's faults, the Allan analysis' warnings, and the record
+// of every change made to the data.
+void AddFaultNotes(const Plan& plan, const CampaignInputs& in, CampaignFit* out) {
+  std::vector<const Observations*> runs;
+  for (const RunFit& r : out->runs) runs.push_back(&r.observations);
+  auto& notes = out->spec.fit->notes;
+  for (std::string& n : StationFaultNotes(plan, runs)) notes.push_back(std::move(n));
+  if (out->allan)
+    for (const std::string& w : out->allan->warnings) notes.push_back("WARNING: " + w);
+  out->spec.provenance->data_edits = DataEdits(plan, in.observation_options, runs);
 }
 
 // A fitted value no real gyro has: the data's unit or sign is wrong (or the
@@ -161,7 +185,7 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   // Without a nominal, the Allan analysis of the plan's allan station is the
   // noise model (coloured noise correlates the bins; their own scatter only
   // sees white noise).
-  out.allan = AnalyseAllanStation(plan, &out.runs.front().observations, in.allan_threads);
+  out.allan = AnalyseAllanStation(plan, in, &out.runs.front().observations);
   FitOptions options = in.options;
   if (!in.nominal && out.allan && !options.noise_model && AnyTerm(DetectedTerms(out.allan->fit))) {
     options.noise_model = DetectedTerms(out.allan->fit);
@@ -193,6 +217,7 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   RefuseImplausible(out.spec, out.runs.front().observations.data_path);
   out.spec.fit->notes = DataNotes(plan, out.runs);
   out.spec.fit->term_selection = TermSelectionNote(options);
+  AddFaultNotes(plan, in, &out);
   if (!in.nominal && !options.noise_model && out.runs.front().fit.sigma_scale > 1)
     out.spec.fit->notes.push_back(ColouredNoiseWarning(out.runs.front().fit));
   return out;

@@ -22,6 +22,9 @@ struct CampaignInputs {
   FitOptions options;
   Provenance provenance;
   int allan_threads = 2;
+  // What the runs were read with: the outlier clip (which the Allan
+  // station's analysis uses too) and the exclusions, for the record.
+  ObservationOptions observation_options;
 };
 
 struct CampaignFit {

@@ -121,7 +121,7 @@ RunFitSummary RunSummary(const FitResult& f, const FitOptions& options) {
   std::vector<std::string> down;
   for (const auto& st : f.stations) {
     s.stations.push_back({st.id, st.bins, st.residual_deg_h, st.normalized, st.table_rate_deg_s, st.temp_C,
-                          st.reference_rate_deg_h, st.model_bias_deg_h, st.rate_table});
+                          st.reference_rate_deg_h, st.model_bias_deg_h, st.rate_table, 0, {}});
     if (st.downweighted) down.push_back(st.id);
   }
   if (options.loss != FitOptions::Loss::kNone) s.downweighted_stations = down;
@@ -139,6 +139,8 @@ FitSection FitSectionOf(const Plan& plan, const std::vector<RunFit>& runs, const
       const std::vector<int64_t>& missing = r.observations.missing_samples;
       for (size_t si = 0; si < missing.size(); ++si)
         if (row.id == plan.stations[si].id) row.missing_samples = missing[si];
+      const int si = plan.FindStation(row.id);
+      if (si >= 0 && static_cast<size_t>(si) < r.observations.faults.size()) row.faults = r.observations.faults[si];
     }
     if (runs.size() > 1) {
       fit.per_run.back().data = r.observations.data_path;
@@ -247,6 +249,8 @@ Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<Run
   std::string noise_source = nominal ? "copied from the nominal spec (not estimated)" : "not estimated";
   if (allan) {
     noise_source = "Allan analysis of station " + allan->station;
+    for (size_t i = 0; i < allan->notes.size(); ++i)
+      noise_source += (i == 0 ? " (" : "; ") + allan->notes[i] + (i + 1 == allan->notes.size() ? ")" : "");
     ApplyNoiseFit(allan->fit, noise_source, &spec);
   }
   spec.fit = FitSectionOf(plan, runs, est, options, noise_source);

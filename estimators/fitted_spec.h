@@ -20,6 +20,8 @@ struct RunFit {
 struct AllanNoise {
   std::string station;
   NoiseFitResult fit;
+  std::vector<std::string> notes;     // of its analysis (allan_analysis.h): outliers, runs, misfit
+  std::vector<std::string> warnings;  // the same analysis' warnings
 };
 
 // Several runs of one plan (turn-on to turn-on): the spec's value is the mean

@@ -835,19 +835,6 @@ double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau) {
   return NoiseAvar_deg_h2(terms, tau) - filter;
 }
 
-NoiseFitResult AnalyseRate(Samples&& rate_deg_h, double tau0_s, int threads,
-                           std::vector<AdevPoint>* adev_out, const NoiseFitOptions& options) {
-  Samples phase = std::move(rate_deg_h);
-  const int64_t n = static_cast<int64_t>(phase.size());
-  if (n < 3) return NoiseFitResult{};
-  RateToPhaseInPlace(&phase, tau0_s);
-  const auto ms = AveragingFactors(TauSpacing::kOctave, n, tau0_s, {}, 0, nullptr);
-  std::vector<AdevPoint> adev = AllanDeviation(phase, tau0_s, ms, threads);
-  NoiseFitResult fit = FitNoiseTerms(adev, 1.0, options);
-  if (adev_out) *adev_out = std::move(adev);
-  return fit;
-}
-
 std::string FittedRangeText(const NoiseFitResult& fit) {
   char text[96];
   std::snprintf(text, sizeof text, "terms fitted over taus %.4g to %.4g s", fit.fitted_tau_range_s[0],

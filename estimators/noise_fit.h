@@ -110,11 +110,6 @@ double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau_s);
 struct NoiseTerms;
 NoiseTerms DetectedTerms(const NoiseFitResult& fit);
 
-// Octave Allan deviation of a rate series (deg/h, consumed: the phase is
-// written over it) and its noise terms.
-NoiseFitResult AnalyseRate(Samples&& rate_deg_h, double tau0_s, int threads,
-                           std::vector<AdevPoint>* adev_out = nullptr, const NoiseFitOptions& options = NoiseFitOptions{});
-
 // "terms fitted over taus A to B s" and, when shorter taus were left out, why.
 std::string FittedRangeText(const NoiseFitResult& fit);
 

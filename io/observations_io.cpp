@@ -57,6 +57,7 @@ class ObservationReader {
     obs_.sha256 = hash_.HexDigest();
     CheckStations();
     obs_.bins = acc_.Finish();
+    obs_.faults = acc_.Faults();
     return std::move(obs_);
   }
 
@@ -96,10 +97,10 @@ class ObservationReader {
     return si;
   }
 
-  // Sample interval within a station: the plan's, without gaps.
   // Sample interval within a station: the plan's, with up to
   // kMaxMissingInARow samples missing (counted; the bins use the samples
-  // present). A longer gap is an error.
+  // present). A longer gap is named as the station's fault, and the bins use
+  // what remains either side.
   void CheckStep(int si, double t) {
     StationSums& sums = acc_.station(si);
     if (first_ || !sums.seen) return;
@@ -111,12 +112,9 @@ class ObservationReader {
     const int64_t missing = MissingInStep(step, dt_);
     if (missing == 0) return;
     if (missing > kMaxMissingInARow)
-      throw Error(path_, Line(),
-                  "station '" + plan_.stations[si].id + "': gap of " + MessageNumber(step) + " s before time_s " +
-                      MessageNumber(t) + " (" + std::to_string(missing) + " samples missing; a fit bridges at most " +
-                      std::to_string(kMaxMissingInARow) + " in a row; plan sample interval " + MessageNumber(dt_) +
-                      " s)");
-    sums.missing += missing;
+      acc_.AddGap(si, prev_t_, t);
+    else
+      sums.missing += missing;
   }
 
   void AddRow(int si, const DataRow& row) {
@@ -130,12 +128,18 @@ class ObservationReader {
     // Without a temp_C column, the plan's setpoint (and ramp) stand in.
     const double T =
         cols_.temp >= 0 ? row.temp_C : StationTemp_C(plan_.stations[si], sums.seen ? t - sums.t_start : 0.0);
-    acc_.Add(si, t, y, T);
-    if (cols_.table_rate >= 0) {
-      sums.table_rate_sum += row.table_rate_deg_s;
-      acc_.AddTableRate(row.table_rate_deg_s);
-    }
-    if (allan_slot_[si] >= 0 && acc_.last_used()) obs_.allan[allan_slot_[si]].rate_deg_h.push_back(y);
+    const double table = cols_.table_rate >= 0 ? row.table_rate_deg_s : BinAccumulator::kNoTableRate;
+    if (cols_.table_rate >= 0) sums.table_rate_sum += row.table_rate_deg_s;
+    const SampleUse use = acc_.Add(si, t, y, T, table);
+    if (allan_slot_[si] >= 0 && use == SampleUse::kUsed) AddAllanSample(obs_.allan[allan_slot_[si]], sums, y);
+  }
+
+  // The Allan station's samples, raw (its analysis scans them itself), a
+  // new run after a gap.
+  static void AddAllanSample(AllanSamples& allan, const StationSums& sums, double y) {
+    if (sums.pending.back().after_gap && !allan.rate_deg_h.empty())
+      allan.run_starts.push_back(static_cast<int64_t>(allan.rate_deg_h.size()));
+    allan.rate_deg_h.push_back(y);
   }
 
   // Every station present, complete, and (with a table-rate column) at the
@@ -145,6 +149,7 @@ class ObservationReader {
     for (size_t i = 0; i < plan_.stations.size(); ++i) {
       const Station& st = plan_.stations[i];
       const StationSums& s = acc_.station(static_cast<int>(i));
+      if (s.exclude_all) continue;  // left out: it may be absent
       if (!s.seen) {
         missing += (missing.empty() ? "" : ", ") + st.id;
         continue;

@@ -46,10 +46,24 @@ void ReadMount(const YAML::Node& node, const std::string& sid, const std::string
   st->C_L_RA0 = *C;
 }
 
-// fit: {fix: [NAME or NAME=VALUE, ...], free: [NAME, ...]}
-void ReadFitTerms(const YAML::Node& fit, const std::string& path, TermSettings* terms) {
+// fit.exclude: [ID or ID:T0-T1, ...]
+void ReadFitExclude(const YAML::Node& list, const std::string& path, std::vector<StationExclusion>* out) {
+  if (!list.IsSequence()) throw Error(path, LineOf(list), "'fit.exclude' must be a list of ID or ID:T0-T1");
+  for (const YAML::Node& item : list) {
+    StationExclusion e;
+    std::string why;
+    if (!ParseStationExclusion(ReadString(item, "'fit.exclude'", path), &e, &why))
+      throw Error(path, LineOf(item), "'fit.exclude': " + why);
+    out->push_back(e);
+  }
+}
+
+// fit: {fix: [NAME or NAME=VALUE, ...], free: [NAME, ...], exclude: [ID or ID:T0-T1, ...]}
+void ReadFitTerms(const YAML::Node& fit, const std::string& path, TermSettings* terms,
+                  std::vector<StationExclusion>* exclude) {
   RequireMap(fit, "'fit'", path);
-  CheckKeys(fit, {"fix", "free"}, "'fit'", path);
+  CheckKeys(fit, {"fix", "free", "exclude"}, "'fit'", path);
+  if (fit["exclude"]) ReadFitExclude(fit["exclude"], path, exclude);
   for (const char* key : {"fix", "free"}) {
     const YAML::Node list = fit[key];
     if (!list) continue;
@@ -93,7 +107,7 @@ Plan ReadPlan(const std::string& path) {
     if (!(*plan.S0_arcsec_per_pulse > 0))
       throw Error(path, LineOf(root["S0_arcsec_per_pulse"]), "'S0_arcsec_per_pulse' must be positive");
   }
-  if (root["fit"]) ReadFitTerms(root["fit"], path, &plan.fit_terms);
+  if (root["fit"]) ReadFitTerms(root["fit"], path, &plan.fit_terms, &plan.fit_exclude);
   const YAML::Node stations = root["stations"];
   if (!stations || !stations.IsSequence() || stations.size() == 0)
     throw Error(path, LineOf(stations), "'stations' must be a non-empty list");

@@ -26,6 +26,48 @@ std::optional<double> GetOptional(const J& j, const char* key) {
   return it->get<double>();
 }
 
+J SpansToJson(const std::vector<std::array<double, 2>>& spans) {
+  J a = J::array();
+  for (const auto& sp : spans) a.push_back(J::array({sp[0], sp[1]}));
+  return a;
+}
+
+std::vector<std::array<double, 2>> SpansFromJson(const J& j, const char* key) {
+  std::vector<std::array<double, 2>> out;
+  if (j.contains(key))
+    for (const auto& sp : j[key]) out.push_back({sp.at(0).get<double>(), sp.at(1).get<double>()});
+  return out;
+}
+
+// A station's faults, only the keys that have something to say.
+void FaultsToJson(const StationFaults& f, J* j) {
+  if (f.outliers > 0)
+    (*j)["outliers"] = J{{"count", f.outliers},
+                         {"k_sigma", f.outlier_k},
+                         {"clipped", f.clipped},
+                         {"first_t_s", f.outlier_times_s},
+                         {"largest_sigmas", f.largest_outlier_sigmas}};
+  if (!f.gaps_s.empty()) (*j)["gaps_s"] = SpansToJson(f.gaps_s);
+  if (!f.excluded_s.empty()) (*j)["excluded_s"] = SpansToJson(f.excluded_s);
+  if (f.excluded) (*j)["excluded"] = true;
+}
+
+StationFaults FaultsFromJson(const J& j) {
+  StationFaults f;
+  if (j.contains("outliers")) {
+    const J& o = j["outliers"];
+    f.outliers = static_cast<int64_t>(Get(o, "count", 0.0));
+    f.outlier_k = Get(o, "k_sigma", 0.0);
+    f.clipped = static_cast<int64_t>(Get(o, "clipped", 0.0));
+    if (o.contains("first_t_s")) f.outlier_times_s = o["first_t_s"].get<std::vector<double>>();
+    f.largest_outlier_sigmas = Get(o, "largest_sigmas", 0.0);
+  }
+  f.gaps_s = SpansFromJson(j, "gaps_s");
+  f.excluded_s = SpansFromJson(j, "excluded_s");
+  f.excluded = Get(j, "excluded", false);
+  return f;
+}
+
 J StationToJson(const StationFitRow& s) {
   J j{{"id", s.id},
            {"bins", s.bins},
@@ -37,6 +79,7 @@ J StationToJson(const StationFitRow& s) {
            {"model_bias_deg_h", s.model_bias_deg_h},
            {"rate_table", s.rate_table}};
   if (s.missing_samples > 0) j["missing_samples"] = s.missing_samples;
+  FaultsToJson(s.faults, &j);
   return j;
 }
 
@@ -52,6 +95,7 @@ StationFitRow StationFromJson(const J& j) {
   s.model_bias_deg_h = Get(j, "model_bias_deg_h", 0.0);
   s.rate_table = Get(j, "rate_table", false);
   s.missing_samples = static_cast<int64_t>(Get(j, "missing_samples", 0.0));
+  s.faults = FaultsFromJson(j);
   return s;
 }
 
@@ -292,6 +336,7 @@ J ProvenanceToJson(const ProvenanceSection& p) {
   j["time_utc"] = p.time_utc;
   if (!p.test_date.empty()) j["test_date"] = p.test_date;
   j["test_date_source"] = p.test_date_source.empty() ? "not given" : p.test_date_source;
+  if (!p.data_edits.empty()) j["data_edits"] = p.data_edits;
   return j;
 }
 
@@ -308,6 +353,7 @@ ProvenanceSection ProvenanceFromJson(const J& j) {
   p.time_utc = Get<std::string>(j, "time_utc", "");
   p.test_date = Get<std::string>(j, "test_date", "");
   p.test_date_source = Get<std::string>(j, "test_date_source", "");
+  if (j.contains("data_edits")) p.data_edits = j["data_edits"].get<std::vector<std::string>>();
   return p;
 }
 

@@ -1,5 +1,7 @@
 #include "report/noise_table.h"
 
+#include "io/allan_table.h"
+
 #include <cmath>
 #include <cstdio>
 
@@ -69,6 +71,12 @@ std::string NoiseModelCheckTable(const NoiseModelCheck& c) {
     out += line;
   }
   return out;
+}
+
+std::string AllanTableText(const std::vector<AdevPoint>& adev, const std::string& unit) {
+  std::vector<AllanTableRow> rows;
+  for (const auto& p : adev) rows.push_back({p.tau_s, p.adev, p.adev_lo, p.adev_hi, p.clusters, p.edf, p.alpha});
+  return AllanTableCsv(rows, unit);
 }
 
 }  // namespace gyrocal

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "estimators/noise_fit.h"
 
@@ -14,5 +15,8 @@ std::string NoiseTermTable(const NoiseFitResult& fit);
 // model's deviation, their ratio, and whether the model is inside the 68%
 // bounds ("missed": beyond twice their width).
 std::string NoiseModelCheckTable(const NoiseModelCheck& check);
+
+// The Allan deviation table (io/allan_table.h) of the points, in `unit`.
+std::string AllanTableText(const std::vector<AdevPoint>& adev, const std::string& unit);
 
 }  // namespace gyrocal

@@ -666,7 +666,7 @@ TEST(CliAllan, OutliersAreWarnedOfAndClippedOnRequest) {
   const std::string d = dir.Write("static.csv", csv);
   const Result warned = Gyrocal("allan --data " + d + " --out " + dir.File("a.csv"), dir);
   ASSERT_EQ(warned.code, 0) << warned.err;
-  EXPECT_NE(warned.err.find("warning: 30 samples lie beyond 10 robust sigmas"), std::string::npos) << warned.err;
+  EXPECT_NE(warned.err.find(": 30 samples lie beyond 10 robust sigmas"), std::string::npos) << warned.err;
   EXPECT_NE(warned.err.find("the first at t = 10, 70, 130"), std::string::npos) << warned.err;
   EXPECT_NE(warned.err.find("--clip-outliers K"), std::string::npos) << warned.err;
   const Result clipped = Gyrocal("allan --data " + d + " --out " + dir.File("c.csv") + " --clip-outliers 10 --spec-out " +

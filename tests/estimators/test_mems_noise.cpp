@@ -15,6 +15,7 @@
 #include "calib/noise.h"
 #include "calib/outliers.h"
 #include "estimators/allan.h"
+#include "estimators/allan_analysis.h"
 #include "estimators/noise_fit.h"
 #include "independent_noise.h"
 
@@ -62,8 +63,11 @@ void ExpectOnlyNAndB(const NoiseFitResult& f) {
 }
 
 NoiseFitResult Analyse(const MemsLog& log, std::vector<AdevPoint>* adev, const NoiseFitOptions& options = {}) {
-  Samples rate(log.rate_deg_h.begin(), log.rate_deg_h.end());
-  return AnalyseRate(std::move(rate), log.tau0_s, 2, adev, options);
+  AllanAnalysisOptions o;
+  o.fit = options;
+  AllanAnalysis a = AnalyseAllan(Samples(log.rate_deg_h.begin(), log.rate_deg_h.end()), log.tau0_s, o);
+  *adev = a.adev;
+  return a.fit;
 }
 
 // The exact Allan deviation of the terms at octaves from 10 ms, with an edf
@@ -262,12 +266,14 @@ TEST(MemsNoise, AFullMemsLogGivesBackItsTerms) {
   }
   std::uniform_int_distribution<int64_t> where(1000, n - 1);
   for (int k = 0; k < 30; ++k) rate[where(rng)] += (k % 2 ? 1 : -1) * 30 * 3600.0;
-  const OutlierScan scan = FindOutliers(rate.data(), rate.size(), 10);
-  EXPECT_GE(scan.count, 30);
-  EXPECT_LE(scan.count, 40);
-  ClipOutliers(scan, rate.data(), rate.size());
-  std::vector<AdevPoint> adev;
-  const NoiseFitResult f = AnalyseRate(Samples(rate.begin(), rate.end()), 1 / fs, 2, &adev);
+  AllanAnalysisOptions o;
+  o.clip_outliers_k = 10;
+  const AllanAnalysis a = AnalyseAllan(Samples(rate.begin(), rate.end()), 1 / fs, o);
+  EXPECT_GE(a.outliers.count, 30);
+  EXPECT_LE(a.outliers.count, 40);
+  EXPECT_EQ(a.outliers.clipped, a.outliers.count);
+  const std::vector<AdevPoint>& adev = a.adev;
+  const NoiseFitResult& f = a.fit;
   // White noise comes back within 3 sigma, through the filter's mark
   // (T_f = 1.5 T_c = 0.045 s).
   ASSERT_FALSE(f.terms[kN_deg_rt_h].undetermined);

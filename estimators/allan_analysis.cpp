@@ -1,0 +1,170 @@
+#include "estimators/allan_analysis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "calib/error.h"
+#include "calib/spec.h"
+
+namespace gyrocal {
+
+namespace {
+
+// --taus all stops where the passes would cost more than this many terms in
+// all (about two seconds here), but not before m = 100.
+constexpr double kAllTausBudget = 2e10;
+
+// Outliers: counted and warned of, with the first ones' times; clipped at
+// K when asked.
+void ScanAndClip(double* x, size_t n, double tau0_s, const AllanAnalysisOptions& o, AllanAnalysis* out) {
+  const double k = o.clip_outliers_k.value_or(kOutlierWarnSigmas);
+  out->outliers = ScanOutliers(x, n, k, o.clip_outliers_k.has_value());
+  const OutlierScan& scan = out->outliers;
+  if (scan.count == 0) return;
+  std::string when;
+  for (int64_t i : scan.first)
+    when += (when.empty() ? "" : ", ") + MessageNumber(o.t_offset_s + static_cast<double>(i) * tau0_s);
+  out->warnings.push_back(
+      o.source + ": " + std::to_string(scan.count) + " samples lie beyond " + MessageNumber(k) +
+      " robust sigmas (MAD about the local line, " + MessageNumber(scan.robust_sigma) + " " + o.unit +
+      "), the first at t = " + when + (o.t_offset_s > 0 ? " s from the station's start" : " s from the series' start") +
+      (o.clip_outliers_k ? ": clipped" : "; --clip-outliers K clips them at K robust sigmas"));
+  if (o.clip_outliers_k)
+    out->notes.push_back(std::to_string(scan.clipped) + " outlier samples clipped at " + MessageNumber(k) +
+                         " robust sigmas");
+  else
+    out->notes.push_back(std::to_string(scan.count) + " outlier samples beyond " + MessageNumber(k) +
+                         " robust sigmas, not clipped: the terms rest on them");
+}
+
+// A model that misses the data is never silent: the taus it misses beyond
+// twice their 68% bounds are named, and its sigmas are inflated by
+// sqrt(chi2/dof) when that exceeds 1.
+void JudgeModel(const AllanAnalysisOptions& o, AllanAnalysis* out) {
+  const NoiseModelCheck& check = out->check;
+  if (check.missed == 0) return;
+  out->sigma_inflation = std::max(1.0, std::sqrt(check.chi2_per_dof.value_or(1.0)));
+  for (Estimate& e : out->fit.terms)
+    if (e.sigma) *e.sigma *= out->sigma_inflation;
+  char text[160];
+  std::snprintf(text, sizeof text, "%d of %zu taus: ", check.missed, check.taus.size());
+  out->warnings.push_back(o.source + ": the noise model misses the data beyond twice its 68% bounds at " + text +
+                          check.MissedText() + "; sigmas inflated by " + MessageNumber(out->sigma_inflation) +
+                          " (sqrt(chi2/dof))");
+  out->notes.push_back("the model misses the data at " + std::to_string(check.missed) + " of " +
+                       std::to_string(check.taus.size()) + " taus (" + check.MissedText() + "); sigmas inflated by " +
+                       MessageNumber(out->sigma_inflation));
+}
+
+// The deviation of x[0..n) (x[n] free); the phase is written over it.
+std::vector<AdevPoint> Deviation(double* x, size_t n, double tau0_s, const std::vector<int64_t>& ms,
+                                 const AllanAnalysisOptions& o) {
+  RateToPhaseInPlace(x, n, tau0_s);
+  const std::vector<AdevPoint> adev = AllanDeviation(SeriesView(x, n + 1), tau0_s, ms, o.threads);
+  if (adev.empty()) throw Error(o.source, 0, "no Allan deviation could be computed");
+  bool all_zero = true;
+  for (const auto& p : adev) all_zero = all_zero && p.adev == 0;
+  if (all_zero) throw Error(o.source, 0, "the rate is constant: its Allan deviation is zero at every tau");
+  return adev;
+}
+
+// The longest contiguous run of a series cut by gaps, moved to its front.
+size_t KeepLongestRun(Samples* rate, const std::vector<int64_t>& run_starts, double tau0_s, AllanAnalysis* out) {
+  if (run_starts.empty()) return rate->size();
+  std::vector<int64_t> edges = {0};
+  edges.insert(edges.end(), run_starts.begin(), run_starts.end());
+  edges.push_back(static_cast<int64_t>(rate->size()));
+  size_t best = 0;
+  for (size_t r = 1; r + 1 < edges.size(); ++r)
+    if (edges[r + 1] - edges[r] > edges[best + 1] - edges[best]) best = r;
+  const int64_t begin = edges[best], end = edges[best + 1];
+  std::copy(rate->begin() + begin, rate->begin() + end, rate->begin());
+  out->notes.push_back("the series is cut by " + std::to_string(run_starts.size()) +
+                       " gap(s): its longest contiguous run analysed, " + MessageNumber((end - begin) * tau0_s) +
+                       " s of " + MessageNumber(static_cast<double>(rate->size()) * tau0_s) + " s, from sample " +
+                       std::to_string(begin));
+  return static_cast<size_t>(end - begin);
+}
+
+}  // namespace
+
+bool AllanAnalysisOptions::IsValid(std::string* why) const {
+  if (clip_outliers_k && !(*clip_outliers_k > 0)) {
+    *why = "--clip-outliers: K must be positive";
+    return false;
+  }
+  if (fit.tau_min_s && !(*fit.tau_min_s > 0)) {
+    *why = "--tau-min: must be positive (s)";
+    return false;
+  }
+  if (spacing == TauSpacing::kList && tau_list_s.empty()) {
+    *why = "--taus: no taus given";
+    return false;
+  }
+  return true;
+}
+
+std::string AllanAnalysis::SourceText(const std::string& source) const {
+  std::string joined;
+  for (const std::string& n : notes) joined += (joined.empty() ? "" : "; ") + n;
+  return joined.empty() ? source : source + " (" + joined + ")";
+}
+
+Spec NoiseSpec(const AllanAnalysis& analysis, const std::optional<Spec>& existing, const std::string& source) {
+  Spec spec;
+  if (existing) {
+    spec = *existing;
+  } else {
+    for (auto& p : spec.parameters) p.undetermined = true;
+  }
+  ApplyNoiseFit(analysis.fit, analysis.SourceText(source), &spec);
+  return spec;
+}
+
+std::vector<int64_t> ChooseAveragingFactors(const AllanAnalysisOptions& o, int64_t n, double tau0_s,
+                                            std::vector<std::string>* warnings) {
+  std::vector<double> taus = o.tau_list_s;
+  std::sort(taus.begin(), taus.end());  // the table, the fit and the plot go by tau
+  bool capped = false;
+  const int64_t max_all = std::max<int64_t>(100, static_cast<int64_t>(kAllTausBudget / static_cast<double>(n)));
+  std::vector<int64_t> ms = AveragingFactors(o.spacing, n, tau0_s, taus, max_all, &capped);
+  for (size_t i = 0; i < ms.size(); ++i)
+    if (o.spacing == TauSpacing::kList && ms[i] > (n - 1) / 2)
+      throw Error("--taus: " + MessageNumber(taus[i]) + " s is longer than half the run (" +
+                  MessageNumber(static_cast<double>(n) * tau0_s / 2) + " s)");
+  if (capped)
+    warnings->push_back("--taus all on " + std::to_string(n) + " samples: stopping at m = " + std::to_string(max_all) +
+                        " (tau = " + MessageNumber(static_cast<double>(max_all) * tau0_s) +
+                        " s); use octave or a list for longer taus");
+  return ms;
+}
+
+AllanAnalysis AnalyseAllan(double* x, size_t n, double tau0_s, const AllanAnalysisOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) throw Error(why);
+  AllanAnalysis out;
+  out.tau0_s = tau0_s;
+  out.samples = static_cast<int64_t>(n);
+  if (n < 3) throw Error(o.source, 0, "too few samples for an Allan deviation (" + std::to_string(n) + ")");
+  ScanAndClip(x, n, tau0_s, o, &out);
+  const std::vector<int64_t> ms = ChooseAveragingFactors(o, static_cast<int64_t>(n), tau0_s, &out.warnings);
+  out.adev = Deviation(x, n, tau0_s, ms, o);
+  out.fit = FitNoiseTerms(out.adev, o.rate_to_deg_h, o.fit);
+  out.check = CheckNoiseModel(out.adev, o.rate_to_deg_h, out.fit);
+  JudgeModel(o, &out);
+  return out;
+}
+
+AllanAnalysis AnalyseAllan(Samples&& rate, double tau0_s, const AllanAnalysisOptions& options,
+                           const std::vector<int64_t>& run_starts) {
+  Samples x = std::move(rate);
+  AllanAnalysis gaps;
+  const size_t n = KeepLongestRun(&x, run_starts, tau0_s, &gaps);
+  x.resize(n + 1);  // room for the phase's last point: within capacity, no copy
+  AllanAnalysis out = AnalyseAllan(x.data(), n, tau0_s, options);
+  out.notes.insert(out.notes.begin(), gaps.notes.begin(), gaps.notes.end());
+  return out;
+}
+
+}  // namespace gyrocal
