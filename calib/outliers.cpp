@@ -76,7 +76,7 @@ OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t o
     s.largest_sigmas = std::max(s.largest_sigmas, std::abs(d) / line.scale);
     if (s.first.size() < keep_first) s.first.push_back(offset + static_cast<int64_t>(i));
     if (clip) {
-      x[i] = d > 0 ? at + limit : at - limit;
+      x[i] = at;  // a spike's value is junk: the local level, not the threshold, stands in
       ++s.clipped;
     }
   }

@@ -6,7 +6,10 @@
 // what is left, up to twice that). In each block a robust line (the medians
 // of its two halves) is the local level, so a plateau, a ramp or a slow drift
 // is not taken for scatter; the scale is 1.4826 x the median absolute
-// deviation from that line. A sample beyond k scales is an outlier. The
+// deviation from that line. A sample beyond k scales is an outlier;
+// clipped, it takes the line's value there (a spike's value is junk: held at
+// the threshold, ten spikes clipped at 8 sigma still raise N by 2% in 3e4
+// samples). The
 // fit's stations (bin_accumulator.h) and the Allan series
 // (estimators/allan_analysis.h) both go through ScanOutlierBlock.
 #pragma once
@@ -27,7 +30,7 @@ constexpr double kOutlierWarnSigmas = 10.0;
 struct OutlierScan {
   double k = 0;              // the threshold, in robust sigmas
   int64_t count = 0;         // samples beyond it
-  int64_t clipped = 0;       // of those, clipped to the line +/- k scales
+  int64_t clipped = 0;       // of those, set to the line (clip)
   std::vector<int64_t> first;  // the indices of the first few
   double robust_sigma = 0;   // the first block's scale (for messages; 0: none)
   double largest_sigmas = 0; // the farthest sample, in its block's scales
@@ -41,7 +44,7 @@ struct OutlierScan {
 constexpr bool FullBlockReady(size_t pending) { return pending >= 2 * kOutlierBlockSamples; }
 
 // Scans x[0..n) as one block, indices reported from `offset`; with clip,
-// each outlier is set to the line +/- k scales. A block whose scale is zero
+// each outlier is set to the line. A block whose scale is zero
 // (a quantized log mostly at one level) has no outliers.
 OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t offset = 0, size_t keep_first = 5);
 

@@ -83,7 +83,7 @@ void ParseTauChoice(const std::string& text, TauSpacing* spacing, std::vector<do
 void DataOptions::AddTo(po::options_description* desc) {
   desc->add_options()
       ("clip-outliers", po::value(&clip_outliers_k),
-       "clip samples beyond K robust sigmas (MAD about each block's robust line) in every station")
+       "set samples beyond K robust sigmas (MAD about each block's robust line) to that line, in every station")
       ("exclude", po::value(&exclude)->composing(),
        "ID or ID:T0-T1 (s from the station's start): leave a station, or a span of it, out of the fit; repeatable");
 }

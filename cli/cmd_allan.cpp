@@ -30,7 +30,7 @@ int RunAllan(int argc, char** argv) {
       ("plot", po::value(&plot_path), "draw the Allan deviation to this SVG (needs gnuplot)")
       ("S0-arcsec-per-pulse", po::value<double>(), "pulse size for pulses data")
       ("threads", po::value<int>()->default_value(2), "threads for the Allan passes")
-      ("clip-outliers", po::value<double>(), "clip samples beyond K robust sigmas (MAD) of their local line")
+      ("clip-outliers", po::value<double>(), "set samples beyond K robust sigmas (MAD) of their local line to that line")
       ("tau-min", po::value<double>(),
        "fit the noise terms from this tau up (s), instead of leaving out the sensor-filter region found");
   po::variables_map vm;

@@ -19,7 +19,7 @@ namespace {
 // and 7 at centres 2 and 7, so the line is 4 + 0.6 (i - 2). The absolute
 // deviations from it are 0.2 2.4 0 4.4 0.2 3.8 0.4 1 0.6 91.8, whose upper
 // median is 1: scale 1.4826. Only the 100 lies beyond 10 scales (91.8 >
-// 14.826), and it clips to 8.2 + 14.826.
+// 14.826), and it clips to the line there, 8.2.
 TEST(Outliers, RobustLineAndScaleByHand) {
   std::vector<double> x = {3, 1, 4, 9, 5, 2, 6, 8, 7, 100};
   const OutlierScan s = ScanOutlierBlock(x.data(), x.size(), 10, false);
@@ -31,7 +31,7 @@ TEST(Outliers, RobustLineAndScaleByHand) {
   EXPECT_EQ(x[9], 100);  // not clipped unless asked
   const OutlierScan c = ScanOutlierBlock(x.data(), x.size(), 10, true);
   EXPECT_EQ(c.clipped, 1);
-  EXPECT_NEAR(x[9], 8.2 + 10 * 1.4826, 1e-12);
+  EXPECT_NEAR(x[9], 8.2, 1e-12);
   EXPECT_EQ(x[0], 3);  // the others untouched
 }
 
@@ -56,8 +56,8 @@ TEST(Outliers, SpikesOnAPlateauARampAndADrift) {
     EXPECT_EQ(s.count, 25) << shape;
     EXPECT_EQ(s.first, (std::vector<int64_t>{1000, 80999, 160998, 240997, 320996})) << shape;
     EXPECT_EQ(ScanOutliers(x.data(), x.size(), 10, true).clipped, 25) << shape;
-    // Clipped to the line +/- 10 scales: a scan a little wider finds none.
-    EXPECT_EQ(ScanOutliers(x.data(), x.size(), 11, false).count, 0) << shape;
+    // Clipped to the line: a second scan finds none.
+    EXPECT_EQ(ScanOutliers(x.data(), x.size(), 10, false).count, 0) << shape;
   }
 }
 

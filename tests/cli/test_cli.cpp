@@ -16,6 +16,7 @@
 #include "calib/params.h"
 #include "calib/spec.h"
 #include "test_helpers.h"
+#include "cli/gyrocal_runner.h"
 #include "io/spec_io.h"
 #include "io/number.h"
 #include "io/plan_io.h"
@@ -24,30 +25,12 @@ namespace gyrocal {
 namespace {
 
 using testing::TempDir;
+using testing::Gyrocal;
+using testing::Result;
 const std::string kSource = GYROCAL_SOURCE_DIR;
 const std::string kSpec = kSource + "/data/specs/table1_fog.yaml";
 const std::string kCampaignPlan = kSource + "/testplans/acceptance_campaign.yaml";
 const std::string kCampaignData = kSource + "/data/campaign/table1_campaign.csv";
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-Result Gyrocal(const std::string& args, const TempDir& dir) {
-  const std::string err_file = dir.File("stderr.txt");
-  const std::string cmd = std::string(GYROCAL_BINARY) + " " + args + " 2>" + err_file;
-  Result r;
-  std::FILE* p = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = testing::ReadText(err_file);
-  std::filesystem::remove(err_file);
-  return r;
-}
 
 // Runs the simulator over plan into dir/out (extra: more options); true
 // when it succeeded.

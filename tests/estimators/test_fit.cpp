@@ -355,15 +355,28 @@ TEST_F(ObservationErrors, DroppedSamplesAndHoldsOfAnotherLength) {
   }
 }
 
-TEST_F(ObservationErrors, GapInsideAStation) {
+// A gap longer than a fit bridges (0.51 s: 50 samples) is not refused: it
+// is named as the station's fault, the bins use the samples either side,
+// and no successive difference spans it.
+TEST_F(ObservationErrors, GapInsideAStationIsNamedAndBinnedAround) {
   std::string t = Simulated();
-  // Remove rows 100..149 of the first station (lines 102..151).
+  // Remove rows 1000..1049 of the first station (t = 10 to 10.49 s).
   size_t a = 0;
-  for (int i = 0; i < 101; ++i) a = t.find('\n', a) + 1;
+  for (int i = 0; i < 1001; ++i) a = t.find('\n', a) + 1;
   size_t b = a;
   for (int i = 0; i < 50; ++i) b = t.find('\n', b) + 1;
   t.erase(a, b - a);
-  Expect(t, 102, "station 'irx-up+300': gap of 0.51 s before time_s 1.5");
+  const Observations obs = ReadObservations(plan, dir.Write("gap.csv", t), {});
+  ASSERT_EQ(obs.faults.size(), plan.stations.size());
+  ASSERT_EQ(obs.faults[0].gaps_s.size(), 1u);
+  EXPECT_NEAR(obs.faults[0].gaps_s[0][0], 9.99, 1e-9);
+  EXPECT_NEAR(obs.faults[0].gaps_s[0][1], 10.5, 1e-9);
+  EXPECT_EQ(obs.missing_samples[0], 0);  // not bridged
+  EXPECT_TRUE(obs.faults[1].gaps_s.empty());
+  int64_t used = 0;
+  for (const Bin& bin : obs.bins)
+    if (bin.station == 0) used += bin.samples;
+  EXPECT_EQ(used, 6000 - 500 - 50);
 }
 
 TEST_F(ObservationErrors, DataShorterThanAStationAndMissingStations) {

@@ -1,0 +1,197 @@
+// Faults in a lab's data, end to end through `gyrocal fit`: a burst of
+// spikes in the drift station or in one rate station, a span excluded, a
+// station left out, a gap. Each is named with its station, recorded in the
+// spec, and, when clipped or excluded, the result comes back to the clean
+// one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <sstream>
+
+#include "calib/spec.h"
+#include "cli/gyrocal_runner.h"
+#include "io/spec_io.h"
+#include "test_helpers.h"
+
+namespace gyrocal {
+namespace {
+
+using testing::Gyrocal;
+using testing::Result;
+using testing::TempDir;
+
+// A 100 Hz FOG on a rate table and a 5 min drift station (allan: true).
+constexpr char kPlan[] =
+    "gyrocal_plan: 1\nname: fog faults\nsite: {latitude_deg: 48.1}\nsample_rate_hz: 100\nT_ref_C: 25\n"
+    "settle_s: 2\nstations:\n"
+    "  - {id: sf+10,  mount: {IRA: up, IRX: east}, table_rate_deg_s: 10,   duration_s: 20}\n"
+    "  - {id: sf-10,  mount: {IRA: up, IRX: east}, table_rate_deg_s: -10,  duration_s: 20}\n"
+    "  - {id: sf+50,  mount: {IRA: up, IRX: east}, table_rate_deg_s: 50,   duration_s: 20}\n"
+    "  - {id: sf-50,  mount: {IRA: up, IRX: east}, table_rate_deg_s: -50,  duration_s: 20}\n"
+    "  - {id: sf+300, mount: {IRA: up, IRX: east}, table_rate_deg_s: 300,  duration_s: 20}\n"
+    "  - {id: sf-300, mount: {IRA: up, IRX: east}, table_rate_deg_s: -300, duration_s: 20}\n"
+    "  - {id: drift,  mount: {IRA: up, IRX: east}, duration_s: 300, allan: true}\n";
+constexpr char kSpec[] =
+    "gyrocal_spec: 1\ngyro: {model: FOG, serial: f1}\nT_ref_C: 25\nparameters:\n"
+    "  eps_K_ppm: {value: -350}\n  bias_deg_h: {value: 0.8}\nnoise:\n  N_deg_rt_h: {value: 0.003}\n";
+constexpr double kN = 0.003;
+
+struct Campaign {
+  TempDir dir;
+  std::string plan, clean;
+  Campaign() {
+    plan = dir.Write("plan.yaml", kPlan);
+    const std::string spec = dir.Write("spec.yaml", kSpec);
+    clean = dir.File("clean.csv");
+    const Result r = Gyrocal("simulate --spec " + spec + " --plan " + plan + " --out " + clean + " --seed 4", dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+  }
+  // The clean data with each row of `station` at t (s from its start) passed
+  // through edit (which may return "" to drop the row).
+  std::string Edited(const std::string& name, const std::string& station,
+                     const std::function<std::string(double t, const std::string& row)>& edit) const {
+    std::istringstream in(testing::ReadText(clean));
+    std::string out, line;
+    double start = -1;
+    while (std::getline(in, line)) {
+      const size_t c1 = line.find(','), c2 = line.find(',', c1 + 1);
+      if (line[0] == '#' || line.rfind("time_s", 0) == 0 || line.substr(c1 + 1, c2 - c1 - 1) != station) {
+        out += line + "\n";
+        continue;
+      }
+      const double t = std::stod(line.substr(0, c1));
+      if (start < 0) start = t;
+      const std::string edited = edit(t - start, line);
+      if (!edited.empty()) out += edited + "\n";
+    }
+    return dir.Write(name, out);
+  }
+  // Ten spikes of +/-2e4 deg/h, every fifth sample from t0 (0.5 s).
+  std::string Burst(const std::string& name, const std::string& station, double t0_s) const {
+    return Edited(name, station, [t0_s](double t, const std::string& row) {
+      const long k = std::lround((t - t0_s) * 100);
+      if (k < 0 || k >= 50 || k % 5 != 0) return row;
+      const size_t c2 = row.find(',', row.find(',') + 1), c3 = row.find(',', c2 + 1);
+      const double y = std::stod(row.substr(c2 + 1, c3 - c2 - 1)) + (k % 10 ? -2e4 : 2e4);
+      char text[64];
+      std::snprintf(text, sizeof text, "%.17g", y);
+      return row.substr(0, c2 + 1) + text + row.substr(c3);
+    });
+  }
+  Spec Fit(const std::string& data, const std::string& extra, Result* r) const {
+    const std::string out = dir.File("fit.yaml");
+    std::filesystem::remove(out);
+    *r = Gyrocal("fit --plan " + plan + " --data " + data + " --out " + out + extra, dir);
+    EXPECT_EQ(r->code, 0) << r->err;
+    return r->code == 0 ? ReadSpec(out) : Spec{};
+  }
+};
+
+const StationFitRow* Row(const Spec& spec, const std::string& id) {
+  for (const StationFitRow& s : spec.fit->per_run.front().stations)
+    if (s.id == id) return &s;
+  return nullptr;
+}
+
+bool NotesHave(const Spec& spec, const std::string& text) {
+  for (const std::string& n : spec.fit->notes)
+    if (n.find(text) != std::string::npos) return true;
+  return false;
+}
+
+double Param(const Spec& spec, const char* key) { return spec.parameters[ParamIndex(key)].value; }
+double Sigma(const Spec& spec, const char* key) { return spec.parameters[ParamIndex(key)].sigma.value_or(0); }
+
+// A burst in the drift station multiplies N: the fit says so, naming the
+// station, its count and first times, in stderr, the station's row and the
+// notes. Clipped, N comes back within 3 sigma of the truth, and the
+// provenance records the clip.
+TEST(CliFaults, ABurstInTheDriftStationIsNamedAndClippedOnRequest) {
+  Campaign c;
+  const std::string data = c.Burst("burst.csv", "drift", 100);
+  Result r;
+  const Spec raw = c.Fit(data, "", &r);
+  EXPECT_NE(r.err.find("warning: station drift: 10 samples beyond 10 robust sigmas"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the first at t = 100, 100.05, 100.1"), std::string::npos) << r.err;
+  ASSERT_TRUE(raw.fit && Row(raw, "drift"));
+  EXPECT_EQ(Row(raw, "drift")->faults.outliers, 10);
+  EXPECT_EQ(Row(raw, "drift")->faults.clipped, 0);
+  EXPECT_EQ(Row(raw, "sf+10")->faults.outliers, 0);
+  EXPECT_TRUE(NotesHave(raw, "WARNING: station drift: 10 samples"));
+  // Left in, the burst makes the white noise 80 times the truth or hides
+  // it behind other terms; the noise terms' note says they rest on it.
+  EXPECT_TRUE(raw.noise[kN_deg_rt_h].undetermined || raw.noise[kN_deg_rt_h].value > 10 * kN);
+  EXPECT_NE(raw.noise[kN_deg_rt_h].note.find("10 outlier samples beyond 10 robust sigmas, not clipped: the terms rest "
+                                             "on them"),
+            std::string::npos);
+  const Spec clipped = c.Fit(data, " --clip-outliers 8", &r);
+  EXPECT_NE(r.err.find("clipped (--clip-outliers)"), std::string::npos) << r.err;
+  EXPECT_EQ(Row(clipped, "drift")->faults.clipped, 10);
+  ASSERT_TRUE(clipped.noise[kN_deg_rt_h].sigma);
+  EXPECT_NEAR(clipped.noise[kN_deg_rt_h].value, kN, 3 * *clipped.noise[kN_deg_rt_h].sigma);
+  ASSERT_EQ(clipped.provenance->data_edits.size(), 2u);
+  EXPECT_EQ(clipped.provenance->data_edits[0], "outliers clipped at 8 robust sigmas of each block's robust line");
+  EXPECT_EQ(clipped.provenance->data_edits[1], "station drift: 10 samples clipped");
+}
+
+// A burst in one rate station: named; clipped or excluded as a span, the
+// scale factor comes back within 3 sigma of the clean fit's.
+TEST(CliFaults, ABurstInARateStationIsNamedClippedOrExcluded) {
+  Campaign c;
+  Result r;
+  const Spec clean = c.Fit(c.clean, "", &r);
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  const std::string data = c.Burst("burst.csv", "sf-50", 10);
+  c.Fit(data, "", &r);
+  EXPECT_NE(r.err.find("warning: station sf-50: 10 samples beyond 10 robust sigmas"), std::string::npos) << r.err;
+  const double eps = Param(clean, "eps_K_ppm"), sigma = Sigma(clean, "eps_K_ppm");
+  const Spec clipped = c.Fit(data, " --clip-outliers 8", &r);
+  EXPECT_NEAR(Param(clipped, "eps_K_ppm"), eps, 3 * sigma);
+  const Spec excluded = c.Fit(data, " --exclude sf-50:9.5-11", &r);
+  EXPECT_EQ(r.err.find("robust sigmas"), std::string::npos) << r.err;
+  EXPECT_NEAR(Param(excluded, "eps_K_ppm"), eps, 3 * sigma);
+  ASSERT_EQ(Row(excluded, "sf-50")->faults.excluded_s.size(), 1u);
+  EXPECT_EQ(Row(excluded, "sf-50")->faults.excluded_s[0][0], 9.5);
+  EXPECT_EQ(excluded.provenance->data_edits, std::vector<std::string>{"excluded: sf-50:9.5-11"});
+  EXPECT_TRUE(NotesHave(excluded, "station sf-50: span(s) t = 9.5-11 s"));
+}
+
+// A whole station left out, from the command line or the plan's
+// fit.exclude: it is absent from the stations, named in the notes and the
+// record, and the fit stands on the rest. A station the plan lacks is an
+// error, exit 2.
+TEST(CliFaults, AStationIsLeftOutByCommandLineOrPlan) {
+  Campaign c;
+  const std::string data = c.Burst("burst.csv", "sf-50", 10);
+  Result r;
+  const Spec cli = c.Fit(data, " --exclude sf-50", &r);
+  EXPECT_EQ(Row(cli, "sf-50"), nullptr);
+  EXPECT_TRUE(NotesHave(cli, "station sf-50: excluded from the fit"));
+  EXPECT_EQ(cli.provenance->data_edits, std::vector<std::string>{"excluded: sf-50"});
+  std::string text = kPlan;
+  text.replace(text.find("stations:"), 9, "fit: {exclude: [sf-50]}\nstations:");
+  const std::string plan = c.dir.Write("plan_exclude.yaml", text);
+  r = Gyrocal("fit --plan " + plan + " --data " + data + " --out " + c.dir.File("p.yaml"), c.dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(ReadSpec(c.dir.File("p.yaml")).parameters[ParamIndex("eps_K_ppm")].value, Param(cli, "eps_K_ppm"));
+  r = Gyrocal("fit --plan " + c.plan + " --data " + data + " --out " + c.dir.File("x.yaml") + " --exclude sf-77", c.dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("has no station 'sf-77'"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(c.dir.File("x.yaml")));
+}
+
+// A 0.5 s gap inside a station (a cable moved) is not refused: it is named,
+// and the bins use the samples either side.
+TEST(CliFaults, AGapInAStationIsNamedNotRefused) {
+  Campaign c;
+  const std::string data =
+      c.Edited("gap.csv", "sf+300", [](double t, const std::string& row) { return t >= 8 && t < 8.5 ? "" : row; });
+  Result r;
+  const Spec spec = c.Fit(data, "", &r);
+  EXPECT_NE(r.err.find("station sf+300: gap(s) in the data at t = 7.99-8.5 s"), std::string::npos) << r.err;
+  ASSERT_EQ(Row(spec, "sf+300")->faults.gaps_s.size(), 1u);
+}
+
+}  // namespace
+}  // namespace gyrocal
