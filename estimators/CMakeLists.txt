@@ -10,6 +10,7 @@ gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h SOURCES
   campaign.cpp
   data_faults.cpp
   fit.cpp
+  fit_checks.cpp
   fitted_spec.cpp
   noise_fit.cpp
   noise_likelihood.cpp

@@ -9,12 +9,17 @@
 #include "calib/units.h"
 #include "estimators/allan_analysis.h"
 #include "estimators/data_faults.h"
+#include "estimators/fit_checks.h"
 #include "estimators/noise_fit.h"
 #include "estimators/noise_likelihood.h"
 
 namespace gyrocal {
 
 namespace {
+
+// The residuals' flicker contradicts the Allan station's beyond this
+// multiple of what the station allows.
+constexpr double kFlickerContradiction = 3.0;
 
 // Noise terms from the longest `allan: true` station of the run.
 // The same analysis as `gyrocal allan` (allan_analysis.h), with the fit's
@@ -126,11 +131,23 @@ std::string ColouredNoiseWarning(const FitResult& f) {
 }
 
 
+// How large the Allan station allows B to be: its value and sigma when it
+// shows flicker, else its upper bound; none without an Allan station.
+std::optional<double> AllanFlickerLimit_deg_h(const std::optional<AllanNoise>& allan) {
+  if (!allan) return std::nullopt;
+  const Estimate& B = allan->fit.terms[kB_deg_h];
+  if (!B.undetermined) return B.value + 2.0 * B.sigma.value_or(0.0);
+  return allan->fit.B_upper_bound_deg_h;
+}
+
 // Without a nominal: when the noise model has no flicker, the B that the
 // first run's residuals show (noise_likelihood.h) joins it, with N from the
-// Allan station or else the bins' own scatter. True when it changed the
-// model, which the runs are then fitted with again.
-bool AddCampaignFlicker(const Plan& plan, const CampaignFit& fitted, double full_scale_deg_h, FitOptions* options) {
+// Allan station or else the bins' own scatter. Not when the misfit sits at
+// a few stations (a fault there, not noise), nor beyond what the Allan
+// station allows: a warning then names the stations. True when it changed
+// the model, which the runs are then fitted with again.
+bool AddCampaignFlicker(const Plan& plan, const CampaignFit& fitted, double full_scale_deg_h, FitOptions* options,
+                        std::vector<std::string>* notes) {
   const RunFit& run = fitted.runs.front();
   const int n = static_cast<int>(run.observations.bins.size());
   if (n <= static_cast<int>(run.fit.id.determined.size()) + 2) return false;
@@ -138,20 +155,52 @@ bool AddCampaignFlicker(const Plan& plan, const CampaignFit& fitted, double full
   if (terms[kB_deg_h] > 0) return false;
   if (!options->noise_model) terms[kN_deg_rt_h] = WhiteNoiseOfBins_deg_rt_h(run.observations.bins, plan.sample_rate_hz);
   if (!(terms[kN_deg_rt_h] > 0)) return false;
+  const std::vector<StationInfluence> influences = StationInfluences(
+      plan, run.observations.bins, run.fit, nullptr, full_scale_deg_h, *options);
+  const std::string local = StationCarryingTheMisfit(influences);
+  if (!local.empty()) {
+    notes->push_back("WARNING: the misfit sits at station " + local + " (" + WorstStationsText(run.fit, influences) +
+                     "): a fault there, not noise; no flicker is fitted to hide it");
+    return false;
+  }
   Eigen::VectorXd r;
   Eigen::MatrixXd J;
   RawResidualsAndJacobian(run.observations.bins, run.fit, plan.T_ref_C, full_scale_deg_h, &r, &J);
   std::vector<std::string> ids;
   for (const Station& st : plan.stations) ids.push_back(st.id);
-  const double B = FlickerOfResiduals_deg_h(run.observations.bins, terms, J, r, ids);
+  double B = FlickerOfResiduals_deg_h(run.observations.bins, terms, J, r, ids);
   if (!(B > 0)) return false;
+  // The Allan station measures flicker directly; the residuals' B (the top
+  // of its 68% interval) is held to what the station allows, and far beyond
+  // it (three times) it is a contradiction: not used, and said.
+  const std::optional<double> limit = AllanFlickerLimit_deg_h(fitted.allan);
+  if (limit && B > kFlickerContradiction * *limit) {
+    notes->push_back("WARNING: the bins' residuals ask for flicker B = " + MessageNumber(B) + " deg/h, beyond the " +
+                     MessageNumber(*limit) + " deg/h that station " + fitted.allan->station +
+                     " allows: not used; the residuals that drive it: " + WorstStationsText(run.fit, influences));
+    return false;
+  }
+  const bool capped = limit && B > *limit;
+  if (capped) B = *limit;
   terms[kB_deg_h] = B;
   char text[200];
-  std::snprintf(text, sizeof text, "; B = %.3g deg/h from the bins' residuals (restricted likelihood, upper end of its 68%% interval)", B);
+  std::snprintf(text, sizeof text, "; B = %.3g deg/h from the bins' residuals (restricted likelihood, upper end of its 68%% interval%s)", B,
+                capped ? ", held to what the Allan station allows" : "");
   options->noise_model_source = (options->noise_model ? options->noise_model_source
                                                        : "N from the scatter inside the bins (median)") + text;
   options->noise_model = terms;
   return true;
+}
+
+// The sign check of every run (fit_checks.h): throws when the data fit far
+// better with the rotation sense reversed; a note when the plan cannot tell.
+void CheckRunsRateSign(const Plan& plan, const CampaignInputs& in, double full_scale_deg_h, const FitOptions& options,
+                       CampaignFit* out, std::vector<std::string>* notes) {
+  std::string note;
+  for (const RunFit& r : out->runs)
+    note = CheckRateSign(plan, r.observations.bins, r.fit, in.nominal, full_scale_deg_h, options,
+                         r.observations.data_path);
+  if (!note.empty()) notes->push_back(note);
 }
 
 // Fits every run's bins; false (with the failing run named) when one does
@@ -192,7 +241,9 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
     options.noise_model_source = "the noise terms of the Allan analysis of station " + out.allan->station;
   }
   if (!FitRuns(plan, in, full_scale_deg_s, options, &out)) return out;
-  if (!in.nominal && AddCampaignFlicker(plan, out, units::DegSToDegH(full_scale_deg_s), &options) &&
+  std::vector<std::string> check_notes;
+  CheckRunsRateSign(plan, in, units::DegSToDegH(full_scale_deg_s), options, &out, &check_notes);
+  if (!in.nominal && AddCampaignFlicker(plan, out, units::DegSToDegH(full_scale_deg_s), &options, &check_notes) &&
       !FitRuns(plan, in, full_scale_deg_s, options, &out))
     return out;
   // The runs share one model: a term any run shows is estimated in all.
@@ -218,6 +269,14 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   out.spec.fit->notes = DataNotes(plan, out.runs);
   out.spec.fit->term_selection = TermSelectionNote(options);
   AddFaultNotes(plan, in, &out);
+  for (const RunFit& r : out.runs) {
+    const std::string chi2 = Chi2Note(r.fit, StationInfluences(plan, r.observations.bins, r.fit, in.nominal,
+                                                                units::DegSToDegH(full_scale_deg_s), shared));
+    if (!chi2.empty())
+      check_notes.push_back(out.runs.size() > 1 ? chi2 + " (" + r.observations.data_path + ")" : chi2);
+  }
+  auto& notes = out.spec.fit->notes;
+  notes.insert(notes.end(), check_notes.begin(), check_notes.end());
   if (!in.nominal && !options.noise_model && out.runs.front().fit.sigma_scale > 1)
     out.spec.fit->notes.push_back(ColouredNoiseWarning(out.runs.front().fit));
   return out;

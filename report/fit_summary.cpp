@@ -16,6 +16,22 @@ const char* LossName(FitOptions::Loss loss) {
   }
 }
 
+// The stations whose data the fit found faulty, under the table.
+std::string FaultLine(const Spec& spec) {
+  if (!spec.fit || spec.fit->per_run.empty()) return "";
+  std::string out;
+  for (const StationFitRow& s : spec.fit->per_run.front().stations) {
+    const StationFaults& f = s.faults;
+    std::string what;
+    if (f.outliers > f.clipped) what += std::to_string(f.outliers - f.clipped) + " outliers left in";
+    if (f.clipped > 0) what += (what.empty() ? "" : ", ") + std::to_string(f.clipped) + " clipped";
+    if (!f.gaps_s.empty()) what += (what.empty() ? "" : ", ") + std::to_string(f.gaps_s.size()) + " gap(s)";
+    if (!f.excluded_s.empty()) what += (what.empty() ? "" : ", ") + std::to_string(f.excluded_s.size()) + " span(s) excluded";
+    if (!what.empty()) out += (out.empty() ? "" : "; ") + s.id + " (" + what + ")";
+  }
+  return out.empty() ? "" : "data faults (see the notes): " + out + "\n";
+}
+
 std::string NoiseLine(const AllanNoise& allan) {
   std::string out = "noise terms from station " + allan.station + " (Allan analysis):";
   bool any = false;
@@ -67,6 +83,7 @@ std::string FitSummaryText(const CampaignFit& campaign, const FitOptions& option
   out += line;
   out += TermTestLine(f, options);
   if (campaign.allan) out += NoiseLine(*campaign.allan);
+  out += FaultLine(campaign.spec);
   if (options.loss != FitOptions::Loss::kNone) {
     std::string down;
     for (const auto& s : f.stations)

@@ -469,12 +469,16 @@ TEST(CliFit, MissingTemperatureIsNoted) {
   EXPECT_NE(r.err.find("note: the data has no temp_C column"), std::string::npos) << r.err;
   const Spec s = ReadSpec(dir.File("f.yaml"));
   ASSERT_TRUE(s.fit.has_value());
-  ASSERT_EQ(s.fit->notes.size(), 1u);
+  // The plan holds IA up only: besides the temperature, the notes say it
+  // cannot check the rate sign convention.
+  ASSERT_EQ(s.fit->notes.size(), 2u);
   EXPECT_NE(s.fit->notes[0].find("setpoints"), std::string::npos);
+  EXPECT_NE(s.fit->notes[1].find("does not check the rate sign convention"), std::string::npos);
   // With its temp_C the same run carries no such note.
   const Result with = Gyrocal("fit --plan " + plan + " --data " + dir.File("s.csv") + " --out " + dir.File("g.yaml"), dir);
   ASSERT_EQ(with.code, 0) << with.err;
-  EXPECT_EQ(with.err.find("note:"), std::string::npos) << with.err;
+  EXPECT_EQ(with.err.find("temp_C"), std::string::npos) << with.err;
+  EXPECT_EQ(with.err.find("warning"), std::string::npos) << with.err;
 }
 
 // A controller's log, semicolons and milliseconds, its table counting the

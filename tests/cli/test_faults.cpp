@@ -67,13 +67,14 @@ struct Campaign {
     }
     return dir.Write(name, out);
   }
-  // Ten spikes of +/-2e4 deg/h, every fifth sample from t0 (0.5 s).
+  // Ten spikes of 1.5e4 to 2e4 deg/h, one-sided (a DAQ glitch), every fifth
+  // sample from t0 (0.5 s).
   std::string Burst(const std::string& name, const std::string& station, double t0_s) const {
     return Edited(name, station, [t0_s](double t, const std::string& row) {
       const long k = std::lround((t - t0_s) * 100);
       if (k < 0 || k >= 50 || k % 5 != 0) return row;
       const size_t c2 = row.find(',', row.find(',') + 1), c3 = row.find(',', c2 + 1);
-      const double y = std::stod(row.substr(c2 + 1, c3 - c2 - 1)) + (k % 10 ? -2e4 : 2e4);
+      const double y = std::stod(row.substr(c2 + 1, c3 - c2 - 1)) + (k % 10 ? 1.5e4 : 2e4);
       char text[64];
       std::snprintf(text, sizeof text, "%.17g", y);
       return row.substr(0, c2 + 1) + text + row.substr(c3);
@@ -143,8 +144,15 @@ TEST(CliFaults, ABurstInARateStationIsNamedClippedOrExcluded) {
   const Spec clean = c.Fit(c.clean, "", &r);
   EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
   const std::string data = c.Burst("burst.csv", "sf-50", 10);
-  c.Fit(data, "", &r);
+  const Spec raw = c.Fit(data, "", &r);
   EXPECT_NE(r.err.find("warning: station sf-50: 10 samples beyond 10 robust sigmas"), std::string::npos) << r.err;
+  // Left in, the burst's misfit sits at sf-50 (the optional terms taken up
+  // to fit it do not hide it): no flicker is fitted to hide it, and the
+  // chi2 warning names the station, and it first among the worst.
+  EXPECT_NE(r.err.find("the misfit sits at station sf-50: without it chi2/dof is"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the worst stations: sf-50 ("), std::string::npos) << r.err;
+  EXPECT_EQ(raw.fit->per_run.front().noise_model.find("B ="), std::string::npos) << raw.fit->per_run.front().noise_model;
+  EXPECT_NE(r.out.find("data faults (see the notes): sf-50 (10 outliers left in)"), std::string::npos) << r.out;
   const double eps = Param(clean, "eps_K_ppm"), sigma = Sigma(clean, "eps_K_ppm");
   const Spec clipped = c.Fit(data, " --clip-outliers 8", &r);
   EXPECT_NEAR(Param(clipped, "eps_K_ppm"), eps, 3 * sigma);
@@ -191,6 +199,40 @@ TEST(CliFaults, AGapInAStationIsNamedNotRefused) {
   const Spec spec = c.Fit(data, "", &r);
   EXPECT_NE(r.err.find("station sf+300: gap(s) in the data at t = 7.99-8.5 s"), std::string::npos) << r.err;
   ASSERT_EQ(Row(spec, "sf+300")->faults.gaps_s.size(), 1u);
+}
+
+// The shipped acceptance campaign with every plan rate and the output
+// negated (a table counting the other way with a negated output): the rate
+// stations still agree, only the Earth rate's sign is wrong, which the
+// positions at IA up and down, north and south show. Refused with a hint
+// about the sign, exit 2, nothing written; the campaign itself passes.
+TEST(CliFaults, ARateSignConventionReversedIsRefused) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR;
+  std::string plan = testing::ReadText(source + "/testplans/acceptance_campaign.yaml");
+  for (size_t at = plan.find("table_rate_deg_s: "); at != std::string::npos; at = plan.find("table_rate_deg_s: ", at + 1)) {
+    const size_t v = at + 18;
+    if (plan[v] == '-') plan.erase(v, 1); else plan.insert(v, "-");
+  }
+  std::istringstream in(testing::ReadText(source + "/data/campaign/table1_campaign.csv"));
+  std::string data, line;
+  while (std::getline(in, line)) {
+    if (line[0] != '#' && line.rfind("time_s", 0) != 0) {
+      const size_t c2 = line.find(',', line.find(',') + 1);
+      if (line[c2 + 1] == '-') line.erase(c2 + 1, 1); else line.insert(c2 + 1, "-");
+    }
+    data += line + "\n";
+  }
+  const std::string p = dir.Write("neg_plan.yaml", plan), d = dir.Write("neg.csv", data);
+  const Result r = Gyrocal("fit --plan " + p + " --data " + d + " --out " + dir.File("n.yaml"), dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("neg.csv: the data fit far better with the rotation sense reversed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sign"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir.File("n.yaml")));
+  const Result ok = Gyrocal("fit --plan " + source + "/testplans/acceptance_campaign.yaml --data " + source +
+                                "/data/campaign/table1_campaign.csv --out " + dir.File("ok.yaml"), dir);
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_EQ(ok.err.find("sign"), std::string::npos) << ok.err;
 }
 
 }  // namespace

@@ -1,0 +1,148 @@
+#include "estimators/fit_checks.h"
+
+#include <boost/math/distributions/chi_squared.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "calib/error.h"
+#include "calib/kinematics.h"
+#include "calib/units.h"
+
+namespace gyrocal {
+
+namespace {
+
+// The mirrored fit must lower chi2 fourfold and by 25 (five sigma of a
+// likelihood ratio) to call the sign convention reversed.
+constexpr double kSignRatio = 4.0, kSignGain = 25.0;
+
+std::vector<const StationResidual*> ByAbsResidual(const std::vector<StationResidual>& stations) {
+  std::vector<const StationResidual*> order;
+  for (const StationResidual& s : stations) order.push_back(&s);
+  std::sort(order.begin(), order.end(),
+            [](const auto* a, const auto* b) { return std::abs(a->normalized) > std::abs(b->normalized); });
+  return order;
+}
+
+// The bins as they would be with the table's rates and the output both
+// reversed: the output negated, and the table's share of the case rate
+// turned the other way (the Earth rate's share stays).
+std::vector<Bin> MirroredBins(const Plan& plan, const std::vector<Bin>& bins) {
+  std::vector<Bin> out = bins;
+  for (Bin& b : out) {
+    const Station& st = plan.stations[b.station];
+    const double rate_deg_s = b.table_rate_deg_s.value_or(st.table_rate_deg_s);
+    b.mean_output_deg_h = -b.mean_output_deg_h;
+    b.omega_RA_deg_h -= 2.0 * units::DegSToDegH(rate_deg_s) * StationKinematics(plan, st).TableAxis_RA();
+  }
+  return out;
+}
+
+// The spread, over the bins, of the Earth rate's share of the case rate
+// along IRA: zero when the plan holds IA at one attitude to it.
+double EarthProjectionSpread_deg_h(const Plan& plan, const std::vector<Bin>& bins) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const Bin& b : bins) {
+    const Station& st = plan.stations[b.station];
+    const double rate_deg_s = b.table_rate_deg_s.value_or(st.table_rate_deg_s);
+    const double earth = b.omega_RA_deg_h.z() - units::DegSToDegH(rate_deg_s) * StationKinematics(plan, st).TableAxis_RA().z();
+    lo = std::min(lo, earth);
+    hi = std::max(hi, earth);
+  }
+  return bins.empty() ? 0.0 : hi - lo;
+}
+
+}  // namespace
+
+bool Chi2BeyondNoise(double chi2, int dof) {
+  return dof >= 1 && chi2 > boost::math::quantile(boost::math::chi_squared(dof), 0.999);
+}
+
+std::vector<StationInfluence> StationInfluences(const Plan& plan, const std::vector<Bin>& bins, const FitResult& fit,
+                                                const Spec* nominal, double full_scale_deg_h, const FitOptions& options) {
+  std::vector<StationInfluence> out;
+  if (!Chi2BeyondNoise(fit.chi2, fit.dof)) return out;
+  for (size_t si = 0; si < plan.stations.size(); ++si) {
+    std::vector<Bin> kept;
+    for (const Bin& b : bins)
+      if (b.station != static_cast<int>(si)) kept.push_back(b);
+    if (kept.size() == bins.size()) continue;
+    const FitResult without = FitBins(plan, kept, nominal, plan.T_ref_C, full_scale_deg_h, options);
+    if (!without.converged) continue;
+    out.push_back({plan.stations[si].id, without.chi2, without.dof});
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.chi2_without < b.chi2_without; });
+  return out;
+}
+
+std::string StationCarryingTheMisfit(const std::vector<StationInfluence>& influences) {
+  if (influences.empty() || Chi2BeyondNoise(influences.front().chi2_without, influences.front().dof_without))
+    return "";
+  return influences.front().id;
+}
+
+std::string WorstStationsText(const FitResult& fit, const std::vector<StationInfluence>& influences, size_t n) {
+  std::string out;
+  char text[96];
+  if (!influences.empty()) {
+    for (size_t i = 0; i < std::min(n, influences.size()); ++i) {
+      std::snprintf(text, sizeof text, "%s%s (%.3g sigma)", i ? ", " : "", influences[i].id.c_str(),
+                    influences[i].DeletionSigmas(fit.chi2));
+      out += text;
+    }
+    return out + " (deletion residuals: what each station alone adds to chi2, in sigmas)";
+  }
+  const auto order = ByAbsResidual(fit.stations);
+  for (size_t i = 0; i < std::min(n, order.size()); ++i) {
+    std::snprintf(text, sizeof text, "%s%s (%+.1f sigma)", i ? ", " : "", order[i]->id.c_str(), order[i]->normalized);
+    out += text;
+  }
+  return out + " (residual / its 1-sigma)";
+}
+
+std::string Chi2Note(const FitResult& fit, const std::vector<StationInfluence>& influences) {
+  if (fit.dof < 1) return "";
+  const double per_dof = fit.chi2 / fit.dof;
+  char text[200];
+  if (Chi2BeyondNoise(fit.chi2, fit.dof)) {
+    std::snprintf(text, sizeof text, "WARNING: chi2/dof %.3g: the model misses the data beyond its noise", per_dof);
+    std::string note = text;
+    const std::string carrier = StationCarryingTheMisfit(influences);
+    if (!carrier.empty()) {
+      const StationInfluence& c = influences.front();
+      std::snprintf(text, sizeof text, "; the misfit sits at station %s: without it chi2/dof is %.3g", carrier.c_str(),
+                    c.dof_without > 0 ? c.chi2_without / c.dof_without : 0.0);
+      note += text;
+    }
+    return note + "; the worst stations: " + WorstStationsText(fit, influences);
+  }
+  if (fit.dof >= 5 && per_dof < 0.2) {
+    std::snprintf(text, sizeof text, "WARNING: chi2/dof %.3g: the noise model overstates the bins' scatter, so the "
+                  "sigmas are pessimistic; look at the noise source (its outliers, its misfit)", per_dof);
+    return text;
+  }
+  return "";
+}
+
+std::string CheckRateSign(const Plan& plan, const std::vector<Bin>& bins, const FitResult& fit, const Spec* nominal,
+                          double full_scale_deg_h, const FitOptions& options, const std::string& data_path) {
+  if (EarthProjectionSpread_deg_h(plan, bins) < 0.05 * units::kEarthRate_deg_h)
+    return "this plan holds IA at one attitude to the Earth rate, so it does not check the rate sign convention: a "
+           "table counting the other way with a negated output would fit as well, the bias off by twice the Earth "
+           "rate along IA";
+  if (fit.dof < 1 || fit.chi2 < 2.0 * fit.dof) return "";
+  const FitResult mirrored = FitBins(plan, MirroredBins(plan, bins), nominal, plan.T_ref_C, full_scale_deg_h, options);
+  if (!mirrored.converged || mirrored.chi2 * kSignRatio > fit.chi2 || fit.chi2 - mirrored.chi2 < kSignGain) return "";
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "the data fit far better with the rotation sense reversed (chi2 %.4g against %.4g): the plan's rate "
+                "sign convention and the output's disagree (a table counting the other way, or the output negated, "
+                "or a plan written clockwise-positive); check the sign of the plan's table_rate_deg_s and of the "
+                "output; nothing written",
+                mirrored.chi2, fit.chi2);
+  throw Error(data_path, 0, text);
+}
+
+}  // namespace gyrocal

@@ -1,0 +1,63 @@
+// fit_checks.h: what a fitted campaign's residuals say against its own
+// assumptions. A noise term may not grow to hide a misfit that sits at a few
+// stations; a flicker level the residuals ask for may not exceed what the
+// campaign's Allan station allows; a misfit far beyond the noise names its
+// stations; a rotation sense the plan and the data disagree on is refused.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calib/observations.h"
+#include "calib/plan.h"
+#include "estimators/fit.h"
+
+namespace gyrocal {
+
+// A station's weight in a misfit: the fit again without it. Its deletion
+// residual, sqrt(chi2 - chi2 without it), is in sigmas; least squares spreads
+// one station's fault over its neighbours' residuals, which this does not.
+struct StationInfluence {
+  std::string id;
+  double chi2_without = 0;
+  int dof_without = 0;
+  double DeletionSigmas(double chi2) const { return std::sqrt(std::max(0.0, chi2 - chi2_without)); }
+};
+
+// Whether chi2 lies beyond the 99.9% point of chi2(dof).
+bool Chi2BeyondNoise(double chi2, int dof);
+
+// The campaign fitted once without each station, the most influential
+// first; empty unless the fit's chi2 lies beyond the noise (it costs a fit a
+// station).
+std::vector<StationInfluence> StationInfluences(const Plan& plan, const std::vector<Bin>& bins, const FitResult& fit,
+                                                const Spec* nominal, double full_scale_deg_h, const FitOptions& options);
+
+// The station that carries a fit's misfit when one does: without it, chi2
+// is back inside the noise's 99.9% range. Empty otherwise.
+std::string StationCarryingTheMisfit(const std::vector<StationInfluence>& influences);
+
+// "sf-50 (885 sigma), pos-north (12.1 sigma)": the n most influential
+// stations with their deletion residuals; without influences (chi2 inside
+// the noise), the n of largest |normalized residual|.
+std::string WorstStationsText(const FitResult& fit, const std::vector<StationInfluence>& influences, size_t n = 3);
+
+// A note on chi2/dof far from 1 (beyond its 99.9% range, or under 0.2):
+// a "WARNING:" naming the worst stations, or that the noise model overstates
+// the scatter. Empty when chi2/dof is as the noise model expects.
+std::string Chi2Note(const FitResult& fit, const std::vector<StationInfluence>& influences);
+
+// The sign check. With the plan's table rates and the data's output both
+// negated (a table counting the other way with a negated output, or a plan
+// written clockwise-positive), rate stations still agree and only the Earth
+// rate's sign is wrong. The bins are fitted again as if both were reversed;
+// when that fits decisively better the result is refused with a hint about
+// the sign (Error). Returns a note when the plan holds IA at one attitude only
+// and so cannot check the convention, else "".
+std::string CheckRateSign(const Plan& plan, const std::vector<Bin>& bins, const FitResult& fit, const Spec* nominal,
+                          double full_scale_deg_h, const FitOptions& options, const std::string& data_path);
+
+}  // namespace gyrocal
