@@ -46,6 +46,7 @@ struct PendingSample {
   double t_rel = 0, y = 0, T = 0;
   double table_rate_deg_s = 0;  // NaN: none
   bool after_gap = false;       // the first after a gap or an excluded span
+  bool outlier = false;         // beyond the outlier threshold (clipped or not)
 };
 
 struct StationSums {
@@ -130,6 +131,7 @@ class BinAccumulator {
   const double dt_;
   std::vector<StationSums> stations_;
   std::vector<double> scratch_;
+  std::vector<unsigned char> flags_;
 };
 
 }  // namespace gyrocal

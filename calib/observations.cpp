@@ -55,7 +55,7 @@ void BinAccumulator::Flush(int si, size_t count) {
   scratch_.resize(count);
   for (size_t i = 0; i < count; ++i) scratch_[i] = s.pending[i].y;
   const bool clip = options_.clip_outliers_k.has_value();
-  const OutlierScan scan = ScanOutlierBlock(scratch_.data(), count, s.faults.outlier_k, clip);
+  const OutlierScan scan = ScanOutlierBlock(scratch_.data(), count, s.faults.outlier_k, clip, 0, 5, &flags_);
   s.faults.outliers += scan.count;
   s.faults.clipped += scan.clipped;
   s.faults.largest_outlier_sigmas = std::max(s.faults.largest_outlier_sigmas, scan.largest_sigmas);
@@ -63,6 +63,7 @@ void BinAccumulator::Flush(int si, size_t count) {
     if (s.faults.outlier_times_s.size() < 5) s.faults.outlier_times_s.push_back(s.pending[i].t_rel);
   for (size_t i = 0; i < count; ++i) {
     s.pending[i].y = scratch_[i];
+    s.pending[i].outlier = flags_[i] != 0;
     Accumulate(s, s.pending[i]);
   }
   s.scanned += static_cast<int64_t>(count);
@@ -85,13 +86,16 @@ void BinAccumulator::Accumulate(StationSums& s, const PendingSample& p) {
   const double yc = p.y - s.y_ref, Tc = p.T - s.T_ref;
   ++bs.n;
   bs.sy += yc;
-  if (p.after_gap) s.have_prev = false;  // no difference across a gap
-  if (s.have_prev) {
+  // The white-noise scatter comes from successive differences, none across
+  // a gap nor with an outlier (clipped or not): a spike would make the bin's
+  // own sigma hide it.
+  if (p.after_gap) s.have_prev = false;
+  if (s.have_prev && !p.outlier) {
     const double d = p.y - s.prev_y;
     bs.sdy2 += d * d;
     ++bs.ndy;
   }
-  s.have_prev = true;
+  s.have_prev = !p.outlier;
   s.prev_y = p.y;
   bs.st += t_rel;
   bs.stt += t_rel * t_rel;

@@ -61,9 +61,11 @@ void OutlierScan::Merge(const OutlierScan& block, size_t keep_first) {
     if (first.size() < keep_first) first.push_back(i);
 }
 
-OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t offset, size_t keep_first) {
+OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t offset, size_t keep_first,
+                             std::vector<unsigned char>* flags) {
   OutlierScan s;
   s.k = k;
+  if (flags) flags->assign(n, 0);
   if (n < kMinBlock) return s;
   const RobustLine line = FitRobustLine(x, n);
   if (!(line.scale > 0)) return s;  // a quantized or constant log: no scale to judge by
@@ -73,6 +75,7 @@ OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t o
     const double at = line.At(i), d = x[i] - at;
     if (!(std::abs(d) > limit)) continue;
     ++s.count;
+    if (flags) (*flags)[i] = 1;
     s.largest_sigmas = std::max(s.largest_sigmas, std::abs(d) / line.scale);
     if (s.first.size() < keep_first) s.first.push_back(offset + static_cast<int64_t>(i));
     if (clip) {

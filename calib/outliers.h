@@ -46,7 +46,10 @@ constexpr bool FullBlockReady(size_t pending) { return pending >= 2 * kOutlierBl
 // Scans x[0..n) as one block, indices reported from `offset`; with clip,
 // each outlier is set to the line. A block whose scale is zero
 // (a quantized log mostly at one level) has no outliers.
-OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t offset = 0, size_t keep_first = 5);
+// With flags, (*flags)[i] is set to 1 for each outlier i (and 0 for the
+// others).
+OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t offset = 0, size_t keep_first = 5,
+                             std::vector<unsigned char>* flags = nullptr);
 
 // Scans a whole series block by block (see above).
 OutlierScan ScanOutliers(double* x, size_t n, double k, bool clip, size_t keep_first = 5);

@@ -286,37 +286,25 @@ ceres::Solver::Summary Solve(const CostList& costs, const Identification& id, co
   return summary;
 }
 
-// d rho / d s of the robust loss at s = r^2 (Ceres' HuberLoss and
+// d rho / d s of the robust loss at s = z^2 (Ceres' HuberLoss and
 // CauchyLoss of scale a): the weight that makes least squares stationary
 // where the robust cost is.
-Eigen::VectorXd RobustWeights(const Eigen::VectorXd& r, const FitOptions& options) {
-  const double a = options.loss_scale;
-  Eigen::VectorXd w(r.size());
-  for (Eigen::Index i = 0; i < r.size(); ++i) {
-    const double x = std::abs(r(i));
-    w(i) = options.loss == FitOptions::Loss::kHuber ? (x <= a ? 1.0 : a / x) : 1.0 / (1.0 + x * x / (a * a));
-  }
-  return w;
+double RobustWeight(double z, const FitOptions& options) {
+  const double a = options.loss_scale, x = std::abs(z);
+  return options.loss == FitOptions::Loss::kHuber ? (x <= a ? 1.0 : a / x) : 1.0 / (1.0 + x * x / (a * a));
 }
 
-// The robust loss by iteratively reweighted least squares. (Ceres'
-// robustified steps crawl, a few per mille per iteration, when many
-// residuals sit in the linear part of a Huber loss.)
-ceres::Solver::Summary SolveRobustly(const CostList& costs, const Identification& id, const FitOptions& options,
-                                     ModelBlocks* p, Eigen::MatrixXd* covariance_file_units) {
-  if (options.loss == FitOptions::Loss::kNone) return Solve(costs, id, options, nullptr, p, covariance_file_units);
-  Eigen::VectorXd w = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(costs.size())), r;
-  ceres::Solver::Summary summary;
-  for (int pass = 0; pass < 200; ++pass) {
-    summary = Solve(costs, id, options, &w, p, covariance_file_units);
-    if (summary.termination_type != ceres::CONVERGENCE) return summary;
-    Evaluate(costs, *p, &r, nullptr);
-    const Eigen::VectorXd next = RobustWeights(r, options);
-    const double change = (next - w).cwiseAbs().maxCoeff();
-    w = next;
-    if (change < 1e-10) break;
+// The bins' covariance with bin i counted 1 / w_i times as noisy (D^-1/2 S
+// D^-1/2): its correlations with the others kept, its weight in the fit w_i.
+BinCovariance Downweighted(const BinCovariance& cov, const Eigen::VectorXd& w) {
+  BinCovariance out = cov;
+  out.diag = cov.diag.cwiseQuotient(w);
+  if (cov.full.size() != 0) {
+    const Eigen::VectorXd s = w.cwiseSqrt().cwiseInverse();
+    out.full = s.asDiagonal() * cov.full * s.asDiagonal();
   }
-  return summary;
+  out.entry = nullptr;
+  return out;
 }
 
 // Sample-weighted combination of the bins of each station, and its variance
@@ -409,7 +397,7 @@ bool SolveIdentified(const CostList& costs, const ModelBlocks& start, const Mode
     for (int k = 0; k < kNumParams; ++k)
       if (!id.is_determined[k])
         p.Block(kParams[k].block)[kParams[k].index] = start.Block(kParams[k].block)[kParams[k].index];
-    const ceres::Solver::Summary summary = SolveRobustly(costs, id, options, &p, cov_file);
+    const ceres::Solver::Summary summary = Solve(costs, id, options, nullptr, &p, cov_file);
     res->solver_report = summary.BriefReport();
     res->converged = summary.termination_type == ceres::CONVERGENCE && summary.IsSolutionUsable();
     if (summary.termination_type == ceres::FAILURE || !summary.IsSolutionUsable()) {
@@ -446,11 +434,10 @@ void SetUncertainty(const Eigen::VectorXd& r, const Eigen::MatrixXd& cov_file, c
 }
 
 // Per-station residuals (measured - model, sample-weighted over the
-// station's bins); stations the robust loss down-weighted.
+// station's bins).
 std::vector<StationResidual> StationResiduals(const Plan& plan, const std::vector<Bin>& bins,
-                                              const BinCovariance& bin_cov, const Eigen::VectorXd& r,
-                                              const FitResult& res, double T_ref_C, double full_scale_deg_h,
-                                              const FitOptions& options) {
+                                              const BinCovariance& bin_cov, const FitResult& res, double T_ref_C,
+                                              double full_scale_deg_h) {
   Eigen::VectorXd e(bins.size());
   for (size_t i = 0; i < bins.size(); ++i)
     e(i) = bins[i].mean_output_deg_h -
@@ -465,8 +452,6 @@ std::vector<StationResidual> StationResiduals(const Plan& plan, const std::vecto
     sr.rate_table = std::abs(st.C_L_RA0.col(2).dot(st.table_axis_L)) > 0.999 && st.table_rate_deg_s != 0.0;
     for (size_t k = 0; k < s.bins.size(); ++k) {
       sr.residual_deg_h += s.weights(k) * e(s.bins[k]);
-      if (options.loss != FitOptions::Loss::kNone && std::abs(r(s.bins[k])) > options.loss_scale)
-        sr.downweighted = true;
       const Bin& b = bins[s.bins[k]];
       sr.temp_C += s.weights(k) * b.temp_mean_C;
       sr.reference_rate_deg_h += s.weights(k) * b.omega_RA_deg_h(2);
@@ -524,28 +509,20 @@ int LeastSignificantTerm(const FitResult& res) {
 
 }  // namespace
 
-FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* nominal, double T_ref_C,
-                  double full_scale_deg_h, const FitOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw Error(why);
-  if (bins.empty()) throw Error(plan.path, 0, "no observations to fit");
-  std::vector<std::string> ids;
-  for (const auto& st : plan.stations) ids.push_back(st.id);
-  std::optional<NoiseTerms> noise = options.noise_model;
-  if (!noise && nominal) noise = NoiseOf(*nominal);
-  const BinCovariance bin_cov = CovarianceOfBins(bins, noise, ids);
-  if (bin_cov.structural && options.loss != FitOptions::Loss::kNone)
-    throw Error(std::to_string(bins.size()) + " correlated bins: the robust loss needs at most " +
-                std::to_string(kMaxDenseBins) + " (use longer bins, --bin-s)");
-  const CostList costs = BuildResiduals(bins, WhiteningOf(bin_cov), T_ref_C, full_scale_deg_h);
+namespace {
 
+// The fit over bins of covariance bin_cov: whitened residuals, the
+// backward elimination of the optional terms (term_selection.h), the
+// uncertainty and the per-station residuals.
+FitResult FitWithCovariance(const Plan& plan, const std::vector<Bin>& bins, const BinCovariance& bin_cov,
+                            const Spec* nominal, double T_ref_C, double full_scale_deg_h, const FitOptions& options) {
+  const CostList costs = BuildResiduals(bins, WhiteningOf(bin_cov), T_ref_C, full_scale_deg_h);
   std::array<bool, kParams.size()> allowed{}, fixed{};
   const ModelBlocks start = StartWithHeldTerms(nominal, options, &allowed, &fixed);
   FitResult res;
   Eigen::MatrixXd cov_file;
   Eigen::VectorXd r;
   ModelBlocks initial = start;
-  // Backward elimination of the optional terms (term_selection.h).
   for (std::array<TermTest, kParams.size()> tests{};;) {
     FitResult next;
     next.tests = tests;
@@ -562,11 +539,73 @@ FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* no
     allowed[k] = false;
     initial = res.blocks;  // the next fit starts near its solution
   }
+  res.stations = StationResiduals(plan, bins, bin_cov, res, T_ref_C, full_scale_deg_h);
+  return res;
+}
+
+// Each bin's residual over its own sigma (the bins' marginal one): what the
+// robust loss weighs, so that one station's fault stays in that station
+// (whitened residuals mix the bins that noise correlates).
+Eigen::VectorXd BinZ(const std::vector<Bin>& bins, const BinCovariance& cov, const FitResult& res, double T_ref_C,
+                     double full_scale_deg_h) {
+  Eigen::VectorXd z(static_cast<Eigen::Index>(bins.size()));
+  for (size_t i = 0; i < bins.size(); ++i)
+    z(i) = (bins[i].mean_output_deg_h -
+            PredictBin_deg_h(res.blocks.sf, res.blocks.bias, res.blocks.mis, bins[i], T_ref_C, full_scale_deg_h)) /
+           std::sqrt(cov.diag(i));
+  return z;
+}
+
+// The robust loss by iteratively reweighted least squares over the bins:
+// weights from each bin's own z (BinZ), the bins' covariance scaled by them
+// (Downweighted) and the whitened fit repeated until the weights settle. A
+// station is down-weighted when one of its bins lies beyond the loss scale.
+FitResult FitRobustly(const Plan& plan, const std::vector<Bin>& bins, const BinCovariance& bin_cov,
+                      const Spec* nominal, double T_ref_C, double full_scale_deg_h, const FitOptions& options) {
+  FitOptions plain = options;
+  plain.loss = FitOptions::Loss::kNone;
+  Eigen::VectorXd w = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(bins.size())), z;
+  FitResult res;
+  for (int pass = 0; pass < 50; ++pass) {
+    res = FitWithCovariance(plan, bins, Downweighted(bin_cov, w), nominal, T_ref_C, full_scale_deg_h, plain);
+    if (!res.converged) return res;
+    z = BinZ(bins, bin_cov, res, T_ref_C, full_scale_deg_h);
+    Eigen::VectorXd next(w.size());
+    for (Eigen::Index i = 0; i < w.size(); ++i) next(i) = RobustWeight(z(i), options);
+    const double change = (next - w).cwiseAbs().maxCoeff();
+    w = next;
+    if (change < 1e-8) break;
+  }
+  for (StationResidual& sr : res.stations)
+    for (size_t i = 0; i < bins.size(); ++i)
+      if (plan.stations[bins[i].station].id == sr.id && std::abs(z(static_cast<Eigen::Index>(i))) > options.loss_scale)
+        sr.downweighted = true;
+  return res;
+}
+
+}  // namespace
+
+FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* nominal, double T_ref_C,
+                  double full_scale_deg_h, const FitOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw Error(why);
+  if (bins.empty()) throw Error(plan.path, 0, "no observations to fit");
+  std::vector<std::string> ids;
+  for (const auto& st : plan.stations) ids.push_back(st.id);
+  std::optional<NoiseTerms> noise = options.noise_model;
+  if (!noise && nominal) noise = NoiseOf(*nominal);
+  const BinCovariance bin_cov = CovarianceOfBins(bins, noise, ids);
+  if (bin_cov.structural && options.loss != FitOptions::Loss::kNone)
+    throw Error(std::to_string(bins.size()) + " correlated bins: the robust loss needs at most " +
+                std::to_string(kMaxDenseBins) + " (use longer bins, --bin-s)");
+  FitResult res = options.loss == FitOptions::Loss::kNone
+                      ? FitWithCovariance(plan, bins, bin_cov, nominal, T_ref_C, full_scale_deg_h, options)
+                      : FitRobustly(plan, bins, bin_cov, nominal, T_ref_C, full_scale_deg_h, options);
+  if (!res.converged) return res;
   res.noise_model = options.noise_model ? options.noise_model_source
                     : nominal ? "the nominal spec's noise terms"
-                              : "the scatter inside each bin (white noise)";
+                              : "the scatter inside the bins (white noise)";
   if (noise) res.noise_model += " (white and quantization within each bin; Gauss-Markov, bias instability, rate random walk and ramp correlating every bin)";
-  res.stations = StationResiduals(plan, bins, bin_cov, r, res, T_ref_C, full_scale_deg_h, options);
   res.ieee952 = Ieee952FromBins(plan, bins, bin_cov, T_ref_C);
   return res;
 }

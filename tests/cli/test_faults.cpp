@@ -201,6 +201,32 @@ TEST(CliFaults, AGapInAStationIsNamedNotRefused) {
   ASSERT_EQ(Row(spec, "sf+300")->faults.gaps_s.size(), 1u);
 }
 
+// A robust loss keeps one station's fault in that station: ten rate
+// stations, a burst in one, --loss huber. That station alone is
+// down-weighted (its bins' weights come from their own residuals, before the
+// whitening that would mix them), and eps_K comes within 3 sigma of the
+// clean fit.
+TEST(CliFaults, ARobustLossDownWeightsTheGlitchedStationAlone) {
+  Campaign c;
+  std::string text = kPlan;
+  text.replace(text.find("  - {id: sf+10,"), 0,
+               "  - {id: sf+1,   mount: {IRA: up, IRX: east}, table_rate_deg_s: 1,    duration_s: 20}\n"
+               "  - {id: sf-1,   mount: {IRA: up, IRX: east}, table_rate_deg_s: -1,   duration_s: 20}\n"
+               "  - {id: sf+100, mount: {IRA: up, IRX: east}, table_rate_deg_s: 100,  duration_s: 20}\n"
+               "  - {id: sf-100, mount: {IRA: up, IRX: east}, table_rate_deg_s: -100, duration_s: 20}\n");
+  text.erase(text.find("  - {id: drift,"));
+  c.plan = c.dir.Write("ten.yaml", text);
+  const Result sim = Gyrocal("simulate --spec " + c.dir.File("spec.yaml") + " --plan " + c.plan + " --out " + c.clean +
+                                 " --seed 9", c.dir);
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  Result r;
+  const Spec clean = c.Fit(c.clean, "", &r);
+  const Spec robust = c.Fit(c.Burst("burst.csv", "sf-50", 10), " --loss huber", &r);
+  ASSERT_TRUE(robust.fit && robust.fit->per_run.front().downweighted_stations);
+  EXPECT_EQ(*robust.fit->per_run.front().downweighted_stations, std::vector<std::string>{"sf-50"});
+  EXPECT_NEAR(Param(robust, "eps_K_ppm"), Param(clean, "eps_K_ppm"), 3 * Sigma(clean, "eps_K_ppm"));
+}
+
 // The shipped acceptance campaign with every plan rate and the output
 // negated (a table counting the other way with a negated output): the rate
 // stations still agree, only the Earth rate's sign is wrong, which the
