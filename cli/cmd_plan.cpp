@@ -8,54 +8,9 @@
 #include "estimators/fit.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
+#include "report/plan_check_table.h"
 
 namespace gyrocal::cli {
-
-namespace {
-
-std::string FormatG(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", x);
-  return b;
-}
-
-nlohmann::ordered_json ParameterJson(const PlanCheck& check, size_t k) {
-  if (check.fixed[k]) return {{"fixed", true}};
-  if (!check.sigma_all_terms[k]) return {{"undetermined", true}};
-  nlohmann::ordered_json p = nlohmann::ordered_json::object();
-  if (check.sigma[k])
-    p["sigma"] = *check.sigma[k];
-  else
-    p["sigma"] = nullptr;  // not in the model a fit uses when the gyro shows no optional term
-  p["sigma_all_terms"] = *check.sigma_all_terms[k];
-  return p;
-}
-
-// sigma: the model a fit uses when the gyro shows no optional term;
-// sigma_all_terms: every term the plan determines; what each term costs.
-std::string PlanCheckTable(const PlanCheck& check) {
-  char line[160];
-  std::snprintf(line, sizeof line, "%-27s %14s %16s  %s\n", "parameter", "1-sigma", "1-sigma all terms", "unit");
-  std::string out = line, undetermined, fixed;
-  for (size_t k = 0; k < kParams.size(); ++k) {
-    if (check.fixed[k]) fixed += std::string(fixed.empty() ? "" : ", ") + kParams[k].key;
-    if (check.fixed[k] || !check.sigma_all_terms[k]) {
-      if (!check.fixed[k]) undetermined += std::string(undetermined.empty() ? "" : ", ") + kParams[k].key;
-      continue;
-    }
-    const std::string sigma = check.sigma[k] ? FormatG(*check.sigma[k]) : std::string("(optional)");
-    std::snprintf(line, sizeof line, "%-27s %14s %16s  %s\n", kParams[k].key, sigma.c_str(),
-                  FormatG(*check.sigma_all_terms[k]).c_str(), kParams[k].unit);
-    out += line;
-  }
-  out += "1-sigma: the core terms, the --free ones and those non-zero in the spec; all terms: every term the plan "
-         "determines\n";
-  if (!fixed.empty()) out += "held (--fix): " + fixed + "\n";
-  if (!undetermined.empty()) out += "undetermined by this plan: " + undetermined + "\n";
-  return out;
-}
-
-}  // namespace
 
 int RunPlan(int argc, char** argv) {
   if (argc < 2 || std::string(argv[1]) != "check") {
@@ -86,17 +41,8 @@ int RunPlan(int argc, char** argv) {
   const Spec spec = ReadSpec(spec_path);
   const TermSettings terms = term_options.Merged(plan);
   const PlanCheck check = CheckPlan(plan, spec, obs_options, &terms);
-  if (format == "json") {
-    nlohmann::ordered_json j;
-    j["plan"] = plan_path;
-    j["spec"] = spec_path;
-    j["bins"] = check.bins;
-    auto& p = j["parameters"] = nlohmann::ordered_json::object();
-    for (size_t k = 0; k < kParams.size(); ++k) p[kParams[k].key] = ParameterJson(check, k);
-    std::printf("%s\n", j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace).c_str());
-    return 0;
-  }
-  std::fputs(PlanCheckTable(check).c_str(), stdout);
+  std::fputs(format == "json" ? PlanCheckJson(check, plan_path, spec_path).c_str() : PlanCheckTable(check).c_str(),
+             stdout);
   return 0;
 }
 

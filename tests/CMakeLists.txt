@@ -50,6 +50,8 @@ add_dependencies(test_robustness gyrocal)
 
 # The include graph has no upward arrows.
 add_test(NAME Layers.NoUpwardIncludes COMMAND ${PROJECT_SOURCE_DIR}/tests/check_layers.sh)
+# Each subcommand file stays short: options, a library call, printing.
+add_test(NAME Layers.SubcommandsStayShort COMMAND ${PROJECT_SOURCE_DIR}/tests/check_cli_size.sh)
 # Another CMake project finds the installed package and fits from memory.
 # Not under the sanitizers: the consumer is built without them.
 if(NOT GYROCAL_SANITIZE)
