@@ -693,6 +693,28 @@ FilterRegion FindFilterRegion(const std::vector<AdevPoint>& pts) {
   return region;
 }
 
+// The leading points before a wrong-way bend. The log-log slope of any sum
+// of power-law terms never falls as tau grows (ln of a sum of exponentials
+// in ln tau is convex), so where the slope between the first octaves drops
+// by more than kBendSlope (and three of its standard deviations), those
+// taus carry something no term describes: duplicated or held samples, a
+// decimating filter's corner (flat from tau0 to 2 tau0, then slope -1). The
+// points up to the bend's corner are left out. Only among the first four
+// octaves: later, a Gauss-Markov bump bends the curve the same way.
+constexpr double kBendSlope = 0.3;
+size_t LeadingBendCut(const std::vector<AdevPoint>& pts) {
+  size_t cut = 0;
+  for (size_t i = 1; i + 1 < pts.size() && i <= 3 && i + 1 < pts.size() / 2; ++i) {
+    const double o1 = std::log(pts[i].tau_s / pts[i - 1].tau_s), o2 = std::log(pts[i + 1].tau_s / pts[i].tau_s);
+    const double before = std::log(pts[i].adev / pts[i - 1].adev) / o1;
+    const double after = std::log(pts[i + 1].adev / pts[i].adev) / o2;
+    const double sd = std::sqrt(std::pow(LnSd(pts[i - 1]) / o1, 2) + std::pow(LnSd(pts[i]) * (1 / o1 + 1 / o2), 2) +
+                                std::pow(LnSd(pts[i + 1]) / o2, 2));
+    if (before - after > std::max(kBendSlope, 3.0 * sd)) cut = i + 1;
+  }
+  return cut;
+}
+
 // The points the terms are fitted to, why the shorter ones are left out,
 // and whether the filter's mark is to be fitted.
 std::vector<AdevPoint> FittedPoints(const std::vector<AdevPoint>& adev, const NoiseFitOptions& options,
@@ -704,13 +726,20 @@ std::vector<AdevPoint> FittedPoints(const std::vector<AdevPoint>& adev, const No
     while (cut < pts.size() && pts[cut].tau_s < *options.tau_min_s * (1 - 1e-9)) ++cut;
     if (cut) std::snprintf(text, sizeof text, "taus below %g s left out (--tau-min)", *options.tau_min_s);
   } else if (options.detect_bandwidth) {
-    const FilterRegion region = FindFilterRegion(pts);
-    cut = region.cut;
+    const size_t bend = LeadingBendCut(pts);
+    const std::vector<AdevPoint> rest(pts.begin() + static_cast<std::ptrdiff_t>(bend), pts.end());
+    const FilterRegion region = FindFilterRegion(rest);
+    cut = bend + region.cut;
     *model_filter = region.detected;
-    if (cut)
+    if (region.cut)
       std::snprintf(text, sizeof text,
-                    "taus up to %g s left out: more than 5%% below the white-noise line of the octaves above them "
+                    "taus up to %g s left out: %smore than 5%% below the white-noise line of the octaves above them "
                     "(the sensor's own low-pass filtering or decimation; --tau-min overrides)",
+                    pts[cut - 1].tau_s, bend ? "the curve bends there as no sum of noise terms can, then " : "");
+    else if (bend)
+      std::snprintf(text, sizeof text,
+                    "taus up to %g s left out: the curve bends there as no sum of noise terms can (its slope falls: "
+                    "duplicated or held samples, or a decimating filter; --tau-min overrides)",
                     pts[cut - 1].tau_s);
   }
   if (cut) *why = text;

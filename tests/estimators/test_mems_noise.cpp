@@ -295,5 +295,39 @@ TEST(MemsNoise, AFullMemsLogGivesBackItsTerms) {
   EXPECT_LE(check.missed, 1) << check.MissedText();
 }
 
+// A MEMS log whose samples come in held pairs (a 50 Hz sensor read at 100
+// Hz, each reading twice): the first octaves bend as no sum of noise terms
+// can (rising, then falling), and a fit that took them would read them as
+// quantization. The taus up to the bend's corner are left out and named,
+// and the terms of the rest are the truth's: white noise and flicker.
+TEST(MemsNoise, HeldSamplesAreLeftOutAndTheTermsFitTheRest) {
+  const int64_t n = 1000000;
+  const double fs = 100, N = 2.4, B = 30;
+  NoiseTerms white;
+  white[kN_deg_rt_h] = N;
+  RandomDrift drift(white, fs / 2, 1, 1, 31);
+  const std::vector<double> flicker = testing::FlickerNoise_deg_h(B, n, fs, 32);
+  std::vector<double> rate(n);
+  double held = 0;
+  for (int64_t i = 0; i < n; ++i) {
+    if (i % 2 == 0) held = drift.Next_deg_h();
+    rate[i] = 5.0 + held + flicker[static_cast<size_t>(i)];
+  }
+  const AllanAnalysis a = AnalyseAllan(Samples(rate.begin(), rate.end()), 1 / fs, AllanAnalysisOptions{});
+  const NoiseFitResult& f = a.fit;
+  EXPECT_GE(f.fitted_tau_range_s[0], 0.04) << f.excluded_why;
+  EXPECT_NE(f.excluded_why.find("bends"), std::string::npos) << f.excluded_why;
+  ExpectOnlyNAndB(f);
+  EXPECT_LE(a.check.missed, 2) << a.check.MissedText();
+  // Without the bend's rule (the points from 0.02 s fitted), the fit stops
+  // in a model that misses nearly every tau, as on the real log of this
+  // shape (18 of 19 there, and here).
+  NoiseFitOptions from_002;
+  from_002.tau_min_s = 0.02;
+  const NoiseFitResult g = FitNoiseTerms(a.adev, 1.0, from_002);
+  const NoiseModelCheck gc = CheckNoiseModel(a.adev, 1.0, g);
+  EXPECT_GE(gc.missed, 10) << gc.MissedText();
+}
+
 }  // namespace
 }  // namespace gyrocal
