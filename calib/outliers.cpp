@@ -2,14 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 namespace gyrocal {
 
 namespace {
 
 // Robust statistics come from at most this many samples of each half
-// (evenly strided): the scale to about 3%, at a fraction of a full sort.
-constexpr size_t kStatSamples = 512;
+// (evenly strided): the scale to about 5% (the MAD of 512 samples), at a
+// fraction of a full sort.
+constexpr size_t kStatSamples = 256;
 constexpr size_t kMinBlock = 8;
 
 double Median(std::vector<double>* v) {
@@ -86,16 +88,27 @@ OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t o
   return s;
 }
 
-OutlierScan ScanOutliers(double* x, size_t n, double k, bool clip, size_t keep_first) {
+OutlierScan ScanOutliers(double* x, size_t n, double k, bool clip, size_t keep_first, int threads) {
+  // The block starts: full blocks while a full one would remain, the rest
+  // in the last.
+  std::vector<size_t> starts = {0};
+  while (FullBlockReady(n - starts.back())) starts.push_back(starts.back() + kOutlierBlockSamples);
+  starts.push_back(n);
+  const size_t blocks = starts.size() - 1;
+  std::vector<OutlierScan> scans(blocks);
+  auto scan_from = [&](size_t first, size_t step) {
+    for (size_t b = first; b < blocks; b += step)
+      scans[b] = ScanOutlierBlock(x + starts[b], starts[b + 1] - starts[b], k, clip, static_cast<int64_t>(starts[b]),
+                                  keep_first);
+  };
+  const size_t workers = std::max<size_t>(1, std::min<size_t>(static_cast<size_t>(std::max(threads, 1)), blocks));
+  std::vector<std::thread> pool;
+  for (size_t t = 1; t < workers; ++t) pool.emplace_back(scan_from, t, workers);
+  scan_from(0, workers);
+  for (std::thread& t : pool) t.join();
   OutlierScan all;
   all.k = k;
-  size_t start = 0;
-  while (FullBlockReady(n - start)) {
-    all.Merge(ScanOutlierBlock(x + start, kOutlierBlockSamples, k, clip, static_cast<int64_t>(start), keep_first),
-              keep_first);
-    start += kOutlierBlockSamples;
-  }
-  all.Merge(ScanOutlierBlock(x + start, n - start, k, clip, static_cast<int64_t>(start), keep_first), keep_first);
+  for (const OutlierScan& b : scans) all.Merge(b, keep_first);  // in order: the first outliers first
   return all;
 }
 

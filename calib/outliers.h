@@ -51,7 +51,8 @@ constexpr bool FullBlockReady(size_t pending) { return pending >= 2 * kOutlierBl
 OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t offset = 0, size_t keep_first = 5,
                              std::vector<unsigned char>* flags = nullptr);
 
-// Scans a whole series block by block (see above).
-OutlierScan ScanOutliers(double* x, size_t n, double k, bool clip, size_t keep_first = 5);
+// Scans a whole series block by block (see above), the blocks shared
+// among `threads`; the result is the same for any number.
+OutlierScan ScanOutliers(double* x, size_t n, double k, bool clip, size_t keep_first = 5, int threads = 1);
 
 }  // namespace gyrocal

@@ -19,7 +19,7 @@ constexpr double kAllTausBudget = 2e10;
 // K when asked.
 void ScanAndClip(double* x, size_t n, double tau0_s, const AllanAnalysisOptions& o, AllanAnalysis* out) {
   const double k = o.clip_outliers_k.value_or(kOutlierWarnSigmas);
-  out->outliers = ScanOutliers(x, n, k, o.clip_outliers_k.has_value());
+  out->outliers = ScanOutliers(x, n, k, o.clip_outliers_k.has_value(), 5, o.threads);
   const OutlierScan& scan = out->outliers;
   if (scan.count == 0) return;
   std::string when;

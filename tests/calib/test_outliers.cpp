@@ -39,7 +39,7 @@ TEST(Outliers, RobustLineAndScaleByHand) {
 // on a plateau, a steep ramp (the rate moves by 2e4 sigma over the series),
 // and a slow sine drift of 400 sigma: every spike found, no normal sample
 // (10 sigma has probability 1.5e-23), and the scale is the noise's within
-// 5% (one block's 1024-sample estimate). A scale about one median of the
+// 8% (one block's 512-sample estimate). A scale about one median of the
 // whole series would take the ramp for scatter and find nothing.
 TEST(Outliers, SpikesOnAPlateauARampAndADrift) {
   for (int shape = 0; shape < 3; ++shape) {
@@ -52,10 +52,15 @@ TEST(Outliers, SpikesOnAPlateauARampAndADrift) {
     }
     for (int k = 0; k < 25; ++k) x[1000 + 79999 * k] += (k % 2 ? -25.0 : 25.0);
     const OutlierScan s = ScanOutliers(x.data(), x.size(), 10, false);
-    EXPECT_NEAR(s.robust_sigma, 0.5, 0.025) << shape;
+    EXPECT_NEAR(s.robust_sigma, 0.5, 0.04) << shape;
     EXPECT_EQ(s.count, 25) << shape;
     EXPECT_EQ(s.first, (std::vector<int64_t>{1000, 80999, 160998, 240997, 320996})) << shape;
-    EXPECT_EQ(ScanOutliers(x.data(), x.size(), 10, true).clipped, 25) << shape;
+    // Blocks shared among threads give the same scan.
+    const OutlierScan two = ScanOutliers(x.data(), x.size(), 10, false, 5, 2);
+    EXPECT_EQ(two.count, s.count);
+    EXPECT_EQ(two.first, s.first);
+    EXPECT_EQ(two.robust_sigma, s.robust_sigma);
+    EXPECT_EQ(ScanOutliers(x.data(), x.size(), 10, true, 5, 2).clipped, 25) << shape;
     // Clipped to the line: a second scan finds none.
     EXPECT_EQ(ScanOutliers(x.data(), x.size(), 10, false).count, 0) << shape;
   }
