@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <sstream>
 
@@ -134,6 +135,22 @@ TEST(CliFaults, ABurstInTheDriftStationIsNamedAndClippedOnRequest) {
   ASSERT_EQ(clipped.provenance->data_edits.size(), 2u);
   EXPECT_EQ(clipped.provenance->data_edits[0], "outliers clipped at 8 robust sigmas of each block's robust line");
   EXPECT_EQ(clipped.provenance->data_edits[1], "station drift: 10 samples clipped");
+  // The spec with its faults and edits, and a plan with fit.exclude, meet
+  // their schemas.
+  std::string plan = kPlan;
+  plan.replace(plan.find("stations:"), 9, "fit: {exclude: [sf-50, \"drift:10-20.5\"]}\nstations:");
+  const std::string validate = "/usr/bin/python3 " + std::string(GYROCAL_SOURCE_DIR) + "/tests/validate_schema.py " +
+                               GYROCAL_SOURCE_DIR + "/schemas/";
+  const std::string log = c.dir.File("v.txt");
+  r = Gyrocal("fit --plan " + c.plan + " --data " + data + " --out " + c.dir.File("fit.json") +
+                  " --format json --clip-outliers 8 --exclude sf-10:1-2",
+              c.dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(std::system((validate + "gyrocal_spec_v1.schema.json " + c.dir.File("fit.json") + " > " + log + " 2>&1").c_str()),
+            0) << testing::ReadText(log);
+  EXPECT_EQ(std::system((validate + "gyrocal_plan_v1.schema.json " + c.dir.Write("px.yaml", plan) + " > " + log +
+                         " 2>&1").c_str()),
+            0) << testing::ReadText(log);
 }
 
 // A burst in one rate station: named; clipped or excluded as a span, the
