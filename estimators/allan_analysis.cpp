@@ -153,6 +153,7 @@ AllanAnalysis AnalyseAllan(double* x, size_t n, double tau0_s, const AllanAnalys
   out.fit = FitNoiseTerms(out.adev, o.rate_to_deg_h, o.fit);
   out.check = CheckNoiseModel(out.adev, o.rate_to_deg_h, out.fit);
   JudgeModel(o, &out);
+  if (!out.fit.alternative.empty()) out.notes.push_back(out.fit.alternative);
   return out;
 }
 

@@ -335,6 +335,26 @@ class TermSelector {
     return BestSingleTerm();
   }
 
+  // Another set of terms that fits nearly as well as the chosen one (its
+  // score within the 1% point of chi^2(1) of it), as text for the notes:
+  // "N + B + K (chi2 19.1 against 25.6)"; empty when none does.
+  std::string Alternative(const Fit& chosen) const {
+    const Fit* alt = nullptr;
+    for (const Fit& f : cands_) {
+      if (!f.ok || SameTerms(f, chosen)) continue;
+      if (!alt || Score(f) < Score(*alt)) alt = &f;
+    }
+    if (!alt || Score(*alt) - Score(chosen) >= kTermTestChi2) return "";
+    static const char* kShort[] = {"Q", "N", "B", "K", "R", "Gauss-Markov"};
+    std::string terms;
+    for (int k = 0; k <= kMarkovVar; ++k)
+      if (alt->on[k]) terms += (terms.empty() ? "" : " + ") + std::string(kShort[k]);
+    char text[160];
+    std::snprintf(text, sizeof text, "%s fits nearly as well (chi2 %.3g against %.3g; the fewer terms kept)",
+                  terms.c_str(), alt->chi2, chosen.chi2);
+    return text;
+  }
+
  private:
   static constexpr int kCorrelationRounds = 3;
 
@@ -490,6 +510,11 @@ class TermSelector {
     return true;
   }
   double Score(const Fit& fit) const { return fit.chi2 / overdispersion_ + kTermTestChi2 * fit.Params(); }
+  static bool SameTerms(const Fit& a, const Fit& b) {
+    for (int k = 0; k <= kMarkovVar; ++k)
+      if (a.on[k] != b.on[k]) return false;
+    return true;
+  }
 
   // The valid candidate of least score among the solved ones: the best
   // score first, the first valid one wins (sigmas are only computed here:
@@ -773,11 +798,13 @@ Fit DropFilteredPoints(double rate_to_deg_h, bool model_filter, Fit best, std::v
     // Judged by the model of the points above it, which it did not pull.
     const AdevPoint first = pts->front();
     const std::vector<AdevPoint> rest(pts->begin() + 1, pts->end());
-    const Fit without = TermSelector(rest, rate_to_deg_h, model_filter).Choose();
+    TermSelector selector(rest, rate_to_deg_h, model_filter);
+    const Fit without = selector.Choose();
     const double below = 0.5 * std::log(ModelAvar(without, first.tau_s)) - std::log(first.adev * rate_to_deg_h);
     if (!(below > std::max(3.0 * LnSd(first), 0.01))) break;
     *pts = rest;
     best = without;
+    out->alternative = selector.Alternative(without);
     char text[240];
     std::snprintf(text, sizeof text,
                   "taus up to %g s left out: below the white-noise line of the octaves above them or below the "
@@ -799,7 +826,9 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_
   out.points = static_cast<int>(pts.size());
   if (!pts.empty()) out.fitted_tau_range_s = {pts.front().tau_s, pts.back().tau_s};
   if (pts.size() < 2) return out;
-  Fit best = TermSelector(pts, rate_to_deg_h, model_filter).Choose();
+  TermSelector selector(pts, rate_to_deg_h, model_filter);
+  Fit best = selector.Choose();
+  out.alternative = selector.Alternative(best);
   // Where the filter's mark is fitted, the points past the cut are its to
   // explain: dropping those below the model of the points above them would
   // choose the realizations whose mark looks smallest, and bias N.

@@ -63,6 +63,10 @@ struct NoiseFitResult {
   // there is (60 N)^2 (1/tau - T_f/tau^2) (exact for a moving average over
   // 2 T_f; T_f = 1.5 T_c for a first-order low-pass), with its sigma.
   std::optional<double> filter_T_s, filter_T_sigma;
+  // Another set of terms that fits nearly as well (its score within 6.63 of
+  // the chosen one's, which has the fewer terms or the better score), as
+  // text; empty when none does.
+  std::string alternative;
 };
 
 // Which short taus the fit leaves out.

@@ -329,5 +329,34 @@ TEST(MemsNoise, HeldSamplesAreLeftOutAndTheTermsFitTheRest) {
   EXPECT_GE(gc.missed, 10) << gc.MissedText();
 }
 
+// The shape of a real MEMS log (1e6 samples at 100 Hz): white noise to 80 s,
+// a floor of 30 deg/h, then 43, 49 and 74 at 655, 1311 and 2621 s, where the
+// edf is 16, 7 and 3. A rate random walk lowers chi2 by 6.3, under the 1%
+// point of chi2(1): N + B stays, and the notes name the alternative that fits
+// nearly as well, N + B + K.
+TEST(MemsNoise, AnAlternativeThatFitsNearlyAsWellIsNamed) {
+  NoiseTerms t;
+  t[kN_deg_rt_h] = 4.47;
+  t[kB_deg_h] = 40;
+  const std::vector<double> tail = {30, 30, 43, 49, 74};  // from 163.84 s
+  std::vector<AdevPoint> adev;
+  const int64_t n = 1000000;
+  for (int k = 0; k <= 18; ++k) {
+    AdevPoint p;
+    p.m = int64_t{1} << k;
+    p.tau_s = 0.01 * static_cast<double>(p.m);
+    p.adev = k >= 14 ? tail[k - 14] : std::sqrt(NoiseAvar_deg_h2(t, p.tau_s));
+    p.alpha = p.adev * p.adev > 2 * TermAvar_deg_h2(t, kN_deg_rt_h, p.tau_s) ? -1 : 0;
+    p.edf = std::max(1.0, GreenhallEdf(p.alpha, p.m, n + 1));
+    p.adev_lo = p.adev * (1 - std::sqrt(0.5 / p.edf));
+    p.adev_hi = p.adev * (1 + std::sqrt(0.5 / p.edf));
+    adev.push_back(p);
+  }
+  const NoiseFitResult f = FitNoiseTerms(adev, 1.0);
+  for (int k = 0; k < kNoiseSize; ++k)
+    EXPECT_EQ(!f.terms[k].undetermined, k == kN_deg_rt_h || k == kB_deg_h) << kNoise[k].key;
+  EXPECT_NE(f.alternative.find("N + B + K fits nearly as well"), std::string::npos) << f.alternative;
+}
+
 }  // namespace
 }  // namespace gyrocal
