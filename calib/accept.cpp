@@ -19,6 +19,15 @@ const char* VerdictName(Verdict v) {
 
 int ExitCodeOf(Verdict v) { return v == Verdict::kPass ? 0 : v == Verdict::kFail ? 1 : 3; }
 
+const char* DecisionRuleName(DecisionRule r) {
+  switch (r) {
+    case DecisionRule::kThreeWay: return "iso14253";
+    case DecisionRule::kGuardedAcceptance: return "guarded_acceptance";
+    case DecisionRule::kSimple: return "simple";
+  }
+  return "?";
+}
+
 namespace {
 
 struct FigureKey {
@@ -35,6 +44,8 @@ struct Quantity {
   double value = 0;
   std::optional<double> sigma, upper_bound;
   std::string basis;
+  std::string bound_confidence;  // of upper_bound: "68%" or "95%"
+  bool within_noise = false;     // a maximum under three noise floors
 };
 
 Quantity OfFigure(const Ieee952Figure& f, bool maximum) {
@@ -46,6 +57,7 @@ Quantity OfFigure(const Ieee952Figure& f, bool maximum) {
   if (maximum && f.noise_floor) {
     q.sigma = f.noise_floor;
     q.basis = "a maximum: its noise floor taken as its uncertainty";
+    q.within_noise = f.WithinNoise();
   }
   return q;
 }
@@ -67,6 +79,7 @@ Quantity QuantityOf(const Spec& spec, const std::string& key) {
     q.value = e->value;
     q.sigma = e->sigma;
     q.upper_bound = e->upper_bound;
+    q.bound_confidence = "68%";  // a noise term's bound: under every point's 68% upper bound
     if (e->fixed) q.basis = "held at this value by the user (--fix), not measured; judged on the value";
     if (e->not_significant) {  // held in the model; the fit that included it measured it
       q.value = e->tested_value;
@@ -87,17 +100,35 @@ Quantity QuantityOf(const Spec& spec, const std::string& key) {
 }
 
 // An undetermined quantity: on its bound, |x| <= bound, where there is one.
-void JudgeUndetermined(const Quantity& q, const Limit& lim, LimitResult* r) {
+void JudgeUndetermined(const Quantity& q, const Limit& lim, const Limits& limits, LimitResult* r) {
   r->determined = false;
   r->upper_bound = q.upper_bound;
+  const std::string conf = q.bound_confidence.empty() ? "" : " (" + q.bound_confidence + " confidence)";
   if (q.upper_bound && -*q.upper_bound >= lim.lo && *q.upper_bound <= lim.hi) {
     r->verdict = Verdict::kPass;
-    r->basis = "not determined by the tests; judged on its upper bound";
+    r->basis = "not determined by the tests; judged on its upper bound" + conf;
   } else {
-    r->verdict = Verdict::kInconclusive;
-    r->basis = q.upper_bound ? "not determined by the tests; its upper bound does not lie inside the limit"
+    r->verdict = limits.rule == DecisionRule::kGuardedAcceptance ? Verdict::kFail : Verdict::kInconclusive;
+    r->basis = q.upper_bound ? "not determined by the tests; its upper bound" + conf + " does not lie inside the limit"
                              : "not determined by the tests";
   }
+}
+
+// P(x outside [lo, hi]) for x ~ N(value, sigma).
+double ProbabilityOutside(double value, double sigma, const Limit& lim) {
+  const auto below = [&](double b) { return 0.5 * std::erfc((value - b) / (sigma * std::sqrt(2.0))); };
+  return (std::isfinite(lim.lo) ? below(lim.lo) : 0.0) + (std::isfinite(lim.hi) ? 1.0 - below(lim.hi) : 0.0);
+}
+
+// The verdict of value +/- k sigma against the limit under the rule.
+Verdict RuleVerdict(double value, double k_sigma, const Limit& lim, DecisionRule rule) {
+  const bool value_inside = value >= lim.lo && value <= lim.hi;
+  if (rule == DecisionRule::kSimple) return value_inside ? Verdict::kPass : Verdict::kFail;
+  const bool interval_inside = value - k_sigma >= lim.lo && value + k_sigma <= lim.hi;
+  if (interval_inside) return Verdict::kPass;
+  if (rule == DecisionRule::kGuardedAcceptance) return Verdict::kFail;
+  const bool interval_outside = value + k_sigma < lim.lo || value - k_sigma > lim.hi;
+  return interval_outside ? Verdict::kFail : Verdict::kInconclusive;
 }
 
 void JudgeValue(const Quantity& q, const Limit& lim, const Limits& limits, LimitResult* r) {
@@ -105,20 +136,24 @@ void JudgeValue(const Quantity& q, const Limit& lim, const Limits& limits, Limit
   r->sigma = q.sigma;
   r->basis = q.basis;
   r->margin = std::min(r->value - lim.lo, lim.hi - r->value);
-  const double k = limits.coverage_k;
   const bool with_sigma = r->sigma && *r->sigma > 0;
-  if (with_sigma) r->margin_sigmas = r->margin / *r->sigma;
-  if (r->value < lim.lo || r->value > lim.hi) {
-    r->verdict = Verdict::kFail;
-  } else if (!with_sigma) {
-    r->verdict = limits.require_sigma ? Verdict::kInconclusive : Verdict::kPass;
-    r->basis = limits.require_sigma ? "no uncertainty, and --require-sigma asks for one"
-               : q.basis.empty()    ? "no uncertainty, judged on the value"
-                                    : q.basis;
-  } else if (r->value - k * *r->sigma >= lim.lo && r->value + k * *r->sigma <= lim.hi) {
-    r->verdict = Verdict::kPass;
+  if (with_sigma) {
+    r->margin_sigmas = r->margin / *r->sigma;
+    r->probability_outside = ProbabilityOutside(r->value, *r->sigma, lim);
+  }
+  if (!with_sigma) {
+    const bool inside = r->value >= lim.lo && r->value <= lim.hi;
+    r->verdict = !inside ? Verdict::kFail : limits.require_sigma ? Verdict::kInconclusive : Verdict::kPass;
+    if (inside)
+      r->basis = limits.require_sigma ? "no uncertainty, and --require-sigma asks for one"
+                 : q.basis.empty()    ? "no uncertainty, judged on the value"
+                                      : q.basis;
   } else {
+    r->verdict = RuleVerdict(r->value, limits.coverage_k * *r->sigma, lim, limits.rule);
+  }
+  if (q.within_noise && r->verdict == Verdict::kFail) {
     r->verdict = Verdict::kInconclusive;
+    r->basis += "; within its noise floor (under three floors), so it shows no more than the noise: never FAIL";
   }
 }
 
@@ -140,7 +175,7 @@ Acceptance Judge(const Spec& spec, const Limits& limits) {
     if (q.determined)
       JudgeValue(q, lim, limits, &r);
     else
-      JudgeUndetermined(q, lim, &r);
+      JudgeUndetermined(q, lim, limits, &r);
     any_fail = any_fail || r.verdict == Verdict::kFail;
     any_inconclusive = any_inconclusive || r.verdict == Verdict::kInconclusive;
     a.results.push_back(r);

@@ -21,10 +21,21 @@ struct Limit {
   int line = 0;
 };
 
+// How a value with its uncertainty meets a limit (the limits file's
+// `decision.rule`), with the interval I = value +/- k sigma:
+//  - kThreeWay (`iso14253`, the default; ISO 14253-1): PASS when I lies
+//    inside the limit, FAIL when it lies wholly outside, else INCONCLUSIVE.
+//  - kGuardedAcceptance (`guarded_acceptance`, for a supplier proving
+//    conformance): PASS only when I lies inside, else FAIL.
+//  - kSimple (`simple`): the value against the limit, no guard band.
+enum class DecisionRule { kThreeWay, kGuardedAcceptance, kSimple };
+const char* DecisionRuleName(DecisionRule r);
+
 struct Limits {
   std::string path;
   std::vector<Limit> limits;
-  double coverage_k = 2.0;  // guard band: PASS needs value +/- k sigma inside
+  double coverage_k = 2.0;  // guard band: the interval is value +/- k sigma
+  DecisionRule rule = DecisionRule::kThreeWay;
   bool require_sigma = false;  // a value without an uncertainty is INCONCLUSIVE
 };
 
@@ -47,6 +58,10 @@ struct LimitResult {
   std::optional<double> upper_bound;  // an undetermined quantity's, where the spec gives one
   double margin = 0;            // distance to the nearest bound, inside > 0 (units of the key)
   std::optional<double> margin_sigmas;
+  // The probability that the true value lies outside the limit, for a
+  // normal distribution of mean value and standard deviation sigma (none
+  // without a sigma).
+  std::optional<double> probability_outside;
   Verdict verdict = Verdict::kPass;
   std::string basis;            // how it was judged, when not on value +/- k sigma
 };
@@ -56,14 +71,14 @@ struct Acceptance {
   Verdict overall = Verdict::kPass;
 };
 
-// Judges every limit: FAIL when the value is outside, PASS when value +/- k
-// sigma is inside, INCONCLUSIVE when that interval straddles a bound. A
-// quantity the tests did not determine gets a row too: PASS when its upper
-// bound lies inside the limit (judged on the bound), else INCONCLUSIVE. A
-// value without a sigma is judged on the value (INCONCLUSIVE with
-// require_sigma). A nonlinearity figure (a maximum) takes its noise floor as
-// its uncertainty; a repeatability (a standard deviation over n runs)
-// sd / sqrt(2 (n - 1)).
+// Judges every limit by the limits' rule (DecisionRule). A quantity the
+// tests did not determine gets a row too: PASS when its upper bound (whose
+// confidence the row states) lies inside the limit, else INCONCLUSIVE (FAIL
+// under guarded acceptance). A value without a sigma is judged on the value
+// (INCONCLUSIVE with require_sigma). A nonlinearity figure (a maximum) takes
+// its noise floor as its uncertainty, and one within its noise (under three
+// floors) never FAILs: at worst INCONCLUSIVE. A repeatability (a standard
+// deviation over n runs) takes sd / sqrt(2 (n - 1)).
 Acceptance Judge(const Spec& spec, const Limits& limits);
 
 }  // namespace gyrocal

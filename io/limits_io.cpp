@@ -14,7 +14,16 @@ Limits ReadLimits(const std::string& path) {
   out.path = path;
   if (const YAML::Node d = root["decision"]) {
     RequireMap(d, "'decision'", path);
-    CheckKeys(d, {"coverage_k"}, "'decision'", path);
+    CheckKeys(d, {"coverage_k", "rule"}, "'decision'", path);
+    if (d["rule"]) {
+      const std::string rule = ReadString(d["rule"], "'decision.rule'", path);
+      if (rule == "iso14253") out.rule = DecisionRule::kThreeWay;
+      else if (rule == "guarded_acceptance") out.rule = DecisionRule::kGuardedAcceptance;
+      else if (rule == "simple") out.rule = DecisionRule::kSimple;
+      else
+        throw Error(path, LineOf(d["rule"]),
+                    "'decision.rule' is '" + rule + "', not iso14253, guarded_acceptance or simple");
+    }
     if (d["coverage_k"]) {
       out.coverage_k = ReadNumber(d["coverage_k"], "'decision.coverage_k'", path);
       if (out.coverage_k < 0) throw Error(path, LineOf(d["coverage_k"]), "'decision.coverage_k' is negative");

@@ -28,35 +28,54 @@ std::pair<std::string, std::string> ValueCells(const LimitResult& r) {
 
 }  // namespace
 
+std::string DecisionRuleText(const Limits& limits) {
+  char k[32];
+  std::snprintf(k, sizeof k, "%g", limits.coverage_k);
+  const std::string interval = std::string("the interval value +/- ") + k + " sigma";
+  std::string rule;
+  switch (limits.rule) {
+    case DecisionRule::kThreeWay:
+      rule = "Decision rule: iso14253 (ISO 14253-1, three-way): PASS when " + interval +
+             " lies inside the limit, FAIL when it lies wholly outside, INCONCLUSIVE when it straddles a bound.";
+      break;
+    case DecisionRule::kGuardedAcceptance:
+      rule = "Decision rule: guarded_acceptance (a supplier proving conformance): PASS only when " + interval +
+             " lies inside the limit, else FAIL.";
+      break;
+    case DecisionRule::kSimple:
+      rule = "Decision rule: simple: the value against the limit, no guard band.";
+      break;
+  }
+  return rule + " P(outside) is the probability that the true value lies outside the limit (normal, from the value "
+                "and its sigma). A value without a sigma is judged on the value alone" +
+         std::string(limits.require_sigma ? " (here INCONCLUSIVE: --require-sigma)" : "") +
+         ". A maximum within its noise floor never FAILs. A quantity the tests did not determine passes only on an "
+         "upper bound inside the limit, its confidence stated. Values are rounded to their sigma.";
+}
+
 std::string AcceptanceRow(const LimitResult& r) {
   const std::string unit = UnitOf(r.limit.key);
   std::string text = r.limit.text;  // a '|' would end the Markdown cell
   for (size_t at = text.find('|'); at != std::string::npos; at = text.find('|', at + 2)) text.replace(at, 1, "\\|");
   const auto [value, sigma] = ValueCells(r);
   const std::string margin = r.determined ? RoundToSigma(r.margin, r.sigma).value + " " + unit : "-";
-  char ms[32] = "-";
+  char ms[32] = "-", p[32] = "-";
   if (r.margin_sigmas) std::snprintf(ms, sizeof ms, "%.2f", *r.margin_sigmas);
+  if (r.probability_outside) std::snprintf(p, sizeof p, "%.3g", *r.probability_outside);
   return "| `" + r.limit.key + "` | " + text + " " + unit + " | " + value + " | " + sigma + " | " + margin + " | " + ms +
-         " | " + VerdictName(r.verdict) + " | " + (r.basis.empty() ? "-" : r.basis) + " |\n";
+         " | " + p + " | " + VerdictName(r.verdict) + " | " + (r.basis.empty() ? "-" : r.basis) + " |\n";
 }
 
 std::string AcceptanceReport(const Spec& spec, const std::string& spec_path, const Limits& limits,
                              const Acceptance& acc) {
   std::string md;
-  char buf[640];
   md += "# Acceptance test: " + (spec.gyro_model.empty() ? std::string("gyro") : spec.gyro_model) +
         (spec.gyro_serial.empty() ? "" : " " + spec.gyro_serial) + "\n\n";
   md += std::string("**Overall verdict: ") + VerdictName(acc.overall) + "**\n\n";
   md += "Spec: `" + spec_path + "`. Limits: `" + limits.path + "`.\n\n";
-  std::snprintf(buf, sizeof buf,
-                "Decision rule: PASS when the whole interval value +/- %g sigma lies inside the limit; FAIL when the "
-                "value itself lies outside; INCONCLUSIVE otherwise (the interval straddles the limit). A value without "
-                "a sigma is judged on the value alone%s. A quantity the tests did not determine passes only on an "
-                "upper bound inside the limit, else it is INCONCLUSIVE. Values are rounded to their sigma.\n\n",
-                limits.coverage_k, limits.require_sigma ? " (here INCONCLUSIVE: --require-sigma)" : "");
-  md += buf;
-  md += "| quantity | limit | value | 1-sigma | margin | margin / sigma | verdict | judged |\n";
-  md += "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  md += DecisionRuleText(limits) + "\n\n";
+  md += "| quantity | limit | value | 1-sigma | margin | margin / sigma | P(outside) | verdict | judged |\n";
+  md += "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const auto& r : acc.results) md += AcceptanceRow(r);
   md += "\n## Provenance of the spec\n\n";
   const std::vector<ProvenanceEntry> prov = ProvenanceEntries(spec);

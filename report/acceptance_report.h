@@ -7,8 +7,12 @@
 
 namespace gyrocal {
 
+// The decision rule in words, as the report states it.
+std::string DecisionRuleText(const Limits& limits);
+
 // One limit's Markdown row: key, limit, value and sigma rounded to the
-// sigma, margin, margin in sigmas, verdict, how it was judged.
+// sigma, margin, margin in sigmas, the probability of lying outside the
+// limit, verdict, how it was judged.
 std::string AcceptanceRow(const LimitResult& result);
 
 // The Markdown report: a row per limit, the overall verdict, the spec's

@@ -1,6 +1,7 @@
 # Procurement limits for a Table I class FOG (seed paper, Table I), for
-# `gyrocal accept`. The guard band coverage_k = 2: a PASS needs the whole
-# value +/- 2 sigma inside each limit.
+# `gyrocal accept`. The ISO 14253-1 three-way rule with coverage_k = 2: PASS
+# when the whole value +/- 2 sigma lies inside a limit, FAIL when it lies
+# wholly outside, else INCONCLUSIVE.
 gyrocal_limits: 1
 name: FOG Table I class acceptance
 limits:
@@ -10,4 +11,4 @@ limits:
   theta_y_mrad:    {max_abs: 6}
   eps_K_asym_ppm:  {max_abs: 100}
   N_deg_rt_h:      {max: 0.6}
-decision: {coverage_k: 2}
+decision: {coverage_k: 2, rule: iso14253}

@@ -36,22 +36,46 @@ Limits BiasLimit(double lo, double hi, double k = 2) {
 }
 
 TEST(Accept, GuardBandedDecisionsByHand) {
-  // |bias| <= 10, k = 2.
+  // |bias| <= 10, k = 2, the default rule (ISO 14253-1, three-way).
   const auto v = [](double value, std::optional<double> sigma) {
     return Judge(WithBias(value, sigma), BiasLimit(-10, 10)).results[0];
   };
   EXPECT_EQ(v(6.0, 1.0).verdict, Verdict::kPass);            // 6 + 2 = 8 inside
   EXPECT_EQ(v(8.5, 1.0).verdict, Verdict::kInconclusive);    // 8.5 + 2 = 10.5 straddles
-  EXPECT_EQ(v(10.5, 0.1).verdict, Verdict::kFail);           // the value is outside
+  EXPECT_EQ(v(10.5, 0.1).verdict, Verdict::kFail);           // 10.3 .. 10.7 wholly outside
+  EXPECT_EQ(v(10.5, 1.0).verdict, Verdict::kInconclusive);   // outside, but 8.5 .. 12.5 straddles
   EXPECT_EQ(v(-9.9, 0.01).verdict, Verdict::kPass);          // -9.9 - 0.02 inside
   EXPECT_EQ(v(9.0, std::nullopt).verdict, Verdict::kPass);   // no sigma: on the value
   EXPECT_EQ(v(11.0, std::nullopt).verdict, Verdict::kFail);
+  // A value 0.04 sigma outside, with a sigma 23 times the limit: not FAIL.
+  EXPECT_EQ(v(10 + 0.04 * 230, 230).verdict, Verdict::kInconclusive);
   const LimitResult r = v(6.0, 1.0);
   EXPECT_DOUBLE_EQ(r.margin, 4.0);          // to the nearest bound
   EXPECT_DOUBLE_EQ(*r.margin_sigmas, 4.0);
   EXPECT_DOUBLE_EQ(v(11.0, 0.5).margin, -1.0);
+  // P(outside) for N(8.5, 1) against +/-10: the upper tail beyond 1.5
+  // sigma, 0.0668072; the lower one (18.5 sigma) nothing.
+  EXPECT_NEAR(*v(8.5, 1.0).probability_outside, 0.0668072, 1e-6);
+  EXPECT_NEAR(*v(10.0, 3.0).probability_outside, 0.5 + 0.5 * std::erfc(20 / (3 * std::sqrt(2.0))), 1e-12);
+  EXPECT_FALSE(v(9.0, std::nullopt).probability_outside);
   // k = 0 removes the guard band.
   EXPECT_EQ(Judge(WithBias(9.9, 1.0), BiasLimit(-10, 10, 0)).results[0].verdict, Verdict::kPass);
+}
+
+// The other rules by hand: guarded acceptance (a supplier) passes only an
+// interval inside; simple judges the value alone.
+TEST(Accept, GuardedAcceptanceAndSimpleRulesByHand) {
+  const auto v = [](double value, double sigma, DecisionRule rule) {
+    Limits l = BiasLimit(-10, 10);
+    l.rule = rule;
+    return Judge(WithBias(value, sigma), l).results[0].verdict;
+  };
+  EXPECT_EQ(v(6.0, 1.0, DecisionRule::kGuardedAcceptance), Verdict::kPass);
+  EXPECT_EQ(v(8.5, 1.0, DecisionRule::kGuardedAcceptance), Verdict::kFail);
+  EXPECT_EQ(v(10.5, 1.0, DecisionRule::kGuardedAcceptance), Verdict::kFail);
+  EXPECT_EQ(v(9.9, 5.0, DecisionRule::kSimple), Verdict::kPass);
+  EXPECT_EQ(v(10.1, 5.0, DecisionRule::kSimple), Verdict::kFail);
+  EXPECT_STREQ(DecisionRuleName(DecisionRule::kThreeWay), "iso14253");
 }
 
 TEST(Accept, OverallVerdictAndExitCodes) {
@@ -67,7 +91,7 @@ TEST(Accept, OverallVerdictAndExitCodes) {
   Acceptance a = Judge(s, l);
   EXPECT_EQ(a.overall, Verdict::kInconclusive);
   EXPECT_EQ(ExitCodeOf(a.overall), 3);
-  s.Param("bias_deg_h").value = 12;  // any FAIL wins
+  s.Param("bias_deg_h").value = 13;  // 11 .. 15 wholly outside: any FAIL wins
   a = Judge(s, l);
   EXPECT_EQ(a.overall, Verdict::kFail);
   EXPECT_EQ(ExitCodeOf(a.overall), 1);
@@ -98,6 +122,12 @@ TEST(Accept, LimitsFileErrors) {
   EXPECT_EQ(range.limits[0].lo, 0.1);
   EXPECT_EQ(range.limits[0].hi, 0.5);
   EXPECT_EQ(range.coverage_k, 3.0);
+  EXPECT_EQ(range.rule, DecisionRule::kThreeWay);
+  const Limits guarded = ReadLimits(dir.Write("g.yaml", "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: 1}\n"
+                                                        "decision: {rule: guarded_acceptance}\n"));
+  EXPECT_EQ(guarded.rule, DecisionRule::kGuardedAcceptance);
+  path = dir.Write("l.yaml", "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max: 1}\ndecision: {rule: lenient}\n");
+  ExpectError([&] { ReadLimits(path); }, path, 4, "not iso14253, guarded_acceptance or simple");
 }
 
 TEST(Accept, ReportHasARowPerLimitAndTheVerdict) {
@@ -109,7 +139,8 @@ TEST(Accept, ReportHasARowPerLimitAndTheVerdict) {
   const std::string md = AcceptanceReport(s, "s.yaml", l, Judge(s, l));
   EXPECT_NE(md.find("**Overall verdict: INCONCLUSIVE**"), std::string::npos) << md;
   EXPECT_NE(md.find("| `bias_deg_h` |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 8.5 | 1.0 | 1.5 deg/h | 1.50 | INCONCLUSIVE |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 8.5 | 1.0 | 1.5 deg/h | 1.50 | 0.0668 | INCONCLUSIVE |"), std::string::npos) << md;
+  EXPECT_NE(md.find("Decision rule: iso14253 (ISO 14253-1, three-way)"), std::string::npos) << md;
   EXPECT_NE(md.find("d.csv` (SHA-256 ab12, 7 rows)"), std::string::npos) << md;
 }
 
@@ -139,7 +170,13 @@ TEST(Accept, Ieee952FiguresByTheirKeys) {
   EXPECT_EQ(Judge(s, OneLimit("nonlinearity_ppm", 120)).results[0].verdict, Verdict::kInconclusive);
   EXPECT_EQ(Judge(s, OneLimit("asymmetry_ppm", 100, -100)).results[0].verdict, Verdict::kPass);    // -50 -/+ 20
   EXPECT_EQ(Judge(s, OneLimit("asymmetry_ppm", 100, -65)).results[0].verdict, Verdict::kInconclusive);
-  EXPECT_EQ(Judge(s, OneLimit("asymmetry_ppm", 100, -40)).results[0].verdict, Verdict::kFail);
+  EXPECT_EQ(Judge(s, OneLimit("asymmetry_ppm", 100, -25)).results[0].verdict, Verdict::kFail);  // -70 .. -30 outside
+  // A nonlinearity within its noise (100 under three floors of 40) never
+  // FAILs, even wholly beyond a limit of 20.
+  s.ieee952->nonlinearity_ppm.noise_floor = 40;
+  const LimitResult noisy = Judge(s, OneLimit("nonlinearity_ppm", 10)).results[0];
+  EXPECT_EQ(noisy.verdict, Verdict::kInconclusive);
+  EXPECT_NE(noisy.basis.find("never FAIL"), std::string::npos);
   const LimitResult und = Judge(s, OneLimit("nonlinearity_separate_ppm", 100)).results[0];
   EXPECT_EQ(und.verdict, Verdict::kInconclusive);
   EXPECT_EQ(und.basis, "not determined by the tests");
