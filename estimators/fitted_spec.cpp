@@ -168,7 +168,7 @@ void SetTestDate(const std::vector<RunFit>& runs, const Provenance& prov, Proven
     p->test_date_source = "the data's earliest timestamp (time_s in Unix time)";
   } else if (!prov.test_date.empty()) {
     p->test_date = prov.test_date;
-    p->test_date_source = "given (--test-date)";
+    p->test_date_source = "given with --test-date";
   } else {
     p->test_date_source = "not given";
   }

@@ -62,8 +62,11 @@ std::string AcceptanceRow(const LimitResult& r) {
   char ms[32] = "-", p[32] = "-";
   if (r.margin_sigmas) std::snprintf(ms, sizeof ms, "%.2f", *r.margin_sigmas);
   if (r.probability_outside) std::snprintf(p, sizeof p, "%.3g", *r.probability_outside);
+  std::string basis = r.basis;
+  if (r.limit.key == "eps_K_ppm" && r.determined)
+    basis = (basis.empty() ? "" : basis + "; ") + ScaleFactorErrorWords(r.value, r.sigma);
   return "| `" + r.limit.key + "` | " + text + " " + unit + " | " + value + " | " + sigma + " | " + margin + " | " + ms +
-         " | " + p + " | " + VerdictName(r.verdict) + " | " + (r.basis.empty() ? "-" : r.basis) + " |\n";
+         " | " + p + " | " + VerdictName(r.verdict) + " | " + (basis.empty() ? "-" : basis) + " |\n";
 }
 
 std::string AcceptanceReport(const Spec& spec, const std::string& spec_path, const Limits& limits,

@@ -8,6 +8,7 @@
 #include "io/number.h"
 #include "calib/units.h"
 #include "io/spec_io.h"
+#include "report/rounding.h"
 
 namespace gyrocal {
 
@@ -69,7 +70,14 @@ std::string Matlab(const Spec& spec, const std::string& path) {
   const double deg_h_to_rad_s = units::DegHToRadS(1.0);
   add("ConstantBias", spec.Param("bias_deg_h"), "bias_deg_h", deg_h_to_rad_s, "rad/s");
   add("NoiseDensity", spec.noise[kN_deg_rt_h], "N_deg_rt_h", units::ArwDegRtHToRadSRtHz(1.0), "(rad/s)/sqrt(Hz)");
-  add("BiasInstability", spec.noise[kB_deg_h], "B_deg_h", deg_h_to_rad_s, "rad/s");
+  const Estimate& B = spec.noise[kB_deg_h];
+  if (B.undetermined && B.upper_bound) {  // as Kalibr's random walk: the bound, said
+    props += "    'BiasInstability', [0 0 " + FormatDouble(*B.upper_bound * deg_h_to_rad_s) +
+             "], ...  % rad/s, the UPPER BOUND of B_deg_h (" + FormatDouble(*B.upper_bound) +
+             "; not shown by the data)\n";
+  } else {
+    add("BiasInstability", B, "B_deg_h", deg_h_to_rad_s, "rad/s");
+  }
   add("RandomWalk", spec.noise[kK_deg_h_rt_h], "K_deg_h_rt_h", units::RrwDegHRtHToRadS2RtHz(1.0), "(rad/s)*sqrt(Hz)");
   add("TemperatureBias", spec.Param("bias_T1_deg_h_per_C"), "bias_T1_deg_h_per_C", deg_h_to_rad_s, "(rad/s)/degC");
   // A positive eps_K makes the output smaller: output = input (1 - 1e-6 eps_K),
@@ -88,12 +96,17 @@ std::string Matlab(const Spec& spec, const std::string& path) {
              FormatDouble(100 * a_RA(1)) + " 100], ...  % percent, from theta_x_mrad = " +
              FormatDouble(tx.value) + ", theta_y_mrad = " + FormatDouble(ty.value) + "\n";
   }
+  const Estimate& eps = spec.Param("eps_K_ppm");
   s += "% Not representable in gyroparams: eps_K_ppm = " +
-       (spec.Param("eps_K_ppm").undetermined ? std::string("undetermined") : FormatDouble(spec.Param("eps_K_ppm").value)) +
+       (eps.undetermined ? std::string("undetermined")
+                         : FormatDouble(eps.value) + " (" + ScaleFactorErrorWords(eps.value, eps.sigma) + ")") +
        " (constant scale-factor error), and the asymmetry, nonlinearity and other temperature terms.\n";
   if (!left_out.empty()) s += "% Undetermined in the spec, left out:\n" + left_out;
   s += "params = gyroparams( ...\n" + props;
-  s += "    'MeasurementRange', Inf);\n";
+  s += spec.full_scale_deg_s
+           ? "    'MeasurementRange', " + FormatDouble(units::DegToRad(*spec.full_scale_deg_s)) +
+                 ");  % rad/s, from full_scale_deg_s = " + FormatDouble(*spec.full_scale_deg_s) + "\n"
+           : "    'MeasurementRange', Inf);  % no full_scale_deg_s in the spec\n";
   return s;
 }
 

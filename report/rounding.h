@@ -24,6 +24,12 @@ Rounded RoundToSigma(double value, std::optional<double> sigma);
 // 2.18103 -> "2.2", 0.0123 -> "0.013", 0 -> "0".
 std::string UpperBoundText(double bound);
 
+// Which way a scale-factor error eps_K goes, in words no reader gets
+// backwards: "IEEE 952: S = S0 (1 + eps_K), input per output; the output is
+// 349.9 ppm above nominal". The output per input is 1 / (1 + 1e-6 eps_K)
+// of nominal.
+std::string ScaleFactorErrorWords(double eps_K_ppm, std::optional<double> sigma_ppm);
+
 // "value +/- sigma" (or the value alone) as one string.
 std::string ValueWithSigma(double value, std::optional<double> sigma, const char* plus_minus = "+/-");
 

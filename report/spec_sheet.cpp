@@ -51,6 +51,14 @@ std::string NoiseRow(const Spec& s, const std::string& what, int k) {
 const char* kTableHead =
     "<table><tr><th>characteristic</th><th>value</th><th>1-sigma</th><th>unit</th><th>spec key</th></tr>\n";
 
+// Which way eps_K goes, in words, under its row.
+std::string EpsKWordsRow(const Spec& s) {
+  const Estimate& e = s.Param("eps_K_ppm");
+  if (e.undetermined) return "";
+  return "<tr><td colspan=\"5\"><small>eps_K = " + RoundToSigma(e.value, e.sigma).value + " ppm (" +
+         ScaleFactorErrorWords(e.value, e.sigma) + ")</small></td></tr>\n";
+}
+
 // The per-station residuals of a one-run fit; none in a nominal spec, nor for
 // several runs (whose residuals differ run to run).
 const std::vector<StationFitRow>& FittedStations(const Spec& spec) {
@@ -307,10 +315,11 @@ std::string SpecSheetHtml(const Spec& s, const std::string& spec_path, const All
        "</code>, in the layout of the IEEE Std 952-1997 specification format. Model: "
        "w_out = (I + E + D) / (1 + 1e-6 eps_K); reference temperature T_ref = " +
        FormatDouble(s.T_ref_C) +
-       " degC. 1-sigma uncertainties, every value rounded to its sigma (two digits of sigma); a positive eps_K "
-       "makes the output smaller.</p>\n" + Identity(s) + WarningBox(s);
+       " degC. 1-sigma uncertainties, every value rounded to its sigma (two digits of sigma). The scale-factor "
+       "error is IEEE 952's, input per output (S = S0 (1 + eps_K)): a positive eps_K makes the output smaller.</p>\n" + Identity(s) + WarningBox(s);
   h += "<h2>1. Scale factor</h2>\n" + std::string(kTableHead);
   h += ParamRow(s, "scale-factor error eps_K (about IA)", "eps_K_ppm");
+  h += EpsKWordsRow(s);
   h += ParamRow(s, "scale-factor asymmetry term", "eps_K_asym_ppm");
   h += ParamRow(s, "nonlinearity, P2(I/I_fs) coefficient", "eps_K_nl2_ppm");
   h += ParamRow(s, "nonlinearity, P3(I/I_fs) coefficient", "eps_K_nl3_ppm");

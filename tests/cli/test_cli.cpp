@@ -889,7 +889,7 @@ TEST(CliReport, SpecSheetRendersInChromium) {
     EXPECT_NE(html.find(part), std::string::npos) << part;
   // What a customer reads: who, when, how well the model fits, what each
   // figure means; not the internal reference the fit was compared with.
-  for (const char* part : {"FOG-9000 s/n 0042", "2026-12-14 (given (--test-date))", "chi<sup>2</sup>/dof = ",
+  for (const char* part : {"FOG-9000 s/n 0042", "2026-12-14 (given with --test-date)", "chi<sup>2</sup>/dof = ",
                            "noise model: ", "not above its noise floor", "a cos loss of", "about the input axis IA",
                            "(a line per sign)", "station, 1-sigma"})
     EXPECT_NE(html.find(part), std::string::npos) << part;

@@ -1,5 +1,6 @@
 // Exports: every unit conversion against hand-computed values.
 #include "report/export.h"
+#include "report/rounding.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -104,7 +105,28 @@ TEST(Export, MatlabGyroparamsUnitsByHand) {
   row >> a_x >> a_y;
   EXPECT_NEAR(a_x, 100 * std::sin(-0.005), 1e-15);
   EXPECT_NEAR(a_y, -100 * std::sin(0.005) * std::cos(-0.005), 1e-15);
-  EXPECT_NE(m.find("Not representable in gyroparams: eps_K_ppm = 2000"), std::string::npos);
+  EXPECT_NE(m.find("Not representable in gyroparams: eps_K_ppm = 2000 (IEEE 952: S = S0 (1 + eps_K), input per "
+                   "output; the output is"),
+            std::string::npos)
+      << m;
+  EXPECT_NE(m.find("'MeasurementRange', Inf);  % no full_scale_deg_s"), std::string::npos) << m;
+  Spec ranged = Sample();
+  ranged.full_scale_deg_s = 300;
+  const std::string r = ExportSpec(ranged, "s.yaml", ExportFormat::kMatlab, {});
+  EXPECT_NE(r.find("'MeasurementRange', 5.235987755982989);  % rad/s, from full_scale_deg_s = 300"),
+            std::string::npos)
+      << r;
+}
+
+// Which way eps_K goes, in words: the output per input is 1 / (1 + 1e-6
+// eps_K) of nominal. -349.8 ppm: 1/(1 - 349.8e-6) - 1 = +349.922 ppm, the
+// output above nominal (10.0035 mV per deg/s against 10); +2000 ppm:
+// -1996.008 ppm, below.
+TEST(Export, ScaleFactorErrorInWordsByHand) {
+  EXPECT_EQ(ScaleFactorErrorWords(-349.8, 0.027),
+            "IEEE 952: S = S0 (1 + eps_K), input per output; the output is 349.922 ppm above nominal");
+  EXPECT_EQ(ScaleFactorErrorWords(2000, 3.7),
+            "IEEE 952: S = S0 (1 + eps_K), input per output; the output is 1996.0 ppm below nominal");
 }
 
 TEST(Export, UndeterminedEntriesAreLeftOutAndNamed) {
@@ -113,6 +135,11 @@ TEST(Export, UndeterminedEntriesAreLeftOutAndNamed) {
   const std::string m = ExportSpec(s, "s.yaml", ExportFormat::kMatlab, {});
   EXPECT_EQ(m.find("'BiasInstability'"), std::string::npos);
   EXPECT_NE(m.find("%   B_deg_h (BiasInstability)"), std::string::npos);
+  // With an upper bound, as Kalibr's random walk: the bound, said so.
+  s.noise[kB_deg_h].upper_bound = 0.036;
+  const std::string b = ExportSpec(s, "s.yaml", ExportFormat::kMatlab, {});
+  EXPECT_NEAR(MatlabValue(b, "BiasInstability"), 0.036 / 3600.0 * M_PI / 180.0, 1e-18);
+  EXPECT_NE(b.find("the UPPER BOUND of B_deg_h (0.036; not shown by the data)"), std::string::npos) << b;
 }
 
 TEST(Export, JsonIsTheSpecTree) {
