@@ -26,6 +26,35 @@ const char* UnitOfKey(const std::string& key) {
   return n >= 0 ? kNoise[n].unit : "";
 }
 
+const char* GradeName(Grade g) {
+  switch (g) {
+    case Grade::kNavigation: return "navigation";
+    case Grade::kTactical: return "tactical";
+    case Grade::kIndustrial: return "industrial";
+    case Grade::kConsumer: return "consumer";
+  }
+  return "?";
+}
+
+bool ParseGrade(const std::string& text, Grade* g) {
+  for (Grade c : {Grade::kNavigation, Grade::kTactical, Grade::kIndustrial, Grade::kConsumer})
+    if (text == GradeName(c)) {
+      *g = c;
+      return true;
+    }
+  return false;
+}
+
+double PlausibleAbs(int param, Grade g) {
+  const ParamInfo& p = kParams[param];
+  const bool industrial = g == Grade::kIndustrial, consumer = g == Grade::kConsumer;
+  if (!industrial && !consumer) return p.plausible_abs;
+  const bool misalignment = p.block == Block::kMisalignment;
+  const bool scale_factor = p.block == Block::kScaleFactor && param != ParamIndex("eps_K_T1_ppm_per_C");
+  const double factor = misalignment ? (consumer ? 5 : 2) : scale_factor ? (consumer ? 10 : 3) : (consumer ? 100 : 10);
+  return p.plausible_abs * factor;
+}
+
 namespace {
 
 int KnownParam(const std::string& name, const std::string& where) {

@@ -41,6 +41,19 @@ inline constexpr std::array<ParamInfo, 11> kParams = {{
     {"bias_Tdot_deg_h_per_C_min", Block::kBias, kBiasTdot_deg_h_per_C_min, 1.0, "deg/h/(degC/min)", 10.0},
 }};
 
+// A gyro's grade (the plan's `grade`): how far from ideal a real gyro of
+// its class may be. A fitted value beyond its grade's range is refused as a
+// likely unit or sign mistake. kParams.plausible_abs is the tactical range
+// (navigation grade keeps it: the check looks for mistakes, not for a poor
+// gyro); an industrial range is 10 times it for the bias and temperature
+// terms, 3 times for the scale-factor terms and 2 times for the
+// misalignment; a consumer (MEMS) range 100, 10 and 5 times (a bias of
+// 10^4 deg/h, an eps_K of 10%).
+enum class Grade { kNavigation, kTactical, kIndustrial, kConsumer };
+const char* GradeName(Grade g);
+bool ParseGrade(const std::string& text, Grade* g);
+double PlausibleAbs(int param, Grade g);
+
 // The core terms, always estimated where a plan determines them: the first
 // four of kParams. The others are optional: a fit estimates them only when
 // the data show them (estimators/term_selection.h).

@@ -57,6 +57,8 @@ struct Plan {
   // estimated (the command line's --fix and --free override them).
   TermSettings fit_terms{};
   std::vector<StationExclusion> fit_exclude;  // the plan's `fit.exclude`
+  // The gyro's grade (`grade`): the plausible ranges of the fitted values.
+  Grade grade = Grade::kTactical;
 
   // Index of the station with this id, or -1.
   int FindStation(const std::string& id) const;

@@ -90,9 +90,9 @@ void CheckOutputScale(const Plan& plan, const std::vector<Bin>& bins, const std:
 }
 
 std::optional<int> ImplausibleParameter(const std::array<double, kParams.size()>& values,
-                                        const std::array<bool, kParams.size()>& determined) {
+                                        const std::array<bool, kParams.size()>& determined, Grade grade) {
   for (size_t k = 0; k < kParams.size(); ++k)
-    if (determined[k] && !(std::abs(values[k]) <= kParams[k].plausible_abs)) return static_cast<int>(k);
+    if (determined[k] && !(std::abs(values[k]) <= PlausibleAbs(static_cast<int>(k), grade))) return static_cast<int>(k);
   return std::nullopt;
 }
 

@@ -31,9 +31,11 @@ std::vector<StationRatio> OutputToReferenceRatios(const std::vector<Bin>& bins);
 // and the word "unit" or "sign".
 void CheckOutputScale(const Plan& plan, const std::vector<Bin>& bins, const std::string& data_path);
 
-// A determined parameter outside its plausible range (kParams.plausible_abs):
-// its index, or nullopt. values and determined are indexed like kParams.
+// A determined parameter outside its plausible range for the grade
+// (PlausibleAbs): its index, or nullopt. values and determined are indexed
+// like kParams.
 std::optional<int> ImplausibleParameter(const std::array<double, kParams.size()>& values,
-                                        const std::array<bool, kParams.size()>& determined);
+                                        const std::array<bool, kParams.size()>& determined,
+                                        Grade grade = Grade::kTactical);
 
 }  // namespace gyrocal

@@ -58,20 +58,22 @@ void AddFaultNotes(const Plan& plan, const CampaignInputs& in, CampaignFit* out)
 
 // A fitted value no real gyro has: the data's unit or sign is wrong (or the
 // plan does not match the data), though the model fits.
-void RefuseImplausible(const Spec& spec, const std::string& data_path) {
+void RefuseImplausible(const Spec& spec, Grade grade, const std::string& data_path) {
   std::array<double, kParams.size()> values{};
   std::array<bool, kParams.size()> determined{};
   for (size_t k = 0; k < kParams.size(); ++k) {
     values[k] = spec.parameters[k].value;
     determined[k] = !spec.parameters[k].undetermined && spec.parameters[k].sigma.has_value();
   }
-  const std::optional<int> k = ImplausibleParameter(values, determined);
+  const std::optional<int> k = ImplausibleParameter(values, determined, grade);
   if (!k) return;
-  char text[256];
+  char text[400];
   std::snprintf(text, sizeof text,
-                "the fit gives %s = %.6g %s, outside its plausible range (|value| <= %g %s): a unit or sign "
-                "mistake in the data, or data that does not match the plan? nothing written",
-                kParams[*k].key, values[*k], kParams[*k].unit, kParams[*k].plausible_abs, kParams[*k].unit);
+                "the fit gives %s = %.6g %s, outside its plausible range for a %s gyro (|value| <= %g %s): a unit or "
+                "sign mistake in the data, or data that does not match the plan? (a gyro of a lower grade: set the "
+                "plan's grade: navigation, tactical, industrial or consumer) nothing written",
+                kParams[*k].key, values[*k], kParams[*k].unit, GradeName(grade), PlausibleAbs(*k, grade),
+                kParams[*k].unit);
   throw Error(data_path, 0, text);
 }
 
@@ -265,7 +267,7 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   out.estimate = CombineRuns(out.runs);
   out.spec = MakeFittedSpec(plan, in.nominal, out.runs, out.estimate, full_scale_deg_s, in.provenance, in.options,
                             out.allan ? &*out.allan : nullptr);
-  RefuseImplausible(out.spec, out.runs.front().observations.data_path);
+  RefuseImplausible(out.spec, plan.grade, out.runs.front().observations.data_path);
   out.spec.fit->notes = DataNotes(plan, out.runs);
   out.spec.fit->term_selection = TermSelectionNote(options);
   AddFaultNotes(plan, in, &out);

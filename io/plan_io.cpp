@@ -85,7 +85,7 @@ Plan ReadPlan(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
   CheckVersion(root, "gyrocal_plan", kPlanMajorVersion, path);
   CheckKeys(root, {"gyrocal_plan", "name", "description", "determines", "site", "sample_rate_hz", "T_ref_C",
-                   "settle_s", "S0_arcsec_per_pulse", "fit", "stations"},
+                   "settle_s", "S0_arcsec_per_pulse", "fit", "grade", "stations"},
             "plan", path);
   Plan plan;
   plan.path = path;
@@ -107,6 +107,8 @@ Plan ReadPlan(const std::string& path) {
     if (!(*plan.S0_arcsec_per_pulse > 0))
       throw Error(path, LineOf(root["S0_arcsec_per_pulse"]), "'S0_arcsec_per_pulse' must be positive");
   }
+  if (root["grade"] && !ParseGrade(ReadString(root["grade"], "'grade'", path), &plan.grade))
+    throw Error(path, LineOf(root["grade"]), "'grade' must be navigation, tactical, industrial or consumer");
   if (root["fit"]) ReadFitTerms(root["fit"], path, &plan.fit_terms, &plan.fit_exclude);
   const YAML::Node stations = root["stations"];
   if (!stations || !stations.IsSequence() || stations.size() == 0)

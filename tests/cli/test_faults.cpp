@@ -244,6 +244,28 @@ TEST(CliFaults, ARobustLossDownWeightsTheGlitchedStationAlone) {
   EXPECT_NEAR(Param(robust, "eps_K_ppm"), Param(clean, "eps_K_ppm"), 3 * Sigma(clean, "eps_K_ppm"));
 }
 
+// A consumer MEMS gyro (bias 288 deg/h, eps_K 2%): beyond a tactical gyro's
+// plausible range, so refused as a likely unit mistake with a hint naming
+// the plan's grade; with `grade: consumer` it is fitted.
+TEST(CliFaults, PlausibleRangesFollowTheGrade) {
+  Campaign c;
+  const std::string mems = c.dir.Write(
+      "mems.yaml", "gyrocal_spec: 1\ngyro: {model: MEMS, serial: m1}\nT_ref_C: 25\nparameters:\n"
+                   "  eps_K_ppm: {value: 20000}\n  bias_deg_h: {value: 288}\nnoise:\n  N_deg_rt_h: {value: 0.3}\n");
+  const Result sim = Gyrocal("simulate --spec " + mems + " --plan " + c.plan + " --out " + c.clean + " --seed 2", c.dir);
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  Result r = Gyrocal("fit --plan " + c.plan + " --data " + c.clean + " --out " + c.dir.File("m.yaml"), c.dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("outside its plausible range for a tactical gyro"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("grade: navigation, tactical, industrial or consumer"), std::string::npos) << r.err;
+  std::string text = kPlan;
+  text.replace(text.find("stations:"), 9, "grade: consumer\nstations:");
+  c.plan = c.dir.Write("consumer.yaml", text);
+  const Spec fitted = c.Fit(c.clean, "", &r);
+  EXPECT_NEAR(Param(fitted, "bias_deg_h"), 288, 3 * Sigma(fitted, "bias_deg_h"));
+  EXPECT_NEAR(Param(fitted, "eps_K_ppm"), 20000, 3 * Sigma(fitted, "eps_K_ppm"));
+}
+
 // The shipped acceptance campaign with every plan rate and the output
 // negated (a table counting the other way with a negated output): the rate
 // stations still agree, only the Earth rate's sign is wrong, which the
