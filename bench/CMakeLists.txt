@@ -26,7 +26,7 @@ add_executable(gyrocal_bench_covariance bench_covariance.cpp)
 target_link_libraries(gyrocal_bench_covariance PRIVATE gyrocal::estimators gyrocal::io gyrocal_warnings)
 target_compile_definitions(gyrocal_bench_covariance PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Noise identification over many seeds of a MEMS-like log (README).
+# Noise identification over many seeds of a MEMS-like log (docs/allan.md).
 add_executable(gyrocal_noise_honesty noise_honesty.cpp)
 target_link_libraries(gyrocal_noise_honesty PRIVATE gyrocal::estimators gyrocal::io gyrocal_warnings)
 target_include_directories(gyrocal_noise_honesty PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # independent_noise.h

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Honesty, efficiency and the term test of the fit over 100 seeds each
-# (results in the README, "Honest sigmas"). Usage: bench/fit_honesty.sh [BUILD]
+# (results in docs/validation.md, "Honest sigmas"). Usage: bench/fit_honesty.sh [BUILD]
 set -euo pipefail
 build="${1:-build}"
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -116,7 +116,7 @@ double NoiseAvar_deg_h2(const NoiseTerms& terms, double tau_s);
 // slower than about a tenth of the run cannot be told from the run's bias and
 // belongs to it. The share is chosen so that 1/f noise drawn from its
 // spectrum over the run (tests/independent_noise.h) gives normalized bias
-// errors of rms 1 on the shipped plans (bench/fit_honesty, README).
+// errors of rms 1 on the shipped plans (bench/fit_honesty, docs/validation.md).
 inline constexpr double kBiasInstabilityTauLo_s = 1.0;
 inline constexpr double kFlickerSpanFraction = 0.02;
 inline double BiasInstabilityTauHi_s(double span_s) {

@@ -52,6 +52,8 @@ add_dependencies(test_robustness gyrocal)
 add_test(NAME Layers.NoUpwardIncludes COMMAND ${PROJECT_SOURCE_DIR}/tests/check_layers.sh)
 # Each subcommand file stays short: options, a library call, printing.
 add_test(NAME Layers.SubcommandsStayShort COMMAND ${PROJECT_SOURCE_DIR}/tests/check_cli_size.sh)
+# Every relative link of the README and docs/ reaches a file.
+add_test(NAME Docs.EveryLinkReachesAFile COMMAND ${PROJECT_SOURCE_DIR}/tests/check_doc_links.sh)
 # Another CMake project finds the installed package and fits from memory.
 # Not under the sanitizers: the consumer is built without them.
 if(NOT GYROCAL_SANITIZE)
