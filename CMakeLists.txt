@@ -9,6 +9,12 @@ option(GYROCAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(GYROCAL_BUILD_TESTS "Build the tests" ON)
 option(GYROCAL_BUILD_BENCH "Build the benchmarks" ON)
 option(GYROCAL_FUZZ "Build the libFuzzer targets (clang)" OFF)
+# The Python bindings (python/), where pybind11 is found; not under the
+# sanitizers (the Python host is not instrumented).
+option(GYROCAL_PYTHON "Build the Python bindings" ON)
+if(GYROCAL_PYTHON AND NOT GYROCAL_SANITIZE)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the libraries go into a shared module too
+endif()
 if(GYROCAL_FUZZ)
   # Coverage instrumentation for everything the fuzz targets link.
   add_compile_options(-fsanitize=fuzzer-no-link)
@@ -44,12 +50,15 @@ target_include_directories(gyrocal_version INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 # One library per folder, each including only the layers below it:
-#   calib <- io <- estimators <- report <- cli
+#   calib <- io <- estimators <- report <- cli, python
 add_subdirectory(calib)
 add_subdirectory(io)
 add_subdirectory(estimators)
 add_subdirectory(report)
 add_subdirectory(cli)
+if(GYROCAL_PYTHON AND NOT GYROCAL_SANITIZE)
+  add_subdirectory(python)
+endif()
 if(GYROCAL_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -335,16 +335,19 @@ class TermSelector {
     return BestSingleTerm();
   }
 
-  // Another set of terms that fits nearly as well as the chosen one (its
-  // score within the 1% point of chi^2(1) of it), as text for the notes:
-  // "N + B + K (chi2 19.1 against 25.6)"; empty when none does.
+  // Another set of terms the data cannot rule out, as text for the notes:
+  // "N + B + K fits nearly as well (chi2 19.1 against 25.6)"; empty when
+  // none. Either it fits clearly better (chi^2 / c lower by half the test's
+  // threshold) yet missed the test (score within it), or it is as simple
+  // and scores within 2 of the chosen one. A term that lowers chi^2 by
+  // next to nothing is no alternative.
   std::string Alternative(const Fit& chosen) const {
     const Fit* alt = nullptr;
     for (const Fit& f : cands_) {
-      if (!f.ok || SameTerms(f, chosen)) continue;
+      if (!f.ok || SameTerms(f, chosen) || !Rival(f, chosen)) continue;
       if (!alt || Score(f) < Score(*alt)) alt = &f;
     }
-    if (!alt || Score(*alt) - Score(chosen) >= kTermTestChi2) return "";
+    if (!alt) return "";
     static const char* kShort[] = {"Q", "N", "B", "K", "R", "Gauss-Markov"};
     std::string terms;
     for (int k = 0; k <= kMarkovVar; ++k)
@@ -510,6 +513,12 @@ class TermSelector {
     return true;
   }
   double Score(const Fit& fit) const { return fit.chi2 / overdispersion_ + kTermTestChi2 * fit.Params(); }
+  bool Rival(const Fit& f, const Fit& chosen) const {
+    const double gap = Score(f) - Score(chosen);
+    const bool better = (chosen.chi2 - f.chi2) / overdispersion_ >= 0.5 * kTermTestChi2 && gap < kTermTestChi2;
+    const bool as_simple = f.Params() <= chosen.Params() && gap < 2.0;
+    return better || as_simple;
+  }
   static bool SameTerms(const Fit& a, const Fit& b) {
     for (int k = 0; k <= kMarkovVar; ++k)
       if (a.on[k] != b.on[k]) return false;
@@ -746,7 +755,7 @@ std::vector<AdevPoint> FittedPoints(const std::vector<AdevPoint>& adev, const No
                                     std::string* why, bool* model_filter) {
   std::vector<AdevPoint> pts = FitPoints(adev);
   size_t cut = 0;
-  char text[200];
+  char text[400];
   if (options.tau_min_s) {
     while (cut < pts.size() && pts[cut].tau_s < *options.tau_min_s * (1 - 1e-9)) ++cut;
     if (cut) std::snprintf(text, sizeof text, "taus below %g s left out (--tau-min)", *options.tau_min_s);

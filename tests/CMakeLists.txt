@@ -52,6 +52,13 @@ add_dependencies(test_robustness gyrocal)
 add_test(NAME Layers.NoUpwardIncludes COMMAND ${PROJECT_SOURCE_DIR}/tests/check_layers.sh)
 # Each subcommand file stays short: options, a library call, printing.
 add_test(NAME Layers.SubcommandsStayShort COMMAND ${PROJECT_SOURCE_DIR}/tests/check_cli_size.sh)
+# The Python bindings against the program (python/), where they are built.
+if(GYROCAL_PYTHON_BUILT)
+  add_test(NAME Python.Bindings COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+           ${PROJECT_SOURCE_DIR}/tests/python)
+  set_tests_properties(Python.Bindings PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GYROCAL_BINARY=$<TARGET_FILE:gyrocal>;GYROCAL_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+endif()
 # Every relative link of the README and docs/ reaches a file.
 add_test(NAME Docs.EveryLinkReachesAFile COMMAND ${PROJECT_SOURCE_DIR}/tests/check_doc_links.sh)
 # Another CMake project finds the installed package and fits from memory.

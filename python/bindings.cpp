@@ -1,0 +1,252 @@
+// bindings.cpp: the gyrocal library in Python (module gyrocal._gyrocal; the
+// package gyrocal wraps it). The same calls as the program's: the one Allan
+// analysis, the campaign fit, plan check, acceptance, simulation and the
+// spec files, their errors raised as gyrocal.Error with the same message.
+// The GIL is released while the library computes.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calib/accept.h"
+#include "calib/error.h"
+#include "calib/output_kind.h"
+#include "calib/simulate.h"
+#include "estimators/allan_analysis.h"
+#include "estimators/campaign.h"
+#include "estimators/fit.h"
+#include "io/compensate_csv.h"
+#include "io/limits_io.h"
+#include "io/observations_io.h"
+#include "io/plan_io.h"
+#include "io/spec_io.h"
+#include "report/noise_table.h"
+
+namespace py = pybind11;
+
+namespace gyrocal {
+namespace {
+
+py::array_t<double> ToArray(const std::vector<double>& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+TauSpacing SpacingOf(const std::string& taus) {
+  if (taus == "octave") return TauSpacing::kOctave;
+  if (taus == "decade") return TauSpacing::kDecade;
+  if (taus == "all") return TauSpacing::kAll;
+  throw Error("taus: '" + taus + "' is not octave, decade or all (give a list of seconds instead)");
+}
+
+// The Allan analysis of a rate series (the array is read, not written: the
+// analysis works on one buffer of its own, the phase's).
+py::dict Allan(py::array_t<double, py::array::c_style | py::array::forcecast> rate, double sample_rate_hz,
+               py::object taus, const std::string& unit, std::optional<double> clip_outliers,
+               std::optional<double> tau_min_s, int threads) {
+  if (!(sample_rate_hz > 0)) throw Error("sample_rate_hz must be positive");
+  if (rate.ndim() != 1) throw Error("rate must be a 1-D array");
+  AllanAnalysisOptions o;
+  if (py::isinstance<py::str>(taus)) {
+    o.spacing = SpacingOf(taus.cast<std::string>());
+  } else {
+    o.spacing = TauSpacing::kList;
+    o.tau_list_s = taus.cast<std::vector<double>>();
+  }
+  o.unit = unit;
+  o.rate_to_deg_h = unit == "deg_h" ? 1.0 : unit == "deg_s" ? 3600.0 : unit == "rad_s" ? 3600.0 * 180.0 / M_PI : 0.0;
+  if (o.rate_to_deg_h == 0) throw Error("unit: '" + unit + "' is not deg_h, deg_s or rad_s");
+  o.clip_outliers_k = clip_outliers;
+  o.fit.tau_min_s = tau_min_s;
+  o.threads = threads;
+  o.source = "array";
+  const size_t n = static_cast<size_t>(rate.size());
+  AllanAnalysis a;
+  {
+    py::gil_scoped_release unlocked;
+    Samples work;
+    ResizeLarge(&work, n + 1);
+    std::copy(rate.data(), rate.data() + n, work.data());
+    a = AnalyseAllan(work.data(), n, 1.0 / sample_rate_hz, o);
+  }
+  std::vector<double> tau, adev, lo, hi, edf, clusters;
+  for (const AdevPoint& p : a.adev) {
+    tau.push_back(p.tau_s);
+    adev.push_back(p.adev);
+    lo.push_back(p.adev_lo);
+    hi.push_back(p.adev_hi);
+    edf.push_back(p.edf);
+    clusters.push_back(static_cast<double>(p.clusters));
+  }
+  py::dict out;
+  out["tau_s"] = ToArray(tau);
+  out["adev"] = ToArray(adev);
+  out["adev_lo"] = ToArray(lo);
+  out["adev_hi"] = ToArray(hi);
+  out["edf"] = ToArray(edf);
+  out["clusters"] = ToArray(clusters);
+  out["spec_json"] = SpecToText(NoiseSpec(a, std::nullopt, "gyrocal.allan"), SpecFormat::kJson);
+  out["check_table"] = NoiseModelCheckTable(a.check);
+  out["missed"] = a.check.missed;
+  out["chi2_per_dof"] = a.check.chi2_per_dof;
+  out["notes"] = a.notes;
+  out["warnings"] = a.warnings;
+  out["outliers"] = a.outliers.count;
+  return out;
+}
+
+// The campaign fit of files, as `gyrocal fit` runs it; the spec as JSON
+// text, the notes, and the converged flag.
+py::dict Fit(const std::string& plan_path, const std::vector<std::string>& data_paths, const std::string& nominal_path,
+             std::optional<double> clip_outliers, const std::vector<std::string>& exclude, bool all_terms) {
+  const Plan plan = ReadPlan(plan_path);
+  std::optional<Spec> nominal;
+  if (!nominal_path.empty()) nominal = ReadSpec(nominal_path);
+  ObservationOptions obs;
+  obs.clip_outliers_k = clip_outliers;
+  obs.exclude = plan.fit_exclude;
+  for (const std::string& text : exclude) {
+    StationExclusion e;
+    std::string why;
+    if (!ParseStationExclusion(text, &e, &why)) throw Error("exclude: " + why);
+    obs.exclude.push_back(e);
+  }
+  CampaignInputs in;
+  in.plan = &plan;
+  in.nominal = nominal ? &*nominal : nullptr;
+  in.options.terms = plan.fit_terms;
+  in.options.select_terms = !all_terms;
+  in.observation_options = obs;
+  in.provenance = Provenance{plan_path, nominal_path, "gyrocal.fit (Python)", "", ""};
+  CampaignFit campaign;
+  {
+    py::gil_scoped_release unlocked;
+    std::vector<Observations> runs;
+    for (const std::string& d : data_paths) runs.push_back(ReadObservations(plan, d, obs));
+    campaign = FitCampaign(in, std::move(runs));
+  }
+  py::dict out;
+  out["converged"] = campaign.converged;
+  if (!campaign.converged) {
+    out["failed"] = campaign.failed_data_path + ": the fit did not converge: " + campaign.solver_report;
+    return out;
+  }
+  out["spec_json"] = SpecToText(campaign.spec, SpecFormat::kJson);
+  return out;
+}
+
+std::string ReadSpecJson(const std::string& path) { return SpecToText(ReadSpec(path), SpecFormat::kJson); }
+
+void WriteSpecFile(const std::string& from_path, const std::string& to_path, const std::string& format) {
+  WriteSpec(ReadSpec(from_path), to_path, format == "json" ? SpecFormat::kJson : SpecFormat::kYaml);
+}
+
+py::list Accept(const std::string& spec_path, const std::string& limits_path) {
+  const Acceptance a = Judge(ReadSpec(spec_path), ReadLimits(limits_path));
+  py::list rows;
+  for (const LimitResult& r : a.results) {
+    py::dict row;
+    row["key"] = r.limit.key;
+    row["limit"] = r.limit.text;
+    row["determined"] = r.determined;
+    row["value"] = r.value;
+    row["sigma"] = r.sigma;
+    row["upper_bound"] = r.upper_bound;
+    row["margin"] = r.margin;
+    row["probability_outside"] = r.probability_outside;
+    row["verdict"] = VerdictName(r.verdict);
+    row["basis"] = r.basis;
+    rows.append(row);
+  }
+  py::dict overall;
+  overall["key"] = "overall";
+  overall["verdict"] = VerdictName(a.overall);
+  rows.append(overall);
+  return rows;
+}
+
+py::dict PlanCheckOf(const std::string& plan_path, const std::string& spec_path) {
+  const Plan plan = ReadPlan(plan_path);
+  const Spec spec = ReadSpec(spec_path);
+  const TermSettings terms = plan.fit_terms;
+  const PlanCheck check = CheckPlan(plan, spec, ObservationOptions{}, &terms);
+  py::dict out;
+  for (size_t k = 0; k < kParams.size(); ++k) {
+    py::dict p;
+    p["fixed"] = check.fixed[k];
+    p["sigma"] = check.sigma[k];
+    p["sigma_all_terms"] = check.sigma_all_terms[k];
+    p["undetermined"] = !check.fixed[k] && !check.sigma_all_terms[k];
+    out[kParams[k].key] = p;
+  }
+  return out;
+}
+
+py::dict Simulate(const std::string& spec_path, const std::string& plan_path, uint64_t seed, const std::string& output) {
+  const Spec spec = ReadSpec(spec_path);
+  const Plan plan = ReadPlan(plan_path);
+  SimulateOptions o;
+  o.seed = seed;
+  const std::optional<OutputKind> kind = OutputKindFromColumn(output);
+  if (!kind) throw Error("output: '" + output + "' is not an output column (rate_deg_h, rate_deg_s, ...)");
+  o.output = *kind;
+  std::string why;
+  if (!o.IsValid(plan, &why)) throw Error(why);
+  std::vector<double> t, value, temp;
+  std::vector<std::string> station;
+  {
+    py::gil_scoped_release unlocked;
+    SimulateRun(spec, plan, o, [&](int64_t, size_t si, double t_s, double v, double temp_C) {
+      t.push_back(t_s);
+      value.push_back(v);
+      temp.push_back(temp_C);
+      station.push_back(plan.stations[si].id);
+    });
+  }
+  py::dict out;
+  out["time_s"] = ToArray(t);
+  out["station"] = py::cast(station);
+  out[output.c_str()] = ToArray(value);
+  out["temp_C"] = ToArray(temp);
+  return out;
+}
+
+// Compensation of a data file into another, as `gyrocal compensate` does.
+int64_t Compensate(const std::string& spec_path, const std::string& data_path, const std::string& out_path) {
+  const Spec spec = ReadSpec(spec_path);
+  py::gil_scoped_release unlocked;
+  return CompensateCsv(spec, data_path, out_path, CompensateOptions{}, "gyrocal.compensate (Python)").rows;
+}
+
+}  // namespace
+}  // namespace gyrocal
+
+PYBIND11_MODULE(_gyrocal, m) {
+  using namespace gyrocal;
+  m.doc() = "gyrocal: IEEE 952 gyro calibration (the compiled core; use the gyrocal package)";
+  static py::exception<Error> error(m, "Error");
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const Error& e) {
+      error(e.what());
+    }
+  });
+  m.def("allan", &Allan, py::arg("rate"), py::arg("sample_rate_hz"), py::arg("taus") = "octave",
+        py::arg("unit") = "deg_h", py::arg("clip_outliers") = py::none(), py::arg("tau_min_s") = py::none(),
+        py::arg("threads") = 2);
+  m.def("fit", &Fit, py::arg("plan_path"), py::arg("data_paths"), py::arg("nominal_path") = "",
+        py::arg("clip_outliers") = py::none(), py::arg("exclude") = std::vector<std::string>{},
+        py::arg("all_terms") = false);
+  m.def("read_spec_json", &ReadSpecJson, py::arg("path"));
+  m.def("write_spec_file", &WriteSpecFile, py::arg("from_path"), py::arg("to_path"), py::arg("format") = "yaml");
+  m.def("accept", &Accept, py::arg("spec_path"), py::arg("limits_path"));
+  m.def("plan_check", &PlanCheckOf, py::arg("plan_path"), py::arg("spec_path"));
+  m.def("compensate", &Compensate, py::arg("spec_path"), py::arg("data_path"), py::arg("out_path"));
+  m.def("simulate", &Simulate, py::arg("spec_path"), py::arg("plan_path"), py::arg("seed") = 0,
+        py::arg("output") = "rate_deg_h");
+}

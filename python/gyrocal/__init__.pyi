@@ -1,0 +1,34 @@
+from typing import Any, Dict, List, Optional, Sequence, Union
+import os
+import numpy as np
+
+PathLike = Union[str, os.PathLike]
+Doc = Union[PathLike, Dict[str, Any]]
+Data = Union[PathLike, Any, Dict[str, np.ndarray]]  # a path, a pandas DataFrame or a dict of arrays
+
+class Error(Exception): ...
+
+class AllanResult:
+    tau_s: np.ndarray      # s
+    adev: np.ndarray       # the series' unit
+    adev_lo: np.ndarray    # 68% bound
+    adev_hi: np.ndarray    # 68% bound
+    edf: np.ndarray
+    clusters: np.ndarray
+    terms: Dict[str, Dict[str, Any]]  # the spec's noise section
+    check: Dict[str, Any]             # missed, chi2_per_dof, table
+    notes: List[str]
+    warnings: List[str]
+    outliers: int
+
+def allan(rate: np.ndarray, sample_rate_hz: float, taus: Union[str, Sequence[float]] = "octave",
+          unit: str = "deg_h", clip_outliers: Optional[float] = None, tau_min_s: Optional[float] = None,
+          threads: int = 2) -> AllanResult: ...
+def fit(plan: Doc, data: Union[Data, Sequence[Data]], nominal: Optional[Doc] = None,
+        clip_outliers: Optional[float] = None, exclude: Sequence[str] = (), all_terms: bool = False) -> Dict[str, Any]: ...
+def plan_check(plan: Doc, spec: Doc) -> Dict[str, Dict[str, Any]]: ...
+def simulate(spec: Doc, plan: Doc, seed: int = 0, output: str = "rate_deg_h") -> Dict[str, Any]: ...
+def compensate(spec: Doc, data: Data) -> Dict[str, Any]: ...
+def accept(spec: Doc, limits: Doc) -> List[Dict[str, Any]]: ...
+def read_spec(path: PathLike) -> Dict[str, Any]: ...
+def write_spec(spec: Dict[str, Any], path: PathLike, format: Optional[str] = None) -> None: ...

@@ -1,0 +1,119 @@
+"""The Python bindings against the program: the same numbers on the same
+data, specs as dicts that round-trip, errors raised, a DataFrame taken, and
+a contiguous array read in place."""
+import os
+import resource
+import subprocess
+import tempfile
+
+import numpy as np
+import pytest
+
+import gyrocal
+
+SOURCE = os.environ["GYROCAL_SOURCE_DIR"]
+BINARY = os.environ["GYROCAL_BINARY"]
+PLAN = os.path.join(SOURCE, "testplans", "acceptance_campaign.yaml")
+DATA = os.path.join(SOURCE, "data", "campaign", "table1_campaign.csv")
+SPEC = os.path.join(SOURCE, "data", "specs", "table1_fog.yaml")
+LIMITS = os.path.join(SOURCE, "testplans", "limits_table1.yaml")
+
+
+def run(*args):
+    return subprocess.run([BINARY, *args], capture_output=True, text=True)
+
+
+def table(path):
+    rows = [l.rstrip("\n").split(",") for l in open(path) if not l.startswith("#")]
+    return rows[0], np.array([[float(x) for x in r] for r in rows[1:]])
+
+
+def test_allan_equals_the_program_exactly(tmp_path):
+    rng = np.random.default_rng(5)
+    rate = 3.0 + 0.8 * rng.standard_normal(300000) + np.cumsum(rng.standard_normal(300000)) * 1e-3
+    csv = tmp_path / "rate.csv"
+    with open(csv, "w") as f:
+        f.write("time_s,rate_deg_h\n")
+        for i, x in enumerate(rate):
+            f.write("%r,%r\n" % (i * 0.01, float(x)))
+    r = run("allan", "--data", str(csv), "--out", str(tmp_path / "a.csv"))
+    assert r.returncode == 0, r.stderr
+    header, t = table(tmp_path / "a.csv")
+    a = gyrocal.allan(rate, 100.0)
+    assert header[:5] == ["tau_s", "adev_deg_h", "adev_lo_deg_h", "adev_hi_deg_h", "clusters"]
+    assert np.array_equal(a.tau_s, t[:, 0])
+    assert np.array_equal(a.adev, t[:, 1])
+    assert np.array_equal(a.adev_lo, t[:, 2])
+    assert np.array_equal(a.adev_hi, t[:, 3])
+    assert np.array_equal(a.clusters, t[:, 4])
+    assert "sigma" in a.terms["N_deg_rt_h"]
+    assert a.check["missed"] == 0
+
+
+def test_allan_reads_a_contiguous_array_in_place():
+    n = 20_000_000
+    rate = np.random.default_rng(1).standard_normal(n)
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    a = gyrocal.allan(rate, 100.0)
+    grown = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 - before
+    # One work buffer of the series' size (the phase), not a second copy.
+    assert grown < 1.5 * rate.nbytes, grown / rate.nbytes
+    assert rate[0] == np.random.default_rng(1).standard_normal(1)[0]  # the input untouched
+    assert len(a.tau_s) > 20
+
+
+def test_allan_outliers_are_found_and_clipped():
+    rate = np.random.default_rng(2).standard_normal(100000)
+    rate[5000:5050:5] += 200.0
+    a = gyrocal.allan(rate, 100.0)
+    assert a.outliers == 10
+    assert any("10 samples lie beyond 10 robust sigmas" in w for w in a.warnings)
+    c = gyrocal.allan(rate, 100.0, clip_outliers=8)
+    assert c.adev[0] < a.adev[0]
+    assert any("10 outlier samples clipped" in n for n in c.notes)
+
+
+def test_fit_from_a_dataframe_equals_the_program(tmp_path):
+    pd = pytest.importorskip("pandas")
+    out = tmp_path / "fit.json"
+    r = run("fit", "--plan", PLAN, "--data", DATA, "--out", str(out), "--format", "json")
+    assert r.returncode == 0, r.stderr
+    cli = gyrocal.read_spec(out)
+    spec = gyrocal.fit(PLAN, pd.read_csv(DATA, comment="#"))
+    for key, p in cli["parameters"].items():
+        if "sigma" in p and "value" in p:
+            assert spec["parameters"][key]["value"] == pytest.approx(p["value"], rel=1e-9, abs=1e-12), key
+            assert spec["parameters"][key]["sigma"] == pytest.approx(p["sigma"], rel=1e-9), key
+    assert spec["noise"]["N_deg_rt_h"]["value"] == pytest.approx(cli["noise"]["N_deg_rt_h"]["value"], rel=1e-12)
+    rows = gyrocal.accept(spec, LIMITS)
+    assert rows[-1] == {"key": "overall", "verdict": "INCONCLUSIVE"}
+    assert {r["key"] for r in rows[:-1]} >= {"bias_deg_h", "eps_K_ppm", "N_deg_rt_h"}
+
+
+def test_specs_round_trip_as_dicts(tmp_path):
+    spec = gyrocal.read_spec(SPEC)
+    assert spec["parameters"]["eps_K_ppm"]["value"] == 2000.0
+    gyrocal.write_spec(spec, tmp_path / "s.yaml")
+    assert gyrocal.read_spec(tmp_path / "s.yaml") == spec
+    gyrocal.write_spec(spec, tmp_path / "s.json")
+    assert gyrocal.read_spec(tmp_path / "s.json") == spec
+
+
+def test_errors_raise_with_the_programs_message(tmp_path):
+    with pytest.raises(gyrocal.Error, match="cannot open"):
+        gyrocal.fit(str(tmp_path / "none.yaml"), DATA)
+    with pytest.raises(gyrocal.Error, match="newer than this gyrocal reads"):
+        gyrocal.write_spec({"gyrocal_spec": 9}, tmp_path / "bad.yaml")
+    assert not (tmp_path / "bad.yaml").exists()
+    with pytest.raises(gyrocal.Error, match="sample_rate_hz"):
+        gyrocal.allan(np.zeros(10), 0)
+
+
+def test_simulate_plan_check_and_compensate_in_memory():
+    sim = gyrocal.simulate(SPEC, os.path.join(SOURCE, "testplans", "static_drift.yaml"), seed=3)
+    assert set(sim) >= {"time_s", "station", "rate_deg_h", "temp_C"}
+    assert len(sim["time_s"]) == len(sim["rate_deg_h"]) > 1000
+    check = gyrocal.plan_check(PLAN, SPEC)
+    assert check["eps_K_ppm"]["sigma"] == pytest.approx(2.558, rel=1e-3)
+    comp = gyrocal.compensate(SPEC, DATA)
+    assert len(comp["time_s"]) > 1000
