@@ -71,4 +71,5 @@ def main():
           f"adev(tau0) {first:.6f}, {count} taus")
 
 
-main()
+if __name__ == "__main__":
+    main()

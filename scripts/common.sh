@@ -12,6 +12,7 @@ GYROCAL_PACKAGES=(
   libyaml-cpp-dev nlohmann-json3-dev libfast-float-dev libssl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox chromium python3-jsonschema python3-yaml time
+  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-pandas python3-matplotlib
 )
 
 gyrocal_install() {

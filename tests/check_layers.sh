@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The include graph has no upward arrows: each library folder includes only
 # itself and the layers below it,
-#   calib <- io <- estimators <- report <- cli
+#   calib <- io <- estimators <- report <- cli, python
 # with estimators resting on calib alone (a fit in memory needs no file
 # format). Reads the #include "folder/..." lines of every source.
 set -euo pipefail
@@ -12,6 +12,7 @@ declare -A allowed=(
   [estimators]="calib estimators gyrocal"
   [report]="calib io estimators report gyrocal"
   [cli]="calib io estimators report cli gyrocal"
+  [python]="calib io estimators report"
 )
 bad=0
 for folder in "${!allowed[@]}"; do
