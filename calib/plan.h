@@ -44,6 +44,16 @@ struct StationExclusion {
 // Parses "ID" or "ID:T0-T1"; false (with why) when it is neither.
 bool ParseStationExclusion(const std::string& text, StationExclusion* out, std::string* why);
 
+// The test equipment's own standard uncertainties (type B), the plan's
+// `equipment`: each is propagated into every fitted sigma.
+struct Equipment {
+  std::optional<double> table_rate_ppm;           // the table's rate, relative
+  std::optional<double> table_rate_offset_deg_s;  // an offset of the table's rate
+  std::optional<double> tilt_mrad;                // the table's level, about each horizontal axis
+  std::optional<double> temperature_C;            // the chamber's temperature
+  bool Any() const { return table_rate_ppm || table_rate_offset_deg_s || tilt_mrad || temperature_C; }
+};
+
 struct Plan {
   std::string path;
   std::string name;
@@ -59,6 +69,7 @@ struct Plan {
   std::vector<StationExclusion> fit_exclude;  // the plan's `fit.exclude`
   // The gyro's grade (`grade`): the plausible ranges of the fitted values.
   Grade grade = Grade::kTactical;
+  Equipment equipment;
 
   // Index of the station with this id, or -1.
   int FindStation(const std::string& id) const;

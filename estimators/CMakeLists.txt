@@ -9,6 +9,7 @@ gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h SOURCES
   allan_covariance.cpp
   campaign.cpp
   data_faults.cpp
+  equipment_budget.cpp
   fit.cpp
   fit_checks.cpp
   fitted_spec.cpp
@@ -19,4 +20,4 @@ gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h SOURCES
   state_space_whitening.cpp
 )
 target_link_libraries(gyrocal_estimators PUBLIC gyrocal::calib
-  PRIVATE Ceres::ceres $<BUILD_INTERFACE:Boost::headers> gyrocal_version)
+  PRIVATE Ceres::ceres $<BUILD_INTERFACE:Boost::headers> nlohmann_json::nlohmann_json gyrocal_version)

@@ -9,6 +9,7 @@
 #include "calib/units.h"
 #include "estimators/allan_analysis.h"
 #include "estimators/data_faults.h"
+#include "estimators/equipment_budget.h"
 #include "estimators/fit_checks.h"
 #include "estimators/noise_fit.h"
 #include "estimators/noise_likelihood.h"
@@ -268,6 +269,10 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   out.spec = MakeFittedSpec(plan, in.nominal, out.runs, out.estimate, full_scale_deg_s, in.provenance, in.options,
                             out.allan ? &*out.allan : nullptr);
   RefuseImplausible(out.spec, plan.grade, out.runs.front().observations.data_path);
+  // The equipment's share of every sigma (from the first run's bins).
+  ApplyBudget(EquipmentBudget(plan, out.runs.front().observations.bins, out.runs.front().fit, in.nominal,
+                              units::DegSToDegH(full_scale_deg_s), shared),
+              &out.spec);
   out.spec.fit->notes = DataNotes(plan, out.runs);
   out.spec.fit->term_selection = TermSelectionNote(options);
   AddFaultNotes(plan, in, &out);

@@ -79,13 +79,29 @@ void ReadFitTerms(const YAML::Node& fit, const std::string& path, TermSettings* 
   }
 }
 
+// equipment: {table_rate_ppm, table_rate_offset_deg_s, tilt_mrad,
+// temperature_C}, standard uncertainties (not negative).
+void ReadEquipment(const YAML::Node& e, const std::string& path, Equipment* out) {
+  RequireMap(e, "'equipment'", path);
+  CheckKeys(e, {"table_rate_ppm", "table_rate_offset_deg_s", "tilt_mrad", "temperature_C"}, "'equipment'", path);
+  const auto read = [&](const char* key, std::optional<double>* v) {
+    if (!e[key]) return;
+    *v = ReadNumber(e[key], std::string("'equipment.") + key + "'", path);
+    if (!(**v >= 0)) throw Error(path, LineOf(e[key]), std::string("'equipment.") + key + "' must not be negative");
+  };
+  read("table_rate_ppm", &out->table_rate_ppm);
+  read("table_rate_offset_deg_s", &out->table_rate_offset_deg_s);
+  read("tilt_mrad", &out->tilt_mrad);
+  read("temperature_C", &out->temperature_C);
+}
+
 }  // namespace
 
 Plan ReadPlan(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
   CheckVersion(root, "gyrocal_plan", kPlanMajorVersion, path);
   CheckKeys(root, {"gyrocal_plan", "name", "description", "determines", "site", "sample_rate_hz", "T_ref_C",
-                   "settle_s", "S0_arcsec_per_pulse", "fit", "grade", "stations"},
+                   "settle_s", "S0_arcsec_per_pulse", "fit", "grade", "equipment", "stations"},
             "plan", path);
   Plan plan;
   plan.path = path;
@@ -109,6 +125,7 @@ Plan ReadPlan(const std::string& path) {
   }
   if (root["grade"] && !ParseGrade(ReadString(root["grade"], "'grade'", path), &plan.grade))
     throw Error(path, LineOf(root["grade"]), "'grade' must be navigation, tactical, industrial or consumer");
+  if (root["equipment"]) ReadEquipment(root["equipment"], path, &plan.equipment);
   if (root["fit"]) ReadFitTerms(root["fit"], path, &plan.fit_terms, &plan.fit_exclude);
   const YAML::Node stations = root["stations"];
   if (!stations || !stations.IsSequence() || stations.size() == 0)

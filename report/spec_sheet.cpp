@@ -4,6 +4,8 @@
 // plots. One self-contained HTML file (no scripts, no external resources).
 #include "report/spec_sheet.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstdio>
 
@@ -281,6 +283,34 @@ std::string WarningBox(const Spec& s) {
          "model that misses its data</p>\n<ul>\n" + items + "</ul></div>\n";
 }
 
+// The equipment's share of each sigma (the spec's uncertainty_budget), as
+// a table: type A, each equipment term, combined.
+std::string BudgetTable(const Spec& s) {
+  for (const auto& [key, text] : s.extra) {
+    if (key != "uncertainty_budget") continue;
+    const auto doc = nlohmann::ordered_json::parse(text, nullptr, false);
+    if (doc.is_discarded() || !doc.contains("parameters")) return "";
+    std::string h = "<h2>Uncertainty budget</h2>\n<p>1-sigma shares: type A from the data, type B from each "
+                    "uncertainty of the test equipment (the plan's <code>equipment</code>, propagated through the "
+                    "fit), combined as the root sum of squares. The sigmas above are the combined ones.</p>\n<table>";
+    bool head = true;
+    for (const auto& [param, row] : doc["parameters"].items()) {
+      if (head) {
+        h += "<tr><th>parameter</th>";
+        for (const auto& [term, v] : row.items()) h += "<th>" + XmlEscape(term) + "</th>";
+        h += "</tr>\n";
+        head = false;
+      }
+      h += "<tr><td><code>" + XmlEscape(param) + "</code></td>";
+      for (const auto& [term, v] : row.items())
+        h += "<td class=\"num\">" + UpperBoundText(v.get<double>()) + "</td>";
+      h += "</tr>\n";
+    }
+    return h + "</table>\n";
+  }
+  return "";
+}
+
 // Every note of the fit on its data (faults, clips, exclusions, the sign
 // check), then the changes made to the data.
 std::string DataNotes(const Spec& s) {
@@ -344,6 +374,7 @@ std::string SpecSheetHtml(const Spec& s, const std::string& spec_path, const All
   h += ParamRow(s, "bias temperature-rate sensitivity", "bias_Tdot_deg_h_per_C_min");
   h += ParamRow(s, "scale-factor temperature sensitivity", "eps_K_T1_ppm_per_C") + "</table>\n";
   h += "<div class=\"plot\">" + BiasPlot(s) + "</div>\n";
+  h += BudgetTable(s);
   h += DataNotes(s);
   h += "<h2>Provenance</h2>\n" + ProvenanceList(s) + "</body></html>\n";
   return h;

@@ -2,13 +2,16 @@
 // spikes in the drift station or in one rate station, a span excluded, a
 // station left out, a gap. Each is named with its station, recorded in the
 // spec, and, when clipped or excluded, the result comes back to the clean
-// one.
+// one. Then what the customer reads of such a fit: the warnings on the
+// sheet, and the test equipment's share of every sigma.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <functional>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "calib/spec.h"
 #include "cli/gyrocal_runner.h"
@@ -264,6 +267,57 @@ TEST(CliFaults, PlausibleRangesFollowTheGrade) {
   const Spec fitted = c.Fit(c.clean, "", &r);
   EXPECT_NEAR(Param(fitted, "bias_deg_h"), 288, 3 * Sigma(fitted, "bias_deg_h"));
   EXPECT_NEAR(Param(fitted, "eps_K_ppm"), 20000, 3 * Sigma(fitted, "eps_K_ppm"));
+}
+
+// The equipment's uncertainties in every sigma. A table rate known to 10
+// ppm adds 10 (1 + 1e-6 eps_K) = 9.9965 ppm to eps_K's sigma; a level known
+// to 1 mrad about east turns the vertical Earth rate by 1e-3 Omega
+// cos(48.1 deg) = 0.010044 deg/h, the bias's share. The sigmas are the
+// combined ones, the budget is in the spec and on the sheet.
+TEST(CliFaults, TheEquipmentsShareIsInEverySigma) {
+  Campaign c;
+  std::string text = kPlan;
+  text.replace(text.find("stations:"), 9, "equipment: {table_rate_ppm: 10, tilt_mrad: 1}\nstations:");
+  const std::string plan = c.dir.Write("equipment.yaml", text);
+  Result r;
+  const Spec plain = c.Fit(c.clean, "", &r);
+  r = Gyrocal("fit --plan " + plan + " --data " + c.clean + " --out " + c.dir.File("e.yaml"), c.dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Spec spec = ReadSpec(c.dir.File("e.yaml"));
+  std::string budget;
+  for (const auto& [key, value] : spec.extra)
+    if (key == "uncertainty_budget") budget = value;
+  ASSERT_FALSE(budget.empty());
+  const auto b = nlohmann::json::parse(budget)["parameters"];
+  EXPECT_NEAR(b["eps_K_ppm"]["table_rate_ppm"].get<double>(), 10 * (1 - 350e-6), 1e-3);
+  const double earth_deg_h = 7.2921150e-5 * 180 / M_PI * 3600;
+  EXPECT_NEAR(b["bias_deg_h"]["tilt_mrad (about east)"].get<double>(), 1e-3 * earth_deg_h * std::cos(48.1 * M_PI / 180),
+              2e-4);
+  EXPECT_NEAR(b["eps_K_ppm"]["type_a"].get<double>(), Sigma(plain, "eps_K_ppm"), 1e-12);
+  EXPECT_DOUBLE_EQ(Sigma(spec, "eps_K_ppm"), b["eps_K_ppm"]["combined"].get<double>());
+  EXPECT_NEAR(Sigma(spec, "eps_K_ppm"), std::hypot(Sigma(plain, "eps_K_ppm"), 10 * (1 - 350e-6)), 1e-3);
+  ASSERT_TRUE(spec.covariance);
+  EXPECT_NEAR(std::sqrt(spec.covariance->matrix(0, 0)), Sigma(spec, "eps_K_ppm"), 1e-9);
+  r = Gyrocal("report --spec " + c.dir.File("e.yaml") + " --out " + c.dir.File("e.html"), c.dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string html = testing::ReadText(c.dir.File("e.html"));
+  EXPECT_NE(html.find("<h2>Uncertainty budget</h2>"), std::string::npos);
+  EXPECT_NE(html.find("input per output; the output is 350"), std::string::npos);
+}
+
+// A result that rests on a fault says so at the top of the sheet.
+TEST(CliFaults, TheSheetWarnsOfAFaultFirst) {
+  Campaign c;
+  Result r;
+  c.Fit(c.Burst("burst.csv", "sf-50", 10), "", &r);
+  r = Gyrocal("report --spec " + c.dir.File("fit.yaml") + " --out " + c.dir.File("s.html"), c.dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string html = testing::ReadText(c.dir.File("s.html"));
+  const size_t warn = html.find("Warnings: these results rest on data the fit found faulty");
+  ASSERT_NE(warn, std::string::npos);
+  EXPECT_LT(warn, html.find("<h2>1. Scale factor</h2>"));
+  EXPECT_NE(html.find("station sf-50: 10 samples beyond 10 robust sigmas", warn), std::string::npos);
+  EXPECT_NE(html.find("<h2>Notes on the data</h2>"), std::string::npos);
 }
 
 // The shipped acceptance campaign with every plan rate and the output

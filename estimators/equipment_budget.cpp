@@ -1,0 +1,127 @@
+#include "estimators/equipment_budget.h"
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <functional>
+
+#include "calib/frames.h"
+#include "calib/kinematics.h"
+#include "calib/units.h"
+
+namespace gyrocal {
+
+namespace {
+
+using BinChange = std::function<void(const Station&, Bin*)>;
+
+// The final fit's terms held as they were chosen: kept ones estimated,
+// dropped ones held, so that a small change of the data cannot change the
+// model (and jump).
+FitOptions SameTerms(const FitResult& fit, FitOptions options) {
+  options.select_terms = false;
+  for (int k = kNumCoreParams; k < kNumParams; ++k) {
+    if (options.terms[k].mode != TermMode::kAuto) continue;
+    if (fit.id.is_determined[k]) {
+      options.terms[k].mode = TermMode::kFree;
+    } else {
+      options.terms[k].mode = TermMode::kFixed;
+      options.terms[k].value = FileValue(fit.blocks, k);
+    }
+  }
+  return options;
+}
+
+// The table's rate in the bin (the measured one where the data has it).
+double TableRate_deg_s(const Station& st, const Bin& b) { return b.table_rate_deg_s.value_or(st.table_rate_deg_s); }
+
+// The shift of every parameter when each bin is changed as `change` does.
+std::array<double, kParams.size()> Shift(const Plan& plan, const std::vector<Bin>& bins, const FitResult& fit,
+                                         const Spec* nominal, double full_scale_deg_h, const FitOptions& same,
+                                         const BinChange& change) {
+  std::vector<Bin> changed = bins;
+  for (Bin& b : changed) change(plan.stations[b.station], &b);
+  const FitResult moved = FitBins(plan, changed, nominal, plan.T_ref_C, full_scale_deg_h, same);
+  std::array<double, kParams.size()> shift{};
+  if (!moved.converged) return shift;
+  for (int k : fit.id.determined) shift[k] = FileValue(moved.blocks, k) - FileValue(fit.blocks, k);
+  return shift;
+}
+
+// A level error phi_L (rad, about a horizontal axis of L) turns the Earth
+// rate as the case sees it: a static station's by C0^T (phi x Omega); on a
+// turning table only its part along the table axis survives the average.
+BinChange Tilt(const Plan& plan, const Eigen::Vector3d& phi_L) {
+  const Eigen::Vector3d d_earth_L = phi_L.cross(EarthRate_L_deg_h(plan.latitude_deg));
+  return [d_earth_L](const Station& st, Bin* b) {
+    if (st.table_rate_deg_s == 0.0) {
+      b->omega_RA_deg_h += st.C_L_RA0.transpose() * d_earth_L;
+    } else {
+      const Eigen::Vector3d u_RA = st.C_L_RA0.transpose() * st.table_axis_L;
+      b->omega_RA_deg_h += u_RA * st.table_axis_L.dot(d_earth_L);
+    }
+  };
+}
+
+}  // namespace
+
+std::vector<BudgetTerm> EquipmentBudget(const Plan& plan, const std::vector<Bin>& bins, const FitResult& fit,
+                                        const Spec* nominal, double full_scale_deg_h, const FitOptions& options) {
+  std::vector<BudgetTerm> out;
+  const Equipment& e = plan.equipment;
+  if (!e.Any() || !fit.converged) return out;
+  const FitOptions same = SameTerms(fit, options);
+  const auto add = [&](const char* name, double u, const BinChange& change) {
+    out.push_back({name, u, Shift(plan, bins, fit, nominal, full_scale_deg_h, same, change)});
+  };
+  if (e.table_rate_ppm)
+    add("table_rate_ppm", *e.table_rate_ppm, [&](const Station& st, Bin* b) {
+      b->omega_RA_deg_h += 1e-6 * *e.table_rate_ppm * units::DegSToDegH(TableRate_deg_s(st, *b)) *
+                           StationKinematics(plan, st).TableAxis_RA();
+    });
+  if (e.table_rate_offset_deg_s)
+    add("table_rate_offset_deg_s", *e.table_rate_offset_deg_s, [&](const Station& st, Bin* b) {
+      if (st.table_rate_deg_s != 0.0)
+        b->omega_RA_deg_h += units::DegSToDegH(*e.table_rate_offset_deg_s) * StationKinematics(plan, st).TableAxis_RA();
+    });
+  if (e.tilt_mrad) {
+    const double phi = 1e-3 * *e.tilt_mrad;
+    add("tilt_mrad (about east)", *e.tilt_mrad, Tilt(plan, Eigen::Vector3d(phi, 0, 0)));
+    add("tilt_mrad (about north)", *e.tilt_mrad, Tilt(plan, Eigen::Vector3d(0, phi, 0)));
+  }
+  if (e.temperature_C)
+    add("temperature_C", *e.temperature_C, [&](const Station&, Bin* b) { b->temp_mean_C += *e.temperature_C; });
+  return out;
+}
+
+void ApplyBudget(const std::vector<BudgetTerm>& budget, Spec* spec) {
+  if (budget.empty()) return;
+  nlohmann::ordered_json section = nlohmann::ordered_json::object();
+  CovarianceSection* cov = spec->covariance ? &*spec->covariance : nullptr;
+  for (size_t k = 0; k < kParams.size(); ++k) {
+    Estimate& p = spec->parameters[k];
+    if (p.undetermined || !p.sigma || p.fixed || p.not_significant) continue;
+    nlohmann::ordered_json row = {{"type_a", *p.sigma}};
+    double sum2 = *p.sigma * *p.sigma;
+    for (const BudgetTerm& t : budget) {
+      row[t.name] = std::abs(t.shift[k]);
+      sum2 += t.shift[k] * t.shift[k];
+    }
+    p.sigma = std::sqrt(sum2);
+    row["combined"] = *p.sigma;
+    section[kParams[k].key] = row;
+  }
+  if (cov)
+    for (const BudgetTerm& t : budget)
+      for (size_t a = 0; a < cov->parameters.size(); ++a)
+        for (size_t b = 0; b < cov->parameters.size(); ++b)
+          cov->matrix(a, b) += t.shift[ParamIndex(cov->parameters[a])] * t.shift[ParamIndex(cov->parameters[b])];
+  nlohmann::ordered_json doc = {{"note", "1-sigma shares: type_a from the data, then each equipment term's (type B, "
+                                         "the plan's equipment propagated through the fit), combined = root sum of "
+                                         "squares; every sigma and the covariance include them"},
+                                {"parameters", section}};
+  spec->extra.emplace_back("uncertainty_budget", doc.dump());
+}
+
+}  // namespace gyrocal

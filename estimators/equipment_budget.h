@@ -1,0 +1,40 @@
+// equipment_budget.h: the test equipment's share of each fitted sigma.
+//
+// The plan's `equipment` gives standard uncertainties (type B) of the rate
+// table's rate (relative, and an offset), of its level (a tilt about each
+// horizontal axis) and of the chamber's temperature. Each is propagated
+// through the fit: the bins are changed as that equipment error would
+// change them, fitted again with the same terms, and the shift of each
+// parameter is its share (the fit is linear in these, so the shift is the
+// Jacobian's propagation). The combined sigma is the root sum of squares of
+// the data's own (type A) and every share; the covariance adds each shift's
+// outer product.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "calib/observations.h"
+#include "calib/plan.h"
+#include "calib/spec.h"
+#include "estimators/fit.h"
+
+namespace gyrocal {
+
+struct BudgetTerm {
+  std::string name;  // the plan's equipment key, e.g. "table_rate_ppm"
+  double u = 0;      // its standard uncertainty, in the key's unit
+  std::array<double, kParams.size()> shift{};  // file units, per parameter
+};
+
+// The shares of every equipment term the plan gives (empty without one).
+std::vector<BudgetTerm> EquipmentBudget(const Plan& plan, const std::vector<Bin>& bins, const FitResult& fit,
+                                        const Spec* nominal, double full_scale_deg_h, const FitOptions& options);
+
+// Combines the shares into the spec's sigmas and covariance, and records the
+// budget as the spec's `uncertainty_budget`: per determined parameter its
+// type A sigma, each term's share and the combined sigma.
+void ApplyBudget(const std::vector<BudgetTerm>& budget, Spec* spec);
+
+}  // namespace gyrocal
