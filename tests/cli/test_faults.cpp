@@ -249,7 +249,8 @@ TEST(CliFaults, ARobustLossDownWeightsTheGlitchedStationAlone) {
 
 // A consumer MEMS gyro (bias 288 deg/h, eps_K 2%): beyond a tactical gyro's
 // plausible range, so refused as a likely unit mistake with a hint naming
-// the plan's grade; with `grade: consumer` it is fitted.
+// the plan's grade; with `grade: consumer` it is fitted. Its data 100 times
+// too large is refused with the ratio named (100 / 1.02 = 98).
 TEST(CliFaults, PlausibleRangesFollowTheGrade) {
   Campaign c;
   const std::string mems = c.dir.Write(
@@ -261,6 +262,23 @@ TEST(CliFaults, PlausibleRangesFollowTheGrade) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("outside its plausible range for a tactical gyro"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("grade: navigation, tactical, industrial or consumer"), std::string::npos) << r.err;
+  // Data 100 times too large is named as such, whatever the grade.
+  std::string scaled;
+  {
+    std::istringstream in(testing::ReadText(c.clean));
+    for (std::string line; std::getline(in, line);) {
+      if (line[0] != '#' && line.rfind("time_s", 0) != 0) {
+        const size_t c2 = line.find(',', line.find(',') + 1), c3 = line.find(',', c2 + 1);
+        line = line.substr(0, c2 + 1) + std::to_string(100 * std::stod(line.substr(c2 + 1, c3 - c2 - 1))) + line.substr(c3);
+      }
+      scaled += line + "\n";
+    }
+  }
+  r = Gyrocal("fit --plan " + c.plan + " --data " + c.dir.Write("x100.csv", scaled) + " --out " + c.dir.File("m.yaml"),
+              c.dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("(the output is 98"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a unit or sign mistake"), std::string::npos) << r.err;
   std::string text = kPlan;
   text.replace(text.find("stations:"), 9, "grade: consumer\nstations:");
   c.plan = c.dir.Write("consumer.yaml", text);
