@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 
 #include "calib/error.h"
@@ -88,6 +89,53 @@ bool PlanHasTemperatures(const Plan& plan) {
   for (const Station& st : plan.stations)
     if (st.temp_C != plan.T_ref_C || st.temp_ramp_C_per_min != 0.0) return true;
   return false;
+}
+
+// The covariance without the parameter `key` (its row and column).
+void DropFromCovariance(const std::string& key, Spec* spec) {
+  if (!spec->covariance) return;
+  CovarianceSection& c = *spec->covariance;
+  const auto at = std::find(c.parameters.begin(), c.parameters.end(), key);
+  if (at == c.parameters.end()) return;
+  const int i = static_cast<int>(at - c.parameters.begin()), n = static_cast<int>(c.parameters.size());
+  std::vector<int> keep;
+  for (int j = 0; j < n; ++j)
+    if (j != i) keep.push_back(j);
+  Eigen::MatrixXd m(n - 1, n - 1);
+  for (int a = 0; a < n - 1; ++a)
+    for (int b = 0; b < n - 1; ++b) m(a, b) = c.matrix(keep[a], keep[b]);
+  c.matrix = m;
+  c.parameters.erase(at);
+}
+
+// A plan at one temperature does not test the temperature terms: what a
+// chamber's drift of a few tenths of a degree lets the fit say of them is
+// no test, and the spec calls them "not tested" (no value, no bound) unless
+// the data span this much.
+constexpr double kTestedTemperatureSpan_C = 2.0;
+void MarkTemperatureTermsNotTested(const Plan& plan, const std::vector<RunFit>& runs, Spec* spec) {
+  if (PlanHasTemperatures(plan)) return;
+  double lo = INFINITY, hi = -INFINITY;
+  for (const RunFit& r : runs)
+    for (const Bin& b : r.observations.bins) {
+      lo = std::min(lo, b.temp_mean_C);
+      hi = std::max(hi, b.temp_mean_C);
+    }
+  if (hi - lo >= kTestedTemperatureSpan_C) return;
+  char note[160];
+  std::snprintf(note, sizeof note, "not tested: the plan holds one temperature (the data span %.2g degC)",
+                std::max(0.0, hi - lo));
+  for (const char* key : {"eps_K_T1_ppm_per_C", "bias_T1_deg_h_per_C", "bias_T2_deg_h_per_C2",
+                          "bias_Tdot_deg_h_per_C_min"}) {
+    Estimate& e = spec->Param(key);
+    if (e.fixed) continue;
+    DropFromCovariance(key, spec);
+    e.undetermined = true;
+    e.not_significant = false;
+    e.sigma.reset();
+    e.upper_bound.reset();
+    e.note = note;
+  }
 }
 
 std::vector<std::string> DataNotes(const Plan& plan, const std::vector<RunFit>& runs) {
@@ -274,6 +322,7 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   out.spec = MakeFittedSpec(plan, in.nominal, out.runs, out.estimate, full_scale_deg_s, in.provenance, in.options,
                             out.allan ? &*out.allan : nullptr);
   RefuseImplausible(out.spec, plan.grade, out.runs.front().observations.data_path);
+  MarkTemperatureTermsNotTested(plan, out.runs, &out.spec);
   // The equipment's share of every sigma (from the first run's bins).
   ApplyBudget(EquipmentBudget(plan, out.runs.front().observations.bins, out.runs.front().fit, in.nominal,
                               units::DegSToDegH(full_scale_deg_s), shared),

@@ -24,6 +24,8 @@ namespace {
 
 // The value and its 1-sigma, rounded to the sigma.
 std::string Cell(const Estimate& e) {
+  if (e.undetermined && e.note.rfind("not tested", 0) == 0)
+    return "<td colspan=\"2\" class=\"und\">" + XmlEscape(e.note) + "</td>";
   if (e.undetermined)
     return "<td colspan=\"2\" class=\"und\">undetermined: the tests did not determine it" +
            (e.upper_bound ? "; at most " + UpperBoundText(*e.upper_bound) : std::string()) + "</td>";

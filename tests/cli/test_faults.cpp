@@ -323,6 +323,32 @@ TEST(CliFaults, TheEquipmentsShareIsInEverySigma) {
   EXPECT_NE(html.find("input per output; the output is 350"), std::string::npos);
 }
 
+// A plan at one temperature does not test the temperature terms: with a
+// chamber drifting 0.1 degC the fit could bound them, but that is no test,
+// so the spec and the sheet say "not tested", with no value and no bound.
+TEST(CliFaults, TemperatureTermsOfAOneTemperaturePlanAreNotTested) {
+  Campaign c;
+  std::istringstream in(testing::ReadText(c.clean));
+  std::string data;
+  int row = 0;
+  for (std::string line; std::getline(in, line);) {
+    if (line[0] != '#' && line.rfind("time_s", 0) != 0)
+      line = line.substr(0, line.rfind(',') + 1) + std::to_string(25 + 0.05 * std::sin(++row / 20000.0));
+    data += line + "\n";
+  }
+  Result r;
+  const Spec spec = c.Fit(c.dir.Write("drifting.csv", data), "", &r);
+  for (const char* key : {"bias_T1_deg_h_per_C", "eps_K_T1_ppm_per_C", "bias_Tdot_deg_h_per_C_min"}) {
+    const Estimate& e = spec.Param(key);
+    EXPECT_TRUE(e.undetermined) << key;
+    EXPECT_FALSE(e.upper_bound) << key;
+    EXPECT_EQ(e.note.rfind("not tested: the plan holds one temperature", 0), 0u) << key << ": " << e.note;
+  }
+  r = Gyrocal("report --spec " + c.dir.File("fit.yaml") + " --out " + c.dir.File("t.html"), c.dir);
+  EXPECT_NE(testing::ReadText(c.dir.File("t.html")).find("not tested: the plan holds one temperature"),
+            std::string::npos);
+}
+
 // A result that rests on a fault says so at the top of the sheet.
 TEST(CliFaults, TheSheetWarnsOfAFaultFirst) {
   Campaign c;
