@@ -653,9 +653,6 @@ PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions
   const BinCovariance cov = CovarianceOfBins(bins, NoiseOf(spec), ids);
   const CostList costs =
       BuildResiduals(bins, WhiteningOf(cov), spec.T_ref_C, units::DegSToDegH(FullScaleFor_deg_s(plan, &spec)));
-  Eigen::VectorXd r;
-  Eigen::MatrixXd J;
-  Evaluate(costs, spec.Blocks(), &r, &J);
   PlanCheck out;
   out.bins = static_cast<int>(bins.size());
   std::array<bool, kParams.size()> all{}, expected{};
@@ -664,8 +661,10 @@ PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions
     all[k] = !out.fixed[k];
     expected[k] = all[k] && (IsCoreParam(k) || terms[k].mode == TermMode::kFree || spec.parameters[k].value != 0.0);
   }
-  SigmasOf(Identify(J, all), &out.sigma_all_terms);
-  SigmasOf(Identify(J, expected), &out.sigma);
+  // The fit's own decisions (IdentifyAt: a parameter whose second-order
+  // change is large against its sigma is undetermined, as in the fit).
+  SigmasOf(IdentifyAt(costs, spec.Blocks(), all), &out.sigma_all_terms);
+  SigmasOf(IdentifyAt(costs, spec.Blocks(), expected), &out.sigma);
   return out;
 }
 

@@ -15,6 +15,7 @@
 #include "calib/error.h"
 #include "calib/output_kind.h"
 #include "calib/simulate.h"
+#include "calib/units.h"
 #include "estimators/allan_analysis.h"
 #include "estimators/campaign.h"
 #include "estimators/fit.h"
@@ -58,7 +59,10 @@ py::dict Allan(py::array_t<double, py::array::c_style | py::array::forcecast> ra
     o.tau_list_s = taus.cast<std::vector<double>>();
   }
   o.unit = unit;
-  o.rate_to_deg_h = unit == "deg_h" ? 1.0 : unit == "deg_s" ? 3600.0 : unit == "rad_s" ? 3600.0 * 180.0 / M_PI : 0.0;
+  o.rate_to_deg_h = unit == "deg_h"   ? 1.0
+                    : unit == "deg_s" ? units::DegSToDegH(1.0)
+                    : unit == "rad_s" ? units::RadSToDegH(1.0)
+                                      : 0.0;
   if (o.rate_to_deg_h == 0) throw Error("unit: '" + unit + "' is not deg_h, deg_s or rad_s");
   o.clip_outliers_k = clip_outliers;
   o.fit.tau_min_s = tau_min_s;

@@ -349,6 +349,31 @@ TEST(CliFaults, TemperatureTermsOfAOneTemperaturePlanAreNotTested) {
             std::string::npos);
 }
 
+// plan check makes the fit's decisions: on a rate-table plan (IRA up only)
+// the misalignment is undetermined for both, and the sigmas agree within
+// 10% with the fit's of a simulated run.
+TEST(CliFaults, PlanCheckAgreesWithTheFit) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR;
+  const std::string plan = source + "/testplans/rate_table_scale_factor.yaml";
+  const std::string spec = source + "/data/specs/table1_fog.yaml";
+  const Result check = Gyrocal("plan check --plan " + plan + " --spec " + spec + " --format json", dir);
+  ASSERT_EQ(check.code, 0) << check.err;
+  const auto j = nlohmann::json::parse(check.out)["parameters"];
+  EXPECT_TRUE(j["theta_x_mrad"].value("undetermined", false)) << j["theta_x_mrad"];
+  EXPECT_TRUE(j["theta_y_mrad"].value("undetermined", false)) << j["theta_y_mrad"];
+  ASSERT_EQ(Gyrocal("simulate --spec " + spec + " --plan " + plan + " --out " + dir.File("d.csv") + " --seed 5", dir).code,
+            0);
+  const Result fit = Gyrocal("fit --plan " + plan + " --data " + dir.File("d.csv") + " --nominal " + spec + " --out " +
+                                 dir.File("f.yaml"),
+                             dir);
+  ASSERT_EQ(fit.code, 0) << fit.err;
+  const Spec fitted = ReadSpec(dir.File("f.yaml"));
+  EXPECT_TRUE(fitted.Param("theta_x_mrad").undetermined);
+  for (const char* key : {"eps_K_ppm", "bias_deg_h"})
+    EXPECT_NEAR(j[key]["sigma"].get<double>() / Sigma(fitted, key), 1.0, 0.10) << key;
+}
+
 // A result that rests on a fault says so at the top of the sheet.
 TEST(CliFaults, TheSheetWarnsOfAFaultFirst) {
   Campaign c;
