@@ -804,8 +804,11 @@ void UpperBounds(const std::vector<AdevPoint>& pts, double rate_to_deg_h, NoiseF
 Fit DropFilteredPoints(double rate_to_deg_h, bool model_filter, Fit best, std::vector<AdevPoint>* pts,
                        NoiseFitResult* out) {
   for (int drop = 0; drop < 2 && pts->size() > 6; ++drop) {
-    // Judged by the model of the points above it, which it did not pull.
+    // Judged by the model of the points above it, which it did not pull. A
+    // point above the model it pulled would lie higher still over the
+    // model without it: no need to fit that one.
     const AdevPoint first = pts->front();
+    if (std::log(first.adev * rate_to_deg_h) >= 0.5 * std::log(ModelAvar(best, first.tau_s))) break;
     const std::vector<AdevPoint> rest(pts->begin() + 1, pts->end());
     TermSelector selector(rest, rate_to_deg_h, model_filter);
     const Fit without = selector.Choose();
