@@ -323,6 +323,7 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
                             out.allan ? &*out.allan : nullptr);
   RefuseImplausible(out.spec, plan.grade, out.runs.front().observations.data_path);
   MarkTemperatureTermsNotTested(plan, out.runs, &out.spec);
+  RecordTestConditions(plan, &out.spec);
   // The equipment's share of every sigma (from the first run's bins).
   ApplyBudget(EquipmentBudget(plan, out.runs.front().observations.bins, out.runs.front().fit, in.nominal,
                               units::DegSToDegH(full_scale_deg_s), shared),

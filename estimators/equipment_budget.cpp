@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -122,6 +123,38 @@ void ApplyBudget(const std::vector<BudgetTerm>& budget, Spec* spec) {
                                          "squares; every sigma and the covariance include them"},
                                 {"parameters", section}};
   spec->extra.emplace_back("uncertainty_budget", doc.dump());
+}
+
+void RecordTestConditions(const Plan& plan, Spec* spec) {
+  std::vector<double> rates, temps;
+  double total_s = 0, allan_s = 0;
+  for (const Station& st : plan.stations) {
+    rates.push_back(st.table_rate_deg_s);
+    temps.push_back(st.temp_C);
+    total_s += st.duration_s;
+    if (st.allan) allan_s += st.duration_s;
+  }
+  const auto distinct = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    return v;
+  };
+  nlohmann::ordered_json c = {{"site_latitude_deg", plan.latitude_deg},
+                              {"sample_rate_hz", plan.sample_rate_hz},
+                              {"stations", plan.stations.size()},
+                              {"table_rates_deg_s", distinct(rates)},
+                              {"temperatures_C", distinct(temps)},
+                              {"duration_s", total_s},
+                              {"allan_station_s", allan_s},
+                              {"grade", GradeName(plan.grade)}};
+  const Equipment& e = plan.equipment;
+  nlohmann::ordered_json eq = nlohmann::ordered_json::object();
+  if (e.table_rate_ppm) eq["table_rate_ppm"] = *e.table_rate_ppm;
+  if (e.table_rate_offset_deg_s) eq["table_rate_offset_deg_s"] = *e.table_rate_offset_deg_s;
+  if (e.tilt_mrad) eq["tilt_mrad"] = *e.tilt_mrad;
+  if (e.temperature_C) eq["temperature_C"] = *e.temperature_C;
+  c["equipment"] = eq.empty() ? nlohmann::ordered_json("not given") : eq;
+  spec->extra.emplace_back("test_conditions", c.dump());
 }
 
 }  // namespace gyrocal

@@ -37,4 +37,10 @@ std::vector<BudgetTerm> EquipmentBudget(const Plan& plan, const std::vector<Bin>
 // type A sigma, each term's share and the combined sigma.
 void ApplyBudget(const std::vector<BudgetTerm>& budget, Spec* spec);
 
+// The test conditions the spec rests on, from the plan, as the spec's
+// `test_conditions` section: site latitude, sample rate, the table rates and
+// temperature setpoints, the stations' total and the Allan stations'
+// durations, and the equipment's uncertainties.
+void RecordTestConditions(const Plan& plan, Spec* spec);
+
 }  // namespace gyrocal

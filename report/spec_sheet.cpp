@@ -313,6 +313,33 @@ std::string BudgetTable(const Spec& s) {
   return "";
 }
 
+// The test conditions the spec rests on (its test_conditions section).
+std::string TestConditions(const Spec& s) {
+  for (const auto& [key, text] : s.extra) {
+    if (key != "test_conditions") continue;
+    const auto c = nlohmann::ordered_json::parse(text, nullptr, false);
+    if (c.is_discarded()) return "";
+    const auto list = [](const nlohmann::ordered_json& v, const char* unit) {
+      std::string out;
+      for (const auto& x : v) out += (out.empty() ? "" : ", ") + FormatDouble(x.get<double>());
+      return out + " " + unit;
+    };
+    std::string h = "<h2>Test conditions</h2>\n<table class=\"id\">\n";
+    h += "<tr><th>site latitude</th><td>" + FormatDouble(c.value("site_latitude_deg", 0.0)) + " deg</td></tr>\n";
+    h += "<tr><th>sample rate</th><td>" + FormatDouble(c.value("sample_rate_hz", 0.0)) + " Hz</td></tr>\n";
+    h += "<tr><th>table rates</th><td>" + list(c["table_rates_deg_s"], "deg/s") + "</td></tr>\n";
+    h += "<tr><th>temperatures</th><td>" + list(c["temperatures_C"], "degC") + "</td></tr>\n";
+    h += "<tr><th>duration</th><td>" + FormatDouble(c.value("duration_s", 0.0)) + " s in " +
+         std::to_string(c.value("stations", 0)) + " stations; static drift (Allan) " +
+         FormatDouble(c.value("allan_station_s", 0.0)) + " s</td></tr>\n";
+    h += "<tr><th>equipment (1-sigma)</th><td>" + XmlEscape(c["equipment"].is_string() ? c["equipment"].get<std::string>()
+                                                                                       : c["equipment"].dump()) +
+         "</td></tr>\n";
+    return h + "</table>\n";
+  }
+  return "";
+}
+
 // Every note of the fit on its data (faults, clips, exclusions, the sign
 // check), then the changes made to the data.
 std::string DataNotes(const Spec& s) {
@@ -348,7 +375,7 @@ std::string SpecSheetHtml(const Spec& s, const std::string& spec_path, const All
        "w_out = (I + E + D) / (1 + 1e-6 eps_K); reference temperature T_ref = " +
        FormatDouble(s.T_ref_C) +
        " degC. 1-sigma uncertainties, every value rounded to its sigma (two digits of sigma). The scale-factor "
-       "error is IEEE 952's, input per output (S = S0 (1 + eps_K)): a positive eps_K makes the output smaller.</p>\n" + Identity(s) + WarningBox(s);
+       "error is IEEE 952's, input per output (S = S0 (1 + eps_K)): a positive eps_K makes the output smaller.</p>\n" + Identity(s) + WarningBox(s) + TestConditions(s);
   h += "<h2>1. Scale factor</h2>\n" + std::string(kTableHead);
   h += ParamRow(s, "scale-factor error eps_K (about IA)", "eps_K_ppm");
   h += EpsKWordsRow(s);

@@ -320,6 +320,9 @@ TEST(CliFaults, TheEquipmentsShareIsInEverySigma) {
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string html = testing::ReadText(c.dir.File("e.html"));
   EXPECT_NE(html.find("<h2>Uncertainty budget</h2>"), std::string::npos);
+  EXPECT_NE(html.find("<h2>Test conditions</h2>"), std::string::npos);
+  EXPECT_NE(html.find("<tr><th>site latitude</th><td>48.1 deg</td></tr>"), std::string::npos);
+  EXPECT_NE(html.find("-300, -50, -10, 0, 10, 50, 300 deg/s"), std::string::npos);
   EXPECT_NE(html.find("input per output; the output is 350"), std::string::npos);
 }
 
