@@ -275,6 +275,56 @@ bool FitRuns(const Plan& plan, const CampaignInputs& in, double full_scale_deg_s
   return true;
 }
 
+// The options every run is fitted with again when one run keeps an
+// optional term another dropped (the term then estimated in all);
+// *refit says whether any was.
+FitOptions SharedTerms(const FitOptions& options, const std::vector<RunFit>& runs, bool* refit) {
+  FitOptions shared = options;
+  for (int k = kNumCoreParams; k < kNumParams; ++k) {
+    bool kept = false, dropped = false;
+    for (const RunFit& r : runs) {
+      kept = kept || (r.fit.tests[k].tested && !r.fit.tests[k].dropped);
+      dropped = dropped || r.fit.tests[k].dropped;
+    }
+    if (kept && dropped) {
+      shared.terms[k].mode = TermMode::kFree;
+      *refit = true;
+    }
+  }
+  return shared;
+}
+
+// The fitted spec of the converged runs: refused when implausible; the
+// temperature terms a one-temperature plan did not test; the test
+// conditions; the equipment's share of every sigma (from the first run's
+// bins); and every note: the data's, its faults, the checks', chi2's.
+void MakeSpec(const CampaignInputs& in, double full_scale_deg_s, const FitOptions& options, const FitOptions& shared,
+              std::vector<std::string> check_notes, CampaignFit* out) {
+  const Plan& plan = *in.plan;
+  const double full_scale_deg_h = units::DegSToDegH(full_scale_deg_s);
+  out->spec = MakeFittedSpec(plan, in.nominal, out->runs, out->estimate, full_scale_deg_s, in.provenance, in.options,
+                             out->allan ? &*out->allan : nullptr);
+  RefuseImplausible(out->spec, plan.grade, out->runs.front().observations.data_path);
+  MarkTemperatureTermsNotTested(plan, out->runs, &out->spec);
+  RecordTestConditions(plan, &out->spec);
+  const RunFit& first = out->runs.front();
+  ApplyBudget(EquipmentBudget(plan, first.observations.bins, first.fit, in.nominal, full_scale_deg_h, shared),
+              &out->spec);
+  out->spec.fit->notes = DataNotes(plan, out->runs);
+  out->spec.fit->term_selection = TermSelectionNote(options);
+  AddFaultNotes(plan, in, out);
+  for (const RunFit& r : out->runs) {
+    const std::string chi2 =
+        Chi2Note(r.fit, StationInfluences(plan, r.observations.bins, r.fit, in.nominal, full_scale_deg_h, shared));
+    if (!chi2.empty())
+      check_notes.push_back(out->runs.size() > 1 ? chi2 + " (" + r.observations.data_path + ")" : chi2);
+  }
+  auto& notes = out->spec.fit->notes;
+  notes.insert(notes.end(), check_notes.begin(), check_notes.end());
+  if (!in.nominal && !options.noise_model && first.fit.sigma_scale > 1)
+    notes.push_back(ColouredNoiseWarning(first.fit));
+}
+
 }  // namespace
 
 CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> observations) {
@@ -303,44 +353,12 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
       !FitRuns(plan, in, full_scale_deg_s, options, &out))
     return out;
   // The runs share one model: a term any run shows is estimated in all.
-  FitOptions shared = options;
   bool refit = false;
-  for (int k = kNumCoreParams; k < kNumParams; ++k) {
-    bool kept = false, dropped = false;
-    for (const RunFit& r : out.runs) {
-      kept = kept || (r.fit.tests[k].tested && !r.fit.tests[k].dropped);
-      dropped = dropped || r.fit.tests[k].dropped;
-    }
-    if (kept && dropped) {
-      shared.terms[k].mode = TermMode::kFree;
-      refit = true;
-    }
-  }
+  const FitOptions shared = SharedTerms(options, out.runs, &refit);
   if (refit && !FitRuns(plan, in, full_scale_deg_s, shared, &out)) return out;
   out.converged = true;
   out.estimate = CombineRuns(out.runs);
-  out.spec = MakeFittedSpec(plan, in.nominal, out.runs, out.estimate, full_scale_deg_s, in.provenance, in.options,
-                            out.allan ? &*out.allan : nullptr);
-  RefuseImplausible(out.spec, plan.grade, out.runs.front().observations.data_path);
-  MarkTemperatureTermsNotTested(plan, out.runs, &out.spec);
-  RecordTestConditions(plan, &out.spec);
-  // The equipment's share of every sigma (from the first run's bins).
-  ApplyBudget(EquipmentBudget(plan, out.runs.front().observations.bins, out.runs.front().fit, in.nominal,
-                              units::DegSToDegH(full_scale_deg_s), shared),
-              &out.spec);
-  out.spec.fit->notes = DataNotes(plan, out.runs);
-  out.spec.fit->term_selection = TermSelectionNote(options);
-  AddFaultNotes(plan, in, &out);
-  for (const RunFit& r : out.runs) {
-    const std::string chi2 = Chi2Note(r.fit, StationInfluences(plan, r.observations.bins, r.fit, in.nominal,
-                                                                units::DegSToDegH(full_scale_deg_s), shared));
-    if (!chi2.empty())
-      check_notes.push_back(out.runs.size() > 1 ? chi2 + " (" + r.observations.data_path + ")" : chi2);
-  }
-  auto& notes = out.spec.fit->notes;
-  notes.insert(notes.end(), check_notes.begin(), check_notes.end());
-  if (!in.nominal && !options.noise_model && out.runs.front().fit.sigma_scale > 1)
-    out.spec.fit->notes.push_back(ColouredNoiseWarning(out.runs.front().fit));
+  MakeSpec(in, full_scale_deg_s, options, shared, std::move(check_notes), &out);
   return out;
 }
 
