@@ -644,6 +644,45 @@ void SigmasOf(const Identification& id, std::array<std::optional<double>, kParam
 
 }  // namespace
 
+namespace {
+
+// The least tau (octaves from 0.01 s to 1e6 s) where term k's Allan
+// variance exceeds that of every shorter-tau term (Q, N, B below it), or
+// none.
+std::optional<double> TauWhereTermShows_s(const NoiseTerms& t, NoiseIndex k) {
+  for (double tau = 0.01; tau < 1e6; tau *= 2) {
+    double below = 0;
+    for (int j = kQ_arcsec; j < k; ++j) below += TermAvar_deg_h2(t, static_cast<NoiseIndex>(j), tau);
+    if (TermAvar_deg_h2(t, k, tau) > below) return tau;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> NoiseReach(const Plan& plan, const Spec& spec) {
+  double longest_s = 0;
+  for (const Station& st : plan.stations)
+    if (st.allan) longest_s = std::max(longest_s, st.duration_s - st.settle_s);
+  const NoiseTerms t = NoiseOf(spec);
+  std::vector<std::string> out;
+  for (NoiseIndex k : {kB_deg_h, kK_deg_h_rt_h, kR_deg_h2}) {
+    if (!(t[k] > 0)) continue;
+    const std::optional<double> tau = TauWhereTermShows_s(t, k);
+    char text[240];
+    if (!tau)
+      std::snprintf(text, sizeof text, "%s: never stands over the terms below it", kNoise[k].key);
+    else if (longest_s <= 0)
+      std::snprintf(text, sizeof text, "%s shows only past about %.3g s; the plan has no allan station", kNoise[k].key,
+                    *tau);
+    else
+      std::snprintf(text, sizeof text, "%s shows only past about %.3g s; the longest allan station reaches %.3g s: %s",
+                    kNoise[k].key, *tau, longest_s / 2, *tau <= longest_s / 2 ? "reached" : "NOT reached");
+    out.push_back(text);
+  }
+  return out;
+}
+
+}  // namespace
+
 PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions& options,
                     const TermSettings* term_settings) {
   const TermSettings& terms = term_settings ? *term_settings : plan.fit_terms;
@@ -665,6 +704,7 @@ PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions
   // change is large against its sigma is undetermined, as in the fit).
   SigmasOf(IdentifyAt(costs, spec.Blocks(), all), &out.sigma_all_terms);
   SigmasOf(IdentifyAt(costs, spec.Blocks(), expected), &out.sigma);
+  out.noise_reach = NoiseReach(plan, spec);
   return out;
 }
 

@@ -146,6 +146,11 @@ struct PlanCheck {
   std::array<std::optional<double>, kParams.size()> sigma, sigma_all_terms;
   std::array<bool, kParams.size()> fixed{};
   int bins = 0;
+  // What the plan's Allan stations can show of the spec's noise terms: for
+  // each of B, K and R the spec gives, the tau from which it stands over the
+  // terms below it, against the longest tau the longest allan station
+  // reaches (half its duration). One line each.
+  std::vector<std::string> noise_reach;
 };
 // terms: the fit's term settings; none = the plan's fit keys.
 PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions& options,

@@ -47,6 +47,7 @@ std::string PlanCheckTable(const PlanCheck& check) {
          "determines\n";
   if (!fixed.empty()) out += "held (--fix): " + fixed + "\n";
   if (!undetermined.empty()) out += "undetermined by this plan: " + undetermined + "\n";
+  for (const std::string& line : check.noise_reach) out += "noise: " + line + "\n";
   return out;
 }
 
@@ -58,6 +59,7 @@ std::string PlanCheckJson(const PlanCheck& check, const std::string& plan_path, 
   j["bins"] = check.bins;
   auto& p = j["parameters"] = nlohmann::ordered_json::object();
   for (size_t k = 0; k < kParams.size(); ++k) p[kParams[k].key] = ParameterJson(check, k);
+  j["noise_reach"] = check.noise_reach;
   return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 

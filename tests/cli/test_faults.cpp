@@ -377,6 +377,22 @@ TEST(CliFaults, PlanCheckAgreesWithTheFit) {
     EXPECT_NEAR(j[key]["sigma"].get<double>() / Sigma(fitted, key), 1.0, 0.10) << key;
 }
 
+// plan check says what the Allan station can show of the noise: with N
+// 0.003 deg/sqrt(h) and B 0.01 deg/h the flicker floor (0.664 B)^2 passes
+// the white line (60 N)^2 / tau at 736 s, first past it on the octave grid
+// at 1311 s; the 5 min station reaches 149 s.
+TEST(CliFaults, PlanCheckSaysWhetherTheNoiseTermsCanBeReached) {
+  Campaign c;
+  const std::string spec = c.dir.Write(
+      "b.yaml", std::string(kSpec) + "  B_deg_h: {value: 0.01}\n");
+  const Result r = Gyrocal("plan check --plan " + c.plan + " --spec " + spec, c.dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("noise: B_deg_h shows only past about 1.31e+03 s; the longest allan station reaches 149 s: NOT "
+                       "reached"),
+            std::string::npos)
+      << r.out;
+}
+
 // A result that rests on a fault says so at the top of the sheet.
 TEST(CliFaults, TheSheetWarnsOfAFaultFirst) {
   Campaign c;
