@@ -60,6 +60,20 @@ bool ParseStationExclusion(const std::string& text, StationExclusion* out, std::
   return true;
 }
 
+std::vector<StationExclusion> MergedExclusions(const Plan& plan, const std::vector<std::string>& texts,
+                                               const std::string& what) {
+  std::vector<StationExclusion> out = plan.fit_exclude;
+  for (const std::string& text : texts) {
+    StationExclusion e;
+    std::string why;
+    if (!ParseStationExclusion(text, &e, &why)) throw Error(what + ": " + why);
+    if (plan.FindStation(e.station) < 0)
+      throw Error(what + ": the plan " + plan.path + " has no station '" + e.station + "'");
+    out.push_back(e);
+  }
+  return out;
+}
+
 int64_t Plan::TotalSamples() const {
   int64_t n = 0;
   for (const auto& s : stations) n += s.num_samples;

@@ -44,6 +44,13 @@ struct StationExclusion {
 // Parses "ID" or "ID:T0-T1"; false (with why) when it is neither.
 bool ParseStationExclusion(const std::string& text, StationExclusion* out, std::string* why);
 
+struct Plan;
+// The plan's fit.exclude, then each of texts ("ID" or "ID:T0-T1"). Throws
+// Error, its message led by `what` (e.g. "--exclude"), for a text that is
+// neither or names a station the plan lacks.
+std::vector<StationExclusion> MergedExclusions(const Plan& plan, const std::vector<std::string>& texts,
+                                               const std::string& what);
+
 // The test equipment's own standard uncertainties (type B), the plan's
 // `equipment`: each is propagated into every fitted sigma.
 struct Equipment {

@@ -90,15 +90,7 @@ void DataOptions::AddTo(po::options_description* desc) {
 
 void DataOptions::ApplyTo(const Plan& plan, ObservationOptions* options) const {
   if (!std::isnan(clip_outliers_k)) options->clip_outliers_k = clip_outliers_k;
-  options->exclude = plan.fit_exclude;
-  for (const std::string& text : exclude) {
-    StationExclusion e;
-    std::string why;
-    if (!ParseStationExclusion(text, &e, &why)) throw Error("--exclude: " + why);
-    if (plan.FindStation(e.station) < 0)
-      throw Error("--exclude: the plan " + plan.path + " has no station '" + e.station + "'");
-    options->exclude.push_back(e);
-  }
+  options->exclude = MergedExclusions(plan, exclude, "--exclude");
 }
 
 std::optional<Spec> ReadNominal(const std::string& path, const Plan& plan) {

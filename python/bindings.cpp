@@ -112,13 +112,7 @@ py::dict Fit(const std::string& plan_path, const std::vector<std::string>& data_
   if (!nominal_path.empty()) nominal = ReadSpec(nominal_path);
   ObservationOptions obs;
   obs.clip_outliers_k = clip_outliers;
-  obs.exclude = plan.fit_exclude;
-  for (const std::string& text : exclude) {
-    StationExclusion e;
-    std::string why;
-    if (!ParseStationExclusion(text, &e, &why)) throw Error("exclude: " + why);
-    obs.exclude.push_back(e);
-  }
+  obs.exclude = MergedExclusions(plan, exclude, "exclude");
   CampaignInputs in;
   in.plan = &plan;
   in.nominal = nominal ? &*nominal : nullptr;
