@@ -36,3 +36,8 @@ target_include_directories(gyrocal_noise_honesty PRIVATE ${PROJECT_SOURCE_DIR}/t
 add_executable(gyrocal_triad_honesty triad_honesty.cpp)
 target_link_libraries(gyrocal_triad_honesty PRIVATE gyrocal::estimators gyrocal::io gyrocal_warnings)
 target_compile_definitions(gyrocal_triad_honesty PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The IMU without a table over many simulated hand sessions (docs/imu.md);
+# also writes one session for the demo.
+add_executable(gyrocal_imu_honesty imu_honesty.cpp)
+target_link_libraries(gyrocal_imu_honesty PRIVATE gyrocal::estimators gyrocal::io gyrocal_warnings)

@@ -5,6 +5,7 @@
 gyrocal_library(calib SOURCES
   accept.cpp
   frames.cpp
+  imu.cpp
   kinematics.cpp
   noise.cpp
   observations.cpp
@@ -13,10 +14,12 @@ gyrocal_library(calib SOURCES
   params.cpp
   plausibility.cpp
   plan.cpp
+  pose_detection.cpp
   rng.cpp
   segmentation.cpp
   samples.cpp
   simulate.cpp
+  simulate_imu.cpp
   spec.cpp
   triad.cpp
 )

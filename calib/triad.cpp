@@ -1,5 +1,7 @@
 #include "calib/triad.h"
 
+#include "calib/imu.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -105,13 +107,7 @@ std::array<Estimate, 2> IaEstimates(const Spec& s) {
   return out;
 }
 
-Eigen::Vector3d InputAxis_U(int axis, const double* mis_rad) {
-  const Eigen::Vector3d a_RA = InputAxis_RA(mis_rad);
-  const auto c = GyroCaseAxes(axis);
-  Eigen::Vector3d a_U;
-  for (int k = 0; k < 3; ++k) a_U(c[k]) = a_RA(k);
-  return a_U;
-}
+Eigen::Vector3d InputAxis_U(int axis, const double* mis_rad) { return GyroInputAxis_U(axis, mis_rad); }
 
 namespace {
 

@@ -8,13 +8,14 @@
 #include "calib/plan.h"
 #include "calib/spec.h"
 #include "cli.h"
+#include "io/imu_io.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
 #include "io/triad_spec_io.h"
+#include "imu_commands.h"
 #include "triad_commands.h"
 
 namespace gyrocal::cli {
-
 namespace {
 
 // Per station, the mean raw and compensated rate and, with a plan, the
@@ -58,6 +59,7 @@ int RunCompensate(int argc, char** argv) {
        "full width of the centred window that gives dT/dt from temp_C");
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal compensate --spec S --data D --out C.csv", desc, &vm)) return 0;
+  if (IsImuSpecFile(spec_path)) return CompensateImuAndWrite(spec_path, data_path, out_path);
   std::optional<Plan> plan;
   if (IsTriadSpecFile(spec_path)) {
     if (!plan_path.empty()) plan = ReadPlan(plan_path);
@@ -75,12 +77,10 @@ int RunCompensate(int argc, char** argv) {
   }
   if (vm.count("S0-arcsec-per-pulse")) options.S0_arcsec_per_pulse = vm["S0-arcsec-per-pulse"].as<double>();
   else if (plan && plan->S0_arcsec_per_pulse) options.S0_arcsec_per_pulse = plan->S0_arcsec_per_pulse;
-  const CompensateSummary summary =
-      CompensateCsv(spec, data_path, out_path, options, ProvenanceLine(argc, argv));
+  const CompensateSummary summary = CompensateCsv(spec, data_path, out_path, options, ProvenanceLine(argc, argv));
   if (!summary.had_temperature)
     std::fprintf(stderr, "gyrocal: note: %s has no temp_C column: compensated at T_ref = %g C, dT/dt = 0\n",
                  data_path.c_str(), spec.T_ref_C);
-
   PrintSummary(spec, plan ? &*plan : nullptr, summary);
   std::fprintf(stderr, "gyrocal: wrote %s: %lld rows\n", out_path.c_str(), static_cast<long long>(summary.rows));
   return 0;

@@ -3,8 +3,10 @@
 
 #include "calib/error.h"
 #include "cli.h"
+#include "imu_commands.h"
 #include "triad_commands.h"
 #include "estimators/campaign.h"
+#include "io/imu_io.h"
 #include "io/observations_io.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
@@ -47,22 +49,21 @@ int RunFit(int argc, char** argv) {
   if (!ParseOptions(argc, argv, "gyrocal fit --plan P --data D [--data D2 ...] --out S.yaml", desc, &vm)) return 0;
   if (format != "yaml" && format != "json") throw Error("--format: '" + format + "' is not yaml or json");
   options.loss = ParseLoss(loss);
-
+  const SpecFormat spec_format = format == "json" ? SpecFormat::kJson : SpecFormat::kYaml;
+  if (IsImuPlanFile(plan_path))  // sensor: imu, without a table
+    return FitImuAndWrite({plan_path, data_paths.front(), out_path, spec_format, model, serial,
+                           ProvenanceLine(argc, argv), !vm["all-terms"].as<bool>()});
   const Plan plan = ReadPlan(plan_path);  // a triad's (sensor: triad) goes to triad_commands.h below
   options.terms = term_options.Merged(plan);
   options.select_terms = !vm["all-terms"].as<bool>();
   data_options.ApplyTo(plan, &obs_options);
   const std::optional<Spec> nominal =
       plan.sensor == Sensor::kTriad ? std::nullopt : ReadNominal(nominal_path, plan);
-  std::optional<Spec> reference;
-  if (vm.count("reference")) reference = ReadSpec(vm["reference"].as<std::string>());
-  CampaignInputs in;
-  in.plan = &plan;
-  in.nominal = nominal ? &*nominal : nullptr;
-  in.options = options;
+  const std::optional<Spec> reference =
+      vm.count("reference") ? std::optional<Spec>(ReadSpec(vm["reference"].as<std::string>())) : std::nullopt;
+  CampaignInputs in{&plan, nominal ? &*nominal : nullptr, options};
   in.observation_options = obs_options;
   in.provenance = Provenance{plan_path, nominal_path, ProvenanceLine(argc, argv, {"--reference"}), NowUtc(), test_date};
-  const SpecFormat spec_format = format == "json" ? SpecFormat::kJson : SpecFormat::kYaml;
   if (plan.sensor == Sensor::kTriad)
     return FitTriadAndWrite(
         {&plan, data_paths, nominal_path, out_path, spec_format, model, serial, term_options.MergedTriad(plan)}, in);
@@ -75,10 +76,8 @@ int RunFit(int argc, char** argv) {
     return 1;
   }
   Spec spec = campaign.spec;
-  if (!model.empty()) spec.gyro_model = model;
-  if (!serial.empty()) spec.gyro_serial = serial;
+  spec.gyro_model = model.empty() ? spec.gyro_model : model, spec.gyro_serial = serial.empty() ? spec.gyro_serial : serial;
   WriteSpec(spec, out_path, spec_format);
-
   std::fputs(ParameterTable(spec, reference ? &*reference : nullptr).c_str(), stdout);
   std::fputs(FitSummaryText(campaign, options).c_str(), stdout);
   PrintNotes(spec.fit->notes);

@@ -18,6 +18,7 @@ gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h SOURCES
   noise_model.cpp
   solver_log.cpp
   state_space_whitening.cpp
+  imu_fit.cpp
   triad_fit.cpp
 )
 target_link_libraries(gyrocal_estimators PUBLIC gyrocal::calib

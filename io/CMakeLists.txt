@@ -8,6 +8,8 @@ gyrocal_library(io INTERNAL_HEADERS decimal.h delimiter_index.h data_batch_reade
   compensate_triad_csv.cpp
   csv.cpp
   limits_io.cpp
+  imu_io.cpp
+  imu_spec_io.cpp
   log_import.cpp
   number.cpp
   observations_io.cpp

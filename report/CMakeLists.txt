@@ -8,6 +8,7 @@ gyrocal_library(report SOURCES
   fit_summary.cpp
   import_plot.cpp
   import_summary.cpp
+  imu_table.cpp
   noise_table.cpp
   parameter_table.cpp
   triad_table.cpp

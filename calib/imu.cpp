@@ -1,0 +1,81 @@
+#include "calib/imu.h"
+
+#include "calib/error.h"
+#include "calib/kinematics.h"
+#include "calib/units.h"
+
+namespace gyrocal {
+
+double NormalGravity_m_s2(double latitude_deg, double height_m) {
+  // WGS 84 (NIMA TR8350.2, Table 3.1-3.3).
+  constexpr double a = 6378137.0, f = 1.0 / 298.257223563;
+  constexpr double ge = 9.7803253359, k = 0.00193185265241, e2 = 0.00669437999013, m = 0.00344978650684;
+  const double s2 = std::pow(std::sin(units::DegToRad(latitude_deg)), 2);
+  const double g0 = ge * (1.0 + k * s2) / std::sqrt(1.0 - e2 * s2);
+  return g0 * (1.0 - 2.0 * (1.0 + f + m - 2.0 * f * s2) * height_m / a + 3.0 * height_m * height_m / (a * a));
+}
+
+ModelConditions GyroConditions(int axis, const Eigen::Vector3d& f_U_m_s2) {
+  const std::array<int, 3> c = GyroCaseAxes(axis);
+  ModelConditions mc;
+  mc.SetSpecificForce(Eigen::Vector3d(f_U_m_s2(c[0]), f_U_m_s2(c[1]), f_U_m_s2(c[2])) / kStandardGravity_m_s2);
+  return mc;
+}
+
+Eigen::Vector3d GyroDrift_deg_h(const ImuCalibration& c, const Eigen::Vector3d& f_U_m_s2) {
+  Eigen::Vector3d d;
+  for (int i = 0; i < 3; ++i) d(i) = Drift_deg_h(c.gyro_drift[i].data(), GyroConditions(i, f_U_m_s2));
+  return d;
+}
+
+void CompensateImuSample(const ImuCalibration& c, const Eigen::Vector3d& acc_raw, const Eigen::Vector3d& rate_raw,
+                         Eigen::Vector3d* f_U_m_s2, Eigen::Vector3d* w_U_rad_s) {
+  *f_U_m_s2 = AccelForce_m_s2(c.accel.data(), acc_raw);
+  *w_U_rad_s = GyroRate_U_rad_s(c.gyro.data(), rate_raw / c.gyro_per_deg_h, GyroDrift_deg_h(c, *f_U_m_s2));
+}
+
+const char* AccelUnitSuffix(AccelUnit u) {
+  switch (u) {
+    case AccelUnit::kMS2: return "m_s2";
+    case AccelUnit::kG: return "g";
+    case AccelUnit::kCounts: return "counts";
+  }
+  return "";
+}
+
+const char* GyroUnitSuffix(GyroUnit u) {
+  switch (u) {
+    case GyroUnit::kDegS: return "deg_s";
+    case GyroUnit::kRadS: return "rad_s";
+    case GyroUnit::kDegH: return "deg_h";
+    case GyroUnit::kCounts: return "counts";
+  }
+  return "";
+}
+
+double NominalAccelScale(AccelUnit unit, const ImuPlan& plan) {
+  switch (unit) {
+    case AccelUnit::kMS2: return 1.0;
+    case AccelUnit::kG: return 1.0 / kStandardGravity_m_s2;
+    case AccelUnit::kCounts:
+      if (!plan.acc_counts_per_m_s2)
+        throw Error(plan.path, 0, "the accelerometers read counts: give nominal.acc_counts_per_m_s2");
+      return *plan.acc_counts_per_m_s2;
+  }
+  return 1.0;
+}
+
+double NominalGyroScalePerDegH(GyroUnit unit, const ImuPlan& plan) {
+  switch (unit) {
+    case GyroUnit::kDegS: return 1.0 / units::kSecondsPerHour;
+    case GyroUnit::kRadS: return units::DegHToRadS(1.0);
+    case GyroUnit::kDegH: return 1.0;
+    case GyroUnit::kCounts:
+      if (!plan.rate_counts_per_deg_s)
+        throw Error(plan.path, 0, "the gyros read counts: give nominal.rate_counts_per_deg_s");
+      return *plan.rate_counts_per_deg_s / units::kSecondsPerHour;
+  }
+  return 1.0;
+}
+
+}  // namespace gyrocal

@@ -1,0 +1,205 @@
+// imu.h: an IMU (a gyro triad and an accelerometer triad) calibrated
+// without a rate table, from static poses and the rotations between them
+// (docs/imu.md).
+//
+// The frame is the accelerometers' (U = X, Y, Z): X along the x
+// accelerometer, Y in the plane of the x and y accelerometers (towards y),
+// Z = X x Y. Accelerometer i's sensing axis a_i in U, from three angles:
+//   a_x = (1, 0, 0)
+//   a_y = (ia_yX, sqrt(1 - ia_yX^2), 0)
+//   a_z = (ia_zX, ia_zY, sqrt(1 - ia_zX^2 - ia_zY^2))
+// (the triad's convention, ia_<J> = a_i . e_J), and its output, in the
+// data's unit,
+//   raw_i = k_i (a_i . f) + b_i          (f in m/s^2)
+// with k_i in the data's unit per m/s^2. Each gyro is the one model
+// (calib/model.h) with its case frame of calib/triad.h, in U: its input
+// axis from theta_x, theta_y, its eps_K and its drift (bias and g-terms).
+// Its data unit is the plan's nominal: raw_deg_h = raw / K0 (K0 in the
+// data's unit per deg/h).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
+#include <array>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calib/model.h"
+#include "calib/params.h"
+#include "calib/triad.h"
+
+namespace gyrocal {
+
+// Normal gravity at latitude and ellipsoidal height (m/s^2): Somigliana's
+// closed form on the WGS 84 ellipsoid, with the second-order free-air
+// correction of NIMA TR8350.2 eq. 4-3:
+//   g0 = ge (1 + k sin^2 lat) / sqrt(1 - e^2 sin^2 lat)
+//   g  = g0 (1 - 2 (1 + f + m - 2 f sin^2 lat) h / a + 3 h^2 / a^2)
+double NormalGravity_m_s2(double latitude_deg, double height_m);
+
+// ---- the accelerometer triad: parameters p[kAccelParams] ----
+//   p[0..2] k_x, k_y, k_z (data unit per m/s^2), p[3..5] b_x, b_y, b_z (data
+//   unit), p[6..8] ia_yX, ia_zX, ia_zY (rad).
+inline constexpr int kAccelParams = 9;
+inline constexpr const char* kAccelAngleNames[3] = {"y.ia_X", "z.ia_X", "z.ia_Y"};
+
+// The sensing axes as rows.
+template <typename T>
+Eigen::Matrix<T, 3, 3> AccelAxes(const T* p) {
+  using std::sqrt;
+  Eigen::Matrix<T, 3, 3> a = Eigen::Matrix<T, 3, 3>::Zero();
+  const T &yx = p[6], &zx = p[7], &zy = p[8];
+  a(0, 0) = T(1.0);
+  a(1, 0) = yx, a(1, 1) = sqrt(1.0 - yx * yx);
+  a(2, 0) = zx, a(2, 1) = zy, a(2, 2) = sqrt(1.0 - zx * zx - zy * zy);
+  return a;
+}
+
+// raw from the specific force f (m/s^2, in U).
+template <typename T>
+Eigen::Matrix<T, 3, 1> AccelRaw(const T* p, const Eigen::Matrix<T, 3, 1>& f_m_s2) {
+  const Eigen::Matrix<T, 3, 1> along = AccelAxes(p) * f_m_s2;
+  return Eigen::Matrix<T, 3, 1>(p[0] * along(0) + p[3], p[1] * along(1) + p[4], p[2] * along(2) + p[5]);
+}
+
+// The inverse: f (m/s^2, in U) from raw, by forward substitution (the axes
+// matrix is lower triangular).
+template <typename T, typename R>
+Eigen::Matrix<T, 3, 1> AccelForce_m_s2(const T* p, const Eigen::Matrix<R, 3, 1>& raw) {
+  const Eigen::Matrix<T, 3, 3> a = AccelAxes(p);
+  const T u0 = (raw(0) - p[3]) / p[0], u1 = (raw(1) - p[4]) / p[1], u2 = (raw(2) - p[5]) / p[2];
+  const T fx = u0;
+  const T fy = (u1 - a(1, 0) * fx) / a(1, 1);
+  const T fz = (u2 - a(2, 0) * fx - a(2, 1) * fy) / a(2, 2);
+  return Eigen::Matrix<T, 3, 1>(fx, fy, fz);
+}
+
+// ---- the gyro triad ----
+// Gyro `axis`'s input axis in U from its misalignment (rad): InputAxis_RA
+// in the gyro's case frame (the one formula; triad.h's InputAxis_U is this
+// with T = double).
+template <typename T>
+Eigen::Matrix<T, 3, 1> GyroInputAxis_U(int axis, const T* mis_rad) {
+  const Eigen::Matrix<T, 3, 1> a_RA = InputAxis_RA(mis_rad);
+  const std::array<int, 3> c = GyroCaseAxes(axis);
+  Eigen::Matrix<T, 3, 1> a_U;
+  for (int k = 0; k < 3; ++k) a_U(c[k]) = a_RA(k);
+  return a_U;
+}
+
+// The model conditions of gyro `axis` at specific force f_U (m/s^2).
+ModelConditions GyroConditions(int axis, const Eigen::Vector3d& f_U_m_s2);
+
+// The gyros' fitted part: per gyro eps_K0 (ppm), theta_x, theta_y (rad),
+// g[kGyroParams] = {eps_x, tx_x, ty_x, eps_y, ...}; and the drift of each
+// (deg/h) at a sample, from the static poses.
+inline constexpr int kGyroParams = 9;
+
+// The rate in U (rad/s) from the three raw outputs (deg/h) less their
+// drift (deg/h): each gyro gives a_i . w = (1 + 1e-6 eps_i) raw_i - drift_i
+// (the model's inverse at a constant eps_K), then the 3x3 solve.
+template <typename T>
+Eigen::Matrix<T, 3, 1> GyroRate_U_rad_s(const T* g, const Eigen::Vector3d& raw_deg_h,
+                                        const Eigen::Vector3d& drift_deg_h) {
+  Eigen::Matrix<T, 3, 3> A;
+  Eigen::Matrix<T, 3, 1> y;
+  for (int i = 0; i < 3; ++i) {
+    A.row(i) = GyroInputAxis_U(i, g + 3 * i + 1).transpose();
+    y(i) = (1.0 + 1e-6 * g[3 * i]) * raw_deg_h(i) - drift_deg_h(i);
+  }
+  constexpr double kDegHToRadS = 3.14159265358979323846 / 180.0 / 3600.0;
+  return A.inverse() * y * kDegHToRadS;
+}
+
+// The exact quaternion step of a rate held over dt: q <- q (x) exp(w dt / 2)
+// (body rate w in rad/s). A zero rate leaves q as it is.
+template <typename T>
+Eigen::Quaternion<T> RotateByRate(const Eigen::Quaternion<T>& q, const Eigen::Matrix<T, 3, 1>& w_rad_s, double dt_s) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const T angle2 = w_rad_s.squaredNorm() * (dt_s * dt_s);
+  T c, s_over;  // cos(angle/2), sin(angle/2)/angle
+  if (angle2 < 1e-12) {
+    c = 1.0 - angle2 / 8.0;
+    s_over = 0.5 - angle2 / 48.0;
+  } else {
+    const T angle = sqrt(angle2);
+    c = cos(0.5 * angle);
+    s_over = sin(0.5 * angle) / angle;
+  }
+  const Eigen::Matrix<T, 3, 1> v = w_rad_s * (dt_s * s_over);
+  return q * Eigen::Quaternion<T>(c, v(0), v(1), v(2));
+}
+
+// ---- the plan ----
+enum class ImuProcedure { kFreeRotation, kKnownRotations };
+
+// What `plan check` assumes of a session it has not seen (the plan's
+// `session`): poses, their length, the rotation between them.
+struct ImuSessionShape {
+  int poses = 36;
+  double pose_s = 4.0;
+  double rotation_deg_s = 90.0;  // the peak rate of a turn
+};
+
+struct ImuPlan {
+  std::string path, name;
+  ImuProcedure procedure = ImuProcedure::kFreeRotation;
+  double latitude_deg = 0.0, height_m = 0.0;
+  double gravity_m_s2 = 0.0;  // from site.gravity_m_s2, else NormalGravity_m_s2
+  std::string gravity_source;
+  double sample_rate_hz = 0.0;
+  double initial_static_s = 30.0;
+  double static_min_s = 2.0, static_window_s = 1.0;
+  // A starting point for raw counts (nominal), in the data's unit per input unit.
+  std::optional<double> acc_counts_per_m_s2, rate_counts_per_deg_s;
+  double zero_counts = 0.0;
+  Grade grade = Grade::kConsumer;
+  GSensitivity g_sensitivity = GSensitivity::kLinear;  // none or linear
+  ImuSessionShape session;
+};
+
+// The units of an IMU log's columns.
+enum class AccelUnit { kMS2, kG, kCounts };
+enum class GyroUnit { kDegS, kRadS, kDegH, kCounts };
+const char* AccelUnitSuffix(AccelUnit u);  // "m_s2", "g", "counts"
+const char* GyroUnitSuffix(GyroUnit u);    // "deg_s", "rad_s", "deg_h", "counts"
+
+// An IMU log in memory, each column in the data's own unit.
+struct ImuSamples {
+  std::string path;
+  AccelUnit acc_unit = AccelUnit::kMS2;
+  GyroUnit rate_unit = GyroUnit::kDegS;
+  std::vector<double> t_s;
+  std::array<std::vector<double>, 3> acc, rate;
+  std::vector<int64_t> line;  // the file line of each sample (0 in memory)
+  size_t size() const { return t_s.size(); }
+};
+
+// A calibration in memory: what compensation needs, from a fit or a spec.
+struct ImuCalibration {
+  AccelUnit acc_unit = AccelUnit::kMS2;
+  GyroUnit rate_unit = GyroUnit::kDegS;
+  std::array<double, kAccelParams> accel{};
+  std::array<double, kGyroParams> gyro{};        // eps_K (ppm), theta_x, theta_y (rad) of each
+  std::array<std::array<double, kBiasSize>, 3> gyro_drift{};  // each gyro's bias block (deg/h)
+  double gyro_per_deg_h = 1.0;                    // data unit per deg/h (the nominal)
+};
+
+// The gyros' drift (deg/h) at specific force f_U (m/s^2).
+Eigen::Vector3d GyroDrift_deg_h(const ImuCalibration& c, const Eigen::Vector3d& f_U_m_s2);
+// One sample compensated: f (m/s^2) and the rate (rad/s), in U.
+void CompensateImuSample(const ImuCalibration& c, const Eigen::Vector3d& acc_raw, const Eigen::Vector3d& rate_raw,
+                         Eigen::Vector3d* f_U_m_s2, Eigen::Vector3d* w_U_rad_s);
+
+// The data unit per m/s^2 (accelerometers) and per deg/h (gyros) that the
+// plan's nominal or the unit gives; throws Error when counts lack one.
+double NominalAccelScale(AccelUnit unit, const ImuPlan& plan);
+double NominalGyroScalePerDegH(GyroUnit unit, const ImuPlan& plan);
+
+}  // namespace gyrocal

@@ -1,0 +1,48 @@
+// pose_detection.h: the static poses of an IMU session (calib/imu.h), found
+// in the data, and the rotations between them.
+//
+// A sample is still when, over a centred window, the variance of the
+// accelerometers (the norm of the three axes' variances) and the mean square
+// of the gyros' rates less their initial mean both stay under a multiple of
+// what the initial static interval shows. The multiple is the threshold; the
+// fit (estimators/imu_fit.h) tries several and keeps the most consistent.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "calib/imu.h"
+
+namespace gyrocal {
+
+struct StaticPose {
+  int64_t begin = 0, end = 0;  // sample indices [begin, end)
+  double t_begin_s = 0, t_end_s = 0;
+  Eigen::Vector3d acc_mean = Eigen::Vector3d::Zero();   // data unit
+  Eigen::Vector3d rate_mean = Eigen::Vector3d::Zero();  // data unit
+  Eigen::Vector3d acc_sem = Eigen::Vector3d::Zero();    // standard error of acc_mean
+  int64_t samples() const { return end - begin; }
+  double duration_s() const { return t_end_s - t_begin_s; }
+};
+
+// The still-ness of each sample against the initial static interval
+// (1 = as still as it), accelerometers and gyros apart.
+struct StillnessScores {
+  std::vector<float> acc, gyro;
+  int window = 0;  // samples
+  double initial_acc_var = 0, initial_gyro_var = 0;
+};
+StillnessScores ComputeStillness(const ImuSamples& s, double window_s, double initial_static_s);
+
+// Poses at threshold multiple `threshold`: runs of still samples at least
+// min_s long (the first may start at sample 0).
+std::vector<StaticPose> FindStaticPoses(const ImuSamples& s, const StillnessScores& scores, double threshold,
+                                        double min_s);
+
+// The data's median sample interval, s.
+double MedianInterval_s(const std::vector<double>& t_s);
+
+}  // namespace gyrocal

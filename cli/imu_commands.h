@@ -1,0 +1,26 @@
+// imu_commands.h: `gyrocal fit` and `gyrocal compensate` for an IMU
+// calibrated without a table (a plan with sensor: imu; docs/imu.md).
+#pragma once
+
+#include <string>
+
+#include "io/spec_io.h"
+
+namespace gyrocal::cli {
+
+struct ImuFitRequest {
+  std::string plan_path, data_path, out_path;
+  SpecFormat format = SpecFormat::kYaml;
+  std::string model, serial, provenance;
+  bool select_terms = true;
+};
+
+// Reads the plan and the log, fits, writes the spec and prints the poses,
+// rotations, tables and notes.
+int FitImuAndWrite(const ImuFitRequest& request);
+
+// Compensates an IMU log with an IMU spec: acc_x_m_s2.., rate_x_deg_s.. in
+// the accelerometers' frame.
+int CompensateImuAndWrite(const std::string& spec_path, const std::string& data_path, const std::string& out_path);
+
+}  // namespace gyrocal::cli

@@ -1,0 +1,553 @@
+#include "estimators/imu_fit.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "calib/error.h"
+#include "calib/kinematics.h"
+#include "calib/units.h"
+#include "estimators/term_selection.h"
+
+namespace gyrocal {
+
+namespace {
+
+constexpr int kMinPoses = 12;     // 9 accelerometer parameters and a few degrees of freedom
+constexpr int kMinRotations = 8;  // 2 per rotation against 9 gyro parameters
+constexpr double kFacingCos = 0.5;  // every axis, each way, within 60 deg of up in some pose
+
+std::string Fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+// ---- stage 1: the accelerometers ----
+
+struct PoseGravityResidual {
+  Eigen::Vector3d raw;
+  double g;
+  template <typename T>
+  bool operator()(const T* p, T* r) const {
+    r[0] = AccelForce_m_s2(p, raw).norm() - g;
+    return true;
+  }
+};
+
+// The dense Jacobian of a problem's residuals at its current parameters.
+Eigen::MatrixXd DenseJacobian(ceres::Problem* problem, Eigen::VectorXd* residuals) {
+  ceres::CRSMatrix crs;
+  std::vector<double> r;
+  problem->Evaluate(ceres::Problem::EvaluateOptions(), nullptr, &r, nullptr, &crs);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int i = 0; i < crs.num_rows; ++i)
+    for (int k = crs.rows[i]; k < crs.rows[i + 1]; ++k) J(i, crs.cols[k]) = crs.values[k];
+  *residuals = Eigen::Map<Eigen::VectorXd>(r.data(), static_cast<int>(r.size()));
+  return J;
+}
+
+// s^2 (J'J)^-1 with s^2 = RSS / dof: the scatter the residuals show.
+Eigen::MatrixXd ScaledCovariance(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, int dof) {
+  const double s2 = r.squaredNorm() / std::max(1, dof);
+  return s2 * (J.transpose() * J).ldlt().solve(Eigen::MatrixXd::Identity(J.cols(), J.cols()));
+}
+
+ceres::Solver::Options SolverOptions() {
+  ceres::Solver::Options o;
+  o.max_num_iterations = 100;
+  o.function_tolerance = 1e-12;
+  o.parameter_tolerance = 1e-12;
+  o.logging_type = ceres::SILENT;
+  return o;
+}
+
+AccelTriadFit FitAccelerometers(const std::vector<StaticPose>& poses, double g_m_s2, double nominal_scale,
+                                double zero) {
+  AccelTriadFit fit;
+  fit.nominal_scale = nominal_scale;
+  std::array<double, kAccelParams> p{nominal_scale, nominal_scale, nominal_scale, zero, zero, zero, 0, 0, 0};
+  ceres::Problem problem;
+  for (const StaticPose& pose : poses)
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PoseGravityResidual, 1, kAccelParams>(
+                                 new PoseGravityResidual{pose.acc_mean, g_m_s2}),
+                             nullptr, p.data());
+  ceres::Solver::Summary summary;
+  ceres::Solve(SolverOptions(), &problem, &summary);
+  Eigen::VectorXd r;
+  const Eigen::MatrixXd J = DenseJacobian(&problem, &r);
+  fit.dof = static_cast<int>(poses.size()) - kAccelParams;
+  fit.covariance = ScaledCovariance(J, r, fit.dof);
+  fit.rms_m_s2 = std::sqrt(r.squaredNorm() / static_cast<double>(poses.size()));
+  fit.p = p;
+  return fit;
+}
+
+struct PoseChoice {
+  std::vector<StaticPose> poses;
+  AccelTriadFit accel;
+  double threshold = 0;
+  std::vector<std::pair<double, double>> tried;
+};
+
+// The threshold whose poses the accelerometers fit best (Tedaldi et al.).
+PoseChoice ChoosePoses(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptions& options, double g_m_s2) {
+  const StillnessScores scores = ComputeStillness(s, plan.static_window_s, plan.initial_static_s);
+  const double k0 = NominalAccelScale(s.acc_unit, plan);
+  const double zero = s.acc_unit == AccelUnit::kCounts ? plan.zero_counts : 0.0;
+  PoseChoice best;
+  size_t most = 0;
+  for (double th : options.thresholds) {
+    std::vector<StaticPose> poses = FindStaticPoses(s, scores, th, plan.static_min_s);
+    most = std::max(most, poses.size());
+    if (static_cast<int>(poses.size()) < kMinPoses) continue;
+    AccelTriadFit fit = FitAccelerometers(poses, g_m_s2, k0, zero);
+    best.tried.push_back({th, fit.rms_m_s2});
+    if (best.poses.empty() || fit.rms_m_s2 < best.accel.rms_m_s2) {
+      best.poses = std::move(poses);
+      best.accel = fit;
+      best.threshold = th;
+    }
+  }
+  if (best.poses.empty())
+    throw Error(s.path, 0,
+                "found at most " + std::to_string(most) + " static poses of at least " +
+                    Fmt("%g", plan.static_min_s) + " s (the plan's static.min_s); the fit needs " +
+                    std::to_string(kMinPoses) + ": hold the IMU still in more poses, or longer in each");
+  return best;
+}
+
+Eigen::Vector3d Up_U(const AccelTriadFit& a, const StaticPose& p) {
+  return AccelForce_m_s2(a.p.data(), p.acc_mean).normalized();
+}
+
+// Every axis must face up, and down, in some pose: else its scale and bias
+// are not told apart.
+void CheckDirections(const std::string& path, const std::vector<StaticPose>& poses, const AccelTriadFit& a) {
+  for (int j = 0; j < 3; ++j)
+    for (double sign : {1.0, -1.0}) {
+      double best = -1.0;
+      for (const StaticPose& p : poses) best = std::max(best, sign * Up_U(a, p)(j));
+      if (best >= kFacingCos) continue;
+      const std::string dir = std::string(sign > 0 ? "+" : "-") + kUnitAxisNames[j];
+      throw Error(path, 0,
+                  "no pose with " + dir + " up (the nearest is " +
+                      Fmt("%.0f", units::RadToDeg(std::acos(std::clamp(best, -1.0, 1.0)))) +
+                      " deg away); the poses must face every axis up and down within 60 deg");
+    }
+}
+
+void CheckInitialInterval(const ImuPlan& plan, const ImuSamples& s, const std::vector<StaticPose>& poses) {
+  const StaticPose& first = poses.front();
+  if (first.begin <= 2 * 50 && first.duration_s() >= 0.8 * plan.initial_static_s) return;
+  throw Error(s.path, 0,
+              "the session does not start still: the first pose is at " + Fmt("%.1f", first.t_begin_s - s.t_s[0]) +
+                  " s for " + Fmt("%.1f", first.duration_s()) + " s, the plan's initial_static_s asks " +
+                  Fmt("%g", plan.initial_static_s) + " s from the start");
+}
+
+}  // namespace
+
+namespace imu_detail {
+
+// ---- stage 2: each gyro's drift from the poses ----
+
+struct DriftFit {
+  std::array<Estimate, 1 + kNumGTerms> terms{};  // bias, g_IRX, g_IRY, g_IRA (deg/h, per g)
+  double rms_deg_h = 0;
+};
+
+// Least squares of y = X beta over the columns `keep`; the estimates and
+// their scaled covariance.
+void SolveColumns(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, const std::vector<int>& keep,
+                  Eigen::VectorXd* beta, Eigen::MatrixXd* cov, double* rss) {
+  Eigen::MatrixXd Xk(X.rows(), keep.size());
+  for (size_t c = 0; c < keep.size(); ++c) Xk.col(c) = X.col(keep[c]);
+  const Eigen::MatrixXd inv = (Xk.transpose() * Xk).ldlt().solve(Eigen::MatrixXd::Identity(Xk.cols(), Xk.cols()));
+  *beta = inv * Xk.transpose() * y;
+  *rss = (y - Xk * *beta).squaredNorm();
+  *cov = inv * (*rss / std::max<double>(1.0, static_cast<double>(X.rows() - Xk.cols())));
+}
+
+DriftFit FitGyroDrift(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, bool with_g, bool select) {
+  std::vector<int> keep = {0};
+  if (with_g) keep = {0, 1, 2, 3};
+  Eigen::VectorXd beta;
+  Eigen::MatrixXd cov;
+  double rss = 0;
+  DriftFit out;
+  SolveColumns(X, y, keep, &beta, &cov, &rss);
+  // Backward elimination: the least significant g-term goes while it fails
+  // the test; what it was goes into the dropped term's record.
+  while (select && keep.size() > 1) {
+    int worst = -1;
+    double worst_t2 = kTermTestChi2;
+    for (size_t c = 1; c < keep.size(); ++c) {
+      const double t2 = beta(c) * beta(c) / cov(c, c);
+      if (t2 < worst_t2) worst_t2 = t2, worst = static_cast<int>(c);
+    }
+    if (worst < 0) break;
+    Estimate& e = out.terms[keep[worst]];
+    e.not_significant = true;
+    e.tested_value = beta(worst);
+    e.tested_sigma = std::sqrt(cov(worst, worst));
+    e.bound_95 = std::abs(e.tested_value) + 1.96 * e.tested_sigma;
+    keep.erase(keep.begin() + worst);
+    SolveColumns(X, y, keep, &beta, &cov, &rss);
+  }
+  for (size_t c = 0; c < keep.size(); ++c) {
+    out.terms[keep[c]].value = beta(c);
+    out.terms[keep[c]].sigma = std::sqrt(cov(c, c));
+  }
+  out.rms_deg_h = std::sqrt(rss / static_cast<double>(X.rows()));
+  return out;
+}
+
+
+// ---- stage 3: the gyros' scale and axes from the rotations ----
+
+struct RotationData {
+  std::vector<double> dt_s;
+  std::vector<Eigen::Vector3d> raw_deg_h, drift_deg_h;
+  Eigen::Vector3d up_from, up_to;  // gravity's direction at the two poses, U
+};
+
+template <typename T>
+Eigen::Matrix<T, 3, 3> GyroAxesInverse(const T* g) {
+  Eigen::Matrix<T, 3, 3> A;
+  for (int i = 0; i < 3; ++i) A.row(i) = GyroInputAxis_U(i, g + 3 * i + 1).transpose();
+  return A.inverse();
+}
+
+// The rotation integrated with the gyros calibrated by g: the last sample's
+// frame in the first's.
+template <typename T>
+Eigen::Quaternion<T> IntegratedRotation(const T* g, const RotationData& d) {
+  const Eigen::Matrix<T, 3, 3> Ainv = GyroAxesInverse(g);
+  constexpr double kDegHToRadS = units::kPi / 180.0 / units::kSecondsPerHour;
+  auto rate = [&](size_t k) {
+    Eigen::Matrix<T, 3, 1> y;
+    for (int i = 0; i < 3; ++i) y(i) = (1.0 + 1e-6 * g[3 * i]) * d.raw_deg_h[k](i) - d.drift_deg_h[k](i);
+    return Eigen::Matrix<T, 3, 1>(Ainv * y * kDegHToRadS);
+  };
+  Eigen::Quaternion<T> q = Eigen::Quaternion<T>::Identity();
+  Eigen::Matrix<T, 3, 1> w_prev = rate(0);
+  for (size_t k = 0; k < d.dt_s.size(); ++k) {
+    const Eigen::Matrix<T, 3, 1> w_next = rate(k + 1);
+    q = RotateByRate(q, Eigen::Matrix<T, 3, 1>(0.5 * (w_prev + w_next)), d.dt_s[k]);
+    w_prev = w_next;
+  }
+  return q;
+}
+
+// `up_from` carried into the last sample's frame.
+template <typename T>
+Eigen::Matrix<T, 3, 1> CarriedUp(const T* g, const RotationData& d) {
+  return IntegratedRotation(g, d).conjugate() * d.up_from.cast<T>();
+}
+
+struct RotationResidual {
+  const RotationData* d;
+  template <typename T>
+  bool operator()(const T* g, T* r) const {
+    const Eigen::Matrix<T, 3, 1> e = CarriedUp(g, *d) - d->up_to.cast<T>();
+    for (int i = 0; i < 3; ++i) r[i] = e(i);
+    return true;
+  }
+};
+
+double RotationCost(const std::array<double, kGyroParams>& g, const std::vector<RotationData>& rot) {
+  double c = 0;
+  for (const RotationData& d : rot) c += (CarriedUp(g.data(), d) - d.up_to).squaredNorm();
+  return c;
+}
+
+// The start: each gyro's sign as the rotations show it (the data decide
+// it, never a fixed expectation), at nominal scale and no misalignment.
+std::array<double, kGyroParams> StartBySigns(const std::vector<RotationData>& rot) {
+  std::array<double, kGyroParams> best{}, g{};
+  double best_cost = 1e300;
+  for (int signs = 0; signs < 8; ++signs) {
+    g.fill(0.0);
+    for (int i = 0; i < 3; ++i) g[3 * i] = (signs >> i & 1) ? -2e6 : 0.0;  // 1 + 1e-6 eps = -1
+    const double c = RotationCost(g, rot);
+    if (c < best_cost) best_cost = c, best = g;
+  }
+  return best;
+}
+
+struct GyroAxesFit {
+  std::array<double, kGyroParams> g{};
+  Eigen::MatrixXd covariance;
+  std::vector<double> misfit_mrad;
+  double rms_mrad = 0;
+};
+
+GyroAxesFit FitGyroAxes(const std::vector<RotationData>& rot, const std::array<double, kGyroParams>& start) {
+  GyroAxesFit fit;
+  fit.g = start;
+  ceres::Problem problem;
+  for (const RotationData& d : rot)
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<RotationResidual, 3, kGyroParams>(new RotationResidual{&d}), nullptr,
+        fit.g.data());
+  ceres::Solver::Summary summary;
+  ceres::Solve(SolverOptions(), &problem, &summary);
+  Eigen::VectorXd r;
+  const Eigen::MatrixXd J = DenseJacobian(&problem, &r);
+  // Each rotation shows two of its three residuals: the third, along the
+  // unit vector, is second order.
+  fit.covariance = ScaledCovariance(J, r, 2 * static_cast<int>(rot.size()) - kGyroParams);
+  for (size_t k = 0; k < rot.size(); ++k) fit.misfit_mrad.push_back(1e3 * r.segment<3>(3 * k).norm());
+  fit.rms_mrad = 1e3 * std::sqrt(r.squaredNorm() / static_cast<double>(rot.size()));
+  return fit;
+}
+
+// The session's poses and rotations with the accelerometers calibrated.
+struct Session {
+  const ImuPlan* plan = nullptr;
+  const ImuSamples* samples = nullptr;
+  std::vector<StaticPose> poses;
+  std::vector<Eigen::Vector3d> up_U;  // each pose's
+  std::vector<Eigen::Vector3d> f_U_m_s2;  // each sample's calibrated specific force
+  double gyro_per_deg_h = 1.0;
+};
+
+Session MakeSession(const ImuPlan& plan, const ImuSamples& s, std::vector<StaticPose> poses,
+                    const AccelTriadFit& accel) {
+  Session out;
+  out.plan = &plan, out.samples = &s;
+  out.poses = std::move(poses);
+  for (const StaticPose& p : out.poses) out.up_U.push_back(Up_U(accel, p));
+  out.f_U_m_s2.resize(s.size());
+  for (size_t k = 0; k < s.size(); ++k)
+    out.f_U_m_s2[k] = AccelForce_m_s2(accel.p.data(), Eigen::Vector3d(s.acc[0][k], s.acc[1][k], s.acc[2][k]));
+  out.gyro_per_deg_h = NominalGyroScalePerDegH(s.rate_unit, plan);
+  return out;
+}
+
+// Stage 2 for gyro i at the current eps_K and axis: y = (1 + eps) m - a . w_vertical.
+DriftFit FitDriftOf(const Session& ss, int i, const double* g, bool with_g, bool select) {
+  const int n = static_cast<int>(ss.poses.size());
+  Eigen::MatrixXd X(n, 4);
+  Eigen::VectorXd y(n);
+  const Eigen::Vector3d a = GyroInputAxis_U(i, g + 3 * i + 1);
+  const double vertical_deg_h = units::kEarthRate_deg_h * std::sin(units::DegToRad(ss.plan->latitude_deg));
+  for (int p = 0; p < n; ++p) {
+    const ModelConditions c = GyroConditions(i, ss.up_U[p] * ss.plan->gravity_m_s2);
+    X.row(p) << 1.0, c.f_g(0), c.f_g(1), c.f_g(2);
+    const double m_deg_h = ss.poses[p].rate_mean(i) / ss.gyro_per_deg_h;
+    y(p) = (1.0 + 1e-6 * g[3 * i]) * m_deg_h - vertical_deg_h * a.dot(ss.up_U[p]);
+  }
+  return FitGyroDrift(X, y, with_g, select);
+}
+
+std::array<double, kBiasSize> DriftBlock(const DriftFit& d) {
+  std::array<double, kBiasSize> b{};
+  b[kBias_deg_h] = d.terms[0].value;
+  for (int j = 0; j < kNumGTerms; ++j) b[kG_IRX_deg_h_per_g + j] = d.terms[1 + j].value;
+  return b;
+}
+
+std::vector<RotationData> MakeRotations(const Session& ss, const ImuCalibration& cal) {
+  std::vector<RotationData> out;
+  const ImuSamples& s = *ss.samples;
+  for (size_t p = 0; p + 1 < ss.poses.size(); ++p) {
+    RotationData d;
+    const int64_t a = ss.poses[p].end - 1, b = ss.poses[p + 1].begin;
+    for (int64_t k = a; k <= b; ++k) {
+      if (k < b) d.dt_s.push_back(s.t_s[k + 1] - s.t_s[k]);
+      d.raw_deg_h.push_back(Eigen::Vector3d(s.rate[0][k], s.rate[1][k], s.rate[2][k]) / ss.gyro_per_deg_h);
+      d.drift_deg_h.push_back(GyroDrift_deg_h(cal, ss.f_U_m_s2[k]));
+    }
+    d.up_from = ss.up_U[p], d.up_to = ss.up_U[p + 1];
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+struct GyroStages {
+  std::array<DriftFit, 3> drift;
+  GyroAxesFit axes;
+  std::vector<RotationData> rotations;
+};
+
+// Stages 2 and 3, twice: the drift at the fitted scale the second time.
+GyroStages RunGyroStages(const Session& ss, ImuCalibration* cal, bool with_g, bool select) {
+  GyroStages st;
+  std::array<double, kGyroParams> g{};
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int i = 0; i < 3; ++i) {
+      st.drift[i] = FitDriftOf(ss, i, g.data(), with_g, select);
+      cal->gyro_drift[i] = DriftBlock(st.drift[i]);
+    }
+    st.rotations = MakeRotations(ss, *cal);
+    st.axes = FitGyroAxes(st.rotations, pass == 0 ? StartBySigns(st.rotations) : g);
+    g = st.axes.g;
+  }
+  cal->gyro = g;
+  return st;
+}
+
+// The accelerometers' uncertainty carried into the gyros' parameters:
+// J C_a J', J by central differences of a sigma over stage 3.
+Eigen::MatrixXd AccelPart(const ImuPlan& plan, const ImuSamples& s, const Session& ss, const AccelTriadFit& accel,
+                          const ImuCalibration& cal) {
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(kGyroParams, kAccelParams);
+  for (int j = 0; j < kAccelParams; ++j) {
+    const double h = std::sqrt(accel.covariance(j, j));
+    if (!(h > 0)) continue;
+    std::array<Eigen::VectorXd, 2> g;
+    for (int side = 0; side < 2; ++side) {
+      AccelTriadFit moved = accel;
+      moved.p[j] += side == 0 ? h : -h;
+      ImuCalibration c = cal;
+      c.accel = moved.p;
+      const Session ms = MakeSession(plan, s, ss.poses, moved);
+      const GyroAxesFit f = FitGyroAxes(MakeRotations(ms, c), cal.gyro);
+      g[side] = Eigen::Map<const Eigen::VectorXd>(f.g.data(), kGyroParams);
+    }
+    J.col(j) = (g[0] - g[1]) / (2.0 * h);
+  }
+  return J * accel.covariance * J.transpose();
+}
+
+void CheckGyroSigns(const std::string& path, const std::array<double, kGyroParams>& g) {
+  for (int i = 0; i < 3; ++i) {
+    const double scale = 1.0 / (1.0 + 1e-6 * g[3 * i]);
+    if (scale > 0) continue;
+    throw Error(path, 0,
+                std::string("gyro ") + kTriadAxisNames[i] + " reads the other way to the accelerometers (its scale is " +
+                    Fmt("%.3f", scale) + " of nominal): negate its column, or check the unit's wiring; nothing written");
+  }
+}
+
+Estimate Measured(double value, double sigma) {
+  Estimate e;
+  e.value = value, e.sigma = sigma;
+  return e;
+}
+
+// The angle random walk from the initial interval's successive differences
+// (robust to its drift): N = sigma_sample sqrt(dt) / 60.
+Estimate InitialArw(const ImuSamples& s, const StaticPose& first, int i, double per_deg_h) {
+  std::vector<double> d;
+  for (int64_t k = first.begin + 1; k < first.end; ++k) d.push_back((s.rate[i][k] - s.rate[i][k - 1]) / per_deg_h);
+  for (double& x : d) x = std::abs(x);
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  const double sigma_deg_h = 1.4826 * d[d.size() / 2] / std::sqrt(2.0);
+  const double dt = first.duration_s() / static_cast<double>(first.samples() - 1);
+  const double n = sigma_deg_h * std::sqrt(dt) / 60.0;
+  return Measured(n, n / std::sqrt(2.0 * static_cast<double>(d.size())));
+}
+
+Spec GyroSpec(int i, const ImuPlan& plan, const ImuSamples& s, const ImuFit& fit, const GyroStages& st) {
+  Spec out;
+  for (Estimate& e : out.parameters) e.undetermined = true;
+  for (int k = kFirstGParam; k < static_cast<int>(kParams.size()); ++k) out.parameters[k] = Estimate{};
+  for (Estimate& e : out.noise) e.undetermined = true;
+  const auto& C = fit.gyro_covariance;
+  const int b = 3 * i;
+  out.Param("eps_K_ppm") = Measured(fit.calibration.gyro[b], std::sqrt(C(b, b)));
+  out.Param("theta_x_mrad") = Measured(1e3 * fit.calibration.gyro[b + 1], 1e3 * std::sqrt(C(b + 1, b + 1)));
+  out.Param("theta_y_mrad") = Measured(1e3 * fit.calibration.gyro[b + 2], 1e3 * std::sqrt(C(b + 2, b + 2)));
+  out.Param("bias_deg_h") = st.drift[i].terms[0];
+  if (plan.g_sensitivity != GSensitivity::kNone) {
+    const char* keys[3] = {"g_IRX_deg_h_per_g", "g_IRY_deg_h_per_g", "g_IRA_deg_h_per_g"};
+    for (int j = 0; j < 3; ++j) out.Param(keys[j]) = st.drift[i].terms[1 + j];
+  }
+  CovarianceSection cov;
+  cov.parameters = {"eps_K_ppm", "theta_x_mrad", "theta_y_mrad"};
+  const Eigen::Vector3d to_file(1.0, 1e3, 1e3);
+  cov.matrix = to_file.asDiagonal() * C.block<3, 3>(b, b) * to_file.asDiagonal();
+  out.covariance = cov;
+  out.noise[kN_deg_rt_h] = InitialArw(s, fit.poses.front(), i, fit.calibration.gyro_per_deg_h);
+  return out;
+}
+
+void PutRotations(const GyroStages& st, const std::vector<StaticPose>& poses, const double* g, ImuFit* fit) {
+  for (size_t k = 0; k < st.rotations.size(); ++k) {
+    ImuRotation r;
+    r.from_pose = static_cast<int>(k), r.to_pose = static_cast<int>(k + 1);
+    r.t_begin_s = poses[k].t_end_s, r.t_end_s = poses[k + 1].t_begin_s;
+    const Eigen::AngleAxisd aa(IntegratedRotation(g, st.rotations[k]));
+    r.angle_deg = units::RadToDeg(aa.angle());
+    r.misfit_mrad = st.axes.misfit_mrad[k];
+    fit->rotations.push_back(r);
+  }
+}
+
+void Warn(ImuFit* fit, const std::string& text) {
+  fit->warnings.push_back(text);
+  fit->notes.push_back("WARNING: " + text);
+}
+
+// A rotation whose gravity misses by more than 4 rms is named: a pose that
+// moved, or a turn faster than the gyros' range.
+void NameBadRotations(ImuFit* fit) {
+  for (const ImuRotation& r : fit->rotations)
+    if (r.misfit_mrad > 4.0 * fit->gyro_rms_mrad && r.misfit_mrad > 1.0)
+      Warn(fit, "rotation " + std::to_string(r.from_pose + 1) + " (" + Fmt("%.1f", r.t_begin_s) + "-" +
+                    Fmt("%.1f s", r.t_end_s) + ") misses the next pose's gravity by " + Fmt("%.1f mrad", r.misfit_mrad) +
+                    ", " + Fmt("%.1f", r.misfit_mrad / fit->gyro_rms_mrad) +
+                    " times the rms: a pose that moved, or a turn beyond the gyros' range");
+}
+
+void AddImuNotes(const ImuPlan& plan, ImuFit* fit) {
+  auto& n = fit->notes;
+  n.push_back(std::to_string(fit->poses.size()) + " static poses at " + Fmt("%g", fit->threshold) +
+              " times the initial interval's variance (of the thresholds tried, the one the accelerometers fit "
+              "best: |f| - g rms " + Fmt("%.2e m/s^2", fit->accel.rms_m_s2) + ")");
+  double longest_s = 0;
+  for (const ImuRotation& r : fit->rotations) longest_s = std::max(longest_s, r.t_end_s - r.t_begin_s);
+  n.push_back(std::to_string(fit->rotations.size()) + " rotations: the gyros carry gravity to the next pose to " +
+              Fmt("%.2f mrad rms", fit->gyro_rms_mrad));
+  const double lat = units::DegToRad(plan.latitude_deg);
+  n.push_back("Earth rate: its vertical part (" + Fmt("%.2f deg/h", units::kEarthRate_deg_h * std::sin(lat)) +
+              ") is taken out of the poses' rates; the horizontal part (" +
+              Fmt("%.2f deg/h", units::kEarthRate_deg_h * std::abs(std::cos(lat))) +
+              ", heading unknown) stays in the biases' scatter; over a rotation it turns the frame by at most " +
+              Fmt("%.3f mrad", 1e3 * units::kEarthRate_rad_s * longest_s) + " (the longest, not modelled)");
+  n.push_back("gravity " + Fmt("%.5f m/s^2", plan.gravity_m_s2) + " (" + plan.gravity_source + ")");
+  n.push_back("not determined by a session without a table (held at 0): the temperature terms, asymmetry and "
+              "nonlinearity of the scale factors");
+  if (plan.g_sensitivity == GSensitivity::kQuadratic)
+    Warn(fit, "g_sensitivity quadratic: a session's poses give the linear g-terms only; the quadratic ones are not "
+              "fitted");
+  NameBadRotations(fit);
+}
+
+}  // namespace imu_detail
+
+using namespace imu_detail;
+
+ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptions& options) {
+  ImuFit fit;
+  fit.gravity_m_s2 = plan.gravity_m_s2;
+  PoseChoice choice = ChoosePoses(plan, s, options, plan.gravity_m_s2);
+  CheckInitialInterval(plan, s, choice.poses);
+  CheckDirections(s.path, choice.poses, choice.accel);
+  if (static_cast<int>(choice.poses.size()) - 1 < kMinRotations)
+    throw Error(s.path, 0, "found " + std::to_string(choice.poses.size() - 1) + " rotations between poses; the gyros need " +
+                               std::to_string(kMinRotations));
+  fit.threshold = choice.threshold, fit.threshold_rms = choice.tried, fit.accel = choice.accel;
+  const Session ss = MakeSession(plan, s, choice.poses, choice.accel);
+  ImuCalibration& cal = fit.calibration;
+  cal.acc_unit = s.acc_unit, cal.rate_unit = s.rate_unit, cal.accel = choice.accel.p;
+  cal.gyro_per_deg_h = ss.gyro_per_deg_h;
+  const GyroStages st = RunGyroStages(ss, &cal, plan.g_sensitivity != GSensitivity::kNone, options.select_terms);
+  CheckGyroSigns(s.path, cal.gyro);
+  fit.gyro_covariance = st.axes.covariance + AccelPart(plan, s, ss, choice.accel, cal);
+  fit.gyro_rms_mrad = st.axes.rms_mrad;
+  fit.poses = ss.poses;
+  PutRotations(st, ss.poses, cal.gyro.data(), &fit);
+  for (int i = 0; i < 3; ++i) fit.gyros.axes[i] = GyroSpec(i, plan, s, fit, st);
+  DeriveTriadTerms(&fit.gyros);
+  AddImuNotes(plan, &fit);
+  return fit;
+}
+
+}  // namespace gyrocal

@@ -1,0 +1,180 @@
+#include "io/imu_io.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "calib/error.h"
+#include "calib/units.h"
+#include "io/atomic_file.h"
+#include "io/csv.h"
+#include "io/sha256.h"
+#include "io/spec_sections_json.h"
+#include "io/triad_spec_io.h"
+#include "io/yaml_util.h"
+
+namespace gyrocal {
+
+using J = nlohmann::ordered_json;
+
+bool IsImuPlanFile(const std::string& path) {
+  try {
+    const YAML::Node root = YAML::LoadFile(path);
+    return root.IsMap() && root["sensor"] && root["sensor"].IsScalar() && root["sensor"].Scalar() == "imu";
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+namespace {
+
+void ReadImuSite(const YAML::Node& root, const std::string& path, ImuPlan* plan) {
+  const YAML::Node site = root["site"];
+  if (!site) throw Error(path, 0, "missing 'site' (with latitude_deg)");
+  RequireMap(site, "'site'", path);
+  CheckKeys(site, {"latitude_deg", "height_m", "gravity_m_s2", "name"}, "'site'", path);
+  plan->latitude_deg = ReadNumber(site["latitude_deg"], "'site.latitude_deg'", path);
+  if (std::abs(plan->latitude_deg) > 90)
+    throw Error(path, LineOf(site["latitude_deg"]), "'site.latitude_deg' must lie in [-90, 90]");
+  if (site["height_m"]) plan->height_m = ReadNumber(site["height_m"], "'site.height_m'", path);
+  char text[160];
+  if (site["gravity_m_s2"]) {
+    plan->gravity_m_s2 = ReadNumber(site["gravity_m_s2"], "'site.gravity_m_s2'", path);
+    if (!(plan->gravity_m_s2 > 9.7 && plan->gravity_m_s2 < 9.9))
+      throw Error(path, LineOf(site["gravity_m_s2"]), "'site.gravity_m_s2' must lie in (9.7, 9.9) m/s^2");
+    plan->gravity_source = "the plan's site.gravity_m_s2";
+    return;
+  }
+  plan->gravity_m_s2 = NormalGravity_m_s2(plan->latitude_deg, plan->height_m);
+  std::snprintf(text, sizeof text,
+                "WGS 84 normal gravity at latitude %g deg, height %g m (Somigliana, NIMA TR8350.2 eq. 4-1, 4-3)",
+                plan->latitude_deg, plan->height_m);
+  plan->gravity_source = text;
+}
+
+void ReadImuDetector(const YAML::Node& root, const std::string& path, ImuPlan* plan) {
+  if (root["initial_static_s"]) plan->initial_static_s = ReadNumber(root["initial_static_s"], "'initial_static_s'", path);
+  if (!(plan->initial_static_s >= 5))
+    throw Error(path, LineOf(root["initial_static_s"]), "'initial_static_s' must be at least 5 s");
+  if (const YAML::Node st = root["static"]) {
+    RequireMap(st, "'static'", path);
+    CheckKeys(st, {"min_s", "window_s"}, "'static'", path);
+    if (st["min_s"]) plan->static_min_s = ReadNumber(st["min_s"], "'static.min_s'", path);
+    if (st["window_s"]) plan->static_window_s = ReadNumber(st["window_s"], "'static.window_s'", path);
+    if (!(plan->static_min_s > 0) || !(plan->static_window_s > 0) || plan->static_window_s > plan->static_min_s)
+      throw Error(path, LineOf(st), "'static' needs 0 < window_s <= min_s");
+  }
+  if (const YAML::Node n = root["nominal"]) {
+    RequireMap(n, "'nominal'", path);
+    CheckKeys(n, {"acc_counts_per_m_s2", "rate_counts_per_deg_s", "zero_counts"}, "'nominal'", path);
+    plan->acc_counts_per_m_s2 = ReadOptionalNumber(n, "acc_counts_per_m_s2", path);
+    plan->rate_counts_per_deg_s = ReadOptionalNumber(n, "rate_counts_per_deg_s", path);
+    if (n["zero_counts"]) plan->zero_counts = ReadNumber(n["zero_counts"], "'nominal.zero_counts'", path);
+  }
+  if (const YAML::Node s = root["session"]) {
+    RequireMap(s, "'session'", path);
+    CheckKeys(s, {"poses", "pose_s", "rotation_deg_s"}, "'session'", path);
+    if (s["poses"]) plan->session.poses = static_cast<int>(ReadNumber(s["poses"], "'session.poses'", path));
+    if (s["pose_s"]) plan->session.pose_s = ReadNumber(s["pose_s"], "'session.pose_s'", path);
+    if (s["rotation_deg_s"]) plan->session.rotation_deg_s = ReadNumber(s["rotation_deg_s"], "'session.rotation_deg_s'", path);
+  }
+}
+
+}  // namespace
+
+ImuPlan ReadImuPlan(const std::string& path) {
+  const YAML::Node root = LoadYamlFile(path);
+  CheckVersion(root, "gyrocal_plan", 1, path);
+  CheckKeys(root, {"gyrocal_plan", "sensor", "procedure", "name", "description", "site", "sample_rate_hz",
+                   "initial_static_s", "static", "nominal", "grade", "g_sensitivity", "session"},
+            "plan", path);
+  ImuPlan plan;
+  plan.path = path;
+  if (root["name"]) plan.name = ReadString(root["name"], "'name'", path);
+  const std::string procedure = root["procedure"] ? ReadString(root["procedure"], "'procedure'", path) : "";
+  if (procedure == "known_rotations")
+    throw Error(path, LineOf(root["procedure"]),
+                "'procedure: known_rotations' (the Ferraris method) is not supported yet; use free_rotation");
+  if (procedure != "free_rotation")
+    throw Error(path, LineOf(root["procedure"]), "an IMU plan needs 'procedure: free_rotation'");
+  ReadImuSite(root, path, &plan);
+  plan.sample_rate_hz = ReadNumber(root["sample_rate_hz"], "'sample_rate_hz'", path);
+  if (!(plan.sample_rate_hz > 0)) throw Error(path, LineOf(root["sample_rate_hz"]), "'sample_rate_hz' must be positive");
+  ReadImuDetector(root, path, &plan);
+  if (root["grade"] && !ParseGrade(ReadString(root["grade"], "'grade'", path), &plan.grade))
+    throw Error(path, LineOf(root["grade"]), "'grade' must be navigation, tactical, industrial or consumer");
+  if (root["g_sensitivity"] &&
+      !ParseGSensitivity(ReadString(root["g_sensitivity"], "'g_sensitivity'", path), &plan.g_sensitivity))
+    throw Error(path, LineOf(root["g_sensitivity"]), "'g_sensitivity' must be none, linear or quadratic");
+  return plan;
+}
+
+namespace {
+
+// The unit suffix of the three columns prefix_x_<u> .. prefix_z_<u>, or ""
+// when the header has none of the units.
+std::string FindTriple(const CsvReader& r, const std::string& prefix, std::initializer_list<const char*> units,
+                       std::array<int, 3>* cols) {
+  for (const char* u : units) {
+    const int x = r.Column(prefix + "_x_" + u);
+    if (x < 0) continue;
+    for (int i = 0; i < 3; ++i) {
+      (*cols)[i] = r.Column(prefix + "_" + kTriadAxisNames[i] + "_" + u);
+      if ((*cols)[i] < 0)
+        throw Error(r.path(), 0, "the header has " + prefix + "_x_" + u + " but no " + prefix + "_" +
+                                     kTriadAxisNames[i] + "_" + u);
+    }
+    return u;
+  }
+  return "";
+}
+
+}  // namespace
+
+ImuSamples ReadImuSamples(const std::string& path) {
+  CsvReader r(path);
+  ImuSamples s;
+  s.path = path;
+  const int t = r.Column("time_s");
+  if (t < 0) throw Error(path, 0, "an IMU log needs a time_s column");
+  std::array<int, 3> acc{}, rate{};
+  const std::string au = FindTriple(r, "acc", {"m_s2", "g", "counts"}, &acc);
+  const std::string ru = FindTriple(r, "rate", {"deg_s", "rad_s", "deg_h", "counts"}, &rate);
+  if (au.empty()) throw Error(path, 0, "an IMU log needs acc_x_<u> .. acc_z_<u> columns, u = m_s2, g or counts");
+  if (ru.empty())
+    throw Error(path, 0, "an IMU log needs rate_x_<u> .. rate_z_<u> columns, u = deg_s, rad_s, deg_h or counts");
+  s.acc_unit = au == "m_s2" ? AccelUnit::kMS2 : au == "g" ? AccelUnit::kG : AccelUnit::kCounts;
+  s.rate_unit = ru == "deg_s"   ? GyroUnit::kDegS
+                : ru == "rad_s" ? GyroUnit::kRadS
+                : ru == "deg_h" ? GyroUnit::kDegH
+                                : GyroUnit::kCounts;
+  while (r.Next()) {
+    const double time = r.Number(t);
+    if (!s.t_s.empty() && !(time > s.t_s.back()))
+      throw Error(path, static_cast<int>(r.line()), "time_s does not increase (" + std::to_string(time) + ")");
+    s.t_s.push_back(time);
+    s.line.push_back(r.line());
+    for (int i = 0; i < 3; ++i) s.acc[i].push_back(r.Number(acc[i])), s.rate[i].push_back(r.Number(rate[i]));
+  }
+  if (s.size() < 100) throw Error(path, 0, "an IMU log needs at least 100 rows, this one has " + std::to_string(s.size()));
+  return s;
+}
+
+void WriteImuSamples(const ImuSamples& s, const std::string& path) {
+  std::string out = "time_s";
+  for (const char* prefix : {"acc", "rate"})
+    for (int i = 0; i < 3; ++i)
+      out += std::string(",") + prefix + "_" + kTriadAxisNames[i] + "_" +
+             (prefix[0] == 'a' ? AccelUnitSuffix(s.acc_unit) : GyroUnitSuffix(s.rate_unit));
+  out += "\n";
+  char line[256];
+  for (size_t k = 0; k < s.size(); ++k) {
+    std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", s.t_s[k], s.acc[0][k], s.acc[1][k],
+                  s.acc[2][k], s.rate[0][k], s.rate[1][k], s.rate[2][k]);
+    out += line;
+  }
+  WriteFileAtomic(path, out);
+}
+
+}  // namespace gyrocal

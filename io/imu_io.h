@@ -1,0 +1,40 @@
+// imu_io.h: an IMU session's files (docs/imu.md): the plan (sensor: imu),
+// the log, and the spec (a triad's spec for the gyros, plus the
+// accelerometers and the session).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "calib/imu.h"
+#include "calib/imu_spec.h"
+#include "io/spec_io.h"
+
+namespace gyrocal {
+
+// True when the YAML file's `sensor` is imu (false for any other file).
+bool IsImuPlanFile(const std::string& path);
+ImuPlan ReadImuPlan(const std::string& path);
+
+// The log: time_s, acc_x_<u> .. acc_z_<u> (u = m_s2, g or counts) and
+// rate_x_<u> .. rate_z_<u> (u = deg_s, rad_s, deg_h or counts). Throws Error
+// naming file, line and column; time must increase.
+ImuSamples ReadImuSamples(const std::string& path);
+// The same columns written (tests, the demo and the benchmark's sessions).
+void WriteImuSamples(const ImuSamples& s, const std::string& path);
+
+struct ImuSpecInfo {
+  std::string plan_path, data_path, data_sha256, command, time_utc, model, serial;
+};
+nlohmann::ordered_json ImuSpecToJson(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& info);
+void WriteImuSpec(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& info, const std::string& path,
+                  SpecFormat format);
+
+// True when the file is an IMU spec (it has `accelerometer` and `imu_session`).
+bool IsImuSpecFile(const std::string& path);
+// A written IMU spec's calibration (for compensation), or nullopt when the
+// file is not one (no `accelerometer` section).
+std::optional<ImuCalibration> ReadImuCalibration(const std::string& path);
+
+}  // namespace gyrocal

@@ -1,0 +1,193 @@
+// The IMU spec: a triad's spec (io/triad_spec_io.h) for the gyros, plus
+// `accelerometer` and `imu_session` (docs/formats.md).
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+
+#include "calib/error.h"
+#include "calib/units.h"
+#include "io/atomic_file.h"
+#include "io/imu_io.h"
+#include "io/spec_sections_json.h"
+#include "io/triad_spec_io.h"
+#include "io/yaml_util.h"
+
+namespace gyrocal {
+
+namespace {
+
+using J = nlohmann::ordered_json;
+
+J Quantity(double value, double sigma, const std::string& unit) {
+  return J{{"value", value}, {"sigma", sigma}, {"unit", unit}};
+}
+
+std::string AccelUnitText(AccelUnit u) {
+  return u == AccelUnit::kMS2 ? "m/s^2" : u == AccelUnit::kG ? "g" : "counts";
+}
+std::string GyroUnitText(GyroUnit u) {
+  return u == GyroUnit::kDegS ? "deg/s" : u == GyroUnit::kRadS ? "rad/s" : u == GyroUnit::kDegH ? "deg/h" : "counts";
+}
+
+// The angle (deg) between accelerometers i and j, and its sigma by the
+// gradient over the three angle parameters.
+std::pair<double, double> AccelAngle(const AccelTriadFit& a, int i, int j) {
+  auto angle = [&](const std::array<double, kAccelParams>& p) {
+    const Eigen::Matrix3d ax = AccelAxes(p.data());
+    return units::RadToDeg(std::acos(std::clamp(ax.row(i).dot(ax.row(j)), -1.0, 1.0)));
+  };
+  Eigen::Matrix<double, 1, kAccelParams> grad = Eigen::Matrix<double, 1, kAccelParams>::Zero();
+  for (int k = 6; k < kAccelParams; ++k) {
+    auto up = a.p, down = a.p;
+    up[k] += 1e-6, down[k] -= 1e-6;
+    grad(k) = (angle(up) - angle(down)) / 2e-6;
+  }
+  return {angle(a.p), std::sqrt((grad * a.covariance * grad.transpose())(0, 0))};
+}
+
+J AccelerometerJson(const ImuFit& fit) {
+  const AccelTriadFit& a = fit.accel;
+  const AccelUnit unit = fit.calibration.acc_unit;
+  const std::string du = AccelUnitText(unit);
+  J axes = J::object();
+  for (int i = 0; i < 3; ++i) {
+    const double k = a.p[i], sk = std::sqrt(a.covariance(i, i)), b = a.p[3 + i], sb = std::sqrt(a.covariance(3 + i, 3 + i));
+    J p = J::object();
+    p["scale_factor"] = Quantity(k, sk, du + " per m/s^2");
+    p["scale_factor_error_ppm"] = J{{"value", 1e6 * (k / a.nominal_scale - 1.0)}, {"sigma", 1e6 * sk / a.nominal_scale}};
+    p["bias_m_s2"] = J{{"value", b / k}, {"sigma", sb / k}};
+    if (unit != AccelUnit::kMS2) p["bias"] = Quantity(b, sb, du);
+    for (int m = 0; m < 3; ++m) {
+      const std::string name = kAccelAngleNames[m];
+      if (name[0] != kTriadAxisNames[i][0]) continue;
+      p[std::string("ia_") + name.substr(5) + "_mrad"] =
+          J{{"value", 1e3 * a.p[6 + m]}, {"sigma", 1e3 * std::sqrt(a.covariance(6 + m, 6 + m))}};
+    }
+    axes[kTriadAxisNames[i]] = J{{"parameters", p}};
+  }
+  J angles = J::object();
+  const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+  const char* names[3] = {"xy", "xz", "yz"};
+  for (int q = 0; q < 3; ++q) {
+    const auto [v, s] = AccelAngle(a, pairs[q][0], pairs[q][1]);
+    angles[names[q]] = J{{"value", v}, {"sigma", s}};
+  }
+  J cov = J::array();
+  for (int r = 0; r < kAccelParams; ++r) {
+    J row = J::array();
+    for (int c = 0; c < kAccelParams; ++c) row.push_back(a.covariance(r, c));
+    cov.push_back(row);
+  }
+  return J{{"unit", AccelUnitSuffix(unit)},
+           {"frame", "X along the x accelerometer, Y in the plane of x and y, Z = X x Y (right-handed)"},
+           {"axes", axes},
+           {"inter_axis_angles_deg", angles},
+           {"covariance", J{{"parameters", {"x.k", "y.k", "z.k", "x.b", "y.b", "z.b", "y.ia_X", "z.ia_X", "z.ia_Y"}},
+                            {"units", "data unit per m/s^2, data unit, rad"},
+                            {"matrix", cov}}}};
+}
+
+J SessionJson(const ImuFit& fit, const ImuPlan& plan) {
+  J poses = J::array();
+  for (const StaticPose& p : fit.poses) {
+    const Eigen::Vector3d up = AccelForce_m_s2(fit.calibration.accel.data(), p.acc_mean).normalized();
+    poses.push_back(J{{"t_begin_s", p.t_begin_s}, {"t_end_s", p.t_end_s}, {"up", {up(0), up(1), up(2)}}});
+  }
+  J rotations = J::array();
+  for (const ImuRotation& r : fit.rotations)
+    rotations.push_back(J{{"t_begin_s", r.t_begin_s}, {"t_end_s", r.t_end_s}, {"angle_deg", r.angle_deg},
+                          {"misfit_mrad", r.misfit_mrad}});
+  return J{{"procedure", "free_rotation"},
+           {"gravity_m_s2", plan.gravity_m_s2},
+           {"gravity_source", plan.gravity_source},
+           {"rate_unit", GyroUnitSuffix(fit.calibration.rate_unit)},
+           {"rate_nominal_per_deg_s", fit.calibration.gyro_per_deg_h * units::kSecondsPerHour},
+           {"threshold", fit.threshold},
+           {"accelerometer_rms_m_s2", fit.accel.rms_m_s2},
+           {"gyro_rms_mrad", fit.gyro_rms_mrad},
+           {"notes", fit.notes},
+           {"poses", poses},
+           {"rotations", rotations}};
+}
+
+// Each gyro's scale factor in the data's unit per deg/s: K0 / (1 + eps_K).
+TriadSpec GyrosWithScale(const ImuFit& fit) {
+  TriadSpec t = fit.gyros;
+  const double k0 = fit.calibration.gyro_per_deg_h * units::kSecondsPerHour;
+  for (int i = 0; i < 3; ++i) {
+    const Estimate& e = t.axes[i].Param("eps_K_ppm");
+    const double d = 1.0 + 1e-6 * e.value;
+    t.axes[i].extra.push_back(
+        {"scale_factor", Quantity(k0 / d, k0 * 1e-6 * e.sigma.value_or(0) / (d * d),
+                                  GyroUnitText(fit.calibration.rate_unit) + " per deg/s")
+                             .dump()});
+  }
+  return t;
+}
+
+}  // namespace
+
+J ImuSpecToJson(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& info) {
+  TriadSpec gyros = GyrosWithScale(fit);
+  gyros.gyro_model = info.model, gyros.gyro_serial = info.serial;
+  J j = TriadSpecToJson(gyros);
+  j["accelerometer"] = AccelerometerJson(fit);
+  j["imu_session"] = SessionJson(fit, plan);
+  j["provenance"] = J{{"plan", info.plan_path},
+                      {"data", J::array({J{{"file", info.data_path}, {"sha256", info.data_sha256}}})},
+                      {"command", info.command},
+                      {"time_utc", info.time_utc}};
+  return j;
+}
+
+void WriteImuSpec(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& info, const std::string& path,
+                  SpecFormat format) {
+  const J tree = ImuSpecToJson(fit, plan, info);
+  WriteFileAtomic(path, format == SpecFormat::kJson ? tree.dump(2, ' ', false, J::error_handler_t::replace) + "\n"
+                                                    : JsonToYaml(tree));
+}
+
+bool IsImuSpecFile(const std::string& path) {
+  try {
+    const YAML::Node root = YAML::LoadFile(path);
+    return root.IsMap() && root["accelerometer"] && root["imu_session"];
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+std::optional<ImuCalibration> ReadImuCalibration(const std::string& path) {
+  const YAML::Node root = LoadYamlFile(path);
+  const YAML::Node acc = root["accelerometer"], session = root["imu_session"];
+  if (!acc || !session) return std::nullopt;
+  ImuCalibration c;
+  const std::string au = ReadString(acc["unit"], "'accelerometer.unit'", path);
+  c.acc_unit = au == "m_s2" ? AccelUnit::kMS2 : au == "g" ? AccelUnit::kG : AccelUnit::kCounts;
+  const std::string ru = ReadString(session["rate_unit"], "'imu_session.rate_unit'", path);
+  c.rate_unit = ru == "deg_s" ? GyroUnit::kDegS : ru == "rad_s" ? GyroUnit::kRadS : ru == "deg_h" ? GyroUnit::kDegH
+                                                                                     : GyroUnit::kCounts;
+  c.gyro_per_deg_h = ReadNumber(session["rate_nominal_per_deg_s"], "'imu_session.rate_nominal_per_deg_s'", path) /
+                     units::kSecondsPerHour;
+  for (int i = 0; i < 3; ++i) {
+    const YAML::Node p = acc["axes"][kTriadAxisNames[i]]["parameters"];
+    const std::string where = std::string("'accelerometer.axes.") + kTriadAxisNames[i];
+    c.accel[i] = ReadNumber(p["scale_factor"]["value"], where + ".scale_factor'", path);
+    c.accel[3 + i] = ReadNumber(p["bias_m_s2"]["value"], where + ".bias_m_s2'", path) * c.accel[i];
+  }
+  const YAML::Node ay = acc["axes"]["y"]["parameters"], az = acc["axes"]["z"]["parameters"];
+  c.accel[6] = 1e-3 * ReadNumber(ay["ia_X_mrad"]["value"], "'accelerometer.axes.y.ia_X_mrad'", path);
+  c.accel[7] = 1e-3 * ReadNumber(az["ia_X_mrad"]["value"], "'accelerometer.axes.z.ia_X_mrad'", path);
+  c.accel[8] = 1e-3 * ReadNumber(az["ia_Y_mrad"]["value"], "'accelerometer.axes.z.ia_Y_mrad'", path);
+  const TriadSpec gyros = ReadTriadSpec(path);
+  for (int i = 0; i < 3; ++i) {
+    const Spec& s = gyros.axes[i];
+    c.gyro[3 * i] = s.Param("eps_K_ppm").value;
+    c.gyro[3 * i + 1] = 1e-3 * s.Param("theta_x_mrad").value;
+    c.gyro[3 * i + 2] = 1e-3 * s.Param("theta_y_mrad").value;
+    for (int k = 0; k < static_cast<int>(kParams.size()); ++k)
+      if (kParams[k].block == Block::kBias) c.gyro_drift[i][kParams[k].index] = s.parameters[k].value;
+  }
+  return c;
+}
+
+}  // namespace gyrocal

@@ -1,0 +1,119 @@
+// An IMU without a table end to end: a hand session simulated apart from
+// the fit (calib/simulate_imu.h), written as a log in raw counts, fitted by
+// `gyrocal fit`, compensated by `gyrocal compensate`; and the sessions that
+// must be refused.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "calib/simulate_imu.h"
+#include "calib/units.h"
+#include "gyrocal_runner.h"
+#include "io/imu_io.h"
+
+namespace gyrocal {
+namespace {
+
+using testing::Gyrocal;
+using testing::TempDir;
+
+constexpr double kAccCounts = 1000.0;  // counts per m/s^2 (a 16-bit part at +/-3 g)
+constexpr double kRateCounts = 16.4;   // counts per deg/s (+/-2000 deg/s)
+
+ImuTruth CountsTruth() {
+  ImuTruth t;
+  ImuCalibration& c = t.calibration;
+  c.acc_unit = AccelUnit::kCounts, c.rate_unit = GyroUnit::kCounts;
+  c.accel = {1.003 * kAccCounts, 0.996 * kAccCounts, 1.005 * kAccCounts, 40, -65, 110, 2e-3, -3e-3, 1.5e-3};
+  c.gyro = {3000, 2e-3, -1e-3, -5000, -1.5e-3, 3e-3, 2000, 1e-3, 2.5e-3};
+  c.gyro_drift[0][kBias_deg_h] = 500, c.gyro_drift[1][kBias_deg_h] = -300, c.gyro_drift[2][kBias_deg_h] = 800;
+  c.gyro_drift[0][kG_IRA_deg_h_per_g] = 250;
+  c.gyro_per_deg_h = kRateCounts / units::kSecondsPerHour;
+  t.acc_noise = 8, t.gyro_N_deg_rt_h = 0.3, t.gyro_B_deg_h = 10;
+  return t;
+}
+
+std::string WritePlan(const TempDir& dir) {
+  const std::string path = dir.File("imu_plan.yaml");
+  std::ofstream(path) << "gyrocal_plan: 1\nsensor: imu\nprocedure: free_rotation\n"
+                         "site: {latitude_deg: 48.0, gravity_m_s2: 9.80807}\nsample_rate_hz: 100\n"
+                         "initial_static_s: 30\nnominal: {acc_counts_per_m_s2: 1000, rate_counts_per_deg_s: 16.4}\n";
+  return path;
+}
+
+std::string WriteSession(const TempDir& dir, const ImuSessionOptions& o, int negate_gyro = -1) {
+  ImuSamples s = SimulateImuSession(CountsTruth(), o);
+  if (negate_gyro >= 0)
+    for (double& r : s.rate[negate_gyro]) r = -r;
+  const std::string path = dir.File("session.csv");
+  WriteImuSamples(s, path);
+  return path;
+}
+
+double Z(const YAML::Node& e, double truth) { return (e["value"].as<double>() - truth) / e["sigma"].as<double>(); }
+
+TEST(ImuCli, FitsAHandSessionInRawCountsAndCompensatesIt) {
+  TempDir dir;
+  const std::string plan = WritePlan(dir), data = WriteSession(dir, ImuSessionOptions{});
+  const auto r = Gyrocal("fit --plan " + plan + " --data " + data + " --out " + dir.File("imu.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("36 static poses"), std::string::npos) << r.out;
+  const YAML::Node spec = YAML::LoadFile(dir.File("imu.yaml"));
+  const ImuTruth truth = CountsTruth();
+  const YAML::Node acc = spec["accelerometer"]["axes"];
+  const char* axes[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    const YAML::Node p = acc[axes[i]]["parameters"];
+    EXPECT_EQ(p["scale_factor"]["unit"].as<std::string>(), "counts per m/s^2");
+    EXPECT_LT(std::abs(Z(p["scale_factor"], truth.calibration.accel[i])), 4.0) << axes[i];
+    EXPECT_LT(std::abs(Z(p["bias"], truth.calibration.accel[3 + i])), 4.0) << axes[i];
+    const YAML::Node g = spec["axes"][axes[i]];
+    EXPECT_EQ(g["scale_factor"]["unit"].as<std::string>(), "counts per deg/s");
+    const double k_truth = kRateCounts / (1.0 + 1e-6 * truth.calibration.gyro[3 * i]);
+    EXPECT_LT(std::abs(Z(g["scale_factor"], k_truth)), 4.0) << axes[i];
+    EXPECT_LT(std::abs(Z(g["parameters"]["bias_deg_h"], truth.calibration.gyro_drift[i][kBias_deg_h])), 4.0);
+  }
+  EXPECT_LT(std::abs(Z(acc["y"]["parameters"]["ia_X_mrad"], 2.0)), 4.0);
+  EXPECT_LT(std::abs(Z(spec["axes"]["x"]["parameters"]["g_X_deg_h_per_g"], 250.0)), 4.0);
+  // The session compensated: still, |f| is gravity and the rate is the Earth's.
+  const auto c = Gyrocal("compensate --spec " + dir.File("imu.yaml") + " --data " + data + " --out " +
+                             dir.File("comp.csv"), dir);
+  ASSERT_EQ(c.code, 0) << c.err;
+  const ImuSamples comp = [&] {
+    std::string text = testing::ReadText(dir.File("comp.csv"));
+    std::ofstream(dir.File("comp_in.csv")) << text;
+    return ReadImuSamples(dir.File("comp_in.csv"));
+  }();
+  double f = 0, w = 0;
+  const int n = 2000;  // the initial 20 s
+  for (int k = 0; k < n; ++k) {
+    f += std::sqrt(std::pow(comp.acc[0][k], 2) + std::pow(comp.acc[1][k], 2) + std::pow(comp.acc[2][k], 2)) / n;
+    w += comp.rate[2][k] / n;
+  }
+  EXPECT_NEAR(f, 9.80807, 0.003);
+  EXPECT_NEAR(w, 0.0, 0.01);  // deg/s: the bias taken out (the Earth's 0.003 is below the noise)
+}
+
+TEST(ImuCli, AGyroThatCountsTheOtherWayIsNamedNotFitted) {
+  TempDir dir;
+  const std::string plan = WritePlan(dir), data = WriteSession(dir, ImuSessionOptions{}, 1);
+  const auto r = Gyrocal("fit --plan " + plan + " --data " + data + " --out " + dir.File("imu.yaml"), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("gyro y reads the other way to the accelerometers"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::ifstream(dir.File("imu.yaml")).good());
+}
+
+TEST(ImuCli, ASessionThatNeverFacesADirectionIsRefusedByName) {
+  TempDir dir;
+  ImuSessionOptions o;
+  o.skip_face = 3;  // never -Y up
+  const std::string plan = WritePlan(dir), data = WriteSession(dir, o);
+  const auto r = Gyrocal("fit --plan " + plan + " --data " + data + " --out " + dir.File("imu.yaml"), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no pose with -Y up"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace gyrocal

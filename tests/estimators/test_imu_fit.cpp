@@ -1,0 +1,135 @@
+// An IMU without a table (estimators/imu_fit.h) on sessions from the
+// simulator written apart from it (calib/simulate_imu.h), and the model's
+// pieces against closed forms.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "calib/error.h"
+#include "calib/pose_detection.h"
+#include "calib/simulate_imu.h"
+#include "calib/units.h"
+#include "estimators/imu_fit.h"
+
+namespace gyrocal {
+namespace {
+
+// WGS 84's published equatorial and polar normal gravity (NIMA TR8350.2
+// Table 3.4), and the closed form evaluated apart (Python) at 45 deg, 1 km.
+TEST(ImuModel, NormalGravityIsWgs84) {
+  EXPECT_NEAR(NormalGravity_m_s2(0, 0), 9.7803253359, 1e-10);
+  EXPECT_NEAR(NormalGravity_m_s2(90, 0), 9.8321849378, 1e-9);
+  EXPECT_NEAR(NormalGravity_m_s2(-90, 0), 9.8321849378, 1e-9);
+  EXPECT_NEAR(NormalGravity_m_s2(45, 1000), 9.803112943552659, 1e-10);
+}
+
+TEST(ImuModel, AccelerometerInverseUndoesTheForwardModel) {
+  const std::array<double, kAccelParams> p = {1002.0, 997.0, 1004.0, 40, -65, 110, 2e-3, -3e-3, 1.5e-3};
+  const Eigen::Vector3d f(3.1, -7.2, 5.5);
+  EXPECT_LT((AccelForce_m_s2(p.data(), AccelRaw(p.data(), f)) - f).norm(), 1e-12);
+  // The frame's convention: x along X, y in the XY plane, unit rows.
+  const Eigen::Matrix3d a = AccelAxes(p.data());
+  EXPECT_DOUBLE_EQ(a(0, 1), 0.0);
+  EXPECT_DOUBLE_EQ(a(1, 2), 0.0);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(a.row(i).norm(), 1.0, 1e-15);
+}
+
+TEST(ImuModel, QuaternionStepsAddUpToTheTurn) {
+  // 90 deg/s about Z for 1 s in 100 steps: a quarter turn, exactly.
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  const Eigen::Vector3d w(0, 0, units::DegToRad(90.0));
+  for (int k = 0; k < 100; ++k) q = RotateByRate(q, w, 0.01);
+  EXPECT_NEAR(Eigen::AngleAxisd(q).angle(), units::kPi / 2, 1e-12);
+  EXPECT_NEAR((q * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 0.0, 1e-12);
+}
+
+ImuTruth MemsTruth() {
+  ImuTruth t;
+  ImuCalibration& c = t.calibration;
+  c.acc_unit = AccelUnit::kMS2, c.rate_unit = GyroUnit::kDegS;
+  c.accel = {1.002, 0.997, 1.004, 0.05, -0.08, 0.12, 2e-3, -3e-3, 1.5e-3};
+  c.gyro = {3000, 2e-3, -1e-3, -5000, -1.5e-3, 3e-3, 2000, 1e-3, 2.5e-3};
+  c.gyro_drift[0][kBias_deg_h] = 500, c.gyro_drift[1][kBias_deg_h] = -300, c.gyro_drift[2][kBias_deg_h] = 800;
+  c.gyro_drift[0][kG_IRA_deg_h_per_g] = 200;
+  c.gyro_per_deg_h = 1.0 / units::kSecondsPerHour;
+  t.acc_noise = 0.01, t.gyro_N_deg_rt_h = 0.3, t.gyro_B_deg_h = 10;
+  return t;
+}
+
+ImuPlan PlanFor(const ImuSessionOptions& o) {
+  ImuPlan p;
+  p.path = "(test plan)";
+  p.latitude_deg = o.latitude_deg;
+  p.gravity_m_s2 = o.gravity_m_s2, p.gravity_source = "given";
+  p.sample_rate_hz = o.sample_rate_hz;
+  return p;
+}
+
+TEST(ImuPoses, TheDetectorFindsEveryPoseOfAHandSession) {
+  ImuSessionOptions o;
+  const ImuSamples s = SimulateImuSession(MemsTruth(), o);
+  const StillnessScores scores = ComputeStillness(s, 1.0, 30.0);
+  const std::vector<StaticPose> poses = FindStaticPoses(s, scores, 4.0, 2.0);
+  EXPECT_EQ(poses.size(), 36u);
+  EXPECT_EQ(poses.front().begin, 0);
+  EXPECT_GT(poses.front().duration_s(), 38.0);  // the 40 s start, less half a window
+}
+
+TEST(ImuFit, RecoversAMemsUnitFromAHandSessionWithinItsSigmas) {
+  const ImuTruth truth = MemsTruth();
+  ImuSessionOptions o;
+  o.seed = 3;
+  std::array<double, 3> session_drift{};
+  const ImuSamples s = SimulateImuSession(truth, o, &session_drift);
+  const ImuFit fit = FitImuSession(PlanFor(o), s);
+  EXPECT_EQ(fit.poses.size(), 36u);
+  EXPECT_EQ(fit.rotations.size(), 35u);
+  for (int j = 0; j < kAccelParams; ++j)
+    EXPECT_LT(std::abs(fit.calibration.accel[j] - truth.calibration.accel[j]), 4.0 * std::sqrt(fit.accel.covariance(j, j)))
+        << "accelerometer parameter " << j;
+  for (int j = 0; j < kGyroParams; ++j)
+    EXPECT_LT(std::abs(fit.calibration.gyro[j] - truth.calibration.gyro[j]), 4.0 * std::sqrt(fit.gyro_covariance(j, j)))
+        << "gyro parameter " << j;
+  for (int i = 0; i < 3; ++i) {
+    const Estimate& b = fit.gyros.axes[i].Param("bias_deg_h");
+    EXPECT_LT(std::abs(b.value - truth.calibration.gyro_drift[i][kBias_deg_h] - session_drift[i]), 4.0 * *b.sigma);
+  }
+  // Gyro x's g-term along its input axis is found; the others are not kept.
+  const Estimate& g = fit.gyros.axes[0].Param("g_IRA_deg_h_per_g");
+  ASSERT_TRUE(g.sigma);
+  EXPECT_LT(std::abs(g.value - 200.0), 4.0 * *g.sigma);
+  EXPECT_TRUE(fit.gyros.axes[1].Param("g_IRA_deg_h_per_g").not_significant);
+  // Sigmas of the size the benchmark measures (bench/imu_honesty.cpp).
+  EXPECT_NEAR(std::sqrt(fit.gyro_covariance(0, 0)), 39.0, 12.0);     // eps_K, ppm
+  EXPECT_NEAR(std::sqrt(fit.accel.covariance(6, 6)), 6e-5, 2e-5);  // y.ia_X, rad
+}
+
+TEST(ImuFit, TheRotationsSenseComesFromTheData) {
+  // Every turn the other way round (the same session mirrored in time is
+  // not a session; a gyro negated is): gyro z counting the other way is
+  // named, never fitted as a scale near -1.
+  ImuSessionOptions o;
+  ImuSamples s = SimulateImuSession(MemsTruth(), o);
+  for (double& r : s.rate[2]) r = -r;
+  try {
+    FitImuSession(PlanFor(o), s);
+    FAIL() << "a negated gyro was fitted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("gyro z reads the other way"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ImuFit, TooFewPosesIsAClearError) {
+  ImuSessionOptions o;
+  o.poses = 8;
+  const ImuSamples s = SimulateImuSession(MemsTruth(), o);
+  try {
+    FitImuSession(PlanFor(o), s);
+    FAIL() << "8 poses were fitted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("static poses"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace gyrocal
