@@ -57,10 +57,7 @@ double NominalAccelScale(AccelUnit unit, const ImuPlan& plan) {
   switch (unit) {
     case AccelUnit::kMS2: return 1.0;
     case AccelUnit::kG: return 1.0 / kStandardGravity_m_s2;
-    case AccelUnit::kCounts:
-      if (!plan.acc_counts_per_m_s2)
-        throw Error(plan.path, 0, "the accelerometers read counts: give nominal.acc_counts_per_m_s2");
-      return *plan.acc_counts_per_m_s2;
+    case AccelUnit::kCounts: return plan.acc_counts_per_m_s2.value_or(0.0);
   }
   return 1.0;
 }

@@ -155,7 +155,7 @@ struct ImuPlan {
   std::string gravity_source;
   double sample_rate_hz = 0.0;
   double initial_static_s = 30.0;
-  double static_min_s = 2.0, static_window_s = 1.0;
+  double static_min_s = 1.0, static_window_s = 1.0;
   // A starting point for raw counts (nominal), in the data's unit per input unit.
   std::optional<double> acc_counts_per_m_s2, rate_counts_per_deg_s;
   double zero_counts = 0.0;
@@ -197,8 +197,9 @@ Eigen::Vector3d GyroDrift_deg_h(const ImuCalibration& c, const Eigen::Vector3d& 
 void CompensateImuSample(const ImuCalibration& c, const Eigen::Vector3d& acc_raw, const Eigen::Vector3d& rate_raw,
                          Eigen::Vector3d* f_U_m_s2, Eigen::Vector3d* w_U_rad_s);
 
-// The data unit per m/s^2 (accelerometers) and per deg/h (gyros) that the
-// plan's nominal or the unit gives; throws Error when counts lack one.
+// The data unit per m/s^2 (accelerometers; 0 for counts without the plan's
+// nominal, which the fit then finds from the poses) and per deg/h (gyros;
+// throws Error when counts lack nominal.rate_counts_per_deg_s).
 double NominalAccelScale(AccelUnit unit, const ImuPlan& plan);
 double NominalGyroScalePerDegH(GyroUnit unit, const ImuPlan& plan);
 

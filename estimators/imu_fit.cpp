@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "calib/error.h"
 #include "calib/kinematics.h"
@@ -65,11 +66,46 @@ ceres::Solver::Options SolverOptions() {
   return o;
 }
 
+// A start for the accelerometers that needs no nominal: the axis-aligned
+// ellipsoid through the poses' means, A x^2 + B y^2 + C z^2 + D x + E y +
+// F z = 1 by linear least squares, gives each axis's zero and scale (its
+// sign from the nominal: positive). Falls back to the nominal where the
+// ellipsoid is not one.
+std::array<double, kAccelParams> AccelStart(const std::vector<StaticPose>& poses, double g_m_s2, double nominal,
+                                            double zero) {
+  std::array<double, kAccelParams> p{nominal, nominal, nominal, zero, zero, zero, 0, 0, 0};
+  // About the middle of each axis's range, in units of the largest swing:
+  // raw counts with a zero near 2^15 would leave the squares, the linear
+  // terms and the constant nearly collinear.
+  Eigen::Vector3d lo = poses.front().acc_mean, hi = lo;
+  for (const StaticPose& pose : poses) lo = lo.cwiseMin(pose.acc_mean), hi = hi.cwiseMax(pose.acc_mean);
+  const Eigen::Vector3d mid = 0.5 * (lo + hi);
+  const double unit = 0.5 * (hi - lo).maxCoeff();
+  if (!(unit > 0)) return p;
+  Eigen::MatrixXd M(poses.size(), 6);
+  for (size_t r = 0; r < poses.size(); ++r) {
+    const Eigen::Vector3d x = (poses[r].acc_mean - mid) / unit;
+    M.row(r) << x(0) * x(0), x(1) * x(1), x(2) * x(2), x(0), x(1), x(2);
+  }
+  const Eigen::VectorXd c = M.colPivHouseholderQr().solve(Eigen::VectorXd::Ones(M.rows()));
+  if (!(c(0) > 0 && c(1) > 0 && c(2) > 0)) return p;
+  Eigen::Vector3d b;
+  double G = 1.0;
+  for (int i = 0; i < 3; ++i) b(i) = -c(3 + i) / (2 * c(i)), G += c(i) * b(i) * b(i);
+  if (!(G > 0)) return p;
+  for (int i = 0; i < 3; ++i) p[i] = unit * std::sqrt(G / c(i)) / g_m_s2, p[3 + i] = mid(i) + b(i) * unit;
+  return p;
+}
+
 AccelTriadFit FitAccelerometers(const std::vector<StaticPose>& poses, double g_m_s2, double nominal_scale,
                                 double zero) {
   AccelTriadFit fit;
   fit.nominal_scale = nominal_scale;
-  std::array<double, kAccelParams> p{nominal_scale, nominal_scale, nominal_scale, zero, zero, zero, 0, 0, 0};
+  std::array<double, kAccelParams> p = AccelStart(poses, g_m_s2, nominal_scale, zero);
+  if (!(p[0] > 0 && p[1] > 0 && p[2] > 0)) {  // counts without a nominal, and no ellipsoid
+    fit.rms_m_s2 = std::numeric_limits<double>::infinity();
+    return fit;
+  }
   ceres::Problem problem;
   for (const StaticPose& pose : poses)
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PoseGravityResidual, 1, kAccelParams>(
@@ -211,6 +247,8 @@ DriftFit FitGyroDrift(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, bool w
 
 struct RotationData {
   std::vector<double> dt_s;
+  // Each gyro's output and its drift in the output's own terms (the drift
+  // over 1 + eps_K), deg/h: eps_K then scales the rate alone.
   std::vector<Eigen::Vector3d> raw_deg_h, drift_deg_h;
   Eigen::Vector3d up_from, up_to;  // gravity's direction at the two poses, U
 };
@@ -230,7 +268,7 @@ Eigen::Quaternion<T> IntegratedRotation(const T* g, const RotationData& d) {
   constexpr double kDegHToRadS = units::kPi / 180.0 / units::kSecondsPerHour;
   auto rate = [&](size_t k) {
     Eigen::Matrix<T, 3, 1> y;
-    for (int i = 0; i < 3; ++i) y(i) = (1.0 + 1e-6 * g[3 * i]) * d.raw_deg_h[k](i) - d.drift_deg_h[k](i);
+    for (int i = 0; i < 3; ++i) y(i) = (1.0 + 1e-6 * g[3 * i]) * (d.raw_deg_h[k](i) - d.drift_deg_h[k](i));
     return Eigen::Matrix<T, 3, 1>(Ainv * y * kDegHToRadS);
   };
   Eigen::Quaternion<T> q = Eigen::Quaternion<T>::Identity();
@@ -329,7 +367,8 @@ Session MakeSession(const ImuPlan& plan, const ImuSamples& s, std::vector<Static
   return out;
 }
 
-// Stage 2 for gyro i at the current eps_K and axis: y = (1 + eps) m - a . w_vertical.
+// Stage 2 for gyro i at the current eps_K and axis, in the output's own
+// terms (the model's drift over 1 + eps_K): y = m - a . w_vertical / (1 + eps).
 DriftFit FitDriftOf(const Session& ss, int i, const double* g, bool with_g, bool select) {
   const int n = static_cast<int>(ss.poses.size());
   Eigen::MatrixXd X(n, 4);
@@ -340,7 +379,7 @@ DriftFit FitDriftOf(const Session& ss, int i, const double* g, bool with_g, bool
     const ModelConditions c = GyroConditions(i, ss.up_U[p] * ss.plan->gravity_m_s2);
     X.row(p) << 1.0, c.f_g(0), c.f_g(1), c.f_g(2);
     const double m_deg_h = ss.poses[p].rate_mean(i) / ss.gyro_per_deg_h;
-    y(p) = (1.0 + 1e-6 * g[3 * i]) * m_deg_h - vertical_deg_h * a.dot(ss.up_U[p]);
+    y(p) = m_deg_h - vertical_deg_h * a.dot(ss.up_U[p]) / (1.0 + 1e-6 * g[3 * i]);
   }
   return FitGyroDrift(X, y, with_g, select);
 }
@@ -350,6 +389,14 @@ std::array<double, kBiasSize> DriftBlock(const DriftFit& d) {
   b[kBias_deg_h] = d.terms[0].value;
   for (int j = 0; j < kNumGTerms; ++j) b[kG_IRX_deg_h_per_g + j] = d.terms[1 + j].value;
   return b;
+}
+
+// A drift term in the output's terms times 1 + eps_K: the model's.
+Estimate Scaled(Estimate e, double factor) {
+  e.value *= factor;
+  if (e.sigma) *e.sigma *= std::abs(factor);
+  e.tested_value *= factor, e.tested_sigma *= std::abs(factor), e.bound_95 *= std::abs(factor);
+  return e;
 }
 
 std::vector<RotationData> MakeRotations(const Session& ss, const ImuCalibration& cal) {
@@ -370,7 +417,8 @@ std::vector<RotationData> MakeRotations(const Session& ss, const ImuCalibration&
 }
 
 struct GyroStages {
-  std::array<DriftFit, 3> drift;
+  std::array<DriftFit, 3> drift;  // in the outputs' terms (Scaled gives the model's)
+  ImuCalibration outputs_terms;   // the calibration with those drifts
   GyroAxesFit axes;
   std::vector<RotationData> rotations;
 };
@@ -380,22 +428,25 @@ GyroStages RunGyroStages(const Session& ss, ImuCalibration* cal, bool with_g, bo
   GyroStages st;
   std::array<double, kGyroParams> g{};
   for (int pass = 0; pass < 2; ++pass) {
+    st.outputs_terms = *cal;
     for (int i = 0; i < 3; ++i) {
       st.drift[i] = FitDriftOf(ss, i, g.data(), with_g, select);
-      cal->gyro_drift[i] = DriftBlock(st.drift[i]);
+      st.outputs_terms.gyro_drift[i] = DriftBlock(st.drift[i]);
     }
-    st.rotations = MakeRotations(ss, *cal);
+    st.rotations = MakeRotations(ss, st.outputs_terms);
     st.axes = FitGyroAxes(st.rotations, pass == 0 ? StartBySigns(st.rotations) : g);
     g = st.axes.g;
   }
-  cal->gyro = g;
+  cal->gyro = st.outputs_terms.gyro = g;
+  for (int i = 0; i < 3; ++i)
+    for (double& d : cal->gyro_drift[i] = st.outputs_terms.gyro_drift[i]) d *= 1.0 + 1e-6 * g[3 * i];
   return st;
 }
 
 // The accelerometers' uncertainty carried into the gyros' parameters:
 // J C_a J', J by central differences of a sigma over stage 3.
 Eigen::MatrixXd AccelPart(const ImuPlan& plan, const ImuSamples& s, const Session& ss, const AccelTriadFit& accel,
-                          const ImuCalibration& cal) {
+                          const ImuCalibration& outputs_terms) {
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(kGyroParams, kAccelParams);
   for (int j = 0; j < kAccelParams; ++j) {
     const double h = std::sqrt(accel.covariance(j, j));
@@ -404,10 +455,10 @@ Eigen::MatrixXd AccelPart(const ImuPlan& plan, const ImuSamples& s, const Sessio
     for (int side = 0; side < 2; ++side) {
       AccelTriadFit moved = accel;
       moved.p[j] += side == 0 ? h : -h;
-      ImuCalibration c = cal;
+      ImuCalibration c = outputs_terms;
       c.accel = moved.p;
       const Session ms = MakeSession(plan, s, ss.poses, moved);
-      const GyroAxesFit f = FitGyroAxes(MakeRotations(ms, c), cal.gyro);
+      const GyroAxesFit f = FitGyroAxes(MakeRotations(ms, c), outputs_terms.gyro);
       g[side] = Eigen::Map<const Eigen::VectorXd>(f.g.data(), kGyroParams);
     }
     J.col(j) = (g[0] - g[1]) / (2.0 * h);
@@ -454,10 +505,16 @@ Spec GyroSpec(int i, const ImuPlan& plan, const ImuSamples& s, const ImuFit& fit
   out.Param("eps_K_ppm") = Measured(fit.calibration.gyro[b], std::sqrt(C(b, b)));
   out.Param("theta_x_mrad") = Measured(1e3 * fit.calibration.gyro[b + 1], 1e3 * std::sqrt(C(b + 1, b + 1)));
   out.Param("theta_y_mrad") = Measured(1e3 * fit.calibration.gyro[b + 2], 1e3 * std::sqrt(C(b + 2, b + 2)));
-  out.Param("bias_deg_h") = st.drift[i].terms[0];
+  // The model's drift is (1 + eps_K) times the output's offset: eps_K's
+  // sigma times that offset adds to the bias's (large for raw counts with
+  // an offset).
+  const double scale = 1.0 + 1e-6 * fit.calibration.gyro[b];
+  out.Param("bias_deg_h") = Scaled(st.drift[i].terms[0], scale);
+  Estimate& bias = out.Param("bias_deg_h");
+  bias.sigma = std::hypot(*bias.sigma, 1e-6 * st.drift[i].terms[0].value * std::sqrt(C(b, b)));
   if (plan.g_sensitivity != GSensitivity::kNone) {
     const char* keys[3] = {"g_IRX_deg_h_per_g", "g_IRY_deg_h_per_g", "g_IRA_deg_h_per_g"};
-    for (int j = 0; j < 3; ++j) out.Param(keys[j]) = st.drift[i].terms[1 + j];
+    for (int j = 0; j < 3; ++j) out.Param(keys[j]) = Scaled(st.drift[i].terms[1 + j], scale);
   }
   CovarianceSection cov;
   cov.parameters = {"eps_K_ppm", "theta_x_mrad", "theta_y_mrad"};
@@ -540,7 +597,7 @@ ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptio
   cal.gyro_per_deg_h = ss.gyro_per_deg_h;
   const GyroStages st = RunGyroStages(ss, &cal, plan.g_sensitivity != GSensitivity::kNone, options.select_terms);
   CheckGyroSigns(s.path, cal.gyro);
-  fit.gyro_covariance = st.axes.covariance + AccelPart(plan, s, ss, choice.accel, cal);
+  fit.gyro_covariance = st.axes.covariance + AccelPart(plan, s, ss, choice.accel, st.outputs_terms);
   fit.gyro_rms_mrad = st.axes.rms_mrad;
   fit.poses = ss.poses;
   PutRotations(st, ss.poses, cal.gyro.data(), &fit);

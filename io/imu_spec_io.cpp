@@ -54,7 +54,8 @@ J AccelerometerJson(const ImuFit& fit) {
     const double k = a.p[i], sk = std::sqrt(a.covariance(i, i)), b = a.p[3 + i], sb = std::sqrt(a.covariance(3 + i, 3 + i));
     J p = J::object();
     p["scale_factor"] = Quantity(k, sk, du + " per m/s^2");
-    p["scale_factor_error_ppm"] = J{{"value", 1e6 * (k / a.nominal_scale - 1.0)}, {"sigma", 1e6 * sk / a.nominal_scale}};
+    if (a.nominal_scale > 0)  // against the unit's or the plan's nominal
+      p["scale_factor_error_ppm"] = J{{"value", 1e6 * (k / a.nominal_scale - 1.0)}, {"sigma", 1e6 * sk / a.nominal_scale}};
     p["bias_m_s2"] = J{{"value", b / k}, {"sigma", sb / k}};
     if (unit != AccelUnit::kMS2) p["bias"] = Quantity(b, sb, du);
     for (int m = 0; m < 3; ++m) {

@@ -96,6 +96,35 @@ TEST(ImuCli, FitsAHandSessionInRawCountsAndCompensatesIt) {
   EXPECT_NEAR(w, 0.0, 0.01);  // deg/s: the bias taken out (the Earth's 0.003 is below the noise)
 }
 
+// A unit that logs unsigned 16-bit counts, as many do (zero near 32768),
+// with no nominal for the accelerometers: their zero and scale come from
+// the poses (the ellipsoid through them, then the fit).
+TEST(ImuCli, UnsignedCountsWithoutAnAccelerometerNominal) {
+  TempDir dir;
+  ImuTruth t = CountsTruth();
+  ImuCalibration& c = t.calibration;
+  c.accel = {419.0, 421.5, 418.2, 32768 + 35, 32768 - 50, 32768 + 80, 1e-3, 2e-3, -1e-3};
+  c.gyro_per_deg_h = 6258.0 * units::kPi / 180.0 / units::kSecondsPerHour;  // 6258 counts per rad/s
+  for (int i = 0; i < 3; ++i) c.gyro_drift[i][kBias_deg_h] = (32768.0 + 20 * i) / c.gyro_per_deg_h;
+  t.acc_noise = 4;
+  const ImuSamples s = SimulateImuSession(t, ImuSessionOptions{});
+  WriteImuSamples(s, dir.File("xsens_like.csv"));
+  const std::string plan = dir.File("plan.yaml");
+  std::ofstream(plan) << "gyrocal_plan: 1\nsensor: imu\nprocedure: free_rotation\n"
+                         "site: {latitude_deg: 48.0, gravity_m_s2: 9.80807}\nsample_rate_hz: 100\n"
+                         "nominal: {rate_counts_per_deg_s: 109.2}\n";
+  const auto r = Gyrocal("fit --plan " + plan + " --data " + dir.File("xsens_like.csv") + " --out " +
+                             dir.File("imu.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const YAML::Node spec = YAML::LoadFile(dir.File("imu.yaml"));
+  const YAML::Node acc = spec["accelerometer"]["axes"];
+  EXPECT_LT(std::abs(Z(acc["x"]["parameters"]["scale_factor"], 419.0)), 4.0);
+  EXPECT_LT(std::abs(Z(acc["z"]["parameters"]["bias"], 32768 + 80)), 4.0);
+  EXPECT_FALSE(acc["x"]["parameters"]["scale_factor_error_ppm"]);  // no nominal to be against
+  const double k_truth = 6258.0 * units::kPi / 180.0 / (1.0 + 1e-6 * c.gyro[0]);
+  EXPECT_LT(std::abs(Z(spec["axes"]["x"]["scale_factor"], k_truth)), 4.0);
+}
+
 TEST(ImuCli, AGyroThatCountsTheOtherWayIsNamedNotFitted) {
   TempDir dir;
   const std::string plan = WritePlan(dir), data = WriteSession(dir, ImuSessionOptions{}, 1);
