@@ -144,7 +144,8 @@ enum class ImuProcedure { kFreeRotation, kKnownRotations };
 struct ImuSessionShape {
   int poses = 36;
   double pose_s = 4.0;
-  double rotation_deg_s = 90.0;  // the peak rate of a turn
+  double rotation_deg_s = 200.0;  // the peak rate of a turn
+  double acc_noise_m_s2 = 0.01;   // the accelerometers' white noise, per sample
 };
 
 struct ImuPlan {

@@ -6,9 +6,11 @@
 #include "calib/spec.h"
 #include "cli.h"
 #include "estimators/fit.h"
+#include "io/imu_io.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
 #include "io/triad_spec_io.h"
+#include "report/imu_table.h"
 #include "report/plan_check_table.h"
 
 namespace gyrocal::cli {
@@ -38,6 +40,11 @@ int RunPlan(int argc, char** argv) {
   if (!ParseOptions(argc - 1, argv + 1, "gyrocal plan check --plan P --spec S [--format table|json] [--fix NAME[=V]] [--free NAME]", desc, &vm))
     return 0;
   if (format != "table" && format != "json") throw Error("--format: '" + format + "' is not table or json");
+  if (IsImuPlanFile(plan_path)) {  // sensor: imu: sessions simulated from the nominal and fitted
+    const ImuPlan imu = ReadImuPlan(plan_path);
+    std::fputs(ImuPlanCheckTable(CheckImuPlan(imu, ReadTriadOrGyroSpec(spec_path)), imu).c_str(), stdout);
+    return 0;
+  }
   const Plan plan = ReadPlan(plan_path);
   const TermSettings terms = term_options.Merged(plan);
   if (plan.sensor == Sensor::kSingle) {

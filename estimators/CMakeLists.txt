@@ -19,6 +19,7 @@ gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h SOURCES
   solver_log.cpp
   state_space_whitening.cpp
   imu_fit.cpp
+  imu_plan_check.cpp
   triad_fit.cpp
 )
 target_link_libraries(gyrocal_estimators PUBLIC gyrocal::calib

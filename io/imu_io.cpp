@@ -74,10 +74,13 @@ void ReadImuDetector(const YAML::Node& root, const std::string& path, ImuPlan* p
   }
   if (const YAML::Node s = root["session"]) {
     RequireMap(s, "'session'", path);
-    CheckKeys(s, {"poses", "pose_s", "rotation_deg_s"}, "'session'", path);
+    CheckKeys(s, {"poses", "pose_s", "rotation_deg_s", "acc_noise_m_s2"}, "'session'", path);
     if (s["poses"]) plan->session.poses = static_cast<int>(ReadNumber(s["poses"], "'session.poses'", path));
     if (s["pose_s"]) plan->session.pose_s = ReadNumber(s["pose_s"], "'session.pose_s'", path);
     if (s["rotation_deg_s"]) plan->session.rotation_deg_s = ReadNumber(s["rotation_deg_s"], "'session.rotation_deg_s'", path);
+    if (s["acc_noise_m_s2"]) plan->session.acc_noise_m_s2 = ReadNumber(s["acc_noise_m_s2"], "'session.acc_noise_m_s2'", path);
+    if (plan->session.poses < 2 || !(plan->session.pose_s > 0) || !(plan->session.rotation_deg_s > 0))
+      throw Error(path, LineOf(s), "'session' needs poses >= 2, pose_s > 0 and rotation_deg_s > 0");
   }
 }
 

@@ -70,4 +70,45 @@ std::string ImuTable(const J& spec, const ImuFit& fit) {
   return out;
 }
 
+std::string ImuPlanCheckTable(const ImuPlanCheck& c, const ImuPlan& plan) {
+  const ImuExpectedSigmas& e = c.at_plan;
+  char line[240];
+  std::string out;
+  std::snprintf(line, sizeof line,
+                "expected 1-sigma of a session of %d poses of %g s, turns to %g deg/s, %.0f s in all "
+                "(rms over sessions simulated from the nominal; the accelerometers' noise %g m/s^2 per sample):\n",
+                e.poses, plan.session.pose_s, plan.session.rotation_deg_s, e.session_s, c.acc_noise_m_s2);
+  out += line;
+  std::snprintf(line, sizeof line, "%-30s %12s %12s %12s\n", "", "x", "y", "z");
+  out += line;
+  auto row = [&](const char* name, const std::array<double, 3>& v, const char* fmt) {
+    char cells[3][32];
+    for (int i = 0; i < 3; ++i) std::snprintf(cells[i], sizeof cells[i], fmt, v[i]);
+    std::snprintf(line, sizeof line, "%-30s %12s %12s %12s\n", name, cells[0], cells[1], cells[2]);
+    out += line;
+  };
+  row("accelerometer scale, ppm", e.acc_scale_ppm, "%.3g");
+  row("accelerometer bias, m/s^2", e.acc_bias_m_s2, "%.2g");
+  row("accelerometer angles, mrad", e.acc_angle_mrad, "%.2g");  // y.ia_X, z.ia_X, z.ia_Y
+  row("gyro eps_K, ppm", e.gyro_eps_K_ppm, "%.3g");
+  row("gyro input axis (each ia), mrad", e.gyro_ia_mrad, "%.2g");
+  row("gyro bias, deg/h", e.gyro_bias_deg_h, "%.3g");
+  row("gyro g-term along IA, deg/h/g", e.gyro_g_deg_h_per_g, "%.3g");
+  if (e.refused) out += "  (" + std::to_string(e.refused) + " of the simulated sessions were refused: " + e.refused_why + ")\n";
+  out += "by number of poses (the gyros' eps_K and ia, the accelerometers' scale, rms over x, y, z):\n";
+  std::snprintf(line, sizeof line, "%8s %10s %14s %12s %16s\n", "poses", "session_s", "gyro eps_K ppm", "gyro ia mrad",
+                "acc scale ppm");
+  out += line;
+  auto mean = [](const std::array<double, 3>& v) { return std::sqrt((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) / 3); };
+  for (const ImuExpectedSigmas& b : c.by_poses) {
+    if (b.gyro_eps_K_ppm[0] == 0)
+      std::snprintf(line, sizeof line, "%8d %10.0f   refused: %s\n", b.poses, b.session_s, b.refused_why.c_str());
+    else
+      std::snprintf(line, sizeof line, "%8d %10.0f %14.3g %12.2g %16.3g\n", b.poses, b.session_s,
+                    mean(b.gyro_eps_K_ppm), mean(b.gyro_ia_mrad), mean(b.acc_scale_ppm));
+    out += line;
+  }
+  return out;
+}
+
 }  // namespace gyrocal

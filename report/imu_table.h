@@ -7,10 +7,15 @@
 #include <string>
 
 #include "calib/imu_spec.h"
+#include "estimators/imu_plan_check.h"
 
 namespace gyrocal {
 
 // From the spec's own tree (io/imu_io.h ImuSpecToJson) and the fit.
 std::string ImuTable(const nlohmann::ordered_json& spec, const ImuFit& fit);
+
+// The sigmas an IMU plan leads to expect: a table at the plan's number of
+// poses, then one line per number of poses tried.
+std::string ImuPlanCheckTable(const ImuPlanCheck& check, const ImuPlan& plan);
 
 }  // namespace gyrocal

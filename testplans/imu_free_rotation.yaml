@@ -9,7 +9,7 @@ name: MEMS IMU, hand session, 36 poses
 site: {latitude_deg: 48.1, height_m: 520}
 sample_rate_hz: 100
 initial_static_s: 30        # the first still interval, for the detector's unit and the gyros' noise
-static: {min_s: 2, window_s: 1}
+static: {min_s: 1, window_s: 1}  # a pose counts when still for min_s after the window's half at each end
 grade: consumer
 g_sensitivity: linear       # the gyros' g-terms are tested on the poses
 # What plan check assumes of a session (poses, each pose's length, a turn's peak rate).

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <regex>
 
 #include "calib/simulate_imu.h"
 #include "calib/units.h"
@@ -142,6 +143,26 @@ TEST(ImuCli, ASessionThatNeverFacesADirectionIsRefusedByName) {
   const auto r = Gyrocal("fit --plan " + plan + " --data " + data + " --out " + dir.File("imu.yaml"), dir);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("no pose with -Y up"), std::string::npos) << r.err;
+}
+
+// Plan check answers "how many poses": the sigmas to expect at the plan's
+// 36 poses are those bench/imu_honesty.cpp measures over 100 sessions
+// (gyro eps_K 36 ppm, input axes 0.05-0.06 mrad), and fall as poses are added.
+TEST(ImuCli, PlanCheckGivesTheSigmasToExpectByNumberOfPoses) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR;
+  const auto r = Gyrocal("plan check --plan " + source + "/testplans/imu_free_rotation.yaml --spec " + source +
+                             "/data/specs/mems_gyro_nominal.yaml", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("gyro eps_K, ppm +([0-9.]+) +([0-9.]+) +([0-9.]+)"))) << r.out;
+  for (int i = 1; i <= 3; ++i) EXPECT_NEAR(std::stod(m[i]), 40.0, 15.0) << r.out;
+  std::vector<double> eps;
+  for (const char* poses : {"12", "24", "48", "72"}) {
+    ASSERT_TRUE(std::regex_search(r.out, m, std::regex(std::string("\\n +") + poses + " +[0-9]+ +([0-9.]+)"))) << r.out;
+    eps.push_back(std::stod(m[1]));
+  }
+  for (size_t k = 1; k < eps.size(); ++k) EXPECT_LT(eps[k], eps[k - 1]) << r.out;
 }
 
 }  // namespace
