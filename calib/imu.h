@@ -190,6 +190,9 @@ struct ImuCalibration {
   std::array<double, kGyroParams> gyro{};        // eps_K (ppm), theta_x, theta_y (rad) of each
   std::array<std::array<double, kBiasSize>, 3> gyro_drift{};  // each gyro's bias block (deg/h)
   double gyro_per_deg_h = 1.0;                    // data unit per deg/h (the nominal)
+  // The accelerometers' white noise (m/s^2/sqrt(Hz)) over the initial still
+  // interval: for exports (Kalibr's accelerometer_noise_density).
+  std::array<double, 3> acc_noise_density_m_s2_rt_hz{};
 };
 
 // The gyros' drift (deg/h) at specific force f_U (m/s^2).

@@ -7,6 +7,7 @@
 #include "calib/spec.h"
 #include "cli.h"
 #include "io/spec_io.h"
+#include "io/imu_io.h"
 #include "io/triad_spec_io.h"
 
 namespace gyrocal::cli {
@@ -35,6 +36,7 @@ int RunExport(int argc, char** argv) {
   if (vm.count("update-rate-hz")) options.update_rate_hz = vm["update-rate-hz"].as<double>();
   if (vm.count("accel-noise-density")) options.accel_noise_density = vm["accel-noise-density"].as<double>();
   if (vm.count("accel-random-walk")) options.accel_random_walk = vm["accel-random-walk"].as<double>();
+  if (IsImuSpecFile(spec_path)) options.imu = ReadImuCalibration(spec_path);
   WriteFileAtomic(out_path, IsTriadSpecFile(spec_path)
                                 ? ExportTriadSpec(ReadTriadSpec(spec_path), spec_path, format, options)
                                 : ExportSpec(ReadSpec(spec_path), spec_path, format, options));

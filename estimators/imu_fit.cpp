@@ -11,6 +11,7 @@
 #include "calib/error.h"
 #include "calib/kinematics.h"
 #include "calib/units.h"
+#include "estimators/allan_analysis.h"
 #include "estimators/term_selection.h"
 
 namespace gyrocal {
@@ -482,20 +483,38 @@ Estimate Measured(double value, double sigma) {
   return e;
 }
 
-// The angle random walk from the initial interval's successive differences
-// (robust to its drift): N = sigma_sample sqrt(dt) / 60.
-Estimate InitialArw(const ImuSamples& s, const StaticPose& first, int i, double per_deg_h) {
-  std::vector<double> d;
-  for (int64_t k = first.begin + 1; k < first.end; ++k) d.push_back((s.rate[i][k] - s.rate[i][k - 1]) / per_deg_h);
-  for (double& x : d) x = std::abs(x);
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  const double sigma_deg_h = 1.4826 * d[d.size() / 2] / std::sqrt(2.0);
+// Each accelerometer's white noise density from the initial still
+// interval's successive differences (robust to a slow drift): sigma sqrt(dt).
+std::array<double, 3> AccelNoiseDensity(const ImuSamples& s, const StaticPose& first, const AccelTriadFit& a) {
+  std::array<double, 3> out{};
   const double dt = first.duration_s() / static_cast<double>(first.samples() - 1);
-  const double n = sigma_deg_h * std::sqrt(dt) / 60.0;
-  return Measured(n, n / std::sqrt(2.0 * static_cast<double>(d.size())));
+  for (int i = 0; i < 3; ++i) {
+    std::vector<double> d;
+    for (int64_t k = first.begin + 1; k < first.end; ++k) d.push_back(std::abs(s.acc[i][k] - s.acc[i][k - 1]));
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    out[i] = 1.4826 * d[d.size() / 2] / std::sqrt(2.0) * std::sqrt(dt) / std::abs(a.p[i]);
+  }
+  return out;
 }
 
-Spec GyroSpec(int i, const ImuPlan& plan, const ImuSamples& s, const ImuFit& fit, const GyroStages& st) {
+// The gyro's noise terms from the initial still interval, by the one Allan
+// path (estimators/allan_analysis.h): N, and the others or their bounds as
+// far as the interval's length allows.
+Spec WithInitialNoise(Spec spec, const ImuSamples& s, const StaticPose& first, int i, double per_deg_h,
+                      std::vector<std::string>* warnings) {
+  const size_t n = static_cast<size_t>(first.samples());
+  std::vector<double> x(n + 1);
+  for (size_t k = 0; k < n; ++k) x[k] = s.rate[i][first.begin + k] / per_deg_h;
+  AllanAnalysisOptions o;
+  o.threads = 1;
+  o.source = std::string("gyro ") + kTriadAxisNames[i] + ", the initial still interval";
+  const double tau0 = first.duration_s() / static_cast<double>(n - 1);
+  const AllanAnalysis a = AnalyseAllan(x.data(), n, tau0, o);
+  for (const std::string& w : a.warnings) warnings->push_back(w);  // each names the source
+  return NoiseSpec(a, spec, o.source + " (" + std::to_string(n) + " samples)");
+}
+
+Spec GyroSpec(int i, const ImuPlan& plan, const ImuFit& fit, const GyroStages& st) {
   Spec out;
   for (Estimate& e : out.parameters) e.undetermined = true;
   for (int k = kFirstGParam; k < static_cast<int>(kParams.size()); ++k) out.parameters[k] = Estimate{};
@@ -521,7 +540,6 @@ Spec GyroSpec(int i, const ImuPlan& plan, const ImuSamples& s, const ImuFit& fit
   const Eigen::Vector3d to_file(1.0, 1e3, 1e3);
   cov.matrix = to_file.asDiagonal() * C.block<3, 3>(b, b) * to_file.asDiagonal();
   out.covariance = cov;
-  out.noise[kN_deg_rt_h] = InitialArw(s, fit.poses.front(), i, fit.calibration.gyro_per_deg_h);
   return out;
 }
 
@@ -595,15 +613,20 @@ ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptio
   ImuCalibration& cal = fit.calibration;
   cal.acc_unit = s.acc_unit, cal.rate_unit = s.rate_unit, cal.accel = choice.accel.p;
   cal.gyro_per_deg_h = ss.gyro_per_deg_h;
+  cal.acc_noise_density_m_s2_rt_hz = AccelNoiseDensity(s, ss.poses.front(), choice.accel);
   const GyroStages st = RunGyroStages(ss, &cal, plan.g_sensitivity != GSensitivity::kNone, options.select_terms);
   CheckGyroSigns(s.path, cal.gyro);
   fit.gyro_covariance = st.axes.covariance + AccelPart(plan, s, ss, choice.accel, st.outputs_terms);
   fit.gyro_rms_mrad = st.axes.rms_mrad;
   fit.poses = ss.poses;
   PutRotations(st, ss.poses, cal.gyro.data(), &fit);
-  for (int i = 0; i < 3; ++i) fit.gyros.axes[i] = GyroSpec(i, plan, s, fit, st);
+  std::vector<std::string> noise_warnings;
+  for (int i = 0; i < 3; ++i)
+    fit.gyros.axes[i] = WithInitialNoise(GyroSpec(i, plan, fit, st), s, ss.poses.front(), i,
+                                         cal.gyro_per_deg_h, &noise_warnings);
   DeriveTriadTerms(&fit.gyros);
   AddImuNotes(plan, &fit);
+  for (const std::string& w : noise_warnings) Warn(&fit, w);
   return fit;
 }
 

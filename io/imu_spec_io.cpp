@@ -58,6 +58,7 @@ J AccelerometerJson(const ImuFit& fit) {
       p["scale_factor_error_ppm"] = J{{"value", 1e6 * (k / a.nominal_scale - 1.0)}, {"sigma", 1e6 * sk / a.nominal_scale}};
     p["bias_m_s2"] = J{{"value", b / k}, {"sigma", sb / k}};
     if (unit != AccelUnit::kMS2) p["bias"] = Quantity(b, sb, du);
+    p["noise_density_m_s2_rt_hz"] = J{{"value", fit.calibration.acc_noise_density_m_s2_rt_hz[i]}};
     for (int m = 0; m < 3; ++m) {
       const std::string name = kAccelAngleNames[m];
       if (name[0] != kTriadAxisNames[i][0]) continue;
@@ -174,6 +175,9 @@ std::optional<ImuCalibration> ReadImuCalibration(const std::string& path) {
     const std::string where = std::string("'accelerometer.axes.") + kTriadAxisNames[i];
     c.accel[i] = ReadNumber(p["scale_factor"]["value"], where + ".scale_factor'", path);
     c.accel[3 + i] = ReadNumber(p["bias_m_s2"]["value"], where + ".bias_m_s2'", path) * c.accel[i];
+    if (p["noise_density_m_s2_rt_hz"])
+      c.acc_noise_density_m_s2_rt_hz[i] =
+          ReadNumber(p["noise_density_m_s2_rt_hz"]["value"], where + ".noise_density_m_s2_rt_hz'", path);
   }
   const YAML::Node ay = acc["axes"]["y"]["parameters"], az = acc["axes"]["z"]["parameters"];
   c.accel[6] = 1e-3 * ReadNumber(ay["ia_X_mrad"]["value"], "'accelerometer.axes.y.ia_X_mrad'", path);

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include "calib/spec.h"
+#include "calib/imu.h"
 #include "calib/triad.h"
 
 namespace gyrocal {
@@ -23,6 +24,10 @@ struct ExportOptions {
   // An undetermined K: Kalibr's random walk from its upper bound (with a
   // comment), unless strict, which refuses as for any undetermined value.
   bool strict = false;
+  // An IMU's accelerometers (a spec with `accelerometer`): Kalibr's
+  // lower-triangular M (raw = M f + b, relative to the nominal scale) and
+  // bias, and its noise density when accel_noise_density is not given.
+  std::optional<ImuCalibration> imu;
 };
 
 // Throws Error naming the spec key when the target needs a value the spec

@@ -64,6 +64,19 @@ double LargestNoise(const TriadSpec& spec, NoiseIndex n, const std::string& path
   return v;
 }
 
+// An IMU's accelerometers in Kalibr's form: a_m = M f + b (m/s^2), M lower
+// triangular. Ours is raw = diag(k) A f + b with A's rows the sensing axes
+// (lower triangular by the frame's definition), so M = diag(k / k0) A and
+// b / k0, k0 the scale the data's unit gives (the mean k for counts).
+std::string KalibrAccelerometers(const ImuCalibration& c) {
+  const double* p = c.accel.data();
+  double k0 = c.acc_unit == AccelUnit::kMS2 ? 1.0 : c.acc_unit == AccelUnit::kG ? 1.0 / kStandardGravity_m_s2
+                                                                                 : (p[0] + p[1] + p[2]) / 3.0;
+  const Eigen::Matrix3d M = Eigen::Vector3d(p[0] / k0, p[1] / k0, p[2] / k0).asDiagonal() * AccelAxes(p);
+  return "accelerometers:\n" + Matrix("M", M) + "    bias_m_s2: [" + FormatDouble(p[3] / k0) + ", " +
+         FormatDouble(p[4] / k0) + ", " + FormatDouble(p[5] / k0) + "]\n";
+}
+
 std::string KalibrTriad(const TriadSpec& spec, const std::string& path, const ExportOptions& o) {
   if (!o.update_rate_hz || !(*o.update_rate_hz > 0))
     throw Error("kalibr export needs --update-rate-hz (the IMU's sample rate; a spec does not hold it)");
@@ -75,7 +88,10 @@ std::string KalibrTriad(const TriadSpec& spec, const std::string& path, const Ex
   s += "# not representable here: asymmetry, nonlinearity, quadratic g and temperature terms\n";
   s += "rostopic: " + o.rostopic + "\n";
   s += "update_rate: " + FormatDouble(*o.update_rate_hz) + "\n";
-  if (o.accel_noise_density) s += "accelerometer_noise_density: " + FormatDouble(*o.accel_noise_density) + "\n";
+  std::optional<double> acc_density = o.accel_noise_density;
+  if (!acc_density && o.imu)  // the largest of the three, from the session's initial interval
+    acc_density = *std::max_element(o.imu->acc_noise_density_m_s2_rt_hz.begin(), o.imu->acc_noise_density_m_s2_rt_hz.end());
+  if (acc_density && *acc_density > 0) s += "accelerometer_noise_density: " + FormatDouble(*acc_density) + "\n";
   if (o.accel_random_walk) s += "accelerometer_random_walk: " + FormatDouble(*o.accel_random_walk) + "\n";
   s += "gyroscope_noise_density: " + FormatDouble(units::ArwDegRtHToRadSRtHz(n)) + "\n";
   s += "gyroscope_random_walk: " + FormatDouble(units::RrwDegHRtHToRadS2RtHz(k)) + "\n";
@@ -84,6 +100,7 @@ std::string KalibrTriad(const TriadSpec& spec, const std::string& path, const Ex
   s += Matrix("M", m.M) + Matrix("A", m.A) + Matrix("C_gyro_i", m.C_gyro_i);
   s += "    bias_rad_s: [" + FormatDouble(m.b_rad_s(0)) + ", " + FormatDouble(m.b_rad_s(1)) + ", " +
        FormatDouble(m.b_rad_s(2)) + "]\n";
+  if (o.imu) s += KalibrAccelerometers(*o.imu);
   return s;
 }
 

@@ -3,8 +3,26 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One helper adds a test executable from tests/<folder>/<name>.cpp.
+# One helper adds a test executable from tests/<folder>/<name>.cpp. With
+# GYROCAL_ONE_TEST_BINARY (the sanitizer pass of scripts/test) every test
+# goes into one executable, gyrocal_tests: one link instead of thirty.
+option(GYROCAL_ONE_TEST_BINARY "Build the C++ tests as one executable" OFF)
+if(GYROCAL_ONE_TEST_BINARY)
+  add_executable(gyrocal_tests)
+  target_include_directories(gyrocal_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(gyrocal_tests PRIVATE gyrocal::report gyrocal::estimators gyrocal::io gyrocal::calib
+    Ceres::ceres GTest::gtest_main gyrocal_warnings)
+  target_compile_definitions(gyrocal_tests PRIVATE
+    GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GYROCAL_BINARY="$<TARGET_FILE:gyrocal>")
+  add_dependencies(gyrocal_tests gyrocal)
+  gtest_discover_tests(gyrocal_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
+endif()
 function(gyrocal_add_test folder name)
+  if(GYROCAL_ONE_TEST_BINARY)
+    target_sources(gyrocal_tests PRIVATE ${folder}/${name}.cpp ${ARGN})
+    return()
+  endif()
   add_executable(${name} ${folder}/${name}.cpp ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # test_helpers.h, fit_fixtures.h
   target_link_libraries(${name} PRIVATE gyrocal::report gyrocal::estimators gyrocal::io gyrocal::calib
@@ -31,7 +49,11 @@ gyrocal_add_test(io test_reader_errors)
 gyrocal_add_test(io test_log_import)
 # The readers' fuzz harness, replayed on the inputs the fuzzers found.
 gyrocal_add_test(io test_fuzz_regressions ${PROJECT_SOURCE_DIR}/fuzz/harness.cpp)
-target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+if(GYROCAL_ONE_TEST_BINARY)
+  target_include_directories(gyrocal_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+else()
+  target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+endif()
 gyrocal_add_test(estimators test_fit)
 gyrocal_add_test(estimators test_term_selection)
 gyrocal_add_test(estimators test_fit_honesty)
@@ -47,12 +69,12 @@ gyrocal_add_test(cli test_robustness)
 gyrocal_add_test(cli test_faults)
 gyrocal_add_test(cli test_triad_cli)
 gyrocal_add_test(cli test_imu_cli)
-add_dependencies(test_imu_cli gyrocal)
-add_dependencies(test_triad_cli gyrocal)
-add_dependencies(test_faults gyrocal)
-add_dependencies(test_simulate_compensate gyrocal)
-add_dependencies(test_cli gyrocal)
-add_dependencies(test_robustness gyrocal)
+# The tests that run the program need it built first.
+if(NOT GYROCAL_ONE_TEST_BINARY)
+  foreach(t test_imu_cli test_triad_cli test_faults test_simulate_compensate test_cli test_robustness)
+    add_dependencies(${t} gyrocal)
+  endforeach()
+endif()
 
 # The include graph has no upward arrows.
 add_test(NAME Layers.NoUpwardIncludes COMMAND ${PROJECT_SOURCE_DIR}/tests/check_layers.sh)

@@ -95,6 +95,17 @@ TEST(ImuCli, FitsAHandSessionInRawCountsAndCompensatesIt) {
   }
   EXPECT_NEAR(f, 9.80807, 0.003);
   EXPECT_NEAR(w, 0.0, 0.01);  // deg/s: the bias taken out (the Earth's 0.003 is below the noise)
+  // Kalibr's scale-misalignment model: the accelerometers' M is diag(k/k0) A
+  // (lower triangular), their noise density the initial interval's.
+  const auto e = Gyrocal("export --spec " + dir.File("imu.yaml") + " --to kalibr --update-rate-hz 100 --out " +
+                             dir.File("kalibr.yaml"), dir);
+  ASSERT_EQ(e.code, 0) << e.err;
+  const YAML::Node kalibr = YAML::LoadFile(dir.File("kalibr.yaml"));
+  const YAML::Node M = kalibr["accelerometers"]["M"];
+  EXPECT_EQ(M[0][1].as<double>(), 0.0);
+  EXPECT_EQ(M[1][2].as<double>(), 0.0);
+  EXPECT_NEAR(M[1][0].as<double>() / M[1][1].as<double>(), 2e-3, 2e-4);  // y.ia_X
+  EXPECT_NEAR(kalibr["accelerometer_noise_density"].as<double>(), 8.0 / kAccCounts * 0.1, 1e-4);
 }
 
 // A unit that logs unsigned 16-bit counts, as many do (zero near 32768),
