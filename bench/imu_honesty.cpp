@@ -6,7 +6,9 @@
 // over the still samples; against the constant alone it is shown too.
 //
 //   gyrocal_imu_honesty SEEDS [FLICKER_B_DEG_H]
-//   gyrocal_imu_honesty --write SESSION.csv [SEED]   one session, for the demo
+//   gyrocal_imu_honesty --write SESSION.csv [SEED]   one session in raw counts, for the demo
+//     (data/imu/hand_session.csv: a 16-bit part at 16384 counts/g and 16.4
+//     counts/(deg/s), the truth of CountsTruth below, at 48.1 N, 520 m)
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -36,6 +38,18 @@ ImuTruth Truth(double flicker_B_deg_h) {
   return t;
 }
 
+// The shipped session's unit: the truth above in raw counts.
+ImuTruth CountsTruth() {
+  ImuTruth t = Truth(10);
+  ImuCalibration& c = t.calibration;
+  const double k0 = 16384.0 / 9.80665;  // counts per m/s^2
+  c.acc_unit = AccelUnit::kCounts, c.rate_unit = GyroUnit::kCounts;
+  for (int i = 0; i < 3; ++i) c.accel[i] *= k0, c.accel[3 + i] *= k0;
+  c.gyro_per_deg_h = 16.4 / 3600.0;
+  t.acc_noise *= k0;
+  return t;
+}
+
 ImuPlan PlanOf(const ImuSessionOptions& o) {
   ImuPlan p;
   p.path = "(bench)", p.latitude_deg = o.latitude_deg, p.gravity_m_s2 = o.gravity_m_s2;
@@ -61,7 +75,8 @@ int main(int argc, char** argv) {
   if (argc >= 3 && std::strcmp(argv[1], "--write") == 0) {
     ImuSessionOptions o;
     o.seed = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 1;
-    WriteImuSamples(SimulateImuSession(Truth(10), o), argv[2]);
+    o.latitude_deg = 48.1, o.gravity_m_s2 = NormalGravity_m_s2(48.1, 520.0);
+    WriteImuSamples(SimulateImuSession(CountsTruth(), o), argv[2]);
     return 0;
   }
   const int seeds = argc > 1 ? std::atoi(argv[1]) : 100;

@@ -125,8 +125,11 @@ namespace {
 void ReadSensor(const YAML::Node& root, const std::string& path, Plan* plan) {
   if (root["sensor"]) {
     const std::string sensor = ReadString(root["sensor"], "'sensor'", path);
+    if (sensor == "imu")
+      throw Error(path, LineOf(root["sensor"]),
+                  "an IMU plan (sensor: imu) is for gyrocal fit, plan check and compensate (docs/imu.md), not here");
     if (sensor != "single" && sensor != "triad")
-      throw Error(path, LineOf(root["sensor"]), "'sensor' must be single or triad");
+      throw Error(path, LineOf(root["sensor"]), "'sensor' must be single, triad or imu");
     plan->sensor = sensor == "triad" ? Sensor::kTriad : Sensor::kSingle;
   }
   if (root["grade"] && !ParseGrade(ReadString(root["grade"], "'grade'", path), &plan->grade))

@@ -816,6 +816,8 @@ TEST(SpecSchema, EverySpecGyrocalWritesIsValid) {
       "simulate --spec " + kSpec + " --plan " + kSource + "/testplans/triad_12_position.yaml --out " + dir.File("t.csv"),
       "fit --plan " + kSource + "/testplans/triad_12_position.yaml --data " + dir.File("t.csv") + " --format json --out " +
           dir.File("triad.json"),
+      "fit --plan " + kSource + "/testplans/imu_free_rotation.yaml --data " + kSource +
+          "/data/imu/hand_session.csv --format json --out " + dir.File("imu.json"),
   };
   for (const auto& step : steps) {
     const Result r = Gyrocal(step, dir);
@@ -824,7 +826,7 @@ TEST(SpecSchema, EverySpecGyrocalWritesIsValid) {
   const std::string validate = "/usr/bin/python3 " + kSource + "/tests/validate_schema.py " + kSource +
                                "/schemas/gyrocal_spec_v1.schema.json ";
   const std::string files = dir.File("table1.json") + " " + dir.File("fit.json") + " " + dir.File("runs.json") + " " +
-                            dir.File("noise.json") + " " + dir.File("triad.json");
+                            dir.File("noise.json") + " " + dir.File("triad.json") + " " + dir.File("imu.json");
   EXPECT_EQ(std::system((validate + files + " > " + dir.File("v.txt") + " 2>&1").c_str()), 0)
       << testing::ReadText(dir.File("v.txt"));
   // A misspelt key and a negative sigma are caught.
@@ -851,7 +853,7 @@ TEST(PlanAndLimitsSchemas, ShippedFilesAreValidAndMistakesAreCaught) {
   };
   std::string plans;
   for (const char* p : {"acceptance_campaign", "misalignment", "rate_table_scale_factor", "six_position",
-                        "static_drift", "thermal_ramp", "thermal_soak", "thermal_rates"})
+                        "static_drift", "thermal_ramp", "thermal_soak", "thermal_rates", "imu_free_rotation"})
     plans += kSource + "/testplans/" + p + ".yaml ";
   EXPECT_TRUE(valid("gyrocal_plan_v1.schema.json", plans)) << testing::ReadText(dir.File("v.txt"));
   EXPECT_TRUE(valid("gyrocal_limits_v1.schema.json", kSource + "/testplans/limits_table1.yaml"))
