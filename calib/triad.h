@@ -70,6 +70,9 @@ struct TriadSpec {
   // in unit axes (row i: a_i / (1 + 1e-6 eps_K_i)).
   std::array<Estimate, 3> inter_axis_angles_deg{};
   Eigen::Matrix3d scale_misalignment = Eigen::Matrix3d::Identity();
+  // Any further top-level section (an IMU's `accelerometer` and
+  // `imu_session`), carried through unchanged: key and JSON text, in order.
+  std::vector<std::pair<std::string, std::string>> extra;
 };
 
 // Each gyro's term settings: `base` (the plan's, with its g_sensitivity),

@@ -37,4 +37,9 @@ bool IsImuSpecFile(const std::string& path);
 // file is not one (no `accelerometer` section).
 std::optional<ImuCalibration> ReadImuCalibration(const std::string& path);
 
+// An IMU log compensated with a calibration into out_path (atomically):
+// time_s, acc_x_m_s2.., rate_x_deg_s.. in the accelerometers' frame. Throws
+// Error when the log's units are not the calibration's. Returns the rows.
+int64_t CompensateImuCsv(const ImuCalibration& cal, const std::string& data_path, const std::string& out_path);
+
 }  // namespace gyrocal

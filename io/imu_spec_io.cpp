@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "calib/error.h"
 #include "calib/units.h"
@@ -132,9 +133,8 @@ TriadSpec GyrosWithScale(const ImuFit& fit) {
 J ImuSpecToJson(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& info) {
   TriadSpec gyros = GyrosWithScale(fit);
   gyros.gyro_model = info.model, gyros.gyro_serial = info.serial;
+  gyros.extra = {{"accelerometer", AccelerometerJson(fit).dump()}, {"imu_session", SessionJson(fit, plan).dump()}};
   J j = TriadSpecToJson(gyros);
-  j["accelerometer"] = AccelerometerJson(fit);
-  j["imu_session"] = SessionJson(fit, plan);
   j["provenance"] = J{{"plan", info.plan_path},
                       {"data", J::array({J{{"file", info.data_path}, {"sha256", info.data_sha256}}})},
                       {"command", info.command},
@@ -193,6 +193,28 @@ std::optional<ImuCalibration> ReadImuCalibration(const std::string& path) {
       if (kParams[k].block == Block::kBias) c.gyro_drift[i][kParams[k].index] = s.parameters[k].value;
   }
   return c;
+}
+
+int64_t CompensateImuCsv(const ImuCalibration& cal, const std::string& data_path, const std::string& out_path) {
+  const ImuSamples s = ReadImuSamples(data_path);
+  if (s.acc_unit != cal.acc_unit || s.rate_unit != cal.rate_unit)
+    throw Error(data_path, 0,
+                std::string("the log's units (acc ") + AccelUnitSuffix(s.acc_unit) + ", rate " +
+                    GyroUnitSuffix(s.rate_unit) + ") differ from the spec's (acc " + AccelUnitSuffix(cal.acc_unit) +
+                    ", rate " + GyroUnitSuffix(cal.rate_unit) + ")");
+  std::string out = "time_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,rate_x_deg_s,rate_y_deg_s,rate_z_deg_s\n";
+  char line[256];
+  for (size_t k = 0; k < s.size(); ++k) {
+    Eigen::Vector3d f, w;
+    CompensateImuSample(cal, {s.acc[0][k], s.acc[1][k], s.acc[2][k]}, {s.rate[0][k], s.rate[1][k], s.rate[2][k]},
+                        &f, &w);
+    w *= units::RadToDeg(1.0);
+    std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", s.t_s[k], f(0), f(1), f(2), w(0), w(1),
+                  w(2));
+    out += line;
+  }
+  WriteFileAtomic(out_path, out);
+  return static_cast<int64_t>(s.size());
 }
 
 }  // namespace gyrocal

@@ -77,6 +77,16 @@ namespace {
 // yaml-cpp shares aliased nodes, so a small file can name an exponential
 // tree (an "alias bomb"); copying it is capped.
 constexpr int64_t kMaxCarriedNodes = 1000000;
+nlohmann::ordered_json YamlToJson(const YAML::Node& node, int64_t* budget, const std::string& path);
+
+}  // namespace
+
+nlohmann::ordered_json SectionToJson(const YAML::Node& node, const std::string& path) {
+  int64_t budget = kMaxCarriedNodes;
+  return YamlToJson(node, &budget, path);
+}
+
+namespace {
 
 nlohmann::ordered_json YamlToJson(const YAML::Node& node, int64_t* budget, const std::string& path) {
   using J = nlohmann::ordered_json;

@@ -22,6 +22,8 @@ Spec ReadSpec(const std::string& path);
 Spec SpecFromYaml(const YAML::Node& root, const std::string& path);
 Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const std::string& path);
 nlohmann::ordered_json SpecToJson(const Spec& spec);
+// A section of a spec file as JSON (any tree; an alias bomb is refused).
+nlohmann::ordered_json SectionToJson(const YAML::Node& node, const std::string& path);
 std::string SpecToText(const Spec& spec, SpecFormat format);
 // Atomic write.
 void WriteSpec(const Spec& spec, const std::string& path, SpecFormat format);

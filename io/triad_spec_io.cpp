@@ -1,6 +1,7 @@
 #include "io/triad_spec_io.h"
 
 #include <cmath>
+#include <set>
 
 #include "calib/error.h"
 #include "io/atomic_file.h"
@@ -102,6 +103,7 @@ J TriadSpecToJson(const TriadSpec& spec) {
     m.push_back(J::array({spec.scale_misalignment(r, 0), spec.scale_misalignment(r, 1), spec.scale_misalignment(r, 2)}));
   j["scale_misalignment_matrix"] = m;
   if (spec.axes[0].covariance) j["covariance"] = TriadCovariance(spec);
+  for (const auto& [key, text] : spec.extra) j[key] = J::parse(text);
   if (spec.axes[0].provenance) j["provenance"] = SpecToJson(spec.axes[0])["provenance"];
   return j;
 }
@@ -190,6 +192,13 @@ TriadSpec ReadTriadSpec(const std::string& path) {
   if (const YAML::Node a = root["inter_axis_angles_deg"])
     for (int p = 0; p < 3; ++p)
       if (a[pairs[p]]) t.inter_axis_angles_deg[p] = ReadEstimate(a[pairs[p]], std::string("'inter_axis_angles_deg.") + pairs[p] + "'", path);
+  for (const auto& kv : root) {
+    const std::string key = kv.first.Scalar();
+    static const std::set<std::string> kKnown = {"gyrocal_spec", "sensor", "gyro", "T_ref_C", "axes",
+                                                 "inter_axis_angles_deg", "scale_misalignment_matrix",
+                                                 "covariance", "provenance"};
+    if (!kKnown.count(key)) t.extra.emplace_back(key, SectionToJson(kv.second, path).dump());
+  }
   return t;
 }
 

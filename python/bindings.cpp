@@ -25,9 +25,11 @@
 #include "io/observations_io.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
+#include "io/imu_io.h"
 #include "io/triad_spec_io.h"
 #include "calib/kinematics.h"
 #include "calib/triad.h"
+#include "estimators/imu_fit.h"
 #include "estimators/triad_fit.h"
 #include "report/noise_table.h"
 
@@ -138,10 +140,31 @@ py::dict FitTriad(const Plan& plan, const std::vector<std::string>& data_paths, 
   return out;
 }
 
+// An IMU session without a table (sensor: imu), as `gyrocal fit` runs it:
+// the spec (a triad's, with `accelerometer` and `imu_session`) as JSON.
+py::dict FitImu(const std::string& plan_path, const std::string& data_path, bool all_terms) {
+  const ImuPlan plan = ReadImuPlan(plan_path);
+  ImuFitOptions options;
+  options.select_terms = !all_terms;
+  ImuFit fit;
+  {
+    py::gil_scoped_release unlocked;
+    fit = FitImuSession(plan, ReadImuSamples(data_path), options);
+  }
+  py::dict out;
+  out["converged"] = true;
+  out["spec_json"] = Json(ImuSpecToJson(fit, plan, ImuSpecInfo{plan_path, data_path, "", "gyrocal.fit (Python)"}));
+  return out;
+}
+
 // The campaign fit of files, as `gyrocal fit` runs it; the spec as JSON
 // text, the notes, and the converged flag.
 py::dict Fit(const std::string& plan_path, const std::vector<std::string>& data_paths, const std::string& nominal_path,
              std::optional<double> clip_outliers, const std::vector<std::string>& exclude, bool all_terms) {
+  if (IsImuPlanFile(plan_path)) {
+    if (data_paths.size() != 1) throw Error(plan_path, 0, "an IMU session is one log");
+    return FitImu(plan_path, data_paths.front(), all_terms);
+  }
   const Plan plan = ReadPlan(plan_path);
   std::optional<Spec> nominal;
   if (!nominal_path.empty()) nominal = ReadSpec(nominal_path);
@@ -295,6 +318,11 @@ py::dict Simulate(const std::string& spec_path, const std::string& plan_path, ui
 // plan_path (may be empty) gives the specific force by station.
 int64_t Compensate(const std::string& spec_path, const std::string& data_path, const std::string& out_path,
                    const std::string& plan_path) {
+  if (IsImuSpecFile(spec_path)) {
+    const ImuCalibration cal = *ReadImuCalibration(spec_path);
+    py::gil_scoped_release unlocked;
+    return CompensateImuCsv(cal, data_path, out_path);
+  }
   std::optional<Plan> plan;
   if (!plan_path.empty()) plan = ReadPlan(plan_path);
   CompensateOptions options;

@@ -121,7 +121,10 @@ def fit(plan, data, nominal=None, clip_outliers=None, exclude=(), all_terms=Fals
     "ID" or "ID:T0-T1" strings (--exclude). Returns the spec as a dict. A
     triad's plan (sensor: triad) takes data with rate_x_..., rate_y_...,
     rate_z_... columns and returns the triad's spec (axes, inter-axis angles);
-    its nominal may be a triad's spec or one gyro's for all three."""
+    its nominal may be a triad's spec or one gyro's for all three. An IMU's
+    plan without a table (sensor: imu, docs/imu.md) takes one session with
+    time_s, acc_x_<u>.. and rate_x_<u>.. columns and returns the triad's spec
+    with its `accelerometer` and `imu_session` sections."""
     def work(files):
         runs = data if isinstance(data, (list, tuple)) else [data]
         out = _gyrocal.fit(files.doc(plan), [files.data(d) for d in runs],
@@ -149,7 +152,9 @@ def compensate(spec, data, plan=None):
     """The data compensated with the spec, as `gyrocal compensate` writes it:
     a dict of the output file's columns (numpy arrays; station as a list).
     plan: the stations' specific force, which a spec with g-terms needs. A
-    triad's spec gives the rates in unit axes (rate_x_..., rate_y_..., rate_z_...)."""
+    triad's spec gives the rates in unit axes (rate_x_..., rate_y_..., rate_z_...);
+    an IMU's spec (docs/imu.md) gives acc_x_m_s2.. and rate_x_deg_s.. in the
+    accelerometers' frame."""
     import numpy as np
 
     def work(files):

@@ -145,3 +145,25 @@ def test_a_triad_fits_compensates_and_accepts_as_the_program_does(tmp_path):
     assert len(comp["rate_z_deg_h"]) == len(run["time_s"])
     rows = gyrocal.accept(str(tmp_path / "cli.yaml"), os.path.join(SOURCE, "testplans", "limits_mems_imu.yaml"))
     assert any(r["key"] == "inter_axis_angle_xy_deg" for r in rows)
+
+
+def test_an_imu_without_a_table_fits_from_a_dataframe_as_the_program_does(tmp_path):
+    """An IMU session (sensor: imu) from a pandas DataFrame: the same spec as
+    the program's on the file, with the accelerometers; compensation gives
+    gravity at rest."""
+    pandas = pytest.importorskip("pandas")
+    plan = os.path.join(SOURCE, "testplans", "imu_free_rotation.yaml")
+    log = os.path.join(SOURCE, "data", "imu", "hand_session.csv")
+    spec = gyrocal.fit(plan, pandas.read_csv(log))
+    subprocess.run([BINARY, "fit", "--plan", plan, "--data", log, "--out", str(tmp_path / "cli.yaml")],
+                   check=True, capture_output=True)
+    cli = gyrocal.read_spec(tmp_path / "cli.yaml")
+    for axis in "xyz":
+        assert spec["axes"][axis]["parameters"]["eps_K_ppm"] == cli["axes"][axis]["parameters"]["eps_K_ppm"]
+        assert (spec["accelerometer"]["axes"][axis]["parameters"]["scale_factor"]
+                == cli["accelerometer"]["axes"][axis]["parameters"]["scale_factor"])
+    assert len(spec["imu_session"]["poses"]) == 36
+    comp = gyrocal.compensate(str(tmp_path / "cli.yaml"), log)
+    still = slice(0, 2000)
+    g = np.sqrt(comp["acc_x_m_s2"][still] ** 2 + comp["acc_y_m_s2"][still] ** 2 + comp["acc_z_m_s2"][still] ** 2)
+    assert abs(g.mean() - 9.80739) < 0.003
