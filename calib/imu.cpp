@@ -28,10 +28,16 @@ Eigen::Vector3d GyroDrift_deg_h(const ImuCalibration& c, const Eigen::Vector3d& 
   return d;
 }
 
+Eigen::Vector3d GyroOffset_deg_h(const ImuCalibration& c, const Eigen::Vector3d& f_U_m_s2) {
+  Eigen::Vector3d d = GyroDrift_deg_h(c, f_U_m_s2);
+  for (int i = 0; i < 3; ++i) d(i) /= 1.0 + 1e-6 * c.gyro[3 * i];
+  return d;
+}
+
 void CompensateImuSample(const ImuCalibration& c, const Eigen::Vector3d& acc_raw, const Eigen::Vector3d& rate_raw,
                          Eigen::Vector3d* f_U_m_s2, Eigen::Vector3d* w_U_rad_s) {
   *f_U_m_s2 = AccelForce_m_s2(c.accel.data(), acc_raw);
-  *w_U_rad_s = GyroRate_U_rad_s(c.gyro.data(), rate_raw / c.gyro_per_deg_h, GyroDrift_deg_h(c, *f_U_m_s2));
+  *w_U_rad_s = GyroRate_U_rad_s(c.gyro.data(), rate_raw / c.gyro_per_deg_h, GyroOffset_deg_h(c, *f_U_m_s2));
 }
 
 const char* AccelUnitSuffix(AccelUnit u) {

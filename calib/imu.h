@@ -99,20 +99,32 @@ ModelConditions GyroConditions(int axis, const Eigen::Vector3d& f_U_m_s2);
 // (deg/h) at a sample, from the static poses.
 inline constexpr int kGyroParams = 9;
 
-// The rate in U (rad/s) from the three raw outputs (deg/h) less their
-// drift (deg/h): each gyro gives a_i . w = (1 + 1e-6 eps_i) raw_i - drift_i
-// (the model's inverse at a constant eps_K), then the 3x3 solve.
+// The gyros' input axes in U, as rows.
+template <typename T>
+Eigen::Matrix<T, 3, 3> GyroAxes_U(const T* g) {
+  Eigen::Matrix<T, 3, 3> A;
+  for (int i = 0; i < 3; ++i) A.row(i) = GyroInputAxis_U(i, g + 3 * i + 1).transpose();
+  return A;
+}
+
+// Each gyro's input a_i . w (deg/h), the model's inverse at a constant
+// eps_K: (1 + 1e-6 eps_i)(raw_i - offset_i), the offset being the drift in
+// the output's own terms (the model's drift over 1 + eps_K).
+template <typename T>
+Eigen::Matrix<T, 3, 1> GyroInputs_deg_h(const T* g, const Eigen::Vector3d& raw_deg_h,
+                                        const Eigen::Vector3d& offset_deg_h) {
+  Eigen::Matrix<T, 3, 1> y;
+  for (int i = 0; i < 3; ++i) y(i) = (1.0 + 1e-6 * g[3 * i]) * (raw_deg_h(i) - offset_deg_h(i));
+  return y;
+}
+
+// The rate in U (rad/s) from the three raw outputs (deg/h): the inputs,
+// then the 3x3 solve.
 template <typename T>
 Eigen::Matrix<T, 3, 1> GyroRate_U_rad_s(const T* g, const Eigen::Vector3d& raw_deg_h,
-                                        const Eigen::Vector3d& drift_deg_h) {
-  Eigen::Matrix<T, 3, 3> A;
-  Eigen::Matrix<T, 3, 1> y;
-  for (int i = 0; i < 3; ++i) {
-    A.row(i) = GyroInputAxis_U(i, g + 3 * i + 1).transpose();
-    y(i) = (1.0 + 1e-6 * g[3 * i]) * raw_deg_h(i) - drift_deg_h(i);
-  }
+                                        const Eigen::Vector3d& offset_deg_h) {
   constexpr double kDegHToRadS = 3.14159265358979323846 / 180.0 / 3600.0;
-  return A.inverse() * y * kDegHToRadS;
+  return GyroAxes_U(g).inverse() * GyroInputs_deg_h(g, raw_deg_h, offset_deg_h) * kDegHToRadS;
 }
 
 // The exact quaternion step of a rate held over dt: q <- q (x) exp(w dt / 2)
@@ -195,8 +207,10 @@ struct ImuCalibration {
   std::array<double, 3> acc_noise_density_m_s2_rt_hz{};
 };
 
-// The gyros' drift (deg/h) at specific force f_U (m/s^2).
+// The gyros' drift (deg/h) at specific force f_U (m/s^2), and the same in
+// each output's own terms (over 1 + eps_K).
 Eigen::Vector3d GyroDrift_deg_h(const ImuCalibration& c, const Eigen::Vector3d& f_U_m_s2);
+Eigen::Vector3d GyroOffset_deg_h(const ImuCalibration& c, const Eigen::Vector3d& f_U_m_s2);
 // One sample compensated: f (m/s^2) and the rate (rad/s), in U.
 void CompensateImuSample(const ImuCalibration& c, const Eigen::Vector3d& acc_raw, const Eigen::Vector3d& rate_raw,
                          Eigen::Vector3d* f_U_m_s2, Eigen::Vector3d* w_U_rad_s);

@@ -254,23 +254,15 @@ struct RotationData {
   Eigen::Vector3d up_from, up_to;  // gravity's direction at the two poses, U
 };
 
-template <typename T>
-Eigen::Matrix<T, 3, 3> GyroAxesInverse(const T* g) {
-  Eigen::Matrix<T, 3, 3> A;
-  for (int i = 0; i < 3; ++i) A.row(i) = GyroInputAxis_U(i, g + 3 * i + 1).transpose();
-  return A.inverse();
-}
-
 // The rotation integrated with the gyros calibrated by g: the last sample's
 // frame in the first's.
 template <typename T>
 Eigen::Quaternion<T> IntegratedRotation(const T* g, const RotationData& d) {
-  const Eigen::Matrix<T, 3, 3> Ainv = GyroAxesInverse(g);
+  // GyroRate_U_rad_s, with the axes' inverse taken once per turn.
+  const Eigen::Matrix<T, 3, 3> Ainv = GyroAxes_U(g).inverse();
   constexpr double kDegHToRadS = units::kPi / 180.0 / units::kSecondsPerHour;
   auto rate = [&](size_t k) {
-    Eigen::Matrix<T, 3, 1> y;
-    for (int i = 0; i < 3; ++i) y(i) = (1.0 + 1e-6 * g[3 * i]) * (d.raw_deg_h[k](i) - d.drift_deg_h[k](i));
-    return Eigen::Matrix<T, 3, 1>(Ainv * y * kDegHToRadS);
+    return Eigen::Matrix<T, 3, 1>(Ainv * GyroInputs_deg_h(g, d.raw_deg_h[k], d.drift_deg_h[k]) * kDegHToRadS);
   };
   Eigen::Quaternion<T> q = Eigen::Quaternion<T>::Identity();
   Eigen::Matrix<T, 3, 1> w_prev = rate(0);
