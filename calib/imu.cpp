@@ -22,6 +22,17 @@ ModelConditions GyroConditions(int axis, const Eigen::Vector3d& f_U_m_s2) {
   return mc;
 }
 
+void SetGyrosFromTriad(const TriadSpec& gyros, ImuCalibration* c) {
+  for (int i = 0; i < 3; ++i) {
+    const Spec& s = gyros.axes[i];
+    c->gyro[3 * i] = s.Param("eps_K_ppm").value;
+    c->gyro[3 * i + 1] = 1e-3 * s.Param("theta_x_mrad").value;
+    c->gyro[3 * i + 2] = 1e-3 * s.Param("theta_y_mrad").value;
+    for (int k = 0; k < static_cast<int>(kParams.size()); ++k)
+      if (kParams[k].block == Block::kBias) c->gyro_drift[i][kParams[k].index] = s.parameters[k].value;
+  }
+}
+
 Eigen::Vector3d GyroDrift_deg_h(const ImuCalibration& c, const Eigen::Vector3d& f_U_m_s2) {
   Eigen::Vector3d d;
   for (int i = 0; i < 3; ++i) d(i) = Drift_deg_h(c.gyro_drift[i].data(), GyroConditions(i, f_U_m_s2));

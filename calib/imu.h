@@ -207,6 +207,10 @@ struct ImuCalibration {
   std::array<double, 3> acc_noise_density_m_s2_rt_hz{};
 };
 
+// The gyros' part of a calibration (eps_K, theta, the bias block) from a
+// triad's spec.
+void SetGyrosFromTriad(const TriadSpec& gyros, ImuCalibration* c);
+
 // The gyros' drift (deg/h) at specific force f_U (m/s^2), and the same in
 // each output's own terms (over 1 + eps_K).
 Eigen::Vector3d GyroDrift_deg_h(const ImuCalibration& c, const Eigen::Vector3d& f_U_m_s2);

@@ -19,14 +19,7 @@ ImuTruth NominalTruth(const ImuPlan& plan, const TriadSpec& gyros) {
   c.acc_unit = AccelUnit::kMS2, c.rate_unit = GyroUnit::kDegS;
   c.accel = {1, 1, 1, 0, 0, 0, 0, 0, 0};
   c.gyro_per_deg_h = 1.0 / units::kSecondsPerHour;
-  for (int i = 0; i < 3; ++i) {
-    const Spec& s = gyros.axes[i];
-    c.gyro[3 * i] = s.Param("eps_K_ppm").value;
-    c.gyro[3 * i + 1] = 1e-3 * s.Param("theta_x_mrad").value;
-    c.gyro[3 * i + 2] = 1e-3 * s.Param("theta_y_mrad").value;
-    for (int k = 0; k < static_cast<int>(kParams.size()); ++k)
-      if (kParams[k].block == Block::kBias) c.gyro_drift[i][kParams[k].index] = s.parameters[k].value;
-  }
+  SetGyrosFromTriad(gyros, &c);
   t.acc_noise = plan.session.acc_noise_m_s2;
   t.gyro_N_deg_rt_h = gyros.axes[0].noise[kN_deg_rt_h].value;
   t.gyro_B_deg_h = gyros.axes[0].noise[kB_deg_h].value;

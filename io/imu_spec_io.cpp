@@ -184,14 +184,7 @@ std::optional<ImuCalibration> ReadImuCalibration(const std::string& path) {
   c.accel[7] = 1e-3 * ReadNumber(az["ia_X_mrad"]["value"], "'accelerometer.axes.z.ia_X_mrad'", path);
   c.accel[8] = 1e-3 * ReadNumber(az["ia_Y_mrad"]["value"], "'accelerometer.axes.z.ia_Y_mrad'", path);
   const TriadSpec gyros = ReadTriadSpec(path);
-  for (int i = 0; i < 3; ++i) {
-    const Spec& s = gyros.axes[i];
-    c.gyro[3 * i] = s.Param("eps_K_ppm").value;
-    c.gyro[3 * i + 1] = 1e-3 * s.Param("theta_x_mrad").value;
-    c.gyro[3 * i + 2] = 1e-3 * s.Param("theta_y_mrad").value;
-    for (int k = 0; k < static_cast<int>(kParams.size()); ++k)
-      if (kParams[k].block == Block::kBias) c.gyro_drift[i][kParams[k].index] = s.parameters[k].value;
-  }
+  SetGyrosFromTriad(gyros, &c);
   return c;
 }
 
