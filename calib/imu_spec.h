@@ -21,6 +21,7 @@ struct ImuRotation {
   double t_begin_s = 0, t_end_s = 0;
   double angle_deg = 0;      // the calibrated rotation's angle
   double misfit_mrad = 0;    // gravity carried against the next pose's
+  bool left_out = false;     // a turn the others contradict: not in the fit
 };
 
 struct AccelTriadFit {

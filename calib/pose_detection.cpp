@@ -51,6 +51,30 @@ class WindowVariance {
   std::array<std::vector<double>, 3> sum_, sq_;
 };
 
+// A channel with its single-sample spikes (beyond 10 robust sigmas of the
+// median of five around them) replaced by that median: a burst of spikes in
+// a pose would otherwise cut it in two. A smooth turn stays (its samples lie
+// near the median of their neighbours); the scale is the successive
+// differences' MAD over the whole log, which the still poses set.
+std::array<std::vector<double>, 3> Despiked(const std::array<std::vector<double>, 3>& x) {
+  std::array<std::vector<double>, 3> out = x;
+  for (int i = 0; i < 3; ++i) {
+    const std::vector<double>& v = x[i];
+    if (v.size() < 5) continue;
+    std::vector<double> d(v.size() - 1);
+    for (size_t k = 0; k + 1 < v.size(); ++k) d[k] = std::abs(v[k + 1] - v[k]);
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    const double sigma = 1.4826 * d[d.size() / 2] / std::sqrt(2.0);
+    if (!(sigma > 0)) continue;
+    for (size_t k = 2; k + 2 < v.size(); ++k) {
+      std::array<double, 5> w = {v[k - 2], v[k - 1], v[k], v[k + 1], v[k + 2]};
+      std::nth_element(w.begin(), w.begin() + 2, w.end());
+      if (std::abs(v[k] - w[2]) > 10.0 * sigma) out[i][k] = w[2];
+    }
+  }
+  return out;
+}
+
 std::vector<float> CentredScores(const WindowVariance& wv, size_t n, int half, double scale) {
   std::vector<float> out(n);
   for (size_t k = 0; k < n; ++k) {
@@ -70,7 +94,7 @@ StillnessScores ComputeStillness(const ImuSamples& s, double window_s, double in
   StillnessScores out;
   const int half = std::max(1, static_cast<int>(std::lround(0.5 * window_s / dt)));
   out.window = 2 * half + 1;
-  const WindowVariance acc(s.acc), gyro(s.rate);
+  const WindowVariance acc(Despiked(s.acc)), gyro(Despiked(s.rate));
   // The initial interval's own scores, window by window: its mean is the unit.
   size_t init_end = 0;
   while (init_end < n && s.t_s[init_end] - s.t_s[0] < initial_static_s) ++init_end;
@@ -94,16 +118,40 @@ StillnessScores ComputeStillness(const ImuSamples& s, double window_s, double in
 
 namespace {
 
+double Median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+// The samples of [begin, end) beyond kPoseOutlierSigmas of the channel's
+// median, the scale from the successive differences' MAD (which a spike
+// moves little): marked in `bad`.
+void MarkSpikes(const std::vector<double>& x, int64_t begin, int64_t end, std::vector<char>* bad) {
+  std::vector<double> v(x.begin() + begin, x.begin() + end), d;
+  for (size_t k = 1; k < v.size(); ++k) d.push_back(std::abs(v[k] - v[k - 1]));
+  const double sigma = 1.4826 * Median(d) / std::sqrt(2.0);
+  if (!(sigma > 0)) return;  // quantized and still: nothing stands out
+  const double mid = Median(v);
+  for (size_t k = 0; k < v.size(); ++k)
+    if (std::abs(v[k] - mid) > kPoseOutlierSigmas * sigma) (*bad)[k] = 1;
+}
+
 StaticPose MakePose(const ImuSamples& s, int64_t begin, int64_t end) {
   StaticPose p;
   p.begin = begin, p.end = end;
   p.t_begin_s = s.t_s[begin], p.t_end_s = s.t_s[end - 1];
-  const double m = static_cast<double>(end - begin);
+  std::vector<char> bad(static_cast<size_t>(end - begin), 0);
+  for (int i = 0; i < 3; ++i) MarkSpikes(s.acc[i], begin, end, &bad), MarkSpikes(s.rate[i], begin, end, &bad);
+  for (size_t k = 0; k < bad.size(); ++k)
+    if (bad[k] && !p.outliers++) p.first_outlier_s = s.t_s[begin + k];
+  const double m = static_cast<double>(end - begin - p.outliers);
   for (int i = 0; i < 3; ++i) {
     double sa = 0, sr = 0, sq = 0;
-    for (int64_t k = begin; k < end; ++k) sa += s.acc[i][k], sr += s.rate[i][k];
+    for (int64_t k = begin; k < end; ++k)
+      if (!bad[k - begin]) sa += s.acc[i][k], sr += s.rate[i][k];
     p.acc_mean(i) = sa / m, p.rate_mean(i) = sr / m;
-    for (int64_t k = begin; k < end; ++k) sq += (s.acc[i][k] - p.acc_mean(i)) * (s.acc[i][k] - p.acc_mean(i));
+    for (int64_t k = begin; k < end; ++k)
+      if (!bad[k - begin]) sq += (s.acc[i][k] - p.acc_mean(i)) * (s.acc[i][k] - p.acc_mean(i));
     p.acc_sem(i) = std::sqrt(sq / std::max(1.0, m - 1.0) / m);
   }
   return p;

@@ -18,12 +18,19 @@
 
 namespace gyrocal {
 
+inline constexpr double kPoseOutlierSigmas = 10.0;
+
 struct StaticPose {
   int64_t begin = 0, end = 0;  // sample indices [begin, end)
   double t_begin_s = 0, t_end_s = 0;
   Eigen::Vector3d acc_mean = Eigen::Vector3d::Zero();   // data unit
   Eigen::Vector3d rate_mean = Eigen::Vector3d::Zero();  // data unit
   Eigen::Vector3d acc_sem = Eigen::Vector3d::Zero();    // standard error of acc_mean
+  // Samples left out of the means: beyond kPoseOutlierSigmas robust sigmas
+  // of the pose's median (a spike from the bus or the sensor), and the
+  // first one's time.
+  int outliers = 0;
+  double first_outlier_s = 0;
   int64_t samples() const { return end - begin; }
   double duration_s() const { return t_end_s - t_begin_s; }
 };

@@ -186,6 +186,71 @@ void CheckInitialInterval(const ImuPlan& plan, const ImuSamples& s, const std::v
                   Fmt("%g", plan.initial_static_s) + " s from the start");
 }
 
+// The time stamps against the plan's rate: time_s in ms or us would make
+// every turn 1000 times too long, and still fit.
+void CheckTimeStamps(const ImuPlan& plan, const ImuSamples& s) {
+  const double dt = MedianInterval_s(s.t_s), ratio = dt * plan.sample_rate_hz;
+  if (ratio > 0.75 && ratio < 1.33) return;
+  throw Error(s.path, 0,
+              "time_s steps by a median of " + Fmt("%g s", dt) + " (" + Fmt("%g Hz", 1.0 / dt) +
+                  "), the plan's sample_rate_hz is " + Fmt("%g", plan.sample_rate_hz) +
+                  ": is time_s in another unit (ms, us), or the plan's rate wrong?");
+}
+
+// What a unit written as another looks like: the ratio a scale shows.
+std::string UnitHint(double ratio, bool gyro) {
+  struct Hint {
+    double ratio;
+    const char* text;
+  };
+  static const Hint kGyro[] = {{1 / 57.29578, "rad/s written as deg_s?"}, {57.29578, "deg/s written as rad_s?"},
+                               {3600, "deg/h written as deg_s?"}, {1 / 3600.0, "deg/s written as deg_h?"}};
+  static const Hint kAcc[] = {{1 / 9.80665, "g written as m_s2?"}, {9.80665, "m/s^2 written as g?"}};
+  for (const Hint& h : gyro ? std::vector<Hint>(std::begin(kGyro), std::end(kGyro))
+                            : std::vector<Hint>(std::begin(kAcc), std::end(kAcc)))
+    if (std::abs(std::log(ratio / h.ratio)) < 0.2) return std::string(" (") + h.text + ")";
+  return " (check the column's unit, or the plan's nominal)";
+}
+
+// The accelerometers' scale against the unit's or the plan's nominal.
+void CheckAccelScale(const std::string& path, const AccelTriadFit& a) {
+  if (!(a.nominal_scale > 0)) return;
+  for (int i = 0; i < 3; ++i) {
+    const double ratio = a.p[i] / a.nominal_scale;
+    if (ratio > 0.8 && ratio < 1.25) continue;
+    throw Error(path, 0, std::string("accelerometer ") + kTriadAxisNames[i] + " reads " + Fmt("%.4g", ratio) +
+                             " times its nominal" + UnitHint(ratio, false) + "; nothing written");
+  }
+}
+
+// Before the gyro fit: each turn's angle at the gyros' nominal scale (the
+// rate less the pose before's mean) against the angle gravity turned by,
+// which it must exceed and rarely doubles. A median ratio far from that is
+// a unit written as another: it would not be found by the fit.
+void CheckGyroScale(const std::string& path, const ImuSamples& s, const std::vector<StaticPose>& poses,
+                    const std::vector<Eigen::Vector3d>& up, double per_deg_h) {
+  std::vector<double> ratios;
+  for (size_t p = 0; p + 1 < poses.size(); ++p) {
+    const double turned = std::acos(std::clamp(up[p].dot(up[p + 1]), -1.0, 1.0));
+    if (turned < units::DegToRad(20.0)) continue;
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    for (int64_t k = poses[p].end - 1; k < poses[p + 1].begin; ++k) {
+      Eigen::Vector3d w;
+      for (int i = 0; i < 3; ++i)
+        w(i) = units::DegHToRadS((0.5 * (s.rate[i][k] + s.rate[i][k + 1]) - poses[p].rate_mean(i)) / per_deg_h);
+      q = RotateByRate(q, w, s.t_s[k + 1] - s.t_s[k]);
+    }
+    ratios.push_back(Eigen::AngleAxisd(q).angle() / turned);
+  }
+  if (ratios.size() < 3) return;
+  std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+  const double median = ratios[ratios.size() / 2];
+  if (median > 0.7 && median < 3.0) return;
+  throw Error(path, 0, "the gyros turn " + Fmt("%.4g", median) +
+                           " times the angle gravity turns by, at their nominal scale" + UnitHint(median, true) +
+                           "; nothing written");
+}
+
 }  // namespace
 
 namespace imu_detail {
@@ -252,6 +317,7 @@ struct RotationData {
   // over 1 + eps_K), deg/h: eps_K then scales the rate alone.
   std::vector<Eigen::Vector3d> raw_deg_h, drift_deg_h;
   Eigen::Vector3d up_from, up_to;  // gravity's direction at the two poses, U
+  bool left_out = false;           // a turn the others contradict (LeaveOutBadTurns)
 };
 
 // The rotation integrated with the gyros calibrated by g: the last sample's
@@ -321,20 +387,37 @@ GyroAxesFit FitGyroAxes(const std::vector<RotationData>& rot, const std::array<d
   GyroAxesFit fit;
   fit.g = start;
   ceres::Problem problem;
+  int used = 0;
   for (const RotationData& d : rot)
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<RotationResidual, 3, kGyroParams>(new RotationResidual{&d}), nullptr,
-        fit.g.data());
+    if (!d.left_out && ++used)
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<RotationResidual, 3, kGyroParams>(new RotationResidual{&d}), nullptr,
+          fit.g.data());
   ceres::Solver::Summary summary;
   ceres::Solve(SolverOptions(), &problem, &summary);
   Eigen::VectorXd r;
   const Eigen::MatrixXd J = DenseJacobian(&problem, &r);
   // Each rotation shows two of its three residuals: the third, along the
   // unit vector, is second order.
-  fit.covariance = ScaledCovariance(J, r, 2 * static_cast<int>(rot.size()) - kGyroParams);
-  for (size_t k = 0; k < rot.size(); ++k) fit.misfit_mrad.push_back(1e3 * r.segment<3>(3 * k).norm());
-  fit.rms_mrad = 1e3 * std::sqrt(r.squaredNorm() / static_cast<double>(rot.size()));
+  fit.covariance = ScaledCovariance(J, r, 2 * used - kGyroParams);
+  for (const RotationData& d : rot) fit.misfit_mrad.push_back(1e3 * (CarriedUp(fit.g.data(), d) - d.up_to).norm());
+  fit.rms_mrad = 1e3 * std::sqrt(r.squaredNorm() / std::max(1, used));
   return fit;
+}
+
+// A turn that misses by more than kTurnOutlier times the turns' robust
+// scatter (and 2 mrad) rests on a fault: a spike or a gap in the turn, a
+// pose that moved, a rate beyond the gyros' range. It is left out, and
+// named (NameBadRotations). Returns whether any was.
+constexpr double kTurnOutlier = 6.0;
+bool LeaveOutBadTurns(const GyroAxesFit& fit, std::vector<RotationData>* rot) {
+  std::vector<double> m = fit.misfit_mrad;
+  std::nth_element(m.begin(), m.begin() + m.size() / 2, m.end());
+  const double limit = std::max(kTurnOutlier * 1.4826 * m[m.size() / 2], 2.0);
+  bool any = false;
+  for (size_t k = 0; k < rot->size(); ++k)
+    if (!(*rot)[k].left_out && fit.misfit_mrad[k] > limit) (*rot)[k].left_out = any = true;
+  return any;
 }
 
 // The session's poses and rotations with the accelerometers calibrated.
@@ -426,8 +509,11 @@ GyroStages RunGyroStages(const Session& ss, ImuCalibration* cal, bool with_g, bo
       st.drift[i] = FitDriftOf(ss, i, g.data(), with_g, select);
       st.outputs_terms.gyro_drift[i] = DriftBlock(st.drift[i]);
     }
-    st.rotations = MakeRotations(ss, st.outputs_terms);
+    std::vector<RotationData> rotations = MakeRotations(ss, st.outputs_terms);
+    for (size_t k = 0; k < st.rotations.size(); ++k) rotations[k].left_out = st.rotations[k].left_out;
+    st.rotations = std::move(rotations);
     st.axes = FitGyroAxes(st.rotations, pass == 0 ? StartBySigns(st.rotations) : g);
+    if (LeaveOutBadTurns(st.axes, &st.rotations)) st.axes = FitGyroAxes(st.rotations, st.axes.g);
     g = st.axes.g;
   }
   cal->gyro = st.outputs_terms.gyro = g;
@@ -543,6 +629,7 @@ void PutRotations(const GyroStages& st, const std::vector<StaticPose>& poses, co
     const Eigen::AngleAxisd aa(IntegratedRotation(g, st.rotations[k]));
     r.angle_deg = units::RadToDeg(aa.angle());
     r.misfit_mrad = st.axes.misfit_mrad[k];
+    r.left_out = st.rotations[k].left_out;
     fit->rotations.push_back(r);
   }
 }
@@ -555,12 +642,39 @@ void Warn(ImuFit* fit, const std::string& text) {
 // A rotation whose gravity misses by more than 4 rms is named: a pose that
 // moved, or a turn faster than the gyros' range.
 void NameBadRotations(ImuFit* fit) {
-  for (const ImuRotation& r : fit->rotations)
-    if (r.misfit_mrad > 4.0 * fit->gyro_rms_mrad && r.misfit_mrad > 1.0)
-      Warn(fit, "rotation " + std::to_string(r.from_pose + 1) + " (" + Fmt("%.1f", r.t_begin_s) + "-" +
-                    Fmt("%.1f s", r.t_end_s) + ") misses the next pose's gravity by " + Fmt("%.1f mrad", r.misfit_mrad) +
-                    ", " + Fmt("%.1f", r.misfit_mrad / fit->gyro_rms_mrad) +
-                    " times the rms: a pose that moved, or a turn beyond the gyros' range");
+  for (const ImuRotation& r : fit->rotations) {
+    const std::string which = "rotation " + std::to_string(r.from_pose + 1) + " (" + Fmt("%.1f", r.t_begin_s) + "-" +
+                              Fmt("%.1f s", r.t_end_s) + ") misses the next pose's gravity by " +
+                              Fmt("%.1f mrad", r.misfit_mrad) + ", " + Fmt("%.1f", r.misfit_mrad / fit->gyro_rms_mrad) +
+                              " times the rms";
+    if (r.left_out)
+      Warn(fit, which + ": left out of the fit (a spike or a gap in the turn, a pose that moved, or a rate beyond "
+                        "the gyros' range)");
+    else if (r.misfit_mrad > 4.0 * fit->gyro_rms_mrad && r.misfit_mrad > 1.0)
+      Warn(fit, which + ": a pose that moved, or a turn beyond the gyros' range");
+  }
+}
+
+// A gap in the time stamps inside a turn is named: the turn is integrated
+// across it at the rates either side.
+void NameGaps(const ImuSamples& s, ImuFit* fit) {
+  const double dt = MedianInterval_s(s.t_s);
+  for (size_t p = 0; p + 1 < fit->poses.size(); ++p)
+    for (int64_t k = fit->poses[p].end - 1; k < fit->poses[p + 1].begin; ++k)
+      if (s.t_s[k + 1] - s.t_s[k] > 5.0 * dt)
+        Warn(fit, "rotation " + std::to_string(p + 1) + ": a gap of " + Fmt("%.3f s", s.t_s[k + 1] - s.t_s[k]) +
+                      " at " + Fmt("%.2f s", s.t_s[k]) + " (the turn is integrated across it at the rates either side)");
+}
+
+// A pose whose means left samples out (spikes) is named.
+void NameSpikyPoses(ImuFit* fit) {
+  for (size_t p = 0; p < fit->poses.size(); ++p) {
+    const StaticPose& pose = fit->poses[p];
+    if (pose.outliers == 0) continue;
+    Warn(fit, "pose " + std::to_string(p + 1) + " (" + Fmt("%.1f", pose.t_begin_s) + "-" + Fmt("%.1f s", pose.t_end_s) +
+                  "): " + std::to_string(pose.outliers) + " samples beyond " + Fmt("%g", kPoseOutlierSigmas) +
+                  " robust sigmas left out of its means (the first at " + Fmt("%.2f s", pose.first_outlier_s) + ")");
+  }
 }
 
 void AddImuNotes(const ImuPlan& plan, ImuFit* fit) {
@@ -585,6 +699,7 @@ void AddImuNotes(const ImuPlan& plan, ImuFit* fit) {
     Warn(fit, "g_sensitivity quadratic: a session's poses give the linear g-terms only; the quadratic ones are not "
               "fitted");
   NameBadRotations(fit);
+  NameSpikyPoses(fit);
 }
 
 }  // namespace imu_detail
@@ -594,14 +709,17 @@ using namespace imu_detail;
 ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptions& options) {
   ImuFit fit;
   fit.gravity_m_s2 = plan.gravity_m_s2;
+  CheckTimeStamps(plan, s);
   PoseChoice choice = ChoosePoses(plan, s, options, plan.gravity_m_s2);
   CheckInitialInterval(plan, s, choice.poses);
+  CheckAccelScale(s.path, choice.accel);
   CheckDirections(s.path, choice.poses, choice.accel);
   if (static_cast<int>(choice.poses.size()) - 1 < kMinRotations)
     throw Error(s.path, 0, "found " + std::to_string(choice.poses.size() - 1) + " rotations between poses; the gyros need " +
                                std::to_string(kMinRotations));
   fit.threshold = choice.threshold, fit.threshold_rms = choice.tried, fit.accel = choice.accel;
   const Session ss = MakeSession(plan, s, choice.poses, choice.accel);
+  CheckGyroScale(s.path, s, ss.poses, ss.up_U, ss.gyro_per_deg_h);
   ImuCalibration& cal = fit.calibration;
   cal.acc_unit = s.acc_unit, cal.rate_unit = s.rate_unit, cal.accel = choice.accel.p;
   cal.gyro_per_deg_h = ss.gyro_per_deg_h;
@@ -618,6 +736,7 @@ ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptio
                                          cal.gyro_per_deg_h, &noise_warnings);
   DeriveTriadTerms(&fit.gyros);
   AddImuNotes(plan, &fit);
+  NameGaps(s, &fit);
   for (const std::string& w : noise_warnings) Warn(&fit, w);
   return fit;
 }

@@ -99,7 +99,7 @@ J SessionJson(const ImuFit& fit, const ImuPlan& plan) {
   J rotations = J::array();
   for (const ImuRotation& r : fit.rotations)
     rotations.push_back(J{{"t_begin_s", r.t_begin_s}, {"t_end_s", r.t_end_s}, {"angle_deg", r.angle_deg},
-                          {"misfit_mrad", r.misfit_mrad}});
+                          {"misfit_mrad", r.misfit_mrad}, {"left_out", r.left_out}});
   return J{{"procedure", "free_rotation"},
            {"gravity_m_s2", plan.gravity_m_s2},
            {"gravity_source", plan.gravity_source},

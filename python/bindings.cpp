@@ -153,7 +153,7 @@ py::dict FitImu(const std::string& plan_path, const std::string& data_path, bool
   }
   py::dict out;
   out["converged"] = true;
-  out["spec_json"] = Json(ImuSpecToJson(fit, plan, ImuSpecInfo{plan_path, data_path, "", "gyrocal.fit (Python)"}));
+  out["spec_json"] = Json(ImuSpecToJson(fit, plan, ImuSpecInfo{plan_path, data_path, "", "gyrocal.fit (Python)", "", "", ""}));
   return out;
 }
 

@@ -119,6 +119,66 @@ TEST(ImuFit, TheRotationsSenseComesFromTheData) {
   }
 }
 
+std::string FitError(const ImuPlan& plan, const ImuSamples& s) {
+  try {
+    FitImuSession(plan, s);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The unit mix-ups that would still fit are refused by name: time in ms,
+// rad/s written as deg_s, g written as m_s2.
+TEST(ImuFit, AUnitWrittenAsAnotherIsNamed) {
+  ImuSessionOptions o;
+  const ImuSamples good = SimulateImuSession(MemsTruth(), o);
+  ImuSamples ms = good;
+  for (double& t : ms.t_s) t *= 1000.0;
+  EXPECT_NE(FitError(PlanFor(o), ms).find("is time_s in another unit"), std::string::npos);
+  ImuSamples rad = good;
+  for (auto& r : rad.rate)
+    for (double& x : r) x = units::DegToRad(x);
+  EXPECT_NE(FitError(PlanFor(o), rad).find("rad/s written as deg_s?"), std::string::npos) << FitError(PlanFor(o), rad);
+  ImuSamples g = good;
+  for (auto& a : g.acc)
+    for (double& x : a) x /= 9.80665;
+  EXPECT_NE(FitError(PlanFor(o), g).find("g written as m_s2?"), std::string::npos) << FitError(PlanFor(o), g);
+}
+
+// Faults in a real log: a burst of spikes inside a pose is left out of its
+// means and named; a spike and a gap inside turns: the turn the spike spoils
+// is left out and named, the gap named; the fit stays within its sigmas.
+TEST(ImuFit, SpikesAndGapsAreNamedAndTheFitDoesNotRestOnThem) {
+  const ImuTruth truth = MemsTruth();
+  ImuSessionOptions o;
+  o.seed = 3;
+  std::array<double, 3> drift{};
+  ImuSamples s = SimulateImuSession(truth, o, &drift);
+  const ImuFit clean = FitImuSession(PlanFor(o), s);
+  const StaticPose& p7 = clean.poses[6];
+  for (int k = 0; k < 5; ++k) s.rate[1][p7.begin + 100 + 3 * k] += 300.0, s.acc[2][p7.begin + 101 + 3 * k] += 40;
+  const int64_t in_turn = clean.poses[11].end + 30;
+  s.rate[0][in_turn] += 1500.0;  // deg/s: 15 deg in one sample
+  const int64_t in_turn2 = clean.poses[20].end + 20;
+  s.t_s.erase(s.t_s.begin() + in_turn2, s.t_s.begin() + in_turn2 + 8);  // 8 samples dropped
+  for (auto* c : {&s.acc, &s.rate})
+    for (auto& v : *c) v.erase(v.begin() + in_turn2, v.begin() + in_turn2 + 8);
+  const ImuFit fit = FitImuSession(PlanFor(o), s);
+  std::string warnings;
+  for (const std::string& w : fit.warnings) warnings += w + "\n";
+  EXPECT_NE(warnings.find("pose 7"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("rotation 12 ("), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("left out of the fit"), std::string::npos) << warnings;
+  EXPECT_NE(warnings.find("rotation 21: a gap of"), std::string::npos) << warnings;
+  EXPECT_TRUE(fit.rotations[11].left_out);
+  for (int j = 0; j < kGyroParams; ++j)
+    EXPECT_LT(std::abs(fit.calibration.gyro[j] - truth.calibration.gyro[j]), 4.0 * std::sqrt(fit.gyro_covariance(j, j)))
+        << "gyro parameter " << j;
+  const Estimate& b = fit.gyros.axes[1].Param("bias_deg_h");
+  EXPECT_LT(std::abs(b.value - truth.calibration.gyro_drift[1][kBias_deg_h] - drift[1]), 4.0 * *b.sigma);
+}
+
 TEST(ImuFit, TooFewPosesIsAClearError) {
   ImuSessionOptions o;
   o.poses = 8;
