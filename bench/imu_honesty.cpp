@@ -5,10 +5,12 @@
 // average over a specified time): the truth's plus the random drift's mean
 // over the still samples; against the constant alone it is shown too.
 //
-//   gyrocal_imu_honesty SEEDS [FLICKER_B_DEG_H]
+//   gyrocal_imu_honesty SEEDS [FLICKER_B_DEG_H] [--ferraris]   (--ferraris: known_rotations)
 //   gyrocal_imu_honesty --write SESSION.csv [SEED]   one session in raw counts, for the demo
 //     (data/imu/hand_session.csv: a 16-bit part at 16384 counts/g and 16.4
 //     counts/(deg/s), the truth of CountsTruth below, at 48.1 N, 520 m)
+//   gyrocal_imu_honesty --write-ferraris SESSION.csv [SEED]   the same unit by the
+//     Ferraris method (data/imu/ferraris_session.csv, testplans/imu_ferraris.yaml)
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -54,7 +56,27 @@ ImuPlan PlanOf(const ImuSessionOptions& o) {
   ImuPlan p;
   p.path = "(bench)", p.latitude_deg = o.latitude_deg, p.gravity_m_s2 = o.gravity_m_s2;
   p.gravity_source = "given", p.sample_rate_hz = o.sample_rate_hz;
+  if (!o.known_rotations) return p;
+  p.procedure = ImuProcedure::kKnownRotations;  // testplans/imu_ferraris.yaml's stations
+  const char* holds[6] = {"z_up", "z_down", "x_up", "x_down", "y_up", "y_down"};
+  const int axis[6] = {2, 2, 0, 0, 1, 1};
+  for (int h = 0; h < 6; ++h) {
+    ImuStation st;
+    st.id = holds[h], st.up_case = (h % 2 ? -1.0 : 1.0) * Eigen::Vector3d::Unit(axis[h]);
+    p.stations.push_back(st);
+  }
+  const char* turns[3] = {"x_rot", "y_rot", "z_rot"};
+  for (int a = 0; a < 3; ++a) {
+    ImuStation st;
+    st.id = turns[a], st.rotation = true, st.axis_case = Eigen::Vector3d::Unit(a);
+    p.stations.push_back(st);
+  }
   return p;
+}
+
+ImuSessionOptions FerrarisOptions(ImuSessionOptions o) {
+  o.known_rotations = true, o.pose_s = 10.0, o.peak_rate_deg_s = 120;
+  return o;
 }
 
 struct Tally {
@@ -72,8 +94,9 @@ void Row(const char* name, const Tally& t) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc >= 3 && std::strcmp(argv[1], "--write") == 0) {
+  if (argc >= 3 && (std::strcmp(argv[1], "--write") == 0 || std::strcmp(argv[1], "--write-ferraris") == 0)) {
     ImuSessionOptions o;
+    if (argv[1][7] == '-') o = FerrarisOptions(o);
     o.seed = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 1;
     o.latitude_deg = 48.1, o.gravity_m_s2 = NormalGravity_m_s2(48.1, 520.0);
     WriteImuSamples(SimulateImuSession(CountsTruth(), o), argv[2]);
@@ -81,11 +104,13 @@ int main(int argc, char** argv) {
   }
   const int seeds = argc > 1 ? std::atoi(argv[1]) : 100;
   const double B = argc > 2 ? std::atof(argv[2]) : 10.0;
+  const bool ferraris = argc > 3 && std::strcmp(argv[3], "--ferraris") == 0;
   const ImuTruth truth = Truth(B);
   Tally acc[kAccelParams], gyro[kGyroParams], bias[3], bias_const[3], g_kept;
   int failed = 0, false_kept = 0, false_tested = 0;
   for (int seed = 1; seed <= seeds; ++seed) {
     ImuSessionOptions o;
+    if (ferraris) o = FerrarisOptions(o);
     o.seed = static_cast<uint64_t>(seed);
     try {
       std::array<double, 3> session_drift{};
@@ -114,6 +139,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "seed %d: %s\n", seed, e.what());
     }
   }
+  if (ferraris) std::printf("the Ferraris method: 6 holds of 10 s, 3 full turns at up to 120 deg/s; ");
   std::printf("%d sessions (36 poses, hand turns to 200 deg/s +/- 30%%, jittered stamps, N 0.3 deg/rt(h), B %g deg/h), "
               "%d refused\n", seeds, B, failed);
   const char* an[kAccelParams] = {"acc k_x", "acc k_y", "acc k_z", "acc b_x", "acc b_y", "acc b_z",

@@ -160,8 +160,21 @@ struct ImuSessionShape {
   double acc_noise_m_s2 = 0.01;   // the accelerometers' white noise, per sample
 };
 
+// A station of a known_rotations plan (the Ferraris method): a hold with a
+// known case axis up, or a turn about a known case axis by a known angle
+// (its sense comes from the data).
+struct ImuStation {
+  std::string id;
+  int line = 0;
+  bool rotation = false;
+  Eigen::Vector3d up_case = Eigen::Vector3d::UnitZ();    // a hold: up, in case axes
+  Eigen::Vector3d axis_case = Eigen::Vector3d::UnitZ();  // a turn: its axis, in case axes
+  double angle_deg = 360.0;                              // a turn: its size
+};
+
 struct ImuPlan {
   std::string path, name;
+  std::vector<ImuStation> stations;  // known_rotations only
   ImuProcedure procedure = ImuProcedure::kFreeRotation;
   double latitude_deg = 0.0, height_m = 0.0;
   double gravity_m_s2 = 0.0;  // from site.gravity_m_s2, else NormalGravity_m_s2
@@ -191,6 +204,10 @@ struct ImuSamples {
   std::vector<double> t_s;
   std::array<std::vector<double>, 3> acc, rate;
   std::vector<int64_t> line;  // the file line of each sample (0 in memory)
+  // The station column, when the log has one: each sample's index into
+  // station_names, or -1 (an empty field).
+  std::vector<std::string> station_names;
+  std::vector<int> station;
   size_t size() const { return t_s.size(); }
 };
 

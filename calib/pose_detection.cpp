@@ -159,6 +159,8 @@ StaticPose MakePose(const ImuSamples& s, int64_t begin, int64_t end) {
 
 }  // namespace
 
+StaticPose PoseOf(const ImuSamples& s, int64_t begin, int64_t end) { return MakePose(s, begin, end); }
+
 std::vector<StaticPose> FindStaticPoses(const ImuSamples& s, const StillnessScores& scores, double threshold,
                                         double min_s) {
   std::vector<StaticPose> poses;

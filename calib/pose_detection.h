@@ -49,6 +49,9 @@ StillnessScores ComputeStillness(const ImuSamples& s, double window_s, double in
 std::vector<StaticPose> FindStaticPoses(const ImuSamples& s, const StillnessScores& scores, double threshold,
                                         double min_s);
 
+// The pose of samples [begin, end): its means without its spikes.
+StaticPose PoseOf(const ImuSamples& s, int64_t begin, int64_t end);
+
 // The data's median sample interval, s.
 double MedianInterval_s(const std::vector<double>& t_s);
 

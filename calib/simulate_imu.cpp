@@ -43,6 +43,14 @@ Mat3 FacePose(int face, Rng& rng) {
   return ExpMap(Vec3(0, 0, 2 * units::kPi * rng.Uniform())) * R0;
 }
 
+// A hold with body axis `face` exactly up, at a random heading.
+Mat3 LevelFacePose(int face, Rng& rng) {
+  Vec3 up_b = Vec3::Zero();
+  up_b(face / 2) = face % 2 ? -1.0 : 1.0;
+  const Mat3 R0 = Eigen::Quaterniond::FromTwoVectors(up_b, Vec3::UnitZ()).toRotationMatrix();
+  return ExpMap(Vec3(0, 0, 2 * units::kPi * rng.Uniform())) * R0;
+}
+
 struct Turn {
   double t0 = 0, T = 1;
   Mat3 from;
@@ -62,6 +70,16 @@ struct Path {
   std::vector<std::pair<double, Mat3>> still;  // (start time, attitude) of each pose
   std::vector<Turn> turns;                     // turns[k] leaves pose k
   double end_s = 0;
+  struct Label {
+    double t0, t1;
+    std::string name;
+  };
+  std::vector<Label> labels;  // known_rotations: the stations
+  int LabelAt(double t) const {
+    for (size_t k = 0; k < labels.size(); ++k)
+      if (t >= labels[k].t0 && t <= labels[k].t1) return static_cast<int>(k);
+    return -1;
+  }
   bool IsStill(double t) const {
     for (const Turn& turn : turns)
       if (t >= turn.t0 && t <= turn.t0 + turn.T) return false;
@@ -75,6 +93,58 @@ struct Path {
     return still.back().second;
   }
 };
+
+// A hand turn from R to `next` starting at t; returns its end.
+double AddHandTurn(const ImuSessionOptions& o, Rng& rng, const Mat3& R, const Mat3& next, double t, Path* path) {
+  Turn turn;
+  turn.t0 = t, turn.from = R;
+  turn.rotvec_b = LogMap(R.transpose() * next);
+  const double peak = units::DegToRad(o.peak_rate_deg_s) * (0.7 + 0.6 * rng.Uniform());
+  turn.T = std::max(0.4, 2.0 * turn.rotvec_b.norm() / peak);
+  turn.skew = 3.0 * (rng.Uniform() - 0.5);
+  turn.wobble_b = 0.15 * Vec3(rng.Normal(), rng.Normal(), rng.Normal());
+  path->turns.push_back(turn);
+  path->still.push_back({t + turn.T, next});
+  return t + turn.T;
+}
+
+// The Ferraris session: six holds, then a full turn about each axis held up.
+Path MakeFerrarisPath(const ImuSessionOptions& o, Rng& rng) {
+  Path path;
+  const char* faces[6] = {"z_up", "z_down", "x_up", "x_down", "y_up", "y_down"};
+  const int face_index[6] = {4, 5, 0, 1, 2, 3};
+  Mat3 R = LevelFacePose(4, rng);
+  path.still.push_back({0.0, R});
+  double t = 0;
+  for (int h = 0; h < 6; ++h) {
+    if (h > 0) {
+      const Mat3 next = LevelFacePose(face_index[h], rng);
+      t = AddHandTurn(o, rng, R, next, t, &path) + 0.5;
+      R = next;
+    }
+    const double hold = h == 0 ? o.initial_s : o.pose_s;
+    path.labels.push_back({t, t + hold, faces[h]});
+    t += hold + 0.5;
+  }
+  const char* rots[3] = {"x_rot", "y_rot", "z_rot"};
+  for (int a = 0; a < 3; ++a) {
+    const Mat3 next = LevelFacePose(2 * a, rng);
+    t = AddHandTurn(o, rng, R, next, t, &path) + 2.0;
+    R = next;
+    Turn turn;  // about the vertical, which is body axis a
+    turn.t0 = t, turn.from = R;
+    turn.rotvec_b = Vec3::Unit(a) * (rng.Uniform() < 0.5 ? -2.0 : 2.0) * units::kPi;
+    turn.T = 2.0 * turn.rotvec_b.norm() / (units::DegToRad(o.peak_rate_deg_s) * (0.7 + 0.6 * rng.Uniform()));
+    turn.skew = 2.0 * (rng.Uniform() - 0.5);
+    turn.wobble_b = Vec3::Zero();
+    path.turns.push_back(turn);
+    path.still.push_back({t + turn.T, R});
+    path.labels.push_back({t - 1.0, t + turn.T + 1.0, rots[a]});
+    t += turn.T + 2.0;
+  }
+  path.end_s = t + 1.0;
+  return path;
+}
 
 Path MakePath(const ImuSessionOptions& o, Rng& rng) {
   Path path;
@@ -130,7 +200,7 @@ double GyroOutput_deg_h(const ImuCalibration& c, int i, const Vec3& w_b_rad_s, c
 
 ImuSamples SimulateImuSession(const ImuTruth& truth, const ImuSessionOptions& o, std::array<double, 3>* mean_drift_deg_h) {
   Rng rng(o.seed);
-  const Path path = MakePath(o, rng);
+  const Path path = o.known_rotations ? MakeFerrarisPath(o, rng) : MakePath(o, rng);
   const Vec3 lever_b = o.lever_m * Vec3(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
   NoiseTerms terms;
   terms[kN_deg_rt_h] = truth.gyro_N_deg_rt_h;
@@ -152,6 +222,7 @@ ImuSamples SimulateImuSession(const ImuTruth& truth, const ImuSessionOptions& o,
     Motion(path, o, lever_b, t, &w_b, &f_b);
     const Vec3 acc = AccelRaw(c.accel.data(), f_b);
     s.t_s.push_back(t);
+    if (o.known_rotations) s.station.push_back(path.LabelAt(t));
     const bool is_still = path.IsStill(t);
     still += is_still;
     for (int i = 0; i < 3; ++i) {
@@ -163,6 +234,7 @@ ImuSamples SimulateImuSession(const ImuTruth& truth, const ImuSessionOptions& o,
       s.rate[i].push_back(rate_counts ? std::round(r) : r);
     }
   }
+  for (const Path::Label& l : path.labels) s.station_names.push_back(l.name);
   if (mean_drift_deg_h)
     for (int i = 0; i < 3; ++i) (*mean_drift_deg_h)[i] = still_drift[i] / static_cast<double>(std::max<int64_t>(1, still));
   return s;

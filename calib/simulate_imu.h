@@ -37,6 +37,12 @@ struct ImuSessionOptions {
   // A face (0..5: +X, -X, +Y, -Y, +Z, -Z up) no pose comes near: a session
   // that misses a direction. -1: none.
   int skip_face = -1;
+  // The Ferraris method instead (procedure: known_rotations): holds with
+  // each case axis up and down (x_up, x_down, ..., pose_s each, the first
+  // initial_s), then a full turn about each case axis held vertical (x_rot,
+  // y_rot, z_rot), each the way a seeded coin says; the log gets a station
+  // column naming them (empty between).
+  bool known_rotations = false;
 };
 
 // mean_drift_deg_h, when given, gets each gyro's random drift averaged over

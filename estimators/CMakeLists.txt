@@ -3,7 +3,7 @@
 # fitted spec made of their results. Ceres stays private: residuals.h is
 # internal (tests link Ceres themselves to use it). Boost.Math (header-only)
 # gives the chi-square quantiles of the Allan confidence intervals.
-gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h SOURCES
+gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h imu_fit_detail.h SOURCES
   allan.cpp
   allan_analysis.cpp
   allan_covariance.cpp
@@ -19,6 +19,7 @@ gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h SOURCES
   solver_log.cpp
   state_space_whitening.cpp
   imu_fit.cpp
+  imu_known_rotations.cpp
   imu_plan_check.cpp
   triad_fit.cpp
 )

@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Dense>
+#include <boost/math/distributions/students_t.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,11 +13,12 @@
 #include "calib/kinematics.h"
 #include "calib/units.h"
 #include "estimators/allan_analysis.h"
+#include "estimators/imu_fit_detail.h"
 #include "estimators/term_selection.h"
 
 namespace gyrocal {
 
-namespace {
+namespace imu_detail {
 
 constexpr int kMinPoses = 12;     // 9 accelerometer parameters and a few degrees of freedom
 constexpr int kMinRotations = 8;  // 2 per rotation against 9 gyro parameters
@@ -52,9 +54,21 @@ Eigen::MatrixXd DenseJacobian(ceres::Problem* problem, Eigen::VectorXd* residual
   return J;
 }
 
-// s^2 (J'J)^-1 with s^2 = RSS / dof: the scatter the residuals show.
+// With few poses (the Ferraris method's six holds) the residual scale rests
+// on few degrees of freedom: the g-terms' test is Student's t at 1% (two
+// sided), and each sigma is scaled by t's 84.13% point, so that the 1-sigma
+// interval covers 68.3%.
+double TestT2(int dof) {
+  return std::pow(boost::math::quantile(boost::math::complement(boost::math::students_t(std::max(1, dof)), 0.005)), 2);
+}
+double OneSigmaT(int dof) {
+  return boost::math::quantile(boost::math::complement(boost::math::students_t(std::max(1, dof)), 0.158655254));
+}
+
+// s^2 (J'J)^-1 with s^2 = RSS / dof: the scatter the residuals show, its
+// 1-sigma by Student's t (OneSigmaT).
 Eigen::MatrixXd ScaledCovariance(const Eigen::MatrixXd& J, const Eigen::VectorXd& r, int dof) {
-  const double s2 = r.squaredNorm() / std::max(1, dof);
+  const double s2 = r.squaredNorm() / std::max(1, dof) * std::pow(OneSigmaT(dof), 2);
   return s2 * (J.transpose() * J).ldlt().solve(Eigen::MatrixXd::Identity(J.cols(), J.cols()));
 }
 
@@ -257,10 +271,6 @@ namespace imu_detail {
 
 // ---- stage 2: each gyro's drift from the poses ----
 
-struct DriftFit {
-  std::array<Estimate, 1 + kNumGTerms> terms{};  // bias, g_IRX, g_IRY, g_IRA (deg/h, per g)
-  double rms_deg_h = 0;
-};
 
 // Least squares of y = X beta over the columns `keep`; the estimates and
 // their scaled covariance.
@@ -286,7 +296,7 @@ DriftFit FitGyroDrift(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, bool w
   // the test; what it was goes into the dropped term's record.
   while (select && keep.size() > 1) {
     int worst = -1;
-    double worst_t2 = kTermTestChi2;
+    double worst_t2 = TestT2(static_cast<int>(X.rows() - keep.size()));
     for (size_t c = 1; c < keep.size(); ++c) {
       const double t2 = beta(c) * beta(c) / cov(c, c);
       if (t2 < worst_t2) worst_t2 = t2, worst = static_cast<int>(c);
@@ -300,10 +310,12 @@ DriftFit FitGyroDrift(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, bool w
     keep.erase(keep.begin() + worst);
     SolveColumns(X, y, keep, &beta, &cov, &rss);
   }
+  const int dof = static_cast<int>(X.rows() - keep.size());
   for (size_t c = 0; c < keep.size(); ++c) {
     out.terms[keep[c]].value = beta(c);
-    out.terms[keep[c]].sigma = std::sqrt(cov(c, c));
+    out.terms[keep[c]].sigma = std::sqrt(cov(c, c)) * OneSigmaT(dof);
   }
+  out.scatter_deg_h = std::sqrt(rss / std::max(1, dof));
   out.rms_deg_h = std::sqrt(rss / static_cast<double>(X.rows()));
   return out;
 }
@@ -579,20 +591,20 @@ std::array<double, 3> AccelNoiseDensity(const ImuSamples& s, const StaticPose& f
 // path (estimators/allan_analysis.h): N, and the others or their bounds as
 // far as the interval's length allows.
 Spec WithInitialNoise(Spec spec, const ImuSamples& s, const StaticPose& first, int i, double per_deg_h,
-                      std::vector<std::string>* warnings) {
+                      std::vector<std::string>* warnings, const std::string& interval) {
   const size_t n = static_cast<size_t>(first.samples());
   std::vector<double> x(n + 1);
   for (size_t k = 0; k < n; ++k) x[k] = s.rate[i][first.begin + k] / per_deg_h;
   AllanAnalysisOptions o;
   o.threads = 1;
-  o.source = std::string("gyro ") + kTriadAxisNames[i] + ", the initial still interval";
+  o.source = std::string("gyro ") + kTriadAxisNames[i] + ", " + interval;
   const double tau0 = first.duration_s() / static_cast<double>(n - 1);
   const AllanAnalysis a = AnalyseAllan(x.data(), n, tau0, o);
   for (const std::string& w : a.warnings) warnings->push_back(w);  // each names the source
   return NoiseSpec(a, spec, o.source + " (" + std::to_string(n) + " samples)");
 }
 
-Spec GyroSpec(int i, const ImuPlan& plan, const ImuFit& fit, const GyroStages& st) {
+Spec GyroSpecOf(int i, const ImuPlan& plan, const ImuFit& fit, const DriftFit& drift) {
   Spec out;
   for (Estimate& e : out.parameters) e.undetermined = true;
   for (int k = kFirstGParam; k < static_cast<int>(kParams.size()); ++k) out.parameters[k] = Estimate{};
@@ -606,12 +618,12 @@ Spec GyroSpec(int i, const ImuPlan& plan, const ImuFit& fit, const GyroStages& s
   // sigma times that offset adds to the bias's (large for raw counts with
   // an offset).
   const double scale = 1.0 + 1e-6 * fit.calibration.gyro[b];
-  out.Param("bias_deg_h") = Scaled(st.drift[i].terms[0], scale);
+  out.Param("bias_deg_h") = Scaled(drift.terms[0], scale);
   Estimate& bias = out.Param("bias_deg_h");
-  bias.sigma = std::hypot(*bias.sigma, 1e-6 * st.drift[i].terms[0].value * std::sqrt(C(b, b)));
+  bias.sigma = std::hypot(*bias.sigma, 1e-6 * drift.terms[0].value * std::sqrt(C(b, b)));
   if (plan.g_sensitivity != GSensitivity::kNone) {
     const char* keys[3] = {"g_IRX_deg_h_per_g", "g_IRY_deg_h_per_g", "g_IRA_deg_h_per_g"};
-    for (int j = 0; j < 3; ++j) out.Param(keys[j]) = Scaled(st.drift[i].terms[1 + j], scale);
+    for (int j = 0; j < 3; ++j) out.Param(keys[j]) = Scaled(drift.terms[1 + j], scale);
   }
   CovarianceSection cov;
   cov.parameters = {"eps_K_ppm", "theta_x_mrad", "theta_y_mrad"};
@@ -707,9 +719,10 @@ void AddImuNotes(const ImuPlan& plan, ImuFit* fit) {
 using namespace imu_detail;
 
 ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptions& options) {
+  CheckTimeStamps(plan, s);
+  if (plan.procedure == ImuProcedure::kKnownRotations) return FitKnownRotations(plan, s, options);
   ImuFit fit;
   fit.gravity_m_s2 = plan.gravity_m_s2;
-  CheckTimeStamps(plan, s);
   PoseChoice choice = ChoosePoses(plan, s, options, plan.gravity_m_s2);
   CheckInitialInterval(plan, s, choice.poses);
   CheckAccelScale(s.path, choice.accel);
@@ -732,7 +745,7 @@ ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptio
   PutRotations(st, ss.poses, cal.gyro.data(), &fit);
   std::vector<std::string> noise_warnings;
   for (int i = 0; i < 3; ++i)
-    fit.gyros.axes[i] = WithInitialNoise(GyroSpec(i, plan, fit, st), s, ss.poses.front(), i,
+    fit.gyros.axes[i] = WithInitialNoise(GyroSpecOf(i, plan, fit, st.drift[i]), s, ss.poses.front(), i,
                                          cal.gyro_per_deg_h, &noise_warnings);
   DeriveTriadTerms(&fit.gyros);
   AddImuNotes(plan, &fit);

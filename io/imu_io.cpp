@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "calib/error.h"
 #include "calib/units.h"
@@ -86,21 +87,69 @@ void ReadImuDetector(const YAML::Node& root, const std::string& path, ImuPlan* p
 
 }  // namespace
 
+namespace {
+
+Eigen::Vector3d CaseAxis(const std::string& name, const YAML::Node& node, const std::string& path) {
+  const int i = name == "X" ? 0 : name == "Y" ? 1 : name == "Z" ? 2 : -1;
+  if (i < 0) throw Error(path, LineOf(node), "'" + name + "' is not a case axis (X, Y or Z)");
+  return Eigen::Vector3d::Unit(i);
+}
+
+// A hold, {id, mount: {X: up}} (one or two axes named; the one up or down
+// gives the hold's up), or a turn, {id, rotation: {axis: X, angle_deg: 360}}.
+ImuStation ReadImuStation(const YAML::Node& n, const std::string& path) {
+  RequireMap(n, "a station", path);
+  CheckKeys(n, {"id", "mount", "rotation", "description"}, "a station", path);
+  ImuStation st;
+  st.id = ReadString(n["id"], "a station's 'id'", path);
+  st.line = LineOf(n);
+  if (const YAML::Node r = n["rotation"]) {
+    RequireMap(r, "'" + st.id + ".rotation'", path);
+    CheckKeys(r, {"axis", "angle_deg"}, "'" + st.id + ".rotation'", path);
+    st.rotation = true;
+    st.axis_case = CaseAxis(ReadString(r["axis"], "'" + st.id + ".rotation.axis'", path), r["axis"], path);
+    st.angle_deg = std::abs(ReadNumber(r["angle_deg"], "'" + st.id + ".rotation.angle_deg'", path));
+    if (!(st.angle_deg > 0)) throw Error(path, LineOf(r), "'" + st.id + "': a turn needs angle_deg > 0");
+    return st;
+  }
+  const YAML::Node m = n["mount"];
+  if (!m || !m.IsMap()) throw Error(path, st.line, "station '" + st.id + "' needs a mount ({X: up}) or a rotation");
+  bool found = false;
+  for (const auto& kv : m) {
+    const std::string dir = kv.second.Scalar();
+    if (dir != "up" && dir != "down") continue;
+    st.up_case = (dir == "up" ? 1.0 : -1.0) * CaseAxis(kv.first.Scalar(), kv.first, path);
+    found = true;
+  }
+  if (!found) throw Error(path, LineOf(m), "station '" + st.id + "': the mount must name the axis that is up or down");
+  return st;
+}
+
+}  // namespace
+
 ImuPlan ReadImuPlan(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
   CheckVersion(root, "gyrocal_plan", 1, path);
   CheckKeys(root, {"gyrocal_plan", "sensor", "procedure", "name", "description", "site", "sample_rate_hz",
-                   "initial_static_s", "static", "nominal", "grade", "g_sensitivity", "session"},
+                   "initial_static_s", "static", "nominal", "grade", "g_sensitivity", "session", "stations"},
             "plan", path);
   ImuPlan plan;
   plan.path = path;
   if (root["name"]) plan.name = ReadString(root["name"], "'name'", path);
   const std::string procedure = root["procedure"] ? ReadString(root["procedure"], "'procedure'", path) : "";
-  if (procedure == "known_rotations")
-    throw Error(path, LineOf(root["procedure"]),
-                "'procedure: known_rotations' (the Ferraris method) is not supported yet; use free_rotation");
-  if (procedure != "free_rotation")
-    throw Error(path, LineOf(root["procedure"]), "an IMU plan needs 'procedure: free_rotation'");
+  if (procedure != "free_rotation" && procedure != "known_rotations")
+    throw Error(path, LineOf(root["procedure"]), "an IMU plan needs 'procedure: free_rotation' or known_rotations");
+  if (procedure == "known_rotations") {
+    plan.procedure = ImuProcedure::kKnownRotations;
+    const YAML::Node st = root["stations"];
+    if (!st || !st.IsSequence()) throw Error(path, LineOf(st), "known_rotations needs 'stations' (holds and turns)");
+    for (const auto& n : st) {
+      plan.stations.push_back(ReadImuStation(n, path));
+      for (size_t j = 0; j + 1 < plan.stations.size(); ++j)
+        if (plan.stations[j].id == plan.stations.back().id)
+          throw Error(path, plan.stations.back().line, "duplicate station id '" + plan.stations.back().id + "'");
+    }
+  }
   ReadImuSite(root, path, &plan);
   plan.sample_rate_hz = ReadNumber(root["sample_rate_hz"], "'sample_rate_hz'", path);
   if (!(plan.sample_rate_hz > 0)) throw Error(path, LineOf(root["sample_rate_hz"]), "'sample_rate_hz' must be positive");
@@ -152,7 +201,22 @@ ImuSamples ReadImuSamples(const std::string& path) {
                 : ru == "rad_s" ? GyroUnit::kRadS
                 : ru == "deg_h" ? GyroUnit::kDegH
                                 : GyroUnit::kCounts;
+  const int station = r.Column("station");
+  std::map<std::string, int, std::less<>> names;
   while (r.Next()) {
+    if (station >= 0) {
+      const std::string_view id = r.Field(station);
+      int index = -1;
+      if (!id.empty()) {
+        auto it = names.find(id);
+        if (it == names.end()) {
+          it = names.emplace(std::string(id), static_cast<int>(s.station_names.size())).first;
+          s.station_names.emplace_back(id);
+        }
+        index = it->second;
+      }
+      s.station.push_back(index);
+    }
     const double time = r.Number(t);
     if (!s.t_s.empty() && !(time > s.t_s.back()))
       throw Error(path, static_cast<int>(r.line()), "time_s does not increase (" + std::to_string(time) + ")");
@@ -165,7 +229,8 @@ ImuSamples ReadImuSamples(const std::string& path) {
 }
 
 void WriteImuSamples(const ImuSamples& s, const std::string& path) {
-  std::string out = "time_s";
+  const bool stations = !s.station.empty();
+  std::string out = stations ? "station,time_s" : "time_s";
   for (const char* prefix : {"acc", "rate"})
     for (int i = 0; i < 3; ++i)
       out += std::string(",") + prefix + "_" + kTriadAxisNames[i] + "_" +
@@ -173,6 +238,7 @@ void WriteImuSamples(const ImuSamples& s, const std::string& path) {
   out += "\n";
   char line[256];
   for (size_t k = 0; k < s.size(); ++k) {
+    if (stations) out += (s.station[k] >= 0 ? s.station_names[s.station[k]] : std::string()) + ",";
     std::snprintf(line, sizeof line, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", s.t_s[k], s.acc[0][k], s.acc[1][k],
                   s.acc[2][k], s.rate[0][k], s.rate[1][k], s.rate[2][k]);
     out += line;

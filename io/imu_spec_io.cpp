@@ -100,7 +100,7 @@ J SessionJson(const ImuFit& fit, const ImuPlan& plan) {
   for (const ImuRotation& r : fit.rotations)
     rotations.push_back(J{{"t_begin_s", r.t_begin_s}, {"t_end_s", r.t_end_s}, {"angle_deg", r.angle_deg},
                           {"misfit_mrad", r.misfit_mrad}, {"left_out", r.left_out}});
-  return J{{"procedure", "free_rotation"},
+  return J{{"procedure", plan.procedure == ImuProcedure::kKnownRotations ? "known_rotations" : "free_rotation"},
            {"gravity_m_s2", plan.gravity_m_s2},
            {"gravity_source", plan.gravity_source},
            {"rate_unit", GyroUnitSuffix(fit.calibration.rate_unit)},

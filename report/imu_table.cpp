@@ -21,20 +21,28 @@ std::string Row(const std::string& name, const J& e, const std::string& unit) {
 
 std::string SessionText(const ImuFit& fit) {
   char line[240];
-  std::string out = "== session: " + std::to_string(fit.poses.size()) + " static poses, " +
-                    std::to_string(fit.rotations.size()) + " rotations\n";
+  const bool between = fit.rotations.size() + 1 == fit.poses.size();  // free rotation: a turn after each pose
+  std::string out = "== session: " + std::to_string(fit.poses.size()) + (between ? " static poses, " : " holds, ") +
+                    std::to_string(fit.rotations.size()) + (between ? " rotations\n" : " turns\n");
   for (size_t p = 0; p < fit.poses.size(); ++p) {
     const StaticPose& s = fit.poses[p];
     const Eigen::Vector3d up = AccelForce_m_s2(fit.calibration.accel.data(), s.acc_mean).normalized();
-    std::snprintf(line, sizeof line, "  pose %2zu  %8.1f - %8.1f s  up (%+.3f %+.3f %+.3f)", p + 1, s.t_begin_s,
+    std::snprintf(line, sizeof line, "  %s %2zu  %8.1f - %8.1f s  up (%+.3f %+.3f %+.3f)", between ? "pose" : "hold", p + 1, s.t_begin_s,
                   s.t_end_s, up(0), up(1), up(2));
     out += line;
-    if (p + 1 < fit.poses.size()) {
+    if (between && p + 1 < fit.poses.size()) {
       const ImuRotation& r = fit.rotations[p];
-      std::snprintf(line, sizeof line, "   then a turn of %6.1f deg, misfit %.2f mrad", r.angle_deg, r.misfit_mrad);
+      std::snprintf(line, sizeof line, "   then a turn of %6.1f deg, misfit %.2f mrad%s", r.angle_deg, r.misfit_mrad,
+                    r.left_out ? " (left out)" : "");
       out += line;
     }
     out += "\n";
+  }
+  for (size_t r = 0; !between && r < fit.rotations.size(); ++r) {
+    const ImuRotation& t = fit.rotations[r];
+    std::snprintf(line, sizeof line, "  turn %2zu  %8.1f - %8.1f s  %+7.1f deg, misfit %.3f mrad\n", r + 1, t.t_begin_s,
+                  t.t_end_s, t.angle_deg, t.misfit_mrad);
+    out += line;
   }
   return out;
 }

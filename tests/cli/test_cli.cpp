@@ -853,7 +853,7 @@ TEST(PlanAndLimitsSchemas, ShippedFilesAreValidAndMistakesAreCaught) {
   };
   std::string plans;
   for (const char* p : {"acceptance_campaign", "misalignment", "rate_table_scale_factor", "six_position",
-                        "static_drift", "thermal_ramp", "thermal_soak", "thermal_rates", "imu_free_rotation"})
+                        "static_drift", "thermal_ramp", "thermal_soak", "thermal_rates", "imu_free_rotation", "imu_ferraris"})
     plans += kSource + "/testplans/" + p + ".yaml ";
   EXPECT_TRUE(valid("gyrocal_plan_v1.schema.json", plans)) << testing::ReadText(dir.File("v.txt"));
   EXPECT_TRUE(valid("gyrocal_limits_v1.schema.json", kSource + "/testplans/limits_table1.yaml"))

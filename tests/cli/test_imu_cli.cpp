@@ -156,6 +156,29 @@ TEST(ImuCli, ASessionThatNeverFacesADirectionIsRefusedByName) {
   EXPECT_NE(r.err.find("no pose with -Y up"), std::string::npos) << r.err;
 }
 
+// The Ferraris method from the shipped plan and session (raw counts, a
+// station column): the truth of data/README.md within the sigmas, each
+// turn's sense from the data (the session turns z the other way).
+TEST(ImuCli, TheFerrarisMethodFromTheShippedPlanAndSession) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR;
+  const auto r = Gyrocal("fit --plan " + source + "/testplans/imu_ferraris.yaml --data " + source +
+                             "/data/imu/ferraris_session.csv --out " + dir.File("f.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("z_rot -360 deg"), std::string::npos) << r.err;
+  const YAML::Node spec = YAML::LoadFile(dir.File("f.yaml"));
+  EXPECT_EQ(spec["imu_session"]["procedure"].as<std::string>(), "known_rotations");
+  const double eps[3] = {3000, -5000, 2000}, acc_ppm[3] = {2000, -3000, 4000};
+  const char* axes[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(std::abs(Z(spec["axes"][axes[i]]["parameters"]["eps_K_ppm"], eps[i])), 4.0) << axes[i];
+    // against the plan's nominal 1670.7 counts per m/s^2 (16384 / 9.80665 = 1670.7(1))
+    const double k = 16384.0 / 9.80665 * (1 + 1e-6 * acc_ppm[i]);
+    EXPECT_LT(std::abs(Z(spec["accelerometer"]["axes"][axes[i]]["parameters"]["scale_factor"], k)), 4.0) << axes[i];
+  }
+  EXPECT_LT(std::abs(Z(spec["axes"]["z"]["parameters"]["ia_X_mrad"], 2.5)), 4.0);
+}
+
 // Plan check answers "how many poses": the sigmas to expect at the plan's
 // 36 poses are those bench/imu_honesty.cpp measures over 100 sessions
 // (gyro eps_K 36 ppm, input axes 0.05-0.06 mrad), and fall as poses are added.

@@ -179,6 +179,50 @@ TEST(ImuFit, SpikesAndGapsAreNamedAndTheFitDoesNotRestOnThem) {
   EXPECT_LT(std::abs(b.value - truth.calibration.gyro_drift[1][kBias_deg_h] - drift[1]), 4.0 * *b.sigma);
 }
 
+// The Ferraris method (known_rotations): six holds and a full turn about
+// each axis, each turn the way a coin said (the sense comes from the data).
+ImuPlan FerrarisPlan(const ImuSessionOptions& o) {
+  ImuPlan p = PlanFor(o);
+  p.procedure = ImuProcedure::kKnownRotations;
+  const char* holds[6] = {"z_up", "z_down", "x_up", "x_down", "y_up", "y_down"};
+  const Eigen::Vector3d ups[6] = {Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX(),
+                                  -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitY()};
+  for (int h = 0; h < 6; ++h) {
+    ImuStation st;
+    st.id = holds[h], st.up_case = ups[h];
+    p.stations.push_back(st);
+  }
+  const char* turns[3] = {"x_rot", "y_rot", "z_rot"};
+  for (int a = 0; a < 3; ++a) {
+    ImuStation st;
+    st.id = turns[a], st.rotation = true, st.axis_case = Eigen::Vector3d::Unit(a), st.angle_deg = 360;
+    p.stations.push_back(st);
+  }
+  return p;
+}
+
+TEST(ImuFit, TheFerrarisMethodRecoversTheUnitWithinItsSigmas) {
+  const ImuTruth truth = MemsTruth();
+  int within = 0, total = 0;
+  for (uint64_t seed : {1, 2, 3}) {
+    ImuSessionOptions o;
+    o.seed = seed, o.known_rotations = true, o.pose_s = 10.0, o.peak_rate_deg_s = 120;
+    const ImuSamples s = SimulateImuSession(truth, o);
+    const ImuFit fit = FitImuSession(FerrarisPlan(o), s);
+    EXPECT_EQ(fit.poses.size(), 6u);
+    EXPECT_EQ(fit.rotations.size(), 3u);
+    for (const ImuRotation& r : fit.rotations) EXPECT_NEAR(std::abs(r.angle_deg), 360.0, 1e-9);
+    for (int j = 0; j < kGyroParams; ++j, ++total)
+      within += std::abs(fit.calibration.gyro[j] - truth.calibration.gyro[j]) < 3.0 * std::sqrt(fit.gyro_covariance(j, j));
+    for (int j = 0; j < 3; ++j)
+      EXPECT_LT(std::abs(fit.calibration.accel[j] - truth.calibration.accel[j]), 4.0 * std::sqrt(fit.accel.covariance(j, j)));
+    for (int j = 0; j < kGyroParams; ++j)
+      EXPECT_LT(std::abs(fit.calibration.gyro[j] - truth.calibration.gyro[j]), 4.0 * std::sqrt(fit.gyro_covariance(j, j)))
+          << "seed " << seed << " gyro parameter " << j << " = " << fit.calibration.gyro[j];
+  }
+  EXPECT_GE(within, total - 2);
+}
+
 TEST(ImuFit, TooFewPosesIsAClearError) {
   ImuSessionOptions o;
   o.poses = 8;
