@@ -2,6 +2,8 @@
 // rotations' fit (imu_known_rotations.cpp) shares. Internal: not installed.
 #pragma once
 
+#include <ceres/ceres.h>
+
 #include <Eigen/Core>
 
 #include <array>
@@ -39,6 +41,10 @@ void Warn(ImuFit* fit, const std::string& text);
 double TestT2(int dof);
 double OneSigmaT(int dof);
 std::string Fmt(const char* f, double v);
+// The dense Jacobian of a problem's residuals at its parameters, and the
+// residuals; the solver's options for these small problems.
+Eigen::MatrixXd DenseJacobian(ceres::Problem* problem, Eigen::VectorXd* residuals);
+ceres::Solver::Options SolverOptions();
 
 ImuFit FitKnownRotations(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptions& options);
 

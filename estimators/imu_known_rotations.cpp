@@ -94,18 +94,10 @@ HoldsFit FitHolds(const ImuPlan& plan, const ImuSamples& s, const std::vector<St
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<KnownHoldResidual, 3, kAccelParams, 3>(
                                  new KnownHoldResidual{holds[h].acc_mean, up_case[h], plan.gravity_m_s2, unit}),
                              nullptr, p.data(), r);
-  ceres::Solver::Options o;
-  o.max_num_iterations = 100, o.function_tolerance = 1e-14, o.parameter_tolerance = 1e-14;
-  o.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
-  ceres::Solve(o, &problem, &summary);
-  ceres::CRSMatrix crs;
-  std::vector<double> res;
-  problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, &res, nullptr, &crs);
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
-  for (int i = 0; i < crs.num_rows; ++i)
-    for (int k = crs.rows[i]; k < crs.rows[i + 1]; ++k) J(i, crs.cols[k]) = crs.values[k];
-  const Eigen::VectorXd rv = Eigen::Map<Eigen::VectorXd>(res.data(), static_cast<int>(res.size()));
+  ceres::Solve(SolverOptions(), &problem, &summary);
+  Eigen::VectorXd rv;
+  const Eigen::MatrixXd J = DenseJacobian(&problem, &rv);
   const int dof = static_cast<int>(rv.size()) - kAccelParams - 3;
   const Eigen::MatrixXd cov = rv.squaredNorm() / std::max(1, dof) * std::pow(OneSigmaT(dof), 2) *
                               (J.transpose() * J).ldlt().solve(Eigen::MatrixXd::Identity(J.cols(), J.cols()));
