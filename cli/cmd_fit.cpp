@@ -61,7 +61,8 @@ int RunFit(int argc, char** argv) {
       plan.sensor == Sensor::kTriad ? std::nullopt : ReadNominal(nominal_path, plan);
   const std::optional<Spec> reference =
       vm.count("reference") ? std::optional<Spec>(ReadSpec(vm["reference"].as<std::string>())) : std::nullopt;
-  CampaignInputs in{&plan, nominal ? &*nominal : nullptr, options};
+  CampaignInputs in;
+  in.plan = &plan, in.nominal = nominal ? &*nominal : nullptr, in.options = options;
   in.observation_options = obs_options;
   in.provenance = Provenance{plan_path, nominal_path, ProvenanceLine(argc, argv, {"--reference"}), NowUtc(), test_date};
   if (plan.sensor == Sensor::kTriad)
