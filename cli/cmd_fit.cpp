@@ -17,7 +17,7 @@ namespace gyrocal::cli {
 
 int RunFit(int argc, char** argv) {
   po::options_description desc("options");
-  std::string plan_path, out_path, format = "yaml", nominal_path, loss = "none", model, serial, test_date;
+  std::string plan_path, out_path, format = "yaml", nominal_path, loss = "none", model, serial, test_date, plot;
   std::vector<std::string> data_paths;
   FitOptions options;
   TermOptions term_options;
@@ -32,8 +32,8 @@ int RunFit(int argc, char** argv) {
        "nominal spec: start values, values of undetermined parameters, and the noise model")
       ("loss", po::value(&loss)->default_value("none"), "robust loss: none, huber or cauchy")
       ("loss-scale", po::value(&options.loss_scale)->default_value(3.0), "where the robust loss starts, in sigmas")
-      ("bin-s", po::value(&obs_options.bin_s)->default_value(60.0),
-       "bin length for stations whose temperature moves, s")
+      ("bin-s", po::value(&obs_options.bin_s)->default_value(60.0), "bin length for stations whose temperature moves, s")
+      ("plot", po::value(&plot), "an IMU session (sensor: imu): an SVG of the poses and turns found")
       ("reference", po::value<std::string>(),
        "spec to compare with in the printed table (e.g. the one a simulated run came from)")
       ("max-iterations", po::value(&options.max_iterations)->default_value(200), "solver iterations at most")
@@ -52,7 +52,7 @@ int RunFit(int argc, char** argv) {
   const SpecFormat spec_format = format == "json" ? SpecFormat::kJson : SpecFormat::kYaml;
   if (IsImuPlanFile(plan_path))  // sensor: imu, without a table
     return FitImuAndWrite({plan_path, data_paths.front(), out_path, spec_format, model, serial,
-                           ProvenanceLine(argc, argv), !vm["all-terms"].as<bool>()});
+                           ProvenanceLine(argc, argv), !vm["all-terms"].as<bool>(), plot});
   const Plan plan = ReadPlan(plan_path);  // a triad's (sensor: triad) goes to triad_commands.h below
   options.terms = term_options.Merged(plan);
   options.select_terms = !vm["all-terms"].as<bool>();

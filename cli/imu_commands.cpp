@@ -6,6 +6,7 @@
 #include "calib/error.h"
 #include "cli.h"
 #include "estimators/imu_fit.h"
+#include "io/atomic_file.h"
 #include "io/imu_io.h"
 #include "io/sha256.h"
 #include "report/imu_table.h"
@@ -35,6 +36,10 @@ int FitImuAndWrite(const ImuFitRequest& r) {
   const ImuFit fit = FitImuSession(plan, samples, options);
   const ImuSpecInfo info{r.plan_path, r.data_path, FileSha256(r.data_path), r.provenance, NowUtc(), r.model, r.serial};
   WriteImuSpec(fit, plan, info, r.out_path, r.format);
+  if (!r.plot_path.empty()) {
+    WriteFileAtomic(r.plot_path, ImuSessionSvg(fit, samples));
+    std::fprintf(stderr, "gyrocal: wrote %s\n", r.plot_path.c_str());
+  }
   std::fputs(ImuTable(ImuSpecToJson(fit, plan, info), fit).c_str(), stdout);
   PrintNotes(fit.notes);
   std::fprintf(stderr, "gyrocal: wrote %s\n", r.out_path.c_str());

@@ -13,6 +13,7 @@ struct ImuFitRequest {
   SpecFormat format = SpecFormat::kYaml;
   std::string model, serial, provenance;
   bool select_terms = true;
+  std::string plot_path;  // an SVG of the poses and turns, when given
 };
 
 // Reads the plan and the log, fits, writes the spec and prints the poses,

@@ -1,8 +1,10 @@
 #include "report/imu_table.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "report/rounding.h"
+#include "report/svg_plot.h"
 #include "report/triad_table.h"
 
 namespace gyrocal {
@@ -76,6 +78,28 @@ std::string ImuTable(const J& spec, const ImuFit& fit) {
   for (auto it = spec["inter_axis_angles_deg"].begin(); it != spec["inter_axis_angles_deg"].end(); ++it)
     out += Row("angle " + it.key(), it.value(), "deg");
   return out;
+}
+
+std::string ImuSessionSvg(const ImuFit& fit, const ImuSamples& s) {
+  SvgChart chart;
+  chart.title = "the session: " + std::to_string(fit.poses.size()) + " poses (shaded), " +
+                std::to_string(fit.rotations.size()) + " turns";
+  chart.x_label = "time, s";
+  chart.y_label = "|rate|, deg/s (nominal scale)";
+  SvgSeries rate;
+  rate.label = "|rate|", rate.points = false;
+  const size_t step = std::max<size_t>(1, s.size() / 4000);
+  for (size_t k = 0; k < s.size(); k += step) {
+    const Eigen::Vector3d w(s.rate[0][k], s.rate[1][k], s.rate[2][k]);
+    rate.x.push_back(s.t_s[k]);
+    rate.y.push_back(w.norm() / fit.calibration.gyro_per_deg_h / 3600.0);
+  }
+  chart.series.push_back(rate);
+  for (size_t p = 0; p < fit.poses.size(); ++p)
+    chart.bands.push_back({fit.poses[p].t_begin_s, fit.poses[p].t_end_s, std::to_string(p + 1)});
+  for (const ImuRotation& r : fit.rotations)
+    if (r.left_out) chart.bands.push_back({r.t_begin_s, r.t_end_s, "left out"});
+  return chart.Render(1000, 420);
 }
 
 std::string ImuPlanCheckTable(const ImuPlanCheck& c, const ImuPlan& plan) {

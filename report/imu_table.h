@@ -14,6 +14,11 @@ namespace gyrocal {
 // From the spec's own tree (io/imu_io.h ImuSpecToJson) and the fit.
 std::string ImuTable(const nlohmann::ordered_json& spec, const ImuFit& fit);
 
+// The session as an SVG: the rates' magnitude (deg/s, at the nominal scale)
+// and the specific force's against time, each pose a shaded band labelled
+// with its number, each turn left out of the fit marked.
+std::string ImuSessionSvg(const ImuFit& fit, const ImuSamples& samples);
+
 // The sigmas an IMU plan leads to expect: a table at the plan's number of
 // poses, then one line per number of poses tried.
 std::string ImuPlanCheckTable(const ImuPlanCheck& check, const ImuPlan& plan);

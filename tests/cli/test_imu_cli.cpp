@@ -58,9 +58,11 @@ double Z(const YAML::Node& e, double truth) { return (e["value"].as<double>() - 
 TEST(ImuCli, FitsAHandSessionInRawCountsAndCompensatesIt) {
   TempDir dir;
   const std::string plan = WritePlan(dir), data = WriteSession(dir, ImuSessionOptions{});
-  const auto r = Gyrocal("fit --plan " + plan + " --data " + data + " --out " + dir.File("imu.yaml"), dir);
+  const auto r = Gyrocal("fit --plan " + plan + " --data " + data + " --out " + dir.File("imu.yaml") + " --plot " +
+                             dir.File("poses.svg"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("36 static poses"), std::string::npos) << r.out;
+  EXPECT_NE(testing::ReadText(dir.File("poses.svg")).find("36 poses (shaded), 35 turns"), std::string::npos);
   const YAML::Node spec = YAML::LoadFile(dir.File("imu.yaml"));
   const ImuTruth truth = CountsTruth();
   const YAML::Node acc = spec["accelerometer"]["axes"];
