@@ -535,24 +535,22 @@ GyroStages RunGyroStages(const Session& ss, ImuCalibration* cal, bool with_g, bo
 }
 
 // The accelerometers' uncertainty carried into the gyros' parameters:
-// J C_a J', J by central differences of a sigma over stage 3.
+// J C_a J', J by forward differences of a sigma over stage 3 (each refit
+// starts at the solution; the step's own error is second order in C).
 Eigen::MatrixXd AccelPart(const ImuPlan& plan, const ImuSamples& s, const Session& ss, const AccelTriadFit& accel,
-                          const ImuCalibration& outputs_terms) {
+                          const ImuCalibration& outputs_terms, const std::array<double, kGyroParams>& g0) {
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(kGyroParams, kAccelParams);
+  const Eigen::Map<const Eigen::VectorXd> base(g0.data(), kGyroParams);
   for (int j = 0; j < kAccelParams; ++j) {
     const double h = std::sqrt(accel.covariance(j, j));
     if (!(h > 0)) continue;
-    std::array<Eigen::VectorXd, 2> g;
-    for (int side = 0; side < 2; ++side) {
-      AccelTriadFit moved = accel;
-      moved.p[j] += side == 0 ? h : -h;
-      ImuCalibration c = outputs_terms;
-      c.accel = moved.p;
-      const Session ms = MakeSession(plan, s, ss.poses, moved);
-      const GyroAxesFit f = FitGyroAxes(MakeRotations(ms, c), outputs_terms.gyro);
-      g[side] = Eigen::Map<const Eigen::VectorXd>(f.g.data(), kGyroParams);
-    }
-    J.col(j) = (g[0] - g[1]) / (2.0 * h);
+    AccelTriadFit moved = accel;
+    moved.p[j] += h;
+    ImuCalibration c = outputs_terms;
+    c.accel = moved.p;
+    const Session ms = MakeSession(plan, s, ss.poses, moved);
+    const GyroAxesFit f = FitGyroAxes(MakeRotations(ms, c), outputs_terms.gyro);
+    J.col(j) = (Eigen::Map<const Eigen::VectorXd>(f.g.data(), kGyroParams) - base) / h;
   }
   return J * accel.covariance * J.transpose();
 }
@@ -739,7 +737,7 @@ ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptio
   cal.acc_noise_density_m_s2_rt_hz = AccelNoiseDensity(s, ss.poses.front(), choice.accel);
   const GyroStages st = RunGyroStages(ss, &cal, plan.g_sensitivity != GSensitivity::kNone, options.select_terms);
   CheckGyroSigns(s.path, cal.gyro);
-  fit.gyro_covariance = st.axes.covariance + AccelPart(plan, s, ss, choice.accel, st.outputs_terms);
+  fit.gyro_covariance = st.axes.covariance + AccelPart(plan, s, ss, choice.accel, st.outputs_terms, st.axes.g);
   fit.gyro_rms_mrad = st.axes.rms_mrad;
   fit.poses = ss.poses;
   PutRotations(st, ss.poses, cal.gyro.data(), &fit);

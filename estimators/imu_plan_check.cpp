@@ -80,7 +80,7 @@ ImuPlanCheck CheckImuPlan(const ImuPlan& plan, const TriadSpec& gyros, int sessi
   p.rate_counts_per_deg_s.reset(), p.acc_counts_per_m_s2.reset();
   const ImuTruth truth = NominalTruth(p, gyros);
   check.at_plan = Expected(p, truth, plan.session.poses, sessions);
-  for (int poses : {12, 24, 48, 72})
+  for (int poses : {12, 24, 48})
     if (poses != plan.session.poses) check.by_poses.push_back(Expected(p, truth, poses, sessions));
   return check;
 }

@@ -33,6 +33,6 @@ struct ImuPlanCheck {
 
 // The gyros' noise (N, B) and errors from `gyros`; the accelerometers'
 // white noise per sample from the plan's session.acc_noise_m_s2.
-ImuPlanCheck CheckImuPlan(const ImuPlan& plan, const TriadSpec& gyros, int sessions = 3);
+ImuPlanCheck CheckImuPlan(const ImuPlan& plan, const TriadSpec& gyros, int sessions = 2);
 
 }  // namespace gyrocal

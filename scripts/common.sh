@@ -31,6 +31,6 @@ gyrocal_install() {
 
 gyrocal_build() {
   local build_type="${1:-Release}"
-  cmake -S "$GYROCAL_ROOT" -B "$GYROCAL_BUILD" -DCMAKE_BUILD_TYPE="$build_type" >/dev/null
+  cmake -S "$GYROCAL_ROOT" -B "$GYROCAL_BUILD" -DCMAKE_BUILD_TYPE="$build_type" -DGYROCAL_BUILD_BENCH=ON >/dev/null
   cmake --build "$GYROCAL_BUILD" -j2 -- --no-print-directory
 }

@@ -194,7 +194,7 @@ TEST(ImuCli, PlanCheckGivesTheSigmasToExpectByNumberOfPoses) {
   ASSERT_TRUE(std::regex_search(r.out, m, std::regex("gyro eps_K, ppm +([0-9.]+) +([0-9.]+) +([0-9.]+)"))) << r.out;
   for (int i = 1; i <= 3; ++i) EXPECT_NEAR(std::stod(m[i]), 40.0, 15.0) << r.out;
   std::vector<double> eps;
-  for (const char* poses : {"12", "24", "48", "72"}) {
+  for (const char* poses : {"12", "24", "48"}) {
     ASSERT_TRUE(std::regex_search(r.out, m, std::regex(std::string("\\n +") + poses + " +[0-9]+ +([0-9.]+)"))) << r.out;
     eps.push_back(std::stod(m[1]));
   }
