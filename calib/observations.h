@@ -77,6 +77,7 @@ struct AllanSamples {
 struct Observations {
   std::string data_path;
   std::string sha256;                // of the whole file
+  std::optional<ImportRecord> imported;  // the logs it was imported from (its comments say)
   int64_t rows = 0;
   double first_time_s = 0;           // the first row's time_s (absolute when the data are in Unix time)
   bool had_temperature = false;

@@ -111,6 +111,9 @@ struct Ieee952Section {
   std::string why;
   int rate_table_stations = 0;
   Ieee952Figure scale_factor, scale_factor_error_ppm;  // about IRA (the line's input)
+  // K in the instrument's own unit (mV/(deg/s)): the import's nominal scale
+  // times the line's K; none when the data were not scaled on import.
+  std::optional<Ieee952Figure> scale_factor_instrument;
   double line_bias_deg_h = 0;
   // eps_K (about IA) and the error about IRA differ by the cos loss of the
   // misalignment, 1e6 (1/cos theta - 1): stated with them.
@@ -120,10 +123,29 @@ struct Ieee952Section {
   Ieee952Figure asymmetry_ppm;
 };
 
+// How a canonical data file was made from a lab's own logs (gyrocal
+// import): written in that file's comments, carried into the spec's
+// provenance.
+struct ImportRecord {
+  struct RawFile {
+    std::string file, sha256;
+    int64_t rows = 0;
+  };
+  std::vector<RawFile> raw;
+  std::string columns;  // canonical=source, as --columns gave them
+  // The output's nominal scale factor (--scale), in the source's unit per
+  // input unit (10 mV/(deg/s)), and the source's reading at zero input.
+  std::optional<double> output_scale;
+  std::string output_scale_unit;
+  double output_zero = 0;
+  std::string syntax;  // the delimiter, decimal mark and header line read
+};
+
 struct ProvenanceSection {
   struct DataFile {
     std::string file, sha256;
     int64_t rows = 0;
+    std::optional<ImportRecord> imported;  // the file came from gyrocal import
   };
   std::string plan;
   std::vector<DataFile> data;

@@ -1,4 +1,5 @@
 // gyrocal import --plan P --in RAW [--in RAW2 ...] --out D.csv [--columns MAP]
+//                [--scale rate=K:UNIT[:ZERO]] [--decimal .|,] [--skip-lines N]
 //                [--delimiter auto|,|;|tab|space] [--report R.md] [--plot S.svg]
 #include <cstdio>
 #include <string>
@@ -16,46 +17,43 @@
 
 namespace gyrocal::cli {
 
-namespace {
-
-char ParseDelimiter(const std::string& d) {
-  if (d == "auto") return 0;
-  if (d == "," || d == ";") return d[0];
-  if (d == "tab") return '\t';
-  if (d == "space") return ' ';
-  throw Error("--delimiter: '" + d + "' is not auto, ',', ';', tab or space");
-}
-
-}  // namespace
-
 int RunImport(int argc, char** argv) {
   po::options_description desc("options");
   std::string plan_path, out_path, columns, delimiter = "auto", report_path, plot_path;
-  std::vector<std::string> in_paths;
+  std::vector<std::string> in_paths, scales;
+  std::string decimal = ".";
+  int skip_lines = -1;
   desc.add_options()
       ("plan", po::value(&plan_path)->required(), "test plan (YAML)")
       ("in", po::value(&in_paths)->required(), "a lab log; repeat for several, in plan order")
       ("out", po::value(&out_path)->required(), "canonical data CSV, with a station column")
       ("columns", po::value(&columns), "canonical=source names, comma separated; -source negates")
       ("delimiter", po::value(&delimiter)->default_value("auto"), "auto, ',', ';', tab or space")
+      ("scale", po::value(&scales), "rate=K:UNIT[:ZERO]: an analog or count output, e.g. rate=10:mV/(deg/s)")
+      ("decimal", po::value(&decimal)->default_value("."), "the decimal mark: '.' or ','")
+      ("skip-lines", po::value(&skip_lines), "lines before the header (default: found)")
       ("report", po::value(&report_path), "write the summary as Markdown here")
       ("plot", po::value(&plot_path), "SVG of the table rate and gyro output, the stations shaded");
   po::variables_map vm;
   if (!ParseOptions(argc, argv,
-                    "gyrocal import --plan P --in RAW [--in RAW2 ...] --out D.csv [--columns MAP] [--report R.md] "
-                    "[--plot S.svg]",
+                    "gyrocal import --plan P --in RAW [--in RAW2 ...] --out D.csv [--columns MAP] [--scale rate=K:UNIT] "
+                    "[--decimal ,] [--skip-lines N] [--report R.md] [--plot S.svg]",
                     desc, &vm))
     return 0;
   const Plan plan = ReadPlan(plan_path);
-  const std::vector<ColumnMapping> mapping = ParseColumnMap(columns);
+  std::vector<ColumnMapping> mapping = ParseColumnMap(columns);
+  ApplyScales(scales, &mapping);
+  const LogSyntax syntax = ParseLogSyntax(delimiter, decimal, skip_lines);
   if (plan.sensor == Sensor::kTriad) {  // one log of three gyro columns
     if (in_paths.size() != 1) throw Error("--in: a triad's import takes one log");
-    const TriadImportResult r = ImportTriadLog(plan, in_paths[0], mapping, ParseDelimiter(delimiter));
+    if (HasScale(mapping) || !syntax.Plain() || skip_lines >= 0)
+      throw Error("--scale, --decimal and --skip-lines: not yet for a triad's import");
+    const TriadImportResult r = ImportTriadLog(plan, in_paths[0], mapping, syntax.delimiter);
     WriteFileAtomic(out_path, TriadCanonicalCsv(plan, r, ProvenanceLine(argc, argv)));
     std::fputs(TriadImportSummaryText(plan, r).c_str(), stdout);
     return 0;
   }
-  const ImportResult result = ImportLogs(plan, in_paths, mapping, ParseDelimiter(delimiter));
+  const ImportResult result = ImportLogs(plan, in_paths, mapping, syntax);
   AtomicOutput csv(out_path);
   WriteCanonicalCsv(plan, result, ProvenanceLine(argc, argv), [&](std::string_view piece) { csv.Write(piece); });
   const std::string md = report_path.empty() ? "" : ImportSummaryMarkdown(plan, result);

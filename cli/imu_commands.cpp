@@ -13,28 +13,13 @@
 
 namespace gyrocal::cli {
 
-namespace {
-
-std::string FileSha256(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  Sha256 h;
-  std::vector<char> buf(1 << 20);
-  while (in) {
-    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-    h.Update(buf.data(), static_cast<size_t>(in.gcount()));
-  }
-  return h.HexDigest();
-}
-
-}  // namespace
-
 int FitImuAndWrite(const ImuFitRequest& r) {
   const ImuPlan plan = ReadImuPlan(r.plan_path);
   const ImuSamples samples = ReadImuSamples(r.data_path);
   ImuFitOptions options;
   options.select_terms = r.select_terms;
   const ImuFit fit = FitImuSession(plan, samples, options);
-  const ImuSpecInfo info{r.plan_path, r.data_path, FileSha256(r.data_path), r.provenance, NowUtc(), r.model, r.serial};
+  const ImuSpecInfo info{r.plan_path, r.data_path, Sha256OfFile(r.data_path), r.provenance, NowUtc(), r.model, r.serial};
   WriteImuSpec(fit, plan, info, r.out_path, r.format);
   if (!r.plot_path.empty()) {
     WriteFileAtomic(r.plot_path, ImuSessionSvg(fit, samples));

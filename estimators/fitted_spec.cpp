@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <ctime>
 
+#include "calib/error.h"
 #include "estimators/noise_fit.h"
 #include "estimators/term_selection.h"
 #include "gyrocal/version.h"
@@ -180,12 +181,28 @@ ProvenanceSection ProvenanceOf(const std::vector<RunFit>& runs, const Provenance
   ProvenanceSection p;
   p.plan = prov.plan_path;
   for (const auto& r : runs) p.data.push_back({r.observations.data_path, r.observations.sha256, r.observations.rows});
+  for (size_t k = 0; k < runs.size(); ++k) p.data[k].imported = runs[k].observations.imported;
   p.nominal = prov.nominal_path;
   p.gyrocal_version = GYROCAL_VERSION;
   p.command = prov.command;
   p.time_utc = prov.time_utc;
   SetTestDate(runs, prov, &p);
   return p;
+}
+
+// K in the unit the instrument gives: the import divided its output by K0
+// (mV per deg/s), so it gives K0 K of that unit per input.
+std::optional<Ieee952Figure> InstrumentScaleFactor(const std::optional<ImportRecord>& imported,
+                                                   const Ieee952Section& f) {
+  if (!imported || !imported->output_scale || f.undetermined || f.scale_factor.undetermined) return std::nullopt;
+  const double k0 = *imported->output_scale;
+  Ieee952Figure k = f.scale_factor;
+  k.value *= k0;
+  if (k.sigma) *k.sigma *= std::abs(k0);
+  k.unit = imported->output_scale_unit;
+  k.note = imported->output_scale_unit + " about IRA: the line's K times the nominal " + MessageNumber(k0) + " " +
+           imported->output_scale_unit + " the import scaled the output by";
+  return k;
 }
 
 }  // namespace
@@ -261,6 +278,7 @@ Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<Run
   cov.matrix = est.covariance;
   spec.covariance = cov;
   spec.ieee952 = Ieee952Of(runs.front().fit.ieee952, spec);
+  spec.ieee952->scale_factor_instrument = InstrumentScaleFactor(runs.front().observations.imported, *spec.ieee952);
   spec.provenance = ProvenanceOf(runs, prov);
   return spec;
 }

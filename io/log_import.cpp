@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <condition_variable>
+#include <cstring>
 #include <exception>
 #include <future>
 #include <mutex>
@@ -13,6 +14,8 @@
 #include "calib/samples.h"
 #include "calib/units.h"
 #include "io/number.h"
+#include "io/sha256.h"
+#include "io/spec_sections_json.h"
 
 namespace gyrocal {
 
@@ -48,16 +51,21 @@ std::string PlateauList(const Plan& plan, const ImportResult& r) {
   return out.empty() ? " none" : out;
 }
 
-// Whether the plateaus match more of the plan with every rate negated than
-// as it is: the log's table (or gyro) counts the other way.
-bool CountsTheOtherWay(const Plan& plan, const std::vector<Plateau>& found, const MatchOptions& o) {
+// How many plan stations the plateaus match as they are, and with every
+// rate negated: more of the latter means the log's table (or gyro) counts
+// the other way.
+struct SignMatches {
+  int as_is = 0, negated = 0;
+  bool OtherWay() const { return negated > as_is; }
+};
+SignMatches MatchesBySign(const Plan& plan, const std::vector<Plateau>& found, const MatchOptions& o) {
   Plan flipped = plan;
   for (Station& st : flipped.stations) st.table_rate_deg_s *= -1;
   std::vector<Plateau> as_is = found, negated = found;
   for (Plateau& p : as_is) p.station = -1;
   for (Plateau& p : negated) p.station = -1;
   const int n = static_cast<int>(plan.stations.size());
-  return MatchStations(flipped, 0, n, o, &negated) > MatchStations(plan, 0, n, o, &as_is);
+  return {MatchStations(plan, 0, n, o, &as_is), MatchStations(flipped, 0, n, o, &negated)};
 }
 
 std::string SignHint(bool other_way, bool of_table_rate) {
@@ -128,9 +136,17 @@ void StationsByPlateaus(const Plan& plan, const RawLog& log, size_t which, int* 
   MatchOptions o;
   o.of_table_rate = log.has_table_rate;
   o.match_temperature = log.has_temp && PlanHasSetpoints(plan);
-  r->other_way = r->other_way || CountsTheOtherWay(plan, plateaus, o);
   r->of_table_rate = o.of_table_rate;
+  const SignMatches by_sign = MatchesBySign(plan, plateaus, o);
+  r->other_way = r->other_way || by_sign.OtherWay();
   const int matched = MatchStations(plan, *next, static_cast<int>(plan.stations.size()), o, &plateaus);
+  for (const Plateau& p : plateaus) r->plateaus.push_back({which, p});
+  if (by_sign.OtherWay())  // this log, not a later one that then lacks its stations
+    throw Error(log.path, 0,
+                "its plateaus match " + std::to_string(by_sign.negated) + " of the plan's stations with every rate "
+                    "negated, " + std::to_string(by_sign.as_is) + " as they are" + SignHint(true, o.of_table_rate) +
+                    "; plateaus found:" + PlateauList(plan, *r));
+  r->plateaus.resize(r->plateaus.size() - plateaus.size());
   for (const Plateau& p : plateaus) {
     r->plateaus.push_back({which, p});
     if (p.station >= 0)
@@ -142,7 +158,7 @@ void StationsByPlateaus(const Plan& plan, const RawLog& log, size_t which, int* 
     const Station& st = plan.stations[*next];
     throw Error(log.path, 0,
                 "no plateau matches station '" + st.id + "' (" + MessageNumber(st.table_rate_deg_s) + " deg/s for " +
-                    MessageNumber(st.duration_s) + " s)" + SignHint(CountsTheOtherWay(plan, plateaus, o), o.of_table_rate) +
+                    MessageNumber(st.duration_s) + " s)" +
                     "; plateaus found:" + PlateauList(plan, *r));
   }
   *next += matched;
@@ -151,14 +167,16 @@ void StationsByPlateaus(const Plan& plan, const RawLog& log, size_t which, int* 
 }  // namespace
 
 ImportResult ImportLogs(const Plan& plan, const std::vector<std::string>& paths,
-                        const std::vector<ColumnMapping>& mapping, char delimiter) {
+                        const std::vector<ColumnMapping>& mapping, const LogSyntax& syntax) {
   ImportResult r;
   r.mapping = mapping;
-  r.delimiter = delimiter;
+  r.syntax = syntax;
   int next = 0;  // the first plan station not yet found
   double last_t = -INFINITY;
   for (size_t k = 0; k < paths.size(); ++k) {
-    r.logs.push_back(ScanRawLog(paths[k], mapping, delimiter));
+    auto hash = std::async(std::launch::async, Sha256OfFile, paths[k]);  // beside the scan
+    r.logs.push_back(ScanRawLog(paths[k], mapping, syntax));
+    r.sha256.push_back(hash.get());
     const RawLog& log = r.logs.back();
     if (log.has_station)
       StationsByColumn(plan, log, k, &next, &r);
@@ -188,11 +206,17 @@ namespace {
 
 struct CanonicalColumns {
   bool temp = false, table = false;
+  bool values = false;  // written from their values, not copied as the logs wrote them
   OutputKind kind = OutputKind::kRateDegS;
 };
 
+// Scaled fields, or a decimal comma, are written from their values.
+bool Rewritten(const ImportResult& r) { return HasScale(r.mapping) || !r.syntax.Plain(); }
+RawRead ReadMode(const ImportResult& r) { return Rewritten(r) ? RawRead::kValues : RawRead::kTexts; }
+
 CanonicalColumns ColumnsOf(const ImportResult& r) {
   CanonicalColumns c;
+  c.values = Rewritten(r);
   c.temp = std::all_of(r.logs.begin(), r.logs.end(), [](const RawLog& l) { return l.has_temp; });
   c.table = std::all_of(r.logs.begin(), r.logs.end(), [](const RawLog& l) { return l.has_table_rate; });
   c.kind = r.logs.front().output_kind;
@@ -208,8 +232,28 @@ constexpr size_t kRowSlack = 128;
 // the time is put in s by moving its decimal point (or, for a log moved on
 // in time, computed), and an encoder's rate is computed. Writes at p, with
 // room for kRowSlack plus the fields' and the id's lengths; returns the end.
+// A row from its values (in canonical units), shortest round trip.
+char* WriteValues(const RawSample& x, double offset_s, const std::string& id, const CanonicalColumns& c, char* p) {
+  p = WriteDouble(x.time_s + offset_s, p);
+  *p++ = ',';
+  p = CopyShortText(id.data(), id.size(), p);
+  *p++ = ',';
+  p = WriteDouble(x.output, p);
+  if (c.temp) {
+    *p++ = ',';
+    p = WriteDouble(x.temp_C, p);
+  }
+  if (c.table) {
+    *p++ = ',';
+    p = WriteDouble(x.table_rate_deg_s, p);
+  }
+  *p++ = '\n';
+  return p;
+}
+
 char* WriteRow(const RawSample& x, const RawTexts& f, const RawLogReader& reader, double offset_s,
                const std::string& id, const CanonicalColumns& c, char* p) {
+  if (c.values) return WriteValues(x, offset_s, id, c, p);
   char* shifted = offset_s != 0 || f.time.negate ? nullptr : WriteDecimalShifted(f.time.text, reader.time_decimals(), p);
   if (shifted) {
     p = shifted;
@@ -235,7 +279,7 @@ char* WriteRow(const RawSample& x, const RawTexts& f, const RawLogReader& reader
 }
 
 size_t RowRoom(const RawTexts& f, const std::string& id) {
-  return kRowSlack + id.size() + 2 * f.time.text.size() + f.output.text.size() + f.temp_C.text.size() +
+  return 2 * kRowSlack + id.size() + 2 * f.time.text.size() + f.output.text.size() + f.temp_C.text.size() +
          f.table_rate_deg_s.text.size();
 }
 
@@ -302,7 +346,7 @@ void WriteRowsInOrder(const Plan& plan, const ImportResult& r, size_t which, con
                        log.blocks[s.end - 1].first_row + log.blocks[s.end - 1].samples - 1,
                        &plan.stations[s.station].id});
   std::sort(spans.begin(), spans.end(), [](const RowSpan& a, const RowSpan& b) { return a.first < b.first; });
-  RawLogReader reader(log.path, r.mapping, r.delimiter, RawRead::kTexts);
+  RawLogReader reader(log.path, r.mapping, r.syntax, ReadMode(r));
   RawSample x;
   RawTexts f;
   size_t k = 0;
@@ -419,7 +463,7 @@ class OrderedChunkWriter {
 void WriteChunks(const Plan& plan, const ImportResult& r, size_t which, const CanonicalColumns& c,
                  int64_t piece_bytes, PipelinedWriter* out) {
   const std::vector<Chunk> chunks = ChunksOf(plan, r, which, piece_bytes);
-  RawLogReader whole(r.logs[which].path, r.mapping, r.delimiter, RawRead::kTexts);
+  RawLogReader whole(r.logs[which].path, r.mapping, r.syntax, ReadMode(r));
   RawLogReader first(whole, 0), second(whole, 0);
   const double offset_s = r.time_offset_s[which];
   out->Finish();
@@ -440,11 +484,60 @@ void WriteLogStations(const Plan& plan, const ImportResult& r, size_t which, con
 
 }  // namespace
 
+namespace {
+
+std::string SyntaxText(const ImportResult& r) {
+  const char d = r.logs.front().delimiter;
+  return std::string("delimiter '") + (d == '\t' ? "tab" : d == ' ' ? "space" : std::string(1, d)) + "', decimal '" +
+         r.syntax.decimal + "', header on line " + std::to_string(r.logs.front().header_line);
+}
+
+std::string ColumnsText(const std::vector<ColumnMapping>& mapping) {
+  std::string out;
+  for (const ColumnMapping& m : mapping)
+    out += (out.empty() ? "" : ",") + m.canonical + "=" + (m.negate ? "-" : "") + m.source;
+  return out;
+}
+
+constexpr const char* kImportCommentKey = "gyrocal-import: ";
+
+}  // namespace
+
+ImportRecord ImportRecordOf(const ImportResult& r) {
+  ImportRecord record;
+  for (size_t k = 0; k < r.logs.size(); ++k)
+    record.raw.push_back({r.logs[k].path, k < r.sha256.size() ? r.sha256[k] : "", r.logs[k].rows});
+  record.columns = ColumnsText(r.mapping);
+  for (const ColumnMapping& m : r.mapping)
+    if (OutputKindFromColumn(m.canonical) && !m.scale_text.empty()) {
+      record.output_scale = m.scale_value;
+      record.output_scale_unit = m.scale_unit;
+      record.output_zero = m.zero;
+    }
+  if (!r.logs.empty()) record.syntax = SyntaxText(r);
+  return record;
+}
+
+std::string ImportRecordComment(const ImportRecord& record) {
+  return kImportCommentKey + ImportRecordToJson(record).dump();
+}
+
+std::optional<ImportRecord> ImportRecordFromComment(const std::string& comment) {
+  std::string_view c = comment;
+  while (!c.empty() && (c.front() == '#' || c.front() == ' ')) c.remove_prefix(1);
+  if (c.substr(0, std::strlen(kImportCommentKey)) != kImportCommentKey) return std::nullopt;
+  c.remove_prefix(std::strlen(kImportCommentKey));
+  const auto j = nlohmann::ordered_json::parse(c, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded() || !j.is_object()) return std::nullopt;
+  return ImportRecordFromJson(j);
+}
+
 void WriteCanonicalCsv(const Plan& plan, const ImportResult& r, const std::string& provenance_comment,
                        const std::function<void(std::string_view)>& write, int64_t piece_bytes) {
   const CanonicalColumns c = ColumnsOf(r);
   PipelinedWriter out(write);
   if (!provenance_comment.empty()) out.Append("# " + provenance_comment + "\n");
+  out.Append("# " + ImportRecordComment(ImportRecordOf(r)) + "\n");
   out.Append(std::string("time_s,station,") + InfoOf(c.kind).column + (c.temp ? ",temp_C" : "") +
              (c.table ? ",table_rate_deg_s" : "") + "\n");
   for (size_t k = 0; k < r.logs.size(); ++k) WriteLogStations(plan, r, k, c, piece_bytes, &out);

@@ -4,12 +4,14 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "calib/plan.h"
 #include "calib/segmentation.h"
+#include "calib/spec_sections.h"
 #include "io/raw_log.h"
 
 namespace gyrocal {
@@ -32,11 +34,12 @@ struct UnmatchedPlateau {
 struct ImportResult {
   std::vector<RawLog> logs;  // the logs' blocks (the rows stay in the files)
   std::vector<ColumnMapping> mapping;  // how they were read, for reading them again
-  char delimiter = 0;
+  LogSyntax syntax;
   std::vector<ImportedStation> stations;  // in plan order
   std::vector<UnmatchedPlateau> unmatched;
   std::vector<UnmatchedPlateau> plateaus;  // every plateau found (station -1: matched none)
   std::vector<double> time_offset_s;      // added to each log's times so that they follow each other
+  std::vector<std::string> sha256;        // of each log
   bool other_way = false;      // a log's plateaus match the plan better with the rates negated
   bool of_table_rate = true;   // the plateaus were of the table rate (else of the gyro output)
 };
@@ -48,10 +51,19 @@ struct ImportResult {
 // Throws Error naming the station that was not found, with the plateaus
 // that were (start, end, mean rate).
 ImportResult ImportLogs(const Plan& plan, const std::vector<std::string>& paths,
-                        const std::vector<ColumnMapping>& mapping, char delimiter);
+                        const std::vector<ColumnMapping>& mapping, const LogSyntax& syntax);
+
+// What the canonical file is made from and how: the logs (with SHA-256),
+// the column map, the output's scale and the syntax read.
+ImportRecord ImportRecordOf(const ImportResult& result);
+// The comment line that carries it in the canonical file (without "# "),
+// and the record read back from such a line (nullopt for another comment).
+std::string ImportRecordComment(const ImportRecord& record);
+std::optional<ImportRecord> ImportRecordFromComment(const std::string& comment);
 
 // The canonical CSV of the stations: time_s, station, the output column,
-// then temp_C and table_rate_deg_s where the logs have them. Reads the logs
+// then temp_C and table_rate_deg_s where the logs have them, after the
+// provenance comment and the import record's. Reads the logs
 // again, streaming (pieces of piece_bytes of a log on two threads, a log
 // with an encoder angle in one stream), and hands the text to `write` in
 // file order. The fields are copied as the logs wrote them; the time is in

@@ -9,6 +9,7 @@
 #include "calib/triad.h"
 #include "calib/samples.h"
 #include "io/csv.h"
+#include "io/log_import.h"
 #include "io/number.h"
 #include "io/sha256.h"
 #include "calib/output_kind.h"
@@ -37,6 +38,8 @@ class ObservationReader {
       throw Error(plan.path, 0, "pulses data needs 'S0_arcsec_per_pulse' in the plan");
     for (size_t i = 0; i < plan.stations.size(); ++i) index_[plan.stations[i].id] = static_cast<int>(i);
     obs_.data_path = data_path;
+    for (const std::string& c : data_.csv().leading_comments())
+      if (auto record = ImportRecordFromComment(c)) obs_.imported = std::move(record);
     obs_.had_temperature = cols_.temp >= 0;
     obs_.had_table_rate = cols_.table_rate >= 0;
     allan_slot_ = AddAllanStations(plan, &obs_);

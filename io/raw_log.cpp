@@ -11,6 +11,7 @@
 
 #include "calib/error.h"
 #include "calib/samples.h"
+#include "calib/units.h"
 #include "io/decimal.h"
 #include "io/csv.h"
 #include "io/delimiter_index.h"
@@ -58,7 +59,11 @@ struct Layout {
   double time_per_s = 1.0;
   int time_decimals = 0;
   double sign[6] = {1, 1, 1, 1, 1, 1};  // by the order above
+  double per_unit[6] = {1, 1, 1, 1, 1, 1}, zero[6] = {0, 0, 0, 0, 0, 0};  // --scale, by the same order
+  char decimal = '.';
   OutputKind kind = OutputKind::kRateDegS;
+  // A field's value in canonical units.
+  double Value(int k, double x) const { return sign[k] * (x - zero[k]) / per_unit[k]; }
 };
 
 int Find(const std::vector<std::string>& header, const std::string& name) {
@@ -68,24 +73,27 @@ int Find(const std::vector<std::string>& header, const std::string& name) {
 }
 
 Layout LayoutOf(const std::vector<std::string>& header, const std::vector<ColumnMapping>& mapping,
-                const std::string& path, char delimiter) {
+                const std::string& path, char delimiter, int header_line) {
+  Layout l;
   auto source_of = [&](const std::string& canonical, double* sign) -> int {
+    const size_t k = static_cast<size_t>(sign - l.sign);
     for (const auto& m : mapping)
       if (m.canonical == canonical) {
         const int i = Find(header, m.source);
         if (i < 0) {
           std::string found;
           for (const auto& h : header) found += (found.empty() ? "'" : ", '") + h + "'";
-          throw Error(path, 1,
+          throw Error(path, header_line,
                       "no column '" + m.source + "' (mapped to " + canonical + ") in the header; found " + found +
                           " with delimiter '" + DelimiterName(delimiter) + "'");
         }
         *sign = m.negate ? -1.0 : 1.0;
+        l.per_unit[k] = m.per_unit;
+        l.zero[k] = m.zero;
         return i;
       }
     return Find(header, canonical);
   };
-  Layout l;
   for (const auto& t : kTimeUnits) {
     const int i = source_of(t.name, &l.sign[0]);
     if (i >= 0) {
@@ -110,7 +118,7 @@ Layout LayoutOf(const std::vector<std::string>& header, const std::vector<Column
   if (l.time < 0 || l.output < 0) {
     std::string found;
     for (const auto& h : header) found += (found.empty() ? "'" : ", '") + h + "'";
-    throw Error(path, 1,
+    throw Error(path, header_line,
                 std::string(l.time < 0 ? "no time column (time_s, time_ms, time_us or time_ns)"
                                        : "no output column (rate_deg_s, rate_deg_h, rate_rad_s, dtheta_deg or pulses)") +
                     " in the header; found " + found + " with delimiter '" + DelimiterName(delimiter) +
@@ -146,6 +154,96 @@ std::vector<ColumnMapping> ParseColumnMap(const std::string& text) {
     out.push_back(m);
   }
   return out;
+}
+
+namespace {
+
+// A quantity's unit in a pivot unit (deg/h for rates, degC for temperature
+// steps): 0 for a unit gyrocal does not know.
+double RateUnit_deg_h(const std::string& unit) {
+  if (unit == "deg/s" || unit == "dps") return 3600.0;
+  if (unit == "deg/h") return 1.0;
+  if (unit == "rad/s") return units::RadToDeg(1.0) * 3600.0;
+  return 0.0;
+}
+double CanonicalRateUnit_deg_h(const std::string& column) {
+  const auto kind = OutputKindFromColumn(column);
+  if (!kind || InfoOf(*kind).increment) return 0.0;
+  return RateUnit_deg_h(*kind == OutputKind::kRateDegS ? "deg/s" : *kind == OutputKind::kRateDegH ? "deg/h" : "rad/s");
+}
+
+std::string Unparenthesised(std::string s) {
+  s = Trim(s);
+  if (s.size() >= 2 && s.front() == '(' && s.back() == ')') s = Trim(s.substr(1, s.size() - 2));
+  return s;
+}
+
+// The column a --scale KEY names in the mapping: rate (the output column) or temp.
+ColumnMapping* ScaledColumn(const std::string& key, const std::string& text, std::vector<ColumnMapping>* mapping) {
+  for (ColumnMapping& m : *mapping) {
+    const bool output = OutputKindFromColumn(m.canonical).has_value();
+    if ((key == "rate" && output) || (key == "temp" && m.canonical == "temp_C") || key == m.canonical) {
+      if (output && CanonicalRateUnit_deg_h(m.canonical) == 0.0)
+        throw Error("--scale '" + text + "': " + m.canonical + " is an increment; scale a rate column");
+      return &m;
+    }
+  }
+  throw Error("--scale '" + text + "': no " + (key == "temp" ? "temp_C" : "rate") +
+              " column is mapped in --columns (e.g. rate_deg_s=Kreisel [mV])");
+}
+
+void ApplyScale(const std::string& text, std::vector<ColumnMapping>* mapping) {
+  const std::string bad = "--scale '" + text + "': ";
+  const size_t eq = text.find('='), colon = text.find(':');
+  if (eq == std::string::npos || colon == std::string::npos || colon < eq)
+    throw Error(bad + "not KEY=K:UNIT[:ZERO] (e.g. rate=10:mV/(deg/s), or rate=6258:counts/(rad/s):32768)");
+  ColumnMapping* m = ScaledColumn(Trim(text.substr(0, eq)), text, mapping);
+  std::string unit = text.substr(colon + 1), zero_text;
+  const size_t last = unit.rfind(':');
+  if (last != std::string::npos) {
+    zero_text = unit.substr(last + 1);
+    unit = unit.substr(0, last);
+  }
+  double k = 0;
+  if (!ParseDouble(text.substr(eq + 1, colon - eq - 1), &k) || !std::isfinite(k) || k == 0)
+    throw Error(bad + "the scale factor is not a finite, non-zero number");
+  if (!zero_text.empty() && (!ParseDouble(zero_text, &m->zero) || !std::isfinite(m->zero)))
+    throw Error(bad + "the zero '" + zero_text + "' is not a finite number");
+  const size_t slash = unit.find('/');
+  const std::string source_unit = Trim(unit.substr(0, slash)),
+                    per = slash == std::string::npos ? "" : Unparenthesised(unit.substr(slash + 1));
+  const bool temp = m->canonical == "temp_C";
+  const double per_in_pivot = temp ? (per == "degC" || per == "C" || per == "K" ? 1.0 : 0.0) : RateUnit_deg_h(per);
+  if (source_unit.empty() || per_in_pivot == 0.0)
+    throw Error(bad + "the unit '" + unit + "' is not SOURCE/" +
+                (temp ? "degC (e.g. mV/degC)" : "(deg/s), (deg/h) or (rad/s) (e.g. mV/(deg/s))"));
+  m->per_unit = k * (temp ? 1.0 : CanonicalRateUnit_deg_h(m->canonical)) / per_in_pivot;
+  m->scale_text = Trim(text);
+  m->scale_value = k;
+  m->scale_unit = source_unit + "/" + (per.find('/') != std::string::npos ? "(" + per + ")" : per);
+}
+
+}  // namespace
+
+void ApplyScales(const std::vector<std::string>& texts, std::vector<ColumnMapping>* mapping) {
+  for (const std::string& t : texts) ApplyScale(t, mapping);
+}
+
+bool HasScale(const std::vector<ColumnMapping>& mapping) {
+  return std::any_of(mapping.begin(), mapping.end(), [](const ColumnMapping& m) { return !m.scale_text.empty(); });
+}
+
+LogSyntax ParseLogSyntax(const std::string& delimiter, const std::string& decimal, int skip_lines) {
+  LogSyntax syntax;
+  if (delimiter == "," || delimiter == ";") syntax.delimiter = delimiter[0];
+  else if (delimiter == "tab") syntax.delimiter = '\t';
+  else if (delimiter == "space") syntax.delimiter = ' ';
+  else if (delimiter != "auto") throw Error("--delimiter: '" + delimiter + "' is not auto, ',', ';', tab or space");
+  if (decimal != "." && decimal != ",") throw Error("--decimal: '" + decimal + "' is not '.' or ','");
+  syntax.decimal = decimal[0];
+  if (skip_lines < -1) throw Error("--skip-lines: " + std::to_string(skip_lines) + " is negative");
+  syntax.skip_lines = skip_lines;
+  return syntax;
 }
 
 char DetectDelimiter(const std::string& header_line) {
@@ -198,14 +296,40 @@ size_t SplitView(std::string_view line, char delimiter, size_t need, std::string
   return n;
 }
 
-// A whole field as a number (a leading '+' allowed, as ParseDouble does).
-bool FieldNumber(std::string_view f, double* x) {
+// A whole field as a number (a leading '+' allowed, as ParseDouble does),
+// with the log's decimal mark.
+bool FieldNumber(std::string_view f, double* x, char decimal = '.') {
   const char* a = f.data();
   const char* const b = a + f.size();
   if (a < b && *a == '+') ++a;
   if (a == b) return false;
-  const auto r = fast_float::from_chars(a, b, *x);
+  const auto r = fast_float::from_chars_advanced(a, b, *x, fast_float::parse_options{fast_float::chars_format::general, decimal});
   return r.ec == std::errc() && r.ptr == b;
+}
+
+// A line's fields under delimiter d (blanks and quotes trimmed).
+std::vector<std::string_view> FieldsOf(std::string_view line, char d) {
+  std::vector<std::string_view> out(line.size() + 1);
+  out.resize(SplitView(line, d, line.size(), out.data()));
+  return out;
+}
+
+// Whether `names` is a header over `row`: as many fields (two or more), a
+// name that is not a number, and a row mostly of numbers.
+bool HeadsRow(std::string_view names, std::string_view row, const LogSyntax& syntax) {
+  const char d = syntax.delimiter ? syntax.delimiter : DetectDelimiter(std::string(names));
+  const auto head = FieldsOf(names, d), values = FieldsOf(row, d);
+  if (head.size() < 2 || head.size() != values.size()) return false;
+  double x;
+  size_t numbers = 0;
+  for (std::string_view v : values) numbers += FieldNumber(v, &x, syntax.decimal) ? 1 : 0;
+  const bool named = std::any_of(head.begin(), head.end(), [&](std::string_view h) { return !FieldNumber(h, &x, syntax.decimal); });
+  return named && 2 * numbers >= values.size();
+}
+
+bool IsTextLine(const std::string& line) {
+  const size_t a = line.find_first_not_of(" \t\r");
+  return a != std::string::npos && line[a] != '#';
 }
 
 // A field as a finite number: a plain decimal by the fast path (the buffer
@@ -229,6 +353,30 @@ char* WriteField(const FieldText& f, char* out) {
     }
   }
   return CopyShortText(t.data(), t.size(), out);
+}
+
+int64_t HeaderLine(const std::string& path, const LogSyntax& syntax) {
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) throw Error(path, 0, "cannot open file");
+  std::vector<std::pair<int64_t, std::string>> lines;  // text lines, numbered
+  std::string line;
+  int64_t n = 0;
+  constexpr size_t kLooked = 200;
+  for (int c; lines.size() < kLooked && (c = std::fgetc(file)) != EOF;) {
+    if (c != '\n') {
+      line += static_cast<char>(c);
+      continue;
+    }
+    if (++n > syntax.skip_lines && IsTextLine(line)) lines.emplace_back(n, line);
+    line.clear();
+  }
+  if (!line.empty() && ++n > syntax.skip_lines && IsTextLine(line) && lines.size() < kLooked) lines.emplace_back(n, line);
+  std::fclose(file);
+  if (lines.empty()) throw Error(path, 0, syntax.skip_lines > 0 ? "no header line after the lines skipped" : "no header line");
+  if (syntax.skip_lines >= 0) return lines.front().first;
+  for (size_t i = 0; i + 1 < lines.size(); ++i)
+    if (HeadsRow(lines[i].second, lines[i + 1].second, syntax)) return lines[i].first;
+  return lines.front().first;  // none looks like one: the first, whose error then says why
 }
 
 // A row read ahead: the first rows (for the sample interval), and with an
@@ -263,6 +411,7 @@ struct RawLogReader::Impl {
   bool file_done = false;
   int64_t line = 0, bytes = 0;
   std::vector<std::string> header;
+  int64_t header_line = 1;
   Layout layout;
   bool angle = false;  // the table rate comes from the encoder angle
   size_t need = 0;     // the highest column index a row must have
@@ -347,23 +496,24 @@ bool RawLogReader::has_encoder_angle() const { return impl_->angle; }
 double RawLogReader::time_per_s() const { return impl_->layout.time_per_s; }
 int RawLogReader::time_decimals() const { return impl_->layout.time_decimals; }
 
-RawLogReader::RawLogReader(std::string path, const std::vector<ColumnMapping>& mapping, char delimiter, RawRead read)
+RawLogReader::RawLogReader(std::string path, const std::vector<ColumnMapping>& mapping, const LogSyntax& syntax,
+                           RawRead read)
     : path_(std::move(path)), read_(read), impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
+  m.header_line = HeaderLine(path_, syntax);
   m.file = std::fopen(path_.c_str(), "rb");
   if (!m.file) throw Error(path_, 0, "cannot open file");
   std::string_view text;
-  while (m.NextLine(&text)) {
-    const std::string t = Trim(std::string(text));
-    if (t.empty() || t[0] == '#') continue;
-    delimiter_ = delimiter ? delimiter : DetectDelimiter(std::string(text));
-    std::vector<std::string_view> names(text.size() + 1);
-    names.resize(SplitView(text, delimiter_, text.size(), names.data()));
-    m.header.assign(names.begin(), names.end());
-    break;
+  while (m.line < m.header_line && m.NextLine(&text)) {
   }
-  if (m.header.empty()) throw Error(path_, 0, "no header line");
-  m.layout = LayoutOf(m.header, mapping, path_, delimiter_);
+  delimiter_ = syntax.delimiter ? syntax.delimiter : DetectDelimiter(std::string(text));
+  if (syntax.decimal == delimiter_)
+    throw Error(path_, static_cast<int>(m.header_line),
+                std::string("the decimal mark '") + syntax.decimal + "' is also the field delimiter: give --delimiter");
+  m.header = std::vector<std::string>();
+  for (std::string_view name : FieldsOf(text, delimiter_)) m.header.emplace_back(name);
+  m.layout = LayoutOf(m.header, mapping, path_, delimiter_, static_cast<int>(m.header_line));
+  m.layout.decimal = syntax.decimal;
   const Layout& l = m.layout;
   m.angle = l.table_angle >= 0 && l.table_rate < 0;
   m.need = static_cast<size_t>(std::max({l.time, l.output, l.temp, l.table_rate, l.table_angle, l.station}));
@@ -384,6 +534,7 @@ RawLogReader::RawLogReader(const RawLogReader& whole, int64_t offset)
   if (!m.file || std::fseek(m.file, static_cast<long>(offset), SEEK_SET) != 0) throw Error(path_, 0, "cannot open file");
   m.base = offset;
   m.header = w.header;
+  m.header_line = w.header_line;
   m.layout = w.layout;
   m.need = w.need;
   m.fields.resize(m.need + 1);
@@ -403,6 +554,7 @@ void RawLogReader::Restart(int64_t begin, int64_t end) {
   m.limit = end;
 }
 int64_t RawLogReader::lines() const { return impl_->line; }
+int64_t RawLogReader::header_line() const { return impl_->header_line; }
 int64_t RawLogReader::next_offset() const { return impl_->base + static_cast<int64_t>(impl_->pos); }
 
 // Reads the first rows, for the sample interval; sizes the ring for the
@@ -440,9 +592,12 @@ void RawLogReader::Parse(std::string_view text, RawSample* s, double* unwrapped_
     double x;
     if (i >= static_cast<int>(m.field_count))
       throw Error(path_, static_cast<int>(m.line), "the row has no field for column '" + m.header[i] + "'");
-    if (!FieldNumber(m.fields[i], &x) || !std::isfinite(x))
+    if (!FieldNumber(m.fields[i], &x, l.decimal) || !std::isfinite(x)) {
+      const bool comma = l.decimal == '.' && m.fields[i].find(',') != std::string_view::npos;
       throw Error(path_, static_cast<int>(m.line),
-                  "column '" + m.header[i] + "': '" + std::string(m.fields[i]) + "' is not a finite number");
+                  "column '" + m.header[i] + "': '" + std::string(m.fields[i]) + "' is not a finite number" +
+                      (comma ? " (a decimal comma? give --decimal ,)" : ""));
+    }
     return x;
   };
   s->line = m.line;
@@ -454,9 +609,9 @@ void RawLogReader::Parse(std::string_view text, RawSample* s, double* unwrapped_
     m.last_time_s = s->time_s;
   }
   if (read_ == RawRead::kValues) {
-    s->output = l.sign[1] * number(l.output);
-    s->temp_C = l.temp >= 0 ? l.sign[2] * number(l.temp) : 0.0;
-    s->table_rate_deg_s = l.table_rate >= 0 ? l.sign[3] * number(l.table_rate) : 0.0;
+    s->output = l.Value(1, number(l.output));
+    s->temp_C = l.temp >= 0 ? l.Value(2, number(l.temp)) : 0.0;
+    s->table_rate_deg_s = l.table_rate >= 0 ? l.Value(3, number(l.table_rate)) : 0.0;
   }
   if (m.angle) {
     // Unwrapped sample to sample: a step turns the table less than half a turn.
@@ -480,7 +635,8 @@ bool RawLogReader::FastNext(RawSample* s) {
   Impl& m = *impl_;
   const char* base = m.data();
   const size_t pos = m.pos;
-  if (delimiter_ == ' ' || pos >= m.end || (m.limit >= 0 && m.base + static_cast<int64_t>(pos) >= m.limit))
+  if (delimiter_ == ' ' || m.layout.decimal != '.' || pos >= m.end ||
+      (m.limit >= 0 && m.base + static_cast<int64_t>(pos) >= m.limit))
     return false;
   const char lead = base[pos];
   if (lead == '#' || lead == '\n' || lead == '\r' || lead == ' ' || lead == '\t') return false;
@@ -508,9 +664,9 @@ bool RawLogReader::FastNext(RawSample* s) {
     const double time_s = l.sign[0] * v[0] / l.time_per_s;
     if (m.read > 0 && !(time_s > m.last_time_s)) return false;
     m.last_time_s = s->time_s = time_s;
-    s->output = l.sign[1] * v[1];
-    s->temp_C = l.sign[2] * v[2];
-    s->table_rate_deg_s = l.sign[3] * v[3];
+    s->output = l.Value(1, v[1]);
+    s->temp_C = l.Value(2, v[2]);
+    s->table_rate_deg_s = l.Value(3, v[3]);
   }
   m.field_count = m.need + 1;
   m.line_offset = m.base + static_cast<int64_t>(pos);
@@ -582,6 +738,7 @@ RawLog EmptyLogOf(const RawLogReader& reader) {
   RawLog log;
   log.path = reader.path();
   log.delimiter = reader.delimiter();
+  log.header_line = reader.header_line();
   log.output_kind = reader.output_kind();
   log.has_temp = reader.has_temp();
   log.has_table_rate = reader.has_table_rate();
@@ -671,9 +828,9 @@ int64_t SplitOffset(const RawLogReader& reader, int64_t file_size, int64_t from_
 
 }  // namespace
 
-RawLog ScanRawLog(const std::string& path, const std::vector<ColumnMapping>& mapping, char delimiter,
+RawLog ScanRawLog(const std::string& path, const std::vector<ColumnMapping>& mapping, const LogSyntax& syntax,
                   int64_t two_threads_from_bytes) {
-  RawLogReader reader(path, mapping, delimiter);
+  RawLogReader reader(path, mapping, syntax);
   RawLog log = EmptyLogOf(reader);
   std::error_code ec;
   const int64_t file_size = static_cast<int64_t>(std::filesystem::file_size(path, ec));

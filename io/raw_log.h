@@ -23,10 +23,44 @@ namespace gyrocal {
 struct ColumnMapping {
   std::string canonical, source;
   bool negate = false;
+  // An analog or count column (--scale): canonical = (source - zero) /
+  // per_unit, per_unit the source's units per canonical unit.
+  double per_unit = 1.0, zero = 0.0;
+  std::string scale_text;  // as the user wrote it ("rate=10:mV/(deg/s)"); empty: none
+  double scale_value = 0.0;  // the written scale factor (10) in scale_unit
+  std::string scale_unit;    // "mV/(deg/s)"
 };
 // "time_ms=Timestamp [ms],rate_deg_s=-Gyro Z [deg/s]". Throws Error for an
 // entry without '=' or a canonical name gyrocal does not know.
 std::vector<ColumnMapping> ParseColumnMap(const std::string& text);
+
+// Applies --scale texts "KEY=K:UNIT[:ZERO]" to the mapping. KEY is rate (the
+// output column) or temp; UNIT is the source's unit over the canonical
+// quantity's (mV/(deg/s), counts/(rad/s), LSB/(deg/h), mV/degC), and ZERO the
+// source's reading at zero input (an offset, counts at rest). The column
+// must be mapped in --columns. Throws Error for any other text.
+void ApplyScales(const std::vector<std::string>& texts, std::vector<ColumnMapping>* mapping);
+// Whether the mapping rescales a column (the fields cannot be copied as written).
+bool HasScale(const std::vector<ColumnMapping>& mapping);
+
+// How a log writes its text: the field delimiter, the decimal mark and the
+// lines before the header.
+struct LogSyntax {
+  LogSyntax(char delimiter_char = 0) : delimiter(delimiter_char) {}  // NOLINT: a delimiter alone is a syntax
+  char delimiter = 0;   // 0: detect it from the header line
+  char decimal = '.';   // ',' for a decimal comma (the delimiter then not ',')
+  int skip_lines = -1;  // lines before the header (-1: find the header: the first
+                        // line of names followed by rows of numbers, as many fields)
+  bool Plain() const { return decimal == '.'; }
+};
+
+// The command line's --delimiter (auto, ',', ';', tab, space), --decimal
+// ('.' or ',') and --skip-lines (-1: find the header); Error otherwise.
+LogSyntax ParseLogSyntax(const std::string& delimiter, const std::string& decimal, int skip_lines);
+
+// The 1-based line of path's header under syntax (skip_lines given, or
+// found). Throws Error when there is none.
+int64_t HeaderLine(const std::string& path, const LogSyntax& syntax);
 
 // The field delimiter of a header line: ',', ';' or tab, whichever it holds
 // most of, else runs of spaces (' ').
@@ -70,7 +104,7 @@ enum class RawRead { kValues, kTexts };
 class RawLogReader {
  public:
   // delimiter: 0 to detect it from the header line.
-  RawLogReader(std::string path, const std::vector<ColumnMapping>& mapping, char delimiter,
+  RawLogReader(std::string path, const std::vector<ColumnMapping>& mapping, const LogSyntax& syntax,
                RawRead read = RawRead::kValues);
   // A reader of the same log's rows from byte `offset` (a line start) on,
   // as `whole` reads them (header, layout, sample interval), its lines
@@ -94,6 +128,7 @@ class RawLogReader {
 
   const std::string& path() const { return path_; }
   char delimiter() const { return delimiter_; }
+  int64_t header_line() const;  // 1-based
   OutputKind output_kind() const;
   bool has_temp() const;
   bool has_table_rate() const;  // a table rate or an encoder angle
@@ -135,6 +170,7 @@ struct LogBlock {
 struct RawLog {
   std::string path;
   char delimiter = ',';
+  int64_t header_line = 1;  // 1-based: the lines before it are a preamble or comments
   OutputKind output_kind = OutputKind::kRateDegS;
   bool has_temp = false, has_table_rate = false, has_station = false;
   bool has_encoder_angle = false;  // the table rate comes from an angle
@@ -149,7 +185,7 @@ struct RawLog {
 // at most about 2e5 blocks). A log over two_threads_from_bytes (and without
 // an encoder angle) is read as two halves at once. Throws as RawLogReader
 // does, and for a log without data rows.
-RawLog ScanRawLog(const std::string& path, const std::vector<ColumnMapping>& mapping, char delimiter,
+RawLog ScanRawLog(const std::string& path, const std::vector<ColumnMapping>& mapping, const LogSyntax& syntax,
                   int64_t two_threads_from_bytes = int64_t{64} << 20);
 
 }  // namespace gyrocal

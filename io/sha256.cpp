@@ -2,7 +2,11 @@
 
 #include <openssl/evp.h>
 
+#include <cstdio>
 #include <stdexcept>
+#include <vector>
+
+#include "calib/error.h"
 
 namespace gyrocal {
 
@@ -30,6 +34,18 @@ std::string Sha256::HexDigest() {
     s += kHex[md[i] & 15];
   }
   return s;
+}
+
+std::string Sha256OfFile(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw Error(path, 0, "cannot open file");
+  Sha256 h;
+  std::vector<char> buf(size_t{1} << 20);
+  for (size_t got; (got = std::fread(buf.data(), 1, buf.size(), f)) > 0;) h.Update(buf.data(), got);
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) throw Error(path, 0, "cannot read file");
+  return h.HexDigest();
 }
 
 }  // namespace gyrocal

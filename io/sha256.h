@@ -19,4 +19,7 @@ class Sha256 {
   std::unique_ptr<Impl> impl_;
 };
 
+// The hex SHA-256 of a whole file; Error naming it when it cannot be read.
+std::string Sha256OfFile(const std::string& path);
+
 }  // namespace gyrocal

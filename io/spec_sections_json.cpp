@@ -303,6 +303,7 @@ J Ieee952ToJson(const Ieee952Section& f) {
   j["nonlinearity_ppm"] = FigureToJson(f.nonlinearity_ppm);
   j["nonlinearity_separate_ppm"] = FigureToJson(f.nonlinearity_separate_ppm);
   j["asymmetry_ppm"] = FigureToJson(f.asymmetry_ppm);
+  if (f.scale_factor_instrument) j["scale_factor_instrument"] = FigureToJson(*f.scale_factor_instrument);
   return j;
 }
 
@@ -322,6 +323,7 @@ Ieee952Section Ieee952FromJson(const J& j) {
   f.nonlinearity_separate_ppm = j.contains("nonlinearity_separate_ppm") ? figure("nonlinearity_separate_ppm")
                                                                       : Ieee952Figure::Undetermined("not in this spec");
   f.asymmetry_ppm = figure("asymmetry_ppm");
+  if (j.contains("scale_factor_instrument")) f.scale_factor_instrument = figure("scale_factor_instrument");
   return f;
 }
 
@@ -329,7 +331,11 @@ J ProvenanceToJson(const ProvenanceSection& p) {
   J j = J::object();
   j["plan"] = p.plan;
   J data = J::array();
-  for (const auto& d : p.data) data.push_back(J{{"file", d.file}, {"sha256", d.sha256}, {"rows", d.rows}});
+  for (const auto& d : p.data) {
+    J entry{{"file", d.file}, {"sha256", d.sha256}, {"rows", d.rows}};
+    if (d.imported) entry["imported_from"] = ImportRecordToJson(*d.imported);
+    data.push_back(entry);
+  }
   j["data"] = data;
   if (!p.nominal.empty()) j["nominal"] = p.nominal;
   j["gyrocal_version"] = p.gyrocal_version;
@@ -345,9 +351,11 @@ ProvenanceSection ProvenanceFromJson(const J& j) {
   ProvenanceSection p;
   p.plan = Get<std::string>(j, "plan", "");
   if (j.contains("data"))
-    for (const auto& d : j["data"])
+    for (const auto& d : j["data"]) {
       p.data.push_back({Get<std::string>(d, "file", ""), Get<std::string>(d, "sha256", ""),
-                        static_cast<int64_t>(Get<double>(d, "rows", 0.0))});
+                        static_cast<int64_t>(Get<double>(d, "rows", 0.0)), std::nullopt});
+      if (d.contains("imported_from")) p.data.back().imported = ImportRecordFromJson(d["imported_from"]);
+    }
   p.nominal = Get<std::string>(j, "nominal", "");
   p.gyrocal_version = Get<std::string>(j, "gyrocal_version", "");
   p.command = Get<std::string>(j, "command", "");
@@ -356,6 +364,34 @@ ProvenanceSection ProvenanceFromJson(const J& j) {
   p.test_date_source = Get<std::string>(j, "test_date_source", "");
   if (j.contains("data_edits")) p.data_edits = j["data_edits"].get<std::vector<std::string>>();
   return p;
+}
+
+J ImportRecordToJson(const ImportRecord& r) {
+  J raw = J::array();
+  for (const auto& f : r.raw) raw.push_back(J{{"file", f.file}, {"sha256", f.sha256}, {"rows", f.rows}});
+  J j{{"raw", raw}, {"columns", r.columns}};
+  if (r.output_scale)
+    j["output_scale"] = J{{"value", *r.output_scale}, {"unit", r.output_scale_unit}, {"zero", r.output_zero},
+                          {"note", "canonical output = (source - zero) / value, in the unit's input"}};
+  j["syntax"] = r.syntax;
+  return j;
+}
+
+ImportRecord ImportRecordFromJson(const J& j) {
+  ImportRecord r;
+  if (j.contains("raw"))
+    for (const auto& f : j["raw"])
+      r.raw.push_back({Get<std::string>(f, "file", ""), Get<std::string>(f, "sha256", ""),
+                       static_cast<int64_t>(Get<double>(f, "rows", 0.0))});
+  r.columns = Get<std::string>(j, "columns", "");
+  if (j.contains("output_scale")) {
+    const J& s = j["output_scale"];
+    r.output_scale = Get<double>(s, "value", 0.0);
+    r.output_scale_unit = Get<std::string>(s, "unit", "");
+    r.output_zero = Get<double>(s, "zero", 0.0);
+  }
+  r.syntax = Get<std::string>(j, "syntax", "");
+  return r;
 }
 
 }  // namespace gyrocal

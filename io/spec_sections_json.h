@@ -15,6 +15,7 @@ nlohmann::ordered_json FitSectionToJson(const FitSection& fit);
 nlohmann::ordered_json CovarianceToJson(const CovarianceSection& cov);
 nlohmann::ordered_json Ieee952ToJson(const Ieee952Section& figures);
 nlohmann::ordered_json ProvenanceToJson(const ProvenanceSection& provenance);
+nlohmann::ordered_json ImportRecordToJson(const ImportRecord& record);
 
 // The inverses, for a tree read from a spec file. A missing key keeps its
 // default; a value of the wrong type throws nlohmann::json::exception (the
@@ -23,5 +24,6 @@ FitSection FitSectionFromJson(const nlohmann::ordered_json& j);
 CovarianceSection CovarianceFromJson(const nlohmann::ordered_json& j);
 Ieee952Section Ieee952FromJson(const nlohmann::ordered_json& j);
 ProvenanceSection ProvenanceFromJson(const nlohmann::ordered_json& j);
+ImportRecord ImportRecordFromJson(const nlohmann::ordered_json& j);
 
 }  // namespace gyrocal

@@ -61,8 +61,13 @@ const char* kTableHead =
 std::string EpsKWordsRow(const Spec& s) {
   const Estimate& e = s.Param("eps_K_ppm");
   if (e.undetermined) return "";
+  const Ieee952Figure* k = s.ieee952 && s.ieee952->scale_factor_instrument ? &*s.ieee952->scale_factor_instrument : nullptr;
+  const std::string in_unit =
+      k ? "; K = " + RoundToSigma(k->value, k->sigma).value + (k->sigma ? " &plusmn; " + RoundToSigma(k->value, k->sigma).sigma : "") +
+              " " + XmlEscape(k->unit) + " about IRA"
+        : "";
   return "<tr><td colspan=\"5\"><small>eps_K = " + RoundToSigma(e.value, e.sigma).value + " ppm (" +
-         ScaleFactorErrorWords(e.value, e.sigma) + ")</small></td></tr>\n";
+         ScaleFactorErrorWords(e.value, e.sigma) + ")" + in_unit + "</small></td></tr>\n";
 }
 
 // The per-station residuals of a one-run fit; none in a nominal spec, nor for
@@ -188,7 +193,7 @@ std::string AllanPlot(const Spec& spec, const AllanTable* table) {
 
 // A figure's row: value and 1-sigma rounded to it, or, for a maximum, its
 // noise floor and whether it rises above it; then what it means.
-std::string Ieee952Row(const char* name, const Ieee952Figure& e) {
+std::string Ieee952Row(const std::string& name, const Ieee952Figure& e) {
   if (e.undetermined)
     return std::string("<tr><td>") + name + "</td><td colspan=\"3\" class=\"und\">undetermined: " +
            XmlEscape(e.why) + "</td></tr>\n";
@@ -226,6 +231,9 @@ std::string Ieee952Rows(const Spec& spec) {
   if (f.undetermined) return "<p>IEEE 952 scale-factor figures: undetermined (" + XmlEscape(f.why) + ").</p>\n";
   return "<table><tr><th>IEEE 952 figure</th><th>value</th><th>uncertainty</th><th>what it is</th></tr>\n" +
          Ieee952Row("scale factor K", f.scale_factor) +
+         (f.scale_factor_instrument ? Ieee952Row("scale factor K, " + XmlEscape(f.scale_factor_instrument->unit),
+                                                 *f.scale_factor_instrument)
+                                    : std::string()) +
          Ieee952Row("scale-factor error about IRA, ppm", f.scale_factor_error_ppm) +
          Ieee952Row("scale-factor nonlinearity, ppm (one line)", f.nonlinearity_ppm) +
          Ieee952Row("scale-factor nonlinearity, ppm (a line per sign)", f.nonlinearity_separate_ppm) +
@@ -260,6 +268,19 @@ std::string Identity(const Spec& s) {
   return h + "</table>\n";
 }
 
+// The lab's own logs a data file was imported from, and how they were read.
+std::string ImportedFrom(const ImportRecord& r) {
+  std::string h = "<br>imported from";
+  for (const auto& f : r.raw)
+    h += " <code>" + XmlEscape(f.file) + "</code> (" + std::to_string(f.rows) + " rows, SHA-256 <code>" + f.sha256 +
+         "</code>)";
+  h += "; columns <code>" + XmlEscape(r.columns) + "</code>; " + XmlEscape(r.syntax);
+  if (r.output_scale)
+    h += "; output scaled by the nominal " + MessageNumber(*r.output_scale) + " " + XmlEscape(r.output_scale_unit) +
+         (r.output_zero != 0 ? ", zero " + MessageNumber(r.output_zero) : std::string());
+  return h;
+}
+
 // What the numbers rest on: plan, data files with their SHA-256, nominal,
 // version and dates (not the command line, which may name internal files).
 std::string ProvenanceList(const Spec& s) {
@@ -268,7 +289,7 @@ std::string ProvenanceList(const Spec& s) {
   std::string h = "<ul>\n<li>test plan <code>" + XmlEscape(p.plan) + "</code></li>\n";
   for (const auto& d : p.data)
     h += "<li>data <code>" + XmlEscape(d.file) + "</code>, " + std::to_string(d.rows) + " rows, SHA-256 <code>" +
-         d.sha256 + "</code></li>\n";
+         d.sha256 + "</code>" + (d.imported ? ImportedFrom(*d.imported) : std::string()) + "</li>\n";
   if (!p.nominal.empty()) h += "<li>nominal spec <code>" + XmlEscape(p.nominal) + "</code></li>\n";
   h += "<li>gyrocal " + XmlEscape(p.gyrocal_version) + ", fitted " + XmlEscape(p.time_utc) + "</li>\n";
   h += "<li>test date: " + (p.test_date.empty() ? std::string("not given") : XmlEscape(p.test_date)) + "</li>\n";

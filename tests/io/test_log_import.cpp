@@ -18,6 +18,7 @@
 #include "io/observations_io.h"
 #include "io/plan_io.h"
 #include "io/raw_log.h"
+#include "io/sha256.h"
 #include "io/spec_io.h"
 #include "fit_fixtures.h"
 #include "test_helpers.h"
@@ -158,7 +159,17 @@ TEST(LogImport, ControllerLogWithRampsStopsDropsAndOtherHolds) {
       },
       "", 0, "disk full");
   EXPECT_EQ(pieces, 7);
-  EXPECT_EQ(text.substr(0, 50), "time_s,station,rate_deg_s,temp_C,table_rate_deg_s\n");
+  // The import record comes first: the log, its SHA-256 and rows, the map.
+  const std::string record_line = text.substr(2, text.find('\n') - 2);
+  const std::optional<ImportRecord> record = ImportRecordFromComment(record_line);
+  ASSERT_TRUE(record) << record_line;
+  ASSERT_EQ(record->raw.size(), 1u);
+  EXPECT_EQ(record->raw[0].sha256, Sha256OfFile(log));
+  EXPECT_EQ(record->raw[0].rows, r.logs[0].rows);
+  EXPECT_EQ(record->columns, kColumns);
+  EXPECT_FALSE(record->output_scale);
+  EXPECT_EQ(record->syntax, "delimiter ';', decimal '.', header on line 2");
+  EXPECT_EQ(text.substr(text.find('\n') + 1, 50), "time_s,station,rate_deg_s,temp_C,table_rate_deg_s\n");
   EXPECT_NEAR(FittedEpsK(plan, canonical, gyro), 2000.0, 4 * 3.7);
 }
 
@@ -254,6 +265,65 @@ TEST(LogImport, ATableCountingTheOtherWayIsNamed) {
                    0);
       },
       log, 0, "a table counting the other way? use -NAME in --columns (sign)");
+}
+
+// Two logs, the rates' with its table counting the other way and the drift
+// station's at rest: the rates' log is named, with the sign hint.
+TEST(LogImport, ATableCountingTheOtherWayIsBlamedOnItsOwnLog) {
+  TempDir dir;
+  const Spec gyro = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
+  const Plan plan = ReadPlan(kSource + "/testplans/rate_table_scale_factor.yaml");
+  Plan rates = plan, rest = plan;
+  rates.stations.pop_back();  // sf+1 .. sf-400
+  rest.stations = {plan.stations.back()};  // sf0
+  rest.stations[0].first_sample = 0;
+  const std::string rates_log = dir.Write("rates.csv", ControllerLog(gyro, rates, {1.0}, LogStyle{}));
+  const std::string rest_log = dir.Write("drift.csv", ControllerLog(gyro, rest, {1.0}, LogStyle{}));
+  ExpectError(
+      [&] {
+        ImportLogs(plan, {rates_log, rest_log},
+                   ParseColumnMap("time_ms=Timestamp [ms],rate_deg_s=Gyro Z [deg/s],table_rate_deg_s=Table Rate "
+                                  "[deg/s],temp_C=Temp [degC]"),
+                   0);
+      },
+      rates_log, 0, "a table counting the other way? use -NAME in --columns (sign)");
+}
+
+// Raw counts of a 16-bit ADC, zero at 32768 and 6258 counts per rad/s, read
+// as rate_deg_s; a preamble before the header, found or skipped by count.
+TEST(LogImport, CountsWithAZeroAreScaledToTheCanonicalUnit) {
+  TempDir dir;
+  const std::string log = dir.Write("adc.txt",
+                                    "DAQ export v2\nchannel 3: gyro\n\nTime [s]\tGyro [counts]\tTemp\n"
+                                    "0\t32768\t25\n0.01\t39026\t25\n0.02\t26510\t25\n");
+  std::vector<ColumnMapping> mapping = ParseColumnMap("time_s=Time [s],rate_deg_s=Gyro [counts],temp_C=Temp");
+  ApplyScales({"rate=6258:counts/(rad/s):32768"}, &mapping);
+  EXPECT_TRUE(HasScale(mapping));
+  for (int skip : {-1, 3}) {
+    LogSyntax syntax;
+    syntax.skip_lines = skip;
+    RawLogReader reader(log, mapping, syntax);
+    EXPECT_EQ(reader.header_line(), 4);
+    RawSample x;
+    const double expected_deg_s[] = {0.0, 180.0 / M_PI, -180.0 / M_PI};  // +-6258 counts: +-1 rad/s
+    for (double e : expected_deg_s) {
+      ASSERT_TRUE(reader.Next(&x));
+      EXPECT_NEAR(x.output, e, 1e-12);
+      EXPECT_EQ(x.temp_C, 25.0);
+    }
+    EXPECT_FALSE(reader.Next(&x));
+  }
+  // Skipping one line too few reads the preamble's last line as the header.
+  LogSyntax short_skip;
+  short_skip.skip_lines = 1;
+  ExpectError([&] { RawLogReader(log, mapping, short_skip); }, log, 2, "no column 'Time [s]'");
+  // A deg/h output column takes the same scale in its own unit.
+  std::vector<ColumnMapping> in_deg_h = ParseColumnMap("time_s=Time [s],rate_deg_h=Gyro [counts]");
+  ApplyScales({"rate=6258:counts/(rad/s):32768"}, &in_deg_h);
+  RawLogReader reader(log, in_deg_h, LogSyntax{});
+  RawSample x;
+  ASSERT_TRUE(reader.Next(&x) && reader.Next(&x));
+  EXPECT_NEAR(x.output, 3600 * 180.0 / M_PI, 1e-8);
 }
 
 TEST(LogImport, ColumnsTheHeaderLacksAreListedWithTheDelimiter) {
