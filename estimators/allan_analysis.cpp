@@ -5,6 +5,9 @@
 #include <cstdio>
 
 #include "calib/error.h"
+#include "calib/observations.h"
+#include "calib/plan.h"
+#include "calib/simulate.h"
 #include "calib/spec.h"
 
 namespace gyrocal {
@@ -166,6 +169,27 @@ AllanAnalysis AnalyseAllan(Samples&& rate, double tau0_s, const AllanAnalysisOpt
   AllanAnalysis out = AnalyseAllan(x.data(), n, tau0_s, options);
   out.notes.insert(out.notes.begin(), gaps.notes.begin(), gaps.notes.end());
   return out;
+}
+
+std::optional<AllanAnalysis> PredictAllanStation(const Plan& plan, const Spec& spec, uint64_t seed,
+                                                 std::string* station) {
+  const Station* longest = nullptr;
+  for (const Station& st : plan.stations)
+    if (st.allan && (!longest || st.duration_s > longest->duration_s)) longest = &st;
+  if (!longest) return std::nullopt;
+  Plan alone = plan;
+  alone.stations.clear();
+  alone.Append(*longest);
+  SimulateOptions sim;
+  sim.seed = seed;
+  Observations obs = SimulateObservations(spec, alone, sim, ObservationOptions{});
+  if (obs.allan.empty() || obs.allan[0].rate_deg_h.size() < 3) return std::nullopt;
+  *station = longest->id;
+  AllanAnalysisOptions options;
+  options.source = "a simulated run of station " + longest->id;
+  options.t_offset_s = longest->settle_s;
+  AllanSamples& a = obs.allan[0];
+  return AnalyseAllan(std::move(a.rate_deg_h), a.tau0_s, options, a.run_starts);
 }
 
 }  // namespace gyrocal

@@ -65,6 +65,13 @@ AllanAnalysis AnalyseAllan(double* x, size_t n, double tau0_s, const AllanAnalys
 struct Spec;
 Spec NoiseSpec(const AllanAnalysis& analysis, const std::optional<Spec>& existing, const std::string& source);
 
+// What the plan's longest `allan: true` station would give of the spec's
+// noise: one run of it simulated (seeded) and analysed as a fit analyses
+// its allan station. Its id in *station; none without such a station.
+struct Plan;
+std::optional<AllanAnalysis> PredictAllanStation(const Plan& plan, const Spec& spec, uint64_t seed,
+                                                 std::string* station);
+
 // The averaging factors of a tau choice for n samples: a list must fit in
 // half the run; `all` is capped at a cost budget (with a warning added).
 std::vector<int64_t> ChooseAveragingFactors(const AllanAnalysisOptions& options, int64_t n, double tau0_s,

@@ -10,6 +10,7 @@
 #include "calib/frames.h"
 #include "calib/kinematics.h"
 #include "calib/units.h"
+#include "estimators/residuals.h"
 
 namespace gyrocal {
 
@@ -94,6 +95,23 @@ std::vector<BudgetTerm> EquipmentBudget(const Plan& plan, const std::vector<Bin>
   if (e.temperature_C)
     add("temperature_C", *e.temperature_C, [&](const Station&, Bin* b) { b->temp_mean_C += *e.temperature_C; });
   return out;
+}
+
+std::vector<BudgetTerm> PredictedEquipmentBudget(const Plan& plan, const Spec& spec, const ObservationOptions& options,
+                                                 const std::array<bool, kParams.size()>& estimated) {
+  if (!plan.equipment.Any()) return {};
+  std::vector<Bin> bins = PredictedBins(plan, options);
+  const ModelBlocks m = spec.Blocks();
+  const double full_scale_deg_h = units::DegSToDegH(FullScaleFor_deg_s(plan, &spec));
+  for (Bin& b : bins) b.mean_output_deg_h = PredictBin_deg_h(m.sf, m.bias, m.mis, b, spec.T_ref_C, full_scale_deg_h);
+  FitOptions fit_options;
+  fit_options.select_terms = false;
+  for (int k = 0; k < kNumParams; ++k) {
+    fit_options.terms[k].mode = estimated[k] ? TermMode::kFree : TermMode::kFixed;
+    fit_options.terms[k].value = spec.parameters[k].value;
+  }
+  const FitResult fit = FitBins(plan, bins, &spec, spec.T_ref_C, full_scale_deg_h, fit_options);
+  return EquipmentBudget(plan, bins, fit, &spec, full_scale_deg_h, fit_options);
 }
 
 void ApplyBudget(const std::vector<BudgetTerm>& budget, Spec* spec) {

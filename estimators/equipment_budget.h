@@ -22,15 +22,15 @@
 
 namespace gyrocal {
 
-struct BudgetTerm {
-  std::string name;  // the plan's equipment key, e.g. "table_rate_ppm"
-  double u = 0;      // its standard uncertainty, in the key's unit
-  std::array<double, kParams.size()> shift{};  // file units, per parameter
-};
-
 // The shares of every equipment term the plan gives (empty without one).
 std::vector<BudgetTerm> EquipmentBudget(const Plan& plan, const std::vector<Bin>& bins, const FitResult& fit,
                                         const Spec* nominal, double full_scale_deg_h, const FitOptions& options);
+
+// The shares a fit of the plan would give, for plan check: the plan's bins
+// at the spec's values, fitted with the parameters `estimated` free and the
+// others held at the spec's, then each equipment term as above.
+std::vector<BudgetTerm> PredictedEquipmentBudget(const Plan& plan, const Spec& spec, const ObservationOptions& options,
+                                                 const std::array<bool, kParams.size()>& estimated);
 
 // Combines the shares into the spec's sigmas and covariance, and records the
 // budget as the spec's `uncertainty_budget`: per determined parameter its

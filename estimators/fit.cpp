@@ -10,6 +10,8 @@
 #include "calib/error.h"
 #include "calib/simulate.h"
 #include "calib/units.h"
+#include "estimators/allan_analysis.h"
+#include "estimators/equipment_budget.h"
 #include "estimators/noise_model.h"
 #include "estimators/residuals.h"
 #include "estimators/solver_log.h"
@@ -683,6 +685,20 @@ std::vector<std::string> NoiseReach(const Plan& plan, const Spec& spec) {
   return out;
 }
 
+// The equipment's shares of the sigmas the plan gives, and the combined ones.
+void AddEquipment(const Plan& plan, const Spec& spec, const ObservationOptions& options, PlanCheck* out) {
+  std::array<bool, kParams.size()> estimated{};
+  for (int k = 0; k < kNumParams; ++k) estimated[k] = out->sigma[k].has_value();
+  out->equipment = PredictedEquipmentBudget(plan, spec, options, estimated);
+  if (out->equipment.empty()) return;
+  for (int k = 0; k < kNumParams; ++k) {
+    if (!out->sigma[k]) continue;
+    double sum2 = *out->sigma[k] * *out->sigma[k];
+    for (const BudgetTerm& t : out->equipment) sum2 += t.shift[k] * t.shift[k];
+    out->sigma_combined[k] = std::sqrt(sum2);
+  }
+}
+
 }  // namespace
 
 PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions& options,
@@ -708,6 +724,12 @@ PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions
   SigmasOf(IdentifyAt(costs, spec.Blocks(), all, plan.grade), &out.sigma_all_terms);
   SigmasOf(IdentifyAt(costs, spec.Blocks(), expected, plan.grade), &out.sigma);
   out.noise_reach = NoiseReach(plan, spec);
+  AddEquipment(plan, spec, options, &out);
+  if (auto allan = PredictAllanStation(plan, spec, /*seed=*/1, &out.noise_station)) {
+    out.noise = allan->fit.terms;
+    for (int k = 0; k < static_cast<int>(allan->fit.upper_bounds.size()); ++k)
+      if ((*out.noise)[k].undetermined && allan->fit.upper_bounds[k]) (*out.noise)[k].upper_bound = allan->fit.upper_bounds[k];
+  }
   return out;
 }
 

@@ -144,8 +144,24 @@ double FullScaleFor_deg_s(const Plan& plan, const Spec* spec);
 // the core terms, the free ones, and the optional terms non-zero in the spec;
 // `sigma_all_terms` for every term the plan determines. Held terms are in
 // neither.
+// One equipment term's share of every parameter (estimators/equipment_budget.h).
+struct BudgetTerm {
+  std::string name;  // the plan's equipment key, e.g. "table_rate_ppm"
+  double u = 0;      // its standard uncertainty, in the key's unit
+  std::array<double, kParams.size()> shift{};  // file units, per parameter
+};
+
 struct PlanCheck {
   std::array<std::optional<double>, kParams.size()> sigma, sigma_all_terms;
+  // With the plan's equipment: each term's share of `sigma`'s parameters, and
+  // the combined sigma (root sum of squares); empty without equipment.
+  std::vector<BudgetTerm> equipment;
+  std::array<std::optional<double>, kParams.size()> sigma_combined;
+  // The noise terms the plan's longest allan station would give, from one
+  // simulated run of it analysed as the fit analyses it (file units); none
+  // without an allan station.
+  std::optional<std::array<Estimate, kNoiseSize>> noise;
+  std::string noise_station;
   std::array<bool, kParams.size()> fixed{}, off{};
   int bins = 0;
   // What the plan's Allan stations can show of the spec's noise terms: for

@@ -244,6 +244,7 @@ py::dict PlanCheckRows(const PlanCheck& check, int axis) {
     p["fixed"] = check.fixed[k];
     p["sigma"] = check.sigma[k];
     p["sigma_all_terms"] = check.sigma_all_terms[k];
+    if (!check.equipment.empty()) p["sigma_combined"] = check.sigma_combined[k];  // with the plan's equipment
     p["undetermined"] = !check.fixed[k] && !check.sigma_all_terms[k];
     out[(axis < 0 ? std::string(kParams[k].key) : TriadKey(axis, static_cast<int>(k))).c_str()] = p;
   }

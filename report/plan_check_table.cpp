@@ -32,11 +32,42 @@ nlohmann::ordered_json ParameterJson(const PlanCheck& check, size_t k) {
   return p;
 }
 
+
+// What the plan's allan station would give of each noise term.
+std::string NoiseLines(const PlanCheck& check) {
+  if (!check.noise) return "noise: no allan station, so no noise term from the Allan deviation\n";
+  std::string out;
+  for (int k = 0; k < kNoiseSize; ++k) {
+    const Estimate& e = (*check.noise)[k];
+    char line[240];
+    if (!e.undetermined && e.sigma)
+      std::snprintf(line, sizeof line, "noise: %s = %.4g +/- %.2g %s from station %s (%.2g%%)\n", kNoise[k].key, e.value,
+                    *e.sigma, kNoise[k].unit, check.noise_station.c_str(), e.value != 0 ? 100 * *e.sigma / e.value : 0.0);
+    else if (e.upper_bound)
+      std::snprintf(line, sizeof line, "noise: %s not shown by station %s; bounded by %.2g %s\n", kNoise[k].key,
+                    check.noise_station.c_str(), *e.upper_bound, kNoise[k].unit);
+    else
+      continue;
+    out += line;
+  }
+  return out + "noise: from one simulated run of station " + check.noise_station +
+         " at the spec's noise terms, analysed as fit analyses it\n";
+}
+
+std::string EquipmentLine(const PlanCheck& check) {
+  if (check.equipment.empty()) return "";
+  std::string names;
+  for (const BudgetTerm& t : check.equipment) names += (names.empty() ? "" : ", ") + t.name + " " + FormatG(t.u);
+  return "+ equipment: the combined 1-sigma with the plan's equipment uncertainties (type B): " + names + "\n";
+}
+
 }  // namespace
 
 std::string PlanCheckTable(const PlanCheck& check, int triad_axis) {
-  char line[160];
-  std::snprintf(line, sizeof line, "%-27s %14s %16s  %s\n", "parameter", "1-sigma", "1-sigma all terms", "unit");
+  char line[200];
+  const bool equipment = !check.equipment.empty();
+  std::snprintf(line, sizeof line, "%-27s %14s %16s%s  %s\n", "parameter", "1-sigma", "1-sigma all terms",
+                equipment ? "      + equipment" : "", "unit");
   std::string out = line, undetermined, fixed;
   for (size_t k = 0; k < kParams.size(); ++k) {
     if (check.off[k]) continue;
@@ -47,14 +78,19 @@ std::string PlanCheckTable(const PlanCheck& check, int triad_axis) {
       continue;
     }
     const std::string sigma = check.sigma[k] ? FormatG(*check.sigma[k]) : std::string("(optional)");
-    std::snprintf(line, sizeof line, "%-27s %14s %16s  %s\n", key.c_str(), sigma.c_str(),
-                  FormatG(*check.sigma_all_terms[k]).c_str(), kParams[k].unit);
+    const std::string combined =
+        !equipment ? "" : check.sigma_combined[k] ? " " + std::string(16 - std::min<size_t>(16, FormatG(*check.sigma_combined[k]).size()), ' ') + FormatG(*check.sigma_combined[k]) : std::string(17, ' ');
+    std::snprintf(line, sizeof line, "%-27s %14s %16s%s  %s\n", key.c_str(), sigma.c_str(),
+                  FormatG(*check.sigma_all_terms[k]).c_str(), combined.c_str(), kParams[k].unit);
     out += line;
   }
   out += "1-sigma: the core terms, the --free ones and those non-zero in the spec; all terms: every term the plan "
-         "determines\n";
+         "determines; both with the spec's noise terms as the noise model (as fit --nominal; a fit without one adds "
+         "the flicker its residuals allow, up to what the allan station bounds)\n";
   if (!fixed.empty()) out += "held (--fix): " + fixed + "\n";
   if (!undetermined.empty()) out += "undetermined by this plan: " + undetermined + "\n";
+  out += EquipmentLine(check);
+  if (triad_axis < 0) out += NoiseLines(check);
   for (const std::string& line : check.noise_reach) out += "noise: " + line + "\n";
   return out;
 }
@@ -69,6 +105,25 @@ std::string PlanCheckJson(const PlanCheck& check, const std::string& plan_path, 
   auto& p = j["parameters"] = nlohmann::ordered_json::object();
   for (size_t k = 0; k < kParams.size(); ++k)
     if (!check.off[k]) p[KeyOf(k, triad_axis)] = ParameterJson(check, k);
+  if (!check.equipment.empty()) {
+    auto& e = j["equipment"] = nlohmann::ordered_json::object();
+    for (size_t k = 0; k < kParams.size(); ++k) {
+      if (!check.sigma_combined[k]) continue;
+      nlohmann::ordered_json row = {{"type_a", *check.sigma[k]}};
+      for (const BudgetTerm& t : check.equipment) row[t.name] = std::abs(t.shift[k]);
+      row["combined"] = *check.sigma_combined[k];
+      e[KeyOf(k, triad_axis)] = row;
+    }
+  }
+  if (check.noise) {
+    auto& n = j["noise"] = nlohmann::ordered_json::object();
+    n["station"] = check.noise_station;
+    for (int k = 0; k < kNoiseSize; ++k) {
+      const Estimate& e = (*check.noise)[k];
+      if (!e.undetermined && e.sigma) n[kNoise[k].key] = {{"value", e.value}, {"sigma", *e.sigma}};
+      else if (e.upper_bound) n[kNoise[k].key] = {{"undetermined", true}, {"upper_bound", *e.upper_bound}};
+    }
+  }
   j["noise_reach"] = check.noise_reach;
   return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }

@@ -324,6 +324,34 @@ TEST(CliFaults, TheEquipmentsShareIsInEverySigma) {
   EXPECT_NE(html.find("<tr><th>site latitude</th><td>48.1 deg</td></tr>"), std::string::npos);
   EXPECT_NE(html.find("-300, -50, -10, 0, 10, 50, 300 deg/s"), std::string::npos);
   EXPECT_NE(html.find("input per output; the output is 350"), std::string::npos);
+  // Plan check predicts the same budget from the plan alone (the gyro's true
+  // values and noise as the spec), and what the drift station gives of N:
+  // as a fit with that spec as its nominal (whose noise model it then is)
+  // finds them.
+  r = Gyrocal("fit --plan " + plan + " --data " + c.clean + " --nominal " + c.dir.File("spec.yaml") + " --out " +
+                  c.dir.File("n.yaml"),
+              c.dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Spec with_nominal = ReadSpec(c.dir.File("n.yaml"));
+  r = Gyrocal("plan check --plan " + plan + " --spec " + c.dir.File("spec.yaml") + " --format json", c.dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto check = nlohmann::json::parse(r.out);
+  const auto& eps = check["equipment"]["eps_K_ppm"];
+  EXPECT_NEAR(eps["table_rate_ppm"].get<double>(), 10 * (1 - 350e-6), 1e-3);
+  EXPECT_NEAR(check["equipment"]["bias_deg_h"]["tilt_mrad (about east)"].get<double>(),
+              1e-3 * earth_deg_h * std::cos(48.1 * M_PI / 180), 2e-4);
+  for (const char* key : {"eps_K_ppm", "bias_deg_h"})
+    EXPECT_NEAR(check["equipment"][key]["combined"].get<double>(), Sigma(with_nominal, key),
+                0.1 * Sigma(with_nominal, key))
+        << key;
+  const double n_sigma = check["noise"]["N_deg_rt_h"]["sigma"].get<double>();
+  ASSERT_TRUE(spec.noise[kN_deg_rt_h].sigma);
+  EXPECT_NEAR(n_sigma, *spec.noise[kN_deg_rt_h].sigma, 0.2 * n_sigma);
+  EXPECT_EQ(check["noise"]["station"], "drift");
+  EXPECT_TRUE(check["noise"]["B_deg_h"]["undetermined"].get<bool>());
+  r = Gyrocal("plan check --plan " + plan + " --spec " + c.dir.File("spec.yaml"), c.dir);
+  EXPECT_NE(r.out.find("+ equipment"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("noise: N_deg_rt_h = 0.003"), std::string::npos) << r.out;
 }
 
 // A plan at one temperature does not test the temperature terms: with a
