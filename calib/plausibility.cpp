@@ -1,5 +1,6 @@
 #include "calib/plausibility.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -75,8 +76,24 @@ const Suspect* NearestSuspect(double ratio) {
   return best;
 }
 
+// Every rate station's output a common factor of at least 2 (or at most
+// 1/2) off its reference: no gyro's scale-factor error is that large, so the
+// output is in another unit (mV, counts, a scaled rate). Returns the factor.
+std::optional<double> CommonFactor(const std::vector<StationRatio>& ratios) {
+  if (ratios.empty()) return std::nullopt;
+  std::vector<double> r;
+  for (const StationRatio& s : ratios) r.push_back(s.ratio);
+  std::sort(r.begin(), r.end());
+  const double median = r[r.size() / 2];
+  if (!(median > 0) || std::abs(std::log(median)) < std::log(2.0)) return std::nullopt;
+  for (double x : r)
+    if (std::abs(std::log(x / median)) > std::log1p(kTolerance)) return std::nullopt;
+  return median;
+}
+
 void CheckOutputScale(const Plan& plan, const std::vector<Bin>& bins, const std::string& data_path) {
-  for (const StationRatio& r : OutputToReferenceRatios(bins)) {
+  const std::vector<StationRatio> ratios = OutputToReferenceRatios(bins);
+  for (const StationRatio& r : ratios) {
     const Suspect* s = NearestSuspect(r.ratio);
     if (!s) continue;
     const std::string how = s->factor < 0   ? "has the opposite sign of"
@@ -87,6 +104,14 @@ void CheckOutputScale(const Plan& plan, const std::vector<Bin>& bins, const std:
                     " deg/h) " + how + " the reference rate about the input axis (" + MessageNumber(r.reference_deg_h) +
                     " deg/h): " + s->hint + "; nothing written");
   }
+  if (const std::optional<double> factor = CommonFactor(ratios))
+    throw Error(data_path, 0,
+                "at every rate station the output is " + MessageNumber(*factor) +
+                    " times the reference rate about the input axis (station " + plan.stations[ratios[0].station].id +
+                    ": mean " + MessageNumber(ratios[0].output_deg_h) + " deg/h against " +
+                    MessageNumber(ratios[0].reference_deg_h) +
+                    " deg/h): the output column is in another unit (mV or counts? scale it on import with --scale "
+                    "rate=K:UNIT) (unit); nothing written");
 }
 
 std::optional<int> ImplausibleParameter(const std::array<double, kParams.size()>& values,

@@ -66,6 +66,27 @@ TEST(Plausibility, UnitFactorsAndSignAreNamed) {
   EXPECT_EQ(Refusal({MakeBin(0, ref, 1.2 * ref)}), "");
 }
 
+// An output 100 times its input at every rate station is no gyro's scale
+// error: an analog or count output read as a rate. Named with the factor
+// and the unit hint, before a fit that would not converge.
+TEST(Plausibility, ACommonFactorOfTwoOrMoreIsAUnit) {
+  const double ref = 360000.0;
+  const auto two_rates = [&](double factor) {
+    return std::vector<Bin>{MakeBin(0, ref, factor * ref + 6), MakeBin(1, -ref, -factor * ref + 6)};
+  };
+  std::string why;
+  try {
+    CheckOutputScale(TwoStations(), two_rates(100.0), "d.csv");
+  } catch (const Error& e) {
+    why = e.what();
+  }
+  EXPECT_NE(why.find("d.csv: at every rate station the output is 100 times the reference rate"), std::string::npos)
+      << why;
+  EXPECT_NE(why.find("--scale rate=K:UNIT) (unit)"), std::string::npos) << why;
+  EXPECT_NE(Refusal(two_rates(1.0 / 250)).find("the output is 0.00401"), std::string::npos);
+  EXPECT_EQ(Refusal(two_rates(1.9)), "");  // under 2: left to the fit's plausible ranges
+}
+
 TEST(Plausibility, ParameterOutsideItsRange) {
   std::array<double, kParams.size()> v{};
   std::array<bool, kParams.size()> det{};

@@ -277,8 +277,9 @@ TEST(CliFaults, PlausibleRangesFollowTheGrade) {
   r = Gyrocal("fit --plan " + c.plan + " --data " + c.dir.Write("x100.csv", scaled) + " --out " + c.dir.File("m.yaml"),
               c.dir);
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("(the output is 98"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("a unit or sign mistake"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("at every rate station the output is 98.0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("in another unit (mV or counts?"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(unit)"), std::string::npos) << r.err;
   std::string text = kPlan;
   text.replace(text.find("stations:"), 9, "grade: consumer\nstations:");
   c.plan = c.dir.Write("consumer.yaml", text);
