@@ -300,7 +300,8 @@ class TermSelector {
   // filter, so its mark past them (FilterDeficit) is fitted with the white
   // term.
   TermSelector(const std::vector<AdevPoint>& pts, double rate_to_deg_h, bool model_filter)
-      : pts_(pts), avar_(Avar(pts, rate_to_deg_h)), model_filter_(model_filter), start_(StartFit()) {
+      : pts_(pts), rate_to_deg_h_(rate_to_deg_h), avar_(Avar(pts, rate_to_deg_h)), model_filter_(model_filter),
+        start_(StartFit()) {
     const Points independent(pts_, avar_, Eigen::MatrixXd::Identity(pts_.size(), pts_.size()));
     rho_ = AvarCorrelation(Factors(pts_), SampleInterval_s(pts_), TermsOf(Solve(pts_, independent, start_)));
     points_ = std::make_unique<Points>(pts_, avar_, rho_);
@@ -331,9 +332,13 @@ class TermSelector {
     const Fit& fitting = BestFitting();
     if (fitting.ok) overdispersion_ = std::max(1.0, fitting.chi2 / (static_cast<int>(pts_.size()) - fitting.Params()));
     Fit best;
-    if (BestValid(&best)) return best;
-    return BestSingleTerm();
+    if (!BestValid(&best)) return BestSingleTerm();
+    return MeetingTheCurve(best);
   }
+
+  // Which terms a reader should know were passed over for the curve's sake
+  // (empty when the score chose).
+  const std::string& CurveChoice() const { return curve_choice_; }
 
   // Another set of terms the data cannot rule out, as text for the notes:
   // "N + B + K fits nearly as well (chi2 19.1 against 25.6)"; empty when
@@ -348,10 +353,7 @@ class TermSelector {
       if (!alt || Score(f) < Score(*alt)) alt = &f;
     }
     if (!alt) return "";
-    static const char* kShort[] = {"Q", "N", "B", "K", "R", "Gauss-Markov"};
-    std::string terms;
-    for (int k = 0; k <= kMarkovVar; ++k)
-      if (alt->on[k]) terms += (terms.empty() ? "" : " + ") + std::string(kShort[k]);
+    const std::string terms = TermNames(*alt);
     char text[160];
     std::snprintf(text, sizeof text, "%s fits nearly as well (chi2 %.3g against %.3g; the fewer terms kept)",
                   terms.c_str(), alt->chi2, chosen.chi2);
@@ -494,7 +496,9 @@ class TermSelector {
     helper.join();
   }
 
-  bool Valid(const Fit& fit) const {
+  // A candidate whose every term is `sigmas` from zero and, when asked,
+  // stands out of the scatter somewhere.
+  bool Valid(const Fit& fit, double sigmas = 2.0, bool visible = true) const {
     if (!fit.ok) return false;
     // A Gauss-Markov term at the edge of the fitted taus is not resolved. At
     // the short end (T_c within two octaves of the shortest tau) it is white
@@ -507,8 +511,8 @@ class TermSelector {
     }
     for (int k = 0; k <= kMarkovVar; ++k) {
       if (!fit.on[k]) continue;
-      if (!(fit.sd[k] > 0) || 2.0 * std::sqrt(overdispersion_) * fit.sd[k] > 1.0) return false;
-      if (MaxVisibility(fit, k, pts_) < 1) return false;  // must stand out of the scatter somewhere
+      if (!(fit.sd[k] > 0) || sigmas * std::sqrt(overdispersion_) * fit.sd[k] > 1.0) return false;
+      if (visible && MaxVisibility(fit, k, pts_) < 1) return false;  // must stand out of the scatter somewhere
     }
     return true;
   }
@@ -523,6 +527,72 @@ class TermSelector {
     for (int k = 0; k <= kMarkovVar; ++k)
       if (a.on[k] != b.on[k]) return false;
     return true;
+  }
+
+  // The points a fit's model misses (beyond twice its 68% bound, Missed).
+  int Misses(const Fit& f) const {
+    int n = 0;
+    for (size_t i = 0; i < pts_.size(); ++i)
+      n += Missed(std::sqrt(ModelAvar(f, pts_[i].tau_s)), std::sqrt(avar_[i]), pts_[i].adev_lo * rate_to_deg_h_,
+                  pts_[i].adev_hi * rate_to_deg_h_);
+    return n;
+  }
+
+  // The score's choice, checked against the curve. Two rules:
+  //  - A model that misses two or more points gives way to one that misses
+  //    at most one, when the data nearly pass its extra terms (score within
+  //    the test's threshold): a rise of the last octaves that the 1% test
+  //    alone leaves out (one missed point stays scatter, as a flicker
+  //    record's last point often is). Only K or R may be added, and its
+  //    terms need be 1 sigma from zero.
+  //  - A model gives way to one of fewer parameters that misses fewer
+  //    points: a Gauss-Markov bump fitted to a flat floor whose last point
+  //    it then misses, where B meets them all.
+  Fit MeetingTheCurve(const Fit& best) {
+    const int misses = Misses(best);
+    const Fit* pick = nullptr;
+    for (Fit& f : cands_) {
+      if (!f.ok || SameTerms(f, best)) continue;
+      const int f_misses = Misses(f);
+      const bool fits_rise =
+          misses >= 2 && f_misses <= 1 && AddsOnlyRise(best, f) && Score(f) < Score(best) + kTermTestChi2;
+      const bool simpler = f.Params() < best.Params() && f_misses < misses;
+      if ((!fits_rise && !simpler) || (pick && Score(f) >= Score(*pick))) continue;
+      if (!f.have_sd) Covariance(pts_, *points_, &f);
+      // The rise is in the last octaves, whose edf is few: there its term
+      // cannot stand out of one point's scatter, only of theirs together
+      // (the chi2 it gains), and 1 sigma from zero is asked of it.
+      if (simpler ? Valid(f) : Valid(f, 1.0, false)) pick = &f;
+    }
+    if (!pick) return best;
+    char text[200];
+    std::snprintf(text, sizeof text, "%s chosen over %s (chi2 %.3g against %.3g), which misses %d tau%s against %d",
+                  TermNames(*pick).c_str(), TermNames(best).c_str(), pick->chi2, best.chi2, misses,
+                  misses == 1 ? "" : "s", Misses(*pick));
+    curve_choice_ = text;
+    return *pick;
+  }
+
+  // Whether `more` is `base` with a rate random walk or a rate ramp added:
+  // the terms of the last octaves' rise.
+  static bool AddsOnlyRise(const Fit& base, const Fit& more) {
+    bool added = false;
+    for (int k = 0; k <= kMarkovVar; ++k) {
+      if (base.on[k] && !more.on[k]) return false;
+      if (!base.on[k] && more.on[k]) {
+        if (k != kK_deg_h_rt_h && k != kR_deg_h2) return false;
+        added = true;
+      }
+    }
+    return added;
+  }
+
+  static std::string TermNames(const Fit& f) {
+    static const char* kShort[] = {"Q", "N", "B", "K", "R", "Gauss-Markov"};
+    std::string terms;
+    for (int k = 0; k <= kMarkovVar; ++k)
+      if (f.on[k]) terms += (terms.empty() ? "" : " + ") + std::string(kShort[k]);
+    return terms;
   }
 
   // The valid candidate of least score among the solved ones: the best
@@ -566,7 +636,9 @@ class TermSelector {
   }
 
   const std::vector<AdevPoint>& pts_;
+  const double rate_to_deg_h_;
   const std::vector<double> avar_;
+  std::string curve_choice_;
   const bool model_filter_;
   const Fit start_;
   Eigen::MatrixXd rho_;
@@ -816,7 +888,7 @@ Fit DropFilteredPoints(double rate_to_deg_h, bool model_filter, Fit best, std::v
     if (!(below > std::max(3.0 * LnSd(first), 0.01))) break;
     *pts = rest;
     best = without;
-    out->alternative = selector.Alternative(without);
+    out->alternative = selector.CurveChoice().empty() ? selector.Alternative(without) : selector.CurveChoice();
     char text[240];
     std::snprintf(text, sizeof text,
                   "taus up to %g s left out: below the white-noise line of the octaves above them or below the "
@@ -840,7 +912,7 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_
   if (pts.size() < 2) return out;
   TermSelector selector(pts, rate_to_deg_h, model_filter);
   Fit best = selector.Choose();
-  out.alternative = selector.Alternative(best);
+  out.alternative = selector.CurveChoice().empty() ? selector.Alternative(best) : selector.CurveChoice();
   // Where the filter's mark is fitted, the points past the cut are its to
   // explain: dropping those below the model of the points above them would
   // choose the realizations whose mark looks smallest, and bias N.

@@ -11,6 +11,9 @@
 #include <cmath>
 #include <deque>
 #include <random>
+#include <string>
+
+#include <boost/math/distributions/chi_squared.hpp>
 
 #include "calib/noise.h"
 #include "calib/outliers.h"
@@ -329,34 +332,69 @@ TEST(MemsNoise, HeldSamplesAreLeftOutAndTheTermsFitTheRest) {
   EXPECT_GE(gc.missed, 10) << gc.MissedText();
 }
 
-// The shape of a real MEMS log (1e6 samples at 100 Hz): white noise to 80 s,
-// a floor of 30 deg/h, then 43, 49 and 74 at 655, 1311 and 2621 s, where the
-// edf is 16, 7 and 3. A rate random walk lowers chi2 by 6.3, under the 1%
-// point of chi2(1): N + B stays, and the notes name the alternative that fits
-// nearly as well, N + B + K.
-TEST(MemsNoise, AnAlternativeThatFitsNearlyAsWellIsNamed) {
+// A real MEMS log's Allan curve (1e6 samples at 100 Hz, octaves from 10
+// ms): white noise of N below `from_s`, then the given deviations (deg/h),
+// each with the edf and the chi-square 68% bounds gyrocal allan gives it.
+std::vector<AdevPoint> RealMemsCurve(double n_deg_rt_h, double b_deg_h, double from_s, const std::vector<double>& tail) {
   NoiseTerms t;
-  t[kN_deg_rt_h] = 4.47;
-  t[kB_deg_h] = 40;
-  const std::vector<double> tail = {30, 30, 43, 49, 74};  // from 163.84 s
+  t[kN_deg_rt_h] = n_deg_rt_h;
+  t[kB_deg_h] = b_deg_h;
   std::vector<AdevPoint> adev;
   const int64_t n = 1000000;
-  for (int k = 0; k <= 18; ++k) {
+  const int first_tail = static_cast<int>(std::lround(std::log2(from_s / 0.01)));
+  for (int k = 0; k < first_tail + static_cast<int>(tail.size()); ++k) {
     AdevPoint p;
     p.m = int64_t{1} << k;
     p.tau_s = 0.01 * static_cast<double>(p.m);
-    p.adev = k >= 14 ? tail[k - 14] : std::sqrt(NoiseAvar_deg_h2(t, p.tau_s));
+    p.adev = k >= first_tail ? tail[k - first_tail] : std::sqrt(NoiseAvar_deg_h2(t, p.tau_s));
     p.alpha = p.adev * p.adev > 2 * TermAvar_deg_h2(t, kN_deg_rt_h, p.tau_s) ? -1 : 0;
     p.edf = std::max(1.0, GreenhallEdf(p.alpha, p.m, n + 1));
-    p.adev_lo = p.adev * (1 - std::sqrt(0.5 / p.edf));
-    p.adev_hi = p.adev * (1 + std::sqrt(0.5 / p.edf));
+    const boost::math::chi_squared chi(p.edf);
+    const double ci = 0.6826894921370859;
+    p.adev_lo = p.adev * std::sqrt(p.edf / boost::math::quantile(chi, 1 - 0.5 * (1 - ci)));
+    p.adev_hi = p.adev * std::sqrt(p.edf / boost::math::quantile(chi, 0.5 * (1 - ci)));
     adev.push_back(p);
   }
-  const NoiseFitResult f = FitNoiseTerms(adev, 1.0);
+  return adev;
+}
+
+std::string Terms(const NoiseFitResult& f) {
+  std::string out;
   for (int k = 0; k < kNoiseSize; ++k)
-    EXPECT_EQ(!f.terms[k].undetermined, k == kN_deg_rt_h || k == kB_deg_h) << kNoise[k].key;
-  EXPECT_NE(f.alternative.find("N + B + K fits nearly as well"), std::string::npos) << f.alternative;
+    if (!f.terms[k].undetermined) out += std::string(out.empty() ? "" : " ") + kNoise[k].key;
+  return out;
+}
+
+// Shape (b) of a real log: white noise to 80 s, a floor of 30 deg/h, then
+// 43, 49 and 74 at 655, 1311 and 2621 s, where the edf is 16, 7 and 3. N + B
+// misses the last of them by 0.36x, the one before by 0.54x; a rate random
+// walk lowers chi2 by 6.3, just under the 1% point of chi2(1). The model
+// that meets the curve is kept, and the note says which was passed over.
+TEST(MemsNoise, ARiseAtTheLastOctavesIsARateRandomWalk) {
+  const std::vector<AdevPoint> adev = RealMemsCurve(4.47, 40, 163.84, {30, 30, 43, 49, 74});
+  const NoiseFitResult f = FitNoiseTerms(adev, 1.0);
+  EXPECT_EQ(Terms(f), "N_deg_rt_h B_deg_h K_deg_h_rt_h");
+  const NoiseModelCheck check = CheckNoiseModel(adev, 1.0, f);
+  EXPECT_LE(check.missed, 1) << check.MissedText();
+  for (size_t i = adev.size() - 3; i < adev.size(); ++i) {
+    const TauCheck& t = check.taus[i];
+    EXPECT_FALSE(t.missed) << t.tau_s << " s: model/data " << t.Ratio();
+  }
+  EXPECT_NE(f.alternative.find("N + B + K chosen over N + B"), std::string::npos) << f.alternative;
+}
+
+// Shape (c): a flat floor of 31-39 deg/h from 40 s to 2621 s, wandering as
+// a real floor does. A Gauss-Markov bump could follow the wander and fall
+// away from the last point; B meets every point with one parameter fewer.
+TEST(MemsNoise, AFlatFloorIsBiasInstabilityNotAGaussMarkovBump) {
+  const std::vector<AdevPoint> adev = RealMemsCurve(2.4, 45, 40.96, {38, 36, 37, 39, 38, 34, 31});
+  const NoiseFitResult f = FitNoiseTerms(adev, 1.0);
+  EXPECT_EQ(Terms(f), "N_deg_rt_h B_deg_h") << f.alternative;
+  const NoiseModelCheck check = CheckNoiseModel(adev, 1.0, f);
+  EXPECT_EQ(check.missed, 0) << check.MissedText();
+  EXPECT_GT(std::sqrt(ModelAvar_deg_h2(f, adev.back().tau_s)) / adev.back().adev, 0.75);
 }
 
 }  // namespace
 }  // namespace gyrocal
+
