@@ -1,5 +1,7 @@
 #include "calib/outliers.h"
 
+#include "calib/samples.h"
+
 #include <algorithm>
 #include <cmath>
 #include <thread>
@@ -52,19 +54,9 @@ RobustLine FitRobustLine(const double* x, size_t n) {
   return line;
 }
 
-}  // namespace
-
-void OutlierScan::Merge(const OutlierScan& block, size_t keep_first) {
-  if (robust_sigma == 0) robust_sigma = block.robust_sigma;
-  count += block.count;
-  clipped += block.clipped;
-  largest_sigmas = std::max(largest_sigmas, block.largest_sigmas);
-  for (int64_t i : block.first)
-    if (first.size() < keep_first) first.push_back(i);
-}
-
-OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t offset, size_t keep_first,
-                             std::vector<unsigned char>* flags) {
+// The scan of one block against its robust line (ScanOutlierBlock).
+OutlierScan ScanBlockLine(double* x, size_t n, double k, bool clip, int64_t offset, size_t keep_first,
+                          std::vector<unsigned char>* flags) {
   OutlierScan s;
   s.k = k;
   if (flags) flags->assign(n, 0);
@@ -85,6 +77,25 @@ OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t o
       ++s.clipped;
     }
   }
+  return s;
+}
+
+}  // namespace
+
+void OutlierScan::Merge(const OutlierScan& block, size_t keep_first) {
+  if (robust_sigma == 0) robust_sigma = block.robust_sigma;
+  count += block.count;
+  clipped += block.clipped;
+  largest_sigmas = std::max(largest_sigmas, block.largest_sigmas);
+  sum += block.sum;
+  for (int64_t i : block.first)
+    if (first.size() < keep_first) first.push_back(i);
+}
+
+OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t offset, size_t keep_first,
+                             std::vector<unsigned char>* flags) {
+  OutlierScan s = ScanBlockLine(x, n, k, clip, offset, keep_first, flags);
+  s.sum = SumOf(x, n);  // the block still in cache
   return s;
 }
 

@@ -34,6 +34,7 @@ struct OutlierScan {
   std::vector<int64_t> first;  // the indices of the first few
   double robust_sigma = 0;   // the first block's scale (for messages; 0: none)
   double largest_sigmas = 0; // the farthest sample, in its block's scales
+  double sum = 0;            // of the samples scanned, after any clip (a mean for free)
   // Adds the scan of a later block (its indices already offset).
   void Merge(const OutlierScan& block, size_t keep_first = 5);
 };

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <thread>
 
 namespace gyrocal {
 
@@ -15,25 +16,54 @@ void ResizeLarge(Samples* v, size_t n) {
   if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
-void RateToPhaseInPlace(double* x, size_t n, double tau0_s) {
-  // The mean by blocks (plain double arithmetic, exact enough for any bias),
-  // then the cumulative sum of the residuals written over the rates: the
-  // phase reuses the rates' memory.
+double SumOf(const double* x, size_t n) {
+  // By blocks of 4096 (plain double arithmetic, exact enough for any bias;
+  // four partial sums, so that the adds do not wait on each other).
   const size_t block = 4096;
-  double mean = 0;
+  double total = 0;
   for (size_t b = 0; b < n; b += block) {
-    double s = 0;
-    for (size_t k = b; k < std::min(n, b + block); ++k) s += x[k];
-    mean += s;
+    const size_t stop = std::min(n, b + block);
+    double s[4] = {0, 0, 0, 0};
+    size_t k = b;
+    for (; k + 4 <= stop; k += 4)
+      for (int j = 0; j < 4; ++j) s[j] += x[k + j];
+    for (; k < stop; ++k) s[0] += x[k];
+    total += (s[0] + s[1]) + (s[2] + s[3]);
   }
-  mean /= static_cast<double>(n);
-  double acc = 0;
-  for (size_t k = 0; k < n; ++k) {
+  return total;
+}
+
+namespace {
+
+// x[begin, end) replaced by the running sum of (x - mean) tau0 from `acc`;
+// returns the sum past the last. Not inlined: inlined beside a thread's
+// start, GCC keeps the running sum in memory, three times slower.
+[[gnu::noinline]] double CumulateInPlace(double* x, size_t begin, size_t end, double mean, double tau0_s, double acc) {
+  for (size_t k = begin; k < end; ++k) {
     const double y = x[k];
     x[k] = acc;
     acc += (y - mean) * tau0_s;
   }
-  x[n] = acc;
+  return acc;
+}
+
+}  // namespace
+
+void RateToPhaseAboutMean(double* x, size_t n, double tau0_s, double mean) {
+  // The cumulative sum of the residuals written over the rates: the phase
+  // reuses the rates' memory. A long series is done in two halves on two
+  // threads, the second started from the first's sum.
+  const size_t half = n >= (size_t{1} << 20) ? n / 2 : n;
+  const double second_start = (SumOf(x, half) - mean * static_cast<double>(half)) * tau0_s;
+  double end_acc = second_start;
+  std::thread rest([&] { end_acc = CumulateInPlace(x, half, n, mean, tau0_s, second_start); });
+  const double first_end = CumulateInPlace(x, 0, half, mean, tau0_s, 0.0);
+  rest.join();
+  x[n] = half == n ? first_end : end_acc;
+}
+
+void RateToPhaseInPlace(double* x, size_t n, double tau0_s) {
+  RateToPhaseAboutMean(x, n, tau0_s, SumOf(x, n) / static_cast<double>(n));
 }
 
 void RateToPhaseInPlace(Samples* v, double tau0_s) {

@@ -79,6 +79,10 @@ void ResizeLarge(Samples* v, size_t n);
 void RateToPhaseInPlace(Samples* rate_then_phase, double tau0_s);
 // The same over x[0 .. n), the phase's last point written to x[n].
 void RateToPhaseInPlace(double* x, size_t n, double tau0_s);
+// The same about a mean already known (an outlier scan's sum / n).
+void RateToPhaseAboutMean(double* x, size_t n, double tau0_s, double mean);
+// The sum of x[0 .. n), by blocks (exact enough for any bias).
+double SumOf(const double* x, size_t n);
 
 // Samples missing in a step between two rows of a series sampled every
 // interval_s: none for a step up to 1.5 intervals, else the whole intervals

@@ -60,10 +60,11 @@ void JudgeModel(const AllanAnalysisOptions& o, AllanAnalysis* out) {
                        MessageNumber(out->sigma_inflation));
 }
 
-// The deviation of x[0..n) (x[n] free); the phase is written over it.
-std::vector<AdevPoint> Deviation(double* x, size_t n, double tau0_s, const std::vector<int64_t>& ms,
+// The deviation of x[0..n) (x[n] free) of the given mean; the phase is
+// written over it.
+std::vector<AdevPoint> Deviation(double* x, size_t n, double tau0_s, double mean, const std::vector<int64_t>& ms,
                                  const AllanAnalysisOptions& o) {
-  RateToPhaseInPlace(x, n, tau0_s);
+  RateToPhaseAboutMean(x, n, tau0_s, mean);
   const std::vector<AdevPoint> adev = AllanDeviation(SeriesView(x, n + 1), tau0_s, ms, o.threads);
   if (adev.empty()) throw Error(o.source, 0, "no Allan deviation could be computed");
   bool all_zero = true;
@@ -152,7 +153,7 @@ AllanAnalysis AnalyseAllan(double* x, size_t n, double tau0_s, const AllanAnalys
   if (n < 3) throw Error(o.source, 0, "too few samples for an Allan deviation (" + std::to_string(n) + ")");
   ScanAndClip(x, n, tau0_s, o, &out);
   const std::vector<int64_t> ms = ChooseAveragingFactors(o, static_cast<int64_t>(n), tau0_s, &out.warnings);
-  out.adev = Deviation(x, n, tau0_s, ms, o);
+  out.adev = Deviation(x, n, tau0_s, out.outliers.sum / static_cast<double>(n), ms, o);
   out.fit = FitNoiseTerms(out.adev, o.rate_to_deg_h, o.fit);
   out.check = CheckNoiseModel(out.adev, o.rate_to_deg_h, out.fit);
   JudgeModel(o, &out);

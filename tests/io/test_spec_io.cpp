@@ -45,7 +45,7 @@ Spec FullSpec() {
   for (size_t i = 0; i < s.noise.size(); ++i) s.noise[i].value = 0.3 * (i + 1) / 3.0;
   s.provenance = ProvenanceSection{};
   s.provenance->plan = "p.yaml";
-  s.provenance->data.push_back({"d.csv", "0011", 12});  // a hash that reads as a number
+  s.provenance->data.push_back({"d.csv", "0011", 12, std::nullopt});  // a hash that reads as a number
   s.extra.emplace_back("lab_notes", R"({"operator":"A. N. Other","table":"0042","runs":3})");
   return s;
 }
