@@ -538,31 +538,52 @@ class TermSelector {
     return n;
   }
 
+  // Whether the model falls below the data beyond their bounds at one of
+  // the last two taus: the mark of a rise it leaves out.
+  bool MissesTheEndLow(const Fit& f) const {
+    for (size_t i = pts_.size() >= 2 ? pts_.size() - 2 : 0; i < pts_.size(); ++i) {
+      const double model = std::sqrt(ModelAvar(f, pts_[i].tau_s)), data = std::sqrt(avar_[i]);
+      if (model < data && Missed(model, data, pts_[i].adev_lo * rate_to_deg_h_, pts_[i].adev_hi * rate_to_deg_h_))
+        return true;
+    }
+    return false;
+  }
+
   // The score's choice, checked against the curve. Two rules:
-  //  - A model that misses two or more points gives way to one that misses
-  //    at most one, when the data nearly pass its extra terms (score within
-  //    the test's threshold): a rise of the last octaves that the 1% test
-  //    alone leaves out (one missed point stays scatter, as a flicker
-  //    record's last point often is). Only K or R may be added, and its
-  //    terms need be 1 sigma from zero.
-  //  - A model gives way to one of fewer parameters that misses fewer
-  //    points: a Gauss-Markov bump fitted to a flat floor whose last point
-  //    it then misses, where B meets them all.
+  //  - A model that misses two or more points, one of them below the data
+  //    at the last two taus, gives way to the same with K or R added when
+  //    that misses at most one and passes the 5% test (chi2 lower by 3.84;
+  //    the 1% test alone leaves out a rise of the last octaves, where the
+  //    edf is few). One missed point stays scatter, as a flicker record's
+  //    last point often is; a hump in the middle is no rise. Its terms need
+  //    be 1 sigma from zero.
+  //  - A model that misses three or more points gives way to one that fits
+  //    better (lower chi2) and misses at most half as many: under a large
+  //    overdispersion the penalty per parameter outweighs a misfit that
+  //    sits at half the curve.
+  // The pick misses fewest, then scores least.
+  static constexpr double kRiseChi2 = 3.841458820694124;  // chi-square(1) quantile at 0.95
   Fit MeetingTheCurve(const Fit& best) {
     const int misses = Misses(best);
+    const bool end_low = MissesTheEndLow(best);
     const Fit* pick = nullptr;
+    int pick_misses = misses;
     for (Fit& f : cands_) {
       if (!f.ok || SameTerms(f, best)) continue;
       const int f_misses = Misses(f);
-      const bool fits_rise =
-          misses >= 2 && f_misses <= 1 && AddsOnlyRise(best, f) && Score(f) < Score(best) + kTermTestChi2;
-      const bool simpler = f.Params() < best.Params() && f_misses < misses;
-      if ((!fits_rise && !simpler) || (pick && Score(f) >= Score(*pick))) continue;
+      const bool fits_rise = misses >= 2 && f_misses <= 1 && end_low && AddsOnlyRise(best, f) &&
+                             (best.chi2 - f.chi2) / overdispersion_ >= kRiseChi2;
+      const bool meets = misses >= 3 && 2 * f_misses <= misses && f.chi2 < best.chi2;
+      if (!fits_rise && !meets) continue;
+      if (pick && (f_misses > pick_misses || (f_misses == pick_misses && Score(f) >= Score(*pick)))) continue;
       if (!f.have_sd) Covariance(pts_, *points_, &f);
       // The rise is in the last octaves, whose edf is few: there its term
       // cannot stand out of one point's scatter, only of theirs together
       // (the chi2 it gains), and 1 sigma from zero is asked of it.
-      if (simpler ? Valid(f) : Valid(f, 1.0, false)) pick = &f;
+      if (fits_rise ? Valid(f, 1.0, false) : Valid(f)) {
+        pick = &f;
+        pick_misses = f_misses;
+      }
     }
     if (!pick) return best;
     char text[200];

@@ -395,6 +395,19 @@ TEST(MemsNoise, AFlatFloorIsBiasInstabilityNotAGaussMarkovBump) {
   EXPECT_GT(std::sqrt(ModelAvar_deg_h2(f, adev.back().tau_s)) / adev.back().adev, 0.75);
 }
 
+// White noise to 20 s, then a floor of 34-42 deg/h from 40 s. Under the
+// overdispersion of that misfit, N + K scores best but misses 7 of the 19
+// taus (3.6x at the last); N + Gauss-Markov fits better and misses 2, and is
+// kept, the note naming the model passed over.
+TEST(MemsNoise, TheModelThatMeetsTheCurveIsKeptOverTheBestScore) {
+  const std::vector<AdevPoint> adev = RealMemsCurve(2.4, 0, 40.96, {34, 35, 37, 40, 38, 35, 42});
+  const NoiseFitResult f = FitNoiseTerms(adev, 1.0);
+  EXPECT_EQ(Terms(f), "N_deg_rt_h markov_sigma_deg_h markov_tau_s") << f.alternative;
+  const NoiseModelCheck check = CheckNoiseModel(adev, 1.0, f);
+  EXPECT_LE(check.missed, 2) << check.MissedText();
+  EXPECT_NE(f.alternative.find("chosen over N + K"), std::string::npos) << f.alternative;
+}
+
 }  // namespace
 }  // namespace gyrocal
 
