@@ -10,6 +10,7 @@ gyrocal_library(calib SOURCES
   noise.cpp
   observations.cpp
   outliers.cpp
+  progress_hook.cpp
   output_kind.cpp
   params.cpp
   plausibility.cpp

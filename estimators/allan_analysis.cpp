@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "calib/error.h"
+#include "calib/progress_hook.h"
 #include "calib/observations.h"
 #include "calib/plan.h"
 #include "calib/simulate.h"
@@ -152,12 +153,15 @@ AllanAnalysis AnalyseAllan(double* x, size_t n, double tau0_s, const AllanAnalys
   out.samples = static_cast<int64_t>(n);
   if (n < 3) throw Error(o.source, 0, "too few samples for an Allan deviation (" + std::to_string(n) + ")");
   ScanAndClip(x, n, tau0_s, o, &out);
+  ReportProgress("allan", 0.25);
   const std::vector<int64_t> ms = ChooseAveragingFactors(o, static_cast<int64_t>(n), tau0_s, &out.warnings);
   out.adev = Deviation(x, n, tau0_s, out.outliers.sum / static_cast<double>(n), ms, o);
+  ReportProgress("allan", 0.7);
   out.fit = FitNoiseTerms(out.adev, o.rate_to_deg_h, o.fit);
   out.check = CheckNoiseModel(out.adev, o.rate_to_deg_h, out.fit);
   JudgeModel(o, &out);
   if (!out.fit.alternative.empty()) out.notes.push_back(out.fit.alternative);
+  ReportProgress("allan", 1.0);
   return out;
 }
 

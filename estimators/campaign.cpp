@@ -7,6 +7,7 @@
 
 #include "calib/error.h"
 #include "calib/plausibility.h"
+#include "calib/progress_hook.h"
 #include "calib/units.h"
 #include "estimators/allan_analysis.h"
 #include "estimators/data_faults.h"
@@ -340,13 +341,16 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   // Without a nominal, the Allan analysis of the plan's allan station is the
   // noise model (coloured noise correlates the bins; their own scatter only
   // sees white noise).
+  ReportProgress("fit", 0.0);
   out.allan = AnalyseAllanStation(plan, in, &out.runs.front().observations);
+  ReportProgress("fit", 0.2);
   FitOptions options = in.options;
   if (!in.nominal && out.allan && !options.noise_model && AnyTerm(DetectedTerms(out.allan->fit))) {
     options.noise_model = DetectedTerms(out.allan->fit);
     options.noise_model_source = "the noise terms of the Allan analysis of station " + out.allan->station;
   }
   if (!FitRuns(plan, in, full_scale_deg_s, options, &out)) return out;
+  ReportProgress("fit", 0.5);
   std::vector<std::string> check_notes;
   CheckRunsRateSign(plan, in, units::DegSToDegH(full_scale_deg_s), options, &out, &check_notes);
   if (!in.nominal && AddCampaignFlicker(plan, out, units::DegSToDegH(full_scale_deg_s), &options, &check_notes) &&
@@ -356,9 +360,11 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   bool refit = false;
   const FitOptions shared = SharedTerms(options, out.runs, &refit);
   if (refit && !FitRuns(plan, in, full_scale_deg_s, shared, &out)) return out;
+  ReportProgress("fit", 0.9);
   out.converged = true;
   out.estimate = CombineRuns(out.runs);
   MakeSpec(in, full_scale_deg_s, options, shared, std::move(check_notes), &out);
+  ReportProgress("fit", 1.0);
   return out;
 }
 

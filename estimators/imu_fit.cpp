@@ -11,6 +11,7 @@
 
 #include "calib/error.h"
 #include "calib/kinematics.h"
+#include "calib/progress_hook.h"
 #include "calib/units.h"
 #include "estimators/allan_analysis.h"
 #include "estimators/imu_fit_detail.h"
@@ -721,7 +722,9 @@ ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptio
   if (plan.procedure == ImuProcedure::kKnownRotations) return FitKnownRotations(plan, s, options);
   ImuFit fit;
   fit.gravity_m_s2 = plan.gravity_m_s2;
+  ReportProgress("IMU fit", 0.0);
   PoseChoice choice = ChoosePoses(plan, s, options, plan.gravity_m_s2);
+  ReportProgress("IMU fit", 0.3);
   CheckInitialInterval(plan, s, choice.poses);
   CheckAccelScale(s.path, choice.accel);
   CheckDirections(s.path, choice.poses, choice.accel);
@@ -737,6 +740,7 @@ ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptio
   cal.acc_noise_density_m_s2_rt_hz = AccelNoiseDensity(s, ss.poses.front(), choice.accel);
   const GyroStages st = RunGyroStages(ss, &cal, plan.g_sensitivity != GSensitivity::kNone, options.select_terms);
   CheckGyroSigns(s.path, cal.gyro);
+  ReportProgress("IMU fit", 0.7);
   fit.gyro_covariance = st.axes.covariance + AccelPart(plan, s, ss, choice.accel, st.outputs_terms, st.axes.g);
   fit.gyro_rms_mrad = st.axes.rms_mrad;
   fit.poses = ss.poses;

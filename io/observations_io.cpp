@@ -1,6 +1,7 @@
 #include "io/observations_io.h"
 
 #include <cmath>
+#include <filesystem>
 #include <unordered_map>
 
 #include "calib/bin_accumulator.h"
@@ -11,6 +12,7 @@
 #include "io/csv.h"
 #include "io/log_import.h"
 #include "io/number.h"
+#include "io/progress.h"
 #include "io/sha256.h"
 #include "calib/output_kind.h"
 
@@ -33,7 +35,8 @@ class ObservationReader {
         data_(data_path, [this](const char* p, size_t n) { hash_.Update(p, n); }, options.axis),
         cols_(data_.columns()),
         acc_(plan, options),
-        dt_(1.0 / plan.sample_rate_hz) {
+        dt_(1.0 / plan.sample_rate_hz),
+        progress_("reading " + data_path, FileBytes(data_path)) {
     if (cols_.output_kind == OutputKind::kPulses && !plan.S0_arcsec_per_pulse)
       throw Error(plan.path, 0, "pulses data needs 'S0_arcsec_per_pulse' in the plan");
     for (size_t i = 0; i < plan.stations.size(); ++i) index_[plan.stations[i].id] = static_cast<int>(i);
@@ -55,7 +58,9 @@ class ObservationReader {
       AddRow(si, row);
       prev_t_ = row.time_s;
       first_ = false;
+      progress_.Update(data_.csv().bytes_read());
     }
+    progress_.Finish();
     if (obs_.rows == 0) throw Error(path_, 0, "no data rows");
     obs_.first_time_s = t0_;
     obs_.sha256 = hash_.HexDigest();
@@ -181,11 +186,17 @@ class ObservationReader {
 
   const Plan& plan_;
   const std::string path_;
+  static int64_t FileBytes(const std::string& path) {
+    std::error_code size_error;
+    return static_cast<int64_t>(std::filesystem::file_size(path, size_error));
+  }
+
   Sha256 hash_;
   DataReader data_;
   const DataColumns& cols_;
   BinAccumulator acc_;
   const double dt_;
+  Progress progress_;
   std::unordered_map<std::string, int> index_;
   Observations obs_;
   std::vector<int> allan_slot_;

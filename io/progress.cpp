@@ -1,5 +1,7 @@
 #include "io/progress.h"
 
+#include "calib/progress_hook.h"
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -11,7 +13,8 @@ Progress::Progress(std::string label, int64_t total)
     : label_(std::move(label)),
       total_(total > 0 ? total : 1),
       step_(total_ / 1000 > 0 ? total_ / 1000 : 1),
-      enabled_(::isatty(STDERR_FILENO) && std::getenv("CI") == nullptr),
+      drawn_(::isatty(STDERR_FILENO) && std::getenv("CI") == nullptr),
+      hooked_(HasProgressHook()),
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
 
@@ -19,6 +22,8 @@ Progress::~Progress() { Finish(); }
 
 void Progress::Draw(int64_t done) {
   last_done_ = done;
+  if (hooked_) ReportProgress(label_, static_cast<double>(done) / static_cast<double>(total_));
+  if (!drawn_) return;
   const auto now = std::chrono::steady_clock::now();
   if (now - last_draw_ < std::chrono::milliseconds(100)) return;
   last_draw_ = now;
@@ -30,7 +35,7 @@ void Progress::Draw(int64_t done) {
 }
 
 void Progress::Finish() {
-  if (!enabled_ || finished_) return;
+  if (!drawn_ || finished_) return;
   finished_ = true;
   if (last_draw_ != start_) std::fprintf(stderr, "\r%*s\r", static_cast<int>(label_.size() + 30), "");
 }

@@ -1,5 +1,6 @@
 // progress.h: a progress line on stderr when stderr is a terminal; silent in
-// pipes, files and CI.
+// pipes, files and CI. Where a progress hook is installed (calib/
+// progress_hook.h: the Python bindings), each step goes to it as well.
 #pragma once
 
 #include <chrono>
@@ -14,7 +15,7 @@ class Progress {
   ~Progress();
   // Cheap to call often: redraws at most ten times a second.
   void Update(int64_t done) {
-    if (enabled_ && (done - last_done_) >= step_) Draw(done);
+    if ((drawn_ || hooked_) && (done - last_done_) >= step_) Draw(done);
   }
   void Finish();
 
@@ -24,7 +25,8 @@ class Progress {
   int64_t total_;
   int64_t step_;
   int64_t last_done_ = 0;
-  bool enabled_;
+  bool drawn_;   // on a terminal's stderr
+  bool hooked_;  // a progress hook is installed
   bool finished_ = false;
   std::chrono::steady_clock::time_point start_, last_draw_;
 };

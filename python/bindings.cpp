@@ -7,6 +7,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +16,7 @@
 #include "calib/accept.h"
 #include "calib/error.h"
 #include "calib/output_kind.h"
+#include "calib/progress_hook.h"
 #include "calib/simulate.h"
 #include "calib/units.h"
 #include "estimators/allan_analysis.h"
@@ -38,6 +41,24 @@ namespace py = pybind11;
 namespace gyrocal {
 namespace {
 
+// The hook of one call (calib/progress_hook.h): Python's pending signals are
+// checked at each report, so Ctrl-C stops the work with KeyboardInterrupt;
+// the user's callback, if any, hears of it at most ten times a second and
+// at each stage's end. Installed while the GIL is held; the work calls it
+// from this thread, which takes the GIL back for it.
+ProgressHook PythonHook(py::object callback) {
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>();
+  return [callback = std::move(callback), last](const std::string& stage, double fraction) {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    if (callback.is_none()) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (fraction < 1 && now - *last < std::chrono::milliseconds(100)) return;
+    *last = now;
+    callback(stage, fraction);
+  };
+}
+
 py::array_t<double> ToArray(const std::vector<double>& v) {
   py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
   std::copy(v.begin(), v.end(), a.mutable_data());
@@ -55,7 +76,7 @@ TauSpacing SpacingOf(const std::string& taus) {
 // analysis works on one buffer of its own, the phase's).
 py::dict Allan(py::array_t<double, py::array::c_style | py::array::forcecast> rate, double sample_rate_hz,
                py::object taus, const std::string& unit, std::optional<double> clip_outliers,
-               std::optional<double> tau_min_s, int threads) {
+               std::optional<double> tau_min_s, int threads, py::object progress) {
   if (!(sample_rate_hz > 0)) throw Error("sample_rate_hz must be positive");
   if (rate.ndim() != 1) throw Error("rate must be a 1-D array");
   AllanAnalysisOptions o;
@@ -77,6 +98,7 @@ py::dict Allan(py::array_t<double, py::array::c_style | py::array::forcecast> ra
   o.source = "array";
   const size_t n = static_cast<size_t>(rate.size());
   AllanAnalysis a;
+  const ProgressHookScope hook(PythonHook(std::move(progress)));
   {
     py::gil_scoped_release unlocked;
     Samples work;
@@ -160,7 +182,9 @@ py::dict FitImu(const std::string& plan_path, const std::string& data_path, bool
 // The campaign fit of files, as `gyrocal fit` runs it; the spec as JSON
 // text, the notes, and the converged flag.
 py::dict Fit(const std::string& plan_path, const std::vector<std::string>& data_paths, const std::string& nominal_path,
-             std::optional<double> clip_outliers, const std::vector<std::string>& exclude, bool all_terms) {
+             std::optional<double> clip_outliers, const std::vector<std::string>& exclude, bool all_terms,
+             py::object progress) {
+  const ProgressHookScope hook(PythonHook(std::move(progress)));
   if (IsImuPlanFile(plan_path)) {
     if (data_paths.size() != 1) throw Error(plan_path, 0, "an IMU session is one log");
     return FitImu(plan_path, data_paths.front(), all_terms);
@@ -285,7 +309,9 @@ py::dict SimulateTriadColumns(const std::string& spec_path, const Plan& plan, co
   return out;
 }
 
-py::dict Simulate(const std::string& spec_path, const std::string& plan_path, uint64_t seed, const std::string& output) {
+py::dict Simulate(const std::string& spec_path, const std::string& plan_path, uint64_t seed, const std::string& output,
+                  py::object progress) {
+  const ProgressHookScope hook(PythonHook(std::move(progress)));
   const Plan plan = ReadPlan(plan_path);
   SimulateOptions o;
   o.seed = seed;
@@ -298,15 +324,19 @@ py::dict Simulate(const std::string& spec_path, const std::string& plan_path, ui
   const Spec spec = ReadSpec(spec_path);
   std::vector<double> t, value, temp;
   std::vector<std::string> station;
+  const int64_t total = plan.TotalSamples();
+  int64_t done = 0;
   {
     py::gil_scoped_release unlocked;
     SimulateRun(spec, plan, o, [&](int64_t, size_t si, double t_s, double v, double temp_C) {
+      if (++done % 65536 == 0) ReportProgress("simulate", static_cast<double>(done) / static_cast<double>(total));
       t.push_back(t_s);
       value.push_back(v);
       temp.push_back(temp_C);
       station.push_back(plan.stations[si].id);
     });
   }
+  ReportProgress("simulate", 1.0);
   py::dict out;
   out["time_s"] = ToArray(t);
   out["station"] = py::cast(station);
@@ -318,7 +348,8 @@ py::dict Simulate(const std::string& spec_path, const std::string& plan_path, ui
 // Compensation of a data file into another, as `gyrocal compensate` does;
 // plan_path (may be empty) gives the specific force by station.
 int64_t Compensate(const std::string& spec_path, const std::string& data_path, const std::string& out_path,
-                   const std::string& plan_path) {
+                   const std::string& plan_path, py::object progress) {
+  const ProgressHookScope hook(PythonHook(std::move(progress)));
   if (IsImuSpecFile(spec_path)) {
     const ImuCalibration cal = *ReadImuCalibration(spec_path);
     py::gil_scoped_release unlocked;
@@ -354,16 +385,16 @@ PYBIND11_MODULE(_gyrocal, m) {
   });
   m.def("allan", &Allan, py::arg("rate"), py::arg("sample_rate_hz"), py::arg("taus") = "octave",
         py::arg("unit") = "deg_h", py::arg("clip_outliers") = py::none(), py::arg("tau_min_s") = py::none(),
-        py::arg("threads") = 2);
+        py::arg("threads") = 2, py::arg("progress") = py::none());
   m.def("fit", &Fit, py::arg("plan_path"), py::arg("data_paths"), py::arg("nominal_path") = "",
         py::arg("clip_outliers") = py::none(), py::arg("exclude") = std::vector<std::string>{},
-        py::arg("all_terms") = false);
+        py::arg("all_terms") = false, py::arg("progress") = py::none());
   m.def("read_spec_json", &ReadSpecJson, py::arg("path"));
   m.def("write_spec_file", &WriteSpecFile, py::arg("from_path"), py::arg("to_path"), py::arg("format") = "yaml");
   m.def("accept", &Accept, py::arg("spec_path"), py::arg("limits_path"));
   m.def("plan_check", &PlanCheckOf, py::arg("plan_path"), py::arg("spec_path"));
   m.def("compensate", &Compensate, py::arg("spec_path"), py::arg("data_path"), py::arg("out_path"),
-        py::arg("plan_path") = "");
+        py::arg("plan_path") = "", py::arg("progress") = py::none());
   m.def("simulate", &Simulate, py::arg("spec_path"), py::arg("plan_path"), py::arg("seed") = 0,
-        py::arg("output") = "rate_deg_h");
+        py::arg("output") = "rate_deg_h", py::arg("progress") = py::none());
 }

@@ -49,7 +49,8 @@ class AllanResult:
         return "AllanResult(%d taus, terms %s)" % (len(self.tau_s), shown)
 
 
-def allan(rate, sample_rate_hz, taus="octave", unit="deg_h", clip_outliers=None, tau_min_s=None, threads=2):
+def allan(rate, sample_rate_hz, taus="octave", unit="deg_h", clip_outliers=None, tau_min_s=None, threads=2,
+          progress=None):
     """Allan deviation of a static rate series and its IEEE 952 noise terms.
 
     rate: 1-D numpy array (float64 and contiguous: read in place, not
@@ -57,8 +58,15 @@ def allan(rate, sample_rate_hz, taus="octave", unit="deg_h", clip_outliers=None,
     sample_rate_hz: Hz. taus: "octave", "decade", "all" or a list of taus in
     seconds. unit: the rate's, "deg_h", "deg_s" or "rad_s". clip_outliers: K,
     to set samples beyond K robust sigmas of their block's line to the line.
-    tau_min_s: fit the terms from this tau up. Returns an AllanResult."""
-    return AllanResult(_gyrocal.allan(rate, float(sample_rate_hz), taus, unit, clip_outliers, tau_min_s, int(threads)))
+    tau_min_s: fit the terms from this tau up. progress: see below. Returns
+    an AllanResult.
+
+    Long work: every call here that computes takes progress=f, called as
+    f(stage, fraction) (fraction of the stage, 0 to 1) at most ten times a
+    second and at each stage's end; Ctrl-C stops any of them with
+    KeyboardInterrupt. The GIL is released while the library computes."""
+    return AllanResult(_gyrocal.allan(rate, float(sample_rate_hz), taus, unit, clip_outliers, tau_min_s, int(threads),
+                                      progress))
 
 
 class _Files:
@@ -111,7 +119,7 @@ def _with_files(work):
         files.close()
 
 
-def fit(plan, data, nominal=None, clip_outliers=None, exclude=(), all_terms=False):
+def fit(plan, data, nominal=None, clip_outliers=None, exclude=(), all_terms=False, progress=None):
     """Fits the IEEE 952 model to a campaign, as `gyrocal fit` does.
 
     plan, nominal: a path or a dict in the file's form. data: a path, a
@@ -124,12 +132,13 @@ def fit(plan, data, nominal=None, clip_outliers=None, exclude=(), all_terms=Fals
     its nominal may be a triad's spec or one gyro's for all three. An IMU's
     plan without a table (sensor: imu, docs/imu.md) takes one session with
     time_s, acc_x_<u>.. and rate_x_<u>.. columns and returns the triad's spec
-    with its `accelerometer` and `imu_session` sections."""
+    with its `accelerometer` and `imu_session` sections. progress: as for
+    allan (stages "reading <file>" and "fit")."""
     def work(files):
         runs = data if isinstance(data, (list, tuple)) else [data]
         out = _gyrocal.fit(files.doc(plan), [files.data(d) for d in runs],
                            files.doc(nominal) if nominal is not None else "", clip_outliers, list(exclude),
-                           bool(all_terms))
+                           bool(all_terms), progress)
         if not out["converged"]:
             raise Error(out["failed"])
         return json.loads(out["spec_json"])
@@ -142,24 +151,26 @@ def plan_check(plan, spec):
     return _with_files(lambda files: _gyrocal.plan_check(files.doc(plan), files.doc(spec)))
 
 
-def simulate(spec, plan, seed=0, output="rate_deg_h"):
+def simulate(spec, plan, seed=0, output="rate_deg_h", progress=None):
     """A run of the gyro of `spec` over `plan`: a dict of numpy arrays
-    time_s, station (a list), the output column, temp_C."""
-    return _with_files(lambda files: _gyrocal.simulate(files.doc(spec), files.doc(plan), int(seed), output))
+    time_s, station (a list), the output column, temp_C. progress: as for
+    allan (stage "simulate")."""
+    return _with_files(lambda files: _gyrocal.simulate(files.doc(spec), files.doc(plan), int(seed), output, progress))
 
 
-def compensate(spec, data, plan=None):
+def compensate(spec, data, plan=None, progress=None):
     """The data compensated with the spec, as `gyrocal compensate` writes it:
     a dict of the output file's columns (numpy arrays; station as a list).
     plan: the stations' specific force, which a spec with g-terms needs. A
     triad's spec gives the rates in unit axes (rate_x_..., rate_y_..., rate_z_...);
     an IMU's spec (docs/imu.md) gives acc_x_m_s2.. and rate_x_deg_s.. in the
-    accelerometers' frame."""
+    accelerometers' frame. progress: as for allan (stage "compensate")."""
     import numpy as np
 
     def work(files):
         out = files.out("csv")
-        _gyrocal.compensate(files.doc(spec), files.data(data), out, files.doc(plan) if plan is not None else "")
+        _gyrocal.compensate(files.doc(spec), files.data(data), out, files.doc(plan) if plan is not None else "",
+                            progress)
         with open(out) as f:
             lines = [l.rstrip("\n") for l in f if not l.startswith("#")]
         header = lines[0].split(",")

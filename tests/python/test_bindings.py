@@ -167,3 +167,36 @@ def test_an_imu_without_a_table_fits_from_a_dataframe_as_the_program_does(tmp_pa
     still = slice(0, 2000)
     g = np.sqrt(comp["acc_x_m_s2"][still] ** 2 + comp["acc_y_m_s2"][still] ** 2 + comp["acc_z_m_s2"][still] ** 2)
     assert abs(g.mean() - 9.80739) < 0.003
+
+
+def test_long_work_reports_progress_and_ctrl_c_stops_it():
+    """A progress callback hears of each stage, its fractions rising to 1;
+    SIGINT during the work raises KeyboardInterrupt well before it would end,
+    and the module works again afterwards."""
+    import signal
+    import threading
+    import time
+
+    heard = []
+    gyrocal.fit(PLAN, DATA, progress=lambda stage, f: heard.append((stage, f)))
+    stages = [s for s, _ in heard]
+    assert any(s.startswith("reading ") for s in stages) and "allan" in stages and "fit" in stages
+    fit_fractions = [f for s, f in heard if s == "fit"]
+    assert fit_fractions == sorted(fit_fractions) and fit_fractions[-1] == 1.0
+    rate = np.random.default_rng(8).standard_normal(2_000_000)
+    seen = []
+    gyrocal.allan(rate, 100.0, progress=lambda stage, f: seen.append(f))
+    assert seen[-1] == 1.0
+
+    plan = os.path.join(SOURCE, "bench", "plans", "static_1e7.yaml")
+    start = time.monotonic()
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        gyrocal.simulate(SPEC, plan, seed=1)
+    stopped = time.monotonic() - start
+    timer.join()
+    # The whole run takes about 6 s here: stopped at the next report after
+    # the signal, not at the end.
+    assert stopped < 1.5, stopped
+    assert len(gyrocal.allan(rate[:100000], 100.0).tau_s) > 10  # usable again
