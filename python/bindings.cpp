@@ -33,6 +33,7 @@
 #include "calib/kinematics.h"
 #include "calib/triad.h"
 #include "estimators/imu_fit.h"
+#include "estimators/imu_plan_check.h"
 #include "estimators/triad_fit.h"
 #include "report/noise_table.h"
 
@@ -275,7 +276,49 @@ py::dict PlanCheckRows(const PlanCheck& check, int axis) {
   return out;
 }
 
-py::dict PlanCheckOf(const std::string& plan_path, const std::string& spec_path) {
+py::dict ExpectedSigmasOf(const ImuExpectedSigmas& e) {
+  py::dict out;
+  out["poses"] = e.poses;
+  out["session_s"] = e.session_s;
+  const auto axes = [](const std::array<double, 3>& v) {
+    py::dict d;
+    for (int i = 0; i < 3; ++i) d[kTriadAxisNames[i]] = v[i];
+    return d;
+  };
+  out["acc_scale_ppm"] = axes(e.acc_scale_ppm);
+  out["acc_bias_m_s2"] = axes(e.acc_bias_m_s2);
+  out["acc_angle_mrad"] = axes(e.acc_angle_mrad);
+  out["gyro_eps_K_ppm"] = axes(e.gyro_eps_K_ppm);
+  out["gyro_ia_mrad"] = axes(e.gyro_ia_mrad);
+  out["gyro_bias_deg_h"] = axes(e.gyro_bias_deg_h);
+  out["gyro_g_deg_h_per_g"] = axes(e.gyro_g_deg_h_per_g);
+  out["refused"] = e.refused;
+  out["refused_why"] = e.refused_why;
+  return out;
+}
+
+// An IMU session's plan (sensor: imu), as `gyrocal plan check` runs it:
+// sessions of its shape simulated from the nominal and fitted.
+py::dict ImuPlanCheckOf(const std::string& plan_path, const std::string& spec_path) {
+  const ImuPlan plan = ReadImuPlan(plan_path);
+  const TriadSpec gyros = ReadTriadOrGyroSpec(spec_path);
+  ImuPlanCheck check;
+  {
+    py::gil_scoped_release unlocked;
+    check = CheckImuPlan(plan, gyros);
+  }
+  py::dict out;
+  out["at_plan"] = ExpectedSigmasOf(check.at_plan);
+  py::list by_poses;
+  for (const ImuExpectedSigmas& e : check.by_poses) by_poses.append(ExpectedSigmasOf(e));
+  out["by_poses"] = by_poses;
+  out["acc_noise_m_s2"] = check.acc_noise_m_s2;
+  return out;
+}
+
+py::dict PlanCheckOf(const std::string& plan_path, const std::string& spec_path, py::object progress) {
+  const ProgressHookScope hook(PythonHook(std::move(progress)));
+  if (IsImuPlanFile(plan_path)) return ImuPlanCheckOf(plan_path, spec_path);
   const Plan plan = ReadPlan(plan_path);
   const TermSettings terms = plan.fit_terms;
   if (plan.sensor == Sensor::kSingle) return PlanCheckRows(CheckPlan(plan, ReadSpec(spec_path), ObservationOptions{}, &terms), -1);
@@ -392,7 +435,7 @@ PYBIND11_MODULE(_gyrocal, m) {
   m.def("read_spec_json", &ReadSpecJson, py::arg("path"));
   m.def("write_spec_file", &WriteSpecFile, py::arg("from_path"), py::arg("to_path"), py::arg("format") = "yaml");
   m.def("accept", &Accept, py::arg("spec_path"), py::arg("limits_path"));
-  m.def("plan_check", &PlanCheckOf, py::arg("plan_path"), py::arg("spec_path"));
+  m.def("plan_check", &PlanCheckOf, py::arg("plan_path"), py::arg("spec_path"), py::arg("progress") = py::none());
   m.def("compensate", &Compensate, py::arg("spec_path"), py::arg("data_path"), py::arg("out_path"),
         py::arg("plan_path") = "", py::arg("progress") = py::none());
   m.def("simulate", &Simulate, py::arg("spec_path"), py::arg("plan_path"), py::arg("seed") = 0,

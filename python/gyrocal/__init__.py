@@ -145,10 +145,17 @@ def fit(plan, data, nominal=None, clip_outliers=None, exclude=(), all_terms=Fals
     return _with_files(work)
 
 
-def plan_check(plan, spec):
+def plan_check(plan, spec, progress=None):
     """The 1-sigma a plan will give each parameter of a gyro like `spec`: a
-    dict by parameter key of {sigma, sigma_all_terms, fixed, undetermined}."""
-    return _with_files(lambda files: _gyrocal.plan_check(files.doc(plan), files.doc(spec)))
+    dict by parameter key of {sigma, sigma_all_terms, fixed, undetermined}
+    (a triad's plan: one such dict per gyro, "x", "y", "z"). An IMU
+    session's plan (sensor: imu) is simulated from the nominal and fitted,
+    as `gyrocal plan check` does: {"at_plan": ..., "by_poses": [...],
+    "acc_noise_m_s2"}, each entry the rms sigmas by axis (acc_scale_ppm,
+    acc_bias_m_s2, acc_angle_mrad, gyro_eps_K_ppm, gyro_ia_mrad,
+    gyro_bias_deg_h, gyro_g_deg_h_per_g) with its poses and session_s.
+    progress: as for allan."""
+    return _with_files(lambda files: _gyrocal.plan_check(files.doc(plan), files.doc(spec), progress))
 
 
 def simulate(spec, plan, seed=0, output="rate_deg_h", progress=None):

@@ -200,3 +200,17 @@ def test_long_work_reports_progress_and_ctrl_c_stops_it():
     # the signal, not at the end.
     assert stopped < 1.5, stopped
     assert len(gyrocal.allan(rate[:100000], 100.0).tau_s) > 10  # usable again
+
+
+def test_an_imu_plan_check_gives_the_programs_numbers():
+    plan = os.path.join(SOURCE, "testplans", "imu_free_rotation.yaml")
+    nominal = os.path.join(SOURCE, "data", "specs", "mems_gyro_nominal.yaml")
+    check = gyrocal.plan_check(plan, nominal)
+    r = run("plan", "check", "--plan", plan, "--spec", nominal)
+    assert r.returncode == 0, r.stderr
+    row = next(l for l in r.stdout.splitlines() if l.startswith("gyro eps_K, ppm"))
+    printed = [float(x) for x in row.split()[-3:]]
+    for axis, value in zip("xyz", printed):
+        assert float("%.3g" % check["at_plan"]["gyro_eps_K_ppm"][axis]) == value
+    assert [e["poses"] for e in check["by_poses"]] == [12, 24, 48]
+    assert check["at_plan"]["poses"] == 36 and check["at_plan"]["refused"] == 0
