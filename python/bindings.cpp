@@ -7,7 +7,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <charconv>
 #include <chrono>
+#include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
@@ -412,6 +414,55 @@ int64_t Compensate(const std::string& spec_path, const std::string& data_path, c
   return CompensateCsv(spec, data_path, out_path, options, "gyrocal.compensate (Python)").rows;
 }
 
+// Columns (numbers, or text such as the station) as the canonical CSV the
+// program reads, each number in its shortest form that reads back to the
+// same double (std::to_chars): a DataFrame's values reach the fit exactly,
+// through the program's own reader.
+void WriteColumnsCsv(const std::string& path, const std::vector<std::string>& names, const py::list& columns) {
+  if (names.empty() || names.size() != columns.size()) throw Error("data: no columns, or names and columns differ");
+  std::vector<py::array_t<double, py::array::c_style | py::array::forcecast>> numbers(names.size());
+  std::vector<std::vector<std::string>> texts(names.size());
+  std::vector<char> numeric(names.size(), 0);
+  size_t rows = 0;
+  for (size_t c = 0; c < names.size(); ++c) {
+    const py::array column = py::array::ensure(columns[c]);
+    numeric[c] = column && std::string("biuf").find(column.dtype().kind()) != std::string::npos;
+    if (numeric[c])
+      numbers[c] = columns[c].cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
+    else
+      texts[c] = columns[c].cast<std::vector<std::string>>();
+    const size_t n = numeric[c] ? static_cast<size_t>(numbers[c].size()) : texts[c].size();
+    if (c > 0 && n != rows) throw Error("data: column '" + names[c] + "' has " + std::to_string(n) + " rows, not " +
+                                        std::to_string(rows));
+    rows = n;
+  }
+  py::gil_scoped_release unlocked;
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw Error(path, 0, "cannot write");
+  std::string out;
+  for (size_t c = 0; c < names.size(); ++c) out += (c ? "," : "") + names[c];
+  out += '\n';
+  char number[32];
+  for (size_t r = 0; r < rows; ++r) {
+    for (size_t c = 0; c < names.size(); ++c) {
+      if (c) out += ',';
+      if (numeric[c]) {
+        const auto end = std::to_chars(number, number + sizeof number, numbers[c].data()[r]).ptr;
+        out.append(number, end);
+      } else {
+        out += texts[c][r];
+      }
+    }
+    out += '\n';
+    if (out.size() > (1 << 20)) {
+      std::fwrite(out.data(), 1, out.size(), f);
+      out.clear();
+    }
+  }
+  const bool ok = std::fwrite(out.data(), 1, out.size(), f) == out.size();
+  if (std::fclose(f) != 0 || !ok) throw Error(path, 0, "cannot write");
+}
+
 }  // namespace
 }  // namespace gyrocal
 
@@ -433,6 +484,7 @@ PYBIND11_MODULE(_gyrocal, m) {
         py::arg("clip_outliers") = py::none(), py::arg("exclude") = std::vector<std::string>{},
         py::arg("all_terms") = false, py::arg("progress") = py::none());
   m.def("read_spec_json", &ReadSpecJson, py::arg("path"));
+  m.def("write_columns_csv", &WriteColumnsCsv, py::arg("path"), py::arg("names"), py::arg("columns"));
   m.def("write_spec_file", &WriteSpecFile, py::arg("from_path"), py::arg("to_path"), py::arg("format") = "yaml");
   m.def("accept", &Accept, py::arg("spec_path"), py::arg("limits_path"));
   m.def("plan_check", &PlanCheckOf, py::arg("plan_path"), py::arg("spec_path"), py::arg("progress") = py::none());

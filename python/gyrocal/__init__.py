@@ -92,16 +92,11 @@ class _Files:
     def data(self, x):
         if isinstance(x, (str, os.PathLike)):
             return os.fspath(x)
+        # A DataFrame or a dict of arrays with the canonical columns, written
+        # with each number exact (shortest round trip) for the program's reader.
         path = self._name("csv")
-        if hasattr(x, "to_csv"):  # a pandas DataFrame with the canonical columns
-            x.to_csv(path, index=False, float_format="%.17g")
-            return path
-        columns = list(x.keys())
-        n = len(x[columns[0]])
-        with open(path, "w") as f:
-            f.write(",".join(columns) + "\n")
-            for i in range(n):
-                f.write(",".join(repr(float(x[c][i])) if c != "station" else str(x[c][i]) for c in columns) + "\n")
+        names = [str(c) for c in x.keys()]
+        _gyrocal.write_columns_csv(path, names, [_column(x[c]) for c in x.keys()])
         return path
 
     def out(self, ext):
@@ -109,6 +104,16 @@ class _Files:
 
     def close(self):
         self._dir.cleanup()
+
+
+def _column(values):
+    """A column as numbers (a float64 array, read in place when it is one)
+    or, for text such as the station, a list of str."""
+    import numpy as np
+    a = values.to_numpy() if hasattr(values, "to_numpy") else np.asarray(values)
+    if a.dtype.kind in "biuf":
+        return a
+    return [str(v) for v in a]
 
 
 def _with_files(work):
