@@ -85,6 +85,14 @@ def test_fit_from_a_dataframe_equals_the_program(tmp_path):
             assert spec["parameters"][key]["value"] == pytest.approx(p["value"], rel=1e-9, abs=1e-12), key
             assert spec["parameters"][key]["sigma"] == pytest.approx(p["sigma"], rel=1e-9), key
     assert spec["noise"]["N_deg_rt_h"]["value"] == pytest.approx(cli["noise"]["N_deg_rt_h"]["value"], rel=1e-12)
+    # A dict of numpy arrays (the station as an array of str) gives the same spec.
+    frame = pd.read_csv(DATA, comment="#")
+    arrays = {c: frame[c].to_numpy() for c in frame.columns}
+    arrays["station"] = arrays["station"].astype(str)
+    again = gyrocal.fit(PLAN, arrays)
+    assert again["parameters"] == spec["parameters"] and again["noise"] == spec["noise"]
+    with pytest.raises(gyrocal.Error, match="has 3 rows"):
+        gyrocal.fit(PLAN, {"time_s": np.arange(5.0), "rate_deg_h": np.zeros(3)})
     rows = gyrocal.accept(spec, LIMITS)
     assert rows[-1] == {"key": "overall", "verdict": "INCONCLUSIVE"}
     assert {r["key"] for r in rows[:-1]} >= {"bias_deg_h", "eps_K_ppm", "N_deg_rt_h"}
