@@ -46,9 +46,7 @@ int RunImport(int argc, char** argv) {
   const LogSyntax syntax = ParseLogSyntax(delimiter, decimal, skip_lines);
   if (plan.sensor == Sensor::kTriad) {  // one log of three gyro columns
     if (in_paths.size() != 1) throw Error("--in: a triad's import takes one log");
-    if (HasScale(mapping) || !syntax.Plain() || skip_lines >= 0)
-      throw Error("--scale, --decimal and --skip-lines: not yet for a triad's import");
-    const TriadImportResult r = ImportTriadLog(plan, in_paths[0], mapping, syntax.delimiter);
+    const TriadImportResult r = ImportTriadLog(plan, in_paths[0], mapping, syntax);
     WriteFileAtomic(out_path, TriadCanonicalCsv(plan, r, ProvenanceLine(argc, argv)));
     std::fputs(TriadImportSummaryText(plan, r).c_str(), stdout);
     return 0;

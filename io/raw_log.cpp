@@ -166,8 +166,17 @@ double RateUnit_deg_h(const std::string& unit) {
   if (unit == "rad/s") return units::RadToDeg(1.0) * 3600.0;
   return 0.0;
 }
+// A triad's gyro column as the single gyro's ("rate_x_deg_s" -> "rate_deg_s");
+// any other name as it is.
+std::string BaseOutputColumn(const std::string& column) {
+  for (const auto& k : kOutputKinds)
+    for (const char* axis : {"x", "y", "z"})
+      if (AxisColumn(k.column, axis) == column) return k.column;
+  return column;
+}
+
 double CanonicalRateUnit_deg_h(const std::string& column) {
-  const auto kind = OutputKindFromColumn(column);
+  const auto kind = OutputKindFromColumn(BaseOutputColumn(column));
   if (!kind || InfoOf(*kind).increment) return 0.0;
   return RateUnit_deg_h(*kind == OutputKind::kRateDegS ? "deg/s" : *kind == OutputKind::kRateDegH ? "deg/h" : "rad/s");
 }
@@ -178,18 +187,23 @@ std::string Unparenthesised(std::string s) {
   return s;
 }
 
-// The column a --scale KEY names in the mapping: rate (the output column) or temp.
-ColumnMapping* ScaledColumn(const std::string& key, const std::string& text, std::vector<ColumnMapping>* mapping) {
+// The columns a --scale KEY names in the mapping: rate (the output column,
+// or a triad's three), temp, or one canonical name.
+std::vector<ColumnMapping*> ScaledColumns(const std::string& key, const std::string& text,
+                                          std::vector<ColumnMapping>* mapping) {
+  std::vector<ColumnMapping*> out;
   for (ColumnMapping& m : *mapping) {
-    const bool output = OutputKindFromColumn(m.canonical).has_value();
+    const bool output = OutputKindFromColumn(BaseOutputColumn(m.canonical)).has_value();
     if ((key == "rate" && output) || (key == "temp" && m.canonical == "temp_C") || key == m.canonical) {
       if (output && CanonicalRateUnit_deg_h(m.canonical) == 0.0)
         throw Error("--scale '" + text + "': " + m.canonical + " is an increment; scale a rate column");
-      return &m;
+      out.push_back(&m);
     }
   }
-  throw Error("--scale '" + text + "': no " + (key == "temp" ? "temp_C" : "rate") +
-              " column is mapped in --columns (e.g. rate_deg_s=Kreisel [mV])");
+  if (out.empty())
+    throw Error("--scale '" + text + "': no " + (key == "temp" ? "temp_C" : "rate") +
+                " column is mapped in --columns (e.g. rate_deg_s=Kreisel [mV])");
+  return out;
 }
 
 void ApplyScale(const std::string& text, std::vector<ColumnMapping>* mapping) {
@@ -197,30 +211,33 @@ void ApplyScale(const std::string& text, std::vector<ColumnMapping>* mapping) {
   const size_t eq = text.find('='), colon = text.find(':');
   if (eq == std::string::npos || colon == std::string::npos || colon < eq)
     throw Error(bad + "not KEY=K:UNIT[:ZERO] (e.g. rate=10:mV/(deg/s), or rate=6258:counts/(rad/s):32768)");
-  ColumnMapping* m = ScaledColumn(Trim(text.substr(0, eq)), text, mapping);
+  const std::vector<ColumnMapping*> columns = ScaledColumns(Trim(text.substr(0, eq)), text, mapping);
   std::string unit = text.substr(colon + 1), zero_text;
   const size_t last = unit.rfind(':');
   if (last != std::string::npos) {
     zero_text = unit.substr(last + 1);
     unit = unit.substr(0, last);
   }
-  double k = 0;
+  double k = 0, zero = 0;
   if (!ParseDouble(text.substr(eq + 1, colon - eq - 1), &k) || !std::isfinite(k) || k == 0)
     throw Error(bad + "the scale factor is not a finite, non-zero number");
-  if (!zero_text.empty() && (!ParseDouble(zero_text, &m->zero) || !std::isfinite(m->zero)))
+  if (!zero_text.empty() && (!ParseDouble(zero_text, &zero) || !std::isfinite(zero)))
     throw Error(bad + "the zero '" + zero_text + "' is not a finite number");
   const size_t slash = unit.find('/');
   const std::string source_unit = Trim(unit.substr(0, slash)),
                     per = slash == std::string::npos ? "" : Unparenthesised(unit.substr(slash + 1));
-  const bool temp = m->canonical == "temp_C";
-  const double per_in_pivot = temp ? (per == "degC" || per == "C" || per == "K" ? 1.0 : 0.0) : RateUnit_deg_h(per);
-  if (source_unit.empty() || per_in_pivot == 0.0)
-    throw Error(bad + "the unit '" + unit + "' is not SOURCE/" +
-                (temp ? "degC (e.g. mV/degC)" : "(deg/s), (deg/h) or (rad/s) (e.g. mV/(deg/s))"));
-  m->per_unit = k * (temp ? 1.0 : CanonicalRateUnit_deg_h(m->canonical)) / per_in_pivot;
-  m->scale_text = Trim(text);
-  m->scale_value = k;
-  m->scale_unit = source_unit + "/" + (per.find('/') != std::string::npos ? "(" + per + ")" : per);
+  for (ColumnMapping* m : columns) {
+    const bool temp = m->canonical == "temp_C";
+    const double per_in_pivot = temp ? (per == "degC" || per == "C" || per == "K" ? 1.0 : 0.0) : RateUnit_deg_h(per);
+    if (source_unit.empty() || per_in_pivot == 0.0)
+      throw Error(bad + "the unit '" + unit + "' is not SOURCE/" +
+                  (temp ? "degC (e.g. mV/degC)" : "(deg/s), (deg/h) or (rad/s) (e.g. mV/(deg/s))"));
+    m->per_unit = k * (temp ? 1.0 : CanonicalRateUnit_deg_h(m->canonical)) / per_in_pivot;
+    m->zero = zero;
+    m->scale_text = Trim(text);
+    m->scale_value = k;
+    m->scale_unit = source_unit + "/" + (per.find('/') != std::string::npos ? "(" + per + ")" : per);
+  }
 }
 
 }  // namespace
@@ -355,6 +372,8 @@ char* WriteField(const FieldText& f, char* out) {
   return CopyShortText(t.data(), t.size(), out);
 }
 
+bool ParseLogField(std::string_view field, double* x, char decimal) { return FieldNumber(field, x, decimal); }
+
 int64_t HeaderLine(const std::string& path, const LogSyntax& syntax) {
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (!file) throw Error(path, 0, "cannot open file");
@@ -376,6 +395,12 @@ int64_t HeaderLine(const std::string& path, const LogSyntax& syntax) {
   if (syntax.skip_lines >= 0) return lines.front().first;
   for (size_t i = 0; i + 1 < lines.size(); ++i)
     if (HeadsRow(lines[i].second, lines[i + 1].second, syntax)) return lines[i].first;
+  // Rows of decimal commas read without --decimal: the header above them,
+  // so that the first row's error names the comma.
+  LogSyntax comma = syntax;
+  comma.decimal = ',';
+  for (size_t i = 0; syntax.decimal == '.' && i + 1 < lines.size(); ++i)
+    if (HeadsRow(lines[i].second, lines[i + 1].second, comma)) return lines[i].first;
   return lines.front().first;  // none looks like one: the first, whose error then says why
 }
 

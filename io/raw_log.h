@@ -62,6 +62,10 @@ LogSyntax ParseLogSyntax(const std::string& delimiter, const std::string& decima
 // found). Throws Error when there is none.
 int64_t HeaderLine(const std::string& path, const LogSyntax& syntax);
 
+// A log's whole field as a number under its decimal mark (a leading '+'
+// allowed).
+bool ParseLogField(std::string_view field, double* x, char decimal);
+
 // The field delimiter of a header line: ',', ';' or tab, whichever it holds
 // most of, else runs of spaces (' ').
 char DetectDelimiter(const std::string& header_line);

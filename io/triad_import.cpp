@@ -3,13 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <future>
 #include <map>
 
 #include "calib/error.h"
 #include "calib/triad.h"
 #include "calib/units.h"
 #include "io/csv.h"
+#include "io/log_import.h"
 #include "io/number.h"
+#include "io/sha256.h"
 
 namespace gyrocal {
 
@@ -21,6 +24,7 @@ struct TriadRows {
   std::array<std::vector<double>, kTriadAxes> rate_deg_s;
   std::vector<std::string> station;  // empty without a station column
   std::vector<int64_t> line;
+  char delimiter = ',';  // as read (given or found)
 };
 
 std::string Trimmed(std::string_view s) {
@@ -42,10 +46,18 @@ std::vector<std::string> Split(const std::string& line, char d) {
   return out;
 }
 
+// A source column read into a canonical one: its index, sign and scale
+// (canonical = sign (source - zero) / per_unit).
+struct SourceColumn {
+  int index = -1;
+  double sign = 1, per_unit = 1, zero = 0;
+  double Value(double source) const { return sign * (source - zero) / per_unit; }
+};
+
 // Where the log holds the canonical column `name` (mapped, or under its own
 // name), -1 when it does not; *negate from the mapping.
 int ColumnOf(const std::vector<std::string>& header, const std::vector<ColumnMapping>& mapping,
-             const std::string& name, bool* negate, const std::string& path) {
+             const std::string& name, bool* negate, const std::string& path, int64_t header_line) {
   *negate = false;
   std::string source = name;
   for (const ColumnMapping& m : mapping)
@@ -53,7 +65,8 @@ int ColumnOf(const std::vector<std::string>& header, const std::vector<ColumnMap
       source = m.source;
       *negate = m.negate;
       const auto it = std::find(header.begin(), header.end(), source);
-      if (it == header.end()) throw Error(path, 1, "no column '" + source + "' (mapped to " + name + ") in the header");
+      if (it == header.end())
+        throw Error(path, static_cast<int>(header_line), "no column '" + source + "' (mapped to " + name + ") in the header");
       return static_cast<int>(it - header.begin());
     }
   const auto it = std::find(header.begin(), header.end(), source);
@@ -61,71 +74,91 @@ int ColumnOf(const std::vector<std::string>& header, const std::vector<ColumnMap
 }
 
 struct TriadLayout {
-  int time = -1, temp = -1, station = -1;
+  int time = -1, station = -1;
   double time_per_s = 1;
-  std::array<int, kTriadAxes> rate{-1, -1, -1};
-  std::array<double, kTriadAxes> sign{1, 1, 1};
+  std::array<SourceColumn, kTriadAxes> rate;
+  SourceColumn temp;
   OutputKind kind = OutputKind::kRateDegS;
 };
 
-TriadLayout LayoutOf(const std::vector<std::string>& header, const std::vector<ColumnMapping>& mapping,
-                     const std::string& path) {
-  TriadLayout l;
+// The canonical column `name` in the header, with its sign and any --scale.
+SourceColumn SourceOf(const std::vector<std::string>& header, const std::vector<ColumnMapping>& mapping,
+                      const std::string& name, const std::string& path, int64_t header_line) {
+  SourceColumn c;
   bool neg = false;
+  c.index = ColumnOf(header, mapping, name, &neg, path, header_line);
+  c.sign = neg ? -1.0 : 1.0;
+  for (const ColumnMapping& m : mapping)
+    if (m.canonical == name) c.per_unit = m.per_unit, c.zero = m.zero;
+  return c;
+}
+
+TriadLayout LayoutOf(const std::vector<std::string>& header, const std::vector<ColumnMapping>& mapping,
+                     const std::string& path, int64_t header_line) {
+  TriadLayout l;
+  const int h = static_cast<int>(header_line);
   const std::pair<const char*, double> times[] = {{"time_s", 1.0}, {"time_ms", 1e3}, {"time_us", 1e6}, {"time_ns", 1e9}};
   for (const auto& [name, per_s] : times)
-    if (l.time < 0 && (l.time = ColumnOf(header, mapping, name, &neg, path)) >= 0) l.time_per_s = per_s;
-  if (l.time < 0) throw Error(path, 1, "no time column (time_s, time_ms, time_us or time_ns; map one with --columns)");
+    if (l.time < 0 && (l.time = SourceOf(header, mapping, name, path, h).index) >= 0) l.time_per_s = per_s;
+  if (l.time < 0) throw Error(path, h, "no time column (time_s, time_ms, time_us or time_ns; map one with --columns)");
   for (const auto& k : kOutputKinds) {
-    if (k.increment || ColumnOf(header, mapping, AxisColumn(k.column, "x"), &neg, path) < 0) continue;
+    if (k.increment || SourceOf(header, mapping, AxisColumn(k.column, "x"), path, h).index < 0) continue;
     l.kind = k.kind;
     for (int i = 0; i < kTriadAxes; ++i) {
-      l.rate[i] = ColumnOf(header, mapping, AxisColumn(k.column, kTriadAxisNames[i]), &neg, path);
-      l.sign[i] = neg ? -1.0 : 1.0;
-      if (l.rate[i] < 0)
-        throw Error(path, 1, "no '" + AxisColumn(k.column, kTriadAxisNames[i]) + "' column beside '" +
+      l.rate[i] = SourceOf(header, mapping, AxisColumn(k.column, kTriadAxisNames[i]), path, h);
+      if (l.rate[i].index < 0)
+        throw Error(path, h, "no '" + AxisColumn(k.column, kTriadAxisNames[i]) + "' column beside '" +
                                  AxisColumn(k.column, "x") + "'");
     }
     break;
   }
-  if (l.rate[0] < 0)
-    throw Error(path, 1, "no triad rate columns: expected rate_x_deg_s, rate_y_deg_s, rate_z_deg_s (or deg_h, rad_s), "
+  if (l.rate[0].index < 0)
+    throw Error(path, h, "no triad rate columns: expected rate_x_deg_s, rate_y_deg_s, rate_z_deg_s (or deg_h, rad_s), "
                          "or map the log's with --columns rate_x_deg_s=gx,...");
-  l.temp = ColumnOf(header, mapping, "temp_C", &neg, path);
-  l.station = ColumnOf(header, mapping, "station", &neg, path);
+  l.temp = SourceOf(header, mapping, "temp_C", path, h);
+  l.station = SourceOf(header, mapping, "station", path, h).index;
   return l;
 }
 
-double Field(const std::vector<std::string>& f, int i, const std::string& path, int64_t line) {
+double Field(const std::vector<std::string>& f, int i, char decimal, const std::string& path, int64_t line) {
   double x = 0;
-  if (i >= static_cast<int>(f.size()) || !ParseDouble(f[i], &x) || !std::isfinite(x))
+  if (i >= static_cast<int>(f.size()) || !ParseLogField(f[i], &x, decimal) || !std::isfinite(x))
     throw Error(path, static_cast<int>(line),
                 "field " + std::to_string(i + 1) + ": '" + (i < static_cast<int>(f.size()) ? f[i] : "") +
-                    "' is not a finite number");
+                    "' is not a finite number" +
+                    (decimal == '.' && i < static_cast<int>(f.size()) && f[i].find(',') != std::string::npos
+                         ? " (a decimal comma? give --decimal ,)"
+                         : ""));
   return x;
 }
 
-TriadRows ReadRows(const std::string& path, const std::vector<ColumnMapping>& mapping, char delimiter) {
+TriadRows ReadRows(const std::string& path, const std::vector<ColumnMapping>& mapping, const LogSyntax& syntax,
+                   int64_t* header_line) {
+  *header_line = HeaderLine(path, syntax);
   std::ifstream in(path);
   if (!in) throw Error(path, 0, "cannot open file");
   std::string line;
   int64_t n = 0;
-  while (std::getline(in, line) && (++n, line.empty() || line[0] == '#')) {}
-  if (line.empty()) throw Error(path, 0, "no header line");
-  const char d = delimiter ? delimiter : DetectDelimiter(line);
-  const TriadLayout l = LayoutOf(Split(line, d), mapping, path);
+  while (n < *header_line && std::getline(in, line)) ++n;
+  const char d = syntax.delimiter ? syntax.delimiter : DetectDelimiter(line);
+  if (d == syntax.decimal)
+    throw Error(path, static_cast<int>(n), std::string("the decimal mark '") + d +
+                                               "' is also the field delimiter: give --delimiter");
+  const TriadLayout l = LayoutOf(Split(line, d), mapping, path, n);
   TriadRows rows;
+  rows.delimiter = d;
   while (std::getline(in, line)) {
     ++n;
     if (line.empty() || line[0] == '#') continue;
     const std::vector<std::string> f = Split(line, d);
-    const double t = Field(f, l.time, path, n) / l.time_per_s;
+    const double t = Field(f, l.time, syntax.decimal, path, n) / l.time_per_s;
     if (!rows.t_s.empty() && !(t > rows.t_s.back())) throw Error(path, static_cast<int>(n), "time does not increase");
     rows.t_s.push_back(t);
-    for (int i = 0; i < kTriadAxes; ++i)
-      rows.rate_deg_s[i].push_back(
-          l.sign[i] * units::DegHToDegS(OutputToRate_deg_h(l.kind, Field(f, l.rate[i], path, n), 0.0, 1.0)));
-    if (l.temp >= 0) rows.temp_C.push_back(Field(f, l.temp, path, n));
+    for (int i = 0; i < kTriadAxes; ++i) {
+      const double output = l.rate[i].Value(Field(f, l.rate[i].index, syntax.decimal, path, n));
+      rows.rate_deg_s[i].push_back(units::DegHToDegS(OutputToRate_deg_h(l.kind, output, 0.0, 1.0)));
+    }
+    if (l.temp.index >= 0) rows.temp_C.push_back(l.temp.Value(Field(f, l.temp.index, syntax.decimal, path, n)));
     if (l.station >= 0) rows.station.push_back(l.station < static_cast<int>(f.size()) ? f[l.station] : "");
     rows.line.push_back(n);
   }
@@ -258,13 +291,36 @@ void CheckSigns(const Plan& plan, const TriadImportResult& r) {
                   "; negate with --columns " + fix + ", or check the plan's table_rate_deg_s signs");
 }
 
+// What the import read, for the canonical file's import comment and the
+// spec's provenance.
+ImportRecord RecordOf(const std::string& path, const std::string& sha256, int64_t rows,
+                      const std::vector<ColumnMapping>& mapping, char d, char decimal, int64_t header_line) {
+  ImportRecord record;
+  record.raw.push_back({path, sha256, rows});
+  for (const ColumnMapping& m : mapping) {
+    record.columns += (record.columns.empty() ? "" : ",") + m.canonical + "=" + (m.negate ? "-" : "") + m.source;
+    if (m.canonical != "temp_C" && !m.scale_text.empty()) {
+      record.output_scale = m.scale_value;
+      record.output_scale_unit = m.scale_unit;
+      record.output_zero = m.zero;
+    }
+  }
+  record.syntax = std::string("delimiter '") + (d == '\t' ? "tab" : d == ' ' ? "space" : std::string(1, d)) +
+                  "', decimal '" + decimal + "', header on line " + std::to_string(header_line);
+  return record;
+}
+
 }  // namespace
 
 TriadImportResult ImportTriadLog(const Plan& plan, const std::string& path, const std::vector<ColumnMapping>& mapping,
-                                 char delimiter) {
+                                 const LogSyntax& syntax) {
   if (plan.sensor != Sensor::kTriad) throw Error(plan.path, 0, "not a triad's plan (sensor: triad)");
-  const TriadRows rows = ReadRows(path, mapping, delimiter);
+  auto hash = std::async(std::launch::async, Sha256OfFile, path);  // beside the reading
+  int64_t header_line = 0;
+  const TriadRows rows = ReadRows(path, mapping, syntax, &header_line);
   TriadImportResult out;
+  out.record = RecordOf(path, hash.get(), static_cast<int64_t>(rows.t_s.size()), mapping, rows.delimiter, syntax.decimal,
+                        header_line);
   out.path = path;
   out.rows = static_cast<int64_t>(rows.t_s.size());
   // CheckSigns can throw from StationsByPlateaus, so the path is set first.
@@ -283,6 +339,7 @@ TriadImportResult ImportTriadLog(const Plan& plan, const std::string& path, cons
 std::string TriadCanonicalCsv(const Plan& plan, const TriadImportResult& r, const std::string& provenance_comment) {
   std::string s;
   if (!provenance_comment.empty()) s += "# " + provenance_comment + "\n";
+  s += "# " + ImportRecordComment(r.record) + "\n";
   s += "time_s,station,rate_x_deg_s,rate_y_deg_s,rate_z_deg_s";
   const bool temp = !r.rows_temp_C.empty();
   s += temp ? ",temp_C\n" : "\n";

@@ -20,6 +20,7 @@
 
 #include "calib/plan.h"
 #include "calib/segmentation.h"
+#include "calib/spec_sections.h"
 #include "io/raw_log.h"
 
 namespace gyrocal {
@@ -40,6 +41,7 @@ struct TriadImportResult {
   // The log's rows in canonical units (s, deg/s, degC; no temperature: empty).
   std::vector<double> rows_t_s, rows_temp_C;
   std::array<std::vector<double>, 3> rows_rate_deg_s;
+  ImportRecord record;  // the raw log's SHA-256, the column map, any --scale, the syntax read
 };
 
 // Reads the log (in memory: 40 bytes a row), finds the stations and checks
@@ -48,7 +50,7 @@ struct TriadImportResult {
 // is the opposite of every rate the plan puts on it (naming the gyro and
 // the --columns negation that fixes it).
 TriadImportResult ImportTriadLog(const Plan& triad_plan, const std::string& path,
-                                 const std::vector<ColumnMapping>& mapping, char delimiter);
+                                 const std::vector<ColumnMapping>& mapping, const LogSyntax& syntax);
 
 // The canonical triad CSV of the stations found.
 std::string TriadCanonicalCsv(const Plan& triad_plan, const TriadImportResult& result,

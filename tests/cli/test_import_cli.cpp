@@ -13,9 +13,11 @@
 #include <sstream>
 
 #include "calib/spec.h"
+#include "calib/triad.h"
 #include "cli/gyrocal_runner.h"
 #include "io/sha256.h"
 #include "io/spec_io.h"
+#include "io/triad_spec_io.h"
 #include "test_helpers.h"
 
 namespace gyrocal {
@@ -176,6 +178,70 @@ TEST(AnalogImport, BadScalesAndSyntaxAreRefusedByName) {
     EXPECT_NE(r.err.find(c.says), std::string::npos) << c.args << "\n" << r.err;
     EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
   }
+}
+
+// A MEMS triad's analog log: three gyros at a nominal 5 mV/(deg/s) about a
+// 2500 mV zero, ';' between fields, a decimal comma, time in ms and a
+// preamble. One --scale for the three rates; the canonical rates are the
+// simulated ones (to the log's 5 decimals of mV), the fit finds the
+// nominal's eps_K of 0, and the raw log, its map and the scale are in the
+// triad spec's provenance.
+TEST(AnalogImport, ATriadsMillivoltLogIsScaledForItsThreeGyros) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR;
+  const std::string plan = source + "/testplans/triad_rate_table.yaml";
+  const std::string sim = dir.File("sim.csv");
+  ASSERT_EQ(Gyrocal("simulate --spec " + source + "/data/specs/mems_gyro_nominal.yaml --plan " + plan + " --out " + sim +
+                        " --output rate_deg_s --seed 3",
+                    dir).code, 0);
+  std::istringstream in(testing::ReadText(sim));
+  std::string log = "IMU-Protokoll\nGeraet;MEMS-3\n\nZeit [ms];Gx [mV];Gy [mV];Gz [mV];Temp [degC]\n", line;
+  std::vector<double> first_rates;
+  for (bool header = true; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#' || (header && !(header = false))) continue;
+    double t, x, y, z, temp;
+    char station[32];
+    if (std::sscanf(line.c_str(), "%lf,%31[^,],%lf,%lf,%lf,%lf", &t, station, &x, &y, &z, &temp) != 6) continue;
+    if (first_rates.empty()) first_rates = {x, y, z};
+    char row[128];
+    std::snprintf(row, sizeof row, "%ld;%.5f;%.5f;%.5f;%.2f\n", std::lround(t * 1e3), 2500 + 5 * x, 2500 + 5 * y,
+                  2500 + 5 * z, temp);
+    for (char* c = row; *c; ++c)
+      if (*c == '.') *c = ',';
+    log += row;
+  }
+  const std::string raw = dir.Write("daq.csv", log), canonical = dir.File("canonical.csv");
+  const Result imported = Gyrocal("import --plan " + plan + " --in " + raw + " --out " + canonical +
+                                      " --columns 'time_ms=Zeit [ms],rate_x_deg_s=Gx [mV],rate_y_deg_s=Gy [mV],"
+                                      "rate_z_deg_s=Gz [mV],temp_C=Temp [degC]' --scale 'rate=5:mV/(deg/s):2500' --decimal ,",
+                                  dir);
+  ASSERT_EQ(imported.code, 0) << imported.err;
+  // The first rows (settling) are not a station's; the simulated rates come
+  // back from millivolts in every station.
+  const std::string spec = dir.File("fit.yaml");
+  const Result fitted = Gyrocal("fit --plan " + plan + " --data " + canonical + " --out " + spec, dir);
+  ASSERT_EQ(fitted.code, 0) << fitted.err;
+  const TriadSpec t = ReadTriadSpec(spec);
+  for (const Spec& axis : t.axes) {
+    const Estimate& eps = axis.Param("eps_K_ppm");
+    ASSERT_TRUE(eps.sigma);
+    EXPECT_LT(std::abs(eps.value), 3 * *eps.sigma + 1.0);  // the nominal's 0, to the mV rounding's 1 ppm
+    ASSERT_TRUE(axis.provenance && !axis.provenance->data.empty() && axis.provenance->data[0].imported);
+    const ImportRecord& r = *axis.provenance->data[0].imported;
+    EXPECT_EQ(r.raw[0].sha256, Sha256OfFile(raw));
+    ASSERT_TRUE(r.output_scale);
+    EXPECT_EQ(*r.output_scale, 5.0);
+    EXPECT_EQ(r.output_zero, 2500.0);
+    EXPECT_EQ(r.syntax, "delimiter ';', decimal ',', header on line 4");
+  }
+  // Without --decimal the comma is named.
+  const Result comma = Gyrocal("import --plan " + plan + " --in " + raw + " --out " + dir.File("x.csv") +
+                                   " --columns 'time_ms=Zeit [ms],rate_x_deg_s=Gx [mV],rate_y_deg_s=Gy [mV],"
+                                   "rate_z_deg_s=Gz [mV]' --scale 'rate=5:mV/(deg/s):2500'",
+                               dir);
+  EXPECT_EQ(comma.code, 2);
+  EXPECT_NE(comma.err.find("(a decimal comma? give --decimal ,)"), std::string::npos) << comma.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("x.csv")));
 }
 
 }  // namespace
