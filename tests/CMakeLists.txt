@@ -47,6 +47,7 @@ gyrocal_add_test(io test_csv)
 gyrocal_add_test(io test_number)
 gyrocal_add_test(io test_reader_errors)
 gyrocal_add_test(io test_log_import)
+gyrocal_add_test(io test_progress)
 # The readers' fuzz harness, replayed on the inputs the fuzzers found.
 gyrocal_add_test(io test_fuzz_regressions ${PROJECT_SOURCE_DIR}/fuzz/harness.cpp)
 if(GYROCAL_ONE_TEST_BINARY)
