@@ -180,8 +180,8 @@ void SetTestDate(const std::vector<RunFit>& runs, const Provenance& prov, Proven
 ProvenanceSection ProvenanceOf(const std::vector<RunFit>& runs, const Provenance& prov) {
   ProvenanceSection p;
   p.plan = prov.plan_path;
-  for (const auto& r : runs) p.data.push_back({r.observations.data_path, r.observations.sha256, r.observations.rows});
-  for (size_t k = 0; k < runs.size(); ++k) p.data[k].imported = runs[k].observations.imported;
+  for (const auto& r : runs)
+    p.data.push_back({r.observations.data_path, r.observations.sha256, r.observations.rows, r.observations.imported});
   p.nominal = prov.nominal_path;
   p.gyrocal_version = GYROCAL_VERSION;
   p.command = prov.command;
