@@ -36,32 +36,50 @@ struct RobustLine {
 };
 
 // The line through the medians of the two halves, at their centres, and
-// the scale of the samples about it.
-RobustLine FitRobustLine(const double* x, size_t n) {
-  std::vector<double> v;
-  v.reserve(2 * kStatSamples + 2);
+// the absolute deviations about it of the samples its scale comes from (*v).
+RobustLine FitRobustLine(const double* x, size_t n, std::vector<double>* v) {
+  v->reserve(2 * kStatSamples + 2);
   const size_t half = n / 2;
-  const double m1 = StridedMedian(x, 0, half, &v), m2 = StridedMedian(x, half, n, &v);
+  const double m1 = StridedMedian(x, 0, half, v), m2 = StridedMedian(x, half, n, v);
   const double c1 = 0.5 * (static_cast<double>(half) - 1), c2 = 0.5 * static_cast<double>(half + n - 1);
   RobustLine line;
   line.slope = (m2 - m1) / (c2 - c1);
   line.centre = c1;
   line.level = m1;
   const size_t stride = std::max<size_t>(1, n / (2 * kStatSamples));
-  v.clear();
-  for (size_t i = 0; i < n; i += stride) v.push_back(std::abs(x[i] - line.At(i)));
-  line.scale = 1.4826 * Median(&v);
+  v->clear();
+  for (size_t i = 0; i < n; i += stride) v->push_back(std::abs(x[i] - line.At(i)));
   return line;
 }
 
-// The scan of one block against its robust line (ScanOutlierBlock).
+double ScaleOf(double deviation) { return 1.4826 * deviation; }
+
+// Whether no sample of the block lies beyond k scales, decided without the
+// scale itself: k ScaleOf(median of v) >= the largest deviation exactly when
+// at least the upper half of v (from the median's place up) has k
+// ScaleOf(v_j) >= it, ScaleOf and the product being monotone. A count is
+// cheaper than the median's selection.
+bool NoneBeyond(const double* x, size_t n, const RobustLine& line, const std::vector<double>& v, double k) {
+  double largest = 0;
+  for (size_t i = 0; i < n; ++i) largest = std::max(largest, std::abs(x[i] - line.At(i)));
+  size_t above = 0;
+  for (double d : v) above += k * ScaleOf(d) >= largest ? 1 : 0;
+  return above >= v.size() - v.size() / 2;
+}
+
+// The scan of one block against its robust line (ScanOutlierBlock); without
+// `scale_always`, a block found clean by NoneBeyond is left without its
+// scale (0).
 OutlierScan ScanBlockLine(double* x, size_t n, double k, bool clip, int64_t offset, size_t keep_first,
-                          std::vector<unsigned char>* flags) {
+                          std::vector<unsigned char>* flags, bool scale_always) {
   OutlierScan s;
   s.k = k;
   if (flags) flags->assign(n, 0);
   if (n < kMinBlock) return s;
-  const RobustLine line = FitRobustLine(x, n);
+  std::vector<double> v;
+  RobustLine line = FitRobustLine(x, n, &v);
+  if (!scale_always && NoneBeyond(x, n, line, v, k)) return s;
+  line.scale = ScaleOf(Median(&v));
   if (!(line.scale > 0)) return s;  // a quantized or constant log: no scale to judge by
   s.robust_sigma = line.scale;
   const double limit = k * line.scale;
@@ -94,7 +112,7 @@ void OutlierScan::Merge(const OutlierScan& block, size_t keep_first) {
 
 OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t offset, size_t keep_first,
                              std::vector<unsigned char>* flags) {
-  OutlierScan s = ScanBlockLine(x, n, k, clip, offset, keep_first, flags);
+  OutlierScan s = ScanBlockLine(x, n, k, clip, offset, keep_first, flags, true);
   s.sum = SumOf(x, n);  // the block still in cache
   return s;
 }
@@ -107,10 +125,14 @@ OutlierScan ScanOutliers(double* x, size_t n, double k, bool clip, size_t keep_f
   starts.push_back(n);
   const size_t blocks = starts.size() - 1;
   std::vector<OutlierScan> scans(blocks);
+  // Only the first block's scale is reported when all are clean (the
+  // messages'); the others' is worked out where a sample may lie beyond it.
   auto scan_from = [&](size_t first, size_t step) {
-    for (size_t b = first; b < blocks; b += step)
-      scans[b] = ScanOutlierBlock(x + starts[b], starts[b + 1] - starts[b], k, clip, static_cast<int64_t>(starts[b]),
-                                  keep_first);
+    for (size_t b = first; b < blocks; b += step) {
+      const size_t n_b = starts[b + 1] - starts[b];
+      scans[b] = ScanBlockLine(x + starts[b], n_b, k, clip, static_cast<int64_t>(starts[b]), keep_first, nullptr, b == 0);
+      scans[b].sum = SumOf(x + starts[b], n_b);
+    }
   };
   const size_t workers = std::max<size_t>(1, std::min<size_t>(static_cast<size_t>(std::max(threads, 1)), blocks));
   std::vector<std::thread> pool;

@@ -32,7 +32,8 @@ struct OutlierScan {
   int64_t count = 0;         // samples beyond it
   int64_t clipped = 0;       // of those, set to the line (clip)
   std::vector<int64_t> first;  // the indices of the first few
-  double robust_sigma = 0;   // the first block's scale (for messages; 0: none)
+  double robust_sigma = 0;   // the first block's scale (for messages; 0: none; ScanOutliers:
+                             // the first block whose scale was worked out)
   double largest_sigmas = 0; // the farthest sample, in its block's scales
   double sum = 0;            // of the samples scanned, after any clip (a mean for free)
   // Adds the scan of a later block (its indices already offset).
