@@ -121,5 +121,34 @@ TEST(Outliers, AStreamedStationIsScannedAsTheWholeSeries) {
   EXPECT_NEAR(bins[0].mean_output_deg_h, mean, 1e-9);
 }
 
+// The whole-series scan skips a clean block's median (NoneBeyond); its
+// verdicts must be those of every block scanned with its scale, sample by
+// sample, for spikes placed at and about the threshold.
+TEST(Outliers, TheWholeSeriesScanGivesEachBlocksOwnVerdict) {
+  Rng rng(11);
+  const size_t n = 40 * kOutlierBlockSamples + 123;
+  std::vector<double> y(n);
+  for (size_t i = 0; i < n; ++i) y[i] = 3.0 + 1e-4 * static_cast<double>(i) + rng.Normal();
+  for (size_t i = 500; i < n; i += 2711) y[i] += (i % 2 ? 1 : -1) * (8.0 + 5.0 * rng.Uniform());  // 8..13: about k = 10
+  for (bool clip : {false, true}) {
+    std::vector<double> whole = y, blocks = y;
+    const OutlierScan s = ScanOutliers(whole.data(), n, 10, clip, 1000, 2);
+    OutlierScan by_block;
+    for (size_t b = 0; b < n; b += kOutlierBlockSamples) {
+      const size_t len = FullBlockReady(n - b) ? kOutlierBlockSamples : n - b;
+      by_block.Merge(ScanOutlierBlock(blocks.data() + b, len, 10, clip, static_cast<int64_t>(b), 1000), 1000);
+      if (len != kOutlierBlockSamples) break;
+    }
+    EXPECT_GT(s.count, 10);
+    EXPECT_LT(s.count, static_cast<int64_t>(n / 2711));  // some spikes stay inside
+    EXPECT_EQ(s.count, by_block.count);
+    EXPECT_EQ(s.first, by_block.first);
+    EXPECT_EQ(s.clipped, by_block.clipped);
+    EXPECT_EQ(s.largest_sigmas, by_block.largest_sigmas);
+    EXPECT_EQ(s.robust_sigma, by_block.robust_sigma);  // the first block's
+    EXPECT_EQ(whole, blocks);
+  }
+}
+
 }  // namespace
 }  // namespace gyrocal
