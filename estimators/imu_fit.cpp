@@ -194,7 +194,10 @@ void CheckDirections(const std::string& path, const std::vector<StaticPose>& pos
 
 void CheckInitialInterval(const ImuPlan& plan, const ImuSamples& s, const std::vector<StaticPose>& poses) {
   const StaticPose& first = poses.front();
-  if (first.begin <= 2 * 50 && first.duration_s() >= 0.8 * plan.initial_static_s) return;
+  // A start still within one detector window (its half at each end of the
+  // first pose), at any sample rate.
+  const double window_samples = plan.static_window_s * plan.sample_rate_hz;
+  if (static_cast<double>(first.begin) <= window_samples && first.duration_s() >= 0.8 * plan.initial_static_s) return;
   throw Error(s.path, 0,
               "the session does not start still: the first pose is at " + Fmt("%.1f", first.t_begin_s - s.t_s[0]) +
                   " s for " + Fmt("%.1f", first.duration_s()) + " s, the plan's initial_static_s asks " +

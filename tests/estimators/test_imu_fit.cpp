@@ -223,6 +223,37 @@ TEST(ImuFit, TheFerrarisMethodRecoversTheUnitWithinItsSigmas) {
   EXPECT_GE(within, total - 2);
 }
 
+// The hand settles for 0.3 s before the session's still start: within one
+// detector window (1 s), at 100 Hz and at 400 Hz alike; 3 s of it is not a
+// still start, and is named.
+TEST(ImuFit, ASettlingStartIsJudgedInSecondsNotSamples) {
+  for (double rate_hz : {100.0, 400.0}) {
+    ImuSessionOptions o;
+    o.sample_rate_hz = rate_hz;
+    for (double settle_s : {0.3, 3.0}) {
+      ImuSamples s = SimulateImuSession(MemsTruth(), o);
+      for (size_t i = 0; s.t_s[i] - s.t_s[0] < settle_s; ++i)
+        s.rate[0][i] += 2000.0 * std::sin(20.0 * s.t_s[i]);  // a wobble about x
+      ImuPlan plan = PlanFor(o);
+      plan.initial_static_s = 30;
+      if (settle_s < 1) {
+        try {
+          FitImuSession(plan, s);
+        } catch (const Error& e) {
+          ADD_FAILURE() << rate_hz << " Hz: " << e.what();
+        }
+      } else {
+        try {
+          FitImuSession(plan, s);
+          ADD_FAILURE() << rate_hz << " Hz: a 3 s settling start fitted";
+        } catch (const Error& e) {
+          EXPECT_NE(std::string(e.what()).find("does not start still"), std::string::npos) << e.what();
+        }
+      }
+    }
+  }
+}
+
 TEST(ImuFit, TooFewPosesIsAClearError) {
   ImuSessionOptions o;
   o.poses = 8;
