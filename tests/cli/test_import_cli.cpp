@@ -226,6 +226,11 @@ TEST(AnalogImport, ATriadsMillivoltLogIsScaledForItsThreeGyros) {
     const Estimate& eps = axis.Param("eps_K_ppm");
     ASSERT_TRUE(eps.sigma);
     EXPECT_LT(std::abs(eps.value), 3 * *eps.sigma + 1.0);  // the nominal's 0, to the mV rounding's 1 ppm
+    ASSERT_TRUE(axis.ieee952 && axis.ieee952->scale_factor_instrument);
+    const Ieee952Figure& k = *axis.ieee952->scale_factor_instrument;
+    EXPECT_EQ(k.unit, "mV/(deg/s)");
+    ASSERT_TRUE(k.sigma);
+    EXPECT_NEAR(k.value, 5.0, 3 * *k.sigma + 5e-6);
     ASSERT_TRUE(axis.provenance && !axis.provenance->data.empty() && axis.provenance->data[0].imported);
     const ImportRecord& r = *axis.provenance->data[0].imported;
     EXPECT_EQ(r.raw[0].sha256, Sha256OfFile(raw));
