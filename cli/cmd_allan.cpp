@@ -58,8 +58,7 @@ int RunAllan(int argc, char** argv) {
     a.notes.insert(a.notes.begin(), std::to_string(series.bridged_samples) +
                                         " missing samples bridged by linear interpolation");
   for (const std::string& w : a.warnings) std::fprintf(stderr, "gyrocal: warning: %s\n", w.c_str());
-  for (size_t i = series.bridged_samples > 0 ? 0 : 1; i == 0; ++i)
-    std::fprintf(stderr, "gyrocal: note: %s\n", a.notes.front().c_str());
+  if (series.bridged_samples > 0) std::fprintf(stderr, "gyrocal: note: %s\n", a.notes.front().c_str());
   if (!a.fit.excluded_why.empty()) std::fprintf(stderr, "gyrocal: note: %s\n", a.fit.excluded_why.c_str());
   // Outputs: all or nothing for the table and spec; the plot after them.
   const std::string spec_text =
