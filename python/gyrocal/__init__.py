@@ -177,19 +177,33 @@ def compensate(spec, data, plan=None, progress=None):
     triad's spec gives the rates in unit axes (rate_x_..., rate_y_..., rate_z_...);
     an IMU's spec (docs/imu.md) gives acc_x_m_s2.. and rate_x_deg_s.. in the
     accelerometers' frame. progress: as for allan (stage "compensate")."""
-    import numpy as np
-
     def work(files):
         out = files.out("csv")
         _gyrocal.compensate(files.doc(spec), files.data(data), out, files.doc(plan) if plan is not None else "",
                             progress)
-        with open(out) as f:
-            lines = [l.rstrip("\n") for l in f if not l.startswith("#")]
-        header = lines[0].split(",")
-        rows = [l.split(",") for l in lines[1:]]
-        return {h: ([r[i] for r in rows] if h == "station" else np.array([float(r[i]) for r in rows]))
-                for i, h in enumerate(header)}
+        return _read_columns(out)
     return _with_files(work)
+
+
+def _read_columns(path):
+    """A CSV the library wrote, as numpy arrays by column (station: a list of
+    str); every number read back exactly."""
+    import numpy as np
+    try:
+        import pandas as pd
+    except ImportError:
+        pd = None
+    if pd is not None:
+        frame = pd.read_csv(path, comment="#", float_precision="round_trip", dtype={"station": str},
+                            keep_default_na=False)
+        return {c: ([str(v) for v in frame[c]] if c == "station" else frame[c].to_numpy(dtype=float))
+                for c in frame.columns}
+    with open(path) as f:
+        lines = [l.rstrip("\n") for l in f if not l.startswith("#")]
+    header = lines[0].split(",")
+    rows = [l.split(",") for l in lines[1:]]
+    return {h: ([r[i] for r in rows] if h == "station" else np.array([float(r[i]) for r in rows]))
+            for i, h in enumerate(header)}
 
 
 def accept(spec, limits):

@@ -28,6 +28,11 @@ def table(path):
     return rows[0], np.array([[float(x) for x in r] for r in rows[1:]])
 
 
+def table_with_text(path):
+    rows = [l.rstrip("\n").split(",") for l in open(path) if not l.startswith("#")]
+    return rows[0], rows[1:]
+
+
 def test_allan_equals_the_program_exactly(tmp_path):
     rng = np.random.default_rng(5)
     rate = 3.0 + 0.8 * rng.standard_normal(300000) + np.cumsum(rng.standard_normal(300000)) * 1e-3
@@ -125,6 +130,17 @@ def test_simulate_plan_check_and_compensate_in_memory():
     assert check["eps_K_ppm"]["sigma"] == pytest.approx(2.558, rel=1e-3)
     comp = gyrocal.compensate(SPEC, DATA)
     assert len(comp["time_s"]) > 1000
+    # The program's file, value for value.
+    out = os.path.join(tempfile.mkdtemp(), "c.csv")
+    r = run("compensate", "--spec", SPEC, "--data", DATA, "--out", out)
+    assert r.returncode == 0, r.stderr
+    header, t = table_with_text(out)
+    assert list(comp) == header
+    for i, h in enumerate(header):
+        if h == "station":
+            assert comp[h] == [row[i] for row in t]
+        else:
+            assert np.array_equal(comp[h], np.array([float(row[i]) for row in t])), h
 
 
 def test_a_triad_fits_compensates_and_accepts_as_the_program_does(tmp_path):
