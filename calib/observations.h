@@ -59,6 +59,9 @@ struct ObservationOptions {
   // One gyro of a triad's data: "x", "y" or "z" (its rate_x_... column);
   // empty for a single gyro's.
   std::string axis;
+  // Whether the reading shows its progress (a terminal's line, the progress
+  // hook); off for the passes a triad reads beside its first gyro's.
+  bool report_progress = true;
   bool IsValid(std::string* why) const;
 };
 

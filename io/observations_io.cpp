@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <future>
+#include <optional>
 #include <unordered_map>
 
 #include "calib/bin_accumulator.h"
@@ -36,7 +38,8 @@ class ObservationReader {
         cols_(data_.columns()),
         acc_(plan, options),
         dt_(1.0 / plan.sample_rate_hz),
-        progress_("reading " + data_path, FileBytes(data_path)) {
+        progress_(options.report_progress ? std::make_optional<Progress>("reading " + data_path, FileBytes(data_path))
+                                          : std::nullopt) {
     if (cols_.output_kind == OutputKind::kPulses && !plan.S0_arcsec_per_pulse)
       throw Error(plan.path, 0, "pulses data needs 'S0_arcsec_per_pulse' in the plan");
     for (size_t i = 0; i < plan.stations.size(); ++i) index_[plan.stations[i].id] = static_cast<int>(i);
@@ -58,9 +61,9 @@ class ObservationReader {
       AddRow(si, row);
       prev_t_ = row.time_s;
       first_ = false;
-      progress_.Update(data_.csv().bytes_read());
+      if (progress_) progress_->Update(data_.csv().bytes_read());
     }
-    progress_.Finish();
+    if (progress_) progress_->Finish();
     if (obs_.rows == 0) throw Error(path_, 0, "no data rows");
     obs_.first_time_s = t0_;
     obs_.sha256 = hash_.HexDigest();
@@ -196,7 +199,7 @@ class ObservationReader {
   const DataColumns& cols_;
   BinAccumulator acc_;
   const double dt_;
-  Progress progress_;
+  std::optional<Progress> progress_;
   std::unordered_map<std::string, int> index_;
   Observations obs_;
   std::vector<int> allan_slot_;
@@ -217,13 +220,24 @@ Observations ReadObservations(const Plan& plan, const std::string& data_path, co
 std::array<std::vector<Observations>, 3> ReadTriadObservations(const Plan& triad_plan,
                                                                const std::vector<std::string>& data_paths,
                                                                const ObservationOptions& options) {
-  std::array<std::vector<Observations>, 3> runs;
-  for (int i = 0; i < kTriadAxes; ++i) {
+  // Each gyro's column is read by the single gyro's reader, with its checks;
+  // y and z beside x, which is read on this thread and shows the progress.
+  // An error comes out as the passes in turn would give it: x's, then y's.
+  auto read_axis = [&](int i) {
     ObservationOptions axis = options;
     axis.axis = kTriadAxisNames[i];
+    axis.report_progress = options.report_progress && i == 0;
     const Plan gyro_plan = GyroPlan(triad_plan, i);
-    for (const std::string& d : data_paths) runs[i].push_back(ReadObservations(gyro_plan, d, axis));
-  }
+    std::vector<Observations> out;
+    for (const std::string& d : data_paths) out.push_back(ReadObservations(gyro_plan, d, axis));
+    return out;
+  };
+  auto y = std::async(std::launch::async, read_axis, 1);
+  auto z = std::async(std::launch::async, read_axis, 2);
+  std::array<std::vector<Observations>, 3> runs;
+  runs[0] = read_axis(0);  // should it throw, the futures wait for their passes first
+  runs[1] = y.get();
+  runs[2] = z.get();
   return runs;
 }
 
