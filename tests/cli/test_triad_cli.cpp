@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 
@@ -326,6 +327,28 @@ TEST(TriadCli, ATriadsFilesAreNotTakenForOneGyros) {
   auto r = Gyrocal("plan check --plan " + kSource + "/testplans/six_position.yaml --spec " + truth_path, dir);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("a triad's spec"), std::string::npos) << r.err;
+}
+
+// The three columns are read by passes side by side: a bad field in the z
+// column alone is still named by file and line, exit 2, nothing written.
+TEST(TriadCli, ABadFieldInOneGyrosColumnIsNamedByItsLine) {
+  TempDir dir;
+  const std::string plan = CampaignPlan(dir), truth_path = dir.File("truth.yaml"), data = dir.File("d.csv");
+  std::ofstream(truth_path) << kTruth;
+  ASSERT_EQ(Gyrocal("simulate --spec " + truth_path + " --plan " + plan + " --out " + data + " --seed 3", dir).code, 0);
+  std::string text = testing::ReadText(data);
+  size_t line_start = 0;
+  int line = 1;
+  for (int k = 0; k < 5000; ++k, ++line) line_start = text.find('\n', line_start) + 1;
+  const size_t last_comma = text.rfind(',', text.find('\n', line_start));
+  const size_t z_field = text.rfind(',', last_comma - 1) + 1;  // rate_z_deg_h, before temp_C
+  text.replace(z_field, last_comma - z_field, "n/a");
+  std::ofstream(data) << text;
+  const auto r = Gyrocal("fit --plan " + plan + " --data " + data + " --out " + dir.File("fit.yaml"), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(data + ":" + std::to_string(line) + ":"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("n/a"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("fit.yaml")));
 }
 
 }  // namespace
