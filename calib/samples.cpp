@@ -53,13 +53,17 @@ void RateToPhaseAboutMean(double* x, size_t n, double tau0_s, double mean) {
   // The cumulative sum of the residuals written over the rates: the phase
   // reuses the rates' memory. A long series is done in two halves on two
   // threads, the second started from the first's sum.
-  const size_t half = n >= (size_t{1} << 20) ? n / 2 : n;
+  if (n < (size_t{1} << 20)) {
+    x[n] = CumulateInPlace(x, 0, n, mean, tau0_s, 0.0);
+    return;
+  }
+  const size_t half = n / 2;
   const double second_start = (SumOf(x, half) - mean * static_cast<double>(half)) * tau0_s;
   double end_acc = second_start;
   std::thread rest([&] { end_acc = CumulateInPlace(x, half, n, mean, tau0_s, second_start); });
-  const double first_end = CumulateInPlace(x, 0, half, mean, tau0_s, 0.0);
+  CumulateInPlace(x, 0, half, mean, tau0_s, 0.0);
   rest.join();
-  x[n] = half == n ? first_end : end_acc;
+  x[n] = end_acc;
 }
 
 void RateToPhaseInPlace(double* x, size_t n, double tau0_s) {
