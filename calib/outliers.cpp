@@ -69,7 +69,7 @@ bool NoneBeyond(const double* x, size_t n, const RobustLine& line, const std::ve
 
 // The scan of one block against its robust line (ScanOutlierBlock); without
 // `scale_always`, a block found clean by NoneBeyond is left without its
-// scale (0).
+// scale (0). Without its sum too: ScanBlock adds that.
 OutlierScan ScanBlockLine(double* x, size_t n, double k, bool clip, int64_t offset, size_t keep_first,
                           std::vector<unsigned char>* flags, bool scale_always) {
   OutlierScan s;
@@ -98,6 +98,13 @@ OutlierScan ScanBlockLine(double* x, size_t n, double k, bool clip, int64_t offs
   return s;
 }
 
+OutlierScan ScanBlock(double* x, size_t n, double k, bool clip, int64_t offset, size_t keep_first,
+                      std::vector<unsigned char>* flags, bool scale_always) {
+  OutlierScan s = ScanBlockLine(x, n, k, clip, offset, keep_first, flags, scale_always);
+  s.sum = SumOf(x, n);  // the block still in cache, after any clip
+  return s;
+}
+
 }  // namespace
 
 void OutlierScan::Merge(const OutlierScan& block, size_t keep_first) {
@@ -112,9 +119,7 @@ void OutlierScan::Merge(const OutlierScan& block, size_t keep_first) {
 
 OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t offset, size_t keep_first,
                              std::vector<unsigned char>* flags) {
-  OutlierScan s = ScanBlockLine(x, n, k, clip, offset, keep_first, flags, true);
-  s.sum = SumOf(x, n);  // the block still in cache
-  return s;
+  return ScanBlock(x, n, k, clip, offset, keep_first, flags, true);
 }
 
 OutlierScan ScanOutliers(double* x, size_t n, double k, bool clip, size_t keep_first, int threads) {
@@ -128,11 +133,9 @@ OutlierScan ScanOutliers(double* x, size_t n, double k, bool clip, size_t keep_f
   // Only the first block's scale is reported when all are clean (the
   // messages'); the others' is worked out where a sample may lie beyond it.
   auto scan_from = [&](size_t first, size_t step) {
-    for (size_t b = first; b < blocks; b += step) {
-      const size_t n_b = starts[b + 1] - starts[b];
-      scans[b] = ScanBlockLine(x + starts[b], n_b, k, clip, static_cast<int64_t>(starts[b]), keep_first, nullptr, b == 0);
-      scans[b].sum = SumOf(x + starts[b], n_b);
-    }
+    for (size_t b = first; b < blocks; b += step)
+      scans[b] = ScanBlock(x + starts[b], starts[b + 1] - starts[b], k, clip, static_cast<int64_t>(starts[b]),
+                           keep_first, nullptr, b == 0);
   };
   const size_t workers = std::max<size_t>(1, std::min<size_t>(static_cast<size_t>(std::max(threads, 1)), blocks));
   std::vector<std::thread> pool;
