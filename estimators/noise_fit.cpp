@@ -336,9 +336,12 @@ class TermSelector {
     return MeetingTheCurve(best);
   }
 
-  // Which terms a reader should know were passed over for the curve's sake
-  // (empty when the score chose).
-  const std::string& CurveChoice() const { return curve_choice_; }
+  // What the notes say of the choice: the model passed over for the curve's
+  // sake, or else another set of terms the data cannot rule out
+  // (Alternative; empty when none).
+  std::string ChoiceNote(const Fit& chosen) const {
+    return curve_choice_.empty() ? Alternative(chosen) : curve_choice_;
+  }
 
   // Another set of terms the data cannot rule out, as text for the notes:
   // "N + B + K fits nearly as well (chi2 19.1 against 25.6)"; empty when
@@ -529,23 +532,23 @@ class TermSelector {
     return true;
   }
 
-  // The points a fit's model misses (beyond twice its 68% bound, Missed).
+  // Whether a fit's model misses point i (beyond twice its 68% bound,
+  // Missed): -1 below the data, +1 above, 0 not.
+  int MissAt(const Fit& f, size_t i) const {
+    const double model = std::sqrt(ModelAvar(f, pts_[i].tau_s)), data = std::sqrt(avar_[i]);
+    if (!Missed(model, data, pts_[i].adev_lo * rate_to_deg_h_, pts_[i].adev_hi * rate_to_deg_h_)) return 0;
+    return model < data ? -1 : 1;
+  }
   int Misses(const Fit& f) const {
     int n = 0;
-    for (size_t i = 0; i < pts_.size(); ++i)
-      n += Missed(std::sqrt(ModelAvar(f, pts_[i].tau_s)), std::sqrt(avar_[i]), pts_[i].adev_lo * rate_to_deg_h_,
-                  pts_[i].adev_hi * rate_to_deg_h_);
+    for (size_t i = 0; i < pts_.size(); ++i) n += MissAt(f, i) != 0;
     return n;
   }
-
   // Whether the model falls below the data beyond their bounds at one of
   // the last two taus: the mark of a rise it leaves out.
   bool MissesTheEndLow(const Fit& f) const {
-    for (size_t i = pts_.size() >= 2 ? pts_.size() - 2 : 0; i < pts_.size(); ++i) {
-      const double model = std::sqrt(ModelAvar(f, pts_[i].tau_s)), data = std::sqrt(avar_[i]);
-      if (model < data && Missed(model, data, pts_[i].adev_lo * rate_to_deg_h_, pts_[i].adev_hi * rate_to_deg_h_))
-        return true;
-    }
+    for (size_t i = pts_.size() >= 2 ? pts_.size() - 2 : 0; i < pts_.size(); ++i)
+      if (MissAt(f, i) < 0) return true;
     return false;
   }
 
@@ -589,7 +592,7 @@ class TermSelector {
     char text[200];
     std::snprintf(text, sizeof text, "%s chosen over %s (chi2 %.3g against %.3g), which misses %d tau%s against %d",
                   TermNames(*pick).c_str(), TermNames(best).c_str(), pick->chi2, best.chi2, misses,
-                  misses == 1 ? "" : "s", Misses(*pick));
+                  misses == 1 ? "" : "s", pick_misses);
     curve_choice_ = text;
     return *pick;
   }
@@ -909,7 +912,7 @@ Fit DropFilteredPoints(double rate_to_deg_h, bool model_filter, Fit best, std::v
     if (!(below > std::max(3.0 * LnSd(first), 0.01))) break;
     *pts = rest;
     best = without;
-    out->alternative = selector.CurveChoice().empty() ? selector.Alternative(without) : selector.CurveChoice();
+    out->alternative = selector.ChoiceNote(without);
     char text[240];
     std::snprintf(text, sizeof text,
                   "taus up to %g s left out: below the white-noise line of the octaves above them or below the "
@@ -933,7 +936,7 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_
   if (pts.size() < 2) return out;
   TermSelector selector(pts, rate_to_deg_h, model_filter);
   Fit best = selector.Choose();
-  out.alternative = selector.CurveChoice().empty() ? selector.Alternative(best) : selector.CurveChoice();
+  out.alternative = selector.ChoiceNote(best);
   // Where the filter's mark is fitted, the points past the cut are its to
   // explain: dropping those below the model of the points above them would
   // choose the realizations whose mark looks smallest, and bias N.
