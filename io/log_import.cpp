@@ -486,10 +486,9 @@ void WriteLogStations(const Plan& plan, const ImportResult& r, size_t which, con
 
 namespace {
 
-std::string SyntaxText(const ImportResult& r) {
-  const char d = r.logs.front().delimiter;
+std::string SyntaxText(char d, char decimal, int64_t header_line) {
   return std::string("delimiter '") + (d == '\t' ? "tab" : d == ' ' ? "space" : std::string(1, d)) + "', decimal '" +
-         r.syntax.decimal + "', header on line " + std::to_string(r.logs.front().header_line);
+         decimal + "', header on line " + std::to_string(header_line);
 }
 
 std::string ColumnsText(const std::vector<ColumnMapping>& mapping) {
@@ -503,18 +502,30 @@ constexpr const char* kImportCommentKey = "gyrocal-import: ";
 
 }  // namespace
 
-ImportRecord ImportRecordOf(const ImportResult& r) {
+ImportRecord ImportRecordOfLogs(std::vector<ImportRecord::RawFile> raw, const std::vector<ColumnMapping>& mapping,
+                                char delimiter, char decimal, int64_t header_line) {
   ImportRecord record;
-  for (size_t k = 0; k < r.logs.size(); ++k)
-    record.raw.push_back({r.logs[k].path, k < r.sha256.size() ? r.sha256[k] : "", r.logs[k].rows});
-  record.columns = ColumnsText(r.mapping);
-  for (const ColumnMapping& m : r.mapping)
-    if (OutputKindFromColumn(m.canonical) && !m.scale_text.empty()) {
+  record.raw = std::move(raw);
+  record.columns = ColumnsText(mapping);
+  for (const ColumnMapping& m : mapping)
+    if (OutputKindFromColumn(BaseOutputColumn(m.canonical)) && !m.scale_text.empty()) {
       record.output_scale = m.scale_value;
       record.output_scale_unit = m.scale_unit;
       record.output_zero = m.zero;
     }
-  if (!r.logs.empty()) record.syntax = SyntaxText(r);
+  record.syntax = SyntaxText(delimiter, decimal, header_line);
+  return record;
+}
+
+ImportRecord ImportRecordOf(const ImportResult& r) {
+  std::vector<ImportRecord::RawFile> raw;
+  for (size_t k = 0; k < r.logs.size(); ++k)
+    raw.push_back({r.logs[k].path, k < r.sha256.size() ? r.sha256[k] : "", r.logs[k].rows});
+  if (!r.logs.empty())
+    return ImportRecordOfLogs(std::move(raw), r.mapping, r.logs.front().delimiter, r.syntax.decimal,
+                              r.logs.front().header_line);
+  ImportRecord record = ImportRecordOfLogs(std::move(raw), r.mapping, ',', '.', 0);
+  record.syntax.clear();  // no log, no syntax read
   return record;
 }
 

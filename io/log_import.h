@@ -56,6 +56,11 @@ ImportResult ImportLogs(const Plan& plan, const std::vector<std::string>& paths,
 // What the canonical file is made from and how: the logs (with SHA-256),
 // the column map, the output's scale and the syntax read.
 ImportRecord ImportRecordOf(const ImportResult& result);
+// The same from its parts: the logs, the map they were read with (a
+// triad's three columns or one gyro's), the delimiter as read, the decimal
+// mark and the header's line.
+ImportRecord ImportRecordOfLogs(std::vector<ImportRecord::RawFile> raw, const std::vector<ColumnMapping>& mapping,
+                                char delimiter, char decimal, int64_t header_line);
 // The comment line that carries it in the canonical file (without "# "),
 // and the record read back from such a line (nullopt for another comment).
 std::string ImportRecordComment(const ImportRecord& record);

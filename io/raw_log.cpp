@@ -166,15 +166,6 @@ double RateUnit_deg_h(const std::string& unit) {
   if (unit == "rad/s") return units::RadToDeg(1.0) * 3600.0;
   return 0.0;
 }
-// A triad's gyro column as the single gyro's ("rate_x_deg_s" -> "rate_deg_s");
-// any other name as it is.
-std::string BaseOutputColumn(const std::string& column) {
-  for (const auto& k : kOutputKinds)
-    for (const char* axis : {"x", "y", "z"})
-      if (AxisColumn(k.column, axis) == column) return k.column;
-  return column;
-}
-
 double CanonicalRateUnit_deg_h(const std::string& column) {
   const auto kind = OutputKindFromColumn(BaseOutputColumn(column));
   if (!kind || InfoOf(*kind).increment) return 0.0;
@@ -373,6 +364,17 @@ char* WriteField(const FieldText& f, char* out) {
 }
 
 bool ParseLogField(std::string_view field, double* x, char decimal) { return FieldNumber(field, x, decimal); }
+
+std::string DecimalCommaHint(std::string_view field, char decimal) {
+  return decimal == '.' && field.find(',') != std::string_view::npos ? " (a decimal comma? give --decimal ,)" : "";
+}
+
+std::string BaseOutputColumn(const std::string& column) {
+  for (const auto& k : kOutputKinds)
+    for (const char* axis : {"x", "y", "z"})
+      if (AxisColumn(k.column, axis) == column) return k.column;
+  return column;
+}
 
 int64_t HeaderLine(const std::string& path, const LogSyntax& syntax) {
   std::FILE* file = std::fopen(path.c_str(), "rb");
@@ -618,10 +620,9 @@ void RawLogReader::Parse(std::string_view text, RawSample* s, double* unwrapped_
     if (i >= static_cast<int>(m.field_count))
       throw Error(path_, static_cast<int>(m.line), "the row has no field for column '" + m.header[i] + "'");
     if (!FieldNumber(m.fields[i], &x, l.decimal) || !std::isfinite(x)) {
-      const bool comma = l.decimal == '.' && m.fields[i].find(',') != std::string_view::npos;
       throw Error(path_, static_cast<int>(m.line),
                   "column '" + m.header[i] + "': '" + std::string(m.fields[i]) + "' is not a finite number" +
-                      (comma ? " (a decimal comma? give --decimal ,)" : ""));
+                      DecimalCommaHint(m.fields[i], l.decimal));
     }
     return x;
   };

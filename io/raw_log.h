@@ -65,6 +65,12 @@ int64_t HeaderLine(const std::string& path, const LogSyntax& syntax);
 // A log's whole field as a number under its decimal mark (a leading '+'
 // allowed).
 bool ParseLogField(std::string_view field, double* x, char decimal);
+// " (a decimal comma? give --decimal ,)" for a field that failed to read as
+// a number and holds a comma under the decimal mark '.'; else empty.
+std::string DecimalCommaHint(std::string_view field, char decimal);
+// A triad's gyro column as the single gyro's ("rate_x_deg_s" -> "rate_deg_s");
+// any other name as it is.
+std::string BaseOutputColumn(const std::string& column);
 
 // The field delimiter of a header line: ',', ';' or tab, whichever it holds
 // most of, else runs of spaces (' ').

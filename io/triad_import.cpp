@@ -125,10 +125,7 @@ double Field(const std::vector<std::string>& f, int i, char decimal, const std::
   if (i >= static_cast<int>(f.size()) || !ParseLogField(f[i], &x, decimal) || !std::isfinite(x))
     throw Error(path, static_cast<int>(line),
                 "field " + std::to_string(i + 1) + ": '" + (i < static_cast<int>(f.size()) ? f[i] : "") +
-                    "' is not a finite number" +
-                    (decimal == '.' && i < static_cast<int>(f.size()) && f[i].find(',') != std::string::npos
-                         ? " (a decimal comma? give --decimal ,)"
-                         : ""));
+                    "' is not a finite number" + (i < static_cast<int>(f.size()) ? DecimalCommaHint(f[i], decimal) : ""));
   return x;
 }
 
@@ -291,25 +288,6 @@ void CheckSigns(const Plan& plan, const TriadImportResult& r) {
                   "; negate with --columns " + fix + ", or check the plan's table_rate_deg_s signs");
 }
 
-// What the import read, for the canonical file's import comment and the
-// spec's provenance.
-ImportRecord RecordOf(const std::string& path, const std::string& sha256, int64_t rows,
-                      const std::vector<ColumnMapping>& mapping, char d, char decimal, int64_t header_line) {
-  ImportRecord record;
-  record.raw.push_back({path, sha256, rows});
-  for (const ColumnMapping& m : mapping) {
-    record.columns += (record.columns.empty() ? "" : ",") + m.canonical + "=" + (m.negate ? "-" : "") + m.source;
-    if (m.canonical != "temp_C" && !m.scale_text.empty()) {
-      record.output_scale = m.scale_value;
-      record.output_scale_unit = m.scale_unit;
-      record.output_zero = m.zero;
-    }
-  }
-  record.syntax = std::string("delimiter '") + (d == '\t' ? "tab" : d == ' ' ? "space" : std::string(1, d)) +
-                  "', decimal '" + decimal + "', header on line " + std::to_string(header_line);
-  return record;
-}
-
 }  // namespace
 
 TriadImportResult ImportTriadLog(const Plan& plan, const std::string& path, const std::vector<ColumnMapping>& mapping,
@@ -319,8 +297,8 @@ TriadImportResult ImportTriadLog(const Plan& plan, const std::string& path, cons
   int64_t header_line = 0;
   const TriadRows rows = ReadRows(path, mapping, syntax, &header_line);
   TriadImportResult out;
-  out.record = RecordOf(path, hash.get(), static_cast<int64_t>(rows.t_s.size()), mapping, rows.delimiter, syntax.decimal,
-                        header_line);
+  out.record = ImportRecordOfLogs({{path, hash.get(), static_cast<int64_t>(rows.t_s.size())}}, mapping, rows.delimiter,
+                                  syntax.decimal, header_line);
   out.path = path;
   out.rows = static_cast<int64_t>(rows.t_s.size());
   // CheckSigns can throw from StationsByPlateaus, so the path is set first.
