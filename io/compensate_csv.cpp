@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <deque>
-#include <filesystem>
 
 #include "io/atomic_file.h"
 #include "io/csv.h"
@@ -74,7 +73,7 @@ class CsvCompensator {
         cols_(data_.columns()),
         out_(out_path),
         half_window_s_(0.5 * options.dTdt_window_s),
-        progress_("compensate", FileSize(data_path)) {
+        progress_("compensate", FileBytes(data_path)) {
     if (cols_.output_kind == OutputKind::kPulses && !options.S0_arcsec_per_pulse)
       throw Error(data_path, 0, "pulses data needs the pulse size: give --plan or --S0-arcsec-per-pulse");
     summary_.had_temperature = cols_.temp >= 0;
@@ -101,10 +100,6 @@ class CsvCompensator {
   }
 
  private:
-  static int64_t FileSize(const std::string& path) {
-    std::error_code size_error;
-    return static_cast<int64_t>(std::filesystem::file_size(path, size_error));
-  }
   int64_t End() const { return base_ + static_cast<int64_t>(rows_.size()); }
   PendingRow& At(int64_t g) { return rows_[static_cast<size_t>(g - base_)]; }
 

@@ -1,7 +1,6 @@
 #include "io/observations_io.h"
 
 #include <cmath>
-#include <filesystem>
 #include <future>
 #include <optional>
 #include <unordered_map>
@@ -189,11 +188,6 @@ class ObservationReader {
 
   const Plan& plan_;
   const std::string path_;
-  static int64_t FileBytes(const std::string& path) {
-    std::error_code size_error;
-    return static_cast<int64_t>(std::filesystem::file_size(path, size_error));
-  }
-
   Sha256 hash_;
   DataReader data_;
   const DataColumns& cols_;

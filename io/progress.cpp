@@ -5,9 +5,16 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <cstdlib>
 
 namespace gyrocal {
+
+int64_t FileBytes(const std::string& path) {
+  std::error_code size_error;
+  const auto bytes = std::filesystem::file_size(path, size_error);
+  return size_error ? 0 : static_cast<int64_t>(bytes);
+}
 
 Progress::Progress(std::string label, int64_t total)
     : label_(std::move(label)),

@@ -9,6 +9,10 @@
 
 namespace gyrocal {
 
+// A file's size in bytes, the total of a progress over its reading (0 when
+// it cannot be told).
+int64_t FileBytes(const std::string& path);
+
 class Progress {
  public:
   Progress(std::string label, int64_t total);
