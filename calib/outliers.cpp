@@ -1,10 +1,10 @@
 #include "calib/outliers.h"
 
+#include "calib/parallel.h"
 #include "calib/samples.h"
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
 namespace gyrocal {
 
@@ -132,16 +132,10 @@ OutlierScan ScanOutliers(double* x, size_t n, double k, bool clip, size_t keep_f
   std::vector<OutlierScan> scans(blocks);
   // Only the first block's scale is reported when all are clean (the
   // messages'); the others' is worked out where a sample may lie beyond it.
-  auto scan_from = [&](size_t first, size_t step) {
-    for (size_t b = first; b < blocks; b += step)
-      scans[b] = ScanBlock(x + starts[b], starts[b + 1] - starts[b], k, clip, static_cast<int64_t>(starts[b]),
-                           keep_first, nullptr, b == 0);
-  };
-  const size_t workers = std::max<size_t>(1, std::min<size_t>(static_cast<size_t>(std::max(threads, 1)), blocks));
-  std::vector<std::thread> pool;
-  for (size_t t = 1; t < workers; ++t) pool.emplace_back(scan_from, t, workers);
-  scan_from(0, workers);
-  for (std::thread& t : pool) t.join();
+  RunTasks(blocks, threads, [&](size_t b) {
+    scans[b] = ScanBlock(x + starts[b], starts[b + 1] - starts[b], k, clip, static_cast<int64_t>(starts[b]),
+                         keep_first, nullptr, b == 0);
+  });
   OutlierScan all;
   all.k = k;
   for (const OutlierScan& b : scans) all.Merge(b, keep_first);  // in order: the first outliers first

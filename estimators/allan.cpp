@@ -3,9 +3,9 @@
 #include <boost/math/distributions/chi_squared.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <thread>
+
+#include "calib/parallel.h"
 
 namespace gyrocal {
 
@@ -82,20 +82,6 @@ std::vector<std::vector<size_t>> SplitByWork(const std::vector<int64_t>& terms, 
     load[g] += terms[i];
   }
   return out;
-}
-
-// Runs task(0) .. task(count - 1) on `threads` threads, in that order.
-template <typename Task>
-void RunTasks(size_t count, int threads, const Task& task) {
-  std::atomic<size_t> next{0};
-  auto work = [&] {
-    for (size_t k; (k = next.fetch_add(1)) < count;) task(k);
-  };
-  const int n_threads = std::max(1, std::min<int>(threads, static_cast<int>(count)));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n_threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
 }
 
 // The overlapping Allan variance at the factors ms: `groups` blocked passes

@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include "calib/parallel.h"
+
 namespace gyrocal {
 
 namespace {
@@ -164,13 +166,15 @@ Eigen::MatrixXd AvarCorrelation(const std::vector<int64_t>& ms, double tau0_s, c
   const double markov_T = model[kMarkovTau_s] / tau0_s;
   // Matched at the longest factor, where sampled and continuous shapes agree.
   const std::array<double, kShapes> w = ShapeWeights(model, *std::max_element(ms.begin(), ms.end()), tau0_s, markov_T);
+  // Each pair's sum is its own task (rows of more pairs first), on two threads.
   std::vector<double> own(n);
-  for (int i = 0; i < n; ++i) own[i] = LagSum(ms[i], ms[i], w, markov_T);
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
+  RunTasks(n, 2, [&](size_t i) { own[i] = LagSum(ms[i], ms[i], w, markov_T); });
+  RunTasks(n, 2, [&](size_t i) {
+    for (int j = static_cast<int>(i) + 1; j < n; ++j) {
       if (!(own[i] > 0 && own[j] > 0)) continue;
       rho(i, j) = rho(j, i) = LagSum(ms[i], ms[j], w, markov_T) / std::sqrt(own[i] * own[j]);
     }
+  });
   return rho;
 }
 

@@ -3,15 +3,15 @@
 #include <ceres/ceres.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <memory>
-#include <thread>
 
 #include "calib/noise.h"
+#include "calib/parallel.h"
 #include "calib/params.h"
 #include "calib/spec.h"
 #include "estimators/allan_covariance.h"
+#include "estimators/small_least_squares.h"
 #include "estimators/solver_log.h"
 #include "estimators/term_selection.h"
 
@@ -125,84 +125,155 @@ struct Fit {
   }
 };
 
-// The problem of fit f's terms, its parameters clamped into their bounds.
-// Returns false when every parameter is held.
-bool Build(const std::vector<AdevPoint>& pts, const Points& points, Fit* fit, ceres::Problem* problem_ptr) {
+// The parameters a fit moves (the others are held at their values): a
+// term's coefficients while it is on, T_c with the Markov term's variance.
+struct Active {
+  explicit Active(const Fit& f) {
+    for (int k = 0; k < kParamCount; ++k)
+      if (f.on[k] && (k != kMarkovTc || f.on[kMarkovVar])) index[size++] = k;
+  }
+  std::array<int, kParamCount> index{};
+  int size = 0;
+};
+
+// The residuals as a function of the active parameters q alone, the held
+// ones constants: derivatives are carried for those the fit moves only.
+template <int N>
+struct ActiveResiduals {
+  template <typename T>
+  bool operator()(const T* q, T* r) const {
+    T p[kParamCount];
+    for (int k = 0; k < kParamCount; ++k) p[k] = T(held[k]);
+    for (int a = 0; a < N; ++a) p[active.index[a]] = q[a];
+    return residuals(p, r);
+  }
+  LogAvarResiduals residuals;
+  Active active;
+  std::array<double, kParamCount> held;
+};
+
+template <int N>
+ceres::CostFunction* CostOf(const Points& points, const Fit& f, const Active& active) {
+  return new ceres::AutoDiffCostFunction<ActiveResiduals<N>, ceres::DYNAMIC, N>(
+      new ActiveResiduals<N>{LogAvarResiduals(points, f.on), active, f.p}, static_cast<int>(points.tau.size()));
+}
+
+ceres::CostFunction* ActiveCost(const Points& points, const Fit& f, const Active& active) {
+  switch (active.size) {
+    case 1: return CostOf<1>(points, f, active);
+    case 2: return CostOf<2>(points, f, active);
+    case 3: return CostOf<3>(points, f, active);
+    case 4: return CostOf<4>(points, f, active);
+    case 5: return CostOf<5>(points, f, active);
+    case 6: return CostOf<6>(points, f, active);
+    case 7: return CostOf<7>(points, f, active);
+    default: return CostOf<kParamCount>(points, f, active);
+  }
+}
+
+// Fit f's parameters clamped into their bounds: lower[k] .. upper[k].
+void Clamp(const std::vector<AdevPoint>& pts, Fit* fit, std::array<double, kParamCount>* lower,
+           std::array<double, kParamCount>* upper) {
   Fit& f = *fit;
-  ceres::Problem& problem = *problem_ptr;
-  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<LogAvarResiduals, ceres::DYNAMIC, kParamCount>(
-                               new LogAvarResiduals(points, f.on), static_cast<int>(points.tau.size())),
-                           nullptr, f.p.data());
-  std::vector<int> held;
-  for (int k = 0; k < kParamCount; ++k)
-    if (!f.on[k] || (k == kMarkovTc && !f.on[kMarkovVar])) held.push_back(k);
   // Bounds keep exp() finite: a coefficient lies between 1e-30 of the most
   // the data allows and 10 times that.
   for (int k = 0; k <= kMarkovVar; ++k) {
-    if (!f.on[k]) continue;
-    problem.SetParameterUpperBound(f.p.data(), k, f.upper[k]);
-    problem.SetParameterLowerBound(f.p.data(), k, f.upper[k] - 70.0);
-    f.p[k] = std::min(std::max(f.p[k], f.upper[k] - 70.0), f.upper[k]);
+    (*upper)[k] = f.upper[k];
+    (*lower)[k] = f.upper[k] - 70.0;
   }
   if (f.on[kFilterT]) {
     // The filter's mark at most half the white term at the shortest tau.
     // Linear in T_f, and allowed below 0 (a quantization-like rise), so that
     // the data's own scatter around no mark at all gives T_f a true sigma
     // instead of pinning it at a bound.
-    const double hi = 0.5 * pts.front().tau_s;
-    problem.SetParameterLowerBound(f.p.data(), kFilterT, -hi);
-    problem.SetParameterUpperBound(f.p.data(), kFilterT, hi);
-    f.p[kFilterT] = std::min(std::max(f.p[kFilterT], -hi), hi);
+    (*upper)[kFilterT] = 0.5 * pts.front().tau_s;
+    (*lower)[kFilterT] = -(*upper)[kFilterT];
   }
   if (f.on[kMarkovVar]) {
     // T_c inside the analysed taus: its Allan peak (1.89 T_c) must be seen;
     // a T_c below the shortest tau is white noise, above the longest a walk.
-    const double lo = std::log(pts[1].tau_s), hi = std::log(pts[pts.size() - 2].tau_s / 1.89);
-    problem.SetParameterLowerBound(f.p.data(), kMarkovTc, lo);
-    problem.SetParameterUpperBound(f.p.data(), kMarkovTc, std::max(lo, hi));
-    f.p[kMarkovTc] = std::min(std::max(f.p[kMarkovTc], lo), std::max(lo, hi));
+    (*lower)[kMarkovTc] = std::log(pts[1].tau_s);
+    (*upper)[kMarkovTc] = std::max((*lower)[kMarkovTc], std::log(pts[pts.size() - 2].tau_s / 1.89));
   }
-  if (static_cast<int>(held.size()) == kParamCount) return false;
-  if (!held.empty()) problem.SetManifold(f.p.data(), new ceres::SubsetManifold(kParamCount, held));
+  for (int k = 0; k < kParamCount; ++k)
+    if (f.on[k]) f.p[k] = std::min(std::max(f.p[k], (*lower)[k]), (*upper)[k]);
+}
+
+// The problem of fit f's terms in its active parameters q, its parameters
+// first clamped into their bounds. Returns false when every parameter is
+// held.
+bool Build(const std::vector<AdevPoint>& pts, const Points& points, Fit* fit, const Active& active, double* q,
+           ceres::Problem* problem) {
+  std::array<double, kParamCount> lower{}, upper{};
+  Clamp(pts, fit, &lower, &upper);
+  if (active.size == 0) return false;
+  for (int a = 0; a < active.size; ++a) q[a] = fit->p[active.index[a]];
+  problem->AddResidualBlock(ActiveCost(points, *fit, active), nullptr, q);
+  for (int a = 0; a < active.size; ++a) {
+    problem->SetParameterLowerBound(q, a, lower[active.index[a]]);
+    problem->SetParameterUpperBound(q, a, upper[active.index[a]]);
+  }
   return true;
+}
+
+template <int N>
+SmallLsqResult SolveActive(const Points& points, const Fit& f, const Active& active, double* q, const double* lo,
+                           const double* hi) {
+  const ActiveResiduals<N> residuals{LogAvarResiduals(points, f.on), active, f.p};
+  return SolveBounded<N, kMaxFitPoints>(residuals, static_cast<int>(points.tau.size()), q, lo, hi);
 }
 
 // Least squares for f's terms: f.p, f.chi2 and f.ok (the sigmas come
 // later, from Covariance, for the fits that may be chosen).
 Fit Solve(const std::vector<AdevPoint>& pts, const Points& points, Fit f) {
-  ceres::Problem problem;
-  if (!Build(pts, points, &f, &problem)) return f;
-  QuietSolverLog();
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = 200;
-  so.logging_type = ceres::SILENT;
-  ceres::Solver::Summary sum;
-  ceres::Solve(so, &problem, &sum);
-  f.chi2 = 2 * sum.final_cost;
-  f.ok = sum.IsSolutionUsable();
+  std::array<double, kParamCount> lower{}, upper{};
+  Clamp(pts, &f, &lower, &upper);
+  const Active active(f);
+  if (active.size == 0) return f;
+  double q[kParamCount], lo[kParamCount], hi[kParamCount];
+  for (int a = 0; a < active.size; ++a) {
+    q[a] = f.p[active.index[a]];
+    lo[a] = lower[active.index[a]];
+    hi[a] = upper[active.index[a]];
+  }
+  SmallLsqResult r;
+  switch (active.size) {
+    case 1: r = SolveActive<1>(points, f, active, q, lo, hi); break;
+    case 2: r = SolveActive<2>(points, f, active, q, lo, hi); break;
+    case 3: r = SolveActive<3>(points, f, active, q, lo, hi); break;
+    case 4: r = SolveActive<4>(points, f, active, q, lo, hi); break;
+    case 5: r = SolveActive<5>(points, f, active, q, lo, hi); break;
+    case 6: r = SolveActive<6>(points, f, active, q, lo, hi); break;
+    case 7: r = SolveActive<7>(points, f, active, q, lo, hi); break;
+    default: r = SolveActive<kParamCount>(points, f, active, q, lo, hi); break;
+  }
+  for (int a = 0; a < active.size; ++a) f.p[active.index[a]] = q[a];
+  f.chi2 = 2 * r.cost;
+  f.ok = r.usable;
   return f;
 }
 
-// The sigmas of a solved fit's ln coefficients (f.sd); f.ok false when the
-// covariance cannot be computed.
+// The sigmas of a solved fit's ln coefficients (f.sd; 0 for a held one);
+// f.ok false when the covariance cannot be computed.
 void Covariance(const std::vector<AdevPoint>& pts, const Points& points, Fit* fit) {
   Fit& f = *fit;
   if (!f.ok || f.have_sd) return;
   f.have_sd = true;
-  ceres::Problem problem;
   Fit at = f;
-  if (!Build(pts, points, &at, &problem)) return;
+  const Active active(at);
+  double q[kParamCount];
+  ceres::Problem problem;
+  if (!Build(pts, points, &at, active, q, &problem)) return;
   QuietSolverLog();
   ceres::Covariance::Options co;
   co.algorithm_type = ceres::DENSE_SVD;
   co.null_space_rank = -1;
   ceres::Covariance cov(co);
-  const double* blk = at.p.data();
-  std::vector<std::pair<const double*, const double*>> pairs{{blk, blk}};
+  std::vector<std::pair<const double*, const double*>> pairs{{q, q}};
   double C[kParamCount * kParamCount];
-  if (cov.Compute(pairs, &problem) && cov.GetCovarianceBlock(blk, blk, C)) {
-    for (int k = 0; k < kParamCount; ++k) f.sd[k] = std::sqrt(std::max(0.0, C[k * kParamCount + k]));
+  f.sd.fill(0.0);
+  if (cov.Compute(pairs, &problem) && cov.GetCovarianceBlock(q, q, C)) {
+    for (int a = 0; a < active.size; ++a) f.sd[active.index[a]] = std::sqrt(std::max(0.0, C[a * active.size + a]));
   } else {
     f.ok = false;
   }
@@ -490,13 +561,7 @@ class TermSelector {
   // The candidates fitted on two threads (the choice is made in order
   // afterwards, the same as one thread would make).
   void SolveAll(const std::vector<size_t>& which) {
-    std::atomic<size_t> next{0};
-    auto work = [&] {
-      for (size_t k; (k = next.fetch_add(1)) < which.size();) cands_[which[k]] = Solve(pts_, *points_, cands_[which[k]]);
-    };
-    std::thread helper(work);
-    work();
-    helper.join();
+    RunTasks(which.size(), 2, [&](size_t k) { cands_[which[k]] = Solve(pts_, *points_, cands_[which[k]]); });
   }
 
   // A candidate whose every term is `sigmas` from zero and, when asked,
