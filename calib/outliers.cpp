@@ -54,35 +54,74 @@ RobustLine FitRobustLine(const double* x, size_t n, std::vector<double>* v) {
 
 double ScaleOf(double deviation) { return 1.4826 * deviation; }
 
+// The largest deviation of x[0..n) from the line, and the sum of x: one
+// pass, four lanes of each (the deviations exactly line.At's), in vector
+// registers where the processor has them.
+struct BlockPass {
+  double largest = 0, sum = 0;
+};
+typedef double Lanes __attribute__((vector_size(32)));
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+BlockPass LargestDeviationAndSum(const double* x, size_t n, const RobustLine& line) {
+  Lanes most = {0, 0, 0, 0}, sum = {0, 0, 0, 0};
+  // The index as a double counted up (exact below 2^53).
+  Lanes at = {0, 1, 2, 3};
+  const Lanes sign = {-0.0, -0.0, -0.0, -0.0};
+  size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    Lanes v;
+    __builtin_memcpy(&v, x + i, sizeof v);
+    Lanes d = v - (line.level + line.slope * (at - line.centre));
+    d = (Lanes)((__int64_t __attribute__((vector_size(32))))d & ~(__int64_t __attribute__((vector_size(32))))sign);
+    most = most < d ? d : most;
+    sum += v;
+    at += 4.0;
+  }
+  double largest = std::max(std::max(most[0], most[1]), std::max(most[2], most[3]));
+  double total = (sum[0] + sum[1]) + (sum[2] + sum[3]);
+  for (; i < n; ++i) {
+    largest = std::max(largest, std::abs(x[i] - line.At(i)));
+    total += x[i];
+  }
+  return {largest, total};
+}
+
 // Whether no sample of the block lies beyond k scales, decided without the
 // scale itself: k ScaleOf(median of v) >= the largest deviation exactly when
 // at least the upper half of v (from the median's place up) has k
 // ScaleOf(v_j) >= it, ScaleOf and the product being monotone. A count is
 // cheaper than the median's selection.
-bool NoneBeyond(const double* x, size_t n, const RobustLine& line, const std::vector<double>& v, double k) {
-  double largest = 0;
-  for (size_t i = 0; i < n; ++i) largest = std::max(largest, std::abs(x[i] - line.At(i)));
+bool NoneBeyond(double largest, const std::vector<double>& v, double k) {
   size_t above = 0;
   for (double d : v) above += k * ScaleOf(d) >= largest ? 1 : 0;
   return above >= v.size() - v.size() / 2;
 }
 
-// The scan of one block against its robust line (ScanOutlierBlock); without
-// `scale_always`, a block found clean by NoneBeyond is left without its
-// scale (0). Without its sum too: ScanBlock adds that.
-OutlierScan ScanBlockLine(double* x, size_t n, double k, bool clip, int64_t offset, size_t keep_first,
-                          std::vector<unsigned char>* flags, bool scale_always) {
+// The scan of one block against its robust line (ScanOutlierBlock), each
+// outlier set to the line in clip_into (x itself, or nullptr: no clip);
+// without `scale_always`, a block found clean by NoneBeyond is left without
+// its scale (0). The block's sum, after any clip, comes with it.
+OutlierScan ScanBlock(const double* x, double* clip_into, size_t n, double k, int64_t offset, size_t keep_first,
+                      std::vector<unsigned char>* flags, bool scale_always) {
   OutlierScan s;
   s.k = k;
   if (flags) flags->assign(n, 0);
-  if (n < kMinBlock) return s;
+  if (n < kMinBlock) {
+    s.sum = SumOf(x, n);
+    return s;
+  }
   std::vector<double> v;
   RobustLine line = FitRobustLine(x, n, &v);
-  if (!scale_always && NoneBeyond(x, n, line, v, k)) return s;
+  const BlockPass pass = LargestDeviationAndSum(x, n, line);
+  s.sum = pass.sum;
+  if (!scale_always && NoneBeyond(pass.largest, v, k)) return s;
   line.scale = ScaleOf(Median(&v));
   if (!(line.scale > 0)) return s;  // a quantized or constant log: no scale to judge by
   s.robust_sigma = line.scale;
   const double limit = k * line.scale;
+  if (!(pass.largest > limit)) return s;
   for (size_t i = 0; i < n; ++i) {
     const double at = line.At(i), d = x[i] - at;
     if (!(std::abs(d) > limit)) continue;
@@ -90,18 +129,12 @@ OutlierScan ScanBlockLine(double* x, size_t n, double k, bool clip, int64_t offs
     if (flags) (*flags)[i] = 1;
     s.largest_sigmas = std::max(s.largest_sigmas, std::abs(d) / line.scale);
     if (s.first.size() < keep_first) s.first.push_back(offset + static_cast<int64_t>(i));
-    if (clip) {
-      x[i] = at;  // a spike's value is junk: the local level, not the threshold, stands in
+    if (clip_into) {
+      s.sum += at - x[i];
+      clip_into[i] = at;  // a spike's value is junk: the local level, not the threshold, stands in
       ++s.clipped;
     }
   }
-  return s;
-}
-
-OutlierScan ScanBlock(double* x, size_t n, double k, bool clip, int64_t offset, size_t keep_first,
-                      std::vector<unsigned char>* flags, bool scale_always) {
-  OutlierScan s = ScanBlockLine(x, n, k, clip, offset, keep_first, flags, scale_always);
-  s.sum = SumOf(x, n);  // the block still in cache, after any clip
   return s;
 }
 
@@ -119,10 +152,12 @@ void OutlierScan::Merge(const OutlierScan& block, size_t keep_first) {
 
 OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t offset, size_t keep_first,
                              std::vector<unsigned char>* flags) {
-  return ScanBlock(x, n, k, clip, offset, keep_first, flags, true);
+  return ScanBlock(x, clip ? x : nullptr, n, k, offset, keep_first, flags, true);
 }
 
-OutlierScan ScanOutliers(double* x, size_t n, double k, bool clip, size_t keep_first, int threads) {
+namespace {
+
+OutlierScan ScanSeries(const double* x, double* clip_into, size_t n, double k, size_t keep_first, int threads) {
   // The block starts: full blocks while a full one would remain, the rest
   // in the last.
   std::vector<size_t> starts = {0};
@@ -133,13 +168,23 @@ OutlierScan ScanOutliers(double* x, size_t n, double k, bool clip, size_t keep_f
   // Only the first block's scale is reported when all are clean (the
   // messages'); the others' is worked out where a sample may lie beyond it.
   RunTasks(blocks, threads, [&](size_t b) {
-    scans[b] = ScanBlock(x + starts[b], starts[b + 1] - starts[b], k, clip, static_cast<int64_t>(starts[b]),
-                         keep_first, nullptr, b == 0);
+    scans[b] = ScanBlock(x + starts[b], clip_into ? clip_into + starts[b] : nullptr, starts[b + 1] - starts[b], k,
+                         static_cast<int64_t>(starts[b]), keep_first, nullptr, b == 0);
   });
   OutlierScan all;
   all.k = k;
   for (const OutlierScan& b : scans) all.Merge(b, keep_first);  // in order: the first outliers first
   return all;
+}
+
+}  // namespace
+
+OutlierScan ScanOutliers(double* x, size_t n, double k, bool clip, size_t keep_first, int threads) {
+  return ScanSeries(x, clip ? x : nullptr, n, k, keep_first, threads);
+}
+
+OutlierScan ScanOutliers(const double* x, size_t n, double k, size_t keep_first, int threads) {
+  return ScanSeries(x, nullptr, n, k, keep_first, threads);
 }
 
 }  // namespace gyrocal

@@ -56,5 +56,7 @@ OutlierScan ScanOutlierBlock(double* x, size_t n, double k, bool clip, int64_t o
 // Scans a whole series block by block (see above), the blocks shared
 // among `threads`; the result is the same for any number.
 OutlierScan ScanOutliers(double* x, size_t n, double k, bool clip, size_t keep_first = 5, int threads = 1);
+// The same, reading x only (nothing clipped).
+OutlierScan ScanOutliers(const double* x, size_t n, double k, size_t keep_first = 5, int threads = 1);
 
 }  // namespace gyrocal

@@ -35,13 +35,15 @@ double SumOf(const double* x, size_t n) {
 
 namespace {
 
-// x[begin, end) replaced by the running sum of (x - mean) tau0 from `acc`;
+// to[begin, end) set to the running sum of (from - mean) tau0 from `acc`
+// (to may be from: each rate is read before its place is written);
 // returns the sum past the last. Not inlined: inlined beside a thread's
 // start, GCC keeps the running sum in memory, three times slower.
-[[gnu::noinline]] double CumulateInPlace(double* x, size_t begin, size_t end, double mean, double tau0_s, double acc) {
+[[gnu::noinline]] double Cumulate(const double* from, double* to, size_t begin, size_t end, double mean,
+                                  double tau0_s, double acc) {
   for (size_t k = begin; k < end; ++k) {
-    const double y = x[k];
-    x[k] = acc;
+    const double y = from[k];
+    to[k] = acc;
     acc += (y - mean) * tau0_s;
   }
   return acc;
@@ -49,21 +51,24 @@ namespace {
 
 }  // namespace
 
-void RateToPhaseAboutMean(double* x, size_t n, double tau0_s, double mean) {
-  // The cumulative sum of the residuals written over the rates: the phase
-  // reuses the rates' memory. A long series is done in two halves on two
-  // threads, the second started from the first's sum.
+void RateToPhaseAboutMean(const double* rate, size_t n, double tau0_s, double mean, double* phase) {
+  // A long series is done in two halves on two threads, the second started
+  // from the first's sum.
   if (n < (size_t{1} << 20)) {
-    x[n] = CumulateInPlace(x, 0, n, mean, tau0_s, 0.0);
+    phase[n] = Cumulate(rate, phase, 0, n, mean, tau0_s, 0.0);
     return;
   }
   const size_t half = n / 2;
-  const double second_start = (SumOf(x, half) - mean * static_cast<double>(half)) * tau0_s;
+  const double second_start = (SumOf(rate, half) - mean * static_cast<double>(half)) * tau0_s;
   double end_acc = second_start;
-  std::thread rest([&] { end_acc = CumulateInPlace(x, half, n, mean, tau0_s, second_start); });
-  CumulateInPlace(x, 0, half, mean, tau0_s, 0.0);
+  std::thread rest([&] { end_acc = Cumulate(rate, phase, half, n, mean, tau0_s, second_start); });
+  Cumulate(rate, phase, 0, half, mean, tau0_s, 0.0);
   rest.join();
-  x[n] = end_acc;
+  phase[n] = end_acc;
+}
+
+void RateToPhaseAboutMean(double* x, size_t n, double tau0_s, double mean) {
+  RateToPhaseAboutMean(x, n, tau0_s, mean, x);  // the phase reuses the rates' memory
 }
 
 void RateToPhaseInPlace(double* x, size_t n, double tau0_s) {

@@ -81,6 +81,8 @@ void RateToPhaseInPlace(Samples* rate_then_phase, double tau0_s);
 void RateToPhaseInPlace(double* x, size_t n, double tau0_s);
 // The same about a mean already known (an outlier scan's sum / n).
 void RateToPhaseAboutMean(double* x, size_t n, double tau0_s, double mean);
+// The same into phase[0 .. n] (n + 1 points), the rates only read.
+void RateToPhaseAboutMean(const double* rate, size_t n, double tau0_s, double mean, double* phase);
 // The sum of x[0 .. n), by blocks (exact enough for any bias).
 double SumOf(const double* x, size_t n);
 

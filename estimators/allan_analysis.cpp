@@ -20,10 +20,12 @@ namespace {
 constexpr double kAllTausBudget = 2e10;
 
 // Outliers: counted and warned of, with the first ones' times; clipped at
-// K when asked.
-void ScanAndClip(double* x, size_t n, double tau0_s, const AllanAnalysisOptions& o, AllanAnalysis* out) {
+// K when asked (in x, which is then writable).
+void ScanAndClip(const double* x, double* writable, size_t n, double tau0_s, const AllanAnalysisOptions& o,
+                 AllanAnalysis* out) {
   const double k = o.clip_outliers_k.value_or(kOutlierWarnSigmas);
-  out->outliers = ScanOutliers(x, n, k, o.clip_outliers_k.has_value(), 5, o.threads);
+  out->outliers = o.clip_outliers_k ? ScanOutliers(writable, n, k, true, 5, o.threads)
+                                    : ScanOutliers(x, n, k, 5, o.threads);
   const OutlierScan& scan = out->outliers;
   if (scan.count == 0) return;
   std::string when;
@@ -61,12 +63,12 @@ void JudgeModel(const AllanAnalysisOptions& o, AllanAnalysis* out) {
                        MessageNumber(out->sigma_inflation));
 }
 
-// The deviation of x[0..n) (x[n] free) of the given mean; the phase is
-// written over it.
-std::vector<AdevPoint> Deviation(double* x, size_t n, double tau0_s, double mean, const std::vector<int64_t>& ms,
-                                 const AllanAnalysisOptions& o) {
-  RateToPhaseAboutMean(x, n, tau0_s, mean);
-  const std::vector<AdevPoint> adev = AllanDeviation(SeriesView(x, n + 1), tau0_s, ms, o.threads);
+// The deviation of the rate x[0..n) of the given mean, by its phase,
+// written to phase[0..n] (which may be x).
+std::vector<AdevPoint> Deviation(const double* x, double* phase, size_t n, double tau0_s, double mean,
+                                 const std::vector<int64_t>& ms, const AllanAnalysisOptions& o) {
+  RateToPhaseAboutMean(x, n, tau0_s, mean, phase);
+  const std::vector<AdevPoint> adev = AllanDeviation(SeriesView(phase, n + 1), tau0_s, ms, o.threads);
   if (adev.empty()) throw Error(o.source, 0, "no Allan deviation could be computed");
   bool all_zero = true;
   for (const auto& p : adev) all_zero = all_zero && p.adev == 0;
@@ -145,17 +147,22 @@ std::vector<int64_t> ChooseAveragingFactors(const AllanAnalysisOptions& o, int64
   return ms;
 }
 
-AllanAnalysis AnalyseAllan(double* x, size_t n, double tau0_s, const AllanAnalysisOptions& o) {
+namespace {
+
+// The analysis of the rate x[0..n), its phase written to phase[0..n]: x
+// itself (then clipped in place when asked), or a buffer of its own (x
+// only read; no clip).
+AllanAnalysis Analyse(const double* x, double* phase, size_t n, double tau0_s, const AllanAnalysisOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) throw Error(why);
   AllanAnalysis out;
   out.tau0_s = tau0_s;
   out.samples = static_cast<int64_t>(n);
   if (n < 3) throw Error(o.source, 0, "too few samples for an Allan deviation (" + std::to_string(n) + ")");
-  ScanAndClip(x, n, tau0_s, o, &out);
+  ScanAndClip(x, x == phase ? phase : nullptr, n, tau0_s, o, &out);
   ReportProgress("allan", 0.25);
   const std::vector<int64_t> ms = ChooseAveragingFactors(o, static_cast<int64_t>(n), tau0_s, &out.warnings);
-  out.adev = Deviation(x, n, tau0_s, out.outliers.sum / static_cast<double>(n), ms, o);
+  out.adev = Deviation(x, phase, n, tau0_s, out.outliers.sum / static_cast<double>(n), ms, o);
   ReportProgress("allan", 0.7);
   out.fit = FitNoiseTerms(out.adev, o.rate_to_deg_h, o.fit);
   out.check = CheckNoiseModel(out.adev, o.rate_to_deg_h, out.fit);
@@ -163,6 +170,20 @@ AllanAnalysis AnalyseAllan(double* x, size_t n, double tau0_s, const AllanAnalys
   if (!out.fit.alternative.empty()) out.notes.push_back(out.fit.alternative);
   ReportProgress("allan", 1.0);
   return out;
+}
+
+}  // namespace
+
+AllanAnalysis AnalyseAllan(double* x, size_t n, double tau0_s, const AllanAnalysisOptions& o) {
+  return Analyse(x, x, n, tau0_s, o);
+}
+
+AllanAnalysis AnalyseAllan(SeriesView rate, double tau0_s, const AllanAnalysisOptions& o) {
+  Samples phase;
+  ResizeLarge(&phase, rate.size() + 1);
+  if (!o.clip_outliers_k) return Analyse(rate.data(), phase.data(), rate.size(), tau0_s, o);
+  std::copy(rate.begin(), rate.end(), phase.begin());  // clipped in a copy, the phase then written over it
+  return Analyse(phase.data(), phase.data(), rate.size(), tau0_s, o);
 }
 
 AllanAnalysis AnalyseAllan(Samples&& rate, double tau0_s, const AllanAnalysisOptions& options,

@@ -58,6 +58,10 @@ AllanAnalysis AnalyseAllan(Samples&& rate, double tau0_s, const AllanAnalysisOpt
 // The same over x[0..n) with room for one more element at x[n] (the phase's
 // last point), without a copy.
 AllanAnalysis AnalyseAllan(double* x, size_t n, double tau0_s, const AllanAnalysisOptions& options);
+// The same over a series held elsewhere, only read: the phase goes to a
+// buffer of its own (a clip, when asked, to a copy that the phase is then
+// written over).
+AllanAnalysis AnalyseAllan(SeriesView rate, double tau0_s, const AllanAnalysisOptions& options);
 
 // The spec of a noise analysis: merged into `existing` when given, else a
 // spec whose parameters this series says nothing about; the noise section

@@ -75,8 +75,9 @@ TauSpacing SpacingOf(const std::string& taus) {
   throw Error("taus: '" + taus + "' is not octave, decade or all (give a list of seconds instead)");
 }
 
-// The Allan analysis of a rate series (the array is read, not written: the
-// analysis works on one buffer of its own, the phase's).
+// The Allan analysis of a rate series (the array is read, never written or
+// copied: the analysis writes the phase to one buffer of its own, and a clip
+// asked for works on that).
 py::dict Allan(py::array_t<double, py::array::c_style | py::array::forcecast> rate, double sample_rate_hz,
                py::object taus, const std::string& unit, std::optional<double> clip_outliers,
                std::optional<double> tau_min_s, int threads, py::object progress) {
@@ -104,10 +105,7 @@ py::dict Allan(py::array_t<double, py::array::c_style | py::array::forcecast> ra
   const ProgressHookScope hook(PythonHook(std::move(progress)));
   {
     py::gil_scoped_release unlocked;
-    Samples work;
-    ResizeLarge(&work, n + 1);
-    std::copy(rate.data(), rate.data() + n, work.data());
-    a = AnalyseAllan(work.data(), n, 1.0 / sample_rate_hz, o);
+    a = AnalyseAllan(SeriesView(rate.data(), n), 1.0 / sample_rate_hz, o);
   }
   std::vector<double> tau, adev, lo, hi, edf, clusters;
   for (const AdevPoint& p : a.adev) {
