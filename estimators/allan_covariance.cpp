@@ -15,7 +15,7 @@ enum Shape { kWhitePhase, kWhiteRate, kFlicker, kWalk, kMarkov, kShapes };
 constexpr std::array<NoiseIndex, kShapes> kTermOf{kQ_arcsec, kN_deg_rt_h, kB_deg_h, kK_deg_h_rt_h, kMarkovSigma_deg_h};
 
 // Without the white phase's delta, which only integer lags see (LagSum adds it).
-double SmoothShape(Shape s, double h, double markov_T) {
+inline double SmoothShape(Shape s, double h, double markov_T) {
   const double a = std::abs(h);
   switch (s) {
     case kWhiteRate: return -a;
@@ -42,14 +42,34 @@ struct Taps {
   }
 };
 
-// Cov(d_i(t), d_j(t+u)) of the smooth shapes, each weighted.
+// Cov(d_i(t), d_j(t+u)) of the smooth shapes, each weighted. The nine tap
+// pairs' lags and weights are worked out once for all the shapes, and each
+// shape's sum is a loop of its own (the sums as SmoothShape's, term by term).
 double SmoothCov(const Taps& a, const Taps& b, double u, const std::array<double, kShapes>& w, double markov_T) {
+  std::array<double, 9> h, ab;
+  for (int p = 0; p < 3; ++p)
+    for (int q = 0; q < 3; ++q) {
+      h[3 * p + q] = u + b.at[q] - a.at[p];
+      ab[3 * p + q] = a.weight[p] * b.weight[q];
+    }
   double c = 0;
   for (int s = kWhiteRate; s < kShapes; ++s) {
     if (w[s] == 0) continue;
     double sum = 0;
-    for (int p = 0; p < 3; ++p)
-      for (int q = 0; q < 3; ++q) sum += a.weight[p] * b.weight[q] * SmoothShape(static_cast<Shape>(s), u + b.at[q] - a.at[p], markov_T);
+    switch (s) {
+      case kWhiteRate:
+        for (int t = 0; t < 9; ++t) sum += ab[t] * SmoothShape(kWhiteRate, h[t], markov_T);
+        break;
+      case kFlicker:
+        for (int t = 0; t < 9; ++t) sum += ab[t] * SmoothShape(kFlicker, h[t], markov_T);
+        break;
+      case kWalk:
+        for (int t = 0; t < 9; ++t) sum += ab[t] * SmoothShape(kWalk, h[t], markov_T);
+        break;
+      default:
+        for (int t = 0; t < 9; ++t) sum += ab[t] * SmoothShape(kMarkov, h[t], markov_T);
+        break;
+    }
     c += w[s] * sum;
   }
   return c;
