@@ -19,48 +19,82 @@ Samples PhaseFromRate(const std::vector<double>& rate, double tau0_s) {
 
 namespace {
 
+// The sums of squared second differences of G factors in octaves (m, 2m,
+// .., 2^(G-1) m) over i in [i0, end), end a multiple of 4 from i0: the
+// stretches m, 2m, .. 2^G m ahead are each read once for the factors that
+// share them (2m ahead is the first factor's far tap and the second's near
+// one). Each factor's four lanes take the same terms in the same order as
+// a pass of its own.
+typedef double Lanes __attribute__((vector_size(32)));  // four terms, one AVX2 register
+
+[[gnu::always_inline]] inline Lanes LoadLanes(const double* p) {
+  Lanes v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+
+template <int G>
+[[gnu::always_inline]] inline void OctaveSums(const double* x, int64_t m, int64_t i0, int64_t end, double* acc) {
+  const double* p[G + 2];
+  p[0] = x;
+  for (int t = 1; t <= G + 1; ++t) p[t] = x + (m << (t - 1));
+  Lanes s[G];
+  for (int j = 0; j < G; ++j) s[j] = LoadLanes(acc + 4 * j);
+  for (int64_t i = i0; i < end; i += 4) {
+    Lanes v[G + 2];
+    for (int t = 0; t < G + 2; ++t) v[t] = LoadLanes(p[t] + i);
+    for (int j = 0; j < G; ++j) {
+      const Lanes d = v[j + 2] - 2.0 * v[j + 1] + v[0];
+      s[j] += d * d;
+    }
+  }
+  for (int j = 0; j < G; ++j) __builtin_memcpy(acc + 4 * j, &s[j], sizeof s[j]);
+}
+
+[[gnu::always_inline]] inline void OctaveSums(int g, const double* x, int64_t m, int64_t i0, int64_t end,
+                                              double* acc) {
+  switch (g) {
+    case 4: return OctaveSums<4>(x, m, i0, end, acc);
+    case 3: return OctaveSums<3>(x, m, i0, end, acc);
+    case 2: return OctaveSums<2>(x, m, i0, end, acc);
+    default: return OctaveSums<1>(x, m, i0, end, acc);
+  }
+}
+
 // For each k, sums[k] = sum_i (x[i+2m] - 2 x[i+m] + x[i])^2 over i <
 // terms[k], m = ms[k]: four accumulators a factor (one 4-wide vector where
 // the processor has AVX2). The factors go through i together, a block at a
 // time, so that the block and the stretches m and 2m ahead are read from
-// memory once for all the factors that are near enough to share them; each
-// factor's sums see the same terms in the same order as a pass of its own.
+// memory once for all the factors that are near enough to share them;
+// factors in octaves go up to four at a time (OctaveSums). Each factor's
+// sums see the same terms in the same order as a pass of its own.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx2", "default")))
 #endif
 void SecondDifferenceSums(const double* x, const int64_t* ms, const int64_t* terms, size_t count, double* sums) {
   constexpr int64_t kBlock = 2048;  // 16 kB of phase: the block stays in L1 across the factors
   std::vector<double> acc(4 * count, 0.0);
+  std::vector<int64_t> ends(count);  // the terms of the 4-lane part
   int64_t longest = 0;
-  for (size_t k = 0; k < count; ++k) longest = std::max(longest, terms[k] / 4 * 4);
+  for (size_t k = 0; k < count; ++k) longest = std::max(longest, ends[k] = terms[k] / 4 * 4);
   for (int64_t i0 = 0; i0 < longest; i0 += kBlock) {
-    for (size_t k = 0; k < count; ++k) {
-      const int64_t end = std::min(i0 + kBlock, terms[k] / 4 * 4);
-      if (end <= i0) continue;
-      const int64_t m = ms[k];
-      const double* a = x;
-      const double* b = x + m;
-      const double* c = x + 2 * m;
-      double s0 = acc[4 * k], s1 = acc[4 * k + 1], s2 = acc[4 * k + 2], s3 = acc[4 * k + 3];
-      for (int64_t i = i0; i < end; i += 4) {
-        const double d0 = c[i] - 2.0 * b[i] + a[i];
-        const double d1 = c[i + 1] - 2.0 * b[i + 1] + a[i + 1];
-        const double d2 = c[i + 2] - 2.0 * b[i + 2] + a[i + 2];
-        const double d3 = c[i + 3] - 2.0 * b[i + 3] + a[i + 3];
-        s0 += d0 * d0;
-        s1 += d1 * d1;
-        s2 += d2 * d2;
-        s3 += d3 * d3;
+    for (size_t k = 0; k < count;) {
+      int g = 1;  // the factors from k in octaves, at most four
+      while (g < 4 && k + g < count && ms[k + g] == 2 * ms[k + g - 1]) ++g;
+      // Together up to the longest one's end (the fewest terms), then each
+      // on to its own.
+      const int64_t together = std::min(i0 + kBlock, ends[k + g - 1]);
+      if (together > i0) OctaveSums(g, x, ms[k], i0, together, &acc[4 * k]);
+      for (int j = 0; j < g; ++j) {
+        const int64_t from = std::max(i0, together), to = std::min(i0 + kBlock, ends[k + j]);
+        if (to > from) OctaveSums(1, x, ms[k + j], from, to, &acc[4 * (k + j)]);
       }
-      acc[4 * k] = s0;
-      acc[4 * k + 1] = s1;
-      acc[4 * k + 2] = s2;
-      acc[4 * k + 3] = s3;
+      k += g;
     }
   }
   for (size_t k = 0; k < count; ++k) {
     const int64_t m = ms[k];
-    for (int64_t i = terms[k] / 4 * 4; i < terms[k]; ++i) {
+    for (int64_t i = ends[k]; i < terms[k]; ++i) {
       const double d = x[i + 2 * m] - 2.0 * x[i + m] + x[i];
       acc[4 * k] += d * d;
     }
@@ -69,17 +103,34 @@ void SecondDifferenceSums(const double* x, const int64_t* ms, const int64_t* ter
 }
 
 // The factors split into `groups` sets of about equal work (terms), the
-// longest passes dealt first.
-std::vector<std::vector<size_t>> SplitByWork(const std::vector<int64_t>& terms, int groups) {
-  std::vector<size_t> order(terms.size());
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return terms[a] > terms[b]; });
+// longest passes dealt first: by units of up to four factors in octaves
+// (m, 2m, ..), kept together and in order so that SecondDifferenceSums can
+// take them at once.
+std::vector<std::vector<size_t>> SplitByWork(const std::vector<int64_t>& ms, const std::vector<int64_t>& terms,
+                                             int groups) {
+  std::vector<size_t> by_m(ms.size());
+  for (size_t i = 0; i < by_m.size(); ++i) by_m[i] = i;
+  std::stable_sort(by_m.begin(), by_m.end(), [&](size_t a, size_t b) { return ms[a] < ms[b]; });
+  std::vector<std::vector<size_t>> units;
+  std::vector<int64_t> unit_terms;
+  for (size_t i : by_m) {
+    const bool next_octave = !units.empty() && units.back().size() < 4 && ms[i] == 2 * ms[units.back().back()];
+    if (!next_octave) {
+      units.emplace_back();
+      unit_terms.push_back(0);
+    }
+    units.back().push_back(i);
+    unit_terms.back() += terms[i];
+  }
+  std::vector<size_t> order(units.size());
+  for (size_t u = 0; u < order.size(); ++u) order[u] = u;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return unit_terms[a] > unit_terms[b]; });
   std::vector<std::vector<size_t>> out(std::max(1, groups));
   std::vector<int64_t> load(out.size(), 0);
-  for (size_t i : order) {
+  for (size_t u : order) {
     const size_t g = std::min_element(load.begin(), load.end()) - load.begin();
-    out[g].push_back(i);
-    load[g] += terms[i];
+    out[g].insert(out[g].end(), units[u].begin(), units[u].end());
+    load[g] += unit_terms[u];
   }
   return out;
 }
@@ -96,7 +147,7 @@ class AvarPasses {
     }
     std::vector<int64_t> work(terms_);
     for (auto& w : work) w = std::max<int64_t>(0, w);
-    groups_ = SplitByWork(work, groups);
+    groups_ = SplitByWork(ms, work, groups);
   }
   size_t groups() const { return groups_.size(); }
   void Run(size_t g) {
