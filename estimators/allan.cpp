@@ -247,11 +247,13 @@ bool IdentifyNoise(SeriesView phase, double tau0_s, int64_t m, int* alpha) {
   // the 0.25 steps between the types.
   blocks = std::min<int64_t>(blocks, kNoiseIdMaxBlocks);
   // Rate averaged in blocks of m (from the phase), then a line removed.
+  // (The passes below are fused where the order of every sum allows it.)
   std::vector<double> z(blocks);
-  for (int64_t j = 0; j < blocks; ++j) z[j] = (phase[(j + 1) * m] - phase[j * m]) / (m * tau0_s);
+  double mean = 0;
   {
     double st = 0, sz = 0, stt = 0, stz = 0;
     for (int64_t j = 0; j < blocks; ++j) {
+      z[j] = (phase[(j + 1) * m] - phase[j * m]) / (m * tau0_s);
       st += j;
       sz += z[j];
       stt += double(j) * j;
@@ -260,11 +262,12 @@ bool IdentifyNoise(SeriesView phase, double tau0_s, int64_t m, int* alpha) {
     const double nb = blocks, den = nb * stt - st * st;
     const double b = den > 0 ? (nb * stz - st * sz) / den : 0.0;
     const double a = (sz - b * st) / nb;
-    for (int64_t j = 0; j < blocks; ++j) z[j] -= a + b * j;
+    for (int64_t j = 0; j < blocks; ++j) {
+      z[j] -= a + b * j;
+      mean += z[j];
+    }
   }
   for (int d = 0;; ++d) {
-    double mean = 0;
-    for (double v : z) mean += v;
     mean /= z.size();
     double num = 0, den = 0;
     for (size_t i = 0; i < z.size(); ++i) {
@@ -277,7 +280,11 @@ bool IdentifyNoise(SeriesView phase, double tau0_s, int64_t m, int* alpha) {
       *alpha = std::clamp(static_cast<int>(-std::lround(2.0 * rho)) - 2 * d, -2, 2);
       return true;
     }
-    for (size_t i = 0; i + 1 < z.size(); ++i) z[i] = z[i + 1] - z[i];
+    mean = 0;  // of the differenced series, summed as it is made
+    for (size_t i = 0; i + 1 < z.size(); ++i) {
+      z[i] = z[i + 1] - z[i];
+      mean += z[i];
+    }
     z.pop_back();
   }
 }
