@@ -370,13 +370,24 @@ class TermSelector {
   // model_filter: the shortest taus were found shaped by the sensor's
   // filter, so its mark past them (FilterDeficit) is fitted with the white
   // term.
-  TermSelector(const std::vector<AdevPoint>& pts, double rate_to_deg_h, bool model_filter)
+  // seed_rho: a correlation of these points already near the one the
+  // choice settles on (that of a choice made on the same points and one
+  // more): the first, rough round is then skipped.
+  TermSelector(const std::vector<AdevPoint>& pts, double rate_to_deg_h, bool model_filter,
+               const Eigen::MatrixXd* seed_rho = nullptr)
       : pts_(pts), rate_to_deg_h_(rate_to_deg_h), avar_(Avar(pts, rate_to_deg_h)), model_filter_(model_filter),
-        start_(StartFit()) {
-    const Points independent(pts_, avar_, Eigen::MatrixXd::Identity(pts_.size(), pts_.size()));
-    rho_ = AvarCorrelation(Factors(pts_), SampleInterval_s(pts_), TermsOf(Solve(pts_, independent, start_)));
+        start_(StartFit()), seeded_(seed_rho != nullptr) {
+    if (seed_rho) {
+      rho_ = *seed_rho;
+    } else {
+      const Points independent(pts_, avar_, Eigen::MatrixXd::Identity(pts_.size(), pts_.size()));
+      rho_ = AvarCorrelation(Factors(pts_), SampleInterval_s(pts_), TermsOf(Solve(pts_, independent, start_)));
+    }
     points_ = std::make_unique<Points>(pts_, avar_, rho_);
   }
+
+  // The correlation the choice was made with.
+  const Eigen::MatrixXd& Correlation() const { return rho_; }
 
   // The best valid fit; without one, the single term that fits best
   // (flagged by its sigma).
@@ -388,8 +399,8 @@ class TermSelector {
     // candidates; a full round follows, and another only where the
     // best-fitting model's correlation differs from the one it was fitted
     // with by 0.02 or more (two models that both meet the curve give nearly
-    // the same).
-    for (int round = 0; round < kCorrelationRounds; ++round) {
+    // the same). A seeded choice starts at the full round.
+    for (int round = seeded_ ? 1 : 0; round < kCorrelationRounds; ++round) {
       SolveCandidates(round == 0);
       const Fit& fitting = BestFitting();
       if (!fitting.ok || round + 1 == kCorrelationRounds) break;
@@ -730,6 +741,7 @@ class TermSelector {
   std::string curve_choice_;
   const bool model_filter_;
   const Fit start_;
+  const bool seeded_;
   Eigen::MatrixXd rho_;
   std::unique_ptr<Points> points_;
   double overdispersion_ = 1.0;
@@ -962,8 +974,8 @@ void UpperBounds(const std::vector<AdevPoint>& pts, double rate_to_deg_h, NoiseF
 // could not know of, and the filter's mark) then judges it: while it lies
 // below that model by more than three of its standard deviations and 1%,
 // it goes too (at most two more).
-Fit DropFilteredPoints(double rate_to_deg_h, bool model_filter, Fit best, std::vector<AdevPoint>* pts,
-                       NoiseFitResult* out) {
+Fit DropFilteredPoints(double rate_to_deg_h, bool model_filter, Fit best, Eigen::MatrixXd rho,
+                       std::vector<AdevPoint>* pts, NoiseFitResult* out) {
   for (int drop = 0; drop < 2 && pts->size() > 6; ++drop) {
     // Judged by the model of the points above it, which it did not pull. A
     // point above the model it pulled would lie higher still over the
@@ -971,12 +983,14 @@ Fit DropFilteredPoints(double rate_to_deg_h, bool model_filter, Fit best, std::v
     const AdevPoint first = pts->front();
     if (std::log(first.adev * rate_to_deg_h) >= 0.5 * std::log(ModelAvar(best, first.tau_s))) break;
     const std::vector<AdevPoint> rest(pts->begin() + 1, pts->end());
-    TermSelector selector(rest, rate_to_deg_h, model_filter);
+    const Eigen::MatrixXd seed = rho.bottomRightCorner(rho.rows() - 1, rho.cols() - 1);
+    TermSelector selector(rest, rate_to_deg_h, model_filter, &seed);
     const Fit without = selector.Choose();
     const double below = 0.5 * std::log(ModelAvar(without, first.tau_s)) - std::log(first.adev * rate_to_deg_h);
     if (!(below > std::max(3.0 * LnSd(first), 0.01))) break;
     *pts = rest;
     best = without;
+    rho = selector.Correlation();
     out->alternative = selector.ChoiceNote(without);
     char text[240];
     std::snprintf(text, sizeof text,
@@ -1006,7 +1020,7 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_
   // explain: dropping those below the model of the points above them would
   // choose the realizations whose mark looks smallest, and bias N.
   if (options.detect_bandwidth && !options.tau_min_s && !model_filter)
-    best = DropFilteredPoints(rate_to_deg_h, model_filter, best, &pts, &out);
+    best = DropFilteredPoints(rate_to_deg_h, model_filter, best, selector.Correlation(), &pts, &out);
   out.chi2 = best.chi2;
   ToTermEstimates(best, pts, &out);
   // The read-outs' sigmas under the chosen model's correlation.
