@@ -4,6 +4,7 @@
 #include "calib/samples.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace gyrocal {
@@ -16,10 +17,39 @@ namespace {
 constexpr size_t kStatSamples = 256;
 constexpr size_t kMinBlock = 8;
 
+// The upper median of v (v reordered), exactly nth_element's. From 64
+// values on, the median is first bracketed by a sorted sample of 15 (three
+// sample places each side of its rank); one pass counts the values below
+// the bracket and gathers those inside, and only those few are selected
+// from. Where the rank falls outside (rarely), the whole is selected from.
+// The selections are most of the outlier scan's time.
 double Median(std::vector<double>* v) {
-  const size_t mid = v->size() / 2;
-  std::nth_element(v->begin(), v->begin() + static_cast<long>(mid), v->end());
-  return (*v)[mid];
+  const size_t n = v->size(), mid = n / 2;
+  double* x = v->data();
+  if (n >= 64) {
+    constexpr int kSample = 15, kSide = 3;
+    std::array<double, kSample> sample;
+    for (int i = 0; i < kSample; ++i) sample[i] = x[static_cast<size_t>(i) * (n / kSample)];
+    std::sort(sample.begin(), sample.end());
+    const int at = static_cast<int>(static_cast<double>(mid) / static_cast<double>(n) * (kSample - 1) + 0.5);
+    const double lo = sample[std::max(0, at - kSide)], hi = sample[std::min(kSample - 1, at + kSide)];
+    thread_local std::vector<double> inside;
+    inside.resize(n);
+    size_t below = 0, count = 0;
+    for (size_t i = 0; i < n; ++i) {  // without branches: the gathered value is overwritten unless inside
+      const double y = x[i];
+      below += y < lo;
+      inside[count] = y;
+      count += (y >= lo) & (y <= hi);
+    }
+    if (below <= mid && mid < below + count) {
+      std::nth_element(inside.begin(), inside.begin() + static_cast<long>(mid - below),
+                       inside.begin() + static_cast<long>(count));
+      return inside[mid - below];
+    }
+  }
+  std::nth_element(x, x + mid, x + n);
+  return x[mid];
 }
 
 // The median of x[lo..hi) over an even stride, and the stride's centre.
@@ -110,12 +140,18 @@ OutlierScan ScanBlock(const double* x, double* clip_into, size_t n, double k, in
   if (flags) flags->assign(n, 0);
   if (n < kMinBlock) {
     s.sum = SumOf(x, n);
+    if (!std::isfinite(s.sum))
+      s.first_non_finite = offset + (std::find_if(x, x + n, [](double v) { return !std::isfinite(v); }) - x);
     return s;
   }
   std::vector<double> v;
   RobustLine line = FitRobustLine(x, n, &v);
   const BlockPass pass = LargestDeviationAndSum(x, n, line);
   s.sum = pass.sum;
+  if (!std::isfinite(pass.sum)) {  // rare: no rate at all, and no line to clip it to
+    s.first_non_finite = offset + (std::find_if(x, x + n, [](double v) { return !std::isfinite(v); }) - x);
+    return s;
+  }
   if (!scale_always && NoneBeyond(pass.largest, v, k)) return s;
   line.scale = ScaleOf(Median(&v));
   if (!(line.scale > 0)) return s;  // a quantized or constant log: no scale to judge by
@@ -146,6 +182,7 @@ void OutlierScan::Merge(const OutlierScan& block, size_t keep_first) {
   clipped += block.clipped;
   largest_sigmas = std::max(largest_sigmas, block.largest_sigmas);
   sum += block.sum;
+  if (first_non_finite < 0) first_non_finite = block.first_non_finite;
   for (int64_t i : block.first)
     if (first.size() < keep_first) first.push_back(i);
 }

@@ -36,6 +36,7 @@ struct OutlierScan {
                              // the first block whose scale was worked out)
   double largest_sigmas = 0; // the farthest sample, in its block's scales
   double sum = 0;            // of the samples scanned, after any clip (a mean for free)
+  int64_t first_non_finite = -1;  // the first NaN or infinite sample's index (-1: none), found before any clip
   // Adds the scan of a later block (its indices already offset).
   void Merge(const OutlierScan& block, size_t keep_first = 5);
 };

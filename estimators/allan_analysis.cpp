@@ -76,6 +76,15 @@ std::vector<AdevPoint> Deviation(const double* x, double* phase, size_t n, doubl
   return adev;
 }
 
+// A series with a NaN or an infinity (from memory: a file's reader refuses
+// them first) has no deviation: the first such sample is named.
+[[noreturn]] void RefuseNonFinite(int64_t i, double tau0_s, const AllanAnalysisOptions& o) {
+  throw Error(o.source, 0,
+              "sample " + std::to_string(i) + " (t = " + MessageNumber(o.t_offset_s + static_cast<double>(i) * tau0_s) +
+                  " s) is not a finite number (NaN or infinity): the rate must be finite (cut the series there, "
+                  "or fill the gap, before the analysis)");
+}
+
 // The longest contiguous run of a series cut by gaps, moved to its front.
 size_t KeepLongestRun(Samples* rate, const std::vector<int64_t>& run_starts, double tau0_s, AllanAnalysis* out) {
   if (run_starts.empty()) return rate->size();
@@ -160,6 +169,7 @@ AllanAnalysis Analyse(const double* x, double* phase, size_t n, double tau0_s, c
   out.samples = static_cast<int64_t>(n);
   if (n < 3) throw Error(o.source, 0, "too few samples for an Allan deviation (" + std::to_string(n) + ")");
   ScanAndClip(x, x == phase ? phase : nullptr, n, tau0_s, o, &out);
+  if (out.outliers.first_non_finite >= 0) RefuseNonFinite(out.outliers.first_non_finite, tau0_s, o);
   ReportProgress("allan", 0.25);
   const std::vector<int64_t> ms = ChooseAveragingFactors(o, static_cast<int64_t>(n), tau0_s, &out.warnings);
   out.adev = Deviation(x, phase, n, tau0_s, out.outliers.sum / static_cast<double>(n), ms, o);

@@ -8,6 +8,8 @@
 #include "calib/noise.h"
 #include "calib/rng.h"
 #include "estimators/allan.h"
+#include "estimators/allan_analysis.h"
+#include "calib/error.h"
 #include "calib/spec.h"
 #include "estimators/noise_fit.h"
 #include "io/number.h"
@@ -72,6 +74,56 @@ TEST(Allan, BlockedPassesMatchTheDefinitionAtEveryFactor) {
     const double tau = m * 0.5;
     EXPECT_EQ(one[k].clusters, terms) << m;
     EXPECT_NEAR(one[k].avar / static_cast<double>(sum / (2.0L * tau * tau * terms)), 1.0, 1e-12) << m;
+  }
+}
+
+TEST(Allan, FactorsInOctavesTakenTogetherGiveEachOnesOwnSum) {
+  // Factors in octaves go through the passes up to four at a time. Runs of
+  // one to seven octaves, out of order, ending inside and past blocks, one
+  // with only a few terms: each the same bits as a pass of its own, on any
+  // number of threads, and the definition in long double.
+  Rng rng(12);
+  std::vector<double> y(10007);
+  for (auto& v : y) v = -2.0 + 0.01 * rng.Normal();
+  const auto x = PhaseFromRate(y, 0.01);
+  const std::vector<int64_t> ms = {12, 1, 2, 4, 8, 16, 32, 64, 3, 6, 625, 1250, 2500, 5000, 5003, 24};
+  const auto one = OverlappingAvarFromPhase(x, 0.01, ms, 1);
+  const auto two = OverlappingAvarFromPhase(x, 0.01, ms, 2);
+  for (size_t k = 0; k < ms.size(); ++k) {
+    const int64_t m = ms[k], terms = static_cast<int64_t>(x.size()) - 2 * m;
+    EXPECT_EQ(one[k].avar, two[k].avar) << m;
+    EXPECT_EQ(one[k].avar, OverlappingAvarFromPhase(x, 0.01, {m}, 1)[0].avar) << m;
+    if (terms < 1) continue;
+    long double sum = 0;
+    for (int64_t i = 0; i < terms; ++i) {
+      const long double d = (long double)x[i + 2 * m] - 2.0L * x[i + m] + x[i];
+      sum += d * d;
+    }
+    const double tau = m * 0.01;
+    EXPECT_NEAR(one[k].avar / static_cast<double>(sum / (2.0L * tau * tau * terms)), 1.0, 1e-12) << m;
+  }
+}
+
+TEST(Allan, ANonFiniteSampleIsNamedNotAnalysed) {
+  // From memory (a file's reader refuses them first): a NaN, or an
+  // infinity that a clip would otherwise take for a spike.
+  Rng rng(13);
+  std::vector<double> y(20000);
+  for (auto& v : y) v = rng.Normal();
+  for (double bad : {std::nan(""), -HUGE_VAL}) {
+    y[777] = bad;
+    for (bool clip : {false, true}) {
+      AllanAnalysisOptions o;
+      o.source = "gyro.csv";
+      if (clip) o.clip_outliers_k = 5.0;
+      try {
+        AnalyseAllan(SeriesView(y.data(), y.size()), 0.1, o);
+        ADD_FAILURE() << "no error for " << bad << (clip ? " with clip" : "");
+      } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("sample 777 (t = 77.7 s) is not a finite number"), std::string::npos)
+            << e.what();
+      }
+    }
   }
 }
 

@@ -120,6 +120,14 @@ def test_errors_raise_with_the_programs_message(tmp_path):
     assert not (tmp_path / "bad.yaml").exists()
     with pytest.raises(gyrocal.Error, match="sample_rate_hz"):
         gyrocal.allan(np.zeros(10), 0)
+    # A gap a logger wrote as NaN, or an overflowed count: named, not a NaN table.
+    rate = np.random.default_rng(3).standard_normal(50_000)
+    rate[1234] = np.nan
+    with pytest.raises(gyrocal.Error, match=r"sample 1234 \(t = 12.34 s\) is not a finite number"):
+        gyrocal.allan(rate, 100.0)
+    rate[1234] = -np.inf
+    with pytest.raises(gyrocal.Error, match="sample 1234 .* not a finite number"):
+        gyrocal.allan(rate, 100.0, clip_outliers=5)
 
 
 def test_simulate_plan_check_and_compensate_in_memory():
