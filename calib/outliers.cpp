@@ -182,6 +182,7 @@ void OutlierScan::Merge(const OutlierScan& block, size_t keep_first) {
   clipped += block.clipped;
   largest_sigmas = std::max(largest_sigmas, block.largest_sigmas);
   sum += block.sum;
+  block_sums.push_back(block.sum);
   if (first_non_finite < 0) first_non_finite = block.first_non_finite;
   for (int64_t i : block.first)
     if (first.size() < keep_first) first.push_back(i);

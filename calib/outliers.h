@@ -37,6 +37,7 @@ struct OutlierScan {
   double largest_sigmas = 0; // the farthest sample, in its block's scales
   double sum = 0;            // of the samples scanned, after any clip (a mean for free)
   int64_t first_non_finite = -1;  // the first NaN or infinite sample's index (-1: none), found before any clip
+  std::vector<double> block_sums;  // each block's sum, in order (ScanOutliers: blocks of kOutlierBlockSamples)
   // Adds the scan of a later block (its indices already offset).
   void Merge(const OutlierScan& block, size_t keep_first = 5);
 };

@@ -51,20 +51,25 @@ namespace {
 
 }  // namespace
 
-void RateToPhaseAboutMean(const double* rate, size_t n, double tau0_s, double mean, double* phase) {
-  // A long series is done in two halves on two threads, the second started
+void RateToPhaseAboutMean(const double* rate, size_t n, double tau0_s, double mean, double* phase, size_t split,
+                          double sum_before_split) {
+  // A long series is done in two parts on two threads, the second started
   // from the first's sum.
-  if (n < (size_t{1} << 20)) {
+  if (n < (size_t{1} << 20) || split == 0 || split >= n) {
     phase[n] = Cumulate(rate, phase, 0, n, mean, tau0_s, 0.0);
     return;
   }
-  const size_t half = n / 2;
-  const double second_start = (SumOf(rate, half) - mean * static_cast<double>(half)) * tau0_s;
+  const double second_start = (sum_before_split - mean * static_cast<double>(split)) * tau0_s;
   double end_acc = second_start;
-  std::thread rest([&] { end_acc = Cumulate(rate, phase, half, n, mean, tau0_s, second_start); });
-  Cumulate(rate, phase, 0, half, mean, tau0_s, 0.0);
+  std::thread rest([&] { end_acc = Cumulate(rate, phase, split, n, mean, tau0_s, second_start); });
+  Cumulate(rate, phase, 0, split, mean, tau0_s, 0.0);
   rest.join();
   phase[n] = end_acc;
+}
+
+void RateToPhaseAboutMean(const double* rate, size_t n, double tau0_s, double mean, double* phase) {
+  const size_t half = n < (size_t{1} << 20) ? 0 : n / 2;
+  RateToPhaseAboutMean(rate, n, tau0_s, mean, phase, half, half ? SumOf(rate, half) : 0.0);
 }
 
 void RateToPhaseAboutMean(double* x, size_t n, double tau0_s, double mean) {

@@ -83,6 +83,10 @@ void RateToPhaseInPlace(double* x, size_t n, double tau0_s);
 void RateToPhaseAboutMean(double* x, size_t n, double tau0_s, double mean);
 // The same into phase[0 .. n] (n + 1 points), the rates only read.
 void RateToPhaseAboutMean(const double* rate, size_t n, double tau0_s, double mean, double* phase);
+// The same with the sum of rate[0 .. split) already known (an outlier
+// scan's), where a long series is cut in two for two threads.
+void RateToPhaseAboutMean(const double* rate, size_t n, double tau0_s, double mean, double* phase, size_t split,
+                          double sum_before_split);
 // The sum of x[0 .. n), by blocks (exact enough for any bias).
 double SumOf(const double* x, size_t n);
 

@@ -63,11 +63,16 @@ void JudgeModel(const AllanAnalysisOptions& o, AllanAnalysis* out) {
                        MessageNumber(out->sigma_inflation));
 }
 
-// The deviation of the rate x[0..n) of the given mean, by its phase,
-// written to phase[0..n] (which may be x).
-std::vector<AdevPoint> Deviation(const double* x, double* phase, size_t n, double tau0_s, double mean,
+// The deviation of the rate x[0..n) by its phase about its mean, written
+// to phase[0..n] (which may be x); the scan's block sums give the mean and
+// where the phase's second thread starts.
+std::vector<AdevPoint> Deviation(const double* x, double* phase, size_t n, double tau0_s, const OutlierScan& scan,
                                  const std::vector<int64_t>& ms, const AllanAnalysisOptions& o) {
-  RateToPhaseAboutMean(x, n, tau0_s, mean, phase);
+  const size_t blocks_before = scan.block_sums.size() / 2;
+  double sum_before = 0;
+  for (size_t b = 0; b < blocks_before; ++b) sum_before += scan.block_sums[b];
+  RateToPhaseAboutMean(x, n, tau0_s, scan.sum / static_cast<double>(n), phase, blocks_before * kOutlierBlockSamples,
+                       sum_before);
   const std::vector<AdevPoint> adev = AllanDeviation(SeriesView(phase, n + 1), tau0_s, ms, o.threads);
   if (adev.empty()) throw Error(o.source, 0, "no Allan deviation could be computed");
   bool all_zero = true;
@@ -172,7 +177,7 @@ AllanAnalysis Analyse(const double* x, double* phase, size_t n, double tau0_s, c
   if (out.outliers.first_non_finite >= 0) RefuseNonFinite(out.outliers.first_non_finite, tau0_s, o);
   ReportProgress("allan", 0.25);
   const std::vector<int64_t> ms = ChooseAveragingFactors(o, static_cast<int64_t>(n), tau0_s, &out.warnings);
-  out.adev = Deviation(x, phase, n, tau0_s, out.outliers.sum / static_cast<double>(n), ms, o);
+  out.adev = Deviation(x, phase, n, tau0_s, out.outliers, ms, o);
   ReportProgress("allan", 0.7);
   out.fit = FitNoiseTerms(out.adev, o.rate_to_deg_h, o.fit);
   out.check = CheckNoiseModel(out.adev, o.rate_to_deg_h, out.fit);
