@@ -6,7 +6,8 @@
 // several times the iterations themselves. This one allocates nothing. Its
 // steps are Ceres's (the Levenberg-Marquardt trust region, the diagonal of
 // J'J as the scaling, the step projected onto the bounds) and so are its
-// stopping rules and their default tolerances.
+// stopping rules and their default tolerances; a parameter at a bound the
+// descent pushes against is held there while the others take their step.
 #pragma once
 
 #include <ceres/jet.h>
@@ -76,13 +77,20 @@ SmallLsqResult SolveBounded(const F& f, int residuals, double* q, const double* 
   out.usable = true;
   double radius = 1e4, grow = 2;  // Ceres's initial trust region and its growth on a rejected step
   for (; out.iterations < o.max_iterations; ++out.iterations) {
-    // The gradient within the box: a bound the descent pushes against holds.
+    // A bound the descent pushes against holds its parameter: the step is
+    // that of the others alone (each moved with the held ones fixed, not as
+    // if they moved too), then kept inside the box.
     Vec inside = g;
-    for (int k = 0; k < N; ++k)
-      if ((x[k] <= lo[k] && g[k] > 0) || (x[k] >= hi[k] && g[k] < 0)) inside[k] = 0;
+    Mat damped = a + Mat(a.diagonal().cwiseMax(1e-6).cwiseMin(1e32).asDiagonal()) / radius;
+    for (int k = 0; k < N; ++k) {
+      if (!((x[k] <= lo[k] && g[k] > 0) || (x[k] >= hi[k] && g[k] < 0))) continue;
+      inside[k] = 0;
+      damped.row(k).setZero();
+      damped.col(k).setZero();
+      damped(k, k) = 1;
+    }
     if (inside.cwiseAbs().maxCoeff() <= o.gradient_tolerance) break;
-    const Vec diag = a.diagonal().cwiseMax(1e-6).cwiseMin(1e32);
-    const Vec step = clamp(x - (a + Mat(diag.asDiagonal()) / radius).ldlt().solve(g)) - x;
+    const Vec step = clamp(x - damped.ldlt().solve(inside)) - x;
     if (step.norm() <= (x.norm() + o.parameter_tolerance) * o.parameter_tolerance) break;
     const double predicted = -(g.dot(step) + 0.5 * step.dot(a * step));
     double trial = 0;
