@@ -186,6 +186,8 @@ std::vector<ColumnMapping*> ScaledColumns(const std::string& key, const std::str
   for (ColumnMapping& m : *mapping) {
     const bool output = OutputKindFromColumn(BaseOutputColumn(m.canonical)).has_value();
     if ((key == "rate" && output) || (key == "temp" && m.canonical == "temp_C") || key == m.canonical) {
+      if (!output && m.canonical != "temp_C")
+        throw Error("--scale '" + text + "': " + m.canonical + " is neither a rate nor temp_C: only those take a scale");
       if (output && CanonicalRateUnit_deg_h(m.canonical) == 0.0)
         throw Error("--scale '" + text + "': " + m.canonical + " is an increment; scale a rate column");
       out.push_back(&m);
