@@ -54,7 +54,8 @@ def allan(rate, sample_rate_hz, taus="octave", unit="deg_h", clip_outliers=None,
     """Allan deviation of a static rate series and its IEEE 952 noise terms.
 
     rate: 1-D numpy array (float64 and contiguous: read in place, not
-    copied; the analysis keeps one work buffer of its own, the phase).
+    copied; the analysis keeps one work buffer of its own, the phase). A NaN
+    or an infinity raises gyrocal.Error naming the sample.
     sample_rate_hz: Hz. taus: "octave", "decade", "all" or a list of taus in
     seconds. unit: the rate's, "deg_h", "deg_s" or "rad_s". clip_outliers: K,
     to set samples beyond K robust sigmas of their block's line to the line.

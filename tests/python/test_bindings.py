@@ -56,15 +56,18 @@ def test_allan_equals_the_program_exactly(tmp_path):
 
 
 def test_allan_reads_a_contiguous_array_in_place():
-    n = 20_000_000
+    # 1e8 samples (800 MB): the array is read where it lies. The analysis
+    # holds one buffer of its size, the phase (every phase point is needed at
+    # lags up to half the record), and no copy of the input besides.
+    n = 100_000_000
     rate = np.random.default_rng(1).standard_normal(n)
     before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
     a = gyrocal.allan(rate, 100.0)
     grown = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 - before
-    # One work buffer of the series' size (the phase), not a second copy.
-    assert grown < 1.5 * rate.nbytes, grown / rate.nbytes
+    # Above 0.9: the peak measure does see the buffer (else it proves nothing).
+    assert 0.9 * rate.nbytes < grown < 1.1 * rate.nbytes, grown / rate.nbytes
     assert rate[0] == np.random.default_rng(1).standard_normal(1)[0]  # the input untouched
-    assert len(a.tau_s) > 20
+    assert len(a.tau_s) == 26
 
 
 def test_allan_outliers_are_found_and_clipped():
