@@ -27,22 +27,16 @@ namespace {
 // a pass of its own.
 typedef double Lanes __attribute__((vector_size(32)));  // four terms, one AVX2 register
 
-[[gnu::always_inline]] inline Lanes LoadLanes(const double* p) {
-  Lanes v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
-}
-
 template <int G>
 [[gnu::always_inline]] inline void OctaveSums(const double* x, int64_t m, int64_t i0, int64_t end, double* acc) {
   const double* p[G + 2];
   p[0] = x;
   for (int t = 1; t <= G + 1; ++t) p[t] = x + (m << (t - 1));
   Lanes s[G];
-  for (int j = 0; j < G; ++j) s[j] = LoadLanes(acc + 4 * j);
+  for (int j = 0; j < G; ++j) __builtin_memcpy(&s[j], acc + 4 * j, sizeof s[j]);
   for (int64_t i = i0; i < end; i += 4) {
     Lanes v[G + 2];
-    for (int t = 0; t < G + 2; ++t) v[t] = LoadLanes(p[t] + i);
+    for (int t = 0; t < G + 2; ++t) __builtin_memcpy(&v[t], p[t] + i, sizeof v[t]);  // unaligned loads
     for (int j = 0; j < G; ++j) {
       const Lanes d = v[j + 2] - 2.0 * v[j + 1] + v[0];
       s[j] += d * d;
