@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -33,6 +34,30 @@ TEST(Outliers, RobustLineAndScaleByHand) {
   EXPECT_EQ(c.clipped, 1);
   EXPECT_NEAR(x[9], 8.2, 1e-12);
   EXPECT_EQ(x[0], 3);  // the others untouched
+}
+
+// A quantized block of 200 (every sample in the statistics: halves of 100,
+// 200 deviations), so the medians are taken by the bracketed selection
+// among heavy ties. Each half holds 30 zeros, 40 ones and 30 twos, shuffled:
+// both medians are 1, the line is flat at 1, the deviations are 80 zeros and
+// 120 ones (the spike's among them), their upper median 1: scale 1.4826.
+// The spike of 100 (deviation 99) is the one sample beyond 10 scales.
+TEST(Outliers, MediansAmongTiesAreExact) {
+  std::vector<double> x;
+  for (int half = 0; half < 2; ++half) {
+    std::vector<double> h;
+    for (int i = 0; i < 100; ++i) h.push_back(i < 30 ? 0.0 : i < 70 ? 1.0 : 2.0);
+    for (size_t i = 0; i < h.size(); ++i) std::swap(h[i], h[(i * 37 + 11) % h.size()]);  // a fixed shuffle
+    x.insert(x.end(), h.begin(), h.end());
+  }
+  const size_t spike = std::find(x.begin() + 100, x.end(), 2.0) - x.begin();
+  x[spike] = 100;
+  const OutlierScan s = ScanOutlierBlock(x.data(), x.size(), 10, false);
+  EXPECT_DOUBLE_EQ(s.robust_sigma, 1.4826);
+  EXPECT_EQ(s.count, 1);
+  ASSERT_EQ(s.first.size(), 1u);
+  EXPECT_EQ(s.first[0], static_cast<int64_t>(spike));
+  EXPECT_NEAR(s.largest_sigmas, 99 / 1.4826, 1e-9);
 }
 
 // White noise of sigma 0.5 with 25 spikes of 50 sigma among 2e6 samples,
