@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <type_traits>
 
 #include "calib/noise.h"
 #include "calib/parallel.h"
@@ -152,22 +153,19 @@ struct ActiveResiduals {
   std::array<double, kParamCount> held;
 };
 
-template <int N>
-ceres::CostFunction* CostOf(const Points& points, const Fit& f, const Active& active) {
-  return new ceres::AutoDiffCostFunction<ActiveResiduals<N>, ceres::DYNAMIC, N>(
-      new ActiveResiduals<N>{LogAvarResiduals(points, f.on), active, f.p}, static_cast<int>(points.tau.size()));
-}
-
-ceres::CostFunction* ActiveCost(const Points& points, const Fit& f, const Active& active) {
-  switch (active.size) {
-    case 1: return CostOf<1>(points, f, active);
-    case 2: return CostOf<2>(points, f, active);
-    case 3: return CostOf<3>(points, f, active);
-    case 4: return CostOf<4>(points, f, active);
-    case 5: return CostOf<5>(points, f, active);
-    case 6: return CostOf<6>(points, f, active);
-    case 7: return CostOf<7>(points, f, active);
-    default: return CostOf<kParamCount>(points, f, active);
+// f(std::integral_constant<int, N>) for N = size, the active parameters'
+// count (1 .. kParamCount): the one place a count picks its template.
+template <typename F>
+auto WithActiveSize(int size, const F& f) {
+  switch (size) {
+    case 1: return f(std::integral_constant<int, 1>());
+    case 2: return f(std::integral_constant<int, 2>());
+    case 3: return f(std::integral_constant<int, 3>());
+    case 4: return f(std::integral_constant<int, 4>());
+    case 5: return f(std::integral_constant<int, 5>());
+    case 6: return f(std::integral_constant<int, 6>());
+    case 7: return f(std::integral_constant<int, 7>());
+    default: return f(std::integral_constant<int, kParamCount>());
   }
 }
 
@@ -199,54 +197,49 @@ void Clamp(const std::vector<AdevPoint>& pts, Fit* fit, std::array<double, kPara
     if (f.on[k]) f.p[k] = std::min(std::max(f.p[k], (*lower)[k]), (*upper)[k]);
 }
 
-// The problem of fit f's terms in its active parameters q, its parameters
-// first clamped into their bounds. Returns false when every parameter is
+// Fit f clamped into its bounds (Clamp), and its active parameters' values
+// and bounds packed as q, lo and hi. Returns false when every parameter is
 // held.
-bool Build(const std::vector<AdevPoint>& pts, const Points& points, Fit* fit, const Active& active, double* q,
-           ceres::Problem* problem) {
+bool PackActive(const std::vector<AdevPoint>& pts, Fit* f, const Active& active, double* q, double* lo, double* hi) {
   std::array<double, kParamCount> lower{}, upper{};
-  Clamp(pts, fit, &lower, &upper);
-  if (active.size == 0) return false;
-  for (int a = 0; a < active.size; ++a) q[a] = fit->p[active.index[a]];
-  problem->AddResidualBlock(ActiveCost(points, *fit, active), nullptr, q);
+  Clamp(pts, f, &lower, &upper);
   for (int a = 0; a < active.size; ++a) {
-    problem->SetParameterLowerBound(q, a, lower[active.index[a]]);
-    problem->SetParameterUpperBound(q, a, upper[active.index[a]]);
+    q[a] = f->p[active.index[a]];
+    lo[a] = lower[active.index[a]];
+    hi[a] = upper[active.index[a]];
   }
-  return true;
+  return active.size > 0;
 }
 
-template <int N>
-SmallLsqResult SolveActive(const Points& points, const Fit& f, const Active& active, double* q, const double* lo,
-                           const double* hi) {
-  const ActiveResiduals<N> residuals{LogAvarResiduals(points, f.on), active, f.p};
-  return SolveBounded<N, kMaxFitPoints>(residuals, static_cast<int>(points.tau.size()), q, lo, hi);
+// The problem of fit f's terms in its active parameters q (PackActive).
+bool Build(const std::vector<AdevPoint>& pts, const Points& points, Fit* fit, const Active& active, double* q,
+           ceres::Problem* problem) {
+  double lo[kParamCount], hi[kParamCount];
+  if (!PackActive(pts, fit, active, q, lo, hi)) return false;
+  const auto cost = [&](auto n) -> ceres::CostFunction* {
+    constexpr int N = decltype(n)::value;
+    return new ceres::AutoDiffCostFunction<ActiveResiduals<N>, ceres::DYNAMIC, N>(
+        new ActiveResiduals<N>{LogAvarResiduals(points, fit->on), active, fit->p}, static_cast<int>(points.tau.size()));
+  };
+  problem->AddResidualBlock(WithActiveSize(active.size, cost), nullptr, q);
+  for (int a = 0; a < active.size; ++a) {
+    problem->SetParameterLowerBound(q, a, lo[a]);
+    problem->SetParameterUpperBound(q, a, hi[a]);
+  }
+  return true;
 }
 
 // Least squares for f's terms: f.p, f.chi2 and f.ok (the sigmas come
 // later, from Covariance, for the fits that may be chosen).
 Fit Solve(const std::vector<AdevPoint>& pts, const Points& points, Fit f) {
-  std::array<double, kParamCount> lower{}, upper{};
-  Clamp(pts, &f, &lower, &upper);
   const Active active(f);
-  if (active.size == 0) return f;
   double q[kParamCount], lo[kParamCount], hi[kParamCount];
-  for (int a = 0; a < active.size; ++a) {
-    q[a] = f.p[active.index[a]];
-    lo[a] = lower[active.index[a]];
-    hi[a] = upper[active.index[a]];
-  }
-  SmallLsqResult r;
-  switch (active.size) {
-    case 1: r = SolveActive<1>(points, f, active, q, lo, hi); break;
-    case 2: r = SolveActive<2>(points, f, active, q, lo, hi); break;
-    case 3: r = SolveActive<3>(points, f, active, q, lo, hi); break;
-    case 4: r = SolveActive<4>(points, f, active, q, lo, hi); break;
-    case 5: r = SolveActive<5>(points, f, active, q, lo, hi); break;
-    case 6: r = SolveActive<6>(points, f, active, q, lo, hi); break;
-    case 7: r = SolveActive<7>(points, f, active, q, lo, hi); break;
-    default: r = SolveActive<kParamCount>(points, f, active, q, lo, hi); break;
-  }
+  if (!PackActive(pts, &f, active, q, lo, hi)) return f;
+  const SmallLsqResult r = WithActiveSize(active.size, [&](auto n) {
+    constexpr int N = decltype(n)::value;
+    const ActiveResiduals<N> residuals{LogAvarResiduals(points, f.on), active, f.p};
+    return SolveBounded<N, kMaxFitPoints>(residuals, static_cast<int>(points.tau.size()), q, lo, hi);
+  });
   for (int a = 0; a < active.size; ++a) f.p[active.index[a]] = q[a];
   f.chi2 = 2 * r.cost;
   f.ok = r.usable;
