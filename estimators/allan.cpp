@@ -19,24 +19,36 @@ Samples PhaseFromRate(const std::vector<double>& rate, double tau0_s) {
 
 namespace {
 
+typedef double Lanes __attribute__((vector_size(32)));  // four terms, one AVX2 register
+
+// Four doubles from anywhere as one vector. Returned by value, the loads
+// stay in registers (written into an array in place, GCC kept the array in
+// memory, twice the passes' time). Always inlined, it has no ABI for the
+// plain build's warning to be about.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+[[gnu::always_inline]] inline Lanes LoadLanes(const double* p) {
+  Lanes v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+
 // The sums of squared second differences of G factors in octaves (m, 2m,
 // .., 2^(G-1) m) over i in [i0, end), end a multiple of 4 from i0: the
 // stretches m, 2m, .. 2^G m ahead are each read once for the factors that
 // share them (2m ahead is the first factor's far tap and the second's near
 // one). Each factor's four lanes take the same terms in the same order as
 // a pass of its own.
-typedef double Lanes __attribute__((vector_size(32)));  // four terms, one AVX2 register
-
 template <int G>
 [[gnu::always_inline]] inline void OctaveSums(const double* x, int64_t m, int64_t i0, int64_t end, double* acc) {
   const double* p[G + 2];
   p[0] = x;
   for (int t = 1; t <= G + 1; ++t) p[t] = x + (m << (t - 1));
   Lanes s[G];
-  for (int j = 0; j < G; ++j) __builtin_memcpy(&s[j], acc + 4 * j, sizeof s[j]);
+  for (int j = 0; j < G; ++j) s[j] = LoadLanes(acc + 4 * j);
   for (int64_t i = i0; i < end; i += 4) {
     Lanes v[G + 2];
-    for (int t = 0; t < G + 2; ++t) __builtin_memcpy(&v[t], p[t] + i, sizeof v[t]);  // unaligned loads
+    for (int t = 0; t < G + 2; ++t) v[t] = LoadLanes(p[t] + i);
     for (int j = 0; j < G; ++j) {
       const Lanes d = v[j + 2] - 2.0 * v[j + 1] + v[0];
       s[j] += d * d;
@@ -54,6 +66,7 @@ template <int G>
     default: return OctaveSums<1>(x, m, i0, end, acc);
   }
 }
+#pragma GCC diagnostic pop
 
 // For each k, sums[k] = sum_i (x[i+2m] - 2 x[i+m] + x[i])^2 over i <
 // terms[k], m = ms[k]: four accumulators a factor (one 4-wide vector where
