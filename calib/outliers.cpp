@@ -52,7 +52,7 @@ double Median(std::vector<double>* v) {
   return x[mid];
 }
 
-// The median of x[lo..hi) over an even stride, and the stride's centre.
+// The median of x[lo..hi) over an even stride.
 double StridedMedian(const double* x, size_t lo, size_t hi, std::vector<double>* v) {
   const size_t stride = std::max<size_t>(1, (hi - lo) / kStatSamples);
   v->clear();
@@ -98,14 +98,13 @@ BlockPass LargestDeviationAndSum(const double* x, size_t n, const RobustLine& li
   Lanes most = {0, 0, 0, 0}, sum = {0, 0, 0, 0};
   // The index as a double counted up (exact below 2^53).
   Lanes at = {0, 1, 2, 3};
-  const Lanes sign = {-0.0, -0.0, -0.0, -0.0};
   size_t i = 0;
   for (; i + 4 <= n; i += 4) {
     Lanes v;
     __builtin_memcpy(&v, x + i, sizeof v);
-    Lanes d = v - (line.level + line.slope * (at - line.centre));
-    d = (Lanes)((__int64_t __attribute__((vector_size(32))))d & ~(__int64_t __attribute__((vector_size(32))))sign);
-    most = most < d ? d : most;
+    const Lanes d = v - (line.level + line.slope * (at - line.centre)), back = -d;
+    const Lanes size = d < back ? back : d;  // |d| (a NaN stays NaN, and never the largest)
+    most = most < size ? size : most;
     sum += v;
     at += 4.0;
   }
@@ -116,6 +115,12 @@ BlockPass LargestDeviationAndSum(const double* x, size_t n, const RobustLine& li
     total += x[i];
   }
   return {largest, total};
+}
+
+// The index (from offset) of the first NaN or infinity in x[0..n): looked
+// for where the block's sum is not finite.
+int64_t FirstNonFinite(const double* x, size_t n, int64_t offset) {
+  return offset + (std::find_if(x, x + n, [](double v) { return !std::isfinite(v); }) - x);
 }
 
 // Whether no sample of the block lies beyond k scales, decided without the
@@ -140,8 +145,7 @@ OutlierScan ScanBlock(const double* x, double* clip_into, size_t n, double k, in
   if (flags) flags->assign(n, 0);
   if (n < kMinBlock) {
     s.sum = SumOf(x, n);
-    if (!std::isfinite(s.sum))
-      s.first_non_finite = offset + (std::find_if(x, x + n, [](double v) { return !std::isfinite(v); }) - x);
+    if (!std::isfinite(s.sum)) s.first_non_finite = FirstNonFinite(x, n, offset);
     return s;
   }
   std::vector<double> v;
@@ -149,7 +153,7 @@ OutlierScan ScanBlock(const double* x, double* clip_into, size_t n, double k, in
   const BlockPass pass = LargestDeviationAndSum(x, n, line);
   s.sum = pass.sum;
   if (!std::isfinite(pass.sum)) {  // rare: no rate at all, and no line to clip it to
-    s.first_non_finite = offset + (std::find_if(x, x + n, [](double v) { return !std::isfinite(v); }) - x);
+    s.first_non_finite = FirstNonFinite(x, n, offset);
     return s;
   }
   if (!scale_always && NoneBeyond(pass.largest, v, k)) return s;
