@@ -35,10 +35,14 @@ namespace {
 struct FigureKey {
   const char* key;
   const char* unit;
+  const char* range;  // its kInputRanges entry: maxima and deviations are never negative
 };
-constexpr FigureKey kFigureKeys[] = {
-    {"scale_factor_error_ppm", "ppm"},  {"nonlinearity_ppm", "ppm"},       {"nonlinearity_separate_ppm", "ppm"},
-    {"asymmetry_ppm", "ppm"},           {"bias_repeatability_deg_h", "deg/h"}, {"eps_K_repeatability_ppm", "ppm"}};
+constexpr FigureKey kFigureKeys[] = {{"scale_factor_error_ppm", "ppm", "ppm"},
+                                     {"nonlinearity_ppm", "ppm", "ppm_not_negative"},
+                                     {"nonlinearity_separate_ppm", "ppm", "ppm_not_negative"},
+                                     {"asymmetry_ppm", "ppm", "ppm"},
+                                     {"bias_repeatability_deg_h", "deg/h", "deg_h_not_negative"},
+                                     {"eps_K_repeatability_ppm", "ppm", "ppm_not_negative"}};
 
 // What a limit is judged on.
 struct Quantity {
@@ -246,6 +250,23 @@ bool IsTriadLimitKey(const std::string& key) {
   for (int i = 0; i < kTriadAxes; ++i)
     if ((axis == "all" || TriadAxisIndex(axis) == i) && SingleParamOfTriadKey(i, rest) >= 0) return true;
   return false;
+}
+
+std::optional<NumberRange> LimitKeyRange(const std::string& key) {
+  const int p = ParamIndex(key), n = NoiseIndexOf(key);
+  if (p >= 0) return ParamLoadRange(p);
+  if (n >= 0) return NoiseLoadRange(n);
+  for (const FigureKey& f : kFigureKeys)
+    if (key == f.key) return InputRange(f.range);
+  if (key == "inter_axis_angle_deg") return InputRange("inter_axis_angle_deg");
+  if (key == "g_sensitivity_deg_s_per_g") return InputRange("deg_s_per_g");
+  const size_t dot = key.find('.');
+  if (dot == std::string::npos || !IsTriadLimitKey(key)) return std::nullopt;
+  const std::string rest = key.substr(dot + 1);
+  if (const auto r = LimitKeyRange(rest)) return r;
+  for (int i = 0; i < kTriadAxes; ++i)  // a triad's name of a parameter (ia_Y_mrad)
+    if (const int k = SingleParamOfTriadKey(i, rest); k >= 0) return ParamLoadRange(k);
+  return std::nullopt;
 }
 
 Acceptance JudgeTriad(const TriadSpec& t, const Limits& limits) {

@@ -92,5 +92,9 @@ struct TriadSpec;
 Acceptance JudgeTriad(const TriadSpec& spec, const Limits& limits);
 // True when `key` is one a triad's limits may hold.
 bool IsTriadLimitKey(const std::string& key);
+// The values the quantity a limit key names may take (calib/params.h), or
+// none for a key no limit may name. Its min is 0 for a quantity that is
+// never negative (noise terms, maxima, deviations).
+std::optional<NumberRange> LimitKeyRange(const std::string& key);
 
 }  // namespace gyrocal

@@ -1,7 +1,9 @@
 #include "calib/params.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 
 #include "calib/error.h"
 
@@ -78,6 +80,27 @@ double PlausibleAbs(int param, Grade g) {
   const bool scale_factor = p.block == Block::kScaleFactor && param != ParamIndex("eps_K_T1_ppm_per_C");
   const double factor = misalignment ? (consumer ? 5 : 2) : scale_factor ? (consumer ? 10 : 3) : (consumer ? 100 : 10);
   return p.plausible_abs * factor;
+}
+
+const NumberRange& InputRange(const char* key) {
+  for (const NumberRange& r : kInputRanges)
+    if (std::string(key) == r.key) return r;
+  throw std::logic_error(std::string("no input range for '") + key + "'");
+}
+
+NumberRange ParamLoadRange(int param) {
+  const double a = 10 * PlausibleAbs(param, Grade::kConsumer);
+  return NumberRange{kParams[param].key, -a, a, false, kParams[param].unit};
+}
+
+NumberRange NoiseLoadRange(int noise) {
+  return NumberRange{kNoise[noise].key, 0, kNoise[noise].load_max, false, kNoise[noise].unit};
+}
+
+std::string RangeText(const NumberRange& r) {
+  char b[96];
+  std::snprintf(b, sizeof b, "%c%g, %g]%s%s", r.min_open ? '(' : '[', r.min, r.max, *r.unit ? " " : "", r.unit);
+  return b;
 }
 
 namespace {

@@ -101,16 +101,75 @@ enum NoiseIndex {
 struct NoiseInfo {
   const char* key;
   const char* unit;
+  // The largest value a file may give (file units; never negative): 10 times
+  // or more beyond a consumer MEMS gyro's, so only a unit slip exceeds it.
+  double load_max;
 };
 inline constexpr std::array<NoiseInfo, kNoiseSize> kNoise = {{
-    {"Q_arcsec", "arcsec"},
-    {"N_deg_rt_h", "deg/sqrt(h)"},
-    {"B_deg_h", "deg/h"},
-    {"K_deg_h_rt_h", "deg/h/sqrt(h)"},
-    {"R_deg_h2", "deg/h^2"},
-    {"markov_sigma_deg_h", "deg/h"},
-    {"markov_tau_s", "s"},
+    {"Q_arcsec", "arcsec", 1e4},
+    {"N_deg_rt_h", "deg/sqrt(h)", 1e3},
+    {"B_deg_h", "deg/h", 1e5},
+    {"K_deg_h_rt_h", "deg/h/sqrt(h)", 1e5},
+    {"R_deg_h2", "deg/h^2", 1e7},
+    {"markov_sigma_deg_h", "deg/h", 1e5},
+    {"markov_tau_s", "s", 1e8},
 }};
+
+// The range a number read from a plan, spec, limits or nominal file may
+// take. A value beyond it is a unit or sign slip (deg/s for deg/h, ms for s,
+// K for degC) or garbage, never a real instrument: each bound lies a factor
+// of 10 or more beyond anything real. Readers refuse it at load, naming the
+// range (io/yaml_util.h ReadNumberIn).
+struct NumberRange {
+  const char* key;     // the quantity, as messages name it
+  double min, max;
+  bool min_open;       // min itself is outside (a positive quantity)
+  const char* unit;
+};
+inline constexpr std::array<NumberRange, 27> kInputRanges = {{
+    {"latitude_deg", -90, 90, false, "deg"},
+    {"height_m", -1e4, 1e5, false, "m"},
+    {"sample_rate_hz", 0, 1e6, true, "Hz"},
+    {"temperature_C", -273.15, 500, false, "degC"},
+    {"temp_ramp_C_per_min", -200, 200, false, "degC/min"},
+    {"duration_s", 0, 1e7, true, "s"},
+    {"settle_s", 0, 1e6, false, "s"},
+    {"table_rate_deg_s", -1e5, 1e5, false, "deg/s"},
+    {"angle_deg", -1e5, 1e5, false, "deg"},
+    {"offset_m", -100, 100, false, "m"},
+    {"S0_arcsec_per_pulse", 0, 1e4, true, "arcsec"},
+    {"table_rate_ppm", 0, 1e5, false, "ppm"},
+    {"table_rate_offset_deg_s", 0, 100, false, "deg/s"},
+    {"tilt_mrad", 0, 100, false, "mrad"},
+    {"temperature_uncertainty_C", 0, 100, false, "degC"},
+    {"full_scale_deg_s", 0, 1e5, true, "deg/s"},
+    {"tau_s", 0, 1e9, false, "s"},
+    {"coverage_k", 0, 10, false, ""},
+    {"inter_axis_angle_deg", 0, 180, false, "deg"},
+    {"rotation_deg_s", 0, 1e5, true, "deg/s"},
+    {"pose_s", 0, 1e6, true, "s"},
+    {"acc_noise_m_s2", 0, 10, false, "m/s^2"},
+    {"ppm", -1e6, 1e6, false, "ppm"},
+    {"deg_h", -1e5, 1e5, false, "deg/h"},
+    {"deg_s_per_g", -1e3, 1e3, false, "deg/s/g"},
+    {"ppm_not_negative", 0, 1e6, false, "ppm"},
+    {"deg_h_not_negative", 0, 1e5, false, "deg/h"},
+}};
+// The range of kInputRanges under key (a key it lacks is a programming
+// error: std::logic_error).
+const NumberRange& InputRange(const char* key);
+// The range a parameter's value (or a noise term's) read from a file may
+// take: 10 times the consumer grade's plausible range (a value a fit would
+// refuse may still be a nominal, but not one of another unit), and
+// [0, load_max] for a noise term. `key` names it in messages.
+NumberRange ParamLoadRange(int param);
+NumberRange NoiseLoadRange(int noise);
+// Whether x lies in r.
+inline bool InRange(double x, const NumberRange& r) {
+  return (r.min_open ? x > r.min : x >= r.min) && x <= r.max;
+}
+// "[-90, 90] deg", "(0, 1e+06] Hz": the range as messages give it.
+std::string RangeText(const NumberRange& r);
 
 // Index into kParams by key, or -1.
 int ParamIndex(const std::string& key);

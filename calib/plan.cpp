@@ -86,6 +86,67 @@ void Plan::Append(Station station) {
   stations.push_back(std::move(station));
 }
 
+bool IsSafeStationId(const std::string& id) {
+  if (id.empty() || id.size() > 200) return false;
+  for (const char c : id) {
+    const bool alnum = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+    if (!alnum && c != '_' && c != '-' && c != '+' && c != '.' && c != ':') return false;
+  }
+  return true;
+}
+
+PlanSize EstimatePlanSize(const Plan& plan) {
+  PlanSize size;
+  for (const Station& st : plan.stations) {
+    const double n = st.duration_s * plan.sample_rate_hz;
+    size.total_samples += n;
+    if (n > size.largest_samples) {
+      size.largest_samples = n;
+      size.largest_station = st.id;
+    }
+  }
+  return size;
+}
+
+namespace {
+
+std::string BytesText(double bytes) {
+  const char* units[] = {"bytes", "kB", "MB", "GB", "TB", "PB", "EB"};
+  int u = 0;
+  while (bytes >= 1000 && u < 6) bytes /= 1000, ++u;
+  char b[48];
+  std::snprintf(b, sizeof b, "%.3g %s", bytes, units[u]);
+  return b;
+}
+
+}  // namespace
+
+void CheckPlanSize(const Plan& plan, double max_samples) {
+  const PlanSize size = EstimatePlanSize(plan);
+  if (!(size.total_samples > max_samples)) return;
+  char b[64];
+  std::snprintf(b, sizeof b, "%.3g", size.largest_samples);
+  throw Error(plan.path, 0,
+              "this plan holds " + MessageNumber(size.total_samples) + " samples, about " + BytesText(size.Bytes()) +
+                  "; more than --max-samples " + MessageNumber(max_samples) + " (the largest station, '" +
+                  size.largest_station + "', holds " + b + ")");
+}
+
+std::string TimeUnitSlip(double step_s, double sample_rate_hz, const std::string& column) {
+  const double ratio = step_s * sample_rate_hz;  // 1 when the units agree
+  struct Unit {
+    double factor;
+    const char* name;
+  };
+  for (const Unit u : {Unit{1e3, "milliseconds"}, Unit{1e6, "microseconds"}, Unit{1e9, "nanoseconds"}}) {
+    if (!(std::abs(ratio / u.factor - 1) < 0.1)) continue;
+    return "the " + column + " column rises by " + MessageNumber(step_s) + " per sample where " +
+           MessageNumber(sample_rate_hz) + " Hz gives " + MessageNumber(1 / sample_rate_hz) + " s: " + u.name +
+           " under a " + column + " header? (divide by " + MessageNumber(u.factor) + ")";
+  }
+  return "";
+}
+
 std::string DirectionName(const Eigen::Vector3d& v) {
   for (const char* name : {"up", "down", "east", "west", "north", "south"})
     if ((*DirectionInL(name) - v).norm() < 1e-12) return name;

@@ -103,6 +103,38 @@ struct Plan {
   double SampleTime_s(int64_t global_index) const { return global_index / sample_rate_hz; }
 };
 
+// Whether a station id is one of letters, digits and _ - + . : (ids name CSV
+// columns and output files: no comma, quote, space, slash or control
+// character), 1 to 200 characters.
+bool IsSafeStationId(const std::string& id);
+
+// What a plan asks to be recorded, before anything is read: the samples
+// (duration_s * sample_rate_hz, in double: a plan's numbers may overflow an
+// int64) per station, their sum, and the bytes they fill at 8 a sample
+// (what the Allan station and a simulation keep per sample).
+struct PlanSize {
+  double total_samples = 0;
+  double largest_samples = 0;
+  std::string largest_station;
+  double Bytes() const { return 8 * total_samples; }
+};
+PlanSize EstimatePlanSize(const Plan& plan);
+// The samples a plan may hold unless told otherwise (--max-samples): 2e9
+// (16 GB at 8 bytes a sample).
+inline constexpr double kDefaultMaxSamples = 2e9;
+// Throws Error, naming the plan, its largest station and the estimate
+// ("this plan holds 1e+14 samples, about 800 TB; more than --max-samples
+// 2e+09"), when the plan holds more than max_samples.
+void CheckPlanSize(const Plan& plan, double max_samples);
+
+// A time column in another unit than its header says: "" when a step of
+// step_s between samples fits the sample rate, else why it looks like
+// milliseconds (about 1000 times the plan's interval), microseconds or
+// nanoseconds ("the time_s column rises by 10 per sample where 100 Hz gives
+// 0.01 s: milliseconds under a time_s header?"). Within 10% of the factor:
+// a jittery clock still matches, a plan at another rate does not.
+std::string TimeUnitSlip(double step_s, double sample_rate_hz, const std::string& column = "time_s");
+
 // Name of a unit vector of L (up, down, east, west, north, south), or "".
 std::string DirectionName(const Eigen::Vector3d& v_L);
 

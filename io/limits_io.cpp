@@ -1,10 +1,97 @@
 #include "io/limits_io.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "calib/error.h"
 #include "io/number.h"
 #include "io/yaml_util.h"
 
 namespace gyrocal {
+
+namespace {
+
+// A bound of a limit on a quantity of range q: no larger in magnitude than
+// the quantity can be (a bound beyond is a unit slip, not a looser limit).
+double ReadBound(const YAML::Node& node, const std::string& what, const NumberRange& q, const std::string& path) {
+  const double a = std::max(std::abs(q.min), std::abs(q.max));
+  return ReadNumberIn(node, what, NumberRange{q.key, -a, a, false, q.unit}, path);
+}
+
+// The bounds of one limit: max_abs, or range, or min and/or max.
+void ReadBounds(const YAML::Node& b, const std::string& what, const NumberRange& q, const std::string& path,
+                Limit* lim) {
+  const bool abs = bool(b["max_abs"]), range = bool(b["range"]), lo = bool(b["min"]), hi = bool(b["max"]);
+  if ((abs && (range || lo || hi)) || (range && (lo || hi)) || !(abs || range || lo || hi))
+    throw Error(path, lim->line, what + ": give max_abs, or range, or min and/or max");
+  if (abs) {
+    const double a = ReadBound(b["max_abs"], what + " max_abs", q, path);
+    lim->lo = -a;
+    lim->hi = a;
+    lim->text = "|x| <= " + FormatDouble(a);
+  } else if (range) {
+    const YAML::Node r = b["range"];
+    if (!r.IsSequence() || r.size() != 2) throw Error(path, LineOf(r), what + ": range must be [lo, hi]");
+    lim->lo = ReadBound(r[0], what + " range", q, path);
+    lim->hi = ReadBound(r[1], what + " range", q, path);
+    lim->text = FormatDouble(lim->lo) + " <= x <= " + FormatDouble(lim->hi);
+  } else {
+    if (lo) lim->lo = ReadBound(b["min"], what + " min", q, path);
+    if (hi) lim->hi = ReadBound(b["max"], what + " max", q, path);
+    lim->text = lo && hi ? FormatDouble(lim->lo) + " <= x <= " + FormatDouble(lim->hi)
+                : lo     ? "x >= " + FormatDouble(lim->lo)
+                         : "x <= " + FormatDouble(lim->hi);
+  }
+}
+
+// One rule for every way a limit is written: the values it admits, within
+// those the quantity can take, must be more than a point (max_abs: 0,
+// min above max, max: 0 on a noise term are limits no gyro can pass).
+void CheckCanPass(const Limit& lim, const std::string& what, const NumberRange& q, const std::string& path) {
+  const double lo = std::max(lim.lo, q.min), hi = std::min(lim.hi, q.max);
+  if (lo < hi) return;
+  const std::string why = lim.lo >= lim.hi ? "the interval holds no value"
+                                           : "'" + lim.key + "' lies in " + RangeText(q) + ", so no value can pass";
+  throw Error(path, lim.line, what + " (" + lim.text + "): " + why);
+}
+
+void ReadDecision(const YAML::Node& d, const std::string& path, Limits* out) {
+  RequireMap(d, "'decision'", path);
+  CheckKeys(d, {"coverage_k", "rule"}, "'decision'", path);
+  if (d["rule"]) {
+    const std::string rule = ReadString(d["rule"], "'decision.rule'", path);
+    if (rule == "iso14253") out->rule = DecisionRule::kThreeWay;
+    else if (rule == "guarded_acceptance") out->rule = DecisionRule::kGuardedAcceptance;
+    else if (rule == "simple") out->rule = DecisionRule::kSimple;
+    else
+      throw Error(path, LineOf(d["rule"]),
+                  "'decision.rule' is " + QuotedField(rule) + ", not iso14253, guarded_acceptance or simple");
+  }
+  if (d["coverage_k"])
+    out->coverage_k = ReadNumberIn(d["coverage_k"], "'decision.coverage_k'", InputRange("coverage_k"), path);
+}
+
+Limit ReadLimit(const YAML::Node& key, const YAML::Node& b, const std::string& path) {
+  Limit lim;
+  lim.key = key.Scalar();
+  lim.line = LineOf(key);
+  const std::optional<NumberRange> q = LimitKeyRange(lim.key);
+  if (!q)
+    throw Error(path, lim.line,
+                "unknown key " + QuotedField(lim.key) +
+                    ": not a parameter, noise term or figure of a spec (figures: scale_factor_error_ppm, "
+                    "nonlinearity_ppm, nonlinearity_separate_ppm, asymmetry_ppm, bias_repeatability_deg_h, "
+                    "eps_K_repeatability_ppm; a triad's: x.KEY, all.KEY, inter_axis_angle_deg, "
+                    "g_sensitivity_deg_s_per_g)");
+  const std::string what = "limit on '" + lim.key + "'";
+  RequireMap(b, what, path);
+  CheckKeys(b, {"max_abs", "max", "min", "range"}, what, path);
+  ReadBounds(b, what, *q, path, &lim);
+  CheckCanPass(lim, what, *q, path);
+  return lim;
+}
+
+}  // namespace
 
 Limits ReadLimits(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
@@ -12,65 +99,10 @@ Limits ReadLimits(const std::string& path) {
   CheckKeys(root, {"gyrocal_limits", "name", "limits", "decision"}, "limits file", path);
   Limits out;
   out.path = path;
-  if (const YAML::Node d = root["decision"]) {
-    RequireMap(d, "'decision'", path);
-    CheckKeys(d, {"coverage_k", "rule"}, "'decision'", path);
-    if (d["rule"]) {
-      const std::string rule = ReadString(d["rule"], "'decision.rule'", path);
-      if (rule == "iso14253") out.rule = DecisionRule::kThreeWay;
-      else if (rule == "guarded_acceptance") out.rule = DecisionRule::kGuardedAcceptance;
-      else if (rule == "simple") out.rule = DecisionRule::kSimple;
-      else
-        throw Error(path, LineOf(d["rule"]),
-                    "'decision.rule' is '" + rule + "', not iso14253, guarded_acceptance or simple");
-    }
-    if (d["coverage_k"]) {
-      out.coverage_k = ReadNumber(d["coverage_k"], "'decision.coverage_k'", path);
-      if (out.coverage_k < 0) throw Error(path, LineOf(d["coverage_k"]), "'decision.coverage_k' is negative");
-    }
-  }
+  if (const YAML::Node d = root["decision"]) ReadDecision(d, path, &out);
   const YAML::Node l = root["limits"];
   if (!l || !l.IsMap() || l.size() == 0) throw Error(path, LineOf(l), "'limits' must be a non-empty map");
-  for (const auto& kv : l) {
-    Limit lim;
-    lim.key = kv.first.Scalar();
-    lim.line = LineOf(kv.first);
-    if (ParamIndex(lim.key) < 0 && NoiseIndexOf(lim.key) < 0 && !FigureKeyUnit(lim.key) && !IsTriadLimitKey(lim.key))
-      throw Error(path, lim.line,
-                  "unknown key '" + lim.key +
-                      "': not a parameter, noise term or figure of a spec (figures: scale_factor_error_ppm, "
-                      "nonlinearity_ppm, nonlinearity_separate_ppm, asymmetry_ppm, bias_repeatability_deg_h, "
-                      "eps_K_repeatability_ppm; a triad's: x.KEY, all.KEY, inter_axis_angle_deg, "
-                      "g_sensitivity_deg_s_per_g)");
-    const YAML::Node b = kv.second;
-    const std::string what = "limit on '" + lim.key + "'";
-    RequireMap(b, what, path);
-    CheckKeys(b, {"max_abs", "max", "min", "range"}, what, path);
-    const bool abs = bool(b["max_abs"]), range = bool(b["range"]), lo = bool(b["min"]), hi = bool(b["max"]);
-    if ((abs && (range || lo || hi)) || (range && (lo || hi)) || !(abs || range || lo || hi))
-      throw Error(path, lim.line, what + ": give max_abs, or range, or min and/or max");
-    if (abs) {
-      const double a = ReadNumber(b["max_abs"], what + " max_abs", path);
-      if (a < 0) throw Error(path, LineOf(b["max_abs"]), what + ": max_abs is negative");
-      lim.lo = -a;
-      lim.hi = a;
-      lim.text = "|x| <= " + FormatDouble(a);
-    } else if (range) {
-      const YAML::Node r = b["range"];
-      if (!r.IsSequence() || r.size() != 2) throw Error(path, LineOf(r), what + ": range must be [lo, hi]");
-      lim.lo = ReadNumber(r[0], what + " range", path);
-      lim.hi = ReadNumber(r[1], what + " range", path);
-      lim.text = FormatDouble(lim.lo) + " <= x <= " + FormatDouble(lim.hi);
-    } else {
-      if (lo) lim.lo = ReadNumber(b["min"], what + " min", path);
-      if (hi) lim.hi = ReadNumber(b["max"], what + " max", path);
-      lim.text = lo && hi ? FormatDouble(lim.lo) + " <= x <= " + FormatDouble(lim.hi)
-                 : lo     ? "x >= " + FormatDouble(lim.lo)
-                          : "x <= " + FormatDouble(lim.hi);
-    }
-    if (!(lim.lo <= lim.hi)) throw Error(path, lim.line, what + ": the interval is empty");
-    out.limits.push_back(lim);
-  }
+  for (const auto& kv : l) out.limits.push_back(ReadLimit(kv.first, kv.second, path));
   return out;
 }
 

@@ -61,7 +61,7 @@ void ReadMount(const YAML::Node& node, const std::string& sid, const std::string
 Eigen::Vector3d ReadOffset(const YAML::Node& node, const std::string& what, const std::string& path) {
   if (!node.IsSequence() || node.size() != 3) throw Error(path, LineOf(node), what + " must be [x, y, z] in m");
   Eigen::Vector3d r;
-  for (int i = 0; i < 3; ++i) r(i) = ReadNumber(node[i], what, path);
+  for (int i = 0; i < 3; ++i) r(i) = ReadNumberIn(node[i], what, InputRange("offset_m"), path);
   return r;
 }
 
@@ -106,15 +106,14 @@ void ReadFitTerms(const YAML::Node& fit, const std::string& path, Plan* plan) {
 void ReadEquipment(const YAML::Node& e, const std::string& path, Equipment* out) {
   RequireMap(e, "'equipment'", path);
   CheckKeys(e, {"table_rate_ppm", "table_rate_offset_deg_s", "tilt_mrad", "temperature_C"}, "'equipment'", path);
-  const auto read = [&](const char* key, std::optional<double>* v) {
-    if (!e[key]) return;
-    *v = ReadNumber(e[key], std::string("'equipment.") + key + "'", path);
-    if (!(**v >= 0)) throw Error(path, LineOf(e[key]), std::string("'equipment.") + key + "' must not be negative");
+  // Standard uncertainties: the ranges start at 0.
+  const auto read = [&](const char* key, const char* range, std::optional<double>* v) {
+    if (e[key]) *v = ReadNumberIn(e[key], std::string("'equipment.") + key + "'", InputRange(range), path);
   };
-  read("table_rate_ppm", &out->table_rate_ppm);
-  read("table_rate_offset_deg_s", &out->table_rate_offset_deg_s);
-  read("tilt_mrad", &out->tilt_mrad);
-  read("temperature_C", &out->temperature_C);
+  read("table_rate_ppm", "table_rate_ppm", &out->table_rate_ppm);
+  read("table_rate_offset_deg_s", "table_rate_offset_deg_s", &out->table_rate_offset_deg_s);
+  read("tilt_mrad", "tilt_mrad", &out->tilt_mrad);
+  read("temperature_C", "temperature_uncertainty_C", &out->temperature_C);
 }
 
 }  // namespace
@@ -123,15 +122,11 @@ namespace {
 
 // sensor, grade and g_sensitivity: what is tested, and the model it gets.
 void ReadSensor(const YAML::Node& root, const std::string& path, Plan* plan) {
-  if (root["sensor"]) {
-    const std::string sensor = ReadString(root["sensor"], "'sensor'", path);
-    if (sensor == "imu")
-      throw Error(path, LineOf(root["sensor"]),
-                  "an IMU plan (sensor: imu) is for gyrocal fit, plan check and compensate (docs/imu.md), not here");
-    if (sensor != "single" && sensor != "triad")
-      throw Error(path, LineOf(root["sensor"]), "'sensor' must be single, triad or imu");
-    plan->sensor = sensor == "triad" ? Sensor::kTriad : Sensor::kSingle;
-  }
+  const std::string sensor = ReadSensorKind(root, path);
+  if (sensor == "imu")
+    throw Error(path, LineOf(root["sensor"]),
+                "an IMU plan (sensor: imu) is for gyrocal fit, plan check and compensate (docs/imu.md), not here");
+  plan->sensor = sensor == "triad" ? Sensor::kTriad : Sensor::kSingle;
   if (root["grade"] && !ParseGrade(ReadString(root["grade"], "'grade'", path), &plan->grade))
     throw Error(path, LineOf(root["grade"]), "'grade' must be navigation, tactical, industrial or consumer");
   plan->g_sensitivity = DefaultGSensitivity(plan->grade);
@@ -146,20 +141,37 @@ void ReadSiteAndTiming(const YAML::Node& root, const std::string& path, Plan* pl
   const YAML::Node site = root["site"];
   if (!site) throw Error(path, 0, "missing 'site' (with latitude_deg)");
   RequireMap(site, "'site'", path);
-  plan->latitude_deg = ReadNumber(site["latitude_deg"], "'site.latitude_deg'", path);
-  if (std::abs(plan->latitude_deg) > 90)
-    throw Error(path, LineOf(site["latitude_deg"]), "'site.latitude_deg' must lie in [-90, 90]");
-  plan->sample_rate_hz = ReadNumber(root["sample_rate_hz"], "'sample_rate_hz'", path);
-  if (!(plan->sample_rate_hz > 0))
-    throw Error(path, LineOf(root["sample_rate_hz"]), "'sample_rate_hz' must be positive");
-  if (root["T_ref_C"]) plan->T_ref_C = ReadNumber(root["T_ref_C"], "'T_ref_C'", path);
-  if (root["settle_s"]) plan->settle_s = ReadNumber(root["settle_s"], "'settle_s'", path);
-  if (plan->settle_s < 0) throw Error(path, LineOf(root["settle_s"]), "'settle_s' is negative");
-  if (root["S0_arcsec_per_pulse"]) {
-    plan->S0_arcsec_per_pulse = ReadNumber(root["S0_arcsec_per_pulse"], "'S0_arcsec_per_pulse'", path);
-    if (!(*plan->S0_arcsec_per_pulse > 0))
-      throw Error(path, LineOf(root["S0_arcsec_per_pulse"]), "'S0_arcsec_per_pulse' must be positive");
-  }
+  plan->latitude_deg = ReadNumberIn(site["latitude_deg"], "'site.latitude_deg'", InputRange("latitude_deg"), path);
+  plan->sample_rate_hz =
+      ReadNumberIn(root["sample_rate_hz"], "'sample_rate_hz'", InputRange("sample_rate_hz"), path);
+  if (root["T_ref_C"]) plan->T_ref_C = ReadNumberIn(root["T_ref_C"], "'T_ref_C'", InputRange("temperature_C"), path);
+  if (root["settle_s"]) plan->settle_s = ReadNumberIn(root["settle_s"], "'settle_s'", InputRange("settle_s"), path);
+  if (root["S0_arcsec_per_pulse"])
+    plan->S0_arcsec_per_pulse = ReadNumberIn(root["S0_arcsec_per_pulse"], "'S0_arcsec_per_pulse'",
+                                             InputRange("S0_arcsec_per_pulse"), path);
+}
+
+// A station's optional number under key, in range, or fallback.
+double StationNumber(const YAML::Node& sn, const char* key, const char* range, double fallback,
+                     const std::string& sw, const std::string& path) {
+  if (!sn[key]) return fallback;
+  return ReadNumberIn(sn[key], sw + " '" + key + "'", InputRange(range), path);
+}
+
+// The station's timing, temperature and table numbers, each in its range.
+void ReadStationNumbers(const YAML::Node& sn, const Plan& plan, const std::string& sw, const std::string& path,
+                        Station* st) {
+  st->table_rate_deg_s = StationNumber(sn, "table_rate_deg_s", "table_rate_deg_s", 0.0, sw, path);
+  st->duration_s = ReadNumberIn(sn["duration_s"], sw + " 'duration_s'", InputRange("duration_s"), path);
+  st->settle_s = StationNumber(sn, "settle_s", "settle_s", plan.settle_s, sw, path);
+  st->temp_C = StationNumber(sn, "temp_C", "temperature_C", plan.T_ref_C, sw, path);
+  st->temp_ramp_C_per_min = StationNumber(sn, "temp_ramp_C_per_min", "temp_ramp_C_per_min", 0.0, sw, path);
+  st->alpha0_deg = StationNumber(sn, "alpha0_deg", "angle_deg", 0.0, sw, path);
+  if (st->settle_s >= st->duration_s)
+    throw Error(path, st->line, sw + ": settle time " + MessageNumber(st->settle_s) + " s leaves nothing of its " +
+                                    MessageNumber(st->duration_s) + " s");
+  if (st->duration_s * plan.sample_rate_hz < 0.5)
+    throw Error(path, LineOf(sn["duration_s"]), sw + ": 'duration_s' is shorter than one sample");
 }
 
 // One station of the plan (offset_m: the plan's offset from the table axis).
@@ -168,6 +180,7 @@ Station ReadStation(const YAML::Node& sn, const Plan& plan, const Eigen::Vector3
   Station st;
   st.line = LineOf(sn);
   st.id = ReadString(sn["id"], "station 'id' (line " + std::to_string(st.line) + ")", path);
+  CheckStationId(st.id, path, LineOf(sn["id"]));
   const std::string sw = "station '" + st.id + "'";
   CheckKeys(sn, {"id", "mount", "table_rate_deg_s", "table_axis", "duration_s", "settle_s", "temp_C",
                  "temp_ramp_C_per_min", "alpha0_deg", "allan", "offset_from_table_axis_m", "note"},
@@ -175,30 +188,18 @@ Station ReadStation(const YAML::Node& sn, const Plan& plan, const Eigen::Vector3
   if (!sn["mount"]) throw Error(path, st.line, sw + ": missing 'mount'");
   ReadMount(sn["mount"], st.id, path, plan.sensor, &st);
   if (sn["table_axis"]) st.table_axis_L = ReadDirection(sn["table_axis"], sw + " table_axis", path);
-  st.table_rate_deg_s = ReadOptionalNumber(sn, "table_rate_deg_s", path).value_or(0.0);
-  st.duration_s = ReadNumber(sn["duration_s"], sw + " 'duration_s'", path);
-  st.settle_s = ReadOptionalNumber(sn, "settle_s", path).value_or(plan.settle_s);
-  st.temp_C = ReadOptionalNumber(sn, "temp_C", path).value_or(plan.T_ref_C);
-  st.temp_ramp_C_per_min = ReadOptionalNumber(sn, "temp_ramp_C_per_min", path).value_or(0.0);
-  st.alpha0_deg = ReadOptionalNumber(sn, "alpha0_deg", path).value_or(0.0);
+  ReadStationNumbers(sn, plan, sw, path, &st);
   st.offset_from_table_axis_RA_m =
       sn["offset_from_table_axis_m"]
           ? ReadOffset(sn["offset_from_table_axis_m"], sw + " 'offset_from_table_axis_m'", path)
           : offset_m;
   if (sn["allan"]) st.allan = ReadBool(sn["allan"], sw + " 'allan'", path);
-  if (!(st.duration_s > 0)) throw Error(path, LineOf(sn["duration_s"]), sw + ": 'duration_s' must be positive");
-  if (st.settle_s < 0) throw Error(path, LineOf(sn["settle_s"]), sw + ": 'settle_s' is negative");
-  if (st.settle_s >= st.duration_s)
-    throw Error(path, st.line, sw + ": settle time " + MessageNumber(st.settle_s) + " s leaves nothing of its " +
-                                   MessageNumber(st.duration_s) + " s");
-  if (std::llround(st.duration_s * plan.sample_rate_hz) < 1)
-    throw Error(path, LineOf(sn["duration_s"]), sw + ": 'duration_s' is shorter than one sample");
   return st;
 }
 
 }  // namespace
 
-Plan ReadPlan(const std::string& path) {
+Plan ReadPlan(const std::string& path, double max_samples) {
   const YAML::Node root = LoadYamlFile(path);
   CheckVersion(root, "gyrocal_plan", kPlanMajorVersion, path);
   CheckKeys(root, {"gyrocal_plan", "sensor", "name", "description", "determines", "site", "sample_rate_hz", "T_ref_C",
@@ -225,6 +226,7 @@ Plan ReadPlan(const std::string& path) {
     if (!ids.insert(st.id).second) throw Error(path, st.line, "duplicate station id '" + st.id + "'");
     plan.Append(std::move(st));
   }
+  CheckPlanSize(plan, max_samples);
   return plan;
 }
 

@@ -2,9 +2,12 @@
 
 #include "io/spec_sections_json.h"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "io/atomic_file.h"
+#include "io/finite_tree.h"
 #include "calib/error.h"
 #include "io/number.h"
 #include "calib/units.h"
@@ -14,25 +17,67 @@ namespace gyrocal {
 
 namespace {
 
+// An uncertainty or bound of an estimate in range r: not negative, and at
+// most 100 times r's largest magnitude (a poorly determined term may exceed
+// the value's range, but never by a unit slip's factor).
+NumberRange SpreadRange(const NumberRange& r) {
+  return NumberRange{r.key, 0, 100 * std::max(std::abs(r.min), std::abs(r.max)), false, r.unit};
+}
+
 // {not_significant: true, value, sigma, bound_95, held_at}: the model uses
 // held_at (0 when absent); the other numbers are the significance test's.
-Estimate ReadNotSignificant(const YAML::Node& node, const std::string& key, const std::string& path, Estimate e) {
+Estimate ReadNotSignificant(const YAML::Node& node, const std::string& key, const NumberRange& range,
+                            const std::string& path, Estimate e) {
+  const NumberRange spread = SpreadRange(range);
   e.not_significant = true;
-  e.tested_value = ReadNumber(node["value"], "'" + key + ".value'", path);
-  e.tested_sigma = ReadNumber(node["sigma"], "'" + key + ".sigma'", path);
-  e.bound_95 = ReadNumber(node["bound_95"], "'" + key + ".bound_95'", path);
-  if (e.tested_sigma < 0 || e.bound_95 < 0)
-    throw Error(path, LineOf(node), "'" + key + "': a negative sigma or bound_95");
-  if (node["held_at"]) e.value = ReadNumber(node["held_at"], "'" + key + ".held_at'", path);
+  e.tested_value = ReadNumberIn(node["value"], "'" + key + ".value'", range, path);
+  e.tested_sigma = ReadNumberIn(node["sigma"], "'" + key + ".sigma'", spread, path);
+  e.bound_95 = ReadNumberIn(node["bound_95"], "'" + key + ".bound_95'", spread, path);
+  if (node["held_at"]) e.value = ReadNumberIn(node["held_at"], "'" + key + ".held_at'", range, path);
+  return e;
+}
+
+// tau_range_s: [lo, hi], 0 <= lo <= hi.
+std::array<double, 2> ReadTauRange(const YAML::Node& r, const std::string& key, const std::string& path) {
+  if (!r.IsSequence() || r.size() != 2) throw Error(path, LineOf(r), "'" + key + ".tau_range_s' must be [lo, hi]");
+  const std::string what = "'" + key + ".tau_range_s'";
+  const std::array<double, 2> tau = {ReadNumberIn(r[0], what, InputRange("tau_s"), path),
+                                     ReadNumberIn(r[1], what, InputRange("tau_s"), path)};
+  if (tau[0] > tau[1]) throw Error(path, LineOf(r), what + ": lo is above hi");
+  return tau;
+}
+
+// An undetermined estimate: held_at and upper_bound only.
+Estimate ReadUndetermined(const YAML::Node& node, const std::string& key, const NumberRange& range,
+                          const std::string& path, Estimate e) {
+  if (node["value"] || node["sigma"])
+    throw Error(path, LineOf(node), "'" + key + "' is undetermined, so it cannot have a value or sigma");
+  e.undetermined = true;
+  if (node["held_at"]) e.value = ReadNumberIn(node["held_at"], "'" + key + ".held_at'", range, path);
+  if (node["upper_bound"])
+    e.upper_bound = ReadNumberIn(node["upper_bound"], "'" + key + ".upper_bound'", SpreadRange(range), path);
   return e;
 }
 
 }  // namespace
 
+NumberRange LoadRangeOfKey(const std::string& key) {
+  const int p = ParamIndex(key);
+  if (p >= 0) return ParamLoadRange(p);
+  const int n = NoiseIndexOf(key);
+  if (n >= 0) return NoiseLoadRange(n);
+  throw std::logic_error("no load range for '" + key + "'");
+}
+
 Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const std::string& path) {
+  return ReadEstimate(node, key, LoadRangeOfKey(key), path);
+}
+
+Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const NumberRange& range,
+                      const std::string& path) {
   Estimate e;
   if (node.IsScalar()) {  // shorthand: "bias_deg_h: 6"
-    e.value = ReadNumber(node, "'" + key + "'", path);
+    e.value = ReadNumberIn(node, "'" + key + "'", range, path);
     return e;
   }
   RequireMap(node, "'" + key + "'", path);
@@ -41,34 +86,19 @@ Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const std:
              "not_significant", "bound_95"},
             "'" + key + "'", path);
   if (node["note"]) e.note = ReadString(node["note"], "'" + key + ".note'", path);
-  if (const YAML::Node r = node["tau_range_s"]) {
-    if (!r.IsSequence() || r.size() != 2)
-      throw Error(path, LineOf(r), "'" + key + ".tau_range_s' must be [lo, hi]");
-    e.tau_range_s = std::array<double, 2>{ReadNumber(r[0], "'" + key + ".tau_range_s'", path),
-                                          ReadNumber(r[1], "'" + key + ".tau_range_s'", path)};
-  }
-  if (node["undetermined"] && ReadBool(node["undetermined"], "'" + key + ".undetermined'", path)) {
-    if (node["value"] || node["sigma"])
-      throw Error(path, LineOf(node), "'" + key + "' is undetermined, so it cannot have a value or sigma");
-    e.undetermined = true;
-    if (node["held_at"]) e.value = ReadNumber(node["held_at"], "'" + key + ".held_at'", path);
-    if (node["upper_bound"]) e.upper_bound = ReadNumber(node["upper_bound"], "'" + key + ".upper_bound'", path);
-    return e;
-  }
+  if (const YAML::Node r = node["tau_range_s"]) e.tau_range_s = ReadTauRange(r, key, path);
+  if (node["undetermined"] && ReadBool(node["undetermined"], "'" + key + ".undetermined'", path))
+    return ReadUndetermined(node, key, range, path, std::move(e));
   if (node["upper_bound"])
     throw Error(path, LineOf(node["upper_bound"]), "'" + key + ".upper_bound' belongs to an undetermined term only");
   if (node["not_significant"] && ReadBool(node["not_significant"], "'" + key + ".not_significant'", path))
-    return ReadNotSignificant(node, key, path, std::move(e));
+    return ReadNotSignificant(node, key, range, path, std::move(e));
   for (const char* k : {"held_at", "bound_95"})
     if (node[k])
       throw Error(path, LineOf(node[k]), "'" + key + "." + k + "' belongs to an undetermined or not_significant term only");
   if (node["fixed"]) e.fixed = ReadBool(node["fixed"], "'" + key + ".fixed'", path);
-  e.value = ReadNumber(node["value"], "'" + key + ".value'", path);
-  if (node["sigma"]) {
-    const double s = ReadNumber(node["sigma"], "'" + key + ".sigma'", path);
-    if (s < 0) throw Error(path, LineOf(node["sigma"]), "'" + key + ".sigma' is negative");
-    e.sigma = s;
-  }
+  e.value = ReadNumberIn(node["value"], "'" + key + ".value'", range, path);
+  if (node["sigma"]) e.sigma = ReadNumberIn(node["sigma"], "'" + key + ".sigma'", SpreadRange(range), path);
   return e;
 }
 
@@ -117,11 +147,25 @@ nlohmann::ordered_json YamlToJson(const YAML::Node& node, int64_t* budget, const
   return nullptr;
 }
 
+// A string that reads back as the same string: yaml-cpp quotes and escapes
+// whatever YAML would read otherwise (newlines, CR, NUL, quotes, ': ', ' #',
+// leading indicators); a string the readers would take for a number or a
+// boolean (YamlToJson) or an empty one is quoted here.
+void EmitString(YAML::Emitter& out, const std::string& s) {
+  double x;
+  if (ParseDouble(s, &x) || s == "true" || s == "false" || s.empty())
+    out << YAML::DoubleQuoted << s;
+  else
+    out << s;
+}
+
 void EmitJson(YAML::Emitter& out, const nlohmann::ordered_json& j) {
   if (j.is_object()) {
     out << YAML::BeginMap;
     for (auto it = j.begin(); it != j.end(); ++it) {
-      out << YAML::Key << it.key() << YAML::Value;
+      out << YAML::Key;
+      EmitString(out, it.key());
+      out << YAML::Value;
       EmitJson(out, it.value());
     }
     out << YAML::EndMap;
@@ -140,13 +184,7 @@ void EmitJson(YAML::Emitter& out, const nlohmann::ordered_json& j) {
   } else if (j.is_null()) {
     out << YAML::Null;
   } else {
-    const std::string s = j.get<std::string>();
-    double x;
-    // Keep strings that look like numbers or booleans strings.
-    if (ParseDouble(s, &x) || s == "true" || s == "false" || s.empty())
-      out << YAML::DoubleQuoted << s;
-    else
-      out << s;
+    EmitString(out, j.get<std::string>());
   }
 }
 
@@ -182,8 +220,11 @@ void ReadSections(const YAML::Node& root, const std::string& path, Spec* spec) {
 Spec ReadSpec(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
   CheckVersion(root, "gyrocal_spec", kSpecMajorVersion, path);
-  if (root["sensor"] && root["sensor"].IsScalar() && root["sensor"].Scalar() == "triad")
-    throw Error(path, LineOf(root["sensor"]), "a triad's spec (sensor: triad), where one gyro's spec is wanted");
+  const std::string sensor = ReadSensorKind(root, path);
+  if (sensor != "single")
+    throw Error(path, LineOf(root["sensor"]),
+                (sensor == "triad" ? "a triad's spec" : "an IMU's spec") + (" (sensor: " + sensor) +
+                    "), where one gyro's spec is wanted");
   return SpecFromYaml(root, path);
 }
 
@@ -194,12 +235,10 @@ Spec SpecFromYaml(const YAML::Node& root, const std::string& path) {
     if (g["model"]) spec.gyro_model = ReadString(g["model"], "'gyro.model'", path);
     if (g["serial"]) spec.gyro_serial = ReadString(g["serial"], "'gyro.serial'", path);
   }
-  if (root["T_ref_C"]) spec.T_ref_C = ReadNumber(root["T_ref_C"], "'T_ref_C'", path);
-  if (root["full_scale_deg_s"]) {
-    spec.full_scale_deg_s = ReadNumber(root["full_scale_deg_s"], "'full_scale_deg_s'", path);
-    if (*spec.full_scale_deg_s <= 0)
-      throw Error(path, LineOf(root["full_scale_deg_s"]), "'full_scale_deg_s' must be positive");
-  }
+  if (root["T_ref_C"]) spec.T_ref_C = ReadNumberIn(root["T_ref_C"], "'T_ref_C'", InputRange("temperature_C"), path);
+  if (root["full_scale_deg_s"])
+    spec.full_scale_deg_s =
+        ReadNumberIn(root["full_scale_deg_s"], "'full_scale_deg_s'", InputRange("full_scale_deg_s"), path);
   if (const YAML::Node p = root["parameters"]) {
     RequireMap(p, "'parameters'", path);
     for (const auto& kv : p) {
@@ -215,9 +254,7 @@ Spec SpecFromYaml(const YAML::Node& root, const std::string& path) {
       const std::string key = kv.first.Scalar();
       const int i = NoiseIndexOf(key);
       if (i < 0) throw Error(path, LineOf(kv.first), "unknown noise term '" + key + "'");
-      spec.noise[i] = ReadEstimate(kv.second, key, path);
-      if (spec.noise[i].value < 0)
-        throw Error(path, LineOf(kv.second), "noise term '" + key + "' is negative");
+      spec.noise[i] = ReadEstimate(kv.second, key, path);  // its range holds no negative value
     }
     if (spec.noise[kMarkovSigma_deg_h].value > 0 && !(spec.noise[kMarkovTau_s].value > 0))
       throw Error(path, LineOf(n), "'markov_sigma_deg_h' is set but 'markov_tau_s' is not positive");
@@ -284,16 +321,24 @@ std::string JsonToYaml(const nlohmann::ordered_json& tree) {
   return std::string(out.c_str()) + "\n";
 }
 
-std::string SpecToText(const Spec& spec, SpecFormat format) {
+namespace {
+
+// The spec as text, refused (naming path) when a number in it is NaN or inf.
+std::string CheckedSpecText(const Spec& spec, SpecFormat format, const std::string& path) {
   const auto tree = SpecToJson(spec);
+  RequireFiniteNumbers(tree, path);
   // Strings were checked as UTF-8 when read; replace rather than throw for
   // any built in code.
   if (format == SpecFormat::kJson) return tree.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
   return JsonToYaml(tree);
 }
 
+}  // namespace
+
+std::string SpecToText(const Spec& spec, SpecFormat format) { return CheckedSpecText(spec, format, ""); }
+
 void WriteSpec(const Spec& spec, const std::string& path, SpecFormat format) {
-  WriteFileAtomic(path, SpecToText(spec, format));
+  WriteFileAtomic(path, CheckedSpecText(spec, format, path));
 }
 
 }  // namespace gyrocal

@@ -20,7 +20,15 @@ Spec ReadSpec(const std::string& path);
 // The spec of a YAML tree read from path (for the messages), without the
 // version check; and one of its estimates.
 Spec SpecFromYaml(const YAML::Node& root, const std::string& path);
+// Each number of an estimate is range-checked: value and held_at in range,
+// sigma, bound_95 and upper_bound in [0, 100 times its magnitude]. The
+// first form takes the range of a parameter or noise key (LoadRangeOfKey).
 Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const std::string& path);
+Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const NumberRange& range,
+                      const std::string& path);
+// The load range of a parameter or noise key (calib/params.h); an unknown
+// key is a programming error (std::logic_error).
+NumberRange LoadRangeOfKey(const std::string& key);
 nlohmann::ordered_json SpecToJson(const Spec& spec);
 // A section of a spec file as JSON (any tree; an alias bomb is refused).
 nlohmann::ordered_json SectionToJson(const YAML::Node& node, const std::string& path);

@@ -5,6 +5,7 @@
 
 #include "calib/error.h"
 #include "io/atomic_file.h"
+#include "io/finite_tree.h"
 #include "io/spec_sections_json.h"
 #include "io/yaml_util.h"
 
@@ -110,18 +111,21 @@ J TriadSpecToJson(const TriadSpec& spec) {
 
 void WriteTriadSpec(const TriadSpec& spec, const std::string& path, SpecFormat format) {
   const J tree = TriadSpecToJson(spec);
+  RequireFiniteNumbers(tree, path);
   WriteFileAtomic(path, format == SpecFormat::kJson
                             ? tree.dump(2, ' ', false, J::error_handler_t::replace) + "\n"
                             : JsonToYaml(tree));
 }
 
 bool IsTriadSpecFile(const std::string& path) {
+  YAML::Node root;
   try {
-    const YAML::Node root = YAML::LoadFile(path);
-    return root.IsMap() && root["sensor"] && root["sensor"].IsScalar() && root["sensor"].Scalar() == "triad";
+    root = LoadYamlFile(path);
   } catch (const std::exception&) {
-    return false;
+    return false;  // the reader names the problem
   }
+  // An unknown sensor is refused here, so no caller takes it for one gyro.
+  return ReadSensorKind(root, path) == "triad";
 }
 
 namespace {
@@ -150,7 +154,7 @@ Spec ReadAxis(const YAML::Node& root, int axis, const std::string& path) {
         params[kParams[k].key] = kv.second;
         continue;
       }
-      ia[r] = ReadEstimate(kv.second, key, path);
+      ia[r] = ReadEstimate(kv.second, key, ParamLoadRange(k), path);  // the ia angles' range: theta's
       has_ia[r] = true;
     }
   }
@@ -172,8 +176,8 @@ Spec ReadAxis(const YAML::Node& root, int axis, const std::string& path) {
 TriadSpec ReadTriadSpec(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
   CheckVersion(root, "gyrocal_spec", kSpecMajorVersion, path);
-  if (!root["sensor"] || !root["sensor"].IsScalar() || root["sensor"].Scalar() != "triad")
-    throw Error(path, 0, "not a triad's spec: 'sensor: triad' is missing");
+  if (ReadSensorKind(root, path) != "triad")
+    throw Error(path, LineOf(root["sensor"]), "not a triad's spec: 'sensor: triad' is missing");
   if (!root["axes"]) throw Error(path, 0, "missing 'axes' (x, y, z)");
   RequireMap(root["axes"], "'axes'", path);
   TriadSpec t;
@@ -181,7 +185,7 @@ TriadSpec ReadTriadSpec(const std::string& path) {
     if (g["model"]) t.gyro_model = ReadString(g["model"], "'gyro.model'", path);
     if (g["serial"]) t.gyro_serial = ReadString(g["serial"], "'gyro.serial'", path);
   }
-  if (root["T_ref_C"]) t.T_ref_C = ReadNumber(root["T_ref_C"], "'T_ref_C'", path);
+  if (root["T_ref_C"]) t.T_ref_C = ReadNumberIn(root["T_ref_C"], "'T_ref_C'", InputRange("temperature_C"), path);
   for (int i = 0; i < kTriadAxes; ++i) {
     t.axes[i] = ReadAxis(root, i, path);
     t.axes[i].gyro_model = t.gyro_model;
@@ -191,7 +195,9 @@ TriadSpec ReadTriadSpec(const std::string& path) {
   const char* pairs[] = {"xy", "xz", "yz"};
   if (const YAML::Node a = root["inter_axis_angles_deg"])
     for (int p = 0; p < 3; ++p)
-      if (a[pairs[p]]) t.inter_axis_angles_deg[p] = ReadEstimate(a[pairs[p]], std::string("'inter_axis_angles_deg.") + pairs[p] + "'", path);
+      if (a[pairs[p]])
+        t.inter_axis_angles_deg[p] = ReadEstimate(a[pairs[p]], std::string("inter_axis_angles_deg.") + pairs[p],
+                                                  InputRange("inter_axis_angle_deg"), path);
   for (const auto& kv : root) {
     const std::string key = kv.first.Scalar();
     static const std::set<std::string> kKnown = {"gyrocal_spec", "sensor", "gyro", "T_ref_C", "axes",

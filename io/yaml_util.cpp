@@ -4,8 +4,12 @@
 #include <cstdint>
 #include <fstream>
 #include <sstream>
+#include <unordered_map>
+#include <unordered_set>
 
 #include "calib/error.h"
+#include "calib/params.h"
+#include "calib/plan.h"
 #include "io/number.h"
 
 namespace gyrocal {
@@ -24,7 +28,39 @@ YAML::Node LoadYamlFile(const std::string& path) {
   }
   if (!root || root.IsNull()) throw Error(path, 0, "file is empty");
   if (!root.IsMap()) throw Error(path, LineOf(root), "expected a YAML map at the top level");
+  CheckNoDuplicateKeys(root, path);
   return root;
+}
+
+namespace {
+
+// Each map and list once: an alias shares its anchor's node (and mark), so
+// an alias bomb is walked in linear time.
+void CheckMapsOnce(const YAML::Node& node, const std::string& path, std::unordered_set<int>* seen) {
+  if (!node.IsMap() && !node.IsSequence()) return;
+  if (!seen->insert(node.Mark().pos).second) return;
+  if (node.IsSequence()) {
+    for (const auto& v : node) CheckMapsOnce(v, path, seen);
+    return;
+  }
+  std::unordered_map<std::string, int> line_of_key;
+  for (const auto& kv : node) {
+    if (kv.first.IsScalar()) {
+      const auto [at, fresh] = line_of_key.emplace(kv.first.Scalar(), LineOf(kv.first));
+      if (!fresh)
+        throw Error(path, LineOf(kv.first),
+                    "duplicate key " + QuotedField(kv.first.Scalar()) + " (lines " + std::to_string(at->second) +
+                        " and " + std::to_string(LineOf(kv.first)) + "): which one is meant?");
+    }
+    CheckMapsOnce(kv.second, path, seen);
+  }
+}
+
+}  // namespace
+
+void CheckNoDuplicateKeys(const YAML::Node& root, const std::string& path) {
+  std::unordered_set<int> seen;
+  CheckMapsOnce(root, path, &seen);
 }
 
 bool IsValidUtf8(std::string_view t) {
@@ -96,6 +132,21 @@ double ReadNumber(const YAML::Node& node, const std::string& what, const std::st
   return x;
 }
 
+double ReadNumberIn(const YAML::Node& node, const std::string& what, const NumberRange& range,
+                    const std::string& path) {
+  const double x = ReadNumber(node, what, path);
+  if (InRange(x, range)) return x;
+  // Below a zero minimum is a sign (a positive or non-negative quantity);
+  // beyond the range otherwise, a unit slip or garbage.
+  const bool positive = range.min == 0 && range.min_open && x <= 0, non_negative = range.min == 0 && x < 0;
+  const std::string rule = positive ? " must be positive (in " + RangeText(range) + ")"
+                           : non_negative ? " must not be negative (in " + RangeText(range) + ")"
+                                          : " must lie in " + RangeText(range);
+  throw Error(path, LineOf(node),
+              what + rule + ", not " + QuotedField(node.Scalar()) +
+                  (positive || non_negative ? "" : " (a unit or sign slip?)"));
+}
+
 std::string ReadString(const YAML::Node& node, const std::string& what, const std::string& path) {
   if (!node) throw Error(path, 0, "missing " + what);
   if (!node.IsScalar()) throw Error(path, LineOf(node), what + " must be a string");
@@ -115,6 +166,22 @@ std::optional<double> ReadOptionalNumber(const YAML::Node& map, const std::strin
   const YAML::Node n = map[key];
   if (!n) return std::nullopt;
   return ReadNumber(n, "'" + key + "'", path);
+}
+
+std::string ReadSensorKind(const YAML::Node& root, const std::string& path) {
+  const YAML::Node n = root["sensor"];
+  if (!n) return "single";
+  const std::string kind = ReadString(n, "'sensor'", path);
+  if (kind != "single" && kind != "triad" && kind != "imu")
+    throw Error(path, LineOf(n), "'sensor' is " + QuotedField(kind) + ": not one of single, triad, imu");
+  return kind;
+}
+
+void CheckStationId(const std::string& id, const std::string& path, int line) {
+  if (IsSafeStationId(id)) return;
+  throw Error(path, line,
+              "station id " + QuotedField(id) +
+                  ": an id may hold only letters, digits and _ - + . : (it names CSV columns and files)");
 }
 
 void RequireMap(const YAML::Node& node, const std::string& what, const std::string& path) {

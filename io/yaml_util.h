@@ -9,13 +9,21 @@
 
 namespace gyrocal {
 
-// Loads a YAML (or JSON) file. Throws Error for a missing file, an empty file
-// or malformed YAML, with the line yaml-cpp reports.
+struct NumberRange;
+
+// Loads a YAML (or JSON) file. Throws Error for a missing file, an empty file,
+// malformed YAML (with the line yaml-cpp reports) or a key given twice in
+// one map (CheckNoDuplicateKeys).
 YAML::Node LoadYamlFile(const std::string& path);
 
 // Whether text is well-formed UTF-8 (specs are also written as JSON, which
 // must be).
 bool IsValidUtf8(std::string_view text);
+
+// Throws Error naming both lines for a key given twice in a map anywhere
+// under root (yaml-cpp keeps both pairs; a lookup would take the first, a
+// loop both).
+void CheckNoDuplicateKeys(const YAML::Node& root, const std::string& path);
 
 // 1-based line of a node (0 when unknown).
 int LineOf(const YAML::Node& node);
@@ -27,12 +35,23 @@ void CheckVersion(const YAML::Node& root, const std::string& kind_key, int suppo
 
 // A finite number at node; Error naming what, file and line otherwise.
 double ReadNumber(const YAML::Node& node, const std::string& what, const std::string& path);
+// ReadNumber, and within range (calib/params.h kInputRanges, ParamLoadRange):
+// Error naming what, the value and the range otherwise.
+double ReadNumberIn(const YAML::Node& node, const std::string& what, const NumberRange& range,
+                    const std::string& path);
 std::string ReadString(const YAML::Node& node, const std::string& what, const std::string& path);
 bool ReadBool(const YAML::Node& node, const std::string& what, const std::string& path);
 
 // Optional finite number under key of map.
 std::optional<double> ReadOptionalNumber(const YAML::Node& map, const std::string& key,
                                          const std::string& path);
+
+// The file's `sensor`: "single" when absent, else single, triad or imu; any
+// other value is an Error naming it and the known ones (never read as single).
+std::string ReadSensorKind(const YAML::Node& root, const std::string& path);
+
+// Error naming the id unless IsSafeStationId (calib/plan.h).
+void CheckStationId(const std::string& id, const std::string& path, int line);
 
 // The node must be a map; every key must be one of allowed (a misspelt key is
 // an error, not silently ignored).

@@ -140,7 +140,7 @@ TEST_F(ReaderErrors, SpecUnknownKeyAndBadSigma) {
   auto path = Yaml("gyrocal_spec: 1\nparameters:\n  eps_K_ppm: {value: 1}\n  bias_deg_s: {value: 6}\n");
   ExpectError([&] { ReadSpec(path); }, path, 4, "unknown parameter 'bias_deg_s'");
   path = Yaml("gyrocal_spec: 1\nparameters:\n  bias_deg_h: {value: 6, sigma: -1}\n");
-  ExpectError([&] { ReadSpec(path); }, path, 3, "'bias_deg_h.sigma' is negative");
+  ExpectError([&] { ReadSpec(path); }, path, 3, "'bias_deg_h.sigma' must not be negative");
   path = Yaml("gyrocal_spec: 1\nnoise:\n  N_deg_rt_h: {value: inf}\n");
   ExpectError([&] { ReadSpec(path); }, path, 3, "is not finite");
   path = Yaml("gyrocal_spec: 1\nparameters:\n  eps_K_nl2_ppm: {value: 3}\n");

@@ -1,0 +1,430 @@
+// test_strict_readers: hostile input. Keys given twice, unknown sensors,
+// numbers beyond what their meaning allows, limits no gyro can pass, unsafe
+// station ids, plans too large to record, strings that must round-trip.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <vector>
+
+#include "calib/accept.h"
+#include "calib/plan.h"
+#include "calib/spec.h"
+#include "calib/triad.h"
+#include "io/csv.h"
+#include "io/limits_io.h"
+#include "io/plan_io.h"
+#include "io/raw_log.h"
+#include "io/spec_io.h"
+#include "io/triad_spec_io.h"
+#include "test_helpers.h"
+
+namespace gyrocal {
+namespace {
+
+using testing::ExpectError;
+using testing::TempDir;
+
+const std::string kSource = GYROCAL_SOURCE_DIR;
+
+// A plan of one station; `station_extra` lines go into the station (indented
+// by four, from line 8), `top_extra` at the top level (line 4, moving the
+// station down by its lines). The station starts at line 5.
+std::string PlanText(const std::string& station_extra = "", const std::string& top_extra = "",
+                     const std::string& rate = "100") {
+  return "gyrocal_plan: 1\n"
+         "site: {latitude_deg: 48}\n"
+         "sample_rate_hz: " + rate + "\n" + top_extra +
+         "stations:\n"
+         "  - id: s1\n"
+         "    mount: {IRA: up, IRX: east}\n"
+         "    duration_s: 100\n" +
+         station_extra;
+}
+
+// ---- 1. A key given twice ---------------------------------------------------
+
+TEST(StrictReaders, PlanKeyGivenTwiceNamesBothLines) {
+  TempDir dir;
+  const std::string path = dir.Write("p.yaml", PlanText("", "sample_rate_hz: 200\n"));
+  ExpectError([&] { ReadPlan(path); }, path, 4, "duplicate key 'sample_rate_hz' (lines 3 and 4)");
+}
+
+TEST(StrictReaders, StationKeyGivenTwiceNamesBothLines) {
+  TempDir dir;
+  const std::string path = dir.Write("p.yaml", PlanText("    duration_s: 50\n"));
+  ExpectError([&] { ReadPlan(path); }, path, 8, "duplicate key 'duration_s' (lines 7 and 8)");
+}
+
+TEST(StrictReaders, SpecParameterGivenTwiceNamesBothLines) {
+  TempDir dir;
+  const std::string path =
+      dir.Write("s.yaml", "gyrocal_spec: 1\nparameters:\n  bias_deg_h: 1\n  eps_K_ppm: 3\n  bias_deg_h: 2\n");
+  ExpectError([&] { ReadSpec(path); }, path, 5, "duplicate key 'bias_deg_h' (lines 3 and 5)");
+}
+
+TEST(StrictReaders, JsonSpecKeyGivenTwiceIsRefused) {
+  TempDir dir;
+  const std::string path = dir.Write("s.json", "{\"gyrocal_spec\": 1,\n \"T_ref_C\": 25,\n \"T_ref_C\": 30}\n");
+  ExpectError([&] { ReadSpec(path); }, path, 3, "duplicate key 'T_ref_C' (lines 2 and 3)");
+}
+
+TEST(StrictReaders, LimitsAndTriadKeysGivenTwiceAreRefused) {
+  TempDir dir;
+  const std::string limits =
+      dir.Write("l.yaml", "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: 5}\n  bias_deg_h: {max_abs: 9}\n");
+  ExpectError([&] { ReadLimits(limits); }, limits, 4, "duplicate key 'bias_deg_h' (lines 3 and 4)");
+  const std::string triad = dir.Write(
+      "t.yaml",
+      "gyrocal_spec: 1\nsensor: triad\naxes:\n  x: {parameters: {bias_deg_h: 1}}\n  y: {}\n  z: {}\n  x: {}\n");
+  ExpectError([&] { ReadTriadSpec(triad); }, triad, 7, "duplicate key 'x' (lines 4 and 7)");
+}
+
+TEST(StrictReaders, AnAliasIsNotAKeyGivenTwice) {
+  TempDir dir;
+  const std::string path = dir.Write(
+      "s.yaml", "gyrocal_spec: 1\nparameters:\n  bias_deg_h: 1\nnotes_a: &n {who: lab, when: today}\nnotes_b: *n\n");
+  EXPECT_EQ(ReadSpec(path).Param("bias_deg_h").value, 1.0);
+}
+
+// ---- 2. An unknown sensor ---------------------------------------------------
+
+TEST(StrictReaders, SpecOfUnknownSensorIsNeverReadAsOneGyro) {
+  TempDir dir;
+  const std::string path = dir.Write(
+      "q.yaml", "gyrocal_spec: 1\nsensor: quad\naxes:\n  x: {noise: {N_deg_rt_h: 0.1}}\n");
+  const std::string want = "'sensor' is 'quad': not one of single, triad, imu";
+  ExpectError([&] { ReadSpec(path); }, path, 2, want);
+  ExpectError([&] { IsTriadSpecFile(path); }, path, 2, want);
+  ExpectError([&] { ReadTriadOrGyroSpec(path); }, path, 2, want);
+  ExpectError([&] { ReadTriadSpec(path); }, path, 2, want);
+}
+
+TEST(StrictReaders, PlanOfUnknownSensorNamesIt) {
+  TempDir dir;
+  const std::string path = dir.Write("p.yaml", PlanText("", "sensor: quad\n"));
+  ExpectError([&] { ReadPlan(path); }, path, 4, "'sensor' is 'quad': not one of single, triad, imu");
+}
+
+TEST(StrictReaders, SingleSpecRefusesAnImuSpec) {
+  TempDir dir;
+  const std::string path = dir.Write("i.yaml", "gyrocal_spec: 1\nsensor: imu\n");
+  ExpectError([&] { ReadSpec(path); }, path, 2, "an IMU's spec (sensor: imu), where one gyro's spec is wanted");
+}
+
+// ---- 3. Numbers beyond what their meaning allows ---------------------------
+
+TEST(StrictReaders, PlanNumbersOutsideTheirRangeNameKeyValueAndRange) {
+  TempDir dir;
+  struct Case {
+    std::string station, top, rate;
+    int line;
+    std::string want;
+  };
+  const Case cases[] = {
+      {"    table_rate_deg_s: 1e300\n", "", "100", 8,
+       "station 's1' 'table_rate_deg_s' must lie in [-100000, 100000] deg/s, not '1e300'"},
+      {"", "T_ref_C: 1e300\n", "100", 4, "'T_ref_C' must lie in [-273.15, 500] degC, not '1e300'"},
+      {"", "", "1e9", 3, "'sample_rate_hz' must lie in (0, 1e+06] Hz, not '1e9'"},
+      {"", "", "0", 3, "'sample_rate_hz' must be positive (in (0, 1e+06] Hz), not '0'"},
+      {"    temp_C: -300\n", "", "100", 8, "station 's1' 'temp_C' must lie in [-273.15, 500] degC, not '-300'"},
+      {"    settle_s: -1\n", "", "100", 8, "station 's1' 'settle_s' must not be negative (in [0, 1e+06] s), not '-1'"},
+      {"    alpha0_deg: 1e9\n", "", "100", 8, "'alpha0_deg' must lie in [-100000, 100000] deg, not '1e9'"},
+      {"    temp_ramp_C_per_min: 1e4\n", "", "100", 8, "'temp_ramp_C_per_min' must lie in [-200, 200] degC/min, not '1e4'"},
+      {"    offset_from_table_axis_m: [0, 1e5, 0]\n", "", "100", 8, "'offset_from_table_axis_m' must lie in [-100, 100] m, not '1e5'"},
+      {"", "equipment: {tilt_mrad: 1e6}\n", "100", 4, "'equipment.tilt_mrad' must lie in [0, 100] mrad, not '1e6'"},
+      {"", "equipment: {table_rate_ppm: -1}\n", "100", 4, "'equipment.table_rate_ppm' must not be negative (in [0, 100000] ppm), not '-1'"},
+      {"", "S0_arcsec_per_pulse: -2\n", "100", 4, "'S0_arcsec_per_pulse' must be positive (in (0, 10000] arcsec), not '-2'"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.want);
+    const std::string path = dir.Write("p.yaml", PlanText(c.station, c.top, c.rate));
+    ExpectError([&] { ReadPlan(path); }, path, c.line, c.want);
+  }
+  const std::string lat = dir.Write("p.yaml", "gyrocal_plan: 1\nsite: {latitude_deg: 91}\nsample_rate_hz: 100\n"
+                                              "stations:\n  - {id: a, mount: {IRA: up, IRX: east}, duration_s: 10}\n");
+  ExpectError([&] { ReadPlan(lat); }, lat, 2, "'site.latitude_deg' must lie in [-90, 90] deg, not '91'");
+  EXPECT_NO_THROW(ReadPlan(dir.Write("p.yaml", PlanText())));
+  const std::string big = dir.Write("p.yaml", "gyrocal_plan: 1\nsite: {latitude_deg: 48}\nsample_rate_hz: 100\n"
+                                              "stations:\n  - {id: a, mount: {IRA: up, IRX: east}, duration_s: 1e12}\n");
+  ExpectError([&] { ReadPlan(big); }, big, 5, "'duration_s' must lie in (0, 1e+07] s, not '1e12'");
+}
+
+TEST(StrictReaders, SpecNumbersOutsideTheirRangeAreRefused) {
+  TempDir dir;
+  struct Case {
+    std::string body;
+    int line;
+    std::string want;
+  };
+  const Case cases[] = {
+      {"T_ref_C: 1e300\n", 2, "'T_ref_C' must lie in [-273.15, 500] degC, not '1e300'"},
+      {"parameters:\n  bias_deg_h: 1e300\n", 3, "'bias_deg_h' must lie in [-100000, 100000] deg/h, not '1e300'"},
+      {"parameters:\n  theta_x_mrad: {value: 2000}\n", 3, "'theta_x_mrad.value' must lie in [-500, 500] mrad, not '2000'"},
+      {"parameters:\n  eps_K_ppm: {value: 1, sigma: -1}\n", 3, "'eps_K_ppm.sigma' must not be negative (in [0, 1e+08] ppm), not '-1'"},
+      {"noise:\n  N_deg_rt_h: -0.1\n", 3, "'N_deg_rt_h' must not be negative (in [0, 1000] deg/sqrt(h)), not '-0.1'"},
+      {"noise:\n  B_deg_h: {value: 1, tau_range_s: [10, -1]}\n", 3, "'B_deg_h.tau_range_s' must not be negative (in [0, 1e+09] s), not '-1'"},
+      {"full_scale_deg_s: 0\n", 2, "'full_scale_deg_s' must be positive (in (0, 100000] deg/s), not '0'"},
+      {"parameters:\n  bias_deg_h: {undetermined: true, upper_bound: -3}\n", 3, "'bias_deg_h.upper_bound' must not be negative"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.want);
+    const std::string path = dir.Write("s.yaml", "gyrocal_spec: 1\n" + c.body);
+    ExpectError([&] { ReadSpec(path); }, path, c.line, c.want);
+  }
+}
+
+TEST(StrictReaders, TriadMisalignmentOfTwoRadiansIsRefused) {
+  TempDir dir;
+  const std::string path = dir.Write(
+      "t.yaml", "gyrocal_spec: 1\nsensor: triad\naxes:\n  x:\n    parameters:\n      ia_Y_mrad: 2000\n  y: {}\n  z: {}\n");
+  ExpectError([&] { ReadTriadSpec(path); }, path, 6, "'ia_Y_mrad' must lie in [-500, 500] mrad, not '2000'");
+  const std::string angle = dir.Write(
+      "a.yaml", "gyrocal_spec: 1\nsensor: triad\naxes: {x: {}, y: {}, z: {}}\ninter_axis_angles_deg:\n  xy: 1e4\n");
+  ExpectError([&] { ReadTriadSpec(angle); }, angle, 5, "'inter_axis_angles_deg.xy' must lie in [0, 180] deg, not '1e4'");
+  const std::string tref = dir.Write("r.yaml", "gyrocal_spec: 1\nsensor: triad\nT_ref_C: 1e300\naxes: {x: {}, y: {}, z: {}}\n");
+  ExpectError([&] { ReadTriadSpec(tref); }, tref, 3, "'T_ref_C' must lie in [-273.15, 500] degC, not '1e300'");
+}
+
+// The ranges hold every file the project ships (they are for slips, not
+// for the edge of a real gyro's spread).
+TEST(StrictReaders, ShippedPlansSpecsAndLimitsStillLoad) {
+  namespace fs = std::filesystem;
+  int plans = 0, specs = 0, limits = 0;
+  for (const auto& e : fs::directory_iterator(kSource + "/testplans")) {
+    const std::string p = e.path().string();
+    const std::string text = testing::ReadText(p);
+    if (text.find("gyrocal_limits") != std::string::npos) {
+      EXPECT_NO_THROW(ReadLimits(p)) << p;
+      ++limits;
+    } else if (text.find("sensor: imu") == std::string::npos) {
+      EXPECT_NO_THROW(ReadPlan(p)) << p;
+      ++plans;
+    }
+  }
+  for (const auto& e : fs::directory_iterator(kSource + "/data/specs")) {
+    EXPECT_NO_THROW(ReadTriadOrGyroSpec(e.path().string())) << e.path();
+    ++specs;
+  }
+  EXPECT_GE(plans, 10);
+  EXPECT_GE(specs, 3);
+  EXPECT_GE(limits, 1);
+}
+
+// ---- 4. A limit no gyro can pass --------------------------------------------
+
+TEST(StrictReaders, LimitThatCanNeverPassIsRefused) {
+  TempDir dir;
+  struct Case {
+    std::string limit;
+    std::string want;
+  };
+  const Case cases[] = {
+      {"N_deg_rt_h: {max: 0}", "limit on 'N_deg_rt_h' (x <= 0): 'N_deg_rt_h' lies in [0, 1000] deg/sqrt(h), so no value can pass"},
+      {"B_deg_h: {max: -0.6}", "limit on 'B_deg_h' (x <= -0.6): 'B_deg_h' lies in [0, 100000] deg/h"},
+      {"nonlinearity_ppm: {max: 0}", "'nonlinearity_ppm' lies in [0, 1e+06] ppm, so no value can pass"},
+      {"x.N_deg_rt_h: {max: 0}", "'x.N_deg_rt_h' lies in [0, 1000]"},
+      {"bias_deg_h: {min: 5, max: 1}", "limit on 'bias_deg_h' (5 <= x <= 1): the interval holds no value"},
+      {"bias_deg_h: {max_abs: 0}", "limit on 'bias_deg_h' (|x| <= 0): the interval holds no value"},
+      {"bias_deg_h: {max_abs: -1}", "limit on 'bias_deg_h' (|x| <= -1): the interval holds no value"},
+      {"bias_deg_h: {range: [3, 3]}", "limit on 'bias_deg_h' (3 <= x <= 3): the interval holds no value"},
+      {"bias_deg_h: {max_abs: 1e300}", "limit on 'bias_deg_h' max_abs must lie in [-100000, 100000] deg/h, not '1e300'"},
+      {"bias_deg_h: {max_abs: 1}\ndecision: {coverage_k: 1e6}", "'decision.coverage_k' must lie in [0, 10], not '1e6'"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.limit);
+    const std::string path = dir.Write("l.yaml", "gyrocal_limits: 1\nlimits:\n  " + c.limit + "\n");
+    const int line = c.limit.find("decision") != std::string::npos ? 4 : 3;
+    ExpectError([&] { ReadLimits(path); }, path, line, c.want);
+  }
+  // Signed quantities may be bounded at or below zero; a noise term from 0 up.
+  const std::string ok = dir.Write(
+      "ok.yaml", "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max: 0}\n  eps_K_ppm: {max: -5}\n  N_deg_rt_h: {min: -1, max: 0.1}\n");
+  EXPECT_EQ(ReadLimits(ok).limits.size(), 3u);
+}
+
+// ---- 5. Plan stations -------------------------------------------------------
+
+TEST(StrictReaders, MountNamingOneDirectionTwiceNamesTheStation) {
+  TempDir dir;
+  std::string text = PlanText();
+  text.replace(text.find("{IRA: up, IRX: east}"), 20, "{IRA: up, IRX: up}");
+  const std::string path = dir.Write("p.yaml", text);
+  ExpectError([&] { ReadPlan(path); }, path, 6, "station 's1' mount");
+  std::string twice = PlanText();
+  twice.replace(twice.find("{IRA: up, IRX: east}"), 20, "{IRA: up, IRA: east}");
+  const std::string path2 = dir.Write("p.yaml", twice);
+  ExpectError([&] { ReadPlan(path2); }, path2, 6, "duplicate key 'IRA' (lines 6 and 6)");
+}
+
+TEST(StrictReaders, StationIdOutsideTheSafeCharactersIsRefused) {
+  TempDir dir;
+  for (const std::string id : {"\"a,b\"", "\"x/y\"", "\"a b\"", "\"q\\\"\"", "\"t\\x01\"", "\"\""}) {
+    SCOPED_TRACE(id);
+    std::string text = PlanText();
+    text.replace(text.find("id: s1"), 6, "id: " + id);
+    const std::string path = dir.Write("p.yaml", text);
+    ExpectError([&] { ReadPlan(path); }, path, 5, "an id may hold only letters, digits and _ - + . :");
+  }
+  std::string ok = PlanText();
+  ok.replace(ok.find("id: s1"), 6, "id: \"Sf+1.a:b_c-D\"");
+  EXPECT_EQ(ReadPlan(dir.Write("p.yaml", ok)).stations[0].id, "Sf+1.a:b_c-D");
+  EXPECT_FALSE(IsSafeStationId(std::string(201, 'a')));
+  EXPECT_TRUE(IsSafeStationId(std::string(200, 'a')));
+}
+
+// ---- 6. Data files ----------------------------------------------------------
+
+TEST(StrictReaders, CsvWithByteOrderMarkIsRead) {
+  TempDir dir;
+  const std::string path = dir.Write("d.csv", "\xEF\xBB\xBFtime_s,rate_deg_s\n0,1.5\n0.01,2.5\n");
+  DataReader r(path);
+  EXPECT_EQ(r.columns().time, 0);
+  DataRow row;
+  ASSERT_TRUE(r.Next(&row));
+  EXPECT_EQ(row.output, 1.5);
+  ASSERT_TRUE(r.Next(&row));
+  EXPECT_EQ(row.time_s, 0.01);
+  // A BOM inside the file is data, not a mark: a header "\xEF\xBB\xBFtime_s"
+  // on line 2 is not time_s.
+  const std::string late = dir.Write("late.csv", "# c\n\xEF\xBB\xBFtime_s,rate_deg_s\n0,1\n");
+  ExpectError([&] { DataReader bad(late); }, late, 0, "no 'time_s' column");
+}
+
+TEST(StrictReaders, RawLogWithByteOrderMarkIsRead) {
+  TempDir dir;
+  const std::string path = dir.Write("raw.csv", "\xEF\xBB\xBFtime_s,rate_deg_s\n0,1\n0.01,2\n0.02,3\n");
+  const RawLog log = ScanRawLog(path, {}, LogSyntax());
+  EXPECT_EQ(log.rows, 3);
+}
+
+TEST(StrictReaders, TimeInMillisecondsUnderTimeSecondsIsNamed) {
+  EXPECT_EQ(TimeUnitSlip(10, 100),
+            "the time_s column rises by 10 per sample where 100 Hz gives 0.01 s: milliseconds under a time_s "
+            "header? (divide by 1000)");
+  EXPECT_NE(TimeUnitSlip(1.05e4, 100).find("microseconds"), std::string::npos);
+  EXPECT_EQ(TimeUnitSlip(0.01, 100), "");
+  EXPECT_EQ(TimeUnitSlip(10, 0.1), "");   // a 0.1 Hz log
+  EXPECT_EQ(TimeUnitSlip(12, 100), "");   // 1200 times: not a unit
+}
+
+// ---- 7. Plan size -----------------------------------------------------------
+
+TEST(StrictReaders, PlanTooLargeToRecordNamesStationAndEstimate) {
+  TempDir dir;
+  const std::string path = dir.Write(
+      "p.yaml", "gyrocal_plan: 1\nsite: {latitude_deg: 48}\nsample_rate_hz: 1e6\nstations:\n"
+                "  - {id: short, mount: {IRA: up, IRX: east}, duration_s: 10}\n"
+                "  - {id: long, mount: {IRA: up, IRX: east}, duration_s: 1e7}\n");
+  ExpectError([&] { ReadPlan(path); }, path, 0,
+              "this plan holds 1e+13 samples, about 80 TB; more than --max-samples 2e+09 (the largest station, "
+              "'long', holds 1e+13)");
+  const Plan p = ReadPlan(path, 1e14);
+  const PlanSize size = EstimatePlanSize(p);
+  EXPECT_EQ(size.total_samples, 1e7 + 1e13);
+  EXPECT_EQ(size.largest_station, "long");
+  EXPECT_EQ(size.Bytes(), 8 * (1e7 + 1e13));
+  EXPECT_NO_THROW(CheckPlanSize(p, 1.1e13));
+  EXPECT_THROW(CheckPlanSize(p, 1e13), Error);
+}
+
+// ---- 8. Strings written and read back ---------------------------------------
+
+// Every string a spec or plan carries (model, serial, notes, paths, the
+// command line) reads back as written, in YAML and in JSON.
+std::vector<std::string> HostileStrings() {
+  return {std::string("a\nb\rc\"d'e%f;g#h: i\\j ") + '\0' + "k\t- [x] {y} &z *w !v |u >t @s `r",
+          " lead", "trail ", "- x", "yes", "null", "~", "0x1F", "1e5", ".inf", "nan", "true", "",
+          "\xC3\xA9t\xC3\xA9", "a #b", "key: value", "%YAML 1.2", "---", "..."};
+}
+
+Spec SpecWithStrings(const std::string& s) {
+  Spec spec;
+  spec.gyro_model = s;
+  spec.gyro_serial = "S/N " + s;
+  spec.parameters[0].value = 1.25;
+  spec.parameters[0].note = s;
+  ProvenanceSection p;
+  p.plan = s;
+  p.data.push_back({s + ".csv", "ab", 3, std::nullopt});
+  p.command = "gyrocal fit --plan '" + s + "'";
+  p.data_edits = {s};
+  spec.provenance = p;
+  return spec;
+}
+
+void ExpectSameStrings(const Spec& back, const std::string& s, const std::string& text) {
+  EXPECT_EQ(back.gyro_model, s) << text.substr(0, 300);
+  EXPECT_EQ(back.gyro_serial, "S/N " + s);
+  EXPECT_EQ(back.parameters[0].note, s);
+  EXPECT_EQ(back.parameters[0].value, 1.25);
+  ASSERT_TRUE(back.provenance);
+  EXPECT_EQ(back.provenance->plan, s);
+  ASSERT_EQ(back.provenance->data.size(), 1u);
+  EXPECT_EQ(back.provenance->data[0].file, s + ".csv");
+  EXPECT_EQ(back.provenance->command, "gyrocal fit --plan '" + s + "'");
+  EXPECT_EQ(back.provenance->data_edits, std::vector<std::string>{s});
+}
+
+TEST(StrictReaders, SpecStringsRoundTripExactly) {
+  TempDir dir;
+  for (const std::string& s : HostileStrings()) {
+    SCOPED_TRACE(QuotedField(s));
+    const Spec spec = SpecWithStrings(s);
+    for (const SpecFormat f : {SpecFormat::kYaml, SpecFormat::kJson}) {
+      const std::string path = dir.File(f == SpecFormat::kYaml ? "s.yaml" : "s.json");
+      WriteSpec(spec, path, f);
+      ExpectSameStrings(ReadSpec(path), s, testing::ReadText(path));
+      const std::string tpath = dir.File(f == SpecFormat::kYaml ? "t.yaml" : "t.json");
+      WriteTriadSpec(SameGyroTriad(spec), tpath, f);
+      const TriadSpec t = ReadTriadSpec(tpath);
+      EXPECT_EQ(t.gyro_model, s);
+      ExpectSameStrings(t.axes[2], s, testing::ReadText(tpath));
+    }
+  }
+}
+
+TEST(StrictReaders, MegabyteNameRoundTrips) {
+  TempDir dir;
+  Spec spec;
+  spec.gyro_model = std::string(1 << 20, 'n') + ": #x";
+  for (const SpecFormat f : {SpecFormat::kYaml, SpecFormat::kJson}) {
+    const std::string path = dir.File(f == SpecFormat::kYaml ? "s.yaml" : "s.json");
+    WriteSpec(spec, path, f);
+    EXPECT_EQ(ReadSpec(path).gyro_model, spec.gyro_model);
+  }
+}
+
+TEST(StrictReaders, PlanNameAndIdsRoundTrip) {
+  TempDir dir;
+  for (const std::string& s : HostileStrings()) {
+    SCOPED_TRACE(QuotedField(s));
+    Plan plan = ReadPlan(dir.Write("p.yaml", PlanText()));
+    plan.name = s;
+    const std::string path = dir.File("w.yaml");
+    WritePlan(plan, path);
+    const Plan back = ReadPlan(path);
+    EXPECT_EQ(back.name, s);
+    EXPECT_EQ(back.stations[0].id, "s1");
+  }
+}
+
+TEST(StrictReaders, SpecWithNanIsNeverWritten) {
+  TempDir dir;
+  Spec spec;
+  spec.parameters[1].value = 2;
+  spec.parameters[1].sigma = std::numeric_limits<double>::quiet_NaN();
+  const std::string path = dir.File("s.yaml");
+  ExpectError([&] { WriteSpec(spec, path, SpecFormat::kYaml); }, path, 0, "parameters.bias_deg_h.sigma is nan");
+  EXPECT_FALSE(std::filesystem::exists(path));
+  TriadSpec t = SameGyroTriad(spec);
+  t.axes[2].noise[kN_deg_rt_h].value = INFINITY;
+  const std::string tpath = dir.File("t.yaml");
+  ExpectError([&] { WriteTriadSpec(t, tpath, SpecFormat::kJson); }, tpath, 0, "is nan");
+  EXPECT_FALSE(std::filesystem::exists(tpath));
+  EXPECT_THROW(SpecToText(spec, SpecFormat::kJson), Error);
+}
+
+}  // namespace
+}  // namespace gyrocal
