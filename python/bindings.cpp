@@ -9,6 +9,7 @@
 
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -18,6 +19,7 @@
 #include "calib/accept.h"
 #include "calib/error.h"
 #include "calib/output_kind.h"
+#include "calib/params.h"
 #include "calib/progress_hook.h"
 #include "calib/simulate.h"
 #include "calib/units.h"
@@ -25,7 +27,9 @@
 #include "estimators/campaign.h"
 #include "estimators/fit.h"
 #include "io/compensate_csv.h"
+#include "io/atomic_file.h"
 #include "io/csv.h"
+#include "io/finite_tree.h"
 #include "io/limits_io.h"
 #include "io/observations_io.h"
 #include "io/plan_io.h"
@@ -68,6 +72,41 @@ py::array_t<double> ToArray(const std::vector<double>& v) {
   return a;
 }
 
+// A JSON tree as the dicts, lists and numbers a Python user gets (null:
+// None, a number the result does not have).
+py::object ToPython(const nlohmann::ordered_json& j) {
+  switch (j.type()) {
+    case nlohmann::ordered_json::value_t::object: {
+      py::dict d;
+      for (auto it = j.begin(); it != j.end(); ++it) d[py::str(it.key())] = ToPython(it.value());
+      return std::move(d);
+    }
+    case nlohmann::ordered_json::value_t::array: {
+      py::list l;
+      for (const auto& v : j) l.append(ToPython(v));
+      return std::move(l);
+    }
+    case nlohmann::ordered_json::value_t::string: return py::str(j.get_ref<const std::string&>());
+    case nlohmann::ordered_json::value_t::boolean: return py::bool_(j.get<bool>());
+    case nlohmann::ordered_json::value_t::number_integer: return py::int_(j.get<int64_t>());
+    case nlohmann::ordered_json::value_t::number_unsigned: return py::int_(j.get<uint64_t>());
+    case nlohmann::ordered_json::value_t::number_float: return py::float_(j.get<double>());
+    default: return py::none();
+  }
+}
+
+// Every result the module returns goes through here or RequireFiniteNumbers
+// (io/finite_tree.h): no NaN or inf where a number is due reaches the user;
+// `what` names the result in the error.
+py::object CheckedResult(const nlohmann::ordered_json& tree, const std::string& what) {
+  RequireFiniteNumbers(tree, what);
+  return ToPython(tree);
+}
+
+nlohmann::ordered_json Optional(const std::optional<double>& x) {
+  return x ? nlohmann::ordered_json(*x) : nlohmann::ordered_json();
+}
+
 TauSpacing SpacingOf(const std::string& taus) {
   if (taus == "octave") return TauSpacing::kOctave;
   if (taus == "decade") return TauSpacing::kDecade;
@@ -75,20 +114,28 @@ TauSpacing SpacingOf(const std::string& taus) {
   throw Error("taus: '" + taus + "' is not octave, decade or all (give a list of seconds instead)");
 }
 
-// The Allan analysis of a rate series (the array is read, never written or
-// copied: the analysis writes the phase to one buffer of its own, and a clip
-// asked for works on that).
-py::dict Allan(py::array_t<double, py::array::c_style | py::array::forcecast> rate, double sample_rate_hz,
-               py::object taus, const std::string& unit, std::optional<double> clip_outliers,
-               std::optional<double> tau_min_s, int threads, py::object progress) {
-  if (!(sample_rate_hz > 0)) throw Error("sample_rate_hz must be positive");
-  if (rate.ndim() != 1) throw Error("rate must be a 1-D array");
+// The options of an Allan call, every argument checked before any work:
+// the library's own checks (AllanAnalysisOptions::IsValid) and those the
+// program makes on its command line (a tau list of positive seconds).
+AllanAnalysisOptions AllanOptionsOf(double sample_rate_hz, const py::object& taus, const std::string& unit,
+                                    std::optional<double> clip_outliers, std::optional<double> tau_min_s,
+                                    int threads) {
+  // The ranges a plan's rate and a tau may take (calib/params.h): beyond
+  // them the deviations are NaN (an interval of 1e300 s squared) or 0.
+  const NumberRange& rates = InputRange("sample_rate_hz");
+  const NumberRange& taus_s = InputRange("tau_s");
+  if (!InRange(sample_rate_hz, rates) || !InRange(1.0 / sample_rate_hz, taus_s))
+    throw Error("sample_rate_hz: " + MessageNumber(sample_rate_hz) + " Hz is outside " + RangeText(rates) +
+                " or its interval outside " + RangeText(taus_s));
   AllanAnalysisOptions o;
   if (py::isinstance<py::str>(taus)) {
     o.spacing = SpacingOf(taus.cast<std::string>());
   } else {
     o.spacing = TauSpacing::kList;
     o.tau_list_s = taus.cast<std::vector<double>>();
+    for (double t : o.tau_list_s)  // as the program's --taus
+      if (!(t > 0) || !InRange(t, taus_s))
+        throw Error("taus: " + MessageNumber(t) + " is not a positive number of seconds in " + RangeText(taus_s));
   }
   o.unit = unit;
   o.rate_to_deg_h = unit == "deg_h"   ? 1.0
@@ -98,32 +145,42 @@ py::dict Allan(py::array_t<double, py::array::c_style | py::array::forcecast> ra
   if (o.rate_to_deg_h == 0) throw Error("unit: '" + unit + "' is not deg_h, deg_s or rad_s");
   o.clip_outliers_k = clip_outliers;
   o.fit.tau_min_s = tau_min_s;
+  if (threads < 1) throw Error("threads: " + std::to_string(threads) + " is not a number of threads (1 or more)");
   o.threads = threads;
-  o.source = "array";
-  const size_t n = static_cast<size_t>(rate.size());
-  AllanAnalysis a;
-  const ProgressHookScope hook(PythonHook(std::move(progress)));
-  {
-    py::gil_scoped_release unlocked;
-    a = AnalyseAllan(SeriesView(rate.data(), n), 1.0 / sample_rate_hz, o);
-  }
-  std::vector<double> tau, adev, lo, hi, edf, clusters;
+  o.source = "rate";
+  std::string why;
+  if (!o.IsValid(&why)) throw Error(why);
+  return o;
+}
+
+// The noise terms need two taus at least (estimators/noise_fit.h): a series
+// that gives fewer is refused, not answered with a table of undetermined
+// terms.
+void RequireNoiseFit(const AllanAnalysis& a, const AllanAnalysisOptions& o) {
+  if (a.fit.points >= 2) return;
+  throw Error(o.source, 0,
+              "too few samples for the noise terms: " + std::to_string(a.samples) + " samples give " +
+                  std::to_string(a.fit.points) + " fitted tau" + (a.fit.points == 1 ? "" : "s") +
+                  (o.fit.tau_min_s ? " from tau_min_s" : "") + ", and the fit needs 2");
+}
+
+py::dict AllanResultOf(const AllanAnalysis& a) {
+  nlohmann::ordered_json table = {{"tau_s", {}}, {"adev", {}}, {"adev_lo", {}}, {"adev_hi", {}}, {"edf", {}},
+                                  {"clusters", {}}};
   for (const AdevPoint& p : a.adev) {
-    tau.push_back(p.tau_s);
-    adev.push_back(p.adev);
-    lo.push_back(p.adev_lo);
-    hi.push_back(p.adev_hi);
-    edf.push_back(p.edf);
-    clusters.push_back(static_cast<double>(p.clusters));
+    table["tau_s"].push_back(p.tau_s);
+    table["adev"].push_back(p.adev);
+    table["adev_lo"].push_back(p.adev_lo);
+    table["adev_hi"].push_back(p.adev_hi);
+    table["edf"].push_back(p.edf);
+    table["clusters"].push_back(static_cast<double>(p.clusters));
   }
+  RequireFiniteNumbers(table, "rate");
+  const nlohmann::ordered_json spec = SpecToJson(NoiseSpec(a, std::nullopt, "gyrocal.allan"));
+  RequireFiniteNumbers(spec["noise"], "rate: noise");
   py::dict out;
-  out["tau_s"] = ToArray(tau);
-  out["adev"] = ToArray(adev);
-  out["adev_lo"] = ToArray(lo);
-  out["adev_hi"] = ToArray(hi);
-  out["edf"] = ToArray(edf);
-  out["clusters"] = ToArray(clusters);
-  out["spec_json"] = SpecToText(NoiseSpec(a, std::nullopt, "gyrocal.allan"), SpecFormat::kJson);
+  for (auto it = table.begin(); it != table.end(); ++it) out[py::str(it.key())] = ToArray(it.value().get<std::vector<double>>());
+  out["terms"] = ToPython(spec["noise"]);
   out["check_table"] = NoiseModelCheckTable(a.check);
   out["missed"] = a.check.missed;
   out["chi2_per_dof"] = a.check.chi2_per_dof;
@@ -133,8 +190,23 @@ py::dict Allan(py::array_t<double, py::array::c_style | py::array::forcecast> ra
   return out;
 }
 
-std::string Json(const nlohmann::ordered_json& j) {
-  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+// The Allan analysis of a rate series (the array is read, never written or
+// copied: the analysis writes the phase to one buffer of its own, and a clip
+// asked for works on that).
+py::dict Allan(py::array_t<double, py::array::c_style | py::array::forcecast> rate, double sample_rate_hz,
+               py::object taus, const std::string& unit, std::optional<double> clip_outliers,
+               std::optional<double> tau_min_s, int threads, py::object progress) {
+  if (rate.ndim() != 1) throw Error("rate: a 1-D array is needed, not " + std::to_string(rate.ndim()) + "-D");
+  const AllanAnalysisOptions o = AllanOptionsOf(sample_rate_hz, taus, unit, clip_outliers, tau_min_s, threads);
+  const size_t n = static_cast<size_t>(rate.size());
+  AllanAnalysis a;
+  const ProgressHookScope hook(PythonHook(std::move(progress)));
+  {
+    py::gil_scoped_release unlocked;
+    a = AnalyseAllan(SeriesView(rate.data(), n), 1.0 / sample_rate_hz, o);
+  }
+  RequireNoiseFit(a, o);
+  return AllanResultOf(a);
 }
 
 // A triad's campaign fit (sensor: triad), as `gyrocal fit` runs it.
@@ -159,12 +231,12 @@ py::dict FitTriad(const Plan& plan, const std::vector<std::string>& data_paths, 
                     ": the fit did not converge: " + f.solver_report;
     return out;
   }
-  out["spec_json"] = Json(TriadSpecToJson(fit.spec));
+  out["spec"] = CheckedResult(TriadSpecToJson(fit.spec), data_paths.front());
   return out;
 }
 
 // An IMU session without a table (sensor: imu), as `gyrocal fit` runs it:
-// the spec (a triad's, with `accelerometer` and `imu_session`) as JSON.
+// the spec (a triad's, with `accelerometer` and `imu_session`).
 py::dict FitImu(const std::string& plan_path, const std::string& data_path, bool all_terms) {
   const ImuPlan plan = ReadImuPlan(plan_path);
   ImuFitOptions options;
@@ -176,25 +248,35 @@ py::dict FitImu(const std::string& plan_path, const std::string& data_path, bool
   }
   py::dict out;
   out["converged"] = true;
-  out["spec_json"] = Json(ImuSpecToJson(fit, plan, ImuSpecInfo{plan_path, data_path, "", "gyrocal.fit (Python)", "", "", ""}));
+  out["spec"] = CheckedResult(
+      ImuSpecToJson(fit, plan, ImuSpecInfo{plan_path, data_path, "", "gyrocal.fit (Python)", "", "", ""}), data_path);
   return out;
 }
 
-// The campaign fit of files, as `gyrocal fit` runs it; the spec as JSON
-// text, the notes, and the converged flag.
+// The checks of a fit's arguments before any reading: runs given (an IMU
+// session is one), and the observation options the library checks.
+void CheckFitArguments(const std::string& plan_path, const std::vector<std::string>& data_paths,
+                       const ObservationOptions& obs) {
+  if (data_paths.empty()) throw Error("data: no runs given (a path, a DataFrame, a dict of arrays, or a list of them)");
+  if (IsImuPlanFile(plan_path) && data_paths.size() != 1)
+    throw Error("data: an IMU session is one log, not " + std::to_string(data_paths.size()));
+  std::string why;
+  if (!obs.IsValid(&why)) throw Error(why);
+}
+
+// The campaign fit of files, as `gyrocal fit` runs it: the spec as a dict,
+// and the converged flag (or the reason it failed).
 py::dict Fit(const std::string& plan_path, const std::vector<std::string>& data_paths, const std::string& nominal_path,
              std::optional<double> clip_outliers, const std::vector<std::string>& exclude, bool all_terms,
              py::object progress) {
+  ObservationOptions obs;
+  obs.clip_outliers_k = clip_outliers;
+  CheckFitArguments(plan_path, data_paths, obs);
   const ProgressHookScope hook(PythonHook(std::move(progress)));
-  if (IsImuPlanFile(plan_path)) {
-    if (data_paths.size() != 1) throw Error(plan_path, 0, "an IMU session is one log");
-    return FitImu(plan_path, data_paths.front(), all_terms);
-  }
+  if (IsImuPlanFile(plan_path)) return FitImu(plan_path, data_paths.front(), all_terms);
   const Plan plan = ReadPlan(plan_path);
   std::optional<Spec> nominal;
   if (!nominal_path.empty()) nominal = ReadSpec(nominal_path);
-  ObservationOptions obs;
-  obs.clip_outliers_k = clip_outliers;
   obs.exclude = MergedExclusions(plan, exclude, "exclude");
   CampaignInputs in;
   in.plan = &plan;
@@ -217,16 +299,20 @@ py::dict Fit(const std::string& plan_path, const std::vector<std::string>& data_
     out["failed"] = campaign.failed_data_path + ": the fit did not converge: " + campaign.solver_report;
     return out;
   }
-  out["spec_json"] = SpecToText(campaign.spec, SpecFormat::kJson);
+  out["spec"] = CheckedResult(SpecToJson(campaign.spec), data_paths.front());
   return out;
 }
 
-std::string ReadSpecJson(const std::string& path) {
-  if (IsTriadSpecFile(path)) return Json(TriadSpecToJson(ReadTriadSpec(path)));
-  return SpecToText(ReadSpec(path), SpecFormat::kJson);
+py::object ReadSpecDict(const std::string& path) {
+  if (IsTriadSpecFile(path)) return CheckedResult(TriadSpecToJson(ReadTriadSpec(path)), path);
+  return CheckedResult(SpecToJson(ReadSpec(path)), path);
 }
 
+// A spec read back as gyrocal reads it, then written atomically; never over
+// the file it was read from.
 void WriteSpecFile(const std::string& from_path, const std::string& to_path, const std::string& format) {
+  if (format != "yaml" && format != "json") throw Error("format: '" + format + "' is not yaml or json");
+  RefuseOutputsThatAreInputs({{"path", to_path}}, {{"spec", from_path}});
   const SpecFormat f = format == "json" ? SpecFormat::kJson : SpecFormat::kYaml;
   if (IsTriadSpecFile(from_path))
     WriteTriadSpec(ReadTriadSpec(from_path), to_path, f);
@@ -234,72 +320,63 @@ void WriteSpecFile(const std::string& from_path, const std::string& to_path, con
     WriteSpec(ReadSpec(from_path), to_path, f);
 }
 
-py::list Accept(const std::string& spec_path, const std::string& limits_path) {
+py::object Accept(const std::string& spec_path, const std::string& limits_path) {
   const Limits limits = ReadLimits(limits_path);
   const Acceptance a =
       IsTriadSpecFile(spec_path) ? JudgeTriad(ReadTriadSpec(spec_path), limits) : Judge(ReadSpec(spec_path), limits);
-  py::list rows;
-  for (const LimitResult& r : a.results) {
-    py::dict row;
-    row["key"] = r.limit.key;
-    row["limit"] = r.limit.text;
-    row["determined"] = r.determined;
-    row["value"] = r.value;
-    row["sigma"] = r.sigma;
-    row["upper_bound"] = r.upper_bound;
-    row["margin"] = r.margin;
-    row["probability_outside"] = r.probability_outside;
-    row["verdict"] = VerdictName(r.verdict);
-    row["basis"] = r.basis;
-    rows.append(row);
-  }
-  py::dict overall;
-  overall["key"] = "overall";
-  overall["verdict"] = VerdictName(a.overall);
-  rows.append(overall);
-  return rows;
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const LimitResult& r : a.results)
+    rows.push_back({{"key", r.limit.key},
+                    {"limit", r.limit.text},
+                    {"determined", r.determined},
+                    {"value", r.value},
+                    {"sigma", Optional(r.sigma)},
+                    {"upper_bound", Optional(r.upper_bound)},
+                    {"margin", r.margin},
+                    {"probability_outside", Optional(r.probability_outside)},
+                    {"verdict", VerdictName(r.verdict)},
+                    {"basis", r.basis}});
+  rows.push_back({{"key", "overall"}, {"verdict", VerdictName(a.overall)}});
+  return CheckedResult(rows, spec_path);
 }
 
 // One check's rows by key (a triad's gyro `axis` names them as its spec does).
-py::dict PlanCheckRows(const PlanCheck& check, int axis) {
-  py::dict out;
+nlohmann::ordered_json PlanCheckRows(const PlanCheck& check, int axis) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
   for (size_t k = 0; k < kParams.size(); ++k) {
     if (check.off[k]) continue;
-    py::dict p;
-    p["fixed"] = check.fixed[k];
-    p["sigma"] = check.sigma[k];
-    p["sigma_all_terms"] = check.sigma_all_terms[k];
-    if (!check.equipment.empty()) p["sigma_combined"] = check.sigma_combined[k];  // with the plan's equipment
+    nlohmann::ordered_json p = {{"fixed", check.fixed[k]},
+                                {"sigma", Optional(check.sigma[k])},
+                                {"sigma_all_terms", Optional(check.sigma_all_terms[k])}};
+    if (!check.equipment.empty()) p["sigma_combined"] = Optional(check.sigma_combined[k]);  // with the plan's equipment
     p["undetermined"] = !check.fixed[k] && !check.sigma_all_terms[k];
-    out[(axis < 0 ? std::string(kParams[k].key) : TriadKey(axis, static_cast<int>(k))).c_str()] = p;
+    out[axis < 0 ? std::string(kParams[k].key) : TriadKey(axis, static_cast<int>(k))] = p;
   }
   return out;
 }
 
-py::dict ExpectedSigmasOf(const ImuExpectedSigmas& e) {
-  py::dict out;
-  out["poses"] = e.poses;
-  out["session_s"] = e.session_s;
+nlohmann::ordered_json ExpectedSigmasOf(const ImuExpectedSigmas& e) {
   const auto axes = [](const std::array<double, 3>& v) {
-    py::dict d;
+    nlohmann::ordered_json d;
     for (int i = 0; i < 3; ++i) d[kTriadAxisNames[i]] = v[i];
     return d;
   };
-  out["acc_scale_ppm"] = axes(e.acc_scale_ppm);
-  out["acc_bias_m_s2"] = axes(e.acc_bias_m_s2);
-  out["acc_angle_mrad"] = axes(e.acc_angle_mrad);
-  out["gyro_eps_K_ppm"] = axes(e.gyro_eps_K_ppm);
-  out["gyro_ia_mrad"] = axes(e.gyro_ia_mrad);
-  out["gyro_bias_deg_h"] = axes(e.gyro_bias_deg_h);
-  out["gyro_g_deg_h_per_g"] = axes(e.gyro_g_deg_h_per_g);
-  out["refused"] = e.refused;
-  out["refused_why"] = e.refused_why;
-  return out;
+  return {{"poses", e.poses},
+          {"session_s", e.session_s},
+          {"acc_scale_ppm", axes(e.acc_scale_ppm)},
+          {"acc_bias_m_s2", axes(e.acc_bias_m_s2)},
+          {"acc_angle_mrad", axes(e.acc_angle_mrad)},
+          {"gyro_eps_K_ppm", axes(e.gyro_eps_K_ppm)},
+          {"gyro_ia_mrad", axes(e.gyro_ia_mrad)},
+          {"gyro_bias_deg_h", axes(e.gyro_bias_deg_h)},
+          {"gyro_g_deg_h_per_g", axes(e.gyro_g_deg_h_per_g)},
+          {"refused", e.refused},
+          {"refused_why", e.refused_why}};
 }
 
 // An IMU session's plan (sensor: imu), as `gyrocal plan check` runs it:
 // sessions of its shape simulated from the nominal and fitted.
-py::dict ImuPlanCheckOf(const std::string& plan_path, const std::string& spec_path) {
+py::object ImuPlanCheckOf(const std::string& plan_path, const std::string& spec_path) {
   const ImuPlan plan = ReadImuPlan(plan_path);
   const TriadSpec gyros = ReadTriadOrGyroSpec(spec_path);
   ImuPlanCheck check;
@@ -307,26 +384,36 @@ py::dict ImuPlanCheckOf(const std::string& plan_path, const std::string& spec_pa
     py::gil_scoped_release unlocked;
     check = CheckImuPlan(plan, gyros);
   }
-  py::dict out;
-  out["at_plan"] = ExpectedSigmasOf(check.at_plan);
-  py::list by_poses;
-  for (const ImuExpectedSigmas& e : check.by_poses) by_poses.append(ExpectedSigmasOf(e));
-  out["by_poses"] = by_poses;
-  out["acc_noise_m_s2"] = check.acc_noise_m_s2;
-  return out;
+  nlohmann::ordered_json by_poses = nlohmann::ordered_json::array();
+  for (const ImuExpectedSigmas& e : check.by_poses) by_poses.push_back(ExpectedSigmasOf(e));
+  return CheckedResult({{"at_plan", ExpectedSigmasOf(check.at_plan)},
+                        {"by_poses", by_poses},
+                        {"acc_noise_m_s2", check.acc_noise_m_s2}},
+                       plan_path);
 }
 
-py::dict PlanCheckOf(const std::string& plan_path, const std::string& spec_path, py::object progress) {
+py::object PlanCheckOf(const std::string& plan_path, const std::string& spec_path, py::object progress) {
   const ProgressHookScope hook(PythonHook(std::move(progress)));
   if (IsImuPlanFile(plan_path)) return ImuPlanCheckOf(plan_path, spec_path);
   const Plan plan = ReadPlan(plan_path);
   const TermSettings terms = plan.fit_terms;
-  if (plan.sensor == Sensor::kSingle) return PlanCheckRows(CheckPlan(plan, ReadSpec(spec_path), ObservationOptions{}, &terms), -1);
+  if (plan.sensor == Sensor::kSingle)
+    return CheckedResult(PlanCheckRows(CheckPlan(plan, ReadSpec(spec_path), ObservationOptions{}, &terms), -1), plan_path);
   const TriadSpec triad = ReadTriadOrGyroSpec(spec_path);
-  py::dict out;
+  nlohmann::ordered_json out;
   for (int i = 0; i < kTriadAxes; ++i)
     out[kTriadAxisNames[i]] = PlanCheckRows(CheckPlan(GyroPlan(plan, i), triad.axes[i], ObservationOptions{}, &terms), i);
-  return out;
+  return CheckedResult(out, plan_path);
+}
+
+// A simulated column: a spec or plan no file would hold can still overflow
+// (the spec dict's numbers are the reader's to range-check).
+py::array_t<double> SimulatedColumn(const std::vector<double>& v, const std::string& name) {
+  for (size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      throw Error("simulate: sample " + std::to_string(i) + " of " + name + " is " + MessageNumber(v[i]) +
+                  ": the spec and plan give no finite output there");
+  return ToArray(v);
 }
 
 py::dict SimulateTriadColumns(const std::string& spec_path, const Plan& plan, const SimulateOptions& o,
@@ -347,19 +434,22 @@ py::dict SimulateTriadColumns(const std::string& spec_path, const Plan& plan, co
   py::dict out;
   out["time_s"] = ToArray(t);
   out["station"] = py::cast(station);
-  for (int i = 0; i < kTriadAxes; ++i) out[AxisColumn(output, kTriadAxisNames[i]).c_str()] = ToArray(run.output[i]);
+  for (int i = 0; i < kTriadAxes; ++i) {
+    const std::string column = AxisColumn(output, kTriadAxisNames[i]);
+    out[column.c_str()] = SimulatedColumn(run.output[i], column);
+  }
   out["temp_C"] = ToArray(run.temp_C);
   return out;
 }
 
 py::dict Simulate(const std::string& spec_path, const std::string& plan_path, uint64_t seed, const std::string& output,
                   py::object progress) {
+  const std::optional<OutputKind> kind = OutputKindFromColumn(output);
+  if (!kind) throw Error("output: '" + output + "' is not an output column (rate_deg_h, rate_deg_s, ...)");
   const ProgressHookScope hook(PythonHook(std::move(progress)));
   const Plan plan = ReadPlan(plan_path);
   SimulateOptions o;
   o.seed = seed;
-  const std::optional<OutputKind> kind = OutputKindFromColumn(output);
-  if (!kind) throw Error("output: '" + output + "' is not an output column (rate_deg_h, rate_deg_s, ...)");
   o.output = *kind;
   std::string why;
   if (!o.IsValid(plan, &why)) throw Error(why);
@@ -383,7 +473,7 @@ py::dict Simulate(const std::string& spec_path, const std::string& plan_path, ui
   py::dict out;
   out["time_s"] = ToArray(t);
   out["station"] = py::cast(station);
-  out[output.c_str()] = ToArray(value);
+  out[output.c_str()] = SimulatedColumn(value, output);
   out["temp_C"] = ToArray(temp);
   return out;
 }
@@ -412,28 +502,64 @@ int64_t Compensate(const std::string& spec_path, const std::string& data_path, c
   return CompensateCsv(spec, data_path, out_path, options, "gyrocal.compensate (Python)").rows;
 }
 
+// Text the reader splits on (it reads no quotes: io/csv.h) cannot be
+// written: a comma, quote or line break in a station id would add fields or
+// rows. Refused by its column and line (the caller names the user's row).
+bool SafeCsvText(const std::string& text) { return text.find_first_of(",\"\r\n") == std::string::npos; }
+
+// Columns as the writer takes them: numbers (read in place when float64) or
+// text, every column as long as the first, no text the reader would split.
+struct CsvColumns {
+  std::vector<py::array_t<double, py::array::c_style | py::array::forcecast>> numbers;
+  std::vector<std::vector<std::string>> texts;
+  std::vector<char> numeric;
+  size_t rows = 0;
+};
+
+CsvColumns ColumnsOf(const std::string& path, const std::vector<std::string>& names, const py::list& columns) {
+  if (names.empty() || names.size() != columns.size()) throw Error(path, 0, "no columns, or names and columns differ");
+  CsvColumns out;
+  out.numbers.resize(names.size());
+  out.texts.resize(names.size());
+  out.numeric.assign(names.size(), 0);
+  for (size_t c = 0; c < names.size(); ++c) {
+    if (names[c].empty() || !SafeCsvText(names[c]) || names[c][0] == '#')
+      throw Error(path, 0, "column " + QuotedField(names[c]) +
+                               ": a column name must be non-empty, not start with '#', and hold no comma, quote or "
+                               "line break");
+    const py::array column = py::array::ensure(columns[c]);
+    out.numeric[c] = column && std::string("biuf").find(column.dtype().kind()) != std::string::npos;
+    if (out.numeric[c])
+      out.numbers[c] = columns[c].cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
+    else
+      out.texts[c] = columns[c].cast<std::vector<std::string>>();
+    const size_t n = out.numeric[c] ? static_cast<size_t>(out.numbers[c].size()) : out.texts[c].size();
+    if (c > 0 && n != out.rows)
+      throw Error(path, 0, "column '" + names[c] + "' has " + std::to_string(n) + " rows, not " + std::to_string(out.rows));
+    out.rows = n;
+  }
+  for (size_t c = 0; c < names.size(); ++c)
+    for (size_t r = 0; !out.numeric[c] && r < out.rows; ++r) {
+      const std::string& t = out.texts[c][r];
+      // The first field of a row: the reader skips a line that is blank or
+      // starts with '#', so the row would vanish.
+      if (!SafeCsvText(t) || (c == 0 && (t.empty() || t[0] == '#')))
+        throw Error(path, static_cast<int>(std::min<size_t>(r + 2, INT32_MAX)),
+                    "column '" + names[c] + "': " + QuotedField(t) +
+                        (c == 0 ? " cannot be written: a first column's text must be non-empty, not start with '#', "
+                                  "and hold no comma, quote or line break"
+                                : " cannot be written: text must hold no comma, quote or line break"));
+    }
+  return out;
+}
+
 // Columns (numbers, or text such as the station) as the canonical CSV the
 // program reads, each number in its shortest form that reads back to the
 // same double (std::to_chars): a DataFrame's values reach the fit exactly,
-// through the program's own reader.
+// through the program's own reader (a NaN is written as nan, which it
+// refuses by line, the caller naming the user's row).
 void WriteColumnsCsv(const std::string& path, const std::vector<std::string>& names, const py::list& columns) {
-  if (names.empty() || names.size() != columns.size()) throw Error("data: no columns, or names and columns differ");
-  std::vector<py::array_t<double, py::array::c_style | py::array::forcecast>> numbers(names.size());
-  std::vector<std::vector<std::string>> texts(names.size());
-  std::vector<char> numeric(names.size(), 0);
-  size_t rows = 0;
-  for (size_t c = 0; c < names.size(); ++c) {
-    const py::array column = py::array::ensure(columns[c]);
-    numeric[c] = column && std::string("biuf").find(column.dtype().kind()) != std::string::npos;
-    if (numeric[c])
-      numbers[c] = columns[c].cast<py::array_t<double, py::array::c_style | py::array::forcecast>>();
-    else
-      texts[c] = columns[c].cast<std::vector<std::string>>();
-    const size_t n = numeric[c] ? static_cast<size_t>(numbers[c].size()) : texts[c].size();
-    if (c > 0 && n != rows) throw Error("data: column '" + names[c] + "' has " + std::to_string(n) + " rows, not " +
-                                        std::to_string(rows));
-    rows = n;
-  }
+  const CsvColumns cols = ColumnsOf(path, names, columns);
   py::gil_scoped_release unlocked;
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) throw Error(path, 0, "cannot write");
@@ -441,23 +567,24 @@ void WriteColumnsCsv(const std::string& path, const std::vector<std::string>& na
   for (size_t c = 0; c < names.size(); ++c) out += (c ? "," : "") + names[c];
   out += '\n';
   char number[32];
-  for (size_t r = 0; r < rows; ++r) {
+  bool ok = true;
+  for (size_t r = 0; r < cols.rows; ++r) {
     for (size_t c = 0; c < names.size(); ++c) {
       if (c) out += ',';
-      if (numeric[c]) {
-        const auto end = std::to_chars(number, number + sizeof number, numbers[c].data()[r]).ptr;
+      if (cols.numeric[c]) {
+        const auto end = std::to_chars(number, number + sizeof number, cols.numbers[c].data()[r]).ptr;
         out.append(number, end);
       } else {
-        out += texts[c][r];
+        out += cols.texts[c][r];
       }
     }
     out += '\n';
     if (out.size() > (1 << 20)) {
-      std::fwrite(out.data(), 1, out.size(), f);
+      ok = ok && std::fwrite(out.data(), 1, out.size(), f) == out.size();
       out.clear();
     }
   }
-  const bool ok = std::fwrite(out.data(), 1, out.size(), f) == out.size();
+  ok = ok && std::fwrite(out.data(), 1, out.size(), f) == out.size();
   if (std::fclose(f) != 0 || !ok) throw Error(path, 0, "cannot write");
 }
 
@@ -467,12 +594,25 @@ void WriteColumnsCsv(const std::string& path, const std::vector<std::string>& na
 PYBIND11_MODULE(_gyrocal, m) {
   using namespace gyrocal;
   m.doc() = "gyrocal: IEEE 952 gyro calibration (the compiled core; use the gyrocal package)";
-  static py::exception<Error> error(m, "Error");
+  // gyrocal.Error is a ValueError (bad input), with the library's file,
+  // line and problem; row and column name a DataFrame's (set by the package).
+  static py::exception<Error> error(m, "Error", PyExc_ValueError);
+  error.attr("file") = "";
+  error.attr("line") = 0;
+  error.attr("problem") = "";
+  error.attr("row") = py::none();
+  error.attr("column") = py::none();
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const Error& e) {
-      error(e.what());
+      const std::string what = e.what();  // the problem capped as Error caps it, after "file:line: "
+      const size_t prefix = e.file().empty() ? 0 : e.file().size() + (e.line() > 0 ? std::to_string(e.line()).size() + 1 : 0) + 2;
+      py::object instance = py::handle(error.ptr())(what);  // an instance, to carry the attributes
+      instance.attr("file") = e.file();
+      instance.attr("line") = e.line();
+      instance.attr("problem") = what.substr(std::min(prefix, what.size()));
+      PyErr_SetObject(error.ptr(), instance.ptr());
     }
   });
   m.def("allan", &Allan, py::arg("rate"), py::arg("sample_rate_hz"), py::arg("taus") = "octave",
@@ -481,7 +621,7 @@ PYBIND11_MODULE(_gyrocal, m) {
   m.def("fit", &Fit, py::arg("plan_path"), py::arg("data_paths"), py::arg("nominal_path") = "",
         py::arg("clip_outliers") = py::none(), py::arg("exclude") = std::vector<std::string>{},
         py::arg("all_terms") = false, py::arg("progress") = py::none());
-  m.def("read_spec_json", &ReadSpecJson, py::arg("path"));
+  m.def("read_spec", &ReadSpecDict, py::arg("path"));
   m.def("write_columns_csv", &WriteColumnsCsv, py::arg("path"), py::arg("names"), py::arg("columns"));
   m.def("write_spec_file", &WriteSpecFile, py::arg("from_path"), py::arg("to_path"), py::arg("format") = "yaml");
   m.def("accept", &Accept, py::arg("spec_path"), py::arg("limits_path"));

@@ -14,8 +14,11 @@ gyrocal.Error with the program's message.
     rows = gyrocal.accept(spec, "limits.yaml")
 """
 
+import collections.abc
 import json
+import numbers
 import os
+import re
 import tempfile
 
 from . import _gyrocal
@@ -24,6 +27,74 @@ Error = _gyrocal.Error
 
 __all__ = ["Error", "AllanResult", "allan", "fit", "plan_check", "simulate", "compensate", "accept",
            "read_spec", "write_spec"]
+
+
+# Arguments: their types are checked here, before any work (TypeError
+# naming the argument); their values by the library (gyrocal.Error).
+
+def _error(message, problem=None, row=None, column=None):
+    """A gyrocal.Error raised here, with the attributes the library's have."""
+    e = Error(message)
+    e.problem = message if problem is None else problem
+    e.row, e.column = row, column
+    return e
+
+
+def _type_error(name, want, x):
+    return TypeError("%s: expected %s, not %s" % (name, want, type(x).__name__))
+
+
+def _real(x, name, optional=False):
+    if x is None and optional:
+        return None
+    if isinstance(x, numbers.Real) and not isinstance(x, bool):
+        return float(x)
+    raise _type_error(name, "a number" + (" or None" if optional else ""), x)
+
+
+def _integer(x, name):
+    if isinstance(x, numbers.Integral) and not isinstance(x, bool):
+        return int(x)
+    raise _type_error(name, "an integer", x)
+
+
+def _text(x, name):
+    if isinstance(x, str):
+        return x
+    raise _type_error(name, "a str", x)
+
+
+def _flag(x, name):
+    import numpy as np
+    if isinstance(x, (bool, np.bool_)):
+        return bool(x)
+    raise _type_error(name, "True or False", x)
+
+
+def _progress(x):
+    if x is None or callable(x):
+        return x
+    raise _type_error("progress", "a callable f(stage, fraction) or None", x)
+
+
+def _path(x, name):
+    if isinstance(x, (str, os.PathLike)):
+        path = os.fspath(x)
+        if isinstance(path, str):
+            return path
+    raise _type_error(name, "a path (str or os.PathLike)", x)
+
+
+def _is_frame(x):
+    return hasattr(x, "columns") and hasattr(x, "iloc") and hasattr(x, "items")
+
+
+def _is_data(x):
+    return isinstance(x, (str, os.PathLike, collections.abc.Mapping)) or _is_frame(x)
+
+
+_DATA = "a path, a DataFrame or a dict of arrays"
+
 
 
 class AllanResult:
@@ -38,7 +109,7 @@ class AllanResult:
     def __init__(self, d):
         for key in ("tau_s", "adev", "adev_lo", "adev_hi", "edf", "clusters"):
             setattr(self, key, d[key])
-        self.terms = json.loads(d["spec_json"])["noise"]
+        self.terms = d["terms"]
         self.check = {"missed": d["missed"], "chi2_per_dof": d["chi2_per_dof"], "table": d["check_table"]}
         self.notes = list(d["notes"])
         self.warnings = list(d["warnings"])
@@ -49,13 +120,30 @@ class AllanResult:
         return "AllanResult(%d taus, terms %s)" % (len(self.tau_s), shown)
 
 
+def _rate(rate):
+    import numpy as np
+    a = np.asarray(rate)  # an ndarray itself: no copy
+    if a.dtype.kind not in "iuf":
+        raise _type_error("rate", "an array of numbers", rate)
+    return a
+
+
+def _taus(taus):
+    if isinstance(taus, str):
+        return taus
+    if isinstance(taus, (str, bytes, collections.abc.Mapping)) or not isinstance(taus, collections.abc.Iterable):
+        raise _type_error("taus", '"octave", "decade", "all" or a sequence of seconds', taus)
+    return [_real(t, "taus") for t in taus]
+
+
 def allan(rate, sample_rate_hz, taus="octave", unit="deg_h", clip_outliers=None, tau_min_s=None, threads=2,
           progress=None):
     """Allan deviation of a static rate series and its IEEE 952 noise terms.
 
     rate: 1-D numpy array (float64 and contiguous: read in place, not
     copied; the analysis keeps one work buffer of its own, the phase). A NaN
-    or an infinity raises gyrocal.Error naming the sample.
+    or an infinity raises gyrocal.Error naming the sample; a series too short
+    for two fitted taus is refused.
     sample_rate_hz: Hz. taus: "octave", "decade", "all" or a list of taus in
     seconds. unit: the rate's, "deg_h", "deg_s" or "rad_s". clip_outliers: K,
     to set samples beyond K robust sigmas of their block's line to the line.
@@ -66,38 +154,62 @@ def allan(rate, sample_rate_hz, taus="octave", unit="deg_h", clip_outliers=None,
     f(stage, fraction) (fraction of the stage, 0 to 1) at most ten times a
     second and at each stage's end; Ctrl-C stops any of them with
     KeyboardInterrupt. The GIL is released while the library computes."""
-    return AllanResult(_gyrocal.allan(rate, float(sample_rate_hz), taus, unit, clip_outliers, tau_min_s, int(threads),
-                                      progress))
+    return AllanResult(_gyrocal.allan(_rate(rate), _real(sample_rate_hz, "sample_rate_hz"), _taus(taus),
+                                      _text(unit, "unit"), _real(clip_outliers, "clip_outliers", True),
+                                      _real(tau_min_s, "tau_min_s", True), _integer(threads, "threads"),
+                                      _progress(progress)))
+
+
+def _json_number(x):
+    import numpy as np
+    if isinstance(x, np.generic):
+        return x.item()
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    raise TypeError("%s is not a number, text, list or dict" % type(x).__name__)
 
 
 class _Files:
     """Paths for inputs given as paths, dicts, DataFrames or dicts of arrays
-    (written to a temporary folder, removed afterwards)."""
+    (written to a temporary folder, removed afterwards), and what each
+    temporary is to the user ("data[1]", "plan (a dict)"), so that errors
+    name the user's argument, row and column instead."""
 
     def __init__(self):
         self._dir = tempfile.TemporaryDirectory(prefix="gyrocal_")
         self._n = 0
+        self.names = {}   # temporary path -> (the user's name for it, is it data, the frame's index or None)
 
     def _name(self, ext):
         self._n += 1
         return os.path.join(self._dir.name, "in%d.%s" % (self._n, ext))
 
-    def doc(self, x):
+    def doc(self, x, name):
         if isinstance(x, (str, os.PathLike)):
-            return os.fspath(x)
-        path = self._name("json")  # JSON is YAML: the readers take it with its line numbers
+            return _path(x, name)
+        if not isinstance(x, collections.abc.Mapping):
+            raise _type_error(name, "a path or a dict in the file's form", x)
+        path = self._name("json")  # JSON is YAML: the readers take it
+        try:
+            text = json.dumps(x, indent=1, default=_json_number)
+        except (TypeError, ValueError) as e:
+            raise TypeError("%s: %s" % (name, e)) from None
         with open(path, "w") as f:
-            json.dump(x, f)
+            f.write(text)
+        self.names[path] = ("%s (a dict)" % name, False, None)
         return path
 
-    def data(self, x):
+    def data(self, x, name="data"):
         if isinstance(x, (str, os.PathLike)):
-            return os.fspath(x)
+            return _path(x, name)
+        if not _is_data(x):
+            raise _type_error(name, _DATA, x)
         # A DataFrame or a dict of arrays with the canonical columns, written
         # with each number exact (shortest round trip) for the program's reader.
         path = self._name("csv")
-        names = [str(c) for c in x.keys()]
-        _gyrocal.write_columns_csv(path, names, [_column(x[c]) for c in x.keys()])
+        items = list(x.items())
+        self.names[path] = (name, True, getattr(x, "index", None))
+        _gyrocal.write_columns_csv(path, [str(c) for c, _ in items], [_column(v, name, c) for c, v in items])
         return path
 
     def out(self, ext):
@@ -106,12 +218,50 @@ class _Files:
     def close(self):
         self._dir.cleanup()
 
+    def renamed(self, e):
+        """e with the temporaries it names replaced by the user's names: a
+        data file's line as the row of the user's frame (its header is line
+        1), a column the reader names as that column."""
+        if not any(p in str(e) for p in self.names):
+            return None
+        problem, row, column = e.problem, None, None
+        name, is_data, index = self.names.get(e.file, (None, False, None))
+        if name is None:
+            message = str(e)
+        elif is_data:
+            where = name
+            if e.line >= 2:
+                row = e.line - 2
+                where += ": row %d" % row
+                if index is not None and not _default_index(index, row):
+                    where += " (index %r)" % (index[row],)
+            m = re.match(r"column '([^']*)': (.*)", problem, re.S) if row is not None else None
+            if m:
+                column, problem = m.groups()
+                where += ", column " + column
+            message = where + ": " + problem
+        else:
+            message = name + ": " + problem
+        for path, (user, _, _) in self.names.items():
+            message = message.replace(path, user)
+            problem = problem.replace(path, user)
+        return _error(message, problem, row, column)
 
-def _column(values):
+
+def _default_index(index, row):
+    try:
+        return row < len(index) and index[row] == row
+    except Exception:
+        return True
+
+
+def _column(values, name, key):
     """A column as numbers (a float64 array, read in place when it is one)
     or, for text such as the station, a list of str."""
     import numpy as np
     a = values.to_numpy() if hasattr(values, "to_numpy") else np.asarray(values)
+    if a.ndim != 1:
+        raise TypeError("%s: column %r is not a 1-D sequence (%d-D)" % (name, str(key), a.ndim))
     if a.dtype.kind in "biuf":
         return a
     return [str(v) for v in a]
@@ -121,8 +271,32 @@ def _with_files(work):
     files = _Files()
     try:
         return work(files)
+    except Error as e:
+        renamed = files.renamed(e)
+        if renamed is None:
+            raise
+        raise renamed from None
     finally:
         files.close()
+
+
+def _runs(data):
+    if isinstance(data, (list, tuple)):
+        for i, d in enumerate(data):
+            if not _is_data(d):
+                raise _type_error("data[%d]" % i, _DATA, d)
+        return list(data)
+    if not _is_data(data):
+        raise _type_error("data", _DATA + ", or a list of them", data)
+    return [data]
+
+
+def _exclusions(exclude):
+    if isinstance(exclude, str):
+        return [exclude]  # one exclusion, not its characters
+    if not isinstance(exclude, collections.abc.Iterable):
+        raise _type_error("exclude", '"ID" or "ID:T0-T1" strings', exclude)
+    return [_text(x, "exclude") for x in exclude]
 
 
 def fit(plan, data, nominal=None, clip_outliers=None, exclude=(), all_terms=False, progress=None):
@@ -132,22 +306,30 @@ def fit(plan, data, nominal=None, clip_outliers=None, exclude=(), all_terms=Fals
     pandas DataFrame or a dict of numpy arrays with the canonical columns
     (time_s, station, rate_deg_h or another output column, temp_C), or a list
     of them for several runs. clip_outliers: K (--clip-outliers). exclude:
-    "ID" or "ID:T0-T1" strings (--exclude). Returns the spec as a dict. A
-    triad's plan (sensor: triad) takes data with rate_x_..., rate_y_...,
-    rate_z_... columns and returns the triad's spec (axes, inter-axis angles);
-    its nominal may be a triad's spec or one gyro's for all three. An IMU's
-    plan without a table (sensor: imu, docs/imu.md) takes one session with
-    time_s, acc_x_<u>.. and rate_x_<u>.. columns and returns the triad's spec
-    with its `accelerometer` and `imu_session` sections. progress: as for
-    allan (stages "reading <file>" and "fit")."""
+    "ID" or "ID:T0-T1" strings (--exclude), or one such string. Returns the
+    spec as a dict. A triad's plan (sensor: triad) takes data with
+    rate_x_..., rate_y_..., rate_z_... columns and returns the triad's spec
+    (axes, inter-axis angles); its nominal may be a triad's spec or one
+    gyro's for all three. An IMU's plan without a table (sensor: imu,
+    docs/imu.md) takes one session with time_s, acc_x_<u>.. and rate_x_<u>..
+    columns and returns the triad's spec with its `accelerometer` and
+    `imu_session` sections. progress: as for allan (stages "reading <file>"
+    and "fit"). Errors in a DataFrame name its row and column ("data: row
+    17, column rate_deg_h: 'nan' is not finite"; data[1] for a list's
+    second)."""
+    runs = _runs(data)
+    args = (_real(clip_outliers, "clip_outliers", True), _exclusions(exclude), _flag(all_terms, "all_terms"),
+            _progress(progress))
+
     def work(files):
-        runs = data if isinstance(data, (list, tuple)) else [data]
-        out = _gyrocal.fit(files.doc(plan), [files.data(d) for d in runs],
-                           files.doc(nominal) if nominal is not None else "", clip_outliers, list(exclude),
-                           bool(all_terms), progress)
+        plan_path = files.doc(plan, "plan")
+        nominal_path = files.doc(nominal, "nominal") if nominal is not None else ""
+        paths = [files.data(d, "data" if len(runs) == 1 and not isinstance(data, (list, tuple)) else "data[%d]" % i)
+                 for i, d in enumerate(runs)]
+        out = _gyrocal.fit(plan_path, paths, nominal_path, *args)
         if not out["converged"]:
-            raise Error(out["failed"])
-        return json.loads(out["spec_json"])
+            raise _error(out["failed"])
+        return out["spec"]
     return _with_files(work)
 
 
@@ -161,14 +343,20 @@ def plan_check(plan, spec, progress=None):
     acc_bias_m_s2, acc_angle_mrad, gyro_eps_K_ppm, gyro_ia_mrad,
     gyro_bias_deg_h, gyro_g_deg_h_per_g) with its poses and session_s.
     progress: as for allan."""
-    return _with_files(lambda files: _gyrocal.plan_check(files.doc(plan), files.doc(spec), progress))
+    progress = _progress(progress)
+    return _with_files(lambda files: _gyrocal.plan_check(files.doc(plan, "plan"), files.doc(spec, "spec"), progress))
 
 
 def simulate(spec, plan, seed=0, output="rate_deg_h", progress=None):
     """A run of the gyro of `spec` over `plan`: a dict of numpy arrays
-    time_s, station (a list), the output column, temp_C. progress: as for
-    allan (stage "simulate")."""
-    return _with_files(lambda files: _gyrocal.simulate(files.doc(spec), files.doc(plan), int(seed), output, progress))
+    time_s, station (a list), the output column, temp_C. seed: an integer
+    from 0 to 2**64 - 1. progress: as for allan (stage "simulate")."""
+    seed = _integer(seed, "seed")
+    if not 0 <= seed < 2 ** 64:
+        raise _error("seed: %d is not from 0 to 2**64 - 1" % seed)
+    output, progress = _text(output, "output"), _progress(progress)
+    return _with_files(lambda files: _gyrocal.simulate(files.doc(spec, "spec"), files.doc(plan, "plan"), seed, output,
+                                                       progress))
 
 
 def compensate(spec, data, plan=None, progress=None):
@@ -178,12 +366,28 @@ def compensate(spec, data, plan=None, progress=None):
     triad's spec gives the rates in unit axes (rate_x_..., rate_y_..., rate_z_...);
     an IMU's spec (docs/imu.md) gives acc_x_m_s2.. and rate_x_deg_s.. in the
     accelerometers' frame. progress: as for allan (stage "compensate")."""
+    if not _is_data(data):
+        raise _type_error("data", _DATA, data)
+    progress = _progress(progress)
+
     def work(files):
         out = files.out("csv")
-        _gyrocal.compensate(files.doc(spec), files.data(data), out, files.doc(plan) if plan is not None else "",
-                            progress)
-        return _read_columns(out)
+        _gyrocal.compensate(files.doc(spec, "spec"), files.data(data), out,
+                            files.doc(plan, "plan") if plan is not None else "", progress)
+        return _finite_columns(_read_columns(out))
     return _with_files(work)
+
+
+def _finite_columns(columns):
+    """The compensated columns, refused where one holds NaN or inf."""
+    import numpy as np
+    for name, values in columns.items():
+        if isinstance(values, np.ndarray):
+            bad = np.flatnonzero(~np.isfinite(values))
+            if bad.size:
+                raise _error("compensate: row %d, column %s: %r: the spec gives no finite value there"
+                             % (bad[0], name, float(values[bad[0]])), row=int(bad[0]), column=name)
+    return columns
 
 
 def _read_columns(path):
@@ -211,17 +415,19 @@ def accept(spec, limits):
     """The acceptance verdicts of a spec against a limits file: a list of
     dicts, one per limit (key, limit, value, sigma, probability_outside,
     verdict, basis), then {"key": "overall", "verdict": ...}."""
-    return _with_files(lambda files: _gyrocal.accept(files.doc(spec), files.doc(limits)))
+    return _with_files(lambda files: _gyrocal.accept(files.doc(spec, "spec"), files.doc(limits, "limits")))
 
 
 def read_spec(path):
     """The spec file at path as a dict (its JSON form)."""
-    return json.loads(_gyrocal.read_spec_json(os.fspath(path)))
+    return _gyrocal.read_spec(_path(path, "path"))
 
 
 def write_spec(spec, path, format=None):
     """Writes a spec dict to path (YAML, or JSON for a .json path or
     format="json"), atomically, after reading it back as gyrocal does: a dict
-    gyrocal would not read raises Error and writes nothing."""
-    fmt = format or ("json" if os.fspath(path).endswith(".json") else "yaml")
-    return _with_files(lambda files: _gyrocal.write_spec_file(files.doc(spec), os.fspath(path), fmt))
+    gyrocal would not read raises Error and writes nothing; so does a path
+    that is the spec's own file."""
+    path = _path(path, "path")
+    fmt = _text(format, "format") if format is not None else ("json" if path.endswith(".json") else "yaml")
+    return _with_files(lambda files: _gyrocal.write_spec_file(files.doc(spec, "spec"), path, fmt))

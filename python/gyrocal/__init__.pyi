@@ -7,7 +7,13 @@ Doc = Union[PathLike, Dict[str, Any]]
 Data = Union[PathLike, Any, Dict[str, np.ndarray]]  # a path, a pandas DataFrame or a dict of arrays
 Progress = Optional[Callable[[str, float], None]]  # f(stage, fraction of it); Ctrl-C stops the work
 
-class Error(Exception): ...
+class Error(ValueError):
+    """Bad input or a result the data cannot give; str(e) is the program's message."""
+    file: str              # the file the library names ("" when none); never a temporary of the module
+    line: int              # its line (0: none applies)
+    problem: str           # the message without "file:line: "
+    row: Optional[int]     # a DataFrame's or dict of arrays' row (0-based, positional), when one is named
+    column: Optional[str]  # its column, when one is named
 
 class AllanResult:
     tau_s: np.ndarray      # s
@@ -26,7 +32,7 @@ def allan(rate: np.ndarray, sample_rate_hz: float, taus: Union[str, Sequence[flo
           unit: str = "deg_h", clip_outliers: Optional[float] = None, tau_min_s: Optional[float] = None,
           threads: int = 2, progress: Progress = None) -> AllanResult: ...
 def fit(plan: Doc, data: Union[Data, Sequence[Data]], nominal: Optional[Doc] = None,
-        clip_outliers: Optional[float] = None, exclude: Sequence[str] = (), all_terms: bool = False,
+        clip_outliers: Optional[float] = None, exclude: Union[str, Sequence[str]] = (), all_terms: bool = False,
         progress: Progress = None) -> Dict[str, Any]: ...
 def plan_check(plan: Doc, spec: Doc, progress: Progress = None) -> Dict[str, Any]: ...
 def simulate(spec: Doc, plan: Doc, seed: int = 0, output: str = "rate_deg_h",
