@@ -4,6 +4,7 @@
 gyrocal_library(report SOURCES
   acceptance_report.cpp
   allan_plot.cpp
+  escape.cpp
   export.cpp
   fit_summary.cpp
   import_plot.cpp

@@ -5,6 +5,7 @@
 
 #include "io/number.h"
 #include "io/spec_io.h"
+#include "report/escape.h"
 #include "report/rounding.h"
 
 namespace gyrocal {
@@ -55,8 +56,6 @@ std::string DecisionRuleText(const Limits& limits) {
 
 std::string AcceptanceRow(const LimitResult& r) {
   const std::string unit = UnitOf(r.limit.key);
-  std::string text = r.limit.text;  // a '|' would end the Markdown cell
-  for (size_t at = text.find('|'); at != std::string::npos; at = text.find('|', at + 2)) text.replace(at, 1, "\\|");
   const auto [value, sigma] = ValueCells(r);
   const std::string margin = r.determined ? RoundToSigma(r.margin, r.sigma).value + " " + unit : "-";
   char ms[32] = "-", p[32] = "-";
@@ -65,17 +64,18 @@ std::string AcceptanceRow(const LimitResult& r) {
   std::string basis = r.basis;
   if (r.limit.key == "eps_K_ppm" && r.determined)
     basis = (basis.empty() ? "" : basis + "; ") + ScaleFactorErrorWords(r.value, r.sigma);
-  return "| `" + r.limit.key + "` | " + text + " " + unit + " | " + value + " | " + sigma + " | " + margin + " | " + ms +
-         " | " + p + " | " + VerdictName(r.verdict) + " | " + (basis.empty() ? "-" : basis) + " |\n";
+  return "| " + MarkdownCode(r.limit.key, true) + " | " + MarkdownText(r.limit.text) + " " + unit + " | " + value +
+         " | " + sigma + " | " + margin + " | " + ms + " | " + p + " | " + VerdictName(r.verdict) + " | " +
+         (basis.empty() ? "-" : basis) + " |\n";
 }
 
 std::string AcceptanceReport(const Spec& spec, const std::string& spec_path, const Limits& limits,
                              const Acceptance& acc) {
   std::string md;
-  md += "# Acceptance test: " + (spec.gyro_model.empty() ? std::string("gyro") : spec.gyro_model) +
-        (spec.gyro_serial.empty() ? "" : " " + spec.gyro_serial) + "\n\n";
+  md += "# Acceptance test: " + (spec.gyro_model.empty() ? std::string("gyro") : MarkdownText(spec.gyro_model)) +
+        (spec.gyro_serial.empty() ? "" : " " + MarkdownText(spec.gyro_serial)) + "\n\n";
   md += std::string("**Overall verdict: ") + VerdictName(acc.overall) + "**\n\n";
-  md += "Spec: `" + spec_path + "`. Limits: `" + limits.path + "`.\n\n";
+  md += "Spec: " + MarkdownCode(spec_path) + ". Limits: " + MarkdownCode(limits.path) + ".\n\n";
   md += DecisionRuleText(limits) + "\n\n";
   md += "| quantity | limit | value | 1-sigma | margin | margin / sigma | P(outside) | verdict | judged |\n";
   md += "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
@@ -83,8 +83,9 @@ std::string AcceptanceReport(const Spec& spec, const std::string& spec_path, con
   md += "\n## Provenance of the spec\n\n";
   const std::vector<ProvenanceEntry> prov = ProvenanceEntries(spec);
   for (const auto& e : prov)
-    md += e.is_data ? "- data: `" + e.file + "` (SHA-256 " + e.sha256 + ", " + std::to_string(e.rows) + " rows)\n"
-                    : "- " + e.key + ": " + e.text + "\n";
+    md += e.is_data ? "- data: " + MarkdownCode(e.file) + " (SHA-256 " + MarkdownText(e.sha256) + ", " +
+                          std::to_string(e.rows) + " rows)\n"
+                    : "- " + e.key + ": " + MarkdownCode(e.text) + "\n";
   if (prov.empty()) md += "- the spec records no provenance (a nominal or hand-written spec)\n";
   return md;
 }

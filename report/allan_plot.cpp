@@ -9,6 +9,7 @@
 #include "io/atomic_file.h"
 #include "io/number.h"
 #include "calib/params.h"
+#include "report/escape.h"
 
 namespace gyrocal {
 
@@ -69,26 +70,26 @@ bool PlotAllan(const std::vector<AdevPoint>& adev, double to_deg_h, const NoiseF
   // Upper panel: the deviation, the model and each term (one colour each),
   // the fitted taus shaded; lower panel: model / data with the 68% bounds.
   script << "set terminal svg size 900,720 dynamic enhanced font 'sans,12' background rgb 'white'\n"
-         << "set output '" << out_tmp << "'\n"
+         << "set output " << GnuplotString(out_tmp) << "\n"
          << "set multiplot\nset lmargin 12\nset rmargin 24\n"
          << "set size 1,0.7\nset origin 0,0.3\n"
          << "set logscale xy\nset grid xtics ytics mxtics mytics\nset format x '10^{%L}'\nset format y '10^{%L}'\n"
          << "set xlabel 'tau [s]'\nset ylabel 'Allan deviation [deg/h]'\n"
-         << "set title \"" << title << "\" noenhanced\nset key outside right\n"
+         << "set title " << GnuplotString(title) << " noenhanced\nset key outside right\n"
          << "set object 1 rect from " << FormatDouble(fit.fitted_tau_range_s[0]) << ", graph 0 to "
          << FormatDouble(fit.fitted_tau_range_s[1]) << ", graph 1 fc rgb '#edf5ec' fs solid 1.0 noborder behind\n"
-         << "plot '" << points << "' using 1:2:3:4 with yerrorbars pt 7 ps 0.6 lc rgb '#1f3a93' title 'ADEV, 68% bounds', \\\n"
-         << "  '" << model << "' using 1:2 with lines lw 2 lc rgb '#c0392b' title 'fitted total'";
+         << "plot " << GnuplotString(points) << " using 1:2:3:4 with yerrorbars pt 7 ps 0.6 lc rgb '#1f3a93' title 'ADEV, 68% bounds', \\\n"
+         << "  " << GnuplotString(model) << " using 1:2 with lines lw 2 lc rgb '#c0392b' title 'fitted total'";
   const char* names[] = {"Q", "N", "B", "K", "R", "Gauss-Markov"};
   const char* colours[] = {"#8e44ad", "#27ae60", "#d35400", "#2980b9", "#7f8c8d", "#16a085"};
   for (int k = 0; k <= kMarkovSigma_deg_h; ++k)
     if (!fit.terms[k].undetermined)
-      script << ", \\\n  '" << model << "' using 1:" << (3 + k) << " with lines dt 2 lw 1.8 lc rgb '" << colours[k]
+      script << ", \\\n  " << GnuplotString(model) << " using 1:" << (3 + k) << " with lines dt 2 lw 1.8 lc rgb '" << colours[k]
              << "' title '" << names[k] << "'";
   script << ", \\\n  NaN with boxes fc rgb '#edf5ec' fs solid 1.0 title 'fitted taus'\n"
          << "unset object 1\nunset title\nset size 1,0.3\nset origin 0,0\nunset logscale y\nset format y '%g'\n"
          << "set ylabel 'model / data'\n"
-         << "plot '" << points << "' using 1:5:6:7 with yerrorbars pt 7 ps 0.5 lc rgb '#1f3a93' title 'model / data', \\\n"
+         << "plot " << GnuplotString(points) << " using 1:5:6:7 with yerrorbars pt 7 ps 0.5 lc rgb '#1f3a93' title 'model / data', \\\n"
          << "  1 with lines lc rgb '#555555' dt 3 notitle\n"
          << "unset multiplot\n";
   script.close();

@@ -8,9 +8,23 @@
 #include "io/number.h"
 #include "calib/units.h"
 #include "io/spec_io.h"
+#include "report/escape.h"
 #include "report/rounding.h"
 
 namespace gyrocal {
+
+void CheckKalibrOptions(const ExportOptions& o) {
+  if (!o.update_rate_hz)
+    throw Error("kalibr export needs --update-rate-hz (the IMU's sample rate; a spec does not hold it)");
+  // Kalibr's YAML reads "inf" or "nan" as a string, not a number: refused.
+  const auto positive = [](const std::optional<double>& x, const char* option) {
+    if (x && !(std::isfinite(*x) && *x > 0))
+      throw Error(std::string(option) + " " + FormatDouble(*x) + ": not a finite number above 0");
+  };
+  positive(o.update_rate_hz, "--update-rate-hz");
+  positive(o.accel_noise_density, "--accel-noise-density");
+  positive(o.accel_random_walk, "--accel-random-walk");
+}
 
 namespace {
 
@@ -22,15 +36,14 @@ double Need(const Estimate& e, const char* key, const std::string& spec_path, co
 }
 
 std::string Kalibr(const Spec& spec, const std::string& path, const ExportOptions& o) {
-  if (!o.update_rate_hz || !(*o.update_rate_hz > 0))
-    throw Error("kalibr export needs --update-rate-hz (the IMU's sample rate; a spec does not hold it)");
+  CheckKalibrOptions(o);
   const double n = Need(spec.noise[kN_deg_rt_h], "N_deg_rt_h", path, "Kalibr's gyroscope_noise_density");
   const Estimate& K = spec.noise[kK_deg_h_rt_h];
   const bool k_from_bound = K.undetermined && K.upper_bound && !o.strict;
   const double k = k_from_bound ? *K.upper_bound : Need(K, "K_deg_h_rt_h", path, "Kalibr's gyroscope_random_walk");
   std::string s;
-  s += "# Kalibr IMU noise model (imu.yaml) from gyrocal spec " + path + "\n";
-  s += "# gyro: " + spec.gyro_model + " " + spec.gyro_serial + "\n";
+  s += "# Kalibr IMU noise model (imu.yaml) from gyrocal spec " + YamlQuoted(path) + "\n";
+  s += "# gyro: model " + YamlQuoted(spec.gyro_model) + ", serial " + YamlQuoted(spec.gyro_serial) + "\n";
   s += "# gyroscope_noise_density = N_deg_rt_h * 60 * pi/180 / 3600   [rad/s/sqrt(Hz)]  (N = " + FormatDouble(n) +
        " deg/sqrt(h))\n";
   s += "# gyroscope_random_walk   = K_deg_h_rt_h / 60 * pi/180 / 3600  [rad/s^2/sqrt(Hz)] (K = " + FormatDouble(k) +
@@ -43,7 +56,7 @@ std::string Kalibr(const Spec& spec, const std::string& path, const ExportOption
     s += "# accelerometer_noise_density and accelerometer_random_walk from the accelerometer's calibration\n";
     s += "# (or give --accel-noise-density and --accel-random-walk to gyrocal export).\n";
   }
-  s += "rostopic: " + o.rostopic + "\n";
+  s += "rostopic: " + YamlQuoted(o.rostopic) + "\n";
   if (o.accel_noise_density) s += "accelerometer_noise_density: " + FormatDouble(*o.accel_noise_density) + "\n";
   if (o.accel_random_walk) s += "accelerometer_random_walk: " + FormatDouble(*o.accel_random_walk) + "\n";
   s += "update_rate: " + FormatDouble(*o.update_rate_hz) + "\n";
@@ -54,8 +67,9 @@ std::string Kalibr(const Spec& spec, const std::string& path, const ExportOption
 
 std::string Matlab(const Spec& spec, const std::string& path) {
   std::string s;
-  s += "% gyroparams (MATLAB Sensor Fusion and Tracking / Navigation Toolbox) from gyrocal spec " + path + "\n";
-  s += "% gyro: " + spec.gyro_model + " " + spec.gyro_serial + "\n";
+  s += "% gyroparams (MATLAB Sensor Fusion and Tracking / Navigation Toolbox) from gyrocal spec " + MatlabString(path) +
+       "\n";
+  s += "% gyro: model " + MatlabString(spec.gyro_model) + ", serial " + MatlabString(spec.gyro_serial) + "\n";
   s += "% A single-axis gyro: its input axis is the sensor z axis; x and y are zero.\n";
   s += "% Undetermined spec entries are left out (gyroparams default 0) and named below.\n";
   std::string props, left_out;

@@ -30,6 +30,10 @@ struct ExportOptions {
   std::optional<ImuCalibration> imu;
 };
 
+// Kalibr's options: an update rate, and each rate or noise given a finite
+// number above 0; throws Error naming the option.
+void CheckKalibrOptions(const ExportOptions& options);
+
 // Throws Error naming the spec key when the target needs a value the spec
 // does not hold (undetermined), or a required option is missing.
 std::string ExportSpec(const Spec& spec, const std::string& spec_path, ExportFormat format,

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 
+#include "report/escape.h"
 #include "report/rounding.h"
 
 namespace gyrocal {
@@ -29,13 +30,13 @@ std::string FaultLine(const Spec& spec) {
     if (f.clipped > 0) what += (what.empty() ? "" : ", ") + std::to_string(f.clipped) + " clipped";
     if (!f.gaps_s.empty()) what += (what.empty() ? "" : ", ") + std::to_string(f.gaps_s.size()) + " gap(s)";
     if (!f.excluded_s.empty()) what += (what.empty() ? "" : ", ") + std::to_string(f.excluded_s.size()) + " span(s) excluded";
-    if (!what.empty()) out += (out.empty() ? "" : "; ") + s.id + " (" + what + ")";
+    if (!what.empty()) out += (out.empty() ? "" : "; ") + PlainText(s.id) + " (" + what + ")";
   }
   return out.empty() ? "" : "data faults (see the notes): " + out + "\n";
 }
 
 std::string NoiseLine(const AllanNoise& allan) {
-  std::string out = "noise terms from station " + allan.station + " (Allan analysis):";
+  std::string out = "noise terms from station " + PlainText(allan.station) + " (Allan analysis):";
   bool any = false;
   char term[160];
   for (int k = 0; k < kNoiseSize; ++k)
@@ -90,7 +91,7 @@ std::string FitSummaryText(const CampaignFit& campaign, const FitOptions& option
   if (options.loss != FitOptions::Loss::kNone) {
     std::string down;
     for (const auto& s : f.stations)
-      if (s.downweighted) down += (down.empty() ? "" : ", ") + s.id;
+      if (s.downweighted) down += (down.empty() ? "" : ", ") + PlainText(s.id);
     out += std::string("down-weighted by the ") + LossName(options.loss) + " loss: " + (down.empty() ? "none" : down) +
            "\n";
   }

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iterator>
+
+#include "report/escape.h"
 
 namespace gyrocal {
 
@@ -31,48 +34,50 @@ std::vector<std::string> Row(const Plan& plan, const ImportedStation& s) {
 const char* kHeads[] = {"station", "start [s]", "end [s]", "samples", "missing", "table [deg/s]", "commanded [deg/s]",
                         "temp [degC]"};
 
+// One line of the console table: each cell padded to its column (a longer
+// one is not cut, so the line keeps its end), the station id made one line.
+std::string TextLine(std::vector<std::string> cells) {
+  static constexpr size_t kWidths[] = {14, 12, 12, 9, 8, 14, 18, 11};
+  cells[0] = PlainText(cells[0]);
+  std::string line;
+  for (size_t i = 0; i < cells.size(); ++i) {
+    const std::string pad(cells[i].size() < kWidths[i] ? kWidths[i] - cells[i].size() : 0, ' ');
+    line += (i ? " " : "") + (i == 0 ? cells[i] + pad : pad + cells[i]);
+  }
+  return line + "\n";
+}
+
 }  // namespace
 
 std::string ImportSummaryText(const Plan& plan, const ImportResult& r) {
-  std::string out;
-  char line[256];
-  std::snprintf(line, sizeof line, "%-14s %12s %12s %9s %8s %14s %18s %11s\n", kHeads[0], kHeads[1], kHeads[2],
-                kHeads[3], kHeads[4], kHeads[5], kHeads[6], kHeads[7]);
-  out += line;
-  for (const ImportedStation& s : r.stations) {
-    const auto c = Row(plan, s);
-    std::snprintf(line, sizeof line, "%-14s %12s %12s %9s %8s %14s %18s %11s\n", c[0].c_str(), c[1].c_str(),
-                  c[2].c_str(), c[3].c_str(), c[4].c_str(), c[5].c_str(), c[6].c_str(), c[7].c_str());
-    out += line;
-  }
-  for (const auto& u : r.unmatched) {
-    std::snprintf(line, sizeof line, "left out (matches no station): %s %.3f .. %.3f s, mean %.6g deg/s\n",
-                  r.logs[u.log].path.c_str(), u.plateau.t_begin_s, u.plateau.t_end_s, u.plateau.mean);
-    out += line;
-  }
+  std::string out = TextLine(std::vector<std::string>(std::begin(kHeads), std::end(kHeads)));
+  for (const ImportedStation& s : r.stations) out += TextLine(Row(plan, s));
+  for (const auto& u : r.unmatched)
+    out += "left out (matches no station): " + PlainText(r.logs[u.log].path) + " " + Cell(u.plateau.t_begin_s, "%.3f") +
+           " .. " + Cell(u.plateau.t_end_s, "%.3f") + " s, mean " + Cell(u.plateau.mean, "%.6g") + " deg/s\n";
   return out;
 }
 
 std::string ImportSummaryMarkdown(const Plan& plan, const ImportResult& r) {
-  std::string md = "# Import into plan " + plan.path + "\n\n|";
+  std::string md = "# Import into plan " + MarkdownCode(plan.path) + "\n\n|";
   for (const char* h : kHeads) md += std::string(" ") + h + " |";
   md += "\n|";
-  for (size_t i = 0; i < sizeof kHeads / sizeof kHeads[0]; ++i) md += " --- |";
+  for (size_t i = 0; i < std::size(kHeads); ++i) md += " --- |";
   md += "\n";
   for (const ImportedStation& s : r.stations) {
     md += "|";
-    for (const auto& c : Row(plan, s)) md += " " + c + " |";
+    for (const auto& c : Row(plan, s)) md += " " + MarkdownText(c) + " |";
     md += "\n";
   }
   if (!r.unmatched.empty()) {
     md += "\nPlateaus that match no station, left out:\n\n";
     for (const auto& u : r.unmatched)
-      md += "- `" + r.logs[u.log].path + "` " + Cell(u.plateau.t_begin_s, "%.3f") + " .. " +
+      md += "- " + MarkdownCode(r.logs[u.log].path) + " " + Cell(u.plateau.t_begin_s, "%.3f") + " .. " +
             Cell(u.plateau.t_end_s, "%.3f") + " s, mean " + Cell(u.plateau.mean, "%.6g") + " deg/s\n";
   }
   md += "\nLogs:\n\n";
   for (size_t k = 0; k < r.logs.size(); ++k)
-    md += "- `" + r.logs[k].path + "`" +
+    md += "- " + MarkdownCode(r.logs[k].path) +
           (r.time_offset_s[k] != 0 ? " (times moved on by " + Cell(r.time_offset_s[k], "%.6g") + " s)" : "") + "\n";
   return md;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "report/escape.h"
 #include "report/rounding.h"
 #include "report/svg_plot.h"
 #include "report/triad_table.h"
@@ -126,18 +127,21 @@ std::string ImuPlanCheckTable(const ImuPlanCheck& c, const ImuPlan& plan) {
   row("gyro input axis (each ia), mrad", e.gyro_ia_mrad, "%.2g");
   row("gyro bias, deg/h", e.gyro_bias_deg_h, "%.3g");
   row("gyro g-term along IA, deg/h/g", e.gyro_g_deg_h_per_g, "%.3g");
-  if (e.refused) out += "  (" + std::to_string(e.refused) + " of the simulated sessions were refused: " + e.refused_why + ")\n";
+  if (e.refused)
+    out += "  (" + std::to_string(e.refused) + " of the simulated sessions were refused: " + PlainText(e.refused_why) + ")\n";
   out += "by number of poses (the gyros' eps_K and ia, the accelerometers' scale, rms over x, y, z):\n";
   std::snprintf(line, sizeof line, "%8s %10s %14s %12s %16s\n", "poses", "session_s", "gyro eps_K ppm", "gyro ia mrad",
                 "acc scale ppm");
   out += line;
   auto mean = [](const std::array<double, 3>& v) { return std::sqrt((v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) / 3); };
   for (const ImuExpectedSigmas& b : c.by_poses) {
-    if (b.gyro_eps_K_ppm[0] == 0)
-      std::snprintf(line, sizeof line, "%8d %10.0f   refused: %s\n", b.poses, b.session_s, b.refused_why.c_str());
-    else
-      std::snprintf(line, sizeof line, "%8d %10.0f %14.3g %12.2g %16.3g\n", b.poses, b.session_s,
-                    mean(b.gyro_eps_K_ppm), mean(b.gyro_ia_mrad), mean(b.acc_scale_ppm));
+    if (b.gyro_eps_K_ppm[0] == 0) {  // the reason whole: a fixed buffer would cut a long one and the line's end
+      std::snprintf(line, sizeof line, "%8d %10.0f   refused: ", b.poses, b.session_s);
+      out += line + PlainText(b.refused_why) + "\n";
+      continue;
+    }
+    std::snprintf(line, sizeof line, "%8d %10.0f %14.3g %12.2g %16.3g\n", b.poses, b.session_s, mean(b.gyro_eps_K_ppm),
+                  mean(b.gyro_ia_mrad), mean(b.acc_scale_ppm));
     out += line;
   }
   return out;

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "calib/triad.h"
+#include "report/escape.h"
 
 namespace gyrocal {
 
@@ -36,28 +37,30 @@ nlohmann::ordered_json ParameterJson(const PlanCheck& check, size_t k) {
 // What the plan's allan station would give of each noise term.
 std::string NoiseLines(const PlanCheck& check) {
   if (!check.noise) return "noise: no allan station, so no noise term from the Allan deviation\n";
+  // The station's id, from the plan, is spliced in whole (a fixed buffer
+  // would cut a long one, and the line's end with it).
+  const std::string station = PlainText(check.noise_station);
   std::string out;
   for (int k = 0; k < kNoiseSize; ++k) {
     const Estimate& e = (*check.noise)[k];
-    char line[240];
-    if (!e.undetermined && e.sigma)
-      std::snprintf(line, sizeof line, "noise: %s = %.4g +/- %.2g %s from station %s (%.2g%%)\n", kNoise[k].key, e.value,
-                    *e.sigma, kNoise[k].unit, check.noise_station.c_str(), e.value != 0 ? 100 * *e.sigma / e.value : 0.0);
-    else if (e.upper_bound)
-      std::snprintf(line, sizeof line, "noise: %s not shown by station %s; bounded by %.2g %s\n", kNoise[k].key,
-                    check.noise_station.c_str(), *e.upper_bound, kNoise[k].unit);
-    else
-      continue;
-    out += line;
+    char value[120], tail[120];
+    if (!e.undetermined && e.sigma) {
+      std::snprintf(value, sizeof value, "noise: %s = %.4g +/- %.2g %s", kNoise[k].key, e.value, *e.sigma, kNoise[k].unit);
+      std::snprintf(tail, sizeof tail, " (%.2g%%)\n", e.value != 0 ? 100 * *e.sigma / e.value : 0.0);
+      out += value + (" from station " + station) + tail;
+    } else if (e.upper_bound) {
+      std::snprintf(tail, sizeof tail, "; bounded by %.2g %s\n", *e.upper_bound, kNoise[k].unit);
+      out += "noise: " + std::string(kNoise[k].key) + " not shown by station " + station + tail;
+    }
   }
-  return out + "noise: from one simulated run of station " + check.noise_station +
+  return out + "noise: from one simulated run of station " + station +
          " at the spec's noise terms, analysed as fit analyses it\n";
 }
 
 std::string EquipmentLine(const PlanCheck& check) {
   if (check.equipment.empty()) return "";
   std::string names;
-  for (const BudgetTerm& t : check.equipment) names += (names.empty() ? "" : ", ") + t.name + " " + FormatG(t.u);
+  for (const BudgetTerm& t : check.equipment) names += (names.empty() ? "" : ", ") + PlainText(t.name) + " " + FormatG(t.u);
   return "+ equipment: the combined 1-sigma with the plan's equipment uncertainties (type B): " + names + "\n";
 }
 
@@ -91,7 +94,7 @@ std::string PlanCheckTable(const PlanCheck& check, int triad_axis) {
   if (!undetermined.empty()) out += "undetermined by this plan: " + undetermined + "\n";
   out += EquipmentLine(check);
   if (triad_axis < 0) out += NoiseLines(check);
-  for (const std::string& line : check.noise_reach) out += "noise: " + line + "\n";
+  for (const std::string& line : check.noise_reach) out += "noise: " + PlainText(line) + "\n";
   return out;
 }
 
@@ -125,7 +128,7 @@ std::string PlanCheckJson(const PlanCheck& check, const std::string& plan_path, 
     }
   }
   j["noise_reach"] = check.noise_reach;
-  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+  return JsonText(j);
 }
 
 }  // namespace gyrocal

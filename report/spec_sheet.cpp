@@ -272,7 +272,7 @@ std::string Identity(const Spec& s) {
 std::string ImportedFrom(const ImportRecord& r) {
   std::string h = "<br>imported from";
   for (const auto& f : r.raw)
-    h += " <code>" + XmlEscape(f.file) + "</code> (" + std::to_string(f.rows) + " rows, SHA-256 <code>" + f.sha256 +
+    h += " <code>" + XmlEscape(f.file) + "</code> (" + std::to_string(f.rows) + " rows, SHA-256 <code>" + XmlEscape(f.sha256) +
          "</code>)";
   h += "; columns <code>" + XmlEscape(r.columns) + "</code>; " + XmlEscape(r.syntax);
   if (r.output_scale)
@@ -289,7 +289,7 @@ std::string ProvenanceList(const Spec& s) {
   std::string h = "<ul>\n<li>test plan <code>" + XmlEscape(p.plan) + "</code></li>\n";
   for (const auto& d : p.data)
     h += "<li>data <code>" + XmlEscape(d.file) + "</code>, " + std::to_string(d.rows) + " rows, SHA-256 <code>" +
-         d.sha256 + "</code>" + (d.imported ? ImportedFrom(*d.imported) : std::string()) + "</li>\n";
+         XmlEscape(d.sha256) + "</code>" + (d.imported ? ImportedFrom(*d.imported) : std::string()) + "</li>\n";
   if (!p.nominal.empty()) h += "<li>nominal spec <code>" + XmlEscape(p.nominal) + "</code></li>\n";
   h += "<li>gyrocal " + XmlEscape(p.gyrocal_version) + ", fitted " + XmlEscape(p.time_utc) + "</li>\n";
   h += "<li>test date: " + (p.test_date.empty() ? std::string("not given") : XmlEscape(p.test_date)) + "</li>\n";
@@ -310,7 +310,7 @@ std::string WarningBox(const Spec& s) {
 
 // The equipment's share of each sigma (the spec's uncertainty_budget), as
 // a table: type A, each equipment term, combined.
-std::string BudgetTable(const Spec& s) {
+std::string BudgetTableOf(const Spec& s) {
   for (const auto& [key, text] : s.extra) {
     if (key != "uncertainty_budget") continue;
     const auto doc = nlohmann::ordered_json::parse(text, nullptr, false);
@@ -337,7 +337,7 @@ std::string BudgetTable(const Spec& s) {
 }
 
 // The test conditions the spec rests on (its test_conditions section).
-std::string TestConditions(const Spec& s) {
+std::string TestConditionsOf(const Spec& s) {
   for (const auto& [key, text] : s.extra) {
     if (key != "test_conditions") continue;
     const auto c = nlohmann::ordered_json::parse(text, nullptr, false);
@@ -350,17 +350,38 @@ std::string TestConditions(const Spec& s) {
     std::string h = "<h2>Test conditions</h2>\n<table class=\"id\">\n";
     h += "<tr><th>site latitude</th><td>" + FormatDouble(c.value("site_latitude_deg", 0.0)) + " deg</td></tr>\n";
     h += "<tr><th>sample rate</th><td>" + FormatDouble(c.value("sample_rate_hz", 0.0)) + " Hz</td></tr>\n";
-    h += "<tr><th>table rates</th><td>" + list(c["table_rates_deg_s"], "deg/s") + "</td></tr>\n";
-    h += "<tr><th>temperatures</th><td>" + list(c["temperatures_C"], "degC") + "</td></tr>\n";
+    // value(), not [] (a missing key of a const tree is undefined behaviour).
+    const auto none = nlohmann::ordered_json::array();
+    h += "<tr><th>table rates</th><td>" + list(c.value("table_rates_deg_s", none), "deg/s") + "</td></tr>\n";
+    h += "<tr><th>temperatures</th><td>" + list(c.value("temperatures_C", none), "degC") + "</td></tr>\n";
     h += "<tr><th>duration</th><td>" + FormatDouble(c.value("duration_s", 0.0)) + " s in " +
          std::to_string(c.value("stations", 0)) + " stations; static drift (Allan) " +
          FormatDouble(c.value("allan_station_s", 0.0)) + " s</td></tr>\n";
-    h += "<tr><th>equipment (1-sigma)</th><td>" + XmlEscape(c["equipment"].is_string() ? c["equipment"].get<std::string>()
-                                                                                       : c["equipment"].dump()) +
-         "</td></tr>\n";
+    const auto equipment = c.value("equipment", nlohmann::ordered_json());
+    h += "<tr><th>equipment (1-sigma)</th><td>" +
+         XmlEscape(equipment.is_string() ? equipment.get<std::string>() : equipment.dump()) + "</td></tr>\n";
     return h + "</table>\n";
   }
   return "";
+}
+
+// A free section of a hand-written spec may hold any kind of value where the
+// sheet reads a number or a table: the reader's kind of error, naming it.
+template <typename F>
+std::string FromSection(const char* section, const std::string& spec_path, F&& f) {
+  try {
+    return f();
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(spec_path, 0, std::string("section '") + section + "': a value of the wrong kind (" + e.what() + ")");
+  }
+}
+
+std::string TestConditions(const Spec& s, const std::string& spec_path) {
+  return FromSection("test_conditions", spec_path, [&] { return TestConditionsOf(s); });
+}
+
+std::string BudgetTable(const Spec& s, const std::string& spec_path) {
+  return FromSection("uncertainty_budget", spec_path, [&] { return BudgetTableOf(s); });
 }
 
 // Every note of the fit on its data (faults, clips, exclusions, the sign
@@ -416,7 +437,7 @@ std::string SpecSheetHtml(const Spec& s, const std::string& spec_path, const All
        "w_out = (I + E + D) / (1 + 1e-6 eps_K); reference temperature T_ref = " +
        FormatDouble(s.T_ref_C) +
        " degC. 1-sigma uncertainties, every value rounded to its sigma (two digits of sigma). The scale-factor "
-       "error is IEEE 952's, input per output (S = S0 (1 + eps_K)): a positive eps_K makes the output smaller.</p>\n" + Identity(s) + WarningBox(s) + TestConditions(s);
+       "error is IEEE 952's, input per output (S = S0 (1 + eps_K)): a positive eps_K makes the output smaller.</p>\n" + Identity(s) + WarningBox(s) + TestConditions(s, spec_path);
   h += "<h2>1. Scale factor</h2>\n" + std::string(kTableHead);
   h += ParamRow(s, "scale-factor error eps_K (about IA)", "eps_K_ppm");
   h += EpsKWordsRow(s);
@@ -446,7 +467,7 @@ std::string SpecSheetHtml(const Spec& s, const std::string& spec_path, const All
   h += "<div class=\"plot\">" + BiasPlot(s) + "</div>\n";
   const std::string g_rows = GRows(s, [](int k) { return std::string(kParams[k].key); });
   if (!g_rows.empty()) h += "<h2>6. g-sensitivity (IEEE 1431)</h2>\n" + std::string(kTableHead) + g_rows + "</table>\n";
-  h += BudgetTable(s);
+  h += BudgetTable(s, spec_path);
   h += DataNotes(s);
   h += "<h2>Provenance</h2>\n" + ProvenanceList(s) + "</body></html>\n";
   return h;

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "report/escape.h"  // XmlEscape, for the charts' text and the sheet
+
 namespace gyrocal {
 
 struct SvgSeries {
@@ -30,8 +32,5 @@ struct SvgChart {
   // Renders at width x height; an empty chart says so.
   std::string Render(int width = 720, int height = 420) const;
 };
-
-// Escapes text for XML/HTML.
-std::string XmlEscape(const std::string& s);
 
 }  // namespace gyrocal

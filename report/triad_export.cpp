@@ -7,6 +7,7 @@
 #include "calib/units.h"
 #include "io/number.h"
 #include "io/triad_spec_io.h"
+#include "report/escape.h"
 #include "report/export.h"
 
 namespace gyrocal {
@@ -78,15 +79,14 @@ std::string KalibrAccelerometers(const ImuCalibration& c) {
 }
 
 std::string KalibrTriad(const TriadSpec& spec, const std::string& path, const ExportOptions& o) {
-  if (!o.update_rate_hz || !(*o.update_rate_hz > 0))
-    throw Error("kalibr export needs --update-rate-hz (the IMU's sample rate; a spec does not hold it)");
+  CheckKalibrOptions(o);
   const double n = LargestNoise(spec, kN_deg_rt_h, path), k = LargestNoise(spec, kK_deg_h_rt_h, path);
   const KalibrGyroModel m = KalibrGyros(spec);
-  std::string s = "# Kalibr IMU (imu.yaml, scale-misalignment intrinsics) from gyrocal triad spec " + path + "\n";
+  std::string s = "# Kalibr IMU (imu.yaml, scale-misalignment intrinsics) from gyrocal triad spec " + YamlQuoted(path) + "\n";
   s += "# gyros: w_m = M C_gyro_i w_i + A f_i + b (rad/s; f_i in m/s^2, unit axes; b the gyros' bias)\n";
   s += "# noise: the largest of the three gyros' N and K (an undetermined K: its upper bound)\n";
   s += "# not representable here: asymmetry, nonlinearity, quadratic g and temperature terms\n";
-  s += "rostopic: " + o.rostopic + "\n";
+  s += "rostopic: " + YamlQuoted(o.rostopic) + "\n";
   s += "update_rate: " + FormatDouble(*o.update_rate_hz) + "\n";
   std::optional<double> acc_density = o.accel_noise_density;
   if (!acc_density && o.imu)  // the largest of the three, from the session's initial interval
@@ -105,7 +105,7 @@ std::string KalibrTriad(const TriadSpec& spec, const std::string& path, const Ex
 }
 
 std::string MatlabTriad(const TriadSpec& spec, const std::string& path) {
-  std::string s = "% gyroparams (MATLAB) from gyrocal triad spec " + path + "\n";
+  std::string s = "% gyroparams (MATLAB) from gyrocal triad spec " + MatlabString(path) + "\n";
   s += "% AxesMisalignment: row i = 100 x gyro i's input axis in unit axes (percent), diagonal 100;\n";
   s += "% AccelerationBias: each gyro's g-term along its own axis. Not representable: eps_K, the\n";
   s += "% cross-axis g-terms, asymmetry, nonlinearity and the quadratic g terms.\n";
@@ -138,7 +138,7 @@ std::string ExportTriadSpec(const TriadSpec& spec, const std::string& spec_path,
     case ExportFormat::kKalibr: return KalibrTriad(spec, spec_path, options);
     case ExportFormat::kMatlab: return MatlabTriad(spec, spec_path);
     case ExportFormat::kJson:
-      return TriadSpecToJson(spec).dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+      return JsonText(TriadSpecToJson(spec));
   }
   return "";
 }

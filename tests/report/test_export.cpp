@@ -62,7 +62,7 @@ TEST(Export, KalibrUnitsByHand) {
   EXPECT_NEAR(YamlValue(y, "gyroscope_random_walk"), 0.5 / 60.0 / 3600.0 * M_PI / 180.0, 1e-20);
   EXPECT_NEAR(YamlValue(y, "gyroscope_random_walk"), 4.0401e-8, 1e-12);
   EXPECT_EQ(YamlValue(y, "update_rate"), 200.0);
-  EXPECT_NE(y.find("rostopic: /imu0"), std::string::npos);
+  EXPECT_NE(y.find("rostopic: \"/imu0\"\n"), std::string::npos);  // quoted, as every string of the file
   EXPECT_NE(y.find("# accelerometer_noise_density and accelerometer_random_walk"), std::string::npos);
   // With the accelerometer's figures the file has every key Kalibr reads.
   o.accel_noise_density = 2e-3;
