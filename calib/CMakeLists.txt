@@ -22,6 +22,8 @@ gyrocal_library(calib SOURCES
   simulate.cpp
   simulate_imu.cpp
   spec.cpp
+  saturation.cpp
+  time_checks.cpp
   triad.cpp
 )
 target_link_libraries(gyrocal_calib PUBLIC Eigen3::Eigen)

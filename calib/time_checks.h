@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,10 +32,12 @@ std::string LikelyTimeUnit(double median_step_s, double sample_rate_hz, double p
 // data) throws Error(path, line of the last step looked at) when their
 // median says another unit: "time_s rises by 10 per sample where the
 // plan's 100 Hz gives 0.01 s: the column holds milliseconds (ms), not
-// seconds".
+// seconds". fix (optional) gives what the message ends with, for the
+// likely unit ("ms"): how the reader's user reads the column so.
 class TimeUnitCheck {
  public:
-  TimeUnitCheck(std::string path, std::string column, double sample_rate_hz, double per_s = 1.0);
+  using Fix = std::function<std::string(const std::string& likely_unit)>;
+  TimeUnitCheck(std::string path, std::string column, double sample_rate_hz, double per_s = 1.0, Fix fix = {});
   void Add(double t_s, int64_t line);
   void Finish();  // for data of fewer rows than kTimeUnitSteps + 1
 
@@ -42,6 +45,7 @@ class TimeUnitCheck {
   void Check();
   std::string path_, column_;
   double rate_hz_, per_s_;
+  Fix fix_;
   bool done_ = false, have_prev_ = false;
   double prev_ = 0;
   int64_t line_ = 0;

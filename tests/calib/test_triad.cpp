@@ -4,11 +4,19 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <algorithm>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
 
 #include "calib/kinematics.h"
 #include "calib/model.h"
+#include "calib/saturation.h"
+#include "calib/time_checks.h"
 #include "calib/triad.h"
 #include "calib/units.h"
+#include "test_helpers.h"
 
 namespace gyrocal {
 namespace {
@@ -123,6 +131,159 @@ TEST(SpecificForce, GTermsInTheDriftByHand) {
   ModelConditions c;
   c.SetSpecificForce(Eigen::Vector3d(0.6, 0, 0.8));
   EXPECT_NEAR(Drift_deg_h(bias, c), 5 + 30 * 0.8 - 4 * 0.6 + 2 * 0.48, 1e-12);
+}
+
+// ---- The saturation check (calib/saturation.h), on hand-made series. ----
+
+// A station at +300 deg/s clipped at 299.5 (every sample the one value), a
+// rest station and a -300 one clipped at -299.5, 100 Hz.
+struct Series {
+  std::vector<double> t, v;
+  std::vector<std::string> label;
+  void Add(const std::string& id, int n, const std::function<double(int)>& value) {
+    for (int k = 0; k < n; ++k) {
+      t.push_back(0.01 * static_cast<double>(t.size()));
+      v.push_back(value(k));
+      label.push_back(id);
+    }
+  }
+};
+
+// A little noise of a known pattern (deterministic), +-0.02 deg/s.
+double Wiggle(int k) { return 0.02 * std::sin(0.7 * k + 0.3 * k * k); }
+
+TEST(Saturation, AClippedStationIsNamedWithItsTimesAndCount) {
+  Series s;
+  s.Add("rest", 500, [](int k) { return Wiggle(k); });
+  s.Add("x-sf+300", 600, [](int k) { return std::min(299.5, 300.0 + Wiggle(k)); });
+  s.Add("x-sf-300", 400, [](int k) { return std::max(-299.5, -300.0 + Wiggle(k)); });
+  const auto runs = FindSaturation({"rate_x_deg_s"}, s.t, s.v, s.label);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].label, "x-sf+300");
+  EXPECT_EQ(runs[0].kind, SaturationKind::kAtExtreme);
+  EXPECT_EQ(runs[0].value, 299.5);
+  EXPECT_EQ(runs[0].samples, 600);
+  EXPECT_DOUBLE_EQ(runs[0].t0_s, 5.0);   // the 501st sample at 100 Hz
+  EXPECT_DOUBLE_EQ(runs[0].t1_s, 10.99);
+  EXPECT_EQ(runs[1].label, "x-sf-300");
+  EXPECT_EQ(runs[1].value, -299.5);
+  EXPECT_EQ(runs[1].samples, 400);
+  EXPECT_EQ(SaturationNote(runs[0]),
+            "rate_x_deg_s saturated at 299.5 deg/s in station x-sf+300 from 5.0 s to 11.0 s (600 samples)");
+}
+
+// Half the samples clipped (the rate at the limit, noise either side): no
+// long run, but a pile-up at the extreme, so it is named with its count.
+TEST(Saturation, APartlyClippedStationPilesUpAtTheExtreme) {
+  Series s;
+  s.Add("rest", 300, [](int k) { return Wiggle(k); });
+  s.Add("hi", 400, [](int k) { return std::min(299.5, 299.5 + (k % 2 ? 0.01 : -0.01) * (1 + k % 3)); });
+  const auto runs = FindSaturation({"rate_x_deg_s"}, s.t, s.v, s.label);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].label, "hi");
+  EXPECT_EQ(runs[0].samples, 200 + 0);  // the odd k (the even ones are below the clip)
+}
+
+// A quantized MEMS output (LSB 0.0625 deg/s, white noise of half an LSB):
+// long runs of one code everywhere, and tens of samples at the top code,
+// but its extremes are a thinning tail, so nothing is named; nor a code
+// held for a whole station in the middle of the range.
+TEST(Saturation, AQuantizedOutputDoesNotFire) {
+  const double lsb = 0.0625;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.5 * lsb);
+  auto quantized = [&](double rate, int) { return lsb * std::round((rate + noise(rng)) / lsb); };
+  Series s;
+  s.Add("rest", 2000, [&](int k) { return quantized(0.0, k); });
+  s.Add("top", 20000, [&](int k) { return quantized(100.0, k); });
+  s.Add("bottom", 20000, [&](int k) { return quantized(-100.0, k); });
+  EXPECT_TRUE(FindSaturation({"rate_x_deg_s"}, s.t, s.v, s.label).empty());
+  // The test has teeth: the top code holds tens of samples, and the same
+  // series clipped at its station's middle code (the rate at the limit) is
+  // named.
+  const double top = *std::max_element(s.v.begin(), s.v.end());
+  EXPECT_GE(std::count(s.v.begin(), s.v.end(), top), kSaturationMinSamples);
+  for (double& v : s.v) v = std::min(v, 100.0);
+  const auto clipped = FindSaturation({"rate_x_deg_s"}, s.t, s.v, s.label);
+  ASSERT_EQ(clipped.size(), 1u);
+  EXPECT_EQ(clipped[0].label, "top");
+  EXPECT_EQ(clipped[0].value, 100.0);
+  // A coarse code held for a whole rest station in the middle: no extreme.
+  Series flat;
+  flat.Add("lo", 300, [&](int k) { return -50.0 + Wiggle(k); });
+  flat.Add("rest", 3000, [](int) { return 0.0625; });
+  flat.Add("hi", 300, [&](int k) { return 50.0 + Wiggle(k); });
+  EXPECT_TRUE(FindSaturation({"rate_x_deg_s"}, flat.t, flat.v, flat.label).empty());
+  // Nine samples at the extreme: under kSaturationMinSamples, chance.
+  Series few;
+  few.Add("a", 100, [](int k) { return k < 9 ? 5.0 : Wiggle(k); });
+  EXPECT_TRUE(FindSaturation({"rate_x_deg_s"}, few.t, few.v, few.label).empty());
+  few.Add("b", 1, [](int) { return 5.0; });  // the tenth
+  EXPECT_EQ(FindSaturation({"rate_x_deg_s"}, few.t, few.v, few.label).size(), 2u);
+  // One value only is constant data, not a clip.
+  Series constant;
+  constant.Add("a", 100, [](int) { return 1.0; });
+  EXPECT_TRUE(FindSaturation({"rate_x_deg_s"}, constant.t, constant.v, constant.label).empty());
+}
+
+// With a full scale, samples at or beyond 99% of it are named (here in a
+// deg/h column: 297 deg/s is 1069200 deg/h).
+TEST(Saturation, NearTheFullScaleInTheColumnsUnit) {
+  Series s;
+  s.Add("rest", 100, [](int k) { return 3600 * Wiggle(k); });
+  s.Add("hi", 100, [](int k) { return 3600 * (296.99 + (k == 40 ? 0.5 : 0.0) + (k == 60 ? 0.02 : 0.0)); });
+  const SaturationColumn deg_h{"rate_deg_h", "deg/h", 1.0 / 3600};
+  EXPECT_TRUE(FindSaturation(deg_h, s.t, s.v, s.label).empty());  // no full scale given
+  EXPECT_TRUE(FindSaturation(deg_h, s.t, s.v, s.label, 400.0).empty());
+  const auto runs = FindSaturation(deg_h, s.t, s.v, s.label, 300.0);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].kind, SaturationKind::kNearFullScale);
+  EXPECT_EQ(runs[0].samples, 2);
+  EXPECT_DOUBLE_EQ(runs[0].t0_s, 1.40);
+  EXPECT_DOUBLE_EQ(runs[0].t1_s, 1.60);
+  EXPECT_EQ(SaturationNote(runs[0]),
+            "rate_deg_h reaches 1.07096e+06 deg/h, at or beyond 99% of its full scale 1.08e+06 deg/h, in station hi "
+            "from 1.4 s to 1.6 s (2 samples)");
+}
+
+// Streaming gives what the series gives, whatever max it met first; a new
+// max forgets the runs at the old one.
+TEST(Saturation, StreamedAsASeries) {
+  SaturationScan scan({"rate_y_deg_s"});
+  for (int k = 0; k < 20; ++k) scan.Add(0.01 * k, 10.0, "a");  // a max, later passed
+  for (int k = 0; k < 30; ++k) scan.Add(1 + 0.01 * k, -1.0 + Wiggle(k), "b");
+  for (int k = 0; k < 25; ++k) scan.Add(2 + 0.01 * k, 11.0, "c");  // 25 at 11 outnumber 20 at 10
+  const auto runs = scan.Finish();
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].label, "c");
+  EXPECT_EQ(runs[0].samples, 25);
+  EXPECT_EQ(runs[0].value, 11.0);
+}
+
+// ---- The time column's unit (calib/time_checks.h). ----
+
+TEST(TimeUnit, MillisecondsUnderASecondsHeaderAreNamed) {
+  EXPECT_EQ(LikelyTimeUnit(10.0, 100.0), "ms");
+  EXPECT_EQ(LikelyTimeUnit(1000.0, 1000.0 / 1000.0 * 1.0), "ms");  // 1 Hz at 1000 ms
+  EXPECT_EQ(LikelyTimeUnit(1.0, 1000.0), "ms");                    // 1 kHz: 1 ms a row
+  EXPECT_EQ(LikelyTimeUnit(1e4, 100.0), "us");
+  EXPECT_EQ(LikelyTimeUnit(0.01, 100.0), "");
+  EXPECT_EQ(LikelyTimeUnit(0.02, 100.0), "");   // a rate of half the plan's: another check names it
+  EXPECT_EQ(LikelyTimeUnit(1e-5, 100.0, 1e3), "s");  // seconds under time_ms: steps of 0.01 "ms"
+  // The check: the median of the first steps, a gap among them ignored.
+  testing::ExpectError([] {
+    TimeUnitCheck c("d.csv", "time_s", 100.0);
+    for (int k = 0; k < 40; ++k) c.Add(10.0 * k + (k > 3 ? 5000.0 : 0.0), 2 + k);
+  }, "d.csv", 2 + kTimeUnitSteps,
+     "time_s rises by 10 per sample where the plan's 100 Hz gives 0.01 s: the column holds milliseconds (ms), not "
+     "seconds");
+  TimeUnitCheck ok("d.csv", "time_s", 100.0);
+  for (int k = 0; k < 40; ++k) ok.Add(0.01 * k + (k == 5 ? 20.0 : 0.0), 2 + k);
+  ok.Finish();
+  // Short data is checked at Finish.
+  TimeUnitCheck shorter("d.csv", "time_s", 1000.0);
+  for (int k = 0; k < 4; ++k) shorter.Add(1.0 * k, 2 + k);
+  testing::ExpectError([&] { shorter.Finish(); }, "d.csv", 5, "time_s rises by 1 per sample where the plan's 1000 Hz gives 0.001 s");
 }
 
 }  // namespace
