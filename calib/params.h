@@ -132,7 +132,7 @@ inline constexpr std::array<NumberRange, 27> kInputRanges = {{
     {"sample_rate_hz", 0, 1e6, true, "Hz"},
     {"temperature_C", -273.15, 500, false, "degC"},
     {"temp_ramp_C_per_min", -200, 200, false, "degC/min"},
-    {"duration_s", 0, 1e7, true, "s"},
+    {"duration_s", 0, 1e15, true, "s"},  // long ones are refused by the samples they cost (CheckPlanSize)
     {"settle_s", 0, 1e6, false, "s"},
     {"table_rate_deg_s", -1e5, 1e5, false, "deg/s"},
     {"angle_deg", -1e5, 1e5, false, "deg"},

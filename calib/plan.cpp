@@ -132,21 +132,6 @@ void CheckPlanSize(const Plan& plan, double max_samples) {
                   size.largest_station + "', holds " + b + ")");
 }
 
-std::string TimeUnitSlip(double step_s, double sample_rate_hz, const std::string& column) {
-  const double ratio = step_s * sample_rate_hz;  // 1 when the units agree
-  struct Unit {
-    double factor;
-    const char* name;
-  };
-  for (const Unit u : {Unit{1e3, "milliseconds"}, Unit{1e6, "microseconds"}, Unit{1e9, "nanoseconds"}}) {
-    if (!(std::abs(ratio / u.factor - 1) < 0.1)) continue;
-    return "the " + column + " column rises by " + MessageNumber(step_s) + " per sample where " +
-           MessageNumber(sample_rate_hz) + " Hz gives " + MessageNumber(1 / sample_rate_hz) + " s: " + u.name +
-           " under a " + column + " header? (divide by " + MessageNumber(u.factor) + ")";
-  }
-  return "";
-}
-
 std::string DirectionName(const Eigen::Vector3d& v) {
   for (const char* name : {"up", "down", "east", "west", "north", "south"})
     if ((*DirectionInL(name) - v).norm() < 1e-12) return name;

@@ -127,14 +127,6 @@ inline constexpr double kDefaultMaxSamples = 2e9;
 // 2e+09"), when the plan holds more than max_samples.
 void CheckPlanSize(const Plan& plan, double max_samples);
 
-// A time column in another unit than its header says: "" when a step of
-// step_s between samples fits the sample rate, else why it looks like
-// milliseconds (about 1000 times the plan's interval), microseconds or
-// nanoseconds ("the time_s column rises by 10 per sample where 100 Hz gives
-// 0.01 s: milliseconds under a time_s header?"). Within 10% of the factor:
-// a jittery clock still matches, a plan at another rate does not.
-std::string TimeUnitSlip(double step_s, double sample_rate_hz, const std::string& column = "time_s");
-
 // Name of a unit vector of L (up, down, east, west, north, south), or "".
 std::string DirectionName(const Eigen::Vector3d& v_L);
 

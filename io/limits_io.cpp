@@ -50,7 +50,7 @@ void ReadBounds(const YAML::Node& b, const std::string& what, const NumberRange&
 void CheckCanPass(const Limit& lim, const std::string& what, const NumberRange& q, const std::string& path) {
   const double lo = std::max(lim.lo, q.min), hi = std::min(lim.hi, q.max);
   if (lo < hi) return;
-  const std::string why = lim.lo >= lim.hi ? "the interval holds no value"
+  const std::string why = lim.lo >= lim.hi ? "the interval is empty"
                                            : "'" + lim.key + "' lies in " + RangeText(q) + ", so no value can pass";
   throw Error(path, lim.line, what + " (" + lim.text + "): " + why);
 }

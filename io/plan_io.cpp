@@ -221,12 +221,14 @@ Plan ReadPlan(const std::string& path, double max_samples) {
   if (!stations || !stations.IsSequence() || stations.size() == 0)
     throw Error(path, LineOf(stations), "'stations' must be a non-empty list");
   std::set<std::string> ids;
+  Plan sized = plan;  // its stations not yet counted in int64 samples, which could overflow
   for (const auto& sn : stations) {
-    Station st = ReadStation(sn, plan, offset_m, path);
+    sized.stations.push_back(ReadStation(sn, plan, offset_m, path));
+    const Station& st = sized.stations.back();
     if (!ids.insert(st.id).second) throw Error(path, st.line, "duplicate station id '" + st.id + "'");
-    plan.Append(std::move(st));
   }
-  CheckPlanSize(plan, max_samples);
+  CheckPlanSize(sized, max_samples);
+  for (Station& st : sized.stations) plan.Append(std::move(st));
   return plan;
 }
 

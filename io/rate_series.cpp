@@ -365,6 +365,20 @@ void SetUnit(OutputKind kind, RateSeries* s) {
   }
 }
 
+// Milliseconds under a time_s header, without a plan to say the rate
+// (calib/time_checks.h is the check where a plan gives one): whole-number
+// times rising by a whole 2 to 1000 a sample are a 1 to 500 Hz gyro's ms
+// stamps, not a gyro sampled every 2 to 1000 s (an Allan analysis of such a
+// record has no short taus at all).
+void CheckNotMilliseconds(const std::string& path, const Run& run, double tau0_s) {
+  const auto whole = [](double x) { return std::abs(x - std::round(x)) < 1e-9 * std::max(1.0, std::abs(x)); };
+  if (!(tau0_s >= 2 && tau0_s <= 1000) || !whole(tau0_s) || !whole(run.t_first) || !whole(run.t_last)) return;
+  throw Error(path, static_cast<int>(run.first_line),
+              "time_s rises by " + MessageNumber(tau0_s) + " per sample, in whole numbers: milliseconds under a "
+              "time_s header (a " + MessageNumber(1000 / tau0_s) + " Hz gyro)? Divide time_s by 1000 (or import "
+              "the log with --columns time_ms=...)");
+}
+
 }  // namespace
 
 RateSeries ReadRateSeries(const std::string& path, const std::optional<std::string>& station,
@@ -406,6 +420,7 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
     s.size_ = static_cast<size_t>(chosen.count);
     s.tau0_s = (chosen.t_last - chosen.t_first) / (chosen.count - 1);
   }
+  CheckNotMilliseconds(path, chosen, s.tau0_s);
   FinishSeries(cols.output_kind, S0_arcsec_per_pulse, s.storage_.data() + s.begin_, s.size_, &s.tau0_s);
   return s;
 }

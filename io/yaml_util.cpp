@@ -49,7 +49,7 @@ void CheckMapsOnce(const YAML::Node& node, const std::string& path, std::unorder
       const auto [at, fresh] = line_of_key.emplace(kv.first.Scalar(), LineOf(kv.first));
       if (!fresh)
         throw Error(path, LineOf(kv.first),
-                    "duplicate key " + QuotedField(kv.first.Scalar()) + " (lines " + std::to_string(at->second) +
+                    "key " + QuotedField(kv.first.Scalar()) + " given twice (lines " + std::to_string(at->second) +
                         " and " + std::to_string(LineOf(kv.first)) + "): which one is meant?");
     }
     CheckMapsOnce(kv.second, path, seen);

@@ -15,6 +15,7 @@
 #include "io/csv.h"
 #include "io/limits_io.h"
 #include "io/plan_io.h"
+#include "io/rate_series.h"
 #include "io/raw_log.h"
 #include "io/spec_io.h"
 #include "io/triad_spec_io.h"
@@ -48,37 +49,37 @@ std::string PlanText(const std::string& station_extra = "", const std::string& t
 TEST(StrictReaders, PlanKeyGivenTwiceNamesBothLines) {
   TempDir dir;
   const std::string path = dir.Write("p.yaml", PlanText("", "sample_rate_hz: 200\n"));
-  ExpectError([&] { ReadPlan(path); }, path, 4, "duplicate key 'sample_rate_hz' (lines 3 and 4)");
+  ExpectError([&] { ReadPlan(path); }, path, 4, "key 'sample_rate_hz' given twice (lines 3 and 4)");
 }
 
 TEST(StrictReaders, StationKeyGivenTwiceNamesBothLines) {
   TempDir dir;
   const std::string path = dir.Write("p.yaml", PlanText("    duration_s: 50\n"));
-  ExpectError([&] { ReadPlan(path); }, path, 8, "duplicate key 'duration_s' (lines 7 and 8)");
+  ExpectError([&] { ReadPlan(path); }, path, 8, "key 'duration_s' given twice (lines 7 and 8)");
 }
 
 TEST(StrictReaders, SpecParameterGivenTwiceNamesBothLines) {
   TempDir dir;
   const std::string path =
       dir.Write("s.yaml", "gyrocal_spec: 1\nparameters:\n  bias_deg_h: 1\n  eps_K_ppm: 3\n  bias_deg_h: 2\n");
-  ExpectError([&] { ReadSpec(path); }, path, 5, "duplicate key 'bias_deg_h' (lines 3 and 5)");
+  ExpectError([&] { ReadSpec(path); }, path, 5, "key 'bias_deg_h' given twice (lines 3 and 5)");
 }
 
 TEST(StrictReaders, JsonSpecKeyGivenTwiceIsRefused) {
   TempDir dir;
   const std::string path = dir.Write("s.json", "{\"gyrocal_spec\": 1,\n \"T_ref_C\": 25,\n \"T_ref_C\": 30}\n");
-  ExpectError([&] { ReadSpec(path); }, path, 3, "duplicate key 'T_ref_C' (lines 2 and 3)");
+  ExpectError([&] { ReadSpec(path); }, path, 3, "key 'T_ref_C' given twice (lines 2 and 3)");
 }
 
 TEST(StrictReaders, LimitsAndTriadKeysGivenTwiceAreRefused) {
   TempDir dir;
   const std::string limits =
       dir.Write("l.yaml", "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: 5}\n  bias_deg_h: {max_abs: 9}\n");
-  ExpectError([&] { ReadLimits(limits); }, limits, 4, "duplicate key 'bias_deg_h' (lines 3 and 4)");
+  ExpectError([&] { ReadLimits(limits); }, limits, 4, "key 'bias_deg_h' given twice (lines 3 and 4)");
   const std::string triad = dir.Write(
       "t.yaml",
       "gyrocal_spec: 1\nsensor: triad\naxes:\n  x: {parameters: {bias_deg_h: 1}}\n  y: {}\n  z: {}\n  x: {}\n");
-  ExpectError([&] { ReadTriadSpec(triad); }, triad, 7, "duplicate key 'x' (lines 4 and 7)");
+  ExpectError([&] { ReadTriadSpec(triad); }, triad, 7, "key 'x' given twice (lines 4 and 7)");
 }
 
 TEST(StrictReaders, AnAliasIsNotAKeyGivenTwice) {
@@ -148,7 +149,10 @@ TEST(StrictReaders, PlanNumbersOutsideTheirRangeNameKeyValueAndRange) {
   EXPECT_NO_THROW(ReadPlan(dir.Write("p.yaml", PlanText())));
   const std::string big = dir.Write("p.yaml", "gyrocal_plan: 1\nsite: {latitude_deg: 48}\nsample_rate_hz: 100\n"
                                               "stations:\n  - {id: a, mount: {IRA: up, IRX: east}, duration_s: 1e12}\n");
-  ExpectError([&] { ReadPlan(big); }, big, 5, "'duration_s' must lie in (0, 1e+07] s, not '1e12'");
+  ExpectError([&] { ReadPlan(big); }, big, 0, "this plan holds 1e+14 samples, about 800 TB; more than --max-samples 2e+09");
+  const std::string huge = dir.Write("p.yaml", "gyrocal_plan: 1\nsite: {latitude_deg: 48}\nsample_rate_hz: 100\n"
+                                               "stations:\n  - {id: a, mount: {IRA: up, IRX: east}, duration_s: 1e300}\n");
+  ExpectError([&] { ReadPlan(huge); }, huge, 5, "'duration_s' must lie in (0, 1e+15] s, not '1e300'");
 }
 
 TEST(StrictReaders, SpecNumbersOutsideTheirRangeAreRefused) {
@@ -225,10 +229,10 @@ TEST(StrictReaders, LimitThatCanNeverPassIsRefused) {
       {"B_deg_h: {max: -0.6}", "limit on 'B_deg_h' (x <= -0.6): 'B_deg_h' lies in [0, 100000] deg/h"},
       {"nonlinearity_ppm: {max: 0}", "'nonlinearity_ppm' lies in [0, 1e+06] ppm, so no value can pass"},
       {"x.N_deg_rt_h: {max: 0}", "'x.N_deg_rt_h' lies in [0, 1000]"},
-      {"bias_deg_h: {min: 5, max: 1}", "limit on 'bias_deg_h' (5 <= x <= 1): the interval holds no value"},
-      {"bias_deg_h: {max_abs: 0}", "limit on 'bias_deg_h' (|x| <= 0): the interval holds no value"},
-      {"bias_deg_h: {max_abs: -1}", "limit on 'bias_deg_h' (|x| <= -1): the interval holds no value"},
-      {"bias_deg_h: {range: [3, 3]}", "limit on 'bias_deg_h' (3 <= x <= 3): the interval holds no value"},
+      {"bias_deg_h: {min: 5, max: 1}", "limit on 'bias_deg_h' (5 <= x <= 1): the interval is empty"},
+      {"bias_deg_h: {max_abs: 0}", "limit on 'bias_deg_h' (|x| <= 0): the interval is empty"},
+      {"bias_deg_h: {max_abs: -1}", "limit on 'bias_deg_h' (|x| <= -1): the interval is empty"},
+      {"bias_deg_h: {range: [3, 3]}", "limit on 'bias_deg_h' (3 <= x <= 3): the interval is empty"},
       {"bias_deg_h: {max_abs: 1e300}", "limit on 'bias_deg_h' max_abs must lie in [-100000, 100000] deg/h, not '1e300'"},
       {"bias_deg_h: {max_abs: 1}\ndecision: {coverage_k: 1e6}", "'decision.coverage_k' must lie in [0, 10], not '1e6'"},
   };
@@ -255,7 +259,7 @@ TEST(StrictReaders, MountNamingOneDirectionTwiceNamesTheStation) {
   std::string twice = PlanText();
   twice.replace(twice.find("{IRA: up, IRX: east}"), 20, "{IRA: up, IRA: east}");
   const std::string path2 = dir.Write("p.yaml", twice);
-  ExpectError([&] { ReadPlan(path2); }, path2, 6, "duplicate key 'IRA' (lines 6 and 6)");
+  ExpectError([&] { ReadPlan(path2); }, path2, 6, "key 'IRA' given twice (lines 6 and 6)");
 }
 
 TEST(StrictReaders, StationIdOutsideTheSafeCharactersIsRefused) {
@@ -299,14 +303,21 @@ TEST(StrictReaders, RawLogWithByteOrderMarkIsRead) {
   EXPECT_EQ(log.rows, 3);
 }
 
-TEST(StrictReaders, TimeInMillisecondsUnderTimeSecondsIsNamed) {
-  EXPECT_EQ(TimeUnitSlip(10, 100),
-            "the time_s column rises by 10 per sample where 100 Hz gives 0.01 s: milliseconds under a time_s "
-            "header? (divide by 1000)");
-  EXPECT_NE(TimeUnitSlip(1.05e4, 100).find("microseconds"), std::string::npos);
-  EXPECT_EQ(TimeUnitSlip(0.01, 100), "");
-  EXPECT_EQ(TimeUnitSlip(10, 0.1), "");   // a 0.1 Hz log
-  EXPECT_EQ(TimeUnitSlip(12, 100), "");   // 1200 times: not a unit
+// Without a plan (allan), whole-number times rising by 10 a sample are a
+// 100 Hz gyro's milliseconds; a 1 Hz record with whole seconds is not.
+TEST(StrictReaders, RateSeriesRefusesMillisecondsUnderTimeSeconds) {
+  TempDir dir;
+  std::string ms = "time_s,rate_deg_h\n", s1 = ms, fine = ms;
+  for (int i = 0; i < 50; ++i) {
+    ms += std::to_string(10 * i) + "," + std::to_string(i % 3) + "\n";
+    s1 += std::to_string(i) + "," + std::to_string(i % 3) + "\n";
+    fine += std::to_string(0.01 * i) + "," + std::to_string(i % 3) + "\n";
+  }
+  const std::string path = dir.Write("ms.csv", ms);
+  ExpectError([&] { ReadRateSeries(path, std::nullopt, std::nullopt); }, path, 2,
+              "time_s rises by 10 per sample, in whole numbers: milliseconds under a time_s header (a 100 Hz gyro)?");
+  EXPECT_EQ(ReadRateSeries(dir.Write("s.csv", s1), std::nullopt, std::nullopt).tau0_s, 1.0);
+  EXPECT_EQ(ReadRateSeries(dir.Write("f.csv", fine), std::nullopt, std::nullopt).tau0_s, 0.01);
 }
 
 // ---- 7. Plan size -----------------------------------------------------------
