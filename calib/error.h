@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace gyrocal {
 
@@ -28,12 +29,40 @@ class Error : public std::runtime_error {
       if (line > 0) s += ":" + std::to_string(line);
       s += ": ";
     }
-    return s + what;
+    return s + Capped(what);
+  }
+  // A message is never longer than a screenful: a 5 MB field quoted whole
+  // must not fill the terminal (readers quote fields with QuotedField).
+  static std::string Capped(const std::string& what) {
+    constexpr size_t kMax = 2000;
+    if (what.size() <= kMax) return what;
+    return what.substr(0, kMax) + "... (" + std::to_string(what.size()) + " characters in all)";
   }
   std::string file_;
   int line_;
   std::string what_;
 };
+
+// A field of the input as a message quotes it: at most 80 characters, then
+// its length, with control characters shown as \n, \r, \t or \xNN.
+inline std::string QuotedField(std::string_view field) {
+  constexpr size_t kMax = 80;
+  std::string s = "'";
+  for (size_t i = 0; i < field.size() && i < kMax; ++i) {
+    const unsigned char c = static_cast<unsigned char>(field[i]);
+    if (c == '\n') s += "\\n";
+    else if (c == '\r') s += "\\r";
+    else if (c == '\t') s += "\\t";
+    else if (c < 0x20 || c == 0x7f) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02x", c);
+      s += b;
+    } else s += static_cast<char>(c);
+  }
+  s += "'";
+  if (field.size() > kMax) s += " (cut; " + std::to_string(field.size()) + " characters)";
+  return s;
+}
 
 // A number as a message shows it: six significant digits at most, so a step
 // of 0.10000000000000142 s reads 0.1 s.

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
@@ -13,7 +14,9 @@
 #include "calib/error.h"
 #include "calib/plan.h"
 #include "calib/observations.h"
+#include "io/atomic_file.h"
 #include "io/number.h"
+#include "io/plan_io.h"
 #include "io/spec_io.h"
 
 namespace gyrocal::cli {
@@ -22,13 +25,58 @@ bool ParseOptions(int argc, char** argv, const std::string& usage, const po::opt
                   po::variables_map* vm) {
   po::options_description all(desc);
   all.add_options()("help,h", "show this help");
+  if (desc.find_nothrow("plan", false))
+    all.add_options()("max-samples", po::value<double>(&PlanMaxSamples())->default_value(kDefaultMaxSamples, "2e9"),
+                      "refuse a plan that implies more samples than this (its memory and time)");
   po::store(po::command_line_parser(argc, argv).options(all).run(), *vm);
   if (vm->count("help")) {
     std::cout << "usage: " << usage << "\n\n" << all << "\n";
     return false;
   }
   po::notify(*vm);
+  RefuseOutputsThatAreInputs(NamedPaths(*vm, {"out", "report", "plot", "spec-out"}),
+                             NamedPaths(*vm, {"plan", "data", "in", "spec", "limits", "nominal", "reference", "allan"}));
   return true;
+}
+
+std::vector<NamedPath> NamedPaths(const po::variables_map& vm, const std::vector<std::string>& names) {
+  std::vector<NamedPath> paths;
+  for (const std::string& name : names) {
+    if (!vm.count(name)) continue;
+    const boost::any& v = vm[name].value();
+    if (const auto* one = boost::any_cast<std::string>(&v)) paths.push_back({"--" + name, *one});
+    if (const auto* many = boost::any_cast<std::vector<std::string>>(&v))
+      for (const std::string& p : *many) paths.push_back({"--" + name, p});
+  }
+  return paths;
+}
+
+double& PlanMaxSamples() {
+  static double max_samples = kDefaultMaxSamples;
+  return max_samples;
+}
+
+Plan ReadCommandPlan(const std::string& path) { return ReadPlan(path, PlanMaxSamples()); }
+
+namespace {
+std::vector<std::string>& WrittenLines() {
+  static std::vector<std::string> lines;
+  return lines;
+}
+}  // namespace
+
+void SayWritten(const char* format, ...) {
+  char buf[4096];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buf, sizeof buf, format, args);
+  va_end(args);
+  WrittenLines().push_back(buf);
+}
+
+void PrintWritten() {
+  for (const std::string& line : WrittenLines()) std::fputs(line.c_str(), stderr);
+  WrittenLines().clear();
 }
 
 void TermOptions::AddTo(po::options_description* desc) {

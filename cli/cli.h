@@ -9,9 +9,11 @@
 #include <vector>
 
 #include "calib/params.h"
+#include "calib/plan.h"
 #include "calib/spec.h"
 #include "estimators/allan.h"
 #include "estimators/fit.h"
+#include "io/atomic_file.h"
 
 namespace gyrocal {
 struct Plan;
@@ -23,9 +25,25 @@ namespace gyrocal::cli {
 namespace po = boost::program_options;
 
 // Parses argv into vm; prints help and returns false for --help. Throws
-// po::error for bad usage (main turns it into exit 2).
+// po::error for bad usage (main turns it into exit 2), and Error when an
+// output (--out, --report, --plot, --spec-out) is the same file as an input
+// or as another output: before any work, nothing written.
 bool ParseOptions(int argc, char** argv, const std::string& usage, const po::options_description& desc,
                   po::variables_map* vm);
+
+// The files the named options give (each a string or a list of strings).
+std::vector<NamedPath> NamedPaths(const po::variables_map& vm, const std::vector<std::string>& names);
+
+// The plan a command reads, refused past --max-samples (default 2e9): a plan
+// whose samples are out of proportion is refused at once, naming its station.
+double& PlanMaxSamples();
+Plan ReadCommandPlan(const std::string& path);
+
+// "gyrocal: wrote ..." lines, printed by main once the run's outputs are all
+// in place (io/atomic_file.h OutputTransaction), never for an output that a
+// later failure kept out.
+void SayWritten(const char* format, ...) __attribute__((format(printf, 1, 2)));
+void PrintWritten();
 
 // "gyrocal <cmd>" provenance line for output headers.
 // left_out: options (with their values) that do not change the result and

@@ -66,12 +66,13 @@ int RunAllan(int argc, char** argv) {
   WriteFileAtomic(out_path, AllanTableText(a.adev, series.unit));
   if (!spec_out.empty()) WriteFileAtomic(spec_out, spec_text);
   const std::string title = "Allan deviation: " + data_path + (station.empty() ? "" : " / " + station);
+  // A plot asked for and not drawn fails the run: its outputs come together or not at all.
   if (!plot_path.empty() && !PlotAllan(a.adev, series.to_deg_h, a.fit, title, plot_path, &why))
-    std::fprintf(stderr, "gyrocal: %s\n", why.c_str());
+    throw Error(plot_path, 0, why + "; nothing written");
   std::fputs(NoiseTermTable(a.fit).c_str(), stdout);
   std::printf("%s\n", FittedRangeText(a.fit).c_str());
   std::fputs(NoiseModelCheckTable(a.check).c_str(), stdout);
-  std::fprintf(stderr, "gyrocal: wrote %s (%zu taus, tau0 = %g s, %lld samples)\n", out_path.c_str(), a.adev.size(),
+  SayWritten("gyrocal: wrote %s (%zu taus, tau0 = %g s, %lld samples)\n", out_path.c_str(), a.adev.size(),
                series.tau0_s, static_cast<long long>(a.samples));
   return 0;
 }

@@ -62,11 +62,11 @@ int RunCompensate(int argc, char** argv) {
   if (IsImuSpecFile(spec_path)) return CompensateImuAndWrite(spec_path, data_path, out_path);
   std::optional<Plan> plan;
   if (IsTriadSpecFile(spec_path)) {
-    if (!plan_path.empty()) plan = ReadPlan(plan_path);
+    if (!plan_path.empty()) plan = ReadCommandPlan(plan_path);
     return CompensateTriadAndWrite(spec_path, data_path, out_path, plan ? &*plan : nullptr, ProvenanceLine(argc, argv));
   }
   const Spec spec = ReadSpec(spec_path);
-  if (!plan_path.empty()) plan = ReadPlan(plan_path);
+  if (!plan_path.empty()) plan = ReadCommandPlan(plan_path);
   if (plan) {
     for (const auto& st : plan->stations) {
       options.known_stations.push_back(st.id);
@@ -82,7 +82,7 @@ int RunCompensate(int argc, char** argv) {
     std::fprintf(stderr, "gyrocal: note: %s has no temp_C column: compensated at T_ref = %g C, dT/dt = 0\n",
                  data_path.c_str(), spec.T_ref_C);
   PrintSummary(spec, plan ? &*plan : nullptr, summary);
-  std::fprintf(stderr, "gyrocal: wrote %s: %lld rows\n", out_path.c_str(), static_cast<long long>(summary.rows));
+  SayWritten("gyrocal: wrote %s: %lld rows\n", out_path.c_str(), static_cast<long long>(summary.rows));
   return 0;
 }
 

@@ -40,7 +40,7 @@ int RunExport(int argc, char** argv) {
   WriteFileAtomic(out_path, IsTriadSpecFile(spec_path)
                                 ? ExportTriadSpec(ReadTriadSpec(spec_path), spec_path, format, options)
                                 : ExportSpec(ReadSpec(spec_path), spec_path, format, options));
-  std::fprintf(stderr, "gyrocal: wrote %s\n", out_path.c_str());
+  SayWritten("gyrocal: wrote %s\n", out_path.c_str());
   return 0;
 }
 

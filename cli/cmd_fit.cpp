@@ -51,9 +51,9 @@ int RunFit(int argc, char** argv) {
   options.loss = ParseLoss(loss);
   const SpecFormat spec_format = format == "json" ? SpecFormat::kJson : SpecFormat::kYaml;
   if (IsImuPlanFile(plan_path))  // sensor: imu, without a table
-    return FitImuAndWrite({plan_path, data_paths.front(), out_path, spec_format, model, serial,
+    return FitImuAndWrite({plan_path, data_paths, out_path, spec_format, model, serial,
                            ProvenanceLine(argc, argv), !vm["all-terms"].as<bool>(), plot});
-  const Plan plan = ReadPlan(plan_path);  // a triad's (sensor: triad) goes to triad_commands.h below
+  const Plan plan = ReadCommandPlan(plan_path);  // a triad's (sensor: triad) goes to triad_commands.h below
   options.terms = term_options.Merged(plan);
   options.select_terms = !vm["all-terms"].as<bool>();
   data_options.ApplyTo(plan, &obs_options);
@@ -82,7 +82,7 @@ int RunFit(int argc, char** argv) {
   std::fputs(ParameterTable(spec, reference ? &*reference : nullptr).c_str(), stdout);
   std::fputs(FitSummaryText(campaign, options).c_str(), stdout);
   PrintNotes(spec.fit->notes);
-  std::fprintf(stderr, "gyrocal: wrote %s\n", out_path.c_str());
+  SayWritten("gyrocal: wrote %s\n", out_path.c_str());
   return 0;
 }
 

@@ -8,6 +8,7 @@
 #include "calib/error.h"
 #include "cli.h"
 #include "io/atomic_file.h"
+#include "io/imu_io.h"
 #include "io/log_import.h"
 #include "io/plan_io.h"
 #include "io/raw_log.h"
@@ -40,12 +41,19 @@ int RunImport(int argc, char** argv) {
                     "[--decimal ,] [--skip-lines N] [--report R.md] [--plot S.svg]",
                     desc, &vm))
     return 0;
-  const Plan plan = ReadPlan(plan_path);
+  if (IsImuPlanFile(plan_path))
+    throw Error(plan_path, 0,
+                "an IMU session (sensor: imu) is not cut into stations by import: fit reads its log as it is "
+                "(gyrocal fit --plan " + plan_path + " --data LOG; docs/imu.md)");
+  const Plan plan = ReadCommandPlan(plan_path);
   std::vector<ColumnMapping> mapping = ParseColumnMap(columns);
   ApplyScales(scales, &mapping);
   const LogSyntax syntax = ParseLogSyntax(delimiter, decimal, skip_lines);
   if (plan.sensor == Sensor::kTriad) {  // one log of three gyro columns
     if (in_paths.size() != 1) throw Error("--in: a triad's import takes one log");
+    if (!report_path.empty() || !plot_path.empty())
+      throw Error(std::string(report_path.empty() ? "--plot" : "--report") +
+                  ": a triad's import writes its summary to the terminal only; nothing written");
     const TriadImportResult r = ImportTriadLog(plan, in_paths[0], mapping, syntax);
     WriteFileAtomic(out_path, TriadCanonicalCsv(plan, r, ProvenanceLine(argc, argv)));
     std::fputs(TriadImportSummaryText(plan, r).c_str(), stdout);
@@ -60,7 +68,7 @@ int RunImport(int argc, char** argv) {
   if (!report_path.empty()) WriteFileAtomic(report_path, md);
   if (!plot_path.empty()) WriteFileAtomic(plot_path, svg);
   std::fputs(ImportSummaryText(plan, result).c_str(), stdout);
-  std::fprintf(stderr, "gyrocal: wrote %s: %zu stations\n", out_path.c_str(), result.stations.size());
+  SayWritten("gyrocal: wrote %s: %zu stations\n", out_path.c_str(), result.stations.size());
   return 0;
 }
 

@@ -45,7 +45,7 @@ int RunPlan(int argc, char** argv) {
     std::fputs(ImuPlanCheckTable(CheckImuPlan(imu, ReadTriadOrGyroSpec(spec_path)), imu).c_str(), stdout);
     return 0;
   }
-  const Plan plan = ReadPlan(plan_path);
+  const Plan plan = ReadCommandPlan(plan_path);
   const TermSettings terms = term_options.Merged(plan);
   if (plan.sensor == Sensor::kSingle) {
     const PlanCheck check = CheckPlan(plan, ReadSpec(spec_path), obs_options, &terms);

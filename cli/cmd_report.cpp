@@ -25,7 +25,7 @@ int RunReport(int argc, char** argv) {
   WriteFileAtomic(out_path, IsTriadSpecFile(spec_path)
                                 ? TriadSheetHtml(ReadTriadSpec(spec_path), spec_path)
                                 : SpecSheetHtml(ReadSpec(spec_path), spec_path, table ? &*table : nullptr));
-  std::fprintf(stderr, "gyrocal: wrote %s\n", out_path.c_str());
+  SayWritten("gyrocal: wrote %s\n", out_path.c_str());
   return 0;
 }
 

@@ -34,7 +34,7 @@ int RunSimulate(int argc, char** argv) {
   if (!kind) throw Error("--output: unknown output column '" + output + "'");
   const bool triad_spec = IsTriadSpecFile(spec_path);
   const Spec spec = triad_spec ? Spec{} : ReadSpec(spec_path);
-  const Plan plan = ReadPlan(plan_path);
+  const Plan plan = ReadCommandPlan(plan_path);
   SimulateOptions options;
   options.seed = seed;
   options.output = *kind;
@@ -42,7 +42,7 @@ int RunSimulate(int argc, char** argv) {
   if (plan.sensor == Sensor::kTriad) {  // a triad's spec, or one gyro's spec for all three
     const TriadSpec triad = triad_spec ? ReadTriadSpec(spec_path) : SameGyroTriad(spec);
     SimulateTriadToCsv(triad, plan, options, out_path, ProvenanceLine(argc, argv) + " (seed " + std::to_string(seed) + ")");
-    std::fprintf(stderr, "gyrocal: wrote %s: %lld samples of 3 gyros in %zu stations\n", out_path.c_str(),
+    SayWritten("gyrocal: wrote %s: %lld samples of 3 gyros in %zu stations\n", out_path.c_str(),
                  static_cast<long long>(plan.TotalSamples()), plan.stations.size());
     return 0;
   }
@@ -57,7 +57,7 @@ int RunSimulate(int argc, char** argv) {
   }
   SimulateToCsv(spec, plan, options, out_path,
                 ProvenanceLine(argc, argv) + " (seed " + std::to_string(seed) + ")");
-  std::fprintf(stderr, "gyrocal: wrote %s: %lld samples in %zu stations\n", out_path.c_str(),
+  SayWritten("gyrocal: wrote %s: %lld samples in %zu stations\n", out_path.c_str(),
                static_cast<long long>(plan.TotalSamples()), plan.stations.size());
   return 0;
 }

@@ -3,13 +3,16 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "io/spec_io.h"
 
 namespace gyrocal::cli {
 
 struct ImuFitRequest {
-  std::string plan_path, data_path, out_path;
+  std::string plan_path;
+  std::vector<std::string> data_paths;  // one session: one log
+  std::string out_path;
   SpecFormat format = SpecFormat::kYaml;
   std::string model, serial, provenance;
   bool select_terms = true;

@@ -8,6 +8,7 @@
 #include "calib/error.h"
 #include "cli.h"
 #include "gyrocal/version.h"
+#include "io/atomic_file.h"
 
 namespace {
 
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
   // A file-size limit (ulimit -f) then makes a write fail with EFBIG, which
   // the atomic writer reports, instead of killing the process mid-file.
   std::signal(SIGXFSZ, SIG_IGN);
+  gyrocal::InstallOutputCleanup();  // Ctrl-C or kill leaves no temporary behind
   if (argc < 2) {
     PrintUsage(stderr);
     return 2;
@@ -56,7 +58,13 @@ int main(int argc, char** argv) {
   for (const auto& c : kCommands) {
     if (name != c.name) continue;
     try {
-      return c.run(argc - 1, argv + 1);
+      // A command's outputs are put in place together when it returns, and
+      // not at all when it throws.
+      gyrocal::OutputTransaction outputs;
+      const int code = c.run(argc - 1, argv + 1);
+      outputs.Commit();
+      gyrocal::cli::PrintWritten();
+      return code;
     } catch (const gyrocal::Error& e) {
       std::fprintf(stderr, "gyrocal: %s\n", e.what());
       return 2;

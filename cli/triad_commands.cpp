@@ -59,7 +59,7 @@ int FitTriadAndWrite(const TriadFitRequest& request, CampaignInputs in) {
     PrintNotes(notes);
   }
   std::fputs(TriadTermsTable(fit.spec).c_str(), stdout);
-  std::fprintf(stderr, "gyrocal: wrote %s\n", request.out_path.c_str());
+  SayWritten("gyrocal: wrote %s\n", request.out_path.c_str());
   return 0;
 }
 
@@ -74,7 +74,7 @@ int CompensateTriadAndWrite(const std::string& spec_path, const std::string& dat
   for (const Spec& s : spec.axes)
     if (s.Param("bias_Tdot_deg_h_per_C_min").value != 0.0)
       std::fprintf(stderr, "gyrocal: note: a triad is compensated at dT/dt = 0: the bias_Tdot term is not applied\n");
-  std::fprintf(stderr, "gyrocal: wrote %s: %lld rows, rates in unit axes\n", out_path.c_str(),
+  SayWritten("gyrocal: wrote %s: %lld rows, rates in unit axes\n", out_path.c_str(),
                static_cast<long long>(summary.rows));
   return 0;
 }

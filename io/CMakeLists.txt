@@ -7,6 +7,7 @@ gyrocal_library(io INTERNAL_HEADERS decimal.h delimiter_index.h data_batch_reade
   compensate_csv.cpp
   compensate_triad_csv.cpp
   csv.cpp
+  finite_tree.cpp
   limits_io.cpp
   imu_io.cpp
   imu_spec_io.cpp

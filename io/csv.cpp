@@ -360,10 +360,10 @@ double CsvReader::Number(int i) const {
   double x = 0.0;
   if (!ParseDouble(fields_[i], &x))
     throw Error(path_, static_cast<int>(line_),
-                "column '" + header_[i] + "': '" + std::string(fields_[i]) + "' is not a number");
+                "column '" + header_[i] + "': " + QuotedField(fields_[i]) + " is not a number");
   if (!std::isfinite(x))
     throw Error(path_, static_cast<int>(line_),
-                "column '" + header_[i] + "': '" + std::string(fields_[i]) + "' is not finite");
+                "column '" + header_[i] + "': " + QuotedField(fields_[i]) + " is not finite");
   return x;
 }
 

@@ -625,7 +625,7 @@ void RawLogReader::Parse(std::string_view text, RawSample* s, double* unwrapped_
       throw Error(path_, static_cast<int>(m.line), "the row has no field for column '" + m.header[i] + "'");
     if (!FieldNumber(m.fields[i], &x, l.decimal) || !std::isfinite(x)) {
       throw Error(path_, static_cast<int>(m.line),
-                  "column '" + m.header[i] + "': '" + std::string(m.fields[i]) + "' is not a finite number" +
+                  "column '" + m.header[i] + "': " + QuotedField(m.fields[i]) + " is not a finite number" +
                       DecimalCommaHint(m.fields[i], l.decimal));
     }
     return x;

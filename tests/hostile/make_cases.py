@@ -1,0 +1,176 @@
+#!/usr/bin/env python3
+"""Writes the hostile-input cases of this folder (README.md says the format).
+
+Each case is the smallest input that shows one way the world breaks a run:
+an output naming an input, a device, a plan key past what its meaning
+allows, a key twice, a name carrying code, a BOM, milliseconds under time_s,
+a clipped or swapped column. Run from anywhere: python3 tests/hostile/make_cases.py
+"""
+import math
+import os
+import random
+import re
+import shutil
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SRC = os.path.dirname(os.path.dirname(HERE))
+
+
+def shipped(rel):
+    with open(os.path.join(SRC, rel), encoding="utf-8") as f:
+        return f.read()
+
+
+def edited(rel, pattern, replacement, literal=False):
+    """The shipped file with one match of pattern replaced (literally: no \\1 or \\n expanded)."""
+    text = shipped(rel)
+    new, n = re.subn(pattern, (lambda m: replacement) if literal else replacement, text, count=1, flags=re.M)
+    assert n == 1, (rel, pattern)
+    return new
+
+
+def static_csv(n=4000, rate_hz=100.0, seed=7, time_scale=1.0, bom=False):
+    rng = random.Random(seed)
+    rows = ["time_s,rate_deg_h"]
+    for k in range(n):
+        rows.append("%.6g,%.6f" % (k / rate_hz * time_scale, 5.0 + rng.gauss(0.0, 30.0)))
+    text = "\n".join(rows) + "\n"
+    return ("\ufeff" + text) if bom else text
+
+
+def campaign_head(lines=3000):
+    return "".join(shipped("data/campaign/table1_campaign.csv").splitlines(True)[:lines])
+
+
+CASES = []
+
+
+def case(name, why, args, exit_code=2, files=None, stderr=(), stdout=(), stderr_lacks=(), stdout_lacks=(),
+         stderr_max_chars=None):
+    CASES.append(dict(name=name, why=why, args=args, exit=exit_code, files=files or {}, stderr=stderr,
+                      stdout=stdout, stderr_lacks=stderr_lacks, stdout_lacks=stdout_lacks,
+                      stderr_max_chars=stderr_max_chars))
+
+
+PLAN = "$SRC/testplans/acceptance_campaign.yaml"
+SPEC = "$SRC/data/specs/table1_fog.yaml"
+TRIAD_PLAN = "$SRC/testplans/mems_imu_acceptance.yaml"
+IMU_PLAN = "$SRC/testplans/imu_free_rotation.yaml"
+HAND = "$SRC/data/imu/hand_session.csv"
+SMALL = {"d.csv": "time_s,station,rate_deg_h,temp_C\n0,sf+1,3600,25\n0.05,sf+1,3601,25\n"}
+
+# --- outputs over inputs, devices, partial results -------------------------
+case("out-is-data-fit", "fit --out naming its own --data destroyed the only copy of the log",
+     "fit --plan %s --data d.csv --out ./d.csv" % PLAN, files=SMALL,
+     stderr=["--out names the same file as the input --data"])
+case("out-is-data-compensate", "compensate over its own input",
+     "compensate --spec %s --data d.csv --out d.csv" % SPEC, files=SMALL,
+     stderr=["--out names the same file as the input --data"])
+case("report-is-spec-accept", "accept --report naming the spec",
+     "accept --spec s.yaml --limits $SRC/testplans/limits_table1.yaml --report s.yaml",
+     files={"s.yaml": shipped("data/specs/table1_fog.yaml")},
+     stderr=["--report names the same file as the input --spec"])
+case("out-is-spec-export", "export over its spec",
+     "export --spec s.yaml --to matlab --out s.yaml", files={"s.yaml": shipped("data/specs/table1_fog.yaml")},
+     stderr=["--out names the same file as the input --spec"])
+case("out-is-plan-simulate", "simulate over its plan",
+     "simulate --spec %s --plan p.yaml --out p.yaml --seed 1" % SPEC,
+     files={"p.yaml": shipped("testplans/six_position.yaml")},
+     stderr=["--out names the same file as the input --plan"])
+case("out-dev-full", "a full device must fail the run, not be replaced by a regular file",
+     "export --spec %s --to json --out /dev/full" % SPEC, stderr=["No space left on device"], stderr_lacks=["wrote"])
+case("out-dev-null", "a device is written through", "export --spec %s --to json --out /dev/null" % SPEC, exit_code=0)
+case("import-plot-missing-folder", "one output that cannot be written keeps the others as they were",
+     "import --plan %s --in $SRC/data/campaign/table1_campaign.csv --out c.csv --report r.md --plot nofolder/p.svg" % PLAN,
+     stderr=["nofolder/p.svg"])
+case("allan-plot-missing-folder", "allan's table and spec are kept when its plot cannot be written",
+     "allan --data d.csv --out a.csv --spec-out n.yaml --plot nofolder/a.svg",
+     files={"d.csv": static_csv(), "n.yaml": shipped("data/specs/table1_fog.yaml")}, stderr=["nofolder/a.svg"])
+
+# --- the IMU and its plans -------------------------------------------------
+case("imu-two-logs", "an IMU session is one log: the second was silently ignored",
+     "fit --plan %s --data %s --data %s --out s.yaml" % (IMU_PLAN, HAND, HAND), stderr=["an IMU session is one log"])
+case("import-imu-plan", "import given an IMU plan said only \"unknown key 'procedure'\"",
+     "import --plan %s --in %s --out c.csv" % (IMU_PLAN, HAND), stderr=["is not cut into stations by import"])
+case("imu-initial-static-longer-than-log", "initial_static_s past the log's still start crashed (SIGSEGV)",
+     "fit --plan p.yaml --data %s --out s.yaml" % HAND,
+     files={"p.yaml": edited("testplans/imu_free_rotation.yaml", r"^initial_static_s: 30", "initial_static_s: 60")},
+     stderr=["initial_static_s"], stderr_lacks=["Segmentation", "nan"])
+case("imu-initial-static-1e9", "initial_static_s of 1e9 crashed",
+     "fit --plan p.yaml --data %s --out s.yaml" % HAND,
+     files={"p.yaml": edited("testplans/imu_free_rotation.yaml", r"^initial_static_s: 30", "initial_static_s: 1e9")},
+     stderr=["initial_static_s"])
+case("ferraris-mount-axis-twice", "a hold naming one axis twice was accepted",
+     "fit --plan p.yaml --data $SRC/data/imu/ferraris_session.csv --out s.yaml",
+     files={"p.yaml": edited("testplans/imu_ferraris.yaml", r"mount: \{Z: up\}", "mount: {Z: up, X: up}")},
+     stderr=["twice"])
+
+# --- strict readers ---------------------------------------------------------
+case("plan-duplicate-key", "a key twice: the first won in a plan, silently",
+     "plan check --plan p.yaml --spec %s" % SPEC,
+     files={"p.yaml": edited("testplans/six_position.yaml", r"^sample_rate_hz: (.*)$", "sample_rate_hz: \\1\nsample_rate_hz: 10")},
+     stderr=["sample_rate_hz", "twice"])
+case("spec-duplicate-key", "a key twice: the last won in a spec, silently",
+     "export --spec s.yaml --to json --out e.json",
+     files={"s.yaml": edited("data/specs/table1_fog.yaml", r"^T_ref_C: (.*)$", "T_ref_C: \\1\nT_ref_C: 40")},
+     stderr=["T_ref_C", "twice"])
+case("spec-sensor-quad", "an unknown sensor was read as a single gyro (Kalibr noise density 0)",
+     "export --spec s.yaml --to kalibr --out k.yaml",
+     files={"s.yaml": "sensor: quad\n" + shipped("data/specs/table1_fog.yaml")}, stderr=["quad"])
+case("simulate-table-rate-1e300", "a table rate of 1e300 simulated rows of -nan",
+     "simulate --spec %s --plan p.yaml --out d.csv --seed 1" % SPEC,
+     files={"p.yaml": edited("testplans/rate_table_scale_factor.yaml", r"table_rate_deg_s: [-0-9.e+]+", "table_rate_deg_s: 1e300")},
+     stderr=["table_rate_deg_s"])
+case("spec-T-ref-1e300", "T_ref_C of 1e300 simulated rows of -nan",
+     "simulate --spec s.yaml --plan $SRC/testplans/six_position.yaml --out d.csv --seed 1",
+     files={"s.yaml": edited("data/specs/table1_fog.yaml", r"^T_ref_C: .*$", "T_ref_C: 1e300")}, stderr=["T_ref_C"])
+case("plan-duration-1e12", "plan check ran on with a growing memory: a plan out of proportion is refused at once",
+     "plan check --plan p.yaml --spec %s" % SPEC,
+     files={"p.yaml": edited("testplans/static_drift.yaml", r"duration_s: 36000", "duration_s: 1e12")},
+     stderr=["samples"])
+case("limits-max-zero", "a noise limit of max 0 can never pass",
+     "accept --spec %s --limits l.yaml" % SPEC,
+     files={"l.yaml": edited("testplans/limits_table1.yaml", r"N_deg_rt_h:\s*\{max: 0.6\}", "N_deg_rt_h: {max: 0}")},
+     stderr=["N_deg_rt_h"])
+case("csv-bom", "a UTF-8 BOM gave \"no 'time_s' column\"", "allan --data d.csv --out a.csv",
+     files={"d.csv": static_csv(bom=True)}, exit_code=0)
+case("csv-time-in-ms", "milliseconds under a time_s header", "allan --data d.csv --out a.csv",
+     files={"d.csv": static_csv(time_scale=1000.0)}, stderr=["millisecond"])
+case("csv-huge-field", "a 300 kB field was echoed whole on stderr", "allan --data d.csv --out a.csv",
+     files={"d.csv": "time_s,rate_deg_h\n0,1\n0.01," + "9" * 300000 + "x\n"}, stderr_max_chars=1500)
+
+# --- names that carry code ---------------------------------------------------
+HOSTILE_MODEL = r"FOG\nsystem('touch injected'); % \"quoted\" # : ; \\ end"
+case("matlab-injection", "a model name carrying MATLAB code was written as an executable line",
+     "export --spec s.yaml --to matlab --out /dev/stdout",
+     files={"s.yaml": edited("data/specs/table1_fog.yaml", r"^gyro: \{model: ([^,}]*)", 'gyro: {model: "' + HOSTILE_MODEL + '"', literal=True)},
+     exit_code=0, stdout_lacks=["\nsystem('touch injected')"])
+case("kalibr-injection", "a model name carrying YAML keys injected them into imu.yaml",
+     "export --spec s.yaml --to kalibr --update-rate-hz 100 --out /dev/stdout",
+     files={"s.yaml": edited("data/specs/table1_fog.yaml", r"^gyro: \{model: ([^,}]*)",
+                             r'gyro: {model: "FOG\nupdate_rate: 1\nrostopic: /evil"', literal=True)},
+     exit_code=0, stdout_lacks=["\nupdate_rate: 1\n", "\nrostopic: /evil"])
+
+
+def write_case(c):
+    d = os.path.join(HERE, c["name"])
+    if os.path.isdir(d):
+        shutil.rmtree(d)
+    os.makedirs(d)
+    for name, text in c["files"].items():
+        with open(os.path.join(d, name), "w", encoding="utf-8", newline="") as f:
+            f.write(text)
+    lines = ["# " + c["why"], "args: " + c["args"], "exit: %d" % c["exit"]]
+    esc = lambda f: f.replace("\n", "\\n")  # one line each; the runner reads \n as a newline
+    lines += ["stderr: " + esc(f) for f in c["stderr"]] + ["stdout: " + esc(f) for f in c["stdout"]]
+    lines += ["stderr_lacks: " + esc(f) for f in c["stderr_lacks"]] + ["stdout_lacks: " + esc(f) for f in c["stdout_lacks"]]
+    if c["stderr_max_chars"]:
+        lines.append("stderr_max_chars: %d" % c["stderr_max_chars"])
+    with open(os.path.join(d, "case"), "w", encoding="utf-8") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    for c in CASES:
+        write_case(c)
+    print("%d cases written to %s" % (len(CASES), HERE))
