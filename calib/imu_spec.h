@@ -22,6 +22,7 @@ struct ImuRotation {
   double angle_deg = 0;      // the calibrated rotation's angle
   double misfit_mrad = 0;    // gravity carried against the next pose's
   bool left_out = false;     // a turn the others contradict: not in the fit
+  bool saturated = false;    // a gyro clipped in the turn: left out, named in the notes
 };
 
 struct AccelTriadFit {

@@ -121,4 +121,30 @@ std::optional<int> ImplausibleParameter(const std::array<double, kParams.size()>
   return std::nullopt;
 }
 
+// A fitted value no real gyro has: the data's unit or sign is wrong (or the
+// plan does not match the data), though the model fits.
+void RefuseImplausibleSpec(const Spec& spec, Grade grade, const std::string& data_path, const std::string& who) {
+  std::array<double, kParams.size()> values{};
+  std::array<bool, kParams.size()> determined{};
+  for (size_t k = 0; k < kParams.size(); ++k) {
+    values[k] = spec.parameters[k].value;
+    determined[k] = !spec.parameters[k].undetermined && spec.parameters[k].sigma.has_value();
+  }
+  const std::optional<int> k = ImplausibleParameter(values, determined, grade);
+  if (!k) return;
+  // For the scale factor, the ratio of output to input it stands for (a
+  // unit mistake shows as 60, 3600, 57.3 or their inverses, a sign as -1).
+  char ratio[96] = "";
+  if (*k == ParamIndex("eps_K_ppm") && 1.0 + 1e-6 * values[*k] != 0.0)
+    std::snprintf(ratio, sizeof ratio, " (the output is %.4g times the input)", 1.0 / (1.0 + 1e-6 * values[*k]));
+  char text[480];
+  std::snprintf(text, sizeof text,
+                "the fit gives %s = %.6g %s%s, outside its plausible range for a %s gyro (|value| <= %g %s): a unit "
+                "or sign mistake in the data, or data that does not match the plan? (a gyro of a lower grade: set "
+                "the plan's grade: navigation, tactical, industrial or consumer) nothing written",
+                kParams[*k].key, values[*k], kParams[*k].unit, ratio, GradeName(grade), PlausibleAbs(*k, grade),
+                kParams[*k].unit);
+  throw Error(data_path, 0, who + text);
+}
+
 }  // namespace gyrocal

@@ -12,6 +12,7 @@
 #include "calib/observations.h"
 #include "calib/params.h"
 #include "calib/plan.h"
+#include "calib/spec.h"
 
 namespace gyrocal {
 
@@ -37,5 +38,12 @@ void CheckOutputScale(const Plan& plan, const std::vector<Bin>& bins, const std:
 std::optional<int> ImplausibleParameter(const std::array<double, kParams.size()>& values,
                                         const std::array<bool, kParams.size()>& determined,
                                         Grade grade = Grade::kTactical);
+
+// Throws Error naming data_path when a determined parameter of a fitted spec
+// (one with a sigma) lies outside its plausible range for the grade: the
+// parameter, its value, the range and a unit or sign hint (for eps_K the
+// output-to-input ratio it stands for); `who` ("gyro x: ") leads the text.
+// The one post-fit check of every path (single gyro, triad, IMU).
+void RefuseImplausibleSpec(const Spec& spec, Grade grade, const std::string& data_path, const std::string& who = "");
 
 }  // namespace gyrocal

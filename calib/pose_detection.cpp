@@ -161,6 +161,43 @@ StaticPose MakePose(const ImuSamples& s, int64_t begin, int64_t end) {
 
 StaticPose PoseOf(const ImuSamples& s, int64_t begin, int64_t end) { return MakePose(s, begin, end); }
 
+namespace {
+
+// Prefix sums of one channel: the mean over any span in O(1).
+std::vector<double> PrefixSums(const std::vector<double>& x) {
+  std::vector<double> out(x.size() + 1, 0.0);
+  for (size_t k = 0; k < x.size(); ++k) out[k + 1] = out[k] + (x[k] - x[0]);  // less x[0]: small sums
+  return out;
+}
+
+}  // namespace
+
+StillStart FindStillStart(const ImuSamples& s, double window_s, double acc_limit, double rate_limit) {
+  StillStart out;
+  const size_t n = s.size();
+  const double dt = MedianInterval_s(s.t_s);
+  if (n < 2 || !(dt > 0)) return out;
+  out.still_s = s.t_s[n - 1] - s.t_s[0];
+  const size_t w = static_cast<size_t>(std::max(1L, std::lround(window_s / dt)));
+  if (3 * w > n) return out;
+  const std::array<std::vector<double>, 3> acc = Despiked(s.acc), rate = Despiked(s.rate);
+  std::array<std::vector<double>, 6> sums;
+  for (int i = 0; i < 3; ++i) sums[i] = PrefixSums(acc[i]), sums[3 + i] = PrefixSums(rate[i]);
+  auto mean = [&](int c, size_t a) { return (sums[c][a + w] - sums[c][a]) / static_cast<double>(w); };
+  std::array<double, 6> ref{};
+  for (int c = 0; c < 6; ++c) ref[c] = mean(c, w);
+  for (size_t a = w; a + w <= n; ++a)
+    for (int c = 0; c < 6; ++c) {
+      const double d = std::abs(mean(c, a) - ref[c]);
+      if (!(d <= (c < 3 ? acc_limit : rate_limit))) {
+        out.departs = true, out.gyro = c >= 3, out.axis = c % 3, out.departure = d;
+        out.still_s = s.t_s[a + w - 1] - s.t_s[0];  // where the departure is first seen
+        return out;
+      }
+    }
+  return out;
+}
+
 std::vector<StaticPose> FindStaticPoses(const ImuSamples& s, const StillnessScores& scores, double threshold,
                                         double min_s) {
   std::vector<StaticPose> poses;

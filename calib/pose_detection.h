@@ -52,6 +52,22 @@ std::vector<StaticPose> FindStaticPoses(const ImuSamples& s, const StillnessScor
 // The pose of samples [begin, end): its means without its spikes.
 StaticPose PoseOf(const ImuSamples& s, int64_t begin, int64_t end);
 
+// How long the log is still from its start. A sliding window of window_s
+// is compared with the window after the first (one window is allowed for the
+// hand to settle): still until some window's mean departs from it by more
+// than acc_limit in an accelerometer or rate_limit in a gyro (data units),
+// the time of that window's last sample (a sharp turn's start, within a few
+// samples).
+// A tilt shows in the accelerometers, a turn about the vertical in the gyros.
+struct StillStart {
+  double still_s = 0;       // from the first sample; the log's length when it never departs
+  bool departs = false;     // false: still to the end
+  bool gyro = false;        // which sensor departed first
+  int axis = 0;             // and which of its axes
+  double departure = 0;     // by how much (data units)
+};
+StillStart FindStillStart(const ImuSamples& s, double window_s, double acc_limit, double rate_limit);
+
 // The data's median sample interval, s.
 double MedianInterval_s(const std::vector<double>& t_s);
 

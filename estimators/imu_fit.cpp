@@ -11,10 +11,13 @@
 
 #include "calib/error.h"
 #include "calib/kinematics.h"
+#include "calib/plausibility.h"
 #include "calib/progress_hook.h"
+#include "calib/saturation.h"
 #include "calib/units.h"
 #include "estimators/allan_analysis.h"
 #include "estimators/imu_fit_detail.h"
+#include "estimators/solver_log.h"
 #include "estimators/term_selection.h"
 
 namespace gyrocal {
@@ -204,6 +207,32 @@ void CheckInitialInterval(const ImuPlan& plan, const ImuSamples& s, const std::v
                   Fmt("%g", plan.initial_static_s) + " s from the start");
 }
 
+// The initial interval is the detector's unit and the gyros' noise: it must
+// be still throughout. One that runs into the first turn takes the turn's
+// variance into the unit, and every pose's threshold with it.
+constexpr double kStillAccLimit_g = 0.05;      // about 3 deg of tilt
+constexpr double kStillRateLimit_deg_s = 3.0;  // a turn about the vertical; far above a bias's drift
+void CheckStillStart(const ImuPlan& plan, const ImuSamples& s) {
+  const double rate_per_deg_s = NominalGyroScalePerDegH(s.rate_unit, plan) * units::kSecondsPerHour;
+  const double acc_per_g = NominalAccelScale(s.acc_unit, plan) * plan.gravity_m_s2;
+  // Counts without an accelerometer nominal: the gyros alone (a tilt turns them too).
+  const double acc_limit = acc_per_g > 0 ? kStillAccLimit_g * acc_per_g : std::numeric_limits<double>::infinity();
+  const StillStart st = FindStillStart(s, plan.static_window_s, acc_limit, kStillRateLimit_deg_s * rate_per_deg_s);
+  if (!(st.still_s < plan.initial_static_s)) return;
+  const std::string what =
+      !st.departs ? "the log ends"
+      : st.gyro   ? std::string("gyro ") + kTriadAxisNames[st.axis] + "'s mean over a window departs by " +
+                      Fmt("%.3g deg/s", st.departure / rate_per_deg_s)
+                  : std::string("accelerometer ") + kTriadAxisNames[st.axis] + "'s mean over a window departs by " +
+                      Fmt("%.3g g", st.departure / acc_per_g);
+  throw Error(plan.path, 0,
+              "the plan's initial_static_s (" + Fmt("%g s", plan.initial_static_s) +
+                  ") is longer than the log's still start: the log is still for the first " +
+                  Fmt("%.1f s", st.still_s) + " (then " + what + "); the session does not start still for that " +
+                  "long: set initial_static_s to at most " + Fmt("%.0f s", std::floor(st.still_s)) +
+                  ", or start the log with a longer still interval; nothing written");
+}
+
 // The time stamps against the plan's rate: time_s in ms or us would make
 // every turn 1000 times too long, and still fit.
 void CheckTimeStamps(const ImuPlan& plan, const ImuSamples& s) {
@@ -325,6 +354,71 @@ DriftFit FitGyroDrift(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, bool w
 }
 
 
+// ---- saturation ----
+
+// A unit suffix as a note gives it: deg_s -> deg/s.
+std::string UnitText(std::string suffix) {
+  std::replace(suffix.begin(), suffix.end(), '_', '/');
+  return suffix;
+}
+
+std::vector<SaturationRun> ImuSaturation(const ImuSamples& s, const std::vector<std::string>& labels) {
+  std::vector<SaturationRun> out;
+  for (int i = 0; i < 3; ++i)
+    for (bool gyro : {true, false}) {
+      const std::string suffix = gyro ? GyroUnitSuffix(s.rate_unit) : AccelUnitSuffix(s.acc_unit);
+      const SaturationColumn column{std::string(gyro ? "rate_" : "acc_") + kTriadAxisNames[i] + "_" + suffix,
+                                    UnitText(suffix), 1.0};
+      for (SaturationRun& r : FindSaturation(column, s.t_s, gyro ? s.rate[i] : s.acc[i], labels))
+        out.push_back(std::move(r));
+    }
+  return out;
+}
+
+// "rate_x_counts saturated at 2050 counts in rotation 3 from ...": the
+// label's first word is its kind.
+std::string ClipNote(SaturationRun r) {
+  const size_t space = r.label.find(' ');
+  if (space == std::string::npos) return SaturationNote(r, "station");
+  const std::string what = r.label.substr(0, space);
+  r.label = r.label.substr(space + 1);
+  return SaturationNote(r, what);
+}
+
+// The session's clipped columns (calib/saturation.h, the one check of every
+// path), each sample labelled by the pose or the rotation it lies in. A
+// clipped pose's means are wrong: refused. A clipped rotation is integrated
+// short: left out of the gyros' fit, and named; refused when fewer than
+// kMinRotations are left. Returns each rotation's flag.
+std::vector<char> ClippedRotations(const ImuSamples& s, const std::vector<StaticPose>& poses,
+                                   std::vector<std::string>* notes) {
+  std::vector<std::string> labels(s.size());
+  for (size_t p = 0; p < poses.size(); ++p) {
+    for (int64_t k = poses[p].begin; k < poses[p].end; ++k) labels[k] = "pose " + std::to_string(p + 1);
+    const int64_t next = p + 1 < poses.size() ? poses[p + 1].begin : poses[p].end;
+    for (int64_t k = poses[p].end; k < next; ++k) labels[k] = "rotation " + std::to_string(p + 1);
+  }
+  std::vector<char> clipped(poses.size() - 1, 0);
+  std::string first;
+  for (const SaturationRun& r : ImuSaturation(s, labels)) {
+    if (r.label.rfind("pose ", 0) == 0)
+      throw Error(s.path, 0, ClipNote(r) + ": the pose's means are clipped (a sensor at its range limit while "
+                                           "still?); nothing written");
+    if (r.label.rfind("rotation ", 0) != 0 || r.column.rfind("rate_", 0) != 0) continue;  // not used, or harmless
+    clipped[std::stoul(r.label.substr(9)) - 1] = 1;
+    if (first.empty()) first = ClipNote(r);
+    notes->push_back(ClipNote(r) + ": the turn was faster than the gyro's range; left out of the fit");
+  }
+  const auto n = std::count(clipped.begin(), clipped.end(), 0);
+  if (n < kMinRotations)
+    throw Error(s.path, 0,
+                "the gyros are clipped in " + std::to_string(clipped.size() - n) + " of " +
+                    std::to_string(clipped.size()) + " rotations (" + first + "): " + std::to_string(n) +
+                    " are left, the fit needs " + std::to_string(kMinRotations) +
+                    ": turn more slowly than the gyros' range; nothing written");
+  return clipped;
+}
+
 // ---- stage 3: the gyros' scale and axes from the rotations ----
 
 struct RotationData {
@@ -333,7 +427,8 @@ struct RotationData {
   // over 1 + eps_K), deg/h: eps_K then scales the rate alone.
   std::vector<Eigen::Vector3d> raw_deg_h, drift_deg_h;
   Eigen::Vector3d up_from, up_to;  // gravity's direction at the two poses, U
-  bool left_out = false;           // a turn the others contradict (LeaveOutBadTurns)
+  bool left_out = false;           // a turn the others contradict (LeaveOutBadTurns), or clipped
+  bool clipped = false;            // a gyro saturated in the turn (ClippedTurns): left out
 };
 
 // The rotation integrated with the gyros calibrated by g: the last sample's
@@ -374,7 +469,8 @@ struct RotationResidual {
 
 double RotationCost(const std::array<double, kGyroParams>& g, const std::vector<RotationData>& rot) {
   double c = 0;
-  for (const RotationData& d : rot) c += (CarriedUp(g.data(), d) - d.up_to).squaredNorm();
+  for (const RotationData& d : rot)
+    if (!d.left_out) c += (CarriedUp(g.data(), d) - d.up_to).squaredNorm();
   return c;
 }
 
@@ -390,6 +486,91 @@ std::array<double, kGyroParams> StartBySigns(const std::vector<RotationData>& ro
     if (c < best_cost) best_cost = c, best = g;
   }
   return best;
+}
+
+std::vector<Eigen::Matrix3d> SignedPermutations() {
+  std::vector<Eigen::Matrix3d> out;
+  const int perms[6][3] = {{0, 1, 2}, {1, 0, 2}, {2, 1, 0}, {0, 2, 1}, {1, 2, 0}, {2, 0, 1}};
+  for (const auto& p : perms)
+    for (int signs = 0; signs < 8; ++signs) {
+      Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+      for (int i = 0; i < 3; ++i) m(i, p[i]) = (signs >> i & 1) ? -1.0 : 1.0;
+      out.push_back(m);
+    }
+  return out;
+}
+
+std::string AxisName(const Eigen::Vector3d& v) {
+  int j = 0;
+  v.cwiseAbs().maxCoeff(&j);
+  return std::string(v(j) < 0 ? "-" : "+") + kUnitAxisNames[j];
+}
+
+std::string DescribeColumnFault(const Eigen::Matrix3d& F, const std::string& sensor) {
+  std::array<int, 3> holds{};
+  std::string negated, moved;
+  int fixed = 0;
+  for (int i = 0; i < 3; ++i) {
+    F.row(i).cwiseAbs().maxCoeff(&holds[i]);
+    const bool minus = F(i, holds[i]) < 0;
+    fixed += holds[i] == i;
+    if (holds[i] == i && minus) negated += std::string(negated.empty() ? "" : " and ") + kTriadAxisNames[i];
+    if (holds[i] != i)
+      moved += std::string(moved.empty() ? "" : ", ") + kTriadAxisNames[i] + " holds " + (minus ? "-" : "+") +
+               kUnitAxisNames[holds[i]];
+  }
+  if (fixed == 3)
+    return sensor + (negated.size() > 1 ? "s " : " ") + negated + (negated.size() > 1 ? " read" : " reads") +
+           " the other way (a negated column?)";
+  std::string out = sensor + " columns ";
+  if (fixed == 1) {
+    const int a = holds[0] == 0 ? 1 : 0, b = holds[2] == 2 ? 1 : 2;
+    out += std::string(kTriadAxisNames[a]) + " and " + kTriadAxisNames[b] + " look swapped";
+  } else {
+    out += "look permuted";
+  }
+  out += " (" + moved + ")";
+  if (!negated.empty()) out += " and " + negated + " negated";
+  return out;
+}
+
+RotationData Permuted(const RotationData& d, const Eigen::Matrix3d& P) {
+  RotationData out = d;
+  for (Eigen::Vector3d& v : out.raw_deg_h) v = P * v;
+  for (Eigen::Vector3d& v : out.drift_deg_h) v = P * v;
+  return out;
+}
+
+// The gyro columns against the accelerometers', before the fit: the turns
+// at nominal scale with the gyro columns read through each signed
+// permutation P. One that carries gravity far better than the columns as
+// logged is a fault the fit's small angles cannot absorb: gyro columns
+// swapped (det P = -1: the gyros' fault is P'), or, det P = +1, the
+// accelerometers mirrored by M = -P (a negated or swapped accelerometer
+// column; the same turns as two gyro columns wrong, the less likely fault).
+// A lone gyro sign (det -1, no swap) is left to the fit, which names it.
+void CheckColumnOrder(const std::string& path, const std::vector<RotationData>& rot) {
+  const std::array<double, kGyroParams> nominal{};
+  const double logged = RotationCost(nominal, rot);
+  double best = logged;
+  Eigen::Matrix3d best_P = Eigen::Matrix3d::Identity();
+  for (const Eigen::Matrix3d& P : SignedPermutations()) {
+    std::vector<RotationData> moved;
+    for (const RotationData& d : rot) moved.push_back(Permuted(d, P));
+    const double c = RotationCost(nominal, moved);
+    if (c < best) best = c, best_P = P;
+  }
+  const bool lone_signs = best_P.isDiagonal() && best_P.determinant() < 0;
+  if (best_P.isIdentity() || lone_signs || !(best < 0.1 * logged)) return;
+  const auto used = std::count_if(rot.begin(), rot.end(), [](const RotationData& d) { return !d.left_out; });
+  auto rms = [&](double c) { return Fmt("%.0f mrad rms", 1e3 * std::sqrt(c / std::max<double>(1, used))); };
+  const bool gyros = best_P.determinant() < 0;
+  const std::string fault = gyros ? DescribeColumnFault(best_P.transpose(), "gyro")
+                                  : DescribeColumnFault(-best_P, "accelerometer");
+  throw Error(path, 0,
+              fault + ": the turns carry gravity from pose to pose to " + rms(best) + " with " +
+                  (gyros ? "the gyro columns" : "the accelerometers") + " read so, " + rms(logged) +
+                  " as logged" + (gyros ? "" : " (or two gyro columns are wrong)") + "; nothing written");
 }
 
 struct GyroAxesFit {
@@ -444,6 +625,7 @@ struct Session {
   std::vector<Eigen::Vector3d> up_U;  // each pose's
   std::vector<Eigen::Vector3d> f_U_m_s2;  // each sample's calibrated specific force
   double gyro_per_deg_h = 1.0;
+  std::vector<char> clipped;  // each rotation's: a gyro saturated in it (ClippedTurns)
 };
 
 Session MakeSession(const ImuPlan& plan, const ImuSamples& s, std::vector<StaticPose> poses,
@@ -503,6 +685,7 @@ std::vector<RotationData> MakeRotations(const Session& ss, const ImuCalibration&
       d.drift_deg_h.push_back(GyroDrift_deg_h(cal, ss.f_U_m_s2[k]));
     }
     d.up_from = ss.up_U[p], d.up_to = ss.up_U[p + 1];
+    d.left_out = d.clipped = p < ss.clipped.size() && ss.clipped[p];
     out.push_back(std::move(d));
   }
   return out;
@@ -526,8 +709,9 @@ GyroStages RunGyroStages(const Session& ss, ImuCalibration* cal, bool with_g, bo
       st.outputs_terms.gyro_drift[i] = DriftBlock(st.drift[i]);
     }
     std::vector<RotationData> rotations = MakeRotations(ss, st.outputs_terms);
-    for (size_t k = 0; k < st.rotations.size(); ++k) rotations[k].left_out = st.rotations[k].left_out;
+    for (size_t k = 0; k < st.rotations.size(); ++k) rotations[k].left_out |= st.rotations[k].left_out;
     st.rotations = std::move(rotations);
+    if (pass == 0) CheckColumnOrder(ss.samples->path, st.rotations);
     st.axes = FitGyroAxes(st.rotations, pass == 0 ? StartBySigns(st.rotations) : g);
     if (LeaveOutBadTurns(st.axes, &st.rotations)) st.axes = FitGyroAxes(st.rotations, st.axes.g);
     g = st.axes.g;
@@ -542,7 +726,8 @@ GyroStages RunGyroStages(const Session& ss, ImuCalibration* cal, bool with_g, bo
 // J C_a J', J by forward differences of a sigma over stage 3 (each refit
 // starts at the solution; the step's own error is second order in C).
 Eigen::MatrixXd AccelPart(const ImuPlan& plan, const ImuSamples& s, const Session& ss, const AccelTriadFit& accel,
-                          const ImuCalibration& outputs_terms, const std::array<double, kGyroParams>& g0) {
+                          const ImuCalibration& outputs_terms, const GyroStages& st) {
+  const std::array<double, kGyroParams>& g0 = st.axes.g;
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(kGyroParams, kAccelParams);
   const Eigen::Map<const Eigen::VectorXd> base(g0.data(), kGyroParams);
   for (int j = 0; j < kAccelParams; ++j) {
@@ -552,8 +737,11 @@ Eigen::MatrixXd AccelPart(const ImuPlan& plan, const ImuSamples& s, const Sessio
     moved.p[j] += h;
     ImuCalibration c = outputs_terms;
     c.accel = moved.p;
-    const Session ms = MakeSession(plan, s, ss.poses, moved);
-    const GyroAxesFit f = FitGyroAxes(MakeRotations(ms, c), outputs_terms.gyro);
+    Session ms = MakeSession(plan, s, ss.poses, moved);
+    ms.clipped = ss.clipped;
+    std::vector<RotationData> rot = MakeRotations(ms, c);
+    for (size_t k = 0; k < rot.size(); ++k) rot[k].left_out = st.rotations[k].left_out;  // the fit's turns
+    const GyroAxesFit f = FitGyroAxes(rot, outputs_terms.gyro);
     J.col(j) = (Eigen::Map<const Eigen::VectorXd>(f.g.data(), kGyroParams) - base) / h;
   }
   return J * accel.covariance * J.transpose();
@@ -644,6 +832,7 @@ void PutRotations(const GyroStages& st, const std::vector<StaticPose>& poses, co
     r.angle_deg = units::RadToDeg(aa.angle());
     r.misfit_mrad = st.axes.misfit_mrad[k];
     r.left_out = st.rotations[k].left_out;
+    r.saturated = st.rotations[k].clipped;
     fit->rotations.push_back(r);
   }
 }
@@ -661,6 +850,7 @@ void NameBadRotations(ImuFit* fit) {
                               Fmt("%.1f s", r.t_end_s) + ") misses the next pose's gravity by " +
                               Fmt("%.1f mrad", r.misfit_mrad) + ", " + Fmt("%.1f", r.misfit_mrad / fit->gyro_rms_mrad) +
                               " times the rms";
+    if (r.saturated) continue;  // named by its saturation (ClippedTurns)
     if (r.left_out)
       Warn(fit, which + ": left out of the fit (a spike or a gap in the turn, a pose that moved, or a rate beyond "
                         "the gyros' range)");
@@ -716,13 +906,66 @@ void AddImuNotes(const ImuPlan& plan, ImuFit* fit) {
   NameSpikyPoses(fit);
 }
 
+// One estimate's value and sigma finite, or an Error naming it: a spec is
+// never built from NaN (nlohmann would write it as null).
+void RequireFinite(const std::string& path, const std::string& who, const std::string& key, const Estimate& e) {
+  if (std::isfinite(e.value) && (!e.sigma || std::isfinite(*e.sigma))) return;
+  throw Error(path, 0,
+              who + ": the fit gives " + key + " = " + Fmt("%g", e.value) + " +/- " + Fmt("%g", e.sigma.value_or(0)) +
+                  ": the session does not determine it (turns beyond the gyros' range, poses that moved, or a "
+                  "column that is not what its header says?); nothing written");
+}
+
+// A gyro in raw counts reads its zero code at rest: the plan's zero_counts,
+// else an unsigned part's mid-scale 2^(n-1) (n = 12..32 bits) when the bias
+// lies nearer it than 0. Not a bias: the plausible range is for what is left.
+double ZeroCode(const ImuPlan& plan, const ImuCalibration& cal, double bias_deg_h) {
+  if (cal.rate_unit != GyroUnit::kCounts) return 0.0;
+  if (plan.zero_counts != 0) return plan.zero_counts;
+  const double counts = bias_deg_h * cal.gyro_per_deg_h;
+  double zero = 0;
+  for (int bits = 12; bits <= 32; ++bits)
+    if (std::abs(counts - std::ldexp(1.0, bits - 1)) < std::abs(counts - zero)) zero = std::ldexp(1.0, bits - 1);
+  return zero;
+}
+
+void CheckFitted(const ImuPlan& plan, const std::string& path, const ImuFit& fit) {
+  for (int i = 0; i < 3; ++i) {
+    const std::string who = std::string("accelerometer ") + kTriadAxisNames[i];
+    RequireFinite(path, who, "scale_factor", Measured(fit.accel.p[i], std::sqrt(fit.accel.covariance(i, i))));
+    RequireFinite(path, who, "bias", Measured(fit.accel.p[3 + i], std::sqrt(fit.accel.covariance(3 + i, 3 + i))));
+  }
+  for (int m = 0; m < 3; ++m)
+    RequireFinite(path, "accelerometers", kAccelAngleNames[m],
+                  Measured(fit.accel.p[6 + m], std::sqrt(fit.accel.covariance(6 + m, 6 + m))));
+  for (int i = 0; i < 3; ++i) {
+    const Spec& g = fit.gyros.axes[i];
+    const std::string who = std::string("gyro ") + kTriadAxisNames[i];
+    for (size_t k = 0; k < kParams.size(); ++k)
+      if (!g.parameters[k].undetermined) RequireFinite(path, who, kParams[k].key, g.parameters[k]);
+    for (size_t k = 0; k < kNoise.size(); ++k)
+      if (!g.noise[k].undetermined) RequireFinite(path, who, kNoise[k].key, g.noise[k]);
+  }
+  for (int i = 0; i < 3; ++i) {
+    Spec g = fit.gyros.axes[i];
+    std::string who = std::string("gyro ") + kTriadAxisNames[i];
+    const double zero = ZeroCode(plan, fit.calibration, g.Param("bias_deg_h").value);
+    if (zero != 0) {
+      g.Param("bias_deg_h").value -= zero / fit.calibration.gyro_per_deg_h;
+      who += " (its bias less the zero code " + Fmt("%.0f counts", zero) + ")";
+    }
+    RefuseImplausibleSpec(g, plan.grade, path, who + ": ");
+  }
+}
+
 }  // namespace imu_detail
 
 using namespace imu_detail;
 
-ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptions& options) {
-  CheckTimeStamps(plan, s);
-  if (plan.procedure == ImuProcedure::kKnownRotations) return FitKnownRotations(plan, s, options);
+namespace {
+
+ImuFit FitFreeRotation(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptions& options) {
+  CheckStillStart(plan, s);
   ImuFit fit;
   fit.gravity_m_s2 = plan.gravity_m_s2;
   ReportProgress("IMU fit", 0.0);
@@ -735,7 +978,9 @@ ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptio
     throw Error(s.path, 0, "found " + std::to_string(choice.poses.size() - 1) + " rotations between poses; the gyros need " +
                                std::to_string(kMinRotations));
   fit.threshold = choice.threshold, fit.threshold_rms = choice.tried, fit.accel = choice.accel;
-  const Session ss = MakeSession(plan, s, choice.poses, choice.accel);
+  std::vector<std::string> clip_notes;
+  Session ss = MakeSession(plan, s, choice.poses, choice.accel);
+  ss.clipped = ClippedRotations(s, ss.poses, &clip_notes);
   CheckGyroScale(s.path, s, ss.poses, ss.up_U, ss.gyro_per_deg_h);
   ImuCalibration& cal = fit.calibration;
   cal.acc_unit = s.acc_unit, cal.rate_unit = s.rate_unit, cal.accel = choice.accel.p;
@@ -744,7 +989,7 @@ ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptio
   const GyroStages st = RunGyroStages(ss, &cal, plan.g_sensitivity != GSensitivity::kNone, options.select_terms);
   CheckGyroSigns(s.path, cal.gyro);
   ReportProgress("IMU fit", 0.7);
-  fit.gyro_covariance = st.axes.covariance + AccelPart(plan, s, ss, choice.accel, st.outputs_terms, st.axes.g);
+  fit.gyro_covariance = st.axes.covariance + AccelPart(plan, s, ss, choice.accel, st.outputs_terms, st);
   fit.gyro_rms_mrad = st.axes.rms_mrad;
   fit.poses = ss.poses;
   PutRotations(st, ss.poses, cal.gyro.data(), &fit);
@@ -754,8 +999,20 @@ ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptio
                                          cal.gyro_per_deg_h, &noise_warnings);
   DeriveTriadTerms(&fit.gyros);
   AddImuNotes(plan, &fit);
+  for (const std::string& n : clip_notes) Warn(&fit, n);
   NameGaps(s, &fit);
   for (const std::string& w : noise_warnings) Warn(&fit, w);
+  return fit;
+}
+
+}  // namespace
+
+ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptions& options) {
+  QuietSolverLog();
+  CheckTimeStamps(plan, s);
+  ImuFit fit = plan.procedure == ImuProcedure::kKnownRotations ? FitKnownRotations(plan, s, options)
+                                                               : FitFreeRotation(plan, s, options);
+  CheckFitted(plan, s.path, fit);
   return fit;
 }
 

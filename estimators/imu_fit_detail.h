@@ -12,6 +12,7 @@
 
 #include "calib/imu.h"
 #include "calib/imu_spec.h"
+#include "calib/saturation.h"
 #include "estimators/imu_fit.h"
 
 namespace gyrocal::imu_detail {
@@ -45,6 +46,24 @@ std::string Fmt(const char* f, double v);
 // residuals; the solver's options for these small problems.
 Eigen::MatrixXd DenseJacobian(ceres::Problem* problem, Eigen::VectorXd* residuals);
 ceres::Solver::Options SolverOptions();
+
+// The 48 signed permutations of three axes, the identity first.
+std::vector<Eigen::Matrix3d> SignedPermutations();
+// "+X", "-Z": the case axis nearest v.
+std::string AxisName(const Eigen::Vector3d& v);
+// A sensor's columns as logged = F times as they should be (F a signed
+// permutation) in words: "gyro columns x and y look swapped (x holds +Y, y
+// holds +X)", "accelerometer x reads the other way (a negated column?)".
+std::string DescribeColumnFault(const Eigen::Matrix3d& F, const std::string& sensor);
+// The clipped runs of the log's six columns (calib/saturation.h), each
+// sample labelled by the caller ("pose 3", "rotation 3", a station id), and
+// a run's note ("rate_x_counts saturated at 2050 counts in rotation 3 ...").
+std::vector<SaturationRun> ImuSaturation(const ImuSamples& s, const std::vector<std::string>& labels);
+std::string ClipNote(SaturationRun r);
+// After either fit, before a spec is built: every value and sigma finite,
+// and each gyro's parameters plausible for the plan's grade
+// (calib/plausibility.h); else an Error naming the parameter.
+void CheckFitted(const ImuPlan& plan, const std::string& path, const ImuFit& fit);
 
 ImuFit FitKnownRotations(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptions& options);
 

@@ -18,6 +18,7 @@
 #include <ceres/rotation.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "calib/error.h"
@@ -240,6 +241,119 @@ void SignTurns(const ImuPlan& plan, const std::vector<int>& turn_stations, const
   }
 }
 
+// Each turn's integrated output at nominal scale (the drift out) against
+// the plan: its size within kTurnAngleTolerance of the plan's angle (a plan
+// of 180 deg for a full turn would halve every gyro's scale), and mostly in
+// the gyro of the turn's axis (the case axes lie within a few mrad of the
+// frame's).
+constexpr double kTurnAngleTolerance = 0.05;
+constexpr double kTurnOnAxis = 0.9;  // |S| along the turn's gyro over |S|: 26 deg
+int CaseAxisIndex(const Eigen::Vector3d& axis) {
+  int j = 0;
+  axis.cwiseAbs().maxCoeff(&j);
+  return j;
+}
+
+void CheckTurnAngles(const ImuPlan& plan, const std::string& path, const std::vector<int>& turn_stations,
+                     const std::vector<TurnData>& turns) {
+  for (size_t r = 0; r < turns.size(); ++r) {
+    const ImuStation& st = plan.stations[turn_stations[r]];
+    const double angle = turns[r].S_deg.norm(), ratio = angle / st.angle_deg;
+    if (std::abs(ratio - 1.0) <= kTurnAngleTolerance) continue;
+    throw Error(path, 0,
+                "turn " + st.id + ": the gyros integrate " + Fmt("%.1f deg", angle) +
+                    " (at their nominal scale, the drift taken out), the plan's angle_deg is " +
+                    Fmt("%g", st.angle_deg) + " (" + Fmt("%.3g", ratio) + " times it; " +
+                    Fmt("%g%%", 100 * kTurnAngleTolerance) + " allowed): the plan's angle wrong, the turn " +
+                    "stopped short or made more than once, or the rate column's unit or the plan's nominal " +
+                    "wrong; nothing written");
+  }
+}
+
+void CheckTurnAxes(const ImuPlan& plan, const std::string& path, const std::vector<int>& turn_stations,
+                   const std::vector<TurnData>& turns) {
+  Eigen::Matrix3d F = Eigen::Matrix3d::Zero();  // F(i, c): a turn about case axis c shows in gyro column i
+  std::string shows, first_off;
+  for (size_t r = 0; r < turns.size(); ++r) {
+    const ImuStation& st = plan.stations[turn_stations[r]];
+    const int c = CaseAxisIndex(st.axis_case);
+    int i = 0;
+    turns[r].S_deg.cwiseAbs().maxCoeff(&i);
+    F(i, c) = 1.0;
+    const std::string text = "turn " + st.id + " (about " + kUnitAxisNames[c] + ") shows in gyro " +
+                             kTriadAxisNames[i] + " (" + Fmt("%.1f", std::abs(turns[r].S_deg(i))) + " of its " +
+                             Fmt("%.1f deg", turns[r].S_deg.norm()) + ")";
+    shows += (shows.empty() ? "" : ", ") + text;
+    if (first_off.empty() && !(std::abs(turns[r].S_deg(c)) >= kTurnOnAxis * turns[r].S_deg.norm())) first_off = text;
+  }
+  if (first_off.empty()) return;
+  // Every axis's turns in one gyro each, a different one: the columns' order.
+  if ((F * F.transpose()).isIdentity() && !F.isIdentity())
+    throw Error(path, 0, DescribeColumnFault(F, "gyro") + ": " + shows + "; nothing written");
+  throw Error(path, 0,
+              first_off + ", not mostly in the gyro of its axis: the turn made about another axis than the plan's, "
+                          "or the gyro columns in another order; nothing written");
+}
+
+// Each hold's gravity, from the accelerometers' start (the ellipsoid through
+// the holds, which knows no direction), against its mount, before the fit
+// that assumes it. A fault of the accelerometer columns moves every hold
+// alike and is named as such; else the first hold that disagrees.
+constexpr double kHoldCos = 0.9;  // 26 deg: the case lies within a few mrad of the frame
+void CheckHolds(const ImuPlan& plan, const ImuSamples& s, const std::vector<StaticPose>& holds,
+                const std::vector<Eigen::Vector3d>& up_case, const std::vector<std::string>& ids) {
+  const double zero = s.acc_unit == AccelUnit::kCounts ? plan.zero_counts : 0.0;
+  const std::array<double, kAccelParams> p =
+      AccelStart(holds, plan.gravity_m_s2, NominalAccelScale(s.acc_unit, plan), zero);
+  if (!(p[0] > 0 && p[1] > 0 && p[2] > 0)) return;  // FitHolds names it
+  std::vector<Eigen::Vector3d> up;
+  for (const StaticPose& h : holds) up.push_back(AccelForce_m_s2(p.data(), h.acc_mean).normalized());
+  auto measured = [&](size_t h) {
+    const Eigen::Vector3d& u = up[h];
+    return "the accelerometers measure up along " + AxisName(u) + " (" + Fmt("%+.3f", u(0)) + ", " +
+           Fmt("%+.3f", u(1)) + ", " + Fmt("%+.3f", u(2)) + ")";
+  };
+  for (const Eigen::Matrix3d& M : SignedPermutations()) {
+    bool all = true;
+    for (size_t h = 0; h < holds.size() && all; ++h) all = (M * up_case[h]).dot(up[h]) > kHoldCos;
+    if (!all) continue;
+    if (M.isIdentity()) return;
+    size_t h = 0;
+    while ((up_case[h] - M * up_case[h]).norm() < 1e-9) ++h;  // a hold the fault moved
+    throw Error(s.path, 0,
+                DescribeColumnFault(M, "accelerometer") + ": every hold's gravity matches its mount only so (hold " +
+                    ids[h] + ", mount " + AxisName(up_case[h]) + " up: " + measured(h) + "); nothing written");
+  }
+  for (size_t h = 0; h < holds.size(); ++h) {
+    const double cos = up_case[h].dot(up[h]);
+    if (cos > kHoldCos) continue;
+    throw Error(s.path, 0,
+                "hold " + ids[h] + ": its mount " + AxisName(up_case[h]) + " up, but " + measured(h) + ", " +
+                    Fmt("%.0f deg", units::RadToDeg(std::acos(std::clamp(cos, -1.0, 1.0)))) +
+                    " from the mount: the log's station names and the plan's mounts disagree, or the unit was held "
+                    "another way; nothing written");
+  }
+}
+
+// A clipped turn is integrated short, a clipped hold's mean is wrong; with
+// three turns for three axes and six holds, none can be left out.
+void CheckSaturation(const ImuPlan& plan, const ImuSamples& s) {
+  std::vector<std::string> labels(s.size());
+  for (size_t k = 0; k < s.size(); ++k)
+    if (s.station[k] >= 0) labels[k] = s.station_names[s.station[k]];
+  for (const SaturationRun& r : ImuSaturation(s, labels)) {
+    const auto st = std::find_if(plan.stations.begin(), plan.stations.end(),
+                                 [&](const ImuStation& x) { return x.id == r.label; });
+    if (st == plan.stations.end()) continue;  // samples the fit does not use
+    if (st->rotation && r.column.rfind("rate_", 0) != 0) continue;  // a turn's accelerometers are not used
+    throw Error(s.path, 0,
+                ClipNote(r) + (st->rotation ? ": the turn was faster than the gyros' range and is integrated short; "
+                                              "turn more slowly"
+                                            : ": the hold's mean is clipped") +
+                    "; nothing written");
+  }
+}
+
 void KnownRotationNotes(const ImuPlan& plan, const HoldsFit& hf, const std::vector<int>& turn_stations,
                         ImuFit* fit) {
   auto& n = fit->notes;
@@ -264,6 +378,7 @@ struct KnownSession {
   std::vector<Eigen::Vector3d> up_case;
   std::vector<Segment> turns;
   std::vector<int> turn_stations;
+  std::vector<std::string> hold_ids;
 };
 
 KnownSession SplitStations(const ImuPlan& plan, const ImuSamples& s) {
@@ -278,6 +393,7 @@ KnownSession SplitStations(const ImuPlan& plan, const ImuSamples& s) {
     const int64_t trim = (g.end - g.begin) / 10;  // the hold's settling ends
     k.holds.push_back(PoseOf(s, g.begin + trim, g.end - trim));
     k.up_case.push_back(plan.stations[j].up_case);
+    k.hold_ids.push_back(plan.stations[j].id);
   }
   if (k.holds.size() < 5)
     throw Error(plan.path, 0, "known_rotations needs 5 holds or more (the accelerometers' 12 unknowns), the plan has " +
@@ -293,6 +409,8 @@ KnownSession SplitStations(const ImuPlan& plan, const ImuSamples& s) {
 
 ImuFit FitKnownRotations(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptions& options) {
   const KnownSession ks = SplitStations(plan, s);
+  CheckSaturation(plan, s);
+  CheckHolds(plan, s, ks.holds, ks.up_case, ks.hold_ids);
   const HoldsFit hf = FitHolds(plan, s, ks.holds, ks.up_case);
   ImuFit fit;
   fit.gravity_m_s2 = plan.gravity_m_s2, fit.accel = hf.accel, fit.poses = ks.holds;
@@ -314,6 +432,10 @@ ImuFit FitKnownRotations(const ImuPlan& plan, const ImuSamples& s, const ImuFitO
     for (int i = 0; i < 3; ++i) outputs_terms.gyro_drift[i] = DriftBlock(drift[i]);
     std::vector<TurnData> turns;
     for (const Segment& g : ks.turns) turns.push_back(IntegrateTurn(s, g, outputs_terms));
+    if (pass == 0) {
+      CheckTurnAngles(plan, s.path, ks.turn_stations, turns);
+      CheckTurnAxes(plan, s.path, ks.turn_stations, turns);
+    }
     SignTurns(plan, ks.turn_stations, CaseToFrame(hf.case_to_frame), &turns);
     tf = FitTurns(turns, white, drift);
     for (size_t r = 0; r < turns.size() && pass == 1; ++r) {

@@ -8,6 +8,7 @@
 #include "calib/error.h"
 #include "calib/units.h"
 #include "io/atomic_file.h"
+#include "io/finite_tree.h"
 #include "io/imu_io.h"
 #include "io/spec_sections_json.h"
 #include "io/triad_spec_io.h"
@@ -145,6 +146,7 @@ J ImuSpecToJson(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& info)
 void WriteImuSpec(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& info, const std::string& path,
                   SpecFormat format) {
   const J tree = ImuSpecToJson(fit, plan, info);
+  RequireFiniteNumbers(tree, path);  // nlohmann would write NaN as null
   WriteFileAtomic(path, format == SpecFormat::kJson ? tree.dump(2, ' ', false, J::error_handler_t::replace) + "\n"
                                                     : JsonToYaml(tree));
 }

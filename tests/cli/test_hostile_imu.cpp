@@ -1,0 +1,279 @@
+// test_hostile_imu: the IMU paths (free rotation and Ferraris) fed the
+// shipped sessions as the world spoils them: a plan key edited, columns
+// swapped or negated, rates clipped, an offset added. Each is refused with
+// exit 2, a message that names what is wrong, no glog line, and a previous
+// --out left byte for byte as it was.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "gyrocal_runner.h"
+
+namespace gyrocal {
+namespace {
+
+using testing::Gyrocal;
+using testing::ReadText;
+using testing::TempDir;
+
+const std::string kSource = GYROCAL_SOURCE_DIR;
+const std::string kFreePlan = kSource + "/testplans/imu_free_rotation.yaml";
+const std::string kFreeData = kSource + "/data/imu/hand_session.csv";
+const std::string kFerrarisPlan = kSource + "/testplans/imu_ferraris.yaml";
+const std::string kFerrarisData = kSource + "/data/imu/ferraris_session.csv";
+const std::string kPrevious = "previous spec: must survive a refused fit\n";
+
+// A CSV in memory: its header's names and each row's fields.
+struct Csv {
+  std::vector<std::string> names;
+  std::vector<std::vector<std::string>> rows;
+
+  int Col(const std::string& name) const {
+    for (size_t c = 0; c < names.size(); ++c)
+      if (names[c] == name) return static_cast<int>(c);
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+  // Each row's field of `name` replaced by f(its value).
+  void Map(const std::string& name, const std::function<double(double)>& f) {
+    const int c = Col(name);
+    for (auto& r : rows) {
+      std::ostringstream o;
+      o.precision(10);
+      o << f(std::stod(r[c]));
+      r[c] = o.str();
+    }
+  }
+  // The two columns' data exchanged under an unchanged header.
+  void Swap(const std::string& a, const std::string& b) {
+    const int ca = Col(a), cb = Col(b);
+    for (auto& r : rows) std::swap(r[ca], r[cb]);
+  }
+  // Each row of station `id` with the field of `name` replaced by f(value).
+  void MapStation(const std::string& id, const std::string& name, const std::function<double(double)>& f) {
+    const int c = Col(name), s = Col("station");
+    for (auto& r : rows)
+      if (r[s] == id) r[c] = std::to_string(f(std::stod(r[c])));
+  }
+  std::string Text() const {
+    std::string out;
+    auto line = [&](const std::vector<std::string>& f) {
+      for (size_t c = 0; c < f.size(); ++c) out += (c ? "," : "") + f[c];
+      out += "\n";
+    };
+    line(names);
+    for (const auto& r : rows) line(r);
+    return out;
+  }
+};
+
+std::vector<std::string> Split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, ',')) out.push_back(field);
+  return out;
+}
+
+Csv ReadCsv(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  Csv csv;
+  std::getline(in, line);
+  csv.names = Split(line);
+  while (std::getline(in, line))
+    if (!line.empty()) csv.rows.push_back(Split(line));
+  return csv;
+}
+
+// The shipped plan with `from` replaced by `to` (which must be there).
+std::string EditedPlan(const TempDir& dir, const std::string& plan, const std::string& from, const std::string& to) {
+  std::string text = ReadText(plan);
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return dir.Write("plan.yaml", text);
+}
+
+// `fit` with a previous spec at --out: refused with exit 2, the message
+// holding every fragment, no glog line, the previous spec unchanged.
+void ExpectRefused(const TempDir& dir, const std::string& plan, const std::string& data,
+                   const std::vector<std::string>& fragments) {
+  const std::string out = dir.Write("spec.yaml", kPrevious);
+  const auto r = Gyrocal("fit --plan " + plan + " --data " + data + " --out " + out, dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(r.err.rfind("gyrocal: ", 0), 0u) << r.err;
+  for (const std::string& f : fragments) EXPECT_NE(r.err.find(f), std::string::npos) << "wanted: " << f << "\n" << r.err;
+  EXPECT_FALSE(std::regex_search(r.err, std::regex("InitGoogleLogging|\\b[IWEF][0-9]{4} [0-9:.]+ |\\bnan\\b|json\\.exception",
+                                                   std::regex::icase)))
+      << r.err;
+  EXPECT_EQ(ReadText(out), kPrevious);
+  EXPECT_EQ(r.out, "");
+}
+
+// ---- 1: an initial still interval longer than the log's still start ----
+
+TEST(HostileImu, AnInitialStaticIntervalLongerThanTheStillStartIsNamed) {
+  // The plan's value as written, and as the message gives it.
+  for (const auto& [seconds, shown] : {std::pair{"45", "45"}, std::pair{"60", "60"}, std::pair{"1e9", "1e+09"}}) {
+    TempDir dir;
+    const std::string plan =
+        EditedPlan(dir, kFreePlan, "initial_static_s: 30", std::string("initial_static_s: ") + seconds);
+    ExpectRefused(dir, plan, kFreeData,
+                  {std::string("initial_static_s (") + shown + " s) is longer than the log's still start",
+                   "the log is still for the first 4", "set initial_static_s to at most 4"});
+  }
+}
+
+// ---- 2: swapped gyro columns; nothing written from non-finite values ----
+
+TEST(HostileImu, SwappedGyroColumnsAreNamedBeforeAnySpec) {
+  TempDir dir;
+  Csv csv = ReadCsv(kFreeData);
+  csv.Swap("rate_x_counts", "rate_y_counts");
+  ExpectRefused(dir, kFreePlan, dir.Write("swapped.csv", csv.Text()), {"gyro columns x and y look swapped"});
+}
+
+TEST(HostileImu, SwappedGyroColumnsAreNamedInTheFerrarisMethod) {
+  TempDir dir;
+  Csv csv = ReadCsv(kFerrarisData);
+  csv.Swap("rate_x_counts", "rate_y_counts");
+  ExpectRefused(dir, kFerrarisPlan, dir.Write("swapped.csv", csv.Text()), {"gyro columns x and y look swapped"});
+}
+
+TEST(HostileImu, AnAbsurdTurnAngleIsRefusedNotWrittenAsNan) {
+  TempDir dir;
+  const std::string plan =
+      EditedPlan(dir, kFerrarisPlan, "{id: x_rot, rotation: {axis: X, angle_deg: 360}}",
+                 "{id: x_rot, rotation: {axis: X, angle_deg: 1e300}}");
+  ExpectRefused(dir, plan, kFerrarisData, {"x_rot"});
+}
+
+// ---- 3: a turn's planned angle against what the gyros integrate ----
+
+TEST(HostileImu, AFerrarisTurnPlannedAtHalfItsAngleIsRefused) {
+  TempDir dir;
+  const std::string plan = EditedPlan(dir, kFerrarisPlan, "{id: x_rot, rotation: {axis: X, angle_deg: 360}}",
+                                      "{id: x_rot, rotation: {axis: X, angle_deg: 180}}");
+  ExpectRefused(dir, plan, kFerrarisData, {"turn x_rot", "the gyros integrate 359", "the plan's angle_deg is 180"});
+}
+
+// ---- 4: a hold whose gravity contradicts its mount ----
+
+TEST(HostileImu, AFerrarisHoldAgainstItsMountIsNamed) {
+  TempDir dir;
+  const std::string plan =
+      EditedPlan(dir, kFerrarisPlan, "{id: x_up, mount: {X: up}}", "{id: x_up, mount: {Y: up}}");
+  ExpectRefused(dir, plan, kFerrarisData, {"hold x_up: its mount +Y up", "measure up along +X"});
+}
+
+// ---- 5: gyro rates clipped at +/-125 deg/s (2050 counts at 16.4 per deg/s) ----
+
+Csv Clipped(const std::string& data) {
+  Csv csv = ReadCsv(data);
+  for (const char* c : {"rate_x_counts", "rate_y_counts", "rate_z_counts"})
+    csv.Map(c, [](double v) { return std::clamp(v, -2050.0, 2050.0); });
+  return csv;
+}
+
+// The hand session's turns mostly pass 125 deg/s: too few are left.
+TEST(HostileImu, ClippedGyrosInAHandSessionAreNamedAndRefused) {
+  TempDir dir;
+  ExpectRefused(dir, kFreePlan, dir.Write("clipped.csv", Clipped(kFreeData).Text()),
+                {"the gyros are clipped in ", "saturated at 2050 counts in rotation ", "the fit needs 8",
+                 "turn more slowly"});
+}
+
+// Clipped at 3500 counts (213 deg/s) only the fastest few turns: they are
+// named and left out, and the fit of the rest agrees with the clean one.
+TEST(HostileImu, AFewClippedTurnsAreNamedAndLeftOut) {
+  TempDir dir;
+  Csv csv = ReadCsv(kFreeData);
+  for (const char* c : {"rate_x_counts", "rate_y_counts", "rate_z_counts"})
+    csv.Map(c, [](double v) { return std::clamp(v, -3500.0, 3500.0); });
+  const std::string clipped = dir.Write("clipped.csv", csv.Text());
+  const auto r = Gyrocal("fit --plan " + kFreePlan + " --data " + clipped + " --out " + dir.File("c.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("saturated at 3500 counts in rotation "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the turn was faster than the gyro's range; left out of the fit"), std::string::npos) << r.err;
+  const auto c = Gyrocal("fit --plan " + kFreePlan + " --data " + kFreeData + " --out " + dir.File("s.yaml"), dir);
+  ASSERT_EQ(c.code, 0) << c.err;
+  EXPECT_EQ(c.err.find("saturated"), std::string::npos) << c.err;
+  const YAML::Node a = YAML::LoadFile(dir.File("c.yaml")), b = YAML::LoadFile(dir.File("s.yaml"));
+  for (const char* axis : {"x", "y", "z"}) {
+    const YAML::Node ea = a["axes"][axis]["parameters"]["eps_K_ppm"], eb = b["axes"][axis]["parameters"]["eps_K_ppm"];
+    EXPECT_LT(std::abs(ea["value"].as<double>() - eb["value"].as<double>()), 3.0 * ea["sigma"].as<double>()) << axis;
+  }
+}
+
+TEST(HostileImu, AClippedFerrarisTurnIsNamedAndRefused) {
+  TempDir dir;
+  ExpectRefused(dir, kFerrarisPlan, dir.Write("clipped.csv", Clipped(kFerrarisData).Text()),
+                {"saturated at ", " counts in station ", "_rot from ", "turn more slowly"});
+}
+
+// ---- 6: a spoilt accelerometer column is named, not blamed on a gyro ----
+
+TEST(HostileImu, ANegatedAccelerometerIsNamed) {
+  for (const std::string& data : {kFreeData, kFerrarisData}) {
+    TempDir dir;
+    Csv csv = ReadCsv(data);
+    csv.Map("acc_x_counts", [](double v) { return -v; });
+    ExpectRefused(dir, data == kFreeData ? kFreePlan : kFerrarisPlan, dir.Write("negated.csv", csv.Text()),
+                  {"accelerometer x"});
+  }
+}
+
+TEST(HostileImu, SwappedAccelerometerColumnsAreNamed) {
+  for (const std::string& data : {kFreeData, kFerrarisData}) {
+    TempDir dir;
+    Csv csv = ReadCsv(data);
+    csv.Swap("acc_x_counts", "acc_y_counts");
+    ExpectRefused(dir, data == kFreeData ? kFreePlan : kFerrarisPlan, dir.Write("swapped.csv", csv.Text()),
+                  {"accelerometer columns x and y look swapped"});
+  }
+}
+
+// ---- 7: values no unit of the grade shows ----
+
+// 5 deg/s (82 counts) added to gyro z: a bias of 18 000 deg/h, 1.8 times the
+// largest a consumer gyro shows (10 000 deg/h).
+TEST(HostileImu, AnImplausibleBiasIsRefusedWithAUnitOrSignHint) {
+  for (const std::string& data : {kFreeData, kFerrarisData}) {
+    TempDir dir;
+    Csv csv = ReadCsv(data);
+    csv.Map("rate_z_counts", [](double v) { return v + 82.0; });
+    ExpectRefused(dir, data == kFreeData ? kFreePlan : kFerrarisPlan, dir.Write("offset.csv", csv.Text()),
+                  {"gyro z", "bias_deg_h = 1", "outside its plausible range for a consumer gyro", "unit or sign"});
+  }
+}
+
+// The plan's nominal 16.4 counts per deg/s written as 11: every rate reads
+// 1.49 times too large, eps_K about +490 000 ppm (the limit is 100 000).
+TEST(HostileImu, AnImplausibleScaleFactorIsRefusedWithAUnitOrSignHint) {
+  TempDir dir;
+  const std::string plan = EditedPlan(dir, kFreePlan, "rate_counts_per_deg_s: 16.4", "rate_counts_per_deg_s: 11");
+  ExpectRefused(dir, plan, kFreeData, {"eps_K_ppm", "outside its plausible range", "unit or sign"});
+}
+
+// ---- the shipped sessions still fit ----
+
+TEST(HostileImu, TheShippedSessionsStillFit) {
+  TempDir dir;
+  for (const auto& [plan, data] : {std::pair{kFreePlan, kFreeData}, std::pair{kFerrarisPlan, kFerrarisData}}) {
+    const auto r = Gyrocal("fit --plan " + plan + " --data " + data + " --out " + dir.File("s.yaml"), dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err.find("InitGoogleLogging"), std::string::npos) << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace gyrocal
