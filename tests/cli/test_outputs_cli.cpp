@@ -156,30 +156,45 @@ TEST_F(Outputs, OneOutputThatCannotBeWrittenKeepsEveryOtherAsItWas) {
   EXPECT_EQ(Temporaries(dir_.path()), 0);
 }
 
-// A long compensate, killed at random points: the previous output stays
-// whole, and the next run removes what the killed ones left.
+// The program started in the test's folder with these arguments; its pid.
+pid_t Start(const TempDir& dir, std::vector<std::string> args) {
+  args.insert(args.begin(), GYROCAL_BINARY);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::chdir(dir.path().c_str()) != 0) ::_exit(127);
+    if (!::freopen("/dev/null", "w", stderr) || !::freopen("/dev/null", "w", stdout)) ::_exit(127);
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// import, compensate and fit killed at random points, 20 rounds: each
+// previous output stays whole, and the next run removes what they left.
 TEST_F(Outputs, KillNineLeavesNoLitterAfterTheNextRun) {
   std::string big = "time_s,rate_deg_h,temp_C\n";
   for (int k = 0; k < 400000; ++k) big += std::to_string(k * 0.01) + ",3600.5,25\n";
   dir_.Write("big.csv", big);
-  dir_.Write("out.csv", "previous output\n");
+  const std::vector<std::vector<std::string>> commands = {
+      {"compensate", "--spec", "spec.yaml", "--data", "big.csv", "--out", "out.csv"},
+      {"import", "--plan", "plan.yaml", "--in", kCampaign, "--out", "out.csv", "--report", "out.md"},
+      {"fit", "--plan", "plan.yaml", "--data", kCampaign, "--out", "out.yaml"}};
+  for (const char* name : {"out.csv", "out.md", "out.yaml"}) dir_.Write(name, "previous output\n");
   std::mt19937 rng(33);
-  std::uniform_int_distribution<int> delay_ms(0, 400);
-  const std::string cmd = std::string(GYROCAL_BINARY);
+  std::uniform_int_distribution<int> delay_ms(0, 300);
   for (int round = 0; round < 20; ++round) {
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      ::chdir(dir_.path().c_str());
-      ::freopen("/dev/null", "w", stderr);
-      ::execl(cmd.c_str(), cmd.c_str(), "compensate", "--spec", "spec.yaml", "--data", "big.csv", "--out", "out.csv",
-              static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
+    const pid_t pid = Start(dir_, commands[round % commands.size()]);
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
     ::kill(pid, SIGKILL);
     ::waitpid(pid, nullptr, 0);
-    const std::string now = ReadText(dir_.File("out.csv"));
-    EXPECT_TRUE(now == "previous output\n" || now.size() > big.size() / 2) << "round " << round << ": a half file";
+    for (const char* name : {"out.csv", "out.md", "out.yaml"}) {
+      const std::string now = ReadText(dir_.File(name));
+      EXPECT_TRUE(now == "previous output\n" || now.find("gyrocal") != std::string::npos)
+          << "round " << round << ": " << name << " is neither the previous output nor a whole new one";
+    }
   }
   const Result after = Run("compensate --spec spec.yaml --data d.csv --out out2.csv");
   EXPECT_EQ(after.code, 0) << after.err;
