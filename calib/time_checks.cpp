@@ -73,7 +73,7 @@ void TimeUnitCheck::Check() {
               column_ + " rises by " + step + " per sample where the plan's " + MessageNumber(rate_hz_) +
                   " Hz gives " + MessageNumber(per_s_ / rate_hz_) + " " + unit_said + ": the column holds " + u->word +
                   " (" + u->name + "), not " + (header ? header->word : "its header's unit") +
-                  " (likely unit: " + u->name + ")");
+                  (fix_ ? ": " + fix_(u->name) : std::string()));
 }
 
 }  // namespace gyrocal

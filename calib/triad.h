@@ -73,6 +73,8 @@ struct TriadSpec {
   // Any further top-level section (an IMU's `accelerometer` and
   // `imu_session`), carried through unchanged: key and JSON text, in order.
   std::vector<std::pair<std::string, std::string>> extra;
+  // The file it was read from, for messages (empty: made in memory).
+  std::string path;
 };
 
 // Each gyro's term settings: `base` (the plan's, with its g_sensitivity),

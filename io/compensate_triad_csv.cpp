@@ -1,10 +1,13 @@
 #include <Eigen/LU>
+#include <Eigen/SVD>
 
 #include <array>
+#include <cmath>
 
 #include "calib/compensate.h"
 #include "calib/error.h"
 #include "calib/kinematics.h"
+#include "calib/params.h"
 #include "io/atomic_file.h"
 #include "io/compensate_csv.h"
 #include "io/csv.h"
@@ -86,6 +89,46 @@ void AppendRow(const CsvReader& in, const TriadColumns& cols, const Eigen::Vecto
   *buf += '\n';
 }
 
+// The gyros' input axes (rows, unit axes), refused where the spec's angles
+// give none (an ia angle's sine is ia/1000: |ia| over 1000 mrad has no
+// angle) or where two axes are so near parallel that solving for w_U would
+// be noise: compensate never writes a NaN or a rate that rests on nothing.
+Eigen::Matrix3d InputAxes(const TriadSpec& spec) {
+  const std::string& who = spec.path;
+  Eigen::Matrix3d A;
+  for (int i = 0; i < kTriadAxes; ++i) {
+    A.row(i) = InputAxis_U(i, spec.axes[i].Blocks().mis).transpose();
+    if (A.row(i).allFinite()) continue;
+    std::string keys;
+    for (const char* theta : {"theta_x_mrad", "theta_y_mrad"})
+      if (!std::isfinite(spec.axes[i].Param(theta).value))
+        keys += (keys.empty() ? "" : " and ") + TriadKey(i, ParamIndex(theta));
+    throw Error(who, 0,
+                std::string(who.empty() ? "the spec's gyro " : "gyro ") + kTriadAxisNames[i] + ": " + (keys.empty() ? "its ia angles" : keys) +
+                    (keys.find(" and ") == std::string::npos && !keys.empty() ? " gives" : " give") + " no input axis (an ia angle is 1000 x the sine of the axis' tilt: |ia| must be under "
+                    "1000 mrad); nothing written");
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(A);
+  const double rcond = svd.singularValues()(2) / svd.singularValues()(0);
+  if (!(rcond > 1e-3))
+    throw Error(who, 0,
+                std::string(who.empty() ? "the spec: " : "") + "the gyros' input axes are (nearly) parallel (the matrix of their axes has a condition number of " +
+                    MessageNumber(1.0 / rcond) +
+                    "): the rate in unit axes cannot be solved for; check the spec's ia_*_mrad angles; nothing "
+                    "written");
+  return A;
+}
+
+// A row's rates in unit axes, finite, or Error naming the row and gyro.
+void CheckFinite(const Eigen::Vector3d& input, const CsvReader& in, const TriadColumns& cols) {
+  for (int i = 0; i < kTriadAxes; ++i)
+    if (!std::isfinite(input(i)))
+      throw Error(in.path(), static_cast<int>(in.line()),
+                  std::string("gyro ") + kTriadAxisNames[i] + "'s model gives no finite rate for its output " +
+                      std::string(in.Field(cols.rate[i])) +
+                      " here: check the spec's parameters for that gyro (eps_K_ppm near -1e6?); nothing written");
+}
+
 }  // namespace
 
 CompensateSummary CompensateTriadCsv(const TriadSpec& spec, const std::string& data_path, const std::string& out_path,
@@ -102,9 +145,7 @@ CompensateSummary CompensateTriadCsv(const TriadSpec& spec, const std::string& d
                 "acc_z_g) or from the plan's stations: give --plan");
   if (g_sensitive && !has_acc && cols.station < 0)
     throw Error(data_path, 0, "the spec has g-sensitivity terms: a 'station' column must name each row's station");
-  Eigen::Matrix3d A;
-  for (int i = 0; i < kTriadAxes; ++i) A.row(i) = InputAxis_U(i, spec.axes[i].Blocks().mis).transpose();
-  const Eigen::Matrix3d A_inv = A.inverse();
+  const Eigen::Matrix3d A_inv = InputAxes(spec).inverse();
   AtomicOutput out(out_path);
   std::string buf;
   for (const auto& c : in.leading_comments()) buf += c + "\n";
@@ -114,9 +155,15 @@ CompensateSummary CompensateTriadCsv(const TriadSpec& spec, const std::string& d
   CompensateSummary summary;
   summary.had_temperature = cols.temp >= 0;
   std::string station, last_station;
-  double station_t0 = 0;
+  double station_t0 = 0, prev_t = 0;
   while (in.Next()) {
     const double t = in.Number(cols.time);
+    // The single gyro's reader refuses time that does not increase; so here.
+    if (summary.rows > 0 && !(t > prev_t))
+      throw Error(data_path, static_cast<int>(in.line()),
+                  "time_s " + std::string(in.Field(cols.time)) + " is not after the previous row's " +
+                      FormatDouble(prev_t));
+    prev_t = t;
     station = cols.station >= 0 ? std::string(in.Field(cols.station)) : std::string();
     if (summary.rows == 0 || station != last_station) station_t0 = t;
     last_station = station;
@@ -127,6 +174,7 @@ CompensateSummary CompensateTriadCsv(const TriadSpec& spec, const std::string& d
     else if (options.specific_force_g)
       f_U = options.specific_force_g(station, t - station_t0);
     const Eigen::Vector3d input = GyroInputs(gyro, cols, in, temp_C, f_U);
+    CheckFinite(input, in, cols);
     const Eigen::Vector3d w_U_deg_h = A_inv * input;
     AppendRow(in, cols, w_U_deg_h, &buf);
     ++summary.rows;

@@ -8,7 +8,9 @@
 #include "calib/bin_accumulator.h"
 #include "calib/error.h"
 #include "calib/kinematics.h"
+#include "calib/saturation.h"
 #include "calib/triad.h"
+#include "calib/units.h"
 #include "calib/samples.h"
 #include "io/csv.h"
 #include "io/log_import.h"
@@ -25,6 +27,20 @@ namespace {
 // gap is an error.
 constexpr int64_t kMaxMissingInARow = 10;
 
+// The output column as the saturation check sees it: its values as written,
+// in their unit.
+SaturationColumn ScannedColumn(const std::string& name, OutputKind kind, double dt_s, double S0_arcsec_per_pulse) {
+  const double deg_s_per_unit = units::DegHToDegS(OutputToRate_deg_h(kind, 1.0, dt_s, S0_arcsec_per_pulse));
+  switch (kind) {
+    case OutputKind::kRateDegS: return {name, "deg/s", deg_s_per_unit};
+    case OutputKind::kRateDegH: return {name, "deg/h", deg_s_per_unit};
+    case OutputKind::kRateRadS: return {name, "rad/s", deg_s_per_unit};
+    case OutputKind::kDthetaDeg: return {name, "deg", deg_s_per_unit};
+    case OutputKind::kPulses: return {name, "pulses", deg_s_per_unit};
+  }
+  return {name, "", deg_s_per_unit};
+}
+
 // One pass over a data file: each row's station (by its column, or by the
 // plan's timeline from the first row), its sample interval checked, its
 // output as a rate into the bin accumulator.
@@ -37,6 +53,8 @@ class ObservationReader {
         cols_(data_.columns()),
         acc_(plan, options),
         dt_(1.0 / plan.sample_rate_hz),
+        saturation_(ScannedColumn(data_.csv().header()[cols_.output], cols_.output_kind, dt_,
+                                  plan.S0_arcsec_per_pulse.value_or(1.0))),
         progress_(options.report_progress ? std::make_optional<Progress>("reading " + data_path, FileBytes(data_path))
                                           : std::nullopt) {
     if (cols_.output_kind == OutputKind::kPulses && !plan.S0_arcsec_per_pulse)
@@ -67,6 +85,7 @@ class ObservationReader {
     obs_.first_time_s = t0_;
     obs_.sha256 = hash_.HexDigest();
     CheckStations();
+    RefuseSaturated();
     obs_.bins = acc_.Finish();
     obs_.faults = acc_.Faults();
     return std::move(obs_);
@@ -142,7 +161,27 @@ class ObservationReader {
     const double table = cols_.table_rate >= 0 ? row.table_rate_deg_s : BinAccumulator::kNoTableRate;
     if (cols_.table_rate >= 0) sums.table_rate_sum += row.table_rate_deg_s;
     const SampleUse use = acc_.Add(si, t, y, T, table);
-    if (allan_slot_[si] >= 0 && use == SampleUse::kUsed) AddAllanSample(obs_.allan[allan_slot_[si]], sums, y);
+    if (use != SampleUse::kUsed) return;
+    saturation_.Add(t, row.output, plan_.stations[si].id);
+    if (allan_slot_[si] >= 0) AddAllanSample(obs_.allan[allan_slot_[si]], sums, y);
+  }
+
+  // A clipped output reads the range limit, not the rate: no fit rests on
+  // it. The stations are named, and how to leave them out.
+  void RefuseSaturated() {
+    const std::vector<SaturationRun> runs = saturation_.Finish();
+    if (runs.empty()) return;
+    std::string what, exclude;
+    for (const SaturationRun& r : runs) {
+      what += (what.empty() ? "" : "; ") + SaturationNote(r);
+      const std::string option = "--exclude " + r.label;
+      if ((exclude + ",").find(option + ",") == std::string::npos) exclude += (exclude.empty() ? "" : " ") + option;
+    }
+    const int si = plan_.FindStation(runs.front().label);
+    throw Error(path_, si >= 0 ? static_cast<int>(acc_.station(si).first_line) : 0,
+                what + ": the gyro was at the end of its range there, so those samples are not its rate; leave the "
+                "station(s) out (" + exclude + ", or the plan's fit.exclude), or keep the plan's rates "
+                "within the gyro's range (saturation)");
   }
 
   // The Allan station's samples, raw (its analysis scans them itself), a
@@ -193,6 +232,7 @@ class ObservationReader {
   const DataColumns& cols_;
   BinAccumulator acc_;
   const double dt_;
+  SaturationScan saturation_;  // of the used samples' output, as written
   std::optional<Progress> progress_;
   std::unordered_map<std::string, int> index_;
   Observations obs_;

@@ -7,6 +7,8 @@
 #include <map>
 
 #include "calib/error.h"
+#include "calib/saturation.h"
+#include "calib/time_checks.h"
 #include "calib/triad.h"
 #include "calib/units.h"
 #include "io/csv.h"
@@ -25,6 +27,7 @@ struct TriadRows {
   std::vector<std::string> station;  // empty without a station column
   std::vector<int64_t> line;
   char delimiter = ',';  // as read (given or found)
+  std::array<std::string, kTriadAxes> rate_source;  // the log's names of the three rate columns
 };
 
 std::string Trimmed(std::string_view s) {
@@ -98,8 +101,15 @@ TriadLayout LayoutOf(const std::vector<std::string>& header, const std::vector<C
   TriadLayout l;
   const int h = static_cast<int>(header_line);
   const std::pair<const char*, double> times[] = {{"time_s", 1.0}, {"time_ms", 1e3}, {"time_us", 1e6}, {"time_ns", 1e9}};
-  for (const auto& [name, per_s] : times)
-    if (l.time < 0 && (l.time = SourceOf(header, mapping, name, path, h).index) >= 0) l.time_per_s = per_s;
+  // A mapped time column first: --columns time_ms=time_s reads a column
+  // named time_s as milliseconds.
+  for (const bool mapped : {true, false})
+    for (const auto& [name, per_s] : times) {
+      const bool is_mapped = std::any_of(mapping.begin(), mapping.end(),
+                                         [&, n = name](const ColumnMapping& m) { return m.canonical == n; });
+      if (l.time < 0 && is_mapped == mapped && (l.time = SourceOf(header, mapping, name, path, h).index) >= 0)
+        l.time_per_s = per_s;
+    }
   if (l.time < 0) throw Error(path, h, "no time column (time_s, time_ms, time_us or time_ns; map one with --columns)");
   for (const auto& k : kOutputKinds) {
     if (k.increment || SourceOf(header, mapping, AxisColumn(k.column, "x"), path, h).index < 0) continue;
@@ -130,7 +140,7 @@ double Field(const std::vector<std::string>& f, int i, char decimal, const std::
 }
 
 TriadRows ReadRows(const std::string& path, const std::vector<ColumnMapping>& mapping, const LogSyntax& syntax,
-                   int64_t* header_line) {
+                   double sample_rate_hz, int64_t* header_line) {
   *header_line = HeaderLine(path, syntax);
   std::ifstream in(path);
   if (!in) throw Error(path, 0, "cannot open file");
@@ -141,14 +151,20 @@ TriadRows ReadRows(const std::string& path, const std::vector<ColumnMapping>& ma
   if (d == syntax.decimal)
     throw Error(path, static_cast<int>(n), std::string("the decimal mark '") + d +
                                                "' is also the field delimiter: give --delimiter");
-  const TriadLayout l = LayoutOf(Split(line, d), mapping, path, n);
+  const std::vector<std::string> header = Split(line, d);
+  const TriadLayout l = LayoutOf(header, mapping, path, n);
   TriadRows rows;
   rows.delimiter = d;
+  for (int i = 0; i < kTriadAxes; ++i) rows.rate_source[i] = header[l.rate[i].index];
+  TimeUnitCheck time_unit(path, header[l.time], sample_rate_hz, l.time_per_s, [&](const std::string& unit) {
+    return "read it so with --columns time_" + unit + "=" + header[l.time];
+  });
   while (std::getline(in, line)) {
     ++n;
     if (line.empty() || line[0] == '#') continue;
     const std::vector<std::string> f = Split(line, d);
     const double t = Field(f, l.time, syntax.decimal, path, n) / l.time_per_s;
+    time_unit.Add(t, n);
     if (!rows.t_s.empty() && !(t > rows.t_s.back())) throw Error(path, static_cast<int>(n), "time does not increase");
     rows.t_s.push_back(t);
     for (int i = 0; i < kTriadAxes; ++i) {
@@ -160,6 +176,7 @@ TriadRows ReadRows(const std::string& path, const std::vector<ColumnMapping>& ma
     rows.line.push_back(n);
   }
   if (rows.t_s.empty()) throw Error(path, 0, "no data rows");
+  time_unit.Finish();
   return rows;
 }
 
@@ -229,6 +246,7 @@ int MatchByPlateaus(const Plan& plan, const TriadRows& r, bool ignore_sign, std:
 }
 
 void CheckSigns(const Plan& plan, const TriadImportResult& r);
+void CheckColumnOrder(const Plan& plan, const TriadImportResult& r, const TriadRows& rows);
 
 void StationsByPlateaus(const Plan& plan, const TriadRows& r, const std::string& path, TriadImportResult* out) {
   const int n = static_cast<int>(plan.stations.size());
@@ -245,12 +263,57 @@ void StationsByPlateaus(const Plan& plan, const TriadRows& r, const std::string&
     trial.path = path;
     for (const Plateau& p : by_size)
       if (p.station >= 0) trial.stations.push_back(Span(r, p.station, p.begin, p.end));
+    CheckColumnOrder(plan, trial, r);
     CheckSigns(plan, trial);
   }
   const Station& st = plan.stations[matched];
   throw Error(path, 0, "no plateau matches station '" + st.id + "' (" + MessageNumber(DominantRate_deg_s(st)) +
                            " deg/s on its gyro for " + MessageNumber(st.duration_s) +
                            " s); plateaus of the largest gyro rate found:" + PlateauText(out->plateaus));
+}
+
+// The rate the plan puts on each gyro at a station, in unit axes (deg/s).
+Eigen::Vector3d PlannedRates_deg_s(const Station& st) {
+  return st.C_L_RA0.transpose() * st.table_axis_L.normalized() * st.table_rate_deg_s;
+}
+
+// How far the stations' mean rates are from the plan's, in size, with log
+// column c holding gyro perm[c]'s rate (deg/s, summed over the rate
+// stations).
+double OrderMisfit(const Plan& plan, const TriadImportResult& r, const std::array<int, kTriadAxes>& perm) {
+  double misfit = 0;
+  for (const TriadImportedStation& s : r.stations) {
+    const Station& st = plan.stations[s.station];
+    if (std::abs(st.table_rate_deg_s) < 1.0) continue;
+    const Eigen::Vector3d want = PlannedRates_deg_s(st);
+    for (int c = 0; c < kTriadAxes; ++c) misfit += std::abs(std::abs(s.mean_deg_s(c)) - std::abs(want(perm[c])));
+  }
+  return misfit;
+}
+
+// Columns in another order than the gyros' (x and y exchanged read as "gyro
+// y counts the other way"): another order of them fits the plan's rates in
+// size far better than the log's own.
+void CheckColumnOrder(const Plan& plan, const TriadImportResult& r, const TriadRows& rows) {
+  std::array<int, kTriadAxes> perm{0, 1, 2}, best = perm;
+  const double as_is = OrderMisfit(plan, r, perm);
+  double best_misfit = as_is;
+  while (std::next_permutation(perm.begin(), perm.end())) {
+    const double m = OrderMisfit(plan, r, perm);
+    if (m < best_misfit) best_misfit = m, best = perm;
+  }
+  if (best == std::array<int, kTriadAxes>{0, 1, 2} || !(best_misfit < 0.1 * as_is)) return;
+  std::string held, fix;
+  for (int c = 0; c < kTriadAxes; ++c) {
+    if (best[c] == c) continue;
+    held += std::string(held.empty() ? "" : ", ") + "column '" + rows.rate_source[c] + "' (read as gyro " +
+            kTriadAxisNames[c] + ") holds gyro " + kTriadAxisNames[best[c]] + "'s rates";
+    fix += std::string(fix.empty() ? "" : ",") + "rate_" + kTriadAxisNames[best[c]] + "_<unit>=" + rows.rate_source[c];
+  }
+  throw Error(r.path, 0,
+              "the log's gyro columns are in another order than the plan's gyros: " + held +
+                  " (their mean rates match the plan's only so, at every rate station): columns exchanged? map them "
+                  "with --columns " + fix);
 }
 
 // Each gyro's sign against the rates the plan puts on it: a gyro reading
@@ -261,7 +324,7 @@ void CheckSigns(const Plan& plan, const TriadImportResult& r) {
   for (const TriadImportedStation& s : r.stations) {
     const Station& st = plan.stations[s.station];
     if (std::abs(st.table_rate_deg_s) < 1.0) continue;
-    const Eigen::Vector3d want = st.C_L_RA0.transpose() * st.table_axis_L.normalized() * st.table_rate_deg_s;
+    const Eigen::Vector3d want = PlannedRates_deg_s(st);
     for (int i = 0; i < kTriadAxes; ++i) {
       if (std::abs(want(i)) < 0.5 * std::abs(st.table_rate_deg_s)) continue;
       const bool same = (s.mean_deg_s(i) > 0) == (want(i) > 0);
@@ -288,6 +351,18 @@ void CheckSigns(const Plan& plan, const TriadImportResult& r) {
                   "; negate with --columns " + fix + ", or check the plan's table_rate_deg_s signs");
 }
 
+// Each rate column's clipped samples over the stations found.
+std::vector<SaturationRun> StationSaturation(const Plan& plan, const TriadImportResult& r, const TriadRows& rows) {
+  std::vector<SaturationRun> out;
+  for (int i = 0; i < kTriadAxes; ++i) {
+    SaturationScan scan({std::string("rate_") + kTriadAxisNames[i] + "_deg_s"});
+    for (const TriadImportedStation& st : r.stations)
+      for (int64_t k = st.begin; k < st.end; ++k) scan.Add(rows.t_s[k], rows.rate_deg_s[i][k], plan.stations[st.station].id);
+    for (SaturationRun& run : scan.Finish()) out.push_back(std::move(run));
+  }
+  return out;
+}
+
 }  // namespace
 
 TriadImportResult ImportTriadLog(const Plan& plan, const std::string& path, const std::vector<ColumnMapping>& mapping,
@@ -295,7 +370,7 @@ TriadImportResult ImportTriadLog(const Plan& plan, const std::string& path, cons
   if (plan.sensor != Sensor::kTriad) throw Error(plan.path, 0, "not a triad's plan (sensor: triad)");
   auto hash = std::async(std::launch::async, Sha256OfFile, path);  // beside the reading
   int64_t header_line = 0;
-  const TriadRows rows = ReadRows(path, mapping, syntax, &header_line);
+  const TriadRows rows = ReadRows(path, mapping, syntax, plan.sample_rate_hz, &header_line);
   TriadImportResult out;
   out.record = ImportRecordOfLogs({{path, hash.get(), static_cast<int64_t>(rows.t_s.size())}}, mapping, rows.delimiter,
                                   syntax.decimal, header_line);
@@ -306,7 +381,9 @@ TriadImportResult ImportTriadLog(const Plan& plan, const std::string& path, cons
     StationsByColumn(plan, rows, path, &out);
   else
     StationsByPlateaus(plan, rows, path, &out);
+  CheckColumnOrder(plan, out, rows);
   CheckSigns(plan, out);
+  out.saturation = StationSaturation(plan, out, rows);
   // The rows stay with the result for the canonical CSV.
   out.rows_t_s = rows.t_s;
   out.rows_temp_C = rows.temp_C;
@@ -352,6 +429,9 @@ std::string TriadImportSummaryText(const Plan& plan, const TriadImportResult& r)
                   static_cast<long long>(st.end - st.begin), st.mean_deg_s(0), st.mean_deg_s(1), st.mean_deg_s(2));
     s += line;
   }
+  for (const SaturationRun& run : r.saturation)
+    s += "WARNING: " + SaturationNote(run) + ": fit refuses the station unless it is left out (--exclude " + run.label +
+         ")\n";
   return s;
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "calib/plan.h"
+#include "calib/saturation.h"
 #include "calib/segmentation.h"
 #include "calib/spec_sections.h"
 #include "io/raw_log.h"
@@ -42,13 +43,17 @@ struct TriadImportResult {
   std::vector<double> rows_t_s, rows_temp_C;
   std::array<std::vector<double>, 3> rows_rate_deg_s;
   ImportRecord record;  // the raw log's SHA-256, the column map, any --scale, the syntax read
+  std::vector<SaturationRun> saturation;  // the stations' clipped samples, per column (calib/saturation.h)
 };
 
 // Reads the log (in memory: 40 bytes a row), finds the stations and checks
-// the signs. Throws Error naming the file: a missing column, a bad field, a
-// station no plateau matches (with the plateaus found), or a gyro whose sign
-// is the opposite of every rate the plan puts on it (naming the gyro and
-// the --columns negation that fixes it).
+// the columns and signs. Throws Error naming the file: a missing column, a
+// bad field, a time column in another unit than its name says (naming the
+// likely one), a station no plateau matches (with the plateaus found), two
+// gyros' columns exchanged (naming the exchange and the --columns map that
+// undoes it), or a gyro whose sign is the opposite of every rate the plan
+// puts on it (naming the gyro and the --columns negation that fixes it).
+// Saturated stations are found (not refused: fit refuses them).
 TriadImportResult ImportTriadLog(const Plan& triad_plan, const std::string& path,
                                  const std::vector<ColumnMapping>& mapping, const LogSyntax& syntax);
 
@@ -56,7 +61,8 @@ TriadImportResult ImportTriadLog(const Plan& triad_plan, const std::string& path
 std::string TriadCanonicalCsv(const Plan& triad_plan, const TriadImportResult& result,
                               const std::string& provenance_comment);
 
-// One line per station: its rows, times and the three mean rates.
+// One line per station: its rows, times and the three mean rates; a
+// WARNING line for each saturated station and column.
 std::string TriadImportSummaryText(const Plan& triad_plan, const TriadImportResult& result);
 
 }  // namespace gyrocal

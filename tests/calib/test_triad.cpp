@@ -284,6 +284,15 @@ TEST(TimeUnit, MillisecondsUnderASecondsHeaderAreNamed) {
   TimeUnitCheck shorter("d.csv", "time_s", 1000.0);
   for (int k = 0; k < 4; ++k) shorter.Add(1.0 * k, 2 + k);
   testing::ExpectError([&] { shorter.Finish(); }, "d.csv", 5, "time_s rises by 1 per sample where the plan's 1000 Hz gives 0.001 s");
+  // The whole message, and the reader's way to read the column so at its end.
+  TimeUnitCheck with_fix("d.csv", "t", 100.0, 1.0, [](const std::string& u) { return "map it as time_" + u; });
+  try {
+    for (int k = 0; k < 40; ++k) with_fix.Add(1e4 * k, 2 + k);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.problem(), "t rises by 10000 per sample where the plan's 100 Hz gives 0.01 s: the column holds "
+                           "microseconds (us), not seconds: map it as time_us");
+  }
 }
 
 }  // namespace
