@@ -254,6 +254,41 @@ TEST(ImuFit, ASettlingStartIsJudgedInSecondsNotSamples) {
   }
 }
 
+// The still start ends where the first turn begins (the simulator's
+// initial_s), to within the few samples a 3 deg/s window mean takes to show.
+TEST(ImuPoses, TheStillStartEndsAtTheFirstTurn) {
+  for (double initial_s : {25.0, 40.0}) {
+    ImuSessionOptions o;
+    o.initial_s = initial_s, o.poses = 4;
+    const ImuSamples s = SimulateImuSession(MemsTruth(), o);
+    const ImuPlan plan = PlanFor(o);
+    const double rate_limit = 3.0 * NominalGyroScalePerDegH(s.rate_unit, plan) * units::kSecondsPerHour;
+    const StillStart st = FindStillStart(s, 1.0, 0.05 * plan.gravity_m_s2 * NominalAccelScale(s.acc_unit, plan),
+                                         rate_limit);
+    EXPECT_TRUE(st.departs);
+    EXPECT_GT(st.still_s, initial_s);
+    EXPECT_LT(st.still_s, initial_s + 0.3);
+  }
+}
+
+// initial_static_s running 5 s into the first turn is refused by name; the
+// simulated unit is still for its first 40 s.
+TEST(ImuFit, AnInitialIntervalIntoTheFirstTurnIsNamed) {
+  ImuSessionOptions o;
+  const ImuSamples s = SimulateImuSession(MemsTruth(), o);
+  ImuPlan plan = PlanFor(o);
+  plan.initial_static_s = 45;
+  try {
+    FitImuSession(plan, s);
+    FAIL() << "fitted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("initial_static_s (45 s) is longer than the log's still start: the log is "
+                                         "still for the first 40."),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ImuFit, TooFewPosesIsAClearError) {
   ImuSessionOptions o;
   o.poses = 8;
