@@ -304,3 +304,13 @@ def test_results_hold_numbers_where_numbers_are_due():
     assert not [p for p in _numbers(rows) if p[1] is not None and not math.isfinite(p[1])]
     check = gyrocal.plan_check(PLAN, SPEC)
     assert not [p for p in _numbers(check) if p[1] is not None and not math.isfinite(p[1])]
+
+
+def test_write_spec_never_writes_over_the_spec_it_reads(tmp_path):
+    own = tmp_path / "s.yaml"
+    own.write_bytes(open(SPEC, "rb").read())
+    before = own.read_bytes()
+    with pytest.raises(gyrocal.Error) as e:
+        gyrocal.write_spec(str(own), own)
+    assert "path" in str(e.value) and "spec" in str(e.value), str(e.value)
+    assert own.read_bytes() == before
