@@ -117,7 +117,15 @@ std::string ProvenanceLine(int argc, char** argv, const std::vector<std::string>
     }
     s += " " + arg;
   }
-  return s;
+  // The line heads CSV files as a comment: a newline in a path must not end it.
+  std::string one_line;
+  for (const char c : s) {
+    if (c == '\n') one_line += "\\n";
+    else if (c == '\r') one_line += "\\r";
+    else if (static_cast<unsigned char>(c) < 0x20 && c != '\t') one_line += '?';
+    else one_line += c;
+  }
+  return one_line;
 }
 
 void ParseTauChoice(const std::string& text, TauSpacing* spacing, std::vector<double>* list_s) {

@@ -251,3 +251,26 @@ TEST_F(Outputs, AFullDiskKeepsEveryOutputIntactOrSaysWhyItCannotTest) {
 
 }  // namespace
 }  // namespace gyrocal::testing
+
+namespace gyrocal::testing {
+namespace {
+
+// A plan whose file name holds a newline: the provenance comment heading the
+// simulated CSV stays one line, so the header is still the second line.
+TEST_F(Outputs, AFileNameWithANewlineCannotBreakACsvHeader) {
+  const std::string plan = dir_.File("six\nposition.yaml");
+  fs::copy_file(kSource + "/testplans/six_position.yaml", plan);
+  const pid_t pid = Start(dir_, {"simulate", "--spec", "spec.yaml", "--plan", plan, "--out", "sim.csv", "--seed", "1"});
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const std::string csv = ReadText(dir_.File("sim.csv"));
+  const size_t first = csv.find('\n');
+  ASSERT_NE(first, std::string::npos);
+  EXPECT_EQ(csv[0], '#');
+  EXPECT_NE(csv.substr(0, first).find("six\\nposition.yaml"), std::string::npos) << csv.substr(0, first);
+  EXPECT_EQ(csv.compare(first + 1, 7, "time_s,"), 0) << csv.substr(0, 300);
+}
+
+}  // namespace
+}  // namespace gyrocal::testing
