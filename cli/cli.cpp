@@ -139,8 +139,8 @@ void ParseTauChoice(const std::string& text, TauSpacing* spacing, std::vector<do
   std::string item;
   while (std::getline(ss, item, ',')) {
     double t;
-    if (!ParseDouble(item, &t) || !(t > 0) || !std::isfinite(t))
-      throw Error("--taus: '" + item + "' is not a positive number of seconds");
+    if (!ParseDouble(item, &t))  // its range: AllanAnalysisOptions::IsValid, for every caller
+      throw Error("--taus: '" + item + "' is not a number of seconds");
     list_s->push_back(t);
   }
   if (list_s->empty()) throw Error("--taus: no taus given");

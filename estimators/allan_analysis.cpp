@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "calib/error.h"
+#include "calib/params.h"
 #include "calib/progress_hook.h"
 #include "calib/observations.h"
 #include "calib/plan.h"
@@ -123,6 +124,16 @@ bool AllanAnalysisOptions::IsValid(std::string* why) const {
     *why = "--taus: no taus given";
     return false;
   }
+  const NumberRange& taus_s = InputRange("tau_s");
+  for (const double t : tau_list_s)
+    if (!(t > 0) || !InRange(t, taus_s)) {
+      *why = "--taus: " + MessageNumber(t) + " is not a positive number of seconds in " + RangeText(taus_s);
+      return false;
+    }
+  if (threads < 1) {
+    *why = "--threads: " + std::to_string(threads) + " is not a number of threads (1 or more)";
+    return false;
+  }
   return true;
 }
 
@@ -173,6 +184,9 @@ AllanAnalysis Analyse(const double* x, double* phase, size_t n, double tau0_s, c
   out.tau0_s = tau0_s;
   out.samples = static_cast<int64_t>(n);
   if (n < 3) throw Error(o.source, 0, "too few samples for an Allan deviation (" + std::to_string(n) + ")");
+  if (!(tau0_s > 0) || !InRange(tau0_s, InputRange("tau_s")))
+    throw Error(o.source, 0, "the sample interval " + MessageNumber(tau0_s) + " s is outside " +
+                                 RangeText(InputRange("tau_s")) + ": the deviations would not be numbers");
   ScanAndClip(x, x == phase ? phase : nullptr, n, tau0_s, o, &out);
   if (out.outliers.first_non_finite >= 0) RefuseNonFinite(out.outliers.first_non_finite, tau0_s, o);
   ReportProgress("allan", 0.25);
@@ -180,6 +194,13 @@ AllanAnalysis Analyse(const double* x, double* phase, size_t n, double tau0_s, c
   out.adev = Deviation(x, phase, n, tau0_s, out.outliers, ms, o);
   ReportProgress("allan", 0.7);
   out.fit = FitNoiseTerms(out.adev, o.rate_to_deg_h, o.fit);
+  // Fewer than two fitted taus determine no term: refused, not answered
+  // with a table of undetermined terms.
+  if (out.fit.points < 2)
+    throw Error(o.source, 0,
+                "too few samples for the noise terms: " + std::to_string(n) + " samples give " +
+                    std::to_string(out.fit.points) + " fitted tau" + (out.fit.points == 1 ? "" : "s") +
+                    (o.fit.tau_min_s ? " from --tau-min" : "") + ", and the fit needs 2");
   out.check = CheckNoiseModel(out.adev, o.rate_to_deg_h, out.fit);
   JudgeModel(o, &out);
   if (!out.fit.alternative.empty()) out.notes.push_back(out.fit.alternative);

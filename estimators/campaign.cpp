@@ -59,32 +59,6 @@ void AddFaultNotes(const Plan& plan, const CampaignInputs& in, CampaignFit* out)
   out->spec.provenance->data_edits = DataEdits(plan, in.observation_options, runs);
 }
 
-// A fitted value no real gyro has: the data's unit or sign is wrong (or the
-// plan does not match the data), though the model fits.
-void RefuseImplausible(const Spec& spec, Grade grade, const std::string& data_path) {
-  std::array<double, kParams.size()> values{};
-  std::array<bool, kParams.size()> determined{};
-  for (size_t k = 0; k < kParams.size(); ++k) {
-    values[k] = spec.parameters[k].value;
-    determined[k] = !spec.parameters[k].undetermined && spec.parameters[k].sigma.has_value();
-  }
-  const std::optional<int> k = ImplausibleParameter(values, determined, grade);
-  if (!k) return;
-  // For the scale factor, the ratio of output to input it stands for (a
-  // unit mistake shows as 60, 3600, 57.3 or their inverses, a sign as -1).
-  char ratio[96] = "";
-  if (*k == ParamIndex("eps_K_ppm") && 1.0 + 1e-6 * values[*k] != 0.0)
-    std::snprintf(ratio, sizeof ratio, " (the output is %.4g times the input)", 1.0 / (1.0 + 1e-6 * values[*k]));
-  char text[480];
-  std::snprintf(text, sizeof text,
-                "the fit gives %s = %.6g %s%s, outside its plausible range for a %s gyro (|value| <= %g %s): a unit "
-                "or sign mistake in the data, or data that does not match the plan? (a gyro of a lower grade: set "
-                "the plan's grade: navigation, tactical, industrial or consumer) nothing written",
-                kParams[*k].key, values[*k], kParams[*k].unit, ratio, GradeName(grade), PlausibleAbs(*k, grade),
-                kParams[*k].unit);
-  throw Error(data_path, 0, text);
-}
-
 // A plan whose stations hold other temperatures than T_ref, or ramps.
 bool PlanHasTemperatures(const Plan& plan) {
   for (const Station& st : plan.stations)
@@ -305,7 +279,7 @@ void MakeSpec(const CampaignInputs& in, double full_scale_deg_s, const FitOption
   const double full_scale_deg_h = units::DegSToDegH(full_scale_deg_s);
   out->spec = MakeFittedSpec(plan, in.nominal, out->runs, out->estimate, full_scale_deg_s, in.provenance, in.options,
                              out->allan ? &*out->allan : nullptr);
-  RefuseImplausible(out->spec, plan.grade, out->runs.front().observations.data_path);
+  RefuseImplausibleSpec(out->spec, plan.grade, out->runs.front().observations.data_path);
   MarkTemperatureTermsNotTested(plan, out->runs, &out->spec);
   RecordTestConditions(plan, &out->spec);
   const RunFit& first = out->runs.front();
@@ -329,6 +303,7 @@ void MakeSpec(const CampaignInputs& in, double full_scale_deg_s, const FitOption
 }  // namespace
 
 CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> observations) {
+  if (observations.empty()) throw Error("no runs of the plan given: a fit needs at least one data file");
   const Plan& plan = *in.plan;
   const double full_scale_deg_s = FullScaleFor_deg_s(plan, in.nominal);
   CampaignFit out;

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "calib/error.h"
+#include "calib/params.h"
 #include "calib/units.h"
 #include "io/atomic_file.h"
 #include "io/csv.h"
@@ -35,10 +36,8 @@ void ReadImuSite(const YAML::Node& root, const std::string& path, ImuPlan* plan)
   if (!site) throw Error(path, 0, "missing 'site' (with latitude_deg)");
   RequireMap(site, "'site'", path);
   CheckKeys(site, {"latitude_deg", "height_m", "gravity_m_s2", "name"}, "'site'", path);
-  plan->latitude_deg = ReadNumber(site["latitude_deg"], "'site.latitude_deg'", path);
-  if (std::abs(plan->latitude_deg) > 90)
-    throw Error(path, LineOf(site["latitude_deg"]), "'site.latitude_deg' must lie in [-90, 90]");
-  if (site["height_m"]) plan->height_m = ReadNumber(site["height_m"], "'site.height_m'", path);
+  plan->latitude_deg = ReadNumberIn(site["latitude_deg"], "'site.latitude_deg'", InputRange("latitude_deg"), path);
+  if (site["height_m"]) plan->height_m = ReadNumberIn(site["height_m"], "'site.height_m'", InputRange("height_m"), path);
   char text[160];
   if (site["gravity_m_s2"]) {
     plan->gravity_m_s2 = ReadNumber(site["gravity_m_s2"], "'site.gravity_m_s2'", path);
@@ -55,7 +54,8 @@ void ReadImuSite(const YAML::Node& root, const std::string& path, ImuPlan* plan)
 }
 
 void ReadImuDetector(const YAML::Node& root, const std::string& path, ImuPlan* plan) {
-  if (root["initial_static_s"]) plan->initial_static_s = ReadNumber(root["initial_static_s"], "'initial_static_s'", path);
+  if (root["initial_static_s"])
+    plan->initial_static_s = ReadNumberIn(root["initial_static_s"], "'initial_static_s'", InputRange("pose_s"), path);
   if (!(plan->initial_static_s >= 5))
     throw Error(path, LineOf(root["initial_static_s"]), "'initial_static_s' must be at least 5 s");
   if (const YAML::Node st = root["static"]) {
@@ -76,10 +76,19 @@ void ReadImuDetector(const YAML::Node& root, const std::string& path, ImuPlan* p
   if (const YAML::Node s = root["session"]) {
     RequireMap(s, "'session'", path);
     CheckKeys(s, {"poses", "pose_s", "rotation_deg_s", "acc_noise_m_s2"}, "'session'", path);
-    if (s["poses"]) plan->session.poses = static_cast<int>(ReadNumber(s["poses"], "'session.poses'", path));
-    if (s["pose_s"]) plan->session.pose_s = ReadNumber(s["pose_s"], "'session.pose_s'", path);
-    if (s["rotation_deg_s"]) plan->session.rotation_deg_s = ReadNumber(s["rotation_deg_s"], "'session.rotation_deg_s'", path);
-    if (s["acc_noise_m_s2"]) plan->session.acc_noise_m_s2 = ReadNumber(s["acc_noise_m_s2"], "'session.acc_noise_m_s2'", path);
+    if (s["poses"]) {
+      const double poses = ReadNumber(s["poses"], "'session.poses'", path);
+      if (!(poses >= 2 && poses <= 1e5 && poses == std::floor(poses)))
+        throw Error(path, LineOf(s["poses"]), "'session.poses' must be a whole number in [2, 1e5], not " + MessageNumber(poses));
+      plan->session.poses = static_cast<int>(poses);
+    }
+    if (s["pose_s"]) plan->session.pose_s = ReadNumberIn(s["pose_s"], "'session.pose_s'", InputRange("pose_s"), path);
+    if (s["rotation_deg_s"])
+      plan->session.rotation_deg_s =
+          ReadNumberIn(s["rotation_deg_s"], "'session.rotation_deg_s'", InputRange("rotation_deg_s"), path);
+    if (s["acc_noise_m_s2"])
+      plan->session.acc_noise_m_s2 =
+          ReadNumberIn(s["acc_noise_m_s2"], "'session.acc_noise_m_s2'", InputRange("acc_noise_m_s2"), path);
     if (plan->session.poses < 2 || !(plan->session.pose_s > 0) || !(plan->session.rotation_deg_s > 0))
       throw Error(path, LineOf(s), "'session' needs poses >= 2, pose_s > 0 and rotation_deg_s > 0");
   }
@@ -95,33 +104,55 @@ Eigen::Vector3d CaseAxis(const std::string& name, const YAML::Node& node, const 
   return Eigen::Vector3d::Unit(i);
 }
 
-// A hold, {id, mount: {X: up}} (one or two axes named; the one up or down
-// gives the hold's up), or a turn, {id, rotation: {axis: X, angle_deg: 360}}.
+// A turn, {axis: X, angle_deg: 360}: the angle's size; its sense is found
+// from the data.
+ImuStation ReadImuTurn(const YAML::Node& r, const std::string& path, ImuStation st) {
+  RequireMap(r, "'" + st.id + ".rotation'", path);
+  CheckKeys(r, {"axis", "angle_deg"}, "'" + st.id + ".rotation'", path);
+  st.rotation = true;
+  st.axis_case = CaseAxis(ReadString(r["axis"], "'" + st.id + ".rotation.axis'", path), r["axis"], path);
+  const double angle_deg = ReadNumberIn(r["angle_deg"], "'" + st.id + ".rotation.angle_deg'", InputRange("angle_deg"), path);
+  if (!(angle_deg > 0))
+    throw Error(path, LineOf(r), "'" + st.id + "': a turn needs angle_deg > 0 (its size; the sense of the turn is "
+                                 "found from the data)");
+  st.angle_deg = angle_deg;
+  return st;
+}
+
+// A hold's mount, one or two axes named: the one up or down gives the hold's
+// up; a second must be horizontal (north, east, ...), never up or down too.
+void ReadImuHold(const YAML::Node& m, const std::string& path, ImuStation* st) {
+  std::string vertical;
+  for (const auto& kv : m) {
+    const std::string axis = kv.first.Scalar(), dir = kv.second.Scalar();
+    if (dir != "up" && dir != "down") continue;
+    if (!vertical.empty())
+      throw Error(path, LineOf(kv.first),
+                  "station '" + st->id + "': the mount names two axes vertical (" + vertical + " and " + axis + ": " +
+                      dir + "): one axis is up or down; the other, if given, is horizontal. An axis named twice, "
+                      "or two axes up, cannot both hold");
+    vertical = axis + ": " + dir;
+    st->up_case = (dir == "up" ? 1.0 : -1.0) * CaseAxis(axis, kv.first, path);
+  }
+  if (vertical.empty())
+    throw Error(path, LineOf(m), "station '" + st->id + "': the mount must name the axis that is up or down");
+}
+
+// A hold, {id, mount: {X: up}}, or a turn, {id, rotation: {axis: X, angle_deg: 360}}.
 ImuStation ReadImuStation(const YAML::Node& n, const std::string& path) {
   RequireMap(n, "a station", path);
   CheckKeys(n, {"id", "mount", "rotation", "description"}, "a station", path);
   ImuStation st;
   st.id = ReadString(n["id"], "a station's 'id'", path);
   st.line = LineOf(n);
-  if (const YAML::Node r = n["rotation"]) {
-    RequireMap(r, "'" + st.id + ".rotation'", path);
-    CheckKeys(r, {"axis", "angle_deg"}, "'" + st.id + ".rotation'", path);
-    st.rotation = true;
-    st.axis_case = CaseAxis(ReadString(r["axis"], "'" + st.id + ".rotation.axis'", path), r["axis"], path);
-    st.angle_deg = std::abs(ReadNumber(r["angle_deg"], "'" + st.id + ".rotation.angle_deg'", path));
-    if (!(st.angle_deg > 0)) throw Error(path, LineOf(r), "'" + st.id + "': a turn needs angle_deg > 0");
-    return st;
-  }
+  CheckStationId(st.id, path, st.line);
+  if (n["rotation"] && n["mount"])
+    throw Error(path, st.line, "station '" + st.id + "' has both a mount and a rotation: a hold has a mount, a turn a "
+                               "rotation; give one");
+  if (const YAML::Node r = n["rotation"]) return ReadImuTurn(r, path, st);
   const YAML::Node m = n["mount"];
   if (!m || !m.IsMap()) throw Error(path, st.line, "station '" + st.id + "' needs a mount ({X: up}) or a rotation");
-  bool found = false;
-  for (const auto& kv : m) {
-    const std::string dir = kv.second.Scalar();
-    if (dir != "up" && dir != "down") continue;
-    st.up_case = (dir == "up" ? 1.0 : -1.0) * CaseAxis(kv.first.Scalar(), kv.first, path);
-    found = true;
-  }
-  if (!found) throw Error(path, LineOf(m), "station '" + st.id + "': the mount must name the axis that is up or down");
+  ReadImuHold(m, path, &st);
   return st;
 }
 
@@ -151,8 +182,7 @@ ImuPlan ReadImuPlan(const std::string& path) {
     }
   }
   ReadImuSite(root, path, &plan);
-  plan.sample_rate_hz = ReadNumber(root["sample_rate_hz"], "'sample_rate_hz'", path);
-  if (!(plan.sample_rate_hz > 0)) throw Error(path, LineOf(root["sample_rate_hz"]), "'sample_rate_hz' must be positive");
+  plan.sample_rate_hz = ReadNumberIn(root["sample_rate_hz"], "'sample_rate_hz'", InputRange("sample_rate_hz"), path);
   ReadImuDetector(root, path, &plan);
   if (root["grade"] && !ParseGrade(ReadString(root["grade"], "'grade'", path), &plan.grade))
     throw Error(path, LineOf(root["grade"]), "'grade' must be navigation, tactical, industrial or consumer");

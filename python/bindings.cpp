@@ -132,10 +132,7 @@ AllanAnalysisOptions AllanOptionsOf(double sample_rate_hz, const py::object& tau
     o.spacing = SpacingOf(taus.cast<std::string>());
   } else {
     o.spacing = TauSpacing::kList;
-    o.tau_list_s = taus.cast<std::vector<double>>();
-    for (double t : o.tau_list_s)  // as the program's --taus
-      if (!(t > 0) || !InRange(t, taus_s))
-        throw Error("taus: " + MessageNumber(t) + " is not a positive number of seconds in " + RangeText(taus_s));
+    o.tau_list_s = taus.cast<std::vector<double>>();  // checked by IsValid, as the program's --taus
   }
   o.unit = unit;
   o.rate_to_deg_h = unit == "deg_h"   ? 1.0
@@ -145,23 +142,11 @@ AllanAnalysisOptions AllanOptionsOf(double sample_rate_hz, const py::object& tau
   if (o.rate_to_deg_h == 0) throw Error("unit: '" + unit + "' is not deg_h, deg_s or rad_s");
   o.clip_outliers_k = clip_outliers;
   o.fit.tau_min_s = tau_min_s;
-  if (threads < 1) throw Error("threads: " + std::to_string(threads) + " is not a number of threads (1 or more)");
   o.threads = threads;
   o.source = "rate";
   std::string why;
-  if (!o.IsValid(&why)) throw Error(why);
+  if (!o.IsValid(&why)) throw Error(why.rfind("--", 0) == 0 ? why.substr(2) : why);  // named as the argument
   return o;
-}
-
-// The noise terms need two taus at least (estimators/noise_fit.h): a series
-// that gives fewer is refused, not answered with a table of undetermined
-// terms.
-void RequireNoiseFit(const AllanAnalysis& a, const AllanAnalysisOptions& o) {
-  if (a.fit.points >= 2) return;
-  throw Error(o.source, 0,
-              "too few samples for the noise terms: " + std::to_string(a.samples) + " samples give " +
-                  std::to_string(a.fit.points) + " fitted tau" + (a.fit.points == 1 ? "" : "s") +
-                  (o.fit.tau_min_s ? " from tau_min_s" : "") + ", and the fit needs 2");
 }
 
 py::dict AllanResultOf(const AllanAnalysis& a) {
@@ -205,7 +190,6 @@ py::dict Allan(py::array_t<double, py::array::c_style | py::array::forcecast> ra
     py::gil_scoped_release unlocked;
     a = AnalyseAllan(SeriesView(rate.data(), n), 1.0 / sample_rate_hz, o);
   }
-  RequireNoiseFit(a, o);
   return AllanResultOf(a);
 }
 
