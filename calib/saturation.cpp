@@ -52,6 +52,12 @@ void SaturationScan::AddToSide(Side* s, bool is_max, double t_s, double value, s
 
 void SaturationScan::Add(double t_s, double value, std::string_view label) {
   if (!std::isfinite(value)) return;
+  if (index_ == 0 || label != label_) {
+    label_ = std::string(label);
+    label_first_ = value;
+  } else if (value != label_first_) {
+    any_varies_ = true;
+  }
   AddToSide(&max_, true, t_s, value, label);
   AddToSide(&min_, false, t_s, value, label);
   if (full_scale_ && std::abs(value) >= kSaturationFullScaleFraction * *full_scale_)
@@ -61,7 +67,7 @@ void SaturationScan::Add(double t_s, double value, std::string_view label) {
 
 bool SaturationScan::Piled(const Side& s) const {
   if (!s.seen || s.n_extreme < kSaturationMinSamples) return false;
-  if (max_.extreme == -min_.extreme) return false;  // one value only: constant, not clipped
+  if (max_.extreme == -min_.extreme || !any_varies_) return false;  // constant or noise-free: no clip to tell
   if (s.n_extreme >= s.n_inside) return true;
   for (const LabelRun& r : s.runs)
     if (r.longest >= kSaturationLongRun) return true;

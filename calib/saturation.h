@@ -10,7 +10,9 @@
 //      a run of kSaturationLongRun consecutive samples holds it. A plateau of
 //      equal values inside the range (a quantized MEMS output at rest) is
 //      not at the extreme and never counts; nor does a column that holds one
-//      value only (constant data, refused by name elsewhere).
+//      value only (constant data, refused by name elsewhere), nor one whose
+//      every label holds one value (noise-free data, simulated: each station
+//      is a plateau, and nothing tells a clip from the rate).
 //  (b) the caller gives a full scale (full_scale_deg_s, from the plan or the
 //      nominal spec): samples at or beyond kSaturationFullScaleFraction of it.
 // Streaming: SaturationScan is fed one sample at a time and keeps only what
@@ -94,6 +96,11 @@ class SaturationScan {
   SaturationColumn column_;
   std::optional<double> full_scale_;  // in the column's unit
   int64_t index_ = 0;
+  // Whether some label's samples differ among themselves: the label met
+  // last and its first value.
+  bool any_varies_ = false;
+  std::string label_;
+  double label_first_ = 0;
   Side max_, min_;
   std::vector<LabelRun> near_full_scale_;
 };

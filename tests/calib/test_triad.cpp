@@ -220,6 +220,15 @@ TEST(Saturation, AQuantizedOutputDoesNotFire) {
   EXPECT_TRUE(FindSaturation({"rate_x_deg_s"}, few.t, few.v, few.label).empty());
   few.Add("b", 1, [](int) { return 5.0; });  // the tenth
   EXPECT_EQ(FindSaturation({"rate_x_deg_s"}, few.t, few.v, few.label).size(), 2u);
+  // Noise-free data: every station one value, the top one too; nothing
+  // tells a clip from the rate.
+  Series noise_free;
+  noise_free.Add("a", 100, [](int) { return 15.0411; });
+  noise_free.Add("b", 100, [](int) { return 1e-15; });
+  noise_free.Add("c", 100, [](int) { return -3.0; });
+  EXPECT_TRUE(FindSaturation({"rate_deg_h"}, noise_free.t, noise_free.v, noise_free.label).empty());
+  noise_free.Add("d", 100, [](int k) { return Wiggle(k); });  // one noisy station: the ends are clips
+  EXPECT_EQ(FindSaturation({"rate_deg_h"}, noise_free.t, noise_free.v, noise_free.label).size(), 2u);
   // One value only is constant data, not a clip.
   Series constant;
   constant.Add("a", 100, [](int) { return 1.0; });
