@@ -52,12 +52,7 @@ void SaturationScan::AddToSide(Side* s, bool is_max, double t_s, double value, s
 
 void SaturationScan::Add(double t_s, double value, std::string_view label) {
   if (!std::isfinite(value)) return;
-  if (index_ == 0 || label != label_) {
-    label_ = std::string(label);
-    label_first_ = value;
-  } else if (value != label_first_) {
-    any_varies_ = true;
-  }
+  TrackNoise(value, label);
   AddToSide(&max_, true, t_s, value, label);
   AddToSide(&min_, false, t_s, value, label);
   if (full_scale_ && std::abs(value) >= kSaturationFullScaleFraction * *full_scale_)
@@ -65,9 +60,24 @@ void SaturationScan::Add(double t_s, double value, std::string_view label) {
   ++index_;
 }
 
+void SaturationScan::TrackNoise(double value, std::string_view label) {
+  if (index_ == 0 || label != label_) {
+    noisy_ = noisy_ || LabelNoisy();
+    label_ = std::string(label);
+    prev_diff_ = 0;
+    diffs_ = turns_ = 0;
+  } else if (value != prev_) {  // a repeated value (a clip, a quantized code) neither adds nor turns
+    const double d = value - prev_;
+    if (prev_diff_ != 0 && (d > 0) != (prev_diff_ > 0)) ++turns_;
+    ++diffs_;
+    prev_diff_ = d;
+  }
+  prev_ = value;
+}
+
 bool SaturationScan::Piled(const Side& s) const {
   if (!s.seen || s.n_extreme < kSaturationMinSamples) return false;
-  if (max_.extreme == -min_.extreme || !any_varies_) return false;  // constant or noise-free: no clip to tell
+  if (max_.extreme == -min_.extreme || !(noisy_ || LabelNoisy())) return false;  // constant or noise-free
   if (s.n_extreme >= s.n_inside) return true;
   for (const LabelRun& r : s.runs)
     if (r.longest >= kSaturationLongRun) return true;

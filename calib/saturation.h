@@ -10,9 +10,12 @@
 //      a run of kSaturationLongRun consecutive samples holds it. A plateau of
 //      equal values inside the range (a quantized MEMS output at rest) is
 //      not at the extreme and never counts; nor does a column that holds one
-//      value only (constant data, refused by name elsewhere), nor one whose
-//      every label holds one value (noise-free data, simulated: each station
-//      is a plateau, and nothing tells a clip from the rate).
+//      value only (constant data, refused by name elsewhere), nor one
+//      without noise anywhere (simulated without it: a station is a plateau,
+//      or a smooth or periodic line that meets its top value once a turn,
+//      and nothing tells a clip from the rate). Noise shows as successive
+//      differences that turn sign at least a third of the time over a
+//      label's samples; in real data the unclipped stations show it.
 //  (b) the caller gives a full scale (full_scale_deg_s, from the plan or the
 //      nominal spec): samples at or beyond kSaturationFullScaleFraction of it.
 // Streaming: SaturationScan is fed one sample at a time and keeps only what
@@ -96,11 +99,14 @@ class SaturationScan {
   SaturationColumn column_;
   std::optional<double> full_scale_;  // in the column's unit
   int64_t index_ = 0;
-  // Whether some label's samples differ among themselves: the label met
-  // last and its first value.
-  bool any_varies_ = false;
+  // Whether some label's samples show noise; the label met last, its last
+  // value and difference, and how often its differences turned sign.
+  bool noisy_ = false;
   std::string label_;
-  double label_first_ = 0;
+  double prev_ = 0, prev_diff_ = 0;
+  int64_t diffs_ = 0, turns_ = 0;
+  bool LabelNoisy() const { return diffs_ >= kSaturationMinSamples && 3 * turns_ >= diffs_; }
+  void TrackNoise(double value, std::string_view label);
   Side max_, min_;
   std::vector<LabelRun> near_full_scale_;
 };

@@ -227,8 +227,15 @@ TEST(Saturation, AQuantizedOutputDoesNotFire) {
   noise_free.Add("b", 100, [](int) { return 1e-15; });
   noise_free.Add("c", 100, [](int) { return -3.0; });
   EXPECT_TRUE(FindSaturation({"rate_deg_h"}, noise_free.t, noise_free.v, noise_free.label).empty());
-  noise_free.Add("d", 100, [](int k) { return Wiggle(k); });  // one noisy station: the ends are clips
-  EXPECT_EQ(FindSaturation({"rate_deg_h"}, noise_free.t, noise_free.v, noise_free.label).size(), 2u);
+  noise_free.Add("ramp", 100, [](int k) { return 0.01 * k; });  // one station moving, smoothly
+  EXPECT_TRUE(FindSaturation({"rate_deg_h"}, noise_free.t, noise_free.v, noise_free.label).empty());
+  // Noisy stations beside the constant ones: those at the ends are clips.
+  noise_free.Add("d", 100, [](int k) { return 1 + Wiggle(k); });
+  noise_free.Add("e", 100, [](int k) { return 2 + Wiggle(k); });
+  const auto ends = FindSaturation({"rate_deg_h"}, noise_free.t, noise_free.v, noise_free.label);
+  ASSERT_EQ(ends.size(), 2u);
+  EXPECT_EQ(ends[0].label, "a");
+  EXPECT_EQ(ends[1].label, "c");
   // One value only is constant data, not a clip.
   Series constant;
   constant.Add("a", 100, [](int) { return 1.0; });
