@@ -16,4 +16,16 @@ void ReadPlanBytes(const uint8_t* data, size_t size);
 void ReadSpecBytes(const uint8_t* data, size_t size);
 void ReadLimitsBytes(const uint8_t* data, size_t size);
 
+// The lab-log readers. The first byte picks how the log is read (its bits:
+// 1 a decimal comma with ';' between fields, 2 a --columns map to lab names,
+// 4 a --scale of the output, 8 one line before the header); the log is the
+// bytes after it. Each reads against a small plan of its own.
+void ReadRawLogBytes(const uint8_t* data, size_t size);    // io/log_import.h, one gyro
+void ReadTriadLogBytes(const uint8_t* data, size_t size);  // io/triad_import.h
+void ReadImuLogBytes(const uint8_t* data, size_t size);    // io/imu_io.h (the whole input is the log)
+
+// A spec read, then exported to Kalibr, MATLAB and JSON and drawn as the
+// sheet; each export must parse back (yaml-cpp, nlohmann) with its keys.
+void ExportSpecBytes(const uint8_t* data, size_t size);
+
 }  // namespace gyrocal::fuzz
