@@ -9,6 +9,7 @@
 #include "calib/error.h"
 #include "calib/kinematics.h"
 #include "calib/saturation.h"
+#include "calib/time_checks.h"
 #include "calib/triad.h"
 #include "calib/units.h"
 #include "calib/samples.h"
@@ -53,6 +54,7 @@ class ObservationReader {
         cols_(data_.columns()),
         acc_(plan, options),
         dt_(1.0 / plan.sample_rate_hz),
+        time_unit_(data_path, data_.csv().header()[cols_.time], plan.sample_rate_hz),
         saturation_(ScannedColumn(data_.csv().header()[cols_.output], cols_.output_kind, dt_,
                                   plan.S0_arcsec_per_pulse.value_or(1.0))),
         progress_(options.report_progress ? std::make_optional<Progress>("reading " + data_path, FileBytes(data_path))
@@ -74,6 +76,7 @@ class ObservationReader {
     while (data_.Next(&row)) {
       ++obs_.rows;
       if (first_) t0_ = row.time_s;
+      time_unit_.Add(row.time_s, Line());
       const int si = cols_.station >= 0 ? StationByColumn(row.station) : StationByTimeline(row.time_s);
       AddRow(si, row);
       prev_t_ = row.time_s;
@@ -82,6 +85,7 @@ class ObservationReader {
     }
     if (progress_) progress_->Finish();
     if (obs_.rows == 0) throw Error(path_, 0, "no data rows");
+    time_unit_.Finish();
     obs_.first_time_s = t0_;
     obs_.sha256 = hash_.HexDigest();
     CheckStations();
@@ -232,6 +236,7 @@ class ObservationReader {
   const DataColumns& cols_;
   BinAccumulator acc_;
   const double dt_;
+  TimeUnitCheck time_unit_;  // ms under a time_s header, named
   SaturationScan saturation_;  // of the used samples' output, as written
   std::optional<Progress> progress_;
   std::unordered_map<std::string, int> index_;

@@ -181,6 +181,7 @@ TriadSpec ReadTriadSpec(const std::string& path) {
   if (!root["axes"]) throw Error(path, 0, "missing 'axes' (x, y, z)");
   RequireMap(root["axes"], "'axes'", path);
   TriadSpec t;
+  t.path = path;  // for the messages of what reads it (compensate)
   if (const YAML::Node g = root["gyro"]) {
     if (g["model"]) t.gyro_model = ReadString(g["model"], "'gyro.model'", path);
     if (g["serial"]) t.gyro_serial = ReadString(g["serial"], "'gyro.serial'", path);

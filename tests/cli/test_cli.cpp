@@ -612,11 +612,13 @@ TEST(CliAllan, PlotWithAndWithoutGnuplot) {
     EXPECT_NE(svg.find("model / data"), std::string::npos);  // the residual panel
     EXPECT_NE(svg.find("fitted taus"), std::string::npos);   // the shaded range
   }
-  // Without gnuplot on the PATH: a message, no plot, the table still written.
-  std::filesystem::remove(dir.File("a.csv"));
+  // Without gnuplot on the PATH: the plot asked for cannot be drawn, so the
+  // run fails naming why, and its table is not replaced either (a run's
+  // outputs come together or not at all).
   r = Gyrocal("allan --data " + kCampaignData + " --station drift --out " + dir.File("a.csv") + " --plot " +
                   dir.File("b.svg"),
               dir);
+  const std::string table_before = testing::ReadText(dir.File("a.csv"));
   const Result none = [&] {
     const std::string cmd = "PATH=/nonexistent " + std::string(GYROCAL_BINARY) + " " + args + dir.File("c.svg") +
                             " >/dev/null 2>" + dir.File("err.txt");
@@ -625,10 +627,11 @@ TEST(CliAllan, PlotWithAndWithoutGnuplot) {
     x.err = testing::ReadText(dir.File("err.txt"));
     return x;
   }();
-  EXPECT_EQ(none.code, 0);
+  EXPECT_EQ(none.code, 2);
   EXPECT_NE(none.err.find("gnuplot is not installed"), std::string::npos) << none.err;
+  EXPECT_NE(none.err.find("nothing written"), std::string::npos) << none.err;
   EXPECT_FALSE(std::filesystem::exists(dir.File("c.svg")));
-  EXPECT_TRUE(std::filesystem::exists(dir.File("a.csv")));
+  EXPECT_EQ(testing::ReadText(dir.File("a.csv")), table_before);
 }
 
 TEST(CliAllan, AListOfTausIsTakenInIncreasingOrder) {

@@ -123,7 +123,7 @@ void ExpectRefused(const TempDir& dir, const std::string& plan, const std::strin
 
 TEST(HostileImu, AnInitialStaticIntervalLongerThanTheStillStartIsNamed) {
   // The plan's value as written, and as the message gives it.
-  for (const auto& [seconds, shown] : {std::pair{"45", "45"}, std::pair{"60", "60"}, std::pair{"1e9", "1e+09"}}) {
+  for (const auto& [seconds, shown] : {std::pair{"45", "45"}, std::pair{"60", "60"}}) {
     TempDir dir;
     const std::string plan =
         EditedPlan(dir, kFreePlan, "initial_static_s: 30", std::string("initial_static_s: ") + seconds);
@@ -131,6 +131,10 @@ TEST(HostileImu, AnInitialStaticIntervalLongerThanTheStillStartIsNamed) {
                   {std::string("initial_static_s (") + shown + " s) is longer than the log's still start",
                    "the log is still for the first 4", "set initial_static_s to at most 4"});
   }
+  // Past any real session it is refused as the plan is read, by its range.
+  TempDir dir;
+  const std::string plan = EditedPlan(dir, kFreePlan, "initial_static_s: 30", "initial_static_s: 1e9");
+  ExpectRefused(dir, plan, kFreeData, {"'initial_static_s' must lie in (0, 1e+06] s, not '1e9'"});
 }
 
 // ---- 2: swapped gyro columns; nothing written from non-finite values ----

@@ -179,10 +179,16 @@ TEST_F(Outputs, KillNineLeavesNoLitterAfterTheNextRun) {
   for (int k = 0; k < 400000; ++k) big += std::to_string(k * 0.01) + ",3600.5,25\n";
   dir_.Write("big.csv", big);
   const std::vector<std::vector<std::string>> commands = {
-      {"compensate", "--spec", "spec.yaml", "--data", "big.csv", "--out", "out.csv"},
-      {"import", "--plan", "plan.yaml", "--in", kCampaign, "--out", "out.csv", "--report", "out.md"},
-      {"fit", "--plan", "plan.yaml", "--data", kCampaign, "--out", "out.yaml"}};
-  for (const char* name : {"out.csv", "out.md", "out.yaml"}) dir_.Write(name, "previous output\n");
+      {"compensate", "--spec", "spec.yaml", "--data", "big.csv", "--out", "comp.csv"},
+      {"import", "--plan", "plan.yaml", "--in", kCampaign, "--out", "imp.csv", "--report", "imp.md"},
+      {"fit", "--plan", "plan.yaml", "--data", kCampaign, "--out", "fit.yaml"}};
+  const std::vector<std::string> outputs = {"comp.csv", "imp.csv", "imp.md", "fit.yaml"};
+  // What each output is when its run is not killed: a killed run leaves
+  // the previous output, or one as long as this (renamed whole), never a part.
+  std::map<std::string, size_t> whole_size;
+  for (const auto& c : commands) ASSERT_EQ(::waitpid(Start(dir_, c), nullptr, 0) > 0, true);
+  for (const std::string& name : outputs) whole_size[name] = ReadText(dir_.File(name)).size();
+  for (const std::string& name : outputs) dir_.Write(name, "previous output\n");
   std::mt19937 rng(33);
   std::uniform_int_distribution<int> delay_ms(0, 300);
   for (int round = 0; round < 20; ++round) {
@@ -190,9 +196,10 @@ TEST_F(Outputs, KillNineLeavesNoLitterAfterTheNextRun) {
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
     ::kill(pid, SIGKILL);
     ::waitpid(pid, nullptr, 0);
-    for (const char* name : {"out.csv", "out.md", "out.yaml"}) {
+    for (const std::string& name : outputs) {
       const std::string now = ReadText(dir_.File(name));
-      EXPECT_TRUE(now == "previous output\n" || now.find("gyrocal") != std::string::npos)
+      const double ratio = static_cast<double>(now.size()) / static_cast<double>(whole_size[name]);
+      EXPECT_TRUE(now == "previous output\n" || (ratio > 0.98 && ratio < 1.02))
           << "round " << round << ": " << name << " is neither the previous output nor a whole new one";
     }
   }

@@ -222,7 +222,7 @@ TEST(Faults, KillDuringACsvWriteLeavesThePreviousFile) {
   for (int i = 0; i < 500 && !writing; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     for (const auto& e : std::filesystem::directory_iterator(dir.path()))
-      if (e.path().filename().string().find(".out.csv.tmp.") == 0 && std::filesystem::file_size(e.path()) > 0)
+      if (e.path().filename().string().find(".out.csv.gyrocal-") == 0 && std::filesystem::file_size(e.path()) > 0)
         writing = true;
   }
   kill(pid, SIGKILL);
@@ -275,7 +275,7 @@ TEST(Faults, FullDiskGivesAClearErrorAndNoFile) {
   EXPECT_FALSE(std::filesystem::exists(dir.File("new.csv")));
   EXPECT_EQ(testing::ReadText(keep), "previous good run\n");
   for (const auto& e : std::filesystem::directory_iterator(dir.path()))
-    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".gyrocal-"), std::string::npos) << e.path();
 }
 
 TEST(Faults, CompensateRunsInBoundedMemory) {

@@ -35,6 +35,10 @@ TEST(FuzzRegressions, Csv) { EXPECT_GT(Replay("csv", fuzz::ReadCsvBytes), 0); }
 TEST(FuzzRegressions, Plan) { EXPECT_GT(Replay("plan", fuzz::ReadPlanBytes), 0); }
 TEST(FuzzRegressions, Spec) { EXPECT_GT(Replay("spec", fuzz::ReadSpecBytes), 0); }
 TEST(FuzzRegressions, Limits) { EXPECT_GT(Replay("limits", fuzz::ReadLimitsBytes), 0); }
+TEST(FuzzRegressions, RawLog) { EXPECT_GT(Replay("raw_log", fuzz::ReadRawLogBytes), 0); }
+TEST(FuzzRegressions, TriadLog) { EXPECT_GT(Replay("triad_log", fuzz::ReadTriadLogBytes), 0); }
+TEST(FuzzRegressions, ImuLog) { EXPECT_GT(Replay("imu_log", fuzz::ReadImuLogBytes), 0); }
+TEST(FuzzRegressions, Export) { EXPECT_GT(Replay("export", fuzz::ExportSpecBytes), 0); }
 
 }  // namespace
 }  // namespace gyrocal
