@@ -12,7 +12,7 @@
 #include <map>
 #include <sstream>
 
-#include "test_helpers.h"
+#include "gyrocal_runner.h"
 
 namespace gyrocal::testing {
 namespace {
@@ -83,26 +83,6 @@ std::map<std::string, std::string> Snapshot(const fs::path& dir) {
   return files;
 }
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-Outcome RunIn(const fs::path& dir, const std::string& args) {
-  const std::string err_file = (dir / "stderr.txt").string();
-  const std::string cmd = "cd '" + dir.string() + "' && timeout 60 " + GYROCAL_BINARY + " " + args + " 2>'" + err_file + "' </dev/null";
-  Outcome r;
-  std::FILE* p = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.err = ReadText(err_file);
-  fs::remove(err_file);
-  return r;
-}
-
 std::vector<fs::path> CaseFolders() {
   std::vector<fs::path> dirs;
   for (const auto& e : fs::directory_iterator(kSource + "/tests/hostile"))
@@ -122,7 +102,7 @@ TEST_P(Hostile, CaseGivesItsExpectedAnswerAndChangesNoFile) {
   const std::string args = Expanded(c.args);
   PlaceOutputs(args, tmp.path());
   const auto before = Snapshot(tmp.path());
-  const Outcome r = RunIn(tmp.path(), args);
+  const Result r = GyrocalIn(tmp.path(), args);
   EXPECT_EQ(r.code, c.exit_code) << c.name << ": gyrocal " << args << "\n" << r.err;
   for (const std::string& f : c.stderr_fragments)
     EXPECT_NE(r.err.find(f), std::string::npos) << c.name << ": stderr lacks '" << f << "':\n" << r.err;

@@ -30,22 +30,7 @@ const std::string kCampaign = kSource + "/data/campaign/table1_campaign.csv";
 const std::string kSpec = kSource + "/data/specs/table1_fog.yaml";
 const std::string kLimits = kSource + "/testplans/limits_table1.yaml";
 
-// The program run from the test's folder, so relative spellings
-// (./d.csv, ../x/d.csv) mean what they mean to a user at a shell.
-Result RunIn(const TempDir& dir, const std::string& args) {
-  const std::string err_file = dir.File("stderr.txt");
-  const std::string cmd = "cd '" + dir.path().string() + "' && " + GYROCAL_BINARY + " " + args + " 2>" + err_file;
-  Result r;
-  std::FILE* p = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = ReadText(err_file);
-  fs::remove(err_file);
-  return r;
-}
+Result RunIn(const TempDir& dir, const std::string& args) { return GyrocalIn(dir.path(), args); }
 
 int Temporaries(const fs::path& dir) {
   int n = 0;
