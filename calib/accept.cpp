@@ -233,9 +233,16 @@ Quantity LargestGTerm(const TriadSpec& t) {
 
 }  // namespace
 
+// A verdict on no row at all would be a PASS of nothing.
+static void RequireJudged(const Limits& limits, const Acceptance& a) {
+  if (a.results.empty())
+    throw Error(limits.path, 0, "no limit of this file names a quantity of the spec: nothing to judge");
+}
+
 Acceptance Judge(const Spec& spec, const Limits& limits) {
   Acceptance a;
   for (const Limit& lim : limits.limits) JudgeInto(QuantityOf(spec, lim.key), lim, lim.key, limits, &a);
+  RequireJudged(limits, a);
   SetOverall(&a);
   return a;
 }
@@ -283,12 +290,19 @@ Acceptance JudgeTriad(const TriadSpec& t, const Limits& limits) {
       JudgeInto(LargestGTerm(t), lim, lim.key, limits, &a);
       continue;
     }
+    // A single gyro's key judges nothing of a triad: refused, never a PASS
+    // of an empty table.
+    if (!IsTriadLimitKey(lim.key))
+      throw Error(limits.path, lim.line,
+                  "limit '" + lim.key + "' names a single gyro's quantity, and the spec is a triad's (or an IMU's): "
+                  "name each gyro's, x." + lim.key + ", or every gyro's, all." + lim.key + "; nothing judged");
     const size_t dot = lim.key.find('.');
     const std::string axis = lim.key.substr(0, dot), rest = lim.key.substr(dot + 1);
     for (int i = 0; i < kTriadAxes; ++i)
       if (axis == "all" || TriadAxisIndex(axis) == i)
         JudgeInto(TriadAxisQuantity(t, i, rest), lim, std::string(kTriadAxisNames[i]) + "." + rest, limits, &a);
   }
+  RequireJudged(limits, a);
   SetOverall(&a);
   return a;
 }

@@ -1,5 +1,8 @@
 #include "calib/params.h"
 
+#include <algorithm>
+#include <string>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -89,7 +92,10 @@ const NumberRange& InputRange(const char* key) {
 }
 
 NumberRange ParamLoadRange(int param) {
-  const double a = 10 * PlausibleAbs(param, Grade::kConsumer);
+  double a = 10 * PlausibleAbs(param, Grade::kConsumer);
+  // A scale-factor term of -1e6 ppm divides by zero (1 + 1e-6 eps_K = 0):
+  // half the gain or twice it is past any real gyro already.
+  if (std::string(kParams[param].unit) == "ppm") a = std::min(a, 5e5);
   return NumberRange{kParams[param].key, -a, a, false, kParams[param].unit};
 }
 
@@ -128,6 +134,10 @@ void ApplyFixSetting(const std::string& text, const std::string& where, TermSett
   const double x = std::strtod(v.c_str(), &end);
   if (v.empty() || *end != '\0' || !std::isfinite(x))
     throw Error(where + ": '" + text + "': the value after '=' is not a number (" + kParams[k].unit + ")");
+  const NumberRange range = ParamLoadRange(k);  // as a file's value is checked
+  if (!InRange(x, range))
+    throw Error(where + ": '" + text + "': " + kParams[k].key + " must lie in " + RangeText(range) +
+                " (a unit or sign slip?)");
   s.value = x;
 }
 

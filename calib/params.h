@@ -142,7 +142,7 @@ inline constexpr std::array<NumberRange, 27> kInputRanges = {{
     {"table_rate_offset_deg_s", 0, 100, false, "deg/s"},
     {"tilt_mrad", 0, 100, false, "mrad"},
     {"temperature_uncertainty_C", 0, 100, false, "degC"},
-    {"full_scale_deg_s", 0, 1e5, true, "deg/s"},
+    {"full_scale_deg_s", 0.01, 1e5, false, "deg/s"},  // below 36 deg/h no gyro is built
     {"tau_s", 0, 1e9, false, "s"},
     {"coverage_k", 0, 10, false, ""},
     {"inter_axis_angle_deg", 0, 180, false, "deg"},

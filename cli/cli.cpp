@@ -34,8 +34,14 @@ bool ParseOptions(int argc, char** argv, const std::string& usage, const po::opt
     return false;
   }
   po::notify(*vm);
-  RefuseOutputsThatAreInputs(NamedPaths(*vm, {"out", "report", "plot", "spec-out"}),
-                             NamedPaths(*vm, {"plan", "data", "in", "spec", "limits", "nominal", "reference", "allan"}));
+  const std::vector<NamedPath> outputs = NamedPaths(*vm, {"out", "report", "plot", "spec-out"});
+  const std::vector<NamedPath> inputs =
+      NamedPaths(*vm, {"plan", "data", "in", "spec", "limits", "nominal", "reference", "allan"});
+  // An empty name is an unset variable in a script: never taken as "not given".
+  for (const auto* paths : {&outputs, &inputs})
+    for (const NamedPath& p : *paths)
+      if (p.path.empty()) throw Error(p.option + ": an empty file name (an unset variable?); nothing written");
+  RefuseOutputsThatAreInputs(outputs, inputs);
   return true;
 }
 
@@ -167,6 +173,12 @@ std::optional<Spec> ReadNominal(const std::string& path, const Plan& plan) {
                 "T_ref_C " + MessageNumber(nominal.T_ref_C) + " differs from the plan's " +
                     MessageNumber(plan.T_ref_C) + ": the temperature terms would refer to another reference");
   return nominal;
+}
+
+double ParseTimeUnit(const std::string& unit) {
+  if (unit == "s") return 1.0;
+  if (unit == "ms") return 1000.0;
+  throw Error("--time-unit: '" + unit + "' is not s or ms");
 }
 
 FitOptions::Loss ParseLoss(const std::string& loss) {

@@ -79,6 +79,8 @@ struct DataOptions {
 // The spec given with --nominal, when given: its temperature terms must
 // refer to the plan's T_ref.
 std::optional<Spec> ReadNominal(const std::string& path, const Plan& plan);
+// --time-unit s|ms: the time column's units in a second (1 or 1000).
+double ParseTimeUnit(const std::string& unit);
 // --loss none|huber|cauchy.
 FitOptions::Loss ParseLoss(const std::string& loss);
 // A spec's notes on stderr: "WARNING: ..." ones as warnings.

@@ -31,6 +31,7 @@ int RunAllan(int argc, char** argv) {
       ("S0-arcsec-per-pulse", po::value<double>(), "pulse size for pulses data")
       ("threads", po::value<int>()->default_value(2), "threads for the Allan passes")
       ("clip-outliers", po::value<double>(), "set samples beyond K robust sigmas (MAD) of their local line to that line")
+      ("time-unit", po::value<std::string>(), "s or ms: what the time_s column holds, where whole-number steps leave it in doubt")
       ("tau-min", po::value<double>(),
        "fit the noise terms from this tau up (s), instead of leaving out the sensor-filter region found");
   po::variables_map vm;
@@ -44,12 +45,15 @@ int RunAllan(int argc, char** argv) {
   std::string why;
   if (!options.IsValid(&why)) throw Error(why);
   std::optional<Spec> merge_into;
-  if (!spec_out.empty() && std::filesystem::exists(spec_out)) merge_into = ReadSpec(spec_out);
+  if (!spec_out.empty() && std::filesystem::is_regular_file(spec_out)) merge_into = ReadSpec(spec_out);  // not a device
   std::optional<double> S0;
   if (vm.count("S0-arcsec-per-pulse")) S0 = vm["S0-arcsec-per-pulse"].as<double>();
   const std::string where = data_path + (station.empty() ? "" : " station " + station);
 
-  RateSeries series = ReadRateSeries(data_path, station.empty() ? std::nullopt : std::optional<std::string>(station), S0);
+  std::optional<double> time_per_s;
+  if (vm.count("time-unit")) time_per_s = ParseTimeUnit(vm["time-unit"].as<std::string>());
+  RateSeries series = ReadRateSeries(data_path, station.empty() ? std::nullopt : std::optional<std::string>(station),
+                                     S0, kRatePieceBytes, time_per_s);
   options.unit = series.unit;
   options.rate_to_deg_h = series.to_deg_h;
   options.source = data_path;

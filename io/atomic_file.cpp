@@ -110,17 +110,34 @@ thread_local OutputTransaction* g_open_transaction = nullptr;
 void PlaceOutput(const OutputTransaction::Staged& s);
 }  // namespace
 
-AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
+// A name that stands for an open file of this process (/dev/stdout,
+// /dev/fd/1, /proc/self/fd/1): written through, whatever it points at.
+bool NamesAnOpenFile(const std::string& path) {
+  for (const char* prefix : {"/dev/stdout", "/dev/stderr", "/dev/fd/", "/proc/self/fd/"})
+    if (path.rfind(prefix, 0) == 0) return true;
+  return false;
+}
+
+AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)), target_(path_) {
   if (path_.empty()) throw Error("an output path is empty");
   struct stat st;
   if (::stat(path_.c_str(), &st) == 0) {
     if (S_ISDIR(st.st_mode)) throw Error(path_, 0, "is a folder, not a file: give a file name; nothing written");
-    through_ = !S_ISREG(st.st_mode);  // a device or FIFO: never renamed over
+    through_ = !S_ISREG(st.st_mode) || NamesAnOpenFile(path_);  // a device, FIFO or stdout: never renamed over
+    struct stat link;
+    // A symbolic link to a regular file: the file it points at is replaced,
+    // the link kept.
+    if (!through_ && ::lstat(path_.c_str(), &link) == 0 && S_ISLNK(link.st_mode)) {
+      std::error_code ec;
+      const auto resolved = std::filesystem::canonical(path_, ec);
+      if (ec) throw Error(path_, 0, "cannot follow the link: " + ec.message() + "; nothing written");
+      target_ = resolved.string();
+    }
   }
-  const std::string dir = through_ ? TemporaryFolder() : FolderOf(path_);
-  if (!through_) SweepStaleTemporaries(dir);
+  const std::string dir = through_ ? TemporaryFolder() : FolderOf(target_);
+  SweepStaleTemporaries(dir);
   const std::string templ_text =
-      dir + "/." + (through_ ? std::string("output") : BaseOf(path_)) + ".gyrocal-" + std::to_string(::getpid()) + ".XXXXXX";
+      dir + "/." + (through_ ? std::string("output") : BaseOf(target_)) + ".gyrocal-" + std::to_string(::getpid()) + ".XXXXXX";
   std::vector<char> templ(templ_text.begin(), templ_text.end());
   templ.push_back('\0');
   const int fd = mkstemp(templ.data());
@@ -193,7 +210,7 @@ void AtomicOutput::Finish() {
 
 void AtomicOutput::Commit() {
   Finish();
-  OutputTransaction::Staged staged{tmp_path_, path_, through_, slot_};
+  OutputTransaction::Staged staged{tmp_path_, target_, through_, slot_, path_};
   committed_ = true;  // the temporary is the transaction's, or in place, from here
   slot_ = -1;
   if (OutputTransaction* tx = OutputTransaction::Open()) {
@@ -247,7 +264,7 @@ namespace {
   const int err = errno;
   ::unlink(s.tmp_path.c_str());
   ReleaseTemporary(s.slot);
-  throw Error(s.path, 0, what + ": " + std::strerror(err) + "; nothing written");
+  throw Error(s.shown.empty() ? s.path : s.shown, 0, what + ": " + std::strerror(err) + "; nothing written");
 }
 
 // A device or FIFO gets the staged bytes written into it, as `cat > dev`

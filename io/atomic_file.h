@@ -43,7 +43,8 @@ class AtomicOutput {
   void StartWriteback();
   static constexpr int64_t kWritebackBytes = int64_t{16} << 20;
   int64_t written_ = 0, writeback_from_ = 0;
-  std::string path_;
+  std::string path_;    // as given, for messages
+  std::string target_;  // where the bytes go: path_, or the file a link to a regular file points at
   std::string tmp_path_;
   std::FILE* file_ = nullptr;
   bool committed_ = false, finished_ = false;
@@ -67,9 +68,10 @@ class OutputTransaction {
   void Commit();  // throws Error; then the outputs not yet in place are removed
 
   struct Staged {
-    std::string tmp_path, path;
+    std::string tmp_path, path;  // path: where the bytes go (a link's target)
     bool through = false;
     int slot = -1;
+    std::string shown;  // the name the user gave, for messages
   };
 
  private:

@@ -375,14 +375,15 @@ void CheckNotMilliseconds(const std::string& path, const Run& run, double tau0_s
   if (!(tau0_s >= 2 && tau0_s <= 1000) || !whole(tau0_s) || !whole(run.t_first) || !whole(run.t_last)) return;
   throw Error(path, static_cast<int>(run.first_line),
               "time_s rises by " + MessageNumber(tau0_s) + " per sample, in whole numbers: milliseconds under a "
-              "time_s header (a " + MessageNumber(1000 / tau0_s) + " Hz gyro)? Divide time_s by 1000 (or import "
-              "the log with --columns time_ms=...)");
+              "time_s header (a " + MessageNumber(1000 / tau0_s) + " Hz gyro)? Read it so with --time-unit ms; if "
+              "it does hold seconds (a sample every " + MessageNumber(tau0_s) + " s), say so with --time-unit s");
 }
 
 }  // namespace
 
 RateSeries ReadRateSeries(const std::string& path, const std::optional<std::string>& station,
-                          std::optional<double> S0_arcsec_per_pulse, int64_t piece_bytes) {
+                          std::optional<double> S0_arcsec_per_pulse, int64_t piece_bytes,
+                          std::optional<double> time_per_s) {
   DataBatchReader whole(path);
   const DataColumns& cols = whole.columns();
   if (station && cols.station < 0) throw Error(path, 0, "--station given, but the file has no 'station' column");
@@ -420,7 +421,10 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
     s.size_ = static_cast<size_t>(chosen.count);
     s.tau0_s = (chosen.t_last - chosen.t_first) / (chosen.count - 1);
   }
-  CheckNotMilliseconds(path, chosen, s.tau0_s);
+  if (time_per_s)
+    s.tau0_s /= *time_per_s;  // the user's word for the column's unit
+  else
+    CheckNotMilliseconds(path, chosen, s.tau0_s);
   FinishSeries(cols.output_kind, S0_arcsec_per_pulse, s.storage_.data() + s.begin_, s.size_, &s.tau0_s);
   return s;
 }

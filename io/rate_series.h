@@ -36,7 +36,7 @@ class RateSeries {
 
  private:
   friend RateSeries ReadRateSeries(const std::string&, const std::optional<std::string>&, std::optional<double>,
-                                   int64_t);
+                                   int64_t, std::optional<double>);
   // size_ samples from storage_[begin_], and room for one more after them
   // (the phase's last point).
   Samples storage_;
@@ -55,7 +55,14 @@ class RateSeries {
 //
 // A file of over piece_bytes / 2 of data rows is read by two threads, the
 // first half in pieces of about piece_bytes (tests make them small).
+//
+// time_per_s: how many of the time column's units make a second, where the
+// user says it (1: seconds, as the header says; 1000: it holds
+// milliseconds). Not said, whole-number times rising by a whole 2 to 1000 a
+// sample are refused as likely milliseconds (no plan gives the rate here).
+inline constexpr int64_t kRatePieceBytes = int64_t{16} << 20;
 RateSeries ReadRateSeries(const std::string& path, const std::optional<std::string>& station,
-                          std::optional<double> S0_arcsec_per_pulse, int64_t piece_bytes = int64_t{16} << 20);
+                          std::optional<double> S0_arcsec_per_pulse, int64_t piece_bytes = kRatePieceBytes,
+                          std::optional<double> time_per_s = std::nullopt);
 
 }  // namespace gyrocal

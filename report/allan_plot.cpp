@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "io/atomic_file.h"
 #include "io/number.h"
@@ -57,12 +59,22 @@ bool PlotAllan(const std::vector<AdevPoint>& adev, double to_deg_h, const NoiseF
     return false;
   }
   namespace fs = std::filesystem;
-  char templ[] = "/tmp/gyrocal_plot_XXXXXX";
-  if (!::mkdtemp(templ)) {
+  const char* tmp_env = std::getenv("TMPDIR");
+  std::string templ_text = std::string(tmp_env && *tmp_env ? tmp_env : "/tmp") + "/gyrocal_plot_XXXXXX";
+  std::vector<char> templ(templ_text.begin(), templ_text.end());
+  templ.push_back('\0');
+  if (!::mkdtemp(templ.data())) {
     *why = "cannot make a temporary folder for the plot";
     return false;
   }
-  const fs::path dir = templ;
+  const fs::path dir = templ.data();
+  struct RemovedAtEnd {  // also when writing the plot throws (a missing folder)
+    fs::path dir;
+    ~RemovedAtEnd() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } scratch{dir};
   WriteCurves(dir, adev, to_deg_h, fit);
   const std::string out_tmp = (dir / "plot.svg").string();
   const std::string points = (dir / "points.dat").string(), model = (dir / "model.dat").string();
@@ -103,7 +115,6 @@ bool PlotAllan(const std::vector<AdevPoint>& adev, double to_deg_h, const NoiseF
   } else {
     *why = "gnuplot failed; no plot drawn";
   }
-  fs::remove_all(dir);
   return ok;
 }
 

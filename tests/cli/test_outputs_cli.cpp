@@ -266,3 +266,48 @@ TEST_F(Outputs, AFileNameWithANewlineCannotBreakACsvHeader) {
 
 }  // namespace
 }  // namespace gyrocal::testing
+
+namespace gyrocal::testing {
+namespace {
+
+// stdout redirected to a file: /dev/stdout is a link to /proc/self/fd/1,
+// which is that file. The bytes go through to it; the link stays a link.
+TEST_F(Outputs, DevStdoutIsWrittenThroughAndStaysALink) {
+  const std::string to = dir_.File("redirected.json");
+  const std::string cmd = "cd '" + dir_.path().string() + "' && " + GYROCAL_BINARY +
+                          " export --spec spec.yaml --to json --out /dev/stdout > '" + to + "' 2>/dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_NE(ReadText(to).find("\"eps_K_ppm\""), std::string::npos);
+  struct stat st;
+  ASSERT_EQ(::lstat("/dev/stdout", &st), 0);
+  EXPECT_TRUE(S_ISLNK(st.st_mode)) << "/dev/stdout is no longer a link";
+}
+
+// An output that is a link to a regular file: the file it points at gets
+// the new bytes, the link is kept.
+TEST_F(Outputs, ALinkToAFileKeepsTheLinkAndReplacesTheFile) {
+  fs::create_directory(dir_.File("real"));
+  dir_.Write("real/sheet.json", "previous\n");
+  fs::create_symlink(dir_.File("real/sheet.json"), dir_.File("link.json"));
+  const Result r = Run("export --spec spec.yaml --to json --out link.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(dir_.File("link.json")));
+  EXPECT_NE(ReadText(dir_.File("real/sheet.json")).find("\"eps_K_ppm\""), std::string::npos);
+  EXPECT_EQ(Temporaries(dir_.path()), 0);
+  EXPECT_EQ(Temporaries(dir_.File("real")), 0);
+}
+
+// An IMU's spec against a single gyro's limits judged nothing and said PASS.
+TEST_F(Outputs, ATriadSpecAgainstSingleGyroLimitsIsRefused) {
+  const Result fit = Run("fit --plan " + kSource + "/testplans/imu_free_rotation.yaml --data " + kSource +
+                         "/data/imu/hand_session.csv --out imu.yaml");
+  ASSERT_EQ(fit.code, 0) << fit.err;
+  const Result r = Run("accept --spec imu.yaml --limits limits.yaml --report acc.md");
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("names a single gyro's quantity"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("all.bias_deg_h"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_.File("acc.md")));
+}
+
+}  // namespace
+}  // namespace gyrocal::testing

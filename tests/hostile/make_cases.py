@@ -87,6 +87,29 @@ case("allan-plot-missing-folder", "allan's table and spec are kept when its plot
      "allan --data d.csv --out a.csv --spec-out n.yaml --plot nofolder/a.svg",
      files={"d.csv": static_csv(), "n.yaml": shipped("data/specs/table1_fog.yaml")}, stderr=["nofolder/a.svg"])
 
+case("out-dev-stdout", "--out /dev/stdout replaced the /dev/stdout link with a regular file",
+     "export --spec %s --to json --out /dev/stdout" % SPEC, exit_code=0, stdout=['"eps_K_ppm"'])
+case("allan-spec-out-dev-null", "--spec-out /dev/null was read as a spec to merge into",
+     "allan --data d.csv --out a.csv --spec-out /dev/null", files={"d.csv": static_csv()}, exit_code=0)
+case("allan-spec-out-dev-full", "--spec-out /dev/full was read, without end, as a spec to merge into",
+     "allan --data d.csv --out a.csv --spec-out /dev/full", files={"d.csv": static_csv()},
+     stderr=["No space left on device"])
+case("empty-report-name", "an empty --report (an unset variable) was taken as no report",
+     "accept --spec %s --limits $SRC/testplans/limits_table1.yaml --report ''" % SPEC, stderr=["--report: an empty file name"])
+case("empty-nominal-name", "an empty --nominal fitted without a nominal",
+     "fit --plan %s --data d.csv --out s.yaml --nominal ''" % PLAN, files=SMALL, stderr=["--nominal: an empty file name"])
+case("fix-1e300", "--fix bias_deg_h=1e300 ended in a raw solver report and exit 1",
+     "fit --plan %s --data $SRC/data/campaign/table1_campaign.csv --out s.yaml --fix bias_deg_h=1e300" % PLAN,
+     stderr=["bias_deg_h must lie in"], stderr_lacks=["Ceres"])
+case("spec-eps-K-minus-1e6", "eps_K of -1e6 ppm divides by zero: inf in every simulated row",
+     "simulate --spec s.yaml --plan $SRC/testplans/six_position.yaml --out d.csv --seed 1",
+     files={"s.yaml": edited("data/specs/table1_fog.yaml", r"^  eps_K_ppm: .*$", "  eps_K_ppm: -1e6")},
+     stderr=["eps_K_ppm"])
+case("spec-full-scale-tiny", "a full scale of 1e-300 deg/s simulated rows of -nan",
+     "simulate --spec s.yaml --plan $SRC/testplans/six_position.yaml --out d.csv --seed 1",
+     files={"s.yaml": edited("data/specs/table1_fog.yaml", r"^T_ref_C: (.*)$", "T_ref_C: \\1\nfull_scale_deg_s: 1e-300")},
+     stderr=["full_scale_deg_s"])
+
 # --- the IMU and its plans -------------------------------------------------
 case("imu-two-logs", "an IMU session is one log: the second was silently ignored",
      "fit --plan %s --data %s --data %s --out s.yaml" % (IMU_PLAN, HAND, HAND), stderr=["an IMU session is one log"])
@@ -136,6 +159,11 @@ case("csv-bom", "a UTF-8 BOM gave \"no 'time_s' column\"", "allan --data d.csv -
      files={"d.csv": static_csv(bom=True)}, exit_code=0)
 case("csv-time-in-ms", "milliseconds under a time_s header", "allan --data d.csv --out a.csv",
      files={"d.csv": static_csv(time_scale=1000.0)}, stderr=["millisecond"])
+case("csv-time-in-ms-read-so", "milliseconds under time_s, read so by the user's word",
+     "allan --data d.csv --out a.csv --time-unit ms", files={"d.csv": static_csv(time_scale=1000.0)}, exit_code=0,
+     stdout=["N"])
+case("csv-ten-second-samples", "a drift log of whole 10 s samples is seconds when the user says so",
+     "allan --data d.csv --out a.csv --time-unit s", files={"d.csv": static_csv(rate_hz=0.1)}, exit_code=0)
 case("csv-huge-field", "a 300 kB field was echoed whole on stderr", "allan --data d.csv --out a.csv",
      files={"d.csv": "time_s,rate_deg_h\n0,1\n0.01," + "9" * 300000 + "x\n"}, stderr_max_chars=1500)
 

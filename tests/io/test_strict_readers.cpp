@@ -166,10 +166,10 @@ TEST(StrictReaders, SpecNumbersOutsideTheirRangeAreRefused) {
       {"T_ref_C: 1e300\n", 2, "'T_ref_C' must lie in [-273.15, 500] degC, not '1e300'"},
       {"parameters:\n  bias_deg_h: 1e300\n", 3, "'bias_deg_h' must lie in [-100000, 100000] deg/h, not '1e300'"},
       {"parameters:\n  theta_x_mrad: {value: 2000}\n", 3, "'theta_x_mrad.value' must lie in [-500, 500] mrad, not '2000'"},
-      {"parameters:\n  eps_K_ppm: {value: 1, sigma: -1}\n", 3, "'eps_K_ppm.sigma' must not be negative (in [0, 1e+08] ppm), not '-1'"},
+      {"parameters:\n  eps_K_ppm: {value: 1, sigma: -1}\n", 3, "'eps_K_ppm.sigma' must not be negative (in [0, 5e+07] ppm), not '-1'"},
       {"noise:\n  N_deg_rt_h: -0.1\n", 3, "'N_deg_rt_h' must not be negative (in [0, 1000] deg/sqrt(h)), not '-0.1'"},
       {"noise:\n  B_deg_h: {value: 1, tau_range_s: [10, -1]}\n", 3, "'B_deg_h.tau_range_s' must not be negative (in [0, 1e+09] s), not '-1'"},
-      {"full_scale_deg_s: 0\n", 2, "'full_scale_deg_s' must be positive (in (0, 100000] deg/s), not '0'"},
+      {"full_scale_deg_s: 0\n", 2, "'full_scale_deg_s' must lie in [0.01, 100000] deg/s, not '0'"},
       {"parameters:\n  bias_deg_h: {undetermined: true, upper_bound: -3}\n", 3, "'bias_deg_h.upper_bound' must not be negative"},
   };
   for (const Case& c : cases) {
