@@ -197,6 +197,7 @@ void ReadSections(const YAML::Node& root, const std::string& path, Spec* spec) {
     if (key == "gyrocal_spec" || key == "sensor" || key == "gyro" || key == "T_ref_C" || key == "full_scale_deg_s" ||
         key == "parameters" || key == "noise")
       continue;
+    RefuseMisspeltSection(key, kv.first, path);
     const nlohmann::ordered_json tree = YamlToJson(kv.second, &budget, path);
     try {
       if (key == "fit")

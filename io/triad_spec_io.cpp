@@ -204,7 +204,9 @@ TriadSpec ReadTriadSpec(const std::string& path) {
     static const std::set<std::string> kKnown = {"gyrocal_spec", "sensor", "gyro", "T_ref_C", "axes",
                                                  "inter_axis_angles_deg", "scale_misalignment_matrix",
                                                  "covariance", "provenance"};
-    if (!kKnown.count(key)) t.extra.emplace_back(key, SectionToJson(kv.second, path).dump());
+    if (kKnown.count(key)) continue;
+    RefuseMisspeltSection(key, kv.first, path);
+    t.extra.emplace_back(key, SectionToJson(kv.second, path).dump());
   }
   return t;
 }

@@ -1,5 +1,8 @@
 #include "io/yaml_util.h"
 
+#include <algorithm>
+#include <vector>
+
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -196,6 +199,39 @@ void CheckKeys(const YAML::Node& map, std::initializer_list<const char*> allowed
     for (const char* a : allowed) ok = ok || key == a;
     if (!ok) throw Error(path, LineOf(kv.first), "unknown key '" + key + "' in " + what);
   }
+}
+
+namespace {
+
+// Edits (insert, delete, substitute, swap of neighbours) from a to b.
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+  for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (size_t i = 1; i <= a.size(); ++i)
+    for (size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+}  // namespace
+
+void RefuseMisspeltSection(const std::string& key, const YAML::Node& node, const std::string& path) {
+  static const char* const kSections[] = {"gyrocal_spec", "sensor", "gyro", "T_ref_C", "full_scale_deg_s",
+                                          "parameters", "noise", "fit", "covariance", "ieee952", "provenance",
+                                          "axes", "inter_axis_angles_deg", "scale_misalignment_matrix",
+                                          "accelerometer", "imu_session", "uncertainty_budget", "test_conditions"};
+  if (key.size() > 200) return;  // no section name: carried as it is
+  for (const char* known : kSections) {
+    if (key == known) return;
+  }
+  for (const char* known : kSections)
+    if (EditDistance(key, known) <= 2 && std::string(known).size() > 3)
+      throw Error(path, LineOf(node),
+                  "section '" + key + "': did you mean '" + known + "'? (a misspelt section would be carried "
+                  "unread; an extra section of your own needs a name unlike gyrocal's)");
 }
 
 }  // namespace gyrocal

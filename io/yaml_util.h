@@ -53,6 +53,12 @@ std::string ReadSensorKind(const YAML::Node& root, const std::string& path);
 // Error naming the id unless IsSafeStationId (calib/plan.h).
 void CheckStationId(const std::string& id, const std::string& path, int line);
 
+// A spec's top-level sections are extensible (an unknown one is carried
+// through unchanged), so a misspelt one would be carried silently: a key
+// within two edits of a section gyrocal reads ("nosie", "paramters") is an
+// Error naming the one meant.
+void RefuseMisspeltSection(const std::string& key, const YAML::Node& node, const std::string& path);
+
 // The node must be a map; every key must be one of allowed (a misspelt key is
 // an error, not silently ignored).
 void RequireMap(const YAML::Node& node, const std::string& what, const std::string& path);

@@ -311,3 +311,21 @@ TEST_F(Outputs, ATriadSpecAgainstSingleGyroLimitsIsRefused) {
 
 }  // namespace
 }  // namespace gyrocal::testing
+
+namespace gyrocal::testing {
+namespace {
+
+// A plot that fails (its folder missing) leaves no scratch folder of gnuplot's.
+TEST_F(Outputs, AFailedPlotLeavesNoScratchFolder) {
+  std::string csv = "time_s,rate_deg_h\n";
+  for (int k = 0; k < 4000; ++k) csv += std::to_string(k * 0.01) + "," + std::to_string(5.0 + (k * 7919 % 61) - 30) + "\n";
+  dir_.Write("s.csv", csv);
+  fs::create_directory(dir_.File("tmp"));
+  const Result r = RunGyrocal("cd '" + dir_.path().string() + "' && TMPDIR='" + dir_.File("tmp") + "' ",
+                              "allan --data s.csv --out a.csv --plot nofolder/a.svg", dir_.File("stderr.txt"));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(fs::is_empty(dir_.File("tmp"))) << "a scratch folder was left in TMPDIR";
+}
+
+}  // namespace
+}  // namespace gyrocal::testing

@@ -110,6 +110,14 @@ case("spec-full-scale-tiny", "a full scale of 1e-300 deg/s simulated rows of -na
      files={"s.yaml": edited("data/specs/table1_fog.yaml", r"^T_ref_C: (.*)$", "T_ref_C: \\1\nfull_scale_deg_s: 1e-300")},
      stderr=["full_scale_deg_s"])
 
+case("spec-misspelt-noise", "a misspelt 'noise' section was carried unread: a noise-free simulation, exit 0",
+     "simulate --spec s.yaml --plan $SRC/testplans/six_position.yaml --out d.csv --seed 1",
+     files={"s.yaml": edited("data/specs/table1_fog.yaml", r"^noise:", "nosie:")}, stderr=["did you mean 'noise'"])
+case("spec-misspelt-parameters", "a misspelt 'parameters' section made every parameter 0, exit 0",
+     "export --spec s.yaml --to json --out e.json",
+     files={"s.yaml": edited("data/specs/table1_fog.yaml", r"^parameters:", "paramters:")},
+     stderr=["did you mean 'parameters'"])
+
 # --- the IMU and its plans -------------------------------------------------
 case("imu-two-logs", "an IMU session is one log: the second was silently ignored",
      "fit --plan %s --data %s --data %s --out s.yaml" % (IMU_PLAN, HAND, HAND), stderr=["an IMU session is one log"])

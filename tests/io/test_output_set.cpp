@@ -165,6 +165,24 @@ TEST(AtomicOutput, TemporariesOfDeadProcessesAreSweptLiveOnesKept) {
   EXPECT_TRUE(fs::exists(other));
 }
 
+// A device's bytes are staged in the temporary folder: a kill -9 there is
+// swept by the next device output as well.
+TEST(AtomicOutput, StagingOfADeviceIsSweptAfterAKill) {
+  TempDir dir;
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ::waitpid(child, nullptr, 0);
+  const std::string stale = dir.Write(".output.gyrocal-" + std::to_string(child) + ".vVepBo", "68 MB once");
+  const char* old = std::getenv("TMPDIR");
+  const std::string saved = old ? old : "";
+  ::setenv("TMPDIR", dir.path().c_str(), 1);
+  WriteFileAtomic("/dev/null", "discarded\n");
+  if (old) ::setenv("TMPDIR", saved.c_str(), 1); else ::unsetenv("TMPDIR");
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_EQ(Temporaries(dir.path()), 0);
+}
+
 TEST(AtomicOutput, TemporariesCarryTheProgramAndPid) {
   TempDir dir;
   AtomicOutput out(dir.File("s.yaml"));
