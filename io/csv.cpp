@@ -46,9 +46,7 @@ CsvReader::CsvReader(std::string path, std::function<void(const char*, size_t)> 
   std::string_view line;
   for (;;) {
     if (!NextLine(&line)) throw Error(path_, 0, "file is empty: no header row");
-    // A UTF-8 byte order mark (spreadsheet exports write one) is no part of
-    // the first column's name.
-    if (line_ == 1 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);
+    if (line_ == 1) DropByteOrderMark(&line);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (line.empty()) continue;
     if (line.front() == '#') {

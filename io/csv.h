@@ -140,6 +140,12 @@ struct DataColumns {
   int station = -1;
   int table_rate = -1;
 };
+// A UTF-8 byte order mark (spreadsheet exports write one) leading the
+// file's first line is no part of the first column's name: it is dropped.
+inline void DropByteOrderMark(std::string_view* first_line) {
+  if (first_line->substr(0, 3) == "\xEF\xBB\xBF") first_line->remove_prefix(3);
+}
+
 // Throws Error naming the file for a missing time_s, no output column, or
 // more than one. With an axis ("x", "y", "z": one gyro of a triad's data)
 // the output is that gyro's column (rate_x_deg_s, dtheta_x_deg, pulses_x,

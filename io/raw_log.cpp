@@ -535,8 +535,7 @@ RawLogReader::RawLogReader(std::string path, const std::vector<ColumnMapping>& m
   std::string_view text;
   while (m.line < m.header_line && m.NextLine(&text)) {
   }
-  // A UTF-8 byte order mark leads the file only: no part of a column's name.
-  if (m.header_line == 1 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
+  if (m.header_line == 1) DropByteOrderMark(&text);
   delimiter_ = syntax.delimiter ? syntax.delimiter : DetectDelimiter(std::string(text));
   if (syntax.decimal == delimiter_)
     throw Error(path_, static_cast<int>(m.header_line),

@@ -147,6 +147,11 @@ TriadRows ReadRows(const std::string& path, const std::vector<ColumnMapping>& ma
   std::string line;
   int64_t n = 0;
   while (n < *header_line && std::getline(in, line)) ++n;
+  if (n == 1) {
+    std::string_view first = line;
+    DropByteOrderMark(&first);
+    line = std::string(first);
+  }
   const char d = syntax.delimiter ? syntax.delimiter : DetectDelimiter(line);
   if (d == syntax.decimal)
     throw Error(path, static_cast<int>(n), std::string("the decimal mark '") + d +

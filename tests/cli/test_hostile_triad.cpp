@@ -204,6 +204,17 @@ TEST_F(HostileTriad, MillisecondsUnderTimeSAreNamed) {
   EXPECT_EQ(ReadCsv(dir_.File("out.csv")).rows.size(), csv_.rows.size());
 }
 
+// A spreadsheet's UTF-8 byte order mark before the header: the triad's log
+// reads as the same log without it (the single gyro's readers drop it too).
+TEST_F(HostileTriad, AByteOrderMarkBeforeTheHeaderIsDropped) {
+  Csv plain = csv_;
+  plain.comments.clear();
+  const std::string log = Prepare("bom.csv", "\xEF\xBB\xBF" + plain.Text(), "out.csv");
+  const auto r = Gyrocal("import --plan " + plan_ + " --in " + log + " --out " + dir_.File("out.csv"), dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(ReadCsv(dir_.File("out.csv")).rows.size(), csv_.rows.size());
+}
+
 // Defect 3: the triad's compensate took time running backwards, which the
 // single gyro's refuses; now both refuse it, naming the line.
 TEST_F(HostileTriad, CompensateRefusesTimeThatDoesNotIncrease) {
