@@ -17,6 +17,7 @@
 #include "calib/units.h"
 #include "estimators/allan_analysis.h"
 #include "estimators/imu_fit_detail.h"
+#include "estimators/imu_residuals.h"
 #include "estimators/solver_log.h"
 #include "estimators/term_selection.h"
 
@@ -35,16 +36,6 @@ std::string Fmt(const char* f, double v) {
 }
 
 // ---- stage 1: the accelerometers ----
-
-struct PoseGravityResidual {
-  Eigen::Vector3d raw;
-  double g;
-  template <typename T>
-  bool operator()(const T* p, T* r) const {
-    r[0] = AccelForce_m_s2(p, raw).norm() - g;
-    return true;
-  }
-};
 
 // The dense Jacobian of a problem's residuals at its current parameters.
 Eigen::MatrixXd DenseJacobian(ceres::Problem* problem, Eigen::VectorXd* residuals) {
@@ -420,52 +411,6 @@ std::vector<char> ClippedRotations(const ImuSamples& s, const std::vector<Static
 }
 
 // ---- stage 3: the gyros' scale and axes from the rotations ----
-
-struct RotationData {
-  std::vector<double> dt_s;
-  // Each gyro's output and its drift in the output's own terms (the drift
-  // over 1 + eps_K), deg/h: eps_K then scales the rate alone.
-  std::vector<Eigen::Vector3d> raw_deg_h, drift_deg_h;
-  Eigen::Vector3d up_from, up_to;  // gravity's direction at the two poses, U
-  bool left_out = false;           // a turn the others contradict (LeaveOutBadTurns), or clipped
-  bool clipped = false;            // a gyro saturated in the turn (ClippedTurns): left out
-};
-
-// The rotation integrated with the gyros calibrated by g: the last sample's
-// frame in the first's.
-template <typename T>
-Eigen::Quaternion<T> IntegratedRotation(const T* g, const RotationData& d) {
-  // GyroRate_U_rad_s, with the axes' inverse taken once per turn.
-  const Eigen::Matrix<T, 3, 3> Ainv = GyroAxes_U(g).inverse();
-  constexpr double kDegHToRadS = units::kPi / 180.0 / units::kSecondsPerHour;
-  auto rate = [&](size_t k) {
-    return Eigen::Matrix<T, 3, 1>(Ainv * GyroInputs_deg_h(g, d.raw_deg_h[k], d.drift_deg_h[k]) * kDegHToRadS);
-  };
-  Eigen::Quaternion<T> q = Eigen::Quaternion<T>::Identity();
-  Eigen::Matrix<T, 3, 1> w_prev = rate(0);
-  for (size_t k = 0; k < d.dt_s.size(); ++k) {
-    const Eigen::Matrix<T, 3, 1> w_next = rate(k + 1);
-    q = RotateByRate(q, Eigen::Matrix<T, 3, 1>(0.5 * (w_prev + w_next)), d.dt_s[k]);
-    w_prev = w_next;
-  }
-  return q;
-}
-
-// `up_from` carried into the last sample's frame.
-template <typename T>
-Eigen::Matrix<T, 3, 1> CarriedUp(const T* g, const RotationData& d) {
-  return IntegratedRotation(g, d).conjugate() * d.up_from.cast<T>();
-}
-
-struct RotationResidual {
-  const RotationData* d;
-  template <typename T>
-  bool operator()(const T* g, T* r) const {
-    const Eigen::Matrix<T, 3, 1> e = CarriedUp(g, *d) - d->up_to.cast<T>();
-    for (int i = 0; i < 3; ++i) r[i] = e(i);
-    return true;
-  }
-};
 
 double RotationCost(const std::array<double, kGyroParams>& g, const std::vector<RotationData>& rot) {
   double c = 0;

@@ -24,6 +24,7 @@
 #include "calib/error.h"
 #include "calib/units.h"
 #include "estimators/imu_fit_detail.h"
+#include "estimators/imu_residuals.h"
 
 namespace gyrocal::imu_detail {
 
@@ -55,20 +56,6 @@ std::vector<Segment> StationSegments(const ImuPlan& plan, const ImuSamples& s) {
   }
   return out;
 }
-
-struct KnownHoldResidual {
-  Eigen::Vector3d raw, up_case;
-  double g, unit;  // unit: the data's per m/s^2, so residuals are in m/s^2
-  template <typename T>
-  bool operator()(const T* p, const T* r, T* res) const {
-    const T up[3] = {T(up_case(0)), T(up_case(1)), T(up_case(2))};
-    T f[3];
-    ceres::AngleAxisRotatePoint(r, up, f);
-    const Eigen::Matrix<T, 3, 1> pred = AccelRaw(p, Eigen::Matrix<T, 3, 1>(g * f[0], g * f[1], g * f[2]));
-    for (int i = 0; i < 3; ++i) res[i] = (raw(i) - pred(i)) / unit;
-    return true;
-  }
-};
 
 struct HoldsFit {
   AccelTriadFit accel;
