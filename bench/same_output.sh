@@ -56,6 +56,22 @@ run_all() {
     r "$g" export --spec "$o/fit.yaml" --to matlab --out "$o/gyro.m"
     r "$g" export --spec "$o/fit.yaml" --to json --out "$o/spec.json"
     r "$g" accept --spec "$o/fit.yaml" --limits testplans/limits_table1.yaml --report "$o/accept.md"
+    # A triad: simulated over the MEMS acceptance plan, fitted, reported, exported, judged.
+    r "$g" simulate --spec data/specs/mems_gyro_nominal.yaml --plan testplans/mems_imu_acceptance.yaml \
+      --out "$o/triad.csv" --seed 5
+    r "$g" fit --plan testplans/mems_imu_acceptance.yaml --data "$o/triad.csv" --out "$o/triad_fit.yaml"
+    r "$g" compensate --spec "$o/triad_fit.yaml" --data "$o/triad.csv" --out "$o/triad_comp.csv" \
+      --plan testplans/mems_imu_acceptance.yaml
+    r "$g" report --spec "$o/triad_fit.yaml" --out "$o/triad_sheet.html"
+    r "$g" export --spec "$o/triad_fit.yaml" --to matlab --out "$o/triad.m"
+    r "$g" accept --spec "$o/triad_fit.yaml" --limits testplans/limits_mems_imu.yaml --report "$o/triad_accept.md"
+    rm -f "$o/triad.csv"
+    # The IMU without a table: both shipped sessions.
+    r "$g" fit --plan testplans/imu_free_rotation.yaml --data data/imu/hand_session.csv --out "$o/imu_fit.yaml"
+    r "$g" fit --plan testplans/imu_ferraris.yaml --data data/imu/ferraris_session.csv --out "$o/imu_ferraris.yaml"
+    r "$g" compensate --spec "$o/imu_fit.yaml" --data data/imu/hand_session.csv --out "$o/imu_comp.csv"
+    r "$g" report --spec "$o/imu_fit.yaml" --out "$o/imu_sheet.html"
+    r "$g" export --spec "$o/imu_fit.yaml" --to kalibr --update-rate-hz 100 --out "$o/imu_kalibr.yaml"
     if [ "$bench" = 1 ]; then
       r "$g" simulate --spec "$nominal" --plan bench/plans/static_1e7.yaml --out "$o/static.csv" --seed 1
       r "$g" allan --data "$o/static.csv" --out "$o/static_allan.csv" --spec-out "$o/static_spec.yaml"

@@ -61,9 +61,15 @@ Eigen::Matrix3d AxisAngle(const Eigen::Vector3d& u, double angle_rad) {
   return Eigen::AngleAxisd(angle_rad, u.normalized()).toRotationMatrix();
 }
 
-Eigen::Vector3d EarthRate_L_deg_h(double latitude_deg) {
+namespace {
+// (0, cos lat, sin lat) times the rate in the caller's unit.
+Eigen::Vector3d EarthRate_L(double latitude_deg, double rate) {
   const double lat_rad = units::DegToRad(latitude_deg);
-  return units::kEarthRate_deg_h * Eigen::Vector3d(0.0, std::cos(lat_rad), std::sin(lat_rad));
+  return rate * Eigen::Vector3d(0.0, std::cos(lat_rad), std::sin(lat_rad));
 }
+}  // namespace
+
+Eigen::Vector3d EarthRate_L_deg_h(double latitude_deg) { return EarthRate_L(latitude_deg, units::kEarthRate_deg_h); }
+Eigen::Vector3d EarthRate_L_rad_s(double latitude_deg) { return EarthRate_L(latitude_deg, units::kEarthRate_rad_s); }
 
 }  // namespace gyrocal

@@ -31,7 +31,9 @@ std::optional<Eigen::Matrix3d> MountRotation(CaseAxis axis1, const Eigen::Vector
 // Rotation by angle_rad about unit axis u (right-handed).
 Eigen::Matrix3d AxisAngle(const Eigen::Vector3d& u, double angle_rad);
 
-// Earth rate in L at the site latitude, deg/h.
+// Earth rate in L (east, north, up) at the site latitude, deg/h and rad/s:
+// its north part is [1], its vertical part [2].
 Eigen::Vector3d EarthRate_L_deg_h(double latitude_deg);
+Eigen::Vector3d EarthRate_L_rad_s(double latitude_deg);
 
 }  // namespace gyrocal

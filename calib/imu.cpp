@@ -41,7 +41,7 @@ Eigen::Vector3d GyroDrift_deg_h(const ImuCalibration& c, const Eigen::Vector3d& 
 
 Eigen::Vector3d GyroOffset_deg_h(const ImuCalibration& c, const Eigen::Vector3d& f_U_m_s2) {
   Eigen::Vector3d d = GyroDrift_deg_h(c, f_U_m_s2);
-  for (int i = 0; i < 3; ++i) d(i) /= 1.0 + 1e-6 * c.gyro[3 * i];
+  for (int i = 0; i < 3; ++i) d(i) /= units::OnePlusPpm(c.gyro[3 * i]);
   return d;
 }
 

@@ -31,6 +31,7 @@
 #include "calib/model.h"
 #include "calib/params.h"
 #include "calib/triad.h"
+#include "calib/units.h"
 
 namespace gyrocal {
 
@@ -79,18 +80,6 @@ Eigen::Matrix<T, 3, 1> AccelForce_m_s2(const T* p, const Eigen::Matrix<R, 3, 1>&
 }
 
 // ---- the gyro triad ----
-// Gyro `axis`'s input axis in U from its misalignment (rad): InputAxis_RA
-// in the gyro's case frame (the one formula; triad.h's InputAxis_U is this
-// with T = double).
-template <typename T>
-Eigen::Matrix<T, 3, 1> GyroInputAxis_U(int axis, const T* mis_rad) {
-  const Eigen::Matrix<T, 3, 1> a_RA = InputAxis_RA(mis_rad);
-  const std::array<int, 3> c = GyroCaseAxes(axis);
-  Eigen::Matrix<T, 3, 1> a_U;
-  for (int k = 0; k < 3; ++k) a_U(c[k]) = a_RA(k);
-  return a_U;
-}
-
 // The model conditions of gyro `axis` at specific force f_U (m/s^2).
 ModelConditions GyroConditions(int axis, const Eigen::Vector3d& f_U_m_s2);
 
@@ -114,7 +103,7 @@ template <typename T>
 Eigen::Matrix<T, 3, 1> GyroInputs_deg_h(const T* g, const Eigen::Vector3d& raw_deg_h,
                                         const Eigen::Vector3d& offset_deg_h) {
   Eigen::Matrix<T, 3, 1> y;
-  for (int i = 0; i < 3; ++i) y(i) = (1.0 + 1e-6 * g[3 * i]) * (raw_deg_h(i) - offset_deg_h(i));
+  for (int i = 0; i < 3; ++i) y(i) = units::OnePlusPpm(g[3 * i]) * (raw_deg_h(i) - offset_deg_h(i));
   return y;
 }
 
@@ -123,8 +112,7 @@ Eigen::Matrix<T, 3, 1> GyroInputs_deg_h(const T* g, const Eigen::Vector3d& raw_d
 template <typename T>
 Eigen::Matrix<T, 3, 1> GyroRate_U_rad_s(const T* g, const Eigen::Vector3d& raw_deg_h,
                                         const Eigen::Vector3d& offset_deg_h) {
-  constexpr double kDegHToRadS = 3.14159265358979323846 / 180.0 / 3600.0;
-  return GyroAxes_U(g).inverse() * GyroInputs_deg_h(g, raw_deg_h, offset_deg_h) * kDegHToRadS;
+  return GyroAxes_U(g).inverse() * GyroInputs_deg_h(g, raw_deg_h, offset_deg_h) * units::kRadSPerDegH;
 }
 
 // The exact quaternion step of a rate held over dt: q <- q (x) exp(w dt / 2)

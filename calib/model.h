@@ -28,6 +28,8 @@
 #include <array>
 #include <cmath>
 
+#include "calib/units.h"
+
 namespace gyrocal {
 
 enum SfIndex { kEpsK0_ppm = 0, kEpsKAsym_ppm, kEpsKNl2_ppm, kEpsKNl3_ppm, kEpsKT1_ppm_per_C, kSfSize };
@@ -127,7 +129,7 @@ template <typename T>
 T OutputFromInput_deg_h(const T* sf, const T* bias, const T& input_deg_h, const ModelConditions& c,
                         double random_drift_deg_h = 0.0) {
   const T eps_K_ppm = ScaleFactorError_ppm(sf, input_deg_h, c);
-  return (input_deg_h + Drift_deg_h(bias, c) + random_drift_deg_h) / (1.0 + 1e-6 * eps_K_ppm);
+  return (input_deg_h + Drift_deg_h(bias, c) + random_drift_deg_h) / units::OnePlusPpm(eps_K_ppm);
 }
 
 // The whole forward model: w_out for the case rate omega_RA (deg/h).
@@ -152,7 +154,7 @@ inline double CompensateRate_deg_h(const double* sf, const double* bias, double 
   int sign_flips = 0;
   for (int iter = 0; iter < 60; ++iter) {
     const double next =
-        (1.0 + 1e-6 * ScaleFactorError_ppm(sf, input_deg_h, c)) * w_out_deg_h - drift_deg_h;
+        units::OnePlusPpm(ScaleFactorError_ppm(sf, input_deg_h, c)) * w_out_deg_h - drift_deg_h;
     if ((next > 0.0) != (input_deg_h > 0.0) && iter > 0 && ++sign_flips > 2) return 0.0;
     if (std::abs(next - input_deg_h) <= 1e-15 * std::abs(next) || next == input_deg_h) return next;
     input_deg_h = next;

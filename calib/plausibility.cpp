@@ -135,8 +135,8 @@ void RefuseImplausibleSpec(const Spec& spec, Grade grade, const std::string& dat
   // For the scale factor, the ratio of output to input it stands for (a
   // unit mistake shows as 60, 3600, 57.3 or their inverses, a sign as -1).
   char ratio[96] = "";
-  if (*k == ParamIndex("eps_K_ppm") && 1.0 + 1e-6 * values[*k] != 0.0)
-    std::snprintf(ratio, sizeof ratio, " (the output is %.4g times the input)", 1.0 / (1.0 + 1e-6 * values[*k]));
+  if (*k == ParamIndex("eps_K_ppm") && units::OnePlusPpm(values[*k]) != 0.0)
+    std::snprintf(ratio, sizeof ratio, " (the output is %.4g times the input)", 1.0 / units::OnePlusPpm(values[*k]));
   char text[480];
   std::snprintf(text, sizeof text,
                 "the fit gives %s = %.6g %s%s, outside its plausible range for a %s gyro (|value| <= %g %s): a unit "

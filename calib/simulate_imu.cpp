@@ -4,6 +4,7 @@
 #include <cmath>
 #include <memory>
 
+#include "calib/frames.h"
 #include "calib/noise.h"
 #include "calib/rng.h"
 #include "calib/units.h"
@@ -180,9 +181,7 @@ void Motion(const Path& path, const ImuSessionOptions& o, const Vec3& lever_b, d
   const Mat3 R = path.At(t);
   *w_b = LogMap(path.At(t - h).transpose() * path.At(t + h)) / (2 * h);
   const Vec3 a_L = (path.At(t + h2) * lever_b - 2.0 * R * lever_b + path.At(t - h2) * lever_b) / (h2 * h2);
-  const double lat = units::DegToRad(o.latitude_deg);
-  const Vec3 earth_L = units::kEarthRate_rad_s * Vec3(0, std::cos(lat), std::sin(lat));
-  *w_b += R.transpose() * earth_L;
+  *w_b += R.transpose() * EarthRate_L_rad_s(o.latitude_deg);
   *f_b = R.transpose() * (a_L + Vec3(0, 0, o.gravity_m_s2));
 }
 

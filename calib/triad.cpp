@@ -1,7 +1,5 @@
 #include "calib/triad.h"
 
-#include "calib/imu.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -210,7 +208,7 @@ void DeriveTriadTerms(TriadSpec* spec) {
   for (int i = 0; i < kTriadAxes; ++i) {
     blocks[i] = spec->axes[i].Blocks();
     spec->scale_misalignment.row(i) =
-        InputAxis_U(i, blocks[i].mis).transpose() / (1.0 + 1e-6 * blocks[i].sf[kEpsK0_ppm]);
+        InputAxis_U(i, blocks[i].mis).transpose() / units::OnePlusPpm(blocks[i].sf[kEpsK0_ppm]);
   }
   static constexpr std::array<std::array<int, 2>, 3> kPairs = {{{0, 1}, {0, 2}, {1, 2}}};
   for (int p = 0; p < 3; ++p) {

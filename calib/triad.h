@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "calib/model.h"
 #include "calib/plan.h"
 #include "calib/spec.h"
 
@@ -57,7 +58,17 @@ Eigen::Vector2d IaToTheta_mrad(const Eigen::Vector2d& ia_mrad);
 // Jacobian and the theta covariance where the spec has it).
 std::array<Estimate, 2> IaEstimates(const Spec& gyro);
 
-// Gyro `axis`'s input axis in unit axes, from its misalignment block (rad).
+// Gyro `axis`'s input axis in U from its misalignment (rad): InputAxis_RA
+// in the gyro's case frame (the one formula; InputAxis_U is this
+// with T = double).
+template <typename T>
+Eigen::Matrix<T, 3, 1> GyroInputAxis_U(int axis, const T* mis_rad) {
+  const Eigen::Matrix<T, 3, 1> a_RA = InputAxis_RA(mis_rad);
+  const std::array<int, 3> c = GyroCaseAxes(axis);
+  Eigen::Matrix<T, 3, 1> a_U;
+  for (int k = 0; k < 3; ++k) a_U(c[k]) = a_RA(k);
+  return a_U;
+}
 Eigen::Vector3d InputAxis_U(int axis, const double* mis_rad);
 
 // A triad's spec: one single-axis spec per gyro, plus what ties them.

@@ -16,6 +16,8 @@ inline constexpr double kEarthRate_rad_s = 7.2921150e-5;
 inline constexpr double kEarthRate_deg_h = kEarthRate_rad_s * 180.0 / kPi * 3600.0;
 
 inline constexpr double kSecondsPerHour = 3600.0;
+// One deg/h in rad/s, for the loops that convert sample by sample.
+inline constexpr double kRadSPerDegH = kPi / 180.0 / kSecondsPerHour;
 inline constexpr double kSecondsPerMinute = 60.0;
 inline constexpr double kArcsecPerDeg = 3600.0;
 
@@ -63,7 +65,11 @@ constexpr double RrwDegHRtHToRadS2RtHz(double k_deg_h_rt_h) {
 // Rate ramp R: deg/h^2 -> deg/h per second.
 constexpr double RampDegH2ToDegHPerS(double r_deg_h2) { return r_deg_h2 / kSecondsPerHour; }
 
-// Scale factor error in ppm.
-constexpr double PpmToFraction(double ppm) { return ppm * 1e-6; }
+// A scale-factor error in ppm as the factor it makes: the model's output is
+// the input over 1 + 1e-6 eps_K (templated for Ceres' Jets).
+template <typename T>
+constexpr T OnePlusPpm(const T& ppm) {
+  return 1.0 + 1e-6 * ppm;
+}
 
 }  // namespace gyrocal::units

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "calib/error.h"
+#include "calib/frames.h"
 #include "calib/kinematics.h"
 #include "calib/plausibility.h"
 #include "calib/progress_hook.h"
@@ -243,7 +244,7 @@ std::string UnitHint(double ratio, bool gyro) {
   };
   static const Hint kGyro[] = {{1 / 57.29578, "rad/s written as deg_s?"}, {57.29578, "deg/s written as rad_s?"},
                                {3600, "deg/h written as deg_s?"}, {1 / 3600.0, "deg/s written as deg_h?"}};
-  static const Hint kAcc[] = {{1 / 9.80665, "g written as m_s2?"}, {9.80665, "m/s^2 written as g?"}};
+  static const Hint kAcc[] = {{1 / kStandardGravity_m_s2, "g written as m_s2?"}, {kStandardGravity_m_s2, "m/s^2 written as g?"}};
   for (const Hint& h : gyro ? std::vector<Hint>(std::begin(kGyro), std::end(kGyro))
                             : std::vector<Hint>(std::begin(kAcc), std::end(kAcc)))
     if (std::abs(std::log(ratio / h.ratio)) < 0.2) return std::string(" (") + h.text + ")";
@@ -593,12 +594,12 @@ DriftFit FitDriftOf(const Session& ss, int i, const double* g, bool with_g, bool
   Eigen::MatrixXd X(n, 4);
   Eigen::VectorXd y(n);
   const Eigen::Vector3d a = GyroInputAxis_U(i, g + 3 * i + 1);
-  const double vertical_deg_h = units::kEarthRate_deg_h * std::sin(units::DegToRad(ss.plan->latitude_deg));
+  const double vertical_deg_h = EarthRate_L_deg_h(ss.plan->latitude_deg)(2);
   for (int p = 0; p < n; ++p) {
     const ModelConditions c = GyroConditions(i, ss.up_U[p] * ss.plan->gravity_m_s2);
     X.row(p) << 1.0, c.f_g(0), c.f_g(1), c.f_g(2);
     const double m_deg_h = ss.poses[p].rate_mean(i) / ss.gyro_per_deg_h;
-    y(p) = m_deg_h - vertical_deg_h * a.dot(ss.up_U[p]) / (1.0 + 1e-6 * g[3 * i]);
+    y(p) = m_deg_h - vertical_deg_h * a.dot(ss.up_U[p]) / units::OnePlusPpm(g[3 * i]);
   }
   return FitGyroDrift(X, y, with_g, select);
 }
@@ -663,7 +664,7 @@ GyroStages RunGyroStages(const Session& ss, ImuCalibration* cal, bool with_g, bo
   }
   cal->gyro = st.outputs_terms.gyro = g;
   for (int i = 0; i < 3; ++i)
-    for (double& d : cal->gyro_drift[i] = st.outputs_terms.gyro_drift[i]) d *= 1.0 + 1e-6 * g[3 * i];
+    for (double& d : cal->gyro_drift[i] = st.outputs_terms.gyro_drift[i]) d *= units::OnePlusPpm(g[3 * i]);
   return st;
 }
 
@@ -694,7 +695,7 @@ Eigen::MatrixXd AccelPart(const ImuPlan& plan, const ImuSamples& s, const Sessio
 
 void CheckGyroSigns(const std::string& path, const std::array<double, kGyroParams>& g) {
   for (int i = 0; i < 3; ++i) {
-    const double scale = 1.0 / (1.0 + 1e-6 * g[3 * i]);
+    const double scale = 1.0 / units::OnePlusPpm(g[3 * i]);
     if (scale > 0) continue;
     throw Error(path, 0,
                 std::string("gyro ") + kTriadAxisNames[i] + " reads the other way to the accelerometers (its scale is " +
@@ -752,7 +753,7 @@ Spec GyroSpecOf(int i, const ImuPlan& plan, const ImuFit& fit, const DriftFit& d
   // The model's drift is (1 + eps_K) times the output's offset: eps_K's
   // sigma times that offset adds to the bias's (large for raw counts with
   // an offset).
-  const double scale = 1.0 + 1e-6 * fit.calibration.gyro[b];
+  const double scale = units::OnePlusPpm(fit.calibration.gyro[b]);
   out.Param("bias_deg_h") = Scaled(drift.terms[0], scale);
   Estimate& bias = out.Param("bias_deg_h");
   bias.sigma = std::hypot(*bias.sigma, 1e-6 * drift.terms[0].value * std::sqrt(C(b, b)));
@@ -835,10 +836,10 @@ void AddImuNotes(const ImuPlan& plan, ImuFit* fit) {
   for (const ImuRotation& r : fit->rotations) longest_s = std::max(longest_s, r.t_end_s - r.t_begin_s);
   n.push_back(std::to_string(fit->rotations.size()) + " rotations: the gyros carry gravity to the next pose to " +
               Fmt("%.2f mrad rms", fit->gyro_rms_mrad));
-  const double lat = units::DegToRad(plan.latitude_deg);
-  n.push_back("Earth rate: its vertical part (" + Fmt("%.2f deg/h", units::kEarthRate_deg_h * std::sin(lat)) +
+  const Eigen::Vector3d earth_L_deg_h = EarthRate_L_deg_h(plan.latitude_deg);
+  n.push_back("Earth rate: its vertical part (" + Fmt("%.2f deg/h", earth_L_deg_h(2)) +
               ") is taken out of the poses' rates; the horizontal part (" +
-              Fmt("%.2f deg/h", units::kEarthRate_deg_h * std::abs(std::cos(lat))) +
+              Fmt("%.2f deg/h", std::abs(earth_L_deg_h(1))) +
               ", heading unknown) stays in the biases' scatter; over a rotation it turns the frame by at most " +
               Fmt("%.3f mrad", 1e3 * units::kEarthRate_rad_s * longest_s) + " (the longest, not modelled)");
   n.push_back("gravity " + Fmt("%.5f m/s^2", plan.gravity_m_s2) + " (" + plan.gravity_source + ")");

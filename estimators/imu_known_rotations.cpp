@@ -22,6 +22,7 @@
 #include <cmath>
 
 #include "calib/error.h"
+#include "calib/frames.h"
 #include "calib/units.h"
 #include "estimators/imu_fit_detail.h"
 #include "estimators/imu_residuals.h"
@@ -151,7 +152,7 @@ std::array<DriftFit, 3> HoldDrifts(const ImuPlan& plan, const ImuSamples& s, con
                                    const std::vector<Eigen::Vector3d>& up_U, const double* g, double per_deg_h,
                                    const ImuFitOptions& options) {
   std::array<DriftFit, 3> out;
-  const double vertical_deg_h = units::kEarthRate_deg_h * std::sin(units::DegToRad(plan.latitude_deg));
+  const double vertical_deg_h = EarthRate_L_deg_h(plan.latitude_deg)(2);
   const int n = static_cast<int>(holds.size());
   for (int i = 0; i < 3; ++i) {
     Eigen::MatrixXd X(n, 4);
@@ -160,7 +161,7 @@ std::array<DriftFit, 3> HoldDrifts(const ImuPlan& plan, const ImuSamples& s, con
     for (int h = 0; h < n; ++h) {
       const ModelConditions c = GyroConditions(i, up_U[h] * plan.gravity_m_s2);
       X.row(h) << 1.0, c.f_g(0), c.f_g(1), c.f_g(2);
-      y(h) = holds[h].rate_mean(i) / per_deg_h - vertical_deg_h * a.dot(up_U[h]) / (1.0 + 1e-6 * g[3 * i]);
+      y(h) = holds[h].rate_mean(i) / per_deg_h - vertical_deg_h * a.dot(up_U[h]) / units::OnePlusPpm(g[3 * i]);
     }
     out[i] = FitGyroDrift(X, y, plan.g_sensitivity != GSensitivity::kNone && n >= 6, options.select_terms);
   }
@@ -438,7 +439,7 @@ ImuFit FitKnownRotations(const ImuPlan& plan, const ImuSamples& s, const ImuFitO
   fit.gyro_covariance = tf.covariance;
   for (int i = 0; i < 3; ++i) {
     cal.gyro_drift[i] = DriftBlock(drift[i]);
-    for (double& d : cal.gyro_drift[i]) d *= 1.0 + 1e-6 * cal.gyro[3 * i];
+    for (double& d : cal.gyro_drift[i]) d *= units::OnePlusPpm(cal.gyro[3 * i]);
   }
   std::vector<std::string> noise_warnings;
   for (int i = 0; i < 3; ++i)

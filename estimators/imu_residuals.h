@@ -44,9 +44,8 @@ template <typename T>
 Eigen::Quaternion<T> IntegratedRotation(const T* g, const RotationData& d) {
   // GyroRate_U_rad_s, with the axes' inverse taken once per turn.
   const Eigen::Matrix<T, 3, 3> Ainv = GyroAxes_U(g).inverse();
-  constexpr double kDegHToRadS = units::kPi / 180.0 / units::kSecondsPerHour;
   auto rate = [&](size_t k) {
-    return Eigen::Matrix<T, 3, 1>(Ainv * GyroInputs_deg_h(g, d.raw_deg_h[k], d.drift_deg_h[k]) * kDegHToRadS);
+    return Eigen::Matrix<T, 3, 1>(Ainv * GyroInputs_deg_h(g, d.raw_deg_h[k], d.drift_deg_h[k]) * units::kRadSPerDegH);
   };
   Eigen::Quaternion<T> q = Eigen::Quaternion<T>::Identity();
   Eigen::Matrix<T, 3, 1> w_prev = rate(0);

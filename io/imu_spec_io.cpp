@@ -120,7 +120,7 @@ TriadSpec GyrosWithScale(const ImuFit& fit) {
   const double k0 = fit.calibration.gyro_per_deg_h * units::kSecondsPerHour;
   for (int i = 0; i < 3; ++i) {
     const Estimate& e = t.axes[i].Param("eps_K_ppm");
-    const double d = 1.0 + 1e-6 * e.value;
+    const double d = units::OnePlusPpm(e.value);
     t.axes[i].extra.push_back(
         {"scale_factor", Quantity(k0 / d, k0 * 1e-6 * e.sigma.value_or(0) / (d * d),
                                   GyroUnitText(fit.calibration.rate_unit) + " per deg/s")

@@ -1,5 +1,7 @@
 #include "report/rounding.h"
 
+#include "calib/units.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -74,7 +76,7 @@ std::string ValueWithSigma(double value, std::optional<double> sigma, const char
 }
 
 std::string ScaleFactorErrorWords(double eps_K_ppm, std::optional<double> sigma_ppm) {
-  const double output_ppm = 1e6 * (1.0 / (1.0 + 1e-6 * eps_K_ppm) - 1.0);
+  const double output_ppm = 1e6 * (1.0 / units::OnePlusPpm(eps_K_ppm) - 1.0);
   const std::string size = RoundToSigma(std::abs(output_ppm), sigma_ppm).value;
   return "IEEE 952: S = S0 (1 + eps_K), input per output; the output is " + size + " ppm " +
          (output_ppm >= 0 ? "above" : "below") + " nominal";
