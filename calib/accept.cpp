@@ -51,6 +51,7 @@ struct Quantity {
   std::optional<double> sigma, upper_bound;
   std::string basis;
   std::string bound_confidence;  // of upper_bound: "68%" or "95%"
+  double bound_k = 1.0;          // the coverage factor upper_bound is at (68%: k = 1)
   bool within_noise = false;     // a maximum under three noise floors
 };
 
@@ -86,6 +87,7 @@ Quantity QuantityOf(const Spec& spec, const std::string& key) {
     q.sigma = e->sigma;
     q.upper_bound = e->upper_bound;
     q.bound_confidence = "68%";  // a noise term's bound: under every point's 68% upper bound
+    q.bound_k = 1.0;
     if (e->fixed) q.basis = "held at this value by the user (--fix), not measured; judged on the value";
     if (e->not_significant) {  // held in the model; the fit that included it measured it
       q.value = e->tested_value;
@@ -105,16 +107,34 @@ Quantity QuantityOf(const Spec& spec, const std::string& key) {
   return Quantity{};
 }
 
-// An undetermined quantity: on its bound, |x| <= bound, where there is one.
+// The bound's confidence short of the stated coverage: a spec's noise
+// bound is at 68% only, and the bound at k > 1 depends on the degrees of
+// freedom of the Allan point that sets it, which the spec does not carry.
+// Such a bound cannot show a limit met (conservative); `simple` states no
+// coverage and takes the bound as it is.
+bool BoundShortOfCoverage(const Quantity& q, const Limits& limits) {
+  return limits.rule != DecisionRule::kSimple && limits.coverage_k > q.bound_k + 1e-9;
+}
+
+// An undetermined quantity: on its bound, |x| <= bound, where there is one
+// at the stated coverage.
 void JudgeUndetermined(const Quantity& q, const Limit& lim, const Limits& limits, LimitResult* r) {
   r->determined = false;
   r->upper_bound = q.upper_bound;
   const std::string conf = q.bound_confidence.empty() ? "" : " (" + q.bound_confidence + " confidence)";
-  if (q.upper_bound && -*q.upper_bound >= lim.lo && *q.upper_bound <= lim.hi) {
+  const bool inside = q.upper_bound && -*q.upper_bound >= lim.lo && *q.upper_bound <= lim.hi;
+  if (inside && !BoundShortOfCoverage(q, limits)) {
     r->verdict = Verdict::kPass;
     r->basis = "not determined by the tests; judged on its upper bound" + conf;
+    return;
+  }
+  r->verdict = limits.rule == DecisionRule::kGuardedAcceptance ? Verdict::kFail : Verdict::kInconclusive;
+  if (inside) {
+    char k[32];
+    std::snprintf(k, sizeof k, "%g", limits.coverage_k);
+    r->basis = "not determined by the tests; its upper bound" + conf + " lies inside the limit, but the decision asks "
+               "for coverage k = " + k + " and the spec carries no bound at that coverage: not shown to pass";
   } else {
-    r->verdict = limits.rule == DecisionRule::kGuardedAcceptance ? Verdict::kFail : Verdict::kInconclusive;
     r->basis = q.upper_bound ? "not determined by the tests; its upper bound" + conf + " does not lie inside the limit"
                              : "not determined by the tests";
   }
@@ -247,15 +267,21 @@ Acceptance Judge(const Spec& spec, const Limits& limits) {
   return a;
 }
 
+// Whether gyro `axis` has the quantity `rest` (a key after "x." or "all."):
+// a noise term or figure every gyro has, or a parameter in this gyro's
+// names (gyro x has ia_Y and ia_Z, no ia_X).
+static bool AxisHasKey(int axis, const std::string& rest) {
+  return NoiseIndexOf(rest) >= 0 || FigureKeyUnit(rest) || SingleParamOfTriadKey(axis, rest) >= 0;
+}
+
 bool IsTriadLimitKey(const std::string& key) {
   if (key == "inter_axis_angle_deg" || key == "g_sensitivity_deg_s_per_g") return true;
   const size_t dot = key.find('.');
   if (dot == std::string::npos) return false;
   const std::string axis = key.substr(0, dot), rest = key.substr(dot + 1);
   if (axis != "all" && TriadAxisIndex(axis) < 0) return false;
-  if (NoiseIndexOf(rest) >= 0 || FigureKeyUnit(rest)) return true;
   for (int i = 0; i < kTriadAxes; ++i)
-    if ((axis == "all" || TriadAxisIndex(axis) == i) && SingleParamOfTriadKey(i, rest) >= 0) return true;
+    if ((axis == "all" || TriadAxisIndex(axis) == i) && AxisHasKey(i, rest)) return true;
   return false;
 }
 
@@ -298,8 +324,8 @@ Acceptance JudgeTriad(const TriadSpec& t, const Limits& limits) {
                   "name each gyro's, x." + lim.key + ", or every gyro's, all." + lim.key + "; nothing judged");
     const size_t dot = lim.key.find('.');
     const std::string axis = lim.key.substr(0, dot), rest = lim.key.substr(dot + 1);
-    for (int i = 0; i < kTriadAxes; ++i)
-      if (axis == "all" || TriadAxisIndex(axis) == i)
+    for (int i = 0; i < kTriadAxes; ++i)  // "all." names each gyro that has the quantity
+      if (axis == "all" ? AxisHasKey(i, rest) : TriadAxisIndex(axis) == i)
         JudgeInto(TriadAxisQuantity(t, i, rest), lim, std::string(kTriadAxisNames[i]) + "." + rest, limits, &a);
   }
   RequireJudged(limits, a);

@@ -73,18 +73,22 @@ struct Acceptance {
 
 // Judges every limit by the limits' rule (DecisionRule). A quantity the
 // tests did not determine gets a row too: PASS when its upper bound (whose
-// confidence the row states) lies inside the limit, else INCONCLUSIVE (FAIL
-// under guarded acceptance). A value without a sigma is judged on the value
-// (INCONCLUSIVE with require_sigma). A nonlinearity figure (a maximum) takes
+// confidence the row states) lies inside the limit and is at the stated
+// coverage, else INCONCLUSIVE (FAIL under guarded acceptance). A spec's
+// noise bound is at 68% (k = 1): for a larger coverage_k it cannot show a
+// PASS (the spec holds no bound at that coverage), except under `simple`.
+// A value without a sigma is judged on the value (INCONCLUSIVE with
+// require_sigma). A nonlinearity figure (a maximum) takes
 // its noise floor as its uncertainty, and one within its noise (under three
 // floors) never FAILs: at worst INCONCLUSIVE. A repeatability (a standard
 // deviation over n runs) takes sd / sqrt(2 (n - 1)).
 Acceptance Judge(const Spec& spec, const Limits& limits);
 
 // A triad's limits. A key names one gyro, "x.eps_K_ppm" (in the triad's
-// names: x.ia_Y_mrad, z.g_X_deg_h_per_g), or each gyro, "all.bias_deg_h"
-// (a row per gyro). Two keys judge the triad: inter_axis_angle_deg (a row
-// per pair of axes, on the angle itself: a range such as [89.9, 90.1]) and
+// names: x.ia_Y_mrad, z.g_X_deg_h_per_g), or each gyro that has it,
+// "all.bias_deg_h" (a row per gyro; all.ia_X_mrad judges y and z only).
+// Two keys judge the triad: inter_axis_angle_deg (a row per pair of axes,
+// on the angle itself: a range such as [89.9, 90.1]) and
 // g_sensitivity_deg_s_per_g (the largest linear g-term of the three gyros,
 // in deg/s/g; a term not shown by the data counts with the value and sigma
 // of the fit that included it).

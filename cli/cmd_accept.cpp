@@ -34,11 +34,12 @@ int RunAccept(int argc, char** argv) {
   if (!report_path.empty()) WriteFileAtomic(report_path, AcceptanceReport(spec, spec_path, limits, acc));
   for (const auto& r : acc.results) {
     const Rounded v = RoundToSigma(r.value, r.sigma);
-    const std::string value = r.determined ? v.value : "not determined";
+    const std::string value = (r.determined ? v.value : "not determined") + ValueInDegHPerG(r);
     std::printf("%-26s %-24s value %-14s sigma %-10s %-12s%s\n", r.limit.key.c_str(), r.limit.text.c_str(),
                 value.c_str(), r.determined && !v.sigma.empty() ? v.sigma.c_str() : "none", VerdictName(r.verdict),
                 r.basis.empty() ? "" : ("  (" + r.basis + ")").c_str());
   }
+  std::printf("%s\n", DecisionRuleText(limits).c_str());
   std::printf("overall: %s\n", VerdictName(acc.overall));
   return ExitCodeOf(acc.overall);
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "calib/units.h"
 #include "io/number.h"
 #include "io/spec_io.h"
 #include "report/escape.h"
@@ -20,14 +21,24 @@ std::string UnitOf(const std::string& key) {
 // The value and 1-sigma cells, rounded to the sigma.
 std::pair<std::string, std::string> ValueCells(const LimitResult& r) {
   if (!r.determined)
-    return {r.upper_bound ? "not determined (at most " + UpperBoundText(*r.upper_bound) + ")"
-                          : std::string("not determined"),
+    return {(r.upper_bound ? "not determined (at most " + UpperBoundText(*r.upper_bound) + ")"
+                           : std::string("not determined")) +
+                ValueInDegHPerG(r),
             "-"};
   const Rounded v = RoundToSigma(r.value, r.sigma);
-  return {v.value, v.sigma.empty() ? "none" : v.sigma};
+  return {v.value + ValueInDegHPerG(r), v.sigma.empty() ? "none" : v.sigma};
 }
 
 }  // namespace
+
+std::string ValueInDegHPerG(const LimitResult& r) {
+  if (r.limit.key != "g_sensitivity_deg_s_per_g") return "";
+  if (!r.determined)
+    return r.upper_bound ? " (at most " + UpperBoundText(units::DegSToDegH(*r.upper_bound)) + " deg/h/g)" : "";
+  const Rounded v = RoundToSigma(units::DegSToDegH(r.value),
+                                 r.sigma ? std::optional<double>(units::DegSToDegH(*r.sigma)) : std::nullopt);
+  return " (" + v.value + (v.sigma.empty() ? "" : " +/- " + v.sigma) + " deg/h/g)";
+}
 
 std::string DecisionRuleText(const Limits& limits) {
   char k[32];
@@ -51,7 +62,8 @@ std::string DecisionRuleText(const Limits& limits) {
                 "and its sigma). A value without a sigma is judged on the value alone" +
          std::string(limits.require_sigma ? " (here INCONCLUSIVE: --require-sigma)" : "") +
          ". A maximum within its noise floor never FAILs. A quantity the tests did not determine passes only on an "
-         "upper bound inside the limit, its confidence stated. Values are rounded to their sigma.";
+         "upper bound inside the limit at the stated coverage, its confidence stated (a spec's noise bounds are at "
+         "68%: under a larger coverage they cannot show a PASS). Values are rounded to their sigma.";
 }
 
 std::string AcceptanceRow(const LimitResult& r) {

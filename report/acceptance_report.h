@@ -10,6 +10,11 @@ namespace gyrocal {
 // The decision rule in words, as the report states it.
 std::string DecisionRuleText(const Limits& limits);
 
+// A g_sensitivity_deg_s_per_g row's value (deg/s/g) in deg/h/g too, the
+// unit of the gyros' g-terms and of data sheets: " (1.73 +/- 0.05 deg/h/g)";
+// "" for any other key.
+std::string ValueInDegHPerG(const LimitResult& result);
+
 // One limit's Markdown row: key, limit, value and sigma rounded to the
 // sigma, margin, margin in sigmas, the probability of lying outside the
 // limit, verdict, how it was judged.

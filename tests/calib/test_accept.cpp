@@ -197,20 +197,25 @@ TEST(Accept, RepeatabilityFromSeveralRuns) {
   EXPECT_EQ(Judge(s, OneLimit("eps_K_repeatability_ppm", 10)).results[0].verdict, Verdict::kInconclusive);
 }
 
-// An undetermined term passes on an upper bound inside the limit; without
-// one it is INCONCLUSIVE. A value without a sigma is judged on the value,
-// unless a sigma is required.
+// An undetermined term passes on an upper bound inside the limit at the
+// stated coverage (a spec's noise bound is at 68%, k = 1); without one it is
+// INCONCLUSIVE. A value without a sigma is judged on the value, unless a
+// sigma is required.
 TEST(Accept, UndeterminedTermsAndValuesWithoutSigma) {
   Spec s;
   s.noise[kB_deg_h].undetermined = true;
   s.noise[kB_deg_h].upper_bound = 0.02;
-  const LimitResult bound = Judge(s, OneLimit("B_deg_h", 0.05)).results[0];
+  Limits at_k1 = OneLimit("B_deg_h", 0.05);
+  at_k1.coverage_k = 1;
+  const LimitResult bound = Judge(s, at_k1).results[0];
   EXPECT_EQ(bound.verdict, Verdict::kPass);
-  EXPECT_NE(bound.basis.find("judged on its upper bound"), std::string::npos);
-  EXPECT_EQ(Judge(s, OneLimit("B_deg_h", 0.01)).results[0].verdict, Verdict::kInconclusive);
+  EXPECT_NE(bound.basis.find("judged on its upper bound (68% confidence)"), std::string::npos);
+  at_k1.limits[0].hi = 0.01;
+  EXPECT_EQ(Judge(s, at_k1).results[0].verdict, Verdict::kInconclusive);
   EXPECT_NE(AcceptanceRow(bound).find("not determined (at most 0.020)"), std::string::npos) << AcceptanceRow(bound);
   s.noise[kB_deg_h].upper_bound.reset();
   EXPECT_EQ(Judge(s, OneLimit("B_deg_h", 0.05)).results[0].basis, "not determined by the tests");
+  s.noise[kB_deg_h].upper_bound = 0.02;
   Limits l = BiasLimit(-10, 10);
   const LimitResult no_sigma = Judge(WithBias(3, std::nullopt), l).results[0];
   EXPECT_EQ(no_sigma.verdict, Verdict::kPass);
@@ -230,6 +235,29 @@ TEST(Accept, UndeterminedTermsAndValuesWithoutSigma) {
   EXPECT_EQ(ns.verdict, Verdict::kInconclusive);  // 9 + 2 sigma crosses 10
   l.require_sigma = true;
   EXPECT_EQ(Judge(WithBias(3, std::nullopt), l).results[0].verdict, Verdict::kInconclusive);
+}
+
+// A 68% bound does not show a limit met at k = 2 (95%): the spec holds no
+// bound at that coverage, so the row is INCONCLUSIVE (FAIL when the
+// supplier must prove conformance), and says why; `simple` states no
+// coverage and judges the bound as it is.
+TEST(Accept, UndeterminedTermsAreJudgedAtTheStatedCoverage) {
+  Spec s;
+  s.noise[kB_deg_h].undetermined = true;
+  s.noise[kB_deg_h].upper_bound = 0.02;
+  Limits l = OneLimit("B_deg_h", 0.05);  // coverage_k 2, iso14253
+  const LimitResult r = Judge(s, l).results[0];
+  EXPECT_EQ(r.verdict, Verdict::kInconclusive);
+  EXPECT_EQ(r.basis.find("judged on its upper bound"), std::string::npos) << r.basis;
+  EXPECT_NE(r.basis.find("coverage k = 2 and the spec carries no bound at that coverage"), std::string::npos)
+      << r.basis;
+  l.rule = DecisionRule::kGuardedAcceptance;
+  EXPECT_EQ(Judge(s, l).results[0].verdict, Verdict::kFail);
+  l.rule = DecisionRule::kSimple;
+  EXPECT_EQ(Judge(s, l).results[0].verdict, Verdict::kPass);
+  l.rule = DecisionRule::kThreeWay;
+  l.coverage_k = 1;
+  EXPECT_EQ(Judge(s, l).results[0].verdict, Verdict::kPass);
 }
 
 }  // namespace
