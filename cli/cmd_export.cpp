@@ -1,4 +1,5 @@
 // gyrocal export --spec S --to kalibr|matlab|json --out F [--update-rate-hz R] [--rostopic T]
+// [--accelerometer-noise ND,RW] [--strict]
 #include <cstdio>
 
 #include "io/atomic_file.h"
@@ -22,10 +23,13 @@ int RunExport(int argc, char** argv) {
       ("out", po::value(&out_path)->required(), "output file")
       ("update-rate-hz", po::value<double>(), "IMU sample rate, for kalibr")
       ("rostopic", po::value(&options.rostopic)->default_value("/imu0"), "rostopic, for kalibr")
+      ("accelerometer-noise", po::value<std::string>(),
+       "ND,RW: the accelerometers' noise density (m/s^2/sqrt(Hz)) and random walk (m/s^3/sqrt(Hz)), for kalibr; "
+       "written as supplied, not measured")
       ("accel-noise-density", po::value<double>(), "accelerometer noise density, m/s^2/sqrt(Hz), for kalibr")
       ("accel-random-walk", po::value<double>(), "accelerometer random walk, m/s^3/sqrt(Hz), for kalibr")
       ("strict", po::bool_switch(&options.strict),
-       "refuse an undetermined K for kalibr instead of writing its upper bound");
+       "refuse an undetermined K for kalibr (each gyro's, for a triad) instead of writing its upper bound");
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal export --spec S --to kalibr|matlab|json --out F", desc, &vm)) return 0;
   ExportFormat format;
@@ -34,6 +38,10 @@ int RunExport(int argc, char** argv) {
   else if (to == "json") format = ExportFormat::kJson;
   else throw Error("--to: '" + to + "' is not kalibr, matlab or json");
   if (vm.count("update-rate-hz")) options.update_rate_hz = vm["update-rate-hz"].as<double>();
+  if (vm.count("accelerometer-noise") && (vm.count("accel-noise-density") || vm.count("accel-random-walk")))
+    throw Error("--accelerometer-noise gives both accelerometer terms: not with --accel-noise-density or "
+                "--accel-random-walk");
+  if (vm.count("accelerometer-noise")) ParseAccelerometerNoise(vm["accelerometer-noise"].as<std::string>(), &options);
   if (vm.count("accel-noise-density")) options.accel_noise_density = vm["accel-noise-density"].as<double>();
   if (vm.count("accel-random-walk")) options.accel_random_walk = vm["accel-random-walk"].as<double>();
   if (IsImuSpecFile(spec_path)) options.imu = ReadImuCalibration(spec_path);

@@ -29,18 +29,45 @@ void CheckKalibrOptions(const ExportOptions& o) {
 namespace {
 
 // A value the target needs; undetermined is an error naming the key.
-double Need(const Estimate& e, const char* key, const std::string& spec_path, const char* target) {
+double Need(const Estimate& e, const std::string& key, const std::string& spec_path, const char* target) {
   if (e.undetermined)
-    throw Error(spec_path, 0, std::string(key) + " is undetermined in the spec, and " + target + " needs it");
+    throw Error(spec_path, 0, key + " is undetermined in the spec, and " + target + " needs it");
   return e.value;
 }
 
+}  // namespace
+
+void ParseAccelerometerNoise(const std::string& text, ExportOptions* o) {
+  const size_t comma = text.find(',');
+  double nd = NAN, rw = NAN;
+  const bool two = comma != std::string::npos && ParseDouble(text.substr(0, comma), &nd) &&
+                   ParseDouble(text.substr(comma + 1), &rw);
+  if (!two || !(std::isfinite(nd) && nd > 0 && std::isfinite(rw) && rw > 0))
+    throw Error("--accelerometer-noise " + QuotedField(text) +
+                ": give ND,RW, the accelerometers' noise density in m/s^2/sqrt(Hz) and random walk in "
+                "m/s^3/sqrt(Hz), each a finite number above 0");
+  o->accel_noise_density = nd;
+  o->accel_random_walk = rw;
+}
+
+double KalibrNoiseTerm(const Estimate& e, NoiseIndex n, const std::string& key, const std::string& path,
+                       const ExportOptions& o, bool* from_bound) {
+  *from_bound = n == kK_deg_h_rt_h && e.undetermined && e.upper_bound && !o.strict;
+  if (*from_bound) return *e.upper_bound;
+  const char* target = n == kK_deg_h_rt_h ? "Kalibr's gyroscope_random_walk" : "Kalibr's gyroscope_noise_density";
+  if (e.undetermined && e.upper_bound)  // --strict: a bound is no measured value
+    throw Error(path, 0, key + " is undetermined in the spec (at most " + FormatDouble(*e.upper_bound) +
+                             "), and --strict refuses its upper bound for " + target);
+  return Need(e, key, path, target);
+}
+
+namespace {
+
 std::string Kalibr(const Spec& spec, const std::string& path, const ExportOptions& o) {
   CheckKalibrOptions(o);
-  const double n = Need(spec.noise[kN_deg_rt_h], "N_deg_rt_h", path, "Kalibr's gyroscope_noise_density");
-  const Estimate& K = spec.noise[kK_deg_h_rt_h];
-  const bool k_from_bound = K.undetermined && K.upper_bound && !o.strict;
-  const double k = k_from_bound ? *K.upper_bound : Need(K, "K_deg_h_rt_h", path, "Kalibr's gyroscope_random_walk");
+  bool n_from_bound = false, k_from_bound = false;
+  const double n = KalibrNoiseTerm(spec.noise[kN_deg_rt_h], kN_deg_rt_h, "N_deg_rt_h", path, o, &n_from_bound);
+  const double k = KalibrNoiseTerm(spec.noise[kK_deg_h_rt_h], kK_deg_h_rt_h, "K_deg_h_rt_h", path, o, &k_from_bound);
   std::string s;
   s += "# Kalibr IMU noise model (imu.yaml) from gyrocal spec " + YamlQuoted(path) + "\n";
   s += "# gyro: model " + YamlQuoted(spec.gyro_model) + ", serial " + YamlQuoted(spec.gyro_serial) + "\n";

@@ -99,8 +99,9 @@ TEST(ImuCli, FitsAHandSessionInRawCountsAndCompensatesIt) {
   EXPECT_NEAR(w, 0.0, 0.01);  // deg/s: the bias taken out (the Earth's 0.003 is below the noise)
   // Kalibr's scale-misalignment model: the accelerometers' M is diag(k/k0) A
   // (lower triangular), their noise density the initial interval's.
-  const auto e = Gyrocal("export --spec " + dir.File("imu.yaml") + " --to kalibr --update-rate-hz 100 --out " +
-                             dir.File("kalibr.yaml"), dir);
+  // (the random walk supplied: the session does not measure it).
+  const auto e = Gyrocal("export --spec " + dir.File("imu.yaml") + " --to kalibr --update-rate-hz 100 "
+                         "--accel-random-walk 3e-4 --out " + dir.File("kalibr.yaml"), dir);
   ASSERT_EQ(e.code, 0) << e.err;
   const YAML::Node kalibr = YAML::LoadFile(dir.File("kalibr.yaml"));
   const YAML::Node M = kalibr["accelerometers"]["M"];

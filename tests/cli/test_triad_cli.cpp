@@ -127,15 +127,18 @@ TEST(TriadCli, SimulatedMemsImuFitsBackToItsTruthWithinTheSigmas) {
   EXPECT_NE(sheet.find("inter_axis_angles_deg.yz"), std::string::npos);
   EXPECT_NE(sheet.find("<code>g_Y_deg_h_per_g</code>"), std::string::npos);
   EXPECT_NE(sheet.find("Gyro z (input axis Z)"), std::string::npos);
-  // Kalibr and MATLAB read what the triad's export writes.
-  r = Gyrocal("export --spec " + dir.File("s.yaml") + " --to kalibr --update-rate-hz 50 --out " + dir.File("k.yaml"), dir);
+  // Kalibr and MATLAB read what the triad's export writes (Kalibr's
+  // accelerometer fields supplied: a gyro triad's spec does not hold them).
+  r = Gyrocal("export --spec " + dir.File("s.yaml") + " --to kalibr --update-rate-hz 50 --accelerometer-noise 2e-3,3e-4 "
+              "--out " + dir.File("k.yaml"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string kalibr = testing::ReadText(dir.File("k.yaml"));
   EXPECT_NE(kalibr.find("model: scale-misalignment"), std::string::npos);
   EXPECT_NE(kalibr.find("C_gyro_i: [["), std::string::npos);
   r = Gyrocal("export --spec " + dir.File("s.yaml") + " --to matlab --out " + dir.File("m.m"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(testing::ReadText(dir.File("m.m")).find("'AxesMisalignment', [100 "), std::string::npos);
+  EXPECT_NE(testing::ReadText(dir.File("m.m")).find("'AxesMisalignment', [99.9"), std::string::npos)
+      << testing::ReadText(dir.File("m.m"));  // x: eps_K near 300 ppm on the diagonal
 }
 
 // Compensation is the exact inverse of the triad's model: the noise-free

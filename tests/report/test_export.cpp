@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <sstream>
@@ -191,6 +192,38 @@ TEST(ExportTriad, KalibrScaleMisalignmentReproducesTheTriadModel) {
         units::RadSToDegH(1.0) * Eigen::Vector3d(w_rad_s(c[0]), w_rad_s(c[1]), w_rad_s(c[2]));
     const double gyrocal_rad_s = units::DegHToRadS(Output_deg_h(b.sf, b.bias, b.mis, w_RA_deg_h, cond));
     EXPECT_NEAR(kalibr(i), gyrocal_rad_s, 1e-9 * std::abs(gyrocal_rad_s)) << "gyro " << i;
+  }
+}
+
+// An IMU's accelerometers in Kalibr's convention, a_m = M f + b with a_m
+// the output over the nominal scale k0: M f + bias_m_s2 from the file is the
+// model's raw output / k0 (calib/imu.h AccelRaw), for data in m/s^2 (k0 = 1)
+// and in counts (k0 the mean scale); bias_m_s2 is output-referred, said so.
+TEST(ExportTriad, KalibrAccelerometerBiasIsKalibrsOutputReferredB) {
+  for (const AccelUnit unit : {AccelUnit::kMS2, AccelUnit::kCounts}) {
+    ImuCalibration c;
+    c.acc_unit = unit;
+    const double k = unit == AccelUnit::kMS2 ? 1.0 : 420.0;
+    c.accel = {1.002 * k, 0.998 * k, 1.001 * k, 0.05 * k, -0.03 * k, 0.02 * k, 1e-3, 2e-3, -1e-3};
+    ExportOptions o;
+    o.update_rate_hz = 100;
+    o.accel_noise_density = 2e-3;
+    o.accel_random_walk = 3e-4;
+    o.imu = c;
+    const std::string text = ExportTriadSpec(TriadSpec{}, "imu.yaml", ExportFormat::kKalibr, o);
+    EXPECT_NE(text.find("bias_m_s2 is Kalibr's b"), std::string::npos) << text;
+    EXPECT_NE(text.find("(output-referred, not the input-referred b_raw / k)"), std::string::npos) << text;
+    const YAML::Node acc = YAML::Load(text)["accelerometers"];
+    Eigen::Matrix3d M;
+    Eigen::Vector3d b;
+    for (int r = 0; r < 3; ++r) {
+      b(r) = acc["bias_m_s2"][r].as<double>();
+      for (int j = 0; j < 3; ++j) M(r, j) = acc["M"][r][j].as<double>();
+    }
+    const double k0 = unit == AccelUnit::kMS2 ? 1.0 : (c.accel[0] + c.accel[1] + c.accel[2]) / 3.0;
+    const Eigen::Vector3d f_m_s2(1.5, -9.2, 3.3);
+    const Eigen::Vector3d raw = AccelRaw(c.accel.data(), f_m_s2);
+    for (int r = 0; r < 3; ++r) EXPECT_NEAR(M.row(r).dot(f_m_s2) + b(r), raw(r) / k0, 1e-12 * std::abs(raw(r) / k0));
   }
 }
 
