@@ -55,7 +55,7 @@ double KalibrNoiseTerm(const Estimate& e, NoiseIndex n, const std::string& key, 
   *from_bound = n == kK_deg_h_rt_h && e.undetermined && e.upper_bound && !o.strict;
   if (*from_bound) return *e.upper_bound;
   const char* target = n == kK_deg_h_rt_h ? "Kalibr's gyroscope_random_walk" : "Kalibr's gyroscope_noise_density";
-  if (e.undetermined && e.upper_bound)  // --strict: a bound is no measured value
+  if (n == kK_deg_h_rt_h && e.undetermined && e.upper_bound)  // --strict: a bound is no measured value
     throw Error(path, 0, key + " is undetermined in the spec (at most " + FormatDouble(*e.upper_bound) +
                              "), and --strict refuses its upper bound for " + target);
   return Need(e, key, path, target);

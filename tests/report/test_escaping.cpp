@@ -214,7 +214,8 @@ TEST(EscapeExport, KalibrReadsBackEveryHostileString) {
   strings.push_back(Megabyte());
   const std::set<std::string> single = {"rostopic", "update_rate", "gyroscope_noise_density", "gyroscope_random_walk"};
   const std::set<std::string> triad = {"rostopic", "update_rate", "gyroscope_noise_density", "gyroscope_random_walk",
-                                       "model", "gyroscopes"};
+                                       "accelerometer_noise_density", "accelerometer_random_walk", "model",
+                                       "gyroscopes"};
   for (const std::string& s : strings) {
     ExportOptions o;
     o.update_rate_hz = 200;
@@ -224,6 +225,8 @@ TEST(EscapeExport, KalibrReadsBackEveryHostileString) {
     EXPECT_EQ(QuotedInComment(y, "# gyro: model "), s);
     EXPECT_EQ(QuotedInComment(y, ", serial "), s + "2");
     EXPECT_EQ(QuotedInComment(y, "from gyrocal spec "), s + ".yaml");
+    o.accel_noise_density = 2e-3;  // Kalibr requires them, and a triad's spec does not hold them
+    o.accel_random_walk = 3e-4;
     const std::string t = ExportTriadSpec(SampleTriad(s), s, ExportFormat::kKalibr, o);
     ExpectKalibrKeys(t, triad, s);
     EXPECT_EQ(QuotedInComment(t, "from gyrocal triad spec "), s);
