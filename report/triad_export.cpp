@@ -205,8 +205,8 @@ std::string MatlabTriad(const TriadSpec& spec, const std::string& path) {
   s += "% gyroparams measures (AxesMisalignment/100) w + ConstantBias + AccelerationBias .* f (rad/s; w, f in unit\n";
   s += "% axes, f the specific force in m/s^2): AxesMisalignment row i = 100 x gyro i's input axis / (1 + 1e-6 eps_K_i)\n";
   s += "% (percent; the diagonal carries the scale factors), ConstantBias and AccelerationBias (each gyro's g-term\n";
-  s += "% along its own axis) over the same (1 + 1e-6 eps_K_i). Not representable: asymmetry, nonlinearity,\n";
-  s += "% quadratic g and temperature terms.\n";
+  s += "% along its own axis) over the same (1 + 1e-6 eps_K_i). Not representable: asymmetry, nonlinearity and\n";
+  s += "% quadratic g terms. Not written for a triad: the temperature terms (TemperatureBias, TemperatureScaleFactor).\n";
   if (!left_out.empty()) s += "% Left out (0 in the call) or held:\n" + left_out;
   s += "params = gyroparams( ...\n";
   s += "    'ConstantBias', " + MatlabVector(k.b_rad_s) + ", ...  % rad/s\n";
