@@ -76,4 +76,43 @@ void TimeUnitCheck::Check() {
                   (fix_ ? ": " + fix_(u->name) : std::string()));
 }
 
+namespace {
+
+// The digits of text[at, at + n) as a number, or -1.
+int Digits(const std::string& text, size_t at, size_t n) {
+  if (at + n > text.size()) return -1;
+  int v = 0;
+  for (size_t i = at; i < at + n; ++i) {
+    if (text[i] < '0' || text[i] > '9') return -1;
+    v = 10 * v + (text[i] - '0');
+  }
+  return v;
+}
+
+bool IsClock(const std::string& text, size_t at, bool seconds) {
+  const int h = Digits(text, at, 2), m = Digits(text, at + 3, 2);
+  if (h < 0 || h > 23 || m < 0 || m > 59 || text[at + 2] != ':') return false;
+  if (!seconds) return true;
+  const int s = Digits(text, at + 6, 2);
+  return s >= 0 && s <= 60 && text[at + 5] == ':';  // 60: a leap second
+}
+
+}  // namespace
+
+bool IsIsoDate(const std::string& text) {
+  const int y = Digits(text, 0, 4), mo = Digits(text, 5, 2), d = Digits(text, 8, 2);
+  if (y < 0 || mo < 1 || mo > 12 || d < 1 || text[4] != '-' || text[7] != '-') return false;
+  const bool leap = (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+  const int days[] = {31, leap ? 29 : 28, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31};
+  if (d > days[mo - 1]) return false;
+  if (text.size() == 10) return true;
+  if (text[10] != 'T') return false;
+  const bool seconds = text.size() > 16 && text[16] == ':';
+  if (!IsClock(text, 11, seconds)) return false;
+  const size_t zone = seconds ? 19 : 16;
+  if (text.size() == zone) return true;
+  if (text.size() == zone + 1) return text[zone] == 'Z';
+  return text.size() == zone + 6 && (text[zone] == '+' || text[zone] == '-') && IsClock(text, zone + 1, false);
+}
+
 }  // namespace gyrocal

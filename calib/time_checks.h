@@ -52,4 +52,9 @@ class TimeUnitCheck {
   std::vector<double> steps_;
 };
 
+// A test date as ISO 8601 writes it: "YYYY-MM-DD" (a real day: 2026-02-30
+// is not one), optionally followed by "THH:MM" or "THH:MM:SS" and "Z" or an
+// offset "+HH:MM". The fleet's drift rates rest on these dates.
+bool IsIsoDate(const std::string& text);
+
 }  // namespace gyrocal

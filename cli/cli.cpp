@@ -13,6 +13,7 @@
 
 #include "calib/error.h"
 #include "calib/plan.h"
+#include "calib/time_checks.h"
 #include "calib/observations.h"
 #include "io/atomic_file.h"
 #include "io/number.h"
@@ -42,6 +43,12 @@ bool ParseOptions(int argc, char** argv, const std::string& usage, const po::opt
     for (const NamedPath& p : *paths)
       if (p.path.empty()) throw Error(p.option + ": an empty file name (an unset variable?); nothing written");
   RefuseOutputsThatAreInputs(outputs, inputs);
+  // NaN would compare false with every plan's size: no limit at all.
+  if (!(PlanMaxSamples() >= 1))
+    throw Error("--max-samples: " + MessageNumber(PlanMaxSamples()) + " is not a number of samples (1 or more)");
+  if (vm->count("test-date") && !IsIsoDate((*vm)["test-date"].as<std::string>()))
+    throw Error("--test-date: " + QuotedField((*vm)["test-date"].as<std::string>()) +
+                " is not a date as ISO 8601 writes it (2026-12-14, or 2026-12-14T09:30:00Z); nothing written");
   return true;
 }
 

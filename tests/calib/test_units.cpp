@@ -1,3 +1,4 @@
+#include "calib/time_checks.h"
 #include "calib/units.h"
 
 #include <gtest/gtest.h>
@@ -33,3 +34,19 @@ TEST(Units, RatesAndAngles) {
 }
 
 }  // namespace gyrocal::units
+
+namespace gyrocal {
+namespace {
+
+TEST(IsoDate, RealDaysAndTimesOnly) {
+  for (const char* ok : {"2026-12-14", "2024-02-29", "2000-02-29", "2026-12-14T09:30", "2026-12-14T09:30:00",
+                         "2026-12-14T09:30:00Z", "2026-12-14T23:59:60+01:00", "2026-12-14T09:30-05:00"})
+    EXPECT_TRUE(IsIsoDate(ok)) << ok;
+  for (const char* bad : {"", "2026", "2026-1-14", "2026-13-01", "2026-00-10", "2026-02-29", "1900-02-29",
+                          "2026-04-31", "2026-12-14 09:30", "2026-12-14T24:00", "2026-12-14T09:61",
+                          "2026-12-14T09:30:00ZZ", "2026-12-14T09:30+0100", "12/14/2026", "2026-12-14x"})
+    EXPECT_FALSE(IsIsoDate(bad)) << bad;
+}
+
+}  // namespace
+}  // namespace gyrocal

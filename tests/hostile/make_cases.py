@@ -187,6 +187,16 @@ case("kalibr-injection", "a model name carrying YAML keys injected them into imu
                              r'gyro: {model: "FOG\nupdate_rate: 1\nrostopic: /evil"', literal=True)},
      exit_code=0, stdout_lacks=["\nupdate_rate: 1\n", "\nrostopic: /evil"])
 
+case("fit-test-date-not-a-day", "a test date that is no day (30 February) went into the spec, and the fleet's drift rates rest on it",
+     "fit --plan %s --data d.csv --out s.yaml --test-date 2026-02-30" % PLAN, files=SMALL,
+     stderr=["--test-date: '2026-02-30' is not a date as ISO 8601 writes it"])
+case("fit-test-date-us-order", "12/14/2026 was carried as the test date",
+     "fit --plan %s --data d.csv --out s.yaml --test-date 12/14/2026" % PLAN, files=SMALL,
+     stderr=["is not a date as ISO 8601 writes it"])
+case("fit-max-samples-nan", "--max-samples nan compared false with every plan's size: the limit was lifted",
+     "fit --plan %s --data d.csv --out s.yaml --max-samples nan" % PLAN, files=SMALL,
+     stderr=["--max-samples: nan is not a number of samples"])
+
 
 def write_case(c):
     d = os.path.join(HERE, c["name"])
