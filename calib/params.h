@@ -39,15 +39,15 @@ inline constexpr std::array<ParamInfo, 20> kParams = {{
     {"bias_T1_deg_h_per_C", Block::kBias, kBiasT1_deg_h_per_C, 1.0, "deg/h/degC", 1.0},
     {"bias_T2_deg_h_per_C2", Block::kBias, kBiasT2_deg_h_per_C2, 1.0, "deg/h/degC^2", 0.1},
     {"bias_Tdot_deg_h_per_C_min", Block::kBias, kBiasTdot_deg_h_per_C_min, 1.0, "deg/h/(degC/min)", 10.0},
-    {"g_IRA_deg_h_per_g", Block::kBias, kG_IRA_deg_h_per_g, 1.0, "deg/h/g", 10.0},
-    {"g_IRX_deg_h_per_g", Block::kBias, kG_IRX_deg_h_per_g, 1.0, "deg/h/g", 10.0},
-    {"g_IRY_deg_h_per_g", Block::kBias, kG_IRY_deg_h_per_g, 1.0, "deg/h/g", 10.0},
-    {"gg_IRA_IRA_deg_h_per_g2", Block::kBias, kGG_AA_deg_h_per_g2, 1.0, "deg/h/g^2", 1.0},
-    {"gg_IRX_IRX_deg_h_per_g2", Block::kBias, kGG_XX_deg_h_per_g2, 1.0, "deg/h/g^2", 1.0},
-    {"gg_IRY_IRY_deg_h_per_g2", Block::kBias, kGG_YY_deg_h_per_g2, 1.0, "deg/h/g^2", 1.0},
-    {"gg_IRX_IRY_deg_h_per_g2", Block::kBias, kGG_XY_deg_h_per_g2, 1.0, "deg/h/g^2", 1.0},
-    {"gg_IRX_IRA_deg_h_per_g2", Block::kBias, kGG_XA_deg_h_per_g2, 1.0, "deg/h/g^2", 1.0},
-    {"gg_IRY_IRA_deg_h_per_g2", Block::kBias, kGG_YA_deg_h_per_g2, 1.0, "deg/h/g^2", 1.0},
+    {"g_IRA_deg_h_per_g", Block::kBias, kG_IRA_deg_h_per_g, 1.0, "deg/h/g", 100.0},
+    {"g_IRX_deg_h_per_g", Block::kBias, kG_IRX_deg_h_per_g, 1.0, "deg/h/g", 100.0},
+    {"g_IRY_deg_h_per_g", Block::kBias, kG_IRY_deg_h_per_g, 1.0, "deg/h/g", 100.0},
+    {"gg_IRA_IRA_deg_h_per_g2", Block::kBias, kGG_AA_deg_h_per_g2, 1.0, "deg/h/g^2", 10.0},
+    {"gg_IRX_IRX_deg_h_per_g2", Block::kBias, kGG_XX_deg_h_per_g2, 1.0, "deg/h/g^2", 10.0},
+    {"gg_IRY_IRY_deg_h_per_g2", Block::kBias, kGG_YY_deg_h_per_g2, 1.0, "deg/h/g^2", 10.0},
+    {"gg_IRX_IRY_deg_h_per_g2", Block::kBias, kGG_XY_deg_h_per_g2, 1.0, "deg/h/g^2", 10.0},
+    {"gg_IRX_IRA_deg_h_per_g2", Block::kBias, kGG_XA_deg_h_per_g2, 1.0, "deg/h/g^2", 10.0},
+    {"gg_IRY_IRA_deg_h_per_g2", Block::kBias, kGG_YA_deg_h_per_g2, 1.0, "deg/h/g^2", 10.0},
 }};
 // The first g-sensitivity entry of kParams: the g and gg terms follow it.
 inline constexpr int kFirstGParam = 11;
@@ -209,10 +209,10 @@ inline bool TermAbsent(int k, const Estimate& e) {
 }
 
 // What the plan's g_sensitivity asks the model to have (IEEE 1431): no
-// g-terms, the linear ones, or the linear and quadratic ones. The default
-// follows the grade: linear for industrial and consumer (MEMS) gyros, none
-// for tactical and navigation ones, whose g-sensitivity is below what a
-// lab's positions can show.
+// g-terms, the linear ones, or the linear and quadratic ones. A single
+// gyro's default follows the grade: linear for industrial and consumer
+// (MEMS) gyros, none for tactical and navigation ones; a triad's and an
+// IMU's is linear for every grade (io/plan_io.cpp, calib/imu.h).
 enum class GSensitivity { kNone, kLinear, kQuadratic };
 const char* GSensitivityName(GSensitivity g);
 bool ParseGSensitivity(const std::string& text, GSensitivity* g);

@@ -72,6 +72,10 @@ struct Plan {
   // A triad plan's mounts name the unit's axes X, Y, Z, held in the
   // stations' C_L_RA0 (calib/triad.h's GyroPlan gives each gyro's plan).
   Sensor sensor = Sensor::kSingle;
+  // GyroPlan's: which gyro of the triad this one-axis plan is (0 x, 1 y,
+  // 2 z), so that messages name its parameters as the triad's spec does;
+  // -1 for a single gyro's plan.
+  int triad_axis = -1;
   std::string name;
   double latitude_deg = 0.0;
   double sample_rate_hz = 0.0;

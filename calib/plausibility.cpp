@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "calib/error.h"
+#include "calib/triad.h"
 #include "calib/units.h"
 
 namespace gyrocal {
@@ -123,7 +124,8 @@ std::optional<int> ImplausibleParameter(const std::array<double, kParams.size()>
 
 // A fitted value no real gyro has: the data's unit or sign is wrong (or the
 // plan does not match the data), though the model fits.
-void RefuseImplausibleSpec(const Spec& spec, Grade grade, const std::string& data_path, const std::string& who) {
+void RefuseImplausibleSpec(const Spec& spec, Grade grade, const std::string& data_path, const std::string& who,
+                           int triad_axis) {
   std::array<double, kParams.size()> values{};
   std::array<bool, kParams.size()> determined{};
   for (size_t k = 0; k < kParams.size(); ++k) {
@@ -137,14 +139,17 @@ void RefuseImplausibleSpec(const Spec& spec, Grade grade, const std::string& dat
   char ratio[96] = "";
   if (*k == ParamIndex("eps_K_ppm") && units::OnePlusPpm(values[*k]) != 0.0)
     std::snprintf(ratio, sizeof ratio, " (the output is %.4g times the input)", 1.0 / units::OnePlusPpm(values[*k]));
+  const std::string key =
+      triad_axis >= 0 ? std::string(kTriadAxisNames[triad_axis]) + "." + TriadKey(triad_axis, *k) : kParams[*k].key;
   char text[480];
   std::snprintf(text, sizeof text,
                 "the fit gives %s = %.6g %s%s, outside its plausible range for a %s gyro (|value| <= %g %s): a unit "
                 "or sign mistake in the data, or data that does not match the plan? (a gyro of a lower grade: set "
                 "the plan's grade: navigation, tactical, industrial or consumer) nothing written",
-                kParams[*k].key, values[*k], kParams[*k].unit, ratio, GradeName(grade), PlausibleAbs(*k, grade),
+                key.c_str(), values[*k], kParams[*k].unit, ratio, GradeName(grade), PlausibleAbs(*k, grade),
                 kParams[*k].unit);
-  throw Error(data_path, 0, who + text);
+  const std::string lead = who.empty() && triad_axis >= 0 ? "gyro " + std::string(kTriadAxisNames[triad_axis]) + ": " : who;
+  throw Error(data_path, 0, lead + text);
 }
 
 }  // namespace gyrocal

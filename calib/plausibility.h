@@ -43,7 +43,10 @@ std::optional<int> ImplausibleParameter(const std::array<double, kParams.size()>
 // (one with a sigma) lies outside its plausible range for the grade: the
 // parameter, its value, the range and a unit or sign hint (for eps_K the
 // output-to-input ratio it stands for); `who` ("gyro x: ") leads the text.
+// For gyro triad_axis (0..2) of a triad or IMU the parameter is named as
+// the triad's spec names it (z.g_Z_deg_h_per_g, not g_IRA_deg_h_per_g).
 // The one post-fit check of every path (single gyro, triad, IMU).
-void RefuseImplausibleSpec(const Spec& spec, Grade grade, const std::string& data_path, const std::string& who = "");
+void RefuseImplausibleSpec(const Spec& spec, Grade grade, const std::string& data_path, const std::string& who = "",
+                           int triad_axis = -1);
 
 }  // namespace gyrocal

@@ -24,6 +24,7 @@ std::array<int, 3> GyroCaseAxes(int axis) {
 
 Plan GyroPlan(const Plan& triad, int axis) {
   Plan p = triad;
+  p.triad_axis = axis;
   const auto c = GyroCaseAxes(axis);
   for (Station& st : p.stations) {
     const Eigen::Matrix3d U = st.C_L_RA0;

@@ -279,7 +279,7 @@ void MakeSpec(const CampaignInputs& in, double full_scale_deg_s, const FitOption
   const double full_scale_deg_h = units::DegSToDegH(full_scale_deg_s);
   out->spec = MakeFittedSpec(plan, in.nominal, out->runs, out->estimate, full_scale_deg_s, in.provenance, in.options,
                              out->allan ? &*out->allan : nullptr);
-  RefuseImplausibleSpec(out->spec, plan.grade, out->runs.front().observations.data_path);
+  RefuseImplausibleSpec(out->spec, plan.grade, out->runs.front().observations.data_path, "", plan.triad_axis);
   MarkTemperatureTermsNotTested(plan, out->runs, &out->spec);
   RecordTestConditions(plan, &out->spec);
   const RunFit& first = out->runs.front();

@@ -900,7 +900,7 @@ void CheckFitted(const ImuPlan& plan, const std::string& path, const ImuFit& fit
       g.Param("bias_deg_h").value -= zero / fit.calibration.gyro_per_deg_h;
       who += " (its bias less the zero code " + Fmt("%.0f counts", zero) + ")";
     }
-    RefuseImplausibleSpec(g, plan.grade, path, who + ": ");
+    RefuseImplausibleSpec(g, plan.grade, path, who + ": ", i);
   }
 }
 

@@ -129,7 +129,11 @@ void ReadSensor(const YAML::Node& root, const std::string& path, Plan* plan) {
   plan->sensor = sensor == "triad" ? Sensor::kTriad : Sensor::kSingle;
   if (root["grade"] && !ParseGrade(ReadString(root["grade"], "'grade'", path), &plan->grade))
     throw Error(path, LineOf(root["grade"]), "'grade' must be navigation, tactical, industrial or consumer");
-  plan->g_sensitivity = DefaultGSensitivity(plan->grade);
+  // A triad is tested for its linear g-terms whatever its grade: the test
+  // costs nothing where a term is absent (it comes out not significant,
+  // with its bound), and a tactical MEMS triad's real g-sensitivity was
+  // otherwise dropped unseen.
+  plan->g_sensitivity = plan->sensor == Sensor::kTriad ? GSensitivity::kLinear : DefaultGSensitivity(plan->grade);
   if (root["g_sensitivity"] &&
       !ParseGSensitivity(ReadString(root["g_sensitivity"], "'g_sensitivity'", path), &plan->g_sensitivity))
     throw Error(path, LineOf(root["g_sensitivity"]), "'g_sensitivity' must be none, linear or quadratic");

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <tuple>
 
 #include "calib/triad.h"
 #include "gyrocal_runner.h"
@@ -139,6 +140,74 @@ TEST(TriadCli, SimulatedMemsImuFitsBackToItsTruthWithinTheSigmas) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(testing::ReadText(dir.File("m.m")).find("'AxesMisalignment', [99.9"), std::string::npos)
       << testing::ReadText(dir.File("m.m"));  // x: eps_K near 300 ppm on the diagonal
+}
+
+// A tactical MEMS triad (the plan's default grade, no g_sensitivity key):
+// its g-terms are tested, not dropped. Gyro z's real 1.3 deg/h/g comes back
+// within its sigma, gyro x's 10.1 deg/h/g (past the old tactical range of
+// 10) is a value, not a refusal, and gyro y, without one, shows none.
+const char* kTacticalTruth = R"(gyrocal_spec: 1
+sensor: triad
+gyro: {model: TACTICAL-IMU}
+T_ref_C: 25
+axes:
+  x:
+    parameters: {eps_K_ppm: 150, bias_deg_h: 3, ia_Y_mrad: 0.5, ia_Z_mrad: -0.3, g_X_deg_h_per_g: 10.1}
+    noise: {N_deg_rt_h: 0.15}
+  y:
+    parameters: {eps_K_ppm: -120, bias_deg_h: -2, ia_Z_mrad: 0.4, ia_X_mrad: 0.2}
+    noise: {N_deg_rt_h: 0.15}
+  z:
+    parameters: {eps_K_ppm: 90, bias_deg_h: 4, ia_X_mrad: -0.6, ia_Y_mrad: 0.3, g_Z_deg_h_per_g: 1.3}
+    noise: {N_deg_rt_h: 0.15}
+)";
+
+TEST(TriadCli, ATacticalTriadsGTermsAreTestedByDefault) {
+  TempDir dir;
+  std::string text = testing::ReadText(kSource + "/testplans/mems_imu_acceptance.yaml");
+  text = std::regex_replace(text, std::regex("sample_rate_hz: 200"), "sample_rate_hz: 50");
+  text = std::regex_replace(text, std::regex("\\ngrade: consumer\\n"), "\n");
+  text = std::regex_replace(text, std::regex("\\ng_sensitivity: linear\\n"), "\n");
+  ASSERT_EQ(text.find("g_sensitivity:"), std::string::npos);
+  ASSERT_EQ(text.find("grade:"), std::string::npos);
+  const std::string plan = dir.File("plan.yaml"), truth = dir.File("truth.yaml");
+  std::ofstream(plan) << text;
+  std::ofstream(truth) << kTacticalTruth;
+  auto r = Gyrocal("simulate --spec " + truth + " --plan " + plan + " --out " + dir.File("d.csv") + " --seed 11", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Gyrocal("fit --plan " + plan + " --data " + dir.File("d.csv") + " --out " + dir.File("s.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto fit = TriadSpecToJson(ReadTriadSpec(dir.File("s.yaml")));
+  for (const auto& [axis, key, truth_value] : {std::tuple{"x", "g_X_deg_h_per_g", 10.1}, {"z", "g_Z_deg_h_per_g", 1.3}}) {
+    const auto& e = fit["axes"][axis]["parameters"][key];
+    ASSERT_TRUE(e.contains("sigma") && !e.value("not_significant", false)) << axis << " " << key << ": " << e.dump();
+    EXPECT_NEAR(e["value"].get<double>(), truth_value, 3 * e["sigma"].get<double>()) << axis << " " << key;
+    EXPECT_LT(e["sigma"].get<double>(), 0.45) << axis << " " << key;  // 1.3 deg/h/g shown at 3 sigma
+  }
+  // Gyro y has no g-term along its axis: tested, and found not significant.
+  const auto& y = fit["axes"]["y"]["parameters"]["g_Y_deg_h_per_g"];
+  EXPECT_TRUE(y.value("not_significant", false) || std::abs(y.value("value", 0.0)) < 3 * y.value("sigma", 1.0))
+      << y.dump();
+}
+
+// A triad's implausible value is named as the triad's spec names it.
+TEST(TriadCli, AnImplausibleTermIsNamedByItsTriadKey) {
+  TempDir dir;
+  std::string text = testing::ReadText(kSource + "/testplans/mems_imu_acceptance.yaml");
+  text = std::regex_replace(text, std::regex("sample_rate_hz: 200"), "sample_rate_hz: 50");
+  text = std::regex_replace(text, std::regex("\\ngrade: consumer\\n"), "\n");
+  const std::string plan = dir.File("plan.yaml"), truth = dir.File("truth.yaml");
+  std::ofstream(plan) << text;
+  // 0.5 deg/s/g written as deg/h/g: 1800, past the tactical 100.
+  std::ofstream(truth) << std::regex_replace(kTacticalTruth, std::regex("g_Z_deg_h_per_g: 1.3"),
+                                             "g_Z_deg_h_per_g: 1800");
+  auto r = Gyrocal("simulate --spec " + truth + " --plan " + plan + " --out " + dir.File("d.csv") + " --seed 12", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Gyrocal("fit --plan " + plan + " --data " + dir.File("d.csv") + " --out " + dir.File("s.yaml"), dir);
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("gyro z: the fit gives z.g_Z_deg_h_per_g = "), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("g_IRA"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("s.yaml")));
 }
 
 // Compensation is the exact inverse of the triad's model: the noise-free
