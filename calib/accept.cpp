@@ -21,6 +21,8 @@ const char* VerdictName(Verdict v) {
 
 int ExitCodeOf(Verdict v) { return v == Verdict::kPass ? 0 : v == Verdict::kFail ? 1 : 3; }
 
+const char* OnWarningName(OnWarning w) { return w == OnWarning::kReport ? "report" : "inconclusive"; }
+
 const char* DecisionRuleName(DecisionRule r) {
   switch (r) {
     case DecisionRule::kThreeWay: return "iso14253";
@@ -52,6 +54,7 @@ struct Quantity {
   std::string basis;
   std::string bound_confidence;  // of upper_bound: "68%" or "95%"
   bool within_noise = false;     // a maximum under three noise floors
+  bool held_at_nominal = false;  // undetermined, held at the nominal's value
 };
 
 Quantity OfFigure(const Ieee952Figure& f, bool maximum) {
@@ -85,6 +88,7 @@ Quantity QuantityOf(const Spec& spec, const std::string& key) {
     q.value = e->value;
     q.sigma = e->sigma;
     q.upper_bound = e->upper_bound;
+    q.held_at_nominal = e->undetermined && e->held_from == "nominal";
     q.bound_confidence = "68%";  // a noise term's bound: under every point's 68% upper bound
     if (e->fixed) q.basis = "held at this value by the user (--fix), not measured; judged on the value";
     if (e->not_significant) {  // held in the model; the fit that included it measured it
@@ -110,6 +114,11 @@ void JudgeUndetermined(const Quantity& q, const Limit& lim, const Limits& limits
   r->determined = false;
   r->upper_bound = q.upper_bound;
   const std::string conf = q.bound_confidence.empty() ? "" : " (" + q.bound_confidence + " confidence)";
+  if (q.held_at_nominal) {  // its number is the nominal's: nothing measured to judge
+    r->verdict = limits.rule == DecisionRule::kGuardedAcceptance ? Verdict::kFail : Verdict::kInconclusive;
+    r->basis = "not determined by the tests: held at the nominal, not measured";
+    return;
+  }
   if (q.upper_bound && -*q.upper_bound >= lim.lo && *q.upper_bound <= lim.hi) {
     r->verdict = Verdict::kPass;
     r->basis = "not determined by the tests; judged on its upper bound" + conf;
@@ -239,11 +248,24 @@ static void RequireJudged(const Limits& limits, const Acceptance& a) {
     throw Error(limits.path, 0, "no limit of this file names a quantity of the spec: nothing to judge");
 }
 
+// The spec's warnings under decision.on_warning: listed always; a PASS
+// resting on data the fit warned about becomes INCONCLUSIVE unless the
+// limits say `report`.
+static void ApplyWarnings(const std::vector<std::string>& warnings, const Limits& limits, Acceptance* a) {
+  a->warnings = warnings;
+  if (warnings.empty() || limits.on_warning != OnWarning::kInconclusive || a->overall != Verdict::kPass) return;
+  a->overall = Verdict::kInconclusive;
+  a->overall_reason = "the spec carries " + std::to_string(warnings.size()) + " warning" +
+                      (warnings.size() == 1 ? "" : "s") + " (decision.on_warning: inconclusive): ";
+  for (size_t i = 0; i < warnings.size(); ++i) a->overall_reason += (i ? "; " : "") + warnings[i];
+}
+
 Acceptance Judge(const Spec& spec, const Limits& limits) {
   Acceptance a;
   for (const Limit& lim : limits.limits) JudgeInto(QuantityOf(spec, lim.key), lim, lim.key, limits, &a);
   RequireJudged(limits, a);
   SetOverall(&a);
+  ApplyWarnings(SpecWarnings(spec), limits, &a);
   return a;
 }
 
@@ -304,6 +326,7 @@ Acceptance JudgeTriad(const TriadSpec& t, const Limits& limits) {
   }
   RequireJudged(limits, a);
   SetOverall(&a);
+  ApplyWarnings(TriadWarnings(t), limits, &a);
   return a;
 }
 

@@ -31,11 +31,19 @@ struct Limit {
 enum class DecisionRule { kThreeWay, kGuardedAcceptance, kSimple };
 const char* DecisionRuleName(DecisionRule r);
 
+// What a spec's warnings do to the verdict (the limits file's
+// `decision.on_warning`): kInconclusive (`inconclusive`, the default) makes
+// a PASS INCONCLUSIVE, with the warnings as its reason; kReport (`report`)
+// lets the verdict stand. Either way the warnings are listed.
+enum class OnWarning { kInconclusive, kReport };
+const char* OnWarningName(OnWarning w);
+
 struct Limits {
   std::string path;
   std::vector<Limit> limits;
   double coverage_k = 2.0;  // guard band: the interval is value +/- k sigma
   DecisionRule rule = DecisionRule::kThreeWay;
+  OnWarning on_warning = OnWarning::kInconclusive;
   bool require_sigma = false;  // a value without an uncertainty is INCONCLUSIVE
 };
 
@@ -69,16 +77,23 @@ struct LimitResult {
 struct Acceptance {
   std::vector<LimitResult> results;
   Verdict overall = Verdict::kPass;
+  // The spec's warnings (SpecWarnings, TriadWarnings), and, when they turned
+  // a PASS into INCONCLUSIVE, the reason saying so (else empty).
+  std::vector<std::string> warnings;
+  std::string overall_reason;
 };
 
 // Judges every limit by the limits' rule (DecisionRule). A quantity the
 // tests did not determine gets a row too: PASS when its upper bound (whose
 // confidence the row states) lies inside the limit, else INCONCLUSIVE (FAIL
-// under guarded acceptance). A value without a sigma is judged on the value
+// under guarded acceptance); one held at the nominal's value (`held_from:
+// nominal`) was not measured, and is INCONCLUSIVE (FAIL under guarded
+// acceptance) whatever that value. A value without a sigma is judged on the value
 // (INCONCLUSIVE with require_sigma). A nonlinearity figure (a maximum) takes
 // its noise floor as its uncertainty, and one within its noise (under three
 // floors) never FAILs: at worst INCONCLUSIVE. A repeatability (a standard
 // deviation over n runs) takes sd / sqrt(2 (n - 1)).
+// Then the spec's warnings under limits.on_warning (OnWarning).
 Acceptance Judge(const Spec& spec, const Limits& limits);
 
 // A triad's limits. A key names one gyro, "x.eps_K_ppm" (in the triad's

@@ -189,11 +189,15 @@ struct Estimate {
   // An undetermined term: how large the data allow it to be, where they
   // give a bound (the file's `upper_bound`); acceptance judges on it.
   std::optional<double> upper_bound;
+  // An undetermined term held at a value that came from elsewhere, not from
+  // the data: "nominal" (the file's `held_from`); empty otherwise.
+  std::string held_from;
   // Held at `value` by the user's choice (--fix, or the plan's fit.fix).
   bool fixed = false;
-  // An optional term the data did not show: held at `value` (its nominal,
-  // 0 without one); tested_value and tested_sigma come from the fit that
-  // included it, bound_95 = |tested_value| + 1.96 tested_sigma.
+  // An optional term the data did not show against zero: held at `value`
+  // (0 from a fit; older specs may give the nominal's); tested_value and
+  // tested_sigma come from the fit that included it, bound_95 =
+  // |tested_value| + 1.96 tested_sigma.
   bool not_significant = false;
   double tested_value = 0;
   double tested_sigma = 0;

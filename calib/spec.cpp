@@ -1,5 +1,6 @@
 #include "calib/spec.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "calib/error.h"
@@ -37,6 +38,21 @@ const Estimate* Spec::Find(const std::string& key) const {
   if (p >= 0) return &parameters[p];
   const int n = NoiseIndexOf(key);
   return n >= 0 ? &noise[n] : nullptr;
+}
+
+void AppendWarnings(const std::vector<std::string>& more, std::vector<std::string>* list) {
+  for (const std::string& w : more)
+    if (std::find(list->begin(), list->end(), w) == list->end()) list->push_back(w);
+}
+
+std::vector<std::string> SpecWarnings(const Spec& spec) {
+  std::vector<std::string> out;
+  AppendWarnings(spec.warnings, &out);
+  if (!spec.fit) return out;
+  const std::string prefix = kWarningPrefix;
+  for (const std::string& n : spec.fit->notes)
+    if (n.rfind(prefix, 0) == 0) AppendWarnings({n.substr(prefix.size())}, &out);
+  return out;
 }
 
 }  // namespace gyrocal

@@ -30,6 +30,9 @@ struct Spec {
   std::optional<CovarianceSection> covariance;
   std::optional<Ieee952Section> ieee952;
   std::optional<ProvenanceSection> provenance;
+  // The file's top-level `warnings:` as read (SpecWarnings gives every
+  // warning of the spec, these and its fit's).
+  std::vector<std::string> warnings;
   // Any further top-level section, carried through unchanged: its key and
   // its tree as JSON text, in file order (io/spec_io reads and writes them).
   std::vector<std::pair<std::string, std::string>> extra;
@@ -43,5 +46,16 @@ struct Spec {
   double FullScale_deg_h() const;             // 1 when no nonlinearity is used
   double Noise(NoiseIndex i) const { return noise[i].value; }
 };
+
+// A fit's note that is a warning begins with this; the warning is the rest.
+inline constexpr const char* kWarningPrefix = "WARNING: ";
+
+// Every warning of the spec, once each, in order: its `warnings:` list, then
+// its fit's notes that are warnings (so a spec written before the list
+// existed still carries them). The spec file's `warnings:` is this.
+std::vector<std::string> SpecWarnings(const Spec& spec);
+
+// `list` with each of `more` that it lacks appended.
+void AppendWarnings(const std::vector<std::string>& more, std::vector<std::string>* list);
 
 }  // namespace gyrocal

@@ -205,6 +205,16 @@ TriadSpec SameGyroTriad(const Spec& gyro) {
   return t;
 }
 
+std::vector<std::string> TriadWarnings(const TriadSpec& spec) {
+  std::vector<std::string> out = spec.warnings;
+  for (int i = 0; i < kTriadAxes; ++i) {
+    std::vector<std::string> gyro;
+    for (const std::string& w : SpecWarnings(spec.axes[i])) gyro.push_back(std::string("gyro ") + kTriadAxisNames[i] + ": " + w);
+    AppendWarnings(gyro, &out);
+  }
+  return out;
+}
+
 void DeriveTriadTerms(TriadSpec* spec) {
   std::array<ModelBlocks, kTriadAxes> blocks;
   for (int i = 0; i < kTriadAxes; ++i) {

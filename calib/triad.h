@@ -73,6 +73,9 @@ struct TriadSpec {
   // Any further top-level section (an IMU's `accelerometer` and
   // `imu_session`), carried through unchanged: key and JSON text, in order.
   std::vector<std::pair<std::string, std::string>> extra;
+  // The file's top-level `warnings:` as read, or an IMU fit's (TriadWarnings
+  // adds each gyro's).
+  std::vector<std::string> warnings;
   // The file it was read from, for messages (empty: made in memory).
   std::string path;
 };
@@ -87,6 +90,11 @@ struct TriadSpec {
 // Throws Error naming `where` for a key no gyro has.
 std::array<TermSettings, 3> TriadTermSettings(const TermSettings& base, const std::vector<std::string>& fix,
                                               const std::vector<std::string>& free, const std::string& where);
+
+// Every warning of the triad, once each: its own list, then each gyro's
+// (SpecWarnings) led by the gyro's name, "gyro x: ...". The triad's spec file's
+// `warnings:` is this.
+std::vector<std::string> TriadWarnings(const TriadSpec& spec);
 
 // Three gyros of one spec (a nominal for each of a triad's gyros).
 TriadSpec SameGyroTriad(const Spec& gyro);

@@ -39,7 +39,9 @@ int RunAccept(int argc, char** argv) {
                 value.c_str(), r.determined && !v.sigma.empty() ? v.sigma.c_str() : "none", VerdictName(r.verdict),
                 r.basis.empty() ? "" : ("  (" + r.basis + ")").c_str());
   }
-  std::printf("overall: %s\n", VerdictName(acc.overall));
+  for (const std::string& w : acc.warnings) std::printf("spec warning: %s\n", w.c_str());
+  std::printf("overall: %s%s\n", VerdictName(acc.overall),
+              acc.overall_reason.empty() ? "" : ("  (" + acc.overall_reason + ")").c_str());
   return ExitCodeOf(acc.overall);
 }
 

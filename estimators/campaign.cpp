@@ -146,7 +146,8 @@ bool AnyTerm(const NoiseTerms& t) {
 std::string TermSelectionNote(const FitOptions& options) {
   if (!options.select_terms) return "every term the plan determines was estimated (--all-terms)";
   return "optional terms estimated only when the data show them: backward elimination, likelihood-ratio test at "
-         "1% per term (|z| >= 2.58); a term not shown is held and reported not_significant with its 95% bound";
+         "1% per term, against zero (|z| >= 2.58); a term not shown is held at 0 and reported not_significant with its "
+         "95% bound";
 }
 
 // The bins' own scatter sees only white noise; a misfit far beyond it means

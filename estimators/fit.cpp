@@ -484,14 +484,16 @@ ModelBlocks StartWithHeldTerms(const Spec* nominal, const FitOptions& options, s
 }
 
 // Updates the tests of the optional terms this fit estimated (file units).
-void RecordTests(const ModelBlocks& held, const FitOptions& options, FitResult* res) {
+// The test is against zero, the gyro without the term: a nominal's value
+// tested against would drop a term the data show at its nominal.
+void RecordTests(const FitOptions& options, FitResult* res) {
   for (int k = kNumCoreParams; k < kNumParams; ++k) {
     if (options.terms[k].mode != TermMode::kAuto || !res->sigma[k]) continue;
     TermTest& t = res->tests[k];
     t.tested = true;
     t.value = FileValue(res->blocks, k);
     t.sigma = *res->sigma[k];
-    t.z = (t.value - FileValue(held, k)) / t.sigma;
+    t.z = t.value / t.sigma;
   }
 }
 
@@ -521,7 +523,8 @@ FitResult FitWithCovariance(const Plan& plan, const std::vector<Bin>& bins, cons
                             const Spec* nominal, double T_ref_C, double full_scale_deg_h, const FitOptions& options) {
   const CostList costs = BuildResiduals(bins, WhiteningOf(bin_cov), T_ref_C, full_scale_deg_h);
   std::array<bool, kParams.size()> allowed{}, fixed{};
-  const ModelBlocks start = StartWithHeldTerms(nominal, options, &allowed, &fixed);
+  // Where undetermined terms are held; a dropped term joins them at 0.
+  ModelBlocks start = StartWithHeldTerms(nominal, options, &allowed, &fixed);
   FitResult res;
   Eigen::MatrixXd cov_file;
   Eigen::VectorXd r;
@@ -535,12 +538,13 @@ FitResult FitWithCovariance(const Plan& plan, const std::vector<Bin>& bins, cons
     res = std::move(next);
     Evaluate(costs, res.blocks, &r, nullptr);
     SetUncertainty(r, cov_file, options, &res);
-    RecordTests(start, options, &res);
+    RecordTests(options, &res);
     const int k = options.select_terms ? LeastSignificantTerm(res) : -1;
     if (k < 0) break;
     tests = res.tests;
     tests[k].dropped = true;
     allowed[k] = false;
+    start.Block(kParams[k].block)[kParams[k].index] = 0.0;  // the model the test accepted
     initial = res.blocks;  // the next fit starts near its solution
   }
   res.stations = StationResiduals(plan, bins, bin_cov, res, T_ref_C, full_scale_deg_h);

@@ -93,10 +93,11 @@ struct Ieee952Figures {
 };
 
 // The significance test of one optional term (file units): its value and
-// 1-sigma in the last fit that included it, and z = (value - held) / sigma.
+// 1-sigma in the last fit that included it, and z = value / sigma, the test
+// against zero (a nominal is where the fit starts, never the null).
 struct TermTest {
   bool tested = false;
-  bool dropped = false;  // not shown by the data: held at its nominal value
+  bool dropped = false;  // not shown by the data: held at 0
   double value = 0, sigma = 0, z = 0;
 };
 
@@ -119,7 +120,8 @@ struct FitResult {
 };
 
 // Fits the bins of one run. nominal (optional) gives start values, the values
-// of undetermined parameters, and the noise model; without it the start is
+// of undetermined parameters (never of determined ones, nor of a term the
+// data do not show, which is held at 0), and the noise model; without it the start is
 // the ideal gyro (all zero) and the noise comes from the data's scatter.
 // Throws Error for input problems; returns converged = false when the solver
 // fails.

@@ -257,6 +257,10 @@ Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<Run
   spec.T_ref_C = plan.T_ref_C;
   spec.full_scale_deg_s = full_scale_deg_s;
   spec.parameters = est.parameters;
+  // An undetermined term is held where the fit started: a non-zero value
+  // there is the nominal's, not a measurement, and the spec says so.
+  for (Estimate& e : spec.parameters)
+    if (nominal && e.undetermined && e.value != 0.0) e.held_from = "nominal";
   // Noise: not estimated by this fit.
   for (int i = 0; i < kNoiseSize; ++i) {
     if (nominal) {

@@ -3,12 +3,15 @@
 //
 // Backward elimination. The fit first estimates every optional term the
 // plan determines. Of those, the one with the smallest
-//   z^2 = ((value - held) / sigma)^2
+//   z^2 = (value / sigma)^2
 // is dropped when z^2 is below the 99% point of chi-square with one degree
 // of freedom, and the fit is repeated without it; this goes on until every
-// remaining term passes. `held` is the value the term is then held at (its
-// nominal value, 0 without one) and sigma its 1-sigma in that fit, inflated
-// by the misfit when there is one. For a model linear in its parameters
+// remaining term passes. The null is the gyro without the term: a dropped
+// term is held at 0, with or without a nominal (a nominal's value is where
+// the fit starts, never what the data are tested against, or a term the
+// data show at its nominal would be dropped and replaced by it). sigma is
+// its 1-sigma in that fit, inflated by the misfit when there is one. For a
+// model linear in its parameters
 // near the solution, as this one is, z^2 is the likelihood-ratio statistic
 // of the two nested models (the increase of chi^2 when the term is held).
 // A term the gyro does not have is kept with probability 1% (the false-alarm

@@ -135,6 +135,7 @@ J ImuSpecToJson(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& info)
   TriadSpec gyros = GyrosWithScale(fit);
   gyros.gyro_model = info.model, gyros.gyro_serial = info.serial;
   gyros.extra = {{"accelerometer", AccelerometerJson(fit).dump()}, {"imu_session", SessionJson(fit, plan).dump()}};
+  gyros.warnings = fit.warnings;  // the session's, with each gyro's (TriadWarnings)
   J j = TriadSpecToJson(gyros);
   j["provenance"] = J{{"plan", info.plan_path},
                       {"data", J::array({J{{"file", info.data_path}, {"sha256", info.data_sha256}}})},

@@ -55,9 +55,18 @@ void CheckCanPass(const Limit& lim, const std::string& what, const NumberRange& 
   throw Error(path, lim.line, what + " (" + lim.text + "): " + why);
 }
 
+// decision.on_warning: inconclusive (the default) or report.
+OnWarning ReadOnWarning(const YAML::Node& n, const std::string& path) {
+  const std::string v = ReadString(n, "'decision.on_warning'", path);
+  if (v == "inconclusive") return OnWarning::kInconclusive;
+  if (v == "report") return OnWarning::kReport;
+  throw Error(path, LineOf(n), "'decision.on_warning' is " + QuotedField(v) + ", not inconclusive or report");
+}
+
 void ReadDecision(const YAML::Node& d, const std::string& path, Limits* out) {
   RequireMap(d, "'decision'", path);
-  CheckKeys(d, {"coverage_k", "rule"}, "'decision'", path);
+  CheckKeys(d, {"coverage_k", "rule", "on_warning"}, "'decision'", path);
+  if (d["on_warning"]) out->on_warning = ReadOnWarning(d["on_warning"], path);
   if (d["rule"]) {
     const std::string rule = ReadString(d["rule"], "'decision.rule'", path);
     if (rule == "iso14253") out->rule = DecisionRule::kThreeWay;

@@ -47,19 +47,44 @@ std::array<double, 2> ReadTauRange(const YAML::Node& r, const std::string& key, 
   return tau;
 }
 
-// An undetermined estimate: held_at and upper_bound only.
+// held_from: where an undetermined term's held value came from; "nominal"
+// is the one source a fit writes.
+std::string ReadHeldFrom(const YAML::Node& node, const std::string& key, const std::string& path) {
+  const std::string from = ReadString(node, "'" + key + ".held_from'", path);
+  if (from != "nominal")
+    throw Error(path, LineOf(node), "'" + key + ".held_from' is " + QuotedField(from) + ", not nominal");
+  return from;
+}
+
+// An undetermined estimate: held_at (with held_from) and upper_bound only.
 Estimate ReadUndetermined(const YAML::Node& node, const std::string& key, const NumberRange& range,
                           const std::string& path, Estimate e) {
   if (node["value"] || node["sigma"])
     throw Error(path, LineOf(node), "'" + key + "' is undetermined, so it cannot have a value or sigma");
   e.undetermined = true;
   if (node["held_at"]) e.value = ReadNumberIn(node["held_at"], "'" + key + ".held_at'", range, path);
+  if (node["held_from"]) {
+    if (!node["held_at"])
+      throw Error(path, LineOf(node["held_from"]), "'" + key + ".held_from' needs the held_at it explains");
+    e.held_from = ReadHeldFrom(node["held_from"], key, path);
+  }
   if (node["upper_bound"])
     e.upper_bound = ReadNumberIn(node["upper_bound"], "'" + key + ".upper_bound'", SpreadRange(range), path);
   return e;
 }
 
 }  // namespace
+
+std::vector<std::string> ReadWarnings(const YAML::Node& node, const std::string& path) {
+  if (!node.IsSequence()) throw Error(path, LineOf(node), "'warnings' must be a list of strings");
+  std::vector<std::string> out;
+  for (const YAML::Node& w : node) out.push_back(ReadString(w, "an entry of 'warnings'", path));
+  return out;
+}
+
+void PutWarnings(const std::vector<std::string>& warnings, nlohmann::ordered_json* j) {
+  if (!warnings.empty()) (*j)["warnings"] = warnings;
+}
 
 NumberRange LoadRangeOfKey(const std::string& key) {
   const int p = ParamIndex(key);
@@ -82,15 +107,15 @@ Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const Numb
   }
   RequireMap(node, "'" + key + "'", path);
   CheckKeys(node,
-            {"value", "sigma", "undetermined", "held_at", "upper_bound", "unit", "tau_range_s", "note", "fixed",
-             "not_significant", "bound_95"},
+            {"value", "sigma", "undetermined", "held_at", "held_from", "upper_bound", "unit", "tau_range_s", "note",
+             "fixed", "not_significant", "bound_95"},
             "'" + key + "'", path);
   if (node["note"]) e.note = ReadString(node["note"], "'" + key + ".note'", path);
   if (const YAML::Node r = node["tau_range_s"]) e.tau_range_s = ReadTauRange(r, key, path);
   if (node["undetermined"] && ReadBool(node["undetermined"], "'" + key + ".undetermined'", path))
     return ReadUndetermined(node, key, range, path, std::move(e));
-  if (node["upper_bound"])
-    throw Error(path, LineOf(node["upper_bound"]), "'" + key + ".upper_bound' belongs to an undetermined term only");
+  for (const char* k : {"upper_bound", "held_from"})
+    if (node[k]) throw Error(path, LineOf(node[k]), "'" + key + "." + k + "' belongs to an undetermined term only");
   if (node["not_significant"] && ReadBool(node["not_significant"], "'" + key + ".not_significant'", path))
     return ReadNotSignificant(node, key, range, path, std::move(e));
   for (const char* k : {"held_at", "bound_95"})
@@ -197,6 +222,10 @@ void ReadSections(const YAML::Node& root, const std::string& path, Spec* spec) {
     if (key == "gyrocal_spec" || key == "sensor" || key == "gyro" || key == "T_ref_C" || key == "full_scale_deg_s" ||
         key == "parameters" || key == "noise")
       continue;
+    if (key == "warnings") {
+      spec->warnings = ReadWarnings(kv.second, path);
+      continue;
+    }
     RefuseMisspeltSection(key, kv.first, path);
     const nlohmann::ordered_json tree = YamlToJson(kv.second, &budget, path);
     try {
@@ -275,6 +304,7 @@ nlohmann::ordered_json SpecToJson(const Spec& spec) {
   j["gyro"] = J{{"model", spec.gyro_model}, {"serial", spec.gyro_serial}};
   j["T_ref_C"] = spec.T_ref_C;
   if (spec.full_scale_deg_s) j["full_scale_deg_s"] = *spec.full_scale_deg_s;
+  PutWarnings(SpecWarnings(spec), &j);  // first of what a reader meets
   J& p = j["parameters"] = J::object();
   for (size_t i = 0; i < kParams.size(); ++i)
     if (!TermAbsent(static_cast<int>(i), spec.parameters[i])) p[kParams[i].key] = EstimateToJson(spec.parameters[i]);

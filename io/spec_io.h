@@ -26,6 +26,11 @@ Spec SpecFromYaml(const YAML::Node& root, const std::string& path);
 Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const std::string& path);
 Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const NumberRange& range,
                       const std::string& path);
+// A spec's top-level `warnings:` list, written by every spec writer (one
+// gyro's, a triad's, an IMU's) and read by every reader: a list of strings.
+// Put into j when there are any (a spec without warnings has no key).
+std::vector<std::string> ReadWarnings(const YAML::Node& node, const std::string& path);
+void PutWarnings(const std::vector<std::string>& warnings, nlohmann::ordered_json* j);
 // The load range of a parameter or noise key (calib/params.h); an unknown
 // key is a programming error (std::logic_error).
 NumberRange LoadRangeOfKey(const std::string& key);

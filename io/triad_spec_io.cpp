@@ -94,6 +94,7 @@ J TriadSpecToJson(const TriadSpec& spec) {
   j["sensor"] = "triad";
   j["gyro"] = J{{"model", spec.gyro_model}, {"serial", spec.gyro_serial}};
   j["T_ref_C"] = spec.T_ref_C;
+  PutWarnings(TriadWarnings(spec), &j);
   J& axes = j["axes"] = J::object();
   for (int i = 0; i < kTriadAxes; ++i) axes[kTriadAxisNames[i]] = AxisToJson(i, spec.axes[i]);
   J& angles = j["inter_axis_angles_deg"] = J::object();
@@ -204,7 +205,8 @@ TriadSpec ReadTriadSpec(const std::string& path) {
     static const std::set<std::string> kKnown = {"gyrocal_spec", "sensor", "gyro", "T_ref_C", "axes",
                                                  "inter_axis_angles_deg", "scale_misalignment_matrix",
                                                  "covariance", "provenance"};
-    if (kKnown.count(key)) continue;
+    if (key == "warnings") t.warnings = ReadWarnings(kv.second, path);
+    if (kKnown.count(key) || key == "warnings") continue;
     RefuseMisspeltSection(key, kv.first, path);
     t.extra.emplace_back(key, SectionToJson(kv.second, path).dump());
   }

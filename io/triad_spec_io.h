@@ -4,6 +4,7 @@
 //   sensor: triad
 //   gyro: {model, serial}
 //   T_ref_C: 25
+//   warnings: ["gyro x: ...", ...]   (TriadWarnings; absent without any)
 //   axes:
 //     x: {parameters: {eps_K_ppm, bias_deg_h, ia_Y_mrad, ia_Z_mrad, g_X_deg_h_per_g, ...},
 //         noise: {...}, fit: ..., ieee952: ...}

@@ -222,7 +222,8 @@ void RefuseMisspeltSection(const std::string& key, const YAML::Node& node, const
   static const char* const kSections[] = {"gyrocal_spec", "sensor", "gyro", "T_ref_C", "full_scale_deg_s",
                                           "parameters", "noise", "fit", "covariance", "ieee952", "provenance",
                                           "axes", "inter_axis_angles_deg", "scale_misalignment_matrix",
-                                          "accelerometer", "imu_session", "uncertainty_budget", "test_conditions"};
+                                          "accelerometer", "imu_session", "uncertainty_budget", "test_conditions",
+                                          "warnings"};
   if (key.size() > 200) return;  // no section name: carried as it is
   for (const char* known : kSections) {
     if (key == known) return;

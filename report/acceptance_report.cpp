@@ -27,6 +27,18 @@ std::pair<std::string, std::string> ValueCells(const LimitResult& r) {
   return {v.value, v.sigma.empty() ? "none" : v.sigma};
 }
 
+// The spec's warnings, ahead of the table: what the verdict rests on.
+std::string WarningsSection(const Acceptance& acc, const Limits& limits) {
+  if (acc.warnings.empty()) return "";
+  std::string md = "## Warnings of the spec\n\n";
+  md += acc.overall_reason.empty()
+            ? std::string("The fit warned about its data (decision.on_warning: ") + OnWarningName(limits.on_warning) +
+                  "; the verdict stands):\n\n"
+            : "The fit warned about its data, so the verdict is INCONCLUSIVE (decision.on_warning: inconclusive):\n\n";
+  for (const std::string& w : acc.warnings) md += "- " + MarkdownText(w) + "\n";
+  return md + "\n";
+}
+
 }  // namespace
 
 std::string DecisionRuleText(const Limits& limits) {
@@ -75,6 +87,7 @@ std::string AcceptanceReport(const Spec& spec, const std::string& spec_path, con
   md += "# Acceptance test: " + (spec.gyro_model.empty() ? std::string("gyro") : MarkdownText(spec.gyro_model)) +
         (spec.gyro_serial.empty() ? "" : " " + MarkdownText(spec.gyro_serial)) + "\n\n";
   md += std::string("**Overall verdict: ") + VerdictName(acc.overall) + "**\n\n";
+  md += WarningsSection(acc, limits);
   md += "Spec: " + MarkdownCode(spec_path) + ". Limits: " + MarkdownCode(limits.path) + ".\n\n";
   md += DecisionRuleText(limits) + "\n\n";
   md += "| quantity | limit | value | 1-sigma | margin | margin / sigma | P(outside) | verdict | judged |\n";

@@ -773,6 +773,67 @@ TEST(CliAllan, UnevenSamplingIsRefusedWithItsLine) {
   EXPECT_NE(b.err.find("note: 2 missing samples bridged by linear interpolation"), std::string::npos) << b.err;
 }
 
+// A spec whose fit warned is never a plain PASS: by default INCONCLUSIVE
+// (exit 3) with a reason naming the warnings; `decision.on_warning: report`
+// lets the verdict stand and lists them; a FAIL stays a FAIL. A spec
+// written before the list (its warnings only in fit.notes) counts the same.
+TEST(CliAccept, ASpecWithWarningsIsNeverAPlainPass) {
+  TempDir dir;
+  const std::string nominal = testing::ReadText(kSpec);
+  const std::string clean = dir.Write("clean.yaml", nominal);
+  const std::string warned =
+      dir.Write("warned.yaml", nominal + "warnings: [\"chi2/dof 2.03: the model misses the data beyond its noise\"]\n");
+  const std::string old_style = dir.Write(
+      "old.yaml", nominal + "fit:\n  notes: [\"WARNING: the misfit sits at station ramp-up\", \"a plain note\"]\n");
+  const std::string limits = dir.Write("l.yaml", "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: 100}\n");
+  const std::string report = dir.Write("r.yaml", "gyrocal_limits: 1\ndecision: {on_warning: report}\n"
+                                                 "limits:\n  bias_deg_h: {max_abs: 100}\n");
+  const std::string fails = dir.Write("f.yaml", "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: 1}\n");
+  Result r = Gyrocal("accept --spec " + clean + " --limits " + limits, dir);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("overall: PASS\n"), std::string::npos) << r.out;
+
+  r = Gyrocal("accept --spec " + warned + " --limits " + limits + " --report " + dir.File("w.md"), dir);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("spec warning: chi2/dof 2.03: the model misses the data beyond its noise\n"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("overall: INCONCLUSIVE  (the spec carries 1 warning (decision.on_warning: inconclusive): "
+                       "chi2/dof 2.03: the model misses the data beyond its noise)"),
+            std::string::npos)
+      << r.out;
+  std::string md = testing::ReadText(dir.File("w.md"));
+  EXPECT_NE(md.find("**Overall verdict: INCONCLUSIVE**\n\n## Warnings of the spec\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("- chi2/dof 2.03: the model misses the data beyond its noise\n"), std::string::npos) << md;
+
+  r = Gyrocal("accept --spec " + warned + " --limits " + report + " --report " + dir.File("r.md"), dir);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("spec warning: chi2/dof 2.03"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("overall: PASS\n"), std::string::npos) << r.out;
+  md = testing::ReadText(dir.File("r.md"));
+  EXPECT_NE(md.find("**Overall verdict: PASS**"), std::string::npos) << md;
+  EXPECT_NE(md.find("(decision.on_warning: report; the verdict stands)"), std::string::npos) << md;
+  EXPECT_NE(md.find("- chi2/dof 2.03"), std::string::npos) << md;
+
+  r = Gyrocal("accept --spec " + old_style + " --limits " + limits, dir);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("spec warning: the misfit sits at station ramp-up\n"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("a plain note"), std::string::npos) << r.out;
+
+  r = Gyrocal("accept --spec " + warned + " --limits " + fails, dir);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("spec warning: chi2/dof 2.03"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("overall: FAIL\n"), std::string::npos) << r.out;
+
+  // An unknown on_warning is refused, naming file, line and key; no report.
+  const std::string bad = dir.Write("bad.yaml", "gyrocal_limits: 1\ndecision:\n  on_warning: ignore\n"
+                                                "limits:\n  bias_deg_h: {max_abs: 100}\n");
+  r = Gyrocal("accept --spec " + warned + " --limits " + bad + " --report " + dir.File("bad.md"), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "gyrocal: " + bad + ":3: 'decision.on_warning' is 'ignore', not inconclusive or report\n");
+  EXPECT_FALSE(std::filesystem::exists(dir.File("bad.md")));
+}
+
 TEST(CliAccept, ExitCodesAndReport) {
   TempDir dir;
   Result r = Gyrocal("fit --plan " + kCampaignPlan + " --data " + kCampaignData + " --out " + dir.File("s.yaml"), dir);

@@ -124,6 +124,9 @@ TEST(CliFaults, ABurstInTheDriftStationIsNamedAndClippedOnRequest) {
   EXPECT_EQ(Row(raw, "drift")->faults.clipped, 0);
   EXPECT_EQ(Row(raw, "sf+10")->faults.outliers, 0);
   EXPECT_TRUE(NotesHave(raw, "WARNING: station drift: 10 samples"));
+  // The spec's top-level warnings list carries it, for whoever accepts it.
+  ASSERT_FALSE(raw.warnings.empty());
+  EXPECT_EQ(raw.warnings.front().rfind("station drift: 10 samples", 0), 0u) << raw.warnings.front();
   // Left in, the burst makes the white noise 80 times the truth or hides
   // it behind other terms; the noise terms' note says they rest on it.
   EXPECT_TRUE(raw.noise[kN_deg_rt_h].undetermined || raw.noise[kN_deg_rt_h].value > 10 * kN);

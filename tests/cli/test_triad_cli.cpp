@@ -59,6 +59,45 @@ axes:
     noise: {N_deg_rt_h: 0.3, B_deg_h: 8}
 )";
 
+// A triad's spec with warnings, its own and a gyro's (in that gyro's fit
+// notes): listed by accept, each gyro's by its name; INCONCLUSIVE by
+// default, the verdict standing with on_warning: report; written again, the
+// list is kept once each.
+TEST(TriadCli, ATriadSpecsWarningsReachItsAcceptance) {
+  TempDir dir;
+  std::string text = kTruth;
+  text.insert(text.find("axes:"), "warnings: [\"session: a turn left out\"]\n");
+  text.insert(text.find("    noise: {N_deg_rt_h: 0.25"), "    fit: {notes: [\"WARNING: the misfit sits at station p3\"]}\n");
+  const std::string spec = dir.Write("t.yaml", text), clean = dir.Write("c.yaml", kTruth);
+  const std::string limits = dir.Write("l.yaml", "gyrocal_limits: 1\nlimits:\n  all.bias_deg_h: {max_abs: 500}\n");
+  const std::string report = dir.Write("r.yaml", "gyrocal_limits: 1\ndecision: {on_warning: report}\n"
+                                                 "limits:\n  all.bias_deg_h: {max_abs: 500}\n");
+  auto r = Gyrocal("accept --spec " + clean + " --limits " + limits, dir);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
+  r = Gyrocal("accept --spec " + spec + " --limits " + limits + " --report " + dir.File("a.md"), dir);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("spec warning: session: a turn left out\nspec warning: gyro y: the misfit sits at station p3\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("overall: INCONCLUSIVE  (the spec carries 2 warnings"), std::string::npos) << r.out;
+  EXPECT_NE(testing::ReadText(dir.File("a.md")).find("- gyro y: the misfit sits at station p3\n"), std::string::npos);
+  r = Gyrocal("accept --spec " + spec + " --limits " + report, dir);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("spec warning: gyro y: the misfit"), std::string::npos) << r.out;
+  // Through the triad's writer and reader, YAML and JSON.
+  const TriadSpec t = ReadTriadSpec(spec);
+  const std::vector<std::string> expected = {"session: a turn left out", "gyro y: the misfit sits at station p3"};
+  EXPECT_EQ(TriadWarnings(t), expected);
+  for (SpecFormat format : {SpecFormat::kYaml, SpecFormat::kJson}) {
+    const std::string path = dir.File(format == SpecFormat::kYaml ? "back.yaml" : "back.json");
+    WriteTriadSpec(t, path, format);
+    const TriadSpec back = ReadTriadSpec(path);
+    EXPECT_EQ(back.warnings, expected);
+    EXPECT_EQ(TriadWarnings(back), expected);
+  }
+}
+
 double ValueOf(const nlohmann::ordered_json& p, const std::string& key) {
   return p.contains(key) ? p[key].value("value", 0.0) : 0.0;
 }

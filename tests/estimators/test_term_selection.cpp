@@ -62,7 +62,7 @@ TEST(TermSelection, TermsTheGyroLacksAreDroppedAtTheFalseAlarmRate) {
       }
       EXPECT_LT(t.z * t.z, kTermTestChi2) << kParams[k].key;
       EXPECT_FALSE(f.id.is_determined[k]);
-      EXPECT_EQ(f.blocks.Block(kParams[k].block)[kParams[k].index], 0.0);  // held at the nominal 0
+      EXPECT_EQ(f.blocks.Block(kParams[k].block)[kParams[k].index], 0.0);  // held at 0
     }
   }
   EXPECT_EQ(tested, 30 * 7);

@@ -91,6 +91,58 @@ TEST(Spec, JsonRoundTripIsExact) {
   ExpectSameSpec(s, ReadSpec(dir.File("s.json")));
 }
 
+// The top-level warnings list: the spec's own and its fit's WARNING notes,
+// once each, through YAML and JSON; written again, the same list. A spec
+// without warnings has no key; an old spec with WARNING notes only gains it.
+TEST(Spec, WarningsRoundTripThroughYamlAndJson) {
+  TempDir dir;
+  Spec s = FullSpec();
+  s.warnings = {"the noise model misses the data"};
+  s.fit = FitSection{};
+  s.fit->notes.push_back("WARNING: chi2/dof 2.03: the model misses the data beyond its noise");
+  s.fit->notes.push_back("reference rates from the data");
+  const std::vector<std::string> expected = {"the noise model misses the data",
+                                             "chi2/dof 2.03: the model misses the data beyond its noise"};
+  EXPECT_EQ(SpecWarnings(s), expected);
+  for (SpecFormat format : {SpecFormat::kYaml, SpecFormat::kJson}) {
+    const std::string path = dir.File(format == SpecFormat::kYaml ? "w.yaml" : "w.json");
+    WriteSpec(s, path, format);
+    const Spec back = ReadSpec(path);
+    EXPECT_EQ(back.warnings, expected);
+    EXPECT_EQ(SpecWarnings(back), expected);  // written again: no warning doubled
+  }
+  EXPECT_NE(testing::ReadText(dir.File("w.yaml"))
+                .find("T_ref_C: 22.5\nfull_scale_deg_s: 450\nwarnings: [the noise model misses the data, "
+                      "\"chi2/dof 2.03: the model misses the data beyond its noise\"]\nparameters:\n"),
+            std::string::npos)
+      << testing::ReadText(dir.File("w.yaml"));
+  EXPECT_EQ(nlohmann::json::parse(testing::ReadText(dir.File("w.json")))["warnings"][1].get<std::string>(), expected[1]);
+  const Spec none = FullSpec();
+  EXPECT_EQ(SpecToText(none, SpecFormat::kYaml).find("warnings"), std::string::npos);
+  // Refused: a warnings entry that is not a string, a warnings that is not a list.
+  const std::string bad = dir.Write("bad.yaml", "gyrocal_spec: 1\nwarnings: [a, [b]]\n");
+  ExpectError([&] { ReadSpec(bad); }, bad, 2, "an entry of 'warnings'");
+  const std::string bad2 = dir.Write("bad2.yaml", "gyrocal_spec: 1\nwarnings: oops\n");
+  ExpectError([&] { ReadSpec(bad2); }, bad2, 2, "'warnings' must be a list of strings");
+}
+
+// held_from: nominal only with held_at, on an undetermined term; another
+// source is refused.
+TEST(Spec, HeldFromIsReadOnAnUndeterminedTermOnly) {
+  TempDir dir;
+  const Spec s = ReadSpec(dir.Write(
+      "h.yaml", "gyrocal_spec: 1\nparameters:\n  theta_x_mrad: {undetermined: true, held_at: 0.1, held_from: nominal}\n"));
+  EXPECT_EQ(s.Param("theta_x_mrad").held_from, "nominal");
+  EXPECT_EQ(s.Param("theta_x_mrad").value, 0.1);
+  const std::string head = "gyrocal_spec: 1\nparameters:\n  theta_x_mrad: ";
+  const std::string a = dir.Write("a.yaml", head + "{undetermined: true, held_at: 0.1, held_from: datasheet}\n");
+  ExpectError([&] { ReadSpec(a); }, a, 3, "'theta_x_mrad.held_from' is 'datasheet', not nominal");
+  const std::string b = dir.Write("b.yaml", head + "{undetermined: true, held_from: nominal}\n");
+  ExpectError([&] { ReadSpec(b); }, b, 3, "'theta_x_mrad.held_from' needs the held_at it explains");
+  const std::string c = dir.Write("c.yaml", head + "{value: 0.1, held_from: nominal}\n");
+  ExpectError([&] { ReadSpec(c); }, c, 3, "'theta_x_mrad.held_from' belongs to an undetermined term only");
+}
+
 TEST(Spec, TableIFileReadsAsThePaperSays) {
   const Spec s = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
   EXPECT_EQ(s.Param("eps_K_ppm").value, 2000.0);
