@@ -144,10 +144,15 @@ TEST(TriadCli, SimulatedMemsImuFitsBackToItsTruthWithinTheSigmas) {
   }
   EXPECT_NE(r.out.find("== gyro z"), std::string::npos);
   EXPECT_NE(r.out.find("inter-axis angles"), std::string::npos);
-  // The shipped MEMS limits pass it, a row per gyro; the truth's largest
-  // g-term (50 deg/h/g = 0.0139 deg/s/g, y.g_Y) fails a 0.01 deg/s/g limit.
-  r = Gyrocal("accept --spec " + dir.File("s.yaml") + " --limits " + kSource + "/testplans/limits_mems_imu.yaml" +
-                  " --report " + dir.File("accept.md"),
+  // The shipped MEMS limits pass every row, a row per gyro; the truth's
+  // largest g-term (50 deg/h/g = 0.0139 deg/s/g, y.g_Y) fails a 0.01
+  // deg/s/g limit. A spec that carries warnings is INCONCLUSIVE overall
+  // unless the limits say on_warning: report.
+  const std::string shipped = testing::ReadText(kSource + "/testplans/limits_mems_imu.yaml");
+  const std::string reporting = dir.Write("report.yaml", shipped + "decision: {on_warning: report}\n");
+  r = Gyrocal("accept --spec " + dir.File("s.yaml") + " --limits " + kSource + "/testplans/limits_mems_imu.yaml", dir);
+  EXPECT_EQ(r.code, TriadWarnings(fitted).empty() ? 0 : 3) << r.out << r.err;
+  r = Gyrocal("accept --spec " + dir.File("s.yaml") + " --limits " + reporting + " --report " + dir.File("accept.md"),
               dir);
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   const std::string md = testing::ReadText(dir.File("accept.md"));
