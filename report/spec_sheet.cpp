@@ -299,10 +299,8 @@ std::string ProvenanceList(const Spec& s) {
 // The fit's warnings, where a reader sees them first: a result that rests
 // on faulty data says so at the top.
 std::string WarningBox(const Spec& s) {
-  if (!s.fit) return "";
   std::string items;
-  for (const std::string& n : s.fit->notes)
-    if (n.rfind("WARNING: ", 0) == 0) items += "<li>" + XmlEscape(n.substr(9)) + "</li>\n";
+  for (const std::string& w : SpecWarnings(s)) items += "<li>" + XmlEscape(w) + "</li>\n";
   if (items.empty()) return "";
   return "<div class=\"warn\"><p class=\"flag\">Warnings: these results rest on data the fit found faulty, or on a "
          "model that misses its data</p>\n<ul>\n" + items + "</ul></div>\n";

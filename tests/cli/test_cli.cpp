@@ -825,6 +825,12 @@ TEST(CliAccept, ASpecWithWarningsIsNeverAPlainPass) {
   EXPECT_NE(r.out.find("spec warning: chi2/dof 2.03"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("overall: FAIL\n"), std::string::npos) << r.out;
 
+  // The sheet shows the list at its top, as it shows the fit's WARNING notes.
+  r = Gyrocal("report --spec " + warned + " --out " + dir.File("sheet.html"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(testing::ReadText(dir.File("sheet.html")).find("<li>chi2/dof 2.03: the model misses the data beyond its noise</li>"),
+            std::string::npos);
+
   // An unknown on_warning is refused, naming file, line and key; no report.
   const std::string bad = dir.Write("bad.yaml", "gyrocal_limits: 1\ndecision:\n  on_warning: ignore\n"
                                                 "limits:\n  bias_deg_h: {max_abs: 100}\n");
