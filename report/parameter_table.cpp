@@ -32,7 +32,9 @@ std::string ParameterTable(const Spec& spec, const Spec* reference) {
     const Estimate& e = spec.parameters[k];
     if (TermAbsent(static_cast<int>(k), e)) continue;
     if (e.undetermined) {
-      undetermined += std::string(undetermined.empty() ? "" : ", ") + kParams[k].key;
+      undetermined += std::string(undetermined.empty() ? "" : ", ") + kParams[k].key +
+                      (e.held_from == "nominal" ? " (held at the nominal's " + FormatDouble(e.value) + ", not measured)"
+                                                : "");
       continue;
     }
     if (e.not_significant) {

@@ -30,7 +30,10 @@ std::string Cell(const Estimate& e) {
     return "<td colspan=\"2\" class=\"und\">" + XmlEscape(e.note) + "</td>";
   if (e.undetermined)
     return "<td colspan=\"2\" class=\"und\">undetermined: the tests did not determine it" +
-           (e.upper_bound ? "; at most " + UpperBoundText(*e.upper_bound) : std::string()) + "</td>";
+           (e.upper_bound ? "; at most " + UpperBoundText(*e.upper_bound) : std::string()) +
+           (e.held_from == "nominal" ? "; held at the nominal's " + FormatDouble(e.value) + ", not measured"
+                                     : std::string()) +
+           "</td>";
   if (e.not_significant)
     return "<td colspan=\"2\" class=\"und\">not shown by the data: |value| &lt; " + UpperBoundText(e.bound_95) +
            " (95%); the model holds it at " + FormatDouble(e.value) + "</td>";

@@ -773,6 +773,32 @@ TEST(CliAllan, UnevenSamplingIsRefusedWithItsLine) {
   EXPECT_NE(b.err.find("note: 2 missing samples bridged by linear interpolation"), std::string::npos) << b.err;
 }
 
+// fit --nominal on the thermal plan: bias_T1, near its nominal, is measured
+// (kept, its z against zero printed); the misalignment the plan cannot see
+// is held at the nominal's value, and the table, the file and the sheet say
+// it was not measured.
+TEST(CliFit, TheNominalStandsOnlyForWhatTheDataCannotDetermine) {
+  TempDir dir;
+  const std::string plan = kSource + "/testplans/thermal_rates.yaml";
+  const std::string nominal = dir.Write("n.yaml", "gyrocal_spec: 1\nT_ref_C: 25\nparameters:\n  theta_x_mrad: {value: 0.1}\n"
+                                                  "  bias_T1_deg_h_per_C: {value: 0.004}\nnoise:\n  N_deg_rt_h: {value: 0.01}\n");
+  ASSERT_EQ(Gyrocal("simulate --spec " + nominal + " --plan " + plan + " --out " + dir.File("d.csv") + " --seed 5", dir).code, 0);
+  Result r = Gyrocal("fit --plan " + plan + " --data " + dir.File("d.csv") + " --nominal " + nominal + " --out " +
+                         dir.File("s.yaml"),
+                     dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("kept bias_T1_deg_h_per_C (z 13.1)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("undetermined (no value): theta_x_mrad (held at the nominal's 0.1, not measured), theta_y_mrad\n"),
+            std::string::npos)
+      << r.out;
+  const Spec s = ReadSpec(dir.File("s.yaml"));
+  EXPECT_NEAR(s.Param("bias_T1_deg_h_per_C").value, 0.004, 3 * s.Param("bias_T1_deg_h_per_C").sigma.value_or(0));
+  EXPECT_EQ(s.Param("theta_x_mrad").held_from, "nominal");
+  EXPECT_TRUE(s.Param("theta_y_mrad").held_from.empty());  // held at 0: the nominal gave none
+  ASSERT_EQ(Gyrocal("report --spec " + dir.File("s.yaml") + " --out " + dir.File("sheet.html"), dir).code, 0);
+  EXPECT_NE(testing::ReadText(dir.File("sheet.html")).find("; held at the nominal's 0.1, not measured"), std::string::npos);
+}
+
 // A spec whose fit warned is never a plain PASS: by default INCONCLUSIVE
 // (exit 3) with a reason naming the warnings; `decision.on_warning: report`
 // lets the verdict stand and lists them; a FAIL stays a FAIL. A spec
