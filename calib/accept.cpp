@@ -21,6 +21,8 @@ const char* VerdictName(Verdict v) {
 
 int ExitCodeOf(Verdict v) { return v == Verdict::kPass ? 0 : v == Verdict::kFail ? 1 : 3; }
 
+const char* OnWarningName(OnWarning w) { return w == OnWarning::kReport ? "report" : "inconclusive"; }
+
 const char* DecisionRuleName(DecisionRule r) {
   switch (r) {
     case DecisionRule::kThreeWay: return "iso14253";
@@ -53,6 +55,7 @@ struct Quantity {
   std::string bound_confidence;  // of upper_bound: "68%" or "95%"
   double bound_k = 1.0;          // the coverage factor upper_bound is at (68%: k = 1)
   bool within_noise = false;     // a maximum under three noise floors
+  bool held_at_nominal = false;  // undetermined, held at the nominal's value
 };
 
 Quantity OfFigure(const Ieee952Figure& f, bool maximum) {
@@ -86,6 +89,7 @@ Quantity QuantityOf(const Spec& spec, const std::string& key) {
     q.value = e->value;
     q.sigma = e->sigma;
     q.upper_bound = e->upper_bound;
+    q.held_at_nominal = e->undetermined && e->held_from == "nominal";
     q.bound_confidence = "68%";  // a noise term's bound: under every point's 68% upper bound
     q.bound_k = 1.0;
     if (e->fixed) q.basis = "held at this value by the user (--fix), not measured; judged on the value";
@@ -122,6 +126,11 @@ void JudgeUndetermined(const Quantity& q, const Limit& lim, const Limits& limits
   r->determined = false;
   r->upper_bound = q.upper_bound;
   const std::string conf = q.bound_confidence.empty() ? "" : " (" + q.bound_confidence + " confidence)";
+  if (q.held_at_nominal) {  // its number is the nominal's: nothing measured to judge
+    r->verdict = limits.rule == DecisionRule::kGuardedAcceptance ? Verdict::kFail : Verdict::kInconclusive;
+    r->basis = "not determined by the tests: held at the nominal, not measured";
+    return;
+  }
   const bool inside = q.upper_bound && -*q.upper_bound >= lim.lo && *q.upper_bound <= lim.hi;
   if (inside && !BoundShortOfCoverage(q, limits)) {
     r->verdict = Verdict::kPass;
@@ -259,11 +268,24 @@ static void RequireJudged(const Limits& limits, const Acceptance& a) {
     throw Error(limits.path, 0, "no limit of this file names a quantity of the spec: nothing to judge");
 }
 
+// The spec's warnings under decision.on_warning: listed always; a PASS
+// resting on data the fit warned about becomes INCONCLUSIVE unless the
+// limits say `report`.
+static void ApplyWarnings(const std::vector<std::string>& warnings, const Limits& limits, Acceptance* a) {
+  a->warnings = warnings;
+  if (warnings.empty() || limits.on_warning != OnWarning::kInconclusive || a->overall != Verdict::kPass) return;
+  a->overall = Verdict::kInconclusive;
+  a->overall_reason = "the spec carries " + std::to_string(warnings.size()) + " warning" +
+                      (warnings.size() == 1 ? "" : "s") + " (decision.on_warning: inconclusive): ";
+  for (size_t i = 0; i < warnings.size(); ++i) a->overall_reason += (i ? "; " : "") + warnings[i];
+}
+
 Acceptance Judge(const Spec& spec, const Limits& limits) {
   Acceptance a;
   for (const Limit& lim : limits.limits) JudgeInto(QuantityOf(spec, lim.key), lim, lim.key, limits, &a);
   RequireJudged(limits, a);
   SetOverall(&a);
+  ApplyWarnings(SpecWarnings(spec), limits, &a);
   return a;
 }
 
@@ -330,6 +352,7 @@ Acceptance JudgeTriad(const TriadSpec& t, const Limits& limits) {
   }
   RequireJudged(limits, a);
   SetOverall(&a);
+  ApplyWarnings(TriadWarnings(t), limits, &a);
   return a;
 }
 

@@ -30,7 +30,10 @@ std::string Cell(const Estimate& e) {
     return "<td colspan=\"2\" class=\"und\">" + XmlEscape(e.note) + "</td>";
   if (e.undetermined)
     return "<td colspan=\"2\" class=\"und\">undetermined: the tests did not determine it" +
-           (e.upper_bound ? "; at most " + UpperBoundText(*e.upper_bound) : std::string()) + "</td>";
+           (e.upper_bound ? "; at most " + UpperBoundText(*e.upper_bound) : std::string()) +
+           (e.held_from == "nominal" ? "; held at the nominal's " + FormatDouble(e.value) + ", not measured"
+                                     : std::string()) +
+           "</td>";
   if (e.not_significant)
     return "<td colspan=\"2\" class=\"und\">not shown by the data: |value| &lt; " + UpperBoundText(e.bound_95) +
            " (95%); the model holds it at " + FormatDouble(e.value) + "</td>";
@@ -299,10 +302,8 @@ std::string ProvenanceList(const Spec& s) {
 // The fit's warnings, where a reader sees them first: a result that rests
 // on faulty data says so at the top.
 std::string WarningBox(const Spec& s) {
-  if (!s.fit) return "";
   std::string items;
-  for (const std::string& n : s.fit->notes)
-    if (n.rfind("WARNING: ", 0) == 0) items += "<li>" + XmlEscape(n.substr(9)) + "</li>\n";
+  for (const std::string& w : SpecWarnings(s)) items += "<li>" + XmlEscape(w) + "</li>\n";
   if (items.empty()) return "";
   return "<div class=\"warn\"><p class=\"flag\">Warnings: these results rest on data the fit found faulty, or on a "
          "model that misses its data</p>\n<ul>\n" + items + "</ul></div>\n";

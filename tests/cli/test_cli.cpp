@@ -773,6 +773,99 @@ TEST(CliAllan, UnevenSamplingIsRefusedWithItsLine) {
   EXPECT_NE(b.err.find("note: 2 missing samples bridged by linear interpolation"), std::string::npos) << b.err;
 }
 
+// fit --nominal on the thermal plan: bias_T1, near its nominal, is measured
+// (kept, its z against zero printed); the misalignment the plan cannot see
+// is held at the nominal's value, and the table, the file and the sheet say
+// it was not measured.
+TEST(CliFit, TheNominalStandsOnlyForWhatTheDataCannotDetermine) {
+  TempDir dir;
+  const std::string plan = kSource + "/testplans/thermal_rates.yaml";
+  const std::string nominal = dir.Write("n.yaml", "gyrocal_spec: 1\nT_ref_C: 25\nparameters:\n  theta_x_mrad: {value: 0.1}\n"
+                                                  "  bias_T1_deg_h_per_C: {value: 0.004}\nnoise:\n  N_deg_rt_h: {value: 0.01}\n");
+  ASSERT_EQ(Gyrocal("simulate --spec " + nominal + " --plan " + plan + " --out " + dir.File("d.csv") + " --seed 5", dir).code, 0);
+  Result r = Gyrocal("fit --plan " + plan + " --data " + dir.File("d.csv") + " --nominal " + nominal + " --out " +
+                         dir.File("s.yaml"),
+                     dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("kept bias_T1_deg_h_per_C (z 13.1)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("undetermined (no value): theta_x_mrad (held at the nominal's 0.1, not measured), theta_y_mrad\n"),
+            std::string::npos)
+      << r.out;
+  const Spec s = ReadSpec(dir.File("s.yaml"));
+  EXPECT_NEAR(s.Param("bias_T1_deg_h_per_C").value, 0.004, 3 * s.Param("bias_T1_deg_h_per_C").sigma.value_or(0));
+  EXPECT_EQ(s.Param("theta_x_mrad").held_from, "nominal");
+  EXPECT_TRUE(s.Param("theta_y_mrad").held_from.empty());  // held at 0: the nominal gave none
+  ASSERT_EQ(Gyrocal("report --spec " + dir.File("s.yaml") + " --out " + dir.File("sheet.html"), dir).code, 0);
+  EXPECT_NE(testing::ReadText(dir.File("sheet.html")).find("; held at the nominal's 0.1, not measured"), std::string::npos);
+}
+
+// A spec whose fit warned is never a plain PASS: by default INCONCLUSIVE
+// (exit 3) with a reason naming the warnings; `decision.on_warning: report`
+// lets the verdict stand and lists them; a FAIL stays a FAIL. A spec
+// written before the list (its warnings only in fit.notes) counts the same.
+TEST(CliAccept, ASpecWithWarningsIsNeverAPlainPass) {
+  TempDir dir;
+  const std::string nominal = testing::ReadText(kSpec);
+  const std::string clean = dir.Write("clean.yaml", nominal);
+  const std::string warned =
+      dir.Write("warned.yaml", nominal + "warnings: [\"chi2/dof 2.03: the model misses the data beyond its noise\"]\n");
+  const std::string old_style = dir.Write(
+      "old.yaml", nominal + "fit:\n  notes: [\"WARNING: the misfit sits at station ramp-up\", \"a plain note\"]\n");
+  const std::string limits = dir.Write("l.yaml", "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: 100}\n");
+  const std::string report = dir.Write("r.yaml", "gyrocal_limits: 1\ndecision: {on_warning: report}\n"
+                                                 "limits:\n  bias_deg_h: {max_abs: 100}\n");
+  const std::string fails = dir.Write("f.yaml", "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: 1}\n");
+  Result r = Gyrocal("accept --spec " + clean + " --limits " + limits, dir);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("overall: PASS\n"), std::string::npos) << r.out;
+
+  r = Gyrocal("accept --spec " + warned + " --limits " + limits + " --report " + dir.File("w.md"), dir);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("spec warning: chi2/dof 2.03: the model misses the data beyond its noise\n"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("overall: INCONCLUSIVE  (the spec carries 1 warning (decision.on_warning: inconclusive): "
+                       "chi2/dof 2.03: the model misses the data beyond its noise)"),
+            std::string::npos)
+      << r.out;
+  std::string md = testing::ReadText(dir.File("w.md"));
+  EXPECT_NE(md.find("**Overall verdict: INCONCLUSIVE**\n\n## Warnings of the spec\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("- chi2/dof 2.03: the model misses the data beyond its noise\n"), std::string::npos) << md;
+
+  r = Gyrocal("accept --spec " + warned + " --limits " + report + " --report " + dir.File("r.md"), dir);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("spec warning: chi2/dof 2.03"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("overall: PASS\n"), std::string::npos) << r.out;
+  md = testing::ReadText(dir.File("r.md"));
+  EXPECT_NE(md.find("**Overall verdict: PASS**"), std::string::npos) << md;
+  EXPECT_NE(md.find("(decision.on_warning: report; the verdict stands)"), std::string::npos) << md;
+  EXPECT_NE(md.find("- chi2/dof 2.03"), std::string::npos) << md;
+
+  r = Gyrocal("accept --spec " + old_style + " --limits " + limits, dir);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("spec warning: the misfit sits at station ramp-up\n"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("a plain note"), std::string::npos) << r.out;
+
+  r = Gyrocal("accept --spec " + warned + " --limits " + fails, dir);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("spec warning: chi2/dof 2.03"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("overall: FAIL\n"), std::string::npos) << r.out;
+
+  // The sheet shows the list at its top, as it shows the fit's WARNING notes.
+  r = Gyrocal("report --spec " + warned + " --out " + dir.File("sheet.html"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(testing::ReadText(dir.File("sheet.html")).find("<li>chi2/dof 2.03: the model misses the data beyond its noise</li>"),
+            std::string::npos);
+
+  // An unknown on_warning is refused, naming file, line and key; no report.
+  const std::string bad = dir.Write("bad.yaml", "gyrocal_limits: 1\ndecision:\n  on_warning: ignore\n"
+                                                "limits:\n  bias_deg_h: {max_abs: 100}\n");
+  r = Gyrocal("accept --spec " + warned + " --limits " + bad + " --report " + dir.File("bad.md"), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "gyrocal: " + bad + ":3: 'decision.on_warning' is 'ignore', not inconclusive or report\n");
+  EXPECT_FALSE(std::filesystem::exists(dir.File("bad.md")));
+}
+
 TEST(CliAccept, ExitCodesAndReport) {
   TempDir dir;
   Result r = Gyrocal("fit --plan " + kCampaignPlan + " --data " + kCampaignData + " --out " + dir.File("s.yaml"), dir);

@@ -60,6 +60,45 @@ axes:
     noise: {N_deg_rt_h: 0.3, B_deg_h: 8}
 )";
 
+// A triad's spec with warnings, its own and a gyro's (in that gyro's fit
+// notes): listed by accept, each gyro's by its name; INCONCLUSIVE by
+// default, the verdict standing with on_warning: report; written again, the
+// list is kept once each.
+TEST(TriadCli, ATriadSpecsWarningsReachItsAcceptance) {
+  TempDir dir;
+  std::string text = kTruth;
+  text.insert(text.find("axes:"), "warnings: [\"session: a turn left out\"]\n");
+  text.insert(text.find("    noise: {N_deg_rt_h: 0.25"), "    fit: {notes: [\"WARNING: the misfit sits at station p3\"]}\n");
+  const std::string spec = dir.Write("t.yaml", text), clean = dir.Write("c.yaml", kTruth);
+  const std::string limits = dir.Write("l.yaml", "gyrocal_limits: 1\nlimits:\n  all.bias_deg_h: {max_abs: 500}\n");
+  const std::string report = dir.Write("r.yaml", "gyrocal_limits: 1\ndecision: {on_warning: report}\n"
+                                                 "limits:\n  all.bias_deg_h: {max_abs: 500}\n");
+  auto r = Gyrocal("accept --spec " + clean + " --limits " + limits, dir);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
+  r = Gyrocal("accept --spec " + spec + " --limits " + limits + " --report " + dir.File("a.md"), dir);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("spec warning: session: a turn left out\nspec warning: gyro y: the misfit sits at station p3\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("overall: INCONCLUSIVE  (the spec carries 2 warnings"), std::string::npos) << r.out;
+  EXPECT_NE(testing::ReadText(dir.File("a.md")).find("- gyro y: the misfit sits at station p3\n"), std::string::npos);
+  r = Gyrocal("accept --spec " + spec + " --limits " + report, dir);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("spec warning: gyro y: the misfit"), std::string::npos) << r.out;
+  // Through the triad's writer and reader, YAML and JSON.
+  const TriadSpec t = ReadTriadSpec(spec);
+  const std::vector<std::string> expected = {"session: a turn left out", "gyro y: the misfit sits at station p3"};
+  EXPECT_EQ(TriadWarnings(t), expected);
+  for (SpecFormat format : {SpecFormat::kYaml, SpecFormat::kJson}) {
+    const std::string path = dir.File(format == SpecFormat::kYaml ? "back.yaml" : "back.json");
+    WriteTriadSpec(t, path, format);
+    const TriadSpec back = ReadTriadSpec(path);
+    EXPECT_EQ(back.warnings, expected);
+    EXPECT_EQ(TriadWarnings(back), expected);
+  }
+}
+
 double ValueOf(const nlohmann::ordered_json& p, const std::string& key) {
   return p.contains(key) ? p[key].value("value", 0.0) : 0.0;
 }
@@ -106,10 +145,15 @@ TEST(TriadCli, SimulatedMemsImuFitsBackToItsTruthWithinTheSigmas) {
   }
   EXPECT_NE(r.out.find("== gyro z"), std::string::npos);
   EXPECT_NE(r.out.find("inter-axis angles"), std::string::npos);
-  // The shipped MEMS limits pass it, a row per gyro; the truth's largest
-  // g-term (50 deg/h/g = 0.0139 deg/s/g, y.g_Y) fails a 0.01 deg/s/g limit.
-  r = Gyrocal("accept --spec " + dir.File("s.yaml") + " --limits " + kSource + "/testplans/limits_mems_imu.yaml" +
-                  " --report " + dir.File("accept.md"),
+  // The shipped MEMS limits pass every row, a row per gyro; the truth's
+  // largest g-term (50 deg/h/g = 0.0139 deg/s/g, y.g_Y) fails a 0.01
+  // deg/s/g limit. A spec that carries warnings is INCONCLUSIVE overall
+  // unless the limits say on_warning: report.
+  const std::string shipped = testing::ReadText(kSource + "/testplans/limits_mems_imu.yaml");
+  const std::string reporting = dir.Write("report.yaml", shipped + "decision: {on_warning: report}\n");
+  r = Gyrocal("accept --spec " + dir.File("s.yaml") + " --limits " + kSource + "/testplans/limits_mems_imu.yaml", dir);
+  EXPECT_EQ(r.code, TriadWarnings(fitted).empty() ? 0 : 3) << r.out << r.err;
+  r = Gyrocal("accept --spec " + dir.File("s.yaml") + " --limits " + reporting + " --report " + dir.File("accept.md"),
               dir);
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   const std::string md = testing::ReadText(dir.File("accept.md"));
