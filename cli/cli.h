@@ -92,6 +92,7 @@ int RunSimulate(int argc, char** argv);
 int RunCompensate(int argc, char** argv);
 int RunFit(int argc, char** argv);
 int RunPlan(int argc, char** argv);
+int RunPlanDesign(int argc, char** argv);  // plan design (cmd_plan_design.cpp)
 int RunAllan(int argc, char** argv);
 int RunAccept(int argc, char** argv);
 int RunExport(int argc, char** argv);

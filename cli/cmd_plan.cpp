@@ -16,12 +16,14 @@
 namespace gyrocal::cli {
 
 int RunPlan(int argc, char** argv) {
+  if (argc >= 2 && std::string(argv[1]) == "design") return RunPlanDesign(argc - 1, argv + 1);
   if (argc < 2 || std::string(argv[1]) != "check") {
     if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
       std::printf("usage: gyrocal plan <subcommand> [options]   (gyrocal plan <subcommand> --help)\n\n"
                   "subcommands:\n"
                   "  check   predicted 1-sigma of every parameter from the plan and a nominal spec,\n"
-                  "          and the parameters the plan leaves undetermined\n");
+                  "          and the parameters the plan leaves undetermined\n"
+                  "  design  the shortest plan that decides a limits file at a nominal, within a budget\n");
       return 0;
     }
     throw Error("usage: gyrocal plan check --plan P --spec S [--format table|json]");

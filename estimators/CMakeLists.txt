@@ -10,6 +10,7 @@ gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h imu_fit_det
   campaign.cpp
   data_faults.cpp
   equipment_budget.cpp
+  plan_design.cpp
   fit.cpp
   fit_checks.cpp
   fitted_spec.cpp

@@ -9,6 +9,7 @@ gyrocal_library(io INTERNAL_HEADERS decimal.h delimiter_index.h data_batch_reade
   csv.cpp
   finite_tree.cpp
   limits_io.cpp
+  equipment_io.cpp
   imu_io.cpp
   imu_spec_io.cpp
   log_import.cpp

@@ -15,6 +15,7 @@ gyrocal_library(report SOURCES
   triad_table.cpp
   triad_export.cpp
   plan_check_table.cpp
+  plan_design_report.cpp
   rounding.cpp
   spec_sheet.cpp
   svg_plot.cpp

@@ -1,0 +1,576 @@
+#include "estimators/plan_design.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "calib/error.h"
+#include "calib/frames.h"
+#include "calib/params.h"
+
+namespace gyrocal {
+
+int LimitsAtPlan::Decided() const {
+  return static_cast<int>(std::count_if(limits.begin(), limits.end(), [](const LimitPrediction& l) { return l.decided; }));
+}
+
+namespace {
+
+Estimate Fresh(double value) {
+  Estimate e;
+  e.value = value;
+  return e;
+}
+
+// The nominal with plan check's sigmas: what a fit of the plan would report
+// for a unit at the nominal.
+Spec PredictedSpec(const PlanCheck& check, const Spec& nominal) {
+  Spec s = nominal;
+  for (int k = 0; k < kNumParams; ++k) {
+    Estimate& e = s.parameters[k];
+    e = Fresh(e.value);
+    const std::optional<double>& sigma = check.sigma_combined[k] ? check.sigma_combined[k]
+                                         : check.sigma[k]        ? check.sigma[k]
+                                                                 : check.sigma_all_terms[k];
+    e.fixed = check.fixed[k];
+    if (sigma) e.sigma = sigma;
+    else if (!e.fixed) e.undetermined = true;
+  }
+  for (int k = 0; k < kNoiseSize; ++k) {
+    Estimate& e = s.noise[k];
+    e = Fresh(e.value);
+    if (check.noise && !(*check.noise)[k].undetermined) e.sigma = (*check.noise)[k].sigma;
+    else e.undetermined = true;
+    if (check.noise) e.upper_bound = (*check.noise)[k].upper_bound;
+  }
+  return s;
+}
+
+double MarginOf(double v, const Limit& lim) { return std::min(v - lim.lo, lim.hi - v); }
+
+}  // namespace
+
+LimitsAtPlan JudgeAtPlan(const PlanCheck& check, const Spec& nominal, const Limits& limits) {
+  const Spec predicted = PredictedSpec(check, nominal);
+  const Acceptance a = Judge(predicted, limits);
+  if (a.results.size() != limits.limits.size()) throw Error("plan design: a limit judged as several rows");
+  LimitsAtPlan out;
+  for (size_t i = 0; i < limits.limits.size(); ++i) {
+    LimitPrediction p;
+    p.limit = limits.limits[i];
+    p.verdict = a.results[i].verdict;
+    const Estimate* e = predicted.Find(p.limit.key);
+    if (!e) {
+      p.designable = false;
+      p.why = "a figure of the fit: plan design predicts parameters and noise terms only";
+      out.limits.push_back(p);
+      continue;
+    }
+    p.nominal = e->value;
+    p.sigma = e->sigma;
+    p.margin = MarginOf(p.nominal, p.limit);
+    if (p.margin == 0) {
+      p.designable = false;
+      p.why = "the nominal lies on the limit: no sigma decides it";
+    } else if (e->fixed) {
+      p.designable = false;
+      p.why = "held by the fit's term settings (fit.fix): judged on the value, no test measures it";
+    }
+    if (p.sigma) p.ratio = limits.coverage_k * *p.sigma / std::abs(p.margin);
+    p.decided = p.designable && p.sigma && p.ratio < 1;
+    if (p.designable && !p.sigma) ++out.undetermined;
+    if (p.designable && p.sigma) out.worst = std::max(out.worst, p.ratio);
+    out.limits.push_back(p);
+  }
+  return out;
+}
+
+double PlanTime_s(const Plan& plan, const LabEquipment& equipment) {
+  double t = 0;
+  for (const Station& st : plan.stations) t += st.duration_s;
+  if (!plan.stations.empty()) t += equipment.move_s * static_cast<double>(plan.stations.size() - 1);
+  return t;
+}
+
+namespace {
+
+// A group of stations whose dwell (duration after settling) is chosen
+// together: a +/- rate pair, a pair of opposite positions, the Allan
+// station, or (with a base plan) the stations the base runs alike.
+struct Block {
+  std::vector<Station> stations;  // duration_s is set from dwell_s
+  std::string reason;
+  double dwell_s = 0;             // 0: not in the plan
+  double start_dwell_s = 60;
+  bool allan = false;
+};
+
+// A station of the plan's mount a1 along dir1, a2 along dir2 (L).
+Station MakeStation(const std::string& id, const char* dir1, const char* dir2, CaseAxis a1, CaseAxis a2,
+                    double rate_deg_s, double settle_s) {
+  Station st;
+  st.id = id;
+  std::string why;
+  const std::optional<Eigen::Matrix3d> C = MountRotation(a1, *DirectionInL(dir1), a2, *DirectionInL(dir2), &why);
+  if (!C) throw Error("plan design: mount " + std::string(dir1) + "/" + dir2 + ": " + why);
+  st.C_L_RA0 = *C;
+  st.mount_text = std::string(CaseAxisName(a1)) + " " + dir1 + ", " + CaseAxisName(a2) + " " + dir2;
+  st.table_rate_deg_s = rate_deg_s;
+  st.settle_s = settle_s;
+  return st;
+}
+
+std::string RateText(double r) {
+  char t[32];
+  std::snprintf(t, sizeof t, "%g", r);
+  return t;
+}
+
+// The table's pairs of +/- rates, IRA up: the candidate set 1, 10, 100, 300,
+// 1000 deg/s within the table's largest rate, and that rate itself.
+void AddRatePairs(const LabEquipment& eq, std::vector<Block>* out) {
+  if (!(eq.max_rate_deg_s > 0) || !eq.AllowsPosition("up")) return;
+  std::vector<double> rates = {eq.max_rate_deg_s};
+  for (double r : {1000.0, 300.0, 100.0, 10.0, 1.0})
+    if (r < eq.max_rate_deg_s) rates.push_back(r);
+  for (double r : rates) {
+    Block b;
+    for (double s : {1.0, -1.0})
+      b.stations.push_back(MakeStation(std::string("rate") + (s > 0 ? "+" : "-") + RateText(r), "up", "east",
+                                       CaseAxis::kIRA, CaseAxis::kIRX, s * r, eq.settle_s));
+    b.reason = "IRA up at +/-" + RateText(r) + " deg/s: the scale factor (the pair's difference) and the bias (its mean)";
+    out->push_back(b);
+  }
+}
+
+// IRX up and IRY up at +/- the largest rate: theta_y and theta_x, which an
+// IRA-up station cannot see.
+void AddMisalignmentPairs(const LabEquipment& eq, std::vector<Block>* out) {
+  if (!(eq.max_rate_deg_s > 0)) return;
+  const double r = eq.max_rate_deg_s;
+  struct Mount { const char* id; const char* up_axis_dir; const char* ira; CaseAxis a1, a2; const char* d2; const char* what; };
+  // IRX up, IRY north puts IRA west; IRY up, IRA east.
+  for (const Mount m : {Mount{"irx-up", "up", "west", CaseAxis::kIRX, CaseAxis::kIRY, "north", "theta_y"},
+                        Mount{"iry-up", "up", "east", CaseAxis::kIRY, CaseAxis::kIRA, "east", "theta_x"}}) {
+    if (!eq.AllowsPosition(m.ira)) continue;
+    Block b;
+    for (double s : {1.0, -1.0})
+      b.stations.push_back(MakeStation(std::string(m.id) + (s > 0 ? "+" : "-") + RateText(r), m.up_axis_dir, m.d2,
+                                       m.a1, m.a2, s * r, eq.settle_s));
+    b.reason = std::string(m.id) + " at +/-" + RateText(r) + " deg/s: the table rate across IRA shows " + m.what;
+    out->push_back(b);
+  }
+}
+
+// IRA up and down, still: the Earth rate cancels in the mean (the bias).
+void AddStaticPair(const LabEquipment& eq, std::vector<Block>* out) {
+  if (!eq.AllowsPosition("up") || !eq.AllowsPosition("down")) return;
+  Block b;
+  b.stations.push_back(MakeStation("static-up", "up", "east", CaseAxis::kIRA, CaseAxis::kIRX, 0, eq.settle_s));
+  b.stations.push_back(MakeStation("static-down", "down", "east", CaseAxis::kIRA, CaseAxis::kIRX, 0, eq.settle_s));
+  b.reason = "IRA up and down, still: the bias from the mean, the Earth rate's vertical part from the difference";
+  out->push_back(b);
+}
+
+Block AllanBlock(const LabEquipment& eq) {
+  const char* ira = eq.AllowsPosition("up") ? "up" : eq.positions.front().c_str();
+  const char* irx = std::string(ira) == "up" || std::string(ira) == "down" ? "east" : "up";
+  Block b;
+  b.stations.push_back(MakeStation("drift", ira, irx, CaseAxis::kIRA, CaseAxis::kIRX, 0, eq.settle_s));
+  b.stations.back().allan = true;
+  b.allan = true;
+  b.start_dwell_s = 600;
+  b.reason = "static drift (allan: true): its length sets the noise terms' sigmas (B shows only past its tau)";
+  return b;
+}
+
+bool AnyNoiseLimit(const Limits& limits) {
+  for (const Limit& l : limits.limits)
+    if (NoiseIndexOf(l.key) >= 0) return true;
+  return false;
+}
+
+// Groups of a base plan's stations run alike (mount, |rate|, temperature,
+// ramp, allan): each group's dwell is chosen, its stations kept.
+std::vector<Block> BaseBlocks(const Plan& base) {
+  std::map<std::string, size_t> index;
+  std::vector<Block> out;
+  for (const Station& st : base.stations) {
+    char key[400];
+    std::snprintf(key, sizeof key, "%s|%.9g|%.9g|%.9g|%d", st.mount_text.c_str(), std::abs(st.table_rate_deg_s),
+                  st.temp_C, st.temp_ramp_C_per_min, st.allan ? 1 : 0);
+    auto [it, added] = index.emplace(key, out.size());
+    if (added) {
+      out.emplace_back();
+      out.back().allan = st.allan;
+      out.back().reason = "from the base plan";
+      out.back().dwell_s = st.duration_s - st.settle_s;  // as given, for the comparison
+    }
+    out[it->second].stations.push_back(st);
+  }
+  for (Block& b : out) b.start_dwell_s = std::min(b.dwell_s, b.allan ? 600.0 : 60.0);
+  return out;
+}
+
+// Plan check of a candidate plan. The noise terms depend on the longest
+// Allan station alone (plan check simulates only it), so they are checked
+// once per length, on a plan holding that station; the rest of the plan is
+// checked with its allan flags off (which change none of its bins).
+class Evaluator {
+ public:
+  explicit Evaluator(const DesignInputs& in) : in_(in) {}
+  LimitsAtPlan Evaluate(const Plan& plan) {
+    Plan p = plan;
+    const Station* longest = nullptr;
+    for (const Station& st : plan.stations)
+      if (st.allan && (!longest || st.duration_s > longest->duration_s)) longest = &st;
+    for (Station& st : p.stations) st.allan = false;
+    PlanCheck check = CheckPlan(p, *in_.nominal, in_.observations);
+    check.noise = longest ? Noise(plan, *longest) : std::nullopt;
+    return JudgeAtPlan(check, *in_.nominal, *in_.limits);
+  }
+
+ private:
+  std::optional<std::array<Estimate, kNoiseSize>> Noise(const Plan& plan, const Station& st) {
+    const auto it = memo_.find(st.duration_s);
+    if (it != memo_.end()) return it->second;
+    Plan alone = plan;
+    alone.stations.clear();
+    alone.Append(st);
+    return memo_[st.duration_s] = CheckPlan(alone, *in_.nominal, in_.observations).noise;
+  }
+  const DesignInputs& in_;
+  std::map<double, std::optional<std::array<Estimate, kNoiseSize>>> memo_;
+};
+
+struct State {
+  std::vector<double> dwell_s;  // per block
+  Plan plan;
+  double total_s = 0;
+  LimitsAtPlan eval;
+};
+
+bool Better(const LimitsAtPlan& a, const LimitsAtPlan& b) {
+  return a.undetermined < b.undetermined || (a.undetermined == b.undetermined && a.worst < b.worst);
+}
+
+bool IsNoiseLimit(const LimitPrediction& l) { return NoiseIndexOf(l.limit.key) >= 0; }
+
+class Designer {
+ public:
+  Designer(const DesignInputs& in, std::vector<Block> blocks) : in_(in), blocks_(std::move(blocks)), eval_(in) {
+    excluded_.resize(in.limits->limits.size());
+    header_ = in.base ? *in.base : Plan{};
+    header_.stations.clear();
+    if (!in.base) {
+      header_.name = "designed for " + in.limits->path;
+      header_.latitude_deg = in.equipment.latitude_deg.value_or(0.0);
+      header_.sample_rate_hz = in.sample_rate_hz;
+      header_.T_ref_C = in.nominal->T_ref_C;
+      header_.settle_s = in.equipment.settle_s;
+    } else if (in.equipment.latitude_deg) {
+      header_.latitude_deg = *in.equipment.latitude_deg;
+    }
+  }
+
+  State Make(const std::vector<double>& dwell_s) {
+    State s;
+    s.dwell_s = dwell_s;
+    s.plan = header_;
+    for (size_t b = 0; b < blocks_.size(); ++b) {
+      if (!(dwell_s[b] > 0)) continue;
+      for (Station st : blocks_[b].stations) {
+        st.duration_s = dwell_s[b] + st.settle_s;
+        if (!in_.base) st.temp_C = header_.T_ref_C;  // no chamber design: all at T_ref
+        s.plan.Append(st);
+      }
+    }
+    s.total_s = PlanTime_s(s.plan, in_.equipment);
+    s.eval = s.plan.stations.empty() ? LimitsAtPlan{} : eval_.Evaluate(s.plan);
+    Exclude(&s.eval);
+    return s;
+  }
+
+  std::vector<std::string> Reasons(const Plan& plan) const {
+    std::vector<std::string> out;
+    for (const Station& st : plan.stations)
+      for (const Block& b : blocks_)
+        for (const Station& t : b.stations)
+          if (t.id == st.id) out.push_back(b.reason);
+    return out;
+  }
+
+  // Limits no plan of these blocks determines: out of the criterion, with why.
+  void MarkUndeterminable(const State& all, const char* why) {
+    for (size_t i = 0; i < all.eval.limits.size(); ++i) {
+      const LimitPrediction& l = all.eval.limits[i];
+      if (l.designable && !l.sigma && (!IsNoiseLimit(l) || !HasAllan())) excluded_[i] = why;
+    }
+  }
+
+  bool HasAllan() const {
+    return std::any_of(blocks_.begin(), blocks_.end(), [](const Block& b) { return b.allan; });
+  }
+
+  const std::vector<Block>& blocks() const { return blocks_; }
+
+  LimitsAtPlan Judged(const PlanCheck& check) const {
+    LimitsAtPlan e = JudgeAtPlan(check, *in_.nominal, *in_.limits);
+    Exclude(&e);
+    return e;
+  }
+  const std::string& Excluded(size_t i) const { return excluded_[i]; }
+
+ private:
+  void Exclude(LimitsAtPlan* e) const {
+    e->undetermined = 0;
+    e->worst = 0;
+    for (size_t i = 0; i < e->limits.size(); ++i) {
+      LimitPrediction& l = e->limits[i];
+      if (!excluded_[i].empty() && l.designable) {
+        l.designable = l.decided = false;
+        l.why = excluded_[i];
+      }
+      if (l.designable && !l.sigma) ++e->undetermined;
+      if (l.designable && l.sigma) e->worst = std::max(e->worst, l.ratio);
+    }
+  }
+
+  const DesignInputs& in_;
+  std::vector<Block> blocks_;
+  Evaluator eval_;
+  Plan header_;
+  std::vector<std::string> excluded_;
+};
+
+double Lengthened_s(double dwell_s) { return std::max(dwell_s + 60, 60 * std::ceil(dwell_s * 1.25 / 60)); }
+
+int ParamUndetermined(const LimitsAtPlan& e) {
+  return static_cast<int>(std::count_if(e.limits.begin(), e.limits.end(), [](const LimitPrediction& l) {
+    return l.designable && !l.sigma && !IsNoiseLimit(l);
+  }));
+}
+
+bool AllDecided(const LimitsAtPlan& e) {
+  return std::all_of(e.limits.begin(), e.limits.end(),
+                     [](const LimitPrediction& l) { return !l.designable || l.decided; });
+}
+
+// Whether only the Allan station can help: a noise limit undetermined, or
+// the worst one (a noise term's sigma depends on that station alone).
+bool WorstIsNoise(const LimitsAtPlan& e) {
+  const LimitPrediction* worst = nullptr;
+  for (const LimitPrediction& l : e.limits) {
+    if (!l.designable) continue;
+    if (!l.sigma && IsNoiseLimit(l)) return true;
+    if (l.sigma && (!worst || l.ratio > worst->ratio)) worst = &l;
+  }
+  return worst && IsNoiseLimit(*worst);
+}
+
+double SumOfRatios(const LimitsAtPlan& e) {
+  double sum = 0;
+  for (const LimitPrediction& l : e.limits)
+    if (l.designable && l.sigma) sum += l.ratio;
+  return sum;
+}
+
+// First the blocks that determine the limited parameters: the one that
+// determines most (then the shortest) at a time, while one helps.
+State DetermineFirst(Designer& d, State s) {
+  while (ParamUndetermined(s.eval) > 0) {
+    std::optional<State> best;
+    for (size_t b = 0; b < d.blocks().size(); ++b) {
+      if (s.dwell_s[b] > 0) continue;
+      std::vector<double> dwell = s.dwell_s;
+      dwell[b] = d.blocks()[b].start_dwell_s;
+      State t = d.Make(dwell);
+      const int u = ParamUndetermined(t.eval);
+      if (!best || u < ParamUndetermined(best->eval) || (u == ParamUndetermined(best->eval) && t.total_s < best->total_s))
+        best = std::move(t);
+    }
+    if (!best || ParamUndetermined(best->eval) >= ParamUndetermined(s.eval)) break;
+    s = std::move(*best);
+  }
+  return s;
+}
+
+// One greedy step: of lengthening each block of the plan (by a quarter, at
+// least a minute) or adding one, the move that lowers the worst ratio most
+// per second it costs (fewer undetermined limits first; the sum of ratios
+// breaks a tie at the worst). Only the Allan station when the worst is a
+// noise term. None when no move helps.
+std::optional<State> Step(Designer& d, const State& s) {
+  const bool noise_only = WorstIsNoise(s.eval);
+  std::optional<State> best, forced;
+  double best_score = 0, best_sum_score = 0;
+  std::optional<State> best_sum;
+  for (size_t b = 0; b < d.blocks().size(); ++b) {
+    if (noise_only && !d.blocks()[b].allan) continue;
+    std::vector<double> dwell = s.dwell_s;
+    dwell[b] = dwell[b] > 0 ? Lengthened_s(dwell[b]) : d.blocks()[b].start_dwell_s;
+    State t = d.Make(dwell);
+    const double dt = std::max(t.total_s - s.total_s, 1.0);
+    if (t.eval.undetermined > s.eval.undetermined) continue;
+    const double score = t.eval.undetermined < s.eval.undetermined
+                             ? 1e12 * (s.eval.undetermined - t.eval.undetermined) / dt
+                             : (s.eval.worst - t.eval.worst) / dt;
+    const double sum_score = (SumOfRatios(s.eval) - SumOfRatios(t.eval)) / dt;
+    if (noise_only && !forced) forced = t;
+    if (score > best_score) best_score = score, best = t;
+    if (sum_score > best_sum_score) best_sum_score = sum_score, best_sum = std::move(t);
+  }
+  if (best) return best;
+  if (noise_only && forced && s.eval.undetermined > 0) return forced;  // towards the tau B shows at
+  return best_sum;
+}
+
+std::vector<State> Trajectory(Designer& d, State s, double budget_s, double max_s) {
+  std::vector<State> path{std::move(s)};
+  for (int step = 0; step < 400; ++step) {
+    const State& cur = path.back();
+    if (cur.total_s >= budget_s && (AllDecided(cur.eval) || cur.total_s >= max_s)) break;
+    std::optional<State> next = Step(d, cur);
+    if (!next) break;
+    path.push_back(std::move(*next));
+  }
+  return path;
+}
+
+std::vector<bool> DecidedSet(const LimitsAtPlan& e) {
+  std::vector<bool> out;
+  for (const LimitPrediction& l : e.limits) out.push_back(l.decided);
+  return out;
+}
+
+// Whether every limit newly decided at `b` (against `a`) is decided at `m`.
+bool DecidesTheNew(const LimitsAtPlan& a, const LimitsAtPlan& b, const LimitsAtPlan& m) {
+  for (size_t i = 0; i < b.limits.size(); ++i)
+    if (b.limits[i].decided && !a.limits[i].decided && !m.limits[i].decided) return false;
+  return true;
+}
+
+// A greedy step is a quarter of a block's length: where one decides a
+// limit the others before it did not, bisection between the two (the
+// blocks of both, to the minute) finds the shortest plan that decides it,
+// which joins the path.
+std::vector<State> Refined(Designer& d, const std::vector<State>& path) {
+  std::vector<State> out{path.front()};
+  std::vector<bool> seen = DecidedSet(path.front().eval);
+  for (size_t i = 1; i < path.size(); ++i) {
+    const std::vector<bool> now = DecidedSet(path[i].eval);
+    bool is_new = false;
+    for (size_t k = 0; k < now.size(); ++k) is_new = is_new || (now[k] && !seen[k]);
+    if (is_new) {
+      State lo = path[i - 1], hi = path[i];
+      for (int it = 0; it < 12 && hi.total_s - lo.total_s > 60; ++it) {
+        std::vector<double> mid = hi.dwell_s;
+        for (size_t b = 0; b < mid.size(); ++b)
+          if (lo.dwell_s[b] > 0) mid[b] = 60 * std::round((lo.dwell_s[b] + hi.dwell_s[b]) / 120);
+        if (mid == lo.dwell_s || mid == hi.dwell_s) break;
+        State m = d.Make(mid);
+        (DecidesTheNew(path[i - 1].eval, path[i].eval, m.eval) ? hi : lo) = std::move(m);
+      }
+      if (hi.dwell_s != path[i].dwell_s) out.push_back(std::move(hi));
+    }
+    for (size_t k = 0; k < now.size(); ++k) seen[k] = seen[k] || now[k];
+    out.push_back(path[i]);
+  }
+  return out;
+}
+
+// The time left under the budget, given to the block it helps most (kept
+// only when it does not make the plan worse).
+State Fill(Designer& d, State s, double budget_s) {
+  const State base = s;
+  for (size_t b = 0; b < d.blocks().size(); ++b) {
+    const double n = static_cast<double>(d.blocks()[b].stations.size());
+    const double add = std::floor((budget_s - base.total_s) / n);
+    if (!(base.dwell_s[b] > 0) || add < 1) continue;
+    std::vector<double> dwell = base.dwell_s;
+    dwell[b] += add;
+    State t = d.Make(dwell);
+    if (t.total_s <= budget_s && !Better(s.eval, t.eval)) s = std::move(t);
+  }
+  return s;
+}
+
+std::vector<Block> CandidateBlocks(const DesignInputs& in) {
+  std::vector<Block> out;
+  AddRatePairs(in.equipment, &out);
+  for (const Limit& l : in.limits->limits)
+    if (l.key == "theta_x_mrad" || l.key == "theta_y_mrad") {
+      AddMisalignmentPairs(in.equipment, &out);
+      break;
+    }
+  AddStaticPair(in.equipment, &out);
+  if (AnyNoiseLimit(*in.limits)) out.push_back(AllanBlock(in.equipment));
+  return out;
+}
+
+void CheckInputs(const DesignInputs& in) {
+  if (!in.nominal || !in.limits) throw Error("plan design: a nominal spec and limits are needed");
+  if (!(in.budget_s > 0)) throw Error("plan design: the budget must be positive");
+  if (!in.equipment.positions.empty() && !in.base && !in.equipment.AllowsPosition("up") &&
+      !(in.equipment.AllowsPosition("down")))
+    throw Error(in.equipment.path, 0, "plan design needs IRA up (or down) among the table's positions");
+  if (!in.base) return;
+  if (in.base->sensor != Sensor::kSingle) throw Error(in.base->path, 0, "plan design: a triad's plan is not designed yet");
+  if (in.base->equipment.Any())
+    throw Error(in.base->path, 0, "plan design: a base plan with an 'equipment' key is not designed yet");
+}
+
+}  // namespace
+
+PlanDesign DesignPlan(const DesignInputs& in) {
+  CheckInputs(in);
+  Designer d(in, in.base ? BaseBlocks(*in.base) : CandidateBlocks(in));
+  const size_t nb = d.blocks().size();
+  std::vector<double> start(nb, 0.0), every(nb, 0.0);
+  for (size_t b = 0; b < nb; ++b) {
+    every[b] = d.blocks()[b].start_dwell_s;
+    if (in.base || d.blocks()[b].allan) start[b] = every[b];
+  }
+  d.MarkUndeterminable(d.Make(every), in.base ? "the base plan's stations do not determine it"
+                                              : "no station the equipment allows determines it (a temperature "
+                                                "term needs a chamber design: not yet)");
+  State first = in.base ? d.Make(start) : DetermineFirst(d, d.Make(start));
+  const std::vector<State> path = Refined(d, Trajectory(d, std::move(first), in.budget_s, in.max_s));
+  PlanDesign out;
+  const size_t nl = in.limits->limits.size();
+  out.needs_s.assign(nl, std::nullopt);
+  out.needs_why.assign(nl, "");
+  for (const State& s : path) {
+    for (size_t i = 0; i < nl; ++i)
+      if (!out.needs_s[i] && s.eval.limits[i].decided) out.needs_s[i] = s.total_s;
+    if (!out.needs_all_s && AllDecided(s.eval)) out.needs_all_s = s.total_s;
+  }
+  char cap[160];
+  std::snprintf(cap, sizeof cap, "not decided by any plan the design reaches within %g h", in.max_s / 3600);
+  for (size_t i = 0; i < nl; ++i)
+    if (!out.needs_s[i]) out.needs_why[i] = d.Excluded(i).empty() ? cap : d.Excluded(i);
+  const State* at = nullptr;
+  for (const State& s : path)
+    if (s.total_s <= in.budget_s + 1e-6) at = &s;  // a budget given as a needs_h, back from hours
+  if (!at) {
+    char what[200];
+    std::snprintf(what, sizeof what, "the budget %g h is shorter than the smallest plan that determines the limits "
+                  "(%g h)", in.budget_s / 3600, path.front().total_s / 3600);
+    throw Error(what);
+  }
+  const State final_state = Fill(d, *at, in.budget_s);
+  out.plan = final_state.plan;
+  out.reasons = d.Reasons(out.plan);
+  out.total_s = final_state.total_s;
+  out.at_budget = d.Judged(CheckPlan(out.plan, *in.nominal, in.observations));
+  if (in.base) {
+    out.base = d.Judged(CheckPlan(*in.base, *in.nominal, in.observations));
+    out.base_total_s = PlanTime_s(*in.base, in.equipment);
+  }
+  if (in.equipment.chamber) out.notes.push_back("the chamber is read, but temperatures, soak and ramp are not designed yet");
+  if (in.equipment.axes > 1) out.notes.push_back("the design turns the table about its vertical axis only");
+  return out;
+}
+
+}  // namespace gyrocal
