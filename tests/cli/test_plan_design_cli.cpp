@@ -1,0 +1,132 @@
+// gyrocal plan design from the command line: the FOG example of
+// docs/plan-design.md against the shipped acceptance campaign, the report's
+// sigmas against plan check's of the written plan, and bad input.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include "calib/accept.h"
+#include "estimators/fit.h"
+#include "estimators/plan_design.h"
+#include "gyrocal_runner.h"
+#include "io/equipment_io.h"
+#include "io/limits_io.h"
+#include "io/plan_io.h"
+#include "io/spec_io.h"
+
+namespace gyrocal {
+namespace {
+
+using testing::Gyrocal;
+using testing::TempDir;
+
+const std::string kSource = GYROCAL_SOURCE_DIR;
+const std::string kNominal = kSource + "/data/specs/fog_acceptance_nominal.yaml";
+const std::string kLimits = kSource + "/testplans/limits_fog_acceptance.yaml";
+const std::string kEquipment = kSource + "/testplans/equipment_rate_table.yaml";
+const std::string kShipped = kSource + "/testplans/acceptance_campaign.yaml";
+
+std::string Hours(double h) {
+  char t[40];
+  std::snprintf(t, sizeof t, "%.17g", h);
+  return t;
+}
+
+nlohmann::json Design(const TempDir& dir, double budget_h, const std::string& out, const std::string& more = "") {
+  const testing::Result r = Gyrocal("plan design --spec " + kNominal + " --limits " + kLimits + " --equipment " +
+                                        kEquipment + " --budget-h " + Hours(budget_h) + " --format json --out " +
+                                        dir.File(out) + more,
+                                    dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+  return nlohmann::json::parse(r.out);
+}
+
+int DecidedIn(const nlohmann::json& j) {
+  int n = 0;
+  for (const auto& l : j["limits"]) n += l["decided"].get<bool>();
+  return n;
+}
+
+// The shipped campaign leaves B undetermined: 3 of 4 limits decided. At the
+// campaign's own time the design decides at least as many; at its needs_h,
+// all four, B included.
+TEST(PlanDesignCli, FogExampleBeatsTheShippedCampaignAndDecidesAllAtItsNeeds) {
+  TempDir dir;
+  const Spec nominal = ReadSpec(kNominal);
+  const Limits limits = ReadLimits(kLimits);
+  const Plan shipped = ReadPlan(kShipped);
+  const LimitsAtPlan at_shipped = JudgeAtPlan(CheckPlan(shipped, nominal, {}), nominal, limits);
+  EXPECT_EQ(at_shipped.Decided(), 3);
+  EXPECT_FALSE(at_shipped.limits[3].sigma) << "B undetermined by a 30 min drift station";
+  const double shipped_h = PlanTime_s(shipped, ReadLabEquipment(kEquipment)) / 3600;
+
+  const nlohmann::json same_time = Design(dir, shipped_h, "same.yaml");
+  EXPECT_LE(same_time["total_h"].get<double>(), shipped_h + 1e-9);
+  EXPECT_GE(DecidedIn(same_time), at_shipped.Decided());
+  ASSERT_TRUE(same_time["needs_all_h"].is_number());
+  const double needs_all_h = same_time["needs_all_h"];
+  EXPECT_GT(needs_all_h, shipped_h) << "B needs a longer drift station than the campaign has";
+  double largest = 0;
+  for (const auto& l : same_time["limits"]) {
+    ASSERT_TRUE(l["needs_h"].is_number()) << l["name"];
+    largest = std::max(largest, l["needs_h"].get<double>());
+  }
+  EXPECT_EQ(largest, needs_all_h);
+
+  const nlohmann::json at_needs = Design(dir, needs_all_h, "needs.yaml");
+  EXPECT_EQ(DecidedIn(at_needs), 4) << at_needs.dump(1);
+
+  // plan check of the written plan predicts the report's sigmas.
+  const testing::Result check =
+      Gyrocal("plan check --format json --spec " + kNominal + " --plan " + dir.File("needs.yaml"), dir);
+  ASSERT_EQ(check.code, 0) << check.err;
+  const nlohmann::json c = nlohmann::json::parse(check.out);
+  for (const auto& l : at_needs["limits"]) {
+    const std::string key = l["name"];
+    const double sigma = c["parameters"].contains(key) ? c["parameters"][key]["sigma"] : c["noise"][key]["sigma"];
+    EXPECT_NEAR(l["sigma"].get<double>(), sigma, 1e-12 * sigma) << key;
+  }
+}
+
+// With --base, the stations are the base's, only their durations chosen;
+// the report gives the base's ratios beside the design's.
+TEST(PlanDesignCli, BaseKeepsItsStations) {
+  TempDir dir;
+  const Plan shipped = ReadPlan(kShipped);
+  const nlohmann::json j = Design(dir, 1.6, "based.yaml", " --base " + kShipped);
+  const Plan designed = ReadPlan(dir.File("based.yaml"));
+  ASSERT_EQ(designed.stations.size(), shipped.stations.size());
+  for (size_t i = 0; i < designed.stations.size(); ++i) {
+    EXPECT_EQ(designed.stations[i].id, shipped.stations[i].id);
+    EXPECT_EQ(designed.stations[i].table_rate_deg_s, shipped.stations[i].table_rate_deg_s);
+    EXPECT_EQ(designed.stations[i].temp_C, shipped.stations[i].temp_C);
+  }
+  EXPECT_LE(j["total_h"].get<double>(), 1.6 + 1e-9);
+  for (const auto& l : j["limits"]) EXPECT_TRUE(l.contains("base_ratio")) << l["name"];
+  // N is the worst of the determined ratios in the base; the design gives the drift station more.
+  EXPECT_LT(j["limits"][2]["ratio"].get<double>(), j["limits"][2]["base_ratio"].get<double>());
+}
+
+TEST(PlanDesignCli, BadInputIsRefusedAndNothingWritten) {
+  TempDir dir;
+  const std::string eq = dir.Write("e.yaml", "table: {max_rate_deg_s: 300}\nsite: {latitude_deg: 10, altitude: 3}\n");
+  testing::Result r = Gyrocal("plan design --spec " + kNominal + " --limits " + kLimits + " --equipment " + eq +
+                                  " --budget-h 2 --out " + dir.File("p.yaml"),
+                              dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(eq + ":2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("altitude"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("p.yaml")));
+  r = Gyrocal("plan design --spec " + kNominal + " --limits " + kLimits + " --budget-h 0.01 --out " + dir.File("p.yaml"),
+              dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("shorter than the smallest plan"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("p.yaml")));
+}
+
+}  // namespace
+}  // namespace gyrocal

@@ -1,0 +1,104 @@
+// Tests of plan design's pieces: the equipment reader, the judgement of
+// limits at a plan check's sigmas, the plan's time.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "calib/frames.h"
+#include "estimators/plan_design.h"
+#include "io/equipment_io.h"
+#include "test_helpers.h"
+
+namespace gyrocal {
+namespace {
+
+using testing::ExpectError;
+using testing::TempDir;
+
+TEST(PlanDesign, EquipmentFileReads) {
+  TempDir dir;
+  const LabEquipment e = ReadLabEquipment(dir.Write(
+      "e.yaml", "table: {max_rate_deg_s: 200, axes: 2, positions: [up, down], move_s: 12, settle_s: 3}\n"
+                "chamber: {min_C: -40, max_C: 70, ramp_C_per_min: 2, soak_min: 30}\nsite: {latitude_deg: 48.1}\n"));
+  EXPECT_EQ(e.max_rate_deg_s, 200);
+  EXPECT_EQ(e.axes, 2);
+  EXPECT_TRUE(e.AllowsPosition("down"));
+  EXPECT_FALSE(e.AllowsPosition("north"));
+  EXPECT_EQ(e.move_s, 12);
+  EXPECT_EQ(e.settle_s, 3);
+  ASSERT_TRUE(e.chamber);
+  EXPECT_EQ(e.chamber->max_C, 70);
+  EXPECT_EQ(*e.latitude_deg, 48.1);
+}
+
+TEST(PlanDesign, EquipmentFileRefusesWhatItDoesNotKnow) {
+  TempDir dir;
+  const auto refused = [&](const std::string& text, int line, const std::string& part) {
+    const std::string path = dir.Write("e.yaml", text);
+    ExpectError([&] { ReadLabEquipment(path); }, path, line, part);
+  };
+  refused("table: {max_rate_deg_s: 200}\nsite: {latitude_deg: 1, height_m: 3}\n", 2, "height_m");
+  refused("table: {max_rate_deg_s: 200, speed: 3}\n", 1, "speed");
+  refused("table: {max_rate_deg_s: 200, axes: 4}\n", 1, "axes");
+  refused("table: {max_rate_deg_s: 200, axes: 1.5}\n", 1, "axes");
+  refused("table: {max_rate_deg_s: -1}\n", 1, "max_rate_deg_s");
+  refused("table: {max_rate_deg_s: 200,\n  positions: [up, sideways]}\n", 2, "sideways");
+  refused("table: {max_rate_deg_s: 200, positions: [up, up]}\n", 1, "twice");
+  refused("table: {max_rate_deg_s: 200}\nchamber: {min_C: 50, max_C: 10, ramp_C_per_min: 1, soak_min: 5}\n", 2,
+          "max_C must be above min_C");
+  refused("site: {latitude_deg: 10}\n", 1, "'table' is missing");
+}
+
+// The judgement at sigmas given by hand: ratio = k sigma / |L - v|.
+TEST(PlanDesign, LimitsJudgedAtPredictedSigmas) {
+  Spec nominal;
+  nominal.Param("eps_K_ppm").value = 50;
+  nominal.noise[kB_deg_h].value = 0.01;
+  nominal.noise[kN_deg_rt_h].value = 0.005;
+  Limits limits;
+  limits.coverage_k = 2;
+  for (const auto& [key, hi] : std::vector<std::pair<std::string, double>>{
+           {"eps_K_ppm", 500}, {"B_deg_h", 0.02}, {"N_deg_rt_h", 0.005}}) {
+    Limit l;
+    l.key = key;
+    l.hi = hi;
+    l.lo = key == "eps_K_ppm" ? -hi : 0;
+    limits.limits.push_back(l);
+  }
+  PlanCheck check;
+  check.sigma[ParamIndex("eps_K_ppm")] = 10.0;
+  check.noise.emplace();
+  (*check.noise)[kB_deg_h].undetermined = true;
+  (*check.noise)[kN_deg_rt_h].sigma = 1e-4;
+  const LimitsAtPlan at = JudgeAtPlan(check, nominal, limits);
+  ASSERT_EQ(at.limits.size(), 3u);
+  EXPECT_DOUBLE_EQ(at.limits[0].ratio, 2 * 10.0 / 450);
+  EXPECT_TRUE(at.limits[0].decided);
+  EXPECT_EQ(at.limits[0].verdict, Verdict::kPass);
+  EXPECT_FALSE(at.limits[1].sigma);
+  EXPECT_FALSE(at.limits[1].decided);
+  EXPECT_TRUE(at.limits[1].designable);
+  EXPECT_FALSE(at.limits[2].designable) << "N's nominal lies on its limit";
+  EXPECT_EQ(at.undetermined, 1);
+  EXPECT_DOUBLE_EQ(at.worst, 2 * 10.0 / 450);
+  check.sigma[ParamIndex("eps_K_ppm")] = 300.0;  // 2 * 300 > 450: not decided
+  EXPECT_FALSE(JudgeAtPlan(check, nominal, limits).limits[0].decided);
+}
+
+TEST(PlanDesign, PlanTimeCountsMoves) {
+  Plan plan;
+  plan.sample_rate_hz = 1;
+  for (double d : {65.0, 65.0, 600.0}) {
+    Station st;
+    st.id = "s" + std::to_string(plan.stations.size());
+    st.duration_s = d;
+    st.C_L_RA0.setIdentity();
+    plan.Append(st);
+  }
+  LabEquipment eq;
+  eq.move_s = 10;
+  EXPECT_DOUBLE_EQ(PlanTime_s(plan, eq), 65 + 65 + 600 + 2 * 10);
+}
+
+}  // namespace
+}  // namespace gyrocal
