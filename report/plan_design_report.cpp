@@ -23,9 +23,14 @@ std::string NeedsText(const PlanDesign& d, size_t i) {
   return d.needs_s[i] ? Num(*d.needs_s[i] / 3600) + " h" : "never (" + d.needs_why[i] + ")";
 }
 
+std::string Escaped(std::string text) {  // a | inside a Markdown table cell
+  for (size_t p = text.find('|'); p != std::string::npos; p = text.find('|', p + 2)) text.insert(p, "\\");
+  return text;
+}
+
 std::string LimitRow(const PlanDesign& d, size_t i) {
   const LimitPrediction& l = d.at_budget.limits[i];
-  std::string row = "| " + l.limit.key + " | " + l.limit.text + " | " + Num(l.nominal) + " | " +
+  std::string row = "| " + l.limit.key + " | " + Escaped(l.limit.text) + " | " + Num(l.nominal) + " | " +
                     (l.sigma ? Num(*l.sigma) : "undetermined") + " | " + Num(l.margin) + " | " + Ratio(l) + " | " +
                     (l.decided ? "yes" : "no") + " | " + NeedsText(d, i) + " |";
   if (d.base) row += " " + Ratio(d.base->limits[i]) + " |";
