@@ -27,7 +27,7 @@ using testing::TempDir;
 const std::string kSource = GYROCAL_SOURCE_DIR;
 const std::string kNominal = kSource + "/data/specs/fog_acceptance_nominal.yaml";
 const std::string kLimits = kSource + "/testplans/limits_fog_acceptance.yaml";
-const std::string kEquipment = kSource + "/testplans/equipment_rate_table.yaml";
+const std::string kEquipment = kSource + "/data/equipment/rate_table.yaml";
 const std::string kShipped = kSource + "/testplans/acceptance_campaign.yaml";
 
 std::string Hours(double h) {
