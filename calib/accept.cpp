@@ -54,6 +54,7 @@ struct Quantity {
   std::string basis;
   std::string bound_confidence;  // of upper_bound: "68%" or "95%"
   double bound_k = 1.0;          // the coverage factor upper_bound is at (68%: k = 1)
+  std::optional<double> upper_bound_k2;  // the bound at k = 2, where the spec carries it
   bool within_noise = false;     // a maximum under three noise floors
   bool held_at_nominal = false;  // undetermined, held at the nominal's value
 };
@@ -89,6 +90,7 @@ Quantity QuantityOf(const Spec& spec, const std::string& key) {
     q.value = e->value;
     q.sigma = e->sigma;
     q.upper_bound = e->upper_bound;
+    q.upper_bound_k2 = e->upper_bound_k2;
     q.held_at_nominal = e->undetermined && e->held_from == "nominal";
     q.bound_confidence = "68%";  // a noise term's bound: under every point's 68% upper bound
     q.bound_k = 1.0;
@@ -112,9 +114,10 @@ Quantity QuantityOf(const Spec& spec, const std::string& key) {
 }
 
 // The bound's confidence short of the stated coverage: a spec's noise
-// bound is at 68% only, and the bound at k > 1 depends on the degrees of
-// freedom of the Allan point that sets it, which the spec does not carry.
-// Such a bound cannot show a limit met (conservative); `simple` states no
+// bound is at 68% (k = 1); a fit also writes it at k = 2 (upper_bound_k2,
+// from the edf of the Allan point that sets it), which AtCoverage takes for
+// a coverage_k up to 2. Past that, or in a spec without it, the bound
+// cannot show a limit met (conservative); `simple` states no
 // coverage and takes the bound as it is.
 bool BoundShortOfCoverage(const Quantity& q, const Limits& limits) {
   return limits.rule != DecisionRule::kSimple && limits.coverage_k > q.bound_k + 1e-9;
@@ -122,7 +125,20 @@ bool BoundShortOfCoverage(const Quantity& q, const Limits& limits) {
 
 // An undetermined quantity: on its bound, |x| <= bound, where there is one
 // at the stated coverage.
-void JudgeUndetermined(const Quantity& q, const Limit& lim, const Limits& limits, LimitResult* r) {
+// The bound an acceptance at coverage_k judges on: the spec's bound at k = 2
+// for 1 < coverage_k <= 2, where it carries one.
+Quantity AtCoverage(Quantity q, const Limits& limits) {
+  if (q.upper_bound_k2 && limits.rule != DecisionRule::kSimple && limits.coverage_k > 1 + 1e-9 &&
+      limits.coverage_k <= 2 + 1e-9) {
+    q.upper_bound = q.upper_bound_k2;
+    q.bound_k = 2.0;
+    q.bound_confidence = "k = 2, 95%";
+  }
+  return q;
+}
+
+void JudgeUndetermined(const Quantity& given, const Limit& lim, const Limits& limits, LimitResult* r) {
+  const Quantity q = AtCoverage(given, limits);
   r->determined = false;
   r->upper_bound = q.upper_bound;
   const std::string conf = q.bound_confidence.empty() ? "" : " (" + q.bound_confidence + " confidence)";

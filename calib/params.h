@@ -189,6 +189,10 @@ struct Estimate {
   // An undetermined term: how large the data allow it to be, where they
   // give a bound (the file's `upper_bound`); acceptance judges on it.
   std::optional<double> upper_bound;
+  // The same at coverage factor k = 2 (the file's `upper_bound_k2`): what an
+  // acceptance at coverage_k = 2 judges on. A noise term's upper_bound is at
+  // k = 1 (68%, under every Allan point's 68% upper bound).
+  std::optional<double> upper_bound_k2;
   // An undetermined term held at a value that came from elsewhere, not from
   // the data: "nominal" (the file's `held_from`); empty otherwise.
   std::string held_from;

@@ -457,4 +457,10 @@ std::vector<AdevPoint> AllanDeviation(SeriesView phase, double tau0_s,
   return out;
 }
 
+double AdevUpperAtK(const AdevPoint& p, double k) {
+  if (!(p.edf > 0) || !(p.adev > 0)) return 0;
+  const double below = 0.5 * std::erfc(k / std::sqrt(2.0));  // Phi(-k)
+  return p.adev * std::sqrt(p.edf / boost::math::quantile(boost::math::chi_squared(p.edf), below));
+}
+
 }  // namespace gyrocal

@@ -63,6 +63,12 @@ struct AdevPoint {
   int alpha = 0;  // noise type used for the edf
 };
 
+// The point's upper bound at coverage factor k: the deviation whose chi-square
+// tail (edf degrees of freedom) below the estimate is Phi(-k), one-sided, as
+// adev_hi is at k = 1. Acceptance at coverage_k = 2 judges an undetermined
+// term on the bound at k = 2 (no bound without an edf: 0).
+double AdevUpperAtK(const AdevPoint& p, double k);
+
 // The whole analysis from the phase (PhaseFromRate) of a series sampled every
 // tau0: Allan deviation at the factors ms with 68% bounds (chi-square with the
 // Greenhall-Riley edf of the noise identified at each tau; the type is

@@ -829,7 +829,11 @@ void AnnexCReadOuts(const std::vector<AdevPoint>& pts, double rate_to_deg_h, con
   out->B_floor_deg_h = INFINITY;
   for (const AdevPoint& p : pts) {
     const double a = p.adev * rate_to_deg_h;
-    if (a / 0.664 < out->B_floor_deg_h) out->B_upper_bound_deg_h = p.adev_hi * rate_to_deg_h / 0.664;
+    if (a / 0.664 < out->B_floor_deg_h) {
+      out->B_upper_bound_deg_h = p.adev_hi * rate_to_deg_h / 0.664;
+      const double hi_k2 = AdevUpperAtK(p, 2.0);
+      out->B_upper_bound_k2_deg_h = hi_k2 > 0 ? std::optional<double>(hi_k2 * rate_to_deg_h / 0.664) : std::nullopt;
+    }
     out->B_floor_deg_h = std::min(out->B_floor_deg_h, a / 0.664);
   }
   // The line's level, squared, is the term's Allan-variance coefficient; the
@@ -951,13 +955,22 @@ std::vector<AdevPoint> FittedPoints(const std::vector<AdevPoint>& adev, const No
 void UpperBounds(const std::vector<AdevPoint>& pts, double rate_to_deg_h, NoiseFitResult* out) {
   for (int k = 0; k < kPowerLawTerms; ++k) {
     const NoiseIndex term = static_cast<NoiseIndex>(k);
+    bool every_k2 = true;
     for (const AdevPoint& p : pts) {
-      const double hi = p.adev_hi * rate_to_deg_h;
       // The white term's line bends under a fitted sensor filter (FilterDeficit).
       const double bend = term == kN_deg_rt_h && out->filter_T_s ? 1.0 - *out->filter_T_s / p.tau_s : 1.0;
-      const double v = TermValueFromAvarCoefficient(term, hi * hi / std::pow(p.tau_s, AvarTauPower(term)) / bend);
+      auto value = [&](double adev) {
+        const double hi = adev * rate_to_deg_h;
+        return TermValueFromAvarCoefficient(term, hi * hi / std::pow(p.tau_s, AvarTauPower(term)) / bend);
+      };
+      const double v = value(p.adev_hi);
       if (!out->upper_bounds[k] || v < *out->upper_bounds[k]) out->upper_bounds[k] = v;
+      const double hi_k2 = AdevUpperAtK(p, 2.0);
+      every_k2 = every_k2 && hi_k2 > 0;
+      if (hi_k2 > 0 && (!out->upper_bounds_k2[k] || value(hi_k2) < *out->upper_bounds_k2[k]))
+        out->upper_bounds_k2[k] = value(hi_k2);
     }
+    if (!every_k2) out->upper_bounds_k2[k].reset();  // a point without an edf: no bound at k = 2
   }
 }
 
@@ -1091,8 +1104,9 @@ void ApplyNoiseFit(const NoiseFitResult& fit, const std::string& given_source, S
     Estimate e = fit.terms[k];
     e.note = e.undetermined ? "not shown by the data (" + source + ")" : source;
     if (e.undetermined) e.value = 0;
-    if (e.undetermined && k == kB_deg_h) e.upper_bound = fit.B_upper_bound_deg_h;
-    if (e.undetermined && k < kPowerLawTerms && k != kB_deg_h) e.upper_bound = fit.upper_bounds[k];
+    if (e.undetermined && k == kB_deg_h) e.upper_bound = fit.B_upper_bound_deg_h, e.upper_bound_k2 = fit.B_upper_bound_k2_deg_h;
+    if (e.undetermined && k < kPowerLawTerms && k != kB_deg_h)
+      e.upper_bound = fit.upper_bounds[k], e.upper_bound_k2 = fit.upper_bounds_k2[k];
     spec->noise[k] = e;
   }
 }

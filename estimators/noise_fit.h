@@ -48,12 +48,14 @@ struct NoiseFitResult {
   // How large B can be: the flicker floor 0.664 B lies under the curve at
   // every tau, so B <= (68% upper bound of the lowest point) / 0.664.
   std::optional<double> B_upper_bound_deg_h;
+  std::optional<double> B_upper_bound_k2_deg_h;  // the same at coverage k = 2 (AdevUpperAtK)
   // How large each power-law term can be (NoiseIndex Q..R, file units): its
   // Allan variance alone stays under the 68% upper bound of every fitted
   // point, so the bound is the least over the points of the term's value
   // through that bound (for K, the +1/2 line through the upper bounds; for B,
   // the least upper bound / 0.664). The spec gives it an undetermined term.
   std::array<std::optional<double>, 5> upper_bounds{};
+  std::array<std::optional<double>, 5> upper_bounds_k2{};  // the same at coverage k = 2
   // The taus the terms were fitted over, and why the shorter ones were left
   // out (empty when none were).
   std::array<double, 2> fitted_tau_range_s{};

@@ -70,6 +70,14 @@ Estimate ReadUndetermined(const YAML::Node& node, const std::string& key, const 
   }
   if (node["upper_bound"])
     e.upper_bound = ReadNumberIn(node["upper_bound"], "'" + key + ".upper_bound'", SpreadRange(range), path);
+  if (node["upper_bound_k2"]) {
+    if (!e.upper_bound)
+      throw Error(path, LineOf(node["upper_bound_k2"]), "'" + key + ".upper_bound_k2' needs the upper_bound beside it");
+    e.upper_bound_k2 = ReadNumberIn(node["upper_bound_k2"], "'" + key + ".upper_bound_k2'", SpreadRange(range), path);
+    if (*e.upper_bound_k2 < *e.upper_bound)
+      throw Error(path, LineOf(node["upper_bound_k2"]),
+                  "'" + key + ".upper_bound_k2' is below its upper_bound (68%): a bound at k = 2 lies above it");
+  }
   return e;
 }
 
@@ -107,14 +115,14 @@ Estimate ReadEstimate(const YAML::Node& node, const std::string& key, const Numb
   }
   RequireMap(node, "'" + key + "'", path);
   CheckKeys(node,
-            {"value", "sigma", "undetermined", "held_at", "held_from", "upper_bound", "unit", "tau_range_s", "note",
+            {"value", "sigma", "undetermined", "held_at", "held_from", "upper_bound", "upper_bound_k2", "unit", "tau_range_s", "note",
              "fixed", "not_significant", "bound_95"},
             "'" + key + "'", path);
   if (node["note"]) e.note = ReadString(node["note"], "'" + key + ".note'", path);
   if (const YAML::Node r = node["tau_range_s"]) e.tau_range_s = ReadTauRange(r, key, path);
   if (node["undetermined"] && ReadBool(node["undetermined"], "'" + key + ".undetermined'", path))
     return ReadUndetermined(node, key, range, path, std::move(e));
-  for (const char* k : {"upper_bound", "held_from"})
+  for (const char* k : {"upper_bound", "upper_bound_k2", "held_from"})
     if (node[k]) throw Error(path, LineOf(node[k]), "'" + key + "." + k + "' belongs to an undetermined term only");
   if (node["not_significant"] && ReadBool(node["not_significant"], "'" + key + ".not_significant'", path))
     return ReadNotSignificant(node, key, range, path, std::move(e));

@@ -140,6 +140,7 @@ Estimate EstimateFromJson(const J& j) {
     e.sigma = GetOptional(j, "sigma");
   }
   e.upper_bound = GetOptional(j, "upper_bound");
+  e.upper_bound_k2 = GetOptional(j, "upper_bound_k2");
   if (e.undetermined) e.held_from = Get<std::string>(j, "held_from", "");
   e.note = Get<std::string>(j, "note", "");
   return e;
@@ -206,6 +207,7 @@ J EstimateToJson(const Estimate& e) {
     if (e.value != 0.0) v["held_at"] = e.value;
     if (e.value != 0.0 && !e.held_from.empty()) v["held_from"] = e.held_from;  // not measured
     if (e.upper_bound) v["upper_bound"] = *e.upper_bound;
+    if (e.upper_bound && e.upper_bound_k2) v["upper_bound_k2"] = *e.upper_bound_k2;
     if (!e.note.empty()) v["note"] = e.note;
     return v;
   }

@@ -260,5 +260,30 @@ TEST(Accept, UndeterminedTermsAreJudgedAtTheStatedCoverage) {
   EXPECT_EQ(Judge(s, l).results[0].verdict, Verdict::kPass);
 }
 
+// A fit's spec carries the bound at k = 2 too: an acceptance at coverage_k
+// up to 2 judges on it, beyond 2 it is still short of the coverage.
+TEST(Accept, AnUndeterminedTermIsJudgedOnItsBoundAtKEquals2) {
+  Spec s;
+  s.noise[kB_deg_h].undetermined = true;
+  s.noise[kB_deg_h].upper_bound = 0.015;
+  s.noise[kB_deg_h].upper_bound_k2 = 0.019;
+  Limits l = OneLimit("B_deg_h", 0.02);  // coverage_k 2, iso14253
+  LimitResult r = Judge(s, l).results[0];
+  EXPECT_EQ(r.verdict, Verdict::kPass) << r.basis;
+  EXPECT_NE(r.basis.find("judged on its upper bound (k = 2, 95% confidence)"), std::string::npos) << r.basis;
+  EXPECT_DOUBLE_EQ(*r.upper_bound, 0.019);
+  l = OneLimit("B_deg_h", 0.018);  // inside the 68% bound's reach, not the k = 2 one's
+  r = Judge(s, l).results[0];
+  EXPECT_EQ(r.verdict, Verdict::kInconclusive) << r.basis;
+  EXPECT_NE(r.basis.find("does not lie inside the limit"), std::string::npos) << r.basis;
+  l = OneLimit("B_deg_h", 0.02);
+  l.coverage_k = 3;
+  EXPECT_EQ(Judge(s, l).results[0].verdict, Verdict::kInconclusive);
+  l.coverage_k = 1;  // k = 1 takes the 68% bound
+  l = OneLimit("B_deg_h", 0.018);
+  l.coverage_k = 1;
+  EXPECT_EQ(Judge(s, l).results[0].verdict, Verdict::kPass);
+}
+
 }  // namespace
 }  // namespace gyrocal

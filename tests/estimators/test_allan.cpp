@@ -213,6 +213,27 @@ TEST(Allan, GreenhallEdfKnownCases) {
   EXPECT_LT(GreenhallEdf(-2, 256, N), 0.7 * GreenhallEdf(0, 256, N));
 }
 
+// The upper bound at coverage factor k against the chi-square table: with
+// 10 degrees of freedom the 2.5% point is 3.24697 (Abramowitz and Stegun,
+// Table 26.8), so at k = 1.959964 (one-sided 97.5%) the bound is
+// sqrt(10 / 3.24697) times the estimate; at k = 1 it is the analysis's own
+// 68% upper end.
+TEST(Allan, UpperBoundAtCoverageKFromTheChiSquareTable) {
+  AdevPoint p;
+  p.adev = 2.0;
+  p.edf = 10;
+  EXPECT_NEAR(AdevUpperAtK(p, 1.959964), 2.0 * std::sqrt(10 / 3.24697), 2e-5);
+  p.edf = 0;
+  EXPECT_EQ(AdevUpperAtK(p, 2.0), 0.0);  // no edf, no bound
+  Rng rng(11);
+  std::vector<double> y(20000);
+  for (auto& v : y) v = rng.Normal();
+  for (const AdevPoint& q : AllanDeviation(PhaseFromRate(y, 0.01), 0.01, {1, 4, 16, 64}, 1)) {
+    EXPECT_NEAR(AdevUpperAtK(q, 1.0), q.adev_hi, 1e-9 * q.adev_hi) << q.tau_s;
+    EXPECT_GT(AdevUpperAtK(q, 2.0), q.adev_hi) << q.tau_s;
+  }
+}
+
 TEST(Allan, NoiseTypeIdentification) {
   Rng rng(42);
   std::vector<double> white(100000), walk(100000);

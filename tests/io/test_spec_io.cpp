@@ -143,6 +143,27 @@ TEST(Spec, HeldFromIsReadOnAnUndeterminedTermOnly) {
   ExpectError([&] { ReadSpec(c); }, c, 3, "'theta_x_mrad.held_from' belongs to an undetermined term only");
 }
 
+// A noise term's bound at k = 2 rides beside its 68% one, and never below it.
+TEST(Spec, TheBoundAtKEquals2IsReadBesideTheUpperBound) {
+  TempDir dir;
+  const Spec s = ReadSpec(dir.Write(
+      "k.yaml", "gyrocal_spec: 1\nnoise:\n  B_deg_h: {undetermined: true, upper_bound: 0.015, upper_bound_k2: 0.019}\n"));
+  EXPECT_EQ(*s.noise[kB_deg_h].upper_bound, 0.015);
+  EXPECT_EQ(*s.noise[kB_deg_h].upper_bound_k2, 0.019);
+  for (const SpecFormat f : {SpecFormat::kYaml, SpecFormat::kJson}) {
+    const std::string out = dir.File(f == SpecFormat::kJson ? "back.json" : "back.yaml");
+    WriteSpec(s, out, f);
+    EXPECT_EQ(ReadSpec(out).noise[kB_deg_h].upper_bound_k2, std::optional<double>(0.019)) << out;
+  }
+  const std::string head = "gyrocal_spec: 1\nnoise:\n  B_deg_h: ";
+  const std::string a = dir.Write("a.yaml", head + "{undetermined: true, upper_bound: 0.015, upper_bound_k2: 0.01}\n");
+  ExpectError([&] { ReadSpec(a); }, a, 3, "'B_deg_h.upper_bound_k2' is below its upper_bound (68%)");
+  const std::string b = dir.Write("b.yaml", head + "{undetermined: true, upper_bound_k2: 0.02}\n");
+  ExpectError([&] { ReadSpec(b); }, b, 3, "'B_deg_h.upper_bound_k2' needs the upper_bound beside it");
+  const std::string c = dir.Write("c.yaml", head + "{value: 0.01, upper_bound_k2: 0.02}\n");
+  ExpectError([&] { ReadSpec(c); }, c, 3, "'B_deg_h.upper_bound_k2' belongs to an undetermined term only");
+}
+
 TEST(Spec, TableIFileReadsAsThePaperSays) {
   const Spec s = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
   EXPECT_EQ(s.Param("eps_K_ppm").value, 2000.0);
