@@ -41,3 +41,10 @@ target_compile_definitions(gyrocal_triad_honesty PRIVATE GYROCAL_SOURCE_DIR="${P
 # also writes one session for the demo.
 add_executable(gyrocal_imu_honesty imu_honesty.cpp)
 target_link_libraries(gyrocal_imu_honesty PRIVATE gyrocal::estimators gyrocal::io gyrocal_warnings)
+
+# The false-alarm rate of every warning of the fit on white-noise runs of
+# each shipped plan (docs/fit.md).
+add_executable(gyrocal_warning_rates warning_rates.cpp)
+target_link_libraries(gyrocal_warning_rates PRIVATE gyrocal::estimators gyrocal::io gyrocal_warnings)
+target_include_directories(gyrocal_warning_rates PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # independent_noise.h
+target_compile_definitions(gyrocal_warning_rates PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

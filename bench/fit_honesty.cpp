@@ -6,7 +6,7 @@
 // beside its true z: value / its all-terms sigma).
 //
 //   gyrocal_fit_honesty SEEDS NOISE NOMINAL [PLAN] [TRUTH]
-//     NOISE   white | markov | flicker | flicker-sim
+//     NOISE   white | markov | flicker | flicker-sim | rw
 //             (flicker: FFT 1/f noise, tests/independent_noise.h; flicker-sim:
 //             the simulator's own sum of Markov processes)
 //     NOMINAL 1: the fit gets the true noise terms (--nominal); 0: it does not
@@ -54,7 +54,7 @@ void Report(const Tally& t, int seeds, const std::string& kind, bool nominal, co
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::fprintf(stderr, "usage: gyrocal_fit_honesty SEEDS white|markov|flicker|flicker-sim 0|1 [PLAN] [TRUTH] [SCALE]\n");
+    std::fprintf(stderr, "usage: gyrocal_fit_honesty SEEDS white|markov|flicker|flicker-sim|rw 0|1 [PLAN] [TRUTH] [SCALE]\n");
     return 2;
   }
   const int seeds = std::atoi(argv[1]);

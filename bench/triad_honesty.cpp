@@ -4,9 +4,13 @@
 // model (the Cramer-Rao bound); how often each optional term is kept (the
 // false-alarm rate for terms the truth lacks); the inter-axis angles' rms z.
 //
-//   gyrocal_triad_honesty SEEDS G [PLAN]
+//   gyrocal_triad_honesty SEEDS G [PLAN] [NOISE]
 //     G     1: the truth has g-terms of 5-50 deg/h/g; 0: none (false alarms)
 //     PLAN  default testplans/mems_imu_acceptance.yaml
+//     NOISE flicker (default: N 0.3 deg/sqrt(h), B 8 deg/h), white (N 0.3
+//           only) or rw (N 0.3, K 20 deg/h/sqrt(h): crossing near 90 s)
+// Also the runs with a misfit warning, and with flicker the bins' residuals
+// put into the noise model.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -21,7 +25,7 @@ namespace {
 
 using namespace gyrocal;
 
-TriadSpec Truth(bool g_terms) {
+TriadSpec Truth(bool g_terms, const std::string& noise) {
   TriadSpec t;
   const double eps[3] = {300, -250, 400}, bias[3] = {288, -150, 40};
   const double tx[3] = {1.0, -3.0, -1.5}, ty[3] = {2.0, 0.5, -2.5};
@@ -38,7 +42,8 @@ TriadSpec Truth(bool g_terms) {
       s.Param("g_IRA_deg_h_per_g").value = g[i][2];
     }
     s.noise[kN_deg_rt_h].value = 0.3;
-    s.noise[kB_deg_h].value = 8;
+    if (noise == "flicker") s.noise[kB_deg_h].value = 8;
+    if (noise == "rw") s.noise[kK_deg_h_rt_h].value = 20;
   }
   DeriveTriadTerms(&t);
   return t;
@@ -53,13 +58,15 @@ struct Tally {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: gyrocal_triad_honesty SEEDS 0|1 [PLAN]\n");
+    std::fprintf(stderr, "usage: gyrocal_triad_honesty SEEDS 0|1 [PLAN] [flicker|white|rw]\n");
     return 2;
   }
   const int seeds = std::atoi(argv[1]);
   const bool g_terms = std::atoi(argv[2]) != 0;
   const Plan plan = ReadPlan(argc > 3 ? argv[3] : GYROCAL_SOURCE_DIR "/testplans/mems_imu_acceptance.yaml");
-  const TriadSpec truth = Truth(g_terms);
+  const std::string noise = argc > 4 ? argv[4] : "flicker";
+  const TriadSpec truth = Truth(g_terms, noise);
+  int warned = 0, flicker_added = 0, fitted = 0;
   std::array<std::array<Tally, kParams.size()>, kTriadAxes> tally{};
   std::array<PlanCheck, kTriadAxes> bound;
   for (int i = 0; i < kTriadAxes; ++i) bound[i] = CheckPlan(GyroPlan(plan, i), truth.axes[i], ObservationOptions{});
@@ -76,6 +83,13 @@ int main(int argc, char** argv) {
     in.options.terms = plan.fit_terms;
     const TriadCampaignFit fit = FitTriadCampaign(in, {nullptr, nullptr, nullptr}, std::move(runs));
     if (!fit.converged) continue;
+    ++fitted;
+    bool warning = false, flicker = false;
+    for (int i = 0; i < kTriadAxes; ++i) {
+      for (const std::string& n : fit.spec.axes[i].fit->notes) warning = warning || n.rfind("WARNING", 0) == 0;
+      flicker = flicker || fit.axes[i].runs.front().fit.noise_model.find("from the bins' residuals") != std::string::npos;
+    }
+    warned += warning, flicker_added += flicker;
     for (int i = 0; i < kTriadAxes; ++i) {
       const FitResult& f = fit.axes[i].runs.front().fit;
       for (int k = 0; k < kNumParams; ++k) {
@@ -95,7 +109,9 @@ int main(int argc, char** argv) {
     }
     if (seed % 10 == 0) std::fprintf(stderr, "%d seeds\n", seed);
   }
-  std::printf("%s, %d seeds, truth %s g-terms\n", plan.path.c_str(), seeds, g_terms ? "with" : "without");
+  std::printf("%s, %d seeds, %s noise, truth %s g-terms; runs with a warning %d, with flicker from the residuals %d "
+              "(of %d fitted)\n",
+              plan.path.c_str(), seeds, noise.c_str(), g_terms ? "with" : "without", warned, flicker_added, fitted);
   std::printf("%-4s %-22s %9s %8s %12s %8s\n", "gyro", "parameter", "estimated", "rms(z)", "sigma/bound", "kept");
   for (int i = 0; i < kTriadAxes; ++i)
     for (int k = 0; k < kNumParams; ++k) {

@@ -45,9 +45,9 @@ void ScanAndClip(const double* x, double* writable, size_t n, double tau0_s, con
                          " robust sigmas, not clipped: the terms rest on them");
 }
 
-// A model that misses the data is never silent: the taus it misses beyond
-// twice their 68% bounds are named, and its sigmas are inflated by
-// sqrt(chi2/dof) when that exceeds 1.
+// A model that misses the data is never silent: the taus it misses (beyond
+// chance at the curve's 0.1% level, CheckNoiseModel) are named, and its sigmas
+// are inflated by sqrt(chi2/dof) when that exceeds 1.
 void JudgeModel(const AllanAnalysisOptions& o, AllanAnalysis* out) {
   const NoiseModelCheck& check = out->check;
   if (check.missed == 0) return;
@@ -56,7 +56,7 @@ void JudgeModel(const AllanAnalysisOptions& o, AllanAnalysis* out) {
     if (e.sigma) *e.sigma *= out->sigma_inflation;
   char text[160];
   std::snprintf(text, sizeof text, "%d of %zu taus: ", check.missed, check.taus.size());
-  out->warnings.push_back(o.source + ": the noise model misses the data beyond twice its 68% bounds at " + text +
+  out->warnings.push_back(o.source + ": the noise model misses the data beyond chance (0.1% over the curve) at " + text +
                           check.MissedText() + "; sigmas inflated by " + MessageNumber(out->sigma_inflation) +
                           " (sqrt(chi2/dof))");
   out->notes.push_back("the model misses the data at " + std::to_string(check.missed) + " of " +

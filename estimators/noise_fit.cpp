@@ -1,5 +1,7 @@
 #include "estimators/noise_fit.h"
 
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/normal.hpp>
 #include <ceres/ceres.h>
 
 #include <algorithm>
@@ -1022,11 +1024,70 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_
   return out;
 }
 
+namespace {
+
+// The chance, over a whole curve, that a model which is the truth misses one
+// of its taus, by the Bonferroni bound below. A tenth of the 1% a run may
+// have: a triad's or an IMU's run holds three curves, and the equivalent
+// chi-square of an overlapping estimate (matched in mean and variance) is
+// thinner in the far tail than the estimate (bench/warning_rates.cpp
+// measures the rates per shipped plan, docs/fit.md).
+constexpr double kCurveFalseAlarm = 0.001;
+
+// Whether the data's deviation is further from the model's than chance
+// allows at one of `taus` points: under the model, edf (data/model)^2 is
+// chi-square with the point's edf, and the point is missed when its
+// two-sided tail lies below kCurveFalseAlarm / taus (Bonferroni over the
+// curve's taus, which are positively correlated). Without an edf (a curve given as a table without
+// one), beyond the same normal quantile's multiple of its 68% half-width.
+bool MissedAtCurveLevel(const AdevPoint& p, double edf, double model, double data, double lo, double hi, int taus) {
+  if (!std::isfinite(model) || !(data > 0)) return false;
+  if (!(model > 0)) return true;
+  const double tail = kCurveFalseAlarm / std::max(1, taus) / 2;
+  if (!(edf > 0)) {
+    const double k = boost::math::quantile(boost::math::complement(boost::math::normal(), tail));
+    return model < data - k * (data - lo) || model > data + k * (hi - data);
+  }
+  const boost::math::chi_squared chi2(edf);
+  const double x = edf * (data / model) * (data / model);
+  return boost::math::cdf(chi2, x) < tail || boost::math::cdf(boost::math::complement(chi2, x)) < tail;
+}
+
+// The noise type (allan.h's alpha) of the model's largest term at tau: a
+// Gauss-Markov term is a random walk well below its correlation time and
+// white above it, a ramp is taken as a random walk.
+int ModelAlpha(const NoiseFitResult& fit, double tau_s) {
+  static constexpr int kAlphaOfTerm[kPowerLawTerms] = {2, 0, -1, -2, -2};  // Q, N, B, K, R
+  int alpha = 0;
+  double largest = 0;
+  for (int k = 0; k < kPowerLawTerms; ++k) {
+    const double v = fit.terms[k].undetermined ? 0.0 : TermAvar_deg_h2(fit, k, tau_s);
+    if (v > largest) largest = v, alpha = kAlphaOfTerm[k];
+  }
+  const Estimate& tc = fit.terms[kMarkovTau_s];
+  if (!fit.terms[kMarkovSigma_deg_h].undetermined && TermAvar_deg_h2(fit, kMarkovSigma_deg_h, tau_s) > largest)
+    alpha = tau_s < tc.value ? -2 : 0;
+  return alpha;
+}
+
+// The edf a point would have if the model were the truth, where that is
+// the fewer: the data's own identification of the type can take a chance
+// dip of a white curve for a phase noise and give it ten times the edf; a
+// check against the model rests on the model's type.
+double EdfUnderModel(const AdevPoint& p, const NoiseFitResult& fit) {
+  if (!(p.edf > 0) || p.m < 1 || p.clusters < 1) return p.edf;
+  return std::min(p.edf, std::max(1.0, GreenhallEdf(ModelAlpha(fit, p.tau_s), p.m, p.clusters + 2 * p.m)));
+}
+
+}  // namespace
+
 NoiseModelCheck CheckNoiseModel(const std::vector<AdevPoint>& adev, double rate_to_deg_h, const NoiseFitResult& fit) {
   NoiseModelCheck c;
   int terms = 0;
   for (const Estimate& e : fit.terms) terms += e.undetermined ? 0 : 1;
   if (fit.points > terms && terms > 0) c.chi2_per_dof = fit.chi2 / (fit.points - terms);
+  int fitted_taus = 0;
+  for (const AdevPoint& p : adev) fitted_taus += p.tau_s >= fit.fitted_tau_range_s[0] * (1 - 1e-9) ? 1 : 0;
   for (const AdevPoint& p : adev) {
     TauCheck t;
     t.tau_s = p.tau_s;
@@ -1036,7 +1097,7 @@ NoiseModelCheck CheckNoiseModel(const std::vector<AdevPoint>& adev, double rate_
     t.model_deg_h = t.fitted || !fit.filter_T_s ? std::sqrt(ModelAvar_deg_h2(fit, p.tau_s)) : NAN;
     const double lo = p.adev_lo * rate_to_deg_h, hi = p.adev_hi * rate_to_deg_h;
     t.inside = t.model_deg_h >= lo && t.model_deg_h <= hi;
-    t.missed = Missed(t.model_deg_h, t.data_deg_h, lo, hi);
+    t.missed = MissedAtCurveLevel(p, EdfUnderModel(p, fit), t.model_deg_h, t.data_deg_h, lo, hi, fitted_taus);
     // The sensor-filter region is left out of the fit, and out of its check.
     c.outside += t.inside || !t.fitted ? 0 : 1;
     c.missed += t.missed && t.fitted ? 1 : 0;

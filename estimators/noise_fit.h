@@ -88,8 +88,10 @@ NoiseFitResult FitNoiseTerms(const std::vector<AdevPoint>& adev, double rate_to_
 
 // How the fitted terms meet the data, tau by tau: the model's deviation
 // over the data's, and whether it lies inside the point's 68% bounds, or
-// beyond twice their width (a miss no chance scatter of a 68% interval
-// explains: about the 95% bound).
+// misses the data: further from it than chance allows at any of the
+// curve's taus, so that a curve its model fits is named in about 0.1% of
+// records (the chi-square tail of the point's edf under the model below
+// 0.1% over the number of fitted taus).
 struct TauCheck {
   double tau_s = 0, data_deg_h = 0, model_deg_h = 0;  // model NaN below the taus a filter's mark was fitted over
   bool inside = true, missed = false;

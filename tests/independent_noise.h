@@ -50,7 +50,9 @@ inline std::vector<double> FlickerNoise_deg_h(double B_deg_h, int64_t samples, d
 
 // The noises of the honesty checks, on a truth's noise section: white (N
 // 0.05 deg/sqrt(h)); white N 0.01 plus a Gauss-Markov term (0.05 deg/h,
-// T_c 300 s); white N 0.01 plus flicker B 0.05 deg/h (crossing near 330 s).
+// T_c 300 s); white N 0.01 plus flicker B 0.05 deg/h (crossing near 330 s);
+// rw: white N 0.01 plus a random walk K 0.1 deg/h/sqrt(h) (crossing near
+// 620 s).
 inline void SetHonestyNoise(const std::string& kind, Spec* truth) {
   for (auto& e : truth->noise) e.value = 0;
   truth->noise[kN_deg_rt_h].value = kind == "white" ? 0.05 : 0.01;
@@ -59,6 +61,7 @@ inline void SetHonestyNoise(const std::string& kind, Spec* truth) {
     truth->noise[kMarkovTau_s].value = 300;
   }
   if (kind == "flicker" || kind == "flicker-sim") truth->noise[kB_deg_h].value = 0.05;
+  if (kind == "rw") truth->noise[kK_deg_h_rt_h].value = 0.1;
 }
 
 // One simulated run of plan from truth, fitted as a campaign. With
