@@ -7,6 +7,7 @@
 // the white model's Cramer-Rao bound (plan check with the truth).
 //
 //   gyrocal_warning_rates RUNS PLAN...   (seeds 700001..700000+RUNS)
+//   WARNING_TEXT=1 gyrocal_warning_rates ...   also the first text of each kind
 //
 // The truths: a single gyro is data/specs/table1_fog.yaml with white noise
 // N 0.05 deg/sqrt(h) and nothing else (tests/independent_noise.h); a triad,
@@ -26,7 +27,6 @@
 #include "calib/triad.h"
 #include "estimators/campaign.h"
 #include "estimators/imu_fit.h"
-#include "estimators/noise_fit.h"
 #include "estimators/triad_fit.h"
 #include "independent_noise.h"
 #include "io/imu_io.h"
@@ -112,8 +112,6 @@ Rates SingleRates(const Plan& plan, int runs) {
     r.Add(Warnings(fit.spec.fit->notes), s);
     r.flicker_added += FlickerFromResiduals(fit);
     AddBiasRatio(fit.spec, bound, &r);
-    if (std::getenv("ALLAN_DEBUG") && FlickerFromResiduals(fit))
-      std::printf("seed %d: %s; bias sigma %g\n", s, fit.runs.front().fit.noise_model.c_str(), *fit.spec.Param("bias_deg_h").sigma);
   }
   return r;
 }
@@ -145,13 +143,6 @@ Rates TriadRates(const Plan& plan, int runs) {
       SimulateOptions o;
       o.seed = 1000 * (kFirstSeed + s) + i;
       data[i].push_back(SimulateObservations(truth.axes[i], GyroPlan(plan, i), o, ObservationOptions{}));
-      if (std::getenv("ALLAN_DUMP") && s == 1) {
-        FILE* f = std::fopen(("/tmp/al/dump" + std::to_string(i) + ".csv").c_str(), "w");
-        std::fprintf(f, "time_s,rate_deg_h\n");
-        const auto& a = data[i][0].allan.front();
-        for (size_t j = 0; j < a.rate_deg_h.size(); ++j) std::fprintf(f, "%.6f,%.17g\n", j * a.tau0_s, a.rate_deg_h[j]);
-        std::fclose(f);
-      }
     }
     CampaignInputs in;
     in.plan = &plan;
@@ -165,12 +156,6 @@ Rates TriadRates(const Plan& plan, int runs) {
     bool flicker = false;
     for (int i = 0; i < kTriadAxes; ++i) {
       for (const std::string& w : Warnings(fit.axes[i].spec.fit->notes)) warnings.push_back(w);
-      if (std::getenv("ALLAN_DEBUG") && fit.axes[i].allan && !fit.axes[i].allan->warnings.empty()) {
-        std::printf("seed %d gyro %d:", s, i);
-        for (const Estimate& e : fit.axes[i].allan->fit.terms) std::printf(" %g%s", e.value, e.undetermined ? "(u)" : "");
-        for (const std::string& n : fit.axes[i].allan->notes) std::printf("\n   %s", n.c_str());
-        std::printf("\n   %s\n", FittedRangeText(fit.axes[i].allan->fit).c_str());
-      }
       flicker = flicker || FlickerFromResiduals(fit.axes[i]);
       AddBiasRatio(fit.axes[i].spec, bound[i], &r);
     }
