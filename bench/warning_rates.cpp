@@ -104,7 +104,14 @@ Rates SingleRates(const Plan& plan, int runs) {
   const PlanCheck bound = CheckPlan(plan, truth, ObservationOptions{});
   Rates r;
   for (int s = 1; s <= runs; ++s) {
-    const CampaignFit fit = testing::SimulateAndFitCampaign(truth, plan, kFirstSeed + s, nullptr, false);
+    CampaignFit fit;
+    try {
+      fit = testing::SimulateAndFitCampaign(truth, plan, kFirstSeed + s, nullptr, false);
+    } catch (const Error& e) {  // a refusal (a value beyond its plausible range) is no warning
+      ++r.failed;
+      if (r.failed == 1) std::fprintf(stderr, "%s seed %d: %s\n", plan.path.c_str(), s, e.what());
+      continue;
+    }
     if (!fit.converged) {
       ++r.failed;
       continue;

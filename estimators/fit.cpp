@@ -12,6 +12,7 @@
 #include "calib/units.h"
 #include "estimators/allan_analysis.h"
 #include "estimators/equipment_budget.h"
+#include "estimators/fit_checks.h"
 #include "estimators/noise_model.h"
 #include "estimators/residuals.h"
 #include "estimators/solver_log.h"
@@ -424,7 +425,7 @@ void SetUncertainty(const Eigen::VectorXd& r, const Eigen::MatrixXd& cov_file, c
   res->dof = res->residuals - static_cast<int>(res->id.determined.size());
   if (options.inflate_on_bad_chi2 && res->dof > 0) {
     const double per_dof = res->chi2 / res->dof;
-    if (per_dof > 1.0 + 3.0 * std::sqrt(2.0 / res->dof)) res->sigma_scale = std::sqrt(per_dof);
+    if (Chi2BeyondNoise(res->chi2, res->dof)) res->sigma_scale = std::sqrt(per_dof);
   }
   const double s = res->sigma_scale;
   for (int k = 0; k < kNumParams; ++k)

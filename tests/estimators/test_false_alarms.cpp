@@ -1,0 +1,141 @@
+// Warnings that mean something, and sigmas at the bound on white noise:
+// white-noise records a model fits exactly give no misfit warning and no
+// flicker from the bins' residuals, with the bias sigma at the white
+// model's bound (N / sqrt(T), computed here from the plan); a real misfit
+// and real flicker are still named. The white seeds are ones the former
+// rules (a tau missed beyond twice its 68% bound; flicker kept on a drop of
+// -2 log L by 0.2) warned or inflated on (all but 516002);
+// bench/warning_rates.cpp measures the rates over 500 runs per shipped plan
+// (docs/fit.md).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "calib/rng.h"
+#include "calib/simulate.h"
+#include "calib/triad.h"
+#include "estimators/allan_analysis.h"
+#include "estimators/campaign.h"
+#include "io/plan_io.h"
+
+namespace gyrocal {
+namespace {
+
+const std::string kSource = GYROCAL_SOURCE_DIR;
+
+// White rate noise N (deg/sqrt(h)) at fs, plus a rate random walk K
+// (deg/h/sqrt(h)): the sample sd is N 60 sqrt(fs) deg/h, the walk's step
+// K 60 / sqrt(fs) deg/h (K^2 tau / 3 in Allan variance, tau in hours).
+std::vector<double> WhitePlusWalk_deg_h(double N, double K, double fs, size_t n, uint64_t seed) {
+  Rng rng(seed);
+  std::vector<double> x(n);
+  const double white = N * 60.0 * std::sqrt(fs), step = K * 60.0 / std::sqrt(fs);
+  double walk = 0;
+  for (double& v : x) {
+    v = white * rng.Normal() + walk;
+    walk += step * rng.Normal();
+  }
+  return x;
+}
+
+AllanAnalysis Analyse(std::vector<double> x, double fs) {
+  AllanAnalysisOptions o;
+  o.source = "white";
+  o.threads = 1;
+  return AnalyseAllan(x.data(), x.size(), 1.0 / fs, o);
+}
+
+// 20 min at 200 Hz of white noise (a MEMS triad's Allan station): N alone
+// fits it, and no tau is named.
+TEST(FalseAlarms, WhiteAllanRecordIsNotNamed) {
+  for (uint64_t seed : {2u, 3u, 13u, 17u, 23u}) {
+    const AllanAnalysis a = Analyse(WhitePlusWalk_deg_h(0.3, 0, 200, 240000, seed), 200);
+    EXPECT_EQ(a.check.missed, 0) << "seed " << seed << ": " << a.check.MissedText();
+    EXPECT_TRUE(a.warnings.empty()) << "seed " << seed << ": " << a.warnings.front();
+    EXPECT_DOUBLE_EQ(a.sigma_inflation, 1.0);
+  }
+}
+
+// The same white model against a record with a random walk that crosses
+// the white line near 60 s: the long taus lie far above it, and are named.
+TEST(FalseAlarms, AllanMisfitIsStillNamed) {
+  const AllanAnalysis white = Analyse(WhitePlusWalk_deg_h(0.3, 0, 200, 240000, 3), 200);
+  const AllanAnalysis walk = Analyse(WhitePlusWalk_deg_h(0.3, 30, 200, 240000, 3), 200);
+  // The walk's own points, with their edf, against the white record's fit.
+  const NoiseModelCheck check = CheckNoiseModel(walk.adev, 1.0, white.fit);
+  EXPECT_GE(check.missed, 3) << check.MissedText();
+  EXPECT_GT(check.taus.back().data_deg_h, 2 * check.taus.back().model_deg_h);
+}
+
+// One gyro (z) of the triad rate table: 36 stations, no Allan station.
+struct GyroRun {
+  Plan plan;
+  Spec truth;
+};
+
+GyroRun TriadRateTableGyro(double B_deg_h) {
+  GyroRun g{GyroPlan(ReadPlan(kSource + "/testplans/triad_rate_table.yaml"), 2), Spec{}};
+  g.truth.Param("eps_K_ppm").value = 400;
+  g.truth.Param("bias_deg_h").value = 40;
+  g.truth.Param("theta_x_mrad").value = -1.5;
+  g.truth.Param("theta_y_mrad").value = -2.5;
+  g.truth.noise[kN_deg_rt_h].value = 0.3;
+  g.truth.noise[kB_deg_h].value = B_deg_h;
+  return g;
+}
+
+CampaignFit Fit(const GyroRun& g, uint64_t seed) {
+  SimulateOptions o;
+  o.seed = seed;
+  std::vector<Observations> runs;
+  runs.push_back(SimulateObservations(g.truth, g.plan, o, ObservationOptions{}));
+  CampaignInputs in;
+  in.plan = &g.plan;
+  in.options.terms = g.plan.fit_terms;
+  return FitCampaign(in, std::move(runs));
+}
+
+bool FlickerFromResiduals(const CampaignFit& f) {
+  return f.runs.front().fit.noise_model.find("from the bins' residuals") != std::string::npos;
+}
+
+// The white model's bound on the bias: the mean of every sample the bins
+// use (each station less its settle time), N 60 / sqrt(T_s) deg/h. The
+// plan's stations come in +/- rate pairs at each attitude, so the other
+// parameters do not take from it.
+double WhiteBiasBound_deg_h(const Plan& plan, double N_deg_rt_h) {
+  double T_s = 0;
+  for (const Station& st : plan.stations) T_s += st.duration_s - st.settle_s;
+  return N_deg_rt_h * 60.0 / std::sqrt(T_s);
+}
+
+TEST(FalseAlarms, WhiteTriadGyroKeepsTheWhiteBound) {
+  const GyroRun g = TriadRateTableGyro(0);
+  const double bound = WhiteBiasBound_deg_h(g.plan, 0.3);
+  EXPECT_NEAR(bound, 0.3 * 60 / std::sqrt(36 * 28.0), 1e-12);
+  for (uint64_t seed : {515002u, 516002u, 519002u, 521002u, 525002u}) {
+    const CampaignFit fit = Fit(g, seed);
+    ASSERT_TRUE(fit.converged) << fit.solver_report;
+    EXPECT_FALSE(FlickerFromResiduals(fit)) << "seed " << seed << ": " << fit.runs.front().fit.noise_model;
+    for (const std::string& n : fit.spec.fit->notes) EXPECT_NE(n.rfind("WARNING", 0), 0u) << "seed " << seed << ": " << n;
+    const double sigma = *fit.spec.Param("bias_deg_h").sigma;
+    EXPECT_LT(sigma, 1.25 * bound) << "seed " << seed;
+    EXPECT_GT(sigma, 0.8 * bound) << "seed " << seed;
+  }
+}
+
+// Flicker of B 8 deg/h (crossing the white line near 12 s) is still found
+// in the bins' residuals, and the bias sigma carries it.
+TEST(FalseAlarms, TriadGyroFlickerIsStillFound) {
+  const GyroRun g = TriadRateTableGyro(8);
+  for (uint64_t seed : {515u, 516u}) {
+    const CampaignFit fit = Fit(g, seed);
+    ASSERT_TRUE(fit.converged) << fit.solver_report;
+    EXPECT_TRUE(FlickerFromResiduals(fit)) << "seed " << seed << ": " << fit.runs.front().fit.noise_model;
+    EXPECT_GT(*fit.spec.Param("bias_deg_h").sigma, 1.5 * WhiteBiasBound_deg_h(g.plan, 0.3)) << "seed " << seed;
+  }
+}
+
+}  // namespace
+}  // namespace gyrocal
