@@ -154,7 +154,14 @@ Rates TriadRates(const Plan& plan, int runs) {
     CampaignInputs in;
     in.plan = &plan;
     in.options.terms = plan.fit_terms;
-    const TriadCampaignFit fit = FitTriadCampaign(in, {nullptr, nullptr, nullptr}, std::move(data));
+    TriadCampaignFit fit;
+    try {
+      fit = FitTriadCampaign(in, {nullptr, nullptr, nullptr}, std::move(data));
+    } catch (const Error& e) {  // a refusal (a value beyond its plausible range) is no warning
+      ++r.failed;
+      if (r.failed == 1) std::fprintf(stderr, "%s seed %d: %s\n", plan.path.c_str(), s, e.what());
+      continue;
+    }
     if (!fit.converged) {
       ++r.failed;
       continue;
