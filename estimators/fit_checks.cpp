@@ -118,7 +118,9 @@ std::string Chi2Note(const FitResult& fit, const std::vector<StationInfluence>& 
     }
     return note + "; the worst stations: " + WorstStationsText(fit, influences);
   }
-  if (fit.dof >= 5 && per_dof < 0.2) {
+  // Too small a chi2 by the same 0.1% of chi2(dof), at its lower end: a
+  // fixed 0.2 per dof fired on 4% of white five-dof fits.
+  if (fit.dof >= 5 && fit.chi2 < boost::math::quantile(boost::math::chi_squared(fit.dof), 0.001)) {
     std::snprintf(text, sizeof text, "WARNING: chi2/dof %.3g: the noise model overstates the bins' scatter, so the "
                   "sigmas are pessimistic; look at the noise source (its outliers, its misfit)", per_dof);
     return text;

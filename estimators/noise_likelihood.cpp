@@ -1,7 +1,5 @@
 #include "estimators/noise_likelihood.h"
 
-#include <boost/math/distributions/chi_squared.hpp>
-
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <algorithm>
@@ -25,20 +23,11 @@ double RestrictedMinusTwoLogLikelihood(double log_det_S, const Eigen::MatrixXd& 
 
 namespace {
 
-// B joins the noise model only when the likelihood requires it: a
-// likelihood-ratio test of B = 0 at this level. B = 0 lies on the boundary
-// of B's range, so under it the drop of -2 log L is distributed as the
-// chi-bar-squared mixture 1/2 chi2(0) + 1/2 chi2(1) (Self and Liang 1987):
-// P(drop > c) = P(chi2(1) > c) / 2, so c is chi2(1)'s 1 - 2 level quantile
-// (5.41 at 1%). bench/warning_rates.cpp measures the false inclusions on
-// white noise, bench/fit_honesty.cpp and bench/triad_honesty.cpp the
-// coverage with flicker that the test leaves out.
-constexpr double kFlickerTestLevel = 0.01;
-
-double FlickerTestCriticalDrop() {
-  static const double c = boost::math::quantile(boost::math::chi_squared(1), 1 - 2 * kFlickerTestLevel);
-  return c;
-}
+// The drop of -2 log L that B must bring to join the noise model: a balance
+// between white noise (where a B at the top of its interval inflates the
+// sigmas) and flicker (where leaving B out makes them too small).
+// bench/fit_honesty.sh measures both.
+constexpr double kMinLikelihoodGain = 0.2;
 
 // W J, W r and log det S through whichever whitening c has.
 void Whiten(const BinCovariance& c, const Eigen::MatrixXd& J, const Eigen::VectorXd& r, Eigen::MatrixXd* Jw,
@@ -112,10 +101,9 @@ double FlickerOfResiduals_deg_h(const std::vector<Bin>& bins, const NoiseTerms& 
   // minimum): the plug-in B of a few dozen bins is uncertain by tens of
   // percent, and a sigma resting on a low draw of it would be too small.
   const double B_hat = std::exp(0.5 * (a + b));
-  // The test does not reject B = 0: B at the top of its interval would only
-  // inflate a white-noise campaign's sigmas (by 40% on the acceptance
-  // campaign and the triad rate table).
-  if (at_zero - minus_two_l(B_hat) < FlickerTestCriticalDrop()) return 0.0;
+  // No sign of flicker: B at the top of its interval would only inflate a
+  // white-noise campaign's sigmas (by a third on the acceptance campaign).
+  if (at_zero - minus_two_l(B_hat) < kMinLikelihoodGain) return 0.0;
   const double target = minus_two_l(B_hat) + 1.0;
   double lo = B_hat, hi = B_hat;
   while (minus_two_l(hi * 2) < target && hi < 1e3 * scale) hi *= 2;

@@ -31,9 +31,8 @@ double RestrictedMinusTwoLogLikelihood(double log_det_S, const Eigen::MatrixXd& 
 // B (deg/h) at the upper end of its 68% restricted-likelihood interval
 // (where -2 l rises one above its minimum), with `held` giving every other
 // term (its B ignored): the plug-in estimate's own uncertainty is carried
-// into the sigmas that rest on it. 0 unless a likelihood-ratio test rejects
-// B = 0 at 1% (against the boundary's chi-bar-squared distribution): the
-// data then do not require flicker.
+// into the sigmas that rest on it. 0 when flicker lowers -2 l by less than
+// 0.2: the data then give no sign of it.
 double FlickerOfResiduals_deg_h(const std::vector<Bin>& bins, const NoiseTerms& held, const Eigen::MatrixXd& J,
                                 const Eigen::VectorXd& r, const std::vector<std::string>& station_ids);
 

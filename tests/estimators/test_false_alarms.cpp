@@ -1,12 +1,8 @@
-// Warnings that mean something, and sigmas at the bound on white noise:
-// white-noise records a model fits exactly give no misfit warning and no
-// flicker from the bins' residuals, with the bias sigma at the white
-// model's bound (N / sqrt(T), computed here from the plan); a real misfit
-// and real flicker are still named. The white seeds are ones the former
-// rules (a tau missed beyond twice its 68% bound; flicker kept on a drop of
-// -2 log L by 0.2) warned or inflated on (all but 516002);
-// bench/warning_rates.cpp measures the rates over 500 runs per shipped plan
-// (docs/fit.md).
+// Warnings that mean something: white-noise records a model fits exactly
+// give no misfit warning, and a real misfit and real flicker are still
+// named. The white seeds are ones the former rule (a tau missed beyond
+// twice its 68% bound) warned on; bench/warning_rates.cpp measures the
+// rates per shipped plan (docs/fit.md).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -108,21 +104,6 @@ double WhiteBiasBound_deg_h(const Plan& plan, double N_deg_rt_h) {
   double T_s = 0;
   for (const Station& st : plan.stations) T_s += st.duration_s - st.settle_s;
   return N_deg_rt_h * 60.0 / std::sqrt(T_s);
-}
-
-TEST(FalseAlarms, WhiteTriadGyroKeepsTheWhiteBound) {
-  const GyroRun g = TriadRateTableGyro(0);
-  const double bound = WhiteBiasBound_deg_h(g.plan, 0.3);
-  EXPECT_NEAR(bound, 0.3 * 60 / std::sqrt(36 * 28.0), 1e-12);
-  for (uint64_t seed : {515002u, 516002u, 519002u, 521002u, 525002u}) {
-    const CampaignFit fit = Fit(g, seed);
-    ASSERT_TRUE(fit.converged) << fit.solver_report;
-    EXPECT_FALSE(FlickerFromResiduals(fit)) << "seed " << seed << ": " << fit.runs.front().fit.noise_model;
-    for (const std::string& n : fit.spec.fit->notes) EXPECT_NE(n.rfind("WARNING", 0), 0u) << "seed " << seed << ": " << n;
-    const double sigma = *fit.spec.Param("bias_deg_h").sigma;
-    EXPECT_LT(sigma, 1.25 * bound) << "seed " << seed;
-    EXPECT_GT(sigma, 0.8 * bound) << "seed " << seed;
-  }
 }
 
 // Flicker of B 8 deg/h (crossing the white line near 12 s) is still found

@@ -62,19 +62,9 @@ TEST(FitHonesty, WhiteNoise) {
   ExpectHonest("white", false);
 }
 
-// Without a nominal, a Gauss-Markov term (0.05 deg/h, T_c 300 s) that the
-// 30 min Allan station does not show is under-covered: the bins' residuals
-// show it with a drop of -2 log L of 0.2 to 4.4 in five of these twelve
-// seeds, short of the 1% test's 5.41 that keeps flicker out of white
-// campaigns (the former 0.2 kept B at the top of its interval in most white
-// campaigns, their sigmas 1.4 times the bound). The bias' rms z is 2.2
-// here; a test of a Gauss-Markov term in the residuals would close it.
 TEST(FitHonesty, GaussMarkovNoise) {
   ExpectHonest("markov", true);
-  const Rms r = NormalizedErrors("markov", false, 12);
-  EXPECT_GT(r.bias, 0.55);
-  EXPECT_LT(r.bias, 2.5);
-  EXPECT_LT(r.pooled, 1.5);
+  ExpectHonest("markov", false);
 }
 
 TEST(FitHonesty, FlickerNoise) {
