@@ -55,11 +55,12 @@ target_include_directories(gyrocal_version INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 # One library per folder, each including only the layers below it:
-#   calib <- io <- estimators <- report <- cli, python
+#   calib <- io <- estimators <- report <- cli, python; fleet (the registry) over io and estimators, under cli
 add_subdirectory(calib)
 add_subdirectory(io)
 add_subdirectory(estimators)
 add_subdirectory(report)
+add_subdirectory(fleet)
 add_subdirectory(cli)
 if(GYROCAL_PYTHON AND NOT GYROCAL_SANITIZE)
   add_subdirectory(python)

@@ -97,5 +97,6 @@ int RunAccept(int argc, char** argv);
 int RunExport(int argc, char** argv);
 int RunReport(int argc, char** argv);
 int RunImport(int argc, char** argv);
+int RunFleet(int argc, char** argv);
 
 }  // namespace gyrocal::cli

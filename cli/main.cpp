@@ -27,6 +27,7 @@ const Command kCommands[] = {
     {"compensate", gyrocal::cli::RunCompensate, "compensate raw gyro output with a spec"},
     {"report", gyrocal::cli::RunReport, "regenerate the spec sheet (HTML, IEEE 952 layout) from a spec"},
     {"export", gyrocal::cli::RunExport, "a spec for Kalibr (imu.yaml), MATLAB (gyroparams) or as JSON"},
+    {"fleet", gyrocal::cli::RunFleet, "the fleet registry: add, list, history (drift, recalibration), lot (Cpk, acceptance)"},
     {"accept", gyrocal::cli::RunAccept, "acceptance test of a spec against limits: PASS 0, FAIL 1, INCONCLUSIVE 3"},
 };
 

@@ -2,7 +2,7 @@
 # The include graph has no upward arrows: each library folder includes only
 # itself and the layers below it,
 #   calib <- io <- estimators <- report <- cli, python
-# with estimators resting on calib alone (a fit in memory needs no file
+# and fleet (the registry) over io and estimators, under cli; with estimators resting on calib alone (a fit in memory needs no file
 # format). Reads the #include "folder/..." lines of every source.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -11,7 +11,8 @@ declare -A allowed=(
   [io]="calib io"
   [estimators]="calib estimators gyrocal"
   [report]="calib io estimators report gyrocal"
-  [cli]="calib io estimators report cli gyrocal"
+  [fleet]="calib io estimators fleet gyrocal"
+  [cli]="calib io estimators report fleet cli gyrocal"
   [python]="calib io estimators report"
 )
 bad=0

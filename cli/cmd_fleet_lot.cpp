@@ -1,0 +1,67 @@
+// gyrocal fleet lot --db D --lot L --limits LIMITS [--format table|json]
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "cli.h"
+#include "fleet/lot.h"
+#include "fleet_commands.h"
+#include "io/limits_io.h"
+#include "io/sha256.h"
+
+namespace gyrocal::cli {
+
+namespace {
+
+std::string Num(const std::optional<double>& x) {
+  if (!x) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", *x);
+  return b;
+}
+
+std::string Serials(const std::vector<std::string>& s) {
+  std::string out;
+  for (const auto& x : s) out += (out.empty() ? "" : ",") + x;
+  return out.empty() ? "-" : out;
+}
+
+void PrintTable(const fleet::LotReport& r) {
+  std::printf("lot %s: %d units\n", r.lot.c_str(), r.n);
+  std::printf("%-24s %-4s %-12s %-10s %-6s %-6s %-17s %-12s %-12s %s\n", "parameter", "n", "mean", "sd", "Cp", "Cpk",
+              "Cpk 95% (Bissell)", "outside", "inconclusive", "outliers");
+  for (const fleet::LotParameter& p : r.parameters) {
+    const fleet::Capability& c = p.capability;
+    const std::string ci = c.cpk_ci95 ? "[" + Num((*c.cpk_ci95)[0]) + ", " + Num((*c.cpk_ci95)[1]) + "]" : "-";
+    std::printf("%-24s %-4d %-12s %-10s %-6s %-6s %-17s %-12s %-12s %s\n", p.name.c_str(), c.n,
+                Num(c.n ? std::optional<double>(c.mean) : std::nullopt).c_str(),
+                Num(c.n > 1 ? std::optional<double>(c.sd) : std::nullopt).c_str(), Num(c.cp).c_str(),
+                Num(c.cpk).c_str(), ci.c_str(), Serials(p.outside).c_str(),
+                Serials(p.inconclusive).c_str(), Serials(p.outliers).c_str());
+  }
+  std::printf("rule: %s\nlot verdict: %s\n", r.rule.c_str(), VerdictName(r.verdict));
+}
+
+}  // namespace
+
+int RunFleetLot(int argc, char** argv) {
+  po::options_description desc("options");
+  std::string db, lot, limits_path, format = "table";
+  desc.add_options()
+      ("db", po::value(&db)->required(), "the registry: sqlite:PATH")
+      ("lot", po::value(&lot)->required(), "the lot")
+      ("limits", po::value(&limits_path)->required(), "procurement limits (gyrocal_limits: 1)")
+      ("format", po::value(&format), "table or json");
+  po::variables_map vm;
+  if (!ParseOptions(argc, argv, "gyrocal fleet lot --db D --lot L --limits LIMITS [--format table|json]", desc, &vm))
+    return 0;
+  if (format != "table" && format != "json") throw po::invalid_option_value("--format " + format);
+  const Limits limits = ReadLimits(limits_path);
+  fleet::Registry registry(db, false);
+  const fleet::LotReport r = fleet::EvaluateLot(&registry, lot, limits, Sha256OfFile(limits_path), NowUtc());
+  if (format == "json") std::cout << fleet::LotToJson(r).dump(2) << "\n";
+  else PrintTable(r);
+  return ExitCodeOf(r.verdict);
+}
+
+}  // namespace gyrocal::cli

@@ -1,0 +1,179 @@
+#include "fleet/lot.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+
+#include "calib/error.h"
+#include "calib/triad.h"
+#include "io/spec_io.h"
+#include "io/triad_spec_io.h"
+
+namespace gyrocal::fleet {
+
+namespace {
+
+// A registered spec's bytes in a private temporary file, for the readers
+// of io/, which read paths; removed when done.
+class SpecScratch {
+ public:
+  explicit SpecScratch(const std::string& bytes) {
+    const char* tmp = std::getenv("TMPDIR");
+    path_ = std::string(tmp && *tmp ? tmp : "/tmp") + "/gyrocal-fleet-XXXXXX";
+    const int fd = ::mkstemp(path_.data());
+    if (fd < 0) throw Error(path_, 0, "cannot make a temporary file for a registered spec");
+    const bool ok = ::write(fd, bytes.data(), bytes.size()) == static_cast<ssize_t>(bytes.size());
+    ::close(fd);
+    if (!ok) {
+      ::unlink(path_.c_str());
+      throw Error(path_, 0, "cannot write a registered spec to a temporary file");
+    }
+  }
+  ~SpecScratch() { ::unlink(path_.c_str()); }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+Acceptance JudgeBytes(const std::string& bytes, const Limits& limits, const std::string& serial) {
+  SpecScratch scratch(bytes);
+  try {
+    if (IsTriadSpecFile(scratch.path())) return JudgeTriad(ReadTriadSpec(scratch.path()), limits);
+    return Judge(ReadSpec(scratch.path()), limits);
+  } catch (const Error& e) {
+    if (e.file() == limits.path) throw;  // the limits' own problem: it names its line
+    throw Error("the registered spec of unit " + QuotedField(serial) + ": " + e.problem());
+  }
+}
+
+Verdict Worst(Verdict a, Verdict b) {
+  if (a == Verdict::kFail || b == Verdict::kFail) return Verdict::kFail;
+  if (a == Verdict::kInconclusive || b == Verdict::kInconclusive) return Verdict::kInconclusive;
+  return Verdict::kPass;
+}
+
+// The quantity's value in a unit's parameters (measured: value or
+// not_significant), else from the judged result (a figure such as
+// nonlinearity_ppm); none when not measured.
+std::optional<double> MeasuredValue(const std::vector<ParameterRow>& params, const LimitResult& r, std::string* unit) {
+  for (const ParameterRow& p : params) {
+    if (p.name != r.limit.key) continue;
+    *unit = p.unit;
+    if (p.value && (p.state == ParamState::kValue || p.state == ParamState::kNotSignificant)) return p.value;
+    return std::nullopt;
+  }
+  if (r.determined) return r.value;
+  return std::nullopt;
+}
+
+struct Column {
+  LotParameter out;
+  std::vector<double> values;
+  std::vector<std::string> serials;
+};
+
+void AddUnitResults(const LotUnit& unit, const Acceptance& a, const std::vector<ParameterRow>& params,
+                    std::vector<Column>* columns, std::map<std::string, size_t>* index) {
+  for (const LimitResult& r : a.results) {
+    auto [it, fresh] = index->try_emplace(r.limit.key, columns->size());
+    if (fresh) {
+      columns->push_back({});
+      LotParameter& p = columns->back().out;
+      p.name = r.limit.key, p.limit_text = r.limit.text, p.lo = r.limit.lo, p.hi = r.limit.hi;
+    }
+    Column& c = (*columns)[it->second];
+    if (r.verdict == Verdict::kFail) c.out.outside.push_back(unit.serial);
+    if (r.verdict == Verdict::kInconclusive) c.out.inconclusive.push_back(unit.serial);
+    if (const auto v = MeasuredValue(params, r, &c.out.unit)) {
+      c.values.push_back(*v);
+      c.serials.push_back(unit.serial);
+    } else {
+      c.out.not_measured.push_back(unit.serial);
+    }
+  }
+}
+
+}  // namespace
+
+LotReport EvaluateLot(Registry* registry, const std::string& lot, const Limits& limits,
+                      const std::string& limits_sha256, const std::string& now_utc) {
+  LotReport rep;
+  rep.lot = lot;
+  rep.rule = std::string("every unit PASS: each unit's latest calibration judged against the limits (") +
+             DecisionRuleName(limits.rule) + ", k = " + MessageNumber(limits.coverage_k) +
+             "); the lot PASSes when every unit PASSes, FAILs when any FAILs, else INCONCLUSIVE";
+  const std::vector<CalibrationRow> latest = registry->LatestOfLot(lot);
+  if (latest.empty()) throw Error("lot " + QuotedField(lot) + " has no calibrations in the registry");
+  std::vector<Column> columns;
+  std::map<std::string, size_t> index;
+  for (const CalibrationRow& c : latest) {
+    LotUnit u{c.serial, c.test_date, c.id, Verdict::kPass};
+    const Acceptance a = JudgeBytes(registry->SpecBytes(c.id), limits, c.serial);
+    u.verdict = a.overall;
+    rep.verdict = Worst(rep.verdict, u.verdict);
+    AddUnitResults(u, a, registry->Parameters(c.id), &columns, &index);
+    rep.units.push_back(u);
+  }
+  rep.n = static_cast<int>(rep.units.size());
+  for (Column& c : columns) {
+    c.out.capability = CapabilityOf(c.values, c.out.lo, c.out.hi);
+    for (size_t i : Outliers(c.values)) c.out.outliers.push_back(c.serials[i]);
+    rep.parameters.push_back(std::move(c.out));
+  }
+  // Recorded once every unit is judged: limits that fail halfway record nothing.
+  for (const LotUnit& u : rep.units)
+    registry->RecordAcceptance(u.calibration_id, limits_sha256, DecisionRuleName(limits.rule), limits.coverage_k,
+                               VerdictName(u.verdict), now_utc);
+  return rep;
+}
+
+namespace {
+
+nlohmann::ordered_json Optional(const std::optional<double>& x) {
+  return x ? nlohmann::ordered_json(*x) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json Bound(double x) { return std::isfinite(x) ? nlohmann::ordered_json(x) : nullptr; }
+
+}  // namespace
+
+nlohmann::ordered_json LotToJson(const LotReport& rep) {
+  nlohmann::ordered_json j;
+  j["lot"] = rep.lot;
+  j["n"] = rep.n;
+  j["verdict"] = VerdictName(rep.verdict);
+  j["rule"] = rep.rule;
+  j["cpk_interval"] = "Bissell (1990): Cpk +/- 1.96 sqrt(1/(9n) + Cpk^2/(2(n-1)))";
+  j["outlier_rule"] = "more than 4 sd from the mean of the other units (leave-one-out)";
+  j["parameters"] = nlohmann::ordered_json::array();
+  for (const LotParameter& p : rep.parameters) {
+    const Capability& c = p.capability;
+    nlohmann::ordered_json e;
+    e["name"] = p.name;
+    e["unit"] = p.unit;
+    e["limit"] = p.limit_text;
+    e["lsl"] = Bound(p.lo);
+    e["usl"] = Bound(p.hi);
+    e["n"] = c.n;
+    e["mean"] = c.n > 0 ? nlohmann::ordered_json(c.mean) : nullptr;
+    e["sd"] = c.n > 1 ? nlohmann::ordered_json(c.sd) : nullptr;
+    e["cp"] = Optional(c.cp);
+    e["cpk"] = Optional(c.cpk);
+    e["cpk_ci95"] = c.cpk_ci95 ? nlohmann::ordered_json{(*c.cpk_ci95)[0], (*c.cpk_ci95)[1]} : nullptr;
+    e["outside"] = p.outside;
+    e["inconclusive"] = p.inconclusive;
+    e["outliers"] = p.outliers;
+    e["not_measured"] = p.not_measured;
+    j["parameters"].push_back(e);
+  }
+  j["units"] = nlohmann::ordered_json::array();
+  for (const LotUnit& u : rep.units)
+    j["units"].push_back({{"serial", u.serial}, {"test_date", u.test_date}, {"calibration", u.calibration_id},
+                          {"verdict", VerdictName(u.verdict)}});
+  return j;
+}
+
+}  // namespace gyrocal::fleet

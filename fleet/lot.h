@@ -1,0 +1,83 @@
+// lot.h: a lot's capability and acceptance against a limits file, and a
+// unit's history with its drift and recalibration date (docs/fleet.md).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calib/accept.h"
+#include "fleet/registry.h"
+#include "fleet/statistics.h"
+
+namespace gyrocal::fleet {
+
+struct LotParameter {
+  std::string name, unit, limit_text;
+  double lo = 0, hi = 0;
+  Capability capability;                 // over the units that measured it
+  std::vector<std::string> outside;      // serials whose acceptance of it FAILs
+  std::vector<std::string> inconclusive; // ... is INCONCLUSIVE
+  std::vector<std::string> outliers;     // more than 4 sd from the others
+  std::vector<std::string> not_measured; // undetermined or held (--fix): not in the statistics
+};
+
+struct LotUnit {
+  std::string serial, test_date;
+  int64_t calibration_id = 0;
+  Verdict verdict = Verdict::kPass;
+};
+
+struct LotReport {
+  std::string lot, rule;
+  int n = 0;
+  Verdict verdict = Verdict::kPass;
+  std::vector<LotParameter> parameters;  // one per quantity the limits judge
+  std::vector<LotUnit> units;
+};
+
+// The lot's units, each at its latest calibration, judged against the
+// limits (calib/accept.h, the limits' own rule) with the result recorded
+// in the registry. The lot's rule: PASS when every unit PASSes, FAIL when
+// any FAILs, else INCONCLUSIVE. Throws Error for an empty lot or limits
+// that do not fit its specs (nothing recorded then).
+LotReport EvaluateLot(Registry* registry, const std::string& lot, const Limits& limits,
+                      const std::string& limits_sha256, const std::string& now_utc);
+nlohmann::ordered_json LotToJson(const LotReport& report);
+
+struct HistoryPoint {
+  std::string test_date;
+  int64_t calibration_id = 0;
+  ParameterRow parameter;
+};
+
+struct ParameterHistory {
+  std::string name, unit;
+  std::vector<HistoryPoint> points;
+  std::optional<Drift> drift;           // from the calibrations that measured it with a sigma
+  std::optional<Limit> limit;           // the limits' key for it, where given
+  std::optional<int64_t> recalibration_day;
+};
+
+struct UnitHistory {
+  std::string serial;
+  std::vector<CalibrationRow> calibrations;
+  std::vector<ParameterHistory> parameters;
+  double coverage_k = 2;
+  // The earliest of its parameters' recalibration days, and which.
+  std::optional<int64_t> recalibration_day;
+  std::string recalibration_parameter;
+};
+
+// limits may be null (no recalibration dates then). Throws Error for a
+// serial the registry does not hold.
+UnitHistory HistoryOf(const Registry& registry, const std::string& serial, const Limits* limits);
+nlohmann::ordered_json HistoryToJson(const UnitHistory& history);
+
+// The limit that judges a parameter: its own key, or all.<key> for a
+// triad's x.<key>.
+std::optional<Limit> LimitOfParameter(const Limits& limits, const std::string& name);
+
+}  // namespace gyrocal::fleet

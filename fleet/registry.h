@@ -1,0 +1,75 @@
+// registry.h: the fleet registry (docs/fleet.md): every unit, calibration
+// and parameter in one database, its schema versioned and migrated on open.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fleet/spec_record.h"
+
+namespace gyrocal::fleet {
+
+// The schema this build writes; a database of an older one is migrated on
+// open, one of a newer one refused.
+inline constexpr int kSchemaVersion = 1;
+
+// --db: sqlite:PATH (or a bare PATH). postgresql://... is refused, naming
+// what is not built. Throws Error.
+std::string SqlitePathOfUrl(const std::string& url);
+
+enum class AddOutcome { kAdded, kSameSpec, kSameData };
+struct AddResult {
+  AddOutcome outcome = AddOutcome::kAdded;
+  int64_t calibration_id = 0;  // the new row, or the one already there
+};
+
+struct CalibrationRow {
+  int64_t id = 0;
+  std::string serial, model, lot, sensor, test_date, test_date_source, plan, plan_sha256, data_sha256,
+      spec_sha256, spec_file, gyrocal_version, added_utc;
+  int64_t parameters = 0;  // how many parameter rows it has (all or none: one transaction)
+};
+
+struct FailedJob {
+  std::string serial, lot, plan, data, error, time_utc;
+};
+
+class SqliteDb;
+
+class Registry {
+ public:
+  // create: make the database when the file does not exist (add); else a
+  // missing file is refused (list, history, lot).
+  Registry(const std::string& url, bool create);
+  ~Registry();
+
+  int SchemaVersion() const;
+  // One transaction: the unit (made, or its lot set), the calibration and
+  // its parameters, or nothing. The same spec bytes (SHA-256) are the row
+  // already there; so is another spec of the same unit from the same data
+  // files (a refit of one test, or a job run twice). Throws Error when the
+  // unit is registered in another lot.
+  AddResult Add(const SpecRecord& r, const std::string& added_utc);
+  void RecordFailure(const FailedJob& job);
+  std::vector<FailedJob> Failures() const;
+
+  // Calibrations by test date (then id), of a lot and/or a serial (empty: any).
+  std::vector<CalibrationRow> Calibrations(const std::string& lot, const std::string& serial) const;
+  // Each unit's latest calibration in the lot.
+  std::vector<CalibrationRow> LatestOfLot(const std::string& lot) const;
+  std::vector<ParameterRow> Parameters(int64_t calibration_id) const;
+  std::string SpecBytes(int64_t calibration_id) const;
+  // An acceptance result of a calibration against a limits file (by its
+  // SHA-256), replaced when judged again.
+  void RecordAcceptance(int64_t calibration_id, const std::string& limits_sha256, const std::string& rule,
+                        double coverage_k, const std::string& verdict, const std::string& judged_utc);
+
+ private:
+  void Migrate();
+  std::unique_ptr<SqliteDb> db_;
+};
+
+}  // namespace gyrocal::fleet

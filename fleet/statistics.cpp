@@ -1,0 +1,108 @@
+#include "fleet/statistics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gyrocal::fleet {
+
+namespace {
+
+constexpr double kDaysPerYear = 365.25;
+
+void MeanSd(const std::vector<double>& x, size_t skip, double* mean, double* sd) {
+  double s = 0;
+  int n = 0;
+  for (size_t i = 0; i < x.size(); ++i)
+    if (i != skip) s += x[i], ++n;
+  *mean = s / n;
+  double ss = 0;
+  for (size_t i = 0; i < x.size(); ++i)
+    if (i != skip) ss += (x[i] - *mean) * (x[i] - *mean);
+  *sd = n > 1 ? std::sqrt(ss / (n - 1)) : 0.0;
+}
+
+}  // namespace
+
+Capability CapabilityOf(const std::vector<double>& x, double lo, double hi) {
+  Capability c;
+  c.n = static_cast<int>(x.size());
+  if (c.n == 0) return c;
+  MeanSd(x, x.size(), &c.mean, &c.sd);
+  if (c.n < 2 || !(c.sd > 0)) return c;
+  if (std::isfinite(lo) && std::isfinite(hi)) c.cp = (hi - lo) / (6 * c.sd);
+  const double upper = std::isfinite(hi) ? (hi - c.mean) / (3 * c.sd) : INFINITY;
+  const double lower = std::isfinite(lo) ? (c.mean - lo) / (3 * c.sd) : INFINITY;
+  if (!std::isfinite(std::min(upper, lower))) return c;
+  const double cpk = std::min(upper, lower);
+  c.cpk = cpk;
+  const double half = kZ95 * std::sqrt(1.0 / (9.0 * c.n) + cpk * cpk / (2.0 * (c.n - 1)));
+  c.cpk_ci95 = std::array<double, 2>{cpk - half, cpk + half};
+  return c;
+}
+
+std::vector<size_t> Outliers(const std::vector<double>& x, double k) {
+  std::vector<size_t> out;
+  if (x.size() < 4) return out;
+  for (size_t i = 0; i < x.size(); ++i) {
+    double mean = 0, sd = 0;
+    MeanSd(x, i, &mean, &sd);
+    if (sd > 0 && std::abs(x[i] - mean) > k * sd) out.push_back(i);
+  }
+  return out;
+}
+
+double Drift::Predicted(int64_t day) const {
+  return value_at_last + rate_per_year * (day - last_day) / kDaysPerYear;
+}
+
+double Drift::PredictedSigma(int64_t day) const {
+  const double t = (day - last_day) / kDaysPerYear;
+  const double var = value_sigma_at_last * value_sigma_at_last + 2 * t * cov_value_rate +
+                     t * t * rate_sigma_per_year * rate_sigma_per_year;
+  return std::sqrt(std::max(var, 0.0));
+}
+
+std::optional<Drift> FitDrift(const std::vector<DriftPoint>& points) {
+  if (points.size() < 2) return std::nullopt;
+  Drift d;
+  d.n = static_cast<int>(points.size());
+  d.last_day = points.front().day;
+  for (const auto& p : points) {
+    if (!(p.sigma > 0)) return std::nullopt;
+    d.last_day = std::max(d.last_day, p.day);
+  }
+  // Normal equations of v = a + b t, t in years from the last date.
+  double sw = 0, st = 0, stt = 0, sv = 0, stv = 0;
+  for (const auto& p : points) {
+    const double w = 1 / (p.sigma * p.sigma), t = (p.day - d.last_day) / kDaysPerYear;
+    sw += w, st += w * t, stt += w * t * t, sv += w * p.value, stv += w * t * p.value;
+  }
+  const double det = sw * stt - st * st;
+  if (!(det > 1e-12 * sw * stt)) return std::nullopt;  // one date only
+  d.value_at_last = (stt * sv - st * stv) / det;
+  d.rate_per_year = (sw * stv - st * sv) / det;
+  double var_a = stt / det, var_b = sw / det, cov = -st / det;
+  for (const auto& p : points) {
+    const double r = (p.value - d.Predicted(p.day)) / p.sigma;
+    d.chi2 += r * r;
+  }
+  d.dof = d.n - 2;
+  if (d.dof >= 1 && d.chi2 > d.dof) d.scale = std::sqrt(d.chi2 / d.dof);
+  const double s2 = d.scale * d.scale;
+  d.value_sigma_at_last = std::sqrt(var_a * s2);
+  d.rate_sigma_per_year = std::sqrt(var_b * s2);
+  d.cov_value_rate = cov * s2;
+  return d;
+}
+
+std::optional<int64_t> RecalibrationDay(const Drift& d, double lo, double hi, double k, int64_t horizon_days) {
+  const auto reaches = [&](int64_t day) {
+    const double v = d.Predicted(day), s = k * d.PredictedSigma(day);
+    return v + s >= hi || v - s <= lo;
+  };
+  for (int64_t day = d.last_day; day <= d.last_day + horizon_days; ++day)
+    if (reaches(day)) return day;
+  return std::nullopt;
+}
+
+}  // namespace gyrocal::fleet

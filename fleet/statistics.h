@@ -1,0 +1,61 @@
+// statistics.h: the fleet's statistics (docs/fleet.md, "Statistics"):
+// process capability with Bissell's interval, leave-one-out outliers, and a
+// parameter's drift between recalibrations with the date it is due again.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace gyrocal::fleet {
+
+// The two-sided 95% normal quantile.
+inline constexpr double kZ95 = 1.959963984540054;
+
+struct Capability {
+  int n = 0;
+  double mean = 0, sd = 0;  // sd: the sample standard deviation (n - 1)
+  // Cp = (USL - LSL) / (6 sd), both limits finite; Cpk = min(USL - mean,
+  // mean - LSL) / (3 sd) (one-sided: the finite side). None for sd = 0 or
+  // n < 2.
+  std::optional<double> cp, cpk;
+  // Bissell (1990): Cpk +/- z sqrt(1 / (9 n) + Cpk^2 / (2 (n - 1))).
+  std::optional<std::array<double, 2>> cpk_ci95;
+};
+Capability CapabilityOf(const std::vector<double>& x, double lo, double hi);
+
+// The indices of values more than k sd from the mean and sd of the others
+// (leave-one-out: with itself counted, one value of n can lie no further
+// than (n - 1) / sqrt(n) sd out, under 4 for n < 18). Needs n >= 4.
+std::vector<size_t> Outliers(const std::vector<double>& x, double k = 4.0);
+
+struct DriftPoint {
+  int64_t day = 0;  // days since 1970-01-01
+  double value = 0, sigma = 0;
+};
+
+// A straight line through a parameter's values over test dates, weighted
+// by 1 / sigma^2. rate and value at the last date with their covariance,
+// from the sigmas, scaled by sqrt(chi2/dof) when the scatter exceeds them
+// (dof >= 1). Needs two distinct dates and positive sigmas.
+struct Drift {
+  int n = 0;
+  int64_t last_day = 0;
+  double rate_per_year = 0, rate_sigma_per_year = 0;
+  double value_at_last = 0, value_sigma_at_last = 0;
+  double cov_value_rate = 0;  // per year
+  double chi2 = 0;
+  int dof = 0;
+  double scale = 1;  // the sqrt(chi2/dof) applied, 1 when none
+  double Predicted(int64_t day) const;
+  double PredictedSigma(int64_t day) const;
+};
+std::optional<Drift> FitDrift(const std::vector<DriftPoint>& points);
+
+// The first day from the last calibration on which the line's k-sigma band
+// (Predicted +/- k PredictedSigma) reaches a limit: the last date itself
+// when it already does, none within `horizon_days`.
+std::optional<int64_t> RecalibrationDay(const Drift& d, double lo, double hi, double k, int64_t horizon_days = 36525);
+
+}  // namespace gyrocal::fleet
