@@ -81,6 +81,17 @@ gyrocal_add_test(cli test_outputs_cli)
 gyrocal_add_test(cli test_hostile_imu)
 gyrocal_add_test(cli test_hostile_triad)
 gyrocal_add_test(cli test_hostile_corpus)
+# The fleet registry (fleet/): its statistics, and the program's fleet commands on simulated lots.
+gyrocal_add_test(fleet test_fleet_statistics)
+if(GYROCAL_ONE_TEST_BINARY)
+  target_link_libraries(gyrocal_tests PRIVATE gyrocal::fleet)
+else()
+  target_link_libraries(test_fleet_statistics PRIVATE gyrocal::fleet)
+endif()
+add_test(NAME Fleet.Commands COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+         ${PROJECT_SOURCE_DIR}/tests/fleet/test_fleet_commands.py)
+set_tests_properties(Fleet.Commands PROPERTIES TIMEOUT 300 ENVIRONMENT
+  "GYROCAL_BINARY=$<TARGET_FILE:gyrocal>;GYROCAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 # The tests that run the program need it built first.
 if(NOT GYROCAL_ONE_TEST_BINARY)
   foreach(t test_outputs_cli test_hostile_imu test_hostile_triad test_hostile_corpus test_import_cli test_imu_cli test_triad_cli test_faults test_simulate_compensate test_cli test_robustness)

@@ -1,0 +1,97 @@
+// The fleet's statistics against closed forms and hand-computed cases.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fleet/spec_record.h"
+#include "fleet/statistics.h"
+
+namespace gyrocal::fleet {
+namespace {
+
+TEST(FleetStatistics, CapabilityAndBissellIntervalByHand) {
+  // x = 1..5: mean 3, sd sqrt(2.5); limits [-7, 11].
+  const std::vector<double> x{1, 2, 3, 4, 5};
+  const Capability c = CapabilityOf(x, -7, 11);
+  const double sd = std::sqrt(2.5);
+  EXPECT_EQ(c.n, 5);
+  EXPECT_DOUBLE_EQ(c.mean, 3);
+  EXPECT_DOUBLE_EQ(c.sd, sd);
+  EXPECT_DOUBLE_EQ(*c.cp, 18 / (6 * sd));
+  const double cpk = 8 / (3 * sd);  // USL side: 11 - 3 = 8 (LSL side 10)
+  EXPECT_DOUBLE_EQ(*c.cpk, cpk);
+  const double half = 1.959963984540054 * std::sqrt(1.0 / 45 + cpk * cpk / 8);
+  EXPECT_NEAR((*c.cpk_ci95)[0], cpk - half, 1e-12);
+  EXPECT_NEAR((*c.cpk_ci95)[1], cpk + half, 1e-12);
+}
+
+TEST(FleetStatistics, OneSidedLimitHasCpkButNoCp) {
+  const Capability c = CapabilityOf({1, 2, 3, 4, 5}, -INFINITY, 6);
+  EXPECT_FALSE(c.cp);
+  EXPECT_DOUBLE_EQ(*c.cpk, 3 / (3 * std::sqrt(2.5)));
+  EXPECT_FALSE(CapabilityOf({2, 2, 2}, -1, 3).cpk);  // sd 0: no capability index
+}
+
+TEST(FleetStatistics, OutlierIsJudgedAgainstTheOthers) {
+  // Eleven values 0 +/- 1 and one at 10: counted with itself it lies only
+  // (n-1)/sqrt(n) = 3.2 sd out; against the others, far beyond 4 sd.
+  std::vector<double> x{-1, 1, -1, 1, -1, 1, -1, 1, -1, 1, 0, 10};
+  const auto out = Outliers(x);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0], 11u);
+  x.back() = 3;  // 3 / 0.95 = 3.1 sd from the others: not an outlier
+  EXPECT_TRUE(Outliers(x).empty());
+}
+
+TEST(FleetStatistics, DriftLineAndItsSigmaInClosedForm) {
+  // Values 1, 2, 3 at 0, 1, 2 years (365.25 days apart), sigma 0.1 each:
+  // slope 1 per year, var = s^2 / sum (t - tbar)^2 = 0.01 / 2.
+  const std::vector<DriftPoint> p{{0, 1.0, 0.1}, {365, 2.0, 0.1}, {730, 3.0, 0.1}};
+  const auto d = FitDrift(p);
+  ASSERT_TRUE(d);
+  EXPECT_NEAR(d->rate_per_year, 365.25 / 365, 1e-9);
+  EXPECT_NEAR(d->rate_sigma_per_year, 0.1 / std::sqrt(2.0) * 365.25 / 365, 1e-9);
+  EXPECT_EQ(d->dof, 1);
+  EXPECT_NEAR(d->chi2, 0, 1e-18);
+  EXPECT_DOUBLE_EQ(d->scale, 1);
+  // The value at the last date: var(a + b t) at t = tmax, s^2 (1/3 + 1/2).
+  EXPECT_NEAR(d->value_sigma_at_last, 0.1 * std::sqrt(1.0 / 3 + 1.0 / 2), 1e-9);
+  EXPECT_FALSE(FitDrift({{0, 1.0, 0.1}, {0, 2.0, 0.1}}));  // one date: no line
+}
+
+TEST(FleetStatistics, ScatterBeyondTheSigmasInflatesThem) {
+  const std::vector<DriftPoint> p{{0, 0.0, 0.1}, {365, 2.0, 0.1}, {730, 2.0, 0.1}};
+  const auto d = FitDrift(p);
+  ASSERT_TRUE(d);
+  // Residuals of the line v = 1/3 + t (per 365 days): -1/3, 2/3, -1/3 over 0.1.
+  EXPECT_NEAR(d->chi2, (1.0 / 9 + 4.0 / 9 + 1.0 / 9) / 0.01, 1e-9);
+  EXPECT_NEAR(d->scale, std::sqrt(d->chi2), 1e-12);
+}
+
+TEST(FleetStatistics, RecalibrationDayWhereTheBandReachesTheLimit) {
+  // 1 per 365 days from 0 at day 365, sigmas tiny: the limit just under 2
+  // is reached 730 days after the last date.
+  const auto d = FitDrift({{0, -1.0, 1e-9}, {365, 0.0, 1e-9}});
+  ASSERT_TRUE(d);
+  const auto day = RecalibrationDay(*d, -5, 2.0 - 1e-6, 2);
+  ASSERT_TRUE(day);
+  EXPECT_EQ(*day, 365 + 730);
+  // Already at the limit: due on the last date; drifting away: none.
+  EXPECT_EQ(*RecalibrationDay(*d, -5, -0.0, 2), 365);
+  EXPECT_FALSE(RecalibrationDay(*d, -5, 1e6, 2));
+}
+
+TEST(FleetStatistics, IsoDates) {
+  EXPECT_EQ(*DaysOfIsoDate("1970-01-01"), 0);
+  EXPECT_EQ(*DaysOfIsoDate("2000-03-01"), 11017);
+  EXPECT_EQ(*DaysOfIsoDate("2025-01-10T08:30:00Z"), 20098);
+  EXPECT_EQ(IsoDateOfDays(20098), "2025-01-10");
+  EXPECT_TRUE(DaysOfIsoDate("2024-02-29"));
+  EXPECT_FALSE(DaysOfIsoDate("2023-02-29"));
+  EXPECT_FALSE(DaysOfIsoDate("2025-13-01"));
+  EXPECT_FALSE(DaysOfIsoDate("10 Jan 2025"));
+  EXPECT_FALSE(DaysOfIsoDate("2025-01-10x"));
+}
+
+}  // namespace
+}  // namespace gyrocal::fleet
