@@ -1,0 +1,291 @@
+"""gyrocal fleet add|list|history|lot end to end on simulated lots: units
+simulated with a known spread (gyrocal simulate) and fitted (gyrocal fit),
+the lot's statistics against the same formulas computed here from the spec
+files, the registry's transactions under concurrent writers and kill -9."""
+import json
+import math
+import os
+import signal
+import sqlite3
+import subprocess
+import time
+
+import pytest
+import yaml
+
+SOURCE = os.environ["GYROCAL_SOURCE_DIR"]
+BINARY = os.environ["GYROCAL_BINARY"]
+PLAN = os.path.join(SOURCE, "testplans", "rate_table_scale_factor.yaml")
+NOMINAL = os.path.join(SOURCE, "data", "specs", "table1_fog.yaml")
+Z = [-1.5, -0.8, -0.3, 0.0, 0.2, 0.6, 1.1, 1.4]  # the units' offsets, in spreads
+BIAS_SPREAD_DEG_H, EPS_K_SPREAD_PPM = 1.5, 40.0
+
+
+def run(*args, check=True):
+    r = subprocess.run([BINARY, *map(str, args)], capture_output=True, text=True)
+    if check:
+        assert r.returncode == 0, r.stderr
+    return r
+
+
+def simulate_unit(folder, serial, bias_deg_h, eps_k_ppm, seed, test_date):
+    spec = yaml.safe_load(open(NOMINAL))
+    spec["parameters"]["bias_deg_h"]["value"] = bias_deg_h
+    spec["parameters"]["eps_K_ppm"]["value"] = eps_k_ppm
+    truth, data, out = (folder / (serial + n) for n in ("-truth.yaml", ".csv", ".yaml"))
+    truth.write_text(yaml.safe_dump(spec))
+    run("simulate", "--spec", truth, "--plan", PLAN, "--out", data, "--seed", seed)
+    run("fit", "--plan", PLAN, "--data", data, "--out", out, "--serial", serial, "--test-date", test_date)
+    return out
+
+
+@pytest.fixture(scope="module")
+def lot(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("lot")
+    return [simulate_unit(folder, "A%02d" % i, 6 + BIAS_SPREAD_DEG_H * z, 2000 + EPS_K_SPREAD_PPM * z, 100 + i,
+                          "2025-03-%02d" % (i + 1)) for i, z in enumerate(Z)]
+
+
+def limits_file(folder, bias_max, eps_max=2500):
+    p = folder / ("limits-%g.yaml" % bias_max)
+    p.write_text("gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: %r}\n  eps_K_ppm: {max_abs: %r}\n"
+                 "decision: {coverage_k: 2, rule: iso14253}\n" % (bias_max, eps_max))
+    return p
+
+
+def value_sigma(spec_path, key):
+    p = yaml.safe_load(open(spec_path))["parameters"][key]
+    return p["value"], p["sigma"]
+
+
+def by_hand(values, lo, hi):
+    n = len(values)
+    mean = sum(values) / n
+    sd = math.sqrt(sum((x - mean) ** 2 for x in values) / (n - 1))
+    cpk = min(hi - mean, mean - lo) / (3 * sd)
+    half = 1.959963984540054 * math.sqrt(1 / (9 * n) + cpk * cpk / (2 * (n - 1)))
+    return mean, sd, (hi - lo) / (6 * sd), cpk, [cpk - half, cpk + half]
+
+
+def lot_json(db, lot_name, limits, code=0):
+    r = run("fleet", "lot", "--db", db, "--lot", lot_name, "--limits", limits, "--format", "json", check=False)
+    assert r.returncode == code, r.stderr
+    return json.loads(r.stdout)
+
+
+def test_lot_statistics_match_the_formulas_on_the_spec_values(lot, tmp_path):
+    db = "sqlite:%s" % (tmp_path / "f.db")
+    run("fleet", "add", "--db", db, "--lot", "A", *lot)
+    j = lot_json(db, "A", limits_file(tmp_path, 15))
+    assert (j["lot"], j["n"], j["verdict"]) == ("A", 8, "PASS")
+    params = {p["name"]: p for p in j["parameters"]}
+    for key, limit, spread in (("bias_deg_h", 15, BIAS_SPREAD_DEG_H), ("eps_K_ppm", 2500, EPS_K_SPREAD_PPM)):
+        values = [value_sigma(s, key)[0] for s in lot]
+        mean, sd, cp, cpk, ci = by_hand(values, -limit, limit)
+        p = params[key]
+        assert p["n"] == 8
+        for got, want in ((p["mean"], mean), (p["sd"], sd), (p["cp"], cp), (p["cpk"], cpk),
+                          (p["cpk_ci95"][0], ci[0]), (p["cpk_ci95"][1], ci[1])):
+            assert got == pytest.approx(want, rel=1e-12)
+        assert p["outside"] == [] and p["outliers"] == []
+        # The truth: the known spread, and the fits' own sigmas, make the lot's sd.
+        sigma = value_sigma(lot[0], key)[1]
+        truth_sd = spread * math.sqrt(sum((z - sum(Z) / 8) ** 2 for z in Z) / 7)
+        assert sd == pytest.approx(math.hypot(truth_sd, sigma), rel=0.6)
+
+
+def test_a_tight_limit_names_the_units_outside_and_fails_the_lot(lot, tmp_path):
+    db = "sqlite:%s" % (tmp_path / "f.db")
+    run("fleet", "add", "--db", db, "--lot", "A", *lot)
+    j = lot_json(db, "A", limits_file(tmp_path, 6.5), code=1)
+    assert j["verdict"] == "FAIL"
+    bias = next(p for p in j["parameters"] if p["name"] == "bias_deg_h")
+    outside, inconclusive = [], []
+    for i, s in enumerate(lot):  # ISO 14253, k = 2
+        v, sg = value_sigma(s, "bias_deg_h")
+        if abs(v) - 2 * sg > 6.5:
+            outside.append("A%02d" % i)
+        elif abs(v) + 2 * sg > 6.5:
+            inconclusive.append("A%02d" % i)
+    assert outside and bias["outside"] == outside and bias["inconclusive"] == inconclusive
+    with sqlite3.connect(tmp_path / "f.db") as c:
+        assert c.execute("SELECT count(*), sum(verdict = 'FAIL') FROM acceptance").fetchone() == (8, len(outside))
+
+
+def test_an_outlier_is_named(lot, tmp_path):
+    out = simulate_unit(tmp_path, "OUT1", 40.0, 2000, 7, "2025-03-20")
+    db = "sqlite:%s" % (tmp_path / "f.db")
+    run("fleet", "add", "--db", db, "--lot", "A", *lot, out)
+    j = lot_json(db, "A", limits_file(tmp_path, 50))
+    bias = next(p for p in j["parameters"] if p["name"] == "bias_deg_h")
+    assert bias["outliers"] == ["OUT1"]
+    eps = next(p for p in j["parameters"] if p["name"] == "eps_K_ppm")
+    assert eps["outliers"] == []
+
+
+def test_the_same_spec_or_the_same_data_is_one_row(lot, tmp_path):
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, "--lot", "A", lot[0], lot[1])
+    r = run("fleet", "add", "--db", db, lot[0])
+    assert "already registered" in r.stdout and "the same spec" in r.stdout
+    # A refit of the same data (another spec file) is the same calibration.
+    refit = tmp_path / "refit.yaml"
+    run("fit", "--plan", PLAN, "--data", str(lot[0])[:-5] + ".csv", "--out", refit, "--serial", "A00",
+        "--test-date", "2025-03-01")
+    assert "the same unit and data files" in run("fleet", "add", "--db", db, refit).stdout
+    with sqlite3.connect(db) as c:
+        assert c.execute("SELECT count(*) FROM calibrations").fetchone() == (2,)
+        assert c.execute("SELECT count(*) FROM units").fetchone() == (2,)
+        assert c.execute("SELECT version FROM schema_version").fetchone() == (1,)
+
+
+def test_bad_input_exits_2_and_writes_nothing(lot, tmp_path):
+    db = tmp_path / "f.db"
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(open(lot[1]).read().replace("gyrocal_spec: 1", "gyrocal_spec: 9"))
+    r = run("fleet", "add", "--db", db, lot[0], bad, check=False)
+    assert r.returncode == 2 and str(bad) in r.stderr
+    assert not db.exists()
+    r = run("fleet", "add", "--db", db, NOMINAL, check=False)
+    assert r.returncode == 2 and "no provenance" in r.stderr and not db.exists()
+    r = run("fleet", "add", "--db", "postgresql://lab/fleet", lot[0], check=False)
+    assert r.returncode == 2 and "PostgreSQL registry is not implemented" in r.stderr
+    r = run("fleet", "list", "--db", tmp_path / "missing.db", check=False)
+    assert r.returncode == 2 and "no such fleet database" in r.stderr
+    # A unit belongs to one lot.
+    run("fleet", "add", "--db", db, "--lot", "A", lot[0])
+    run("fleet", "add", "--db", db, "--lot", "A", lot[3])
+    other = tmp_path / "other-lot.yaml"
+    run("fit", "--plan", PLAN, "--data", str(lot[3])[:-5] + ".csv", "--out", other, "--serial", "A03",
+        "--test-date", "2026-03-01", "--bin-s", "5")
+    r = run("fleet", "add", "--db", db, "--lot", "B", other, check=False)
+    assert r.returncode == 2 and "registered in lot 'A'" in r.stderr
+
+
+def test_a_newer_schema_is_refused(lot, tmp_path):
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, lot[0])
+    with sqlite3.connect(db) as c:
+        c.execute("UPDATE schema_version SET version = 99")
+    r = run("fleet", "list", "--db", db, check=False)
+    assert r.returncode == 2 and "schema 99, newer" in r.stderr
+
+
+def copies(lot, folder, n):
+    """n specs of distinct units: the first spec with its serial changed."""
+    text = open(lot[0]).read()
+    paths = []
+    for i in range(n):
+        p = folder / ("K%03d.yaml" % i)
+        p.write_text(text.replace("serial: A00", "serial: K%03d" % i))
+        paths.append(p)
+    return paths
+
+
+def test_four_writers_at_once_lose_and_duplicate_nothing(lot, tmp_path):
+    db = tmp_path / "f.db"
+    specs = copies(lot, tmp_path, 24)
+    # Each writer adds its own six and everyone's first six.
+    procs = [subprocess.Popen([BINARY, "fleet", "add", "--db", str(db), "--lot", "K", *map(str, specs[:6] + specs[6 * w:6 * w + 6])],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True) for w in range(4)]
+    for p in procs:
+        _, err = p.communicate()
+        assert p.returncode == 0, err
+    with sqlite3.connect(db) as c:
+        assert c.execute("SELECT count(*), count(DISTINCT spec_sha256) FROM calibrations").fetchone() == (24, 24)
+        n = c.execute("SELECT count(*) FROM parameters").fetchone()[0]
+        assert n == 24 * len(yaml_params(specs[0]))
+
+
+def yaml_params(spec):
+    """The parameters and noise terms a gyro's spec file holds."""
+    s = yaml.safe_load(open(spec))
+    return list(s["parameters"]) + list(s["noise"])
+
+
+def test_kill_9_mid_add_leaves_no_half_calibration(lot, tmp_path):
+    db = tmp_path / "f.db"
+    specs = copies(lot, tmp_path, 150)
+    run("fleet", "add", "--db", db, specs[0])  # the schema in place
+    p = subprocess.Popen([BINARY, "fleet", "add", "--db", str(db), *map(str, specs)],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    # Killed once it is writing: some calibrations in, most not.
+    deadline = time.time() + 60
+    while time.time() < deadline:
+        with sqlite3.connect(db) as c:
+            if c.execute("SELECT count(*) FROM calibrations").fetchone()[0] >= 20:
+                break
+        time.sleep(0.005)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    with sqlite3.connect(db) as c:
+        assert 20 <= c.execute("SELECT count(*) FROM calibrations").fetchone()[0] < 150
+    with sqlite3.connect(db) as c:
+        counts = [n for (n,) in c.execute(
+            "SELECT (SELECT count(*) FROM parameters p WHERE p.calibration_id = c.id) FROM calibrations c")]
+    assert counts and set(counts) == {len(yaml_params(specs[0]))}, counts  # every calibration whole
+    run("fleet", "add", "--db", db, *specs)
+    with sqlite3.connect(db) as c:
+        assert c.execute("SELECT count(*) FROM calibrations").fetchone() == (150,)
+
+
+def test_history_gives_the_drift_and_the_recalibration_date(tmp_path):
+    dates = ["2023-01-01", "2024-01-01", "2025-01-01"]
+    specs = []
+    for i, (b, d) in enumerate(zip([3.0, 5.0, 7.0], dates)):  # the same serial, three test dates
+        specs.append(tmp_path / ("D1-%d.yaml" % i))
+        os.rename(simulate_unit(tmp_path, "D1", b, 2000, 30 + i, d), specs[-1])
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, "--lot", "D", *specs)
+    r = run("fleet", "history", "--db", db, "--serial", "D1", "--limits", limits_file(tmp_path, 10), "--format", "json")
+    h = json.loads(r.stdout)
+    bias = next(p for p in h["parameters"] if p["name"] == "bias_deg_h")
+    # Weighted least squares by hand over years from the last date.
+    import datetime
+    day = lambda d: (datetime.date.fromisoformat(d) - datetime.date(1970, 1, 1)).days
+    t = [(day(d) - day(dates[-1])) / 365.25 for d in dates]
+    v, s = zip(*(value_sigma(x, "bias_deg_h") for x in specs))
+    w = [1 / x ** 2 for x in s]
+    sw, st, stt = sum(w), sum(a * b for a, b in zip(w, t)), sum(a * b * b for a, b in zip(w, t))
+    sv, stv = sum(a * b for a, b in zip(w, v)), sum(a * b * c for a, b, c in zip(w, t, v))
+    det = sw * stt - st * st
+    a, b = (stt * sv - st * stv) / det, (sw * stv - st * sv) / det
+    chi2 = sum(((vi - a - b * ti) / si) ** 2 for vi, ti, si in zip(v, t, s))
+    scale = max(1.0, math.sqrt(chi2))
+    assert bias["drift"]["rate_per_year"] == pytest.approx(b, rel=1e-9)
+    assert bias["drift"]["sigma_per_year"] == pytest.approx(math.sqrt(sw / det) * scale, rel=1e-9)
+    assert b == pytest.approx(2.0 * 365 / 365.25, abs=4 * math.sqrt(sw / det) * scale)  # the truth: 2 deg/h a year
+    # The date by hand: the first day the 2-sigma band reaches 10 deg/h.
+    va, vb, cab = stt / det * scale ** 2, sw / det * scale ** 2, -st / det * scale ** 2
+    d = 0
+    while a + b * d / 365.25 + 2 * math.sqrt(va + 2 * d / 365.25 * cab + (d / 365.25) ** 2 * vb) < 10:
+        d += 1
+    want = (datetime.date.fromisoformat(dates[-1]) + datetime.timedelta(days=d)).isoformat()
+    assert bias["recalibration_date"] == want and h["recalibration_date"] == want
+    assert h["recalibration_parameter"] == "bias_deg_h"
+    table = run("fleet", "history", "--db", db, "--serial", "D1", "--limits", limits_file(tmp_path, 10)).stdout
+    assert "recalibrate by " + want in table
+
+
+def test_a_triad_and_an_imu_register_their_keys(tmp_path):
+    triad_plan = os.path.join(SOURCE, "testplans", "triad_12_position.yaml")
+    run("simulate", "--spec", NOMINAL, "--plan", triad_plan, "--out", tmp_path / "t.csv", "--seed", 3)
+    run("fit", "--plan", triad_plan, "--data", tmp_path / "t.csv", "--out", tmp_path / "t.yaml", "--serial", "T1")
+    run("fit", "--plan", os.path.join(SOURCE, "testplans", "imu_ferraris.yaml"), "--data",
+        os.path.join(SOURCE, "data", "imu", "ferraris_session.csv"), "--out", tmp_path / "i.yaml", "--serial", "I1")
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, "--lot", "T", tmp_path / "t.yaml", tmp_path / "i.yaml")
+    listing = run("fleet", "list", "--db", db).stdout
+    assert " triad " in listing and " imu " in listing
+    triad = yaml.safe_load(open(tmp_path / "t.yaml"))
+    with sqlite3.connect(db) as c:
+        rows = dict(((n, (v, s, st)) for n, v, s, st in c.execute(
+            "SELECT name, value, sigma, state FROM parameters p JOIN calibrations c ON c.id = p.calibration_id "
+            "JOIN units u ON u.id = c.unit_id WHERE u.serial = 'T1'")))
+        x = triad["axes"]["x"]["parameters"]["bias_deg_h"]
+        assert rows["x.bias_deg_h"] == (x["value"], x["sigma"], "value")
+        assert rows["z.eps_K_ppm"][2] == "undetermined"
+        imu = dict(c.execute("SELECT name, value FROM parameters p JOIN calibrations c ON c.id = p.calibration_id "
+                             "JOIN units u ON u.id = c.unit_id WHERE u.serial = 'I1'"))
+        acc = yaml.safe_load(open(tmp_path / "i.yaml"))["accelerometer"]["axes"]["y"]["parameters"]["bias_m_s2"]
+        assert imu["acc.y.bias_m_s2"] == acc["value"]
