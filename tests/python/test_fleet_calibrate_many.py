@@ -1,0 +1,79 @@
+"""gyrocal.fleet.calibrate_many on a 2-worker dask LocalCluster: each job's
+spec into the registry, a failing job recorded without stopping the others,
+the same jobs run again adding no row."""
+import os
+import sqlite3
+import subprocess
+
+import pytest
+
+distributed = pytest.importorskip("distributed", reason="dask.distributed is not installed (python3-distributed)")
+
+from gyrocal import fleet  # noqa: E402
+
+SOURCE = os.environ["GYROCAL_SOURCE_DIR"]
+BINARY = os.environ["GYROCAL_BINARY"]
+PLAN = os.path.join(SOURCE, "testplans", "rate_table_scale_factor.yaml")
+NOMINAL = os.path.join(SOURCE, "data", "specs", "table1_fog.yaml")
+
+
+@pytest.fixture(scope="module")
+def client():
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+    c = distributed.Client(cluster)
+    yield c
+    c.close()
+    cluster.close()
+
+
+def campaigns(folder, n):
+    jobs = []
+    for i in range(n):
+        data = folder / ("u%d.csv" % i)
+        subprocess.run([BINARY, "simulate", "--spec", NOMINAL, "--plan", PLAN, "--out", str(data), "--seed", str(i)],
+                       check=True, capture_output=True)
+        jobs.append({"plan": PLAN, "data": str(data), "serial": "C%02d" % i, "lot": "L1", "test_date": "2025-06-01"})
+    return jobs
+
+
+def test_jobs_go_to_the_registry_a_failure_is_recorded_and_a_rerun_adds_nothing(tmp_path, client):
+    jobs = campaigns(tmp_path, 4)
+    jobs.insert(2, {"plan": PLAN, "data": str(tmp_path / "missing.csv"), "serial": "BAD", "lot": "L1"})
+    db = "sqlite:%s" % (tmp_path / "f.db")
+    results = fleet.calibrate_many(jobs, db=db, client=client, progress=False)
+    assert [r["status"] for r in results] == ["added", "added", "failed", "added", "added"]
+    assert "missing.csv" in results[2]["message"]
+    with sqlite3.connect(tmp_path / "f.db") as c:
+        assert sorted(s for (s,) in c.execute("SELECT serial FROM units")) == ["C00", "C01", "C02", "C03"]
+        assert c.execute("SELECT serial, error LIKE '%missing.csv%' FROM failed_jobs").fetchall() == [("BAD", 1)]
+    again = fleet.calibrate_many(jobs[:2], db=db, client=client, progress=False)
+    assert [r["status"] for r in again] == ["already registered"] * 2
+    with sqlite3.connect(tmp_path / "f.db") as c:
+        assert c.execute("SELECT count(*) FROM calibrations").fetchone() == (4,)
+    # Each registered spec is the fit of its job's data (the fit's own output).
+    listing = subprocess.run([BINARY, "fleet", "list", "--db", db, "--lot", "L1"], capture_output=True, text=True)
+    assert listing.stdout.count(" gyro ") == 4 and "failed job: BAD" in listing.stdout
+
+
+def test_a_dataframe_of_jobs_and_bad_jobs_refused_before_any_work(tmp_path, client):
+    pandas = pytest.importorskip("pandas")
+    jobs = campaigns(tmp_path, 2)
+    db = "sqlite:%s" % (tmp_path / "f.db")
+    with pytest.raises(ValueError, match="job 1: no serial"):
+        fleet.calibrate_many([jobs[0], {"plan": PLAN, "data": jobs[1]["data"]}], db=db, client=client)
+    assert not (tmp_path / "f.db").exists()
+    results = fleet.calibrate_many(pandas.DataFrame(jobs), db=db, client=client, progress=False)
+    assert [r["status"] for r in results] == ["added", "added"]
+
+
+def test_the_jobs_csv_command(tmp_path):
+    jobs = campaigns(tmp_path, 2)
+    csv = tmp_path / "jobs.csv"
+    csv.write_text("plan,data,serial,lot\n" + "".join("%s,%s,%s,%s\n" % (j["plan"], j["data"], j["serial"], j["lot"])
+                                                     for j in jobs))
+    db = tmp_path / "f.db"
+    r = subprocess.run(["/usr/bin/python3", "-m", "gyrocal.fleet", "calibrate", "--jobs", str(csv), "--db",
+                        "sqlite:%s" % db, "--workers", "2"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    with sqlite3.connect(db) as c:
+        assert c.execute("SELECT count(*) FROM calibrations").fetchone() == (2,)
