@@ -16,9 +16,14 @@ namespace gyrocal::fleet {
 // open, one of a newer one refused.
 inline constexpr int kSchemaVersion = 1;
 
-// --db: sqlite:PATH (or a bare PATH). postgresql://... is refused, naming
-// what is not built. Throws Error.
-std::string SqlitePathOfUrl(const std::string& url);
+// --db: sqlite:PATH (or a bare PATH), or postgresql://[user@]host[:port]/db
+// (libpq's URI, ?host=/socket/dir and the like included). Throws Error for
+// another scheme.
+struct DbUrl {
+  bool postgres = false;
+  std::string target;  // the SQLite file, or the URL for libpq
+};
+DbUrl ParseDbUrl(const std::string& url);
 
 enum class AddOutcome { kAdded, kSameSpec, kSameData };
 struct AddResult {
@@ -37,12 +42,13 @@ struct FailedJob {
   std::string serial, lot, plan, data, error, time_utc;
 };
 
-class SqliteDb;
+class Database;
 
 class Registry {
  public:
   // create: make the database when the file does not exist (add); else a
-  // missing file is refused (list, history, lot).
+  // missing file is refused (list, history, lot). A PostgreSQL database
+  // must exist on its server; its tables are made when missing.
   Registry(const std::string& url, bool create);
   ~Registry();
 
@@ -69,7 +75,7 @@ class Registry {
 
  private:
   void Migrate();
-  std::unique_ptr<SqliteDb> db_;
+  std::unique_ptr<Database> db_;
 };
 
 }  // namespace gyrocal::fleet

@@ -13,7 +13,7 @@ GYROCAL_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox chromium python3-jsonschema python3-yaml time
   pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-pandas python3-matplotlib
-  libsqlite3-dev python3-dask python3-distributed
+  libsqlite3-dev libpqxx-dev postgresql python3-dask python3-distributed
 )
 
 gyrocal_install() {

@@ -90,7 +90,9 @@ else()
 endif()
 add_test(NAME Fleet.Commands COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
          ${PROJECT_SOURCE_DIR}/tests/fleet/test_fleet_commands.py)
-set_tests_properties(Fleet.Commands PROPERTIES TIMEOUT 300 ENVIRONMENT
+add_test(NAME Fleet.PostgreSQL COMMAND /usr/bin/python3 -m pytest -q -rs -p no:cacheprovider
+         ${PROJECT_SOURCE_DIR}/tests/fleet/test_fleet_postgresql.py)
+set_tests_properties(Fleet.Commands Fleet.PostgreSQL PROPERTIES TIMEOUT 300 ENVIRONMENT
   "GYROCAL_BINARY=$<TARGET_FILE:gyrocal>;GYROCAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 # The tests that run the program need it built first.
 if(NOT GYROCAL_ONE_TEST_BINARY)

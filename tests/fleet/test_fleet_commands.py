@@ -148,8 +148,8 @@ def test_bad_input_exits_2_and_writes_nothing(lot, tmp_path):
     assert not db.exists()
     r = run("fleet", "add", "--db", db, NOMINAL, check=False)
     assert r.returncode == 2 and "no provenance" in r.stderr and not db.exists()
-    r = run("fleet", "add", "--db", "postgresql://lab/fleet", lot[0], check=False)
-    assert r.returncode == 2 and "PostgreSQL registry is not implemented" in r.stderr
+    r = run("fleet", "add", "--db", "mysql://lab/fleet", lot[0], check=False)
+    assert r.returncode == 2 and "unknown database URL" in r.stderr
     r = run("fleet", "list", "--db", tmp_path / "missing.db", check=False)
     assert r.returncode == 2 and "no such fleet database" in r.stderr
     # A unit belongs to one lot.
