@@ -1,4 +1,4 @@
-// gyrocal fleet lot --db D --lot L --limits LIMITS [--format table|json]
+// gyrocal fleet lot --db D --lot L --limits LIMITS [--rule every-unit|variables] [--aql PCT] [--format table|json]
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -38,6 +38,9 @@ void PrintTable(const fleet::LotReport& r) {
                 Num(c.n > 1 ? std::optional<double>(c.sd) : std::nullopt).c_str(), Num(c.cp).c_str(),
                 Num(c.cpk).c_str(), ci.c_str(), Serials(p.outside).c_str(),
                 Serials(p.inconclusive).c_str(), Serials(p.outliers).c_str());
+    if (r.options.rule == fleet::LotRule::kVariables)
+      std::printf("  variables plan: k %s, Q_U %s, Q_L %s: %s\n", Num(p.plan_k).c_str(), Num(p.q_upper).c_str(),
+                  Num(p.q_lower).c_str(), VerdictName(p.plan_verdict));
   }
   std::printf("rule: %s\nlot verdict: %s\n", r.rule.c_str(), VerdictName(r.verdict));
 }
@@ -46,19 +49,27 @@ void PrintTable(const fleet::LotReport& r) {
 
 int RunFleetLot(int argc, char** argv) {
   po::options_description desc("options");
-  std::string db, lot, limits_path, format = "table";
+  std::string db, lot, limits_path, format = "table", rule = "every-unit";
+  fleet::LotRuleOptions options;
+  double aql_pct = 100 * options.aql;
   desc.add_options()
       ("db", po::value(&db)->required(), "the registry: sqlite:PATH")
       ("lot", po::value(&lot)->required(), "the lot")
       ("limits", po::value(&limits_path)->required(), "procurement limits (gyrocal_limits: 1)")
+      ("rule", po::value(&rule), "the lot's acceptance: every-unit (each unit PASS) or variables (a Z1.9-like plan)")
+      ("aql", po::value(&aql_pct), "the variables plan's AQL, percent nonconforming (default 1)")
       ("format", po::value(&format), "table or json");
   po::variables_map vm;
-  if (!ParseOptions(argc, argv, "gyrocal fleet lot --db D --lot L --limits LIMITS [--format table|json]", desc, &vm))
+  if (!ParseOptions(argc, argv, "gyrocal fleet lot --db D --lot L --limits LIMITS [--rule every-unit|variables] [--aql PCT] [--format table|json]", desc, &vm))
     return 0;
   if (format != "table" && format != "json") throw po::invalid_option_value("--format " + format);
+  if (rule != "every-unit" && rule != "variables") throw po::invalid_option_value("--rule " + rule);
+  if (!(aql_pct > 0 && aql_pct < 50)) throw po::invalid_option_value("--aql (a percentage in (0, 50))");
+  options.rule = rule == "variables" ? fleet::LotRule::kVariables : fleet::LotRule::kEveryUnit;
+  options.aql = aql_pct / 100;
   const Limits limits = ReadLimits(limits_path);
   fleet::Registry registry(db, false);
-  const fleet::LotReport r = fleet::EvaluateLot(&registry, lot, limits, Sha256OfFile(limits_path), NowUtc());
+  const fleet::LotReport r = fleet::EvaluateLot(&registry, lot, limits, options, Sha256OfFile(limits_path), NowUtc());
   if (format == "json") std::cout << fleet::LotToJson(r).dump(2) << "\n";
   else PrintTable(r);
   return ExitCodeOf(r.verdict);

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -96,15 +97,41 @@ void AddUnitResults(const LotUnit& unit, const Acceptance& a, const std::vector<
   }
 }
 
+// The variables plan on one quantity: Q against k on each finite side.
+void ApplyVariablesPlan(const LotRuleOptions& o, LotParameter* p) {
+  const Capability& c = p->capability;
+  p->plan_k = VariablesPlanK(c.n, o.aql, o.producer_risk);
+  if (!p->plan_k) {
+    p->plan_verdict = Verdict::kInconclusive;
+    return;
+  }
+  const double sd = c.sd > 0 ? c.sd : 0.0;
+  if (std::isfinite(p->hi)) p->q_upper = sd > 0 ? (p->hi - c.mean) / sd : (c.mean <= p->hi ? INFINITY : -INFINITY);
+  if (std::isfinite(p->lo)) p->q_lower = sd > 0 ? (c.mean - p->lo) / sd : (c.mean >= p->lo ? INFINITY : -INFINITY);
+  const bool short_u = p->q_upper && *p->q_upper < *p->plan_k, short_l = p->q_lower && *p->q_lower < *p->plan_k;
+  p->plan_verdict = short_u || short_l ? Verdict::kFail : Verdict::kPass;
+}
+
+std::string RuleText(const Limits& limits, const LotRuleOptions& o) {
+  const std::string units = std::string("each unit's latest calibration judged against the limits (") +
+                            DecisionRuleName(limits.rule) + ", k = " + MessageNumber(limits.coverage_k) + ")";
+  if (o.rule == LotRule::kEveryUnit)
+    return "every unit PASS: " + units + "; the lot PASSes when every unit PASSes, FAILs when any FAILs, else INCONCLUSIVE";
+  return "variables plan in the manner of ANSI/ASQ Z1.9 (sd method, AQL " + MessageNumber(100 * o.aql) +
+         "%, producer's risk " + MessageNumber(100 * o.producer_risk) +
+         "%, k by Wallis's approximation for each quantity's n): a quantity is accepted when (USL - mean)/sd and "
+         "(mean - LSL)/sd are at least k; the lot PASSes when every quantity is accepted, FAILs when one is not, "
+         "INCONCLUSIVE when one has fewer than 3 units; " + units + " for the record";
+}
+
 }  // namespace
 
-LotReport EvaluateLot(Registry* registry, const std::string& lot, const Limits& limits,
+LotReport EvaluateLot(Registry* registry, const std::string& lot, const Limits& limits, const LotRuleOptions& rule,
                       const std::string& limits_sha256, const std::string& now_utc) {
   LotReport rep;
   rep.lot = lot;
-  rep.rule = std::string("every unit PASS: each unit's latest calibration judged against the limits (") +
-             DecisionRuleName(limits.rule) + ", k = " + MessageNumber(limits.coverage_k) +
-             "); the lot PASSes when every unit PASSes, FAILs when any FAILs, else INCONCLUSIVE";
+  rep.options = rule;
+  rep.rule = RuleText(limits, rule);
   const std::vector<CalibrationRow> latest = registry->LatestOfLot(lot);
   if (latest.empty()) throw Error("lot " + QuotedField(lot) + " has no calibrations in the registry");
   std::vector<Column> columns;
@@ -118,11 +145,15 @@ LotReport EvaluateLot(Registry* registry, const std::string& lot, const Limits& 
     rep.units.push_back(u);
   }
   rep.n = static_cast<int>(rep.units.size());
+  Verdict plan = Verdict::kPass;
   for (Column& c : columns) {
     c.out.capability = CapabilityOf(c.values, c.out.lo, c.out.hi);
     for (size_t i : Outliers(c.values)) c.out.outliers.push_back(c.serials[i]);
+    ApplyVariablesPlan(rule, &c.out);
+    plan = Worst(plan, c.out.plan_verdict);
     rep.parameters.push_back(std::move(c.out));
   }
+  if (rule.rule == LotRule::kVariables) rep.verdict = plan;
   // Recorded once every unit is judged: limits that fail halfway record nothing.
   for (const LotUnit& u : rep.units)
     registry->RecordAcceptance(u.calibration_id, limits_sha256, DecisionRuleName(limits.rule), limits.coverage_k,
@@ -146,6 +177,9 @@ nlohmann::ordered_json LotToJson(const LotReport& rep) {
   j["n"] = rep.n;
   j["verdict"] = VerdictName(rep.verdict);
   j["rule"] = rep.rule;
+  if (rep.options.rule == LotRule::kVariables)
+    j["plan"] = {{"kind", "variables"}, {"aql", rep.options.aql}, {"producer_risk", rep.options.producer_risk},
+                 {"k_method", "Wallis: Phi((z_AQL - k) / sqrt(1/n + k^2/(2n))) = 1 - producer_risk"}};
   j["cpk_interval"] = "Bissell (1990): Cpk +/- 1.96 sqrt(1/(9n) + Cpk^2/(2(n-1)))";
   j["outlier_rule"] = "more than 4 sd from the mean of the other units (leave-one-out)";
   j["parameters"] = nlohmann::ordered_json::array();
@@ -167,6 +201,15 @@ nlohmann::ordered_json LotToJson(const LotReport& rep) {
     e["inconclusive"] = p.inconclusive;
     e["outliers"] = p.outliers;
     e["not_measured"] = p.not_measured;
+    if (rep.options.rule == LotRule::kVariables) {
+      const auto index = [](const std::optional<double>& q) {
+        return q && std::isfinite(*q) ? nlohmann::ordered_json(*q) : nlohmann::ordered_json(nullptr);
+      };
+      e["k"] = Optional(p.plan_k);
+      e["q_upper"] = index(p.q_upper);
+      e["q_lower"] = index(p.q_lower);
+      e["plan_verdict"] = VerdictName(p.plan_verdict);
+    }
     j["parameters"].push_back(e);
   }
   j["units"] = nlohmann::ordered_json::array();

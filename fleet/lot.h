@@ -14,6 +14,16 @@
 
 namespace gyrocal::fleet {
 
+// How a lot is accepted: every unit PASS (each at its latest calibration,
+// by the limits' rule), or the variables plan of statistics.h
+// (VariablesPlanK) on each judged quantity at the stated AQL.
+enum class LotRule { kEveryUnit, kVariables };
+struct LotRuleOptions {
+  LotRule rule = LotRule::kEveryUnit;
+  double aql = 0.01;  // a fraction nonconforming
+  double producer_risk = 0.05;
+};
+
 struct LotParameter {
   std::string name, unit, limit_text;
   double lo = 0, hi = 0;
@@ -22,6 +32,10 @@ struct LotParameter {
   std::vector<std::string> inconclusive; // ... is INCONCLUSIVE
   std::vector<std::string> outliers;     // more than 4 sd from the others
   std::vector<std::string> not_measured; // undetermined or held (--fix): not in the statistics
+  // The variables plan: k for this quantity's n, the quality indices, and
+  // its verdict (INCONCLUSIVE when fewer than 3 units measured it).
+  std::optional<double> plan_k, q_upper, q_lower;
+  Verdict plan_verdict = Verdict::kPass;
 };
 
 struct LotUnit {
@@ -32,6 +46,7 @@ struct LotUnit {
 
 struct LotReport {
   std::string lot, rule;
+  LotRuleOptions options;
   int n = 0;
   Verdict verdict = Verdict::kPass;
   std::vector<LotParameter> parameters;  // one per quantity the limits judge
@@ -43,7 +58,10 @@ struct LotReport {
 // in the registry. The lot's rule: PASS when every unit PASSes, FAIL when
 // any FAILs, else INCONCLUSIVE. Throws Error for an empty lot or limits
 // that do not fit its specs (nothing recorded then).
-LotReport EvaluateLot(Registry* registry, const std::string& lot, const Limits& limits,
+// With the variables plan the lot's verdict is the plan's: FAIL when a
+// quantity's index falls short of k, INCONCLUSIVE when one lacks 3 units,
+// else PASS; the units' verdicts are still given and recorded.
+LotReport EvaluateLot(Registry* registry, const std::string& lot, const Limits& limits, const LotRuleOptions& rule,
                       const std::string& limits_sha256, const std::string& now_utc);
 nlohmann::ordered_json LotToJson(const LotReport& report);
 

@@ -1,5 +1,7 @@
 #include "fleet/statistics.h"
 
+#include <boost/math/distributions/normal.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -49,6 +51,25 @@ std::vector<size_t> Outliers(const std::vector<double>& x, double k) {
     if (sd > 0 && std::abs(x[i] - mean) > k * sd) out.push_back(i);
   }
   return out;
+}
+
+namespace {
+double UpperQuantile(double p) { return boost::math::quantile(boost::math::complement(boost::math::normal(), p)); }
+}  // namespace
+
+std::optional<double> VariablesPlanK(int n, double aql, double producer_risk) {
+  if (n < 3 || !(aql > 0 && aql < 0.5) || !(producer_risk > 0 && producer_risk < 0.5)) return std::nullopt;
+  // (z_p - k)^2 = z_a^2 (1/n + k^2/(2n)) with k < z_p: the smaller root.
+  const double zp = UpperQuantile(aql), za = UpperQuantile(producer_risk);
+  const double a = 1 - za * za / (2.0 * n), b = -2 * zp, c = zp * zp - za * za / n;
+  const double disc = b * b - 4 * a * c;
+  if (!(a > 0) || disc < 0) return std::nullopt;
+  return (-b - std::sqrt(disc)) / (2 * a);
+}
+
+double VariablesAcceptanceProbability(int n, double k, double p) {
+  const double zp = UpperQuantile(p);
+  return boost::math::cdf(boost::math::normal(), (zp - k) / std::sqrt(1.0 / n + k * k / (2.0 * n)));
 }
 
 double Drift::Predicted(int64_t day) const {

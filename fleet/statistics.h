@@ -30,6 +30,19 @@ Capability CapabilityOf(const std::vector<double>& x, double lo, double hi);
 // than (n - 1) / sqrt(n) sd out, under 4 for n < 18). Needs n >= 4.
 std::vector<size_t> Outliers(const std::vector<double>& x, double k = 4.0);
 
+// A variables sampling plan in the manner of ANSI/ASQ Z1.9 (variability
+// unknown, the standard-deviation method, single specification limits
+// judged each): a quantity is accepted when each finite side's quality index,
+// Q_U = (USL - mean) / sd and Q_L = (mean - LSL) / sd, is at least k. k is
+// chosen for the lot's n and the AQL (a fraction nonconforming) so that a
+// lot at the AQL is accepted with probability 1 - producer_risk, by Wallis's
+// normal approximation to mean + k sd:
+//   P_accept(p) = Phi((z_p - k) / sqrt(1/n + k^2 / (2n))),  z_p = Phi^-1(1 - p).
+// Not Z1.9's tables (those are matched to Z1.4's code letters and
+// switching rules). None for n < 3 or an AQL outside (0, 0.5).
+std::optional<double> VariablesPlanK(int n, double aql, double producer_risk = 0.05);
+double VariablesAcceptanceProbability(int n, double k, double p);
+
 struct DriftPoint {
   int64_t day = 0;  // days since 1970-01-01
   double value = 0, sigma = 0;

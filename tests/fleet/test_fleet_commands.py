@@ -289,3 +289,27 @@ def test_a_triad_and_an_imu_register_their_keys(tmp_path):
                              "JOIN units u ON u.id = c.unit_id WHERE u.serial = 'I1'"))
         acc = yaml.safe_load(open(tmp_path / "i.yaml"))["accelerometer"]["axes"]["y"]["parameters"]["bias_m_s2"]
         assert imu["acc.y.bias_m_s2"] == acc["value"]
+
+
+def test_the_variables_plan_states_k_and_judges_the_quality_indices(lot, tmp_path):
+    from statistics import NormalDist
+    db = "sqlite:%s" % (tmp_path / "f.db")
+    run("fleet", "add", "--db", db, "--lot", "A", *lot)
+    # k for n 8, AQL 2.5%, producer's risk 5%, by hand (Python's NormalDist).
+    zp, za, n = NormalDist().inv_cdf(1 - 0.025), NormalDist().inv_cdf(0.95), 8
+    a, c = 1 - za * za / (2 * n), zp * zp - za * za / n
+    k = (2 * zp - math.sqrt(4 * zp * zp - 4 * a * c)) / (2 * a)
+    for bias_max, verdict in ((15, "PASS"), (8, "FAIL")):
+        r = run("fleet", "lot", "--db", db, "--lot", "A", "--limits", limits_file(tmp_path, bias_max), "--rule",
+                "variables", "--aql", "2.5", "--format", "json", check=False)
+        j = json.loads(r.stdout)
+        assert j["plan"]["aql"] == 0.025 and j["verdict"] == verdict and r.returncode == (0 if verdict == "PASS" else 1)
+        bias = next(p for p in j["parameters"] if p["name"] == "bias_deg_h")
+        values = [value_sigma(s, "bias_deg_h")[0] for s in lot]
+        mean, sd = by_hand(values, -bias_max, bias_max)[:2]
+        assert bias["k"] == pytest.approx(k, rel=1e-9)
+        assert bias["q_upper"] == pytest.approx((bias_max - mean) / sd, rel=1e-12)
+        assert bias["q_lower"] == pytest.approx((mean + bias_max) / sd, rel=1e-12)
+        assert bias["plan_verdict"] == ("PASS" if (bias_max - mean) / sd >= k else "FAIL") == verdict
+    r = run("fleet", "lot", "--db", db, "--lot", "A", "--limits", limits_file(tmp_path, 15), "--rule", "z19", check=False)
+    assert r.returncode == 2 and "--rule z19" in r.stderr

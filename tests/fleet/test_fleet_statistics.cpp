@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "calib/rng.h"
 #include "fleet/spec_record.h"
 #include "fleet/statistics.h"
 
@@ -79,6 +80,32 @@ TEST(FleetStatistics, RecalibrationDayWhereTheBandReachesTheLimit) {
   // Already at the limit: due on the last date; drifting away: none.
   EXPECT_EQ(*RecalibrationDay(*d, -5, -0.0, 2), 365);
   EXPECT_FALSE(RecalibrationDay(*d, -5, 1e6, 2));
+}
+
+TEST(FleetStatistics, VariablesPlanKByHandAndByMonteCarlo) {
+  // n 12, AQL 1%, producer's risk 5%: z_p 2.326348, z_a 1.644854, the
+  // smaller root of (1 - z_a^2/24) k^2 - 2 z_p k + z_p^2 - z_a^2/12 = 0.
+  const double zp = 2.3263478740408408, za = 1.6448536269514722;
+  const double a = 1 - za * za / 24, c = zp * zp - za * za / 12;
+  const double want = (2 * zp - std::sqrt(4 * zp * zp - 4 * a * c)) / (2 * a);
+  const auto k = VariablesPlanK(12, 0.01);
+  ASSERT_TRUE(k);
+  EXPECT_NEAR(*k, want, 1e-12);
+  EXPECT_NEAR(*k, 1.607, 5e-3);
+  EXPECT_NEAR(VariablesAcceptanceProbability(12, *k, 0.01), 0.95, 1e-12);
+  // Lots of 12 from a process 1% beyond its USL: about 95% accepted.
+  Rng rng(11);
+  int accepted = 0;
+  const int lots = 20000;
+  for (int l = 0; l < lots; ++l) {
+    std::vector<double> x(12);
+    for (double& v : x) v = rng.Normal();
+    const Capability cap = CapabilityOf(x, -INFINITY, zp);
+    accepted += (zp - cap.mean) / cap.sd >= *k;
+  }
+  EXPECT_NEAR(static_cast<double>(accepted) / lots, 0.95, 0.012);
+  EXPECT_FALSE(VariablesPlanK(2, 0.01));
+  EXPECT_FALSE(VariablesPlanK(12, 0.0));
 }
 
 TEST(FleetStatistics, IsoDates) {
