@@ -41,3 +41,7 @@ target_compile_definitions(gyrocal_triad_honesty PRIVATE GYROCAL_SOURCE_DIR="${P
 # also writes one session for the demo.
 add_executable(gyrocal_imu_honesty imu_honesty.cpp)
 target_link_libraries(gyrocal_imu_honesty PRIVATE gyrocal::estimators gyrocal::io gyrocal_warnings)
+
+# The fleet statistics' interval coverage by Monte Carlo (docs/fleet.md).
+add_executable(gyrocal_fleet_coverage fleet_coverage.cpp)
+target_link_libraries(gyrocal_fleet_coverage PRIVATE gyrocal::fleet gyrocal_warnings)

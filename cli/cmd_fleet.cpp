@@ -75,12 +75,13 @@ int RunFleet(int argc, char** argv) {
     int (*run)(int, char**);
   };
   static const Sub kSubs[] = {{"add", RunFleetAdd}, {"list", RunFleetList}, {"history", RunFleetHistory},
-                              {"lot", RunFleetLot}, {"add-failure", RunFleetAddFailure}};
+                              {"lot", RunFleetLot}, {"chart", RunFleetChart}, {"calibrate", RunFleetCalibrate},
+                              {"add-failure", RunFleetAddFailure}};
   if (argc >= 2)
     for (const Sub& s : kSubs)
       if (!std::strcmp(argv[1], s.name)) return s.run(argc - 1, argv + 1);
   std::fprintf(argc >= 2 && !std::strcmp(argv[1], "--help") ? stdout : stderr,
-               "usage: gyrocal fleet add|list|history|lot [options]   (gyrocal fleet <command> --help)\n");
+               "usage: gyrocal fleet add|list|history|lot|chart|calibrate [options]   (gyrocal fleet <command> --help)\n");
   return argc >= 2 && !std::strcmp(argv[1], "--help") ? 0 : 2;
 }
 

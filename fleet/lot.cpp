@@ -7,7 +7,13 @@
 #include <cstdlib>
 #include <map>
 
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <thread>
+
 #include "calib/error.h"
+#include "calib/parallel.h"
 #include "calib/triad.h"
 #include "io/spec_io.h"
 #include "io/triad_spec_io.h"
@@ -39,15 +45,46 @@ class SpecScratch {
   std::string path_;
 };
 
-Acceptance JudgeBytes(const std::string& bytes, const Limits& limits, const std::string& serial) {
-  SpecScratch scratch(bytes);
+// A registered spec judged: a gyro's read in memory (its version was
+// checked when it was added), a triad's or an IMU's through a scratch file.
+Acceptance JudgeBytes(const std::string& bytes, const std::string& sensor, const Limits& limits,
+                      const std::string& serial) {
   try {
-    if (IsTriadSpecFile(scratch.path())) return JudgeTriad(ReadTriadSpec(scratch.path()), limits);
-    return Judge(ReadSpec(scratch.path()), limits);
+    if (sensor == "gyro") return Judge(SpecFromYaml(YAML::Load(bytes), "registered spec of " + serial), limits);
+    SpecScratch scratch(bytes);
+    return JudgeTriad(ReadTriadSpec(scratch.path()), limits);
   } catch (const Error& e) {
     if (e.file() == limits.path) throw;  // the limits' own problem: it names its line
     throw Error("the registered spec of unit " + QuotedField(serial) + ": " + e.problem());
+  } catch (const YAML::Exception& e) {
+    throw Error("the registered spec of unit " + QuotedField(serial) + ": " + e.what());
   }
+}
+
+// Each calibration's acceptance, judged on all cores a chunk at a time
+// (the database read in order, the specs parsed in parallel).
+std::vector<Acceptance> JudgeAll(const Registry& registry, const std::vector<CalibrationRow>& rows,
+                                 const Limits& limits) {
+  constexpr size_t kChunk = 256;
+  const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<Acceptance> out(rows.size());
+  for (size_t start = 0; start < rows.size(); start += kChunk) {
+    const size_t n = std::min(kChunk, rows.size() - start);
+    std::vector<std::string> bytes(n);
+    for (size_t i = 0; i < n; ++i) bytes[i] = registry.SpecBytes(rows[start + i].id);
+    std::vector<std::string> errors(n);
+    RunTasks(n, threads, [&](size_t i) {
+      const CalibrationRow& c = rows[start + i];
+      try {
+        out[start + i] = JudgeBytes(bytes[i], c.sensor, limits, c.serial);
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
+      }
+    });
+    for (size_t i = 0; i < n; ++i)
+      if (!errors[i].empty()) throw Error(errors[i]);  // the first unit's in order, whatever the threads did
+  }
+  return out;
 }
 
 Verdict Worst(Verdict a, Verdict b) {
@@ -136,9 +173,11 @@ LotReport EvaluateLot(Registry* registry, const std::string& lot, const Limits& 
   if (latest.empty()) throw Error("lot " + QuotedField(lot) + " has no calibrations in the registry");
   std::vector<Column> columns;
   std::map<std::string, size_t> index;
-  for (const CalibrationRow& c : latest) {
+  const std::vector<Acceptance> judged = JudgeAll(*registry, latest, limits);
+  for (size_t k = 0; k < latest.size(); ++k) {
+    const CalibrationRow& c = latest[k];
+    const Acceptance& a = judged[k];
     LotUnit u{c.serial, c.test_date, c.id, Verdict::kPass};
-    const Acceptance a = JudgeBytes(registry->SpecBytes(c.id), limits, c.serial);
     u.verdict = a.overall;
     rep.verdict = Worst(rep.verdict, u.verdict);
     AddUnitResults(u, a, registry->Parameters(c.id), &columns, &index);
@@ -155,9 +194,11 @@ LotReport EvaluateLot(Registry* registry, const std::string& lot, const Limits& 
   }
   if (rule.rule == LotRule::kVariables) rep.verdict = plan;
   // Recorded once every unit is judged: limits that fail halfway record nothing.
+  std::vector<Registry::AcceptanceRecord> records;
   for (const LotUnit& u : rep.units)
-    registry->RecordAcceptance(u.calibration_id, limits_sha256, DecisionRuleName(limits.rule), limits.coverage_k,
-                               VerdictName(u.verdict), now_utc);
+    records.push_back({u.calibration_id, limits_sha256, DecisionRuleName(limits.rule), limits.coverage_k,
+                       VerdictName(u.verdict), now_utc});
+  registry->RecordAcceptances(records);
   return rep;
 }
 

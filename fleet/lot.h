@@ -94,6 +94,17 @@ struct UnitHistory {
 UnitHistory HistoryOf(const Registry& registry, const std::string& serial, const Limits* limits);
 nlohmann::ordered_json HistoryToJson(const UnitHistory& history);
 
+// One parameter's control charts over the registry's calibrations (of a
+// lot, or all), in test-date order: the measured values (value or
+// not_significant) only. Throws Error when fewer than two are measured.
+struct ParameterChart {
+  std::string name, unit, lot;
+  std::vector<Registry::ParameterPoint> points;
+  ControlChart chart;
+};
+ParameterChart ChartOfParameter(const Registry& registry, const std::string& name, const std::string& lot);
+nlohmann::ordered_json ChartToJson(const ParameterChart& chart);
+
 // The limit that judges a parameter: its own key, or all.<key> for a
 // triad's x.<key>.
 std::optional<Limit> LimitOfParameter(const Limits& limits, const std::string& name);

@@ -243,20 +243,32 @@ std::vector<ParameterRow> Registry::Parameters(int64_t calibration_id) const {
   return out;
 }
 
+std::vector<Registry::ParameterPoint> Registry::ParameterSeries(const std::string& name, const std::string& lot) const {
+  std::vector<ParameterPoint> out;
+  const auto real = [](const Value& v) { return IsNull(v) ? std::nullopt : std::optional<double>(RealOf(v)); };
+  for (const Row& r : db_->Query("SELECT u.serial, c.test_date, c.id, p.value, p.sigma, p.state, p.unit FROM parameters p "
+                                 "JOIN calibrations c ON c.id = p.calibration_id JOIN units u ON u.id = c.unit_id "
+                                 "WHERE p.name = ? AND (? = '' OR u.lot = ?) ORDER BY c.test_date, c.id",
+                                 {name, lot, lot}))
+    out.push_back({TextOf(r[0]), TextOf(r[1]), IntOf(r[2]),
+                   {name, real(r[3]), real(r[4]), ParseParamState(TextOf(r[5])), TextOf(r[6])}});
+  return out;
+}
+
 std::string Registry::SpecBytes(int64_t calibration_id) const {
   const auto rows = db_->Query("SELECT spec FROM calibrations WHERE id = ?", {calibration_id});
   if (rows.empty()) throw Error(db_->name(), 0, "no calibration #" + std::to_string(calibration_id));
   return db_->BytesOf(rows[0][0]);
 }
 
-void Registry::RecordAcceptance(int64_t calibration_id, const std::string& limits_sha256, const std::string& rule,
-                                double coverage_k, const std::string& verdict, const std::string& judged_utc) {
+void Registry::RecordAcceptances(const std::vector<AcceptanceRecord>& records) {
   WriteTransaction tx(*db_);
-  db_->Query("INSERT INTO acceptance (calibration_id, limits_sha256, rule, coverage_k, verdict, judged_utc) "
+  for (const AcceptanceRecord& a : records)
+    db_->Query("INSERT INTO acceptance (calibration_id, limits_sha256, rule, coverage_k, verdict, judged_utc) "
              "VALUES (?, ?, ?, ?, ?, ?) ON CONFLICT (calibration_id, limits_sha256) DO UPDATE SET "
              "rule = excluded.rule, coverage_k = excluded.coverage_k, verdict = excluded.verdict, "
              "judged_utc = excluded.judged_utc",
-             {calibration_id, limits_sha256, rule, coverage_k, verdict, judged_utc});
+               {a.calibration_id, a.limits_sha256, a.rule, a.coverage_k, a.verdict, a.judged_utc});
   tx.Commit();
 }
 

@@ -67,11 +67,24 @@ class Registry {
   // Each unit's latest calibration in the lot.
   std::vector<CalibrationRow> LatestOfLot(const std::string& lot) const;
   std::vector<ParameterRow> Parameters(int64_t calibration_id) const;
+  // One parameter across every calibration (of a lot, or all: empty), by
+  // test date then id.
+  struct ParameterPoint {
+    std::string serial, test_date;
+    int64_t calibration_id = 0;
+    ParameterRow parameter;
+  };
+  std::vector<ParameterPoint> ParameterSeries(const std::string& name, const std::string& lot) const;
   std::string SpecBytes(int64_t calibration_id) const;
-  // An acceptance result of a calibration against a limits file (by its
-  // SHA-256), replaced when judged again.
-  void RecordAcceptance(int64_t calibration_id, const std::string& limits_sha256, const std::string& rule,
-                        double coverage_k, const std::string& verdict, const std::string& judged_utc);
+  // Acceptance results of calibrations against a limits file (by its
+  // SHA-256), each replaced when judged again; all in one transaction.
+  struct AcceptanceRecord {
+    int64_t calibration_id = 0;
+    std::string limits_sha256, rule;
+    double coverage_k = 2;
+    std::string verdict, judged_utc;
+  };
+  void RecordAcceptances(const std::vector<AcceptanceRecord>& records);
 
  private:
   void Migrate();

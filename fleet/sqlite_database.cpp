@@ -44,8 +44,11 @@ class SqliteDatabase : public Database {
     sqlite3_busy_timeout(db_, kBusyTimeout_ms);
     Script("PRAGMA foreign_keys = ON");
     // WAL: readers do not block the writer; a commit is one append. The
-    // mode is kept in the file.
+    // mode is kept in the file. synchronous = NORMAL: a commit is not
+    // flushed to the disk by itself, so a power cut can lose the last ones,
+    // whole; a killed process loses none (SQLite's WAL guarantees).
     Query("PRAGMA journal_mode = WAL", {});
+    Script("PRAGMA synchronous = NORMAL");
   }
   ~SqliteDatabase() override { sqlite3_close(db_); }
 

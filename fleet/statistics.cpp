@@ -72,6 +72,32 @@ double VariablesAcceptanceProbability(int n, double k, double p) {
   return boost::math::cdf(boost::math::normal(), (zp - k) / std::sqrt(1.0 / n + k * k / (2.0 * n)));
 }
 
+std::optional<ControlChart> ChartOf(const std::vector<double>& x, double lambda, double L) {
+  if (x.size() < 2) return std::nullopt;
+  ControlChart c;
+  c.lambda = lambda, c.L = L;
+  double sum = 0, mr = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    sum += x[i];
+    if (i > 0) mr += std::abs(x[i] - x[i - 1]);
+  }
+  constexpr double kD2 = 1.128;  // E|x1 - x2| / sigma for two normal values
+  c.center = sum / x.size();
+  c.sigma = mr / (x.size() - 1) / kD2;
+  double z = c.center, decay = 1;
+  for (size_t i = 0; i < x.size(); ++i) {
+    z = lambda * x[i] + (1 - lambda) * z;
+    decay *= (1 - lambda) * (1 - lambda);
+    const double half = L * c.sigma * std::sqrt(lambda / (2 - lambda) * (1 - decay));
+    c.ewma.push_back(z);
+    c.ewma_lo.push_back(c.center - half);
+    c.ewma_hi.push_back(c.center + half);
+    if (x[i] < c.ShewhartLo() || x[i] > c.ShewhartHi()) c.shewhart_outside.push_back(i);
+    if (z < c.center - half || z > c.center + half) c.ewma_outside.push_back(i);
+  }
+  return c;
+}
+
 double Drift::Predicted(int64_t day) const {
   return value_at_last + rate_per_year * (day - last_day) / kDaysPerYear;
 }

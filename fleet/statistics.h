@@ -43,6 +43,22 @@ std::vector<size_t> Outliers(const std::vector<double>& x, double k = 4.0);
 std::optional<double> VariablesPlanK(int n, double aql, double producer_risk = 0.05);
 double VariablesAcceptanceProbability(int n, double k, double p);
 
+// Control charts of a measurement process (NIST/SEMATECH e-Handbook
+// 6.3.2): values in time order, their center the mean and their sigma
+// the mean moving range over d2 = 1.128. The Shewhart individuals chart's
+// limits are center +/- 3 sigma; the EWMA z_i = lambda x_i + (1 - lambda)
+// z_(i-1), z_0 = center, has the limits center +/- L sigma
+// sqrt(lambda / (2 - lambda) (1 - (1 - lambda)^(2i))). Needs n >= 2.
+struct ControlChart {
+  double center = 0, sigma = 0;
+  double lambda = 0.2, L = 3;
+  std::vector<double> ewma, ewma_lo, ewma_hi;
+  std::vector<size_t> shewhart_outside, ewma_outside;  // indices of the points beyond the limits
+  double ShewhartLo() const { return center - 3 * sigma; }
+  double ShewhartHi() const { return center + 3 * sigma; }
+};
+std::optional<ControlChart> ChartOf(const std::vector<double>& x, double lambda = 0.2, double L = 3);
+
 struct DriftPoint {
   int64_t day = 0;  // days since 1970-01-01
   double value = 0, sigma = 0;

@@ -313,3 +313,28 @@ def test_the_variables_plan_states_k_and_judges_the_quality_indices(lot, tmp_pat
         assert bias["plan_verdict"] == ("PASS" if (bias_max - mean) / sd >= k else "FAIL") == verdict
     r = run("fleet", "lot", "--db", db, "--lot", "A", "--limits", limits_file(tmp_path, 15), "--rule", "z19", check=False)
     assert r.returncode == 2 and "--rule z19" in r.stderr
+
+
+def test_the_control_charts_name_a_shift(lot, tmp_path):
+    # The lot in test-date order, then a unit with its bias 25 deg/h off.
+    late = simulate_unit(tmp_path, "Z9", 31.0, 2000, 9, "2025-04-01")
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, "--lot", "A", *lot, late)
+    r = run("fleet", "chart", "--db", db, "--parameter", "bias_deg_h", "--lot", "A", "--format", "json")
+    j = json.loads(r.stdout)
+    values = [value_sigma(s, "bias_deg_h")[0] for s in lot + [late]]  # the dates are in this order
+    mr = sum(abs(b - a) for a, b in zip(values, values[1:])) / (len(values) - 1)
+    assert j["n"] == 9 and j["center"] == pytest.approx(sum(values) / 9, rel=1e-12)
+    assert j["sigma"] == pytest.approx(mr / 1.128, rel=1e-12)
+    assert [p["serial"] for p in j["shewhart"]["outside"]] == ["Z9"]
+    z = j["center"]
+    for p, v in zip(j["points"], values):
+        z = 0.2 * v + 0.8 * z
+        assert p["ewma"] == pytest.approx(z, rel=1e-12)
+    page = tmp_path / "chart.html"
+    table = run("fleet", "chart", "--db", db, "--parameter", "bias_deg_h", "--out", page).stdout
+    assert "outside the Shewhart limits: Z9 2025-04-01" in table
+    html = page.read_text()
+    assert html.count("<svg") == 2 and "Shewhart: Z9 2025-04-01" in html
+    r = run("fleet", "chart", "--db", db, "--parameter", "no_such_key", "--out", tmp_path / "x.html", check=False)
+    assert r.returncode == 2 and "no_such_key" in r.stderr and not (tmp_path / "x.html").exists()

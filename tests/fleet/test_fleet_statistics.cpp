@@ -108,6 +108,27 @@ TEST(FleetStatistics, VariablesPlanKByHandAndByMonteCarlo) {
   EXPECT_FALSE(VariablesPlanK(12, 0.0));
 }
 
+TEST(FleetStatistics, ControlChartsByHand) {
+  // 1 2 3 2 1: mean 1.8, mean moving range 1, sigma 1 / 1.128.
+  const auto c = ChartOf({1, 2, 3, 2, 1});
+  ASSERT_TRUE(c);
+  const double sigma = 1 / 1.128;
+  EXPECT_DOUBLE_EQ(c->center, 1.8);
+  EXPECT_DOUBLE_EQ(c->sigma, sigma);
+  EXPECT_DOUBLE_EQ(c->ShewhartHi(), 1.8 + 3 * sigma);
+  // z1 = 0.2 * 1 + 0.8 * 1.8; its half-width 3 sigma sqrt(0.2 / 1.8 (1 - 0.8^2)) = 0.6 sigma.
+  EXPECT_DOUBLE_EQ(c->ewma[0], 0.2 + 0.8 * 1.8);
+  EXPECT_NEAR(c->ewma_hi[0] - c->center, 0.6 * sigma, 1e-12);
+  EXPECT_NEAR(c->ewma[1], 0.2 * 2 + 0.8 * c->ewma[0], 1e-15);
+  EXPECT_TRUE(c->shewhart_outside.empty());
+  // A jump: beyond 3 sigma of the moving range.
+  const auto j = ChartOf({0, 0.1, 0, 0.1, 0, 5});
+  ASSERT_TRUE(j);
+  ASSERT_EQ(j->shewhart_outside.size(), 1u);
+  EXPECT_EQ(j->shewhart_outside[0], 5u);
+  EXPECT_FALSE(ChartOf({1}));
+}
+
 TEST(FleetStatistics, IsoDates) {
   EXPECT_EQ(*DaysOfIsoDate("1970-01-01"), 0);
   EXPECT_EQ(*DaysOfIsoDate("2000-03-01"), 11017);

@@ -77,3 +77,21 @@ def test_the_jobs_csv_command(tmp_path):
     assert r.returncode == 0, r.stderr
     with sqlite3.connect(db) as c:
         assert c.execute("SELECT count(*) FROM calibrations").fetchone() == (2,)
+
+
+def test_gyrocal_fleet_calibrate_runs_the_same(tmp_path):
+    jobs = campaigns(tmp_path, 2)
+    csv = tmp_path / "jobs.csv"
+    csv.write_text("plan,data,serial,lot\n" + "".join("%s,%s,%s,%s\n" % (j["plan"], j["data"], j["serial"], j["lot"])
+                                                     for j in jobs) + "%s,%s,NODATA,L1\n" % (PLAN, tmp_path / "no.csv"))
+    db = tmp_path / "f.db"
+    env = {k: v for k, v in os.environ.items() if k != "GYROCAL_BINARY"}  # the program names itself
+    r = subprocess.run([BINARY, "fleet", "calibrate", "--jobs", str(csv), "--db", "sqlite:%s" % db, "--workers", "2"],
+                       capture_output=True, text=True, env=env)
+    assert r.returncode == 1 and "failed: NODATA" in r.stderr, r.stderr  # one job failed, the others registered
+    with sqlite3.connect(db) as c:
+        assert c.execute("SELECT count(*) FROM calibrations").fetchone() == (2,)
+        assert c.execute("SELECT serial FROM failed_jobs").fetchall() == [("NODATA",)]
+    r = subprocess.run([BINARY, "fleet", "calibrate", "--jobs", str(csv), "--db", "sqlite:%s" % db, "--workers", "0"],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "--workers 0" in r.stderr
