@@ -95,3 +95,24 @@ def test_gyrocal_fleet_calibrate_runs_the_same(tmp_path):
     r = subprocess.run([BINARY, "fleet", "calibrate", "--jobs", str(csv), "--db", "sqlite:%s" % db, "--workers", "0"],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "--workers 0" in r.stderr
+
+
+def test_a_worker_killed_mid_job_has_the_job_rerun_and_one_row(tmp_path, client):
+    jobs = campaigns(tmp_path, 3)
+    marker = tmp_path / "killed"
+    # The program, except that the first fit of C01 kills its worker (the
+    # fit's parent process) halfway: Dask must rerun that job elsewhere.
+    wrapper = tmp_path / "gyrocal"
+    wrapper.write_text("#!/bin/sh\n"
+                       "case \"$*\" in *'--serial C01'*)\n"
+                       "  if [ \"$1\" = fit ] && [ ! -e '%s' ]; then touch '%s'; kill -9 $PPID; exit 1; fi;;\n"
+                       "esac\nexec '%s' \"$@\"\n" % (marker, marker, BINARY))
+    wrapper.chmod(0o755)
+    db = "sqlite:%s" % (tmp_path / "f.db")
+    results = fleet.calibrate_many(jobs, db=db, client=client, binary=str(wrapper), progress=False)
+    assert marker.exists()  # the worker was killed
+    assert [r["status"] for r in results] == ["added"] * 3
+    with sqlite3.connect(tmp_path / "f.db") as c:
+        assert c.execute("SELECT serial, count(*) FROM units JOIN calibrations ON unit_id = units.id "
+                         "GROUP BY serial ORDER BY serial").fetchall() == [("C00", 1), ("C01", 1), ("C02", 1)]
+    client.wait_for_workers(2, timeout=60)  # the nanny brings it back for the other tests
