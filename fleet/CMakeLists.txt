@@ -17,7 +17,7 @@ else()
 endif()
 gyrocal_library(fleet SOURCES ${fleet_sources} INTERNAL_HEADERS database.h)
 target_link_libraries(gyrocal_fleet PUBLIC gyrocal::io gyrocal::calib nlohmann_json::nlohmann_json
-  PRIVATE SQLite::SQLite3 yaml-cpp)
+  PRIVATE SQLite::SQLite3 yaml-cpp gyrocal_version)
 if(PQXX_FOUND)
   # By name, so that the installed package needs no pkg-config module.
   target_include_directories(gyrocal_fleet PRIVATE ${PQXX_INCLUDE_DIRS})

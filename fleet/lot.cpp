@@ -14,6 +14,7 @@
 
 #include "calib/error.h"
 #include "calib/parallel.h"
+#include "gyrocal/version.h"
 #include "calib/triad.h"
 #include "io/spec_io.h"
 #include "io/triad_spec_io.h"
@@ -61,13 +62,27 @@ Acceptance JudgeBytes(const std::string& bytes, const std::string& sensor, const
   }
 }
 
-// Each calibration's acceptance, judged on all cores a chunk at a time
-// (the database read in order, the specs parsed in parallel).
-std::vector<Acceptance> JudgeAll(const Registry& registry, const std::vector<CalibrationRow>& rows,
-                                 const Limits& limits) {
+// Each calibration's acceptance: recorded by this version against these
+// limits, or judged on all cores a chunk at a time (the database read in
+// order, the specs parsed in parallel). fresh[k]: judged now.
+std::vector<Acceptance> JudgeAll(const Registry& registry, const std::vector<CalibrationRow>& all,
+                                 const Limits& limits, const std::string& limits_sha256, std::vector<bool>* fresh) {
   constexpr size_t kChunk = 256;
   const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<Acceptance> out(rows.size());
+  const std::map<int64_t, Acceptance> recorded = registry.RecordedAcceptances(limits_sha256, GYROCAL_VERSION);
+  std::vector<Acceptance> out(all.size());
+  std::vector<CalibrationRow> rows;
+  std::vector<size_t> where;
+  fresh->assign(all.size(), false);
+  for (size_t k = 0; k < all.size(); ++k) {
+    if (const auto it = recorded.find(all[k].id); it != recorded.end()) {
+      out[k] = it->second;
+      continue;
+    }
+    rows.push_back(all[k]);
+    where.push_back(k);
+    (*fresh)[k] = true;
+  }
   for (size_t start = 0; start < rows.size(); start += kChunk) {
     const size_t n = std::min(kChunk, rows.size() - start);
     std::vector<std::string> bytes(n);
@@ -76,7 +91,7 @@ std::vector<Acceptance> JudgeAll(const Registry& registry, const std::vector<Cal
     RunTasks(n, threads, [&](size_t i) {
       const CalibrationRow& c = rows[start + i];
       try {
-        out[start + i] = JudgeBytes(bytes[i], c.sensor, limits, c.serial);
+        out[where[start + i]] = JudgeBytes(bytes[i], c.sensor, limits, c.serial);
       } catch (const std::exception& e) {
         errors[i] = e.what();
       }
@@ -173,7 +188,8 @@ LotReport EvaluateLot(Registry* registry, const std::string& lot, const Limits& 
   if (latest.empty()) throw Error("lot " + QuotedField(lot) + " has no calibrations in the registry");
   std::vector<Column> columns;
   std::map<std::string, size_t> index;
-  const std::vector<Acceptance> judged = JudgeAll(*registry, latest, limits);
+  std::vector<bool> fresh;
+  const std::vector<Acceptance> judged = JudgeAll(*registry, latest, limits, limits_sha256, &fresh);
   for (size_t k = 0; k < latest.size(); ++k) {
     const CalibrationRow& c = latest[k];
     const Acceptance& a = judged[k];
@@ -195,9 +211,10 @@ LotReport EvaluateLot(Registry* registry, const std::string& lot, const Limits& 
   if (rule.rule == LotRule::kVariables) rep.verdict = plan;
   // Recorded once every unit is judged: limits that fail halfway record nothing.
   std::vector<Registry::AcceptanceRecord> records;
-  for (const LotUnit& u : rep.units)
-    records.push_back({u.calibration_id, limits_sha256, DecisionRuleName(limits.rule), limits.coverage_k,
-                       VerdictName(u.verdict), now_utc});
+  for (size_t k = 0; k < latest.size(); ++k)
+    if (fresh[k])
+      records.push_back({latest[k].id, limits_sha256, DecisionRuleName(limits.rule), limits.coverage_k, judged[k],
+                         now_utc, GYROCAL_VERSION});
   registry->RecordAcceptances(records);
   return rep;
 }

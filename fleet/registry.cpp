@@ -2,6 +2,8 @@
 
 #include <sys/stat.h>
 
+#include <cmath>
+
 #include "calib/error.h"
 #include "fleet/database.h"
 
@@ -52,7 +54,21 @@ CREATE TABLE acceptance (
   coverage_k {REAL} NOT NULL,
   verdict TEXT NOT NULL CHECK (verdict IN ('PASS', 'FAIL', 'INCONCLUSIVE')),
   judged_utc TEXT NOT NULL,
+  gyrocal_version TEXT NOT NULL,
   PRIMARY KEY (calibration_id, limits_sha256));
+CREATE TABLE acceptance_results (
+  calibration_id {INT} NOT NULL,
+  limits_sha256 TEXT NOT NULL,
+  position INTEGER NOT NULL,
+  key TEXT NOT NULL,
+  limit_text TEXT NOT NULL,
+  lo {REAL},
+  hi {REAL},
+  determined INTEGER NOT NULL,
+  value {REAL},
+  verdict TEXT NOT NULL CHECK (verdict IN ('PASS', 'FAIL', 'INCONCLUSIVE')),
+  PRIMARY KEY (calibration_id, limits_sha256, position),
+  FOREIGN KEY (calibration_id, limits_sha256) REFERENCES acceptance(calibration_id, limits_sha256));
 CREATE TABLE failed_jobs (
   id {ID},
   serial TEXT NOT NULL,
@@ -261,15 +277,63 @@ std::string Registry::SpecBytes(int64_t calibration_id) const {
   return db_->BytesOf(rows[0][0]);
 }
 
+namespace {
+
+Value Finite(double x) { return std::isfinite(x) ? Value{x} : Value{}; }
+double OrInfinity(const Value& v, double inf) { return IsNull(v) ? inf : RealOf(v); }
+
+Verdict VerdictOf(const std::string& text) {
+  for (Verdict v : {Verdict::kPass, Verdict::kFail, Verdict::kInconclusive})
+    if (text == VerdictName(v)) return v;
+  throw Error("the fleet database holds an unknown verdict '" + text + "'");
+}
+
+}  // namespace
+
 void Registry::RecordAcceptances(const std::vector<AcceptanceRecord>& records) {
   WriteTransaction tx(*db_);
-  for (const AcceptanceRecord& a : records)
-    db_->Query("INSERT INTO acceptance (calibration_id, limits_sha256, rule, coverage_k, verdict, judged_utc) "
-             "VALUES (?, ?, ?, ?, ?, ?) ON CONFLICT (calibration_id, limits_sha256) DO UPDATE SET "
-             "rule = excluded.rule, coverage_k = excluded.coverage_k, verdict = excluded.verdict, "
-             "judged_utc = excluded.judged_utc",
-               {a.calibration_id, a.limits_sha256, a.rule, a.coverage_k, a.verdict, a.judged_utc});
+  for (const AcceptanceRecord& a : records) {
+    db_->Query("DELETE FROM acceptance_results WHERE calibration_id = ? AND limits_sha256 = ?",
+               {a.calibration_id, a.limits_sha256});
+    db_->Query("INSERT INTO acceptance (calibration_id, limits_sha256, rule, coverage_k, verdict, judged_utc, "
+               "gyrocal_version) VALUES (?, ?, ?, ?, ?, ?, ?) ON CONFLICT (calibration_id, limits_sha256) DO UPDATE "
+               "SET rule = excluded.rule, coverage_k = excluded.coverage_k, verdict = excluded.verdict, "
+               "judged_utc = excluded.judged_utc, gyrocal_version = excluded.gyrocal_version",
+               {a.calibration_id, a.limits_sha256, a.rule, a.coverage_k, std::string(VerdictName(a.result.overall)),
+                a.judged_utc, a.gyrocal_version});
+    int64_t position = 0;
+    for (const LimitResult& r : a.result.results)
+      db_->Query("INSERT INTO acceptance_results (calibration_id, limits_sha256, position, key, limit_text, lo, hi, "
+                 "determined, value, verdict) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                 {a.calibration_id, a.limits_sha256, position++, r.limit.key, r.limit.text, Finite(r.limit.lo),
+                  Finite(r.limit.hi), int64_t{r.determined}, r.determined ? Value{r.value} : Value{},
+                  std::string(VerdictName(r.verdict))});
+  }
   tx.Commit();
+}
+
+std::map<int64_t, Acceptance> Registry::RecordedAcceptances(const std::string& limits_sha256,
+                                                           const std::string& gyrocal_version) const {
+  std::map<int64_t, Acceptance> out;
+  for (const Row& r : db_->Query(
+           "SELECT a.calibration_id, a.verdict, r.key, r.limit_text, r.lo, r.hi, r.determined, r.value, r.verdict "
+           "FROM acceptance a JOIN acceptance_results r ON r.calibration_id = a.calibration_id AND "
+           "r.limits_sha256 = a.limits_sha256 WHERE a.limits_sha256 = ? AND a.gyrocal_version = ? "
+           "ORDER BY a.calibration_id, r.position",
+           {limits_sha256, gyrocal_version})) {
+    Acceptance& a = out[IntOf(r[0])];
+    a.overall = VerdictOf(TextOf(r[1]));
+    LimitResult x;
+    x.limit.key = TextOf(r[2]);
+    x.limit.text = TextOf(r[3]);
+    x.limit.lo = OrInfinity(r[4], -INFINITY);
+    x.limit.hi = OrInfinity(r[5], INFINITY);
+    x.determined = IntOf(r[6]) != 0;
+    x.value = IsNull(r[7]) ? 0.0 : RealOf(r[7]);
+    x.verdict = VerdictOf(TextOf(r[8]));
+    a.results.push_back(x);
+  }
+  return out;
 }
 
 }  // namespace gyrocal::fleet

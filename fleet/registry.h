@@ -3,11 +3,13 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "calib/accept.h"
 #include "fleet/spec_record.h"
 
 namespace gyrocal::fleet {
@@ -77,14 +79,22 @@ class Registry {
   std::vector<ParameterPoint> ParameterSeries(const std::string& name, const std::string& lot) const;
   std::string SpecBytes(int64_t calibration_id) const;
   // Acceptance results of calibrations against a limits file (by its
-  // SHA-256), each replaced when judged again; all in one transaction.
+  // SHA-256): the verdict and each limit's row (key, limit, value,
+  // verdict), each replaced when judged again; all in one transaction.
   struct AcceptanceRecord {
     int64_t calibration_id = 0;
     std::string limits_sha256, rule;
     double coverage_k = 2;
-    std::string verdict, judged_utc;
+    Acceptance result;
+    std::string judged_utc, gyrocal_version;
   };
   void RecordAcceptances(const std::vector<AcceptanceRecord>& records);
+  // The results recorded against a limits file by this gyrocal version,
+  // by calibration: what a spec would be judged again to (a spec's bytes
+  // never change). Each limit's row holds its key, text, bounds, whether
+  // determined, the value and the verdict.
+  std::map<int64_t, Acceptance> RecordedAcceptances(const std::string& limits_sha256,
+                                                    const std::string& gyrocal_version) const;
 
  private:
   void Migrate();

@@ -338,3 +338,17 @@ def test_the_control_charts_name_a_shift(lot, tmp_path):
     assert html.count("<svg") == 2 and "Shewhart: Z9 2025-04-01" in html
     r = run("fleet", "chart", "--db", db, "--parameter", "no_such_key", "--out", tmp_path / "x.html", check=False)
     assert r.returncode == 2 and "no_such_key" in r.stderr and not (tmp_path / "x.html").exists()
+
+
+def test_a_lot_judged_again_against_the_same_limits_reads_the_recorded_results(lot, tmp_path):
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, "--lot", "A", *lot)
+    limits = limits_file(tmp_path, 6.5)
+    first = lot_json(db, "A", limits, code=1)
+    # The registered specs spoiled: the same limits (by SHA-256) need none of them.
+    with sqlite3.connect(db) as c:
+        c.execute("UPDATE calibrations SET spec = X'00'")
+        assert c.execute("SELECT count(*) FROM acceptance_results").fetchone() == (8 * 2,)
+    assert lot_json(db, "A", limits, code=1) == first
+    r = run("fleet", "lot", "--db", db, "--lot", "A", "--limits", limits_file(tmp_path, 7), check=False)
+    assert r.returncode == 2 and "the registered spec of unit 'A00'" in r.stderr
