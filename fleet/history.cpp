@@ -10,8 +10,10 @@ namespace gyrocal::fleet {
 std::optional<Limit> LimitOfParameter(const Limits& limits, const std::string& name) {
   const size_t dot = name.find('.');
   const std::string all = dot == std::string::npos ? "" : "all." + name.substr(dot + 1);
+  // A triad's inter_axis_angle_xy_deg is judged by inter_axis_angle_deg.
+  const bool angle = name.rfind("inter_axis_angle_", 0) == 0;
   for (const Limit& l : limits.limits)
-    if (l.key == name || (!all.empty() && l.key == all)) return l;
+    if (l.key == name || (!all.empty() && l.key == all) || (angle && l.key == "inter_axis_angle_deg")) return l;
   return std::nullopt;
 }
 

@@ -105,8 +105,8 @@ struct ParameterChart {
 ParameterChart ChartOfParameter(const Registry& registry, const std::string& name, const std::string& lot);
 nlohmann::ordered_json ChartToJson(const ParameterChart& chart);
 
-// The limit that judges a parameter: its own key, or all.<key> for a
-// triad's x.<key>.
+// The limit that judges a parameter: its own key, all.<key> for a triad's
+// x.<key>, inter_axis_angle_deg for its inter_axis_angle_xy_deg.
 std::optional<Limit> LimitOfParameter(const Limits& limits, const std::string& name);
 
 }  // namespace gyrocal::fleet

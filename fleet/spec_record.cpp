@@ -154,10 +154,11 @@ void ReadTriadRecord(const std::string& path, SpecRecord* r, Spec* identity) {
   identity->gyro_model = t.gyro_model;
   identity->gyro_serial = t.gyro_serial;
   for (int a = 0; a < kTriadAxes; ++a) AddGyroRows(t.axes[a], a, &r->parameters);
-  static const char* kPairs[] = {"xy", "xz", "yz"};
+  static const char* kPairs[] = {"xy", "xz", "yz"};  // named as calib/accept.h JudgeTriad's rows
   for (int p = 0; p < 3; ++p)
     if (t.inter_axis_angles_deg[p].sigma)  // derived values without a sigma are the nominal 90
-      r->parameters.push_back(RowOf(std::string("inter_axis_angle_deg.") + kPairs[p], t.inter_axis_angles_deg[p], "deg"));
+      r->parameters.push_back(
+          RowOf(std::string("inter_axis_angle_") + kPairs[p] + "_deg", t.inter_axis_angles_deg[p], "deg"));
   for (const auto& [key, text] : t.extra)
     if (key == "accelerometer") AddAccelRows(text, &r->parameters);
 }

@@ -289,6 +289,20 @@ def test_a_triad_and_an_imu_register_their_keys(tmp_path):
                              "JOIN units u ON u.id = c.unit_id WHERE u.serial = 'I1'"))
         acc = yaml.safe_load(open(tmp_path / "i.yaml"))["accelerometer"]["axes"]["y"]["parameters"]["bias_m_s2"]
         assert imu["acc.y.bias_m_s2"] == acc["value"]
+    # The lot of both, judged on each gyro's bias (all.bias_deg_h: a row per gyro).
+    limits = tmp_path / "triad-limits.yaml"
+    limits.write_text("gyrocal_limits: 1\nlimits:\n  all.bias_deg_h: {max_abs: 5000}\n")
+    j = lot_json(db, "T", limits)
+    params = {p["name"]: p for p in j["parameters"]}
+    assert sorted(params) == ["x.bias_deg_h", "y.bias_deg_h", "z.bias_deg_h"]
+    for axis in "xyz":
+        got = params[axis + ".bias_deg_h"]
+        values = []
+        for spec in ("t.yaml", "i.yaml"):
+            p = yaml.safe_load(open(tmp_path / spec))["axes"][axis]["parameters"]["bias_deg_h"]
+            if "value" in p and not p.get("undetermined"):
+                values.append(p["value"])
+        assert got["n"] == len(values) and got["mean"] == pytest.approx(sum(values) / len(values), rel=1e-12)
 
 
 def test_the_variables_plan_states_k_and_judges_the_quality_indices(lot, tmp_path):
