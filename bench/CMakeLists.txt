@@ -48,3 +48,7 @@ add_executable(gyrocal_warning_rates warning_rates.cpp)
 target_link_libraries(gyrocal_warning_rates PRIVATE gyrocal::estimators gyrocal::io gyrocal_warnings)
 target_include_directories(gyrocal_warning_rates PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # independent_noise.h
 target_compile_definitions(gyrocal_warning_rates PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The fleet statistics' interval coverage by Monte Carlo (docs/fleet.md).
+add_executable(gyrocal_fleet_coverage fleet_coverage.cpp)
+target_link_libraries(gyrocal_fleet_coverage PRIVATE gyrocal::fleet gyrocal_warnings)

@@ -1,0 +1,339 @@
+#include "fleet/registry.h"
+
+#include <sys/stat.h>
+
+#include <cmath>
+
+#include "calib/error.h"
+#include "fleet/database.h"
+
+namespace gyrocal::fleet {
+
+namespace {
+
+// kMigrations[v] takes a database from schema v to v + 1, in either
+// database: {ID}, {INT}, {REAL} and {BLOB} become each one's types. Append
+// only: a released step is never edited.
+const char* const kMigrations[] = {
+    // 0 -> 1
+    R"sql(
+CREATE TABLE units (
+  id {ID},
+  serial TEXT NOT NULL,
+  model TEXT NOT NULL,
+  lot TEXT,
+  sensor TEXT NOT NULL CHECK (sensor IN ('gyro', 'triad', 'imu')),
+  UNIQUE (serial, model));
+CREATE TABLE calibrations (
+  id {ID},
+  unit_id {INT} NOT NULL REFERENCES units(id),
+  test_date TEXT NOT NULL,
+  test_date_source TEXT,
+  plan TEXT,
+  plan_sha256 TEXT,
+  data_sha256 TEXT NOT NULL,
+  gyrocal_version TEXT,
+  spec_sha256 TEXT NOT NULL UNIQUE,
+  spec_file TEXT,
+  spec {BLOB} NOT NULL,
+  added_utc TEXT NOT NULL,
+  UNIQUE (unit_id, data_sha256));
+CREATE TABLE parameters (
+  calibration_id {INT} NOT NULL REFERENCES calibrations(id),
+  position INTEGER NOT NULL,
+  name TEXT NOT NULL,
+  value {REAL},
+  sigma {REAL},
+  state TEXT NOT NULL CHECK (state IN ('value', 'not_significant', 'undetermined', 'fixed')),
+  unit TEXT NOT NULL,
+  PRIMARY KEY (calibration_id, name));
+CREATE TABLE acceptance (
+  calibration_id {INT} NOT NULL REFERENCES calibrations(id),
+  limits_sha256 TEXT NOT NULL,
+  rule TEXT NOT NULL,
+  coverage_k {REAL} NOT NULL,
+  verdict TEXT NOT NULL CHECK (verdict IN ('PASS', 'FAIL', 'INCONCLUSIVE')),
+  judged_utc TEXT NOT NULL,
+  gyrocal_version TEXT NOT NULL,
+  PRIMARY KEY (calibration_id, limits_sha256));
+CREATE TABLE acceptance_results (
+  calibration_id {INT} NOT NULL,
+  limits_sha256 TEXT NOT NULL,
+  position INTEGER NOT NULL,
+  key TEXT NOT NULL,
+  limit_text TEXT NOT NULL,
+  lo {REAL},
+  hi {REAL},
+  determined INTEGER NOT NULL,
+  value {REAL},
+  verdict TEXT NOT NULL CHECK (verdict IN ('PASS', 'FAIL', 'INCONCLUSIVE')),
+  PRIMARY KEY (calibration_id, limits_sha256, position),
+  FOREIGN KEY (calibration_id, limits_sha256) REFERENCES acceptance(calibration_id, limits_sha256));
+CREATE TABLE failed_jobs (
+  id {ID},
+  serial TEXT NOT NULL,
+  lot TEXT,
+  plan TEXT NOT NULL,
+  data TEXT NOT NULL,
+  error TEXT NOT NULL,
+  time_utc TEXT NOT NULL,
+  UNIQUE (serial, plan, data, error));
+CREATE INDEX calibrations_by_unit ON calibrations(unit_id, test_date);
+CREATE INDEX units_by_lot ON units(lot);
+)sql",
+};
+static_assert(sizeof kMigrations / sizeof kMigrations[0] == kSchemaVersion, "one migration per schema version");
+
+std::string InDialect(std::string sql, bool postgres) {
+  const std::pair<const char*, const char*> types[] = {
+      {"{ID}", postgres ? "BIGSERIAL PRIMARY KEY" : "INTEGER PRIMARY KEY"},
+      {"{INT}", postgres ? "BIGINT" : "INTEGER"},
+      {"{REAL}", postgres ? "DOUBLE PRECISION" : "REAL"},
+      {"{BLOB}", postgres ? "BYTEA" : "BLOB"}};
+  for (const auto& [token, type] : types)
+    for (size_t at; (at = sql.find(token)) != std::string::npos;) sql.replace(at, std::string(token).size(), type);
+  return sql;
+}
+
+int ReadVersion(Database& db) {
+  if (!db.TableExists("schema_version")) return 0;
+  const auto rows = db.Query("SELECT version FROM schema_version");
+  return rows.empty() ? 0 : static_cast<int>(IntOf(rows[0][0]));
+}
+
+const char* const kCalibrationColumns =
+    "c.id, u.serial, u.model, coalesce(u.lot, ''), u.sensor, c.test_date, coalesce(c.test_date_source, ''), "
+    "coalesce(c.plan, ''), coalesce(c.plan_sha256, ''), c.data_sha256, c.spec_sha256, coalesce(c.spec_file, ''), "
+    "coalesce(c.gyrocal_version, ''), c.added_utc, "
+    "(SELECT count(*) FROM parameters p WHERE p.calibration_id = c.id)";
+
+CalibrationRow CalibrationOf(const Row& row) {
+  CalibrationRow r;
+  r.id = IntOf(row[0]);
+  std::string* texts[] = {&r.serial, &r.model, &r.lot, &r.sensor, &r.test_date, &r.test_date_source, &r.plan,
+                          &r.plan_sha256, &r.data_sha256, &r.spec_sha256, &r.spec_file, &r.gyrocal_version,
+                          &r.added_utc};
+  for (int i = 0; i < 13; ++i) *texts[i] = TextOf(row[i + 1]);
+  r.parameters = IntOf(row[14]);
+  return r;
+}
+
+Value TextOrNull(const std::string& s) { return s.empty() ? Value{} : Value{s}; }
+Value RealOrNull(const std::optional<double>& x) { return x ? Value{*x} : Value{}; }
+
+// The unit's id, made when new; its lot set when it had none. A unit
+// belongs to one lot: another is refused.
+int64_t UnitId(Database& db, const SpecRecord& r) {
+  const auto found = db.Query("SELECT id, coalesce(lot, ''), sensor FROM units WHERE serial = ? AND model = ?",
+                              {r.serial, r.model});
+  if (found.empty())
+    return db.Insert("INSERT INTO units (serial, model, lot, sensor) VALUES (?, ?, ?, ?)",
+                     {r.serial, r.model, TextOrNull(r.lot), r.sensor});
+  const int64_t id = IntOf(found[0][0]);
+  const std::string lot = TextOf(found[0][1]), sensor = TextOf(found[0][2]);
+  if (sensor != r.sensor)
+    throw Error(r.path, 0, "unit " + QuotedField(r.serial) + " is registered as a " + sensor + ", this spec is a " +
+                               r.sensor + "'s; nothing added");
+  if (!r.lot.empty() && !lot.empty() && lot != r.lot)
+    throw Error(r.path, 0, "unit " + QuotedField(r.serial) + " is registered in lot " + QuotedField(lot) +
+                               ", not " + QuotedField(r.lot) + "; nothing added");
+  if (lot.empty() && !r.lot.empty()) db.Query("UPDATE units SET lot = ? WHERE id = ?", {r.lot, id});
+  return id;
+}
+
+void InsertParameters(Database& db, int64_t calibration_id, const SpecRecord& r) {
+  int64_t position = 0;
+  for (const ParameterRow& p : r.parameters)
+    db.Query("INSERT INTO parameters (calibration_id, position, name, value, sigma, state, unit) "
+             "VALUES (?, ?, ?, ?, ?, ?, ?)",
+             {calibration_id, position++, p.name, RealOrNull(p.value), RealOrNull(p.sigma),
+              std::string(ParamStateName(p.state)), p.unit});
+}
+
+}  // namespace
+
+DbUrl ParseDbUrl(const std::string& url) {
+  if (url.rfind("postgresql://", 0) == 0 || url.rfind("postgres://", 0) == 0) return {true, url};
+  if (url.rfind("sqlite:", 0) == 0) {
+    std::string path = url.substr(7);
+    if (path.rfind("//", 0) == 0) path = path.substr(2);  // sqlite://PATH
+    if (path.empty()) throw Error(url, 0, "the --db URL names no file (sqlite:PATH)");
+    return {false, path};
+  }
+  if (url.find("://") != std::string::npos)
+    throw Error(url, 0, "unknown database URL: use sqlite:PATH or postgresql://host/db");
+  if (url.empty()) throw Error("--db is empty (sqlite:PATH or postgresql://host/db)");
+  return {false, url};
+}
+
+Registry::Registry(const std::string& url, bool create) {
+  const DbUrl u = ParseDbUrl(url);
+  struct stat st;
+  if (!u.postgres && !create && ::stat(u.target.c_str(), &st) != 0)
+    throw Error(u.target, 0, "no such fleet database (gyrocal fleet add makes one)");
+  db_ = u.postgres ? OpenPostgres(u.target) : OpenSqlite(u.target);
+  Migrate();
+}
+
+Registry::~Registry() = default;
+
+void Registry::Migrate() {
+  if (ReadVersion(*db_) == kSchemaVersion) return;  // the common case: no lock taken
+  WriteTransaction tx(*db_);  // one opener migrates; the others wait, then see it done
+  int v = ReadVersion(*db_);
+  if (v > kSchemaVersion)
+    throw Error(db_->name(), 0, "the fleet database has schema " + std::to_string(v) + ", newer than this gyrocal's (" +
+                                    std::to_string(kSchemaVersion) + "): use a newer gyrocal");
+  if (v == kSchemaVersion) return;
+  if (v == 0) db_->Script("CREATE TABLE IF NOT EXISTS schema_version (version INTEGER NOT NULL)");
+  for (; v < kSchemaVersion; ++v) db_->Script(InDialect(kMigrations[v], db_->IsPostgres()));
+  db_->Script("DELETE FROM schema_version");
+  db_->Script("INSERT INTO schema_version (version) VALUES (" + std::to_string(kSchemaVersion) + ")");
+  tx.Commit();
+}
+
+int Registry::SchemaVersion() const { return ReadVersion(*db_); }
+
+AddResult Registry::Add(const SpecRecord& r, const std::string& added_utc) {
+  WriteTransaction tx(*db_);
+  const auto same = db_->Query("SELECT id FROM calibrations WHERE spec_sha256 = ?", {r.sha256});
+  if (!same.empty()) return {AddOutcome::kSameSpec, IntOf(same[0][0])};
+  const int64_t unit = UnitId(*db_, r);
+  const auto same_data =
+      db_->Query("SELECT id FROM calibrations WHERE unit_id = ? AND data_sha256 = ?", {unit, r.data_sha256});
+  if (!same_data.empty()) return {AddOutcome::kSameData, IntOf(same_data[0][0])};
+  const int64_t id = db_->Insert(
+      "INSERT INTO calibrations (unit_id, test_date, test_date_source, plan, plan_sha256, data_sha256, "
+      "gyrocal_version, spec_sha256, spec_file, spec, added_utc) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+      {unit, r.test_date, r.test_date_source, r.plan, TextOrNull(r.plan_sha256), r.data_sha256, r.gyrocal_version,
+       r.sha256, r.path, Blob{r.bytes}, added_utc});
+  InsertParameters(*db_, id, r);
+  tx.Commit();
+  return {AddOutcome::kAdded, id};
+}
+
+void Registry::RecordFailure(const FailedJob& j) {
+  WriteTransaction tx(*db_);
+  db_->Query("INSERT INTO failed_jobs (serial, lot, plan, data, error, time_utc) VALUES (?, ?, ?, ?, ?, ?) "
+             "ON CONFLICT DO NOTHING",
+             {j.serial, TextOrNull(j.lot), j.plan, j.data, j.error, j.time_utc});
+  tx.Commit();
+}
+
+std::vector<FailedJob> Registry::Failures() const {
+  std::vector<FailedJob> out;
+  for (const Row& r : db_->Query("SELECT serial, coalesce(lot, ''), plan, data, error, time_utc FROM failed_jobs ORDER BY id"))
+    out.push_back({TextOf(r[0]), TextOf(r[1]), TextOf(r[2]), TextOf(r[3]), TextOf(r[4]), TextOf(r[5])});
+  return out;
+}
+
+std::vector<CalibrationRow> Registry::Calibrations(const std::string& lot, const std::string& serial) const {
+  std::vector<CalibrationRow> out;
+  for (const Row& r : db_->Query(std::string("SELECT ") + kCalibrationColumns +
+                                     " FROM calibrations c JOIN units u ON u.id = c.unit_id"
+                                     " WHERE (? = '' OR u.lot = ?) AND (? = '' OR u.serial = ?) ORDER BY c.test_date, c.id",
+                                 {lot, lot, serial, serial}))
+    out.push_back(CalibrationOf(r));
+  return out;
+}
+
+std::vector<CalibrationRow> Registry::LatestOfLot(const std::string& lot) const {
+  std::vector<CalibrationRow> out;
+  for (const Row& r : db_->Query(std::string("SELECT ") + kCalibrationColumns +
+                                     " FROM calibrations c JOIN units u ON u.id = c.unit_id WHERE u.lot = ? AND c.id = ("
+                                     "SELECT c2.id FROM calibrations c2 WHERE c2.unit_id = u.id"
+                                     " ORDER BY c2.test_date DESC, c2.id DESC LIMIT 1) ORDER BY u.serial, u.model",
+                                 {lot}))
+    out.push_back(CalibrationOf(r));
+  return out;
+}
+
+std::vector<ParameterRow> Registry::Parameters(int64_t calibration_id) const {
+  std::vector<ParameterRow> out;
+  for (const Row& r : db_->Query("SELECT name, value, sigma, state, unit FROM parameters WHERE calibration_id = ? "
+                                 "ORDER BY position",
+                                 {calibration_id})) {
+    const auto real = [](const Value& v) { return IsNull(v) ? std::nullopt : std::optional<double>(RealOf(v)); };
+    out.push_back({TextOf(r[0]), real(r[1]), real(r[2]), ParseParamState(TextOf(r[3])), TextOf(r[4])});
+  }
+  return out;
+}
+
+std::vector<Registry::ParameterPoint> Registry::ParameterSeries(const std::string& name, const std::string& lot) const {
+  std::vector<ParameterPoint> out;
+  const auto real = [](const Value& v) { return IsNull(v) ? std::nullopt : std::optional<double>(RealOf(v)); };
+  for (const Row& r : db_->Query("SELECT u.serial, c.test_date, c.id, p.value, p.sigma, p.state, p.unit FROM parameters p "
+                                 "JOIN calibrations c ON c.id = p.calibration_id JOIN units u ON u.id = c.unit_id "
+                                 "WHERE p.name = ? AND (? = '' OR u.lot = ?) ORDER BY c.test_date, c.id",
+                                 {name, lot, lot}))
+    out.push_back({TextOf(r[0]), TextOf(r[1]), IntOf(r[2]),
+                   {name, real(r[3]), real(r[4]), ParseParamState(TextOf(r[5])), TextOf(r[6])}});
+  return out;
+}
+
+std::string Registry::SpecBytes(int64_t calibration_id) const {
+  const auto rows = db_->Query("SELECT spec FROM calibrations WHERE id = ?", {calibration_id});
+  if (rows.empty()) throw Error(db_->name(), 0, "no calibration #" + std::to_string(calibration_id));
+  return db_->BytesOf(rows[0][0]);
+}
+
+namespace {
+
+Value Finite(double x) { return std::isfinite(x) ? Value{x} : Value{}; }
+double OrInfinity(const Value& v, double inf) { return IsNull(v) ? inf : RealOf(v); }
+
+Verdict VerdictOf(const std::string& text) {
+  for (Verdict v : {Verdict::kPass, Verdict::kFail, Verdict::kInconclusive})
+    if (text == VerdictName(v)) return v;
+  throw Error("the fleet database holds an unknown verdict '" + text + "'");
+}
+
+}  // namespace
+
+void Registry::RecordAcceptances(const std::vector<AcceptanceRecord>& records) {
+  WriteTransaction tx(*db_);
+  for (const AcceptanceRecord& a : records) {
+    db_->Query("DELETE FROM acceptance_results WHERE calibration_id = ? AND limits_sha256 = ?",
+               {a.calibration_id, a.limits_sha256});
+    db_->Query("INSERT INTO acceptance (calibration_id, limits_sha256, rule, coverage_k, verdict, judged_utc, "
+               "gyrocal_version) VALUES (?, ?, ?, ?, ?, ?, ?) ON CONFLICT (calibration_id, limits_sha256) DO UPDATE "
+               "SET rule = excluded.rule, coverage_k = excluded.coverage_k, verdict = excluded.verdict, "
+               "judged_utc = excluded.judged_utc, gyrocal_version = excluded.gyrocal_version",
+               {a.calibration_id, a.limits_sha256, a.rule, a.coverage_k, std::string(VerdictName(a.result.overall)),
+                a.judged_utc, a.gyrocal_version});
+    int64_t position = 0;
+    for (const LimitResult& r : a.result.results)
+      db_->Query("INSERT INTO acceptance_results (calibration_id, limits_sha256, position, key, limit_text, lo, hi, "
+                 "determined, value, verdict) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                 {a.calibration_id, a.limits_sha256, position++, r.limit.key, r.limit.text, Finite(r.limit.lo),
+                  Finite(r.limit.hi), int64_t{r.determined}, r.determined ? Value{r.value} : Value{},
+                  std::string(VerdictName(r.verdict))});
+  }
+  tx.Commit();
+}
+
+std::map<int64_t, Acceptance> Registry::RecordedAcceptances(const std::string& limits_sha256,
+                                                           const std::string& gyrocal_version) const {
+  std::map<int64_t, Acceptance> out;
+  for (const Row& r : db_->Query(
+           "SELECT a.calibration_id, a.verdict, r.key, r.limit_text, r.lo, r.hi, r.determined, r.value, r.verdict "
+           "FROM acceptance a JOIN acceptance_results r ON r.calibration_id = a.calibration_id AND "
+           "r.limits_sha256 = a.limits_sha256 WHERE a.limits_sha256 = ? AND a.gyrocal_version = ? "
+           "ORDER BY a.calibration_id, r.position",
+           {limits_sha256, gyrocal_version})) {
+    Acceptance& a = out[IntOf(r[0])];
+    a.overall = VerdictOf(TextOf(r[1]));
+    LimitResult x;
+    x.limit.key = TextOf(r[2]);
+    x.limit.text = TextOf(r[3]);
+    x.limit.lo = OrInfinity(r[4], -INFINITY);
+    x.limit.hi = OrInfinity(r[5], INFINITY);
+    x.determined = IntOf(r[6]) != 0;
+    x.value = IsNull(r[7]) ? 0.0 : RealOf(r[7]);
+    x.verdict = VerdictOf(TextOf(r[8]));
+    a.results.push_back(x);
+  }
+  return out;
+}
+
+}  // namespace gyrocal::fleet

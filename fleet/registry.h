@@ -1,0 +1,104 @@
+// registry.h: the fleet registry (docs/fleet.md): every unit, calibration
+// and parameter in one database, its schema versioned and migrated on open.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calib/accept.h"
+#include "fleet/spec_record.h"
+
+namespace gyrocal::fleet {
+
+// The schema this build writes; a database of an older one is migrated on
+// open, one of a newer one refused.
+inline constexpr int kSchemaVersion = 1;
+
+// --db: sqlite:PATH (or a bare PATH), or postgresql://[user@]host[:port]/db
+// (libpq's URI, ?host=/socket/dir and the like included). Throws Error for
+// another scheme.
+struct DbUrl {
+  bool postgres = false;
+  std::string target;  // the SQLite file, or the URL for libpq
+};
+DbUrl ParseDbUrl(const std::string& url);
+
+enum class AddOutcome { kAdded, kSameSpec, kSameData };
+struct AddResult {
+  AddOutcome outcome = AddOutcome::kAdded;
+  int64_t calibration_id = 0;  // the new row, or the one already there
+};
+
+struct CalibrationRow {
+  int64_t id = 0;
+  std::string serial, model, lot, sensor, test_date, test_date_source, plan, plan_sha256, data_sha256,
+      spec_sha256, spec_file, gyrocal_version, added_utc;
+  int64_t parameters = 0;  // how many parameter rows it has (all or none: one transaction)
+};
+
+struct FailedJob {
+  std::string serial, lot, plan, data, error, time_utc;
+};
+
+class Database;
+
+class Registry {
+ public:
+  // create: make the database when the file does not exist (add); else a
+  // missing file is refused (list, history, lot). A PostgreSQL database
+  // must exist on its server; its tables are made when missing.
+  Registry(const std::string& url, bool create);
+  ~Registry();
+
+  int SchemaVersion() const;
+  // One transaction: the unit (made, or its lot set), the calibration and
+  // its parameters, or nothing. The same spec bytes (SHA-256) are the row
+  // already there; so is another spec of the same unit from the same data
+  // files (a refit of one test, or a job run twice). Throws Error when the
+  // unit is registered in another lot.
+  AddResult Add(const SpecRecord& r, const std::string& added_utc);
+  void RecordFailure(const FailedJob& job);
+  std::vector<FailedJob> Failures() const;
+
+  // Calibrations by test date (then id), of a lot and/or a serial (empty: any).
+  std::vector<CalibrationRow> Calibrations(const std::string& lot, const std::string& serial) const;
+  // Each unit's latest calibration in the lot.
+  std::vector<CalibrationRow> LatestOfLot(const std::string& lot) const;
+  std::vector<ParameterRow> Parameters(int64_t calibration_id) const;
+  // One parameter across every calibration (of a lot, or all: empty), by
+  // test date then id.
+  struct ParameterPoint {
+    std::string serial, test_date;
+    int64_t calibration_id = 0;
+    ParameterRow parameter;
+  };
+  std::vector<ParameterPoint> ParameterSeries(const std::string& name, const std::string& lot) const;
+  std::string SpecBytes(int64_t calibration_id) const;
+  // Acceptance results of calibrations against a limits file (by its
+  // SHA-256): the verdict and each limit's row (key, limit, value,
+  // verdict), each replaced when judged again; all in one transaction.
+  struct AcceptanceRecord {
+    int64_t calibration_id = 0;
+    std::string limits_sha256, rule;
+    double coverage_k = 2;
+    Acceptance result;
+    std::string judged_utc, gyrocal_version;
+  };
+  void RecordAcceptances(const std::vector<AcceptanceRecord>& records);
+  // The results recorded against a limits file by this gyrocal version,
+  // by calibration: what a spec would be judged again to (a spec's bytes
+  // never change). Each limit's row holds its key, text, bounds, whether
+  // determined, the value and the verdict.
+  std::map<int64_t, Acceptance> RecordedAcceptances(const std::string& limits_sha256,
+                                                    const std::string& gyrocal_version) const;
+
+ private:
+  void Migrate();
+  std::unique_ptr<Database> db_;
+};
+
+}  // namespace gyrocal::fleet
