@@ -144,7 +144,7 @@ inline constexpr std::array<NumberRange, 27> kInputRanges = {{
     {"temperature_uncertainty_C", 0, 100, false, "degC"},
     {"full_scale_deg_s", 0.01, 1e5, false, "deg/s"},  // below 36 deg/h no gyro is built
     {"tau_s", 0, 1e9, false, "s"},
-    {"coverage_k", 0, 10, false, ""},
+    {"coverage_k", 0, 10, true, ""},  // k = 0 would judge on the value alone
     {"inter_axis_angle_deg", 0, 180, false, "deg"},
     {"rotation_deg_s", 0, 1e5, true, "deg/s"},
     {"pose_s", 0, 1e6, true, "s"},

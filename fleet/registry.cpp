@@ -1,5 +1,8 @@
 #include "fleet/registry.h"
 
+#include <algorithm>
+#include <cctype>
+
 #include <sys/stat.h>
 
 #include <cmath>
@@ -160,7 +163,13 @@ DbUrl ParseDbUrl(const std::string& url) {
     if (path.empty()) throw Error(url, 0, "the --db URL names no file (sqlite:PATH)");
     return {false, path};
   }
-  if (url.find("://") != std::string::npos)
+  // A scheme of letters before the first ':' (not a path's folder) that is
+  // neither of ours is a typo ('sqlit:f.db'), never a file name to create.
+  const size_t colon = url.find(':');
+  const bool scheme = colon != std::string::npos && colon >= 2 &&
+                      std::all_of(url.begin(), url.begin() + static_cast<std::ptrdiff_t>(colon),
+                                  [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '+'; });
+  if (scheme || url.find("://") != std::string::npos)
     throw Error(url, 0, "unknown database URL: use sqlite:PATH or postgresql://host/db");
   if (url.empty()) throw Error("--db is empty (sqlite:PATH or postgresql://host/db)");
   return {false, url};

@@ -39,6 +39,18 @@ std::string LimitRow(const PlanDesign& d, size_t i) {
 
 }  // namespace
 
+// When every limit is decided, or which never are (their needs column
+// says why): a summary that claims all while one is never decided misleads.
+std::string DecidedLine(const PlanDesign& d) {
+  std::string never;
+  for (size_t i = 0; i < d.needs_s.size(); ++i)
+    if (!d.needs_s[i]) never += (never.empty() ? "" : ", ") + d.at_budget.limits[i].limit.key;
+  const std::string when = d.needs_all_s ? Num(*d.needs_all_s / 3600) + " h" : std::string("no time searched");
+  if (never.empty()) return "Every limit decided at " + when;
+  return "Not every limit can be decided: " + never + " never (the needs column says why)" +
+         (d.needs_all_s ? "; every other limit decided at " + when : std::string());
+}
+
 std::string PlanDesignMarkdown(const PlanDesign& d, const Limits& limits, double budget_s) {
   std::string s = "# Plan design: " + limits.path + "\n\n";
   s += "Budget " + Num(budget_s / 3600) + " h; the designed plan takes " + Num(d.total_s / 3600) + " h (" +
@@ -48,8 +60,7 @@ std::string PlanDesignMarkdown(const PlanDesign& d, const Limits& limits, double
   if (d.base) s += " base ratio |";
   s += d.base ? "\n|---|---|---|---|---|---|---|---|---|\n" : "\n|---|---|---|---|---|---|---|---|\n";
   for (size_t i = 0; i < d.at_budget.limits.size(); ++i) s += LimitRow(d, i);
-  s += "\nEvery limit decided at " + (d.needs_all_s ? Num(*d.needs_all_s / 3600) + " h" : std::string("no time searched")) +
-       ".";
+  s += "\n" + DecidedLine(d) + ".";
   if (d.base) s += " The base plan as given takes " + Num(d.base_total_s / 3600) + " h.";
   s += "\n\n| station | mount | rate deg/s | duration s | why |\n|---|---|---|---|---|\n";
   for (size_t i = 0; i < d.plan.stations.size(); ++i) {
@@ -65,6 +76,10 @@ std::string PlanDesignJson(const PlanDesign& d, const Limits& limits, double bud
   using J = nlohmann::ordered_json;
   J j = {{"total_h", d.total_s / 3600}, {"budget_h", budget_s / 3600},
          {"needs_all_h", d.needs_all_s ? J(*d.needs_all_s / 3600) : J()}, {"coverage_k", limits.coverage_k}};
+  J never = J::array();  // the limits no time decides (needs_all_h leaves them out)
+  for (size_t i = 0; i < d.needs_s.size(); ++i)
+    if (!d.needs_s[i]) never.push_back(d.at_budget.limits[i].limit.key);
+  j["never_decided"] = never;
   J rows = J::array();
   for (size_t i = 0; i < d.at_budget.limits.size(); ++i) {
     const LimitPrediction& l = d.at_budget.limits[i];

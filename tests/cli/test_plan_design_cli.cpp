@@ -3,6 +3,9 @@
 // sigmas against plan check's of the written plan, and bad input.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <regex>
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -109,6 +112,32 @@ TEST(PlanDesignCli, BaseKeepsItsStations) {
   for (const auto& l : j["limits"]) EXPECT_TRUE(l.contains("base_ratio")) << l["name"];
   // N is the worst of the determined ratios in the base; the design gives the drift station more.
   EXPECT_LT(j["limits"][2]["ratio"].get<double>(), j["limits"][2]["base_ratio"].get<double>());
+}
+
+// A limit no plan decides (a temperature term, without a chamber design) is
+// named in the summary and in never_decided: "every limit decided" would
+// claim what the plan cannot give.
+TEST(PlanDesignCli, ALimitNoPlanDecidesIsNamedNotHidden) {
+  TempDir dir;
+  std::string text = testing::ReadText(kLimits);
+  text = std::regex_replace(text, std::regex("(B_deg_h: +\\{max: 0.02\\}\n)"), "$1  bias_T1_deg_h_per_C: {max_abs: 0.01}\n");
+  ASSERT_NE(text.find("bias_T1_deg_h_per_C"), std::string::npos);
+  const std::string limits = dir.File("limits.yaml");
+  std::ofstream(limits) << text;
+  testing::Result r = Gyrocal("plan design --spec " + kNominal + " --limits " + limits + " --equipment " + kEquipment +
+                                  " --budget-h 2 --format json --out " + dir.File("p.yaml"),
+                              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["never_decided"].size(), 1u) << j.dump();
+  EXPECT_EQ(j["never_decided"][0], "bias_T1_deg_h_per_C");
+  r = Gyrocal("plan design --spec " + kNominal + " --limits " + limits + " --equipment " + kEquipment +
+                  " --budget-h 2 --out " + dir.File("q.yaml") + " --report " + dir.File("d.md"),
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string md = testing::ReadText(dir.File("d.md"));
+  EXPECT_NE(md.find("Not every limit can be decided: bias_T1_deg_h_per_C never"), std::string::npos) << md;
+  EXPECT_EQ(md.find("Every limit decided"), std::string::npos) << md;
 }
 
 TEST(PlanDesignCli, BadInputIsRefusedAndNothingWritten) {

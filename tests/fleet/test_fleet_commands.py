@@ -150,6 +150,10 @@ def test_bad_input_exits_2_and_writes_nothing(lot, tmp_path):
     assert r.returncode == 2 and "no provenance" in r.stderr and not db.exists()
     r = run("fleet", "add", "--db", "mysql://lab/fleet", lot[0], check=False)
     assert r.returncode == 2 and "unknown database URL" in r.stderr
+    # A misspelt scheme is refused too, not taken for a file named 'sqlit:f.db'.
+    r = run("fleet", "add", "--db", "sqlit:typo.db", lot[0], check=False)
+    assert r.returncode == 2 and "unknown database URL" in r.stderr
+    assert not any(p.startswith("sqlit") for p in os.listdir("."))
     r = run("fleet", "list", "--db", tmp_path / "missing.db", check=False)
     assert r.returncode == 2 and "no such fleet database" in r.stderr
     # A unit belongs to one lot.

@@ -197,6 +197,11 @@ case("fit-max-samples-nan", "--max-samples nan compared false with every plan's 
      "fit --plan %s --data d.csv --out s.yaml --max-samples nan" % PLAN, files=SMALL,
      stderr=["--max-samples: nan is not a number of samples"])
 
+case("limits-coverage-k-zero", "decision.coverage_k 0 judged every value alone: each limit 'decided'",
+     "accept --spec %s --limits l.yaml" % SPEC,
+     files={"l.yaml": "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: 10}\ndecision: {coverage_k: 0}\n"},
+     stderr=["coverage_k"])
+
 
 def write_case(c):
     d = os.path.join(HERE, c["name"])

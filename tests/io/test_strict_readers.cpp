@@ -234,7 +234,7 @@ TEST(StrictReaders, LimitThatCanNeverPassIsRefused) {
       {"bias_deg_h: {max_abs: -1}", "limit on 'bias_deg_h' (|x| <= -1): the interval is empty"},
       {"bias_deg_h: {range: [3, 3]}", "limit on 'bias_deg_h' (3 <= x <= 3): the interval is empty"},
       {"bias_deg_h: {max_abs: 1e300}", "limit on 'bias_deg_h' max_abs must lie in [-100000, 100000] deg/h, not '1e300'"},
-      {"bias_deg_h: {max_abs: 1}\ndecision: {coverage_k: 1e6}", "'decision.coverage_k' must lie in [0, 10], not '1e6'"},
+      {"bias_deg_h: {max_abs: 1}\ndecision: {coverage_k: 1e6}", "'decision.coverage_k' must lie in (0, 10], not '1e6'"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.limit);
