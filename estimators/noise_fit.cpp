@@ -1053,7 +1053,7 @@ constexpr double kCurveFalseAlarm = 0.001;
 // two-sided tail lies below kCurveFalseAlarm / taus (Bonferroni over the
 // curve's taus, which are positively correlated). Without an edf (a curve given as a table without
 // one), beyond the same normal quantile's multiple of its 68% half-width.
-bool MissedAtCurveLevel(const AdevPoint& p, double edf, double model, double data, double lo, double hi, int taus) {
+bool MissedAtCurveLevel(double edf, double model, double data, double lo, double hi, int taus) {
   if (!std::isfinite(model) || !(data > 0)) return false;
   if (!(model > 0)) return true;
   const double tail = kCurveFalseAlarm / std::max(1, taus) / 2;
@@ -1110,7 +1110,7 @@ NoiseModelCheck CheckNoiseModel(const std::vector<AdevPoint>& adev, double rate_
     t.model_deg_h = t.fitted || !fit.filter_T_s ? std::sqrt(ModelAvar_deg_h2(fit, p.tau_s)) : NAN;
     const double lo = p.adev_lo * rate_to_deg_h, hi = p.adev_hi * rate_to_deg_h;
     t.inside = t.model_deg_h >= lo && t.model_deg_h <= hi;
-    t.missed = MissedAtCurveLevel(p, EdfUnderModel(p, fit), t.model_deg_h, t.data_deg_h, lo, hi, fitted_taus);
+    t.missed = MissedAtCurveLevel(EdfUnderModel(p, fit), t.model_deg_h, t.data_deg_h, lo, hi, fitted_taus);
     // The sensor-filter region is left out of the fit, and out of its check.
     c.outside += t.inside || !t.fitted ? 0 : 1;
     c.missed += t.missed && t.fitted ? 1 : 0;
