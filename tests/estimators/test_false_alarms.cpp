@@ -39,7 +39,9 @@ AllanAnalysis Analyse(std::vector<double> x, double fs) {
   AllanAnalysisOptions o;
   o.source = "white";
   o.threads = 1;
-  return AnalyseAllan(x.data(), x.size(), 1.0 / fs, o);
+  const size_t n = x.size();
+  x.push_back(0.0);  // the room at x[n] that AnalyseAllan(double*, n) writes the phase's last point to
+  return AnalyseAllan(x.data(), n, 1.0 / fs, o);
 }
 
 // 20 min at 200 Hz of white noise (a MEMS triad's Allan station): N alone
