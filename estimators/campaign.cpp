@@ -284,9 +284,14 @@ void MakeSpec(const CampaignInputs& in, double full_scale_deg_s, const FitOption
   MarkTemperatureTermsNotTested(plan, out->runs, &out->spec);
   RecordTestConditions(plan, &out->spec);
   const RunFit& first = out->runs.front();
-  ApplyBudget(EquipmentBudget(plan, first.observations.bins, first.fit, in.nominal, full_scale_deg_h, shared),
-              &out->spec);
+  std::vector<BudgetTerm> budget =
+      EquipmentBudget(plan, first.observations.bins, first.fit, in.nominal, full_scale_deg_h, shared);
+  const std::vector<BudgetTerm> held =
+      HeldTermsBudget(plan, first.observations.bins, first.fit, in.nominal, full_scale_deg_h, shared);
+  budget.insert(budget.end(), held.begin(), held.end());
+  ApplyBudget(budget, &out->spec);
   out->spec.fit->notes = DataNotes(plan, out->runs);
+  if (!held.empty()) out->spec.fit->notes.push_back(HeldTermsNote(held, first.fit));
   out->spec.fit->term_selection = TermSelectionNote(options);
   AddFaultNotes(plan, in, out);
   for (const RunFit& r : out->runs) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 #include "calib/frames.h"
@@ -66,7 +67,92 @@ BinChange Tilt(const Plan& plan, const Eigen::Vector3d& phi_L) {
   };
 }
 
+// The shift of every determined parameter when the held term k sits at
+// `value` instead of where the fit held it.
+std::array<double, kParams.size()> HeldShift(const Plan& plan, const std::vector<Bin>& bins, const FitResult& fit,
+                                             const Spec* nominal, double full_scale_deg_h, FitOptions same, int k,
+                                             double value) {
+  same.terms[k].mode = TermMode::kFixed;
+  same.terms[k].value = value;
+  return Shift(plan, bins, fit, nominal, full_scale_deg_h, same, [](const Station&, Bin*) {});
+}
+
+// The held term's standard uncertainty, file units.
+double HeldTermU(int k, const Spec* nominal, Grade grade) {
+  if (nominal && nominal->parameters[k].sigma && *nominal->parameters[k].sigma > 0)
+    return *nominal->parameters[k].sigma;
+  return PlausibleAbs(k, grade) / std::sqrt(3.0);
+}
+
+// A core parameter the data do not determine (held at 0 or the nominal's
+// value), or an optional term held at a non-zero nominal value. An optional
+// term the plan does not test, held at 0, is not one: the figures are then
+// those of the model without it, and the spec says the term was not tested.
+bool IsHeldUnknown(const FitResult& fit, int k) {
+  if (fit.id.is_determined[k] || fit.fixed[k] || fit.off[k] || fit.tests[k].dropped) return false;
+  return IsCoreParam(k) || FileValue(fit.blocks, k) != 0.0;
+}
+
 }  // namespace
+
+namespace {
+
+// The shares of the terms `held` (kParams indices), each moved by its
+// uncertainty on both sides.
+std::vector<BudgetTerm> HeldShares(const Plan& plan, const std::vector<Bin>& bins, const FitResult& fit,
+                                   const Spec* nominal, double full_scale_deg_h, const FitOptions& same,
+                                   const std::vector<int>& held) {
+  std::vector<BudgetTerm> out;
+  for (int k : held) {
+    const double value = FileValue(fit.blocks, k), u = HeldTermU(k, nominal, plan.grade);
+    // Both sides: a term that enters to second order (theta's cos loss in
+    // eps_K) moves a figure the same way at +u and -u.
+    const auto plus = HeldShift(plan, bins, fit, nominal, full_scale_deg_h, same, k, value + u);
+    const auto minus = HeldShift(plan, bins, fit, nominal, full_scale_deg_h, same, k, value - u);
+    BudgetTerm t{std::string("held: ") + kParams[k].key, u, {}};
+    bool moves = false;
+    for (int j : fit.id.determined) {
+      const double linear = 0.5 * (plus[j] - minus[j]), second = 0.5 * (plus[j] + minus[j]);
+      t.shift[j] = std::copysign(std::hypot(linear, second), linear);
+      moves = moves || (fit.sigma[j] && std::abs(t.shift[j]) > 1e-3 * *fit.sigma[j]);
+    }
+    if (moves) out.push_back(t);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<BudgetTerm> HeldTermsBudget(const Plan& plan, const std::vector<Bin>& bins, const FitResult& fit,
+                                        const Spec* nominal, double full_scale_deg_h, const FitOptions& options) {
+  if (!fit.converged) return {};
+  std::vector<int> held;
+  for (int k = 0; k < kNumParams; ++k)
+    if (IsHeldUnknown(fit, k)) held.push_back(k);
+  return HeldShares(plan, bins, fit, nominal, full_scale_deg_h, SameTerms(fit, options), held);
+}
+
+std::string HeldTermsNote(const std::vector<BudgetTerm>& held, const FitResult& fit) {
+  if (held.empty()) return "";
+  std::string note = "held terms in the sigmas (type B):";
+  char buf[160];
+  for (const BudgetTerm& t : held) {
+    const int k = ParamIndex(t.name.substr(6));
+    std::snprintf(buf, sizeof buf, " %s held at %.6g %s, not determined by the data (u %.4g %s) moves", kParams[k].key,
+                  FileValue(fit.blocks, k), kParams[k].unit, t.u, kParams[k].unit);
+    note += buf;
+    const char* sep = " ";
+    for (int j : fit.id.determined) {
+      std::snprintf(buf, sizeof buf, "%s%s by %.3g %s", sep, kParams[j].key, std::abs(t.shift[j]), kParams[j].unit);
+      note += buf;
+      sep = ", ";
+    }
+    note += ";";
+  }
+  note.back() = '.';
+  return note + " u is the nominal's sigma where given, else the grade's plausible range / sqrt(3); a nominal with "
+                "a sigma for the term narrows it";
+}
 
 std::vector<BudgetTerm> EquipmentBudget(const Plan& plan, const std::vector<Bin>& bins, const FitResult& fit,
                                         const Spec* nominal, double full_scale_deg_h, const FitOptions& options) {
@@ -98,8 +184,8 @@ std::vector<BudgetTerm> EquipmentBudget(const Plan& plan, const std::vector<Bin>
 }
 
 std::vector<BudgetTerm> PredictedEquipmentBudget(const Plan& plan, const Spec& spec, const ObservationOptions& options,
-                                                 const std::array<bool, kParams.size()>& estimated) {
-  if (!plan.equipment.Any()) return {};
+                                                 const std::array<bool, kParams.size()>& estimated,
+                                                 const std::array<bool, kParams.size()>& not_held) {
   std::vector<Bin> bins = PredictedBins(plan, options);
   const ModelBlocks m = spec.Blocks();
   const double full_scale_deg_h = units::DegSToDegH(FullScaleFor_deg_s(plan, &spec));
@@ -111,7 +197,14 @@ std::vector<BudgetTerm> PredictedEquipmentBudget(const Plan& plan, const Spec& s
     fit_options.terms[k].value = spec.parameters[k].value;
   }
   const FitResult fit = FitBins(plan, bins, &spec, spec.T_ref_C, full_scale_deg_h, fit_options);
-  return EquipmentBudget(plan, bins, fit, &spec, full_scale_deg_h, fit_options);
+  std::vector<BudgetTerm> out = EquipmentBudget(plan, bins, fit, &spec, full_scale_deg_h, fit_options);
+  // The terms the fit would hold without knowing them, as HeldTermsBudget.
+  std::vector<int> held;
+  for (int k = 0; k < kNumParams; ++k)
+    if (!estimated[k] && !not_held[k] && (IsCoreParam(k) || spec.parameters[k].value != 0.0)) held.push_back(k);
+  const std::vector<BudgetTerm> shares = HeldShares(plan, bins, fit, &spec, full_scale_deg_h, fit_options, held);
+  out.insert(out.end(), shares.begin(), shares.end());
+  return out;
 }
 
 void ApplyBudget(const std::vector<BudgetTerm>& budget, Spec* spec) {
@@ -136,9 +229,16 @@ void ApplyBudget(const std::vector<BudgetTerm>& budget, Spec* spec) {
       for (size_t a = 0; a < cov->parameters.size(); ++a)
         for (size_t b = 0; b < cov->parameters.size(); ++b)
           cov->matrix(a, b) += t.shift[ParamIndex(cov->parameters[a])] * t.shift[ParamIndex(cov->parameters[b])];
-  nlohmann::ordered_json doc = {{"note", "1-sigma shares: type_a from the data, then each equipment term's (type B, "
-                                         "the plan's equipment propagated through the fit), combined = root sum of "
-                                         "squares; every sigma and the covariance include them"},
+  bool held = false;
+  for (const BudgetTerm& t : budget) held = held || t.name.rfind("held: ", 0) == 0;
+  const char* note = held ? "1-sigma shares: type_a from the data, then each equipment term's and each held term's "
+                            "(type B, the plan's equipment, or a term the data do not determine moved by its "
+                            "uncertainty, propagated through the fit), combined = root sum of squares; every sigma "
+                            "and the covariance include them"
+                          : "1-sigma shares: type_a from the data, then each equipment term's (type B, "
+                            "the plan's equipment propagated through the fit), combined = root sum of "
+                            "squares; every sigma and the covariance include them";
+  nlohmann::ordered_json doc = {{"note", note},
                                 {"parameters", section}};
   spec->extra.emplace_back("uncertainty_budget", doc.dump());
 }

@@ -667,7 +667,18 @@ std::optional<double> TauWhereTermShows_s(const NoiseTerms& t, NoiseIndex k) {
   return std::nullopt;
 }
 
-std::vector<std::string> NoiseReach(const Plan& plan, const Spec& spec) {
+// " (bounded by X UNIT)" where the simulated run gives a bound, else "".
+std::string BoundText(const Estimate& e, int k) {
+  if (!e.upper_bound) return "";
+  char text[80];
+  std::snprintf(text, sizeof text, " (bounded by %.3g %s)", *e.upper_bound, kNoise[k].unit);
+  return text;
+}
+
+// A term the simulated run of the allan station does not determine is never
+// "reached", whatever its tau says: the line gives the run's bound instead.
+std::vector<std::string> NoiseReach(const Plan& plan, const Spec& spec,
+                                    const std::optional<std::array<Estimate, kNoiseSize>>& simulated) {
   double longest_s = 0;
   for (const Station& st : plan.stations)
     if (st.allan) longest_s = std::max(longest_s, st.duration_s - st.settle_s);
@@ -682,6 +693,11 @@ std::vector<std::string> NoiseReach(const Plan& plan, const Spec& spec) {
     else if (longest_s <= 0)
       std::snprintf(text, sizeof text, "%s shows only past about %.3g s; the plan has no allan station", kNoise[k].key,
                     *tau);
+    else if (*tau <= longest_s / 2 && simulated && (*simulated)[k].undetermined)
+      std::snprintf(text, sizeof text,
+                    "%s shows only past about %.3g s; the longest allan station reaches %.3g s, but its simulated "
+                    "run does not determine it%s: NOT reached",
+                    kNoise[k].key, *tau, longest_s / 2, BoundText((*simulated)[k], k).c_str());
     else
       std::snprintf(text, sizeof text, "%s shows only past about %.3g s; the longest allan station reaches %.3g s: %s",
                     kNoise[k].key, *tau, longest_s / 2, *tau <= longest_s / 2 ? "reached" : "NOT reached");
@@ -692,9 +708,12 @@ std::vector<std::string> NoiseReach(const Plan& plan, const Spec& spec) {
 
 // The equipment's shares of the sigmas the plan gives, and the combined ones.
 void AddEquipment(const Plan& plan, const Spec& spec, const ObservationOptions& options, PlanCheck* out) {
-  std::array<bool, kParams.size()> estimated{};
-  for (int k = 0; k < kNumParams; ++k) estimated[k] = out->sigma[k].has_value();
-  out->equipment = PredictedEquipmentBudget(plan, spec, options, estimated);
+  std::array<bool, kParams.size()> estimated{}, not_held{};
+  for (int k = 0; k < kNumParams; ++k) {
+    estimated[k] = out->sigma[k].has_value();
+    not_held[k] = out->off[k] || out->fixed[k];
+  }
+  out->equipment = PredictedEquipmentBudget(plan, spec, options, estimated, not_held);
   if (out->equipment.empty()) return;
   for (int k = 0; k < kNumParams; ++k) {
     if (!out->sigma[k]) continue;
@@ -728,13 +747,13 @@ PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions
   // change is large against its sigma is undetermined, as in the fit).
   SigmasOf(IdentifyAt(costs, spec.Blocks(), all, plan.grade), &out.sigma_all_terms);
   SigmasOf(IdentifyAt(costs, spec.Blocks(), expected, plan.grade), &out.sigma);
-  out.noise_reach = NoiseReach(plan, spec);
   AddEquipment(plan, spec, options, &out);
   if (auto allan = PredictAllanStation(plan, spec, /*seed=*/1, &out.noise_station)) {
     out.noise = allan->fit.terms;
     for (int k = 0; k < static_cast<int>(allan->fit.upper_bounds.size()); ++k)
       if ((*out.noise)[k].undetermined && allan->fit.upper_bounds[k]) (*out.noise)[k].upper_bound = allan->fit.upper_bounds[k];
   }
+  out.noise_reach = NoiseReach(plan, spec, out.noise);
   return out;
 }
 

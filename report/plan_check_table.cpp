@@ -61,7 +61,8 @@ std::string EquipmentLine(const PlanCheck& check) {
   if (check.equipment.empty()) return "";
   std::string names;
   for (const BudgetTerm& t : check.equipment) names += (names.empty() ? "" : ", ") + PlainText(t.name) + " " + FormatG(t.u);
-  return "+ equipment: the combined 1-sigma with the plan's equipment uncertainties (type B): " + names + "\n";
+  return "+ equipment: the combined 1-sigma with the shares of the plan's equipment and of the terms a fit holds "
+         "without knowing them (type B): " + names + "\n";
 }
 
 }  // namespace

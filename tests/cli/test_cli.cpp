@@ -475,9 +475,12 @@ TEST(CliFit, MissingTemperatureIsNoted) {
   ASSERT_TRUE(s.fit.has_value());
   // The plan holds IA up only: besides the temperature, the notes say it
   // cannot check the rate sign convention.
-  ASSERT_EQ(s.fit->notes.size(), 2u);
+  // And the misalignment the plan cannot see, held at 0, is in the sigmas.
+  ASSERT_EQ(s.fit->notes.size(), 3u);
   EXPECT_NE(s.fit->notes[0].find("setpoints"), std::string::npos);
-  EXPECT_NE(s.fit->notes[1].find("does not check the rate sign convention"), std::string::npos);
+  EXPECT_EQ(s.fit->notes[1].rfind("held terms in the sigmas (type B): theta_x_mrad held at 0 mrad", 0), 0u)
+      << s.fit->notes[1];
+  EXPECT_NE(s.fit->notes[2].find("does not check the rate sign convention"), std::string::npos);
   // With its temp_C the same run carries no such note.
   const Result with = Gyrocal("fit --plan " + plan + " --data " + dir.File("s.csv") + " --out " + dir.File("g.yaml"), dir);
   ASSERT_EQ(with.code, 0) << with.err;

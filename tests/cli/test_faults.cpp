@@ -16,6 +16,7 @@
 #include "calib/spec.h"
 #include "cli/gyrocal_runner.h"
 #include "io/spec_io.h"
+#include "budget_helpers.h"
 #include "test_helpers.h"
 
 namespace gyrocal {
@@ -315,7 +316,10 @@ TEST(CliFaults, TheEquipmentsShareIsInEverySigma) {
   const double earth_deg_h = 7.2921150e-5 * 180 / M_PI * 3600;
   EXPECT_NEAR(b["bias_deg_h"]["tilt_mrad (about east)"].get<double>(), 1e-3 * earth_deg_h * std::cos(48.1 * M_PI / 180),
               2e-4);
-  EXPECT_NEAR(b["eps_K_ppm"]["type_a"].get<double>(), Sigma(plain, "eps_K_ppm"), 1e-12);
+  // The plan cannot see the misalignment: held at 0, its share is in both.
+  EXPECT_NEAR(b["eps_K_ppm"]["type_a"].get<double>(), testing::TypeASigma(plain, "eps_K_ppm"), 1e-12);
+  EXPECT_NEAR(b["eps_K_ppm"]["held: theta_x_mrad"].get<double>(),
+              testing::UncertaintyBudget(plain)["eps_K_ppm"]["held: theta_x_mrad"].get<double>(), 1e-6);
   EXPECT_DOUBLE_EQ(Sigma(spec, "eps_K_ppm"), b["eps_K_ppm"]["combined"].get<double>());
   EXPECT_NEAR(Sigma(spec, "eps_K_ppm"), std::hypot(Sigma(plain, "eps_K_ppm"), 10 * (1 - 350e-6)), 1e-3);
   ASSERT_TRUE(spec.covariance);
@@ -405,8 +409,13 @@ TEST(CliFaults, PlanCheckAgreesWithTheFit) {
   ASSERT_EQ(fit.code, 0) << fit.err;
   const Spec fitted = ReadSpec(dir.File("f.yaml"));
   EXPECT_TRUE(fitted.Param("theta_x_mrad").undetermined);
-  for (const char* key : {"eps_K_ppm", "bias_deg_h"})
-    EXPECT_NEAR(j[key]["sigma"].get<double>() / Sigma(fitted, key), 1.0, 0.10) << key;
+  // The type A sigmas, and the combined ones with the shares of the held
+  // misalignment (plan check moves it as the fit does).
+  const auto combined = nlohmann::json::parse(check.out)["equipment"];
+  for (const char* key : {"eps_K_ppm", "bias_deg_h"}) {
+    EXPECT_NEAR(j[key]["sigma"].get<double>() / testing::TypeASigma(fitted, key), 1.0, 0.10) << key;
+    EXPECT_NEAR(combined[key]["combined"].get<double>() / Sigma(fitted, key), 1.0, 0.10) << key;
+  }
 }
 
 // plan check says what the Allan station can show of the noise: with N
@@ -423,6 +432,32 @@ TEST(CliFaults, PlanCheckSaysWhetherTheNoiseTermsCanBeReached) {
                        "reached"),
             std::string::npos)
       << r.out;
+}
+
+// A station whose half length passes the tau where B shows (2800 s reach
+// 1400 s > 1311 s) is not enough: plan check's own simulated run of it
+// must determine B, or the line says NOT reached, with the run's bound.
+TEST(CliFaults, PlanCheckNeverSaysReachedForATermItsRunCannotDetermine) {
+  Campaign c;
+  const std::string spec = c.dir.Write("b.yaml", std::string(kSpec) + "  B_deg_h: {value: 0.01}\n");
+  std::string text = testing::ReadText(c.plan);
+  text.replace(text.find("duration_s: 300, allan: true"), 28, "duration_s: 2800, allan: true");
+  const std::string plan = c.dir.Write("long.yaml", text);
+  const Result r = Gyrocal("plan check --plan " + plan + " --spec " + spec + " --format json", c.dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const bool determined = !j["noise"]["B_deg_h"].value("undetermined", false);
+  std::string line;
+  for (const auto& l : j["noise_reach"])
+    if (l.get<std::string>().rfind("B_deg_h", 0) == 0) line = l;
+  ASSERT_NE(line.find("the longest allan station reaches 1.4e+03 s"), std::string::npos) << line;
+  if (determined) {
+    EXPECT_NE(line.find(": reached"), std::string::npos) << line;
+  } else {
+    EXPECT_NE(line.find("but its simulated run does not determine it (bounded by "), std::string::npos) << line;
+    EXPECT_NE(line.find(": NOT reached"), std::string::npos) << line;
+  }
+  EXPECT_FALSE(determined) << "one seed of a 2800 s station leaves B to its bound: " << j["noise"].dump();
 }
 
 // A result that rests on a fault says so at the top of the sheet.

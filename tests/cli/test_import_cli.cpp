@@ -18,6 +18,7 @@
 #include "io/sha256.h"
 #include "io/spec_io.h"
 #include "io/triad_spec_io.h"
+#include "budget_helpers.h"
 #include "test_helpers.h"
 
 namespace gyrocal {
@@ -111,8 +112,12 @@ TEST(AnalogImport, AMillivoltLogWithADecimalCommaGivesKInMillivolts) {
   EXPECT_EQ(k.unit, "mV/(deg/s)");
   ASSERT_TRUE(k.sigma);
   EXPECT_NEAR(k.value, kMvPerDegS * 1.00035, 3 * *k.sigma);
-  // Its sigma is the nominal times eps_K's (K = 1/(1 + eps_K)).
-  EXPECT_NEAR(*k.sigma, kMvPerDegS * 1e-6 * *eps.sigma, 0.05 * *k.sigma);
+  // Its sigma is the nominal times eps_K's type A one (K = 1/(1 + eps_K)):
+  // K about IRA is what the table measures, while eps_K (about IA) also
+  // carries the share of the misalignment the plan cannot see.
+  const double eps_type_a = testing::TypeASigma(s, "eps_K_ppm");
+  EXPECT_NEAR(*k.sigma, kMvPerDegS * 1e-6 * eps_type_a, 0.05 * *k.sigma);
+  EXPECT_GT(*eps.sigma, 10 * eps_type_a);
   // The raw log, its column map and the scale are in the provenance.
   ASSERT_TRUE(s.provenance);
   ASSERT_EQ(s.provenance->data.size(), 1u);

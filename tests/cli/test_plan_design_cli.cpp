@@ -83,14 +83,19 @@ TEST(PlanDesignCli, FogExampleBeatsTheShippedCampaignAndDecidesAllAtItsNeeds) {
   const nlohmann::json at_needs = Design(dir, needs_all_h, "needs.yaml");
   EXPECT_EQ(DecidedIn(at_needs), 4) << at_needs.dump(1);
 
-  // plan check of the written plan predicts the report's sigmas.
+  // plan check of the written plan predicts the report's sigmas: the
+  // combined ones where a term the plan cannot see is held (the
+  // misalignment), as a fit would hold it.
   const testing::Result check =
       Gyrocal("plan check --format json --spec " + kNominal + " --plan " + dir.File("needs.yaml"), dir);
   ASSERT_EQ(check.code, 0) << check.err;
   const nlohmann::json c = nlohmann::json::parse(check.out);
   for (const auto& l : at_needs["limits"]) {
     const std::string key = l["name"];
-    const double sigma = c["parameters"].contains(key) ? c["parameters"][key]["sigma"] : c["noise"][key]["sigma"];
+    const bool combined = c.contains("equipment") && c["equipment"].contains(key);
+    const double sigma = combined                         ? c["equipment"][key]["combined"]
+                         : c["parameters"].contains(key) ? c["parameters"][key]["sigma"]
+                                                         : c["noise"][key]["sigma"];
     EXPECT_NEAR(l["sigma"].get<double>(), sigma, 1e-12 * sigma) << key;
   }
 }

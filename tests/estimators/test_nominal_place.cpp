@@ -11,6 +11,7 @@
 #include "estimators/term_selection.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
+#include "budget_helpers.h"
 #include "test_helpers.h"
 
 namespace gyrocal {
@@ -65,8 +66,10 @@ TEST(NominalPlace, ThermalRunWithTheTruthAsNominalMeasuresEveryTemperatureTerm) 
     EXPECT_FALSE(e.not_significant || e.undetermined) << key;
     EXPECT_TRUE(e.held_from.empty()) << key;
     EXPECT_NEAR(e.value, truth.Param(key).value, 3 * *e.sigma) << key;
-    // Far from zero, so the test against zero keeps it.
-    EXPECT_GT(std::abs(e.value / *e.sigma), 10.0) << key;
+    // Far from zero by the data's own sigma, so the test against zero keeps
+    // it (the combined sigma adds the shares of the terms held at the
+    // nominal without a sigma: the misalignment, the nonlinearity).
+    EXPECT_GT(std::abs(e.value / testing::TypeASigma(spec, key)), 10.0) << key;
     const size_t at = yaml.find(std::string(key) + ":");
     ASSERT_NE(at, std::string::npos) << key;
     const std::string entry = yaml.substr(at, yaml.find('\n', yaml.find("sigma:", at)) - at);
@@ -138,6 +141,51 @@ TEST(NominalPlace, AnUndeterminedTermHeldAtTheNominalIsNotMeasured) {
   plain.Param("theta_x_mrad").held_from.clear();
   limits.rule = DecisionRule::kThreeWay;
   EXPECT_EQ(Judge(plain, limits).results[0].basis, "not determined by the tests");
+}
+
+// The misalignment the plan cannot see, held at 0 while the gyro has 0.1
+// mrad, and a nominal that gives its sigma (0.1 mrad, the fixture's
+// tolerance). The same noise fitted with and without the true misalignment
+// isolates its effect: eps_K moves by the cos loss, 1e6 (1/cos 0.1 mrad - 1)
+// = 0.005 ppm (up: the output is lower), which is the budget's share of each
+// angle at +/-u; the bias
+// moves by its share of theta_x. Both shares are in the sigmas, and the note
+// says what was held and how much it moves each figure.
+TEST(NominalPlace, AHeldMisalignmentIsInTheSigmasOfWhatItMoves) {
+  const Plan plan = ThermalPlan();
+  Spec truth = ThermalTruth();
+  truth.Param("theta_x_mrad").value = 0.1;
+  truth.Param("theta_y_mrad").value = 0.0;
+  Spec aligned = truth;
+  aligned.Param("theta_x_mrad").value = 0.0;
+  Spec nominal = truth;
+  for (const char* key : {"theta_x_mrad", "theta_y_mrad"}) {
+    nominal.Param(key).value = 0.0;
+    nominal.Param(key).sigma = 0.1;
+  }
+  const Spec spec = FitWithNominal(truth, nominal, plan, 3804);
+  const Spec reference = FitWithNominal(aligned, nominal, plan, 3804);
+  ASSERT_TRUE(spec.Param("theta_x_mrad").undetermined);
+  const auto budget = testing::UncertaintyBudget(spec);
+  ASSERT_FALSE(budget.is_null());
+  const double cos_loss_ppm = 1e6 * (1 / std::cos(1e-4) - 1);
+  const double eps_moved_ppm = spec.Param("eps_K_ppm").value - reference.Param("eps_K_ppm").value;
+  EXPECT_NEAR(eps_moved_ppm, cos_loss_ppm, 0.1 * cos_loss_ppm);
+  EXPECT_NEAR(budget["eps_K_ppm"]["held: theta_x_mrad"].get<double>(), cos_loss_ppm, 0.1 * cos_loss_ppm);
+  EXPECT_NEAR(budget["eps_K_ppm"]["held: theta_y_mrad"].get<double>(), cos_loss_ppm, 0.1 * cos_loss_ppm);
+  const double bias_moved = spec.Param("bias_deg_h").value - reference.Param("bias_deg_h").value;
+  const double bias_share = budget["bias_deg_h"]["held: theta_x_mrad"].get<double>();
+  EXPECT_NEAR(std::abs(bias_moved), bias_share, 0.05 * bias_share);
+  // In the sigma, with the shares of the other held terms (the nominal's
+  // nonlinearity, given without a sigma: its plausible range).
+  EXPECT_GE(*spec.Param("bias_deg_h").sigma, std::hypot(testing::TypeASigma(spec, "bias_deg_h"), bias_share));
+  std::string note;
+  for (const std::string& n : spec.fit->notes)
+    if (n.rfind("held terms in the sigmas", 0) == 0) note = n;
+  EXPECT_NE(note.find("theta_x_mrad held at 0 mrad, not determined by the data (u 0.1 mrad) moves"),
+            std::string::npos)
+      << note;
+  EXPECT_NE(note.find("bias_deg_h by "), std::string::npos) << note;
 }
 
 }  // namespace
