@@ -51,11 +51,13 @@ int RunImport(int argc, char** argv) {
   const LogSyntax syntax = ParseLogSyntax(delimiter, decimal, skip_lines);
   if (plan.sensor == Sensor::kTriad) {  // one log of three gyro columns
     if (in_paths.size() != 1) throw Error("--in: a triad's import takes one log");
-    if (!report_path.empty() || !plot_path.empty())
-      throw Error(std::string(report_path.empty() ? "--plot" : "--report") +
-                  ": a triad's import writes its summary to the terminal only; nothing written");
     const TriadImportResult r = ImportTriadLog(plan, in_paths[0], mapping, syntax);
-    WriteFileAtomic(out_path, TriadCanonicalCsv(plan, r, ProvenanceLine(argc, argv)));
+    const std::string csv = TriadCanonicalCsv(plan, r, ProvenanceLine(argc, argv));
+    const std::string md = report_path.empty() ? "" : TriadImportSummaryMarkdown(plan, r);
+    const std::string svg = plot_path.empty() ? "" : TriadImportPlotSvg(plan, r);
+    WriteFileAtomic(out_path, csv);
+    if (!report_path.empty()) WriteFileAtomic(report_path, md);
+    if (!plot_path.empty()) WriteFileAtomic(plot_path, svg);
     std::fputs(TriadImportSummaryText(plan, r).c_str(), stdout);
     return 0;
   }

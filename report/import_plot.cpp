@@ -49,24 +49,61 @@ Curves CurvesOf(const Plan& plan, const ImportResult& r) {
   return c;
 }
 
+std::vector<SvgBand> Sorted(std::vector<SvgBand> bands) {
+  std::sort(bands.begin(), bands.end(), [](const SvgBand& a, const SvgBand& b) { return a.x0 < b.x0; });
+  return bands;
+}
+
 std::vector<SvgBand> StationBands(const Plan& plan, const ImportResult& r) {
   std::vector<SvgBand> bands;
   for (const ImportedStation& s : r.stations)
     bands.push_back({s.t_start_s + r.time_offset_s[s.log], s.t_end_s + r.time_offset_s[s.log],
                      plan.stations[s.station].id});
-  std::sort(bands.begin(), bands.end(), [](const SvgBand& a, const SvgBand& b) { return a.x0 < b.x0; });
-  return bands;
+  return Sorted(std::move(bands));
 }
 
 // A chart's SVG placed `y` pixels down in the page.
 std::string Placed(const std::string& svg, int y) { return "<svg y=\"" + std::to_string(y) + "\"" + svg.substr(4); }
+
+constexpr int kWidth = 960, kHeight = 380;
+
+// The charts one above the other in one SVG page.
+std::string Page(const std::vector<SvgChart>& charts) {
+  const int height = kHeight * static_cast<int>(charts.size());
+  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(kWidth) + "\" height=\"" +
+                    std::to_string(height) + "\" viewBox=\"0 0 " + std::to_string(kWidth) + " " +
+                    std::to_string(height) + "\">\n";
+  for (size_t i = 0; i < charts.size(); ++i)
+    svg += Placed(charts[i].Render(kWidth, kHeight), kHeight * static_cast<int>(i));
+  return svg + "</svg>\n";
+}
+
+// Means of `values` over groups of consecutive rows, at most about 2000.
+SvgSeries RowMeans(const std::vector<double>& t_s, const std::vector<double>& values, std::string label,
+                   std::string color) {
+  SvgSeries s;
+  s.label = std::move(label);
+  s.color = std::move(color);
+  s.points = false;
+  const size_t n = std::min(t_s.size(), values.size()), step = std::max<size_t>(1, (n + 1999) / 2000);
+  for (size_t i = 0; i < n; i += step) {
+    const size_t end = std::min(n, i + step);
+    double t = 0, v = 0;
+    for (size_t j = i; j < end; ++j) {
+      t += t_s[j];
+      v += values[j];
+    }
+    s.x.push_back(t / static_cast<double>(end - i));
+    s.y.push_back(v / static_cast<double>(end - i));
+  }
+  return s;
+}
 
 }  // namespace
 
 std::string ImportPlotSvg(const Plan& plan, const ImportResult& r) {
   const Curves c = CurvesOf(plan, r);
   const std::vector<SvgBand> bands = StationBands(plan, r);
-  constexpr int kWidth = 960, kHeight = 380;
   std::vector<SvgChart> charts;
   if (!c.table.x.empty()) {
     SvgChart table;
@@ -84,13 +121,32 @@ std::string ImportPlotSvg(const Plan& plan, const ImportResult& r) {
   gyro.series = {c.gyro};
   gyro.bands = bands;
   charts.push_back(gyro);
-  const int height = kHeight * static_cast<int>(charts.size());
-  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(kWidth) + "\" height=\"" +
-                    std::to_string(height) + "\" viewBox=\"0 0 " + std::to_string(kWidth) + " " +
-                    std::to_string(height) + "\">\n";
-  for (size_t i = 0; i < charts.size(); ++i)
-    svg += Placed(charts[i].Render(kWidth, kHeight), kHeight * static_cast<int>(i));
-  return svg + "</svg>\n";
+  return Page(charts);
+}
+
+std::string TriadImportPlotSvg(const Plan& plan, const TriadImportResult& r) {
+  std::vector<SvgBand> bands;
+  for (const TriadImportedStation& s : r.stations) bands.push_back({s.t_start_s, s.t_end_s, plan.stations[s.station].id});
+  bands = Sorted(std::move(bands));
+  SvgChart rates;
+  rates.title = "Import into " + plan.name + ": the three gyros' rates, stations shaded";
+  rates.x_label = "time [s]";
+  rates.y_label = "gyro rate [deg/s]";
+  static const char* const kColors[] = {"#1f3a93", "#b03a2e", "#1e8449"};
+  static const char* const kNames[] = {"gyro x", "gyro y", "gyro z"};
+  for (int i = 0; i < 3; ++i) rates.series.push_back(RowMeans(r.rows_t_s, r.rows_rate_deg_s[i], kNames[i], kColors[i]));
+  rates.bands = bands;
+  std::vector<SvgChart> charts = {rates};
+  if (!r.rows_temp_C.empty()) {
+    SvgChart temp;
+    temp.title = "temperature";
+    temp.x_label = "time [s]";
+    temp.y_label = "temp [degC]";
+    temp.series = {RowMeans(r.rows_t_s, r.rows_temp_C, "temp_C", "#7d3c98")};
+    temp.bands = bands;
+    charts.push_back(temp);
+  }
+  return Page(charts);
 }
 
 }  // namespace gyrocal

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iterator>
 
+#include "calib/saturation.h"
 #include "report/escape.h"
 
 namespace gyrocal {
@@ -79,6 +80,30 @@ std::string ImportSummaryMarkdown(const Plan& plan, const ImportResult& r) {
   for (size_t k = 0; k < r.logs.size(); ++k)
     md += "- " + MarkdownCode(r.logs[k].path) +
           (r.time_offset_s[k] != 0 ? " (times moved on by " + Cell(r.time_offset_s[k], "%.6g") + " s)" : "") + "\n";
+  return md;
+}
+
+std::string TriadImportSummaryMarkdown(const Plan& plan, const TriadImportResult& r) {
+  std::string md = "# Import into plan " + MarkdownCode(plan.path) + "\n\nLog " + MarkdownCode(r.path) + ": " +
+                   std::to_string(r.rows) + " rows, SHA-256 " +
+                   MarkdownCode(r.record.raw.empty() ? std::string("-") : r.record.raw.front().sha256) +
+                   "; stations " +
+                   (r.by_station_column ? "from its station column"
+                                        : "found as plateaus of the largest gyro rate (no encoder needed)") +
+                   ".\n\n| station | start [s] | end [s] | rows | x [deg/s] | y [deg/s] | z [deg/s] | "
+                   "commanded [deg/s] |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const TriadImportedStation& s : r.stations) {
+    const Station& st = plan.stations[s.station];
+    md += "| " + MarkdownText(st.id) + " | " + Cell(s.t_start_s, "%.3f") + " | " + Cell(s.t_end_s, "%.3f") + " | " +
+          std::to_string(s.end - s.begin) + " | " + Cell(s.mean_deg_s(0), "%.5f") + " | " +
+          Cell(s.mean_deg_s(1), "%.5f") + " | " + Cell(s.mean_deg_s(2), "%.5f") + " | " +
+          Cell(st.table_rate_deg_s, "%.6g") + " |\n";
+  }
+  if (!r.saturation.empty()) {
+    md += "\nSaturated (fit refuses these stations unless they are left out):\n\n";
+    for (const SaturationRun& run : r.saturation)
+      md += "- " + MarkdownText(SaturationNote(run)) + " (`--exclude " + MarkdownText(run.label) + "`)\n";
+  }
   return md;
 }
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -361,6 +363,32 @@ TEST(TriadCli, AnImusOwnLogIsCutIntoStationsAndItsSignChecked) {
   r = Gyrocal("import --plan " + plan_path + " --in " + dir.File("imu.log") + " --out " + dir.File("d.csv") + map, dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("y-down-m300"), std::string::npos) << r.out;
+  // The single gyro's import report and timeline plot, for the three gyros:
+  // a row per station with its mean rates, a shaded band per station.
+  r = Gyrocal("import --plan " + plan_path + " --in " + dir.File("imu.log") + " --out " + dir.File("d2.csv") + map +
+                  " --report " + dir.File("r.md") + " --plot " + dir.File("p.svg"),
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(testing::ReadText(dir.File("d2.csv")).substr(testing::ReadText(dir.File("d2.csv")).find("\ntime_s")),
+            testing::ReadText(dir.File("d.csv")).substr(testing::ReadText(dir.File("d.csv")).find("\ntime_s")));
+  const Plan plan = ReadPlan(plan_path);
+  const std::string md = testing::ReadText(dir.File("r.md"));
+  EXPECT_NE(md.find("found as plateaus of the largest gyro rate"), std::string::npos) << md;
+  const std::string svg = testing::ReadText(dir.File("p.svg"));
+  size_t bands = 0;
+  for (size_t at = svg.find("class=\"band\""); at != std::string::npos; at = svg.find("class=\"band\"", at + 1))
+    ++bands;
+  EXPECT_EQ(bands, plan.stations.size());
+  for (const char* gyro : {"gyro x", "gyro y", "gyro z"}) EXPECT_NE(svg.find(gyro), std::string::npos) << gyro;
+  for (const Station& st : plan.stations) {
+    const size_t row = md.find("| " + st.id + " |");
+    ASSERT_NE(row, std::string::npos) << st.id;
+    // The commanded table rate closes the row.
+    const std::string line = md.substr(row, md.find('\n', row) - row);
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "| %.6g |", st.table_rate_deg_s);
+    EXPECT_EQ(line.substr(line.size() - std::strlen(rate)), rate) << line;
+  }
   r = Gyrocal("fit --plan " + plan_path + " --data " + dir.File("d.csv") + " --out " + dir.File("s.yaml"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto fit = TriadSpecToJson(ReadTriadSpec(dir.File("s.yaml")));
@@ -377,6 +405,12 @@ TEST(TriadCli, AnImusOwnLogIsCutIntoStationsAndItsSignChecked) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("gyro y"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.File("f.csv")));
+  r = Gyrocal("import --plan " + plan_path + " --in " + dir.File("flipped.log") + " --out " + dir.File("f.csv") + map +
+                  " --report " + dir.File("f.md") + " --plot " + dir.File("f.svg"),
+              dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.File("f.md")));
+  EXPECT_FALSE(std::filesystem::exists(dir.File("f.svg")));
   r = Gyrocal("import --plan " + plan_path + " --in " + dir.File("flipped.log") + " --out " + dir.File("f.csv") +
                   " --columns 'time_ms=Timestamp [ms],rate_x_rad_s=gx,rate_y_rad_s=-gy,rate_z_rad_s=gz'",
               dir);
