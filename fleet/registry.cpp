@@ -205,12 +205,20 @@ int Registry::SchemaVersion() const { return ReadVersion(*db_); }
 
 AddResult Registry::Add(const SpecRecord& r, const std::string& added_utc) {
   WriteTransaction tx(*db_);
-  const auto same = db_->Query("SELECT id FROM calibrations WHERE spec_sha256 = ?", {r.sha256});
-  if (!same.empty()) return {AddOutcome::kSameSpec, IntOf(same[0][0])};
+  // The unit first: a spec added again with a lot (--lot) sets the lot of a
+  // unit that had none, and one naming another lot is refused, never dropped.
   const int64_t unit = UnitId(*db_, r);
+  const auto same = db_->Query("SELECT id FROM calibrations WHERE spec_sha256 = ?", {r.sha256});
+  if (!same.empty()) {
+    tx.Commit();
+    return {AddOutcome::kSameSpec, IntOf(same[0][0])};
+  }
   const auto same_data =
       db_->Query("SELECT id FROM calibrations WHERE unit_id = ? AND data_sha256 = ?", {unit, r.data_sha256});
-  if (!same_data.empty()) return {AddOutcome::kSameData, IntOf(same_data[0][0])};
+  if (!same_data.empty()) {
+    tx.Commit();
+    return {AddOutcome::kSameData, IntOf(same_data[0][0])};
+  }
   const int64_t id = db_->Insert(
       "INSERT INTO calibrations (unit_id, test_date, test_date_source, plan, plan_sha256, data_sha256, "
       "gyrocal_version, spec_sha256, spec_file, spec, added_utc) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",

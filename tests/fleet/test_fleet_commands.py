@@ -139,6 +139,19 @@ def test_the_same_spec_or_the_same_data_is_one_row(lot, tmp_path):
         assert c.execute("SELECT version FROM schema_version").fetchone() == (1,)
 
 
+def test_a_lot_given_again_with_a_registered_spec_is_set_or_refused(lot, tmp_path):
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, lot[0])  # no lot yet
+    r = run("fleet", "add", "--db", db, "--lot", "L1", lot[0])  # the same spec, now with its lot
+    assert "already registered" in r.stdout
+    with sqlite3.connect(db) as c:
+        assert c.execute("SELECT lot FROM units WHERE serial = 'A00'").fetchone() == ("L1",)
+    r = run("fleet", "add", "--db", db, "--lot", "L2", lot[0], check=False)
+    assert r.returncode == 2 and "registered in lot 'L1', not 'L2'" in r.stderr, r.stderr
+    with sqlite3.connect(db) as c:
+        assert c.execute("SELECT lot FROM units WHERE serial = 'A00'").fetchone() == ("L1",)
+
+
 def test_bad_input_exits_2_and_writes_nothing(lot, tmp_path):
     db = tmp_path / "f.db"
     bad = tmp_path / "bad.yaml"
