@@ -42,6 +42,8 @@ void PrintTable(const fleet::LotReport& r) {
       std::printf("  variables plan: k %s, Q_U %s, Q_L %s: %s\n", Num(p.plan_k).c_str(), Num(p.q_upper).c_str(),
                   Num(p.q_lower).c_str(), VerdictName(p.plan_verdict));
   }
+  for (const fleet::LotUnit& u : r.units)
+    if (!u.reason.empty()) std::printf("unit %s: %s: %s\n", u.serial.c_str(), VerdictName(u.verdict), u.reason.c_str());
   std::printf("rule: %s\nlot verdict: %s\n", r.rule.c_str(), VerdictName(r.verdict));
 }
 

@@ -195,6 +195,7 @@ LotReport EvaluateLot(Registry* registry, const std::string& lot, const Limits& 
     const Acceptance& a = judged[k];
     LotUnit u{c.serial, c.test_date, c.id, Verdict::kPass};
     u.verdict = a.overall;
+    u.reason = a.overall_reason;
     rep.verdict = Worst(rep.verdict, u.verdict);
     AddUnitResults(u, a, registry->Parameters(c.id), &columns, &index);
     rep.units.push_back(u);
@@ -271,9 +272,12 @@ nlohmann::ordered_json LotToJson(const LotReport& rep) {
     j["parameters"].push_back(e);
   }
   j["units"] = nlohmann::ordered_json::array();
-  for (const LotUnit& u : rep.units)
-    j["units"].push_back({{"serial", u.serial}, {"test_date", u.test_date}, {"calibration", u.calibration_id},
-                          {"verdict", VerdictName(u.verdict)}});
+  for (const LotUnit& u : rep.units) {
+    nlohmann::ordered_json row = {{"serial", u.serial}, {"test_date", u.test_date}, {"calibration", u.calibration_id},
+                                  {"verdict", VerdictName(u.verdict)}};
+    if (!u.reason.empty()) row["reason"] = u.reason;
+    j["units"].push_back(row);
+  }
   return j;
 }
 

@@ -42,6 +42,9 @@ struct LotUnit {
   std::string serial, test_date;
   int64_t calibration_id = 0;
   Verdict verdict = Verdict::kPass;
+  // Why the unit's verdict is not its rows' (its spec's warnings made a
+  // PASS INCONCLUSIVE: Acceptance::overall_reason), else empty.
+  std::string reason;
 };
 
 struct LotReport {

@@ -84,6 +84,11 @@ CREATE TABLE failed_jobs (
 CREATE INDEX calibrations_by_unit ON calibrations(unit_id, test_date);
 CREATE INDEX units_by_lot ON units(lot);
 )sql",
+    // 1 -> 2: why an acceptance's verdict is not its rows' (the spec's
+    // warnings made a PASS INCONCLUSIVE); NULL when it is.
+    R"sql(
+ALTER TABLE acceptance ADD COLUMN reason TEXT;
+)sql",
 };
 static_assert(sizeof kMigrations / sizeof kMigrations[0] == kSchemaVersion, "one migration per schema version");
 
@@ -313,11 +318,12 @@ void Registry::RecordAcceptances(const std::vector<AcceptanceRecord>& records) {
     db_->Query("DELETE FROM acceptance_results WHERE calibration_id = ? AND limits_sha256 = ?",
                {a.calibration_id, a.limits_sha256});
     db_->Query("INSERT INTO acceptance (calibration_id, limits_sha256, rule, coverage_k, verdict, judged_utc, "
-               "gyrocal_version) VALUES (?, ?, ?, ?, ?, ?, ?) ON CONFLICT (calibration_id, limits_sha256) DO UPDATE "
-               "SET rule = excluded.rule, coverage_k = excluded.coverage_k, verdict = excluded.verdict, "
-               "judged_utc = excluded.judged_utc, gyrocal_version = excluded.gyrocal_version",
+               "gyrocal_version, reason) VALUES (?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT (calibration_id, limits_sha256) "
+               "DO UPDATE SET rule = excluded.rule, coverage_k = excluded.coverage_k, verdict = excluded.verdict, "
+               "judged_utc = excluded.judged_utc, gyrocal_version = excluded.gyrocal_version, "
+               "reason = excluded.reason",
                {a.calibration_id, a.limits_sha256, a.rule, a.coverage_k, std::string(VerdictName(a.result.overall)),
-                a.judged_utc, a.gyrocal_version});
+                a.judged_utc, a.gyrocal_version, TextOrNull(a.result.overall_reason)});
     int64_t position = 0;
     for (const LimitResult& r : a.result.results)
       db_->Query("INSERT INTO acceptance_results (calibration_id, limits_sha256, position, key, limit_text, lo, hi, "
@@ -333,13 +339,15 @@ std::map<int64_t, Acceptance> Registry::RecordedAcceptances(const std::string& l
                                                            const std::string& gyrocal_version) const {
   std::map<int64_t, Acceptance> out;
   for (const Row& r : db_->Query(
-           "SELECT a.calibration_id, a.verdict, r.key, r.limit_text, r.lo, r.hi, r.determined, r.value, r.verdict "
+           "SELECT a.calibration_id, a.verdict, r.key, r.limit_text, r.lo, r.hi, r.determined, r.value, r.verdict, "
+           "coalesce(a.reason, '') "
            "FROM acceptance a JOIN acceptance_results r ON r.calibration_id = a.calibration_id AND "
            "r.limits_sha256 = a.limits_sha256 WHERE a.limits_sha256 = ? AND a.gyrocal_version = ? "
            "ORDER BY a.calibration_id, r.position",
            {limits_sha256, gyrocal_version})) {
     Acceptance& a = out[IntOf(r[0])];
     a.overall = VerdictOf(TextOf(r[1]));
+    a.overall_reason = TextOf(r[9]);
     LimitResult x;
     x.limit.key = TextOf(r[2]);
     x.limit.text = TextOf(r[3]);

@@ -16,7 +16,7 @@ namespace gyrocal::fleet {
 
 // The schema this build writes; a database of an older one is migrated on
 // open, one of a newer one refused.
-inline constexpr int kSchemaVersion = 1;
+inline constexpr int kSchemaVersion = 2;
 
 // --db: sqlite:PATH (or a bare PATH), or postgresql://[user@]host[:port]/db
 // (libpq's URI, ?host=/socket/dir and the like included). Throws Error for

@@ -136,7 +136,7 @@ def test_the_same_spec_or_the_same_data_is_one_row(lot, tmp_path):
     with sqlite3.connect(db) as c:
         assert c.execute("SELECT count(*) FROM calibrations").fetchone() == (2,)
         assert c.execute("SELECT count(*) FROM units").fetchone() == (2,)
-        assert c.execute("SELECT version FROM schema_version").fetchone() == (1,)
+        assert c.execute("SELECT version FROM schema_version").fetchone() == (2,)
 
 
 def test_a_lot_given_again_with_a_registered_spec_is_set_or_refused(lot, tmp_path):
@@ -150,6 +150,24 @@ def test_a_lot_given_again_with_a_registered_spec_is_set_or_refused(lot, tmp_pat
     assert r.returncode == 2 and "registered in lot 'L1', not 'L2'" in r.stderr, r.stderr
     with sqlite3.connect(db) as c:
         assert c.execute("SELECT lot FROM units WHERE serial = 'A00'").fetchone() == ("L1",)
+
+
+def test_a_unit_made_inconclusive_by_its_warnings_is_named_with_the_reason(lot, tmp_path):
+    db = tmp_path / "f.db"
+    warned = tmp_path / "warned.yaml"
+    warned.write_text(open(lot[1]).read().rstrip("\n") +
+                      "\nwarnings:\n  - \"the model misses the data beyond its noise (chi2/dof 3.1)\"\n")
+    run("fleet", "add", "--db", db, "--lot", "W", lot[0], warned)
+    limits = limits_file(tmp_path, 100)
+    j = lot_json(db, "W", limits, code=3)  # INCONCLUSIVE
+    assert j["verdict"] == "INCONCLUSIVE"
+    units = {u["serial"]: u for u in j["units"]}
+    assert units["A00"]["verdict"] == "PASS" and "reason" not in units["A00"]
+    assert units["A01"]["verdict"] == "INCONCLUSIVE"
+    assert "decision.on_warning: inconclusive" in units["A01"]["reason"]
+    assert "chi2/dof 3.1" in units["A01"]["reason"]
+    table = run("fleet", "lot", "--db", db, "--lot", "W", "--limits", limits, check=False).stdout
+    assert "unit A01: INCONCLUSIVE: the spec carries 1 warning" in table, table
 
 
 def test_bad_input_exits_2_and_writes_nothing(lot, tmp_path):
@@ -186,6 +204,19 @@ def test_a_newer_schema_is_refused(lot, tmp_path):
         c.execute("UPDATE schema_version SET version = 99")
     r = run("fleet", "list", "--db", db, check=False)
     assert r.returncode == 2 and "schema 99, newer" in r.stderr
+
+
+def test_a_version_1_registry_is_migrated_keeping_its_rows(lot, tmp_path):
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, "--lot", "M", lot[0])
+    run("fleet", "lot", "--db", db, "--lot", "M", "--limits", limits_file(tmp_path, 100))
+    with sqlite3.connect(db) as c:  # back to version 1's acceptance table
+        c.execute("ALTER TABLE acceptance DROP COLUMN reason")
+        c.execute("UPDATE schema_version SET version = 1")
+    assert "A00" in run("fleet", "list", "--db", db).stdout
+    with sqlite3.connect(db) as c:
+        assert c.execute("SELECT version FROM schema_version").fetchone() == (2,)
+        assert c.execute("SELECT count(*), count(reason) FROM acceptance").fetchone() == (1, 0)
 
 
 def copies(lot, folder, n):

@@ -83,7 +83,7 @@ def test_the_same_commands_give_the_same_output_as_on_sqlite(lot, tmp_path, pg):
         history = run("fleet", "history", "--db", db, "--serial", "A03", "--format", "json").stdout
         outputs.append((json.loads(lot_json.stdout), json.loads(history), run("fleet", "list", "--db", db).stdout))
     assert outputs[0] == outputs[1]  # every number read back bit for bit
-    assert sql("SELECT version FROM schema_version") == [["1"]]
+    assert sql("SELECT version FROM schema_version") == [["2"]]
     assert sql("SELECT count(*), count(DISTINCT spec_sha256) FROM calibrations") == [["8", "8"]]
     assert "already registered" in run("fleet", "add", "--db", url, lot[0]).stdout
     assert sql("SELECT count(*) FROM calibrations") == [["8"]]
