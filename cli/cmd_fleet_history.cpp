@@ -21,6 +21,14 @@ std::string Text(const std::optional<double>& v, const std::optional<double>& s)
   return r.value + " +/- " + r.sigma;
 }
 
+// When a parameter's drift band reaches its limit, or why there is no date.
+std::string RecalibrateBy(const fleet::ParameterHistory& p) {
+  if (p.recalibration_day) return fleet::IsoDateOfDays(*p.recalibration_day);
+  if (p.drift) return "(not within 100 years)";
+  return "(no drift: measured in " + std::to_string(p.measured) + " calibration" + (p.measured == 1 ? "" : "s") +
+         ", a drift needs two)";
+}
+
 void PrintTable(const fleet::UnitHistory& h) {
   std::printf("unit %s: %zu calibrations\n", h.serial.c_str(), h.calibrations.size());
   for (const fleet::ParameterHistory& p : h.parameters) {
@@ -33,13 +41,17 @@ void PrintTable(const fleet::UnitHistory& h) {
       std::printf("  drift %s per year (chi2 %.2f, dof %d)\n",
                   Text(p.drift->rate_per_year, p.drift->rate_sigma_per_year).c_str(), p.drift->chi2, p.drift->dof);
     if (p.limit)
-      std::printf("  limit %s: recalibrate by %s\n", p.limit->text.c_str(),
-                  p.recalibration_day ? fleet::IsoDateOfDays(*p.recalibration_day).c_str()
-                                      : p.drift ? "(not within 100 years)" : "(no drift: one calibration)");
+      std::printf("  limit %s: recalibrate by %s\n", p.limit->text.c_str(), RecalibrateBy(p).c_str());
   }
-  std::printf("recalibration (the first date the drift line's +/- %g sigma band reaches a limit): %s%s\n",
-              h.coverage_k, h.recalibration_day ? fleet::IsoDateOfDays(*h.recalibration_day).c_str() : "none",
-              h.recalibration_day ? (", by " + h.recalibration_parameter).c_str() : "");
+  if (!h.with_limits) {
+    std::printf("recalibration: no limits given (--limits L gives a date from each parameter's drift)\n");
+    return;
+  }
+  std::printf("recalibration (the first date the drift line's +/- %g sigma band reaches a limit): %s\n",
+              h.coverage_k,
+              h.recalibration_day ? (fleet::IsoDateOfDays(*h.recalibration_day) + ", by " + h.recalibration_parameter).c_str()
+                                  : "none: no drift band reaches a limit within 100 years, or no limited parameter "
+                                    "has two measured calibrations");
 }
 
 }  // namespace

@@ -38,15 +38,18 @@ UnitHistory HistoryOf(const Registry& registry, const std::string& serial, const
   h.calibrations = registry.Calibrations("", serial);
   if (h.calibrations.empty()) throw Error("unit " + QuotedField(serial) + " has no calibrations in the registry");
   if (limits) h.coverage_k = limits->coverage_k;
+  h.with_limits = limits != nullptr;
   std::map<std::string, size_t> index;
   for (const CalibrationRow& c : h.calibrations)
     for (const ParameterRow& p : registry.Parameters(c.id)) {
       auto [it, fresh] = index.try_emplace(p.name, h.parameters.size());
-      if (fresh) h.parameters.push_back({p.name, p.unit, {}, std::nullopt, std::nullopt, std::nullopt});
+      if (fresh) h.parameters.push_back({p.name, p.unit, {}, std::nullopt, std::nullopt, std::nullopt, 0});
       h.parameters[it->second].points.push_back({c.test_date, c.id, p});
     }
   for (ParameterHistory& p : h.parameters) {
-    p.drift = FitDrift(MeasuredPoints(p));
+    const std::vector<DriftPoint> measured = MeasuredPoints(p);
+    p.measured = static_cast<int>(measured.size());
+    p.drift = FitDrift(measured);
     if (!limits) continue;
     p.limit = LimitOfParameter(*limits, p.name);
     if (!p.drift || !p.limit) continue;

@@ -80,6 +80,7 @@ struct ParameterHistory {
   std::optional<Drift> drift;           // from the calibrations that measured it with a sigma
   std::optional<Limit> limit;           // the limits' key for it, where given
   std::optional<int64_t> recalibration_day;
+  int measured = 0;  // calibrations that measured it with a sigma (a drift needs two)
 };
 
 struct UnitHistory {
@@ -87,6 +88,7 @@ struct UnitHistory {
   std::vector<CalibrationRow> calibrations;
   std::vector<ParameterHistory> parameters;
   double coverage_k = 2;
+  bool with_limits = false;  // judged against limits (else no recalibration dates)
   // The earliest of its parameters' recalibration days, and which.
   std::optional<int64_t> recalibration_day;
   std::string recalibration_parameter;

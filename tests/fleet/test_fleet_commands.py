@@ -313,6 +313,13 @@ def test_history_gives_the_drift_and_the_recalibration_date(tmp_path):
     assert h["recalibration_parameter"] == "bias_deg_h"
     table = run("fleet", "history", "--db", db, "--serial", "D1", "--limits", limits_file(tmp_path, 10)).stdout
     assert "recalibrate by " + want in table
+    # One calibration of the unit: no drift, and it says why; no limits: it says so.
+    run("fleet", "add", "--db", db, "--lot", "D", simulate_unit(tmp_path, "D2", 3.0, 2000, 40, dates[0]))
+    one = run("fleet", "history", "--db", db, "--serial", "D2", "--limits", limits_file(tmp_path, 10)).stdout
+    assert "recalibrate by (no drift: measured in 1 calibration, a drift needs two)" in one, one
+    assert "no drift band reaches a limit within 100 years, or no limited parameter has two" in one, one
+    plain = run("fleet", "history", "--db", db, "--serial", "D1").stdout
+    assert "recalibration: no limits given (--limits L gives a date" in plain, plain
 
 
 def test_a_triad_and_an_imu_register_their_keys(tmp_path):
