@@ -40,6 +40,9 @@
 #include "calib/triad.h"
 #include "estimators/imu_fit.h"
 #include "estimators/imu_plan_check.h"
+#include "estimators/plan_design.h"
+#include "io/equipment_io.h"
+#include "report/plan_design_report.h"
 #include "estimators/triad_fit.h"
 #include "report/noise_table.h"
 
@@ -390,6 +393,37 @@ py::object PlanCheckOf(const std::string& plan_path, const std::string& spec_pat
   return CheckedResult(out, plan_path);
 }
 
+// gyrocal plan design in memory: the plan's YAML text (commented, as --out
+// writes it), the report as --format json gives it, and as Markdown.
+py::dict PlanDesignOf(const std::string& spec_path, const std::string& limits_path, double budget_h,
+                      const std::string& equipment_path, const std::string& base_path, double sample_rate_hz,
+                      double max_h, double bin_s) {
+  if (IsTriadSpecFile(spec_path)) throw Error(spec_path, 0, "plan design: a triad's design is not done yet (one gyro)");
+  const Spec nominal = ReadSpec(spec_path);
+  const Limits limits = ReadLimits(limits_path);
+  std::optional<Plan> base;
+  if (!base_path.empty()) base = ReadPlan(base_path);
+  DesignInputs in;
+  if (!equipment_path.empty()) in.equipment = ReadLabEquipment(equipment_path);
+  in.nominal = &nominal;
+  in.limits = &limits;
+  in.base = base ? &*base : nullptr;
+  in.budget_s = budget_h * 3600;
+  in.max_s = max_h * 3600;
+  in.sample_rate_hz = sample_rate_hz;
+  in.observations.bin_s = bin_s;
+  PlanDesign design;
+  {
+    py::gil_scoped_release unlocked;
+    design = DesignPlan(in);
+  }
+  py::dict out;
+  out["plan_yaml"] = CommentedPlanYaml(design);
+  out["report"] = CheckedResult(nlohmann::ordered_json::parse(PlanDesignJson(design, limits, in.budget_s)), spec_path);
+  out["markdown"] = PlanDesignMarkdown(design, limits, in.budget_s);
+  return out;
+}
+
 // A simulated column: a spec or plan no file would hold can still overflow
 // (the spec dict's numbers are the reader's to range-check).
 py::array_t<double> SimulatedColumn(const std::vector<double>& v, const std::string& name) {
@@ -609,6 +643,8 @@ PYBIND11_MODULE(_gyrocal, m) {
   m.def("write_columns_csv", &WriteColumnsCsv, py::arg("path"), py::arg("names"), py::arg("columns"));
   m.def("write_spec_file", &WriteSpecFile, py::arg("from_path"), py::arg("to_path"), py::arg("format") = "yaml");
   m.def("accept", &Accept, py::arg("spec_path"), py::arg("limits_path"));
+  m.def("plan_design", &PlanDesignOf, py::arg("spec_path"), py::arg("limits_path"), py::arg("budget_h"),
+        py::arg("equipment_path"), py::arg("base_path"), py::arg("sample_rate_hz"), py::arg("max_h"), py::arg("bin_s"));
   m.def("plan_check", &PlanCheckOf, py::arg("plan_path"), py::arg("spec_path"), py::arg("progress") = py::none());
   m.def("compensate", &Compensate, py::arg("spec_path"), py::arg("data_path"), py::arg("out_path"),
         py::arg("plan_path") = "", py::arg("progress") = py::none());

@@ -18,7 +18,7 @@ KalibrGyroModel KalibrGyros(const TriadSpec& spec) {
   const double per_g = units::DegHToRadS(1.0) / kStandardGravity_m_s2;  // deg/h/g -> (rad/s)/(m/s^2)
   for (int i = 0; i < kTriadAxes; ++i) {
     const ModelBlocks b = spec.axes[i].Blocks();
-    const double gain = 1.0 / (1.0 + 1e-6 * b.sf[kEpsK0_ppm]);
+    const double gain = 1.0 / units::OnePlusPpm(b.sf[kEpsK0_ppm]);
     S.row(i) = gain * InputAxis_U(i, b.mis).transpose();
     k.b_rad_s(i) = gain * units::DegHToRadS(b.bias[kBias_deg_h]);
     const auto c = GyroCaseAxes(i);  // g_IRX, g_IRY, g_IRA along unit axes c[0], c[1], c[2]

@@ -25,7 +25,7 @@ from . import _gyrocal
 
 Error = _gyrocal.Error
 
-__all__ = ["Error", "AllanResult", "allan", "fit", "plan_check", "simulate", "compensate", "accept",
+__all__ = ["Error", "AllanResult", "allan", "fit", "plan_check", "plan_design", "simulate", "compensate", "accept",
            "read_spec", "write_spec"]
 
 
@@ -345,6 +345,42 @@ def plan_check(plan, spec, progress=None):
     progress: as for allan."""
     progress = _progress(progress)
     return _with_files(lambda files: _gyrocal.plan_check(files.doc(plan, "plan"), files.doc(spec, "spec"), progress))
+
+
+def plan_design(spec, limits, budget_h, equipment=None, base=None, sample_rate_hz=100.0, max_h=100.0, bin_s=60.0):
+    """The shortest plan that decides the limits, as `gyrocal plan design`
+    makes it (docs/plan-design.md). spec: the nominal (a path or a dict),
+    limits: the limits file (a path or a dict), budget_h: the time the test
+    may take (moves and settling included), equipment: the lab's table,
+    chamber and site (a path or a dict), base: a plan whose stations are kept
+    (only their durations chosen). Returns {"plan": the plan as a dict,
+    "plan_yaml": its commented YAML text as --out writes it, "report": the
+    report as --format json gives it ({total_h, limits: [{name, nominal,
+    limit, sigma, decided, needs_h, ...}], stations: [...], ...}),
+    "markdown": the report as Markdown}."""
+    import yaml
+
+    budget_h = _real(budget_h, "budget_h")
+    if not 0 < budget_h <= 1e4:
+        raise _error("budget_h: %r h is not in (0, 10000]" % budget_h)
+    max_h = _real(max_h, "max_h")
+    if not 0 < max_h <= 1e4:
+        raise _error("max_h: %r h is not in (0, 10000]" % max_h)
+    sample_rate_hz = _real(sample_rate_hz, "sample_rate_hz")
+    if not 0 < sample_rate_hz <= 1e5:
+        raise _error("sample_rate_hz: %r Hz is not in (0, 1e5]" % sample_rate_hz)
+    bin_s = _real(bin_s, "bin_s")
+    if not bin_s > 0:
+        raise _error("bin_s: %r s is not positive" % bin_s)
+
+    def work(files):
+        out = _gyrocal.plan_design(files.doc(spec, "spec"), files.doc(limits, "limits"), budget_h,
+                                   "" if equipment is None else files.doc(equipment, "equipment"),
+                                   "" if base is None else files.doc(base, "base"), sample_rate_hz, max_h, bin_s)
+        out["plan"] = yaml.safe_load(out["plan_yaml"])
+        return out
+
+    return _with_files(work)
 
 
 def simulate(spec, plan, seed=0, output="rate_deg_h", progress=None):
