@@ -287,7 +287,9 @@ class Designer {
       }
     }
     s.total_s = PlanTime_s(s.plan, in_.equipment);
-    s.eval = s.plan.stations.empty() ? LimitsAtPlan{} : eval_.Evaluate(s.plan);
+    // No station yet: every limit undetermined (a row each, so that the
+    // limits keep their places), not an empty judgement.
+    s.eval = s.plan.stations.empty() ? JudgeAtPlan(PlanCheck{}, *in_.nominal, *in_.limits) : eval_.Evaluate(s.plan);
     Exclude(&s.eval);
     return s;
   }
@@ -499,11 +501,9 @@ State Fill(Designer& d, State s, double budget_s) {
 std::vector<Block> CandidateBlocks(const DesignInputs& in) {
   std::vector<Block> out;
   AddRatePairs(in.equipment, &out);
-  for (const Limit& l : in.limits->limits)
-    if (l.key == "theta_x_mrad" || l.key == "theta_y_mrad") {
-      AddMisalignmentPairs(in.equipment, &out);
-      break;
-    }
+  // Always candidates: a misalignment the plan cannot see is held, and its
+  // share (docs/fit.md, held terms) weighs on eps_K and the bias too.
+  AddMisalignmentPairs(in.equipment, &out);
   AddStaticPair(in.equipment, &out);
   if (AnyNoiseLimit(*in.limits)) out.push_back(AllanBlock(in.equipment));
   return out;

@@ -7,6 +7,8 @@
 #include "calib/frames.h"
 #include "estimators/plan_design.h"
 #include "io/equipment_io.h"
+#include "io/limits_io.h"
+#include "io/spec_io.h"
 #include "test_helpers.h"
 
 namespace gyrocal {
@@ -98,6 +100,36 @@ TEST(PlanDesign, PlanTimeCountsMoves) {
   LabEquipment eq;
   eq.move_s = 10;
   EXPECT_DOUBLE_EQ(PlanTime_s(plan, eq), 65 + 65 + 600 + 2 * 10);
+}
+
+// A scale-factor limit tighter than the cos loss of a misalignment nobody
+// measured: IRA up alone leaves theta held, whose share (u = 10/sqrt(3)
+// mrad, 1e6 (1/cos u - 1) = 16.7 ppm per angle) keeps eps_K's sigma near
+// 23.6 ppm, undecided against 80 +/- 30 ppm at k = 2. The design adds the
+// IRX-up and IRY-up pairs that determine both angles, and decides it.
+TEST(PlanDesign, ATightScaleFactorLimitGetsTheMisalignmentPairs) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR;
+  const Spec nominal = ReadSpec(source + "/data/specs/fog_acceptance_nominal.yaml");
+  const Limits limits = ReadLimits(dir.Write(
+      "l.yaml", "gyrocal_limits: 1\nlimits:\n  eps_K_ppm: {max_abs: 80}\n  bias_deg_h: {max_abs: 1.5}\n"
+                "decision: {coverage_k: 2, rule: iso14253}\n"));
+  DesignInputs in;
+  in.nominal = &nominal;
+  in.limits = &limits;
+  in.equipment = ReadLabEquipment(source + "/data/equipment/rate_table.yaml");
+  in.budget_s = 3600;
+  in.max_s = 4 * 3600;
+  const PlanDesign d = DesignPlan(in);
+  ASSERT_EQ(d.at_budget.limits.size(), 2u);
+  const LimitPrediction& eps = d.at_budget.limits[0];
+  ASSERT_TRUE(eps.sigma);
+  EXPECT_TRUE(eps.decided) << *eps.sigma;
+  EXPECT_LT(*eps.sigma, 1.0);  // the data's own, no held angle left
+  int across_ira = 0;
+  for (const Station& st : d.plan.stations)
+    if (std::abs(st.C_L_RA0.col(2).dot(Eigen::Vector3d::UnitZ())) < 0.5) ++across_ira;
+  EXPECT_EQ(across_ira, 4);
 }
 
 }  // namespace
