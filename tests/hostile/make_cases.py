@@ -202,6 +202,20 @@ case("limits-coverage-k-zero", "decision.coverage_k 0 judged every value alone: 
      files={"l.yaml": "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: 10}\ndecision: {coverage_k: 0}\n"},
      stderr=["coverage_k"])
 
+case("fix-given-twice", "--fix A=0 --fix A=1 silently took the last value",
+     "fit --plan %s --data d.csv --out s.yaml --fix theta_x_mrad=0 --fix theta_x_mrad=1" % PLAN, files=SMALL,
+     stderr=["'theta_x_mrad' is given twice"])
+case("fix-and-free", "--fix A --free A",
+     "fit --plan %s --data d.csv --out s.yaml --fix eps_K_asym_ppm --free eps_K_asym_ppm" % PLAN, files=SMALL,
+     stderr=["'eps_K_asym_ppm' is given twice (--fix and --free)"])
+case("spec-is-a-folder", "a folder given as the spec said 'file is empty'",
+     "report --spec $SRC/data --out r.html", stderr=["is a folder, not a file"])
+case("plan-design-no-noise-limit", "limits without a noise term crashed plan design (SIGSEGV)",
+     "plan design --spec $SRC/data/specs/fog_acceptance_nominal.yaml --limits l.yaml --budget-h 1 --out p.yaml "
+     "--equipment $SRC/data/equipment/rate_table.yaml", exit_code=0,
+     files={"l.yaml": "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: 1.5}\n"},
+     stdout=["Every limit decided"], stderr_lacks=["Segmentation"])
+
 
 def write_case(c):
     d = os.path.join(HERE, c["name"])
