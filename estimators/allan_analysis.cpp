@@ -161,6 +161,13 @@ std::vector<int64_t> ChooseAveragingFactors(const AllanAnalysisOptions& o, int64
   bool capped = false;
   const int64_t max_all = std::max<int64_t>(100, static_cast<int64_t>(kAllTausBudget / static_cast<double>(n)));
   std::vector<int64_t> ms = AveragingFactors(o.spacing, n, tau0_s, taus, max_all, &capped);
+  // A listed tau below the sample interval would be taken as tau0 itself
+  // (a row the user did not ask for, twice where two such taus were given).
+  if (o.spacing == TauSpacing::kList)
+    for (double t : taus)
+      if (t < tau0_s * (1 - 1e-9))
+        throw Error("--taus: " + MessageNumber(t) + " s is shorter than the data's sample interval (tau0 = " +
+                    MessageNumber(tau0_s) + " s)");
   for (size_t i = 0; i < ms.size(); ++i)
     if (o.spacing == TauSpacing::kList && ms[i] > (n - 1) / 2)
       throw Error("--taus: " + MessageNumber(taus[i]) + " s is longer than half the run (" +

@@ -372,10 +372,25 @@ std::string AxisColumn(const std::string& column, const std::string& axis) {
   return column.substr(0, us) + "_" + axis + column.substr(us);  // rate_deg_s -> rate_x_deg_s
 }
 
+namespace {
+
+// A header read as one column that holds another delimiter: a lab's log, not
+// the canonical comma-separated file.
+std::string DelimiterHint(const std::vector<std::string>& header) {
+  if (header.size() != 1) return "";
+  for (const char d : {';', '\t', ' ', '|'})
+    if (header[0].find(d) != std::string::npos)
+      return std::string(": the header is one column holding '") + (d == '\t' ? "\\t" : std::string(1, d)) +
+             "'; gyrocal's data files are comma-separated (gyrocal import --delimiter converts a lab's log)";
+  return "";
+}
+
+}  // namespace
+
 DataColumns FindDataColumns(const CsvReader& r, const std::string& axis) {
   DataColumns c;
   c.time = r.Column("time_s");
-  if (c.time < 0) throw Error(r.path(), 0, "no 'time_s' column in the header");
+  if (c.time < 0) throw Error(r.path(), 0, "no 'time_s' column in the header" + DelimiterHint(r.header()));
   std::string found;
   for (const auto& k : kOutputKinds) {
     const std::string column = AxisColumn(k.column, axis);

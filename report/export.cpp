@@ -22,6 +22,11 @@ void CheckKalibrOptions(const ExportOptions& o) {
       throw Error(std::string(option) + " " + FormatDouble(*x) + ": not a finite number above 0");
   };
   positive(o.update_rate_hz, "--update-rate-hz");
+  // An IMU samples at Hz to tens of kHz: a rate past 1 MHz is a unit slip
+  // (a period in us, a count) that Kalibr would weigh every sample by.
+  if (*o.update_rate_hz > 1e6)
+    throw Error("--update-rate-hz " + FormatDouble(*o.update_rate_hz) +
+                ": above 1 MHz, not an IMU's sample rate (a period or a count given as a rate?)");
   positive(o.accel_noise_density, "--accel-noise-density");
   positive(o.accel_random_walk, "--accel-random-walk");
 }

@@ -216,6 +216,17 @@ case("plan-design-no-noise-limit", "limits without a noise term crashed plan des
      files={"l.yaml": "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: 1.5}\n"},
      stdout=["Every limit decided"], stderr_lacks=["Segmentation"])
 
+case("allan-tau-below-tau0", "a listed tau below the sample interval was silently taken as tau0 (a row twice)",
+     "allan --data $SRC/data/campaign/table1_campaign.csv --station drift --taus 0.001,0.01,1 --out a.csv",
+     stderr=["0.001 s is shorter than the data's sample interval (tau0 = 0.05 s)"])
+case("kalibr-update-rate-1e300", "--update-rate-hz 1e300 was written into Kalibr's imu.yaml",
+     "export --spec s.yaml --to kalibr --update-rate-hz 1e300 --out k.yaml",
+     files={"s.yaml": shipped("data/specs/table1_fog.yaml")}, stderr=["above 1 MHz"])
+case("csv-semicolons", "a ';' log said only \"no 'time_s' column\"",
+     "fit --plan $SRC/testplans/six_position.yaml --data d.csv --out s.yaml",
+     files={"d.csv": "time_s;station;rate_deg_h;temp_C\n0;p1;10;25\n"},
+     stderr=["the header is one column holding ';'", "gyrocal import --delimiter"])
+
 
 def write_case(c):
     d = os.path.join(HERE, c["name"])
