@@ -116,9 +116,13 @@ void CheckOutputScale(const Plan& plan, const std::vector<Bin>& bins, const std:
 }
 
 std::optional<int> ImplausibleParameter(const std::array<double, kParams.size()>& values,
-                                        const std::array<bool, kParams.size()>& determined, Grade grade) {
-  for (size_t k = 0; k < kParams.size(); ++k)
-    if (determined[k] && !(std::abs(values[k]) <= PlausibleAbs(static_cast<int>(k), grade))) return static_cast<int>(k);
+                                        const std::array<bool, kParams.size()>& determined, Grade grade,
+                                        const std::array<double, kParams.size()>* sigmas) {
+  for (size_t k = 0; k < kParams.size(); ++k) {
+    const double slack = sigmas ? kImplausibleSigmas * (*sigmas)[k] : 0.0;
+    if (determined[k] && !(std::abs(values[k]) - slack <= PlausibleAbs(static_cast<int>(k), grade)))
+      return static_cast<int>(k);
+  }
   return std::nullopt;
 }
 
@@ -126,13 +130,14 @@ std::optional<int> ImplausibleParameter(const std::array<double, kParams.size()>
 // plan does not match the data), though the model fits.
 void RefuseImplausibleSpec(const Spec& spec, Grade grade, const std::string& data_path, const std::string& who,
                            int triad_axis) {
-  std::array<double, kParams.size()> values{};
+  std::array<double, kParams.size()> values{}, sigmas{};
   std::array<bool, kParams.size()> determined{};
   for (size_t k = 0; k < kParams.size(); ++k) {
     values[k] = spec.parameters[k].value;
     determined[k] = !spec.parameters[k].undetermined && spec.parameters[k].sigma.has_value();
+    sigmas[k] = determined[k] ? *spec.parameters[k].sigma : 0.0;
   }
-  const std::optional<int> k = ImplausibleParameter(values, determined, grade);
+  const std::optional<int> k = ImplausibleParameter(values, determined, grade, &sigmas);
   if (!k) return;
   // For the scale factor, the ratio of output to input it stands for (a
   // unit mistake shows as 60, 3600, 57.3 or their inverses, a sign as -1).
@@ -143,10 +148,11 @@ void RefuseImplausibleSpec(const Spec& spec, Grade grade, const std::string& dat
       triad_axis >= 0 ? std::string(kTriadAxisNames[triad_axis]) + "." + TriadKey(triad_axis, *k) : kParams[*k].key;
   char text[480];
   std::snprintf(text, sizeof text,
-                "the fit gives %s = %.6g %s%s, outside its plausible range for a %s gyro (|value| <= %g %s): a unit "
+                "the fit gives %s = %.6g +/- %.2g %s%s, outside its plausible range for a %s gyro (|value| <= %g %s) by "
+                "more than 3 sigma: a unit "
                 "or sign mistake in the data, or data that does not match the plan? (a gyro of a lower grade: set "
                 "the plan's grade: navigation, tactical, industrial or consumer) nothing written",
-                key.c_str(), values[*k], kParams[*k].unit, ratio, GradeName(grade), PlausibleAbs(*k, grade),
+                key.c_str(), values[*k], sigmas[*k], kParams[*k].unit, ratio, GradeName(grade), PlausibleAbs(*k, grade),
                 kParams[*k].unit);
   const std::string lead = who.empty() && triad_axis >= 0 ? "gyro " + std::string(kTriadAxisNames[triad_axis]) + ": " : who;
   throw Error(data_path, 0, lead + text);

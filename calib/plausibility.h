@@ -33,11 +33,15 @@ std::vector<StationRatio> OutputToReferenceRatios(const std::vector<Bin>& bins);
 void CheckOutputScale(const Plan& plan, const std::vector<Bin>& bins, const std::string& data_path);
 
 // A determined parameter outside its plausible range for the grade
-// (PlausibleAbs): its index, or nullopt. values and determined are indexed
-// like kParams.
+// (PlausibleAbs) by more than kImplausibleSigmas of its sigmas (a value the
+// noise alone can carry past the edge is no evidence of a mistake; a unit
+// or sign slip lands far beyond it): its index, or nullopt. values,
+// determined and sigmas (none: 0) are indexed like kParams.
+inline constexpr double kImplausibleSigmas = 3.0;
 std::optional<int> ImplausibleParameter(const std::array<double, kParams.size()>& values,
                                         const std::array<bool, kParams.size()>& determined,
-                                        Grade grade = Grade::kTactical);
+                                        Grade grade = Grade::kTactical,
+                                        const std::array<double, kParams.size()>* sigmas = nullptr);
 
 // Throws Error naming data_path when a determined parameter of a fitted spec
 // (one with a sigma) lies outside its plausible range for the grade: the

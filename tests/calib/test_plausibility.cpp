@@ -100,5 +100,23 @@ TEST(Plausibility, ParameterOutsideItsRange) {
   EXPECT_FALSE(ImplausibleParameter(v, det).has_value());
 }
 
+// A noisy value past the edge is not a mistake: eps_K from static
+// positions alone (the Earth rate carries it) of 1.2e4 +/- 5e3 ppm is within
+// 3 sigma of the tactical 1e4 ppm, while the unit slip's -999721.7 +/- 5e3
+// is 198 sigma beyond it.
+TEST(Plausibility, ANoisyValuePastTheEdgeIsNotRefused) {
+  std::array<double, kParams.size()> v{}, sigma{};
+  std::array<bool, kParams.size()> det{};
+  det[0] = true;
+  sigma[0] = 5e3;
+  v[0] = 1.2e4;
+  EXPECT_TRUE(ImplausibleParameter(v, det).has_value());  // without its sigma
+  EXPECT_FALSE(ImplausibleParameter(v, det, Grade::kTactical, &sigma).has_value());
+  v[0] = 1e4 + 3 * 5e3 + 1;  // just past 3 sigma
+  EXPECT_EQ(ImplausibleParameter(v, det, Grade::kTactical, &sigma), std::optional<int>(0));
+  v[0] = -999721.7;
+  EXPECT_EQ(ImplausibleParameter(v, det, Grade::kTactical, &sigma), std::optional<int>(0));
+}
+
 }  // namespace
 }  // namespace gyrocal
