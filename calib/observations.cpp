@@ -135,7 +135,10 @@ std::vector<Bin> BinAccumulator::Finish() {
     for (const auto& b : s.bins) all.Merge(b);
     std::vector<BinSums> bins;
     const double span_C = std::abs(Slope(all)) * all.n * dt_;
-    if (st.temp_ramp_C_per_min == 0.0 && span_C < options_.temp_constant_C) {
+    // A chamber's log: the gyro's own temperature may still move where the
+    // chamber's does not (its lag), so every station is cut.
+    const bool chamber = plan_.temperature_source == TemperatureSource::kChamber;
+    if (!chamber && st.temp_ramp_C_per_min == 0.0 && span_C < options_.temp_constant_C) {
       bins.push_back(all);
     } else {
       for (const auto& b : s.bins) {

@@ -49,6 +49,17 @@ inline constexpr std::array<ParamInfo, 20> kParams = {{
     {"gg_IRX_IRA_deg_h_per_g2", Block::kBias, kGG_XA_deg_h_per_g2, 1.0, "deg/h/g^2", 10.0},
     {"gg_IRY_IRA_deg_h_per_g2", Block::kBias, kGG_YA_deg_h_per_g2, 1.0, "deg/h/g^2", 10.0},
 }};
+// The gyro's thermal lag behind the chamber (calib/thermal_lag.h), a spec
+// parameter outside the model's blocks: it moves the temperature the model
+// is evaluated at, not the output. Written under `parameters` when a spec
+// has it; 0 or absent is no lag.
+struct ThermalLagInfo {
+  const char* key = "thermal_lag_s";
+  const char* unit = "s";
+  double load_max = 1e6;  // s: 10 days, past any gyro's housing
+};
+inline constexpr ThermalLagInfo kThermalLag{};
+
 // The first g-sensitivity entry of kParams: the g and gg terms follow it.
 inline constexpr int kFirstGParam = 11;
 

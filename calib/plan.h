@@ -64,6 +64,11 @@ struct Equipment {
   bool Any() const { return table_rate_ppm || table_rate_offset_deg_s || tilt_mrad || temperature_C; }
 };
 
+// What the data's temp_C is (the plan's `temperature: {source: ...}`): the
+// gyro's own sensor (the default), or the chamber's, which the gyro's
+// temperature follows with a first-order lag (calib/thermal_lag.h).
+enum class TemperatureSource { kSensor, kChamber };
+
 // A single-axis gyro, or a triad (calib/triad.h): the plan's `sensor`.
 enum class Sensor { kSingle, kTriad };
 
@@ -96,6 +101,10 @@ struct Plan {
   // The g-terms the model has (`g_sensitivity`; default from the grade).
   GSensitivity g_sensitivity = GSensitivity::kNone;
   Equipment equipment;
+  TemperatureSource temperature_source = TemperatureSource::kSensor;
+  // Whether the plan says `temperature:` at all (a plan without it is
+  // written back without it).
+  bool temperature_source_given = false;
 
   // Index of the station with this id, or -1.
   int FindStation(const std::string& id) const;

@@ -10,6 +10,7 @@
 #include "calib/model.h"
 #include "calib/units.h"
 #include "calib/output_kind.h"
+#include "calib/thermal_lag.h"
 
 namespace gyrocal {
 
@@ -47,6 +48,12 @@ void SimulateRun(const Spec& spec, const Plan& plan, const SimulateOptions& opti
   for (int j = kG_IRX_deg_h_per_g; j < kBiasSize; ++j) g_sensitive = g_sensitive || blocks.bias[j] != 0.0;
   ModelConditions cond;
   cond.full_scale_deg_h = spec.FullScale_deg_h();
+  // With a thermal lag the plan's temperatures are the chamber's and the
+  // gyro responds to its own, lagged one; the log's temp_C is the gyro's
+  // sensor unless the plan says it is the chamber's.
+  const double lag_s = spec.ThermalLag_s();
+  ThermalLagFilter lag(lag_s);
+  const bool log_chamber = plan.temperature_source == TemperatureSource::kChamber;
   for (size_t si = 0; si < plan.stations.size(); ++si) {
     const Station& st = plan.stations[si];
     const StationKinematics kin(plan, st);
@@ -64,8 +71,16 @@ void SimulateRun(const Spec& spec, const Plan& plan, const SimulateOptions& opti
         ca = std::cos(alpha);
         sa = std::sin(alpha);
       }
-      const double temp_C = StationTemp_C(st, t_rel);
-      cond.dT_C = temp_C - spec.T_ref_C;
+      double temp_C = StationTemp_C(st, t_rel);
+      if (lag_s > 0) {
+        const double chamber_C = temp_C;
+        temp_C = lag.Next_C(plan.SampleTime_s(st.first_sample + j), chamber_C);
+        cond.dTdt_C_per_min = 60.0 * (chamber_C - temp_C) / lag_s;
+        cond.dT_C = temp_C - spec.T_ref_C;
+        if (log_chamber) temp_C = chamber_C;
+      } else {
+        cond.dT_C = temp_C - spec.T_ref_C;
+      }
       const double input_deg_h = InertialInput_deg_h(a_RA, kin.Omega_RA_deg_h(ca, sa));
       if (g_sensitive) cond.SetSpecificForce(kin.SpecificForce_RA_g(ca, sa));
       double random_deg_h = options.noise ? drift.Next_deg_h() : 0.0;

@@ -25,6 +25,9 @@ struct Spec {
   std::optional<double> full_scale_deg_s;
   std::array<Estimate, kParams.size()> parameters{};  // indexed like kParams
   std::array<Estimate, kNoiseSize> noise{};           // indexed like kNoise
+  // thermal_lag_s (kThermalLag): none when the spec does not give it.
+  std::optional<Estimate> thermal_lag;
+  double ThermalLag_s() const { return thermal_lag ? thermal_lag->value : 0.0; }
   // The sections of a fitted spec (none in a nominal one).
   std::optional<FitSection> fit;
   std::optional<CovarianceSection> covariance;

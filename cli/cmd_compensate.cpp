@@ -72,7 +72,7 @@ int RunCompensate(int argc, char** argv) {
       options.known_stations.push_back(st.id);
       options.timeline.push_back({st.id, st.first_sample, st.num_samples});
     }
-    options.sample_rate_hz = plan->sample_rate_hz;
+    options.sample_rate_hz = plan->sample_rate_hz, options.temp_is_chamber = plan->temperature_source == TemperatureSource::kChamber;
     options.specific_force_g = PlanSpecificForce(*plan);
   }
   if (vm.count("S0-arcsec-per-pulse")) options.S0_arcsec_per_pulse = vm["S0-arcsec-per-pulse"].as<double>();

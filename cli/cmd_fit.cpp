@@ -19,6 +19,7 @@ int RunFit(int argc, char** argv) {
   po::options_description desc("options");
   std::string plan_path, out_path, format = "yaml", nominal_path, loss = "none", model, serial, test_date, plot;
   std::vector<std::string> data_paths;
+  CampaignInputs in;
   FitOptions options;
   TermOptions term_options;
   DataOptions data_options;
@@ -41,6 +42,7 @@ int RunFit(int argc, char** argv) {
       ("serial", po::value(&serial), "the gyro's serial number (else the nominal's)")
       ("test-date", po::value(&test_date),
        "when the data were taken (e.g. 2026-12-14), used when time_s is not absolute (Unix) time")
+      ("accept-misfit", po::bool_switch(&in.accept_misfit), "write the spec despite a misfit the fit refuses (it warns)")
       ("all-terms", po::bool_switch(),
        "estimate every term the plan determines, without testing whether the data show the optional ones");
   term_options.AddTo(&desc);
@@ -61,9 +63,7 @@ int RunFit(int argc, char** argv) {
       plan.sensor == Sensor::kTriad ? std::nullopt : ReadNominal(nominal_path, plan);
   const std::optional<Spec> reference =
       vm.count("reference") ? std::optional<Spec>(ReadSpec(vm["reference"].as<std::string>())) : std::nullopt;
-  CampaignInputs in;
-  in.plan = &plan, in.nominal = nominal ? &*nominal : nullptr, in.options = options;
-  in.observation_options = obs_options;
+  in.plan = &plan, in.nominal = nominal ? &*nominal : nullptr, in.options = options, in.observation_options = obs_options;
   in.provenance = Provenance{plan_path, nominal_path, ProvenanceLine(argc, argv, {"--reference"}), NowUtc(), test_date};
   if (plan.sensor == Sensor::kTriad)
     return FitTriadAndWrite(

@@ -15,6 +15,7 @@
 #include "estimators/fit_checks.h"
 #include "estimators/noise_fit.h"
 #include "estimators/noise_likelihood.h"
+#include "estimators/thermal_lag_fit.h"
 
 namespace gyrocal {
 
@@ -240,8 +241,15 @@ void CheckRunsRateSign(const Plan& plan, const CampaignInputs& in, double full_s
 bool FitRuns(const Plan& plan, const CampaignInputs& in, double full_scale_deg_s, const FitOptions& options,
              CampaignFit* out) {
   for (RunFit& run : out->runs) {
-    run.fit = FitBins(plan, run.observations.bins, in.nominal, plan.T_ref_C, units::DegSToDegH(full_scale_deg_s),
-                      options);
+    if (plan.temperature_source == TemperatureSource::kChamber) {
+      LagFit lagged = FitThermalLag(plan, run.chamber_bins, in.nominal, plan.T_ref_C,
+                                    units::DegSToDegH(full_scale_deg_s), options);
+      run.fit = std::move(lagged.fit);
+      if (run.fit.converged) run.observations.bins = std::move(lagged.bins);
+    } else {
+      run.fit = FitBins(plan, run.observations.bins, in.nominal, plan.T_ref_C, units::DegSToDegH(full_scale_deg_s),
+                        options);
+    }
     if (!run.fit.converged) {
       out->failed_data_path = run.observations.data_path;
       out->solver_report = run.fit.solver_report;
@@ -249,6 +257,66 @@ bool FitRuns(const Plan& plan, const CampaignInputs& in, double full_scale_deg_s
     }
   }
   return true;
+}
+
+// A log whose temp_C the plan calls the sensor's but whose misfit a lag
+// explains (thermal_lag_fit.h): refused, naming the mistake and the key, or
+// with --accept-misfit a warning.
+void CheckThermalLag(const Plan& plan, const CampaignInputs& in, double full_scale_deg_h, const FitOptions& options,
+                     const CampaignFit& out, std::vector<std::string>* notes) {
+  for (const RunFit& r : out.runs) {
+    const LagDiagnosis d =
+        DiagnoseThermalLag(plan, r.observations.bins, r.fit, in.nominal, plan.T_ref_C, full_scale_deg_h, options);
+    if (!d.fired) continue;
+    if (!in.accept_misfit) throw Error(r.observations.data_path, 0, d.message + "; nothing written");
+    notes->push_back(kWarningPrefix + d.message + " (written with --accept-misfit)");
+  }
+}
+
+// The thermal lag of a chamber's log in the spec: the runs' mean and its
+// sigma as CombineRuns takes them, and its covariance with the parameters.
+void PutThermalLag(const std::vector<RunFit>& runs, Spec* spec) {
+  const auto& first = runs.front().fit.thermal_lag;
+  if (!first) return;
+  Estimate e;
+  const double n = static_cast<double>(runs.size());
+  double sum = 0, sum2 = 0, var_sum = 0;
+  bool undetermined = false;
+  for (const RunFit& r : runs) {
+    const ThermalLagEstimate& l = *r.fit.thermal_lag;
+    sum += l.value_s;
+    sum2 += l.value_s * l.value_s;
+    undetermined = undetermined || !l.sigma_s;
+    var_sum += l.sigma_s ? *l.sigma_s * *l.sigma_s : 0.0;
+  }
+  e.value = sum / n;
+  if (undetermined) {
+    e.undetermined = true;
+    e.note = "the data do not determine the gyro's lag behind the chamber (chi2 does not curve along it)";
+    spec->thermal_lag = e;
+    return;
+  }
+  const double scatter = runs.size() > 1 ? std::sqrt(std::max(0.0, (sum2 - n * e.value * e.value) / (n - 1)) / n) : 0;
+  e.sigma = std::max(scatter, std::sqrt(var_sum) / n);
+  spec->thermal_lag = e;
+  if (!spec->covariance) return;
+  CovarianceSection& c = *spec->covariance;
+  const int m = static_cast<int>(c.parameters.size());
+  Eigen::VectorXd cross = Eigen::VectorXd::Zero(m);
+  for (const RunFit& r : runs) {
+    const ThermalLagEstimate& l = *r.fit.thermal_lag;
+    for (int a = 0; a < static_cast<int>(r.fit.id.determined.size()); ++a) {
+      const auto at = std::find(c.parameters.begin(), c.parameters.end(), kParams[r.fit.id.determined[a]].key);
+      if (at != c.parameters.end()) cross(at - c.parameters.begin()) += l.covariance_with_params(a) / (n * n);
+    }
+  }
+  Eigen::MatrixXd grown = Eigen::MatrixXd::Zero(m + 1, m + 1);
+  grown.topLeftCorner(m, m) = c.matrix;
+  grown.block(0, m, m, 1) = cross;
+  grown.block(m, 0, 1, m) = cross.transpose();
+  grown(m, m) = *e.sigma * *e.sigma;
+  c.matrix = grown;
+  c.parameters.push_back(kThermalLag.key);
 }
 
 // The options every run is fitted with again when one run keeps an
@@ -280,6 +348,7 @@ void MakeSpec(const CampaignInputs& in, double full_scale_deg_s, const FitOption
   const double full_scale_deg_h = units::DegSToDegH(full_scale_deg_s);
   out->spec = MakeFittedSpec(plan, in.nominal, out->runs, out->estimate, full_scale_deg_s, in.provenance, in.options,
                              out->allan ? &*out->allan : nullptr);
+  PutThermalLag(out->runs, &out->spec);
   RefuseImplausibleSpec(out->spec, plan.grade, out->runs.front().observations.data_path, "", plan.triad_axis);
   MarkTemperatureTermsNotTested(plan, out->runs, &out->spec);
   RecordTestConditions(plan, &out->spec);
@@ -311,6 +380,7 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   for (Observations& obs : observations) {
     CheckOutputScale(plan, obs.bins, obs.data_path);
     RunFit run;
+    if (plan.temperature_source == TemperatureSource::kChamber) run.chamber_bins = obs.bins;
     run.observations = std::move(obs);
     out.runs.push_back(std::move(run));
   }
@@ -336,6 +406,7 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   bool refit = false;
   const FitOptions shared = SharedTerms(options, out.runs, &refit);
   if (refit && !FitRuns(plan, in, full_scale_deg_s, shared, &out)) return out;
+  CheckThermalLag(plan, in, units::DegSToDegH(full_scale_deg_s), shared, out, &check_notes);
   ReportProgress("fit", 0.9);
   out.converged = true;
   out.estimate = CombineRuns(out.runs);

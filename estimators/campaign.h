@@ -22,6 +22,10 @@ struct CampaignInputs {
   FitOptions options;
   Provenance provenance;
   int allan_threads = 2;
+  // Write the spec even where the fit names a misfit it refuses (a lag
+  // that explains the ramps, estimators/thermal_lag_fit.h): it then carries
+  // the misfit as a warning.
+  bool accept_misfit = false;
   // What the runs were read with: the outlier clip (which the Allan
   // station's analysis uses too) and the exclusions, for the record.
   ObservationOptions observation_options;

@@ -9,6 +9,7 @@
 
 #include "calib/error.h"
 #include "calib/simulate.h"
+#include "calib/thermal_lag.h"
 #include "calib/units.h"
 #include "estimators/allan_analysis.h"
 #include "estimators/equipment_budget.h"
@@ -706,10 +707,47 @@ void AddEquipment(const Plan& plan, const Spec& spec, const ObservationOptions& 
 
 }  // namespace
 
+namespace {
+
+// A chamber's log fits the lag with the rest: the predicted sigmas are the
+// joint ones. The lag's whitened column by central differences of the
+// lagged bins (the same whitening: it rests on the bins' noise, not their
+// temperatures), appended to the determined parameters' columns (file
+// units), and the normal matrix inverted with its columns normalized.
+void AddLagToPrediction(const std::vector<Bin>& chamber_bins, const Whitening& W, const Spec& spec,
+                        double full_scale_deg_h, std::array<std::optional<double>, kParams.size()>* sigma,
+                        std::optional<double>* lag_sigma_s) {
+  const double lag_s = spec.ThermalLag_s(), h = std::max(1.0, 0.01 * lag_s);
+  const ModelBlocks p = spec.Blocks();
+  Eigen::VectorXd r_up, r_down, r;
+  Eigen::MatrixXd J;
+  Evaluate(BuildResiduals(LaggedBins(chamber_bins, lag_s + h), W, spec.T_ref_C, full_scale_deg_h), p, &r_up, nullptr);
+  Evaluate(BuildResiduals(LaggedBins(chamber_bins, std::max(0.0, lag_s - h)), W, spec.T_ref_C, full_scale_deg_h), p,
+           &r_down, nullptr);
+  Evaluate(BuildResiduals(LaggedBins(chamber_bins, lag_s), W, spec.T_ref_C, full_scale_deg_h), p, &r, &J);
+  std::vector<int> det;
+  for (int k = 0; k < kNumParams; ++k)
+    if ((*sigma)[k]) det.push_back(k);
+  const int m = static_cast<int>(det.size());
+  Eigen::MatrixXd A(r.size(), m + 1);
+  for (int a = 0; a < m; ++a) A.col(a) = J.col(det[a]) * kParams[det[a]].file_to_model;
+  A.col(m) = (r_up - r_down) / (lag_s + h - std::max(0.0, lag_s - h));
+  const Eigen::VectorXd scale = A.colwise().norm().transpose().cwiseMax(1e-300);
+  const Eigen::MatrixXd An = A * scale.cwiseInverse().asDiagonal();
+  const Eigen::MatrixXd C = (An.transpose() * An).inverse();
+  for (int a = 0; a < m; ++a) (*sigma)[det[a]] = std::sqrt(C(a, a)) / scale(a);
+  if (std::isfinite(C(m, m)) && C(m, m) > 0) *lag_sigma_s = std::sqrt(C(m, m)) / scale(m);
+}
+
+}  // namespace
+
 PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions& options,
                     const TermSettings* term_settings) {
   const TermSettings& terms = term_settings ? *term_settings : plan.fit_terms;
-  const std::vector<Bin> bins = PredictedBins(plan, options);
+  // The plan's temperatures are the chamber's: with the spec's lag the gyro
+  // sees them lagged, whatever the log will hold.
+  const std::vector<Bin> chamber_bins = PredictedBins(plan, options);
+  const std::vector<Bin> bins = LaggedBins(chamber_bins, spec.ThermalLag_s());
   std::vector<std::string> ids;
   for (const auto& st : plan.stations) ids.push_back(st.id);
   const BinCovariance cov = CovarianceOfBins(bins, NoiseOf(spec), ids);
@@ -728,6 +766,9 @@ PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions
   // change is large against its sigma is undetermined, as in the fit).
   SigmasOf(IdentifyAt(costs, spec.Blocks(), all, plan.grade), &out.sigma_all_terms);
   SigmasOf(IdentifyAt(costs, spec.Blocks(), expected, plan.grade), &out.sigma);
+  if (plan.temperature_source == TemperatureSource::kChamber && spec.ThermalLag_s() > 0)
+    AddLagToPrediction(chamber_bins, WhiteningOf(cov), spec, units::DegSToDegH(FullScaleFor_deg_s(plan, &spec)),
+                       &out.sigma, &out.thermal_lag_sigma_s);
   out.noise_reach = NoiseReach(plan, spec);
   AddEquipment(plan, spec, options, &out);
   if (auto allan = PredictAllanStation(plan, spec, /*seed=*/1, &out.noise_station)) {

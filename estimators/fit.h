@@ -101,6 +101,17 @@ struct TermTest {
   double value = 0, sigma = 0, z = 0;
 };
 
+// The gyro's thermal lag behind the chamber, fitted with the model's
+// parameters (estimators/thermal_lag_fit.h): its value, 1-sigma (none:
+// undetermined) and covariance with the determined parameters (file units,
+// the order of Identification::determined).
+struct ThermalLagEstimate {
+  double value_s = 0;
+  std::optional<double> sigma_s;
+  Eigen::VectorXd covariance_with_params;
+  double chi2_without_lag = 0;  // the same model at no lag
+};
+
 struct FitResult {
   bool converged = false;
   std::string solver_report;  // Ceres' brief report
@@ -117,6 +128,7 @@ struct FitResult {
   std::array<bool, kParams.size()> fixed{};  // held by the user's choice
   std::array<bool, kParams.size()> off{};    // not in the model (TermMode::kOff)
   std::string noise_model;                    // what weighed the residuals
+  std::optional<ThermalLagEstimate> thermal_lag;  // a chamber's log: the lag fitted with the rest
 };
 
 // Fits the bins of one run. nominal (optional) gives start values, the values
@@ -171,6 +183,10 @@ struct PlanCheck {
   // terms below it, against the longest tau the longest allan station
   // reaches (half its duration). One line each.
   std::vector<std::string> noise_reach;
+  // A chamber-source plan with the spec's thermal_lag_s: the lag's
+  // predicted 1-sigma (s), fitted with the model's terms (`sigma` is then
+  // joint with it); none otherwise or when the plan cannot determine it.
+  std::optional<double> thermal_lag_sigma_s;
 };
 // terms: the fit's term settings; none = the plan's fit keys.
 PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions& options,

@@ -12,8 +12,9 @@
 namespace gyrocal {
 
 struct RunFit {
-  Observations observations;
+  Observations observations;  // a chamber's log: its bins at the gyro's temperature through the fitted lag
   FitResult fit;
+  std::vector<Bin> chamber_bins;  // a chamber's log: its bins as read (the chamber's temperature)
 };
 
 // The noise terms from the Allan analysis of a run's `allan: true` station.

@@ -7,6 +7,7 @@
 #include "io/csv.h"
 #include "calib/error.h"
 #include "calib/compensate.h"
+#include "calib/thermal_lag.h"
 #include "calib/model.h"
 #include "io/number.h"
 #include "io/progress.h"
@@ -73,6 +74,8 @@ class CsvCompensator {
         cols_(data_.columns()),
         out_(out_path),
         half_window_s_(0.5 * options.dTdt_window_s),
+        lag_s_(options.temp_is_chamber && data_.columns().temp >= 0 ? spec.ThermalLag_s() : 0.0),
+        lag_(lag_s_),
         progress_("compensate", FileBytes(data_path)) {
     if (cols_.output_kind == OutputKind::kPulses && !options.S0_arcsec_per_pulse)
       throw Error(data_path, 0, "pulses data needs the pulse size: give --plan or --S0-arcsec-per-pulse");
@@ -207,11 +210,16 @@ class CsvCompensator {
   void EmitRow(const PendingRow& e) {
     const double dt_s = IncrementInterval_s(e);
     const double S0 = options_.S0_arcsec_per_pulse.value_or(1.0);
-    const double dTdt_C_per_min = cols_.temp >= 0 ? 60.0 * win_.Slope_C_per_s() : 0.0;
+    double dTdt_C_per_min = cols_.temp >= 0 ? 60.0 * win_.Slope_C_per_s() : 0.0;
+    double temp_C = e.temp_C;
+    if (lag_s_ > 0) {  // the chamber's temperature: the gyro's is its lag
+      temp_C = lag_.Next_C(e.t_s, e.temp_C);
+      dTdt_C_per_min = 60.0 * (e.temp_C - temp_C) / lag_s_;
+    }
     const double w_out_deg_h = OutputToRate_deg_h(cols_.output_kind, e.value, dt_s, S0);
     const Eigen::Vector3d f_g =
         options_.specific_force_g ? options_.specific_force_g(e.station, e.t_in_station_s) : Eigen::Vector3d::Zero();
-    const double i_hat_deg_h = compensator_.Rate_deg_h(w_out_deg_h, e.temp_C, dTdt_C_per_min, f_g);
+    const double i_hat_deg_h = compensator_.Rate_deg_h(w_out_deg_h, temp_C, dTdt_C_per_min, f_g);
     AddToSummary(e, w_out_deg_h, i_hat_deg_h);
     for (const auto& c : e.comments) buf_ += c + "\n";
     buf_.append(e.text, 0, e.out_begin);
@@ -254,6 +262,8 @@ class CsvCompensator {
   const DataColumns& cols_;
   AtomicOutput out_;
   const double half_window_s_;
+  const double lag_s_;      // > 0: temp_C is the chamber's, the gyro lags it by this
+  ThermalLagFilter lag_;
   Progress progress_;
   std::string buf_;
   std::deque<PendingRow> rows_;  // from the window's left edge to the last row read

@@ -38,6 +38,11 @@ struct CompensateOptions {
   // The specific force (case axes, g) at a row, from its station and the
   // time since that station's first row: what a g-sensitive spec needs.
   std::function<Eigen::Vector3d(const std::string& station, double t_in_station_s)> specific_force_g;
+  // The data's temp_C is the chamber's (the plan's temperature.source): with
+  // a spec's thermal_lag_s, the gyro's temperature is its lag
+  // (calib/thermal_lag.h, over the rows in file order), and dT/dt that
+  // temperature's own rate.
+  bool temp_is_chamber = false;
   bool IsValid(std::string* why) const;
 };
 

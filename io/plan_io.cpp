@@ -116,6 +116,22 @@ void ReadEquipment(const YAML::Node& e, const std::string& path, Equipment* out)
   read("temperature_C", "temperature_uncertainty_C", &out->temperature_C);
 }
 
+// temperature: {source: sensor|chamber}: what the data's temp_C is.
+void ReadTemperatureSource(const YAML::Node& t, const std::string& path, Plan* plan) {
+  RequireMap(t, "'temperature'", path);
+  CheckKeys(t, {"source"}, "'temperature'", path);
+  plan->temperature_source_given = true;
+  if (!t["source"]) return;
+  const std::string source = ReadString(t["source"], "'temperature.source'", path);
+  if (source == "sensor")
+    plan->temperature_source = TemperatureSource::kSensor;
+  else if (source == "chamber")
+    plan->temperature_source = TemperatureSource::kChamber;
+  else
+    throw Error(path, LineOf(t["source"]),
+                "'temperature.source' must be sensor (the gyro's own temperature) or chamber, not '" + source + "'");
+}
+
 }  // namespace
 
 namespace {
@@ -208,7 +224,7 @@ Plan ReadPlan(const std::string& path, double max_samples) {
   CheckVersion(root, "gyrocal_plan", kPlanMajorVersion, path);
   CheckKeys(root, {"gyrocal_plan", "sensor", "name", "description", "determines", "site", "sample_rate_hz", "T_ref_C",
                    "settle_s", "S0_arcsec_per_pulse", "fit", "grade", "g_sensitivity", "offset_from_table_axis_m",
-                   "equipment", "stations"},
+                   "equipment", "temperature", "stations"},
             "plan", path);
   Plan plan;
   plan.path = path;
@@ -216,6 +232,7 @@ Plan ReadPlan(const std::string& path, double max_samples) {
   ReadSiteAndTiming(root, path, &plan);
   ReadSensor(root, path, &plan);
   if (root["equipment"]) ReadEquipment(root["equipment"], path, &plan.equipment);
+  if (root["temperature"]) ReadTemperatureSource(root["temperature"], path, &plan);
   Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();
   if (root["offset_from_table_axis_m"])
     offset_m = ReadOffset(root["offset_from_table_axis_m"], "'offset_from_table_axis_m'", path);
@@ -250,6 +267,8 @@ std::string PlanToYaml(const Plan& plan) {
   if (plan.S0_arcsec_per_pulse) j["S0_arcsec_per_pulse"] = *plan.S0_arcsec_per_pulse;
   j["grade"] = GradeName(plan.grade);
   j["g_sensitivity"] = GSensitivityName(plan.g_sensitivity);
+  if (plan.temperature_source_given)
+    j["temperature"] = J{{"source", plan.temperature_source == TemperatureSource::kChamber ? "chamber" : "sensor"}};
   J stations = J::array();
   for (const Station& st : plan.stations) {
     J s = J::object();

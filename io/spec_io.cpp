@@ -281,6 +281,11 @@ Spec SpecFromYaml(const YAML::Node& root, const std::string& path) {
     RequireMap(p, "'parameters'", path);
     for (const auto& kv : p) {
       const std::string key = kv.first.Scalar();
+      if (key == kThermalLag.key) {
+        spec.thermal_lag = ReadEstimate(
+            kv.second, key, NumberRange{kThermalLag.key, 0, kThermalLag.load_max, false, kThermalLag.unit}, path);
+        continue;
+      }
       const int i = ParamIndex(key);
       if (i < 0) throw Error(path, LineOf(kv.first), "unknown parameter '" + key + "'");
       spec.parameters[i] = ReadEstimate(kv.second, key, path);
@@ -316,6 +321,7 @@ nlohmann::ordered_json SpecToJson(const Spec& spec) {
   J& p = j["parameters"] = J::object();
   for (size_t i = 0; i < kParams.size(); ++i)
     if (!TermAbsent(static_cast<int>(i), spec.parameters[i])) p[kParams[i].key] = EstimateToJson(spec.parameters[i]);
+  if (spec.thermal_lag) p[kThermalLag.key] = EstimateToJson(*spec.thermal_lag);
   J& n = j["noise"] = J::object();
   for (size_t i = 0; i < kNoise.size(); ++i) n[kNoise[i].key] = EstimateToJson(spec.noise[i]);
   if (spec.fit) j["fit"] = FitSectionToJson(*spec.fit);

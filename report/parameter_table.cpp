@@ -52,6 +52,21 @@ std::string ParameterTable(const Spec& spec, const Spec* reference) {
     }
     out += "\n";
   }
+  if (spec.thermal_lag && spec.thermal_lag->undetermined) {
+    undetermined += std::string(undetermined.empty() ? "" : ", ") + kThermalLag.key;
+  } else if (spec.thermal_lag) {
+    const Estimate& e = *spec.thermal_lag;
+    const Rounded r = RoundToSigma(e.value, e.sigma);
+    std::snprintf(line, sizeof line, "%-27s %16s %12s  %-17s", kThermalLag.key, r.value.c_str(),
+                  r.sigma.empty() ? "nominal" : r.sigma.c_str(), kThermalLag.unit);
+    out += line;
+    if (reference && e.sigma) {
+      const double ref = reference->ThermalLag_s();
+      std::snprintf(line, sizeof line, " %15.7g %18.2f", ref, (e.value - ref) / *e.sigma);
+      out += line;
+    }
+    out += "\n";
+  }
   if (!held.empty()) out += "not shown by the data (held; value and sigma from the fit that included it):\n" + held;
   if (!undetermined.empty()) out += "undetermined (no value): " + undetermined + "\n";
   return out;

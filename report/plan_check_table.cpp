@@ -90,6 +90,13 @@ std::string PlanCheckTable(const PlanCheck& check, int triad_axis) {
   out += "1-sigma: the core terms, the --free ones and those non-zero in the spec; all terms: every term the plan "
          "determines; both with the spec's noise terms as the noise model (as fit --nominal; a fit without one adds "
          "the flicker its residuals allow, up to what the allan station bounds)\n";
+  if (check.thermal_lag_sigma_s) {
+    std::snprintf(line, sizeof line, "%-27s %14s %16s  %s\n", kThermalLag.key, FormatG(*check.thermal_lag_sigma_s).c_str(),
+                  "", kThermalLag.unit);
+    out += line;
+    out += "thermal_lag_s: the log's temp_C is the chamber's (temperature.source): the lag is fitted with the terms, "
+           "and the 1-sigma column is joint with it\n";
+  }
   if (!fixed.empty()) out += "held (--fix): " + fixed + "\n";
   if (!undetermined.empty()) out += "undetermined by this plan: " + undetermined + "\n";
   out += EquipmentLine(check);
@@ -108,6 +115,7 @@ std::string PlanCheckJson(const PlanCheck& check, const std::string& plan_path, 
   auto& p = j["parameters"] = nlohmann::ordered_json::object();
   for (size_t k = 0; k < kParams.size(); ++k)
     if (!check.off[k]) p[KeyOf(k, triad_axis)] = ParameterJson(check, k);
+  if (check.thermal_lag_sigma_s) j["thermal_lag_s"] = {{"sigma", *check.thermal_lag_sigma_s}};
   if (!check.equipment.empty()) {
     auto& e = j["equipment"] = nlohmann::ordered_json::object();
     for (size_t k = 0; k < kParams.size(); ++k) {
