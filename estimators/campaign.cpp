@@ -399,6 +399,9 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   ReportProgress("fit", 0.5);
   std::vector<std::string> check_notes;
   CheckRunsRateSign(plan, in, units::DegSToDegH(full_scale_deg_s), options, &out, &check_notes);
+  // Before any flicker joins the noise model: flicker fitted to the
+  // residuals would take a lag's misfit for noise.
+  CheckThermalLag(plan, in, units::DegSToDegH(full_scale_deg_s), options, out, &check_notes);
   if (!in.nominal && AddCampaignFlicker(plan, out, units::DegSToDegH(full_scale_deg_s), &options, &check_notes) &&
       !FitRuns(plan, in, full_scale_deg_s, options, &out))
     return out;
@@ -406,7 +409,6 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   bool refit = false;
   const FitOptions shared = SharedTerms(options, out.runs, &refit);
   if (refit && !FitRuns(plan, in, full_scale_deg_s, shared, &out)) return out;
-  CheckThermalLag(plan, in, units::DegSToDegH(full_scale_deg_s), shared, out, &check_notes);
   ReportProgress("fit", 0.9);
   out.converged = true;
   out.estimate = CombineRuns(out.runs);

@@ -211,15 +211,16 @@ LagDiagnosis DiagnoseThermalLag(const Plan& plan, const std::vector<Bin>& bins, 
   LagDiagnosis d;
   d.chi2 = fit.chi2;
   d.dof = fit.dof;
-  if (plan.temperature_source != TemperatureSource::kSensor || !Chi2BeyondNoise(fit.chi2, fit.dof) ||
-      !TemperatureMoves(bins))
-    return d;
+  if (plan.temperature_source != TemperatureSource::kSensor || !TemperatureMoves(bins)) return d;
   const LagFit lagged = FitThermalLag(plan, bins, nominal, T_ref_C, full_scale_deg_h, options);
   if (!lagged.fit.converged || !lagged.fit.thermal_lag) return d;
   d.lag_s = lagged.fit.thermal_lag->value_s;
   d.lag_sigma_s = lagged.fit.thermal_lag->sigma_s.value_or(0.0);
   d.chi2_with_lag = lagged.fit.chi2;
-  d.fired = d.lag_s > 0 && fit.chi2 - lagged.fit.chi2 >= kLagDiagnosisChi2;
+  // The gain in units of the lagged fit's own chi2/dof where that exceeds
+  // 1: coloured noise inflates every chi2 difference as it inflates chi2.
+  const double per_dof = lagged.fit.dof > 0 ? std::max(1.0, lagged.fit.chi2 / lagged.fit.dof) : 1.0;
+  d.fired = d.lag_s > 0 && (fit.chi2 - lagged.fit.chi2) / per_dof >= kLagDiagnosisChi2;
   if (!d.fired) return d;
   std::string ramps;
   const double share = RampShare(plan, fit, &ramps);
@@ -229,12 +230,12 @@ LagDiagnosis DiagnoseThermalLag(const Plan& plan, const std::vector<Bin>& bins, 
                   100 * share);
   char text[1200];
   std::snprintf(text, sizeof text,
-                "temp_C looks like the chamber's temperature, not the gyro's: the fit misses the data beyond its "
-                "noise (chi2/dof %.2f%s), and with the gyro's temperature lagging temp_C by %.0f +/- %.0f s it fits "
-                "(chi2/dof %.2f, chi2 lower by %.1f); set temperature: {source: chamber} in the plan to fit the lag, "
+                "temp_C looks like the chamber's temperature, not the gyro's: with the gyro's temperature lagging "
+                "temp_C by %.0f +/- %.0f s the fit's chi2 falls by %.1f (chi2/dof %.2f to %.2f; a lag the gyro "
+                "lacks does that in 0.1%% of runs)%s; set temperature: {source: chamber} in the plan to fit the lag, "
                 "or give --accept-misfit to write this spec anyway",
-                fit.dof > 0 ? fit.chi2 / fit.dof : 0.0, where, d.lag_s, d.lag_sigma_s,
-                lagged.fit.dof > 0 ? lagged.fit.chi2 / lagged.fit.dof : 0.0, fit.chi2 - lagged.fit.chi2);
+                d.lag_s, d.lag_sigma_s, fit.chi2 - lagged.fit.chi2, fit.dof > 0 ? fit.chi2 / fit.dof : 0.0,
+                lagged.fit.dof > 0 ? lagged.fit.chi2 / lagged.fit.dof : 0.0, where);
   d.message = text;
   return d;
 }

@@ -30,14 +30,15 @@ LagFit FitThermalLag(const Plan& plan, const std::vector<Bin>& chamber_bins, con
                      double full_scale_deg_h, const FitOptions& options);
 
 // The false-alarm threshold of the diagnosis: the lag must lower chi2 by the
-// 99.9% point of chi2(1), on top of chi2 beyond the noise's 99.9% point.
+// 99.9% point of chi2(1) (in units of the lagged fit's chi2/dof where that
+// exceeds 1).
 inline constexpr double kLagDiagnosisChi2 = 10.83;
 
-// When the plan says temp_C is the sensor's and the fit misses the data
-// beyond its noise: the same bins fitted as a chamber's log. Fires when the
-// lag lowers chi2 by kLagDiagnosisChi2 or more; the message names the likely
-// mistake, the lag and the key that fixes it. Not fired (empty message) on
-// data without temperature changes, or where chi2 is inside the noise.
+// When the plan says temp_C is the sensor's and the temperature moves: the
+// same bins fitted as a chamber's log, the likelihood-ratio test of the lag.
+// Fires when the lag lowers chi2 by kLagDiagnosisChi2 or more; the message
+// names the likely mistake, the lag and the key that fixes it. Not fired on
+// data without temperature changes or with the chamber's source.
 struct LagDiagnosis {
   bool fired = false;
   double lag_s = 0, lag_sigma_s = 0, chi2 = 0, chi2_with_lag = 0;
