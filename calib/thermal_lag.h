@@ -90,8 +90,10 @@ class ThermalLagFilter {
 // sample either side of the first and last), and between bins (settling,
 // gaps) the chamber is taken as linear from one bin's line's end to the
 // next one's start. In time order over the whole run.
+// No lag (tau_s <= 0) gives the bins as they are.
 inline std::vector<Bin> LaggedBins(const std::vector<Bin>& chamber_bins, double tau_s) {
   std::vector<Bin> out = chamber_bins;
+  if (!(tau_s > 0)) return out;
   std::vector<size_t> order(out.size());
   std::iota(order.begin(), order.end(), size_t{0});
   std::stable_sort(order.begin(), order.end(),

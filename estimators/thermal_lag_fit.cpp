@@ -220,7 +220,10 @@ LagDiagnosis DiagnoseThermalLag(const Plan& plan, const std::vector<Bin>& bins, 
   // The gain in units of the lagged fit's own chi2/dof where that exceeds
   // 1: coloured noise inflates every chi2 difference as it inflates chi2.
   const double per_dof = lagged.fit.dof > 0 ? std::max(1.0, lagged.fit.chi2 / lagged.fit.dof) : 1.0;
-  d.fired = d.lag_s > 0 && (fit.chi2 - lagged.fit.chi2) / per_dof >= kLagDiagnosisChi2;
+  // And the lag must explain the misfit: a slow coloured drift the noise
+  // model lacks also lowers chi2 with a lag, but leaves it beyond the noise.
+  d.fired = d.lag_s > 0 && (fit.chi2 - lagged.fit.chi2) / per_dof >= kLagDiagnosisChi2 &&
+            !Chi2BeyondNoise(lagged.fit.chi2, lagged.fit.dof);
   if (!d.fired) return d;
   std::string ramps;
   const double share = RampShare(plan, fit, &ramps);
@@ -231,8 +234,8 @@ LagDiagnosis DiagnoseThermalLag(const Plan& plan, const std::vector<Bin>& bins, 
   char text[1200];
   std::snprintf(text, sizeof text,
                 "temp_C looks like the chamber's temperature, not the gyro's: with the gyro's temperature lagging "
-                "temp_C by %.0f +/- %.0f s the fit's chi2 falls by %.1f (chi2/dof %.2f to %.2f; a lag the gyro "
-                "lacks does that in 0.1%% of runs)%s; set temperature: {source: chamber} in the plan to fit the lag, "
+                "temp_C by %.0f +/- %.0f s the fit's chi2 falls by %.1f (chi2/dof %.2f to %.2f: five sigma of a "
+                "likelihood ratio)%s; set temperature: {source: chamber} in the plan to fit the lag, "
                 "or give --accept-misfit to write this spec anyway",
                 d.lag_s, d.lag_sigma_s, fit.chi2 - lagged.fit.chi2, fit.dof > 0 ? fit.chi2 / fit.dof : 0.0,
                 lagged.fit.dof > 0 ? lagged.fit.chi2 / lagged.fit.dof : 0.0, where);

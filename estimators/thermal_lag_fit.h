@@ -29,14 +29,16 @@ struct LagFit {
 LagFit FitThermalLag(const Plan& plan, const std::vector<Bin>& chamber_bins, const Spec* nominal, double T_ref_C,
                      double full_scale_deg_h, const FitOptions& options);
 
-// The false-alarm threshold of the diagnosis: the lag must lower chi2 by the
-// 99.9% point of chi2(1) (in units of the lagged fit's chi2/dof where that
-// exceeds 1).
-inline constexpr double kLagDiagnosisChi2 = 10.83;
+// The threshold of the diagnosis: the lag must lower chi2 by 25 (five sigma
+// of a likelihood ratio, as the sign check asks; in units of the lagged
+// fit's chi2/dof where that exceeds 1). The 99.9% point of chi2(1), 10.83,
+// fired on a Gauss-Markov drift the noise model missed (docs/fit.md).
+inline constexpr double kLagDiagnosisChi2 = 25.0;
 
 // When the plan says temp_C is the sensor's and the temperature moves: the
 // same bins fitted as a chamber's log, the likelihood-ratio test of the lag.
-// Fires when the lag lowers chi2 by kLagDiagnosisChi2 or more; the message
+// Fires when the lag lowers chi2 by kLagDiagnosisChi2 or more and leaves it
+// inside the noise's 99.9% point; the message
 // names the likely mistake, the lag and the key that fixes it. Not fired on
 // data without temperature changes or with the chamber's source.
 struct LagDiagnosis {

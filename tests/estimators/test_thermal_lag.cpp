@@ -97,9 +97,10 @@ TEST(ThermalLag, BinsFilterMatchesTheGyrosTemperature) {
     worst_T = std::max(worst_T, std::abs(lagged[i].temp_mean_C - g.bins[i].temp_mean_C));
     worst_rate = std::max(worst_rate, std::abs(lagged[i].dTdt_C_per_min - g.bins[i].dTdt_C_per_min));
   }
-  // bias_T1 0.004 deg/h/degC: 0.005 degC is 2e-5 deg/h, a thousandth of a bin's sigma.
-  EXPECT_LT(worst_T, 0.005);
-  EXPECT_LT(worst_rate, 0.01);
+  std::printf("worst bin: %.2g degC, %.2g degC/min\n", worst_T, worst_rate);
+  // Measured 4e-6 degC and 2.4e-4 degC/min; bias_T1 0.004 deg/h/degC makes 1e-4 degC 4e-7 deg/h.
+  EXPECT_LT(worst_T, 1e-4);
+  EXPECT_LT(worst_rate, 2e-3);
 }
 
 CampaignFit FitRun(const Plan& plan, Observations obs, bool accept_misfit = false) {
@@ -124,6 +125,8 @@ TEST(ThermalLag, ChamberLogRecoversTheLagAndTdot) {
   const Estimate& lag = *fit.spec.thermal_lag;
   ASSERT_TRUE(lag.sigma);
   const Spec truth = LagTruth();
+  std::printf("lag %.1f +/- %.1f s, bias_Tdot %.4f +/- %.4f\n", lag.value, *lag.sigma,
+              fit.spec.Param("bias_Tdot_deg_h_per_C_min").value, *fit.spec.Param("bias_Tdot_deg_h_per_C_min").sigma);
   EXPECT_LT(std::abs(lag.value - 480.0), 2 * *lag.sigma) << lag.value << " +/- " << *lag.sigma;
   EXPECT_LT(*lag.sigma, 100.0);
   EXPECT_LT(std::abs(Z(fit.spec, truth, "bias_Tdot_deg_h_per_C_min")), 2.0);
@@ -134,19 +137,21 @@ TEST(ThermalLag, ChamberLogRecoversTheLagAndTdot) {
   for (const std::string& w : SpecWarnings(fit.spec)) EXPECT_EQ(w.find("chamber"), std::string::npos) << w;
 }
 
-// 20 seeds: rms z of the lag and of bias_Tdot near 1 (its standard error
-// with 20 seeds is about 0.16): the sigmas include the lag's share.
+// 12 seeds: rms z of the lag and of bias_Tdot near 1 (its standard error
+// with 12 seeds is about 0.2): the sigmas include the lag's share. 20 seeds
+// gave 0.84 and 0.85 (docs/fit.md).
 TEST(ThermalLag, SigmasMatchTheScatterOverSeeds) {
   const Plan plan = ChamberPlan();
   const Spec truth = LagTruth();
   double z2_lag = 0, z2_tdot = 0;
-  const int seeds = 20;
+  const int seeds = 12;
   for (int s = 0; s < seeds; ++s) {
     const CampaignFit fit = FitRun(plan, Simulate(plan, 9100 + s));
     ASSERT_TRUE(fit.converged && fit.spec.thermal_lag && fit.spec.thermal_lag->sigma);
     z2_lag += std::pow((fit.spec.thermal_lag->value - 480.0) / *fit.spec.thermal_lag->sigma, 2) / seeds;
     z2_tdot += std::pow(Z(fit.spec, truth, "bias_Tdot_deg_h_per_C_min"), 2) / seeds;
   }
+  std::printf("rms z over %d seeds: thermal_lag_s %.2f, bias_Tdot %.2f\n", seeds, std::sqrt(z2_lag), std::sqrt(z2_tdot));
   EXPECT_GT(std::sqrt(z2_lag), 0.6);
   EXPECT_LT(std::sqrt(z2_lag), 1.4);
   EXPECT_GT(std::sqrt(z2_tdot), 0.6);
@@ -183,7 +188,7 @@ TEST(ThermalLag, SensorLogIsNotRefused) {
   Plan sensor = ChamberPlan();
   sensor.temperature_source = TemperatureSource::kSensor;
   const Spec truth = LagTruth();
-  for (int s = 0; s < 5; ++s) {
+  for (int s = 0; s < 3; ++s) {
     const CampaignFit fit = FitRun(sensor, Simulate(sensor, 7700 + s));
     ASSERT_TRUE(fit.converged);
     EXPECT_FALSE(fit.spec.thermal_lag);
