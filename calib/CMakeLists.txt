@@ -24,6 +24,7 @@ gyrocal_library(calib SOURCES
   spec.cpp
   saturation.cpp
   time_checks.cpp
+  thermal.cpp
   triad.cpp
 )
 target_link_libraries(gyrocal_calib PUBLIC Eigen3::Eigen)

@@ -7,6 +7,7 @@
 
 #include "calib/error.h"
 #include "calib/spec_sections.h"
+#include "calib/thermal.h"
 
 namespace gyrocal {
 
@@ -210,9 +211,137 @@ void JudgeValue(const Quantity& q, const Limit& lim, const Limits& limits, Limit
 
 }  // namespace
 
+namespace {
+
+struct ThermalKey {
+  const char* key;
+  const char* unit;
+  const char* range;  // its kInputRanges entry
+  ThermalCurveKind kind;
+};
+constexpr ThermalKey kThermalKeys[] = {
+    {"bias_over_temperature_deg_h", "deg/h", "deg_h", ThermalCurveKind::kBias},
+    {"scale_factor_error_over_temperature_ppm", "ppm", "ppm", ThermalCurveKind::kScaleFactorError}};
+
+const ThermalKey* ThermalKeyOf(const std::string& key) {
+  for (const ThermalKey& t : kThermalKeys)
+    if (key == t.key) return &t;
+  return nullptr;
+}
+
+std::string Degrees(double T_C) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", T_C);
+  return b;
+}
+
+// The distance of the interval value +/- k sigma to the limit's nearer
+// bound, inside > 0: the smaller, the worse the point.
+double GuardedMargin(const ThermalCurvePoint& p, double k, const Limit& lim) {
+  const double ks = p.sigma ? k * *p.sigma : 0.0;
+  return std::min(p.value - ks - lim.lo, lim.hi - p.value - ks);
+}
+
+int VerdictRank(Verdict v) { return v == Verdict::kFail ? 2 : v == Verdict::kInconclusive ? 1 : 0; }
+
+// The temperature of the curve's worst point over the limit's range (see
+// IsThermalLimitKey).
+double WorstTemperature(const ThermalCurve& c, const Limit& lim, const Limits& limits) {
+  const double k = limits.rule == DecisionRule::kSimple || !c.has_sigma ? 0.0 : limits.coverage_k;
+  const double T0 = (*lim.T_range_C)[0], T1 = (*lim.T_range_C)[1];
+  const auto margin = [&](double T) { return GuardedMargin(c.At(T), k, lim); };
+  const auto verdict = [&](double T) {
+    const ThermalCurvePoint p = c.At(T);
+    return VerdictRank(RuleVerdict(p.value, p.sigma ? limits.coverage_k * *p.sigma : 0.0, lim, limits.rule));
+  };
+  constexpr int kGrid = 400;
+  int worst = 0, worst_verdict = 0;
+  double worst_margin = INFINITY;
+  for (int i = 0; i <= kGrid; ++i) {
+    const double T = T0 + (T1 - T0) * i / kGrid, m = margin(T);
+    worst_verdict = std::max(worst_verdict, verdict(T));
+    if (m < worst_margin) worst_margin = m, worst = i;
+  }
+  // Golden section on the margin between the worst grid point's neighbours.
+  double a = T0 + (T1 - T0) * std::max(0, worst - 1) / kGrid, b = T0 + (T1 - T0) * std::min(kGrid, worst + 1) / kGrid;
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  for (int it = 0; it < 60; ++it) {
+    const double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    if (margin(x1) < margin(x2))
+      b = x2;
+    else
+      a = x1;
+  }
+  double T_worst = T0 + (T1 - T0) * worst / kGrid;
+  if (margin(0.5 * (a + b)) < worst_margin) T_worst = 0.5 * (a + b);
+  if (verdict(T_worst) >= worst_verdict) return T_worst;
+  for (int i = 0; i <= kGrid; ++i)  // a worse verdict elsewhere (a wide interval wholly outside)
+    if (const double T = T0 + (T1 - T0) * i / kGrid; verdict(T) == worst_verdict) return T;
+  return T_worst;
+}
+
+// Whether the limit's range lies within the temperatures the fit saw; the
+// reason when it does not.
+std::string ExtrapolationOf(const Spec& spec, const Limit& lim) {
+  const auto span = FitTemperatureSpan_C(spec);
+  if (!span) return "the spec does not give the temperatures its fit saw: the range is not shown to be covered";
+  const double T0 = (*lim.T_range_C)[0], T1 = (*lim.T_range_C)[1];
+  if (T0 >= (*span)[0] - kExtrapolationTolerance_C && T1 <= (*span)[1] + kExtrapolationTolerance_C) return "";
+  return "extrapolated: the range [" + Degrees(T0) + ", " + Degrees(T1) + "] degC reaches beyond the temperatures " +
+         "the fit saw, [" + Degrees((*span)[0]) + ", " + Degrees((*span)[1]) + "] degC";
+}
+
+void JudgeThermalUndetermined(const ThermalCurve& c, const Limits& limits, LimitResult* r) {
+  r->determined = false;
+  r->verdict = limits.rule == DecisionRule::kGuardedAcceptance ? Verdict::kFail : Verdict::kInconclusive;
+  r->basis = c.Determined() ? std::string("no T_range_C: the limit names no temperatures to judge")
+                            : "not determined by the tests: its term " + c.undetermined_term + " is undetermined" +
+                                  (c.held_at_nominal ? " (held at the nominal, not measured)" : "");
+}
+
+// A thermal limit (IsThermalLimitKey) judged on one spec, into a's results.
+void JudgeThermalInto(const Spec& spec, Limit lim, const std::string& key, const Limits& limits, Acceptance* a) {
+  const ThermalKey* t = ThermalKeyOf(lim.key);
+  lim.key = key;
+  LimitResult r;
+  r.limit = lim;
+  const ThermalCurve c = ThermalCurveOf(spec, t->kind);
+  if (!c.Determined() || !lim.T_range_C) {
+    JudgeThermalUndetermined(c, limits, &r);
+    a->results.push_back(r);
+    return;
+  }
+  const double T = WorstTemperature(c, lim, limits);
+  const ThermalCurvePoint p = c.At(T);
+  Quantity q;
+  q.determined = true;
+  q.value = p.value;
+  q.sigma = p.sigma;
+  q.basis = c.basis;
+  JudgeValue(q, lim, limits, &r);
+  r.worst_temp_C = T;
+  std::string basis = "worst point of the fitted curve over [" + Degrees((*lim.T_range_C)[0]) + ", " +
+                      Degrees((*lim.T_range_C)[1]) + "] degC at T = " + Degrees(std::round(T * 100) / 100) +
+                      " degC" + (c.covariance_terms.empty() ? "" : ", its sigma from the covariance");
+  if (!r.basis.empty()) basis += "; " + r.basis;
+  const std::string extrapolation = ExtrapolationOf(spec, lim);
+  if (!extrapolation.empty()) {
+    basis += "; " + extrapolation;
+    if (r.verdict == Verdict::kPass)
+      r.verdict = limits.rule == DecisionRule::kGuardedAcceptance ? Verdict::kFail : Verdict::kInconclusive;
+  }
+  r.basis = basis;
+  a->results.push_back(r);
+}
+
+}  // namespace
+
+bool IsThermalLimitKey(const std::string& key) { return ThermalKeyOf(key) != nullptr; }
+
 const char* FigureKeyUnit(const std::string& key) {
   for (const FigureKey& f : kFigureKeys)
     if (key == f.key) return f.unit;
+  if (const ThermalKey* t = ThermalKeyOf(key)) return t->unit;
   return nullptr;
 }
 
@@ -298,7 +427,12 @@ static void ApplyWarnings(const std::vector<std::string>& warnings, const Limits
 
 Acceptance Judge(const Spec& spec, const Limits& limits) {
   Acceptance a;
-  for (const Limit& lim : limits.limits) JudgeInto(QuantityOf(spec, lim.key), lim, lim.key, limits, &a);
+  for (const Limit& lim : limits.limits) {
+    if (IsThermalLimitKey(lim.key))
+      JudgeThermalInto(spec, lim, lim.key, limits, &a);
+    else
+      JudgeInto(QuantityOf(spec, lim.key), lim, lim.key, limits, &a);
+  }
   RequireJudged(limits, a);
   SetOverall(&a);
   ApplyWarnings(SpecWarnings(spec), limits, &a);
@@ -329,6 +463,7 @@ std::optional<NumberRange> LimitKeyRange(const std::string& key) {
   if (n >= 0) return NoiseLoadRange(n);
   for (const FigureKey& f : kFigureKeys)
     if (key == f.key) return InputRange(f.range);
+  if (const ThermalKey* t = ThermalKeyOf(key)) return InputRange(t->range);
   if (key == "inter_axis_angle_deg") return InputRange("inter_axis_angle_deg");
   if (key == "g_sensitivity_deg_s_per_g") return InputRange("deg_s_per_g");
   const size_t dot = key.find('.');
@@ -363,8 +498,16 @@ Acceptance JudgeTriad(const TriadSpec& t, const Limits& limits) {
     const size_t dot = lim.key.find('.');
     const std::string axis = lim.key.substr(0, dot), rest = lim.key.substr(dot + 1);
     for (int i = 0; i < kTriadAxes; ++i)  // "all." names each gyro that has the quantity
-      if (axis == "all" ? AxisHasKey(i, rest) : TriadAxisIndex(axis) == i)
-        JudgeInto(TriadAxisQuantity(t, i, rest), lim, std::string(kTriadAxisNames[i]) + "." + rest, limits, &a);
+      if (axis == "all" ? AxisHasKey(i, rest) : TriadAxisIndex(axis) == i) {
+        const std::string name = std::string(kTriadAxisNames[i]) + "." + rest;
+        if (IsThermalLimitKey(rest)) {
+          Limit one = lim;
+          one.key = rest;
+          JudgeThermalInto(t.axes[i], one, name, limits, &a);
+        } else {
+          JudgeInto(TriadAxisQuantity(t, i, rest), lim, name, limits, &a);
+        }
+      }
   }
   RequireJudged(limits, a);
   SetOverall(&a);

@@ -2,6 +2,7 @@
 // (DESIGN §4 "Limits").
 #pragma once
 
+#include <array>
 #include <limits>
 #include <optional>
 #include <string>
@@ -19,6 +20,8 @@ struct Limit {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   int line = 0;
+  // A thermal limit's temperatures (IsThermalLimitKey): [T0, T1] degC, T0 < T1.
+  std::optional<std::array<double, 2>> T_range_C;
 };
 
 // How a value with its uncertainty meets a limit (the limits file's
@@ -54,6 +57,23 @@ struct Limits {
 // eps_K_repeatability_ppm). With their units.
 const char* FigureKeyUnit(const std::string& key);  // nullptr: not a figure key
 
+// The thermal limits, each on a fitted curve over a temperature range (the
+// limit's T_range_C): bias_over_temperature_deg_h (D_F + D_T1 dT + D_T2 dT^2)
+// and scale_factor_error_over_temperature_ppm (eps_K0 + eps_K_T1 dT), the
+// curves of calib/thermal.h. Each is judged at the curve's worst point over
+// the range: the temperature where the interval value +/- k sigma (k = 0
+// under `simple` or without a sigma) comes nearest a bound or passes it
+// furthest, from a grid of 401 temperatures refined by golden section, and
+// the point with the worst verdict of the grid when that is worse. The row
+// names the temperature. A term the tests did not determine makes the row
+// INCONCLUSIVE naming it (FAIL under guarded acceptance). A range reaching
+// beyond the temperatures the fit saw (FitTemperatureSpan_C, by more than
+// kExtrapolationTolerance_C) is extrapolation: the row says so, and a PASS
+// becomes INCONCLUSIVE (FAIL under guarded acceptance); likewise a spec that
+// does not give the span.
+bool IsThermalLimitKey(const std::string& key);
+inline constexpr double kExtrapolationTolerance_C = 0.5;
+
 enum class Verdict { kPass, kFail, kInconclusive };
 const char* VerdictName(Verdict v);
 int ExitCodeOf(Verdict v);  // 0 PASS, 1 FAIL, 3 INCONCLUSIVE
@@ -72,6 +92,7 @@ struct LimitResult {
   std::optional<double> probability_outside;
   Verdict verdict = Verdict::kPass;
   std::string basis;            // how it was judged, when not on value +/- k sigma
+  std::optional<double> worst_temp_C;  // a thermal limit's: where the curve was judged
 };
 
 struct Acceptance {

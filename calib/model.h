@@ -94,6 +94,22 @@ T InertialInput_deg_h(const Eigen::Matrix<T, 3, 1>& a_RA, const Eigen::Vector3d&
   return a_RA(0) * omega_RA_deg_h(0) + a_RA(1) * omega_RA_deg_h(1) + a_RA(2) * omega_RA_deg_h(2);
 }
 
+// The scale-factor error's temperature curve, eps_K0 + eps_K_T1 dT (ppm):
+// eps_K at dT = T - T_ref without the rate-dependent terms (asymmetry,
+// nonlinearity). The curve the sheet draws and the thermal limits judge.
+template <typename T>
+T ThermalScaleFactorError_ppm(const T* sf, double dT_C) {
+  return sf[kEpsK0_ppm] + sf[kEpsKT1_ppm_per_C] * dT_C;
+}
+
+// The bias's temperature curve, D_F + D_T1 dT + D_T2 dT^2 (deg/h): the
+// drift at dT = T - T_ref of a gyro at rest at a steady temperature, without
+// the g-terms. The curve the sheet draws and the thermal limits judge.
+template <typename T>
+T ThermalBias_deg_h(const T* bias, double dT_C) {
+  return bias[kBias_deg_h] + bias[kBiasT1_deg_h_per_C] * dT_C + bias[kBiasT2_deg_h_per_C2] * (dT_C * dT_C);
+}
+
 // eps_K(T, I), ppm.
 template <typename T>
 T ScaleFactorError_ppm(const T* sf, const T& input_deg_h, const ModelConditions& c) {
@@ -103,8 +119,8 @@ T ScaleFactorError_ppm(const T* sf, const T& input_deg_h, const ModelConditions&
   const T x = input_deg_h / c.full_scale_deg_h;
   const T p2 = 0.5 * (3.0 * x * x - 1.0);
   const T p3 = 0.5 * (5.0 * x * x * x - 3.0 * x);
-  return sf[kEpsK0_ppm] + sf[kEpsKT1_ppm_per_C] * c.dT_C + 0.5 * sign * sf[kEpsKAsym_ppm] +
-         sf[kEpsKNl2_ppm] * p2 + sf[kEpsKNl3_ppm] * p3;
+  return ThermalScaleFactorError_ppm(sf, c.dT_C) + 0.5 * sign * sf[kEpsKAsym_ppm] + sf[kEpsKNl2_ppm] * p2 +
+         sf[kEpsKNl3_ppm] * p3;
 }
 
 // The g-sensitive part of the drift, deg/h.
@@ -119,9 +135,8 @@ T GDrift_deg_h(const T* bias, const ModelConditions& c) {
 // E + D_F: environmental drift plus bias, deg/h.
 template <typename T>
 T Drift_deg_h(const T* bias, const ModelConditions& c) {
-  return bias[kBias_deg_h] + bias[kBiasT1_deg_h_per_C] * c.dT_C +
-         bias[kBiasT2_deg_h_per_C2] * (c.dT_C * c.dT_C) +
-         bias[kBiasTdot_deg_h_per_C_min] * c.dTdt_C_per_min + GDrift_deg_h(bias, c);
+  return ThermalBias_deg_h(bias, c.dT_C) + bias[kBiasTdot_deg_h_per_C_min] * c.dTdt_C_per_min +
+         GDrift_deg_h(bias, c);
 }
 
 // w_out from the inertial input I (deg/h). random_drift_deg_h is D_R.

@@ -43,6 +43,11 @@ struct StationFitRow {
   bool rate_table = false;          // IRA along the table axis, non-zero rate
   int64_t missing_samples = 0;      // dropped samples the fit bridged
   StationFaults faults;             // outliers, gaps and exclusions in its data
+  // The temperatures its bins covered, [lowest, highest] degC (each bin's
+  // line, mean -/+ sqrt(3) times its RMS spread), when they moved; and the
+  // mean temperature rate over its bins (degC/min).
+  std::optional<std::array<double, 2>> temp_span_C;
+  double temp_rate_C_per_min = 0;
 };
 
 // The fit of one run.

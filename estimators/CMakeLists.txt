@@ -19,6 +19,7 @@ gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h imu_fit_det
   noise_model.cpp
   solver_log.cpp
   state_space_whitening.cpp
+  thermal_hysteresis.cpp
   imu_fit.cpp
   imu_known_rotations.cpp
   imu_plan_check.cpp

@@ -297,6 +297,7 @@ void MakeSpec(const CampaignInputs& in, double full_scale_deg_s, const FitOption
   }
   auto& notes = out->spec.fit->notes;
   notes.insert(notes.end(), check_notes.begin(), check_notes.end());
+  RecordThermalHysteresis(out->runs, &out->spec);
   if (!in.nominal && !options.noise_model && first.fit.sigma_scale > 1)
     notes.push_back(ColouredNoiseWarning(first.fit));
 }

@@ -437,6 +437,15 @@ void SetUncertainty(const Eigen::VectorXd& r, const Eigen::MatrixXd& cov_file, c
       res->id.covariance(a, b) = cov_file(res->id.determined[a], res->id.determined[b]) * s * s;
 }
 
+// The temperatures a bin covered (its line: mean -/+ sqrt(3) RMS spread,
+// the ends of a straight ramp) joined into span.
+static void TakeBinTemperatures(const Bin& b, std::optional<std::array<double, 2>>* span) {
+  const double half = std::sqrt(3.0) * b.temp_spread_C, lo = b.temp_mean_C - half, hi = b.temp_mean_C + half;
+  if (!*span) *span = std::array<double, 2>{lo, hi};
+  (**span)[0] = std::min((**span)[0], lo);
+  (**span)[1] = std::max((**span)[1], hi);
+}
+
 // Per-station residuals (measured - model, sample-weighted over the
 // station's bins).
 std::vector<StationResidual> StationResiduals(const Plan& plan, const std::vector<Bin>& bins,
@@ -463,7 +472,10 @@ std::vector<StationResidual> StationResiduals(const Plan& plan, const std::vecto
       c.dT_C = b.temp_mean_C - T_ref_C;
       c.dTdt_C_per_min = b.dTdt_C_per_min;
       sr.model_bias_deg_h += s.weights(k) * Drift_deg_h(res.blocks.bias, c);
+      sr.temp_rate_C_per_min += s.weights(k) * b.dTdt_C_per_min;
+      TakeBinTemperatures(b, &sr.temp_span_C);
     }
+    if (sr.temp_span_C && (*sr.temp_span_C)[1] == (*sr.temp_span_C)[0]) sr.temp_span_C.reset();
     sr.normalized = sr.residual_deg_h / std::sqrt(CombinedCovariance(s, s, bin_cov));
     out.push_back(sr);
   }
@@ -616,6 +628,7 @@ FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* no
                               : "the scatter inside the bins (white noise)";
   if (noise) res.noise_model += " (white and quantization within each bin; Gauss-Markov, bias instability, rate random walk and ramp correlating every bin)";
   res.ieee952 = Ieee952FromBins(plan, bins, bin_cov, T_ref_C);
+  res.hysteresis = HysteresisFromBins(plan, bins, bin_cov, res, T_ref_C, full_scale_deg_h);
   return res;
 }
 

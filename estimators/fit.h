@@ -20,6 +20,8 @@
 #include "calib/plan.h"
 #include "calib/spec.h"
 
+#include "estimators/thermal_hysteresis.h"
+
 namespace gyrocal {
 
 inline constexpr int kNumParams = static_cast<int>(kParams.size());
@@ -70,6 +72,10 @@ struct StationResidual {
   double reference_rate_deg_h = 0;  // mean case rate about the nominal IRA axis
   double model_bias_deg_h = 0;      // E + D_F of the fitted model at its temperature
   bool rate_table = false;          // IRA along the table axis, non-zero rate
+  // The temperatures its bins covered (none when they did not move) and
+  // its mean temperature rate (StationFitRow's).
+  std::optional<std::array<double, 2>> temp_span_C;
+  double temp_rate_C_per_min = 0;
   double residual_deg_h = 0;  // measured - model, sample-weighted over its bins
   double normalized = 0;      // residual / its 1-sigma
   bool downweighted = false;  // by the robust loss
@@ -113,6 +119,7 @@ struct FitResult {
   int residuals = 0;
   std::vector<StationResidual> stations;
   Ieee952Figures ieee952;
+  HysteresisFigure hysteresis;  // heating against cooling, with ramps in the plan
   std::array<TermTest, kParams.size()> tests{};
   std::array<bool, kParams.size()> fixed{};  // held by the user's choice
   std::array<bool, kParams.size()> off{};    // not in the model (TermMode::kOff)

@@ -1,6 +1,7 @@
 #include "io/limits_io.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "calib/error.h"
@@ -80,6 +81,18 @@ void ReadDecision(const YAML::Node& d, const std::string& path, Limits* out) {
     out->coverage_k = ReadNumberIn(d["coverage_k"], "'decision.coverage_k'", InputRange("coverage_k"), path);
 }
 
+// A thermal limit's T_range_C: [T0, T1] degC, finite, T0 < T1.
+std::array<double, 2> ReadTemperatureRange(const YAML::Node& r, const std::string& what, const std::string& path) {
+  if (!r.IsSequence() || r.size() != 2) throw Error(path, LineOf(r), what + ": T_range_C must be [T0, T1] in degC");
+  const NumberRange& q = InputRange("temperature_C");
+  const std::array<double, 2> T = {ReadNumberIn(r[0], what + " T_range_C", q, path),
+                                   ReadNumberIn(r[1], what + " T_range_C", q, path)};
+  if (!(T[0] < T[1]))
+    throw Error(path, LineOf(r),
+                what + ": T_range_C [" + FormatDouble(T[0]) + ", " + FormatDouble(T[1]) + "] must have T0 < T1");
+  return T;
+}
+
 Limit ReadLimit(const YAML::Node& key, const YAML::Node& b, const std::string& path) {
   Limit lim;
   lim.key = key.Scalar();
@@ -90,12 +103,22 @@ Limit ReadLimit(const YAML::Node& key, const YAML::Node& b, const std::string& p
                 "unknown key " + QuotedField(lim.key) +
                     ": not a parameter, noise term or figure of a spec (figures: scale_factor_error_ppm, "
                     "nonlinearity_ppm, nonlinearity_separate_ppm, asymmetry_ppm, bias_repeatability_deg_h, "
-                    "eps_K_repeatability_ppm; a triad's: x.KEY, all.KEY, inter_axis_angle_deg, "
+                    "eps_K_repeatability_ppm, bias_over_temperature_deg_h, "
+                    "scale_factor_error_over_temperature_ppm; a triad's: x.KEY, all.KEY, inter_axis_angle_deg, "
                     "g_sensitivity_deg_s_per_g)");
   const std::string what = "limit on '" + lim.key + "'";
   RequireMap(b, what, path);
-  CheckKeys(b, {"max_abs", "max", "min", "range"}, what, path);
+  const std::string rest = lim.key.substr(lim.key.find('.') + 1);  // a triad's x.KEY, all.KEY
+  if (!IsThermalLimitKey(rest)) {
+    CheckKeys(b, {"max_abs", "max", "min", "range"}, what, path);
+  } else {
+    CheckKeys(b, {"max_abs", "max", "min", "range", "T_range_C"}, what, path);
+    if (!b["T_range_C"]) throw Error(path, lim.line, what + ": give T_range_C: [T0, T1], the temperatures in degC");
+    lim.T_range_C = ReadTemperatureRange(b["T_range_C"], what, path);
+  }
   ReadBounds(b, what, *q, path, &lim);
+  if (lim.T_range_C)
+    lim.text += " over [" + FormatDouble((*lim.T_range_C)[0]) + ", " + FormatDouble((*lim.T_range_C)[1]) + "] degC";
   CheckCanPass(lim, what, *q, path);
   return lim;
 }

@@ -78,6 +78,8 @@ J StationToJson(const StationFitRow& s) {
            {"reference_rate_deg_h", s.reference_rate_deg_h},
            {"model_bias_deg_h", s.model_bias_deg_h},
            {"rate_table", s.rate_table}};
+  if (s.temp_span_C) j["temp_span_C"] = J::array({(*s.temp_span_C)[0], (*s.temp_span_C)[1]});
+  if (s.temp_rate_C_per_min != 0.0) j["temp_rate_C_per_min"] = s.temp_rate_C_per_min;
   if (s.missing_samples > 0) j["missing_samples"] = s.missing_samples;
   FaultsToJson(s.faults, &j);
   return j;
@@ -94,6 +96,11 @@ StationFitRow StationFromJson(const J& j) {
   s.reference_rate_deg_h = Get(j, "reference_rate_deg_h", 0.0);
   s.model_bias_deg_h = Get(j, "model_bias_deg_h", 0.0);
   s.rate_table = Get(j, "rate_table", false);
+  if (j.contains("temp_span_C")) {
+    const auto span = j["temp_span_C"].get<std::vector<double>>();
+    if (span.size() == 2) s.temp_span_C = std::array<double, 2>{span[0], span[1]};
+  }
+  s.temp_rate_C_per_min = Get(j, "temp_rate_C_per_min", 0.0);
   s.missing_samples = static_cast<int64_t>(Get(j, "missing_samples", 0.0));
   s.faults = FaultsFromJson(j);
   return s;

@@ -19,5 +19,6 @@ gyrocal_library(report SOURCES
   rounding.cpp
   spec_sheet.cpp
   svg_plot.cpp
+  thermal_plots.cpp
 )
 target_link_libraries(gyrocal_report PUBLIC gyrocal::io gyrocal::estimators)

@@ -17,6 +17,7 @@
 #include "calib/units.h"
 #include "report/rounding.h"
 #include "report/svg_plot.h"
+#include "report/thermal_plots.h"
 #include "calib/model.h"
 #include "calib/noise.h"
 
@@ -73,20 +74,6 @@ std::string EpsKWordsRow(const Spec& s) {
          ScaleFactorErrorWords(e.value, e.sigma) + ")" + in_unit + "</small></td></tr>\n";
 }
 
-// The per-station residuals of a one-run fit; none in a nominal spec, nor for
-// several runs (whose residuals differ run to run).
-const std::vector<StationFitRow>& FittedStations(const Spec& spec) {
-  static const std::vector<StationFitRow> kNone;
-  const RunFitSummary* run = spec.fit && spec.fit->per_run.size() == 1 ? spec.fit->First() : nullptr;
-  return run ? run->stations : kNone;
-}
-
-// A station's 1-sigma: its residual over its normalized residual (0 when
-// the residual is exactly 0, as in noise-free data).
-double StationSigma_deg_h(const StationFitRow& st) {
-  return st.normalized != 0 ? std::abs(st.residual_deg_h / st.normalized) : 0.0;
-}
-
 std::string ScaleFactorPlot(const Spec& spec) {
   SvgChart c;
   c.title = "Scale-factor residuals of the rate-table stations";
@@ -103,41 +90,6 @@ std::string ScaleFactorPlot(const Spec& spec) {
     s.y_hi.push_back((st.residual_deg_h + sigma) * to_ppm);
   }
   c.series.push_back(s);
-  return c.Render();
-}
-
-std::string BiasPlot(const Spec& spec) {
-  SvgChart c;
-  c.title = "Bias against temperature";
-  c.x_label = "temperature [degC]";
-  c.y_label = "bias [deg/h]";
-  SvgSeries pts;
-  pts.label = "station, 1-sigma";
-  double t0 = spec.T_ref_C - 1, t1 = spec.T_ref_C + 1;
-  for (const StationFitRow& st : FittedStations(spec)) {
-    if (st.table_rate_deg_s != 0.0) continue;
-    const double bias = st.model_bias_deg_h + st.residual_deg_h, sigma = StationSigma_deg_h(st);
-    pts.x.push_back(st.temp_C);
-    pts.y.push_back(bias);
-    pts.y_lo.push_back(bias - sigma);
-    pts.y_hi.push_back(bias + sigma);
-    t0 = std::min(t0, st.temp_C);
-    t1 = std::max(t1, st.temp_C);
-  }
-  SvgSeries line;
-  line.label = "fitted D_F + E(T)";
-  line.points = false;
-  line.color = "#c0392b";
-  const ModelBlocks b = spec.Blocks();
-  for (int i = 0; i <= 50; ++i) {
-    const double T = t0 + (t1 - t0) * i / 50.0, d = T - spec.T_ref_C;
-    line.x.push_back(T);
-    ModelConditions at_T;  // a static station: no temperature rate
-    at_T.dT_C = d;
-    line.y.push_back(Drift_deg_h(b.bias, at_T));
-  }
-  c.series.push_back(pts);
-  c.series.push_back(line);
   return c.Render();
 }
 
@@ -465,7 +417,11 @@ std::string SpecSheetHtml(const Spec& s, const std::string& spec_path, const All
   h += ParamRow(s, "bias quadratic temperature sensitivity", "bias_T2_deg_h_per_C2");
   h += ParamRow(s, "bias temperature-rate sensitivity", "bias_Tdot_deg_h_per_C_min");
   h += ParamRow(s, "scale-factor temperature sensitivity", "eps_K_T1_ppm_per_C") + "</table>\n";
-  h += "<div class=\"plot\">" + BiasPlot(s) + "</div>\n";
+  h += FromSection("thermal_hysteresis", spec_path, [&] { return ThermalHysteresisHtml(s); });
+  h += "<div class=\"plot\">" + BiasTemperaturePlot(s) + "</div>\n";
+  h += "<div class=\"plot\">" + ScaleFactorTemperaturePlot(s) + "</div>\n";
+  h += "<div class=\"plot\">" + ResidualTemperaturePlot(s) + "</div>\n";
+  h += "<div class=\"plot\">" + ResidualTemperatureRatePlot(s) + "</div>\n";
   const std::string g_rows = GRows(s, [](int k) { return std::string(kParams[k].key); });
   if (!g_rows.empty()) h += "<h2>6. g-sensitivity (IEEE 1431)</h2>\n" + std::string(kTableHead) + g_rows + "</table>\n";
   h += BudgetTable(s, spec_path);

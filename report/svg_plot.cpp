@@ -112,8 +112,29 @@ std::string Grid(const Axes& a, bool is_x) {
   return svg;
 }
 
+// An area series: the polygon along y_hi and back along y_lo, and its
+// legend swatch.
+std::string Area(const Axes& a, const SvgSeries& s, double legend_y) {
+  std::string upper, lower;
+  for (size_t i = 0; i < s.x.size() && i < s.y_lo.size() && i < s.y_hi.size(); ++i) {
+    if (!std::isfinite(s.y_lo[i]) || !std::isfinite(s.y_hi[i])) continue;
+    upper += Num(a.px(s.x[i])) + "," + Num(a.py(s.y_hi[i])) + " ";
+    lower = Num(a.px(s.x[i])) + "," + Num(a.py(s.y_lo[i])) + " " + lower;
+  }
+  std::string svg;
+  if (!upper.empty())
+    svg += "<polygon class=\"sigma-band\" points=\"" + upper + lower.substr(0, lower.size() - 1) + "\" fill=\"" +
+           s.color + "\" fill-opacity=\"0.2\" stroke=\"none\"/>\n";
+  const double lx = a.left + a.pw + 12;
+  svg += "<rect x=\"" + Num(lx) + "\" y=\"" + Num(legend_y - 9) + "\" width=\"16\" height=\"10\" fill=\"" + s.color +
+         "\" fill-opacity=\"0.2\"/>\n";
+  svg += "<text x=\"" + Num(lx + 22) + "\" y=\"" + Num(legend_y) + "\">" + XmlEscape(s.label) + "</text>\n";
+  return svg;
+}
+
 // One series (points with their bounds, or a line) and its legend entry.
 std::string Series(const Axes& a, const SvgSeries& s, double legend_y) {
+  if (s.area) return Area(a, s, legend_y);
   std::string svg, path;
   for (size_t i = 0; i < s.x.size(); ++i) {
     if ((a.log_x && !(s.x[i] > 0)) || (a.log_y && !(s.y[i] > 0)) || !std::isfinite(s.y[i])) continue;
@@ -187,11 +208,15 @@ std::string SvgChart::Render(int width, int height) const {
          XmlEscape(x_label) + "</text>\n";
   svg += "<text transform=\"translate(18," + Num(a.top + a.ph / 2) + ") rotate(-90)\" text-anchor=\"middle\">" +
          XmlEscape(y_label) + "</text>\n";
+  // Bands first, so that lines and points stay visible on them; legend
+  // entries keep the series' order.
+  std::string areas, rest;
   double legend_y = a.top + 10;
   for (const auto& s : series) {
-    svg += Series(a, s, legend_y);
+    (s.area ? areas : rest) += Series(a, s, legend_y);
     legend_y += 18;
   }
+  svg += areas + rest;
   svg += "</svg>\n";
   return svg;
 }

@@ -16,6 +16,9 @@ struct SvgSeries {
   bool dashed = false;
   std::vector<double> x, y;
   std::vector<double> y_lo, y_hi;     // error bars (optional, same length)
+  // A band: the area between y_lo and y_hi over x (a confidence band),
+  // drawn as one shaded polygon of class "sigma-band" behind the lines.
+  bool area = false;
 };
 
 // A shaded stretch of x (a station's span), labelled at its top.

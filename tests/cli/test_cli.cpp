@@ -887,7 +887,8 @@ TEST(CliAccept, ExitCodesAndReport) {
   EXPECT_EQ(r.err, "gyrocal: " + bad +
                        ":3: unknown key 'bias': not a parameter, noise term or figure of a spec (figures: "
                        "scale_factor_error_ppm, nonlinearity_ppm, nonlinearity_separate_ppm, asymmetry_ppm, bias_repeatability_deg_h, "
-            "eps_K_repeatability_ppm; a triad's: x.KEY, all.KEY, inter_axis_angle_deg, g_sensitivity_deg_s_per_g)\n");
+            "eps_K_repeatability_ppm, bias_over_temperature_deg_h, scale_factor_error_over_temperature_ppm; a triad's: "
+            "x.KEY, all.KEY, inter_axis_angle_deg, g_sensitivity_deg_s_per_g)\n");
   EXPECT_FALSE(std::filesystem::exists(dir.File("r2.md")));
 }
 
