@@ -58,7 +58,8 @@ with tempfile.TemporaryDirectory() as d:
         row = open(os.path.join(d, "r.md")).read()
         # The row after its key: limit, value, 1-sigma (rounded to the sigma,
         # two digits of it: fine for a scatter).
-        cells = [c.strip() for c in re.search(r"\| `?bias_over_temperature_deg_h`? \|(.*)\n", row).group(1).split("|")]
+        line = re.search(r"\| `?bias_over_temperature_deg_h`? \|(.*)\n", row).group(1)
+        cells = [c.strip() for c in re.split(r"(?<!\\)\|", line)]  # "\|x\|" in the limit's text is escaped
         b.append(float(cells[1]))
         bs.append(float(cells[2]))
     true_h = 2 * 0.8 / 1.002  # 2 D_Tdot |dT/dt|, in output units (eps_K 2000 ppm undetermined, held at 0)

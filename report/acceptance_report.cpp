@@ -88,7 +88,12 @@ std::string AcceptanceRow(const LimitResult& r) {
   std::string basis = r.basis;
   if (r.limit.key == "eps_K_ppm" && r.determined)
     basis = (basis.empty() ? "" : basis + "; ") + ScaleFactorErrorWords(r.value, r.sigma);
-  return "| " + MarkdownCode(r.limit.key, true) + " | " + MarkdownText(r.limit.text) + " " + unit + " | " + value +
+  // A thermal limit's text ends in its temperatures: the unit goes before them.
+  const size_t over = r.limit.T_range_C ? r.limit.text.find(" over [") : std::string::npos;
+  const std::string limit = over == std::string::npos
+                                ? r.limit.text + " " + unit
+                                : r.limit.text.substr(0, over) + " " + unit + r.limit.text.substr(over);
+  return "| " + MarkdownCode(r.limit.key, true) + " | " + MarkdownText(limit) + " | " + value +
          " | " + sigma + " | " + margin + " | " + ms + " | " + p + " | " + VerdictName(r.verdict) + " | " +
          (basis.empty() ? "-" : basis) + " |\n";
 }

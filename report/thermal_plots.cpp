@@ -160,9 +160,14 @@ std::string ValueCells(const J& v) {
 }
 
 std::string HysteresisRow(const std::string& what, const J& v, const std::string& note) {
-  const std::string cells = v.value("undetermined", false)
-                                ? "<td colspan=\"2\" class=\"und\">" + XmlEscape(v.value("note", std::string())) + "</td>"
-                                : ValueCells(v);
+  // Undetermined, or held (a D_Tdot not shown by the data makes the model's
+  // part exactly 0): the note says which, no sigma is shown.
+  const bool held = !v.value("undetermined", false) && v.value("sigma", 0.0) == 0.0 && v.contains("note");
+  const std::string cells =
+      v.value("undetermined", false) ? "<td colspan=\"2\" class=\"und\">" + XmlEscape(v.value("note", std::string())) + "</td>"
+      : held ? "<td colspan=\"2\" class=\"und\">" + FormatDouble(v.at("value").get<double>()) + ": " +
+                   XmlEscape(v.value("note", std::string())) + "</td>"
+             : ValueCells(v);
   return "<tr><td>" + what + "</td>" + cells + "<td>deg/h</td><td>" + XmlEscape(note) + "</td></tr>\n";
 }
 

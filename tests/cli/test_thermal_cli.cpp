@@ -65,7 +65,7 @@ TEST(CliThermal, AcceptJudgesTheCurveOverTheRangeAndNamesExtrapolation) {
   Result r = Gyrocal("accept --spec " + spec_path + " --limits " + inside + " --report " + dir.File("r.md"), dir);
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("worst point of the fitted curve over [10, 40] degC at T = "), std::string::npos) << r.out;
-  EXPECT_NE(testing::ReadText(dir.File("r.md")).find("|x| <= 100 over [10, 40] degC"), std::string::npos);
+  EXPECT_NE(testing::ReadText(dir.File("r.md")).find("\\|x\\| \\<= 100 deg/h over \\[10, 40\\] degC"), std::string::npos);
   const std::string wide = dir.Write("wide.yaml",
                                      "gyrocal_limits: 1\nlimits:\n"
                                      "  bias_over_temperature_deg_h: {max_abs: 100, T_range_C: [-40, 70]}\n"

@@ -102,6 +102,16 @@ TEST(ThermalSheet, HysteresisTableRoundsEachFigureToItsSigma) {
   EXPECT_NE(html.find("<td class=\"num\">1.587</td><td class=\"num\">&plusmn; 0.039</td>"), std::string::npos);
   EXPECT_NE(html.find("measured over 5.6 to 44.4 degC (heating 1, cooling -1 degC/min)"), std::string::npos);
   EXPECT_EQ(SpecSheetHtml(ThermalSpec(), "s.yaml", nullptr).find("Thermal hysteresis"), std::string::npos);
+  // D_Tdot not shown by the data: the model's part is 0, held, without a sigma.
+  Spec held = ThermalSpec();
+  held.extra.emplace_back("thermal_hysteresis",
+                          R"({"T_range_C":[5.6,44.4],"heating":{"bins":39,"rate_C_per_min":1.0},)"
+                          R"("cooling":{"bins":39,"rate_C_per_min":-1.0},"measured_deg_h":{"value":1.6234,"sigma":1.0612},)"
+                          R"("model_deg_h":{"value":0,"sigma":0,"note":"held at 0"},)"
+                          R"("beyond_model_deg_h":{"value":1.6234,"sigma":1.0612}})");
+  const std::string h = SpecSheetHtml(held, "s.yaml", nullptr);
+  EXPECT_NE(h.find("<td colspan=\"2\" class=\"und\">0: held at 0</td>"), std::string::npos);
+  EXPECT_EQ(h.find("&plusmn; </td>"), std::string::npos);
 }
 
 }  // namespace
