@@ -295,7 +295,9 @@ void JudgeThermalUndetermined(const ThermalCurve& c, const Limits& limits, Limit
   r->determined = false;
   r->verdict = limits.rule == DecisionRule::kGuardedAcceptance ? Verdict::kFail : Verdict::kInconclusive;
   r->basis = c.Determined() ? std::string("no T_range_C: the limit names no temperatures to judge")
-                            : "not determined by the tests: its term " + c.undetermined_term + " is undetermined" +
+                            : "not determined by the tests: its term " + c.undetermined_term +
+                                  (c.untested ? " has no sigma and no test in the spec (not shown to be tested)"
+                                              : " is undetermined") +
                                   (c.held_at_nominal ? " (held at the nominal, not measured)" : "");
 }
 

@@ -70,6 +70,7 @@ ThermalCurve ThermalCurveOf(const Spec& spec, ThermalCurveKind kind) {
   c.kind = kind;
   c.T_ref_C = spec.T_ref_C;
   std::vector<int> estimated;
+  std::string untested;
   for (const char* key : TermsOf(kind)) {
     if (!key) continue;
     const int k = ParamIndex(key);
@@ -96,7 +97,12 @@ ThermalCurve ThermalCurveOf(const Spec& spec, ThermalCurveKind kind) {
       estimated.push_back(k);
     } else {
       c.has_sigma = false;
+      if (untested.empty()) untested = key;
     }
+  }
+  if (!untested.empty() && c.undetermined_term.empty() && (!estimated.empty() || spec.fit)) {
+    c.undetermined_term = untested;
+    c.untested = true;
   }
   SetEstimatedTerms(spec, estimated, &c);
   return c;

@@ -35,12 +35,18 @@ struct ThermalCurvePoint {
 //    fit that included it, as every acceptance row takes them; its
 //    |g_k| sigma_k adds linearly (its correlations are not in the covariance);
 //  - fixed by the user: its value, exactly;
-//  - undetermined: the curve is undetermined and `undetermined_term` names it.
+//  - undetermined: the curve is undetermined and `undetermined_term` names it;
+//  - without a sigma and without a reason (neither fixed nor tested): in a
+//    spec whose other terms have sigmas, or a fitted one, the term was not
+//    shown to be tested, and the curve is undetermined too (a missing term
+//    is zero only when the spec says its test dropped it); in a nominal spec
+//    (no sigma anywhere) the curve is its value, without a sigma.
 struct ThermalCurve {
   ThermalCurveKind kind = ThermalCurveKind::kBias;
   double T_ref_C = 25;
   std::string undetermined_term;  // the first term the tests did not determine (empty: none)
   bool held_at_nominal = false;   // that term is held at the nominal's value
+  bool untested = false;          // that term has no sigma and no reason to have none
   bool has_sigma = true;          // false: a term has neither a sigma nor a reason to have none
   std::string basis;              // how its terms entered, when not all estimated
   ModelBlocks values;             // each term's value as above, the others 0

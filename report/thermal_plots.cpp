@@ -55,11 +55,14 @@ void AddCurve(const Spec& spec, ThermalCurveKind kind, const std::string& name, 
   SvgSeries band, line;
   band.area = true;
   band.color = line.color = "#c0392b";
-  band.label = "2-sigma band (covariance)";
+  band.label = "2-sigma band";
   line.points = false;
-  line.label = "fitted " + name;
+  line.label = "fitted curve";
   const bool with_band = curve.Determined() && curve.has_sigma;
-  if (!curve.Determined()) line.label += " (no band: " + curve.undetermined_term + " undetermined)";
+  // The legend's column is narrow: the curve's formula and why it has no
+  // band go into the title.
+  c->title += ": " + name;
+  if (!curve.Determined()) c->title += " (no band: " + curve.undetermined_term + " undetermined)";
   const ModelBlocks held = spec.Blocks();  // an undetermined term's curve: where the model holds it
   for (int i = 0; i <= 100; ++i) {
     const double T = t0 + (t1 - t0) * i / 100.0;

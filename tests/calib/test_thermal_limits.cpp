@@ -220,6 +220,27 @@ TEST(ThermalLimits, UndeterminedTermIsInconclusiveNamingIt) {
   EXPECT_NE(sf.basis.find("eps_K_T1_ppm_per_C"), std::string::npos) << sf.basis;
 }
 
+TEST(ThermalLimits, TermWithoutSigmaOrTestIsNotTakenAsZero) {
+  // D_T2 written without a sigma or a test beside estimated terms: not
+  // shown to be tested, so not a zero to lean on.
+  Spec s = BiasSpec();
+  s.Param("bias_T2_deg_h_per_C2") = Estimate{};
+  const LimitResult r = Judge(s, OneThermal("bias_over_temperature_deg_h", -100, 100, -40, 70)).results[0];
+  EXPECT_EQ(r.verdict, Verdict::kInconclusive);
+  EXPECT_NE(r.basis.find("bias_T2_deg_h_per_C2 has no sigma and no test"), std::string::npos) << r.basis;
+  // A nominal spec (no sigma anywhere) is judged on its values alone, as
+  // every row of such a spec: with D_T2 = 0 the largest |b| is at 70 degC,
+  // 0.1 + 0.005 * 45 = 0.325 (at -40 degC it is 0.225).
+  Spec nominal;
+  nominal.Param("bias_deg_h").value = kB;
+  nominal.Param("bias_T1_deg_h_per_C").value = kT1;
+  const LimitResult n = Judge(nominal, OneThermal("bias_over_temperature_deg_h", -1, 1, -40, 70)).results[0];
+  EXPECT_NEAR(*n.worst_temp_C, 70.0, 1e-6);
+  EXPECT_NEAR(n.value, 0.325, 1e-12);
+  EXPECT_FALSE(n.sigma);
+  EXPECT_NE(n.basis.find("no uncertainty, judged on the value"), std::string::npos) << n.basis;
+}
+
 TEST(ThermalLimits, ExtrapolationIsNamedAndNeverPasses) {
   const LimitResult r = Judge(BiasSpec(), OneThermal("bias_over_temperature_deg_h", -10, 10, -55, 85)).results[0];
   EXPECT_EQ(r.verdict, Verdict::kInconclusive);  // well inside 10, but beyond the data

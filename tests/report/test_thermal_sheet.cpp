@@ -53,7 +53,7 @@ Spec ThermalSpec() {
 
 // The SVG whose title is `title`.
 std::string Plot(const std::string& html, const std::string& title) {
-  const size_t t = html.find(">" + title + "</text>");
+  const size_t t = html.find(">" + title);
   if (t == std::string::npos) return "";
   const size_t begin = html.rfind("<svg", t), end = html.find("</svg>", t);
   return html.substr(begin, end - begin);
@@ -69,12 +69,12 @@ TEST(ThermalSheet, BiasAndScaleFactorPlotsCarryTheBandAndTheStations) {
   const std::string points = bias.substr(p, bias.find("\" fill", p) - p);
   EXPECT_EQ(Count(points, ","), 202u);
   EXPECT_EQ(Count(bias, "<circle"), 3u + 1u);  // three static stations and the legend's marker
-  EXPECT_NE(bias.find("2-sigma band (covariance)"), std::string::npos);
+  EXPECT_NE(bias.find("2-sigma band"), std::string::npos);
   const std::string sf = Plot(html, "Scale-factor error against temperature");
   ASSERT_FALSE(sf.empty());
   EXPECT_EQ(Count(sf, "class=\"sigma-band\""), 1u);
   EXPECT_EQ(Count(sf, "<circle"), 6u + 1u);  // six rate-table stations
-  const std::string vs_T = Plot(html, "Residuals against temperature");
+  const std::string vs_T = Plot(html, "Residuals against temperature</text>");
   const std::string vs_rate = Plot(html, "Residuals against temperature rate");
   EXPECT_EQ(Count(vs_T, "<circle"), 9u + 1u);
   EXPECT_EQ(Count(vs_rate, "<circle"), 9u + 1u);
