@@ -48,7 +48,16 @@ struct StationFitRow {
   // mean temperature rate over its bins (degC/min).
   std::optional<std::array<double, 2>> temp_span_C;
   double temp_rate_C_per_min = 0;
+  // A station whose temperature moved, in up to kTempSegments runs of
+  // consecutive bins: each run's residual with its 1-sigma, so residuals
+  // can be read against temperature and its rate within a ramp.
+  struct TempSegment {
+    int bins = 0;
+    double temp_C = 0, temp_rate_C_per_min = 0, residual_deg_h = 0, sigma_deg_h = 0;
+  };
+  std::vector<TempSegment> temp_segments;
 };
+inline constexpr int kTempSegments = 8;
 
 // The fit of one run.
 struct RunFitSummary {

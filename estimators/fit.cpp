@@ -446,6 +446,35 @@ static void TakeBinTemperatures(const Bin& b, std::optional<std::array<double, 2
   (**span)[1] = std::max((**span)[1], hi);
 }
 
+// A station's bins in up to kTempSegments runs of consecutive bins, each
+// with its sample-weighted residual, temperature and rate, and the residual's
+// 1-sigma from the bins' covariance (as the station's own).
+static std::vector<StationFitRow::TempSegment> TempSegments(const StationMean& s, const std::vector<Bin>& bins,
+                                                            const Eigen::VectorXd& e, const BinCovariance& bin_cov) {
+  std::vector<StationFitRow::TempSegment> out;
+  const int n = static_cast<int>(s.bins.size()), parts = std::min(n, kTempSegments);
+  if (n < 2) return out;
+  for (int p = 0; p < parts; ++p) {
+    StationMean g{s.station, {}, {}};
+    for (int k = p * n / parts; k < (p + 1) * n / parts; ++k) g.bins.push_back(s.bins[k]);
+    double total = 0;
+    for (int i : g.bins) total += static_cast<double>(bins[i].samples);
+    g.weights.resize(static_cast<Eigen::Index>(g.bins.size()));
+    StationFitRow::TempSegment seg;
+    seg.bins = static_cast<int>(g.bins.size());
+    for (size_t k = 0; k < g.bins.size(); ++k) {
+      const Bin& b = bins[g.bins[k]];
+      g.weights(static_cast<Eigen::Index>(k)) = static_cast<double>(b.samples) / total;
+      seg.residual_deg_h += g.weights(k) * e(g.bins[k]);
+      seg.temp_C += g.weights(k) * b.temp_mean_C;
+      seg.temp_rate_C_per_min += g.weights(k) * b.dTdt_C_per_min;
+    }
+    seg.sigma_deg_h = std::sqrt(CombinedCovariance(g, g, bin_cov));
+    out.push_back(seg);
+  }
+  return out;
+}
+
 // Per-station residuals (measured - model, sample-weighted over the
 // station's bins).
 std::vector<StationResidual> StationResiduals(const Plan& plan, const std::vector<Bin>& bins,
@@ -476,6 +505,7 @@ std::vector<StationResidual> StationResiduals(const Plan& plan, const std::vecto
       TakeBinTemperatures(b, &sr.temp_span_C);
     }
     if (sr.temp_span_C && (*sr.temp_span_C)[1] == (*sr.temp_span_C)[0]) sr.temp_span_C.reset();
+    if (sr.temp_span_C) sr.temp_segments = TempSegments(s, bins, e, bin_cov);
     sr.normalized = sr.residual_deg_h / std::sqrt(CombinedCovariance(s, s, bin_cov));
     out.push_back(sr);
   }

@@ -76,6 +76,7 @@ struct StationResidual {
   // its mean temperature rate (StationFitRow's).
   std::optional<std::array<double, 2>> temp_span_C;
   double temp_rate_C_per_min = 0;
+  std::vector<StationFitRow::TempSegment> temp_segments;
   double residual_deg_h = 0;  // measured - model, sample-weighted over its bins
   double normalized = 0;      // residual / its 1-sigma
   bool downweighted = false;  // by the robust loss

@@ -125,7 +125,7 @@ RunFitSummary RunSummary(const FitResult& f, const FitOptions& options) {
   for (const auto& st : f.stations) {
     s.stations.push_back({st.id, st.bins, st.residual_deg_h, st.normalized, st.table_rate_deg_s, st.temp_C,
                           st.reference_rate_deg_h, st.model_bias_deg_h, st.rate_table, 0, {}, st.temp_span_C,
-                          st.temp_rate_C_per_min});
+                          st.temp_rate_C_per_min, st.temp_segments});
     if (st.downweighted) down.push_back(st.id);
   }
   if (options.loss != FitOptions::Loss::kNone) s.downweighted_stations = down;

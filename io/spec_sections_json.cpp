@@ -80,6 +80,16 @@ J StationToJson(const StationFitRow& s) {
            {"rate_table", s.rate_table}};
   if (s.temp_span_C) j["temp_span_C"] = J::array({(*s.temp_span_C)[0], (*s.temp_span_C)[1]});
   if (s.temp_rate_C_per_min != 0.0) j["temp_rate_C_per_min"] = s.temp_rate_C_per_min;
+  if (!s.temp_segments.empty()) {
+    J segs = J::array();
+    for (const auto& g : s.temp_segments)
+      segs.push_back(J{{"bins", g.bins},
+                       {"temp_C", g.temp_C},
+                       {"temp_rate_C_per_min", g.temp_rate_C_per_min},
+                       {"residual_deg_h", g.residual_deg_h},
+                       {"sigma_deg_h", g.sigma_deg_h}});
+    j["temp_segments"] = segs;
+  }
   if (s.missing_samples > 0) j["missing_samples"] = s.missing_samples;
   FaultsToJson(s.faults, &j);
   return j;
@@ -101,6 +111,16 @@ StationFitRow StationFromJson(const J& j) {
     if (span.size() == 2) s.temp_span_C = std::array<double, 2>{span[0], span[1]};
   }
   s.temp_rate_C_per_min = Get(j, "temp_rate_C_per_min", 0.0);
+  if (j.contains("temp_segments"))
+    for (const J& g : j["temp_segments"]) {
+      StationFitRow::TempSegment seg;
+      seg.bins = GetInt(g, "bins");
+      seg.temp_C = Get(g, "temp_C", 0.0);
+      seg.temp_rate_C_per_min = Get(g, "temp_rate_C_per_min", 0.0);
+      seg.residual_deg_h = Get(g, "residual_deg_h", 0.0);
+      seg.sigma_deg_h = Get(g, "sigma_deg_h", 0.0);
+      s.temp_segments.push_back(seg);
+    }
   s.missing_samples = static_cast<int64_t>(Get(j, "missing_samples", 0.0));
   s.faults = FaultsFromJson(j);
   return s;

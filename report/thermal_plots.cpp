@@ -134,10 +134,21 @@ std::string ResidualPlot(const Spec& spec, const char* title, const char* x_labe
   c.title = title;
   c.x_label = x_label;
   c.y_label = "residual [deg/h]";
-  SvgSeries pts;
+  SvgSeries pts, segs;
   pts.label = "station, 1-sigma";
-  for (const StationFitRow& st : FittedStations(spec)) AddPoint(x_of(st), st.residual_deg_h, StationSigma_deg_h(st), &pts);
+  segs.label = "ramp segment, 1-sigma";
+  segs.color = "#d35400";
+  for (const StationFitRow& st : FittedStations(spec)) {
+    if (st.temp_segments.empty()) AddPoint(x_of(st), st.residual_deg_h, StationSigma_deg_h(st), &pts);
+    for (const auto& g : st.temp_segments) {
+      StationFitRow at = st;  // the segment's temperature and rate where x_of reads them
+      at.temp_C = g.temp_C;
+      at.temp_rate_C_per_min = g.temp_rate_C_per_min;
+      AddPoint(x_of(at), g.residual_deg_h, g.sigma_deg_h, &segs);
+    }
+  }
   c.series.push_back(pts);
+  if (!segs.x.empty()) c.series.push_back(segs);
   return c.Render();
 }
 

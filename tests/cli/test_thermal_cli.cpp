@@ -46,6 +46,17 @@ TEST(CliThermal, RampFitWritesHysteresisAndSpansAndTheSheetShowsThem) {
     EXPECT_NEAR((*st.temp_span_C)[0], 5.0, 0.2) << st.id;   // from 5 (plus the settle) ...
     EXPECT_NEAR((*st.temp_span_C)[1], 45.0, 0.2) << st.id;  // ... to 45 degC
     EXPECT_NEAR(std::abs(st.temp_rate_C_per_min), 1.0, 1e-6) << st.id;
+    // 2395 s of samples in 60 s bins, cut into 8 runs of consecutive bins.
+    ASSERT_EQ(st.temp_segments.size(), 8u) << st.id;
+    int bins = 0;
+    for (const auto& g : st.temp_segments) {
+      bins += g.bins;
+      EXPECT_GT(g.sigma_deg_h, 0.0);
+      EXPECT_NEAR(std::abs(g.temp_rate_C_per_min), 1.0, 1e-6);
+    }
+    EXPECT_EQ(bins, st.bins) << st.id;
+    // The runs go with the ramp: rising temperatures while heating.
+    EXPECT_EQ(st.temp_segments.front().temp_C < st.temp_segments.back().temp_C, st.temp_rate_C_per_min > 0) << st.id;
   }
   Result r = Gyrocal("report --spec " + spec_path + " --out " + dir.File("sheet.html"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -53,6 +64,7 @@ TEST(CliThermal, RampFitWritesHysteresisAndSpansAndTheSheetShowsThem) {
   EXPECT_NE(html.find("Thermal hysteresis: heating against cooling"), std::string::npos);
   EXPECT_NE(html.find("class=\"sigma-band\""), std::string::npos);
   EXPECT_NE(html.find("Residuals against temperature rate"), std::string::npos);
+  EXPECT_NE(html.find("ramp segment, 1-sigma"), std::string::npos);
 }
 
 TEST(CliThermal, AcceptJudgesTheCurveOverTheRangeAndNamesExtrapolation) {
