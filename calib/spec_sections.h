@@ -43,7 +43,21 @@ struct StationFitRow {
   bool rate_table = false;          // IRA along the table axis, non-zero rate
   int64_t missing_samples = 0;      // dropped samples the fit bridged
   StationFaults faults;             // outliers, gaps and exclusions in its data
+  // The temperatures its bins covered, [lowest, highest] degC (each bin's
+  // line, mean -/+ sqrt(3) times its RMS spread), when they moved; and the
+  // mean temperature rate over its bins (degC/min).
+  std::optional<std::array<double, 2>> temp_span_C;
+  double temp_rate_C_per_min = 0;
+  // A station whose temperature moved, in up to kTempSegments runs of
+  // consecutive bins: each run's residual with its 1-sigma, so residuals
+  // can be read against temperature and its rate within a ramp.
+  struct TempSegment {
+    int bins = 0;
+    double temp_C = 0, temp_rate_C_per_min = 0, residual_deg_h = 0, sigma_deg_h = 0;
+  };
+  std::vector<TempSegment> temp_segments;
 };
+inline constexpr int kTempSegments = 8;
 
 // The fit of one run.
 struct RunFitSummary {

@@ -38,7 +38,8 @@ bool ParseOptions(int argc, char** argv, const std::string& usage, const po::opt
   po::notify(*vm);
   const std::vector<NamedPath> outputs = NamedPaths(*vm, {"out", "report", "plot", "spec-out"});
   const std::vector<NamedPath> inputs =
-      NamedPaths(*vm, {"plan", "data", "in", "spec", "limits", "nominal", "reference", "allan"});
+      NamedPaths(*vm, {"plan", "data", "in", "spec", "limits", "nominal", "reference", "allan", "equipment", "base",
+                       "jobs", "db"});
   // An empty name is an unset variable in a script: never taken as "not given".
   for (const auto* paths : {&outputs, &inputs})
     for (const NamedPath& p : *paths)
@@ -53,12 +54,31 @@ bool ParseOptions(int argc, char** argv, const std::string& usage, const po::opt
   return true;
 }
 
+namespace {
+
+// The file a --db URL names (sqlite:PATH, sqlite://PATH or a plain path), so
+// that no output lands on the registry; a server's URL names none ("").
+std::string DbFile(const std::string& url) {
+  if (url.rfind("postgres", 0) == 0) return "";
+  if (url.rfind("sqlite:", 0) != 0) return url;
+  const std::string path = url.substr(7);
+  return path.rfind("//", 0) == 0 ? path.substr(2) : path;
+}
+
+}  // namespace
+
 std::vector<NamedPath> NamedPaths(const po::variables_map& vm, const std::vector<std::string>& names) {
   std::vector<NamedPath> paths;
   for (const std::string& name : names) {
     if (!vm.count(name)) continue;
     const boost::any& v = vm[name].value();
-    if (const auto* one = boost::any_cast<std::string>(&v)) paths.push_back({"--" + name, *one});
+    if (const auto* one = boost::any_cast<std::string>(&v)) {
+      if (name == "db") {
+        if (!DbFile(*one).empty()) paths.push_back({"--db", DbFile(*one)});
+        continue;
+      }
+      paths.push_back({"--" + name, *one});
+    }
     if (const auto* many = boost::any_cast<std::vector<std::string>>(&v))
       for (const std::string& p : *many) paths.push_back({"--" + name, p});
   }

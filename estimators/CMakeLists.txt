@@ -20,6 +20,7 @@ gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h imu_fit_det
   solver_log.cpp
   state_space_whitening.cpp
   thermal_lag_fit.cpp
+  thermal_hysteresis.cpp
   imu_fit.cpp
   imu_known_rotations.cpp
   imu_plan_check.cpp

@@ -438,6 +438,44 @@ void SetUncertainty(const Eigen::VectorXd& r, const Eigen::MatrixXd& cov_file, c
       res->id.covariance(a, b) = cov_file(res->id.determined[a], res->id.determined[b]) * s * s;
 }
 
+// The temperatures a bin covered (its line: mean -/+ sqrt(3) RMS spread,
+// the ends of a straight ramp) joined into span.
+static void TakeBinTemperatures(const Bin& b, std::optional<std::array<double, 2>>* span) {
+  const double half = std::sqrt(3.0) * b.temp_spread_C, lo = b.temp_mean_C - half, hi = b.temp_mean_C + half;
+  if (!*span) *span = std::array<double, 2>{lo, hi};
+  (**span)[0] = std::min((**span)[0], lo);
+  (**span)[1] = std::max((**span)[1], hi);
+}
+
+// A station's bins in up to kTempSegments runs of consecutive bins, each
+// with its sample-weighted residual, temperature and rate, and the residual's
+// 1-sigma from the bins' covariance (as the station's own).
+static std::vector<StationFitRow::TempSegment> TempSegments(const StationMean& s, const std::vector<Bin>& bins,
+                                                            const Eigen::VectorXd& e, const BinCovariance& bin_cov) {
+  std::vector<StationFitRow::TempSegment> out;
+  const int n = static_cast<int>(s.bins.size()), parts = std::min(n, kTempSegments);
+  if (n < 2) return out;
+  for (int p = 0; p < parts; ++p) {
+    StationMean g{s.station, {}, {}};
+    for (int k = p * n / parts; k < (p + 1) * n / parts; ++k) g.bins.push_back(s.bins[k]);
+    double total = 0;
+    for (int i : g.bins) total += static_cast<double>(bins[i].samples);
+    g.weights.resize(static_cast<Eigen::Index>(g.bins.size()));
+    StationFitRow::TempSegment seg;
+    seg.bins = static_cast<int>(g.bins.size());
+    for (size_t k = 0; k < g.bins.size(); ++k) {
+      const Bin& b = bins[g.bins[k]];
+      g.weights(static_cast<Eigen::Index>(k)) = static_cast<double>(b.samples) / total;
+      seg.residual_deg_h += g.weights(k) * e(g.bins[k]);
+      seg.temp_C += g.weights(k) * b.temp_mean_C;
+      seg.temp_rate_C_per_min += g.weights(k) * b.dTdt_C_per_min;
+    }
+    seg.sigma_deg_h = std::sqrt(CombinedCovariance(g, g, bin_cov));
+    out.push_back(seg);
+  }
+  return out;
+}
+
 // Per-station residuals (measured - model, sample-weighted over the
 // station's bins).
 std::vector<StationResidual> StationResiduals(const Plan& plan, const std::vector<Bin>& bins,
@@ -464,7 +502,11 @@ std::vector<StationResidual> StationResiduals(const Plan& plan, const std::vecto
       c.dT_C = b.temp_mean_C - T_ref_C;
       c.dTdt_C_per_min = b.dTdt_C_per_min;
       sr.model_bias_deg_h += s.weights(k) * Drift_deg_h(res.blocks.bias, c);
+      sr.temp_rate_C_per_min += s.weights(k) * b.dTdt_C_per_min;
+      TakeBinTemperatures(b, &sr.temp_span_C);
     }
+    if (sr.temp_span_C && (*sr.temp_span_C)[1] == (*sr.temp_span_C)[0]) sr.temp_span_C.reset();
+    if (sr.temp_span_C) sr.temp_segments = TempSegments(s, bins, e, bin_cov);
     sr.normalized = sr.residual_deg_h / std::sqrt(CombinedCovariance(s, s, bin_cov));
     out.push_back(sr);
   }
@@ -617,6 +659,7 @@ FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* no
                               : "the scatter inside the bins (white noise)";
   if (noise) res.noise_model += " (white and quantization within each bin; Gauss-Markov, bias instability, rate random walk and ramp correlating every bin)";
   res.ieee952 = Ieee952FromBins(plan, bins, bin_cov, T_ref_C);
+  res.hysteresis = HysteresisFromBins(plan, bins, bin_cov, res, T_ref_C, full_scale_deg_h);
   return res;
 }
 

@@ -103,10 +103,18 @@ TEST(ThermalLag, BinsFilterMatchesTheGyrosTemperature) {
   EXPECT_LT(worst_rate, 2e-3);
 }
 
+// The misalignment, which the chamber plan (IA up only) cannot see, is
+// fixed at its true 0 as a lab that knows its fixture would: held unknown,
+// its share (docs/fit.md, held terms) would move bias_Tdot by 0.02
+// deg/h/(degC/min) and hide the lag's share these tests look at.
 CampaignFit FitRun(const Plan& plan, Observations obs, bool accept_misfit = false) {
   CampaignInputs in;
   in.plan = &plan;
   in.accept_misfit = accept_misfit;
+  for (const char* key : {"theta_x_mrad", "theta_y_mrad"}) {
+    in.options.terms[ParamIndex(key)].mode = TermMode::kFixed;
+    in.options.terms[ParamIndex(key)].value = 0.0;
+  }
   std::vector<Observations> runs;
   runs.push_back(std::move(obs));
   return FitCampaign(in, std::move(runs));

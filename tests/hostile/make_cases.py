@@ -227,6 +227,15 @@ case("csv-semicolons", "a ';' log said only \"no 'time_s' column\"",
      files={"d.csv": "time_s;station;rate_deg_h;temp_C\n0;p1;10;25\n"},
      stderr=["the header is one column holding ';'", "gyrocal import --delimiter"])
 
+case("plan-design-out-is-equipment", "plan design --out over its --equipment replaced the lab's equipment file",
+     "plan design --spec $SRC/data/specs/fog_acceptance_nominal.yaml --limits $SRC/testplans/limits_fog_acceptance.yaml "
+     "--budget-h 1 --equipment eq.yaml --out ./eq.yaml",
+     files={"eq.yaml": shipped("data/equipment/rate_table.yaml")}, stderr=["--equipment"])
+case("plan-design-report-is-base", "plan design --report over its --base replaced the base plan",
+     "plan design --spec $SRC/data/specs/fog_acceptance_nominal.yaml --limits $SRC/testplans/limits_fog_acceptance.yaml "
+     "--budget-h 1 --base base.yaml --out p.yaml --report base.yaml",
+     files={"base.yaml": shipped("testplans/acceptance_campaign.yaml")}, stderr=["--base"])
+
 
 def write_case(c):
     d = os.path.join(HERE, c["name"])
