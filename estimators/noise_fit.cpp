@@ -40,9 +40,12 @@ constexpr size_t kMaxFitPoints = 64;
 // The errors of ln avar have standard deviations sqrt(2/edf) and the
 // correlation `rho` (allan_covariance.h); `whiten` is the inverse of the
 // Cholesky factor of that covariance, so the whitened residuals are
-// independent with unit variance.
+// independent with unit variance. floor_var: the variance of a model error
+// of each point's ln avar, independent from point to point (ModelErrorFloor),
+// added to the estimate's own.
 struct Points {
-  Points(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, const Eigen::MatrixXd& rho) {
+  Points(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, const Eigen::MatrixXd& rho,
+         double floor_var = 0) {
     const int n = static_cast<int>(pts.size());
     Eigen::VectorXd sd(n);
     for (int i = 0; i < n; ++i) {
@@ -53,7 +56,8 @@ struct Points {
       for (int k = 0; k < kPowerTerms; ++k) b[k] = std::pow(pts[i].tau_s, k - 2);
       basis.push_back(b);
     }
-    const Eigen::MatrixXd cov = sd.asDiagonal() * rho * sd.asDiagonal();
+    Eigen::MatrixXd cov = sd.asDiagonal() * rho * sd.asDiagonal();
+    cov.diagonal().array() += floor_var;
     Eigen::LLT<Eigen::MatrixXd> llt(cov);
     if (llt.info() == Eigen::Success) {
       whiten = llt.matrixL().solve(Eigen::MatrixXd::Identity(n, n));
@@ -345,6 +349,51 @@ std::vector<AdevPoint> FitPoints(const std::vector<AdevPoint>& adev) {
   return pts;
 }
 
+// A start for a power-law candidate from the points themselves: the
+// non-negative coefficients of least sum of edf/2 (model/avar - 1)^2 (ln
+// avar linearized about the data, the points taken as independent), found
+// over every subset of the candidate's terms. A fit in ln coefficients has
+// a stationary point wherever a term has sunk far under the others (its
+// gradient vanishes there), so a start that gives a term most of the curve
+// can stop with it at nothing; this one starts each term at its share. A
+// term the least squares gives nothing starts at a hundredth of the most
+// the points allow it (alone under every point).
+Fit LinearStart(const std::vector<AdevPoint>& pts, const std::vector<double>& avar, Fit f) {
+  std::vector<int> terms;
+  for (int k = 0; k < kPowerTerms; ++k)
+    if (f.on[k]) terms.push_back(k);
+  const int n = static_cast<int>(pts.size()), t = static_cast<int>(terms.size());
+  Eigen::MatrixXd A(n, t);
+  Eigen::VectorXd w(n);
+  for (int i = 0; i < n; ++i) {
+    w[i] = std::sqrt(pts[i].edf / 2);
+    for (int j = 0; j < t; ++j) A(i, j) = w[i] * std::pow(pts[i].tau_s, terms[j] - 2) / avar[i];
+  }
+  Eigen::VectorXd best_c = Eigen::VectorXd::Zero(t);
+  double best_cost = INFINITY;
+  for (int subset = 1; subset < (1 << t); ++subset) {
+    std::vector<int> cols;
+    for (int j = 0; j < t; ++j)
+      if ((subset >> j) & 1) cols.push_back(j);
+    Eigen::MatrixXd As(n, static_cast<int>(cols.size()));
+    for (size_t j = 0; j < cols.size(); ++j) As.col(static_cast<int>(j)) = A.col(cols[j]);
+    const Eigen::VectorXd cs = As.colPivHouseholderQr().solve(w);
+    if (!cs.allFinite() || cs.minCoeff() <= 0) continue;
+    const double cost = (As * cs - w).squaredNorm();
+    if (cost < best_cost) {
+      best_cost = cost;
+      best_c.setZero();
+      for (size_t j = 0; j < cols.size(); ++j) best_c[cols[j]] = cs[static_cast<int>(j)];
+    }
+  }
+  for (int j = 0; j < t; ++j) {
+    double most = INFINITY;
+    for (int i = 0; i < n; ++i) most = std::min(most, avar[i] / std::pow(pts[i].tau_s, terms[j] - 2));
+    f.p[terms[j]] = std::log(best_c[j] > 0 ? best_c[j] : 0.01 * most);
+  }
+  return f;
+}
+
 // Chooses the noise terms of one set of points. The points' correlation
 // is that of the candidate that fits best (Choose), found by iteration from
 // a first fit of all five power-law terms to them as independent points:
@@ -383,6 +432,9 @@ class TermSelector {
 
   // The correlation the choice was made with.
   const Eigen::MatrixXd& Correlation() const { return rho_; }
+  // The model error given to each point's ln avar (0 when the best-fitting
+  // candidate met the points within chance): its variance.
+  double ModelErrorVar() const { return floor_var_; }
 
   // The best valid fit; without one, the single term that fits best
   // (flagged by its sigma).
@@ -405,8 +457,45 @@ class TermSelector {
       rho_ = std::move(rho);
       points_ = std::make_unique<Points>(pts_, avar_, rho_);
     }
+    const Fit chosen = ChooseUnderOverdispersion();
+    // A misfit of the best-fitting candidate beyond chance, scaled into
+    // every point's chi^2 (the overdispersion), weighs the long taus' few
+    // edf as if they shared the short taus' misfit: a term that only they
+    // show (the last octaves' rise) is then refused, and the choice lies
+    // below the data there. Then the misfit is taken for what it is, a
+    // shape no term follows, given to each point as a model error
+    // (ModelErrorFloor), and the choice is made again under it.
+    if (!chosen.ok || !MisfitBeyondChance(BestFitting()) || !MissesTheEndLow(chosen)) return chosen;
+    // The model error is found with the fits it weighs: from the
+    // best-fitting candidate's residuals, the candidates fitted again under
+    // it, until it settles (to 10%; at most kFloorRounds).
+    const std::string passed_over = TermNames(chosen);
+    for (int round = 0; round < kFloorRounds && BestFitting().ok; ++round) {
+      const double v = ModelErrorFloor(BestFitting());
+      if (round > 0 && std::abs(std::sqrt(v) - std::sqrt(floor_var_)) < 0.1 * std::sqrt(floor_var_)) break;
+      floor_var_ = v;
+      points_ = std::make_unique<Points>(pts_, avar_, rho_, floor_var_);
+      SolveCandidates(false);
+    }
+    curve_choice_.clear();
+    const Fit under_floor = ChooseUnderOverdispersion();
+    if (curve_choice_.empty()) {
+      char text[240];
+      std::snprintf(text, sizeof text,
+                    "%s chosen under a model error of %.2g%% in each tau's deviation (the best fit's misfit beyond "
+                    "chance); under the misfit scaled into every tau, %s, below the data at the last taus",
+                    TermNames(under_floor).c_str(), 50 * std::sqrt(floor_var_), passed_over.c_str());
+      curve_choice_ = text;
+    }
+    return under_floor;
+  }
+
+  // The choice under the points' current covariance: the best valid score,
+  // checked against the curve.
+  Fit ChooseUnderOverdispersion() {
     // The overdispersion: chi^2/dof of the candidate that fits best.
     const Fit& fitting = BestFitting();
+    overdispersion_ = 1.0;
     if (fitting.ok) overdispersion_ = std::max(1.0, fitting.chi2 / (static_cast<int>(pts_.size()) - fitting.Params()));
     Fit best;
     if (!BestValid(&best)) return BestSingleTerm();
@@ -442,6 +531,7 @@ class TermSelector {
 
  private:
   static constexpr int kCorrelationRounds = 3;
+  static constexpr int kFloorRounds = 3;
 
   // The candidates solved: the power-law subsets first; each Gauss-Markov
   // candidate then starts from its subset's solution, the Markov term taking
@@ -463,7 +553,7 @@ class TermSelector {
         cands_[i].ok = false;  // not solved
       }
     }
-    SolveAll(power);
+    SolveAll(power, true);
     std::vector<size_t> worth;
     for (size_t i : markov) {
       if (WarmStart(&cands_[i])) {
@@ -473,6 +563,41 @@ class TermSelector {
       }
     }
     SolveAll(worth);
+  }
+
+  // Whether a fit's chi^2 exceeds the 99% point of chi^2 with its dof.
+  bool MisfitBeyondChance(const Fit& f) const {
+    const int dof = static_cast<int>(pts_.size()) - f.Params();
+    return dof > 0 && f.chi2 > boost::math::quantile(boost::math::chi_squared(dof), 0.99);
+  }
+
+  // The variance v of a model error of ln avar, the same at every point and
+  // independent between them, under which the fit f (held) has chi^2 = dof.
+  // The points' errors are then scatter where the estimate's own is large
+  // (the long taus, edf a few) and the model's where it is small (the short
+  // taus of a long log, edf 1e5, where a sensor's shape of a few percent
+  // outweighs every long-tau point): a chi^2 scaled as a whole would read
+  // that shape as scatter at the long taus too and drown their terms.
+  double ModelErrorFloor(const Fit& f) const {
+    const int n = static_cast<int>(pts_.size());
+    Eigen::VectorXd e(n), sd(n);
+    for (int i = 0; i < n; ++i) {
+      e[i] = points_->target[static_cast<size_t>(i)] - std::log(ModelAvar(f, pts_[static_cast<size_t>(i)].tau_s));
+      sd[i] = std::sqrt(2.0 / pts_[static_cast<size_t>(i)].edf);
+    }
+    const Eigen::MatrixXd cov = sd.asDiagonal() * rho_ * sd.asDiagonal();
+    const double dof = n - f.Params();
+    auto chi2 = [&](double v) {
+      Eigen::MatrixXd c = cov;
+      c.diagonal().array() += v;
+      return e.dot(c.llt().solve(e));
+    };
+    double lo = 0, hi = 1;  // ln avar errors of 100% bound it
+    for (int it = 0; it < 60; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (chi2(mid) > dof ? lo : hi) = mid;
+    }
+    return hi;
   }
 
   // The solved candidate of least chi^2/dof (a failed fit when none is ok).
@@ -566,8 +691,14 @@ class TermSelector {
 
   // The candidates fitted on two threads (the choice is made in order
   // afterwards, the same as one thread would make).
-  void SolveAll(const std::vector<size_t>& which) {
-    RunTasks(which.size(), 2, [&](size_t k) { cands_[which[k]] = Solve(pts_, *points_, cands_[which[k]]); });
+  // both_starts: each also from LinearStart, keeping the fit of lower chi^2.
+  void SolveAll(const std::vector<size_t>& which, bool both_starts = false) {
+    RunTasks(which.size(), 2, [&](size_t k) {
+      Fit& c = cands_[which[k]];
+      const Fit from_linear = both_starts ? Solve(pts_, *points_, LinearStart(pts_, avar_, c)) : Fit{};
+      c = Solve(pts_, *points_, c);
+      if (from_linear.ok && (!c.ok || from_linear.chi2 < c.chi2)) c = from_linear;
+    });
   }
 
   // A candidate whose every term is `sigmas` from zero and, when asked,
@@ -605,9 +736,15 @@ class TermSelector {
 
   // Whether a fit's model misses point i (beyond twice its 68% bound,
   // Missed): -1 below the data, +1 above, 0 not.
+  // Under a model error (ModelErrorVar), each side's ln half-width is
+  // widened by it (in quadrature; half of ln avar's).
   int MissAt(const Fit& f, size_t i) const {
     const double model = std::sqrt(ModelAvar(f, pts_[i].tau_s)), data = std::sqrt(avar_[i]);
-    if (!Missed(model, data, pts_[i].adev_lo * rate_to_deg_h_, pts_[i].adev_hi * rate_to_deg_h_)) return 0;
+    auto widen = [&](double bound) {
+      const double ln_half = std::log(bound / data);
+      return data * std::exp(std::copysign(std::sqrt(ln_half * ln_half + 0.25 * floor_var_), ln_half));
+    };
+    if (!Missed(model, data, widen(pts_[i].adev_lo * rate_to_deg_h_), widen(pts_[i].adev_hi * rate_to_deg_h_))) return 0;
     return model < data ? -1 : 1;
   }
   int Misses(const Fit& f) const {
@@ -740,6 +877,7 @@ class TermSelector {
   Eigen::MatrixXd rho_;
   std::unique_ptr<Points> points_;
   double overdispersion_ = 1.0;
+  double floor_var_ = 0;
   std::vector<Fit> cands_;
   std::array<size_t, 1 << kPowerTerms> power_of_mask_{};
 };

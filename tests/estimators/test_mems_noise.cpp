@@ -322,14 +322,15 @@ TEST(MemsNoise, HeldSamplesAreLeftOutAndTheTermsFitTheRest) {
   EXPECT_NE(f.excluded_why.find("bends"), std::string::npos) << f.excluded_why;
   ExpectOnlyNAndB(f);
   EXPECT_LE(a.check.missed, 2) << a.check.MissedText();
-  // Without the bend's rule (the points from 0.02 s fitted), the fit stops
-  // in a model that misses nearly every tau, as on the real log of this
-  // shape (18 of 19 there, and here).
+  // Without the bend's rule (the points from 0.02 s fitted), the fit misses
+  // the bend's taus and the octaves after them (on the real log of this
+  // shape 18 of 19; here 7, the model error of that misfit letting the
+  // flicker floor be found).
   NoiseFitOptions from_002;
   from_002.tau_min_s = 0.02;
   const NoiseFitResult g = FitNoiseTerms(a.adev, 1.0, from_002);
   const NoiseModelCheck gc = CheckNoiseModel(a.adev, 1.0, g);
-  EXPECT_GE(gc.missed, 10) << gc.MissedText();
+  EXPECT_GE(gc.missed, 5) << gc.MissedText() << " | " << g.alternative;
 }
 
 // A real MEMS log's Allan curve (1e6 samples at 100 Hz, octaves from 10
@@ -406,6 +407,83 @@ TEST(MemsNoise, TheModelThatMeetsTheCurveIsKeptOverTheBestScore) {
   const NoiseModelCheck check = CheckNoiseModel(adev, 1.0, f);
   EXPECT_LE(check.missed, 2) << check.MissedText();
   EXPECT_NE(f.alternative.find("chosen over N + K"), std::string::npos) << f.alternative;
+}
+
+
+// A real ADIS16405 X axis as its Allan table (1e6 samples at 100 Hz, fully
+// overlapping, octaves from first_tau_s, deg/h), each point with the
+// Greenhall-Riley edf of the noise type its own slope shows (the slope's
+// type, as AllanDeviation takes where identification fails: white rate,
+// flicker or a walk) and the chi-square 68% bounds gyrocal allan gives it.
+std::vector<AdevPoint> AdisTable(double first_tau_s, const std::vector<double>& adev_deg_h) {
+  const int64_t n = 1000000;
+  std::vector<AdevPoint> adev;
+  for (size_t k = 0; k < adev_deg_h.size(); ++k) {
+    AdevPoint p;
+    p.m = std::llround(first_tau_s / 0.01) << k;
+    p.tau_s = 0.01 * static_cast<double>(p.m);
+    p.adev = adev_deg_h[k];
+    p.clusters = n + 1 - 2 * p.m;
+    adev.push_back(p);
+  }
+  for (size_t k = 0; k < adev.size(); ++k) {
+    const size_t a = k > 0 ? k - 1 : 0, b = std::min(k + 1, adev.size() - 1);
+    const double mu = 2 * std::log(adev[b].adev / adev[a].adev) / std::log(adev[b].tau_s / adev[a].tau_s);
+    AdevPoint& p = adev[k];
+    p.alpha = std::clamp(static_cast<int>(std::lround(-mu - 1.0)), -2, 0);
+    p.edf = std::max(1.0, GreenhallEdf(p.alpha, p.m, n + 1));
+    const boost::math::chi_squared chi(p.edf);
+    const double ci = 0.6826894921370859;
+    p.adev_lo = p.adev * std::sqrt(p.edf / boost::math::quantile(chi, 1 - 0.5 * (1 - ci)));
+    p.adev_hi = p.adev * std::sqrt(p.edf / boost::math::quantile(chi, 0.5 * (1 - ci)));
+  }
+  return adev;
+}
+
+// A rising tail (ADIS16405, from 0.08 s): white noise, a floor near 30 deg/h
+// from 40 to 160 s, then 47.9, 66.5 and 74.9 at 655, 1311 and 2621 s (the
+// Annex C +1/2 line gives K 192 deg/h/sqrt(h) over 328 to 1311 s). The
+// shortest taus wander 1-4% about the white line where their edf is 1e4 to
+// 2e5: scaled into every tau, that misfit (chi2/dof 20) drowned K and left
+// Q + N + B at 0.34x the data at 2621 s. Under the misfit as a model error
+// of each tau, K is found, near the read-out, and the model meets the tail.
+TEST(MemsNoise, ARealRisingTailIsARateRandomWalk) {
+  const std::vector<AdevPoint> adev = AdisTable(0.08, {531.5, 347.3, 246.1, 172.1, 124.4, 87.95, 62.5, 46.01, 35.7,
+                                                       30.45, 29.13, 31.37, 33.31, 47.86, 66.49, 74.93});
+  const NoiseFitResult f = FitNoiseTerms(adev, 1.0);
+  EXPECT_EQ(Terms(f), "Q_arcsec N_deg_rt_h B_deg_h K_deg_h_rt_h") << f.alternative;
+  const Estimate& K = f.terms[kK_deg_h_rt_h];
+  ASSERT_TRUE(f.K_slope_deg_h_rt_h);
+  EXPECT_NEAR(*f.K_slope_deg_h_rt_h, 192.0, 0.5);
+  ASSERT_TRUE(K.sigma);
+  EXPECT_LT(std::abs(K.value - *f.K_slope_deg_h_rt_h), 2 * *K.sigma) << K.value << " +- " << *K.sigma;
+  EXPECT_NEAR(K.value, 188, 5);
+  const NoiseModelCheck check = CheckNoiseModel(adev, 1.0, f);
+  for (const TauCheck& t : check.taus) {
+    if (t.tau_s < 10) continue;  // the shortest taus' wander is named, not a term
+    EXPECT_FALSE(t.missed) << t.tau_s << " s: model/data " << t.Ratio();
+    EXPECT_GT(t.Ratio(), 0.75) << t.tau_s;
+    EXPECT_LT(t.Ratio(), 1.35) << t.tau_s;
+  }
+  EXPECT_LT(*check.chi2_per_dof, 1.5);
+  EXPECT_NE(f.alternative.find("model error"), std::string::npos) << f.alternative;
+}
+
+// A flat floor (ADIS16405, from 0.04 s): 31.7 to 42 deg/h from 40 s to
+// 2621 s, B near 48 deg/h by the Annex C minimum. The excess over the white
+// line rises from 15 deg/h at 5 s to the floor at 160 s, which a flat B
+// cannot follow where the edf is thousands; N + Gauss-Markov (T_c 184 s)
+// follows it, fits within chance (chi2/dof 0.85) and falls to 0.53x the
+// data at 2621 s, where the edf is 3. Not settled: the data do not tell
+// the two apart; disabled until the choice is made on physical grounds.
+TEST(MemsNoise, DISABLED_ARealFlatFloorIsBiasInstability) {
+  const std::vector<AdevPoint> adev = AdisTable(0.04, {690.2, 500.6, 357.9, 254.8, 181.4, 129.3, 91.5, 65.86, 48.33,
+                                                       37.22, 31.65, 31.86, 35.01, 34.28, 32.6, 36.2, 42.12});
+  const NoiseFitResult f = FitNoiseTerms(adev, 1.0);
+  EXPECT_FALSE(f.terms[kB_deg_h].undetermined) << Terms(f) << " | " << f.alternative;
+  EXPECT_TRUE(f.terms[kMarkovSigma_deg_h].undetermined) << Terms(f);
+  const NoiseModelCheck check = CheckNoiseModel(adev, 1.0, f);
+  EXPECT_GT(check.taus.back().Ratio(), 0.75);
 }
 
 }  // namespace
