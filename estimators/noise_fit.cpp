@@ -481,10 +481,17 @@ class TermSelector {
     const Fit under_floor = ChooseUnderOverdispersion();
     if (curve_choice_.empty()) {
       char text[240];
-      std::snprintf(text, sizeof text,
-                    "%s chosen under a model error of %.2g%% in each tau's deviation (the best fit's misfit beyond "
-                    "chance); under the misfit scaled into every tau, %s, below the data at the last taus",
-                    TermNames(under_floor).c_str(), 50 * std::sqrt(floor_var_), passed_over.c_str());
+      if (SameTerms(under_floor, chosen)) {
+        std::snprintf(text, sizeof text,
+                      "%s fitted under a model error of %.2g%% in each tau's deviation (the best fit's misfit beyond "
+                      "chance)",
+                      passed_over.c_str(), 50 * std::sqrt(floor_var_));
+      } else {
+        std::snprintf(text, sizeof text,
+                      "%s chosen under a model error of %.2g%% in each tau's deviation (the best fit's misfit beyond "
+                      "chance); under the misfit scaled into every tau, %s, below the data at the last taus",
+                      TermNames(under_floor).c_str(), 50 * std::sqrt(floor_var_), passed_over.c_str());
+      }
       curve_choice_ = text;
     }
     return under_floor;
