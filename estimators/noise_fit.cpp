@@ -466,10 +466,20 @@ class TermSelector {
     // shape no term follows, given to each point as a model error
     // (ModelErrorFloor), and the choice is made again under it.
     if (!chosen.ok || !MisfitBeyondChance(BestFitting()) || !MissesTheEndLow(chosen)) return chosen;
-    // The model error is found with the fits it weighs: from the
-    // best-fitting candidate's residuals, the candidates fitted again under
-    // it, until it settles (to 10%; at most kFloorRounds).
-    const std::string passed_over = TermNames(chosen);
+    return ChooseUnderModelError(chosen);
+  }
+
+  // The choice made again under a model error of every point. The model
+  // error is found with the fits it weighs: from the best-fitting
+  // candidate's residuals, the candidates fitted again under it, until it
+  // settles (to 10%; at most kFloorRounds). The choice is kept only when
+  // it misses fewer taus of the data's own bounds than `chosen` does: on a
+  // white record whose fit strays beyond chance, the model error would
+  // otherwise free the shortest taus (edf 1e5) to follow the longest, and
+  // the white level with them.
+  Fit ChooseUnderModelError(const Fit& chosen) {
+    const std::string before_note = curve_choice_;
+    const int before_misses = Misses(chosen);
     for (int round = 0; round < kFloorRounds && BestFitting().ok; ++round) {
       const double v = ModelErrorFloor(BestFitting());
       if (round > 0 && std::abs(std::sqrt(v) - std::sqrt(floor_var_)) < 0.1 * std::sqrt(floor_var_)) break;
@@ -478,23 +488,36 @@ class TermSelector {
       SolveCandidates(false);
     }
     curve_choice_.clear();
-    const Fit under_floor = ChooseUnderOverdispersion();
-    if (curve_choice_.empty()) {
-      char text[240];
-      if (SameTerms(under_floor, chosen)) {
-        std::snprintf(text, sizeof text,
-                      "%s fitted under a model error of %.2g%% in each tau's deviation (the best fit's misfit beyond "
-                      "chance)",
-                      passed_over.c_str(), 50 * std::sqrt(floor_var_));
-      } else {
-        std::snprintf(text, sizeof text,
-                      "%s chosen under a model error of %.2g%% in each tau's deviation (the best fit's misfit beyond "
-                      "chance); under the misfit scaled into every tau, %s, below the data at the last taus",
-                      TermNames(under_floor).c_str(), 50 * std::sqrt(floor_var_), passed_over.c_str());
-      }
-      curve_choice_ = text;
+    const Fit under = ChooseUnderOverdispersion();
+    const double floor_var = floor_var_;
+    floor_var_ = 0;  // the data's own bounds
+    if (Misses(under) >= before_misses) {
+      // The candidates as they were, for the notes (Alternative).
+      points_ = std::make_unique<Points>(pts_, avar_, rho_);
+      SolveCandidates(false);
+      ChooseUnderOverdispersion();
+      curve_choice_ = before_note;
+      return chosen;
     }
-    return under_floor;
+    floor_var_ = floor_var;
+    if (curve_choice_.empty()) curve_choice_ = ModelErrorNote(under, chosen);
+    return under;
+  }
+
+  std::string ModelErrorNote(const Fit& under, const Fit& chosen) const {
+    char text[240];
+    if (SameTerms(under, chosen)) {
+      std::snprintf(text, sizeof text,
+                    "%s fitted under a model error of %.2g%% in each tau's deviation (the best fit's misfit beyond "
+                    "chance)",
+                    TermNames(under).c_str(), 50 * std::sqrt(floor_var_));
+    } else {
+      std::snprintf(text, sizeof text,
+                    "%s chosen under a model error of %.2g%% in each tau's deviation (the best fit's misfit beyond "
+                    "chance); under the misfit scaled into every tau, %s, below the data at the last taus",
+                    TermNames(under).c_str(), 50 * std::sqrt(floor_var_), TermNames(chosen).c_str());
+    }
+    return text;
   }
 
   // The choice under the points' current covariance: the best valid score,
