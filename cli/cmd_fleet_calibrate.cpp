@@ -11,6 +11,7 @@
 
 #include "calib/error.h"
 #include "cli.h"
+#include "fleet/registry.h"
 #include "fleet_commands.h"
 
 namespace gyrocal::cli {
@@ -39,7 +40,9 @@ int RunFleetCalibrate(int argc, char** argv) {
   if (!ParseOptions(argc, argv, "gyrocal fleet calibrate --jobs jobs.csv --db D [--workers N] [--scheduler ADDR]",
                     desc, &vm))
     return 0;
-  if (vm.count("workers") && workers < 1) throw po::invalid_option_value("--workers " + std::to_string(workers));
+  if (vm.count("workers") && workers < 1) BadOptionValue("--workers", std::to_string(workers), "a number of workers (1 or more)");
+  // Before any fit runs: a --db that is no database would fail every job.
+  fleet::RefuseNonDatabase(db);
   const std::string self = SelfPath();
   ::setenv("GYROCAL_BINARY", self.c_str(), 1);
   // In the build tree the package is build/python beside build/cli.
@@ -51,7 +54,18 @@ int RunFleetCalibrate(int argc, char** argv) {
   const char* env_python = std::getenv("GYROCAL_PYTHON");
   const std::string python = env_python && *env_python ? env_python
                              : ::access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3";
-  std::vector<std::string> args{python, "-m", "gyrocal.fleet", "calibrate", "--jobs", jobs, "--db", db};
+  // Not `-m gyrocal.fleet`: a module that cannot be imported is said in one
+  // line, with the way to find it, not a traceback.
+  const char* const kEntry =
+      "import sys\n"
+      "try:\n"
+      "    from gyrocal import fleet\n"
+      "except ImportError as e:\n"
+      "    sys.stderr.write('gyrocal: fleet calibrate needs the Python module gyrocal.fleet (%s): put the folder '\n"
+      "                     'holding gyrocal/ (the build\\'s python/, or where it is installed) on PYTHONPATH\\n' % e)\n"
+      "    sys.exit(2)\n"
+      "sys.exit(fleet._main(sys.argv[1:]))\n";
+  std::vector<std::string> args{python, "-c", kEntry, "calibrate", "--jobs", jobs, "--db", db};
   if (workers > 0) args.insert(args.end(), {"--workers", std::to_string(workers)});
   if (!scheduler.empty()) args.insert(args.end(), {"--scheduler", scheduler});
   std::vector<char*> exec_args;

@@ -11,6 +11,18 @@
 
 namespace gyrocal::cli {
 
+namespace {
+
+// The point's unit: its serial, and its model where another unit has the serial.
+std::string UnitOf(const fleet::ParameterChart& c, size_t i) {
+  const auto& p = c.points[i];
+  for (const auto& q : c.points)
+    if (q.serial == p.serial && q.model != p.model) return p.serial + " (model " + (p.model.empty() ? "-" : p.model) + ")";
+  return p.serial;
+}
+
+}  // namespace
+
 int RunFleetChart(int argc, char** argv) {
   po::options_description desc("options");
   std::string db, parameter, lot, out, format = "table";
@@ -24,7 +36,9 @@ int RunFleetChart(int argc, char** argv) {
   if (!ParseOptions(argc, argv, "gyrocal fleet chart --db D --parameter P [--lot L] [--out chart.html] [--format table|json]",
                     desc, &vm))
     return 0;
-  if (format != "table" && format != "json") throw po::invalid_option_value("--format " + format);
+  if (format != "table" && format != "json") BadOptionValue("--format", format, "table or json");
+  RefuseEmptyValues(vm, {"lot"});
+  RefuseOutputsOverDatabase(db, vm);
   const fleet::Registry registry(db, false);
   const fleet::ParameterChart c = fleet::ChartOfParameter(registry, parameter, lot);
   if (!out.empty()) {
@@ -39,9 +53,9 @@ int RunFleetChart(int argc, char** argv) {
   std::printf("%s: %zu values, center %.6g, sigma %.3g (moving range); Shewhart [%.6g, %.6g]\n", c.name.c_str(),
               c.points.size(), k.center, k.sigma, k.ShewhartLo(), k.ShewhartHi());
   for (size_t i : k.shewhart_outside)
-    std::printf("outside the Shewhart limits: %s %s\n", c.points[i].serial.c_str(), c.points[i].test_date.c_str());
+    std::printf("outside the Shewhart limits: %s %s\n", UnitOf(c, i).c_str(), c.points[i].test_date.c_str());
   for (size_t i : k.ewma_outside)
-    std::printf("outside the EWMA limits: %s %s\n", c.points[i].serial.c_str(), c.points[i].test_date.c_str());
+    std::printf("outside the EWMA limits: %s %s\n", UnitOf(c, i).c_str(), c.points[i].test_date.c_str());
   return 0;
 }
 

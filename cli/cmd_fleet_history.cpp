@@ -1,4 +1,4 @@
-// gyrocal fleet history --db D --serial S [--limits L] [--format table|json]
+// gyrocal fleet history --db D --serial S [--model M] [--limits L] [--format table|json]
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -25,8 +25,12 @@ std::string Text(const std::optional<double>& v, const std::optional<double>& s)
 std::string RecalibrateBy(const fleet::ParameterHistory& p) {
   if (p.recalibration_day) return fleet::IsoDateOfDays(*p.recalibration_day);
   if (p.drift) return "(not within 100 years)";
-  return "(no drift: measured in " + std::to_string(p.measured) + " calibration" + (p.measured == 1 ? "" : "s") +
-         ", a drift needs two)";
+  const std::string calibrations =
+      std::to_string(p.measured) + " calibration" + (p.measured == 1 ? "" : "s");
+  if (p.measured >= 2)
+    return "(no drift: measured in " + calibrations + " on " + std::to_string(p.measured_dates) + " test date" +
+           (p.measured_dates == 1 ? "" : "s") + ", a drift needs two test dates)";
+  return "(no drift: measured in " + calibrations + ", a drift needs two)";
 }
 
 void PrintTable(const fleet::UnitHistory& h) {
@@ -62,16 +66,20 @@ int RunFleetHistory(int argc, char** argv) {
   desc.add_options()
       ("db", po::value(&db)->required(), "the registry: sqlite:PATH")
       ("serial", po::value(&serial)->required(), "the unit")
+      ("model", po::value<std::string>(), "the unit's model, when its serial names several units (- for none)")
       ("limits", po::value(&limits_path), "procurement limits: a recalibration date from each parameter's drift")
       ("format", po::value(&format), "table or json");
   po::variables_map vm;
-  if (!ParseOptions(argc, argv, "gyrocal fleet history --db D --serial S [--limits L] [--format table|json]", desc, &vm))
+  if (!ParseOptions(argc, argv, "gyrocal fleet history --db D --serial S [--model M] [--limits L] [--format table|json]", desc, &vm))
     return 0;
-  if (format != "table" && format != "json") throw po::invalid_option_value("--format " + format);
+  if (format != "table" && format != "json") BadOptionValue("--format", format, "table or json");
+  RefuseEmptyValues(vm, {"serial", "model"});
   std::unique_ptr<Limits> limits;
   if (!limits_path.empty()) limits = std::make_unique<Limits>(ReadLimits(limits_path));
+  std::optional<std::string> model;
+  if (vm.count("model")) model = vm["model"].as<std::string>() == "-" ? "" : vm["model"].as<std::string>();
   const fleet::Registry registry(db, false);
-  const fleet::UnitHistory h = fleet::HistoryOf(registry, serial, limits.get());
+  const fleet::UnitHistory h = fleet::HistoryOf(registry, serial, model, limits.get());
   if (format == "json") std::cout << fleet::HistoryToJson(h).dump(2) << "\n";
   else PrintTable(h);
   return 0;

@@ -17,6 +17,7 @@ int RunFleetList(int argc, char** argv) {
       ("serial", po::value(&serial), "only this unit");
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal fleet list --db D [--lot L] [--serial S]", desc, &vm)) return 0;
+  RefuseEmptyValues(vm, {"lot", "serial"});
   const fleet::Registry registry(db, false);
   std::printf("%-6s %-14s %-12s %-10s %-6s %-10s %-6s %s\n", "id", "serial", "model", "lot", "sensor", "test_date",
               "params", "spec_sha256");

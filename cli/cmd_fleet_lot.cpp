@@ -3,6 +3,7 @@
 #include <iostream>
 #include <string>
 
+#include "calib/error.h"
 #include "cli.h"
 #include "fleet/lot.h"
 #include "fleet_commands.h"
@@ -38,7 +39,10 @@ void PrintTable(const fleet::LotReport& r) {
                 Num(c.n > 1 ? std::optional<double>(c.sd) : std::nullopt).c_str(), Num(c.cp).c_str(),
                 Num(c.cpk).c_str(), ci.c_str(), Serials(p.outside).c_str(),
                 Serials(p.inconclusive).c_str(), Serials(p.outliers).c_str());
-    if (r.options.rule == fleet::LotRule::kVariables)
+    if (r.options.rule == fleet::LotRule::kVariables && !p.plan_reason.empty())
+      std::printf("  variables plan: k %s: %s (%s)\n", Num(p.plan_k).c_str(), VerdictName(p.plan_verdict),
+                  p.plan_reason.c_str());
+    else if (r.options.rule == fleet::LotRule::kVariables)
       std::printf("  variables plan: k %s, Q_U %s, Q_L %s: %s\n", Num(p.plan_k).c_str(), Num(p.q_upper).c_str(),
                   Num(p.q_lower).c_str(), VerdictName(p.plan_verdict));
   }
@@ -64,9 +68,11 @@ int RunFleetLot(int argc, char** argv) {
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal fleet lot --db D --lot L --limits LIMITS [--rule every-unit|variables] [--aql PCT] [--format table|json]", desc, &vm))
     return 0;
-  if (format != "table" && format != "json") throw po::invalid_option_value("--format " + format);
-  if (rule != "every-unit" && rule != "variables") throw po::invalid_option_value("--rule " + rule);
-  if (!(aql_pct > 0 && aql_pct < 50)) throw po::invalid_option_value("--aql (a percentage in (0, 50))");
+  if (format != "table" && format != "json") BadOptionValue("--format", format, "table or json");
+  if (rule != "every-unit" && rule != "variables") BadOptionValue("--rule", rule, "every-unit or variables");
+  if (!(aql_pct > 0 && aql_pct < 50)) BadOptionValue("--aql", MessageNumber(aql_pct), "a percentage in (0, 50)");
+  RefuseEmptyValues(vm, {"lot"});
+  RefuseOutputsOverDatabase(db, vm);
   options.rule = rule == "variables" ? fleet::LotRule::kVariables : fleet::LotRule::kEveryUnit;
   options.aql = aql_pct / 100;
   const Limits limits = ReadLimits(limits_path);

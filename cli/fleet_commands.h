@@ -3,10 +3,21 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
+#include "cli.h"
 #include "fleet/lot.h"
 
 namespace gyrocal::cli {
+
+// The database (its file, for SQLite) is an input of every fleet command: an
+// output option (--out) naming it, by any spelling or link, is refused.
+void RefuseOutputsOverDatabase(const std::string& db, const po::variables_map& vm);
+// An empty --serial or --lot would mean "all" (or "none"): refused, naming
+// the option.
+void RefuseEmptyValues(const po::variables_map& vm, const std::vector<std::string>& names);
+// "--aql 0: must be a percentage in (0, 50)", as an Error (exit 2).
+[[noreturn]] void BadOptionValue(const std::string& option, const std::string& value, const std::string& must);
 
 // Both control charts of a parameter in one HTML page (inline SVG).
 std::string ChartPage(const fleet::ParameterChart& chart);

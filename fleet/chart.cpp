@@ -29,7 +29,7 @@ nlohmann::ordered_json ChartToJson(const ParameterChart& c) {
   const auto outside = [&](const std::vector<size_t>& idx) {
     nlohmann::ordered_json a = nlohmann::ordered_json::array();
     for (size_t i : idx)
-      a.push_back({{"serial", c.points[i].serial}, {"test_date", c.points[i].test_date},
+      a.push_back({{"serial", c.points[i].serial}, {"model", c.points[i].model}, {"test_date", c.points[i].test_date},
                    {"value", *c.points[i].parameter.value}});
     return a;
   };
@@ -41,7 +41,7 @@ nlohmann::ordered_json ChartToJson(const ParameterChart& c) {
                            {"ewma", {{"lambda", k.lambda}, {"L", k.L}, {"outside", outside(k.ewma_outside)}}}};
   j["points"] = nlohmann::ordered_json::array();
   for (size_t i = 0; i < c.points.size(); ++i)
-    j["points"].push_back({{"serial", c.points[i].serial}, {"test_date", c.points[i].test_date},
+    j["points"].push_back({{"serial", c.points[i].serial}, {"model", c.points[i].model}, {"test_date", c.points[i].test_date},
                            {"value", *c.points[i].parameter.value}, {"ewma", k.ewma[i]},
                            {"ewma_lcl", k.ewma_lo[i]}, {"ewma_ucl", k.ewma_hi[i]}});
   return j;

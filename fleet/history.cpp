@@ -1,5 +1,6 @@
 // A unit's history: each parameter across its calibrations, its drift and
 // the date its drift band reaches a limit.
+#include <algorithm>
 #include <map>
 
 #include "calib/error.h"
@@ -32,11 +33,41 @@ std::vector<DriftPoint> MeasuredPoints(const ParameterHistory& h) {
 
 }  // namespace
 
-UnitHistory HistoryOf(const Registry& registry, const std::string& serial, const Limits* limits) {
+namespace {
+
+// "'SN1' model 'G1' (gyro)", or "model -" for a spec that named none.
+std::string UnitName(const CalibrationRow& c) {
+  return QuotedField(c.serial) + " model " + (c.model.empty() ? "-" : QuotedField(c.model)) + " (" + c.sensor + ")";
+}
+
+// A drift across two units is no unit's: a serial naming several is refused.
+void RefuseSeveralUnits(const std::vector<CalibrationRow>& calibrations) {
+  std::vector<std::string> models, names;
+  for (const CalibrationRow& c : calibrations)
+    if (std::find(models.begin(), models.end(), c.model) == models.end()) {
+      models.push_back(c.model);
+      names.push_back(UnitName(c));
+    }
+  if (names.size() < 2) return;
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw Error("serial " + QuotedField(calibrations[0].serial) + " names " + std::to_string(names.size()) +
+              " units: " + list + "; choose one with --model M (--model - for none)");
+}
+
+}  // namespace
+
+UnitHistory HistoryOf(const Registry& registry, const std::string& serial, const std::optional<std::string>& model,
+                      const Limits* limits) {
   UnitHistory h;
   h.serial = serial;
-  h.calibrations = registry.Calibrations("", serial);
-  if (h.calibrations.empty()) throw Error("unit " + QuotedField(serial) + " has no calibrations in the registry");
+  h.calibrations = registry.Calibrations("", serial, model);
+  if (h.calibrations.empty())
+    throw Error("unit " + QuotedField(serial) + (model ? " model " + (model->empty() ? "-" : QuotedField(*model)) : "") +
+                " has no calibrations in the registry");
+  RefuseSeveralUnits(h.calibrations);
+  h.model = h.calibrations[0].model;
+  h.sensor = h.calibrations[0].sensor;
   if (limits) h.coverage_k = limits->coverage_k;
   h.with_limits = limits != nullptr;
   std::map<std::string, size_t> index;
@@ -49,6 +80,10 @@ UnitHistory HistoryOf(const Registry& registry, const std::string& serial, const
   for (ParameterHistory& p : h.parameters) {
     const std::vector<DriftPoint> measured = MeasuredPoints(p);
     p.measured = static_cast<int>(measured.size());
+    std::vector<int64_t> days;
+    for (const DriftPoint& d : measured)
+      if (std::find(days.begin(), days.end(), d.day) == days.end()) days.push_back(d.day);
+    p.measured_dates = static_cast<int>(days.size());
     p.drift = FitDrift(measured);
     if (!limits) continue;
     p.limit = LimitOfParameter(*limits, p.name);
@@ -65,6 +100,8 @@ UnitHistory HistoryOf(const Registry& registry, const std::string& serial, const
 nlohmann::ordered_json HistoryToJson(const UnitHistory& h) {
   nlohmann::ordered_json j;
   j["serial"] = h.serial;
+  j["model"] = h.model;
+  j["sensor"] = h.sensor;
   j["calibrations"] = nlohmann::ordered_json::array();
   for (const CalibrationRow& c : h.calibrations)
     j["calibrations"].push_back({{"id", c.id}, {"test_date", c.test_date}, {"lot", c.lot}, {"spec_sha256", c.spec_sha256}});

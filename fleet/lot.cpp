@@ -155,11 +155,21 @@ void ApplyVariablesPlan(const LotRuleOptions& o, LotParameter* p) {
   p->plan_k = VariablesPlanK(c.n, o.aql, o.producer_risk);
   if (!p->plan_k) {
     p->plan_verdict = Verdict::kInconclusive;
+    p->plan_reason = "fewer than 3 units measured it";
     return;
   }
-  const double sd = c.sd > 0 ? c.sd : 0.0;
-  if (std::isfinite(p->hi)) p->q_upper = sd > 0 ? (p->hi - c.mean) / sd : (c.mean <= p->hi ? INFINITY : -INFINITY);
-  if (std::isfinite(p->lo)) p->q_lower = sd > 0 ? (c.mean - p->lo) / sd : (c.mean >= p->lo ? INFINITY : -INFINITY);
+  // sd 0 (every unit equal) gives no Q: a plan by the spread has no spread
+  // to judge. Every unit beyond a limit is still a FAIL.
+  if (!(c.sd > 0)) {
+    const bool beyond = c.mean > p->hi || c.mean < p->lo;
+    p->plan_verdict = beyond ? Verdict::kFail : Verdict::kInconclusive;
+    p->plan_reason = beyond ? "sd 0: every unit equal, beyond a limit"
+                            : "sd 0: every unit equal; a variables plan needs sd > 0";
+    return;
+  }
+  const double sd = c.sd;
+  if (std::isfinite(p->hi)) p->q_upper = (p->hi - c.mean) / sd;
+  if (std::isfinite(p->lo)) p->q_lower = (c.mean - p->lo) / sd;
   const bool short_u = p->q_upper && *p->q_upper < *p->plan_k, short_l = p->q_lower && *p->q_lower < *p->plan_k;
   p->plan_verdict = short_u || short_l ? Verdict::kFail : Verdict::kPass;
 }
@@ -268,6 +278,7 @@ nlohmann::ordered_json LotToJson(const LotReport& rep) {
       e["q_upper"] = index(p.q_upper);
       e["q_lower"] = index(p.q_lower);
       e["plan_verdict"] = VerdictName(p.plan_verdict);
+      if (!p.plan_reason.empty()) e["plan_reason"] = p.plan_reason;
     }
     j["parameters"].push_back(e);
   }

@@ -36,6 +36,7 @@ struct LotParameter {
   // its verdict (INCONCLUSIVE when fewer than 3 units measured it).
   std::optional<double> plan_k, q_upper, q_lower;
   Verdict plan_verdict = Verdict::kPass;
+  std::string plan_reason;  // why no Q was computed (fewer than 3 units, sd 0), else empty
 };
 
 struct LotUnit {
@@ -80,11 +81,12 @@ struct ParameterHistory {
   std::optional<Drift> drift;           // from the calibrations that measured it with a sigma
   std::optional<Limit> limit;           // the limits' key for it, where given
   std::optional<int64_t> recalibration_day;
-  int measured = 0;  // calibrations that measured it with a sigma (a drift needs two)
+  int measured = 0;        // calibrations that measured it with a sigma
+  int measured_dates = 0;  // their distinct test dates (a drift needs two)
 };
 
 struct UnitHistory {
-  std::string serial;
+  std::string serial, model, sensor;
   std::vector<CalibrationRow> calibrations;
   std::vector<ParameterHistory> parameters;
   double coverage_k = 2;
@@ -94,9 +96,12 @@ struct UnitHistory {
   std::string recalibration_parameter;
 };
 
+// One unit (serial and model): model none takes the serial's only unit.
 // limits may be null (no recalibration dates then). Throws Error for a
-// serial the registry does not hold.
-UnitHistory HistoryOf(const Registry& registry, const std::string& serial, const Limits* limits);
+// serial the registry does not hold, and for one that names several units
+// (models) when no model is given, listing them.
+UnitHistory HistoryOf(const Registry& registry, const std::string& serial, const std::optional<std::string>& model,
+                      const Limits* limits);
 nlohmann::ordered_json HistoryToJson(const UnitHistory& history);
 
 // One parameter's control charts over the registry's calibrations (of a

@@ -4,6 +4,12 @@
 #include <cctype>
 
 #include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 
 #include <cmath>
 
@@ -180,13 +186,82 @@ DbUrl ParseDbUrl(const std::string& url) {
   return {false, url};
 }
 
+namespace {
+
+// Whether the SQLite file exists; throws Error, before SQLite opens it (and
+// makes a journal beside it), for anything but a fleet database: a device,
+// a FIFO, a folder, an empty or other file (someone's input), ":memory:".
+bool ExistingSqliteFile(const std::string& path) {
+  if (path == ":memory:" || path.rfind("file:", 0) == 0)
+    throw Error(path, 0, "not a fleet database file (an in-memory database keeps nothing); use sqlite:PATH");
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT) return false;
+    throw Error(path, 0, std::string("cannot read the fleet database: ") + std::strerror(errno));
+  }
+  if (!S_ISREG(st.st_mode))
+    throw Error(path, 0, std::string("not a fleet database: ") +
+                             (S_ISDIR(st.st_mode) ? "a folder" : S_ISFIFO(st.st_mode) ? "a FIFO" : "not a regular file") +
+                             "; nothing written");
+  static const char kHeader[16] = {'S', 'Q', 'L', 'i', 't', 'e', ' ', 'f', 'o', 'r', 'm', 'a', 't', ' ', '3', '\0'};
+  char head[16] = {};
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw Error(path, 0, std::string("cannot read the fleet database: ") + std::strerror(errno));
+  const size_t n = std::fread(head, 1, sizeof head, f);
+  std::fclose(f);
+  if (n != sizeof head || std::memcmp(head, kHeader, sizeof head) != 0)
+    throw Error(path, 0, std::string("not a fleet database (") + (n == 0 ? "an empty file" : "no SQLite header") +
+                             "); a new database is made only where no file exists; nothing written");
+  return true;
+}
+
+}  // namespace
+
+void RefuseNonDatabase(const std::string& url) {
+  const DbUrl u = ParseDbUrl(url);
+  if (!u.postgres) ExistingSqliteFile(u.target);
+}
+
 Registry::Registry(const std::string& url, bool create) {
   const DbUrl u = ParseDbUrl(url);
-  struct stat st;
-  if (!u.postgres && !create && ::stat(u.target.c_str(), &st) != 0)
-    throw Error(u.target, 0, "no such fleet database (gyrocal fleet add makes one)");
-  db_ = u.postgres ? OpenPostgres(u.target) : OpenSqlite(u.target);
+  if (u.postgres) {
+    db_ = OpenPostgres(u.target);
+    Migrate();
+    return;
+  }
+  if (!ExistingSqliteFile(u.target)) {
+    if (!create) throw Error(u.target, 0, "no such fleet database (gyrocal fleet add makes one)");
+    CreateSqlite(u.target);
+  }
+  db_ = OpenSqlite(u.target);
   Migrate();
+}
+
+// Made whole under another name, then linked to its own: the name never
+// shows an empty file, so a writer racing this one opens a database (or
+// makes its own and finds the name taken: it opens the first).
+void Registry::CreateSqlite(const std::string& path) {
+  std::string tmp = path + ".new-XXXXXX";
+  const int fd = ::mkstemp(tmp.data());
+  if (fd < 0) throw Error(path, 0, std::string("cannot make the fleet database: ") + std::strerror(errno));
+  ::close(fd);
+  const auto remove_tmp = [&] {
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) ::unlink((tmp + suffix).c_str());
+  };
+  try {
+    db_ = OpenSqlite(tmp);
+    Migrate();
+    db_.reset();  // closed: its WAL folded into the file
+  } catch (...) {
+    db_.reset();
+    remove_tmp();
+    throw;
+  }
+  const int rc = ::link(tmp.c_str(), path.c_str());
+  const int link_errno = errno;
+  remove_tmp();
+  if (rc != 0 && link_errno != EEXIST)
+    throw Error(path, 0, std::string("cannot make the fleet database: ") + std::strerror(link_errno));
 }
 
 Registry::~Registry() = default;
@@ -249,12 +324,14 @@ std::vector<FailedJob> Registry::Failures() const {
   return out;
 }
 
-std::vector<CalibrationRow> Registry::Calibrations(const std::string& lot, const std::string& serial) const {
+std::vector<CalibrationRow> Registry::Calibrations(const std::string& lot, const std::string& serial,
+                                                   const std::optional<std::string>& model) const {
   std::vector<CalibrationRow> out;
   for (const Row& r : db_->Query(std::string("SELECT ") + kCalibrationColumns +
                                      " FROM calibrations c JOIN units u ON u.id = c.unit_id"
-                                     " WHERE (? = '' OR u.lot = ?) AND (? = '' OR u.serial = ?) ORDER BY c.test_date, c.id",
-                                 {lot, lot, serial, serial}))
+                                     " WHERE (? = '' OR u.lot = ?) AND (? = '' OR u.serial = ?)"
+                                     " AND (? = 0 OR u.model = ?) ORDER BY c.test_date, c.id",
+                                 {lot, lot, serial, serial, int64_t{model.has_value()}, model.value_or("")}))
     out.push_back(CalibrationOf(r));
   return out;
 }
@@ -284,12 +361,13 @@ std::vector<ParameterRow> Registry::Parameters(int64_t calibration_id) const {
 std::vector<Registry::ParameterPoint> Registry::ParameterSeries(const std::string& name, const std::string& lot) const {
   std::vector<ParameterPoint> out;
   const auto real = [](const Value& v) { return IsNull(v) ? std::nullopt : std::optional<double>(RealOf(v)); };
-  for (const Row& r : db_->Query("SELECT u.serial, c.test_date, c.id, p.value, p.sigma, p.state, p.unit FROM parameters p "
+  for (const Row& r : db_->Query("SELECT u.serial, c.test_date, c.id, p.value, p.sigma, p.state, p.unit, u.model "
+                                 "FROM parameters p "
                                  "JOIN calibrations c ON c.id = p.calibration_id JOIN units u ON u.id = c.unit_id "
                                  "WHERE p.name = ? AND (? = '' OR u.lot = ?) ORDER BY c.test_date, c.id",
                                  {name, lot, lot}))
     out.push_back({TextOf(r[0]), TextOf(r[1]), IntOf(r[2]),
-                   {name, real(r[3]), real(r[4]), ParseParamState(TextOf(r[5])), TextOf(r[6])}});
+                   {name, real(r[3]), real(r[4]), ParseParamState(TextOf(r[5])), TextOf(r[6])}, TextOf(r[7])});
   return out;
 }
 

@@ -26,6 +26,10 @@ struct DbUrl {
   std::string target;  // the SQLite file, or the URL for libpq
 };
 DbUrl ParseDbUrl(const std::string& url);
+// Throws Error, before anything opens it, for a --db that cannot be a fleet
+// database: an existing file without SQLite's header (empty included), a
+// device, FIFO or folder, ":memory:". A missing file passes (add makes it).
+void RefuseNonDatabase(const std::string& url);
 
 enum class AddOutcome { kAdded, kSameSpec, kSameData };
 struct AddResult {
@@ -49,7 +53,9 @@ class Database;
 class Registry {
  public:
   // create: make the database when the file does not exist (add); else a
-  // missing file is refused (list, history, lot). A PostgreSQL database
+  // missing file is refused (list, history, lot). An existing file must be
+  // an SQLite database (its header): a device, FIFO, folder, an empty or
+  // other file, and ":memory:" are refused before SQLite opens anything. A PostgreSQL database
   // must exist on its server; its tables are made when missing.
   Registry(const std::string& url, bool create);
   ~Registry();
@@ -64,8 +70,10 @@ class Registry {
   void RecordFailure(const FailedJob& job);
   std::vector<FailedJob> Failures() const;
 
-  // Calibrations by test date (then id), of a lot and/or a serial (empty: any).
-  std::vector<CalibrationRow> Calibrations(const std::string& lot, const std::string& serial) const;
+  // Calibrations by test date (then id), of a lot and/or a serial (empty:
+  // any), and of one model (none: any).
+  std::vector<CalibrationRow> Calibrations(const std::string& lot, const std::string& serial,
+                                           const std::optional<std::string>& model = std::nullopt) const;
   // Each unit's latest calibration in the lot.
   std::vector<CalibrationRow> LatestOfLot(const std::string& lot) const;
   std::vector<ParameterRow> Parameters(int64_t calibration_id) const;
@@ -75,6 +83,7 @@ class Registry {
     std::string serial, test_date;
     int64_t calibration_id = 0;
     ParameterRow parameter;
+    std::string model;  // with serial, the unit
   };
   std::vector<ParameterPoint> ParameterSeries(const std::string& name, const std::string& lot) const;
   std::string SpecBytes(int64_t calibration_id) const;
@@ -98,6 +107,7 @@ class Registry {
 
  private:
   void Migrate();
+  void CreateSqlite(const std::string& path);
   std::unique_ptr<Database> db_;
 };
 

@@ -18,7 +18,7 @@ import subprocess
 import sys
 import tempfile
 
-__all__ = ["calibrate_many", "read_jobs"]
+__all__ = ["calibrate_many", "read_jobs", "JobsError"]
 
 _REQUIRED = ("plan", "data", "serial")
 _OPTIONAL = ("lot", "model", "test_date")
@@ -52,11 +52,50 @@ def _jobs(jobs):
     return out
 
 
+class JobsError(ValueError):
+    """A jobs file that cannot be run: "FILE:LINE: problem" (LINE 0: the file)."""
+
+    def __init__(self, path, line, problem):
+        super().__init__("%s:%d: %s" % (path, line, problem) if line else "%s: %s" % (path, problem))
+
+
 def read_jobs(path):
-    """A jobs CSV (a header plan,data,serial[,lot,model,test_date]) as dicts."""
+    """A jobs CSV (a header plan,data,serial[,lot,model,test_date]) as dicts,
+    checked whole before any work: JobsError names the file and line of a
+    missing or unknown column, an empty plan, data or serial, a row longer
+    than the header, and a file without jobs."""
     import csv
-    with open(path, newline="") as f:
-        return [{k: v for k, v in row.items() if v not in (None, "")} for row in csv.DictReader(f)]
+    try:
+        f = open(path, newline="")
+    except OSError as e:
+        raise JobsError(path, 0, "cannot read the jobs file: %s" % (e.strerror or e)) from None
+    with f:
+        reader = csv.DictReader(f)
+        header = [h.strip() for h in (reader.fieldnames or [])]
+        if not header:
+            raise JobsError(path, 1, "no header (plan,data,serial[,lot,model,test_date]); no jobs")
+        reader.fieldnames = header
+        missing = [k for k in _REQUIRED if k not in header]
+        if missing:
+            raise JobsError(path, 1, "no column %s (the header needs plan,data,serial)" % ", ".join(missing))
+        unknown = [k for k in header if k not in _REQUIRED + _OPTIONAL]
+        if unknown:
+            raise JobsError(path, 1, "unknown column %s (known: %s)" % (", ".join(repr(k) for k in unknown),
+                                                                         ", ".join(_REQUIRED + _OPTIONAL)))
+        jobs = []
+        for row in reader:
+            line = reader.line_num
+            if None in row:
+                raise JobsError(path, line, "more fields than the header's %d" % len(header))
+            if all(v in (None, "") for v in row.values()):
+                continue  # a blank line
+            empty = [k for k in _REQUIRED if not (row.get(k) or "").strip()]
+            if empty:
+                raise JobsError(path, line, "empty %s" % ", ".join(empty))
+            jobs.append({k: v for k, v in row.items() if v not in (None, "")})
+    if not jobs:
+        raise JobsError(path, 0, "no jobs (a header and no rows)")
+    return jobs
 
 
 def _fit(job, binary):
@@ -136,16 +175,26 @@ def _main(argv):
     c.add_argument("--workers", type=int, help="LocalCluster workers (default: the cores)")
     c.add_argument("--scheduler", help="a dask scheduler's address, tcp://host:8786")
     a = p.parse_args(argv)
+    try:
+        jobs = _jobs(read_jobs(a.jobs))
+    except ValueError as e:  # JobsError included: nothing run, nothing written
+        print("gyrocal: %s" % e, file=sys.stderr)
+        return 2
+    try:
+        import distributed  # noqa: F401 (imported here to say what is missing)
+    except ImportError as e:
+        print("gyrocal: fleet calibrate needs the Python module 'distributed' (Dask): %s; "
+              "pip install distributed" % e, file=sys.stderr)
+        return 2
     client = None
     if a.scheduler:
         from distributed import Client
         client = Client(a.scheduler)
-    results = calibrate_many(read_jobs(a.jobs), a.db, client=client, workers=a.workers)
+    results = calibrate_many(jobs, a.db, client=client, workers=a.workers)
     failed = [r for r in results if r["status"] == "failed"]
     for r in failed:
         print("failed: %s: %s" % (r["serial"], r["message"]), file=sys.stderr)
     return 1 if failed else 0
-
 
 if __name__ == "__main__":
     sys.exit(_main(sys.argv[1:]))

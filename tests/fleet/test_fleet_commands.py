@@ -421,3 +421,185 @@ def test_a_lot_judged_again_against_the_same_limits_reads_the_recorded_results(l
     assert lot_json(db, "A", limits, code=1) == first
     r = run("fleet", "lot", "--db", db, "--lot", "A", "--limits", limits_file(tmp_path, 7), check=False)
     assert r.returncode == 2 and "the registered spec of unit 'A00'" in r.stderr
+
+
+# Hostile input: every refusal exits 2, names the option or file, and writes nothing.
+
+def refused(r, *words):
+    assert r.returncode == 2, (r.returncode, r.stdout, r.stderr)
+    assert "Traceback" not in r.stderr, r.stderr
+    for w in words:
+        assert w in r.stderr, r.stderr
+
+
+def test_an_output_naming_the_database_is_refused_in_any_spelling(lot, tmp_path):
+    db = tmp_path / "lot.sqlite"
+    run("fleet", "add", "--db", db, "--lot", "L1", *lot[:3])
+    before = db.read_bytes()
+    os.symlink(db, tmp_path / "link.sqlite")
+    for db_arg, out, why in ((db, db, "the same file as the input --db"),
+                             ("sqlite:%s" % db, "./lot.sqlite", "the same file as the input --db"),
+                             (db, "link.sqlite", "the same file as the input --db"),
+                             ("./lot.sqlite", db, "the same file as the input --db"),
+                             (db, "./lot.sqlite-wal", "the fleet database's own wal file")):
+        r = subprocess.run([BINARY, "fleet", "chart", "--db", str(db_arg), "--parameter", "bias_deg_h", "--lot", "L1",
+                            "--out", str(out)], capture_output=True, text=True, cwd=tmp_path)
+        refused(r, "--out names " + why)
+        assert db.read_bytes() == before and not (tmp_path / "lot.sqlite-wal").exists()
+    assert run("fleet", "list", "--db", db).stdout.count(" L1 ") == 3
+
+
+def test_a_db_that_is_not_a_database_file_is_refused_before_sqlite_opens_it(lot, tmp_path):
+    assert not os.path.exists("/dev/null-journal")
+    refused(run("fleet", "add", "--db", "/dev/null", lot[0], check=False), "/dev/null: not a fleet database")
+    assert not os.path.exists("/dev/null-journal") and not os.path.exists("/dev/null-wal")
+    os.mkfifo(tmp_path / "fifo")
+    refused(run("fleet", "list", "--db", tmp_path / "fifo", check=False), "not a fleet database: a FIFO")
+    refused(run("fleet", "add", "--db", tmp_path, lot[0], check=False), "not a fleet database: a folder")
+    empty = tmp_path / "empty.csv"
+    empty.write_bytes(b"")
+    refused(run("fleet", "add", "--db", empty, lot[0], check=False), "not a fleet database (an empty file)")
+    assert empty.read_bytes() == b""
+    csv = tmp_path / "data.csv"
+    csv.write_text("t_s,rate_deg_h\n0,1\n")
+    refused(run("fleet", "add", "--db", "sqlite:%s" % csv, lot[0], check=False), "no SQLite header")
+    assert csv.read_text() == "t_s,rate_deg_h\n0,1\n"
+    refused(run("fleet", "add", "--db", "sqlite::memory:", lot[0], check=False), "in-memory database keeps nothing")
+    assert sorted(os.listdir(tmp_path)) == ["data.csv", "empty.csv", "fifo"]
+    # Where no file exists a database is made, whole (its header) at once.
+    run("fleet", "add", "--db", tmp_path / "new.db", lot[0])
+    assert (tmp_path / "new.db").read_bytes()[:16] == b"SQLite format 3\0"
+    assert not [n for n in os.listdir(tmp_path) if ".new-" in n]
+
+
+def test_an_empty_serial_or_lot_is_refused_not_taken_for_all(lot, tmp_path):
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, "--lot", "A", *lot[:2])
+    refused(run("fleet", "list", "--db", db, "--serial", "", check=False), "--serial: an empty value")
+    refused(run("fleet", "list", "--db", db, "--lot", "", check=False), "--lot: an empty value")
+    refused(run("fleet", "history", "--db", db, "--serial", "", check=False), "--serial: an empty value")
+    refused(run("fleet", "chart", "--db", db, "--parameter", "bias_deg_h", "--lot", "", check=False),
+            "--lot: an empty value")
+    refused(run("fleet", "lot", "--db", db, "--lot", "", "--limits", limits_file(tmp_path, 15), check=False),
+            "--lot: an empty value")
+    refused(run("fleet", "add", "--db", db, "--lot", "", lot[2], check=False), "--lot: an empty value")
+    with sqlite3.connect(db) as c:
+        assert c.execute("SELECT count(*) FROM calibrations").fetchone() == (2,)
+
+
+def fit_as(tmp_path, data_of, serial, model, test_date):
+    out = tmp_path / ("%s-%s-%s-%s.yaml" % (serial, model, test_date, os.path.basename(str(data_of))[:-5]))
+    run("fit", "--plan", PLAN, "--data", str(data_of)[:-5] + ".csv", "--out", out, "--serial", serial,
+        "--model", model, "--test-date", test_date)
+    return out
+
+
+def test_history_is_per_unit_when_a_serial_names_two_models(lot, tmp_path):
+    db = tmp_path / "f.db"
+    g1 = fit_as(tmp_path, lot[0], "SN1", "G1", "2025-01-01")
+    g2 = fit_as(tmp_path, lot[7], "SN1", "G2", "2025-06-01")
+    run("fleet", "add", "--db", db, "--lot", "S", g1, g2)
+    r = run("fleet", "history", "--db", db, "--serial", "SN1", check=False)
+    refused(r, "serial 'SN1' names 2 units", "model 'G1' (gyro)", "model 'G2' (gyro)", "--model")
+    h = json.loads(run("fleet", "history", "--db", db, "--serial", "SN1", "--model", "G2", "--format", "json").stdout)
+    assert (h["serial"], h["model"], h["sensor"]) == ("SN1", "G2", "gyro")
+    assert [c["test_date"] for c in h["calibrations"]] == ["2025-06-01"]
+    bias = next(p for p in h["parameters"] if p["name"] == "bias_deg_h")
+    assert "drift" not in bias and [p["value"] for p in bias["points"]] == [value_sigma(g2, "bias_deg_h")[0]]
+    refused(run("fleet", "history", "--db", db, "--serial", "SN1", "--model", "G3", check=False),
+            "unit 'SN1' model 'G3' has no calibrations")
+    listing = run("fleet", "list", "--db", db, "--serial", "SN1").stdout
+    assert " G1 " in listing and " G2 " in listing
+    j = json.loads(run("fleet", "chart", "--db", db, "--parameter", "bias_deg_h", "--format", "json").stdout)
+    assert [(p["serial"], p["model"]) for p in j["points"]] == [("SN1", "G1"), ("SN1", "G2")]
+
+
+def test_two_calibrations_on_one_test_date_say_a_drift_needs_two_dates(lot, tmp_path):
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, fit_as(tmp_path, lot[0], "D3", "G", "2025-02-02"),
+        fit_as(tmp_path, lot[1], "D3", "G", "2025-02-02"))
+    table = run("fleet", "history", "--db", db, "--serial", "D3", "--limits", limits_file(tmp_path, 10)).stdout
+    assert ("recalibrate by (no drift: measured in 2 calibrations on 1 test date, a drift needs two test dates)"
+            in table), table
+
+
+def equal_units(lot, folder, n, bias_deg_h):
+    """n units whose specs are one spec with its serial and bias changed: sd 0."""
+    spec = yaml.safe_load(open(lot[0]))
+    spec["parameters"]["bias_deg_h"]["value"] = bias_deg_h
+    paths = []
+    for i in range(n):
+        spec["gyro"]["serial"] = "E%d" % i
+        p = folder / ("E%d.yaml" % i)
+        p.write_text(yaml.safe_dump(spec, sort_keys=False))
+        paths.append(p)
+    return paths
+
+
+def test_the_variables_plan_on_sd_0_is_inconclusive_with_its_reason(lot, tmp_path):
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, "--lot", "E", *equal_units(lot, tmp_path, 4, 4.0))
+    limits = limits_file(tmp_path, 4.0)  # every unit's bias exactly on the USL
+    r = run("fleet", "lot", "--db", db, "--lot", "E", "--limits", limits, "--rule", "variables", "--format", "json",
+            check=False)
+    bias = next(p for p in json.loads(r.stdout)["parameters"] if p["name"] == "bias_deg_h")
+    assert (bias["mean"], bias["sd"], bias["q_upper"], bias["q_lower"]) == (4.0, 0.0, None, None)
+    assert bias["plan_verdict"] == "INCONCLUSIVE" and "sd 0: every unit equal" in bias["plan_reason"]
+    assert r.returncode == 3
+    table = run("fleet", "lot", "--db", db, "--lot", "E", "--limits", limits, "--rule", "variables", check=False).stdout
+    assert "inf" not in table and "variables plan: k " in table and "INCONCLUSIVE (sd 0: every unit equal" in table
+    over = run("fleet", "lot", "--db", db, "--lot", "E", "--limits", limits_file(tmp_path, 3.0), "--rule",
+               "variables", "--format", "json", check=False)
+    bias = next(p for p in json.loads(over.stdout)["parameters"] if p["name"] == "bias_deg_h")
+    assert bias["plan_verdict"] == "FAIL" and over.returncode == 1
+
+
+def test_an_option_s_bad_value_is_shown_with_what_it_must_be(lot, tmp_path):
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, "--lot", "A", lot[0])
+    limits = limits_file(tmp_path, 15)
+    refused(run("fleet", "lot", "--db", db, "--lot", "A", "--limits", limits, "--aql", "0", check=False),
+            "--aql 0: must be a percentage in (0, 50)")
+    refused(run("fleet", "lot", "--db", db, "--lot", "A", "--limits", limits, "--rule", "z19", check=False),
+            "--rule z19: must be every-unit or variables")
+    refused(run("fleet", "history", "--db", db, "--serial", "A00", "--format", "xml", check=False),
+            "--format xml: must be table or json")
+    refused(run("fleet", "calibrate", "--jobs", tmp_path / "j.csv", "--db", db, "--workers", "0", check=False),
+            "--workers 0: must be a number of workers (1 or more)")
+
+
+def calibrate(tmp_path, text, db=None, env=None, binary=BINARY):
+    jobs = tmp_path / "jobs.csv"
+    if text is not None:
+        jobs.write_text(text)
+    db = db or tmp_path / "f.db"
+    return subprocess.run([binary, "fleet", "calibrate", "--jobs", str(jobs), "--db", str(db), "--workers", "1"],
+                          capture_output=True, text=True, env=env)
+
+
+def test_calibrate_refuses_bad_jobs_in_one_line_before_any_fit(lot, tmp_path):
+    data = str(lot[0])[:-5] + ".csv"
+    jobs = str(tmp_path / "jobs.csv")
+    refused(calibrate(tmp_path, "plan,data\n%s,%s\n" % (PLAN, data)), "gyrocal: %s:1: no column serial" % jobs)
+    refused(calibrate(tmp_path, "plan,data,serial\n%s,%s,U1\n%s,%s,\n" % (PLAN, data, PLAN, data)),
+            "gyrocal: %s:3: empty serial" % jobs)
+    refused(calibrate(tmp_path, "plan,data,serial,colour\n%s,%s,U1,red\n" % (PLAN, data)),
+            "gyrocal: %s:1: unknown column 'colour'" % jobs)
+    refused(calibrate(tmp_path, "plan,data,serial\n"), "gyrocal: %s: no jobs" % jobs)
+    os.remove(jobs)
+    refused(calibrate(tmp_path, None), "gyrocal: %s: cannot read the jobs file" % jobs)
+    empty = tmp_path / "empty.db"
+    empty.write_bytes(b"")
+    refused(calibrate(tmp_path, "plan,data,serial\n%s,%s,U1\n" % (PLAN, data), db=empty), "not a fleet database")
+    assert empty.read_bytes() == b"" and not (tmp_path / "f.db").exists()
+
+
+def test_calibrate_without_the_python_module_says_which_and_how(tmp_path):
+    import shutil
+    (tmp_path / "bin").mkdir()
+    alone = tmp_path / "bin" / "gyrocal"  # no python/ beside it
+    shutil.copy(BINARY, alone)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    r = calibrate(tmp_path, "plan,data,serial\np.yaml,d.csv,U1\n", env=env, binary=str(alone))
+    refused(r, "needs the Python module gyrocal.fleet", "PYTHONPATH")
+    assert len(r.stderr.strip().splitlines()) == 1
