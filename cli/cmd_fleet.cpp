@@ -2,46 +2,13 @@
 //   gyrocal fleet add --db D [--lot L] SPEC...
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
 #include <string>
 #include <vector>
 
-#include "calib/error.h"
-#include "cli.h"
-#include "io/atomic_file.h"
 #include "fleet/registry.h"
 #include "fleet_commands.h"
 
 namespace gyrocal::cli {
-
-void RefuseOutputsOverDatabase(const std::string& db, const po::variables_map& vm) {
-  const fleet::DbUrl u = fleet::ParseDbUrl(db);
-  if (u.postgres) return;
-  const std::vector<NamedPath> outputs = NamedPaths(vm, {"out", "report", "plot", "spec-out"});
-  RefuseOutputsThatAreInputs(outputs, {{"--db", u.target}});
-  // SQLite's files beside it, by name: they come and go while it is open.
-  const auto resolved = [](const std::string& path) {
-    std::error_code ec;
-    const auto p = std::filesystem::weakly_canonical(std::filesystem::absolute(path, ec), ec);
-    return ec ? path : p.string();
-  };
-  const std::string db_file = resolved(u.target);
-  for (const NamedPath& o : outputs)
-    for (const char* suffix : {"-wal", "-shm", "-journal"})
-      if (!o.path.empty() && resolved(o.path) == db_file + suffix)
-        throw Error(o.path, 0, o.option + " names the fleet database's own " + (suffix + 1) + " file beside --db " +
-                                   u.target + ": give another output name. Nothing written");
-}
-
-void RefuseEmptyValues(const po::variables_map& vm, const std::vector<std::string>& names) {
-  for (const std::string& name : names)
-    if (vm.count(name) && vm[name].as<std::string>().empty())
-      throw Error("--" + name + ": an empty value (an unset variable?); give one, or leave the option out for all");
-}
-
-void BadOptionValue(const std::string& option, const std::string& value, const std::string& must) {
-  throw Error(option + " " + (value.empty() ? "''" : value) + ": must be " + must);
-}
 
 int RunFleetAdd(int argc, char** argv) {
   // SPEC... as --spec SPEC: every word that is not an option or its value.
@@ -63,8 +30,7 @@ int RunFleetAdd(int argc, char** argv) {
   po::variables_map vm;
   if (!ParseOptions(static_cast<int>(args.size()), args.data(), "gyrocal fleet add --db D [--lot L] SPEC...", desc, &vm))
     return 0;
-  if (vm.count("lot") && lot.empty())
-    throw Error("--lot: an empty value (an unset variable?); leave it out to use each spec's provenance.lot");
+  RefuseEmptyValues(vm, {"lot"});  // "" is not "each spec's provenance.lot"
   // Every spec read before anything is written: a bad one adds none.
   std::vector<fleet::SpecRecord> records;
   for (const auto& s : specs) records.push_back(fleet::ReadSpecRecord(s, lot));
