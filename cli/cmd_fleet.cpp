@@ -5,7 +5,6 @@
 #include <string>
 #include <vector>
 
-#include "cli.h"
 #include "fleet/registry.h"
 #include "fleet_commands.h"
 
@@ -31,6 +30,7 @@ int RunFleetAdd(int argc, char** argv) {
   po::variables_map vm;
   if (!ParseOptions(static_cast<int>(args.size()), args.data(), "gyrocal fleet add --db D [--lot L] SPEC...", desc, &vm))
     return 0;
+  RefuseEmptyValues(vm, {"lot"});  // "" is not "each spec's provenance.lot"
   // Every spec read before anything is written: a bad one adds none.
   std::vector<fleet::SpecRecord> records;
   for (const auto& s : specs) records.push_back(fleet::ReadSpecRecord(s, lot));
@@ -64,6 +64,7 @@ int RunFleetAddFailure(int argc, char** argv) {
   if (!ParseOptions(argc, argv, "gyrocal fleet add-failure --db D --serial S [--lot L] --job-plan P --job-data D --error E",
                     desc, &vm))
     return 0;
+  RefuseEmptyValues(vm, {"serial", "lot"});
   job.time_utc = NowUtc();
   fleet::Registry(db, true).RecordFailure(job);
   return 0;
