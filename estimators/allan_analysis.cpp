@@ -248,6 +248,13 @@ std::optional<AllanAnalysis> PredictAllanStation(const Plan& plan, const Spec& s
   if (!longest) return std::nullopt;
   Plan alone = plan;
   alone.stations.clear();
+  // A station past kPredictedAllanSamples is simulated at a lower rate: the
+  // long taus, which decide B, K and R, are the same in law; only the taus
+  // below the new interval go, and N's sigma comes out larger (by at most
+  // the square root of the rates' ratio: conservative). Plan design asks for
+  // stations of 100 h, 3.6e7 samples at 100 Hz, at every step.
+  const double samples = longest->duration_s * plan.sample_rate_hz;
+  if (samples > kPredictedAllanSamples) alone.sample_rate_hz = kPredictedAllanSamples / longest->duration_s;
   alone.Append(*longest);
   SimulateOptions sim;
   sim.seed = seed;

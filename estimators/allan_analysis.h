@@ -73,6 +73,8 @@ Spec NoiseSpec(const AllanAnalysis& analysis, const std::optional<Spec>& existin
 // noise: one run of it simulated (seeded) and analysed as a fit analyses
 // its allan station. Its id in *station; none without such a station.
 struct Plan;
+// The most samples PredictAllanStation simulates of a station (see there).
+inline constexpr double kPredictedAllanSamples = 2e6;
 std::optional<AllanAnalysis> PredictAllanStation(const Plan& plan, const Spec& spec, uint64_t seed,
                                                  std::string* station);
 

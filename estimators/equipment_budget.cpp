@@ -77,12 +77,6 @@ std::array<double, kParams.size()> HeldShift(const Plan& plan, const std::vector
   return Shift(plan, bins, fit, nominal, full_scale_deg_h, same, [](const Station&, Bin*) {});
 }
 
-// The held term's standard uncertainty, file units.
-double HeldTermU(int k, const Spec* nominal, Grade grade) {
-  if (nominal && nominal->parameters[k].sigma && *nominal->parameters[k].sigma > 0)
-    return *nominal->parameters[k].sigma;
-  return PlausibleAbs(k, grade) / std::sqrt(3.0);
-}
 
 // A core parameter the data do not determine (held at 0 or the nominal's
 // value), or an optional term held at a non-zero nominal value. An optional
@@ -104,7 +98,7 @@ std::vector<BudgetTerm> HeldShares(const Plan& plan, const std::vector<Bin>& bin
                                    const std::vector<int>& held) {
   std::vector<BudgetTerm> out;
   for (int k : held) {
-    const double value = FileValue(fit.blocks, k), u = HeldTermU(k, nominal, plan.grade);
+    const double value = FileValue(fit.blocks, k), u = HeldTermUncertainty(k, nominal, plan.grade);
     // Both sides: a term that enters to second order (theta's cos loss in
     // eps_K) moves a figure the same way at +u and -u.
     const auto plus = HeldShift(plan, bins, fit, nominal, full_scale_deg_h, same, k, value + u);
@@ -122,6 +116,12 @@ std::vector<BudgetTerm> HeldShares(const Plan& plan, const std::vector<Bin>& bin
 }
 
 }  // namespace
+
+double HeldTermUncertainty(int k, const Spec* nominal, Grade grade) {
+  if (nominal && nominal->parameters[k].sigma && *nominal->parameters[k].sigma > 0)
+    return *nominal->parameters[k].sigma;
+  return PlausibleAbs(k, grade) / std::sqrt(3.0);
+}
 
 std::vector<BudgetTerm> HeldTermsBudget(const Plan& plan, const std::vector<Bin>& bins, const FitResult& fit,
                                         const Spec* nominal, double full_scale_deg_h, const FitOptions& options) {
@@ -184,8 +184,8 @@ std::vector<BudgetTerm> EquipmentBudget(const Plan& plan, const std::vector<Bin>
 }
 
 std::vector<BudgetTerm> PredictedEquipmentBudget(const Plan& plan, const Spec& spec, const ObservationOptions& options,
-                                                 const std::array<bool, kParams.size()>& estimated,
-                                                 const std::array<bool, kParams.size()>& not_held) {
+                                                 const std::array<bool, kParams.size()>& estimated) {
+  if (!plan.equipment.Any()) return {};
   std::vector<Bin> bins = PredictedBins(plan, options);
   const ModelBlocks m = spec.Blocks();
   const double full_scale_deg_h = units::DegSToDegH(FullScaleFor_deg_s(plan, &spec));
@@ -197,14 +197,7 @@ std::vector<BudgetTerm> PredictedEquipmentBudget(const Plan& plan, const Spec& s
     fit_options.terms[k].value = spec.parameters[k].value;
   }
   const FitResult fit = FitBins(plan, bins, &spec, spec.T_ref_C, full_scale_deg_h, fit_options);
-  std::vector<BudgetTerm> out = EquipmentBudget(plan, bins, fit, &spec, full_scale_deg_h, fit_options);
-  // The terms the fit would hold without knowing them, as HeldTermsBudget.
-  std::vector<int> held;
-  for (int k = 0; k < kNumParams; ++k)
-    if (!estimated[k] && !not_held[k] && (IsCoreParam(k) || spec.parameters[k].value != 0.0)) held.push_back(k);
-  const std::vector<BudgetTerm> shares = HeldShares(plan, bins, fit, &spec, full_scale_deg_h, fit_options, held);
-  out.insert(out.end(), shares.begin(), shares.end());
-  return out;
+  return EquipmentBudget(plan, bins, fit, &spec, full_scale_deg_h, fit_options);
 }
 
 void ApplyBudget(const std::vector<BudgetTerm>& budget, Spec* spec) {

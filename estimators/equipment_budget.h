@@ -31,6 +31,11 @@ std::vector<BudgetTerm> EquipmentBudget(const Plan& plan, const std::vector<Bin>
 // by its standard uncertainty (the nominal's sigma where it gives one, else
 // its grade's plausible range read as a rectangular distribution, a/sqrt(3))
 // and the data fitted again with the same terms. Named "held: KEY".
+// A held term's standard uncertainty (file units): the nominal's sigma
+// where it gives one, else the grade's plausible range as a rectangular
+// distribution, a/sqrt(3) (GUM 4.3.7).
+double HeldTermUncertainty(int k, const Spec* nominal, Grade grade);
+
 std::vector<BudgetTerm> HeldTermsBudget(const Plan& plan, const std::vector<Bin>& bins, const FitResult& fit,
                                         const Spec* nominal, double full_scale_deg_h, const FitOptions& options);
 
@@ -41,12 +46,8 @@ std::string HeldTermsNote(const std::vector<BudgetTerm>& held, const FitResult& 
 // The shares a fit of the plan would give, for plan check: the plan's bins
 // at the spec's values, fitted with the parameters `estimated` free and the
 // others held at the spec's, then each equipment term as above.
-// With the shares of the terms such a fit would hold without knowing them
-// (not estimated, not `not_held` (fixed by the user or off): the core ones, and optional ones the spec gives
-// a non-zero value).
 std::vector<BudgetTerm> PredictedEquipmentBudget(const Plan& plan, const Spec& spec, const ObservationOptions& options,
-                                                 const std::array<bool, kParams.size()>& estimated,
-                                                 const std::array<bool, kParams.size()>& not_held);
+                                                 const std::array<bool, kParams.size()>& estimated);
 
 // Combines the shares into the spec's sigmas and covariance, and records the
 // budget as the spec's `uncertainty_budget`: per determined parameter its

@@ -751,13 +751,58 @@ std::vector<std::string> NoiseReach(const Plan& plan, const Spec& spec,
 }
 
 // The equipment's shares of the sigmas the plan gives, and the combined ones.
-void AddEquipment(const Plan& plan, const Spec& spec, const ObservationOptions& options, PlanCheck* out) {
-  std::array<bool, kParams.size()> estimated{}, not_held{};
+// The shares of the terms a fit of the plan would hold without knowing them
+// (docs/fit.md, held terms), as HeldTermsBudget moves them but by one
+// Gauss-Newton step, not a refit: the whitened residuals of the exact model
+// with the held term at +/-u, projected on the determined parameters'
+// columns (plan check runs inside plan design's search: no solve per term).
+std::vector<BudgetTerm> PredictedHeldShares(const CostList& costs, const Spec& spec, const Identification& id,
+                                            const PlanCheck& check, Grade grade) {
+  std::vector<BudgetTerm> out;
+  if (id.determined.empty()) return out;
+  const ModelBlocks p0 = spec.Blocks();
+  Eigen::VectorXd r0, r;
+  Eigen::MatrixXd J;
+  Evaluate(costs, p0, &r0, &J);
+  Eigen::MatrixXd Jd(J.rows(), static_cast<Eigen::Index>(id.determined.size()));
+  for (size_t a = 0; a < id.determined.size(); ++a) Jd.col(static_cast<Eigen::Index>(a)) = J.col(id.determined[a]);
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Jd);
   for (int k = 0; k < kNumParams; ++k) {
-    estimated[k] = out->sigma[k].has_value();
-    not_held[k] = out->off[k] || out->fixed[k];
+    const bool held = !id.is_determined[k] && !check.fixed[k] && !check.off[k] &&
+                      (IsCoreParam(k) || spec.parameters[k].value != 0.0);
+    if (!held) continue;
+    const double u = HeldTermUncertainty(k, &spec, grade);
+    std::array<Eigen::VectorXd, 2> step;
+    for (int side = 0; side < 2; ++side) {
+      ModelBlocks p = p0;
+      p.Block(kParams[k].block)[kParams[k].index] += (side ? -u : u) * kParams[k].file_to_model;
+      Evaluate(costs, p, &r, nullptr);
+      step[side] = -qr.solve(Eigen::VectorXd(r - r0));  // model units, over id.determined
+    }
+    BudgetTerm t{std::string("held: ") + kParams[k].key, u, {}};
+    bool moves = false;
+    for (size_t a = 0; a < id.determined.size(); ++a) {
+      const int j = id.determined[a];
+      const double plus = step[0](static_cast<Eigen::Index>(a)) / kParams[j].file_to_model;
+      const double minus = step[1](static_cast<Eigen::Index>(a)) / kParams[j].file_to_model;
+      const double linear = 0.5 * (plus - minus), second = 0.5 * (plus + minus);
+      t.shift[j] = std::copysign(std::hypot(linear, second), linear);
+      moves = moves || std::abs(t.shift[j]) > 1e-3 * std::sqrt(id.covariance(a, a));
+    }
+    if (moves) out.push_back(t);
   }
-  out->equipment = PredictedEquipmentBudget(plan, spec, options, estimated, not_held);
+  return out;
+}
+
+// The equipment's and the held terms' shares of the sigmas the plan gives,
+// and the combined ones.
+void AddTypeB(const Plan& plan, const Spec& spec, const ObservationOptions& options, const CostList& costs,
+              const Identification& id, PlanCheck* out) {
+  std::array<bool, kParams.size()> estimated{};
+  for (int k = 0; k < kNumParams; ++k) estimated[k] = out->sigma[k].has_value();
+  out->equipment = PredictedEquipmentBudget(plan, spec, options, estimated);
+  const std::vector<BudgetTerm> held = PredictedHeldShares(costs, spec, id, *out, plan.grade);
+  out->equipment.insert(out->equipment.end(), held.begin(), held.end());
   if (out->equipment.empty()) return;
   for (int k = 0; k < kNumParams; ++k) {
     if (!out->sigma[k]) continue;
@@ -827,11 +872,12 @@ PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions
   // The fit's own decisions (IdentifyAt: a parameter whose second-order
   // change is large against its sigma is undetermined, as in the fit).
   SigmasOf(IdentifyAt(costs, spec.Blocks(), all, plan.grade), &out.sigma_all_terms);
-  SigmasOf(IdentifyAt(costs, spec.Blocks(), expected, plan.grade), &out.sigma);
+  const Identification expected_id = IdentifyAt(costs, spec.Blocks(), expected, plan.grade);
+  SigmasOf(expected_id, &out.sigma);
   if (plan.temperature_source == TemperatureSource::kChamber && spec.ThermalLag_s() > 0)
     AddLagToPrediction(chamber_bins, WhiteningOf(cov), spec, units::DegSToDegH(FullScaleFor_deg_s(plan, &spec)),
                        &out.sigma, &out.thermal_lag_sigma_s);
-  AddEquipment(plan, spec, options, &out);
+  AddTypeB(plan, spec, options, costs, expected_id, &out);
   if (auto allan = PredictAllanStation(plan, spec, /*seed=*/1, &out.noise_station)) {
     out.noise = allan->fit.terms;
     for (int k = 0; k < static_cast<int>(allan->fit.upper_bounds.size()); ++k)
