@@ -200,6 +200,17 @@ std::vector<BudgetTerm> PredictedEquipmentBudget(const Plan& plan, const Spec& s
   return EquipmentBudget(plan, bins, fit, &spec, full_scale_deg_h, fit_options);
 }
 
+namespace {
+
+// A term's shift of a covariance entry: none for one that is not a model
+// parameter (thermal_lag_s, which no share moves).
+double ShiftOf(const BudgetTerm& t, const std::string& key) {
+  const int k = ParamIndex(key);
+  return k >= 0 ? t.shift[k] : 0.0;
+}
+
+}  // namespace
+
 void ApplyBudget(const std::vector<BudgetTerm>& budget, Spec* spec) {
   if (budget.empty()) return;
   nlohmann::ordered_json section = nlohmann::ordered_json::object();
@@ -221,7 +232,7 @@ void ApplyBudget(const std::vector<BudgetTerm>& budget, Spec* spec) {
     for (const BudgetTerm& t : budget)
       for (size_t a = 0; a < cov->parameters.size(); ++a)
         for (size_t b = 0; b < cov->parameters.size(); ++b)
-          cov->matrix(a, b) += t.shift[ParamIndex(cov->parameters[a])] * t.shift[ParamIndex(cov->parameters[b])];
+          cov->matrix(a, b) += ShiftOf(t, cov->parameters[a]) * ShiftOf(t, cov->parameters[b]);
   bool held = false;
   for (const BudgetTerm& t : budget) held = held || t.name.rfind("held: ", 0) == 0;
   const char* note = held ? "1-sigma shares: type_a from the data, then each equipment term's and each held term's "
