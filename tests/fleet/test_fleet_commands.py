@@ -580,6 +580,9 @@ def calibrate(tmp_path, text, db=None, env=None, binary=BINARY):
 def test_calibrate_refuses_bad_jobs_in_one_line_before_any_fit(lot, tmp_path):
     data = str(lot[0])[:-5] + ".csv"
     jobs = str(tmp_path / "jobs.csv")
+    probe = calibrate(tmp_path, "plan,data\n%s,%s\n" % (PLAN, data))
+    if "needs the Python module gyrocal.fleet" in probe.stderr:
+        pytest.skip("the Python module is not built here (the sanitizer build): " + probe.stderr.strip())
     refused(calibrate(tmp_path, "plan,data\n%s,%s\n" % (PLAN, data)), "gyrocal: %s:1: no column serial" % jobs)
     refused(calibrate(tmp_path, "plan,data,serial\n%s,%s,U1\n%s,%s,\n" % (PLAN, data, PLAN, data)),
             "gyrocal: %s:3: empty serial" % jobs)
