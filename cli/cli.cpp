@@ -23,6 +23,29 @@
 
 namespace gyrocal::cli {
 
+namespace {
+
+// A test is never dated after the fit of its data: a date past tomorrow (UTC;
+// a local date may run a day ahead) is a typo such as 9999-12-31 or 2062.
+void RefuseFutureDate(const std::string& option, const std::string& date) {
+  const std::time_t tomorrow = std::time(nullptr) + 86400;
+  char buf[16];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&tomorrow));
+  if (date.substr(0, 10) > buf)
+    throw Error(option + ": " + QuotedField(date) + " is after today (" + NowUtc().substr(0, 10) +
+                "): a test is dated when it ran; nothing written");
+}
+
+// A serial, model or lot prints on one line of a table, a sheet and a chart.
+void RefuseControlCharacters(const std::string& name, const std::string& value) {
+  for (const unsigned char c : value)
+    if (c < 0x20 || c == 0x7f)
+      throw Error("--" + name + " " + QuotedField(value) +
+                  ": holds a control character (a line break or tab?); nothing written");
+}
+
+}  // namespace
+
 bool ParseOptions(int argc, char** argv, const std::string& usage, const po::options_description& desc,
                   po::variables_map* vm) {
   po::options_description all(desc);
@@ -51,6 +74,9 @@ bool ParseOptions(int argc, char** argv, const std::string& usage, const po::opt
   if (vm->count("test-date") && !IsIsoDate((*vm)["test-date"].as<std::string>()))
     throw Error("--test-date: " + QuotedField((*vm)["test-date"].as<std::string>()) +
                 " is not a date as ISO 8601 writes it (2026-12-14, or 2026-12-14T09:30:00Z); nothing written");
+  if (vm->count("test-date")) RefuseFutureDate("--test-date", (*vm)["test-date"].as<std::string>());
+  for (const char* name : {"serial", "model", "lot"})
+    if (vm->count(name) && desc.find_nothrow(name, false)) RefuseControlCharacters(name, (*vm)[name].as<std::string>());
   return true;
 }
 

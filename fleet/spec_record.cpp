@@ -180,6 +180,22 @@ void SetProvenance(const Spec& spec, const std::string& path, SpecRecord* r) {
   }
   if (!DaysOfIsoDate(r->test_date))
     throw Error(path, 0, "the test date " + QuotedField(r->test_date) + " is not an ISO 8601 date (YYYY-MM-DD)");
+  // A test dated after the fit of its data (a day's slack for a local date)
+  // would put it last in every history and drift.
+  const std::optional<int64_t> fitted = DaysOfIsoDate(p.time_utc.substr(0, 10));
+  if (fitted && *DaysOfIsoDate(r->test_date) > *fitted + 1)
+    throw Error(path, 0, "the test date " + QuotedField(r->test_date) + " is after the spec was fitted (" +
+                             p.time_utc.substr(0, 10) + "): a test is dated when it ran");
+}
+
+// A name prints on one line of a table and a chart: no line break, tab or
+// other control character, and not blank.
+void RefuseBadName(const std::string& path, const std::string& what, const std::string& name) {
+  if (name.find_first_not_of(" ") == std::string::npos && !name.empty())
+    throw Error(path, 0, what + " " + QuotedField(name) + " is blank");
+  for (const unsigned char c : name)
+    if (c < 0x20 || c == 0x7f)
+      throw Error(path, 0, what + " " + QuotedField(name) + " holds a control character (a line break or tab?)");
 }
 
 // provenance.lot, where the spec carries one.
@@ -213,6 +229,9 @@ SpecRecord ReadSpecRecord(const std::string& path, const std::string& lot) {
   r.bytes = FileBytes(path);
   r.sha256 = Sha256OfText(r.bytes);
   r.lot = lot.empty() ? LotInFile(r.bytes) : lot;
+  RefuseBadName(path, "the serial", r.serial);
+  RefuseBadName(path, "the model", r.model);
+  RefuseBadName(path, "the lot", r.lot);
   return r;
 }
 

@@ -81,6 +81,9 @@ def _path(x, name):
     if isinstance(x, (str, os.PathLike)):
         path = os.fspath(x)
         if isinstance(path, str):
+            # The file system ends a name at a NUL: "a\0b" would open "a".
+            if "\0" in path:
+                raise _error("%s: the path %r holds a NUL character" % (name, path))
             return path
     raise _type_error(name, "a path (str or os.PathLike)", x)
 

@@ -487,6 +487,29 @@ def test_an_empty_serial_or_lot_is_refused_not_taken_for_all(lot, tmp_path):
         assert c.execute("SELECT count(*) FROM calibrations").fetchone() == (2,)
 
 
+def test_a_name_with_a_line_break_or_a_future_test_date_is_refused(lot, tmp_path):
+    db = tmp_path / "f.db"
+    refused(run("fleet", "add", "--db", db, "--lot", "L1\nL2", lot[0], check=False),
+            "--lot 'L1\\nL2': holds a control character")
+    # A spec edited by hand carries what no option checked.
+    spec = yaml.safe_load(open(lot[1]))
+    spec["provenance"]["lot"] = "L1\tL2"
+    tabbed = tmp_path / "tabbed.yaml"
+    tabbed.write_text(yaml.safe_dump(spec))
+    refused(run("fleet", "add", "--db", db, tabbed, check=False), "the lot 'L1\\tL2' holds a control character")
+    spec = yaml.safe_load(open(lot[1]))
+    fitted = str(spec["provenance"]["time_utc"])[:10]
+    spec["provenance"]["test_date"] = "9999-12-31"
+    late = tmp_path / "late.yaml"
+    late.write_text(yaml.safe_dump(spec))
+    refused(run("fleet", "add", "--db", db, late, check=False),
+            "the test date '9999-12-31' is after the spec was fitted (%s)" % fitted)
+    refused(run("fit", "--plan", PLAN, "--data", str(lot[0])[:-5] + ".csv", "--out", tmp_path / "x.yaml",
+                "--test-date", "9999-12-31", check=False), "--test-date: '9999-12-31' is after today")
+    assert not (tmp_path / "x.yaml").exists()
+    assert not db.exists() or sqlite3.connect(db).execute("SELECT count(*) FROM calibrations").fetchone() == (0,)
+
+
 def fit_as(tmp_path, data_of, serial, model, test_date):
     out = tmp_path / ("%s-%s-%s-%s.yaml" % (serial, model, test_date, os.path.basename(str(data_of))[:-5]))
     run("fit", "--plan", PLAN, "--data", str(data_of)[:-5] + ".csv", "--out", out, "--serial", serial,

@@ -193,6 +193,12 @@ case("fit-test-date-not-a-day", "a test date that is no day (30 February) went i
 case("fit-test-date-us-order", "12/14/2026 was carried as the test date",
      "fit --plan %s --data d.csv --out s.yaml --test-date 12/14/2026" % PLAN, files=SMALL,
      stderr=["is not a date as ISO 8601 writes it"])
+case("fit-test-date-9999", "a test date of 9999-12-31 went into the spec: last in every history, every drift rate near 0",
+     "fit --plan %s --data d.csv --out s.yaml --test-date 9999-12-31" % PLAN, files=SMALL,
+     stderr=["--test-date: '9999-12-31' is after today"])
+case("fit-serial-line-break", "a serial with a line break split the fleet's tables and the sheet's header",
+     "fit --plan %s --data d.csv --out s.yaml --serial \"$(printf 'SN1\\nrow2')\"" % PLAN, files=SMALL,
+     stderr=["--serial 'SN1", "': holds a control character"])
 case("fit-max-samples-nan", "--max-samples nan compared false with every plan's size: the limit was lifted",
      "fit --plan %s --data d.csv --out s.yaml --max-samples nan" % PLAN, files=SMALL,
      stderr=["--max-samples: nan is not a number of samples"])

@@ -314,3 +314,15 @@ def test_write_spec_never_writes_over_the_spec_it_reads(tmp_path):
         gyrocal.write_spec(str(own), own)
     assert "path" in str(e.value) and "spec" in str(e.value), str(e.value)
     assert own.read_bytes() == before
+
+
+@pytest.mark.parametrize("call", [
+    lambda p: gyrocal.read_spec(p),
+    lambda p: gyrocal.accept(p, LIMITS),
+    lambda p: gyrocal.plan_design(p, LIMITS, 1.0),
+    lambda p: gyrocal.fit(PLAN, [p]),
+])
+def test_a_path_with_a_nul_is_refused_naming_it_not_cut_at_the_nul(call, tmp_path):
+    # The file system would read "SPEC\0x" as SPEC, a file the user did not name.
+    with pytest.raises(gyrocal.Error, match="holds a NUL character"):
+        call(SPEC + "\0.bak")
