@@ -203,7 +203,7 @@ LotReport EvaluateLot(Registry* registry, const std::string& lot, const Limits& 
   for (size_t k = 0; k < latest.size(); ++k) {
     const CalibrationRow& c = latest[k];
     const Acceptance& a = judged[k];
-    LotUnit u{c.serial, c.test_date, c.id, Verdict::kPass};
+    LotUnit u{c.serial, c.test_date, c.id, Verdict::kPass, ""};
     u.verdict = a.overall;
     u.reason = a.overall_reason;
     rep.verdict = Worst(rep.verdict, u.verdict);

@@ -472,7 +472,26 @@ std::string TriadAxisHtml(const TriadSpec& t, int i) {
   h += NoiseRow(s, "angle random walk N", kN_deg_rt_h) + NoiseRow(s, "bias instability B", kB_deg_h) +
        NoiseRow(s, "rate random walk K", kK_deg_h_rt_h) + "</table>\n";
   h += WarningBox(s);
+  // Both scale-factor errors, and which a limit judges (accept judged the
+  // figure about IRA while only eps_K about IA was shown).
+  const std::string g = kTriadAxisNames[i];
+  h += Ieee952Rows(s) + "<p>A limit on <code>" + g + ".eps_K_ppm</code> judges eps_K (about the input axis IA); " +
+       "one on <code>" + g + ".scale_factor_error_ppm</code> judges the IEEE 952 figure above (about the nominal " +
+       "axis, cos loss included).</p>\n";
   return h + "<div class=\"plot\">" + AllanPlot(s, nullptr) + "</div>\n";
+}
+
+// What each sign means, so that a reader compensating by hand cannot turn one.
+std::string TriadSignsHtml() {
+  return "<h2>Sign conventions</h2>\n<ul>\n"
+         "<li>Rates are positive counter-clockwise about each gyro's input axis (right-hand rule); gyro x reads "
+         "+w for a turn about +X.</li>\n"
+         "<li>Output = (input + bias + drift terms) / (1 + 1e-6 eps_K): a positive bias makes the output larger than "
+         "the input, a positive eps_K makes it smaller (IEEE 952 eq. 1).</li>\n"
+         "<li>A g-term g_j is the bias per g of specific force along case axis j, in deg/h/g: a unit at rest feels "
+         "+1 g along the local up, so gyro z with Z up reads its g_Z added to its bias.</li>\n"
+         "<li>The input-axis angles are towards the other two unit axes, in mrad (1e3 a . e): a positive angle "
+         "tilts the input axis towards the named axis.</li>\n</ul>\n";
 }
 
 }  // namespace
@@ -485,7 +504,7 @@ std::string TriadSheetHtml(const TriadSpec& t, const std::string& spec_path) {
        "</code>. Three gyros x, y, z, nominally along the unit's X, Y, Z; each gyro's model is IEEE 952's with "
        "the g-terms of IEEE 1431; T_ref = " + FormatDouble(t.T_ref_C) +
        " degC. 1-sigma uncertainties, every value rounded to its sigma.</p>\n";
-  h += TriadTermsHtml(t);
+  h += TriadTermsHtml(t) + TriadSignsHtml();
   for (int i = 0; i < kTriadAxes; ++i) h += TriadAxisHtml(t, i);
   h += "<h2>Provenance</h2>\n" + ProvenanceList(t.axes[0]) + "</body></html>\n";
   return h;

@@ -174,6 +174,14 @@ TEST(TriadCli, SimulatedMemsImuFitsBackToItsTruthWithinTheSigmas) {
   EXPECT_NE(sheet.find("inter_axis_angles_deg.yz"), std::string::npos);
   EXPECT_NE(sheet.find("<code>g_Y_deg_h_per_g</code>"), std::string::npos);
   EXPECT_NE(sheet.find("Gyro z (input axis Z)"), std::string::npos);
+  // Each gyro's IEEE 952 figures beside eps_K, saying which a limit judges,
+  // and the signs stated once.
+  size_t figures = 0;
+  for (size_t at = 0; (at = sheet.find("scale-factor error about IRA, ppm", at)) != std::string::npos; ++at) ++figures;
+  EXPECT_EQ(figures, 3u) << sheet;
+  EXPECT_NE(sheet.find("<code>y.scale_factor_error_ppm</code> judges the IEEE 952 figure"), std::string::npos);
+  EXPECT_NE(sheet.find("a positive bias makes the output larger than the input, a positive eps_K makes it smaller"),
+            std::string::npos);
   // Kalibr and MATLAB read what the triad's export writes (Kalibr's
   // accelerometer fields supplied: a gyro triad's spec does not hold them).
   r = Gyrocal("export --spec " + dir.File("s.yaml") + " --to kalibr --update-rate-hz 50 --accelerometer-noise 2e-3,3e-4 "
