@@ -56,6 +56,9 @@ int RunFleetChart(int argc, char** argv) {
     std::printf("outside the Shewhart limits: %s %s\n", UnitOf(c, i).c_str(), c.points[i].test_date.c_str());
   for (size_t i : k.ewma_outside)
     std::printf("outside the EWMA limits: %s %s\n", UnitOf(c, i).c_str(), c.points[i].test_date.c_str());
+  for (size_t i : k.cusum_outside)
+    std::printf("past the CUSUM's decision interval (h %g sigma): %s %s\n", k.cusum_h, UnitOf(c, i).c_str(),
+                c.points[i].test_date.c_str());
   return 0;
 }
 

@@ -1,5 +1,5 @@
-// The page of `gyrocal fleet chart --out`: a parameter's Shewhart and EWMA
-// charts (report/svg_plot.h) over years since its first test date, and the
+// The page of `gyrocal fleet chart --out`: a parameter's Shewhart, EWMA and
+// CUSUM charts (report/svg_plot.h) over years since its first test date, and the
 // points outside their limits.
 #include <string>
 #include <vector>
@@ -40,13 +40,24 @@ std::string ChartPage(const fleet::ParameterChart& c) {
                 y_label, false, false, {}, {}};
   ewma.series = {SvgSeries{"EWMA", "#1f3a93", true, false, t, k.ewma, {}, {}},
                  Line("limits", "#c0392b", t, k.ewma_hi, true), Line("", "#c0392b", t, k.ewma_lo, true)};
+  const double h = k.cusum_h * k.sigma;
+  SvgChart cusum{"CUSUM (k " + MessageNumber(k.cusum_k) + " sigma, h " + MessageNumber(k.cusum_h) + " sigma): " + c.name,
+                 x_label, c.name + ": C+ up, C- down (" + c.unit + ")", false, false, {}, {}};
+  std::vector<double> down;
+  for (double lo : k.cusum_lo) down.push_back(-lo);
+  cusum.series = {SvgSeries{"C+", "#1f3a93", true, false, t, k.cusum_hi, {}, {}},
+                  SvgSeries{"-C-", "#16a085", true, false, t, down, {}, {}},
+                  Line("+/- h", "#c0392b", ends, {h, h}, true), Line("", "#c0392b", ends, {-h, -h}, true)};
   std::string page = "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + XmlEscape(c.name) +
                      "</title></head><body>\n<h1>" + XmlEscape(c.name) + (c.lot.empty() ? "" : ", lot " + XmlEscape(c.lot)) +
-                     "</h1>\n" + shewhart.Render() + "\n" + ewma.Render() + "\n<p>Points outside:</p><ul>\n";
+                     "</h1>\n" + shewhart.Render() + "\n" + ewma.Render() + "\n" + cusum.Render() +
+                     "\n<p>Points outside:</p><ul>\n";
   for (size_t i : k.shewhart_outside)
     page += "<li>Shewhart: " + XmlEscape(c.points[i].serial) + " " + c.points[i].test_date + "</li>\n";
   for (size_t i : k.ewma_outside)
     page += "<li>EWMA: " + XmlEscape(c.points[i].serial) + " " + c.points[i].test_date + "</li>\n";
+  for (size_t i : k.cusum_outside)
+    page += "<li>CUSUM: " + XmlEscape(c.points[i].serial) + " " + c.points[i].test_date + "</li>\n";
   return page + "</ul></body></html>\n";
 }
 

@@ -38,12 +38,15 @@ nlohmann::ordered_json ChartToJson(const ParameterChart& c) {
                            {"sigma_method", "mean moving range / 1.128"},
                            {"shewhart", {{"lcl", k.ShewhartLo()}, {"ucl", k.ShewhartHi()},
                                          {"outside", outside(k.shewhart_outside)}}},
-                           {"ewma", {{"lambda", k.lambda}, {"L", k.L}, {"outside", outside(k.ewma_outside)}}}};
+                           {"ewma", {{"lambda", k.lambda}, {"L", k.L}, {"outside", outside(k.ewma_outside)}}},
+                           {"cusum", {{"k_sigma", k.cusum_k}, {"h_sigma", k.cusum_h}, {"h", k.cusum_h * k.sigma},
+                                      {"outside", outside(k.cusum_outside)}}}};
   j["points"] = nlohmann::ordered_json::array();
   for (size_t i = 0; i < c.points.size(); ++i)
     j["points"].push_back({{"serial", c.points[i].serial}, {"model", c.points[i].model}, {"test_date", c.points[i].test_date},
                            {"value", *c.points[i].parameter.value}, {"ewma", k.ewma[i]},
-                           {"ewma_lcl", k.ewma_lo[i]}, {"ewma_ucl", k.ewma_hi[i]}});
+                           {"ewma_lcl", k.ewma_lo[i]}, {"ewma_ucl", k.ewma_hi[i]},
+                           {"cusum_hi", k.cusum_hi[i]}, {"cusum_lo", k.cusum_lo[i]}});
   return j;
 }
 

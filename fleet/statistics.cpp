@@ -72,6 +72,23 @@ double VariablesAcceptanceProbability(int n, double k, double p) {
   return boost::math::cdf(boost::math::normal(), (zp - k) / std::sqrt(1.0 / n + k * k / (2.0 * n)));
 }
 
+namespace {
+
+// The tabular CUSUM of the chart's center and sigma (ControlChart).
+void AddCusum(const std::vector<double>& x, ControlChart* c) {
+  const double k = c->cusum_k * c->sigma, h = c->cusum_h * c->sigma;
+  double hi = 0, lo = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    hi = std::max(0.0, x[i] - (c->center + k) + hi);
+    lo = std::max(0.0, (c->center - k) - x[i] + lo);
+    c->cusum_hi.push_back(hi);
+    c->cusum_lo.push_back(lo);
+    if (hi > h || lo > h) c->cusum_outside.push_back(i);
+  }
+}
+
+}  // namespace
+
 std::optional<ControlChart> ChartOf(const std::vector<double>& x, double lambda, double L) {
   if (x.size() < 2) return std::nullopt;
   ControlChart c;
@@ -95,6 +112,7 @@ std::optional<ControlChart> ChartOf(const std::vector<double>& x, double lambda,
     if (x[i] < c.ShewhartLo() || x[i] > c.ShewhartHi()) c.shewhart_outside.push_back(i);
     if (z < c.center - half || z > c.center + half) c.ewma_outside.push_back(i);
   }
+  AddCusum(x, &c);
   return c;
 }
 

@@ -48,12 +48,19 @@ double VariablesAcceptanceProbability(int n, double k, double p);
 // the mean moving range over d2 = 1.128. The Shewhart individuals chart's
 // limits are center +/- 3 sigma; the EWMA z_i = lambda x_i + (1 - lambda)
 // z_(i-1), z_0 = center, has the limits center +/- L sigma
-// sqrt(lambda / (2 - lambda) (1 - (1 - lambda)^(2i))). Needs n >= 2.
+// sqrt(lambda / (2 - lambda) (1 - (1 - lambda)^(2i))). The tabular CUSUM
+// (6.3.2.3) C+_i = max(0, x_i - (center + k sigma) + C+_(i-1)), C-_i =
+// max(0, (center - k sigma) - x_i + C-_(i-1)), C_0 = 0, signals past h
+// sigma: k = 0.5, h = 5 (an in-control run length near 465, Shewhart's
+// 370). Needs n >= 2.
 struct ControlChart {
   double center = 0, sigma = 0;
   double lambda = 0.2, L = 3;
+  double cusum_k = 0.5, cusum_h = 5;  // in sigmas
   std::vector<double> ewma, ewma_lo, ewma_hi;
-  std::vector<size_t> shewhart_outside, ewma_outside;  // indices of the points beyond the limits
+  std::vector<double> cusum_hi, cusum_lo;  // C+ and C-, in the parameter's unit
+  // Indices of the points beyond the limits (a CUSUM: where C+ or C- passes h sigma).
+  std::vector<size_t> shewhart_outside, ewma_outside, cusum_outside;
   double ShewhartLo() const { return center - 3 * sigma; }
   double ShewhartHi() const { return center + 3 * sigma; }
 };

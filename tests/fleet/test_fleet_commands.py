@@ -400,11 +400,20 @@ def test_the_control_charts_name_a_shift(lot, tmp_path):
     for p, v in zip(j["points"], values):
         z = 0.2 * v + 0.8 * z
         assert p["ewma"] == pytest.approx(z, rel=1e-12)
+    # The tabular CUSUM, k 0.5 and h 5 sigma, by its recursion.
+    k, h, hi, lo = 0.5 * j["sigma"], 5 * j["sigma"], 0.0, 0.0
+    signals = []
+    for p, v, s in zip(j["points"], values, lot + [late]):
+        hi, lo = max(0.0, v - (j["center"] + k) + hi), max(0.0, (j["center"] - k) - v + lo)
+        assert (p["cusum_hi"], p["cusum_lo"]) == (pytest.approx(hi, abs=1e-9), pytest.approx(lo, abs=1e-9))
+        if hi > h or lo > h:
+            signals.append(s.name[:-5])
+    assert j["cusum"]["h"] == pytest.approx(h) and [p["serial"] for p in j["cusum"]["outside"]] == signals
     page = tmp_path / "chart.html"
     table = run("fleet", "chart", "--db", db, "--parameter", "bias_deg_h", "--out", page).stdout
     assert "outside the Shewhart limits: Z9 2025-04-01" in table
     html = page.read_text()
-    assert html.count("<svg") == 2 and "Shewhart: Z9 2025-04-01" in html
+    assert html.count("<svg") == 3 and "Shewhart: Z9 2025-04-01" in html and "CUSUM (k 0.5 sigma, h 5 sigma)" in html
     r = run("fleet", "chart", "--db", db, "--parameter", "no_such_key", "--out", tmp_path / "x.html", check=False)
     assert r.returncode == 2 and "no_such_key" in r.stderr and not (tmp_path / "x.html").exists()
 

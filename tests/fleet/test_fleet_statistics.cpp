@@ -1,4 +1,5 @@
 // The fleet's statistics against closed forms and hand-computed cases.
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -127,6 +128,34 @@ TEST(FleetStatistics, ControlChartsByHand) {
   ASSERT_EQ(j->shewhart_outside.size(), 1u);
   EXPECT_EQ(j->shewhart_outside[0], 5u);
   EXPECT_FALSE(ChartOf({1}));
+}
+
+TEST(FleetStatistics, CusumByHand) {
+  // 1 2 3 2 1: center 1.8, sigma 1 / 1.128, k = sigma / 2: C+ rises only at
+  // the 3 (3 - 1.8 - k), C- at the 1s (1.8 - k - 1); nothing near h = 5 sigma.
+  const auto c = ChartOf({1, 2, 3, 2, 1});
+  ASSERT_TRUE(c);
+  const double k = 0.5 / 1.128;
+  EXPECT_DOUBLE_EQ(c->cusum_hi[1], 0.0);
+  EXPECT_NEAR(c->cusum_hi[2], 3 - 1.8 - k, 1e-12);
+  EXPECT_NEAR(c->cusum_hi[3], (3 - 1.8 - k) + (2 - 1.8 - k), 1e-12);
+  EXPECT_NEAR(c->cusum_lo[0], 1.8 - k - 1, 1e-12);
+  EXPECT_DOUBLE_EQ(c->cusum_lo[1], 0.0);
+  EXPECT_TRUE(c->cusum_outside.empty());
+  // A shift of 0.5 in a process that moves by 0.1: within the Shewhart
+  // limits (center 0.3, sigma 1.4 / 11 / 1.128 = 0.1128), yet CUSUM
+  // accumulates it: C- passes h = 0.564 at the third point (0.2436 x 2 +
+  // 0.1436), C+ at the tenth (0.1436 + 0.2436 + 0.1436 + 0.2436).
+  const auto s = ChartOf({0, 0.1, 0, 0.1, 0, 0.1, 0.5, 0.6, 0.5, 0.6, 0.5, 0.6});
+  ASSERT_TRUE(s);
+  EXPECT_NEAR(s->sigma, 1.4 / 11 / 1.128, 1e-12);
+  EXPECT_TRUE(s->shewhart_outside.empty());
+  ASSERT_FALSE(s->cusum_outside.empty());
+  EXPECT_EQ(s->cusum_outside.front(), 2u);
+  EXPECT_NEAR(s->cusum_lo[2], 3 * (0.3 - 0.5 * s->sigma) - 0.1, 1e-12);
+  EXPECT_EQ(std::count(s->cusum_outside.begin(), s->cusum_outside.end(), 8u), 0);
+  EXPECT_EQ(std::count(s->cusum_outside.begin(), s->cusum_outside.end(), 9u), 1);
+  EXPECT_NEAR(s->cusum_hi[9], 2 * (0.5 - 0.3 - 0.5 * s->sigma) + 2 * (0.6 - 0.3 - 0.5 * s->sigma), 1e-12);
 }
 
 TEST(FleetStatistics, IsoDates) {
