@@ -19,8 +19,12 @@ void RefuseEmptyValues(const po::variables_map& vm, const std::vector<std::strin
 // "--aql 0: must be a percentage in (0, 50)", as an Error (exit 2).
 [[noreturn]] void BadOptionValue(const std::string& option, const std::string& value, const std::string& must);
 
-// Both control charts of a parameter in one HTML page (inline SVG).
+// The control charts of a parameter (inline SVG): a section, and a page of it.
+std::string ChartSection(const fleet::ParameterChart& chart);
 std::string ChartPage(const fleet::ParameterChart& chart);
+// The lot's page: its verdict and rule, the table of `fleet lot`, the units'
+// reasons, and each judged parameter's charts over the lot.
+std::string LotPage(const fleet::LotReport& report, const fleet::Registry& registry);
 
 int RunFleetAdd(int argc, char** argv);
 int RunFleetAddFailure(int argc, char** argv);

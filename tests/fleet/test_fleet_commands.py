@@ -112,6 +112,29 @@ def test_a_tight_limit_names_the_units_outside_and_fails_the_lot(lot, tmp_path):
         assert c.execute("SELECT count(*), sum(verdict = 'FAIL') FROM acceptance").fetchone() == (8, len(outside))
 
 
+def test_the_lot_report_page_has_the_verdict_table_and_charts_or_is_refused_before_recording(lot, tmp_path):
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, "--lot", "A", *lot)
+    limits = limits_file(tmp_path, 6.5)
+    # No folder for the page: refused before any result is recorded.
+    r = run("fleet", "lot", "--db", db, "--lot", "A", "--limits", limits, "--report", tmp_path / "no" / "lot.html",
+            check=False)
+    refused(r, "lot.html")
+    with sqlite3.connect(db) as c:
+        assert c.execute("SELECT count(*) FROM acceptance").fetchone() == (0,)
+    page = tmp_path / "lot.html"
+    r = run("fleet", "lot", "--db", db, "--lot", "A", "--limits", limits, "--report", page, "--format", "json",
+            check=False)
+    assert r.returncode == 1, r.stderr
+    j, html = json.loads(r.stdout), page.read_text()
+    assert "<h1>Lot A: FAIL</h1>" in html and "Rule: " + j["rule"] in __import__("html").unescape(html)
+    bias = next(p for p in j["parameters"] if p["name"] == "bias_deg_h")
+    row = html[html.index("<code>bias_deg_h</code>"):].split("</tr>")[0]
+    assert "<td>" + ", ".join(bias["outside"]) + "</td>" in row and ">%d<" % bias["n"] in row
+    # Both judged parameters, each with its three charts.
+    assert html.count("<svg") == 3 * len(j["parameters"]) == 6 and "CUSUM" in html
+
+
 def test_an_outlier_is_named(lot, tmp_path):
     out = simulate_unit(tmp_path, "OUT1", 40.0, 2000, 7, "2025-03-20")
     db = "sqlite:%s" % (tmp_path / "f.db")
