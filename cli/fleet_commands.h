@@ -25,6 +25,8 @@ std::string ChartPage(const fleet::ParameterChart& chart);
 // The lot's page: its verdict and rule, the table of `fleet lot`, the units'
 // reasons, and each judged parameter's charts over the lot.
 std::string LotPage(const fleet::LotReport& report, const fleet::Registry& registry);
+// The lot's table on stdout, as `fleet lot` prints it.
+void PrintLotTable(const fleet::LotReport& report);
 
 int RunFleetAdd(int argc, char** argv);
 int RunFleetAddFailure(int argc, char** argv);

@@ -1,6 +1,8 @@
-// The page of `gyrocal fleet chart --out`: a parameter's Shewhart, EWMA and
-// CUSUM charts (report/svg_plot.h) over years since its first test date, and the
-// points outside their limits.
+// What the fleet commands show: a parameter's Shewhart, EWMA and CUSUM charts
+// (report/svg_plot.h) over years since its first test date with the points
+// outside their limits (`fleet chart --out`), and a lot's table and page
+// (`fleet lot`, `--report`).
+#include <cstdio>
 #include <optional>
 #include <string>
 #include <vector>
@@ -118,6 +120,48 @@ std::string LotPage(const fleet::LotReport& r, const fleet::Registry& registry) 
   if (!none.empty()) h += "<p>No chart:</p><ul>\n" + none + "</ul>\n";
   return h + "</body></html>\n";
 }
+
+namespace {
+
+std::string Num(const std::optional<double>& x) {
+  if (!x) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", *x);
+  return b;
+}
+
+std::string Serials(const std::vector<std::string>& s) {
+  std::string out;
+  for (const auto& x : s) out += (out.empty() ? "" : ",") + x;
+  return out.empty() ? "-" : out;
+}
+
+}  // namespace
+
+void PrintLotTable(const fleet::LotReport& r) {
+  std::printf("lot %s: %d units\n", r.lot.c_str(), r.n);
+  std::printf("%-24s %-4s %-12s %-10s %-6s %-6s %-17s %-12s %-12s %s\n", "parameter", "n", "mean", "sd", "Cp", "Cpk",
+              "Cpk 95% (Bissell)", "outside", "inconclusive", "outliers");
+  for (const fleet::LotParameter& p : r.parameters) {
+    const fleet::Capability& c = p.capability;
+    const std::string ci = c.cpk_ci95 ? "[" + Num((*c.cpk_ci95)[0]) + ", " + Num((*c.cpk_ci95)[1]) + "]" : "-";
+    std::printf("%-24s %-4d %-12s %-10s %-6s %-6s %-17s %-12s %-12s %s\n", p.name.c_str(), c.n,
+                Num(c.n ? std::optional<double>(c.mean) : std::nullopt).c_str(),
+                Num(c.n > 1 ? std::optional<double>(c.sd) : std::nullopt).c_str(), Num(c.cp).c_str(),
+                Num(c.cpk).c_str(), ci.c_str(), Serials(p.outside).c_str(),
+                Serials(p.inconclusive).c_str(), Serials(p.outliers).c_str());
+    if (r.options.rule == fleet::LotRule::kVariables && !p.plan_reason.empty())
+      std::printf("  variables plan: k %s: %s (%s)\n", Num(p.plan_k).c_str(), VerdictName(p.plan_verdict),
+                  p.plan_reason.c_str());
+    else if (r.options.rule == fleet::LotRule::kVariables)
+      std::printf("  variables plan: k %s, Q_U %s, Q_L %s: %s\n", Num(p.plan_k).c_str(), Num(p.q_upper).c_str(),
+                  Num(p.q_lower).c_str(), VerdictName(p.plan_verdict));
+  }
+  for (const fleet::LotUnit& u : r.units)
+    if (!u.reason.empty()) std::printf("unit %s: %s: %s\n", u.serial.c_str(), VerdictName(u.verdict), u.reason.c_str());
+  std::printf("rule: %s\nlot verdict: %s\n", r.rule.c_str(), VerdictName(r.verdict));
+}
+
 
 std::string ChartPage(const fleet::ParameterChart& c) {
   return PageHead(c.name) + ChartSection(c) + "</body></html>\n";
