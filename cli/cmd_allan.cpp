@@ -1,6 +1,6 @@
 // gyrocal allan --data D --out A.csv [--taus octave|decade|all|t1,t2,...] [--station ID]
 //               [--spec-out S.yaml] [--plot A.svg] [--S0-arcsec-per-pulse X] [--threads N]
-//               [--clip-outliers K] [--tau-min S]
+//               [--clip-outliers K] [--tau-min S] [--gyro x|y|z]
 // Reads the series, runs the one Allan analysis (estimators/allan_analysis.h)
 // and prints and writes what it found.
 #include <cstdio>
@@ -20,12 +20,13 @@ namespace gyrocal::cli {
 
 int RunAllan(int argc, char** argv) {
   po::options_description desc("options");
-  std::string data_path, out_path, taus = "octave", spec_out, plot_path, station;
+  std::string data_path, out_path, taus = "octave", spec_out, plot_path, station, gyro;
   desc.add_options()
       ("data", po::value(&data_path)->required(), "data CSV (one station, or choose one with --station)")
       ("out", po::value(&out_path)->required(), "Allan deviation table (CSV)")
       ("taus", po::value(&taus)->default_value("octave"), "octave, decade, all, or t1,t2,... in seconds")
       ("station", po::value(&station), "analyse this station of a campaign file")
+      ("gyro", po::value(&gyro), "x, y or z: this gyro of a triad's log (its rate_x_deg_s, ... column)")
       ("spec-out", po::value(&spec_out), "write the noise section to this spec (merged when it exists)")
       ("plot", po::value(&plot_path), "draw the Allan deviation to this SVG (needs gnuplot)")
       ("S0-arcsec-per-pulse", po::value<double>(), "pulse size for pulses data")
@@ -44,16 +45,18 @@ int RunAllan(int argc, char** argv) {
   if (vm.count("tau-min")) options.fit.tau_min_s = vm["tau-min"].as<double>();
   std::string why;
   if (!options.IsValid(&why)) throw Error(why);
+  if (vm.count("gyro") && gyro != "x" && gyro != "y" && gyro != "z")
+    throw Error("--gyro " + QuotedField(gyro) + ": must be x, y or z (a triad's gyro); nothing written");
   std::optional<Spec> merge_into;
   if (!spec_out.empty() && std::filesystem::is_regular_file(spec_out)) merge_into = ReadSpec(spec_out);  // not a device
   std::optional<double> S0;
   if (vm.count("S0-arcsec-per-pulse")) S0 = vm["S0-arcsec-per-pulse"].as<double>();
-  const std::string where = data_path + (station.empty() ? "" : " station " + station);
+  const std::string where = data_path + (gyro.empty() ? "" : " gyro " + gyro) + (station.empty() ? "" : " station " + station);
 
   std::optional<double> time_per_s;
   if (vm.count("time-unit")) time_per_s = ParseTimeUnit(vm["time-unit"].as<std::string>());
   RateSeries series = ReadRateSeries(data_path, station.empty() ? std::nullopt : std::optional<std::string>(station),
-                                     S0, kRatePieceBytes, time_per_s);
+                                     S0, kRatePieceBytes, time_per_s, gyro);
   options.unit = series.unit;
   options.rate_to_deg_h = series.to_deg_h;
   options.source = data_path;
@@ -69,7 +72,7 @@ int RunAllan(int argc, char** argv) {
       spec_out.empty() ? "" : SpecToText(NoiseSpec(a, merge_into, "gyrocal allan " + where), SpecFormat::kYaml);
   WriteFileAtomic(out_path, AllanTableText(a.adev, series.unit));
   if (!spec_out.empty()) WriteFileAtomic(spec_out, spec_text);
-  const std::string title = "Allan deviation: " + data_path + (station.empty() ? "" : " / " + station);
+  const std::string title = "Allan deviation: " + where;
   // A plot asked for and not drawn fails the run: its outputs come together or not at all.
   if (!plot_path.empty() && !PlotAllan(a.adev, series.to_deg_h, a.fit, title, plot_path, &why))
     throw Error(plot_path, 0, why + "; nothing written");

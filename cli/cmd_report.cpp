@@ -1,7 +1,10 @@
-// gyrocal report --spec S [--allan A.csv] --out sheet.html
+// gyrocal report --spec S [--allan A.csv (a triad: three, x y z)] --out sheet.html
 #include <cstdio>
 #include <optional>
+#include <string>
+#include <vector>
 
+#include "calib/error.h"
 #include "io/allan_table.h"
 #include "io/atomic_file.h"
 #include "io/spec_io.h"
@@ -13,18 +16,25 @@ namespace gyrocal::cli {
 
 int RunReport(int argc, char** argv) {
   po::options_description desc("options");
-  std::string spec_path, allan_path, out_path;
+  std::string spec_path, out_path;
+  std::vector<std::string> allan_paths;
   desc.add_options()
       ("spec", po::value(&spec_path)->required(), "spec (fitted, or nominal)")
-      ("allan", po::value(&allan_path), "Allan deviation table from gyrocal allan")
+      ("allan", po::value(&allan_paths)->composing(),
+       "Allan deviation table from gyrocal allan; a triad's: three, gyro x, y, z in that order (allan --gyro)")
       ("out", po::value(&out_path)->required(), "spec sheet (HTML)");
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal report --spec S [--allan A.csv] --out sheet.html", desc, &vm)) return 0;
-  std::optional<AllanTable> table;
-  if (!allan_path.empty()) table = ReadAllanTable(allan_path);
-  WriteFileAtomic(out_path, IsTriadSpecFile(spec_path)
-                                ? TriadSheetHtml(ReadTriadSpec(spec_path), spec_path)
-                                : SpecSheetHtml(ReadSpec(spec_path), spec_path, table ? &*table : nullptr));
+  const bool triad = IsTriadSpecFile(spec_path);
+  const size_t want = triad ? 3 : 1;
+  if (!allan_paths.empty() && allan_paths.size() != want)
+    throw Error("--allan: " + std::to_string(allan_paths.size()) + " tables for " +
+                (triad ? "a triad's spec: give three, gyro x, y, z in that order" : "one gyro's spec: give one") +
+                "; nothing written");
+  std::vector<AllanTable> tables;
+  for (const std::string& p : allan_paths) tables.push_back(ReadAllanTable(p));
+  WriteFileAtomic(out_path, triad ? TriadSheetHtml(ReadTriadSpec(spec_path), spec_path, tables)
+                                  : SpecSheetHtml(ReadSpec(spec_path), spec_path, tables.empty() ? nullptr : &tables[0]));
   SayWritten("gyrocal: wrote %s\n", out_path.c_str());
   return 0;
 }

@@ -383,8 +383,8 @@ void CheckNotMilliseconds(const std::string& path, const Run& run, double tau0_s
 
 RateSeries ReadRateSeries(const std::string& path, const std::optional<std::string>& station,
                           std::optional<double> S0_arcsec_per_pulse, int64_t piece_bytes,
-                          std::optional<double> time_per_s) {
-  DataBatchReader whole(path);
+                          std::optional<double> time_per_s, const std::string& axis) {
+  DataBatchReader whole(path, {}, axis);
   const DataColumns& cols = whole.columns();
   if (station && cols.station < 0) throw Error(path, 0, "--station given, but the file has no 'station' column");
   if (cols.output_kind == OutputKind::kPulses && !S0_arcsec_per_pulse)

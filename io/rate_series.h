@@ -36,7 +36,7 @@ class RateSeries {
 
  private:
   friend RateSeries ReadRateSeries(const std::string&, const std::optional<std::string>&, std::optional<double>,
-                                   int64_t, std::optional<double>);
+                                   int64_t, std::optional<double>, const std::string&);
   // size_ samples from storage_[begin_], and room for one more after them
   // (the phase's last point).
   Samples storage_;
@@ -60,9 +60,12 @@ class RateSeries {
 // user says it (1: seconds, as the header says; 1000: it holds
 // milliseconds). Not said, whole-number times rising by a whole 2 to 1000 a
 // sample are refused as likely milliseconds (no plan gives the rate here).
+//
+// axis ("x", "y", "z"): one gyro of a triad's log, its rate_x_deg_s (or
+// dtheta_x_deg, pulses_x, ...) column; "" the single gyro's.
 inline constexpr int64_t kRatePieceBytes = int64_t{16} << 20;
 RateSeries ReadRateSeries(const std::string& path, const std::optional<std::string>& station,
                           std::optional<double> S0_arcsec_per_pulse, int64_t piece_bytes = kRatePieceBytes,
-                          std::optional<double> time_per_s = std::nullopt);
+                          std::optional<double> time_per_s = std::nullopt, const std::string& axis = "");
 
 }  // namespace gyrocal

@@ -453,7 +453,7 @@ std::string TriadTermsHtml(const TriadSpec& t) {
   return h + "</table>\n";
 }
 
-std::string TriadAxisHtml(const TriadSpec& t, int i) {
+std::string TriadAxisHtml(const TriadSpec& t, int i, const AllanTable* table) {
   const Spec& s = t.axes[i];
   const auto key = [i](int k) { return TriadKey(i, k); };
   std::string h = std::string("<h2>Gyro ") + kTriadAxisNames[i] + " (input axis " + kUnitAxisNames[i] + ")</h2>\n";
@@ -478,7 +478,7 @@ std::string TriadAxisHtml(const TriadSpec& t, int i) {
   h += Ieee952Rows(s) + "<p>A limit on <code>" + g + ".eps_K_ppm</code> judges eps_K (about the input axis IA); " +
        "one on <code>" + g + ".scale_factor_error_ppm</code> judges the IEEE 952 figure above (about the nominal " +
        "axis, cos loss included).</p>\n";
-  return h + "<div class=\"plot\">" + AllanPlot(s, nullptr) + "</div>\n";
+  return h + "<div class=\"plot\">" + AllanPlot(s, table) + "</div>\n";
 }
 
 // What each sign means, so that a reader compensating by hand cannot turn one.
@@ -496,7 +496,7 @@ std::string TriadSignsHtml() {
 
 }  // namespace
 
-std::string TriadSheetHtml(const TriadSpec& t, const std::string& spec_path) {
+std::string TriadSheetHtml(const TriadSpec& t, const std::string& spec_path, const std::vector<AllanTable>& tables) {
   const std::string name = GyroName(t.gyro_model, t.gyro_serial);
   std::string h = HtmlHead("Spec sheet: " + name);
   h += "<h1>Gyro triad specification: " + XmlEscape(name) + "</h1>\n";
@@ -505,7 +505,8 @@ std::string TriadSheetHtml(const TriadSpec& t, const std::string& spec_path) {
        "the g-terms of IEEE 1431; T_ref = " + FormatDouble(t.T_ref_C) +
        " degC. 1-sigma uncertainties, every value rounded to its sigma.</p>\n";
   h += TriadTermsHtml(t) + TriadSignsHtml();
-  for (int i = 0; i < kTriadAxes; ++i) h += TriadAxisHtml(t, i);
+  for (int i = 0; i < kTriadAxes; ++i)
+    h += TriadAxisHtml(t, i, tables.size() == static_cast<size_t>(kTriadAxes) ? &tables[i] : nullptr);
   h += "<h2>Provenance</h2>\n" + ProvenanceList(t.axes[0]) + "</body></html>\n";
   return h;
 }

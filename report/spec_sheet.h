@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "calib/spec.h"
 #include "io/allan_table.h"
@@ -14,8 +15,10 @@ std::string SpecSheetHtml(const Spec& spec, const std::string& spec_path, const 
 
 // A triad's sheet: the inter-axis angles and the matrix, then each gyro's
 // parameters (in the triad's names), g-sensitivity with its bounds, noise
-// and Allan plot.
+// and Allan plot. tables: none, or one per gyro (x, y, z), each drawn with
+// its gyro's noise lines.
 struct TriadSpec;
-std::string TriadSheetHtml(const TriadSpec& spec, const std::string& spec_path);
+std::string TriadSheetHtml(const TriadSpec& spec, const std::string& spec_path,
+                           const std::vector<AllanTable>& tables = {});
 
 }  // namespace gyrocal

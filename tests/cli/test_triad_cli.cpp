@@ -7,6 +7,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <vector>
+#include <sstream>
 #include <regex>
 #include <tuple>
 
@@ -182,6 +184,60 @@ TEST(TriadCli, SimulatedMemsImuFitsBackToItsTruthWithinTheSigmas) {
   EXPECT_NE(sheet.find("<code>y.scale_factor_error_ppm</code> judges the IEEE 952 figure"), std::string::npos);
   EXPECT_NE(sheet.find("a positive bias makes the output larger than the input, a positive eps_K makes it smaller"),
             std::string::npos);
+  // Each gyro's measured Allan deviation: allan --gyro reads its column (the
+  // same table as that column alone in a one-gyro file), and the sheet draws
+  // the three tables, given in gyro order.
+  {
+    std::ifstream in(dir.File("d.csv"));
+    std::ofstream alone(dir.File("y_only.csv"));
+    std::string line;
+    std::vector<std::string> head;
+    int t = -1, y = -1, st = -1;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::vector<std::string> f;
+      std::stringstream ss(line);
+      for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+      if (head.empty()) {
+        head = f;
+        for (int i = 0; i < static_cast<int>(f.size()); ++i) {
+          if (f[i] == "time_s") t = i;
+          if (f[i] == "rate_y_rad_s") y = i;
+          if (f[i] == "station") st = i;
+        }
+        ASSERT_TRUE(t >= 0 && y >= 0 && st >= 0) << line;
+        alone << "time_s,station,rate_rad_s\n";
+        continue;
+      }
+      alone << f[t] << "," << f[st] << "," << f[y] << "\n";
+    }
+  }
+  for (const char* g : {"x", "y", "z"}) {
+    r = Gyrocal(std::string("allan --data ") + dir.File("d.csv") + " --station allan --gyro " + g + " --out " +
+                    dir.File(std::string("a") + g + ".csv"),
+                dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  r = Gyrocal("allan --data " + dir.File("y_only.csv") + " --station allan --out " + dir.File("a_alone.csv"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(testing::ReadText(dir.File("ay.csv")), testing::ReadText(dir.File("a_alone.csv")));
+  EXPECT_NE(testing::ReadText(dir.File("ax.csv")), testing::ReadText(dir.File("ay.csv")));
+  r = Gyrocal("allan --data " + dir.File("d.csv") + " --station allan --gyro w --out " + dir.File("aw.csv"), dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--gyro 'w': must be x, y or z"), std::string::npos) << r.err;
+  const std::string tables = " --allan " + dir.File("ax.csv") + " --allan " + dir.File("ay.csv");
+  r = Gyrocal("report --spec " + dir.File("s.yaml") + tables + " --out " + dir.File("two.html"), dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("--allan: 2 tables for a triad's spec: give three"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("two.html")));
+  r = Gyrocal("report --spec " + dir.File("s.yaml") + tables + " --allan " + dir.File("az.csv") + " --out " +
+                  dir.File("three.html"),
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string drawn = testing::ReadText(dir.File("three.html"));
+  size_t series = 0;
+  for (size_t at = 0; (at = drawn.find("ADEV, 68% bounds", at)) != std::string::npos; ++at) ++series;
+  EXPECT_EQ(series, 3u);
   // Kalibr and MATLAB read what the triad's export writes (Kalibr's
   // accelerometer fields supplied: a gyro triad's spec does not hold them).
   r = Gyrocal("export --spec " + dir.File("s.yaml") + " --to kalibr --update-rate-hz 50 --accelerometer-noise 2e-3,3e-4 "
