@@ -481,6 +481,38 @@ std::string TriadAxisHtml(const TriadSpec& t, int i, const AllanTable* table) {
   return h + "<div class=\"plot\">" + AllanPlot(s, table) + "</div>\n";
 }
 
+// An IMU's accelerometer triad (the spec's accelerometer section): each
+// axis's parameters as the file names them, with their units.
+std::string AccelerometerHtml(const std::string& section_json) {
+  const nlohmann::json acc = nlohmann::json::parse(section_json);
+  if (!acc.contains("axes") || !acc["axes"].is_object()) return "";
+  std::string h = "<h2>The accelerometer triad</h2>\n<p>Each accelerometer's parameters as the spec's "
+                  "<code>accelerometer</code> section holds them: scale factor in counts per m/s^2 and its error "
+                  "against the nominal, bias in counts and in m/s^2, input-axis angles, white-noise density. "
+                  "<code>bias_m_s2</code> is output-referred, b_raw / k0 (Kalibr's b); the input-referred b_raw / k "
+                  "differs from it by the scale-factor error.</p>\n" + std::string(kTableHead);
+  const auto unit_of = [](const std::string& key, const nlohmann::json& e) -> std::string {
+    if (e.contains("unit") && e["unit"].is_string()) return e["unit"].get<std::string>();
+    for (const auto& [suffix, unit] : {std::pair<const char*, const char*>{"_m_s2_rt_hz", "m/s^2/sqrt(Hz)"},
+                                       {"_m_s2", "m/s^2"}, {"_ppm", "ppm"}, {"_mrad", "mrad"}})
+      if (key.size() > std::strlen(suffix) && key.compare(key.size() - std::strlen(suffix), std::string::npos, suffix) == 0)
+        return unit;
+    return "";
+  };
+  for (const auto& [axis, body] : acc["axes"].items()) {
+    if (!body.contains("parameters") || !body["parameters"].is_object()) continue;
+    for (const auto& [key, e] : body["parameters"].items()) {
+      if (!e.is_object() || !e.contains("value") || !e["value"].is_number()) continue;
+      Estimate est;
+      est.value = e["value"].get<double>();
+      if (e.contains("sigma") && e["sigma"].is_number()) est.sigma = e["sigma"].get<double>();
+      const std::string name = axis + "." + key;
+      h += Row(XmlEscape("accelerometer " + name), est, XmlEscape(unit_of(key, e)).c_str(), XmlEscape(name).c_str());
+    }
+  }
+  return h + "</table>\n";
+}
+
 // What each sign means, so that a reader compensating by hand cannot turn one.
 std::string TriadSignsHtml() {
   return "<h2>Sign conventions</h2>\n<ul>\n"
@@ -507,6 +539,8 @@ std::string TriadSheetHtml(const TriadSpec& t, const std::string& spec_path, con
   h += TriadTermsHtml(t) + TriadSignsHtml();
   for (int i = 0; i < kTriadAxes; ++i)
     h += TriadAxisHtml(t, i, tables.size() == static_cast<size_t>(kTriadAxes) ? &tables[i] : nullptr);
+  for (const auto& [key, text] : t.extra)
+    if (key == "accelerometer") h += AccelerometerHtml(text);
   h += "<h2>Provenance</h2>\n" + ProvenanceList(t.axes[0]) + "</body></html>\n";
   return h;
 }

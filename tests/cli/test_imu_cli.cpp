@@ -109,6 +109,16 @@ TEST(ImuCli, FitsAHandSessionInRawCountsAndCompensatesIt) {
   EXPECT_EQ(M[1][2].as<double>(), 0.0);
   EXPECT_NEAR(M[1][0].as<double>() / M[1][1].as<double>(), 2e-3, 2e-4);  // y.ia_X
   EXPECT_NEAR(kalibr["accelerometer_noise_density"].as<double>(), 8.0 / kAccCounts * 0.1, 1e-4);
+  // The sheet shows the accelerometer triad, each row as the spec holds it.
+  const auto sheet = Gyrocal("report --spec " + dir.File("imu.yaml") + " --out " + dir.File("imu.html"), dir);
+  ASSERT_EQ(sheet.code, 0) << sheet.err;
+  const std::string html = testing::ReadText(dir.File("imu.html"));
+  ASSERT_NE(html.find("<h2>The accelerometer triad</h2>"), std::string::npos);
+  const std::string row = html.substr(html.find("<td>accelerometer y.ia_X_mrad</td>"), 200);
+  const YAML::Node ia = acc["y"]["parameters"]["ia_X_mrad"];
+  EXPECT_NE(row.find("<td>mrad</td>"), std::string::npos) << row;
+  EXPECT_NE(row.find(std::to_string(ia["value"].as<double>()).substr(0, 3)), std::string::npos) << row;
+  EXPECT_NE(html.find("<code>z.bias_m_s2</code>"), std::string::npos);
 }
 
 // A unit that logs unsigned 16-bit counts, as many do (zero near 32768),
