@@ -3,27 +3,35 @@
 # itself and the layers below it,
 #   calib <- io <- estimators <- report <- cli, python
 # and fleet (the registry) over io and estimators, under cli; with estimators resting on calib alone (a fit in memory needs no file
-# format). Reads the #include "folder/..." lines of every source.
+# format). Reads the #include "folder/..." lines of every source (one awk
+# pass: a process per line was minutes on a loaded machine).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-declare -A allowed=(
-  [calib]="calib"
-  [io]="calib io"
-  [estimators]="calib estimators gyrocal"
-  [report]="calib io estimators report gyrocal"
-  [fleet]="calib io estimators fleet gyrocal"
-  [cli]="calib io estimators report fleet cli gyrocal"
-  [python]="calib io estimators report"
-)
-bad=0
-for folder in "${!allowed[@]}"; do
-  while IFS=: read -r file line text; do
-    dep=$(sed -E 's/.*#include "([a-z_]+)\/.*/\1/' <<<"$text")
-    if ! grep -qw "$dep" <<<"${allowed[$folder]}"; then
-      echo "$file:$line: $folder includes $dep/ (allowed: ${allowed[$folder]})"
-      bad=1
-    fi
-  done < <(grep -Hn '^#include "[a-z_]*/' "$folder"/*.h "$folder"/*.cpp 2>/dev/null || true)
+allowed='
+calib=calib
+io=calib io
+estimators=calib estimators gyrocal
+report=calib io estimators report gyrocal
+fleet=calib io estimators fleet gyrocal
+cli=calib io estimators report fleet cli gyrocal
+python=calib io estimators report
+'
+files=()
+for folder in calib io estimators report fleet cli python; do
+  for f in "$folder"/*.h "$folder"/*.cpp; do [ -e "$f" ] && files+=("$f"); done
 done
-[ "$bad" = 0 ] && echo "layers: no upward includes"
-exit "$bad"
+awk -v allowed="$allowed" '
+  BEGIN {
+    n = split(allowed, lines, "\n")
+    for (i = 1; i <= n; i++) if (split(lines[i], kv, "=") == 2) ok[kv[1]] = " " kv[2] " "
+  }
+  /^#include "[a-z_]+\// {
+    folder = FILENAME; sub(/\/.*/, "", folder)
+    dep = $0; sub(/^#include "/, "", dep); sub(/\/.*/, "", dep)
+    if (index(ok[folder], " " dep " ") == 0) {
+      printf "%s:%d: %s includes %s/ (allowed:%s)\n", FILENAME, FNR, folder, dep, ok[folder]
+      bad = 1
+    }
+  }
+  END { if (!bad) print "layers: no upward includes"; exit bad }
+' "${files[@]}"
