@@ -130,8 +130,10 @@ bool AllanAnalysisOptions::IsValid(std::string* why) const {
       *why = "--taus: " + MessageNumber(t) + " is not a positive number of seconds in " + RangeText(taus_s);
       return false;
     }
-  if (threads < 1) {
-    *why = "--threads: " + std::to_string(threads) + " is not a number of threads (1 or more)";
+  // A thread each: a billion would exhaust the machine before the first tau.
+  if (threads < 1 || threads > kMaxAllanThreads) {
+    *why = "--threads: " + std::to_string(threads) + " is not a number of threads (1 to " +
+           std::to_string(kMaxAllanThreads) + ")";
     return false;
   }
   return true;

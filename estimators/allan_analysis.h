@@ -23,12 +23,15 @@
 
 namespace gyrocal {
 
+// More threads than this are refused (AllanAnalysisOptions::IsValid).
+inline constexpr int kMaxAllanThreads = 256;
+
 struct AllanAnalysisOptions {
   TauSpacing spacing = TauSpacing::kOctave;
   std::vector<double> tau_list_s;           // for kList
   std::optional<double> clip_outliers_k;    // clip beyond K robust sigmas; none: warn at 10
   NoiseFitOptions fit;
-  int threads = 2;
+  int threads = 2;  // 1 to kMaxAllanThreads
   std::string unit = "deg_h";               // of the series, for messages
   double rate_to_deg_h = 1.0;               // from the series' unit
   std::string source;                       // what the series is, for messages (a file, a station)

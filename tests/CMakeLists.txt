@@ -117,11 +117,21 @@ add_test(NAME Layers.NoUpwardIncludes COMMAND ${PROJECT_SOURCE_DIR}/tests/check_
 # Each subcommand file stays short: options, a library call, printing.
 add_test(NAME Layers.SubcommandsStayShort COMMAND ${PROJECT_SOURCE_DIR}/tests/check_cli_size.sh)
 # The Python bindings against the program (python/), where they are built.
+# A test per file (Python.Bindings is test_bindings.py), so that ctest runs
+# them side by side.
 if(GYROCAL_PYTHON_BUILT)
-  add_test(NAME Python.Bindings COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
-           ${PROJECT_SOURCE_DIR}/tests/python)
-  set_tests_properties(Python.Bindings PROPERTIES TIMEOUT 300 ENVIRONMENT
-    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GYROCAL_BINARY=$<TARGET_FILE:gyrocal>;GYROCAL_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+  file(GLOB python_tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/python/test_*.py)
+  foreach(py ${python_tests})
+    get_filename_component(stem ${py} NAME_WE)
+    string(REGEX REPLACE "^test_" "" stem ${stem})
+    set(name Python.${stem})
+    if(stem STREQUAL "bindings")
+      set(name Python.Bindings)
+    endif()
+    add_test(NAME ${name} COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${py})
+    set_tests_properties(${name} PROPERTIES TIMEOUT 300 ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GYROCAL_BINARY=$<TARGET_FILE:gyrocal>;GYROCAL_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+  endforeach()
 endif()
 # Every relative link of the README and docs/ reaches a file.
 add_test(NAME Docs.EveryLinkReachesAFile COMMAND ${PROJECT_SOURCE_DIR}/tests/check_doc_links.sh)

@@ -225,6 +225,9 @@ case("plan-design-no-noise-limit", "limits without a noise term crashed plan des
 case("allan-tau-below-tau0", "a listed tau below the sample interval was silently taken as tau0 (a row twice)",
      "allan --data $SRC/data/campaign/table1_campaign.csv --station drift --taus 0.001,0.01,1 --out a.csv",
      stderr=["0.001 s is shorter than the data's sample interval (tau0 = 0.05 s)"])
+case("allan-threads-1e9", "allan --threads 1000000000 started a thread each until the machine killed it (SIGKILL)",
+     "allan --data $SRC/data/campaign/table1_campaign.csv --station drift --threads 1000000000 --out a.csv",
+     stderr=["--threads: 1000000000 is not a number of threads (1 to 256)"])
 case("kalibr-update-rate-1e300", "--update-rate-hz 1e300 was written into Kalibr's imu.yaml",
      "export --spec s.yaml --to kalibr --update-rate-hz 1e300 --out k.yaml",
      files={"s.yaml": shipped("data/specs/table1_fog.yaml")}, stderr=["above 1 MHz"])
