@@ -190,6 +190,8 @@ std::vector<Bin> PredictedBins(const Plan& plan, const ObservationOptions& optio
   BinAccumulator acc(plan, options);
   for (size_t si = 0; si < plan.stations.size(); ++si) {
     const Station& st = plan.stations[si];
+    // A station's own log (data:) gives the noise terms only, as in a fit.
+    if (st.HasOwnLog()) continue;
     for (int64_t j = 0; j < st.num_samples; ++j) {
       const double t = plan.SampleTime_s(st.first_sample + j);
       acc.Add(static_cast<int>(si), t, 0.0, StationTemp_C(st, j / plan.sample_rate_hz));

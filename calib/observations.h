@@ -62,6 +62,10 @@ struct ObservationOptions {
   // Whether the reading shows its progress (a terminal's line, the progress
   // hook); off for the passes a triad reads beside its first gyro's.
   bool report_progress = true;
+  // The id of the station whose own log (the plan's `data:`) is read, the
+  // others then absent; empty: the main log, which holds every station but
+  // those with their own log.
+  std::string own_log_station;
   bool IsValid(std::string* why) const;
 };
 
@@ -74,6 +78,10 @@ struct AllanSamples {
   // Where a contiguous run starts after a gap or an excluded span (indices
   // into rate_deg_h; the first run's 0 is implied).
   std::vector<int64_t> run_starts;
+  // The station's own log (the plan's `data:`) when the samples came from
+  // it, not from the run's file: its path, SHA-256 and rows; empty else.
+  std::string data_path, sha256;
+  int64_t rows = 0;
 };
 
 // The observations of one data file.
@@ -96,7 +104,8 @@ struct Observations {
 std::vector<int> AddAllanStations(const Plan& plan, Observations* obs);
 
 // The bins the plan would give (setpoint temperatures, no measured means):
-// the same cutting as ReadObservations, for plan checks.
+// the same cutting as ReadObservations, for plan checks. A station with its
+// own log (data:) gives none: a fit takes only its noise from it.
 std::vector<Bin> PredictedBins(const Plan& plan, const ObservationOptions& options);
 
 }  // namespace gyrocal

@@ -86,6 +86,39 @@ void Plan::Append(Station station) {
   stations.push_back(std::move(station));
 }
 
+namespace {
+
+Plan WithStations(const Plan& plan, const std::vector<const Station*>& keep) {
+  Plan out = plan;
+  out.stations.clear();
+  for (const Station* st : keep) out.Append(*st);
+  return out;
+}
+
+}  // namespace
+
+Plan MainLogPlan(const Plan& plan) {
+  std::vector<const Station*> keep;
+  for (const Station& st : plan.stations)
+    if (!st.HasOwnLog()) keep.push_back(&st);
+  return WithStations(plan, keep);
+}
+
+Plan OwnLogPlan(const Plan& plan, int si) { return WithStations(plan, {&plan.stations.at(si)}); }
+
+Plan LogPlan(const Plan& plan, const std::string& station_id) {
+  if (station_id.empty()) return MainLogPlan(plan);
+  const int si = plan.FindStation(station_id);
+  if (si < 0) throw Error(plan.path, 0, "the plan has no station '" + station_id + "'");
+  return OwnLogPlan(plan, si);
+}
+
+bool HasOwnLogs(const Plan& plan) {
+  for (const Station& st : plan.stations)
+    if (st.HasOwnLog()) return true;
+  return false;
+}
+
 bool IsSafeStationId(const std::string& id) {
   if (id.empty() || id.size() > 200) return false;
   for (const char c : id) {

@@ -31,6 +31,12 @@ struct Station {
   // offset_from_table_axis_m): a turning table then adds a centripetal force.
   Eigen::Vector3d offset_from_table_axis_RA_m = Eigen::Vector3d::Zero();
   bool allan = false;
+  // An allan station's own log (the plan's `data:`), read for its samples
+  // alone instead of the main log: as written, and resolved against the
+  // plan file's folder; its line in the plan. Empty: the main log holds it.
+  std::string data_text, data_path;
+  int data_line = 0;
+  bool HasOwnLog() const { return !data_path.empty(); }
   int64_t num_samples = 0;            // round(duration_s * sample_rate_hz)
   int64_t first_sample = 0;           // global index of the first sample
 };
@@ -115,6 +121,17 @@ struct Plan {
   // Time of a global sample index: stations run back to back from t = 0.
   double SampleTime_s(int64_t global_index) const { return global_index / sample_rate_hz; }
 };
+
+// The plan of the stations the main log holds (those without their own
+// log), back to back as that log holds them; and the plan of station si
+// alone, as its own log holds it (from t = 0). Either keeps the plan's
+// other settings.
+Plan MainLogPlan(const Plan& plan);
+Plan OwnLogPlan(const Plan& plan, int si);
+bool HasOwnLogs(const Plan& plan);
+// The plan of one log: the main log's (station_id empty) or station_id's
+// alone. Throws Error naming the plan for an id it lacks.
+Plan LogPlan(const Plan& plan, const std::string& station_id);
 
 // Whether a station id is one of letters, digits and _ - + . : (ids name CSV
 // columns and output files: no comma, quote, space, slash or control

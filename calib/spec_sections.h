@@ -160,6 +160,9 @@ struct ProvenanceSection {
     std::string file, sha256;
     int64_t rows = 0;
     std::optional<ImportRecord> imported;  // the file came from gyrocal import
+    // The plan station this file alone holds (its own log, the plan's
+    // `data:`); empty for a run of the plan.
+    std::string station;
   };
   std::string plan;
   std::vector<DataFile> data;

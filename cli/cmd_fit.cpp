@@ -1,13 +1,12 @@
 // gyrocal fit --plan P --data D [--data D2 ...] --out S.yaml [--nominal N.yaml] [options: --help]
 #include <cstdio>
-
 #include "calib/error.h"
 #include "cli.h"
 #include "imu_commands.h"
 #include "triad_commands.h"
 #include "estimators/campaign.h"
 #include "io/imu_io.h"
-#include "io/observations_io.h"
+#include "io/own_logs.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
 #include "report/fit_summary.h"
@@ -55,7 +54,10 @@ int RunFit(int argc, char** argv) {
   if (IsImuPlanFile(plan_path))  // sensor: imu, without a table
     return FitImuAndWrite({plan_path, data_paths, out_path, spec_format, model, serial,
                            ProvenanceLine(argc, argv), !vm["all-terms"].as<bool>(), plot});
-  const Plan plan = ReadCommandPlan(plan_path);  // a triad's (sensor: triad) goes to triad_commands.h below
+  // A --data named as a station's own log (data:) feeds it; a triad's plan goes to triad_commands.h below.
+  const PlanLogs logs = LocateOwnLogs(ReadCommandPlan(plan_path), data_paths);
+  const Plan& plan = logs.plan;
+  RefuseOutputsThatAreInputs({{"--out", out_path}}, OwnLogInputs(plan));  // the plan's data: too is an input
   options.terms = term_options.Merged(plan);
   options.select_terms = !vm["all-terms"].as<bool>();
   data_options.ApplyTo(plan, &obs_options);
@@ -67,10 +69,8 @@ int RunFit(int argc, char** argv) {
   in.provenance = Provenance{plan_path, nominal_path, ProvenanceLine(argc, argv, {"--reference"}), NowUtc(), test_date};
   if (plan.sensor == Sensor::kTriad)
     return FitTriadAndWrite(
-        {&plan, data_paths, nominal_path, out_path, spec_format, model, serial, term_options.MergedTriad(plan)}, in);
-  std::vector<Observations> observations;
-  for (const std::string& d : data_paths) observations.push_back(ReadObservations(plan, d, obs_options));
-  const CampaignFit campaign = FitCampaign(in, std::move(observations));
+        {&plan, logs.runs, nominal_path, out_path, spec_format, model, serial, term_options.MergedTriad(plan)}, in);
+  const CampaignFit campaign = FitCampaign(in, ReadPlanRuns(plan, logs.runs, obs_options));
   if (!campaign.converged) {
     std::fprintf(stderr, "gyrocal: %s: the fit did not converge: %s; nothing written\n",
                  campaign.failed_data_path.c_str(), campaign.solver_report.c_str());

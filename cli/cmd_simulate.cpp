@@ -17,7 +17,7 @@ namespace gyrocal::cli {
 
 int RunSimulate(int argc, char** argv) {
   po::options_description desc("options");
-  std::string spec_path, plan_path, out_path, output = "rate_deg_h";
+  std::string spec_path, plan_path, out_path, output = "rate_deg_h", station;
   uint64_t seed = 1;
   desc.add_options()
       ("spec", po::value(&spec_path)->required(), "gyro spec (YAML or JSON)")
@@ -26,7 +26,10 @@ int RunSimulate(int argc, char** argv) {
       ("seed", po::value(&seed)->default_value(1), "random seed (the run is a function of it)")
       ("output", po::value(&output)->default_value("rate_deg_h"),
        "output column: rate_deg_h, rate_deg_s, rate_rad_s, dtheta_deg or pulses")
-      ("no-noise", "deterministic model only (no random drift, no quantization)");
+      ("no-noise", "deterministic model only (no random drift, no quantization)")
+      ("station", po::value(&station),
+       "write this station alone, as its own log (the plan's data:) holds it; without it a plan's stations "
+       "with their own log are left out of --out");
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal simulate --spec S --plan P --out D.csv [--seed N]", desc, &vm))
     return 0;
@@ -34,7 +37,7 @@ int RunSimulate(int argc, char** argv) {
   if (!kind) throw Error("--output: unknown output column '" + output + "'");
   const bool triad_spec = IsTriadSpecFile(spec_path);
   const Spec spec = triad_spec ? Spec{} : ReadSpec(spec_path);
-  const Plan plan = ReadCommandPlan(plan_path);
+  const Plan plan = LogPlan(ReadCommandPlan(plan_path), station);
   SimulateOptions options;
   options.seed = seed;
   options.output = *kind;

@@ -39,7 +39,8 @@ std::optional<AllanNoise> AnalyseAllanStation(const Plan& plan, const CampaignIn
   AllanAnalysisOptions options;
   options.clip_outliers_k = in.observation_options.clip_outliers_k;
   options.threads = in.allan_threads;
-  options.source = run->data_path + " station " + allan.station;
+  // A station's own log (the plan's data:) is named as the samples' file.
+  options.source = (longest->data_path.empty() ? run->data_path : longest->data_path) + " station " + allan.station;
   options.t_offset_s = plan.stations[longest->station].settle_s;
   AllanAnalysis a = AnalyseAllan(std::move(longest->rate_deg_h), longest->tau0_s, options, longest->run_starts);
   allan.fit = std::move(a.fit);

@@ -178,11 +178,17 @@ void SetTestDate(const std::vector<RunFit>& runs, const Provenance& prov, Proven
   }
 }
 
-ProvenanceSection ProvenanceOf(const std::vector<RunFit>& runs, const Provenance& prov) {
+ProvenanceSection ProvenanceOf(const Plan& plan, const std::vector<RunFit>& runs, const Provenance& prov) {
   ProvenanceSection p;
   p.plan = prov.plan_path;
   for (const auto& r : runs)
-    p.data.push_back({r.observations.data_path, r.observations.sha256, r.observations.rows, r.observations.imported});
+    p.data.push_back({r.observations.data_path, r.observations.sha256, r.observations.rows, r.observations.imported, ""});
+  // A station's own log (the plan's data:), after the runs: its samples
+  // gave the noise terms.
+  for (const auto& r : runs)
+    for (const AllanSamples& a : r.observations.allan)
+      if (!a.data_path.empty())
+        p.data.push_back({a.data_path, a.sha256, a.rows, std::nullopt, plan.stations[a.station].id});
   p.nominal = prov.nominal_path;
   p.gyrocal_version = GYROCAL_VERSION;
   p.command = prov.command;
@@ -284,7 +290,7 @@ Spec MakeFittedSpec(const Plan& plan, const Spec* nominal, const std::vector<Run
   spec.covariance = cov;
   spec.ieee952 = Ieee952Of(runs.front().fit.ieee952, spec);
   spec.ieee952->scale_factor_instrument = InstrumentScaleFactor(runs.front().observations.imported, *spec.ieee952);
-  spec.provenance = ProvenanceOf(runs, prov);
+  spec.provenance = ProvenanceOf(plan, runs, prov);
   return spec;
 }
 

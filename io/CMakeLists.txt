@@ -15,6 +15,7 @@ gyrocal_library(io INTERNAL_HEADERS decimal.h delimiter_index.h data_batch_reade
   log_import.cpp
   number.cpp
   observations_io.cpp
+  own_logs.cpp
   plan_io.cpp
   progress.cpp
   raw_log.cpp

@@ -138,9 +138,20 @@ void ReadImuHold(const YAML::Node& m, const std::string& path, ImuStation* st) {
     throw Error(path, LineOf(m), "station '" + st->id + "': the mount must name the axis that is up or down");
 }
 
+// A separate static log (a gyro plan's allan station `data:`): an IMU
+// session's noise comes from its own log's still intervals, so none is read.
+void RefuseOwnLog(const YAML::Node& n, const std::string& key, const std::string& path) {
+  if (!n) return;
+  throw Error(path, LineOf(n),
+              "'" + key + "': an IMU plan (sensor: imu) has no Allan station to read from a separate log; its gyros' "
+              "noise comes from the session log's still intervals (initial_static_s); a gyro or triad plan's "
+              "allan station takes 'data: FILE'");
+}
+
 // A hold, {id, mount: {X: up}}, or a turn, {id, rotation: {axis: X, angle_deg: 360}}.
 ImuStation ReadImuStation(const YAML::Node& n, const std::string& path) {
   RequireMap(n, "a station", path);
+  RefuseOwnLog(n["data"], "data", path);
   CheckKeys(n, {"id", "mount", "rotation", "description"}, "a station", path);
   ImuStation st;
   st.id = ReadString(n["id"], "a station's 'id'", path);
@@ -161,6 +172,8 @@ ImuStation ReadImuStation(const YAML::Node& n, const std::string& path) {
 ImuPlan ReadImuPlan(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
   CheckVersion(root, "gyrocal_plan", 1, path);
+  RefuseOwnLog(root["allan_data"], "allan_data", path);
+  RefuseOwnLog(root["data"], "data", path);
   CheckKeys(root, {"gyrocal_plan", "sensor", "procedure", "name", "description", "site", "sample_rate_hz",
                    "initial_static_s", "static", "nominal", "grade", "g_sensitivity", "session", "stations"},
             "plan", path);

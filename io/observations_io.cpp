@@ -16,6 +16,7 @@
 #include "io/csv.h"
 #include "io/log_import.h"
 #include "io/number.h"
+#include "io/own_logs.h"
 #include "io/progress.h"
 #include "io/sha256.h"
 #include "calib/output_kind.h"
@@ -62,6 +63,7 @@ class ObservationReader {
     if (cols_.output_kind == OutputKind::kPulses && !plan.S0_arcsec_per_pulse)
       throw Error(plan.path, 0, "pulses data needs 'S0_arcsec_per_pulse' in the plan");
     for (size_t i = 0; i < plan.stations.size(); ++i) index_[plan.stations[i].id] = static_cast<int>(i);
+    SetStationsRead(options.own_log_station);
     obs_.data_path = data_path;
     for (const std::string& c : data_.csv().leading_comments())
       if (auto record = ImportRecordFromComment(c)) obs_.imported = std::move(record);
@@ -98,11 +100,39 @@ class ObservationReader {
  private:
   int Line() const { return static_cast<int>(data_.csv().line()); }
 
+  // Which stations this file holds: the main log every one but those with
+  // their own log (`data:`), an own log its station alone; and where each
+  // starts on this file's timeline, the others left out of it.
+  void SetStationsRead(const std::string& own_log_station) {
+    own_log_station_ = own_log_station;
+    if (!own_log_station.empty() && plan_.FindStation(own_log_station) < 0)
+      throw Error(plan_.path, 0, "the plan has no station '" + own_log_station + "'");
+    int64_t first = 0;
+    for (const Station& st : plan_.stations) {
+      const bool read = own_log_station.empty() ? !st.HasOwnLog() : st.id == own_log_station;
+      reads_.push_back(read);
+      local_first_.push_back(first);
+      if (read) first += st.num_samples;
+    }
+  }
+
+  // A row of a station this file does not hold: the plan says where it is.
+  [[noreturn]] void RefuseStationOfOtherLog(const Station& st) {
+    if (own_log_station_.empty())
+      throw Error(path_, Line(),
+                  "station '" + st.id + "' is read from its own log " + st.data_path + " (the plan " + plan_.path +
+                      ", line " + std::to_string(st.data_line) + ", 'data'), not from this file");
+    throw Error(path_, Line(),
+                "station '" + st.id + "' in the own log of station '" + own_log_station_ +
+                    "' (the plan's 'data'), which holds that station alone");
+  }
+
   int StationByColumn(std::string_view id) {
     if (current_ >= 0 && id == current_id_) return current_;
     const auto it = index_.find(std::string(id));
     if (it == index_.end())
       throw Error(path_, Line(), "station '" + std::string(id) + "' is not in the plan " + plan_.path);
+    if (!reads_[it->second]) RefuseStationOfOtherLog(plan_.stations[it->second]);
     if (acc_.station(it->second).seen)
       throw Error(path_, Line(), "station '" + std::string(id) + "' appears again after other stations");
     if (current_ >= 0) acc_.station(current_).closed = true;
@@ -117,7 +147,7 @@ class ObservationReader {
     int si = -1;
     for (int k = current_ < 0 ? 0 : current_; k < static_cast<int>(plan_.stations.size()); ++k) {
       const Station& st = plan_.stations[k];
-      if (g >= st.first_sample && g < st.first_sample + st.num_samples) {
+      if (reads_[k] && g >= local_first_[k] && g < local_first_[k] + st.num_samples) {
         si = k;
         break;
       }
@@ -203,7 +233,7 @@ class ObservationReader {
     for (size_t i = 0; i < plan_.stations.size(); ++i) {
       const Station& st = plan_.stations[i];
       const StationSums& s = acc_.station(static_cast<int>(i));
-      if (s.exclude_all) continue;  // left out: it may be absent
+      if (s.exclude_all || !reads_[i]) continue;  // left out, or in another log: absent here
       if (!s.seen) {
         missing += (missing.empty() ? "" : ", ") + st.id;
         continue;
@@ -242,6 +272,9 @@ class ObservationReader {
   std::unordered_map<std::string, int> index_;
   Observations obs_;
   std::vector<int> allan_slot_;
+  std::string own_log_station_;
+  std::vector<bool> reads_;             // per plan station: whether this file holds it
+  std::vector<int64_t> local_first_;    // its first sample on this file's timeline
   int current_ = -1;
   std::string current_id_;
   double prev_t_ = 0, t0_ = 0;
@@ -267,9 +300,7 @@ std::array<std::vector<Observations>, 3> ReadTriadObservations(const Plan& triad
     axis.axis = kTriadAxisNames[i];
     axis.report_progress = options.report_progress && i == 0;
     const Plan gyro_plan = GyroPlan(triad_plan, i);
-    std::vector<Observations> out;
-    for (const std::string& d : data_paths) out.push_back(ReadObservations(gyro_plan, d, axis));
-    return out;
+    return ReadPlanRuns(gyro_plan, data_paths, axis);
   };
   auto y = std::async(std::launch::async, read_axis, 1);
   auto z = std::async(std::launch::async, read_axis, 2);

@@ -1,6 +1,7 @@
 #include "io/plan_io.h"
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 #include "io/atomic_file.h"
 #include "calib/error.h"
@@ -194,6 +195,20 @@ void ReadStationNumbers(const YAML::Node& sn, const Plan& plan, const std::strin
     throw Error(path, LineOf(sn["duration_s"]), sw + ": 'duration_s' is shorter than one sample");
 }
 
+// A station's own log (`data: FILE`, relative to the plan file's folder):
+// an allan station's alone, since only its samples' noise is read from it.
+void ReadOwnLog(const YAML::Node& node, const std::string& sw, const std::string& path, Station* st) {
+  st->data_line = LineOf(node);
+  st->data_text = ReadString(node, sw + " 'data'", path);
+  if (st->data_text.empty()) throw Error(path, st->data_line, sw + " 'data': an empty file name");
+  if (!st->allan)
+    throw Error(path, st->data_line,
+                sw + " 'data': only an allan station (allan: true) reads its own log; the other stations are "
+                     "fitted from the main log (--data)");
+  const std::filesystem::path p(st->data_text);
+  st->data_path = p.is_absolute() ? p.string() : (std::filesystem::path(path).parent_path() / p).string();
+}
+
 // One station of the plan (offset_m: the plan's offset from the table axis).
 Station ReadStation(const YAML::Node& sn, const Plan& plan, const Eigen::Vector3d& offset_m, const std::string& path) {
   RequireMap(sn, "station", path);
@@ -203,7 +218,7 @@ Station ReadStation(const YAML::Node& sn, const Plan& plan, const Eigen::Vector3
   CheckStationId(st.id, path, LineOf(sn["id"]));
   const std::string sw = "station '" + st.id + "'";
   CheckKeys(sn, {"id", "mount", "table_rate_deg_s", "table_axis", "duration_s", "settle_s", "temp_C",
-                 "temp_ramp_C_per_min", "alpha0_deg", "allan", "offset_from_table_axis_m", "note"},
+                 "temp_ramp_C_per_min", "alpha0_deg", "allan", "offset_from_table_axis_m", "note", "data"},
             sw, path);
   if (!sn["mount"]) throw Error(path, st.line, sw + ": missing 'mount'");
   ReadMount(sn["mount"], st.id, path, plan.sensor, &st);
@@ -214,6 +229,7 @@ Station ReadStation(const YAML::Node& sn, const Plan& plan, const Eigen::Vector3
           ? ReadOffset(sn["offset_from_table_axis_m"], sw + " 'offset_from_table_axis_m'", path)
           : offset_m;
   if (sn["allan"]) st.allan = ReadBool(sn["allan"], sw + " 'allan'", path);
+  if (sn["data"]) ReadOwnLog(sn["data"], sw, path, &st);
   return st;
 }
 
@@ -222,6 +238,9 @@ Station ReadStation(const YAML::Node& sn, const Plan& plan, const Eigen::Vector3
 Plan ReadPlan(const std::string& path, double max_samples) {
   const YAML::Node root = LoadYamlFile(path);
   CheckVersion(root, "gyrocal_plan", kPlanMajorVersion, path);
+  if (root["allan_data"])
+    throw Error(path, LineOf(root["allan_data"]),
+                "'allan_data': name the Allan station's own log in that station, 'data: FILE' (docs/formats.md)");
   CheckKeys(root, {"gyrocal_plan", "sensor", "name", "description", "determines", "site", "sample_rate_hz", "T_ref_C",
                    "settle_s", "S0_arcsec_per_pulse", "fit", "grade", "g_sensitivity", "offset_from_table_axis_m",
                    "equipment", "temperature", "stations"},
@@ -285,6 +304,7 @@ std::string PlanToYaml(const Plan& plan) {
     s["temp_ramp_C_per_min"] = st.temp_ramp_C_per_min;
     s["alpha0_deg"] = st.alpha0_deg;
     s["allan"] = st.allan;
+    if (st.HasOwnLog()) s["data"] = st.data_text;
     stations.push_back(s);
   }
   j["stations"] = stations;

@@ -365,6 +365,7 @@ J ProvenanceToJson(const ProvenanceSection& p) {
   for (const auto& d : p.data) {
     J entry{{"file", d.file}, {"sha256", d.sha256}, {"rows", d.rows}};
     if (d.imported) entry["imported_from"] = ImportRecordToJson(*d.imported);
+    if (!d.station.empty()) entry["station"] = d.station;
     data.push_back(entry);
   }
   j["data"] = data;
@@ -386,6 +387,7 @@ ProvenanceSection ProvenanceFromJson(const J& j) {
       p.data.push_back({Get<std::string>(d, "file", ""), Get<std::string>(d, "sha256", ""),
                         static_cast<int64_t>(Get<double>(d, "rows", 0.0)), std::nullopt});
       if (d.contains("imported_from")) p.data.back().imported = ImportRecordFromJson(d["imported_from"]);
+      p.data.back().station = Get<std::string>(d, "station", "");
     }
   p.nominal = Get<std::string>(j, "nominal", "");
   p.gyrocal_version = Get<std::string>(j, "gyrocal_version", "");

@@ -32,6 +32,7 @@
 #include "io/finite_tree.h"
 #include "io/limits_io.h"
 #include "io/observations_io.h"
+#include "io/own_logs.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
 #include "io/imu_io.h"
@@ -277,7 +278,7 @@ py::dict Fit(const std::string& plan_path, const std::vector<std::string>& data_
   {
     py::gil_scoped_release unlocked;
     std::vector<Observations> runs;
-    for (const std::string& d : data_paths) runs.push_back(ReadObservations(plan, d, obs));
+    runs = ReadPlanRuns(plan, data_paths, obs);  // with each station's own log (the plan's data:)
     campaign = FitCampaign(in, std::move(runs));
   }
   py::dict out;

@@ -20,6 +20,7 @@
 #include "calib/spec.h"
 #include "test_helpers.h"
 #include "io/plan_io.h"
+#include "io/own_logs.h"
 #include "io/spec_io.h"
 #include "calib/output_kind.h"
 
@@ -80,6 +81,82 @@ stations:
   EXPECT_EQ(p.stations[1].first_sample, 200);
   EXPECT_DOUBLE_EQ(p.SampleTime_s(200), 20.0);
   EXPECT_EQ(p.stations[1].line, 7);
+}
+
+}  // namespace
+}  // namespace gyrocal
+
+namespace gyrocal {
+namespace {
+
+// A single gyro's plan with a static station and an allan station whose own
+// log the plan names (line 7), written to the test's folder.
+std::string OwnLogPlanText(const std::string& data_line) {
+  return "gyrocal_plan: 1\n"
+         "site: {latitude_deg: 45}\n"
+         "sample_rate_hz: 10\n"
+         "stations:\n"
+         "  - {id: up, mount: {IRA: up, IRX: north}, duration_s: 60}\n"
+         "  - id: night\n"
+         "    mount: {IRA: up, IRX: north}\n"
+         "    duration_s: 3600\n"
+         "    allan: true\n" +
+         data_line +
+         "  - {id: down, mount: {IRA: down, IRX: north}, duration_s: 60}\n";
+}
+
+// `data:` is resolved against the plan's folder (an absolute path kept),
+// its line kept for messages; the main log's timeline skips the station,
+// the station's own log holds it alone from t = 0; written back as given.
+TEST(PlanOwnLog, TheDataKeyIsTheStationsLogBesideThePlan) {
+  TempDir dir;
+  const Plan p = ReadPlan(dir.Write("p.yaml", OwnLogPlanText("    data: logs/night.csv\n")));
+  const Station& night = p.stations[1];
+  EXPECT_EQ(night.data_text, "logs/night.csv");
+  EXPECT_EQ(night.data_path, (dir.path() / "logs/night.csv").string());
+  EXPECT_EQ(night.data_line, 10);
+  EXPECT_TRUE(HasOwnLogs(p));
+  const Plan main = MainLogPlan(p);
+  ASSERT_EQ(main.stations.size(), 2u);
+  EXPECT_EQ(main.stations[1].id, "down");
+  EXPECT_EQ(main.stations[1].first_sample, 600);  // right after "up": 60 s at 10 Hz
+  const Plan own = LogPlan(p, "night");
+  ASSERT_EQ(own.stations.size(), 1u);
+  EXPECT_EQ(own.stations[0].first_sample, 0);
+  EXPECT_EQ(own.stations[0].num_samples, 36000);
+  ExpectError([&] { LogPlan(p, "nope"); }, p.path, 0, "the plan has no station 'nope'");
+  EXPECT_NE(PlanToYaml(p).find("data: logs/night.csv"), std::string::npos) << PlanToYaml(p);
+  const Plan abs = ReadPlan(dir.Write("a.yaml", OwnLogPlanText("    data: /srv/lab/night.csv\n")));
+  EXPECT_EQ(abs.stations[1].data_path, "/srv/lab/night.csv");
+  EXPECT_FALSE(HasOwnLogs(ReadPlan(dir.Write("n.yaml", OwnLogPlanText("")))));
+}
+
+TEST(PlanOwnLog, OnlyAnAllanStationReadsItsOwnLog) {
+  TempDir dir;
+  std::string text = OwnLogPlanText("");
+  text.replace(text.find("duration_s: 60}\n"), 16, "duration_s: 60, data: up.csv}\n");
+  const std::string path = dir.Write("p.yaml", text);
+  ExpectError([&] { ReadPlan(path); }, path, 5, "station 'up' 'data': only an allan station");
+  const std::string top = dir.Write("t.yaml", "allan_data: night.csv\n" + OwnLogPlanText(""));
+  ExpectError([&] { ReadPlan(top); }, top, 1, "name the Allan station's own log in that station, 'data: FILE'");
+}
+
+// A --data whose file name is the station's own log's is that log (from
+// wherever it is); the others are runs; one log given twice, or no run, is
+// refused.
+TEST(PlanOwnLog, ADataPathOfTheLogsFileNameFeedsThatStation) {
+  TempDir dir;
+  const Plan p = ReadPlan(dir.Write("p.yaml", OwnLogPlanText("    data: night.csv\n")));
+  const PlanLogs logs = LocateOwnLogs(p, {"/data/run1.csv", "/elsewhere/night.csv", "/data/run2.csv"});
+  EXPECT_EQ(logs.runs, (std::vector<std::string>{"/data/run1.csv", "/data/run2.csv"}));
+  EXPECT_EQ(logs.plan.stations[1].data_path, "/elsewhere/night.csv");
+  EXPECT_EQ(LocateOwnLogs(p, {"/data/run1.csv"}).plan.stations[1].data_path, dir.File("night.csv"));
+  ExpectError([&] { LocateOwnLogs(p, {"r.csv", "a/night.csv", "b/night.csv"}); }, "", 0,
+              "--data a/night.csv and --data b/night.csv both name the own log of station 'night'");
+  ExpectError([&] { LocateOwnLogs(p, {"a/night.csv"}); }, "", 0, "the fit needs the main log");
+  const std::vector<NamedPath> inputs = OwnLogInputs(logs.plan);
+  ASSERT_EQ(inputs.size(), 1u);
+  EXPECT_EQ(inputs[0].path, "/elsewhere/night.csv");
 }
 
 }  // namespace
