@@ -179,7 +179,7 @@ std::vector<int> AddAllanStations(const Plan& plan, Observations* obs) {
   for (size_t i = 0; i < plan.stations.size(); ++i)
     if (plan.stations[i].allan) {
       slot[i] = static_cast<int>(obs->allan.size());
-      obs->allan.push_back({static_cast<int>(i), 1.0 / plan.sample_rate_hz, {}, {}});
+      obs->allan.push_back({static_cast<int>(i), 1.0 / plan.sample_rate_hz, {}, {}, {}, {}, 0});
     }
   return slot;
 }

@@ -41,11 +41,13 @@ void CheckDuration(const Plan& plan, const Station& st, const Observations& log,
 }
 
 // How far a gyro at rest may read from the rate along its input axis: the
-// grade's plausible bias, and its linear g-terms at 1 g.
-double RestTolerance_deg_h(Grade grade) {
-  double tol = PlausibleAbs(ParamIndex("bias_deg_h"), grade);
+// grade's plausible bias, and its linear g-terms at 1 g where the model has
+// them.
+double RestTolerance_deg_h(const Plan& plan) {
+  double tol = PlausibleAbs(ParamIndex("bias_deg_h"), plan.grade);
+  if (plan.g_sensitivity == GSensitivity::kNone) return tol;
   for (const char* g : {"g_IRA_deg_h_per_g", "g_IRX_deg_h_per_g", "g_IRY_deg_h_per_g"})
-    tol += PlausibleAbs(ParamIndex(g), grade);
+    tol += PlausibleAbs(ParamIndex(g), plan.grade);
   return tol;
 }
 
@@ -57,7 +59,7 @@ void CheckAtRest(const Plan& plan, const Station& st, const AllanSamples& a, dou
   const size_t n = a.rate_deg_h.size();
   if (n == 0) return;
   const size_t block = std::max<size_t>(std::llround(60 * plan.sample_rate_hz), n / 100 + 1);
-  const double tol = RestTolerance_deg_h(plan.grade);
+  const double tol = RestTolerance_deg_h(plan);
   for (size_t b0 = 0; b0 < n; b0 += block) {
     const size_t b1 = std::min(n, b0 + block);
     double sum = 0, d2 = 0;

@@ -385,7 +385,7 @@ ProvenanceSection ProvenanceFromJson(const J& j) {
   if (j.contains("data"))
     for (const auto& d : j["data"]) {
       p.data.push_back({Get<std::string>(d, "file", ""), Get<std::string>(d, "sha256", ""),
-                        static_cast<int64_t>(Get<double>(d, "rows", 0.0)), std::nullopt});
+                        static_cast<int64_t>(Get<double>(d, "rows", 0.0)), std::nullopt, ""});
       if (d.contains("imported_from")) p.data.back().imported = ImportRecordFromJson(d["imported_from"]);
       p.data.back().station = Get<std::string>(d, "station", "");
     }

@@ -134,7 +134,7 @@ TEST(Accept, ReportHasARowPerLimitAndTheVerdict) {
   Spec s = WithBias(8.5, 1.0);
   s.provenance = ProvenanceSection{};
   s.provenance->plan = "p.yaml";
-  s.provenance->data.push_back({"d.csv", "ab12", 7, std::nullopt});
+  s.provenance->data.push_back({"d.csv", "ab12", 7, std::nullopt, ""});
   const Limits l = BiasLimit(-10, 10);
   const std::string md = AcceptanceReport(s, "s.yaml", l, Judge(s, l));
   EXPECT_NE(md.find("**Overall verdict: INCONCLUSIVE**"), std::string::npos) << md;

@@ -135,7 +135,6 @@ std::string SinglePlanText(const std::string& night) {
   return "gyrocal_plan: 1\n"
          "site: {latitude_deg: 45}\n"
          "sample_rate_hz: 10\n"
-         "grade: consumer\n"
          "stations:\n"
          "  - {id: up, mount: {IRA: up, IRX: north}, duration_s: 120}\n"
          "  - {id: p100, mount: {IRA: up, IRX: north}, table_rate_deg_s: 100, duration_s: 120}\n"
@@ -145,7 +144,7 @@ std::string SinglePlanText(const std::string& night) {
 }
 const char* kNight = "  - {id: night, mount: {IRA: up, IRX: north}, duration_s: 7200, allan: true, data: night.csv}\n";
 
-const char* kSingleTruth = "gyrocal_spec: 1\nT_ref_C: 25\nparameters: {eps_K_ppm: 500, bias_deg_h: 120}\n"
+const char* kSingleTruth = "gyrocal_spec: 1\nT_ref_C: 25\nparameters: {eps_K_ppm: 300, bias_deg_h: 20}\n"
                            "noise: {N_deg_rt_h: 0.3, B_deg_h: 10}\n";
 
 // The single gyro the same: B from the night's log beside the plan, within
@@ -170,7 +169,7 @@ TEST(OwnLogCli, ASingleGyrosOwnLogDeterminesB) {
   ASSERT_EQ(s.provenance->data.size(), 2u);
   EXPECT_EQ(s.provenance->data[1].station, "night");
   EXPECT_EQ(s.provenance->data[1].file, dir.File("night.csv"));
-  EXPECT_NE(s.fit->noise_model.find("station night"), std::string::npos) << s.fit->noise_model;
+  EXPECT_NE(s.fit->noise_section.find("station night"), std::string::npos) << s.fit->noise_section;
 
   const std::string without = dir.Write("p0.yaml", SinglePlanText(""));
   r = Gyrocal("fit --plan " + without + " --data " + dir.File("main.csv") + " --out " + dir.File("s0.yaml"), dir);
@@ -207,7 +206,7 @@ TEST(OwnLogCli, ABadOwnLogIsRefusedAndNothingWritten) {
   auto r = fit(" --out " + dir.File("s.yaml"));
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.err.find(plan + ":" + std::to_string(line) + ": station 'night': its own log " + dir.File("night.csv") +
-                       " holds 5.76e+03 s, under 90% of the plan's duration_s 7.2e+03 s"),
+                       " holds 5760 s, under 90% of the plan's duration_s 7200 s"),
             std::string::npos)
       << r.err;
   // The table turning at 1 deg/s through the night.
