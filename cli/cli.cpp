@@ -139,6 +139,27 @@ void PrintWritten() {
   WrittenLines().clear();
 }
 
+namespace {
+std::vector<std::function<void()>>& AfterWork() {
+  static std::vector<std::function<void()>> work;
+  return work;
+}
+}  // namespace
+
+int NotConverged(const std::string& where, const std::string& solver_report) {
+  std::fprintf(stderr, "gyrocal: %s: the fit did not converge: %s; nothing written\n", where.c_str(),
+               solver_report.c_str());
+  return 1;
+}
+
+void AfterOutputs(std::function<void()> work) { AfterWork().push_back(std::move(work)); }
+
+void RunAfterOutputs() {
+  std::vector<std::function<void()>> work;
+  work.swap(AfterWork());
+  for (const auto& w : work) w();
+}
+
 void TermOptions::AddTo(po::options_description* desc) {
   desc->add_options()
       ("fix", po::value(&fix)->composing(),

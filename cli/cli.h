@@ -5,6 +5,7 @@
 
 #include <limits>
 #include <optional>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,14 @@ Plan ReadCommandPlan(const std::string& path);
 // later failure kept out.
 void SayWritten(const char* format, ...) __attribute__((format(printf, 1, 2)));
 void PrintWritten();
+// Work that reads a run's outputs in place (fit --db registers the spec
+// written): main runs it after the outputs are committed, and an Error it
+// throws exits 2.
+void AfterOutputs(std::function<void()> work);
+// "gyrocal: WHERE: the fit did not converge: REPORT; nothing written" on
+// stderr, and the exit code 1.
+int NotConverged(const std::string& where, const std::string& solver_report);
+void RunAfterOutputs();
 
 // "gyrocal <cmd>" provenance line for output headers.
 // left_out: options (with their values) that do not change the result and

@@ -1,7 +1,8 @@
-// gyrocal fit --plan P --data D [--data D2 ...] --out S.yaml [--nominal N.yaml] [options: --help]
+// gyrocal fit --plan P --data D [--data D2 ...] --out S.yaml [--nominal N.yaml] [--db D [--lot L]] [options: --help]
 #include <cstdio>
 #include "calib/error.h"
 #include "cli.h"
+#include "fleet_commands.h"
 #include "imu_commands.h"
 #include "triad_commands.h"
 #include "estimators/campaign.h"
@@ -23,6 +24,7 @@ int RunFit(int argc, char** argv) {
   TermOptions term_options;
   DataOptions data_options;
   ObservationOptions obs_options;
+  FleetRegistration fleet;
   desc.add_options()
       ("plan", po::value(&plan_path)->required(), "test plan (YAML)")
       ("data", po::value(&data_paths)->required(), "data CSV; repeat for several runs of the plan")
@@ -44,12 +46,11 @@ int RunFit(int argc, char** argv) {
       ("accept-misfit", po::bool_switch(&in.accept_misfit), "write the spec despite a misfit the fit refuses (it warns)")
       ("all-terms", po::bool_switch(),
        "estimate every term the plan determines, without testing whether the data show the optional ones");
-  term_options.AddTo(&desc);
-  data_options.AddTo(&desc);
+  term_options.AddTo(&desc), data_options.AddTo(&desc), fleet.AddTo(&desc);
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal fit --plan P --data D [--data D2 ...] --out S.yaml", desc, &vm)) return 0;
   if (format != "yaml" && format != "json") throw Error("--format: '" + format + "' is not yaml or json");
-  options.loss = ParseLoss(loss);
+  options.loss = ParseLoss(loss), fleet.Schedule(vm, out_path);
   const SpecFormat spec_format = format == "json" ? SpecFormat::kJson : SpecFormat::kYaml;
   if (IsImuPlanFile(plan_path))  // sensor: imu, without a table
     return FitImuAndWrite({plan_path, data_paths, out_path, spec_format, model, serial,
@@ -71,11 +72,7 @@ int RunFit(int argc, char** argv) {
     return FitTriadAndWrite(
         {&plan, logs.runs, nominal_path, out_path, spec_format, model, serial, term_options.MergedTriad(plan)}, in);
   const CampaignFit campaign = FitCampaign(in, ReadPlanRuns(plan, logs.runs, obs_options));
-  if (!campaign.converged) {
-    std::fprintf(stderr, "gyrocal: %s: the fit did not converge: %s; nothing written\n",
-                 campaign.failed_data_path.c_str(), campaign.solver_report.c_str());
-    return 1;
-  }
+  if (!campaign.converged) return NotConverged(campaign.failed_data_path, campaign.solver_report);
   Spec spec = campaign.spec;
   spec.gyro_model = model.empty() ? spec.gyro_model : model, spec.gyro_serial = serial.empty() ? spec.gyro_serial : serial;
   WriteSpec(spec, out_path, spec_format);

@@ -28,6 +28,17 @@ std::string LotPage(const fleet::LotReport& report, const fleet::Registry& regis
 // The lot's table on stdout, as `fleet lot` prints it.
 void PrintLotTable(const fleet::LotReport& report);
 
+// fit --db D [--lot L]: the spec a fit writes goes to the registry once it
+// is in place (AfterOutputs), as `fleet add` would add it.
+struct FleetRegistration {
+  std::string db, lot;
+  void AddTo(po::options_description* desc);
+  // Before the fit: the database and lot checked (a bad --db costs no fit).
+  // After the outputs: out_path registered; an Error then says the spec is
+  // written but not registered.
+  void Schedule(const po::variables_map& vm, const std::string& out_path);
+};
+
 int RunFleetAdd(int argc, char** argv);
 int RunFleetAddFailure(int argc, char** argv);
 int RunFleetList(int argc, char** argv);

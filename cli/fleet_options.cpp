@@ -1,4 +1,5 @@
 // The fleet commands' shared refusals of their options (fleet_commands.h).
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <system_error>
@@ -7,6 +8,7 @@
 #include "calib/error.h"
 #include "cli.h"
 #include "fleet/registry.h"
+#include "fleet/spec_record.h"
 #include "fleet_commands.h"
 #include "io/atomic_file.h"
 
@@ -35,6 +37,33 @@ void RefuseEmptyValues(const po::variables_map& vm, const std::vector<std::strin
   for (const std::string& name : names)
     if (vm.count(name) && vm[name].as<std::string>().empty())
       throw Error("--" + name + ": an empty value (an unset variable?); give one, or leave the option out");
+}
+
+void FleetRegistration::AddTo(po::options_description* desc) {
+  desc->add_options()
+      ("db", po::value(&db), "add the fitted spec to this fleet registry (sqlite:PATH, made when new)")
+      ("lot", po::value(&lot), "with --db: the unit's lot");
+}
+
+void FleetRegistration::Schedule(const po::variables_map& vm, const std::string& out_path) {
+  if (vm.count("lot") && !vm.count("db")) throw Error("--lot: only with --db (the registry the spec goes to)");
+  if (!vm.count("db")) return;
+  RefuseEmptyValues(vm, {"db", "lot"});
+  fleet::RefuseNonDatabase(db);
+  RefuseOutputsOverDatabase(db, vm);
+  AfterOutputs([db = db, lot = lot, out_path] {
+    try {
+      const fleet::SpecRecord record = fleet::ReadSpecRecord(out_path, lot);
+      fleet::Registry registry(db, true);
+      const fleet::AddResult a = registry.Add(record, NowUtc());
+      std::printf("%s %s: calibration #%lld of unit %s in %s\n",
+                  a.outcome == fleet::AddOutcome::kAdded ? "registered" : "already registered", out_path.c_str(),
+                  static_cast<long long>(a.calibration_id), record.serial.c_str(), db.c_str());
+    } catch (const Error& e) {
+      throw Error(out_path + " is written but not registered in " + db + ": " + e.what() +
+                  "; add it with gyrocal fleet add --db " + db + " " + out_path);
+    }
+  });
 }
 
 void BadOptionValue(const std::string& option, const std::string& value, const std::string& must) {

@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
       const int code = c.run(argc - 1, argv + 1);
       outputs.Commit();
       gyrocal::cli::PrintWritten();
+      gyrocal::cli::RunAfterOutputs();
       return code;
     } catch (const gyrocal::Error& e) {
       std::fprintf(stderr, "gyrocal: %s\n", e.what());

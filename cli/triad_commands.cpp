@@ -41,9 +41,8 @@ int FitTriadAndWrite(const TriadFitRequest& request, CampaignInputs in) {
                        &request.terms);
   if (!fit.converged) {
     const CampaignFit& failed = fit.axes[fit.failed_axis];
-    std::fprintf(stderr, "gyrocal: gyro %s, %s: the fit did not converge: %s; nothing written\n",
-                 kTriadAxisNames[fit.failed_axis], failed.failed_data_path.c_str(), failed.solver_report.c_str());
-    return 1;
+    return NotConverged(std::string("gyro ") + kTriadAxisNames[fit.failed_axis] + ", " + failed.failed_data_path,
+                        failed.solver_report);
   }
   if (!request.model.empty()) fit.spec.gyro_model = request.model;
   if (!request.serial.empty()) fit.spec.gyro_serial = request.serial;

@@ -542,6 +542,33 @@ def test_a_name_with_a_line_break_or_a_future_test_date_is_refused(lot, tmp_path
     assert not db.exists() or sqlite3.connect(db).execute("SELECT count(*) FROM calibrations").fetchone() == (0,)
 
 
+def test_fit_db_registers_the_spec_it_writes_and_checks_the_db_first(lot, tmp_path):
+    db, data = tmp_path / "f.db", str(lot[0])[:-5] + ".csv"
+    out = tmp_path / "s.yaml"
+    r = run("fit", "--plan", PLAN, "--data", data, "--out", out, "--serial", "Q1", "--test-date", "2025-05-01",
+            "--db", db, "--lot", "L9")
+    assert "registered %s: calibration #1 of unit Q1" % out in r.stdout
+    with sqlite3.connect(db) as c:
+        assert c.execute("SELECT serial, lot FROM units").fetchall() == [("Q1", "L9")]
+        assert c.execute("SELECT spec FROM calibrations").fetchone()[0] == out.read_bytes()  # the bytes written
+    listed = run("fleet", "list", "--db", db, "--serial", "Q1").stdout
+    assert "L9" in listed and "2025-05-01" in listed
+    # A bad --db is refused before the fit: no spec written.
+    bad = tmp_path / "notes.txt"
+    bad.write_text("lab notes\n")
+    r = run("fit", "--plan", PLAN, "--data", data, "--out", tmp_path / "t.yaml", "--serial", "Q2", "--db", bad,
+            check=False)
+    refused(r, "not a fleet database")
+    assert not (tmp_path / "t.yaml").exists() and bad.read_text() == "lab notes\n"
+    refused(run("fit", "--plan", PLAN, "--data", data, "--out", tmp_path / "t.yaml", "--lot", "L9", check=False),
+            "--lot: only with --db")
+    refused(run("fit", "--plan", PLAN, "--data", data, "--out", db, "--db", db, check=False), "--db")
+    # A spec the registry cannot take (no serial) is written, and the run says it is not registered.
+    r = run("fit", "--plan", PLAN, "--data", data, "--out", tmp_path / "u.yaml", "--db", db, check=False)
+    refused(r, "is written but not registered in", "gyrocal fleet add --db")
+    assert (tmp_path / "u.yaml").exists()
+
+
 def fit_as(tmp_path, data_of, serial, model, test_date):
     out = tmp_path / ("%s-%s-%s-%s.yaml" % (serial, model, test_date, os.path.basename(str(data_of))[:-5]))
     run("fit", "--plan", PLAN, "--data", str(data_of)[:-5] + ".csv", "--out", out, "--serial", serial,
