@@ -135,6 +135,10 @@ def run_one(binary, job, keys):
     rec["truth"] = {k: {**truth["parameters"], **truth["noise"]}[k]["value"] for k in keys}
     rec["fit"] = {k: figure(fitted["parameters"] if k in fitted["parameters"] else fitted["noise"], k) for k in keys}
     rec["K_shown"] = not fitted["noise"].get("K_deg_h_rt_h", {}).get("undetermined", True)
+    # Optional terms the fit kept (none is in the truth): what a held misalignment can show as.
+    rec["kept"] = [k for k, e in fitted["parameters"].items()
+                   if k not in keys and k not in HELD and "sigma" in e and not e.get("not_significant")]
+    rec["sigma_scale"] = fitted.get("fit", {}).get("sigma_scale")
     rec["warnings"] = len(fitted.get("warnings", []) or [])
     rec["verdict"] = {}
     for line in out.splitlines():
@@ -274,8 +278,10 @@ def overall_rows(name, by_unit, report):
     per = ", ".join(f"{k} {v:.3f}" for k, v in und.items())
     warn = sum(r["warnings"] > 0 for r in recs) / n
     k_rate = sum(r["K_shown"] for r in recs) / n
+    kept = sum(bool(r.get("kept")) for r in recs) / n
     return [f"| {name} | {report.get('total_h', 0):.4g} h | {n} | {c['PASS'] / n:.3f} | {c['FAIL'] / n:.3f} | "
-            f"{c['INCONCLUSIVE'] / n:.3f} | {per} | {warn:.3f} | {k_rate:.3f} | {fmt(report.get('needs_all_h'))} |"]
+            f"{c['INCONCLUSIVE'] / n:.3f} | {per} | {warn:.3f} | {k_rate:.3f} | {kept:.3f} | "
+            f"{fmt(report.get('needs_all_h'))} |"]
 
 
 def summarize(plans, records_path, limits, k):
@@ -300,8 +306,8 @@ def summarize(plans, records_path, limits, k):
         print("\n".join(decision_rows(name, by_unit, p["report"], limits, k)))
     print("\n## At the nominal: overall verdicts\n")
     print("| plan | time | runs | PASS | FAIL | INCONCLUSIVE | INCONCLUSIVE per limit | spec warned | K shown | "
-          "needs_all_h |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "optional term kept | needs_all_h |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name, p in plans.items():
         by_unit = {"nominal": [r for r in recs if r["plan_name"] == name and r["unit"] == "nominal"]}
         print("\n".join(overall_rows(name, by_unit, p["report"])))
