@@ -4,7 +4,9 @@ docs/plan-design.md, "Verified by Monte Carlo").
 
 The FOG example of docs/plan-design.md: the plans `plan design` writes at
 --budget-h 1.5222 (the shipped campaign's time) and 10.1264 (the time it
-needs for every limit), and the shipped testplans/acceptance_campaign.yaml.
+needs for every limit), the shipped testplans/acceptance_campaign.yaml, and
+its stations with the durations `plan design --base` chooses at the time it
+needs for every limit (shipped_long).
 For each plan, simulated units are fitted (`fit --nominal`, as plan check's
 sigmas assume) and judged (`accept` with the limits):
 
@@ -26,7 +28,7 @@ P(PASS) = Phi(m - k), P(FAIL) = Phi(-m - k), P(INCONCLUSIVE) the rest
 
 Usage: bench/plan_design_mc.py [--binary GYROCAL] [--runs N] [--decision-runs N]
        [--theta0-runs N] [--long-runs N] [--long-decisions KEYS]
-       [--plans short,long,shipped] [--jobs 2] [--work DIR]
+       [--plans short,long,shipped,shipped_long] [--jobs 2] [--work DIR]
        [--sample-rate-hz R] [--summary-only]
 The binary defaults to $GYROCAL_BINARY, else build/cli/gyrocal. Each run's
 record is appended to WORK/records.jsonl (a run already there is not run
@@ -53,7 +55,7 @@ NOMINAL = os.path.join(SRC, "data", "specs", "fog_acceptance_nominal.yaml")
 LIMITS = os.path.join(SRC, "testplans", "limits_fog_acceptance.yaml")
 EQUIPMENT = os.path.join(SRC, "data", "equipment", "rate_table.yaml")
 SHIPPED = os.path.join(SRC, "testplans", "acceptance_campaign.yaml")
-BUDGETS_H = {"short": 1.5222, "long": 10.1264}
+BUDGETS_H = {"short": 1.5222, "long": 10.1264}  # the shipped campaign's time, and the design's needs_all_h
 HELD = ("theta_x_mrad", "theta_y_mrad")
 VERDICTS = ("PASS", "FAIL", "INCONCLUSIVE")
 PHI = statistics.NormalDist().cdf
@@ -153,7 +155,7 @@ def run_one(binary, job, keys):
 def units_of(name, report, limits, runs, theta0_runs, decision_runs, decision_keys=None):
     """(unit name, truth overrides, runs) for one plan."""
     units = [("nominal", {}, runs)]
-    if name == "shipped":
+    if name.startswith("shipped"):
         return units
     units.append(("theta0", {}, theta0_runs))
     for lim in report["limits"]:
@@ -170,7 +172,7 @@ def jobs_of(name, plan, units, held_a, work, nominal_theta):
     jobs = []
     for u, (unit, overrides, runs) in enumerate(units):
         for i in range(runs):
-            seed = 1000000 * (1 + ["short", "long", "shipped"].index(name)) + 10000 * u + i + 1
+            seed = 1000000 * (1 + ["short", "long", "shipped", "shipped_long"].index(name)) + 10000 * u + i + 1
             rng = random.Random(seed)
             theta = {k: nominal_theta[k] + (0.0 if unit == "theta0" else rng.uniform(-held_a[k], held_a[k]))
                      for k in HELD}
@@ -215,19 +217,30 @@ def sigma_rows(name, recs, predicted, type_a):
     """One row per figure with a predicted sigma: scatter of the fitted value about the truth."""
     rows = []
     for key, pred in predicted.items():
-        errs = [r["fit"][key][0] - r["truth"][key] for r in recs if r["fit"][key][0] is not None]
-        sigmas = [r["fit"][key][1] for r in recs if r["fit"][key][0] is not None]
-        if len(errs) < 2 or pred is None:
-            n_und = sum(r["fit"][key][0] is None for r in recs)
-            rows.append(f"| {name} | {key} | {len(recs)} | undetermined in {n_und} | {fmt(pred)} | - | - | - | - | - |")
+        got = [r for r in recs if r["fit"][key][0] is not None]
+        if len(got) < 2 or pred is None:
+            n_und = len(recs) - len(got)
+            rows.append(f"| {name} | {key} | {len(recs)} | undetermined in {n_und} | {fmt(pred)} | - | - | - | - | - "
+                        f"| {fmt(type_a.get(key))} |")
             continue
+        errs = [r["fit"][key][0] - r["truth"][key] for r in got]
         sd, rms, mean = statistics.stdev(errs), math.sqrt(statistics.fmean(e * e for e in errs)), statistics.fmean(errs)
+        within = statistics.fmean(abs(e) <= 2 * r["fit"][key][1] for e, r in zip(errs, got))
         lo, hi = sd_interval(len(errs))
         ok = "yes" if abs(sd / pred - 1) <= 0.15 else "**no**"
-        rows.append(f"| {name} | {key} | {len(errs)} | {fmt(mean)} | {fmt(pred)} | {fmt(statistics.fmean(sigmas))} | "
-                    f"{fmt(sd)} | {sd / pred:.3f} [{lo:.2f}, {hi:.2f}] {ok} | {rms / pred:.3f} | "
+        ok_rms = "yes" if abs(rms / pred - 1) <= 0.15 else "**no**"
+        rows.append(f"| {name} | {key} | {len(errs)} | {fmt(mean)} | {fmt(pred)} | "
+                    f"{fmt(statistics.fmean(r['fit'][key][1] for r in got))} | {fmt(sd)} | "
+                    f"{sd / pred:.3f} [{lo:.2f}, {hi:.2f}] {ok} | {rms / pred:.3f} {ok_rms} | {within:.3f} | "
                     f"{fmt(type_a.get(key))} |")
     return rows
+
+
+def wilson(c, n, z=1.959964):
+    """95% interval of a binomial rate c/n."""
+    p, d = c / n, 1 + z * z / n
+    mid, half = (p + z * z / (2 * n)) / d, z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return max(0.0, mid - half), min(1.0, mid + half)
 
 
 def expected_rates(m, k):
@@ -261,11 +274,10 @@ def decision_rows(name, by_unit, report, limits, k):
                 m = side * (bound - truth) / sigma
                 exp = expected_rates(m, k)
                 how = f"m = {m:+.2f}"
-            flag = max(abs(c[v] / n - exp[v]) / math.sqrt(max(exp[v] * (1 - exp[v]), 1 / n ** 2) / n) for v in VERDICTS)
+            agree = all(lo - 5e-4 <= exp[v] <= hi + 5e-4 for v in VERDICTS for lo, hi in [wilson(c[v], n)])
             obs = " / ".join(f"{c[v] / n:.3f}" for v in VERDICTS)
             ex = " / ".join(f"{exp[v]:.3f}" for v in VERDICTS)
-            rows.append(f"| {name} | {unit} | {key} | {n} | {how} | {ex} | {obs} | {'**' if flag > 3 else ''}"
-                        f"{flag:.1f}{'**' if flag > 3 else ''} |")
+            rows.append(f"| {name} | {unit} | {key} | {n} | {how} | {ex} | {obs} | {'yes' if agree else '**no**'} |")
     return rows
 
 
@@ -288,15 +300,15 @@ def summarize(plans, records_path, limits, k):
     recs = [json.loads(line) for line in open(records_path)] if os.path.exists(records_path) else []
     print("## Sigmas: scatter of the fitted value about the truth\n")
     print("| plan | figure | runs | mean error | predicted sigma | mean fitted sigma | sd | sd / predicted [95%] "
-          "within 15% | rms / predicted | type A (plan check) |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "within 15% | rms / predicted within 15% | \\|error\\| <= 2 fitted sigma | type A (plan check) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name, p in plans.items():
         for unit in ("nominal", "theta0"):
             mine = [r for r in recs if r["plan_name"] == name and r["unit"] == unit]
             if mine:
                 print("\n".join(sigma_rows(f"{name} {unit}", mine, p["predicted"], p["type_a"])))
     print("\n## Decisions: observed against predicted (PASS / FAIL / INCONCLUSIVE)\n")
-    print("| plan | unit | limit | runs | truth | predicted | observed | max deviation (binomial sd) |")
+    print("| plan | unit | limit | runs | truth | predicted | observed | predicted within the observed 95% |")
     print("|---|---|---|---|---|---|---|---|")
     for name, p in plans.items():
         by_unit = {}
@@ -317,18 +329,15 @@ def prepare(binary, work, names, rate_hz):
     """Each plan with its report, the predicted sigmas and plan check's type A
     (kept in WORK/plans.json: designing takes a while)."""
     cache = os.path.join(work, "plans.json")
-    if os.path.exists(cache):
-        saved = json.load(open(cache))
-        if saved.get("rate_hz") == rate_hz and all(n in saved["plans"] for n in names):
-            return {n: saved["plans"][n] for n in names}
-    plans = {}
-    for name in names:
-        if name == "shipped":
-            out = gyrocal(binary, "plan", "design", "--spec", NOMINAL, "--limits", LIMITS, "--equipment", EQUIPMENT,
-                          "--base", SHIPPED, "--budget-h", str(BUDGETS_H["short"]), "--out",
-                          os.path.join(work, "base_design.yaml"), "--format", "json")
-            path, base = SHIPPED, json.loads(out)
-            report = {"total_h": base["total_h"], "needs_all_h": base["needs_all_h"], "limits": []}
+    saved = json.load(open(cache)) if os.path.exists(cache) else {}
+    plans = saved.get("plans", {}) if saved.get("rate_hz") == rate_hz else {}
+    order = [n for n in ("short", "long", "shipped", "shipped_long") if n in names or
+             (n == "shipped" and "shipped_long" in names)]
+    for name in order:
+        if name in plans:
+            continue
+        if name in ("shipped", "shipped_long"):
+            path, report = base_design(binary, work, name, plans)
         else:
             path, report = design(binary, work, BUDGETS_H[name], rate_hz)
         chk, held_u = check(binary, path)
@@ -338,7 +347,21 @@ def prepare(binary, work, names, rate_hz):
         type_a = {key: e["type_a"] for key, e in chk.get("equipment", {}).items()}
         plans[name] = {"path": path, "report": report, "predicted": predicted, "type_a": type_a, "held_u": held_u}
     json.dump({"rate_hz": rate_hz, "plans": plans}, open(cache, "w"), indent=1)
-    return plans
+    return {n: plans[n] for n in names}
+
+
+def base_design(binary, work, name, plans):
+    """The shipped plan as it is (its time and needs_all_h from `plan design --base` at its own 1.52 h), or
+    (shipped_long) its stations with the durations `--base` chooses at that needs_all_h."""
+    budget_h = BUDGETS_H["short"] if name == "shipped" else \
+        math.ceil(plans["shipped"]["report"]["needs_all_h"] * 1e4) / 1e4
+    out = os.path.join(work, f"base_{budget_h}.yaml")
+    report = json.loads(gyrocal(binary, "plan", "design", "--spec", NOMINAL, "--limits", LIMITS, "--equipment",
+                                EQUIPMENT, "--base", SHIPPED, "--budget-h", str(budget_h), "--out", out,
+                                "--format", "json"))
+    if name == "shipped":
+        return SHIPPED, {"total_h": report["total_h"], "needs_all_h": report["needs_all_h"], "limits": []}
+    return out, report
 
 
 def shipped_limits(chk):
@@ -361,7 +384,7 @@ def main():
     ap.add_argument("--long-decisions", default="B_deg_h",
                     help="limits whose inside/outside units are run on the 10.1 h plan (the others share the "
                          "1.52 h plan's rate stations)")
-    ap.add_argument("--plans", default="short,long,shipped")
+    ap.add_argument("--plans", default="short,long,shipped,shipped_long")
     ap.add_argument("--jobs", type=int, default=2, help="processes at once (at most 2)")
     ap.add_argument("--sample-rate-hz", type=float, default=100)
     ap.add_argument("--work", default=os.path.join(tempfile.gettempdir(), "plan_design_mc"))
