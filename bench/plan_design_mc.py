@@ -168,17 +168,26 @@ def units_of(name, report, limits, runs, theta0_runs, decision_runs, decision_ke
     return units
 
 
-def jobs_of(name, plan, units, held_a, work, nominal_theta):
+def jobs_of(name, plan, units, held_a, work, center_theta):
+    """Each unit's runs, theta drawn uniform over center +/- a."""
     jobs = []
     for u, (unit, overrides, runs) in enumerate(units):
         for i in range(runs):
             seed = 1000000 * (1 + ["short", "long", "shipped", "shipped_long"].index(name)) + 10000 * u + i + 1
             rng = random.Random(seed)
-            theta = {k: nominal_theta[k] + (0.0 if unit == "theta0" else rng.uniform(-held_a[k], held_a[k]))
+            theta = {k: center_theta[k] + (0.0 if unit == "theta0" else rng.uniform(-held_a[k], held_a[k]))
                      for k in HELD}
             jobs.append({"plan_name": name, "plan": plan, "unit": unit, "seed": seed, "overrides": overrides,
                          "theta_mrad": theta, "work": work})
     return jobs
+
+
+def run_or_refusal(binary, job, keys):
+    """A command that refuses the unit (exit 2) is a result too: recorded with its message."""
+    try:
+        return run_one(binary, job, keys)
+    except RuntimeError as e:
+        return {**{k: job[k] for k in ("plan_name", "unit", "seed", "theta_mrad")}, "error": str(e)}
 
 
 def run_all(binary, jobs, keys, records_path, n_jobs):
@@ -191,7 +200,7 @@ def run_all(binary, jobs, keys, records_path, n_jobs):
     lock, count = threading.Lock(), [0]
     tty = sys.stderr.isatty()
     with open(records_path, "a") as f, concurrent.futures.ThreadPoolExecutor(n_jobs) as pool:
-        for rec in pool.map(lambda j: run_one(binary, j, keys), todo):
+        for rec in pool.map(lambda j: run_or_refusal(binary, j, keys), todo):
             with lock:
                 f.write(json.dumps(rec) + "\n")
                 f.flush()
@@ -298,6 +307,10 @@ def overall_rows(name, by_unit, report):
 
 def summarize(plans, records_path, limits, k):
     recs = [json.loads(line) for line in open(records_path)] if os.path.exists(records_path) else []
+    for r in recs:
+        if "error" in r:
+            print(f"refused: {r['plan_name']} {r['unit']} seed {r['seed']}: {r['error']}\n")
+    recs = [r for r in recs if "error" not in r]
     print("## Sigmas: scatter of the fitted value about the truth\n")
     print("| plan | figure | runs | mean error | predicted sigma | mean fitted sigma | sd | sd / predicted [95%] "
           "within 15% | rms / predicted within 15% | \\|error\\| <= 2 fitted sigma | type A (plan check) |")
@@ -407,7 +420,11 @@ def main():
             dec = min(runs, a.decision_runs or runs)
             keys = a.long_decisions.split(",") if name == "long" else None
             units = units_of(name, plans[name]["report"], limits, runs, min(runs, a.theta0_runs or runs), dec, keys)
-            jobs += jobs_of(name, plans[name]["path"], units, held_a, a.work, nominal_theta)
+            # Where the plan holds theta, about the held value (the distribution of its share); where it
+            # determines theta (the shipped stations), over the plausible range itself, which the fit's
+            # plausibility check enforces on a determined angle.
+            center = nominal_theta if plans[name]["held_u"] else {key: 0.0 for key in HELD}
+            jobs += jobs_of(name, plans[name]["path"], units, held_a, a.work, center)
         # The nominal units first, then theta0, then the decisions: a run cut short still has the sigmas.
         jobs.sort(key=lambda j: (j["unit"] != "nominal", j["unit"] != "theta0"))
         run_all(a.binary, jobs, list(limits), records, min(a.jobs, 2))
