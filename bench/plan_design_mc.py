@@ -142,6 +142,7 @@ def run_one(binary, job, keys):
                    if k not in keys and k not in HELD and "sigma" in e and not e.get("not_significant")]
     rec["sigma_scale"] = fitted.get("fit", {}).get("sigma_scale")
     rec["warnings"] = len(fitted.get("warnings", []) or [])
+    rec["warning_texts"] = [w[:200] for w in fitted.get("warnings", []) or []]
     rec["verdict"] = {}
     for line in out.splitlines():
         m = re.match(r"(\w+)\s.*?\b(PASS|FAIL|INCONCLUSIVE)\b", line)
