@@ -287,7 +287,14 @@ def decision_rows(name, by_unit, report, limits, k):
             agree = all(lo - 5e-4 <= exp[v] <= hi + 5e-4 for v in VERDICTS for lo, hi in [wilson(c[v], n)])
             obs = " / ".join(f"{c[v] / n:.3f}" for v in VERDICTS)
             ex = " / ".join(f"{exp[v]:.3f}" for v in VERDICTS)
-            rows.append(f"| {name} | {unit} | {key} | {n} | {how} | {ex} | {obs} | {'yes' if agree else '**no**'} |")
+            # The same normal model at the sigma the fits gave (a noise term's sigma grows with the term).
+            fitted = [r["fit"][key][1] for r in recs if r["fit"][key][0] is not None]
+            local = "-"
+            if sigma is not None and fitted:
+                m_fit = side * (bound - truth) / statistics.fmean(fitted)
+                local = f"m = {m_fit:+.2f}: " + " / ".join(f"{e:.3f}" for e in expected_rates(m_fit, k).values())
+            rows.append(f"| {name} | {unit} | {key} | {n} | {how} | {ex} | {local} | {obs} | "
+                        f"{'yes' if agree else '**no**'} |")
     return rows
 
 
@@ -322,8 +329,9 @@ def summarize(plans, records_path, limits, k):
             if mine:
                 print("\n".join(sigma_rows(f"{name} {unit}", mine, p["predicted"], p["type_a"])))
     print("\n## Decisions: observed against predicted (PASS / FAIL / INCONCLUSIVE)\n")
-    print("| plan | unit | limit | runs | truth | predicted | observed | predicted within the observed 95% |")
-    print("|---|---|---|---|---|---|---|---|")
+    print("| plan | unit | limit | runs | truth | predicted | at the fits' mean sigma | observed | "
+          "predicted within the observed 95% |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for name, p in plans.items():
         by_unit = {}
         for r in recs:
@@ -429,7 +437,8 @@ def main():
         # The nominal units first, then theta0, then the decisions: a run cut short still has the sigmas.
         jobs.sort(key=lambda j: (j["unit"] != "nominal", j["unit"] != "theta0"))
         run_all(a.binary, jobs, list(limits), records, min(a.jobs, 2))
-    print(f"theta_x, theta_y drawn uniform over the held value +/- {held_a} mrad; coverage k = {k}\n")
+    print(f"theta_x, theta_y drawn uniform over +/- {held_a} mrad about the held value (0 where the plan "
+          f"determines theta); coverage k = {k}\n")
     summarize(plans, records, limits, k)
 
 
