@@ -105,6 +105,13 @@ struct Plan {
   // Whether the plan says `temperature:` at all (a plan without it is
   // written back without it).
   bool temperature_source_given = false;
+  // `temperature.log_chamber`: a simulated log also writes the chamber's
+  // temperature, temp_chamber_C, beside the gyro's sensor in temp_C (the
+  // fit then measures the lag between them).
+  bool log_chamber = false;
+  // `temperature.noise_C`: the white noise of the simulated temperature
+  // sensors, degC per sample (1-sigma); simulation only, 0 none.
+  double temperature_noise_C = 0.0;
 
   // Index of the station with this id, or -1.
   int FindStation(const std::string& id) const;

@@ -161,6 +161,10 @@ ImuStation ReadImuStation(const YAML::Node& n, const std::string& path) {
 ImuPlan ReadImuPlan(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
   CheckVersion(root, "gyrocal_plan", 1, path);
+  if (root["temperature"])
+    throw Error(path, LineOf(root["temperature"]),
+                "'temperature' (the gyro's thermal lag behind the chamber) is a single gyro's for now, not an "
+                "IMU's: a session without a table holds no temperature terms");
   CheckKeys(root, {"gyrocal_plan", "sensor", "procedure", "name", "description", "site", "sample_rate_hz",
                    "initial_static_s", "static", "nominal", "grade", "g_sensitivity", "session", "stations"},
             "plan", path);

@@ -116,20 +116,37 @@ void ReadEquipment(const YAML::Node& e, const std::string& path, Equipment* out)
   read("temperature_C", "temperature_uncertainty_C", &out->temperature_C);
 }
 
-// temperature: {source: sensor|chamber}: what the data's temp_C is.
+// temperature: {source: sensor|chamber, log_chamber, noise_C}: what the
+// data's temp_C is, and what a simulation writes. The lag is a single
+// gyro's for now: a triad's plan refuses the keys that ask for it.
 void ReadTemperatureSource(const YAML::Node& t, const std::string& path, Plan* plan) {
   RequireMap(t, "'temperature'", path);
-  CheckKeys(t, {"source"}, "'temperature'", path);
+  CheckKeys(t, {"source", "log_chamber", "noise_C"}, "'temperature'", path);
   plan->temperature_source_given = true;
-  if (!t["source"]) return;
-  const std::string source = ReadString(t["source"], "'temperature.source'", path);
-  if (source == "sensor")
-    plan->temperature_source = TemperatureSource::kSensor;
-  else if (source == "chamber")
-    plan->temperature_source = TemperatureSource::kChamber;
-  else
-    throw Error(path, LineOf(t["source"]),
-                "'temperature.source' must be sensor (the gyro's own temperature) or chamber, not '" + source + "'");
+  if (t["log_chamber"]) plan->log_chamber = ReadBool(t["log_chamber"], "'temperature.log_chamber'", path);
+  if (t["noise_C"])
+    plan->temperature_noise_C =
+        ReadNumberIn(t["noise_C"], "'temperature.noise_C'", InputRange("temperature_uncertainty_C"), path);
+  if (t["source"]) {
+    const std::string source = ReadString(t["source"], "'temperature.source'", path);
+    if (source == "sensor")
+      plan->temperature_source = TemperatureSource::kSensor;
+    else if (source == "chamber")
+      plan->temperature_source = TemperatureSource::kChamber;
+    else
+      throw Error(path, LineOf(t["source"]),
+                  "'temperature.source' must be sensor (the gyro's own temperature) or chamber, not '" + source + "'");
+  }
+  const bool chamber = plan->temperature_source == TemperatureSource::kChamber;
+  if (plan->sensor == Sensor::kTriad && (chamber || plan->log_chamber))
+    throw Error(path, LineOf(t[chamber ? "source" : "log_chamber"]),
+                std::string("'temperature.") + (chamber ? "source: chamber" : "log_chamber") +
+                    "': the gyro's thermal lag behind the chamber is a single gyro's for now, not a triad's; fit the "
+                    "triad on its gyros' own temperatures (source: sensor)");
+  if (chamber && plan->log_chamber)
+    throw Error(path, LineOf(t["log_chamber"]),
+                "'temperature.log_chamber' with source: chamber: temp_C is then the chamber's already; with "
+                "log_chamber temp_C is the gyro's sensor and temp_chamber_C the chamber's (source: sensor)");
 }
 
 }  // namespace
@@ -267,8 +284,11 @@ std::string PlanToYaml(const Plan& plan) {
   if (plan.S0_arcsec_per_pulse) j["S0_arcsec_per_pulse"] = *plan.S0_arcsec_per_pulse;
   j["grade"] = GradeName(plan.grade);
   j["g_sensitivity"] = GSensitivityName(plan.g_sensitivity);
-  if (plan.temperature_source_given)
+  if (plan.temperature_source_given) {
     j["temperature"] = J{{"source", plan.temperature_source == TemperatureSource::kChamber ? "chamber" : "sensor"}};
+    if (plan.log_chamber) j["temperature"]["log_chamber"] = true;
+    if (plan.temperature_noise_C > 0) j["temperature"]["noise_C"] = plan.temperature_noise_C;
+  }
   J stations = J::array();
   for (const Station& st : plan.stations) {
     J s = J::object();
