@@ -26,6 +26,8 @@ struct BinSums {
   double st = 0, stt = 0, sT = 0, stT = 0;
   double s_table = 0;  // sum of the measured table rate, deg/s
   int64_t n_table = 0;
+  double sC = 0, stC = 0;  // the chamber's temperature (temp_chamber_C), as sT and stT
+  int64_t n_chamber = 0;
   void Merge(const BinSums& o) {
     if (n == 0) t_first = o.t_first;
     n += o.n;
@@ -38,6 +40,9 @@ struct BinSums {
     stT += o.stT;
     s_table += o.s_table;
     n_table += o.n_table;
+    sC += o.sC;
+    stC += o.stC;
+    n_chamber += o.n_chamber;
   }
 };
 
@@ -45,6 +50,7 @@ struct BinSums {
 struct PendingSample {
   double t_rel = 0, y = 0, T = 0;
   double table_rate_deg_s = 0;  // NaN: none
+  double chamber_C = 0;         // temp_chamber_C; NaN: none
   bool after_gap = false;       // the first after a gap or an excluded span
   bool outlier = false;         // beyond the outlier threshold (clipped or not)
 };
@@ -53,7 +59,7 @@ struct StationSums {
   bool seen = false, closed = false;
   double t_start = 0;         // data time of the station's first sample
   int64_t rows = 0;           // all rows, settle included
-  double y_ref = 0, T_ref = 0;
+  double y_ref = 0, T_ref = 0, chamber_ref = 0;
   bool have_prev = false;
   double prev_y = 0;
   double table_rate_sum = 0;  // of the data's table_rate_deg_s column
@@ -77,9 +83,11 @@ class BinAccumulator {
   BinAccumulator(const Plan& plan, const ObservationOptions& options);
 
   // One sample of station si at data time t (s), rate y (deg/h), temperature
-  // T, and the table's measured rate (deg/s; NaN when the data has none).
+  // T, the table's measured rate (deg/s; NaN when the data has none) and the
+  // chamber's temperature beside the gyro's (NaN when none).
   // A used sample is binned once its block has been scanned for outliers.
-  SampleUse Add(int si, double t, double y, double T, double table_rate_deg_s = kNoTableRate) {
+  SampleUse Add(int si, double t, double y, double T, double table_rate_deg_s = kNoTableRate,
+                double chamber_C = kNoChamber) {
     StationSums& s = stations_[si];
     if (!s.seen) {
       s.seen = true;
@@ -92,7 +100,7 @@ class BinAccumulator {
       s.gap_pending = true;
       return SampleUse::kExcluded;
     }
-    s.pending.push_back({t_rel, y, T, table_rate_deg_s, s.gap_pending});
+    s.pending.push_back({t_rel, y, T, table_rate_deg_s, chamber_C, s.gap_pending});
     s.gap_pending = false;
     if (FullBlockReady(s.pending.size())) Flush(si, kOutlierBlockSamples);
     return SampleUse::kUsed;
@@ -103,6 +111,7 @@ class BinAccumulator {
   void AddGap(int si, double t_from, double t_to);
 
   static constexpr double kNoTableRate = std::numeric_limits<double>::quiet_NaN();
+  static constexpr double kNoChamber = std::numeric_limits<double>::quiet_NaN();
 
   StationSums& station(int si) { return stations_[si]; }
   const StationSums& station(int si) const { return stations_[si]; }
@@ -116,6 +125,8 @@ class BinAccumulator {
 
  private:
   static double Slope(const BinSums& b);
+  // The slope of the line through (t, x) from the sums over n samples.
+  static double LineSlope(const BinSums& b, double s_x, double s_tx);
   static bool Excluded(const StationSums& s, double t_rel) {
     if (s.exclude_all) return true;
     for (const auto& span : s.exclude_s)

@@ -74,6 +74,7 @@ void BinAccumulator::Accumulate(StationSums& s, const PendingSample& p) {
   if (s.bins.empty()) {
     s.y_ref = p.y;
     s.T_ref = p.T;
+    s.chamber_ref = std::isnan(p.chamber_C) ? 0.0 : p.chamber_C;
   }
   const double t_rel = p.t_rel;
   const double t_used = t_rel - (s.bins.empty() ? t_rel : s.bins.front().t_first);
@@ -105,6 +106,12 @@ void BinAccumulator::Accumulate(StationSums& s, const PendingSample& p) {
     bs.s_table += p.table_rate_deg_s;
     ++bs.n_table;
   }
+  if (!std::isnan(p.chamber_C)) {
+    const double Cc = p.chamber_C - s.chamber_ref;
+    bs.sC += Cc;
+    bs.stC += t_rel * Cc;
+    ++bs.n_chamber;
+  }
 }
 
 std::vector<StationFaults> BinAccumulator::Faults() const {
@@ -113,12 +120,14 @@ std::vector<StationFaults> BinAccumulator::Faults() const {
   return out;
 }
 
-double BinAccumulator::Slope(const BinSums& b) {
+double BinAccumulator::Slope(const BinSums& b) { return LineSlope(b, b.sT, b.stT); }
+
+double BinAccumulator::LineSlope(const BinSums& b, double s_x, double s_tx) {
   if (b.n < 2) return 0.0;
   const double t_mean = b.st / b.n;
   const double var_t = b.stt / b.n - t_mean * t_mean;
   if (!(var_t > 0)) return 0.0;
-  return (b.stT / b.n - t_mean * (b.sT / b.n)) / var_t;
+  return (s_tx / b.n - t_mean * (s_x / b.n)) / var_t;
 }
 std::vector<Bin> BinAccumulator::Finish() {
   for (size_t si = 0; si < stations_.size(); ++si)
@@ -138,7 +147,11 @@ std::vector<Bin> BinAccumulator::Finish() {
     // A chamber's log: the gyro's own temperature may still move where the
     // chamber's does not (its lag), so every station is cut.
     const bool chamber = plan_.temperature_source == TemperatureSource::kChamber;
-    if (!chamber && st.temp_ramp_C_per_min == 0.0 && span_C < options_.temp_constant_C) {
+    // With the chamber's column beside the sensor's, the lag between them is
+    // measured bin by bin: a station is cut where either moves.
+    const bool chamber_moves = all.n_chamber == all.n &&
+                               std::abs(LineSlope(all, all.sC, all.stC)) * all.n * dt_ >= options_.temp_constant_C;
+    if (!chamber && !chamber_moves && st.temp_ramp_C_per_min == 0.0 && span_C < options_.temp_constant_C) {
       bins.push_back(all);
     } else {
       for (const auto& b : s.bins) {
@@ -169,6 +182,10 @@ std::vector<Bin> BinAccumulator::Finish() {
       o.temp_mean_C = s.T_ref + b.sT / b.n;
       o.temp_spread_C = std::abs(slope) * std::sqrt(var_t);
       o.dTdt_C_per_min = 60.0 * slope;
+      if (b.n_chamber == b.n) {  // every sample has the chamber's temperature
+        o.chamber_mean_C = s.chamber_ref + b.sC / b.n;
+        o.chamber_dTdt_C_per_min = 60.0 * LineSlope(b, b.sC, b.stC);
+      }
       out.push_back(o);
     }
   }

@@ -10,7 +10,9 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,6 +47,12 @@ struct Bin {
   // The measured table rate over the bin's samples, when the data has one
   // (table_rate_deg_s): omega_RA_deg_h then rests on it, not on the plan's.
   std::optional<double> table_rate_deg_s;
+  // The chamber's temperature over the bin, when the data has a second
+  // column temp_chamber_C beside the gyro's temp_C: its least-squares line's
+  // mean and slope (NaN mean: no such column).
+  double chamber_mean_C = std::numeric_limits<double>::quiet_NaN();
+  double chamber_dTdt_C_per_min = 0;
+  bool HasChamber() const { return !std::isnan(chamber_mean_C); }
 };
 
 struct ObservationOptions {
@@ -84,6 +92,10 @@ struct Observations {
   int64_t rows = 0;
   double first_time_s = 0;           // the first row's time_s (absolute when the data are in Unix time)
   bool had_temperature = false;
+  // A temp_chamber_C column beside temp_C (the bins carry its lines), and
+  // the header's line, which a refusal of the two columns names.
+  bool had_chamber_temperature = false;
+  int64_t header_line = 0;
   bool had_table_rate = false;       // measured table rates are the reference
   std::vector<int64_t> missing_samples;  // per plan station: dropped samples bridged
   std::vector<StationFaults> faults;     // per plan station

@@ -35,9 +35,11 @@ Observations SimulateObservations(const Spec& spec, const Plan& plan, const Simu
   BinAccumulator acc(plan, observation_options);
   const double dt_s = 1.0 / plan.sample_rate_hz;
   const double S0 = plan.S0_arcsec_per_pulse.value_or(1.0);
-  SimulateRun(spec, plan, options, [&](int64_t, size_t si, double t_s, double value, double temp_C) {
+  obs.had_chamber_temperature = plan.log_chamber;
+  SimulateRun(spec, plan, options, [&](int64_t, size_t si, double t_s, double value, double temp_C, double chamber_C) {
     const double rate_deg_h = OutputToRate_deg_h(options.output, value, dt_s, S0);
-    const SampleUse use = acc.Add(static_cast<int>(si), t_s, rate_deg_h, temp_C);
+    const SampleUse use = acc.Add(static_cast<int>(si), t_s, rate_deg_h, temp_C, BinAccumulator::kNoTableRate,
+                                  plan.log_chamber ? chamber_C : BinAccumulator::kNoChamber);
     if (allan_slot[si] >= 0 && use == SampleUse::kUsed) obs.allan[allan_slot[si]].rate_deg_h.push_back(rate_deg_h);
   });
   obs.bins = acc.Finish();

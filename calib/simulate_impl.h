@@ -4,15 +4,21 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <type_traits>
 
 #include "calib/error.h"
 #include "calib/kinematics.h"
 #include "calib/model.h"
 #include "calib/units.h"
 #include "calib/output_kind.h"
+#include "calib/rng.h"
 #include "calib/thermal_lag.h"
 
 namespace gyrocal {
+
+// The seed of the temperature sensors' noise: its own stream, so that the
+// gyro's noise of a seed is the same with or without it.
+inline uint64_t TemperatureNoiseSeed(uint64_t seed) { return seed ^ 0x7e3a5c1d9b2f4086ULL; }
 
 template <typename Sink>
 void SimulateRun(const Spec& spec, const Plan& plan, const SimulateOptions& options, Sink&& sink) {
@@ -53,7 +59,10 @@ void SimulateRun(const Spec& spec, const Plan& plan, const SimulateOptions& opti
   // sensor unless the plan says it is the chamber's.
   const double lag_s = spec.ThermalLag_s();
   ThermalLagFilter lag(lag_s);
-  const bool log_chamber = plan.temperature_source == TemperatureSource::kChamber;
+  const bool temp_is_chamber = plan.temperature_source == TemperatureSource::kChamber;
+  // The sensors' noise is in what they write, not in what the gyro feels.
+  Rng temp_rng(TemperatureNoiseSeed(options.seed));
+  const double temp_noise_C = options.noise ? plan.temperature_noise_C : 0.0;
   for (size_t si = 0; si < plan.stations.size(); ++si) {
     const Station& st = plan.stations[si];
     const StationKinematics kin(plan, st);
@@ -72,12 +81,12 @@ void SimulateRun(const Spec& spec, const Plan& plan, const SimulateOptions& opti
         sa = std::sin(alpha);
       }
       double temp_C = StationTemp_C(st, t_rel);
+      double chamber_C = temp_C;
       if (lag_s > 0) {
-        const double chamber_C = temp_C;
         temp_C = lag.Next_C(plan.SampleTime_s(st.first_sample + j), chamber_C);
         cond.dTdt_C_per_min = 60.0 * (chamber_C - temp_C) / lag_s;
         cond.dT_C = temp_C - spec.T_ref_C;
-        if (log_chamber) temp_C = chamber_C;
+        if (temp_is_chamber) temp_C = chamber_C;
       } else {
         cond.dT_C = temp_C - spec.T_ref_C;
       }
@@ -93,7 +102,15 @@ void SimulateRun(const Spec& spec, const Plan& plan, const SimulateOptions& opti
       } else {
         value = w_out_deg_h * out_per_deg_h;
       }
-      sink(st.first_sample + j, si, plan.SampleTime_s(st.first_sample + j), value, temp_C);
+      if (temp_noise_C > 0) {
+        temp_C += temp_noise_C * temp_rng.Normal();
+        chamber_C += temp_noise_C * temp_rng.Normal();
+      }
+      // A sink of six arguments also takes the chamber's temperature.
+      if constexpr (std::is_invocable_v<Sink, int64_t, size_t, double, double, double, double>)
+        sink(st.first_sample + j, si, plan.SampleTime_s(st.first_sample + j), value, temp_C, chamber_C);
+      else
+        sink(st.first_sample + j, si, plan.SampleTime_s(st.first_sample + j), value, temp_C);
       const double ca_next = ca * cd - sa * sd;
       sa = sa * cd + ca * sd;
       ca = ca_next;

@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <vector>
 
@@ -85,11 +86,41 @@ class ThermalLagFilter {
   double x_ = 0, t_ = 0, u_ = 0;
 };
 
+// A temperature line over a run of samples: its first sample's time, its
+// length (samples / rate), its mean and slope.
+struct TempLine {
+  double t_start_s = 0, duration_s = 0, mean_C = 0, dTdt_C_per_min = 0;
+  int64_t samples = 0;
+};
+
+// The gyro's temperature over each of n chamber lines, given in time order:
+// each line spans its samples (half a sample either side of the first and
+// last), and between lines (settling, gaps) the chamber is taken as linear
+// from one line's end to the next one's start. The gyro starts settled at
+// the chamber's first temperature.
+inline void LaggedLines(const TempLine* lines, size_t n, double tau_s, LagPiece* out) {
+  bool started = false;
+  double x = 0, t_end = 0, u_end = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const TempLine& c = lines[i];
+    const double D = c.duration_s, dt = c.samples > 0 ? D / c.samples : 0.0;
+    const double r = c.dTdt_C_per_min / 60.0;
+    const double t0 = c.t_start_s - 0.5 * dt, u0 = c.mean_C - 0.5 * r * D;
+    if (!started) {
+      started = true;
+      x = u0;
+    } else if (t0 > t_end) {
+      x = LaggedPiece(x, u_end, (u0 - u_end) / (t0 - t_end), t0 - t_end, tau_s).end_C;
+    }
+    out[i] = LaggedPiece(x, u0, r, D, tau_s);
+    x = out[i].end_C;
+    t_end = t0 + D;
+    u_end = u0 + r * D;
+  }
+}
+
 // The bins with their temperature lines (the chamber's) replaced by the
-// gyro's through the lag: each bin's chamber line spans its samples (half a
-// sample either side of the first and last), and between bins (settling,
-// gaps) the chamber is taken as linear from one bin's line's end to the
-// next one's start. In time order over the whole run.
+// gyro's through the lag (LaggedLines, over the bins in time order).
 // No lag (tau_s <= 0) gives the bins as they are.
 inline std::vector<Bin> LaggedBins(const std::vector<Bin>& chamber_bins, double tau_s) {
   std::vector<Bin> out = chamber_bins;
@@ -98,27 +129,18 @@ inline std::vector<Bin> LaggedBins(const std::vector<Bin>& chamber_bins, double 
   std::iota(order.begin(), order.end(), size_t{0});
   std::stable_sort(order.begin(), order.end(),
                    [&](size_t a, size_t b) { return chamber_bins[a].t_start_s < chamber_bins[b].t_start_s; });
-  bool started = false;
-  double x = 0, t_end = 0, u_end = 0;
-  for (size_t i : order) {
-    const Bin& c = chamber_bins[i];
-    const double D = c.duration_s, dt = c.samples > 0 ? D / c.samples : 0.0;
-    const double r = c.dTdt_C_per_min / 60.0;
-    const double t0 = c.t_start_s - 0.5 * dt, u0 = c.temp_mean_C - 0.5 * r * D;
-    if (!started) {
-      started = true;
-      x = u0;
-    } else if (t0 > t_end) {
-      x = LaggedPiece(x, u_end, (u0 - u_end) / (t0 - t_end), t0 - t_end, tau_s).end_C;
-    }
-    const LagPiece p = LaggedPiece(x, u0, r, D, tau_s);
-    Bin& g = out[i];
-    g.temp_mean_C = p.mean_C;
-    g.temp_spread_C = p.rms_C;
-    g.dTdt_C_per_min = p.dTdt_C_per_min;
-    x = p.end_C;
-    t_end = t0 + D;
-    u_end = u0 + r * D;
+  std::vector<TempLine> lines(order.size());
+  for (size_t k = 0; k < order.size(); ++k) {
+    const Bin& c = chamber_bins[order[k]];
+    lines[k] = {c.t_start_s, c.duration_s, c.temp_mean_C, c.dTdt_C_per_min, c.samples};
+  }
+  std::vector<LagPiece> gyro(order.size());
+  LaggedLines(lines.data(), lines.size(), tau_s, gyro.data());
+  for (size_t k = 0; k < order.size(); ++k) {
+    Bin& g = out[order[k]];
+    g.temp_mean_C = gyro[k].mean_C;
+    g.temp_spread_C = gyro[k].rms_C;
+    g.dTdt_C_per_min = gyro[k].dTdt_C_per_min;
   }
   return out;
 }

@@ -413,6 +413,7 @@ DataColumns FindDataColumns(const CsvReader& r, const std::string& axis) {
   c.temp = axis.empty() || r.Column("temp_" + axis + "_C") < 0 ? r.Column("temp_C") : r.Column("temp_" + axis + "_C");
   c.station = r.Column("station");
   c.table_rate = r.Column("table_rate_deg_s");
+  c.temp_chamber = r.Column("temp_chamber_C");
   return c;
 }
 
@@ -426,9 +427,14 @@ void DataReader::Plan() {
     slot_table_ = static_cast<int>(want_.numeric.size());
     want_.numeric.push_back(columns_.table_rate);
   }
-  plain_.numeric = want_.numeric;  // time, output, then temp_C and table_rate_deg_s where present
+  if (columns_.temp_chamber >= 0) {
+    slot_chamber_ = static_cast<int>(want_.numeric.size());
+    want_.numeric.push_back(columns_.temp_chamber);
+  }
+  plain_.numeric = want_.numeric;  // time, output, then temp_C, table_rate_deg_s and temp_chamber_C where present
   static_assert(std::string_view(kNumberColumns[2]) == "temp_C" &&
-                    std::string_view(kNumberColumns[3]) == "table_rate_deg_s",
+                    std::string_view(kNumberColumns[3]) == "table_rate_deg_s" &&
+                    std::string_view(kNumberColumns[4]) == "temp_chamber_C",
                 "the optional number columns Plan adds, in its order");
   plain_.increasing = 0;
   plain_.same_text = columns_.station;
@@ -467,6 +473,7 @@ bool DataReader::Next(DataRow* row) {
   row->output_offset = static_cast<size_t>(txt[0].data() - csv_.Line().data());  // both views of one line
   if (slot_temp_ >= 0) row->temp_C = num[slot_temp_];
   if (slot_table_ >= 0) row->table_rate_deg_s = num[slot_table_];
+  if (slot_chamber_ >= 0) row->temp_chamber_C = num[slot_chamber_];
   row->station = slot_station_ >= 0 ? txt[slot_station_] : std::string_view();
   return true;
 }

@@ -139,6 +139,7 @@ struct DataColumns {
   int temp = -1;
   int station = -1;
   int table_rate = -1;
+  int temp_chamber = -1;  // temp_chamber_C: the chamber's, beside the gyro's temp_C
 };
 // A UTF-8 byte order mark (spreadsheet exports write one) leading the
 // file's first line is no part of the first column's name: it is dropped.
@@ -160,6 +161,7 @@ struct DataRow {
   double output = 0;          // in the file's output unit
   double temp_C = 0;          // valid when the file has temp_C
   double table_rate_deg_s = 0;  // valid when the file has table_rate_deg_s
+  double temp_chamber_C = 0;    // valid when the file has temp_chamber_C
   std::string_view station;   // empty without a station column
   std::string_view output_text;  // the output field as written
   size_t output_offset = 0;      // where that field starts in the row's line (CsvReader::Line)
@@ -199,7 +201,8 @@ class DataReader {
   // The columns Next may read from a row, in slot order: numbers first the
   // time and output, then those of them the file has; texts the output and
   // time as written, then the station. The row buffers are sized from these.
-  static constexpr const char* kNumberColumns[] = {"time_s", "<output>", "temp_C", "table_rate_deg_s"};
+  static constexpr const char* kNumberColumns[] = {"time_s", "<output>", "temp_C", "table_rate_deg_s",
+                                                   "temp_chamber_C"};
   static constexpr const char* kTextColumns[] = {"<output>", "time_s", "station"};
   static constexpr size_t kMaxNumbers = sizeof(kNumberColumns) / sizeof(kNumberColumns[0]);
   static constexpr size_t kMaxTexts = sizeof(kTextColumns) / sizeof(kTextColumns[0]);
@@ -209,7 +212,7 @@ class DataReader {
   CsvReader::Columns want_;
   CsvReader::PlainRows plain_;
   std::vector<double> scratch_;  // NextBatch's other numeric columns
-  int slot_temp_ = -1, slot_table_ = -1, slot_station_ = -1;
+  int slot_temp_ = -1, slot_table_ = -1, slot_chamber_ = -1, slot_station_ = -1;
   bool have_prev_ = false;
   double prev_time_s_ = 0;
 };

@@ -67,6 +67,9 @@ class ObservationReader {
       if (auto record = ImportRecordFromComment(c)) obs_.imported = std::move(record);
     obs_.had_temperature = cols_.temp >= 0;
     obs_.had_table_rate = cols_.table_rate >= 0;
+    obs_.had_chamber_temperature = cols_.temp_chamber >= 0;
+    obs_.header_line = data_.csv().line();
+    if (obs_.had_chamber_temperature) CheckChamberColumn(options);
     allan_slot_ = AddAllanStations(plan, &obs_);
     obs_.missing_samples.assign(plan.stations.size(), 0);
   }
@@ -97,6 +100,29 @@ class ObservationReader {
 
  private:
   int Line() const { return static_cast<int>(data_.csv().line()); }
+
+  // temp_chamber_C beside temp_C: temp_C is then the gyro's own sensor, and
+  // the lag between the two is measured (estimators/thermal_lag_fit.h). A
+  // plan that calls temp_C the chamber's contradicts it, and the
+  // measurement is a single gyro's for now.
+  void CheckChamberColumn(const ObservationOptions& options) const {
+    const int line = static_cast<int>(obs_.header_line);
+    if (!options.axis.empty())
+      throw Error(path_, line,
+                  "temp_chamber_C: the gyro's thermal lag behind the chamber is measured for a single gyro only for "
+                  "now, not for a triad's gyros; leave the column out (rename it) to fit the triad on temp_C");
+    if (cols_.temp < 0)
+      throw Error(path_, line,
+                  "temp_chamber_C without temp_C: the chamber's temperature is measured against the gyro's own "
+                  "sensor in temp_C; with the chamber's alone, name it temp_C and set temperature: {source: "
+                  "chamber} in the plan");
+    if (plan_.temperature_source == TemperatureSource::kChamber)
+      throw Error(path_, line,
+                  "the data has temp_C and temp_chamber_C, and the plan " + plan_.path +
+                      " says temp_C is the chamber's (temperature: {source: chamber}): with both columns temp_C is "
+                      "the gyro's own sensor and the lag is measured between them; set temperature: {source: "
+                      "sensor} (or leave it out)");
+  }
 
   int StationByColumn(std::string_view id) {
     if (current_ >= 0 && id == current_id_) return current_;
@@ -164,7 +190,8 @@ class ObservationReader {
         cols_.temp >= 0 ? row.temp_C : StationTemp_C(plan_.stations[si], sums.seen ? t - sums.t_start : 0.0);
     const double table = cols_.table_rate >= 0 ? row.table_rate_deg_s : BinAccumulator::kNoTableRate;
     if (cols_.table_rate >= 0) sums.table_rate_sum += row.table_rate_deg_s;
-    const SampleUse use = acc_.Add(si, t, y, T, table);
+    const double chamber = cols_.temp_chamber >= 0 ? row.temp_chamber_C : BinAccumulator::kNoChamber;
+    const SampleUse use = acc_.Add(si, t, y, T, table, chamber);
     if (use != SampleUse::kUsed) return;
     saturation_.Add(t, row.output, plan_.stations[si].id);
     if (allan_slot_[si] >= 0) AddAllanSample(obs_.allan[allan_slot_[si]], sums, y);

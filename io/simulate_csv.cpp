@@ -15,10 +15,12 @@ void SimulateToCsv(const Spec& spec, const Plan& plan, const SimulateOptions& op
   if (!provenance_comment.empty()) buf += "# " + provenance_comment + "\n";
   buf += "time_s,station,";
   buf += InfoOf(options.output).column;
-  buf += ",temp_C\n";
+  // temperature.log_chamber: the chamber's temperature beside the gyro's.
+  const bool chamber = plan.log_chamber;
+  buf += chamber ? ",temp_C,temp_chamber_C\n" : ",temp_C\n";
   Progress progress("simulate", plan.TotalSamples());
   SimulateRun(spec, plan, options,
-              [&](int64_t k, size_t si, double t_s, double value, double temp_C) {
+              [&](int64_t k, size_t si, double t_s, double value, double temp_C, double chamber_C) {
                 AppendDouble(&buf, t_s);
                 buf += ',';
                 buf += plan.stations[si].id;
@@ -26,6 +28,10 @@ void SimulateToCsv(const Spec& spec, const Plan& plan, const SimulateOptions& op
                 AppendDouble(&buf, value);
                 buf += ',';
                 AppendDouble(&buf, temp_C);
+                if (chamber) {
+                  buf += ',';
+                  AppendDouble(&buf, chamber_C);
+                }
                 buf += '\n';
                 if (buf.size() > (1 << 20)) {
                   out.Write(buf);
