@@ -18,6 +18,7 @@ gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h imu_fit_det
   noise_likelihood.cpp
   noise_model.cpp
   solver_log.cpp
+  sensor_lag.cpp
   state_space_whitening.cpp
   thermal_lag_fit.cpp
   thermal_hysteresis.cpp

@@ -15,6 +15,7 @@
 #include "estimators/fit_checks.h"
 #include "estimators/noise_fit.h"
 #include "estimators/noise_likelihood.h"
+#include "estimators/sensor_lag.h"
 #include "estimators/thermal_lag_fit.h"
 
 namespace gyrocal {
@@ -292,7 +293,9 @@ void PutThermalLag(const std::vector<RunFit>& runs, Spec* spec) {
   e.value = sum / n;
   if (undetermined) {
     e.undetermined = true;
-    e.note = "the data do not determine the gyro's lag behind the chamber (chi2 does not curve along it)";
+    e.note = first->from_columns
+                 ? "the data do not determine the gyro's lag behind the chamber (temp_chamber_C does not move enough)"
+                 : "the data do not determine the gyro's lag behind the chamber (chi2 does not curve along it)";
     spec->thermal_lag = e;
     return;
   }
@@ -317,6 +320,43 @@ void PutThermalLag(const std::vector<RunFit>& runs, Spec* spec) {
   grown(m, m) = *e.sigma * *e.sigma;
   c.matrix = grown;
   c.parameters.push_back(kThermalLag.key);
+}
+
+// The lag between the gyro's sensor (temp_C) and the chamber's
+// temp_chamber_C, measured in each run that logs both (sensor_lag.h):
+// refused, naming the header's line, when the chamber's column lags the
+// sensor's (a negative lag, or the columns swapped). Every run or none.
+std::vector<SensorLag> MeasureSensorLags(const std::vector<Observations>& runs) {
+  std::vector<SensorLag> lags;
+  for (const Observations& obs : runs) {
+    if (obs.had_chamber_temperature != runs.front().had_chamber_temperature)
+      throw Error(obs.data_path, static_cast<int>(obs.header_line),
+                  std::string(obs.had_chamber_temperature ? "has" : "lacks") + " a temp_chamber_C column, and " +
+                      runs.front().data_path + (obs.had_chamber_temperature ? " lacks" : " has") +
+                      " one: the runs of one fit measure the thermal lag in every run or in none");
+    if (!obs.had_chamber_temperature) continue;
+    lags.push_back(MeasureSensorLag(obs.bins));
+    if (lags.back().chamber_lags_sensor)
+      throw Error(obs.data_path, static_cast<int>(obs.header_line),
+                  ChamberLagsSensorMessage(lags.back()) + "; nothing written");
+  }
+  return lags;
+}
+
+// The measured lags as the runs' lag estimates (no covariance with the
+// parameters: the temperatures' noise is not the gyro's), and their notes.
+void PutSensorLags(const std::vector<SensorLag>& lags, std::vector<RunFit>* runs, std::vector<std::string>* notes) {
+  for (size_t i = 0; i < lags.size(); ++i) {
+    const LagFitOfColumns& f = lags[i].forward;
+    ThermalLagEstimate e;
+    e.value_s = f.lag_s;
+    if (f.determined) e.sigma_s = f.sigma_s;
+    e.from_columns = true;
+    e.covariance_with_params = Eigen::VectorXd::Zero(static_cast<int>((*runs)[i].fit.id.determined.size()));
+    (*runs)[i].fit.thermal_lag = e;
+    const std::string note = SensorLagNote(lags[i]);
+    notes->push_back(runs->size() > 1 ? note + " (" + (*runs)[i].observations.data_path + ")" : note);
+  }
 }
 
 // The options every run is fitted with again when one run keeps an
@@ -383,6 +423,7 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   const Plan& plan = *in.plan;
   const double full_scale_deg_s = FullScaleFor_deg_s(plan, in.nominal);
   CampaignFit out;
+  const std::vector<SensorLag> sensor_lags = MeasureSensorLags(observations);
   for (Observations& obs : observations) {
     CheckOutputScale(plan, obs.bins, obs.data_path);
     RunFit run;
@@ -417,6 +458,7 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   if (refit && !FitRuns(plan, in, full_scale_deg_s, shared, &out)) return out;
   ReportProgress("fit", 0.9);
   out.converged = true;
+  PutSensorLags(sensor_lags, &out.runs, &check_notes);
   out.estimate = CombineRuns(out.runs);
   MakeSpec(in, full_scale_deg_s, options, shared, std::move(check_notes), &out);
   ReportProgress("fit", 1.0);

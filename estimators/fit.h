@@ -117,6 +117,9 @@ struct ThermalLagEstimate {
   std::optional<double> sigma_s;
   Eigen::VectorXd covariance_with_params;
   double chi2_without_lag = 0;  // the same model at no lag
+  // Measured from the data's temp_C and temp_chamber_C (estimators/
+  // sensor_lag.h), not fitted with the parameters: no covariance with them.
+  bool from_columns = false;
 };
 
 struct FitResult {

@@ -1,0 +1,69 @@
+// sensor_lag.h: the gyro's thermal lag measured from two temperature
+// columns, the gyro's own sensor (temp_C) and the chamber's
+// (temp_chamber_C), logged side by side.
+//
+// A first-order filter fit of the sensor's bin means on the chamber's bin
+// lines, through the filter's one home (LaggedBins, calib/thermal_lag.h):
+//
+//   T_sensor(bin) = [chamber's lines lagged by thermal_lag_s](bin) + offset
+//
+// with the offset the two thermometers' difference (and the gyro's own
+// heating). A temperature sensor's residual is not white (the chamber's
+// control cycles, a housing that is not one time constant), so the lag's
+// sigma is the largest of three: the white-residual one; a sandwich whose
+// middle sums the scores' autocovariance over neighbouring bins
+// (Newey-West, Bartlett kernel, its width from the residuals' lag-1
+// autocorrelation by Andrews' AR(1) rule); and the sandwich of an AR(1) of
+// the residuals at that autocorrelation. docs/fit.md "The lag from two
+// temperature columns".
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "calib/observations.h"
+
+namespace gyrocal {
+
+// One direction's fit: the response's bin means on the driver's lines.
+struct LagFitOfColumns {
+  bool determined = false;  // the driver moved enough that chi2 curves along the lag
+  double lag_s = 0;
+  double sigma_s = 0;        // the largest of the three below
+  double white_sigma_s = 0;  // as if the residuals were white
+  double newey_west_sigma_s = 0;  // the sandwich of the residuals' autocovariances (Bartlett)
+  double ar1_sigma_s = 0;         // the sandwich of an AR(1) of the residuals
+  double offset_C = 0, offset_sigma_C = 0;  // response minus the lagged driver
+  double residual_rms_C = 0;
+  double residual_rho = 0;  // lag-1 autocorrelation of the residuals, bins in time order
+  int bandwidth_bins = 0;   // the kernel's reach
+  double ssr = 0;           // weighted sum of squared residuals at the lag
+  int bins = 0;
+};
+
+struct SensorLag {
+  LagFitOfColumns forward;  // temp_C on temp_chamber_C: the lag reported
+  LagFitOfColumns reverse;  // temp_chamber_C on temp_C: a chamber that lags the sensor
+  // The reverse fits better with a lag beyond kChamberLagsZ of its sigma:
+  // temp_chamber_C does not lead temp_C (a negative lag, or the columns
+  // swapped), which the fit refuses.
+  bool chamber_lags_sensor = false;
+};
+
+// The reverse lag's z past which the chamber is taken to lag the sensor:
+// five sigma, as the lag diagnosis asks of a chamber's log called the
+// sensor's (estimators/thermal_lag_fit.h, chi2 lower by 25). At 3.29 sigma
+// (one-sided 0.05% were the lag's estimate normal at the boundary) 1 of 200
+// gyros without a lag was refused.
+inline constexpr double kChamberLagsZ = 5.0;
+
+// The bins with a chamber line (Bin::HasChamber); others are left out.
+// Weighted by their samples.
+SensorLag MeasureSensorLag(const std::vector<Bin>& bins);
+
+// What the spec's fit.notes say of the measurement.
+std::string SensorLagNote(const SensorLag& lag);
+// The refusal's text for a chamber that lags the sensor.
+std::string ChamberLagsSensorMessage(const SensorLag& lag);
+
+}  // namespace gyrocal
