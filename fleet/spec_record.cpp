@@ -115,6 +115,9 @@ void AddGyroRows(const Spec& spec, int axis, std::vector<ParameterRow>* rows) {
     const Estimate& use = key == "theta_y_mrad" ? ia[0] : key == "theta_x_mrad" ? ia[1] : e;
     rows->push_back(RowOf(prefix + TriadKey(axis, k), use, kParams[k].unit));
   }
+  // The thermal lag, a parameter outside the model's blocks (a single
+  // gyro's: a triad's spec has none).
+  if (spec.thermal_lag) rows->push_back(RowOf(prefix + kThermalLag.key, *spec.thermal_lag, kThermalLag.unit));
   for (size_t i = 0; i < kNoise.size(); ++i) {
     const Estimate& e = spec.noise[i];
     if (!e.undetermined && !e.sigma && e.value == 0.0) continue;  // not in the model

@@ -147,6 +147,12 @@ std::string Matlab(const Spec& spec, const std::string& path) {
        (eps.undetermined ? std::string("undetermined")
                          : FormatDouble(eps.value) + " (" + ScaleFactorErrorWords(eps.value, eps.sigma) + ")") +
        " (constant scale-factor error), and the asymmetry, nonlinearity and other temperature terms.\n";
+  // gyroparams takes the gyro's own temperature: the lag behind a chamber
+  // has no place there, so it is named as dropped.
+  if (spec.thermal_lag)
+    s += "% Not representable in gyroparams: thermal_lag_s = " +
+         (spec.thermal_lag->undetermined ? std::string("undetermined") : FormatDouble(spec.thermal_lag->value) + " s") +
+         " (the gyro's first-order lag behind the chamber; its temperature inputs are the gyro's own).\n";
   if (!left_out.empty()) s += "% Undetermined in the spec, left out:\n" + left_out;
   s += "params = gyroparams( ...\n" + props;
   s += spec.full_scale_deg_s

@@ -416,7 +416,10 @@ std::string SpecSheetHtml(const Spec& s, const std::string& spec_path, const All
   h += ParamRow(s, "bias temperature sensitivity", "bias_T1_deg_h_per_C");
   h += ParamRow(s, "bias quadratic temperature sensitivity", "bias_T2_deg_h_per_C2");
   h += ParamRow(s, "bias temperature-rate sensitivity", "bias_Tdot_deg_h_per_C_min");
-  h += ParamRow(s, "scale-factor temperature sensitivity", "eps_K_T1_ppm_per_C") + "</table>\n";
+  h += ParamRow(s, "scale-factor temperature sensitivity", "eps_K_T1_ppm_per_C");
+  if (s.thermal_lag)
+    h += Row("thermal lag behind the chamber (first order)", *s.thermal_lag, kThermalLag.unit, kThermalLag.key);
+  h += "</table>\n";
   h += FromSection("thermal_hysteresis", spec_path, [&] { return ThermalHysteresisHtml(s); });
   h += "<div class=\"plot\">" + BiasTemperaturePlot(s) + "</div>\n";
   h += "<div class=\"plot\">" + ScaleFactorTemperaturePlot(s) + "</div>\n";
