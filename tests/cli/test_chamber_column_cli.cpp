@@ -1,0 +1,194 @@
+// The chamber's temperature logged beside the gyro's sensor (temp_chamber_C
+// and temp_C), end to end: simulated with the plan's temperature.log_chamber,
+// fitted (the lag measured from the two columns, the temperature terms on
+// the sensor's), refused with the columns swapped (exit 2, file and line,
+// nothing written) and with a plan that calls temp_C the chamber's; the lag
+// on the spec sheet, in the MATLAB export's dropped terms and in the fleet
+// registry with its unit; and the measured lag compensating the chamber's
+// own log.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "calib/spec.h"
+#include "cli/gyrocal_runner.h"
+#include "io/spec_io.h"
+#include "test_helpers.h"
+
+namespace gyrocal {
+namespace {
+
+using testing::Gyrocal;
+using testing::Result;
+using testing::TempDir;
+
+const std::string kSource = GYROCAL_SOURCE_DIR;
+const std::string kChamberPlan = kSource + "/testplans/thermal_chamber.yaml";
+const std::string kTruth = kSource + "/data/specs/nav_fog_lag.yaml";
+// The misalignment the plan (IA up only) cannot see, fixed at its truth as
+// a lab that knows its fixture would (tests/estimators/test_thermal_lag.cpp).
+const std::string kFixTheta = " --fix theta_x_mrad=0 --fix theta_y_mrad=0";
+
+// The chamber plan with its temperature key replaced.
+std::string PlanWith(const TempDir& dir, const std::string& name, const std::string& temperature) {
+  std::string text = testing::ReadText(kChamberPlan);
+  const std::string key = "temperature: {source: chamber}";
+  text.replace(text.find(key), key.size(), temperature);
+  return dir.Write(name, text);
+}
+std::string TwoColumnPlan(const TempDir& dir) {
+  return PlanWith(dir, "both.yaml", "temperature: {source: sensor, log_chamber: true, noise_C: 0.01}");
+}
+
+std::string Simulate(const TempDir& dir, const std::string& plan, const std::string& name) {
+  const std::string csv = dir.File(name);
+  const Result sim = Gyrocal("simulate --spec " + kTruth + " --plan " + plan + " --out " + csv + " --seed 4801", dir);
+  EXPECT_EQ(sim.code, 0) << sim.err;
+  return csv;
+}
+
+double Z(const Spec& fitted, const Spec& truth, const std::string& key) {
+  const Estimate& e = fitted.Param(key);
+  return (e.value - truth.Param(key).value) / e.sigma.value_or(NAN);
+}
+
+// The 480 s lag from the two columns, and the temperature terms fitted on
+// the sensor's temperature, each within 2 sigma of the truth.
+TEST(ChamberColumnCli, BothColumnsMeasureTheLag) {
+  TempDir dir;
+  const std::string plan = TwoColumnPlan(dir), csv = Simulate(dir, plan, "both.csv"), out = dir.File("s.yaml");
+  const std::string text = testing::ReadText(csv);
+  const size_t header = text.find('\n') + 1;  // after the provenance comment
+  EXPECT_EQ(text.substr(header, text.find('\n', header) - header), "time_s,station,rate_deg_h,temp_C,temp_chamber_C");
+  const Result r = Gyrocal("fit --plan " + plan + " --data " + csv + " --out " + out + kFixTheta, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("thermal_lag_s"), std::string::npos) << r.out;
+  const Spec spec = ReadSpec(out);
+  ASSERT_TRUE(spec.thermal_lag && spec.thermal_lag->sigma);
+  const double lag = spec.thermal_lag->value, sigma = *spec.thermal_lag->sigma;
+  std::printf("thermal_lag_s %.3f +/- %.3f s\n", lag, sigma);
+  EXPECT_LT(std::abs(lag - 480.0), 2 * sigma);
+  // Bin means of 600 samples at 0.01 degC: 4e-4 degC a bin, 0.024 s of lag
+  // a bin on a ramp of 1 degC/min, over some 150 bins that move: about
+  // 0.002 s (measured 0.005, the largest of the three sigmas).
+  EXPECT_LT(sigma, 0.05);
+  EXPECT_GT(sigma, 0.001);
+  const Spec truth = ReadSpec(kTruth);
+  for (const char* key : {"bias_T1_deg_h_per_C", "bias_Tdot_deg_h_per_C_min"}) {
+    std::printf("%s z %.2f\n", key, Z(spec, truth, key));
+    EXPECT_LT(std::abs(Z(spec, truth, key)), 2.0) << key;
+  }
+  ASSERT_TRUE(spec.covariance);
+  EXPECT_EQ(spec.covariance->parameters.back(), "thermal_lag_s");
+  bool noted = false;
+  for (const std::string& n : spec.fit->notes) noted = noted || n.find("measured from temp_C") != std::string::npos;
+  EXPECT_TRUE(noted);
+  for (const std::string& w : spec.warnings) ADD_FAILURE() << "warning on clean data: " << w;
+}
+
+// temp_C and temp_chamber_C swapped in the header: the chamber's column
+// lags the sensor's by the 480 s; refused naming the header's line (line 2,
+// after the provenance comment), nothing written.
+TEST(ChamberColumnCli, SwappedColumnsAreRefused) {
+  TempDir dir;
+  const std::string plan = TwoColumnPlan(dir), csv = Simulate(dir, plan, "both.csv"), out = dir.File("s.yaml");
+  std::string text = testing::ReadText(csv);
+  const std::string header = "temp_C,temp_chamber_C\n";
+  text.replace(text.find(header), header.size(), "temp_chamber_C,temp_C\n");
+  const std::string swapped = dir.Write("swapped.csv", text);
+  const Result r = Gyrocal("fit --plan " + plan + " --data " + swapped + " --out " + out + kFixTheta, dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(swapped + ":2: temp_chamber_C does not lead temp_C"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nothing written"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(ChamberColumnCli, ChamberSourceWithBothColumnsIsRefused) {
+  TempDir dir;
+  const std::string csv = Simulate(dir, TwoColumnPlan(dir), "both.csv"), out = dir.File("s.yaml");
+  const Result r = Gyrocal("fit --plan " + kChamberPlan + " --data " + csv + " --out " + out, dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(csv + ":2:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("temperature: {source: chamber}"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// Mean of one station's rows of a CSV column.
+double StationMean(const std::string& csv, const std::string& station, const std::string& column) {
+  std::ifstream in(csv);
+  std::string line;
+  int col = -1, station_col = -1;
+  double sum = 0;
+  long n = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    if (col < 0) {
+      for (size_t i = 0; i < f.size(); ++i) {
+        if (f[i] == column) col = static_cast<int>(i);
+        if (f[i] == "station") station_col = static_cast<int>(i);
+      }
+      continue;
+    }
+    if (f[station_col] != station) continue;
+    sum += std::stod(f[col]);
+    ++n;
+  }
+  return n ? sum / n : NAN;
+}
+
+// The spec measured from the two columns goes everywhere a spec goes: the
+// sheet's line, the MATLAB export's dropped term, a fleet parameter row in
+// s; and compensating the chamber's own log of the same run (its temp_C the
+// chamber's) with it brings a ramp back to the Earth rate about up
+// (15.041067 sin 48.1 deg = 11.2019 deg/h) within its noise (N 0.001
+// deg/sqrt(h) over 1495 s: 0.0016 deg/h), where the same spec without the
+// lag leaves D_T1 (T_chamber - T_gyro), up to D_T1 r tau = 0.004 / 60 * 480
+// = 0.032 deg/h once the ramp's transient has gone (measured 0.028 over
+// the station).
+TEST(ChamberColumnCli, TheMeasuredLagGoesWhereTheSpecGoes) {
+  TempDir dir;
+  const std::string plan = TwoColumnPlan(dir), csv = Simulate(dir, plan, "both.csv"), spec = dir.File("s.yaml");
+  ASSERT_EQ(Gyrocal("fit --plan " + plan + " --data " + csv + " --out " + spec + kFixTheta + " --serial LAG-1", dir).code, 0);
+
+  const Result sheet = Gyrocal("report --spec " + spec + " --out " + dir.File("sheet.html"), dir);
+  ASSERT_EQ(sheet.code, 0) << sheet.err;
+  const std::string html = testing::ReadText(dir.File("sheet.html"));
+  EXPECT_NE(html.find("thermal lag behind the chamber (first order)"), std::string::npos);
+  EXPECT_NE(html.find("<code>thermal_lag_s</code>"), std::string::npos);
+
+  const Result m = Gyrocal("export --spec " + spec + " --to matlab --out " + dir.File("g.m"), dir);
+  ASSERT_EQ(m.code, 0) << m.err;
+  EXPECT_NE(testing::ReadText(dir.File("g.m")).find("Not representable in gyroparams: thermal_lag_s = 4"),
+            std::string::npos);
+
+  const std::string db = dir.File("fleet.db");
+  const Result add = Gyrocal("fleet add --db " + db + " " + spec, dir);
+  ASSERT_EQ(add.code, 0) << add.err;
+  const Spec fitted = ReadSpec(spec);
+  const Result h = Gyrocal("fleet history --db " + db + " --serial " + fitted.gyro_serial, dir);
+  ASSERT_EQ(h.code, 0) << h.err;
+  EXPECT_NE(h.out.find("thermal_lag_s (s)"), std::string::npos) << h.out;
+
+  const std::string chamber_csv = Simulate(dir, kChamberPlan, "chamber.csv");
+  const double earth_up = 15.041067 * std::sin(48.1 * M_PI / 180);
+  ASSERT_EQ(Gyrocal("compensate --spec " + spec + " --plan " + kChamberPlan + " --data " + chamber_csv + " --out " +
+                        dir.File("c.csv"),
+                    dir)
+                .code,
+            0);
+  ASSERT_EQ(Gyrocal("compensate --spec " + spec + " --data " + chamber_csv + " --out " + dir.File("n.csv"), dir).code, 0);
+  const double with = StationMean(dir.File("c.csv"), "ramp-p20", "rate_deg_h") - earth_up;
+  const double without = StationMean(dir.File("n.csv"), "ramp-p20", "rate_deg_h") - earth_up;
+  std::printf("ramp-p20 residual: %.5f deg/h with the lag, %.5f without\n", with, without);
+  EXPECT_LT(std::abs(with), 0.004);
+  EXPECT_GT(std::abs(without), 0.015);
+}
+
+}  // namespace
+}  // namespace gyrocal
