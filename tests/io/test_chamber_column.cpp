@@ -10,6 +10,7 @@
 
 #include "calib/error.h"
 #include "calib/simulate.h"
+#include "io/imu_io.h"
 #include "io/observations_io.h"
 #include "io/plan_io.h"
 #include "io/simulate_csv.h"
@@ -149,6 +150,10 @@ TEST(ChamberColumn, PlanKeysTheLagCannotServeAreRefused) {
   ExpectError([&] { ReadPlan(both); }, both, 4, "'temperature.log_chamber' with source: chamber");
   const std::string noise = dir.Write("n.yaml", PlanText("temperature: {noise_C: -1}\n"));
   EXPECT_THROW(ReadPlan(noise), Error);
+  const std::string imu = dir.Write("imu.yaml",
+                                    "gyrocal_plan: 1\nsensor: imu\nprocedure: free_rotation\n"
+                                    "site: {latitude_deg: 48.1}\nsample_rate_hz: 100\ntemperature: {source: chamber}\n");
+  ExpectError([&] { ReadImuPlan(imu); }, imu, 6, "a single gyro's for now, not an IMU's");
 }
 
 }  // namespace
