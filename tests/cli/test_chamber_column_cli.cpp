@@ -116,6 +116,22 @@ TEST(ChamberColumnCli, ChamberSourceWithBothColumnsIsRefused) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+// A triad's and an IMU's plan asking for the lag: refused by name, exit 2,
+// before any data is read (the lag is a single gyro's for now).
+TEST(ChamberColumnCli, ATriadsOrAnImusLagIsRefused) {
+  TempDir dir;
+  for (const char* name : {"triad_rate_table", "imu_ferraris"}) {
+    std::string text = testing::ReadText(kSource + "/testplans/" + name + ".yaml");
+    const size_t at = text.find("sample_rate_hz:");
+    text.insert(at, "temperature: {source: chamber}\n");
+    const std::string plan = dir.Write(std::string(name) + ".yaml", text), out = dir.File("s.yaml");
+    const Result r = Gyrocal("fit --plan " + plan + " --data " + dir.File("none.csv") + " --out " + out, dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("single gyro's for now"), std::string::npos) << name << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+}
+
 // Mean of one station's rows of a CSV column.
 double StationMean(const std::string& csv, const std::string& station, const std::string& column) {
   std::ifstream in(csv);
