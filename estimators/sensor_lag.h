@@ -5,7 +5,7 @@
 // A first-order filter fit of the sensor's bin means on the chamber's bin
 // lines, through the filter's one home (LaggedBins, calib/thermal_lag.h):
 //
-//   T_sensor(bin) = [chamber's lines lagged by thermal_lag_s](bin) + offset
+//   T_sensor = Lag(T_chamber, thermal_lag_s) + offset      (bin means)
 //
 // with the offset the two thermometers' difference (and the gyro's own
 // heating). A temperature sensor's residual is not white (the chamber's
