@@ -174,6 +174,10 @@ ImuPlan ReadImuPlan(const std::string& path) {
   CheckVersion(root, "gyrocal_plan", 1, path);
   RefuseOwnLog(root["allan_data"], "allan_data", path);
   RefuseOwnLog(root["data"], "data", path);
+  if (root["temperature"])
+    throw Error(path, LineOf(root["temperature"]),
+                "'temperature' (the gyro's thermal lag behind the chamber) is a single gyro's for now, not an "
+                "IMU's: a session without a table holds no temperature terms");
   CheckKeys(root, {"gyrocal_plan", "sensor", "procedure", "name", "description", "site", "sample_rate_hz",
                    "initial_static_s", "static", "nominal", "grade", "g_sensitivity", "session", "stations"},
             "plan", path);
