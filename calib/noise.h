@@ -97,6 +97,108 @@ inline double MarkovAvar(double sigma_deg_h, double tau_c_s, double tau_s) {
   return MarkovAvarT(sigma_deg_h * sigma_deg_h, tau_c_s, tau_s);
 }
 
+// The cosine integral Ci(z) = gamma + ln z + int_0^z (cos t - 1)/t dt, z > 0,
+// templated for autodiff: its power series up to z = 4 (terms below 11, no
+// cancellation to speak of), Ci(4) plus a 24-point Gauss-Legendre rule of
+// cos t / t over [4, z] up to z = 24 (at most four periods: exact to 1e-15),
+// and the asymptotic series (8 terms, its error below 1e-10 there) beyond.
+template <typename T>
+T CosineIntegralT(const T& z) {
+  using std::cos;
+  using std::log;
+  using std::sin;
+  constexpr double kEulerGamma = 0.57721566490153286061;
+  constexpr double kCi4 = -0.14098169788693041164;  // Ci(4)
+  if (z <= 4.0) {
+    const T z2 = z * z;
+    T term(1.0), sum(0.0);
+    for (int k = 1; k <= 20; ++k) {
+      term = term * (-z2) / double((2 * k - 1) * (2 * k));  // (-z^2)^k / (2k)!
+      sum += term / double(2 * k);
+    }
+    return kEulerGamma + log(z) + sum;
+  }
+  if (z <= 24.0) {
+    struct Rule {
+      std::array<double, 24> s{}, w{};  // nodes on [0, 1] and their weights
+      Rule() {
+        constexpr int n = 24;
+        for (int i = 0; i < n; ++i) {  // Newton on the Legendre polynomial P_n
+          double x = std::cos(3.14159265358979323846 * (i + 0.75) / (n + 0.5)), dp = 1;
+          for (int it = 0; it < 100; ++it) {
+            double p0 = 1, p1 = x;
+            for (int k = 2; k <= n; ++k) {
+              const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+              p0 = p1, p1 = p2;
+            }
+            dp = n * (x * p1 - p0) / (x * x - 1);
+            const double dx = p1 / dp;
+            x -= dx;
+            if (std::abs(dx) < 1e-16) break;
+          }
+          s[i] = 0.5 * (1 - x);
+          w[i] = 1.0 / ((1 - x * x) * dp * dp);  // half the weight on [-1, 1]
+        }
+      }
+    };
+    static const Rule rule;
+    const T span = z - 4.0;
+    T sum(0.0);
+    for (int i = 0; i < 24; ++i) {
+      const T t = 4.0 + span * rule.s[i];
+      sum += rule.w[i] * cos(t) / t;
+    }
+    return kCi4 + span * sum;
+  }
+  // Ci = f sin z - g cos z, f ~ (1/z) sum (-1)^k (2k)!/z^2k, g ~ (1/z^2) sum (-1)^k (2k+1)!/z^2k.
+  const T inv2 = 1.0 / (z * z);
+  T f(1.0), g(1.0), tf(1.0), tg(1.0);
+  for (int k = 1; k <= 8; ++k) {
+    tf = -tf * inv2 * double((2 * k - 1) * (2 * k));
+    tg = -tg * inv2 * double((2 * k) * (2 * k + 1));
+    f += tf;
+    g += tg;
+  }
+  return f * sin(z) / z - g * cos(z) * inv2;
+}
+
+// Bias instability with the cut-off of IEEE 952 Annex C: flicker rate noise
+// of (two-sided) PSD (B^2 / 2 pi) / f below f0 and none above, whose Allan
+// variance is
+//   sigma^2(tau) = (2 B^2 / pi) [ln 2 - sin^3 x (sin x + 4 x cos x) / (2 x^2) + Ci(2x) - Ci(4x)],
+// x = pi f0 tau. It rises as pi B^2 f0^2 tau^2 well below 1/f0 to the flat
+// floor (2 ln 2 / pi) B^2 (95% of it at x = 2, 99% at x = 5), and stays
+// there: a flicker floor whose spectrum ends at f0, unlike a Gauss-Markov
+// term, which falls past its peak. The share of the floor at x, h(x) / ln 2:
+// B's Allan variance is AvarCoefficient(kB_deg_h, B) times it. Below x = 1
+// the logarithms of Ci(2x) - Ci(4x) cancel in closed form (-ln 2) and the
+// series is summed directly.
+template <typename T>
+T FlickerCutoffShareT(const T& x) {
+  using std::cos;
+  using std::sin;
+  constexpr double kLn2 = 0.69314718055994530942;
+  if (!(x > 0.0)) return T(0.0);
+  const T s = sin(x);
+  const T window = s * s * s * (s + 4.0 * x * cos(x)) / (2.0 * x * x);
+  if (x <= 1.0) {
+    // ln 2 + Ci(2x) - Ci(4x) = sum_k (-1)^k (4^k - 16^k) x^2k / (2k (2k)!)
+    const T x2 = x * x;
+    T term(1.0), sum(0.0);
+    double four = 1, sixteen = 1;
+    for (int k = 1; k <= 14; ++k) {
+      term = term * (-x2) / double((2 * k - 1) * (2 * k));
+      four *= 4, sixteen *= 16;
+      sum += term * ((four - sixteen) / double(2 * k));
+    }
+    return (sum - window) / kLn2;
+  }
+  return (kLn2 - window + CosineIntegralT(T(2.0 * x)) - CosineIntegralT(T(4.0 * x))) / kLn2;
+}
+inline double FlickerCutoffShare(double B_cutoff_f0_Hz, double tau_s) {
+  return FlickerCutoffShareT(3.14159265358979323846 * B_cutoff_f0_Hz * tau_s);
+}
+
 // One term's Allan variance at tau, (deg/h)^2: a power-law term, or the
 // Gauss-Markov term under kMarkovSigma_deg_h (its T_c from markov_tau_s; 0
 // without one).

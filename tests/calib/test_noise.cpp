@@ -199,6 +199,54 @@ TEST(Noise, BiasInstabilityFloorIs0664B) {
     EXPECT_NEAR(Adev(y, fs, m) / (0.664 * 0.05), 1.0, 0.1) << "tau=" << m / fs;
 }
 
+// Ci at each branch's edges and inside, against reference values (to 17
+// digits, from an arbitrary-precision library): to 1e-12 up to z = 24, to
+// 1e-10 on the asymptotic series beyond.
+TEST(Noise, CosineIntegralMatchesReferenceValues) {
+  const std::vector<std::pair<double, double>> ci = {
+      {0.5, -0.1777840788066129},   {1.0, 0.33740392290096816},  {3.9, -0.12349934920781512},
+      {4.1, -0.15616539182812106},  {10.0, -0.045456433004455371}, {23.9, -0.039912136833711573},
+      {24.1, -0.036384226893902007}, {60.0, -0.0048132433774432156}};
+  for (const auto& [z, expected] : ci) EXPECT_NEAR(CosineIntegralT(z), expected, z > 24 ? 1e-10 : 1e-12) << "z=" << z;
+}
+
+// The share of the floor of a cut-off flicker, h(x) / ln 2 (IEEE 952 Annex
+// C), against the Allan transfer function integrated over its PSD: with
+// S(f) = (B^2 / 2 pi) / f below f0 (two-sided) and 4 sin^4(pi f tau) /
+// (pi f tau)^2, u = pi f tau gives (2 B^2 / pi) int_0^x sin^4 u / u^3 du.
+// Simpson's rule, 1e-4 steps (its error below 1e-12), and the closed form
+// must agree to 1e-6 of the floor at every x, on both sides of each branch.
+double FlickerShareByQuadrature(double x) {
+  const int n = 2 * static_cast<int>(std::ceil(x / 2e-4));
+  const double h = x / n;
+  auto f = [](double u) { return u > 0 ? std::pow(std::sin(u), 4) / (u * u * u) : 0.0; };
+  double sum = f(0) + f(x);
+  for (int i = 1; i < n; ++i) sum += (i % 2 ? 4 : 2) * f(i * h);
+  return sum * h / 3 / std::log(2.0);
+}
+TEST(Noise, FlickerCutoffShareIsTheIntegralOfItsSpectrum) {
+  for (double x : {0.01, 0.3, 0.99, 1.01, 2.0, 5.9, 6.1, 11.9, 12.1, 30.0, 100.0})
+    EXPECT_NEAR(FlickerCutoffShareT(x), FlickerShareByQuadrature(x), 1e-6) << "x=" << x;
+  // Hand checks: the short-tau law pi B^2 f0^2 tau^2 (share x^2 / (2 ln 2)),
+  // and reference values of the closed form at x = 1 and 2 (to 17 digits).
+  EXPECT_NEAR(FlickerCutoffShareT(1e-3) / (1e-6 / (2 * std::log(2.0))), 1.0, 1e-6);
+  EXPECT_NEAR(FlickerCutoffShareT(1.0), 0.523087155683454926, 1e-13);
+  EXPECT_NEAR(FlickerCutoffShareT(2.0), 0.9480637517551902, 1e-13);
+  EXPECT_NEAR(FlickerCutoffShareT(100.0), 0.99997322880084016, 1e-12);
+  EXPECT_EQ(FlickerCutoffShareT(0.0), 0.0);
+  // Continuous where the branches meet (x = 1; 2x = 4 and 24).
+  for (double x : {1.0, 2.0, 12.0})
+    EXPECT_NEAR(FlickerCutoffShareT(x * (1 - 1e-12)), FlickerCutoffShareT(x * (1 + 1e-12)), 1e-10) << "x=" << x;
+  // The derivative, which a fit of f0 needs: sin^4 x / x^3 / ln 2, by
+  // central differences on either side of each branch's edge.
+  for (double x : {0.5, 0.999, 1.001, 1.999, 2.001, 11.99, 12.01, 20.0}) {
+    const double d = 1e-6, slope = (FlickerCutoffShareT(x + d) - FlickerCutoffShareT(x - d)) / (2 * d);
+    EXPECT_NEAR(slope, std::pow(std::sin(x), 4) / std::pow(x, 3) / std::log(2.0), 1e-7) << "x=" << x;
+  }
+  // The physical cut-off: f0 in Hz, tau in s.
+  EXPECT_DOUBLE_EQ(FlickerCutoffShare(0.01, 100.0), FlickerCutoffShareT(M_PI));
+}
+
 TEST(Noise, QuantizationAllanIs3QSquaredOverTauSquared) {
   // Angle quantized with step q: the quantization error is uniform with
   // variance q^2/12 = Q^2 and, when the angle moves by several steps with a
