@@ -20,6 +20,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "calib/params.h"
@@ -97,6 +98,37 @@ inline double MarkovAvar(double sigma_deg_h, double tau_c_s, double tau_s) {
   return MarkovAvarT(sigma_deg_h * sigma_deg_h, tau_c_s, tau_s);
 }
 
+// The 24-point Gauss-Legendre rule on [0, 1] (nodes s, weights w), found
+// once by Newton's method on the Legendre polynomial.
+struct GaussLegendre24 {
+  static constexpr int kN = 24;
+  std::array<double, kN> s{}, w{};
+  static const GaussLegendre24& Get() {
+    static const GaussLegendre24 rule;
+    return rule;
+  }
+
+ private:
+  GaussLegendre24() {
+    for (int i = 0; i < kN; ++i) {
+      double x = std::cos(3.14159265358979323846 * (i + 0.75) / (kN + 0.5)), dp = 1;
+      for (int it = 0; it < 100; ++it) {
+        double p0 = 1, p1 = x;
+        for (int k = 2; k <= kN; ++k) {
+          const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+          p0 = p1, p1 = p2;
+        }
+        dp = kN * (x * p1 - p0) / (x * x - 1);
+        const double dx = p1 / dp;
+        x -= dx;
+        if (std::abs(dx) < 1e-16) break;
+      }
+      s[i] = 0.5 * (1 - x);
+      w[i] = 1.0 / ((1 - x * x) * dp * dp);  // half the weight on [-1, 1]
+    }
+  }
+};
+
 // The cosine integral Ci(z) = gamma + ln z + int_0^z (cos t - 1)/t dt, z > 0,
 // templated for autodiff: its power series up to z = 4 (terms below 11, no
 // cancellation to speak of), Ci(4) plus a 24-point Gauss-Legendre rule of
@@ -119,29 +151,7 @@ T CosineIntegralT(const T& z) {
     return kEulerGamma + log(z) + sum;
   }
   if (z <= 24.0) {
-    struct Rule {
-      std::array<double, 24> s{}, w{};  // nodes on [0, 1] and their weights
-      Rule() {
-        constexpr int n = 24;
-        for (int i = 0; i < n; ++i) {  // Newton on the Legendre polynomial P_n
-          double x = std::cos(3.14159265358979323846 * (i + 0.75) / (n + 0.5)), dp = 1;
-          for (int it = 0; it < 100; ++it) {
-            double p0 = 1, p1 = x;
-            for (int k = 2; k <= n; ++k) {
-              const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
-              p0 = p1, p1 = p2;
-            }
-            dp = n * (x * p1 - p0) / (x * x - 1);
-            const double dx = p1 / dp;
-            x -= dx;
-            if (std::abs(dx) < 1e-16) break;
-          }
-          s[i] = 0.5 * (1 - x);
-          w[i] = 1.0 / ((1 - x * x) * dp * dp);  // half the weight on [-1, 1]
-        }
-      }
-    };
-    static const Rule rule;
+    const GaussLegendre24& rule = GaussLegendre24::Get();
     const T span = z - 4.0;
     T sum(0.0);
     for (int i = 0; i < 24; ++i) {
@@ -197,6 +207,61 @@ T FlickerCutoffShareT(const T& x) {
 }
 inline double FlickerCutoffShare(double B_cutoff_f0_Hz, double tau_s) {
   return FlickerCutoffShareT(3.14159265358979323846 * B_cutoff_f0_Hz * tau_s);
+}
+
+// Bias instability whose flicker spectrum rolls off above f0: (two-sided)
+// PSD (B^2 / 2 pi) (1/f) (2/pi) arctan(f0 / f), 1/f below f0 and a rate
+// random walk's 1/f^2 above. It is the sum of first-order Markov processes
+// of every time constant from T_min = 1 / (2 pi f0) up, each of variance
+// density in ln T_c alike (the continuum of the simulator's one per decade),
+// so its Allan variance is that of the Markov terms (MarkovAvarT) summed:
+//   sigma^2(tau) = (B^2 / pi) int_0^R G(r) / r dr,  R = 2 pi f0 tau = tau / T_min,
+// G(r) = (2/r) [1 - (3 - 4 e^-r + e^-2r) / (2r)] (a Markov's Allan variance
+// over its variance). The integral is 2 ln 2 at R -> infinity (the floor
+// (2 ln 2 / pi) B^2). Up to R = 1 it is summed from G's power series,
+// G(r) = sum_{n>=3} (-1)^(n+1) (2^n - 4) r^(n-2) / n! (no cancellation; 2R/3
+// at small R); past R = 40 it is exactly 2 ln 2 - 2/R + 3/(2 R^2) (the
+// exponentials below 1e-17); between, its value at 1 plus four 24-point
+// Gauss-Legendre panels in ln r. Its rise follows a Markov term's (as tau,
+// the walk of the fastest process) where the sharp cut-off's goes as tau^2,
+// and like it the floor stays. Returned: the share of the floor, the
+// integral over 2 ln 2.
+template <typename T>
+T FlickerRolloffShareT(const T& R) {
+  using std::exp;
+  using std::log;
+  constexpr double kTwoLn2 = 2.0 * 0.69314718055994530942;
+  if (!(R > 0.0)) return T(0.0);
+  if (R > 40.0) return (kTwoLn2 - 2.0 / R + 1.5 / (R * R)) / kTwoLn2;
+  // int_0^r G(x)/x dx by the series, for r <= 1 (terms below 1e-19 past n = 28).
+  auto series = [](const auto& r) {
+    using S = std::decay_t<decltype(r)>;
+    S sum(0.0), power(r);  // r^(n-2)
+    double coef = 4.0 / 6.0;  // (2^n - 4) / n!, n = 3
+    double two_n = 8.0, fact = 6.0;
+    for (int n = 3; n <= 28; ++n) {
+      sum += ((n % 2) ? 1.0 : -1.0) * coef / (n - 2) * power;
+      power = power * r;
+      two_n *= 2, fact *= n + 1;
+      coef = (two_n - 4.0) / fact;
+    }
+    return sum;
+  };
+  if (R <= 1.0) return series(R) / kTwoLn2;
+  const GaussLegendre24& rule = GaussLegendre24::Get();
+  const T panel = log(R) / 4.0;
+  T sum(0.0);
+  for (int p = 0; p < 4; ++p) {
+    for (int i = 0; i < GaussLegendre24::kN; ++i) {
+      const T r = exp(panel * (p + rule.s[i]));  // G(r) / r dr = G(r) d ln r, r from 1
+      const T e1 = exp(-r);
+      sum += rule.w[i] * (2.0 / r) * (1.0 - (3.0 - 4.0 * e1 + e1 * e1) / (2.0 * r));
+    }
+  }
+  return (series(1.0) + panel * sum) / kTwoLn2;
+}
+inline double FlickerRolloffShare(double B_cutoff_f0_Hz, double tau_s) {
+  return FlickerRolloffShareT(2.0 * 3.14159265358979323846 * B_cutoff_f0_Hz * tau_s);
 }
 
 // One term's Allan variance at tau, (deg/h)^2: a power-law term, or the

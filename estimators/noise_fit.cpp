@@ -26,7 +26,8 @@ constexpr int kPowerTerms = kPowerLawTerms;  // Q, N, B, K, R: tau^-2 .. tau^2, 
 constexpr int kMarkovVar = 5;                // ln sigma_M^2 (the Gauss-Markov term's, NoiseIndex kMarkovSigma_deg_h)
 constexpr int kMarkovTc = 6;                 // ln T_c (NoiseIndex kMarkovTau_s)
 constexpr int kFilterT = 7;                  // T_f (s, not its ln): the sensor filter's mark on the white term (FilterDeficit)
-constexpr int kParamCount = 8;
+constexpr int kBCutoff = 8;                  // ln f0 (Hz): B's roll-off (FlickerRolloffShareT), with B only
+constexpr int kParamCount = 9;
 // A Gauss-Markov term's Allan variance at its peak (tau = 1.89 T_c) is
 // about 0.38 sigma_M^2: where its candidates start.
 constexpr double kMarkovPeakShare = 0.38;
@@ -93,6 +94,8 @@ struct LogAvarResiduals {
     T sigma2(0.0), tau_c(1.0);
     const bool filter = on_[kFilterT] && on_[kN_deg_rt_h];
     const T t_f = filter ? p[kFilterT] : T(0.0);
+    const bool cutoff = on_[kBCutoff] && on_[kB_deg_h];
+    const T two_pi_f0 = cutoff ? T(2.0 * 3.14159265358979323846 * exp(p[kBCutoff])) : T(0.0);
     if (on_[kMarkovVar]) {
       sigma2 = exp(p[kMarkovVar]);
       tau_c = exp(p[kMarkovTc]);
@@ -102,7 +105,8 @@ struct LogAvarResiduals {
     for (size_t i = 0; i < n; ++i) {
       T sum(0.0);
       for (int k = 0; k < kPowerTerms; ++k)
-        if (on_[k]) sum += c[k] * pts_.basis[i][k];
+        if (on_[k] && !(cutoff && k == kB_deg_h)) sum += c[k] * pts_.basis[i][k];
+      if (cutoff) sum += c[kB_deg_h] * FlickerRolloffShareT(T(two_pi_f0 * pts_.tau[i]));
       if (on_[kMarkovVar]) sum += MarkovAvarT(sigma2, tau_c, pts_.tau[i]);
       if (filter) sum -= FilterDeficit(c[kN_deg_rt_h] * pts_.basis[i][kN_deg_rt_h], t_f, pts_.tau[i]);
       e[i] = pts_.target[i] - log(sum);
@@ -171,6 +175,7 @@ auto WithActiveSize(int size, const F& f) {
     case 5: return f(std::integral_constant<int, 5>());
     case 6: return f(std::integral_constant<int, 6>());
     case 7: return f(std::integral_constant<int, 7>());
+    case 8: return f(std::integral_constant<int, 8>());
     default: return f(std::integral_constant<int, kParamCount>());
   }
 }
@@ -198,6 +203,15 @@ void Clamp(const std::vector<AdevPoint>& pts, Fit* fit, std::array<double, kPara
     // a T_c below the shortest tau is white noise, above the longest a walk.
     (*lower)[kMarkovTc] = std::log(pts[1].tau_s);
     (*upper)[kMarkovTc] = std::max((*lower)[kMarkovTc], std::log(pts[pts.size() - 2].tau_s / 1.89));
+  }
+  if (f.on[kBCutoff]) {
+    // The roll-off's rise inside the analysed taus: the fastest process's
+    // time constant T_min = 1 / (2 pi f0) from half the second tau (the
+    // floor's share there at most 0.45) to a fifth of the third from the end
+    // (three quarters of the floor reached by it). Beyond those the floor is
+    // flat over the taus or unseen.
+    (*lower)[kBCutoff] = std::log(5.0 / (2 * M_PI * pts[pts.size() - 3].tau_s));
+    (*upper)[kBCutoff] = std::max((*lower)[kBCutoff], std::log(2.0 / (2 * M_PI * pts[1].tau_s)));
   }
   for (int k = 0; k < kParamCount; ++k)
     if (f.on[k]) f.p[k] = std::min(std::max(f.p[k], (*lower)[k]), (*upper)[k]);
@@ -279,6 +293,7 @@ void Covariance(const std::vector<AdevPoint>& pts, const Points& points, Fit* fi
 }
 
 double TermAvar(const Fit& f, int k, double tau) {
+  if (k == kB_deg_h && f.on[kBCutoff]) return std::exp(f.p[k]) * FlickerRolloffShare(std::exp(f.p[kBCutoff]), tau);
   if (k < kPowerTerms) return std::exp(f.p[k]) * std::pow(tau, k - 2);
   return MarkovAvarT(std::exp(f.p[kMarkovVar]), std::exp(f.p[kMarkovTc]), tau);
 }
@@ -529,7 +544,55 @@ class TermSelector {
     if (fitting.ok) overdispersion_ = std::max(1.0, fitting.chi2 / (static_cast<int>(pts_.size()) - fitting.Params()));
     Fit best;
     if (!BestValid(&best)) return BestSingleTerm();
-    return MeetingTheCurve(best);
+    return MeetingTheCurve(FloorOverMarkov(best));
+  }
+
+  // A Gauss-Markov term must show its fall. When the choice holds one, and
+  // a candidate with B in its place (flat or cut off at f0; the other
+  // power-law terms the same) scores within the term test's threshold of it
+  // (a tie within chance), the taus from an octave past the Markov's Allan
+  // peak (2 x 1.89 T_c) decide: a Markov there falls as 1/tau, a flicker
+  // floor stays. When the data there lie nearer the floor (their chi^2 at
+  // each point's own sd, under any model error), B is the choice. The
+  // short taus, where the edf is thousands, do not tell a Markov's rise from
+  // that of a cut-off floor; the long taus, with their few edf, are the only
+  // ones that can, and a tie is where they must be heard.
+  Fit FloorOverMarkov(const Fit& best) {
+    if (!best.on[kMarkovVar]) return best;
+    const double tail_from_s = 2 * 1.89 * std::exp(best.p[kMarkovTc]);
+    const double markov_tail = TailChi2(best, tail_from_s);
+    const Fit* pick = nullptr;
+    for (Fit& f : cands_) {
+      if (!f.ok || f.on[kMarkovVar] || !f.on[kB_deg_h] || Score(f) - Score(best) >= kTermTestChi2) continue;
+      bool same_others = true;
+      for (int k = 0; k < kPowerTerms; ++k) same_others = same_others && (k == kB_deg_h || f.on[k] == best.on[k]);
+      if (!same_others || TailChi2(f, tail_from_s) >= markov_tail) continue;
+      if (pick && Score(f) >= Score(*pick)) continue;
+      if (!f.have_sd) Covariance(pts_, *points_, &f);
+      if (Valid(f)) pick = &f;
+    }
+    if (!pick) return best;
+    char text[240];
+    std::snprintf(text, sizeof text,
+                  "%s chosen over %s (chi2 %.3g against %.3g, within chance): from %.3g s, where a Markov term "
+                  "falls, the data stay on the floor (chi2 %.3g against %.3g there)",
+                  TermNames(*pick).c_str(), TermNames(best).c_str(), pick->chi2, best.chi2, tail_from_s,
+                  TailChi2(*pick, tail_from_s), markov_tail);
+    curve_choice_ = text;
+    return *pick;
+  }
+
+  // The chi^2 of a fit's model at the points from tau_from_s on, each at its
+  // own sd of ln avar (sqrt(2/edf), widened by any model error), as if
+  // independent: how well the long taus alone follow the model.
+  double TailChi2(const Fit& f, double tau_from_s) const {
+    double chi2 = 0;
+    for (size_t i = 0; i < pts_.size(); ++i) {
+      if (pts_[i].tau_s < tau_from_s) continue;
+      const double e = points_->target[i] - std::log(ModelAvar(f, pts_[i].tau_s));
+      chi2 += e * e / (2.0 / pts_[i].edf + floor_var_);
+    }
+    return chi2;
   }
 
   // What the notes say of the choice: the model passed over for the curve's
@@ -572,10 +635,16 @@ class TermSelector {
   void SolveCandidates(bool largest_only) {
     cands_.clear();
     MakeCandidates();
-    std::vector<size_t> power, markov;
+    std::vector<size_t> power, markov, cutoff;
     for (size_t i = 0; i < cands_.size(); ++i) {
       const Fit& c = cands_[i];
-      if (!c.on[kMarkovVar]) {
+      if (c.on[kBCutoff]) {
+        if (largest_only) {
+          cands_[i].ok = false;  // not solved
+        } else {
+          cutoff.push_back(i);
+        }
+      } else if (!c.on[kMarkovVar]) {
         power.push_back(i);
       } else if (!largest_only || c.on[0] + c.on[1] + c.on[2] + c.on[3] + c.on[4] == 3) {
         markov.push_back(i);
@@ -587,6 +656,13 @@ class TermSelector {
     std::vector<size_t> worth;
     for (size_t i : markov) {
       if (WarmStart(&cands_[i])) {
+        worth.push_back(i);
+      } else {
+        cands_[i].ok = false;  // not solved
+      }
+    }
+    for (size_t i : cutoff) {
+      if (WarmStartCutoff(&cands_[i])) {
         worth.push_back(i);
       } else {
         cands_[i].ok = false;  // not solved
@@ -631,13 +707,17 @@ class TermSelector {
   }
 
   // The solved candidate of least chi^2/dof (a failed fit when none is ok).
+  // A rolled-off B is left out: the points' correlation (AvarCorrelation)
+  // knows B's flicker only as flat, so a roll-off's would be stated as flat
+  // flicker down to the shortest taus; the correlation, the overdispersion
+  // and the model error come from the candidates whose terms it states.
   const Fit& BestFitting() const {
     static const Fit kNone;
     const Fit* best = &kNone;
     double least = INFINITY;
     for (const Fit& f : cands_) {
       const int dof = static_cast<int>(pts_.size()) - f.Params();
-      if (f.ok && dof > 0 && f.chi2 / dof < least) {
+      if (f.ok && !f.on[kBCutoff] && dof > 0 && f.chi2 / dof < least) {
         least = f.chi2 / dof;
         best = &f;
       }
@@ -692,7 +772,37 @@ class TermSelector {
           cands_.push_back(g);
         }
       }
+      // B rolled off above f0: with at most two other power-law terms and no
+      // Markov term, started with half its floor (R = 1.6) at every other tau.
+      if (!((mask >> kB_deg_h) & 1) || size > 3 || pts_.size() < 6) continue;
+      for (size_t i = 2; i + 2 < pts_.size(); i += 2) {
+        Fit g = start_;
+        for (int k = 0; k < kPowerTerms; ++k) g.on[k] = (mask >> k) & 1;
+        g.on[kFilterT] = model_filter_ && g.on[kN_deg_rt_h];
+        g.on[kBCutoff] = true;
+        g.p[kBCutoff] = std::log(1.6 / (2 * M_PI * pts_[i].tau_s));
+        cands_.push_back(g);
+      }
     }
+  }
+
+  // A cut-off B candidate started from the solved power-law candidate of
+  // its terms (B at that fit's floor). Returns whether it is worth solving:
+  // the rise must show as data below that fit's flat floor, by more than two
+  // standard deviations of the point, at a tau no longer than twice the
+  // start's.
+  bool WarmStartCutoff(Fit* g) const {
+    int mask = 0;
+    for (int k = 0; k < kPowerTerms; ++k) mask |= g->on[k] ? 1 << k : 0;
+    const Fit& base = cands_[power_of_mask_[static_cast<size_t>(mask)]];
+    if (!base.ok) return true;
+    for (int k = 0; k < kPowerTerms; ++k) g->p[k] = base.p[k];
+    g->p[kFilterT] = base.p[kFilterT];
+    const double start_tau = 1.6 / (2 * M_PI * std::exp(g->p[kBCutoff]));
+    bool below = false;
+    for (size_t i = 0; i < pts_.size() && pts_[i].tau_s <= 2 * start_tau; ++i)
+      below = below || std::log(ModelAvar(base, pts_[i].tau_s) / avar_[i]) > 2 * std::sqrt(2 / pts_[i].edf);
+    return below;
   }
 
   // A Gauss-Markov candidate started from the solved power-law candidate
@@ -744,6 +854,14 @@ class TermSelector {
       const double tc = std::exp(fit.p[kMarkovTc]);
       if (tc < 4 * pts_.front().tau_s || 1.89 * tc > pts_.back().tau_s / 2) return false;
     }
+    // B's roll-off is resolved when its rise lies inside the fitted taus
+    // (Clamp's bounds, not at them: there the flat B or no B at all says the
+    // same with fewer parameters), and its sigma is finite.
+    if (fit.on[kBCutoff]) {
+      const double t_min = 1.0 / (2 * M_PI * std::exp(fit.p[kBCutoff]));
+      if (t_min < 0.5 * pts_[1].tau_s * 1.01 || 5 * t_min > pts_[pts_.size() - 3].tau_s * 0.99) return false;
+      if (!(fit.sd[kBCutoff] > 0) || !std::isfinite(fit.sd[kBCutoff])) return false;
+    }
     for (int k = 0; k <= kMarkovVar; ++k) {
       if (!fit.on[k]) continue;
       if (!(fit.sd[k] > 0) || sigmas * std::sqrt(overdispersion_) * fit.sd[k] > 1.0) return false;
@@ -761,7 +879,7 @@ class TermSelector {
   static bool SameTerms(const Fit& a, const Fit& b) {
     for (int k = 0; k <= kMarkovVar; ++k)
       if (a.on[k] != b.on[k]) return false;
-    return true;
+    return a.on[kBCutoff] == b.on[kBCutoff];
   }
 
   // Whether a fit's model misses point i (beyond twice its 68% bound,
@@ -838,6 +956,7 @@ class TermSelector {
   // Whether `more` is `base` with a rate random walk or a rate ramp added:
   // the terms of the last octaves' rise.
   static bool AddsOnlyRise(const Fit& base, const Fit& more) {
+    if (base.on[kBCutoff] != more.on[kBCutoff]) return false;
     bool added = false;
     for (int k = 0; k <= kMarkovVar; ++k) {
       if (base.on[k] && !more.on[k]) return false;
@@ -853,7 +972,7 @@ class TermSelector {
     static const char* kShort[] = {"Q", "N", "B", "K", "R", "Gauss-Markov"};
     std::string terms;
     for (int k = 0; k <= kMarkovVar; ++k)
-      if (f.on[k]) terms += (terms.empty() ? "" : " + ") + std::string(kShort[k]);
+      if (f.on[k]) terms += (terms.empty() ? "" : " + ") + std::string(kShort[k]) + (k == kB_deg_h && f.on[kBCutoff] ? " rolled off at f0" : "");
     return terms;
   }
 
@@ -935,6 +1054,10 @@ void ToTermEstimates(const Fit& best, const std::vector<AdevPoint>& pts, NoiseFi
   if (best.on[kFilterT] && best.on[kN_deg_rt_h]) {
     out->filter_T_s = best.p[kFilterT];
     out->filter_T_sigma = best.sd[kFilterT];
+  }
+  if (best.on[kBCutoff] && best.on[kB_deg_h]) {
+    out->B_cutoff_f0_Hz = std::exp(best.p[kBCutoff]);
+    out->B_cutoff_f0_sigma = best.sd[kBCutoff] * *out->B_cutoff_f0_Hz;
   }
   if (best.on[kMarkovVar]) {
     Estimate& t = out->terms[kMarkovTau_s];
@@ -1306,13 +1429,17 @@ NoiseTerms DetectedTerms(const NoiseFitResult& fit) {
 }
 
 double TermAvar_deg_h2(const NoiseFitResult& fit, int term, double tau) {
-  return TermAvar_deg_h2(DetectedTerms(fit), static_cast<NoiseIndex>(term), tau);
+  const double avar = TermAvar_deg_h2(DetectedTerms(fit), static_cast<NoiseIndex>(term), tau);
+  return term == kB_deg_h && fit.B_cutoff_f0_Hz ? avar * FlickerRolloffShare(*fit.B_cutoff_f0_Hz, tau) : avar;
 }
 
 double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau) {
   const NoiseTerms terms = DetectedTerms(fit);
   const double filter = fit.filter_T_s ? FilterDeficit(TermAvar_deg_h2(terms, kN_deg_rt_h, tau), *fit.filter_T_s, tau) : 0.0;
-  return NoiseAvar_deg_h2(terms, tau) - filter;
+  const double cut = fit.B_cutoff_f0_Hz
+                         ? TermAvar_deg_h2(terms, kB_deg_h, tau) * (1.0 - FlickerRolloffShare(*fit.B_cutoff_f0_Hz, tau))
+                         : 0.0;
+  return NoiseAvar_deg_h2(terms, tau) - filter - cut;
 }
 
 std::string FittedRangeText(const NoiseFitResult& fit) {
@@ -1332,6 +1459,14 @@ void ApplyNoiseFit(const NoiseFitResult& fit, const std::string& given_source, S
   for (int k = 0; k < kNoiseSize; ++k) {
     Estimate e = fit.terms[k];
     e.note = e.undetermined ? "not shown by the data (" + source + ")" : source;
+    if (k == kB_deg_h && !e.undetermined && fit.B_cutoff_f0_Hz) {
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "; the floor's rise fitted as B's roll-off (flicker 1/f below f0, 1/f^2 above): f0 %.3g +- %.2g "
+                    "Hz, the floor 0.664 B three quarters reached at %.3g s",
+                    *fit.B_cutoff_f0_Hz, fit.B_cutoff_f0_sigma.value_or(0.0), 5.0 / (2 * M_PI * *fit.B_cutoff_f0_Hz));
+      e.note += text;
+    }
     if (e.undetermined) e.value = 0;
     if (e.undetermined && k == kB_deg_h) e.upper_bound = fit.B_upper_bound_deg_h, e.upper_bound_k2 = fit.B_upper_bound_k2_deg_h;
     if (e.undetermined && k < kPowerLawTerms && k != kB_deg_h)

@@ -65,6 +65,11 @@ struct NoiseFitResult {
   // there is (60 N)^2 (1/tau - T_f/tau^2) (exact for a moving average over
   // 2 T_f; T_f = 1.5 T_c for a first-order low-pass), with its sigma.
   std::optional<double> filter_T_s, filter_T_sigma;
+  // When the bias-instability floor is seen to rise to its level inside the
+  // taus, B's cut-off f0 (IEEE 952 Annex C: flicker below f0, none above;
+  // calib/noise.h FlickerCutoffShareT), with its sigma. B is the floor's
+  // level, 0.664 B at taus well past 1/f0, as without it.
+  std::optional<double> B_cutoff_f0_Hz, B_cutoff_f0_sigma;
   // Another set of terms that fits nearly as well (its score within 6.63 of
   // the chosen one's, which has the fewer terms or the better score), as
   // text; empty when none does.

@@ -247,6 +247,40 @@ TEST(Noise, FlickerCutoffShareIsTheIntegralOfItsSpectrum) {
   EXPECT_DOUBLE_EQ(FlickerCutoffShare(0.01, 100.0), FlickerCutoffShareT(M_PI));
 }
 
+// The share of the floor of flicker rolling off above f0, against the Allan
+// transfer function integrated over its PSD: with S(f) = (B^2 / 2 pi) (1/f)
+// (2/pi) arctan(f0 / f) and u = pi f tau (R = 2 pi f0 tau), the share is
+// (2/pi) int_0^inf arctan(R / 2u) sin^4 u / u^3 du / ln 2. Simpson's rule to
+// u = 3000 (steps 1e-3), plus the tail's mean (3/8) R / (2u^4) beyond.
+double RolloffShareByQuadrature(double R) {
+  const double U = 3000.0, h = 1e-3;
+  const int n = static_cast<int>(U / h);
+  auto f = [R](double u) { return u > 0 ? std::atan(R / (2 * u)) * std::pow(std::sin(u), 4) / (u * u * u) : 0.0; };
+  double sum = f(0) + f(U);
+  for (int i = 1; i < n; ++i) sum += (i % 2 ? 4 : 2) * f(i * h);
+  const double integral = sum * h / 3 + 0.375 * R / (6 * U * U * U);
+  return 2 / M_PI * integral / std::log(2.0);
+}
+TEST(Noise, FlickerRolloffShareIsTheIntegralOfItsSpectrum) {
+  for (double R : {0.01, 0.5, 3.0, 20.0, 39.0, 41.0})
+    EXPECT_NEAR(FlickerRolloffShareT(R), RolloffShareByQuadrature(R), 1e-6) << "R=" << R;
+  // Reference values of the Markov-sum integral (to 17 digits, arbitrary
+  // precision), the short-tau law R / (3 ln 2) and the floor.
+  EXPECT_NEAR(FlickerRolloffShareT(0.1), 0.046341102652649961, 1e-12);
+  EXPECT_NEAR(FlickerRolloffShareT(1.0), 0.34455876437439869, 1e-12);
+  EXPECT_NEAR(FlickerRolloffShareT(5.0), 0.75464063352492791, 1e-12);
+  EXPECT_NEAR(FlickerRolloffShareT(1000.0), 0.9985583869803917, 1e-12);
+  EXPECT_NEAR(FlickerRolloffShareT(1e-6) / (1e-6 / (3 * std::log(2.0))), 1.0, 1e-6);
+  // Continuous where the branches meet, and its derivative G(R) / R / (2 ln 2).
+  for (double R : {1.0, 40.0})
+    EXPECT_NEAR(FlickerRolloffShareT(R * (1 - 1e-12)), FlickerRolloffShareT(R * (1 + 1e-12)), 1e-10) << "R=" << R;
+  for (double R : {0.01, 0.7, 0.999, 1.001, 6.0, 39.9, 40.1}) {
+    const double d = 1e-6 * R, slope = (FlickerRolloffShareT(R + d) - FlickerRolloffShareT(R - d)) / (2 * d);
+    EXPECT_NEAR(slope, MarkovAvar(1.0, 1.0, R) / R / (2 * std::log(2.0)), 1e-6) << "R=" << R;
+  }
+  EXPECT_NEAR(FlickerRolloffShare(0.01, 100.0), FlickerRolloffShareT(2 * M_PI), 1e-15);
+}
+
 TEST(Noise, QuantizationAllanIs3QSquaredOverTauSquared) {
   // Angle quantized with step q: the quantization error is uniform with
   // variance q^2/12 = Q^2 and, when the angle moves by several steps with a

@@ -476,7 +476,7 @@ TEST(MemsNoise, ARealRisingTailIsARateRandomWalk) {
 // follows it, fits within chance (chi2/dof 0.85) and falls to 0.53x the
 // data at 2621 s, where the edf is 3. Not settled: the data do not tell
 // the two apart; disabled until the choice is made on physical grounds.
-TEST(MemsNoise, DISABLED_ARealFlatFloorIsBiasInstability) {
+TEST(MemsNoise, ARealFlatFloorIsBiasInstability) {
   const std::vector<AdevPoint> adev = AdisTable(0.04, {690.2, 500.6, 357.9, 254.8, 181.4, 129.3, 91.5, 65.86, 48.33,
                                                        37.22, 31.65, 31.86, 35.01, 34.28, 32.6, 36.2, 42.12});
   const NoiseFitResult f = FitNoiseTerms(adev, 1.0);
@@ -484,6 +484,35 @@ TEST(MemsNoise, DISABLED_ARealFlatFloorIsBiasInstability) {
   EXPECT_TRUE(f.terms[kMarkovSigma_deg_h].undetermined) << Terms(f);
   const NoiseModelCheck check = CheckNoiseModel(adev, 1.0, f);
   EXPECT_GT(check.taus.back().Ratio(), 0.75);
+}
+
+// A simulated floor that rises as the ADIS one does: white noise N 2.4
+// deg/sqrt(h) and flicker B 48 deg/h drawn as first-order Markov processes
+// one per decade of time constant (calib/noise.h RandomDrift), matched to
+// the floor over 100 to 1000 s, so that the fastest has T_c near 5 s and the
+// spectrum rolls off above about 0.03 Hz: 1e6 samples at 100 Hz. Its floor
+// rises from under the white line to 0.664 B by about 100 s and stays; a
+// Gauss-Markov term would fall past its peak. B is found (within 3 sigma of
+// the floor's level) and no Markov term. (On this realization the rise lies
+// under the white line, and the flat B is kept: the roll-off does not pass
+// the term test.)
+TEST(MemsNoise, ASimulatedRolledOffFlickerIsBiasInstability) {
+  const double fs = 100;
+  NoiseTerms t;
+  t[kN_deg_rt_h] = 2.4;
+  t[kB_deg_h] = 48;
+  RandomDrift drift(t, fs, 100.0, 1000.0, 21);
+  std::vector<double> y(1000000);
+  for (double& v : y) v = drift.Next_deg_h();
+  AllanAnalysisOptions o;
+  const AllanAnalysis a = AnalyseAllan(Samples(y.begin(), y.end()), 1 / fs, o);
+  const NoiseFitResult& f = a.fit;
+  ASSERT_FALSE(f.terms[kB_deg_h].undetermined) << Terms(f) << " | " << f.alternative;
+  EXPECT_TRUE(f.terms[kMarkovSigma_deg_h].undetermined) << Terms(f) << " | " << f.alternative;
+  EXPECT_NEAR(f.terms[kB_deg_h].value, 48, 3 * *f.terms[kB_deg_h].sigma);
+  EXPECT_NEAR(f.terms[kN_deg_rt_h].value, 2.4, 3 * *f.terms[kN_deg_rt_h].sigma);
+  const NoiseModelCheck check = CheckNoiseModel(a.adev, 1.0, f);
+  EXPECT_LE(check.missed, 1) << check.MissedText();
 }
 
 }  // namespace
