@@ -473,9 +473,10 @@ TEST(MemsNoise, ARealRisingTailIsARateRandomWalk) {
 // 2621 s, B near 48 deg/h by the Annex C minimum. The excess over the white
 // line rises from 15 deg/h at 5 s to the floor at 160 s, which a flat B
 // cannot follow where the edf is thousands; N + Gauss-Markov (T_c 184 s)
-// follows it, fits within chance (chi2/dof 0.85) and falls to 0.53x the
-// data at 2621 s, where the edf is 3. Not settled: the data do not tell
-// the two apart; disabled until the choice is made on physical grounds.
+// follows it (chi2 11.9) and falls to 0.53x the data at 2621 s, where the
+// edf is 3. B rolled off above f0 (calib/noise.h FlickerRolloffShareT)
+// rises as the Markov term does and stays: chi2 7.2, the choice, 0.89x at
+// the last tau.
 TEST(MemsNoise, ARealFlatFloorIsBiasInstability) {
   const std::vector<AdevPoint> adev = AdisTable(0.04, {690.2, 500.6, 357.9, 254.8, 181.4, 129.3, 91.5, 65.86, 48.33,
                                                        37.22, 31.65, 31.86, 35.01, 34.28, 32.6, 36.2, 42.12});
@@ -484,6 +485,17 @@ TEST(MemsNoise, ARealFlatFloorIsBiasInstability) {
   EXPECT_TRUE(f.terms[kMarkovSigma_deg_h].undetermined) << Terms(f);
   const NoiseModelCheck check = CheckNoiseModel(adev, 1.0, f);
   EXPECT_GT(check.taus.back().Ratio(), 0.75);
+  // B is the rolled-off floor's level (56.8 +- 7.7 deg/h, f0 0.0044 Hz):
+  // the Annex C read-out, minimum / 0.664 = 47.7, lies within 2 sigma of it
+  // (the floor still rises slowly past its minimum, which the read-out
+  // takes for the level). Nothing is missed, and from 20 s every tau lies
+  // inside its 68% bounds (10.24 s just outside, model/data 0.978).
+  EXPECT_NEAR(f.terms[kB_deg_h].value, f.B_floor_deg_h, 2 * *f.terms[kB_deg_h].sigma);
+  EXPECT_NEAR(f.B_floor_deg_h, 47.7, 0.1);
+  EXPECT_TRUE(f.B_cutoff_f0_Hz);
+  EXPECT_EQ(check.missed, 0) << check.MissedText();
+  for (const TauCheck& t : check.taus)
+    if (t.tau_s >= 20) EXPECT_TRUE(t.inside) << t.tau_s << " s: model/data " << t.Ratio();
 }
 
 // A simulated floor that rises as the ADIS one does: white noise N 2.4
