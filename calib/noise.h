@@ -20,6 +20,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "calib/params.h"
@@ -95,6 +96,172 @@ T MarkovAvarT(const T& sigma2, const T& tau_c_s, double tau_s) {
 }
 inline double MarkovAvar(double sigma_deg_h, double tau_c_s, double tau_s) {
   return MarkovAvarT(sigma_deg_h * sigma_deg_h, tau_c_s, tau_s);
+}
+
+// The 24-point Gauss-Legendre rule on [0, 1] (nodes s, weights w), found
+// once by Newton's method on the Legendre polynomial.
+struct GaussLegendre24 {
+  static constexpr int kN = 24;
+  std::array<double, kN> s{}, w{};
+  static const GaussLegendre24& Get() {
+    static const GaussLegendre24 rule;
+    return rule;
+  }
+
+ private:
+  GaussLegendre24() {
+    for (int i = 0; i < kN; ++i) {
+      double x = std::cos(3.14159265358979323846 * (i + 0.75) / (kN + 0.5)), dp = 1;
+      for (int it = 0; it < 100; ++it) {
+        double p0 = 1, p1 = x;
+        for (int k = 2; k <= kN; ++k) {
+          const double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+          p0 = p1, p1 = p2;
+        }
+        dp = kN * (x * p1 - p0) / (x * x - 1);
+        const double dx = p1 / dp;
+        x -= dx;
+        if (std::abs(dx) < 1e-16) break;
+      }
+      s[i] = 0.5 * (1 - x);
+      w[i] = 1.0 / ((1 - x * x) * dp * dp);  // half the weight on [-1, 1]
+    }
+  }
+};
+
+// The cosine integral Ci(z) = gamma + ln z + int_0^z (cos t - 1)/t dt, z > 0,
+// templated for autodiff: its power series up to z = 4 (terms below 11, no
+// cancellation to speak of), Ci(4) plus a 24-point Gauss-Legendre rule of
+// cos t / t over [4, z] up to z = 24 (at most four periods: exact to 1e-15),
+// and the asymptotic series (8 terms, its error below 1e-10 there) beyond.
+template <typename T>
+T CosineIntegralT(const T& z) {
+  using std::cos;
+  using std::log;
+  using std::sin;
+  constexpr double kEulerGamma = 0.57721566490153286061;
+  constexpr double kCi4 = -0.14098169788693041164;  // Ci(4)
+  if (z <= 4.0) {
+    const T z2 = z * z;
+    T term(1.0), sum(0.0);
+    for (int k = 1; k <= 20; ++k) {
+      term = term * (-z2) / double((2 * k - 1) * (2 * k));  // (-z^2)^k / (2k)!
+      sum += term / double(2 * k);
+    }
+    return kEulerGamma + log(z) + sum;
+  }
+  if (z <= 24.0) {
+    const GaussLegendre24& rule = GaussLegendre24::Get();
+    const T span = z - 4.0;
+    T sum(0.0);
+    for (int i = 0; i < 24; ++i) {
+      const T t = 4.0 + span * rule.s[i];
+      sum += rule.w[i] * cos(t) / t;
+    }
+    return kCi4 + span * sum;
+  }
+  // Ci = f sin z - g cos z, f ~ (1/z) sum (-1)^k (2k)!/z^2k, g ~ (1/z^2) sum (-1)^k (2k+1)!/z^2k.
+  const T inv2 = 1.0 / (z * z);
+  T f(1.0), g(1.0), tf(1.0), tg(1.0);
+  for (int k = 1; k <= 8; ++k) {
+    tf = -tf * inv2 * double((2 * k - 1) * (2 * k));
+    tg = -tg * inv2 * double((2 * k) * (2 * k + 1));
+    f += tf;
+    g += tg;
+  }
+  return f * sin(z) / z - g * cos(z) * inv2;
+}
+
+// Bias instability with the cut-off of IEEE 952 Annex C: flicker rate noise
+// of (two-sided) PSD (B^2 / 2 pi) / f below f0 and none above, whose Allan
+// variance is
+//   sigma^2(tau) = (2 B^2 / pi) [ln 2 - sin^3 x (sin x + 4 x cos x) / (2 x^2) + Ci(2x) - Ci(4x)],
+// x = pi f0 tau. It rises as pi B^2 f0^2 tau^2 well below 1/f0 to the flat
+// floor (2 ln 2 / pi) B^2 (95% of it at x = 2, 99% at x = 5), and stays
+// there: a flicker floor whose spectrum ends at f0, unlike a Gauss-Markov
+// term, which falls past its peak. The share of the floor at x, h(x) / ln 2:
+// B's Allan variance is AvarCoefficient(kB_deg_h, B) times it. Below x = 1
+// the logarithms of Ci(2x) - Ci(4x) cancel in closed form (-ln 2) and the
+// series is summed directly.
+template <typename T>
+T FlickerCutoffShareT(const T& x) {
+  using std::cos;
+  using std::sin;
+  constexpr double kLn2 = 0.69314718055994530942;
+  if (!(x > 0.0)) return T(0.0);
+  const T s = sin(x);
+  const T window = s * s * s * (s + 4.0 * x * cos(x)) / (2.0 * x * x);
+  if (x <= 1.0) {
+    // ln 2 + Ci(2x) - Ci(4x) = sum_k (-1)^k (4^k - 16^k) x^2k / (2k (2k)!)
+    const T x2 = x * x;
+    T term(1.0), sum(0.0);
+    double four = 1, sixteen = 1;
+    for (int k = 1; k <= 14; ++k) {
+      term = term * (-x2) / double((2 * k - 1) * (2 * k));
+      four *= 4, sixteen *= 16;
+      sum += term * ((four - sixteen) / double(2 * k));
+    }
+    return (sum - window) / kLn2;
+  }
+  return (kLn2 - window + CosineIntegralT(T(2.0 * x)) - CosineIntegralT(T(4.0 * x))) / kLn2;
+}
+inline double FlickerCutoffShare(double B_cutoff_f0_Hz, double tau_s) {
+  return FlickerCutoffShareT(3.14159265358979323846 * B_cutoff_f0_Hz * tau_s);
+}
+
+// Bias instability whose flicker spectrum rolls off above f0: (two-sided)
+// PSD (B^2 / 2 pi) (1/f) (2/pi) arctan(f0 / f), 1/f below f0 and a rate
+// random walk's 1/f^2 above. It is the sum of first-order Markov processes
+// of every time constant from T_min = 1 / (2 pi f0) up, each of variance
+// density in ln T_c alike (the continuum of the simulator's one per decade),
+// so its Allan variance is that of the Markov terms (MarkovAvarT) summed:
+//   sigma^2(tau) = (B^2 / pi) int_0^R G(r) / r dr,  R = 2 pi f0 tau = tau / T_min,
+// G(r) = (2/r) [1 - (3 - 4 e^-r + e^-2r) / (2r)] (a Markov's Allan variance
+// over its variance). The integral is 2 ln 2 at R -> infinity (the floor
+// (2 ln 2 / pi) B^2). Up to R = 1 it is summed from G's power series,
+// G(r) = sum_{n>=3} (-1)^(n+1) (2^n - 4) r^(n-2) / n! (no cancellation; 2R/3
+// at small R); past R = 40 it is exactly 2 ln 2 - 2/R + 3/(2 R^2) (the
+// exponentials below 1e-17); between, its value at 1 plus four 24-point
+// Gauss-Legendre panels in ln r. Its rise follows a Markov term's (as tau,
+// the walk of the fastest process) where the sharp cut-off's goes as tau^2,
+// and like it the floor stays. Returned: the share of the floor, the
+// integral over 2 ln 2.
+template <typename T>
+T FlickerRolloffShareT(const T& R) {
+  using std::exp;
+  using std::log;
+  constexpr double kTwoLn2 = 2.0 * 0.69314718055994530942;
+  if (!(R > 0.0)) return T(0.0);
+  if (R > 40.0) return (kTwoLn2 - 2.0 / R + 1.5 / (R * R)) / kTwoLn2;
+  // int_0^r G(x)/x dx by the series, for r <= 1 (terms below 1e-19 past n = 28).
+  auto series = [](const auto& r) {
+    using S = std::decay_t<decltype(r)>;
+    S sum(0.0), power(r);  // r^(n-2)
+    double coef = 4.0 / 6.0;  // (2^n - 4) / n!, n = 3
+    double two_n = 8.0, fact = 6.0;
+    for (int n = 3; n <= 28; ++n) {
+      sum += ((n % 2) ? 1.0 : -1.0) * coef / (n - 2) * power;
+      power = power * r;
+      two_n *= 2, fact *= n + 1;
+      coef = (two_n - 4.0) / fact;
+    }
+    return sum;
+  };
+  if (R <= 1.0) return series(R) / kTwoLn2;
+  const GaussLegendre24& rule = GaussLegendre24::Get();
+  const T panel = log(R) / 4.0;
+  T sum(0.0);
+  for (int p = 0; p < 4; ++p) {
+    for (int i = 0; i < GaussLegendre24::kN; ++i) {
+      const T r = exp(panel * (p + rule.s[i]));  // G(r) / r dr = G(r) d ln r, r from 1
+      const T e1 = exp(-r);
+      sum += rule.w[i] * (2.0 / r) * (1.0 - (3.0 - 4.0 * e1 + e1 * e1) / (2.0 * r));
+    }
+  }
+  return (series(1.0) + panel * sum) / kTwoLn2;
+}
+inline double FlickerRolloffShare(double B_cutoff_f0_Hz, double tau_s) {
+  return FlickerRolloffShareT(2.0 * 3.14159265358979323846 * B_cutoff_f0_Hz * tau_s);
 }
 
 // One term's Allan variance at tau, (deg/h)^2: a power-law term, or the
