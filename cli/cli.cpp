@@ -25,6 +25,8 @@ namespace gyrocal::cli {
 
 namespace {
 
+constexpr const char* kEarliestTestDate = "1950-01-01";
+
 // A test is never dated after the fit of its data: a date past tomorrow (UTC;
 // a local date may run a day ahead) is a typo such as 9999-12-31 or 2062.
 void RefuseFutureDate(const std::string& option, const std::string& date) {
@@ -34,14 +36,20 @@ void RefuseFutureDate(const std::string& option, const std::string& date) {
   if (date.substr(0, 10) > buf)
     throw Error(option + ": " + QuotedField(date) + " is after today (" + NowUtc().substr(0, 10) +
                 "): a test is dated when it ran; nothing written");
+  if (date.substr(0, 10) < kEarliestTestDate)
+    throw Error(option + ": " + QuotedField(date) + " is before " + kEarliestTestDate +
+                ": a typo (0000-01-01, a year of two digits?); nothing written");
 }
 
-// A serial, model or lot prints on one line of a table, a sheet and a chart.
+// A serial, model or lot prints on one line of a table, a sheet and a chart,
+// and names one unit: "D003 " would be a second unit beside "D003".
 void RefuseControlCharacters(const std::string& name, const std::string& value) {
   for (const unsigned char c : value)
     if (c < 0x20 || c == 0x7f)
       throw Error("--" + name + " " + QuotedField(value) +
                   ": holds a control character (a line break or tab?); nothing written");
+  if (!value.empty() && (value.front() == ' ' || value.back() == ' '))
+    throw Error("--" + name + " " + QuotedField(value) + ": begins or ends with a space; nothing written");
 }
 
 }  // namespace

@@ -54,7 +54,7 @@ int RunFit(int argc, char** argv) {
   const SpecFormat spec_format = format == "json" ? SpecFormat::kJson : SpecFormat::kYaml;
   if (IsImuPlanFile(plan_path))  // sensor: imu, without a table
     return FitImuAndWrite({plan_path, data_paths, out_path, spec_format, model, serial,
-                           ProvenanceLine(argc, argv), !vm["all-terms"].as<bool>(), plot});
+                           ProvenanceLine(argc, argv), !vm["all-terms"].as<bool>(), plot, test_date});
   // A --data named as a station's own log (data:) feeds it; a triad's plan goes to triad_commands.h below.
   const PlanLogs logs = LocateOwnLogs(ReadCommandPlan(plan_path), data_paths);
   const Plan& plan = logs.plan;

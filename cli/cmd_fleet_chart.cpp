@@ -52,6 +52,7 @@ int RunFleetChart(int argc, char** argv) {
   const fleet::ControlChart& k = c.chart;
   std::printf("%s: %zu values, center %.6g, sigma %.3g (moving range); Shewhart [%.6g, %.6g]\n", c.name.c_str(),
               c.points.size(), k.center, k.sigma, k.ShewhartLo(), k.ShewhartHi());
+  if (k.constant) std::printf("every value equal (sigma 0): no control limits, no point outside\n");
   for (size_t i : k.shewhart_outside)
     std::printf("outside the Shewhart limits: %s %s\n", UnitOf(c, i).c_str(), c.points[i].test_date.c_str());
   for (size_t i : k.ewma_outside)

@@ -31,6 +31,10 @@ int RunReport(int argc, char** argv) {
     throw Error("--allan: " + std::to_string(allan_paths.size()) + " tables for " +
                 (triad ? "a triad's spec: give three, gyro x, y, z in that order" : "one gyro's spec: give one") +
                 "; nothing written");
+  for (size_t i = 0; i < allan_paths.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (allan_paths[i] == allan_paths[j])
+        throw Error("--allan " + allan_paths[i] + ": given twice (one table per gyro, x y z); nothing written");
   std::vector<AllanTable> tables;
   for (const std::string& p : allan_paths) tables.push_back(ReadAllanTable(p));
   WriteFileAtomic(out_path, triad ? TriadSheetHtml(ReadTriadSpec(spec_path), spec_path, tables)

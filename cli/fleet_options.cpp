@@ -1,4 +1,6 @@
 // The fleet commands' shared refusals of their options (fleet_commands.h).
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -51,6 +53,14 @@ void FleetRegistration::Schedule(const po::variables_map& vm, const std::string&
   RefuseEmptyValues(vm, {"db", "lot"});
   fleet::RefuseNonDatabase(db);
   RefuseOutputsOverDatabase(db, vm);
+  const fleet::DbUrl u = fleet::ParseDbUrl(db);
+  if (!u.postgres && !std::filesystem::exists(u.target)) {  // made after the fit: its folder must take it
+    const std::filesystem::path folder = std::filesystem::absolute(u.target).parent_path();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(folder, ec) || ::access(folder.c_str(), W_OK) != 0)
+      throw Error(u.target, 0, "--db: the folder " + folder.string() + " does not exist or cannot be written: the "
+                                   "registry could not be made there; nothing written");
+  }
   AfterOutputs([db = db, lot = lot, out_path] {
     try {
       const fleet::SpecRecord record = fleet::ReadSpecRecord(out_path, lot);
@@ -60,8 +70,11 @@ void FleetRegistration::Schedule(const po::variables_map& vm, const std::string&
                   a.outcome == fleet::AddOutcome::kAdded ? "registered" : "already registered", out_path.c_str(),
                   static_cast<long long>(a.calibration_id), record.serial.c_str(), db.c_str());
     } catch (const Error& e) {
+      // What registers it then: a serial first, where the spec has none.
+      const bool no_serial = std::string(e.what()).find("names no serial") != std::string::npos;
       throw Error(out_path + " is written but not registered in " + db + ": " + e.what() +
-                  "; add it with gyrocal fleet add --db " + db + " " + out_path);
+                  (no_serial ? "; fit again with --serial S (or set gyro.serial in the spec, then gyrocal fleet add)"
+                             : "; nothing was added to the registry"));
     }
   });
 }

@@ -51,8 +51,12 @@ std::string ChartSection(const fleet::ParameterChart& c) {
   cusum.series = {SvgSeries{"C+", "#1f3a93", true, false, t, k.cusum_hi, {}, {}},
                   SvgSeries{"-C-", "#16a085", true, false, t, down, {}, {}},
                   Line("+/- h", "#c0392b", ends, {h, h}, true), Line("", "#c0392b", ends, {-h, -h}, true)};
-  std::string page = "<h2>" + XmlEscape(c.name) + (c.lot.empty() ? "" : ", lot " + XmlEscape(c.lot)) + "</h2>\n" +
-                     shewhart.Render() + "\n" + ewma.Render() + "\n" + cusum.Render() + "\n<p>Points outside:</p><ul>\n";
+  std::string page = "<h2>" + XmlEscape(c.name) + (c.lot.empty() ? "" : ", lot " + XmlEscape(c.lot)) + "</h2>\n";
+  if (k.constant)
+    return page + "<p>Every value equal (" + MessageNumber(k.center) + " " + XmlEscape(c.unit) +
+           ", sigma 0): no control limits, no point outside.</p>\n";
+  page += shewhart.Render() + "\n" + ewma.Render() + "\n" + cusum.Render() + "\n<p>Points outside:</p><ul>\n";
+  if (k.shewhart_outside.empty() && k.ewma_outside.empty() && k.cusum_outside.empty()) page += "<li>none</li>\n";
   for (size_t i : k.shewhart_outside)
     page += "<li>Shewhart: " + XmlEscape(c.points[i].serial) + " " + c.points[i].test_date + "</li>\n";
   for (size_t i : k.ewma_outside)

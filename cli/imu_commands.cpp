@@ -5,6 +5,7 @@
 
 #include "calib/error.h"
 #include "cli.h"
+#include "gyrocal/version.h"
 #include "estimators/imu_fit.h"
 #include "io/atomic_file.h"
 #include "io/imu_io.h"
@@ -24,7 +25,9 @@ int FitImuAndWrite(const ImuFitRequest& r) {
   ImuFitOptions options;
   options.select_terms = r.select_terms;
   const ImuFit fit = FitImuSession(plan, samples, options);
-  const ImuSpecInfo info{r.plan_path, data_path, Sha256OfFile(data_path), r.provenance, NowUtc(), r.model, r.serial};
+  ImuSpecInfo info{r.plan_path, data_path, Sha256OfFile(data_path), r.provenance, NowUtc(), r.model, r.serial};
+  info.rows = static_cast<int64_t>(samples.t_s.size()), info.gyrocal_version = GYROCAL_VERSION;
+  info.test_date = r.test_date;
   WriteImuSpec(fit, plan, info, r.out_path, r.format);
   if (!r.plot_path.empty()) {
     WriteFileAtomic(r.plot_path, ImuSessionSvg(fit, samples));

@@ -34,7 +34,7 @@ nlohmann::ordered_json ChartToJson(const ParameterChart& c) {
     return a;
   };
   nlohmann::ordered_json j{{"parameter", c.name}, {"unit", c.unit}, {"lot", c.lot}, {"n", c.points.size()},
-                           {"center", k.center}, {"sigma", k.sigma},
+                           {"center", k.center}, {"sigma", k.sigma}, {"constant", k.constant},
                            {"sigma_method", "mean moving range / 1.128"},
                            {"shewhart", {{"lcl", k.ShewhartLo()}, {"ucl", k.ShewhartHi()},
                                          {"outside", outside(k.shewhart_outside)}}},

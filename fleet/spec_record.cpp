@@ -186,6 +186,8 @@ void SetProvenance(const Spec& spec, const std::string& path, SpecRecord* r) {
   // A test dated after the fit of its data (a day's slack for a local date)
   // would put it last in every history and drift.
   const std::optional<int64_t> fitted = DaysOfIsoDate(p.time_utc.substr(0, 10));
+  if (r->test_date < "1950-01-01")
+    throw Error(path, 0, "the test date " + QuotedField(r->test_date) + " is before 1950-01-01: a typo");
   if (fitted && *DaysOfIsoDate(r->test_date) > *fitted + 1)
     throw Error(path, 0, "the test date " + QuotedField(r->test_date) + " is after the spec was fitted (" +
                              p.time_utc.substr(0, 10) + "): a test is dated when it ran");
@@ -196,6 +198,9 @@ void SetProvenance(const Spec& spec, const std::string& path, SpecRecord* r) {
 void RefuseBadName(const std::string& path, const std::string& what, const std::string& name) {
   if (name.find_first_not_of(" ") == std::string::npos && !name.empty())
     throw Error(path, 0, what + " " + QuotedField(name) + " is blank");
+  if (!name.empty() && (name.front() == ' ' || name.back() == ' '))
+    throw Error(path, 0, what + " " + QuotedField(name) + " begins or ends with a space (a second unit beside "
+                                                         "the one without it)");
   for (const unsigned char c : name)
     if (c < 0x20 || c == 0x7f)
       throw Error(path, 0, what + " " + QuotedField(name) + " holds a control character (a line break or tab?)");

@@ -42,6 +42,7 @@ class SqliteDatabase : public Database {
       throw Error(path, 0, "cannot open the fleet database: " + what);
     }
     sqlite3_busy_timeout(db_, kBusyTimeout_ms);
+    RefuseOtherProgramsDatabase();
     Script("PRAGMA foreign_keys = ON");
     // WAL: readers do not block the writer; a commit is one append. The
     // mode is kept in the file. synchronous = NORMAL: a commit is not
@@ -51,6 +52,21 @@ class SqliteDatabase : public Database {
     Script("PRAGMA synchronous = NORMAL");
   }
   ~SqliteDatabase() override { sqlite3_close(db_); }
+
+  // Tables but no schema_version: another program's database, which the
+  // registry's tables and WAL mode would change. Refused before either.
+  void RefuseOtherProgramsDatabase() {
+    const std::vector<Row> tables =
+        Query("SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite_%' ORDER BY name", {});
+    if (tables.empty() || TableExists("schema_version")) return;
+    std::string names;
+    for (size_t i = 0; i < tables.size() && i < 3; ++i)
+      names += (i ? ", " : "") + std::get<std::string>(tables[i][0]);
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw Error(path_, 0, "an SQLite database of another program (tables " + names + (tables.size() > 3 ? ", ..." : "") +
+                              "; no gyrocal schema_version), not a fleet database: nothing changed");
+  }
 
   const std::string& name() const override { return path_; }
   bool IsPostgres() const override { return false; }

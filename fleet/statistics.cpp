@@ -101,6 +101,9 @@ std::optional<ControlChart> ChartOf(const std::vector<double>& x, double lambda,
   constexpr double kD2 = 1.128;  // E|x1 - x2| / sigma for two normal values
   c.center = sum / x.size();
   c.sigma = mr / (x.size() - 1) / kD2;
+  // Equal values (to rounding): limits of zero width would flag each by its
+  // last bit; no point is out of a process that does not move.
+  c.constant = !(c.sigma > 1e-12 * std::max(1.0, std::abs(c.center)));
   double z = c.center, decay = 1;
   for (size_t i = 0; i < x.size(); ++i) {
     z = lambda * x[i] + (1 - lambda) * z;
@@ -109,10 +112,12 @@ std::optional<ControlChart> ChartOf(const std::vector<double>& x, double lambda,
     c.ewma.push_back(z);
     c.ewma_lo.push_back(c.center - half);
     c.ewma_hi.push_back(c.center + half);
+    if (c.constant) continue;
     if (x[i] < c.ShewhartLo() || x[i] > c.ShewhartHi()) c.shewhart_outside.push_back(i);
     if (z < c.center - half || z > c.center + half) c.ewma_outside.push_back(i);
   }
   AddCusum(x, &c);
+  if (c.constant) c.cusum_outside.clear();
   return c;
 }
 

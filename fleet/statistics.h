@@ -57,6 +57,7 @@ struct ControlChart {
   double center = 0, sigma = 0;
   double lambda = 0.2, L = 3;
   double cusum_k = 0.5, cusum_h = 5;  // in sigmas
+  bool constant = false;  // every value equal (sigma 0 to rounding): no point is outside
   std::vector<double> ewma, ewma_lo, ewma_hi;
   std::vector<double> cusum_hi, cusum_lo;  // C+ and C-, in the parameter's unit
   // Indices of the points beyond the limits (a CUSUM: where C+ or C- passes h sigma).

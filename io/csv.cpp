@@ -402,9 +402,17 @@ DataColumns FindDataColumns(const CsvReader& r, const std::string& axis) {
     c.output_kind = k.kind;
     found = column;
   }
-  if (c.output < 0 && axis.empty())
+  if (c.output < 0 && axis.empty()) {
+    // A triad's log read as one gyro's: say which column set it has.
+    bool triad = false;
+    for (const auto& k : kOutputKinds) triad = triad || r.Column(AxisColumn(k.column, "x")) >= 0;
     throw Error(r.path(), 0,
-                "no output column: expected one of rate_deg_s, rate_deg_h, rate_rad_s, dtheta_deg, pulses");
+                std::string("no output column: expected one of rate_deg_s, rate_deg_h, rate_rad_s, dtheta_deg, "
+                            "pulses") +
+                    (triad ? "; this is a triad's log (rate_x_..., rate_y_..., rate_z_...): name the gyro (allan "
+                             "--gyro x|y|z) or fit it with a triad's plan"
+                           : ""));
+  }
   if (c.output < 0)
     throw Error(r.path(), 0, "no output column for gyro " + axis + ": expected one of " +
                                  AxisColumn("rate_deg_s", axis) + ", " + AxisColumn("rate_deg_h", axis) + ", " +

@@ -26,6 +26,9 @@ void WriteImuSamples(const ImuSamples& s, const std::string& path);
 
 struct ImuSpecInfo {
   std::string plan_path, data_path, data_sha256, command, time_utc, model, serial;
+  int64_t rows = 0;                  // the log's samples
+  std::string gyrocal_version;       // the program's, for the record (and the registry's re-judging rule)
+  std::string test_date;             // as --test-date gave it; empty: the fit's date stands in (fleet)
 };
 nlohmann::ordered_json ImuSpecToJson(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& info);
 void WriteImuSpec(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& info, const std::string& path,

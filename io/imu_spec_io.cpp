@@ -138,9 +138,15 @@ J ImuSpecToJson(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& info)
   gyros.warnings = fit.warnings;  // the session's, with each gyro's (TriadWarnings)
   J j = TriadSpecToJson(gyros);
   j["provenance"] = J{{"plan", info.plan_path},
-                      {"data", J::array({J{{"file", info.data_path}, {"sha256", info.data_sha256}}})},
+                      {"data", J::array({J{{"file", info.data_path}, {"sha256", info.data_sha256},
+                                           {"rows", info.rows}}})},
                       {"command", info.command},
                       {"time_utc", info.time_utc}};
+  if (!info.gyrocal_version.empty()) j["provenance"]["gyrocal_version"] = info.gyrocal_version;
+  if (!info.test_date.empty()) {
+    j["provenance"]["test_date"] = info.test_date;
+    j["provenance"]["test_date_source"] = "given with --test-date";
+  }
   return j;
 }
 

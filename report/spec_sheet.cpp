@@ -168,11 +168,12 @@ std::string CosLossLine(const Spec& spec, const Ieee952Section& f) {
   if (!f.cos_loss_ppm || eps.undetermined)
     return "<p>The scale-factor error about IRA includes the cos loss of the misalignment, which these tests did "
            "not determine; eps_K_ppm above is about IA.</p>\n";
-  char b[512];
+  char b[1024];
   std::snprintf(b, sizeof b,
                 "<p>Two scale-factor errors, two axes: eps_K = %s ppm is about the input axis IA; the line's error, "
                 "%s ppm, is about the nominal axis IRA. IA is %s mrad off IRA, so the input about IRA is cos(theta) "
-                "smaller than about IA: a cos loss of %s ppm, which is the difference.</p>\n",
+                "smaller than about IA: a cos loss of %s ppm. The two figures are separate estimates: they differ "
+                "by the cos loss and by their own noise.</p>\n",
                 RoundToSigma(eps.value, eps.sigma).value.c_str(),
                 RoundToSigma(f.scale_factor_error_ppm.value, f.scale_factor_error_ppm.sigma).value.c_str(),
                 MessageNumber(std::round(f.theta_mrad.value_or(0) * 100) / 100).c_str(),
@@ -492,8 +493,9 @@ std::string AccelerometerHtml(const std::string& section_json) {
   std::string h = "<h2>The accelerometer triad</h2>\n<p>Each accelerometer's parameters as the spec's "
                   "<code>accelerometer</code> section holds them: scale factor in counts per m/s^2 and its error "
                   "against the nominal, bias in counts and in m/s^2, input-axis angles, white-noise density. "
-                  "<code>bias_m_s2</code> is output-referred, b_raw / k0 (Kalibr's b); the input-referred b_raw / k "
-                  "differs from it by the scale-factor error.</p>\n" + std::string(kTableHead);
+                  "<code>bias_m_s2</code> is referred to the input, b_raw / k with k the fitted scale factor; "
+                  "the Kalibr export writes the output-referred b_raw / k0 (k0 the nominal), which differs from it "
+                  "by the scale-factor error.</p>\n" + std::string(kTableHead);
   const auto unit_of = [](const std::string& key, const nlohmann::json& e) -> std::string {
     if (e.contains("unit") && e["unit"].is_string()) return e["unit"].get<std::string>();
     for (const auto& [suffix, unit] : {std::pair<const char*, const char*>{"_m_s2_rt_hz", "m/s^2/sqrt(Hz)"},

@@ -230,6 +230,14 @@ TEST(TriadCli, SimulatedMemsImuFitsBackToItsTruthWithinTheSigmas) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("--allan: 2 tables for a triad's spec: give three"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.File("two.html")));
+  r = Gyrocal("report --spec " + dir.File("s.yaml") + tables + " --allan " + dir.File("ax.csv") + " --out " +
+                  dir.File("twice.html"),
+              dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("given twice"), std::string::npos) << r.err;
+  r = Gyrocal("allan --data " + dir.File("d.csv") + " --station allan --out " + dir.File("a_none.csv"), dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("this is a triad's log"), std::string::npos) << r.err;
   r = Gyrocal("report --spec " + dir.File("s.yaml") + tables + " --allan " + dir.File("az.csv") + " --out " +
                   dir.File("three.html"),
               dir);

@@ -523,6 +523,9 @@ def test_a_name_with_a_line_break_or_a_future_test_date_is_refused(lot, tmp_path
     db = tmp_path / "f.db"
     refused(run("fleet", "add", "--db", db, "--lot", "L1\nL2", lot[0], check=False),
             "--lot 'L1\\nL2': holds a control character")
+    refused(run("fleet", "add", "--db", db, "--lot", "L1 ", lot[0], check=False), "--lot 'L1 ': begins or ends")
+    refused(run("fit", "--plan", PLAN, "--data", str(lot[0])[:-5] + ".csv", "--out", tmp_path / "x.yaml",
+                "--test-date", "0000-01-01", check=False), "is before 1950-01-01")
     # A spec edited by hand carries what no option checked.
     spec = yaml.safe_load(open(lot[1]))
     spec["provenance"]["lot"] = "L1\tL2"
@@ -562,10 +565,28 @@ def test_fit_db_registers_the_spec_it_writes_and_checks_the_db_first(lot, tmp_pa
     assert not (tmp_path / "t.yaml").exists() and bad.read_text() == "lab notes\n"
     refused(run("fit", "--plan", PLAN, "--data", data, "--out", tmp_path / "t.yaml", "--lot", "L9", check=False),
             "--lot: only with --db")
+    refused(run("fit", "--plan", PLAN, "--data", data, "--out", tmp_path / "t.yaml", "--serial", "Q2",
+                "--db", tmp_path / "no" / "f.db", check=False), "does not exist or cannot be written")
+    assert not (tmp_path / "t.yaml").exists()
+    # Another program's SQLite database is neither adopted nor changed.
+    other = tmp_path / "other.db"
+    with sqlite3.connect(other) as c:
+        c.execute("CREATE TABLE foo (x)")
+    before = other.read_bytes()
+    refused(run("fleet", "add", "--db", other, out, check=False), "an SQLite database of another program (tables foo")
+    assert other.read_bytes() == before
     refused(run("fit", "--plan", PLAN, "--data", data, "--out", db, "--db", db, check=False), "--db")
+    # An IMU session's fit keeps its test date, its log's rows and the program's version.
+    imu = tmp_path / "imu.yaml"
+    run("fit", "--plan", os.path.join(SOURCE, "testplans", "imu_free_rotation.yaml"), "--data",
+        os.path.join(SOURCE, "data", "imu", "hand_session.csv"), "--out", imu, "--serial", "IMU1",
+        "--test-date", "2025-06-01", "--db", db)
+    prov = yaml.safe_load(open(imu))["provenance"]
+    assert str(prov["test_date"]) == "2025-06-01" and prov["data"][0]["rows"] > 20000 and prov["gyrocal_version"]
+    assert "2025-06-01" in run("fleet", "list", "--db", db, "--serial", "IMU1").stdout
     # A spec the registry cannot take (no serial) is written, and the run says it is not registered.
     r = run("fit", "--plan", PLAN, "--data", data, "--out", tmp_path / "u.yaml", "--db", db, check=False)
-    refused(r, "is written but not registered in", "gyrocal fleet add --db")
+    refused(r, "is written but not registered in", "fit again with --serial S")
     assert (tmp_path / "u.yaml").exists()
 
 

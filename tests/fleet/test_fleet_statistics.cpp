@@ -158,6 +158,16 @@ TEST(FleetStatistics, CusumByHand) {
   EXPECT_NEAR(s->cusum_hi[9], 2 * (0.5 - 0.3 - 0.5 * s->sigma) + 2 * (0.6 - 0.3 - 0.5 * s->sigma), 1e-12);
 }
 
+TEST(FleetStatistics, EqualValuesAreNoPointOutside) {
+  // 0.1 + 0.2 against 0.3: a mean off by its last bit would flag every point
+  // against limits of zero width.
+  const auto c = ChartOf({0.3, 0.1 + 0.2, 0.3, 0.1 + 0.2, 0.3});
+  ASSERT_TRUE(c);
+  EXPECT_TRUE(c->constant);
+  EXPECT_TRUE(c->shewhart_outside.empty() && c->ewma_outside.empty() && c->cusum_outside.empty());
+  EXPECT_FALSE(ChartOf({0.3, 0.31, 0.3})->constant);
+}
+
 TEST(FleetStatistics, IsoDates) {
   EXPECT_EQ(*DaysOfIsoDate("1970-01-01"), 0);
   EXPECT_EQ(*DaysOfIsoDate("2000-03-01"), 11017);
