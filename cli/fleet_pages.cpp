@@ -92,7 +92,8 @@ std::string LotTable(const fleet::LotReport& r) {
     const fleet::Capability& c = p.capability;
     const std::string ci = c.cpk_ci95 ? "[" + MessageNumber((*c.cpk_ci95)[0]) + ", " + MessageNumber((*c.cpk_ci95)[1]) + "]"
                                       : "-";
-    h += "<tr><td><code>" + XmlEscape(p.name) + "</code> (" + XmlEscape(p.unit) + ")</td><td>" +
+    h += "<tr><td><code>" + XmlEscape(p.name) + "</code>" + (p.unit.empty() ? "" : " (" + XmlEscape(p.unit) + ")") +
+         "</td><td>" +
          XmlEscape(p.limit_text) + "</td><td class=\"num\">" + std::to_string(c.n) + "</td>" +
          Cell(c.n ? std::optional<double>(c.mean) : std::nullopt) +
          Cell(c.n > 1 ? std::optional<double>(c.sd) : std::nullopt) + Cell(c.cp) + Cell(c.cpk) + "<td>" + ci + "</td>" +

@@ -9,7 +9,13 @@ ParameterChart ChartOfParameter(const Registry& registry, const std::string& nam
   ParameterChart c;
   c.name = name, c.lot = lot;
   std::vector<double> values;
-  for (const Registry::ParameterPoint& p : registry.ParameterSeries(name, lot)) {
+  const std::vector<Registry::ParameterPoint> series = registry.ParameterSeries(name, lot);
+  if (series.empty())
+    throw Error("no parameter " + QuotedField(name) + " in the registry" +
+                (lot.empty() ? "" : " for lot " + QuotedField(lot)) +
+                ": a chart is of a stored parameter (a spec's key, x.KEY for a triad's gyro), not of a figure the "
+                "limits derive from several (such as g_sensitivity_deg_s_per_g)");
+  for (const Registry::ParameterPoint& p : series) {
     const ParameterRow& r = p.parameter;
     c.unit = r.unit;
     if (!r.value || (r.state != ParamState::kValue && r.state != ParamState::kNotSignificant)) continue;

@@ -438,7 +438,7 @@ def test_the_control_charts_name_a_shift(lot, tmp_path):
     html = page.read_text()
     assert html.count("<svg") == 3 and "Shewhart: Z9 2025-04-01" in html and "CUSUM (k 0.5 sigma, h 5 sigma)" in html
     r = run("fleet", "chart", "--db", db, "--parameter", "no_such_key", "--out", tmp_path / "x.html", check=False)
-    assert r.returncode == 2 and "no_such_key" in r.stderr and not (tmp_path / "x.html").exists()
+    assert r.returncode == 2 and "no parameter 'no_such_key' in the registry" in r.stderr and not (tmp_path / "x.html").exists()
 
 
 def test_a_lot_judged_again_against_the_same_limits_reads_the_recorded_results(lot, tmp_path):
