@@ -890,14 +890,31 @@ PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions
 Ieee952Figures Ieee952FromBins(const Plan& plan, const std::vector<Bin>& bins, const BinCovariance& bin_cov,
                                double T_ref_C) {
   Ieee952Figures f;
-  std::vector<StationMean> rate;
+  std::vector<StationMean> candidates;
   for (const StationMean& s : StationMeans(bins)) {
     const Station& st = plan.stations[s.station];
     const bool along_axis = std::abs(st.C_L_RA0.col(2).dot(st.table_axis_L)) > 0.999;
     if (along_axis && st.table_rate_deg_s != 0.0 && std::abs(st.temp_C - T_ref_C) < 0.5 &&
         st.temp_ramp_C_per_min == 0.0)
-      rate.push_back(s);
+      candidates.push_back(s);
   }
+  // IEEE 952's scale-factor test is at one mount: between mounts (IRA up,
+  // then down) gravity and the Earth rate move the output by the g-terms and
+  // the bias's projection, which a line through both would call
+  // nonlinearity. The mount with the most rate stations is taken.
+  const auto same_mount = [&](const StationMean& a, const StationMean& b) {
+    return (plan.stations[a.station].C_L_RA0 - plan.stations[b.station].C_L_RA0).cwiseAbs().maxCoeff() < 1e-9;
+  };
+  std::vector<StationMean> rate;
+  for (const StationMean& s : candidates) {
+    std::vector<StationMean> group;
+    for (const StationMean& t : candidates)
+      if (same_mount(s, t)) group.push_back(t);
+    if (group.size() > rate.size()) rate = std::move(group);
+  }
+  f.mounts_left_out = 0;
+  for (const StationMean& s : candidates)
+    if (!rate.empty() && !same_mount(s, rate.front())) ++f.mounts_left_out;
   f.stations = static_cast<int>(rate.size());
   const int n = f.stations;
   if (n < 2) {

@@ -86,6 +86,7 @@ struct Ieee952Figures {
   bool available = false;
   std::string why_not;
   int stations = 0;
+  int mounts_left_out = 0;  // rate stations at other mounts than the one taken (IEEE 952's test is at one)
   double scale_factor = 0, scale_factor_sigma = 0;  // output per input, least-squares line
   double bias_deg_h = 0;                            // its intercept
   double nonlinearity_ppm = 0;                      // largest |deviation| / |output|

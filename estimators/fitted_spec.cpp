@@ -224,6 +224,10 @@ Ieee952Section Ieee952Of(const Ieee952Figures& f, const Spec& spec) {
   s.rate_table_stations = f.stations;
   s.scale_factor = {false, "", f.scale_factor, f.scale_factor_sigma, std::nullopt,
                     "output deg/h per input deg/h about IRA (least-squares line)", ""};
+  if (f.mounts_left_out > 0)  // why a figure rests on fewer stations than the plan's rates
+    s.scale_factor.note = "output deg/h per input deg/h about IRA (least-squares line over the rate stations of one "
+                          "mount, as IEEE 952's test; " + std::to_string(f.mounts_left_out) +
+                          " at other mounts left out: gravity and the g-terms move the output between mounts)";
   const Estimate &tx = spec.Param("theta_x_mrad"), &ty = spec.Param("theta_y_mrad");
   if (!tx.undetermined || !ty.undetermined) {  // else the tests did not give the misalignment
     const double theta_mrad = std::hypot(tx.value, ty.value);

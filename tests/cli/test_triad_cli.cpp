@@ -149,6 +149,14 @@ TEST(TriadCli, SimulatedMemsImuFitsBackToItsTruthWithinTheSigmas) {
   }
   EXPECT_NE(r.out.find("== gyro z"), std::string::npos);
   EXPECT_NE(r.out.find("inter-axis angles"), std::string::npos);
+  // The truth is linear but g-sensitive (g_X 30, g_Y 50 deg/h/g along the
+  // table axis): IEEE 952's nonlinearity, from one mount's rate stations,
+  // shows no more than the noise (through both mounts g counted as 1900 ppm).
+  for (const char* axis : kTriadAxisNames) {
+    const auto& f = fit["axes"][axis]["ieee952"];
+    EXPECT_EQ(f["rate_table_stations"].get<int>(), 6) << axis;
+    EXPECT_TRUE(f["nonlinearity_separate_ppm"]["within_noise"].get<bool>()) << axis << ": " << f.dump();
+  }
   // The shipped MEMS limits pass every row, a row per gyro; the truth's
   // largest g-term (50 deg/h/g = 0.0139 deg/s/g, y.g_Y) fails a 0.01
   // deg/s/g limit. A spec that carries warnings is INCONCLUSIVE overall
