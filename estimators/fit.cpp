@@ -887,9 +887,12 @@ PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions
   return out;
 }
 
-Ieee952Figures Ieee952FromBins(const Plan& plan, const std::vector<Bin>& bins, const BinCovariance& bin_cov,
-                               double T_ref_C) {
-  Ieee952Figures f;
+namespace {
+
+// The rate-table stations the IEEE 952 figures rest on (IRA along the table
+// axis, a rate, at T_ref, no ramp), of one mount; left_out: those at others.
+std::vector<StationMean> Ieee952Stations(const Plan& plan, const std::vector<Bin>& bins, double T_ref_C,
+                                         int* left_out) {
   std::vector<StationMean> candidates;
   for (const StationMean& s : StationMeans(bins)) {
     const Station& st = plan.stations[s.station];
@@ -912,9 +915,18 @@ Ieee952Figures Ieee952FromBins(const Plan& plan, const std::vector<Bin>& bins, c
       if (same_mount(s, t)) group.push_back(t);
     if (group.size() > rate.size()) rate = std::move(group);
   }
-  f.mounts_left_out = 0;
+  *left_out = 0;
   for (const StationMean& s : candidates)
-    if (!rate.empty() && !same_mount(s, rate.front())) ++f.mounts_left_out;
+    if (!rate.empty() && !same_mount(s, rate.front())) ++*left_out;
+  return rate;
+}
+
+}  // namespace
+
+Ieee952Figures Ieee952FromBins(const Plan& plan, const std::vector<Bin>& bins, const BinCovariance& bin_cov,
+                               double T_ref_C) {
+  Ieee952Figures f;
+  const std::vector<StationMean> rate = Ieee952Stations(plan, bins, T_ref_C, &f.mounts_left_out);
   f.stations = static_cast<int>(rate.size());
   const int n = f.stations;
   if (n < 2) {
