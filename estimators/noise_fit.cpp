@@ -786,18 +786,27 @@ class TermSelector {
     }
   }
 
+  // g's power-law terms and filter set from the solved power-law candidate
+  // of the same terms, which is returned; none when that one failed.
+  const Fit* StartFromPowerLaw(Fit* g) const {
+    int mask = 0;
+    for (int k = 0; k < kPowerTerms; ++k) mask |= g->on[k] ? 1 << k : 0;
+    const Fit& base = cands_[power_of_mask_[static_cast<size_t>(mask)]];
+    if (!base.ok) return nullptr;
+    for (int k = 0; k < kPowerTerms; ++k) g->p[k] = base.p[k];
+    g->p[kFilterT] = base.p[kFilterT];
+    return &base;
+  }
+
   // A cut-off B candidate started from the solved power-law candidate of
   // its terms (B at that fit's floor). Returns whether it is worth solving:
   // the rise must show as data below that fit's flat floor, by more than two
   // standard deviations of the point, at a tau no longer than twice the
   // start's.
   bool WarmStartCutoff(Fit* g) const {
-    int mask = 0;
-    for (int k = 0; k < kPowerTerms; ++k) mask |= g->on[k] ? 1 << k : 0;
-    const Fit& base = cands_[power_of_mask_[static_cast<size_t>(mask)]];
-    if (!base.ok) return true;
-    for (int k = 0; k < kPowerTerms; ++k) g->p[k] = base.p[k];
-    g->p[kFilterT] = base.p[kFilterT];
+    const Fit* start = StartFromPowerLaw(g);
+    if (!start) return true;
+    const Fit& base = *start;
     const double start_tau = 1.6 / (2 * M_PI * std::exp(g->p[kBCutoff]));
     bool below = false;
     for (size_t i = 0; i < pts_.size() && pts_[i].tau_s <= 2 * start_tau; ++i)
@@ -812,12 +821,9 @@ class TermSelector {
   // the subset's fit, by more than two standard deviations of the point, at
   // the start tau or a neighbour.
   bool WarmStart(Fit* g) const {
-    int mask = 0;
-    for (int k = 0; k < kPowerTerms; ++k) mask |= g->on[k] ? 1 << k : 0;
-    const Fit& base = cands_[power_of_mask_[static_cast<size_t>(mask)]];
-    if (!base.ok) return true;
-    for (int k = 0; k < kPowerTerms; ++k) g->p[k] = base.p[k];
-    g->p[kFilterT] = base.p[kFilterT];
+    const Fit* start = StartFromPowerLaw(g);
+    if (!start) return true;
+    const Fit& base = *start;
     const double tau = 1.89 * std::exp(g->p[kMarkovTc]);
     size_t at = 0;  // the point nearest the start tau
     for (size_t i = 1; i < pts_.size(); ++i)
