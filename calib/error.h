@@ -64,6 +64,18 @@ inline std::string QuotedField(std::string_view field) {
   return s;
 }
 
+// What is wrong with a unit's serial, model or lot as a name, or "": a name
+// prints on one line of a table, a sheet and a chart, and names one unit
+// ("D003 " would be a second unit beside "D003").
+inline std::string UnitNameProblem(std::string_view name) {
+  for (const unsigned char c : name)
+    if (c < 0x20 || c == 0x7f) return "holds a control character (a line break or tab?)";
+  if (!name.empty() && name.find_first_not_of(' ') == std::string_view::npos) return "is blank";
+  if (!name.empty() && (name.front() == ' ' || name.back() == ' '))
+    return "begins or ends with a space (a second unit beside the one without it)";
+  return "";
+}
+
 // A number as a message shows it: six significant digits at most, so a step
 // of 0.10000000000000142 s reads 0.1 s.
 inline std::string MessageNumber(double x) {

@@ -44,12 +44,8 @@ void RefuseFutureDate(const std::string& option, const std::string& date) {
 // A serial, model or lot prints on one line of a table, a sheet and a chart,
 // and names one unit: "D003 " would be a second unit beside "D003".
 void RefuseControlCharacters(const std::string& name, const std::string& value) {
-  for (const unsigned char c : value)
-    if (c < 0x20 || c == 0x7f)
-      throw Error("--" + name + " " + QuotedField(value) +
-                  ": holds a control character (a line break or tab?); nothing written");
-  if (!value.empty() && (value.front() == ' ' || value.back() == ' '))
-    throw Error("--" + name + " " + QuotedField(value) + ": begins or ends with a space; nothing written");
+  const std::string problem = UnitNameProblem(value);
+  if (!problem.empty()) throw Error("--" + name + " " + QuotedField(value) + ": " + problem + "; nothing written");
 }
 
 }  // namespace

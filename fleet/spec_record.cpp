@@ -196,14 +196,8 @@ void SetProvenance(const Spec& spec, const std::string& path, SpecRecord* r) {
 // A name prints on one line of a table and a chart: no line break, tab or
 // other control character, and not blank.
 void RefuseBadName(const std::string& path, const std::string& what, const std::string& name) {
-  if (name.find_first_not_of(" ") == std::string::npos && !name.empty())
-    throw Error(path, 0, what + " " + QuotedField(name) + " is blank");
-  if (!name.empty() && (name.front() == ' ' || name.back() == ' '))
-    throw Error(path, 0, what + " " + QuotedField(name) + " begins or ends with a space (a second unit beside "
-                                                         "the one without it)");
-  for (const unsigned char c : name)
-    if (c < 0x20 || c == 0x7f)
-      throw Error(path, 0, what + " " + QuotedField(name) + " holds a control character (a line break or tab?)");
+  const std::string problem = UnitNameProblem(name);
+  if (!problem.empty()) throw Error(path, 0, what + " " + QuotedField(name) + " " + problem);
 }
 
 // provenance.lot, where the spec carries one.
