@@ -2,7 +2,7 @@
 # and its inverse, the parameter and noise-term tables, the noise terms and
 # their Allan variances, plans and specs as values, simulation, bins, and the
 # acceptance judgement. No file formats (io/) and no solver (estimators/).
-gyrocal_library(calib SOURCES
+gyrocal_library(calib PRECOMPILE <Eigen/Geometry> SOURCES
   accept.cpp
   frames.cpp
   imu.cpp

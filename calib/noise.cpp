@@ -63,7 +63,7 @@ MarkovSum BiasInstabilityProcesses(double B_deg_h, double lo, double hi) {
   // Peak of a Markov Allan deviation is at tau = 1.89 T_c: one process per
   // decade so the peaks cover [lo, hi], plus one decade either side.
   const int n = static_cast<int>(std::ceil(std::log10(hi / lo))) + 3;
-  for (int j = 0; j < n; ++j) b.tau_c_s.push_back(lo / 1.89 * std::pow(10.0, j - 1));
+  for (int j = 0; j < n; ++j) b.tau_c_s.push_back(lo / kMarkovAllanPeakTauOverTc * std::pow(10.0, j - 1));
   // Mean Allan variance over the range per unit process variance.
   double mean = 0.0;
   const int kGrid = 200;

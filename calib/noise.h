@@ -97,6 +97,11 @@ T MarkovAvarT(const T& sigma2, const T& tau_c_s, double tau_s) {
 inline double MarkovAvar(double sigma_deg_h, double tau_c_s, double tau_s) {
   return MarkovAvarT(sigma_deg_h * sigma_deg_h, tau_c_s, tau_s);
 }
+// Where MarkovAvarT peaks (its derivative in r is zero at r = 1.8926) and
+// its value there, 0.3811 sigma^2: the Gauss-Markov term's mark on an Allan
+// curve, for the noise fit's starts and bounds.
+constexpr double kMarkovAllanPeakTauOverTc = 1.89;
+constexpr double kMarkovAllanPeakShare = 0.38;
 
 // The 24-point Gauss-Legendre rule on [0, 1] (nodes s, weights w), found
 // once by Newton's method on the Legendre polynomial.

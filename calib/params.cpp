@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <stdexcept>
 
 #include "calib/error.h"
@@ -146,6 +147,17 @@ void ApplyFreeSetting(const std::string& name, const std::string& where, TermSet
   TermSetting& s = (*settings)[k];
   if (s.mode == TermMode::kFixed) throw Error(where + ": '" + kParams[k].key + "' is both fixed and freed");
   s.mode = TermMode::kFree;
+}
+
+void RefuseRepeatedTerms(const std::vector<GivenSetting>& settings) {
+  std::map<std::string, std::string> seen;  // name -> where it was first given
+  for (const GivenSetting& s : settings) {
+    const std::string name = s.text.substr(0, s.text.find('='));
+    const auto [it, fresh] = seen.emplace(name, s.where);
+    if (!fresh)
+      throw Error(s.where + ": '" + name + "' is given twice (" + it->second + " and " + s.where +
+                  "); give each term once");
+  }
 }
 
 }  // namespace gyrocal

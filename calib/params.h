@@ -9,6 +9,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "calib/model.h"
 
@@ -97,6 +98,14 @@ using TermSettings = std::array<TermSetting, kParams.size()>;
 // and freed.
 void ApplyFixSetting(const std::string& text, const std::string& where, TermSettings* settings);
 void ApplyFreeSetting(const std::string& name, const std::string& where, TermSettings* settings);
+// A term named twice among the fix and free settings (--fix A=1 --fix A=2,
+// --fix A --free A, or the same in a plan's fit.fix and fit.free): one would
+// silently win over the other. Each setting is its text (NAME or
+// NAME=VALUE) and where it was given; throws Error at the second naming.
+struct GivenSetting {
+  std::string text, where;
+};
+void RefuseRepeatedTerms(const std::vector<GivenSetting>& settings);
 
 // The Allan-variance noise terms (DESIGN §3), file units.
 enum NoiseIndex {

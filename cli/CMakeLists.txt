@@ -5,4 +5,5 @@ add_executable(gyrocal main.cpp cli.cpp cmd_simulate.cpp cmd_compensate.cpp cmd_
   cmd_fleet.cpp cmd_fleet_list.cpp cmd_fleet_history.cpp cmd_fleet_lot.cpp cmd_fleet_calibrate.cpp cmd_fleet_chart.cpp fleet_pages.cpp fleet_options.cpp)
 target_link_libraries(gyrocal PRIVATE gyrocal::fleet gyrocal::report gyrocal::estimators gyrocal::io gyrocal::calib
   Boost::program_options gyrocal_version gyrocal_warnings)
+gyrocal_precompile(gyrocal <boost/program_options.hpp>)
 install(TARGETS gyrocal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -175,25 +175,17 @@ void TermOptions::AddTo(po::options_description* desc) {
 
 namespace {
 
-// A name given twice on the command line (--fix A=1 --fix A=2, or --fix A
-// --free A): one would silently win over the other.
-void RefuseRepeatedTerms(const std::vector<std::string>& fix, const std::vector<std::string>& free) {
-  std::map<std::string, std::string> seen;
-  const auto check = [&](const std::string& text, const char* option) {
-    const std::string name = text.substr(0, text.find('='));
-    const auto [it, fresh] = seen.emplace(name, option);
-    if (!fresh)
-      throw Error(std::string(option) + ": '" + name + "' is given twice (" + it->second + " and " + option +
-                  "); give each term once");
-  };
-  for (const std::string& f : fix) check(f, "--fix");
-  for (const std::string& f : free) check(f, "--free");
+void RefuseRepeatedOptions(const std::vector<std::string>& fix, const std::vector<std::string>& free) {
+  std::vector<GivenSetting> given;
+  for (const std::string& f : fix) given.push_back({f, "--fix"});
+  for (const std::string& f : free) given.push_back({f, "--free"});
+  RefuseRepeatedTerms(given);
 }
 
 }  // namespace
 
 std::array<TermSettings, 3> TermOptions::MergedTriad(const Plan& plan) const {
-  RefuseRepeatedTerms(fix, free);
+  RefuseRepeatedOptions(fix, free);
   std::vector<std::string> all_fix = plan.triad_fix, all_free = plan.triad_free;
   all_fix.insert(all_fix.end(), fix.begin(), fix.end());
   all_free.insert(all_free.end(), free.begin(), free.end());
@@ -202,7 +194,7 @@ std::array<TermSettings, 3> TermOptions::MergedTriad(const Plan& plan) const {
 
 TermSettings TermOptions::Merged(const Plan& plan) const {
   if (plan.sensor == Sensor::kTriad) return plan.fit_terms;  // each gyro's: MergedTriad
-  RefuseRepeatedTerms(fix, free);
+  RefuseRepeatedOptions(fix, free);
   TermSettings cli{};
   for (const std::string& f : fix) ApplyFixSetting(f, "--fix", &cli);
   for (const std::string& f : free) ApplyFreeSetting(f, "--free", &cli);

@@ -1,10 +1,11 @@
-# gyrocal_library(<folder> SOURCES ... [INTERNAL_HEADERS ...]): the library
+# gyrocal_library(<folder> SOURCES ... [INTERNAL_HEADERS ...] [PRECOMPILE ...]): the library
 # target gyrocal_<folder>
 # with its alias gyrocal::<folder>, its headers installed under
 # include/gyrocal/<folder> (all but the internal ones, which expose a private
-# dependency), and its place in the export set.
+# dependency), and its place in the export set. PRECOMPILE names the heavy
+# outside headers its sources share, precompiled under GYROCAL_PCH.
 function(gyrocal_library folder)
-  cmake_parse_arguments(ARG "" "" "SOURCES;INTERNAL_HEADERS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;INTERNAL_HEADERS;PRECOMPILE" ${ARGN})
   set(target gyrocal_${folder})
   add_library(${target} ${ARG_SOURCES})
   add_library(gyrocal::${folder} ALIAS ${target})
@@ -19,6 +20,7 @@ function(gyrocal_library folder)
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:${GYROCAL_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PRIVATE gyrocal_warnings)
+  gyrocal_precompile(${target} ${ARG_PRECOMPILE})
   file(GLOB headers RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
   if(ARG_INTERNAL_HEADERS)
     list(REMOVE_ITEM headers ${ARG_INTERNAL_HEADERS})
@@ -26,4 +28,19 @@ function(gyrocal_library folder)
   install(FILES ${headers} DESTINATION ${GYROCAL_INSTALL_INCLUDEDIR}/${folder})
   install(TARGETS ${target} EXPORT gyrocalTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+# Precompiled headers, for a build from scratch (scripts/test): each source
+# otherwise parses Eigen, Ceres, nlohmann/json and GoogleTest again, which is
+# a third of the build. Off by default: ccache, which a developer's repeated
+# builds rely on, does not cache a source built with one. Only outside,
+# stable headers go in, so a source that forgets an include of the project's
+# own still fails to build.
+option(GYROCAL_PCH "Precompile the outside headers the sources share" OFF)
+set(GYROCAL_PCH_COMMON <algorithm> <array> <cmath> <cstdint> <cstdio> <functional> <map> <memory>
+  <optional> <sstream> <string> <vector> <Eigen/Core>)
+function(gyrocal_precompile target)
+  if(GYROCAL_PCH)
+    target_precompile_headers(${target} PRIVATE ${GYROCAL_PCH_COMMON} ${ARGN})
+  endif()
 endfunction()

@@ -3,7 +3,7 @@
 # fitted spec made of their results. Ceres stays private: residuals.h is
 # internal (tests link Ceres themselves to use it). Boost.Math (header-only)
 # gives the chi-square quantiles of the Allan confidence intervals.
-gyrocal_library(estimators INTERNAL_HEADERS residuals.h solver_log.h imu_fit_detail.h imu_residuals.h SOURCES
+gyrocal_library(estimators PRECOMPILE <ceres/ceres.h> <Eigen/Dense> <nlohmann/json.hpp> INTERNAL_HEADERS residuals.h solver_log.h imu_fit_detail.h imu_residuals.h SOURCES
   allan.cpp
   allan_analysis.cpp
   allan_covariance.cpp

@@ -28,9 +28,6 @@ constexpr int kMarkovTc = 6;                 // ln T_c (NoiseIndex kMarkovTau_s)
 constexpr int kFilterT = 7;                  // T_f (s, not its ln): the sensor filter's mark on the white term (FilterDeficit)
 constexpr int kBCutoff = 8;                  // ln f0 (Hz): B's roll-off (FlickerRolloffShareT), with B only
 constexpr int kParamCount = 9;
-// A Gauss-Markov term's Allan variance at its peak (tau = 1.89 T_c) is
-// about 0.38 sigma_M^2: where its candidates start.
-constexpr double kMarkovPeakShare = 0.38;
 static_assert(kMarkovVar == kMarkovSigma_deg_h && kMarkovTc == kMarkovTau_s, "parameters indexed like the terms");
 
 // The most points a fit takes: taus at least twice apart (FitPoints) from
@@ -202,7 +199,7 @@ void Clamp(const std::vector<AdevPoint>& pts, Fit* fit, std::array<double, kPara
     // T_c inside the analysed taus: its Allan peak (1.89 T_c) must be seen;
     // a T_c below the shortest tau is white noise, above the longest a walk.
     (*lower)[kMarkovTc] = std::log(pts[1].tau_s);
-    (*upper)[kMarkovTc] = std::max((*lower)[kMarkovTc], std::log(pts[pts.size() - 2].tau_s / 1.89));
+    (*upper)[kMarkovTc] = std::max((*lower)[kMarkovTc], std::log(pts[pts.size() - 2].tau_s / kMarkovAllanPeakTauOverTc));
   }
   if (f.on[kBCutoff]) {
     // The roll-off's rise inside the analysed taus: the fastest process's
@@ -559,7 +556,7 @@ class TermSelector {
   // ones that can, and a tie is where they must be heard.
   Fit FloorOverMarkov(const Fit& best) {
     if (!best.on[kMarkovVar]) return best;
-    const double tail_from_s = 2 * 1.89 * std::exp(best.p[kMarkovTc]);
+    const double tail_from_s = 2 * kMarkovAllanPeakTauOverTc * std::exp(best.p[kMarkovTc]);
     const double markov_tail = TailChi2(best, tail_from_s);
     const Fit* pick = nullptr;
     for (Fit& f : cands_) {
@@ -764,9 +761,9 @@ class TermSelector {
           g.on[kFilterT] = model_filter_ && g.on[kN_deg_rt_h];
           if (with_gm) {
             g.on[kMarkovVar] = g.on[kMarkovTc] = true;
-            g.p[kMarkovVar] = std::log(0.5 * avar_[i] / kMarkovPeakShare);
+            g.p[kMarkovVar] = std::log(0.5 * avar_[i] / kMarkovAllanPeakShare);
             g.upper[kMarkovVar] = std::log(100.0 * avar_[i]);
-            g.p[kMarkovTc] = std::log(pts_[i].tau_s / 1.89);
+            g.p[kMarkovTc] = std::log(pts_[i].tau_s / kMarkovAllanPeakTauOverTc);
           }
           if (!with_gm) power_of_mask_[static_cast<size_t>(mask)] = cands_.size();
           cands_.push_back(g);
@@ -824,11 +821,11 @@ class TermSelector {
     const Fit* start = StartFromPowerLaw(g);
     if (!start) return true;
     const Fit& base = *start;
-    const double tau = 1.89 * std::exp(g->p[kMarkovTc]);
+    const double tau = kMarkovAllanPeakTauOverTc * std::exp(g->p[kMarkovTc]);
     size_t at = 0;  // the point nearest the start tau
     for (size_t i = 1; i < pts_.size(); ++i)
       if (std::abs(std::log(pts_[i].tau_s / tau)) < std::abs(std::log(pts_[at].tau_s / tau))) at = i;
-    g->p[kMarkovVar] = std::log(std::max(avar_[at] - ModelAvar(base, tau), 0.1 * avar_[at]) / kMarkovPeakShare);
+    g->p[kMarkovVar] = std::log(std::max(avar_[at] - ModelAvar(base, tau), 0.1 * avar_[at]) / kMarkovAllanPeakShare);
     bool excess = false;
     for (size_t i = at > 0 ? at - 1 : 0; i <= std::min(at + 1, pts_.size() - 1); ++i)
       excess = excess || std::log(avar_[i] / ModelAvar(base, pts_[i].tau_s)) > 2 * std::sqrt(2 / pts_[i].edf);
@@ -858,7 +855,7 @@ class TermSelector {
     // the last octave) an unfinished rise.
     if (fit.on[kMarkovVar]) {
       const double tc = std::exp(fit.p[kMarkovTc]);
-      if (tc < 4 * pts_.front().tau_s || 1.89 * tc > pts_.back().tau_s / 2) return false;
+      if (tc < 4 * pts_.front().tau_s || kMarkovAllanPeakTauOverTc * tc > pts_.back().tau_s / 2) return false;
     }
     // B's roll-off is resolved when its rise lies inside the fitted taus
     // (Clamp's bounds, not at them: there the flat B or no B at all says the

@@ -15,7 +15,7 @@ else()
   message(STATUS "gyrocal: libpqxx not found; the fleet registry is SQLite only")
   list(APPEND fleet_sources no_postgres.cpp)
 endif()
-gyrocal_library(fleet SOURCES ${fleet_sources} INTERNAL_HEADERS database.h)
+gyrocal_library(fleet SOURCES ${fleet_sources} INTERNAL_HEADERS database.h PRECOMPILE <nlohmann/json.hpp> <yaml-cpp/yaml.h>)
 target_link_libraries(gyrocal_fleet PUBLIC gyrocal::io gyrocal::calib nlohmann_json::nlohmann_json
   PRIVATE SQLite::SQLite3 yaml-cpp gyrocal_version)
 if(PQXX_FOUND)

@@ -1,7 +1,7 @@
 # gyrocal::io: every file format. The data CSV (its fast paths private), rate
 # series, plan, spec, limits and Allan-table files, simulated and compensated
 # CSV output, and the plumbing they share: SHA-256, atomic writes, progress.
-gyrocal_library(io INTERNAL_HEADERS decimal.h delimiter_index.h data_batch_reader.h SOURCES
+gyrocal_library(io PRECOMPILE <nlohmann/json.hpp> <yaml-cpp/yaml.h> INTERNAL_HEADERS decimal.h delimiter_index.h data_batch_reader.h SOURCES
   allan_table.cpp
   atomic_file.cpp
   compensate_csv.cpp

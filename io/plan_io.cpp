@@ -85,20 +85,26 @@ void ReadFitTerms(const YAML::Node& fit, const std::string& path, Plan* plan) {
   RequireMap(fit, "'fit'", path);
   CheckKeys(fit, {"fix", "free", "exclude"}, "'fit'", path);
   if (fit["exclude"]) ReadFitExclude(fit["exclude"], path, exclude);
+  std::vector<GivenSetting> given;
+  std::vector<bool> is_fix;
   for (const char* key : {"fix", "free"}) {
     const YAML::Node list = fit[key];
     if (!list) continue;
     if (!list.IsSequence()) throw Error(path, LineOf(list), std::string("'fit.") + key + "' must be a list of names");
     for (const YAML::Node& item : list) {
-      const std::string text = ReadString(item, std::string("'fit.") + key + "'", path);
-      const std::string where = path + ":" + std::to_string(LineOf(item)) + ": 'fit." + key + "'";
-      if (plan->sensor == Sensor::kTriad)  // checked when each gyro's settings are made
-        (std::string(key) == "fix" ? plan->triad_fix : plan->triad_free).push_back(text);
-      else if (std::string(key) == "fix")
-        ApplyFixSetting(text, where, terms);
-      else
-        ApplyFreeSetting(text, where, terms);
+      given.push_back({ReadString(item, std::string("'fit.") + key + "'", path),
+                       path + ":" + std::to_string(LineOf(item)) + ": 'fit." + key + "'"});
+      is_fix.push_back(std::string(key) == "fix");
     }
+  }
+  RefuseRepeatedTerms(given);
+  for (size_t i = 0; i < given.size(); ++i) {
+    if (plan->sensor == Sensor::kTriad)  // checked when each gyro's settings are made
+      (is_fix[i] ? plan->triad_fix : plan->triad_free).push_back(given[i].text);
+    else if (is_fix[i])
+      ApplyFixSetting(given[i].text, given[i].where, terms);
+    else
+      ApplyFreeSetting(given[i].text, given[i].where, terms);
   }
 }
 

@@ -1,7 +1,7 @@
 # gyrocal::report: what people read. The spec sheet (HTML with SVG charts),
 # the acceptance report, the console parameter table, the Allan plot, and
 # the exports for other tools (Kalibr, MATLAB).
-gyrocal_library(report SOURCES
+gyrocal_library(report PRECOMPILE <nlohmann/json.hpp> SOURCES
   acceptance_report.cpp
   allan_plot.cpp
   escape.cpp

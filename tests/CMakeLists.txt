@@ -16,6 +16,7 @@ if(GYROCAL_ONE_TEST_BINARY)
     GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GYROCAL_BINARY="$<TARGET_FILE:gyrocal>")
   add_dependencies(gyrocal_tests gyrocal)
+  gyrocal_precompile(gyrocal_tests <gtest/gtest.h> <Eigen/Dense> <nlohmann/json.hpp> <filesystem> <fstream>)
   gtest_discover_tests(gyrocal_tests DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
 endif()
 function(gyrocal_add_test folder name)

@@ -149,6 +149,18 @@ TEST(Noise, MarkovAllanMatchesExactDiscreteForm) {
   EXPECT_NEAR(std::sqrt(MarkovAvar(2.0, 10.0, 18.967)) / 2.0, 0.61736, 1e-4);
 }
 
+// The peak's place and height the noise fit starts its Markov candidates
+// from (0.6174^2 = 0.3811 at tau = 1.89 T_c, IEEE 952 Annex C): the
+// constants beside MarkovAvarT are its own maximum.
+TEST(Noise, MarkovPeakConstantsAreTheFormulasMaximum) {
+  double best_r = 0, best = 0;
+  for (double r = 1.0; r < 3.0; r += 1e-4)
+    if (MarkovAvar(1.0, 1.0, r) > best) best = MarkovAvar(1.0, 1.0, r), best_r = r;
+  EXPECT_NEAR(best_r, kMarkovAllanPeakTauOverTc, 0.005);
+  EXPECT_NEAR(best, kMarkovAllanPeakShare, 0.002);
+  EXPECT_NEAR(best, 0.6174 * 0.6174, 1e-3);
+}
+
 TEST(Noise, SlowMarkovTableIIsInterpolatedBetweenExactKnots) {
   // T_c = 1000 s at 10 Hz is stepped every 64 samples and interpolated; its
   // Allan variance must still be the continuous-time form, and its variance

@@ -58,6 +58,25 @@ TEST(StrictReaders, StationKeyGivenTwiceNamesBothLines) {
   ExpectError([&] { ReadPlan(path); }, path, 8, "key 'duration_s' given twice (lines 7 and 8)");
 }
 
+// A term fixed twice in a plan's fit.fix (the second value silently won),
+// or fixed and freed: refused at the second naming, both places named.
+TEST(StrictReaders, PlanTermGivenTwiceNamesBothLines) {
+  TempDir dir;
+  for (const std::string& fit : {std::string("fit: {fix: [theta_x_mrad=0.1,\n      theta_x_mrad=0.2]}\n"),
+                                 std::string("fit: {fix: [theta_x_mrad=0.1],\n      free: [theta_x_mrad]}\n")}) {
+    const std::string path = dir.Write("p.yaml", PlanText("", fit));
+    try {
+      ReadPlan(path);
+      ADD_FAILURE() << fit;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(":5: 'fit."), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("'theta_x_mrad' is given twice (" + path + ":4: 'fit.fix' and"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(StrictReaders, SpecParameterGivenTwiceNamesBothLines) {
   TempDir dir;
   const std::string path =
