@@ -206,6 +206,7 @@ namespace {
 
 struct CanonicalColumns {
   bool temp = false, table = false;
+  bool chamber = false;  // temp_chamber_C, after temp_C
   bool values = false;  // written from their values, not copied as the logs wrote them
   OutputKind kind = OutputKind::kRateDegS;
 };
@@ -219,6 +220,7 @@ CanonicalColumns ColumnsOf(const ImportResult& r) {
   c.values = Rewritten(r);
   c.temp = std::all_of(r.logs.begin(), r.logs.end(), [](const RawLog& l) { return l.has_temp; });
   c.table = std::all_of(r.logs.begin(), r.logs.end(), [](const RawLog& l) { return l.has_table_rate; });
+  c.chamber = std::all_of(r.logs.begin(), r.logs.end(), [](const RawLog& l) { return l.has_chamber_temp; });
   c.kind = r.logs.front().output_kind;
   for (const RawLog& l : r.logs)
     if (l.output_kind != c.kind) throw Error(l.path, 0, "an output column of another kind than the first log's");
@@ -242,6 +244,10 @@ char* WriteValues(const RawSample& x, double offset_s, const std::string& id, co
   if (c.temp) {
     *p++ = ',';
     p = WriteDouble(x.temp_C, p);
+  }
+  if (c.chamber) {
+    *p++ = ',';
+    p = WriteDouble(x.temp_chamber_C, p);
   }
   if (c.table) {
     *p++ = ',';
@@ -270,6 +276,10 @@ char* WriteRow(const RawSample& x, const RawTexts& f, const RawLogReader& reader
     *p++ = ',';
     p = WriteField(f.temp_C, p);
   }
+  if (c.chamber) {
+    *p++ = ',';
+    p = WriteField(f.temp_chamber_C, p);
+  }
   if (c.table) {
     *p++ = ',';
     p = reader.has_encoder_angle() ? WriteDouble(x.table_rate_deg_s, p) : WriteField(f.table_rate_deg_s, p);
@@ -280,7 +290,7 @@ char* WriteRow(const RawSample& x, const RawTexts& f, const RawLogReader& reader
 
 size_t RowRoom(const RawTexts& f, const std::string& id) {
   return 2 * kRowSlack + id.size() + 2 * f.time.text.size() + f.output.text.size() + f.temp_C.text.size() +
-         f.table_rate_deg_s.text.size();
+         f.temp_chamber_C.text.size() + f.table_rate_deg_s.text.size();
 }
 
 // A station's data rows in its log: [first, last].
@@ -549,7 +559,7 @@ void WriteCanonicalCsv(const Plan& plan, const ImportResult& r, const std::strin
   PipelinedWriter out(write);
   if (!provenance_comment.empty()) out.Append("# " + provenance_comment + "\n");
   out.Append("# " + ImportRecordComment(ImportRecordOf(r)) + "\n");
-  out.Append(std::string("time_s,station,") + InfoOf(c.kind).column + (c.temp ? ",temp_C" : "") +
+  out.Append(std::string("time_s,station,") + InfoOf(c.kind).column + (c.temp ? ",temp_C" : "") + (c.chamber ? ",temp_chamber_C" : "") +
              (c.table ? ",table_rate_deg_s" : "") + "\n");
   for (size_t k = 0; k < r.logs.size(); ++k) WriteLogStations(plan, r, k, c, piece_bytes, &out);
   out.Finish();

@@ -29,7 +29,12 @@ struct TimeUnit {
 };
 constexpr TimeUnit kTimeUnits[] = {
     {"time_s", 1.0, 0}, {"time_ms", 1e3, 3}, {"time_us", 1e6, 6}, {"time_ns", 1e9, 9}};
-constexpr const char* kOtherColumns[] = {"temp_C", "table_rate_deg_s", "table_angle_deg", "station"};
+constexpr const char* kOtherColumns[] = {"temp_C", "table_rate_deg_s", "table_angle_deg", "station", "temp_chamber_C"};
+
+// The columns that hold a temperature (degC): the gyro's and the chamber's.
+bool IsTemperatureColumn(const std::string& canonical) {
+  return canonical == "temp_C" || canonical == "temp_chamber_C";
+}
 
 bool Known(const std::string& name) {
   for (const auto& t : kTimeUnits)
@@ -55,11 +60,11 @@ std::string DelimiterName(char d) { return d == '\t' ? "tab" : d == ' ' ? "space
 
 // Where each canonical column is in the header (-1: absent), and its sign.
 struct Layout {
-  int time = -1, output = -1, temp = -1, table_rate = -1, table_angle = -1, station = -1;
+  int time = -1, output = -1, temp = -1, table_rate = -1, table_angle = -1, station = -1, chamber = -1;
   double time_per_s = 1.0;
   int time_decimals = 0;
-  double sign[6] = {1, 1, 1, 1, 1, 1};  // by the order above
-  double per_unit[6] = {1, 1, 1, 1, 1, 1}, zero[6] = {0, 0, 0, 0, 0, 0};  // --scale, by the same order
+  double sign[7] = {1, 1, 1, 1, 1, 1, 1};  // by the order above
+  double per_unit[7] = {1, 1, 1, 1, 1, 1, 1}, zero[7] = {0, 0, 0, 0, 0, 0, 0};  // --scale, by the same order
   char decimal = '.';
   OutputKind kind = OutputKind::kRateDegS;
   // A field's value in canonical units.
@@ -115,6 +120,7 @@ Layout LayoutOf(const std::vector<std::string>& header, const std::vector<Column
   l.table_rate = source_of("table_rate_deg_s", &l.sign[3]);
   l.table_angle = source_of("table_angle_deg", &l.sign[4]);
   l.station = source_of("station", &l.sign[5]);
+  l.chamber = source_of("temp_chamber_C", &l.sign[6]);
   if (l.time < 0 || l.output < 0) {
     std::string found;
     for (const auto& h : header) found += (found.empty() ? "'" : ", '") + h + "'";
@@ -149,7 +155,7 @@ std::vector<ColumnMapping> ParseColumnMap(const std::string& text) {
     if (!Known(m.canonical))
       throw Error("--columns: '" + m.canonical +
                   "' is not a gyrocal column (time_s, time_ms, time_us, time_ns, rate_deg_s, rate_deg_h, rate_rad_s, "
-                  "dtheta_deg, pulses, temp_C, table_rate_deg_s, table_angle_deg, station; a triad's rate_x_deg_s, "
+                  "dtheta_deg, pulses, temp_C, temp_chamber_C, table_rate_deg_s, table_angle_deg, station; a triad's rate_x_deg_s, "
                   "rate_y_deg_s, rate_z_deg_s, or in deg_h or rad_s)");
     out.push_back(m);
   }
@@ -186,8 +192,9 @@ std::vector<ColumnMapping*> ScaledColumns(const std::string& key, const std::str
   for (ColumnMapping& m : *mapping) {
     const bool output = OutputKindFromColumn(BaseOutputColumn(m.canonical)).has_value();
     if ((key == "rate" && output) || (key == "temp" && m.canonical == "temp_C") || key == m.canonical) {
-      if (!output && m.canonical != "temp_C")
-        throw Error("--scale '" + text + "': " + m.canonical + " is neither a rate nor temp_C: only those take a scale");
+      if (!output && !IsTemperatureColumn(m.canonical))
+        throw Error("--scale '" + text + "': " + m.canonical +
+                    " is neither a rate nor temp_C or temp_chamber_C: only those take a scale");
       if (output && CanonicalRateUnit_deg_h(m.canonical) == 0.0)
         throw Error("--scale '" + text + "': " + m.canonical + " is an increment; scale a rate column");
       out.push_back(&m);
@@ -220,7 +227,7 @@ void ApplyScale(const std::string& text, std::vector<ColumnMapping>* mapping) {
   const std::string source_unit = Trim(unit.substr(0, slash)),
                     per = slash == std::string::npos ? "" : Unparenthesised(unit.substr(slash + 1));
   for (ColumnMapping* m : columns) {
-    const bool temp = m->canonical == "temp_C";
+    const bool temp = IsTemperatureColumn(m->canonical);
     const double per_in_pivot = temp ? (per == "degC" || per == "C" || per == "K" ? 1.0 : 0.0) : RateUnit_deg_h(per);
     if (source_unit.empty() || per_in_pivot == 0.0)
       throw Error(bad + "the unit '" + unit + "' is not SOURCE/" +
@@ -515,10 +522,12 @@ void RawLogReader::Impl::Texts(RawTexts* t) const {
   t->temp_C = field(l.temp, 2);
   t->table_rate_deg_s = field(l.table_rate, 3);
   t->station = field(l.station, 5).text;
+  t->temp_chamber_C = field(l.chamber, 6);
 }
 
 OutputKind RawLogReader::output_kind() const { return impl_->layout.kind; }
 bool RawLogReader::has_temp() const { return impl_->layout.temp >= 0; }
+bool RawLogReader::has_chamber_temp() const { return impl_->layout.chamber >= 0; }
 bool RawLogReader::has_table_rate() const { return impl_->layout.table_rate >= 0 || impl_->layout.table_angle >= 0; }
 bool RawLogReader::has_station() const { return impl_->layout.station >= 0; }
 bool RawLogReader::has_encoder_angle() const { return impl_->angle; }
@@ -546,7 +555,7 @@ RawLogReader::RawLogReader(std::string path, const std::vector<ColumnMapping>& m
   m.layout.decimal = syntax.decimal;
   const Layout& l = m.layout;
   m.angle = l.table_angle >= 0 && l.table_rate < 0;
-  m.need = static_cast<size_t>(std::max({l.time, l.output, l.temp, l.table_rate, l.table_angle, l.station}));
+  m.need = static_cast<size_t>(std::max({l.time, l.output, l.temp, l.table_rate, l.table_angle, l.station, l.chamber}));
   m.fields.resize(m.need + 1);
   Prefill();
 }
@@ -641,6 +650,7 @@ void RawLogReader::Parse(std::string_view text, RawSample* s, double* unwrapped_
     s->output = l.Value(1, number(l.output));
     s->temp_C = l.temp >= 0 ? l.Value(2, number(l.temp)) : 0.0;
     s->table_rate_deg_s = l.table_rate >= 0 ? l.Value(3, number(l.table_rate)) : 0.0;
+    s->temp_chamber_C = l.chamber >= 0 ? l.Value(6, number(l.chamber)) : 0.0;
   }
   if (m.angle) {
     // Unwrapped sample to sample: a step turns the table less than half a turn.
@@ -686,9 +696,9 @@ bool RawLogReader::FastNext(RawSample* s) {
   }
   const Layout& l = m.layout;
   if (read_ == RawRead::kValues) {
-    double v[4] = {0, 0, 0, 0};
-    const int column[4] = {l.time, l.output, l.temp, l.table_rate};
-    for (int k = 0; k < 4; ++k)
+    double v[5] = {0, 0, 0, 0, 0};
+    const int column[5] = {l.time, l.output, l.temp, l.table_rate, l.chamber};
+    for (int k = 0; k < 5; ++k)
       if (column[k] >= 0 && !FiniteField(m.fields[column[k]], &v[k])) return false;
     const double time_s = l.sign[0] * v[0] / l.time_per_s;
     if (m.read > 0 && !(time_s > m.last_time_s)) return false;
@@ -696,6 +706,7 @@ bool RawLogReader::FastNext(RawSample* s) {
     s->output = l.Value(1, v[1]);
     s->temp_C = l.Value(2, v[2]);
     s->table_rate_deg_s = l.Value(3, v[3]);
+    s->temp_chamber_C = l.Value(6, v[4]);
   }
   m.field_count = m.need + 1;
   m.line_offset = m.base + static_cast<int64_t>(pos);
@@ -770,6 +781,7 @@ RawLog EmptyLogOf(const RawLogReader& reader) {
   log.header_line = reader.header_line();
   log.output_kind = reader.output_kind();
   log.has_temp = reader.has_temp();
+  log.has_chamber_temp = reader.has_chamber_temp();
   log.has_table_rate = reader.has_table_rate();
   log.has_station = reader.has_station();
   log.has_encoder_angle = reader.has_encoder_angle();

@@ -81,6 +81,7 @@ char DetectDelimiter(const std::string& header_line);
 // angle when the log has one), 0 where the log has no such column.
 struct RawSample {
   double time_s = 0, output = 0, temp_C = 0, table_rate_deg_s = 0;
+  double temp_chamber_C = 0;  // the chamber's thermometer beside the gyro's (0 without one)
   int64_t line = 0;
   int64_t offset = 0;  // of the row's line in the file, bytes
 };
@@ -100,6 +101,7 @@ struct RawTexts {
   FieldText time;  // in the log's own unit
   FieldText output, temp_C, table_rate_deg_s;  // table_rate_deg_s empty with an encoder angle
   std::string_view station;
+  FieldText temp_chamber_C;
 };
 
 // What a reader parses: every column's value, or none but the encoder angle
@@ -141,6 +143,7 @@ class RawLogReader {
   int64_t header_line() const;  // 1-based
   OutputKind output_kind() const;
   bool has_temp() const;
+  bool has_chamber_temp() const;  // temp_chamber_C, the chamber's thermometer
   bool has_table_rate() const;  // a table rate or an encoder angle
   bool has_station() const;
   bool has_encoder_angle() const;  // the table rate comes from an angle
@@ -183,6 +186,7 @@ struct RawLog {
   int64_t header_line = 1;  // 1-based: the lines before it are a preamble or comments
   OutputKind output_kind = OutputKind::kRateDegS;
   bool has_temp = false, has_table_rate = false, has_station = false;
+  bool has_chamber_temp = false;  // temp_chamber_C
   bool has_encoder_angle = false;  // the table rate comes from an angle
   double sample_interval_s = 1.0;
   int64_t rows = 0;

@@ -126,6 +126,11 @@ TriadLayout LayoutOf(const std::vector<std::string>& header, const std::vector<C
     throw Error(path, h, "no triad rate columns: expected rate_x_deg_s, rate_y_deg_s, rate_z_deg_s (or deg_h, rad_s), "
                          "or map the log's with --columns rate_x_deg_s=gx,...");
   l.temp = SourceOf(header, mapping, "temp_C", path, h);
+  // Never dropped unsaid: the fit measures the lag of a single gyro only.
+  for (const ColumnMapping& m : mapping)
+    if (m.canonical == "temp_chamber_C")
+      throw Error(path, h, "--columns maps temp_chamber_C, which a triad's log cannot carry (the thermal lag is a "
+                           "single gyro's for now): leave it out");
   l.station = SourceOf(header, mapping, "station", path, h).index;
   return l;
 }
