@@ -275,6 +275,38 @@ void CheckThermalLag(const Plan& plan, const CampaignInputs& in, double full_sca
   }
 }
 
+// Why the lag measured from the columns is undetermined, and its bounds in
+// *e (the runs' largest, held at no lag) when every run gives one: the
+// columns the same readings in a run, the chamber not moving enough, or the
+// lag not shown against none (sensor_lag.h).
+std::string UndeterminedColumnsNote(const std::vector<RunFit>& runs, Estimate* e) {
+  bool same = false, bounded = true;
+  std::array<double, 2> bound = {0, 0};
+  for (const RunFit& r : runs) {
+    const ThermalLagEstimate& l = *r.fit.thermal_lag;
+    same = same || l.same_readings;
+    if (l.sigma_s) {  // shown in this run, not in another: its value bounds it
+      bound[0] = std::max(bound[0], l.value_s + *l.sigma_s);
+      bound[1] = std::max(bound[1], l.value_s + 2 * *l.sigma_s);
+    } else if (l.upper_bound_s) {
+      bound[0] = std::max(bound[0], (*l.upper_bound_s)[0]);
+      bound[1] = std::max(bound[1], (*l.upper_bound_s)[1]);
+    } else {
+      bounded = false;
+    }
+  }
+  e->value = 0.0;
+  if (same)
+    return "the data do not determine the gyro's lag behind the chamber (temp_chamber_C and temp_C are the same "
+           "readings: one thermometer logged in both?)";
+  if (!bounded)
+    return "the data do not determine the gyro's lag behind the chamber (temp_chamber_C does not move enough)";
+  e->upper_bound = bound[0];
+  e->upper_bound_k2 = bound[1];
+  return "the data do not determine the gyro's lag behind the chamber (it does not show against none, the optional "
+         "terms' 1% test): upper_bound at k = 1, upper_bound_k2 at k = 2 (95%)";
+}
+
 // The thermal lag of a chamber's log in the spec: the runs' mean and its
 // sigma as CombineRuns takes them, and its covariance with the parameters.
 void PutThermalLag(const std::vector<RunFit>& runs, Spec* spec) {
@@ -294,9 +326,9 @@ void PutThermalLag(const std::vector<RunFit>& runs, Spec* spec) {
   e.value = sum / n;
   if (undetermined) {
     e.undetermined = true;
-    e.note = first->from_columns
-                 ? "the data do not determine the gyro's lag behind the chamber (temp_chamber_C does not move enough)"
-                 : "the data do not determine the gyro's lag behind the chamber (chi2 does not curve along it)";
+    e.note = first->from_columns ? UndeterminedColumnsNote(runs, &e)
+                                 : "the data do not determine the gyro's lag behind the chamber (chi2 does not curve "
+                                   "along it)";
     spec->thermal_lag = e;
     return;
   }
@@ -350,9 +382,11 @@ void PutSensorLags(const std::vector<SensorLag>& lags, std::vector<RunFit>* runs
   for (size_t i = 0; i < lags.size(); ++i) {
     const LagFitOfColumns& f = lags[i].forward;
     ThermalLagEstimate e;
-    e.value_s = f.lag_s;
-    if (f.determined) e.sigma_s = f.sigma_s;
+    e.value_s = f.shown ? f.lag_s : 0.0;
+    if (f.shown) e.sigma_s = f.sigma_s;
+    if (f.bounded()) e.upper_bound_s = {f.upper_bound_s, f.upper_bound_k2_s};
     e.from_columns = true;
+    e.same_readings = f.same_readings;
     e.covariance_with_params = Eigen::VectorXd::Zero(static_cast<int>((*runs)[i].fit.id.determined.size()));
     (*runs)[i].fit.thermal_lag = e;
     const std::string note = SensorLagNote(lags[i]);

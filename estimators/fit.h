@@ -121,6 +121,11 @@ struct ThermalLagEstimate {
   // Measured from the data's temp_C and temp_chamber_C (estimators/
   // sensor_lag.h), not fitted with the parameters: no covariance with them.
   bool from_columns = false;
+  // From the columns, a lag that does not show against none: its bounds at
+  // k = 1 and k = 2 (sensor_lag.h), none when the columns are the same
+  // readings (same_readings) or the chamber's does not move.
+  std::optional<std::array<double, 2>> upper_bound_s;
+  bool same_readings = false;
 };
 
 struct FitResult {

@@ -10,6 +10,7 @@
 
 #include "calib/params.h"
 #include "calib/thermal_lag.h"
+#include "estimators/term_selection.h"
 
 namespace gyrocal {
 
@@ -182,6 +183,21 @@ LagCovariances Covariances(const ColumnSeries& s, const Eigen::MatrixXd& X, cons
   return c;
 }
 
+// Whether the lag shows against none (LagFitOfColumns::shown), and its
+// bounds when it does not: the estimate plus one and two sigmas (the
+// estimate sits at the boundary 0 about half the time for a lag of none, so
+// the bound at k = 2 covers it always, a true lag of one sigma 98% of the time).
+void JudgeShown(const ColumnSeries& s, LagFitOfColumns* f) {
+  const Eigen::VectorXd at_none = ResidualsAt(s, 0.0, nullptr);
+  f->same_readings = std::sqrt(at_none.squaredNorm() / std::max(1, f->bins)) < kSameReadings_C;
+  if (!f->determined || f->same_readings) return;
+  const double z = f->sigma_s > 0 ? f->lag_s / f->sigma_s : INFINITY;
+  f->shown = z * z >= kTermTestChi2;
+  if (f->shown) return;
+  f->upper_bound_s = f->lag_s + f->sigma_s;
+  f->upper_bound_k2_s = f->lag_s + 2 * f->sigma_s;
+}
+
 LagFitOfColumns FitColumns(const ColumnSeries& s) {
   LagFitOfColumns f;
   f.bins = static_cast<int>(s.y.size());
@@ -203,6 +219,7 @@ LagFitOfColumns FitColumns(const ColumnSeries& s) {
   f.sigma_s = std::max({f.white_sigma_s, f.newey_west_sigma_s, f.ar1_sigma_s});
   f.offset_sigma_C = std::sqrt(std::max({0.0, c.white(1, 1), c.newey_west(1, 1), c.ar1(1, 1)}));
   f.determined = std::isfinite(f.sigma_s) && f.sigma_s < kThermalLag.load_max;
+  JudgeShown(s, &f);
   return f;
 }
 
@@ -213,7 +230,7 @@ SensorLag MeasureSensorLag(const std::vector<Bin>& bins) {
   out.forward = FitColumns(SeriesOf(bins, true));
   out.reverse = FitColumns(SeriesOf(bins, false));
   const LagFitOfColumns& rev = out.reverse;
-  out.chamber_lags_sensor = rev.determined && rev.lag_s > 0 && rev.lag_s >= kChamberLagsZ * rev.sigma_s &&
+  out.chamber_lags_sensor = rev.determined && !rev.same_readings && rev.lag_s > 0 && rev.lag_s >= kChamberLagsZ * rev.sigma_s &&
                             rev.ssr < out.forward.ssr;
   return out;
 }
@@ -236,6 +253,23 @@ std::string SensorLagNote(const SensorLag& lag) {
                   "thermal_lag_s from temp_C (the gyro's sensor) and temp_chamber_C: undetermined, the chamber's "
                   "temperature does not move enough over %d bins to tell a lag",
                   f.bins);
+    return text;
+  }
+  if (f.same_readings) {
+    std::snprintf(text, sizeof text,
+                  "thermal_lag_s from temp_C (the gyro's sensor) and temp_chamber_C: not determined, the two columns "
+                  "are the same readings over %d bins (they differ by no more than a constant, within %.0e degC "
+                  "rms): one thermometer logged in both? temp_C must be the gyro's own sensor",
+                  f.bins, kSameReadings_C);
+    return text;
+  }
+  if (!f.shown) {
+    std::snprintf(text, sizeof text,
+                  "thermal_lag_s from temp_C (the gyro's sensor) on temp_chamber_C: not determined, the lag does not "
+                  "show against none over %d bin means (%.2g +/- %.2g s, z^2 %.2f below %.2f, the optional terms' "
+                  "1%% test): lag < %.2g s (95%%, k = 2), < %.2g s at k = 1; residual rms %.3g degC",
+                  f.bins, f.lag_s, f.sigma_s, f.sigma_s > 0 ? (f.lag_s / f.sigma_s) * (f.lag_s / f.sigma_s) : 0.0,
+                  kTermTestChi2, f.upper_bound_k2_s, f.upper_bound_s, f.residual_rms_C);
     return text;
   }
   std::snprintf(text, sizeof text,

@@ -39,7 +39,24 @@ struct LagFitOfColumns {
   int bandwidth_bins = 0;   // the kernel's reach
   double ssr = 0;           // weighted sum of squared residuals at the lag
   int bins = 0;
+  // The two columns differ by no more than a constant (within
+  // kSameReadings_C rms at no lag): one thermometer logged twice, whose
+  // difference has no noise to scale a lag's sigma by; no lag is told.
+  bool same_readings = false;
+  // The lag shows against none: determined, not the same readings, and
+  // (lag_s / sigma_s)^2 at least kTermTestChi2, the likelihood-ratio test
+  // of the optional terms (1% false alarm). Otherwise the lag is reported
+  // undetermined, bounded by upper_bound_s (k = 1) and upper_bound_k2_s
+  // (k = 2, 95%) where the data give a sigma (not with the same readings).
+  bool shown = false;
+  double upper_bound_s = 0, upper_bound_k2_s = 0;
+  bool bounded() const { return determined && !same_readings && !shown; }
 };
+
+// The rms, about their mean, below which two temperature columns are the
+// same readings: a thousandth of the finest thermometer's millikelvin
+// resolution, far above the rounding of degC written to 1e-9.
+inline constexpr double kSameReadings_C = 1e-6;
 
 struct SensorLag {
   LagFitOfColumns forward;  // temp_C on temp_chamber_C: the lag reported

@@ -53,7 +53,9 @@ std::string ParameterTable(const Spec& spec, const Spec* reference) {
     out += "\n";
   }
   if (spec.thermal_lag && spec.thermal_lag->undetermined) {
-    undetermined += std::string(undetermined.empty() ? "" : ", ") + kThermalLag.key;
+    const Estimate& e = *spec.thermal_lag;
+    undetermined += std::string(undetermined.empty() ? "" : ", ") + kThermalLag.key +
+                    (e.upper_bound_k2 ? " (lag < " + UpperBoundText(*e.upper_bound_k2) + " s, 95%)" : "");
   } else if (spec.thermal_lag) {
     const Estimate& e = *spec.thermal_lag;
     const Rounded r = RoundToSigma(e.value, e.sigma);
