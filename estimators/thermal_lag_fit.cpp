@@ -203,6 +203,24 @@ double RampShare(const Plan& plan, const FitResult& fit, std::string* names) {
   return all > 0 ? ramps / all : 0.0;
 }
 
+// Whether the log has temp_chamber_C beside temp_C.
+bool HasChamberColumn(const std::vector<Bin>& bins) {
+  for (const Bin& b : bins)
+    if (b.HasChamber()) return true;
+  return false;
+}
+
+// The fix the diagnosis names. With temp_chamber_C beside temp_C the plan's
+// source: chamber is refused (temp_C would be the chamber's twice), so the
+// fix is the log's: the gyro's own sensor in temp_C, or one chamber column.
+std::string LagFixText(const std::vector<Bin>& bins) {
+  if (!HasChamberColumn(bins)) return "set temperature: {source: chamber} in the plan to fit the lag";
+  return "temp_chamber_C is the chamber's beside it, so the chamber's thermometer looks logged in both columns: log "
+         "the gyro's own temperature sensor in temp_C (the fit then measures the lag from the two columns), or drop "
+         "the temp_chamber_C column and set temperature: {source: chamber} in the plan to fit the lag (with both "
+         "columns that key is refused)";
+}
+
 }  // namespace
 
 LagDiagnosis DiagnoseThermalLag(const Plan& plan, const std::vector<Bin>& bins, const FitResult& fit,
@@ -233,12 +251,12 @@ LagDiagnosis DiagnoseThermalLag(const Plan& plan, const std::vector<Bin>& bins, 
                   100 * share);
   char text[1200];
   std::snprintf(text, sizeof text,
-                "temp_C looks like the chamber's temperature, not the gyro's: with the gyro's temperature lagging "
+                "temp_C looks like the chamber's temperature%s, not the gyro's: with the gyro's temperature lagging "
                 "temp_C by %.0f +/- %.0f s the fit's chi2 falls by %.1f (chi2/dof %.2f to %.2f: five sigma of a "
-                "likelihood ratio)%s; set temperature: {source: chamber} in the plan to fit the lag, "
-                "or give --accept-misfit to write this spec anyway",
-                d.lag_s, d.lag_sigma_s, fit.chi2 - lagged.fit.chi2, fit.dof > 0 ? fit.chi2 / fit.dof : 0.0,
-                lagged.fit.dof > 0 ? lagged.fit.chi2 / lagged.fit.dof : 0.0, where);
+                "likelihood ratio)%s; %s, or give --accept-misfit to write this spec anyway",
+                HasChamberColumn(bins) ? " too" : "", d.lag_s, d.lag_sigma_s, fit.chi2 - lagged.fit.chi2,
+                fit.dof > 0 ? fit.chi2 / fit.dof : 0.0, lagged.fit.dof > 0 ? lagged.fit.chi2 / lagged.fit.dof : 0.0,
+                where, LagFixText(bins).c_str());
   d.message = text;
   return d;
 }
