@@ -474,17 +474,18 @@ py::dict Simulate(const std::string& spec_path, const std::string& plan_path, ui
   if (!o.IsValid(plan, &why)) throw Error(why);
   if (plan.sensor == Sensor::kTriad) return SimulateTriadColumns(spec_path, plan, o, output);
   const Spec spec = ReadSpec(spec_path);
-  std::vector<double> t, value, temp;
+  std::vector<double> t, value, temp, chamber;
   std::vector<std::string> station;
   const int64_t total = plan.TotalSamples();
   int64_t done = 0;
   {
     py::gil_scoped_release unlocked;
-    SimulateRun(spec, plan, o, [&](int64_t, size_t si, double t_s, double v, double temp_C) {
+    SimulateRun(spec, plan, o, [&](int64_t, size_t si, double t_s, double v, double temp_C, double chamber_C) {
       if (++done % 65536 == 0) ReportProgress("simulate", static_cast<double>(done) / static_cast<double>(total));
       t.push_back(t_s);
       value.push_back(v);
       temp.push_back(temp_C);
+      if (plan.log_chamber) chamber.push_back(chamber_C);
       station.push_back(plan.stations[si].id);
     });
   }
@@ -494,6 +495,9 @@ py::dict Simulate(const std::string& spec_path, const std::string& plan_path, ui
   out["station"] = py::cast(station);
   out[output.c_str()] = SimulatedColumn(value, output);
   out["temp_C"] = ToArray(temp);
+  // The plan's temperature.log_chamber: the chamber's beside the gyro's, as
+  // `gyrocal simulate` writes it (the fit measures the lag from the two).
+  if (plan.log_chamber) out["temp_chamber_C"] = ToArray(chamber);
   return out;
 }
 
