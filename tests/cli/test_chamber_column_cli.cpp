@@ -206,5 +206,190 @@ TEST(ChamberColumnCli, TheMeasuredLagGoesWhereTheSpecGoes) {
   EXPECT_GT(std::abs(without), 0.015);
 }
 
+// A short chamber run for the lag's loose ends (under a second a test):
+// soaks at 0, 15 and 30 degC (three, so bias_T1 is determined beside
+// bias_T2), 1 degC/min ramps of 15 min between them, each soak with rates
+// of +/-100 deg/s (IRA up). `temperature` is the plan's key.
+std::string ShortPlan(const TempDir& dir, const std::string& name, const std::string& temperature) {
+  const std::string mount = "mount: {IRA: up, IRX: east}";
+  return dir.Write(name, "gyrocal_plan: 1\nname: short chamber run\nsite: {latitude_deg: 48.1}\nsample_rate_hz: 10\n"
+                         "T_ref_C: 25\nsettle_s: 5\ngrade: navigation\n" + temperature + "\nstations:\n"
+                         "  - {id: p00-dwell, " + mount + ", temp_C: 0, duration_s: 300}\n"
+                         "  - {id: p00+100, " + mount + ", temp_C: 0, table_rate_deg_s: 100, duration_s: 60}\n"
+                         "  - {id: p00-100, " + mount + ", temp_C: 0, table_rate_deg_s: -100, duration_s: 60}\n"
+                         "  - {id: ramp-p00, " + mount + ", temp_C: 0, temp_ramp_C_per_min: 1, duration_s: 900}\n"
+                         "  - {id: p15-dwell, " + mount + ", temp_C: 15, duration_s: 300}\n"
+                         "  - {id: p15+100, " + mount + ", temp_C: 15, table_rate_deg_s: 100, duration_s: 60}\n"
+                         "  - {id: p15-100, " + mount + ", temp_C: 15, table_rate_deg_s: -100, duration_s: 60}\n"
+                         "  - {id: ramp-p15, " + mount + ", temp_C: 15, temp_ramp_C_per_min: 1, duration_s: 900}\n"
+                         "  - {id: p30-dwell, " + mount + ", temp_C: 30, duration_s: 300}\n"
+                         "  - {id: p30+100, " + mount + ", temp_C: 30, table_rate_deg_s: 100, duration_s: 60}\n"
+                         "  - {id: p30-100, " + mount + ", temp_C: 30, table_rate_deg_s: -100, duration_s: 60}\n");
+}
+
+// The lag's truth spec with its lag replaced (none: "").
+std::string TruthWithLag(const TempDir& dir, const std::string& lag) {
+  std::string text = testing::ReadText(kTruth);
+  const std::string key = "thermal_lag_s:             {value: 480}";
+  text.replace(text.find(key), key.size(), lag.empty() ? "" : "thermal_lag_s: {value: " + lag + "}");
+  return dir.Write("truth" + lag + ".yaml", text);
+}
+
+Result FitShort(const TempDir& dir, const std::string& plan, const std::string& truth, const std::string& out) {
+  const std::string csv = dir.File("short.csv");
+  const Result sim = Gyrocal("simulate --spec " + truth + " --plan " + plan + " --out " + csv + " --seed 4802", dir);
+  EXPECT_EQ(sim.code, 0) << sim.err;
+  return Gyrocal("fit --plan " + plan + " --data " + csv + " --out " + out + kFixTheta, dir);
+}
+
+// temp_chamber_C equal to temp_C sample for sample (no thermometer noise,
+// no lag): no lag is told, and none printed: thermal_lag_s undetermined by
+// name, without a bound (the columns' difference has no noise to scale
+// one by), on the console and in the spec.
+TEST(ChamberColumnCli, IdenticalColumnsLeaveTheLagUndetermined) {
+  TempDir dir;
+  const std::string plan = ShortPlan(dir, "p.yaml", "temperature: {source: sensor, log_chamber: true}");
+  const std::string out = dir.File("s.yaml");
+  const Result r = FitShort(dir, plan, TruthWithLag(dir, ""), out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const size_t undetermined = r.out.find("undetermined (no value): ");
+  ASSERT_NE(undetermined, std::string::npos) << r.out;
+  const std::string line = r.out.substr(undetermined, r.out.find('\n', undetermined) - undetermined);
+  EXPECT_NE(line.find("thermal_lag_s"), std::string::npos) << line;
+  EXPECT_EQ(line.find("thermal_lag_s (lag <"), std::string::npos) << line;
+  const Spec spec = ReadSpec(out);
+  ASSERT_TRUE(spec.thermal_lag);
+  EXPECT_TRUE(spec.thermal_lag->undetermined);
+  EXPECT_FALSE(spec.thermal_lag->sigma);
+  EXPECT_FALSE(spec.thermal_lag->upper_bound);
+  EXPECT_EQ(spec.thermal_lag->value, 0.0);
+  EXPECT_NE(spec.thermal_lag->note.find("same readings"), std::string::npos) << spec.thermal_lag->note;
+  EXPECT_EQ(testing::ReadText(out).find("sigma: 1e-1"), std::string::npos);
+}
+
+// The two columns each with their own 0.01 degC noise and no lag: the lag
+// does not show, bounded. Bin means of 600 samples: 4.1e-4 degC each, 5.8e-4
+// their difference, 0.035 s of lag a bin on the 1 degC/min ramp, over its
+// 15 bins 0.009 s; the bound at k = 2 between that and five times it.
+TEST(ChamberColumnCli, NoLagWithinTheThermometersNoiseIsBounded) {
+  TempDir dir;
+  const std::string plan =
+      ShortPlan(dir, "p.yaml", "temperature: {source: sensor, log_chamber: true, noise_C: 0.01}");
+  const std::string out = dir.File("s.yaml");
+  const Result r = FitShort(dir, plan, TruthWithLag(dir, ""), out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Spec spec = ReadSpec(out);
+  ASSERT_TRUE(spec.thermal_lag);
+  EXPECT_TRUE(spec.thermal_lag->undetermined);
+  EXPECT_FALSE(spec.thermal_lag->sigma);
+  ASSERT_TRUE(spec.thermal_lag->upper_bound && spec.thermal_lag->upper_bound_k2);
+  const double k1 = *spec.thermal_lag->upper_bound, k2 = *spec.thermal_lag->upper_bound_k2;
+  std::printf("thermal_lag_s < %.4f s (k = 1), < %.4f s (k = 2)\n", k1, k2);
+  EXPECT_GT(k2, 0.009);
+  EXPECT_LT(k2, 0.045);
+  EXPECT_GT(k2, k1);
+  EXPECT_NE(r.out.find("thermal_lag_s (lag < "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" s, 95%)"), std::string::npos) << r.out;
+}
+
+// A real small lag, 30 s behind a 1 degC/min ramp (0.5 degC between the
+// columns): measured, within 2 sigma, the sigma of the order of the 0.009 s
+// above.
+TEST(ChamberColumnCli, ASmallLagIsStillMeasured) {
+  TempDir dir;
+  const std::string plan =
+      ShortPlan(dir, "p.yaml", "temperature: {source: sensor, log_chamber: true, noise_C: 0.01}");
+  const std::string out = dir.File("s.yaml");
+  const Result r = FitShort(dir, plan, TruthWithLag(dir, "30"), out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Spec spec = ReadSpec(out);
+  ASSERT_TRUE(spec.thermal_lag && spec.thermal_lag->sigma);
+  EXPECT_FALSE(spec.thermal_lag->undetermined);
+  const double lag = spec.thermal_lag->value, sigma = *spec.thermal_lag->sigma;
+  std::printf("thermal_lag_s %.4f +/- %.4f s\n", lag, sigma);
+  EXPECT_LT(std::abs(lag - 30.0), 2 * sigma);
+  EXPECT_GT(sigma, 0.004);
+  EXPECT_LT(sigma, 0.05);
+}
+
+// The chamber's thermometer logged in both columns of a gyro that lags it
+// by 480 s: the ramps' misfit is diagnosed, and the fix named is not the
+// plan's source: chamber (refused with both columns) but the log's; the
+// fix applied (one chamber column, source: chamber) fits.
+TEST(ChamberColumnCli, TheChambersThermometerInBothColumnsNamesAFixThatFits) {
+  TempDir dir;
+  const std::string chamber_plan = ShortPlan(dir, "c.yaml", "temperature: {source: chamber}");
+  const std::string truth = TruthWithLag(dir, "480"), csv = dir.File("chamber.csv"), out = dir.File("s.yaml");
+  ASSERT_EQ(Gyrocal("simulate --spec " + truth + " --plan " + chamber_plan + " --out " + csv + " --seed 4803", dir).code,
+            0);
+  // temp_chamber_C a copy of temp_C, the last column.
+  std::istringstream in(testing::ReadText(csv));
+  std::string both;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') both += line + "\n";
+    else if (line.rfind("time_s", 0) == 0) both += line + ",temp_chamber_C\n";
+    else both += line + "," + line.substr(line.rfind(',') + 1) + "\n";
+  }
+  const std::string both_csv = dir.Write("both.csv", both);
+  const std::string sensor_plan = ShortPlan(dir, "s.yaml.plan", "temperature: {source: sensor}");
+  const Result r = Gyrocal("fit --plan " + sensor_plan + " --data " + both_csv + " --out " + out + kFixTheta, dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("temp_C looks like the chamber's temperature too"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("log the gyro's own temperature sensor in temp_C"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("; set temperature: {source: chamber} in the plan"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("drop the temp_chamber_C column and set temperature: {source: chamber}"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // The source: chamber key alone is refused with both columns ...
+  const Result refused = Gyrocal("fit --plan " + chamber_plan + " --data " + both_csv + " --out " + out, dir);
+  EXPECT_EQ(refused.code, 2) << refused.err;
+  // ... and with the column dropped it fits the lag.
+  const Result fixed = Gyrocal("fit --plan " + chamber_plan + " --data " + csv + " --out " + out + kFixTheta, dir);
+  ASSERT_EQ(fixed.code, 0) << fixed.err;
+  const Spec spec = ReadSpec(out);
+  ASSERT_TRUE(spec.thermal_lag && spec.thermal_lag->sigma);
+  EXPECT_LT(std::abs(spec.thermal_lag->value - 480.0), 3 * *spec.thermal_lag->sigma);
+}
+
+// A lab's raw log with its own names for the two thermometers (gyro_T the
+// gyro's sensor, chamber_T the chamber's, before it): `import --columns`
+// maps them to temp_C and temp_chamber_C, and the fit of the canonical log
+// measures the lag exactly as of the simulated log it came from (the
+// fields copied as written).
+TEST(ChamberColumnCli, ImportMapsTheChambersColumn) {
+  TempDir dir;
+  const std::string plan =
+      ShortPlan(dir, "p.yaml", "temperature: {source: sensor, log_chamber: true, noise_C: 0.01}");
+  const std::string truth = TruthWithLag(dir, "30"), sim = dir.File("sim.csv");
+  ASSERT_EQ(Gyrocal("simulate --spec " + truth + " --plan " + plan + " --out " + sim + " --seed 4804", dir).code, 0);
+  // time_s,station,rate_deg_h,temp_C,temp_chamber_C -> Zeit,Pos,Omega,chamber_T,gyro_T
+  std::istringstream in(testing::ReadText(sim));
+  std::string raw = "Zeit,Pos,Omega,chamber_T,gyro_T\n";
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#' || line.rfind("time_s", 0) == 0) continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    raw += f[0] + "," + f[1] + "," + f[2] + "," + f[4] + "," + f[3] + "\n";
+  }
+  const std::string log = dir.Write("lab.csv", raw), canonical = dir.File("canonical.csv");
+  const Result imported = Gyrocal("import --plan " + plan + " --in " + log + " --out " + canonical +
+                                      " --columns 'time_s=Zeit,station=Pos,rate_deg_h=Omega,temp_C=gyro_T,"
+                                      "temp_chamber_C=chamber_T'",
+                                  dir);
+  ASSERT_EQ(imported.code, 0) << imported.err;
+  const std::string text = testing::ReadText(canonical);
+  EXPECT_NE(text.find("\ntime_s,station,rate_deg_h,temp_C,temp_chamber_C\n"), std::string::npos);
+  const std::string a = dir.File("a.json"), b = dir.File("b.json");
+  ASSERT_EQ(Gyrocal("fit --plan " + plan + " --data " + canonical + " --out " + a + " --format json" + kFixTheta, dir).code,
+            0);
+  ASSERT_EQ(Gyrocal("fit --plan " + plan + " --data " + sim + " --out " + b + " --format json" + kFixTheta, dir).code, 0);
+  const Spec imported_spec = ReadSpec(a), direct = ReadSpec(b);
+  ASSERT_TRUE(imported_spec.thermal_lag && imported_spec.thermal_lag->sigma && direct.thermal_lag);
+  EXPECT_EQ(imported_spec.thermal_lag->value, direct.thermal_lag->value);
+  EXPECT_EQ(*imported_spec.thermal_lag->sigma, direct.thermal_lag->sigma.value_or(NAN));
+  EXPECT_LT(std::abs(imported_spec.thermal_lag->value - 30.0), 2 * *imported_spec.thermal_lag->sigma);
+}
+
 }  // namespace
 }  // namespace gyrocal
