@@ -14,8 +14,10 @@
 // middle sums the scores' autocovariance over neighbouring bins
 // (Newey-West, Bartlett kernel, its width from the residuals' lag-1
 // autocorrelation by Andrews' AR(1) rule); and the sandwich of an AR(1) of
-// the residuals at that autocorrelation. docs/fit.md "The lag from two
-// temperature columns".
+// the residuals at that autocorrelation. A lag that does not show against
+// none (the optional terms' likelihood-ratio test) is reported undetermined
+// with its bounds, and columns that are the same readings without one.
+// docs/fit.md "The lag from two temperature columns".
 #pragma once
 
 #include <string>

@@ -39,7 +39,8 @@ inline constexpr double kLagDiagnosisChi2 = 25.0;
 // same bins fitted as a chamber's log, the likelihood-ratio test of the lag.
 // Fires when the lag lowers chi2 by kLagDiagnosisChi2 or more and leaves it
 // inside the noise's 99.9% point; the message
-// names the likely mistake, the lag and the key that fixes it. Not fired on
+// names the likely mistake, the lag and the key that fixes it (with
+// temp_chamber_C beside temp_C, where that key is refused, the log's fix). Not fired on
 // data without temperature changes or with the chamber's source.
 struct LagDiagnosis {
   bool fired = false;

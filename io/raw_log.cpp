@@ -194,7 +194,7 @@ std::vector<ColumnMapping*> ScaledColumns(const std::string& key, const std::str
     if ((key == "rate" && output) || (key == "temp" && m.canonical == "temp_C") || key == m.canonical) {
       if (!output && !IsTemperatureColumn(m.canonical))
         throw Error("--scale '" + text + "': " + m.canonical +
-                    " is neither a rate nor temp_C or temp_chamber_C: only those take a scale");
+                    " is neither a rate nor a temperature (temp_C, temp_chamber_C): only those take a scale");
       if (output && CanonicalRateUnit_deg_h(m.canonical) == 0.0)
         throw Error("--scale '" + text + "': " + m.canonical + " is an increment; scale a rate column");
       out.push_back(&m);

@@ -4,8 +4,11 @@
 // the sensor's), refused with the columns swapped (exit 2, file and line,
 // nothing written) and with a plan that calls temp_C the chamber's; the lag
 // on the spec sheet, in the MATLAB export's dropped terms and in the fleet
-// registry with its unit; and the measured lag compensating the chamber's
-// own log.
+// registry with its unit; the measured lag compensating the chamber's
+// own log. On a short run: identical and noise-equal columns leave the lag
+// undetermined (bounded where the noise gives a bound), a 30 s lag is
+// measured, the chamber's thermometer in both columns names a fix that
+// fits, and `import --columns` maps (and --scale scales) temp_chamber_C.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -269,8 +272,10 @@ TEST(ChamberColumnCli, IdenticalColumnsLeaveTheLagUndetermined) {
 
 // The two columns each with their own 0.01 degC noise and no lag: the lag
 // does not show, bounded. Bin means of 600 samples: 4.1e-4 degC each, 5.8e-4
-// their difference, 0.035 s of lag a bin on the 1 degC/min ramp, over its
-// 15 bins 0.009 s; the bound at k = 2 between that and five times it.
+// their difference (the fit's residual rms: 5.9e-4), 0.035 s of lag a bin
+// on the 1 degC/min ramps, over their 30 bins 0.0064 s, more with the
+// offset fitted beside the lag (measured 0.011 s: 0.0022 +/- 0.011 s, the
+// bound at k = 2 0.025 s); asserted between 0.009 and 0.045 s.
 TEST(ChamberColumnCli, NoLagWithinTheThermometersNoiseIsBounded) {
   TempDir dir;
   const std::string plan =
@@ -293,8 +298,8 @@ TEST(ChamberColumnCli, NoLagWithinTheThermometersNoiseIsBounded) {
 }
 
 // A real small lag, 30 s behind a 1 degC/min ramp (0.5 degC between the
-// columns): measured, within 2 sigma, the sigma of the order of the 0.009 s
-// above.
+// columns): measured, within 2 sigma, the sigma that of the bound above
+// (measured 30.002 +/- 0.012 s).
 TEST(ChamberColumnCli, ASmallLagIsStillMeasured) {
   TempDir dir;
   const std::string plan =
@@ -351,28 +356,44 @@ TEST(ChamberColumnCli, TheChambersThermometerInBothColumnsNamesAFixThatFits) {
   EXPECT_LT(std::abs(spec.thermal_lag->value - 480.0), 3 * *spec.thermal_lag->sigma);
 }
 
+// The data rows of a simulated CSV, split at commas.
+std::vector<std::vector<std::string>> Rows(const std::string& csv) {
+  std::istringstream in(testing::ReadText(csv));
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#' || line.rfind("time_s", 0) == 0) continue;
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    rows.push_back(f);
+  }
+  return rows;
+}
+
+// time_s,station,rate_deg_h,temp_C,temp_chamber_C rewritten as a lab's
+// Zeit,Pos,Omega,chamber_T,gyro_T; chamber_T in mV at mv_per_C (1: the
+// field as written, in degC).
+std::string LabLog(const std::string& sim, double mv_per_C) {
+  std::string raw = "Zeit,Pos,Omega,chamber_T,gyro_T\n";
+  char mv[32];
+  for (const auto& f : Rows(sim)) {
+    std::snprintf(mv, sizeof mv, "%.6f", std::stod(f[4]) * mv_per_C);
+    raw += f[0] + "," + f[1] + "," + f[2] + "," + (mv_per_C == 1.0 ? f[4] : std::string(mv)) + "," + f[3] + "\n";
+  }
+  return raw;
+}
+
 // A lab's raw log with its own names for the two thermometers (gyro_T the
 // gyro's sensor, chamber_T the chamber's, before it): `import --columns`
-// maps them to temp_C and temp_chamber_C, and the fit of the canonical log
-// measures the lag exactly as of the simulated log it came from (the
-// fields copied as written).
+// maps them to temp_C and temp_chamber_C (the fields copied as written),
+// and the fit of the canonical log measures the 30 s lag.
 TEST(ChamberColumnCli, ImportMapsTheChambersColumn) {
   TempDir dir;
   const std::string plan =
       ShortPlan(dir, "p.yaml", "temperature: {source: sensor, log_chamber: true, noise_C: 0.01}");
   const std::string truth = TruthWithLag(dir, "30"), sim = dir.File("sim.csv");
   ASSERT_EQ(Gyrocal("simulate --spec " + truth + " --plan " + plan + " --out " + sim + " --seed 4804", dir).code, 0);
-  // time_s,station,rate_deg_h,temp_C,temp_chamber_C -> Zeit,Pos,Omega,chamber_T,gyro_T
-  std::istringstream in(testing::ReadText(sim));
-  std::string raw = "Zeit,Pos,Omega,chamber_T,gyro_T\n";
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#' || line.rfind("time_s", 0) == 0) continue;
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    raw += f[0] + "," + f[1] + "," + f[2] + "," + f[4] + "," + f[3] + "\n";
-  }
-  const std::string log = dir.Write("lab.csv", raw), canonical = dir.File("canonical.csv");
+  const std::string log = dir.Write("lab.csv", LabLog(sim, 1.0)), canonical = dir.File("canonical.csv");
   const Result imported = Gyrocal("import --plan " + plan + " --in " + log + " --out " + canonical +
                                       " --columns 'time_s=Zeit,station=Pos,rate_deg_h=Omega,temp_C=gyro_T,"
                                       "temp_chamber_C=chamber_T'",
@@ -380,15 +401,42 @@ TEST(ChamberColumnCli, ImportMapsTheChambersColumn) {
   ASSERT_EQ(imported.code, 0) << imported.err;
   const std::string text = testing::ReadText(canonical);
   EXPECT_NE(text.find("\ntime_s,station,rate_deg_h,temp_C,temp_chamber_C\n"), std::string::npos);
-  const std::string a = dir.File("a.json"), b = dir.File("b.json");
-  ASSERT_EQ(Gyrocal("fit --plan " + plan + " --data " + canonical + " --out " + a + " --format json" + kFixTheta, dir).code,
-            0);
-  ASSERT_EQ(Gyrocal("fit --plan " + plan + " --data " + sim + " --out " + b + " --format json" + kFixTheta, dir).code, 0);
-  const Spec imported_spec = ReadSpec(a), direct = ReadSpec(b);
-  ASSERT_TRUE(imported_spec.thermal_lag && imported_spec.thermal_lag->sigma && direct.thermal_lag);
-  EXPECT_EQ(imported_spec.thermal_lag->value, direct.thermal_lag->value);
-  EXPECT_EQ(*imported_spec.thermal_lag->sigma, direct.thermal_lag->sigma.value_or(NAN));
+  // Both thermometers' fields as the simulation wrote them, in their places.
+  const auto a = Rows(sim), b = Rows(canonical);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) ASSERT_TRUE(a[i][3] == b[i][3] && a[i][4] == b[i][4]) << "row " << i;
+  const std::string out = dir.File("s.yaml");
+  ASSERT_EQ(Gyrocal("fit --plan " + plan + " --data " + canonical + " --out " + out + kFixTheta, dir).code, 0);
+  const Spec imported_spec = ReadSpec(out);
+  ASSERT_TRUE(imported_spec.thermal_lag && imported_spec.thermal_lag->sigma);
   EXPECT_LT(std::abs(imported_spec.thermal_lag->value - 30.0), 2 * *imported_spec.thermal_lag->sigma);
+}
+
+// The chamber's thermometer as a voltage, 10 mV/degC: --scale
+// temp_chamber_C=10:mV/degC gives the chamber's temperature back, row by
+// row, to the millivolt's sixth decimal (1e-7 degC), the gyro's temp_C as
+// written.
+TEST(ChamberColumnCli, ImportScalesTheChambersColumn) {
+  TempDir dir;
+  const std::string plan =
+      ShortPlan(dir, "p.yaml", "temperature: {source: sensor, log_chamber: true, noise_C: 0.01}");
+  const std::string sim = dir.File("sim.csv"), canonical = dir.File("canonical.csv");
+  ASSERT_EQ(Gyrocal("simulate --spec " + TruthWithLag(dir, "30") + " --plan " + plan + " --out " + sim + " --seed 4804",
+                    dir).code, 0);
+  const std::string log = dir.Write("lab.csv", LabLog(sim, 10.0));
+  const Result imported = Gyrocal("import --plan " + plan + " --in " + log + " --out " + canonical +
+                                      " --columns 'time_s=Zeit,station=Pos,rate_deg_h=Omega,temp_C=gyro_T,"
+                                      "temp_chamber_C=chamber_T' --scale 'temp_chamber_C=10:mV/degC'",
+                                  dir);
+  ASSERT_EQ(imported.code, 0) << imported.err;
+  const auto a = Rows(sim), b = Rows(canonical);
+  ASSERT_EQ(a.size(), b.size());
+  double worst = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    worst = std::max(worst, std::abs(std::stod(b[i][4]) - std::stod(a[i][4])));
+    ASSERT_EQ(std::stod(b[i][3]), std::stod(a[i][3])) << i;
+  }
+  EXPECT_LT(worst, 1e-7);
 }
 
 }  // namespace

@@ -172,7 +172,7 @@ TEST(AnalogImport, BadScalesAndSyntaxAreRefusedByName) {
       {"--scale 'rate=0:mV/(deg/s)' --decimal ,", "the scale factor is not a finite, non-zero number"},
       {"--scale 'rate=10' --decimal ,", "not KEY=K:UNIT[:ZERO]"},
       {"--scale 'temp=10:mV/degC' --decimal ,", "no temp_C column is mapped in --columns"},
-      {"--scale 'time_ms=10:mV/(deg/s)' --decimal ,", "time_ms is neither a rate nor temp_C: only those take a scale"},
+      {"--scale 'time_ms=10:mV/(deg/s)' --decimal ,", "time_ms is neither a rate nor a temperature (temp_C, temp_chamber_C): only those take a scale"},
       {"--scale 'rate=10:mV/(deg/s)' --decimal ';'", "--decimal: ';' is not '.' or ','"},
       {"--scale 'rate=10:mV/(deg/s)' --decimal , --delimiter ,",
        "the decimal mark ',' is also the field delimiter: give --delimiter"},

@@ -149,5 +149,48 @@ TEST(SensorLag, SigmaMatchesTheScatterWithCorrelatedResiduals) {
   EXPECT_GT(c.rms_z_white, 2.0);
 }
 
+// The same readings in both columns (no lag, no noise): no lag told, no
+// bound (the difference has no noise to scale one by), and never a swap.
+TEST(SensorLag, IdenticalColumnsAreTheSameReadings) {
+  const SensorLag m = MeasureSensorLag(TwoColumnBins(0.0, 0.25));
+  EXPECT_TRUE(m.forward.same_readings);
+  EXPECT_FALSE(m.forward.shown || m.forward.bounded());
+  EXPECT_FALSE(m.chamber_lags_sensor);
+  // A real lag without noise is no such thing: it shows.
+  const SensorLag lagged = MeasureSensorLag(TwoColumnBins(30.0, 0.25));
+  EXPECT_FALSE(lagged.forward.same_readings);
+  EXPECT_TRUE(lagged.forward.shown);
+}
+
+// No lag, white residuals of 2e-3 degC a bin, 60 seeds: the lag shows in
+// at most 2 (the test's false alarm is 1% of the half that leaves the
+// boundary 0: 0.5%), and each other seed is bounded above the truth. A
+// true lag of one sigma: the bound at k = 2 or the measured value's 2
+// sigma covers it in at least 56 of 60 (98% expected).
+TEST(SensorLag, ALagThatDoesNotShowIsBoundedAndTheBoundCovers) {
+  int shown = 0;
+  double sigma = 0;
+  for (uint64_t seed = 1; seed <= 60; ++seed) {
+    const LagFitOfColumns f = MeasureSensorLag(TwoColumnBins(0.0, 0.0, WhiteNoise(300, 2e-3, 7000 + seed))).forward;
+    shown += f.shown;
+    if (!f.shown) {
+      ASSERT_TRUE(f.bounded());
+      EXPECT_GT(f.upper_bound_k2_s, f.upper_bound_s);
+      EXPECT_DOUBLE_EQ(f.upper_bound_k2_s - f.upper_bound_s, f.sigma_s);
+    }
+    sigma += f.sigma_s / 60;
+  }
+  int covered = 0;
+  for (uint64_t seed = 1; seed <= 60; ++seed) {
+    const LagFitOfColumns f =
+        MeasureSensorLag(TwoColumnBins(sigma, 0.0, WhiteNoise(300, 2e-3, 8000 + seed))).forward;
+    covered += f.shown ? std::abs(f.lag_s - sigma) < 2 * f.sigma_s : f.upper_bound_k2_s >= sigma;
+  }
+  std::printf("no lag: shown in %d of 60 (sigma %.4f s); a lag of one sigma covered in %d of 60\n", shown, sigma,
+              covered);
+  EXPECT_LE(shown, 2);
+  EXPECT_GE(covered, 56);
+}
+
 }  // namespace
 }  // namespace gyrocal
