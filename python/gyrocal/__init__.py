@@ -388,7 +388,8 @@ def plan_design(spec, limits, budget_h, equipment=None, base=None, sample_rate_h
 
 def simulate(spec, plan, seed=0, output="rate_deg_h", progress=None):
     """A run of the gyro of `spec` over `plan`: a dict of numpy arrays
-    time_s, station (a list), the output column, temp_C. seed: an integer
+    time_s, station (a list), the output column, temp_C, and temp_chamber_C
+    when the plan's temperature.log_chamber is set. seed: an integer
     from 0 to 2**64 - 1. progress: as for allan (stage "simulate")."""
     seed = _integer(seed, "seed")
     if not 0 <= seed < 2 ** 64:
