@@ -230,8 +230,8 @@ SensorLag MeasureSensorLag(const std::vector<Bin>& bins) {
   out.forward = FitColumns(SeriesOf(bins, true));
   out.reverse = FitColumns(SeriesOf(bins, false));
   const LagFitOfColumns& rev = out.reverse;
-  out.chamber_lags_sensor = rev.determined && !rev.same_readings && rev.lag_s > 0 && rev.lag_s >= kChamberLagsZ * rev.sigma_s &&
-                            rev.ssr < out.forward.ssr;
+  out.chamber_lags_sensor = rev.determined && !rev.same_readings && rev.lag_s > 0 &&
+                            rev.lag_s >= kChamberLagsZ * rev.sigma_s && rev.ssr < out.forward.ssr;
   return out;
 }
 

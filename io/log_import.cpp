@@ -559,8 +559,8 @@ void WriteCanonicalCsv(const Plan& plan, const ImportResult& r, const std::strin
   PipelinedWriter out(write);
   if (!provenance_comment.empty()) out.Append("# " + provenance_comment + "\n");
   out.Append("# " + ImportRecordComment(ImportRecordOf(r)) + "\n");
-  out.Append(std::string("time_s,station,") + InfoOf(c.kind).column + (c.temp ? ",temp_C" : "") + (c.chamber ? ",temp_chamber_C" : "") +
-             (c.table ? ",table_rate_deg_s" : "") + "\n");
+  out.Append(std::string("time_s,station,") + InfoOf(c.kind).column + (c.temp ? ",temp_C" : "") +
+             (c.chamber ? ",temp_chamber_C" : "") + (c.table ? ",table_rate_deg_s" : "") + "\n");
   for (size_t k = 0; k < r.logs.size(); ++k) WriteLogStations(plan, r, k, c, piece_bytes, &out);
   out.Finish();
 }

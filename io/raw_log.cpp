@@ -155,8 +155,8 @@ std::vector<ColumnMapping> ParseColumnMap(const std::string& text) {
     if (!Known(m.canonical))
       throw Error("--columns: '" + m.canonical +
                   "' is not a gyrocal column (time_s, time_ms, time_us, time_ns, rate_deg_s, rate_deg_h, rate_rad_s, "
-                  "dtheta_deg, pulses, temp_C, temp_chamber_C, table_rate_deg_s, table_angle_deg, station; a triad's rate_x_deg_s, "
-                  "rate_y_deg_s, rate_z_deg_s, or in deg_h or rad_s)");
+                  "dtheta_deg, pulses, temp_C, temp_chamber_C, table_rate_deg_s, table_angle_deg, station; a "
+                  "triad's rate_x_deg_s, rate_y_deg_s, rate_z_deg_s, or in deg_h or rad_s)");
     out.push_back(m);
   }
   return out;
