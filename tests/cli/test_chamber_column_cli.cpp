@@ -439,5 +439,19 @@ TEST(ChamberColumnCli, ImportScalesTheChambersColumn) {
   EXPECT_LT(worst, 1e-7);
 }
 
+// A triad's import never drops a mapped temp_chamber_C unsaid: refused by
+// name, naming the log's header line, exit 2, nothing written.
+TEST(ChamberColumnCli, ATriadsImportRefusesTheChambersColumn) {
+  TempDir dir;
+  const std::string log = dir.Write("tri.csv", "t,gx,gy,gz,ch\n0,1,2,3,4\n0.01,1,2,3,4\n"), out = dir.File("o.csv");
+  const Result r = Gyrocal("import --plan " + kSource + "/testplans/triad_rate_table.yaml --in " + log + " --out " + out +
+                               " --columns 'time_s=t,rate_x_deg_s=gx,rate_y_deg_s=gy,rate_z_deg_s=gz,temp_chamber_C=ch'",
+                           dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(log + ":1: --columns maps temp_chamber_C, which a triad's log cannot carry"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 }  // namespace
 }  // namespace gyrocal
