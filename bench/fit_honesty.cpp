@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "calib/error.h"
 #include "calib/observations.h"
 #include "calib/simulate.h"
 #include "estimators/campaign.h"
@@ -34,10 +35,12 @@ struct Tally {
   std::array<double, kParams.size()> z2{}, ratio{};
   std::array<int, kParams.size()> estimated{}, kept{}, tested{};
   std::array<double, kParams.size()> true_z{};  // truth / sigma of the all-terms bound
+  int residual_B = 0, residual_K = 0;  // runs whose noise model took B or K from the bins' residuals
+  int refused = 0;                     // runs the fit refused (an Error), left out of the rest
 };
 
 void Report(const Tally& t, int seeds, const std::string& kind, bool nominal, const std::string& plan) {
-  std::printf("%s, %d seeds, %s noise, %s\n", plan.c_str(), seeds, kind.c_str(),
+  std::printf("%s, %d seeds (%d refused), %s noise, %s\n", plan.c_str(), seeds, t.refused, kind.c_str(),
               nominal ? "nominal noise terms given" : "no nominal");
   std::printf("%-27s %9s %9s %12s %8s %10s\n", "parameter", "estimated", "rms(z)", "sigma/bound", "kept", "true z");
   for (size_t k = 0; k < kParams.size(); ++k) {
@@ -48,6 +51,8 @@ void Report(const Tally& t, int seeds, const std::string& kind, bool nominal, co
     if (t.tested[k] > 0) std::printf(" %7.1f%% %10.2f", 100.0 * t.kept[k] / t.tested[k], t.true_z[k]);
     std::printf("\n");
   }
+  std::printf("noise model from the bins' residuals: B in %.1f%%, K in %.1f%% of runs\n", 100.0 * t.residual_B / (seeds - t.refused),
+              100.0 * t.residual_K / (seeds - t.refused));
 }
 
 }  // namespace
@@ -74,12 +79,22 @@ int main(int argc, char** argv) {
   const PlanCheck bound = CheckPlan(plan, truth, ObservationOptions{});
   Tally tally;
   for (int s = 1; s <= seeds; ++s) {
-    const CampaignFit fit =
-        testing::SimulateAndFitCampaign(truth, plan, 500000 + s, with_nominal ? &nominal : nullptr, kind == "flicker");
+    CampaignFit fit;
+    try {
+      fit = testing::SimulateAndFitCampaign(truth, plan, 500000 + s, with_nominal ? &nominal : nullptr,
+                                            kind == "flicker");
+    } catch (const Error& e) {  // a refusal (the thermal lag's diagnosis): counted, named, not in the tally
+      tally.refused += 1;
+      std::fprintf(stderr, "seed %d refused: %.160s\n", s, e.what());
+      continue;
+    }
     if (!fit.converged) {
       std::fprintf(stderr, "seed %d did not converge: %s\n", s, fit.solver_report.c_str());
       return 1;
     }
+    const std::string& used = fit.runs.front().fit.noise_model;
+    tally.residual_B += used.find("; B = ") != std::string::npos;
+    tally.residual_K += used.find("; K = ") != std::string::npos;
     for (size_t k = 0; k < kParams.size(); ++k) {
       const TermTest& test = fit.runs.front().fit.tests[k];
       if (test.tested) {

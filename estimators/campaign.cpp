@@ -166,28 +166,44 @@ std::string ColouredNoiseWarning(const FitResult& f) {
 }
 
 
-// How large the Allan station allows B to be: its value and sigma when it
-// shows flicker, else its upper bound; none without an Allan station.
-std::optional<double> AllanFlickerLimit_deg_h(const std::optional<AllanNoise>& allan) {
+// How large the Allan station allows B or K to be: its value and sigma
+// when it shows the term, else its upper bound (68% for B; 95% for K, whose
+// +1/2 line a short station reaches at its last few taus only); none without
+// an Allan station.
+std::optional<double> AllanTermLimit(const std::optional<AllanNoise>& allan, NoiseIndex term) {
   if (!allan) return std::nullopt;
-  const Estimate& B = allan->fit.terms[kB_deg_h];
-  if (!B.undetermined) return B.value + 2.0 * B.sigma.value_or(0.0);
-  return allan->fit.B_upper_bound_deg_h;
+  const Estimate& e = allan->fit.terms[term];
+  if (!e.undetermined) return e.value + 2.0 * e.sigma.value_or(0.0);
+  if (term == kB_deg_h) return allan->fit.B_upper_bound_deg_h;
+  return allan->fit.upper_bounds_k2[term];
 }
 
-// Without a nominal: when the noise model has no flicker, the B that the
-// first run's residuals show (noise_likelihood.h) joins it, with N from the
-// Allan station or else the bins' own scatter. Not when the misfit sits at
-// a few stations (a fault there, not noise), nor beyond what the Allan
-// station allows: a warning then names the stations. True when it changed
-// the model, which the runs are then fitted with again.
+// The drops of -2 log L that B and K must bring to join the noise model,
+// each at the upper end of its 68% interval. B's is a balance between white
+// noise (where a B at the top of its interval inflates the sigmas) and
+// flicker (where leaving B out makes them too small). K, which moves the
+// bias far more than B at equal likelihood, needs the 5% point of the
+// chi-bar-squared of a term at its boundary (2.71): at B's 0.2 it entered a
+// fifth of white acceptance campaigns, which raised their bias sigma to 1.47
+// times the white bound (bench/fit_honesty.cpp measures both).
+constexpr double kFlickerMinGain = 0.2;
+constexpr double kWalkMinGain = 2.71;
+
+// Without a nominal: when the noise model has no flicker or no random walk,
+// what the first run's residuals show of them (noise_likelihood.h) joins
+// it, with N from the Allan station or else the bins' own scatter: the one
+// of B and K that raises the likelihood more. Not when the misfit sits at a
+// few stations (a fault there, not noise), nor beyond what the Allan station
+// allows: a warning then names the stations. True when it changed the
+// model, which the runs are then fitted with again.
 bool AddCampaignFlicker(const Plan& plan, const CampaignFit& fitted, double full_scale_deg_h, FitOptions* options,
                         std::vector<std::string>* notes) {
   const RunFit& run = fitted.runs.front();
   const int n = static_cast<int>(run.observations.bins.size());
   if (n <= static_cast<int>(run.fit.id.determined.size()) + 2) return false;
   NoiseTerms terms = options->noise_model.value_or(NoiseTerms{});
-  if (terms[kB_deg_h] > 0) return false;
+  const bool search_B = !(terms[kB_deg_h] > 0), search_K = !(terms[kK_deg_h_rt_h] > 0);
+  if (!search_B && !search_K) return false;
   if (!options->noise_model) terms[kN_deg_rt_h] = WhiteNoiseOfBins_deg_rt_h(run.observations.bins, plan.sample_rate_hz);
   if (!(terms[kN_deg_rt_h] > 0)) return false;
   const std::vector<StationInfluence> influences = StationInfluences(
@@ -203,24 +219,36 @@ bool AddCampaignFlicker(const Plan& plan, const CampaignFit& fitted, double full
   RawResidualsAndJacobian(run.observations.bins, run.fit, plan.T_ref_C, full_scale_deg_h, &r, &J);
   std::vector<std::string> ids;
   for (const Station& st : plan.stations) ids.push_back(st.id);
-  double B = FlickerOfResiduals_deg_h(run.observations.bins, terms, J, r, ids);
-  if (!(B > 0)) return false;
-  // The Allan station measures flicker directly; the residuals' B (the top
-  // of its 68% interval) is held to what the station allows, and far beyond
-  // it (three times) it is a contradiction: not used, and said.
-  const std::optional<double> limit = AllanFlickerLimit_deg_h(fitted.allan);
-  if (limit && B > kFlickerContradiction * *limit) {
-    notes->push_back("WARNING: the bins' residuals ask for flicker B = " + MessageNumber(B) + " deg/h, beyond the " +
-                     MessageNumber(*limit) + " deg/h that station " + fitted.allan->station +
+  ResidualNoiseTerm B, K;
+  if (search_B) B = CorrelatedTermOfResiduals(run.observations.bins, terms, kB_deg_h, J, r, ids);
+  if (search_K) K = CorrelatedTermOfResiduals(run.observations.bins, terms, kK_deg_h_rt_h, J, r, ids);
+  // B and K both explain a rise of the residuals' scatter with time; the one
+  // that explains it better is carried, never both (that would count it
+  // twice).
+  const bool walk = K.gain > B.gain && K.gain >= kWalkMinGain;
+  const NoiseIndex term = walk ? kK_deg_h_rt_h : kB_deg_h;
+  if (!walk && B.gain < kFlickerMinGain) return false;
+  double v = walk ? K.upper : B.upper;
+  if (!(v > 0)) return false;
+  const char* name = term == kB_deg_h ? "flicker B" : "a rate random walk K";
+  const char* unit = term == kB_deg_h ? " deg/h" : " deg/h/sqrt(h)";
+  // The Allan station measures the terms directly; the residuals' value is
+  // held to what the station allows, and far beyond it (three times) it is
+  // a contradiction: not used, and said.
+  const std::optional<double> limit = AllanTermLimit(fitted.allan, term);
+  if (limit && v > kFlickerContradiction * *limit) {
+    notes->push_back(std::string("WARNING: the bins' residuals ask for ") + name + " = " + MessageNumber(v) + unit +
+                     ", beyond the " + MessageNumber(*limit) + unit + " that station " + fitted.allan->station +
                      " allows: not used; the residuals that drive it: " + WorstStationsText(run.fit, influences));
     return false;
   }
-  const bool capped = limit && B > *limit;
-  if (capped) B = *limit;
-  terms[kB_deg_h] = B;
-  char text[200];
-  std::snprintf(text, sizeof text, "; B = %.3g deg/h from the bins' residuals (restricted likelihood, upper end of its 68%% interval%s)", B,
-                capped ? ", held to what the Allan station allows" : "");
+  const bool capped = limit && v > *limit;
+  if (capped) v = *limit;
+  terms[term] = v;
+  char text[240];
+  std::snprintf(text, sizeof text,
+                "; %s = %.3g%s from the bins' residuals (restricted likelihood, upper end of its 68%% interval%s)",
+                walk ? "K" : "B", v, unit, capped ? ", held to what the Allan station allows" : "");
   options->noise_model_source = (options->noise_model ? options->noise_model_source
                                                        : "N from the scatter inside the bins (median)") + text;
   options->noise_model = terms;

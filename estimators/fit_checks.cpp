@@ -80,6 +80,10 @@ std::vector<StationInfluence> StationInfluences(const Plan& plan, const std::vec
 std::string StationCarryingTheMisfit(const std::vector<StationInfluence>& influences) {
   if (influences.empty() || Chi2BeyondNoise(influences.front().chi2_without, influences.front().dof_without))
     return "";
+  // A fault sits at one station; when leaving out another station also
+  // brings chi2 back, the misfit is spread (a random walk shows most in the
+  // longest stations), not one station's.
+  if (influences.size() > 1 && !Chi2BeyondNoise(influences[1].chi2_without, influences[1].dof_without)) return "";
   return influences.front().id;
 }
 

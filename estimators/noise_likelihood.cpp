@@ -23,12 +23,6 @@ double RestrictedMinusTwoLogLikelihood(double log_det_S, const Eigen::MatrixXd& 
 
 namespace {
 
-// The drop of -2 log L that B must bring to join the noise model: a balance
-// between white noise (where a B at the top of its interval inflates the
-// sigmas) and flicker (where leaving B out makes them too small).
-// bench/fit_honesty.sh measures both.
-constexpr double kMinLikelihoodGain = 0.2;
-
 // W J, W r and log det S through whichever whitening c has.
 void Whiten(const BinCovariance& c, const Eigen::MatrixXd& J, const Eigen::VectorXd& r, Eigen::MatrixXd* Jw,
             Eigen::VectorXd* rw, double* log_det) {
@@ -64,31 +58,34 @@ double MinusTwoLogLikelihood(const BinCovariance& c, const Eigen::MatrixXd& J, c
 
 }  // namespace
 
-double FlickerOfResiduals_deg_h(const std::vector<Bin>& bins, const NoiseTerms& held, const Eigen::MatrixXd& J,
-                                const Eigen::VectorXd& r, const std::vector<std::string>& station_ids) {
-  auto minus_two_l = [&](double B) {
+ResidualNoiseTerm CorrelatedTermOfResiduals(const std::vector<Bin>& bins, const NoiseTerms& held, NoiseIndex term,
+                                            const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
+                                            const std::vector<std::string>& station_ids) {
+  auto minus_two_l = [&](double v) {
     NoiseTerms t = held;
-    t[kB_deg_h] = B;
+    t[term] = v;
     return MinusTwoLogLikelihood(CovarianceOfBins(bins, t, station_ids), J, r);
   };
-  // The scale of B: the residuals' rms. A grid of half decades over six
-  // decades below it and one above (the likelihood can be flat, and is not
-  // always unimodal in log B), then a golden-section search about the best.
+  // The scale of the term: the residuals' rms. A grid of half decades over
+  // six decades below it and one above (the likelihood can be flat, and is
+  // not always unimodal in log v), then a golden-section search about the
+  // best.
   const double scale = std::sqrt(r.squaredNorm() / std::max<Eigen::Index>(r.size(), 1)) + 1e-12;
-  double best_u = std::log(scale * 1e-6), best = minus_two_l(0.0);
-  double best_B = 0.0;
+  const double lo_u = std::log(scale * 1e-6), step = std::log(10.0) / 2;
+  const double at_zero = minus_two_l(0.0);
+  double best = at_zero, best_u = lo_u;
+  bool found = false;
   for (int g = 0; g <= 14; ++g) {
-    const double u = std::log(scale * 1e-6) + g * std::log(10.0) / 2;
-    const double v = minus_two_l(std::exp(u));
+    const double v = minus_two_l(std::exp(lo_u + g * step));
     if (v < best) {
       best = v;
-      best_u = u;
-      best_B = std::exp(u);
+      best_u = lo_u + g * step;
+      found = true;
     }
   }
-  if (best_B == 0.0) return 0.0;
-  const double at_zero = minus_two_l(0.0);
-  double a = best_u - std::log(10.0) / 2, b = best_u + std::log(10.0) / 2;
+  ResidualNoiseTerm out;
+  if (!found) return out;
+  double a = best_u - step, b = best_u + step;
   const double phi = (std::sqrt(5.0) - 1) / 2;
   for (int it = 0; it < 20; ++it) {
     const double c = b - phi * (b - a), d = a + phi * (b - a);
@@ -97,22 +94,22 @@ double FlickerOfResiduals_deg_h(const std::vector<Bin>& bins, const NoiseTerms& 
     else
       a = c;
   }
-  // The upper end of B's 68% likelihood interval (-2 l one above its
-  // minimum): the plug-in B of a few dozen bins is uncertain by tens of
+  out.best = std::exp(0.5 * (a + b));
+  const double at_best = minus_two_l(out.best);
+  out.gain = at_zero - at_best;
+  // The upper end of the 68% likelihood interval (-2 l one above its
+  // minimum): the plug-in value of a few dozen bins is uncertain by tens of
   // percent, and a sigma resting on a low draw of it would be too small.
-  const double B_hat = std::exp(0.5 * (a + b));
-  // No sign of flicker: B at the top of its interval would only inflate a
-  // white-noise campaign's sigmas (by a third on the acceptance campaign).
-  if (at_zero - minus_two_l(B_hat) < kMinLikelihoodGain) return 0.0;
-  const double target = minus_two_l(B_hat) + 1.0;
-  double lo = B_hat, hi = B_hat;
+  const double target = at_best + 1.0;
+  double lo = out.best, hi = out.best;
   while (minus_two_l(hi * 2) < target && hi < 1e3 * scale) hi *= 2;
   hi *= 2;
   for (int it = 0; it < 30; ++it) {
     const double mid = std::sqrt(lo * hi);
     (minus_two_l(mid) < target ? lo : hi) = mid;
   }
-  return std::sqrt(lo * hi);
+  out.upper = std::sqrt(lo * hi);
+  return out;
 }
 
 double WhiteNoiseOfBins_deg_rt_h(const std::vector<Bin>& bins, double sample_rate_hz) {

@@ -1,17 +1,19 @@
-// noise_likelihood.h: the bias instability a campaign's own bins show.
+// noise_likelihood.h: the flicker and random walk a campaign's own bins show.
 //
 // Without a nominal spec, the fit knows the white noise (from the plan's
 // Allan station, or from the scatter inside the bins) but not always the
-// flicker: a short Allan station may never reach its floor. Flicker
-// correlates every bin, so it shows in how the bins' residuals scatter about
-// the fitted model. B is estimated by restricted maximum likelihood (REML)
-// of those residuals with the other noise terms held:
-//   -2 l(B) = log det S + log det (J' S^-1 J) + r' P r,
+// flicker or the random walk: a short Allan station may never reach its
+// floor, nor the taus where a walk K rises above the white line. Both
+// correlate every bin, so they show in how the bins' residuals scatter about
+// the fitted model. Each (v = B or K) is estimated by restricted maximum
+// likelihood (REML) of those residuals with the other noise terms held:
+//   -2 l(v) = log det S + log det (J' S^-1 J) + r' P r,
 //   P = S^-1 - S^-1 J (J' S^-1 J)^-1 J' S^-1,
-// with S(B) the bin covariance (noise_model.h), J the Jacobian of the bin
-// predictions over the estimated parameters and r the residuals. REML rather
-// than plain likelihood, so that the parameters fitted out of the residuals
-// do not make B look smaller than it is.
+// with S(v) the bin covariance (noise_model.h CovarianceOfBins, the one
+// home of every term's covariance), J the Jacobian of the bin predictions
+// over the estimated parameters and r the residuals. REML rather than plain
+// likelihood, so that the parameters fitted out of the residuals do not make
+// v look smaller than it is.
 #pragma once
 
 #include <Eigen/Core>
@@ -28,13 +30,19 @@ namespace gyrocal {
 // residuals (W J, W r with W S W' = I).
 double RestrictedMinusTwoLogLikelihood(double log_det_S, const Eigen::MatrixXd& Jw, const Eigen::VectorXd& rw);
 
-// B (deg/h) at the upper end of its 68% restricted-likelihood interval
-// (where -2 l rises one above its minimum), with `held` giving every other
-// term (its B ignored): the plug-in estimate's own uncertainty is carried
-// into the sigmas that rest on it. 0 when flicker lowers -2 l by less than
-// 0.2: the data then give no sign of it.
-double FlickerOfResiduals_deg_h(const std::vector<Bin>& bins, const NoiseTerms& held, const Eigen::MatrixXd& J,
-                                const Eigen::VectorXd& r, const std::vector<std::string>& station_ids);
+// What the bins' residuals show of one term that correlates the campaign
+// (flicker B or a rate random walk K, file units), with `held` giving every
+// other term (its own value ignored), by REML over the term's value.
+struct ResidualNoiseTerm {
+  double gain = 0;      // drop of -2 l from the term at 0 to its best value
+  double best = 0;      // the REML estimate (0 when 0 fits best)
+  // The upper end of its 68% interval (-2 l one above the minimum), 0 when
+  // 0 fits best: a sigma resting on the plug-in value would be too small.
+  double upper = 0;
+};
+ResidualNoiseTerm CorrelatedTermOfResiduals(const std::vector<Bin>& bins, const NoiseTerms& held, NoiseIndex term,
+                                            const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
+                                            const std::vector<std::string>& station_ids);
 
 // The white noise N (deg/sqrt(h)) of the bins' own scatter: the median over
 // bins of sqrt(sample variance / sample rate) / 60.

@@ -2,7 +2,8 @@
 // (estimate - truth) / sigma of the core terms have rms near 1 with white,
 // Gauss-Markov and flicker noise, with and without the nominal noise terms.
 // Flicker comes from the independent FFT generator (tests/independent_noise.h),
-// not the simulator's own processes. bench/fit_honesty runs 100 seeds.
+// not the simulator's own processes. A random walk the Allan station misses
+// is carried from the bins' residuals. bench/fit_honesty runs 200 seeds.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -70,6 +71,31 @@ TEST(FitHonesty, GaussMarkovNoise) {
 TEST(FitHonesty, FlickerNoise) {
   ExpectHonest("flicker", true);
   ExpectHonest("flicker", false);
+}
+
+// A rate random walk (K 0.1 deg/h/sqrt(h), crossing the white line near
+// 620 s) that the acceptance campaign's 30 min Allan station does not show:
+// the bins' residuals put K into the noise model, so the bias sigma is the
+// truth's own (plan check's bound, the inverse Fisher information of the
+// bins under the true N and K: 0.0323 deg/h) within a factor: 0.050 and
+// 0.040 deg/h. When only B was looked for, these seeds kept the white model
+// (the drift station, where the walk shows most, was taken for a fault)
+// with a bias sigma of 0.011 deg/h and errors of 8 and 11 sigma.
+TEST(FitHonesty, RandomWalkTheAllanStationMissesIsCarried) {
+  Spec truth = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
+  testing::SetHonestyNoise("rw", &truth);
+  const Plan plan = ReadPlan(kSource + "/testplans/acceptance_campaign.yaml");
+  const double bound = *CheckPlan(plan, truth, ObservationOptions{}).sigma[ParamIndex("bias_deg_h")];
+  EXPECT_NEAR(bound, 0.0323, 0.0005);
+  for (uint64_t seed : {500003u, 500018u}) {
+    const CampaignFit fit = testing::SimulateAndFitCampaign(truth, plan, seed, nullptr, false);
+    ASSERT_TRUE(fit.converged) << fit.solver_report;
+    const std::string& used = fit.runs.front().fit.noise_model;
+    EXPECT_NE(used.find("; K = "), std::string::npos) << "seed " << seed << ": " << used;
+    const double sigma = *fit.spec.Param("bias_deg_h").sigma;
+    EXPECT_GT(sigma, 0.7 * bound) << "seed " << seed;
+    EXPECT_LT(sigma, 2.0 * bound) << "seed " << seed;
+  }
 }
 
 // The FFT generator itself: its Allan deviation is flat at 0.664 B (Annex C)
