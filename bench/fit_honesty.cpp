@@ -3,7 +3,9 @@
 // an honest sigma), and the mean sigma over plan check's bound (the
 // Cramer-Rao bound of the true model); how often each optional term is kept
 // (the false-alarm rate for a gyro without it, the power for one with it,
-// beside its true z: value / its all-terms sigma).
+// beside its true z: value / its all-terms sigma); how often the bins'
+// residuals put B or K into the noise model; runs the fit refused (named on
+// stderr, left out of the tally).
 //
 //   gyrocal_fit_honesty SEEDS NOISE NOMINAL [PLAN] [TRUTH]
 //     NOISE   white | markov | flicker | flicker-sim | rw
