@@ -183,9 +183,9 @@ std::optional<double> AllanTermLimit(const std::optional<AllanNoise>& allan, Noi
 // noise (where a B at the top of its interval inflates the sigmas) and
 // flicker (where leaving B out makes them too small). K, which moves the
 // bias far more than B at equal likelihood, needs the 5% point of the
-// chi-bar-squared of a term at its boundary (2.71): at B's 0.2 it entered a
-// fifth of white acceptance campaigns, which raised their bias sigma to 1.47
-// times the white bound (bench/fit_honesty.cpp measures both).
+// chi-bar-squared of a term at its boundary (2.71): at B's 0.2 it entered
+// one in six white acceptance campaigns (100 seeds), which raised their bias
+// sigma to 1.47 times the white bound (bench/fit_honesty.cpp measures both).
 constexpr double kFlickerMinGain = 0.2;
 constexpr double kWalkMinGain = 2.71;
 
