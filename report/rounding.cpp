@@ -24,13 +24,26 @@ std::string Fixed(double x, int decimals) {
   return s;
 }
 
-// Both in units of 10^exponent, the mantissas to `decimals` places.
+// x in units of 10^exponent, the mantissa to `decimals` places.
 std::string Scientific(double x, int exponent, int decimals) {
   char b[64];
   std::snprintf(b, sizeof b, "%.*fe%+03d", decimals, x / std::pow(10.0, exponent), exponent);
   std::string s = b;
   if (s[0] == '-' && std::strtod(s.c_str() + 1, nullptr) == 0.0) s.erase(0, 1);
   return s;
+}
+
+// Value and sigma in one power of ten, the larger one's, so that its
+// mantissa reads 1 to 9.99 (2.077e-05, never 207.7e-07), both to the place
+// of the sigma's second digit, 10^(sigma_exponent - 1).
+Rounded SharedScientific(double value, double sigma, int sigma_exponent) {
+  const int place = sigma_exponent - 1;
+  const double size = std::max(std::abs(value), sigma);
+  int exponent = static_cast<int>(std::floor(std::log10(size)));
+  // 9.996e-05 to the place 1e-07 rounds to 10.00e-05: the next power.
+  if (std::round(size / std::pow(10.0, place)) >= 10 * std::pow(10.0, exponent - place)) ++exponent;
+  exponent = std::max(exponent, sigma_exponent);  // a sigma that rounds up a power (0.0996 -> 0.10)
+  return {Scientific(value, exponent, exponent - place), Scientific(sigma, exponent, exponent - place)};
 }
 
 }  // namespace
@@ -49,11 +62,7 @@ Rounded RoundToSigma(double value, std::optional<double> sigma) {
   // scale factor 0.9979784 +/- 0.0000030); tiny or huge ones take the
   // sigma's power of ten.
   const double size = std::max(std::abs(value), *sigma);
-  if (1 - e > 10 || size < 1e-3 || size >= 1e6) {
-    r.sigma = Scientific(*sigma, e, 1);
-    r.value = Scientific(value, e, 1);
-    return r;
-  }
+  if (1 - e > 10 || size < 1e-3 || size >= 1e6) return SharedScientific(value, *sigma, e);
   const int decimals = 1 - e;
   r.sigma = Fixed(*sigma, decimals);
   r.value = Fixed(value, decimals);

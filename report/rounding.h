@@ -15,9 +15,11 @@ struct Rounded {
 // place: 5.387229 +/- 0.559 -> "5.39", "0.56"; 2000.04 +/- 3.7 -> "2000.0",
 // "3.7"; 12345 +/- 1234 -> "12300", "1200"; 0.99797843 +/- 0.00000301 ->
 // "0.9979784", "0.0000030". Tiny or huge (value and sigma both under 1e-3,
-// either from 1e6 on, or more than 10 decimals), both in the sigma's power
-// of ten: 1.23e-8 +/- 5.03e-8 -> "1.2e-08", "5.0e-08". Without a sigma (or a zero one), the value to six
-// significant digits.
+// either from 1e6 on, or more than 10 decimals), both in the power of ten
+// of the larger, to the same place: 1.23e-8 +/- 5.03e-8 -> "1.2e-08",
+// "5.0e-08"; 2.0771e-5 +/- 1.23e-7 -> "2.077e-05", "0.012e-05" (as
+// (2.077 +/- 0.012) x 10^-5). Without a sigma (or a zero one), the value to
+// six significant digits.
 Rounded RoundToSigma(double value, std::optional<double> sigma);
 
 // An upper bound to two significant digits, rounded up (so it still bounds):

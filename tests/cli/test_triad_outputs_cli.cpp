@@ -121,6 +121,10 @@ TEST(TriadOutputsCli, GSensitivityIsGivenInDegHPerGToo) {
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_TRUE(Has(r.out, "(1.30 +/- 0.10 deg/h/g)")) << r.out;
   EXPECT_TRUE(Has(testing::ReadText(dir.File("a.md")), "(1.30 +/- 0.10 deg/h/g)")) << testing::ReadText(dir.File("a.md"));
+  // deg/s/g: 3.6111e-4 +/- 2.78e-5 in the value's power of ten, never "36.1e-05".
+  EXPECT_TRUE(Has(r.out, "value 3.61e-04 (1.30 +/- 0.10 deg/h/g) sigma 0.28e-04 ")) << r.out;
+  EXPECT_TRUE(Has(testing::ReadText(dir.File("a.md")), "| 3.61e-04 (1.30 +/- 0.10 deg/h/g) | 0.28e-04 |"))
+      << testing::ReadText(dir.File("a.md"));
 }
 
 // The number after "key: " in a YAML text.

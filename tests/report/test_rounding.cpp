@@ -24,10 +24,19 @@ TEST(Rounding, TwoDigitsOfSigmaAndTheValueToTheSamePlace) {
   Expect(0.99797843, 3.01e-6, "0.9979784", "0.0000030");  // a scale factor
 }
 
-TEST(Rounding, FarFromOneInTheSigmasPowerOfTen) {
+TEST(Rounding, FarFromOneInTheLargersPowerOfTen) {
   Expect(1.23e-8, 5.03e-8, "1.2e-08", "5.0e-08");  // was "+/- 5.03e-" / "08" on the sheet
   Expect(-3.0e-10, 5.0e-8, "0.0e-08", "5.0e-08");
-  Expect(4.5e7, 2.5e6, "45.0e+06", "2.5e+06");
+  // The value larger than its sigma: its own power of ten, so the mantissa
+  // reads 1 to 9.99, to the place of the sigma's second digit (these read
+  // "45.0e+06", "207.7e-07" and "48.0e-05" in the sigma's).
+  Expect(4.5e7, 2.5e6, "4.50e+07", "0.25e+07");
+  Expect(2.0771e-5, 1.23e-7, "2.077e-05", "0.012e-05");  // a thermal fit's bias_T2_deg_h_per_C2
+  Expect(-2.0771e-5, 1.23e-7, "-2.077e-05", "0.012e-05");
+  Expect(4.8037e-4, 1.21e-5, "4.80e-04", "0.12e-04");    // g_sensitivity_deg_s_per_g
+  Expect(9.99996e-5, 1.2e-8, "1.00000e-04", "0.00012e-04");  // 9.99996 rounds to 10.0000: the next power
+  Expect(4.0e-4, 9.96e-5, "4.0e-04", "1.0e-04");         // the sigma carries to 1.0e-04
+  Expect(9.6e-4, 9.96e-4, "1.0e-03", "1.0e-03");         // both carry
 }
 
 TEST(Rounding, WithoutSigmaSixSignificantDigits) {

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "report/parameter_table.h"
 #include "report/spec_sheet.h"
 #include "report/thermal_plots.h"
 
@@ -112,6 +113,24 @@ TEST(ThermalSheet, HysteresisTableRoundsEachFigureToItsSigma) {
   const std::string h = SpecSheetHtml(held, "s.yaml", nullptr);
   EXPECT_NE(h.find("<td colspan=\"2\" class=\"und\">0: held at 0</td>"), std::string::npos);
   EXPECT_EQ(h.find("&plusmn; </td>"), std::string::npos);
+}
+
+// bias_T2 of a navigation FOG, 2.0771e-5 +/- 1.23e-7 deg/h/degC^2: on the
+// sheet and the console in its own power of ten (it read "207.7e-07"),
+// to the place of the sigma's second digit.
+TEST(ThermalSheet, ASmallCoefficientReadsInItsOwnPowerOfTen) {
+  Spec s = ThermalSpec();
+  s.Param("bias_T2_deg_h_per_C2") = Estimate{2.0771e-5, 1.23e-7};
+  const std::string html = SpecSheetHtml(s, "s.yaml", nullptr);
+  EXPECT_NE(html.find("<td class=\"num\">2.077e-05</td><td class=\"num\">&plusmn; 0.012e-05</td>"),
+            std::string::npos);
+  const std::string table = ParameterTable(s);
+  EXPECT_NE(table.find("bias_T2_deg_h_per_C2               2.077e-05    0.012e-05  deg/h/degC^2"), std::string::npos)
+      << table;
+  // The other rows as they were: fixed decimals.
+  EXPECT_NE(table.find("bias_T1_deg_h_per_C                   0.0050       0.0010  deg/h/degC"), std::string::npos)
+      << table;
+  EXPECT_EQ(html.find("e-07"), std::string::npos);
 }
 
 }  // namespace
