@@ -239,12 +239,24 @@ Registry::Registry(const std::string& url, bool create) {
 
 // Made whole under another name, then linked to its own: the name never
 // shows an empty file, so a writer racing this one opens a database (or
-// makes its own and finds the name taken: it opens the first).
+// makes its own and finds the name taken: it opens the first). Its mode is
+// any new file's, 0666 less the umask (mkstemp's is 0600: a registry a lab
+// shares would be its maker's alone); SQLite gives its -wal and -shm the
+// database's.
 void Registry::CreateSqlite(const std::string& path) {
   std::string tmp = path + ".new-XXXXXX";
   const int fd = ::mkstemp(tmp.data());
   if (fd < 0) throw Error(path, 0, std::string("cannot make the fleet database: ") + std::strerror(errno));
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  const bool moded = ::fchmod(fd, 0666 & ~mask) == 0;
+  const int mode_errno = errno;
   ::close(fd);
+  if (!moded) {
+    ::unlink(tmp.c_str());
+    throw Error(path, 0, std::string("cannot make the fleet database: ") + std::strerror(mode_errno) +
+                             "; nothing written");
+  }
   const auto remove_tmp = [&] {
     for (const char* suffix : {"", "-wal", "-shm", "-journal"}) ::unlink((tmp + suffix).c_str());
   };

@@ -7,6 +7,7 @@ import math
 import os
 import signal
 import sqlite3
+import stat
 import subprocess
 import time
 
@@ -502,6 +503,26 @@ def test_a_db_that_is_not_a_database_file_is_refused_before_sqlite_opens_it(lot,
     run("fleet", "add", "--db", tmp_path / "new.db", lot[0])
     assert (tmp_path / "new.db").read_bytes()[:16] == b"SQLite format 3\0"
     assert not [n for n in os.listdir(tmp_path) if ".new-" in n]
+
+
+def test_a_new_registry_has_the_mode_of_any_new_file(lot, tmp_path):
+    # 0666 less the umask, as a lab's shared folder expects (it was 0600).
+    for mask, mode in ((0o022, 0o644), (0o002, 0o664), (0o077, 0o600)):
+        db = tmp_path / ("umask%03o.db" % mask)
+        r = subprocess.run([BINARY, "fleet", "add", "--db", str(db), str(lot[0])], capture_output=True, text=True,
+                           umask=mask)
+        assert r.returncode == 0, r.stderr
+        assert stat.S_IMODE(os.stat(db).st_mode) == mode, (oct(mask), oct(os.stat(db).st_mode))
+        # An existing registry keeps its own.
+        os.chmod(db, 0o640)
+        r = subprocess.run([BINARY, "fleet", "add", "--db", str(db), str(lot[1])], capture_output=True, text=True,
+                           umask=mask)
+        assert r.returncode == 0 and stat.S_IMODE(os.stat(db).st_mode) == 0o640, r.stderr
+    db = tmp_path / "by-fit.db"  # fit --db makes it the same way
+    r = subprocess.run([BINARY, "fit", "--plan", PLAN, "--data", str(lot[0])[:-5] + ".csv", "--out",
+                        str(tmp_path / "f.yaml"), "--serial", "F1", "--db", str(db)], capture_output=True, text=True,
+                       umask=0o022)
+    assert r.returncode == 0 and stat.S_IMODE(os.stat(db).st_mode) == 0o644, r.stderr
 
 
 def test_an_empty_serial_or_lot_is_refused_not_taken_for_all(lot, tmp_path):
