@@ -31,12 +31,10 @@ int RunFleetAdd(int argc, char** argv) {
   if (!ParseOptions(static_cast<int>(args.size()), args.data(), "gyrocal fleet add --db D [--lot L] SPEC...", desc, &vm))
     return 0;
   RefuseEmptyValues(vm, {"lot"});  // "" is not "each spec's provenance.lot"
-  // Every spec read before anything is written: a bad one adds none.
+  // Every spec read and checked (its unit's lot) before anything is written: a bad one adds none.
   std::vector<fleet::SpecRecord> records;
   for (const auto& s : specs) records.push_back(fleet::ReadSpecRecord(s, lot));
-  fleet::Registry registry(db, true);
-  for (const auto& r : records) {
-    const fleet::AddResult a = registry.Add(r, NowUtc());  // one transaction each
+  fleet::AddSpecs(db, records, NowUtc(), [](const fleet::SpecRecord& r, const fleet::AddResult& a) {
     if (a.outcome == fleet::AddOutcome::kAdded)
       std::printf("added %s: calibration #%lld of unit %s (lot %s, %s, %zu parameters)\n", r.path.c_str(),
                   static_cast<long long>(a.calibration_id), r.serial.c_str(), r.lot.empty() ? "none" : r.lot.c_str(),
@@ -45,7 +43,7 @@ int RunFleetAdd(int argc, char** argv) {
       std::printf("already registered %s: calibration #%lld (%s)\n", r.path.c_str(),
                   static_cast<long long>(a.calibration_id),
                   a.outcome == fleet::AddOutcome::kSameSpec ? "the same spec" : "the same unit and data files");
-  }
+  });
   return 0;
 }
 
@@ -74,13 +72,15 @@ int RunFleet(int argc, char** argv) {
   struct Sub {
     const char* name;
     int (*run)(int, char**);
+    bool writes;  // a refusal that leaves the registry as it was says "nothing written"
   };
-  static const Sub kSubs[] = {{"add", RunFleetAdd}, {"list", RunFleetList}, {"history", RunFleetHistory},
-                              {"lot", RunFleetLot}, {"chart", RunFleetChart}, {"calibrate", RunFleetCalibrate},
-                              {"add-failure", RunFleetAddFailure}};
+  static const Sub kSubs[] = {{"add", RunFleetAdd, true}, {"list", RunFleetList, false}, {"history", RunFleetHistory, false},
+                              {"lot", RunFleetLot, true}, {"chart", RunFleetChart, false},
+                              {"calibrate", RunFleetCalibrate, true}, {"add-failure", RunFleetAddFailure, true}};
   if (argc >= 2)
     for (const Sub& s : kSubs)
-      if (!std::strcmp(argv[1], s.name)) return s.run(argc - 1, argv + 1);
+      if (!std::strcmp(argv[1], s.name))
+        return s.writes ? RunFleetWriter(s.run, argc - 1, argv + 1) : s.run(argc - 1, argv + 1);
   std::fprintf(argc >= 2 && !std::strcmp(argv[1], "--help") ? stdout : stderr,
                "usage: gyrocal fleet add|list|history|lot|chart|calibrate [options]   (gyrocal fleet <command> --help)\n");
   return argc >= 2 && !std::strcmp(argv[1], "--help") ? 0 : 2;

@@ -39,6 +39,11 @@ struct FleetRegistration {
   void Schedule(const po::variables_map& vm, const std::string& out_path);
 };
 
+// A fleet command that writes the registry, run so that a refusal (an
+// Error or a bad option) that finds the registry unchanged says "nothing
+// written", as every refusal of gyrocal does.
+int RunFleetWriter(int (*run)(int, char**), int argc, char** argv);
+
 int RunFleetAdd(int argc, char** argv);
 int RunFleetAddFailure(int argc, char** argv);
 int RunFleetList(int argc, char** argv);

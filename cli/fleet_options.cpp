@@ -1,6 +1,7 @@
 // The fleet commands' shared refusals of their options (fleet_commands.h).
 #include <unistd.h>
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -38,7 +39,7 @@ void RefuseOutputsOverDatabase(const std::string& db, const po::variables_map& v
 void RefuseEmptyValues(const po::variables_map& vm, const std::vector<std::string>& names) {
   for (const std::string& name : names)
     if (vm.count(name) && vm[name].as<std::string>().empty())
-      throw Error("--" + name + ": an empty value (an unset variable?); give one, or leave the option out");
+      throw Error("--" + name + ": an empty value (an unset variable?); give one, or leave the option out; nothing written");
 }
 
 void FleetRegistration::AddTo(po::options_description* desc) {
@@ -48,7 +49,8 @@ void FleetRegistration::AddTo(po::options_description* desc) {
 }
 
 void FleetRegistration::Schedule(const po::variables_map& vm, const std::string& out_path) {
-  if (vm.count("lot") && !vm.count("db")) throw Error("--lot: only with --db (the registry the spec goes to)");
+  if (vm.count("lot") && !vm.count("db"))
+    throw Error("--lot: only with --db (the registry the spec goes to); nothing written");
   if (!vm.count("db")) return;
   RefuseEmptyValues(vm, {"db", "lot"});
   fleet::RefuseNonDatabase(db);
@@ -77,6 +79,31 @@ void FleetRegistration::Schedule(const po::variables_map& vm, const std::string&
                              : "; nothing was added to the registry"));
     }
   });
+}
+
+namespace {
+
+bool SaysNothingWritten(std::string what) {
+  for (char& c : what) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return what.find("nothing written") != std::string::npos;
+}
+
+}  // namespace
+
+int RunFleetWriter(int (*run)(int, char**), int argc, char** argv) {
+  const int64_t changes = fleet::Registry::ChangesCommitted();
+  const auto unchanged = [changes](const char* what) {
+    return fleet::Registry::ChangesCommitted() == changes && !SaysNothingWritten(what);
+  };
+  try {
+    return run(argc, argv);
+  } catch (const Error& e) {
+    if (!unchanged(e.what())) throw;
+    throw Error(e.file(), e.line(), e.problem() + "; nothing written");
+  } catch (const po::error& e) {
+    if (!unchanged(e.what())) throw;
+    throw po::error(std::string(e.what()) + "; nothing written");
+  }
 }
 
 void BadOptionValue(const std::string& option, const std::string& value, const std::string& must) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <map>
 
 #include <sys/stat.h>
 #include <unistd.h>
@@ -135,8 +136,20 @@ CalibrationRow CalibrationOf(const Row& row) {
 Value TextOrNull(const std::string& s) { return s.empty() ? Value{} : Value{s}; }
 Value RealOrNull(const std::optional<double>& x) { return x ? Value{*x} : Value{}; }
 
-// The unit's id, made when new; its lot set when it had none. A unit
-// belongs to one lot: another is refused.
+// Why a unit of this sensor and lot (lot "": none yet) cannot take the
+// spec, "" when it can: a unit is one kind of sensor and belongs to one lot.
+// `by`: the spec of this add that gave them, or "" for the registry.
+std::string UnitRefusal(const std::string& sensor, const std::string& lot, const std::string& by,
+                        const SpecRecord& r) {
+  const std::string unit = "unit " + QuotedField(r.serial) + (by.empty() ? " is registered" : " is");
+  const std::string whose = by.empty() ? "" : " by " + by + " (given before it)";
+  if (sensor != r.sensor) return unit + " a " + sensor + whose + ", this spec is a " + r.sensor + "'s";
+  if (!r.lot.empty() && !lot.empty() && lot != r.lot)
+    return unit + " in lot " + QuotedField(lot) + whose + ", not " + QuotedField(r.lot);
+  return "";
+}
+
+// The unit's id, made when new; its lot set when it had none.
 int64_t UnitId(Database& db, const SpecRecord& r) {
   const auto found = db.Query("SELECT id, coalesce(lot, ''), sensor FROM units WHERE serial = ? AND model = ?",
                               {r.serial, r.model});
@@ -145,15 +158,13 @@ int64_t UnitId(Database& db, const SpecRecord& r) {
                      {r.serial, r.model, TextOrNull(r.lot), r.sensor});
   const int64_t id = IntOf(found[0][0]);
   const std::string lot = TextOf(found[0][1]), sensor = TextOf(found[0][2]);
-  if (sensor != r.sensor)
-    throw Error(r.path, 0, "unit " + QuotedField(r.serial) + " is registered as a " + sensor + ", this spec is a " +
-                               r.sensor + "'s; nothing added");
-  if (!r.lot.empty() && !lot.empty() && lot != r.lot)
-    throw Error(r.path, 0, "unit " + QuotedField(r.serial) + " is registered in lot " + QuotedField(lot) +
-                               ", not " + QuotedField(r.lot) + "; nothing added");
+  const std::string refusal = UnitRefusal(sensor, lot, "", r);
+  if (!refusal.empty()) throw Error(r.path, 0, refusal);
   if (lot.empty() && !r.lot.empty()) db.Query("UPDATE units SET lot = ? WHERE id = ?", {r.lot, id});
   return id;
 }
+
+int64_t g_changes_committed = 0;
 
 void InsertParameters(Database& db, int64_t calibration_id, const SpecRecord& r) {
   int64_t position = 0;
@@ -303,12 +314,14 @@ AddResult Registry::Add(const SpecRecord& r, const std::string& added_utc) {
   const auto same = db_->Query("SELECT id FROM calibrations WHERE spec_sha256 = ?", {r.sha256});
   if (!same.empty()) {
     tx.Commit();
+    ++g_changes_committed;  // the unit's lot may have been set
     return {AddOutcome::kSameSpec, IntOf(same[0][0])};
   }
   const auto same_data =
       db_->Query("SELECT id FROM calibrations WHERE unit_id = ? AND data_sha256 = ?", {unit, r.data_sha256});
   if (!same_data.empty()) {
     tx.Commit();
+    ++g_changes_committed;
     return {AddOutcome::kSameData, IntOf(same_data[0][0])};
   }
   const int64_t id = db_->Insert(
@@ -318,7 +331,62 @@ AddResult Registry::Add(const SpecRecord& r, const std::string& added_utc) {
        r.sha256, r.path, Blob{r.bytes}, added_utc});
   InsertParameters(*db_, id, r);
   tx.Commit();
+  ++g_changes_committed;
   return {AddOutcome::kAdded, id};
+}
+
+int64_t Registry::ChangesCommitted() { return g_changes_committed; }
+
+std::optional<Registry::Unit> Registry::UnitOf(const std::string& serial, const std::string& model) const {
+  const auto found =
+      db_->Query("SELECT sensor, coalesce(lot, '') FROM units WHERE serial = ? AND model = ?", {serial, model});
+  if (found.empty()) return std::nullopt;
+  return Unit{TextOf(found[0][0]), TextOf(found[0][1])};
+}
+
+void RefuseConflicts(const std::vector<SpecRecord>& records, const Registry* registry) {
+  struct Known {
+    Registry::Unit unit;
+    std::string by;  // the spec that gave it, "" for the registry
+  };
+  std::map<std::pair<std::string, std::string>, Known> units;
+  for (const SpecRecord& r : records) {
+    auto it = units.find({r.serial, r.model});
+    if (it == units.end()) {
+      const std::optional<Registry::Unit> u = registry ? registry->UnitOf(r.serial, r.model) : std::nullopt;
+      it = units.emplace(std::make_pair(r.serial, r.model), u ? Known{*u, ""} : Known{{r.sensor, r.lot}, r.path}).first;
+    }
+    Known& k = it->second;
+    const std::string refusal = UnitRefusal(k.unit.sensor, k.unit.lot, k.by, r);
+    if (!refusal.empty()) throw Error(r.path, 0, refusal);
+    if (k.unit.lot.empty() && !r.lot.empty()) k.unit.lot = r.lot, k.by = r.path;
+  }
+}
+
+std::vector<AddResult> AddSpecs(const std::string& url, const std::vector<SpecRecord>& records,
+                                const std::string& added_utc,
+                                const std::function<void(const SpecRecord&, const AddResult&)>& added) {
+  RefuseConflicts(records, nullptr);  // among themselves, before a new registry is made
+  Registry registry(url, true);
+  RefuseConflicts(records, &registry);
+  std::vector<AddResult> out;
+  for (const SpecRecord& r : records) {
+    try {
+      out.push_back(registry.Add(r, added_utc));
+    } catch (const Error& e) {
+      if (out.empty()) throw;
+      // Another writer registered the unit since the check: the specs
+      // before this one are in, each its own transaction.
+      const size_t after = records.size() - out.size() - 1;
+      throw Error(e.file(), e.line(),
+                  e.problem() + " (registered meanwhile by another writer); not added" +
+                      (after ? ", nor the " + std::to_string(after) + " spec" + (after > 1 ? "s" : "") + " after it" : "") +
+                      (out.size() == 1 ? "; the one before it is" : "; the " + std::to_string(out.size()) + " before it are") +
+                      " in the registry (above)");
+    }
+    added(r, out.back());
+  }
+  return out;
 }
 
 void Registry::RecordFailure(const FailedJob& j) {
@@ -327,6 +395,7 @@ void Registry::RecordFailure(const FailedJob& j) {
              "ON CONFLICT DO NOTHING",
              {j.serial, TextOrNull(j.lot), j.plan, j.data, j.error, j.time_utc});
   tx.Commit();
+  ++g_changes_committed;
 }
 
 std::vector<FailedJob> Registry::Failures() const {
@@ -423,6 +492,7 @@ void Registry::RecordAcceptances(const std::vector<AcceptanceRecord>& records) {
                   std::string(VerdictName(r.verdict))});
   }
   tx.Commit();
+  if (!records.empty()) ++g_changes_committed;
 }
 
 std::map<int64_t, Acceptance> Registry::RecordedAcceptances(const std::string& limits_sha256,

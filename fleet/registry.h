@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -49,6 +50,20 @@ struct FailedJob {
 };
 
 class Database;
+class Registry;
+
+// Throws Error for the first record the registry (none: only the records
+// before it) could not take: a unit of another sensor, or in another lot.
+void RefuseConflicts(const std::vector<SpecRecord>& records, const Registry* registry);
+
+// fleet add: every record checked against the others and the registry
+// (made when new) before the first is added, then each added in its own
+// transaction, `added` told of each. A refusal found before the first add
+// leaves the registry as it was; one found later (another writer
+// registered the unit meanwhile) says which specs are in.
+std::vector<AddResult> AddSpecs(const std::string& url, const std::vector<SpecRecord>& records,
+                                const std::string& added_utc,
+                                const std::function<void(const SpecRecord&, const AddResult&)>& added);
 
 class Registry {
  public:
@@ -67,6 +82,15 @@ class Registry {
   // files (a refit of one test, or a job run twice). Throws Error when the
   // unit is registered in another lot.
   AddResult Add(const SpecRecord& r, const std::string& added_utc);
+  // A registered unit's sensor and lot ("": none yet).
+  struct Unit {
+    std::string sensor, lot;
+  };
+  std::optional<Unit> UnitOf(const std::string& serial, const std::string& model) const;
+  // How many changes to any registry's rows (an add, a failed job, a lot's
+  // acceptances) this process has committed: a refusal that finds it
+  // unchanged says nothing was written.
+  static int64_t ChangesCommitted();
   void RecordFailure(const FailedJob& job);
   std::vector<FailedJob> Failures() const;
 

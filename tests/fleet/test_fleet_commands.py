@@ -458,6 +458,58 @@ def test_a_lot_judged_again_against_the_same_limits_reads_the_recorded_results(l
 
 # Hostile input: every refusal exits 2, names the option or file, and writes nothing.
 
+def registry_state(db):
+    """The registry's file and every row: what a refusal must leave as it was."""
+    with sqlite3.connect(db) as c:
+        rows = list(c.iterdump())
+    return db.read_bytes(), rows
+
+
+def test_every_refusal_of_a_fleet_writer_says_nothing_written_and_changes_nothing(lot, tmp_path):
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, "--lot", "A", lot[0], lot[1])
+    before = registry_state(db)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(open(lot[2]).read().replace("gyrocal_spec: 1", "gyrocal_spec: 9"))
+    other = tmp_path / "A01-again.yaml"  # the unit of lot[1], from other data
+    run("fit", "--plan", PLAN, "--data", str(lot[3])[:-5] + ".csv", "--out", other, "--serial", "A01",
+        "--test-date", "2026-03-01")
+    l1, l2 = tmp_path / "l1.yaml", tmp_path / "l2.yaml"  # a new unit given two lots by its specs
+    for path, lot_name, data in ((l1, "L1", lot[4]), (l2, "L2", lot[5])):
+        spec = yaml.safe_load(open(data))
+        spec["gyro"]["serial"], spec["provenance"]["lot"] = "N1", lot_name
+        path.write_text(yaml.safe_dump(spec))
+    newer = tmp_path / "newer.db"
+    run("fleet", "add", "--db", newer, lot[0])
+    with sqlite3.connect(newer) as c:
+        c.execute("UPDATE schema_version SET version = 99")
+    cases = [
+        (("fleet", "add", "--db", db, lot[2], bad), str(bad)),                        # a bad spec among good ones
+        (("fleet", "add", "--db", db, "--lot", "B", lot[2], other), "registered in lot 'A', not 'B'"),  # lot[2] first
+        (("fleet", "add", "--db", db, lot[2], l1, l2), "is in lot 'L1' by %s (given before it), not 'L2'" % l1),
+        (("fleet", "add", "--db", db, "--lot", "", lot[2]), "--lot: an empty value"),
+        (("fleet", "add", "--lot", "A", lot[2]), "'--db' is required"),               # an option error
+        (("fleet", "add", "--db", "sqlite::memory:", lot[2]), "in-memory database keeps nothing"),
+        (("fleet", "add", "--db", newer, lot[2]), "newer than this gyrocal's"),
+        (("fleet", "add-failure", "--db", db, "--serial", "", "--job-plan", PLAN, "--job-data", "x.csv",
+          "--error", "e"), "--serial: an empty value"),
+        (("fleet", "lot", "--db", db, "--lot", "Z", "--limits", limits_file(tmp_path, 15)), "no calibrations"),
+        (("fleet", "lot", "--db", db, "--lot", "A", "--limits", tmp_path / "missing.yaml"), "missing.yaml"),
+        (("fleet", "lot", "--db", db, "--lot", "A", "--limits", limits_file(tmp_path, 15), "--aql", "0"),
+         "--aql 0: must be"),
+    ]
+    for args, why in cases:
+        r = run(*args, check=False)
+        refused(r, why, "nothing written")
+        assert r.stderr.count("nothing written") == 1, r.stderr
+        assert registry_state(db) == before, args
+    with sqlite3.connect(newer) as c:
+        assert c.execute("SELECT count(*) FROM calibrations").fetchone() == (1,)
+    # No new registry is made for a batch that contradicts itself.
+    refused(run("fleet", "add", "--db", tmp_path / "new.db", l1, l2, check=False), "not 'L2'", "nothing written")
+    assert not (tmp_path / "new.db").exists()
+
+
 def refused(r, *words):
     assert r.returncode == 2, (r.returncode, r.stdout, r.stderr)
     assert "Traceback" not in r.stderr, r.stderr
