@@ -5,6 +5,7 @@
   - fleet add and fleet lot on a lot of 10,000 units (copies of one fitted
     spec, each with its own serial and bias value).
     GYROCAL_BINARY=build/cli/gyrocal PYTHONPATH=build/python /usr/bin/python3 bench/fleet_speed.py [units]
+    GYROCAL_BINARY=build/cli/gyrocal /usr/bin/python3 bench/fleet_speed.py --make-lot FOLDER [units]
 """
 import os
 import subprocess
@@ -51,7 +52,9 @@ def calibrate_speed(folder, n=32):
                                               serial_s / dask_s))
 
 
-def lot_speed(folder, units):
+def make_lot(folder, units):
+    """A registry of `units` units in lot BIG (folder/lot.db) and its limits
+    (folder/limits.yaml); the seconds fleet add took."""
     spec = os.path.join(folder, "one.yaml")
     data = os.path.join(folder, "one.csv")
     run("simulate", "--spec", NOMINAL, "--plan", PLAN, "--out", data, "--seed", 1)
@@ -70,7 +73,13 @@ def lot_speed(folder, units):
     t = time.perf_counter()
     for start in range(0, units, 1000):
         run("fleet", "add", "--db", db, "--lot", "BIG", *paths[start:start + 1000])
-    add_s = time.perf_counter() - t
+    for p in paths:
+        os.remove(p)
+    return db, limits, time.perf_counter() - t
+
+
+def lot_speed(folder, units):
+    db, limits, add_s = make_lot(folder, units)
     times = []
     for _ in range(2):
         t = time.perf_counter()
@@ -82,6 +91,16 @@ def lot_speed(folder, units):
 
 
 if __name__ == "__main__":
+    if len(sys.argv) > 2 and sys.argv[1] == "--make-lot":
+        # bench/fleet_speed.py --make-lot FOLDER [units]: the registry alone, kept, for timing `fleet lot` the
+        # first time from outside: each run on a fresh copy (cp FOLDER/lot.db FOLDER/run.db), which holds no
+        # recorded acceptances.
+        os.makedirs(sys.argv[2], exist_ok=True)
+        db, limits, add_s = make_lot(sys.argv[2], int(sys.argv[3]) if len(sys.argv) > 3 else 10000)
+        print("%s and %s made (fleet add %.1f s); fleet lot the first time:\n  cp %s %s/run.db && %s fleet lot "
+              "--db %s/run.db --lot BIG --limits %s --format json"
+              % (db, limits, add_s, db, sys.argv[2], BINARY, sys.argv[2], limits))
+        sys.exit(0)
     units = int(sys.argv[1]) if len(sys.argv) > 1 else 10000
     with tempfile.TemporaryDirectory() as folder:
         calibrate_speed(folder)

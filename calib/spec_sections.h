@@ -171,6 +171,9 @@ struct ProvenanceSection {
   // When the data were taken (ISO 8601), and where that came from: the
   // data's earliest absolute timestamp, --test-date, or not given (empty).
   std::string test_date, test_date_source;
+  // The unit's lot as the fit was given it (fit --db D --lot L); empty:
+  // none. The registry takes it when `fleet add` is given no --lot.
+  std::string lot;
   // Every change made to the data before the fit: clipping, exclusions.
   std::vector<std::string> data_edits;
 };

@@ -54,7 +54,7 @@ int RunFit(int argc, char** argv) {
   const SpecFormat spec_format = format == "json" ? SpecFormat::kJson : SpecFormat::kYaml;
   if (IsImuPlanFile(plan_path))  // sensor: imu, without a table
     return FitImuAndWrite({plan_path, data_paths, out_path, spec_format, model, serial,
-                           ProvenanceLine(argc, argv), !vm["all-terms"].as<bool>(), plot, test_date});
+                           ProvenanceLine(argc, argv), !vm["all-terms"].as<bool>(), plot, test_date, fleet.lot});
   // A --data named as a station's own log (data:) feeds it; a triad's plan goes to triad_commands.h below.
   const PlanLogs logs = LocateOwnLogs(ReadCommandPlan(plan_path), data_paths);
   const Plan& plan = logs.plan;
@@ -67,7 +67,8 @@ int RunFit(int argc, char** argv) {
   const std::optional<Spec> reference =
       vm.count("reference") ? std::optional<Spec>(ReadSpec(vm["reference"].as<std::string>())) : std::nullopt;
   in.plan = &plan, in.nominal = nominal ? &*nominal : nullptr, in.options = options, in.observation_options = obs_options;
-  in.provenance = Provenance{plan_path, nominal_path, ProvenanceLine(argc, argv, {"--reference"}), NowUtc(), test_date};
+  in.provenance =
+      Provenance{plan_path, nominal_path, ProvenanceLine(argc, argv, {"--reference"}), NowUtc(), test_date, fleet.lot};
   if (plan.sensor == Sensor::kTriad)
     return FitTriadAndWrite(
         {&plan, logs.runs, nominal_path, out_path, spec_format, model, serial, term_options.MergedTriad(plan)}, in);

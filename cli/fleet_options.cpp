@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -63,10 +64,17 @@ void FleetRegistration::Schedule(const po::variables_map& vm, const std::string&
       throw Error(u.target, 0, "--db: the folder " + folder.string() + " does not exist or cannot be written: the "
                                    "registry could not be made there; nothing written");
   }
+  // The spec records the lot (provenance.lot) whether or not the registry
+  // then takes it: the outputs are in place before the registration.
   AfterOutputs([db = db, lot = lot, out_path] {
+    std::string hint = "; nothing was added to the registry";
     try {
       const fleet::SpecRecord record = fleet::ReadSpecRecord(out_path, lot);
       fleet::Registry registry(db, true);
+      const std::optional<fleet::Registry::Unit> unit = registry.UnitOf(record.serial, record.model);
+      if (unit && !unit->lot.empty() && !lot.empty() && unit->lot != lot)
+        hint += " (its provenance.lot is " + QuotedField(lot) + "; if the unit's lot is " + QuotedField(unit->lot) +
+                ", fit again with --lot " + unit->lot + ")";
       const fleet::AddResult a = registry.Add(record, NowUtc());
       std::printf("%s %s: calibration #%lld of unit %s in %s\n",
                   a.outcome == fleet::AddOutcome::kAdded ? "registered" : "already registered", out_path.c_str(),
@@ -76,7 +84,7 @@ void FleetRegistration::Schedule(const po::variables_map& vm, const std::string&
       const bool no_serial = std::string(e.what()).find("names no serial") != std::string::npos;
       throw Error(out_path + " is written but not registered in " + db + ": " + e.what() +
                   (no_serial ? "; fit again with --serial S (or set gyro.serial in the spec, then gyrocal fleet add)"
-                             : "; nothing was added to the registry"));
+                             : hint));
     }
   });
 }

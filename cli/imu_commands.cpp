@@ -27,7 +27,7 @@ int FitImuAndWrite(const ImuFitRequest& r) {
   const ImuFit fit = FitImuSession(plan, samples, options);
   ImuSpecInfo info{r.plan_path, data_path, Sha256OfFile(data_path), r.provenance, NowUtc(), r.model, r.serial};
   info.rows = static_cast<int64_t>(samples.t_s.size()), info.gyrocal_version = GYROCAL_VERSION;
-  info.test_date = r.test_date;
+  info.test_date = r.test_date, info.lot = r.lot;
   WriteImuSpec(fit, plan, info, r.out_path, r.format);
   if (!r.plot_path.empty()) {
     WriteFileAtomic(r.plot_path, ImuSessionSvg(fit, samples));

@@ -18,6 +18,7 @@ struct ImuFitRequest {
   bool select_terms = true;
   std::string plot_path;  // an SVG of the poses and turns, when given
   std::string test_date;  // --test-date, for the spec's provenance
+  std::string lot;        // fit --db D --lot L, for the spec's provenance
 };
 
 // Reads the plan and the log, fits, writes the spec and prints the poses,

@@ -194,6 +194,7 @@ ProvenanceSection ProvenanceOf(const Plan& plan, const std::vector<RunFit>& runs
   p.command = prov.command;
   p.time_utc = prov.time_utc;
   SetTestDate(runs, prov, &p);
+  p.lot = prov.lot;
   return p;
 }
 

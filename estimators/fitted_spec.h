@@ -46,6 +46,7 @@ struct Provenance {
   std::string command;
   std::string time_utc;      // ISO 8601, when the fit runs
   std::string test_date;     // given by the user; used when the data carry no absolute time
+  std::string lot;           // fit --db D --lot L: the unit's lot, recorded with the spec; empty: none given
 };
 
 // The IEEE 952 figures of a run as the spec carries them, with the cos loss

@@ -65,7 +65,7 @@ class SqliteDatabase : public Database {
     sqlite3_close(db_);
     db_ = nullptr;
     throw Error(path_, 0, "an SQLite database of another program (tables " + names + (tables.size() > 3 ? ", ..." : "") +
-                              "; no gyrocal schema_version), not a fleet database: nothing changed");
+                              "; no gyrocal schema_version), not a fleet database; nothing written");
   }
 
   const std::string& name() const override { return path_; }

@@ -29,6 +29,7 @@ struct ImuSpecInfo {
   int64_t rows = 0;                  // the log's samples
   std::string gyrocal_version;       // the program's, for the record (and the registry's re-judging rule)
   std::string test_date;             // as --test-date gave it; empty: the fit's date stands in (fleet)
+  std::string lot;                   // fit --db D --lot L: the unit's lot; empty: none given
 };
 nlohmann::ordered_json ImuSpecToJson(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& info);
 void WriteImuSpec(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& info, const std::string& path,

@@ -147,6 +147,7 @@ J ImuSpecToJson(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& info)
     j["provenance"]["test_date"] = info.test_date;
     j["provenance"]["test_date_source"] = "given with --test-date";
   }
+  if (!info.lot.empty()) j["provenance"]["lot"] = info.lot;
   return j;
 }
 

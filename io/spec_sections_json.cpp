@@ -375,6 +375,7 @@ J ProvenanceToJson(const ProvenanceSection& p) {
   j["time_utc"] = p.time_utc;
   if (!p.test_date.empty()) j["test_date"] = p.test_date;
   j["test_date_source"] = p.test_date_source.empty() ? "not given" : p.test_date_source;
+  if (!p.lot.empty()) j["lot"] = p.lot;
   if (!p.data_edits.empty()) j["data_edits"] = p.data_edits;
   return j;
 }
@@ -395,6 +396,7 @@ ProvenanceSection ProvenanceFromJson(const J& j) {
   p.time_utc = Get<std::string>(j, "time_utc", "");
   p.test_date = Get<std::string>(j, "test_date", "");
   p.test_date_source = Get<std::string>(j, "test_date_source", "");
+  p.lot = Get<std::string>(j, "lot", "");
   if (j.contains("data_edits")) p.data_edits = j["data_edits"].get<std::vector<std::string>>();
   return p;
 }

@@ -663,6 +663,31 @@ def test_fit_db_registers_the_spec_it_writes_and_checks_the_db_first(lot, tmp_pa
     assert (tmp_path / "u.yaml").exists()
 
 
+def test_fit_db_lot_is_in_the_spec_and_a_lot_conflict_writes_the_spec_and_names_the_refusal(lot, tmp_path):
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, "--lot", "A", lot[0])  # A00 in lot A
+    before = registry_state(db)
+    out = tmp_path / "b.yaml"
+    r = run("fit", "--plan", PLAN, "--data", str(lot[3])[:-5] + ".csv", "--out", out, "--serial", "A00",
+            "--test-date", "2026-03-01", "--db", db, "--lot", "B", check=False)
+    # The fit's outputs are in place before the registration, as for a spec
+    # without a serial: the spec is kept, recording the lot it was given.
+    refused(r, "%s is written but not registered in %s" % (out, db), "registered in lot 'A', not 'B'",
+            "nothing was added to the registry", "its provenance.lot is 'B'", "fit again with --lot A")
+    assert "nothing written" not in r.stderr
+    assert yaml.safe_load(open(out))["provenance"]["lot"] == "B"
+    assert registry_state(db) == before
+    # Registered, the spec carries its lot: another registry takes it from the file.
+    good = tmp_path / "c.yaml"
+    run("fit", "--plan", PLAN, "--data", str(lot[4])[:-5] + ".csv", "--out", good, "--serial", "C1",
+        "--test-date", "2026-03-01", "--db", db, "--lot", "C")
+    assert yaml.safe_load(open(good))["provenance"]["lot"] == "C"
+    run("fleet", "add", "--db", tmp_path / "other.db", good)
+    with sqlite3.connect(tmp_path / "other.db") as c:
+        assert c.execute("SELECT serial, lot FROM units").fetchall() == [("C1", "C")]
+    assert "lot" not in yaml.safe_load(open(lot[0]))["provenance"]  # no --lot, no key
+
+
 def fit_as(tmp_path, data_of, serial, model, test_date):
     out = tmp_path / ("%s-%s-%s-%s.yaml" % (serial, model, test_date, os.path.basename(str(data_of))[:-5]))
     run("fit", "--plan", PLAN, "--data", str(data_of)[:-5] + ".csv", "--out", out, "--serial", serial,
