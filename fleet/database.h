@@ -43,6 +43,11 @@ class Database {
   virtual void BeginWrite() = 0;
   virtual void Commit() = 0;
   virtual void Rollback() = 0;
+  // A read transaction: the queries until EndRead see one snapshot and, on
+  // SQLite, take the file's shared lock once instead of once a query.
+  // PostgreSQL: each query its own statement, as without it.
+  virtual void BeginRead() {}
+  virtual void EndRead() {}
   // A bytea or blob column's bytes.
   virtual std::string BytesOf(const Value& v) const = 0;
 };

@@ -194,6 +194,9 @@ LotReport EvaluateLot(Registry* registry, const std::string& lot, const Limits& 
   rep.lot = lot;
   rep.options = rule;
   rep.rule = RuleText(limits, rule);
+  // The lot read in one read transaction: one lock for its thousands of
+  // reads (it was one a query), and one view of it.
+  std::optional<Registry::Snapshot> snapshot(std::in_place, *registry);
   const std::vector<CalibrationRow> latest = registry->LatestOfLot(lot);
   if (latest.empty()) throw Error("lot " + QuotedField(lot) + " has no calibrations in the registry");
   std::vector<Column> columns;
@@ -220,6 +223,7 @@ LotReport EvaluateLot(Registry* registry, const std::string& lot, const Limits& 
     rep.parameters.push_back(std::move(c.out));
   }
   if (rule.rule == LotRule::kVariables) rep.verdict = plan;
+  snapshot.reset();  // before the write transaction
   // Recorded once every unit is judged: limits that fail halfway record nothing.
   std::vector<Registry::AcceptanceRecord> records;
   for (size_t k = 0; k < latest.size(); ++k)

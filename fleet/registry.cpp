@@ -417,15 +417,31 @@ std::vector<CalibrationRow> Registry::Calibrations(const std::string& lot, const
   return out;
 }
 
+namespace {
+
+// c is the latest calibration of its unit u.
+const char* const kIsLatest =
+    " c.id = (SELECT c2.id FROM calibrations c2 WHERE c2.unit_id = u.id ORDER BY c2.test_date DESC, c2.id DESC LIMIT 1)";
+
+}  // namespace
+
 std::vector<CalibrationRow> Registry::LatestOfLot(const std::string& lot) const {
   std::vector<CalibrationRow> out;
-  for (const Row& r : db_->Query(std::string("SELECT ") + kCalibrationColumns +
-                                     " FROM calibrations c JOIN units u ON u.id = c.unit_id WHERE u.lot = ? AND c.id = ("
-                                     "SELECT c2.id FROM calibrations c2 WHERE c2.unit_id = u.id"
-                                     " ORDER BY c2.test_date DESC, c2.id DESC LIMIT 1) ORDER BY u.serial, u.model",
-                                 {lot}))
+  for (const Row& r :
+       db_->Query(std::string("SELECT ") + kCalibrationColumns +
+                      " FROM calibrations c JOIN units u ON u.id = c.unit_id WHERE u.lot = ? AND" + kIsLatest +
+                      " ORDER BY u.serial, u.model",
+                  {lot}))
     out.push_back(CalibrationOf(r));
   return out;
+}
+
+Registry::Snapshot::Snapshot(const Registry& registry) : db_(*registry.db_) { db_.BeginRead(); }
+Registry::Snapshot::~Snapshot() {
+  try {
+    db_.EndRead();
+  } catch (...) {
+  }
 }
 
 std::vector<ParameterRow> Registry::Parameters(int64_t calibration_id) const {

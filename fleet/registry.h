@@ -100,6 +100,19 @@ class Registry {
                                            const std::optional<std::string>& model = std::nullopt) const;
   // Each unit's latest calibration in the lot.
   std::vector<CalibrationRow> LatestOfLot(const std::string& lot) const;
+  // The reads of a scope from one snapshot, in one read transaction: a lot
+  // of thousands of units is read under one lock, not a lock a query, and
+  // a writer adding meanwhile never shows half its calibrations.
+  class Snapshot {
+   public:
+    explicit Snapshot(const Registry& registry);
+    ~Snapshot();
+    Snapshot(const Snapshot&) = delete;
+    Snapshot& operator=(const Snapshot&) = delete;
+
+   private:
+    Database& db_;
+  };
   std::vector<ParameterRow> Parameters(int64_t calibration_id) const;
   // One parameter across every calibration (of a lot, or all: empty), by
   // test date then id.

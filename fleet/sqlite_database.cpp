@@ -103,6 +103,8 @@ class SqliteDatabase : public Database {
   void BeginWrite() override { Script("BEGIN IMMEDIATE"); }
   void Commit() override { Script("COMMIT"); }
   void Rollback() override { Script("ROLLBACK"); }
+  void BeginRead() override { Script("BEGIN DEFERRED"); }
+  void EndRead() override { Script("COMMIT"); }
   std::string BytesOf(const Value& v) const override { return TextOf(v); }
 
  private:

@@ -272,7 +272,7 @@ py::dict Fit(const std::string& plan_path, const std::vector<std::string>& data_
   in.options.terms = plan.fit_terms;
   in.options.select_terms = !all_terms;
   in.observation_options = obs;
-  in.provenance = Provenance{plan_path, nominal_path, "gyrocal.fit (Python)", "", ""};
+  in.provenance = Provenance{plan_path, nominal_path, "gyrocal.fit (Python)", "", "", ""};
   if (plan.sensor == Sensor::kTriad) return FitTriad(plan, data_paths, nominal_path, in);
   CampaignFit campaign;
   {
