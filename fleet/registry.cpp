@@ -143,7 +143,8 @@ std::string UnitRefusal(const std::string& sensor, const std::string& lot, const
                         const SpecRecord& r) {
   const std::string unit = "unit " + QuotedField(r.serial) + (by.empty() ? " is registered" : " is");
   const std::string whose = by.empty() ? "" : " by " + by + " (given before it)";
-  if (sensor != r.sensor) return unit + " a " + sensor + whose + ", this spec is a " + r.sensor + "'s";
+  if (sensor != r.sensor)
+    return unit + (by.empty() ? " as a " : " a ") + sensor + whose + ", this spec is a " + r.sensor + "'s";
   if (!r.lot.empty() && !lot.empty() && lot != r.lot)
     return unit + " in lot " + QuotedField(lot) + whose + ", not " + QuotedField(r.lot);
   return "";
@@ -375,11 +376,12 @@ std::vector<AddResult> AddSpecs(const std::string& url, const std::vector<SpecRe
       out.push_back(registry.Add(r, added_utc));
     } catch (const Error& e) {
       if (out.empty()) throw;
-      // Another writer registered the unit since the check: the specs
-      // before this one are in, each its own transaction.
+      // Past the check (another writer registered the unit meanwhile, or
+      // the disk is full): the specs before this one are in, each its own
+      // transaction.
       const size_t after = records.size() - out.size() - 1;
       throw Error(e.file(), e.line(),
-                  e.problem() + " (registered meanwhile by another writer); not added" +
+                  e.problem() + "; not added" +
                       (after ? ", nor the " + std::to_string(after) + " spec" + (after > 1 ? "s" : "") + " after it" : "") +
                       (out.size() == 1 ? "; the one before it is" : "; the " + std::to_string(out.size()) + " before it are") +
                       " in the registry (above)");
