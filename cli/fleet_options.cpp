@@ -1,8 +1,10 @@
 // The fleet commands' shared refusals of their options (fleet_commands.h).
 #include <unistd.h>
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -38,7 +40,7 @@ void RefuseOutputsOverDatabase(const std::string& db, const po::variables_map& v
 void RefuseEmptyValues(const po::variables_map& vm, const std::vector<std::string>& names) {
   for (const std::string& name : names)
     if (vm.count(name) && vm[name].as<std::string>().empty())
-      throw Error("--" + name + ": an empty value (an unset variable?); give one, or leave the option out");
+      throw Error("--" + name + ": an empty value (an unset variable?); give one, or leave the option out; nothing written");
 }
 
 void FleetRegistration::AddTo(po::options_description* desc) {
@@ -48,7 +50,8 @@ void FleetRegistration::AddTo(po::options_description* desc) {
 }
 
 void FleetRegistration::Schedule(const po::variables_map& vm, const std::string& out_path) {
-  if (vm.count("lot") && !vm.count("db")) throw Error("--lot: only with --db (the registry the spec goes to)");
+  if (vm.count("lot") && !vm.count("db"))
+    throw Error("--lot: only with --db (the registry the spec goes to); nothing written");
   if (!vm.count("db")) return;
   RefuseEmptyValues(vm, {"db", "lot"});
   fleet::RefuseNonDatabase(db);
@@ -61,10 +64,17 @@ void FleetRegistration::Schedule(const po::variables_map& vm, const std::string&
       throw Error(u.target, 0, "--db: the folder " + folder.string() + " does not exist or cannot be written: the "
                                    "registry could not be made there; nothing written");
   }
+  // The spec records the lot (provenance.lot) whether or not the registry
+  // then takes it: the outputs are in place before the registration.
   AfterOutputs([db = db, lot = lot, out_path] {
+    std::string hint = "; nothing was added to the registry";
     try {
       const fleet::SpecRecord record = fleet::ReadSpecRecord(out_path, lot);
       fleet::Registry registry(db, true);
+      const std::optional<fleet::Registry::Unit> unit = registry.UnitOf(record.serial, record.model);
+      if (unit && !unit->lot.empty() && !lot.empty() && unit->lot != lot)
+        hint += " (its provenance.lot is " + QuotedField(lot) + "; if the unit's lot is " + QuotedField(unit->lot) +
+                ", fit again with --lot " + unit->lot + ")";
       const fleet::AddResult a = registry.Add(record, NowUtc());
       std::printf("%s %s: calibration #%lld of unit %s in %s\n",
                   a.outcome == fleet::AddOutcome::kAdded ? "registered" : "already registered", out_path.c_str(),
@@ -74,9 +84,34 @@ void FleetRegistration::Schedule(const po::variables_map& vm, const std::string&
       const bool no_serial = std::string(e.what()).find("names no serial") != std::string::npos;
       throw Error(out_path + " is written but not registered in " + db + ": " + e.what() +
                   (no_serial ? "; fit again with --serial S (or set gyro.serial in the spec, then gyrocal fleet add)"
-                             : "; nothing was added to the registry"));
+                             : hint));
     }
   });
+}
+
+namespace {
+
+bool SaysNothingWritten(std::string what) {
+  for (char& c : what) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return what.find("nothing written") != std::string::npos;
+}
+
+}  // namespace
+
+int RunFleetWriter(int (*run)(int, char**), int argc, char** argv) {
+  const int64_t changes = fleet::Registry::ChangesCommitted();
+  const auto unchanged = [changes](const char* what) {
+    return fleet::Registry::ChangesCommitted() == changes && !SaysNothingWritten(what);
+  };
+  try {
+    return run(argc, argv);
+  } catch (const Error& e) {
+    if (!unchanged(e.what())) throw;
+    throw Error(e.file(), e.line(), e.problem() + "; nothing written");
+  } catch (const po::error& e) {
+    if (!unchanged(e.what())) throw;
+    throw po::error(std::string(e.what()) + "; nothing written");
+  }
 }
 
 void BadOptionValue(const std::string& option, const std::string& value, const std::string& must) {

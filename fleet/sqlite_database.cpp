@@ -65,7 +65,7 @@ class SqliteDatabase : public Database {
     sqlite3_close(db_);
     db_ = nullptr;
     throw Error(path_, 0, "an SQLite database of another program (tables " + names + (tables.size() > 3 ? ", ..." : "") +
-                              "; no gyrocal schema_version), not a fleet database: nothing changed");
+                              "; no gyrocal schema_version), not a fleet database; nothing written");
   }
 
   const std::string& name() const override { return path_; }
@@ -103,6 +103,8 @@ class SqliteDatabase : public Database {
   void BeginWrite() override { Script("BEGIN IMMEDIATE"); }
   void Commit() override { Script("COMMIT"); }
   void Rollback() override { Script("ROLLBACK"); }
+  void BeginRead() override { Script("BEGIN DEFERRED"); }
+  void EndRead() override { Script("COMMIT"); }
   std::string BytesOf(const Value& v) const override { return TextOf(v); }
 
  private:

@@ -7,6 +7,7 @@ import math
 import os
 import signal
 import sqlite3
+import stat
 import subprocess
 import time
 
@@ -457,6 +458,58 @@ def test_a_lot_judged_again_against_the_same_limits_reads_the_recorded_results(l
 
 # Hostile input: every refusal exits 2, names the option or file, and writes nothing.
 
+def registry_state(db):
+    """The registry's file and every row: what a refusal must leave as it was."""
+    with sqlite3.connect(db) as c:
+        rows = list(c.iterdump())
+    return db.read_bytes(), rows
+
+
+def test_every_refusal_of_a_fleet_writer_says_nothing_written_and_changes_nothing(lot, tmp_path):
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, "--lot", "A", lot[0], lot[1])
+    before = registry_state(db)
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(open(lot[2]).read().replace("gyrocal_spec: 1", "gyrocal_spec: 9"))
+    other = tmp_path / "A01-again.yaml"  # the unit of lot[1], from other data
+    run("fit", "--plan", PLAN, "--data", str(lot[3])[:-5] + ".csv", "--out", other, "--serial", "A01",
+        "--test-date", "2026-03-01")
+    l1, l2 = tmp_path / "l1.yaml", tmp_path / "l2.yaml"  # a new unit given two lots by its specs
+    for path, lot_name, data in ((l1, "L1", lot[4]), (l2, "L2", lot[5])):
+        spec = yaml.safe_load(open(data))
+        spec["gyro"]["serial"], spec["provenance"]["lot"] = "N1", lot_name
+        path.write_text(yaml.safe_dump(spec))
+    newer = tmp_path / "newer.db"
+    run("fleet", "add", "--db", newer, lot[0])
+    with sqlite3.connect(newer) as c:
+        c.execute("UPDATE schema_version SET version = 99")
+    cases = [
+        (("fleet", "add", "--db", db, lot[2], bad), str(bad)),                        # a bad spec among good ones
+        (("fleet", "add", "--db", db, "--lot", "B", lot[2], other), "registered in lot 'A', not 'B'"),  # lot[2] first
+        (("fleet", "add", "--db", db, lot[2], l1, l2), "is in lot 'L1' by %s (given before it), not 'L2'" % l1),
+        (("fleet", "add", "--db", db, "--lot", "", lot[2]), "--lot: an empty value"),
+        (("fleet", "add", "--lot", "A", lot[2]), "'--db' is required"),               # an option error
+        (("fleet", "add", "--db", "sqlite::memory:", lot[2]), "in-memory database keeps nothing"),
+        (("fleet", "add", "--db", newer, lot[2]), "newer than this gyrocal's"),
+        (("fleet", "add-failure", "--db", db, "--serial", "", "--job-plan", PLAN, "--job-data", "x.csv",
+          "--error", "e"), "--serial: an empty value"),
+        (("fleet", "lot", "--db", db, "--lot", "Z", "--limits", limits_file(tmp_path, 15)), "no calibrations"),
+        (("fleet", "lot", "--db", db, "--lot", "A", "--limits", tmp_path / "missing.yaml"), "missing.yaml"),
+        (("fleet", "lot", "--db", db, "--lot", "A", "--limits", limits_file(tmp_path, 15), "--aql", "0"),
+         "--aql 0: must be"),
+    ]
+    for args, why in cases:
+        r = run(*args, check=False)
+        refused(r, why, "nothing written")
+        assert r.stderr.count("nothing written") == 1, r.stderr
+        assert registry_state(db) == before, args
+    with sqlite3.connect(newer) as c:
+        assert c.execute("SELECT count(*) FROM calibrations").fetchone() == (1,)
+    # No new registry is made for a batch that contradicts itself.
+    refused(run("fleet", "add", "--db", tmp_path / "new.db", l1, l2, check=False), "not 'L2'", "nothing written")
+    assert not (tmp_path / "new.db").exists()
+
+
 def refused(r, *words):
     assert r.returncode == 2, (r.returncode, r.stdout, r.stderr)
     assert "Traceback" not in r.stderr, r.stderr
@@ -502,6 +555,26 @@ def test_a_db_that_is_not_a_database_file_is_refused_before_sqlite_opens_it(lot,
     run("fleet", "add", "--db", tmp_path / "new.db", lot[0])
     assert (tmp_path / "new.db").read_bytes()[:16] == b"SQLite format 3\0"
     assert not [n for n in os.listdir(tmp_path) if ".new-" in n]
+
+
+def test_a_new_registry_has_the_mode_of_any_new_file(lot, tmp_path):
+    # 0666 less the umask, as a lab's shared folder expects (it was 0600).
+    for mask, mode in ((0o022, 0o644), (0o002, 0o664), (0o077, 0o600)):
+        db = tmp_path / ("umask%03o.db" % mask)
+        r = subprocess.run([BINARY, "fleet", "add", "--db", str(db), str(lot[0])], capture_output=True, text=True,
+                           umask=mask)
+        assert r.returncode == 0, r.stderr
+        assert stat.S_IMODE(os.stat(db).st_mode) == mode, (oct(mask), oct(os.stat(db).st_mode))
+        # An existing registry keeps its own.
+        os.chmod(db, 0o640)
+        r = subprocess.run([BINARY, "fleet", "add", "--db", str(db), str(lot[1])], capture_output=True, text=True,
+                           umask=mask)
+        assert r.returncode == 0 and stat.S_IMODE(os.stat(db).st_mode) == 0o640, r.stderr
+    db = tmp_path / "by-fit.db"  # fit --db makes it the same way
+    r = subprocess.run([BINARY, "fit", "--plan", PLAN, "--data", str(lot[0])[:-5] + ".csv", "--out",
+                        str(tmp_path / "f.yaml"), "--serial", "F1", "--db", str(db)], capture_output=True, text=True,
+                       umask=0o022)
+    assert r.returncode == 0 and stat.S_IMODE(os.stat(db).st_mode) == 0o644, r.stderr
 
 
 def test_an_empty_serial_or_lot_is_refused_not_taken_for_all(lot, tmp_path):
@@ -588,6 +661,31 @@ def test_fit_db_registers_the_spec_it_writes_and_checks_the_db_first(lot, tmp_pa
     r = run("fit", "--plan", PLAN, "--data", data, "--out", tmp_path / "u.yaml", "--db", db, check=False)
     refused(r, "is written but not registered in", "fit again with --serial S")
     assert (tmp_path / "u.yaml").exists()
+
+
+def test_fit_db_lot_is_in_the_spec_and_a_lot_conflict_writes_the_spec_and_names_the_refusal(lot, tmp_path):
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, "--lot", "A", lot[0])  # A00 in lot A
+    before = registry_state(db)
+    out = tmp_path / "b.yaml"
+    r = run("fit", "--plan", PLAN, "--data", str(lot[3])[:-5] + ".csv", "--out", out, "--serial", "A00",
+            "--test-date", "2026-03-01", "--db", db, "--lot", "B", check=False)
+    # The fit's outputs are in place before the registration, as for a spec
+    # without a serial: the spec is kept, recording the lot it was given.
+    refused(r, "%s is written but not registered in %s" % (out, db), "registered in lot 'A', not 'B'",
+            "nothing was added to the registry", "its provenance.lot is 'B'", "fit again with --lot A")
+    assert "nothing written" not in r.stderr
+    assert yaml.safe_load(open(out))["provenance"]["lot"] == "B"
+    assert registry_state(db) == before
+    # Registered, the spec carries its lot: another registry takes it from the file.
+    good = tmp_path / "c.yaml"
+    run("fit", "--plan", PLAN, "--data", str(lot[4])[:-5] + ".csv", "--out", good, "--serial", "C1",
+        "--test-date", "2026-03-01", "--db", db, "--lot", "C")
+    assert yaml.safe_load(open(good))["provenance"]["lot"] == "C"
+    run("fleet", "add", "--db", tmp_path / "other.db", good)
+    with sqlite3.connect(tmp_path / "other.db") as c:
+        assert c.execute("SELECT serial, lot FROM units").fetchall() == [("C1", "C")]
+    assert "lot" not in yaml.safe_load(open(lot[0]))["provenance"]  # no --lot, no key
 
 
 def fit_as(tmp_path, data_of, serial, model, test_date):
