@@ -10,11 +10,13 @@
 
 namespace gyrocal {
 
-double RestrictedMinusTwoLogLikelihood(double log_det_S, const Eigen::MatrixXd& Jw, const Eigen::VectorXd& rw) {
+double RestrictedMinusTwoLogLikelihood(double log_det_S, const Eigen::MatrixXd& Jw, const Eigen::VectorXd& rw,
+                                        bool restricted) {
   const Eigen::LLT<Eigen::MatrixXd> info(Jw.transpose() * Jw);
   if (info.info() != Eigen::Success) return INFINITY;
   const Eigen::VectorXd projected = Jw.transpose() * rw;
   const double quad = rw.squaredNorm() - projected.dot(info.solve(projected));
+  if (!restricted) return log_det_S + quad;
   double log_det = log_det_S;
   const Eigen::MatrixXd Li = info.matrixL();
   for (Eigen::Index i = 0; i < Li.rows(); ++i) log_det += 2 * std::log(Li(i, i));
@@ -48,23 +50,24 @@ void Whiten(const BinCovariance& c, const Eigen::MatrixXd& J, const Eigen::Vecto
 }
 
 // -2 l of the residuals r (Jacobian J) under the bins' covariance c.
-double MinusTwoLogLikelihood(const BinCovariance& c, const Eigen::MatrixXd& J, const Eigen::VectorXd& r) {
+double MinusTwoLogLikelihood(const BinCovariance& c, const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
+                             bool restricted) {
   Eigen::MatrixXd Jw;
   Eigen::VectorXd rw;
   double log_det = 0;
   Whiten(c, J, r, &Jw, &rw, &log_det);
-  return RestrictedMinusTwoLogLikelihood(log_det, Jw, rw);
+  return RestrictedMinusTwoLogLikelihood(log_det, Jw, rw, restricted);
 }
 
 }  // namespace
 
 ResidualNoiseTerm CorrelatedTermOfResiduals(const std::vector<Bin>& bins, const NoiseTerms& held, NoiseIndex term,
                                             const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
-                                            const std::vector<std::string>& station_ids) {
+                                            const std::vector<std::string>& station_ids, bool restricted) {
   auto minus_two_l = [&](double v) {
     NoiseTerms t = held;
     t[term] = v;
-    return MinusTwoLogLikelihood(CovarianceOfBins(bins, t, station_ids), J, r);
+    return MinusTwoLogLikelihood(CovarianceOfBins(bins, t, station_ids), J, r, restricted);
   };
   // The scale of the term: the residuals' rms. A grid of half decades over
   // six decades below it and one above (the likelihood can be flat, and is
@@ -84,6 +87,7 @@ ResidualNoiseTerm CorrelatedTermOfResiduals(const std::vector<Bin>& bins, const 
     }
   }
   ResidualNoiseTerm out;
+  out.minus_two_l = at_zero;
   if (!found) return out;
   double a = best_u - step, b = best_u + step;
   const double phi = (std::sqrt(5.0) - 1) / 2;
@@ -97,6 +101,7 @@ ResidualNoiseTerm CorrelatedTermOfResiduals(const std::vector<Bin>& bins, const 
   out.best = std::exp(0.5 * (a + b));
   const double at_best = minus_two_l(out.best);
   out.gain = at_zero - at_best;
+  out.minus_two_l = at_best;
   // The upper end of the 68% likelihood interval (-2 l one above its
   // minimum): the plug-in value of a few dozen bins is uncertain by tens of
   // percent, and a sigma resting on a low draw of it would be too small.

@@ -27,8 +27,11 @@
 namespace gyrocal {
 
 // From the covariance's log-determinant and the whitened Jacobian and
-// residuals (W J, W r with W S W' = I).
-double RestrictedMinusTwoLogLikelihood(double log_det_S, const Eigen::MatrixXd& Jw, const Eigen::VectorXd& rw);
+// residuals (W J, W r with W S W' = I). With `restricted` false, the plain
+// (profile) likelihood, log det S + r' P r: the one two models of different
+// Jacobians compare by (REML's log det (J' S^-1 J) differs between them).
+double RestrictedMinusTwoLogLikelihood(double log_det_S, const Eigen::MatrixXd& Jw, const Eigen::VectorXd& rw,
+                                        bool restricted = true);
 
 // What the bins' residuals show of one term that correlates the campaign
 // (flicker B or a rate random walk K, file units), with `held` giving every
@@ -39,10 +42,13 @@ struct ResidualNoiseTerm {
   // The upper end of its 68% interval (-2 l one above the minimum), 0 when
   // 0 fits best: a sigma resting on the plug-in value would be too small.
   double upper = 0;
+  // -2 l at `best` (at 0 when 0 fits best): comparable between two models
+  // of the same parameters, as the thermal lag's diagnosis compares them.
+  double minus_two_l = 0;
 };
 ResidualNoiseTerm CorrelatedTermOfResiduals(const std::vector<Bin>& bins, const NoiseTerms& held, NoiseIndex term,
                                             const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
-                                            const std::vector<std::string>& station_ids);
+                                            const std::vector<std::string>& station_ids, bool restricted = true);
 
 // The white noise N (deg/sqrt(h)) of the bins' own scatter: the median over
 // bins of sqrt(sample variance / sample rate) / 60.

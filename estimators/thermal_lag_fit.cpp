@@ -10,6 +10,7 @@
 #include "calib/simulate.h"
 #include "calib/thermal_lag.h"
 #include "estimators/fit_checks.h"
+#include "estimators/noise_likelihood.h"
 #include "estimators/noise_model.h"
 #include "estimators/state_space_whitening.h"
 
@@ -221,6 +222,36 @@ std::string LagFixText(const std::vector<Bin>& bins) {
          "columns that key is refused)";
 }
 
+// The held noise terms of the residual search (noise_likelihood.h): the
+// noise model, or N from the bins' scatter; nullopt with a nominal (its
+// noise terms are the model, nothing is searched) or without N.
+std::optional<NoiseTerms> HeldNoise(const Plan& plan, const std::vector<Bin>& bins, const Spec* nominal,
+                                    const FitOptions& options) {
+  if (nominal) return std::nullopt;
+  NoiseTerms terms = options.noise_model.value_or(NoiseTerms{});
+  if (!options.noise_model) terms[kN_deg_rt_h] = WhiteNoiseOfBins_deg_rt_h(bins, plan.sample_rate_hz);
+  if (!(terms[kN_deg_rt_h] > 0) || (terms[kB_deg_h] > 0 && terms[kK_deg_h_rt_h] > 0)) return std::nullopt;
+  return terms;
+}
+
+// -2 l (restricted) of the bins at `lag_s` with the parameters `ref`
+// determines, at the best of B and K (those not held) the residuals show:
+// the noise the residual search would carry with that model.
+double MinusTwoLogLikelihoodAtLag(const Plan& plan, const std::vector<Bin>& bins, const NoiseTerms& held,
+                                  const FitResult& ref, double lag_s, double T_ref_C, double full_scale_deg_h) {
+  const std::vector<Bin> lagged = LaggedBins(bins, lag_s);
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  RawResidualsAndJacobian(lagged, ref, T_ref_C, full_scale_deg_h, &r, &J);
+  std::vector<std::string> ids;
+  for (const Station& st : plan.stations) ids.push_back(st.id);
+  double best = INFINITY;
+  for (NoiseIndex term : {kB_deg_h, kK_deg_h_rt_h})
+    if (!(held[term] > 0))
+      best = std::min(best, CorrelatedTermOfResiduals(lagged, held, term, J, r, ids, false).minus_two_l);
+  return best;
+}
+
 }  // namespace
 
 LagDiagnosis DiagnoseThermalLag(const Plan& plan, const std::vector<Bin>& bins, const FitResult& fit,
@@ -242,6 +273,18 @@ LagDiagnosis DiagnoseThermalLag(const Plan& plan, const std::vector<Bin>& bins, 
   // model lacks also lowers chi2 with a lag, but leaves it beyond the noise.
   d.fired = d.lag_s > 0 && (fit.chi2 - lagged.fit.chi2) / per_dof >= kLagDiagnosisChi2 &&
             !Chi2BeyondNoise(lagged.fit.chi2, lagged.fit.dof);
+  if (!d.fired) return d;
+  // Against the correlated noise the residual search would carry, too: a
+  // slow drift (a random walk, flicker) on the long ramps is partly a lag's
+  // shape, and beats white noise alone by far, but not that noise.
+  // Both models have the lagged fit's parameters, so their restricted
+  // likelihoods compare; each at its own best B or K.
+  if (const std::optional<NoiseTerms> held = HeldNoise(plan, bins, nominal, options)) {
+    d.chi2_gain_correlated =
+        MinusTwoLogLikelihoodAtLag(plan, bins, *held, lagged.fit, 0.0, T_ref_C, full_scale_deg_h) -
+        MinusTwoLogLikelihoodAtLag(plan, bins, *held, lagged.fit, d.lag_s, T_ref_C, full_scale_deg_h);
+    d.fired = *d.chi2_gain_correlated >= kLagDiagnosisChi2;
+  }
   if (!d.fired) return d;
   std::string ramps;
   const double share = RampShare(plan, fit, &ramps);

@@ -9,6 +9,7 @@
 // thermal lag"). The sigmas are never conditional on the lag.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,13 +39,19 @@ inline constexpr double kLagDiagnosisChi2 = 25.0;
 // When the plan says temp_C is the sensor's and the temperature moves: the
 // same bins fitted as a chamber's log, the likelihood-ratio test of the lag.
 // Fires when the lag lowers chi2 by kLagDiagnosisChi2 or more and leaves it
-// inside the noise's 99.9% point; the message
+// inside the noise's 99.9% point, and, without a nominal, still lowers it
+// by kLagDiagnosisChi2 under the covariance carrying the flicker or random
+// walk the no-lag residuals show (what the residual search would add after
+// the diagnosis, noise_likelihood.h); the message
 // names the likely mistake, the lag and the key that fixes it (with
 // temp_chamber_C beside temp_C, where that key is refused, the log's fix). Not fired on
 // data without temperature changes or with the chamber's source.
 struct LagDiagnosis {
   bool fired = false;
   double lag_s = 0, lag_sigma_s = 0, chi2 = 0, chi2_with_lag = 0;
+  // The drop under the covariance with the B or K the no-lag residuals
+  // show (unset when they show neither, or with a nominal).
+  std::optional<double> chi2_gain_correlated;
   int dof = 0;
   std::string message;
 };

@@ -98,6 +98,24 @@ TEST(FitHonesty, RandomWalkTheAllanStationMissesIsCarried) {
   }
 }
 
+// A random walk's slow drift on the long ramps is partly a lag's shape:
+// against white noise alone a lag of 3795 s lowered chi2 by 95.7 on this
+// seed and the thermal lag's diagnosis refused the clean log (temp_C is
+// the gyro's own). Against the walk the residuals show (each model at its
+// best K, plain likelihood) the lag gains 14.2, under the 25 asked: the
+// fit is written, with K in its noise model.
+TEST(FitHonesty, RandomWalkOnTheRampsIsNotTakenForALag) {
+  Spec truth = ReadSpec(kSource + "/data/specs/table1_fog.yaml");
+  testing::SetHonestyNoise("rw", &truth);
+  const Plan plan = ReadPlan(kSource + "/testplans/acceptance_campaign.yaml");
+  CampaignFit fit;
+  ASSERT_NO_THROW(fit = testing::SimulateAndFitCampaign(truth, plan, 500027, nullptr, false));
+  ASSERT_TRUE(fit.converged) << fit.solver_report;
+  EXPECT_FALSE(fit.spec.thermal_lag);
+  for (const std::string& w : SpecWarnings(fit.spec))
+    EXPECT_EQ(w.find("temp_C looks like the chamber's temperature"), std::string::npos) << w;
+}
+
 // The FFT generator itself: its Allan deviation is flat at 0.664 B (Annex C)
 // from 1 s to a tenth of the record, to a few percent.
 TEST(FitHonesty, IndependentFlickerHasTheAnnexCFloor) {
