@@ -234,9 +234,9 @@ std::optional<NoiseTerms> HeldNoise(const Plan& plan, const std::vector<Bin>& bi
   return terms;
 }
 
-// -2 l (restricted) of the bins at `lag_s` with the parameters `ref`
-// determines, at the best of B and K (those not held) the residuals show:
-// the noise the residual search would carry with that model.
+// -2 l (plain likelihood) of the bins at `lag_s` with the parameters `ref`
+// determines, at the better of B and K (those not held) at its best value
+// for these residuals: the noise the residual search would look for.
 double MinusTwoLogLikelihoodAtLag(const Plan& plan, const std::vector<Bin>& bins, const NoiseTerms& held,
                                   const FitResult& ref, double lag_s, double T_ref_C, double full_scale_deg_h) {
   const std::vector<Bin> lagged = LaggedBins(bins, lag_s);
@@ -277,8 +277,10 @@ LagDiagnosis DiagnoseThermalLag(const Plan& plan, const std::vector<Bin>& bins, 
   // Against the correlated noise the residual search would carry, too: a
   // slow drift (a random walk, flicker) on the long ramps is partly a lag's
   // shape, and beats white noise alone by far, but not that noise.
-  // Both models have the lagged fit's parameters, so their restricted
-  // likelihoods compare; each at its own best B or K.
+  // Both models have the lagged fit's parameters, each its own best B or
+  // K; plain likelihoods, since REML's log det (J' S^-1 J) moves with the
+  // lag (a long one shrinks the ramps' temperature span) and favours long
+  // lags.
   if (const std::optional<NoiseTerms> held = HeldNoise(plan, bins, nominal, options)) {
     d.chi2_gain_correlated =
         MinusTwoLogLikelihoodAtLag(plan, bins, *held, lagged.fit, 0.0, T_ref_C, full_scale_deg_h) -

@@ -39,9 +39,9 @@ inline constexpr double kLagDiagnosisChi2 = 25.0;
 // When the plan says temp_C is the sensor's and the temperature moves: the
 // same bins fitted as a chamber's log, the likelihood-ratio test of the lag.
 // Fires when the lag lowers chi2 by kLagDiagnosisChi2 or more and leaves it
-// inside the noise's 99.9% point, and, without a nominal, still lowers it
-// by kLagDiagnosisChi2 under the covariance carrying the flicker or random
-// walk the no-lag residuals show (what the residual search would add after
+// inside the noise's 99.9% point, and, without a nominal, still lowers -2
+// log L by kLagDiagnosisChi2 where each model carries the flicker or random
+// walk its residuals show best (what the residual search would add after
 // the diagnosis, noise_likelihood.h); the message
 // names the likely mistake, the lag and the key that fixes it (with
 // temp_chamber_C beside temp_C, where that key is refused, the log's fix). Not fired on
@@ -49,8 +49,8 @@ inline constexpr double kLagDiagnosisChi2 = 25.0;
 struct LagDiagnosis {
   bool fired = false;
   double lag_s = 0, lag_sigma_s = 0, chi2 = 0, chi2_with_lag = 0;
-  // The drop under the covariance with the B or K the no-lag residuals
-  // show (unset when they show neither, or with a nominal).
+  // That drop of -2 log L against the correlated noise (unset with a
+  // nominal, or with B and K both in the noise model).
   std::optional<double> chi2_gain_correlated;
   int dof = 0;
   std::string message;

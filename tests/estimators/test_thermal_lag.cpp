@@ -234,5 +234,28 @@ TEST(ThermalLag, DISABLED_DiagnosisFalseAlarmRate) {
   EXPECT_LE(refused, 1);
 }
 
+// The diagnosis' detection of a chamber's log called the sensor's (480 s
+// lag, docs/fit.md) over seeds, run by hand (about 1.5 s a seed):
+//   build/tests/test_thermal_lag --gtest_also_run_disabled_tests --gtest_filter='*DetectionRate*'
+TEST(ThermalLag, DISABLED_DiagnosisDetectionRate) {
+  const Plan chamber = ChamberPlan();
+  Plan sensor = chamber;
+  sensor.temperature_source = TemperatureSource::kSensor;
+  int refused = 0;
+  const int seeds = 10;
+  for (int s = 0; s < seeds; ++s) {
+    try {
+      FitRun(sensor, Simulate(chamber, 4801 + s));
+      std::printf("seed %d not refused\n", 4801 + s);
+    } catch (const Error& e) {
+      ++refused;
+    }
+  }
+  std::printf("chamber logs called the sensor's: %d of %d refused\n", refused, seeds);
+  // Measured 9 of 10: seed 4806's lag (325 s) lowers -2 log L by 54
+  // against white noise but by 20.7 only against the walk its residuals show.
+  EXPECT_GE(refused, seeds - 1);
+}
+
 }  // namespace
 }  // namespace gyrocal
