@@ -110,6 +110,9 @@ add_test(NAME Fleet.PostgreSQL COMMAND /usr/bin/python3 -m pytest -q -rs -p no:c
          ${PROJECT_SOURCE_DIR}/tests/fleet/test_fleet_postgresql.py)
 set_tests_properties(Fleet.Commands Fleet.PostgreSQL PROPERTIES TIMEOUT 300 ENVIRONMENT
   "GYROCAL_BINARY=$<TARGET_FILE:gyrocal>;GYROCAL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# The longest test starts first: on a fresh clone ctest has no timings to
+# order by, and last in the list it ran alone at the end of the run.
+set_tests_properties(Fleet.Commands PROPERTIES COST 1000)
 # The tests that run the program need it built first.
 if(NOT GYROCAL_ONE_TEST_BINARY)
   foreach(t test_thermal_cli test_chamber_column_cli test_plan_design_cli test_outputs_cli test_hostile_imu test_hostile_triad test_hostile_corpus test_import_cli test_imu_cli test_triad_cli test_triad_outputs_cli test_own_log_cli test_faults test_simulate_compensate test_cli test_robustness)
@@ -136,6 +139,9 @@ if(GYROCAL_PYTHON_BUILT)
     add_test(NAME ${name} COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${py})
     set_tests_properties(${name} PROPERTIES TIMEOUT 300 ENVIRONMENT
       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GYROCAL_BINARY=$<TARGET_FILE:gyrocal>;GYROCAL_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+    if(name STREQUAL "Python.Bindings")
+      set_tests_properties(${name} PROPERTIES COST 500)  # the longest of the Release pass: first
+    endif()
   endforeach()
 endif()
 # Every relative link of the README and docs/ reaches a file.
