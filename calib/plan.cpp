@@ -74,6 +74,13 @@ std::vector<StationExclusion> MergedExclusions(const Plan& plan, const std::vect
   return out;
 }
 
+std::vector<std::string> Plan::StationIds() const {
+  std::vector<std::string> ids;
+  ids.reserve(stations.size());
+  for (const Station& st : stations) ids.push_back(st.id);
+  return ids;
+}
+
 int64_t Plan::TotalSamples() const {
   int64_t n = 0;
   for (const auto& s : stations) n += s.num_samples;

@@ -121,6 +121,8 @@ struct Plan {
 
   // Index of the station with this id, or -1.
   int FindStation(const std::string& id) const;
+  // The stations' ids, in plan order (bins and messages name stations by them).
+  std::vector<std::string> StationIds() const;
   int64_t TotalSamples() const;
   // Appends a station after the others: its num_samples from its duration at
   // the plan's sample rate, its first_sample where the last one ended.

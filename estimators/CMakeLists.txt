@@ -15,6 +15,7 @@ gyrocal_library(estimators PRECOMPILE <ceres/ceres.h> <Eigen/Dense> <nlohmann/js
   fit_checks.cpp
   fitted_spec.cpp
   noise_fit.cpp
+  small_least_squares.cpp
   noise_likelihood.cpp
   noise_model.cpp
   solver_log.cpp

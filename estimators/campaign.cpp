@@ -201,11 +201,11 @@ bool AddCampaignFlicker(const Plan& plan, const CampaignFit& fitted, double full
   const RunFit& run = fitted.runs.front();
   const int n = static_cast<int>(run.observations.bins.size());
   if (n <= static_cast<int>(run.fit.id.determined.size()) + 2) return false;
-  NoiseTerms terms = options->noise_model.value_or(NoiseTerms{});
+  const std::optional<NoiseTerms> held =
+      HeldForResidualSearch(run.observations.bins, plan.sample_rate_hz, options->noise_model);
+  if (!held) return false;
+  NoiseTerms terms = *held;
   const bool search_B = !(terms[kB_deg_h] > 0), search_K = !(terms[kK_deg_h_rt_h] > 0);
-  if (!search_B && !search_K) return false;
-  if (!options->noise_model) terms[kN_deg_rt_h] = WhiteNoiseOfBins_deg_rt_h(run.observations.bins, plan.sample_rate_hz);
-  if (!(terms[kN_deg_rt_h] > 0)) return false;
   const std::vector<StationInfluence> influences = StationInfluences(
       plan, run.observations.bins, run.fit, nullptr, full_scale_deg_h, *options);
   const std::string local = StationCarryingTheMisfit(influences);
@@ -217,8 +217,7 @@ bool AddCampaignFlicker(const Plan& plan, const CampaignFit& fitted, double full
   Eigen::VectorXd r;
   Eigen::MatrixXd J;
   RawResidualsAndJacobian(run.observations.bins, run.fit, plan.T_ref_C, full_scale_deg_h, &r, &J);
-  std::vector<std::string> ids;
-  for (const Station& st : plan.stations) ids.push_back(st.id);
+  const std::vector<std::string> ids = plan.StationIds();
   ResidualNoiseTerm B, K;
   if (search_B) B = CorrelatedTermOfResiduals(run.observations.bins, terms, kB_deg_h, J, r, ids);
   if (search_K) K = CorrelatedTermOfResiduals(run.observations.bins, terms, kK_deg_h_rt_h, J, r, ids);

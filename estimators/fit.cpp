@@ -642,8 +642,7 @@ FitResult FitBins(const Plan& plan, const std::vector<Bin>& bins, const Spec* no
   std::string why;
   if (!options.IsValid(&why)) throw Error(why);
   if (bins.empty()) throw Error(plan.path, 0, "no observations to fit");
-  std::vector<std::string> ids;
-  for (const auto& st : plan.stations) ids.push_back(st.id);
+  const std::vector<std::string> ids = plan.StationIds();
   std::optional<NoiseTerms> noise = options.noise_model;
   if (!noise && nominal) noise = NoiseOf(*nominal);
   const BinCovariance bin_cov = CovarianceOfBins(bins, noise, ids);
@@ -855,8 +854,7 @@ PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions
   // sees them lagged, whatever the log will hold.
   const std::vector<Bin> chamber_bins = PredictedBins(plan, options);
   const std::vector<Bin> bins = LaggedBins(chamber_bins, spec.ThermalLag_s());
-  std::vector<std::string> ids;
-  for (const auto& st : plan.stations) ids.push_back(st.id);
+  const std::vector<std::string> ids = plan.StationIds();
   const BinCovariance cov = CovarianceOfBins(bins, NoiseOf(spec), ids);
   const CostList costs =
       BuildResiduals(bins, WhiteningOf(cov), spec.T_ref_C, units::DegSToDegH(FullScaleFor_deg_s(plan, &spec)));

@@ -2,7 +2,6 @@
 
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/normal.hpp>
-#include <ceres/ceres.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,7 +14,6 @@
 #include "calib/spec.h"
 #include "estimators/allan_covariance.h"
 #include "estimators/small_least_squares.h"
-#include "estimators/solver_log.h"
 #include "estimators/term_selection.h"
 
 namespace gyrocal {
@@ -228,24 +226,6 @@ bool PackActive(const std::vector<AdevPoint>& pts, Fit* f, const Active& active,
   return active.size > 0;
 }
 
-// The problem of fit f's terms in its active parameters q (PackActive).
-bool Build(const std::vector<AdevPoint>& pts, const Points& points, Fit* fit, const Active& active, double* q,
-           ceres::Problem* problem) {
-  double lo[kParamCount], hi[kParamCount];
-  if (!PackActive(pts, fit, active, q, lo, hi)) return false;
-  const auto cost = [&](auto n) -> ceres::CostFunction* {
-    constexpr int N = decltype(n)::value;
-    return new ceres::AutoDiffCostFunction<ActiveResiduals<N>, ceres::DYNAMIC, N>(
-        new ActiveResiduals<N>{LogAvarResiduals(points, fit->on), active, fit->p}, static_cast<int>(points.tau.size()));
-  };
-  problem->AddResidualBlock(WithActiveSize(active.size, cost), nullptr, q);
-  for (int a = 0; a < active.size; ++a) {
-    problem->SetParameterLowerBound(q, a, lo[a]);
-    problem->SetParameterUpperBound(q, a, hi[a]);
-  }
-  return true;
-}
-
 // Least squares for f's terms: f.p, f.chi2 and f.ok (the sigmas come
 // later, from Covariance, for the fits that may be chosen).
 Fit Solve(const std::vector<AdevPoint>& pts, const Points& points, Fit f) {
@@ -263,30 +243,29 @@ Fit Solve(const std::vector<AdevPoint>& pts, const Points& points, Fit f) {
   return f;
 }
 
-// The sigmas of a solved fit's ln coefficients (f.sd; 0 for a held one);
-// f.ok false when the covariance cannot be computed.
+// The sigmas of a solved fit's ln coefficients (f.sd; 0 for a held one),
+// from the Jacobian at the solution clamped into its bounds; f.ok false
+// when the covariance cannot be computed.
 void Covariance(const std::vector<AdevPoint>& pts, const Points& points, Fit* fit) {
   Fit& f = *fit;
   if (!f.ok || f.have_sd) return;
   f.have_sd = true;
   Fit at = f;
   const Active active(at);
-  double q[kParamCount];
-  ceres::Problem problem;
-  if (!Build(pts, points, &at, active, q, &problem)) return;
-  QuietSolverLog();
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> pairs{{q, q}};
+  double q[kParamCount], lo[kParamCount], hi[kParamCount];
+  if (!PackActive(pts, &at, active, q, lo, hi)) return;
   double C[kParamCount * kParamCount];
+  const bool computed = WithActiveSize(active.size, [&](auto n) {
+    constexpr int N = decltype(n)::value;
+    const ActiveResiduals<N> residuals{LogAvarResiduals(points, at.on), active, at.p};
+    return CovarianceAt<N, kMaxFitPoints>(residuals, static_cast<int>(points.tau.size()), q, C);
+  });
   f.sd.fill(0.0);
-  if (cov.Compute(pairs, &problem) && cov.GetCovarianceBlock(q, q, C)) {
-    for (int a = 0; a < active.size; ++a) f.sd[active.index[a]] = std::sqrt(std::max(0.0, C[a * active.size + a]));
-  } else {
+  if (!computed) {
     f.ok = false;
+    return;
   }
+  for (int a = 0; a < active.size; ++a) f.sd[active.index[a]] = std::sqrt(std::max(0.0, C[a * active.size + a]));
 }
 
 double TermAvar(const Fit& f, int k, double tau) {

@@ -117,6 +117,14 @@ ResidualNoiseTerm CorrelatedTermOfResiduals(const std::vector<Bin>& bins, const 
   return out;
 }
 
+std::optional<NoiseTerms> HeldForResidualSearch(const std::vector<Bin>& bins, double sample_rate_hz,
+                                                const std::optional<NoiseTerms>& given) {
+  NoiseTerms terms = given.value_or(NoiseTerms{});
+  if (!given) terms[kN_deg_rt_h] = WhiteNoiseOfBins_deg_rt_h(bins, sample_rate_hz);
+  if (!(terms[kN_deg_rt_h] > 0) || (terms[kB_deg_h] > 0 && terms[kK_deg_h_rt_h] > 0)) return std::nullopt;
+  return terms;
+}
+
 double WhiteNoiseOfBins_deg_rt_h(const std::vector<Bin>& bins, double sample_rate_hz) {
   std::vector<double> n;
   for (const Bin& b : bins)

@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,12 @@ struct ResidualNoiseTerm {
 ResidualNoiseTerm CorrelatedTermOfResiduals(const std::vector<Bin>& bins, const NoiseTerms& held, NoiseIndex term,
                                             const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
                                             const std::vector<std::string>& station_ids, bool restricted = true);
+
+// The terms the residual search holds: the given ones (a fit's noise_model),
+// with N from the bins' own scatter when none is given. None when N is not
+// positive, or when B and K are both given (nothing is left to search).
+std::optional<NoiseTerms> HeldForResidualSearch(const std::vector<Bin>& bins, double sample_rate_hz,
+                                                const std::optional<NoiseTerms>& given);
 
 // The white noise N (deg/sqrt(h)) of the bins' own scatter: the median over
 // bins of sqrt(sample variance / sample rate) / 60.

@@ -457,6 +457,13 @@ bool DecidesTheNew(const LimitsAtPlan& a, const LimitsAtPlan& b, const LimitsAtP
 // limit the others before it did not, bisection between the two (the
 // blocks of both, to the minute) finds the shortest plan that decides it,
 // which joins the path.
+std::string BudgetTooShortText(double budget_s, double smallest_s) {
+  char what[200];
+  std::snprintf(what, sizeof what, "the budget %g h is shorter than the smallest plan that determines the limits (%g h)",
+                budget_s / 3600, smallest_s / 3600);
+  return what;
+}
+
 std::vector<State> Refined(Designer& d, const std::vector<State>& path) {
   std::vector<State> out{path.front()};
   std::vector<bool> seen = DecidedSet(path.front().eval);
@@ -536,6 +543,9 @@ PlanDesign DesignPlan(const DesignInputs& in) {
                                               : "no station the equipment allows determines it (a temperature "
                                                 "term needs a chamber design: not yet)");
   State first = in.base ? d.Make(start) : DetermineFirst(d, d.Make(start));
+  // Every plan the search reaches is at least as long as the first: a budget
+  // below it is refused before the search.
+  if (first.total_s > in.budget_s + 1e-6) throw Error(BudgetTooShortText(in.budget_s, first.total_s));
   const std::vector<State> path = Refined(d, Trajectory(d, std::move(first), in.budget_s, in.max_s));
   PlanDesign out;
   const size_t nl = in.limits->limits.size();
@@ -553,12 +563,7 @@ PlanDesign DesignPlan(const DesignInputs& in) {
   const State* at = nullptr;
   for (const State& s : path)
     if (s.total_s <= in.budget_s + 1e-6) at = &s;  // a budget given as a needs_h, back from hours
-  if (!at) {
-    char what[200];
-    std::snprintf(what, sizeof what, "the budget %g h is shorter than the smallest plan that determines the limits "
-                  "(%g h)", in.budget_s / 3600, path.front().total_s / 3600);
-    throw Error(what);
-  }
+  if (!at) throw Error(BudgetTooShortText(in.budget_s, path.front().total_s));
   const State final_state = Fill(d, *at, in.budget_s);
   out.plan = final_state.plan;
   out.reasons = d.Reasons(out.plan);

@@ -152,4 +152,27 @@ SmallLsqResult SolveBounded(const F& f, int residuals, double* q, const double* 
   return out;
 }
 
+// (J'J)^-1 as the pseudo-inverse from the singular values of J, those below
+// sqrt(min_reciprocal_condition) of the largest dropped: ceres::Covariance's
+// DENSE_SVD with null_space_rank -1. False for a J that is not finite.
+bool CovarianceOfJacobian(const Eigen::MatrixXd& J, double min_reciprocal_condition, Eigen::MatrixXd* C);
+
+// The parameters' covariance at q (N x N, row-major in C), that of the
+// residuals' Jacobian there (CovarianceOfJacobian). False where f fails at q.
+template <int N, int kMaxResiduals, typename F>
+bool CovarianceAt(const F& f, int residuals, const double* q, double* C, double min_reciprocal_condition = 1e-14) {
+  using Jet = ceres::Jet<double, N>;
+  std::array<Jet, N> qj;
+  for (int k = 0; k < N; ++k) qj[k] = Jet(q[k], k);
+  std::array<Jet, kMaxResiduals> r;
+  if (!f(qj.data(), r.data())) return false;
+  Eigen::MatrixXd J(residuals, N);
+  for (int i = 0; i < residuals; ++i) J.row(i) = r[i].v.transpose();
+  Eigen::MatrixXd covariance;
+  if (!CovarianceOfJacobian(J, min_reciprocal_condition, &covariance)) return false;
+  for (int i = 0; i < N; ++i)
+    for (int k = 0; k < N; ++k) C[i * N + k] = covariance(i, k);
+  return true;
+}
+
 }  // namespace gyrocal

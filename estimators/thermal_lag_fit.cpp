@@ -39,8 +39,7 @@ struct Problem {
 
 Whitening WhiteningFor(const Plan& plan, const std::vector<Bin>& bins, const Spec* nominal,
                        const FitOptions& options) {
-  std::vector<std::string> ids;
-  for (const auto& st : plan.stations) ids.push_back(st.id);
+  const std::vector<std::string> ids = plan.StationIds();
   std::optional<NoiseTerms> noise = options.noise_model;
   if (!noise && nominal) noise = NoiseOf(*nominal);
   return WhiteningOf(CovarianceOfBins(bins, noise, ids));
@@ -222,18 +221,6 @@ std::string LagFixText(const std::vector<Bin>& bins) {
          "columns that key is refused)";
 }
 
-// The held noise terms of the residual search (noise_likelihood.h): the
-// noise model, or N from the bins' scatter; nullopt with a nominal (its
-// noise terms are the model, nothing is searched) or without N.
-std::optional<NoiseTerms> HeldNoise(const Plan& plan, const std::vector<Bin>& bins, const Spec* nominal,
-                                    const FitOptions& options) {
-  if (nominal) return std::nullopt;
-  NoiseTerms terms = options.noise_model.value_or(NoiseTerms{});
-  if (!options.noise_model) terms[kN_deg_rt_h] = WhiteNoiseOfBins_deg_rt_h(bins, plan.sample_rate_hz);
-  if (!(terms[kN_deg_rt_h] > 0) || (terms[kB_deg_h] > 0 && terms[kK_deg_h_rt_h] > 0)) return std::nullopt;
-  return terms;
-}
-
 // -2 l (plain likelihood) of the bins at `lag_s` with the parameters `ref`
 // determines, at the better of B and K (those not held) at its best value
 // for these residuals: the noise the residual search would look for.
@@ -243,8 +230,7 @@ double MinusTwoLogLikelihoodAtLag(const Plan& plan, const std::vector<Bin>& bins
   Eigen::VectorXd r;
   Eigen::MatrixXd J;
   RawResidualsAndJacobian(lagged, ref, T_ref_C, full_scale_deg_h, &r, &J);
-  std::vector<std::string> ids;
-  for (const Station& st : plan.stations) ids.push_back(st.id);
+  const std::vector<std::string> ids = plan.StationIds();
   double best = INFINITY;
   for (NoiseIndex term : {kB_deg_h, kK_deg_h_rt_h})
     if (!(held[term] > 0))
@@ -281,7 +267,9 @@ LagDiagnosis DiagnoseThermalLag(const Plan& plan, const std::vector<Bin>& bins, 
   // K; plain likelihoods, since REML's log det (J' S^-1 J) moves with the
   // lag (a long one shrinks the ramps' temperature span) and favours long
   // lags.
-  if (const std::optional<NoiseTerms> held = HeldNoise(plan, bins, nominal, options)) {
+  // With a nominal its noise terms are the model: nothing is searched.
+  if (const std::optional<NoiseTerms> held =
+          nominal ? std::nullopt : HeldForResidualSearch(bins, plan.sample_rate_hz, options.noise_model)) {
     d.chi2_gain_correlated =
         MinusTwoLogLikelihoodAtLag(plan, bins, *held, lagged.fit, 0.0, T_ref_C, full_scale_deg_h) -
         MinusTwoLogLikelihoodAtLag(plan, bins, *held, lagged.fit, d.lag_s, T_ref_C, full_scale_deg_h);

@@ -270,6 +270,18 @@ TEST(ChamberColumnCli, IdenticalColumnsLeaveTheLagUndetermined) {
   EXPECT_EQ(testing::ReadText(out).find("sigma: 1e-1"), std::string::npos);
 }
 
+// The short plan with both columns logged, each thermometer with its own
+// 0.01 degC noise, fitted with the gyro lagging the chamber by lag_s ("" for
+// none); *spec is the spec written on success.
+Result FitTwoNoisyColumns(const TempDir& dir, const std::string& lag_s, Spec* spec) {
+  const std::string plan =
+      ShortPlan(dir, "p.yaml", "temperature: {source: sensor, log_chamber: true, noise_C: 0.01}");
+  const std::string out = dir.File("s.yaml");
+  const Result r = FitShort(dir, plan, TruthWithLag(dir, lag_s), out);
+  if (r.code == 0) *spec = ReadSpec(out);
+  return r;
+}
+
 // The two columns each with their own 0.01 degC noise and no lag: the lag
 // does not show, bounded. Bin means of 600 samples: 4.1e-4 degC each, 5.8e-4
 // their difference (the fit's residual rms: 5.9e-4), 0.035 s of lag a bin
@@ -278,12 +290,9 @@ TEST(ChamberColumnCli, IdenticalColumnsLeaveTheLagUndetermined) {
 // bound at k = 2 0.025 s); asserted between 0.009 and 0.045 s.
 TEST(ChamberColumnCli, NoLagWithinTheThermometersNoiseIsBounded) {
   TempDir dir;
-  const std::string plan =
-      ShortPlan(dir, "p.yaml", "temperature: {source: sensor, log_chamber: true, noise_C: 0.01}");
-  const std::string out = dir.File("s.yaml");
-  const Result r = FitShort(dir, plan, TruthWithLag(dir, ""), out);
+  Spec spec;
+  const Result r = FitTwoNoisyColumns(dir, "", &spec);
   ASSERT_EQ(r.code, 0) << r.err;
-  const Spec spec = ReadSpec(out);
   ASSERT_TRUE(spec.thermal_lag);
   EXPECT_TRUE(spec.thermal_lag->undetermined);
   EXPECT_FALSE(spec.thermal_lag->sigma);
@@ -302,12 +311,9 @@ TEST(ChamberColumnCli, NoLagWithinTheThermometersNoiseIsBounded) {
 // (measured 30.002 +/- 0.012 s).
 TEST(ChamberColumnCli, ASmallLagIsStillMeasured) {
   TempDir dir;
-  const std::string plan =
-      ShortPlan(dir, "p.yaml", "temperature: {source: sensor, log_chamber: true, noise_C: 0.01}");
-  const std::string out = dir.File("s.yaml");
-  const Result r = FitShort(dir, plan, TruthWithLag(dir, "30"), out);
+  Spec spec;
+  const Result r = FitTwoNoisyColumns(dir, "30", &spec);
   ASSERT_EQ(r.code, 0) << r.err;
-  const Spec spec = ReadSpec(out);
   ASSERT_TRUE(spec.thermal_lag && spec.thermal_lag->sigma);
   EXPECT_FALSE(spec.thermal_lag->undetermined);
   const double lag = spec.thermal_lag->value, sigma = *spec.thermal_lag->sigma;
