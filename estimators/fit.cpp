@@ -38,15 +38,16 @@ namespace {
 
 using CostList = std::vector<std::unique_ptr<ceres::CostFunction>>;
 
-// All the bins' whitened residuals in one cost, for a long campaign whose
-// whitening is the Kalman filter of state_space_whitening.h: each bin's raw
-// residual and Jacobian rows (autodiff through the one model), then W
-// applied to the residual vector and to each Jacobian column.
-class StateSpaceResiduals : public ceres::CostFunction {
+// All the bins' whitened residuals in one cost, for correlated bins: each
+// bin's raw residual and Jacobian row once (autodiff through the one model),
+// then W applied to the residual vector and to each Jacobian column, W the
+// dense lower-triangular whitening or, for a long campaign, the Kalman
+// filter of state_space_whitening.h. (One cost per whitened row would
+// evaluate the model for every bin of every row: bins^2 / 2 times.)
+class CorrelatedResiduals : public ceres::CostFunction {
  public:
-  StateSpaceResiduals(const std::vector<Bin>& bins, std::shared_ptr<const StateSpaceWhitener> whitener, double T_ref_C,
-                      double full_scale_deg_h)
-      : whitener_(std::move(whitener)) {
+  CorrelatedResiduals(const std::vector<Bin>& bins, const Whitening& W, double T_ref_C, double full_scale_deg_h)
+      : whitening_(W) {
     for (const Bin& b : bins)
       raw_.emplace_back(WhitenedBinResidual::Create({{&b, 1.0}}, T_ref_C, full_scale_deg_h));
     set_num_residuals(static_cast<int>(bins.size()));
@@ -63,9 +64,9 @@ class StateSpaceResiduals : public ceres::CostFunction {
       if (!raw_[i]->Evaluate(parameters, &e(i), jacobians ? row_blocks : nullptr)) return false;
       if (jacobians) J.row(i) = Eigen::Map<const Eigen::RowVectorXd>(row, J.cols());
     }
-    Eigen::Map<Eigen::VectorXd>(residuals, n) = whitener_->Apply(e);
+    Eigen::Map<Eigen::VectorXd>(residuals, n) = Whiten(e);
     if (!jacobians) return true;
-    const Eigen::MatrixXd Jw = whitener_->Apply(J);
+    const Eigen::MatrixXd Jw = Whiten(J);
     for (int b = 0, col = 0; b < 3; col += sizes[b], ++b)
       if (jacobians[b])
         Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(jacobians[b], n, sizes[b]) =
@@ -74,29 +75,26 @@ class StateSpaceResiduals : public ceres::CostFunction {
   }
 
  private:
-  std::shared_ptr<const StateSpaceWhitener> whitener_;
+  Eigen::MatrixXd Whiten(const Eigen::MatrixXd& x) const {
+    if (whitening_.structural) return whitening_.structural->Apply(x);
+    return whitening_.W.triangularView<Eigen::Lower>() * x;
+  }
+  const Whitening whitening_;
   std::vector<std::unique_ptr<ceres::CostFunction>> raw_;
 };
 
-// The whitened residuals: one cost per bin (row i of W times (y - f)), or,
-// with a state-space whitening, one cost for all of them.
+// The whitened residuals: one cost per bin (its residual over its sigma)
+// for independent bins, one cost for all of them for correlated ones.
 CostList BuildResiduals(const std::vector<Bin>& bins, const Whitening& W, double T_ref_C,
                         double full_scale_deg_h) {
   CostList costs;
-  if (W.structural) {
-    costs.emplace_back(new StateSpaceResiduals(bins, W.structural, T_ref_C, full_scale_deg_h));
+  if (!W.diagonal()) {
+    costs.emplace_back(new CorrelatedResiduals(bins, W, T_ref_C, full_scale_deg_h));
     return costs;
   }
-  const int n = static_cast<int>(bins.size());
-  for (int i = 0; i < n; ++i) {
-    std::vector<WhitenedBinResidual::Term> terms;
-    if (W.diagonal())
-      terms.push_back({&bins[i], W.inv_sigma(i)});
-    else
-      for (int j = 0; j <= i; ++j)
-        if (W.W(i, j) != 0.0) terms.push_back({&bins[j], W.W(i, j)});
-    costs.emplace_back(WhitenedBinResidual::Create(std::move(terms), T_ref_C, full_scale_deg_h));
-  }
+  for (size_t i = 0; i < bins.size(); ++i)
+    costs.emplace_back(WhitenedBinResidual::Create({{&bins[i], W.inv_sigma(static_cast<Eigen::Index>(i))}}, T_ref_C,
+                                                   full_scale_deg_h));
   return costs;
 }
 
@@ -230,20 +228,15 @@ Identification Identify(const Eigen::MatrixXd& J_model, const std::array<bool, k
 namespace {
 
 // Solves with the parameters of `id` free and the others held where they
-// are; weights (optional) weight each residual's square. Returns the Ceres
-// summary.
+// are. Returns the Ceres summary.
 ceres::Solver::Summary Solve(const CostList& costs, const Identification& id, const FitOptions& options,
-                             const Eigen::VectorXd* weights, ModelBlocks* p, Eigen::MatrixXd* covariance_file_units) {
+                             ModelBlocks* p, Eigen::MatrixXd* covariance_file_units) {
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
   po.manifold_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(po);
-  for (size_t i = 0; i < costs.size(); ++i) {
-    ceres::LossFunction* loss =
-        weights ? new ceres::ScaledLoss(nullptr, (*weights)(i), ceres::TAKE_OWNERSHIP) : nullptr;
-    problem.AddResidualBlock(costs[i].get(), loss, p->sf, p->bias, p->mis);
-  }
+  for (const auto& cost : costs) problem.AddResidualBlock(cost.get(), nullptr, p->sf, p->bias, p->mis);
   // Parameters the data cannot determine are held constant: the problem is
   // then full rank, and they keep their nominal values.
   for (Block b : {Block::kScaleFactor, Block::kBias, Block::kMisalignment}) {
@@ -277,7 +270,6 @@ ceres::Solver::Summary Solve(const CostList& costs, const Identification& id, co
   Eigen::VectorXd r;
   Eigen::MatrixXd J, C;
   Evaluate(costs, *p, &r, &J);
-  if (weights) J = weights->cwiseSqrt().asDiagonal() * J;
   for (int k = 0; k < kNumParams; ++k) J.col(k) *= kParams[k].file_to_model;
   if (!CandidateCovariance(J, id.determined, &C)) {
     summary.termination_type = ceres::FAILURE;
@@ -360,15 +352,16 @@ namespace {
 // True when the model is curved over the parameter's 1-sigma: the
 // second-order change of the whitened residuals, |r(p + s) + r(p - s) -
 // 2 r(p)| / 2, exceeds one noise sigma, so its linearized sigma does not hold.
+// r0 is r(p).
 // (A misalignment a rate table sees only through the Earth rate near 0 and
 // through the cos loss, quadratic in it, away from 0.)
-bool CurvedOverItsSigma(const CostList& costs, const ModelBlocks& p, int k, double sigma_file) {
+bool CurvedOverItsSigma(const CostList& costs, const ModelBlocks& p, const Eigen::VectorXd& r0, int k,
+                        double sigma_file) {
   const double step = sigma_file * kParams[k].file_to_model;
   ModelBlocks up = p, down = p;
   up.Block(kParams[k].block)[kParams[k].index] += step;
   down.Block(kParams[k].block)[kParams[k].index] -= step;
-  Eigen::VectorXd r0, r_up, r_down;
-  Evaluate(costs, p, &r0, nullptr);
+  Eigen::VectorXd r_up, r_down;
   Evaluate(costs, up, &r_up, nullptr);
   Evaluate(costs, down, &r_down, nullptr);
   return 0.5 * (r_up + r_down - 2.0 * r0).norm() > 1.0;
@@ -384,7 +377,8 @@ Identification IdentifyAt(const CostList& costs, const ModelBlocks& p, std::arra
     const Identification id = Identify(J, allowed, grade);
     int curved = -1;
     for (size_t a = 0; a < id.determined.size() && curved < 0; ++a)
-      if (CurvedOverItsSigma(costs, p, id.determined[a], std::sqrt(id.covariance(a, a)))) curved = id.determined[a];
+      if (CurvedOverItsSigma(costs, p, r, id.determined[a], std::sqrt(id.covariance(a, a))))
+        curved = id.determined[a];
     if (curved < 0) return id;
     allowed[curved] = false;
   }
@@ -402,7 +396,7 @@ bool SolveIdentified(const CostList& costs, const ModelBlocks& start, const Mode
     for (int k = 0; k < kNumParams; ++k)
       if (!id.is_determined[k])
         p.Block(kParams[k].block)[kParams[k].index] = start.Block(kParams[k].block)[kParams[k].index];
-    const ceres::Solver::Summary summary = Solve(costs, id, options, nullptr, &p, cov_file);
+    const ceres::Solver::Summary summary = Solve(costs, id, options, &p, cov_file);
     res->solver_report = summary.BriefReport();
     res->converged = summary.termination_type == ceres::CONVERGENCE && summary.IsSolutionUsable();
     if (summary.termination_type == ceres::FAILURE || !summary.IsSolutionUsable()) {
