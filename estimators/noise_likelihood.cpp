@@ -61,19 +61,58 @@ double MinusTwoLogLikelihood(const BinCovariance& c, const Eigen::MatrixXd& J, c
 
 }  // namespace
 
+// The bins' covariance as a function of one term's value v, the others
+// held: S(v) = S(0) + (v / v1)^2 (S(v1) - S(0)), since each term's
+// covariance is linear in its square (noise_model.h); built twice instead
+// of at every v. Past kMaxDenseBins (the state-space form) it is built at
+// each v.
+class CovarianceInOneTerm {
+ public:
+  CovarianceInOneTerm(const std::vector<Bin>& bins, const NoiseTerms& held, NoiseIndex term, double v1,
+                      const std::vector<std::string>& station_ids)
+      : bins_(bins), held_(held), term_(term), v1_(v1), ids_(station_ids) {
+    at_zero_ = Build(0.0);
+    if (static_cast<int>(bins.size()) > kMaxDenseBins) return;
+    const BinCovariance at_v1 = Build(v1);
+    const Eigen::MatrixXd zero = at_zero_.diagonal() ? Eigen::MatrixXd(at_zero_.diag.asDiagonal()) : at_zero_.full;
+    dense_zero_ = zero;
+    per_square_ = (at_v1.diagonal() ? Eigen::MatrixXd(at_v1.diag.asDiagonal()) : at_v1.full) - zero;
+  }
+  BinCovariance At(double v) const {
+    if (v == 0) return at_zero_;
+    if (per_square_.size() == 0) return Build(v);
+    BinCovariance c;
+    const double x = v / v1_;
+    c.full = dense_zero_ + (x * x) * per_square_;
+    c.diag = c.full.diagonal();
+    return c;
+  }
+
+ private:
+  BinCovariance Build(double v) const {
+    NoiseTerms t = held_;
+    t[term_] = v;
+    return CovarianceOfBins(bins_, t, ids_);
+  }
+  const std::vector<Bin>& bins_;
+  const NoiseTerms held_;
+  const NoiseIndex term_;
+  const double v1_;
+  const std::vector<std::string>& ids_;
+  BinCovariance at_zero_;
+  Eigen::MatrixXd dense_zero_, per_square_;
+};
+
 ResidualNoiseTerm CorrelatedTermOfResiduals(const std::vector<Bin>& bins, const NoiseTerms& held, NoiseIndex term,
                                             const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
                                             const std::vector<std::string>& station_ids, bool restricted) {
-  auto minus_two_l = [&](double v) {
-    NoiseTerms t = held;
-    t[term] = v;
-    return MinusTwoLogLikelihood(CovarianceOfBins(bins, t, station_ids), J, r, restricted);
-  };
   // The scale of the term: the residuals' rms. A grid of half decades over
   // six decades below it and one above (the likelihood can be flat, and is
   // not always unimodal in log v), then a golden-section search about the
   // best.
   const double scale = std::sqrt(r.squaredNorm() / std::max<Eigen::Index>(r.size(), 1)) + 1e-12;
+  const CovarianceInOneTerm covariance(bins, held, term, scale, station_ids);
+  auto minus_two_l = [&](double v) { return MinusTwoLogLikelihood(covariance.At(v), J, r, restricted); };
   const double lo_u = std::log(scale * 1e-6), step = std::log(10.0) / 2;
   const double at_zero = minus_two_l(0.0);
   double best = at_zero, best_u = lo_u;
