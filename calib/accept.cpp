@@ -430,6 +430,17 @@ static void ApplyWarnings(const std::vector<std::string>& warnings, const Limits
 Acceptance Judge(const Spec& spec, const Limits& limits) {
   Acceptance a;
   for (const Limit& lim : limits.limits) {
+    // A triad's key judges nothing of one gyro: refused, as JudgeTriad
+    // refuses a single gyro's key, never an INCONCLUSIVE "not determined".
+    if (IsTriadLimitKey(lim.key)) {
+      const size_t dot = lim.key.find('.');
+      const std::string rest = dot == std::string::npos ? "" : lim.key.substr(dot + 1);
+      throw Error(limits.path, lim.line,
+                  "limit '" + lim.key + "' names a triad's quantity, and the spec is a single gyro's: " +
+                      (rest.empty() ? std::string("judge it against a triad's spec")
+                                    : "name the gyro's own, " + rest + ", or judge a triad's spec") +
+                      "; nothing judged");
+    }
     if (IsThermalLimitKey(lim.key))
       JudgeThermalInto(spec, lim, lim.key, limits, &a);
     else

@@ -309,6 +309,25 @@ TEST_F(Outputs, ATriadSpecAgainstSingleGyroLimitsIsRefused) {
   EXPECT_FALSE(fs::exists(dir_.File("acc.md")));
 }
 
+// The mirror: a triad's key (x.bias_deg_h, all.N_deg_rt_h) against one
+// gyro's spec judged nothing and said INCONCLUSIVE ("not determined by the
+// tests"), and plan design searched 100 h for it. Refused, naming the line.
+TEST_F(Outputs, ATriadsLimitAgainstASingleGyroIsRefused) {
+  dir_.Write("triad_limits.yaml",
+             "gyrocal_limits: 1\nlimits:\n  eps_K_ppm: {max_abs: 500}\n  x.bias_deg_h: {max_abs: 1.5}\n"
+             "decision: {coverage_k: 2, rule: iso14253}\n");
+  Result r = Run("accept --spec spec.yaml --limits triad_limits.yaml --report acc.md");
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("triad_limits.yaml:4"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("names a triad's quantity"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("name the gyro's own, bias_deg_h"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_.File("acc.md")));
+  r = Run("plan design --spec spec.yaml --limits triad_limits.yaml --budget-h 1 --out designed.yaml");
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("names a triad's quantity"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_.File("designed.yaml")));
+}
+
 }  // namespace
 }  // namespace gyrocal::testing
 

@@ -326,3 +326,11 @@ def test_a_path_with_a_nul_is_refused_naming_it_not_cut_at_the_nul(call, tmp_pat
     # The file system would read "SPEC\0x" as SPEC, a file the user did not name.
     with pytest.raises(gyrocal.Error, match="holds a NUL character"):
         call(SPEC + "\0.bak")
+
+
+def test_a_triads_limit_against_a_single_gyros_spec_raises_naming_the_line(tmp_path):
+    limits = tmp_path / "triad_limits.yaml"
+    limits.write_text("gyrocal_limits: 1\nlimits:\n  eps_K_ppm: {max_abs: 500}\n  all.N_deg_rt_h: {max: 0.01}\n"
+                      "decision: {coverage_k: 2, rule: iso14253}\n")
+    with pytest.raises(gyrocal.Error, match=r"triad_limits.yaml:4.*names a triad's quantity.*N_deg_rt_h"):
+        gyrocal.accept(SPEC, str(limits))
