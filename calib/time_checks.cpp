@@ -115,4 +115,14 @@ bool IsIsoDate(const std::string& text) {
   return text.size() == zone + 6 && (text[zone] == '+' || text[zone] == '-') && IsClock(text, zone + 1, false);
 }
 
+void CheckNotMillisecondsWithoutRate(const std::string& path, int64_t line, double step_s, double t_first_s,
+                                     double t_last_s) {
+  const auto whole = [](double x) { return std::abs(x - std::round(x)) < 1e-9 * std::max(1.0, std::abs(x)); };
+  if (!(step_s >= 2 && step_s <= 1000) || !whole(step_s) || !whole(t_first_s) || !whole(t_last_s)) return;
+  throw Error(path, static_cast<int>(line),
+              "time_s rises by " + MessageNumber(step_s) + " per sample, in whole numbers: milliseconds under a "
+              "time_s header (a " + MessageNumber(1000 / step_s) + " Hz gyro)? Read it so with --time-unit ms; if "
+              "it does hold seconds (a sample every " + MessageNumber(step_s) + " s), say so with --time-unit s");
+}
+
 }  // namespace gyrocal

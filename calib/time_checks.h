@@ -1,6 +1,6 @@
 // time_checks.h: the one check that a time column is in the unit its header
 // names, for every reader (the single-gyro CSV, the triad import and
-// compensate).
+// compensate, and the Allan analysis's rate series without a plan).
 //
 // Milliseconds under a `time_s` header rise by 1000 sample intervals a row
 // (10 a row at 100 Hz): read as seconds, the data runs 1000x too long and
@@ -51,6 +51,15 @@ class TimeUnitCheck {
   int64_t line_ = 0;
   std::vector<double> steps_;
 };
+
+// The check where no plan gives the rate (an Allan analysis of a time_s
+// column): whole-number times rising by a whole 2 to 1000 a sample are a 1
+// to 500 Hz gyro's ms stamps, not a gyro sampled every 2 to 1000 s (an
+// Allan analysis of such a record has no short taus at all). Throws
+// Error(path, line) naming both readings and --time-unit; step_s and the
+// first and last times are as read, in seconds.
+void CheckNotMillisecondsWithoutRate(const std::string& path, int64_t line, double step_s, double t_first_s,
+                                     double t_last_s);
 
 // A test date as ISO 8601 writes it: "YYYY-MM-DD" (a real day: 2026-02-30
 // is not one), optionally followed by "THH:MM" or "THH:MM:SS" and "Z" or an

@@ -14,6 +14,7 @@
 #include "io/number.h"
 #include "calib/units.h"
 #include "calib/output_kind.h"
+#include "calib/time_checks.h"
 
 namespace gyrocal {
 
@@ -365,20 +366,6 @@ void SetUnit(OutputKind kind, RateSeries* s) {
   }
 }
 
-// Milliseconds under a time_s header, without a plan to say the rate
-// (calib/time_checks.h is the check where a plan gives one): whole-number
-// times rising by a whole 2 to 1000 a sample are a 1 to 500 Hz gyro's ms
-// stamps, not a gyro sampled every 2 to 1000 s (an Allan analysis of such a
-// record has no short taus at all).
-void CheckNotMilliseconds(const std::string& path, const Run& run, double tau0_s) {
-  const auto whole = [](double x) { return std::abs(x - std::round(x)) < 1e-9 * std::max(1.0, std::abs(x)); };
-  if (!(tau0_s >= 2 && tau0_s <= 1000) || !whole(tau0_s) || !whole(run.t_first) || !whole(run.t_last)) return;
-  throw Error(path, static_cast<int>(run.first_line),
-              "time_s rises by " + MessageNumber(tau0_s) + " per sample, in whole numbers: milliseconds under a "
-              "time_s header (a " + MessageNumber(1000 / tau0_s) + " Hz gyro)? Read it so with --time-unit ms; if "
-              "it does hold seconds (a sample every " + MessageNumber(tau0_s) + " s), say so with --time-unit s");
-}
-
 }  // namespace
 
 RateSeries ReadRateSeries(const std::string& path, const std::optional<std::string>& station,
@@ -424,7 +411,7 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
   if (time_per_s)
     s.tau0_s /= *time_per_s;  // the user's word for the column's unit
   else
-    CheckNotMilliseconds(path, chosen, s.tau0_s);
+    CheckNotMillisecondsWithoutRate(path, chosen.first_line, s.tau0_s, chosen.t_first, chosen.t_last);
   FinishSeries(cols.output_kind, S0_arcsec_per_pulse, s.storage_.data() + s.begin_, s.size_, &s.tau0_s);
   return s;
 }
