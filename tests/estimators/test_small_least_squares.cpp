@@ -1,6 +1,7 @@
 // The small bounded Levenberg-Marquardt of the noise-term search
 // (estimators/small_least_squares.h) against closed forms: a line, the same
-// line with its slope held at a bound, and a curve fitted exactly.
+// line with its slope held at a bound, and a curve fitted exactly; the
+// parameters' covariance by hand.
 #include "estimators/small_least_squares.h"
 
 #include <gtest/gtest.h>
@@ -106,6 +107,33 @@ TEST(SmallLeastSquares, PowerLawsInLnCoefficientsAreMetExactly) {
   double p[1] = {0};
   const double l1[1] = {-1}, h1[1] = {1};
   EXPECT_FALSE((SolveBounded<1, 4>(Nowhere{}, 1, p, l1, h1).usable));
+}
+
+// The line's covariance at its solution: (J'J)^-1 of J = -[1 t], by hand
+// [[stt, -st], [-st, n]] / (n stt - st^2).
+TEST(SmallLeastSquares, CovarianceOfALineIsTheInverseNormalMatrix) {
+  const std::vector<double> t{0, 1, 2, 3, 4}, y{1, 2, 2, 4, 5};
+  const double n = 5, st = 10, stt = 30, det = n * stt - st * st;
+  const double q[2] = {0.5, 1.0};
+  double C[4];
+  ASSERT_TRUE((CovarianceAt<2, 8>(Line{t, y}, 5, q, C)));
+  EXPECT_NEAR(C[0], stt / det, 1e-14);
+  EXPECT_NEAR(C[1], -st / det, 1e-14);
+  EXPECT_NEAR(C[2], -st / det, 1e-14);
+  EXPECT_NEAR(C[3], n / det, 1e-14);
+}
+
+// Two columns that are one: J'J = [[2, 2], [2, 2]] has no inverse; its
+// pseudo-inverse, as ceres::Covariance's DENSE_SVD gives it with
+// null_space_rank -1, is J'J / 16: every entry 1/8.
+TEST(SmallLeastSquares, ARankDeficientJacobianGivesThePseudoInverse) {
+  Eigen::MatrixXd J(2, 2), C;
+  J << 1, 1, 1, 1;
+  ASSERT_TRUE(CovarianceOfJacobian(J, 1e-14, &C));
+  for (int i = 0; i < 2; ++i)
+    for (int k = 0; k < 2; ++k) EXPECT_NEAR(C(i, k), 0.125, 1e-14);
+  J(0, 0) = NAN;
+  EXPECT_FALSE(CovarianceOfJacobian(J, 1e-14, &C));
 }
 
 }  // namespace
