@@ -543,9 +543,11 @@ PlanDesign DesignPlan(const DesignInputs& in) {
                                               : "no station the equipment allows determines it (a temperature "
                                                 "term needs a chamber design: not yet)");
   State first = in.base ? d.Make(start) : DetermineFirst(d, d.Make(start));
-  // Every plan the search reaches is at least as long as the first: a budget
-  // below it is refused before the search.
-  if (first.total_s > in.budget_s + 1e-6) throw Error(BudgetTooShortText(in.budget_s, first.total_s));
+  // Without a base plan every plan the search reaches is at least as long
+  // as the first (whole minutes from it up): a budget below it is refused
+  // before the search. A base plan's dwells may be off the minute, and the
+  // refinement's rounding can then reach a shorter plan.
+  if (!in.base && first.total_s > in.budget_s + 1e-6) throw Error(BudgetTooShortText(in.budget_s, first.total_s));
   const std::vector<State> path = Refined(d, Trajectory(d, std::move(first), in.budget_s, in.max_s));
   PlanDesign out;
   const size_t nl = in.limits->limits.size();

@@ -55,7 +55,10 @@ Acceptance JudgeBytes(const std::string& bytes, const std::string& sensor, const
     SpecScratch scratch(bytes);
     return JudgeTriad(ReadTriadSpec(scratch.path()), limits);
   } catch (const Error& e) {
-    if (e.file() == limits.path) throw;  // the limits' own problem: it names its line
+    // The limits' own problem names its line; with the unit, since one kind's
+    // key refused for another (a triad's against a gyro) is about both.
+    if (e.file() == limits.path)
+      throw Error(e.file(), e.line(), e.problem() + " (unit " + QuotedField(serial) + ", sensor " + sensor + ")");
     throw Error("the registered spec of unit " + QuotedField(serial) + ": " + e.problem());
   } catch (const YAML::Exception& e) {
     throw Error("the registered spec of unit " + QuotedField(serial) + ": " + e.what());

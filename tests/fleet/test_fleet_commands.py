@@ -807,3 +807,15 @@ def test_calibrate_without_the_python_module_says_which_and_how(tmp_path):
     r = calibrate(tmp_path, "plan,data,serial\np.yaml,d.csv,U1\n", env=env, binary=str(alone))
     refused(r, "needs the Python module gyrocal.fleet", "PYTHONPATH")
     assert len(r.stderr.strip().splitlines()) == 1
+
+
+def test_a_triads_limit_against_a_lot_of_gyros_is_refused_naming_the_line_and_the_unit(lot, tmp_path):
+    db = "sqlite:%s" % (tmp_path / "f.db")
+    run("fleet", "add", "--db", db, "--lot", "T", *lot[:2])
+    limits = tmp_path / "triad_limits.yaml"
+    limits.write_text("gyrocal_limits: 1\nlimits:\n  x.bias_deg_h: {max_abs: 10}\n"
+                      "decision: {coverage_k: 2, rule: iso14253}\n")
+    r = run("fleet", "lot", "--db", db, "--lot", "T", "--limits", limits, "--format", "json", check=False)
+    assert r.returncode == 2, r.stdout
+    assert "triad_limits.yaml:3" in r.stderr and "names a triad's quantity" in r.stderr, r.stderr
+    assert "(unit 'A0" in r.stderr and "sensor gyro)" in r.stderr, r.stderr
