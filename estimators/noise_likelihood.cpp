@@ -74,9 +74,8 @@ class CovarianceInOneTerm {
     at_zero_ = Build(0.0);
     if (static_cast<int>(bins.size()) > kMaxDenseBins) return;
     const BinCovariance at_v1 = Build(v1);
-    const Eigen::MatrixXd zero = at_zero_.diagonal() ? Eigen::MatrixXd(at_zero_.diag.asDiagonal()) : at_zero_.full;
-    dense_zero_ = zero;
-    per_square_ = (at_v1.diagonal() ? Eigen::MatrixXd(at_v1.diag.asDiagonal()) : at_v1.full) - zero;
+    dense_zero_ = at_zero_.diagonal() ? Eigen::MatrixXd(at_zero_.diag.asDiagonal()) : at_zero_.full;
+    per_square_ = (at_v1.diagonal() ? Eigen::MatrixXd(at_v1.diag.asDiagonal()) : at_v1.full) - dense_zero_;
   }
   BinCovariance At(double v) const {
     if (v == 0) return at_zero_;

@@ -453,10 +453,7 @@ bool DecidesTheNew(const LimitsAtPlan& a, const LimitsAtPlan& b, const LimitsAtP
   return true;
 }
 
-// A greedy step is a quarter of a block's length: where one decides a
-// limit the others before it did not, bisection between the two (the
-// blocks of both, to the minute) finds the shortest plan that decides it,
-// which joins the path.
+// The refusal of a budget below the smallest plan the search reaches.
 std::string BudgetTooShortText(double budget_s, double smallest_s) {
   char what[200];
   std::snprintf(what, sizeof what, "the budget %g h is shorter than the smallest plan that determines the limits (%g h)",
@@ -464,6 +461,10 @@ std::string BudgetTooShortText(double budget_s, double smallest_s) {
   return what;
 }
 
+// A greedy step is a quarter of a block's length: where one decides a
+// limit the others before it did not, bisection between the two (the
+// blocks of both, to the minute) finds the shortest plan that decides it,
+// which joins the path.
 std::vector<State> Refined(Designer& d, const std::vector<State>& path) {
   std::vector<State> out{path.front()};
   std::vector<bool> seen = DecidedSet(path.front().eval);
