@@ -461,6 +461,14 @@ std::string BudgetTooShortText(double budget_s, double smallest_s) {
   return what;
 }
 
+// A block's dwell half way from lo to hi, to the minute, never outside
+// [lo, hi]: a block the step left alone keeps its dwell (a base plan's 20 s
+// is neither rounded away nor up).
+double MidDwell_s(double lo_s, double hi_s) {
+  if (lo_s == hi_s) return lo_s;
+  return std::clamp(60 * std::round((lo_s + hi_s) / 120), std::min(lo_s, hi_s), std::max(lo_s, hi_s));
+}
+
 // A greedy step is a quarter of a block's length: where one decides a
 // limit the others before it did not, bisection between the two (the
 // blocks of both, to the minute) finds the shortest plan that decides it,
@@ -477,7 +485,7 @@ std::vector<State> Refined(Designer& d, const std::vector<State>& path) {
       for (int it = 0; it < 12 && hi.total_s - lo.total_s > 60; ++it) {
         std::vector<double> mid = hi.dwell_s;
         for (size_t b = 0; b < mid.size(); ++b)
-          if (lo.dwell_s[b] > 0) mid[b] = 60 * std::round((lo.dwell_s[b] + hi.dwell_s[b]) / 120);
+          if (lo.dwell_s[b] > 0) mid[b] = MidDwell_s(lo.dwell_s[b], hi.dwell_s[b]);
         if (mid == lo.dwell_s || mid == hi.dwell_s) break;
         State m = d.Make(mid);
         (DecidesTheNew(path[i - 1].eval, path[i].eval, m.eval) ? hi : lo) = std::move(m);
@@ -544,11 +552,10 @@ PlanDesign DesignPlan(const DesignInputs& in) {
                                               : "no station the equipment allows determines it (a temperature "
                                                 "term needs a chamber design: not yet)");
   State first = in.base ? d.Make(start) : DetermineFirst(d, d.Make(start));
-  // Without a base plan every plan the search reaches is at least as long
-  // as the first (whole minutes from it up): a budget below it is refused
-  // before the search. A base plan's dwells may be off the minute, and the
-  // refinement's rounding can then reach a shorter plan.
-  if (!in.base && first.total_s > in.budget_s + 1e-6) throw Error(BudgetTooShortText(in.budget_s, first.total_s));
+  // Every plan the search reaches is at least as long as the first (its
+  // steps and their bisections only lengthen blocks): a budget below it is
+  // refused before the search.
+  if (first.total_s > in.budget_s + 1e-6) throw Error(BudgetTooShortText(in.budget_s, first.total_s));
   const std::vector<State> path = Refined(d, Trajectory(d, std::move(first), in.budget_s, in.max_s));
   PlanDesign out;
   const size_t nl = in.limits->limits.size();

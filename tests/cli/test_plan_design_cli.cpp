@@ -119,6 +119,31 @@ TEST(PlanDesignCli, BaseKeepsItsStations) {
   EXPECT_LT(j["limits"][2]["ratio"].get<double>(), j["limits"][2]["base_ratio"].get<double>());
 }
 
+// A base plan whose dwells are off the minute (20 s each, 30 min of drift):
+// the search's bisections keep each block the step left alone as it is.
+// Rounding them to the minute dropped the 20 s blocks, so B's needs_h came
+// from a plan without the rate stations (7.31 h, under the 9.13 h that
+// decided every limit); now needs_all_h is the largest needs_h, and
+// nothing is shorter than the base's first plan.
+TEST(PlanDesignCli, ABasePlansDwellsOffTheMinuteAreKept) {
+  TempDir dir;
+  std::string text = testing::ReadText(kShipped);
+  text = std::regex_replace(text, std::regex("duration_s: (60|120)\\}"), "duration_s: 25}");
+  const std::string base = dir.File("base.yaml");
+  std::ofstream(base) << text;
+  const nlohmann::json j = Design(dir, 1, "based.yaml", " --base " + base);
+  const double first_h = j["limits"][0]["needs_h"];
+  double largest = 0;
+  for (const auto& l : j["limits"]) {
+    ASSERT_TRUE(l["needs_h"].is_number()) << l["name"];
+    EXPECT_GE(l["needs_h"].get<double>(), first_h) << l["name"];
+    largest = std::max(largest, l["needs_h"].get<double>());
+  }
+  EXPECT_NEAR(first_h, 0.5013888889, 1e-9) << "the base's 20 s dwells, its drift station capped at 10 min";
+  ASSERT_TRUE(j["needs_all_h"].is_number());
+  EXPECT_EQ(j["needs_all_h"].get<double>(), largest);
+}
+
 // A limit no plan decides (a temperature term, without a chamber design) is
 // named in the summary and in never_decided: "every limit decided" would
 // claim what the plan cannot give.
