@@ -1,10 +1,9 @@
 #include "calib/accept.h"
 
-#include "calib/triad.h"
-
 #include <cmath>
 #include <cstdio>
 
+#include "calib/calibration.h"
 #include "calib/error.h"
 #include "calib/spec_sections.h"
 #include "calib/thermal.h"
@@ -486,6 +485,10 @@ std::optional<NumberRange> LimitKeyRange(const std::string& key) {
   for (int i = 0; i < kTriadAxes; ++i)  // a triad's name of a parameter (ia_Y_mrad)
     if (const int k = SingleParamOfTriadKey(i, rest); k >= 0) return ParamLoadRange(k);
   return std::nullopt;
+}
+
+Acceptance Judge(const Calibration& c, const Limits& limits) {
+  return c.sensor == Sensor::kSingle ? Judge(c.gyro, limits) : JudgeTriad(c.triad, limits);
 }
 
 Acceptance JudgeTriad(const TriadSpec& t, const Limits& limits) {

@@ -130,6 +130,10 @@ Acceptance Judge(const Spec& spec, const Limits& limits);
 // of the fit that included it).
 struct TriadSpec;
 Acceptance JudgeTriad(const TriadSpec& spec, const Limits& limits);
+// A spec of any sensor (calib/calibration.h): Judge for one gyro's,
+// JudgeTriad for a triad's or an IMU's gyros.
+struct Calibration;
+Acceptance Judge(const Calibration& calibration, const Limits& limits);
 // True when `key` is one a triad's limits may hold.
 bool IsTriadLimitKey(const std::string& key);
 // The values the quantity a limit key names may take (calib/params.h), or

@@ -11,6 +11,10 @@
 
 namespace gyrocal {
 
+const char* SensorName(Sensor sensor) {
+  return sensor == Sensor::kSingle ? "single" : sensor == Sensor::kTriad ? "triad" : "imu";
+}
+
 int Plan::FindStation(const std::string& id) const {
   for (size_t i = 0; i < stations.size(); ++i)
     if (stations[i].id == id) return static_cast<int>(i);

@@ -75,8 +75,11 @@ struct Equipment {
 // temperature follows with a first-order lag (calib/thermal_lag.h).
 enum class TemperatureSource { kSensor, kChamber };
 
-// A single-axis gyro, or a triad (calib/triad.h): the plan's `sensor`.
-enum class Sensor { kSingle, kTriad };
+// A single-axis gyro, a triad (calib/triad.h), or an IMU (calib/imu.h): the
+// `sensor` of a plan or a spec. A plan of this type is never kImu (an IMU's
+// plan is an ImuPlan); a spec may be any (calib/calibration.h).
+enum class Sensor { kSingle, kTriad, kImu };
+const char* SensorName(Sensor sensor);  // "single", "triad", "imu": the files' `sensor`
 
 struct Plan {
   std::string path;

@@ -1,13 +1,10 @@
 // gyrocal accept --spec S --limits L [--report R.md] [--require-sigma]
 #include <cstdio>
-#include <optional>
 
 #include "calib/accept.h"
 #include "io/atomic_file.h"
-#include "calib/spec.h"
 #include "cli.h"
-#include "io/spec_io.h"
-#include "io/triad_spec_io.h"
+#include "io/calibration_io.h"
 #include "io/limits_io.h"
 #include "report/acceptance_report.h"
 #include "report/rounding.h"
@@ -27,11 +24,9 @@ int RunAccept(int argc, char** argv) {
     return 0;
   Limits limits = ReadLimits(limits_path);
   limits.require_sigma = vm.count("require-sigma") > 0;
-  std::optional<TriadSpec> triad;
-  if (IsTriadSpecFile(spec_path)) triad = ReadTriadSpec(spec_path);
-  const Spec spec = triad ? triad->axes[0] : ReadSpec(spec_path);  // a triad's: its identity and provenance
-  const Acceptance acc = triad ? JudgeTriad(*triad, limits) : Judge(spec, limits);
-  if (!report_path.empty()) WriteFileAtomic(report_path, AcceptanceReport(spec, spec_path, limits, acc));
+  const Calibration spec = ReadCalibration(spec_path);
+  const Acceptance acc = Judge(spec, limits);
+  if (!report_path.empty()) WriteFileAtomic(report_path, AcceptanceReport(spec.Identity(), spec_path, limits, acc));
   for (const auto& r : acc.results) {
     const Rounded v = RoundToSigma(r.value, r.sigma);
     const std::string value = (r.determined ? v.value : "not determined") + ValueInDegHPerG(r);

@@ -8,12 +8,7 @@
 #include "calib/plan.h"
 #include "calib/spec.h"
 #include "cli.h"
-#include "io/imu_io.h"
-#include "io/plan_io.h"
-#include "io/spec_io.h"
-#include "io/triad_spec_io.h"
-#include "imu_commands.h"
-#include "triad_commands.h"
+#include "io/calibration_io.h"
 
 namespace gyrocal::cli {
 namespace {
@@ -59,29 +54,18 @@ int RunCompensate(int argc, char** argv) {
        "full width of the centred window that gives dT/dt from temp_C");
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal compensate --spec S --data D --out C.csv", desc, &vm)) return 0;
-  if (IsImuSpecFile(spec_path)) return CompensateImuAndWrite(spec_path, data_path, out_path);
-  std::optional<Plan> plan;
-  if (IsTriadSpecFile(spec_path)) {
-    if (!plan_path.empty()) plan = ReadCommandPlan(plan_path);
-    return CompensateTriadAndWrite(spec_path, data_path, out_path, plan ? &*plan : nullptr, ProvenanceLine(argc, argv));
-  }
-  const Spec spec = ReadSpec(spec_path);
-  if (!plan_path.empty()) plan = ReadCommandPlan(plan_path);
-  if (plan) {
-    for (const auto& st : plan->stations) {
-      options.known_stations.push_back(st.id);
-      options.timeline.push_back({st.id, st.first_sample, st.num_samples});
-    }
-    options.sample_rate_hz = plan->sample_rate_hz, options.temp_is_chamber = plan->temperature_source == TemperatureSource::kChamber;
-    options.specific_force_g = PlanSpecificForce(*plan);
-  }
+  const Calibration spec = ReadCalibration(spec_path);
+  const std::optional<Plan> plan = ReadCompensationPlan(spec, plan_path, PlanMaxSamples());
   if (vm.count("S0-arcsec-per-pulse")) options.S0_arcsec_per_pulse = vm["S0-arcsec-per-pulse"].as<double>();
-  else if (plan && plan->S0_arcsec_per_pulse) options.S0_arcsec_per_pulse = plan->S0_arcsec_per_pulse;
-  const CompensateSummary summary = CompensateCsv(spec, data_path, out_path, options, ProvenanceLine(argc, argv));
-  if (!summary.had_temperature)
-    std::fprintf(stderr, "gyrocal: note: %s has no temp_C column: compensated at T_ref = %g C, dT/dt = 0\n",
-                 data_path.c_str(), spec.T_ref_C);
-  PrintSummary(spec, plan ? &*plan : nullptr, summary);
+  const CompensateSummary summary = CompensateCalibrationCsv(spec, data_path, out_path, plan ? &*plan : nullptr,
+                                                             options, ProvenanceLine(argc, argv));
+  for (const std::string& note : summary.notes) std::fprintf(stderr, "gyrocal: note: %s\n", note.c_str());
+  if (spec.sensor != Sensor::kSingle) {  // its rates in unit axes; no table of station means
+    SayWritten("gyrocal: wrote %s: %lld rows%s\n", out_path.c_str(), static_cast<long long>(summary.rows),
+               spec.sensor == Sensor::kTriad ? ", rates in unit axes" : "");
+    return 0;
+  }
+  PrintSummary(spec.gyro, plan ? &*plan : nullptr, summary);
   SayWritten("gyrocal: wrote %s: %lld rows\n", out_path.c_str(), static_cast<long long>(summary.rows));
   return 0;
 }

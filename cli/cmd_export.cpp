@@ -5,11 +5,8 @@
 #include "io/atomic_file.h"
 #include "calib/error.h"
 #include "report/export.h"
-#include "calib/spec.h"
 #include "cli.h"
-#include "io/spec_io.h"
-#include "io/imu_io.h"
-#include "io/triad_spec_io.h"
+#include "io/calibration_io.h"
 
 namespace gyrocal::cli {
 
@@ -44,10 +41,7 @@ int RunExport(int argc, char** argv) {
   if (vm.count("accelerometer-noise")) ParseAccelerometerNoise(vm["accelerometer-noise"].as<std::string>(), &options);
   if (vm.count("accel-noise-density")) options.accel_noise_density = vm["accel-noise-density"].as<double>();
   if (vm.count("accel-random-walk")) options.accel_random_walk = vm["accel-random-walk"].as<double>();
-  if (IsImuSpecFile(spec_path)) options.imu = ReadImuCalibration(spec_path);
-  WriteFileAtomic(out_path, IsTriadSpecFile(spec_path)
-                                ? ExportTriadSpec(ReadTriadSpec(spec_path), spec_path, format, options)
-                                : ExportSpec(ReadSpec(spec_path), spec_path, format, options));
+  WriteFileAtomic(out_path, ExportCalibration(ReadCalibration(spec_path), format, options));
   SayWritten("gyrocal: wrote %s\n", out_path.c_str());
   return 0;
 }

@@ -9,6 +9,7 @@
 #include "io/imu_io.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
+#include "io/calibration_io.h"
 #include "io/triad_spec_io.h"
 #include "report/imu_table.h"
 #include "report/plan_check_table.h"

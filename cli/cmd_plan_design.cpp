@@ -8,7 +8,7 @@
 #include "io/equipment_io.h"
 #include "io/limits_io.h"
 #include "io/spec_io.h"
-#include "io/triad_spec_io.h"
+#include "io/calibration_io.h"
 #include "report/plan_design_report.h"
 
 namespace gyrocal::cli {
@@ -38,8 +38,8 @@ int RunPlanDesign(int argc, char** argv) {
   if (!(budget_h > 0 && budget_h <= 1e4)) throw Error("--budget-h: must lie in (0, 10000] h");
   if (!(max_h > 0 && max_h <= 1e4)) throw Error("--max-h: must lie in (0, 10000] h");
   if (!(in.sample_rate_hz > 0 && in.sample_rate_hz <= 1e5)) throw Error("--sample-rate-hz: must lie in (0, 1e5] Hz");
-  if (IsTriadSpecFile(spec_path)) throw Error(spec_path, 0, "plan design: a triad's design is not done yet (one gyro)");
-  const Spec nominal = ReadSpec(spec_path);
+  const Calibration nominal_file = ReadCalibration(spec_path);
+  const Spec& nominal = OneGyroSpec(nominal_file, "plan design: a triad's design is not done yet (one gyro)");
   const Limits limits = ReadLimits(limits_path);
   std::optional<Plan> base;
   if (!base_path.empty()) base = ReadCommandPlan(base_path);

@@ -1,14 +1,12 @@
 // gyrocal report --spec S [--allan A.csv (a triad: three, x y z)] --out sheet.html
 #include <cstdio>
-#include <optional>
 #include <string>
 #include <vector>
 
 #include "calib/error.h"
 #include "io/allan_table.h"
 #include "io/atomic_file.h"
-#include "io/spec_io.h"
-#include "io/triad_spec_io.h"
+#include "io/calibration_io.h"
 #include "cli.h"
 #include "report/spec_sheet.h"
 
@@ -25,20 +23,14 @@ int RunReport(int argc, char** argv) {
       ("out", po::value(&out_path)->required(), "spec sheet (HTML)");
   po::variables_map vm;
   if (!ParseOptions(argc, argv, "gyrocal report --spec S [--allan A.csv] --out sheet.html", desc, &vm)) return 0;
-  const bool triad = IsTriadSpecFile(spec_path);
-  const size_t want = triad ? 3 : 1;
-  if (!allan_paths.empty() && allan_paths.size() != want)
-    throw Error("--allan: " + std::to_string(allan_paths.size()) + " tables for " +
-                (triad ? "a triad's spec: give three, gyro x, y, z in that order" : "one gyro's spec: give one") +
-                "; nothing written");
+  const Calibration spec = ReadCalibration(spec_path);
   for (size_t i = 0; i < allan_paths.size(); ++i)
     for (size_t j = 0; j < i; ++j)
       if (allan_paths[i] == allan_paths[j])
         throw Error("--allan " + allan_paths[i] + ": given twice (one table per gyro, x y z); nothing written");
   std::vector<AllanTable> tables;
   for (const std::string& p : allan_paths) tables.push_back(ReadAllanTable(p));
-  WriteFileAtomic(out_path, triad ? TriadSheetHtml(ReadTriadSpec(spec_path), spec_path, tables)
-                                  : SpecSheetHtml(ReadSpec(spec_path), spec_path, tables.empty() ? nullptr : &tables[0]));
+  WriteFileAtomic(out_path, SheetHtml(spec, tables));
   SayWritten("gyrocal: wrote %s\n", out_path.c_str());
   return 0;
 }

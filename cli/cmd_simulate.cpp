@@ -10,7 +10,7 @@
 #include "io/plan_io.h"
 #include "io/spec_io.h"
 #include "io/simulate_csv.h"
-#include "io/triad_spec_io.h"
+#include "io/calibration_io.h"
 #include "calib/output_kind.h"
 
 namespace gyrocal::cli {
@@ -35,21 +35,19 @@ int RunSimulate(int argc, char** argv) {
     return 0;
   const auto kind = OutputKindFromColumn(output);
   if (!kind) throw Error("--output: unknown output column '" + output + "'");
-  const bool triad_spec = IsTriadSpecFile(spec_path);
-  const Spec spec = triad_spec ? Spec{} : ReadSpec(spec_path);
+  const Calibration spec_file = ReadCalibration(spec_path);
   const Plan plan = LogPlan(ReadCommandPlan(plan_path), station);
   SimulateOptions options;
   options.seed = seed;
   options.output = *kind;
   options.noise = vm.count("no-noise") == 0;
   if (plan.sensor == Sensor::kTriad) {  // a triad's spec, or one gyro's spec for all three
-    const TriadSpec triad = triad_spec ? ReadTriadSpec(spec_path) : SameGyroTriad(spec);
-    SimulateTriadToCsv(triad, plan, options, out_path, ProvenanceLine(argc, argv) + " (seed " + std::to_string(seed) + ")");
+    SimulateTriadToCsv(GyrosAsTriad(spec_file), plan, options, out_path, ProvenanceLine(argc, argv) + " (seed " + std::to_string(seed) + ")");
     SayWritten("gyrocal: wrote %s: %lld samples of 3 gyros in %zu stations\n", out_path.c_str(),
                  static_cast<long long>(plan.TotalSamples()), plan.stations.size());
     return 0;
   }
-  if (triad_spec) throw Error(spec_path, 0, "a triad's spec (sensor: triad) needs a triad's plan (sensor: triad)");
+  const Spec& spec = OneGyroSpec(spec_file, "it needs a triad's plan (sensor: triad)");
   if (*kind == OutputKind::kPulses && spec.Noise(kQ_arcsec) > 0 && plan.S0_arcsec_per_pulse) {
     const double q_from_pulse = *plan.S0_arcsec_per_pulse / std::sqrt(12.0);
     if (std::abs(q_from_pulse - spec.Noise(kQ_arcsec)) > 0.01 * spec.Noise(kQ_arcsec))

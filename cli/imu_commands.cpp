@@ -39,12 +39,4 @@ int FitImuAndWrite(const ImuFitRequest& r) {
   return 0;
 }
 
-int CompensateImuAndWrite(const std::string& spec_path, const std::string& data_path, const std::string& out_path) {
-  const std::optional<ImuCalibration> cal = ReadImuCalibration(spec_path);
-  if (!cal) throw Error(spec_path, 0, "not an IMU spec (no 'accelerometer' and 'imu_session' sections)");
-  const int64_t rows = CompensateImuCsv(*cal, data_path, out_path);
-  SayWritten("gyrocal: wrote %s (%lld rows)\n", out_path.c_str(), static_cast<long long>(rows));
-  return 0;
-}
-
 }  // namespace gyrocal::cli

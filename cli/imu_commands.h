@@ -25,8 +25,4 @@ struct ImuFitRequest {
 // rotations, tables and notes.
 int FitImuAndWrite(const ImuFitRequest& request);
 
-// Compensates an IMU log with an IMU spec: acc_x_m_s2.., rate_x_deg_s.. in
-// the accelerometers' frame.
-int CompensateImuAndWrite(const std::string& spec_path, const std::string& data_path, const std::string& out_path);
-
 }  // namespace gyrocal::cli

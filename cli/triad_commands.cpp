@@ -10,6 +10,7 @@
 #include "calib/kinematics.h"
 #include "io/compensate_csv.h"
 #include "io/observations_io.h"
+#include "io/calibration_io.h"
 #include "io/triad_spec_io.h"
 #include "report/fit_summary.h"
 #include "report/parameter_table.h"
@@ -59,22 +60,6 @@ int FitTriadAndWrite(const TriadFitRequest& request, CampaignInputs in) {
   }
   std::fputs(TriadTermsTable(fit.spec).c_str(), stdout);
   SayWritten("gyrocal: wrote %s\n", request.out_path.c_str());
-  return 0;
-}
-
-int CompensateTriadAndWrite(const std::string& spec_path, const std::string& data_path, const std::string& out_path,
-                            const Plan* plan, const std::string& provenance) {
-  const TriadSpec spec = ReadTriadSpec(spec_path);
-  CompensateOptions options;
-  if (plan && plan->sensor != Sensor::kTriad)
-    throw Error(plan->path, 0, "a triad's spec needs a triad's plan (sensor: triad)");
-  if (plan) options.specific_force_g = PlanSpecificForce(*plan);
-  const CompensateSummary summary = CompensateTriadCsv(spec, data_path, out_path, options, provenance);
-  for (const Spec& s : spec.axes)
-    if (s.Param("bias_Tdot_deg_h_per_C_min").value != 0.0)
-      std::fprintf(stderr, "gyrocal: note: a triad is compensated at dT/dt = 0: the bias_Tdot term is not applied\n");
-  SayWritten("gyrocal: wrote %s: %lld rows, rates in unit axes\n", out_path.c_str(),
-               static_cast<long long>(summary.rows));
   return 0;
 }
 

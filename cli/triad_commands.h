@@ -26,9 +26,4 @@ struct TriadFitRequest {
 // `in` carries the options, provenance and observation options.
 int FitTriadAndWrite(const TriadFitRequest& request, CampaignInputs in);
 
-// Compensates a triad's data with a triad's spec; plan (may be null) gives
-// the specific force by station.
-int CompensateTriadAndWrite(const std::string& spec_path, const std::string& data_path, const std::string& out_path,
-                            const Plan* plan, const std::string& provenance);
-
 }  // namespace gyrocal::cli

@@ -9,11 +9,9 @@
 
 #include "calib/error.h"
 #include "calib/params.h"
-#include "calib/triad.h"
-#include "io/imu_io.h"
+#include "calib/calibration.h"
+#include "io/calibration_io.h"
 #include "io/sha256.h"
-#include "io/spec_io.h"
-#include "io/triad_spec_io.h"
 
 namespace gyrocal::fleet {
 
@@ -151,11 +149,7 @@ void AddAccelRows(const std::string& json_text, std::vector<ParameterRow>* rows)
   }
 }
 
-void ReadTriadRecord(const std::string& path, SpecRecord* r, Spec* identity) {
-  const TriadSpec t = ReadTriadSpec(path);
-  *identity = t.axes[0];  // a triad's identity and provenance
-  identity->gyro_model = t.gyro_model;
-  identity->gyro_serial = t.gyro_serial;
+void AddTriadRows(const TriadSpec& t, SpecRecord* r) {
   for (int a = 0; a < kTriadAxes; ++a) AddGyroRows(t.axes[a], a, &r->parameters);
   static const char* kPairs[] = {"xy", "xz", "yz"};  // named as calib/accept.h JudgeTriad's rows
   for (int p = 0; p < 3; ++p)
@@ -200,37 +194,25 @@ void RefuseBadName(const std::string& path, const std::string& what, const std::
   if (!problem.empty()) throw Error(path, 0, what + " " + QuotedField(name) + " " + problem);
 }
 
-// provenance.lot, where the spec carries one.
-std::string LotInFile(const std::string& bytes) {
-  try {
-    const YAML::Node root = YAML::Load(bytes);
-    if (root.IsMap() && root["provenance"] && root["provenance"]["lot"]) return root["provenance"]["lot"].as<std::string>();
-  } catch (const std::exception&) {
-  }
-  return "";
-}
-
 }  // namespace
 
 SpecRecord ReadSpecRecord(const std::string& path, const std::string& lot) {
   SpecRecord r;
   r.path = path;
-  Spec identity;
-  if (IsTriadSpecFile(path)) {
-    r.sensor = IsImuSpecFile(path) ? "imu" : "triad";
-    ReadTriadRecord(path, &r, &identity);
-  } else {
-    r.sensor = "gyro";
-    identity = ReadSpec(path);
-    AddGyroRows(identity, -1, &r.parameters);
-  }
+  const Calibration c = ReadCalibration(path);
+  const Spec& identity = c.Identity();
+  r.sensor = c.sensor == Sensor::kSingle ? "gyro" : SensorName(c.sensor);  // the registry's names
+  if (c.sensor == Sensor::kSingle)
+    AddGyroRows(c.gyro, -1, &r.parameters);
+  else
+    AddTriadRows(c.triad, &r);
   r.model = identity.gyro_model;
   r.serial = identity.gyro_serial;
   if (r.serial.empty()) throw Error(path, 0, "the spec names no serial (gyro.serial; fit --serial S)");
   SetProvenance(identity, path, &r);
   r.bytes = FileBytes(path);
   r.sha256 = Sha256OfText(r.bytes);
-  r.lot = lot.empty() ? LotInFile(r.bytes) : lot;
+  r.lot = lot.empty() ? identity.provenance->lot : lot;  // SetProvenance refused a spec without one
   RefuseBadName(path, "the serial", r.serial);
   RefuseBadName(path, "the model", r.model);
   RefuseBadName(path, "the lot", r.lot);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "calib/accept.h"
+#include "io/calibration_io.h"
 #include "io/csv.h"
 #include "io/data_batch_reader.h"
 #include "calib/error.h"
@@ -362,15 +363,12 @@ void ExportAll(const S& spec, const std::string& path, Export&& exporter, bool t
 void ExportSpecBytes(const uint8_t* data, size_t size) {
   const std::string& p = WriteScratch(data, size);
   Expect([&] {
-    if (IsTriadSpecFile(p)) {
-      const TriadSpec t = ReadTriadSpec(p);
-      ExportAll(t, p, ExportTriadSpec, true);
-      (void)TriadSheetHtml(t, p);
-      return;
-    }
-    const Spec s = ReadSpec(p);
-    ExportAll(s, p, ExportSpec, false);
-    (void)SpecSheetHtml(s, p, nullptr);
+    const Calibration c = ReadCalibration(p);
+    if (c.sensor == Sensor::kSingle)
+      ExportAll(c.gyro, p, ExportSpec, false);
+    else
+      ExportAll(c.triad, p, ExportTriadSpec, true);
+    (void)SheetHtml(c, {});
   });
 }
 

@@ -4,6 +4,7 @@
 gyrocal_library(io PRECOMPILE <nlohmann/json.hpp> <yaml-cpp/yaml.h> INTERNAL_HEADERS decimal.h delimiter_index.h data_batch_reader.h SOURCES
   allan_table.cpp
   atomic_file.cpp
+  calibration_io.cpp
   compensate_csv.cpp
   compensate_triad_csv.cpp
   csv.cpp

@@ -1,9 +1,14 @@
 #include "io/compensate_csv.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <deque>
 
+#include "calib/calibration.h"
+#include "calib/kinematics.h"
 #include "io/atomic_file.h"
+#include "io/imu_io.h"
+#include "io/plan_io.h"
 #include "io/csv.h"
 #include "calib/error.h"
 #include "calib/compensate.h"
@@ -291,6 +296,68 @@ CompensateSummary CompensateCsv(const Spec& spec, const std::string& data_path, 
   std::string why;
   if (!options.IsValid(&why)) throw Error(why);
   return CsvCompensator(spec, data_path, out_path, options).Run(provenance_comment);
+}
+
+void SetPlanOptions(const Plan& plan, CompensateOptions* options) {
+  for (const Station& st : plan.stations) {
+    options->known_stations.push_back(st.id);
+    options->timeline.push_back({st.id, st.first_sample, st.num_samples});
+  }
+  options->sample_rate_hz = plan.sample_rate_hz;
+  options->temp_is_chamber = plan.temperature_source == TemperatureSource::kChamber;
+  options->specific_force_g = PlanSpecificForce(plan);
+  if (!options->S0_arcsec_per_pulse) options->S0_arcsec_per_pulse = plan.S0_arcsec_per_pulse;
+}
+
+std::optional<Plan> ReadCompensationPlan(const Calibration& c, const std::string& plan_path, double max_samples) {
+  if (plan_path.empty()) return std::nullopt;
+  if (c.sensor == Sensor::kImu)
+    throw Error(plan_path, 0,
+                "an IMU's compensation takes no plan (its accelerometers give the specific force); nothing written");
+  Plan plan = ReadPlan(plan_path, max_samples);
+  if (plan.sensor != c.sensor)
+    throw Error(plan_path, 0,
+                c.sensor == Sensor::kTriad ? "a triad's spec needs a triad's plan (sensor: triad); nothing written"
+                                           : "one gyro's spec needs one gyro's plan, and this is a triad's (sensor: "
+                                             "triad); nothing written");
+  return plan;
+}
+
+namespace {
+
+std::string NoTemperatureNote(const Spec& spec, const std::string& data_path) {
+  char note[600];
+  std::snprintf(note, sizeof note, "%s has no temp_C column: compensated at T_ref = %g C, dT/dt = 0",
+                data_path.c_str(), spec.T_ref_C);
+  return note;
+}
+
+bool HasRateOfTemperatureTerm(const TriadSpec& t) {
+  for (const Spec& s : t.axes)
+    if (s.Param("bias_Tdot_deg_h_per_C_min").value != 0.0) return true;
+  return false;
+}
+
+}  // namespace
+
+CompensateSummary CompensateCalibrationCsv(const Calibration& c, const std::string& data_path,
+                                           const std::string& out_path, const Plan* plan, CompensateOptions options,
+                                           const std::string& provenance_comment) {
+  if (c.sensor == Sensor::kImu) {
+    CompensateSummary summary;
+    summary.rows = CompensateImuCsv(*c.imu, data_path, out_path);
+    return summary;
+  }
+  if (plan) SetPlanOptions(*plan, &options);
+  if (c.sensor == Sensor::kTriad) {
+    CompensateSummary summary = CompensateTriadCsv(c.triad, data_path, out_path, options, provenance_comment);
+    if (HasRateOfTemperatureTerm(c.triad))
+      summary.notes.push_back("a triad is compensated at dT/dt = 0: the bias_Tdot term is not applied");
+    return summary;
+  }
+  CompensateSummary summary = CompensateCsv(c.gyro, data_path, out_path, options, provenance_comment);
+  if (!summary.had_temperature) summary.notes.push_back(NoTemperatureNote(c.gyro, data_path));
+  return summary;
 }
 
 }  // namespace gyrocal

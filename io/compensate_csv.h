@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "calib/plan.h"
 #include "calib/spec.h"
 #include "calib/triad.h"
 
@@ -55,6 +56,9 @@ struct CompensateSummary {
   int64_t rows = 0;
   bool had_temperature = false;
   std::vector<Station> stations;  // in the order met
+  // What a reader of the output must know (no temp_C: compensated at
+  // T_ref; a triad's bias_Tdot not applied).
+  std::vector<std::string> notes;
 };
 
 // Reads data_path, writes out_path atomically (the input's header with the
@@ -74,5 +78,25 @@ CompensateSummary CompensateCsv(const Spec& spec, const std::string& data_path, 
 // said so); rate units only (not increments or pulses).
 CompensateSummary CompensateTriadCsv(const TriadSpec& spec, const std::string& data_path, const std::string& out_path,
                                      const CompensateOptions& options, const std::string& provenance_comment);
+
+// What a plan tells compensation: its stations' ids and timeline, the
+// sample rate, the temperature's source, the specific force by station, and
+// the pulse size where options has none.
+void SetPlanOptions(const Plan& plan, CompensateOptions* options);
+
+// The plan at plan_path (none when empty) for compensating with a spec of
+// any sensor: a triad's plan for a triad's spec, one gyro's for one gyro's;
+// an IMU's compensation takes none (its accelerometers give the specific
+// force). Throws Error naming the plan otherwise.
+struct Calibration;
+std::optional<Plan> ReadCompensationPlan(const Calibration& calibration, const std::string& plan_path,
+                                         double max_samples);
+
+// A spec of any sensor applied to a data file: CompensateCsv,
+// CompensateTriadCsv, or an IMU's (io/imu_io.h CompensateImuCsv), with the
+// plan's options (SetPlanOptions) where plan is not null. Throws Error.
+CompensateSummary CompensateCalibrationCsv(const Calibration& calibration, const std::string& data_path,
+                                           const std::string& out_path, const Plan* plan, CompensateOptions options,
+                                           const std::string& provenance_comment);
 
 }  // namespace gyrocal

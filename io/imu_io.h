@@ -4,6 +4,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include <string>
 
@@ -35,11 +36,12 @@ nlohmann::ordered_json ImuSpecToJson(const ImuFit& fit, const ImuPlan& plan, con
 void WriteImuSpec(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& info, const std::string& path,
                   SpecFormat format);
 
-// True when the file is an IMU spec (it has `accelerometer` and `imu_session`).
-bool IsImuSpecFile(const std::string& path);
-// A written IMU spec's calibration (for compensation), or nullopt when the
-// file is not one (no `accelerometer` section).
-std::optional<ImuCalibration> ReadImuCalibration(const std::string& path);
+// True when a spec's parsed tree is an IMU's (it has `accelerometer` and
+// `imu_session`); io/calibration_io.h reads any spec file.
+bool IsImuSpecTree(const YAML::Node& root);
+// A written IMU spec's calibration (for compensation) from its tree and its
+// gyros (TriadSpecFromYaml of the same tree).
+ImuCalibration ImuCalibrationFromYaml(const YAML::Node& root, const std::string& path, const TriadSpec& gyros);
 
 // An IMU log compensated with a calibration into out_path (atomically):
 // time_s, acc_x_m_s2.., rate_x_deg_s.. in the accelerometers' frame. Throws

@@ -159,19 +159,10 @@ void WriteImuSpec(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& inf
                                                     : JsonToYaml(tree));
 }
 
-bool IsImuSpecFile(const std::string& path) {
-  try {
-    const YAML::Node root = YAML::LoadFile(path);
-    return root.IsMap() && root["accelerometer"] && root["imu_session"];
-  } catch (const std::exception&) {
-    return false;
-  }
-}
+bool IsImuSpecTree(const YAML::Node& root) { return root.IsMap() && root["accelerometer"] && root["imu_session"]; }
 
-std::optional<ImuCalibration> ReadImuCalibration(const std::string& path) {
-  const YAML::Node root = LoadYamlFile(path);
+ImuCalibration ImuCalibrationFromYaml(const YAML::Node& root, const std::string& path, const TriadSpec& gyros) {
   const YAML::Node acc = root["accelerometer"], session = root["imu_session"];
-  if (!acc || !session) return std::nullopt;
   ImuCalibration c;
   const std::string au = ReadString(acc["unit"], "'accelerometer.unit'", path);
   c.acc_unit = au == "m_s2" ? AccelUnit::kMS2 : au == "g" ? AccelUnit::kG : AccelUnit::kCounts;
@@ -193,7 +184,6 @@ std::optional<ImuCalibration> ReadImuCalibration(const std::string& path) {
   c.accel[6] = 1e-3 * ReadNumber(ay["ia_X_mrad"]["value"], "'accelerometer.axes.y.ia_X_mrad'", path);
   c.accel[7] = 1e-3 * ReadNumber(az["ia_X_mrad"]["value"], "'accelerometer.axes.z.ia_X_mrad'", path);
   c.accel[8] = 1e-3 * ReadNumber(az["ia_Y_mrad"]["value"], "'accelerometer.axes.z.ia_Y_mrad'", path);
-  const TriadSpec gyros = ReadTriadSpec(path);
   SetGyrosFromTriad(gyros, &c);
   return c;
 }

@@ -165,7 +165,7 @@ void ReadSensor(const YAML::Node& root, const std::string& path, Plan* plan) {
   const std::string sensor = ReadSensorKind(root, path);
   if (sensor == "imu")
     throw Error(path, LineOf(root["sensor"]),
-                "an IMU plan (sensor: imu) is for gyrocal fit, plan check and compensate (docs/imu.md), not here");
+                "an IMU plan (sensor: imu) is for gyrocal fit and plan check (docs/imu.md), not here");
   plan->sensor = sensor == "triad" ? Sensor::kTriad : Sensor::kSingle;
   if (root["grade"] && !ParseGrade(ReadString(root["grade"], "'grade'", path), &plan->grade))
     throw Error(path, LineOf(root["grade"]), "'grade' must be navigation, tactical, industrial or consumer");

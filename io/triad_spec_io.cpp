@@ -118,17 +118,6 @@ void WriteTriadSpec(const TriadSpec& spec, const std::string& path, SpecFormat f
                             : JsonToYaml(tree));
 }
 
-bool IsTriadSpecFile(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = LoadYamlFile(path);
-  } catch (const std::exception&) {
-    return false;  // the reader names the problem
-  }
-  // An unknown sensor is refused here, so no caller takes it for one gyro.
-  return ReadSensorKind(root, path) == "triad";
-}
-
 namespace {
 
 // Gyro `axis`'s single-axis spec from its node of the triad's file.
@@ -179,6 +168,10 @@ TriadSpec ReadTriadSpec(const std::string& path) {
   CheckVersion(root, "gyrocal_spec", kSpecMajorVersion, path);
   if (ReadSensorKind(root, path) != "triad")
     throw Error(path, LineOf(root["sensor"]), "not a triad's spec: 'sensor: triad' is missing");
+  return TriadSpecFromYaml(root, path);
+}
+
+TriadSpec TriadSpecFromYaml(const YAML::Node& root, const std::string& path) {
   if (!root["axes"]) throw Error(path, 0, "missing 'axes' (x, y, z)");
   RequireMap(root["axes"], "'axes'", path);
   TriadSpec t;
@@ -213,8 +206,5 @@ TriadSpec ReadTriadSpec(const std::string& path) {
   return t;
 }
 
-TriadSpec ReadTriadOrGyroSpec(const std::string& path) {
-  return IsTriadSpecFile(path) ? ReadTriadSpec(path) : SameGyroTriad(ReadSpec(path));
-}
 
 }  // namespace gyrocal

@@ -25,17 +25,12 @@
 
 namespace gyrocal {
 
-// True when the file's top level says `sensor: triad` (false for any file
-// that cannot be read: its reader then names the problem).
-bool IsTriadSpecFile(const std::string& path);
-
 // Throws Error(file, line, what). The axes' theta_x/theta_y come from their
 // ia angles; an axis's own covariance is not read back (the top-level one
 // and the inter-axis angles are what a file gives).
 TriadSpec ReadTriadSpec(const std::string& path);
-
-// A triad's spec file, or one gyro's spec taken for all three (a nominal).
-TriadSpec ReadTriadOrGyroSpec(const std::string& path);
+// The same from the file's parsed tree (version and sensor checked).
+TriadSpec TriadSpecFromYaml(const YAML::Node& root, const std::string& path);
 
 nlohmann::ordered_json TriadSpecToJson(const TriadSpec& spec);
 void WriteTriadSpec(const TriadSpec& spec, const std::string& path, SpecFormat format);

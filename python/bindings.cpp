@@ -26,6 +26,7 @@
 #include "estimators/allan_analysis.h"
 #include "estimators/campaign.h"
 #include "estimators/fit.h"
+#include "io/calibration_io.h"
 #include "io/compensate_csv.h"
 #include "io/atomic_file.h"
 #include "io/csv.h"
@@ -291,10 +292,7 @@ py::dict Fit(const std::string& plan_path, const std::vector<std::string>& data_
   return out;
 }
 
-py::object ReadSpecDict(const std::string& path) {
-  if (IsTriadSpecFile(path)) return CheckedResult(TriadSpecToJson(ReadTriadSpec(path)), path);
-  return CheckedResult(SpecToJson(ReadSpec(path)), path);
-}
+py::object ReadSpecDict(const std::string& path) { return CheckedResult(CalibrationToJson(ReadCalibration(path)), path); }
 
 // A spec read back as gyrocal reads it, then written atomically; never over
 // the file it was read from.
@@ -302,16 +300,12 @@ void WriteSpecFile(const std::string& from_path, const std::string& to_path, con
   if (format != "yaml" && format != "json") throw Error("format: '" + format + "' is not yaml or json");
   RefuseOutputsThatAreInputs({{"path", to_path}}, {{"spec", from_path}});
   const SpecFormat f = format == "json" ? SpecFormat::kJson : SpecFormat::kYaml;
-  if (IsTriadSpecFile(from_path))
-    WriteTriadSpec(ReadTriadSpec(from_path), to_path, f);
-  else
-    WriteSpec(ReadSpec(from_path), to_path, f);
+  WriteCalibration(ReadCalibration(from_path), to_path, f);
 }
 
 py::object Accept(const std::string& spec_path, const std::string& limits_path) {
   const Limits limits = ReadLimits(limits_path);
-  const Acceptance a =
-      IsTriadSpecFile(spec_path) ? JudgeTriad(ReadTriadSpec(spec_path), limits) : Judge(ReadSpec(spec_path), limits);
+  const Acceptance a = Judge(ReadCalibration(spec_path), limits);
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const LimitResult& r : a.results)
     rows.push_back({{"key", r.limit.key},
@@ -399,8 +393,8 @@ py::object PlanCheckOf(const std::string& plan_path, const std::string& spec_pat
 py::dict PlanDesignOf(const std::string& spec_path, const std::string& limits_path, double budget_h,
                       const std::string& equipment_path, const std::string& base_path, double sample_rate_hz,
                       double max_h, double bin_s) {
-  if (IsTriadSpecFile(spec_path)) throw Error(spec_path, 0, "plan design: a triad's design is not done yet (one gyro)");
-  const Spec nominal = ReadSpec(spec_path);
+  const Calibration nominal_file = ReadCalibration(spec_path);
+  const Spec& nominal = OneGyroSpec(nominal_file, "plan design: a triad's design is not done yet (one gyro)");
   const Limits limits = ReadLimits(limits_path);
   std::optional<Plan> base;
   if (!base_path.empty()) base = ReadPlan(base_path);
@@ -506,23 +500,12 @@ py::dict Simulate(const std::string& spec_path, const std::string& plan_path, ui
 int64_t Compensate(const std::string& spec_path, const std::string& data_path, const std::string& out_path,
                    const std::string& plan_path, py::object progress) {
   const ProgressHookScope hook(PythonHook(std::move(progress)));
-  if (IsImuSpecFile(spec_path)) {
-    const ImuCalibration cal = *ReadImuCalibration(spec_path);
-    py::gil_scoped_release unlocked;
-    return CompensateImuCsv(cal, data_path, out_path);
-  }
-  std::optional<Plan> plan;
-  if (!plan_path.empty()) plan = ReadPlan(plan_path);
-  CompensateOptions options;
-  if (plan) options.specific_force_g = PlanSpecificForce(*plan);
-  if (IsTriadSpecFile(spec_path)) {
-    const TriadSpec spec = ReadTriadSpec(spec_path);
-    py::gil_scoped_release unlocked;
-    return CompensateTriadCsv(spec, data_path, out_path, options, "gyrocal.compensate (Python)").rows;
-  }
-  const Spec spec = ReadSpec(spec_path);
+  const Calibration spec = ReadCalibration(spec_path);
+  const std::optional<Plan> plan = ReadCompensationPlan(spec, plan_path, kDefaultMaxSamples);
   py::gil_scoped_release unlocked;
-  return CompensateCsv(spec, data_path, out_path, options, "gyrocal.compensate (Python)").rows;
+  return CompensateCalibrationCsv(spec, data_path, out_path, plan ? &*plan : nullptr, CompensateOptions{},
+                                  "gyrocal.compensate (Python)")
+      .rows;
 }
 
 // Text the reader splits on (it reads no quotes: io/csv.h) cannot be

@@ -1,5 +1,6 @@
 #include "report/export.h"
 
+#include "calib/calibration.h"
 #include "calib/model.h"
 
 #include <cmath>
@@ -172,6 +173,12 @@ std::string ExportSpec(const Spec& spec, const std::string& spec_path, ExportFor
     case ExportFormat::kJson: return SpecToText(spec, SpecFormat::kJson);
   }
   return "";
+}
+
+std::string ExportCalibration(const Calibration& c, ExportFormat format, ExportOptions options) {
+  if (c.sensor == Sensor::kSingle) return ExportSpec(c.gyro, c.path, format, options);
+  options.imu = c.imu;
+  return ExportTriadSpec(c.triad, c.path, format, options);
 }
 
 }  // namespace gyrocal

@@ -79,4 +79,9 @@ KalibrGyroModel KalibrGyros(const TriadSpec& spec);
 std::string ExportTriadSpec(const TriadSpec& spec, const std::string& spec_path, ExportFormat format,
                             const ExportOptions& options);
 
+// A spec of any sensor, named by its path: ExportSpec, or ExportTriadSpec
+// (an IMU's with its accelerometers: options.imu is the calibration's).
+struct Calibration;
+std::string ExportCalibration(const Calibration& calibration, ExportFormat format, ExportOptions options);
+
 }  // namespace gyrocal

@@ -4,7 +4,7 @@
 // plots. One self-contained HTML file (no scripts, no external resources).
 #include "report/spec_sheet.h"
 
-#include "calib/triad.h"
+#include "calib/calibration.h"
 
 #include <nlohmann/json.hpp>
 
@@ -548,6 +548,16 @@ std::string TriadSheetHtml(const TriadSpec& t, const std::string& spec_path, con
     if (key == "accelerometer") h += AccelerometerHtml(text);
   h += "<h2>Provenance</h2>\n" + ProvenanceList(t.axes[0]) + "</body></html>\n";
   return h;
+}
+
+std::string SheetHtml(const Calibration& c, const std::vector<AllanTable>& tables) {
+  const size_t want = static_cast<size_t>(c.Gyros());
+  if (!tables.empty() && tables.size() != want)
+    throw Error("--allan: " + std::to_string(tables.size()) + " Allan tables for " +
+                (want == 3 ? "a triad's spec: give three, gyro x, y, z in that order" : "one gyro's spec: give one") +
+                "; nothing written");
+  return c.sensor == Sensor::kSingle ? SpecSheetHtml(c.gyro, c.path, tables.empty() ? nullptr : &tables[0])
+                                     : TriadSheetHtml(c.triad, c.path, tables);
 }
 
 }  // namespace gyrocal

@@ -21,4 +21,10 @@ struct TriadSpec;
 std::string TriadSheetHtml(const TriadSpec& spec, const std::string& spec_path,
                            const std::vector<AllanTable>& tables = {});
 
+// The sheet of a spec of any sensor (an IMU's: its gyros'), named by its
+// path. tables: none, or one per gyro (calibration.Gyros(), x y z), else
+// Error naming how many the spec wants.
+struct Calibration;
+std::string SheetHtml(const Calibration& calibration, const std::vector<AllanTable>& tables);
+
 }  // namespace gyrocal

@@ -89,6 +89,7 @@ gyrocal_add_test(cli test_imu_cli)
 gyrocal_add_test(cli test_import_cli)
 gyrocal_add_test(cli test_plan_design_cli)
 gyrocal_add_test(cli test_thermal_cli)
+gyrocal_add_test(cli test_spec_dispatch_cli)
 # Hostile input (issue: nothing crashes, hangs, destroys a file or passes a wrong result).
 gyrocal_add_test(io test_output_set)
 gyrocal_add_test(io test_strict_readers)

@@ -236,7 +236,7 @@ TEST(TriadCli, SimulatedMemsImuFitsBackToItsTruthWithinTheSigmas) {
   const std::string tables = " --allan " + dir.File("ax.csv") + " --allan " + dir.File("ay.csv");
   r = Gyrocal("report --spec " + dir.File("s.yaml") + tables + " --out " + dir.File("two.html"), dir);
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("--allan: 2 tables for a triad's spec: give three"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--allan: 2 Allan tables for a triad's spec: give three"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.File("two.html")));
   r = Gyrocal("report --spec " + dir.File("s.yaml") + tables + " --allan " + dir.File("ax.csv") + " --out " +
                   dir.File("twice.html"),

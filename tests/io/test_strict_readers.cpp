@@ -12,6 +12,7 @@
 #include "calib/plan.h"
 #include "calib/spec.h"
 #include "calib/triad.h"
+#include "io/calibration_io.h"
 #include "io/csv.h"
 #include "io/limits_io.h"
 #include "io/plan_io.h"
@@ -116,7 +117,7 @@ TEST(StrictReaders, SpecOfUnknownSensorIsNeverReadAsOneGyro) {
       "q.yaml", "gyrocal_spec: 1\nsensor: quad\naxes:\n  x: {noise: {N_deg_rt_h: 0.1}}\n");
   const std::string want = "'sensor' is 'quad': not one of single, triad, imu";
   ExpectError([&] { ReadSpec(path); }, path, 2, want);
-  ExpectError([&] { IsTriadSpecFile(path); }, path, 2, want);
+  ExpectError([&] { ReadCalibration(path); }, path, 2, want);
   ExpectError([&] { ReadTriadOrGyroSpec(path); }, path, 2, want);
   ExpectError([&] { ReadTriadSpec(path); }, path, 2, want);
 }

@@ -77,7 +77,7 @@ CALLS = {
     "read_spec": (gyrocal.read_spec, dict(path=SPEC), dict(path=PATHS)),
     "write_spec": (gyrocal.write_spec, dict(spec=gyrocal.read_spec(SPEC), path=os.path.join(tmp, "out.yaml"), format=None),
                    dict(spec=[{}, {"gyrocal_spec": 1}, None, 1, [], {"x": nan}],
-                        path=["", "\0", folder, "/dev/full", None, SPEC + ".x", os.path.join(tmp, "no", "out.yaml")],
+                        path=["", "\0", folder, "/dev/full", None, os.path.join(tmp, "spec.yaml.x"), os.path.join(tmp, "no", "out.yaml")],
                         format=["yaml", "json", "xml", 1])),
 }
 

@@ -46,4 +46,4 @@ def test_bad_arguments_raise_before_any_work(kwargs, fragment):
 
 def test_a_triad_nominal_is_refused_by_name():
     with pytest.raises(gyrocal.Error, match="a triad's design is not done yet"):
-        gyrocal.plan_design({"gyrocal_spec": 1, "sensor": "triad"}, LIMITS, 1.0)
+        gyrocal.plan_design({"gyrocal_spec": 1, "sensor": "triad", "axes": {"x": {}, "y": {}, "z": {}}}, LIMITS, 1.0)

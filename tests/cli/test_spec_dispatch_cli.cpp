@@ -1,0 +1,108 @@
+// A spec of any sensor read by one reader (io/calibration_io.h) and each
+// command's work chosen by the spec's sensor in the library: compensate
+// refuses a plan of another sensor whichever the spec, and writes nothing;
+// a spec of a sensor a command does not take is named, not half-read.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+
+#include "calib/calibration.h"
+#include "gyrocal_runner.h"
+#include "io/calibration_io.h"
+#include "test_helpers.h"
+
+namespace gyrocal {
+namespace {
+
+using testing::Gyrocal;
+using testing::ReadText;
+using testing::TempDir;
+
+const std::string kSource = GYROCAL_SOURCE_DIR;
+const std::string kGyroSpec = kSource + "/data/specs/table1_fog.yaml";
+const std::string kGyroPlan = kSource + "/testplans/six_position.yaml";
+const std::string kTriadPlan = kSource + "/testplans/mems_imu_acceptance.yaml";
+const std::string kImuPlan = kSource + "/testplans/imu_free_rotation.yaml";
+const std::string kHandSession = kSource + "/data/imu/hand_session.csv";
+const std::string kPrevious = "a previous output\n";
+
+class SpecDispatch : public ::testing::Test {
+ protected:
+  std::string TriadSpec() {
+    return dir_.Write("triad.yaml", "gyrocal_spec: 1\nsensor: triad\ngyro: {model: MEMS-IMU}\nT_ref_C: 25\naxes:\n"
+                                    "  x:\n    parameters: {eps_K_ppm: 300, bias_deg_h: 288}\n"
+                                    "  y:\n    parameters: {eps_K_ppm: -250, bias_deg_h: -150, ia_Z_mrad: 3.0}\n"
+                                    "  z:\n    parameters: {eps_K_ppm: 400, bias_deg_h: 40, ia_X_mrad: -2.5}\n");
+  }
+  std::string ImuSpec() {
+    const testing::Result r =
+        Gyrocal("fit --plan " + kImuPlan + " --data " + kHandSession + " --out " + dir_.File("imu.yaml"), dir_);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return dir_.File("imu.yaml");
+  }
+  // compensate with spec, data and plan: refused naming the plan and `part`,
+  // and the previous output left as it was.
+  void ExpectPlanRefused(const std::string& spec, const std::string& data, const std::string& plan,
+                         const std::string& part) {
+    const std::string out = dir_.Write("out.csv", kPrevious);
+    const testing::Result r =
+        Gyrocal("compensate --spec " + spec + " --data " + data + " --plan " + plan + " --out " + out, dir_);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(plan + ": " + part), std::string::npos) << r.err;
+    EXPECT_EQ(ReadText(out), kPrevious);
+  }
+  TempDir dir_;
+};
+
+TEST_F(SpecDispatch, CompensateRefusesAPlanOfAnotherSensorWhicheverTheSpec) {
+  const std::string gyro_data = dir_.Write("g.csv", "time_s,rate_deg_h\n0,10\n0.01,11\n");
+  const std::string triad_data =
+      dir_.Write("t.csv", "time_s,rate_x_deg_s,rate_y_deg_s,rate_z_deg_s\n0,0.1,0.2,0.3\n0.01,0.1,0.2,0.3\n");
+  // One gyro's spec with a triad's plan: the stations' mounts are the
+  // unit's axes, not the gyro's case frame; its specific force would be
+  // another gyro's.
+  ExpectPlanRefused(kGyroSpec, gyro_data, kTriadPlan, "one gyro's spec needs one gyro's plan");
+  ExpectPlanRefused(TriadSpec(), triad_data, kGyroPlan, "a triad's spec needs a triad's plan");
+  // An IMU's accelerometers give the specific force: a plan was dropped
+  // unread before.
+  ExpectPlanRefused(ImuSpec(), kHandSession, kTriadPlan, "an IMU's compensation takes no plan");
+}
+
+TEST_F(SpecDispatch, EachSensorsSpecIsReadAsItsOwn) {
+  EXPECT_EQ(ReadCalibration(kGyroSpec).sensor, Sensor::kSingle);
+  const Calibration triad = ReadCalibration(TriadSpec());
+  EXPECT_EQ(triad.sensor, Sensor::kTriad);
+  EXPECT_EQ(triad.Gyros(), 3);
+  EXPECT_EQ(triad.triad.axes[2].Param("eps_K_ppm").value, 400.0);
+  const Calibration imu = ReadCalibration(ImuSpec());
+  ASSERT_EQ(imu.sensor, Sensor::kImu);
+  ASSERT_TRUE(imu.imu.has_value());
+  // The hand session logs counts: each accelerometer's scale as the file
+  // writes it, and the gyros the triad's own.
+  EXPECT_EQ(imu.imu->acc_unit, AccelUnit::kCounts);
+  const YAML::Node axes = YAML::LoadFile(imu.path)["accelerometer"]["axes"];
+  for (int i = 0; i < 3; ++i)
+    EXPECT_EQ(imu.imu->accel[i], axes[kTriadAxisNames[i]]["parameters"]["scale_factor"]["value"].as<double>()) << i;
+  EXPECT_EQ(imu.imu->gyro[0], imu.triad.axes[0].Param("eps_K_ppm").value);
+}
+
+// plan design and simulate take one gyro's spec alone (simulate: with one
+// gyro's plan): a triad's or an IMU's is named as such.
+TEST_F(SpecDispatch, ATriadsOrAnImusSpecWhereOneGyrosIsWantedIsNamed) {
+  const std::string limits = kSource + "/testplans/limits_fog_acceptance.yaml";
+  for (const std::string& spec : {TriadSpec(), ImuSpec()}) {
+    testing::Result r = Gyrocal("plan design --spec " + spec + " --limits " + limits + " --budget-h 1 --out " +
+                                    dir_.File("p.yaml"),
+                                dir_);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(spec + ": "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("a triad's design is not done yet"), std::string::npos) << r.err;
+    r = Gyrocal("simulate --spec " + spec + " --plan " + kGyroPlan + " --out " + dir_.File("s.csv"), dir_);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("needs a triad's plan"), std::string::npos) << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace gyrocal
