@@ -61,10 +61,11 @@ std::string DelimiterName(char d) { return d == '\t' ? "tab" : d == ' ' ? "space
 // Where each canonical column is in the header (-1: absent), and its sign.
 struct Layout {
   int time = -1, output = -1, temp = -1, table_rate = -1, table_angle = -1, station = -1, chamber = -1;
+  int output_y = -1, output_z = -1;  // a triad's gyros y and z (output: gyro x)
   double time_per_s = 1.0;
   int time_decimals = 0;
-  double sign[7] = {1, 1, 1, 1, 1, 1, 1};  // by the order above
-  double per_unit[7] = {1, 1, 1, 1, 1, 1, 1}, zero[7] = {0, 0, 0, 0, 0, 0, 0};  // --scale, by the same order
+  double sign[9] = {1, 1, 1, 1, 1, 1, 1, 1, 1};  // by the order above
+  double per_unit[9] = {1, 1, 1, 1, 1, 1, 1, 1, 1}, zero[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // --scale, by the same order
   char decimal = '.';
   OutputKind kind = OutputKind::kRateDegS;
   // A field's value in canonical units.
@@ -77,21 +78,23 @@ int Find(const std::vector<std::string>& header, const std::string& name) {
   return -1;
 }
 
+bool Mapped(const std::vector<ColumnMapping>& mapping, const std::string& canonical) {
+  return std::any_of(mapping.begin(), mapping.end(), [&](const ColumnMapping& m) { return m.canonical == canonical; });
+}
+
 Layout LayoutOf(const std::vector<std::string>& header, const std::vector<ColumnMapping>& mapping,
-                const std::string& path, char delimiter, int header_line) {
+                const std::string& path, char delimiter, int header_line, LogGyros gyros) {
   Layout l;
+  std::string found;
+  for (const auto& h : header) found += (found.empty() ? "'" : ", '") + h + "'";
+  const std::string found_text = " in the header; found " + found + " with delimiter '" + DelimiterName(delimiter) + "'";
   auto source_of = [&](const std::string& canonical, double* sign) -> int {
     const size_t k = static_cast<size_t>(sign - l.sign);
     for (const auto& m : mapping)
       if (m.canonical == canonical) {
         const int i = Find(header, m.source);
-        if (i < 0) {
-          std::string found;
-          for (const auto& h : header) found += (found.empty() ? "'" : ", '") + h + "'";
-          throw Error(path, header_line,
-                      "no column '" + m.source + "' (mapped to " + canonical + ") in the header; found " + found +
-                          " with delimiter '" + DelimiterName(delimiter) + "'");
-        }
+        if (i < 0)
+          throw Error(path, header_line, "no column '" + m.source + "' (mapped to " + canonical + ")" + found_text);
         *sign = m.negate ? -1.0 : 1.0;
         l.per_unit[k] = m.per_unit;
         l.zero[k] = m.zero;
@@ -99,16 +102,35 @@ Layout LayoutOf(const std::vector<std::string>& header, const std::vector<Column
       }
     return Find(header, canonical);
   };
-  for (const auto& t : kTimeUnits) {
-    const int i = source_of(t.name, &l.sign[0]);
-    if (i >= 0) {
-      l.time = i;
-      l.time_per_s = t.per_s;
-      l.time_decimals = t.decimals;
+  // A mapped time column first: --columns time_ms=time_s reads a column
+  // named time_s as milliseconds.
+  for (const bool mapped : {true, false})
+    for (const auto& t : kTimeUnits) {
+      if (l.time >= 0 || Mapped(mapping, t.name) != mapped) continue;
+      const int i = source_of(t.name, &l.sign[0]);
+      if (i >= 0) {
+        l.time = i;
+        l.time_per_s = t.per_s;
+        l.time_decimals = t.decimals;
+      }
+    }
+  for (const auto& k : kOutputKinds) {
+    if (gyros == LogGyros::kTriad) {  // gyro x's column names the kind; y and z must be beside it
+      if (k.increment) continue;
+      const int i = source_of(AxisColumn(k.column, "x"), &l.sign[1]);
+      if (i < 0) continue;
+      l.output = i;
+      l.kind = k.kind;
+      int* const yz[2] = {&l.output_y, &l.output_z};
+      for (int a = 0; a < 2; ++a) {
+        const std::string name = AxisColumn(k.column, a == 0 ? "y" : "z");
+        *yz[a] = source_of(name, &l.sign[7 + a]);
+        if (*yz[a] < 0)
+          throw Error(path, header_line,
+                      "no '" + name + "' column beside '" + AxisColumn(k.column, "x") + "'" + found_text);
+      }
       break;
     }
-  }
-  for (const auto& k : kOutputKinds) {
     const int i = source_of(k.column, &l.sign[1]);
     if (i >= 0) {
       l.output = i;
@@ -117,19 +139,25 @@ Layout LayoutOf(const std::vector<std::string>& header, const std::vector<Column
     }
   }
   l.temp = source_of("temp_C", &l.sign[2]);
-  l.table_rate = source_of("table_rate_deg_s", &l.sign[3]);
-  l.table_angle = source_of("table_angle_deg", &l.sign[4]);
+  if (gyros == LogGyros::kOne) {
+    l.table_rate = source_of("table_rate_deg_s", &l.sign[3]);
+    l.table_angle = source_of("table_angle_deg", &l.sign[4]);
+  }
   l.station = source_of("station", &l.sign[5]);
-  l.chamber = source_of("temp_chamber_C", &l.sign[6]);
-  if (l.time < 0 || l.output < 0) {
-    std::string found;
-    for (const auto& h : header) found += (found.empty() ? "'" : ", '") + h + "'";
+  if (gyros == LogGyros::kOne)
+    l.chamber = source_of("temp_chamber_C", &l.sign[6]);
+  else if (Mapped(mapping, "temp_chamber_C"))  // never dropped unsaid: the fit measures a single gyro's lag only
+    throw Error(path, header_line,
+                "--columns maps temp_chamber_C, which a triad's log cannot carry (the thermal lag is a single gyro's "
+                "for now): leave it out");
+  if (l.time < 0 || l.output < 0)
     throw Error(path, header_line,
                 std::string(l.time < 0 ? "no time column (time_s, time_ms, time_us or time_ns)"
-                                       : "no output column (rate_deg_s, rate_deg_h, rate_rad_s, dtheta_deg or pulses)") +
-                    " in the header; found " + found + " with delimiter '" + DelimiterName(delimiter) +
-                    "': name the log's columns with --columns");
-  }
+                            : gyros == LogGyros::kTriad
+                                ? "no triad rate columns (rate_x_deg_s, rate_y_deg_s, rate_z_deg_s, or in deg_h or rad_s)"
+                                : "no output column (rate_deg_s, rate_deg_h, rate_rad_s, dtheta_deg or pulses)") +
+                    found_text + ": name the log's columns with --columns" +
+                    (l.time >= 0 && gyros == LogGyros::kTriad ? " (rate_x_deg_s=gx,...)" : ""));
   return l;
 }
 
@@ -532,10 +560,15 @@ bool RawLogReader::has_table_rate() const { return impl_->layout.table_rate >= 0
 bool RawLogReader::has_station() const { return impl_->layout.station >= 0; }
 bool RawLogReader::has_encoder_angle() const { return impl_->angle; }
 double RawLogReader::time_per_s() const { return impl_->layout.time_per_s; }
+const std::string& RawLogReader::time_source() const { return impl_->header[impl_->layout.time]; }
+const std::string& RawLogReader::output_source(int gyro) const {
+  const Layout& l = impl_->layout;
+  return impl_->header[gyro == 1 ? l.output_y : gyro == 2 ? l.output_z : l.output];
+}
 int RawLogReader::time_decimals() const { return impl_->layout.time_decimals; }
 
 RawLogReader::RawLogReader(std::string path, const std::vector<ColumnMapping>& mapping, const LogSyntax& syntax,
-                           RawRead read)
+                           RawRead read, LogGyros gyros)
     : path_(std::move(path)), read_(read), impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.header_line = HeaderLine(path_, syntax);
@@ -551,11 +584,12 @@ RawLogReader::RawLogReader(std::string path, const std::vector<ColumnMapping>& m
                 std::string("the decimal mark '") + syntax.decimal + "' is also the field delimiter: give --delimiter");
   m.header = std::vector<std::string>();
   for (std::string_view name : FieldsOf(text, delimiter_)) m.header.emplace_back(name);
-  m.layout = LayoutOf(m.header, mapping, path_, delimiter_, static_cast<int>(m.header_line));
+  m.layout = LayoutOf(m.header, mapping, path_, delimiter_, static_cast<int>(m.header_line), gyros);
   m.layout.decimal = syntax.decimal;
   const Layout& l = m.layout;
   m.angle = l.table_angle >= 0 && l.table_rate < 0;
-  m.need = static_cast<size_t>(std::max({l.time, l.output, l.temp, l.table_rate, l.table_angle, l.station, l.chamber}));
+  m.need = static_cast<size_t>(
+      std::max({l.time, l.output, l.output_y, l.output_z, l.temp, l.table_rate, l.table_angle, l.station, l.chamber}));
   m.fields.resize(m.need + 1);
   Prefill();
 }
@@ -648,6 +682,10 @@ void RawLogReader::Parse(std::string_view text, RawSample* s, double* unwrapped_
   }
   if (read_ == RawRead::kValues) {
     s->output = l.Value(1, number(l.output));
+    if (l.output_y >= 0) {  // a triad's
+      s->output_y = l.Value(7, number(l.output_y));
+      s->output_z = l.Value(8, number(l.output_z));
+    }
     s->temp_C = l.temp >= 0 ? l.Value(2, number(l.temp)) : 0.0;
     s->table_rate_deg_s = l.table_rate >= 0 ? l.Value(3, number(l.table_rate)) : 0.0;
     s->temp_chamber_C = l.chamber >= 0 ? l.Value(6, number(l.chamber)) : 0.0;
@@ -696,9 +734,9 @@ bool RawLogReader::FastNext(RawSample* s) {
   }
   const Layout& l = m.layout;
   if (read_ == RawRead::kValues) {
-    double v[5] = {0, 0, 0, 0, 0};
-    const int column[5] = {l.time, l.output, l.temp, l.table_rate, l.chamber};
-    for (int k = 0; k < 5; ++k)
+    double v[7] = {0, 0, 0, 0, 0, 0, 0};
+    const int column[7] = {l.time, l.output, l.temp, l.table_rate, l.chamber, l.output_y, l.output_z};
+    for (int k = 0; k < 7; ++k)
       if (column[k] >= 0 && !FiniteField(m.fields[column[k]], &v[k])) return false;
     const double time_s = l.sign[0] * v[0] / l.time_per_s;
     if (m.read > 0 && !(time_s > m.last_time_s)) return false;
@@ -707,6 +745,8 @@ bool RawLogReader::FastNext(RawSample* s) {
     s->temp_C = l.Value(2, v[2]);
     s->table_rate_deg_s = l.Value(3, v[3]);
     s->temp_chamber_C = l.Value(6, v[4]);
+    s->output_y = l.Value(7, v[5]);
+    s->output_z = l.Value(8, v[6]);
   }
   m.field_count = m.need + 1;
   m.line_offset = m.base + static_cast<int64_t>(pos);

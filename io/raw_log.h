@@ -76,12 +76,18 @@ std::string BaseOutputColumn(const std::string& column);
 // most of, else runs of spaces (' ').
 char DetectDelimiter(const std::string& header_line);
 
+// Whose outputs a log holds: one gyro's (rate_deg_s, dtheta_deg, pulses,
+// ...), or a triad's three rates (rate_x_<unit>, rate_y_<unit>,
+// rate_z_<unit>; no table column, no chamber's thermometer).
+enum class LogGyros { kOne, kTriad };
+
 // One row in canonical units: time in s, the output in its kind's unit,
 // temperature in degC, the measured table rate in deg/s (from the encoder
 // angle when the log has one), 0 where the log has no such column.
 struct RawSample {
   double time_s = 0, output = 0, temp_C = 0, table_rate_deg_s = 0;
   double temp_chamber_C = 0;  // the chamber's thermometer beside the gyro's (0 without one)
+  double output_y = 0, output_z = 0;  // a triad's gyros y and z (output is gyro x's); 0 for one gyro
   int64_t line = 0;
   int64_t offset = 0;  // of the row's line in the file, bytes
 };
@@ -109,15 +115,21 @@ struct RawTexts {
 // checks nothing else: read a log with kValues first.
 enum class RawRead { kValues, kTexts };
 
-// Streams a log's rows. Throws Error naming the file and line: a column the
+// Streams a log's rows: the one reader of every lab log, a single gyro's
+// and a triad's. Throws Error naming the file and line: a column the
 // mapping or the canonical names need but the header lacks (listing the
-// columns found and the delimiter used), a field that is not a finite
-// number, time not increasing.
+// columns found and the delimiter used), a row without a field for one, a
+// field that is not a finite number, time not increasing. Blank lines
+// (a CRLF file's too) and '#' comments are skipped anywhere; a UTF-8 byte
+// order mark before the header is dropped; blanks, quotes and a '\r'
+// around a field are trimmed.
 class RawLogReader {
  public:
-  // delimiter: 0 to detect it from the header line.
+  // delimiter: 0 to detect it from the header line. A mapped time column
+  // comes before one under a canonical name (--columns time_ms=time_s reads
+  // a column named time_s as milliseconds).
   RawLogReader(std::string path, const std::vector<ColumnMapping>& mapping, const LogSyntax& syntax,
-               RawRead read = RawRead::kValues);
+               RawRead read = RawRead::kValues, LogGyros gyros = LogGyros::kOne);
   // A reader of the same log's rows from byte `offset` (a line start) on,
   // as `whole` reads them (header, layout, sample interval), its lines
   // counted from there: for reading a long log in two halves at once. Not
@@ -148,6 +160,10 @@ class RawLogReader {
   bool has_station() const;
   bool has_encoder_angle() const;  // the table rate comes from an angle
   double time_per_s() const;       // the time column's unit: 1, 1e3 (ms), 1e6 (us) or 1e9 (ns)
+  // The log's own names of the time column and of the output column (of
+  // gyro 0, 1 or 2 of a triad: x, y, z).
+  const std::string& time_source() const;
+  const std::string& output_source(int gyro = 0) const;
   int time_decimals() const;       // log10 of it
   // The median step between the first few thousand rows: the DAQ's sample
   // interval (drops and jitter aside).
