@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <future>
 #include <map>
 
@@ -30,162 +29,34 @@ struct TriadRows {
   std::array<std::string, kTriadAxes> rate_source;  // the log's names of the three rate columns
 };
 
-std::string Trimmed(std::string_view s) {
-  const size_t a = s.find_first_not_of(" \t\r\"");
-  if (a == std::string_view::npos) return "";
-  const size_t b = s.find_last_not_of(" \t\r\"");
-  return std::string(s.substr(a, b - a + 1));
-}
-
-std::vector<std::string> Split(const std::string& line, char d) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (start <= line.size()) {
-    size_t at = line.find(d, start);
-    if (at == std::string::npos) at = line.size();
-    if (d != ' ' || at > start) out.push_back(Trimmed(std::string_view(line).substr(start, at - start)));
-    start = at + 1;
-  }
-  return out;
-}
-
-// A source column read into a canonical one: its index, sign and scale
-// (canonical = sign (source - zero) / per_unit).
-struct SourceColumn {
-  int index = -1;
-  double sign = 1, per_unit = 1, zero = 0;
-  double Value(double source) const { return sign * (source - zero) / per_unit; }
-};
-
-// Where the log holds the canonical column `name` (mapped, or under its own
-// name), -1 when it does not; *negate from the mapping.
-int ColumnOf(const std::vector<std::string>& header, const std::vector<ColumnMapping>& mapping,
-             const std::string& name, bool* negate, const std::string& path, int64_t header_line) {
-  *negate = false;
-  std::string source = name;
-  for (const ColumnMapping& m : mapping)
-    if (m.canonical == name) {
-      source = m.source;
-      *negate = m.negate;
-      const auto it = std::find(header.begin(), header.end(), source);
-      if (it == header.end())
-        throw Error(path, static_cast<int>(header_line), "no column '" + source + "' (mapped to " + name + ") in the header");
-      return static_cast<int>(it - header.begin());
-    }
-  const auto it = std::find(header.begin(), header.end(), source);
-  return it == header.end() ? -1 : static_cast<int>(it - header.begin());
-}
-
-struct TriadLayout {
-  int time = -1, station = -1;
-  double time_per_s = 1;
-  std::array<SourceColumn, kTriadAxes> rate;
-  SourceColumn temp;
-  OutputKind kind = OutputKind::kRateDegS;
-};
-
-// The canonical column `name` in the header, with its sign and any --scale.
-SourceColumn SourceOf(const std::vector<std::string>& header, const std::vector<ColumnMapping>& mapping,
-                      const std::string& name, const std::string& path, int64_t header_line) {
-  SourceColumn c;
-  bool neg = false;
-  c.index = ColumnOf(header, mapping, name, &neg, path, header_line);
-  c.sign = neg ? -1.0 : 1.0;
-  for (const ColumnMapping& m : mapping)
-    if (m.canonical == name) c.per_unit = m.per_unit, c.zero = m.zero;
-  return c;
-}
-
-TriadLayout LayoutOf(const std::vector<std::string>& header, const std::vector<ColumnMapping>& mapping,
-                     const std::string& path, int64_t header_line) {
-  TriadLayout l;
-  const int h = static_cast<int>(header_line);
-  const std::pair<const char*, double> times[] = {{"time_s", 1.0}, {"time_ms", 1e3}, {"time_us", 1e6}, {"time_ns", 1e9}};
-  // A mapped time column first: --columns time_ms=time_s reads a column
-  // named time_s as milliseconds.
-  for (const bool mapped : {true, false})
-    for (const auto& [name, per_s] : times) {
-      const bool is_mapped = std::any_of(mapping.begin(), mapping.end(),
-                                         [&, n = name](const ColumnMapping& m) { return m.canonical == n; });
-      if (l.time < 0 && is_mapped == mapped && (l.time = SourceOf(header, mapping, name, path, h).index) >= 0)
-        l.time_per_s = per_s;
-    }
-  if (l.time < 0) throw Error(path, h, "no time column (time_s, time_ms, time_us or time_ns; map one with --columns)");
-  for (const auto& k : kOutputKinds) {
-    if (k.increment || SourceOf(header, mapping, AxisColumn(k.column, "x"), path, h).index < 0) continue;
-    l.kind = k.kind;
-    for (int i = 0; i < kTriadAxes; ++i) {
-      l.rate[i] = SourceOf(header, mapping, AxisColumn(k.column, kTriadAxisNames[i]), path, h);
-      if (l.rate[i].index < 0)
-        throw Error(path, h, "no '" + AxisColumn(k.column, kTriadAxisNames[i]) + "' column beside '" +
-                                 AxisColumn(k.column, "x") + "'");
-    }
-    break;
-  }
-  if (l.rate[0].index < 0)
-    throw Error(path, h, "no triad rate columns: expected rate_x_deg_s, rate_y_deg_s, rate_z_deg_s (or deg_h, rad_s), "
-                         "or map the log's with --columns rate_x_deg_s=gx,...");
-  l.temp = SourceOf(header, mapping, "temp_C", path, h);
-  // Never dropped unsaid: the fit measures the lag of a single gyro only.
-  for (const ColumnMapping& m : mapping)
-    if (m.canonical == "temp_chamber_C")
-      throw Error(path, h, "--columns maps temp_chamber_C, which a triad's log cannot carry (the thermal lag is a "
-                           "single gyro's for now): leave it out");
-  l.station = SourceOf(header, mapping, "station", path, h).index;
-  return l;
-}
-
-double Field(const std::vector<std::string>& f, int i, char decimal, const std::string& path, int64_t line) {
-  double x = 0;
-  if (i >= static_cast<int>(f.size()) || !ParseLogField(f[i], &x, decimal) || !std::isfinite(x))
-    throw Error(path, static_cast<int>(line),
-                "field " + std::to_string(i + 1) + ": '" + (i < static_cast<int>(f.size()) ? f[i] : "") +
-                    "' is not a finite number" + (i < static_cast<int>(f.size()) ? DecimalCommaHint(f[i], decimal) : ""));
-  return x;
-}
-
+// The log read by the single gyro's reader (io/raw_log.h), with its
+// checks: the columns, the fields, the time, the syntax. The time column's
+// unit is checked against the plan's sample rate besides.
 TriadRows ReadRows(const std::string& path, const std::vector<ColumnMapping>& mapping, const LogSyntax& syntax,
                    double sample_rate_hz, int64_t* header_line) {
-  *header_line = HeaderLine(path, syntax);
-  std::ifstream in(path);
-  if (!in) throw Error(path, 0, "cannot open file");
-  std::string line;
-  int64_t n = 0;
-  while (n < *header_line && std::getline(in, line)) ++n;
-  if (n == 1) {
-    std::string_view first = line;
-    DropByteOrderMark(&first);
-    line = std::string(first);
-  }
-  const char d = syntax.delimiter ? syntax.delimiter : DetectDelimiter(line);
-  if (d == syntax.decimal)
-    throw Error(path, static_cast<int>(n), std::string("the decimal mark '") + d +
-                                               "' is also the field delimiter: give --delimiter");
-  const std::vector<std::string> header = Split(line, d);
-  const TriadLayout l = LayoutOf(header, mapping, path, n);
+  RawLogReader reader(path, mapping, syntax, RawRead::kValues, LogGyros::kTriad);
+  *header_line = reader.header_line();
   TriadRows rows;
-  rows.delimiter = d;
-  for (int i = 0; i < kTriadAxes; ++i) rows.rate_source[i] = header[l.rate[i].index];
-  TimeUnitCheck time_unit(path, header[l.time], sample_rate_hz, l.time_per_s, [&](const std::string& unit) {
-    return "read it so with --columns time_" + unit + "=" + header[l.time];
+  rows.delimiter = reader.delimiter();
+  for (int i = 0; i < kTriadAxes; ++i) rows.rate_source[i] = reader.output_source(i);
+  const std::string time_source = reader.time_source();
+  TimeUnitCheck time_unit(path, time_source, sample_rate_hz, reader.time_per_s(), [&](const std::string& unit) {
+    return "read it so with --columns time_" + unit + "=" + time_source;
   });
-  while (std::getline(in, line)) {
-    ++n;
-    if (line.empty() || line[0] == '#') continue;
-    const std::vector<std::string> f = Split(line, d);
-    const double t = Field(f, l.time, syntax.decimal, path, n) / l.time_per_s;
-    time_unit.Add(t, n);
-    if (!rows.t_s.empty() && !(t > rows.t_s.back())) throw Error(path, static_cast<int>(n), "time does not increase");
-    rows.t_s.push_back(t);
-    for (int i = 0; i < kTriadAxes; ++i) {
-      const double output = l.rate[i].Value(Field(f, l.rate[i].index, syntax.decimal, path, n));
-      rows.rate_deg_s[i].push_back(units::DegHToDegS(OutputToRate_deg_h(l.kind, output, 0.0, 1.0)));
-    }
-    if (l.temp.index >= 0) rows.temp_C.push_back(l.temp.Value(Field(f, l.temp.index, syntax.decimal, path, n)));
-    if (l.station >= 0) rows.station.push_back(l.station < static_cast<int>(f.size()) ? f[l.station] : "");
-    rows.line.push_back(n);
+  const OutputKind kind = reader.output_kind();
+  const bool temp = reader.has_temp(), station = reader.has_station();
+  RawSample s;
+  RawTexts texts;
+  while (reader.Next(&s, station ? &texts : nullptr)) {
+    time_unit.Add(s.time_s, s.line);
+    rows.t_s.push_back(s.time_s);
+    const double output[kTriadAxes] = {s.output, s.output_y, s.output_z};
+    for (int i = 0; i < kTriadAxes; ++i)
+      rows.rate_deg_s[i].push_back(units::DegHToDegS(OutputToRate_deg_h(kind, output[i], 0.0, 1.0)));
+    if (temp) rows.temp_C.push_back(s.temp_C);
+    if (station) rows.station.emplace_back(texts.station);
+    rows.line.push_back(s.line);
   }
-  if (rows.t_s.empty()) throw Error(path, 0, "no data rows");
   time_unit.Finish();
   return rows;
 }
