@@ -246,6 +246,80 @@ case("plan-design-report-is-base", "plan design --report over its --base replace
      files={"base.yaml": shipped("testplans/acceptance_campaign.yaml")}, stderr=["--base"])
 
 
+# --- a triad's own log, read by the single gyro's reader -------------------
+# Three turns at 10 deg/s, one about each gyro, with a station column: what
+# the single gyro's log reader skips or names, a triad's log gets too.
+TRIAD_SMALL_PLAN = """gyrocal_plan: 1
+sensor: triad
+name: three turns of a triad, one about each gyro
+site: {latitude_deg: 45}
+sample_rate_hz: 10
+T_ref_C: 25
+settle_s: 0
+stations:
+  - {id: x, mount: {X: up, Y: north}, table_rate_deg_s: 10, duration_s: 2}
+  - {id: y, mount: {Y: up, Z: north}, table_rate_deg_s: 10, duration_s: 2}
+  - {id: z, mount: {Z: up, X: north}, table_rate_deg_s: 10, duration_s: 2}
+"""
+TRIAD_HEADER = ["time_s", "station", "rate_x_deg_s", "rate_y_deg_s", "rate_z_deg_s", "temp_C"]
+
+
+def triad_rows(seed=5):
+    """60 rows at 10 Hz: 20 of each station, 10 deg/s on its gyro, noise on all three."""
+    rng = random.Random(seed)
+    rows = []
+    for k in range(60):
+        on = k // 20
+        rates = [rng.gauss(0.0, 0.01) + (10.0 if i == on else 0.0) for i in range(3)]
+        rows.append(["%.1f" % (k / 10.0), "xyz"[on]] + ["%.6f" % r for r in rates] + ["25.0"])
+    return rows
+
+
+def triad_log(rows, header=TRIAD_HEADER, sep=",", nl="\n"):
+    """The log's text: a line each, header first; a row of one field is written as it is (a comment, a blank)."""
+    return "".join(sep.join(r) + nl for r in [header] + rows)
+
+
+def triad_case(name, why, rows, extra="", header=TRIAD_HEADER, sep=",", nl="\n", **kw):
+    case(name, why, "import --plan p.yaml --in log.csv --out c.csv" + extra,
+         files={"p.yaml": TRIAD_SMALL_PLAN, "log.csv": triad_log(rows, header, sep, nl)}, **kw)
+
+
+def triad_edited(k, column, text):
+    rows = triad_rows()
+    rows[k][TRIAD_HEADER.index(column)] = text
+    return rows
+
+
+TR = triad_rows()
+triad_case("triad-crlf-blank-line", "a CRLF log's blank line and an indented comment: 'field 1: '' is not a finite number'",
+           TR[:30] + [[""], ["  # the operator paused here"]] + TR[30:], nl="\r\n", exit_code=0, stdout=["60 rows"])
+triad_case("triad-bom-quotes-crlf", "a spreadsheet's export: BOM, quoted fields, CRLF",
+           [['"%s"' % f for f in r] for r in TR], header=["\ufeff" + '"time_s"'] + ['"%s"' % h for h in TRIAD_HEADER[1:]],
+           nl="\r\n", exit_code=0, stdout=["60 rows"])
+triad_case("triad-nan-field", "a NaN was named as 'field 4' of its line, not by its column",
+           triad_edited(30, "rate_y_deg_s", "nan"), stderr=["log.csv:32: column 'rate_y_deg_s': 'nan' is not a finite number"])
+triad_case("triad-huge-field", "a 300 kB field was echoed on stderr up to the message's cut",
+           triad_edited(30, "rate_z_deg_s", "9" * 300000 + "x"), stderr=["log.csv:32: column 'rate_z_deg_s':", "(cut; 300001 characters)"],
+           stderr_max_chars=1500)
+triad_case("triad-short-row", "a row cut short was 'field 5: '' is not a finite number'",
+           TR[:10] + [TR[10][:4]] + TR[11:], stderr=["log.csv:12: the row has no field for column 'rate_z_deg_s'"])
+triad_case("triad-time-backwards", "time running backwards said only 'time does not increase'",
+           TR[:20] + [[TR[21][0]] + TR[20][1:], [TR[20][0]] + TR[21][1:]] + TR[22:],
+           stderr=["log.csv:23: time 2.0 is not after the previous row's"])
+triad_case("triad-header-repeated", "two logs joined: the second's header mid-file was 'field 1' of its line",
+           TR[:30] + [TRIAD_HEADER] + TR[30:], stderr=["log.csv:32: column 'time_s': 'time_s' is not a finite number"])
+triad_case("triad-mapped-column-missing", "a mapped column the header lacks was named without the columns found",
+           TR, extra=" --columns rate_y_deg_s=gy",
+           stderr=["no column 'gy' (mapped to rate_y_deg_s) in the header; found 'time_s', 'station', 'rate_x_deg_s', "
+                   "'rate_y_deg_s', 'rate_z_deg_s', 'temp_C' with delimiter ','"])
+TR_COMMA = [[f.replace(".", ",") for f in r] for r in TR]
+triad_case("triad-decimal-comma", "a decimal comma read without --decimal: 'field 3', not the column",
+           TR_COMMA, sep=";", stderr=["log.csv:2: column 'time_s': '0,0' is not a finite number (a decimal comma? give --decimal ,)"])
+triad_case("triad-decimal-comma-read-so", "a decimal comma read with --decimal ,", TR_COMMA, sep=";", extra=" --decimal ,",
+           exit_code=0, stdout=["60 rows"])
+
+
 def write_case(c):
     d = os.path.join(HERE, c["name"])
     if os.path.isdir(d):
