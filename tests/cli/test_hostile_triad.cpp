@@ -286,5 +286,102 @@ TEST_F(HostileTriad, SwappedColumnsAreNamed) {
   EXPECT_EQ(r.code, 0) << r.err;
 }
 
+// The log's data rows as the canonical file writes them: what follows its
+// header (the provenance lines name the log and its hash).
+std::string CanonicalRows(const std::string& path) {
+  const std::string text = ReadText(path);
+  return text.substr(text.find("\ntime_s"));
+}
+
+// Defect 6: the triad's own reader refused a CRLF log's blank line, a line
+// of blanks and an indented comment ("field 1: '' is not a finite
+// number"), which the single gyro's skips. The log is read by that reader
+// now: a CRLF log without a station column (its stations found as
+// plateaus) with such lines here and there reads as the plain log does,
+// row for row.
+TEST_F(HostileTriad, BlankLinesAndIndentedCommentsOfACrlfLogAreSkipped) {
+  Csv plain = csv_;
+  plain.comments.clear();
+  const int station = plain.Column("station");
+  plain.header.erase(plain.header.begin() + station);
+  for (auto& row : plain.rows) row.erase(row.begin() + station);
+  const std::string clean = Prepare("plain.csv", plain.Text(), "plain_out.csv");
+  std::string crlf;
+  const auto line = [&](const std::vector<std::string>& fields) {
+    for (size_t i = 0; i < fields.size(); ++i) crlf += (i ? "," : "") + fields[i];
+    crlf += "\r\n";
+  };
+  line(plain.header);
+  for (size_t k = 0; k < plain.rows.size(); ++k) {
+    line(plain.rows[k]);
+    if (k % 5000 == 100) crlf += "\r\n";
+    if (k % 5000 == 200) crlf += " \t\r\n";
+    if (k % 5000 == 300) crlf += "  # the operator paused here\r\n";
+  }
+  const std::string log = Prepare("crlf.csv", crlf, "out.csv");
+  auto r = Gyrocal("import --plan " + plan_ + " --in " + clean + " --out " + dir_.File("plain_out.csv"), dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Gyrocal("import --plan " + plan_ + " --in " + log + " --out " + dir_.File("out.csv"), dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(CanonicalRows(dir_.File("out.csv")), CanonicalRows(dir_.File("plain_out.csv")));
+}
+
+// Defect 7: a bad field was named by its number ("field 4: 'nan'"), and a
+// 100 kB one quoted up to the message's cut. Now, as for the single gyro,
+// by its column, quoted at most 80 characters long with its length: NaN,
+// inf, an empty field, two points, a 100 kB field; exit 2, nothing
+// written.
+TEST_F(HostileTriad, ABadFieldIsNamedByItsColumnAndQuotedShort) {
+  struct BadField {
+    const char* column;
+    std::string text, message;
+  };
+  const std::string huge = std::string(100000, '7') + "x";
+  const std::vector<BadField> cases = {
+      {"rate_y_deg_s", "nan", "column 'rate_y_deg_s': 'nan' is not a finite number"},
+      {"rate_z_deg_s", "-inf", "column 'rate_z_deg_s': '-inf' is not a finite number"},
+      {"temp_C", "", "column 'temp_C': '' is not a finite number"},
+      {"rate_x_deg_s", "9.9.6", "column 'rate_x_deg_s': '9.9.6' is not a finite number"},
+      {"rate_y_deg_s", huge, "column 'rate_y_deg_s': '" + huge.substr(0, 80) + "' (cut; 100001 characters) is not a finite number"},
+  };
+  for (const BadField& c : cases) {
+    Csv bad = csv_;
+    bad.comments.clear();
+    bad.rows[4000][bad.Column(c.column)] = c.text;
+    const std::string log = Prepare("bad.csv", bad.Text(), "out.csv");
+    const auto r = Gyrocal("import --plan " + plan_ + " --in " + log + " --out " + dir_.File("out.csv"), dir_);
+    ExpectRefused(r, "bad.csv:4002: " + c.message, "out.csv");  // the header on line 1
+    EXPECT_LT(r.err.size(), 500u) << c.column;
+  }
+}
+
+// Defect 8: a row cut short was "field 5: '' is not a finite number", time
+// running back "time does not increase" (without the time), a second log's
+// header mid-file "field 1: 'time_s'", and a mapped column the header
+// lacks was named without the columns that are there. Each is the single
+// gyro's message now.
+TEST_F(HostileTriad, ShortRowsTimeGoingBackAndMissingColumnsAreNamedAsForOneGyro) {
+  Csv shape = csv_;
+  shape.comments.clear();
+  const auto refused = [&](const Csv& log_csv, const std::string& columns, const std::string& message) {
+    const std::string log = Prepare("shape.csv", log_csv.Text(), "out.csv");
+    const auto r = Gyrocal("import --plan " + plan_ + " --in " + log + " --out " + dir_.File("out.csv") + columns, dir_);
+    ExpectRefused(r, message, "out.csv");
+  };
+  Csv short_row = shape;
+  short_row.rows[700].resize(static_cast<size_t>(short_row.Column("rate_z_deg_s")));
+  refused(short_row, "", "shape.csv:702: the row has no field for column 'rate_z_deg_s'");
+  Csv back = shape;
+  const int t = back.Column("time_s");
+  std::swap(back.rows[900][t], back.rows[901][t]);
+  refused(back, "", "shape.csv:903: time " + back.rows[901][t] + " is not after the previous row's");
+  Csv joined = shape;
+  joined.rows.insert(joined.rows.begin() + 10000, joined.header);
+  refused(joined, "", "shape.csv:10002: column 'time_s': 'time_s' is not a finite number");
+  refused(shape, " --columns rate_y_deg_s=gy",
+          "shape.csv:1: no column 'gy' (mapped to rate_y_deg_s) in the header; found 'time_s', 'station', "
+          "'rate_x_deg_s', 'rate_y_deg_s', 'rate_z_deg_s', 'temp_C' with delimiter ','");
+}
+
 }  // namespace
 }  // namespace gyrocal

@@ -507,5 +507,61 @@ TEST(LogImport, DelimiterDetection) {
   EXPECT_EQ(DetectDelimiter("Timestamp [ms];Gyro, Z;Temp"), ';');
 }
 
+// A mapped time column comes before one under a canonical name:
+// --columns time_ms=time_s reads a column named time_s as milliseconds (it
+// was read as seconds, the mapping passed over unsaid: every row 1000x
+// apart), and a mapped time column the header lacks is an error, not
+// passed over for the time_s that is there.
+TEST(LogImport, AMappedTimeColumnComesBeforeACanonicalOne) {
+  TempDir dir;
+  const std::string log = dir.Write("ms.csv", "time_s,rate_deg_s\n1000,1\n1020,1\n1040,1\n");
+  RawLogReader reader(log, ParseColumnMap("time_ms=time_s"), LogSyntax());
+  EXPECT_EQ(reader.time_per_s(), 1e3);
+  EXPECT_EQ(reader.time_source(), "time_s");
+  RawSample s;
+  for (const double t : {1.0, 1.02, 1.04}) {
+    ASSERT_TRUE(reader.Next(&s));
+    EXPECT_EQ(s.time_s, t);
+  }
+  ExpectError([&] { RawLogReader r(log, ParseColumnMap("time_ms=Zeit [ms]"), LogSyntax()); }, log, 1,
+              "no column 'Zeit [ms]' (mapped to time_ms) in the header; found 'time_s', 'rate_deg_s'");
+}
+
+// A triad's log through the same reader: its three rate columns found by
+// the unit of gyro x's (here mapped, in rad/s), each with its own sign and
+// --scale; a table column is not a triad's, and gyro z's column is refused
+// by name when only x and y are there.
+TEST(LogImport, ATriadsThreeRatesAreReadWithTheirSignsAndScales) {
+  TempDir dir;
+  const std::string log = dir.Write("imu.log", "# IMU 7\nt [ms];gx;gy;gz;T;table_rate_deg_s\n"
+                                               "0;0,5;-0,25;1,5;25,5;oops\n20;0,75;-0,5;2,5;25,5;oops\n");
+  std::vector<ColumnMapping> mapping =
+      ParseColumnMap("time_ms=t [ms],rate_x_rad_s=gx,rate_y_rad_s=-gy,rate_z_rad_s=gz,temp_C=T");
+  ApplyScales({"rate_z_rad_s=2:mV/(rad/s):0.5"}, &mapping);
+  LogSyntax syntax;
+  syntax.decimal = ',';
+  RawLogReader reader(log, mapping, syntax, RawRead::kValues, LogGyros::kTriad);
+  EXPECT_EQ(reader.output_kind(), OutputKind::kRateRadS);
+  EXPECT_EQ(reader.header_line(), 2);
+  EXPECT_FALSE(reader.has_table_rate());
+  EXPECT_EQ(reader.output_source(0) + reader.output_source(1) + reader.output_source(2), "gxgygz");
+  RawSample s;
+  ASSERT_TRUE(reader.Next(&s));
+  EXPECT_EQ(s.time_s, 0.0);
+  EXPECT_EQ(s.output, 0.5);
+  EXPECT_EQ(s.output_y, 0.25);
+  EXPECT_EQ(s.output_z, 0.5);  // (1.5 - 0.5) / 2
+  EXPECT_EQ(s.temp_C, 25.5);
+  EXPECT_EQ(s.line, 3);
+  ASSERT_TRUE(reader.Next(&s));
+  EXPECT_EQ(s.time_s, 0.02);
+  EXPECT_EQ(s.output_z, 1.0);
+  EXPECT_FALSE(reader.Next(&s));
+  const std::string xy = dir.Write("xy.csv", "time_s,rate_x_deg_s,rate_y_deg_s\n0,1,2\n");
+  ExpectError([&] { RawLogReader r(xy, {}, LogSyntax(), RawRead::kValues, LogGyros::kTriad); }, xy, 1,
+              "no 'rate_z_deg_s' column beside 'rate_x_deg_s' in the header; found 'time_s', 'rate_x_deg_s', "
+              "'rate_y_deg_s' with delimiter ','");
+}
+
 }  // namespace
 }  // namespace gyrocal
