@@ -400,8 +400,6 @@ char* WriteField(const FieldText& f, char* out) {
   return CopyShortText(t.data(), t.size(), out);
 }
 
-bool ParseLogField(std::string_view field, double* x, char decimal) { return FieldNumber(field, x, decimal); }
-
 std::string DecimalCommaHint(std::string_view field, char decimal) {
   return decimal == '.' && field.find(',') != std::string_view::npos ? " (a decimal comma? give --decimal ,)" : "";
 }

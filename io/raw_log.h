@@ -62,9 +62,6 @@ LogSyntax ParseLogSyntax(const std::string& delimiter, const std::string& decima
 // found). Throws Error when there is none.
 int64_t HeaderLine(const std::string& path, const LogSyntax& syntax);
 
-// A log's whole field as a number under its decimal mark (a leading '+'
-// allowed).
-bool ParseLogField(std::string_view field, double* x, char decimal);
 // " (a decimal comma? give --decimal ,)" for a field that failed to read as
 // a number and holds a comma under the decimal mark '.'; else empty.
 std::string DecimalCommaHint(std::string_view field, char decimal);

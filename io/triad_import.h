@@ -46,9 +46,10 @@ struct TriadImportResult {
   std::vector<SaturationRun> saturation;  // the stations' clipped samples, per column (calib/saturation.h)
 };
 
-// Reads the log (in memory: 40 bytes a row), finds the stations and checks
-// the columns and signs. Throws Error naming the file: a missing column, a
-// bad field, a time column in another unit than its name says (naming the
+// Reads the log with the single gyro's reader (io/raw_log.h RawLogReader,
+// LogGyros::kTriad: its syntax and checks), in memory (40 bytes a row),
+// finds the stations and checks the columns and signs. Throws Error naming
+// the file: a missing column, a bad field (and line), a time column in another unit than its name says (naming the
 // likely one), a station no plateau matches (with the plateaus found), two
 // gyros' columns exchanged (naming the exchange and the --columns map that
 // undoes it), or a gyro whose sign is the opposite of every rate the plan
