@@ -2,7 +2,8 @@
 # target gyrocal_<folder>
 # with its alias gyrocal::<folder>, its headers installed under
 # include/gyrocal/<folder> (all but the internal ones, which expose a private
-# dependency), and its place in the export set. PRECOMPILE names the heavy
+# dependency or are shared by the library's own sources only), and its place
+# in the export set. PRECOMPILE names the heavy
 # outside headers its sources share, precompiled under GYROCAL_PCH.
 function(gyrocal_library folder)
   cmake_parse_arguments(ARG "" "" "SOURCES;INTERNAL_HEADERS;PRECOMPILE" ${ARGN})
