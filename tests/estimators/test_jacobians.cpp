@@ -2,13 +2,18 @@
 // differences, at 200 random points each, on every branch: constant and
 // moving temperature, both rate signs, g-terms non-zero, a whitening row of
 // several bins; the IMU's poses (m/s^2 and counts), turns (with still samples,
-// where the quaternion step takes its small-angle branch) and known holds.
+// where the quaternion step takes its small-angle branch) and known holds;
+// the noise fit's log-Allan residuals with each term in use (Q, N, B, K, R,
+// the sensor filter's mark on N, B rolled off at f0, a Gauss-Markov term),
+// through every branch of the Markov and roll-off variances.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <memory>
 #include <random>
 
 #include "calib/units.h"
+#include "estimators/allan_term_fit.h"
 #include "estimators/imu_residuals.h"
 #include "estimators/residuals.h"
 #include "jacobian_check.h"
@@ -194,6 +199,193 @@ TEST(Jacobian, RotationResidualAtRandomPointsWithStillSamples) {
         new imu_detail::RotationResidual{&turn});
     ASSERT_TRUE(JacobianMatchesCentralDifferences(cost, {Block{g, typical}})) << "trial " << trial;
   }
+}
+
+// ---- the noise fit's log-Allan residuals ----
+
+namespace nf = noise_fit_detail;
+
+// One candidate of the noise fit on a random Allan curve: octave taus from
+// tau0 over 12 to 24 octaves (but for a band of a Markov term's, below),
+// edf falling with tau, correlated neighbours
+// (rho = e^(-a |i - j|), positive definite), now and then a model error;
+// the candidate's terms and ln coefficients drawn near the data, T_f, f0
+// and T_c inside the fit's bounds (Clamp).
+// `kind` names the term that is surely in use (the branch under test); the
+// other power-law terms, the filter's T_f, B's roll-off and the Markov term
+// are each in use by chance, the filter and roll-off also without the term
+// they bend (which the residual then ignores).
+enum AllanKind { kWithQ, kWithN, kWithB, kWithK, kWithR, kWithFilterOnN, kWithRolledOffB, kWithMarkov, kAllanKinds };
+static_assert(int{kWithQ} == int{kQ_arcsec} && int{kWithR} == int{kR_deg_h2}, "a power-law kind is its term's index");
+struct AllanCandidate {
+  std::vector<AdevPoint> pts;
+  std::vector<double> avar;
+  std::unique_ptr<nf::Points> points;
+  nf::Fit fit;
+};
+
+AllanCandidate DrawAllanCandidate(Draw* d, AllanKind kind) {
+  AllanCandidate c;
+  const int n = 12 + static_cast<int>(d->U(0, 13));
+  const double tau0_s = std::pow(10.0, d->U(-3, 0));
+  std::vector<double> tau;
+  for (int i = 0; i < n; ++i) tau.push_back(tau0_s * std::pow(2.0, i));
+  nf::Fit& f = c.fit;
+  for (int k = 0; k < nf::kPowerTerms; ++k) {
+    f.on[k] = k == kind || d->U(0, 1) < 0.5;
+    // Each term near the data at a random tau of the curve.
+    const double at_s = tau[static_cast<size_t>(d->U(0, n))];
+    f.p[k] = std::log(std::pow(10.0, d->U(-4, 2)) / std::pow(at_s, k - 2));
+  }
+  f.on[kN_deg_rt_h] = f.on[kN_deg_rt_h] || kind == kWithFilterOnN;
+  f.on[kB_deg_h] = f.on[kB_deg_h] || kind == kWithRolledOffB;
+  // The filter's mark at most half the white term at the shortest tau (Clamp's bounds).
+  f.on[nf::kFilterT] = kind == kWithFilterOnN || d->U(0, 1) < 0.25;
+  f.p[nf::kFilterT] = d->U(-0.5, 0.5) * tau0_s;
+  // f0 from the fastest process's T_min between half the second tau and a
+  // fifth of the third from the end, so the roll-off's R = tau / T_min runs
+  // through its series (R <= 1), its panels and its tail (R > 40).
+  f.on[nf::kBCutoff] = kind == kWithRolledOffB || d->U(0, 1) < 0.25;
+  const double t_min_s = std::exp(d->U(std::log(0.5 * tau[1]), std::log(0.2 * tau[n - 3])));
+  f.p[nf::kBCutoff] = std::log(1 / (2 * units::kPi * t_min_s));
+  // T_c between the second tau and the second last's Allan peak: tau / T_c
+  // runs through MarkovAvarT's series (below 1e-3), its exponentials and its
+  // tail (above 40).
+  f.on[nf::kMarkovVar] = f.on[nf::kMarkovTc] = kind == kWithMarkov || d->U(0, 1) < 0.25;
+  f.p[nf::kMarkovVar] = std::log(std::pow(10.0, d->U(-4, 2)));
+  f.p[nf::kMarkovTc] = d->U(std::log(tau[1]), std::log(tau[n - 2] / kMarkovAllanPeakTauOverTc));
+  const double edf0 = std::pow(10.0, d->U(3, 5));
+  for (int i = 0; i < n; ++i) {
+    // Just past the series, from tau / T_c = 1e-3 to 2e-2, the Markov
+    // variance's exponentials cancel (3 - 4 e^-r + e^-2r is 2r to 1e-6 of
+    // itself): its value there is good to about 1e-6, too coarse for central
+    // differences to check its derivative to 1e-6. The curve skips those taus
+    // when a Markov term is in use; its exponentials are checked above them.
+    const double r = tau[i] / std::exp(f.p[nf::kMarkovTc]);
+    if (f.on[nf::kMarkovVar] && r >= 1e-3 && r < 2e-2) continue;
+    AdevPoint p;
+    p.tau_s = tau[i];
+    p.edf = std::max(1.1, edf0 * std::pow(2.0, -i) * d->U(0.5, 1.5));
+    c.pts.push_back(p);
+    c.avar.push_back(std::pow(10.0, d->U(-4, 2)));
+  }
+  const int kept = static_cast<int>(c.pts.size());
+  const double a = d->U(0.3, 2.0);
+  Eigen::MatrixXd rho(kept, kept);
+  for (int i = 0; i < kept; ++i)
+    for (int j = 0; j < kept; ++j) rho(i, j) = std::exp(-a * std::abs(i - j));
+  c.points = std::make_unique<nf::Points>(c.pts, c.avar, rho, d->U(0, 1) < 0.3 ? d->U(0, 0.01) : 0.0);
+  return c;
+}
+
+// A step of 1e-3 in every ln coefficient; T_f in steps of 1e-4 of the shortest tau.
+std::vector<double> AllanTypical(const AllanCandidate& c, const std::vector<int>& index) {
+  std::vector<double> typical;
+  for (int k : index) typical.push_back(k == nf::kFilterT ? 0.1 * c.pts.front().tau_s : 1.0);
+  return typical;
+}
+
+// Counts, over a candidate's taus, the branches the Markov and roll-off
+// variances take: [0] series, [1] exponentials or panels, [2] tail.
+void CountAllanBranches(const AllanCandidate& c, std::array<int, 3>* markov, std::array<int, 3>* rolloff) {
+  const nf::Fit& f = c.fit;
+  for (double tau_s : c.points->tau) {
+    if (f.on[nf::kMarkovVar]) {
+      const double r = tau_s / std::exp(f.p[nf::kMarkovTc]);
+      ++(*markov)[r < 1e-3 ? 0 : r > 40 ? 2 : 1];
+    }
+    if (f.on[nf::kBCutoff] && f.on[kB_deg_h]) {
+      const double R = 2 * units::kPi * std::exp(f.p[nf::kBCutoff]) * tau_s;
+      ++(*rolloff)[R <= 1 ? 0 : R > 40 ? 2 : 1];
+    }
+  }
+}
+
+TEST(Jacobian, LogAvarResidualsAtRandomPointsOnEveryBranch) {
+  Draw d(952);
+  std::array<int, kAllanKinds> kinds{};
+  std::array<int, 3> markov{}, rolloff{};
+  int filter_without_n = 0, cutoff_without_b = 0;
+  for (int trial = 0; trial < kPoints; ++trial) {
+    const AllanKind kind = static_cast<AllanKind>(trial % kAllanKinds);
+    const AllanCandidate c = DrawAllanCandidate(&d, kind);
+    const int n = static_cast<int>(c.pts.size());
+    ceres::AutoDiffCostFunction<nf::LogAvarResiduals, ceres::DYNAMIC, nf::kParamCount> cost(
+        new nf::LogAvarResiduals(*c.points, c.fit.on), n);
+    std::vector<int> every(nf::kParamCount);
+    for (int k = 0; k < nf::kParamCount; ++k) every[k] = k;
+    const Block p{{c.fit.p.begin(), c.fit.p.end()}, AllanTypical(c, every)};
+    ASSERT_TRUE(JacobianMatchesCentralDifferences(cost, {p})) << "trial " << trial;
+    ++kinds[kind];
+    CountAllanBranches(c, &markov, &rolloff);
+    filter_without_n += c.fit.on[nf::kFilterT] && !c.fit.on[kN_deg_rt_h];
+    cutoff_without_b += c.fit.on[nf::kBCutoff] && !c.fit.on[kB_deg_h];
+  }
+  for (int k : kinds) EXPECT_EQ(k, kPoints / kAllanKinds);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(markov[i], 10) << "Markov branch " << i;
+    EXPECT_GT(rolloff[i], 10) << "roll-off branch " << i;
+  }
+  EXPECT_GT(filter_without_n, 0);
+  EXPECT_GT(cutoff_without_b, 0);
+}
+
+// The residuals as the solver sees them (ActiveResiduals<N>, the fit's
+// active parameters alone): against central differences, and equal to the
+// active columns of the whole residuals' Jacobian.
+template <int N>
+::testing::AssertionResult ActiveJacobianMatches(const AllanCandidate& c) {
+  const nf::Active active(c.fit);
+  if (active.size != N) {
+    if constexpr (N > 1) {
+      return ActiveJacobianMatches<N - 1>(c);
+    } else {
+      return ::testing::AssertionFailure() << "no active parameter";
+    }
+  }
+  const int n = static_cast<int>(c.pts.size());
+  const nf::LogAvarResiduals whole(*c.points, c.fit.on);
+  ceres::AutoDiffCostFunction<nf::ActiveResiduals<N>, ceres::DYNAMIC, N> cost(
+      new nf::ActiveResiduals<N>{whole, active, c.fit.p}, n);
+  const std::vector<int> index(active.index.begin(), active.index.begin() + N);
+  std::vector<double> q;
+  for (int k : index) q.push_back(c.fit.p[k]);
+  const ::testing::AssertionResult numeric = JacobianMatchesCentralDifferences(cost, {Block{q, AllanTypical(c, index)}});
+  if (!numeric) return numeric;
+  ceres::AutoDiffCostFunction<nf::LogAvarResiduals, ceres::DYNAMIC, nf::kParamCount> all(
+      new nf::LogAvarResiduals(whole), n);
+  std::vector<double> r(n), J_r_q(static_cast<size_t>(n) * N), J_r_p(static_cast<size_t>(n) * nf::kParamCount);
+  const double* qs[] = {q.data()};
+  const double* ps[] = {c.fit.p.data()};
+  double* jq[] = {J_r_q.data()};
+  double* jp[] = {J_r_p.data()};
+  if (!cost.Evaluate(qs, r.data(), jq) || !all.Evaluate(ps, r.data(), jp)) return ::testing::AssertionFailure();
+  for (int i = 0; i < n; ++i) {
+    double row = 1e-300;
+    for (int k = 0; k < nf::kParamCount; ++k) row = std::max(row, std::abs(J_r_p[static_cast<size_t>(i * nf::kParamCount + k)]));
+    for (int a = 0; a < N; ++a) {
+      const double dq = J_r_q[static_cast<size_t>(i * N + a)];
+      const double dp = J_r_p[static_cast<size_t>(i * nf::kParamCount + index[a])];
+      if (!(std::abs(dq - dp) <= 1e-12 * row))
+        return ::testing::AssertionFailure() << "residual " << i << ", active parameter " << a << " (" << index[a]
+                                             << "): " << dq << " against the whole Jacobian's " << dp;
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(Jacobian, ActiveLogAvarResidualsAtRandomPointsOnEveryBranch) {
+  Draw d(1998);
+  std::array<int, nf::kParamCount + 1> sizes{};
+  for (int trial = 0; trial < kPoints; ++trial) {
+    const AllanCandidate c = DrawAllanCandidate(&d, static_cast<AllanKind>(trial % kAllanKinds));
+    ASSERT_TRUE(ActiveJacobianMatches<nf::kParamCount>(c)) << "trial " << trial;
+    ++sizes[static_cast<size_t>(nf::Active(c.fit).size)];
+  }
+  // Every count of active parameters the fit instantiates but the largest
+  // (all nine at once needs the roll-off and the Markov term together, which
+  // no candidate has).
+  for (int size = 1; size < nf::kParamCount; ++size) EXPECT_GT(sizes[static_cast<size_t>(size)], 0) << size;
 }
 
 }  // namespace
