@@ -269,6 +269,44 @@ inline double FlickerRolloffShare(double B_cutoff_f0_Hz, double tau_s) {
   return FlickerRolloffShareT(2.0 * 3.14159265358979323846 * B_cutoff_f0_Hz * tau_s);
 }
 
+// What a sensor's own low-pass filter takes from the white term's Allan
+// variance at taus past it: white_avar T_f / tau. Exact for a moving average
+// over 2 T_f (for tau at least that long), and to terms in e^(-tau/T_c) for
+// a first-order low-pass of time constant T_c (T_f = 1.5 T_c): the white
+// line of the octaves above the filter bends down as 1/tau toward it.
+template <typename T>
+T FilterDeficit(const T& white_avar, const T& t_f_s, double tau_s) {
+  return white_avar * t_f_s / tau_s;
+}
+
+// A noise model's Allan variance at tau, (deg/h)^2, as the noise fit and its
+// read-outs evaluate it (the one sum of the terms' formulas above): each
+// power-law term's coefficient c[k] (AvarCoefficient's; 0 for a term not in
+// the model) times tau^(k - 2) (tau_powers[k]), B's rolled off at f0
+// (FlickerRolloffShareT) where rolloff is set, a Gauss-Markov term
+// (MarkovAvarT), less a sensor filter's deficit on the white term
+// (FilterDeficit). Templated for the fit's Jets.
+template <typename T>
+struct AvarModelT {
+  std::array<T, kPowerLawTerms> c{};
+  bool rolloff = false, markov = false, filter = false;
+  T two_pi_f0 = T(0.0), sigma2 = T(0.0), tau_c = T(1.0), t_f = T(0.0);
+  T At(double tau_s, const double* tau_powers) const {
+    T sum(0.0);
+    for (int k = 0; k < kPowerLawTerms; ++k)
+      if (!(rolloff && k == kB_deg_h)) sum += c[k] * tau_powers[k];
+    if (rolloff) sum += c[kB_deg_h] * FlickerRolloffShareT(T(two_pi_f0 * tau_s));
+    if (markov) sum += MarkovAvarT(sigma2, tau_c, tau_s);
+    if (filter) sum -= FilterDeficit(T(c[kN_deg_rt_h] * tau_powers[kN_deg_rt_h]), t_f, tau_s);
+    return sum;
+  }
+  T At(double tau_s) const {
+    std::array<double, kPowerLawTerms> powers;
+    for (int k = 0; k < kPowerLawTerms; ++k) powers[k] = std::pow(tau_s, k - 2);
+    return At(tau_s, powers.data());
+  }
+};
+
 // One term's Allan variance at tau, (deg/h)^2: a power-law term, or the
 // Gauss-Markov term under kMarkovSigma_deg_h (its T_c from markov_tau_s; 0
 // without one).

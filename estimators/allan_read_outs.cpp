@@ -67,15 +67,18 @@ std::optional<SlopeLine> ReadSlopeLine(const std::vector<AdevPoint>& pts, double
 
 void AnnexCReadOuts(const std::vector<AdevPoint>& pts, double rate_to_deg_h, const Eigen::MatrixXd& rho,
                     NoiseFitResult* out) {
+  // B from a flat Allan deviation (deg/h): Annex C's adev / 0.664, by the
+  // flicker floor's own formula (calib/noise.h).
+  const auto b_of_flat = [](double adev_deg_h) { return TermValueFromAvarCoefficient(kB_deg_h, adev_deg_h * adev_deg_h); };
   out->B_floor_deg_h = INFINITY;
   for (const AdevPoint& p : pts) {
-    const double a = p.adev * rate_to_deg_h;
-    if (a / 0.664 < out->B_floor_deg_h) {
-      out->B_upper_bound_deg_h = p.adev_hi * rate_to_deg_h / 0.664;
+    const double b = b_of_flat(p.adev * rate_to_deg_h);
+    if (b < out->B_floor_deg_h) {
+      out->B_upper_bound_deg_h = b_of_flat(p.adev_hi * rate_to_deg_h);
       const double hi_k2 = AdevUpperAtK(p, 2.0);
-      out->B_upper_bound_k2_deg_h = hi_k2 > 0 ? std::optional<double>(hi_k2 * rate_to_deg_h / 0.664) : std::nullopt;
+      out->B_upper_bound_k2_deg_h = hi_k2 > 0 ? std::optional<double>(b_of_flat(hi_k2 * rate_to_deg_h)) : std::nullopt;
     }
-    out->B_floor_deg_h = std::min(out->B_floor_deg_h, a / 0.664);
+    out->B_floor_deg_h = std::min(out->B_floor_deg_h, b);
   }
   // The line's level, squared, is the term's Allan-variance coefficient; the
   // value goes as the level, so its relative sigma is the level's.

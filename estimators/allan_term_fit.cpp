@@ -149,14 +149,7 @@ double TermAvar(const Fit& f, int k, double tau) {
   if (k < kPowerTerms) return std::exp(f.p[k]) * std::pow(tau, k - 2);
   return MarkovAvarT(std::exp(f.p[kMarkovVar]), std::exp(f.p[kMarkovTc]), tau);
 }
-double ModelAvar(const Fit& f, double tau) {
-  double s = 0;
-  for (int k = 0; k < kPowerTerms; ++k)
-    if (f.on[k]) s += TermAvar(f, k, tau);
-  if (f.on[kMarkovVar]) s += TermAvar(f, kMarkovVar, tau);
-  if (f.on[kFilterT] && f.on[kN_deg_rt_h]) s -= FilterDeficit(TermAvar(f, kN_deg_rt_h, tau), f.p[kFilterT], tau);
-  return s;
-}
+double ModelAvar(const Fit& f, double tau) { return ModelOf(f.p.data(), f.on).At(tau); }
 
 NoiseTerms TermsOf(const Fit& f) {
   NoiseTerms t;

@@ -46,14 +46,20 @@ struct Points {
   std::vector<std::array<double, kPowerTerms>> basis;
 };
 
-// What a sensor's own low-pass filter takes from the white term's Allan
-// variance at taus past it: white_avar T_f / tau. Exact for a moving average
-// over 2 T_f (for tau at least that long), and to terms in e^(-tau/T_c) for
-// a first-order low-pass of time constant T_c (T_f = 1.5 T_c): the white
-// line of the octaves above the filter bends down as 1/tau toward it.
+// The model of the terms in use from the parameters p (kParamCount, in the
+// fit's form: ln coefficients, T_f itself).
 template <typename T>
-T FilterDeficit(const T& white_avar, const T& t_f_s, double tau_s) {
-  return white_avar * t_f_s / tau_s;
+AvarModelT<T> ModelOf(const T* p, const std::array<bool, kParamCount>& on) {
+  using std::exp;
+  AvarModelT<T> m;
+  for (int k = 0; k < kPowerTerms; ++k) m.c[k] = on[k] ? T(exp(p[k])) : T(0.0);
+  m.rolloff = on[kBCutoff] && on[kB_deg_h];
+  if (m.rolloff) m.two_pi_f0 = T(2.0 * 3.14159265358979323846 * exp(p[kBCutoff]));
+  m.markov = on[kMarkovVar];
+  if (m.markov) m.sigma2 = exp(p[kMarkovVar]), m.tau_c = exp(p[kMarkovTc]);
+  m.filter = on[kFilterT] && on[kN_deg_rt_h];
+  if (m.filter) m.t_f = p[kFilterT];
+  return m;
 }
 
 // Residuals of every point at once (the coefficients' exponentials are
@@ -64,28 +70,10 @@ struct LogAvarResiduals {
   LogAvarResiduals(const Points& pts, const std::array<bool, kParamCount>& on) : pts_(pts), on_(on) {}
   template <typename T>
   bool operator()(const T* p, T* r) const {
-    T c[kPowerTerms];
-    for (int k = 0; k < kPowerTerms; ++k) c[k] = on_[k] ? T(exp(p[k])) : T(0.0);
-    T sigma2(0.0), tau_c(1.0);
-    const bool filter = on_[kFilterT] && on_[kN_deg_rt_h];
-    const T t_f = filter ? p[kFilterT] : T(0.0);
-    const bool cutoff = on_[kBCutoff] && on_[kB_deg_h];
-    const T two_pi_f0 = cutoff ? T(2.0 * 3.14159265358979323846 * exp(p[kBCutoff])) : T(0.0);
-    if (on_[kMarkovVar]) {
-      sigma2 = exp(p[kMarkovVar]);
-      tau_c = exp(p[kMarkovTc]);
-    }
+    const AvarModelT<T> model = ModelOf(p, on_);
     const size_t n = pts_.tau.size();
     std::array<T, kMaxFitPoints> e;  // no allocation per evaluation
-    for (size_t i = 0; i < n; ++i) {
-      T sum(0.0);
-      for (int k = 0; k < kPowerTerms; ++k)
-        if (on_[k] && !(cutoff && k == kB_deg_h)) sum += c[k] * pts_.basis[i][k];
-      if (cutoff) sum += c[kB_deg_h] * FlickerRolloffShareT(T(two_pi_f0 * pts_.tau[i]));
-      if (on_[kMarkovVar]) sum += MarkovAvarT(sigma2, tau_c, pts_.tau[i]);
-      if (filter) sum -= FilterDeficit(c[kN_deg_rt_h] * pts_.basis[i][kN_deg_rt_h], t_f, pts_.tau[i]);
-      e[i] = pts_.target[i] - log(sum);
-    }
+    for (size_t i = 0; i < n; ++i) e[i] = pts_.target[i] - log(model.At(pts_.tau[i], pts_.basis[i].data()));
     for (size_t i = 0; i < n; ++i) {
       r[i] = T(0.0);
       for (size_t k = 0; k <= i; ++k) r[i] += pts_.whiten(static_cast<int>(i), static_cast<int>(k)) * e[k];

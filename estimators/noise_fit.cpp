@@ -27,7 +27,6 @@ namespace gyrocal {
 using noise_fit_detail::AnnexCReadOuts;
 using noise_fit_detail::DropFilteredPoints;
 using noise_fit_detail::Factors;
-using noise_fit_detail::FilterDeficit;
 using noise_fit_detail::Fit;
 using noise_fit_detail::FittedPoints;
 using noise_fit_detail::kBCutoff;
@@ -213,11 +212,15 @@ double TermAvar_deg_h2(const NoiseFitResult& fit, int term, double tau) {
 
 double ModelAvar_deg_h2(const NoiseFitResult& fit, double tau) {
   const NoiseTerms terms = DetectedTerms(fit);
-  const double filter = fit.filter_T_s ? FilterDeficit(TermAvar_deg_h2(terms, kN_deg_rt_h, tau), *fit.filter_T_s, tau) : 0.0;
-  const double cut = fit.B_cutoff_f0_Hz
-                         ? TermAvar_deg_h2(terms, kB_deg_h, tau) * (1.0 - FlickerRolloffShare(*fit.B_cutoff_f0_Hz, tau))
-                         : 0.0;
-  return NoiseAvar_deg_h2(terms, tau) - filter - cut;
+  AvarModelT<double> m;
+  for (int k = 0; k < kPowerLawTerms; ++k) m.c[k] = AvarCoefficient(static_cast<NoiseIndex>(k), terms.value[k]);
+  m.rolloff = fit.B_cutoff_f0_Hz.has_value();
+  m.two_pi_f0 = 2.0 * 3.14159265358979323846 * fit.B_cutoff_f0_Hz.value_or(0.0);
+  m.markov = terms[kMarkovSigma_deg_h] > 0 && terms[kMarkovTau_s] > 0;
+  m.sigma2 = terms[kMarkovSigma_deg_h] * terms[kMarkovSigma_deg_h], m.tau_c = m.markov ? terms[kMarkovTau_s] : 1.0;
+  m.filter = fit.filter_T_s.has_value();
+  m.t_f = fit.filter_T_s.value_or(0.0);
+  return m.At(tau);
 }
 
 std::string FittedRangeText(const NoiseFitResult& fit) {
