@@ -14,8 +14,8 @@ int RunFleetAdd(int argc, char** argv) {
   // SPEC... as --spec SPEC: every word that is not an option or its value.
   std::vector<std::string> words{argv[0]};
   for (int i = 1; i < argc; ++i) {
-    const bool value_of_option = i > 1 && (!std::strcmp(argv[i - 1], "--db") || !std::strcmp(argv[i - 1], "--lot"));
-    if (argv[i][0] != '-' && !value_of_option) words.push_back("--spec");
+    const std::string before = i > 1 ? argv[i - 1] : "";  // --spec S too, as --help shows it
+    if (argv[i][0] != '-' && before != "--db" && before != "--lot" && before != "--spec") words.push_back("--spec");
     words.push_back(argv[i]);
   }
   std::vector<char*> args;

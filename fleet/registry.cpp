@@ -143,8 +143,9 @@ std::string UnitRefusal(const std::string& sensor, const std::string& lot, const
                         const SpecRecord& r) {
   const std::string unit = "unit " + QuotedField(r.serial) + (by.empty() ? " is registered" : " is");
   const std::string whose = by.empty() ? "" : " by " + by + " (given before it)";
+  const auto a = [](const std::string& kind) { return (kind == "imu" ? "an " : "a ") + kind; };
   if (sensor != r.sensor)
-    return unit + (by.empty() ? " as a " : " a ") + sensor + whose + ", this spec is a " + r.sensor + "'s";
+    return unit + (by.empty() ? " as " : " ") + a(sensor) + whose + ", this spec is " + a(r.sensor) + "'s";
   if (!r.lot.empty() && !lot.empty() && lot != r.lot)
     return unit + " in lot " + QuotedField(lot) + whose + ", not " + QuotedField(r.lot);
   return "";

@@ -25,7 +25,12 @@ Calibration ReadCalibration(const std::string& path) {
                 "and 'imu_session' sections");
   c.sensor = Sensor::kTriad;
   c.triad = TriadSpecFromYaml(root, path);
-  if (IsImuSpecTree(root)) {
+  if (root["accelerometer"] || root["imu_session"]) {
+    const char* missing = root["accelerometer"] ? "imu_session" : "accelerometer";
+    if (!IsImuSpecTree(root))
+      throw Error(path, LineOf(root[root["accelerometer"] ? "accelerometer" : "imu_session"]),
+                  std::string("an IMU's spec has both 'accelerometer' and 'imu_session' sections: '") + missing +
+                      "' is missing (a file cut short?)");
     c.sensor = Sensor::kImu;
     c.imu = ImuCalibrationFromYaml(root, path, c.triad);
   }

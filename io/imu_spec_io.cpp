@@ -161,29 +161,70 @@ void WriteImuSpec(const ImuFit& fit, const ImuPlan& plan, const ImuSpecInfo& inf
 
 bool IsImuSpecTree(const YAML::Node& root) { return root.IsMap() && root["accelerometer"] && root["imu_session"]; }
 
+namespace {
+
+// The map `key` of `parent` (named `where`), or Error naming the file and
+// the line of the parent that lacks it.
+YAML::Node MapIn(const YAML::Node& parent, const std::string& key, const std::string& where, const std::string& path) {
+  const YAML::Node n = parent[key];
+  if (!n) throw Error(path, LineOf(parent), "'" + where + "' has no '" + key + "'");
+  RequireMap(n, "'" + where + "." + key + "'", path);
+  return n;
+}
+
+// An estimate's value in its range: `key`.value of the parameters map.
+double ValueIn(const YAML::Node& params, const std::string& key, const std::string& where, const NumberRange& range,
+               const std::string& path) {
+  return ReadNumberIn(MapIn(params, key, where, path)["value"], "'" + where + "." + key + "'", range, path);
+}
+
+// The accelerometers' scales, biases, noise densities and angles.
+void ReadAccelerometers(const YAML::Node& acc, const std::string& path, ImuCalibration* c) {
+  const YAML::Node axes = MapIn(acc, "axes", "accelerometer", path);
+  constexpr NumberRange kScale{"scale_factor", 0, 1e12, true, "per m/s^2"};  // > 0: the axes are the accelerometers'
+  constexpr NumberRange kBias{"bias_m_s2", -1e3, 1e3, false, "m/s^2"};
+  constexpr NumberRange kDensity{"noise_density_m_s2_rt_hz", 0, 1e3, false, "m/s^2/sqrt(Hz)"};
+  constexpr NumberRange kAngle{"ia_mrad", -1000, 1000, true, "mrad"};  // a sine
+  YAML::Node params[3];
+  for (int i = 0; i < 3; ++i) {
+    const std::string where = std::string("accelerometer.axes.") + kTriadAxisNames[i];
+    params[i] = MapIn(MapIn(axes, kTriadAxisNames[i], "accelerometer.axes", path), "parameters", where, path);
+    c->accel[i] = ValueIn(params[i], "scale_factor", where + ".parameters", kScale, path);
+    c->accel[3 + i] = ValueIn(params[i], "bias_m_s2", where + ".parameters", kBias, path) * c->accel[i];
+    if (params[i]["noise_density_m_s2_rt_hz"])
+      c->acc_noise_density_m_s2_rt_hz[i] =
+          ValueIn(params[i], "noise_density_m_s2_rt_hz", where + ".parameters", kDensity, path);
+  }
+  c->accel[6] = 1e-3 * ValueIn(params[1], "ia_X_mrad", "accelerometer.axes.y.parameters", kAngle, path);
+  c->accel[7] = 1e-3 * ValueIn(params[2], "ia_X_mrad", "accelerometer.axes.z.parameters", kAngle, path);
+  c->accel[8] = 1e-3 * ValueIn(params[2], "ia_Y_mrad", "accelerometer.axes.z.parameters", kAngle, path);
+  if (!(c->accel[7] * c->accel[7] + c->accel[8] * c->accel[8] < 1.0))
+    throw Error(path, LineOf(params[2]), "'accelerometer.axes.z': ia_X_mrad and ia_Y_mrad are no axis's (the sum of "
+                                         "their squares is not under 1e6 mrad^2)");
+}
+
+}  // namespace
+
 ImuCalibration ImuCalibrationFromYaml(const YAML::Node& root, const std::string& path, const TriadSpec& gyros) {
+  RequireMap(root["accelerometer"], "'accelerometer'", path);
+  RequireMap(root["imu_session"], "'imu_session'", path);
   const YAML::Node acc = root["accelerometer"], session = root["imu_session"];
   ImuCalibration c;
   const std::string au = ReadString(acc["unit"], "'accelerometer.unit'", path);
+  if (au != "m_s2" && au != "g" && au != "counts")
+    throw Error(path, LineOf(acc["unit"]), "'accelerometer.unit' is " + QuotedField(au) + ": not m_s2, g or counts");
   c.acc_unit = au == "m_s2" ? AccelUnit::kMS2 : au == "g" ? AccelUnit::kG : AccelUnit::kCounts;
   const std::string ru = ReadString(session["rate_unit"], "'imu_session.rate_unit'", path);
+  if (ru != "deg_s" && ru != "rad_s" && ru != "deg_h" && ru != "counts")
+    throw Error(path, LineOf(session["rate_unit"]),
+                "'imu_session.rate_unit' is " + QuotedField(ru) + ": not deg_s, rad_s, deg_h or counts");
   c.rate_unit = ru == "deg_s" ? GyroUnit::kDegS : ru == "rad_s" ? GyroUnit::kRadS : ru == "deg_h" ? GyroUnit::kDegH
                                                                                      : GyroUnit::kCounts;
-  c.gyro_per_deg_h = ReadNumber(session["rate_nominal_per_deg_s"], "'imu_session.rate_nominal_per_deg_s'", path) /
+  constexpr NumberRange kNominal{"rate_nominal_per_deg_s", 0, 1e12, true, "per deg/s"};
+  c.gyro_per_deg_h = ReadNumberIn(session["rate_nominal_per_deg_s"], "'imu_session.rate_nominal_per_deg_s'", kNominal,
+                                  path) /
                      units::kSecondsPerHour;
-  for (int i = 0; i < 3; ++i) {
-    const YAML::Node p = acc["axes"][kTriadAxisNames[i]]["parameters"];
-    const std::string where = std::string("'accelerometer.axes.") + kTriadAxisNames[i];
-    c.accel[i] = ReadNumber(p["scale_factor"]["value"], where + ".scale_factor'", path);
-    c.accel[3 + i] = ReadNumber(p["bias_m_s2"]["value"], where + ".bias_m_s2'", path) * c.accel[i];
-    if (p["noise_density_m_s2_rt_hz"])
-      c.acc_noise_density_m_s2_rt_hz[i] =
-          ReadNumber(p["noise_density_m_s2_rt_hz"]["value"], where + ".noise_density_m_s2_rt_hz'", path);
-  }
-  const YAML::Node ay = acc["axes"]["y"]["parameters"], az = acc["axes"]["z"]["parameters"];
-  c.accel[6] = 1e-3 * ReadNumber(ay["ia_X_mrad"]["value"], "'accelerometer.axes.y.ia_X_mrad'", path);
-  c.accel[7] = 1e-3 * ReadNumber(az["ia_X_mrad"]["value"], "'accelerometer.axes.z.ia_X_mrad'", path);
-  c.accel[8] = 1e-3 * ReadNumber(az["ia_Y_mrad"]["value"], "'accelerometer.axes.z.ia_Y_mrad'", path);
+  ReadAccelerometers(acc, path, &c);
   SetGyrosFromTriad(gyros, &c);
   return c;
 }

@@ -162,10 +162,7 @@ namespace {
 
 // sensor, grade and g_sensitivity: what is tested, and the model it gets.
 void ReadSensor(const YAML::Node& root, const std::string& path, Plan* plan) {
-  const std::string sensor = ReadSensorKind(root, path);
-  if (sensor == "imu")
-    throw Error(path, LineOf(root["sensor"]),
-                "an IMU plan (sensor: imu) is for gyrocal fit and plan check (docs/imu.md), not here");
+  const std::string sensor = ReadSensorKind(root, path);  // not imu: ReadPlan refused it
   plan->sensor = sensor == "triad" ? Sensor::kTriad : Sensor::kSingle;
   if (root["grade"] && !ParseGrade(ReadString(root["grade"], "'grade'", path), &plan->grade))
     throw Error(path, LineOf(root["grade"]), "'grade' must be navigation, tactical, industrial or consumer");
@@ -264,6 +261,10 @@ Plan ReadPlan(const std::string& path, double max_samples) {
   if (root["allan_data"])
     throw Error(path, LineOf(root["allan_data"]),
                 "'allan_data': name the Allan station's own log in that station, 'data: FILE' (docs/formats.md)");
+  // An IMU's plan is named as such before its own keys read as unknown.
+  if (ReadSensorKind(root, path) == "imu")
+    throw Error(path, LineOf(root["sensor"]),
+                "an IMU plan (sensor: imu) is for gyrocal fit and plan check (docs/imu.md), not here");
   CheckKeys(root, {"gyrocal_plan", "sensor", "name", "description", "determines", "site", "sample_rate_hz", "T_ref_C",
                    "settle_s", "S0_arcsec_per_pulse", "fit", "grade", "g_sensitivity", "offset_from_table_axis_m",
                    "equipment", "temperature", "stations"},

@@ -235,6 +235,12 @@ void ReadSections(const YAML::Node& root, const std::string& path, Spec* spec) {
       continue;
     }
     RefuseMisspeltSection(key, kv.first, path);
+    // A triad's or an IMU's section in one gyro's spec: its `sensor: triad`
+    // line lost, never carried unread (every term would read as zero).
+    if (key == "axes" || key == "inter_axis_angles_deg" || key == "accelerometer" || key == "imu_session")
+      throw Error(path, LineOf(kv.first),
+                  "'" + key + "' is a section of a triad's or an IMU's spec, and this spec reads as one gyro's (no "
+                  "'sensor: triad'): add the sensor line, or remove the section");
     const nlohmann::ordered_json tree = YamlToJson(kv.second, &budget, path);
     try {
       if (key == "fit")

@@ -553,7 +553,7 @@ std::string TriadSheetHtml(const TriadSpec& t, const std::string& spec_path, con
 std::string SheetHtml(const Calibration& c, const std::vector<AllanTable>& tables) {
   const size_t want = static_cast<size_t>(c.Gyros());
   if (!tables.empty() && tables.size() != want)
-    throw Error("--allan: " + std::to_string(tables.size()) + " Allan tables for " +
+    throw Error("--allan: " + std::to_string(tables.size()) + (tables.size() == 1 ? " Allan table" : " Allan tables") + " for " +
                 (want == 3 ? "a triad's spec: give three, gyro x, y, z in that order" : "one gyro's spec: give one") +
                 "; nothing written");
   return c.sensor == Sensor::kSingle ? SpecSheetHtml(c.gyro, c.path, tables.empty() ? nullptr : &tables[0])

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <regex>
 #include <string>
 
 #include "calib/calibration.h"
@@ -102,6 +103,54 @@ TEST_F(SpecDispatch, ATriadsOrAnImusSpecWhereOneGyrosIsWantedIsNamed) {
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_NE(r.err.find("needs a triad's plan"), std::string::npos) << r.err;
   }
+}
+
+// A spec damaged the ways files are: refused by every command that reads
+// it, naming the file, the line and the section, and nothing written.
+TEST_F(SpecDispatch, ADamagedTriadOrImuSpecIsRefusedByName) {
+  const std::string imu = ReadText(ImuSpec());
+  const auto edited = [&](const std::string& name, const std::string& text, const std::string& pattern,
+                          const std::string& with) {
+    const std::string out = std::regex_replace(text, std::regex(pattern), with, std::regex_constants::format_first_only);
+    EXPECT_NE(out, text) << pattern;
+    return dir_.Write(name, out);
+  };
+  const auto refused = [&](const std::string& spec, const std::string& part) {
+    const std::string out = dir_.Write("out.csv", kPrevious);
+    for (const std::string& cmd :
+         {"compensate --spec " + spec + " --data " + kHandSession + " --out " + out,
+          "export --spec " + spec + " --to json --out " + out, "report --spec " + spec + " --out " + out}) {
+      const testing::Result r = Gyrocal(cmd, dir_);
+      EXPECT_EQ(r.code, 2) << cmd << "\n" << r.err;
+      EXPECT_NE(r.err.find(spec + ":"), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find(part), std::string::npos) << cmd << "\n" << r.err;
+      EXPECT_EQ(ReadText(out), kPrevious) << cmd;
+    }
+  };
+  // Its sensor line lost: every gyro term read as zero, a PASS (before).
+  refused(edited("nosensor.yaml", ReadText(TriadSpec()), "sensor: triad\n", ""), "'axes' is a section of a triad's");
+  refused(dir_.Write("nosession.yaml", imu.substr(0, imu.find("\nimu_session:") + 1)), "'imu_session' is missing");
+  // Scale 0 compensated to inf in every row, a negative one flipped an axis.
+  const std::string accel_x_scale = "(\naccelerometer:(?:\n[^\n]*){6}\n +value: )[^\n]+";
+  refused(edited("sf0.yaml", imu, accel_x_scale, "$010"),
+          "'accelerometer.axes.x.parameters.scale_factor'");
+  refused(edited("sfneg.yaml", imu, accel_x_scale, "$01-1674.05"),
+          "'accelerometer.axes.x.parameters.scale_factor'");
+  refused(edited("nominal0.yaml", imu, "rate_nominal_per_deg_s: [^\n]+", "rate_nominal_per_deg_s: 0"),
+          "'imu_session.rate_nominal_per_deg_s'");
+  refused(edited("unit.yaml", imu, "unit: counts\n  frame", "unit: furlongs\n  frame"), "'furlongs': not m_s2, g or counts");
+  // yaml-cpp's "invalid node" before, without file or line.
+  refused(edited("noz.yaml", imu, "\n    z:\n      parameters:\n        scale_factor:", "\n    w:\n      parameters:\n        scale_factor:"),
+          "'accelerometer.axes' has no 'z'");
+}
+
+// An IMU's plan given where a table's plan is wanted is named as such, not
+// by its first key another plan lacks.
+TEST_F(SpecDispatch, AnImusPlanWhereATablesIsWantedIsNamed) {
+  const testing::Result r =
+      Gyrocal("simulate --spec " + TriadSpec() + " --plan " + kImuPlan + " --out " + dir_.File("s.csv"), dir_);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("an IMU plan (sensor: imu) is for gyrocal fit and plan check"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -147,6 +147,15 @@ def test_an_outlier_is_named(lot, tmp_path):
     assert eps["outliers"] == []
 
 
+def test_specs_given_as_help_shows_them_or_bare_are_added_alike(lot, tmp_path):
+    # `--spec S` read the literal --spec as a file name ("--spec: cannot open file").
+    db = tmp_path / "f.db"
+    r = run("fleet", "add", "--db", db, "--spec", lot[0], "--lot", "A", lot[1])
+    assert r.stdout.count("added ") == 2, r.stdout
+    with sqlite3.connect(db) as c:
+        assert c.execute("SELECT count(*) FROM calibrations").fetchone() == (2,)
+
+
 def test_the_same_spec_or_the_same_data_is_one_row(lot, tmp_path):
     db = tmp_path / "f.db"
     run("fleet", "add", "--db", db, "--lot", "A", lot[0], lot[1])
