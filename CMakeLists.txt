@@ -55,12 +55,14 @@ target_include_directories(gyrocal_version INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 # One library per folder, each including only the layers below it:
-#   calib <- io <- estimators <- report <- cli, python; fleet (the registry) over io and estimators, under cli
+#   calib <- io <- estimators <- report <- cli, python; fleet (the registry) over io and estimators, under cli;
+#   pipeline (a calibration run from files) over io and estimators, under cli and python
 add_subdirectory(calib)
 add_subdirectory(io)
 add_subdirectory(estimators)
 add_subdirectory(report)
 add_subdirectory(fleet)
+add_subdirectory(pipeline)
 add_subdirectory(cli)
 if(GYROCAL_PYTHON AND NOT GYROCAL_SANITIZE)
   add_subdirectory(python)

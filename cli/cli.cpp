@@ -20,6 +20,7 @@
 #include "io/number.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
+#include "pipeline/fit_files.h"
 
 namespace gyrocal::cli {
 
@@ -173,36 +174,11 @@ void TermOptions::AddTo(po::options_description* desc) {
        "NAME: always estimate this optional term, whether or not the data show it; repeatable");
 }
 
-namespace {
-
-void RefuseRepeatedOptions(const std::vector<std::string>& fix, const std::vector<std::string>& free) {
-  std::vector<GivenSetting> given;
-  for (const std::string& f : fix) given.push_back({f, "--fix"});
-  for (const std::string& f : free) given.push_back({f, "--free"});
-  RefuseRepeatedTerms(given);
-}
-
-}  // namespace
-
 std::array<TermSettings, 3> TermOptions::MergedTriad(const Plan& plan) const {
-  RefuseRepeatedOptions(fix, free);
-  std::vector<std::string> all_fix = plan.triad_fix, all_free = plan.triad_free;
-  all_fix.insert(all_fix.end(), fix.begin(), fix.end());
-  all_free.insert(all_free.end(), free.begin(), free.end());
-  return TriadTermSettings(plan.fit_terms, all_fix, all_free, "--fix/--free");
+  return MergedTriadTerms(plan, fix, free);
 }
 
-TermSettings TermOptions::Merged(const Plan& plan) const {
-  if (plan.sensor == Sensor::kTriad) return plan.fit_terms;  // each gyro's: MergedTriad
-  RefuseRepeatedOptions(fix, free);
-  TermSettings cli{};
-  for (const std::string& f : fix) ApplyFixSetting(f, "--fix", &cli);
-  for (const std::string& f : free) ApplyFreeSetting(f, "--free", &cli);
-  TermSettings merged = plan.fit_terms;
-  for (size_t k = 0; k < merged.size(); ++k)
-    if (cli[k].mode != TermMode::kAuto) merged[k] = cli[k];
-  return merged;
-}
+TermSettings TermOptions::Merged(const Plan& plan) const { return MergedTerms(plan, fix, free); }
 
 std::string ProvenanceLine(int argc, char** argv, const std::vector<std::string>& left_out) {
   std::string s = "gyrocal " GYROCAL_VERSION;
@@ -252,19 +228,8 @@ void DataOptions::AddTo(po::options_description* desc) {
        "ID or ID:T0-T1 (s from the station's start): leave a station, or a span of it, out of the fit; repeatable");
 }
 
-void DataOptions::ApplyTo(const Plan& plan, ObservationOptions* options) const {
-  if (!std::isnan(clip_outliers_k)) options->clip_outliers_k = clip_outliers_k;
-  options->exclude = MergedExclusions(plan, exclude, "--exclude");
-}
-
-std::optional<Spec> ReadNominal(const std::string& path, const Plan& plan) {
-  if (path.empty()) return std::nullopt;
-  Spec nominal = ReadSpec(path);
-  if (nominal.T_ref_C != plan.T_ref_C)
-    throw Error(path, 0,
-                "T_ref_C " + MessageNumber(nominal.T_ref_C) + " differs from the plan's " +
-                    MessageNumber(plan.T_ref_C) + ": the temperature terms would refer to another reference");
-  return nominal;
+std::optional<double> DataOptions::Clip() const {
+  return std::isnan(clip_outliers_k) ? std::nullopt : std::optional<double>(clip_outliers_k);
 }
 
 double ParseTimeUnit(const std::string& unit) {

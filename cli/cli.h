@@ -64,10 +64,11 @@ struct TermOptions {
   std::vector<std::string> fix, free;
   void AddTo(po::options_description* desc);
   // The plan's fit keys, each overridden by the command line's setting of
-  // the same term. Throws Error for an unknown name.
+  // the same term (pipeline/fit_files.h MergedTerms). Throws Error for an
+  // unknown name.
   TermSettings Merged(const Plan& plan) const;
   // A triad's plan: each gyro's, from the plan's fit keys then the command
-  // line's (x.KEY, all.KEY or KEY; calib/triad.h TriadTermSettings).
+  // line's (x.KEY, all.KEY or KEY; pipeline/fit_files.h MergedTriadTerms).
   std::array<TermSettings, 3> MergedTriad(const Plan& plan) const;
 };
 
@@ -80,14 +81,11 @@ struct DataOptions {
   double clip_outliers_k = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
   std::vector<std::string> exclude;
   void AddTo(po::options_description* desc);
-  // Sets the clip and the exclusions (the plan's fit.exclude, then the
-  // command line's). Throws Error for a bad --exclude.
-  void ApplyTo(const Plan& plan, ObservationOptions* options) const;
+  // The clip, when given (the fit merges the exclusions with the plan's
+  // fit.exclude: pipeline/fit_files.h).
+  std::optional<double> Clip() const;
 };
 
-// The spec given with --nominal, when given: its temperature terms must
-// refer to the plan's T_ref.
-std::optional<Spec> ReadNominal(const std::string& path, const Plan& plan);
 // --time-unit s|ms: the time column's units in a second (1 or 1000).
 double ParseTimeUnit(const std::string& unit);
 // --loss none|huber|cauchy.

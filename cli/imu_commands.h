@@ -3,26 +3,24 @@
 #pragma once
 
 #include <string>
-#include <vector>
 
 #include "io/spec_io.h"
+#include "pipeline/fit_files.h"
 
 namespace gyrocal::cli {
 
-struct ImuFitRequest {
+struct ImuWriteRequest {
   std::string plan_path;
-  std::vector<std::string> data_paths;  // one session: one log
   std::string out_path;
   SpecFormat format = SpecFormat::kYaml;
   std::string model, serial, provenance;
-  bool select_terms = true;
   std::string plot_path;  // an SVG of the poses and turns, when given
   std::string test_date;  // --test-date, for the spec's provenance
   std::string lot;        // fit --db D --lot L, for the spec's provenance
 };
 
-// Reads the plan and the log, fits, writes the spec and prints the poses,
-// rotations, tables and notes.
-int FitImuAndWrite(const ImuFitRequest& request);
+// An IMU session's fit (pipeline/fit_files.h FitFiles): writes the spec (and
+// the plot) and prints the poses, rotations, tables and notes.
+int WriteImuFit(const FitOutcome& fit, const ImuWriteRequest& request);
 
 }  // namespace gyrocal::cli

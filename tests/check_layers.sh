@@ -2,7 +2,8 @@
 # The include graph has no upward arrows: each library folder includes only
 # itself and the layers below it,
 #   calib <- io <- estimators <- report <- cli, python
-# and fleet (the registry) over io and estimators, under cli; with estimators resting on calib alone (a fit in memory needs no file
+# fleet (the registry) over io and estimators, under cli, and pipeline (a
+# calibration run from files) over io and estimators, under cli and python; with estimators resting on calib alone (a fit in memory needs no file
 # format). Reads the #include "folder/..." lines of every source (one awk
 # pass: a process per line was minutes on a loaded machine).
 set -euo pipefail
@@ -13,11 +14,12 @@ io=calib io
 estimators=calib estimators gyrocal
 report=calib io estimators report gyrocal
 fleet=calib io estimators fleet gyrocal
-cli=calib io estimators report fleet cli gyrocal
-python=calib io estimators report
+pipeline=calib io estimators pipeline gyrocal
+cli=calib io estimators report fleet pipeline cli gyrocal
+python=calib io estimators report pipeline
 '
 files=()
-for folder in calib io estimators report fleet cli python; do
+for folder in calib io estimators report fleet pipeline cli python; do
   for f in "$folder"/*.h "$folder"/*.cpp; do [ -e "$f" ] && files+=("$f"); done
 done
 awk -v allowed="$allowed" '

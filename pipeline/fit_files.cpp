@@ -1,0 +1,156 @@
+#include "pipeline/fit_files.h"
+
+#include <utility>
+
+#include "calib/error.h"
+#include "calib/observations.h"
+#include "io/calibration_io.h"
+#include "io/imu_io.h"
+#include "io/observations_io.h"
+#include "io/own_logs.h"
+#include "io/plan_io.h"
+#include "io/spec_io.h"
+
+namespace gyrocal {
+
+namespace {
+
+void RefuseRepeatedSettings(const std::vector<std::string>& fix, const std::vector<std::string>& free,
+                            const std::string& prefix) {
+  std::vector<GivenSetting> given;
+  for (const std::string& f : fix) given.push_back({f, prefix + "fix"});
+  for (const std::string& f : free) given.push_back({f, prefix + "free"});
+  RefuseRepeatedTerms(given);
+}
+
+// An IMU session without a table: one log, fitted with the session's plan.
+void FitImu(const FitRequest& r, FitOutcome* out) {
+  if (r.data_paths.size() != 1)
+    throw Error(r.data_paths.size() > 1 ? r.data_paths[1] : r.plan_path, 0,
+                r.option_prefix + "data: an IMU session is one log; " + std::to_string(r.data_paths.size()) +
+                    " were given (fit each session on its own)");
+  out->kind = FitKind::kImu;
+  out->imu_data_path = r.data_paths.front();
+  out->imu_plan = ReadImuPlan(r.plan_path);
+  out->imu_samples = ReadImuSamples(out->imu_data_path);
+  ImuFitOptions options;
+  options.select_terms = r.select_terms;
+  out->imu = FitImuSession(out->imu_plan, out->imu_samples, options);
+  out->converged = true;
+  out->notes = out->imu.notes;
+}
+
+void FitTriad(const FitRequest& r, const std::vector<std::string>& runs, CampaignInputs in, FitOutcome* out) {
+  out->kind = FitKind::kTriad;
+  const std::array<TermSettings, kTriadAxes> terms = MergedTriadTerms(out->plan, r.fix, r.free, r.option_prefix);
+  const std::optional<TriadSpec> nominal = ReadTriadNominal(r.nominal_path, out->plan);
+  std::array<const Spec*, kTriadAxes> nominal_axes{};
+  for (int i = 0; i < kTriadAxes; ++i)
+    if (nominal) nominal_axes[i] = &nominal->axes[i];
+  in.nominal = nullptr;  // each gyro's: nominal_axes
+  out->triad =
+      FitTriadCampaign(in, nominal_axes, ReadTriadObservations(out->plan, runs, in.observation_options), &terms);
+  out->converged = out->triad.converged;
+  if (!out->converged) {
+    const CampaignFit& failed = out->triad.axes[out->triad.failed_axis];
+    out->failed_where = std::string("gyro ") + kTriadAxisNames[out->triad.failed_axis] + ", " + failed.failed_data_path;
+    out->solver_report = failed.solver_report;
+    return;
+  }
+  for (int i = 0; i < kTriadAxes; ++i)
+    for (std::string& n : TriadAxisNotes(out->triad.spec, i)) out->notes.push_back(std::move(n));
+}
+
+}  // namespace
+
+TermSettings MergedTerms(const Plan& plan, const std::vector<std::string>& fix, const std::vector<std::string>& free,
+                         const std::string& option_prefix) {
+  if (plan.sensor == Sensor::kTriad) return plan.fit_terms;  // each gyro's: MergedTriadTerms
+  RefuseRepeatedSettings(fix, free, option_prefix);
+  TermSettings given{};
+  for (const std::string& f : fix) ApplyFixSetting(f, option_prefix + "fix", &given);
+  for (const std::string& f : free) ApplyFreeSetting(f, option_prefix + "free", &given);
+  TermSettings merged = plan.fit_terms;
+  for (size_t k = 0; k < merged.size(); ++k)
+    if (given[k].mode != TermMode::kAuto) merged[k] = given[k];
+  return merged;
+}
+
+std::array<TermSettings, 3> MergedTriadTerms(const Plan& plan, const std::vector<std::string>& fix,
+                                             const std::vector<std::string>& free, const std::string& option_prefix) {
+  RefuseRepeatedSettings(fix, free, option_prefix);
+  std::vector<std::string> all_fix = plan.triad_fix, all_free = plan.triad_free;
+  all_fix.insert(all_fix.end(), fix.begin(), fix.end());
+  all_free.insert(all_free.end(), free.begin(), free.end());
+  return TriadTermSettings(plan.fit_terms, all_fix, all_free, option_prefix + "fix/" + option_prefix + "free");
+}
+
+std::optional<Spec> ReadNominal(const std::string& path, const Plan& plan) {
+  if (path.empty()) return std::nullopt;
+  Spec nominal = ReadSpec(path);
+  if (nominal.T_ref_C != plan.T_ref_C)
+    throw Error(path, 0,
+                "T_ref_C " + MessageNumber(nominal.T_ref_C) + " differs from the plan's " +
+                    MessageNumber(plan.T_ref_C) + ": the temperature terms would refer to another reference");
+  return nominal;
+}
+
+std::optional<TriadSpec> ReadTriadNominal(const std::string& path, const Plan& plan) {
+  if (path.empty()) return std::nullopt;
+  const TriadSpec t = ReadTriadOrGyroSpec(path);
+  if (t.T_ref_C != plan.T_ref_C)
+    throw Error(path, 0, "T_ref_C " + MessageNumber(t.T_ref_C) + " differs from the plan's " +
+                             MessageNumber(plan.T_ref_C));
+  return t;
+}
+
+std::vector<std::string> TriadAxisNotes(const TriadSpec& spec, int axis) {
+  std::vector<std::string> notes;
+  if (!spec.axes[axis].fit) return notes;
+  const std::string who = std::string("gyro ") + kTriadAxisNames[axis] + ": ";
+  for (const std::string& n : spec.axes[axis].fit->notes)
+    notes.push_back(n.rfind("WARNING: ", 0) == 0 ? "WARNING: " + who + n.substr(9) : who + n);
+  return notes;
+}
+
+FitOutcome FitFiles(const FitRequest& r) {
+  FitOutcome out;
+  if (r.data_paths.empty()) throw Error(r.option_prefix + "data: no runs given");
+  ObservationOptions obs;
+  obs.bin_s = r.bin_s;
+  if (r.clip_outliers_k) obs.clip_outliers_k = r.clip_outliers_k;
+  std::string why;
+  if (!obs.IsValid(&why)) throw Error(why);
+  if (IsImuPlanFile(r.plan_path)) {  // sensor: imu, without a table
+    FitImu(r, &out);
+    return out;
+  }
+  // A data path named as a station's own log (data:) feeds it; the others are runs.
+  PlanLogs logs = LocateOwnLogs(ReadPlan(r.plan_path, r.max_samples), r.data_paths);
+  out.plan = std::move(logs.plan);
+  const Plan& plan = out.plan;
+  if (!r.out_path.empty())  // the plan's data: too is an input
+    RefuseOutputsThatAreInputs({{r.option_prefix + "out", r.out_path}}, OwnLogInputs(plan));
+  out.options = r.options;
+  out.options.terms = MergedTerms(plan, r.fix, r.free, r.option_prefix);
+  out.options.select_terms = r.select_terms;
+  obs.exclude = MergedExclusions(plan, r.exclude, r.option_prefix + "exclude");
+  const std::optional<Spec> nominal = plan.sensor == Sensor::kTriad ? std::nullopt : ReadNominal(r.nominal_path, plan);
+  CampaignInputs in;
+  in.plan = &plan, in.nominal = nominal ? &*nominal : nullptr, in.options = out.options;
+  in.observation_options = obs, in.provenance = r.provenance, in.accept_misfit = r.accept_misfit;
+  if (plan.sensor == Sensor::kTriad) {
+    FitTriad(r, logs.runs, in, &out);
+    return out;
+  }
+  out.campaign = FitCampaign(in, ReadPlanRuns(plan, logs.runs, obs));
+  out.converged = out.campaign.converged;
+  if (!out.converged) {
+    out.failed_where = out.campaign.failed_data_path, out.solver_report = out.campaign.solver_report;
+    return out;
+  }
+  if (out.campaign.spec.fit) out.notes = out.campaign.spec.fit->notes;
+  return out;
+}
+
+}  // namespace gyrocal
