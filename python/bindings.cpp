@@ -33,11 +33,11 @@
 #include "io/finite_tree.h"
 #include "io/limits_io.h"
 #include "io/observations_io.h"
-#include "io/own_logs.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
 #include "io/imu_io.h"
 #include "io/triad_spec_io.h"
+#include "pipeline/fit_files.h"
 #include "calib/kinematics.h"
 #include "calib/triad.h"
 #include "estimators/imu_fit.h"
@@ -198,97 +198,39 @@ py::dict Allan(py::array_t<double, py::array::c_style | py::array::forcecast> ra
   return AllanResultOf(a);
 }
 
-// A triad's campaign fit (sensor: triad), as `gyrocal fit` runs it.
-py::dict FitTriad(const Plan& plan, const std::vector<std::string>& data_paths, const std::string& nominal_path,
-                  CampaignInputs in) {
-  std::optional<TriadSpec> nominal;
-  if (!nominal_path.empty()) nominal = ReadTriadOrGyroSpec(nominal_path);
-  std::array<const Spec*, kTriadAxes> axes{};
-  for (int i = 0; i < kTriadAxes; ++i)
-    if (nominal) axes[i] = &nominal->axes[i];
-  in.nominal = nullptr;
-  TriadCampaignFit fit;
+// The campaign fit of files, as `gyrocal fit` runs it (pipeline/fit_files.h
+// FitFiles, which reads, checks and dispatches on the sensor kind): the
+// spec as a dict (a triad's; an IMU session's with `accelerometer` and
+// `imu_session`), and the converged flag (or the reason it failed).
+py::dict Fit(const std::string& plan_path, const std::vector<std::string>& data_paths, const std::string& nominal_path,
+             std::optional<double> clip_outliers, const std::vector<std::string>& exclude, bool all_terms,
+             py::object progress) {
+  FitRequest request;
+  request.plan_path = plan_path, request.data_paths = data_paths, request.nominal_path = nominal_path;
+  request.option_prefix = "";  // messages name the arguments: data, exclude
+  request.select_terms = !all_terms, request.clip_outliers_k = clip_outliers, request.exclude = exclude;
+  request.provenance = Provenance{plan_path, nominal_path, "gyrocal.fit (Python)", "", "", ""};
+  const ProgressHookScope hook(PythonHook(std::move(progress)));
+  FitOutcome fit;
   {
     py::gil_scoped_release unlocked;
-    fit = FitTriadCampaign(in, axes, ReadTriadObservations(plan, data_paths, in.observation_options));
+    fit = FitFiles(request);
   }
   py::dict out;
   out["converged"] = fit.converged;
   if (!fit.converged) {
-    const CampaignFit& f = fit.axes[fit.failed_axis];
-    out["failed"] = std::string("gyro ") + kTriadAxisNames[fit.failed_axis] + ", " + f.failed_data_path +
-                    ": the fit did not converge: " + f.solver_report;
+    out["failed"] = fit.failed_where + ": the fit did not converge: " + fit.solver_report;
     return out;
   }
-  out["spec"] = CheckedResult(TriadSpecToJson(fit.spec), data_paths.front());
-  return out;
-}
-
-// An IMU session without a table (sensor: imu), as `gyrocal fit` runs it:
-// the spec (a triad's, with `accelerometer` and `imu_session`).
-py::dict FitImu(const std::string& plan_path, const std::string& data_path, bool all_terms) {
-  const ImuPlan plan = ReadImuPlan(plan_path);
-  ImuFitOptions options;
-  options.select_terms = !all_terms;
-  ImuFit fit;
-  {
-    py::gil_scoped_release unlocked;
-    fit = FitImuSession(plan, ReadImuSamples(data_path), options);
-  }
-  py::dict out;
-  out["converged"] = true;
-  out["spec"] = CheckedResult(
-      ImuSpecToJson(fit, plan, ImuSpecInfo{plan_path, data_path, "", "gyrocal.fit (Python)", "", "", ""}), data_path);
-  return out;
-}
-
-// The checks of a fit's arguments before any reading: runs given (an IMU
-// session is one), and the observation options the library checks.
-void CheckFitArguments(const std::string& plan_path, const std::vector<std::string>& data_paths,
-                       const ObservationOptions& obs) {
-  if (data_paths.empty()) throw Error("data: no runs given (a path, a DataFrame, a dict of arrays, or a list of them)");
-  if (IsImuPlanFile(plan_path) && data_paths.size() != 1)
-    throw Error("data: an IMU session is one log, not " + std::to_string(data_paths.size()));
-  std::string why;
-  if (!obs.IsValid(&why)) throw Error(why);
-}
-
-// The campaign fit of files, as `gyrocal fit` runs it: the spec as a dict,
-// and the converged flag (or the reason it failed).
-py::dict Fit(const std::string& plan_path, const std::vector<std::string>& data_paths, const std::string& nominal_path,
-             std::optional<double> clip_outliers, const std::vector<std::string>& exclude, bool all_terms,
-             py::object progress) {
-  ObservationOptions obs;
-  obs.clip_outliers_k = clip_outliers;
-  CheckFitArguments(plan_path, data_paths, obs);
-  const ProgressHookScope hook(PythonHook(std::move(progress)));
-  if (IsImuPlanFile(plan_path)) return FitImu(plan_path, data_paths.front(), all_terms);
-  const Plan plan = ReadPlan(plan_path);
-  std::optional<Spec> nominal;
-  if (!nominal_path.empty()) nominal = ReadSpec(nominal_path);
-  obs.exclude = MergedExclusions(plan, exclude, "exclude");
-  CampaignInputs in;
-  in.plan = &plan;
-  in.nominal = nominal ? &*nominal : nullptr;
-  in.options.terms = plan.fit_terms;
-  in.options.select_terms = !all_terms;
-  in.observation_options = obs;
-  in.provenance = Provenance{plan_path, nominal_path, "gyrocal.fit (Python)", "", "", ""};
-  if (plan.sensor == Sensor::kTriad) return FitTriad(plan, data_paths, nominal_path, in);
-  CampaignFit campaign;
-  {
-    py::gil_scoped_release unlocked;
-    std::vector<Observations> runs;
-    runs = ReadPlanRuns(plan, data_paths, obs);  // with each station's own log (the plan's data:)
-    campaign = FitCampaign(in, std::move(runs));
-  }
-  py::dict out;
-  out["converged"] = campaign.converged;
-  if (!campaign.converged) {
-    out["failed"] = campaign.failed_data_path + ": the fit did not converge: " + campaign.solver_report;
-    return out;
-  }
-  out["spec"] = CheckedResult(SpecToJson(campaign.spec), data_paths.front());
+  if (fit.kind == FitKind::kImu)
+    out["spec"] = CheckedResult(ImuSpecToJson(fit.imu, fit.imu_plan,
+                                              ImuSpecInfo{plan_path, fit.imu_data_path, "", "gyrocal.fit (Python)", "",
+                                                          "", ""}),
+                                fit.imu_data_path);
+  else if (fit.kind == FitKind::kTriad)
+    out["spec"] = CheckedResult(TriadSpecToJson(fit.triad.spec), data_paths.front());
+  else
+    out["spec"] = CheckedResult(SpecToJson(fit.campaign.spec), data_paths.front());
   return out;
 }
 

@@ -308,12 +308,15 @@ def fit(plan, data, nominal=None, clip_outliers=None, exclude=(), all_terms=Fals
     plan, nominal: a path or a dict in the file's form. data: a path, a
     pandas DataFrame or a dict of numpy arrays with the canonical columns
     (time_s, station, rate_deg_h or another output column, temp_C), or a list
-    of them for several runs. clip_outliers: K (--clip-outliers). exclude:
-    "ID" or "ID:T0-T1" strings (--exclude), or one such string. Returns the
-    spec as a dict. A triad's plan (sensor: triad) takes data with
-    rate_x_..., rate_y_..., rate_z_... columns and returns the triad's spec
-    (axes, inter-axis angles); its nominal may be a triad's spec or one
-    gyro's for all three. An IMU's plan without a table (sensor: imu,
+    of them for several runs; a path named as a station's own log (the
+    plan's `data:` file name) feeds that station, as --data does. The
+    nominal's T_ref_C must be the plan's. clip_outliers: K
+    (--clip-outliers). exclude: "ID" or "ID:T0-T1" strings (--exclude), or
+    one such string. Returns the spec as a dict. A triad's plan (sensor:
+    triad) takes data with rate_x_..., rate_y_..., rate_z_... columns and
+    returns the triad's spec (axes, inter-axis angles); its nominal may be a
+    triad's spec or one gyro's for all three, and its fit keys may name one
+    gyro's term (x.KEY, all.KEY). An IMU's plan without a table (sensor: imu,
     docs/imu.md) takes one session with time_s, acc_x_<u>.. and rate_x_<u>..
     columns and returns the triad's spec with its `accelerometer` and
     `imu_session` sections. progress: as for allan (stages "reading <file>"
