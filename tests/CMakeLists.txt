@@ -1,5 +1,6 @@
 # The tests mirror the library folders: tests/calib, tests/io,
-# tests/estimators, tests/report, and tests/cli for the program end to end.
+# tests/estimators, tests/report, tests/fleet, tests/pipeline, and tests/cli
+# for the program end to end.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -98,6 +99,13 @@ gyrocal_add_test(cli test_outputs_cli)
 gyrocal_add_test(cli test_hostile_imu)
 gyrocal_add_test(cli test_hostile_triad)
 gyrocal_add_test(cli test_hostile_corpus)
+# The fit from files (pipeline/): the dispatch on the sensor kind the program and Python share.
+gyrocal_add_test(pipeline test_fit_files)
+if(GYROCAL_ONE_TEST_BINARY)
+  target_link_libraries(gyrocal_tests PRIVATE gyrocal::pipeline)
+else()
+  target_link_libraries(test_fit_files PRIVATE gyrocal::pipeline)
+endif()
 # The fleet registry (fleet/): its statistics, and the program's fleet commands on simulated lots.
 gyrocal_add_test(fleet test_fleet_statistics)
 if(GYROCAL_ONE_TEST_BINARY)
