@@ -34,6 +34,9 @@ int RunExport(int argc, char** argv) {
   else if (to == "matlab") format = ExportFormat::kMatlab;
   else if (to == "json") format = ExportFormat::kJson;
   else throw Error("--to: '" + to + "' is not kalibr, matlab or json");
+  for (const char* kalibr_only : {"update-rate-hz", "accelerometer-noise", "accel-noise-density", "accel-random-walk"})
+    if (vm.count(kalibr_only) && format != ExportFormat::kKalibr)
+      throw Error(std::string("--") + kalibr_only + ": an option of --to kalibr only (" + to + " has no such field)");
   if (vm.count("update-rate-hz")) options.update_rate_hz = vm["update-rate-hz"].as<double>();
   if (vm.count("accelerometer-noise") && (vm.count("accel-noise-density") || vm.count("accel-random-walk")))
     throw Error("--accelerometer-noise gives both accelerometer terms: not with --accel-noise-density or "

@@ -1,6 +1,7 @@
 #include "io/compensate_csv.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <deque>
 
@@ -21,11 +22,11 @@
 namespace gyrocal {
 
 bool CompensateOptions::IsValid(std::string* why) const {
-  if (!(dTdt_window_s > 0)) {
-    *why = "the dT/dt window must be positive";
+  if (!(dTdt_window_s > 0 && std::isfinite(dTdt_window_s))) {
+    *why = "the dT/dt window must be a positive number of seconds (an infinite one is no window)";
     return false;
   }
-  if (S0_arcsec_per_pulse && !(*S0_arcsec_per_pulse > 0)) {
+  if (S0_arcsec_per_pulse && !(*S0_arcsec_per_pulse > 0 && std::isfinite(*S0_arcsec_per_pulse))) {
     *why = "S0_arcsec_per_pulse must be positive";
     return false;
   }

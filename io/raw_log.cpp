@@ -150,6 +150,11 @@ Layout LayoutOf(const std::vector<std::string>& header, const std::vector<Column
     throw Error(path, header_line,
                 "--columns maps temp_chamber_C, which a triad's log cannot carry (the thermal lag is a single gyro's "
                 "for now): leave it out");
+  for (const char* table : {"table_rate_deg_s", "table_angle_deg"})  // a triad's table rates are the plan's
+    if (gyros == LogGyros::kTriad && Mapped(mapping, table))
+      throw Error(path, header_line,
+                  std::string("--columns maps ") + table +
+                      ", which a triad's import does not read (its stations' rates are the plan's): leave it out");
   if (l.time < 0 || l.output < 0)
     throw Error(path, header_line,
                 std::string(l.time < 0 ? "no time column (time_s, time_ms, time_us or time_ns)"

@@ -101,6 +101,17 @@ case("empty-nominal-name", "an empty --nominal fitted without a nominal",
 case("fix-1e300", "--fix bias_deg_h=1e300 ended in a raw solver report and exit 1",
      "fit --plan %s --data $SRC/data/campaign/table1_campaign.csv --out s.yaml --fix bias_deg_h=1e300" % PLAN,
      stderr=["bias_deg_h must lie in"], stderr_lacks=["Ceres"])
+case("export-kalibr-option-to-json", "an accelerometer noise given to a JSON export was dropped without a word",
+     "export --spec %s --to json --accelerometer-noise 0.001,0.0001 --out e.json" % SPEC,
+     stderr=["--accelerometer-noise: an option of --to kalibr only"])
+case("compensate-window-inf", "an infinite dT/dt window was taken (no window at all)",
+     "compensate --spec %s --data d.csv --out c.csv --dTdt-window-s inf" % SPEC, files=SMALL,
+     stderr=["the dT/dt window must be a positive number of seconds"])
+case("triad-import-table-rate-mapped", "a triad's import dropped a mapped table-rate column without a word",
+     "import --plan $SRC/testplans/triad_rate_table.yaml --in tri.csv --out o.csv "
+     "--columns time_s=t,rate_x_deg_s=gx,rate_y_deg_s=gy,rate_z_deg_s=gz,table_rate_deg_s=tr",
+     files={"tri.csv": "t,gx,gy,gz,tr\n0,1,2,3,10\n0.01,1,2,3,10\n"},
+     stderr=["tri.csv:1: --columns maps table_rate_deg_s, which a triad's import does not read"])
 case("spec-eps-K-minus-1e6", "eps_K of -1e6 ppm divides by zero: inf in every simulated row",
      "simulate --spec s.yaml --plan $SRC/testplans/six_position.yaml --out d.csv --seed 1",
      files={"s.yaml": edited("data/specs/table1_fog.yaml", r"^  eps_K_ppm: .*$", "  eps_K_ppm: -1e6")},
