@@ -82,6 +82,31 @@ bool Mapped(const std::vector<ColumnMapping>& mapping, const std::string& canoni
   return std::any_of(mapping.begin(), mapping.end(), [&](const ColumnMapping& m) { return m.canonical == canonical; });
 }
 
+// A column mapped into a triad's log that its import does not read: never
+// dropped unsaid.
+void RefuseColumnsATriadDoesNotRead(const std::vector<ColumnMapping>& mapping, const std::string& path,
+                                    int header_line) {
+  static const std::pair<const char*, const char*> kNotRead[] = {
+      {"temp_chamber_C", "a triad's log cannot carry (the thermal lag is a single gyro's for now)"},
+      {"table_rate_deg_s", "a triad's import does not read (its stations' rates are the plan's)"},
+      {"table_angle_deg", "a triad's import does not read (its stations' rates are the plan's)"}};
+  for (const auto& [column, why] : kNotRead)
+    if (Mapped(mapping, column))
+      throw Error(path, header_line, std::string("--columns maps ") + column + ", which " + why + ": leave it out");
+}
+
+// The time or rate column the layout lacks, with what the header holds.
+Error MissingColumns(const Layout& l, LogGyros gyros, const std::string& found_text, const std::string& path,
+                     int header_line) {
+  return Error(path, header_line,
+               std::string(l.time < 0 ? "no time column (time_s, time_ms, time_us or time_ns)"
+                           : gyros == LogGyros::kTriad
+                               ? "no triad rate columns (rate_x_deg_s, rate_y_deg_s, rate_z_deg_s, or in deg_h or rad_s)"
+                               : "no output column (rate_deg_s, rate_deg_h, rate_rad_s, dtheta_deg or pulses)") +
+                   found_text + ": name the log's columns with --columns" +
+                   (l.time >= 0 && gyros == LogGyros::kTriad ? " (rate_x_deg_s=gx,...)" : ""));
+}
+
 Layout LayoutOf(const std::vector<std::string>& header, const std::vector<ColumnMapping>& mapping,
                 const std::string& path, char delimiter, int header_line, LogGyros gyros) {
   Layout l;
@@ -146,23 +171,9 @@ Layout LayoutOf(const std::vector<std::string>& header, const std::vector<Column
   l.station = source_of("station", &l.sign[5]);
   if (gyros == LogGyros::kOne)
     l.chamber = source_of("temp_chamber_C", &l.sign[6]);
-  else if (Mapped(mapping, "temp_chamber_C"))  // never dropped unsaid: the fit measures a single gyro's lag only
-    throw Error(path, header_line,
-                "--columns maps temp_chamber_C, which a triad's log cannot carry (the thermal lag is a single gyro's "
-                "for now): leave it out");
-  for (const char* table : {"table_rate_deg_s", "table_angle_deg"})  // a triad's table rates are the plan's
-    if (gyros == LogGyros::kTriad && Mapped(mapping, table))
-      throw Error(path, header_line,
-                  std::string("--columns maps ") + table +
-                      ", which a triad's import does not read (its stations' rates are the plan's): leave it out");
-  if (l.time < 0 || l.output < 0)
-    throw Error(path, header_line,
-                std::string(l.time < 0 ? "no time column (time_s, time_ms, time_us or time_ns)"
-                            : gyros == LogGyros::kTriad
-                                ? "no triad rate columns (rate_x_deg_s, rate_y_deg_s, rate_z_deg_s, or in deg_h or rad_s)"
-                                : "no output column (rate_deg_s, rate_deg_h, rate_rad_s, dtheta_deg or pulses)") +
-                    found_text + ": name the log's columns with --columns" +
-                    (l.time >= 0 && gyros == LogGyros::kTriad ? " (rate_x_deg_s=gx,...)" : ""));
+  else
+    RefuseColumnsATriadDoesNotRead(mapping, path, header_line);
+  if (l.time < 0 || l.output < 0) throw MissingColumns(l, gyros, found_text, path, header_line);
   return l;
 }
 
