@@ -85,22 +85,29 @@ std::array<TermSettings, 3> MergedTriadTerms(const Plan& plan, const std::vector
   return TriadTermSettings(plan.fit_terms, all_fix, all_free, option_prefix + "fix/" + option_prefix + "free");
 }
 
+namespace {
+
+// A nominal's temperature terms refer to its T_ref: the plan's, or refused.
+void CheckNominalTRef(const std::string& path, double T_ref_C, const Plan& plan) {
+  if (T_ref_C != plan.T_ref_C)
+    throw Error(path, 0,
+                "T_ref_C " + MessageNumber(T_ref_C) + " differs from the plan's " + MessageNumber(plan.T_ref_C) +
+                    ": the temperature terms would refer to another reference");
+}
+
+}  // namespace
+
 std::optional<Spec> ReadNominal(const std::string& path, const Plan& plan) {
   if (path.empty()) return std::nullopt;
   Spec nominal = ReadSpec(path);
-  if (nominal.T_ref_C != plan.T_ref_C)
-    throw Error(path, 0,
-                "T_ref_C " + MessageNumber(nominal.T_ref_C) + " differs from the plan's " +
-                    MessageNumber(plan.T_ref_C) + ": the temperature terms would refer to another reference");
+  CheckNominalTRef(path, nominal.T_ref_C, plan);
   return nominal;
 }
 
 std::optional<TriadSpec> ReadTriadNominal(const std::string& path, const Plan& plan) {
   if (path.empty()) return std::nullopt;
   const TriadSpec t = ReadTriadOrGyroSpec(path);
-  if (t.T_ref_C != plan.T_ref_C)
-    throw Error(path, 0, "T_ref_C " + MessageNumber(t.T_ref_C) + " differs from the plan's " +
-                             MessageNumber(plan.T_ref_C));
+  CheckNominalTRef(path, t.T_ref_C, plan);
   return t;
 }
 
