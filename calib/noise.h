@@ -74,16 +74,27 @@ inline double TermValueFromAvarCoefficient(NoiseIndex power_law_term, double c) 
 
 // Exact Allan variance of a first-order Gauss-Markov process (continuous
 // time) of stationary sigma and time constant T_c, at averaging time tau:
-//   sigma^2(tau) = (2 sigma^2 / r) [1 - (3 - 4 e^-r + e^-2r) / (2 r)],  r = tau / T_c,
-// with the bracket's series r^2/3 - r^3/4 + 7r^4/60 for small r (no
-// cancellation) and e^-r dropped past r = 40. Templated for autodiff (noise-term fits).
+//   sigma^2(tau) = (2 sigma^2 / r) [1 - (3 - 4 e^-r + e^-2r) / (2 r)],  r = tau / T_c.
+// Below r = 0.5 the bracket is its Taylor series,
+//   sum_{n>=3} (-1)^(n+1) (2^n - 4) r^(n-1) / (2 n!) = r^2/3 - r^3/4 + 7r^4/60 - ...,
+// because the closed form cancels there (a bracket of r^2/3 is the
+// difference of two numbers near 1: at r = 1e-3 it keeps ten digits of
+// sixteen); 18 terms reach 1e-17 of the sum at 0.5,
+// where the closed form loses about one digit. e^-r is dropped past r = 40.
+// Templated for autodiff (noise-term fits).
 template <typename T>
 T MarkovAvarT(const T& sigma2, const T& tau_c_s, double tau_s) {
   using std::exp;
   const T r = tau_s / tau_c_s;
   T bracket;
-  if (r < 1e-3) {
-    bracket = r * r * (1.0 / 3.0 - r / 4.0 + 7.0 * r * r / 60.0);
+  if (r < 0.5) {
+    T power = r * r / 6.0;  // r^(n-1) / n! at n = 3
+    double two_n = 8.0, sign = 1.0;
+    bracket = T(0.0);
+    for (int n = 3; n <= 20; ++n, two_n *= 2.0, sign = -sign) {
+      bracket += sign * 0.5 * (two_n - 4.0) * power;
+      power *= r / (n + 1.0);
+    }
   } else if (r > 40.0) {
     // e^-r is below 1e-17 of the 3 beside it: the same value, without
     // exp's slow underflow path (or subnormal products) for long taus.

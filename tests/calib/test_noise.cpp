@@ -2,6 +2,7 @@
 // with the exact discrete expressions where they differ).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -147,6 +148,41 @@ TEST(Noise, MarkovAllanMatchesExactDiscreteForm) {
   EXPECT_NEAR(MarkovAvar(2.0, 10.0, 19.0) / DiscreteMarkovAvar(2.0, phi, 190), 1.0, 0.01);
   // Peak of the Markov Allan deviation: 0.6174 sigma at tau = 1.8967 T_c.
   EXPECT_NEAR(std::sqrt(MarkovAvar(2.0, 10.0, 18.967)) / 2.0, 0.61736, 1e-4);
+}
+
+// The Allan variance from its definition, (4 D(tau) - D(2 tau)) / (2 tau^2)
+// with the structure function D(s) = 2 int_0^s (s - u) R(u) du of the
+// autocorrelation R(u) = sigma^2 e^(-u/T_c): one integral of a piecewise
+// linear kernel (2 tau - 3u below tau, u - 2 tau above) against R. The
+// kernel's integral is zero, so R's constant part drops out and
+// sigma^2 expm1(-u/T_c) is integrated instead: no cancellation at any tau,
+// an independent check of the closed form and its series.
+double MarkovAvarByQuadrature(double sigma, double tau_c_s, double tau_s) {
+  // Composite Simpson, 4000 panels per T_c a piece: the integrand is smooth in each.
+  const auto piece = [&](double a, double b, auto kernel) {
+    const int n = 4000 * static_cast<int>(std::ceil(std::max(1.0, tau_s / tau_c_s)));
+    const double h = (b - a) / n;
+    double sum = 0;
+    for (int i = 0; i <= n; ++i) {
+      const double u = a + i * h, w = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
+      sum += w * kernel(u) * std::expm1(-u / tau_c_s);
+    }
+    return sum * h / 3;
+  };
+  const double below = piece(0, tau_s, [&](double u) { return 2 * tau_s - 3 * u; });
+  const double above = piece(tau_s, 2 * tau_s, [&](double u) { return u - 2 * tau_s; });
+  return sigma * sigma * (below + above) / (tau_s * tau_s);
+}
+
+// The closed form cancels where tau is a small part of T_c (it kept ten
+// digits at tau / T_c = 1e-3, thirteen at 2e-2): the series carries the
+// bracket there, to the definition's value at every tau / T_c.
+TEST(Noise, MarkovAvarKeepsItsDigitsAtEveryTauOverTc) {
+  for (double r : {1e-5, 1e-4, 1e-3, 1.5e-3, 4e-3, 1e-2, 2e-2, 0.1, 0.3, 0.49, 0.51, 1.0, 1.9, 5.0, 20.0, 39.0, 41.0})
+    EXPECT_NEAR(MarkovAvar(0.7, 100.0, r * 100.0) / MarkovAvarByQuadrature(0.7, 100.0, r * 100.0), 1.0, 1e-12)
+        << "tau/T_c " << r;
+  // The series' leading terms by hand: (2/r)(r^2/3 - r^3/4) sigma^2.
+  EXPECT_NEAR(MarkovAvar(1.0, 1.0, 1e-3) / (2e-3 / 3 - 2e-6 / 4), 1.0, 1e-6);  // next: 7r^3/30
 }
 
 // The peak's place and height the noise fit starts its Markov candidates

@@ -249,20 +249,13 @@ AllanCandidate DrawAllanCandidate(Draw* d, AllanKind kind) {
   const double t_min_s = std::exp(d->U(std::log(0.5 * tau[1]), std::log(0.2 * tau[n - 3])));
   f.p[nf::kBCutoff] = std::log(1 / (2 * units::kPi * t_min_s));
   // T_c between the second tau and the second last's Allan peak: tau / T_c
-  // runs through MarkovAvarT's series (below 1e-3), its exponentials and its
+  // runs through MarkovAvarT's series (below 0.5), its exponentials and its
   // tail (above 40).
   f.on[nf::kMarkovVar] = f.on[nf::kMarkovTc] = kind == kWithMarkov || d->U(0, 1) < 0.25;
   f.p[nf::kMarkovVar] = std::log(std::pow(10.0, d->U(-4, 2)));
   f.p[nf::kMarkovTc] = d->U(std::log(tau[1]), std::log(tau[n - 2] / kMarkovAllanPeakTauOverTc));
   const double edf0 = std::pow(10.0, d->U(3, 5));
   for (int i = 0; i < n; ++i) {
-    // Just past the series, from tau / T_c = 1e-3 to 2e-2, the Markov
-    // variance's exponentials cancel (3 - 4 e^-r + e^-2r is 2r to 1e-6 of
-    // itself): its value there is good to about 1e-6, too coarse for central
-    // differences to check its derivative to 1e-6. The curve skips those taus
-    // when a Markov term is in use; its exponentials are checked above them.
-    const double r = tau[i] / std::exp(f.p[nf::kMarkovTc]);
-    if (f.on[nf::kMarkovVar] && r >= 1e-3 && r < 2e-2) continue;
     AdevPoint p;
     p.tau_s = tau[i];
     p.edf = std::max(1.1, edf0 * std::pow(2.0, -i) * d->U(0.5, 1.5));
