@@ -126,8 +126,11 @@ Spec ReadAxis(const YAML::Node& root, int axis, const std::string& path) {
   const YAML::Node node = root["axes"][name];
   if (!node) throw Error(path, LineOf(root["axes"]), "'axes' has no gyro '" + name + "'");
   RequireMap(node, "'axes." + name + "'", path);
-  YAML::Node single = YAML::Clone(node);
-  single.remove("covariance");
+  // The gyro's own nodes, shared rather than cloned: a clone loses their
+  // lines, and a message would point at line 1.
+  YAML::Node single(YAML::NodeType::Map);
+  for (const auto& kv : node)
+    if (kv.first.Scalar() != "covariance" && kv.first.Scalar() != "parameters") single[kv.first.Scalar()] = kv.second;
   if (root["T_ref_C"]) single["T_ref_C"] = root["T_ref_C"];
   if (root["provenance"]) single["provenance"] = root["provenance"];  // the triad's, for each gyro
   YAML::Node params(YAML::NodeType::Map);
@@ -149,7 +152,12 @@ Spec ReadAxis(const YAML::Node& root, int axis, const std::string& path) {
     }
   }
   single["parameters"] = params;
-  Spec s = SpecFromYaml(single, path);
+  Spec s;
+  try {
+    s = SpecFromYaml(single, path);
+  } catch (const Error& e) {  // the single gyro's reader does not know which gyro it reads
+    throw Error(e.file(), e.line(), "gyro " + name + ": " + e.problem());
+  }
   if (has_ia[0] || has_ia[1]) {
     const Eigen::Vector2d theta = IaToTheta_mrad({ia[0].value, ia[1].value});
     Estimate tx = ia[1], ty = ia[0];  // theta_x rests on ia_<IRY>, theta_y on ia_<IRX>
@@ -159,6 +167,28 @@ Spec ReadAxis(const YAML::Node& root, int axis, const std::string& path) {
     s.parameters[kThetaY] = ty;
   }
   return s;
+}
+
+// A triad's file names x, y and z only, and either every gyro has its
+// parameters or none does (a nominal of noise terms alone): a gyro without
+// them beside two with them is a file damaged or cut, and would read as a
+// gyro whose every term is zero.
+void RefuseDamagedAxes(const YAML::Node& axes, const std::string& path) {
+  int with_parameters = 0;
+  for (const auto& kv : axes) {
+    const std::string key = kv.first.Scalar();
+    if (key != "x" && key != "y" && key != "z")
+      throw Error(path, LineOf(kv.first), "'axes' has an unknown gyro '" + key + "' (a triad's are x, y and z)");
+    if (kv.second.IsMap() && kv.second["parameters"]) ++with_parameters;
+  }
+  if (with_parameters == 0 || with_parameters == kTriadAxes) return;
+  for (int i = 0; i < kTriadAxes; ++i) {
+    const YAML::Node g = axes[kTriadAxisNames[i]];
+    if (g && g.IsMap() && !g["parameters"])
+      throw Error(path, LineOf(g), std::string("gyro ") + kTriadAxisNames[i] +
+                                       " has no 'parameters' while the other gyros have theirs: the file is damaged "
+                                       "or cut (its terms would read as zero)");
+  }
 }
 
 }  // namespace
@@ -174,6 +204,7 @@ TriadSpec ReadTriadSpec(const std::string& path) {
 TriadSpec TriadSpecFromYaml(const YAML::Node& root, const std::string& path) {
   if (!root["axes"]) throw Error(path, 0, "missing 'axes' (x, y, z)");
   RequireMap(root["axes"], "'axes'", path);
+  RefuseDamagedAxes(root["axes"], path);
   TriadSpec t;
   t.path = path;  // for the messages of what reads it (compensate)
   if (const YAML::Node g = root["gyro"]) {

@@ -202,13 +202,35 @@ TEST(StrictReaders, SpecNumbersOutsideTheirRangeAreRefused) {
 TEST(StrictReaders, TriadMisalignmentOfTwoRadiansIsRefused) {
   TempDir dir;
   const std::string path = dir.Write(
-      "t.yaml", "gyrocal_spec: 1\nsensor: triad\naxes:\n  x:\n    parameters:\n      ia_Y_mrad: 2000\n  y: {}\n  z: {}\n");
+      "t.yaml", "gyrocal_spec: 1\nsensor: triad\naxes:\n  x:\n    parameters:\n      ia_Y_mrad: 2000\n  y: {parameters: {}}\n  z: {parameters: {}}\n");
   ExpectError([&] { ReadTriadSpec(path); }, path, 6, "'ia_Y_mrad' must lie in [-500, 500] mrad, not '2000'");
   const std::string angle = dir.Write(
       "a.yaml", "gyrocal_spec: 1\nsensor: triad\naxes: {x: {}, y: {}, z: {}}\ninter_axis_angles_deg:\n  xy: 1e4\n");
   ExpectError([&] { ReadTriadSpec(angle); }, angle, 5, "'inter_axis_angles_deg.xy' must lie in [0, 180] deg, not '1e4'");
   const std::string tref = dir.Write("r.yaml", "gyrocal_spec: 1\nsensor: triad\nT_ref_C: 1e300\naxes: {x: {}, y: {}, z: {}}\n");
   ExpectError([&] { ReadTriadSpec(tref); }, tref, 3, "'T_ref_C' must lie in [-273.15, 500] degC, not '1e300'");
+}
+
+// A gyro's section damaged the ways a file is: its parameters lost beside
+// the other gyros' (read as every term zero, then judged, exported and
+// registered), a fourth gyro, and a number out of range inside one gyro
+// (named by its own line and gyro: the reader once pointed at line 1).
+TEST(StrictReaders, ATriadGyrosDamagedSectionIsNamedByGyroAndLine) {
+  TempDir dir;
+  const std::string head = "gyrocal_spec: 1\nsensor: triad\naxes:\n";
+  const std::string lost = dir.Write("lost.yaml", head +
+                                                      "  x:\n    full_scale_deg_s: 300\n"
+                                                      "  y:\n    parameters: {bias_deg_h: 1}\n"
+                                                      "  z:\n    parameters: {bias_deg_h: 2}\n");
+  ExpectError([&] { ReadTriadSpec(lost); }, lost, 5, "gyro x has no 'parameters' while the other gyros have theirs");
+  ExpectError([&] { ReadCalibration(lost); }, lost, 5, "the file is damaged or cut");
+  const std::string fourth = dir.Write("w.yaml", head + "  x: {}\n  y: {}\n  z: {}\n  w: {}\n");
+  ExpectError([&] { ReadTriadSpec(fourth); }, fourth, 7, "'axes' has an unknown gyro 'w'");
+  const std::string scale = dir.Write("fs.yaml", head + "  x: {}\n  y: {}\n  z:\n    full_scale_deg_s: -300\n");
+  ExpectError([&] { ReadTriadSpec(scale); }, scale, 7, "gyro z: 'full_scale_deg_s' must lie in");
+  // A nominal of noise terms alone has no gyro's parameters: still read.
+  const std::string noise = dir.Write("n.yaml", head + "  x: {noise: {N_deg_rt_h: 0.3}}\n  y: {}\n  z: {}\n");
+  EXPECT_EQ(ReadTriadSpec(noise).axes[0].noise[kN_deg_rt_h].value, 0.3);
 }
 
 // The ranges hold every file the project ships (they are for slips, not
