@@ -146,7 +146,7 @@ struct NumberRange {
   bool min_open;       // min itself is outside (a positive quantity)
   const char* unit;
 };
-inline constexpr std::array<NumberRange, 27> kInputRanges = {{
+inline constexpr std::array<NumberRange, 29> kInputRanges = {{
     {"latitude_deg", -90, 90, false, "deg"},
     {"height_m", -1e4, 1e5, false, "m"},
     {"sample_rate_hz", 0, 1e6, true, "Hz"},
@@ -174,6 +174,10 @@ inline constexpr std::array<NumberRange, 27> kInputRanges = {{
     {"deg_s_per_g", -1e3, 1e3, false, "deg/s/g"},
     {"ppm_not_negative", 0, 1e6, false, "ppm"},
     {"deg_h_not_negative", 0, 1e5, false, "deg/h"},
+    // An IMU's output per unit of input (counts, or volts), positive: a
+    // negative one would flip an axis the sign checks rest on.
+    {"rate_per_deg_s", 0, 1e12, true, "per deg/s"},
+    {"acc_per_m_s2", 0, 1e12, true, "per m/s^2"},
 }};
 // The range of kInputRanges under key (a key it lacks is a programming
 // error: std::logic_error).

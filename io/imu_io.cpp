@@ -69,8 +69,12 @@ void ReadImuDetector(const YAML::Node& root, const std::string& path, ImuPlan* p
   if (const YAML::Node n = root["nominal"]) {
     RequireMap(n, "'nominal'", path);
     CheckKeys(n, {"acc_counts_per_m_s2", "rate_counts_per_deg_s", "zero_counts"}, "'nominal'", path);
-    plan->acc_counts_per_m_s2 = ReadOptionalNumber(n, "acc_counts_per_m_s2", path);
-    plan->rate_counts_per_deg_s = ReadOptionalNumber(n, "rate_counts_per_deg_s", path);
+    if (n["acc_counts_per_m_s2"])
+      plan->acc_counts_per_m_s2 = ReadNumberIn(n["acc_counts_per_m_s2"], "'nominal.acc_counts_per_m_s2'",
+                                               InputRange("acc_per_m_s2"), path);
+    if (n["rate_counts_per_deg_s"])
+      plan->rate_counts_per_deg_s = ReadNumberIn(n["rate_counts_per_deg_s"], "'nominal.rate_counts_per_deg_s'",
+                                                 InputRange("rate_per_deg_s"), path);
     if (n["zero_counts"]) plan->zero_counts = ReadNumber(n["zero_counts"], "'nominal.zero_counts'", path);
   }
   if (const YAML::Node s = root["session"]) {

@@ -181,7 +181,7 @@ double ValueIn(const YAML::Node& params, const std::string& key, const std::stri
 // The accelerometers' scales, biases, noise densities and angles.
 void ReadAccelerometers(const YAML::Node& acc, const std::string& path, ImuCalibration* c) {
   const YAML::Node axes = MapIn(acc, "axes", "accelerometer", path);
-  constexpr NumberRange kScale{"scale_factor", 0, 1e12, true, "per m/s^2"};  // > 0: the axes are the accelerometers'
+  const NumberRange& kScale = InputRange("acc_per_m_s2");  // > 0: the axes are the accelerometers'
   constexpr NumberRange kBias{"bias_m_s2", -1e3, 1e3, false, "m/s^2"};
   constexpr NumberRange kDensity{"noise_density_m_s2_rt_hz", 0, 1e3, false, "m/s^2/sqrt(Hz)"};
   constexpr NumberRange kAngle{"ia_mrad", -1000, 1000, true, "mrad"};  // a sine
@@ -220,9 +220,8 @@ ImuCalibration ImuCalibrationFromYaml(const YAML::Node& root, const std::string&
                 "'imu_session.rate_unit' is " + QuotedField(ru) + ": not deg_s, rad_s, deg_h or counts");
   c.rate_unit = ru == "deg_s" ? GyroUnit::kDegS : ru == "rad_s" ? GyroUnit::kRadS : ru == "deg_h" ? GyroUnit::kDegH
                                                                                      : GyroUnit::kCounts;
-  constexpr NumberRange kNominal{"rate_nominal_per_deg_s", 0, 1e12, true, "per deg/s"};
-  c.gyro_per_deg_h = ReadNumberIn(session["rate_nominal_per_deg_s"], "'imu_session.rate_nominal_per_deg_s'", kNominal,
-                                  path) /
+  c.gyro_per_deg_h = ReadNumberIn(session["rate_nominal_per_deg_s"], "'imu_session.rate_nominal_per_deg_s'",
+                                  InputRange("rate_per_deg_s"), path) /
                      units::kSecondsPerHour;
   ReadAccelerometers(acc, path, &c);
   SetGyrosFromTriad(gyros, &c);

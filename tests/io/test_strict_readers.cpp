@@ -14,6 +14,7 @@
 #include "calib/triad.h"
 #include "io/calibration_io.h"
 #include "io/csv.h"
+#include "io/imu_io.h"
 #include "io/limits_io.h"
 #include "io/plan_io.h"
 #include "io/rate_series.h"
@@ -231,6 +232,19 @@ TEST(StrictReaders, ATriadGyrosDamagedSectionIsNamedByGyroAndLine) {
   // A nominal of noise terms alone has no gyro's parameters: still read.
   const std::string noise = dir.Write("n.yaml", head + "  x: {noise: {N_deg_rt_h: 0.3}}\n  y: {}\n  z: {}\n");
   EXPECT_EQ(ReadTriadSpec(noise).axes[0].noise[kN_deg_rt_h].value, 0.3);
+}
+
+// An IMU plan's nominal scales are positive, as the IMU spec's are (one
+// range): a negative one flipped the gyros, and the fit then blamed the
+// log's still start.
+TEST(StrictReaders, AnImuPlansNegativeNominalScaleIsRefused) {
+  TempDir dir;
+  const std::string head = "gyrocal_plan: 1\nsensor: imu\nprocedure: free_rotation\n"
+                           "site: {latitude_deg: 48.1}\nsample_rate_hz: 100\n";
+  const std::string rate = dir.Write("r.yaml", head + "nominal: {acc_counts_per_m_s2: 1670.7, rate_counts_per_deg_s: -16.4}\n");
+  ExpectError([&] { ReadImuPlan(rate); }, rate, 6, "'nominal.rate_counts_per_deg_s' must be positive");
+  const std::string acc = dir.Write("a.yaml", head + "nominal:\n  acc_counts_per_m_s2: 0\n");
+  ExpectError([&] { ReadImuPlan(acc); }, acc, 7, "'nominal.acc_counts_per_m_s2' must be positive");
 }
 
 // The ranges hold every file the project ships (they are for slips, not
