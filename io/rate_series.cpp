@@ -112,8 +112,9 @@ void ReadChunk(DataBatchReader& data, Chunk* out) {
 // first step of a run outside [0.5, 1.5] of that run's mean interval
 // (`runs`, in file order, are then the file's runs). Only called when
 // there is one.
-[[noreturn]] void ThrowFirstError(const std::string& path, const std::vector<Run>& runs, size_t only_run = SIZE_MAX) {
-  DataBatchReader data(path);
+[[noreturn]] void ThrowFirstError(const std::string& path, const std::string& axis, const std::vector<Run>& runs,
+                                  size_t only_run = SIZE_MAX) {
+  DataBatchReader data(path, {}, axis);  // a triad's gyro column, as the first reading took it
   const bool stations = data.columns().station >= 0;
   DataRow row;
   std::optional<Error> uneven;
@@ -314,9 +315,9 @@ constexpr int64_t kMaxBridgedInARow = 10;
 // kMaxBridgedInARow missing samples filled by linear interpolation between
 // the samples either side of it. False when a step is not a whole number of
 // intervals (uneven sampling) or a gap is longer: those stay errors.
-bool BridgeGaps(const std::string& path, const std::optional<std::string>& station, RateSeries* s,
-                Samples* filled, int64_t* bridged) {
-  DataReader data(path);
+bool BridgeGaps(const std::string& path, const std::string& axis, const std::optional<std::string>& station,
+                RateSeries* s, Samples* filled, int64_t* bridged) {
+  DataReader data(path, {}, axis);
   DataRow row;
   std::vector<double> t, y;
   while (data.Next(&row)) {
@@ -385,7 +386,7 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
   // uneven step in the chosen run) is found by reading the file again, so
   // that it is the one a single reading would report first.
   std::vector<Run> runs;
-  if (!JoinRuns(chunks, layout.header_lines, &runs)) ThrowFirstError(path, runs);
+  if (!JoinRuns(chunks, layout.header_lines, &runs)) ThrowFirstError(path, axis, runs);
   if (cols.station >= 0)
     for (const Run& r : runs)
       if (std::find(s.stations.begin(), s.stations.end(), r.station) == s.stations.end()) s.stations.push_back(r.station);
@@ -396,8 +397,8 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
   s.first_line = chosen.first_line;
   if (!chosen.Even()) {
     Samples filled;
-    if (!BridgeGaps(path, station, &s, &filled, &s.bridged_samples))
-      ThrowFirstError(path, runs, static_cast<size_t>(&chosen - runs.data()));
+    if (!BridgeGaps(path, axis, station, &s, &filled, &s.bridged_samples))
+      ThrowFirstError(path, axis, runs, static_cast<size_t>(&chosen - runs.data()));
     s.size_ = filled.size();
     filled.push_back(0.0);  // the phase's last point
     s.storage_ = std::move(filled);

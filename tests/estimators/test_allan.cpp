@@ -197,6 +197,35 @@ TEST(Allan, AFewDroppedSamplesAreBridged) {
                        "uneven sampling");
 }
 
+// One gyro of a triad's log (allan --gyro): the file's errors are found by
+// reading it again, with the same gyro's column (read without it, a triad's
+// log has no output column, and every bad row or drop was reported as "name
+// the gyro", which the user had done).
+TEST(Allan, ATriadsGyroColumnKeepsItsOwnErrors) {
+  testing::TempDir dir;
+  const auto csv = [](int bad_row, int dropped_row, double late_s) {
+    std::string text = "time_s,rate_x_deg_s,rate_y_deg_s,rate_z_deg_s\n";
+    for (int i = 0; i < 2000; ++i) {
+      if (i == dropped_row) continue;
+      const double t = 0.01 * i + (i == 1000 ? late_s : 0.0);
+      text += FormatDouble(t) + "," + (i == bad_row ? std::string("x") : FormatDouble(0.001 * (i % 7))) + ",0.5,-0.5\n";
+    }
+    return text;
+  };
+  const std::string text = dir.Write("text.csv", csv(99, -1, 0));
+  testing::ExpectError([&] { ReadRateSeries(text, std::nullopt, std::nullopt, int64_t{1} << 40, std::nullopt, "x"); },
+                       text, 101, "column 'rate_x_deg_s': 'x' is not a number");
+  const std::string late = dir.Write("late.csv", csv(-1, -1, 0.008));
+  testing::ExpectError([&] { ReadRateSeries(late, std::nullopt, std::nullopt, int64_t{1} << 40, std::nullopt, "y"); },
+                       late, 1002, "uneven sampling");
+  // One dropped sample is bridged, from the same gyro's column.
+  const std::string drop = dir.Write("drop.csv", csv(-1, 500, 0));
+  const RateSeries z = ReadRateSeries(drop, std::nullopt, std::nullopt, int64_t{1} << 40, std::nullopt, "z");
+  EXPECT_EQ(z.bridged_samples, 1);
+  ASSERT_EQ(z.size(), 2000u);
+  EXPECT_EQ(z.rate()[500], -0.5);
+}
+
 TEST(Allan, GreenhallEdfKnownCases) {
   // The simple forms of NIST SP 1065 table 5 (Howe) agree where they hold:
   // white FM edf = (3(N-1)/(2m) - 2(N-2)/N) * 4m^2/(4m^2 + 5), and random
