@@ -2,15 +2,11 @@
 #include <cstdio>
 
 #include "calib/error.h"
+#include "calib/observations.h"
 #include "calib/plan.h"
-#include "calib/spec.h"
+#include "calib/triad.h"
 #include "cli.h"
-#include "estimators/fit.h"
-#include "io/imu_io.h"
-#include "io/plan_io.h"
-#include "io/spec_io.h"
-#include "io/calibration_io.h"
-#include "io/triad_spec_io.h"
+#include "pipeline/plan_check_files.h"
 #include "report/imu_table.h"
 #include "report/plan_check_table.h"
 
@@ -43,28 +39,22 @@ int RunPlan(int argc, char** argv) {
   if (!ParseOptions(argc - 1, argv + 1, "gyrocal plan check --plan P --spec S [--format table|json] [--fix NAME[=V]] [--free NAME]", desc, &vm))
     return 0;
   if (format != "table" && format != "json") throw Error("--format: '" + format + "' is not table or json");
-  if (IsImuPlanFile(plan_path)) {  // sensor: imu: sessions simulated from the nominal and fitted
-    const ImuPlan imu = ReadImuPlan(plan_path);
-    std::fputs(ImuPlanCheckTable(CheckImuPlan(imu, ReadTriadOrGyroSpec(spec_path)), imu).c_str(), stdout);
+  PlanCheckRequest request;
+  request.plan_path = plan_path, request.spec_path = spec_path, request.max_samples = PlanMaxSamples();
+  request.fix = term_options.fix, request.free = term_options.free, request.observations = obs_options;
+  const PlanCheckOutcome check = CheckPlanFiles(request);
+  if (check.sensor == Sensor::kImu) {
+    std::fputs(ImuPlanCheckTable(check.imu, check.imu_plan).c_str(), stdout);
     return 0;
   }
-  const Plan plan = ReadCommandPlan(plan_path);
-  const TermSettings terms = term_options.Merged(plan);
-  if (plan.sensor == Sensor::kSingle) {
-    const PlanCheck check = CheckPlan(plan, ReadSpec(spec_path), obs_options, &terms);
-    std::fputs(format == "json" ? PlanCheckJson(check, plan_path, spec_path).c_str() : PlanCheckTable(check).c_str(),
-               stdout);
-    return 0;
-  }
-  // A triad: each gyro's check with its plan (a triad's spec, or one gyro's for all three).
-  const TriadSpec triad = ReadTriadOrGyroSpec(spec_path);
-  const std::array<TermSettings, 3> axis_terms = term_options.MergedTriad(plan);
-  for (int i = 0; i < kTriadAxes; ++i) {
-    const PlanCheck check = CheckPlan(GyroPlan(plan, i), triad.axes[i], obs_options, &axis_terms[i]);
-    if (format == "json")
-      std::printf("%s", PlanCheckJson(check, plan_path, spec_path, i).c_str());
-    else
-      std::printf("== gyro %s (input axis %s)\n%s", kTriadAxisNames[i], kUnitAxisNames[i], PlanCheckTable(check, i).c_str());
+  for (size_t i = 0; i < check.gyros.size(); ++i) {
+    const int axis = check.sensor == Sensor::kTriad ? static_cast<int>(i) : -1;  // a triad's gyro names its keys
+    if (format == "json") {
+      std::fputs(PlanCheckJson(check.gyros[i], plan_path, spec_path, axis).c_str(), stdout);
+      continue;
+    }
+    if (axis >= 0) std::printf("== gyro %s (input axis %s)\n", kTriadAxisNames[axis], kUnitAxisNames[axis]);
+    std::fputs(PlanCheckTable(check.gyros[i], axis).c_str(), stdout);
   }
   return 0;
 }

@@ -1,17 +1,11 @@
 // gyrocal simulate --spec S --plan P --out D.csv [--seed N] [--output KIND] [--no-noise]
 #include <cstdio>
 
-#include "io/csv.h"
 #include "calib/error.h"
-#include "calib/plan.h"
-#include "calib/simulate.h"
-#include "calib/spec.h"
-#include "cli.h"
-#include "io/plan_io.h"
-#include "io/spec_io.h"
-#include "io/simulate_csv.h"
-#include "io/calibration_io.h"
 #include "calib/output_kind.h"
+#include "cli.h"
+#include "io/simulate_csv.h"
+#include "pipeline/simulate_files.h"
 
 namespace gyrocal::cli {
 
@@ -35,31 +29,23 @@ int RunSimulate(int argc, char** argv) {
     return 0;
   const auto kind = OutputKindFromColumn(output);
   if (!kind) throw Error("--output: unknown output column '" + output + "'");
-  const Calibration spec_file = ReadCalibration(spec_path);
-  const Plan plan = LogPlan(ReadCommandPlan(plan_path), station);
-  SimulateOptions options;
-  options.seed = seed;
-  options.output = *kind;
-  options.noise = vm.count("no-noise") == 0;
-  if (plan.sensor == Sensor::kTriad) {  // a triad's spec, or one gyro's spec for all three
-    SimulateTriadToCsv(GyrosAsTriad(spec_file), plan, options, out_path, ProvenanceLine(argc, argv) + " (seed " + std::to_string(seed) + ")");
-    SayWritten("gyrocal: wrote %s: %lld samples of 3 gyros in %zu stations\n", out_path.c_str(),
-                 static_cast<long long>(plan.TotalSamples()), plan.stations.size());
-    return 0;
-  }
-  const Spec& spec = OneGyroSpec(spec_file, "it needs a triad's plan (sensor: triad)");
-  if (*kind == OutputKind::kPulses && spec.Noise(kQ_arcsec) > 0 && plan.S0_arcsec_per_pulse) {
-    const double q_from_pulse = *plan.S0_arcsec_per_pulse / std::sqrt(12.0);
-    if (std::abs(q_from_pulse - spec.Noise(kQ_arcsec)) > 0.01 * spec.Noise(kQ_arcsec))
-      std::fprintf(stderr,
-                   "gyrocal: note: pulse output quantizes with the plan's S0 (Q = S0/sqrt(12) = %g arcsec); "
-                   "the spec's Q_arcsec = %g is not used\n",
-                   q_from_pulse, spec.Noise(kQ_arcsec));
-  }
-  SimulateToCsv(spec, plan, options, out_path,
-                ProvenanceLine(argc, argv) + " (seed " + std::to_string(seed) + ")");
-  SayWritten("gyrocal: wrote %s: %lld samples in %zu stations\n", out_path.c_str(),
-               static_cast<long long>(plan.TotalSamples()), plan.stations.size());
+  SimulateRequest request;
+  request.spec_path = spec_path, request.plan_path = plan_path, request.station = station;
+  request.max_samples = PlanMaxSamples();
+  request.options.seed = seed;
+  request.options.output = *kind;
+  request.options.noise = vm.count("no-noise") == 0;
+  const Simulation sim = ReadSimulation(request);
+  for (const std::string& note : sim.notes) std::fprintf(stderr, "gyrocal: note: %s\n", note.c_str());
+  SimulatedCsv csv(out_path, ProvenanceLine(argc, argv) + " (seed " + std::to_string(seed) + ")", *kind, sim.gyros,
+                   sim.chamber);
+  RunSimulation(sim, [&](const SimulatedSample& s) {
+    csv.Row(s.t_s, sim.plan.stations[s.station].id, s.output.data(), s.temp_C, s.chamber_C);
+  });
+  csv.Commit();
+  SayWritten(sim.gyros == 1 ? "gyrocal: wrote %s: %lld samples in %zu stations\n"
+                            : "gyrocal: wrote %s: %lld samples of 3 gyros in %zu stations\n",
+             out_path.c_str(), static_cast<long long>(sim.plan.TotalSamples()), sim.plan.stations.size());
   return 0;
 }
 

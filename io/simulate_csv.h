@@ -3,21 +3,35 @@
 
 #include <string>
 
+#include "calib/output_kind.h"
 #include "calib/simulate.h"
-#include "calib/triad.h"
+#include "io/atomic_file.h"
 
 namespace gyrocal {
 
-// Writes the run as CSV (time_s, station, <output>, temp_C) to out_path,
-// atomically. Throws Error.
+// The CSV a simulated run is written as, row by row, atomically: time_s,
+// station, the output column (one gyro's, or a triad's per gyro:
+// rate_x_deg_h, ...), temp_C, and temp_chamber_C when `chamber`. Throws
+// Error.
+class SimulatedCsv {
+ public:
+  SimulatedCsv(const std::string& out_path, const std::string& provenance_comment, OutputKind output, int gyros,
+               bool chamber);
+  // output: the gyros' values, in the output kind's unit.
+  void Row(double t_s, const std::string& station, const double* output, double temp_C, double chamber_C);
+  void Commit();
+
+ private:
+  AtomicOutput out_;
+  std::string buf_;
+  int gyros_;
+  bool chamber_;
+};
+
+// One gyro's run written as SimulatedCsv writes it (time_s, station,
+// <output>, temp_C; temp_chamber_C with the plan's temperature.log_chamber).
+// Throws Error.
 void SimulateToCsv(const Spec& spec, const Plan& plan, const SimulateOptions& options,
                    const std::string& out_path, const std::string& provenance_comment);
-
-// A triad's run (calib/triad.h): each gyro simulated with its plan and its
-// own noise (seed, seed + 1, seed + 2), written as time_s, station,
-// <output> per gyro (rate_x_deg_h, ...), temp_C. Holds the three outputs in
-// memory (24 bytes a sample).
-void SimulateTriadToCsv(const TriadSpec& spec, const Plan& triad_plan, const SimulateOptions& options,
-                        const std::string& out_path, const std::string& provenance_comment);
 
 }  // namespace gyrocal

@@ -38,6 +38,8 @@
 #include "io/imu_io.h"
 #include "io/triad_spec_io.h"
 #include "pipeline/fit_files.h"
+#include "pipeline/plan_check_files.h"
+#include "pipeline/simulate_files.h"
 #include "calib/kinematics.h"
 #include "calib/triad.h"
 #include "estimators/imu_fit.h"
@@ -298,35 +300,29 @@ nlohmann::ordered_json ExpectedSigmasOf(const ImuExpectedSigmas& e) {
           {"refused_why", e.refused_why}};
 }
 
-// An IMU session's plan (sensor: imu), as `gyrocal plan check` runs it:
-// sessions of its shape simulated from the nominal and fitted.
-py::object ImuPlanCheckOf(const std::string& plan_path, const std::string& spec_path) {
-  const ImuPlan plan = ReadImuPlan(plan_path);
-  const TriadSpec gyros = ReadTriadOrGyroSpec(spec_path);
-  ImuPlanCheck check;
-  {
-    py::gil_scoped_release unlocked;
-    check = CheckImuPlan(plan, gyros);
-  }
+// An IMU session's check (sensor: imu): sessions of its shape simulated from
+// the nominal and fitted.
+nlohmann::ordered_json ImuPlanCheckRows(const ImuPlanCheck& check) {
   nlohmann::ordered_json by_poses = nlohmann::ordered_json::array();
   for (const ImuExpectedSigmas& e : check.by_poses) by_poses.push_back(ExpectedSigmasOf(e));
-  return CheckedResult({{"at_plan", ExpectedSigmasOf(check.at_plan)},
-                        {"by_poses", by_poses},
-                        {"acc_noise_m_s2", check.acc_noise_m_s2}},
-                       plan_path);
+  return {{"at_plan", ExpectedSigmasOf(check.at_plan)}, {"by_poses", by_poses}, {"acc_noise_m_s2", check.acc_noise_m_s2}};
 }
 
+// As `gyrocal plan check` runs it (pipeline/plan_check_files.h), with the
+// plan's term settings.
 py::object PlanCheckOf(const std::string& plan_path, const std::string& spec_path, py::object progress) {
   const ProgressHookScope hook(PythonHook(std::move(progress)));
-  if (IsImuPlanFile(plan_path)) return ImuPlanCheckOf(plan_path, spec_path);
-  const Plan plan = ReadPlan(plan_path);
-  const TermSettings terms = plan.fit_terms;
-  if (plan.sensor == Sensor::kSingle)
-    return CheckedResult(PlanCheckRows(CheckPlan(plan, ReadSpec(spec_path), ObservationOptions{}, &terms), -1), plan_path);
-  const TriadSpec triad = ReadTriadOrGyroSpec(spec_path);
+  PlanCheckRequest request;
+  request.plan_path = plan_path, request.spec_path = spec_path, request.option_prefix = "";
+  PlanCheckOutcome check;
+  {
+    py::gil_scoped_release unlocked;
+    check = CheckPlanFiles(request);
+  }
+  if (check.sensor == Sensor::kImu) return CheckedResult(ImuPlanCheckRows(check.imu), plan_path);
+  if (check.sensor == Sensor::kSingle) return CheckedResult(PlanCheckRows(check.gyros[0], -1), plan_path);
   nlohmann::ordered_json out;
-  for (int i = 0; i < kTriadAxes; ++i)
-    out[kTriadAxisNames[i]] = PlanCheckRows(CheckPlan(GyroPlan(plan, i), triad.axes[i], ObservationOptions{}, &terms), i);
+  for (int i = 0; i < kTriadAxes; ++i) out[kTriadAxisNames[i]] = PlanCheckRows(check.gyros[i], i);
   return CheckedResult(out, plan_path);
 }
 
@@ -371,69 +367,43 @@ py::array_t<double> SimulatedColumn(const std::vector<double>& v, const std::str
   return ToArray(v);
 }
 
-py::dict SimulateTriadColumns(const std::string& spec_path, const Plan& plan, const SimulateOptions& o,
-                              const std::string& output) {
-  const TriadSpec spec = ReadTriadOrGyroSpec(spec_path);
-  TriadRun run;
-  {
-    py::gil_scoped_release unlocked;
-    run = SimulateTriad(spec, plan, o);
-  }
-  std::vector<double> t;
-  std::vector<std::string> station;
-  for (const Station& st : plan.stations)
-    for (int64_t k = st.first_sample; k < st.first_sample + st.num_samples; ++k) {
-      t.push_back(plan.SampleTime_s(k));
-      station.push_back(st.id);
-    }
-  py::dict out;
-  out["time_s"] = ToArray(t);
-  out["station"] = py::cast(station);
-  for (int i = 0; i < kTriadAxes; ++i) {
-    const std::string column = AxisColumn(output, kTriadAxisNames[i]);
-    out[column.c_str()] = SimulatedColumn(run.output[i], column);
-  }
-  out["temp_C"] = ToArray(run.temp_C);
-  return out;
-}
-
+// As `gyrocal simulate` runs it (pipeline/simulate_files.h), one log of the
+// plan: station's alone, or (empty) the main log's.
 py::dict Simulate(const std::string& spec_path, const std::string& plan_path, uint64_t seed, const std::string& output,
-                  py::object progress) {
+                  py::object progress, const std::string& station) {
   const std::optional<OutputKind> kind = OutputKindFromColumn(output);
   if (!kind) throw Error("output: '" + output + "' is not an output column (rate_deg_h, rate_deg_s, ...)");
   const ProgressHookScope hook(PythonHook(std::move(progress)));
-  const Plan plan = ReadPlan(plan_path);
-  SimulateOptions o;
-  o.seed = seed;
-  o.output = *kind;
-  std::string why;
-  if (!o.IsValid(plan, &why)) throw Error(why);
-  if (plan.sensor == Sensor::kTriad) return SimulateTriadColumns(spec_path, plan, o, output);
-  const Spec spec = ReadSpec(spec_path);
-  std::vector<double> t, value, temp, chamber;
-  std::vector<std::string> station;
-  const int64_t total = plan.TotalSamples();
-  int64_t done = 0;
+  SimulateRequest request;
+  request.spec_path = spec_path, request.plan_path = plan_path, request.station = station;
+  request.options.seed = seed;
+  request.options.output = *kind;
+  Simulation sim;
+  std::vector<double> t, temp, chamber;
+  std::array<std::vector<double>, kTriadAxes> value;
+  std::vector<std::string> station_of;
   {
     py::gil_scoped_release unlocked;
-    SimulateRun(spec, plan, o, [&](int64_t, size_t si, double t_s, double v, double temp_C, double chamber_C) {
-      if (++done % 65536 == 0) ReportProgress("simulate", static_cast<double>(done) / static_cast<double>(total));
-      t.push_back(t_s);
-      value.push_back(v);
-      temp.push_back(temp_C);
-      if (plan.log_chamber) chamber.push_back(chamber_C);
-      station.push_back(plan.stations[si].id);
+    sim = ReadSimulation(request);
+    RunSimulation(sim, [&](const SimulatedSample& s) {
+      t.push_back(s.t_s);
+      for (int i = 0; i < sim.gyros; ++i) value[i].push_back(s.output[i]);
+      temp.push_back(s.temp_C);
+      if (sim.chamber) chamber.push_back(s.chamber_C);
+      station_of.push_back(sim.plan.stations[s.station].id);
     });
   }
-  ReportProgress("simulate", 1.0);
   py::dict out;
   out["time_s"] = ToArray(t);
-  out["station"] = py::cast(station);
-  out[output.c_str()] = SimulatedColumn(value, output);
+  out["station"] = py::cast(station_of);
+  for (int i = 0; i < sim.gyros; ++i) {
+    const std::string column = sim.gyros == 1 ? output : AxisColumn(output, kTriadAxisNames[i]);
+    out[column.c_str()] = SimulatedColumn(value[i], column);
+  }
   out["temp_C"] = ToArray(temp);
   // The plan's temperature.log_chamber: the chamber's beside the gyro's, as
   // `gyrocal simulate` writes it (the fit measures the lag from the two).
-  if (plan.log_chamber) out["temp_chamber_C"] = ToArray(chamber);
+  if (sim.chamber) out["temp_chamber_C"] = ToArray(chamber);
   return out;
 }
 
@@ -579,5 +549,5 @@ PYBIND11_MODULE(_gyrocal, m) {
   m.def("compensate", &Compensate, py::arg("spec_path"), py::arg("data_path"), py::arg("out_path"),
         py::arg("plan_path") = "", py::arg("progress") = py::none());
   m.def("simulate", &Simulate, py::arg("spec_path"), py::arg("plan_path"), py::arg("seed") = 0,
-        py::arg("output") = "rate_deg_h", py::arg("progress") = py::none());
+        py::arg("output") = "rate_deg_h", py::arg("progress") = py::none(), py::arg("station") = "");
 }

@@ -389,17 +389,22 @@ def plan_design(spec, limits, budget_h, equipment=None, base=None, sample_rate_h
     return _with_files(work)
 
 
-def simulate(spec, plan, seed=0, output="rate_deg_h", progress=None):
+def simulate(spec, plan, seed=0, output="rate_deg_h", progress=None, station=None):
     """A run of the gyro of `spec` over `plan`: a dict of numpy arrays
     time_s, station (a list), the output column, temp_C, and temp_chamber_C
-    when the plan's temperature.log_chamber is set. seed: an integer
-    from 0 to 2**64 - 1. progress: as for allan (stage "simulate")."""
+    when the plan's temperature.log_chamber is set. A triad's plan gives
+    each gyro's column (rate_x_deg_h, ...). seed: an integer from 0 to
+    2**64 - 1. station: this station alone, as its own log (the plan's
+    data:) holds it; None: the plan's other stations, as `gyrocal simulate`
+    writes them without --station. progress: as for allan (stage
+    "simulate")."""
     seed = _integer(seed, "seed")
     if not 0 <= seed < 2 ** 64:
         raise _error("seed: %d is not from 0 to 2**64 - 1" % seed)
     output, progress = _text(output, "output"), _progress(progress)
+    station = "" if station is None else _text(station, "station")
     return _with_files(lambda files: _gyrocal.simulate(files.doc(spec, "spec"), files.doc(plan, "plan"), seed, output,
-                                                       progress))
+                                                       progress, station))
 
 
 def compensate(spec, data, plan=None, progress=None):
