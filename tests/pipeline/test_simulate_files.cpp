@@ -1,0 +1,114 @@
+// Tests of pipeline/simulate_files: the one dispatch on the plan's sensor
+// that `gyrocal simulate` and Python's gyrocal.simulate share. Each sensor's
+// rows are the sensor's own run (so a wrong branch fails), and the checks are
+// the same for every caller.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "calib/error.h"
+#include "io/calibration_io.h"
+#include "io/plan_io.h"
+#include "io/spec_io.h"
+#include "pipeline/simulate_files.h"
+
+namespace gyrocal {
+namespace {
+
+const std::string kSource = GYROCAL_SOURCE_DIR;
+const std::string kPlan = kSource + "/testplans/acceptance_campaign.yaml";
+const std::string kSpec = kSource + "/data/specs/table1_fog.yaml";
+const std::string kTriadPlan = kSource + "/testplans/triad_12_position.yaml";
+const std::string kOwnLogPlan = kSource + "/testplans/mems_triad_overnight.yaml";
+const std::string kGyroNominal = kSource + "/data/specs/mems_gyro_nominal.yaml";
+
+SimulateRequest Request(const std::string& spec, const std::string& plan, uint64_t seed) {
+  SimulateRequest r;
+  r.spec_path = spec, r.plan_path = plan, r.options.seed = seed;
+  return r;
+}
+
+std::vector<SimulatedSample> Rows(const Simulation& s) {
+  std::vector<SimulatedSample> rows;
+  RunSimulation(s, [&](const SimulatedSample& row) { rows.push_back(row); });
+  return rows;
+}
+
+std::string MessageOf(const SimulateRequest& r) {
+  try {
+    ReadSimulation(r);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SimulateFiles, OneGyrosPlanIsOneGyrosRun) {
+  const Simulation sim = ReadSimulation(Request(kSpec, kPlan, 3));
+  EXPECT_EQ(sim.gyros, 1);
+  const std::vector<SimulatedSample> rows = Rows(sim);
+  const Plan plan = ReadPlan(kPlan);
+  SimulateOptions options;
+  options.seed = 3;
+  size_t n = 0;
+  SimulateRun(ReadSpec(kSpec), plan, options, [&](int64_t k, size_t si, double t_s, double v, double T_C, double) {
+    ASSERT_LT(n, rows.size());
+    EXPECT_EQ(rows[n].k, k);
+    EXPECT_EQ(rows[n].station, si);
+    EXPECT_EQ(rows[n].t_s, t_s);
+    EXPECT_EQ(rows[n].output[0], v);
+    EXPECT_EQ(rows[n].temp_C, T_C);
+    ++n;
+  });
+  EXPECT_EQ(n, rows.size());
+}
+
+TEST(SimulateFiles, ATriadsPlanIsEachGyrosColumn) {
+  const Simulation sim = ReadSimulation(Request(kGyroNominal, kTriadPlan, 5));
+  EXPECT_EQ(sim.gyros, 3);
+  EXPECT_FALSE(sim.chamber);
+  const std::vector<SimulatedSample> rows = Rows(sim);
+  SimulateOptions options;
+  options.seed = 5;
+  const Plan plan = ReadPlan(kTriadPlan);
+  const TriadRun run = SimulateTriad(ReadTriadOrGyroSpec(kGyroNominal), plan, options);
+  ASSERT_EQ(rows.size(), run.temp_C.size());
+  for (size_t k = 0; k < rows.size(); k += 997) {
+    EXPECT_EQ(rows[k].k, static_cast<int64_t>(k));
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(rows[k].output[i], run.output[i][k]) << "gyro " << i << ", sample " << k;
+    EXPECT_EQ(rows[k].temp_C, run.temp_C[k]);
+    EXPECT_EQ(rows[k].t_s, plan.SampleTime_s(static_cast<int64_t>(k)));
+  }
+  EXPECT_NE(rows[0].output[0], rows[0].output[1]);  // each gyro its own noise
+}
+
+TEST(SimulateFiles, OneLogOfThePlan) {
+  SimulateRequest r = Request(kGyroNominal, kOwnLogPlan, 1);
+  const Simulation main_log = ReadSimulation(r);
+  for (const Station& st : main_log.plan.stations) EXPECT_NE(st.id, "overnight");
+  r.station = "overnight";
+  const Simulation own = ReadSimulation(r);
+  ASSERT_EQ(own.plan.stations.size(), 1u);
+  EXPECT_EQ(own.plan.stations[0].id, "overnight");
+  r.station = "nosuch";
+  EXPECT_NE(MessageOf(r).find("nosuch"), std::string::npos) << MessageOf(r);
+}
+
+TEST(SimulateFiles, RefusalsNameTheFile) {
+  SimulateRequest r = Request(kGyroNominal, kTriadPlan, 1);
+  r.options.output = OutputKind::kPulses;  // the plan gives no S0
+  EXPECT_EQ(MessageOf(r), kTriadPlan + ": pulse output needs 'S0_arcsec_per_pulse' in the plan");
+  Calibration triad;
+  triad.sensor = Sensor::kTriad;
+  triad.path = "t.yaml";
+  try {
+    PrepareSimulation(triad, ReadPlan(kPlan), SimulateOptions{});
+    ADD_FAILURE() << "a triad's spec was taken for one gyro's plan";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "t.yaml: a triad's spec: it needs a triad's plan (sensor: triad)");
+  }
+}
+
+}  // namespace
+}  // namespace gyrocal
