@@ -8,11 +8,9 @@
 #include "calib/error.h"
 #include "cli.h"
 #include "io/atomic_file.h"
-#include "io/imu_io.h"
 #include "io/log_import.h"
-#include "io/plan_io.h"
-#include "io/raw_log.h"
 #include "io/triad_import.h"
+#include "pipeline/import_files.h"
 #include "report/import_plot.h"
 #include "report/import_summary.h"
 
@@ -41,17 +39,14 @@ int RunImport(int argc, char** argv) {
                     "[--decimal ,] [--skip-lines N] [--report R.md] [--plot S.svg]",
                     desc, &vm))
     return 0;
-  if (IsImuPlanFile(plan_path))
-    throw Error(plan_path, 0,
-                "an IMU session (sensor: imu) is not cut into stations by import: fit reads its log as it is "
-                "(gyrocal fit --plan " + plan_path + " --data LOG; docs/imu.md)");
-  const Plan plan = ReadCommandPlan(plan_path);
-  std::vector<ColumnMapping> mapping = ParseColumnMap(columns);
-  ApplyScales(scales, &mapping);
-  const LogSyntax syntax = ParseLogSyntax(delimiter, decimal, skip_lines);
-  if (plan.sensor == Sensor::kTriad) {  // one log of three gyro columns
-    if (in_paths.size() != 1) throw Error("--in: a triad's import takes one log");
-    const TriadImportResult r = ImportTriadLog(plan, in_paths[0], mapping, syntax);
+  ImportRequest request;
+  request.plan_path = plan_path, request.in_paths = in_paths, request.max_samples = PlanMaxSamples();
+  request.columns = columns, request.scales = scales;
+  request.delimiter = delimiter, request.decimal = decimal, request.skip_lines = skip_lines;
+  const ImportOutcome imported = ImportFiles(request);
+  const Plan& plan = imported.plan;
+  if (imported.sensor == Sensor::kTriad) {  // one log of three gyro columns
+    const TriadImportResult& r = imported.triad;
     const std::string csv = TriadCanonicalCsv(plan, r, ProvenanceLine(argc, argv));
     const std::string md = report_path.empty() ? "" : TriadImportSummaryMarkdown(plan, r);
     const std::string svg = plot_path.empty() ? "" : TriadImportPlotSvg(plan, r);
@@ -61,7 +56,7 @@ int RunImport(int argc, char** argv) {
     std::fputs(TriadImportSummaryText(plan, r).c_str(), stdout);
     return 0;
   }
-  const ImportResult result = ImportLogs(plan, in_paths, mapping, syntax);
+  const ImportResult& result = imported.gyro;
   AtomicOutput csv(out_path);
   WriteCanonicalCsv(plan, result, ProvenanceLine(argc, argv), [&](std::string_view piece) { csv.Write(piece); });
   const std::string md = report_path.empty() ? "" : ImportSummaryMarkdown(plan, result);

@@ -99,15 +99,16 @@ gyrocal_add_test(cli test_outputs_cli)
 gyrocal_add_test(cli test_hostile_imu)
 gyrocal_add_test(cli test_hostile_triad)
 gyrocal_add_test(cli test_hostile_corpus)
-# The fit, plan check and simulation from files (pipeline/): the dispatch on
+# The fit, plan check, simulation and import from files (pipeline/): the dispatch on
 # the sensor kind the program and Python share.
 gyrocal_add_test(pipeline test_fit_files)
 gyrocal_add_test(pipeline test_plan_check_files)
 gyrocal_add_test(pipeline test_simulate_files)
+gyrocal_add_test(pipeline test_import_files)
 if(GYROCAL_ONE_TEST_BINARY)
   target_link_libraries(gyrocal_tests PRIVATE gyrocal::pipeline)
 else()
-  foreach(t test_fit_files test_plan_check_files test_simulate_files)
+  foreach(t test_fit_files test_import_files test_plan_check_files test_simulate_files)
     target_link_libraries(${t} PRIVATE gyrocal::pipeline)
   endforeach()
 endif()
