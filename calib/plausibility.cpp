@@ -1,5 +1,8 @@
 #include "calib/plausibility.h"
 
+#include <Eigen/LU>
+#include <Eigen/QR>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +17,12 @@ namespace {
 
 constexpr double kMinReference_deg_h = 3600.0;  // 1 deg/s: a bias cannot blur the ratio
 constexpr double kTolerance = 0.05;  // eps_K under 1%, bias over 1 deg/s under 3%
+// The Earth-rate gain test of a static plan: at least 4 degrees of freedom
+// (a t of 4 dof lies below -6 in 0.2% of sound runs, and the gain must also
+// be off by a factor of 4 or more: a unit, never a scale-factor error).
+constexpr int kMinEarthGainDof = 4;
+constexpr double kEarthGainSigmas = 6.0;
+constexpr double kEarthGainOff = 4.0;
 
 struct Suspect {
   double factor;
@@ -92,8 +101,78 @@ std::optional<double> CommonFactor(const std::vector<StationRatio>& ratios) {
   return median;
 }
 
+// "gyro y: " for one gyro of a triad's plan (its column is the one to look
+// at), "" for a single gyro's.
+std::string GyroOf(const Plan& plan) {
+  return plan.triad_axis >= 0 ? std::string("gyro ") + kTriadAxisNames[plan.triad_axis] + ": " : "";
+}
+
+// A static plan's only reference is the Earth rate: each station's mean
+// output regressed on the Earth rate's share along IRA, with a bias and the
+// three g-terms beside it (gravity moves with the positions too), gives the
+// output's gain on the Earth rate, its sigma from the stations' own scatter
+// about the fit (coloured noise and a misfit widen it). The g-terms only
+// where the plan's model has them. Near 1 for a sound gyro; none where the
+// plan cannot tell it (too few stations, the Earth rate's share not moving,
+// or moving with gravity alone).
+struct EarthGain {
+  double gain = 0, sigma = 0;
+  int stations = 0;
+};
+std::optional<EarthGain> EarthRateGain(const std::vector<Bin>& bins, bool g_terms) {
+  std::vector<Eigen::Matrix<double, 6, 1>> stations;  // sample-weighted means: output, omega_IRA, f (3), weight
+  std::vector<int> ids;
+  for (const Bin& b : bins) {
+    if (ids.empty() || ids.back() != b.station) {
+      ids.push_back(b.station);
+      stations.push_back(Eigen::Matrix<double, 6, 1>::Zero());
+    }
+    Eigen::Matrix<double, 6, 1> row;
+    row << b.mean_output_deg_h, b.omega_RA_deg_h(2), b.f_RA_g(0), b.f_RA_g(1), b.f_RA_g(2), 1.0;
+    stations.back() += static_cast<double>(b.samples) * row;
+  }
+  const int n = static_cast<int>(stations.size()), p = g_terms ? 5 : 2;
+  if (n - p < kMinEarthGainDof) return std::nullopt;
+  Eigen::MatrixXd X(n, p);
+  Eigen::VectorXd y(n);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Matrix<double, 6, 1> m = stations[i] / stations[i](5);
+    y(i) = m(0);
+    X(i, 0) = 1.0, X(i, 1) = m(1);
+    if (g_terms) X(i, 2) = m(2), X(i, 3) = m(3), X(i, 4) = m(4);
+  }
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(X);
+  if (qr.rank() < p) return std::nullopt;  // the Earth rate's share moves with gravity: g-terms would take it
+  const Eigen::VectorXd beta = qr.solve(y);
+  const double s2 = (y - X * beta).squaredNorm() / (n - p);
+  const Eigen::MatrixXd cov = s2 * (X.transpose() * X).inverse();
+  return EarthGain{beta(1), std::sqrt(cov(1, 1)), n};
+}
+
+// A static plan's output that does not follow the Earth rate (a gain far
+// from 1, beyond its own sigma): the output is in another unit. The fit
+// would hide it in misalignments of radians and not converge.
+void CheckEarthRateGain(const Plan& plan, const std::vector<Bin>& bins, const std::string& data_path) {
+  const std::optional<EarthGain> g = EarthRateGain(bins, plan.g_sensitivity != GSensitivity::kNone);
+  if (!g || !(std::abs(g->gain - 1.0) > kEarthGainSigmas * g->sigma)) return;
+  if (g->gain > 1.0 / kEarthGainOff && g->gain < kEarthGainOff) return;  // a slip is a factor, not a shade
+  const Suspect* s = NearestSuspect(g->gain);
+  const std::string hint = s ? s->hint
+                             : g->gain < 0 ? "the output falls where the Earth rate along the input axis rises: a "
+                                             "negated column? (sign)"
+                             : g->gain < 1 ? "the output is smaller than a rate in its column's unit: deg/s under a "
+                                             "deg/h header, or counts or mV? (unit)"
+                                           : "the output is larger than a rate in its column's unit: deg/h under a "
+                                             "deg/s header, or counts or mV? (unit)";
+  char text[200];
+  std::snprintf(text, sizeof text, "the output follows the Earth rate with a gain of %.3g +/- %.2g, not 1 (%d stations "
+                "of the plan's static positions)", g->gain, g->sigma, g->stations);
+  throw Error(data_path, 0, GyroOf(plan) + text + ": " + hint + "; nothing written");
+}
+
 void CheckOutputScale(const Plan& plan, const std::vector<Bin>& bins, const std::string& data_path) {
   const std::vector<StationRatio> ratios = OutputToReferenceRatios(bins);
+  if (ratios.empty()) CheckEarthRateGain(plan, bins, data_path);
   for (const StationRatio& r : ratios) {
     const Suspect* s = NearestSuspect(r.ratio);
     if (!s) continue;
@@ -101,13 +180,13 @@ void CheckOutputScale(const Plan& plan, const std::vector<Bin>& bins, const std:
                             : s->factor > 1 ? "is " + MessageNumber(s->factor) + "x larger than"
                                             : "is " + MessageNumber(1.0 / s->factor) + "x smaller than";
     throw Error(data_path, 0,
-                "station " + plan.stations[r.station].id + ": the output (mean " + MessageNumber(r.output_deg_h) +
+                GyroOf(plan) + "station " + plan.stations[r.station].id + ": the output (mean " + MessageNumber(r.output_deg_h) +
                     " deg/h) " + how + " the reference rate about the input axis (" + MessageNumber(r.reference_deg_h) +
                     " deg/h): " + s->hint + "; nothing written");
   }
   if (const std::optional<double> factor = CommonFactor(ratios))
     throw Error(data_path, 0,
-                "at every rate station the output is " + MessageNumber(*factor) +
+                GyroOf(plan) + "at every rate station the output is " + MessageNumber(*factor) +
                     " times the reference rate about the input axis (station " + plan.stations[ratios[0].station].id +
                     ": mean " + MessageNumber(ratios[0].output_deg_h) + " deg/h against " +
                     MessageNumber(ratios[0].reference_deg_h) +

@@ -8,6 +8,7 @@
 
 #include "calib/error.h"
 #include "calib/kinematics.h"
+#include "calib/triad.h"
 #include "calib/units.h"
 
 namespace gyrocal {
@@ -141,14 +142,19 @@ std::string CheckRateSign(const Plan& plan, const std::vector<Bin>& bins, const 
   if (fit.dof < 1 || fit.chi2 < 2.0 * fit.dof) return "";
   const FitResult mirrored = FitBins(plan, MirroredBins(plan, bins), nominal, plan.T_ref_C, full_scale_deg_h, options);
   if (!mirrored.converged || mirrored.chi2 * kSignRatio > fit.chi2 || fit.chi2 - mirrored.chi2 < kSignGain) return "";
+  bool turning = false;  // a plan of static positions has no table to count the other way
+  for (const Station& st : plan.stations) turning = turning || st.table_rate_deg_s != 0;
   char text[400];
-  std::snprintf(text, sizeof text,
-                "the data fit far better with the rotation sense reversed (chi2 %.4g against %.4g): the plan's rate "
-                "sign convention and the output's disagree (a table counting the other way, or the output negated, "
-                "or a plan written clockwise-positive); check the sign of the plan's table_rate_deg_s and of the "
-                "output; nothing written",
+  std::snprintf(text, sizeof text, "the data fit far better with the rotation sense reversed (chi2 %.4g against %.4g): ",
                 mirrored.chi2, fit.chi2);
-  throw Error(data_path, 0, text);
+  const std::string gyro = plan.triad_axis >= 0 ? std::string("gyro ") + kTriadAxisNames[plan.triad_axis] + ": " : "";
+  throw Error(data_path, 0,
+              gyro + text +
+                  (turning ? "the plan's rate sign convention and the output's disagree (a table counting the other "
+                             "way, or the output negated, or a plan written clockwise-positive); check the sign of the "
+                             "plan's table_rate_deg_s and of the output; nothing written"
+                           : "the output reads the Earth rate negated: a gyro counting the other way, or its column "
+                             "negated; import it with a - before its source name in --columns; nothing written"));
 }
 
 }  // namespace gyrocal

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -183,6 +184,64 @@ TEST(HostileSingle, ClippedGyroIsNamedNotFitted) {
   EXPECT_NE(r.err.find("rate_deg_h saturated at 359000 deg/h in station sf+100 from "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("rate_deg_h saturated at -359000 deg/h in station sf-100 from "), std::string::npos) << r.err;
   EXPECT_EQ(ReadText(dir.File("s.yaml")), kPrevious);
+}
+
+// deg/s logged under a deg/h header on a plan of static positions, where
+// no table rate shows the unit: the triad's fit did not converge (exit 1,
+// "NO_CONVERGENCE") or, for one gyro, wrote bias 0.5 +/- 8.5 deg/h with
+// eps_K undetermined (exit 0). The output's gain on the Earth rate (1 for a
+// sound log, here 1/3600) names the unit; the same log in its own unit fits.
+TEST(HostileStatic, DegreesPerSecondUnderADegreesPerHourHeaderAreNamed) {
+  TempDir dir;
+  const struct {
+    std::string plan, spec;
+  } cases[] = {{kSource + "/testplans/triad_12_position.yaml", kNominal},
+               {kSource + "/testplans/six_position.yaml", kSource + "/data/specs/table1_fog.yaml"}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.plan);
+    const std::string log = dir.File("d.csv");
+    auto r = Gyrocal("simulate --spec " + c.spec + " --plan " + c.plan + " --out " + log +
+                         " --output rate_deg_s --seed 5",
+                     dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::string text = ReadText(log);
+    const size_t header = text.find("\ntime_s,") + 1;
+    const size_t end = text.find('\n', header);
+    const std::string relabelled = text.substr(0, header) +
+                                   std::regex_replace(text.substr(header, end - header), std::regex("_deg_s"), "_deg_h") +
+                                   text.substr(end);
+    const std::string slipped = dir.Write("slipped.csv", relabelled);
+    dir.Write("s.yaml", kPrevious);
+    r = Gyrocal("fit --plan " + c.plan + " --data " + slipped + " --out " + dir.File("s.yaml"), dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("the output follows the Earth rate with a gain of 0.000"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.err.find("deg/s under a deg/h header") != std::string::npos ||
+                r.err.find("a rate_deg_h column holding deg/s? (unit)") != std::string::npos)
+        << r.err;
+    EXPECT_EQ(ReadText(dir.File("s.yaml")), kPrevious);
+    r = Gyrocal("fit --plan " + c.plan + " --data " + log + " --out " + dir.File("s.yaml"), dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+  }
+}
+
+// One gyro's column negated on a plan of static positions: refused naming
+// that gyro, and not as a table counting the other way (there is no table).
+TEST(HostileStatic, ANegatedGyroOfStaticPositionsIsNamed) {
+  TempDir dir;
+  const std::string plan = kSource + "/testplans/triad_12_position.yaml", log = dir.File("d.csv");
+  auto r = Gyrocal("simulate --spec " + kNominal + " --plan " + plan + " --out " + log + " --seed 5", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  Csv c = ReadCsv(log);
+  const int y = c.Column("rate_y_deg_h");
+  ASSERT_GE(y, 0);
+  for (auto& row : c.rows) row[y] = Number(-std::stod(row[y]));
+  const std::string negated = dir.Write("negated.csv", c.Text());
+  r = Gyrocal("fit --plan " + plan + " --data " + negated + " --out " + dir.File("s.yaml"), dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("negated.csv: gyro y: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("negate"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("plan's table_rate_deg_s"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("s.yaml")));
 }
 
 // Defect 2: milliseconds under a time_s header were taken as seconds (72
