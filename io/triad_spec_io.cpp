@@ -1,5 +1,6 @@
 #include "io/triad_spec_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -191,6 +192,30 @@ void RefuseDamagedAxes(const YAML::Node& axes, const std::string& path) {
   }
 }
 
+// The file's scale-misalignment matrix is derived from the gyros' eps_K and
+// input-axis angles, which are what is read. One that disagrees (a row
+// negated or edited by hand, or a matrix given without the parameters it
+// stands for) would be ignored silently: refused, naming the row.
+void RefuseMatrixOtherThanDerived(const YAML::Node& m, const TriadSpec& t, const std::string& path) {
+  if (!m.IsSequence() || m.size() != 3)
+    throw Error(path, LineOf(m), "'scale_misalignment_matrix' must be three rows of three numbers");
+  for (int i = 0; i < kTriadAxes; ++i) {
+    const YAML::Node row = m[i];
+    if (!row.IsSequence() || row.size() != 3)
+      throw Error(path, LineOf(row), "'scale_misalignment_matrix' must be three rows of three numbers");
+    for (int j = 0; j < 3; ++j) {
+      const double x = ReadNumber(row[j], "'scale_misalignment_matrix'", path);
+      if (std::abs(x - t.scale_misalignment(i, j)) <= 1e-9 * std::max(1.0, std::abs(x))) continue;
+      throw Error(path, LineOf(row[j]),
+                  std::string("'scale_misalignment_matrix' row ") + kTriadAxisNames[i] + " is not what gyro " +
+                      kTriadAxisNames[i] + "'s eps_K and ia angles give (" + MessageNumber(x) + " where they give " +
+                      MessageNumber(t.scale_misalignment(i, j)) +
+                      "): the matrix is derived from them, and they are what is read; edit the parameters, or "
+                      "remove the matrix");
+    }
+  }
+}
+
 }  // namespace
 
 TriadSpec ReadTriadSpec(const std::string& path) {
@@ -218,6 +243,7 @@ TriadSpec TriadSpecFromYaml(const YAML::Node& root, const std::string& path) {
     t.axes[i].gyro_serial = t.gyro_serial;
   }
   DeriveTriadTerms(&t);
+  if (const YAML::Node m = root["scale_misalignment_matrix"]) RefuseMatrixOtherThanDerived(m, t, path);
   const char* pairs[] = {"xy", "xz", "yz"};
   if (const YAML::Node a = root["inter_axis_angles_deg"])
     for (int p = 0; p < 3; ++p)

@@ -229,6 +229,13 @@ TEST(StrictReaders, ATriadGyrosDamagedSectionIsNamedByGyroAndLine) {
   ExpectError([&] { ReadTriadSpec(fourth); }, fourth, 7, "'axes' has an unknown gyro 'w'");
   const std::string scale = dir.Write("fs.yaml", head + "  x: {}\n  y: {}\n  z:\n    full_scale_deg_s: -300\n");
   ExpectError([&] { ReadTriadSpec(scale); }, scale, 7, "gyro z: 'full_scale_deg_s' must lie in");
+  // The matrix is derived from the parameters: one edited by hand (a row
+  // negated) was ignored; the derived one itself is read.
+  const std::string axes = head + "  x: {}\n  y: {}\n  z: {}\nscale_misalignment_matrix:\n  - [1, 0, 0]\n";
+  const std::string negated = dir.Write("m.yaml", axes + "  - [0, -1, 0]\n  - [0, 0, 1]\n");
+  ExpectError([&] { ReadTriadSpec(negated); }, negated, 9,
+              "'scale_misalignment_matrix' row y is not what gyro y's eps_K and ia angles give (-1 where they give 1)");
+  EXPECT_NO_THROW(ReadTriadSpec(dir.Write("i.yaml", axes + "  - [0, 1, 0]\n  - [0, 0, 1]\n")));
   // A nominal of noise terms alone has no gyro's parameters: still read.
   const std::string noise = dir.Write("n.yaml", head + "  x: {noise: {N_deg_rt_h: 0.3}}\n  y: {}\n  z: {}\n");
   EXPECT_EQ(ReadTriadSpec(noise).axes[0].noise[kN_deg_rt_h].value, 0.3);
