@@ -86,6 +86,28 @@ const Suspect* NearestSuspect(double ratio) {
   return best;
 }
 
+std::string UnitSlipClause(const std::vector<double>& observed_deg_s, const std::vector<double>& planned_deg_s) {
+  constexpr double kStill_deg_s = 1e-3;  // a plateau of the table at rest says nothing of a unit
+  int moving = 0, best = 0;
+  const Suspect* best_suspect = nullptr;
+  for (const double x : observed_deg_s) moving += std::abs(x) > kStill_deg_s;
+  for (const Suspect& s : kSuspects) {
+    if (s.factor < 0) continue;  // the sign checks name a reversed rate
+    int hits = 0;
+    for (const double x : observed_deg_s) {
+      bool hit = false;
+      for (const double e : planned_deg_s)
+        hit = hit || (std::abs(x) > kStill_deg_s && e != 0 && x / e > 0 &&
+                      std::abs(std::log(x / (s.factor * e))) < std::log1p(kTolerance));
+      hits += hit;
+    }
+    if (hits > best) best = hits, best_suspect = &s;
+  }
+  if (!best_suspect || best < 2 || 2 * best < moving) return "";
+  return "; " + std::to_string(best) + " of the " + std::to_string(moving) + " moving plateaus are " +
+         MessageNumber(best_suspect->factor) + " times a plan's rate: " + best_suspect->hint;
+}
+
 // Every rate station's output a common factor of at least 2 (or at most
 // 1/2) off its reference: no gyro's scale-factor error is that large, so the
 // output is in another unit (mV, counts, a scaled rate). Returns the factor.

@@ -32,6 +32,13 @@ std::vector<StationRatio> OutputToReferenceRatios(const std::vector<Bin>& bins);
 // and the word "unit" or "sign".
 void CheckOutputScale(const Plan& plan, const std::vector<Bin>& bins, const std::string& data_path);
 
+// The likely unit slip when most of a log's plateaus (`observed_deg_s`,
+// those not still) are one suspect factor (3600, 180/pi, 60, their products
+// and inverses; within 5%) times one of the plan's rates (`planned_deg_s`):
+// a clause for the message that found no match ("; 6 of the 8 moving
+// plateaus are 0.0175 times a plan's rate: HINT (unit)"), or "".
+std::string UnitSlipClause(const std::vector<double>& observed_deg_s, const std::vector<double>& planned_deg_s);
+
 // A determined parameter outside its plausible range for the grade
 // (PlausibleAbs) by more than kImplausibleSigmas of its sigmas (a value the
 // noise alone can carry past the edge is no evidence of a mistake; a unit

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "calib/error.h"
+#include "calib/plausibility.h"
 #include "calib/samples.h"
 #include "calib/units.h"
 #include "io/number.h"
@@ -156,9 +157,12 @@ void StationsByPlateaus(const Plan& plan, const RawLog& log, size_t which, int* 
   }
   if (matched == 0 && *next < static_cast<int>(plan.stations.size())) {
     const Station& st = plan.stations[*next];
+    std::vector<double> means, planned;
+    for (const Plateau& p : plateaus) means.push_back(p.mean);
+    for (const Station& other : plan.stations) planned.push_back(other.table_rate_deg_s);
     throw Error(log.path, 0,
                 "no plateau matches station '" + st.id + "' (" + MessageNumber(st.table_rate_deg_s) + " deg/s for " +
-                    MessageNumber(st.duration_s) + " s)" +
+                    MessageNumber(st.duration_s) + " s)" + UnitSlipClause(means, planned) +
                     "; plateaus found:" + PlateauList(plan, *r));
   }
   *next += matched;

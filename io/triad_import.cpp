@@ -6,6 +6,7 @@
 #include <map>
 
 #include "calib/error.h"
+#include "calib/plausibility.h"
 #include "calib/saturation.h"
 #include "calib/time_checks.h"
 #include "calib/triad.h"
@@ -148,9 +149,13 @@ void StationsByPlateaus(const Plan& plan, const TriadRows& r, const std::string&
     CheckSigns(plan, trial);
   }
   const Station& st = plan.stations[matched];
+  std::vector<double> means, planned;
+  for (const Plateau& p : out->plateaus) means.push_back(p.mean);
+  for (const Station& other : plan.stations) planned.push_back(DominantRate_deg_s(other));
   throw Error(path, 0, "no plateau matches station '" + st.id + "' (" + MessageNumber(DominantRate_deg_s(st)) +
-                           " deg/s on its gyro for " + MessageNumber(st.duration_s) +
-                           " s); plateaus of the largest gyro rate found:" + PlateauText(out->plateaus));
+                           " deg/s on its gyro for " + MessageNumber(st.duration_s) + " s)" +
+                           UnitSlipClause(means, planned) +
+                           "; plateaus of the largest gyro rate found:" + PlateauText(out->plateaus));
 }
 
 // The rate the plan puts on each gyro at a station, in unit axes (deg/s).

@@ -158,6 +158,35 @@ TEST(AnalogImport, TheSheetSaysWhichWayEpsKGoesAndGivesKInMillivolts) {
 
 // The scale, a decimal comma and a preamble, each wrong: a clear error,
 // exit 2, nothing written.
+// A log in rad/s mapped as deg/s matched no station, and the message gave
+// the plateaus without a word of the unit (each exactly pi/180 of a plan's
+// rate): it now names the slip.
+TEST(AnalogImport, RadiansPerSecondMappedAsDegreesPerSecondAreNamed) {
+  TempDir dir;
+  const std::string plan = dir.Write("plan.yaml", kPlan), truth = dir.Write("truth.yaml", TruthSpec());
+  const std::string sim = dir.File("sim.csv");
+  ASSERT_EQ(Gyrocal("simulate --spec " + truth + " --plan " + plan + " --out " + sim + " --output rate_rad_s --seed 6", dir)
+                .code,
+            0);
+  std::istringstream in(testing::ReadText(sim));
+  std::string log = "t;gyro\n", line;
+  while (std::getline(in, line)) {
+    double t, rate, temp;
+    char station[32];
+    if (std::sscanf(line.c_str(), "%lf,%31[^,],%lf,%lf", &t, station, &rate, &temp) != 4) continue;
+    log += std::to_string(t) + ";" + std::to_string(rate) + "\n";
+  }
+  const std::string raw = dir.Write("raw.log", log);
+  const Result r = Gyrocal("import --plan " + plan + " --in " + raw + " --delimiter ';' --columns time_s=t,rate_deg_s=gyro"
+                           " --out " + dir.File("c.csv"),
+                           dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("no plateau matches station"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("moving plateaus are 0.0174533 times a plan's rate: deg/s and rad/s mixed up"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("c.csv")));
+}
+
 TEST(AnalogImport, BadScalesAndSyntaxAreRefusedByName) {
   TempDir dir;
   const std::string plan = dir.Write("plan.yaml", kPlan);
