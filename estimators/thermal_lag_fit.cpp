@@ -112,7 +112,12 @@ Minimum ProfileMinimum(const Problem& p, const FitResult& ref) {
     const Parabola c = ParabolaAt(s, y, x);
     if (!std::isfinite(c.curvature) || !(c.curvature > 0)) break;
     const double sigma = std::sqrt(2.0 / c.curvature);
-    const double next = std::clamp(x - c.slope / c.curvature, std::max(0.0, s[0] - h), s[2] + h);
+    // Past the grid's last lag the profile is a valley, not a minimum: a lag
+    // of hours lags the temperature into a slow ramp, and bias_Tdot over the
+    // lag then stands in for bias_T1 (a clean run walked to 42 h with
+    // bias_Tdot 27 deg/h/(degC/min)); the lag stays within the grid.
+    const double next =
+        std::clamp(x - c.slope / c.curvature, std::max(0.0, s[0] - h), std::min(s[2] + h, kLagGrid_s.back()));
     const bool settled = std::abs(next - x) < 0.01 * sigma;
     x = next;
     h = std::clamp(sigma, 0.5, std::max(2.0, 0.5 * x));

@@ -63,6 +63,32 @@ TEST(ThermalLagCli, ChamberLogCalledTheSensorsIsRefused) {
   EXPECT_TRUE(warned);
 }
 
+// A chamber's log of a gyro whose sensor has no lag (white noise alone):
+// past hours the profile is a valley (bias_Tdot over the lag stands in for
+// bias_T1), and seed 700353 walked to a lag of 42 h, bias_Tdot 27 +/- 3
+// deg/h/(degC/min), refused as implausible. The lag stays within the
+// profile's grid (2 h): that run fits, its bias_T1 near the truth's 0.
+TEST(ThermalLagCli, NoLagIsNotWalkedToHoursAlongTheValley) {
+  TempDir dir;
+  std::string truth = testing::ReadText(kSource + "/data/specs/table1_fog.yaml");
+  const std::string n = "N_deg_rt_h:         {value: 0.6}";
+  ASSERT_NE(truth.find(n), std::string::npos);
+  truth.replace(truth.find(n), n.size(), "N_deg_rt_h:         {value: 0.05}");
+  const std::string spec = dir.Write("white.yaml", truth), csv = dir.File("c.csv"), out = dir.File("s.yaml");
+  ASSERT_EQ(Gyrocal("simulate --spec " + spec + " --plan " + kChamberPlan + " --out " + csv + " --seed 700353", dir).code,
+            0);
+  const Result r = Gyrocal("fit --plan " + kChamberPlan + " --data " + csv + " --out " + out, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Spec fitted = ReadSpec(out);
+  const Estimate& t1 = fitted.Param("bias_T1_deg_h_per_C");
+  // Shown or not against zero, its value within three sigmas of the truth's 0.
+  const double t1_value = t1.not_significant ? t1.tested_value : t1.value;
+  const double t1_sigma = t1.not_significant ? t1.tested_sigma : t1.sigma.value_or(0.0);
+  EXPECT_GT(t1_sigma, 0.0);
+  EXPECT_LT(std::abs(t1_value), 3 * t1_sigma);
+  if (fitted.thermal_lag && !fitted.thermal_lag->undetermined) EXPECT_LE(fitted.thermal_lag->value, 7680.0);
+}
+
 TEST(ThermalLagCli, ChamberLogFitsTheLag) {
   TempDir dir;
   const std::string csv = SimulateChamberLog(dir), out = dir.File("spec.yaml");
