@@ -202,8 +202,8 @@ void CheckOutputScale(const Plan& plan, const std::vector<Bin>& bins, const std:
                             : s->factor > 1 ? "is " + MessageNumber(s->factor) + "x larger than"
                                             : "is " + MessageNumber(1.0 / s->factor) + "x smaller than";
     throw Error(data_path, 0,
-                GyroOf(plan) + "station " + plan.stations[r.station].id + ": the output (mean " + MessageNumber(r.output_deg_h) +
-                    " deg/h) " + how + " the reference rate about the input axis (" + MessageNumber(r.reference_deg_h) +
+                GyroOf(plan) + "station " + plan.stations[r.station].id + ": the output (mean " +
+                    MessageNumber(r.output_deg_h) + " deg/h) " + how + " the reference rate about the input axis (" + MessageNumber(r.reference_deg_h) +
                     " deg/h): " + s->hint + "; nothing written");
   }
   if (const std::optional<double> factor = CommonFactor(ratios))
