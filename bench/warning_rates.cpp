@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "calib/error.h"
 #include "calib/simulate.h"
 #include "calib/simulate_imu.h"
@@ -58,7 +60,7 @@ std::string KindOf(const std::string& w) {
 
 struct Rates {
   int runs = 0, any = 0, flicker_added = 0, failed = 0;
-  double bias_ratio = 0;
+  double bias_ratio = 0, bias_ratio_a = 0;
   int bias_n = 0;
   std::map<std::string, int> kinds;
   std::map<std::string, int> first_seed;
@@ -89,12 +91,26 @@ bool FlickerFromResiduals(const CampaignFit& f) {
   return !f.runs.empty() && f.runs.front().fit.noise_model.find("from the bins' residuals") != std::string::npos;
 }
 
+// The data's own (type A) share of a parameter's sigma: the spec's
+// uncertainty budget gives it where held terms or the equipment add theirs
+// (a term the plan cannot determine, held at 0, widens the bias it moves);
+// the bound holds every other term at the truth, so it compares with this.
+double TypeASigma(const Spec& spec, const char* key, double sigma) {
+  for (const auto& [section, text] : spec.extra) {
+    if (section != "uncertainty_budget") continue;
+    const nlohmann::json j = nlohmann::json::parse(text);
+    if (j["parameters"].contains(key)) return j["parameters"][key]["type_a"].get<double>();
+  }
+  return sigma;
+}
+
 void AddBiasRatio(const Spec& spec, const PlanCheck& bound, Rates* r) {
   const int k = ParamIndex("bias_deg_h");
   const Estimate& e = spec.parameters[k];
   const std::optional<double>& b = bound.sigma[k] ? bound.sigma[k] : bound.sigma_all_terms[k];
   if (!e.sigma || !b) return;
   r->bias_ratio += *e.sigma / *b;
+  r->bias_ratio_a += TypeASigma(spec, "bias_deg_h", *e.sigma) / *b;
   ++r->bias_n;
 }
 
@@ -221,7 +237,8 @@ void Print(const std::string& path, const Rates& r) {
   std::printf("%s: %d runs (%d failed), any warning %d (%.1f%%), flicker from the residuals %d (%.1f%%)", path.c_str(),
               r.runs, r.failed, r.any, 100.0 * r.any / std::max(1, r.runs), r.flicker_added,
               100.0 * r.flicker_added / std::max(1, r.runs));
-  if (r.bias_n) std::printf(", bias sigma/bound %.3f", r.bias_ratio / r.bias_n);
+  if (r.bias_n)
+    std::printf(", bias sigma/bound %.3f (type A %.3f)", r.bias_ratio / r.bias_n, r.bias_ratio_a / r.bias_n);
   std::printf("\n");
   for (const auto& [k, n] : r.kinds)
     std::printf("    %-34s %4d (%.1f%%), first at seed %llu\n", k.c_str(), n, 100.0 * n / std::max(1, r.runs),
