@@ -35,6 +35,7 @@ target_include_directories(gyrocal_noise_honesty PRIVATE ${PROJECT_SOURCE_DIR}/t
 # g-terms' false alarms (docs/triad.md).
 add_executable(gyrocal_triad_honesty triad_honesty.cpp)
 target_link_libraries(gyrocal_triad_honesty PRIVATE gyrocal::estimators gyrocal::io gyrocal_warnings)
+target_include_directories(gyrocal_triad_honesty PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # independent_noise.h
 target_compile_definitions(gyrocal_triad_honesty PRIVATE GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The IMU without a table over many simulated hand sessions (docs/imu.md);

@@ -32,29 +32,15 @@
 #include "io/imu_io.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
+#include "warning_kinds.h"
 
 namespace {
 
 using namespace gyrocal;
+using bench::KindOf;
+using bench::Warnings;
 
 constexpr uint64_t kFirstSeed = 700000;
-
-// Each warning's kind, from the words of its text.
-std::string KindOf(const std::string& w) {
-  static const std::pair<const char*, const char*> kinds[] = {
-      {"the noise model misses the data", "allan: model misses taus"},
-      {"robust sigmas (MAD", "allan: outlier samples"},
-      {"the model misses the data beyond its noise", "fit: chi2 beyond noise"},
-      {"overstates the bins' scatter", "fit: chi2 far below dof"},
-      {"weighed by their own scatter", "fit: coloured noise (inflated)"},
-      {"a fault there, not noise", "fit: misfit at one station"},
-      {"the bins' residuals ask for flicker", "fit: flicker beyond Allan"},
-      {"the result rests on them", "data: station faults"},
-  };
-  for (const auto& [words, kind] : kinds)
-    if (w.find(words) != std::string::npos) return kind;
-  return "other: " + w.substr(0, 70);
-}
 
 struct Rates {
   int runs = 0, any = 0, flicker_added = 0, failed = 0;
@@ -77,13 +63,6 @@ struct Rates {
     }
   }
 };
-
-std::vector<std::string> Warnings(const std::vector<std::string>& notes) {
-  std::vector<std::string> out;
-  for (const std::string& n : notes)
-    if (n.rfind("WARNING", 0) == 0) out.push_back(n);
-  return out;
-}
 
 bool FlickerFromResiduals(const CampaignFit& f) {
   return !f.runs.empty() && f.runs.front().fit.noise_model.find("from the bins' residuals") != std::string::npos;
