@@ -42,6 +42,16 @@ inline std::string ReadText(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
+// The text of the gyrocal::Error f throws, or "" when it throws none.
+inline std::string ErrorTextOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 // Runs f, expects a gyrocal::Error whose file, line and text match.
 inline void ExpectError(const std::function<void()>& f, const std::string& file, int line,
                         const std::string& text_part) {

@@ -7,6 +7,7 @@
 
 #include "calib/error.h"
 #include "pipeline/fit_files.h"
+#include "test_helpers.h"
 
 namespace gyrocal {
 namespace {
@@ -24,12 +25,7 @@ FitRequest Request(const std::string& plan, const std::vector<std::string>& data
 }
 
 std::string MessageOf(const FitRequest& r) {
-  try {
-    FitFiles(r);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return testing::ErrorTextOf([&] { FitFiles(r); });
 }
 
 TEST(FitFiles, TheShippedCampaignIsOneGyrosFit) {

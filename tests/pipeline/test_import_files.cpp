@@ -45,12 +45,7 @@ ImportRequest Request(const std::string& plan, const std::vector<std::string>& i
 }
 
 std::string MessageOf(const ImportRequest& r) {
-  try {
-    ImportFiles(r);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return testing::ErrorTextOf([&] { ImportFiles(r); });
 }
 
 TEST(ImportFiles, OneGyrosPlanIsOneGyrosImport) {

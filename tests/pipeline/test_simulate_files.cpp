@@ -12,6 +12,7 @@
 #include "io/plan_io.h"
 #include "io/spec_io.h"
 #include "pipeline/simulate_files.h"
+#include "test_helpers.h"
 
 namespace gyrocal {
 namespace {
@@ -36,12 +37,7 @@ std::vector<SimulatedSample> Rows(const Simulation& s) {
 }
 
 std::string MessageOf(const SimulateRequest& r) {
-  try {
-    ReadSimulation(r);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return testing::ErrorTextOf([&] { ReadSimulation(r); });
 }
 
 TEST(SimulateFiles, OneGyrosPlanIsOneGyrosRun) {
