@@ -72,14 +72,15 @@ std::vector<StationInfluence> StationInfluences(const Plan& plan, const std::vec
     if (kept.size() == bins.size()) continue;
     const FitResult without = FitBins(plan, kept, nominal, plan.T_ref_C, full_scale_deg_h, options);
     if (!without.converged) continue;
-    out.push_back({plan.stations[si].id, without.chi2, without.dof});
+    out.push_back({plan.stations[si].id, without.chi2, without.dof, plan.stations[si].allan});
   }
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.chi2_without < b.chi2_without; });
   return out;
 }
 
 std::string StationCarryingTheMisfit(const std::vector<StationInfluence>& influences) {
-  if (influences.empty() || Chi2BeyondNoise(influences.front().chi2_without, influences.front().dof_without))
+  if (influences.empty() || influences.front().allan ||
+      Chi2BeyondNoise(influences.front().chi2_without, influences.front().dof_without))
     return "";
   // A fault sits at one station; when leaving out another station also
   // brings chi2 back, the misfit is spread (a random walk shows most in the

@@ -24,6 +24,7 @@ struct StationInfluence {
   std::string id;
   double chi2_without = 0;
   int dof_without = 0;
+  bool allan = false;  // an allan station: the plan's long still record
   double DeletionSigmas(double chi2) const { return std::sqrt(std::max(0.0, chi2 - chi2_without)); }
 };
 
@@ -37,7 +38,12 @@ std::vector<StationInfluence> StationInfluences(const Plan& plan, const std::vec
                                                 const Spec* nominal, double full_scale_deg_h, const FitOptions& options);
 
 // The station that carries a fit's misfit when one does: without it, chi2
-// is back inside the noise's 99.9% range. Empty otherwise.
+// is back inside the noise's 99.9% range. Empty otherwise, and for an allan
+// station: the plan's longest still record is where a random walk or
+// flicker shows first, and its own analysis gave the noise model that
+// misses it (a clean walk's run was named a fault at its Allan station in a
+// third of the triad's runs); the residual search tests that noise, and
+// caps it at what the station allows.
 std::string StationCarryingTheMisfit(const std::vector<StationInfluence>& influences);
 
 // "sf-50 (885 sigma), pos-north (12.1 sigma)": the n most influential

@@ -68,6 +68,33 @@ axes:
 // notes): listed by accept, each gyro's by its name; INCONCLUSIVE by
 // default, the verdict standing with on_warning: report; written again, the
 // list is kept once each.
+// A clean random walk (K 6 deg/h/sqrt(h)) shows most in the plan's longest
+// still record, its Allan station: seed 6's gyro z was warned "the misfit
+// sits at station allan: a fault there" (chi2/dof 2.54), and no walk was
+// searched for. An Allan station's misfit is the noise model's: the
+// residuals carry K, and the run fits without a warning.
+TEST(TriadCli, ARandomWalkAtTheAllanStationIsNoiseNotAFault) {
+  TempDir dir;
+  std::string truth = testing::ReadText(kSource + "/data/specs/mems_gyro_nominal.yaml");
+  const std::string b = "  B_deg_h: 10";
+  ASSERT_NE(truth.find(b), std::string::npos);
+  truth.replace(truth.find(b), b.size(), "  K_deg_h_rt_h: 6");
+  const std::string spec = dir.Write("rw.yaml", truth), log = dir.File("rw.csv"), out = dir.File("fit.yaml");
+  const std::string plan = kSource + "/testplans/mems_imu_acceptance.yaml";
+  ASSERT_EQ(Gyrocal("simulate --spec " + spec + " --plan " + plan + " --out " + log + " --seed 6", dir).code, 0);
+  const auto r = Gyrocal("fit --plan " + plan + " --data " + log + " --out " + out, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("the misfit sits at station allan"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("WARNING"), std::string::npos) << r.err;
+  const TriadSpec fitted = ReadTriadSpec(out);
+  ASSERT_TRUE(fitted.axes[2].fit.has_value() && fitted.axes[2].fit->First());
+  const std::string& noise_model = fitted.axes[2].fit->First()->noise_model;
+  EXPECT_NE(noise_model.find("K = "), std::string::npos) << noise_model;
+  const Estimate& bias = fitted.axes[2].Param("bias_deg_h");
+  ASSERT_TRUE(bias.sigma.has_value());
+  EXPECT_LT(std::abs(bias.value), 3 * *bias.sigma);  // the truth's bias is 0
+}
+
 TEST(TriadCli, ATriadSpecsWarningsReachItsAcceptance) {
   TempDir dir;
   std::string text = kTruth;
