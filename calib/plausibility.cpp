@@ -242,12 +242,18 @@ void RefuseImplausibleSpec(const Spec& spec, Grade grade, const std::string& dat
   if (!k) return;
   // For the scale factor, the ratio of output to input it stands for (a
   // unit mistake shows as 60, 3600, 57.3 or their inverses, a sign as -1).
-  char ratio[96] = "";
+  char ratio[200] = "";
   if (*k == ParamIndex("eps_K_ppm") && units::OnePlusPpm(values[*k]) != 0.0)
     std::snprintf(ratio, sizeof ratio, " (the output is %.4g times the input)", 1.0 / units::OnePlusPpm(values[*k]));
+  // An input axis a quarter turn off: the column is another gyro's, or the
+  // plan's mounts name the faces wrong (no gyro is built 90 deg askew).
+  if (kParams[*k].block == Block::kMisalignment &&
+      std::abs(std::abs(values[*k]) - 1e3 * units::kPi / 2) < 0.15 * 1e3 * units::kPi / 2)
+    std::snprintf(ratio, sizeof ratio, " (%.0f deg: the column follows another axis: two gyros' columns swapped, "
+                  "or the plan's mounts naming the faces wrong?)", values[*k] * 1e-3 * 180 / units::kPi);
   const std::string key =
       triad_axis >= 0 ? std::string(kTriadAxisNames[triad_axis]) + "." + TriadKey(triad_axis, *k) : kParams[*k].key;
-  char text[480];
+  char text[640];
   std::snprintf(text, sizeof text,
                 "the fit gives %s = %.6g +/- %.2g %s%s, outside its plausible range for a %s gyro (|value| <= %g %s) by "
                 "more than 3 sigma: a unit "

@@ -44,7 +44,9 @@ int RunPlan(int argc, char** argv) {
   request.fix = term_options.fix, request.free = term_options.free, request.observations = obs_options;
   const PlanCheckOutcome check = CheckPlanFiles(request);
   if (check.sensor == Sensor::kImu) {
-    std::fputs(ImuPlanCheckTable(check.imu, check.imu_plan).c_str(), stdout);
+    std::fputs(format == "json" ? (ImuPlanCheckJson(check.imu).dump(2) + "\n").c_str()
+                                : ImuPlanCheckTable(check.imu, check.imu_plan).c_str(),
+               stdout);
     return 0;
   }
   for (size_t i = 0; i < check.gyros.size(); ++i) {

@@ -703,6 +703,39 @@ void CheckGyroSigns(const std::string& path, const std::array<double, kGyroParam
   }
 }
 
+// The hand moves between holds against the accelerometers: the gyros'
+// rotation over each move (at nominal scale and axes) must carry gravity
+// from one hold's direction to the next's. `moves[m]` says whether holds m
+// and m + 1 are joined by a move alone (no turn between, no gap in the
+// log). A gyro whose sign the moves contradict, clearly (the best sign
+// choice misses by under a quarter of the positive one's, which misses by
+// over 13 deg rms), is refused by name; a gyro no move turns about keeps
+// its sign (a tie favours it).
+constexpr double kMoveMissRad2 = 0.05;
+void CheckSignsByHandMoves(const ImuPlan& plan, const ImuSamples& s, const std::vector<StaticPose>& holds,
+                           const std::vector<char>& moves, const AccelTriadFit& accel) {
+  const double n = static_cast<double>(std::count(moves.begin(), moves.end(), 1));
+  if (n < 1) return;
+  Session ss = MakeSession(plan, s, holds, accel);
+  for (char m : moves) ss.clipped.push_back(!m);  // left out of the cost
+  ImuCalibration nominal;
+  nominal.accel = accel.p;
+  const std::vector<RotationData> rot = MakeRotations(ss, nominal);
+  const std::array<double, kGyroParams> positive{}, best = StartBySigns(rot);
+  const double rms_positive_deg = units::RadToDeg(std::sqrt(RotationCost(positive, rot) / n));
+  const double rms_best_deg = units::RadToDeg(std::sqrt(RotationCost(best, rot) / n));
+  if (!(rms_positive_deg > units::RadToDeg(std::sqrt(kMoveMissRad2))) || !(rms_best_deg < 0.5 * rms_positive_deg))
+    return;
+  for (int i = 0; i < 3; ++i) {
+    if (best[3 * i] == 0.0) continue;
+    throw Error(s.path, 0,
+                std::string("gyro ") + kTriadAxisNames[i] + " reads the other way to the accelerometers: the hand " +
+                    "moves between the holds, integrated with its sign, carry gravity " + Fmt("%.0f deg", rms_positive_deg) +
+                    " rms from where the next hold finds it (" + Fmt("%.1f deg", rms_best_deg) +
+                    " with it negated): negate its column, or check the unit's wiring; nothing written");
+  }
+}
+
 Estimate Measured(double value, double sigma) {
   Estimate e;
   e.value = value, e.sigma = sigma;

@@ -65,6 +65,10 @@ std::string ClipNote(SaturationRun r);
 // (calib/plausibility.h); else an Error naming the parameter.
 void CheckFitted(const ImuPlan& plan, const std::string& path, const ImuFit& fit);
 
+// Refuses a gyro whose sign the hand moves between consecutive holds
+// contradict (moves[m]: holds m and m + 1 joined by a move alone).
+void CheckSignsByHandMoves(const ImuPlan& plan, const ImuSamples& s, const std::vector<StaticPose>& holds,
+                           const std::vector<char>& moves, const AccelTriadFit& accel);
 ImuFit FitKnownRotations(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptions& options);
 
 }  // namespace gyrocal::imu_detail

@@ -367,6 +367,7 @@ struct KnownSession {
   std::vector<Segment> turns;
   std::vector<int> turn_stations;
   std::vector<std::string> hold_ids;
+  std::vector<int> hold_stations;
 };
 
 KnownSession SplitStations(const ImuPlan& plan, const ImuSamples& s) {
@@ -382,6 +383,7 @@ KnownSession SplitStations(const ImuPlan& plan, const ImuSamples& s) {
     k.holds.push_back(PoseOf(s, g.begin + trim, g.end - trim));
     k.up_case.push_back(plan.stations[j].up_case);
     k.hold_ids.push_back(plan.stations[j].id);
+    k.hold_stations.push_back(static_cast<int>(j));
   }
   if (k.holds.size() < 5)
     throw Error(plan.path, 0, "known_rotations needs 5 holds or more (the accelerometers' 12 unknowns), the plan has " +
@@ -393,6 +395,21 @@ KnownSession SplitStations(const ImuPlan& plan, const ImuSamples& s) {
   return k;
 }
 
+// Which consecutive holds a hand move alone joins: adjacent stations of the
+// plan (no turn between) and no gap in the log between them (a log of the
+// stations' rows alone has no move to integrate).
+std::vector<char> HandMoves(const ImuPlan& plan, const ImuSamples& s, const KnownSession& k) {
+  const double longest_step_s = 10.0 / plan.sample_rate_hz;
+  std::vector<char> moves;
+  for (size_t m = 0; m + 1 < k.holds.size(); ++m) {
+    bool joined = k.hold_stations[m + 1] == k.hold_stations[m] + 1;
+    for (int64_t j = k.holds[m].end - 1; joined && j < k.holds[m + 1].begin; ++j)
+      joined = s.t_s[j + 1] - s.t_s[j] <= longest_step_s;
+    moves.push_back(joined);
+  }
+  return moves;
+}
+
 }  // namespace
 
 ImuFit FitKnownRotations(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptions& options) {
@@ -400,6 +417,7 @@ ImuFit FitKnownRotations(const ImuPlan& plan, const ImuSamples& s, const ImuFitO
   CheckSaturation(plan, s);
   CheckHolds(plan, s, ks.holds, ks.up_case, ks.hold_ids);
   const HoldsFit hf = FitHolds(plan, s, ks.holds, ks.up_case);
+  CheckSignsByHandMoves(plan, s, ks.holds, HandMoves(plan, s, ks), hf.accel);
   ImuFit fit;
   fit.gravity_m_s2 = plan.gravity_m_s2, fit.accel = hf.accel, fit.poses = ks.holds;
   ImuCalibration& cal = fit.calibration;

@@ -114,7 +114,10 @@ J SessionJson(const ImuFit& fit, const ImuPlan& plan) {
            {"rotations", rotations}};
 }
 
-// Each gyro's scale factor in the data's unit per deg/s: K0 / (1 + eps_K).
+// A gyro's scale factor in the data's unit per deg/s: K0 / (1 + eps_K), the
+// output per input of the model's eps_K at the nominal K0.
+double GyroScaleFactor(double k0_per_deg_s, double eps_K_ppm) { return k0_per_deg_s / units::OnePlusPpm(eps_K_ppm); }
+
 TriadSpec GyrosWithScale(const ImuFit& fit) {
   TriadSpec t = fit.gyros;
   const double k0 = fit.calibration.gyro_per_deg_h * units::kSecondsPerHour;
@@ -122,7 +125,7 @@ TriadSpec GyrosWithScale(const ImuFit& fit) {
     const Estimate& e = t.axes[i].Param("eps_K_ppm");
     const double d = units::OnePlusPpm(e.value);
     t.axes[i].extra.push_back(
-        {"scale_factor", Quantity(k0 / d, k0 * 1e-6 * e.sigma.value_or(0) / (d * d),
+        {"scale_factor", Quantity(GyroScaleFactor(k0, e.value), k0 * 1e-6 * e.sigma.value_or(0) / (d * d),
                                   GyroUnitText(fit.calibration.rate_unit) + " per deg/s")
                              .dump()});
   }
@@ -203,6 +206,27 @@ void ReadAccelerometers(const YAML::Node& acc, const std::string& path, ImuCalib
                                          "their squares is not under 1e6 mrad^2)");
 }
 
+// Each gyro's scale_factor is derived from its eps_K and the session's
+// rate_nominal_per_deg_s, which are what is read: one edited by hand (a
+// sign flipped, a value from a datasheet) would be ignored without a word.
+void RefuseGyroScaleOtherThanDerived(const YAML::Node& root, const ImuCalibration& c, const std::string& path) {
+  const YAML::Node axes = root["axes"];
+  for (int i = 0; i < 3 && axes && axes.IsMap(); ++i) {
+    const YAML::Node k = axes[kTriadAxisNames[i]] ? axes[kTriadAxisNames[i]]["scale_factor"] : YAML::Node();
+    if (!k) continue;
+    const std::string where = std::string("'axes.") + kTriadAxisNames[i] + ".scale_factor'";
+    RequireMap(k, where, path);
+    const double written = ReadNumber(k["value"], where, path);
+    const double derived = GyroScaleFactor(c.gyro_per_deg_h * units::kSecondsPerHour, c.gyro[3 * i]);
+    if (std::abs(written - derived) <= 1e-9 * std::abs(derived)) continue;
+    throw Error(path, LineOf(k["value"]),
+                where + " is " + MessageNumber(written) + " where 'imu_session.rate_nominal_per_deg_s' / (1 + eps_K) "
+                "gives " + MessageNumber(derived) + ": the scale factor is derived from gyro " + kTriadAxisNames[i] +
+                "'s eps_K_ppm, which is what is read; edit eps_K_ppm (a gyro counting the other way is refitted "
+                "with its column negated), or remove scale_factor");
+  }
+}
+
 }  // namespace
 
 ImuCalibration ImuCalibrationFromYaml(const YAML::Node& root, const std::string& path, const TriadSpec& gyros) {
@@ -225,6 +249,7 @@ ImuCalibration ImuCalibrationFromYaml(const YAML::Node& root, const std::string&
                      units::kSecondsPerHour;
   ReadAccelerometers(acc, path, &c);
   SetGyrosFromTriad(gyros, &c);
+  RefuseGyroScaleOtherThanDerived(root, c, path);
   return c;
 }
 

@@ -48,6 +48,7 @@
 #include "io/equipment_io.h"
 #include "report/plan_design_report.h"
 #include "estimators/triad_fit.h"
+#include "report/imu_table.h"
 #include "report/noise_table.h"
 
 namespace py = pybind11;
@@ -281,33 +282,6 @@ nlohmann::ordered_json PlanCheckRows(const PlanCheck& check, int axis) {
   return out;
 }
 
-nlohmann::ordered_json ExpectedSigmasOf(const ImuExpectedSigmas& e) {
-  const auto axes = [](const std::array<double, 3>& v) {
-    nlohmann::ordered_json d;
-    for (int i = 0; i < 3; ++i) d[kTriadAxisNames[i]] = v[i];
-    return d;
-  };
-  return {{"poses", e.poses},
-          {"session_s", e.session_s},
-          {"acc_scale_ppm", axes(e.acc_scale_ppm)},
-          {"acc_bias_m_s2", axes(e.acc_bias_m_s2)},
-          {"acc_angle_mrad", axes(e.acc_angle_mrad)},
-          {"gyro_eps_K_ppm", axes(e.gyro_eps_K_ppm)},
-          {"gyro_ia_mrad", axes(e.gyro_ia_mrad)},
-          {"gyro_bias_deg_h", axes(e.gyro_bias_deg_h)},
-          {"gyro_g_deg_h_per_g", axes(e.gyro_g_deg_h_per_g)},
-          {"refused", e.refused},
-          {"refused_why", e.refused_why}};
-}
-
-// An IMU session's check (sensor: imu): sessions of its shape simulated from
-// the nominal and fitted.
-nlohmann::ordered_json ImuPlanCheckRows(const ImuPlanCheck& check) {
-  nlohmann::ordered_json by_poses = nlohmann::ordered_json::array();
-  for (const ImuExpectedSigmas& e : check.by_poses) by_poses.push_back(ExpectedSigmasOf(e));
-  return {{"at_plan", ExpectedSigmasOf(check.at_plan)}, {"by_poses", by_poses}, {"acc_noise_m_s2", check.acc_noise_m_s2}};
-}
-
 // As `gyrocal plan check` runs it (pipeline/plan_check_files.h), with the
 // plan's term settings.
 py::object PlanCheckOf(const std::string& plan_path, const std::string& spec_path, py::object progress) {
@@ -319,7 +293,7 @@ py::object PlanCheckOf(const std::string& plan_path, const std::string& spec_pat
     py::gil_scoped_release unlocked;
     check = CheckPlanFiles(request);
   }
-  if (check.sensor == Sensor::kImu) return CheckedResult(ImuPlanCheckRows(check.imu), plan_path);
+  if (check.sensor == Sensor::kImu) return CheckedResult(ImuPlanCheckJson(check.imu), plan_path);
   if (check.sensor == Sensor::kSingle) return CheckedResult(PlanCheckRows(check.gyros[0], -1), plan_path);
   nlohmann::ordered_json out;
   for (int i = 0; i < kTriadAxes; ++i) out[kTriadAxisNames[i]] = PlanCheckRows(check.gyros[i], i);

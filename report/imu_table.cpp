@@ -103,6 +103,36 @@ std::string ImuSessionSvg(const ImuFit& fit, const ImuSamples& s) {
   return chart.Render(1000, 420);
 }
 
+namespace {
+
+J ExpectedSigmasOf(const ImuExpectedSigmas& e) {
+  const auto axes = [](const std::array<double, 3>& v) {
+    J d;
+    for (int i = 0; i < 3; ++i) d[kTriadAxisNames[i]] = v[i];
+    return d;
+  };
+  return {{"poses", e.poses},
+          {"session_s", e.session_s},
+          {"acc_scale_ppm", axes(e.acc_scale_ppm)},
+          {"acc_bias_m_s2", axes(e.acc_bias_m_s2)},
+          {"acc_angle_mrad", axes(e.acc_angle_mrad)},
+          {"gyro_eps_K_ppm", axes(e.gyro_eps_K_ppm)},
+          {"gyro_ia_mrad", axes(e.gyro_ia_mrad)},
+          {"gyro_bias_deg_h", axes(e.gyro_bias_deg_h)},
+          {"gyro_g_deg_h_per_g", axes(e.gyro_g_deg_h_per_g)},
+          {"refused", e.refused},
+          {"refused_why", e.refused_why}};
+}
+
+}  // namespace
+
+J ImuPlanCheckJson(const ImuPlanCheck& check) {
+  J by_poses = J::array();
+  for (const ImuExpectedSigmas& e : check.by_poses) by_poses.push_back(ExpectedSigmasOf(e));
+  return {{"at_plan", ExpectedSigmasOf(check.at_plan)}, {"by_poses", by_poses}, {"acc_noise_m_s2", check.acc_noise_m_s2}};
+}
+
+
 std::string ImuPlanCheckTable(const ImuPlanCheck& c, const ImuPlan& plan) {
   const ImuExpectedSigmas& e = c.at_plan;
   char line[240];

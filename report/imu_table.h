@@ -23,4 +23,8 @@ std::string ImuSessionSvg(const ImuFit& fit, const ImuSamples& samples);
 // poses, then one line per number of poses tried.
 std::string ImuPlanCheckTable(const ImuPlanCheck& check, const ImuPlan& plan);
 
+// The same check as a tree, keyed as the table's rows are (at_plan, by_poses,
+// acc_noise_m_s2): `plan check --format json` prints it, Python returns it.
+nlohmann::ordered_json ImuPlanCheckJson(const ImuPlanCheck& check);
+
 }  // namespace gyrocal

@@ -153,6 +153,49 @@ TEST(HostileImu, SwappedGyroColumnsAreNamedInTheFerrarisMethod) {
   ExpectRefused(dir, kFerrarisPlan, dir.Write("swapped.csv", csv.Text()), {"gyro columns x and y look swapped"});
 }
 
+// A Ferraris turn's sense comes from its gyro, so a negated gyro fitted a
+// turn made "the other way" with a scale of +1 (and every rate it gives
+// the wrong sign). The hand moves between the holds carry gravity the
+// other way to the accelerometers: each negated gyro is named.
+TEST(HostileImu, ANegatedGyroIsNamedInTheFerrarisMethod) {
+  for (const char* gyro : {"x", "z"}) {
+    TempDir dir;
+    Csv csv = ReadCsv(kFerrarisData);
+    csv.Map(std::string("rate_") + gyro + "_counts", [](double v) { return -v; });
+    ExpectRefused(dir, kFerrarisPlan, dir.Write("negated.csv", csv.Text()),
+                  {std::string("gyro ") + gyro + " reads the other way to the accelerometers: the hand moves"});
+  }
+}
+
+// An IMU spec's gyro scale_factor is derived from eps_K (what is read):
+// negated by hand, it was ignored and compensation ran on the unchanged
+// eps_K. Refused by line, and the output left as it was.
+TEST(HostileImu, AGyroScaleFactorEditedInTheSpecIsRefused) {
+  TempDir dir;
+  const std::string spec = dir.File("fitted.yaml");
+  auto r = Gyrocal("fit --plan " + kFerrarisPlan + " --data " + kFerrarisData + " --out " + spec, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::string text = ReadText(spec);
+  const std::smatch m = [&] {
+    std::smatch found;
+    std::regex_search(text, found, std::regex("\n    scale_factor:\n      value: ([0-9.]+)"));
+    return found;
+  }();
+  ASSERT_FALSE(m.empty()) << text;
+  const size_t at = static_cast<size_t>(m.position(1));
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+  text.insert(at, "-");
+  const std::string edited = dir.Write("edited.yaml", text), out = dir.Write("out.csv", kPrevious);
+  r = Gyrocal("compensate --spec " + edited + " --data " + kFerrarisData + " --out " + out, dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("edited.yaml:" + std::to_string(line) + ": 'axes.x.scale_factor' is -16.35"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("derived from gyro x's eps_K_ppm"), std::string::npos) << r.err;
+  EXPECT_EQ(ReadText(out), kPrevious);
+  r = Gyrocal("compensate --spec " + spec + " --data " + kFerrarisData + " --out " + out, dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
 TEST(HostileImu, AnAbsurdTurnAngleIsRefusedNotWrittenAsNan) {
   TempDir dir;
   const std::string plan =

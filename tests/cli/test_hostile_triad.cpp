@@ -244,6 +244,33 @@ TEST(HostileStatic, ANegatedGyroOfStaticPositionsIsNamed) {
   EXPECT_FALSE(std::filesystem::exists(dir.File("s.yaml")));
 }
 
+// Two gyros' columns swapped on a plan of static positions, with a gyro
+// whose noise lets the Earth rate show: the fit's input axis of gyro x lies a
+// quarter turn off (ia_Y near 1571 mrad), and the refusal says what that
+// means rather than only "implausible".
+TEST(HostileStatic, SwappedGyroColumnsAreNamedAsSwapped) {
+  TempDir dir;
+  const std::string plan = kSource + "/testplans/triad_12_position.yaml", log = dir.File("d.csv");
+  auto r = Gyrocal("simulate --spec " + kSource + "/data/specs/fog_acceptance_nominal.yaml --plan " + plan + " --out " +
+                       log + " --seed 3",
+                   dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  Csv c = ReadCsv(log);
+  const int x = c.Column("rate_x_deg_h"), y = c.Column("rate_y_deg_h");
+  ASSERT_GE(x, 0);
+  ASSERT_GE(y, 0);
+  for (auto& row : c.rows) std::swap(row[x], row[y]);
+  const std::string swapped = dir.Write("swapped.csv", c.Text());
+  r = Gyrocal("fit --plan " + plan + " --data " + swapped + " --out " + dir.File("s.yaml"), dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("swapped.csv: gyro x: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(90 deg: the column follows another axis: two gyros' columns swapped"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("s.yaml")));
+  r = Gyrocal("fit --plan " + plan + " --data " + log + " --out " + dir.File("s.yaml"), dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+}
+
 // Defect 2: milliseconds under a time_s header were taken as seconds (72
 // of 54 000 rows kept, exit 0). Now the step is named with its likely unit,
 // and the --columns map that reads it so works.

@@ -3,6 +3,7 @@
 // `gyrocal fit`, compensated by `gyrocal compensate`; and the sessions that
 // must be refused.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -210,6 +211,31 @@ TEST(ImuCli, PlanCheckGivesTheSigmasToExpectByNumberOfPoses) {
     eps.push_back(std::stod(m[1]));
   }
   for (size_t k = 1; k < eps.size(); ++k) EXPECT_LT(eps[k], eps[k - 1]) << r.out;
+}
+
+// The check in JSON holds what the table prints (--format json was the
+// table, silently); the term settings and bin length an IMU session's check
+// would not use are refused, not dropped.
+TEST(ImuCli, PlanCheckWritesJsonAndRefusesWhatItWouldIgnore) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR;
+  const std::string check = "plan check --plan " + source + "/testplans/imu_free_rotation.yaml --spec " + source +
+                            "/data/specs/mems_gyro_nominal.yaml";
+  for (const char* option : {" --fix x.bias_deg_h=0", " --free g_IRA", " --bin-s 30"}) {
+    const auto r = Gyrocal(check + option, dir);
+    EXPECT_EQ(r.code, 2) << option << r.err;
+    EXPECT_NE(r.err.find(std::string(option).substr(1, std::string(option).find(' ', 1) - 1)), std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("sensor: imu"), std::string::npos) << r.err;
+  }
+  const auto r = Gyrocal(check + " --format json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["at_plan"]["poses"], 36);
+  for (const char* axis : {"x", "y", "z"}) EXPECT_NEAR(j["at_plan"]["gyro_eps_K_ppm"][axis].get<double>(), 40.0, 15.0);
+  ASSERT_GE(j["by_poses"].size(), 3u);
+  EXPECT_LT(j["by_poses"].back()["gyro_eps_K_ppm"]["x"].get<double>(),
+            j["by_poses"].front()["gyro_eps_K_ppm"]["x"].get<double>());
 }
 
 }  // namespace

@@ -107,5 +107,21 @@ TEST(CheckPlanFiles, TermSettingsAreNamedInTheCallersWords) {
   }
 }
 
+// A nominal with no noise (a fitted spec of a plan without an allan
+// station) gave "station 'x-up-north': ... give noise terms in --nominal",
+// naming neither the spec nor plan check's own argument.
+TEST(CheckPlanFiles, ASpecWithoutNoiseIsNamedBeforeTheCheck) {
+  testing::TempDir dir;
+  const std::string quiet = dir.Write("quiet.yaml", "gyrocal_spec: 1\nT_ref_C: 25\nparameters: {bias_deg_h: 0}\n");
+  for (const std::string& plan : {kPlan, kTriadPlan}) {
+    const std::string text = testing::ErrorTextOf([&] { CheckPlanFiles(Request(plan, quiet)); });
+    EXPECT_EQ(text.rfind(quiet + ": " + (plan == kTriadPlan ? "gyro x: " : "") + "the spec's noise terms are all zero",
+                         0),
+              0u)
+        << text;
+    EXPECT_EQ(text.find("--nominal"), std::string::npos) << text;
+  }
+}
+
 }  // namespace
 }  // namespace gyrocal
