@@ -343,7 +343,7 @@ void CheckSaturation(const ImuPlan& plan, const ImuSamples& s) {
 }
 
 void KnownRotationNotes(const ImuPlan& plan, const HoldsFit& hf, const std::vector<int>& turn_stations,
-                        ImuFit* fit) {
+                        int hand_moves, ImuFit* fit) {
   auto& n = fit->notes;
   n.push_back("known rotations (the Ferraris method): " + std::to_string(fit->poses.size()) + " holds, " +
               std::to_string(fit->rotations.size()) + " turns; the accelerometers fit the holds' known directions to " +
@@ -352,7 +352,10 @@ void KnownRotationNotes(const ImuPlan& plan, const HoldsFit& hf, const std::vect
   for (size_t r = 0; r < fit->rotations.size(); ++r)
     senses += (r ? ", " : "") + plan.stations[turn_stations[r]].id + " " + Fmt("%+.0f deg", fit->rotations[r].angle_deg);
   n.push_back("each turn's sense from the data (the plan gives its size): " + senses +
-              "; a gyro counting the other way cannot be told from a turn made the other way about the vertical");
+              (hand_moves > 0 ? "; each gyro's sign checked against the accelerometers by the " +
+                                    std::to_string(hand_moves) + " hand moves between holds"
+                              : "; no hand move between holds is logged, so a gyro counting the other way cannot be "
+                                "told from a turn made the other way about the vertical"));
   const Eigen::Vector3d r = 1e3 * hf.case_to_frame;
   n.push_back("the case axes lie " + Fmt("%.2f", r.norm()) + " mrad from the accelerometers' frame (rotation vector " +
               Fmt("%.2f", r(0)) + ", " + Fmt("%.2f", r(1)) + ", " + Fmt("%.2f", r(2)) + " mrad)");
@@ -417,7 +420,8 @@ ImuFit FitKnownRotations(const ImuPlan& plan, const ImuSamples& s, const ImuFitO
   CheckSaturation(plan, s);
   CheckHolds(plan, s, ks.holds, ks.up_case, ks.hold_ids);
   const HoldsFit hf = FitHolds(plan, s, ks.holds, ks.up_case);
-  CheckSignsByHandMoves(plan, s, ks.holds, HandMoves(plan, s, ks), hf.accel);
+  const std::vector<char> moves = HandMoves(plan, s, ks);
+  CheckSignsByHandMoves(plan, s, ks.holds, moves, hf.accel);
   ImuFit fit;
   fit.gravity_m_s2 = plan.gravity_m_s2, fit.accel = hf.accel, fit.poses = ks.holds;
   ImuCalibration& cal = fit.calibration;
@@ -464,7 +468,7 @@ ImuFit FitKnownRotations(const ImuPlan& plan, const ImuSamples& s, const ImuFitO
     fit.gyros.axes[i] = WithInitialNoise(GyroSpecOf(i, plan, fit, drift[i]), s, ks.holds[longest], i,
                                          cal.gyro_per_deg_h, &noise_warnings, "the longest hold");
   DeriveTriadTerms(&fit.gyros);
-  KnownRotationNotes(plan, hf, ks.turn_stations, &fit);
+  KnownRotationNotes(plan, hf, ks.turn_stations, static_cast<int>(std::count(moves.begin(), moves.end(), 1)), &fit);
   for (const std::string& w : noise_warnings) Warn(&fit, w);
   return fit;
 }
