@@ -4,7 +4,6 @@
 #include "calib/error.h"
 #include "calib/output_kind.h"
 #include "cli.h"
-#include "io/simulate_csv.h"
 #include "pipeline/simulate_files.h"
 
 namespace gyrocal::cli {
@@ -37,12 +36,7 @@ int RunSimulate(int argc, char** argv) {
   request.options.noise = vm.count("no-noise") == 0;
   const Simulation sim = ReadSimulation(request);
   for (const std::string& note : sim.notes) std::fprintf(stderr, "gyrocal: note: %s\n", note.c_str());
-  SimulatedCsv csv(out_path, ProvenanceLine(argc, argv) + " (seed " + std::to_string(seed) + ")", *kind, sim.gyros,
-                   sim.chamber);
-  RunSimulation(sim, [&](const SimulatedSample& s) {
-    csv.Row(s.t_s, sim.plan.stations[s.station].id, s.output.data(), s.temp_C, s.chamber_C);
-  });
-  csv.Commit();
+  WriteSimulationCsv(sim, out_path, ProvenanceLine(argc, argv) + " (seed " + std::to_string(seed) + ")");
   SayWritten(sim.gyros == 1 ? "gyrocal: wrote %s: %lld samples in %zu stations\n"
                             : "gyrocal: wrote %s: %lld samples of 3 gyros in %zu stations\n",
              out_path.c_str(), static_cast<long long>(sim.plan.TotalSamples()), sim.plan.stations.size());

@@ -3,7 +3,6 @@
 #include "calib/triad.h"
 #include "io/csv.h"
 #include "io/number.h"
-#include "io/progress.h"
 
 namespace gyrocal {
 
@@ -47,19 +46,6 @@ void SimulatedCsv::Commit() {
   out_.Write(buf_);
   buf_.clear();
   out_.Commit();
-}
-
-void SimulateToCsv(const Spec& spec, const Plan& plan, const SimulateOptions& options,
-                   const std::string& out_path, const std::string& provenance_comment) {
-  SimulatedCsv csv(out_path, provenance_comment, options.output, 1, plan.log_chamber);
-  Progress progress("simulate", plan.TotalSamples());
-  SimulateRun(spec, plan, options,
-              [&](int64_t k, size_t si, double t_s, double value, double temp_C, double chamber_C) {
-                csv.Row(t_s, plan.stations[si].id, &value, temp_C, chamber_C);
-                progress.Update(k);
-              });
-  progress.Finish();
-  csv.Commit();
 }
 
 }  // namespace gyrocal

@@ -4,7 +4,6 @@
 #include <string>
 
 #include "calib/output_kind.h"
-#include "calib/simulate.h"
 #include "io/atomic_file.h"
 
 namespace gyrocal {
@@ -27,11 +26,5 @@ class SimulatedCsv {
   int gyros_;
   bool chamber_;
 };
-
-// One gyro's run written as SimulatedCsv writes it (time_s, station,
-// <output>, temp_C; temp_chamber_C with the plan's temperature.log_chamber).
-// Throws Error.
-void SimulateToCsv(const Spec& spec, const Plan& plan, const SimulateOptions& options,
-                   const std::string& out_path, const std::string& provenance_comment);
 
 }  // namespace gyrocal

@@ -9,6 +9,7 @@
 #include "io/calibration_io.h"
 #include "io/plan_io.h"
 #include "io/progress.h"
+#include "io/simulate_csv.h"
 
 namespace gyrocal {
 
@@ -28,6 +29,33 @@ void NotePulseQuantization(Simulation* s) {
   s->notes.push_back(line);
 }
 
+// A station turning beyond a gyro's full_scale_deg_s is simulated as the
+// model extrapolates (no clipping: the spec gives the range its
+// nonlinearity is scaled to, not where the output stops): said, naming the
+// stations, for a real gyro would clip or leave its rated range there.
+void NoteBeyondFullScale(Simulation* s) {
+  const std::vector<const Spec*> gyros =
+      s->gyros == 1 ? std::vector<const Spec*>{&s->spec}
+                    : std::vector<const Spec*>{&s->triad.axes[0], &s->triad.axes[1], &s->triad.axes[2]};
+  double full_scale_deg_s = 0;
+  for (const Spec* g : gyros)
+    if (g->full_scale_deg_s && (full_scale_deg_s == 0 || *g->full_scale_deg_s < full_scale_deg_s))
+      full_scale_deg_s = *g->full_scale_deg_s;
+  if (full_scale_deg_s <= 0) return;
+  std::string beyond;
+  int count = 0;
+  for (const Station& st : s->plan.stations) {
+    if (!(std::abs(st.table_rate_deg_s) > full_scale_deg_s)) continue;
+    if (++count <= 3) beyond += (beyond.empty() ? "" : ", ") + st.id + " (" + MessageNumber(st.table_rate_deg_s) + " deg/s)";
+  }
+  if (count == 0) return;
+  if (count > 3) beyond += " and " + std::to_string(count - 3) + " more";
+  s->notes.push_back("station " + beyond + " turn" + (count == 1 ? "s" : "") + " beyond the spec's full_scale_deg_s " +
+                     MessageNumber(full_scale_deg_s) +
+                     ": simulated as the model extrapolates, unclipped (a real gyro would clip or leave its rated "
+                     "range there)");
+}
+
 }  // namespace
 
 Simulation PrepareSimulation(const Calibration& calibration, Plan plan, const SimulateOptions& options) {
@@ -44,6 +72,7 @@ Simulation PrepareSimulation(const Calibration& calibration, Plan plan, const Si
   std::string why;
   if (!s.options.IsValid(s.plan, &why)) throw Error(s.plan.path, 0, why);
   NotePulseQuantization(&s);
+  NoteBeyondFullScale(&s);
   return s;
 }
 
@@ -78,6 +107,21 @@ void RunSimulation(const Simulation& s, const SampleSink& sink) {
     }
   }
   progress.Finish();
+}
+
+void WriteSimulationCsv(const Simulation& s, const std::string& out_path, const std::string& provenance_comment) {
+  SimulatedCsv csv(out_path, provenance_comment, s.options.output, s.gyros, s.chamber);
+  RunSimulation(s, [&](const SimulatedSample& row) {
+    csv.Row(row.t_s, s.plan.stations[row.station].id, row.output.data(), row.temp_C, row.chamber_C);
+  });
+  csv.Commit();
+}
+
+void SimulateToCsv(const Spec& spec, const Plan& plan, const SimulateOptions& options, const std::string& out_path,
+                   const std::string& provenance_comment) {
+  Calibration one;
+  one.gyro = spec;
+  WriteSimulationCsv(PrepareSimulation(one, plan, options), out_path, provenance_comment);
 }
 
 }  // namespace gyrocal

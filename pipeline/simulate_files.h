@@ -62,5 +62,14 @@ Simulation ReadSimulation(const SimulateRequest& request);
 // gyros are simulated: 24 bytes a sample in memory), with the "simulate"
 // progress.
 void RunSimulation(const Simulation& simulation, const SampleSink& sink);
+// The run written as `gyrocal simulate` writes it (io/simulate_csv.h
+// SimulatedCsv: time_s, station, each gyro's output, temp_C and, with the
+// chamber, temp_chamber_C), atomically. Throws Error.
+void WriteSimulationCsv(const Simulation& simulation, const std::string& out_path,
+                        const std::string& provenance_comment);
+// One gyro's spec over a plan of one gyro, prepared and written so: a run in
+// memory to a file in one call. Throws Error.
+void SimulateToCsv(const Spec& spec, const Plan& plan, const SimulateOptions& options, const std::string& out_path,
+                   const std::string& provenance_comment);
 
 }  // namespace gyrocal

@@ -378,6 +378,7 @@ py::dict Simulate(const std::string& spec_path, const std::string& plan_path, ui
   // The plan's temperature.log_chamber: the chamber's beside the gyro's, as
   // `gyrocal simulate` writes it (the fit measures the lag from the two).
   if (sim.chamber) out["temp_chamber_C"] = ToArray(chamber);
+  out["notes"] = sim.notes;  // what `gyrocal simulate` prints as notes
   return out;
 }
 

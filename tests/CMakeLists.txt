@@ -11,8 +11,8 @@ option(GYROCAL_ONE_TEST_BINARY "Build the C++ tests as one executable" OFF)
 if(GYROCAL_ONE_TEST_BINARY)
   add_executable(gyrocal_tests)
   target_include_directories(gyrocal_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(gyrocal_tests PRIVATE gyrocal::report gyrocal::estimators gyrocal::io gyrocal::calib
-    Ceres::ceres GTest::gtest_main gyrocal_warnings)
+  target_link_libraries(gyrocal_tests PRIVATE gyrocal::pipeline gyrocal::report gyrocal::estimators gyrocal::io
+    gyrocal::calib Ceres::ceres GTest::gtest_main gyrocal_warnings)
   target_compile_definitions(gyrocal_tests PRIVATE
     GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GYROCAL_BINARY="$<TARGET_FILE:gyrocal>")
@@ -27,8 +27,8 @@ function(gyrocal_add_test folder name)
   endif()
   add_executable(${name} ${folder}/${name}.cpp ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # test_helpers.h, fit_fixtures.h
-  target_link_libraries(${name} PRIVATE gyrocal::report gyrocal::estimators gyrocal::io gyrocal::calib
-    Ceres::ceres GTest::gtest_main gyrocal_warnings)
+  target_link_libraries(${name} PRIVATE gyrocal::pipeline gyrocal::report gyrocal::estimators gyrocal::io
+    gyrocal::calib Ceres::ceres GTest::gtest_main gyrocal_warnings)
   target_compile_definitions(${name} PRIVATE
     GYROCAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GYROCAL_BINARY="$<TARGET_FILE:gyrocal>")
@@ -105,13 +105,6 @@ gyrocal_add_test(pipeline test_fit_files)
 gyrocal_add_test(pipeline test_plan_check_files)
 gyrocal_add_test(pipeline test_simulate_files)
 gyrocal_add_test(pipeline test_import_files)
-if(GYROCAL_ONE_TEST_BINARY)
-  target_link_libraries(gyrocal_tests PRIVATE gyrocal::pipeline)
-else()
-  foreach(t test_fit_files test_import_files test_plan_check_files test_simulate_files)
-    target_link_libraries(${t} PRIVATE gyrocal::pipeline)
-  endforeach()
-endif()
 # The fleet registry (fleet/): its statistics, and the program's fleet commands on simulated lots.
 gyrocal_add_test(fleet test_fleet_statistics)
 if(GYROCAL_ONE_TEST_BINARY)

@@ -10,7 +10,7 @@
 #include "estimators/fit.h"
 #include "io/spec_io.h"
 #include "io/observations_io.h"
-#include "io/simulate_csv.h"
+#include "pipeline/simulate_files.h"
 
 namespace gyrocal::testing {
 

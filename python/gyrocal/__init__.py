@@ -20,6 +20,7 @@ import numbers
 import os
 import re
 import tempfile
+import warnings
 
 from . import _gyrocal
 
@@ -403,8 +404,14 @@ def simulate(spec, plan, seed=0, output="rate_deg_h", progress=None, station=Non
         raise _error("seed: %d is not from 0 to 2**64 - 1" % seed)
     output, progress = _text(output, "output"), _progress(progress)
     station = "" if station is None else _text(station, "station")
-    return _with_files(lambda files: _gyrocal.simulate(files.doc(spec, "spec"), files.doc(plan, "plan"), seed, output,
-                                                       progress, station))
+    run = _with_files(lambda files: _gyrocal.simulate(files.doc(spec, "spec"), files.doc(plan, "plan"), seed, output,
+                                                      progress, station))
+    # What `gyrocal simulate` prints as notes (a station beyond the spec's
+    # full scale, pulse output's quantization), as Python warnings: the dict
+    # stays one of arrays, fit's data as it is.
+    for note in run.pop("notes"):
+        warnings.warn("gyrocal: note: " + note, stacklevel=2)
+    return run
 
 
 def compensate(spec, data, plan=None, progress=None):

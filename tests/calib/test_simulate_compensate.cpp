@@ -15,7 +15,7 @@
 #include "test_helpers.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
-#include "io/simulate_csv.h"
+#include "pipeline/simulate_files.h"
 #include "calib/output_kind.h"
 
 namespace gyrocal {

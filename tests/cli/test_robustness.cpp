@@ -27,7 +27,7 @@
 #include "io/spec_io.h"
 #include "io/limits_io.h"
 #include "io/observations_io.h"
-#include "io/simulate_csv.h"
+#include "pipeline/simulate_files.h"
 
 namespace gyrocal {
 namespace {

@@ -16,7 +16,7 @@
 #include "io/plan_io.h"
 #include "io/spec_io.h"
 #include "io/observations_io.h"
-#include "io/simulate_csv.h"
+#include "pipeline/simulate_files.h"
 
 namespace gyrocal {
 namespace {

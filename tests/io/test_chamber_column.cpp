@@ -13,7 +13,7 @@
 #include "io/imu_io.h"
 #include "io/observations_io.h"
 #include "io/plan_io.h"
-#include "io/simulate_csv.h"
+#include "pipeline/simulate_files.h"
 #include "io/spec_io.h"
 #include "test_helpers.h"
 

@@ -9,7 +9,6 @@
 #include "calib/error.h"
 #include "io/calibration_io.h"
 #include "io/plan_io.h"
-#include "io/simulate_csv.h"
 #include "pipeline/import_files.h"
 #include "pipeline/simulate_files.h"
 #include "test_helpers.h"
@@ -30,11 +29,7 @@ std::string SimulatedLog(const testing::TempDir& dir, const std::string& spec, c
   r.spec_path = spec, r.plan_path = plan;
   const Simulation sim = ReadSimulation(r);
   const std::string path = dir.File(sim.gyros == 1 ? "one.csv" : "triad.csv");
-  SimulatedCsv csv(path, "", sim.options.output, sim.gyros, sim.chamber);
-  RunSimulation(sim, [&](const SimulatedSample& s) {
-    csv.Row(s.t_s, sim.plan.stations[s.station].id, s.output.data(), s.temp_C, s.chamber_C);
-  });
-  csv.Commit();
+  WriteSimulationCsv(sim, path, "");
   return path;
 }
 

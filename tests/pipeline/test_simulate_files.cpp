@@ -106,5 +106,20 @@ TEST(SimulateFiles, RefusalsNameTheFile) {
   }
 }
 
+// A plan turning beyond the spec's full_scale_deg_s was simulated without a
+// word: the stations are named (the model extrapolates there, unclipped),
+// and a plan within it says nothing.
+TEST(SimulateFiles, StationsBeyondTheFullScaleAreNamed) {
+  const std::string fog = kSource + "/data/specs/all_terms_fog.yaml";  // full_scale_deg_s: 300
+  const Simulation beyond = ReadSimulation(Request(fog, kSource + "/testplans/rate_table_scale_factor.yaml", 1));
+  ASSERT_EQ(beyond.notes.size(), 1u);
+  EXPECT_EQ(beyond.notes[0].rfind("station sf+400 (400 deg/s), sf-400 (-400 deg/s) turn beyond the spec's "
+                                  "full_scale_deg_s 300: simulated as the model extrapolates, unclipped",
+                                  0),
+            0u)
+      << beyond.notes[0];
+  EXPECT_TRUE(ReadSimulation(Request(fog, kPlan, 1)).notes.empty());
+}
+
 }  // namespace
 }  // namespace gyrocal

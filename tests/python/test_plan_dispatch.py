@@ -88,3 +88,19 @@ def test_simulate_gives_one_log_of_the_plan_as_the_program_writes_it(tmp_path):
         for i, name in enumerate(header):
             if name != "station":
                 assert np.array_equal(run[name], np.array([float(row[i]) for row in rows])), name
+
+
+def test_simulate_gives_the_programs_notes_as_warnings(tmp_path):
+    """Stations beyond the spec's full scale: the note `gyrocal simulate`
+    prints on stderr is a Python warning, word for word; the dict stays one
+    of arrays."""
+    spec = os.path.join(SOURCE, "data", "specs", "all_terms_fog.yaml")
+    plan = os.path.join(SOURCE, "testplans", "rate_table_scale_factor.yaml")
+    with pytest.warns(UserWarning) as caught:
+        run = gyrocal.simulate(spec, plan, seed=1)
+    assert "notes" not in run
+    r = program("simulate", "--spec", spec, "--plan", plan, "--out", str(tmp_path / "x.csv"), "--seed", "1")
+    assert r.returncode == 0, r.stderr
+    notes = [line for line in r.stderr.splitlines() if line.startswith("gyrocal: note: ")]
+    assert [str(w.message) for w in caught] == notes
+    assert "sf+400 (400 deg/s)" in notes[0]
