@@ -1,9 +1,13 @@
 """gyrocal: IEEE Std 952 gyro calibration in Python.
 
-The same library as the gyrocal program, called in memory: the one Allan
-analysis (outlier scan, clipping, the noise terms, the model against the
-data), the campaign fit, plan check, acceptance, simulation, compensation,
-and the spec files. Units are in the names (tau_s, rate_deg_h); every spec is
+The same library as the gyrocal program, called in this process (no
+program started): the one Allan analysis (outlier scan, clipping, the noise
+terms, the model against the data), the campaign fit, plan check,
+acceptance, simulation, compensation, and the spec files. allan works on
+the arrays in memory; the other calls read files, so a DataFrame, a dict of
+arrays or a spec or plan given as a dict is written to a temporary folder
+first (each number to its last digit) and read by the program's own reader,
+with its checks; the folder is removed afterwards. Units are in the names (tau_s, rate_deg_h); every spec is
 a dict in the form of the spec file (docs/formats.md). Errors raise
 gyrocal.Error with the program's message.
 
