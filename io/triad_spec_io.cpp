@@ -1,5 +1,7 @@
 #include "io/triad_spec_io.h"
 
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -7,6 +9,7 @@
 #include "calib/error.h"
 #include "io/atomic_file.h"
 #include "io/finite_tree.h"
+#include "io/spec_io.h"
 #include "io/spec_sections_json.h"
 #include "io/yaml_util.h"
 
@@ -216,6 +219,49 @@ void RefuseMatrixOtherThanDerived(const YAML::Node& m, const TriadSpec& t, const
   }
 }
 
+// The triad's covariance section back into each gyro's block, in the
+// gyro's own names (the ia pair through the inverse of the transform the
+// writer applied): read, written again, the section is the same. A name
+// that is no gyro's parameter, or a correlation between two gyros (each
+// gyro's block is all a triad's spec holds), is refused by line.
+void ReadTriadCovariance(const YAML::Node& node, const std::string& path, TriadSpec* t) {
+  CovarianceSection all;
+  try {
+    all = CovarianceFromJson(SectionToJson(node, path));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(path, LineOf(node), std::string("section 'covariance': a value of the wrong kind (") + e.what() + ")");
+  }
+  const int n = static_cast<int>(all.parameters.size());
+  std::vector<int> gyro(n), param(n);
+  for (int a = 0; a < n; ++a) {
+    const std::string& name = all.parameters[a];
+    gyro[a] = name.size() > 2 && name[1] == '.' ? static_cast<int>(std::string("xyz").find(name[0])) : -1;
+    param[a] = gyro[a] >= 0 && gyro[a] < kTriadAxes ? SingleParamOfTriadKey(gyro[a], name.substr(2)) : -1;
+    if (param[a] < 0)
+      throw Error(path, LineOf(node["parameters"]),
+                  "'covariance.parameters' names '" + name + "', no gyro's parameter (x.KEY, y.KEY or z.KEY)");
+    for (int b = 0; b < a; ++b)
+      if (gyro[b] != gyro[a] && (all.matrix(a, b) != 0.0 || all.matrix(b, a) != 0.0))
+        throw Error(path, LineOf(node["matrix"]),
+                    "'covariance' correlates " + all.parameters[b] + " and " + name +
+                        ", two gyros' parameters: a triad's spec holds each gyro's block alone");
+  }
+  for (int i = 0; i < kTriadAxes; ++i) {
+    std::vector<int> rows;
+    CovarianceSection own;
+    for (int a = 0; a < n; ++a)
+      if (gyro[a] == i) rows.push_back(a), own.parameters.push_back(kParams[param[a]].key);
+    if (rows.empty()) continue;
+    const int m = static_cast<int>(rows.size());
+    Eigen::MatrixXd block(m, m);
+    for (int a = 0; a < m; ++a)
+      for (int b = 0; b < m; ++b) block(a, b) = all.matrix(rows[a], rows[b]);
+    const Eigen::MatrixXd T_inv = ToTriadTransform(t->axes[i], own.parameters).inverse();
+    own.matrix = T_inv * block * T_inv.transpose();
+    t->axes[i].covariance = own;
+  }
+}
+
 }  // namespace
 
 TriadSpec ReadTriadSpec(const std::string& path) {
@@ -244,6 +290,7 @@ TriadSpec TriadSpecFromYaml(const YAML::Node& root, const std::string& path) {
   }
   DeriveTriadTerms(&t);
   if (const YAML::Node m = root["scale_misalignment_matrix"]) RefuseMatrixOtherThanDerived(m, t, path);
+  if (const YAML::Node c = root["covariance"]) ReadTriadCovariance(c, path, &t);
   const char* pairs[] = {"xy", "xz", "yz"};
   if (const YAML::Node a = root["inter_axis_angles_deg"])
     for (int p = 0; p < 3; ++p)

@@ -22,6 +22,8 @@
 #include "test_helpers.h"
 #include "io/plan_io.h"
 #include "io/spec_io.h"
+#include "io/triad_spec_io.h"
+#include "calib/triad.h"
 #include "calib/output_kind.h"
 
 namespace gyrocal {
@@ -89,6 +91,58 @@ TEST(Spec, JsonRoundTripIsExact) {
   EXPECT_EQ(nlohmann::json::parse(text)["parameters"]["bias_deg_h"]["value"].get<double>(),
             s.Param("bias_deg_h").value);
   ExpectSameSpec(s, ReadSpec(dir.File("s.json")));
+}
+
+// A triad's covariance section (each gyro's block, its ia pair transformed
+// from theta) was not read: written again, by Python's write_spec or any
+// reader-writer, the section was gone. Read back into each gyro's block, it
+// is written again as it was, and a name or a cross-gyro term the section
+// cannot hold is refused by line.
+TEST(Spec, ATriadsCovarianceIsReadAndWrittenAgainAsItWas) {
+  TempDir dir;
+  TriadSpec t;
+  for (int i = 0; i < kTriadAxes; ++i) {
+    Spec& g = t.axes[i];
+    g.parameters[ParamIndex("theta_x_mrad")].value = 0.4 + i;
+    g.parameters[ParamIndex("theta_y_mrad")].value = -1.3 + 0.5 * i;
+    CovarianceSection c;
+    c.parameters = {"eps_K_ppm", "theta_x_mrad", "theta_y_mrad", "bias_deg_h"};
+    Eigen::MatrixXd a = Eigen::MatrixXd::Random(4, 4);
+    c.matrix = a * a.transpose() + Eigen::MatrixXd::Identity(4, 4);
+    for (int k = 0; k < 4; ++k) g.parameters[ParamIndex(c.parameters[k])].sigma = std::sqrt(c.matrix(k, k));
+    g.covariance = c;
+  }
+  DeriveTriadTerms(&t);
+  WriteTriadSpec(t, dir.File("a.yaml"), SpecFormat::kYaml);
+  const TriadSpec back = ReadTriadSpec(dir.File("a.yaml"));
+  for (int i = 0; i < kTriadAxes; ++i) {
+    ASSERT_TRUE(back.axes[i].covariance) << i;
+    EXPECT_EQ(back.axes[i].covariance->parameters, t.axes[i].covariance->parameters);
+    EXPECT_LT((back.axes[i].covariance->matrix - t.axes[i].covariance->matrix).cwiseAbs().maxCoeff(), 1e-12) << i;
+  }
+  WriteTriadSpec(back, dir.File("b.yaml"), SpecFormat::kYaml);
+  const nlohmann::json a = TriadSpecToJson(t)["covariance"], b = TriadSpecToJson(back)["covariance"];
+  ASSERT_EQ(a["parameters"], b["parameters"]);
+  for (size_t r = 0; r < a["matrix"].size(); ++r)
+    for (size_t c = 0; c < a["matrix"][r].size(); ++c)
+      EXPECT_NEAR(a["matrix"][r][c].get<double>(), b["matrix"][r][c].get<double>(), 1e-12) << r << " " << c;
+  // Spoilt: a name no gyro has, and a term joining two gyros.
+  const std::string text = testing::ReadText(dir.File("a.yaml"));
+  const size_t names = text.find("parameters: [x.eps_K_ppm");
+  ASSERT_NE(names, std::string::npos) << text;
+  std::string bad_name = text;
+  bad_name.replace(names + 13, 11, "x.eps_Q_ppm");
+  const int names_line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + names, '\n'));
+  ExpectError([&] { ReadTriadSpec(dir.Write("n.yaml", bad_name)); }, dir.File("n.yaml"), names_line,
+              "'covariance.parameters' names 'x.eps_Q_ppm', no gyro's parameter");
+  std::string cross = text;
+  const size_t row = cross.find("\n    - [", names);
+  const size_t last = cross.find_last_of(',', cross.find(']', row));
+  cross.replace(last + 1, cross.find(']', row) - last - 1, " 0.5");
+  const std::string crossed = testing::ErrorTextOf([&] { ReadTriadSpec(dir.Write("c.yaml", cross)); });
+  EXPECT_EQ(crossed.rfind(dir.File("c.yaml") + ":", 0), 0u) << crossed;
+  EXPECT_NE(crossed.find("'covariance' correlates x.eps_K_ppm and z."), std::string::npos) << crossed;
+  EXPECT_NE(crossed.find("two gyros' parameters"), std::string::npos) << crossed;
 }
 
 // The top-level warnings list: the spec's own and its fit's WARNING notes,

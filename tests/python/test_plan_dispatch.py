@@ -10,6 +10,7 @@ import subprocess
 
 import numpy as np
 import pytest
+import yaml
 
 import gyrocal
 
@@ -104,3 +105,15 @@ def test_simulate_gives_the_programs_notes_as_warnings(tmp_path):
     notes = [line for line in r.stderr.splitlines() if line.startswith("gyrocal: note: ")]
     assert [str(w.message) for w in caught] == notes
     assert "sf+400 (400 deg/s)" in notes[0]
+
+
+def test_a_triads_spec_keeps_its_covariance_through_read_and_write(tmp_path):
+    """read_spec then write_spec of a fitted triad: the covariance section,
+    lost before (the reader dropped it), is written again with its numbers."""
+    spec = triad_spec(tmp_path)
+    again = str(tmp_path / "again.yaml")
+    gyrocal.write_spec(gyrocal.read_spec(spec), again)
+    first, second = yaml.safe_load(open(spec)), yaml.safe_load(open(again))
+    assert "covariance" in first
+    assert second["covariance"]["parameters"] == first["covariance"]["parameters"]
+    assert np.allclose(second["covariance"]["matrix"], first["covariance"]["matrix"], rtol=1e-12, atol=0)
