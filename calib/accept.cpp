@@ -84,6 +84,10 @@ Quantity OfRepeatability(const std::optional<double>& sd, int runs) {
 }
 
 Quantity QuantityOf(const Spec& spec, const std::string& key) {
+  // A g-term a fit's model lacked (the plan's g_sensitivity) is absent from
+  // its spec, not a measured 0: not determined by the tests.
+  const int k = ParamIndex(key);
+  if (spec.fit && k >= 0 && TermAbsent(k, spec.parameters[k])) return Quantity{};
   if (const Estimate* e = spec.Find(key)) {
     Quantity q;
     q.determined = !e->undetermined;

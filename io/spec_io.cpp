@@ -259,6 +259,29 @@ void ReadSections(const YAML::Node& root, const std::string& path, Spec* spec) {
   }
 }
 
+// A spec whose fit section holds a fit's record (parameters_estimated, or
+// its runs') was written by a fit, which writes every term of its model:
+// each parameter but g-terms the model lacks, each noise term, each
+// parameter its covariance names. One edited out would read as 0, a
+// measured zero that accept PASSes and an export writes: refused by line.
+void RefuseTermsEditedOut(const YAML::Node& root, const Spec& spec, const std::string& path) {
+  const YAML::Node fit = root["fit"];
+  if (!fit || !fit.IsMap() || !(fit["parameters_estimated"] || fit["per_run"])) return;
+  const YAML::Node p = root["parameters"], n = root["noise"];
+  auto missing = [&](const YAML::Node& section, const char* name, const std::string& key, const std::string& why) {
+    if (section && section[key]) return;
+    throw Error(path, section ? LineOf(section) : LineOf(root["fit"]),
+                "'" + std::string(name) + "' has no '" + key +
+                    "', which a fitted spec (its 'fit' section records a fit) always lists" + why +
+                    ": a term edited out would read as a measured 0; restore it, or fit again");
+  };
+  for (int k = 0; k < kFirstGParam; ++k) missing(p, "parameters", kParams[k].key, "");
+  for (const NoiseInfo& t : kNoise) missing(n, "noise", t.key, "");
+  if (spec.covariance)
+    for (const std::string& key : spec.covariance->parameters)
+      if (ParamIndex(key) >= 0) missing(p, "parameters", key, " (its covariance names it)");
+}
+
 }  // namespace
 
 Spec ReadSpec(const std::string& path) {
@@ -313,6 +336,7 @@ Spec SpecFromYaml(const YAML::Node& root, const std::string& path) {
     throw Error(path, LineOf(root["parameters"]),
                 "nonlinearity terms need 'full_scale_deg_s' (the rate the polynomial is scaled to)");
   ReadSections(root, path, &spec);
+  RefuseTermsEditedOut(root, spec, path);
   return spec;
 }
 

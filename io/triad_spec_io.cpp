@@ -153,14 +153,19 @@ Spec ReadAxis(const YAML::Node& root, int axis, const std::string& path) {
       }
       ia[r] = ReadEstimate(kv.second, key, ParamLoadRange(k), path);  // the ia angles' range: theta's
       has_ia[r] = true;
+      params[kParams[k].key] = kv.second;  // present for the reader's checks; its value is set below
     }
   }
   single["parameters"] = params;
   Spec s;
   try {
     s = SpecFromYaml(single, path);
-  } catch (const Error& e) {  // the single gyro's reader does not know which gyro it reads
-    throw Error(e.file(), e.line(), "gyro " + name + ": " + e.problem());
+  } catch (const Error& e) {  // the single gyro's reader knows neither the gyro nor its ia names
+    std::string problem = e.problem();
+    for (const int k : {kThetaX, kThetaY})
+      for (size_t at = problem.find(kParams[k].key); at != std::string::npos; at = problem.find(kParams[k].key))
+        problem.replace(at, std::string(kParams[k].key).size(), TriadKey(axis, k));
+    throw Error(e.file(), e.line(), "gyro " + name + ": " + problem);
   }
   if (has_ia[0] || has_ia[1]) {
     const Eigen::Vector2d theta = IaToTheta_mrad({ia[0].value, ia[1].value});

@@ -64,6 +64,23 @@ TEST(Accept, GuardBandedDecisionsByHand) {
 
 // The other rules by hand: guarded acceptance (a supplier) passes only an
 // interval inside; simple judges the value alone.
+// A g-term the fit's model lacked is absent from its spec: it read as a
+// measured 0 and PASSed. Judged as not determined; a nominal spec (no fit
+// section) still gives its written value.
+TEST(Accept, AGTermTheFitsModelLackedIsNotDetermined) {
+  Limits l = BiasLimit(-1, 1);
+  l.limits[0].key = "g_IRA_deg_h_per_g";
+  Spec fitted = WithBias(0.1, 0.01);
+  fitted.fit = FitSection{};
+  const Acceptance a = Judge(fitted, l);
+  ASSERT_EQ(a.results.size(), 1u);
+  EXPECT_EQ(a.results[0].verdict, Verdict::kInconclusive);
+  EXPECT_NE(a.results[0].basis.find("not determined by the tests"), std::string::npos) << a.results[0].basis;
+  fitted.Param("g_IRA_deg_h_per_g").value = 0.2, fitted.Param("g_IRA_deg_h_per_g").sigma = 0.05;
+  EXPECT_EQ(Judge(fitted, l).results[0].verdict, Verdict::kPass);
+  EXPECT_EQ(Judge(WithBias(0.1, 0.01), l).results[0].verdict, Verdict::kPass);  // a nominal's 0, as written
+}
+
 TEST(Accept, GuardedAcceptanceAndSimpleRulesByHand) {
   const auto v = [](double value, double sigma, DecisionRule rule) {
     Limits l = BiasLimit(-10, 10);

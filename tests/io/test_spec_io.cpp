@@ -93,6 +93,47 @@ TEST(Spec, JsonRoundTripIsExact) {
   ExpectSameSpec(s, ReadSpec(dir.File("s.json")));
 }
 
+// The YAML text without the entry `key` of a section (two spaces in) and
+// the lines under it.
+std::string WithoutEntry(std::string text, const std::string& key) {
+  const size_t at = text.find("\n  " + key + ":");
+  EXPECT_NE(at, std::string::npos) << key;
+  if (at == std::string::npos) return text;
+  size_t end = at + 1;
+  do end = text.find('\n', end + 1);
+  while (end != std::string::npos && text.compare(end, 5, "\n    ") == 0);
+  text.erase(at, end - at);
+  return text;
+}
+
+// A fitted spec (a fit section) lists every term of its model: one edited
+// out read as a measured 0 (accept PASSed it, exports wrote it, a fleet's
+// statistics took it). Refused by the section's line; a nominal spec may
+// leave terms out.
+TEST(Spec, ATermEditedOutOfAFittedSpecIsRefused) {
+  TempDir dir;
+  Spec s = FullSpec();
+  s.fit = FitSection{};
+  s.covariance = CovarianceSection{{"bias_deg_h", "g_IRA_deg_h_per_g"}, Eigen::MatrixXd::Identity(2, 2)};
+  WriteSpec(s, dir.File("s.yaml"), SpecFormat::kYaml);
+  const std::string text = testing::ReadText(dir.File("s.yaml"));
+  ReadSpec(dir.File("s.yaml"));  // as written, it reads
+  const auto without = [&](const std::string& key) { return WithoutEntry(text, key); };
+  const int parameters_line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + text.find("\nparameters:") + 1, '\n'));
+  for (const std::string key : {"bias_deg_h", "N_deg_rt_h", "g_IRA_deg_h_per_g"}) {
+    const std::string edited = dir.Write("e.yaml", without(key));
+    const std::string message = testing::ErrorTextOf([&] { ReadSpec(edited); });
+    EXPECT_NE(message.find("has no '" + key + "', which a fitted spec (its 'fit' section records a fit) always lists"),
+              std::string::npos)
+        << message;
+    if (key == "bias_deg_h") EXPECT_EQ(message.rfind(edited + ":" + std::to_string(parameters_line + 1) + ":", 0), 0u) << message;
+  }
+  s.fit.reset(), s.covariance.reset();
+  WriteSpec(s, dir.File("nominal.yaml"), SpecFormat::kYaml);
+  const std::string nominal = WithoutEntry(testing::ReadText(dir.File("nominal.yaml")), "bias_deg_h");
+  EXPECT_EQ(ReadSpec(dir.Write("n.yaml", nominal)).Param("bias_deg_h").value, 0.0);
+}
+
 // A triad's covariance section (each gyro's block, its ia pair transformed
 // from theta) was not read: written again, by Python's write_spec or any
 // reader-writer, the section was gone. Read back into each gyro's block, it
