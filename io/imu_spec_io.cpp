@@ -181,6 +181,22 @@ double ValueIn(const YAML::Node& params, const std::string& key, const std::stri
   return ReadNumberIn(MapIn(params, key, where, path)["value"], "'" + where + "." + key + "'", range, path);
 }
 
+// A scale factor's unit as written against the one its section's unit
+// line gives: the unit line edited alone (accelerometer.unit: counts made
+// m_s2) would read the scales, written in counts, as m/s^2 per m/s^2: an
+// export 1670 times off. Refused by line.
+void RefuseScaleUnitOtherThanSections(const YAML::Node& scale, const std::string& where, const std::string& unit,
+                                      const std::string& unit_key, const std::string& path) {
+  const YAML::Node u = scale && scale.IsMap() ? scale["unit"] : YAML::Node();
+  if (!u) return;
+  const std::string written = ReadString(u, where + ".unit", path);
+  if (written == unit) return;
+  throw Error(path, LineOf(u),
+              where + ".unit is '" + written + "' where " + unit_key + " gives '" + unit +
+                  "': the unit line or the scale edited alone? The scales are in the unit they were fitted in; "
+                  "fit again, or restore the unit");
+}
+
 // The accelerometers' scales, biases, noise densities and angles.
 void ReadAccelerometers(const YAML::Node& acc, const std::string& path, ImuCalibration* c) {
   const YAML::Node axes = MapIn(acc, "axes", "accelerometer", path);
@@ -193,6 +209,8 @@ void ReadAccelerometers(const YAML::Node& acc, const std::string& path, ImuCalib
     const std::string where = std::string("accelerometer.axes.") + kTriadAxisNames[i];
     params[i] = MapIn(MapIn(axes, kTriadAxisNames[i], "accelerometer.axes", path), "parameters", where, path);
     c->accel[i] = ValueIn(params[i], "scale_factor", where + ".parameters", kScale, path);
+    RefuseScaleUnitOtherThanSections(params[i]["scale_factor"], where + ".parameters.scale_factor",
+                                     AccelUnitText(c->acc_unit) + " per m/s^2", "'accelerometer.unit'", path);
     c->accel[3 + i] = ValueIn(params[i], "bias_m_s2", where + ".parameters", kBias, path) * c->accel[i];
     if (params[i]["noise_density_m_s2_rt_hz"])
       c->acc_noise_density_m_s2_rt_hz[i] =
@@ -216,6 +234,8 @@ void RefuseGyroScaleOtherThanDerived(const YAML::Node& root, const ImuCalibratio
     if (!k) continue;
     const std::string where = std::string("'axes.") + kTriadAxisNames[i] + ".scale_factor'";
     RequireMap(k, where, path);
+    RefuseScaleUnitOtherThanSections(k, std::string("axes.") + kTriadAxisNames[i] + ".scale_factor",
+                                     GyroUnitText(c.rate_unit) + " per deg/s", "'imu_session.rate_unit'", path);
     const double written = ReadNumber(k["value"], where, path);
     const double derived = GyroScaleFactor(c.gyro_per_deg_h * units::kSecondsPerHour, c.gyro[3 * i]);
     if (std::abs(written - derived) <= 1e-9 * std::abs(derived)) continue;

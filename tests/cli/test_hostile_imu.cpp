@@ -13,6 +13,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "gyrocal_runner.h"
@@ -169,7 +170,8 @@ TEST(HostileImu, ANegatedGyroIsNamedInTheFerrarisMethod) {
 
 // An IMU spec's gyro scale_factor is derived from eps_K (what is read):
 // negated by hand, it was ignored and compensation ran on the unchanged
-// eps_K. Refused by line, and the output left as it was.
+// eps_K. Refused by line, and the output left as it was; so is a unit line
+// edited apart from the scales written in it.
 TEST(HostileImu, AGyroScaleFactorEditedInTheSpecIsRefused) {
   TempDir dir;
   const std::string spec = dir.File("fitted.yaml");
@@ -192,6 +194,25 @@ TEST(HostileImu, AGyroScaleFactorEditedInTheSpecIsRefused) {
       << r.err;
   EXPECT_NE(r.err.find("derived from gyro x's eps_K_ppm"), std::string::npos) << r.err;
   EXPECT_EQ(ReadText(out), kPrevious);
+  // A unit line edited alone: the scales, fitted in counts, would read as
+  // m/s^2 (or deg/s) per m/s^2: a Kalibr file 1670 times off.
+  const std::string fitted = ReadText(spec);
+  for (const auto& [from, to, want] :
+       {std::tuple<std::string, std::string, std::string>{
+            "\n  unit: counts\n", "\n  unit: m_s2\n",
+            "accelerometer.axes.x.parameters.scale_factor.unit is 'counts per m/s^2' where 'accelerometer.unit' "
+            "gives 'm/s^2 per m/s^2'"},
+        {"\n  rate_unit: counts\n", "\n  rate_unit: deg_s\n",
+         "axes.x.scale_factor.unit is 'counts per deg/s' where 'imu_session.rate_unit' gives 'deg/s per deg/s'"}}) {
+    std::string unit_edited = fitted;
+    ASSERT_NE(unit_edited.find(from), std::string::npos) << from;
+    unit_edited.replace(unit_edited.find(from), from.size(), to);
+    const std::string bad = dir.Write("unit.yaml", unit_edited), kalibr = dir.Write("imu.yaml", kPrevious);
+    r = Gyrocal("export --spec " + bad + " --to kalibr --out " + kalibr, dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(want), std::string::npos) << r.err;
+    EXPECT_EQ(ReadText(kalibr), kPrevious);
+  }
   r = Gyrocal("compensate --spec " + spec + " --data " + kFerrarisData + " --out " + out, dir);
   EXPECT_EQ(r.code, 0) << r.err;
 }
