@@ -67,6 +67,40 @@ double KalibrNoiseTerm(const Estimate& e, NoiseIndex n, const std::string& key, 
   return Need(e, key, path, target);
 }
 
+// Kalibr's two accelerometer noise fields, which it requires: as the user
+// supplied them (said so: they are not gyrocal's measurement), else an IMU
+// spec's measured noise density (the largest of the three, from the
+// session's initial still interval). A field neither gives is refused,
+// naming the option that supplies it: no number is invented.
+std::string KalibrAccelerometerNoise(const ExportOptions& o, const std::string& path) {
+  std::optional<double> density = o.accel_noise_density;
+  const bool density_measured = !density && o.imu;
+  if (density_measured) {
+    const auto& d = o.imu->acc_noise_density_m_s2_rt_hz;
+    const double largest = *std::max_element(d.begin(), d.end());
+    if (largest > 0) density = largest;
+  }
+  std::string missing;
+  if (!density) missing = "accelerometer_noise_density (m/s^2/sqrt(Hz))";
+  if (!o.accel_random_walk)
+    missing += (missing.empty() ? "" : " and ") + std::string("accelerometer_random_walk (m/s^3/sqrt(Hz))");
+  if (!missing.empty())
+    throw Error(path, 0, "Kalibr's imu.yaml requires " + missing + ", which " +
+                             (o.imu ? "this IMU spec does not hold" : "a gyro's or a gyro triad's spec does not hold") +
+                             ": give " + (density ? "--accel-random-walk RW" : "--accelerometer-noise ND,RW") +
+                             " (from the accelerometers' own calibration); nothing written");
+  std::string s;
+  if (density_measured)
+    s += "# accelerometer_noise_density: measured, the largest of the IMU session's three (its initial still "
+         "interval)\n";
+  s += std::string("# accelerometer_") +
+       (density_measured ? "random_walk" : "noise_density and accelerometer_random_walk") +
+       ": SUPPLIED by the user (--accelerometer-noise), not measured by gyrocal\n";
+  s += "accelerometer_noise_density: " + FormatDouble(*density) + "\n";
+  s += "accelerometer_random_walk: " + FormatDouble(*o.accel_random_walk) + "\n";
+  return s;
+}
+
 namespace {
 
 std::string Kalibr(const Spec& spec, const std::string& path, const ExportOptions& o) {
@@ -84,14 +118,8 @@ std::string Kalibr(const Spec& spec, const std::string& path, const ExportOption
   if (k_from_bound)
     s += "# K is undetermined in the spec (the data show no rate random walk): gyroscope_random_walk is its\n"
          "# upper bound, the +1/2 line through the Allan deviation's 68% upper bounds (--strict refuses instead)\n";
-  if (!o.accel_noise_density || !o.accel_random_walk) {
-    s += "# The accelerometer fields Kalibr also reads are not part of a gyro spec: add\n";
-    s += "# accelerometer_noise_density and accelerometer_random_walk from the accelerometer's calibration\n";
-    s += "# (or give --accel-noise-density and --accel-random-walk to gyrocal export).\n";
-  }
+  s += KalibrAccelerometerNoise(o, path);
   s += "rostopic: " + YamlQuoted(o.rostopic) + "\n";
-  if (o.accel_noise_density) s += "accelerometer_noise_density: " + FormatDouble(*o.accel_noise_density) + "\n";
-  if (o.accel_random_walk) s += "accelerometer_random_walk: " + FormatDouble(*o.accel_random_walk) + "\n";
   s += "update_rate: " + FormatDouble(*o.update_rate_hz) + "\n";
   s += "gyroscope_noise_density: " + FormatDouble(units::ArwDegRtHToRadSRtHz(n)) + "\n";
   s += "gyroscope_random_walk: " + FormatDouble(units::RrwDegHRtHToRadS2RtHz(k)) + "\n";
@@ -107,8 +135,9 @@ std::string Matlab(const Spec& spec, const std::string& path) {
   s += "% Undetermined spec entries are left out (gyroparams default 0) and named below.\n";
   std::string props, left_out;
   auto add = [&](const char* name, const Estimate& e, const char* key, double factor, const char* unit) {
-    if (e.undetermined) {
-      left_out += std::string("%   ") + key + " (" + name + ")\n";
+    if (e.undetermined) {  // a bound is no measured value: gyroparams would take it as one (the triad's alike)
+      left_out += std::string("%   ") + key + " (" + name + ")" +
+                  (e.upper_bound ? ": undetermined, at most " + FormatDouble(*e.upper_bound) : "") + "\n";
       return;
     }
     props += std::string("    '") + name + "', [0 0 " + FormatDouble(e.value * factor) + "], ...  % " + unit +
@@ -117,14 +146,7 @@ std::string Matlab(const Spec& spec, const std::string& path) {
   const double deg_h_to_rad_s = units::DegHToRadS(1.0);
   add("ConstantBias", spec.Param("bias_deg_h"), "bias_deg_h", deg_h_to_rad_s, "rad/s");
   add("NoiseDensity", spec.noise[kN_deg_rt_h], "N_deg_rt_h", units::ArwDegRtHToRadSRtHz(1.0), "(rad/s)/sqrt(Hz)");
-  const Estimate& B = spec.noise[kB_deg_h];
-  if (B.undetermined && B.upper_bound) {  // as Kalibr's random walk: the bound, said
-    props += "    'BiasInstability', [0 0 " + FormatDouble(*B.upper_bound * deg_h_to_rad_s) +
-             "], ...  % rad/s, the UPPER BOUND of B_deg_h (" + FormatDouble(*B.upper_bound) +
-             "; not shown by the data)\n";
-  } else {
-    add("BiasInstability", B, "B_deg_h", deg_h_to_rad_s, "rad/s");
-  }
+  add("BiasInstability", spec.noise[kB_deg_h], "B_deg_h", deg_h_to_rad_s, "rad/s");
   add("RandomWalk", spec.noise[kK_deg_h_rt_h], "K_deg_h_rt_h", units::RrwDegHRtHToRadS2RtHz(1.0), "(rad/s)*sqrt(Hz)");
   add("TemperatureBias", spec.Param("bias_T1_deg_h_per_C"), "bias_T1_deg_h_per_C", deg_h_to_rad_s, "(rad/s)/degC");
   // A positive eps_K makes the output smaller: output = input (1 - 1e-6 eps_K),

@@ -20,9 +20,9 @@ struct ExportOptions {
   // Kalibr's imu.yaml also needs the accelerometer's noise (not part of a gyro
   // spec), supplied by the user (--accelerometer-noise ND,RW, or
   // --accel-noise-density and --accel-random-walk): written with a comment
-  // that they were supplied, not measured. Without them a single gyro's file
-  // says to add them; a triad's is refused (an IMU's measured density
-  // stands in for the first).
+  // that they were supplied, not measured. Kalibr requires both: without
+  // them any export is refused (an IMU's measured density stands in for the
+  // first).
   std::optional<double> accel_noise_density;  // m/s^2/sqrt(Hz)
   std::optional<double> accel_random_walk;    // m/s^3/sqrt(Hz)
   // An undetermined K: Kalibr's random walk from its upper bound (with a
@@ -34,6 +34,11 @@ struct ExportOptions {
   // bias, and its noise density when accel_noise_density is not given.
   std::optional<ImuCalibration> imu;
 };
+
+// Kalibr's two accelerometer fields, with the comment lines that say where
+// they come from (KalibrAccelerometerNoise in export.cpp): one gyro's,
+// a triad's and an IMU's export alike. Throws Error naming the option.
+std::string KalibrAccelerometerNoise(const ExportOptions& o, const std::string& path);
 
 // Kalibr's options: an update rate, and each rate or noise given a finite
 // number above 0; throws Error naming the option.

@@ -65,39 +65,6 @@ double LargestNoise(const TriadSpec& spec, NoiseIndex n, const std::string& path
   return v;
 }
 
-// Kalibr's two accelerometer noise fields, which it requires: as the user
-// supplied them (said so: they are not gyrocal's measurement), else an IMU
-// spec's measured noise density (the largest of the three, from the
-// session's initial still interval). A field neither gives is refused,
-// naming the option that supplies it: no number is invented.
-std::string KalibrAccelerometerNoise(const ExportOptions& o, const std::string& path) {
-  std::optional<double> density = o.accel_noise_density;
-  const bool density_measured = !density && o.imu;
-  if (density_measured) {
-    const auto& d = o.imu->acc_noise_density_m_s2_rt_hz;
-    const double largest = *std::max_element(d.begin(), d.end());
-    if (largest > 0) density = largest;
-  }
-  std::string missing;
-  if (!density) missing = "accelerometer_noise_density (m/s^2/sqrt(Hz))";
-  if (!o.accel_random_walk)
-    missing += (missing.empty() ? "" : " and ") + std::string("accelerometer_random_walk (m/s^3/sqrt(Hz))");
-  if (!missing.empty())
-    throw Error(path, 0, "Kalibr's imu.yaml requires " + missing + ", which " +
-                             (o.imu ? "this IMU spec does not hold" : "a gyro triad's spec does not hold") +
-                             ": give --accelerometer-noise ND,RW (noise density, random walk, from the "
-                             "accelerometers' own calibration); nothing written");
-  std::string s;
-  if (density_measured)
-    s += "# accelerometer_noise_density: measured, the largest of the IMU session's three (its initial still "
-         "interval)\n";
-  s += std::string("# accelerometer_") +
-       (density_measured ? "random_walk" : "noise_density and accelerometer_random_walk") +
-       ": SUPPLIED by the user (--accelerometer-noise), not measured by gyrocal\n";
-  s += "accelerometer_noise_density: " + FormatDouble(*density) + "\n";
-  s += "accelerometer_random_walk: " + FormatDouble(*o.accel_random_walk) + "\n";
-  return s;
-}
 
 // An IMU's accelerometers in Kalibr's form: a_m = M f + b (m/s^2), M lower
 // triangular. Ours is raw = diag(k) A f + b with A's rows the sensing axes

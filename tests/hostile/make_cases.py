@@ -193,7 +193,7 @@ case("matlab-injection", "a model name carrying MATLAB code was written as an ex
      files={"s.yaml": edited("data/specs/table1_fog.yaml", r"^gyro: \{model: ([^,}]*)", 'gyro: {model: "' + HOSTILE_MODEL + '"', literal=True)},
      exit_code=0, stdout_lacks=["\nsystem('touch injected')"])
 case("kalibr-injection", "a model name carrying YAML keys injected them into imu.yaml",
-     "export --spec s.yaml --to kalibr --update-rate-hz 100 --out /dev/stdout",
+     "export --spec s.yaml --to kalibr --update-rate-hz 100 --accelerometer-noise 2e-3,3e-4 --out /dev/stdout",
      files={"s.yaml": edited("data/specs/table1_fog.yaml", r"^gyro: \{model: ([^,}]*)",
                              r'gyro: {model: "FOG\nupdate_rate: 1\nrostopic: /evil"', literal=True)},
      exit_code=0, stdout_lacks=["\nupdate_rate: 1\n", "\nrostopic: /evil"])

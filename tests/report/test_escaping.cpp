@@ -212,7 +212,8 @@ void ExpectKalibrKeys(const std::string& y, const std::set<std::string>& keys, c
 TEST(EscapeExport, KalibrReadsBackEveryHostileString) {
   auto strings = Hostile();
   strings.push_back(Megabyte());
-  const std::set<std::string> single = {"rostopic", "update_rate", "gyroscope_noise_density", "gyroscope_random_walk"};
+  const std::set<std::string> single = {"rostopic", "update_rate", "gyroscope_noise_density", "gyroscope_random_walk",
+                                        "accelerometer_noise_density", "accelerometer_random_walk"};
   const std::set<std::string> triad = {"rostopic", "update_rate", "gyroscope_noise_density", "gyroscope_random_walk",
                                        "accelerometer_noise_density", "accelerometer_random_walk", "model",
                                        "gyroscopes"};
@@ -220,13 +221,13 @@ TEST(EscapeExport, KalibrReadsBackEveryHostileString) {
     ExportOptions o;
     o.update_rate_hz = 200;
     o.rostopic = s;
+    o.accel_noise_density = 2e-3;  // Kalibr requires them, and a gyro's or a triad's spec does not hold them
+    o.accel_random_walk = 3e-4;
     const std::string y = ExportSpec(SampleSpec(s, s + "2"), s + ".yaml", ExportFormat::kKalibr, o);
     ExpectKalibrKeys(y, single, s);
     EXPECT_EQ(QuotedInComment(y, "# gyro: model "), s);
     EXPECT_EQ(QuotedInComment(y, ", serial "), s + "2");
     EXPECT_EQ(QuotedInComment(y, "from gyrocal spec "), s + ".yaml");
-    o.accel_noise_density = 2e-3;  // Kalibr requires them, and a triad's spec does not hold them
-    o.accel_random_walk = 3e-4;
     const std::string t = ExportTriadSpec(SampleTriad(s), s, ExportFormat::kKalibr, o);
     ExpectKalibrKeys(t, triad, s);
     EXPECT_EQ(QuotedInComment(t, "from gyrocal triad spec "), s);
@@ -241,13 +242,15 @@ TEST(EscapeExport, KalibrReadsBackInPyYaml) {
   ExportOptions o;
   o.update_rate_hz = 100;
   o.rostopic = s;
+  o.accel_noise_density = 2e-3, o.accel_random_walk = 3e-4;
   const std::string y = dir.Write("k.yaml", ExportSpec(SampleSpec(s, s), s, ExportFormat::kKalibr, o));
   const std::string cmd = "python3 -c \"import yaml,sys; d=yaml.safe_load(open(sys.argv[1],encoding='utf-8')); "
                           "open(sys.argv[2],'w',encoding='utf-8',newline='').write(' '.join(sorted(d))+'|'+d['rostopic'])\" " +
                           y + " " + dir.File("out.txt");
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   EXPECT_EQ(testing::ReadText(dir.File("out.txt")),
-            "gyroscope_noise_density gyroscope_random_walk rostopic update_rate|" + s);
+            "accelerometer_noise_density accelerometer_random_walk gyroscope_noise_density gyroscope_random_walk "
+            "rostopic update_rate|" + s);
 }
 
 // Every line of the script is a comment or the gyroparams call; the model,

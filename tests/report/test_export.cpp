@@ -55,6 +55,17 @@ double MatlabValue(const std::string& text, const std::string& name) {
 TEST(Export, KalibrUnitsByHand) {
   ExportOptions o;
   o.update_rate_hz = 200;
+  // Kalibr requires the accelerometer fields, which a gyro's spec does not
+  // hold: without them the file Kalibr cannot load is not written.
+  testing::ExpectError([&] { ExportSpec(Sample(), "s.yaml", ExportFormat::kKalibr, o); }, "s.yaml", 0,
+                       "Kalibr's imu.yaml requires accelerometer_noise_density (m/s^2/sqrt(Hz)) and "
+                       "accelerometer_random_walk (m/s^3/sqrt(Hz)), which a gyro's or a gyro triad's spec does not "
+                       "hold: give --accelerometer-noise ND,RW");
+  o.accel_noise_density = 2e-3;
+  testing::ExpectError([&] { ExportSpec(Sample(), "s.yaml", ExportFormat::kKalibr, o); }, "s.yaml", 0,
+                       "requires accelerometer_random_walk (m/s^3/sqrt(Hz)), which a gyro's or a gyro triad's spec "
+                       "does not hold: give --accel-random-walk RW");
+  o.accel_random_walk = 3e-4;
   const std::string y = ExportSpec(Sample(), "s.yaml", ExportFormat::kKalibr, o);
   // 0.6 deg/sqrt(h) = 0.6 * 60 deg/h/sqrt(Hz) = 36 deg/h/sqrt(Hz) = 36/3600 deg/s/sqrt(Hz)
   //                 = 0.01 * pi/180 rad/s/sqrt(Hz) = 1.745329e-4 rad/s/sqrt(Hz).
@@ -64,18 +75,18 @@ TEST(Export, KalibrUnitsByHand) {
   EXPECT_NEAR(YamlValue(y, "gyroscope_random_walk"), 4.0401e-8, 1e-12);
   EXPECT_EQ(YamlValue(y, "update_rate"), 200.0);
   EXPECT_NE(y.find("rostopic: \"/imu0\"\n"), std::string::npos);  // quoted, as every string of the file
-  EXPECT_NE(y.find("# accelerometer_noise_density and accelerometer_random_walk"), std::string::npos);
-  // With the accelerometer's figures the file has every key Kalibr reads.
-  o.accel_noise_density = 2e-3;
-  o.accel_random_walk = 3e-4;
-  const std::string full = ExportSpec(Sample(), "s.yaml", ExportFormat::kKalibr, o);
-  EXPECT_EQ(YamlValue(full, "accelerometer_noise_density"), 2e-3);
-  EXPECT_EQ(YamlValue(full, "accelerometer_random_walk"), 3e-4);
+  // The accelerometer's figures as given, said to be supplied, not measured.
+  EXPECT_NE(y.find("# accelerometer_noise_density and accelerometer_random_walk: SUPPLIED by the user"),
+            std::string::npos)
+      << y;
+  EXPECT_EQ(YamlValue(y, "accelerometer_noise_density"), 2e-3);
+  EXPECT_EQ(YamlValue(y, "accelerometer_random_walk"), 3e-4);
 }
 
 TEST(Export, KalibrNeedsNAndKAndTheRate) {
   Spec s = Sample();
   ExportOptions o;
+  o.accel_noise_density = 2e-3, o.accel_random_walk = 3e-4;
   EXPECT_THROW(ExportSpec(s, "s.yaml", ExportFormat::kKalibr, o), Error);  // no update rate
   o.update_rate_hz = 100;
   s.noise[kK_deg_h_rt_h].undetermined = true;
@@ -140,11 +151,12 @@ TEST(Export, UndeterminedEntriesAreLeftOutAndNamed) {
   const std::string m = ExportSpec(s, "s.yaml", ExportFormat::kMatlab, {});
   EXPECT_EQ(m.find("'BiasInstability'"), std::string::npos);
   EXPECT_NE(m.find("%   B_deg_h (BiasInstability)"), std::string::npos);
-  // With an upper bound, as Kalibr's random walk: the bound, said so.
+  // With an upper bound still left out (gyroparams would take it for a
+  // measured B), the bound named, as a triad's export does.
   s.noise[kB_deg_h].upper_bound = 0.036;
   const std::string b = ExportSpec(s, "s.yaml", ExportFormat::kMatlab, {});
-  EXPECT_NEAR(MatlabValue(b, "BiasInstability"), 0.036 / 3600.0 * M_PI / 180.0, 1e-18);
-  EXPECT_NE(b.find("the UPPER BOUND of B_deg_h (0.036; not shown by the data)"), std::string::npos) << b;
+  EXPECT_EQ(b.find("'BiasInstability'"), std::string::npos) << b;
+  EXPECT_NE(b.find("%   B_deg_h (BiasInstability): undetermined, at most 0.036\n"), std::string::npos) << b;
 }
 
 TEST(Export, JsonIsTheSpecTree) {
