@@ -537,6 +537,15 @@ void CheckInputs(const DesignInputs& in) {
     throw Error(in.base->path, 0, "plan design: a base plan with an 'equipment' key is not designed yet");
 }
 
+// No station helps decide any limit: a plan of none would be written (and
+// refused by every command that reads it). Each limit with its reason.
+std::string NoPlanText(const Limits& limits, const std::vector<std::string>& why) {
+  std::string text = "plan design: no station helps decide any of the limits, so no plan is written:";
+  for (size_t i = 0; i < limits.limits.size(); ++i)
+    text += (i ? "; " : " ") + limits.limits[i].key + ": " + why[i];
+  return text;
+}
+
 }  // namespace
 
 PlanDesign DesignPlan(const DesignInputs& in) {
@@ -549,8 +558,10 @@ PlanDesign DesignPlan(const DesignInputs& in) {
     if (in.base || d.blocks()[b].allan) start[b] = every[b];
   }
   d.MarkUndeterminable(d.Make(every), in.base ? "the base plan's stations do not determine it"
-                                              : "no station the equipment allows determines it (a temperature "
-                                                "term needs a chamber design: not yet)");
+                                              : "no station the design may choose determines it (its stations: "
+                                                "the table's rates and still positions at the site's temperature, "
+                                                "within the equipment where given; a chamber's temperatures are not "
+                                                "designed yet)");
   State first = in.base ? d.Make(start) : DetermineFirst(d, d.Make(start));
   // Every plan the search reaches is at least as long as the first (its
   // steps and their bisections only lengthen blocks): a budget below it is
@@ -575,6 +586,7 @@ PlanDesign DesignPlan(const DesignInputs& in) {
     if (s.total_s <= in.budget_s + 1e-6) at = &s;  // a budget given as a needs_h, back from hours
   if (!at) throw Error(BudgetTooShortText(in.budget_s, path.front().total_s));
   const State final_state = Fill(d, *at, in.budget_s);
+  if (final_state.plan.stations.empty()) throw Error(in.limits->path, 0, NoPlanText(*in.limits, out.needs_why));
   out.plan = final_state.plan;
   out.reasons = d.Reasons(out.plan);
   out.total_s = final_state.total_s;

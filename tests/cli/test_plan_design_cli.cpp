@@ -170,6 +170,26 @@ TEST(PlanDesignCli, ALimitNoPlanDecidesIsNamedNotHidden) {
   EXPECT_EQ(md.find("Every limit decided"), std::string::npos) << md;
 }
 
+// Limits no station helps decide (a temperature term without a chamber
+// design): a plan of no stations was written with exit 0, which every
+// command then refused. Refused, each limit named with its reason, nothing
+// written.
+TEST(PlanDesignCli, NoPlanIsWrittenWhenNoStationHelpsAnyLimit) {
+  TempDir dir;
+  const std::string limits = dir.Write("t.yaml", "gyrocal_limits: 1\nlimits:\n  bias_T1_deg_h_per_C: {max_abs: 0.01}\n");
+  const std::string out = dir.Write("p.yaml", "previous plan\n");
+  const testing::Result r = Gyrocal("plan design --spec " + kNominal + " --limits " + limits + " --budget-h 2 --out " +
+                                        out + " --report " + dir.File("d.md"),
+                                    dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(limits + ": plan design: no station helps decide any of the limits, so no plan is written: "
+                                "bias_T1_deg_h_per_C: no station the design may choose determines it"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(testing::ReadText(out), "previous plan\n");
+  EXPECT_FALSE(std::filesystem::exists(dir.File("d.md")));
+}
+
 TEST(PlanDesignCli, BadInputIsRefusedAndNothingWritten) {
   TempDir dir;
   const std::string eq = dir.Write("e.yaml", "table: {max_rate_deg_s: 300}\nsite: {latitude_deg: 10, altitude: 3}\n");
