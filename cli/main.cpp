@@ -71,7 +71,10 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "gyrocal: %s\n", e.what());
       return 2;
     } catch (const gyrocal::cli::po::error& e) {
-      std::fprintf(stderr, "gyrocal %s: %s (see gyrocal %s --help)\n", c.name, e.what(), c.name);
+      // A subcommand's options are on its own help page (gyrocal plan design --help).
+      const bool sub = (name == "plan" || name == "fleet") && argc > 2 && argv[2][0] != '-';
+      const std::string shown = std::string(c.name) + (sub ? std::string(" ") + argv[2] : "");
+      std::fprintf(stderr, "gyrocal %s: %s (see gyrocal %s --help)\n", shown.c_str(), e.what(), shown.c_str());
       return 2;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "gyrocal: %s\n", e.what());

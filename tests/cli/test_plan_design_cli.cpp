@@ -205,6 +205,11 @@ TEST(PlanDesignCli, BadInputIsRefusedAndNothingWritten) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("shorter than the smallest plan"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.File("p.yaml")));
+  // An option's bad value sends the user to the subcommand's own help page.
+  r = Gyrocal("plan design --spec " + kNominal + " --limits " + kLimits + " --budget-h abc --out " + dir.File("p.yaml"),
+              dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("(see gyrocal plan design --help)"), std::string::npos) << r.err;
 }
 
 }  // namespace
