@@ -83,11 +83,15 @@ Quantity OfRepeatability(const std::optional<double>& sd, int runs) {
   return q;
 }
 
+Quantity OfEstimate(const Estimate& e);
+
 Quantity QuantityOf(const Spec& spec, const std::string& key) {
   // A g-term a fit's model lacked (the plan's g_sensitivity) is absent from
   // its spec, not a measured 0: not determined by the tests.
   const int k = ParamIndex(key);
   if (spec.fit && k >= 0 && TermAbsent(k, spec.parameters[k])) return Quantity{};
+  // The gyro's lag behind the chamber, a parameter of the spec's own (none: not determined).
+  if (key == kThermalLag.key) return spec.thermal_lag ? OfEstimate(*spec.thermal_lag) : Quantity{};
   if (const Estimate* e = spec.Find(key)) {
     Quantity q;
     q.determined = !e->undetermined;
@@ -482,6 +486,7 @@ std::optional<NumberRange> LimitKeyRange(const std::string& key) {
   if (const ThermalKey* t = ThermalKeyOf(key)) return InputRange(t->range);
   if (key == "inter_axis_angle_deg") return InputRange("inter_axis_angle_deg");
   if (key == "g_sensitivity_deg_s_per_g") return InputRange("deg_s_per_g");
+  if (key == kThermalLag.key) return NumberRange{kThermalLag.key, 0, kThermalLag.load_max, false, kThermalLag.unit};
   const size_t dot = key.find('.');
   if (dot == std::string::npos || !IsTriadLimitKey(key)) return std::nullopt;
   const std::string rest = key.substr(dot + 1);

@@ -81,6 +81,25 @@ TEST(Accept, AGTermTheFitsModelLackedIsNotDetermined) {
   EXPECT_EQ(Judge(WithBias(0.1, 0.01), l).results[0].verdict, Verdict::kPass);  // a nominal's 0, as written
 }
 
+// thermal_lag_s is a parameter of the spec (docs/formats.md): a limit on it
+// was refused as "not a parameter". Judged on its estimate; a spec without
+// a lag has it not determined.
+TEST(Accept, TheThermalLagIsJudgedAsAParameter) {
+  testing::TempDir dir;
+  const Limits l = ReadLimits(dir.Write("l.yaml", "gyrocal_limits: 1\nlimits:\n  thermal_lag_s: {max: 600}\n"));
+  Spec s = WithBias(0.1, 0.01);
+  Estimate lag;
+  lag.value = 480, lag.sigma = 20;
+  s.thermal_lag = lag;
+  EXPECT_EQ(Judge(s, l).results[0].verdict, Verdict::kPass);
+  s.thermal_lag->value = 700;
+  EXPECT_EQ(Judge(s, l).results[0].verdict, Verdict::kFail);
+  s.thermal_lag->value = 580;  // 580 + 2 x 20 straddles 600
+  EXPECT_EQ(Judge(s, l).results[0].verdict, Verdict::kInconclusive);
+  s.thermal_lag.reset();
+  EXPECT_EQ(Judge(s, l).results[0].verdict, Verdict::kInconclusive);
+}
+
 TEST(Accept, GuardedAcceptanceAndSimpleRulesByHand) {
   const auto v = [](double value, double sigma, DecisionRule rule) {
     Limits l = BiasLimit(-10, 10);
