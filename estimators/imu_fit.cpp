@@ -708,9 +708,9 @@ void CheckGyroSigns(const std::string& path, const std::array<double, kGyroParam
 // from one hold's direction to the next's. `moves[m]` says whether holds m
 // and m + 1 are joined by a move alone (no turn between, no gap in the
 // log). A gyro whose sign the moves contradict, clearly (the best sign
-// choice misses by under a quarter of the positive one's, which misses by
-// over 13 deg rms), is refused by name; a gyro no move turns about keeps
-// its sign (a tie favours it).
+// choice misses by under half the rms of the positive one's, which misses
+// by over 13 deg rms), is refused by name; a gyro no move turns about
+// keeps its sign (a tie favours it).
 constexpr double kMoveMissRad2 = 0.05;
 void CheckSignsByHandMoves(const ImuPlan& plan, const ImuSamples& s, const std::vector<StaticPose>& holds,
                            const std::vector<char>& moves, const AccelTriadFit& accel) {
@@ -730,8 +730,9 @@ void CheckSignsByHandMoves(const ImuPlan& plan, const ImuSamples& s, const std::
     if (best[3 * i] == 0.0) continue;
     throw Error(s.path, 0,
                 std::string("gyro ") + kTriadAxisNames[i] + " reads the other way to the accelerometers: the hand " +
-                    "moves between the holds, integrated with its sign, carry gravity " + Fmt("%.0f deg", rms_positive_deg) +
-                    " rms from where the next hold finds it (" + Fmt("%.1f deg", rms_best_deg) +
+                    "moves between the holds, integrated with its sign, carry gravity " +
+                    Fmt("%.0f deg", rms_positive_deg) + " rms from where the next hold finds it (" +
+                    Fmt("%.1f deg", rms_best_deg) +
                     " with it negated): negate its column, or check the unit's wiring; nothing written");
   }
 }

@@ -46,7 +46,8 @@ void NoteBeyondFullScale(Simulation* s) {
   int count = 0;
   for (const Station& st : s->plan.stations) {
     if (!(std::abs(st.table_rate_deg_s) > full_scale_deg_s)) continue;
-    if (++count <= 3) beyond += (beyond.empty() ? "" : ", ") + st.id + " (" + MessageNumber(st.table_rate_deg_s) + " deg/s)";
+    if (++count <= 3)
+      beyond += (beyond.empty() ? "" : ", ") + st.id + " (" + MessageNumber(st.table_rate_deg_s) + " deg/s)";
   }
   if (count == 0) return;
   if (count > 3) beyond += " and " + std::to_string(count - 3) + " more";

@@ -129,7 +129,9 @@ J ExpectedSigmasOf(const ImuExpectedSigmas& e) {
 J ImuPlanCheckJson(const ImuPlanCheck& check) {
   J by_poses = J::array();
   for (const ImuExpectedSigmas& e : check.by_poses) by_poses.push_back(ExpectedSigmasOf(e));
-  return {{"at_plan", ExpectedSigmasOf(check.at_plan)}, {"by_poses", by_poses}, {"acc_noise_m_s2", check.acc_noise_m_s2}};
+  return {{"at_plan", ExpectedSigmasOf(check.at_plan)},
+          {"by_poses", by_poses},
+          {"acc_noise_m_s2", check.acc_noise_m_s2}};
 }
 
 
