@@ -8,6 +8,7 @@
     GYROCAL_BINARY=build/cli/gyrocal /usr/bin/python3 bench/fleet_speed.py --make-lot FOLDER [units]
 """
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -65,7 +66,9 @@ def make_lot(folder, units):
     for i in range(units):
         p = os.path.join(folder, "u%05d.yaml" % i)
         with open(p, "w") as f:
-            f.write(text.replace("serial: U0", "serial: U%05d" % i).replace(repr(bias), repr(bias + (i % 97) * 0.01), 1))
+            # One log is one unit's (the registry refuses one under two serials): each its own data hash.
+            unit = re.sub(r"(?m)^(\s+)sha256: [0-9a-f]{64}$", lambda m: m.group(1) + "sha256: %064x" % (i + 1), text)
+            f.write(unit.replace("serial: U0", "serial: U%05d" % i).replace(repr(bias), repr(bias + (i % 97) * 0.01), 1))
         paths.append(p)
     limits = os.path.join(folder, "limits.yaml")
     open(limits, "w").write("gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: 15}\n  eps_K_ppm: {max_abs: 2500}\n")

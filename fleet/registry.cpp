@@ -326,6 +326,17 @@ AddResult Registry::Add(const SpecRecord& r, const std::string& added_utc) {
     ++g_changes_committed;
     return {AddOutcome::kSameData, IntOf(same_data[0][0])};
   }
+  // One log is one unit's: the same data under another serial is a spec
+  // copied and its serial edited (a lot's statistics would count one run
+  // twice). Refused; the transaction, the new unit row with it, rolls back.
+  const auto other_unit = db_->Query("SELECT u.serial FROM calibrations c JOIN units u ON u.id = c.unit_id "
+                                     "WHERE c.data_sha256 = ? AND c.unit_id <> ?",
+                                     {r.data_sha256, unit});
+  if (!other_unit.empty())
+    throw Error(r.path, 0,
+                "its data (SHA-256 " + r.data_sha256.substr(0, 16) + "...) is already registered as a calibration of " +
+                    "unit " + QuotedField(TextOf(other_unit[0][0])) + ", not " + QuotedField(r.serial) +
+                    ": one log under two serials (a spec copied and its serial edited?); nothing added");
   const int64_t id = db_->Insert(
       "INSERT INTO calibrations (unit_id, test_date, test_date_source, plan, plan_sha256, data_sha256, "
       "gyrocal_version, spec_sha256, spec_file, spec, added_utc) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",

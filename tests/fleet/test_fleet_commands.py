@@ -5,6 +5,7 @@ files, the registry's transactions under concurrent writers and kill -9."""
 import json
 import math
 import os
+import re
 import signal
 import sqlite3
 import stat
@@ -253,14 +254,33 @@ def test_a_version_1_registry_is_migrated_keeping_its_rows(lot, tmp_path):
 
 
 def copies(lot, folder, n):
-    """n specs of distinct units: the first spec with its serial changed."""
+    """n specs of distinct units: the first spec with its serial changed, and
+    its data's SHA-256 (one log is one unit's: the registry refuses a log
+    under two serials)."""
     text = open(lot[0]).read()
     paths = []
     for i in range(n):
         p = folder / ("K%03d.yaml" % i)
-        p.write_text(text.replace("serial: A00", "serial: K%03d" % i))
+        copy = re.sub(r"(?m)^(\s+)sha256: [0-9a-f]{64}$", lambda m: m.group(1) + "sha256: %064x" % (i + 1), text)
+        assert copy != text
+        p.write_text(copy.replace("serial: A00", "serial: K%03d" % i))
         paths.append(p)
     return paths
+
+
+def test_one_log_under_two_serials_is_refused(lot, tmp_path):
+    """A spec copied and its serial edited: the same data's SHA-256 under a
+    second unit would count one run twice in the lot's statistics."""
+    db = tmp_path / "f.db"
+    run("fleet", "add", "--db", db, "--lot", "L1", lot[0])
+    twin = tmp_path / "twin.yaml"
+    twin.write_text(open(lot[0]).read().replace("serial: A00", "serial: Z77"))
+    r = subprocess.run([BINARY, "fleet", "add", "--db", str(db), "--lot", "L1", str(twin)], capture_output=True, text=True)
+    assert r.returncode == 2, r.stderr
+    assert "is already registered as a calibration of unit 'A00', not 'Z77': one log under two serials" in r.stderr
+    with sqlite3.connect(db) as c:
+        assert c.execute("SELECT count(*) FROM units").fetchone() == (1,)
+        assert c.execute("SELECT count(*) FROM calibrations").fetchone() == (1,)
 
 
 def test_four_writers_at_once_lose_and_duplicate_nothing(lot, tmp_path):
@@ -734,12 +754,15 @@ def test_two_calibrations_on_one_test_date_say_a_drift_needs_two_dates(lot, tmp_
 
 
 def equal_units(lot, folder, n, bias_deg_h):
-    """n units whose specs are one spec with its serial and bias changed: sd 0."""
+    """n units whose specs are one spec with its serial, data hash (one log
+    is one unit's) and bias changed: sd 0."""
     spec = yaml.safe_load(open(lot[0]))
     spec["parameters"]["bias_deg_h"]["value"] = bias_deg_h
     paths = []
     for i in range(n):
         spec["gyro"]["serial"] = "E%d" % i
+        for d in spec["provenance"]["data"]:
+            d["sha256"] = "%064x" % (i + 1)
         p = folder / ("E%d.yaml" % i)
         p.write_text(yaml.safe_dump(spec, sort_keys=False))
         paths.append(p)
