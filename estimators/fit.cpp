@@ -841,6 +841,16 @@ void AddLagToPrediction(const std::vector<Bin>& chamber_bins, const Whitening& W
 
 }  // namespace
 
+std::optional<std::array<Estimate, kNoiseSize>> PredictedNoise(const Plan& plan, const Spec& spec,
+                                                               std::string* station) {
+  const std::optional<AllanAnalysis> allan = PredictAllanStation(plan, spec, /*seed=*/1, station);
+  if (!allan) return std::nullopt;
+  std::array<Estimate, kNoiseSize> noise = allan->fit.terms;
+  for (int k = 0; k < static_cast<int>(allan->fit.upper_bounds.size()); ++k)
+    if (noise[k].undetermined && allan->fit.upper_bounds[k]) noise[k].upper_bound = allan->fit.upper_bounds[k];
+  return noise;
+}
+
 PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions& options,
                     const TermSettings* term_settings) {
   const TermSettings& terms = term_settings ? *term_settings : plan.fit_terms;
@@ -870,11 +880,7 @@ PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions
     AddLagToPrediction(chamber_bins, WhiteningOf(cov), spec, units::DegSToDegH(FullScaleFor_deg_s(plan, &spec)),
                        &out.sigma, &out.thermal_lag_sigma_s);
   AddTypeB(plan, spec, options, costs, expected_id, &out);
-  if (auto allan = PredictAllanStation(plan, spec, /*seed=*/1, &out.noise_station)) {
-    out.noise = allan->fit.terms;
-    for (int k = 0; k < static_cast<int>(allan->fit.upper_bounds.size()); ++k)
-      if ((*out.noise)[k].undetermined && allan->fit.upper_bounds[k]) (*out.noise)[k].upper_bound = allan->fit.upper_bounds[k];
-  }
+  out.noise = PredictedNoise(plan, spec, &out.noise_station);
   out.noise_reach = NoiseReach(plan, spec, out.noise);
   return out;
 }

@@ -205,6 +205,10 @@ struct PlanCheck {
   // joint with it); none otherwise or when the plan cannot determine it.
   std::optional<double> thermal_lag_sigma_s;
 };
+// PlanCheck's noise terms (and their station) alone: one simulated run of
+// the plan's longest allan station, none without one.
+std::optional<std::array<Estimate, kNoiseSize>> PredictedNoise(const Plan& plan, const Spec& spec,
+                                                               std::string* station);
 // terms: the fit's term settings; none = the plan's fit keys.
 PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions& options,
                     const TermSettings* terms = nullptr);

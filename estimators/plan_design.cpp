@@ -213,20 +213,38 @@ std::vector<Block> BaseBlocks(const Plan& base) {
   return out;
 }
 
+// The samples a bin needs for its predicted means and temperatures to be
+// those of the plan's own rate (to about 1e-6 of each sigma: a bin's
+// information is set by its length, not by how many samples it holds).
+constexpr double kSamplesPerDesignBin = 120;
+
+// The plan's stations again at a rate that gives each bin about
+// kSamplesPerDesignBin samples, their allan flags off (which change none of
+// the bins). The bins' prediction visits every sample: at the plan's own
+// rate a design of 100 h spent minutes there.
+Plan BinsPlan(const Plan& plan, double bin_s) {
+  Plan out = plan;
+  out.stations.clear();
+  out.sample_rate_hz = std::min(plan.sample_rate_hz, kSamplesPerDesignBin / bin_s);
+  for (Station st : plan.stations) {
+    st.allan = false;
+    out.Append(std::move(st));
+  }
+  return out;
+}
+
 // Plan check of a candidate plan. The noise terms depend on the longest
 // Allan station alone (plan check simulates only it), so they are checked
-// once per length, on a plan holding that station; the rest of the plan is
-// checked with its allan flags off (which change none of its bins).
+// once per length, on a plan holding that station at the plan's rate; the
+// rest of the plan is checked on its bins (BinsPlan).
 class Evaluator {
  public:
   explicit Evaluator(const DesignInputs& in) : in_(in) {}
   LimitsAtPlan Evaluate(const Plan& plan) {
-    Plan p = plan;
     const Station* longest = nullptr;
     for (const Station& st : plan.stations)
       if (st.allan && (!longest || st.duration_s > longest->duration_s)) longest = &st;
-    for (Station& st : p.stations) st.allan = false;
-    PlanCheck check = CheckPlan(p, *in_.nominal, in_.observations);
+    PlanCheck check = CheckPlan(BinsPlan(plan, in_.observations.bin_s), *in_.nominal, in_.observations);
     check.noise = longest ? Noise(plan, *longest) : std::nullopt;
     return JudgeAtPlan(check, *in_.nominal, *in_.limits);
   }
@@ -238,7 +256,8 @@ class Evaluator {
     Plan alone = plan;
     alone.stations.clear();
     alone.Append(st);
-    return memo_[st.duration_s] = CheckPlan(alone, *in_.nominal, in_.observations).noise;
+    std::string station;
+    return memo_[st.duration_s] = PredictedNoise(alone, *in_.nominal, &station);
   }
   const DesignInputs& in_;
   std::map<double, std::optional<std::array<Estimate, kNoiseSize>>> memo_;
@@ -317,8 +336,9 @@ class Designer {
 
   const std::vector<Block>& blocks() const { return blocks_; }
 
-  LimitsAtPlan Judged(const PlanCheck& check) const {
-    LimitsAtPlan e = JudgeAtPlan(check, *in_.nominal, *in_.limits);
+  // A plan judged as the search judges its own (the base plan's too).
+  LimitsAtPlan Judged(const Plan& plan) {
+    LimitsAtPlan e = eval_.Evaluate(plan);
     Exclude(&e);
     return e;
   }
@@ -590,9 +610,9 @@ PlanDesign DesignPlan(const DesignInputs& in) {
   out.plan = final_state.plan;
   out.reasons = d.Reasons(out.plan);
   out.total_s = final_state.total_s;
-  out.at_budget = d.Judged(CheckPlan(out.plan, *in.nominal, in.observations));
+  out.at_budget = final_state.eval;
   if (in.base) {
-    out.base = d.Judged(CheckPlan(*in.base, *in.nominal, in.observations));
+    out.base = d.Judged(*in.base);
     out.base_total_s = PlanTime_s(*in.base, in.equipment);
   }
   if (in.equipment.chamber) out.notes.push_back("the chamber is read, but temperatures, soak and ramp are not designed yet");

@@ -132,5 +132,33 @@ TEST(PlanDesign, ATightScaleFactorLimitGetsTheMisalignmentPairs) {
   EXPECT_EQ(across_ira, 4);
 }
 
+// The search judges its plans on bins predicted at a lower rate (about 120
+// samples a bin): a bin's information is set by its length, so the limits'
+// sigmas and decisions are those plan check gives the written plan at its
+// own 100 Hz, and a design of 100 h takes seconds, not minutes.
+TEST(PlanDesign, TheSearchJudgesAPlanAsPlanCheckDoesAtItsOwnRate) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR;
+  const Spec nominal = ReadSpec(source + "/data/specs/fog_acceptance_nominal.yaml");
+  const Limits limits = ReadLimits(dir.Write(
+      "l.yaml", "gyrocal_limits: 1\nlimits:\n  eps_K_ppm: {max_abs: 80}\n  bias_deg_h: {max_abs: 0.05}\n"
+                "decision: {coverage_k: 2, rule: iso14253}\n"));
+  DesignInputs in;
+  in.nominal = &nominal;
+  in.limits = &limits;
+  in.equipment = ReadLabEquipment(source + "/data/equipment/rate_table.yaml");
+  in.budget_s = 3 * 3600;
+  in.max_s = 4 * 3600;
+  const PlanDesign d = DesignPlan(in);
+  ASSERT_EQ(d.plan.sample_rate_hz, 100.0);
+  const LimitsAtPlan full = JudgeAtPlan(CheckPlan(d.plan, nominal, in.observations), nominal, limits);
+  ASSERT_EQ(full.limits.size(), d.at_budget.limits.size());
+  for (size_t i = 0; i < full.limits.size(); ++i) {
+    ASSERT_TRUE(full.limits[i].sigma && d.at_budget.limits[i].sigma) << limits.limits[i].key;
+    EXPECT_NEAR(*d.at_budget.limits[i].sigma / *full.limits[i].sigma, 1.0, 1e-5) << limits.limits[i].key;
+    EXPECT_EQ(d.at_budget.limits[i].decided, full.limits[i].decided) << limits.limits[i].key;
+  }
+}
+
 }  // namespace
 }  // namespace gyrocal
