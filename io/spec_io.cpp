@@ -264,7 +264,7 @@ void ReadSections(const YAML::Node& root, const std::string& path, Spec* spec) {
 // each parameter but g-terms the model lacks, each noise term, each
 // parameter its covariance names. One edited out would read as 0, a
 // measured zero that accept PASSes and an export writes: refused by line.
-void RefuseTermsEditedOut(const YAML::Node& root, const Spec& spec, const std::string& path) {
+void RefuseTermsEditedOut(const YAML::Node& root, const Spec& spec, const ParamKeys& keys, const std::string& path) {
   const YAML::Node fit = root["fit"];
   if (!fit || !fit.IsMap() || !(fit["parameters_estimated"] || fit["per_run"])) return;
   const YAML::Node p = root["parameters"], n = root["noise"];
@@ -275,11 +275,17 @@ void RefuseTermsEditedOut(const YAML::Node& root, const Spec& spec, const std::s
                     "', which a fitted spec (its 'fit' section records a fit) always lists" + why +
                     ": a term edited out would read as a measured 0; restore it, or fit again");
   };
-  for (int k = 0; k < kFirstGParam; ++k) missing(p, "parameters", kParams[k].key, "");
+  for (int k = 0; k < kFirstGParam; ++k) missing(p, "parameters", keys.key_of(k), "");
   for (const NoiseInfo& t : kNoise) missing(n, "noise", t.key, "");
   if (spec.covariance)
     for (const std::string& key : spec.covariance->parameters)
       if (ParamIndex(key) >= 0) missing(p, "parameters", key, " (its covariance names it)");
+}
+
+const ParamKeys& SingleGyroKeys() {
+  static const ParamKeys keys{[](int k) { return std::string(kParams[k].key); },
+                              [](const std::string& key) { return ParamIndex(key); }};
+  return keys;
 }
 
 }  // namespace
@@ -295,7 +301,8 @@ Spec ReadSpec(const std::string& path) {
   return SpecFromYaml(root, path);
 }
 
-Spec SpecFromYaml(const YAML::Node& root, const std::string& path) {
+Spec SpecFromYaml(const YAML::Node& root, const std::string& path, const ParamKeys* file_keys) {
+  const ParamKeys& keys = file_keys ? *file_keys : SingleGyroKeys();
   Spec spec;
   if (const YAML::Node g = root["gyro"]) {
     RequireMap(g, "'gyro'", path);
@@ -315,9 +322,9 @@ Spec SpecFromYaml(const YAML::Node& root, const std::string& path) {
             kv.second, key, NumberRange{kThermalLag.key, 0, kThermalLag.load_max, false, kThermalLag.unit}, path);
         continue;
       }
-      const int i = ParamIndex(key);
+      const int i = keys.index_of(key);
       if (i < 0) throw Error(path, LineOf(kv.first), "unknown parameter '" + key + "'");
-      spec.parameters[i] = ReadEstimate(kv.second, key, path);
+      spec.parameters[i] = ReadEstimate(kv.second, key, ParamLoadRange(i), path);
     }
   }
   if (const YAML::Node n = root["noise"]) {
@@ -336,7 +343,7 @@ Spec SpecFromYaml(const YAML::Node& root, const std::string& path) {
     throw Error(path, LineOf(root["parameters"]),
                 "nonlinearity terms need 'full_scale_deg_s' (the rate the polynomial is scaled to)");
   ReadSections(root, path, &spec);
-  RefuseTermsEditedOut(root, spec, path);
+  RefuseTermsEditedOut(root, spec, keys, path);
   return spec;
 }
 

@@ -137,39 +137,25 @@ Spec ReadAxis(const YAML::Node& root, int axis, const std::string& path) {
     if (kv.first.Scalar() != "covariance" && kv.first.Scalar() != "parameters") single[kv.first.Scalar()] = kv.second;
   if (root["T_ref_C"]) single["T_ref_C"] = root["T_ref_C"];
   if (root["provenance"]) single["provenance"] = root["provenance"];  // the triad's, for each gyro
-  YAML::Node params(YAML::NodeType::Map);
-  Estimate ia[2];
-  bool has_ia[2] = {false, false};
   if (const YAML::Node p = node["parameters"]) {
     RequireMap(p, "'axes." + name + ".parameters'", path);
-    for (const auto& kv : p) {
-      const std::string key = kv.first.Scalar();
-      const int k = SingleParamOfTriadKey(axis, key);
-      if (k < 0) throw Error(path, LineOf(kv.first), "gyro " + name + ": unknown parameter '" + key + "'");
-      const int r = k == kThetaY ? 0 : k == kThetaX ? 1 : -1;
-      if (r < 0) {
-        params[kParams[k].key] = kv.second;
-        continue;
-      }
-      ia[r] = ReadEstimate(kv.second, key, ParamLoadRange(k), path);  // the ia angles' range: theta's
-      has_ia[r] = true;
-      params[kParams[k].key] = kv.second;  // present for the reader's checks; its value is set below
-    }
+    single["parameters"] = p;
   }
-  single["parameters"] = params;
+  // The gyro's own keys: its ia angles read under theta's places (and
+  // range), turned into theta below.
+  const ParamKeys keys{[axis](int k) { return TriadKey(axis, k); },
+                       [axis](const std::string& key) { return SingleParamOfTriadKey(axis, key); }};
   Spec s;
   try {
-    s = SpecFromYaml(single, path);
-  } catch (const Error& e) {  // the single gyro's reader knows neither the gyro nor its ia names
-    std::string problem = e.problem();
-    for (const int k : {kThetaX, kThetaY})
-      for (size_t at = problem.find(kParams[k].key); at != std::string::npos; at = problem.find(kParams[k].key))
-        problem.replace(at, std::string(kParams[k].key).size(), TriadKey(axis, k));
-    throw Error(e.file(), e.line(), "gyro " + name + ": " + problem);
+    s = SpecFromYaml(single, path, &keys);
+  } catch (const Error& e) {  // the single gyro's reader does not know which gyro
+    throw Error(e.file(), e.line(), "gyro " + name + ": " + e.problem());
   }
-  if (has_ia[0] || has_ia[1]) {
-    const Eigen::Vector2d theta = IaToTheta_mrad({ia[0].value, ia[1].value});
-    Estimate tx = ia[1], ty = ia[0];  // theta_x rests on ia_<IRY>, theta_y on ia_<IRX>
+  const YAML::Node p = node["parameters"];
+  if (p && (p[TriadKey(axis, kThetaX)] || p[TriadKey(axis, kThetaY)])) {
+    const Estimate ia_x = s.parameters[kThetaY], ia_y = s.parameters[kThetaX];  // ia_<IRX> at theta_y's place
+    const Eigen::Vector2d theta = IaToTheta_mrad({ia_x.value, ia_y.value});
+    Estimate tx = ia_y, ty = ia_x;  // theta_x rests on ia_<IRY>, theta_y on ia_<IRX>
     tx.value = theta(0);
     ty.value = theta(1);
     s.parameters[kThetaX] = tx;

@@ -66,4 +66,32 @@ inline void ExpectError(const std::function<void()>& f, const std::string& file,
   }
 }
 
+// A spec's or plan's text edited as a user would: `from`'s first occurrence
+// replaced by `to`. The test fails where `from` is missing (an edit that did
+// nothing would let the test pass on the unedited file).
+inline std::string ReplacedOnce(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "the text holds no '" << from << "'";
+    return text;
+  }
+  return text.replace(at, from.size(), to);
+}
+
+// The YAML text without its first entry `key:` at `indent` spaces, the
+// entry's deeper lines with it; the test fails where there is none.
+inline std::string WithoutEntry(std::string text, const std::string& key, int indent = 2) {
+  const std::string pad(indent, ' ');
+  const size_t at = text.find("\n" + pad + key + ":");
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "the text has no entry '" << key << "' at indent " << indent;
+    return text;
+  }
+  const std::string deeper = "\n" + pad + "  ";
+  size_t end = at + 1;
+  do end = text.find('\n', end + 1);
+  while (end != std::string::npos && text.compare(end, deeper.size(), deeper) == 0);
+  return text.erase(at, end == std::string::npos ? std::string::npos : end - at);
+}
+
 }  // namespace gyrocal::testing

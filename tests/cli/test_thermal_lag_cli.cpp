@@ -70,10 +70,8 @@ TEST(ThermalLagCli, ChamberLogCalledTheSensorsIsRefused) {
 // profile's grid (2 h): that run fits, its bias_T1 near the truth's 0.
 TEST(ThermalLagCli, NoLagIsNotWalkedToHoursAlongTheValley) {
   TempDir dir;
-  std::string truth = testing::ReadText(kSource + "/data/specs/table1_fog.yaml");
-  const std::string n = "N_deg_rt_h:         {value: 0.6}";
-  ASSERT_NE(truth.find(n), std::string::npos);
-  truth.replace(truth.find(n), n.size(), "N_deg_rt_h:         {value: 0.05}");
+  const std::string truth = testing::ReplacedOnce(testing::ReadText(kSource + "/data/specs/table1_fog.yaml"),
+                                                  "N_deg_rt_h:         {value: 0.6}", "N_deg_rt_h:         {value: 0.05}");
   const std::string spec = dir.Write("white.yaml", truth), csv = dir.File("c.csv"), out = dir.File("s.yaml");
   ASSERT_EQ(Gyrocal("simulate --spec " + spec + " --plan " + kChamberPlan + " --out " + csv + " --seed 700353", dir).code,
             0);

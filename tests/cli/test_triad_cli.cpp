@@ -75,10 +75,8 @@ axes:
 // residuals carry K, and the run fits without a warning.
 TEST(TriadCli, ARandomWalkAtTheAllanStationIsNoiseNotAFault) {
   TempDir dir;
-  std::string truth = testing::ReadText(kSource + "/data/specs/mems_gyro_nominal.yaml");
-  const std::string b = "  B_deg_h: 10";
-  ASSERT_NE(truth.find(b), std::string::npos);
-  truth.replace(truth.find(b), b.size(), "  K_deg_h_rt_h: 6");
+  const std::string truth = testing::ReplacedOnce(testing::ReadText(kSource + "/data/specs/mems_gyro_nominal.yaml"),
+                                                  "  B_deg_h: 10", "  K_deg_h_rt_h: 6");
   const std::string spec = dir.Write("rw.yaml", truth), log = dir.File("rw.csv"), out = dir.File("fit.yaml");
   const std::string plan = kSource + "/testplans/mems_imu_acceptance.yaml";
   ASSERT_EQ(Gyrocal("simulate --spec " + spec + " --plan " + plan + " --out " + log + " --seed 6", dir).code, 0);

@@ -95,17 +95,6 @@ TEST(Spec, JsonRoundTripIsExact) {
 
 // The YAML text without the entry `key` of a section (two spaces in) and
 // the lines under it.
-std::string WithoutEntry(std::string text, const std::string& key) {
-  const size_t at = text.find("\n  " + key + ":");
-  EXPECT_NE(at, std::string::npos) << key;
-  if (at == std::string::npos) return text;
-  size_t end = at + 1;
-  do end = text.find('\n', end + 1);
-  while (end != std::string::npos && text.compare(end, 5, "\n    ") == 0);
-  text.erase(at, end - at);
-  return text;
-}
-
 // A fitted spec (a fit section) lists every term of its model: one edited
 // out read as a measured 0 (accept PASSed it, exports wrote it, a fleet's
 // statistics took it). Refused by the section's line; a nominal spec may
@@ -118,7 +107,7 @@ TEST(Spec, ATermEditedOutOfAFittedSpecIsRefused) {
   WriteSpec(s, dir.File("s.yaml"), SpecFormat::kYaml);
   const std::string text = testing::ReadText(dir.File("s.yaml"));
   ReadSpec(dir.File("s.yaml"));  // as written, it reads
-  const auto without = [&](const std::string& key) { return WithoutEntry(text, key); };
+  const auto without = [&](const std::string& key) { return testing::WithoutEntry(text, key); };
   const int parameters_line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + text.find("\nparameters:") + 1, '\n'));
   for (const std::string key : {"bias_deg_h", "N_deg_rt_h", "g_IRA_deg_h_per_g"}) {
     const std::string edited = dir.Write("e.yaml", without(key));
@@ -130,8 +119,38 @@ TEST(Spec, ATermEditedOutOfAFittedSpecIsRefused) {
   }
   s.fit.reset(), s.covariance.reset();
   WriteSpec(s, dir.File("nominal.yaml"), SpecFormat::kYaml);
-  const std::string nominal = WithoutEntry(testing::ReadText(dir.File("nominal.yaml")), "bias_deg_h");
+  const std::string nominal = testing::WithoutEntry(testing::ReadText(dir.File("nominal.yaml")), "bias_deg_h");
   EXPECT_EQ(ReadSpec(dir.Write("n.yaml", nominal)).Param("bias_deg_h").value, 0.0);
+}
+
+// A triad's fitted gyro is read by one gyro's reader under the file's own
+// keys: a term edited out, or out of range, is named as the file names it
+// (the gyro's ia angles, not theta), with its gyro and line.
+TEST(Spec, ATriadGyrosTermIsNamedByTheFilesKey) {
+  TempDir dir;
+  TriadSpec t;
+  for (int i = 0; i < kTriadAxes; ++i) {
+    t.axes[i] = FullSpec();
+    t.axes[i].fit = FitSection{};
+  }
+  DeriveTriadTerms(&t);
+  WriteTriadSpec(t, dir.File("t.yaml"), SpecFormat::kYaml);
+  const std::string text = testing::ReadText(dir.File("t.yaml"));
+  ReadTriadSpec(dir.File("t.yaml"));  // as written, it reads
+  const std::string ia = TriadKey(0, ParamIndex("theta_x_mrad"));
+  ASSERT_EQ(ia.rfind("ia_", 0), 0u) << ia;
+  const std::string cut = testing::ErrorTextOf(
+      [&] { ReadTriadSpec(dir.Write("cut.yaml", testing::WithoutEntry(text, ia, 6))); });
+  EXPECT_NE(cut.find("gyro x: 'parameters' has no '" + ia + "', which a fitted spec"), std::string::npos) << cut;
+  EXPECT_EQ(cut.find("theta"), std::string::npos) << cut;
+  const size_t at = text.find("\n      " + ia + ":\n        value: ");
+  ASSERT_NE(at, std::string::npos) << text;
+  const int line = 3 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));  // its value's
+  std::string wide = text;
+  const size_t value = text.find("value: ", at) + 7;
+  wide.replace(value, text.find('\n', value) - value, "2000");
+  ExpectError([&] { ReadTriadSpec(dir.Write("wide.yaml", wide)); }, dir.File("wide.yaml"), line,
+              "gyro x: '" + ia + ".value' must lie in [-500, 500] mrad");
 }
 
 // A triad's covariance section (each gyro's block, its ia pair transformed
