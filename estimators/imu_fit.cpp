@@ -693,13 +693,17 @@ Eigen::MatrixXd AccelPart(const ImuPlan& plan, const ImuSamples& s, const Sessio
   return J * accel.covariance * J.transpose();
 }
 
+// The one refusal of a gyro counting the other way, whatever showed it.
+[[noreturn]] void RefuseGyroSign(const std::string& path, int axis, const std::string& evidence) {
+  throw Error(path, 0,
+              std::string("gyro ") + kTriadAxisNames[axis] + " reads the other way to the accelerometers" + evidence +
+                  ": negate its column, or check the unit's wiring; nothing written");
+}
+
 void CheckGyroSigns(const std::string& path, const std::array<double, kGyroParams>& g) {
   for (int i = 0; i < 3; ++i) {
     const double scale = 1.0 / units::OnePlusPpm(g[3 * i]);
-    if (scale > 0) continue;
-    throw Error(path, 0,
-                std::string("gyro ") + kTriadAxisNames[i] + " reads the other way to the accelerometers (its scale is " +
-                    Fmt("%.3f", scale) + " of nominal): negate its column, or check the unit's wiring; nothing written");
+    if (!(scale > 0)) RefuseGyroSign(path, i, " (its scale is " + Fmt("%.3f", scale) + " of nominal)");
   }
 }
 
@@ -726,15 +730,12 @@ void CheckSignsByHandMoves(const ImuPlan& plan, const ImuSamples& s, const std::
   const double rms_best_deg = units::RadToDeg(std::sqrt(RotationCost(best, rot) / n));
   if (!(rms_positive_deg > units::RadToDeg(std::sqrt(kMoveMissRad2))) || !(rms_best_deg < 0.5 * rms_positive_deg))
     return;
-  for (int i = 0; i < 3; ++i) {
-    if (best[3 * i] == 0.0) continue;
-    throw Error(s.path, 0,
-                std::string("gyro ") + kTriadAxisNames[i] + " reads the other way to the accelerometers: the hand " +
-                    "moves between the holds, integrated with its sign, carry gravity " +
-                    Fmt("%.0f deg", rms_positive_deg) + " rms from where the next hold finds it (" +
-                    Fmt("%.1f deg", rms_best_deg) +
-                    " with it negated): negate its column, or check the unit's wiring; nothing written");
-  }
+  for (int i = 0; i < 3; ++i)
+    if (best[3 * i] != 0.0)
+      RefuseGyroSign(s.path, i,
+                     ": the hand moves between the holds, integrated with its sign, carry gravity " +
+                         Fmt("%.0f deg", rms_positive_deg) + " rms from where the next hold finds it (" +
+                         Fmt("%.1f deg", rms_best_deg) + " with it negated)");
 }
 
 Estimate Measured(double value, double sigma) {
