@@ -9,10 +9,10 @@ namespace gyrocal {
 
 namespace {
 
-std::string NotSignificantLine(const ParamInfo& p, const Estimate& e) {
+std::string NotSignificantLine(const std::string& key, const ParamInfo& p, const Estimate& e) {
   const Rounded r = RoundToSigma(e.tested_value, e.tested_sigma);
   char line[256];
-  std::snprintf(line, sizeof line, "  %-25s held at %s; %s +/- %s, |value| < %s %s at 95%%\n", p.key,
+  std::snprintf(line, sizeof line, "  %-25s held at %s; %s +/- %s, |value| < %s %s at 95%%\n", key.c_str(),
                 FormatDouble(e.value).c_str(), r.value.c_str(), r.sigma.c_str(), UpperBoundText(e.bound_95).c_str(),
                 p.unit);
   return line;
@@ -20,7 +20,8 @@ std::string NotSignificantLine(const ParamInfo& p, const Estimate& e) {
 
 }  // namespace
 
-std::string ParameterTable(const Spec& spec, const Spec* reference) {
+std::string ParameterTable(const Spec& spec, const Spec* reference, const std::function<std::string(int)>* key_of) {
+  const auto key = [&](size_t k) { return key_of ? (*key_of)(static_cast<int>(k)) : std::string(kParams[k].key); };
   std::string out;
   char line[256];
   std::snprintf(line, sizeof line, "%-27s %16s %12s  %-17s", "parameter", "value", "1-sigma", "unit");
@@ -32,17 +33,17 @@ std::string ParameterTable(const Spec& spec, const Spec* reference) {
     const Estimate& e = spec.parameters[k];
     if (TermAbsent(static_cast<int>(k), e)) continue;
     if (e.undetermined) {
-      undetermined += std::string(undetermined.empty() ? "" : ", ") + kParams[k].key +
+      undetermined += std::string(undetermined.empty() ? "" : ", ") + key(k) +
                       (e.held_from == "nominal" ? " (held at the nominal's " + FormatDouble(e.value) + ", not measured)"
                                                 : "");
       continue;
     }
     if (e.not_significant) {
-      held += NotSignificantLine(kParams[k], e);
+      held += NotSignificantLine(key(k), kParams[k], e);
       continue;
     }
     const Rounded r = RoundToSigma(e.value, e.sigma);
-    std::snprintf(line, sizeof line, "%-27s %16s %12s  %-17s", kParams[k].key, r.value.c_str(),
+    std::snprintf(line, sizeof line, "%-27s %16s %12s  %-17s", key(k).c_str(), r.value.c_str(),
                   e.fixed ? "fixed" : r.sigma.empty() ? "nominal" : r.sigma.c_str(), kParams[k].unit);
     out += line;
     if (reference && e.sigma) {

@@ -1,43 +1,25 @@
 #include "report/triad_table.h"
 
+#include <array>
 #include <cstdio>
+#include <functional>
 
 #include "calib/units.h"
-#include "io/number.h"
-#include "io/triad_spec_io.h"
+#include "calib/triad.h"
+#include "report/parameter_table.h"
 #include "report/rounding.h"
 
 namespace gyrocal {
 
 std::string TriadAxisTable(const TriadSpec& spec, int axis) {
-  // The file's own names and values (the ia angles come from one home, the
-  // triad's writer).
-  const nlohmann::ordered_json p = TriadSpecToJson(spec)["axes"][kTriadAxisNames[axis]]["parameters"];
-  std::string out, undetermined, held;
-  char line[256];
-  std::snprintf(line, sizeof line, "%-27s %16s %12s\n", "parameter", "value", "1-sigma");
-  out += line;
-  for (auto it = p.begin(); it != p.end(); ++it) {
-    const auto& e = it.value();
-    if (e.value("undetermined", false)) {
-      undetermined += (undetermined.empty() ? "" : ", ") + it.key();
-      continue;
-    }
-    if (e.value("not_significant", false)) {
-      std::snprintf(line, sizeof line, "  %-25s not shown by the data: |value| < %s at 95%%\n", it.key().c_str(),
-                    UpperBoundText(e.value("bound_95", 0.0)).c_str());
-      held += line;
-      continue;
-    }
-    const std::optional<double> sigma = e.contains("sigma") ? std::optional<double>(e["sigma"].get<double>()) : std::nullopt;
-    const Rounded r = RoundToSigma(e.value("value", 0.0), sigma);
-    std::snprintf(line, sizeof line, "%-27s %16s %12s\n", it.key().c_str(), r.value.c_str(),
-                  e.value("fixed", false) ? "fixed" : r.sigma.empty() ? "nominal" : r.sigma.c_str());
-    out += line;
-  }
-  if (!held.empty()) out += "optional terms held at 0:\n" + held;
-  if (!undetermined.empty()) out += "undetermined (no value): " + undetermined + "\n";
-  return out;
+  // One gyro's table under the gyro's own names, its ia angles (from theta,
+  // by the one transform) in theta's places.
+  Spec gyro = spec.axes[axis];
+  const std::array<Estimate, 2> ia = IaEstimates(gyro);  // ia_<IRX>, ia_<IRY>
+  gyro.parameters[ParamIndex("theta_y_mrad")] = ia[0];
+  gyro.parameters[ParamIndex("theta_x_mrad")] = ia[1];
+  const std::function<std::string(int)> key_of = [axis](int k) { return TriadKey(axis, k); };
+  return ParameterTable(gyro, nullptr, &key_of);
 }
 
 std::string TriadTermsTable(const TriadSpec& spec) {
