@@ -1,5 +1,6 @@
 #include "calib/accept.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -422,6 +423,23 @@ static void RequireJudged(const Limits& limits, const Acceptance& a) {
     throw Error(limits.path, 0, "no limit of this file names a quantity of the spec: nothing to judge");
 }
 
+// A PASS that rests on values without a sigma (a nominal's or a
+// datasheet's, a value held by --fix) is no measurement's: said in the
+// overall line, with the option that makes such rows INCONCLUSIVE.
+static void NoteUnmeasuredPass(Acceptance* a) {
+  if (a->overall != Verdict::kPass) return;
+  const auto unmeasured = std::count_if(a->results.begin(), a->results.end(), [](const LimitResult& r) {
+    return r.verdict == Verdict::kPass && r.determined && !r.sigma;
+  });
+  if (unmeasured == 0) return;
+  const bool one = unmeasured == 1;
+  a->overall_note = std::to_string(unmeasured) + " of " + std::to_string(a->results.size()) +
+                    (a->results.size() == 1 ? " row" : " rows") +
+                    (one ? " passes on a value" : " pass on values") +
+                    " without a sigma, not on a measurement (--require-sigma makes " + (one ? "it" : "them") +
+                    " INCONCLUSIVE)";
+}
+
 // The spec's warnings under decision.on_warning: listed always; a PASS
 // resting on data the fit warned about becomes INCONCLUSIVE unless the
 // limits say `report`.
@@ -456,6 +474,7 @@ Acceptance Judge(const Spec& spec, const Limits& limits) {
   RequireJudged(limits, a);
   SetOverall(&a);
   ApplyWarnings(SpecWarnings(spec), limits, &a);
+  NoteUnmeasuredPass(&a);
   return a;
 }
 
@@ -537,6 +556,7 @@ Acceptance JudgeTriad(const TriadSpec& t, const Limits& limits) {
   RequireJudged(limits, a);
   SetOverall(&a);
   ApplyWarnings(TriadWarnings(t), limits, &a);
+  NoteUnmeasuredPass(&a);
   return a;
 }
 

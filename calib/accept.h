@@ -102,6 +102,8 @@ struct Acceptance {
   // a PASS into INCONCLUSIVE, the reason saying so (else empty).
   std::vector<std::string> warnings;
   std::string overall_reason;
+  // A PASS's caveat: rows passed on values without a sigma (else empty).
+  std::string overall_note;
 };
 
 // Judges every limit by the limits' rule (DecisionRule). A quantity the

@@ -36,8 +36,8 @@ int RunAccept(int argc, char** argv) {
   }
   for (const std::string& w : acc.warnings) std::printf("spec warning: %s\n", w.c_str());
   std::printf("%s\n", DecisionRuleText(limits).c_str());
-  std::printf("overall: %s%s\n", VerdictName(acc.overall),
-              acc.overall_reason.empty() ? "" : ("  (" + acc.overall_reason + ")").c_str());
+  const std::string& why = acc.overall_reason.empty() ? acc.overall_note : acc.overall_reason;
+  std::printf("overall: %s%s\n", VerdictName(acc.overall), why.empty() ? "" : ("  (" + why + ")").c_str());
   return ExitCodeOf(acc.overall);
 }
 

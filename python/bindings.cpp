@@ -263,7 +263,10 @@ py::object Accept(const std::string& spec_path, const std::string& limits_path) 
                     {"probability_outside", Optional(r.probability_outside)},
                     {"verdict", VerdictName(r.verdict)},
                     {"basis", r.basis}});
-  rows.push_back({{"key", "overall"}, {"verdict", VerdictName(a.overall)}});
+  nlohmann::ordered_json overall = {{"key", "overall"}, {"verdict", VerdictName(a.overall)}};
+  const std::string& why = a.overall_reason.empty() ? a.overall_note : a.overall_reason;
+  if (!why.empty()) overall["basis"] = why;  // the CLI's overall line's reason
+  rows.push_back(overall);
   return CheckedResult(rows, spec_path);
 }
 

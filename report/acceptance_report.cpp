@@ -103,7 +103,8 @@ std::string AcceptanceReport(const Spec& spec, const std::string& spec_path, con
   std::string md;
   md += "# Acceptance test: " + (spec.gyro_model.empty() ? std::string("gyro") : MarkdownText(spec.gyro_model)) +
         (spec.gyro_serial.empty() ? "" : " " + MarkdownText(spec.gyro_serial)) + "\n\n";
-  md += std::string("**Overall verdict: ") + VerdictName(acc.overall) + "**\n\n";
+  md += std::string("**Overall verdict: ") + VerdictName(acc.overall) + "**" +
+        (acc.overall_note.empty() ? "" : " (" + MarkdownText(acc.overall_note) + ")") + "\n\n";
   md += WarningsSection(acc, limits);
   md += "Spec: " + MarkdownCode(spec_path) + ". Limits: " + MarkdownCode(limits.path) + ".\n\n";
   md += DecisionRuleText(limits) + "\n\n";

@@ -134,6 +134,34 @@ TEST(Accept, OverallVerdictAndExitCodes) {
   EXPECT_EQ(ExitCodeOf(Verdict::kPass), 0);
 }
 
+// A PASS on values without a sigma (a nominal's or a datasheet's) is no
+// measurement's: the overall line says how many rows rest on such values
+// and what makes them INCONCLUSIVE; a PASS on measured values says nothing.
+TEST(Accept, APassOnValuesWithoutASigmaSaysSo) {
+  Limits l = BiasLimit(-10, 10);
+  Limit e;
+  e.key = "eps_K_ppm";
+  e.lo = -2500, e.hi = 2500;
+  l.limits.push_back(e);
+  Spec s = WithBias(6.0, std::nullopt);
+  s.Param("eps_K_ppm").value = 2400;
+  s.Param("eps_K_ppm").sigma = 10;
+  Acceptance a = Judge(s, l);
+  EXPECT_EQ(a.overall, Verdict::kPass);
+  EXPECT_EQ(a.overall_note,
+            "1 of 2 rows passes on a value without a sigma, not on a measurement (--require-sigma makes it "
+            "INCONCLUSIVE)");
+  EXPECT_NE(AcceptanceReport(s, "s.yaml", l, a).find("**Overall verdict: PASS** (1 of 2 rows passes on a value"),
+            std::string::npos);
+  s.Param("bias_deg_h").sigma = 1.0;
+  EXPECT_EQ(Judge(s, l).overall_note, "");
+  l.require_sigma = true;
+  s.Param("bias_deg_h").sigma.reset();
+  a = Judge(s, l);
+  EXPECT_EQ(a.overall, Verdict::kInconclusive);
+  EXPECT_EQ(a.overall_note, "");
+}
+
 TEST(Accept, LimitsFileErrors) {
   TempDir dir;
   auto path = dir.Write("l.yaml", "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: 10}\n  bias_deg_s: {max: 1}\n");

@@ -821,7 +821,8 @@ TEST(CliAccept, ASpecWithWarningsIsNeverAPlainPass) {
   Result r = Gyrocal("accept --spec " + clean + " --limits " + limits, dir);
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("overall: PASS\n"), std::string::npos) << r.out;
+  const std::string unmeasured = "overall: PASS  (1 of 1 row passes on a value without a sigma, not on a measurement";
+  EXPECT_NE(r.out.find(unmeasured), std::string::npos) << r.out;  // a nominal's value
 
   r = Gyrocal("accept --spec " + warned + " --limits " + limits + " --report " + dir.File("w.md"), dir);
   EXPECT_EQ(r.code, 3) << r.out;
@@ -838,7 +839,7 @@ TEST(CliAccept, ASpecWithWarningsIsNeverAPlainPass) {
   r = Gyrocal("accept --spec " + warned + " --limits " + report + " --report " + dir.File("r.md"), dir);
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("spec warning: chi2/dof 2.03"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("overall: PASS\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(unmeasured), std::string::npos) << r.out;
   md = testing::ReadText(dir.File("r.md"));
   EXPECT_NE(md.find("**Overall verdict: PASS**"), std::string::npos) << md;
   EXPECT_NE(md.find("(decision.on_warning: report; the verdict stands)"), std::string::npos) << md;
