@@ -51,23 +51,59 @@ void CompensateImuSample(const ImuCalibration& c, const Eigen::Vector3d& acc_raw
   *w_U_rad_s = GyroRate_U_rad_s(c.gyro.data(), rate_raw / c.gyro_per_deg_h, GyroOffset_deg_h(c, *f_U_m_s2));
 }
 
-const char* AccelUnitSuffix(AccelUnit u) {
-  switch (u) {
-    case AccelUnit::kMS2: return "m_s2";
-    case AccelUnit::kG: return "g";
-    case AccelUnit::kCounts: return "counts";
-  }
-  return "";
+namespace {
+
+struct AccelUnitRow {
+  AccelUnit unit;
+  const char* suffix;
+  const char* text;
+};
+struct GyroUnitRow {
+  GyroUnit unit;
+  const char* suffix;
+  const char* text;
+  double deg_h_per_unit, per_deg_h;  // both 0: counts
+};
+constexpr AccelUnitRow kAccelUnitRows[] = {
+    {AccelUnit::kMS2, "m_s2", "m/s^2"}, {AccelUnit::kG, "g", "g"}, {AccelUnit::kCounts, "counts", "counts"}};
+constexpr GyroUnitRow kGyroUnitRows[] = {
+    {GyroUnit::kDegS, "deg_s", "deg/s", units::DegSToDegH(1.0), 1.0 / units::kSecondsPerHour},
+    {GyroUnit::kRadS, "rad_s", "rad/s", units::RadSToDegH(1.0), units::DegHToRadS(1.0)},
+    {GyroUnit::kDegH, "deg_h", "deg/h", 1.0, 1.0},
+    {GyroUnit::kCounts, "counts", "counts", 0.0, 0.0}};
+
+const AccelUnitRow& RowOf(AccelUnit u) {
+  for (const AccelUnitRow& r : kAccelUnitRows)
+    if (r.unit == u) return r;
+  return kAccelUnitRows[0];
+}
+const GyroUnitRow& RowOf(GyroUnit u) {
+  for (const GyroUnitRow& r : kGyroUnitRows)
+    if (r.unit == u) return r;
+  return kGyroUnitRows[0];
 }
 
-const char* GyroUnitSuffix(GyroUnit u) {
-  switch (u) {
-    case GyroUnit::kDegS: return "deg_s";
-    case GyroUnit::kRadS: return "rad_s";
-    case GyroUnit::kDegH: return "deg_h";
-    case GyroUnit::kCounts: return "counts";
-  }
-  return "";
+}  // namespace
+
+const char* AccelUnitSuffix(AccelUnit u) { return RowOf(u).suffix; }
+const char* GyroUnitSuffix(GyroUnit u) { return RowOf(u).suffix; }
+const char* AccelUnitText(AccelUnit u) { return RowOf(u).text; }
+const char* GyroUnitText(GyroUnit u) { return RowOf(u).text; }
+
+std::optional<AccelUnit> AccelUnitOfSuffix(const std::string& suffix) {
+  for (const AccelUnitRow& r : kAccelUnitRows)
+    if (suffix == r.suffix) return r.unit;
+  return std::nullopt;
+}
+std::optional<GyroUnit> GyroUnitOfSuffix(const std::string& suffix) {
+  for (const GyroUnitRow& r : kGyroUnitRows)
+    if (suffix == r.suffix) return r.unit;
+  return std::nullopt;
+}
+
+std::optional<double> DegHPerGyroUnit(GyroUnit u) {
+  const double f = RowOf(u).deg_h_per_unit;
+  return f > 0 ? std::optional<double>(f) : std::nullopt;
 }
 
 double NominalAccelScale(AccelUnit unit, const ImuPlan& plan) {
@@ -80,16 +116,9 @@ double NominalAccelScale(AccelUnit unit, const ImuPlan& plan) {
 }
 
 double NominalGyroScalePerDegH(GyroUnit unit, const ImuPlan& plan) {
-  switch (unit) {
-    case GyroUnit::kDegS: return 1.0 / units::kSecondsPerHour;
-    case GyroUnit::kRadS: return units::DegHToRadS(1.0);
-    case GyroUnit::kDegH: return 1.0;
-    case GyroUnit::kCounts:
-      if (!plan.rate_counts_per_deg_s)
-        throw Error(plan.path, 0, "the gyros read counts: give nominal.rate_counts_per_deg_s");
-      return *plan.rate_counts_per_deg_s / units::kSecondsPerHour;
-  }
-  return 1.0;
+  if (RowOf(unit).per_deg_h > 0) return RowOf(unit).per_deg_h;
+  if (!plan.rate_counts_per_deg_s) throw Error(plan.path, 0, "the gyros read counts: give nominal.rate_counts_per_deg_s");
+  return *plan.rate_counts_per_deg_s / units::kSecondsPerHour;
 }
 
 }  // namespace gyrocal

@@ -181,8 +181,20 @@ struct ImuPlan {
 // The units of an IMU log's columns.
 enum class AccelUnit { kMS2, kG, kCounts };
 enum class GyroUnit { kDegS, kRadS, kDegH, kCounts };
+// Each unit's one table: its suffix in a log's column and a spec's unit
+// key, and its text in a unit line. The suffixes in order, and back from a
+// suffix (none for one gyrocal does not know).
 const char* AccelUnitSuffix(AccelUnit u);  // "m_s2", "g", "counts"
 const char* GyroUnitSuffix(GyroUnit u);    // "deg_s", "rad_s", "deg_h", "counts"
+const char* AccelUnitText(AccelUnit u);    // "m/s^2", "g", "counts"
+const char* GyroUnitText(GyroUnit u);      // "deg/s", "rad/s", "deg/h", "counts"
+inline constexpr std::array<AccelUnit, 3> kAccelUnits = {AccelUnit::kMS2, AccelUnit::kG, AccelUnit::kCounts};
+inline constexpr std::array<GyroUnit, 4> kGyroUnits = {GyroUnit::kDegS, GyroUnit::kRadS, GyroUnit::kDegH,
+                                                       GyroUnit::kCounts};
+std::optional<AccelUnit> AccelUnitOfSuffix(const std::string& suffix);
+std::optional<GyroUnit> GyroUnitOfSuffix(const std::string& suffix);
+// deg/h per unit of a rate (none for counts, whose scale is the unit's own).
+std::optional<double> DegHPerGyroUnit(GyroUnit u);
 
 // An IMU log in memory, each column in the data's own unit.
 struct ImuSamples {

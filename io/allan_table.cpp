@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "calib/error.h"
+#include "calib/imu.h"
 #include "calib/units.h"
 #include "io/csv.h"
 #include "io/number.h"
@@ -14,8 +15,9 @@ AllanTable ReadAllanTable(const std::string& path) {
   const int t = r.Column("tau_s");
   int a = -1, l = -1, h = -1;
   double to_deg_h = 1;
-  for (const auto& [unit, f] : std::vector<std::pair<std::string, double>>{
-           {"deg_h", 1.0}, {"deg_s", units::DegSToDegH(1.0)}, {"rad_s", units::RadSToDegH(1.0)}}) {
+  for (const GyroUnit u : {GyroUnit::kDegH, GyroUnit::kDegS, GyroUnit::kRadS}) {
+    const std::string unit = GyroUnitSuffix(u);
+    const double f = *DegHPerGyroUnit(u);
     if (r.Column("adev_" + unit) >= 0) {
       a = r.Column("adev_" + unit);
       l = r.Column("adev_lo_" + unit);

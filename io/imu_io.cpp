@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 
 #include "calib/error.h"
 #include "calib/params.h"
@@ -217,9 +218,16 @@ namespace {
 
 // The unit suffix of the three columns prefix_x_<u> .. prefix_z_<u>, or ""
 // when the header has none of the units.
-std::string FindTriple(const CsvReader& r, const std::string& prefix, std::initializer_list<const char*> units,
-                       std::array<int, 3>* cols) {
-  for (const char* u : units) {
+const char* UnitSuffix(AccelUnit u) { return AccelUnitSuffix(u); }
+const char* UnitSuffix(GyroUnit u) { return GyroUnitSuffix(u); }
+
+// The first unit of `units` (by its suffix) whose x column the header has,
+// with the three columns; none when the header has none.
+template <typename Unit, size_t N>
+std::optional<Unit> FindTriple(const CsvReader& r, const std::string& prefix, const std::array<Unit, N>& units,
+                               std::array<int, 3>* cols) {
+  for (const Unit unit : units) {
+    const std::string u = UnitSuffix(unit);
     const int x = r.Column(prefix + "_x_" + u);
     if (x < 0) continue;
     for (int i = 0; i < 3; ++i) {
@@ -228,9 +236,9 @@ std::string FindTriple(const CsvReader& r, const std::string& prefix, std::initi
         throw Error(r.path(), 0, "the header has " + prefix + "_x_" + u + " but no " + prefix + "_" +
                                      kTriadAxisNames[i] + "_" + u);
     }
-    return u;
+    return unit;
   }
-  return "";
+  return std::nullopt;
 }
 
 }  // namespace
@@ -242,16 +250,12 @@ ImuSamples ReadImuSamples(const std::string& path) {
   const int t = r.Column("time_s");
   if (t < 0) throw Error(path, 0, "an IMU log needs a time_s column");
   std::array<int, 3> acc{}, rate{};
-  const std::string au = FindTriple(r, "acc", {"m_s2", "g", "counts"}, &acc);
-  const std::string ru = FindTriple(r, "rate", {"deg_s", "rad_s", "deg_h", "counts"}, &rate);
-  if (au.empty()) throw Error(path, 0, "an IMU log needs acc_x_<u> .. acc_z_<u> columns, u = m_s2, g or counts");
-  if (ru.empty())
-    throw Error(path, 0, "an IMU log needs rate_x_<u> .. rate_z_<u> columns, u = deg_s, rad_s, deg_h or counts");
-  s.acc_unit = au == "m_s2" ? AccelUnit::kMS2 : au == "g" ? AccelUnit::kG : AccelUnit::kCounts;
-  s.rate_unit = ru == "deg_s"   ? GyroUnit::kDegS
-                : ru == "rad_s" ? GyroUnit::kRadS
-                : ru == "deg_h" ? GyroUnit::kDegH
-                                : GyroUnit::kCounts;
+  const std::optional<AccelUnit> au = FindTriple(r, "acc", kAccelUnits, &acc);
+  const std::optional<GyroUnit> ru = FindTriple(r, "rate", kGyroUnits, &rate);
+  if (!au) throw Error(path, 0, "an IMU log needs acc_x_<u> .. acc_z_<u> columns, u = m_s2, g or counts");
+  if (!ru) throw Error(path, 0, "an IMU log needs rate_x_<u> .. rate_z_<u> columns, u = deg_s, rad_s, deg_h or counts");
+  s.acc_unit = *au;
+  s.rate_unit = *ru;
   const int station = r.Column("station");
   std::map<std::string, int, std::less<>> names;
   while (r.Next()) {

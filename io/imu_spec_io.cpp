@@ -24,12 +24,6 @@ J Quantity(double value, double sigma, const std::string& unit) {
   return J{{"value", value}, {"sigma", sigma}, {"unit", unit}};
 }
 
-std::string AccelUnitText(AccelUnit u) {
-  return u == AccelUnit::kMS2 ? "m/s^2" : u == AccelUnit::kG ? "g" : "counts";
-}
-std::string GyroUnitText(GyroUnit u) {
-  return u == GyroUnit::kDegS ? "deg/s" : u == GyroUnit::kRadS ? "rad/s" : u == GyroUnit::kDegH ? "deg/h" : "counts";
-}
 
 // The angle (deg) between accelerometers i and j, and its sigma by the
 // gradient over the three angle parameters.
@@ -126,7 +120,7 @@ TriadSpec GyrosWithScale(const ImuFit& fit) {
     const double d = units::OnePlusPpm(e.value);
     t.axes[i].extra.push_back(
         {"scale_factor", Quantity(GyroScaleFactor(k0, e.value), k0 * 1e-6 * e.sigma.value_or(0) / (d * d),
-                                  GyroUnitText(fit.calibration.rate_unit) + " per deg/s")
+                                  std::string(GyroUnitText(fit.calibration.rate_unit)) + " per deg/s")
                              .dump()});
   }
   return t;
@@ -210,7 +204,7 @@ void ReadAccelerometers(const YAML::Node& acc, const std::string& path, ImuCalib
     params[i] = MapIn(MapIn(axes, kTriadAxisNames[i], "accelerometer.axes", path), "parameters", where, path);
     c->accel[i] = ValueIn(params[i], "scale_factor", where + ".parameters", kScale, path);
     RefuseScaleUnitOtherThanSections(params[i]["scale_factor"], where + ".parameters.scale_factor",
-                                     AccelUnitText(c->acc_unit) + " per m/s^2", "'accelerometer.unit'", path);
+                                     std::string(AccelUnitText(c->acc_unit)) + " per m/s^2", "'accelerometer.unit'", path);
     c->accel[3 + i] = ValueIn(params[i], "bias_m_s2", where + ".parameters", kBias, path) * c->accel[i];
     if (params[i]["noise_density_m_s2_rt_hz"])
       c->acc_noise_density_m_s2_rt_hz[i] =
@@ -235,7 +229,7 @@ void RefuseGyroScaleOtherThanDerived(const YAML::Node& root, const ImuCalibratio
     const std::string where = std::string("'axes.") + kTriadAxisNames[i] + ".scale_factor'";
     RequireMap(k, where, path);
     RefuseScaleUnitOtherThanSections(k, std::string("axes.") + kTriadAxisNames[i] + ".scale_factor",
-                                     GyroUnitText(c.rate_unit) + " per deg/s", "'imu_session.rate_unit'", path);
+                                     std::string(GyroUnitText(c.rate_unit)) + " per deg/s", "'imu_session.rate_unit'", path);
     const double written = ReadNumber(k["value"], where, path);
     const double derived = GyroScaleFactor(c.gyro_per_deg_h * units::kSecondsPerHour, c.gyro[3 * i]);
     if (std::abs(written - derived) <= 1e-9 * std::abs(derived)) continue;
@@ -255,15 +249,16 @@ ImuCalibration ImuCalibrationFromYaml(const YAML::Node& root, const std::string&
   const YAML::Node acc = root["accelerometer"], session = root["imu_session"];
   ImuCalibration c;
   const std::string au = ReadString(acc["unit"], "'accelerometer.unit'", path);
-  if (au != "m_s2" && au != "g" && au != "counts")
+  const std::optional<AccelUnit> acc_unit = AccelUnitOfSuffix(au);
+  if (!acc_unit)
     throw Error(path, LineOf(acc["unit"]), "'accelerometer.unit' is " + QuotedField(au) + ": not m_s2, g or counts");
-  c.acc_unit = au == "m_s2" ? AccelUnit::kMS2 : au == "g" ? AccelUnit::kG : AccelUnit::kCounts;
+  c.acc_unit = *acc_unit;
   const std::string ru = ReadString(session["rate_unit"], "'imu_session.rate_unit'", path);
-  if (ru != "deg_s" && ru != "rad_s" && ru != "deg_h" && ru != "counts")
+  const std::optional<GyroUnit> rate_unit = GyroUnitOfSuffix(ru);
+  if (!rate_unit)
     throw Error(path, LineOf(session["rate_unit"]),
                 "'imu_session.rate_unit' is " + QuotedField(ru) + ": not deg_s, rad_s, deg_h or counts");
-  c.rate_unit = ru == "deg_s" ? GyroUnit::kDegS : ru == "rad_s" ? GyroUnit::kRadS : ru == "deg_h" ? GyroUnit::kDegH
-                                                                                     : GyroUnit::kCounts;
+  c.rate_unit = *rate_unit;
   c.gyro_per_deg_h = ReadNumberIn(session["rate_nominal_per_deg_s"], "'imu_session.rate_nominal_per_deg_s'",
                                   InputRange("rate_per_deg_s"), path) /
                      units::kSecondsPerHour;
