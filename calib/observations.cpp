@@ -16,6 +16,10 @@ bool ObservationOptions::IsValid(std::string* why) const {
     *why = "bin length must be positive";
     return false;
   }
+  if (kinematic_substeps < 1) {
+    *why = "kinematic substeps must be at least 1";
+    return false;
+  }
   if (!(temp_constant_C >= 0)) {
     *why = "temperature tolerance must not be negative";
     return false;
@@ -168,8 +172,9 @@ std::vector<Bin> BinAccumulator::Finish() {
       o.samples = b.n;
       o.t_start_s = s.t_start + b.t_first;
       o.duration_s = b.n * dt_;
-      o.omega_RA_deg_h = kin.MeanOmega_RA_deg_h(b.t_first, dt_, b.n);
-      kin.MeanSpecificForce(b.t_first, dt_, b.n, &o.f_RA_g, &o.ff_RA_g2);
+      const int64_t k = options_.kinematic_substeps;
+      o.omega_RA_deg_h = kin.MeanOmega_RA_deg_h(b.t_first, dt_ / k, b.n * k);
+      kin.MeanSpecificForce(b.t_first, dt_ / k, b.n * k, &o.f_RA_g, &o.ff_RA_g2);
       if (b.n_table == b.n) {  // every sample has its measured rate: the reference is what the table did
         o.table_rate_deg_s = b.s_table / b.n_table;
         o.omega_RA_deg_h += units::DegSToDegH(*o.table_rate_deg_s - st.table_rate_deg_s) * kin.TableAxis_RA();

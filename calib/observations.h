@@ -57,6 +57,11 @@ struct Bin {
 
 struct ObservationOptions {
   double bin_s = 60.0;               // bin length where the temperature moves
+  // Predicted bins only (PredictedBins): each sample of the plan stands for
+  // this many at a rate as many times higher, whose table angles the
+  // kinematics' means are taken over (plan design's coarse samples: a bin's
+  // means as the plan's own rate gives them, a turning table's too).
+  int64_t kinematic_substeps = 1;
   double temp_constant_C = 0.2;      // a station whose measured temperature line moves
                                      // less than this is one bin
   // Samples beyond this many robust sigmas of their block's line

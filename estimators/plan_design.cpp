@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <cstdio>
 #include <map>
 
@@ -213,19 +214,34 @@ std::vector<Block> BaseBlocks(const Plan& base) {
   return out;
 }
 
-// The samples a bin needs for its predicted means and temperatures to be
-// those of the plan's own rate (to about 1e-6 of each sigma: a bin's
-// information is set by its length, not by how many samples it holds).
+// The samples a bin needs for its predicted temperatures to be those of the
+// plan's own rate (a bin's information is set by its length, not by how
+// many samples it holds).
 constexpr double kSamplesPerDesignBin = 120;
 
-// The plan's stations again at a rate that gives each bin about
-// kSamplesPerDesignBin samples, their allan flags off (which change none of
-// the bins). The bins' prediction visits every sample: at the plan's own
-// rate a design of 100 h spent minutes there.
-Plan BinsPlan(const Plan& plan, double bin_s) {
+// The plan's stations again at its rate divided by a whole number, which
+// gives each bin about kSamplesPerDesignBin samples, their allan flags off
+// (which change none of the bins); `substeps` is that number, which the
+// bins' kinematics take their means at (ObservationOptions: a turning
+// table's means over the plan's own samples). The bins' prediction visits
+// every sample: at the plan's own rate a design of 100 h spent minutes there.
+// The whole number divides every station's samples, its settling's and a
+// bin's at the plan's rate, so that the coarse samples start each station,
+// its used part and each bin where the plan's own do.
+Plan BinsPlan(const Plan& plan, double bin_s, int64_t* substeps) {
   Plan out = plan;
   out.stations.clear();
-  out.sample_rate_hz = std::min(plan.sample_rate_hz, kSamplesPerDesignBin / bin_s);
+  const auto samples = [&](double s) { return std::llround(s * plan.sample_rate_hz); };
+  int64_t g = std::abs(bin_s * plan.sample_rate_hz - static_cast<double>(samples(bin_s))) < 1e-9 ? samples(bin_s) : 1;
+  for (const Station& st : plan.stations) g = std::gcd(std::gcd(g, st.num_samples), samples(st.settle_s));
+  const int64_t wanted = static_cast<int64_t>(std::floor(plan.sample_rate_hz * bin_s / kSamplesPerDesignBin));
+  *substeps = 1;
+  for (int64_t k = std::min(wanted, g); k > 1; --k)
+    if (g % k == 0) {
+      *substeps = k;
+      break;
+    }
+  out.sample_rate_hz = plan.sample_rate_hz / static_cast<double>(*substeps);
   for (Station st : plan.stations) {
     st.allan = false;
     out.Append(std::move(st));
@@ -244,7 +260,9 @@ class Evaluator {
     const Station* longest = nullptr;
     for (const Station& st : plan.stations)
       if (st.allan && (!longest || st.duration_s > longest->duration_s)) longest = &st;
-    PlanCheck check = CheckPlan(BinsPlan(plan, in_.observations.bin_s), *in_.nominal, in_.observations);
+    ObservationOptions coarse = in_.observations;
+    const Plan bins_plan = BinsPlan(plan, coarse.bin_s, &coarse.kinematic_substeps);
+    PlanCheck check = CheckPlan(bins_plan, *in_.nominal, coarse);
     check.noise = longest ? Noise(plan, *longest) : std::nullopt;
     return JudgeAtPlan(check, *in_.nominal, *in_.limits);
   }
@@ -545,9 +563,25 @@ std::vector<Block> CandidateBlocks(const DesignInputs& in) {
   return out;
 }
 
+constexpr double kMinSamplesPerBin = 10;
+
+std::string FormatShort(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
+}
+
 void CheckInputs(const DesignInputs& in) {
   if (!in.nominal || !in.limits) throw Error("plan design: a nominal spec and limits are needed");
   if (!(in.budget_s > 0)) throw Error("plan design: the budget must be positive");
+  // A bin of fewer samples has no scatter of its own to weigh it by, and a
+  // station of minutes may hold none: refused, not designed on.
+  const double rate_hz = in.base ? in.base->sample_rate_hz : in.sample_rate_hz;
+  if (!(rate_hz * in.observations.bin_s >= kMinSamplesPerBin))
+    throw Error("plan design: " + FormatShort(rate_hz) + " Hz gives under " + FormatShort(kMinSamplesPerBin) +
+                " samples a " + FormatShort(in.observations.bin_s) + " s bin" +
+                (in.base ? " (the base plan's rate)" : "") +
+                ": raise the sample rate (--sample-rate-hz) or the bin (--bin-s)");
   if (!in.equipment.positions.empty() && !in.base && !in.equipment.AllowsPosition("up") &&
       !(in.equipment.AllowsPosition("down")))
     throw Error(in.equipment.path, 0, "plan design needs IRA up (or down) among the table's positions");

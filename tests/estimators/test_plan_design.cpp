@@ -143,20 +143,34 @@ TEST(PlanDesign, TheSearchJudgesAPlanAsPlanCheckDoesAtItsOwnRate) {
   const Limits limits = ReadLimits(dir.Write(
       "l.yaml", "gyrocal_limits: 1\nlimits:\n  eps_K_ppm: {max_abs: 80}\n  bias_deg_h: {max_abs: 0.05}\n"
                 "decision: {coverage_k: 2, rule: iso14253}\n"));
-  DesignInputs in;
-  in.nominal = &nominal;
-  in.limits = &limits;
-  in.equipment = ReadLabEquipment(source + "/data/equipment/rate_table.yaml");
-  in.budget_s = 3 * 3600;
-  in.max_s = 4 * 3600;
-  const PlanDesign d = DesignPlan(in);
-  ASSERT_EQ(d.plan.sample_rate_hz, 100.0);
-  const LimitsAtPlan full = JudgeAtPlan(CheckPlan(d.plan, nominal, in.observations), nominal, limits);
-  ASSERT_EQ(full.limits.size(), d.at_budget.limits.size());
-  for (size_t i = 0; i < full.limits.size(); ++i) {
-    ASSERT_TRUE(full.limits[i].sigma && d.at_budget.limits[i].sigma) << limits.limits[i].key;
-    EXPECT_NEAR(*d.at_budget.limits[i].sigma / *full.limits[i].sigma, 1.0, 1e-5) << limits.limits[i].key;
-    EXPECT_EQ(d.at_budget.limits[i].decided, full.limits[i].decided) << limits.limits[i].key;
+  // With the lab's table, and without it at a short budget for the shipped
+  // limits, whose plan holds theta at 0: the held angles' shares on the bias
+  // rest on the turning table's mean (300 deg/s, 150 deg a coarse sample),
+  // which took 1.3e-3 of the bias sigma before the means were taken at the
+  // plan's own samples.
+  const Limits shipped = ReadLimits(source + "/testplans/limits_fog_acceptance.yaml");
+  for (const bool equipment : {true, false}) {
+    DesignInputs in;
+    in.nominal = &nominal;
+    in.limits = equipment ? &limits : &shipped;
+    if (equipment) in.equipment = ReadLabEquipment(source + "/data/equipment/rate_table.yaml");
+    in.budget_s = equipment ? 3 * 3600 : 0.3 * 3600;
+    in.max_s = 4 * 3600;
+    const PlanDesign d = DesignPlan(in);
+    ASSERT_EQ(d.plan.sample_rate_hz, 100.0);
+    const LimitsAtPlan full = JudgeAtPlan(CheckPlan(d.plan, nominal, in.observations), nominal, *in.limits);
+    ASSERT_EQ(full.limits.size(), d.at_budget.limits.size());
+    int compared = 0;
+    for (size_t i = 0; i < full.limits.size(); ++i) {
+      const std::string& key = in.limits->limits[i].key;
+      ASSERT_EQ(full.limits[i].sigma.has_value(), d.at_budget.limits[i].sigma.has_value()) << key;
+      EXPECT_EQ(d.at_budget.limits[i].decided, full.limits[i].decided) << key;
+      if (!full.limits[i].sigma) continue;
+      EXPECT_NEAR(*d.at_budget.limits[i].sigma / *full.limits[i].sigma, 1.0, 1e-6)
+          << key << (equipment ? " with" : " without") << " the equipment";
+      ++compared;
+    }
+    EXPECT_GE(compared, 2);
   }
 }
 
