@@ -202,12 +202,13 @@ void JudgeValue(const Quantity& q, const Limit& lim, const Limits& limits, Limit
     r->probability_outside = ProbabilityOutside(r->value, *r->sigma, lim);
   }
   if (!with_sigma) {
+    // Judged on the value alone, PASS or FAIL, and said so; with
+    // --require-sigma neither is decided.
     const bool inside = r->value >= lim.lo && r->value <= lim.hi;
-    r->verdict = !inside ? Verdict::kFail : limits.require_sigma ? Verdict::kInconclusive : Verdict::kPass;
-    if (inside)
-      r->basis = limits.require_sigma ? "no uncertainty, and --require-sigma asks for one"
-                 : q.basis.empty()    ? "no uncertainty, judged on the value"
-                                      : q.basis;
+    r->verdict = limits.require_sigma ? Verdict::kInconclusive : inside ? Verdict::kPass : Verdict::kFail;
+    r->basis = limits.require_sigma ? "no uncertainty, and --require-sigma asks for one"
+               : q.basis.empty()    ? "no uncertainty, judged on the value"
+                                    : q.basis;
   } else {
     r->verdict = RuleVerdict(r->value, limits.coverage_k * *r->sigma, lim, limits.rule);
   }

@@ -160,6 +160,16 @@ TEST(Accept, APassOnValuesWithoutASigmaSaysSo) {
   a = Judge(s, l);
   EXPECT_EQ(a.overall, Verdict::kInconclusive);
   EXPECT_EQ(a.overall_note, "");
+  // A value outside the limit without a sigma: FAIL on the value, said so;
+  // with --require-sigma not decided either way.
+  s.Param("bias_deg_h").value = 12;
+  a = Judge(s, l);
+  EXPECT_EQ(a.results[0].verdict, Verdict::kInconclusive);
+  EXPECT_EQ(a.results[0].basis, "no uncertainty, and --require-sigma asks for one");
+  l.require_sigma = false;
+  a = Judge(s, l);
+  EXPECT_EQ(a.results[0].verdict, Verdict::kFail);
+  EXPECT_EQ(a.results[0].basis, "no uncertainty, judged on the value");
 }
 
 TEST(Accept, LimitsFileErrors) {
