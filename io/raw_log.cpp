@@ -11,6 +11,7 @@
 
 #include "calib/error.h"
 #include "calib/samples.h"
+#include "calib/imu.h"
 #include "calib/units.h"
 #include "io/decimal.h"
 #include "io/csv.h"
@@ -211,15 +212,15 @@ namespace {
 // A quantity's unit in a pivot unit (deg/h for rates, degC for temperature
 // steps): 0 for a unit gyrocal does not know.
 double RateUnit_deg_h(const std::string& unit) {
-  if (unit == "deg/s" || unit == "dps") return 3600.0;
-  if (unit == "deg/h") return 1.0;
-  if (unit == "rad/s") return units::RadToDeg(1.0) * 3600.0;
+  if (unit == "dps") return *DegHPerGyroUnit(GyroUnit::kDegS);
+  for (const GyroUnit u : kGyroUnits)
+    if (unit == GyroUnitText(u)) return DegHPerGyroUnit(u).value_or(0.0);
   return 0.0;
 }
 double CanonicalRateUnit_deg_h(const std::string& column) {
   const auto kind = OutputKindFromColumn(BaseOutputColumn(column));
   if (!kind || InfoOf(*kind).increment) return 0.0;
-  return RateUnit_deg_h(*kind == OutputKind::kRateDegS ? "deg/s" : *kind == OutputKind::kRateDegH ? "deg/h" : "rad/s");
+  return OutputToRate_deg_h(*kind, 1.0, /*dt_s=*/1.0, /*S0_arcsec_per_pulse=*/0.0);  // a rate's own unit
 }
 
 std::string Unparenthesised(std::string s) {
