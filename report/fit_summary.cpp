@@ -35,19 +35,6 @@ std::string FaultLine(const Spec& spec) {
   return out.empty() ? "" : "data faults (see the notes): " + out + "\n";
 }
 
-std::string NoiseLine(const AllanNoise& allan) {
-  std::string out = "noise terms from station " + PlainText(allan.station) + " (Allan analysis):";
-  bool any = false;
-  char term[160];
-  for (int k = 0; k < kNoiseSize; ++k)
-    if (!allan.fit.terms[k].undetermined) {
-      std::snprintf(term, sizeof term, "%s %s = %s %s", any ? ";" : "", kNoise[k].key,
-                    ValueWithSigma(allan.fit.terms[k].value, allan.fit.terms[k].sigma).c_str(), kNoise[k].unit);
-      out += term;
-      any = true;
-    }
-  return out + (any ? "" : " none detected") + "\n";
-}
 
 // The optional terms the fit tested (first run), each with its z in the
 // last fit that included it.
@@ -71,6 +58,20 @@ std::string TermTestLine(const FitResult& f, const FitOptions& options, int tria
 
 }  // namespace
 
+std::string NoiseLine(const std::string& source, const std::array<Estimate, kNoiseSize>& terms) {
+  std::string out = "noise terms from " + source + " (Allan analysis):";
+  bool any = false;
+  char term[160];
+  for (int k = 0; k < kNoiseSize; ++k)
+    if (!terms[k].undetermined) {
+      std::snprintf(term, sizeof term, "%s %s = %s %s", any ? ";" : "", kNoise[k].key,
+                    ValueWithSigma(terms[k].value, terms[k].sigma).c_str(), kNoise[k].unit);
+      out += term;
+      any = true;
+    }
+  return out + (any ? "" : " none detected") + "\n";
+}
+
 std::string FitSummaryText(const CampaignFit& campaign, const FitOptions& options, int triad_axis) {
   std::string out;
   char line[256];
@@ -86,7 +87,7 @@ std::string FitSummaryText(const CampaignFit& campaign, const FitOptions& option
   }
   out += line;
   out += TermTestLine(f, options, triad_axis);
-  if (campaign.allan) out += NoiseLine(*campaign.allan);
+  if (campaign.allan) out += NoiseLine("station " + PlainText(campaign.allan->station), campaign.allan->fit.terms);
   out += FaultLine(campaign.spec);
   if (options.loss != FitOptions::Loss::kNone) {
     std::string down;

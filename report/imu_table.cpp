@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "report/escape.h"
+#include "report/fit_summary.h"
 #include "report/rounding.h"
 #include "report/svg_plot.h"
 #include "report/triad_table.h"
@@ -50,15 +51,27 @@ std::string SessionText(const ImuFit& fit) {
   return out;
 }
 
+// A parameter's unit: the file's own, or the one its key ends with.
+std::string UnitOfKey(const std::string& key, const J& e) {
+  if (e.contains("unit")) return e["unit"].get<std::string>();
+  static const std::pair<const char*, const char*> kSuffixes[] = {
+      {"_m_s2_rt_hz", "m/s^2/sqrt(Hz)"}, {"_m_s2", "m/s^2"}, {"_ppm", "ppm"}, {"_mrad", "mrad"}, {"_deg", "deg"}};
+  for (const auto& [suffix, unit] : kSuffixes) {
+    const std::string s = suffix;
+    if (key.size() > s.size() && key.compare(key.size() - s.size(), s.size(), s) == 0) return unit;
+  }
+  return "";
+}
+
 std::string AccelText(const J& acc) {
   std::string out = "== accelerometers (" + acc["frame"].get<std::string>() + ")\n";
   char line[200];
-  std::snprintf(line, sizeof line, "%-27s %16s %12s\n", "parameter", "value", "1-sigma");
+  std::snprintf(line, sizeof line, "%-27s %16s %12s  %s\n", "parameter", "value", "1-sigma", "unit");
   out += line;
   for (const char* axis : {"x", "y", "z"}) {
     const J& p = acc["axes"][axis]["parameters"];
     for (auto it = p.begin(); it != p.end(); ++it)
-      out += Row(std::string(axis) + "." + it.key(), it.value(), it.value().value("unit", ""));
+      out += Row(std::string(axis) + "." + it.key(), it.value(), UnitOfKey(it.key(), it.value()));
   }
   for (auto it = acc["inter_axis_angles_deg"].begin(); it != acc["inter_axis_angles_deg"].end(); ++it)
     out += Row("angle " + it.key(), it.value(), "deg");
@@ -74,6 +87,7 @@ std::string ImuTable(const J& spec, const ImuFit& fit) {
     const J& sf = spec["axes"][kTriadAxisNames[i]]["scale_factor"];
     out += Row("scale_factor", sf, sf["unit"].get<std::string>());
     out += TriadAxisTable(fit.gyros, i);
+    out += NoiseLine("the initial still interval", fit.gyros.axes[i].noise);
   }
   out += "== gyro inter-axis angles\n";
   for (auto it = spec["inter_axis_angles_deg"].begin(); it != spec["inter_axis_angles_deg"].end(); ++it)

@@ -63,6 +63,14 @@ TEST(ImuCli, FitsAHandSessionInRawCountsAndCompensatesIt) {
                              dir.File("poses.svg"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("36 static poses"), std::string::npos) << r.out;
+  // Every row with its unit, and each gyro's noise as a triad's fit gives it.
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("\nx\\.scale_factor_error_ppm +-?[0-9.]+ +[0-9.]+  ppm\n"))) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("\ny\\.bias_m_s2 +-?[0-9.]+ +[0-9.]+  m/s\\^2\n"))) << r.out;
+  size_t noise_lines = 0;
+  for (size_t at = r.out.find("noise terms from the initial still interval (Allan analysis): N_deg_rt_h = ");
+       at != std::string::npos; at = r.out.find("noise terms from the initial still interval", at + 1))
+    ++noise_lines;
+  EXPECT_EQ(noise_lines, 3u) << r.out;
   EXPECT_NE(testing::ReadText(dir.File("poses.svg")).find("36 poses (shaded), 35 turns"), std::string::npos);
   const YAML::Node spec = YAML::LoadFile(dir.File("imu.yaml"));
   const ImuTruth truth = CountsTruth();
