@@ -649,6 +649,15 @@ PlanDesign DesignPlan(const DesignInputs& in) {
     out.base = d.Judged(*in.base);
     out.base_total_s = PlanTime_s(*in.base, in.equipment);
   }
+  const double samples = static_cast<double>(out.plan.TotalSamples());
+  if (samples > kDefaultMaxSamples) {
+    char note[240];
+    std::snprintf(note, sizeof note,
+                  "the plan holds %.3g samples, more than the %.3g that plan check, simulate and fit take unless "
+                  "given --max-samples %.3g (or a lower --sample-rate-hz)",
+                  samples, kDefaultMaxSamples, std::ceil(samples / 1e8) * 1e8);
+    out.notes.push_back(note);
+  }
   if (in.equipment.chamber) out.notes.push_back("the chamber is read, but temperatures, soak and ramp are not designed yet");
   if (in.equipment.axes > 1) out.notes.push_back("the design turns the table about its vertical axis only");
   return out;

@@ -174,5 +174,26 @@ TEST(PlanDesign, TheSearchJudgesAPlanAsPlanCheckDoesAtItsOwnRate) {
   }
 }
 
+// A design of more samples than the other commands take by default (2e9:
+// 6 h at 1e5 Hz) is written, and its notes say which --max-samples reads it.
+TEST(PlanDesign, APlanBeyondTheDefaultSamplesSaysWhatReadsIt) {
+  const std::string source = GYROCAL_SOURCE_DIR;
+  const Spec nominal = ReadSpec(source + "/data/specs/fog_acceptance_nominal.yaml");
+  const Limits limits = ReadLimits(source + "/testplans/limits_fog_acceptance.yaml");
+  DesignInputs in;
+  in.nominal = &nominal;
+  in.limits = &limits;
+  in.sample_rate_hz = 1e5;
+  in.budget_s = 6 * 3600;
+  in.max_s = 6 * 3600;
+  const PlanDesign d = DesignPlan(in);
+  ASSERT_GT(static_cast<double>(d.plan.TotalSamples()), kDefaultMaxSamples);
+  bool said = false;
+  for (const std::string& n : d.notes)
+    said = said || n.find("samples, more than the 2e+09 that plan check, simulate and fit take unless given "
+                          "--max-samples 2.2e+09") != std::string::npos;
+  EXPECT_TRUE(said);
+}
+
 }  // namespace
 }  // namespace gyrocal
