@@ -35,7 +35,6 @@ std::string FaultLine(const Spec& spec) {
   return out.empty() ? "" : "data faults (see the notes): " + out + "\n";
 }
 
-
 // The optional terms the fit tested (first run), each with its z in the
 // last fit that included it.
 std::string TermTestLine(const FitResult& f, const FitOptions& options, int triad_axis) {

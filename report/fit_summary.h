@@ -9,10 +9,10 @@
 
 namespace gyrocal {
 
-// triad_axis >= 0: one gyro of a triad, its terms in the triad's names.
 // "noise terms from SOURCE (Allan analysis): N_deg_rt_h = v +/- s deg/sqrt(h); ...",
 // the determined terms (or "none detected"), one line.
 std::string NoiseLine(const std::string& source, const std::array<Estimate, kNoiseSize>& terms);
+// triad_axis >= 0: one gyro of a triad, its terms in the triad's names.
 std::string FitSummaryText(const CampaignFit& campaign, const FitOptions& options, int triad_axis = -1);
 
 }  // namespace gyrocal

@@ -17,6 +17,18 @@ namespace {
 using testing::ExpectError;
 using testing::TempDir;
 
+// A design's inputs: the nominal and limits, the shipped rate table where
+// asked, and the budget and search ceiling in hours.
+DesignInputs Inputs(const Spec& nominal, const Limits& limits, bool rate_table, double budget_h, double max_h) {
+  DesignInputs in;
+  in.nominal = &nominal;
+  in.limits = &limits;
+  if (rate_table) in.equipment = ReadLabEquipment(std::string(GYROCAL_SOURCE_DIR) + "/data/equipment/rate_table.yaml");
+  in.budget_s = budget_h * 3600;
+  in.max_s = max_h * 3600;
+  return in;
+}
+
 TEST(PlanDesign, EquipmentFileReads) {
   TempDir dir;
   const LabEquipment e = ReadLabEquipment(dir.Write(
@@ -114,13 +126,7 @@ TEST(PlanDesign, ATightScaleFactorLimitGetsTheMisalignmentPairs) {
   const Limits limits = ReadLimits(dir.Write(
       "l.yaml", "gyrocal_limits: 1\nlimits:\n  eps_K_ppm: {max_abs: 80}\n  bias_deg_h: {max_abs: 1.5}\n"
                 "decision: {coverage_k: 2, rule: iso14253}\n"));
-  DesignInputs in;
-  in.nominal = &nominal;
-  in.limits = &limits;
-  in.equipment = ReadLabEquipment(source + "/data/equipment/rate_table.yaml");
-  in.budget_s = 3600;
-  in.max_s = 4 * 3600;
-  const PlanDesign d = DesignPlan(in);
+  const PlanDesign d = DesignPlan(Inputs(nominal, limits, true, 1, 4));
   ASSERT_EQ(d.at_budget.limits.size(), 2u);
   const LimitPrediction& eps = d.at_budget.limits[0];
   ASSERT_TRUE(eps.sigma);
@@ -150,12 +156,7 @@ TEST(PlanDesign, TheSearchJudgesAPlanAsPlanCheckDoesAtItsOwnRate) {
   // plan's own samples.
   const Limits shipped = ReadLimits(source + "/testplans/limits_fog_acceptance.yaml");
   for (const bool equipment : {true, false}) {
-    DesignInputs in;
-    in.nominal = &nominal;
-    in.limits = equipment ? &limits : &shipped;
-    if (equipment) in.equipment = ReadLabEquipment(source + "/data/equipment/rate_table.yaml");
-    in.budget_s = equipment ? 3 * 3600 : 0.3 * 3600;
-    in.max_s = 4 * 3600;
+    const DesignInputs in = Inputs(nominal, equipment ? limits : shipped, equipment, equipment ? 3 : 0.3, 4);
     const PlanDesign d = DesignPlan(in);
     ASSERT_EQ(d.plan.sample_rate_hz, 100.0);
     const LimitsAtPlan full = JudgeAtPlan(CheckPlan(d.plan, nominal, in.observations), nominal, *in.limits);
@@ -180,12 +181,8 @@ TEST(PlanDesign, APlanBeyondTheDefaultSamplesSaysWhatReadsIt) {
   const std::string source = GYROCAL_SOURCE_DIR;
   const Spec nominal = ReadSpec(source + "/data/specs/fog_acceptance_nominal.yaml");
   const Limits limits = ReadLimits(source + "/testplans/limits_fog_acceptance.yaml");
-  DesignInputs in;
-  in.nominal = &nominal;
-  in.limits = &limits;
+  DesignInputs in = Inputs(nominal, limits, false, 6, 6);
   in.sample_rate_hz = 1e5;
-  in.budget_s = 6 * 3600;
-  in.max_s = 6 * 3600;
   const PlanDesign d = DesignPlan(in);
   ASSERT_GT(static_cast<double>(d.plan.TotalSamples()), kDefaultMaxSamples);
   bool said = false;
