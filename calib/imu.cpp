@@ -117,7 +117,8 @@ double NominalAccelScale(AccelUnit unit, const ImuPlan& plan) {
 
 double NominalGyroScalePerDegH(GyroUnit unit, const ImuPlan& plan) {
   if (RowOf(unit).per_deg_h > 0) return RowOf(unit).per_deg_h;
-  if (!plan.rate_counts_per_deg_s) throw Error(plan.path, 0, "the gyros read counts: give nominal.rate_counts_per_deg_s");
+  if (!plan.rate_counts_per_deg_s)
+    throw Error(plan.path, 0, "the gyros read counts: give nominal.rate_counts_per_deg_s");
   return *plan.rate_counts_per_deg_s / units::kSecondsPerHour;
 }
 

@@ -216,13 +216,11 @@ ImuPlan ReadImuPlan(const std::string& path) {
 
 namespace {
 
-// The unit suffix of the three columns prefix_x_<u> .. prefix_z_<u>, or ""
-// when the header has none of the units.
 const char* UnitSuffix(AccelUnit u) { return AccelUnitSuffix(u); }
 const char* UnitSuffix(GyroUnit u) { return GyroUnitSuffix(u); }
 
-// The first unit of `units` (by its suffix) whose x column the header has,
-// with the three columns; none when the header has none.
+// The first unit of `units` whose three columns prefix_x_<u> .. prefix_z_<u>
+// (u its suffix) the header has, with the columns; none when it has none.
 template <typename Unit, size_t N>
 std::optional<Unit> FindTriple(const CsvReader& r, const std::string& prefix, const std::array<Unit, N>& units,
                                std::array<int, 3>* cols) {

@@ -24,7 +24,6 @@ J Quantity(double value, double sigma, const std::string& unit) {
   return J{{"value", value}, {"sigma", sigma}, {"unit", unit}};
 }
 
-
 // The angle (deg) between accelerometers i and j, and its sigma by the
 // gradient over the three angle parameters.
 std::pair<double, double> AccelAngle(const AccelTriadFit& a, int i, int j) {
@@ -204,7 +203,8 @@ void ReadAccelerometers(const YAML::Node& acc, const std::string& path, ImuCalib
     params[i] = MapIn(MapIn(axes, kTriadAxisNames[i], "accelerometer.axes", path), "parameters", where, path);
     c->accel[i] = ValueIn(params[i], "scale_factor", where + ".parameters", kScale, path);
     RefuseScaleUnitOtherThanSections(params[i]["scale_factor"], where + ".parameters.scale_factor",
-                                     std::string(AccelUnitText(c->acc_unit)) + " per m/s^2", "'accelerometer.unit'", path);
+                                     std::string(AccelUnitText(c->acc_unit)) + " per m/s^2", "'accelerometer.unit'",
+                                     path);
     c->accel[3 + i] = ValueIn(params[i], "bias_m_s2", where + ".parameters", kBias, path) * c->accel[i];
     if (params[i]["noise_density_m_s2_rt_hz"])
       c->acc_noise_density_m_s2_rt_hz[i] =
@@ -229,7 +229,8 @@ void RefuseGyroScaleOtherThanDerived(const YAML::Node& root, const ImuCalibratio
     const std::string where = std::string("'axes.") + kTriadAxisNames[i] + ".scale_factor'";
     RequireMap(k, where, path);
     RefuseScaleUnitOtherThanSections(k, std::string("axes.") + kTriadAxisNames[i] + ".scale_factor",
-                                     std::string(GyroUnitText(c.rate_unit)) + " per deg/s", "'imu_session.rate_unit'", path);
+                                     std::string(GyroUnitText(c.rate_unit)) + " per deg/s", "'imu_session.rate_unit'",
+                                     path);
     const double written = ReadNumber(k["value"], where, path);
     const double derived = GyroScaleFactor(c.gyro_per_deg_h * units::kSecondsPerHour, c.gyro[3 * i]);
     if (std::abs(written - derived) <= 1e-9 * std::abs(derived)) continue;

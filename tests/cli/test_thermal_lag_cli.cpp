@@ -71,7 +71,8 @@ TEST(ThermalLagCli, ChamberLogCalledTheSensorsIsRefused) {
 TEST(ThermalLagCli, NoLagIsNotWalkedToHoursAlongTheValley) {
   TempDir dir;
   const std::string truth = testing::ReplacedOnce(testing::ReadText(kSource + "/data/specs/table1_fog.yaml"),
-                                                  "N_deg_rt_h:         {value: 0.6}", "N_deg_rt_h:         {value: 0.05}");
+                                                  "N_deg_rt_h:         {value: 0.6}",
+                                                  "N_deg_rt_h:         {value: 0.05}");
   const std::string spec = dir.Write("white.yaml", truth), csv = dir.File("c.csv"), out = dir.File("s.yaml");
   ASSERT_EQ(Gyrocal("simulate --spec " + spec + " --plan " + kChamberPlan + " --out " + csv + " --seed 700353", dir).code,
             0);
