@@ -845,10 +845,7 @@ std::optional<std::array<Estimate, kNoiseSize>> PredictedNoise(const Plan& plan,
                                                                std::string* station) {
   const std::optional<AllanAnalysis> allan = PredictAllanStation(plan, spec, /*seed=*/1, station);
   if (!allan) return std::nullopt;
-  std::array<Estimate, kNoiseSize> noise = allan->fit.terms;
-  for (int k = 0; k < static_cast<int>(allan->fit.upper_bounds.size()); ++k)
-    if (noise[k].undetermined && allan->fit.upper_bounds[k]) noise[k].upper_bound = allan->fit.upper_bounds[k];
-  return noise;
+  return NoiseTermsWithBounds(allan->fit);
 }
 
 PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions& options,

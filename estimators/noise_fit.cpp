@@ -235,10 +235,25 @@ std::string FittedRangeText(const NoiseFitResult& fit) {
   return out;
 }
 
+std::array<Estimate, kNoiseSize> NoiseTermsWithBounds(const NoiseFitResult& fit) {
+  std::array<Estimate, kNoiseSize> terms = fit.terms;
+  for (int k = 0; k < kPowerLawTerms; ++k) {
+    Estimate& e = terms[k];
+    if (!e.undetermined) continue;
+    if (k == kB_deg_h) {
+      e.upper_bound = fit.B_upper_bound_deg_h, e.upper_bound_k2 = fit.B_upper_bound_k2_deg_h;
+    } else {
+      e.upper_bound = fit.upper_bounds[k], e.upper_bound_k2 = fit.upper_bounds_k2[k];
+    }
+  }
+  return terms;
+}
+
 void ApplyNoiseFit(const NoiseFitResult& fit, const std::string& given_source, Spec* spec) {
   const std::string source = given_source + "; " + FittedRangeText(fit);
+  const std::array<Estimate, kNoiseSize> terms = NoiseTermsWithBounds(fit);
   for (int k = 0; k < kNoiseSize; ++k) {
-    Estimate e = fit.terms[k];
+    Estimate e = terms[k];
     e.note = e.undetermined ? "not shown by the data (" + source + ")" : source;
     if (k == kB_deg_h && !e.undetermined && fit.B_cutoff_f0_Hz) {
       char text[200];
@@ -249,9 +264,6 @@ void ApplyNoiseFit(const NoiseFitResult& fit, const std::string& given_source, S
       e.note += text;
     }
     if (e.undetermined) e.value = 0;
-    if (e.undetermined && k == kB_deg_h) e.upper_bound = fit.B_upper_bound_deg_h, e.upper_bound_k2 = fit.B_upper_bound_k2_deg_h;
-    if (e.undetermined && k < kPowerLawTerms && k != kB_deg_h)
-      e.upper_bound = fit.upper_bounds[k], e.upper_bound_k2 = fit.upper_bounds_k2[k];
     spec->noise[k] = e;
   }
 }

@@ -126,6 +126,10 @@ NoiseTerms DetectedTerms(const NoiseFitResult& fit);
 // "terms fitted over taus A to B s" and, when shorter taus were left out, why.
 std::string FittedRangeText(const NoiseFitResult& fit);
 
+// The fit's terms, each undetermined one with its bounds at k = 1 and 2
+// where the curve gives them (B's that of a flat floor, B_upper_bound_deg_h).
+std::array<Estimate, kNoiseSize> NoiseTermsWithBounds(const NoiseFitResult& fit);
+
 // The spec's noise section from a fit: detected terms with value, sigma and
 // tau range; the others undetermined ("not shown by the data"); every note
 // names the source and the fitted tau range.

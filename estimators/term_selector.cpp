@@ -508,7 +508,8 @@ bool TermSelector::MissesTheEndLow(const Fit& f) const {
 //    the 1% test alone leaves out a rise of the last octaves, where the
 //    edf is few). One missed point stays scatter, as a flicker record's
 //    last point often is; a hump in the middle is no rise. Its terms need
-//    be 1 sigma from zero.
+//    be 1 sigma from zero. A rise that B in its place fits as well
+//    (FlatAlike) is no one term's: the model stays, and the notes say so.
 //  - A model that misses three or more points gives way to one that fits
 //    better (lower chi2) and misses at most half as many: under a large
 //    overdispersion the penalty per parameter outweighs a misfit that
@@ -518,6 +519,7 @@ Fit TermSelector::MeetingTheCurve(const Fit& best) {
   const int misses = Misses(best);
   const bool end_low = MissesTheEndLow(best);
   const Fit* pick = nullptr;
+  const Fit* ambiguous = nullptr;
   int pick_misses = misses;
   for (Fit& f : cands_) {
     if (!f.ok || SameTerms(f, best)) continue;
@@ -526,6 +528,10 @@ Fit TermSelector::MeetingTheCurve(const Fit& best) {
                            (best.chi2 - f.chi2) / overdispersion_ >= kRiseChi2;
     const bool meets = misses >= 3 && 2 * f_misses <= misses && f.chi2 < best.chi2;
     if (!fits_rise && !meets) continue;
+    if (AddsOnlyRise(best, f) && FlatAlike(f)) {
+      if (!ambiguous || Score(f) < Score(*ambiguous)) ambiguous = &f;
+      continue;
+    }
     if (pick && (f_misses > pick_misses || (f_misses == pick_misses && Score(f) >= Score(*pick)))) continue;
     if (!f.have_sd) Covariance(pts_, *points_, &f);
     // The rise is in the last octaves, whose edf is few: there its term
@@ -536,6 +542,7 @@ Fit TermSelector::MeetingTheCurve(const Fit& best) {
       pick_misses = f_misses;
     }
   }
+  if (!pick && ambiguous) curve_choice_ = UnattributedRiseNote(best, *ambiguous);
   if (!pick) return best;
   char text[200];
   std::snprintf(text, sizeof text, "%s chosen over %s (chi2 %.3g against %.3g), which misses %d tau%s against %d",
@@ -547,6 +554,34 @@ Fit TermSelector::MeetingTheCurve(const Fit& best) {
 
 // Whether `more` is `base` with a rate random walk or a rate ramp added:
 // the terms of the last octaves' rise.
+// Whether the rise `more` adds (K or R) fits the last taus no better than
+// a flicker floor would: the same terms with B in the rise's place (flat B,
+// not yet in them) within the rise test's chi2. A short record's last
+// octaves lie above white noise alike for a floor and a rise; the slope
+// that tells them apart needs more octaves than it has, and a value for K
+// would name a term the data cannot attribute.
+bool TermSelector::FlatAlike(const Fit& more) const {
+  if (more.on[kB_deg_h]) return false;
+  for (const Fit& g : cands_) {
+    if (!g.ok || !g.on[kB_deg_h] || g.on[kBCutoff] || g.on[kMarkovVar]) continue;
+    bool same_others = true;
+    for (int k = 0; k < kPowerTerms; ++k)
+      same_others = same_others && (k == kB_deg_h || k == kK_deg_h_rt_h || k == kR_deg_h2 || g.on[k] == more.on[k]);
+    if (!same_others || g.on[kK_deg_h_rt_h] || g.on[kR_deg_h2]) continue;
+    if ((g.chi2 - more.chi2) / overdispersion_ < kRiseChi2) return true;
+  }
+  return false;
+}
+
+std::string TermSelector::UnattributedRiseNote(const Fit& best, const Fit& rise) const {
+  char text[240];
+  std::snprintf(text, sizeof text,
+                "the last taus lie above %s, as a flicker floor (B) or a rise (%s, chi2 %.3g against %.3g) would "
+                "alike: too few octaves to tell which, so each is given its bound",
+                TermNames(best).c_str(), TermNames(rise).c_str(), rise.chi2, best.chi2);
+  return text;
+}
+
 bool TermSelector::AddsOnlyRise(const Fit& base, const Fit& more) {
   if (base.on[kBCutoff] != more.on[kBCutoff]) return false;
   bool added = false;

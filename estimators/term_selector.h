@@ -90,6 +90,8 @@ class TermSelector {
   bool MissesTheEndLow(const Fit& f) const;
   Fit MeetingTheCurve(const Fit& best);
   static bool AddsOnlyRise(const Fit& base, const Fit& more);
+  bool FlatAlike(const Fit& more) const;
+  std::string UnattributedRiseNote(const Fit& best, const Fit& rise) const;
   static std::string TermNames(const Fit& f);
   bool BestValid(Fit* best);
   Fit BestSingleTerm();

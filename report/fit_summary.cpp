@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "report/escape.h"
+#include "report/noise_table.h"
 #include "report/rounding.h"
 
 namespace gyrocal {
@@ -68,7 +69,8 @@ std::string NoiseLine(const std::string& source, const std::array<Estimate, kNoi
       out += term;
       any = true;
     }
-  return out + (any ? "" : " none detected") + "\n";
+  const std::string bounds = NoiseBoundsText(terms);
+  return out + (any ? "" : " none detected") + (bounds.empty() ? "" : "; " + bounds) + "\n";
 }
 
 std::string FitSummaryText(const CampaignFit& campaign, const FitOptions& options, int triad_axis) {

@@ -16,20 +16,18 @@ std::string NoiseTermTable(const NoiseFitResult& fit) {
   std::snprintf(line, sizeof line, "%-20s %14s %12s  %-16s %s\n", "noise term", "value", "1-sigma", "unit",
                 "tau range [s]");
   out += line;
-  std::string absent;
   for (int k = 0; k < kNoiseSize; ++k) {
     const Estimate& t = fit.terms[k];
-    if (t.undetermined) {
-      absent += std::string(absent.empty() ? "" : ", ") + kNoise[k].key;
-      continue;
-    }
+    if (t.undetermined) continue;
     const std::array<double, 2> taus = t.tau_range_s.value_or(std::array<double, 2>{0, 0});
     const Rounded r = RoundToSigma(t.value, t.sigma);
     std::snprintf(line, sizeof line, "%-20s %14s %12s  %-16s %.4g .. %.4g\n", kNoise[k].key, r.value.c_str(),
                   r.sigma.empty() ? "-" : r.sigma.c_str(), kNoise[k].unit, taus[0], taus[1]);
     out += line;
   }
-  if (!absent.empty()) out += "not detected: " + absent + "\n";
+  const std::string bounds = NoiseBoundsText(NoiseTermsWithBounds(fit));
+  if (!bounds.empty()) out += bounds + "\n";
+  if (!fit.alternative.empty()) out += "note: " + fit.alternative + "\n";
   auto read_out = [](const std::optional<double>& v, const std::optional<double>& sigma,
                      const std::array<double, 2>& taus, const char* none) {
     if (!v) return std::string(none);
@@ -44,6 +42,25 @@ std::string NoiseTermTable(const NoiseFitResult& fit) {
                 read_out(fit.K_slope_deg_h_rt_h, fit.K_slope_sigma, fit.K_slope_taus_s, "no +1/2 region").c_str(),
                 fit.B_floor_deg_h);
   out += line;
+  return out;
+}
+
+std::string NoiseBoundsText(const std::array<Estimate, kNoiseSize>& terms) {
+  std::string bounded, absent;
+  for (int k = 0; k < kNoiseSize; ++k) {
+    const Estimate& t = terms[k];
+    if (!t.undetermined) continue;
+    const std::optional<double> bound = t.upper_bound_k2 ? t.upper_bound_k2 : t.upper_bound;
+    if (!bound) {
+      absent += std::string(absent.empty() ? "" : ", ") + kNoise[k].key;
+      continue;
+    }
+    bounded += std::string(bounded.empty() ? "" : "; ") + kNoise[k].key + " < " + UpperBoundText(*bound) + " " +
+               kNoise[k].unit + (t.upper_bound_k2 ? " (k = 2)" : " (k = 1)");
+  }
+  std::string out;
+  if (!bounded.empty()) out = "not shown by the data, at most: " + bounded;
+  if (!absent.empty()) out += std::string(out.empty() ? "" : "; ") + "not detected: " + absent;
   return out;
 }
 

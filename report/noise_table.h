@@ -2,6 +2,7 @@
 // Annex C slope-line read-outs.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,11 @@
 namespace gyrocal {
 
 std::string NoiseTermTable(const NoiseFitResult& fit);
+
+// The terms the data do not show, each with its bound where the curve gives
+// one: "B_deg_h < 14 deg/h (k = 2)" (upper_bound_k2, else upper_bound at
+// k = 1), the others by name; empty when every term is determined.
+std::string NoiseBoundsText(const std::array<Estimate, kNoiseSize>& terms);
 
 // The fit against the data: chi2/dof, then per tau the data's and the
 // model's deviation, their ratio, and whether the model is inside the 68%

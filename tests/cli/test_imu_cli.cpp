@@ -201,6 +201,36 @@ TEST(ImuCli, TheFerrarisMethodFromTheShippedPlanAndSession) {
   EXPECT_LT(std::abs(Z(spec["axes"]["z"]["parameters"]["ia_X_mrad"], 2.5)), 4.0);
 }
 
+// The shipped hand session's still start is 40 s (truth: N 0.3
+// deg/sqrt(h) and a flicker B of 10 deg/h, data/README.md): each gyro's N,
+// and bounds on B and K with no value for either. Gyro z's last octaves lie
+// above its white line, which a floor and a rise fit alike; it had K = 580
+// +/- 210 deg/h/sqrt(h).
+TEST(ImuCli, TheShippedSessionsStillStartGivesNAndBounds) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR;
+  const auto r = Gyrocal("fit --plan " + source + "/testplans/imu_free_rotation.yaml --data " + source +
+                             "/data/imu/hand_session.csv --out " + dir.File("imu.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::regex line("noise terms from the initial still interval \\(Allan analysis\\): N_deg_rt_h = 0\\.3[0-9]+ "
+                        "\\+/- [0-9.]+ deg/sqrt\\(h\\); not shown by the data, at most: [^\\n]*B_deg_h < [0-9.]+ deg/h "
+                        "\\(k = 2\\); K_deg_h_rt_h < [0-9.]+ deg/h/sqrt\\(h\\) \\(k = 2\\)");
+  const auto lines = std::distance(std::sregex_iterator(r.out.begin(), r.out.end(), line), std::sregex_iterator());
+  EXPECT_EQ(lines, 3) << r.out;
+  const YAML::Node spec = YAML::LoadFile(dir.File("imu.yaml"));
+  for (const char* axis : {"x", "y", "z"}) {
+    const YAML::Node noise = spec["axes"][axis]["noise"];
+    EXPECT_NEAR(noise["N_deg_rt_h"]["value"].as<double>(), 0.32, 0.015) << axis;
+    for (const char* key : {"B_deg_h", "K_deg_h_rt_h"}) {
+      EXPECT_TRUE(noise[key]["undetermined"].as<bool>(false)) << axis << " " << key;
+      EXPECT_FALSE(noise[key]["value"]) << axis << " " << key;
+    }
+    EXPECT_GT(noise["B_deg_h"]["upper_bound_k2"].as<double>(), 10.0) << axis;
+  }
+  EXPECT_NE(spec["axes"]["z"]["noise"]["K_deg_h_rt_h"]["note"].as<std::string>().find("too few octaves"),
+            std::string::npos);
+}
+
 // Plan check answers "how many poses": the sigmas to expect at the plan's
 // 36 poses are those bench/imu_honesty.cpp measures over 100 sessions
 // (gyro eps_K 36 ppm, input axes 0.05-0.06 mrad), and fall as poses are added.
