@@ -71,6 +71,11 @@ int SingleParamOfTriadKey(int axis, const std::string& key) {
   return -1;
 }
 
+std::string ParamKeys::KeyOf(int k) const { return triad_axis < 0 ? kParams[k].key : TriadKey(triad_axis, k); }
+int ParamKeys::IndexOf(const std::string& key) const {
+  return triad_axis < 0 ? ParamIndex(key) : SingleParamOfTriadKey(triad_axis, key);
+}
+
 Eigen::Vector2d ThetaToIa_mrad(const Eigen::Vector2d& theta_mrad, Eigen::Matrix2d* jacobian) {
   const double tx = 1e-3 * theta_mrad(0), ty = 1e-3 * theta_mrad(1);
   if (jacobian) *jacobian << 0.0, std::cos(ty), -std::cos(tx) * std::cos(ty), std::sin(tx) * std::sin(ty);

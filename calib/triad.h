@@ -48,6 +48,16 @@ std::string TriadKey(int axis, int k);
 // keys map to the misalignment (theta_y for the IRX one, theta_x for IRY).
 int SingleParamOfTriadKey(int axis, const std::string& key);
 
+// The file's key of each parameter of one gyro, and back (-1: no
+// parameter): one gyro's spec names them as kParams does (triad_axis -1), a
+// triad's gyro by its own keys (TriadKey), so that a reader's message and a
+// table name the key the file holds.
+struct ParamKeys {
+  int triad_axis = -1;
+  std::string KeyOf(int k) const;
+  int IndexOf(const std::string& key) const;
+};
+
 // (ia_IRX, ia_IRY) in mrad from (theta_x, theta_y) in mrad, and its Jacobian
 // (rows ia, columns theta); and the inverse.
 Eigen::Vector2d ThetaToIa_mrad(const Eigen::Vector2d& theta_mrad, Eigen::Matrix2d* jacobian = nullptr);

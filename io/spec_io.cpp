@@ -275,17 +275,11 @@ void RefuseTermsEditedOut(const YAML::Node& root, const Spec& spec, const ParamK
                     "', which a fitted spec (its 'fit' section records a fit) always lists" + why +
                     ": a term edited out would read as a measured 0; restore it, or fit again");
   };
-  for (int k = 0; k < kFirstGParam; ++k) missing(p, "parameters", keys.key_of(k), "");
+  for (int k = 0; k < kFirstGParam; ++k) missing(p, "parameters", keys.KeyOf(k), "");
   for (const NoiseInfo& t : kNoise) missing(n, "noise", t.key, "");
   if (spec.covariance)
     for (const std::string& key : spec.covariance->parameters)
       if (ParamIndex(key) >= 0) missing(p, "parameters", key, " (its covariance names it)");
-}
-
-const ParamKeys& SingleGyroKeys() {
-  static const ParamKeys keys{[](int k) { return std::string(kParams[k].key); },
-                              [](const std::string& key) { return ParamIndex(key); }};
-  return keys;
 }
 
 }  // namespace
@@ -301,8 +295,7 @@ Spec ReadSpec(const std::string& path) {
   return SpecFromYaml(root, path);
 }
 
-Spec SpecFromYaml(const YAML::Node& root, const std::string& path, const ParamKeys* file_keys) {
-  const ParamKeys& keys = file_keys ? *file_keys : SingleGyroKeys();
+Spec SpecFromYaml(const YAML::Node& root, const std::string& path, const ParamKeys& keys) {
   Spec spec;
   if (const YAML::Node g = root["gyro"]) {
     RequireMap(g, "'gyro'", path);
@@ -322,7 +315,7 @@ Spec SpecFromYaml(const YAML::Node& root, const std::string& path, const ParamKe
             kv.second, key, NumberRange{kThermalLag.key, 0, kThermalLag.load_max, false, kThermalLag.unit}, path);
         continue;
       }
-      const int i = keys.index_of(key);
+      const int i = keys.IndexOf(key);
       if (i < 0) throw Error(path, LineOf(kv.first), "unknown parameter '" + key + "'");
       spec.parameters[i] = ReadEstimate(kv.second, key, ParamLoadRange(i), path);
     }

@@ -6,11 +6,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <vector>
 
 #include "calib/spec.h"
+#include "calib/triad.h"
 
 namespace gyrocal {
 
@@ -18,17 +18,10 @@ enum class SpecFormat { kYaml, kJson };
 
 // Throws Error(file, line, what) on any problem, and for a triad's spec.
 Spec ReadSpec(const std::string& path);
-// The file's key of each parameter index, and back (-1: no parameter):
-// one gyro's spec names them as calib/params.h does, a triad's gyro by its
-// own keys (calib/triad.h TriadKey), so that a message names the key the
-// file holds.
-struct ParamKeys {
-  std::function<std::string(int)> key_of;
-  std::function<int(const std::string&)> index_of;
-};
 // The spec of a YAML tree read from path (for the messages), without the
-// version check; and one of its estimates. keys: none for one gyro's.
-Spec SpecFromYaml(const YAML::Node& root, const std::string& path, const ParamKeys* keys = nullptr);
+// version check, its parameters under `keys` (calib/triad.h: one gyro's
+// by default, a triad's gyro's own).
+Spec SpecFromYaml(const YAML::Node& root, const std::string& path, const ParamKeys& keys = {});
 // Each number of an estimate is range-checked: value and held_at in range,
 // sigma, bound_95 and upper_bound in [0, 100 times its magnitude]. The
 // first form takes the range of a parameter or noise key (LoadRangeOfKey).

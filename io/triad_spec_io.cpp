@@ -143,11 +143,9 @@ Spec ReadAxis(const YAML::Node& root, int axis, const std::string& path) {
   }
   // The gyro's own keys: its ia angles read under theta's places (and
   // range), turned into theta below.
-  const ParamKeys keys{[axis](int k) { return TriadKey(axis, k); },
-                       [axis](const std::string& key) { return SingleParamOfTriadKey(axis, key); }};
   Spec s;
   try {
-    s = SpecFromYaml(single, path, &keys);
+    s = SpecFromYaml(single, path, ParamKeys{axis});
   } catch (const Error& e) {  // the single gyro's reader does not know which gyro
     throw Error(e.file(), e.line(), "gyro " + name + ": " + e.problem());
   }

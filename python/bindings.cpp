@@ -280,7 +280,7 @@ nlohmann::ordered_json PlanCheckRows(const PlanCheck& check, int axis) {
                                 {"sigma_all_terms", Optional(check.sigma_all_terms[k])}};
     if (!check.equipment.empty()) p["sigma_combined"] = Optional(check.sigma_combined[k]);  // with the plan's equipment
     p["undetermined"] = !check.fixed[k] && !check.sigma_all_terms[k];
-    out[axis < 0 ? std::string(kParams[k].key) : TriadKey(axis, static_cast<int>(k))] = p;
+    out[ParamKeys{axis}.KeyOf(static_cast<int>(k))] = p;
   }
   return out;
 }

@@ -45,7 +45,7 @@ std::string TermTestLine(const FitResult& f, const FitOptions& options, int tria
   for (int k = kNumCoreParams; k < kNumParams; ++k) {
     const TermTest& t = f.tests[k];
     if (!t.tested) continue;
-    const std::string key = triad_axis < 0 ? kParams[k].key : TriadKey(triad_axis, k);
+    const std::string key = ParamKeys{triad_axis}.KeyOf(k);
     std::snprintf(term, sizeof term, "%s (z %.1f)", key.c_str(), t.z);
     std::string& list = t.dropped ? dropped : kept;
     list += (list.empty() ? "" : ", ") + std::string(term);

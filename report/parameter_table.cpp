@@ -20,8 +20,8 @@ std::string NotSignificantLine(const std::string& key, const ParamInfo& p, const
 
 }  // namespace
 
-std::string ParameterTable(const Spec& spec, const Spec* reference, const std::function<std::string(int)>* key_of) {
-  const auto key = [&](size_t k) { return key_of ? (*key_of)(static_cast<int>(k)) : std::string(kParams[k].key); };
+std::string ParameterTable(const Spec& spec, const Spec* reference, const ParamKeys& keys) {
+  const auto key = [&](size_t k) { return keys.KeyOf(static_cast<int>(k)); };
   std::string out;
   char line[256];
   std::snprintf(line, sizeof line, "%-27s %16s %12s  %-17s", "parameter", "value", "1-sigma", "unit");

@@ -11,9 +11,7 @@ namespace gyrocal {
 
 namespace {
 
-std::string KeyOf(size_t k, int triad_axis) {
-  return triad_axis < 0 ? kParams[k].key : TriadKey(triad_axis, static_cast<int>(k));
-}
+std::string KeyOf(size_t k, int triad_axis) { return ParamKeys{triad_axis}.KeyOf(static_cast<int>(k)); }
 
 std::string FormatG(double x) {
   char b[32];

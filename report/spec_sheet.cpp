@@ -12,6 +12,7 @@
 #include <cstdio>
 
 #include "calib/error.h"
+#include "calib/triad.h"
 #include "io/number.h"
 #include "io/spec_io.h"
 #include "calib/units.h"
@@ -368,13 +369,12 @@ std::string HtmlHead(const std::string& title) {
          "</style></head><body>\n";
 }
 
-// The g-sensitivity rows of a gyro (IEEE 1431), with `key_of` naming them.
-template <typename KeyOf>
-std::string GRows(const Spec& s, KeyOf key_of) {
+// The g-sensitivity rows of a gyro (IEEE 1431), named by `keys`.
+std::string GRows(const Spec& s, const ParamKeys& keys) {
   std::string rows;
   for (int k = kFirstGParam; k < static_cast<int>(kParams.size()); ++k)
     if (!TermAbsent(k, s.parameters[k])) {
-      const std::string key = key_of(k);
+      const std::string key = keys.KeyOf(k);
       rows += Row("g-sensitivity " + key.substr(0, key.find("_deg")), s.parameters[k], kParams[k].unit, key.c_str());
     }
   return rows;
@@ -426,7 +426,7 @@ std::string SpecSheetHtml(const Spec& s, const std::string& spec_path, const All
   h += "<div class=\"plot\">" + ScaleFactorTemperaturePlot(s) + "</div>\n";
   h += "<div class=\"plot\">" + ResidualTemperaturePlot(s) + "</div>\n";
   h += "<div class=\"plot\">" + ResidualTemperatureRatePlot(s) + "</div>\n";
-  const std::string g_rows = GRows(s, [](int k) { return std::string(kParams[k].key); });
+  const std::string g_rows = GRows(s, ParamKeys{});
   if (!g_rows.empty()) h += "<h2>6. g-sensitivity (IEEE 1431)</h2>\n" + std::string(kTableHead) + g_rows + "</table>\n";
   h += BudgetTable(s, spec_path);
   h += DataNotes(s);
@@ -459,7 +459,7 @@ std::string TriadTermsHtml(const TriadSpec& t) {
 
 std::string TriadAxisHtml(const TriadSpec& t, int i, const AllanTable* table) {
   const Spec& s = t.axes[i];
-  const auto key = [i](int k) { return TriadKey(i, k); };
+  const ParamKeys keys{i};
   std::string h = std::string("<h2>Gyro ") + kTriadAxisNames[i] + " (input axis " + kUnitAxisNames[i] + ")</h2>\n";
   h += std::string(kTableHead);
   h += Row("scale-factor error eps_K", s.Param("eps_K_ppm"), "ppm", "eps_K_ppm");
@@ -467,10 +467,10 @@ std::string TriadAxisHtml(const TriadSpec& t, int i, const AllanTable* table) {
   for (const char* k : {"eps_K_asym_ppm", "eps_K_nl2_ppm", "eps_K_nl3_ppm", "bias_deg_h"}) h += ParamRow(s, k, k);
   const std::array<Estimate, 2> ia = IaEstimates(s);
   for (int r = 0; r < 2; ++r) {
-    const std::string k = key(ParamIndex(r == 0 ? "theta_y_mrad" : "theta_x_mrad"));
+    const std::string k = keys.KeyOf(ParamIndex(r == 0 ? "theta_y_mrad" : "theta_x_mrad"));
     h += Row("input axis towards " + k.substr(3, 1) + " (1e3 a . e)", ia[r], "mrad", k.c_str());
   }
-  h += GRows(s, key);
+  h += GRows(s, keys);
   for (const char* k : {"bias_T1_deg_h_per_C", "bias_T2_deg_h_per_C2", "bias_Tdot_deg_h_per_C_min", "eps_K_T1_ppm_per_C"})
     h += ParamRow(s, k, k);
   h += NoiseRow(s, "angle random walk N", kN_deg_rt_h) + NoiseRow(s, "bias instability B", kB_deg_h) +

@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cstdio>
-#include <functional>
 
 #include "calib/units.h"
 #include "calib/triad.h"
@@ -18,8 +17,7 @@ std::string TriadAxisTable(const TriadSpec& spec, int axis) {
   const std::array<Estimate, 2> ia = IaEstimates(gyro);  // ia_<IRX>, ia_<IRY>
   gyro.parameters[ParamIndex("theta_y_mrad")] = ia[0];
   gyro.parameters[ParamIndex("theta_x_mrad")] = ia[1];
-  const std::function<std::string(int)> key_of = [axis](int k) { return TriadKey(axis, k); };
-  return ParameterTable(gyro, nullptr, &key_of);
+  return ParameterTable(gyro, nullptr, ParamKeys{axis});
 }
 
 std::string TriadTermsTable(const TriadSpec& spec) {
