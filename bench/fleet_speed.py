@@ -67,7 +67,7 @@ def make_lot(folder, units):
         p = os.path.join(folder, "u%05d.yaml" % i)
         with open(p, "w") as f:
             # One log is one unit's (the registry refuses one under two serials): each its own data hash.
-            unit = re.sub(r"(?m)^(\s+)sha256: [0-9a-f]{64}$", lambda m: m.group(1) + "sha256: %064x" % (i + 1), text)
+            unit = re.sub(r"(?m)^(\s+)sha256: [0-9a-f]{64}$", lambda m: m.group(1) + "sha256: '%064x'" % (i + 1), text)
             f.write(unit.replace("serial: U0", "serial: U%05d" % i).replace(repr(bias), repr(bias + (i % 97) * 0.01), 1))
         paths.append(p)
     limits = os.path.join(folder, "limits.yaml")

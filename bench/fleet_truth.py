@@ -54,7 +54,7 @@ def main(units):
         for i in range(units):
             serial = "L%03d" % i
             truth[serial] = (rng.gauss(BIAS_MEAN, BIAS_SPREAD), rng.gauss(EPS_MEAN, EPS_SPREAD))
-            specs.append(unit(folder, serial, *truth[serial], seed=1000 + i, date="2024-01-15"))
+            specs.append(unit(folder, serial, *truth[serial], seed=1000 + i, date="2020-01-15"))
         run("fleet", "add", "--db", db, "--lot", "L", *specs)
         limits = os.path.join(folder, "limits.yaml")
         open(limits, "w").write("gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: 15}\n  eps_K_ppm: {max_abs: 2250}\n")
@@ -76,7 +76,7 @@ def main(units):
             bias = truth[serial][0]
             for year in (1, 2, 3):
                 s = unit(folder, serial, bias + DRIFT * year * 365 / 365.25, truth[serial][1], 5000 + 10 * k + year,
-                         "%d-01-15" % (2024 + year), tag="-%d" % year)
+                         "%d-01-15" % (2020 + year), tag="-%d" % year)  # in the past: fit refuses a future date
                 run("fleet", "add", "--db", db, s)
             h = json.loads(run("fleet", "history", "--db", db, "--serial", serial, "--format", "json"))
             d = next(p for p in h["parameters"] if p["name"] == "bias_deg_h")["drift"]

@@ -75,14 +75,14 @@ int RunFleet(int argc, char** argv) {
     bool writes;  // a refusal that leaves the registry as it was says "nothing written"
   };
   static const Sub kSubs[] = {{"add", RunFleetAdd, true}, {"list", RunFleetList, false}, {"history", RunFleetHistory, false},
-                              {"lot", RunFleetLot, true}, {"chart", RunFleetChart, false},
+                              {"lot", RunFleetLot, true}, {"chart", RunFleetChart, false}, {"init", RunFleetInit, true},
                               {"calibrate", RunFleetCalibrate, true}, {"add-failure", RunFleetAddFailure, true}};
   if (argc >= 2)
     for (const Sub& s : kSubs)
       if (!std::strcmp(argv[1], s.name))
         return s.writes ? RunFleetWriter(s.run, argc - 1, argv + 1) : s.run(argc - 1, argv + 1);
   std::fprintf(argc >= 2 && !std::strcmp(argv[1], "--help") ? stdout : stderr,
-               "usage: gyrocal fleet add|list|history|lot|chart|calibrate [options]   (gyrocal fleet <command> --help)\n");
+               "usage: gyrocal fleet init|add|list|history|lot|chart|calibrate [options]   (gyrocal fleet <command> --help)\n");
   return argc >= 2 && !std::strcmp(argv[1], "--help") ? 0 : 2;
 }
 

@@ -32,7 +32,7 @@ int RunFleetCalibrate(int argc, char** argv) {
   std::string jobs, db, scheduler;
   int workers = 0;
   desc.add_options()
-      ("jobs", po::value(&jobs)->required(), "CSV: plan,data,serial[,lot,model,test_date]")
+      ("jobs", po::value(&jobs)->required(), "CSV: plan,data,serial[,lot,model,test_date,nominal]")
       ("db", po::value(&db)->required(), "the registry: sqlite:PATH or postgresql://...")
       ("workers", po::value(&workers), "LocalCluster workers (default: the cores)")
       ("scheduler", po::value(&scheduler), "a Dask scheduler's address instead, tcp://host:8786");

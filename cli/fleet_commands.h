@@ -46,6 +46,7 @@ int RunFleetWriter(int (*run)(int, char**), int argc, char** argv);
 
 int RunFleetAdd(int argc, char** argv);
 int RunFleetAddFailure(int argc, char** argv);
+int RunFleetInit(int argc, char** argv);
 int RunFleetList(int argc, char** argv);
 int RunFleetHistory(int argc, char** argv);
 int RunFleetLot(int argc, char** argv);

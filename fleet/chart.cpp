@@ -18,7 +18,7 @@ ParameterChart ChartOfParameter(const Registry& registry, const std::string& nam
   for (const Registry::ParameterPoint& p : series) {
     const ParameterRow& r = p.parameter;
     c.unit = r.unit;
-    if (!r.value || (r.state != ParamState::kValue && r.state != ParamState::kNotSignificant)) continue;
+    if (!Measured(r)) continue;
     c.points.push_back(p);
     values.push_back(*r.value);
   }

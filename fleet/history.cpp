@@ -24,8 +24,7 @@ std::vector<DriftPoint> MeasuredPoints(const ParameterHistory& h) {
   std::vector<DriftPoint> points;
   for (const HistoryPoint& p : h.points) {
     const ParameterRow& r = p.parameter;
-    const bool measured = r.state == ParamState::kValue || r.state == ParamState::kNotSignificant;
-    if (measured && r.value && r.sigma && *r.sigma > 0)
+    if (Measured(r) && r.sigma && *r.sigma > 0)
       points.push_back({*DaysOfIsoDate(p.test_date), *r.value, *r.sigma});
   }
   return points;

@@ -118,7 +118,7 @@ std::optional<double> MeasuredValue(const std::vector<ParameterRow>& params, con
   for (const ParameterRow& p : params) {
     if (p.name != r.limit.key) continue;
     *unit = p.unit;
-    if (p.value && (p.state == ParamState::kValue || p.state == ParamState::kNotSignificant)) return p.value;
+    if (Measured(p)) return p.value;
     return std::nullopt;
   }
   if (r.determined) return r.value;

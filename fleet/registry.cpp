@@ -308,11 +308,23 @@ void Registry::Migrate() {
 
 int Registry::SchemaVersion() const { return ReadVersion(*db_); }
 
+namespace {
+
+// A job of this unit's, plan and data that failed before is done now (a
+// rerun that fitted): its failure is no longer the unit's news.
+void ClearFailuresOf(Database& db, const SpecRecord& r) {
+  for (const std::string& data : r.data_files)
+    db.Query("DELETE FROM failed_jobs WHERE serial = ? AND plan = ? AND data = ?", {r.serial, r.plan, data});
+}
+
+}  // namespace
+
 AddResult Registry::Add(const SpecRecord& r, const std::string& added_utc) {
   WriteTransaction tx(*db_);
   // The unit first: a spec added again with a lot (--lot) sets the lot of a
   // unit that had none, and one naming another lot is refused, never dropped.
   const int64_t unit = UnitId(*db_, r);
+  ClearFailuresOf(*db_, r);
   const auto same = db_->Query("SELECT id FROM calibrations WHERE spec_sha256 = ?", {r.sha256});
   if (!same.empty()) {
     tx.Commit();

@@ -88,7 +88,7 @@ ParameterRow RowOf(const std::string& name, const Estimate& e, const std::string
     r.state = ParamState::kNotSignificant;
     r.value = e.tested_value;
     r.sigma = e.tested_sigma;
-  } else if (e.fixed) {
+  } else if (e.fixed || !e.sigma) {
     r.state = ParamState::kFixed;
     r.sigma.reset();
   }
@@ -144,6 +144,7 @@ void AddAccelRows(const std::string& json_text, std::vector<ParameterRow>* rows)
       ParameterRow r{"acc." + axis + "." + key, entry["value"].get<double>(), std::nullopt, ParamState::kValue,
                      AccelUnit(key, entry)};
       if (entry.contains("sigma") && entry["sigma"].is_number()) r.sigma = entry["sigma"].get<double>();
+      if (!r.sigma) r.state = ParamState::kFixed;
       rows->push_back(r);
     }
   }
@@ -160,6 +161,17 @@ void AddTriadRows(const TriadSpec& t, SpecRecord* r) {
     if (key == "accelerometer") AddAccelRows(text, &r->parameters);
 }
 
+// A data file's SHA-256 as the registry keys a log by: 64 hex digits. A
+// spec written by hand with one unquoted reads as a number ("1.0"), and
+// two such logs would be one.
+void RequireSha256(const std::string& sha, const std::string& path) {
+  const bool hex = sha.size() == 64 && sha.find_first_not_of("0123456789abcdefABCDEF") == std::string::npos;
+  if (!hex)
+    throw Error(path, 0, "provenance.data's sha256 " + QuotedField(sha) +
+                             " is not a SHA-256 (64 hex digits; quoted in YAML, or a number reads as one); not "
+                             "registered");
+}
+
 void SetProvenance(const Spec& spec, const std::string& path, SpecRecord* r) {
   if (!spec.provenance)
     throw Error(path, 0, "not a calibration: the spec has no provenance section (a nominal spec?); register fitted specs");
@@ -167,7 +179,11 @@ void SetProvenance(const Spec& spec, const std::string& path, SpecRecord* r) {
   r->plan = p.plan;
   std::ifstream plan(p.plan, std::ios::binary);
   if (!p.plan.empty() && plan) r->plan_sha256 = Sha256OfFile(p.plan);
-  for (const auto& d : p.data) r->data_sha256 += (r->data_sha256.empty() ? "" : " ") + d.sha256;
+  for (const auto& d : p.data) {
+    RequireSha256(d.sha256, path);
+    r->data_sha256 += (r->data_sha256.empty() ? "" : " ") + d.sha256;
+    r->data_files.push_back(d.file);
+  }
   r->gyrocal_version = p.gyrocal_version;
   r->test_date = p.test_date;
   r->test_date_source = p.test_date_source;

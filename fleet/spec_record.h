@@ -8,8 +8,10 @@
 
 namespace gyrocal::fleet {
 
-// A parameter's state in the registry. kFixed: held by the user's choice
-// (--fix), not measured, so no lot statistic takes it.
+// A parameter's state in the registry. kFixed: a value not measured, so no
+// lot statistic takes it: held by the user's choice (--fix), or carried
+// without a sigma (a fit without an Allan station carries its nominal's
+// noise terms).
 enum class ParamState { kValue, kNotSignificant, kUndetermined, kFixed };
 const char* ParamStateName(ParamState s);  // value, not_significant, undetermined, fixed
 ParamState ParseParamState(const std::string& text);
@@ -21,6 +23,12 @@ struct ParameterRow {
   std::string unit;
 };
 
+// Whether a row holds a measured value (a value or a not-significant term's
+// tested one): what the lot, chart and history statistics take.
+inline bool Measured(const ParameterRow& r) {
+  return r.value && (r.state == ParamState::kValue || r.state == ParamState::kNotSignificant);
+}
+
 struct SpecRecord {
   std::string path;    // as given, for messages
   std::string sensor;  // gyro, triad or imu
@@ -30,6 +38,7 @@ struct SpecRecord {
   std::string test_date, test_date_source;
   std::string plan, plan_sha256;  // plan_sha256: of the plan file, when it is readable at add time
   std::string data_sha256;        // the provenance's data files' SHA-256s, space-separated, in file order
+  std::vector<std::string> data_files;  // the provenance's data files, as the fit was given them
   std::string gyrocal_version;
   std::string bytes, sha256;      // the spec file as it is, and its SHA-256
   std::vector<ParameterRow> parameters;

@@ -11,6 +11,15 @@ namespace {
 
 constexpr double kDaysPerYear = 365.25;
 
+// Whether a spread of values x is zero to their rounding: equal values' sd
+// is a few units of their last bit (six values 0.003 give 4.8e-19), and
+// a capability or a chart's limits over it would be 1e15.
+bool ZeroToRounding(double spread, const std::vector<double>& x) {
+  double scale = 0;
+  for (double v : x) scale = std::max(scale, std::abs(v));
+  return !(spread > 1e-12 * scale);
+}
+
 void MeanSd(const std::vector<double>& x, size_t skip, double* mean, double* sd) {
   double s = 0;
   int n = 0;
@@ -21,6 +30,7 @@ void MeanSd(const std::vector<double>& x, size_t skip, double* mean, double* sd)
   for (size_t i = 0; i < x.size(); ++i)
     if (i != skip) ss += (x[i] - *mean) * (x[i] - *mean);
   *sd = n > 1 ? std::sqrt(ss / (n - 1)) : 0.0;
+  if (ZeroToRounding(*sd, x)) *sd = 0;
 }
 
 }  // namespace
@@ -103,7 +113,7 @@ std::optional<ControlChart> ChartOf(const std::vector<double>& x, double lambda,
   c.sigma = mr / (x.size() - 1) / kD2;
   // Equal values (to rounding): limits of zero width would flag each by its
   // last bit; no point is out of a process that does not move.
-  c.constant = !(c.sigma > 1e-12 * std::max(1.0, std::abs(c.center)));
+  c.constant = ZeroToRounding(c.sigma, x);
   double z = c.center, decay = 1;
   for (size_t i = 0; i < x.size(); ++i) {
     z = lambda * x[i] + (1 - lambda) * z;

@@ -21,7 +21,7 @@ import tempfile
 __all__ = ["calibrate_many", "read_jobs", "JobsError"]
 
 _REQUIRED = ("plan", "data", "serial")
-_OPTIONAL = ("lot", "model", "test_date")
+_OPTIONAL = ("lot", "model", "test_date", "nominal")
 
 
 def _binary(binary=None):
@@ -47,7 +47,9 @@ def _jobs(jobs):
             raise ValueError("job %d: unknown key %s (known: %s)" % (i, ", ".join(unknown),
                                                                    ", ".join(_REQUIRED + _OPTIONAL)))
         j = {k: str(job[k]) for k in _REQUIRED + _OPTIONAL if job.get(k) is not None and job.get(k) == job.get(k)}
-        j["plan"], j["data"] = os.path.abspath(j["plan"]), os.path.abspath(j["data"])
+        for k in ("plan", "data", "nominal"):
+            if k in j:
+                j[k] = os.path.abspath(j[k])
         out.append(j)
     return out
 
@@ -60,7 +62,7 @@ class JobsError(ValueError):
 
 
 def read_jobs(path):
-    """A jobs CSV (a header plan,data,serial[,lot,model,test_date]) as dicts,
+    """A jobs CSV (a header plan,data,serial[,lot,model,test_date,nominal]) as dicts,
     checked whole before any work: JobsError names the file and line of a
     missing or unknown column, an empty plan, data or serial, a row longer
     than the header, and a file without jobs."""
@@ -73,7 +75,7 @@ def read_jobs(path):
         reader = csv.DictReader(f)
         header = [h.strip() for h in (reader.fieldnames or [])]
         if not header:
-            raise JobsError(path, 1, "no header (plan,data,serial[,lot,model,test_date]); no jobs")
+            raise JobsError(path, 1, "no header (plan,data,serial[,lot,model,test_date,nominal]); no jobs")
         reader.fieldnames = header
         missing = [k for k in _REQUIRED if k not in header]
         if missing:
@@ -107,6 +109,8 @@ def _fit(job, binary):
             cmd += ["--model", job["model"]]
         if "test_date" in job:
             cmd += ["--test-date", job["test_date"]]
+        if "nominal" in job:
+            cmd += ["--nominal", job["nominal"]]
         r = subprocess.run(cmd, capture_output=True, text=True)
         if r.returncode != 0:
             return {"ok": False, "error": r.stderr.strip() or "gyrocal fit exited %d" % r.returncode}
@@ -132,16 +136,40 @@ def _register(i, job, outcome, db, binary, spec_dir):
     return {"serial": job["serial"], "status": "failed", "message": outcome["error"]}
 
 
-def calibrate_many(jobs, db, client=None, workers=None, binary=None, progress=True):
+def _show_progress(done, total, serial, status, bar):
+    """One job's end on stderr: a bar redrawn in place in a terminal, else a line."""
+    if not bar:
+        print("calibrate_many: %d/%d %s %s" % (done, total, serial, status), file=sys.stderr)
+        return
+    width = 30
+    filled = width * done // total
+    sys.stderr.write("\rcalibrate_many [%s%s] %d/%d  %s %s\x1b[K" % ("#" * filled, "." * (width - filled), done,
+                                                                    total, serial, status))
+    if done == total:
+        sys.stderr.write("\n")
+    sys.stderr.flush()
+
+
+def calibrate_many(jobs, db, client=None, workers=None, binary=None, progress=None):
     """Fits every job on a dask.distributed client and registers each result
     as it finishes. jobs: dicts (or a DataFrame) with plan, data, serial and
-    optionally lot, model, test_date. db: the registry URL (sqlite:PATH).
+    optionally lot, model, test_date and nominal (the fit's --nominal).
+    db: the registry URL (sqlite:PATH); one that cannot be opened raises
+    ValueError before any fit.
     client: a distributed.Client (a scheduler's address works the same);
     None makes a LocalCluster of `workers` processes (default: the cores).
+    progress: each job's end on stderr, a bar in a terminal (None: only
+    there, quiet in pipes and CI; True: a line a job where there is no
+    terminal).
     Returns one dict per job, in the jobs' order: serial, status (added,
     already registered, failed) and the program's message."""
     from distributed import Client, LocalCluster, as_completed
     jobs, binary = _jobs(jobs), _binary(binary)
+    # The registry before any fit: one that cannot be opened would fail
+    # every job's registration after its work.
+    r = subprocess.run([binary, "fleet", "init", "--db", db], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise ValueError(r.stderr.strip() or "gyrocal fleet init exited %d" % r.returncode)
     own = client is None
     if own:
         cluster = LocalCluster(n_workers=workers or os.cpu_count(), threads_per_worker=1, processes=True,
@@ -150,13 +178,13 @@ def calibrate_many(jobs, db, client=None, workers=None, binary=None, progress=Tr
     try:
         futures = {client.submit(_fit, job, binary, pure=False): i for i, job in enumerate(jobs)}
         results = [None] * len(jobs)
+        tty = sys.stderr.isatty() and not os.environ.get("CI")
         with tempfile.TemporaryDirectory(prefix="gyrocal-specs-") as spec_dir:
             for done, (future, outcome) in enumerate(as_completed(futures, with_results=True), 1):
                 i = futures[future]
                 results[i] = _register(i, jobs[i], outcome, db, binary, spec_dir)
-                if progress:
-                    print("calibrate_many: %d/%d %s %s" % (done, len(jobs), jobs[i]["serial"], results[i]["status"]),
-                          file=sys.stderr)
+                if progress or (progress is None and tty):
+                    _show_progress(done, len(jobs), jobs[i]["serial"], results[i]["status"], tty)
         return results
     finally:
         if own:
@@ -170,7 +198,7 @@ def _main(argv):
                                 description="calibrate: fit every job of a jobs CSV on Dask into the registry")
     sub = p.add_subparsers(dest="command", required=True)
     c = sub.add_parser("calibrate")
-    c.add_argument("--jobs", required=True, help="CSV: plan,data,serial[,lot,model,test_date]")
+    c.add_argument("--jobs", required=True, help="CSV: plan,data,serial[,lot,model,test_date,nominal]")
     c.add_argument("--db", required=True, help="the registry: sqlite:PATH")
     c.add_argument("--workers", type=int, help="LocalCluster workers (default: the cores)")
     c.add_argument("--scheduler", help="a dask scheduler's address, tcp://host:8786")
@@ -189,8 +217,17 @@ def _main(argv):
     client = None
     if a.scheduler:
         from distributed import Client
-        client = Client(a.scheduler)
-    results = calibrate_many(jobs, a.db, client=client, workers=a.workers)
+        try:
+            client = Client(a.scheduler, timeout="10s")
+        except (OSError, TimeoutError) as e:
+            print("gyrocal: --scheduler %s: cannot reach the Dask scheduler (%s); nothing run" % (a.scheduler, e),
+                  file=sys.stderr)
+            return 2
+    try:
+        results = calibrate_many(jobs, a.db, client=client, workers=a.workers)
+    except ValueError as e:  # the registry refused before any fit
+        print("gyrocal: %s" % e, file=sys.stderr)
+        return 2
     failed = [r for r in results if r["status"] == "failed"]
     for r in failed:
         print("failed: %s: %s" % (r["serial"], r["message"]), file=sys.stderr)

@@ -261,7 +261,7 @@ def copies(lot, folder, n):
     paths = []
     for i in range(n):
         p = folder / ("K%03d.yaml" % i)
-        copy = re.sub(r"(?m)^(\s+)sha256: [0-9a-f]{64}$", lambda m: m.group(1) + "sha256: %064x" % (i + 1), text)
+        copy = re.sub(r"(?m)^(\s+)sha256: [0-9a-f]{64}$", lambda m: m.group(1) + "sha256: '%064x'" % (i + 1), text)
         assert copy != text
         p.write_text(copy.replace("serial: A00", "serial: K%03d" % i))
         paths.append(p)
@@ -785,6 +785,41 @@ def test_the_variables_plan_on_sd_0_is_inconclusive_with_its_reason(lot, tmp_pat
                "variables", "--format", "json", check=False)
     bias = next(p for p in json.loads(over.stdout)["parameters"] if p["name"] == "bias_deg_h")
     assert bias["plan_verdict"] == "FAIL" and over.returncode == 1
+
+
+def test_noise_terms_carried_from_the_nominal_are_in_no_statistic(lot, tmp_path):
+    """A fit without an Allan station carries its nominal's noise terms
+    (value, no sigma): the registry keeps them as not measured, and the lot
+    judges none of its units on them (it counted them and said PASS)."""
+    specs = []
+    for i in range(3):
+        data, out = tmp_path / ("n%d.csv" % i), tmp_path / ("N%d.yaml" % i)
+        run("simulate", "--spec", NOMINAL, "--plan", PLAN, "--out", data, "--seed", 300 + i)
+        run("fit", "--plan", PLAN, "--data", data, "--out", out, "--serial", "N%d" % i, "--nominal", NOMINAL,
+            "--test-date", "2025-04-0%d" % (i + 1))
+        assert yaml.safe_load(open(out))["noise"]["N_deg_rt_h"] == {"value": 0.6}
+        specs.append(out)
+    db = tmp_path / "n.db"
+    run("fleet", "add", "--db", db, "--lot", "N", *specs)
+    with sqlite3.connect(db) as c:
+        rows = c.execute("SELECT state, value, sigma FROM parameters WHERE name = 'N_deg_rt_h'").fetchall()
+    assert rows == [("fixed", 0.6, None)] * 3
+    limits = tmp_path / "n-limits.yaml"
+    limits.write_text("gyrocal_limits: 1\nlimits:\n  N_deg_rt_h: {max: 1.0}\n  bias_deg_h: {max_abs: 100}\n")
+    r = run("fleet", "lot", "--db", db, "--lot", "N", "--limits", limits, "--format", "json", check=False)
+    n = next(p for p in json.loads(r.stdout)["parameters"] if p["name"] == "N_deg_rt_h")
+    assert n["n"] == 0 and n["cpk"] is None, n
+
+
+def test_a_data_hash_that_reads_as_a_number_is_refused(lot, tmp_path):
+    """An unquoted hash of digits reads as a number ("1.0"), and the logs
+    0...0e0 and 0...0e1 as one: the registry keys a log by 64 hex digits."""
+    text = open(lot[0]).read()
+    bad = tmp_path / "bad-sha.yaml"
+    bad.write_text(re.sub(r"(?m)^(\s+)sha256: [0-9a-f]{64}$", lambda m: m.group(1) + "sha256: %064d" % 1, text))
+    db = tmp_path / "s.db"
+    r = run("fleet", "add", "--db", db, bad, check=False)
+    assert r.returncode == 2 and "is not a SHA-256 (64 hex digits" in r.stderr and str(bad) in r.stderr, r.stderr
 
 
 def test_an_option_s_bad_value_is_shown_with_what_it_must_be(lot, tmp_path):

@@ -168,6 +168,16 @@ TEST(FleetStatistics, EqualValuesAreNoPointOutside) {
   EXPECT_FALSE(ChartOf({0.3, 0.31, 0.3})->constant);
 }
 
+TEST(FleetStatistics, EqualValuesHaveNoCapability) {
+  // Six values 0.003: their sd is 4.8e-19 by rounding, which gave Cpk 1.4e15.
+  const std::vector<double> x(6, 0.003);
+  const Capability c = CapabilityOf(x, -INFINITY, 0.01);
+  EXPECT_EQ(c.sd, 0.0);
+  EXPECT_FALSE(c.cpk);
+  EXPECT_TRUE(ChartOf(x)->constant);
+  EXPECT_GT(CapabilityOf({0.003, 0.0030001, 0.003}, -INFINITY, 0.01).sd, 0.0);
+}
+
 TEST(FleetStatistics, IsoDates) {
   EXPECT_EQ(*DaysOfIsoDate("1970-01-01"), 0);
   EXPECT_EQ(*DaysOfIsoDate("2000-03-01"), 11017);

@@ -116,3 +116,24 @@ def test_a_worker_killed_mid_job_has_the_job_rerun_and_one_row(tmp_path, client)
         assert c.execute("SELECT serial, count(*) FROM units JOIN calibrations ON unit_id = units.id "
                          "GROUP BY serial ORDER BY serial").fetchall() == [("C00", 1), ("C01", 1), ("C02", 1)]
     client.wait_for_workers(2, timeout=60)  # the nanny brings it back for the other tests
+
+
+def test_an_unopenable_registry_before_any_fit_a_fixed_failure_cleared_and_a_nominal_column(tmp_path, client, capfd):
+    jobs = campaigns(tmp_path, 1)
+    notdb = tmp_path / "notdb.csv"
+    notdb.write_text("time_s,rate_deg_h\n")
+    with pytest.raises(ValueError, match="not a fleet database"):  # it ran every fit, then raised CalledProcessError
+        fleet.calibrate_many(jobs, db="sqlite:%s" % notdb, client=client, progress=False)
+    assert notdb.read_text() == "time_s,rate_deg_h\n"
+    db = "sqlite:%s" % (tmp_path / "f.db")
+    late = {"plan": PLAN, "data": str(tmp_path / "late.csv"), "serial": "LATE", "nominal": NOMINAL}
+    assert [r["status"] for r in fleet.calibrate_many([late], db=db, client=client, progress=False)] == ["failed"]
+    subprocess.run([BINARY, "simulate", "--spec", NOMINAL, "--plan", PLAN, "--out", late["data"], "--seed", "9"],
+                   check=True, capture_output=True)
+    assert [r["status"] for r in fleet.calibrate_many([late], db=db, client=client)] == ["added"]
+    assert "calibrate_many" not in capfd.readouterr().err  # no terminal: no progress
+    listing = subprocess.run([BINARY, "fleet", "list", "--db", db], capture_output=True, text=True).stdout
+    assert "LATE" in listing and "failed job" not in listing, listing
+    with sqlite3.connect(tmp_path / "f.db") as c:
+        (spec,) = c.execute("SELECT spec FROM calibrations").fetchone()
+    assert ("nominal: " + NOMINAL).encode() in spec
