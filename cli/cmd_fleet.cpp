@@ -82,7 +82,7 @@ int RunFleet(int argc, char** argv) {
       if (!std::strcmp(argv[1], s.name))
         return s.writes ? RunFleetWriter(s.run, argc - 1, argv + 1) : s.run(argc - 1, argv + 1);
   std::fprintf(argc >= 2 && !std::strcmp(argv[1], "--help") ? stdout : stderr,
-               "usage: gyrocal fleet init|add|list|history|lot|chart|calibrate [options]   (gyrocal fleet CMD --help)\n");
+               "usage: gyrocal fleet init|add|list|history|lot|chart|calibrate [options] (fleet CMD --help)\n");
   return argc >= 2 && !std::strcmp(argv[1], "--help") ? 0 : 2;
 }
 
