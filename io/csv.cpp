@@ -105,6 +105,21 @@ int CsvReader::Column(std::string_view name) const {
   return -1;
 }
 
+void ThrowRowWithoutLineEnd(const std::string& path, int64_t line) {
+  throw Error(path, static_cast<int>(line),
+              "the last row has no line end: a file cut short (a copy, or a logger stopped mid-write) ends so, and "
+              "its last field may be cut; if the row is whole, end the file with a newline");
+}
+
+// A row that is whole needs only its newline; a comment, a blank or the
+// header alone passes.
+void CsvReader::RefuseCutLastRow(std::string_view line) const {
+  std::string_view text = line;
+  while (!text.empty() && (text.back() == '\r' || text.back() == ' ' || text.back() == '\t')) text.remove_suffix(1);
+  if (text.empty() || text.front() == '#' || header_.empty()) return;
+  ThrowRowWithoutLineEnd(path_, line_ + 1);
+}
+
 bool CsvReader::NextLine(std::string_view* out) {
   for (;;) {
     const char* start = buf_.data() + begin_;
@@ -120,6 +135,7 @@ bool CsvReader::NextLine(std::string_view* out) {
     if (eof_) {
       if (begin_ == end_) return false;
       *out = std::string_view(start, end_ - begin_);  // last line without newline
+      RefuseCutLastRow(*out);
       bytes_consumed_ += end_ - begin_;
       begin_ = end_;
       ++line_;

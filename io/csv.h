@@ -18,6 +18,11 @@
 
 namespace gyrocal {
 
+// The refusal of a data row that ends a log without its line end: what a
+// copy cut short or a logger stopped mid-write leaves, its last field
+// perhaps cut ("-10" of "-1042", a plausible sample). Every log reader's.
+[[noreturn]] void ThrowRowWithoutLineEnd(const std::string& path, int64_t line);
+
 class CsvReader {
  public:
   // on_block, when set, sees every block of bytes read (e.g. to hash the
@@ -79,6 +84,7 @@ class CsvReader {
   };
   size_t NextPlainRows(const PlainRows& spec, double* const* out, double* last, std::string_view text, size_t max);
   bool NextLine(std::string_view* out);
+  void RefuseCutLastRow(std::string_view line) const;
   void Reserve(size_t usable);  // buffer of `usable` bytes plus read-ahead room
   void IndexDelimiters();
   bool FastRow(double* numbers, std::string_view* texts);

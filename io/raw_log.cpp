@@ -488,6 +488,7 @@ struct RawLogReader::Impl {
   int64_t limit = -1;  // no line from this offset on (-1: to the end)
   int64_t line_offset = 0;  // of the line NextLine returned last
   bool file_done = false;
+  bool unterminated = false;  // the line NextLine returned last ended the file without its '\n'
   int64_t line = 0, bytes = 0;
   std::vector<std::string> header;
   int64_t header_line = 1;
@@ -522,6 +523,7 @@ bool RawLogReader::Impl::NextLine(std::string_view* out) {
       const size_t len = nl ? static_cast<size_t>(nl - (data() + pos)) : end - pos;
       *out = std::string_view(data() + pos, len);
       line_offset = base + static_cast<int64_t>(pos);
+      unterminated = nl == nullptr;
       pos += len + (nl ? 1 : 0);
       bytes += static_cast<int64_t>(len) + 1;
       ++line;
@@ -772,11 +774,20 @@ bool RawLogReader::FastNext(RawSample* s) {
   return true;
 }
 
+// The next data row's text; false at the end. A row that ends the file
+// without its line end is refused (ThrowRowWithoutLineEnd).
+bool RawLogReader::NextRowText(std::string_view* text) {
+  Impl& m = *impl_;
+  if (!m.NextDataLine(text)) return false;
+  if (m.unterminated) ThrowRowWithoutLineEnd(path_, m.line);
+  return true;
+}
+
 // Reads the next data row into the ring; false at the end of the file.
 bool RawLogReader::ReadRow() {
   Impl& m = *impl_;
   std::string_view text;
-  if (!m.NextDataLine(&text)) return false;
+  if (!NextRowText(&text)) return false;
   Pending& p = m.At(m.read);
   p.line.assign(text.data(), text.size());
   Parse(p.line, &p.s, &p.unwrapped_deg);
@@ -798,7 +809,7 @@ bool RawLogReader::Next(RawSample* sample, RawTexts* texts) {
       return true;
     }
     std::string_view text;
-    if (m.rows_done || !m.NextDataLine(&text)) {
+    if (m.rows_done || !NextRowText(&text)) {
       m.rows_done = true;
       return false;
     }

@@ -170,6 +170,7 @@ class RawLogReader {
  private:
   struct Impl;
   bool ReadRow();
+  bool NextRowText(std::string_view* text);
   bool FastNext(RawSample* sample);
   void Prefill();
   void Parse(std::string_view text, RawSample* s, double* unwrapped_deg);

@@ -329,6 +329,10 @@ triad_case("triad-decimal-comma", "a decimal comma read without --decimal: 'fiel
            TR_COMMA, sep=";", stderr=["log.csv:2: column 'time_s': '0,0' is not a finite number (a decimal comma? give --decimal ,)"])
 triad_case("triad-decimal-comma-read-so", "a decimal comma read with --decimal ,", TR_COMMA, sep=";", extra=" --decimal ,",
            exit_code=0, stdout=["60 rows"])
+case("triad-last-row-cut", "a log cut inside its last field (temp_C '2' of '25.0') was read as a sample",
+     "import --plan p.yaml --in log.csv --out c.csv",
+     files={"p.yaml": TRIAD_SMALL_PLAN, "log.csv": triad_log(TR)[:-3]},
+     stderr=["log.csv:61: the last row has no line end: a file cut short"])
 
 
 def write_case(c):

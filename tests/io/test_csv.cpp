@@ -41,7 +41,7 @@ TEST(Csv, ColumnsByNameCommentsAndUnknownColumns) {
                                      "# a comment between rows\n"
                                      "\n"
                                      "a,y,0.01,-2.5e-3,25.5\r\n"
-                                     "b,z,0.02,+3,26");  // no final newline
+                                     "b,z,0.02,+3,26\n");
   DataReader r(path);
   EXPECT_EQ(r.columns().output_kind, OutputKind::kRateDegS);
   EXPECT_EQ(r.csv().leading_comments().size(), 1u);
@@ -59,6 +59,31 @@ TEST(Csv, ColumnsByNameCommentsAndUnknownColumns) {
   EXPECT_EQ(row.output, 3.0);
   EXPECT_EQ(row.station, "b");
   EXPECT_FALSE(r.Next(&row));
+}
+
+// A last row without its line end is what a cut copy leaves: "-10" of
+// "-1042" read as a sample. Refused, naming its line; a comment or blank
+// there, or a whole row with its newline, reads.
+TEST(Csv, ALastRowWithoutItsLineEndIsRefusedAsCut) {
+  TempDir dir;
+  const std::string head = "time_s,rate_deg_s\n0.00,1042\n";
+  const std::string cut = dir.Write("cut.csv", head + "0.01,-10");
+  ExpectError(
+      [&] {
+        DataReader r(cut);
+        DataRow row;
+        while (r.Next(&row)) {
+        }
+      },
+      cut, 3, "the last row has no line end");
+  for (const char* end : {"0.01,-1042\n", "0.01,-1042\n# end", "0.01,-1042\n\r"}) {
+    DataReader r(dir.Write("whole.csv", head + end));
+    DataRow row;
+    int rows = 0;
+    while (r.Next(&row)) ++rows;
+    EXPECT_EQ(rows, 2) << end;
+    EXPECT_EQ(row.output, -1042.0);
+  }
 }
 
 TEST(Csv, EveryOutputKindConvertsToDegPerHour) {
