@@ -33,6 +33,12 @@ bool ObservationOptions::IsValid(std::string* why) const {
 
 BinAccumulator::BinAccumulator(const Plan& plan, const ObservationOptions& options)
     : plan_(plan), options_(options), dt_(1.0 / plan.sample_rate_hz), stations_(plan.stations.size()) {
+  // A bin needs two samples for its own scatter; one of 1e-9 s would make a
+  // bin of every sample and memory of them all many times over.
+  if (!(options.bin_s * plan.sample_rate_hz >= 2))
+    throw Error("--bin-s " + MessageNumber(options.bin_s) + ": a bin of fewer than two samples at the plan's " +
+                MessageNumber(plan.sample_rate_hz) + " Hz; give at least " + MessageNumber(2 / plan.sample_rate_hz) +
+                " s");
   for (const StationExclusion& e : options.exclude) {
     const int si = plan.FindStation(e.station);
     if (si < 0) throw Error(plan.path, 0, "exclude '" + e.Text() + "': the plan has no station '" + e.station + "'");

@@ -71,6 +71,30 @@ ImuExpectedSigmas Expected(const ImuPlan& plan, const ImuTruth& truth, int poses
   return e;
 }
 
+// The samples of the plan's session, simulated and fitted several times
+// over: each pose held pose_s and reached by about half a turn at
+// rotation_deg_s, after the initial still interval. A hand session is
+// minutes; 1e7 samples (28 h at 100 Hz) is none.
+void RefuseSessionBeyondReason(const ImuPlan& plan) {
+  constexpr double kMaxSamples = 1e7;
+  const double turn_s = 180.0 / plan.session.rotation_deg_s;
+  const double samples = plan.sample_rate_hz *
+                         (plan.initial_static_s + 5.0 + plan.session.poses * (plan.session.pose_s + turn_s));
+  if (!(samples <= kMaxSamples))
+    throw Error(plan.path, 0,
+                "plan check simulates the session several times over, and this one is " +
+                    MessageNumber(samples) + " samples (sample_rate_hz x (initial_static_s + poses x (pose_s + a half "
+                    "turn at rotation_deg_s))), beyond a hand session's 1e7: check those keys; nothing written");
+}
+
+// The plan's row with every session refused has no sigma to show (they
+// were printed as 0).
+void RefuseWhenNoneFitted(const ImuPlan& plan, const ImuExpectedSigmas& e, int sessions) {
+  if (e.refused >= sessions)
+    throw Error(plan.path, 0, "plan check: no simulated session of the plan could be fitted (" + e.refused_why +
+                                  "); nothing written");
+}
+
 }  // namespace
 
 ImuPlanCheck CheckImuPlan(const ImuPlan& plan, const TriadSpec& gyros, int sessions) {
@@ -78,10 +102,15 @@ ImuPlanCheck CheckImuPlan(const ImuPlan& plan, const TriadSpec& gyros, int sessi
   check.acc_noise_m_s2 = plan.session.acc_noise_m_s2;
   ImuPlan p = plan;
   p.rate_counts_per_deg_s.reset(), p.acc_counts_per_m_s2.reset();
+  RefuseSessionBeyondReason(plan);
   const ImuTruth truth = NominalTruth(p, gyros);
   check.at_plan = Expected(p, truth, plan.session.poses, sessions);
-  for (int poses : {12, 24, 48})
-    if (poses != plan.session.poses) check.by_poses.push_back(Expected(p, truth, poses, sessions));
+  RefuseWhenNoneFitted(plan, check.at_plan, sessions);
+  for (int poses : {12, 24, 48}) {
+    if (poses == plan.session.poses) continue;
+    ImuExpectedSigmas row = Expected(p, truth, poses, sessions);
+    if (row.refused < sessions) check.by_poses.push_back(std::move(row));  // a row of refusals has no sigmas
+  }
   return check;
 }
 

@@ -23,7 +23,7 @@ using J = nlohmann::ordered_json;
 
 bool IsImuPlanFile(const std::string& path) {
   try {
-    const YAML::Node root = YAML::LoadFile(path);
+    const YAML::Node root = LoadYamlFile(path);  // bounded: not a device read whole
     return root.IsMap() && root["sensor"] && root["sensor"].IsScalar() && root["sensor"].Scalar() == "imu";
   } catch (const std::exception&) {
     return false;

@@ -23,9 +23,16 @@ YAML::Node LoadYamlFile(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) throw Error(path, 0, "is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path, 0, "cannot open file");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  const std::string text = buf.str();
+  // A plan, spec or limits file is kilobytes: /dev/zero or a log given
+  // here would be read into memory whole.
+  constexpr size_t kMaxBytes = 64 << 20;
+  std::string text;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<size_t>(in.gcount()));
+    if (text.size() > kMaxBytes)
+      throw Error(path, 0, "larger than 64 MB: not a plan, spec or limits file (a log, or a device?)");
+  }
   YAML::Node root;
   try {
     root = YAML::Load(text);

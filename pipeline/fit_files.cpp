@@ -23,8 +23,34 @@ void RefuseRepeatedSettings(const std::vector<std::string>& fix, const std::vect
   RefuseRepeatedTerms(given);
 }
 
+// The options of a table's fit that an IMU session's fit has no use for:
+// refused by name, never ignored (an --exclude that leaves the spec as it
+// was would look applied).
+void RefuseOptionsAnImuFitDoesNotUse(const FitRequest& r) {
+  const FitOptions table;
+  std::vector<std::string> unused;
+  if (!r.exclude.empty()) unused.push_back(r.option_prefix + "exclude");
+  if (!r.fix.empty()) unused.push_back(r.option_prefix + "fix");
+  if (!r.free.empty()) unused.push_back(r.option_prefix + "free");
+  if (r.clip_outliers_k) unused.push_back(r.option_prefix + (r.option_prefix.empty() ? "clip_outliers" : "clip-outliers"));
+  if (r.bin_s != FitRequest{}.bin_s) unused.push_back(r.option_prefix + (r.option_prefix.empty() ? "bin_s" : "bin-s"));
+  if (r.options.loss != table.loss || r.options.loss_scale != table.loss_scale)
+    unused.push_back(r.option_prefix + "loss");
+  if (r.options.max_iterations != table.max_iterations)
+    unused.push_back(r.option_prefix + (r.option_prefix.empty() ? "max_iterations" : "max-iterations"));
+  if (!r.nominal_path.empty()) unused.push_back(r.option_prefix + "nominal");
+  if (unused.empty()) return;
+  std::string list;
+  for (const std::string& u : unused) list += (list.empty() ? "" : ", ") + u;
+  throw Error(r.plan_path, 0,
+              "an IMU session's fit (sensor: imu) does not use " + list +
+                  ": its poses and turns are found in the log, its terms are the plan's (imu_session); nothing "
+                  "written");
+}
+
 // An IMU session without a table: one log, fitted with the session's plan.
 void FitImu(const FitRequest& r, FitOutcome* out) {
+  RefuseOptionsAnImuFitDoesNotUse(r);
   if (r.data_paths.size() != 1)
     throw Error(r.data_paths.size() > 1 ? r.data_paths[1] : r.plan_path, 0,
                 r.option_prefix + "data: an IMU session is one log; " + std::to_string(r.data_paths.size()) +
@@ -40,6 +66,19 @@ void FitImu(const FitRequest& r, FitOutcome* out) {
   out->notes = out->imu.notes;
 }
 
+// Each run once: the same log given twice (or a copy of it) would count its
+// samples twice, every sigma then sqrt(2) too small.
+std::vector<Observations> EachLogOnce(std::vector<Observations> runs) {
+  for (size_t i = 0; i < runs.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (!runs[i].sha256.empty() && runs[i].sha256 == runs[j].sha256)
+        throw Error(runs[i].data_path, 0,
+                    "the same log as " + runs[j].data_path + " (SHA-256 " + runs[i].sha256.substr(0, 16) +
+                        "...): a run given twice counts its samples twice, every sigma sqrt(2) too small; give each "
+                        "run once");
+  return runs;
+}
+
 void FitTriad(const FitRequest& r, const std::vector<std::string>& runs, CampaignInputs in, FitOutcome* out) {
   out->kind = FitKind::kTriad;
   const std::array<TermSettings, kTriadAxes> terms = MergedTriadTerms(out->plan, r.fix, r.free, r.option_prefix);
@@ -48,8 +87,9 @@ void FitTriad(const FitRequest& r, const std::vector<std::string>& runs, Campaig
   for (int i = 0; i < kTriadAxes; ++i)
     if (nominal) nominal_axes[i] = &nominal->axes[i];
   in.nominal = nullptr;  // each gyro's: nominal_axes
-  out->triad =
-      FitTriadCampaign(in, nominal_axes, ReadTriadObservations(out->plan, runs, in.observation_options), &terms);
+  std::array<std::vector<Observations>, 3> observations = ReadTriadObservations(out->plan, runs, in.observation_options);
+  observations[0] = EachLogOnce(std::move(observations[0]));
+  out->triad = FitTriadCampaign(in, nominal_axes, std::move(observations), &terms);
   out->converged = out->triad.converged;
   if (!out->converged) {
     const CampaignFit& failed = out->triad.axes[out->triad.failed_axis];
@@ -150,7 +190,7 @@ FitOutcome FitFiles(const FitRequest& r) {
     FitTriad(r, logs.runs, in, &out);
     return out;
   }
-  out.campaign = FitCampaign(in, ReadPlanRuns(plan, logs.runs, obs));
+  out.campaign = FitCampaign(in, EachLogOnce(ReadPlanRuns(plan, logs.runs, obs)));
   out.converged = out.campaign.converged;
   if (!out.converged) {
     out.failed_where = out.campaign.failed_data_path, out.solver_report = out.campaign.solver_report;

@@ -329,6 +329,22 @@ triad_case("triad-decimal-comma", "a decimal comma read without --decimal: 'fiel
            TR_COMMA, sep=";", stderr=["log.csv:2: column 'time_s': '0,0' is not a finite number (a decimal comma? give --decimal ,)"])
 triad_case("triad-decimal-comma-read-so", "a decimal comma read with --decimal ,", TR_COMMA, sep=";", extra=" --decimal ,",
            exit_code=0, stdout=["60 rows"])
+case("fit-bin-s-below-the-sample-interval", "--bin-s 1e-9 made a bin of every sample: 24 GB, then the OOM killer",
+     "fit --plan %s --data d.csv --out s.yaml --bin-s 1e-9" % PLAN, files=SMALL,
+     stderr=["--bin-s 1e-09: a bin of fewer than two samples at the plan's"])
+case("imu-fit-exclude-ignored", "an IMU fit took --exclude and --fix, and left the spec as it was",
+     "fit --plan $SRC/testplans/imu_ferraris.yaml --data $SRC/data/imu/ferraris_session.csv --out s.yaml "
+     "--exclude x_rot --fix bias_deg_h=0",
+     stderr=["does not use --exclude, --fix"])
+case("imu-plan-check-session-1e5-poses", "100 000 poses ran past two minutes",
+     "plan check --plan p.yaml --spec $SRC/data/specs/mems_gyro_nominal.yaml",
+     files={"p.yaml": edited("testplans/imu_free_rotation.yaml", r"poses: 36", "poses: 100000")},
+     stderr=["beyond a hand session's 1e7"])
+case("spec-is-dev-zero", "a spec of /dev/zero was read until memory ran out",
+     "report --spec /dev/zero --out r.html", stderr=["/dev/zero: larger than 64 MB"])
+case("fit-same-log-twice", "one log given twice counted as two runs: every sigma sqrt(2) too small",
+     "fit --plan %s --data $SRC/data/campaign/table1_campaign.csv --data $SRC/data/campaign/../campaign/table1_campaign.csv"
+     " --out s.yaml" % PLAN, stderr=["the same log as", "give each run once"])
 case("triad-last-row-cut", "a log cut inside its last field (temp_C '2' of '25.0') was read as a sample",
      "import --plan p.yaml --in log.csv --out c.csv",
      files={"p.yaml": TRIAD_SMALL_PLAN, "log.csv": triad_log(TR)[:-3]},
