@@ -218,7 +218,16 @@ void RecordThermalHysteresis(const std::vector<RunFit>& runs, Spec* spec) {
     if (r.fit.hysteresis.available) figs.push_back(&r.fit.hysteresis);
   }
   if (!any) return;
-  const HysteresisFigure h = figs.empty() ? *any : Combined(figs);
+  HysteresisFigure h = figs.empty() ? *any : Combined(figs);
+  // D_Tdot's part from the spec's own bias_Tdot: the campaign's estimate,
+  // its sigma with every share the spec gives it (a run's first fit's
+  // sigma was 2-4 times smaller, before the noise model and the held terms).
+  const Estimate& tdot = spec->Param("bias_Tdot_deg_h_per_C_min");
+  if (h.model_available && tdot.sigma && !tdot.undetermined && !tdot.not_significant) {
+    const double dr = h.heating_rate_C_per_min - h.cooling_rate_C_per_min;
+    h.model_deg_h = tdot.value * dr;
+    h.model_sigma_deg_h = *tdot.sigma * std::abs(dr);
+  }
   spec->extra.emplace_back("thermal_hysteresis", SectionOf(h, static_cast<int>(figs.size())).dump());
   if (!h.available || !(h.beyond_model_sigma_deg_h > 0) || !spec->fit) return;
   const double z = h.beyond_model_deg_h / h.beyond_model_sigma_deg_h;

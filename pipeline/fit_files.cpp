@@ -32,12 +32,13 @@ void RefuseOptionsAnImuFitDoesNotUse(const FitRequest& r) {
   if (!r.exclude.empty()) unused.push_back(r.option_prefix + "exclude");
   if (!r.fix.empty()) unused.push_back(r.option_prefix + "fix");
   if (!r.free.empty()) unused.push_back(r.option_prefix + "free");
-  if (r.clip_outliers_k) unused.push_back(r.option_prefix + (r.option_prefix.empty() ? "clip_outliers" : "clip-outliers"));
-  if (r.bin_s != FitRequest{}.bin_s) unused.push_back(r.option_prefix + (r.option_prefix.empty() ? "bin_s" : "bin-s"));
+  const bool python = r.option_prefix.empty();  // its keyword names
+  if (r.clip_outliers_k) unused.push_back(r.option_prefix + (python ? "clip_outliers" : "clip-outliers"));
+  if (r.bin_s != FitRequest{}.bin_s) unused.push_back(r.option_prefix + (python ? "bin_s" : "bin-s"));
   if (r.options.loss != table.loss || r.options.loss_scale != table.loss_scale)
     unused.push_back(r.option_prefix + "loss");
   if (r.options.max_iterations != table.max_iterations)
-    unused.push_back(r.option_prefix + (r.option_prefix.empty() ? "max_iterations" : "max-iterations"));
+    unused.push_back(r.option_prefix + (python ? "max_iterations" : "max-iterations"));
   if (!r.nominal_path.empty()) unused.push_back(r.option_prefix + "nominal");
   if (unused.empty()) return;
   std::string list;
@@ -87,7 +88,8 @@ void FitTriad(const FitRequest& r, const std::vector<std::string>& runs, Campaig
   for (int i = 0; i < kTriadAxes; ++i)
     if (nominal) nominal_axes[i] = &nominal->axes[i];
   in.nominal = nullptr;  // each gyro's: nominal_axes
-  std::array<std::vector<Observations>, 3> observations = ReadTriadObservations(out->plan, runs, in.observation_options);
+  std::array<std::vector<Observations>, 3> observations =
+      ReadTriadObservations(out->plan, runs, in.observation_options);
   observations[0] = EachLogOnce(std::move(observations[0]));
   out->triad = FitTriadCampaign(in, nominal_axes, std::move(observations), &terms);
   out->converged = out->triad.converged;

@@ -4,6 +4,9 @@
 
 #include <cmath>
 
+#include <nlohmann/json.hpp>
+
+#include "estimators/fitted_spec.h"
 #include "estimators/thermal_hysteresis.h"
 #include "fit_fixtures.h"
 #include "io/plan_io.h"
@@ -68,6 +71,29 @@ TEST(ThermalHysteresis, NoisyRampsGiveTheFigureWithinItsSigma) {
   EXPECT_LT(std::abs(h.measured_deg_h - kModelPart_deg_h), 3 * h.measured_sigma_deg_h);
   EXPECT_LT(std::abs(h.model_deg_h - kModelPart_deg_h), 3 * h.model_sigma_deg_h);
   EXPECT_LT(std::abs(h.beyond_model_deg_h), 3 * h.beyond_model_sigma_deg_h);
+}
+
+// The spec's figure takes D_Tdot's part from the spec's own bias_Tdot, with
+// every share of its sigma (the held terms', the noise model's): it took
+// the run's first fit's sigma, 2-4 times smaller than the spec's.
+TEST(ThermalHysteresis, TheSpecsModelPartHasTheSpecsSigma) {
+  TempDir dir;
+  const Spec truth = RampTruth();
+  const Spec nominal = testing::NoiseOnlyNominal(truth);
+  const Plan plan = ReadPlan(kSource + "/testplans/thermal_ramp.yaml");
+  std::vector<RunFit> runs(1);
+  runs[0].fit = testing::SimulateAndFit(truth, plan, 7, &nominal, dir.File("d.csv"));
+  const HysteresisFigure& h = runs[0].fit.hysteresis;
+  ASSERT_TRUE(h.available && h.model_available) << h.why_not;
+  Spec spec;
+  Estimate& tdot = spec.Param("bias_Tdot_deg_h_per_C_min");
+  tdot.value = 0.75, tdot.sigma = 0.2;  // the campaign's, wider than the run's
+  RecordThermalHysteresis(runs, &spec);
+  ASSERT_EQ(spec.extra.size(), 1u);
+  const nlohmann::json j = nlohmann::json::parse(spec.extra[0].second);
+  const double dr = h.heating_rate_C_per_min - h.cooling_rate_C_per_min;  // 2 degC/min
+  EXPECT_NEAR(j["model_deg_h"]["value"].get<double>(), 0.75 * dr, 1e-12);
+  EXPECT_NEAR(j["model_deg_h"]["sigma"].get<double>(), 0.2 * std::abs(dr), 1e-12);
 }
 
 TEST(ThermalHysteresis, NoFigureWithoutBothRamps) {

@@ -343,8 +343,9 @@ case("imu-plan-check-session-1e5-poses", "100 000 poses ran past two minutes",
 case("spec-is-dev-zero", "a spec of /dev/zero was read until memory ran out",
      "report --spec /dev/zero --out r.html", stderr=["/dev/zero: larger than 64 MB"])
 case("fit-same-log-twice", "one log given twice counted as two runs: every sigma sqrt(2) too small",
-     "fit --plan %s --data $SRC/data/campaign/table1_campaign.csv --data $SRC/data/campaign/../campaign/table1_campaign.csv"
-     " --out s.yaml" % PLAN, stderr=["the same log as", "give each run once"])
+     "fit --plan %s --data $SRC/data/campaign/table1_campaign.csv"
+     " --data $SRC/data/campaign/../campaign/table1_campaign.csv --out s.yaml" % PLAN,
+     stderr=["the same log as", "give each run once"])
 case("triad-last-row-cut", "a log cut inside its last field (temp_C '2' of '25.0') was read as a sample",
      "import --plan p.yaml --in log.csv --out c.csv",
      files={"p.yaml": TRIAD_SMALL_PLAN, "log.csv": triad_log(TR)[:-3]},
