@@ -239,6 +239,28 @@ std::optional<Unit> FindTriple(const CsvReader& r, const std::string& prefix, co
   return std::nullopt;
 }
 
+// A sample no IMU gives (1e300 in a field): compensated, it came out
+// 6e298 deg/s with exit 0. Beyond 1e15 deg/h, 1e6 g or a 32-bit count, in
+// the log's own unit: far past a unit mix-up, which the fit names.
+void RefuseImpossibleSample(const CsvReader& r, const ImuSamples& s) {
+  constexpr double kCounts = 4294967296.0, kBeyondAnyGyro_deg_h = 1e15, kBeyondAnyAccel_m_s2 = 1e6 * 9.80665;
+  const std::optional<double> deg_h = DegHPerGyroUnit(s.rate_unit);
+  const double rate_max = deg_h ? kBeyondAnyGyro_deg_h / *deg_h : kCounts;
+  const double acc_max = s.acc_unit == AccelUnit::kMS2 ? kBeyondAnyAccel_m_s2
+                         : s.acc_unit == AccelUnit::kG ? kBeyondAnyAccel_m_s2 / 9.80665
+                                                       : kCounts;
+  for (int i = 0; i < 3; ++i) {
+    const double w = s.rate[i].back(), a = s.acc[i].back();
+    const char* what = !(std::abs(w) <= rate_max) ? "rate_" : !(std::abs(a) <= acc_max) ? "acc_" : nullptr;
+    if (!what) continue;
+    const bool rate = what[0] == 'r';
+    throw Error(s.path, static_cast<int>(r.line()),
+                std::string(what) + kTriadAxisNames[i] + " " + MessageNumber(rate ? w : a) + " " +
+                    (rate ? GyroUnitText(s.rate_unit) : AccelUnitText(s.acc_unit)) +
+                    ": beyond any IMU's range: a corrupt field");
+  }
+}
+
 }  // namespace
 
 ImuSamples ReadImuSamples(const std::string& path) {
@@ -276,6 +298,7 @@ ImuSamples ReadImuSamples(const std::string& path) {
     s.t_s.push_back(time);
     s.line.push_back(r.line());
     for (int i = 0; i < 3; ++i) s.acc[i].push_back(r.Number(acc[i])), s.rate[i].push_back(r.Number(rate[i]));
+    RefuseImpossibleSample(r, s);
   }
   if (s.size() < 100) throw Error(path, 0, "an IMU log needs at least 100 rows, this one has " + std::to_string(s.size()));
   return s;

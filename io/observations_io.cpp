@@ -207,6 +207,20 @@ class ObservationReader {
       sums.missing += missing;
   }
 
+  // A sample no gyro gives (1e300 in a field) would reach the fit as an
+  // infinite cost and end in the solver's report: refused at its line. The
+  // bound is far past a unit mix-up (deg/h read as rad/s is 3e11 deg/h at
+  // 360 deg/s), which the fit names with its factor.
+  void RefuseImpossible(double rate_deg_h, const DataRow& row) const {
+    constexpr double kBeyondAnyGyro_deg_h = 1e15;
+    if (!(std::abs(rate_deg_h) <= kBeyondAnyGyro_deg_h))
+      throw Error(path_, Line(),
+                  "a rate of " + MessageNumber(rate_deg_h) + " deg/h (" + MessageNumber(row.output) +
+                      " as read): beyond any gyro's range (1e15 deg/h): a corrupt field");
+    if (cols_.temp >= 0 && !(row.temp_C >= -273.15 && row.temp_C <= 1000))
+      throw Error(path_, Line(), "temp_C " + MessageNumber(row.temp_C) + ": no temperature a gyro is tested at");
+  }
+
   void AddRow(int si, const DataRow& row) {
     const double t = row.time_s;
     CheckStep(si, t);
@@ -214,6 +228,7 @@ class ObservationReader {
     const bool increment = InfoOf(cols_.output_kind).increment;
     const double y = OutputToRate_deg_h(cols_.output_kind, row.output, increment ? step_s : dt_,
                                         plan_.S0_arcsec_per_pulse.value_or(1.0));
+    RefuseImpossible(y, row);
     StationSums& sums = acc_.station(si);
     // Without a temp_C column, the plan's setpoint (and ramp) stand in.
     const double T =

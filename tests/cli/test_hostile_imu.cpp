@@ -225,6 +225,26 @@ TEST(HostileImu, AnAbsurdTurnAngleIsRefusedNotWrittenAsNan) {
   ExpectRefused(dir, plan, kFerrarisData, {"x_rot"});
 }
 
+// A field of 1e300 in a rate or an accelerometer column: the free rotation
+// fitted past it with exit 0, and compensate wrote 6e298 deg/s. Refused at
+// its line, by fit and compensate alike.
+TEST(HostileImu, ASampleNoImuGivesIsRefusedAtItsLine) {
+  TempDir dir;
+  Csv csv = ReadCsv(kFreeData);
+  csv.rows[11760][csv.Col("rate_x_counts")] = "1e300";
+  const std::string data = dir.Write("huge.csv", csv.Text());
+  ExpectRefused(dir, kFreePlan, data, {"huge.csv:11762: rate_x 1e+300 counts: beyond any IMU's range"});
+  Csv ferraris = ReadCsv(kFerrarisData);
+  ferraris.rows[5000][ferraris.Col("acc_x_counts")] = "-1e300";
+  ExpectRefused(dir, kFerrarisPlan, dir.Write("acc.csv", ferraris.Text()), {"acc.csv:5002: acc_x -1e+300 counts"});
+  const auto fit = Gyrocal("fit --plan " + kFreePlan + " --data " + kFreeData + " --out " + dir.File("s.yaml"), dir);
+  ASSERT_EQ(fit.code, 0) << fit.err;
+  const auto r =
+      Gyrocal("compensate --spec " + dir.File("s.yaml") + " --data " + data + " --out " + dir.File("c.csv"), dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("huge.csv:11762: rate_x 1e+300 counts"), std::string::npos) << r.err;
+}
+
 // ---- 3: a turn's planned angle against what the gyros integrate ----
 
 TEST(HostileImu, AFerrarisTurnPlannedAtHalfItsAngleIsRefused) {

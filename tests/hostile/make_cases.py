@@ -346,6 +346,10 @@ case("fit-same-log-twice", "one log given twice counted as two runs: every sigma
      "fit --plan %s --data $SRC/data/campaign/table1_campaign.csv"
      " --data $SRC/data/campaign/../campaign/table1_campaign.csv --out s.yaml" % PLAN,
      stderr=["the same log as", "give each run once"])
+case("fit-rate-1e300", "a field of 1e300 ended in the solver's report with exit 1, naming no line",
+     "fit --plan %s --data d.csv --out s.yaml" % PLAN,
+     files={"d.csv": "time_s,station,rate_deg_h,temp_C\n0,sf+1,3600,25\n0.05,sf+1,1e300,25\n"},
+     stderr=["d.csv:3: a rate of 1e+300 deg/h (1e+300 as read): beyond any gyro's range (1e15 deg/h)"])
 case("triad-last-row-cut", "a log cut inside its last field (temp_C '2' of '25.0') was read as a sample",
      "import --plan p.yaml --in log.csv --out c.csv",
      files={"p.yaml": TRIAD_SMALL_PLAN, "log.csv": triad_log(TR)[:-3]},
