@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "calib/error.h"
 #include "calib/frames.h"
 #include "calib/units.h"
 
@@ -79,7 +80,11 @@ Eigen::Vector3d PlanSpecificForce::operator()(const std::string& id, double t_in
       const double a = kin_[i].Alpha_rad(t_in_station_s);
       return kin_[i].SpecificForce_RA_g(std::cos(a), std::sin(a));
     }
-  return Eigen::Vector3d::UnitZ();
+  // A station the plan does not hold has no known specific force: 1 g up
+  // stood in, and the g-terms compensated the wrong gravity silently.
+  throw Error("station " + QuotedField(id) +
+              " is not one of the plan's stations: its specific force, which the spec's g-terms need, is unknown "
+              "(the plan of another session?); nothing written");
 }
 
 }  // namespace gyrocal

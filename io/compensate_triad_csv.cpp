@@ -172,7 +172,11 @@ CompensateSummary CompensateTriadCsv(const TriadSpec& spec, const std::string& d
     if (has_acc)  // the accelerometers measure it (their frame taken as the unit's)
       for (int i = 0; i < kTriadAxes; ++i) f_U(i) = in.Number(cols.acc[i]) / cols.acc_per_g;
     else if (options.specific_force_g)
-      f_U = options.specific_force_g(station, t - station_t0);
+      try {
+        f_U = options.specific_force_g(station, t - station_t0);
+      } catch (const Error& e) {  // a station the plan lacks, named at its line as the single path does
+        throw Error(data_path, static_cast<int>(in.line()), e.problem());
+      }
     const Eigen::Vector3d input = GyroInputs(gyro, cols, in, temp_C, f_U);
     CheckFinite(input, in, cols);
     const Eigen::Vector3d w_U_deg_h = A_inv * input;

@@ -203,6 +203,12 @@ ImuPlan ReadImuPlan(const std::string& path) {
           throw Error(path, plan.stations.back().line, "duplicate station id '" + plan.stations.back().id + "'");
     }
   }
+  // A free rotation finds its poses in the data: a stations list would be
+  // read by nobody, and looks obeyed.
+  if (plan.procedure == ImuProcedure::kFreeRotation && root["stations"])
+    throw Error(path, LineOf(root["stations"]),
+                "'stations' is known_rotations' (holds and turns named by a station column): free_rotation finds "
+                "its poses in the data; leave the list out, or set procedure: known_rotations");
   ReadImuSite(root, path, &plan);
   plan.sample_rate_hz = ReadNumberIn(root["sample_rate_hz"], "'sample_rate_hz'", InputRange("sample_rate_hz"), path);
   ReadImuDetector(root, path, &plan);

@@ -60,6 +60,14 @@ void FitImu(const FitRequest& r, FitOutcome* out) {
   out->imu_data_path = r.data_paths.front();
   out->imu_plan = ReadImuPlan(r.plan_path);
   out->imu_samples = ReadImuSamples(out->imu_data_path);
+  // A log that names its stations is a Ferraris session's: a free rotation
+  // would ignore the names and fit its turns as poses by hand (an ia of
+  // 0 +/- 980 mrad, exit 0).
+  if (out->imu_plan.procedure == ImuProcedure::kFreeRotation && !out->imu_samples.station.empty())
+    throw Error(out->imu_data_path, 1,
+                "the log has a station column (a known_rotations session's holds and turns), and the plan's "
+                "procedure is free_rotation, which finds poses in the data and would ignore it: fit it with "
+                "procedure: known_rotations and its stations, or leave the column out");
   ImuFitOptions options;
   options.select_terms = r.select_terms;
   out->imu = FitImuSession(out->imu_plan, out->imu_samples, options);

@@ -316,6 +316,21 @@ TEST_F(HostileTriad, CompensateRefusesTimeThatDoesNotIncrease) {
                        " is not after the previous row's " + back.rows[100][t], "c.csv");
 }
 
+// A station the plan lacks, compensated for a spec's g-terms: 1 g up stood
+// in for its specific force, silently (50 deg/h off for a MEMS gyro's).
+// Refused at its line, as the single gyro's compensate refuses it.
+TEST_F(HostileTriad, CompensateRefusesAStationThePlanLacksForTheGTerms) {
+  Csv odd = csv_;
+  const int s = odd.Column("station");
+  for (size_t k = 200; k < odd.rows.size(); ++k) odd.rows[k][s] = "bogus";
+  const std::string d = Prepare("odd.csv", odd.Text(), "c.csv");
+  const int line = static_cast<int>(odd.comments.size()) + 1 + 201;  // the 201st row
+  const auto r = Gyrocal("compensate --spec " + TriadSpecFile("g_X_deg_h_per_g: 40") + " --plan " + plan_ +
+                             " --data " + d + " --out " + dir_.File("c.csv"),
+                         dir_);
+  ExpectRefused(r, "odd.csv:" + std::to_string(line) + ": station 'bogus' is not one of the plan's stations", "c.csv");
+}
+
 // Defect 5: ia_Y_mrad: 2000 (no angle has a sine of 2) compensated to NaN
 // in every row. The spec's reader refuses it now; compensate itself never
 // writes a NaN either: axes that are no angle or (nearly) parallel, and a

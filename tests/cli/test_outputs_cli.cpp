@@ -207,7 +207,7 @@ TEST_F(Outputs, SigtermRemovesTheRunsOwnTemporaries) {
     ::_exit(127);
   }
   // Wait until its temporary exists, then stop it.
-  for (int k = 0; k < 400 && Temporaries(dir_.path()) == 0; ++k)
+  for (int k = 0; k < 4000 && Temporaries(dir_.path()) == 0; ++k)  // up to 20 s on a loaded machine
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ASSERT_EQ(Temporaries(dir_.path()), 1) << "the run never started its output";
   ::kill(pid, SIGTERM);

@@ -350,6 +350,14 @@ case("fit-rate-1e300", "a field of 1e300 ended in the solver's report with exit 
      "fit --plan %s --data d.csv --out s.yaml" % PLAN,
      files={"d.csv": "time_s,station,rate_deg_h,temp_C\n0,sf+1,3600,25\n0.05,sf+1,1e300,25\n"},
      stderr=["d.csv:3: a rate of 1e+300 deg/h (1e+300 as read): beyond any gyro's range (1e15 deg/h)"])
+case("imu-free-rotation-with-stations", "a free rotation's plan with a stations list: the list was read by nobody",
+     "fit --plan p.yaml --data %s --out s.yaml" % HAND,
+     files={"p.yaml": edited("testplans/imu_free_rotation.yaml", r"^g_sensitivity: linear",
+                             "stations:\n  - {id: a, mount: {Z: up}, duration_s: 10}\ng_sensitivity: linear")},
+     stderr=["'stations' is known_rotations'"])
+case("imu-free-rotation-of-a-ferraris-log", "a Ferraris log fitted as a free rotation: ia 0 +/- 980 mrad, exit 0",
+     "fit --plan %s --data $SRC/data/imu/ferraris_session.csv --out s.yaml" % IMU_PLAN,
+     stderr=["ferraris_session.csv:1: the log has a station column"])
 case("triad-last-row-cut", "a log cut inside its last field (temp_C '2' of '25.0') was read as a sample",
      "import --plan p.yaml --in log.csv --out c.csv",
      files={"p.yaml": TRIAD_SMALL_PLAN, "log.csv": triad_log(TR)[:-3]},
