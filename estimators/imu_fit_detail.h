@@ -64,6 +64,9 @@ std::string ClipNote(SaturationRun r);
 // and each gyro's parameters plausible for the plan's grade
 // (calib/plausibility.h); else an Error naming the parameter.
 void CheckFitted(const ImuPlan& plan, const std::string& path, const ImuFit& fit);
+// The accelerometers' scale against the unit's or the plan's nominal (0.8
+// to 1.25 of it), with the unit the ratio points to: both procedures'.
+void CheckAccelScale(const std::string& path, const AccelTriadFit& a);
 
 // Refuses a gyro whose sign the hand moves between consecutive holds
 // contradict (moves[m]: holds m and m + 1 joined by a move alone).

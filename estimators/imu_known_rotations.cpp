@@ -420,6 +420,7 @@ ImuFit FitKnownRotations(const ImuPlan& plan, const ImuSamples& s, const ImuFitO
   CheckSaturation(plan, s);
   CheckHolds(plan, s, ks.holds, ks.up_case, ks.hold_ids);
   const HoldsFit hf = FitHolds(plan, s, ks.holds, ks.up_case);
+  CheckAccelScale(s.path, hf.accel);  // a column in g read as counts: 1.6e10 ppm, exit 0
   const std::vector<char> moves = HandMoves(plan, s, ks);
   CheckSignsByHandMoves(plan, s, ks.holds, moves, hf.accel);
   ImuFit fit;

@@ -245,6 +245,16 @@ TEST(HostileImu, ASampleNoImuGivesIsRefusedAtItsLine) {
   EXPECT_NE(r.err.find("huge.csv:11762: rate_x 1e+300 counts"), std::string::npos) << r.err;
 }
 
+// The Ferraris method checks its accelerometers' scale against the nominal
+// as the free rotation does: a column doubled gave a scale error of 1e6
+// ppm, a column in g read as counts 1.6e10 ppm, both with exit 0.
+TEST(HostileImu, AFerrarisAccelerometerAtTwiceItsNominalIsNamed) {
+  TempDir dir;
+  Csv csv = ReadCsv(kFerrarisData);
+  csv.Map("acc_x_counts", [](double v) { return 2 * v; });
+  ExpectRefused(dir, kFerrarisPlan, dir.Write("x2.csv", csv.Text()), {"accelerometer x reads 2.0", "times its nominal"});
+}
+
 // ---- 3: a turn's planned angle against what the gyros integrate ----
 
 TEST(HostileImu, AFerrarisTurnPlannedAtHalfItsAngleIsRefused) {
