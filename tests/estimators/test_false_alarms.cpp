@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "calib/rng.h"
@@ -13,6 +14,8 @@
 #include "calib/triad.h"
 #include "estimators/allan_analysis.h"
 #include "estimators/campaign.h"
+#include "estimators/noise_fit.h"
+#include "independent_noise.h"
 #include "io/plan_io.h"
 
 namespace gyrocal {
@@ -118,6 +121,43 @@ TEST(FalseAlarms, TriadGyroFlickerIsStillFound) {
     EXPECT_TRUE(FlickerFromResiduals(fit)) << "seed " << seed << ": " << fit.runs.front().fit.noise_model;
     EXPECT_GT(*fit.spec.Param("bias_deg_h").sigma, 1.5 * WhiteBiasBound_deg_h(g.plan, 0.3)) << "seed " << seed;
   }
+}
+
+// A short still record (an IMU's initial interval: 40 s at 100 Hz) of white
+// noise and a flicker floor: its last octaves lie above the white line, as
+// a floor's or a rate random walk's would. Their slope, which tells the two
+// apart, needs more octaves than the record has: no rise term (K, R) may
+// take a value there, and each term the curve does not show has its bound.
+// N 0.3 deg/sqrt(h) (180 deg/h a sample at 100 Hz) and B 10 deg/h: the
+// floor 6.6 deg/h meets the white line near 8 s, the record's last octave.
+std::vector<double> ShortStill_deg_h(uint64_t seed) {
+  const double fs = 100;
+  const size_t n = 4000;
+  const std::vector<double> flicker = testing::FlickerNoise_deg_h(10.0, n, fs, seed + 1000);
+  Rng rng(seed);
+  std::vector<double> x(n);
+  for (size_t i = 0; i < n; ++i) x[i] = 0.3 * 60 * std::sqrt(fs) * rng.Normal() + flicker[i];
+  return x;
+}
+
+TEST(ShortRecordNoise, ARiseThatAFloorFitsAlikeIsNoTermsValue) {
+  int rises = 0, ambiguous = 0;
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    const AllanAnalysis a = Analyse(ShortStill_deg_h(seed), 100);
+    const bool rise = !a.fit.terms[kK_deg_h_rt_h].undetermined || !a.fit.terms[kR_deg_h2].undetermined;
+    rises += rise;
+    if (a.fit.alternative.find("too few octaves") != std::string::npos) {
+      ++ambiguous;
+      const std::array<Estimate, kNoiseSize> t = NoiseTermsWithBounds(a.fit);
+      EXPECT_TRUE(t[kK_deg_h_rt_h].upper_bound_k2) << seed;
+      EXPECT_TRUE(t[kB_deg_h].upper_bound_k2) << seed;
+    }
+  }
+  // Of these 40 seeds, a rise took a value in 4 before a floor alike was
+  // asked for (a 5% test on a shape it cannot tell); seed 12's last octaves
+  // rise as only K fits (chi2 8.1 against 24 for N alone).
+  EXPECT_LE(rises, 1);
+  EXPECT_GE(ambiguous, 2);
 }
 
 }  // namespace
