@@ -552,8 +552,6 @@ Fit TermSelector::MeetingTheCurve(const Fit& best) {
   return *pick;
 }
 
-// Whether `more` is `base` with a rate random walk or a rate ramp added:
-// the terms of the last octaves' rise.
 // Whether the rise `more` adds (K or R) fits the last taus no better than
 // a flicker floor would: the same terms with B in the rise's place (flat B,
 // not yet in them) within the rise test's chi2. A short record's last
@@ -582,6 +580,8 @@ std::string TermSelector::UnattributedRiseNote(const Fit& best, const Fit& rise)
   return text;
 }
 
+// Whether `more` is `base` with a rate random walk or a rate ramp added:
+// the terms of the last octaves' rise.
 bool TermSelector::AddsOnlyRise(const Fit& base, const Fit& more) {
   if (base.on[kBCutoff] != more.on[kBCutoff]) return false;
   bool added = false;

@@ -45,7 +45,7 @@ void RefuseOptionsAnImuFitDoesNotUse(const FitRequest& r) {
   for (const std::string& u : unused) list += (list.empty() ? "" : ", ") + u;
   throw Error(r.plan_path, 0,
               "an IMU session's fit (sensor: imu) does not use " + list +
-                  ": its poses and turns are found in the log, its terms are the plan's (imu_session); nothing "
+                  ": its poses and turns are found in the log, its terms are the plan's (g_sensitivity); nothing "
                   "written");
 }
 

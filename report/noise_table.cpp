@@ -19,10 +19,13 @@ std::string NoiseTermTable(const NoiseFitResult& fit) {
   for (int k = 0; k < kNoiseSize; ++k) {
     const Estimate& t = fit.terms[k];
     if (t.undetermined) continue;
-    const std::array<double, 2> taus = t.tau_range_s.value_or(std::array<double, 2>{0, 0});
+    // A term the choice kept for the curve's shape, visible at no one tau,
+    // has no range: "-" (it printed "0 .. 0").
+    char taus[64] = "-";
+    if (t.tau_range_s) std::snprintf(taus, sizeof taus, "%.4g .. %.4g", (*t.tau_range_s)[0], (*t.tau_range_s)[1]);
     const Rounded r = RoundToSigma(t.value, t.sigma);
-    std::snprintf(line, sizeof line, "%-20s %14s %12s  %-16s %.4g .. %.4g\n", kNoise[k].key, r.value.c_str(),
-                  r.sigma.empty() ? "-" : r.sigma.c_str(), kNoise[k].unit, taus[0], taus[1]);
+    std::snprintf(line, sizeof line, "%-20s %14s %12s  %-16s %s\n", kNoise[k].key, r.value.c_str(),
+                  r.sigma.empty() ? "-" : r.sigma.c_str(), kNoise[k].unit, taus);
     out += line;
   }
   const std::string bounds = NoiseBoundsText(NoiseTermsWithBounds(fit));
