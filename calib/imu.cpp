@@ -115,6 +115,16 @@ double NominalAccelScale(AccelUnit unit, const ImuPlan& plan) {
   return 1.0;
 }
 
+std::string AccelParamUnitOfKey(const std::string& key) {
+  static const std::pair<const char*, const char*> kSuffixes[] = {
+      {"_m_s2_rt_hz", "m/s^2/sqrt(Hz)"}, {"_m_s2", "m/s^2"}, {"_ppm", "ppm"}, {"_mrad", "mrad"}, {"_deg", "deg"}};
+  for (const auto& [suffix, unit] : kSuffixes) {
+    const std::string s = suffix;
+    if (key.size() > s.size() && key.compare(key.size() - s.size(), s.size(), s) == 0) return unit;
+  }
+  return "";
+}
+
 double NominalGyroScalePerDegH(GyroUnit unit, const ImuPlan& plan) {
   if (RowOf(unit).per_deg_h > 0) return RowOf(unit).per_deg_h;
   if (!plan.rate_counts_per_deg_s)

@@ -195,6 +195,9 @@ std::optional<AccelUnit> AccelUnitOfSuffix(const std::string& suffix);
 std::optional<GyroUnit> GyroUnitOfSuffix(const std::string& suffix);
 // deg/h per unit of a rate (none for counts, whose scale is the unit's own).
 std::optional<double> DegHPerGyroUnit(GyroUnit u);
+// The unit an accelerometer parameter's key ends with ("bias_m_s2": m/s^2;
+// "" for none): for a spec entry that gives no unit of its own.
+std::string AccelParamUnitOfKey(const std::string& key);
 
 // An IMU log in memory, each column in the data's own unit.
 struct ImuSamples {

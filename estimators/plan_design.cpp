@@ -565,12 +565,6 @@ std::vector<Block> CandidateBlocks(const DesignInputs& in) {
 
 constexpr double kMinSamplesPerBin = 10;
 
-std::string FormatShort(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", x);
-  return text;
-}
-
 void CheckInputs(const DesignInputs& in) {
   if (!in.nominal || !in.limits) throw Error("plan design: a nominal spec and limits are needed");
   if (!(in.budget_s > 0)) throw Error("plan design: the budget must be positive");
@@ -578,8 +572,8 @@ void CheckInputs(const DesignInputs& in) {
   // station of minutes may hold none: refused, not designed on.
   const double rate_hz = in.base ? in.base->sample_rate_hz : in.sample_rate_hz;
   if (!(rate_hz * in.observations.bin_s >= kMinSamplesPerBin))
-    throw Error("plan design: " + FormatShort(rate_hz) + " Hz gives under " + FormatShort(kMinSamplesPerBin) +
-                " samples a " + FormatShort(in.observations.bin_s) + " s bin" +
+    throw Error("plan design: " + MessageNumber(rate_hz) + " Hz gives under " + MessageNumber(kMinSamplesPerBin) +
+                " samples a " + MessageNumber(in.observations.bin_s) + " s bin" +
                 (in.base ? " (the base plan's rate)" : "") +
                 ": raise the sample rate (--sample-rate-hz) or the bin (--bin-s)");
   if (!in.equipment.positions.empty() && !in.base && !in.equipment.AllowsPosition("up") &&

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "calib/error.h"
+#include "calib/imu.h"
 #include "calib/params.h"
 #include "calib/calibration.h"
 #include "io/calibration_io.h"
@@ -126,11 +127,7 @@ void AddGyroRows(const Spec& spec, int axis, std::vector<ParameterRow>* rows) {
 // The unit of an accelerometer key from its suffix (the spec gives some).
 std::string AccelUnit(const std::string& key, const nlohmann::json& entry) {
   if (entry.contains("unit") && entry["unit"].is_string()) return entry["unit"];
-  for (const auto& [suffix, unit] : std::vector<std::pair<std::string, std::string>>{
-           {"_m_s2_rt_hz", "m/s^2/sqrt(Hz)"}, {"_m_s2", "m/s^2"}, {"_ppm", "ppm"}, {"_mrad", "mrad"}})
-    if (key.size() > suffix.size() && key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0)
-      return unit;
-  return "";
+  return AccelParamUnitOfKey(key);
 }
 
 // An IMU spec's accelerometer parameters: axes.<x|y|z>.parameters.<key>.

@@ -22,6 +22,10 @@ namespace gyrocal {
 // copy cut short or a logger stopped mid-write leaves, its last field
 // perhaps cut ("-10" of "-1042", a plausible sample). Every log reader's.
 [[noreturn]] void ThrowRowWithoutLineEnd(const std::string& path, int64_t line);
+// A rate no gyro gives, the readers' bound on a sample (1e300 in a field):
+// far past a unit mix-up (deg/h read as rad/s is 3e11 deg/h at 360 deg/s),
+// which the fit names with its factor.
+inline constexpr double kBeyondAnyGyro_deg_h = 1e15;
 
 class CsvReader {
  public:

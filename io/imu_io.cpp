@@ -249,7 +249,7 @@ std::optional<Unit> FindTriple(const CsvReader& r, const std::string& prefix, co
 // 6e298 deg/s with exit 0. Beyond 1e15 deg/h, 1e6 g or a 32-bit count, in
 // the log's own unit: far past a unit mix-up, which the fit names.
 void RefuseImpossibleSample(const CsvReader& r, const ImuSamples& s) {
-  constexpr double kCounts = 4294967296.0, kBeyondAnyGyro_deg_h = 1e15, kBeyondAnyAccel_m_s2 = 1e6 * 9.80665;
+  constexpr double kCounts = 4294967296.0, kBeyondAnyAccel_m_s2 = 1e6 * 9.80665;
   const std::optional<double> deg_h = DegHPerGyroUnit(s.rate_unit);
   const double rate_max = deg_h ? kBeyondAnyGyro_deg_h / *deg_h : kCounts;
   const double acc_max = s.acc_unit == AccelUnit::kMS2 ? kBeyondAnyAccel_m_s2

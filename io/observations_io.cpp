@@ -208,11 +208,8 @@ class ObservationReader {
   }
 
   // A sample no gyro gives (1e300 in a field) would reach the fit as an
-  // infinite cost and end in the solver's report: refused at its line. The
-  // bound is far past a unit mix-up (deg/h read as rad/s is 3e11 deg/h at
-  // 360 deg/s), which the fit names with its factor.
+  // infinite cost and end in the solver's report: refused at its line.
   void RefuseImpossible(double rate_deg_h, const DataRow& row) const {
-    constexpr double kBeyondAnyGyro_deg_h = 1e15;
     if (!(std::abs(rate_deg_h) <= kBeyondAnyGyro_deg_h))
       throw Error(path_, Line(),
                   "a rate of " + MessageNumber(rate_deg_h) + " deg/h (" + MessageNumber(row.output) +

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "calib/imu.h"
 #include "report/escape.h"
 #include "report/fit_summary.h"
 #include "report/rounding.h"
@@ -53,14 +54,7 @@ std::string SessionText(const ImuFit& fit) {
 
 // A parameter's unit: the file's own, or the one its key ends with.
 std::string UnitOfKey(const std::string& key, const J& e) {
-  if (e.contains("unit")) return e["unit"].get<std::string>();
-  static const std::pair<const char*, const char*> kSuffixes[] = {
-      {"_m_s2_rt_hz", "m/s^2/sqrt(Hz)"}, {"_m_s2", "m/s^2"}, {"_ppm", "ppm"}, {"_mrad", "mrad"}, {"_deg", "deg"}};
-  for (const auto& [suffix, unit] : kSuffixes) {
-    const std::string s = suffix;
-    if (key.size() > s.size() && key.compare(key.size() - s.size(), s.size(), s) == 0) return unit;
-  }
-  return "";
+  return e.contains("unit") ? e["unit"].get<std::string>() : AccelParamUnitOfKey(key);
 }
 
 std::string AccelText(const J& acc) {
