@@ -8,6 +8,7 @@
 #include "calib/error.h"
 #include "calib/plausibility.h"
 #include "calib/progress_hook.h"
+#include "calib/triad.h"
 #include "calib/units.h"
 #include "estimators/allan_analysis.h"
 #include "estimators/data_faults.h"
@@ -189,13 +190,101 @@ std::optional<double> AllanTermLimit(const std::optional<AllanNoise>& allan, Noi
 constexpr double kFlickerMinGain = 0.2;
 constexpr double kWalkMinGain = 2.71;
 
+// The one of B and K that the residuals of a fit to these bins ask for,
+// at the upper end of its 68% interval: the one that raises the likelihood
+// more, never both (each explains a rise of the scatter with time; both
+// would count it twice); none when neither clears its gain.
+struct ResidualAsk {
+  NoiseIndex term = kB_deg_h;
+  double value = 0;
+};
+std::optional<ResidualAsk> AskOfResiduals(const std::vector<Bin>& bins, const FitResult& fit, const NoiseTerms& held,
+                                          double T_ref_C, double full_scale_deg_h,
+                                          const std::vector<std::string>& ids) {
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  RawResidualsAndJacobian(bins, fit, T_ref_C, full_scale_deg_h, &r, &J);
+  ResidualNoiseTerm B, K;
+  if (!(held[kB_deg_h] > 0)) B = CorrelatedTermOfResiduals(bins, held, kB_deg_h, J, r, ids);
+  if (!(held[kK_deg_h_rt_h] > 0)) K = CorrelatedTermOfResiduals(bins, held, kK_deg_h_rt_h, J, r, ids);
+  const bool walk = K.gain > B.gain && K.gain >= kWalkMinGain;
+  if (!walk && B.gain < kFlickerMinGain) return std::nullopt;
+  const double v = walk ? K.upper : B.upper;
+  if (!(v > 0)) return std::nullopt;
+  return ResidualAsk{walk ? kK_deg_h_rt_h : kB_deg_h, v};
+}
+
+// Whether the residuals' ask rests on one station: it lies beyond the
+// others' noise (fit_checks.h, kFaultSigmas), and the fit without it asks
+// for less than a third of the term (noise spreads over the stations; a
+// fault at a station that either of a pair, or the model's free terms, can
+// follow leaves chi2 above a coloured noise's, and is found by this, the
+// standard's test: no noise term grows to hide a misfit at some stations).
+// Fills `without` with what that fit asks for.
+bool AskRestsOnOneStation(const Plan& plan, const RunFit& run, const StationInfluence& worst, const NoiseTerms& held,
+                          const ResidualAsk& ask, double full_scale_deg_h, const FitOptions& options,
+                          double* without) {
+  if (worst.allan || !BeyondTheOthersNoise(run.fit, worst)) return false;
+  std::vector<Bin> kept;
+  for (const Bin& b : run.observations.bins)
+    if (plan.stations[b.station].id != worst.id) kept.push_back(b);
+  const FitResult fit = FitBins(plan, kept, nullptr, plan.T_ref_C, full_scale_deg_h, options);
+  if (!fit.converged) return false;
+  const std::optional<ResidualAsk> rest =
+      AskOfResiduals(kept, fit, held, plan.T_ref_C, full_scale_deg_h, plan.StationIds());
+  *without = rest && rest->term == ask.term ? rest->value : 0.0;
+  return ask.value > kFlickerContradiction * *without;
+}
+
+std::string FaultNotNoiseWarning(const std::string& station, const FitResult& fit,
+                                 const std::vector<StationInfluence>& influences) {
+  return "WARNING: the misfit sits at station " + station + " (" + WorstStationsText(fit, influences) +
+         "): a fault there, not noise; no flicker is fitted to hide it";
+}
+
+// A held value the data contradict by more than this many of the
+// estimate's sigmas (inflated by chi2 when the noise model misses).
+constexpr double kContradictedSigmas = 5.0;
+
+// Each term the user holds (--fix) that the plan determines, estimated
+// from the first run instead: a warning when the data contradict the held
+// value, which then sits in every residual (a --fix x.bias_deg_h=5000 the
+// data put at 3: a random walk of 2e4 deg/h/sqrt(h) grew to carry it,
+// eps_K's sigma 20 times its own). True when one does: no noise term is
+// then fitted to the residuals to hide it.
+bool WarnHeldTermsTheDataContradict(const Plan& plan, const CampaignInputs& in, const CampaignFit& fitted,
+                                    double full_scale_deg_h, const FitOptions& options,
+                                    std::vector<std::string>* notes) {
+  const RunFit& run = fitted.runs.front();
+  bool contradicted = false;
+  for (int k = 0; k < kNumParams; ++k) {
+    if (options.terms[k].mode != TermMode::kFixed) continue;
+    FitOptions freed = options;
+    freed.terms[k].mode = TermMode::kFree;
+    const FitResult f = FitBins(plan, run.observations.bins, in.nominal, plan.T_ref_C, full_scale_deg_h, freed);
+    if (!f.converged || !f.id.is_determined[k] || !f.sigma[k] || !(*f.sigma[k] > 0)) continue;
+    const double held = FileValue(run.fit.blocks, k), estimated = FileValue(f.blocks, k);
+    const double z = (held - estimated) / *f.sigma[k];
+    if (!(std::abs(z) > kContradictedSigmas)) continue;
+    contradicted = true;
+    const std::string key = ParamKeys{plan.triad_axis}.KeyOf(k);
+    char sigmas[32];
+    std::snprintf(sigmas, sizeof sigmas, "%.3g", std::abs(z));
+    notes->push_back("WARNING: the data contradict the held " + key + " = " + MessageNumber(held) + " " +
+                     kParams[k].unit + ": estimated, it is " + MessageNumber(estimated) + " +/- " +
+                     MessageNumber(*f.sigma[k]) + " " + kParams[k].unit + " (the held value " + sigmas +
+                     " sigma from it); its misfit is in every residual and no flicker is fitted to hide it; hold "
+                     "the value the gyro has, or let the fit estimate it");
+  }
+  return contradicted;
+}
+
 // Without a nominal: when the noise model has no flicker or no random walk,
 // what the first run's residuals show of them (noise_likelihood.h) joins
-// it, with N from the Allan station or else the bins' own scatter: the one
-// of B and K that raises the likelihood more. Not when the misfit sits at a
-// few stations (a fault there, not noise), nor beyond what the Allan station
-// allows: a warning then names the stations. True when it changed the
-// model, which the runs are then fitted with again.
+// it, with N from the Allan station or else the bins' own scatter. Not when
+// the misfit sits at a few stations (a fault there, not noise), nor beyond
+// what the Allan station allows: a warning then names the stations. True
+// when it changed the model, which the runs are then fitted with again.
 bool AddCampaignFlicker(const Plan& plan, const CampaignFit& fitted, double full_scale_deg_h, FitOptions* options,
                         std::vector<std::string>* notes) {
   const RunFit& run = fitted.runs.front();
@@ -205,32 +294,27 @@ bool AddCampaignFlicker(const Plan& plan, const CampaignFit& fitted, double full
       HeldForResidualSearch(run.observations.bins, plan.sample_rate_hz, options->noise_model);
   if (!held) return false;
   NoiseTerms terms = *held;
-  const bool search_B = !(terms[kB_deg_h] > 0), search_K = !(terms[kK_deg_h_rt_h] > 0);
   const std::vector<StationInfluence> influences = StationInfluences(
       plan, run.observations.bins, run.fit, nullptr, full_scale_deg_h, *options);
-  const std::string local = StationCarryingTheMisfit(influences);
+  const std::string local = StationCarryingTheMisfit(run.fit, influences);
   if (!local.empty()) {
-    notes->push_back("WARNING: the misfit sits at station " + local + " (" + WorstStationsText(run.fit, influences) +
-                     "): a fault there, not noise; no flicker is fitted to hide it");
+    notes->push_back(FaultNotNoiseWarning(local, run.fit, influences));
     return false;
   }
-  Eigen::VectorXd r;
-  Eigen::MatrixXd J;
-  RawResidualsAndJacobian(run.observations.bins, run.fit, plan.T_ref_C, full_scale_deg_h, &r, &J);
-  const std::vector<std::string> ids = plan.StationIds();
-  ResidualNoiseTerm B, K;
-  if (search_B) B = CorrelatedTermOfResiduals(run.observations.bins, terms, kB_deg_h, J, r, ids);
-  if (search_K) K = CorrelatedTermOfResiduals(run.observations.bins, terms, kK_deg_h_rt_h, J, r, ids);
-  // B and K both explain a rise of the residuals' scatter with time; the one
-  // that explains it better is carried, never both (that would count it
-  // twice).
-  const bool walk = K.gain > B.gain && K.gain >= kWalkMinGain;
-  const NoiseIndex term = walk ? kK_deg_h_rt_h : kB_deg_h;
-  if (!walk && B.gain < kFlickerMinGain) return false;
-  double v = walk ? K.upper : B.upper;
-  if (!(v > 0)) return false;
+  const std::optional<ResidualAsk> ask =
+      AskOfResiduals(run.observations.bins, run.fit, terms, plan.T_ref_C, full_scale_deg_h, plan.StationIds());
+  if (!ask) return false;
+  const NoiseIndex term = ask->term;
+  double v = ask->value, without = 0;
   const char* name = term == kB_deg_h ? "flicker B" : "a rate random walk K";
   const char* unit = term == kB_deg_h ? " deg/h" : " deg/h/sqrt(h)";
+  if (!influences.empty() &&
+      AskRestsOnOneStation(plan, run, influences.front(), terms, *ask, full_scale_deg_h, *options, &without)) {
+    notes->push_back(FaultNotNoiseWarning(influences.front().id, run.fit, influences) + " (the residuals ask for " +
+                     name + " = " + MessageNumber(v) + unit + ", without that station for " + MessageNumber(without) +
+                     unit + ")");
+    return false;
+  }
   // The Allan station measures the terms directly; the residuals' value is
   // held to what the station allows, and far beyond it (three times) it is
   // a contradiction: not used, and said.
@@ -247,7 +331,7 @@ bool AddCampaignFlicker(const Plan& plan, const CampaignFit& fitted, double full
   char text[240];
   std::snprintf(text, sizeof text,
                 "; %s = %.3g%s from the bins' residuals (restricted likelihood, upper end of its 68%% interval%s)",
-                walk ? "K" : "B", v, unit, capped ? ", held to what the Allan station allows" : "");
+                term == kK_deg_h_rt_h ? "K" : "B", v, unit, capped ? ", held to what the Allan station allows" : "");
   options->noise_model_source = (options->noise_model ? options->noise_model_source
                                                        : "N from the scatter inside the bins (median)") + text;
   options->noise_model = terms;
@@ -265,19 +349,35 @@ void CheckRunsRateSign(const Plan& plan, const CampaignInputs& in, double full_s
   if (!note.empty()) notes->push_back(note);
 }
 
+// The fit of one run's bins: its lag's with a chamber's log.
+void FitRun(const Plan& plan, const CampaignInputs& in, double full_scale_deg_s, const FitOptions& options,
+            RunFit* run_fit) {
+  RunFit& run = *run_fit;
+  if (plan.temperature_source == TemperatureSource::kChamber) {
+    LagFit lagged = FitThermalLag(plan, run.chamber_bins, in.nominal, plan.T_ref_C,
+                                  units::DegSToDegH(full_scale_deg_s), options);
+    run.fit = std::move(lagged.fit);
+    if (run.fit.converged) run.observations.bins = std::move(lagged.bins);
+  } else {
+    run.fit = FitBins(plan, run.observations.bins, in.nominal, plan.T_ref_C, units::DegSToDegH(full_scale_deg_s),
+                      options);
+  }
+}
+
 // Fits every run's bins; false (with the failing run named) when one does
-// not converge.
+// not converge. A refusal of the data that names no file (a dead gyro's
+// constant output) is given the run's log, and a triad's gyro.
 bool FitRuns(const Plan& plan, const CampaignInputs& in, double full_scale_deg_s, const FitOptions& options,
              CampaignFit* out) {
   for (RunFit& run : out->runs) {
-    if (plan.temperature_source == TemperatureSource::kChamber) {
-      LagFit lagged = FitThermalLag(plan, run.chamber_bins, in.nominal, plan.T_ref_C,
-                                    units::DegSToDegH(full_scale_deg_s), options);
-      run.fit = std::move(lagged.fit);
-      if (run.fit.converged) run.observations.bins = std::move(lagged.bins);
-    } else {
-      run.fit = FitBins(plan, run.observations.bins, in.nominal, plan.T_ref_C, units::DegSToDegH(full_scale_deg_s),
-                        options);
+    try {
+      FitRun(plan, in, full_scale_deg_s, options, &run);
+    } catch (const Error& e) {
+      if (!e.file().empty()) throw;
+      const std::string who = plan.triad_axis >= 0 && e.problem().rfind("gyro ", 0) != 0
+                                  ? std::string("gyro ") + kTriadAxisNames[plan.triad_axis] + ": "
+                                  : "";
+      throw Error(run.observations.data_path, 0, who + e.problem());
     }
     if (!run.fit.converged) {
       out->failed_data_path = run.observations.data_path;
@@ -482,6 +582,8 @@ void MakeSpec(const CampaignInputs& in, double full_scale_deg_s, const FitOption
 
 CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> observations) {
   if (observations.empty()) throw Error("no runs of the plan given: a fit needs at least one data file");
+  std::string why;  // before the runs: a refusal while fitting them names their log
+  if (!in.options.IsValid(&why)) throw Error(why);
   const Plan& plan = *in.plan;
   const double full_scale_deg_s = FullScaleFor_deg_s(plan, in.nominal);
   CampaignFit out;
@@ -511,7 +613,10 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   // Before any flicker joins the noise model: flicker fitted to the
   // residuals would take a lag's misfit for noise.
   CheckThermalLag(plan, in, units::DegSToDegH(full_scale_deg_s), options, out, &check_notes);
-  if (!in.nominal && AddCampaignFlicker(plan, out, units::DegSToDegH(full_scale_deg_s), &options, &check_notes) &&
+  const bool held_misfit =
+      WarnHeldTermsTheDataContradict(plan, in, out, units::DegSToDegH(full_scale_deg_s), options, &check_notes);
+  if (!in.nominal && !held_misfit &&
+      AddCampaignFlicker(plan, out, units::DegSToDegH(full_scale_deg_s), &options, &check_notes) &&
       !FitRuns(plan, in, full_scale_deg_s, options, &out))
     return out;
   // The runs share one model: a term any run shows is estimated in all.

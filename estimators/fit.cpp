@@ -23,8 +23,11 @@
 namespace gyrocal {
 
 bool FitOptions::IsValid(std::string* why) const {
-  if (!(loss_scale > 0)) {
-    *why = "the robust loss scale must be positive";
+  // Below one sigma the loss down-weights the noise itself; a huge scale is
+  // no loss at all (and 1e-300 ended in the solver's failure report).
+  if (!(loss_scale >= 1 && loss_scale <= 1e3)) {
+    *why = "the robust loss scale is " + MessageNumber(loss_scale) +
+           " sigmas: give 1 to 1000 (below 1 it down-weights the noise itself; --loss none for no robust loss)";
     return false;
   }
   if (max_iterations < 1) {

@@ -78,9 +78,16 @@ std::vector<StationInfluence> StationInfluences(const Plan& plan, const std::vec
   return out;
 }
 
-std::string StationCarryingTheMisfit(const std::vector<StationInfluence>& influences) {
+bool BeyondTheOthersNoise(const FitResult& fit, const StationInfluence& station) {
+  if (station.dof_without < 1) return false;
+  const double others = std::sqrt(std::max(1.0, station.chi2_without / station.dof_without));
+  return station.DeletionSigmas(fit.chi2) > kFaultSigmas * others;
+}
+
+std::string StationCarryingTheMisfit(const FitResult& fit, const std::vector<StationInfluence>& influences) {
   if (influences.empty() || influences.front().allan ||
-      Chi2BeyondNoise(influences.front().chi2_without, influences.front().dof_without))
+      Chi2BeyondNoise(influences.front().chi2_without, influences.front().dof_without) ||
+      !BeyondTheOthersNoise(fit, influences.front()))
     return "";
   // A fault sits at one station; when leaving out another station also
   // brings chi2 back, the misfit is spread (a random walk shows most in the
@@ -115,7 +122,7 @@ std::string Chi2Note(const FitResult& fit, const std::vector<StationInfluence>& 
   if (Chi2BeyondNoise(fit.chi2, fit.dof)) {
     std::snprintf(text, sizeof text, "WARNING: chi2/dof %.3g: the model misses the data beyond its noise", per_dof);
     std::string note = text;
-    const std::string carrier = StationCarryingTheMisfit(influences);
+    const std::string carrier = StationCarryingTheMisfit(fit, influences);
     if (!carrier.empty()) {
       const StationInfluence& c = influences.front();
       std::snprintf(text, sizeof text, "; the misfit sits at station %s: without it chi2/dof is %.3g", carrier.c_str(),

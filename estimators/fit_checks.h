@@ -44,7 +44,17 @@ std::vector<StationInfluence> StationInfluences(const Plan& plan, const std::vec
 // misses it (a clean walk's run was named a fault at its Allan station in a
 // third of the triad's runs); the residual search tests that noise, and
 // caps it at what the station allows.
-std::string StationCarryingTheMisfit(const std::vector<StationInfluence>& influences);
+std::string StationCarryingTheMisfit(const FitResult& fit, const std::vector<StationInfluence>& influences);
+
+// How far beyond the noise a station must lie to be named a fault, not a
+// chance excursion of a coloured noise: its deletion residual in sigmas of
+// the noise the other stations show (their chi2/dof, when above 1). A
+// Gauss-Markov or flicker excursion put one station (or a pair) 4 to 6.6
+// sigma out with the rest white, in 3% of clean acceptance campaigns, and
+// was named a fault; a table that slipped 0.1% at one station lies 70 sigma
+// out.
+inline constexpr double kFaultSigmas = 10.0;
+bool BeyondTheOthersNoise(const FitResult& fit, const StationInfluence& station);
 
 // "sf-50 (885 sigma), pos-north (12.1 sigma)": the n most influential
 // stations with their deletion residuals; without influences (chi2 inside

@@ -199,6 +199,24 @@ void CheckInitialInterval(const ImuPlan& plan, const ImuSamples& s, const std::v
                   Fmt("%g", plan.initial_static_s) + " s from the start");
 }
 
+// Gyro columns of whole numbers only, in a unit that is not counts, are raw
+// counts under a header of units: a count reads 57 deg/s as rad/s, and its
+// noise then looks like a turn. A clause for the still-start message, or "".
+std::string WholeCountsClause(const ImuPlan& plan, const ImuSamples& s) {
+  if (s.rate_unit == GyroUnit::kCounts) return "";
+  const size_t n = std::min(s.size(), static_cast<size_t>(std::max(2.0, plan.static_window_s * plan.sample_rate_hz)));
+  bool any_nonzero = false;
+  for (int j = 0; j < 3; ++j)
+    for (size_t i = 0; i < n; ++i) {
+      if (s.rate[j][i] != std::round(s.rate[j][i])) return "";
+      any_nonzero = any_nonzero || s.rate[j][i] != 0;
+    }
+  return any_nonzero ? "; the gyros' columns hold whole numbers only, as raw counts do: counts under a _" +
+                           std::string(GyroUnitSuffix(s.rate_unit)) + " header? (name them rate_x_counts, ... and "
+                           "give the plan's nominal.rate_counts_per_deg_s)"
+                     : "";
+}
+
 // The initial interval is the detector's unit and the gyros' noise: it must
 // be still throughout. One that runs into the first turn takes the turn's
 // variance into the unit, and every pose's threshold with it.
@@ -214,7 +232,7 @@ void CheckStillStart(const ImuPlan& plan, const ImuSamples& s) {
   const std::string what =
       !st.departs ? "the log ends"
       : st.gyro   ? std::string("gyro ") + kTriadAxisNames[st.axis] + "'s mean over a window departs by " +
-                      Fmt("%.3g deg/s", st.departure / rate_per_deg_s)
+                      Fmt("%.3g deg/s", st.departure / rate_per_deg_s) + WholeCountsClause(plan, s)
                   : std::string("accelerometer ") + kTriadAxisNames[st.axis] + "'s mean over a window departs by " +
                       Fmt("%.3g g", st.departure / acc_per_g);
   throw Error(plan.path, 0,
@@ -248,6 +266,9 @@ std::string UnitHint(double ratio, bool gyro) {
   for (const Hint& h : gyro ? std::vector<Hint>(std::begin(kGyro), std::end(kGyro))
                             : std::vector<Hint>(std::begin(kAcc), std::end(kAcc)))
     if (std::abs(std::log(ratio / h.ratio)) < 0.2) return std::string(" (") + h.text + ")";
+  if (!gyro && ratio > 100)
+    return " (raw counts written as g or m_s2? name the columns acc_x_counts, ... and give the plan's "
+           "nominal.acc_counts_per_m_s2)";
   return " (check the column's unit, or the plan's nominal)";
 }
 
@@ -260,6 +281,28 @@ void CheckAccelScale(const std::string& path, const AccelTriadFit& a) {
     throw Error(path, 0, std::string("accelerometer ") + kTriadAxisNames[i] + " reads " + Fmt("%.4g", ratio) +
                              " times its nominal" + UnitHint(ratio, false) + "; nothing written");
   }
+}
+
+// The accelerometers' unit (the columns' suffix, or the plan's counts per
+// m/s^2) against what a still IMU reads at the log's start: gravity, 1 g.
+// Raw counts under a _g or _m_s2 header read 16 000 g, which the still-start
+// check then blamed on initial_static_s. A hand session's start, moving or
+// not, averages near 1 g over a second.
+void CheckAccelReadsGravityAtTheStart(const ImuPlan& plan, const ImuSamples& s) {
+  const double acc_per_g = NominalAccelScale(s.acc_unit, plan) * plan.gravity_m_s2;
+  const size_t n = std::min(s.size(), static_cast<size_t>(std::max(1.0, plan.static_window_s * plan.sample_rate_hz)));
+  if (!(acc_per_g > 0) || n == 0) return;
+  Eigen::Vector3d acc = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < n; ++i)
+    for (int j = 0; j < 3; ++j) acc(j) += s.acc[j][i] / static_cast<double>(n);
+  const double g = acc.norm() / acc_per_g;
+  if (g > 0.3 && g < 3) return;
+  const std::string as_read =
+      s.acc_unit == AccelUnit::kG ? "" : " (" + Fmt("%.4g ", acc.norm()) + AccelUnitText(s.acc_unit) + ")";
+  throw Error(s.path, static_cast<int>(s.line.empty() ? 0 : s.line.front()),
+              "the accelerometers read " + Fmt("%.4g g", g) + " over the log's first " +
+                  Fmt("%g s", plan.static_window_s) + as_read + ", where a still IMU reads gravity, 1 g" +
+                  UnitHint(g, false) + "; nothing written");
 }
 
 // Before the gyro fit: each turn's angle at the gyros' nominal scale (the
@@ -946,6 +989,7 @@ using namespace imu_detail;
 namespace {
 
 ImuFit FitFreeRotation(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptions& options) {
+  CheckAccelReadsGravityAtTheStart(plan, s);
   CheckStillStart(plan, s);
   ImuFit fit;
   fit.gravity_m_s2 = plan.gravity_m_s2;

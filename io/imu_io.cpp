@@ -37,13 +37,18 @@ void ReadImuSite(const YAML::Node& root, const std::string& path, ImuPlan* plan)
   if (!site) throw Error(path, 0, "missing 'site' (with latitude_deg)");
   RequireMap(site, "'site'", path);
   CheckKeys(site, {"latitude_deg", "height_m", "gravity_m_s2", "name"}, "'site'", path);
+  if (!site["latitude_deg"])
+    throw Error(path, LineOf(site), "'site' lacks latitude_deg: the fit takes out the Earth rate the gyros see at "
+                                    "each pose by it (needed with gravity_m_s2 too)");
   plan->latitude_deg = ReadNumberIn(site["latitude_deg"], "'site.latitude_deg'", InputRange("latitude_deg"), path);
   if (site["height_m"]) plan->height_m = ReadNumberIn(site["height_m"], "'site.height_m'", InputRange("height_m"), path);
   char text[160];
   if (site["gravity_m_s2"]) {
     plan->gravity_m_s2 = ReadNumber(site["gravity_m_s2"], "'site.gravity_m_s2'", path);
     if (!(plan->gravity_m_s2 > 9.7 && plan->gravity_m_s2 < 9.9))
-      throw Error(path, LineOf(site["gravity_m_s2"]), "'site.gravity_m_s2' must lie in (9.7, 9.9) m/s^2");
+      throw Error(path, LineOf(site["gravity_m_s2"]), "'site.gravity_m_s2' is " + MessageNumber(plan->gravity_m_s2) +
+                                                          ": it must lie in (9.7, 9.9) m/s^2 (a value in g, or "
+                                                          "in ft/s^2, is not one)");
     plan->gravity_source = "the plan's site.gravity_m_s2";
     return;
   }

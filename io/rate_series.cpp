@@ -367,6 +367,22 @@ void SetUnit(OutputKind kind, RateSeries* s) {
   }
 }
 
+// A sample no gyro gives (1e300 in a field) would reach the Allan analysis
+// as an infinite variance (it gave "0 fitted taus"): refused at its line,
+// as the table-log readers refuse it. The samples are the chosen run's, in
+// file order from its first line (bridged gaps move a line by at most the
+// samples filled in before it).
+void RefuseImpossibleSamples(const std::string& path, const RateSeries& s) {
+  const SeriesView x = s.rate();
+  for (size_t i = 0; i < s.size(); ++i) {
+    const double rate_deg_h = x[i] * s.to_deg_h;
+    if (std::abs(rate_deg_h) <= kBeyondAnyGyro_deg_h) continue;
+    throw Error(path, static_cast<int>(s.first_line + static_cast<int64_t>(i)),
+                "a rate of " + MessageNumber(rate_deg_h) + " deg/h: beyond any gyro's range (1e15 deg/h): a corrupt "
+                "field" + (s.bridged_samples ? " (the line is within the few filled-in gaps' samples before it)" : ""));
+  }
+}
+
 }  // namespace
 
 RateSeries ReadRateSeries(const std::string& path, const std::optional<std::string>& station,
@@ -414,6 +430,7 @@ RateSeries ReadRateSeries(const std::string& path, const std::optional<std::stri
   else
     CheckNotMillisecondsWithoutRate(path, chosen.first_line, s.tau0_s, chosen.t_first, chosen.t_last);
   FinishSeries(cols.output_kind, S0_arcsec_per_pulse, s.storage_.data() + s.begin_, s.size_, &s.tau0_s);
+  RefuseImpossibleSamples(path, s);
   return s;
 }
 

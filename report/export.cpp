@@ -30,6 +30,16 @@ void CheckKalibrOptions(const ExportOptions& o) {
                 ": above 1 MHz, not an IMU's sample rate (a period or a count given as a rate?)");
   positive(o.accel_noise_density, "--accel-noise-density");
   positive(o.accel_random_walk, "--accel-random-walk");
+  // A consumer MEMS accelerometer is near 1e-3 m/s^2/sqrt(Hz) and 1e-4
+  // m/s^3/sqrt(Hz): past 1 it is a unit slip (ug/sqrt(Hz), a typo), which
+  // Kalibr would weigh every accelerometer sample by (1e300 was written).
+  const auto plausible = [](const std::optional<double>& x, const char* option, const char* unit) {
+    if (x && *x > 1.0)
+      throw Error(std::string(option) + " " + FormatDouble(*x) + ": above 1 " + unit +
+                  ", not an accelerometer's (a MEMS part is near 1e-3; a value in ug or mg?)");
+  };
+  plausible(o.accel_noise_density, "--accel-noise-density", "m/s^2/sqrt(Hz)");
+  plausible(o.accel_random_walk, "--accel-random-walk", "m/s^3/sqrt(Hz)");
 }
 
 namespace {

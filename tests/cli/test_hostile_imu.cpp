@@ -255,6 +255,34 @@ TEST(HostileImu, AFerrarisAccelerometerAtTwiceItsNominalIsNamed) {
   ExpectRefused(dir, kFerrarisPlan, dir.Write("x2.csv", csv.Text()), {"accelerometer x reads 2.0", "times its nominal"});
 }
 
+// Raw counts under a header of units (a logger's default names): the
+// accelerometers read 16 000 g at rest, the gyros 57 deg/s a count, and
+// the still-start check blamed the plan's initial_static_s. The
+// accelerometers' unit is named with the slip its ratio points to; the
+// gyros' by their whole numbers (their noise looks like a turn).
+TEST(HostileImu, CountsUnderAHeaderOfUnitsAreNamedAsTheUnitsSlip) {
+  TempDir dir;
+  Csv csv = ReadCsv(kFreeData);
+  for (const char* axis : {"x", "y", "z"}) csv.names[csv.Col(std::string("acc_") + axis + "_counts")] =
+      std::string("acc_") + axis + "_g";
+  ExpectRefused(dir, kFreePlan, dir.Write("g.csv", csv.Text()),
+                {"g.csv:2: the accelerometers read 1.6", "g over the log's first", "raw counts written as g or m_s2?"});
+  Csv ms2 = ReadCsv(kFreeData);  // m/s^2 under a _g header: 9.8 g at rest
+  for (const char* axis : {"x", "y", "z"}) {
+    const std::string name = std::string("acc_") + axis + "_counts";
+    ms2.Map(name, [](double v) { return v / 1670.7; });
+    ms2.names[ms2.Col(name)] = std::string("acc_") + axis + "_g";
+  }
+  ExpectRefused(dir, kFreePlan, dir.Write("ms2.csv", ms2.Text()),
+                {"ms2.csv:2: the accelerometers read 9.9", "(m/s^2 written as g?)"});
+  Csv rad = ReadCsv(kFreeData);  // the gyros' counts under a _rad_s header
+  for (const char* axis : {"x", "y", "z"}) rad.names[rad.Col(std::string("rate_") + axis + "_counts")] =
+      std::string("rate_") + axis + "_rad_s";
+  ExpectRefused(dir, kFreePlan, dir.Write("rad.csv", rad.Text()),
+                {"departs by", "the gyros' columns hold whole numbers only, as raw counts do: counts under a _rad_s "
+                 "header?"});
+}
+
 // ---- 3: a turn's planned angle against what the gyros integrate ----
 
 TEST(HostileImu, AFerrarisTurnPlannedAtHalfItsAngleIsRefused) {

@@ -93,6 +93,77 @@ TEST(TriadCli, ARandomWalkAtTheAllanStationIsNoiseNotAFault) {
   EXPECT_LT(std::abs(bias.value), 3 * *bias.sigma);  // the truth's bias is 0
 }
 
+// One station 1% off on gyro x (a table that slipped at +100 deg/s, a log
+// spliced from another run): the triad's up and down mounts see the same
+// rate, so the fit without either fits, and the single path's test (chi2
+// back inside the noise without it) did not fire on MEMS noise. The
+// residuals then asked for flicker B = 700 deg/h, which hid the fault at
+// sigmas 85 times the clean ones, without a word. The fault is named, and
+// no flicker is fitted; the clean log is fitted with flicker and no warning.
+TEST(TriadCli, AStationOffByOnePercentIsAFaultNotFlicker) {
+  TempDir dir;
+  const std::string plan = ShippedPlan(dir, "triad_rate_table.yaml", "sample_rate_hz: 50");
+  const std::string spec = kSource + "/data/specs/mems_gyro_nominal.yaml", log = dir.File("clean.csv");
+  ASSERT_EQ(Gyrocal("simulate --spec " + spec + " --plan " + plan + " --out " + log + " --seed 2", dir).code, 0);
+  std::istringstream in(testing::ReadText(log));
+  std::string line, faulty;
+  int scaled = 0;
+  while (std::getline(in, line)) {
+    if (line.find(",x-up-p100,") != std::string::npos) {  // time_s,station,rate_x_deg_h,...
+      const size_t a = line.find(',', line.find(',') + 1) + 1, b = line.find(',', a);
+      char value[32];
+      std::snprintf(value, sizeof value, "%.17g", 1.01 * std::stod(line.substr(a, b - a)));
+      line = line.substr(0, a) + value + line.substr(b);
+      ++scaled;
+    }
+    faulty += line + "\n";
+  }
+  ASSERT_EQ(scaled, 30 * 50);
+  const std::string bad = dir.Write("faulty.csv", faulty);
+  auto r = Gyrocal("fit --plan " + plan + " --data " + log + " --out " + dir.File("clean.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_NE(ReadTriadSpec(dir.File("clean.yaml")).axes[0].fit->First()->noise_model.find("from the bins' residuals"),
+            std::string::npos);
+  r = Gyrocal("fit --plan " + plan + " --data " + bad + " --out " + dir.File("faulty.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: gyro x: the misfit sits at station x-up-p100 ("), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a fault there, not noise"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("gyro y: the misfit"), std::string::npos) << r.err;
+  const std::string& noise_model = ReadTriadSpec(dir.File("faulty.yaml")).axes[0].fit->First()->noise_model;
+  EXPECT_EQ(noise_model.find("from the bins' residuals"), std::string::npos) << noise_model;
+}
+
+// A held value the data contradict (--fix x.bias_deg_h=5000, the gyro's
+// bias a few deg/h) was carried by a random walk fitted to the residuals:
+// gyro x's sigmas 20 times their own, no word. It is named, with the
+// estimate, and no noise term grows to hide it; a held value the data
+// agree with (the gyro's own bias) draws no warning.
+TEST(TriadCli, AHeldValueTheDataContradictIsNamed) {
+  TempDir dir;
+  const std::string plan = ShippedPlan(dir, "triad_rate_table.yaml", "sample_rate_hz: 50");
+  const std::string spec = kSource + "/data/specs/mems_gyro_nominal.yaml", log = dir.File("clean.csv");
+  ASSERT_EQ(Gyrocal("simulate --spec " + spec + " --plan " + plan + " --out " + log + " --seed 2", dir).code, 0);
+  const std::string fit = "fit --plan " + plan + " --data " + log + " --out " + dir.File("s.yaml");
+  auto r = Gyrocal(fit, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Estimate bias = ReadTriadSpec(dir.File("s.yaml")).axes[0].Param("bias_deg_h");
+  ASSERT_TRUE(bias.sigma.has_value());
+  r = Gyrocal(fit + " --fix x.bias_deg_h=5000", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: gyro x: the data contradict the held bias_deg_h = 5000 deg/h: estimated, it is "),
+            std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("gyro y: the data contradict"), std::string::npos) << r.err;
+  const TriadSpec held = ReadTriadSpec(dir.File("s.yaml"));
+  EXPECT_EQ(held.axes[0].fit->First()->noise_model.find("from the bins' residuals"), std::string::npos);
+  char value[32];
+  std::snprintf(value, sizeof value, "%.6g", bias.value);
+  r = Gyrocal(fit + " --fix x.bias_deg_h=" + value, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("contradict"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+}
+
 TEST(TriadCli, ATriadSpecsWarningsReachItsAcceptance) {
   TempDir dir;
   std::string text = kTruth;

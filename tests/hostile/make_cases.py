@@ -79,6 +79,9 @@ case("out-is-plan-simulate", "simulate over its plan",
      stderr=["--out names the same file as the input --plan"])
 case("out-dev-full", "a full device must fail the run, not be replaced by a regular file",
      "export --spec %s --to json --out /dev/full" % SPEC, stderr=["No space left on device"], stderr_lacks=["wrote"])
+case("export-kalibr-accel-random-walk-1e300", "an accelerometer random walk of 1e300 was written to Kalibr's file as is",
+     "export --spec %s --to kalibr --update-rate-hz 100 --accel-noise-density 2e-3 --accel-random-walk 1e300"
+     " --out k.yaml" % SPEC, stderr=["--accel-random-walk 1e+300: above 1 m/s^3/sqrt(Hz), not an accelerometer's"])
 case("out-dev-null", "a device is written through", "export --spec %s --to json --out /dev/null" % SPEC, exit_code=0)
 case("import-plot-missing-folder", "one output that cannot be written keeps the others as they were",
      "import --plan %s --in $SRC/data/campaign/table1_campaign.csv --out c.csv --report r.md --plot nofolder/p.svg" % PLAN,
@@ -329,6 +332,11 @@ triad_case("triad-decimal-comma", "a decimal comma read without --decimal: 'fiel
            TR_COMMA, sep=";", stderr=["log.csv:2: column 'time_s': '0,0' is not a finite number (a decimal comma? give --decimal ,)"])
 triad_case("triad-decimal-comma-read-so", "a decimal comma read with --decimal ,", TR_COMMA, sep=";", extra=" --decimal ,",
            exit_code=0, stdout=["60 rows"])
+TR_DEAD_X = [r[:2] + ["0"] + r[3:] for r in TR]
+case("triad-gyro-dead", "a dead gyro (its column constant) was refused naming neither the log nor the gyro",
+     "fit --plan p.yaml --data log.csv --out s.yaml",
+     files={"p.yaml": TRIAD_SMALL_PLAN, "log.csv": triad_log(TR_DEAD_X)},
+     stderr=["log.csv: gyro x: station 'x': no scatter to estimate its noise from"])
 case("fit-bin-s-below-the-sample-interval", "--bin-s 1e-9 made a bin of every sample: 24 GB, then the OOM killer",
      "fit --plan %s --data d.csv --out s.yaml --bin-s 1e-9" % PLAN, files=SMALL,
      stderr=["--bin-s 1e-09: a bin of fewer than two samples at the plan's"])
@@ -358,6 +366,17 @@ case("imu-free-rotation-with-stations", "a free rotation's plan with a stations 
 case("imu-free-rotation-of-a-ferraris-log", "a Ferraris log fitted as a free rotation: ia 0 +/- 980 mrad, exit 0",
      "fit --plan %s --data $SRC/data/imu/ferraris_session.csv --out s.yaml" % IMU_PLAN,
      stderr=["ferraris_session.csv:1: the log has a station column"])
+case("imu-site-gravity-without-latitude", "a site of gravity alone was refused as 'site.latitude_deg' missing, "
+     "though the guide showed it alone",
+     "fit --plan p.yaml --data %s --out s.yaml" % HAND,
+     files={"p.yaml": edited("testplans/imu_free_rotation.yaml", r"^site: \{latitude_deg: 48.1, height_m: 520\}",
+                             "site: {gravity_m_s2: 9.80739}")},
+     stderr=["'site' lacks latitude_deg: the fit takes out the Earth rate"])
+case("imu-site-gravity-in-g", "a gravity of 1 (in g) was refused without its value",
+     "fit --plan p.yaml --data %s --out s.yaml" % HAND,
+     files={"p.yaml": edited("testplans/imu_free_rotation.yaml", r"^site: \{latitude_deg: 48.1, height_m: 520\}",
+                             "site: {latitude_deg: 48.1, gravity_m_s2: 1}")},
+     stderr=["'site.gravity_m_s2' is 1: it must lie in (9.7, 9.9) m/s^2"])
 case("triad-last-row-cut", "a log cut inside its last field (temp_C '2' of '25.0') was read as a sample",
      "import --plan p.yaml --in log.csv --out c.csv",
      files={"p.yaml": TRIAD_SMALL_PLAN, "log.csv": triad_log(TR)[:-3]},
