@@ -111,6 +111,13 @@ void ThrowRowWithoutLineEnd(const std::string& path, int64_t line) {
               "its last field may be cut; if the row is whole, end the file with a newline");
 }
 
+void RefuseTimeBeyondAnyClock(const std::string& path, int64_t line, double time, std::string_view as_written) {
+  if (std::abs(time) <= kBeyondAnyClock) return;
+  throw Error(path, static_cast<int>(line),
+              "time " + QuotedField(as_written) + " (" + MessageNumber(time) +
+                  "): beyond any log's clock (1e19, past Unix time in ns): a corrupt field");
+}
+
 // A row that is whole needs only its newline; a comment, a blank or the
 // header alone passes.
 void CsvReader::RefuseCutLastRow(std::string_view line) const {
@@ -291,7 +298,7 @@ size_t CsvReader::NextPlainRows(const PlainRows& spec, double* const* out, doubl
     if (next == 0) break;
     if (inc >= 0) {
       const double t = out[inc][rows];
-      if (!(t > prev)) break;  // the general path's caller reports it
+      if (!(t > prev) || !(std::abs(t) <= kBeyondAnyClock)) break;  // the general path's caller reports it
       prev = t;
     }
     row_start = pos;
@@ -490,6 +497,7 @@ bool DataReader::Next(DataRow* row) {
     throw Error(csv_.path(), static_cast<int>(csv_.line()),
                 "time_s " + std::string(txt[1]) + " is not after the previous row's " +
                     FormatDouble(prev_time_s_));
+  RefuseTimeBeyondAnyClock(csv_.path(), csv_.line(), row->time_s, txt[1]);
   have_prev_ = true;
   prev_time_s_ = row->time_s;
   row->output = num[1];

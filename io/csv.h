@@ -26,6 +26,12 @@ namespace gyrocal {
 // far past a unit mix-up (deg/h read as rad/s is 3e11 deg/h at 360 deg/s),
 // which the fit names with its factor.
 inline constexpr double kBeyondAnyGyro_deg_h = 1e15;
+// A time no log's clock gives, in any of its units (1e300 in a field; Unix
+// time is 1.8e9 s, 1.8e18 ns): refused at its line by every log reader,
+// naming it as written. A last row at 1e300 s was a note only, a pose 1e300
+// s long, or a row dropped and stations cut again.
+inline constexpr double kBeyondAnyClock = 1e19;
+void RefuseTimeBeyondAnyClock(const std::string& path, int64_t line, double time, std::string_view as_written);
 
 class CsvReader {
  public:

@@ -304,6 +304,7 @@ ImuSamples ReadImuSamples(const std::string& path) {
       s.station.push_back(index);
     }
     const double time = r.Number(t);
+    RefuseTimeBeyondAnyClock(path, r.line(), time, r.Field(t));
     if (!s.t_s.empty() && !(time > s.t_s.back()))
       throw Error(path, static_cast<int>(r.line()), "time_s does not increase (" + std::to_string(time) + ")");
     s.t_s.push_back(time);

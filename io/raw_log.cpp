@@ -693,6 +693,7 @@ void RawLogReader::Parse(std::string_view text, RawSample* s, double* unwrapped_
   s->offset = m.line_offset;
   if (read_ == RawRead::kValues || m.angle) {
     s->time_s = l.sign[0] * number(l.time) / l.time_per_s;
+    RefuseTimeBeyondAnyClock(path_, m.line, s->time_s, m.fields[l.time]);
     if (m.read > 0 && !(s->time_s > m.last_time_s))
       throw Error(path_, static_cast<int>(m.line), "time " + std::string(m.fields[l.time]) + " is not after the previous row's");
     m.last_time_s = s->time_s;

@@ -283,6 +283,14 @@ TEST(HostileImu, CountsUnderAHeaderOfUnitsAreNamedAsTheUnitsSlip) {
                  "header?"});
 }
 
+// A last sample's time of 1e300 made the last pose 1e300 s long.
+TEST(HostileImu, ATimeNoClockGivesIsRefusedAtItsLine) {
+  TempDir dir;
+  Csv csv = ReadCsv(kFreeData);
+  csv.rows.back()[csv.Col("time_s")] = "1e300";
+  ExpectRefused(dir, kFreePlan, dir.Write("t.csv", csv.Text()), {"t.csv:", "time '1e300' (1e+300): beyond any"});
+}
+
 // ---- 3: a turn's planned angle against what the gyros integrate ----
 
 TEST(HostileImu, AFerrarisTurnPlannedAtHalfItsAngleIsRefused) {

@@ -321,6 +321,8 @@ triad_case("triad-short-row", "a row cut short was 'field 5: '' is not a finite 
 triad_case("triad-time-backwards", "time running backwards said only 'time does not increase'",
            TR[:20] + [[TR[21][0]] + TR[20][1:], [TR[20][0]] + TR[21][1:]] + TR[22:],
            stderr=["log.csv:23: time 2.0 is not after the previous row's"])
+triad_case("triad-time-1e300", "a last row's time of 1e300 dropped the row and cut the stations again",
+           TR[:-1] + [["1e300"] + TR[-1][1:]], stderr=["log.csv:61: time '1e300' (1e+300): beyond any log's clock"])
 triad_case("triad-header-repeated", "two logs joined: the second's header mid-file was 'field 1' of its line",
            TR[:30] + [TRIAD_HEADER] + TR[30:], stderr=["log.csv:32: column 'time_s': 'time_s' is not a finite number"])
 triad_case("triad-mapped-column-missing", "a mapped column the header lacks was named without the columns found",
@@ -358,6 +360,10 @@ case("fit-rate-1e300", "a field of 1e300 ended in the solver's report with exit 
      "fit --plan %s --data d.csv --out s.yaml" % PLAN,
      files={"d.csv": "time_s,station,rate_deg_h,temp_C\n0,sf+1,3600,25\n0.05,sf+1,1e300,25\n"},
      stderr=["d.csv:3: a rate of 1e+300 deg/h (1e+300 as read): beyond any gyro's range (1e15 deg/h)"])
+case("fit-time-1e300", "a last row at 1e300 s was a note only, or re-cut a log's stations",
+     "fit --plan %s --data d.csv --out s.yaml" % PLAN,
+     files={"d.csv": "time_s,station,rate_deg_h,temp_C\n0,sf+1,3600,25\n1e300,sf+1,3600,25\n"},
+     stderr=["d.csv:3: time '1e300' (1e+300): beyond any log's clock"])
 case("imu-free-rotation-with-stations", "a free rotation's plan with a stations list: the list was read by nobody",
      "fit --plan p.yaml --data %s --out s.yaml" % HAND,
      files={"p.yaml": edited("testplans/imu_free_rotation.yaml", r"^g_sensitivity: linear",
