@@ -18,7 +18,9 @@ inline std::string KindOf(const std::string& w) {
       {"overstates the bins' scatter", "fit: chi2 far below dof"},
       {"weighed by their own scatter", "fit: coloured noise (inflated)"},
       {"a fault there, not noise", "fit: misfit at one station"},
-      {"the bins' residuals ask for flicker", "fit: flicker beyond Allan"},
+      {"that the bins' own scatter allows", "fit: noise beyond the bins' scatter"},
+      {"the data contradict the held", "fit: a held value contradicted"},
+      {"the bins' residuals ask for", "fit: flicker or walk beyond Allan"},
       {"the result rests on them", "data: station faults"},
   };
   for (const auto& [words, kind] : kinds)

@@ -118,11 +118,27 @@ bool IsIsoDate(const std::string& text) {
 void CheckNotMillisecondsWithoutRate(const std::string& path, int64_t line, double step_s, double t_first_s,
                                      double t_last_s) {
   const auto whole = [](double x) { return std::abs(x - std::round(x)) < 1e-9 * std::max(1.0, std::abs(x)); };
-  if (!(step_s >= 2 && step_s <= 1000) || !whole(step_s) || !whole(t_first_s) || !whole(t_last_s)) return;
+  // No seconds clock reads past 1e10 before the year 2286: Unix time in ms,
+  // us or ns (1.8e12, 1.8e15, 1.8e18), whatever its step.
+  const bool past_seconds = std::abs(t_first_s) > kPastAnySecondsClock;
+  // Whole-number stamps that rise by 2 or more a sample (a mean, so that a
+  // logger's jitter of a count does not hide them).
+  const bool whole_steps = step_s >= 2 && whole(t_first_s) && whole(t_last_s);
+  if (!past_seconds && !whole_steps) return;
+  std::string readings, names;
+  for (const TimeUnit& u : kTimeUnits) {
+    const double hz = u.per_s / step_s;
+    if (u.per_s == 1.0 || hz < 0.1 || hz > 4e4) continue;  // no gyro's rate read so (MEMS go to 32 kHz)
+    readings += std::string(readings.empty() ? "" : " or ") + u.word + " (a " + MessageNumber(hz) + " Hz gyro)";
+    names += std::string(names.empty() ? "" : " or ") + u.name;
+  }
+  if (readings.empty()) return;
+  const std::string what = past_seconds ? "starts at " + MessageNumber(t_first_s) + ", past any clock in seconds"
+                                        : "rises by " + MessageNumber(step_s) + " per sample, in whole numbers";
   throw Error(path, static_cast<int>(line),
-              "time_s rises by " + MessageNumber(step_s) + " per sample, in whole numbers: milliseconds under a "
-              "time_s header (a " + MessageNumber(1000 / step_s) + " Hz gyro)? Read it so with --time-unit ms; if "
-              "it does hold seconds (a sample every " + MessageNumber(step_s) + " s), say so with --time-unit s");
+              "time_s " + what + ": " + readings + " under a time_s header? Read it so with --time-unit " + names +
+                  "; if it does hold seconds (a sample every " + MessageNumber(step_s) +
+                  " s), say so with --time-unit s");
 }
 
 }  // namespace gyrocal

@@ -53,11 +53,15 @@ class TimeUnitCheck {
 };
 
 // The check where no plan gives the rate (an Allan analysis of a time_s
-// column): whole-number times rising by a whole 2 to 1000 a sample are a 1
-// to 500 Hz gyro's ms stamps, not a gyro sampled every 2 to 1000 s (an
-// Allan analysis of such a record has no short taus at all). Throws
-// Error(path, line) naming both readings and --time-unit; step_s and the
-// first and last times are as read, in seconds.
+// column): whole-number times rising by 2 or more a sample (on average:
+// a logger's jitter of a count does not hide them), or times past any
+// seconds clock (beyond 1e10: Unix time in ms, us or ns), are a gyro's
+// stamps in ms, us or ns, not a gyro sampled every 2 s or more (an Allan
+// analysis of such a record has no short taus at all). Throws
+// Error(path, line) naming each reading that gives a gyro's rate (0.1 Hz
+// to 40 kHz) and --time-unit; step_s and the first and last times are as
+// read, in seconds.
+inline constexpr double kPastAnySecondsClock = 1e10;
 void CheckNotMillisecondsWithoutRate(const std::string& path, int64_t line, double step_s, double t_first_s,
                                      double t_last_s);
 

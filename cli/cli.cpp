@@ -234,8 +234,10 @@ std::optional<double> DataOptions::Clip() const {
 
 double ParseTimeUnit(const std::string& unit) {
   if (unit == "s") return 1.0;
-  if (unit == "ms") return 1000.0;
-  throw Error("--time-unit: '" + unit + "' is not s or ms");
+  if (unit == "ms") return 1e3;
+  if (unit == "us") return 1e6;
+  if (unit == "ns") return 1e9;
+  throw Error("--time-unit: '" + unit + "' is not s, ms, us or ns");
 }
 
 FitOptions::Loss ParseLoss(const std::string& loss) {

@@ -1,6 +1,7 @@
 // gyrocal: the command line over the calib and estimators libraries.
 #include <csignal>
 #include <cstdio>
+#include <new>
 #include <cstring>
 #include <exception>
 #include <string>
@@ -75,6 +76,13 @@ int main(int argc, char** argv) {
       const bool sub = (name == "plan" || name == "fleet") && argc > 2 && argv[2][0] != '-';
       const std::string shown = std::string(c.name) + (sub ? std::string(" ") + argv[2] : "");
       std::fprintf(stderr, "gyrocal %s: %s (see gyrocal %s --help)\n", shown.c_str(), e.what(), shown.c_str());
+      return 2;
+    } catch (const std::bad_alloc&) {
+      // A plan far past this machine's memory (2e9 samples is the default
+      // ceiling) ended "std::bad_alloc", naming nothing.
+      std::fprintf(stderr, "gyrocal %s: out of memory: the run needs more than this machine has free (a plan of "
+                           "fewer samples: its sample_rate_hz or durations, or --max-samples to refuse such plans); "
+                           "nothing written\n", c.name);
       return 2;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "gyrocal: %s\n", e.what());

@@ -246,6 +246,25 @@ std::string FaultNotNoiseWarning(const std::string& station, const FitResult& fi
 // estimate's sigmas (inflated by chi2 when the noise model misses).
 constexpr double kContradictedSigmas = 5.0;
 
+// The fit with a held term freed, its sigmas as the campaign's would be:
+// without a nominal, with the B or K its own residuals ask for (the white
+// sigmas of the bins alone put a held bias 5 sigma out that the noise puts
+// at 2).
+FitResult FreedFit(const Plan& plan, const CampaignInputs& in, const std::vector<Bin>& bins, double full_scale_deg_h,
+                   FitOptions freed) {
+  FitResult f = FitBins(plan, bins, in.nominal, plan.T_ref_C, full_scale_deg_h, freed);
+  if (in.nominal || !f.converged) return f;
+  std::optional<NoiseTerms> held = HeldForResidualSearch(bins, plan.sample_rate_hz, freed.noise_model);
+  if (!held) return f;
+  const std::optional<ResidualAsk> ask =
+      AskOfResiduals(bins, f, *held, plan.T_ref_C, full_scale_deg_h, plan.StationIds());
+  if (!ask) return f;
+  (*held)[ask->term] = ask->value;
+  freed.noise_model = *held;
+  FitResult coloured = FitBins(plan, bins, in.nominal, plan.T_ref_C, full_scale_deg_h, freed);
+  return coloured.converged ? coloured : f;
+}
+
 // Each term the user holds (--fix) that the plan determines, estimated
 // from the first run instead: a warning when the data contradict the held
 // value, which then sits in every residual (a --fix x.bias_deg_h=5000 the
@@ -261,7 +280,7 @@ bool WarnHeldTermsTheDataContradict(const Plan& plan, const CampaignInputs& in, 
     if (options.terms[k].mode != TermMode::kFixed) continue;
     FitOptions freed = options;
     freed.terms[k].mode = TermMode::kFree;
-    const FitResult f = FitBins(plan, run.observations.bins, in.nominal, plan.T_ref_C, full_scale_deg_h, freed);
+    const FitResult f = FreedFit(plan, in, run.observations.bins, full_scale_deg_h, freed);
     if (!f.converged || !f.id.is_determined[k] || !f.sigma[k] || !(*f.sigma[k] > 0)) continue;
     const double held = FileValue(run.fit.blocks, k), estimated = FileValue(f.blocks, k);
     const double z = (held - estimated) / *f.sigma[k];
@@ -279,14 +298,59 @@ bool WarnHeldTermsTheDataContradict(const Plan& plan, const CampaignInputs& in, 
   return contradicted;
 }
 
+// The station a fault rests on, as a warning names it: "A", or "A or B"
+// when the fit without B fits about as well (a pair measuring the same
+// input that disagree, the data unable to say which is off).
+std::string FaultStationText(const std::vector<StationInfluence>& influences) {
+  const StationInfluence& a = influences.front();
+  if (influences.size() > 1 && !influences[1].allan && influences[1].chi2_without <= 2 * a.chi2_without)
+    return a.id + " or " + influences[1].id + " (either alone leaves the others fitting)";
+  return a.id;
+}
+
+std::string AskText(const char* name, double value, const char* unit) {
+  return std::string(name) + " = " + MessageNumber(value) + unit;
+}
+
+// Why the residuals' ask is a misfit, not noise, as the warning that says
+// so; "" when it is noise. In order: it rests on one station; a term so
+// large would show inside every bin, and their own scatter contradicts it;
+// the Allan station, which measures the terms directly, contradicts it (by
+// three times what each allows).
+std::string AskContradiction(const Plan& plan, const CampaignFit& fitted, const std::vector<StationInfluence>& worst,
+                             const NoiseTerms& held, const ResidualAsk& ask, double full_scale_deg_h,
+                             const FitOptions& options) {
+  const RunFit& run = fitted.runs.front();
+  const char* name = ask.term == kB_deg_h ? "flicker B" : "a rate random walk K";
+  const char* unit = ask.term == kB_deg_h ? " deg/h" : " deg/h/sqrt(h)";
+  double without = 0;
+  if (!worst.empty() && AskRestsOnOneStation(plan, run, worst.front(), held, ask, full_scale_deg_h, options, &without))
+    return FaultNotNoiseWarning(FaultStationText(worst), run.fit, worst) + " (the residuals ask for " +
+           AskText(name, ask.value, unit) + ", without that station for " + MessageNumber(without) + unit + ")";
+  const std::string asked = "WARNING: the bins' residuals ask for " + AskText(name, ask.value, unit) + ", beyond the ";
+  const std::string drive = "; the residuals that drive it: " + WorstStationsText(run.fit, worst);
+  // A +/-300 deg/s pair 0.3% off at one of a triad's mounts asked for
+  // B = 1070 deg/h of a MEMS gyro whose bins allow 170.
+  const std::optional<double> in_bins = TermTheBinsScatterAllows(run.observations.bins, plan.sample_rate_hz, ask.term);
+  if (in_bins && ask.value > kFlickerContradiction * *in_bins)
+    return asked + MessageNumber(*in_bins) + unit + " that the bins' own scatter allows (such noise would show "
+           "inside every bin): a misfit, not noise; not used" + drive;
+  const std::optional<double> limit = AllanTermLimit(fitted.allan, ask.term);
+  if (limit && ask.value > kFlickerContradiction * *limit)
+    return asked + MessageNumber(*limit) + unit + " that station " + fitted.allan->station + " allows: not used" +
+           drive;
+  return "";
+}
+
 // Without a nominal: when the noise model has no flicker or no random walk,
 // what the first run's residuals show of them (noise_likelihood.h) joins
-// it, with N from the Allan station or else the bins' own scatter. Not when
-// the misfit sits at a few stations (a fault there, not noise), nor beyond
-// what the Allan station allows: a warning then names the stations. True
-// when it changed the model, which the runs are then fitted with again.
+// it, with N from the Allan station or else the bins' own scatter, held to
+// what the Allan station allows. Not when the misfit sits at a few
+// stations or the ask is contradicted (AskContradiction): a warning then
+// names the stations, and *misfit_named is set. True when it changed the
+// model, which the runs are then fitted with again.
 bool AddCampaignFlicker(const Plan& plan, const CampaignFit& fitted, double full_scale_deg_h, FitOptions* options,
-                        std::vector<std::string>* notes) {
+                        std::vector<std::string>* notes, bool* misfit_named) {
   const RunFit& run = fitted.runs.front();
   const int n = static_cast<int>(run.observations.bins.size());
   if (n <= static_cast<int>(run.fit.id.determined.size()) + 2) return false;
@@ -297,41 +361,28 @@ bool AddCampaignFlicker(const Plan& plan, const CampaignFit& fitted, double full
   const std::vector<StationInfluence> influences = StationInfluences(
       plan, run.observations.bins, run.fit, nullptr, full_scale_deg_h, *options);
   const std::string local = StationCarryingTheMisfit(run.fit, influences);
-  if (!local.empty()) {
-    notes->push_back(FaultNotNoiseWarning(local, run.fit, influences));
+  std::string refused = local.empty() ? "" : FaultNotNoiseWarning(local, run.fit, influences);
+  const std::optional<ResidualAsk> ask =
+      refused.empty()
+          ? AskOfResiduals(run.observations.bins, run.fit, terms, plan.T_ref_C, full_scale_deg_h, plan.StationIds())
+          : std::nullopt;
+  if (ask) refused = AskContradiction(plan, fitted, influences, terms, *ask, full_scale_deg_h, *options);
+  if (!refused.empty()) {
+    notes->push_back(refused);
+    *misfit_named = true;
     return false;
   }
-  const std::optional<ResidualAsk> ask =
-      AskOfResiduals(run.observations.bins, run.fit, terms, plan.T_ref_C, full_scale_deg_h, plan.StationIds());
   if (!ask) return false;
   const NoiseIndex term = ask->term;
-  double v = ask->value, without = 0;
-  const char* name = term == kB_deg_h ? "flicker B" : "a rate random walk K";
-  const char* unit = term == kB_deg_h ? " deg/h" : " deg/h/sqrt(h)";
-  if (!influences.empty() &&
-      AskRestsOnOneStation(plan, run, influences.front(), terms, *ask, full_scale_deg_h, *options, &without)) {
-    notes->push_back(FaultNotNoiseWarning(influences.front().id, run.fit, influences) + " (the residuals ask for " +
-                     name + " = " + MessageNumber(v) + unit + ", without that station for " + MessageNumber(without) +
-                     unit + ")");
-    return false;
-  }
-  // The Allan station measures the terms directly; the residuals' value is
-  // held to what the station allows, and far beyond it (three times) it is
-  // a contradiction: not used, and said.
   const std::optional<double> limit = AllanTermLimit(fitted.allan, term);
-  if (limit && v > kFlickerContradiction * *limit) {
-    notes->push_back(std::string("WARNING: the bins' residuals ask for ") + name + " = " + MessageNumber(v) + unit +
-                     ", beyond the " + MessageNumber(*limit) + unit + " that station " + fitted.allan->station +
-                     " allows: not used; the residuals that drive it: " + WorstStationsText(run.fit, influences));
-    return false;
-  }
-  const bool capped = limit && v > *limit;
-  if (capped) v = *limit;
+  const bool capped = limit && ask->value > *limit;
+  const double v = capped ? *limit : ask->value;
   terms[term] = v;
   char text[240];
   std::snprintf(text, sizeof text,
                 "; %s = %.3g%s from the bins' residuals (restricted likelihood, upper end of its 68%% interval%s)",
-                term == kK_deg_h_rt_h ? "K" : "B", v, unit, capped ? ", held to what the Allan station allows" : "");
+                term == kK_deg_h_rt_h ? "K" : "B", v, term == kB_deg_h ? " deg/h" : " deg/h/sqrt(h)",
+                capped ? ", held to what the Allan station allows" : "");
   options->noise_model_source = (options->noise_model ? options->noise_model_source
                                                        : "N from the scatter inside the bins (median)") + text;
   options->noise_model = terms;
@@ -347,6 +398,21 @@ void CheckRunsRateSign(const Plan& plan, const CampaignInputs& in, double full_s
     note = CheckRateSign(plan, r.observations.bins, r.fit, in.nominal, full_scale_deg_h, options,
                          r.observations.data_path);
   if (!note.empty()) notes->push_back(note);
+}
+
+// A gyro whose output is one value over the whole log (every bin the same
+// mean, no scatter): dead, or its column filled with one value. Refused by
+// name: it read "no scatter to estimate its noise from", and with a nominal
+// an infinite scale factor error in the spec.
+void CheckOutputVaries(const Plan& plan, const std::vector<Bin>& bins, const std::string& data_path) {
+  for (const Bin& b : bins)
+    if (b.sample_var_deg_h2 > 0 || b.mean_output_deg_h != bins.front().mean_output_deg_h) return;
+  if (bins.empty()) return;
+  const std::string who = plan.triad_axis >= 0 ? std::string("gyro ") + kTriadAxisNames[plan.triad_axis] + ": " : "";
+  throw Error(data_path, 0,
+              who + "the output is " + MessageNumber(bins.front().mean_output_deg_h) +
+                  " deg/h in every sample of every station: a dead gyro, or its column filled with one value; "
+                  "nothing to calibrate; nothing written");
 }
 
 // The fit of one run's bins: its lag's with a chamber's log.
@@ -545,7 +611,7 @@ FitOptions SharedTerms(const FitOptions& options, const std::vector<RunFit>& run
 // conditions; the equipment's share of every sigma (from the first run's
 // bins); and every note: the data's, its faults, the checks', chi2's.
 void MakeSpec(const CampaignInputs& in, double full_scale_deg_s, const FitOptions& options, const FitOptions& shared,
-              std::vector<std::string> check_notes, CampaignFit* out) {
+              std::vector<std::string> check_notes, bool misfit_named, CampaignFit* out) {
   const Plan& plan = *in.plan;
   const double full_scale_deg_h = units::DegSToDegH(full_scale_deg_s);
   out->spec = MakeFittedSpec(plan, in.nominal, out->runs, out->estimate, full_scale_deg_s, in.provenance, in.options,
@@ -574,7 +640,8 @@ void MakeSpec(const CampaignInputs& in, double full_scale_deg_s, const FitOption
   auto& notes = out->spec.fit->notes;
   notes.insert(notes.end(), check_notes.begin(), check_notes.end());
   RecordThermalHysteresis(out->runs, &out->spec);
-  if (!in.nominal && !options.noise_model && first.fit.sigma_scale > 1)
+  // Not when a misfit was named: the noise is not what the chi2 says then.
+  if (!in.nominal && !options.noise_model && first.fit.sigma_scale > 1 && !misfit_named)
     notes.push_back(ColouredNoiseWarning(first.fit));
 }
 
@@ -589,6 +656,7 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   CampaignFit out;
   const std::vector<SensorLag> sensor_lags = MeasureSensorLags(observations);
   for (Observations& obs : observations) {
+    CheckOutputVaries(plan, obs.bins, obs.data_path);
     CheckOutputScale(plan, obs.bins, obs.data_path);
     RunFit run;
     if (plan.temperature_source == TemperatureSource::kChamber) run.chamber_bins = obs.bins;
@@ -613,10 +681,10 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   // Before any flicker joins the noise model: flicker fitted to the
   // residuals would take a lag's misfit for noise.
   CheckThermalLag(plan, in, units::DegSToDegH(full_scale_deg_s), options, out, &check_notes);
-  const bool held_misfit =
+  bool misfit_named =
       WarnHeldTermsTheDataContradict(plan, in, out, units::DegSToDegH(full_scale_deg_s), options, &check_notes);
-  if (!in.nominal && !held_misfit &&
-      AddCampaignFlicker(plan, out, units::DegSToDegH(full_scale_deg_s), &options, &check_notes) &&
+  if (!in.nominal && !misfit_named &&
+      AddCampaignFlicker(plan, out, units::DegSToDegH(full_scale_deg_s), &options, &check_notes, &misfit_named) &&
       !FitRuns(plan, in, full_scale_deg_s, options, &out))
     return out;
   // The runs share one model: a term any run shows is estimated in all.
@@ -627,7 +695,7 @@ CampaignFit FitCampaign(const CampaignInputs& in, std::vector<Observations> obse
   out.converged = true;
   PutSensorLags(sensor_lags, &out.runs, &check_notes);
   out.estimate = CombineRuns(out.runs);
-  MakeSpec(in, full_scale_deg_s, options, shared, std::move(check_notes), &out);
+  MakeSpec(in, full_scale_deg_s, options, shared, std::move(check_notes), misfit_named, &out);
   ReportProgress("fit", 1.0);
   return out;
 }

@@ -715,13 +715,26 @@ std::string BoundText(const Estimate& e, int k) {
   return text;
 }
 
+// The longest tau the fit's Allan analysis of the plan's longest allan
+// station reaches: its last averaging factor (the analysis' own choice, an
+// octave's) at the plan's rate; 0 without one. Not half the station: a
+// 10 000 s station at 20 Hz is analysed to 3277 s, not 5000 s.
+double AllanReach_s(const Plan& plan) {
+  int64_t n = 0;
+  for (const Station& st : plan.stations)
+    if (st.allan) n = std::max<int64_t>(n, st.num_samples - std::llround(st.settle_s * plan.sample_rate_hz));
+  if (n < 3) return 0;
+  const double tau0_s = 1.0 / plan.sample_rate_hz;
+  std::vector<std::string> warnings;
+  const std::vector<int64_t> ms = ChooseAveragingFactors(AllanAnalysisOptions{}, n, tau0_s, &warnings);
+  return ms.empty() ? 0 : static_cast<double>(ms.back()) * tau0_s;
+}
+
 // A term the simulated run of the allan station does not determine is never
 // "reached", whatever its tau says: the line gives the run's bound instead.
 std::vector<std::string> NoiseReach(const Plan& plan, const Spec& spec,
                                     const std::optional<std::array<Estimate, kNoiseSize>>& simulated) {
-  double longest_s = 0;
-  for (const Station& st : plan.stations)
-    if (st.allan) longest_s = std::max(longest_s, st.duration_s - st.settle_s);
+  const double reach_s = AllanReach_s(plan);
   const NoiseTerms t = NoiseOf(spec);
   std::vector<std::string> out;
   for (NoiseIndex k : {kB_deg_h, kK_deg_h_rt_h, kR_deg_h2}) {
@@ -730,17 +743,17 @@ std::vector<std::string> NoiseReach(const Plan& plan, const Spec& spec,
     char text[240];
     if (!tau)
       std::snprintf(text, sizeof text, "%s: never stands over the terms below it", kNoise[k].key);
-    else if (longest_s <= 0)
+    else if (reach_s <= 0)
       std::snprintf(text, sizeof text, "%s shows only past about %.3g s; the plan has no allan station", kNoise[k].key,
                     *tau);
-    else if (*tau <= longest_s / 2 && simulated && (*simulated)[k].undetermined)
+    else if (*tau <= reach_s && simulated && (*simulated)[k].undetermined)
       std::snprintf(text, sizeof text,
                     "%s shows only past about %.3g s; the longest allan station reaches %.3g s, but its simulated "
                     "run does not determine it%s: NOT reached",
-                    kNoise[k].key, *tau, longest_s / 2, BoundText((*simulated)[k], k).c_str());
+                    kNoise[k].key, *tau, reach_s, BoundText((*simulated)[k], k).c_str());
     else
       std::snprintf(text, sizeof text, "%s shows only past about %.3g s; the longest allan station reaches %.3g s: %s",
-                    kNoise[k].key, *tau, longest_s / 2, *tau <= longest_s / 2 ? "reached" : "NOT reached");
+                    kNoise[k].key, *tau, reach_s, *tau <= reach_s ? "reached" : "NOT reached");
     out.push_back(text);
   }
   return out;

@@ -229,13 +229,14 @@ void CheckStillStart(const ImuPlan& plan, const ImuSamples& s) {
   const double acc_limit = acc_per_g > 0 ? kStillAccLimit_g * acc_per_g : std::numeric_limits<double>::infinity();
   const StillStart st = FindStillStart(s, plan.static_window_s, acc_limit, kStillRateLimit_deg_s * rate_per_deg_s);
   if (!(st.still_s < plan.initial_static_s)) return;
+  const std::string counts = st.gyro ? WholeCountsClause(plan, s) : "";
   const std::string what =
       !st.departs ? "the log ends"
       : st.gyro   ? std::string("gyro ") + kTriadAxisNames[st.axis] + "'s mean over a window departs by " +
-                      Fmt("%.3g deg/s", st.departure / rate_per_deg_s) + WholeCountsClause(plan, s)
+                      Fmt("%.3g deg/s", st.departure / rate_per_deg_s) + counts
                   : std::string("accelerometer ") + kTriadAxisNames[st.axis] + "'s mean over a window departs by " +
                       Fmt("%.3g g", st.departure / acc_per_g);
-  throw Error(plan.path, 0,
+  throw Error(counts.empty() ? plan.path : s.path, 0,  // the log's header, when its unit is the likely slip
               "the plan's initial_static_s (" + Fmt("%g s", plan.initial_static_s) +
                   ") is longer than the log's still start: the log is still for the first " +
                   Fmt("%.1f s", st.still_s) + " (then " + what + "); the session does not start still for that " +

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "calib/units.h"
 #include "estimators/noise_model.h"
 #include "estimators/state_space_whitening.h"
 
@@ -170,6 +171,21 @@ double WhiteNoiseOfBins_deg_rt_h(const std::vector<Bin>& bins, double sample_rat
   if (n.empty()) return 0.0;
   std::nth_element(n.begin(), n.begin() + static_cast<std::ptrdiff_t>(n.size() / 2), n.end());
   return n[n.size() / 2];
+}
+
+std::optional<double> TermTheBinsScatterAllows(const std::vector<Bin>& bins, double sample_rate_hz,
+                                               NoiseIndex term) {
+  if (term != kB_deg_h && term != kK_deg_h_rt_h) return std::nullopt;
+  std::vector<double> limits;
+  for (const Bin& b : bins) {
+    const double T_s = static_cast<double>(b.samples) / sample_rate_hz, log_span = std::log(sample_rate_hz * T_s / 4);
+    if (!(b.sample_var_deg_h2 > 0) || b.samples < 100 || !(log_span > 1)) continue;
+    limits.push_back(term == kB_deg_h ? std::sqrt(units::kPi * b.sample_var_deg_h2 / log_span)
+                                      : std::sqrt(6 * b.sample_var_deg_h2 / (T_s / units::kSecondsPerHour)));
+  }
+  if (limits.empty()) return std::nullopt;
+  std::nth_element(limits.begin(), limits.begin() + static_cast<std::ptrdiff_t>(limits.size() / 2), limits.end());
+  return limits[limits.size() / 2];
 }
 
 }  // namespace gyrocal

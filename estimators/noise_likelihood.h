@@ -61,4 +61,14 @@ std::optional<NoiseTerms> HeldForResidualSearch(const std::vector<Bin>& bins, do
 // bins of sqrt(sample variance / sample rate) / 60.
 double WhiteNoiseOfBins_deg_rt_h(const std::vector<Bin>& bins, double sample_rate_hz);
 
+// The largest flicker B (deg/h) or random walk K (deg/h/sqrt(h)) the bins'
+// own scatter allows: such a term shows inside every bin too, its share of
+// a bin's sample variance at least (B^2 / pi) ln(fs T / 4) (flicker, whose
+// one-sided PSD is B^2 / (pi f); the ln is a lower bound of the integral
+// over the bin's high-pass, 20% short of it at 30 s and 200 Hz) or K^2 T / 6
+// (a random walk about its mean over T, in hours). The median over bins of
+// the term that alone would make up the bin's whole sample variance; none
+// for other terms, or bins too short to tell.
+std::optional<double> TermTheBinsScatterAllows(const std::vector<Bin>& bins, double sample_rate_hz, NoiseIndex term);
+
 }  // namespace gyrocal

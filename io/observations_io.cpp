@@ -55,7 +55,11 @@ class ObservationReader {
         cols_(data_.columns()),
         acc_(plan, options),
         dt_(1.0 / plan.sample_rate_hz),
-        time_unit_(data_path, data_.csv().header()[cols_.time], plan.sample_rate_hz),
+        time_unit_(data_path, data_.csv().header()[cols_.time], plan.sample_rate_hz, 1.0,
+                   [](const std::string& unit) {
+                     return "convert the log with gyrocal import --plan PLAN --in LOG --columns time_" + unit +
+                            "=time_s --out LOG.csv, which reads the column as " + unit;
+                   }),
         saturation_(ScannedColumn(data_.csv().header()[cols_.output], cols_.output_kind, dt_,
                                   plan.S0_arcsec_per_pulse.value_or(1.0))),
         progress_(options.report_progress ? std::make_optional<Progress>("reading " + data_path, FileBytes(data_path))

@@ -14,6 +14,11 @@
 
 namespace gyrocal {
 
+// A consumer MEMS accelerometer is near 1e-3 m/s^2/sqrt(Hz) and 1e-4
+// m/s^3/sqrt(Hz): past 1 it is a unit slip (ug/sqrt(Hz), a typo), which
+// Kalibr would weigh every accelerometer sample by (1e300 was written).
+constexpr double kBeyondAnyAccelerometerNoise = 1.0;
+
 void CheckKalibrOptions(const ExportOptions& o) {
   if (!o.update_rate_hz)
     throw Error("kalibr export needs --update-rate-hz (the IMU's sample rate; a spec does not hold it)");
@@ -30,11 +35,8 @@ void CheckKalibrOptions(const ExportOptions& o) {
                 ": above 1 MHz, not an IMU's sample rate (a period or a count given as a rate?)");
   positive(o.accel_noise_density, "--accel-noise-density");
   positive(o.accel_random_walk, "--accel-random-walk");
-  // A consumer MEMS accelerometer is near 1e-3 m/s^2/sqrt(Hz) and 1e-4
-  // m/s^3/sqrt(Hz): past 1 it is a unit slip (ug/sqrt(Hz), a typo), which
-  // Kalibr would weigh every accelerometer sample by (1e300 was written).
   const auto plausible = [](const std::optional<double>& x, const char* option, const char* unit) {
-    if (x && *x > 1.0)
+    if (x && *x > kBeyondAnyAccelerometerNoise)
       throw Error(std::string(option) + " " + FormatDouble(*x) + ": above 1 " + unit +
                   ", not an accelerometer's (a MEMS part is near 1e-3; a value in ug or mg?)");
   };
@@ -62,6 +64,9 @@ void ParseAccelerometerNoise(const std::string& text, ExportOptions* o) {
     throw Error("--accelerometer-noise " + QuotedField(text) +
                 ": give ND,RW, the accelerometers' noise density in m/s^2/sqrt(Hz) and random walk in "
                 "m/s^3/sqrt(Hz), each a finite number above 0");
+  if (nd > kBeyondAnyAccelerometerNoise || rw > kBeyondAnyAccelerometerNoise)
+    throw Error("--accelerometer-noise " + QuotedField(text) + ": " + (nd > kBeyondAnyAccelerometerNoise ? "ND" : "RW") +
+                " above 1, not an accelerometer's (a MEMS part is near 1e-3; a value in ug or mg?)");
   o->accel_noise_density = nd;
   o->accel_random_walk = rw;
 }

@@ -421,21 +421,22 @@ TEST(CliFaults, PlanCheckAgreesWithTheFit) {
 // plan check says what the Allan station can show of the noise: with N
 // 0.003 deg/sqrt(h) and B 0.01 deg/h the flicker floor (0.664 B)^2 passes
 // the white line (60 N)^2 / tau at 736 s, first past it on the octave grid
-// at 1311 s; the 5 min station reaches 149 s.
+// at 1311 s; the 5 min station at 100 Hz reaches 81.9 s (the analysis' last
+// octave, not half the station's 298 s).
 TEST(CliFaults, PlanCheckSaysWhetherTheNoiseTermsCanBeReached) {
   Campaign c;
   const std::string spec = c.dir.Write(
       "b.yaml", std::string(kSpec) + "  B_deg_h: {value: 0.01}\n");
   const Result r = Gyrocal("plan check --plan " + c.plan + " --spec " + spec, c.dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("noise: B_deg_h shows only past about 1.31e+03 s; the longest allan station reaches 149 s: NOT "
+  EXPECT_NE(r.out.find("noise: B_deg_h shows only past about 1.31e+03 s; the longest allan station reaches 81.9 s: NOT "
                        "reached"),
             std::string::npos)
       << r.out;
 }
 
-// A station whose half length passes the tau where B shows (2800 s reach
-// 1400 s > 1311 s) is not enough: plan check's own simulated run of it
+// A station whose last octave reaches the tau where B shows (2800 s reach
+// 1311 s) is not enough: plan check's own simulated run of it
 // must determine B, or the line says NOT reached, with the run's bound.
 TEST(CliFaults, PlanCheckNeverSaysReachedForATermItsRunCannotDetermine) {
   Campaign c;
@@ -450,7 +451,7 @@ TEST(CliFaults, PlanCheckNeverSaysReachedForATermItsRunCannotDetermine) {
   std::string line;
   for (const auto& l : j["noise_reach"])
     if (l.get<std::string>().rfind("B_deg_h", 0) == 0) line = l;
-  ASSERT_NE(line.find("the longest allan station reaches 1.4e+03 s"), std::string::npos) << line;
+  ASSERT_NE(line.find("the longest allan station reaches 1.31e+03 s"), std::string::npos) << line;
   if (determined) {
     EXPECT_NE(line.find(": reached"), std::string::npos) << line;
   } else {

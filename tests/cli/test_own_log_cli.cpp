@@ -179,7 +179,7 @@ TEST(OwnLogCli, ASingleGyrosOwnLogDeterminesB) {
   // plan check predicts the station from its duration, no data needed.
   r = Gyrocal("plan check --plan " + plan + " --spec " + truth, dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("the longest allan station reaches 3.6e+03 s"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the longest allan station reaches 3.28e+03 s"), std::string::npos) << r.out;
 }
 
 // Each bad own log exits 2 naming the plan's line (or the options), and

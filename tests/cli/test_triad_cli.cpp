@@ -93,45 +93,98 @@ TEST(TriadCli, ARandomWalkAtTheAllanStationIsNoiseNotAFault) {
   EXPECT_LT(std::abs(bias.value), 3 * *bias.sigma);  // the truth's bias is 0
 }
 
-// One station 1% off on gyro x (a table that slipped at +100 deg/s, a log
-// spliced from another run): the triad's up and down mounts see the same
-// rate, so the fit without either fits, and the single path's test (chi2
-// back inside the noise without it) did not fire on MEMS noise. The
-// residuals then asked for flicker B = 700 deg/h, which hid the fault at
-// sigmas 85 times the clean ones, without a word. The fault is named, and
-// no flicker is fitted; the clean log is fitted with flicker and no warning.
-TEST(TriadCli, AStationOffByOnePercentIsAFaultNotFlicker) {
-  TempDir dir;
-  const std::string plan = ShippedPlan(dir, "triad_rate_table.yaml", "sample_rate_hz: 50");
-  const std::string spec = kSource + "/data/specs/mems_gyro_nominal.yaml", log = dir.File("clean.csv");
-  ASSERT_EQ(Gyrocal("simulate --spec " + spec + " --plan " + plan + " --out " + log + " --seed 2", dir).code, 0);
-  std::istringstream in(testing::ReadText(log));
-  std::string line, faulty;
-  int scaled = 0;
+// A triad's log (time_s,station,rate_x,rate_y,rate_z,...) with gyro
+// `column`'s samples (0: x) at the given stations times `factor`: a table
+// that slipped there, or a log spliced from another run.
+std::string WithStationsScaled(const std::string& log, int column, const std::vector<std::string>& stations,
+                               double factor) {
+  std::istringstream in(log);
+  std::string line, out;
   while (std::getline(in, line)) {
-    if (line.find(",x-up-p100,") != std::string::npos) {  // time_s,station,rate_x_deg_h,...
-      const size_t a = line.find(',', line.find(',') + 1) + 1, b = line.find(',', a);
+    for (const std::string& id : stations) {
+      if (line.find("," + id + ",") == std::string::npos) continue;
+      size_t a = line.find(',', line.find(',') + 1) + 1;
+      for (int c = 0; c < column; ++c) a = line.find(',', a) + 1;
+      const size_t b = line.find(',', a);
       char value[32];
-      std::snprintf(value, sizeof value, "%.17g", 1.01 * std::stod(line.substr(a, b - a)));
+      std::snprintf(value, sizeof value, "%.17g", factor * std::stod(line.substr(a, b - a)));
       line = line.substr(0, a) + value + line.substr(b);
-      ++scaled;
     }
-    faulty += line + "\n";
+    out += line + "\n";
   }
-  ASSERT_EQ(scaled, 30 * 50);
-  const std::string bad = dir.Write("faulty.csv", faulty);
-  auto r = Gyrocal("fit --plan " + plan + " --data " + log + " --out " + dir.File("clean.yaml"), dir);
+  return out;
+}
+
+// The shipped triad rate table at 50 Hz, simulated from the MEMS nominal
+// (seed 2): its plan, and its clean log's path.
+struct TriadTable {
+  TempDir dir;
+  std::string plan = ShippedPlan(dir, "triad_rate_table.yaml", "sample_rate_hz: 50");
+  std::string log = dir.File("clean.csv");
+  TriadTable() {
+    const std::string spec = kSource + "/data/specs/mems_gyro_nominal.yaml";
+    EXPECT_EQ(Gyrocal("simulate --spec " + spec + " --plan " + plan + " --out " + log + " --seed 2", dir).code, 0);
+  }
+  testing::Result Fit(const std::string& data, const std::string& out, const std::string& extra = "") const {
+    return Gyrocal("fit --plan " + plan + " --data " + data + " --out " + dir.File(out) + extra, dir);
+  }
+  std::string NoiseModel(const std::string& out, int axis) const {
+    return ReadTriadSpec(dir.File(out)).axes[axis].fit->First()->noise_model;
+  }
+};
+
+// One station 1% off on gyro x (a table that slipped at +100 deg/s): the
+// triad's up and down mounts see the same rate, so the fit without either
+// fits, and the single path's test (chi2 back inside the noise without it)
+// did not fire on MEMS noise. The residuals then asked for flicker B = 700
+// deg/h, which hid the fault at sigmas 85 times the clean ones, without a
+// word. The fault is named, and no flicker is fitted; the clean log is
+// fitted with flicker and no warning. A 0.03% slip is named as one of the
+// pair that disagree (the data cannot say which is off).
+TEST(TriadCli, AStationOffByOnePercentIsAFaultNotFlicker) {
+  TriadTable t;
+  const std::string clean = testing::ReadText(t.log);
+  auto r = t.Fit(t.log, "clean.yaml");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
-  EXPECT_NE(ReadTriadSpec(dir.File("clean.yaml")).axes[0].fit->First()->noise_model.find("from the bins' residuals"),
-            std::string::npos);
-  r = Gyrocal("fit --plan " + plan + " --data " + bad + " --out " + dir.File("faulty.yaml"), dir);
+  EXPECT_NE(t.NoiseModel("clean.yaml", 0).find("from the bins' residuals"), std::string::npos);
+  r = t.Fit(t.dir.Write("faulty.csv", WithStationsScaled(clean, 0, {"x-up-p100"}, 1.01)), "faulty.yaml");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("warning: gyro x: the misfit sits at station x-up-p100 ("), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("a fault there, not noise"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("gyro y: the misfit"), std::string::npos) << r.err;
-  const std::string& noise_model = ReadTriadSpec(dir.File("faulty.yaml")).axes[0].fit->First()->noise_model;
-  EXPECT_EQ(noise_model.find("from the bins' residuals"), std::string::npos) << noise_model;
+  EXPECT_EQ(r.err.find("the noise is coloured"), std::string::npos) << r.err;  // it is a fault, not noise
+  EXPECT_EQ(t.NoiseModel("faulty.yaml", 0).find("from the bins' residuals"), std::string::npos);
+  r = t.Fit(t.dir.Write("slip.csv", WithStationsScaled(clean, 1, {"y-up-m300"}, 1.0003)), "slip.yaml");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(std::regex_search(r.err, std::regex("gyro y: the misfit sits at station (y-up-m300 or y-down-p300|"
+                                                  "y-down-p300 or y-up-m300) \\(either alone leaves the others "
+                                                  "fitting\\)")))
+      << r.err;
+}
+
+// Both stations of a +/-300 deg/s pair 0.3% off at gyro x's up mount (its
+// down mount sees the same rates and agrees): no one station carries it,
+// and the residuals asked for B = 1070 deg/h, carried silently (eps_K
+// -1300 +/- 290 ppm of a gyro at 0). Flicker that large would show inside
+// every bin: their own scatter allows about 93 deg/h (N 0.3 deg/sqrt(h) at
+// 50 Hz, 30 s bins: sqrt(pi 0.3^2 3600 50 / ln(375)) = 92.6). Refused as
+// noise and named.
+TEST(TriadCli, NoiseTheBinsOwnScatterContradictsIsAMisfit) {
+  TriadTable t;
+  const auto r = t.Fit(t.dir.Write("pair.csv", WithStationsScaled(testing::ReadText(t.log), 0,
+                                                                    {"x-up-p300", "x-up-m300"}, 1.003)),
+                       "pair.yaml");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::regex limit("gyro x: the bins' residuals ask for flicker B = [0-9.]+ deg/h, beyond the ([0-9.]+) deg/h "
+                         "that the bins' own scatter allows \\(such noise would show inside every bin\\): a misfit");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.err, m, limit)) << r.err;
+  EXPECT_NEAR(std::stod(m[1]), 92.6, 5);
+  EXPECT_NE(r.err.find("x-up-p300"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("the noise is coloured"), std::string::npos) << r.err;
+  EXPECT_EQ(t.NoiseModel("pair.yaml", 0).find("from the bins' residuals"), std::string::npos);
+  EXPECT_NE(t.NoiseModel("pair.yaml", 1).find("from the bins' residuals"), std::string::npos);  // y is clean
 }
 
 // A held value the data contradict (--fix x.bias_deg_h=5000, the gyro's
@@ -140,28 +193,28 @@ TEST(TriadCli, AStationOffByOnePercentIsAFaultNotFlicker) {
 // estimate, and no noise term grows to hide it; a held value the data
 // agree with (the gyro's own bias) draws no warning.
 TEST(TriadCli, AHeldValueTheDataContradictIsNamed) {
-  TempDir dir;
-  const std::string plan = ShippedPlan(dir, "triad_rate_table.yaml", "sample_rate_hz: 50");
-  const std::string spec = kSource + "/data/specs/mems_gyro_nominal.yaml", log = dir.File("clean.csv");
-  ASSERT_EQ(Gyrocal("simulate --spec " + spec + " --plan " + plan + " --out " + log + " --seed 2", dir).code, 0);
-  const std::string fit = "fit --plan " + plan + " --data " + log + " --out " + dir.File("s.yaml");
-  auto r = Gyrocal(fit, dir);
+  TriadTable t;
+  auto r = t.Fit(t.log, "s.yaml");
   ASSERT_EQ(r.code, 0) << r.err;
-  const Estimate bias = ReadTriadSpec(dir.File("s.yaml")).axes[0].Param("bias_deg_h");
+  const Estimate bias = ReadTriadSpec(t.dir.File("s.yaml")).axes[0].Param("bias_deg_h");
   ASSERT_TRUE(bias.sigma.has_value());
-  r = Gyrocal(fit + " --fix x.bias_deg_h=5000", dir);
+  r = t.Fit(t.log, "s.yaml", " --fix x.bias_deg_h=5000");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("warning: gyro x: the data contradict the held bias_deg_h = 5000 deg/h: estimated, it is "),
             std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("gyro y: the data contradict"), std::string::npos) << r.err;
-  const TriadSpec held = ReadTriadSpec(dir.File("s.yaml"));
-  EXPECT_EQ(held.axes[0].fit->First()->noise_model.find("from the bins' residuals"), std::string::npos);
-  char value[32];
-  std::snprintf(value, sizeof value, "%.6g", bias.value);
-  r = Gyrocal(fit + " --fix x.bias_deg_h=" + value, dir);
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.err.find("contradict"), std::string::npos) << r.err;
-  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("the noise is coloured"), std::string::npos) << r.err;
+  EXPECT_EQ(t.NoiseModel("s.yaml", 0).find("from the bins' residuals"), std::string::npos);
+  // The gyro's own bias, and one 2.5 of its sigmas away: the data agree
+  // (judged with the noise the free fit carries; the bins' white scatter
+  // alone put a value 2.4 sigma out at 5.2).
+  for (double z : {0.0, 2.5}) {
+    char value[32];
+    std::snprintf(value, sizeof value, "%.6g", bias.value + z * *bias.sigma);
+    r = t.Fit(t.log, "s.yaml", std::string(" --fix x.bias_deg_h=") + value);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err.find("contradict"), std::string::npos) << z << "\n" << r.err;
+  }
 }
 
 TEST(TriadCli, ATriadSpecsWarningsReachItsAcceptance) {

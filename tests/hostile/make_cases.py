@@ -29,11 +29,15 @@ def edited(rel, pattern, replacement, literal=False):
     return new
 
 
-def static_csv(n=4000, rate_hz=100.0, seed=7, time_scale=1.0, bom=False):
+def static_csv(n=4000, rate_hz=100.0, seed=7, time_scale=1.0, bom=False, start=0, jitter=0):
+    """A still gyro's rate series; time_s = start + its time in s times time_scale, each plus or minus
+    `jitter` (whole counts, as a logger's clock)."""
     rng = random.Random(seed)
     rows = ["time_s,rate_deg_h"]
     for k in range(n):
-        rows.append("%.6g,%.6f" % (k / rate_hz * time_scale, 5.0 + rng.gauss(0.0, 30.0)))
+        t = start + k / rate_hz * time_scale + (rng.choice((-jitter, 0, jitter)) if jitter else 0)
+        time_format = "%.0f" if start or jitter else "%.6g"  # whole counts stay whole
+        rows.append((time_format + ",%.6f") % (t, 5.0 + rng.gauss(0.0, 30.0)))
     text = "\n".join(rows) + "\n"
     return ("\ufeff" + text) if bom else text
 
@@ -184,6 +188,18 @@ case("csv-time-in-ms", "milliseconds under a time_s header", "allan --data d.csv
 case("csv-time-in-ms-read-so", "milliseconds under time_s, read so by the user's word",
      "allan --data d.csv --out a.csv --time-unit ms", files={"d.csv": static_csv(time_scale=1000.0)}, exit_code=0,
      stdout=["N"])
+case("csv-time-in-ns", "a 20 Hz gyro's nanoseconds under time_s were read as a sample every 1.6 years, exit 0",
+     "allan --data d.csv --out a.csv", files={"d.csv": static_csv(rate_hz=20.0, time_scale=1e9)},
+     stderr=["time_s rises by 5e+07 per sample, in whole numbers: nanoseconds (a 20 Hz gyro) under a time_s header?"])
+case("csv-time-in-ns-read-so", "nanoseconds under time_s, read so by the user's word",
+     "allan --data d.csv --out a.csv --time-unit ns", files={"d.csv": static_csv(rate_hz=20.0, time_scale=1e9)},
+     exit_code=0, stdout=["N"])
+case("csv-time-unix-ms-1khz", "Unix time in ms at 1 kHz (a step of 1) was read as a 1 Hz record, exit 0",
+     "allan --data d.csv --out a.csv", files={"d.csv": static_csv(rate_hz=1000.0, time_scale=1e3, start=1766620800000)},
+     stderr=["time_s starts at 1.76662e+12, past any clock in seconds: milliseconds (a 1000 Hz gyro)"])
+case("csv-time-in-ms-jitter", "20 Hz ms stamps with a count of jitter were read as a sample every 50 s, exit 0",
+     "allan --data d.csv --out a.csv", files={"d.csv": static_csv(rate_hz=20.0, time_scale=1e3, jitter=1)},
+     stderr=["milliseconds (a 20 Hz gyro)"])
 case("csv-ten-second-samples", "a drift log of whole 10 s samples is seconds when the user says so",
      "allan --data d.csv --out a.csv --time-unit s", files={"d.csv": static_csv(rate_hz=0.1)}, exit_code=0)
 case("csv-huge-field", "a 300 kB field was echoed whole on stderr", "allan --data d.csv --out a.csv",
@@ -338,7 +354,7 @@ TR_DEAD_X = [r[:2] + ["0"] + r[3:] for r in TR]
 case("triad-gyro-dead", "a dead gyro (its column constant) was refused naming neither the log nor the gyro",
      "fit --plan p.yaml --data log.csv --out s.yaml",
      files={"p.yaml": TRIAD_SMALL_PLAN, "log.csv": triad_log(TR_DEAD_X)},
-     stderr=["log.csv: gyro x: station 'x': no scatter to estimate its noise from"])
+     stderr=["log.csv: gyro x: the output is 0 deg/h in every sample of every station: a dead gyro"])
 case("fit-bin-s-below-the-sample-interval", "--bin-s 1e-9 made a bin of every sample: 24 GB, then the OOM killer",
      "fit --plan %s --data d.csv --out s.yaml --bin-s 1e-9" % PLAN, files=SMALL,
      stderr=["--bin-s 1e-09: a bin of fewer than two samples at the plan's"])
@@ -372,17 +388,18 @@ case("imu-free-rotation-with-stations", "a free rotation's plan with a stations 
 case("imu-free-rotation-of-a-ferraris-log", "a Ferraris log fitted as a free rotation: ia 0 +/- 980 mrad, exit 0",
      "fit --plan %s --data $SRC/data/imu/ferraris_session.csv --out s.yaml" % IMU_PLAN,
      stderr=["ferraris_session.csv:1: the log has a station column"])
-case("imu-site-gravity-without-latitude", "a site of gravity alone was refused as 'site.latitude_deg' missing, "
-     "though the guide showed it alone",
-     "fit --plan p.yaml --data %s --out s.yaml" % HAND,
-     files={"p.yaml": edited("testplans/imu_free_rotation.yaml", r"^site: \{latitude_deg: 48.1, height_m: 520\}",
-                             "site: {gravity_m_s2: 9.80739}")},
-     stderr=["'site' lacks latitude_deg: the fit takes out the Earth rate"])
-case("imu-site-gravity-in-g", "a gravity of 1 (in g) was refused without its value",
-     "fit --plan p.yaml --data %s --out s.yaml" % HAND,
-     files={"p.yaml": edited("testplans/imu_free_rotation.yaml", r"^site: \{latitude_deg: 48.1, height_m: 520\}",
-                             "site: {latitude_deg: 48.1, gravity_m_s2: 1}")},
-     stderr=["'site.gravity_m_s2' is 1: it must lie in (9.7, 9.9) m/s^2"])
+def imu_site_case(name, why, site, stderr):
+    """The shipped free rotation's session under its plan with another site line."""
+    case(name, why, "fit --plan p.yaml --data %s --out s.yaml" % HAND, stderr=stderr,
+         files={"p.yaml": edited("testplans/imu_free_rotation.yaml",
+                                 r"^site: \{latitude_deg: 48.1, height_m: 520\}", "site: " + site)})
+
+
+imu_site_case("imu-site-gravity-without-latitude",
+              "a site of gravity alone was refused as 'site.latitude_deg' missing, though the guide showed it alone",
+              "{gravity_m_s2: 9.80739}", ["'site' lacks latitude_deg: the fit takes out the Earth rate"])
+imu_site_case("imu-site-gravity-in-g", "a gravity of 1 (in g) was refused without its value",
+              "{latitude_deg: 48.1, gravity_m_s2: 1}", ["'site.gravity_m_s2' is 1: it must lie in (9.7, 9.9) m/s^2"])
 case("triad-last-row-cut", "a log cut inside its last field (temp_C '2' of '25.0') was read as a sample",
      "import --plan p.yaml --in log.csv --out c.csv",
      files={"p.yaml": TRIAD_SMALL_PLAN, "log.csv": triad_log(TR)[:-3]},

@@ -378,7 +378,7 @@ TEST(StrictReaders, RateSeriesRefusesMillisecondsUnderTimeSeconds) {
   }
   const std::string path = dir.Write("ms.csv", ms);
   ExpectError([&] { ReadRateSeries(path, std::nullopt, std::nullopt); }, path, 2,
-              "time_s rises by 10 per sample, in whole numbers: milliseconds under a time_s header (a 100 Hz gyro)?");
+              "time_s rises by 10 per sample, in whole numbers: milliseconds (a 100 Hz gyro) under a time_s header?");
   EXPECT_EQ(ReadRateSeries(dir.Write("s.csv", s1), std::nullopt, std::nullopt).tau0_s, 1.0);
   EXPECT_EQ(ReadRateSeries(dir.Write("f.csv", fine), std::nullopt, std::nullopt).tau0_s, 0.01);
 }
