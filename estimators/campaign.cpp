@@ -448,6 +448,12 @@ bool FitRuns(const Plan& plan, const CampaignInputs& in, double full_scale_deg_s
     if (!run.fit.converged) {
       out->failed_data_path = run.observations.data_path;
       out->solver_report = run.fit.solver_report;
+      // A spike of 1e10 deg/h failed the solver with "singular", naming
+      // nothing: the faults found in the data go with the failure.
+      for (std::string n : StationFaultNotes(plan, {&run.observations})) {
+        if (n.rfind(kWarningPrefix, 0) == 0) n = n.substr(std::string(kWarningPrefix).size());
+        out->solver_report += "; the data hold a fault that may be why: " + n;
+      }
       return false;
     }
   }

@@ -187,6 +187,28 @@ TEST(TriadCli, NoiseTheBinsOwnScatterContradictsIsAMisfit) {
   EXPECT_NE(t.NoiseModel("pair.yaml", 1).find("from the bins' residuals"), std::string::npos);  // y is clean
 }
 
+// One sample of 1e10 deg/h (a corrupt field, below the readers' 1e15) on
+// gyro y at a rate station: its fit did not converge, exit 1, naming
+// nothing. The failure now carries the fault the data scan found.
+TEST(TriadCli, ASpikeTheSolverFailsOnIsNamedWithTheFailure) {
+  TriadTable t;
+  std::istringstream in(testing::ReadText(t.log));
+  std::string line, spiked;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (number == 2000) {  // station x-up-m10 at 39.94 s; time_s,station,rate_x,rate_y,...
+      const size_t a = line.find(',', line.find(',', line.find(',') + 1) + 1) + 1, b = line.find(',', a);
+      line = line.substr(0, a) + "1e10" + line.substr(b);
+    }
+    spiked += line + "\n";
+  }
+  const auto r = t.Fit(t.dir.Write("spike.csv", spiked), "s.yaml");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("the fit did not converge"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the data hold a fault that may be why: station x-up-m10: 1 samples beyond 10 robust sigmas"),
+            std::string::npos)
+      << r.err;
+}
+
 // A held value the data contradict (--fix x.bias_deg_h=5000, the gyro's
 // bias a few deg/h) was carried by a random walk fitted to the residuals:
 // gyro x's sigmas 20 times their own, no word. It is named, with the
