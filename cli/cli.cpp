@@ -232,6 +232,17 @@ std::optional<double> DataOptions::Clip() const {
   return std::isnan(clip_outliers_k) ? std::nullopt : std::optional<double>(clip_outliers_k);
 }
 
+void NominalSpecOption::AddTo(po::options_description* desc, const char* what) {
+  desc->add_options()("spec", po::value(&spec), what)("nominal", po::value(&nominal), "the same as --spec (as fit "
+                                                                                     "names it)");
+}
+
+std::string NominalSpecOption::Path() const {
+  if (!spec.empty() && !nominal.empty()) throw Error("--spec and --nominal name the same file: give one");
+  if (spec.empty() && nominal.empty()) throw Error("the option '--spec' (or '--nominal') is required but missing");
+  return spec.empty() ? nominal : spec;
+}
+
 double ParseTimeUnit(const std::string& unit) {
   if (unit == "s") return 1.0;
   if (unit == "ms") return 1e3;

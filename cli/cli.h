@@ -72,6 +72,15 @@ struct TermOptions {
   std::array<TermSettings, 3> MergedTriad(const Plan& plan) const;
 };
 
+// --spec NOMINAL, or --nominal NOMINAL (gyrocal fit's name for the same
+// file), for plan check and plan design: one of the two is the path.
+struct NominalSpecOption {
+  std::string spec, nominal;
+  void AddTo(po::options_description* desc, const char* what);
+  // Throws Error when neither or both are given.
+  std::string Path() const;
+};
+
 // --taus: octave, decade, all, or a list t1,t2,... of positive seconds.
 // Throws Error for a bad list.
 void ParseTauChoice(const std::string& text, TauSpacing* spacing, std::vector<double>* list_s);
@@ -86,7 +95,7 @@ struct DataOptions {
   std::optional<double> Clip() const;
 };
 
-// --time-unit s|ms: the time column's units in a second (1 or 1000).
+// --time-unit s|ms|us|ns: the time column's units in a second (1 to 1e9).
 double ParseTimeUnit(const std::string& unit);
 // --loss none|huber|cauchy.
 FitOptions::Loss ParseLoss(const std::string& loss);

@@ -26,19 +26,20 @@ int RunPlan(int argc, char** argv) {
     throw Error("usage: gyrocal plan check --plan P --spec S [--format table|json]");
   }
   po::options_description desc("options");
-  std::string plan_path, spec_path, format = "table";
+  std::string plan_path, format = "table";
   ObservationOptions obs_options;
   TermOptions term_options;
-  desc.add_options()
-      ("plan", po::value(&plan_path)->required(), "test plan (YAML)")
-      ("spec", po::value(&spec_path)->required(), "nominal spec: parameter values and noise terms")
-      ("format", po::value(&format)->default_value("table"), "table or json")
+  NominalSpecOption nominal;
+  desc.add_options()("plan", po::value(&plan_path)->required(), "test plan (YAML)");
+  nominal.AddTo(&desc, "nominal spec: parameter values and noise terms");
+  desc.add_options()("format", po::value(&format)->default_value("table"), "table or json")
       ("bin-s", po::value(&obs_options.bin_s)->default_value(60.0), "bin length, as for gyrocal fit");
   term_options.AddTo(&desc);
   po::variables_map vm;
   if (!ParseOptions(argc - 1, argv + 1, "gyrocal plan check --plan P --spec S [--format table|json] [--fix NAME[=V]] [--free NAME]", desc, &vm))
     return 0;
   if (format != "table" && format != "json") throw Error("--format: '" + format + "' is not table or json");
+  const std::string spec_path = nominal.Path();
   PlanCheckRequest request;
   request.plan_path = plan_path, request.spec_path = spec_path, request.max_samples = PlanMaxSamples();
   request.fix = term_options.fix, request.free = term_options.free, request.observations = obs_options;

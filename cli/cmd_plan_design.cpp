@@ -15,11 +15,12 @@ namespace gyrocal::cli {
 
 int RunPlanDesign(int argc, char** argv) {
   po::options_description desc("options");
-  std::string spec_path, limits_path, equipment_path, base_path, out_path, report_path, format = "table";
+  std::string limits_path, equipment_path, base_path, out_path, report_path, format = "table";
   double budget_h = 0, max_h = 100;
   DesignInputs in;
+  NominalSpecOption nominal_option;
+  nominal_option.AddTo(&desc, "nominal spec: the values the limits are judged at, and the noise");
   desc.add_options()
-      ("spec", po::value(&spec_path)->required(), "nominal spec: the values the limits are judged at, and the noise")
       ("limits", po::value(&limits_path)->required(), "limits file (gyrocal_limits: 1)")
       ("budget-h", po::value(&budget_h)->required(), "time the test may take, hours (moves and settling included)")
       ("equipment", po::value(&equipment_path), "the lab's table, chamber and site (YAML)")
@@ -35,6 +36,7 @@ int RunPlanDesign(int argc, char** argv) {
                     &vm))
     return 0;
   if (format != "table" && format != "json") throw Error("--format: '" + format + "' is not table or json");
+  const std::string spec_path = nominal_option.Path();
   if (!(budget_h > 0 && budget_h <= 1e4)) throw Error("--budget-h: must lie in (0, 10000] h");
   if (!(max_h > 0 && max_h <= 1e4)) throw Error("--max-h: must lie in (0, 10000] h");
   if (!(in.sample_rate_hz > 0 && in.sample_rate_hz <= 1e5)) throw Error("--sample-rate-hz: must lie in (0, 1e5] Hz");

@@ -353,6 +353,24 @@ TEST(CliFit, FixAndFreeFromTheCommandLineAndThePlan) {
   EXPECT_EQ(r.code, 2);
 }
 
+// The nominal is --nominal to fit and was only --spec to plan check and
+// plan design: either name gives the same table, both or neither refused.
+TEST(CliPlanCheck, TheNominalIsNamedAsFitNamesIt) {
+  TempDir dir;
+  const std::string plan = " --plan " + kCampaignPlan;
+  const Result spec = Gyrocal("plan check" + plan + " --spec " + kSpec, dir);
+  const Result nominal = Gyrocal("plan check" + plan + " --nominal " + kSpec, dir);
+  ASSERT_EQ(spec.code, 0) << spec.err;
+  EXPECT_EQ(nominal.code, 0) << nominal.err;
+  EXPECT_EQ(nominal.out, spec.out);
+  Result r = Gyrocal("plan check" + plan + " --nominal " + kSpec + " --spec " + kSpec, dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--spec and --nominal name the same file: give one"), std::string::npos) << r.err;
+  r = Gyrocal("plan check" + plan, dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("'--spec' (or '--nominal') is required"), std::string::npos) << r.err;
+}
+
 // plan check: `sigma` for the model without the optional terms, and
 // `sigma_all_terms` with every term the plan determines.
 TEST(CliPlanCheck, TheCostOfEachOptionalTerm) {
