@@ -32,7 +32,8 @@ int RunAllan(int argc, char** argv) {
       ("S0-arcsec-per-pulse", po::value<double>(), "pulse size for pulses data")
       ("threads", po::value<int>()->default_value(2), "threads for the Allan passes")
       ("clip-outliers", po::value<double>(), "set samples beyond K robust sigmas (MAD) of their local line to that line")
-      ("time-unit", po::value<std::string>(), "s, ms, us or ns: what the time_s column holds, where its stamps leave it in doubt")
+      ("time-unit", po::value<std::string>(),
+       "s, ms, us or ns: what the time_s column holds, where its stamps leave it in doubt")
       ("tau-min", po::value<double>(),
        "fit the noise terms from this tau up (s), instead of leaving out the sensor-filter region found");
   po::variables_map vm;

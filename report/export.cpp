@@ -65,7 +65,8 @@ void ParseAccelerometerNoise(const std::string& text, ExportOptions* o) {
                 ": give ND,RW, the accelerometers' noise density in m/s^2/sqrt(Hz) and random walk in "
                 "m/s^3/sqrt(Hz), each a finite number above 0");
   if (nd > kBeyondAnyAccelerometerNoise || rw > kBeyondAnyAccelerometerNoise)
-    throw Error("--accelerometer-noise " + QuotedField(text) + ": " + (nd > kBeyondAnyAccelerometerNoise ? "ND" : "RW") +
+    throw Error("--accelerometer-noise " + QuotedField(text) + ": " +
+                (nd > kBeyondAnyAccelerometerNoise ? "ND" : "RW") +
                 " above 1, not an accelerometer's (a MEMS part is near 1e-3; a value in ug or mg?)");
   o->accel_noise_density = nd;
   o->accel_random_walk = rw;

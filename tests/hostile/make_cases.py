@@ -83,7 +83,8 @@ case("out-is-plan-simulate", "simulate over its plan",
      stderr=["--out names the same file as the input --plan"])
 case("out-dev-full", "a full device must fail the run, not be replaced by a regular file",
      "export --spec %s --to json --out /dev/full" % SPEC, stderr=["No space left on device"], stderr_lacks=["wrote"])
-case("export-kalibr-accel-random-walk-1e300", "an accelerometer random walk of 1e300 was written to Kalibr's file as is",
+case("export-kalibr-accel-random-walk-1e300",
+     "an accelerometer random walk of 1e300 was written to Kalibr's file as is",
      "export --spec %s --to kalibr --update-rate-hz 100 --accel-noise-density 2e-3 --accel-random-walk 1e300"
      " --out k.yaml" % SPEC, stderr=["--accel-random-walk 1e+300: above 1 m/s^3/sqrt(Hz), not an accelerometer's"])
 case("out-dev-null", "a device is written through", "export --spec %s --to json --out /dev/null" % SPEC, exit_code=0)
