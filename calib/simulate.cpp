@@ -55,7 +55,9 @@ TriadRun SimulateTriad(const TriadSpec& spec, const Plan& triad_plan, const Simu
   for (int i = 0; i < kTriadAxes; ++i) {
     run.output[i].resize(static_cast<size_t>(n));
     SimulateOptions axis = options;
-    axis.seed = options.seed + static_cast<uint64_t>(i);
+    // Gyro i's stream far from any other seed's (seed + i made seed s's
+    // gyro y seed s+1's gyro x): the golden-ratio step of splitmix64.
+    axis.seed = options.seed + static_cast<uint64_t>(i) * 0x9E3779B97F4A7C15ull;
     SimulateRun(spec.axes[i], GyroPlan(triad_plan, i), axis, [&](int64_t k, size_t, double, double v, double T) {
       run.output[i][static_cast<size_t>(k)] = v;
       run.temp_C[static_cast<size_t>(k)] = T;

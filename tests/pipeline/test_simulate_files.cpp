@@ -4,6 +4,8 @@
 // the same for every caller.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <string>
 #include <vector>
 
@@ -77,6 +79,40 @@ TEST(SimulateFiles, ATriadsPlanIsEachGyrosColumn) {
     EXPECT_EQ(rows[k].t_s, plan.SampleTime_s(static_cast<int64_t>(k)));
   }
   EXPECT_NE(rows[0].output[0], rows[0].output[1]);  // each gyro its own noise
+}
+
+// Each gyro's noise is its own stream, across seeds too: gyro i was seeded
+// seed + i, so seed 5's gyro y was seed 6's gyro x, and runs of
+// consecutive seeds (a Monte Carlo, two simulated units) shared noise
+// between gyros. The noise (the run less its noise-free model) of every
+// gyro of seeds 5 and 6 differs from every other's.
+TEST(SimulateFiles, NoTwoGyrosOfNearbySeedsShareTheirNoise) {
+  const Plan plan = ReadPlan(kTriadPlan);
+  const TriadSpec spec = ReadTriadOrGyroSpec(kGyroNominal);
+  SimulateOptions clean;
+  clean.noise = false;
+  const TriadRun model = SimulateTriad(spec, plan, clean);
+  std::vector<std::vector<double>> noise;
+  for (uint64_t seed : {5, 6}) {
+    SimulateOptions o;
+    o.seed = seed;
+    const TriadRun run = SimulateTriad(spec, plan, o);
+    for (int i = 0; i < 3; ++i) {
+      noise.emplace_back();
+      for (size_t k = 0; k < 1000; ++k) noise.back().push_back(run.output[i][k] - model.output[i][k]);
+    }
+  }
+  // The correlation of two streams' first 1000 samples: 1 for a shared
+  // stream (its copies differ by the models' rounding), about +/-0.03 for
+  // independent ones.
+  const auto correlation = [&](size_t a, size_t b) {
+    double ab = 0, aa = 0, bb = 0;
+    for (size_t k = 0; k < noise[a].size(); ++k)
+      ab += noise[a][k] * noise[b][k], aa += noise[a][k] * noise[a][k], bb += noise[b][k] * noise[b][k];
+    return ab / std::sqrt(aa * bb);
+  };
+  for (size_t a = 0; a < noise.size(); ++a)
+    for (size_t b = 0; b < a; ++b) EXPECT_LT(std::abs(correlation(a, b)), 0.2) << "streams " << a << " and " << b;
 }
 
 TEST(SimulateFiles, OneLogOfThePlan) {
