@@ -123,8 +123,6 @@ std::optional<double> CommonFactor(const std::vector<StationRatio>& ratios) {
   return median;
 }
 
-// "gyro y: " for one gyro of a triad's plan (its column is the one to look
-// at), "" for a single gyro's.
 std::string GyroOf(const Plan& plan) {
   return plan.triad_axis >= 0 ? std::string("gyro ") + kTriadAxisNames[plan.triad_axis] + ": " : "";
 }

@@ -26,6 +26,10 @@ struct StationRatio {
 };
 std::vector<StationRatio> OutputToReferenceRatios(const std::vector<Bin>& bins);
 
+// "gyro y: " for one gyro of a triad's plan (its column is the one to look
+// at), "" for a single gyro's: the lead of every message about one gyro.
+std::string GyroOf(const Plan& plan);
+
 // Throws Error naming data_path and the station when a ratio lies within 5%
 // of a unit factor (3600, 60, 180/pi, 180/pi * 3600, or their inverses) or
 // of -1, with a hint that names the likely mistake (of the nearest factor)

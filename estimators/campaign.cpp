@@ -408,9 +408,8 @@ void CheckOutputVaries(const Plan& plan, const std::vector<Bin>& bins, const std
   for (const Bin& b : bins)
     if (b.sample_var_deg_h2 > 0 || b.mean_output_deg_h != bins.front().mean_output_deg_h) return;
   if (bins.empty()) return;
-  const std::string who = plan.triad_axis >= 0 ? std::string("gyro ") + kTriadAxisNames[plan.triad_axis] + ": " : "";
   throw Error(data_path, 0,
-              who + "the output is " + MessageNumber(bins.front().mean_output_deg_h) +
+              GyroOf(plan) + "the output is " + MessageNumber(bins.front().mean_output_deg_h) +
                   " deg/h in every sample of every station: a dead gyro, or its column filled with one value; "
                   "nothing to calibrate; nothing written");
 }
@@ -440,9 +439,7 @@ bool FitRuns(const Plan& plan, const CampaignInputs& in, double full_scale_deg_s
       FitRun(plan, in, full_scale_deg_s, options, &run);
     } catch (const Error& e) {
       if (!e.file().empty()) throw;
-      const std::string who = plan.triad_axis >= 0 && e.problem().rfind("gyro ", 0) != 0
-                                  ? std::string("gyro ") + kTriadAxisNames[plan.triad_axis] + ": "
-                                  : "";
+      const std::string who = e.problem().rfind("gyro ", 0) == 0 ? "" : GyroOf(plan);
       throw Error(run.observations.data_path, 0, who + e.problem());
     }
     if (!run.fit.converged) {

@@ -8,6 +8,7 @@
 
 #include "calib/error.h"
 #include "calib/kinematics.h"
+#include "calib/plausibility.h"
 #include "calib/triad.h"
 #include "calib/units.h"
 
@@ -155,9 +156,8 @@ std::string CheckRateSign(const Plan& plan, const std::vector<Bin>& bins, const 
   char text[400];
   std::snprintf(text, sizeof text, "the data fit far better with the rotation sense reversed (chi2 %.4g against %.4g): ",
                 mirrored.chi2, fit.chi2);
-  const std::string gyro = plan.triad_axis >= 0 ? std::string("gyro ") + kTriadAxisNames[plan.triad_axis] + ": " : "";
   throw Error(data_path, 0,
-              gyro + text +
+              GyroOf(plan) + text +
                   (turning ? "the plan's rate sign convention and the output's disagree (a table counting the other "
                              "way, or the output negated, or a plan written clockwise-positive); check the sign of the "
                              "plan's table_rate_deg_s and of the output; nothing written"
