@@ -228,6 +228,13 @@ void ApplyBudget(const std::vector<BudgetTerm>& budget, Spec* spec) {
     row["combined"] = *p.sigma;
     section[kParams[k].key] = row;
   }
+  // The lag is profiled apart from the parameters, from the bias's time
+  // course over ramps and soaks; every share is a constant offset of a
+  // station's rate, temperature or attitude, which carries no timing, so
+  // its sigma is its type A alone.
+  const std::optional<Estimate>& lag = spec->thermal_lag;
+  if (lag && lag->sigma && !lag->undetermined && !lag->fixed)
+    section[kThermalLag.key] = {{"type_a", *lag->sigma}, {"combined", *lag->sigma}};
   if (cov)
     for (const BudgetTerm& t : budget)
       for (size_t a = 0; a < cov->parameters.size(); ++a)
@@ -242,8 +249,11 @@ void ApplyBudget(const std::vector<BudgetTerm>& budget, Spec* spec) {
                           : "1-sigma shares: type_a from the data, then each equipment term's (type B, "
                             "the plan's equipment propagated through the fit), combined = root sum of "
                             "squares; every sigma and the covariance include them";
-  nlohmann::ordered_json doc = {{"note", note},
-                                {"parameters", section}};
+  std::string text = note;
+  if (section.contains(kThermalLag.key))
+    text += "; thermal_lag_s is its type A alone: it is measured from the bias's time course, which no constant "
+            "offset of a station's rate, temperature or attitude moves";
+  nlohmann::ordered_json doc = {{"note", text}, {"parameters", section}};
   spec->extra.emplace_back("uncertainty_budget", doc.dump());
 }
 

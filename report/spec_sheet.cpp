@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -273,17 +274,20 @@ std::string BudgetTableOf(const Spec& s) {
     std::string h = "<h2>Uncertainty budget</h2>\n<p>1-sigma shares: type A from the data, type B from each "
                     "uncertainty of the test equipment (the plan's <code>equipment</code>, propagated through the "
                     "fit), combined as the root sum of squares. The sigmas above are the combined ones.</p>\n<table>";
-    bool head = true;
-    for (const auto& [param, row] : doc["parameters"].items()) {
-      if (head) {
-        h += "<tr><th>parameter</th>";
-        for (const auto& [term, v] : row.items()) h += "<th>" + XmlEscape(term) + "</th>";
-        h += "</tr>\n";
-        head = false;
-      }
-      h += "<tr><td><code>" + XmlEscape(param) + "</code></td>";
+    // The columns are every row's terms, in their first row's order: a row
+    // without a term (thermal_lag_s has its type A alone) shows a dash.
+    std::vector<std::string> terms;
+    for (const auto& [param, row] : doc["parameters"].items())
       for (const auto& [term, v] : row.items())
-        h += "<td class=\"num\">" + UpperBoundText(v.get<double>()) + "</td>";
+        if (std::find(terms.begin(), terms.end(), term) == terms.end()) terms.push_back(term);
+    h += "<tr><th>parameter</th>";
+    for (const std::string& term : terms) h += "<th>" + XmlEscape(term) + "</th>";
+    h += "</tr>\n";
+    for (const auto& [param, row] : doc["parameters"].items()) {
+      h += "<tr><td><code>" + XmlEscape(param) + "</code></td>";
+      for (const std::string& term : terms)
+        h += "<td class=\"num\">" + (row.contains(term) ? UpperBoundText(row[term].get<double>()) : "&ndash;") +
+             "</td>";
       h += "</tr>\n";
     }
     return h + "</table>\n";

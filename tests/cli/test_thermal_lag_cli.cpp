@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "budget_helpers.h"
 #include "calib/spec.h"
 #include "cli/gyrocal_runner.h"
 #include "io/spec_io.h"
@@ -85,7 +86,9 @@ TEST(ThermalLagCli, NoLagIsNotWalkedToHoursAlongTheValley) {
   const double t1_sigma = t1.not_significant ? t1.tested_sigma : t1.sigma.value_or(0.0);
   EXPECT_GT(t1_sigma, 0.0);
   EXPECT_LT(std::abs(t1_value), 3 * t1_sigma);
-  if (fitted.thermal_lag && !fitted.thermal_lag->undetermined) EXPECT_LE(fitted.thermal_lag->value, 7680.0);
+  if (fitted.thermal_lag && !fitted.thermal_lag->undetermined) {
+    EXPECT_LE(fitted.thermal_lag->value, 7680.0);
+  }
 }
 
 TEST(ThermalLagCli, ChamberLogFitsTheLag) {
@@ -100,6 +103,22 @@ TEST(ThermalLagCli, ChamberLogFitsTheLag) {
   const Estimate& tdot = spec.Param("bias_Tdot_deg_h_per_C_min");
   ASSERT_TRUE(tdot.sigma);
   EXPECT_LT(std::abs(tdot.value - 0.02), 2 * *tdot.sigma);
+  // The lag has its row in the budget beside the held theta's shares: its
+  // type A alone, which is its sigma.
+  const nlohmann::json budget = testing::UncertaintyBudget(spec);
+  ASSERT_TRUE(!budget.is_null() && budget.contains("thermal_lag_s")) << budget;
+  EXPECT_TRUE(budget["bias_deg_h"].contains("held: theta_x_mrad")) << budget;
+  EXPECT_DOUBLE_EQ(budget["thermal_lag_s"]["type_a"].get<double>(), *spec.thermal_lag->sigma);
+  EXPECT_DOUBLE_EQ(budget["thermal_lag_s"]["combined"].get<double>(), *spec.thermal_lag->sigma);
+  // The sheet's budget table keeps its columns: the lag's missing shares
+  // are dashes under them, not the combined sigma under a held term.
+  const std::string html = dir.File("sheet.html");
+  ASSERT_EQ(Gyrocal("report --spec " + out + " --out " + html, dir).code, 0);
+  const std::string sheet = testing::ReadText(html);
+  const size_t row = sheet.find("<tr><td><code>thermal_lag_s</code></td>");
+  ASSERT_NE(row, std::string::npos) << sheet;
+  const std::string cells = sheet.substr(row, sheet.find("</tr>", row) - row);
+  EXPECT_NE(cells.find("&ndash;"), std::string::npos) << cells;
 }
 
 // Mean compensated rate of one station's rows (the rate_deg_h column).
