@@ -227,8 +227,7 @@ std::optional<int> ImplausibleParameter(const std::array<double, kParams.size()>
 
 // A fitted value no real gyro has: the data's unit or sign is wrong (or the
 // plan does not match the data), though the model fits.
-void RefuseImplausibleSpec(const Spec& spec, Grade grade, const std::string& data_path, const std::string& who,
-                           int triad_axis) {
+std::optional<int> ImplausibleSpecParameter(const Spec& spec, Grade grade) {
   std::array<double, kParams.size()> values{}, sigmas{};
   std::array<bool, kParams.size()> determined{};
   for (size_t k = 0; k < kParams.size(); ++k) {
@@ -236,8 +235,18 @@ void RefuseImplausibleSpec(const Spec& spec, Grade grade, const std::string& dat
     determined[k] = !spec.parameters[k].undetermined && spec.parameters[k].sigma.has_value();
     sigmas[k] = determined[k] ? *spec.parameters[k].sigma : 0.0;
   }
-  const std::optional<int> k = ImplausibleParameter(values, determined, grade, &sigmas);
+  return ImplausibleParameter(values, determined, grade, &sigmas);
+}
+
+void RefuseImplausibleSpec(const Spec& spec, Grade grade, const std::string& data_path, const std::string& who,
+                           int triad_axis) {
+  const std::optional<int> k = ImplausibleSpecParameter(spec, grade);
   if (!k) return;
+  std::array<double, kParams.size()> values{}, sigmas{};
+  for (size_t j = 0; j < kParams.size(); ++j) {
+    values[j] = spec.parameters[j].value;
+    sigmas[j] = spec.parameters[j].sigma.value_or(0.0);
+  }
   // For the scale factor, the ratio of output to input it stands for (a
   // unit mistake shows as 60, 3600, 57.3 or their inverses, a sign as -1).
   char ratio[200] = "";

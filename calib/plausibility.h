@@ -54,6 +54,11 @@ std::optional<int> ImplausibleParameter(const std::array<double, kParams.size()>
                                         Grade grade = Grade::kTactical,
                                         const std::array<double, kParams.size()>* sigmas = nullptr);
 
+// The first determined parameter of a fitted spec (one with a sigma) that
+// lies outside its plausible range for the grade by more than
+// kImplausibleSigmas of its sigma; none when all are plausible.
+std::optional<int> ImplausibleSpecParameter(const Spec& spec, Grade grade);
+
 // Throws Error naming data_path when a determined parameter of a fitted spec
 // (one with a sigma) lies outside its plausible range for the grade: the
 // parameter, its value, the range and a unit or sign hint (for eps_K the

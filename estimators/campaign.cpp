@@ -609,6 +609,20 @@ FitOptions SharedTerms(const FitOptions& options, const std::vector<RunFit>& run
   return shared;
 }
 
+// An implausible spec that one station's fault explains is refused naming
+// the station (fit_checks.h), before the refusal that suspects a unit slip.
+void RefuseStationBehindImplausibleSpec(const CampaignInputs& in, const Spec& spec, double full_scale_deg_h,
+                                        const FitOptions& options, const std::vector<RunFit>& runs) {
+  const Plan& plan = *in.plan;
+  const std::optional<int> k = ImplausibleSpecParameter(spec, plan.grade);
+  if (!k) return;
+  for (const RunFit& r : runs) {
+    const std::string text =
+        StationBehindImplausibleFit(plan, r.observations.bins, *k, in.nominal, full_scale_deg_h, options);
+    if (!text.empty()) throw Error(r.observations.data_path, 0, GyroOf(plan) + text + "; nothing written");
+  }
+}
+
 // The fitted spec of the converged runs: refused when implausible; the
 // temperature terms a one-temperature plan did not test; the test
 // conditions; the equipment's share of every sigma (from the first run's
@@ -620,6 +634,7 @@ void MakeSpec(const CampaignInputs& in, double full_scale_deg_s, const FitOption
   out->spec = MakeFittedSpec(plan, in.nominal, out->runs, out->estimate, full_scale_deg_s, in.provenance, in.options,
                              out->allan ? &*out->allan : nullptr);
   PutThermalLag(out->runs, &out->spec);
+  RefuseStationBehindImplausibleSpec(in, out->spec, full_scale_deg_h, shared, out->runs);
   RefuseImplausibleSpec(out->spec, plan.grade, out->runs.front().observations.data_path, "", plan.triad_axis);
   MarkTemperatureTermsNotTested(plan, out->runs, &out->spec);
   RecordTestConditions(plan, &out->spec);

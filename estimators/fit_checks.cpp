@@ -11,6 +11,7 @@
 #include "calib/plausibility.h"
 #include "calib/triad.h"
 #include "calib/units.h"
+#include "estimators/residuals.h"
 
 namespace gyrocal {
 
@@ -77,6 +78,87 @@ std::vector<StationInfluence> StationInfluences(const Plan& plan, const std::vec
   }
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.chi2_without < b.chi2_without; });
   return out;
+}
+
+namespace {
+
+// Whether every determined parameter of a fit is plausible for the grade.
+bool FitIsPlausible(const FitResult& fit, Grade grade) {
+  std::array<double, kParams.size()> values{}, sigmas{};
+  std::array<bool, kParams.size()> determined{};
+  for (int k = 0; k < kNumParams; ++k) {
+    values[k] = FileValue(fit.blocks, k);
+    determined[k] = fit.id.is_determined[k] && fit.sigma[k].has_value();
+    sigmas[k] = fit.sigma[k].value_or(0.0);
+  }
+  return !ImplausibleParameter(values, determined, grade, &sigmas);
+}
+
+// How station si's output lies off a fit without it: the weighted means of
+// its bins' offsets and of the fit's prediction (deg/h), and the offset over
+// its bins' combined white sigma (scaled by the others' chi2/dof where that
+// exceeds 1).
+struct StationOffset {
+  double offset_deg_h = 0, predicted_deg_h = 0, sigmas = 0;
+};
+StationOffset OffsetFromTheOthers(const Plan& plan, const std::vector<Bin>& bins, int si, const FitResult& without,
+                                  double full_scale_deg_h) {
+  double sum = 0, predicted = 0, weight = 0;
+  for (const Bin& b : bins) {
+    const double var_deg_h2 = b.sample_var_deg_h2 / (b.duration_s * plan.sample_rate_hz);
+    if (b.station != si || !(var_deg_h2 > 0)) continue;
+    const double w = 1.0 / var_deg_h2;
+    const double p = PredictBin_deg_h(without.blocks.sf, without.blocks.bias, without.blocks.mis, b, plan.T_ref_C,
+                                      full_scale_deg_h);
+    sum += w * (b.mean_output_deg_h - p);
+    predicted += w * p;
+    weight += w;
+  }
+  if (!(weight > 0)) return {};
+  const double scale = without.dof > 0 ? std::sqrt(std::max(1.0, without.chi2 / without.dof)) : 1.0;
+  return {sum / weight, predicted / weight, sum / std::sqrt(weight) / scale};
+}
+
+struct Culprit {
+  int station = -1;
+  FitResult without;
+  StationOffset off;
+};
+
+}  // namespace
+
+std::string StationBehindImplausibleFit(const Plan& plan, const std::vector<Bin>& bins, int k, const Spec* nominal,
+                                        double full_scale_deg_h, const FitOptions& options) {
+  std::vector<Culprit> found;
+  for (size_t si = 0; si < plan.stations.size() && found.size() <= 2; ++si) {
+    if (plan.stations[si].allan) continue;
+    std::vector<Bin> kept;
+    for (const Bin& b : bins)
+      if (b.station != static_cast<int>(si)) kept.push_back(b);
+    if (kept.size() == bins.size() || kept.empty()) continue;
+    Culprit c{static_cast<int>(si), FitBins(plan, kept, nominal, plan.T_ref_C, full_scale_deg_h, options), {}};
+    if (!c.without.converged || !FitIsPlausible(c.without, plan.grade)) continue;
+    c.off = OffsetFromTheOthers(plan, bins, c.station, c.without, full_scale_deg_h);
+    if (!(std::abs(c.off.sigmas) > kFaultSigmas)) continue;
+    found.push_back(std::move(c));
+  }
+  if (found.empty() || found.size() > 2) return "";
+  const Culprit& c = found.front();
+  const Station& st = plan.stations[c.station];
+  const std::string key = ParamKeys{plan.triad_axis}.KeyOf(k);
+  const std::string id = found.size() == 2 ? st.id + " or " + plan.stations[found[1].station].id : st.id;
+  std::string without = "not shown";
+  if (c.without.id.is_determined[k] && c.without.sigma[k])
+    without = MessageNumber(FileValue(c.without.blocks, k)) + " +/- " + MessageNumber(*c.without.sigma[k]) + " " +
+              kParams[k].unit;
+  char off[160];
+  std::snprintf(off, sizeof off, "%.4g deg/h off what the other stations predict (%.5g times their %.5g deg/h)",
+                c.off.offset_deg_h, (c.off.predicted_deg_h + c.off.offset_deg_h) / c.off.predicted_deg_h,
+                c.off.predicted_deg_h);
+  return "the implausible " + key + " rests on station " + id + ": without " +
+         (found.size() == 2 ? "either" : "it") + " the fit is plausible (" + key + " " + without + "), and " +
+         st.id + "'s output lies " + off + ": a fault at that station (a table rate off, a station that slipped "
+         "or is mislabelled), not the gyro; log it again, or leave it out (--exclude " + st.id + ")";
 }
 
 bool BeyondTheOthersNoise(const FitResult& fit, const StationInfluence& station) {

@@ -56,6 +56,17 @@ std::string StationCarryingTheMisfit(const FitResult& fit, const std::vector<Sta
 inline constexpr double kFaultSigmas = 10.0;
 bool BeyondTheOthersNoise(const FitResult& fit, const StationInfluence& station);
 
+// The station behind an implausible fit (parameter k outside its grade's
+// range): the one whose leaving out makes every parameter plausible, and
+// whose output lies beyond kFaultSigmas of its bins' sigma off what the
+// other stations' fit predicts. A fault one station carries that the model's
+// terms absorb (a table 0.3% off at -300 deg/s fitted as eps_K_nl2 = -1126
+// ppm by the nonlinearity pair, chi2 as the noise's) is named, not taken for
+// a unit mistake. "A or B" when leaving out either does; empty when none
+// does, or more than two.
+std::string StationBehindImplausibleFit(const Plan& plan, const std::vector<Bin>& bins, int k, const Spec* nominal,
+                                        double full_scale_deg_h, const FitOptions& options);
+
 // "sf-50 (885 sigma), pos-north (12.1 sigma)": the n most influential
 // stations with their deletion residuals; without influences (chi2 inside
 // the noise), the n of largest |normalized residual|.

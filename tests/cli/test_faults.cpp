@@ -510,5 +510,31 @@ TEST(CliFaults, ARateSignConventionReversedIsRefused) {
   EXPECT_EQ(ok.err.find("sign"), std::string::npos) << ok.err;
 }
 
+
+// A table 0.3% off at one station of the +/-300 deg/s pair: the
+// nonlinearity and asymmetry terms absorb it (chi2 as the noise's) as an
+// eps_K_nl2 no gyro has. The refusal names the station and how far it lies
+// off the others' fit, not a unit slip; the same data without that station
+// fit, and nothing is written.
+TEST(CliFaults, AnImplausibleTermOneStationCarriesNamesTheStation) {
+  const Campaign c;
+  const std::string bad = c.Edited("off.csv", "sf-300", [](double, const std::string& row) {
+    const size_t c2 = row.find(',', row.find(',') + 1), c3 = row.find(',', c2 + 1);
+    char text[64];
+    std::snprintf(text, sizeof text, "%.17g", 1.003 * std::stod(row.substr(c2 + 1, c3 - c2 - 1)));
+    return row.substr(0, c2 + 1) + text + row.substr(c3);
+  });
+  const std::string out = c.dir.File("off.yaml");
+  const Result r = Gyrocal("fit --plan " + c.plan + " --data " + bad + " --out " + out, c.dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("rests on station sf-300: without it the fit is plausible"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(1.003 times their"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("a unit or sign mistake"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  Result excluded;
+  const Spec spec = c.Fit(bad, " --exclude sf-300", &excluded);
+  EXPECT_LT(std::abs(Param(spec, "eps_K_ppm") + 350), 5 * Sigma(spec, "eps_K_ppm")) << excluded.err;
+}
+
 }  // namespace
 }  // namespace gyrocal
