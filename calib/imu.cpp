@@ -48,7 +48,9 @@ Eigen::Vector3d GyroOffset_deg_h(const ImuCalibration& c, const Eigen::Vector3d&
 void CompensateImuSample(const ImuCalibration& c, const Eigen::Vector3d& acc_raw, const Eigen::Vector3d& rate_raw,
                          Eigen::Vector3d* f_U_m_s2, Eigen::Vector3d* w_U_rad_s) {
   *f_U_m_s2 = AccelForce_m_s2(c.accel.data(), acc_raw);
-  *w_U_rad_s = GyroRate_U_rad_s(c.gyro.data(), rate_raw / c.gyro_per_deg_h, GyroOffset_deg_h(c, *f_U_m_s2));
+  const Eigen::Vector3d zero(c.gyro_zero_counts[0], c.gyro_zero_counts[1], c.gyro_zero_counts[2]);
+  *w_U_rad_s =
+      GyroRate_U_rad_s(c.gyro.data(), (rate_raw - zero) / c.gyro_per_deg_h, GyroOffset_deg_h(c, *f_U_m_s2));
 }
 
 namespace {

@@ -222,6 +222,10 @@ struct ImuCalibration {
   std::array<double, kGyroParams> gyro{};        // eps_K (ppm), theta_x, theta_y (rad) of each
   std::array<std::array<double, kBiasSize>, 3> gyro_drift{};  // each gyro's bias block (deg/h)
   double gyro_per_deg_h = 1.0;                    // data unit per deg/h (the nominal)
+  // Gyro counts of an unsigned part read its zero code at rest (mid-scale
+  // 2^(n-1)): taken off every sample before the model, so the bias is the
+  // gyro's own (0 for signed counts and physical units).
+  std::array<double, 3> gyro_zero_counts{};
   // The accelerometers' white noise (m/s^2/sqrt(Hz)) over the initial still
   // interval: for exports (Kalibr's accelerometer_noise_density).
   std::array<double, 3> acc_noise_density_m_s2_rt_hz{};

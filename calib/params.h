@@ -146,7 +146,7 @@ struct NumberRange {
   bool min_open;       // min itself is outside (a positive quantity)
   const char* unit;
 };
-inline constexpr std::array<NumberRange, 29> kInputRanges = {{
+inline constexpr std::array<NumberRange, 30> kInputRanges = {{
     {"latitude_deg", -90, 90, false, "deg"},
     {"height_m", -1e4, 1e5, false, "m"},
     {"sample_rate_hz", 0, 1e6, true, "Hz"},
@@ -178,6 +178,8 @@ inline constexpr std::array<NumberRange, 29> kInputRanges = {{
     // negative one would flip an axis the sign checks rest on.
     {"rate_per_deg_s", 0, 1e12, true, "per deg/s"},
     {"acc_per_m_s2", 0, 1e12, true, "per m/s^2"},
+    // An unsigned part's zero code: mid-scale of 12 to 32 bits.
+    {"zero_counts", 0, 4294967296.0, false, "counts"},
 }};
 // The range of kInputRanges under key (a key it lacks is a programming
 // error: std::logic_error).

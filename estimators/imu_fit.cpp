@@ -942,15 +942,31 @@ void RequireFinite(const std::string& path, const std::string& who, const std::s
 }
 
 // A gyro in raw counts reads its zero code at rest: the plan's zero_counts,
-// else an unsigned part's mid-scale 2^(n-1) (n = 12..32 bits) when the bias
-// lies nearer it than 0. Not a bias: the plausible range is for what is left.
-double ZeroCode(const ImuPlan& plan, const ImuCalibration& cal, double bias_deg_h) {
-  if (cal.rate_unit != GyroUnit::kCounts) return 0.0;
-  if (plan.zero_counts != 0) return plan.zero_counts;
-  const double counts = bias_deg_h * cal.gyro_per_deg_h;
-  double zero = 0;
-  for (int bits = 12; bits <= 32; ++bits)
-    if (std::abs(counts - std::ldexp(1.0, bits - 1)) < std::abs(counts - zero)) zero = std::ldexp(1.0, bits - 1);
+// else an unsigned part's mid-scale 2^(n-1) (n = 12..32 bits) where the
+// median over the still start lies nearer it than 0 (2^11 counts is 125
+// deg/s at 16.4 counts per deg/s: no gyro's bias). Taken off the samples
+// before the model, so the bias and its sigma are the gyro's own: taken off
+// the fitted bias at the nominal scale, it left 32768 eps_K counts in it
+// (22 010 deg/h refused for a bias of 498), and a spec written with it in
+// the bias (451 403 deg/h) was one the spec reader refuses.
+std::array<double, 3> GyroZeroCodes(const ImuPlan& plan, const ImuSamples& s) {
+  std::array<double, 3> zero{};
+  if (s.rate_unit != GyroUnit::kCounts || s.size() == 0) return zero;
+  if (plan.zero_counts != 0) {
+    zero.fill(plan.zero_counts);
+    return zero;
+  }
+  const double t_end_s = s.t_s.front() + plan.initial_static_s;
+  for (int i = 0; i < 3; ++i) {
+    std::vector<double> still;
+    for (size_t k = 0; k < s.size() && s.t_s[k] < t_end_s; ++k) still.push_back(s.rate[i][k]);
+    if (still.empty()) continue;
+    std::nth_element(still.begin(), still.begin() + still.size() / 2, still.end());
+    const double counts = still[still.size() / 2];
+    for (int bits = 12; bits <= 32; ++bits)
+      if (std::abs(counts - std::ldexp(1.0, bits - 1)) < std::abs(counts - zero[i]))
+        zero[i] = std::ldexp(1.0, bits - 1);
+  }
   return zero;
 }
 
@@ -971,16 +987,8 @@ void CheckFitted(const ImuPlan& plan, const std::string& path, const ImuFit& fit
     for (size_t k = 0; k < kNoise.size(); ++k)
       if (!g.noise[k].undetermined) RequireFinite(path, who, kNoise[k].key, g.noise[k]);
   }
-  for (int i = 0; i < 3; ++i) {
-    Spec g = fit.gyros.axes[i];
-    std::string who = std::string("gyro ") + kTriadAxisNames[i];
-    const double zero = ZeroCode(plan, fit.calibration, g.Param("bias_deg_h").value);
-    if (zero != 0) {
-      g.Param("bias_deg_h").value -= zero / fit.calibration.gyro_per_deg_h;
-      who += " (its bias less the zero code " + Fmt("%.0f counts", zero) + ")";
-    }
-    RefuseImplausibleSpec(g, plan.grade, path, who + ": ", i);
-  }
+  for (int i = 0; i < 3; ++i)
+    RefuseImplausibleSpec(fit.gyros.axes[i], plan.grade, path, std::string("gyro ") + kTriadAxisNames[i] + ": ", i);
 }
 
 }  // namespace imu_detail
@@ -1033,11 +1041,28 @@ ImuFit FitFreeRotation(const ImuPlan& plan, const ImuSamples& s, const ImuFitOpt
 
 }  // namespace
 
-ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptions& options) {
+ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& samples, const ImuFitOptions& options) {
   QuietSolverLog();
-  CheckTimeStamps(plan, s);
+  CheckTimeStamps(plan, samples);
+  const std::array<double, 3> zero = GyroZeroCodes(plan, samples);
+  ImuSamples shifted;  // the gyro counts less their zero code, where one is taken off
+  const bool has_zero = zero != std::array<double, 3>{};
+  if (has_zero) {
+    shifted = samples;
+    for (int i = 0; i < 3; ++i)
+      for (double& c : shifted.rate[i]) c -= zero[i];
+  }
+  const ImuSamples& s = has_zero ? shifted : samples;
   ImuFit fit = plan.procedure == ImuProcedure::kKnownRotations ? FitKnownRotations(plan, s, options)
                                                                : FitFreeRotation(plan, s, options);
+  fit.calibration.gyro_zero_counts = zero;
+  if (has_zero)
+    fit.notes.push_back("the gyro counts' zero code (" + Fmt("%.0f", zero[0]) + ", " + Fmt("%.0f", zero[1]) + ", " +
+                        Fmt("%.0f", zero[2]) + " counts: " +
+                        (plan.zero_counts != 0 ? "the plan's nominal.zero_counts" : "an unsigned part's mid-scale, "
+                                                                                    "read at the still start") +
+                        ") is taken off every sample before the fit; the spec's biases are the gyros' own, and "
+                        "compensation takes it off too (imu_session.rate_zero_counts)");
   CheckFitted(plan, s.path, fit);
   return fit;
 }

@@ -94,17 +94,20 @@ J SessionJson(const ImuFit& fit, const ImuPlan& plan) {
   for (const ImuRotation& r : fit.rotations)
     rotations.push_back(J{{"t_begin_s", r.t_begin_s}, {"t_end_s", r.t_end_s}, {"angle_deg", r.angle_deg},
                           {"misfit_mrad", r.misfit_mrad}, {"left_out", r.left_out}});
-  return J{{"procedure", plan.procedure == ImuProcedure::kKnownRotations ? "known_rotations" : "free_rotation"},
-           {"gravity_m_s2", plan.gravity_m_s2},
-           {"gravity_source", plan.gravity_source},
-           {"rate_unit", GyroUnitSuffix(fit.calibration.rate_unit)},
-           {"rate_nominal_per_deg_s", fit.calibration.gyro_per_deg_h * units::kSecondsPerHour},
-           {"threshold", fit.threshold},
-           {"accelerometer_rms_m_s2", fit.accel.rms_m_s2},
-           {"gyro_rms_mrad", fit.gyro_rms_mrad},
-           {"notes", fit.notes},
-           {"poses", poses},
-           {"rotations", rotations}};
+  J session = {{"procedure", plan.procedure == ImuProcedure::kKnownRotations ? "known_rotations" : "free_rotation"},
+               {"gravity_m_s2", plan.gravity_m_s2},
+               {"gravity_source", plan.gravity_source},
+               {"rate_unit", GyroUnitSuffix(fit.calibration.rate_unit)},
+               {"rate_nominal_per_deg_s", fit.calibration.gyro_per_deg_h * units::kSecondsPerHour}};
+  const std::array<double, 3>& zero = fit.calibration.gyro_zero_counts;
+  if (zero != std::array<double, 3>{}) session["rate_zero_counts"] = {zero[0], zero[1], zero[2]};
+  session.update(J{{"threshold", fit.threshold},
+                   {"accelerometer_rms_m_s2", fit.accel.rms_m_s2},
+                   {"gyro_rms_mrad", fit.gyro_rms_mrad},
+                   {"notes", fit.notes},
+                   {"poses", poses},
+                   {"rotations", rotations}});
+  return session;
 }
 
 // A gyro's scale factor in the data's unit per deg/s: K0 / (1 + eps_K), the
@@ -263,6 +266,15 @@ ImuCalibration ImuCalibrationFromYaml(const YAML::Node& root, const std::string&
   c.gyro_per_deg_h = ReadNumberIn(session["rate_nominal_per_deg_s"], "'imu_session.rate_nominal_per_deg_s'",
                                   InputRange("rate_per_deg_s"), path) /
                      units::kSecondsPerHour;
+  if (const YAML::Node zero = session["rate_zero_counts"]) {
+    if (c.rate_unit != GyroUnit::kCounts)
+      throw Error(path, LineOf(zero), "'imu_session.rate_zero_counts' is for gyro counts; rate_unit is " + ru);
+    if (!zero.IsSequence() || zero.size() != 3)
+      throw Error(path, LineOf(zero), "'imu_session.rate_zero_counts' must be [x, y, z] in counts");
+    for (int i = 0; i < 3; ++i)
+      c.gyro_zero_counts[i] =
+          ReadNumberIn(zero[i], "'imu_session.rate_zero_counts'", InputRange("zero_counts"), path);
+  }
   ReadAccelerometers(acc, path, &c);
   SetGyrosFromTriad(gyros, &c);
   RefuseGyroScaleOtherThanDerived(root, c, path);

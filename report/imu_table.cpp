@@ -99,7 +99,8 @@ std::string ImuSessionSvg(const ImuFit& fit, const ImuSamples& s) {
   rate.label = "|rate|", rate.points = false;
   const size_t step = std::max<size_t>(1, s.size() / 4000);
   for (size_t k = 0; k < s.size(); k += step) {
-    const Eigen::Vector3d w(s.rate[0][k], s.rate[1][k], s.rate[2][k]);
+    const std::array<double, 3>& zero = fit.calibration.gyro_zero_counts;
+    const Eigen::Vector3d w(s.rate[0][k] - zero[0], s.rate[1][k] - zero[1], s.rate[2][k] - zero[2]);
     rate.x.push_back(s.t_s[k]);
     rate.y.push_back(w.norm() / fit.calibration.gyro_per_deg_h / 3600.0);
   }

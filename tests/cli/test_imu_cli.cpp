@@ -276,5 +276,50 @@ TEST(ImuCli, PlanCheckWritesJsonAndRefusesWhatItWouldIgnore) {
             j["by_poses"].front()["gyro_eps_K_ppm"]["x"].get<double>());
 }
 
+
+// The shipped session's gyro counts as an unsigned part logs them: each
+// with a zero code (2^15 of a 16-bit part, 2^11 of a 12-bit one) added.
+// The code is taken off the samples before the fit, so the biases and their
+// sigmas are the signed session's own (it was taken off the fitted bias at
+// the nominal scale: 2^15 came out 22 010 deg/h and was refused, 2^11 was
+// written as a bias of 451 403 deg/h the spec reader refuses), the spec
+// carries the code, and compensation takes it off: the same rates as the
+// signed session's.
+TEST(ImuCli, AnUnsignedGyrosZeroCodeIsNotItsBias) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR, plan = source + "/testplans/imu_free_rotation.yaml";
+  const std::string clean = source + "/data/imu/hand_session.csv";
+  const auto fit = [&](const std::string& data, const std::string& name) {
+    const auto r = Gyrocal("fit --plan " + plan + " --data " + data + " --out " + dir.File(name + ".yaml"), dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    const auto c = Gyrocal("compensate --spec " + dir.File(name + ".yaml") + " --data " + data + " --out " +
+                               dir.File(name + ".csv"), dir);
+    EXPECT_EQ(c.code, 0) << c.err;
+    return YAML::LoadFile(dir.File(name + ".yaml"));
+  };
+  const YAML::Node signed_spec = fit(clean, "signed");
+  EXPECT_FALSE(signed_spec["imu_session"]["rate_zero_counts"]);
+  const ImuSamples signed_comp = ReadImuSamples(dir.File("signed.csv"));
+  for (const int zero : {32768, 2048}) {
+    ImuSamples s = ReadImuSamples(clean);
+    for (auto& column : s.rate)
+      for (double& c : column) c += zero;
+    const std::string name = "u" + std::to_string(zero);
+    WriteImuSamples(s, dir.File(name + "_in.csv"));
+    const YAML::Node spec = fit(dir.File(name + "_in.csv"), name);
+    for (const char* axis : {"x", "y", "z"}) {
+      EXPECT_EQ(spec["imu_session"]["rate_zero_counts"][axis[0] - 'x'].as<double>(), zero);
+      const YAML::Node b = spec["axes"][axis]["parameters"]["bias_deg_h"];
+      const YAML::Node b0 = signed_spec["axes"][axis]["parameters"]["bias_deg_h"];
+      EXPECT_NEAR(b["value"].as<double>(), b0["value"].as<double>(), 1e-6 * b0["sigma"].as<double>()) << axis;
+      EXPECT_NEAR(b["sigma"].as<double>(), b0["sigma"].as<double>(), 1e-6 * b0["sigma"].as<double>()) << axis;
+    }
+    const ImuSamples comp = ReadImuSamples(dir.File(name + ".csv"));
+    ASSERT_EQ(comp.size(), signed_comp.size());
+    for (size_t k = 0; k < comp.size(); k += 997)
+      for (int i = 0; i < 3; ++i) EXPECT_NEAR(comp.rate[i][k], signed_comp.rate[i][k], 1e-9) << k;
+  }
+}
+
 }  // namespace
 }  // namespace gyrocal
