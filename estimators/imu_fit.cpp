@@ -244,15 +244,27 @@ void CheckStillStart(const ImuPlan& plan, const ImuSamples& s) {
                   ", or start the log with a longer still interval; nothing written");
 }
 
+// How far the log's rate may lie off the plan's before a warning: a MEMS
+// part's internal oscillator lets its output rate stray a few percent from
+// the nominal, and a plan that says 100 Hz for such a part is not wrong.
+constexpr double kSampleRateTolerance = 0.05;
+
 // The time stamps against the plan's rate: time_s in ms or us would make
-// every turn 1000 times too long, and still fit.
-void CheckTimeStamps(const ImuPlan& plan, const ImuSamples& s) {
+// every turn 1000 times too long, and still fit (refused). A rate a few
+// percent off is a warning: every turn's angle is integrated over time_s,
+// so a clock that runs fast or slow (time_s a sample count at the nominal
+// period) scales each eps_K by its error, and still fits (10% off gave
+// eps_K = -88 000 ppm, silently).
+std::string CheckTimeStamps(const ImuPlan& plan, const ImuSamples& s) {
   const double dt = MedianInterval_s(s.t_s), ratio = dt * plan.sample_rate_hz;
-  if (ratio > 0.75 && ratio < 1.33) return;
-  throw Error(s.path, 0,
-              "time_s steps by a median of " + Fmt("%g s", dt) + " (" + Fmt("%g Hz", 1.0 / dt) +
-                  "), the plan's sample_rate_hz is " + Fmt("%g", plan.sample_rate_hz) +
-                  ": is time_s in another unit (ms, us), or the plan's rate wrong?");
+  const std::string steps = "time_s steps by a median of " + Fmt("%g s", dt) + " (" + Fmt("%.4g Hz", 1.0 / dt) +
+                            "), the plan's sample_rate_hz is " + Fmt("%g", plan.sample_rate_hz);
+  if (!(ratio > 0.75 && ratio < 1.33))
+    throw Error(s.path, 0, steps + ": is time_s in another unit (ms, us), or the plan's rate wrong?");
+  if (std::abs(ratio - 1.0) <= kSampleRateTolerance) return "";
+  return steps + " (" + Fmt("%+.1f%%", 100.0 * (1.0 / ratio - 1.0)) +
+         "): every turn is integrated over time_s, so a clock that much off (time_s counted at the nominal "
+         "period) is in every eps_K; if time_s is right, set the plan's sample_rate_hz to the log's rate";
 }
 
 // What a unit written as another looks like: the ratio a scale shows.
@@ -1043,7 +1055,7 @@ ImuFit FitFreeRotation(const ImuPlan& plan, const ImuSamples& s, const ImuFitOpt
 
 ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& samples, const ImuFitOptions& options) {
   QuietSolverLog();
-  CheckTimeStamps(plan, samples);
+  const std::string clock = CheckTimeStamps(plan, samples);
   const std::array<double, 3> zero = GyroZeroCodes(plan, samples);
   ImuSamples shifted;  // the gyro counts less their zero code, where one is taken off
   const bool has_zero = zero != std::array<double, 3>{};
@@ -1063,6 +1075,7 @@ ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& samples, const ImuFi
                                                                                     "read at the still start") +
                         ") is taken off every sample before the fit; the spec's biases are the gyros' own, and "
                         "compensation takes it off too (imu_session.rate_zero_counts)");
+  if (!clock.empty()) Warn(&fit, clock);
   CheckFitted(plan, s.path, fit);
   return fit;
 }

@@ -321,5 +321,30 @@ TEST(ImuCli, AnUnsignedGyrosZeroCodeIsNotItsBias) {
   }
 }
 
+
+// The shipped session's clock 10% slow (time_s a sample count at a period
+// 10% long): every turn integrated over a tenth more time, eps_K -88 000
+// ppm, and still a fit. It is written with a warning naming both rates; the
+// session as logged (99.96 Hz for the plan's 100) and 3% off are not.
+TEST(ImuCli, ALogWhoseRateIsNotThePlansIsWarned) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR, plan = source + "/testplans/imu_free_rotation.yaml";
+  for (const double stretch : {1.0, 1.03, 1.1}) {
+    ImuSamples s = ReadImuSamples(source + "/data/imu/hand_session.csv");
+    for (double& t : s.t_s) t *= stretch;
+    WriteImuSamples(s, dir.File("clock.csv"));
+    const auto r = Gyrocal("fit --plan " + plan + " --data " + dir.File("clock.csv") + " --out " +
+                               dir.File("clock.yaml"), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const bool warned = r.err.find("the plan's sample_rate_hz is 100 (") != std::string::npos;
+    EXPECT_EQ(warned, stretch > 1.05) << stretch << "\n" << r.err;
+    if (stretch > 1.05) {
+      EXPECT_NE(r.err.find("(90.87 Hz), the plan's sample_rate_hz is 100 (-9.1%)"), std::string::npos) << r.err;
+      const YAML::Node spec = YAML::LoadFile(dir.File("clock.yaml"));
+      EXPECT_NE(spec["warnings"][0].as<std::string>().find("is in every eps_K"), std::string::npos);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace gyrocal
