@@ -5,6 +5,7 @@
 gyrocal_library(calib PRECOMPILE <Eigen/Geometry> SOURCES
   accept.cpp
   frames.cpp
+  frozen.cpp
   imu.cpp
   kinematics.cpp
   noise.cpp

@@ -6,10 +6,12 @@
 #include <boost/math/distributions/students_t.hpp>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <cstdio>
 #include <limits>
 
 #include "calib/error.h"
+#include "calib/frozen.h"
 #include "calib/frames.h"
 #include "calib/kinematics.h"
 #include "calib/plausibility.h"
@@ -1053,28 +1055,76 @@ ImuFit FitFreeRotation(const ImuPlan& plan, const ImuSamples& s, const ImuFitOpt
 
 }  // namespace
 
+namespace {
+
+// The samples less the rows of frozen runs (each run's first repeat on):
+// a gap in their place, which the fit treats as any gap.
+ImuSamples WithoutFrozenRows(const ImuSamples& s, const std::vector<FrozenRun>& runs) {
+  ImuSamples out;
+  out.path = s.path, out.acc_unit = s.acc_unit, out.rate_unit = s.rate_unit, out.station_names = s.station_names;
+  size_t next = 0;
+  for (size_t k = 0; k < s.size(); ++k) {
+    while (next < runs.size() && static_cast<int64_t>(k) > runs[next].last) ++next;
+    if (next < runs.size() && static_cast<int64_t>(k) >= runs[next].first) continue;
+    out.t_s.push_back(s.t_s[k]);
+    for (int i = 0; i < 3; ++i) out.acc[i].push_back(s.acc[i][k]), out.rate[i].push_back(s.rate[i][k]);
+    if (!s.line.empty()) out.line.push_back(s.line[k]);
+    if (!s.station.empty()) out.station.push_back(s.station[k]);
+  }
+  return out;
+}
+
+// What the fit uses of a log: its gyro counts less their zero code, and
+// without the rows of a frozen stream, each named.
+struct PreparedSamples {
+  std::optional<ImuSamples> changed;  // none: the log as read
+  std::array<double, 3> zero{};
+  std::vector<std::string> warnings;
+};
+PreparedSamples PrepareSamples(const ImuPlan& plan, const ImuSamples& samples) {
+  PreparedSamples p;
+  p.zero = GyroZeroCodes(plan, samples);
+  const std::vector<FrozenRun> frozen = FrozenRuns({&samples.acc[0], &samples.acc[1], &samples.acc[2],
+                                                    &samples.rate[0], &samples.rate[1], &samples.rate[2]});
+  for (const FrozenRun& r : frozen)
+    p.warnings.push_back("the log repeats one sample in all six channels for " + FrozenRunText(r, samples.t_s) +
+                         " (line " + std::to_string(samples.line.empty() ? 0 : samples.line[r.first]) +
+                         " on): a frozen stream (a logger filling samples it lost), not the IMU; those rows are "
+                         "left out, a gap in their place");
+  const bool has_zero = p.zero != std::array<double, 3>{};
+  if (!has_zero && frozen.empty()) return p;
+  p.changed = frozen.empty() ? samples : WithoutFrozenRows(samples, frozen);
+  for (int i = 0; i < 3; ++i)
+    for (double& c : p.changed->rate[i]) c -= p.zero[i];
+  return p;
+}
+
+}  // namespace
+
 ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& samples, const ImuFitOptions& options) {
   QuietSolverLog();
   const std::string clock = CheckTimeStamps(plan, samples);
-  const std::array<double, 3> zero = GyroZeroCodes(plan, samples);
-  ImuSamples shifted;  // the gyro counts less their zero code, where one is taken off
-  const bool has_zero = zero != std::array<double, 3>{};
-  if (has_zero) {
-    shifted = samples;
-    for (int i = 0; i < 3; ++i)
-      for (double& c : shifted.rate[i]) c -= zero[i];
+  const PreparedSamples prepared = PrepareSamples(plan, samples);
+  const ImuSamples& s = prepared.changed ? *prepared.changed : samples;
+  ImuFit fit;
+  try {
+    fit = plan.procedure == ImuProcedure::kKnownRotations ? FitKnownRotations(plan, s, options)
+                                                          : FitFreeRotation(plan, s, options);
+  } catch (const Error& e) {
+    if (prepared.warnings.empty()) throw;
+    // A refusal the frozen rows' gap may be behind says that they were.
+    throw Error(e.file(), e.line(), e.problem() + " (" + prepared.warnings.front() + ")");
   }
-  const ImuSamples& s = has_zero ? shifted : samples;
-  ImuFit fit = plan.procedure == ImuProcedure::kKnownRotations ? FitKnownRotations(plan, s, options)
-                                                               : FitFreeRotation(plan, s, options);
+  const std::array<double, 3>& zero = prepared.zero;
   fit.calibration.gyro_zero_counts = zero;
-  if (has_zero)
+  if (zero != std::array<double, 3>{})
     fit.notes.push_back("the gyro counts' zero code (" + Fmt("%.0f", zero[0]) + ", " + Fmt("%.0f", zero[1]) + ", " +
                         Fmt("%.0f", zero[2]) + " counts: " +
                         (plan.zero_counts != 0 ? "the plan's nominal.zero_counts" : "an unsigned part's mid-scale, "
                                                                                     "read at the still start") +
                         ") is taken off every sample before the fit; the spec's biases are the gyros' own, and "
                         "compensation takes it off too (imu_session.rate_zero_counts)");
+  for (const std::string& w : prepared.warnings) Warn(&fit, w);
   if (!clock.empty()) Warn(&fit, clock);
   CheckFitted(plan, s.path, fit);
   return fit;

@@ -398,6 +398,46 @@ KnownSession SplitStations(const ImuPlan& plan, const ImuSamples& s) {
   return k;
 }
 
+// A turn's rate at its label's ends may be this share of its peak: a turn
+// labelled from still to still starts and ends at the drift.
+constexpr double kTurnEndShare = 0.05;
+
+// |rate| (data unit) averaged over samples [from, to).
+double MeanRateNorm(const ImuSamples& s, int64_t from, int64_t to) {
+  double sum = 0;
+  for (int64_t k = from; k < to; ++k) sum += std::hypot(s.rate[0][k], s.rate[1][k], s.rate[2][k]);
+  return to > from ? sum / static_cast<double>(to - from) : 0.0;
+}
+
+// Each turn whole: its label from still to still (a label cut while the
+// unit still turned at 10 deg/s integrated 7 884 ppm into eps_K), and no
+// gap inside (a turn cannot be integrated across one; a frozen stream's
+// rows are one). With three turns for three axes none can be left out.
+void CheckTurnsWhole(const ImuPlan& plan, const ImuSamples& s, const KnownSession& k) {
+  const double dt_s = MedianInterval_s(s.t_s), per_deg_s = NominalGyroScalePerDegH(s.rate_unit, plan) * units::kSecondsPerHour;
+  for (size_t r = 0; r < k.turns.size(); ++r) {
+    const Segment& g = k.turns[r];
+    const std::string& id = plan.stations[k.turn_stations[r]].id;
+    for (int64_t j = g.begin; j + 1 < g.end; ++j)
+      if (s.t_s[j + 1] - s.t_s[j] > 5.0 * dt_s)
+        throw Error(s.path, static_cast<int>(s.line.empty() ? 0 : s.line[j + 1]),
+                    "turn " + id + ": a gap of " + Fmt("%.3f s", s.t_s[j + 1] - s.t_s[j]) + " at " +
+                        Fmt("%.2f s", s.t_s[j]) + ": a turn cannot be integrated across it; log the turn again; "
+                        "nothing written");
+    double peak = 0;
+    for (int64_t j = g.begin; j < g.end; ++j) peak = std::max(peak, std::hypot(s.rate[0][j], s.rate[1][j], s.rate[2][j]));
+    const int64_t n = std::min<int64_t>(5, (g.end - g.begin) / 4);
+    const double first = MeanRateNorm(s, g.begin, g.begin + n), last = MeanRateNorm(s, g.end - n, g.end);
+    const double end = std::max(first, last);
+    if (!(end > kTurnEndShare * peak)) continue;
+    throw Error(s.path, 0,
+                "turn " + id + ": its label " + (last >= first ? "ends" : "starts") + " while the gyros turn at " +
+                    Fmt("%.3g deg/s", end / per_deg_s) + " (its peak " + Fmt("%.3g deg/s", peak / per_deg_s) +
+                    ", at the nominal scale): the turn's label cut while the unit turned, so its angle is "
+                    "integrated short; label each turn from still to still; nothing written");
+  }
+}
+
 // Which consecutive holds a hand move alone joins: adjacent stations of the
 // plan (no turn between) and no gap in the log between them (a log of the
 // stations' rows alone has no move to integrate).
@@ -418,6 +458,7 @@ std::vector<char> HandMoves(const ImuPlan& plan, const ImuSamples& s, const Know
 ImuFit FitKnownRotations(const ImuPlan& plan, const ImuSamples& s, const ImuFitOptions& options) {
   const KnownSession ks = SplitStations(plan, s);
   CheckSaturation(plan, s);
+  CheckTurnsWhole(plan, s, ks);
   CheckHolds(plan, s, ks.holds, ks.up_case, ks.hold_ids);
   const HoldsFit hf = FitHolds(plan, s, ks.holds, ks.up_case);
   CheckAccelScale(s.path, hf.accel);  // a column in g read as counts: 1.6e10 ppm, exit 0

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <regex>
@@ -344,6 +345,70 @@ TEST(ImuCli, ALogWhoseRateIsNotThePlansIsWarned) {
       EXPECT_NE(spec["warnings"][0].as<std::string>().find("is in every eps_K"), std::string::npos);
     }
   }
+}
+
+
+// A frozen stream (the logger repeating its last sample in all six
+// channels for 2 s, from the end of pose 13 of the shipped session) was
+// taken for a 37th pose, the detector's threshold moved and the gyro sigmas
+// grew sixfold, with no word. Its rows are left out (a gap in their place)
+// and named; the poses and sigmas are the session's.
+TEST(ImuCli, AFrozenStreamIsNamedAndLeftOut) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR;
+  ImuSamples s = ReadImuSamples(source + "/data/imu/hand_session.csv");
+  size_t from = 0;
+  while (s.t_s[from] < 107.5) ++from;
+  for (size_t k = from; s.t_s[k] <= 109.5; ++k)
+    for (int i = 0; i < 3; ++i) s.acc[i][k] = s.acc[i][from - 1], s.rate[i][k] = s.rate[i][from - 1];
+  WriteImuSamples(s, dir.File("frozen.csv"));
+  const auto r = Gyrocal("fit --plan " + source + "/testplans/imu_free_rotation.yaml --data " + dir.File("frozen.csv") +
+                             " --out " + dir.File("frozen.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("36 static poses"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("the log repeats one sample in all six channels for 2.00 s (200 samples) from 107.50 s"),
+            std::string::npos) << r.err;
+  const YAML::Node spec = YAML::LoadFile(dir.File("frozen.yaml"));
+  EXPECT_LT(spec["axes"]["x"]["parameters"]["eps_K_ppm"]["sigma"].as<double>(), 60.0);  // 41 clean, 249 before
+}
+
+// The Ferraris method's three turns, each needed: a turn's label cut while
+// the unit still turned (10 deg/s: 7 884 ppm into eps_K), a gap inside a
+// turn and a frozen stream inside one were fitted silently. Each is refused
+// by name; the shipped session is not.
+TEST(ImuCli, AFerrarisTurnThatIsNotWholeIsRefused) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR, plan = source + "/testplans/imu_ferraris.yaml";
+  const ImuSamples clean = ReadImuSamples(source + "/data/imu/ferraris_session.csv");
+  const int x_rot = static_cast<int>(
+      std::find(clean.station_names.begin(), clean.station_names.end(), "x_rot") - clean.station_names.begin());
+  size_t begin = 0, end = 0;
+  for (size_t k = 0; k < clean.size(); ++k)
+    if (clean.station[k] == x_rot) (begin == 0 ? begin : end) = k, end = k + 1;
+  const size_t mid = (begin + end) / 2;
+  const auto refused = [&](ImuSamples s, const std::string& what) {
+    WriteImuSamples(s, dir.File("turn.csv"));
+    const auto r = Gyrocal("fit --plan " + plan + " --data " + dir.File("turn.csv") + " --out " + dir.File("t.yaml"),
+                           dir);
+    EXPECT_EQ(r.code, 2) << what << "\n" << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+  };
+  ImuSamples cut = clean;  // the label ends while the unit turns
+  size_t still = end;
+  while (std::hypot(cut.rate[0][still - 1], cut.rate[1][still - 1], cut.rate[2][still - 1]) < 164) --still;
+  for (size_t k = still; k < end; ++k) cut.station[k] = -1;
+  refused(cut, "turn x_rot: its label ends while the gyros turn at ");
+  ImuSamples gap = clean;  // 1 s of the turn's rows dropped
+  for (size_t k = mid; k < gap.size(); ++k) gap.t_s[k] += 1.0;
+  refused(gap, "turn x_rot: a gap of 1.0");
+  ImuSamples frozen = clean;  // 1 s of the turn repeats its last sample
+  for (size_t k = mid; k < mid + 100; ++k)
+    for (int i = 0; i < 3; ++i) frozen.acc[i][k] = frozen.acc[i][mid - 1], frozen.rate[i][k] = frozen.rate[i][mid - 1];
+  refused(frozen, "a turn cannot be integrated across it; log the turn again; nothing written (the log repeats one "
+                  "sample in all six channels for 1.00 s (100 samples)");
+  WriteImuSamples(clean, dir.File("clean.csv"));
+  EXPECT_EQ(Gyrocal("fit --plan " + plan + " --data " + dir.File("clean.csv") + " --out " + dir.File("c.yaml"), dir).code,
+            0);
 }
 
 }  // namespace
