@@ -330,22 +330,29 @@ void CheckGyroScale(const std::string& path, const ImuSamples& s, const std::vec
   for (size_t p = 0; p + 1 < poses.size(); ++p) {
     const double turned = std::acos(std::clamp(up[p].dot(up[p + 1]), -1.0, 1.0));
     if (turned < units::DegToRad(20.0)) continue;
-    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    // The angle turned along the way, not the net rotation's: a net
+    // angle wraps at 180 deg, so rates 57 times too large (deg/s written as
+    // rad_s) came out as any angle, passed, and were then named a gyro
+    // wired the other way.
+    double path_rad = 0;
     for (int64_t k = poses[p].end - 1; k < poses[p + 1].begin; ++k) {
       Eigen::Vector3d w;
       for (int i = 0; i < 3; ++i)
         w(i) = units::DegHToRadS((0.5 * (s.rate[i][k] + s.rate[i][k + 1]) - poses[p].rate_mean(i)) / per_deg_h);
-      q = RotateByRate(q, w, s.t_s[k + 1] - s.t_s[k]);
+      path_rad += w.norm() * (s.t_s[k + 1] - s.t_s[k]);
     }
-    ratios.push_back(Eigen::AngleAxisd(q).angle() / turned);
+    ratios.push_back(path_rad / turned);
   }
   if (ratios.size() < 3) return;
   std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
   const double median = ratios[ratios.size() / 2];
   if (median > 0.7 && median < 3.0) return;
+  // A hand turn's path exceeds its net angle (1.23 times over the shipped
+  // session's turns): the unit's factor is the median over that.
+  constexpr double kHandPathExcess = 1.23;
   throw Error(path, 0, "the gyros turn " + Fmt("%.4g", median) +
-                           " times the angle gravity turns by, at their nominal scale" + UnitHint(median, true) +
-                           "; nothing written");
+                           " times the angle gravity turns by between poses, at their nominal scale" +
+                           UnitHint(median / kHandPathExcess, true) + "; nothing written");
 }
 
 }  // namespace

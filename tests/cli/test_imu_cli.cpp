@@ -411,5 +411,33 @@ TEST(ImuCli, AFerrarisTurnThatIsNotWholeIsRefused) {
             0);
 }
 
+
+// The shipped session's gyros in deg/s under rad_s headers (57.3 times too
+// fast) and in rad/s under deg_s ones: each named by its unit before the
+// fit. The first passed the check on the net rotation's angle, which wraps
+// at 180 deg, and was then refused as a gyro wired the other way.
+TEST(ImuCli, GyroRatesInTheOtherAngleUnitAreNamed) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR;
+  const std::string plan = dir.Write("plan.yaml", "gyrocal_plan: 1\nsensor: imu\nprocedure: free_rotation\n"
+                                                  "site: {latitude_deg: 48.1, height_m: 520}\nsample_rate_hz: 100\n"
+                                                  "nominal: {acc_counts_per_m_s2: 1670.7}\n");
+  const ImuSamples counts = ReadImuSamples(source + "/data/imu/hand_session.csv");
+  const double deg_s_per_count = 1 / 16.4;
+  for (const bool deg_as_rad : {true, false}) {
+    ImuSamples s = counts;
+    s.rate_unit = deg_as_rad ? GyroUnit::kRadS : GyroUnit::kDegS;
+    for (auto& column : s.rate)
+      for (double& r : column) r *= deg_as_rad ? deg_s_per_count : units::DegToRad(deg_s_per_count);
+    WriteImuSamples(s, dir.File("unit.csv"));
+    const auto r = Gyrocal("fit --plan " + plan + " --data " + dir.File("unit.csv") + " --out " + dir.File("u.yaml"),
+                           dir);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find(deg_as_rad ? "(deg/s written as rad_s?)" : "(rad/s written as deg_s?)"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("reads the other way"), std::string::npos) << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace gyrocal
