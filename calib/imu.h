@@ -207,6 +207,9 @@ struct ImuSamples {
   std::vector<double> t_s;
   std::array<std::vector<double>, 3> acc, rate;
   std::vector<int64_t> line;  // the file line of each sample (0 in memory)
+  // The log's temp_C, when it has one (degC): the fit holds no temperature
+  // terms, so it says what the session's temperature was.
+  std::vector<double> temp_C;
   // The station column, when the log has one: each sample's index into
   // station_names, or -1 (an empty field).
   std::vector<std::string> station_names;

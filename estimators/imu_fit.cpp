@@ -219,6 +219,40 @@ std::string WholeCountsClause(const ImuPlan& plan, const ImuSamples& s) {
                      : "";
 }
 
+// A gyro's sample-to-sample scatter (robust sigma of successive
+// differences over sqrt 2) beyond any gyro's: a consumer MEMS part at 1 kHz
+// scatters by a few deg/s a sample.
+constexpr double kBeyondAnyGyroScatter_deg_s = 20.0;
+
+// Gyros that scatter beyond any gyro's while the accelerometers stay still
+// for the whole initial interval: the gyro columns' unit is not their
+// header's (deg/h under deg_s reads a MEMS gyro's noise at rest as 200
+// deg/s a sample). It was refused as an initial_static_s longer than the
+// still start, with the hint to shorten it to 2 s. A turn about the vertical
+// (the accelerometers still, the gyros not) is smooth from sample to sample,
+// and keeps the message below.
+void RefuseGyrosThatScatterWhileStill(const ImuPlan& plan, const ImuSamples& s, double acc_limit,
+                                      double rate_per_deg_s) {
+  if (!std::isfinite(acc_limit)) return;
+  const StillStart acc = FindStillStart(s, plan.static_window_s, acc_limit, std::numeric_limits<double>::infinity());
+  if (acc.still_s < plan.initial_static_s) return;
+  for (int i = 0; i < 3; ++i) {
+    std::vector<double> d;
+    for (size_t k = 1; k < s.size() && s.t_s[k] - s.t_s[0] < acc.still_s; ++k)
+      d.push_back(std::abs(s.rate[i][k] - s.rate[i][k - 1]));
+    if (d.size() < 10) return;
+    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+    const double scatter_deg_s = 1.4826 * d[d.size() / 2] / std::sqrt(2.0) / rate_per_deg_s;
+    if (!(scatter_deg_s > kBeyondAnyGyroScatter_deg_s)) continue;
+    throw Error(s.path, 0,
+                "the accelerometers are still for the log's first " + Fmt("%.1f s", acc.still_s) + ", but gyro " +
+                    kTriadAxisNames[i] + "'s samples scatter by " + Fmt("%.3g deg/s", scatter_deg_s) +
+                    " from one to the next, beyond any gyro's noise: the gyro columns are not in the unit their "
+                    "header says (deg/h written as deg_s?), or the plan's nominal.rate_counts_per_deg_s is wrong; "
+                    "nothing written");
+  }
+}
+
 // The initial interval is the detector's unit and the gyros' noise: it must
 // be still throughout. One that runs into the first turn takes the turn's
 // variance into the unit, and every pose's threshold with it.
@@ -232,6 +266,7 @@ void CheckStillStart(const ImuPlan& plan, const ImuSamples& s) {
   const StillStart st = FindStillStart(s, plan.static_window_s, acc_limit, kStillRateLimit_deg_s * rate_per_deg_s);
   if (!(st.still_s < plan.initial_static_s)) return;
   const std::string counts = st.gyro ? WholeCountsClause(plan, s) : "";
+  if (st.gyro && counts.empty()) RefuseGyrosThatScatterWhileStill(plan, s, acc_limit, rate_per_deg_s);
   const std::string what =
       !st.departs ? "the log ends"
       : st.gyro   ? std::string("gyro ") + kTriadAxisNames[st.axis] + "'s mean over a window departs by " +
@@ -1077,8 +1112,29 @@ ImuSamples WithoutFrozenRows(const ImuSamples& s, const std::vector<FrozenRun>& 
     for (int i = 0; i < 3; ++i) out.acc[i].push_back(s.acc[i][k]), out.rate[i].push_back(s.rate[i][k]);
     if (!s.line.empty()) out.line.push_back(s.line[k]);
     if (!s.station.empty()) out.station.push_back(s.station[k]);
+    if (!s.temp_C.empty()) out.temp_C.push_back(s.temp_C[k]);
   }
   return out;
+}
+
+// How far a session's temperature may move before a warning: a MEMS
+// gyro's bias moves by tens of deg/h per degC, far past the fit's sigmas.
+constexpr double kIsothermalSpread_C = 2.0;
+
+// What the log's temp_C says of a fit that holds no temperature terms: its
+// span as a note, and beyond kIsothermalSpread_C a warning (a 20 degC ramp
+// was read and dropped without a word). Empty without temp_C.
+std::string TemperatureText(const ImuSamples& s, bool* warn) {
+  *warn = false;
+  if (s.temp_C.empty()) return "";
+  const auto [lo, hi] = std::minmax_element(s.temp_C.begin(), s.temp_C.end());
+  double mean = 0;
+  for (double t : s.temp_C) mean += t / static_cast<double>(s.temp_C.size());
+  *warn = *hi - *lo > kIsothermalSpread_C;
+  return "temp_C runs from " + Fmt("%.1f", *lo) + " to " + Fmt("%.1f degC", *hi) + " over the session (mean " +
+         Fmt("%.1f", mean) + "): a session without a table holds no temperature terms, so every figure is the " +
+         "session's average over that span" +
+         (*warn ? "; calibrate at a steady temperature (let the unit settle), or in a chamber on a table" : "");
 }
 
 // What the fit uses of a log: its gyro counts less their zero code, and
@@ -1133,6 +1189,10 @@ ImuFit FitImuSession(const ImuPlan& plan, const ImuSamples& samples, const ImuFi
                         "compensation takes it off too (imu_session.rate_zero_counts)");
   for (const std::string& w : prepared.warnings) Warn(&fit, w);
   if (!clock.empty()) Warn(&fit, clock);
+  bool warm = false;
+  const std::string temperature = TemperatureText(samples, &warm);
+  if (warm) Warn(&fit, temperature);
+  else if (!temperature.empty()) fit.notes.push_back(temperature);
   CheckFitted(plan, s.path, fit);
   return fit;
 }

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "calib/error.h"
+#include "calib/kinematics.h"
 #include "calib/params.h"
 #include "calib/units.h"
 #include "io/atomic_file.h"
@@ -254,11 +255,11 @@ std::optional<Unit> FindTriple(const CsvReader& r, const std::string& prefix, co
 // 6e298 deg/s with exit 0. Beyond 1e15 deg/h, 1e6 g or a 32-bit count, in
 // the log's own unit: far past a unit mix-up, which the fit names.
 void RefuseImpossibleSample(const CsvReader& r, const ImuSamples& s) {
-  constexpr double kCounts = 4294967296.0, kBeyondAnyAccel_m_s2 = 1e6 * 9.80665;
+  constexpr double kCounts = 4294967296.0, kBeyondAnyAccel_m_s2 = 1e6 * kStandardGravity_m_s2;
   const std::optional<double> deg_h = DegHPerGyroUnit(s.rate_unit);
   const double rate_max = deg_h ? kBeyondAnyGyro_deg_h / *deg_h : kCounts;
   const double acc_max = s.acc_unit == AccelUnit::kMS2 ? kBeyondAnyAccel_m_s2
-                         : s.acc_unit == AccelUnit::kG ? kBeyondAnyAccel_m_s2 / 9.80665
+                         : s.acc_unit == AccelUnit::kG ? kBeyondAnyAccel_m_s2 / kStandardGravity_m_s2
                                                        : kCounts;
   for (int i = 0; i < 3; ++i) {
     const double w = s.rate[i].back(), a = s.acc[i].back();
@@ -270,6 +271,16 @@ void RefuseImpossibleSample(const CsvReader& r, const ImuSamples& s) {
                     (rate ? GyroUnitText(s.rate_unit) : AccelUnitText(s.acc_unit)) +
                     ": beyond any IMU's range: a corrupt field");
   }
+}
+
+// A temp_C field, in the range a plan's temperature may take.
+double ReadTemperature(const CsvReader& r, int column) {
+  const double t = r.Number(column);
+  const NumberRange& range = InputRange("temperature_C");
+  if (!(t >= range.min && t <= range.max))
+    throw Error(r.path(), static_cast<int>(r.line()),
+                "temp_C " + MessageNumber(t) + " is not a temperature in degC (K, or degF?)");
+  return t;
 }
 
 }  // namespace
@@ -287,7 +298,7 @@ ImuSamples ReadImuSamples(const std::string& path) {
   if (!ru) throw Error(path, 0, "an IMU log needs rate_x_<u> .. rate_z_<u> columns, u = deg_s, rad_s, deg_h or counts");
   s.acc_unit = *au;
   s.rate_unit = *ru;
-  const int station = r.Column("station");
+  const int station = r.Column("station"), temp = r.Column("temp_C");
   std::map<std::string, int, std::less<>> names;
   while (r.Next()) {
     if (station >= 0) {
@@ -310,6 +321,7 @@ ImuSamples ReadImuSamples(const std::string& path) {
     s.t_s.push_back(time);
     s.line.push_back(r.line());
     for (int i = 0; i < 3; ++i) s.acc[i].push_back(r.Number(acc[i])), s.rate[i].push_back(r.Number(rate[i]));
+    if (temp >= 0) s.temp_C.push_back(ReadTemperature(r, temp));
     RefuseImpossibleSample(r, s);
   }
   if (s.size() < 100) throw Error(path, 0, "an IMU log needs at least 100 rows, this one has " + std::to_string(s.size()));

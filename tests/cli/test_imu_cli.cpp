@@ -10,6 +10,7 @@
 #include <cmath>
 #include <fstream>
 #include <regex>
+#include <sstream>
 
 #include "calib/simulate_imu.h"
 #include "calib/units.h"
@@ -437,6 +438,55 @@ TEST(ImuCli, GyroRatesInTheOtherAngleUnitAreNamed) {
         << r.err;
     EXPECT_EQ(r.err.find("reads the other way"), std::string::npos) << r.err;
   }
+}
+
+
+// The shipped session with a temp_C column: a 20 degC ramp over it was read
+// and dropped without a word. A session holds no temperature terms, so its
+// span is said: a warning past 2 degC, a note under it.
+TEST(ImuCli, ASessionsTemperatureIsSaid) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR;
+  std::istringstream in(testing::ReadText(source + "/data/imu/hand_session.csv"));
+  for (const double ramp_C : {20.0, 0.5}) {
+    std::string out, line;
+    std::istringstream rows(in.str());
+    std::getline(rows, line);
+    out = line + ",temp_C\n";
+    while (std::getline(rows, line)) {
+      const double t = std::stod(line.substr(0, line.find(',')));
+      out += line + "," + std::to_string(24.0 + ramp_C * t / 240.0) + "\n";
+    }
+    const std::string data = dir.Write("temp.csv", out);
+    const auto r = Gyrocal("fit --plan " + source + "/testplans/imu_free_rotation.yaml --data " + data + " --out " +
+                               dir.File("t.yaml"), dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const bool warned = r.err.find("warning: temp_C runs from 24.0 to ") != std::string::npos;
+    EXPECT_EQ(warned, ramp_C > 2) << r.err;
+    EXPECT_NE(r.err.find("holds no temperature terms, so every figure is the session's average"), std::string::npos);
+  }
+}
+
+// The shipped session's gyros in deg/h under deg_s headers: a MEMS gyro's
+// noise at rest reads 230 deg/s a sample while the accelerometers are still.
+// It was refused as an initial_static_s longer than the still start, to be
+// shortened to 2 s; the unit is named instead.
+TEST(ImuCli, GyroRatesInDegPerHourUnderDegPerSecondAreNamed) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR;
+  const std::string plan = dir.Write("plan.yaml", "gyrocal_plan: 1\nsensor: imu\nprocedure: free_rotation\n"
+                                                  "site: {latitude_deg: 48.1, height_m: 520}\nsample_rate_hz: 100\n"
+                                                  "nominal: {acc_counts_per_m_s2: 1670.7}\n");
+  ImuSamples s = ReadImuSamples(source + "/data/imu/hand_session.csv");
+  s.rate_unit = GyroUnit::kDegS;
+  for (auto& column : s.rate)
+    for (double& r : column) r *= 3600 / 16.4;
+  WriteImuSamples(s, dir.File("degh.csv"));
+  const auto r = Gyrocal("fit --plan " + plan + " --data " + dir.File("degh.csv") + " --out " + dir.File("u.yaml"), dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("samples scatter by 230 deg/s from one to the next"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(deg/h written as deg_s?)"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("set initial_static_s"), std::string::npos) << r.err;
 }
 
 }  // namespace
