@@ -9,6 +9,7 @@
 #include <optional>
 #include <cstdio>
 #include <limits>
+#include <numeric>
 
 #include "calib/error.h"
 #include "calib/frozen.h"
@@ -844,16 +845,52 @@ Estimate Measured(double value, double sigma) {
   return e;
 }
 
-// Each accelerometer's white noise density from the initial still
-// interval's successive differences (robust to a slow drift): sigma sqrt(dt).
-std::array<double, 3> AccelNoiseDensity(const ImuSamples& s, const StaticPose& first, const AccelTriadFit& a) {
+namespace {
+
+// The robust sigma (1.4826 MAD) of successive differences over sqrt 2: the
+// white noise of a series with a slow drift.
+double DifferenceSigma(std::vector<double> x) {
+  std::vector<double> d;
+  for (size_t k = 1; k < x.size(); ++k) d.push_back(std::abs(x[k] - x[k - 1]));
+  if (d.empty()) return 0.0;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return 1.4826 * d[d.size() / 2] / std::sqrt(2.0);
+}
+
+// The block the white noise is also read from: a second of samples, longer
+// than a sensor filter's memory (a moving average of 50 at 100 Hz is half).
+constexpr double kNoiseBlock_s = 1.0;
+
+}  // namespace
+
+// Each accelerometer's white noise density from the still interval's
+// successive differences (robust to a slow drift): sigma sqrt(dt). A filter
+// in the sensor or the logger (or a quantization coarser than the noise)
+// makes the samples agree with their neighbours, and the differences then
+// understate the density Kalibr needs (a moving average of 50: 0, written
+// as such): where they show under half the density of half-second means,
+// the means' is taken, with a warning.
+std::array<double, 3> AccelNoiseDensity(const ImuSamples& s, const StaticPose& first, const AccelTriadFit& a,
+                                        std::vector<std::string>* warnings) {
   std::array<double, 3> out{};
   const double dt = first.duration_s() / static_cast<double>(first.samples() - 1);
+  const int64_t m = std::max<int64_t>(2, std::llround(kNoiseBlock_s / dt));
   for (int i = 0; i < 3; ++i) {
-    std::vector<double> d;
-    for (int64_t k = first.begin + 1; k < first.end; ++k) d.push_back(std::abs(s.acc[i][k] - s.acc[i][k - 1]));
-    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-    out[i] = 1.4826 * d[d.size() / 2] / std::sqrt(2.0) * std::sqrt(dt) / std::abs(a.p[i]);
+    const std::vector<double> x(s.acc[i].begin() + first.begin, s.acc[i].begin() + first.end);
+    std::vector<double> means;
+    for (size_t k = 0; k + m <= x.size(); k += m)
+      means.push_back(std::accumulate(x.begin() + k, x.begin() + k + m, 0.0) / static_cast<double>(m));
+    const double per_sample = DifferenceSigma(x) * std::sqrt(dt) / std::abs(a.p[i]);
+    out[i] = per_sample;
+    if (means.size() < 10) continue;
+    const double of_means = DifferenceSigma(means) * std::sqrt(static_cast<double>(m) * dt) / std::abs(a.p[i]);
+    if (!(per_sample < 0.5 * of_means)) continue;
+    out[i] = of_means;
+    warnings->push_back("accelerometer " + std::string(kTriadAxisNames[i]) + "'s samples agree with their "
+                        "neighbours: their differences give " + Fmt("%.2g", per_sample / of_means) +
+                        " times the noise density its " + Fmt("%.2g s", static_cast<double>(m) * dt) + " means "
+                        "give (a low-pass filter in the sensor or the logger, or a quantization coarser than the "
+                        "noise); its noise density is the means' (" + Fmt("%.3g m/s^2/sqrt(Hz)", of_means) + ")");
   }
   return out;
 }
@@ -1075,7 +1112,8 @@ ImuFit FitFreeRotation(const ImuPlan& plan, const ImuSamples& s, const ImuFitOpt
   ImuCalibration& cal = fit.calibration;
   cal.acc_unit = s.acc_unit, cal.rate_unit = s.rate_unit, cal.accel = choice.accel.p;
   cal.gyro_per_deg_h = ss.gyro_per_deg_h;
-  cal.acc_noise_density_m_s2_rt_hz = AccelNoiseDensity(s, ss.poses.front(), choice.accel);
+  std::vector<std::string> density_warnings;
+  cal.acc_noise_density_m_s2_rt_hz = AccelNoiseDensity(s, ss.poses.front(), choice.accel, &density_warnings);
   const GyroStages st = RunGyroStages(ss, &cal, plan.g_sensitivity != GSensitivity::kNone, options.select_terms);
   CheckGyroSigns(s.path, cal.gyro);
   ReportProgress("IMU fit", 0.7);
@@ -1092,6 +1130,7 @@ ImuFit FitFreeRotation(const ImuPlan& plan, const ImuSamples& s, const ImuFitOpt
   for (const std::string& n : clip_notes) Warn(&fit, n);
   NameGaps(s, &fit);
   for (const std::string& w : noise_warnings) Warn(&fit, w);
+  for (const std::string& w : density_warnings) Warn(&fit, w);
   return fit;
 }
 

@@ -29,7 +29,8 @@ Estimate Scaled(Estimate e, double factor);
 
 std::array<double, kAccelParams> AccelStart(const std::vector<StaticPose>& poses, double g_m_s2, double nominal,
                                             double zero);
-std::array<double, 3> AccelNoiseDensity(const ImuSamples& s, const StaticPose& first, const AccelTriadFit& a);
+std::array<double, 3> AccelNoiseDensity(const ImuSamples& s, const StaticPose& first, const AccelTriadFit& a,
+                                        std::vector<std::string>* warnings);
 // `interval` names the still samples used ("the initial still interval").
 Spec WithInitialNoise(Spec spec, const ImuSamples& s, const StaticPose& first, int i, double per_deg_h,
                       std::vector<std::string>* warnings, const std::string& interval = "the initial still interval");

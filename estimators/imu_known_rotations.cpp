@@ -472,7 +472,8 @@ ImuFit FitKnownRotations(const ImuPlan& plan, const ImuSamples& s, const ImuFitO
   size_t longest = 0;
   for (size_t h = 0; h < ks.holds.size(); ++h)
     if (ks.holds[h].samples() > ks.holds[longest].samples()) longest = h;
-  cal.acc_noise_density_m_s2_rt_hz = AccelNoiseDensity(s, ks.holds[longest], hf.accel);
+  std::vector<std::string> density_warnings;
+  cal.acc_noise_density_m_s2_rt_hz = AccelNoiseDensity(s, ks.holds[longest], hf.accel, &density_warnings);
   std::vector<Eigen::Vector3d> up_U;
   for (const StaticPose& h : ks.holds) up_U.push_back(AccelForce_m_s2(cal.accel.data(), h.acc_mean).normalized());
   const Eigen::Vector3d white = SampleNoise_deg_h(s, ks.holds, cal.gyro_per_deg_h);
@@ -512,6 +513,7 @@ ImuFit FitKnownRotations(const ImuPlan& plan, const ImuSamples& s, const ImuFitO
   DeriveTriadTerms(&fit.gyros);
   KnownRotationNotes(plan, hf, ks.turn_stations, static_cast<int>(std::count(moves.begin(), moves.end(), 1)), &fit);
   for (const std::string& w : noise_warnings) Warn(&fit, w);
+  for (const std::string& w : density_warnings) Warn(&fit, w);
   return fit;
 }
 

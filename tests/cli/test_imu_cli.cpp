@@ -489,5 +489,40 @@ TEST(ImuCli, GyroRatesInDegPerHourUnderDegPerSecondAreNamed) {
   EXPECT_EQ(r.err.find("set initial_static_s"), std::string::npos) << r.err;
 }
 
+
+// The shipped session's accelerometers through a 50-sample moving average
+// (rounded to counts, as a sensor's filter gives them): their successive
+// differences are mostly 0, and the noise density was written as 0, which
+// Kalibr reads as missing. It is taken from one-second means instead, with
+// a warning, and lies near the unfiltered session's.
+TEST(ImuCli, AFilteredAccelerometersNoiseDensityIsNotItsDifferences) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR, plan = source + "/testplans/imu_free_rotation.yaml";
+  const ImuSamples clean = ReadImuSamples(source + "/data/imu/hand_session.csv");
+  ImuSamples s = clean;
+  for (int i = 0; i < 3; ++i)
+    for (size_t k = 0; k < s.size(); ++k) {
+      double sum = 0;
+      int n = 0;
+      for (size_t j = k >= 25 ? k - 25 : 0; j < std::min(s.size(), k + 25); ++j) sum += clean.acc[i][j], ++n;
+      s.acc[i][k] = std::round(sum / n);
+    }
+  WriteImuSamples(s, dir.File("ma50.csv"));
+  const auto density = [&](const std::string& data, std::string* err) {
+    const auto r = Gyrocal("fit --plan " + plan + " --data " + data + " --out " + dir.File("n.yaml"), dir);
+    EXPECT_EQ(r.code, 0) << r.err;
+    *err = r.err;
+    const YAML::Node acc = YAML::LoadFile(dir.File("n.yaml"))["accelerometer"]["axes"];
+    return acc["x"]["parameters"]["noise_density_m_s2_rt_hz"]["value"].as<double>();
+  };
+  std::string clean_err, filtered_err;
+  const double unfiltered = density(source + "/data/imu/hand_session.csv", &clean_err);
+  const double filtered = density(dir.File("ma50.csv"), &filtered_err);
+  EXPECT_EQ(clean_err.find("agree with their neighbours"), std::string::npos) << clean_err;
+  EXPECT_NE(filtered_err.find("accelerometer x's samples agree with their neighbours"), std::string::npos)
+      << filtered_err;
+  EXPECT_NEAR(filtered, unfiltered, 0.3 * unfiltered);
+}
+
 }  // namespace
 }  // namespace gyrocal
