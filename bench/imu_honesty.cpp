@@ -107,7 +107,8 @@ int main(int argc, char** argv) {
   const bool ferraris = argc > 3 && std::strcmp(argv[3], "--ferraris") == 0;
   const ImuTruth truth = Truth(B);
   Tally acc[kAccelParams], gyro[kGyroParams], bias[3], bias_const[3], g_kept;
-  int failed = 0, false_kept = 0, false_tested = 0;
+  int failed = 0, false_kept = 0, false_tested = 0, warned = 0;
+  std::string first_warning;
   for (int seed = 1; seed <= seeds; ++seed) {
     ImuSessionOptions o;
     if (ferraris) o = FerrarisOptions(o);
@@ -115,6 +116,10 @@ int main(int argc, char** argv) {
     try {
       std::array<double, 3> session_drift{};
       const ImuFit fit = FitImuSession(PlanOf(o), SimulateImuSession(truth, o, &session_drift));
+      if (!fit.warnings.empty()) {  // a clean session: each is a false alarm
+        ++warned;
+        if (first_warning.empty()) first_warning = "seed " + std::to_string(seed) + ": " + fit.warnings.front();
+      }
       for (int j = 0; j < kAccelParams; ++j)
         acc[j].Add(fit.calibration.accel[j], truth.calibration.accel[j], std::sqrt(fit.accel.covariance(j, j)));
       for (int j = 0; j < kGyroParams; ++j)
@@ -154,5 +159,7 @@ int main(int argc, char** argv) {
   for (int i = 0; i < 3; ++i) Row(bc[i], bias_const[i]);
   Row("gyro x g_IRA (kept)", g_kept);
   std::printf("g-terms the truth lacks: kept %d of %d\n", false_kept, false_tested);
+  std::printf("sessions with a warning: %d of %d%s%s\n", warned, seeds - failed, warned ? "; the first: " : "",
+              first_warning.c_str());
   return 0;
 }

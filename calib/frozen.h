@@ -1,5 +1,6 @@
-// frozen.h: the one check for a frozen stream, for every log that holds
-// several channels in one row (an IMU's six, a triad's three gyros).
+// frozen.h: the one check for a frozen stream, for a log that holds
+// several channels in one row (an IMU's six; a triad's gyros, read a column
+// at a time, are not judged yet).
 //
 // A logger or driver that repeats its last sample (a dropped frame filled,
 // a stalled bus) holds every channel at once while time goes on; a sensor's

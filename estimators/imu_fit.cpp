@@ -39,6 +39,16 @@ std::string Fmt(const char* f, double v) {
   return b;
 }
 
+// The robust sigma (1.4826 MAD) of successive differences over sqrt 2: the
+// white noise of a series with a slow drift.
+double DifferenceSigma(const std::vector<double>& x) {
+  std::vector<double> d;
+  for (size_t k = 1; k < x.size(); ++k) d.push_back(std::abs(x[k] - x[k - 1]));
+  if (d.empty()) return 0.0;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return 1.4826 * d[d.size() / 2] / std::sqrt(2.0);
+}
+
 // ---- stage 1: the accelerometers ----
 
 // The dense Jacobian of a problem's residuals at its current parameters.
@@ -237,13 +247,12 @@ void RefuseGyrosThatScatterWhileStill(const ImuPlan& plan, const ImuSamples& s, 
   if (!std::isfinite(acc_limit)) return;
   const StillStart acc = FindStillStart(s, plan.static_window_s, acc_limit, std::numeric_limits<double>::infinity());
   if (acc.still_s < plan.initial_static_s) return;
+  size_t n = 0;
+  while (n < s.size() && s.t_s[n] - s.t_s[0] < acc.still_s) ++n;
+  if (n < 10) return;
   for (int i = 0; i < 3; ++i) {
-    std::vector<double> d;
-    for (size_t k = 1; k < s.size() && s.t_s[k] - s.t_s[0] < acc.still_s; ++k)
-      d.push_back(std::abs(s.rate[i][k] - s.rate[i][k - 1]));
-    if (d.size() < 10) return;
-    std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-    const double scatter_deg_s = 1.4826 * d[d.size() / 2] / std::sqrt(2.0) / rate_per_deg_s;
+    const double scatter_deg_s =
+        DifferenceSigma(std::vector<double>(s.rate[i].begin(), s.rate[i].begin() + n)) / rate_per_deg_s;
     if (!(scatter_deg_s > kBeyondAnyGyroScatter_deg_s)) continue;
     throw Error(s.path, 0,
                 "the accelerometers are still for the log's first " + Fmt("%.1f s", acc.still_s) + ", but gyro " +
@@ -845,30 +854,16 @@ Estimate Measured(double value, double sigma) {
   return e;
 }
 
-namespace {
-
-// The robust sigma (1.4826 MAD) of successive differences over sqrt 2: the
-// white noise of a series with a slow drift.
-double DifferenceSigma(std::vector<double> x) {
-  std::vector<double> d;
-  for (size_t k = 1; k < x.size(); ++k) d.push_back(std::abs(x[k] - x[k - 1]));
-  if (d.empty()) return 0.0;
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  return 1.4826 * d[d.size() / 2] / std::sqrt(2.0);
-}
-
 // The block the white noise is also read from: a second of samples, longer
 // than a sensor filter's memory (a moving average of 50 at 100 Hz is half).
 constexpr double kNoiseBlock_s = 1.0;
-
-}  // namespace
 
 // Each accelerometer's white noise density from the still interval's
 // successive differences (robust to a slow drift): sigma sqrt(dt). A filter
 // in the sensor or the logger (or a quantization coarser than the noise)
 // makes the samples agree with their neighbours, and the differences then
 // understate the density Kalibr needs (a moving average of 50: 0, written
-// as such): where they show under half the density of half-second means,
+// as such): where they give under half the density of one-second means,
 // the means' is taken, with a warning.
 std::array<double, 3> AccelNoiseDensity(const ImuSamples& s, const StaticPose& first, const AccelTriadFit& a,
                                         std::vector<std::string>* warnings) {
