@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "calib/frozen.h"
 #include "calib/plan.h"
 #include "calib/samples.h"
 #include "calib/spec_sections.h"
@@ -112,6 +113,9 @@ struct Observations {
   bool had_table_rate = false;       // measured table rates are the reference
   std::vector<int64_t> missing_samples;  // per plan station: dropped samples bridged
   std::vector<StationFaults> faults;     // per plan station
+  // The output column's runs of repeats (calib/frozen.h), matched across a
+  // triad's gyros into faults' frozen_s.
+  std::vector<RepeatSpan> repeats;
   std::vector<Bin> bins;             // in time order
   std::vector<AllanSamples> allan;   // one per `allan: true` station
 };

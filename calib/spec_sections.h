@@ -26,8 +26,13 @@ struct StationFaults {
   // Spans without samples, from the station's start: gaps in the data
   // longer than a fit bridges, and the spans excluded.
   std::vector<std::array<double, 2>> gaps_s, excluded_s;
+  // Spans where every gyro column of a triad's log repeats its last sample
+  // (a frozen stream, calib/frozen.h), from the station's start.
+  std::vector<std::array<double, 2>> frozen_s;
   bool excluded = false;                // the whole station left out
-  bool Any() const { return outliers > 0 || !gaps_s.empty() || !excluded_s.empty() || excluded; }
+  bool Any() const {
+    return outliers > 0 || !gaps_s.empty() || !excluded_s.empty() || !frozen_s.empty() || excluded;
+  }
 };
 
 // One station's residual: measured - model, sample-weighted over its bins.

@@ -35,6 +35,12 @@ std::vector<std::string> NotesOf(const std::string& where, const StationFaults& 
   if (!f.gaps_s.empty())
     notes.push_back(where + ": gap(s) in the data at t = " + SpansText(f.gaps_s) +
                     " s from the station's start, longer than a fit bridges: the bins use the samples either side");
+  if (!f.frozen_s.empty())
+    notes.push_back("WARNING: " + where + ": every gyro column repeats its last sample at t = " +
+                    SpansText(f.frozen_s) + " s from the station's start: a frozen stream (a logger filling "
+                    "samples it lost), not the gyros; the bins there rest on repeated samples; --exclude " +
+                    where.substr(where.rfind(' ') + 1) + ":" + MessageNumber(f.frozen_s[0][0]) + "-" +
+                    MessageNumber(f.frozen_s[0][1]) + " leaves the span out");
   if (!f.excluded_s.empty())
     notes.push_back(where + ": span(s) t = " + SpansText(f.excluded_s) +
                     " s from the station's start excluded (--exclude or fit.exclude): the bins use the samples "

@@ -101,6 +101,7 @@ class ObservationReader {
     RefuseSaturated();
     obs_.bins = acc_.Finish();
     obs_.faults = acc_.Faults();
+    obs_.repeats = repeats_.Finish();
     return std::move(obs_);
   }
 
@@ -240,6 +241,7 @@ class ObservationReader {
     const SampleUse use = acc_.Add(si, t, y, T, table, chamber);
     if (use != SampleUse::kUsed) return;
     saturation_.Add(t, row.output, plan_.stations[si].id);
+    repeats_.Add(si, t - sums.t_start, row.output);  // times from the station's start, as gaps_s
     if (allan_slot_[si] >= 0) AddAllanSample(obs_.allan[allan_slot_[si]], sums, y);
   }
 
@@ -311,6 +313,7 @@ class ObservationReader {
   const double dt_;
   TimeUnitCheck time_unit_;  // ms under a time_s header, named
   SaturationScan saturation_;  // of the used samples' output, as written
+  RepeatScan repeats_;         // of the same
   std::optional<Progress> progress_;
   std::unordered_map<std::string, int> index_;
   Observations obs_;
@@ -332,6 +335,20 @@ Observations ReadObservations(const Plan& plan, const std::string& data_path, co
   return ObservationReader(plan, data_path, options).Read();
 }
 
+namespace {
+
+// A triad's frozen stream: where every gyro column's runs of repeats meet
+// (calib/frozen.h), in each gyro's faults.
+void PutFrozenSpans(const std::array<Observations*, 3>& gyros, double dt_s) {
+  const std::vector<RepeatSpan> spans = FrozenSpans({gyros[0]->repeats, gyros[1]->repeats, gyros[2]->repeats}, dt_s);
+  for (const RepeatSpan& f : spans)
+    for (Observations* obs : gyros)
+      if (static_cast<size_t>(f.station) < obs->faults.size())
+        obs->faults[f.station].frozen_s.push_back({f.t0_s, f.t1_s});
+}
+
+}  // namespace
+
 std::array<std::vector<Observations>, 3> ReadTriadObservations(const Plan& triad_plan,
                                                                const std::vector<std::string>& data_paths,
                                                                const ObservationOptions& options) {
@@ -351,6 +368,8 @@ std::array<std::vector<Observations>, 3> ReadTriadObservations(const Plan& triad
   runs[0] = read_axis(0);  // should it throw, the futures wait for their passes first
   runs[1] = y.get();
   runs[2] = z.get();
+  for (size_t r = 0; r < runs[0].size(); ++r)
+    PutFrozenSpans({&runs[0][r], &runs[1][r], &runs[2][r]}, 1.0 / triad_plan.sample_rate_hz);
   return runs;
 }
 

@@ -49,6 +49,7 @@ void FaultsToJson(const StationFaults& f, J* j) {
                          {"largest_sigmas", f.largest_outlier_sigmas}};
   if (!f.gaps_s.empty()) (*j)["gaps_s"] = SpansToJson(f.gaps_s);
   if (!f.excluded_s.empty()) (*j)["excluded_s"] = SpansToJson(f.excluded_s);
+  if (!f.frozen_s.empty()) (*j)["frozen_s"] = SpansToJson(f.frozen_s);
   if (f.excluded) (*j)["excluded"] = true;
 }
 
@@ -64,6 +65,7 @@ StationFaults FaultsFromJson(const J& j) {
   }
   f.gaps_s = SpansFromJson(j, "gaps_s");
   f.excluded_s = SpansFromJson(j, "excluded_s");
+  f.frozen_s = SpansFromJson(j, "frozen_s");
   f.excluded = Get(j, "excluded", false);
   return f;
 }

@@ -55,5 +55,37 @@ TEST(Frozen, ALogWithoutNoiseIsNotJudged) {
   EXPECT_EQ(FrozenRuns({&few[0], &few[1]}).size(), 1u);
 }
 
+
+// The streamed check, a column at a time (a triad's gyros): each column's
+// runs by station, a station that repeats everywhere left out, and a freeze
+// only where every column's runs overlap by the least run.
+TEST(Frozen, StreamedColumnsMeetWhereEveryOneRepeats) {
+  const auto scan = [](int freeze_from, int freeze_to, bool quantized_station_1) {
+    RepeatScan s;
+    for (int k = 0; k < 400; ++k) {
+      const int station = k < 200 ? 0 : 1;
+      double v = k % 7 - 0.5 * (k % 3);
+      if (k >= freeze_from && k <= freeze_to) v = (freeze_from - 1) % 7 - 0.5 * ((freeze_from - 1) % 3);
+      if (quantized_station_1 && station == 1) v = (k / 40) % 2;  // repeats 39 of every 40
+      s.Add(station, 0.01 * k, v);
+    }
+    return s.Finish();
+  };
+  const std::vector<RepeatSpan> a = scan(50, 89, false), b = scan(60, 99, false);
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_EQ(a[0].station, 0);
+  EXPECT_NEAR(a[0].t0_s, 0.49, 1e-12);
+  EXPECT_NEAR(a[0].t1_s, 0.89, 1e-12);
+  const std::vector<RepeatSpan> both = FrozenSpans({a, b}, 0.01);  // 60..89: 30 repeats in common
+  ASSERT_EQ(both.size(), 1u);
+  EXPECT_NEAR(both[0].t0_s, 0.59, 1e-12);
+  EXPECT_NEAR(both[0].t1_s, 0.89, 1e-12);
+  const std::vector<RepeatSpan> c = scan(80, 119, false);  // meets a on 80..89 only: 10
+  EXPECT_TRUE(FrozenSpans({a, c}, 0.01).empty());
+  EXPECT_TRUE(FrozenSpans({a}, 0.01).empty());  // one column is never judged
+  const std::vector<RepeatSpan> q = scan(250, 299, true);  // station 1 repeats in most samples
+  for (const RepeatSpan& r : q) EXPECT_NE(r.station, 1);
+}
+
 }  // namespace
 }  // namespace gyrocal

@@ -759,5 +759,38 @@ TEST(TriadCli, ABadFieldInOneGyrosColumnIsNamedByItsLine) {
   EXPECT_FALSE(std::filesystem::exists(dir.File("fit.yaml")));
 }
 
+
+// A frozen stream in a triad's log: 3 s of station x-up-p300 where the
+// logger repeated its last row in every gyro column. It was fitted with no
+// word (a freeze in each station grew the sigmas 8 to 30 times). Each
+// gyro's pass finds its column's runs of repeats; where all three meet, the
+// station is named with the span and the --exclude that leaves it out; the
+// clean log gets no such word.
+TEST(TriadCli, AFrozenStreamIsNamedWithItsStation) {
+  TriadTable t;
+  std::istringstream in(testing::ReadText(t.log));
+  std::string line, out, held;
+  double t0 = -1;
+  while (std::getline(in, line)) {
+    if (line.find(",x-up-p300,") != std::string::npos) {
+      const double time = std::stod(line.substr(0, line.find(',')));
+      if (t0 < 0) t0 = time;
+      const size_t rates = line.find(',', line.find(',') + 1), temp = line.rfind(',');
+      if (time - t0 >= 5 && time - t0 < 8 && !held.empty()) line = line.substr(0, rates) + held + line.substr(temp);
+      else held = line.substr(rates, temp - rates);
+    }
+    out += line + "\n";
+  }
+  const auto r = t.Fit(t.dir.Write("frozen.csv", out), "frozen.yaml");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* gyro : {"x", "y", "z"})
+    EXPECT_NE(r.err.find(std::string("warning: gyro ") + gyro + ": station x-up-p300: every gyro column repeats its "
+                         "last sample at t = 4.98-7.98 s from the station's start: a frozen stream"),
+              std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--exclude x-up-p300:4.98-7.98 leaves the span out"), std::string::npos) << r.err;
+  const auto clean = t.Fit(t.log, "clean.yaml");
+  EXPECT_EQ(clean.err.find("frozen"), std::string::npos) << clean.err;
+}
+
 }  // namespace
 }  // namespace gyrocal
