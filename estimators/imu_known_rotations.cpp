@@ -414,7 +414,8 @@ double MeanRateNorm(const ImuSamples& s, int64_t from, int64_t to) {
 // gap inside (a turn cannot be integrated across one; a frozen stream's
 // rows are one). With three turns for three axes none can be left out.
 void CheckTurnsWhole(const ImuPlan& plan, const ImuSamples& s, const KnownSession& k) {
-  const double dt_s = MedianInterval_s(s.t_s), per_deg_s = NominalGyroScalePerDegH(s.rate_unit, plan) * units::kSecondsPerHour;
+  const double dt_s = MedianInterval_s(s.t_s);
+  const double per_deg_s = NominalGyroScalePerDegH(s.rate_unit, plan) * units::kSecondsPerHour;
   for (size_t r = 0; r < k.turns.size(); ++r) {
     const Segment& g = k.turns[r];
     const std::string& id = plan.stations[k.turn_stations[r]].id;
@@ -425,7 +426,8 @@ void CheckTurnsWhole(const ImuPlan& plan, const ImuSamples& s, const KnownSessio
                         Fmt("%.2f s", s.t_s[j]) + ": a turn cannot be integrated across it; log the turn again; "
                         "nothing written");
     double peak = 0;
-    for (int64_t j = g.begin; j < g.end; ++j) peak = std::max(peak, std::hypot(s.rate[0][j], s.rate[1][j], s.rate[2][j]));
+    for (int64_t j = g.begin; j < g.end; ++j)
+      peak = std::max(peak, std::hypot(s.rate[0][j], s.rate[1][j], s.rate[2][j]));
     const int64_t n = std::min<int64_t>(5, (g.end - g.begin) / 4);
     const double first = MeanRateNorm(s, g.begin, g.begin + n), last = MeanRateNorm(s, g.end - n, g.end);
     const double end = std::max(first, last);

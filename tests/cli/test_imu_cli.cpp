@@ -408,10 +408,19 @@ TEST(ImuCli, AFerrarisTurnThatIsNotWholeIsRefused) {
   refused(frozen, "a turn cannot be integrated across it; log the turn again; nothing written (the log repeats one "
                   "sample in all six channels for 1.00 s (100 samples)");
   WriteImuSamples(clean, dir.File("clean.csv"));
-  EXPECT_EQ(Gyrocal("fit --plan " + plan + " --data " + dir.File("clean.csv") + " --out " + dir.File("c.yaml"), dir).code,
-            0);
+  const auto ok = Gyrocal("fit --plan " + plan + " --data " + dir.File("clean.csv") + " --out " + dir.File("c.yaml"),
+                          dir);
+  EXPECT_EQ(ok.code, 0) << ok.err;
 }
 
+
+// The shipped session's plan for gyros in physical units: the
+// accelerometers' nominal alone (the gyros' is for counts).
+std::string AccelCountsPlan(const TempDir& dir) {
+  return dir.Write("plan.yaml", "gyrocal_plan: 1\nsensor: imu\nprocedure: free_rotation\n"
+                                "site: {latitude_deg: 48.1, height_m: 520}\nsample_rate_hz: 100\n"
+                                "nominal: {acc_counts_per_m_s2: 1670.7}\n");
+}
 
 // The shipped session's gyros in deg/s under rad_s headers (57.3 times too
 // fast) and in rad/s under deg_s ones: each named by its unit before the
@@ -420,9 +429,7 @@ TEST(ImuCli, AFerrarisTurnThatIsNotWholeIsRefused) {
 TEST(ImuCli, GyroRatesInTheOtherAngleUnitAreNamed) {
   TempDir dir;
   const std::string source = GYROCAL_SOURCE_DIR;
-  const std::string plan = dir.Write("plan.yaml", "gyrocal_plan: 1\nsensor: imu\nprocedure: free_rotation\n"
-                                                  "site: {latitude_deg: 48.1, height_m: 520}\nsample_rate_hz: 100\n"
-                                                  "nominal: {acc_counts_per_m_s2: 1670.7}\n");
+  const std::string plan = AccelCountsPlan(dir);
   const ImuSamples counts = ReadImuSamples(source + "/data/imu/hand_session.csv");
   const double deg_s_per_count = 1 / 16.4;
   for (const bool deg_as_rad : {true, false}) {
@@ -474,15 +481,14 @@ TEST(ImuCli, ASessionsTemperatureIsSaid) {
 TEST(ImuCli, GyroRatesInDegPerHourUnderDegPerSecondAreNamed) {
   TempDir dir;
   const std::string source = GYROCAL_SOURCE_DIR;
-  const std::string plan = dir.Write("plan.yaml", "gyrocal_plan: 1\nsensor: imu\nprocedure: free_rotation\n"
-                                                  "site: {latitude_deg: 48.1, height_m: 520}\nsample_rate_hz: 100\n"
-                                                  "nominal: {acc_counts_per_m_s2: 1670.7}\n");
+  const std::string plan = AccelCountsPlan(dir);
   ImuSamples s = ReadImuSamples(source + "/data/imu/hand_session.csv");
   s.rate_unit = GyroUnit::kDegS;
   for (auto& column : s.rate)
     for (double& r : column) r *= 3600 / 16.4;
   WriteImuSamples(s, dir.File("degh.csv"));
-  const auto r = Gyrocal("fit --plan " + plan + " --data " + dir.File("degh.csv") + " --out " + dir.File("u.yaml"), dir);
+  const auto r =
+      Gyrocal("fit --plan " + plan + " --data " + dir.File("degh.csv") + " --out " + dir.File("u.yaml"), dir);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("samples scatter by 230 deg/s from one to the next"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("(deg/h written as deg_s?)"), std::string::npos) << r.err;
