@@ -46,7 +46,12 @@ struct RepeatSpan {
 // The same check streamed over one column (a triad's gyro, read by its own
 // pass): its runs of kFrozenMinSamples exact repeats or more, a station at a
 // time, none of a station that repeats in more than kFrozenMostShare of its
-// samples. A freeze is where every column's runs meet (FrozenSpans).
+// samples. A freeze is where every column's runs meet (FrozenSpans). The
+// share is the column's here, where FrozenRuns takes the rows' (every
+// channel at once): a pass sees its own column only. So a station where a
+// quantized gyro repeats at rest in most samples is not judged; in memory
+// the check keeps judging (the shipped IMU session's gyro counts repeat at
+// rest in most samples, its six channels together in almost none).
 class RepeatScan {
  public:
   void Add(int station, double t_s, double value);
