@@ -225,9 +225,7 @@ bool AskRestsOnOneStation(const Plan& plan, const RunFit& run, const StationInfl
                           const ResidualAsk& ask, double full_scale_deg_h, const FitOptions& options,
                           double* without) {
   if (worst.allan || !BeyondTheOthersNoise(run.fit, worst)) return false;
-  std::vector<Bin> kept;
-  for (const Bin& b : run.observations.bins)
-    if (plan.stations[b.station].id != worst.id) kept.push_back(b);
+  const std::vector<Bin> kept = BinsWithoutStation(run.observations.bins, plan.FindStation(worst.id));
   const FitResult fit = FitBins(plan, kept, nullptr, plan.T_ref_C, full_scale_deg_h, options);
   if (!fit.converged) return false;
   const std::optional<ResidualAsk> rest =

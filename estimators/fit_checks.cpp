@@ -59,6 +59,13 @@ double EarthProjectionSpread_deg_h(const Plan& plan, const std::vector<Bin>& bin
 
 }  // namespace
 
+std::vector<Bin> BinsWithoutStation(const std::vector<Bin>& bins, int si) {
+  std::vector<Bin> kept;
+  for (const Bin& b : bins)
+    if (b.station != si) kept.push_back(b);
+  return kept;
+}
+
 bool Chi2BeyondNoise(double chi2, int dof) {
   return dof >= 1 && chi2 > boost::math::quantile(boost::math::chi_squared(dof), 0.999);
 }
@@ -68,9 +75,7 @@ std::vector<StationInfluence> StationInfluences(const Plan& plan, const std::vec
   std::vector<StationInfluence> out;
   if (!Chi2BeyondNoise(fit.chi2, fit.dof)) return out;
   for (size_t si = 0; si < plan.stations.size(); ++si) {
-    std::vector<Bin> kept;
-    for (const Bin& b : bins)
-      if (b.station != static_cast<int>(si)) kept.push_back(b);
+    const std::vector<Bin> kept = BinsWithoutStation(bins, static_cast<int>(si));
     if (kept.size() == bins.size()) continue;
     const FitResult without = FitBins(plan, kept, nominal, plan.T_ref_C, full_scale_deg_h, options);
     if (!without.converged) continue;
@@ -132,9 +137,7 @@ std::string StationBehindImplausibleFit(const Plan& plan, const std::vector<Bin>
   std::vector<Culprit> found;
   for (size_t si = 0; si < plan.stations.size() && found.size() <= 2; ++si) {
     if (plan.stations[si].allan) continue;
-    std::vector<Bin> kept;
-    for (const Bin& b : bins)
-      if (b.station != static_cast<int>(si)) kept.push_back(b);
+    const std::vector<Bin> kept = BinsWithoutStation(bins, static_cast<int>(si));
     if (kept.size() == bins.size() || kept.empty()) continue;
     Culprit c{static_cast<int>(si), FitBins(plan, kept, nominal, plan.T_ref_C, full_scale_deg_h, options), {}};
     if (!c.without.converged || !FitIsPlausible(c.without, plan.grade)) continue;

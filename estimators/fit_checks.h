@@ -28,6 +28,9 @@ struct StationInfluence {
   double DeletionSigmas(double chi2) const { return std::sqrt(std::max(0.0, chi2 - chi2_without)); }
 };
 
+// The bins of every station but si: a fit without one station.
+std::vector<Bin> BinsWithoutStation(const std::vector<Bin>& bins, int si);
+
 // Whether chi2 lies beyond the 99.9% point of chi2(dof).
 bool Chi2BeyondNoise(double chi2, int dof);
 

@@ -978,7 +978,7 @@ void NameGaps(const ImuSamples& s, ImuFit* fit) {
   const double dt = MedianInterval_s(s.t_s);
   for (size_t p = 0; p + 1 < fit->poses.size(); ++p)
     for (int64_t k = fit->poses[p].end - 1; k < fit->poses[p + 1].begin; ++k)
-      if (s.t_s[k + 1] - s.t_s[k] > 5.0 * dt)
+      if (s.t_s[k + 1] - s.t_s[k] > kGapSteps * dt)
         Warn(fit, "rotation " + std::to_string(p + 1) + ": a gap of " + Fmt("%.3f s", s.t_s[k + 1] - s.t_s[k]) +
                       " at " + Fmt("%.2f s", s.t_s[k]) + " (the turn is integrated across it at the rates either side)");
 }

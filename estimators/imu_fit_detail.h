@@ -38,6 +38,9 @@ Spec WithInitialNoise(Spec spec, const ImuSamples& s, const StaticPose& first, i
 // the drift (in the output's terms) scaled to the model's.
 Spec GyroSpecOf(int i, const ImuPlan& plan, const ImuFit& fit, const DriftFit& drift);
 void Warn(ImuFit* fit, const std::string& text);
+
+// A step of time_s this many median intervals long is a gap in a turn.
+inline constexpr double kGapSteps = 5.0;
 // Student's t: the squared 1% two-sided point, and the 84.13% point (the
 // factor that makes a 1-sigma interval from dof degrees of freedom cover 68.3%).
 double TestT2(int dof);

@@ -420,7 +420,7 @@ void CheckTurnsWhole(const ImuPlan& plan, const ImuSamples& s, const KnownSessio
     const Segment& g = k.turns[r];
     const std::string& id = plan.stations[k.turn_stations[r]].id;
     for (int64_t j = g.begin; j + 1 < g.end; ++j)
-      if (s.t_s[j + 1] - s.t_s[j] > 5.0 * dt_s)
+      if (s.t_s[j + 1] - s.t_s[j] > kGapSteps * dt_s)
         throw Error(s.path, static_cast<int>(s.line.empty() ? 0 : s.line[j + 1]),
                     "turn " + id + ": a gap of " + Fmt("%.3f s", s.t_s[j + 1] - s.t_s[j]) + " at " +
                         Fmt("%.2f s", s.t_s[j]) + ": a turn cannot be integrated across it; log the turn again; "
