@@ -97,10 +97,14 @@ std::array<Estimate, 2> IaEstimates(const Spec& s) {
   const Estimate& ey = s.Param("theta_y_mrad");
   Eigen::Matrix2d jac;
   const Eigen::Vector2d ia = ThetaToIa_mrad({ex.value, ey.value}, &jac);
+  // Each ia angle rests on its own theta (to first order), so one angle
+  // without a sigma leaves the other's its own: a zero in its place is no
+  // variance taken for a sigma of 0.
   Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
+  if (ex.sigma) C(0, 0) = *ex.sigma * *ex.sigma;
+  if (ey.sigma) C(1, 1) = *ey.sigma * *ey.sigma;
   if (ex.sigma && ey.sigma) {
-    const auto full = ThetaCovariance(s);  // with the correlation, where the fit gave it
-    C = full ? *full : Eigen::Matrix2d(Eigen::Vector2d(*ex.sigma * *ex.sigma, *ey.sigma * *ey.sigma).asDiagonal());
+    if (const auto full = ThetaCovariance(s)) C = *full;  // with the correlation, where the fit gave it
   }
   const Eigen::Matrix2d Cia = jac * C * jac.transpose();
   std::array<Estimate, 2> out = {ey, ex};  // ia_<IRX> rests on theta_y, ia_<IRY> on theta_x
@@ -219,6 +223,19 @@ std::vector<std::string> TriadWarnings(const TriadSpec& spec) {
   return out;
 }
 
+namespace {
+
+// (theta_x, theta_y)'s covariance: the fit's, or without it (a plan
+// check's prediction) the two sigmas uncorrelated; none without both.
+std::optional<Eigen::Matrix2d> ThetaCovarianceOrSigmas(const Spec& s) {
+  if (const auto full = ThetaCovariance(s)) return full;
+  const Estimate &ex = s.Param("theta_x_mrad"), &ey = s.Param("theta_y_mrad");
+  if (!ex.sigma || !ey.sigma) return std::nullopt;
+  return Eigen::Matrix2d(Eigen::Vector2d(*ex.sigma * *ex.sigma, *ey.sigma * *ey.sigma).asDiagonal());
+}
+
+}  // namespace
+
 void DeriveTriadTerms(TriadSpec* spec) {
   std::array<ModelBlocks, kTriadAxes> blocks;
   for (int i = 0; i < kTriadAxes; ++i) {
@@ -232,7 +249,7 @@ void DeriveTriadTerms(TriadSpec* spec) {
     Estimate& e = spec->inter_axis_angles_deg[p];
     e = Estimate{};
     e.value = AngleBetween_deg(i, blocks[i].mis, j, blocks[j].mis);
-    const auto ci = ThetaCovariance(spec->axes[i]), cj = ThetaCovariance(spec->axes[j]);
+    const auto ci = ThetaCovarianceOrSigmas(spec->axes[i]), cj = ThetaCovarianceOrSigmas(spec->axes[j]);
     if (!ci || !cj) continue;
     // Gradient by central differences over each axis's (theta_x, theta_y);
     // the gyros' errors are independent, so the variances add.

@@ -4,11 +4,8 @@
 
 #include "calib/error.h"
 #include "cli.h"
-#include "estimators/plan_design.h"
-#include "io/equipment_io.h"
-#include "io/limits_io.h"
-#include "io/spec_io.h"
-#include "io/calibration_io.h"
+#include "io/atomic_file.h"
+#include "pipeline/plan_design_files.h"
 #include "report/plan_design_report.h"
 
 namespace gyrocal::cli {
@@ -40,18 +37,18 @@ int RunPlanDesign(int argc, char** argv) {
   if (!(budget_h > 0 && budget_h <= 1e4)) throw Error("--budget-h: must lie in (0, 10000] h");
   if (!(max_h > 0 && max_h <= 1e4)) throw Error("--max-h: must lie in (0, 10000] h");
   if (!(in.sample_rate_hz > 0 && in.sample_rate_hz <= 1e5)) throw Error("--sample-rate-hz: must lie in (0, 1e5] Hz");
-  const Calibration nominal_file = ReadCalibration(spec_path);
-  const Spec& nominal = OneGyroSpec(nominal_file, "plan design: a triad's design is not done yet (one gyro)");
-  const Limits limits = ReadLimits(limits_path);
-  std::optional<Plan> base;
-  if (!base_path.empty()) base = ReadCommandPlan(base_path);
-  if (!equipment_path.empty()) in.equipment = ReadLabEquipment(equipment_path);
-  in.nominal = &nominal;
-  in.limits = &limits;
-  in.base = base ? &*base : nullptr;
+  PlanDesignRequest request;
+  request.spec_path = spec_path;
+  request.limits_path = limits_path;
+  request.equipment_path = equipment_path;
+  request.base_path = base_path;
+  request.max_samples = PlanMaxSamples();
   in.budget_s = budget_h * 3600;
   in.max_s = max_h * 3600;
-  const PlanDesign design = DesignPlan(in);
+  request.inputs = in;
+  const PlanDesignOutcome outcome = DesignPlanFiles(request);
+  const PlanDesign& design = outcome.design;
+  const Limits& limits = outcome.limits;
   WriteFileAtomic(out_path, CommentedPlanYaml(design));
   if (!report_path.empty()) WriteFileAtomic(report_path, PlanDesignMarkdown(design, limits, in.budget_s));
   std::fputs((format == "json" ? PlanDesignJson(design, limits, in.budget_s)

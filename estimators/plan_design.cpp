@@ -50,6 +50,81 @@ Spec PredictedSpec(const PlanCheck& check, const Spec& nominal) {
 
 double MarginOf(double v, const Limit& lim) { return std::min(v - lim.lo, lim.hi - v); }
 
+// One row at its predicted estimate (none: a figure of the fit, which plan
+// design does not predict), with `verdict` the limits' rule's.
+LimitPrediction RowPrediction(const Limit& limit, Verdict verdict, const std::optional<Estimate>& e, double k) {
+  LimitPrediction p;
+  p.limit = limit;
+  p.verdict = verdict;
+  if (!e) {
+    p.designable = false;
+    p.why = "a figure of the fit: plan design predicts parameters and noise terms only";
+    return p;
+  }
+  p.nominal = e->value;
+  p.sigma = e->sigma;
+  p.margin = MarginOf(p.nominal, p.limit);
+  if (p.margin == 0) {
+    p.designable = false;
+    p.why = "the nominal lies on the limit: no sigma decides it";
+  } else if (e->fixed) {
+    p.designable = false;
+    p.why = "held by the fit's term settings (fit.fix): judged on the value, no test measures it";
+  }
+  if (p.sigma) p.ratio = k * *p.sigma / std::abs(p.margin);
+  p.decided = p.designable && p.sigma && p.ratio < 1;
+  return p;
+}
+
+// The rows' count of undetermined limits and their worst ratio.
+void Tally(LimitsAtPlan* out) {
+  out->undetermined = 0;
+  out->worst = 0;
+  for (const LimitPrediction& p : out->limits) {
+    if (p.designable && !p.sigma) ++out->undetermined;
+    if (p.designable && p.sigma) out->worst = std::max(out->worst, p.ratio);
+  }
+}
+
+std::optional<Estimate> Found(const Estimate* e) { return e ? std::optional<Estimate>(*e) : std::nullopt; }
+
+// What a triad's row `name` judges in the predicted triad: a gyro's
+// parameter in the triad's names (an ia angle as accept takes it), a noise
+// term, an inter-axis angle, or the largest g-term (its largest nominal
+// |g| and sigma, deg/s/g: see JudgeAtTriadPlan); none for a figure.
+std::optional<Estimate> TriadRowEstimate(const TriadSpec& t, const std::string& name) {
+  static const char* kPairs[] = {"xy", "xz", "yz"};
+  for (int p = 0; p < 3; ++p)
+    if (name == std::string("inter_axis_angle_") + kPairs[p] + "_deg") return t.inter_axis_angles_deg[p];
+  if (name == "g_sensitivity_deg_s_per_g") {
+    Estimate worst;
+    worst.sigma = 0.0;
+    for (const Spec& gyro : t.axes)
+      for (int k = kFirstGParam; k < kFirstGParam + kNumGTerms; ++k) {
+        const Estimate& e = gyro.parameters[k];
+        if (TermAbsent(k, e)) continue;
+        worst.value = std::max(worst.value, std::abs(e.value) / 3600);
+        worst.fixed = worst.fixed || e.fixed;
+        if (e.sigma && worst.sigma) worst.sigma = std::max(*worst.sigma, *e.sigma / 3600);
+        else worst.sigma.reset();
+      }
+    return worst;
+  }
+  const size_t dot = name.find('.');
+  const int axis = dot == std::string::npos ? -1 : TriadAxisIndex(name.substr(0, dot));
+  if (axis < 0) return std::nullopt;
+  const std::string rest = name.substr(dot + 1);
+  const Spec& gyro = t.axes[axis];
+  const int k = SingleParamOfTriadKey(axis, rest);
+  if (k == ParamIndex("theta_y_mrad") || k == ParamIndex("theta_x_mrad")) {
+    Estimate ia = IaEstimates(gyro)[k == ParamIndex("theta_y_mrad") ? 0 : 1];
+    ia.fixed = gyro.parameters[k].fixed;
+    return ia;
+  }
+  if (k >= 0) return gyro.parameters[k];
+  return Found(IsThermalLimitKey(rest) ? nullptr : gyro.Find(rest));
+}
+
 }  // namespace
 
 LimitsAtPlan JudgeAtPlan(const PlanCheck& check, const Spec& nominal, const Limits& limits) {
@@ -57,33 +132,26 @@ LimitsAtPlan JudgeAtPlan(const PlanCheck& check, const Spec& nominal, const Limi
   const Acceptance a = Judge(predicted, limits);
   if (a.results.size() != limits.limits.size()) throw Error("plan design: a limit judged as several rows");
   LimitsAtPlan out;
-  for (size_t i = 0; i < limits.limits.size(); ++i) {
-    LimitPrediction p;
-    p.limit = limits.limits[i];
-    p.verdict = a.results[i].verdict;
-    const Estimate* e = predicted.Find(p.limit.key);
-    if (!e) {
-      p.designable = false;
-      p.why = "a figure of the fit: plan design predicts parameters and noise terms only";
-      out.limits.push_back(p);
-      continue;
-    }
-    p.nominal = e->value;
-    p.sigma = e->sigma;
-    p.margin = MarginOf(p.nominal, p.limit);
-    if (p.margin == 0) {
-      p.designable = false;
-      p.why = "the nominal lies on the limit: no sigma decides it";
-    } else if (e->fixed) {
-      p.designable = false;
-      p.why = "held by the fit's term settings (fit.fix): judged on the value, no test measures it";
-    }
-    if (p.sigma) p.ratio = limits.coverage_k * *p.sigma / std::abs(p.margin);
-    p.decided = p.designable && p.sigma && p.ratio < 1;
-    if (p.designable && !p.sigma) ++out.undetermined;
-    if (p.designable && p.sigma) out.worst = std::max(out.worst, p.ratio);
-    out.limits.push_back(p);
-  }
+  for (size_t i = 0; i < limits.limits.size(); ++i)
+    out.limits.push_back(
+        RowPrediction(limits.limits[i], a.results[i].verdict, Found(predicted.Find(limits.limits[i].key)),
+                      limits.coverage_k));
+  Tally(&out);
+  return out;
+}
+
+LimitsAtPlan JudgeAtTriadPlan(const std::array<PlanCheck, kTriadAxes>& checks, const TriadSpec& nominal,
+                              const Limits& limits) {
+  TriadSpec predicted = nominal;
+  for (int i = 0; i < kTriadAxes; ++i) predicted.axes[i] = PredictedSpec(checks[i], nominal.axes[i]);
+  DeriveTriadTerms(&predicted);  // the inter-axis angles at the predicted sigmas
+  predicted.warnings.clear();
+  const Acceptance a = JudgeTriad(predicted, limits);
+  LimitsAtPlan out;
+  for (const LimitResult& r : a.results)
+    out.limits.push_back(
+        RowPrediction(r.limit, r.verdict, TriadRowEstimate(predicted, r.limit.key), limits.coverage_k));
+  Tally(&out);
   return out;
 }
 
@@ -107,16 +175,19 @@ struct Block {
   bool allan = false;
 };
 
-// A station of the plan's mount a1 along dir1, a2 along dir2 (L).
+// A station of the plan's mount a1 along dir1, a2 along dir2 (L); a
+// triad's mount names the unit's axes X, Y, Z (the columns 0, 1, 2 the
+// case axes IRX, IRY, IRA are of one gyro's).
 Station MakeStation(const std::string& id, const char* dir1, const char* dir2, CaseAxis a1, CaseAxis a2,
-                    double rate_deg_s, double settle_s) {
+                    double rate_deg_s, double settle_s, bool unit_axes = false) {
   Station st;
   st.id = id;
   std::string why;
   const std::optional<Eigen::Matrix3d> C = MountRotation(a1, *DirectionInL(dir1), a2, *DirectionInL(dir2), &why);
   if (!C) throw Error("plan design: mount " + std::string(dir1) + "/" + dir2 + ": " + why);
   st.C_L_RA0 = *C;
-  st.mount_text = std::string(CaseAxisName(a1)) + " " + dir1 + ", " + CaseAxisName(a2) + " " + dir2;
+  const auto name = [&](CaseAxis a) { return unit_axes ? kUnitAxisNames[static_cast<int>(a)] : CaseAxisName(a); };
+  st.mount_text = std::string(name(a1)) + " " + dir1 + ", " + name(a2) + " " + dir2;
   st.table_rate_deg_s = rate_deg_s;
   st.settle_s = settle_s;
   return st;
@@ -130,12 +201,16 @@ std::string RateText(double r) {
 
 // The table's pairs of +/- rates, IRA up: the candidate set 1, 10, 100, 300,
 // 1000 deg/s within the table's largest rate, and that rate itself.
-void AddRatePairs(const LabEquipment& eq, std::vector<Block>* out) {
-  if (!(eq.max_rate_deg_s > 0) || !eq.AllowsPosition("up")) return;
+std::vector<double> TableRates(const LabEquipment& eq) {
   std::vector<double> rates = {eq.max_rate_deg_s};
   for (double r : {1000.0, 300.0, 100.0, 10.0, 1.0})
     if (r < eq.max_rate_deg_s) rates.push_back(r);
-  for (double r : rates) {
+  return rates;
+}
+
+void AddRatePairs(const LabEquipment& eq, std::vector<Block>* out) {
+  if (!(eq.max_rate_deg_s > 0) || !eq.AllowsPosition("up")) return;
+  for (double r : TableRates(eq)) {
     Block b;
     for (double s : {1.0, -1.0})
       b.stations.push_back(MakeStation(std::string("rate") + (s > 0 ? "+" : "-") + RateText(r), "up", "east",
@@ -186,9 +261,52 @@ Block AllanBlock(const LabEquipment& eq) {
   return b;
 }
 
+// A triad's candidates: about each unit axis up (the next axis north), the
+// table's +/- rate pairs (that gyro's scale factor and bias, the other two
+// gyros' ia angles about the axis) and the axis up and down still (the
+// biases beside the g-terms along it, gravity's sign turned); the Allan
+// station X up, where the limits name a noise term.
+void AddTriadBlocks(const LabEquipment& eq, bool noise, std::vector<Block>* out) {
+  const bool up = eq.AllowsPosition("up"), down = eq.AllowsPosition("down");
+  for (int a = 0; a < kTriadAxes; ++a) {
+    const CaseAxis A = static_cast<CaseAxis>(a), B = static_cast<CaseAxis>((a + 1) % kTriadAxes);
+    const std::string X = kUnitAxisNames[a], x = kTriadAxisNames[a];
+    for (double r : up && eq.max_rate_deg_s > 0 ? TableRates(eq) : std::vector<double>{}) {
+      Block b;
+      for (double s : {1.0, -1.0})
+        b.stations.push_back(MakeStation(x + "-up" + (s > 0 ? "+" : "-") + RateText(r), "up", "north", A, B, s * r,
+                                         eq.settle_s, true));
+      b.reason = X + " up at +/-" + RateText(r) + " deg/s: gyro " + x + "'s scale factor and bias, the other gyros' " +
+                 "ia angles about " + X;
+      out->push_back(b);
+    }
+    if (!up || !down) continue;
+    Block b;
+    for (const char* dir : {"up", "down"})
+      b.stations.push_back(MakeStation(x + "-" + dir, dir, "north", A, B, 0, eq.settle_s, true));
+    b.reason = X + " up and down, still: the biases beside the g-terms along " + X;
+    out->push_back(b);
+  }
+  if (!noise) return;
+  Block allan;
+  allan.stations.push_back(MakeStation("drift", up ? "up" : "down", "north", CaseAxis::kIRX, CaseAxis::kIRY, 0,
+                                       eq.settle_s, true));
+  allan.stations.back().allan = true;
+  allan.allan = true;
+  allan.start_dwell_s = 600;
+  allan.reason = "static drift (allan: true): its length sets every gyro's noise terms' sigmas";
+  out->push_back(allan);
+}
+
+// A limit key's quantity of one gyro: after a triad's "x." or "all.".
+std::string GyroPart(const std::string& key) {
+  const size_t dot = key.find('.');
+  return dot == std::string::npos ? key : key.substr(dot + 1);
+}
+
 bool AnyNoiseLimit(const Limits& limits) {
   for (const Limit& l : limits.limits)
-    if (NoiseIndexOf(l.key) >= 0) return true;
+    if (NoiseIndexOf(GyroPart(l.key)) >= 0) return true;
   return false;
 }
 
@@ -262,23 +380,35 @@ class Evaluator {
       if (st.allan && (!longest || st.duration_s > longest->duration_s)) longest = &st;
     ObservationOptions coarse = in_.observations;
     const Plan bins_plan = BinsPlan(plan, coarse.bin_s, &coarse.kinematic_substeps);
-    PlanCheck check = CheckPlan(bins_plan, *in_.nominal, coarse);
-    check.noise = longest ? Noise(plan, *longest) : std::nullopt;
-    return JudgeAtPlan(check, *in_.nominal, *in_.limits);
+    if (!in_.triad) {
+      PlanCheck check = CheckPlan(bins_plan, *in_.nominal, coarse);
+      check.noise = longest ? Noise(plan, *longest, -1) : std::nullopt;
+      return JudgeAtPlan(check, *in_.nominal, *in_.limits);
+    }
+    std::array<PlanCheck, kTriadAxes> checks;
+    for (int i = 0; i < kTriadAxes; ++i) {
+      checks[i] = CheckPlan(GyroPlan(bins_plan, i), in_.triad->axes[i], coarse);
+      checks[i].noise = longest ? Noise(plan, *longest, i) : std::nullopt;
+    }
+    return JudgeAtTriadPlan(checks, *in_.triad, *in_.limits);
   }
 
  private:
-  std::optional<std::array<Estimate, kNoiseSize>> Noise(const Plan& plan, const Station& st) {
-    const auto it = memo_.find(st.duration_s);
+  // The noise terms of the Allan station `st` of one gyro (axis -1) or of
+  // a triad's gyro `axis`.
+  std::optional<std::array<Estimate, kNoiseSize>> Noise(const Plan& plan, const Station& st, int axis) {
+    const auto key = std::make_pair(axis, st.duration_s);
+    const auto it = memo_.find(key);
     if (it != memo_.end()) return it->second;
     Plan alone = plan;
     alone.stations.clear();
     alone.Append(st);
     std::string station;
-    return memo_[st.duration_s] = PredictedNoise(alone, *in_.nominal, &station);
+    return memo_[key] = axis < 0 ? PredictedNoise(alone, *in_.nominal, &station)
+                                 : PredictedNoise(GyroPlan(alone, axis), in_.triad->axes[axis], &station);
   }
   const DesignInputs& in_;
-  std::map<double, std::optional<std::array<Estimate, kNoiseSize>>> memo_;
+  std::map<std::pair<int, double>, std::optional<std::array<Estimate, kNoiseSize>>> memo_;
 };
 
 struct State {
@@ -292,15 +422,55 @@ bool Better(const LimitsAtPlan& a, const LimitsAtPlan& b) {
   return a.undetermined < b.undetermined || (a.undetermined == b.undetermined && a.worst < b.worst);
 }
 
-bool IsNoiseLimit(const LimitPrediction& l) { return NoiseIndexOf(l.limit.key) >= 0; }
+bool IsNoiseLimit(const LimitPrediction& l) { return NoiseIndexOf(GyroPart(l.limit.key)) >= 0; }
+
+// The parameter a limit key names (a triad's key in any gyro's names), or -1.
+int ParamOfLimitKey(const std::string& key) {
+  const std::string rest = GyroPart(key);
+  int k = ParamIndex(rest);
+  for (int axis = 0; axis < kTriadAxes && k < 0; ++axis) k = SingleParamOfTriadKey(axis, rest);
+  return k;
+}
+
+// The most demanding grade whose plausible ranges hold every nominal value
+// and every limit's bound (docs/fit.md): a fit of the plan refuses values
+// beyond its grade's, and a unit the limits pass must be fitted, not taken
+// for a unit mistake (a MEMS gyro's 1000 deg/h bias is a tactical gyro's).
+Grade GradeHolding(const std::vector<const Spec*>& gyros, const Limits& limits) {
+  for (Grade g : {Grade::kTactical, Grade::kIndustrial, Grade::kConsumer}) {
+    bool holds = true;
+    for (const Spec* s : gyros)
+      for (int k = 0; k < kNumParams; ++k)
+        holds = holds && !(std::abs(s->parameters[k].value) > PlausibleAbs(k, g));
+    for (const Limit& l : limits.limits) {
+      const int k = ParamOfLimitKey(l.key);
+      for (double bound : {l.lo, l.hi})
+        if (k >= 0 && std::isfinite(bound)) holds = holds && !(std::abs(bound) > PlausibleAbs(k, g));
+    }
+    if (holds) return g;
+  }
+  return Grade::kConsumer;
+}
+
+// A designed plan's sensor, grade and g-terms: a triad's tests its linear
+// g-terms (as every triad plan does), one gyro's those of its grade.
+void SetSensor(const DesignInputs& in, Plan* plan) {
+  std::vector<const Spec*> gyros{in.nominal};
+  if (in.triad) gyros = {&in.triad->axes[0], &in.triad->axes[1], &in.triad->axes[2]};
+  plan->grade = GradeHolding(gyros, *in.limits);
+  plan->sensor = in.triad ? Sensor::kTriad : Sensor::kSingle;
+  plan->g_sensitivity = in.triad ? GSensitivity::kLinear : DefaultGSensitivity(plan->grade);
+  plan->fit_terms = DefaultTermSettings();
+  ApplyGSensitivity(plan->g_sensitivity, &plan->fit_terms);
+}
 
 class Designer {
  public:
   Designer(const DesignInputs& in, std::vector<Block> blocks) : in_(in), blocks_(std::move(blocks)), eval_(in) {
-    excluded_.resize(in.limits->limits.size());
     header_ = in.base ? *in.base : Plan{};
     header_.stations.clear();
     if (!in.base) {
+      SetSensor(in, &header_);
       header_.name = "designed for " + in.limits->path;
       header_.latitude_deg = in.equipment.latitude_deg.value_or(0.0);
       header_.sample_rate_hz = in.sample_rate_hz;
@@ -326,7 +496,10 @@ class Designer {
     s.total_s = PlanTime_s(s.plan, in_.equipment);
     // No station yet: every limit undetermined (a row each, so that the
     // limits keep their places), not an empty judgement.
-    s.eval = s.plan.stations.empty() ? JudgeAtPlan(PlanCheck{}, *in_.nominal, *in_.limits) : eval_.Evaluate(s.plan);
+    s.eval = s.plan.stations.empty() ? (in_.triad ? JudgeAtTriadPlan({}, *in_.triad, *in_.limits)
+                                                  : JudgeAtPlan(PlanCheck{}, *in_.nominal, *in_.limits))
+                                     : eval_.Evaluate(s.plan);
+    excluded_.resize(s.eval.limits.size());
     Exclude(&s.eval);
     return s;
   }
@@ -554,6 +727,10 @@ State Fill(Designer& d, State s, double budget_s) {
 
 std::vector<Block> CandidateBlocks(const DesignInputs& in) {
   std::vector<Block> out;
+  if (in.triad) {
+    AddTriadBlocks(in.equipment, AnyNoiseLimit(*in.limits), &out);
+    return out;
+  }
   AddRatePairs(in.equipment, &out);
   // Always candidates: a misalignment the plan cannot see is held, and its
   // share (docs/fit.md, held terms) weighs on eps_K and the bias too.
@@ -567,6 +744,10 @@ constexpr double kMinSamplesPerBin = 10;
 
 void CheckInputs(const DesignInputs& in) {
   if (!in.nominal || !in.limits) throw Error("plan design: a nominal spec and limits are needed");
+  // A limit naming no quantity of the sensor (one gyro's key for a triad,
+  // a triad's for one gyro) is refused by the judgement's own message.
+  if (in.triad) JudgeTriad(*in.triad, *in.limits);
+  else Judge(*in.nominal, *in.limits);
   if (!(in.budget_s > 0)) throw Error("plan design: the budget must be positive");
   // A bin of fewer samples has no scatter of its own to weigh it by, and a
   // station of minutes may hold none: refused, not designed on.
@@ -580,17 +761,19 @@ void CheckInputs(const DesignInputs& in) {
       !(in.equipment.AllowsPosition("down")))
     throw Error(in.equipment.path, 0, "plan design needs IRA up (or down) among the table's positions");
   if (!in.base) return;
-  if (in.base->sensor != Sensor::kSingle) throw Error(in.base->path, 0, "plan design: a triad's plan is not designed yet");
+  if ((in.base->sensor == Sensor::kTriad) != (in.triad != nullptr))
+    throw Error(in.base->path, 0,
+                std::string("plan design: the base plan is ") + (in.triad ? "one gyro's" : "a triad's") +
+                    ", and the nominal and limits are " + (in.triad ? "a triad's" : "one gyro's"));
   if (in.base->equipment.Any())
     throw Error(in.base->path, 0, "plan design: a base plan with an 'equipment' key is not designed yet");
 }
 
 // No station helps decide any limit: a plan of none would be written (and
 // refused by every command that reads it). Each limit with its reason.
-std::string NoPlanText(const Limits& limits, const std::vector<std::string>& why) {
+std::string NoPlanText(const LimitsAtPlan& rows, const std::vector<std::string>& why) {
   std::string text = "plan design: no station helps decide any of the limits, so no plan is written:";
-  for (size_t i = 0; i < limits.limits.size(); ++i)
-    text += (i ? "; " : " ") + limits.limits[i].key + ": " + why[i];
+  for (size_t i = 0; i < rows.limits.size(); ++i) text += (i ? "; " : " ") + rows.limits[i].limit.key + ": " + why[i];
   return text;
 }
 
@@ -617,7 +800,7 @@ PlanDesign DesignPlan(const DesignInputs& in) {
   if (first.total_s > in.budget_s + 1e-6) throw Error(BudgetTooShortText(in.budget_s, first.total_s));
   const std::vector<State> path = Refined(d, Trajectory(d, std::move(first), in.budget_s, in.max_s));
   PlanDesign out;
-  const size_t nl = in.limits->limits.size();
+  const size_t nl = path.front().eval.limits.size();
   out.needs_s.assign(nl, std::nullopt);
   out.needs_why.assign(nl, "");
   for (const State& s : path) {
@@ -634,7 +817,7 @@ PlanDesign DesignPlan(const DesignInputs& in) {
     if (s.total_s <= in.budget_s + 1e-6) at = &s;  // a budget given as a needs_h, back from hours
   if (!at) throw Error(BudgetTooShortText(in.budget_s, path.front().total_s));
   const State final_state = Fill(d, *at, in.budget_s);
-  if (final_state.plan.stations.empty()) throw Error(in.limits->path, 0, NoPlanText(*in.limits, out.needs_why));
+  if (final_state.plan.stations.empty()) throw Error(in.limits->path, 0, NoPlanText(final_state.eval, out.needs_why));
   out.plan = final_state.plan;
   out.reasons = d.Reasons(out.plan);
   out.total_s = final_state.total_s;

@@ -1,9 +1,10 @@
-// plan_design.h: the shortest single-gyro test that decides acceptance
-// (docs/plan-design.md). The evaluation is plan check's (CheckPlan): each
-// limit's predicted sigma at the nominal, judged by the limits' own rule
-// (calib/accept.h Judge).
+// plan_design.h: the shortest test of one gyro or a triad that decides
+// acceptance (docs/plan-design.md). The evaluation is plan check's
+// (CheckPlan, a triad's gyro by gyro): each limit's predicted sigma at the
+// nominal, judged by the limits' own rule (calib/accept.h Judge, JudgeTriad).
 #pragma once
 
+#include <array>
 #include <limits>
 #include <optional>
 #include <string>
@@ -14,6 +15,7 @@
 #include "calib/observations.h"
 #include "calib/plan.h"
 #include "calib/spec.h"
+#include "calib/triad.h"
 #include "estimators/fit.h"
 
 namespace gyrocal {
@@ -34,6 +36,9 @@ struct LimitPrediction {
   std::string why;
 };
 
+// A row of the judgement: one per limit of a single gyro's limits; a
+// triad's "all." limit gives a row per gyro and inter_axis_angle_deg one
+// per pair of axes (JudgeTriad's rows), each named as accept names it.
 struct LimitsAtPlan {
   std::vector<LimitPrediction> limits;
   int undetermined = 0;  // designable limits without a sigma
@@ -45,6 +50,11 @@ struct LimitsAtPlan {
 // `sigma_all_terms` when the term is optional and zero in the spec; a noise
 // term's from the Allan station's prediction).
 LimitsAtPlan JudgeAtPlan(const PlanCheck& check, const Spec& nominal, const Limits& limits);
+// A triad's limits at its gyros' plan checks (x, y, z). The largest g-term
+// (g_sensitivity_deg_s_per_g) is decided when the largest nominal |g| and
+// the largest g-term sigma are: every g-term then lies on one side.
+LimitsAtPlan JudgeAtTriadPlan(const std::array<PlanCheck, kTriadAxes>& checks, const TriadSpec& nominal,
+                              const Limits& limits);
 
 // The time a plan takes: its stations back to back, and a table move
 // between each two.
@@ -52,6 +62,9 @@ double PlanTime_s(const Plan& plan, const LabEquipment& equipment);
 
 struct DesignInputs {
   const Spec* nominal = nullptr;
+  // A triad's design (a plan of sensor: triad) when set: each gyro's
+  // nominal; `nominal` is then gyro x's.
+  const TriadSpec* triad = nullptr;
   const Limits* limits = nullptr;
   LabEquipment equipment;
   double budget_s = 0;
@@ -66,8 +79,9 @@ struct PlanDesign {
   std::vector<std::string> reasons;  // per station of plan
   double total_s = 0;
   LimitsAtPlan at_budget;           // CheckPlan of `plan`
-  // Per limit (as in the limits file): the least time at which the design
-  // decides it, or none (needs_why says why).
+  // Per row of at_budget (a limit of the file, or one of its gyros or
+  // pairs): the least time at which the design decides it, or none
+  // (needs_why says why).
   std::vector<std::optional<double>> needs_s;
   std::vector<std::string> needs_why;
   std::optional<double> needs_all_s;  // every designable limit decided
@@ -77,7 +91,7 @@ struct PlanDesign {
 };
 
 // Throws Error when the budget is shorter than the smallest plan that
-// determines the limits, or for a triad.
+// determines the limits, or for a base plan of the other sensor.
 PlanDesign DesignPlan(const DesignInputs& in);
 
 }  // namespace gyrocal

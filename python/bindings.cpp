@@ -39,13 +39,13 @@
 #include "io/triad_spec_io.h"
 #include "pipeline/fit_files.h"
 #include "pipeline/plan_check_files.h"
+#include "pipeline/plan_design_files.h"
 #include "pipeline/simulate_files.h"
 #include "calib/kinematics.h"
 #include "calib/triad.h"
 #include "estimators/imu_fit.h"
 #include "estimators/imu_plan_check.h"
 #include "estimators/plan_design.h"
-#include "io/equipment_io.h"
 #include "report/plan_design_report.h"
 #include "estimators/triad_fit.h"
 #include "report/imu_table.h"
@@ -308,25 +308,23 @@ py::object PlanCheckOf(const std::string& plan_path, const std::string& spec_pat
 py::dict PlanDesignOf(const std::string& spec_path, const std::string& limits_path, double budget_h,
                       const std::string& equipment_path, const std::string& base_path, double sample_rate_hz,
                       double max_h, double bin_s) {
-  const Calibration nominal_file = ReadCalibration(spec_path);
-  const Spec& nominal = OneGyroSpec(nominal_file, "plan design: a triad's design is not done yet (one gyro)");
-  const Limits limits = ReadLimits(limits_path);
-  std::optional<Plan> base;
-  if (!base_path.empty()) base = ReadPlan(base_path);
-  DesignInputs in;
-  if (!equipment_path.empty()) in.equipment = ReadLabEquipment(equipment_path);
-  in.nominal = &nominal;
-  in.limits = &limits;
-  in.base = base ? &*base : nullptr;
-  in.budget_s = budget_h * 3600;
-  in.max_s = max_h * 3600;
-  in.sample_rate_hz = sample_rate_hz;
-  in.observations.bin_s = bin_s;
-  PlanDesign design;
+  PlanDesignRequest request;
+  request.spec_path = spec_path;
+  request.limits_path = limits_path;
+  request.equipment_path = equipment_path;
+  request.base_path = base_path;
+  request.inputs.budget_s = budget_h * 3600;
+  request.inputs.max_s = max_h * 3600;
+  request.inputs.sample_rate_hz = sample_rate_hz;
+  request.inputs.observations.bin_s = bin_s;
+  PlanDesignOutcome outcome;
   {
     py::gil_scoped_release unlocked;
-    design = DesignPlan(in);
+    outcome = DesignPlanFiles(request);
   }
+  const PlanDesign& design = outcome.design;
+  const Limits& limits = outcome.limits;
+  const DesignInputs& in = request.inputs;
   py::dict out;
   out["plan_yaml"] = CommentedPlanYaml(design);
   out["report"] = CheckedResult(nlohmann::ordered_json::parse(PlanDesignJson(design, limits, in.budget_s)), spec_path);

@@ -76,6 +76,28 @@ TEST(Triad, InterAxisAngleAndMatrixByHand) {
   EXPECT_NEAR(t.scale_misalignment(1, 1), 1.0 / 1.001, 1e-12);
 }
 
+// An ia angle whose theta has a sigma keeps it when the other theta has
+// none (a plan that turns the table about one cross axis only): a zero in
+// the missing one's place gave the known one a sigma of 0. And a triad's
+// angles take the two thetas' sigmas uncorrelated where no covariance is
+// given (a plan check's prediction): xy rests on one angle of each gyro,
+// sqrt(0.1^2 + 0.1^2) mrad.
+TEST(Triad, AnIaSigmaStandsWithoutTheOtherAndAnglesTakeSigmasAlone) {
+  Spec gyro;
+  gyro.Param("theta_x_mrad").sigma = 0.3;
+  const std::array<Estimate, 2> ia = IaEstimates(gyro);
+  EXPECT_FALSE(ia[0].sigma) << "ia_<IRX> rests on theta_y, which has no sigma";
+  ASSERT_TRUE(ia[1].sigma);
+  EXPECT_NEAR(*ia[1].sigma, 0.3, 1e-12);
+  TriadSpec t;
+  for (Spec& s : t.axes) s.Param("theta_x_mrad").sigma = s.Param("theta_y_mrad").sigma = 0.1;
+  DeriveTriadTerms(&t);
+  for (const Estimate& e : t.inter_axis_angles_deg) {
+    ASSERT_TRUE(e.sigma);
+    EXPECT_NEAR(*e.sigma, units::RadToDeg(std::sqrt(2.0) * 0.1e-3), 1e-9);
+  }
+}
+
 Plan OneStationPlan(double rate_deg_s, const Eigen::Vector3d& table_axis_L, const Eigen::Vector3d& offset_m) {
   Plan p;
   p.sample_rate_hz = 100;

@@ -13,9 +13,11 @@
 #include <filesystem>
 
 #include "calib/accept.h"
+#include "calib/triad.h"
 #include "estimators/fit.h"
 #include "estimators/plan_design.h"
 #include "gyrocal_runner.h"
+#include "io/calibration_io.h"
 #include "io/equipment_io.h"
 #include "io/limits_io.h"
 #include "io/plan_io.h"
@@ -188,6 +190,79 @@ TEST(PlanDesignCli, NoPlanIsWrittenWhenNoStationHelpsAnyLimit) {
       << r.err;
   EXPECT_EQ(testing::ReadText(out), "previous plan\n");
   EXPECT_FALSE(std::filesystem::exists(dir.File("d.md")));
+}
+
+// The three documents plan check --format json prints for a triad, by gyro.
+std::vector<nlohmann::json> GyroDocuments(const std::string& out) {
+  std::vector<nlohmann::json> docs;
+  for (size_t at = 0; at < out.size();) {
+    const size_t end = out.find("\n}", at);
+    if (end == std::string::npos) break;
+    docs.push_back(nlohmann::json::parse(out.substr(at, end + 2 - at)));
+    at = end + 3;
+  }
+  return docs;
+}
+
+// A MEMS triad against the shipped MEMS limits (all.eps_K, all.bias,
+// all.N, the inter-axis angles, the largest g-term): a triad's plan (each
+// axis up at the table's rates, up and down still, a drift station), of the
+// grade that holds a 1000 deg/h bias (industrial: tactical would refuse a
+// unit the limits pass); plan check of the written plan predicts each
+// gyro's row of the report; a unit simulated on it fits, and its bias
+// lies within 4 predicted sigmas. A single gyro's base is refused by name.
+TEST(PlanDesignCli, ATriadsDesignIsATriadsPlanThatPlanCheckAndFitTake) {
+  TempDir dir;
+  const std::string nominal = kSource + "/data/specs/mems_gyro_nominal.yaml";
+  const std::string limits = kSource + "/testplans/limits_mems_imu.yaml";
+  testing::Result r = Gyrocal("plan design --spec " + nominal + " --limits " + limits + " --equipment " + kEquipment +
+                                  " --budget-h 1 --format json --out " + dir.File("p.yaml"),
+                              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const Plan plan = ReadPlan(dir.File("p.yaml"));
+  EXPECT_EQ(plan.sensor, Sensor::kTriad);
+  EXPECT_EQ(plan.grade, Grade::kIndustrial);
+  EXPECT_EQ(plan.g_sensitivity, GSensitivity::kLinear);
+  EXPECT_LE(j["total_h"].get<double>(), 1 + 1e-9);
+  ASSERT_EQ(j["limits"].size(), 13u) << j.dump(1);  // 3 x 3 gyro rows, 3 angles, the g-term
+  for (const auto& l : j["limits"]) EXPECT_TRUE(l["decided"].get<bool>()) << l.dump();
+
+  r = Gyrocal("plan check --format json --spec " + nominal + " --plan " + dir.File("p.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<nlohmann::json> gyros = GyroDocuments(r.out);
+  ASSERT_EQ(gyros.size(), 3u);
+  int compared = 0;
+  for (const auto& l : j["limits"]) {
+    const std::string name = l["name"];
+    const int axis = TriadAxisIndex(name.substr(0, 1));
+    if (name.size() < 2 || name[1] != '.' || axis < 0) continue;
+    const std::string key = name.substr(2);
+    const nlohmann::json& c = gyros[axis];
+    const double sigma = c["parameters"].contains(key) ? c["parameters"][key]["sigma"] : c["noise"][key]["sigma"];
+    EXPECT_NEAR(l["sigma"].get<double>() / sigma, 1.0, 1e-6) << name;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 9);
+
+  const std::string truth = dir.Write(
+      "truth.yaml", std::regex_replace(testing::ReadText(nominal), std::regex("bias_deg_h: 0"), "bias_deg_h: 500"));
+  r = Gyrocal("simulate --spec " + truth + " --plan " + dir.File("p.yaml") + " --seed 7 --out " + dir.File("d.csv"),
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Gyrocal("fit --plan " + dir.File("p.yaml") + " --data " + dir.File("d.csv") + " --out " + dir.File("s.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const TriadSpec fitted = ReadTriadOrGyroSpec(dir.File("s.yaml"));
+  for (int i = 0; i < kTriadAxes; ++i)
+    EXPECT_NEAR(fitted.axes[i].Param("bias_deg_h").value, 500, 4 * j["limits"][3 + i]["sigma"].get<double>()) << i;
+
+  r = Gyrocal("plan design --spec " + nominal + " --limits " + limits + " --budget-h 2 --out " + dir.File("q.yaml") +
+                  " --base " + kShipped,
+              dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("the base plan is one gyro's, and the nominal and limits are a triad's"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("q.yaml")));
 }
 
 TEST(PlanDesignCli, BadInputIsRefusedAndNothingWritten) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "calib/frames.h"
+#include "calib/units.h"
 #include "estimators/plan_design.h"
 #include "io/equipment_io.h"
 #include "io/limits_io.h"
@@ -97,6 +98,45 @@ TEST(PlanDesign, LimitsJudgedAtPredictedSigmas) {
   EXPECT_DOUBLE_EQ(at.worst, 2 * 10.0 / 450);
   check.sigma[ParamIndex("eps_K_ppm")] = 300.0;  // 2 * 300 > 450: not decided
   EXPECT_FALSE(JudgeAtPlan(check, nominal, limits).limits[0].decided);
+}
+
+// A triad's limits, a row per gyro and per pair as accept gives them, each
+// at its gyro's predicted sigma: bias ratio 2 sigma / (10 - 2); the angle's
+// sigma sqrt(2) 0.1 mrad (one theta of each gyro); the largest g-term at the
+// largest g-term sigma, 36 deg/h/g = 0.01 deg/s/g, against 0.01: ratio 2.
+TEST(PlanDesign, ATriadsLimitsAreJudgedAtEachGyrosPredictedSigmas) {
+  TempDir dir;
+  Spec gyro;
+  gyro.Param("bias_deg_h").value = 2;
+  const TriadSpec nominal = SameGyroTriad(gyro);
+  const Limits limits = ReadLimits(dir.Write(
+      "l.yaml", "gyrocal_limits: 1\nlimits:\n  all.bias_deg_h: {max_abs: 10}\n"
+                "  inter_axis_angle_deg: {range: [89.9, 90.1]}\n  g_sensitivity_deg_s_per_g: {max_abs: 0.01}\n"
+                "decision: {coverage_k: 2, rule: iso14253}\n"));
+  std::array<PlanCheck, kTriadAxes> checks;
+  for (int i = 0; i < kTriadAxes; ++i) {
+    checks[i].sigma[ParamIndex("bias_deg_h")] = 1.0 + i;
+    checks[i].sigma[ParamIndex("theta_x_mrad")] = checks[i].sigma[ParamIndex("theta_y_mrad")] = 0.1;
+    for (int k = kFirstGParam; k < kFirstGParam + kNumGTerms; ++k) checks[i].sigma_all_terms[k] = 3.6;
+  }
+  checks[1].sigma_all_terms[kFirstGParam + 1] = 36.0;
+  const LimitsAtPlan at = JudgeAtTriadPlan(checks, nominal, limits);
+  ASSERT_EQ(at.limits.size(), 7u);  // three biases, three angles, the g-term
+  for (int i = 0; i < kTriadAxes; ++i) {
+    EXPECT_EQ(at.limits[i].limit.key, std::string(kTriadAxisNames[i]) + ".bias_deg_h");
+    EXPECT_DOUBLE_EQ(at.limits[i].ratio, 2 * (1.0 + i) / 8);
+    EXPECT_TRUE(at.limits[i].decided);
+  }
+  const double angle_sigma_deg = units::RadToDeg(std::sqrt(2.0) * 0.1e-3);
+  for (int p = 3; p < 6; ++p) {
+    ASSERT_TRUE(at.limits[p].sigma) << at.limits[p].limit.key;
+    EXPECT_NEAR(*at.limits[p].sigma, angle_sigma_deg, 1e-9) << at.limits[p].limit.key;
+    EXPECT_NEAR(at.limits[p].ratio, 2 * angle_sigma_deg / 0.1, 1e-6);
+  }
+  EXPECT_EQ(at.limits[6].limit.key, "g_sensitivity_deg_s_per_g");
+  EXPECT_NEAR(at.limits[6].ratio, 2.0, 1e-12);
+  EXPECT_FALSE(at.limits[6].decided);
+  EXPECT_NEAR(at.worst, 2.0, 1e-12);
 }
 
 TEST(PlanDesign, PlanTimeCountsMoves) {

@@ -44,6 +44,21 @@ def test_bad_arguments_raise_before_any_work(kwargs, fragment):
         gyrocal.plan_design(NOMINAL, LIMITS, **kwargs)
 
 
-def test_a_triad_nominal_is_refused_by_name():
-    with pytest.raises(gyrocal.Error, match="a triad's design is not done yet"):
+def test_a_triads_design_is_the_commands(tmp_path):
+    nominal = os.path.join(SOURCE, "data", "specs", "mems_gyro_nominal.yaml")
+    limits = os.path.join(SOURCE, "testplans", "limits_mems_imu.yaml")
+    out = gyrocal.plan_design(nominal, limits, 1.0, equipment=EQUIPMENT)
+    plan = tmp_path / "p.yaml"
+    r = subprocess.run([BINARY, "plan", "design", "--spec", nominal, "--limits", limits, "--equipment", EQUIPMENT,
+                        "--budget-h", "1", "--format", "json", "--out", str(plan)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert out["report"] == json.loads(r.stdout)
+    assert out["plan"]["sensor"] == "triad"
+    names = [l["name"] for l in out["report"]["limits"]]
+    assert names[:3] == ["x.eps_K_ppm", "y.eps_K_ppm", "z.eps_K_ppm"]
+    assert "inter_axis_angle_yz_deg" in names and names[-1] == "g_sensitivity_deg_s_per_g"
+
+
+def test_a_triad_nominal_against_one_gyros_limits_is_refused_by_name():
+    with pytest.raises(gyrocal.Error, match="names a single gyro's quantity"):
         gyrocal.plan_design({"gyrocal_spec": 1, "sensor": "triad", "axes": {"x": {}, "y": {}, "z": {}}}, LIMITS, 1.0)

@@ -1,0 +1,40 @@
+#include "pipeline/plan_design_files.h"
+
+#include <algorithm>
+
+#include "io/calibration_io.h"
+#include "io/equipment_io.h"
+#include "io/limits_io.h"
+#include "io/plan_io.h"
+
+namespace gyrocal {
+
+namespace {
+
+// Whether the limits judge a triad (x., all., the triad's own keys).
+bool TriadLimits(const Limits& limits) {
+  return std::any_of(limits.limits.begin(), limits.limits.end(),
+                     [](const Limit& l) { return IsTriadLimitKey(l.key); });
+}
+
+}  // namespace
+
+PlanDesignOutcome DesignPlanFiles(const PlanDesignRequest& r) {
+  PlanDesignOutcome out;
+  const Calibration nominal = ReadCalibration(r.spec_path);
+  out.limits = ReadLimits(r.limits_path);
+  std::optional<Plan> base;
+  if (!r.base_path.empty()) base = ReadPlan(r.base_path, r.max_samples);
+  DesignInputs in = r.inputs;
+  if (!r.equipment_path.empty()) in.equipment = ReadLabEquipment(r.equipment_path);
+  std::optional<TriadSpec> triad;
+  if (nominal.sensor != Sensor::kSingle || TriadLimits(out.limits)) triad = GyrosAsTriad(nominal);
+  in.nominal = triad ? &triad->axes[0] : &nominal.gyro;
+  in.triad = triad ? &*triad : nullptr;
+  in.limits = &out.limits;
+  in.base = base ? &*base : nullptr;
+  out.design = DesignPlan(in);
+  return out;
+}
+
+}  // namespace gyrocal
