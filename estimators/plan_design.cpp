@@ -99,15 +99,18 @@ std::optional<Estimate> TriadRowEstimate(const TriadSpec& t, const std::string& 
   if (name == "g_sensitivity_deg_s_per_g") {
     Estimate worst;
     worst.sigma = 0.0;
+    bool any = false;  // none: no g-term to judge, never a ratio of 0
     for (const Spec& gyro : t.axes)
       for (int k = kFirstGParam; k < kFirstGParam + kNumGTerms; ++k) {
         const Estimate& e = gyro.parameters[k];
         if (TermAbsent(k, e)) continue;
+        any = true;
         worst.value = std::max(worst.value, std::abs(e.value) / 3600);
         worst.fixed = worst.fixed || e.fixed;
         if (e.sigma && worst.sigma) worst.sigma = std::max(*worst.sigma, *e.sigma / 3600);
         else worst.sigma.reset();
       }
+    if (!any) worst.sigma.reset();
     return worst;
   }
   const size_t dot = name.find('.');

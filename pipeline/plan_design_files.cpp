@@ -11,9 +11,10 @@ namespace gyrocal {
 
 namespace {
 
-// Whether the limits judge a triad (x., all., the triad's own keys).
+// Whether the limits judge a triad: every key a triad's (x., all., the
+// triad's own); a mix is one gyro's design, which names the triad's key.
 bool TriadLimits(const Limits& limits) {
-  return std::any_of(limits.limits.begin(), limits.limits.end(),
+  return !limits.limits.empty() && std::all_of(limits.limits.begin(), limits.limits.end(),
                      [](const Limit& l) { return IsTriadLimitKey(l.key); });
 }
 

@@ -1,8 +1,8 @@
 // plan_design_files.h: a plan design from files, as `gyrocal plan design`
 // and Python's gyrocal.plan_design both run it. One dispatch on the sensor:
 // a triad's design for a triad's (or an IMU's) nominal, or for one gyro's
-// nominal against a triad's limits (three gyros of that nominal); one
-// gyro's otherwise.
+// nominal against limits all of whose keys are a triad's (three gyros of
+// that nominal); one gyro's otherwise.
 #pragma once
 
 #include <optional>

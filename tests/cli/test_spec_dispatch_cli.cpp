@@ -3,7 +3,10 @@
 // refuses a plan of another sensor whichever the spec, and writes nothing;
 // a spec of a sensor a command does not take is named, not half-read.
 #include <gtest/gtest.h>
+
 #include <yaml-cpp/yaml.h>
+
+#include <filesystem>
 
 #include <regex>
 #include <string>
@@ -88,8 +91,9 @@ TEST_F(SpecDispatch, EachSensorsSpecIsReadAsItsOwn) {
   EXPECT_EQ(imu.imu->gyro[0], imu.triad.axes[0].Param("eps_K_ppm").value);
 }
 
-// plan design and simulate take one gyro's spec alone (simulate: with one
-// gyro's plan): a triad's or an IMU's is named as such.
+// simulate takes one gyro's spec alone with one gyro's plan: a triad's or
+// an IMU's is named as such. plan design takes it for a triad's design, and
+// names a single gyro's limit against it, by the limits' line.
 TEST_F(SpecDispatch, ATriadsOrAnImusSpecWhereOneGyrosIsWantedIsNamed) {
   const std::string limits = kSource + "/testplans/limits_fog_acceptance.yaml";
   for (const std::string& spec : {TriadSpec(), ImuSpec()}) {
@@ -97,8 +101,9 @@ TEST_F(SpecDispatch, ATriadsOrAnImusSpecWhereOneGyrosIsWantedIsNamed) {
                                     dir_.File("p.yaml"),
                                 dir_);
     EXPECT_EQ(r.code, 2) << r.err;
-    EXPECT_NE(r.err.find(spec + ": "), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("a triad's design is not done yet"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(limits + ":7: limit 'eps_K_ppm' names a single gyro's quantity"), std::string::npos)
+        << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir_.File("p.yaml")));
     r = Gyrocal("simulate --spec " + spec + " --plan " + kGyroPlan + " --out " + dir_.File("s.csv"), dir_);
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_NE(r.err.find("needs a triad's plan"), std::string::npos) << r.err;

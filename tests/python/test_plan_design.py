@@ -15,13 +15,20 @@ LIMITS = os.path.join(SOURCE, "testplans", "limits_fog_acceptance.yaml")
 EQUIPMENT = os.path.join(SOURCE, "data", "equipment", "rate_table.yaml")
 
 
-def test_the_plan_and_report_are_the_commands(tmp_path):
-    out = gyrocal.plan_design(NOMINAL, LIMITS, 1.0, equipment=EQUIPMENT)
+def _design_as_the_command(nominal, limits, tmp_path):
+    """gyrocal.plan_design at 1 h with the lab's table, and the command's
+    plan file; the two reports equal."""
+    out = gyrocal.plan_design(nominal, limits, 1.0, equipment=EQUIPMENT)
     plan = tmp_path / "p.yaml"
-    r = subprocess.run([BINARY, "plan", "design", "--spec", NOMINAL, "--limits", LIMITS, "--equipment", EQUIPMENT,
+    r = subprocess.run([BINARY, "plan", "design", "--spec", nominal, "--limits", limits, "--equipment", EQUIPMENT,
                         "--budget-h", "1", "--format", "json", "--out", str(plan)], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert out["report"] == json.loads(r.stdout)
+    return out, plan
+
+
+def test_the_plan_and_report_are_the_commands(tmp_path):
+    out, plan = _design_as_the_command(NOMINAL, LIMITS, tmp_path)
     assert out["plan_yaml"] == plan.read_text()
     assert out["report"]["total_h"] <= 1.0 + 1e-9
     assert [s["id"] for s in out["plan"]["stations"]] == [s["id"] for s in out["report"]["stations"]]
@@ -47,12 +54,8 @@ def test_bad_arguments_raise_before_any_work(kwargs, fragment):
 def test_a_triads_design_is_the_commands(tmp_path):
     nominal = os.path.join(SOURCE, "data", "specs", "mems_gyro_nominal.yaml")
     limits = os.path.join(SOURCE, "testplans", "limits_mems_imu.yaml")
-    out = gyrocal.plan_design(nominal, limits, 1.0, equipment=EQUIPMENT)
-    plan = tmp_path / "p.yaml"
-    r = subprocess.run([BINARY, "plan", "design", "--spec", nominal, "--limits", limits, "--equipment", EQUIPMENT,
-                        "--budget-h", "1", "--format", "json", "--out", str(plan)], capture_output=True, text=True)
-    assert r.returncode == 0, r.stderr
-    assert out["report"] == json.loads(r.stdout)
+    out, plan = _design_as_the_command(nominal, limits, tmp_path)
+    assert out["plan_yaml"] == plan.read_text()
     assert out["plan"]["sensor"] == "triad"
     names = [l["name"] for l in out["report"]["limits"]]
     assert names[:3] == ["x.eps_K_ppm", "y.eps_K_ppm", "z.eps_K_ppm"]
