@@ -28,6 +28,7 @@ Estimate Fresh(double value) {
 // for a unit at the nominal.
 Spec PredictedSpec(const PlanCheck& check, const Spec& nominal) {
   Spec s = nominal;
+  s.covariance.reset();  // a fitted nominal's: its own data's, not the plan's (the angles' sigmas rest on it)
   for (int k = 0; k < kNumParams; ++k) {
     Estimate& e = s.parameters[k];
     e = Fresh(e.value);
@@ -104,8 +105,9 @@ std::optional<Estimate> TriadRowEstimate(const TriadSpec& t, const std::string& 
       for (int k = kFirstGParam; k < kFirstGParam + kNumGTerms; ++k) {
         const Estimate& e = gyro.parameters[k];
         if (TermAbsent(k, e)) continue;
+        // The term of largest |g|, signed, as accept's row takes it.
+        if (!any || std::abs(e.value) / 3600 > std::abs(worst.value)) worst.value = e.value / 3600;
         any = true;
-        worst.value = std::max(worst.value, std::abs(e.value) / 3600);
         worst.fixed = worst.fixed || e.fixed;
         if (e.sigma && worst.sigma) worst.sigma = std::max(*worst.sigma, *e.sigma / 3600);
         else worst.sigma.reset();
@@ -176,6 +178,10 @@ struct Block {
   double dwell_s = 0;             // 0: not in the plan
   double start_dwell_s = 60;
   bool allan = false;
+  // A triad's largest-rate pair or still pair about an axis: rows that rest
+  // on several gyros (an inter-axis angle, the largest g-term) are
+  // determined by no one block, so a design for them starts with these.
+  bool triad_start = false;
 };
 
 // A station of the plan's mount a1 along dir1, a2 along dir2 (L); a
@@ -281,6 +287,7 @@ void AddTriadBlocks(const LabEquipment& eq, bool noise, std::vector<Block>* out)
                                          eq.settle_s, true));
       b.reason = X + " up at +/-" + RateText(r) + " deg/s: gyro " + x + "'s scale factor and bias, the other gyros' " +
                  "ia angles about " + X;
+      b.triad_start = r == eq.max_rate_deg_s;
       out->push_back(b);
     }
     if (!up || !down) continue;
@@ -288,6 +295,7 @@ void AddTriadBlocks(const LabEquipment& eq, bool noise, std::vector<Block>* out)
     for (const char* dir : {"up", "down"})
       b.stations.push_back(MakeStation(x + "-" + dir, dir, "north", A, B, 0, eq.settle_s, true));
     b.reason = X + " up and down, still: the biases beside the g-terms along " + X;
+    b.triad_start = true;
     out->push_back(b);
   }
   if (!noise) return;
@@ -299,6 +307,13 @@ void AddTriadBlocks(const LabEquipment& eq, bool noise, std::vector<Block>* out)
   allan.start_dwell_s = 600;
   allan.reason = "static drift (allan: true): its length sets every gyro's noise terms' sigmas";
   out->push_back(allan);
+}
+
+// Whether a triad's limits have a row that rests on several gyros.
+bool NeedsEveryAxis(const Limits& limits) {
+  return std::any_of(limits.limits.begin(), limits.limits.end(), [](const Limit& l) {
+    return l.key == "inter_axis_angle_deg" || l.key == "g_sensitivity_deg_s_per_g";
+  });
 }
 
 // A limit key's quantity of one gyro: after a triad's "x." or "all.".
@@ -439,7 +454,7 @@ int ParamOfLimitKey(const std::string& key) {
 // and every limit's bound (docs/fit.md): a fit of the plan refuses values
 // beyond its grade's, and a unit the limits pass must be fitted, not taken
 // for a unit mistake (a MEMS gyro's 1000 deg/h bias is a tactical gyro's).
-Grade GradeHolding(const std::vector<const Spec*>& gyros, const Limits& limits) {
+std::optional<Grade> GradeHolding(const std::vector<const Spec*>& gyros, const Limits& limits) {
   for (Grade g : {Grade::kTactical, Grade::kIndustrial, Grade::kConsumer}) {
     bool holds = true;
     for (const Spec* s : gyros)
@@ -452,15 +467,18 @@ Grade GradeHolding(const std::vector<const Spec*>& gyros, const Limits& limits) 
     }
     if (holds) return g;
   }
-  return Grade::kConsumer;
+  return std::nullopt;
+}
+
+std::vector<const Spec*> NominalGyros(const DesignInputs& in) {
+  if (!in.triad) return {in.nominal};
+  return {&in.triad->axes[0], &in.triad->axes[1], &in.triad->axes[2]};
 }
 
 // A designed plan's sensor, grade and g-terms: a triad's tests its linear
 // g-terms (as every triad plan does), one gyro's those of its grade.
 void SetSensor(const DesignInputs& in, Plan* plan) {
-  std::vector<const Spec*> gyros{in.nominal};
-  if (in.triad) gyros = {&in.triad->axes[0], &in.triad->axes[1], &in.triad->axes[2]};
-  plan->grade = GradeHolding(gyros, *in.limits);
+  plan->grade = GradeHolding(NominalGyros(in), *in.limits).value_or(Grade::kConsumer);
   plan->sensor = in.triad ? Sensor::kTriad : Sensor::kSingle;
   plan->g_sensitivity = in.triad ? GSensitivity::kLinear : DefaultGSensitivity(plan->grade);
   plan->fit_terms = DefaultTermSettings();
@@ -789,7 +807,8 @@ PlanDesign DesignPlan(const DesignInputs& in) {
   std::vector<double> start(nb, 0.0), every(nb, 0.0);
   for (size_t b = 0; b < nb; ++b) {
     every[b] = d.blocks()[b].start_dwell_s;
-    if (in.base || d.blocks()[b].allan) start[b] = every[b];
+    if (in.base || d.blocks()[b].allan || (in.triad && d.blocks()[b].triad_start && NeedsEveryAxis(*in.limits)))
+      start[b] = every[b];
   }
   d.MarkUndeterminable(d.Make(every), in.base ? "the base plan's stations do not determine it"
                                               : "no station the design may choose determines it (its stations: "
@@ -838,6 +857,10 @@ PlanDesign DesignPlan(const DesignInputs& in) {
                   samples, kDefaultMaxSamples, std::ceil(samples / 1e8) * 1e8);
     out.notes.push_back(note);
   }
+  if (!in.base && !GradeHolding(NominalGyros(in), *in.limits))
+    out.notes.push_back("a limit's bound or a nominal value lies beyond even a consumer gyro's plausible range: the "
+                        "fit of this plan refuses a unit beyond that range as a unit or sign mistake, though the "
+                        "limits would pass it");
   if (in.equipment.chamber) out.notes.push_back("the chamber is read, but temperatures, soak and ramp are not designed yet");
   if (in.equipment.axes > 1) out.notes.push_back("the design turns the table about its vertical axis only");
   return out;

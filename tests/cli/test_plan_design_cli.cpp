@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -255,6 +256,33 @@ TEST(PlanDesignCli, ATriadsDesignIsATriadsPlanThatPlanCheckAndFitTake) {
   const TriadSpec fitted = ReadTriadOrGyroSpec(dir.File("s.yaml"));
   for (int i = 0; i < kTriadAxes; ++i)
     EXPECT_NEAR(fitted.axes[i].Param("bias_deg_h").value, 500, 4 * j["limits"][3 + i]["sigma"].get<double>()) << i;
+
+  // The fitted spec as the nominal: the angles' sigmas are the plan's (the
+  // root sum of squares of the two ia sigmas plan check gives the written
+  // plan), not the fitted spec's own.
+  r = Gyrocal("plan design --spec " + dir.File("s.yaml") + " --limits " + limits + " --equipment " + kEquipment +
+                  " --budget-h 2 --format json --out " + dir.File("f.yaml"),
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json again = nlohmann::json::parse(r.out);
+  r = Gyrocal("plan check --format json --spec " + dir.File("s.yaml") + " --plan " + dir.File("f.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::vector<nlohmann::json> refit = GyroDocuments(r.out);
+  ASSERT_EQ(refit.size(), 3u);
+  const double xy_mrad = std::hypot(refit[0]["parameters"]["ia_Y_mrad"]["sigma"].get<double>(),
+                                    refit[1]["parameters"]["ia_X_mrad"]["sigma"].get<double>());
+  ASSERT_EQ(again["limits"][9]["name"], "inter_axis_angle_xy_deg");
+  EXPECT_NEAR(again["limits"][9]["sigma"].get<double>(), xy_mrad * 180 / M_PI * 1e-3, 1e-3 * xy_mrad * 0.0573);
+
+  // Rows that rest on several gyros alone: the angles need rate pairs about
+  // two axes, which no one block gives (no plan was found before).
+  const std::string angles =
+      dir.Write("a.yaml", "gyrocal_limits: 1\nlimits:\n  inter_axis_angle_deg: {range: [89.7, 90.3]}\n");
+  r = Gyrocal("plan design --spec " + nominal + " --limits " + angles + " --equipment " + kEquipment +
+                  " --budget-h 0.5 --format json --out " + dir.File("a.yaml.plan"),
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const auto& l : nlohmann::json::parse(r.out)["limits"]) EXPECT_TRUE(l["decided"].get<bool>()) << l.dump();
 
   r = Gyrocal("plan design --spec " + nominal + " --limits " + limits + " --budget-h 2 --out " + dir.File("q.yaml") +
                   " --base " + kShipped,
