@@ -395,28 +395,44 @@ Quantity TriadAxisQuantity(const TriadSpec& t, int axis, const std::string& key)
   return QuantityOf(t.axes[axis], k >= 0 ? kParams[k].key : key);
 }
 
-// The largest |g| of the three gyros' linear g-terms, deg/s/g.
-Quantity LargestGTerm(const TriadSpec& t) {
-  Quantity best;
-  double best_abs = -1;
-  for (int i = 0; i < kTriadAxes; ++i)
-    for (int k = kFirstGParam; k < kFirstGParam + kNumGTerms; ++k) {
-      const Estimate& e = t.axes[i].parameters[k];
-      if (TermAbsent(k, e)) continue;
-      Quantity q = OfEstimate(e);
-      q.value /= 3600.0;
-      if (q.sigma) *q.sigma /= 3600.0;
-      if (q.upper_bound) *q.upper_bound /= 3600.0;
-      const double size = q.determined ? std::abs(q.value) : q.upper_bound ? *q.upper_bound : INFINITY;
-      if (size <= best_abs) continue;
-      best_abs = size;
-      best = q;
-      best.basis = std::string("the largest g-term: ") + kTriadAxisNames[i] + "." + TriadKey(i, k);
-    }
-  return best;
+// How bad a verdict is, to pick a limit's worst row.
+int Severity(Verdict v) { return v == Verdict::kFail ? 2 : v == Verdict::kInconclusive ? 1 : 0; }
+
+// A linear g-term in deg/s/g, its key in the row's basis.
+Quantity GTermQuantity(const Estimate& e, int axis, int k) {
+  Quantity q = OfEstimate(e);
+  q.value /= 3600.0;
+  if (q.sigma) *q.sigma /= 3600.0;
+  if (q.upper_bound) *q.upper_bound /= 3600.0;
+  q.basis = std::string("the largest g-term: ") + kTriadAxisNames[axis] + "." + TriadKey(axis, k);
+  return q;
 }
 
 }  // namespace
+
+// The largest linear g-term lies within the limit only when every term
+// does: each is judged, and the row is the worst verdict's term (FAIL, then
+// INCONCLUSIVE), the largest |g| (or bound) among equals. Judging the term
+// of largest value alone passed a 25 +/- 80 deg/h/g beside a 30 +/- 1.
+static void JudgeLargestGTerm(const TriadSpec& t, const Limit& lim, const Limits& limits, Acceptance* a) {
+  std::optional<LimitResult> worst;
+  double worst_size = -1;
+  for (int i = 0; i < kTriadAxes; ++i)
+    for (int k = kFirstGParam; k < kFirstGParam + kNumGTerms; ++k) {
+      if (TermAbsent(k, t.axes[i].parameters[k])) continue;
+      const Quantity q = GTermQuantity(t.axes[i].parameters[k], i, k);
+      Acceptance one;
+      JudgeInto(q, lim, lim.key, limits, &one);
+      const LimitResult& r = one.results.front();
+      const double size = q.determined ? std::abs(q.value) : q.upper_bound ? *q.upper_bound : INFINITY;
+      const int d = worst ? Severity(r.verdict) - Severity(worst->verdict) : 1;
+      if (d < 0 || (d == 0 && size <= worst_size)) continue;
+      worst = r;
+      worst_size = size;
+    }
+  if (worst) a->results.push_back(*worst);
+  else JudgeInto(Quantity{}, lim, lim.key, limits, a);  // no g-term: not determined
+}
 
 // A verdict on no row at all would be a PASS of nothing.
 static void RequireJudged(const Limits& limits, const Acceptance& a) {
@@ -531,7 +547,7 @@ Acceptance JudgeTriad(const TriadSpec& t, const Limits& limits) {
       continue;
     }
     if (lim.key == "g_sensitivity_deg_s_per_g") {
-      JudgeInto(LargestGTerm(t), lim, lim.key, limits, &a);
+      JudgeLargestGTerm(t, lim, limits, &a);
       continue;
     }
     // A single gyro's key judges nothing of a triad: refused, never a PASS

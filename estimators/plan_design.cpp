@@ -91,30 +91,11 @@ std::optional<Estimate> Found(const Estimate* e) { return e ? std::optional<Esti
 
 // What a triad's row `name` judges in the predicted triad: a gyro's
 // parameter in the triad's names (an ia angle as accept takes it), a noise
-// term, an inter-axis angle, or the largest g-term (its largest nominal
-// |g| and sigma, deg/s/g: see JudgeAtTriadPlan); none for a figure.
+// term or an inter-axis angle; none for a figure.
 std::optional<Estimate> TriadRowEstimate(const TriadSpec& t, const std::string& name) {
   static const char* kPairs[] = {"xy", "xz", "yz"};
   for (int p = 0; p < 3; ++p)
     if (name == std::string("inter_axis_angle_") + kPairs[p] + "_deg") return t.inter_axis_angles_deg[p];
-  if (name == "g_sensitivity_deg_s_per_g") {
-    Estimate worst;
-    worst.sigma = 0.0;
-    bool any = false;  // none: no g-term to judge, never a ratio of 0
-    for (const Spec& gyro : t.axes)
-      for (int k = kFirstGParam; k < kFirstGParam + kNumGTerms; ++k) {
-        const Estimate& e = gyro.parameters[k];
-        if (TermAbsent(k, e)) continue;
-        // The term of largest |g|, signed, as accept's row takes it.
-        if (!any || std::abs(e.value) / 3600 > std::abs(worst.value)) worst.value = e.value / 3600;
-        any = true;
-        worst.fixed = worst.fixed || e.fixed;
-        if (e.sigma && worst.sigma) worst.sigma = std::max(*worst.sigma, *e.sigma / 3600);
-        else worst.sigma.reset();
-      }
-    if (!any) worst.sigma.reset();
-    return worst;
-  }
   const size_t dot = name.find('.');
   const int axis = dot == std::string::npos ? -1 : TriadAxisIndex(name.substr(0, dot));
   if (axis < 0) return std::nullopt;
@@ -128,6 +109,29 @@ std::optional<Estimate> TriadRowEstimate(const TriadSpec& t, const std::string& 
   }
   if (k >= 0) return gyro.parameters[k];
   return Found(IsThermalLimitKey(rest) ? nullptr : gyro.Find(rest));
+}
+
+// The largest g-term's row: every linear g-term judged (deg/s/g), the row
+// the one furthest from a decision (held, then undetermined, then the
+// largest ratio), as accept's row is the worst verdict's term.
+LimitPrediction LargestGTermRow(const TriadSpec& t, const LimitResult& r, double k) {
+  std::optional<LimitPrediction> worst;
+  const auto rank = [](const LimitPrediction& p) {
+    return !p.designable ? INFINITY : !p.sigma ? std::numeric_limits<double>::max() : p.ratio;
+  };
+  for (const Spec& gyro : t.axes)
+    for (int g = kFirstGParam; g < kFirstGParam + kNumGTerms; ++g) {
+      if (TermAbsent(g, gyro.parameters[g])) continue;
+      Estimate e = gyro.parameters[g];
+      e.value /= 3600;
+      if (e.sigma) *e.sigma /= 3600;
+      LimitPrediction p = RowPrediction(r.limit, r.verdict, e, k);
+      if (!worst || rank(p) > rank(*worst)) worst = std::move(p);
+    }
+  if (worst) return *worst;
+  Estimate none;
+  none.undetermined = true;
+  return RowPrediction(r.limit, r.verdict, none, k);
 }
 
 }  // namespace
@@ -154,8 +158,10 @@ LimitsAtPlan JudgeAtTriadPlan(const std::array<PlanCheck, kTriadAxes>& checks, c
   const Acceptance a = JudgeTriad(predicted, limits);
   LimitsAtPlan out;
   for (const LimitResult& r : a.results)
-    out.limits.push_back(
-        RowPrediction(r.limit, r.verdict, TriadRowEstimate(predicted, r.limit.key), limits.coverage_k));
+    out.limits.push_back(r.limit.key == "g_sensitivity_deg_s_per_g"
+                             ? LargestGTermRow(predicted, r, limits.coverage_k)
+                             : RowPrediction(r.limit, r.verdict, TriadRowEstimate(predicted, r.limit.key),
+                                             limits.coverage_k));
   Tally(&out);
   return out;
 }

@@ -51,8 +51,8 @@ struct LimitsAtPlan {
 // term's from the Allan station's prediction).
 LimitsAtPlan JudgeAtPlan(const PlanCheck& check, const Spec& nominal, const Limits& limits);
 // A triad's limits at its gyros' plan checks (x, y, z). The largest g-term
-// (g_sensitivity_deg_s_per_g) is decided when the largest nominal |g| and
-// the largest g-term sigma are: every g-term then lies on one side.
+// (g_sensitivity_deg_s_per_g) is decided when every linear g-term is: its
+// row is the term furthest from a decision.
 LimitsAtPlan JudgeAtTriadPlan(const std::array<PlanCheck, kTriadAxes>& checks, const TriadSpec& nominal,
                               const Limits& limits);
 

@@ -1,6 +1,8 @@
 // Acceptance decisions against hand-worked cases, limits-file errors, and
 // the exit codes of gyrocal accept.
 #include "calib/accept.h"
+#include "calib/model.h"
+#include "calib/triad.h"
 
 #include <gtest/gtest.h>
 
@@ -79,6 +81,31 @@ TEST(Accept, AGTermTheFitsModelLackedIsNotDetermined) {
   fitted.Param("g_IRA_deg_h_per_g").value = 0.2, fitted.Param("g_IRA_deg_h_per_g").sigma = 0.05;
   EXPECT_EQ(Judge(fitted, l).results[0].verdict, Verdict::kPass);
   EXPECT_EQ(Judge(WithBias(0.1, 0.01), l).results[0].verdict, Verdict::kPass);  // a nominal's 0, as written
+}
+
+// The largest g-term lies inside its limit only when every term does:
+// against |g| <= 0.05 deg/s/g (180 deg/h/g) at k = 2, x's 30 +/- 1 deg/h/g
+// passes and y's 25 +/- 80 reaches 185: INCONCLUSIVE on y's term. Only the
+// term of largest value was judged, and the row said PASS.
+TEST(Accept, TheLargestGTermIsTheWorstOfEveryTerm) {
+  testing::TempDir dir;
+  const Limits l = ReadLimits(dir.Write(
+      "l.yaml", "gyrocal_limits: 1\nlimits:\n  g_sensitivity_deg_s_per_g: {max_abs: 0.05}\n"
+                "decision: {coverage_k: 2, rule: iso14253}\n"));
+  TriadSpec t;
+  for (Spec& gyro : t.axes)
+    for (int k = kFirstGParam; k < kFirstGParam + kNumGTerms; ++k) gyro.parameters[k].sigma = 0.1;
+  t.axes[0].parameters[kFirstGParam].value = 30, t.axes[0].parameters[kFirstGParam].sigma = 1;
+  t.axes[1].parameters[kFirstGParam + 1].value = 25, t.axes[1].parameters[kFirstGParam + 1].sigma = 80;
+  Acceptance a = JudgeTriad(t, l);
+  ASSERT_EQ(a.results.size(), 1u);
+  EXPECT_EQ(a.results[0].verdict, Verdict::kInconclusive);
+  EXPECT_NEAR(a.results[0].value, 25.0 / 3600, 1e-15);
+  EXPECT_NE(a.results[0].basis.find("y." + TriadKey(1, kFirstGParam + 1)), std::string::npos) << a.results[0].basis;
+  t.axes[1].parameters[kFirstGParam + 1].sigma = 1;  // every term inside: the largest |g| is the row
+  a = JudgeTriad(t, l);
+  EXPECT_EQ(a.results[0].verdict, Verdict::kPass);
+  EXPECT_NEAR(a.results[0].value, 30.0 / 3600, 1e-15);
 }
 
 // thermal_lag_s is a parameter of the spec (docs/formats.md): a limit on it
