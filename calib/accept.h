@@ -128,8 +128,9 @@ Acceptance Judge(const Spec& spec, const Limits& limits);
 // Two keys judge the triad: inter_axis_angle_deg (a row per pair of axes,
 // on the angle itself: a range such as [89.9, 90.1]) and
 // g_sensitivity_deg_s_per_g (the largest linear g-term of the three gyros,
-// in deg/s/g; a term not shown by the data counts with the value and sigma
-// of the fit that included it).
+// in deg/s/g: every term judged, the row the worst verdict's; a term not
+// shown by the data counts with the value and sigma of the fit that
+// included it).
 struct TriadSpec;
 Acceptance JudgeTriad(const TriadSpec& spec, const Limits& limits);
 // A spec of any sensor (calib/calibration.h): Judge for one gyro's,
