@@ -50,12 +50,15 @@ int RunPlan(int argc, char** argv) {
                stdout);
     return 0;
   }
+  if (format == "json") {
+    std::fputs((check.sensor == Sensor::kTriad ? TriadPlanCheckJson(check.gyros, plan_path, spec_path)
+                                               : PlanCheckJson(check.gyros[0], plan_path, spec_path))
+                   .c_str(),
+               stdout);
+    return 0;
+  }
   for (size_t i = 0; i < check.gyros.size(); ++i) {
     const int axis = check.sensor == Sensor::kTriad ? static_cast<int>(i) : -1;  // a triad's gyro names its keys
-    if (format == "json") {
-      std::fputs(PlanCheckJson(check.gyros[i], plan_path, spec_path, axis).c_str(), stdout);
-      continue;
-    }
     if (axis >= 0) std::printf("== gyro %s (input axis %s)\n", kTriadAxisNames[axis], kUnitAxisNames[axis]);
     std::fputs(PlanCheckTable(check.gyros[i], axis).c_str(), stdout);
   }

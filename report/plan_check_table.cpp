@@ -107,6 +107,19 @@ std::string PlanCheckTable(const PlanCheck& check, int triad_axis) {
 
 std::string PlanCheckJson(const PlanCheck& check, const std::string& plan_path, const std::string& spec_path,
                           int triad_axis) {
+  return JsonText(PlanCheckJsonObject(check, plan_path, spec_path, triad_axis));
+}
+
+std::string TriadPlanCheckJson(const std::vector<PlanCheck>& gyros, const std::string& plan_path,
+                               const std::string& spec_path) {
+  nlohmann::ordered_json j;
+  for (size_t i = 0; i < gyros.size(); ++i)
+    j[kTriadAxisNames[i]] = PlanCheckJsonObject(gyros[i], plan_path, spec_path, static_cast<int>(i));
+  return JsonText(j);
+}
+
+nlohmann::ordered_json PlanCheckJsonObject(const PlanCheck& check, const std::string& plan_path,
+                                           const std::string& spec_path, int triad_axis) {
   nlohmann::ordered_json j;
   j["plan"] = plan_path;
   j["spec"] = spec_path;
@@ -135,7 +148,7 @@ std::string PlanCheckJson(const PlanCheck& check, const std::string& plan_path, 
     }
   }
   j["noise_reach"] = check.noise_reach;
-  return JsonText(j);
+  return j;
 }
 
 }  // namespace gyrocal

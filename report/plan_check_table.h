@@ -2,7 +2,10 @@
 // 1-sigma of each parameter, as a table or as JSON.
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <string>
+#include <vector>
 
 #include "estimators/fit.h"
 
@@ -15,5 +18,12 @@ std::string PlanCheckTable(const PlanCheck& check, int triad_axis = -1);
 // The same as JSON, naming the plan and spec files.
 std::string PlanCheckJson(const PlanCheck& check, const std::string& plan_path, const std::string& spec_path,
                           int triad_axis = -1);
+nlohmann::ordered_json PlanCheckJsonObject(const PlanCheck& check, const std::string& plan_path,
+                                           const std::string& spec_path, int triad_axis = -1);
+// A triad's three checks as one document, {"x": ..., "y": ..., "z": ...},
+// each gyro's as PlanCheckJson gives it (three documents back to back were
+// no JSON a reader takes).
+std::string TriadPlanCheckJson(const std::vector<PlanCheck>& gyros, const std::string& plan_path,
+                               const std::string& spec_path);
 
 }  // namespace gyrocal

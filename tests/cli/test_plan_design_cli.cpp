@@ -193,16 +193,10 @@ TEST(PlanDesignCli, NoPlanIsWrittenWhenNoStationHelpsAnyLimit) {
   EXPECT_FALSE(std::filesystem::exists(dir.File("d.md")));
 }
 
-// The three documents plan check --format json prints for a triad, by gyro.
+// The three gyros' checks plan check --format json prints for a triad.
 std::vector<nlohmann::json> GyroDocuments(const std::string& out) {
-  std::vector<nlohmann::json> docs;
-  for (size_t at = 0; at < out.size();) {
-    const size_t end = out.find("\n}", at);
-    if (end == std::string::npos) break;
-    docs.push_back(nlohmann::json::parse(out.substr(at, end + 2 - at)));
-    at = end + 3;
-  }
-  return docs;
+  const nlohmann::json j = nlohmann::json::parse(out);
+  return {j["x"], j["y"], j["z"]};
 }
 
 // A MEMS triad against the shipped MEMS limits (all.eps_K, all.bias,

@@ -714,8 +714,8 @@ TEST(TriadCli, PlanCheckNamesWhatAPlanCannotSeparate) {
                              "/data/specs/mems_gyro_nominal.yaml --format json",
                          dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  // One JSON document per gyro; gyro x's first.
-  const auto x = nlohmann::json::parse(r.out.substr(0, r.out.find("\n}") + 2))["parameters"];
+  // One JSON document, each gyro's check under its axis.
+  const auto x = nlohmann::json::parse(r.out)["x"]["parameters"];
   for (const char* key : {"gg_XY_deg_h_per_g2", "gg_XZ_deg_h_per_g2", "gg_YZ_deg_h_per_g2", "eps_K_ppm", "ia_Y_mrad"})
     EXPECT_TRUE(x[key].value("undetermined", false)) << key;
   for (const char* key : {"bias_deg_h", "g_X_deg_h_per_g", "g_Y_deg_h_per_g", "g_Z_deg_h_per_g"})

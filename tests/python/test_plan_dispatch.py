@@ -44,12 +44,10 @@ def test_a_triads_plan_check_takes_the_plans_per_gyro_settings(tmp_path):
     assert check["x"]["bias_deg_h"]["fixed"] and not check["y"]["bias_deg_h"]["fixed"]
     r = program("plan", "check", "--plan", str(plan), "--spec", GYRO_NOMINAL, "--format", "json")
     assert r.returncode == 0, r.stderr
-    decoder, text, at = json.JSONDecoder(), r.stdout, 0
-    for axis in "xyz":  # one document per gyro
-        while text[at].isspace():
-            at += 1
-        doc, at = decoder.raw_decode(text, at)
-        for key, p in doc["parameters"].items():
+    docs = json.loads(r.stdout)  # one document, a gyro's check under each axis
+    assert list(docs) == ["x", "y", "z"]
+    for axis in "xyz":
+        for key, p in docs[axis]["parameters"].items():
             assert check[axis][key]["fixed"] == bool(p.get("fixed")), (axis, key)
             if "sigma" in p:
                 assert check[axis][key]["sigma"] == pytest.approx(p["sigma"], rel=1e-12), (axis, key)
