@@ -10,6 +10,7 @@
 #include "calib/error.h"
 #include "calib/simulate.h"
 #include "calib/thermal_lag.h"
+#include "calib/triad.h"
 #include "calib/units.h"
 #include "estimators/allan_analysis.h"
 #include "estimators/equipment_budget.h"
@@ -862,6 +863,16 @@ std::optional<std::array<Estimate, kNoiseSize>> PredictedNoise(const Plan& plan,
   const std::optional<AllanAnalysis> allan = PredictAllanStation(plan, spec, /*seed=*/1, station);
   if (!allan) return std::nullopt;
   return NoiseTermsWithBounds(allan->fit);
+}
+
+void RequireNoise(const Spec& nominal, const std::string& spec_path, int axis) {
+  const NoiseTerms t = NoiseOf(nominal);
+  if (std::any_of(t.value.begin(), t.value.end(), [](double v) { return v > 0; })) return;
+  const std::string gyro = axis >= 0 ? std::string("gyro ") + kTriadAxisNames[axis] + ": " : "";
+  throw Error(spec_path, 0,
+              gyro + "the spec's noise terms are all zero or undetermined (a fitted spec whose plan had no allan "
+                     "station?), so no sigma can be predicted: give the gyro's noise in the spec (N_deg_rt_h, the "
+                     "datasheet's angle random walk, at least)");
 }
 
 PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions& options,

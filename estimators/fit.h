@@ -209,6 +209,10 @@ struct PlanCheck {
 // the plan's longest allan station, none without one.
 std::optional<std::array<Estimate, kNoiseSize>> PredictedNoise(const Plan& plan, const Spec& spec,
                                                                std::string* station);
+// A nominal without noise gives no bin a sigma (a fitted spec whose plan
+// had no allan station leaves every noise term undetermined): Error naming
+// the spec (and the gyro, axis >= 0), before plan check or plan design.
+void RequireNoise(const Spec& nominal, const std::string& spec_path, int axis);
 // terms: the fit's term settings; none = the plan's fit keys.
 PlanCheck CheckPlan(const Plan& plan, const Spec& spec, const ObservationOptions& options,
                     const TermSettings* terms = nullptr);

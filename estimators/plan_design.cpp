@@ -334,6 +334,18 @@ bool AnyNoiseLimit(const Limits& limits) {
   return false;
 }
 
+// Whether a nominal has noise that correlates the bins (anything beyond N
+// and Q): a fit without a nominal weighs the bins by their own scatter,
+// which a few short stations cannot show it in, and its sigmas then rest
+// on white noise alone (an x.bias-only design: 2.6 deg/h off, sigma 0.3,
+// against the 3.9 predicted). An Allan station gives the fit that noise.
+bool CorrelatedNoise(const std::vector<const Spec*>& gyros) {
+  for (const Spec* s : gyros)
+    for (int k = 0; k < kNoiseSize; ++k)
+      if (k != kN_deg_rt_h && k != kQ_arcsec && s->noise[k].value > 0) return true;
+  return false;
+}
+
 // Groups of a base plan's stations run alike (mount, |rate|, temperature,
 // ramp, allan): each group's dwell is chosen, its stations kept.
 std::vector<Block> BaseBlocks(const Plan& base) {
@@ -755,7 +767,7 @@ State Fill(Designer& d, State s, double budget_s) {
 std::vector<Block> CandidateBlocks(const DesignInputs& in) {
   std::vector<Block> out;
   if (in.triad) {
-    AddTriadBlocks(in.equipment, AnyNoiseLimit(*in.limits), &out);
+    AddTriadBlocks(in.equipment, AnyNoiseLimit(*in.limits) || CorrelatedNoise(NominalGyros(in)), &out);
     return out;
   }
   AddRatePairs(in.equipment, &out);
@@ -763,7 +775,7 @@ std::vector<Block> CandidateBlocks(const DesignInputs& in) {
   // share (docs/fit.md, held terms) weighs on eps_K and the bias too.
   AddMisalignmentPairs(in.equipment, &out);
   AddStaticPair(in.equipment, &out);
-  if (AnyNoiseLimit(*in.limits)) out.push_back(AllanBlock(in.equipment));
+  if (AnyNoiseLimit(*in.limits) || CorrelatedNoise(NominalGyros(in))) out.push_back(AllanBlock(in.equipment));
   return out;
 }
 
@@ -775,6 +787,9 @@ void CheckInputs(const DesignInputs& in) {
   // a triad's for one gyro) is refused by the judgement's own message.
   if (in.triad) JudgeTriad(*in.triad, *in.limits);
   else Judge(*in.nominal, *in.limits);
+  const std::vector<const Spec*> gyros = NominalGyros(in);
+  for (size_t i = 0; i < gyros.size(); ++i)
+    RequireNoise(*gyros[i], in.nominal_path.empty() ? "the nominal" : in.nominal_path, in.triad ? int(i) : -1);
   if (!(in.budget_s > 0)) throw Error("plan design: the budget must be positive");
   // A bin of fewer samples has no scatter of its own to weigh it by, and a
   // station of minutes may hold none: refused, not designed on.
@@ -786,7 +801,9 @@ void CheckInputs(const DesignInputs& in) {
                 ": raise the sample rate (--sample-rate-hz) or the bin (--bin-s)");
   if (!in.equipment.positions.empty() && !in.base && !in.equipment.AllowsPosition("up") &&
       !(in.equipment.AllowsPosition("down")))
-    throw Error(in.equipment.path, 0, "plan design needs IRA up (or down) among the table's positions");
+    throw Error(in.equipment.path, 0,
+                std::string("plan design needs ") + (in.triad ? "the unit's axes" : "IRA") +
+                    " up (or down) among the table's positions");
   if (!in.base) return;
   if ((in.base->sensor == Sensor::kTriad) != (in.triad != nullptr))
     throw Error(in.base->path, 0,
@@ -821,6 +838,15 @@ PlanDesign DesignPlan(const DesignInputs& in) {
                                                 "the table's rates and still positions at the site's temperature, "
                                                 "within the equipment where given; a chamber's temperatures are not "
                                                 "designed yet)");
+  // No limit a plan could decide: no plan, whatever the Allan station the
+  // nominal's noise asks for beside the others.
+  const State judged = d.Make(every);
+  if (std::none_of(judged.eval.limits.begin(), judged.eval.limits.end(),
+                   [](const LimitPrediction& l) { return l.designable; })) {
+    std::vector<std::string> why;
+    for (const LimitPrediction& l : judged.eval.limits) why.push_back(l.why);
+    throw Error(in.limits->path, 0, NoPlanText(judged.eval, why));
+  }
   State first = in.base ? d.Make(start) : DetermineFirst(d, d.Make(start));
   // Every plan the search reaches is at least as long as the first (its
   // steps and their bisections only lengthen blocks): a budget below it is
@@ -863,6 +889,9 @@ PlanDesign DesignPlan(const DesignInputs& in) {
                   samples, kDefaultMaxSamples, std::ceil(samples / 1e8) * 1e8);
     out.notes.push_back(note);
   }
+  if (!in.base && !in.equipment.latitude_deg)
+    out.notes.push_back("site.latitude_deg is 0: no equipment file gave the lab's; set it in the plan before the "
+                        "test (the fit takes the Earth rate from it)");
   if (!in.base && !GradeHolding(NominalGyros(in), *in.limits))
     out.notes.push_back("a limit's bound or a nominal value lies beyond even a consumer gyro's plausible range: the "
                         "fit of this plan refuses a unit beyond that range as a unit or sign mistake, though the "

@@ -65,6 +65,7 @@ struct DesignInputs {
   // A triad's design (a plan of sensor: triad) when set: each gyro's
   // nominal; `nominal` is then gyro x's.
   const TriadSpec* triad = nullptr;
+  std::string nominal_path;  // the nominal's file, for messages
   const Limits* limits = nullptr;
   LabEquipment equipment;
   double budget_s = 0;

@@ -27,19 +27,6 @@ void RefuseSettingsAnImuCheckIgnores(const PlanCheckRequest& r) {
     throw Error(r.plan_path, 0, o + "bin-s: an IMU session's check (sensor: imu) bins no stations; leave it out");
 }
 
-// A nominal without noise gives no bin a sigma: a fitted spec whose plan
-// had no allan station leaves every noise term undetermined. Said naming
-// the spec (and the gyro), before the check.
-void RequireNoise(const Spec& nominal, const std::string& spec_path, int axis) {
-  const NoiseTerms t = NoiseOf(nominal);
-  if (std::any_of(t.value.begin(), t.value.end(), [](double v) { return v > 0; })) return;
-  const std::string gyro = axis >= 0 ? std::string("gyro ") + kTriadAxisNames[axis] + ": " : "";
-  throw Error(spec_path, 0,
-              gyro + "the spec's noise terms are all zero or undetermined (a fitted spec whose plan had no allan "
-                     "station?), so no sigma can be predicted: give the gyro's noise in the spec (N_deg_rt_h, the "
-                     "datasheet's angle random walk, at least)");
-}
-
 }  // namespace
 
 PlanCheckOutcome CheckPlanFiles(const PlanCheckRequest& r) {

@@ -33,6 +33,7 @@ PlanDesignOutcome DesignPlanFiles(const PlanDesignRequest& r) {
   in.nominal = triad ? &triad->axes[0] : &nominal.gyro;
   in.triad = triad ? &*triad : nullptr;
   in.limits = &out.limits;
+  in.nominal_path = r.spec_path;
   in.base = base ? &*base : nullptr;
   out.design = DesignPlan(in);
   return out;

@@ -13,7 +13,7 @@ namespace {
 
 std::string Num(double x) {
   char t[32];
-  std::snprintf(t, sizeof t, "%.4g", x);
+  std::snprintf(t, sizeof t, "%.4g", x == 0 ? 0.0 : x);  // never "-0"
   return t;
 }
 
@@ -108,6 +108,7 @@ std::string PlanDesignJson(const PlanDesign& d, const Limits& limits, double bud
 std::string CommentedPlanYaml(const PlanDesign& d) {
   const std::string yaml = PlanToYaml(d.plan);
   std::string out = "# Designed by gyrocal plan design: " + Num(d.total_s / 3600) + " h.\n";
+  for (const std::string& note : d.notes) out += "# Note: " + note + "\n";
   size_t pos = 0, station = 0;
   while (pos < yaml.size()) {
     size_t end = yaml.find('\n', pos);

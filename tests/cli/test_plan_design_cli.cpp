@@ -287,6 +287,44 @@ TEST(PlanDesignCli, ATriadsDesignIsATriadsPlanThatPlanCheckAndFitTake) {
   EXPECT_FALSE(std::filesystem::exists(dir.File("q.yaml")));
 }
 
+// Limits on no noise term (x.bias_deg_h alone) for a nominal with flicker
+// (B 10 deg/h): the plan keeps a drift station, so that a fit without a
+// nominal weighs the bins by the noise it shows; without one the bins'
+// scatter gave white noise alone (a bias 2.6 deg/h off, sigma 0.3, against
+// the 3.9 predicted). The plan written says in its header that its
+// latitude is 0 (no equipment file). A nominal without noise is refused by
+// its own name.
+TEST(PlanDesignCli, ANominalsFlickerKeepsADriftStationAndTheLatitudeIsSaid) {
+  TempDir dir;
+  const std::string nominal = kSource + "/data/specs/mems_gyro_nominal.yaml";
+  const std::string limits = dir.Write("x.yaml", "gyrocal_limits: 1\nlimits:\n  x.bias_deg_h: {max_abs: 1000}\n");
+  testing::Result r = Gyrocal("plan design --spec " + nominal + " --limits " + limits +
+                                  " --budget-h 0.5 --format json --out " + dir.File("p.yaml"),
+                              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const Plan plan = ReadPlan(dir.File("p.yaml"));
+  EXPECT_TRUE(std::any_of(plan.stations.begin(), plan.stations.end(), [](const Station& st) { return st.allan; }));
+  EXPECT_NE(testing::ReadText(dir.File("p.yaml")).find("# Note: site.latitude_deg is 0"), std::string::npos);
+  r = Gyrocal("simulate --spec " + nominal + " --plan " + dir.File("p.yaml") + " --seed 11 --out " + dir.File("d.csv"),
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = Gyrocal("fit --plan " + dir.File("p.yaml") + " --data " + dir.File("d.csv") + " --out " + dir.File("s.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const Estimate& bias = ReadTriadOrGyroSpec(dir.File("s.yaml")).axes[0].Param("bias_deg_h");
+  ASSERT_TRUE(bias.sigma);
+  const double predicted = j["limits"][0]["sigma"];
+  EXPECT_GT(*bias.sigma, 0.5 * predicted) << "the fit's sigma carries the flicker the plan check predicts";
+  EXPECT_LT(std::abs(bias.value), 3 * *bias.sigma);
+
+  const std::string silent = dir.Write("n.yaml", "gyrocal_spec: 1\nparameters: {bias_deg_h: 0}\n");
+  r = Gyrocal("plan design --spec " + silent + " --limits " + limits + " --budget-h 0.5 --out " + dir.File("q.yaml"),
+              dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(silent + ": gyro x: the spec's noise terms are all zero"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("q.yaml")));
+}
+
 TEST(PlanDesignCli, BadInputIsRefusedAndNothingWritten) {
   TempDir dir;
   const std::string eq = dir.Write("e.yaml", "table: {max_rate_deg_s: 300}\nsite: {latitude_deg: 10, altitude: 3}\n");
