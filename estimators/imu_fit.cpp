@@ -263,6 +263,61 @@ void RefuseGyrosThatScatterWhileStill(const ImuPlan& plan, const ImuSamples& s, 
   }
 }
 
+// A low-pass filter in the gyros' output (a moving average of L samples)
+// smears each turn over the L samples after it: the poses' means then hold
+// the turns' tails (the biases moved 5 to 8 sigma, silently). Its length
+// from the still start's autocorrelation rho (about 2 s means, so that a
+// slow drift is not taken for smoothing): a moving average of L has rho(k)
+// = (L - k) / L, half of rho(1) near k = L / 2, so L = 2 k_half; white noise
+// has rho(1) near 0 (+/- 1/sqrt(n)). The quantization a rounded output adds
+// is white: it scales rho down but keeps its shape (the variance ratio
+// 2 var(x) / var(dx) read 6 for a rounded average of 20). The largest of
+// the three gyros', 1 when none has rho(1) of kSmoothedCorrelation.
+constexpr double kSmoothedCorrelation = 0.3;
+double GyroSmoothingSamples(const ImuPlan& plan, const ImuSamples& s) {
+  size_t n = 0;
+  while (n < s.size() && s.t_s[n] - s.t_s[0] < plan.initial_static_s) ++n;
+  const size_t block = std::max<size_t>(20, static_cast<size_t>(2.0 / std::max(MedianInterval_s(s.t_s), 1e-9)));
+  const size_t lags = block / 2;
+  double L = 1;
+  for (int i = 0; i < 3 && n >= 2 * block; ++i) {
+    std::vector<double> c(lags + 1, 0.0);
+    for (size_t b = 0; b + block <= n; b += block) {
+      double mean = 0;
+      for (size_t k = b; k < b + block; ++k) mean += s.rate[i][k] / static_cast<double>(block);
+      for (size_t lag = 0; lag <= lags; ++lag)
+        for (size_t k = b; k + lag < b + block; ++k) c[lag] += (s.rate[i][k] - mean) * (s.rate[i][k + lag] - mean);
+    }
+    if (!(c[0] > 0) || !(c[1] >= kSmoothedCorrelation * c[0])) continue;
+    size_t half = 1;
+    while (half < lags && c[half] > 0.5 * c[1]) ++half;
+    L = std::max(L, 2.0 * static_cast<double>(half));
+  }
+  return L;
+}
+
+// A gyro smoothed over this many samples or more is named.
+constexpr double kSmoothedSamples = 3.0;
+
+// The warning a filter in the gyros' output gets, or "". A filter smooths
+// the rate vector, and a turn that is not about one axis integrates to
+// another rotation through it (the hand session through a 20-sample
+// average: 4.5 mrad rms against 0.31, eps_K 560 ppm off, its sigma grown by
+// the misfit to 600); the poses' means keep their rates (the detector's
+// window keeps them off the turns), but an output rounded after the filter
+// has lost the noise that dithered its rounding, and its still means are
+// off by up to half a count: that output's own bias, which the fit gives.
+std::string GyroFilterWarning(const ImuPlan& plan, const ImuSamples& s, double rotations_rms_mrad) {
+  const double L = GyroSmoothingSamples(plan, s);
+  if (!(L >= kSmoothedSamples)) return "";
+  return "the gyros' samples are smoothed over about " + Fmt("%.0f", L) +
+         " samples (a filter in their output: at rest, half their correlation from one sample to the next is lost "
+         "only " + Fmt("%.0f", L / 2) + " samples on; white noise has none): a hand's turn, not about one axis, "
+         "integrates to another rotation through a filter, and the rotations carry gravity to the next pose to " +
+         Fmt("%.2f", rotations_rms_mrad) + " mrad rms; eps_K and the input axes rest on them (their sigmas grown by "
+         "that misfit); log the gyros before their filter (or with its shortest setting) for a calibration";
+}
+
 // The initial interval is the detector's unit and the gyros' noise: it must
 // be still throughout. One that runs into the first turn takes the turn's
 // variance into the unit, and every pose's threshold with it.
@@ -1123,6 +1178,7 @@ ImuFit FitFreeRotation(const ImuPlan& plan, const ImuSamples& s, const ImuFitOpt
   DeriveTriadTerms(&fit.gyros);
   AddImuNotes(plan, &fit);
   for (const std::string& n : clip_notes) Warn(&fit, n);
+  if (const std::string w = GyroFilterWarning(plan, s, fit.gyro_rms_mrad); !w.empty()) Warn(&fit, w);
   NameGaps(s, &fit);
   for (const std::string& w : noise_warnings) Warn(&fit, w);
   for (const std::string& w : density_warnings) Warn(&fit, w);

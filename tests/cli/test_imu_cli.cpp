@@ -373,6 +373,53 @@ TEST(ImuCli, AFrozenStreamIsNamedAndLeftOut) {
   EXPECT_LT(spec["axes"]["x"]["parameters"]["eps_K_ppm"]["sigma"].as<double>(), 60.0);  // 41 clean, 249 before
 }
 
+// A gyro filter (a moving average of 20 samples) was fitted silently: a
+// hand's turn, not about one axis, integrates to another rotation through
+// it (the rotations' rms 0.31 -> 4.5 mrad, eps_K 560 ppm off). It is named
+// with its length and the rotations' misfit, and eps_K's sigma carries the
+// misfit; the poses' means keep their rates (the biases within 1 sigma of
+// the clean session's, the output not rounded after the filter). The clean
+// session is not said smoothed.
+TEST(ImuCli, AGyroFilterIsNamedWithTheRotationsMisfit) {
+  TempDir dir;
+  const std::string source = GYROCAL_SOURCE_DIR, plan = source + "/testplans/imu_free_rotation.yaml";
+  const std::string clean = source + "/data/imu/hand_session.csv";
+  ImuSamples s = ReadImuSamples(clean);
+  constexpr int kLength = 20;
+  for (int i = 0; i < 3; ++i) {
+    const std::vector<double> raw = s.rate[i];
+    double sum = 0;
+    for (size_t k = 0; k < raw.size(); ++k) {
+      sum += raw[k] - (k >= kLength ? raw[k - kLength] : raw[0]);
+      s.rate[i][k] = raw[0] + sum / kLength;
+    }
+  }
+  WriteImuSamples(s, dir.File("filtered.csv"));
+  auto r = Gyrocal("fit --plan " + plan + " --data " + clean + " --out " + dir.File("clean.yaml"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("smoothed over"), std::string::npos) << r.err;
+  r = Gyrocal("fit --plan " + plan + " --data " + dir.File("filtered.csv") + " --out " + dir.File("filtered.yaml"),
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::regex said("warning: the gyros' samples are smoothed over about (\\d+) samples.*to ([0-9.]+) mrad rms");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.err, m, said)) << r.err;
+  EXPECT_GE(std::stoi(m[1]), 10);
+  EXPECT_LE(std::stoi(m[1]), 30);
+  EXPECT_GT(std::stod(m[2]), 3.0);
+  EXPECT_NE(testing::ReadText(dir.File("filtered.yaml")).find("smoothed over about"), std::string::npos)
+      << "the spec's warnings carry it";
+  const YAML::Node a = YAML::LoadFile(dir.File("clean.yaml"))["axes"], b = YAML::LoadFile(dir.File("filtered.yaml"))["axes"];
+  for (const char* g : {"x", "y", "z"}) {
+    const YAML::Node ca = a[g]["parameters"], fb = b[g]["parameters"];
+    EXPECT_LT(std::abs(fb["bias_deg_h"]["value"].as<double>() - ca["bias_deg_h"]["value"].as<double>()),
+              ca["bias_deg_h"]["sigma"].as<double>())
+        << g;
+    const double error = fb["eps_K_ppm"]["value"].as<double>() - ca["eps_K_ppm"]["value"].as<double>();
+    EXPECT_LT(std::abs(error), 3 * fb["eps_K_ppm"]["sigma"].as<double>()) << g << ": eps_K's sigma carries the misfit";
+  }
+}
+
 // The Ferraris method's three turns, each needed: a turn's label cut while
 // the unit still turned (10 deg/s: 7 884 ppm into eps_K), a gap inside a
 // turn and a frozen stream inside one were fitted silently. Each is refused
