@@ -865,7 +865,10 @@ PlanDesign DesignPlan(const DesignInputs& in) {
   char cap[160];
   std::snprintf(cap, sizeof cap, "not decided by any plan the design reaches within %g h", in.max_s / 3600);
   for (size_t i = 0; i < nl; ++i)
-    if (!out.needs_s[i]) out.needs_why[i] = d.Excluded(i).empty() ? cap : d.Excluded(i);
+    if (!out.needs_s[i])  // a row no plan can decide says why (the nominal on its bound, held, a figure)
+      out.needs_why[i] = !d.Excluded(i).empty()              ? d.Excluded(i)
+                         : !path.front().eval.limits[i].designable ? path.front().eval.limits[i].why
+                                                                  : cap;
   const State* at = nullptr;
   for (const State& s : path)
     if (s.total_s <= in.budget_s + 1e-6) at = &s;  // a budget given as a needs_h, back from hours

@@ -139,6 +139,22 @@ TEST(PlanDesign, ATriadsLimitsAreJudgedAtEachGyrosPredictedSigmas) {
   EXPECT_NEAR(at.worst, 2.0, 1e-12);
 }
 
+// A nominal on its bound: no sigma decides it, and the row says so; it
+// was "not decided by any plan the design reaches within 100 h", as though
+// a longer test would.
+TEST(PlanDesign, ANominalOnItsBoundSaysSoNotAnyLength) {
+  TempDir dir;
+  const Spec nominal = ReadSpec(std::string(GYROCAL_SOURCE_DIR) + "/data/specs/fog_acceptance_nominal.yaml");
+  const Limits limits = ReadLimits(dir.Write(
+      "l.yaml", "gyrocal_limits: 1\nlimits:\n  eps_K_ppm: {max_abs: 500}\n  bias_deg_h: {max_abs: " +
+                    MessageNumber(nominal.Param("bias_deg_h").value) + "}\n"));
+  const PlanDesign d = DesignPlan(Inputs(nominal, limits, false, 1, 2));
+  ASSERT_EQ(d.needs_why.size(), 2u);
+  EXPECT_TRUE(d.needs_s[0]);
+  EXPECT_FALSE(d.needs_s[1]);
+  EXPECT_EQ(d.needs_why[1], "the nominal lies on the limit: no sigma decides it");
+}
+
 TEST(PlanDesign, PlanTimeCountsMoves) {
   Plan plan;
   plan.sample_rate_hz = 1;
