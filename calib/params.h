@@ -156,7 +156,8 @@ inline constexpr std::array<NumberRange, 30> kInputRanges = {{
     {"settle_s", 0, 1e6, false, "s"},
     {"table_rate_deg_s", -1e5, 1e5, false, "deg/s"},
     {"angle_deg", -1e5, 1e5, false, "deg"},
-    {"offset_m", -100, 100, false, "m"},
+    // A rate table's top is at most a few metres across: 100 is mm written as m.
+    {"offset_m", -5, 5, false, "m"},
     {"S0_arcsec_per_pulse", 0, 1e4, true, "arcsec"},
     {"table_rate_ppm", 0, 1e5, false, "ppm"},
     {"table_rate_offset_deg_s", 0, 100, false, "deg/s"},

@@ -154,7 +154,9 @@ TEST(StrictReaders, PlanNumbersOutsideTheirRangeNameKeyValueAndRange) {
       {"    settle_s: -1\n", "", "100", 8, "station 's1' 'settle_s' must not be negative (in [0, 1e+06] s), not '-1'"},
       {"    alpha0_deg: 1e9\n", "", "100", 8, "'alpha0_deg' must lie in [-100000, 100000] deg, not '1e9'"},
       {"    temp_ramp_C_per_min: 1e4\n", "", "100", 8, "'temp_ramp_C_per_min' must lie in [-200, 200] degC/min, not '1e4'"},
-      {"    offset_from_table_axis_m: [0, 1e5, 0]\n", "", "100", 8, "'offset_from_table_axis_m' must lie in [-100, 100] m, not '1e5'"},
+      {"    offset_from_table_axis_m: [0, 1e5, 0]\n", "", "100", 8, "'offset_from_table_axis_m' must lie in [-5, 5] m, not '1e5'"},
+      // 100 mm written as m: 100 m off the axis at 300 deg/s is 280 g (it was taken).
+      {"    offset_from_table_axis_m: [0, 100, 0]\n", "", "100", 8, "'offset_from_table_axis_m' must lie in [-5, 5] m, not '100'"},
       {"", "equipment: {tilt_mrad: 1e6}\n", "100", 4, "'equipment.tilt_mrad' must lie in [0, 100] mrad, not '1e6'"},
       {"", "equipment: {table_rate_ppm: -1}\n", "100", 4, "'equipment.table_rate_ppm' must not be negative (in [0, 100000] ppm), not '-1'"},
       {"", "S0_arcsec_per_pulse: -2\n", "100", 4, "'S0_arcsec_per_pulse' must be positive (in (0, 10000] arcsec), not '-2'"},
