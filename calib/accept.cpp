@@ -404,7 +404,8 @@ Quantity GTermQuantity(const Estimate& e, int axis, int k) {
   q.value /= 3600.0;
   if (q.sigma) *q.sigma /= 3600.0;
   if (q.upper_bound) *q.upper_bound /= 3600.0;
-  q.basis = std::string("the largest g-term: ") + kTriadAxisNames[axis] + "." + TriadKey(axis, k);
+  q.basis = std::string("of the linear g-terms, the one of worst verdict (the largest among equals): ") +
+            kTriadAxisNames[axis] + "." + TriadKey(axis, k);
   return q;
 }
 
@@ -414,13 +415,21 @@ Quantity GTermQuantity(const Estimate& e, int axis, int k) {
 // does: each is judged, and the row is the worst verdict's term (FAIL, then
 // INCONCLUSIVE), the largest |g| (or bound) among equals. Judging the term
 // of largest value alone passed a 25 +/- 80 deg/h/g beside a 30 +/- 1.
+// A term absent from a fitted spec beside present ones (a key missing where
+// the model has g-terms) is not determined: the row cannot pass on the
+// others. A nominal's absent term is its written 0, as one gyro's is.
 static void JudgeLargestGTerm(const TriadSpec& t, const Limit& lim, const Limits& limits, Acceptance* a) {
+  bool any = false;
+  for (int i = 0; i < kTriadAxes; ++i)
+    for (int k = kFirstGParam; k < kFirstGParam + kNumGTerms; ++k) any = any || !TermAbsent(k, t.axes[i].parameters[k]);
   std::optional<LimitResult> worst;
   double worst_size = -1;
-  for (int i = 0; i < kTriadAxes; ++i)
+  for (int i = 0; i < kTriadAxes && any; ++i)
     for (int k = kFirstGParam; k < kFirstGParam + kNumGTerms; ++k) {
-      if (TermAbsent(k, t.axes[i].parameters[k])) continue;
-      const Quantity q = GTermQuantity(t.axes[i].parameters[k], i, k);
+      Estimate e = t.axes[i].parameters[k];
+      if (TermAbsent(k, e) && !t.axes[i].fit) continue;
+      if (TermAbsent(k, e)) e.undetermined = true;
+      const Quantity q = GTermQuantity(e, i, k);
       Acceptance one;
       JudgeInto(q, lim, lim.key, limits, &one);
       const LimitResult& r = one.results.front();

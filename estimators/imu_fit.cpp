@@ -264,22 +264,21 @@ void RefuseGyrosThatScatterWhileStill(const ImuPlan& plan, const ImuSamples& s, 
 }
 
 // A low-pass filter in the gyros' output (a moving average of L samples)
-// smears each turn over the L samples after it: the poses' means then hold
-// the turns' tails (the biases moved 5 to 8 sigma, silently). Its length
-// from the still start's autocorrelation rho (about 2 s means, so that a
-// slow drift is not taken for smoothing): a moving average of L has rho(k)
-// = (L - k) / L, half of rho(1) near k = L / 2, so L = 2 k_half; white noise
-// has rho(1) near 0 (+/- 1/sqrt(n)). The quantization a rounded output adds
-// is white: it scales rho down but keeps its shape (the variance ratio
-// 2 var(x) / var(dx) read 6 for a rounded average of 20). The largest of
-// the three gyros', 1 when none has rho(1) of kSmoothedCorrelation.
+// smears each turn over the L samples after it. Its length from the still
+// start's autocorrelation rho (about 2 s means, so that a slow drift is not
+// taken for smoothing): a moving average of L has rho(k) = (L - k) / L, so
+// rho(k) / rho(1) falls to a half at k = (L + 1) / 2, read between the two
+// lags about it (L = 2 k - 1: 2 for 2, 20 for 20); white noise has rho(1)
+// near 0 (+/- 1/sqrt(n)). An output rounded after its filter reads shorter
+// (14 for 20, 22 for 50: the rounding of a slow signal is not white). 1 for
+// a gyro without rho(1) of kSmoothedCorrelation.
 constexpr double kSmoothedCorrelation = 0.3;
-double GyroSmoothingSamples(const ImuPlan& plan, const ImuSamples& s) {
+std::array<double, 3> GyroSmoothingSamples(const ImuPlan& plan, const ImuSamples& s) {
   size_t n = 0;
   while (n < s.size() && s.t_s[n] - s.t_s[0] < plan.initial_static_s) ++n;
   const size_t block = std::max<size_t>(20, static_cast<size_t>(2.0 / std::max(MedianInterval_s(s.t_s), 1e-9)));
   const size_t lags = block / 2;
-  double L = 1;
+  std::array<double, 3> L = {1, 1, 1};
   for (int i = 0; i < 3 && n >= 2 * block; ++i) {
     std::vector<double> c(lags + 1, 0.0);
     for (size_t b = 0; b + block <= n; b += block) {
@@ -289,9 +288,10 @@ double GyroSmoothingSamples(const ImuPlan& plan, const ImuSamples& s) {
         for (size_t k = b; k + lag < b + block; ++k) c[lag] += (s.rate[i][k] - mean) * (s.rate[i][k + lag] - mean);
     }
     if (!(c[0] > 0) || !(c[1] >= kSmoothedCorrelation * c[0])) continue;
-    size_t half = 1;
-    while (half < lags && c[half] > 0.5 * c[1]) ++half;
-    L = std::max(L, 2.0 * static_cast<double>(half));
+    size_t k = 2;
+    while (k < lags && c[k] > 0.5 * c[1]) ++k;
+    const double half = static_cast<double>(k - 1) + (c[k - 1] - 0.5 * c[1]) / std::max(c[k - 1] - c[k], 1e-300);
+    L[i] = std::max(1.0, 2 * half - 1);
   }
   return L;
 }
@@ -308,14 +308,20 @@ constexpr double kSmoothedSamples = 3.0;
 // has lost the noise that dithered its rounding, and its still means are
 // off by up to half a count: that output's own bias, which the fit gives.
 std::string GyroFilterWarning(const ImuPlan& plan, const ImuSamples& s, double rotations_rms_mrad) {
-  const double L = GyroSmoothingSamples(plan, s);
-  if (!(L >= kSmoothedSamples)) return "";
-  return "the gyros' samples are smoothed over about " + Fmt("%.0f", L) +
-         " samples (a filter in their output: at rest, half their correlation from one sample to the next is lost "
-         "only " + Fmt("%.0f", L / 2) + " samples on; white noise has none): a hand's turn, not about one axis, "
+  const std::array<double, 3> L = GyroSmoothingSamples(plan, s);
+  std::string which;
+  for (int i = 0; i < 3; ++i)
+    if (L[i] >= kSmoothedSamples)
+      which += (which.empty() ? "" : ", ") + std::string(kTriadAxisNames[i]) + " over about " + Fmt("%.0f", L[i]);
+  if (which.empty()) return "";
+  return "the gyros' samples are smoothed (" + which +
+         " samples: a filter in their output, or noise correlated as long; at rest, half their correlation from "
+         "one sample to the next is kept that far, white noise has none): a hand's turn, not about one axis, "
          "integrates to another rotation through a filter, and the rotations carry gravity to the next pose to " +
          Fmt("%.2f", rotations_rms_mrad) + " mrad rms; eps_K and the input axes rest on them (their sigmas grown by "
-         "that misfit); log the gyros before their filter (or with its shortest setting) for a calibration";
+         "that misfit), and an output rounded after its filter has lost the noise that dithered its rounding (its "
+         "biases are that output's, up to half a count off the sensor's); log the gyros before their filter (or with "
+         "its shortest setting) for a calibration";
 }
 
 // The initial interval is the detector's unit and the gyros' noise: it must

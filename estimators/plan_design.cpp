@@ -65,7 +65,7 @@ LimitPrediction RowPrediction(const Limit& limit, Verdict verdict, const std::op
   p.nominal = e->value;
   p.sigma = e->sigma;
   p.margin = MarginOf(p.nominal, p.limit);
-  if (p.margin == 0) {
+  if (std::abs(p.margin) <= 1e-12 * std::max(1.0, std::abs(p.nominal))) {  // on the bound, to round-off
     p.designable = false;
     p.why = "the nominal lies on the limit: no sigma decides it";
   } else if (e->fixed) {
@@ -175,6 +175,8 @@ double PlanTime_s(const Plan& plan, const LabEquipment& equipment) {
 
 namespace {
 
+enum class TriadStart { kNo, kForSeveralGyros, kAlways };  // Block::triad_start
+
 // A group of stations whose dwell (duration after settling) is chosen
 // together: a +/- rate pair, a pair of opposite positions, the Allan
 // station, or (with a base plan) the stations the base runs alike.
@@ -184,10 +186,13 @@ struct Block {
   double dwell_s = 0;             // 0: not in the plan
   double start_dwell_s = 60;
   bool allan = false;
-  // A triad's largest-rate pair or still pair about an axis: rows that rest
-  // on several gyros (an inter-axis angle, the largest g-term) are
-  // determined by no one block, so a design for them starts with these.
-  bool triad_start = false;
+  // A triad's blocks the search starts with. A still pair about each axis
+  // always: without one the g-terms along that axis are undetermined and
+  // sit in the biases (an x.bias-only design of one drift station fitted a
+  // bias of 100 with an x.g_X of 200 deg/h/g as 302 +/- 7, and passed). The
+  // largest-rate pair about each axis where rows rest on several gyros (an
+  // inter-axis angle, the largest g-term), which no one block determines.
+  TriadStart triad_start = TriadStart::kNo;
 };
 
 // A station of the plan's mount a1 along dir1, a2 along dir2 (L); a
@@ -293,7 +298,7 @@ void AddTriadBlocks(const LabEquipment& eq, bool noise, std::vector<Block>* out)
                                          eq.settle_s, true));
       b.reason = X + " up at +/-" + RateText(r) + " deg/s: gyro " + x + "'s scale factor and bias, the other gyros' " +
                  "ia angles about " + X;
-      b.triad_start = r == eq.max_rate_deg_s;
+      if (r == eq.max_rate_deg_s) b.triad_start = TriadStart::kForSeveralGyros;
       out->push_back(b);
     }
     if (!up || !down) continue;
@@ -301,7 +306,7 @@ void AddTriadBlocks(const LabEquipment& eq, bool noise, std::vector<Block>* out)
     for (const char* dir : {"up", "down"})
       b.stations.push_back(MakeStation(x + "-" + dir, dir, "north", A, B, 0, eq.settle_s, true));
     b.reason = X + " up and down, still: the biases beside the g-terms along " + X;
-    b.triad_start = true;
+    b.triad_start = TriadStart::kAlways;
     out->push_back(b);
   }
   if (!noise) return;
@@ -830,7 +835,9 @@ PlanDesign DesignPlan(const DesignInputs& in) {
   std::vector<double> start(nb, 0.0), every(nb, 0.0);
   for (size_t b = 0; b < nb; ++b) {
     every[b] = d.blocks()[b].start_dwell_s;
-    if (in.base || d.blocks()[b].allan || (in.triad && d.blocks()[b].triad_start && NeedsEveryAxis(*in.limits)))
+    const TriadStart t = d.blocks()[b].triad_start;
+    if (in.base || d.blocks()[b].allan || t == TriadStart::kAlways ||
+        (t == TriadStart::kForSeveralGyros && NeedsEveryAxis(*in.limits)))
       start[b] = every[b];
   }
   d.MarkUndeterminable(d.Make(every), in.base ? "the base plan's stations do not determine it"

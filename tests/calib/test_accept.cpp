@@ -106,6 +106,10 @@ TEST(Accept, TheLargestGTermIsTheWorstOfEveryTerm) {
   a = JudgeTriad(t, l);
   EXPECT_EQ(a.results[0].verdict, Verdict::kPass);
   EXPECT_NEAR(a.results[0].value, 30.0 / 3600, 1e-15);
+  t.axes[2].parameters[kFirstGParam + 2] = Estimate{};  // a nominal's missing key: its written 0
+  EXPECT_EQ(JudgeTriad(t, l).results[0].verdict, Verdict::kPass);
+  t.axes[2].fit = FitSection{};  // a fitted spec's missing key beside the others: not determined
+  EXPECT_EQ(JudgeTriad(t, l).results[0].verdict, Verdict::kInconclusive);
 }
 
 // thermal_lag_s is a parameter of the spec (docs/formats.md): a limit on it

@@ -384,30 +384,38 @@ TEST(ImuCli, AGyroFilterIsNamedWithTheRotationsMisfit) {
   TempDir dir;
   const std::string source = GYROCAL_SOURCE_DIR, plan = source + "/testplans/imu_free_rotation.yaml";
   const std::string clean = source + "/data/imu/hand_session.csv";
-  ImuSamples s = ReadImuSamples(clean);
-  constexpr int kLength = 20;
-  for (int i = 0; i < 3; ++i) {
-    const std::vector<double> raw = s.rate[i];
-    double sum = 0;
-    for (size_t k = 0; k < raw.size(); ++k) {
-      sum += raw[k] - (k >= kLength ? raw[k - kLength] : raw[0]);
-      s.rate[i][k] = raw[0] + sum / kLength;
+  const auto filtered = [&](std::array<int, 3> length, const std::string& name) {  // a moving average per gyro
+    ImuSamples s = ReadImuSamples(clean);
+    for (int i = 0; i < 3; ++i) {
+      const std::vector<double> raw = s.rate[i];
+      double sum = 0;
+      for (size_t k = 0; k < raw.size(); ++k) {
+        sum += raw[k] - (k >= static_cast<size_t>(length[i]) ? raw[k - length[i]] : raw[0]);
+        s.rate[i][k] = raw[0] + sum / length[i];
+      }
     }
-  }
-  WriteImuSamples(s, dir.File("filtered.csv"));
+    WriteImuSamples(s, dir.File(name));
+    return Gyrocal("fit --plan " + plan + " --data " + dir.File(name) + " --out " + dir.File(name + ".yaml"), dir);
+  };
+  auto one = filtered({2, 1, 10}, "one.csv");  // a 2-sample average is no smoothing to speak of
+  ASSERT_EQ(one.code, 0) << one.err;
+  EXPECT_TRUE(std::regex_search(one.err, std::regex("are smoothed \\(z over about (8|9|10|11|12) samples:")))
+      << one.err;
+  filtered({20, 20, 20}, "filtered.csv");
   auto r = Gyrocal("fit --plan " + plan + " --data " + clean + " --out " + dir.File("clean.yaml"), dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.err.find("smoothed over"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("are smoothed"), std::string::npos) << r.err;
   r = Gyrocal("fit --plan " + plan + " --data " + dir.File("filtered.csv") + " --out " + dir.File("filtered.yaml"),
               dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  const std::regex said("warning: the gyros' samples are smoothed over about (\\d+) samples.*to ([0-9.]+) mrad rms");
+  const std::regex said("warning: the gyros' samples are smoothed \\(x over about (\\d+), y over about \\d+, z over "
+                        "about \\d+ samples.*to ([0-9.]+) mrad rms");
   std::smatch m;
   ASSERT_TRUE(std::regex_search(r.err, m, said)) << r.err;
-  EXPECT_GE(std::stoi(m[1]), 10);
-  EXPECT_LE(std::stoi(m[1]), 30);
+  EXPECT_GE(std::stoi(m[1]), 15);  // about 20 for a moving average of 20 (16 on this session's noise)
+  EXPECT_LE(std::stoi(m[1]), 25);
   EXPECT_GT(std::stod(m[2]), 3.0);
-  EXPECT_NE(testing::ReadText(dir.File("filtered.yaml")).find("smoothed over about"), std::string::npos)
+  EXPECT_NE(testing::ReadText(dir.File("filtered.yaml")).find("samples are smoothed (x over about"), std::string::npos)
       << "the spec's warnings carry it";
   const YAML::Node a = YAML::LoadFile(dir.File("clean.yaml"))["axes"], b = YAML::LoadFile(dir.File("filtered.yaml"))["axes"];
   for (const char* g : {"x", "y", "z"}) {

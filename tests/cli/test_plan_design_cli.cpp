@@ -305,6 +305,10 @@ TEST(PlanDesignCli, ANominalsFlickerKeepsADriftStationAndTheLatitudeIsSaid) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
   const Plan plan = ReadPlan(dir.File("p.yaml"));
   EXPECT_TRUE(std::any_of(plan.stations.begin(), plan.stations.end(), [](const Station& st) { return st.allan; }));
+  // Each axis up and down still: without them the g-terms sit in the biases
+  // (one drift station X up fitted a bias of 100 with x.g_X 200 deg/h/g as
+  // 302 +/- 7 deg/h, and accept passed it).
+  for (const char* id : {"x-up", "x-down", "y-up", "y-down", "z-up", "z-down"}) EXPECT_GE(plan.FindStation(id), 0) << id;
   EXPECT_NE(testing::ReadText(dir.File("p.yaml")).find("# Note: site.latitude_deg is 0"), std::string::npos);
   r = Gyrocal("simulate --spec " + nominal + " --plan " + dir.File("p.yaml") + " --seed 11 --out " + dir.File("d.csv"),
               dir);
@@ -323,6 +327,27 @@ TEST(PlanDesignCli, ANominalsFlickerKeepsADriftStationAndTheLatitudeIsSaid) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find(silent + ": gyro x: the spec's noise terms are all zero"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.File("q.yaml")));
+}
+
+// A fitted spec as the nominal bounds the noise its data did not show (B
+// under 10 deg/h): designed at zero, the bias sigma was white noise's (0.3
+// deg/h where B = 10 gives 3.9). Designed at the bound, with a note.
+TEST(PlanDesignCli, ANoiseTermTheNominalOnlyBoundsIsDesignedAtItsBound) {
+  TempDir dir;
+  const std::string nominal = dir.Write(
+      "n.yaml", "gyrocal_spec: 1\nparameters: {bias_deg_h: 0}\nnoise:\n  N_deg_rt_h: {value: 0.3, sigma: 0.01}\n"
+                "  B_deg_h: {undetermined: true, upper_bound: 10}\n");
+  const std::string limits = dir.Write("l.yaml", "gyrocal_limits: 1\nlimits:\n  bias_deg_h: {max_abs: 1000}\n");
+  const testing::Result r = Gyrocal("plan design --spec " + nominal + " --limits " + limits +
+                                        " --budget-h 0.5 --format json --out " + dir.File("p.yaml"),
+                                    dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["limits"][0]["sigma"].get<double>(), 2.0) << j.dump(1);
+  EXPECT_NE(j["notes"].dump().find("the nominal's B_deg_h is not determined (its data bound it): the plan is designed "
+                                   "at its bound, 10 deg/h"),
+            std::string::npos)
+      << j["notes"].dump();
 }
 
 TEST(PlanDesignCli, BadInputIsRefusedAndNothingWritten) {
