@@ -308,7 +308,8 @@ TEST(PlanDesignCli, ANominalsFlickerKeepsADriftStationAndTheLatitudeIsSaid) {
   // Each axis up and down still: without them the g-terms sit in the biases
   // (one drift station X up fitted a bias of 100 with x.g_X 200 deg/h/g as
   // 302 +/- 7 deg/h, and accept passed it).
-  for (const char* id : {"x-up", "x-down", "y-up", "y-down", "z-up", "z-down"}) EXPECT_GE(plan.FindStation(id), 0) << id;
+  for (const char* id : {"x-up", "x-down", "y-up", "y-down", "z-up", "z-down"})
+    EXPECT_GE(plan.FindStation(id), 0) << id;
   EXPECT_NE(testing::ReadText(dir.File("p.yaml")).find("# Note: site.latitude_deg is 0"), std::string::npos);
   r = Gyrocal("simulate --spec " + nominal + " --plan " + dir.File("p.yaml") + " --seed 11 --out " + dir.File("d.csv"),
               dir);
