@@ -276,7 +276,8 @@ TEST(PlanDesignCli, ATriadsDesignIsATriadsPlanThatPlanCheckAndFitTake) {
                   " --budget-h 0.5 --format json --out " + dir.File("a.yaml.plan"),
               dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const auto& l : nlohmann::json::parse(r.out)["limits"]) EXPECT_TRUE(l["decided"].get<bool>()) << l.dump();
+  const nlohmann::json angles_design = nlohmann::json::parse(r.out);  // held: a loop over a temporary's part dangles
+  for (const auto& l : angles_design["limits"]) EXPECT_TRUE(l["decided"].get<bool>()) << l.dump();
 
   r = Gyrocal("plan design --spec " + nominal + " --limits " + limits + " --budget-h 2 --out " + dir.File("q.yaml") +
                   " --base " + kShipped,
