@@ -578,6 +578,11 @@ class Designer {
     return e;
   }
   const std::string& Excluded(size_t i) const { return excluded_[i]; }
+  // A judgement again under the exclusions marked since it was made.
+  LimitsAtPlan WithExclusions(LimitsAtPlan e) const {
+    Exclude(&e);
+    return e;
+  }
 
  private:
   void Exclude(LimitsAtPlan* e) const {
@@ -826,6 +831,49 @@ std::string NoPlanText(const LimitsAtPlan& rows, const std::vector<std::string>&
   return text;
 }
 
+// Each row's needs_s (the first plan of the path that decides it) and, for
+// a row none decides, why; needs_all_s.
+void PutNeeds(const Designer& d, const std::vector<State>& path, double max_s, PlanDesign* out) {
+  const size_t nl = path.front().eval.limits.size();
+  out->needs_s.assign(nl, std::nullopt);
+  out->needs_why.assign(nl, "");
+  for (const State& s : path) {
+    for (size_t i = 0; i < nl; ++i)
+      if (!out->needs_s[i] && s.eval.limits[i].decided) out->needs_s[i] = s.total_s;
+    if (!out->needs_all_s && AllDecided(s.eval)) out->needs_all_s = s.total_s;
+  }
+  char cap[160];
+  std::snprintf(cap, sizeof cap, "not decided by any plan the design reaches within %g h", max_s / 3600);
+  for (size_t i = 0; i < nl; ++i)
+    if (!out->needs_s[i])  // a row no plan can decide says why (the nominal on its bound, held, a figure)
+      out->needs_why[i] = !d.Excluded(i).empty()              ? d.Excluded(i)
+                          : !path.front().eval.limits[i].designable ? path.front().eval.limits[i].why
+                                                                   : cap;
+}
+
+// What the plan written needs said beside it.
+void AddDesignNotes(const DesignInputs& in, PlanDesign* out) {
+  const double samples = static_cast<double>(out->plan.TotalSamples());
+  if (samples > kDefaultMaxSamples) {
+    char note[240];
+    std::snprintf(note, sizeof note,
+                  "the plan holds %.3g samples, more than the %.3g that plan check, simulate and fit take unless "
+                  "given --max-samples %.3g (or a lower --sample-rate-hz)",
+                  samples, kDefaultMaxSamples, std::ceil(samples / 1e8) * 1e8);
+    out->notes.push_back(note);
+  }
+  if (!in.base && !in.equipment.latitude_deg)
+    out->notes.push_back("site.latitude_deg is 0: no equipment file gave the lab's; set it in the plan before the "
+                         "test (the fit takes the Earth rate from it)");
+  if (!in.base && !GradeHolding(NominalGyros(in), *in.limits))
+    out->notes.push_back("a limit's bound or a nominal value lies beyond even a consumer gyro's plausible range: the "
+                         "fit of this plan refuses a unit beyond that range as a unit or sign mistake, though the "
+                         "limits would pass it");
+  if (in.equipment.chamber)
+    out->notes.push_back("the chamber is read, but temperatures, soak and ramp are not designed yet");
+  if (in.equipment.axes > 1) out->notes.push_back("the design turns the table about its vertical axis only");
+}
+
 }  // namespace
 
 PlanDesign DesignPlan(const DesignInputs& in) {
@@ -840,19 +888,20 @@ PlanDesign DesignPlan(const DesignInputs& in) {
         (t == TriadStart::kForSeveralGyros && NeedsEveryAxis(*in.limits)))
       start[b] = every[b];
   }
-  d.MarkUndeterminable(d.Make(every), in.base ? "the base plan's stations do not determine it"
-                                              : "no station the design may choose determines it (its stations: "
-                                                "the table's rates and still positions at the site's temperature, "
-                                                "within the equipment where given; a chamber's temperatures are not "
-                                                "designed yet)");
+  const State all = d.Make(every);
+  d.MarkUndeterminable(all, in.base ? "the base plan's stations do not determine it"
+                                    : "no station the design may choose determines it (its stations: "
+                                      "the table's rates and still positions at the site's temperature, "
+                                      "within the equipment where given; a chamber's temperatures are not "
+                                      "designed yet)");
   // No limit a plan could decide: no plan, whatever the Allan station the
   // nominal's noise asks for beside the others.
-  const State judged = d.Make(every);
-  if (std::none_of(judged.eval.limits.begin(), judged.eval.limits.end(),
+  const LimitsAtPlan judged = d.WithExclusions(all.eval);
+  if (std::none_of(judged.limits.begin(), judged.limits.end(),
                    [](const LimitPrediction& l) { return l.designable; })) {
     std::vector<std::string> why;
-    for (const LimitPrediction& l : judged.eval.limits) why.push_back(l.why);
-    throw Error(in.limits->path, 0, NoPlanText(judged.eval, why));
+    for (const LimitPrediction& l : judged.limits) why.push_back(l.why);
+    throw Error(in.limits->path, 0, NoPlanText(judged, why));
   }
   State first = in.base ? d.Make(start) : DetermineFirst(d, d.Make(start));
   // Every plan the search reaches is at least as long as the first (its
@@ -861,21 +910,7 @@ PlanDesign DesignPlan(const DesignInputs& in) {
   if (first.total_s > in.budget_s + 1e-6) throw Error(BudgetTooShortText(in.budget_s, first.total_s));
   const std::vector<State> path = Refined(d, Trajectory(d, std::move(first), in.budget_s, in.max_s));
   PlanDesign out;
-  const size_t nl = path.front().eval.limits.size();
-  out.needs_s.assign(nl, std::nullopt);
-  out.needs_why.assign(nl, "");
-  for (const State& s : path) {
-    for (size_t i = 0; i < nl; ++i)
-      if (!out.needs_s[i] && s.eval.limits[i].decided) out.needs_s[i] = s.total_s;
-    if (!out.needs_all_s && AllDecided(s.eval)) out.needs_all_s = s.total_s;
-  }
-  char cap[160];
-  std::snprintf(cap, sizeof cap, "not decided by any plan the design reaches within %g h", in.max_s / 3600);
-  for (size_t i = 0; i < nl; ++i)
-    if (!out.needs_s[i])  // a row no plan can decide says why (the nominal on its bound, held, a figure)
-      out.needs_why[i] = !d.Excluded(i).empty()              ? d.Excluded(i)
-                         : !path.front().eval.limits[i].designable ? path.front().eval.limits[i].why
-                                                                  : cap;
+  PutNeeds(d, path, in.max_s, &out);
   const State* at = nullptr;
   for (const State& s : path)
     if (s.total_s <= in.budget_s + 1e-6) at = &s;  // a budget given as a needs_h, back from hours
@@ -890,24 +925,7 @@ PlanDesign DesignPlan(const DesignInputs& in) {
     out.base = d.Judged(*in.base);
     out.base_total_s = PlanTime_s(*in.base, in.equipment);
   }
-  const double samples = static_cast<double>(out.plan.TotalSamples());
-  if (samples > kDefaultMaxSamples) {
-    char note[240];
-    std::snprintf(note, sizeof note,
-                  "the plan holds %.3g samples, more than the %.3g that plan check, simulate and fit take unless "
-                  "given --max-samples %.3g (or a lower --sample-rate-hz)",
-                  samples, kDefaultMaxSamples, std::ceil(samples / 1e8) * 1e8);
-    out.notes.push_back(note);
-  }
-  if (!in.base && !in.equipment.latitude_deg)
-    out.notes.push_back("site.latitude_deg is 0: no equipment file gave the lab's; set it in the plan before the "
-                        "test (the fit takes the Earth rate from it)");
-  if (!in.base && !GradeHolding(NominalGyros(in), *in.limits))
-    out.notes.push_back("a limit's bound or a nominal value lies beyond even a consumer gyro's plausible range: the "
-                        "fit of this plan refuses a unit beyond that range as a unit or sign mistake, though the "
-                        "limits would pass it");
-  if (in.equipment.chamber) out.notes.push_back("the chamber is read, but temperatures, soak and ramp are not designed yet");
-  if (in.equipment.axes > 1) out.notes.push_back("the design turns the table about its vertical axis only");
+  AddDesignNotes(in, &out);
   return out;
 }
 
